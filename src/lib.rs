@@ -1,0 +1,49 @@
+//! # crossvib
+//!
+//! Ground-borne vibration from a train passing a railway crossing, predicted with the hybrid model of
+//! the seed paper ("Prediction of ground-borne vibration generated at railway crossings using a hybrid
+//! model"): a non-linear time-domain wheel–crossing interaction gives contact forces, eq. (1)–(3) turn
+//! them into an *equivalent roughness*, and a linear wavenumber–frequency track–ground model turns that
+//! roughness (and the moving axle loads) into the vertical ground velocity at a receiver.
+//!
+//! The chain, top to bottom (see `DESIGN.md`): [`scenario`] → [`geometry`] → [`dynamics`] (stage 1) →
+//! [`roughness`] (stage 2, eq. 1–3) → [`ground`] (stage 3) → [`results::Results`]. [`chain`] runs the
+//! stages in order and caches each stage's output.
+//!
+//! ## Conventions (everything in the crate keeps to these)
+//!
+//! * **Units.** SI inside: m, s, kg, N, Pa, rad. Conversions (km/h, mm, dB) happen only at the edges:
+//!   the web UI, CLI flags and exports.
+//! * **Axes.** x along the track (the direction of travel in the facing move), y across it, z vertical.
+//!   Wheel drop, rail deflection and contact penetration are **positive downwards**; so are ground
+//!   displacements in the layered-halfspace model (Kausel's convention).
+//! * **Rails.** Rail 1 is the crossing rail (wing rail and nose); rail 2 is the plain rail opposite.
+//! * **Time dependence** e^{+iωt}; hysteretic damping is a complex modulus G(1 + iη).
+//! * **Spatial transform** f̃(β) = ∫ f(x) e^{−iβx} dx, inverse f(x) = (1/2π) ∫ f̃(β) e^{+iβx} dβ.
+//! * **Temporal transform and FFT scaling.** A sampled signal x_n = x(nΔt) has the continuous-transform
+//!   estimate X(f_k) = Δt · Σ_n x_n e^{−2πi kn/N} (the forward FFT times Δt), so X is in
+//!   [unit·s]; the inverse is x_n = (1/(NΔt)) Σ_k X_k e^{+2πi kn/N}. Parseval then reads
+//!   Σ x_n² Δt = Σ |X_k|² Δf with Δf = 1/(NΔt). See [`signal::fft`].
+//! * **Complex values in JSON** are `[re, im]` pairs.
+//! * **Levels.** Velocity in dB re 1e-9 m/s by default (5e-8 m/s and VdB re 1 µin/s selectable),
+//!   roughness in dB re 1 µm, force in dB re 1 N. Band levels are equivalent levels over a stated
+//!   averaging time T: L = 10 log10(E_band / (T · ref²)) with E_band = 2 ∫_band |X(f)|² df.
+//!   Every level in the results names its reference.
+//! * **Bands.** One-third-octave bands per IEC 61260-1, base 10: exact mid-band 10^(n/10) Hz, edges
+//!   ×10^(∓1/20), nominal labels. See [`signal::bands`].
+//! * **Errors.** Nothing reachable from user input panics: stages return an error naming the field and
+//!   the reason.
+
+pub mod chain;
+pub mod dynamics;
+pub mod error;
+pub mod geometry;
+pub mod ground;
+pub mod plots;
+pub mod results;
+pub mod roughness;
+pub mod scenario;
+pub mod signal;
+
+/// Standard gravity [m/s²], used for static wheel loads.
+pub const GRAVITY: f64 = 9.81;

@@ -1,0 +1,67 @@
+//! The wheel–rail contact law.
+
+use crate::error::Issues;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Contact {
+    pub law: HertzLaw,
+    /// Young's modulus of wheel and rail steel [Pa].
+    pub youngs_modulus: f64,
+    /// Poisson's ratio of wheel and rail steel [-].
+    pub poisson_ratio: f64,
+}
+
+impl Default for Contact {
+    fn default() -> Self {
+        Self { law: HertzLaw::default(), youngs_modulus: 210e9, poisson_ratio: 0.3 }
+    }
+}
+
+/// Where the Hertz constant C_H of F = C_H δ^1.5 comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum HertzLaw {
+    /// From the wheel rolling radius and fixed transverse radii (Johnson's elliptical Hertz contact).
+    /// The default rail radius of 0.2 m reproduces the seed's k_H = 1.11 GN/m at the benchmark's
+    /// static wheel load; the 60E1 crown radius of 0.3 m would give 1.18 GN/m.
+    Radii {
+        /// Transverse radius of the rail head at the contact [m], convex positive.
+        rail_transverse_radius: f64,
+        /// Transverse radius of the wheel tread [m], convex positive; `null` for a conical tread.
+        wheel_transverse_radius: Option<f64>,
+    },
+    /// From the local transverse radii found by the contact search, contact by contact, along the crossing.
+    LocalRadii,
+    /// A given Hertz constant [N/m^1.5].
+    Constant { hertz_constant: f64 },
+}
+
+impl Default for HertzLaw {
+    fn default() -> Self {
+        HertzLaw::Radii { rail_transverse_radius: 0.2, wheel_transverse_radius: None }
+    }
+}
+
+impl Contact {
+    pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
+        issues.within(&format!("{path}.youngs_modulus"), self.youngs_modulus, 50e9, 400e9, " Pa");
+        issues.within(&format!("{path}.poisson_ratio"), self.poisson_ratio, 0.0, 0.49, "");
+        let l = format!("{path}.law");
+        match &self.law {
+            HertzLaw::Radii { rail_transverse_radius, wheel_transverse_radius } => {
+                issues.within(&format!("{l}.rail_transverse_radius"), *rail_transverse_radius, 0.005, 10.0, " m");
+                if let Some(r) = wheel_transverse_radius {
+                    if !r.is_finite() || r.abs() < 0.005 {
+                        issues.push(format!("{l}.wheel_transverse_radius"), "must be finite and at least 5 mm in magnitude");
+                    }
+                }
+            }
+            HertzLaw::LocalRadii => {}
+            HertzLaw::Constant { hertz_constant } => {
+                issues.within(&format!("{l}.hertz_constant"), *hertz_constant, 1e9, 1e13, " N/m^1.5");
+            }
+        }
+    }
+}

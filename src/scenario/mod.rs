@@ -1,0 +1,298 @@
+//! The input of the chain: one serde type for everything, its defaults (the seed paper's reference
+//! case), presets, validation and the share-link codec.
+//!
+//! A scenario file may give only the fields it changes: every missing field takes the reference
+//! case's value. Unknown fields are rejected, so a misspelt name never passes silently.
+
+mod contact;
+mod crossing;
+mod numerics;
+pub mod presets;
+mod receiver;
+pub mod share;
+mod soil;
+mod track;
+mod vehicle;
+mod wheel;
+
+pub use contact::{Contact, HertzLaw};
+pub use crossing::{Crossing, CrossingDesign, CrossingGeometry, RampShape, RunningDirection, SlicedCrossing};
+pub use numerics::{DynamicsNumerics, GeometryNumerics, GroundNumerics, Numerics, RoughnessNumerics};
+pub use receiver::{Receiver, VelocityReference};
+pub use soil::{SoilBase, SoilLayer};
+pub use track::{BallastPlacement, ContinuousTrack, GroundCoupling, MovingTrack, Track};
+pub use vehicle::Vehicle;
+pub use wheel::{Wheel, WheelProfile};
+
+use crate::error::{FieldError, Issues};
+use serde::{Deserialize, Serialize};
+
+/// Schema tag of the scenario format written by this build.
+pub const SCENARIO_SCHEMA: &str = "crossvib-scenario/1";
+
+/// Highest train speed accepted [m/s] (432 km/h).
+pub const MAX_SPEED: f64 = 120.0;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// Format tag, `crossvib-scenario/1`.
+    pub schema: String,
+    /// Train speed [m/s].
+    pub speed: f64,
+    pub vehicle: Vehicle,
+    pub wheel: Wheel,
+    pub crossing: Crossing,
+    pub track: Track,
+    pub contact: Contact,
+    /// Soil layers from the surface down; see `soil_base` for what the last one is.
+    pub soil: Vec<SoilLayer>,
+    pub soil_base: SoilBase,
+    pub receiver: Receiver,
+    pub numerics: Numerics,
+    /// A contact-force time history from another simulation, used in place of stage 1.
+    pub imported_force: Option<ForceHistory>,
+}
+
+impl Default for Scenario {
+    /// The seed paper's reference case: benchmark vehicle at 80 km/h in the facing move over a
+    /// UK-like 1:9.25 crossing, Table 1 track, 1 m soft layer over a stiffer halfspace, receiver at 16 m.
+    fn default() -> Self {
+        Self {
+            schema: SCENARIO_SCHEMA.to_string(),
+            speed: 80.0 / 3.6,
+            vehicle: Vehicle::default(),
+            wheel: Wheel::default(),
+            crossing: Crossing::default(),
+            track: Track::default(),
+            contact: Contact::default(),
+            soil: vec![SoilLayer::seed_top_layer(), SoilLayer::seed_halfspace()],
+            soil_base: SoilBase::Halfspace,
+            receiver: Receiver::default(),
+            numerics: Numerics::default(),
+            imported_force: None,
+        }
+    }
+}
+
+/// A vertical contact-force history on the crossing rail: samples `force` [N] (total, including the
+/// static load) at times `time` [s], strictly increasing.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ForceHistory {
+    pub time: Vec<f64>,
+    pub force: Vec<f64>,
+}
+
+impl ForceHistory {
+    /// Reads `t, F` rows (seconds, newtons); a header line and `#` comments are skipped.
+    pub fn from_csv(text: &str) -> Result<Self, FieldError> {
+        let mut out = ForceHistory::default();
+        for (n, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let cols: Vec<&str> = line.split(|c| c == ',' || c == ';' || c == '\t' || c == ' ').filter(|c| !c.is_empty()).collect();
+            let parsed: Option<Vec<f64>> = cols.iter().take(2).map(|c| c.parse::<f64>().ok()).collect();
+            match parsed {
+                Some(v) if v.len() == 2 => {
+                    out.time.push(v[0]);
+                    out.force.push(v[1]);
+                }
+                _ if out.time.is_empty() => continue, // a header
+                _ => {
+                    return Err(FieldError::new(
+                        "imported_force",
+                        format!("line {}: expected two numbers `t, F`, got `{line}`", n + 1),
+                    ))
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    fn validate(&self, path: &str, issues: &mut Issues) {
+        if self.time.len() != self.force.len() {
+            issues.push(path, format!("has {} times but {} forces", self.time.len(), self.force.len()));
+            return;
+        }
+        if self.time.len() < 16 {
+            issues.push(path, format!("needs at least 16 samples (got {})", self.time.len()));
+            return;
+        }
+        if self.time.len() > 2_000_000 {
+            issues.push(path, "has more than 2 000 000 samples");
+            return;
+        }
+        if self.time.iter().chain(&self.force).any(|v| !v.is_finite()) {
+            issues.push(path, "contains a value that is not a finite number");
+            return;
+        }
+        if let Some(i) = self.time.windows(2).position(|w| w[1] <= w[0]) {
+            issues.push(format!("{path}.time[{}]", i + 1), "times must increase strictly");
+        }
+        if self.force.iter().any(|f| f.abs() > 5e6) {
+            issues.push(format!("{path}.force"), "exceeds 5 MN: is it in newtons?");
+        }
+    }
+}
+
+impl Scenario {
+    /// Every problem with the scenario, as `path: reason`; empty when it is valid.
+    pub fn validate(&self) -> Vec<FieldError> {
+        let mut issues = Issues::default();
+        if self.schema != SCENARIO_SCHEMA {
+            issues.push("schema", format!("must be \"{SCENARIO_SCHEMA}\" (got \"{}\")", self.schema));
+        }
+        if !self.speed.is_finite() || self.speed <= 0.0 || self.speed > MAX_SPEED {
+            issues.push("speed", format!("must be in (0, {MAX_SPEED}] m/s (got {})", self.speed));
+        }
+        self.vehicle.validate("vehicle", &mut issues);
+        self.wheel.validate("wheel", &mut issues);
+        self.crossing.validate("crossing", &mut issues);
+        self.track.validate("track", &mut issues);
+        self.contact.validate("contact", &mut issues);
+        soil::validate("soil", &self.soil, self.soil_base, &mut issues);
+        self.receiver.validate("receiver", &mut issues);
+        self.numerics.validate("numerics", &mut issues);
+        if let Some(f) = &self.imported_force {
+            f.validate("imported_force", &mut issues);
+        }
+        if let Some(cr) = self.lowest_rayleigh_speed_bound() {
+            if self.speed.is_finite() && self.speed >= 0.9 * cr {
+                issues.push(
+                    "speed",
+                    format!(
+                        "{:.1} m/s is too close to the soil's lowest wave speed ({cr:.0} m/s); the linear ground model is not valid there",
+                        self.speed
+                    ),
+                );
+            }
+        }
+        issues.errors
+    }
+
+    /// A lower bound of the soil's Rayleigh wave speeds: 0.87 × the lowest shear wave speed [m/s].
+    fn lowest_rayleigh_speed_bound(&self) -> Option<f64> {
+        self.soil
+            .iter()
+            .map(|l| l.shear_wave_speed)
+            .filter(|c| c.is_finite() && *c > 0.0)
+            .reduce(f64::min)
+            .map(|c| 0.87 * c)
+    }
+
+    /// Parses a scenario from JSON; a parse error names the field it stopped at.
+    pub fn from_json(text: &str) -> Result<Self, FieldError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let path = if path == "." { "scenario".to_string() } else { path };
+            FieldError::new(path, e.into_inner().to_string())
+        })
+    }
+
+    /// Parses and validates: the scenario, or every problem found.
+    pub fn parse_valid(text: &str) -> Result<Self, Vec<FieldError>> {
+        let s = Self::from_json(text).map_err(|e| vec![e])?;
+        let errors = s.validate();
+        if errors.is_empty() {
+            Ok(s)
+        } else {
+            Err(errors)
+        }
+    }
+
+    /// Pretty JSON of the scenario.
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Static load of one wheel [N].
+    pub fn static_wheel_load(&self) -> f64 {
+        self.vehicle.static_wheel_load()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid() {
+        assert_eq!(Scenario::default().validate(), vec![]);
+    }
+
+    #[test]
+    fn partial_json_fills_from_defaults() {
+        let s = Scenario::from_json(r#"{"speed": 44.4}"#).unwrap();
+        assert_eq!(s.speed, 44.4);
+        assert_eq!(s.vehicle, Vehicle::default());
+    }
+
+    #[test]
+    fn unknown_field_is_named() {
+        let e = Scenario::from_json(r#"{"vehicle": {"car_mass": 1}}"#).unwrap_err();
+        assert_eq!(e.path, "vehicle.car_mass");
+    }
+
+    #[test]
+    fn wrong_type_is_named() {
+        let e = Scenario::from_json(r#"{"soil": [{"thickness": 1, "shear_wave_speed": "fast"}]}"#).unwrap_err();
+        assert_eq!(e.path, "soil[0].shear_wave_speed");
+    }
+
+    #[test]
+    fn every_problem_is_reported_at_once() {
+        let mut s = Scenario::default();
+        s.speed = -1.0;
+        s.soil[1].shear_wave_speed = 1000.0; // above Cp/sqrt(2)
+        s.soil[0].thickness = None;
+        s.soil[0].loss_factor = f64::NAN;
+        let paths: Vec<String> = s.validate().into_iter().map(|e| e.path).collect();
+        for want in ["speed", "soil[1].shear_wave_speed", "soil[0].thickness", "soil[0].loss_factor"] {
+            assert!(paths.iter().any(|p| p == want), "{want} missing from {paths:?}");
+        }
+    }
+
+    #[test]
+    fn shear_speed_message_names_the_poisson_bound() {
+        let mut s = Scenario::default();
+        s.soil[1].shear_wave_speed = 1000.0;
+        let e = s.validate();
+        assert!(e.iter().any(|e| e.to_string()
+            == "soil[1].shear_wave_speed: must be below the P-wave speed / sqrt(2) for a Poisson ratio in [0, 0.5)"));
+    }
+
+    #[test]
+    fn wheel_points_must_be_a_function_of_y() {
+        let mut s = Scenario::default();
+        s.wheel.profile = WheelProfile::Measured { points: vec![[0.0, 0.0], [0.01, 0.0], [0.005, 0.001]] };
+        let e = s.validate();
+        assert_eq!(e.len(), 1, "{e:?}");
+        assert_eq!(e[0].path, "wheel.profile.points[2]");
+    }
+
+    #[test]
+    fn tagged_enums_reject_unknown_fields() {
+        let e = Scenario::from_json(r#"{"wheel": {"profile": {"kind": "hollow_worn", "depth": 0.001, "width": 0.06, "centre": 0.0, "colour": 1}}}"#);
+        assert!(e.is_err());
+        let ok = Scenario::from_json(r#"{"wheel": {"profile": {"kind": "hollow_worn", "depth": 0.001, "width": 0.06, "centre": 0.0}}}"#);
+        assert!(ok.is_ok(), "{ok:?}");
+        let ok = Scenario::from_json(r#"{"crossing": {"geometry": {"kind": "design", "angle_n": 15}}}"#).unwrap();
+        match ok.crossing.geometry {
+            CrossingGeometry::Design(d) => assert_eq!(d.angle_n, 15.0),
+            _ => panic!(),
+        }
+    }
+
+    #[test]
+    fn force_csv_reads_header_and_rows() {
+        let f = ForceHistory::from_csv("t_s,F_N\n0,1\n0.001, 2\n# c\n0.002;3\n").unwrap();
+        assert_eq!(f.time, vec![0.0, 0.001, 0.002]);
+        assert_eq!(f.force, vec![1.0, 2.0, 3.0]);
+        let e = ForceHistory::from_csv("0,1\nx,y\n").unwrap_err();
+        assert!(e.reason.contains("line 2"));
+    }
+}

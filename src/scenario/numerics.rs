@@ -1,0 +1,114 @@
+//! Numerical settings, one group per stage. Defaults are converged for the reference case; each
+//! stage's tests show what refining them changes.
+
+use crate::error::Issues;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Numerics {
+    pub geometry: GeometryNumerics,
+    pub dynamics: DynamicsNumerics,
+    pub roughness: RoughnessNumerics,
+    pub ground: GroundNumerics,
+}
+
+/// Contact search grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GeometryNumerics {
+    /// First position of the wheel centre along x [m].
+    pub x_start: f64,
+    /// Last position of the wheel centre along x [m].
+    pub x_end: f64,
+    /// Step of the wheel centre along x [m].
+    pub x_step: f64,
+    /// Lateral resolution of the contact search [m].
+    pub lateral_step: f64,
+}
+
+impl Default for GeometryNumerics {
+    fn default() -> Self {
+        Self { x_start: -1.0, x_end: 1.5, x_step: 0.001, lateral_step: 0.0005 }
+    }
+}
+
+/// Time integration of stage 1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DynamicsNumerics {
+    /// Time step [s]; `null` chooses it from the highest natural frequency of the system.
+    pub time_step: Option<f64>,
+}
+
+impl Default for DynamicsNumerics {
+    fn default() -> Self {
+        Self { time_step: None }
+    }
+}
+
+/// Spectra of stage 2.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RoughnessNumerics {
+    /// Frequency resolution of the force spectrum after zero padding [Hz].
+    pub frequency_resolution: f64,
+    /// Highest frequency of the receptances and the equivalent roughness [Hz].
+    pub max_frequency: f64,
+}
+
+impl Default for RoughnessNumerics {
+    fn default() -> Self {
+        Self { frequency_resolution: 0.25, max_frequency: 315.0 }
+    }
+}
+
+/// Wavenumber–frequency integration of stage 3.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GroundNumerics {
+    /// Lowest one-third-octave band centre of the ground levels [Hz].
+    pub min_band: f64,
+    /// Highest one-third-octave band centre of the ground levels [Hz].
+    pub max_band: f64,
+    /// Frequencies computed per one-third-octave band.
+    pub frequencies_per_band: u32,
+}
+
+impl Default for GroundNumerics {
+    fn default() -> Self {
+        Self { min_band: 1.0, max_band: 250.0, frequencies_per_band: 6 }
+    }
+}
+
+impl Numerics {
+    pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
+        let g = &self.geometry;
+        let p = |f: &str| format!("{path}.geometry.{f}");
+        issues.within(&p("x_start"), g.x_start, -20.0, 20.0, " m");
+        issues.within(&p("x_end"), g.x_end, -20.0, 20.0, " m");
+        if g.x_start.is_finite() && g.x_end.is_finite() && g.x_end <= g.x_start {
+            issues.push(p("x_end"), "must be greater than x_start");
+        }
+        issues.within(&p("x_step"), g.x_step, 1e-4, 0.05, " m");
+        issues.within(&p("lateral_step"), g.lateral_step, 5e-5, 0.005, " m");
+        if g.x_step > 0.0 && (g.x_end - g.x_start) / g.x_step > 200_000.0 {
+            issues.push(p("x_step"), "gives more than 200000 positions; use a coarser step or a shorter range");
+        }
+        if let Some(dt) = self.dynamics.time_step {
+            issues.within(&format!("{path}.dynamics.time_step"), dt, 1e-7, 1e-4, " s");
+        }
+        let r = &self.roughness;
+        issues.within(&format!("{path}.roughness.frequency_resolution"), r.frequency_resolution, 0.01, 2.0, " Hz");
+        issues.within(&format!("{path}.roughness.max_frequency"), r.max_frequency, 50.0, 2000.0, " Hz");
+        let gr = &self.ground;
+        issues.within(&format!("{path}.ground.min_band"), gr.min_band, 0.5, 100.0, " Hz");
+        issues.within(&format!("{path}.ground.max_band"), gr.max_band, 10.0, 1000.0, " Hz");
+        if gr.min_band.is_finite() && gr.max_band.is_finite() && gr.max_band <= gr.min_band {
+            issues.push(format!("{path}.ground.max_band"), "must be above min_band");
+        }
+        if gr.frequencies_per_band == 0 || gr.frequencies_per_band > 64 {
+            issues.push(format!("{path}.ground.frequencies_per_band"), "must be between 1 and 64");
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! Presets, kept as data (`presets.json`): each is a patch over the reference case, with a title and
+//! a short explanation for teaching.
+
+use super::Scenario;
+use serde::Deserialize;
+use std::sync::OnceLock;
+
+/// One preset: a named patch over the default scenario.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Preset {
+    pub id: String,
+    pub title: String,
+    pub group: String,
+    pub description: String,
+    patch: serde_json::Value,
+}
+
+impl Preset {
+    /// The full scenario of this preset.
+    pub fn scenario(&self) -> Scenario {
+        let mut base = default_value();
+        merge(&mut base, &self.patch);
+        // The shipped presets are tested to deserialize and validate (tests below).
+        serde_json::from_value(base).unwrap_or_default()
+    }
+}
+
+fn default_value() -> serde_json::Value {
+    serde_json::to_value(Scenario::default()).unwrap_or(serde_json::Value::Null)
+}
+
+/// Applies `patch` onto `base`: objects merge key by key, everything else is replaced.
+pub(crate) fn merge(base: &mut serde_json::Value, patch: &serde_json::Value) {
+    match (base, patch) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
+            for (k, v) in p {
+                match b.get_mut(k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k.clone(), v.clone());
+                    }
+                }
+            }
+        }
+        (b, p) => *b = p.clone(),
+    }
+}
+
+/// All presets, in menu order.
+pub fn all() -> &'static [Preset] {
+    static PRESETS: OnceLock<Vec<Preset>> = OnceLock::new();
+    PRESETS.get_or_init(|| serde_json::from_str(include_str!("presets.json")).unwrap_or_default())
+}
+
+/// The preset with this id.
+pub fn find(id: &str) -> Option<&'static Preset> {
+    all().iter().find(|p| p.id == id)
+}
+
+/// Identifier of the preset equal to the default scenario.
+pub const REFERENCE: &str = "reference";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_parse_and_are_valid() {
+        let presets = all();
+        assert!(presets.len() >= 10, "presets.json did not parse: {}", presets.len());
+        for p in presets {
+            let mut base = default_value();
+            merge(&mut base, &p.patch);
+            let s: Scenario = serde_json::from_value(base).unwrap_or_else(|e| panic!("{}: {e}", p.id));
+            assert_eq!(s.validate(), vec![], "{}", p.id);
+        }
+    }
+
+    #[test]
+    fn reference_is_the_default() {
+        assert_eq!(find(REFERENCE).unwrap().scenario(), Scenario::default());
+    }
+
+    #[test]
+    fn ids_are_unique_and_url_safe() {
+        let mut ids: Vec<&str> = all().iter().map(|p| p.id.as_str()).collect();
+        assert!(ids.iter().all(|id| id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-')));
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), all().len());
+    }
+
+    #[test]
+    fn seed_comparisons_change_what_they_say() {
+        let r = Scenario::default();
+        assert!((find("speed-160").unwrap().scenario().speed * 3.6 - 160.0).abs() < 1e-9);
+        let half = find("ballast-half").unwrap().scenario();
+        assert_eq!(half.track.vi_rail.ballast_stiffness, 0.5 * r.track.vi_rail.ballast_stiffness);
+        let double = find("ballast-double").unwrap().scenario();
+        assert_eq!(double.track.vi_rail.ballast_stiffness, 2.0 * r.track.vi_rail.ballast_stiffness);
+    }
+}

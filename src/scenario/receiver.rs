@@ -1,0 +1,65 @@
+//! Where and how the ground vibration is evaluated.
+
+use crate::error::Issues;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Receiver {
+    /// Distance of the receiver from the track centre line, on the ground surface [m].
+    pub distance: f64,
+    /// Position of the receiver along the track relative to the crossing's theoretical point [m].
+    pub along_track: f64,
+    /// Reference velocity for levels.
+    pub velocity_reference: VelocityReference,
+    /// Averaging time of band levels [s]; `null` for the passage time (train length + 2 × distance) / speed.
+    pub averaging_time: Option<f64>,
+}
+
+impl Default for Receiver {
+    fn default() -> Self {
+        Self { distance: 16.0, along_track: 0.0, velocity_reference: VelocityReference::Iso, averaging_time: None }
+    }
+}
+
+/// Velocity level references (physics-reference §8.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VelocityReference {
+    /// 1e-9 m/s (ISO 1683), the European research convention.
+    Iso,
+    /// 5e-8 m/s (DIN 45669 practice).
+    Din,
+    /// 1 µin/s = 2.54e-8 m/s (US FTA "VdB").
+    Vdb,
+}
+
+impl VelocityReference {
+    /// The reference velocity [m/s].
+    pub fn value(self) -> f64 {
+        match self {
+            VelocityReference::Iso => 1e-9,
+            VelocityReference::Din => 5e-8,
+            VelocityReference::Vdb => 2.54e-8,
+        }
+    }
+
+    /// Axis label fragment, e.g. "dB re 1e-9 m/s".
+    pub fn label(self) -> &'static str {
+        match self {
+            VelocityReference::Iso => "dB re 1e-9 m/s",
+            VelocityReference::Din => "dB re 5e-8 m/s",
+            VelocityReference::Vdb => "VdB re 1 µin/s",
+        }
+    }
+}
+
+impl Receiver {
+    pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
+        issues.within(&format!("{path}.distance"), self.distance, 2.0, 200.0, " m");
+        issues.within(&format!("{path}.along_track"), self.along_track, -100.0, 100.0, " m");
+        if let Some(t) = self.averaging_time {
+            issues.within(&format!("{path}.averaging_time"), t, 0.01, 600.0, " s");
+        }
+    }
+}

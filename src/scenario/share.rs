@@ -1,0 +1,226 @@
+//! Share links: a URL fragment that stores a preset plus the values changed from it.
+//!
+//! Format (version 1): `s1.<preset-id>` when the scenario equals a preset, else
+//! `s1.<preset-id>.<payload>` where payload = base64url(deflate(JSON of the changed values)). Objects
+//! whose key sets match recurse; anything else (arrays, a switched enum variant) is stored whole. The
+//! encoder picks the preset that gives the shortest link. Encoding is deterministic, so
+//! decode → encode gives back the same fragment.
+
+use super::{presets, Scenario};
+use base64::Engine as _;
+use serde_json::{Map, Value};
+
+/// The share format this build writes.
+pub const SHARE_VERSION: u32 = 1;
+/// Fragments longer than this are rejected unread [bytes].
+pub const MAX_FRAGMENT_LEN: usize = 64 * 1024;
+/// Inflated payloads larger than this are rejected [bytes].
+const MAX_INFLATED_LEN: usize = 4 * 1024 * 1024;
+
+const B64: base64::engine::GeneralPurpose = base64::engine::general_purpose::URL_SAFE_NO_PAD;
+
+/// Why a fragment could not be opened. The message is written for the person who pasted the link.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ShareError(pub String);
+
+impl std::fmt::Display for ShareError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+fn err(msg: impl Into<String>) -> ShareError {
+    ShareError(msg.into())
+}
+
+/// The fragment (without `#`) for a scenario.
+pub fn encode(scenario: &Scenario) -> Result<String, ShareError> {
+    let target = serde_json::to_value(scenario).map_err(|e| err(format!("cannot serialise the scenario: {e}")))?;
+    let mut best: Option<String> = None;
+    for preset in presets::all() {
+        let base = serde_json::to_value(preset.scenario()).map_err(|e| err(e.to_string()))?;
+        let link = match diff(&base, &target) {
+            None => format!("s{SHARE_VERSION}.{}", preset.id),
+            Some(d) => {
+                let json = serde_json::to_vec(&d).map_err(|e| err(e.to_string()))?;
+                let packed = miniz_oxide::deflate::compress_to_vec(&json, 9);
+                format!("s{SHARE_VERSION}.{}.{}", preset.id, B64.encode(packed))
+            }
+        };
+        if best.as_ref().is_none_or(|b| link.len() < b.len()) {
+            best = Some(link);
+        }
+    }
+    let link = best.ok_or_else(|| err("no presets are available"))?;
+    if link.len() > MAX_FRAGMENT_LEN {
+        return Err(err(format!(
+            "the scenario holds {} kB of uploaded data, too much for a link (at most {} kB); save it as a JSON file instead",
+            link.len() / 1024,
+            MAX_FRAGMENT_LEN / 1024
+        )));
+    }
+    Ok(link)
+}
+
+/// The scenario of a fragment (with or without the leading `#`), validated. Nothing is changed on
+/// failure: the caller keeps its current scenario.
+pub fn decode(fragment: &str) -> Result<Scenario, ShareError> {
+    let fragment = fragment.trim();
+    let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
+    if fragment.len() > MAX_FRAGMENT_LEN {
+        return Err(err(format!("the link is {} kB long; links over {} kB are not opened", fragment.len() / 1024, MAX_FRAGMENT_LEN / 1024)));
+    }
+    let rest = fragment.strip_prefix('s').ok_or_else(|| err("this is not a crossvib scenario link (it should start with s1.)"))?;
+    let mut parts = rest.splitn(3, '.');
+    let version: u32 = parts
+        .next()
+        .and_then(|v| v.parse().ok())
+        .ok_or_else(|| err("the link has no format version"))?;
+    if version == 0 {
+        return Err(err("the link has format version 0, which never existed"));
+    }
+    if version > SHARE_VERSION {
+        return Err(err(format!(
+            "the link was written by a newer crossvib (share format {version}; this version reads up to {SHARE_VERSION})"
+        )));
+    }
+    let preset_id = parts.next().filter(|p| !p.is_empty()).ok_or_else(|| err("the link names no preset"))?;
+    let preset = presets::find(preset_id).ok_or_else(|| err(format!("the link names an unknown preset \"{preset_id}\"")))?;
+    let mut value = serde_json::to_value(preset.scenario()).map_err(|e| err(e.to_string()))?;
+    if let Some(payload) = parts.next() {
+        let packed = B64.decode(payload).map_err(|_| err("the link is damaged: its data is not valid base64url (was it cut short?)"))?;
+        let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_INFLATED_LEN)
+            .map_err(|_| err("the link is damaged: its data does not decompress (was it cut short?)"))?;
+        let patch: Value = serde_json::from_slice(&json).map_err(|e| err(format!("the link is damaged: {e}")))?;
+        let patch = migrate(version, patch)?;
+        if !patch.is_object() {
+            return Err(err("the link is damaged: its data is not a set of changes"));
+        }
+        presets::merge(&mut value, &patch);
+    }
+    let text = value.to_string();
+    let scenario = Scenario::from_json(&text).map_err(|e| err(format!("the link holds a bad value: {e}")))?;
+    let problems = scenario.validate();
+    if let Some(first) = problems.first() {
+        return Err(err(format!("the link holds an invalid scenario: {first}{}", if problems.len() > 1 { format!(" (and {} more)", problems.len() - 1) } else { String::new() })));
+    }
+    Ok(scenario)
+}
+
+/// Brings a patch written by share format `version` up to the current format. Each later format
+/// adds one step here, and a stored link of every older format stays in the tests.
+fn migrate(version: u32, patch: Value) -> Result<Value, ShareError> {
+    match version {
+        1 => Ok(patch),
+        v => Err(err(format!("share format {v} is not known"))),
+    }
+}
+
+/// The values of `target` that differ from `base`, or `None` when they are equal.
+fn diff(base: &Value, target: &Value) -> Option<Value> {
+    if base == target {
+        return None;
+    }
+    match (base, target) {
+        (Value::Object(b), Value::Object(t)) if b.len() == t.len() && b.keys().all(|k| t.contains_key(k)) => {
+            let mut out = Map::new();
+            for (k, tv) in t {
+                if let Some(d) = b.get(k).and_then(|bv| diff(bv, tv)) {
+                    out.insert(k.clone(), d);
+                }
+            }
+            Some(Value::Object(out))
+        }
+        _ => Some(target.clone()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{SoilLayer, WheelProfile};
+
+    #[test]
+    fn default_link_is_short() {
+        let link = encode(&Scenario::default()).unwrap();
+        assert_eq!(link, "s1.reference");
+        assert!(link.len() < 100);
+    }
+
+    #[test]
+    fn preset_links_name_the_preset() {
+        for p in presets::all() {
+            assert_eq!(encode(&p.scenario()).unwrap(), format!("s1.{}", p.id));
+        }
+    }
+
+    #[test]
+    fn edited_scenarios_round_trip_exactly() {
+        let mut s = Scenario::default();
+        s.speed = 31.123456789012345;
+        s.receiver.distance = 24.0;
+        s.soil.insert(1, SoilLayer { thickness: Some(2.5), ..SoilLayer::seed_top_layer() });
+        s.wheel.profile = WheelProfile::HollowWorn { depth: 0.0013, width: 0.055, centre: 0.001 };
+        let link = encode(&s).unwrap();
+        let back = decode(&format!("#{link}")).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(encode(&back).unwrap(), link);
+        assert!(link.len() < 300, "{link}");
+    }
+
+    #[test]
+    fn switching_an_enum_variant_back_round_trips() {
+        // From the worn-wheel preset back to S1002: the stored object must replace, not merge.
+        let mut s = presets::find("worn-wheel").unwrap().scenario();
+        s.wheel.profile = WheelProfile::S1002;
+        s.speed = 30.0;
+        assert_eq!(decode(&encode(&s).unwrap()).unwrap(), s);
+    }
+
+    #[test]
+    fn bad_links_are_rejected_with_a_reason() {
+        let good = {
+            let mut s = Scenario::default();
+            s.speed = 30.0;
+            encode(&s).unwrap()
+        };
+        let cases = [
+            ("", "not a crossvib"),
+            ("hello", "not a crossvib"),
+            ("s9.reference", "newer crossvib"),
+            ("s1.nope", "unknown preset"),
+            ("s1", "no preset"),
+            ("s1.reference.%%%", "base64url"),
+            ("s1.reference.AAAA", "decompress"),
+        ];
+        for (link, why) in cases {
+            let e = decode(link).unwrap_err();
+            assert!(e.0.contains(why), "{link}: {e}");
+        }
+        let truncated = &good[..good.len() - 4];
+        assert!(decode(truncated).is_err());
+        let huge = format!("s1.reference.{}", "A".repeat(MAX_FRAGMENT_LEN));
+        assert!(decode(&huge).unwrap_err().0.contains("not opened"));
+    }
+
+    #[test]
+    fn invalid_values_in_a_link_are_named() {
+        let patch = serde_json::json!({"speed": -3.0});
+        let packed = miniz_oxide::deflate::compress_to_vec(patch.to_string().as_bytes(), 9);
+        let link = format!("s1.reference.{}", B64.encode(packed));
+        let e = decode(&link).unwrap_err();
+        assert!(e.0.contains("speed"), "{e}");
+    }
+
+    /// Links written by older share formats must keep opening. This one was written by share
+    /// format 1 (crossvib 0.1, 2026-12-13): the reference case at 100 km/h, receiver at 20 m.
+    #[test]
+    fn stored_format_1_link_opens() {
+        let link = STORED_V1_LINK;
+        let s = decode(link).unwrap();
+        assert!((s.speed - 100.0 / 3.6).abs() < 1e-12);
+        assert_eq!(s.receiver.distance, 20.0);
+    }
+
+    const STORED_V1_LINK: &str = "s1.reference.q1YqSk1OzSxLLVKyqlZKySwuScxLTlWyMjLQM6jVUSouSE1NAfLM9cyRgUUtAA";
+}

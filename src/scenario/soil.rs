@@ -1,0 +1,103 @@
+//! Horizontally layered soil: layers over a halfspace (or over a rigid base).
+
+use crate::error::Issues;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SoilLayer {
+    /// Layer thickness [m]; `null` for the last layer when it is a halfspace.
+    pub thickness: Option<f64>,
+    /// Dilatational (P) wave speed [m/s].
+    pub dilatational_wave_speed: f64,
+    /// Shear (S) wave speed [m/s].
+    pub shear_wave_speed: f64,
+    /// Mass density [kg/m³].
+    pub density: f64,
+    /// Hysteretic loss factor η of both moduli [-].
+    pub loss_factor: f64,
+}
+
+impl Default for SoilLayer {
+    fn default() -> Self {
+        Self { thickness: None, dilatational_wave_speed: 1350.0, shear_wave_speed: 660.0, density: 2000.0, loss_factor: 0.1 }
+    }
+}
+
+/// What lies below the last layer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SoilBase {
+    /// The last layer is an elastic halfspace (its thickness is `null`).
+    Halfspace,
+    /// Every layer has a thickness; the last one rests on rigid bedrock.
+    Rigid,
+}
+
+impl SoilLayer {
+    /// Poisson's ratio implied by the two wave speeds.
+    pub fn poisson_ratio(&self) -> f64 {
+        let r2 = (self.dilatational_wave_speed / self.shear_wave_speed).powi(2);
+        (r2 - 2.0) / (2.0 * (r2 - 1.0))
+    }
+
+    /// Shear modulus G = ρ C_s² [Pa] (without damping).
+    pub fn shear_modulus(&self) -> f64 {
+        self.density * self.shear_wave_speed.powi(2)
+    }
+
+    /// The seed's soft surface layer: 1 m, Cs 190 m/s, Cp 420 m/s (density assumed, the seed omits it).
+    pub fn seed_top_layer() -> Self {
+        Self { thickness: Some(1.0), dilatational_wave_speed: 420.0, shear_wave_speed: 190.0, density: 1800.0, loss_factor: 0.1 }
+    }
+
+    /// The seed's stiffer substratum: Cs 660 m/s, Cp 1350 m/s (density assumed).
+    pub fn seed_halfspace() -> Self {
+        Self::default()
+    }
+}
+
+pub(crate) fn validate(path: &str, layers: &[SoilLayer], base: SoilBase, issues: &mut Issues) {
+    if layers.is_empty() {
+        issues.push(path, "needs at least one layer (the halfspace)");
+        return;
+    }
+    if layers.len() > 20 {
+        issues.push(path, format!("has {} layers; at most 20 are accepted", layers.len()));
+        return;
+    }
+    let last = layers.len() - 1;
+    for (i, l) in layers.iter().enumerate() {
+        let p = |f: &str| format!("{path}[{i}].{f}");
+        match (l.thickness, i == last && base == SoilBase::Halfspace) {
+            (Some(_), true) => issues.push(p("thickness"), "must be null: the last layer is the halfspace"),
+            (None, false) => issues.push(p("thickness"), "must be given for every layer above the halfspace"),
+            (Some(h), false) => issues.within(&p("thickness"), h, 0.01, 200.0, " m"),
+            (None, true) => {}
+        }
+        issues.within(&p("density"), l.density, 500.0, 5000.0, " kg/m³");
+        issues.within(&p("loss_factor"), l.loss_factor, 0.001, 1.0, "");
+        issues.within(&p("shear_wave_speed"), l.shear_wave_speed, 20.0, 5000.0, " m/s");
+        issues.within(&p("dilatational_wave_speed"), l.dilatational_wave_speed, 40.0, 10000.0, " m/s");
+        if l.shear_wave_speed.is_finite()
+            && l.dilatational_wave_speed.is_finite()
+            && l.shear_wave_speed >= l.dilatational_wave_speed / 2f64.sqrt()
+        {
+            issues.push(
+                p("shear_wave_speed"),
+                "must be below the P-wave speed / sqrt(2) for a Poisson ratio in [0, 0.5)",
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn poisson_ratio_from_wave_speeds() {
+        let l = SoilLayer { dilatational_wave_speed: 3f64.sqrt() * 100.0, shear_wave_speed: 100.0, ..SoilLayer::default() };
+        assert!((l.poisson_ratio() - 0.25).abs() < 1e-12);
+    }
+}

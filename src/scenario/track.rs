@@ -1,0 +1,186 @@
+//! The track, with both columns of the seed's Table 1: the VI-Rail-like moving (lumped) subsystem of
+//! stage 1 and the continuous MOTIV-like track of stage 3.
+
+use crate::error::Issues;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Track {
+    /// Lumped track moving with each wheelset (stage 1 and its linear twin in stage 2).
+    pub vi_rail: MovingTrack,
+    /// Continuous track on the layered ground (stage 3).
+    pub motiv: ContinuousTrack,
+}
+
+/// Where the ballast springs of the moving track act (the seed's Table 1 does not say;
+/// physics-reference §7.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BallastPlacement {
+    /// One vertical ballast spring–damper under each rail seat (interpretation B, recommended).
+    UnderEachRail,
+    /// A single vertical spring–damper at the sleeper centre (interpretation A).
+    SleeperCentre,
+}
+
+/// VI-Rail column of Table 1: lumped masses and springs per wheelset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MovingTrack {
+    /// Rail mass per rail [kg].
+    pub rail_mass: f64,
+    /// Rail pad vertical stiffness per rail [N/m].
+    pub pad_stiffness: f64,
+    /// Rail pad vertical damping per rail [N s/m].
+    pub pad_damping: f64,
+    /// Rail pad lateral stiffness per rail [N/m] (not used by the vertical model).
+    pub pad_lateral_stiffness: f64,
+    /// Rail pad lateral damping per rail [N s/m] (not used by the vertical model).
+    pub pad_lateral_damping: f64,
+    /// Sleeper mass [kg].
+    pub sleeper_mass: f64,
+    /// Sleeper roll ("pitching" in Table 1) moment of inertia [kg m²].
+    pub sleeper_roll_inertia: f64,
+    /// Ballast vertical stiffness [N/m] (per spring, see `ballast_placement`).
+    pub ballast_stiffness: f64,
+    /// Ballast vertical damping [N s/m] (per spring).
+    pub ballast_damping: f64,
+    /// Ballast lateral stiffness [N/m] (not used by the vertical model).
+    pub ballast_lateral_stiffness: f64,
+    /// Ballast lateral damping [N s/m] (not used by the vertical model).
+    pub ballast_lateral_damping: f64,
+    /// Ballast rotational stiffness [N m/rad].
+    pub ballast_rotational_stiffness: f64,
+    /// Ballast rotational damping [N m s/rad].
+    pub ballast_rotational_damping: f64,
+    pub ballast_placement: BallastPlacement,
+}
+
+impl Default for MovingTrack {
+    fn default() -> Self {
+        Self {
+            rail_mass: 195.0,
+            pad_stiffness: 530e6,
+            pad_damping: 350e3,
+            pad_lateral_stiffness: 430e6,
+            pad_lateral_damping: 240e3,
+            sleeper_mass: 1200.0,
+            sleeper_roll_inertia: 200.0,
+            ballast_stiffness: 390e6,
+            ballast_damping: 480e3,
+            ballast_lateral_stiffness: 37e6,
+            ballast_lateral_damping: 480e3,
+            ballast_rotational_stiffness: 10e6,
+            ballast_rotational_damping: 10e3,
+            ballast_placement: BallastPlacement::UnderEachRail,
+        }
+    }
+}
+
+/// How the track–ground strip couples to the ground (physics-reference §3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GroundCoupling {
+    /// Displacement matched on the track centre line (Sheng et al. 1999).
+    Centreline,
+    /// Displacement averaged over the strip width (Galerkin, energy-consistent).
+    WidthAveraged,
+}
+
+/// MOTIV column of Table 1: a longitudinally invariant track, per unit length.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContinuousTrack {
+    /// Rail bending stiffness per rail [N m²].
+    pub rail_bending_stiffness: f64,
+    /// Rail mass per unit length per rail [kg/m].
+    pub rail_mass: f64,
+    /// Rail pad stiffness per rail per unit length [N/m²].
+    pub pad_stiffness: f64,
+    /// Rail pad damping per rail per unit length [N s/m²].
+    pub pad_damping: f64,
+    /// Sleeper mass per unit length of track [kg/m].
+    pub sleeper_mass: f64,
+    /// Sleeper roll inertia per unit length of track [kg m²/m].
+    pub sleeper_roll_inertia: f64,
+    /// Ballast mass per unit length [kg/m].
+    pub ballast_mass: f64,
+    /// Ballast vertical stiffness per unit length [N/m²].
+    pub ballast_stiffness: f64,
+    /// Ballast vertical damping per unit length [N s/m²].
+    pub ballast_damping: f64,
+    /// Width of the ballast–ground interface [m].
+    pub ground_interaction_width: f64,
+    /// Lateral semi-spacing of the rails [m].
+    pub rail_semi_spacing: f64,
+    pub ground_coupling: GroundCoupling,
+}
+
+impl Default for ContinuousTrack {
+    fn default() -> Self {
+        Self {
+            rail_bending_stiffness: 1.5e6,
+            rail_mass: 195.0,
+            pad_stiffness: 530e6,
+            pad_damping: 350e3,
+            sleeper_mass: 1200.0,
+            sleeper_roll_inertia: 200.0,
+            ballast_mass: 0.0,
+            ballast_stiffness: 980e6,
+            ballast_damping: 480e3,
+            ground_interaction_width: 3.2,
+            rail_semi_spacing: 0.75,
+            ground_coupling: GroundCoupling::Centreline,
+        }
+    }
+}
+
+impl Track {
+    pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
+        let v = &self.vi_rail;
+        let p = |f: &str| format!("{path}.vi_rail.{f}");
+        for (name, value) in [
+            ("rail_mass", v.rail_mass),
+            ("pad_stiffness", v.pad_stiffness),
+            ("sleeper_mass", v.sleeper_mass),
+            ("sleeper_roll_inertia", v.sleeper_roll_inertia),
+            ("ballast_stiffness", v.ballast_stiffness),
+        ] {
+            issues.positive(&p(name), value);
+        }
+        for (name, value) in [
+            ("pad_damping", v.pad_damping),
+            ("pad_lateral_stiffness", v.pad_lateral_stiffness),
+            ("pad_lateral_damping", v.pad_lateral_damping),
+            ("ballast_damping", v.ballast_damping),
+            ("ballast_lateral_stiffness", v.ballast_lateral_stiffness),
+            ("ballast_lateral_damping", v.ballast_lateral_damping),
+            ("ballast_rotational_stiffness", v.ballast_rotational_stiffness),
+            ("ballast_rotational_damping", v.ballast_rotational_damping),
+        ] {
+            issues.non_negative(&p(name), value);
+        }
+        let m = &self.motiv;
+        let p = |f: &str| format!("{path}.motiv.{f}");
+        for (name, value) in [
+            ("rail_bending_stiffness", m.rail_bending_stiffness),
+            ("rail_mass", m.rail_mass),
+            ("pad_stiffness", m.pad_stiffness),
+            ("sleeper_mass", m.sleeper_mass),
+            ("sleeper_roll_inertia", m.sleeper_roll_inertia),
+            ("ballast_stiffness", m.ballast_stiffness),
+        ] {
+            issues.positive(&p(name), value);
+        }
+        for (name, value) in [
+            ("pad_damping", m.pad_damping),
+            ("ballast_mass", m.ballast_mass),
+            ("ballast_damping", m.ballast_damping),
+        ] {
+            issues.non_negative(&p(name), value);
+        }
+        issues.within(&p("ground_interaction_width"), m.ground_interaction_width, 0.5, 10.0, " m");
+        issues.within(&p("rail_semi_spacing"), m.rail_semi_spacing, 0.3, 1.5, " m");
+    }
+}
