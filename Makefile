@@ -1,0 +1,28 @@
+# crossvib — the two commands a newcomer needs are `make serve` and `make test`.
+SHELL := /bin/bash
+export PATH := $(HOME)/.cargo/bin:$(PATH)
+
+.PHONY: serve test setup test-native build-web test-e2e bench report clean-dist
+
+## Build the web app and serve it on http://127.0.0.1:8080 (installs what is missing first).
+serve: setup
+	trunk serve --release --offline --address 127.0.0.1 --port 8080
+
+## Every test: native (unit, integration, CLI), the wasm build, and the browser tests.
+test: setup test-native build-web test-e2e
+
+setup:
+	scripts/setup.sh all
+
+test-native:
+	cargo test --release --all-targets
+
+build-web:
+	trunk build --release --offline
+
+test-e2e: build-web
+	scripts/e2e.sh
+
+## Benchmarks of each stage and of the whole chain (not part of `make test`).
+bench:
+	cargo bench --bench chain
