@@ -44,6 +44,7 @@ pub mod results;
 pub mod roughness;
 pub mod scenario;
 pub mod signal;
+pub mod web;
 
 /// Standard gravity [m/s²], used for static wheel loads.
 pub const GRAVITY: f64 = 9.81;

@@ -1,0 +1,271 @@
+//! One figure builder per chart. Each reads the `Results` it is given and nothing else.
+
+use super::figure::{short, Axis, Curve, Figure, LineKind, Scale};
+use super::PlotStyle;
+use crate::results::Results;
+use crate::scenario::{VelocityReference, WheelProfile};
+
+/// The abscissa of the contact-force chart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceAxis {
+    Time,
+    Position,
+}
+
+fn labels(data: &[&Results], style: &PlotStyle) -> Vec<String> {
+    (0..data.len()).map(|i| style.label(i)).collect()
+}
+
+fn curve(scenario: usize, series: &str, kind: LineKind, points: Vec<(f64, f64)>) -> Curve {
+    Curve { scenario, series: series.to_string(), kind, points, markers: false, reference: false }
+}
+
+fn km_h(speed: f64) -> String {
+    format!("{} km/h", short(speed * 3.6))
+}
+
+/// Wing-rail and nose heights along x (from the contact search's gap functions) and the kinematic
+/// wheel trajectory, in mm, up positive.
+pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
+    let mut curves = vec![];
+    for (i, r) in data.iter().enumerate() {
+        let Some(g) = &r.geometry else { continue };
+        let n = g.x_m.len();
+        for c in &g.contacts {
+            let kind = if c.name.contains("nose") { LineKind::Dotted } else { LineKind::Dashed };
+            let pts = g.x_m.iter().zip(&c.gap_m).take(n).map(|(&x, &gap)| (x, -gap * 1e3)).collect();
+            curves.push(curve(i, &format!("{} (rail top)", c.name), kind, pts));
+        }
+        let pts = g.x_m.iter().zip(&g.trajectory_m).map(|(&x, &z)| (x, -z * 1e3)).collect();
+        curves.push(curve(i, "wheel trajectory", LineKind::Solid, pts));
+    }
+    Figure {
+        title: "Crossing geometry and wheel trajectory".into(),
+        x: Axis::new("Position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5)),
+        y: Axis::new("Height re plain rail [mm], up +", "height_mm_up_positive", Scale::Linear, (-8.0, 4.0)),
+        curves,
+        empty_message: "No geometry yet: the contact search along the crossing has not produced results for this scenario.".into(),
+        scenario_labels: labels(data, style),
+        subtitle: None,
+    }
+}
+
+/// The wheel tread profile (s, f) drawn as y–z with the flange pointing down, as it sits on the rail.
+pub fn wheel_profile_figure(data: &[&Results], style: &PlotStyle) -> Figure {
+    let mut curves = vec![];
+    for (i, r) in data.iter().enumerate() {
+        let mut push = |name: &str, kind: LineKind, pts: &[[f64; 2]]| {
+            curves.push(curve(i, name, kind, pts.iter().map(|p| (p[0] * 1e3, -p[1] * 1e3)).collect()));
+        };
+        if let WheelProfile::Measured { points } = &r.scenario.wheel.profile {
+            push("measured profile", LineKind::Solid, points);
+        }
+    }
+    Figure {
+        title: "Wheel tread profile".into(),
+        x: Axis::new("Lateral coordinate s [mm], flange side −", "s_mm", Scale::Linear, (-70.0, 60.0)),
+        y: Axis::new("−f, radius change [mm]", "minus_radius_increase_mm", Scale::Linear, (-30.0, 5.0)),
+        curves,
+        empty_message: "The profile appears here once the geometry stage has run (or upload measured points).".into(),
+        scenario_labels: labels(data, style),
+        subtitle: None,
+    }
+}
+
+/// Contact force on both rails against time or wheel position, with the static wheel load.
+pub fn contact_force_figure(data: &[&Results], style: &PlotStyle, axis: ForceAxis) -> Figure {
+    let mut curves = vec![];
+    let mut statics: Vec<f64> = vec![];
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (i, r) in data.iter().enumerate() {
+        let Some(c) = &r.contact else { continue };
+        let xs = match axis {
+            ForceAxis::Time => &c.t_s,
+            ForceAxis::Position => &c.x_m,
+        };
+        for (rail, name, kind) in [(0, "rail 1 (crossing)", LineKind::Solid), (1, "rail 2 (plain)", LineKind::Dashed)] {
+            let pts: Vec<(f64, f64)> = xs.iter().zip(&c.force_n[rail]).map(|(&x, &f)| (x, f * 1e-3)).collect();
+            if !pts.is_empty() {
+                curves.push(curve(i, name, kind, pts));
+            }
+        }
+        for &x in xs.iter().filter(|x| x.is_finite()) {
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+        let p0 = c.static_wheel_load_n;
+        if p0.is_finite() && !statics.iter().any(|s| (s - p0).abs() < 1e-6 * p0.abs().max(1.0)) {
+            statics.push(p0);
+        }
+    }
+    if lo.is_finite() && hi > lo {
+        for p0 in statics {
+            curves.push(Curve {
+                scenario: 0,
+                series: "static wheel load P0".into(),
+                kind: LineKind::Dotted,
+                points: vec![(lo, p0 * 1e-3), (hi, p0 * 1e-3)],
+                markers: false,
+                reference: true,
+            });
+        }
+    }
+    let (title, x) = match axis {
+        ForceAxis::Time => ("Contact force vs time", Axis::new("Time t [s]", "t_s", Scale::Linear, (0.0, 0.1))),
+        ForceAxis::Position => (
+            "Contact force vs position",
+            Axis::new("Wheel position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5)),
+        ),
+    };
+    Figure {
+        title: title.into(),
+        x,
+        y: Axis::new("Vertical contact force [kN]", "force_kN", Scale::Linear, (0.0, 150.0)),
+        curves,
+        empty_message: "No contact forces yet: stage 1 (time-domain wheel–crossing interaction) has not produced results for this scenario.".into(),
+        scenario_labels: labels(data, style),
+        subtitle: None,
+    }
+}
+
+/// Point receptances of rail, wheel and contact at rail 1, |R_11|, log–log.
+pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
+    let mut curves = vec![];
+    for (i, r) in data.iter().enumerate() {
+        let Some(rc) = &r.receptance else { continue };
+        for (name, kind, m) in [
+            ("|R_R,11| rail", LineKind::Solid, &rc.rail),
+            ("|R_W,11| wheel", LineKind::Dashed, &rc.wheel),
+            ("|R_C,11| contact", LineKind::Dotted, &rc.contact),
+        ] {
+            let pts: Vec<(f64, f64)> =
+                rc.f_hz.iter().zip(m.iter()).filter(|(f, _)| **f > 0.0).map(|(&f, r)| (f, r[0][0].norm())).collect();
+            if !pts.is_empty() {
+                curves.push(curve(i, name, kind, pts));
+            }
+        }
+    }
+    Figure {
+        title: "Receptances at the crossing-rail contact".into(),
+        x: Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 300.0)),
+        y: Axis::new("Receptance magnitude [m/N]", "receptance_m_per_N", Scale::Log, (1e-11, 1e-7)),
+        curves,
+        empty_message: "No receptances yet: stage 2 has not produced results for this scenario.".into(),
+        scenario_labels: labels(data, style),
+        subtitle: None,
+    }
+}
+
+/// |F_N,1(f)| of the contact force on the crossing rail, in dB re 1 N/Hz. Stage 2 stores
+/// u1 = F_N,1 / F_0,1 (eq. 3) and F_0,1 (eq. 1), so the spectrum it divided is |u1| · |F_0,1|;
+/// when the two frequency grids differ, |F_0,1| is interpolated linearly onto the roughness grid.
+pub fn force_spectrum_figure(data: &[&Results], style: &PlotStyle) -> Figure {
+    let mut curves = vec![];
+    for (i, r) in data.iter().enumerate() {
+        let (Some(rough), Some(rec)) = (&r.roughness, &r.receptance) else { continue };
+        let f0: Vec<(f64, f64)> =
+            rec.f_hz.iter().zip(&rec.unit_roughness_force_n_per_m).map(|(&f, v)| (f, v[0].norm())).collect();
+        let pts: Vec<(f64, f64)> = rough
+            .f_hz
+            .iter()
+            .zip(&rough.u1_m)
+            .filter(|(f, _)| **f > 0.0)
+            .filter_map(|(&f, u)| {
+                let a = interpolate(&f0, f)? * u.norm();
+                (a > 0.0).then(|| (f, 20.0 * a.log10()))
+            })
+            .collect();
+        if !pts.is_empty() {
+            curves.push(curve(i, "|F_N,1| crossing rail", LineKind::Solid, pts));
+        }
+    }
+    Figure {
+        title: "Contact-force spectrum, crossing rail".into(),
+        x: Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 300.0)),
+        y: Axis::new("|F_N,1(f)| [dB re 1 N/Hz]", "force_spectrum_dB_re_1_N_per_Hz", Scale::Linear, (-40.0, 40.0)),
+        curves,
+        empty_message: "No force spectrum yet: it comes from stage 2 (eq. 3) once stages 1 and 2 have run.".into(),
+        scenario_labels: labels(data, style),
+        subtitle: None,
+    }
+}
+
+/// Linear interpolation in a table sorted by x; `None` outside it.
+fn interpolate(table: &[(f64, f64)], x: f64) -> Option<f64> {
+    let i = table.partition_point(|p| p.0 < x);
+    if i < table.len() && (table[i].0 - x).abs() <= 1e-12 * x.abs().max(1.0) {
+        return Some(table[i].1);
+    }
+    if i == 0 || i >= table.len() {
+        return None;
+    }
+    let (a, b) = (table[i - 1], table[i]);
+    let t = (x - a.0) / (b.0 - a.0);
+    t.is_finite().then(|| a.1 + t * (b.1 - a.1))
+}
+
+/// Equivalent roughness L_r per one-third-octave wavelength band, long wavelengths left.
+pub fn roughness_figure(data: &[&Results], style: &PlotStyle) -> Figure {
+    let mut curves = vec![];
+    for (i, r) in data.iter().enumerate() {
+        let Some(rough) = &r.roughness else { continue };
+        let pts: Vec<(f64, f64)> =
+            rough.band_wavelength_m.iter().zip(&rough.band_level_db_re_1um).map(|(&l, &db)| (l, db)).collect();
+        if !pts.is_empty() {
+            curves.push(Curve { markers: true, ..curve(i, "L_r equivalent roughness", LineKind::Solid, pts) });
+        }
+    }
+    let subtitle = data.first().map(|r| {
+        let v = r.scenario.speed;
+        format!("f = v/λ; at {} λ = 1 m ↔ {} Hz", km_h(v), short(v))
+    });
+    Figure {
+        title: "Equivalent roughness, crossing rail".into(),
+        x: Axis::new("Wavelength λ [m] (one-third-octave bands)", "wavelength_m", Scale::ReversedBands, (4.0, 0.08)),
+        y: Axis::new("L_r [dB re 1 µm]", "roughness_dB_re_1um", Scale::Linear, (-10.0, 50.0)),
+        curves,
+        empty_message: "No equivalent roughness yet: stage 2 (eqs. 1–3) has not produced results for this scenario.".into(),
+        scenario_labels: labels(data, style),
+        subtitle,
+    }
+}
+
+/// Vertical ground velocity level per one-third-octave band at the receiver: total, quasi-static
+/// and dynamic parts, in the chosen reference.
+pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
+    let reference = style
+        .velocity_reference
+        .or_else(|| data.first().map(|r| r.scenario.receiver.velocity_reference))
+        .unwrap_or(VelocityReference::Iso);
+    let mut curves = vec![];
+    for (i, r) in data.iter().enumerate() {
+        let Some(g) = &r.ground else { continue };
+        // A change of reference only: L' = L + 20 log10(ref / ref').
+        let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+        for (name, kind, levels, markers) in [
+            ("total", LineKind::Solid, &g.total_db, true),
+            ("quasi-static", LineKind::Dashed, &g.quasi_static_db, false),
+            ("dynamic", LineKind::Dotted, &g.dynamic_db, false),
+        ] {
+            let pts: Vec<(f64, f64)> = g.band_hz.iter().zip(levels).map(|(&f, &l)| (f, l + shift)).collect();
+            if !pts.is_empty() {
+                curves.push(Curve { markers, ..curve(i, name, kind, pts) });
+            }
+        }
+    }
+    let subtitle = data.first().and_then(|r| r.ground.as_ref()).map(|g| format!("free field, ground surface, {} m from the track", short(g.distance_m)));
+    let unit_csv = match reference {
+        VelocityReference::Iso => "level_dB_re_1e-9_m_per_s",
+        VelocityReference::Din => "level_dB_re_5e-8_m_per_s",
+        VelocityReference::Vdb => "level_VdB_re_1_uin_per_s",
+    };
+    Figure {
+        title: "Ground vibration at the receiver".into(),
+        x: Axis::new("One-third-octave band centre [Hz]", "band_centre_Hz", Scale::Bands, (1.0, 250.0)),
+        y: Axis::new(format!("Velocity level L_v [{}]", reference.label()), unit_csv, Scale::Linear, (20.0, 100.0)),
+        curves,
+        empty_message: "No ground vibration yet: stage 3 (track on layered ground) has not produced results for this scenario.".into(),
+        scenario_labels: labels(data, style),
+        subtitle,
+    }
+}

@@ -1,0 +1,754 @@
+//! A backend-independent description of a chart ([`Figure`]) and the one function that draws it.
+
+use super::{nominal_band_label, PlotStyle, PALETTE};
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::ops::Range;
+
+/// How an axis maps its values (always in physical units) to the page.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    Linear,
+    /// Logarithmic, decades labelled.
+    Log,
+    /// One-third-octave band centres on a log axis, labelled with nominal values (IEC 61260-1).
+    Bands,
+    /// Like `Bands`, but decreasing to the right (wavelengths: long waves left, short right).
+    ReversedBands,
+}
+
+/// One axis: its label (with the unit), the CSV column name (with the unit) and its scale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub label: String,
+    pub csv: String,
+    pub scale: Scale,
+    /// Range used when there is no data [physical units].
+    pub default_range: (f64, f64),
+    /// Forces this range instead of fitting the data.
+    pub fixed_range: Option<(f64, f64)>,
+}
+
+impl Axis {
+    pub fn new(label: impl Into<String>, csv: impl Into<String>, scale: Scale, default_range: (f64, f64)) -> Self {
+        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None }
+    }
+}
+
+/// Line style, which encodes the quantity (not the scenario).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineKind {
+    Solid,
+    Dashed,
+    Dotted,
+}
+
+/// One plotted series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// Index of the scenario in `data` (0 = current); sets colour and marker.
+    pub scenario: usize,
+    /// What the curve shows, e.g. "rail 1 (crossing)".
+    pub series: String,
+    pub kind: LineKind,
+    /// (x, y) in physical units; non-finite points break the line.
+    pub points: Vec<(f64, f64)>,
+    /// Draw a marker at every point (band spectra).
+    pub markers: bool,
+    /// A reference line (e.g. the static load), drawn grey and not counted as data.
+    pub reference: bool,
+}
+
+/// A chart: title, axes, curves and a message for when there is nothing to show.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    pub title: String,
+    pub x: Axis,
+    pub y: Axis,
+    pub curves: Vec<Curve>,
+    /// Shown in the plot area when no data curve exists (e.g. "stage 1 has not run").
+    pub empty_message: String,
+    /// Legend label per scenario index.
+    pub scenario_labels: Vec<String>,
+    /// Shown under the title, e.g. the speed that maps wavelength to frequency.
+    pub subtitle: Option<String>,
+}
+
+/// A table of the figure's numbers: the same values as the CSV export.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+    /// Rows left out of the table (still in the CSV), when a dense curve was thinned.
+    pub omitted_rows: usize,
+}
+
+impl Figure {
+    /// True when at least one curve holds data (not only reference lines).
+    pub fn has_data(&self) -> bool {
+        self.curves.iter().any(|c| !c.reference && c.points.iter().any(|p| p.0.is_finite() && p.1.is_finite()))
+    }
+
+    fn label_of(&self, scenario: usize) -> String {
+        self.scenario_labels.get(scenario).cloned().unwrap_or_else(|| format!("scenario {scenario}"))
+    }
+
+    /// CSV in long format: `scenario,series,<x with unit>,<y with unit>` and one row per point.
+    pub fn csv(&self) -> String {
+        let mut out = String::new();
+        let extra = matches!(self.x.scale, Scale::Bands | Scale::ReversedBands);
+        out.push_str("scenario,series,");
+        if extra {
+            out.push_str("band_nominal,");
+        }
+        out.push_str(&format!("{},{}\n", csv_field(&self.x.csv), csv_field(&self.y.csv)));
+        for c in &self.curves {
+            let who = if c.reference { "reference".to_string() } else { self.label_of(c.scenario) };
+            for &(x, y) in &c.points {
+                out.push_str(&csv_field(&who));
+                out.push(',');
+                out.push_str(&csv_field(&c.series));
+                out.push(',');
+                if extra {
+                    out.push_str(&super::band_number(x).map(nominal_band_label).unwrap_or_default());
+                    out.push(',');
+                }
+                out.push_str(&format!("{},{}\n", num(x), num(y)));
+            }
+        }
+        out
+    }
+
+    /// The figure's numbers for a screen-reader table: every band of band charts; dense curves
+    /// thinned to at most `max_rows_per_curve` rows (the CSV has them all).
+    pub fn table(&self, max_rows_per_curve: usize) -> Table {
+        let bands = matches!(self.x.scale, Scale::Bands | Scale::ReversedBands);
+        let mut columns = vec!["scenario".to_string(), "series".to_string(), self.x.label.clone(), self.y.label.clone()];
+        if bands {
+            columns[2] = format!("{} (nominal band)", self.x.label);
+        }
+        let mut rows = Vec::new();
+        let mut omitted = 0;
+        for c in &self.curves {
+            let who = if c.reference { "reference".to_string() } else { self.label_of(c.scenario) };
+            let n = c.points.len();
+            let step = if bands || n <= max_rows_per_curve.max(1) { 1 } else { n.div_ceil(max_rows_per_curve.max(1)) };
+            for (i, &(x, y)) in c.points.iter().enumerate() {
+                if i % step != 0 && i != n - 1 {
+                    omitted += 1;
+                    continue;
+                }
+                let xs = if bands { super::band_number(x).map(nominal_band_label).unwrap_or_else(|| short(x)) } else { short(x) };
+                rows.push(vec![who.clone(), c.series.clone(), xs, short(y)]);
+            }
+        }
+        Table { columns, rows, omitted_rows: omitted }
+    }
+
+    /// A one-sentence description for `aria-label`.
+    pub fn description(&self) -> String {
+        let n = self.curves.iter().filter(|c| !c.reference).count();
+        if !self.has_data() {
+            return format!("{}: {}", self.title, self.empty_message);
+        }
+        let scenarios = {
+            let mut s: Vec<usize> = self.curves.iter().filter(|c| !c.reference).map(|c| c.scenario).collect();
+            s.sort_unstable();
+            s.dedup();
+            s.len()
+        };
+        format!(
+            "{}: {} curve{} for {} scenario{}; x axis {}, y axis {}. The data table below lists the values.",
+            self.title,
+            n,
+            if n == 1 { "" } else { "s" },
+            scenarios,
+            if scenarios == 1 { "" } else { "s" },
+            self.x.label,
+            self.y.label
+        )
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Full precision (shortest round-trip) for CSV; empty for non-finite values.
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        String::new()
+    }
+}
+
+/// Four significant digits for tables and labels.
+pub(crate) fn short(v: f64) -> String {
+    if !v.is_finite() {
+        return "–".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// A one-dimensional coordinate in physical units with a linear, log or band mapping and tick
+/// positions chosen here (so that log and band axes get honest grids and nominal labels).
+#[derive(Clone)]
+struct Coord {
+    scale: Scale,
+    lo: f64,
+    hi: f64,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+    /// Decimal places of linear tick labels.
+    decimals: usize,
+}
+
+impl Coord {
+    fn t(&self, v: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => v,
+            Scale::Log | Scale::Bands => v.max(1e-300).log10(),
+            Scale::ReversedBands => -v.max(1e-300).log10(),
+        }
+    }
+
+    /// Builds the coordinate for [lo, hi] (physical units) with about `max_ticks` labels.
+    fn new(scale: Scale, lo: f64, hi: f64, max_ticks: usize) -> Self {
+        let max_ticks = max_ticks.max(2);
+        let mut c = Coord { scale, lo, hi, bold: vec![], light: vec![], decimals: 0 };
+        match scale {
+            Scale::Linear => {
+                let step = nice_step((hi - lo).abs() / max_ticks as f64);
+                c.decimals = (-step.log10().floor()).max(0.0) as usize;
+                let mut v = (lo.min(hi) / step).ceil() * step;
+                let end = lo.max(hi) + step * 1e-9;
+                let mut guard = 0;
+                while v <= end && guard < 1000 {
+                    c.bold.push(if v.abs() < step * 1e-9 { 0.0 } else { v });
+                    v += step;
+                    guard += 1;
+                }
+            }
+            Scale::Log => {
+                let (a, b) = (lo.min(hi).log10(), lo.max(hi).log10());
+                let decades = (b - a).max(1e-9);
+                let mantissas: &[f64] = if decades <= 1.2 {
+                    &[1.0, 2.0, 5.0]
+                } else if decades <= 2.5 && max_ticks >= 8 {
+                    &[1.0, 2.0, 5.0]
+                } else {
+                    &[1.0]
+                };
+                let stride = ((decades / max_ticks as f64).ceil() as i32).max(1);
+                for k in (a.floor() as i32 - 1)..=(b.ceil() as i32 + 1) {
+                    for m in 1..10 {
+                        let v = m as f64 * 10f64.powi(k);
+                        if v < lo.min(hi) * (1.0 - 1e-9) || v > lo.max(hi) * (1.0 + 1e-9) {
+                            continue;
+                        }
+                        if mantissas.contains(&(m as f64)) && (m != 1 || k.rem_euclid(stride) == 0) {
+                            c.bold.push(v);
+                        } else {
+                            c.light.push(v);
+                        }
+                    }
+                }
+            }
+            Scale::Bands | Scale::ReversedBands => {
+                let n0 = (10.0 * lo.min(hi).log10()).ceil() as i32;
+                let n1 = (10.0 * lo.max(hi).log10()).floor() as i32;
+                let count = (n1 - n0 + 1).max(1) as usize;
+                let stride = count.div_ceil(max_ticks).max(1);
+                // Prefer labels at 1, 2, 4, 8 … positions that are round (every 3rd band is a doubling).
+                // Every band, else every third (octaves: 1, 2, 4, 8, 16, 31.5 …), else decades.
+                let stride = match stride {
+                    1 => 1,
+                    s if s <= 3 => 3,
+                    s if s <= 6 => 6,
+                    s if s <= 10 => 10,
+                    s => s.div_ceil(10) * 10,
+                };
+                for n in n0..=n1 {
+                    let v = 10f64.powf(n as f64 / 10.0);
+                    if n.rem_euclid(stride as i32) == 0 {
+                        c.bold.push(v);
+                    } else {
+                        c.light.push(v);
+                    }
+                }
+            }
+        }
+        c
+    }
+
+    fn label(&self, v: f64) -> String {
+        match self.scale {
+            Scale::Linear => format!("{:.*}", self.decimals, v),
+            Scale::Log => log_label(v),
+            Scale::Bands | Scale::ReversedBands => super::band_number(v).map(nominal_band_label).unwrap_or_default(),
+        }
+    }
+}
+
+fn log_label(v: f64) -> String {
+    let e = v.log10().floor() as i32;
+    let m = (v / 10f64.powi(e)).round() as i32;
+    if (-3..=4).contains(&e) {
+        short(v)
+    } else if m == 1 {
+        format!("1e{e}")
+    } else {
+        format!("{m}e{e}")
+    }
+}
+
+/// 1, 2 or 5 × 10^k, at least `raw`.
+fn nice_step(raw: f64) -> f64 {
+    if !raw.is_finite() || raw <= 0.0 {
+        return 1.0;
+    }
+    let e = 10f64.powf(raw.log10().floor());
+    let m = raw / e;
+    let n = if m <= 1.0 {
+        1.0
+    } else if m <= 2.0 {
+        2.0
+    } else if m <= 2.5 {
+        2.5
+    } else if m <= 5.0 {
+        5.0
+    } else {
+        10.0
+    };
+    n * e
+}
+
+impl Ranged for Coord {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let (t0, t1) = (self.t(self.lo), self.t(self.hi));
+        let span = t1 - t0;
+        let f = if span.abs() < 1e-300 { 0.5 } else { (self.t(*value) - t0) / span };
+        let px = limit.0 as f64 + f * (limit.1 - limit.0) as f64;
+        px.clamp(-1e6, 1e6).round() as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        let mut v = self.bold.clone();
+        if hint.weight().allow_light_points() {
+            v.extend(self.light.iter().copied());
+        }
+        v
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+impl ValueFormatter<f64> for Coord {
+    fn format_ext(&self, value: &f64) -> String {
+        self.label(*value)
+    }
+}
+
+/// Data range of the figure along one axis, padded; the axis default when there is no data.
+fn fit_range(axis: &Axis, values: impl Iterator<Item = f64>, pad_linear: f64) -> (f64, f64) {
+    if let Some(r) = axis.fixed_range {
+        return r;
+    }
+    let positive_only = !matches!(axis.scale, Scale::Linear);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        if v.is_finite() && (!positive_only || v > 0.0) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return axis.default_range;
+    }
+    match axis.scale {
+        Scale::Linear => {
+            if hi - lo < 1e-12 * (1.0 + lo.abs()) {
+                let d = if lo.abs() > 0.0 { lo.abs() * 0.1 } else { 1.0 };
+                (lo - d, hi + d)
+            } else {
+                let d = (hi - lo) * pad_linear;
+                (lo - d, hi + d)
+            }
+        }
+        Scale::Log => {
+            if hi / lo < 1.0 + 1e-9 {
+                (lo / 2.0, hi * 2.0)
+            } else {
+                let f = (hi / lo).powf(0.04);
+                (lo / f, hi * f)
+            }
+        }
+        Scale::Bands => (lo * 10f64.powf(-0.06), hi * 10f64.powf(0.06)),
+        // Decreasing to the right: the axis starts at the longest wavelength.
+        Scale::ReversedBands => (hi * 10f64.powf(0.06), lo * 10f64.powf(-0.06)),
+    }
+}
+
+fn colour(scenario: usize, reference: bool) -> RGBColor {
+    if reference {
+        return RGBColor(110, 110, 110);
+    }
+    let (r, g, b) = PALETTE[scenario % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// Draws a marker of the scenario's shape (circle, triangle, square, diamond, cross, …).
+fn marker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    at: (i32, i32),
+    scenario: usize,
+    size: i32,
+    style: ShapeStyle,
+) -> Result<(), String> {
+    let (x, y) = at;
+    let s = size;
+    let r = match scenario % 5 {
+        0 => area.draw(&Circle::new(at, s, style.filled())),
+        1 => area.draw(&Polygon::new(vec![(x, y - s - 1), (x - s - 1, y + s), (x + s + 1, y + s)], style.filled())),
+        2 => area.draw(&Rectangle::new([(x - s, y - s), (x + s, y + s)], style.filled())),
+        3 => area.draw(&Polygon::new(vec![(x, y - s - 1), (x + s + 1, y), (x, y + s + 1), (x - s - 1, y)], style.filled())),
+        _ => area
+            .draw(&PathElement::new(vec![(x - s, y - s), (x + s, y + s)], style.stroke_width(2)))
+            .and_then(|_| area.draw(&PathElement::new(vec![(x - s, y + s), (x + s, y - s)], style.stroke_width(2)))),
+    };
+    r.map_err(|e| e.to_string())
+}
+
+/// Splits a polyline at non-finite points, in pixel coordinates.
+fn segments(points: &[(f64, f64)], map: impl Fn(f64, f64) -> (i32, i32)) -> Vec<Vec<(i32, i32)>> {
+    let mut out = vec![];
+    let mut cur: Vec<(i32, i32)> = vec![];
+    for &(x, y) in points {
+        if x.is_finite() && y.is_finite() {
+            let p = map(x, y);
+            if cur.last() != Some(&p) {
+                cur.push(p);
+            }
+        } else if !cur.is_empty() {
+            out.push(std::mem::take(&mut cur));
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+/// Dashes (or dots) along a pixel polyline, with a pattern that runs on across vertices.
+fn dash_pattern(path: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
+    let mut out = vec![];
+    let mut drawing = true;
+    let mut left = on;
+    let mut cur: Vec<(i32, i32)> = vec![];
+    for w in path.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+        let len = (dx * dx + dy * dy).sqrt();
+        let mut pos = 0.0;
+        if drawing && cur.is_empty() {
+            cur.push(a);
+        }
+        while len - pos > left {
+            pos += left;
+            let p = ((a.0 as f64 + dx * pos / len).round() as i32, (a.1 as f64 + dy * pos / len).round() as i32);
+            if drawing {
+                cur.push(p);
+                out.push(std::mem::take(&mut cur));
+                left = off;
+            } else {
+                cur = vec![p];
+                left = on;
+            }
+            drawing = !drawing;
+        }
+        left -= len - pos;
+        if drawing {
+            cur.push(b);
+        }
+    }
+    if cur.len() > 1 {
+        out.push(cur);
+    }
+    out
+}
+
+/// Draws `fig` on `area`: white background, title, axes with labels and units, curves, legend,
+/// and the empty-data message when there is nothing to show.
+pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    area.fill(&WHITE).map_err(e)?;
+    let (w, h) = area.dim_in_pixel();
+    if w < 40 || h < 40 {
+        return Ok(());
+    }
+    let px = |v: f64| style.px(v).round().max(1.0) as i32;
+    let font = |size: f64| ("sans-serif", style.px(size) * style.font_scale).into_font();
+
+    let data_curves = || fig.curves.iter().filter(|c| fig.has_data() || c.reference);
+    let xs = data_curves().flat_map(|c| c.points.iter().map(|p| p.0));
+    let ys = data_curves().flat_map(|c| c.points.iter().map(|p| p.1));
+    let (x0, x1) = if fig.has_data() { fit_range(&fig.x, xs, 0.0) } else { fig.x.fixed_range.unwrap_or(fig.x.default_range) };
+    let (y0, y1) = if fig.has_data() { fit_range(&fig.y, ys, 0.06) } else { fig.y.fixed_range.unwrap_or(fig.y.default_range) };
+
+    let css_w = w as f64 / style.scale;
+    let css_h = h as f64 / style.scale;
+    let compact = style.compact || css_w < 460.0;
+    let x_ticks = ((css_w / if compact { 70.0 } else { 60.0 }) as usize).clamp(3, 24);
+    let y_ticks = ((css_h / 45.0) as usize).clamp(3, 12);
+    let mut xc = Coord::new(fig.x.scale, x0, x1, x_ticks);
+    let yc = Coord::new(fig.y.scale, y0, y1, y_ticks);
+    if matches!(fig.x.scale, Scale::Bands | Scale::ReversedBands) && compact {
+        // Keep the band labels from touching on narrow screens.
+        xc = Coord::new(fig.x.scale, x0, x1, (x_ticks * 2 / 3).max(3));
+    }
+
+    let title = match &fig.subtitle {
+        Some(s) if !compact => format!("{} — {}", fig.title, s),
+        _ => fig.title.clone(),
+    };
+    let y_label_area = if compact { 46.0 } else { 58.0 };
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, font(if compact { 12.5 } else { 14.5 }))
+        .margin(px(8.0))
+        .margin_right(px(16.0))
+        .x_label_area_size(px(if compact { 34.0 } else { 40.0 }))
+        .y_label_area_size(px(y_label_area))
+        .build_cartesian_2d(xc, yc)
+        .map_err(e)?;
+
+    let axis_font = font(if compact { 10.5 } else { 11.5 });
+    let desc_font = font(if compact { 11.0 } else { 12.5 });
+    chart
+        .configure_mesh()
+        .x_desc(fig.x.label.as_str())
+        .y_desc(fig.y.label.as_str())
+        .x_label_style(axis_font.clone())
+        .y_label_style(axis_font)
+        .axis_desc_style(desc_font)
+        .bold_line_style(RGBColor(0, 0, 0).mix(0.16).stroke_width(px(1.0) as u32))
+        .light_line_style(RGBColor(0, 0, 0).mix(0.06).stroke_width(px(1.0) as u32))
+        .axis_style(RGBColor(60, 60, 60).stroke_width(px(1.0) as u32))
+        .set_all_tick_mark_size(px(4.0))
+        .draw()
+        .map_err(e)?;
+
+    let plot = chart.plotting_area().strip_coord_spec();
+    let (px0, py0) = chart.plotting_area().get_base_pixel();
+    let to_px = |x: f64, y: f64| {
+        let (a, b) = chart.backend_coord(&(x, y));
+        (a - px0, b - py0)
+    };
+
+    if !fig.has_data() {
+        let (pw, ph) = plot.dim_in_pixel();
+        let msg_style = font(13.0).color(&RGBColor(90, 90, 90)).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        ));
+        for (i, line) in wrap(&fig.empty_message, ((pw as f64 / style.scale) / 7.5) as usize).iter().enumerate() {
+            let dy = (i as f64 * 18.0 * style.scale) as i32;
+            plot.draw(&Text::new(line.clone(), (pw as i32 / 2, ph as i32 / 2 - px(9.0) + dy), msg_style.clone()))
+                .map_err(e)?;
+        }
+    }
+
+    // Pinned scenarios first, the current one last (on top); reference lines under everything.
+    let mut order: Vec<&Curve> = fig.curves.iter().collect();
+    order.sort_by_key(|c| (if c.reference { 0 } else { 1 }, std::cmp::Reverse(c.scenario)));
+    let lw = |main: bool| px(if main { 2.0 } else { 1.6 }) as u32;
+    for c in order {
+        if !c.reference && !fig.has_data() {
+            continue;
+        }
+        let col = colour(c.scenario, c.reference);
+        let st = col.stroke_width(lw(c.scenario == 0 && !c.reference));
+        for seg in segments(&c.points, &to_px) {
+            let pieces = match c.kind {
+                LineKind::Solid => vec![seg],
+                LineKind::Dashed => dash_pattern(&seg, style.px(7.0), style.px(4.0)),
+                LineKind::Dotted => dash_pattern(&seg, style.px(2.0), style.px(3.0)),
+            };
+            for p in pieces {
+                plot.draw(&PathElement::new(p, st)).map_err(e)?;
+            }
+        }
+        if c.markers && !c.reference {
+            for &(x, y) in &c.points {
+                if x.is_finite() && y.is_finite() {
+                    marker(&plot, to_px(x, y), c.scenario, px(2.6), col.into())?;
+                }
+            }
+        }
+    }
+
+    if fig.has_data() {
+        draw_legend(&plot, fig, style, compact)?;
+    }
+    Ok(())
+}
+
+/// Legend in the upper right of the plot area: the line styles (which quantity) and, when more
+/// than one scenario is shown, the colours and markers (which scenario).
+fn draw_legend<DB: DrawingBackend>(plot: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle, compact: bool) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut kinds: Vec<(String, LineKind, bool)> = vec![];
+    for c in &fig.curves {
+        if !kinds.iter().any(|k| k.0 == c.series) {
+            kinds.push((c.series.clone(), c.kind, c.reference));
+        }
+    }
+    let mut scenarios: Vec<usize> = fig.curves.iter().filter(|c| !c.reference).map(|c| c.scenario).collect();
+    scenarios.sort_unstable();
+    scenarios.dedup();
+    let single = scenarios.len() <= 1;
+    let any_markers = fig.curves.iter().any(|c| c.markers);
+    let mut entries: Vec<(String, Option<(LineKind, RGBColor)>, Option<usize>)> = vec![];
+    for (name, kind, reference) in &kinds {
+        let col = if *reference { colour(0, true) } else if single { colour(scenarios.first().copied().unwrap_or(0), false) } else { RGBColor(40, 40, 40) };
+        entries.push((name.clone(), Some((*kind, col)), None));
+    }
+    if !single {
+        for &s in &scenarios {
+            entries.push((fig.scenario_labels.get(s).cloned().unwrap_or_else(|| format!("scenario {s}")), None, Some(s)));
+        }
+    }
+    if entries.len() <= 1 && single {
+        return Ok(());
+    }
+    let fs = if compact { 10.0 } else { 11.0 };
+    let line_h = style.px(fs * 1.45);
+    let sample_w = style.px(26.0);
+    let longest = entries.iter().map(|e| e.0.chars().count()).max().unwrap_or(0) as f64;
+    let box_w = sample_w + style.px(14.0) + style.px(fs * 0.56) * longest;
+    let box_h = line_h * entries.len() as f64 + style.px(8.0);
+    let (pw, _) = plot.dim_in_pixel();
+    let x0 = pw as f64 - box_w - style.px(6.0);
+    let y0 = style.px(6.0);
+    plot.draw(&Rectangle::new(
+        [(x0 as i32, y0 as i32), ((x0 + box_w) as i32, (y0 + box_h) as i32)],
+        WHITE.mix(0.88).filled(),
+    ))
+    .map_err(e)?;
+    plot.draw(&Rectangle::new(
+        [(x0 as i32, y0 as i32), ((x0 + box_w) as i32, (y0 + box_h) as i32)],
+        RGBColor(160, 160, 160).stroke_width(style.px(1.0).max(1.0) as u32),
+    ))
+    .map_err(e)?;
+    let text = ("sans-serif", style.px(fs) * style.font_scale).into_font().color(&RGBColor(30, 30, 30)).pos(
+        plotters::style::text_anchor::Pos::new(plotters::style::text_anchor::HPos::Left, plotters::style::text_anchor::VPos::Center),
+    );
+    for (i, (label, line, scen)) in entries.iter().enumerate() {
+        let cy = y0 + style.px(4.0) + line_h * (i as f64 + 0.5);
+        let sx = x0 + style.px(6.0);
+        if let Some((kind, col)) = line {
+            let path = vec![(sx as i32, cy as i32), ((sx + sample_w) as i32, cy as i32)];
+            let st = col.stroke_width(style.px(2.0).max(1.0) as u32);
+            let pieces = match kind {
+                LineKind::Solid => vec![path],
+                LineKind::Dashed => dash_pattern(&path, style.px(7.0), style.px(4.0)),
+                LineKind::Dotted => dash_pattern(&path, style.px(2.0), style.px(3.0)),
+            };
+            for p in pieces {
+                plot.draw(&PathElement::new(p, st)).map_err(e)?;
+            }
+        }
+        if let Some(s) = scen {
+            let col = colour(*s, false);
+            plot.draw(&PathElement::new(
+                vec![(sx as i32, cy as i32), ((sx + sample_w) as i32, cy as i32)],
+                col.stroke_width(style.px(2.5).max(1.0) as u32),
+            ))
+            .map_err(e)?;
+            if any_markers {
+                marker(plot, ((sx + sample_w / 2.0) as i32, cy as i32), *s, style.px(2.8).round() as i32, col.into())?;
+            }
+        }
+        plot.draw(&Text::new(label.clone(), ((sx + sample_w + style.px(6.0)) as i32, cy as i32), text.clone()))
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Greedy word wrap to lines of at most `width` characters.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(12);
+    let mut lines = vec![];
+    let mut cur = String::new();
+    for word in text.split_whitespace() {
+        if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut cur));
+        }
+        if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(word);
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nice_steps() {
+        assert_eq!(nice_step(0.7), 1.0);
+        assert_eq!(nice_step(1.3), 2.0);
+        assert_eq!(nice_step(33.0), 50.0);
+    }
+
+    #[test]
+    fn dashes_cover_about_the_on_fraction() {
+        let d = dash_pattern(&[(0, 0), (100, 0)], 6.0, 4.0);
+        assert_eq!(d.len(), 10);
+        assert!(d.iter().all(|p| p.len() >= 2));
+    }
+
+    #[test]
+    fn band_ticks_are_band_centres() {
+        let c = Coord::new(Scale::Bands, 1.0, 250.0, 30);
+        assert!(c.bold.iter().any(|v| (v - 10.0).abs() < 1e-9));
+        assert_eq!(c.label(10f64.powf(0.5)), "3.15");
+        assert_eq!(c.bold.len() + c.light.len(), 24);
+    }
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short(54_550.0), "54550");
+        assert_eq!(short(1.23456), "1.235");
+        assert_eq!(short(1e-9), "1.000e-9");
+        assert_eq!(short(f64::NAN), "–");
+    }
+}

@@ -1,0 +1,243 @@
+//! SVG snapshot-ish tests of every chart on synthetic results: they must not panic on empty or
+//! missing data, must carry their axis labels, and must draw the data when it is there.
+
+use super::*;
+use crate::dynamics::ContactOutput;
+use crate::geometry::{ContactPath, GeometryOutput};
+use crate::ground::GroundOutput;
+use crate::roughness::{ReceptanceOutput, RoughnessOutput};
+use crate::scenario::{Scenario, VelocityReference, WheelProfile};
+use num_complex::Complex64;
+
+/// Results with every stage filled by smooth made-up curves (not physics: shapes only).
+pub(crate) fn synthetic(shift: f64) -> Results {
+    let mut r = Results::new(Scenario::default());
+    let x: Vec<f64> = (0..=250).map(|i| -1.0 + i as f64 * 0.01).collect();
+    let dip = |x: f64| 0.002 * (-(x / 0.2).powi(2)).exp();
+    r.geometry = Some(GeometryOutput {
+        x_m: x.clone(),
+        trajectory_m: x.iter().map(|&x| dip(x) * (1.0 + shift)).collect(),
+        contacts: vec![
+            ContactPath {
+                name: "wing".into(),
+                gap_m: x.iter().map(|&x| if x < 0.3 { dip(x) } else { f64::NAN }).collect(),
+                contact_y_m: vec![0.0; x.len()],
+                rail_transverse_radius_m: vec![0.3; x.len()],
+                wheel_transverse_radius_m: vec![f64::INFINITY; x.len()],
+            },
+            ContactPath {
+                name: "nose".into(),
+                gap_m: x.iter().map(|&x| if x > -0.1 { 0.006 * (1.0 - x).max(0.0) } else { f64::NAN }).collect(),
+                contact_y_m: vec![0.0; x.len()],
+                rail_transverse_radius_m: vec![0.3; x.len()],
+                wheel_transverse_radius_m: vec![f64::INFINITY; x.len()],
+            },
+        ],
+    });
+    let t: Vec<f64> = (0..2000).map(|i| i as f64 * 5e-5).collect();
+    let p0 = 54_550.0;
+    let f1: Vec<f64> = t.iter().map(|&t| p0 * (1.0 + (1.0 + shift) * (-(t - 0.05f64).powi(2) / 1e-5).exp())).collect();
+    r.contact = Some(ContactOutput {
+        t_s: t.clone(),
+        x_m: t.iter().map(|t| t * 22.2 - 1.0).collect(),
+        force_n: [f1, vec![p0; t.len()]],
+        static_wheel_load_n: p0,
+        hertz_constant: 8.7e10,
+        linear_stiffness_n_per_m: 1.11e9,
+        peak_force_n: 2.0 * p0,
+        loss_of_contact: vec![],
+    });
+    let f: Vec<f64> = (1..=300).map(|i| i as f64).collect();
+    let m = |v: f64| [[Complex64::new(v, 0.0), Complex64::new(v / 3.0, 0.0)], [Complex64::new(v / 3.0, 0.0), Complex64::new(v, 0.0)]];
+    r.receptance = Some(ReceptanceOutput {
+        f_hz: f.clone(),
+        rail: f.iter().map(|&f| m(1e-9 / (1.0 + (f / 60.0).powi(2)).sqrt())).collect(),
+        wheel: f.iter().map(|&f| m(1e-6 / (f * f))).collect(),
+        contact: f.iter().map(|_| m(1.0 / 1.11e9)).collect(),
+        unit_roughness_force_n_per_m: f.iter().map(|&f| [Complex64::new(1e9 / (1.0 + f / 60.0), 0.0), Complex64::new(0.0, 0.0)]).collect(),
+    });
+    r.roughness = Some(RoughnessOutput {
+        f_hz: f.clone(),
+        u1_m: f.iter().map(|&f| Complex64::new(1e-5 / f, 1e-6)).collect(),
+        band_wavelength_m: (-13..=6).rev().map(|n| 10f64.powf(n as f64 / 10.0)).collect(),
+        band_level_db_re_1um: (0..20).map(|i| 30.0 - i as f64 + shift * 5.0).collect(),
+    });
+    let bands: Vec<f64> = (0..=24).map(|n| 10f64.powf(n as f64 / 10.0)).collect();
+    r.ground = Some(GroundOutput {
+        distance_m: 16.0,
+        band_hz: bands.clone(),
+        total_db: bands.iter().map(|f| 60.0 + 10.0 * (f / 10.0).log10() + shift).collect(),
+        quasi_static_db: bands.iter().map(|f| 70.0 - 10.0 * f.log10()).collect(),
+        dynamic_db: bands.iter().map(|f| 50.0 + 5.0 * f.log10() + shift).collect(),
+        reference_m_per_s: 1e-9,
+        averaging_time_s: 2.0,
+        transfer: Default::default(),
+    });
+    r
+}
+
+fn svg(kind: ChartKind, data: &[&Results]) -> String {
+    to_svg(kind, data, &PlotStyle::default(), 800, 480).unwrap_or_else(|e| panic!("{}: {e}", kind.id()))
+}
+
+#[test]
+fn every_chart_draws_empty_results_with_axis_labels() {
+    let empty = Results::new(Scenario::default());
+    for kind in ChartKind::ALL {
+        let fig = kind.figure(&[&empty], &PlotStyle::default());
+        assert!(!fig.has_data(), "{}", kind.id());
+        let s = svg(kind, &[&empty]);
+        assert!(s.contains(&fig.x.label.replace('&', "&amp;")), "{}: x label missing", kind.id());
+        assert!(s.contains(&fig.y.label.replace('&', "&amp;")), "{}: y label missing", kind.id());
+        assert!(s.contains("<svg"), "{}", kind.id());
+        // And with no results at all.
+        let _ = svg(kind, &[]);
+    }
+}
+
+#[test]
+fn every_chart_except_the_wheel_draws_synthetic_data() {
+    let r = synthetic(0.0);
+    for kind in ChartKind::ALL {
+        let fig = kind.figure(&[&r], &PlotStyle::default());
+        if kind == ChartKind::WheelProfile {
+            continue; // the default wheel's profile comes from the geometry stage
+        }
+        assert!(fig.has_data(), "{}", kind.id());
+        let s = svg(kind, &[&r]);
+        assert!(s.contains(&fig.x.label), "{}", kind.id());
+        assert!(s.contains("<polyline") || s.contains("<path"), "{}: no lines", kind.id());
+        assert!(!s.contains(&fig.empty_message), "{}", kind.id());
+    }
+}
+
+#[test]
+fn overlays_draw_one_colour_per_scenario() {
+    let rs: Vec<Results> = (0..5).map(|i| synthetic(i as f64)).collect();
+    let refs: Vec<&Results> = rs.iter().collect();
+    let style = PlotStyle { labels: (0..5).map(|i| format!("case {i}")).collect(), ..PlotStyle::default() };
+    let s = to_svg(ChartKind::GroundLevels, &refs, &style, 900, 500).unwrap();
+    for i in 0..5 {
+        assert!(s.contains(&format!("case {i}")), "legend misses case {i}");
+        let (r, g, b) = PALETTE[i];
+        assert!(s.contains(&format!("#{r:02X}{g:02X}{b:02X}")) || s.contains(&format!("rgb({r},{g},{b})")), "colour {i}");
+    }
+}
+
+#[test]
+fn ground_reference_switch_shifts_levels() {
+    let r = synthetic(0.0);
+    let iso = ground_figure(&[&r], &PlotStyle { velocity_reference: Some(VelocityReference::Iso), ..Default::default() });
+    let din = ground_figure(&[&r], &PlotStyle { velocity_reference: Some(VelocityReference::Din), ..Default::default() });
+    let vdb = ground_figure(&[&r], &PlotStyle { velocity_reference: Some(VelocityReference::Vdb), ..Default::default() });
+    let d = iso.curves[0].points[3].1 - din.curves[0].points[3].1;
+    assert!((d - 20.0 * 50f64.log10()).abs() < 1e-9, "{d}");
+    let d = iso.curves[0].points[3].1 - vdb.curves[0].points[3].1;
+    assert!((d - 28.1).abs() < 0.05, "{d}");
+    assert!(din.y.label.contains("5e-8 m/s"));
+    assert!(vdb.y.label.contains("VdB"));
+}
+
+#[test]
+fn band_axes_use_nominal_labels() {
+    let r = synthetic(0.0);
+    let s = svg(ChartKind::GroundLevels, &[&r]);
+    for label in [">\n2\n<", ">\n16\n<", ">\n31.5\n<", ">\n125\n<"] {
+        assert!(s.contains(label), "{label} missing");
+    }
+    assert_eq!(nominal_band_label(-3), "0.5");
+    assert_eq!(nominal_band_label(0), "1");
+    assert_eq!(nominal_band_label(5), "3.15");
+    assert_eq!(nominal_band_label(21), "125");
+    assert_eq!(nominal_band_label(30), "1000");
+    assert_eq!(nominal_band_label(-12), "0.063");
+}
+
+#[test]
+fn csv_has_units_in_the_header_and_every_point() {
+    let r = synthetic(0.0);
+    let fig = ground_figure(&[&r], &PlotStyle::default());
+    let csv = fig.csv();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("scenario,series,band_nominal,band_centre_Hz,level_dB_re_1e-9_m_per_s"));
+    assert_eq!(csv.lines().count(), 1 + 3 * 25);
+    assert!(csv.contains("current,total,3.15,"));
+    let fig = contact_force_figure(&[&r], &PlotStyle::default(), ForceAxis::Time);
+    assert!(fig.csv().starts_with("scenario,series,t_s,force_kN\n"));
+    assert!(fig.csv().contains("reference,static wheel load P0,"));
+}
+
+#[test]
+fn tables_thin_dense_curves_but_keep_every_band() {
+    let r = synthetic(0.0);
+    let t = contact_force_figure(&[&r], &PlotStyle::default(), ForceAxis::Time).table(20);
+    assert!(t.rows.len() <= 2 * 21 + 2 + 2, "{}", t.rows.len());
+    assert!(t.omitted_rows > 3000);
+    let t = ground_figure(&[&r], &PlotStyle::default()).table(5);
+    assert_eq!(t.rows.len(), 75);
+    assert_eq!(t.omitted_rows, 0);
+}
+
+#[test]
+fn force_spectrum_is_u1_times_f0() {
+    let r = synthetic(0.0);
+    let fig = force_spectrum_figure(&[&r], &PlotStyle::default());
+    let (f, db) = fig.curves[0].points[59];
+    assert_eq!(f, 60.0);
+    let want = 20.0 * (Complex64::new(1e-5 / 60.0, 1e-6).norm() * 1e9 / 2.0).log10();
+    assert!((db - want).abs() < 1e-9);
+}
+
+#[test]
+fn measured_wheel_points_are_drawn() {
+    let mut r = Results::new(Scenario::default());
+    r.scenario.wheel.profile = WheelProfile::Measured { points: vec![[-0.05, 0.02], [0.0, 0.0], [0.05, 0.001]] };
+    let fig = wheel_profile_figure(&[&r], &PlotStyle::default());
+    assert!(fig.has_data());
+    assert_eq!(fig.curves[0].points[0], (-50.0, -20.0));
+}
+
+#[test]
+fn hidpi_scale_and_tiny_areas_do_not_panic() {
+    let r = synthetic(0.0);
+    for kind in ChartKind::ALL {
+        let style = PlotStyle { scale: 2.0, compact: true, ..Default::default() };
+        to_svg(kind, &[&r], &style, 700, 500).unwrap();
+        to_svg(kind, &[&r], &style, 10, 10).unwrap();
+        to_svg(kind, &[&r], &PlotStyle::default(), 300, 200).unwrap();
+    }
+}
+
+#[test]
+fn non_finite_values_do_not_break_drawing() {
+    let mut r = synthetic(0.0);
+    if let Some(g) = r.ground.as_mut() {
+        g.total_db[3] = f64::NAN;
+        g.dynamic_db = vec![f64::NEG_INFINITY; g.band_hz.len()];
+    }
+    if let Some(c) = r.contact.as_mut() {
+        c.force_n[0][10] = f64::INFINITY;
+    }
+    for kind in ChartKind::ALL {
+        svg(kind, &[&r]);
+    }
+}
+
+#[test]
+fn chart_ids_round_trip() {
+    for k in ChartKind::ALL {
+        assert_eq!(ChartKind::from_id(k.id()), Some(k));
+    }
+}
+
+#[test]
+#[ignore]
+fn dump_svgs() {
+    let r = synthetic(0.0);
+    let r2 = synthetic(1.0);
+    std::fs::create_dir_all("/tmp/svg").unwrap();
+    for kind in ChartKind::ALL {
+        std::fs::write(format!("/tmp/svg/{}.svg", kind.id()), to_svg(kind, &[&r, &r2], &PlotStyle::default(), 800, 480).unwrap()).unwrap();
+        std::fs::write(format!("/tmp/svg/{}-empty.svg", kind.id()), to_svg(kind, &[], &PlotStyle::default(), 800, 480).unwrap()).unwrap();
+    }
+}

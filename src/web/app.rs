@@ -1,0 +1,107 @@
+//! The app shell: header with the share link, the message banner, and the two-pane layout
+//! (inputs | results) that collapses to one column on narrow screens.
+
+use super::dom;
+use super::editors::Editors;
+use super::results_view::ResultsView;
+use super::state::AppState;
+use leptos::prelude::*;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+/// Mounts the app on the page.
+pub fn start() {
+    console_error_panic_hook::set_once();
+    leptos::mount::mount_to_body(App);
+}
+
+/// Exposes a tiny test API on `window.crossvibTest` (used by the browser tests and the benchmark):
+/// `crashWorker()` makes the worker fail like a bug would; `state()` reports the run status.
+fn install_test_hooks(state: AppState) {
+    let Ok(w) = dom::window() else { return };
+    let api = js_sys::Object::new();
+    let crash = Closure::<dyn Fn()>::new(move || state.crash_worker());
+    let status = Closure::<dyn Fn() -> JsValue>::new(move || {
+        let o = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&o, &"version".into(), &JsValue::from_f64(state.version.get_untracked() as f64));
+        let _ = js_sys::Reflect::set(&o, &"resultsVersion".into(), &JsValue::from_f64(state.results_version.get_untracked() as f64));
+        let first = state.first_results_ms.get_untracked().map(JsValue::from_f64).unwrap_or(JsValue::NULL);
+        let _ = js_sys::Reflect::set(&o, &"firstResultsMs".into(), &first);
+        o.into()
+    });
+    let _ = js_sys::Reflect::set(&api, &"crashWorker".into(), crash.as_ref());
+    let _ = js_sys::Reflect::set(&api, &"state".into(), status.as_ref());
+    let _ = js_sys::Reflect::set(&w, &"crossvibTest".into(), &api);
+    crash.forget();
+    status.forget();
+}
+
+/// Opens links pasted into the address bar of the open page.
+fn listen_for_hash_changes(state: AppState) {
+    let Ok(w) = dom::window() else { return };
+    let cb = Closure::<dyn Fn()>::new(move || state.open_fragment(&dom::hash()));
+    let _ = w.add_event_listener_with_callback("hashchange", cb.as_ref().unchecked_ref());
+    cb.forget();
+}
+
+/// The share-link controls: copy the link, or say why there is none.
+#[component]
+fn ShareLink() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let feedback = RwSignal::new(None::<String>);
+    let copy = move |_| {
+        match state.share_url() {
+            Ok(url) => {
+                leptos::task::spawn_local(async move {
+                    match dom::copy_text(&url).await {
+                        Ok(()) => feedback.set(Some("Link copied".into())),
+                        Err(_) => feedback.set(Some(format!("Copy this link: {url}"))),
+                    }
+                });
+            }
+            Err(e) => feedback.set(Some(e)),
+        }
+    };
+    view! {
+        <div class="share">
+            <button type="button" on:click=copy data-testid="copy-link" disabled=move || state.link_problem.with(|p| p.is_some())
+                title="Copy a link that reopens exactly this scenario">"Copy link"</button>
+            {move || feedback.get().map(|f| view! { <span class="note" data-testid="copy-feedback">{f}</span> })}
+            {move || state.link_problem.get().map(|p| view! { <span class="note warn" data-testid="link-problem">{p}</span> })}
+        </div>
+    }
+}
+
+#[component]
+fn App() -> impl IntoView {
+    let state = AppState::new();
+    provide_context(state);
+    install_test_hooks(state);
+    listen_for_hash_changes(state);
+    view! {
+        <header class="app-header">
+            <div class="brand">
+                <h1>"crossvib"</h1>
+                <p class="tagline">"Ground vibration from a train passing a railway crossing — the hybrid model, computed in your browser"</p>
+            </div>
+            <ShareLink/>
+        </header>
+        <Show when=move || state.banner.with(|b| b.is_some())>
+            <div class="banner" role="alert" data-testid="banner">
+                <span data-testid="banner-text">{move || state.banner.get().unwrap_or_default()}</span>
+                <button type="button" class="icon" aria-label="Dismiss this message" data-testid="banner-dismiss" on:click=move |_| state.banner.set(None)>"✕"</button>
+            </div>
+        </Show>
+        <div class="layout">
+            <aside class="inputs" aria-label="Scenario">
+                <Editors/>
+            </aside>
+            <main class="outputs">
+                <ResultsView/>
+            </main>
+        </div>
+        <footer class="app-footer">
+            <p>"crossvib — hybrid model after the seed paper \"Prediction of ground-borne vibration generated at railway crossings using a hybrid model\". Levels are free-field ground-surface values. All computation runs locally in a Web Worker."</p>
+        </footer>
+    }
+}

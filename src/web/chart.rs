@@ -1,0 +1,173 @@
+//! A chart on screen: a HiDPI canvas (backing store = CSS size × devicePixelRatio) redrawn when the
+//! data, the pins or its size change; export buttons (PNG, SVG, CSV); and the data table behind it
+//! for screen readers.
+
+use super::dom;
+use super::io::export_name;
+use super::state::AppState;
+use crate::plots::{draw_figure, ChartKind, Figure, PlotStyle};
+use leptos::html;
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+/// Draws `fig` on `canvas` at `css_w` × `css_h` CSS pixels.
+fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, css_w: f64, css_h: f64) {
+    let dpr = dom::device_pixel_ratio();
+    let (w, h) = ((css_w * dpr).round().max(1.0) as u32, (css_h * dpr).round().max(1.0) as u32);
+    if canvas.width() != w {
+        canvas.set_width(w);
+    }
+    if canvas.height() != h {
+        canvas.set_height(h);
+    }
+    let _ = web_sys::HtmlElement::style(canvas).set_property("height", &format!("{css_h}px"));
+    let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
+        dom::log_error("crossvib: no 2D context for a chart");
+        return;
+    };
+    let root = backend.into_drawing_area();
+    let style = PlotStyle { scale: dpr, compact: css_w < 460.0, ..style.clone() };
+    if let Err(e) = draw_figure(&root, fig, &style) {
+        dom::log_error(&format!("crossvib: drawing failed: {e}"));
+    }
+    let _ = root.present();
+}
+
+/// The SVG of a figure, at a fixed export size.
+fn figure_svg(fig: &Figure, style: &PlotStyle) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (960, 560)).into_drawing_area();
+        let style = PlotStyle { scale: 1.0, compact: false, font_scale: 1.24, ..style.clone() };
+        draw_figure(&root, fig, &style)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+/// One chart of the results. `compact` draws it smaller (in the editors).
+#[component]
+pub fn Chart(
+    /// Which chart.
+    kind: ChartKind,
+    /// Height as a fraction of the width (clamped to a readable range).
+    #[prop(default = 0.58)]
+    aspect: f64,
+    /// A smaller chart without a data table (the shape previews in the editors).
+    #[prop(default = false)]
+    preview: bool,
+) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let canvas = NodeRef::<html::Canvas>::new();
+    let wrap = NodeRef::<html::Div>::new();
+    let width = RwSignal::new(0.0f64);
+
+    // Follow the element's width (layout, window resizes, the phone's rotation).
+    Effect::new(move |prev: Option<bool>| {
+        if prev == Some(true) {
+            return true;
+        }
+        let Some(el) = wrap.get() else { return false };
+        width.set(el.client_width() as f64);
+        let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
+            if let Some(entry) = entries.get(0).dyn_ref::<web_sys::ResizeObserverEntry>() {
+                let w = entry.content_rect().width();
+                if (w - width.get_untracked()).abs() >= 1.0 {
+                    width.set(w);
+                }
+            }
+        });
+        if let Ok(obs) = web_sys::ResizeObserver::new(cb.as_ref().unchecked_ref()) {
+            obs.observe(&el);
+        }
+        cb.forget();
+        true
+    });
+
+    let figure = Memo::new(move |_| {
+        let (data, style) = state.plot_data();
+        let refs: Vec<&crate::results::Results> = data.iter().map(|r| r.as_ref()).collect();
+        kind.figure(&refs, &style)
+    });
+    let style = Memo::new(move |_| state.plot_data().1);
+
+    Effect::new(move |_| {
+        let w = width.get();
+        let fig = figure.get();
+        let st = style.get();
+        if w < 10.0 {
+            return;
+        }
+        let h = (w * aspect).clamp(if preview { 150.0 } else { 220.0 }, 460.0);
+        if let Some(c) = canvas.get() {
+            paint(&c, &fig, &st, w, h);
+        }
+    });
+
+    let export_png = move |_| {
+        if let Some(c) = canvas.get() {
+            match c.to_data_url() {
+                Ok(url) => {
+                    if let Err(e) = dom::click_link(&export_name(kind.id(), "png"), &url) {
+                        state.banner.set(Some(format!("PNG export failed: {e}")));
+                    }
+                }
+                Err(_) => state.banner.set(Some("PNG export failed: the canvas cannot be read".into())),
+            }
+        }
+    };
+    let export_svg = move |_| {
+        let r = figure_svg(&figure.get_untracked(), &style.get_untracked())
+            .and_then(|svg| dom::download_text(&export_name(kind.id(), "svg"), "image/svg+xml", &svg));
+        if let Err(e) = r {
+            state.banner.set(Some(format!("SVG export failed: {e}")));
+        }
+    };
+    let export_csv = move |_| {
+        let csv = figure.with_untracked(|f| f.csv());
+        if let Err(e) = dom::download_text(&export_name(kind.id(), "csv"), "text/csv", &csv) {
+            state.banner.set(Some(format!("CSV export failed: {e}")));
+        }
+    };
+
+    let has_data = move || figure.with(|f| f.has_data());
+    let table = move || {
+        let t = figure.with(|f| f.table(24));
+        view! {
+            <table>
+                <thead><tr>{t.columns.iter().map(|c| view! { <th scope="col">{c.clone()}</th> }).collect_view()}</tr></thead>
+                <tbody>
+                    {t.rows.iter().map(|r| view! { <tr>{r.iter().map(|v| view! { <td>{v.clone()}</td> }).collect_view()}</tr> }).collect_view()}
+                </tbody>
+            </table>
+            {(t.omitted_rows > 0).then(|| view! {
+                <p class="hint">{format!("{} rows of dense curves are left out here; the CSV export has every point.", t.omitted_rows)}</p>
+            })}
+        }
+    };
+
+    view! {
+        <figure class="chart" class:preview=preview class:empty=move || !has_data() data-testid=format!("chart-{}", kind.id())>
+            <div class="chart-bar">
+                <figcaption>{move || figure.with(|f| f.title.clone())}</figcaption>
+                <div class="chart-actions" role="group" aria-label="Export this chart">
+                    <button type="button" class="small" on:click=export_png disabled=move || !has_data() title="Download the chart as PNG" data-testid=format!("png-{}", kind.id())>"PNG"</button>
+                    <button type="button" class="small" on:click=export_svg disabled=move || !has_data() title="Download the chart as SVG" data-testid=format!("svg-{}", kind.id())>"SVG"</button>
+                    <button type="button" class="small" on:click=export_csv disabled=move || !has_data() title="Download the plotted data as CSV" data-testid=format!("csv-{}", kind.id())>"CSV"</button>
+                </div>
+            </div>
+            <div class="canvas-wrap" node_ref=wrap>
+                <canvas node_ref=canvas role="img" aria-label=move || figure.with(|f| f.description()) data-testid=format!("canvas-{}", kind.id())></canvas>
+            </div>
+            {(!preview).then(|| view! {
+                <details class="data-table">
+                    <summary>"Data table"</summary>
+                    {table}
+                </details>
+            })}
+        </figure>
+    }
+}

@@ -1,0 +1,804 @@
+//! The input panel: presets and comparisons, the main parameters, grouped editors for every
+//! scenario field (number boxes with units, sliders for the main ones, choices), the soil table,
+//! uploads, and saving/loading the scenario as a JSON file. Validation messages from
+//! `Scenario::validate()` appear next to the field they name.
+
+use super::chart::Chart;
+use super::dom;
+use super::fields::{format_number, groups, main_fields, parse_number, path_matches, Field, Group};
+use super::io::{read_profile_points, read_slcs, LengthUnit};
+use super::state::AppState;
+use crate::plots::ChartKind;
+use crate::scenario::{
+    presets, BallastPlacement, CrossingDesign, CrossingGeometry, ForceHistory, GroundCoupling, HertzLaw, RampShape,
+    RunningDirection, Scenario, SlicedCrossing, SoilBase, SoilLayer, VelocityReference, WheelProfile,
+};
+use leptos::prelude::*;
+use std::collections::HashMap;
+use wasm_bindgen::JsCast;
+
+/// The validation messages for the field at `path` (and below it).
+fn errors_at(state: AppState, path: &'static str) -> impl Fn() -> Vec<String> + Copy {
+    move || state.errors.with(|e| e.iter().filter(|e| path_matches(path, &e.path)).map(|e| e.reason.clone()).collect())
+}
+
+fn dom_id(path: &str) -> String {
+    format!("f-{}", path.replace(['.', '[', ']'], "-"))
+}
+
+/// One number: label with unit, a text box (accepts a decimal comma), a slider for the main
+/// parameters, an "auto" switch for optional values, and its validation messages.
+#[component]
+pub fn NumberField(field: Field) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let f = field;
+    let display = move || state.scenario.with(|s| (f.get)(s)).map(|v| v * f.factor);
+    let bad_text = RwSignal::new(None::<String>);
+    let errors = errors_at(state, f.path);
+    let id = dom_id(f.path);
+    let commit = move |text: String| match parse_number(&text) {
+        Some(v) if v.is_finite() => {
+            bad_text.set(None);
+            let v = if f.integer { v.round() } else { v };
+            state.edit(|s| (f.set)(s, v / f.factor));
+        }
+        _ => bad_text.set(Some(text)),
+    };
+    let is_auto = move || f.auto.is_some() && display().is_none();
+    let unit = if f.unit.is_empty() { String::new() } else { format!("[{}]", f.unit) };
+    let testid = format!("field-{}", f.path);
+    let slider_testid = format!("slider-{}", f.path);
+    view! {
+        <div class="field" class:invalid=move || !errors().is_empty() || bad_text.with(|b| b.is_some()) title=f.help>
+            <label for=id.clone()>{f.label}" "<span class="unit">{unit}</span></label>
+            <div class="inputs">
+                {f.slider.then(|| view! {
+                    <input type="range" min=f.min max=f.max step=f.step aria-label=format!("{} slider", f.label)
+                        data-testid=slider_testid.clone()
+                        prop:value=move || display().map(|v| v.clamp(f.min, f.max).to_string()).unwrap_or_default()
+                        on:input=move |ev| {
+                            if let Some(v) = parse_number(&event_target_value(&ev)) {
+                                bad_text.set(None);
+                                state.edit(|s| (f.set)(s, v / f.factor));
+                            }
+                        }/>
+                })}
+                <input type="text" inputmode="decimal" id=id.clone() class="num" data-testid=testid
+                    aria-invalid=move || (!errors().is_empty()).to_string()
+                    prop:value=move || bad_text.get().unwrap_or_else(|| display().map(format_number).unwrap_or_default())
+                    disabled=is_auto
+                    on:change=move |ev| commit(event_target_value(&ev))/>
+                {f.auto.map(|(label, to_auto, start)| view! {
+                    <label class="auto">
+                        <input type="checkbox" prop:checked=is_auto
+                            on:change=move |ev| {
+                                let on = event_target_checked(&ev);
+                                bad_text.set(None);
+                                state.edit(|s| if on { to_auto(s) } else { (f.set)(s, start) });
+                            }/>
+                        {format!("auto ({label})")}
+                    </label>
+                })}
+            </div>
+            <FieldErrors errors=Signal::derive(move || {
+                let mut e = errors();
+                if bad_text.with(|b| b.is_some()) {
+                    e.insert(0, "not a number; the previous value is kept".into());
+                }
+                e
+            })/>
+        </div>
+    }
+}
+
+/// Validation messages under a field.
+#[component]
+fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
+    view! {
+        <Show when=move || errors.with(|e| !e.is_empty())>
+            <ul class="errors" role="alert">
+                {move || errors.get().into_iter().map(|e| view! { <li>{e}</li> }).collect_view()}
+            </ul>
+        </Show>
+    }
+}
+
+/// A choice among named options (an enum of the scenario).
+#[derive(Clone, Copy)]
+struct Choice {
+    path: &'static str,
+    label: &'static str,
+    options: &'static [(&'static str, &'static str)],
+    get: fn(&Scenario) -> &'static str,
+    set: fn(&mut Scenario, &str),
+}
+
+#[component]
+fn ChoiceField(choice: Choice) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let c = choice;
+    let errors = errors_at(state, c.path);
+    let id = dom_id(c.path);
+    view! {
+        <div class="field choice" class:invalid=move || !errors().is_empty()>
+            <label for=id.clone()>{c.label}</label>
+            <div class="inputs">
+                <select id=id data-testid=format!("field-{}", c.path)
+                    on:change=move |ev| {
+                        let v = event_target_value(&ev);
+                        state.edit(|s| (c.set)(s, &v));
+                    }>
+                    {c.options.iter().map(|(value, label)| {
+                        let value = *value;
+                        view! { <option value=value selected=move || state.scenario.with(|s| (c.get)(s) == value)>{*label}</option> }
+                    }).collect_view()}
+                </select>
+            </div>
+            <FieldErrors errors=Signal::derive(errors)/>
+        </div>
+    }
+}
+
+const WHEEL_PROFILE: Choice = Choice {
+    path: "wheel.profile",
+    label: "Wheel profile",
+    options: &[("s1002", "New S1002"), ("hollow_worn", "S1002, hollow-worn"), ("measured", "Measured points (upload)")],
+    get: |s| match s.wheel.profile {
+        WheelProfile::S1002 => "s1002",
+        WheelProfile::HollowWorn { .. } => "hollow_worn",
+        WheelProfile::Measured { .. } => "measured",
+    },
+    set: |s, v| {
+        s.wheel.profile = match v {
+            "hollow_worn" => WheelProfile::HollowWorn { depth: 0.002, width: 0.06, centre: 0.005 },
+            "measured" => WheelProfile::Measured { points: vec![] },
+            _ => WheelProfile::S1002,
+        }
+    },
+};
+
+const RUNNING_DIRECTION: Choice = Choice {
+    path: "crossing.running_direction",
+    label: "Running direction",
+    options: &[("facing", "Facing (wing rail → nose)"), ("trailing", "Trailing (nose → wing rail)")],
+    get: |s| match s.crossing.running_direction {
+        RunningDirection::Facing => "facing",
+        RunningDirection::Trailing => "trailing",
+    },
+    set: |s, v| s.crossing.running_direction = if v == "trailing" { RunningDirection::Trailing } else { RunningDirection::Facing },
+};
+
+const CROSSING_KIND: Choice = Choice {
+    path: "crossing.geometry",
+    label: "Crossing geometry",
+    options: &[("design", "Parametric design"), ("slices", "Imported slices (upload)")],
+    get: |s| match s.crossing.geometry {
+        CrossingGeometry::Design(_) => "design",
+        CrossingGeometry::Slices(_) => "slices",
+    },
+    set: |s, v| {
+        s.crossing.geometry = if v == "slices" {
+            CrossingGeometry::Slices(SlicedCrossing::default())
+        } else {
+            CrossingGeometry::Design(CrossingDesign::default())
+        }
+    },
+};
+
+const RAMP_SHAPE: Choice = Choice {
+    path: "crossing.geometry.nose_ramp_shape",
+    label: "Nose ramp shape",
+    options: &[("linear", "Linear"), ("cosine", "Cosine")],
+    get: |s| match &s.crossing.geometry {
+        CrossingGeometry::Design(d) if d.nose_ramp_shape == RampShape::Cosine => "cosine",
+        _ => "linear",
+    },
+    set: |s, v| {
+        if let CrossingGeometry::Design(d) = &mut s.crossing.geometry {
+            d.nose_ramp_shape = if v == "cosine" { RampShape::Cosine } else { RampShape::Linear };
+        }
+    },
+};
+
+const BALLAST_PLACEMENT: Choice = Choice {
+    path: "track.vi_rail.ballast_placement",
+    label: "Ballast springs act",
+    options: &[("under_each_rail", "Under each rail seat (recommended)"), ("sleeper_centre", "At the sleeper centre")],
+    get: |s| match s.track.vi_rail.ballast_placement {
+        BallastPlacement::UnderEachRail => "under_each_rail",
+        BallastPlacement::SleeperCentre => "sleeper_centre",
+    },
+    set: |s, v| {
+        s.track.vi_rail.ballast_placement =
+            if v == "sleeper_centre" { BallastPlacement::SleeperCentre } else { BallastPlacement::UnderEachRail }
+    },
+};
+
+const GROUND_COUPLING: Choice = Choice {
+    path: "track.motiv.ground_coupling",
+    label: "Track–ground coupling",
+    options: &[("centreline", "On the centre line (Sheng et al.)"), ("width_averaged", "Averaged over the width")],
+    get: |s| match s.track.motiv.ground_coupling {
+        GroundCoupling::Centreline => "centreline",
+        GroundCoupling::WidthAveraged => "width_averaged",
+    },
+    set: |s, v| {
+        s.track.motiv.ground_coupling = if v == "width_averaged" { GroundCoupling::WidthAveraged } else { GroundCoupling::Centreline }
+    },
+};
+
+const HERTZ_LAW: Choice = Choice {
+    path: "contact.law",
+    label: "Hertz constant from",
+    options: &[
+        ("radii", "Wheel radius and fixed transverse radii"),
+        ("local_radii", "Local radii along the crossing"),
+        ("constant", "A given constant"),
+    ],
+    get: |s| match s.contact.law {
+        HertzLaw::Radii { .. } => "radii",
+        HertzLaw::LocalRadii => "local_radii",
+        HertzLaw::Constant { .. } => "constant",
+    },
+    set: |s, v| {
+        s.contact.law = match v {
+            "local_radii" => HertzLaw::LocalRadii,
+            "constant" => HertzLaw::Constant { hertz_constant: 8.7e10 },
+            _ => HertzLaw::default(),
+        }
+    },
+};
+
+const VELOCITY_REFERENCE: Choice = Choice {
+    path: "receiver.velocity_reference",
+    label: "Level reference",
+    options: &[("iso", "dB re 1e-9 m/s (ISO 1683)"), ("din", "dB re 5e-8 m/s (DIN 45669)"), ("vdb", "VdB re 1 µin/s (US FTA)")],
+    get: |s| match s.receiver.velocity_reference {
+        VelocityReference::Iso => "iso",
+        VelocityReference::Din => "din",
+        VelocityReference::Vdb => "vdb",
+    },
+    set: |s, v| {
+        s.receiver.velocity_reference = match v {
+            "din" => VelocityReference::Din,
+            "vdb" => VelocityReference::Vdb,
+            _ => VelocityReference::Iso,
+        }
+    },
+};
+
+const SOIL_BASE: Choice = Choice {
+    path: "soil_base",
+    label: "Below the last layer",
+    options: &[("halfspace", "The last layer is a halfspace"), ("rigid", "Rigid bedrock under the last layer")],
+    get: |s| match s.soil_base {
+        SoilBase::Halfspace => "halfspace",
+        SoilBase::Rigid => "rigid",
+    },
+    set: |s, v| {
+        let rigid = v == "rigid";
+        s.soil_base = if rigid { SoilBase::Rigid } else { SoilBase::Halfspace };
+        if let Some(last) = s.soil.last_mut() {
+            last.thickness = if rigid { Some(last.thickness.unwrap_or(10.0)) } else { None };
+        }
+    },
+};
+
+/// The files of a file input, read as text: (name, text).
+async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, String)>, String> {
+    let Some(list) = input.files() else { return Ok(vec![]) };
+    let mut out = vec![];
+    for i in 0..list.length() {
+        if let Some(f) = list.get(i) {
+            if f.size() > 64.0 * 1024.0 * 1024.0 {
+                return Err(format!("{} is larger than 64 MB", f.name()));
+            }
+            out.push((f.name(), dom::read_file(&f).await?));
+        }
+    }
+    Ok(out)
+}
+
+fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
+    ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
+}
+
+/// Upload of measured wheel points (two columns y, z; mm or m; SIMPACK .prw point lists work).
+#[component]
+fn WheelUpload() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let note = RwSignal::new(None::<Result<String, String>>);
+    let unit = RwSignal::new("guess".to_string());
+    let flip = RwSignal::new(false);
+    let on_file = move |ev: leptos::ev::Event| {
+        let Some(input) = input_of(&ev) else { return };
+        leptos::task::spawn_local(async move {
+            let files = read_files(&input).await;
+            let r = files.and_then(|files| {
+                let (_, text) = files.into_iter().next().ok_or("no file chosen")?;
+                let u = match unit.get_untracked().as_str() {
+                    "mm" => LengthUnit::Millimetre,
+                    "m" => LengthUnit::Metre,
+                    _ => LengthUnit::Guess,
+                };
+                read_profile_points(&text, u, flip.get_untracked())
+            });
+            match r {
+                Ok(p) => {
+                    note.set(Some(Ok(p.note)));
+                    state.edit(|s| s.wheel.profile = WheelProfile::Measured { points: p.points });
+                }
+                Err(e) => note.set(Some(Err(e))),
+            }
+            input.set_value("");
+        });
+    };
+    view! {
+        <div class="upload">
+            <label class="file">
+                "Upload measured wheel points (y, z per line) "
+                <input type="file" accept=".txt,.csv,.dat,.prw" on:change=on_file data-testid="upload-wheel"/>
+            </label>
+            <div class="upload-options">
+                <label>"units "<select on:change=move |ev| unit.set(event_target_value(&ev))>
+                    <option value="guess">"guess (m if all |v| ≤ 1)"</option>
+                    <option value="mm">"mm"</option>
+                    <option value="m">"m"</option>
+                </select></label>
+                <label><input type="checkbox" on:change=move |ev| flip.set(event_target_checked(&ev))/>" z positive down"</label>
+            </div>
+            {move || note.get().map(|n| match n {
+                Ok(t) => view! { <p class="note">{t}</p> }.into_any(),
+                Err(e) => view! { <p class="errors" role="alert">{e}</p> }.into_any(),
+            })}
+        </div>
+    }
+}
+
+/// Upload of a sliced crossing: a CONTACT `.slcs` file and all its slice files at once.
+#[component]
+fn SlicesUpload() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let note = RwSignal::new(None::<Result<String, String>>);
+    let on_files = move |ev: leptos::ev::Event| {
+        let Some(input) = input_of(&ev) else { return };
+        leptos::task::spawn_local(async move {
+            let r = read_files(&input).await.and_then(|files| {
+                let (slcs, others): (Vec<_>, Vec<_>) = files.into_iter().partition(|(n, _)| n.to_lowercase().ends_with(".slcs"));
+                let (_, slcs) = slcs.into_iter().next().ok_or("choose the .slcs file together with its slice files")?;
+                let map: HashMap<String, String> = others.into_iter().collect();
+                read_slcs(&slcs, &map, LengthUnit::Guess)
+            });
+            match r {
+                Ok((sliced, n)) => {
+                    note.set(Some(Ok(n)));
+                    state.edit(|s| s.crossing.geometry = CrossingGeometry::Slices(sliced));
+                }
+                Err(e) => note.set(Some(Err(e))),
+            }
+            input.set_value("");
+        });
+    };
+    view! {
+        <div class="upload">
+            <label class="file">
+                "Upload a sliced crossing (.slcs + slice files) "
+                <input type="file" multiple accept=".slcs,.txt,.prr,.dat" on:change=on_files data-testid="upload-slices"/>
+            </label>
+            {move || note.get().map(|n| match n {
+                Ok(t) => view! { <p class="note">{t}</p> }.into_any(),
+                Err(e) => view! { <p class="errors" role="alert">{e}</p> }.into_any(),
+            })}
+        </div>
+    }
+}
+
+/// Upload of a contact-force history (CSV `t [s], F [N]`) used in place of stage 1.
+#[component]
+fn ForceUpload() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let note = RwSignal::new(None::<String>);
+    let errors = errors_at(state, "imported_force");
+    let on_file = move |ev: leptos::ev::Event| {
+        let Some(input) = input_of(&ev) else { return };
+        leptos::task::spawn_local(async move {
+            let r = read_files(&input).await.and_then(|files| {
+                let (_, text) = files.into_iter().next().ok_or("no file chosen")?;
+                ForceHistory::from_csv(&text).map_err(|e| e.reason)
+            });
+            match r {
+                Ok(f) => {
+                    note.set(None);
+                    state.edit(|s| s.imported_force = Some(f));
+                }
+                Err(e) => note.set(Some(e)),
+            }
+            input.set_value("");
+        });
+    };
+    let summary = move || {
+        state.scenario.with(|s| {
+            s.imported_force.as_ref().map(|f| {
+                let (a, b) = (f.time.first().copied().unwrap_or(0.0), f.time.last().copied().unwrap_or(0.0));
+                format!("Using an uploaded force history in place of stage 1: {} samples, t = {} … {} s.", f.time.len(), format_number(a), format_number(b))
+            })
+        })
+    };
+    view! {
+        <div class="upload">
+            <p class="hint">"A vertical contact force on the crossing rail from another simulation (e.g. SIMPACK, VI-Rail, GENSYS), as CSV rows "<code>"t [s], F [N]"</code>" (total force, including the static load). It replaces stage 1; stages 2 and 3 use it."</p>
+            <label class="file">"Upload force history (CSV) "
+                <input type="file" accept=".csv,.txt,.dat" on:change=on_file data-testid="upload-force"/>
+            </label>
+            {move || summary().map(|t| view! {
+                <p class="note" data-testid="force-summary">{t}" "
+                    <button type="button" class="small" on:click=move |_| state.edit(|s| s.imported_force = None)>"Remove"</button>
+                </p>
+            })}
+            {move || note.get().map(|e| view! { <p class="errors" role="alert">{e}</p> })}
+            <FieldErrors errors=Signal::derive(errors)/>
+        </div>
+    }
+}
+
+/// The soil as an editable table: one row per layer from the surface down; the last row is the
+/// halfspace (or rests on rigid bedrock). Rows can be added, removed and moved.
+#[component]
+fn SoilTable() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let n = Memo::new(move |_| state.scenario.with(|s| s.soil.len()));
+    let add = move |_| {
+        state.edit(|s| {
+            let above = s.soil.len().saturating_sub(1);
+            let layer = s
+                .soil
+                .get(above.saturating_sub(1))
+                .filter(|_| above > 0)
+                .cloned()
+                .map(|l| SoilLayer { thickness: Some(l.thickness.unwrap_or(1.0)), ..l })
+                .unwrap_or(SoilLayer { thickness: Some(1.0), ..SoilLayer::seed_top_layer() });
+            if s.soil_base == SoilBase::Halfspace && !s.soil.is_empty() {
+                s.soil.insert(above, layer);
+            } else {
+                s.soil.push(layer);
+            }
+        })
+    };
+    view! {
+        <div class="soil">
+            <table class="soil-table" data-testid="soil-table">
+                <caption class="sr-only">"Soil layers from the surface down"</caption>
+                <thead><tr>
+                    <th scope="col">"#"</th>
+                    <th scope="col" title="Layer thickness">"h [m]"</th>
+                    <th scope="col" title="P-wave (dilatational) speed">"Cp [m/s]"</th>
+                    <th scope="col" title="S-wave (shear) speed">"Cs [m/s]"</th>
+                    <th scope="col" title="Density">"ρ [kg/m³]"</th>
+                    <th scope="col" title="Loss factor of both moduli">"η [–]"</th>
+                    <th scope="col"><span class="sr-only">"Actions"</span></th>
+                </tr></thead>
+                <tbody>
+                    <For each=move || 0..n.get() key=|i| *i let:i>
+                        <SoilRow i=i n=n/>
+                    </For>
+                </tbody>
+            </table>
+            <div class="row-actions">
+                <button type="button" on:click=add data-testid="soil-add" disabled=move || n.get() >= 20>"+ Add layer"</button>
+            </div>
+            <FieldErrors errors=Signal::derive(move || state.errors.with(|e| e.iter().filter(|e| e.path == "soil").map(|e| e.reason.clone()).collect()))/>
+        </div>
+    }
+}
+
+/// Enforces the halfspace rule after a reorder: only the last layer has no thickness.
+fn fix_thicknesses(s: &mut Scenario) {
+    let n = s.soil.len();
+    let halfspace = s.soil_base == SoilBase::Halfspace;
+    for (i, l) in s.soil.iter_mut().enumerate() {
+        if i + 1 == n && halfspace {
+            l.thickness = None;
+        } else if l.thickness.is_none() {
+            l.thickness = Some(1.0);
+        }
+    }
+}
+
+#[component]
+fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let is_half = move || i + 1 == n.get() && state.scenario.with(|s| s.soil_base == SoilBase::Halfspace);
+    let row_errors = move || {
+        state.errors.with(|e| {
+            let p = format!("soil[{i}]");
+            e.iter().filter(|e| path_matches(&p, &e.path)).map(|e| format!("{}: {}", e.path.trim_start_matches(&p).trim_start_matches('.'), e.reason)).collect::<Vec<_>>()
+        })
+    };
+    let cell = move |name: &'static str, get: fn(&SoilLayer) -> Option<f64>, set: fn(&mut SoilLayer, f64)| {
+        let bad = RwSignal::new(false);
+        let invalid = move || {
+            bad.get() || state.errors.with(|e| e.iter().any(|e| e.path == format!("soil[{i}].{name}")))
+        };
+        view! {
+            <td>
+                <input type="text" inputmode="decimal" class="num" class:bad=invalid
+                    aria-label=format!("layer {} {}", i + 1, name.replace('_', " "))
+                    data-testid=format!("soil-{i}-{name}")
+                    prop:value=move || state.scenario.with(|s| s.soil.get(i).and_then(get).map(format_number).unwrap_or_default())
+                    on:change=move |ev| match parse_number(&event_target_value(&ev)) {
+                        Some(v) => {
+                            bad.set(false);
+                            state.edit(|s| if let Some(l) = s.soil.get_mut(i) { set(l, v) });
+                        }
+                        None => bad.set(true),
+                    }/>
+            </td>
+        }
+    };
+    let mv = move |to: isize| {
+        state.edit(|s| {
+            let j = i as isize + to;
+            if j >= 0 && (j as usize) < s.soil.len() {
+                s.soil.swap(i, j as usize);
+                fix_thicknesses(s);
+            }
+        })
+    };
+    view! {
+        <tr data-testid=format!("soil-row-{i}") class:invalid=move || !row_errors().is_empty()>
+            <th scope="row">{i + 1}</th>
+            {move || if is_half() {
+                view! { <td class="halfspace" data-testid=format!("soil-{i}-halfspace")>"halfspace"</td> }.into_any()
+            } else {
+                cell("thickness", |l| l.thickness, |l, v| l.thickness = Some(v)).into_any()
+            }}
+            {cell("dilatational_wave_speed", |l| Some(l.dilatational_wave_speed), |l, v| l.dilatational_wave_speed = v)}
+            {cell("shear_wave_speed", |l| Some(l.shear_wave_speed), |l, v| l.shear_wave_speed = v)}
+            {cell("density", |l| Some(l.density), |l, v| l.density = v)}
+            {cell("loss_factor", |l| Some(l.loss_factor), |l, v| l.loss_factor = v)}
+            <td class="actions">
+                <button type="button" class="icon" title="Move up" aria-label=format!("move layer {} up", i + 1) disabled=i == 0 on:click=move |_| mv(-1)>"↑"</button>
+                <button type="button" class="icon" title="Move down" aria-label=format!("move layer {} down", i + 1) disabled=move || i + 1 >= n.get() on:click=move |_| mv(1)>"↓"</button>
+                <button type="button" class="icon" title="Remove layer" aria-label=format!("remove layer {}", i + 1) data-testid=format!("soil-remove-{i}")
+                    disabled=move || n.get() <= 1
+                    on:click=move |_| state.edit(|s| { if s.soil.len() > 1 { s.soil.remove(i); fix_thicknesses(s); } })>"✕"</button>
+            </td>
+        </tr>
+        <Show when=move || !row_errors().is_empty()>
+            <tr class="row-errors"><td colspan="7"><ul class="errors" role="alert">{move || row_errors().into_iter().map(|e| view! { <li>{e}</li> }).collect_view()}</ul></td></tr>
+        </Show>
+    }
+}
+
+/// A collapsible group of fields with its extra editors.
+#[component]
+fn FieldGroup(group: Group, #[prop(optional)] children: Option<Children>) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let paths = StoredValue::new(group.fields.iter().map(|f| f.path).collect::<Vec<&'static str>>());
+    let prefix = match group.id {
+        "track" => "track.vi_rail",
+        "motiv" => "track.motiv",
+        other => other,
+    };
+    let count = move || {
+        state.errors.with(|e| {
+            e.iter()
+                .filter(|e| paths.with_value(|ps| ps.iter().any(|p| path_matches(p, &e.path))) || path_matches(prefix, &e.path))
+                .count()
+        })
+    };
+    view! {
+        <details class="group" open=group.open data-testid=format!("group-{}", group.id)>
+            <summary>
+                <span>{group.title}</span>
+                <Show when=move || { count() > 0 }>
+                    <span class="badge bad">{move || format!("{} problem{}", count(), if count() == 1 { "" } else { "s" })}</span>
+                </Show>
+            </summary>
+            <div class="group-body">
+                {children.map(|c| c())}
+                {group.fields.into_iter().map(|f| view! {
+                    <Show when=move || state.scenario.with(|s| (f.visible)(s))>
+                        <NumberField field=f/>
+                    </Show>
+                }).collect_view()}
+            </div>
+        </details>
+    }
+}
+
+/// One-click comparisons from the seed: (label, presets to run; all but the last are pinned).
+pub const COMPARISONS: [(&str, &str, &[&str]); 4] = [
+    ("Speed", "80 vs 160 km/h (seed Fig. 4a–b)", &["reference", "speed-160"]),
+    ("Wheel wear", "new vs hollow-worn wheel (Fig. 4c–d)", &["reference", "worn-wheel"]),
+    ("Crossing type", "three crossing designs (Fig. 4e–f)", &["reference", "crossing-1-15", "crossing-steep"]),
+    ("Ballast stiffness", "×0.5, ×1, ×2 (Fig. 3)", &["ballast-half", "reference", "ballast-double"]),
+];
+
+/// Presets menu and the seed's comparisons.
+#[component]
+fn Presets() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let mut groups: Vec<(String, Vec<&'static presets::Preset>)> = vec![];
+    for p in presets::all() {
+        match groups.iter_mut().find(|g| g.0 == p.group) {
+            Some(g) => g.1.push(p),
+            None => groups.push((p.group.clone(), vec![p])),
+        }
+    }
+    let matching = Memo::new(move |_| {
+        state.scenario.with(|s| presets::all().iter().find(|p| p.scenario() == *s).map(|p| p.id.clone()))
+    });
+    let description = move || {
+        matching.get().and_then(|id| presets::find(&id)).map(|p| p.description.clone()).unwrap_or_else(|| "Edited scenario (not a preset).".into())
+    };
+    view! {
+        <section class="presets" aria-label="Presets">
+            <div class="field choice">
+                <label for="preset-select">"Preset"</label>
+                <div class="inputs">
+                    <select id="preset-select" data-testid="preset-select"
+                        on:change=move |ev| state.load_preset(&event_target_value(&ev))>
+                        <option value="" selected=move || matching.get().is_none() disabled=true>"— edited —"</option>
+                        {groups.into_iter().map(|(g, ps)| view! {
+                            <optgroup label=g>
+                                {ps.into_iter().map(|p| {
+                                    let id = p.id.clone();
+                                    let id2 = p.id.clone();
+                                    view! { <option value=id selected=move || matching.get().as_deref() == Some(id2.as_str())>{p.title.clone()}</option> }
+                                }).collect_view()}
+                            </optgroup>
+                        }).collect_view()}
+                    </select>
+                </div>
+            </div>
+            <p class="hint" data-testid="preset-description">{description}</p>
+            <div class="compare">
+                <span class="compare-label">"Compare as in the seed:"</span>
+                {COMPARISONS.iter().map(|(name, title, ids)| view! {
+                    <button type="button" class="small" title=format!("{title}; replaces the pinned results")
+                        data-testid=format!("compare-{}", name.to_lowercase().replace(' ', "-"))
+                        on:click=move |_| state.compare(ids)>{*name}</button>
+                }).collect_view()}
+            </div>
+        </section>
+    }
+}
+
+/// Save and load the scenario as a JSON file (for uploads too big for a link), export results.
+#[component]
+fn Files() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let save = move |_| {
+        let json = state.scenario.with_untracked(|s| s.to_json_pretty());
+        if let Err(e) = dom::download_text("crossvib-scenario.json", "application/json", &json) {
+            state.banner.set(Some(format!("Saving failed: {e}")));
+        }
+    };
+    let export = move |_| {
+        let Some(r) = state.results.get_untracked() else { return };
+        match serde_json::to_string_pretty(r.as_ref()) {
+            Ok(json) => {
+                if let Err(e) = dom::download_text("crossvib-results.json", "application/json", &json) {
+                    state.banner.set(Some(format!("Export failed: {e}")));
+                }
+            }
+            Err(e) => state.banner.set(Some(format!("Export failed: {e}"))),
+        }
+    };
+    let load = move |ev: leptos::ev::Event| {
+        let Some(input) = input_of(&ev) else { return };
+        leptos::task::spawn_local(async move {
+            let r = read_files(&input).await.and_then(|files| {
+                let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
+                scenario_from_file(&text).map_err(|e| format!("{name}: {e}"))
+            });
+            match r {
+                Ok(s) => {
+                    state.banner.set(None);
+                    state.current_label.set(None);
+                    state.load(s);
+                }
+                Err(e) => state.banner.set(Some(format!("The file could not be loaded: {e}. The current scenario is kept."))),
+            }
+            input.set_value("");
+        });
+    };
+    view! {
+        <section class="files" aria-label="Files">
+            <button type="button" on:click=save data-testid="save-scenario">"Save scenario (JSON)"</button>
+            <label class="file button">"Load scenario (JSON)"
+                <input type="file" accept=".json,application/json" on:change=load data-testid="load-scenario"/>
+            </label>
+            <button type="button" on:click=export disabled=move || state.results.with(|r| r.is_none()) data-testid="export-results">"Export scenario + results (JSON)"</button>
+        </section>
+    }
+}
+
+/// A scenario from a saved scenario file, or from an exported results file (its `scenario`).
+pub fn scenario_from_file(text: &str) -> Result<Scenario, String> {
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("not JSON ({e})"))?;
+    let inner = if v.get("schema").and_then(|s| s.as_str()) == Some(crate::results::RESULTS_SCHEMA) {
+        v.get("scenario").cloned().ok_or("a results file without its scenario")?
+    } else {
+        v
+    };
+    Scenario::from_json(&inner.to_string()).map_err(|e| e.to_string())
+}
+
+/// The whole input panel.
+#[component]
+pub fn Editors() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let mut groups = groups().into_iter();
+    let mut take = |id: &str| {
+        let g = groups.by_ref().find(|g| g.id == id);
+        g
+    };
+    let wheel = take("wheel");
+    let crossing = take("crossing");
+    let track = take("track");
+    let motiv = take("motiv");
+    let vehicle = take("vehicle");
+    let contact = take("contact");
+    let receiver = take("receiver");
+    let numerics = take("numerics");
+    let others = move || {
+        state.errors.with(|e| {
+            e.iter()
+                .filter(|e| {
+                    !["speed", "receiver", "wheel", "crossing", "track", "vehicle", "contact", "soil", "numerics", "imported_force"]
+                        .iter()
+                        .any(|p| path_matches(p, &e.path))
+                })
+                .map(|e| e.to_string())
+                .collect::<Vec<_>>()
+        })
+    };
+    let is_design = move || state.scenario.with(|s| matches!(s.crossing.geometry, CrossingGeometry::Design(_)));
+    let is_slices = move || !is_design();
+    let is_measured = move || state.scenario.with(|s| matches!(s.wheel.profile, WheelProfile::Measured { .. }));
+    view! {
+        <div class="editors">
+            <Presets/>
+            <section class="main-fields" aria-label="Main parameters">
+                {main_fields().into_iter().map(|f| view! { <NumberField field=f/> }).collect_view()}
+            </section>
+            <FieldErrors errors=Signal::derive(others)/>
+            {wheel.map(|g| view! {
+                <FieldGroup group=g>
+                    <ChoiceField choice=WHEEL_PROFILE/>
+                    <Chart kind=ChartKind::WheelProfile preview=true aspect=0.5/>
+                    <Show when=is_measured><WheelUpload/></Show>
+                </FieldGroup>
+            })}
+            {crossing.map(|g| view! {
+                <FieldGroup group=g>
+                    <ChoiceField choice=RUNNING_DIRECTION/>
+                    <ChoiceField choice=CROSSING_KIND/>
+                    <Chart kind=ChartKind::Crossing preview=true aspect=0.5/>
+                    <Show when=is_slices><SlicesUpload/></Show>
+                    <Show when=is_design><ChoiceField choice=RAMP_SHAPE/></Show>
+                </FieldGroup>
+            })}
+            <details class="group" open=true data-testid="group-soil">
+                <summary><span>"Soil layers (stage 3)"</span></summary>
+                <div class="group-body">
+                    <ChoiceField choice=SOIL_BASE/>
+                    <SoilTable/>
+                </div>
+            </details>
+            {receiver.map(|g| view! { <FieldGroup group=g><ChoiceField choice=VELOCITY_REFERENCE/></FieldGroup> })}
+            {track.map(|g| view! { <FieldGroup group=g><ChoiceField choice=BALLAST_PLACEMENT/></FieldGroup> })}
+            {motiv.map(|g| view! { <FieldGroup group=g><ChoiceField choice=GROUND_COUPLING/></FieldGroup> })}
+            {vehicle.map(|g| view! { <FieldGroup group=g/> })}
+            {contact.map(|g| view! { <FieldGroup group=g><ChoiceField choice=HERTZ_LAW/></FieldGroup> })}
+            <details class="group" data-testid="group-force">
+                <summary><span>"Contact force from another simulation"</span></summary>
+                <div class="group-body"><ForceUpload/></div>
+            </details>
+            {numerics.map(|g| view! { <FieldGroup group=g/> })}
+            <Files/>
+        </div>
+    }
+}

@@ -1,0 +1,127 @@
+//! Short explanations, written for a student, shown beside each stage: what it computes and what
+//! to look for in its plots. Kept as data so the text can be reviewed (and tested) in one place.
+
+/// The explanation of one stage.
+pub struct Explanation {
+    /// Stage key, as in `Results` (`geometry`, `contact`, `roughness`, `ground`).
+    pub stage: &'static str,
+    pub title: &'static str,
+    /// What the stage computes, in paragraphs.
+    pub computes: &'static [&'static str],
+    /// Equations shown as display lines (plain text with Unicode).
+    pub equations: &'static [(&'static str, &'static str)],
+    /// What to look for in the plots.
+    pub look_for: &'static [&'static str],
+}
+
+/// The four explanations, in chain order.
+pub const STAGES: [Explanation; 4] = [
+    Explanation {
+        stage: "geometry",
+        title: "Geometry: where the wheel can touch",
+        computes: &[
+            "In a crossing the wheel must pass a gap: it rolls on the wing rail, which bends away from it, \
+             until the nose of the crossing is wide enough to carry it. For every position x along the \
+             track the contact search finds how far the wheel would have to drop to touch the wing rail, \
+             and how far to touch the nose (the two gap functions).",
+            "The wheel rests on whichever part is higher, so its path without any dynamics — the kinematic \
+             trajectory — is the upper envelope of the two rail tops.",
+        ],
+        equations: &[],
+        look_for: &[
+            "The dip: the trajectory sinks as the wing rail falls away and rises again once the nose takes \
+             over. The transfer point is where the two rail-top curves cross.",
+            "A deeper or shorter dip, a lower nose tip, or a hollow-worn wheel whose false flange rides on \
+             the wing rail all make the wheel land on the nose at a steeper angle: a harder impact in stage 1.",
+        ],
+    },
+    Explanation {
+        stage: "contact",
+        title: "Stage 1: the impact, in the time domain",
+        computes: &[
+            "The vehicle (wheelset, primary suspension, bogie, car body) runs over the crossing at the \
+             chosen speed. Under each wheelset the track is a small set of masses and springs that moves \
+             with it — two rails, rail pads, a sleeper that can heave and roll, ballast — as in the seed's \
+             VI-Rail model (Table 1).",
+            "Each wheel touches its rail through a Hertz spring, F = C_H δ^1.5 while the wheel presses \
+             into the rail (δ > 0) and F = 0 when it lifts off. This non-linearity is why this stage is \
+             solved step by step in time.",
+        ],
+        equations: &[("Hertz contact", "F = C_H δ^{3/2} for δ > 0,  F = 0 otherwise")],
+        look_for: &[
+            "Before the crossing the force sits on the static wheel load P0 (dotted line).",
+            "At the nose the force jumps to a sharp first peak (P1: the wheel and rail masses hit each \
+             other through the contact spring), followed by a broader, lower second peak (P2: wheelset and \
+             rail bouncing together on the track, near 60 Hz).",
+            "A stretch at zero force means the wheel left the rail. Compare 80 and 160 km/h: the peak rises \
+             with speed.",
+        ],
+    },
+    Explanation {
+        stage: "roughness",
+        title: "Stage 2: equivalent roughness (seed eqs. 1–3)",
+        computes: &[
+            "The ground model of stage 3 is linear, so it cannot take the non-linear impact directly. \
+             Instead we ask: what unevenness (roughness) on a smooth rail would make a linear model of the \
+             same wheel and track produce the same contact force? That unevenness is the equivalent roughness.",
+            "The receptances R (displacement per unit force, m/N) of the rail, the wheel and the \
+             linearised contact spring are 2×2 matrices over the two rails (eq. 2). Eq. (1) gives the \
+             contact forces F0 for a unit roughness on rail 1; eq. (3) divides the spectrum of the real \
+             force from stage 1 by it. The other rail is taken as smooth (u2 = 0).",
+        ],
+        equations: &[
+            ("eq. (1)", "F0(ω) = [R_R(ω) + R_W(ω) + R_C(ω)]⁻¹ u0,   u0 = [1 0]ᵀ"),
+            ("eq. (2)", "R_i(ω) = [[R_i,11  R_i,12], [R_i,21  R_i,22]],   i = R (rail), W (wheel), C (contact)"),
+            ("eq. (3)", "u1(ω) = F_N,1(ω) / F0,1(ω),   u2 = 0"),
+        ],
+        look_for: &[
+            "Receptances: the wheel is soft (large |R_W|) at low frequency and stiff at high frequency, the \
+             track the other way round; the contact spring |R_C| = 1/k_H is flat. The seed's Fig. 3(a).",
+            "Changing the ballast stiffness changes the rail receptance clearly, but the force and the \
+             equivalent roughness hardly change: the impact is governed by the contact (seed Fig. 3).",
+            "The roughness is shown in one-third-octave wavelength bands; a wavelength λ becomes the \
+             frequency f = v/λ at speed v, so the same roughness excites higher frequencies at higher speed.",
+        ],
+    },
+    Explanation {
+        stage: "ground",
+        title: "Stage 3: vibration of the ground",
+        computes: &[
+            "The equivalent roughness now drives a linear model of the train on a track lying on layered \
+             ground, solved in the wavenumber–frequency domain (the seed uses MOTIV): this gives the \
+             dynamic part of the response.",
+            "The axle loads themselves bend the track and the ground as they pass, even on a perfectly \
+             smooth rail: the quasi-static part. Both are evaluated as vertical velocity on the ground \
+             surface at the receiver and summed per one-third-octave band.",
+        ],
+        equations: &[("velocity level", "L_v = 10 log10( v_rms² / v_ref² )  per band")],
+        look_for: &[
+            "The quasi-static part dominates the lowest bands and grows with speed (seed Fig. 4b).",
+            "The dynamic part dominates above roughly 10–16 Hz, with a hump near the P2 resonance (~60 Hz); \
+             this is where speed, wheel wear and crossing design change the level (seed Fig. 4).",
+            "Switch the reference on the axis: 1e-9 m/s (European research), 5e-8 m/s (German practice) or \
+             VdB re 1 µin/s (US FTA). These are free-field ground levels, not levels inside a building.",
+        ],
+    },
+];
+
+/// The explanation of a stage by its key.
+pub fn for_stage(stage: &str) -> Option<&'static Explanation> {
+    STAGES.iter().find(|e| e.stage == stage)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_stage_is_explained_and_stage_2_shows_eqs_1_to_3() {
+        for s in ["geometry", "contact", "roughness", "ground"] {
+            let e = for_stage(s).unwrap();
+            assert!(!e.computes.is_empty() && !e.look_for.is_empty());
+        }
+        let r = for_stage("roughness").unwrap();
+        let labels: Vec<&str> = r.equations.iter().map(|e| e.0).collect();
+        assert_eq!(labels, ["eq. (1)", "eq. (2)", "eq. (3)"]);
+    }
+}

@@ -1,0 +1,31 @@
+//! The web app (Leptos, client-side rendered, built by Trunk) and the glue of its Web Worker.
+//!
+//! The UI lives in the wasm32-only submodules; [`fields`], [`io`], [`protocol`] and [`explain`] are
+//! plain Rust and compile natively too, so that they are tested with `cargo test`. The UI never
+//! computes physics: it edits a [`Scenario`](crate::scenario::Scenario), sends it to the worker,
+//! and draws the [`Results`](crate::results::Results) it gets back with [`crate::plots`].
+
+pub mod explain;
+pub mod fields;
+pub mod io;
+pub mod protocol;
+
+#[cfg(target_arch = "wasm32")]
+mod app;
+#[cfg(target_arch = "wasm32")]
+mod chart;
+#[cfg(target_arch = "wasm32")]
+mod dom;
+#[cfg(target_arch = "wasm32")]
+mod editors;
+#[cfg(target_arch = "wasm32")]
+mod results_view;
+#[cfg(target_arch = "wasm32")]
+mod state;
+#[cfg(target_arch = "wasm32")]
+mod worker_client;
+#[cfg(target_arch = "wasm32")]
+pub mod worker_main;
+
+#[cfg(target_arch = "wasm32")]
+pub use app::start;

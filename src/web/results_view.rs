@@ -1,0 +1,235 @@
+//! The results side: run status with a progress bar per stage, the pinned scenarios, a summary
+//! of key numbers, and one card per stage with its explanation and charts.
+
+use super::chart::Chart;
+use super::explain::{for_stage, Explanation};
+use super::fields::format_number;
+use super::state::{AppState, StageState, Status, MAX_PINS, STAGES};
+use crate::plots::{css_colour, ChartKind};
+use leptos::prelude::*;
+
+/// Run status and the per-stage progress bars.
+#[component]
+fn RunStatus() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let text = move || match state.status.get() {
+        Status::Starting => "Starting the computation worker…".to_string(),
+        Status::Pending => "Edited — recomputing when you pause…".to_string(),
+        Status::Running => "Computing…".to_string(),
+        Status::UpToDate => match state.last_run_ms.get() {
+            Some(ms) => format!("Up to date (computed in {} ms)", format_number(ms.round())),
+            None => "Up to date".to_string(),
+        },
+        Status::Invalid(n) => format!(
+            "{n} input problem{} — fix the marked field{} to recompute; the results shown are from the last valid scenario.",
+            if n == 1 { "" } else { "s" },
+            if n == 1 { "" } else { "s" }
+        ),
+        Status::Failed(m) => format!("The computation stopped: {m}"),
+        Status::Crashed(m) => format!("The computation worker crashed ({m}). It has been restarted; press Run again to retry."),
+    };
+    let kind = move || match state.status.get() {
+        Status::UpToDate => "ok",
+        Status::Invalid(_) | Status::Failed(_) | Status::Crashed(_) => "bad",
+        _ => "busy",
+    };
+    let status_id = move || match state.status.get() {
+        Status::Starting => "starting",
+        Status::Pending => "pending",
+        Status::Running => "running",
+        Status::UpToDate => "done",
+        Status::Invalid(_) => "invalid",
+        Status::Failed(_) => "failed",
+        Status::Crashed(_) => "crashed",
+    };
+    let retry_visible = move || matches!(state.status.get(), Status::Crashed(_) | Status::Failed(_));
+    let cancel_visible = move || matches!(state.status.get(), Status::Running);
+    view! {
+        <section class="run-status" aria-live="polite" data-testid="run-status" data-status=status_id>
+            <div class=move || format!("status-line {}", kind())>
+                <span data-testid="status-text">{text}</span>
+                <Show when=retry_visible>
+                    <button type="button" class="small" on:click=move |_| state.retry() data-testid="retry">"Run again"</button>
+                </Show>
+                <Show when=cancel_visible>
+                    <button type="button" class="small" on:click=move |_| state.cancel_run() title="Stop this run (restarts the worker; its cache is lost)">"Cancel"</button>
+                </Show>
+            </div>
+            <ol class="stages">
+                {STAGES.iter().enumerate().map(|(i, (key, label, _))| {
+                    let st = move || state.stages.with(|s| s.get(i).cloned().unwrap_or(StageState::Pending));
+                    let cls = move || match st() {
+                        StageState::Pending => "pending",
+                        StageState::Running => "running",
+                        StageState::Done { .. } => "done",
+                        StageState::Absent => "absent",
+                    };
+                    let detail = move || match st() {
+                        StageState::Pending => "waiting".to_string(),
+                        StageState::Running => "running".to_string(),
+                        StageState::Done { cached: true, .. } => "cached".to_string(),
+                        StageState::Done { ms: Some(ms), .. } => format!("{} ms", format_number((ms * 10.0).round() / 10.0)),
+                        StageState::Done { .. } => "done".to_string(),
+                        StageState::Absent => "not available yet".to_string(),
+                    };
+                    let width = move || match st() {
+                        StageState::Done { .. } => "100%",
+                        StageState::Running => "60%",
+                        _ => "0%",
+                    };
+                    view! {
+                        <li class=move || format!("stage-chip {}", cls()) data-testid=format!("stage-{key}") data-state=cls>
+                            <span class="stage-name">{*label}</span>
+                            <span class="stage-detail">{detail}</span>
+                            <span class="bar" role="progressbar" aria-label=format!("{label} progress")
+                                aria-valuemin="0" aria-valuemax="100"
+                                aria-valuenow=move || if cls() == "done" { "100" } else { "0" }>
+                                <span class="fill" style:width=width></span>
+                            </span>
+                        </li>
+                    }
+                }).collect_view()}
+            </ol>
+        </section>
+    }
+}
+
+/// The pinned scenarios, with colour, editable label and remove button.
+#[component]
+fn Pins() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let can_pin = move || state.results.with(|r| r.is_some()) && !state.is_stale();
+    let pins = move || -> Vec<(usize, super::state::Pin)> { state.pins.get().into_iter().enumerate().collect() };
+    view! {
+        <section class="pins" aria-label="Compare">
+            <div class="pins-head">
+                <span class="legend-chip" style:background=css_colour(0)></span>
+                <span class="current-label">{move || state.current_label.get().unwrap_or_else(|| "current".into())}</span>
+                <button type="button" on:click=move |_| state.pin(None) disabled=move || !can_pin() data-testid="pin"
+                    title=format!("Keep this result and overlay it on every plot (up to {MAX_PINS}; the oldest goes first)")>
+                    "Pin this result"
+                </button>
+                <Show when=move || state.pins.with(|p| !p.is_empty())>
+                    <button type="button" class="small" on:click=move |_| state.pins.set(vec![]) data-testid="unpin-all">"Clear pins"</button>
+                </Show>
+            </div>
+            <ul class="pin-list" data-testid="pin-list">
+                <For each=pins key=|(i, p)| (*i, p.id) let:item>
+                    {
+                        let (i, pin) = item;
+                        let id = pin.id;
+                        view! {
+                            <li data-testid="pin-item">
+                                <span class="legend-chip" style:background=css_colour(i + 1)></span>
+                                <input type="text" class="pin-label" aria-label="Label of this pinned result" prop:value=pin.label.clone()
+                                    on:change=move |ev| state.rename_pin(id, event_target_value(&ev))/>
+                                <button type="button" class="icon" aria-label="Remove this pinned result" title="Remove" on:click=move |_| state.unpin(id)>"✕"</button>
+                            </li>
+                        }
+                    }
+                </For>
+            </ul>
+        </section>
+    }
+}
+
+/// A few headline numbers of the current result.
+#[component]
+fn Summary() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let items = move || {
+        let mut out: Vec<(String, String, &'static str)> = vec![];
+        let Some(r) = state.results.get() else { return out };
+        out.push(("Speed".into(), format!("{} km/h", format_number((r.scenario.speed * 3.6 * 10.0).round() / 10.0)), "summary-speed"));
+        if let Some(c) = &r.contact {
+            out.push(("Peak force, crossing rail".into(), format!("{} kN", format_number((c.peak_force_n / 100.0).round() / 10.0)), "summary-peak"));
+            if c.static_wheel_load_n > 0.0 {
+                out.push(("Peak / static load".into(), format_number((c.peak_force_n / c.static_wheel_load_n * 100.0).round() / 100.0), "summary-ratio"));
+            }
+        }
+        if let Some(g) = &r.ground {
+            let vref = r.scenario.receiver.velocity_reference;
+            let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / vref.value()).log10() } else { 0.0 };
+            // Energy sum of the bands: L = 10 log10 Σ 10^(L_i/10).
+            let e: f64 = g.total_db.iter().filter(|l| l.is_finite()).map(|l| 10f64.powf((l + shift) / 10.0)).sum();
+            if e > 0.0 {
+                out.push((format!("Overall level at {} m", format_number(g.distance_m)), format!("{} {}", format_number((10.0 * e.log10() * 10.0).round() / 10.0), vref.label()), "summary-overall"));
+            }
+            if let Some((f, l)) = g.band_hz.iter().zip(&g.total_db).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)) {
+                out.push(("Highest band".into(), format!("{} Hz: {} dB", crate::plots::band_number(*f).map(crate::plots::nominal_band_label).unwrap_or_default(), format_number(((l + shift) * 10.0).round() / 10.0)), "summary-max-band"));
+            }
+        }
+        out
+    };
+    let warnings = move || state.results.with(|r| r.as_ref().map(|r| r.warnings.clone()).unwrap_or_default());
+    view! {
+        <section class="summary" aria-label="Key numbers">
+            <dl>
+                {move || items().into_iter().map(|(k, v, id)| view! { <div class="kv"><dt>{k}</dt><dd data-testid=id>{v}</dd></div> }).collect_view()}
+            </dl>
+            <Show when=move || !warnings().is_empty()>
+                <ul class="warnings" data-testid="warnings">
+                    {move || warnings().into_iter().map(|w| view! { <li><strong>{w.stage.clone()}": "</strong>{w.message.clone()}</li> }).collect_view()}
+                </ul>
+            </Show>
+        </section>
+    }
+}
+
+fn explanation_view(e: &'static Explanation) -> impl IntoView {
+    view! {
+        <details class="explain">
+            <summary>"What this stage computes, and what to look for"</summary>
+            {e.computes.iter().map(|p| view! { <p>{*p}</p> }).collect_view()}
+            {(!e.equations.is_empty()).then(|| view! {
+                <div class="equations">
+                    {e.equations.iter().map(|(label, eq)| view! { <div class="eq"><span class="eq-label">{*label}</span><code>{*eq}</code></div> }).collect_view()}
+                </div>
+            })}
+            <p class="look-for-title"><strong>"What to look for"</strong></p>
+            <ul>{e.look_for.iter().map(|p| view! { <li>{*p}</li> }).collect_view()}</ul>
+        </details>
+    }
+}
+
+/// One stage: title, state, explanation, charts.
+#[component]
+fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let (key, label, _) = STAGES[index];
+    let e = for_stage(key);
+    let absent = move || state.stages.with(|s| matches!(s.get(index), Some(StageState::Absent)));
+    view! {
+        <section class="stage-card" data-testid=format!("card-{key}") aria-label=label>
+            <header>
+                <h2>{e.map(|e| e.title).unwrap_or(label)}</h2>
+                <Show when=absent>
+                    <span class="badge" title="The chain finished without this stage's output: it is not part of this build yet.">"not available in this build yet"</span>
+                </Show>
+            </header>
+            {e.map(explanation_view)}
+            <div class="charts">
+                {charts.into_iter().map(|k| view! { <Chart kind=k/> }).collect_view()}
+            </div>
+        </section>
+    }
+}
+
+/// The whole results column.
+#[component]
+pub fn ResultsView() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    view! {
+        <div class="results" class:stale=move || state.is_stale() data-testid="results"
+            data-version=move || state.results_version.get().to_string()>
+            <RunStatus/>
+            <Pins/>
+            <Summary/>
+            <div class="stale-note" aria-hidden="true">"updating…"</div>
+            <StageCard index=3 charts=vec![ChartKind::GroundLevels]/>
+            <StageCard index=0 charts=vec![ChartKind::Crossing, ChartKind::WheelProfile]/>
+            <StageCard index=1 charts=vec![ChartKind::ContactForceTime, ChartKind::ContactForcePosition]/>
+            <StageCard index=2 charts=vec![ChartKind::Receptance, ChartKind::ForceSpectrum, ChartKind::Roughness]/>
+        </div>
+    }
+}

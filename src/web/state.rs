@@ -1,0 +1,446 @@
+//! The app's state: the scenario being edited, its version, the latest results, pinned results,
+//! run status, and the actions that change them (edit, load, pin, run). Components get it from
+//! the Leptos context.
+
+use super::dom;
+use super::protocol::{Reply, Request};
+use super::worker_client::{Event, WorkerClient};
+use crate::error::{ChainError, FieldError};
+use crate::plots::PlotStyle;
+use crate::results::Results;
+use crate::scenario::{presets, share, Scenario};
+use leptos::prelude::*;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// Delay between the last edit and the run it triggers [ms].
+pub const DEBOUNCE_MS: u64 = 250;
+/// At most this many pinned results are overlaid.
+pub const MAX_PINS: usize = 4;
+
+/// Where a stage stands in the current run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StageState {
+    /// Not started in this run.
+    Pending,
+    Running,
+    /// Finished: its wall time [ms] and whether the cache served it.
+    Done { ms: Option<f64>, cached: bool },
+    /// The run finished without this stage's output (not in this build, or skipped).
+    Absent,
+}
+
+/// The chain's stages as the app shows them: key in `Results`, label, and the names a stage may
+/// carry in progress messages and timings.
+pub const STAGES: [(&str, &str, &[&str]); 4] = [
+    ("geometry", "Geometry", &["geometry"]),
+    ("contact", "Stage 1 · contact force", &["contact", "dynamics", "stage1"]),
+    ("roughness", "Stage 2 · equivalent roughness", &["roughness", "receptance", "stage2"]),
+    ("ground", "Stage 3 · ground vibration", &["ground", "stage3"]),
+];
+
+/// Whether `results` holds the output of stage `key`.
+pub fn has_stage(results: &Results, key: &str) -> bool {
+    match key {
+        "geometry" => results.geometry.is_some(),
+        "contact" => results.contact.is_some(),
+        "roughness" => results.roughness.is_some() || results.receptance.is_some(),
+        "ground" => results.ground.is_some(),
+        _ => false,
+    }
+}
+
+/// The app's overall state, shown in the status bar.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// The worker is loading.
+    Starting,
+    /// Edited; the run starts when the edits pause.
+    Pending,
+    Running,
+    /// The results match the scenario.
+    UpToDate,
+    /// The scenario has problems; nothing runs until they are fixed.
+    Invalid(usize),
+    /// The chain refused or failed on a valid scenario.
+    Failed(String),
+    /// The worker crashed and was restarted.
+    Crashed(String),
+}
+
+/// A pinned result, overlaid on every plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pin {
+    pub id: u64,
+    pub label: String,
+    pub results: Arc<Results>,
+}
+
+/// Everything the components share. `Copy`: it only holds signal handles.
+#[derive(Clone, Copy)]
+pub struct AppState {
+    pub scenario: RwSignal<Scenario>,
+    /// Bumped on every change of the scenario; requests carry it.
+    pub version: RwSignal<u64>,
+    /// Problems of the current scenario (from `Scenario::validate`).
+    pub errors: Memo<Vec<FieldError>>,
+    pub results: RwSignal<Option<Arc<Results>>>,
+    /// The version the results were computed for.
+    pub results_version: RwSignal<u64>,
+    pub status: RwSignal<Status>,
+    pub stages: RwSignal<Vec<StageState>>,
+    pub pins: RwSignal<Vec<Pin>>,
+    /// A dismissible message at the top (a bad link, a file that could not be read).
+    pub banner: RwSignal<Option<String>>,
+    /// Why the scenario has no link (uploaded data too big), if so.
+    pub link_problem: RwSignal<Option<String>>,
+    /// Scenarios still to run and pin for a one-click comparison: (label, scenario).
+    compare_queue: RwSignal<Vec<(String, Scenario)>>,
+    /// Legend label of the current result: the preset title while the scenario is a loaded
+    /// preset, else "current".
+    pub current_label: RwSignal<Option<String>>,
+    /// Time from navigation to the first complete results [ms].
+    pub first_results_ms: RwSignal<Option<f64>>,
+    /// Wall time of the last run, request to reply [ms].
+    pub last_run_ms: RwSignal<Option<f64>>,
+    run_started: RwSignal<f64>,
+    next_pin_id: RwSignal<u64>,
+    /// Set while a bad link is on screen, so the fragment is not overwritten before an edit.
+    keep_fragment: RwSignal<bool>,
+    worker: StoredValue<Option<WorkerClient>, LocalStorage>,
+}
+
+impl AppState {
+    /// The state for a fresh page: the scenario of the URL fragment, or the default one (with a
+    /// message naming the reason when the fragment cannot be opened).
+    pub fn new() -> Self {
+        let fragment = dom::hash();
+        let (initial, banner, keep) = if fragment.is_empty() {
+            (Scenario::default(), None, false)
+        } else {
+            match share::decode(&fragment) {
+                Ok(s) => (s, None, false),
+                Err(e) => (
+                    Scenario::default(),
+                    Some(format!("This link could not be opened: {e}. The default scenario is shown instead.")),
+                    true,
+                ),
+            }
+        };
+        let scenario = RwSignal::new(initial);
+        let errors = Memo::new(move |_| scenario.with(|s| s.validate()));
+        let state = AppState {
+            scenario,
+            version: RwSignal::new(1),
+            errors,
+            results: RwSignal::new(None),
+            results_version: RwSignal::new(0),
+            status: RwSignal::new(Status::Starting),
+            stages: RwSignal::new(vec![StageState::Pending; STAGES.len()]),
+            pins: RwSignal::new(vec![]),
+            banner: RwSignal::new(banner),
+            link_problem: RwSignal::new(None),
+            compare_queue: RwSignal::new(vec![]),
+            current_label: RwSignal::new(None),
+            first_results_ms: RwSignal::new(None),
+            last_run_ms: RwSignal::new(None),
+            run_started: RwSignal::new(0.0),
+            next_pin_id: RwSignal::new(1),
+            keep_fragment: RwSignal::new(keep),
+            worker: StoredValue::new_local(None),
+        };
+        let client = WorkerClient::new(move |ev| state.on_worker(ev));
+        state.worker.set_value(Some(client));
+        state.schedule_run(0);
+        state
+    }
+
+    /// Changes the scenario and schedules a run after the edits pause.
+    pub fn edit(&self, f: impl FnOnce(&mut Scenario)) {
+        self.scenario.update(f);
+        self.current_label.set(None);
+        self.changed(DEBOUNCE_MS);
+    }
+
+    /// Loads a preset by id.
+    pub fn load_preset(&self, id: &str) {
+        if let Some(p) = presets::find(id) {
+            self.compare_queue.set(vec![]);
+            self.current_label.set(Some(p.title.clone()));
+            self.load(p.scenario());
+        }
+    }
+
+    /// Replaces the scenario (a preset, a file) and runs it at once.
+    pub fn load(&self, s: Scenario) {
+        self.scenario.set(s);
+        self.changed(0);
+    }
+
+    fn changed(&self, delay: u64) {
+        self.keep_fragment.set(false);
+        self.version.update(|v| *v += 1);
+        self.status.set(Status::Pending);
+        self.schedule_run(delay);
+    }
+
+    fn schedule_run(&self, delay_ms: u64) {
+        let v = self.version.get_untracked();
+        let me = *self;
+        let run = move || {
+            if me.version.get_untracked() == v {
+                me.run_now();
+            }
+        };
+        if delay_ms == 0 {
+            // Still through the event loop, so several synchronous changes make one run.
+            set_timeout(run, Duration::from_millis(0));
+        } else {
+            set_timeout(run, Duration::from_millis(delay_ms));
+        }
+    }
+
+    /// Validates, updates the link, and sends the scenario to the worker.
+    pub fn run_now(&self) {
+        let v = self.version.get_untracked();
+        let scenario = self.scenario.get_untracked();
+        let errors = scenario.validate();
+        if !errors.is_empty() {
+            self.status.set(Status::Invalid(errors.len()));
+            return;
+        }
+        self.sync_fragment(&scenario);
+        self.stages.set(vec![StageState::Pending; STAGES.len()]);
+        self.status.set(Status::Running);
+        self.run_started.set(dom::now_ms());
+        self.worker.with_value(|w| {
+            if let Some(w) = w {
+                w.request(v, &Request::Run { id: v, scenario: Box::new(scenario) });
+            }
+        });
+    }
+
+    fn sync_fragment(&self, scenario: &Scenario) {
+        if self.keep_fragment.get_untracked() {
+            return;
+        }
+        match share::encode(scenario) {
+            Ok(f) => {
+                self.link_problem.set(None);
+                if dom::hash() != f {
+                    if let Err(e) = dom::replace_hash(Some(&f)) {
+                        dom::log_error(&format!("cannot update the link: {e}"));
+                    }
+                }
+            }
+            Err(e) => {
+                self.link_problem.set(Some(e.to_string()));
+                let _ = dom::replace_hash(None);
+            }
+        }
+    }
+
+    /// The address that reopens the current scenario, if it fits a link.
+    pub fn share_url(&self) -> Result<String, String> {
+        let f = self.scenario.with_untracked(share::encode).map_err(|e| e.to_string())?;
+        let href = dom::href();
+        let base = href.split('#').next().unwrap_or(&href);
+        Ok(format!("{base}#{f}"))
+    }
+
+    /// Opens a fragment pasted into the address bar of the open page (`hashchange`).
+    pub fn open_fragment(&self, fragment: &str) {
+        let current = self.scenario.with_untracked(|s| share::encode(s).ok());
+        if fragment.is_empty() || current.as_deref() == Some(fragment) {
+            return;
+        }
+        match share::decode(fragment) {
+            Ok(s) => {
+                self.banner.set(None);
+                self.load(s);
+            }
+            Err(e) => {
+                self.keep_fragment.set(true);
+                self.banner.set(Some(format!("This link could not be opened: {e}. The current scenario is kept.")));
+            }
+        }
+    }
+
+    fn on_worker(&self, ev: Event) {
+        let latest = self.version.get_untracked();
+        match ev {
+            Event::Reply(Reply::Ready) => {}
+            Event::Reply(Reply::Progress { id, stage, .. }) => {
+                if id != latest {
+                    return; // a stale run: its progress is not shown
+                }
+                let Some(k) = STAGES.iter().position(|s| s.2.contains(&stage.as_str())) else { return };
+                self.stages.update(|st| {
+                    for (i, s) in st.iter_mut().enumerate() {
+                        if i < k && matches!(s, StageState::Pending | StageState::Running) {
+                            *s = StageState::Done { ms: None, cached: false };
+                        } else if i == k {
+                            *s = StageState::Running;
+                        }
+                    }
+                });
+            }
+            Event::Reply(Reply::Done { id, results }) => {
+                if id != latest {
+                    return; // stale: a newer edit has been sent or is waiting
+                }
+                let r: Arc<Results> = Arc::from(results);
+                let stages = STAGES
+                    .iter()
+                    .map(|(key, _, names)| {
+                        if has_stage(&r, key) {
+                            let ms = names.iter().find_map(|n| r.timing_ms.get(*n).copied());
+                            let cached = names.iter().any(|n| r.cached.iter().any(|c| c == n));
+                            StageState::Done { ms, cached }
+                        } else {
+                            StageState::Absent
+                        }
+                    })
+                    .collect();
+                self.stages.set(stages);
+                self.results.set(Some(r));
+                self.results_version.set(id);
+                self.status.set(Status::UpToDate);
+                let now = dom::now_ms();
+                self.last_run_ms.set(Some(now - self.run_started.get_untracked()));
+                if self.first_results_ms.get_untracked().is_none() {
+                    self.first_results_ms.set(Some(now));
+                }
+                self.advance_comparison();
+            }
+            Event::Reply(Reply::Failed { id, error }) => {
+                if id != latest {
+                    return;
+                }
+                self.compare_queue.set(vec![]);
+                self.status.set(match error {
+                    ChainError::Invalid(e) => Status::Invalid(e.len()),
+                    ChainError::Stage { stage, message } => Status::Failed(format!("{stage}: {message}")),
+                });
+            }
+            Event::Reply(Reply::BadRequest { message }) => {
+                self.status.set(Status::Failed(format!("the worker could not read the request: {message}")));
+            }
+            Event::Reply(Reply::Panic { message }) | Event::Crashed(message) => {
+                self.compare_queue.set(vec![]);
+                if message == "cancelled" {
+                    self.status.set(Status::Failed("cancelled; edit a value or press Run to compute again".into()));
+                } else {
+                    self.status.set(Status::Crashed(message));
+                }
+                self.stages.set(vec![StageState::Pending; STAGES.len()]);
+            }
+        }
+    }
+
+    /// Whether the shown results belong to the scenario on screen.
+    pub fn is_stale(&self) -> bool {
+        self.results.with(|r| r.is_some()) && self.results_version.get() != self.version.get()
+    }
+
+    /// Pins the current results under `label` (or a generated one); the oldest pin goes when
+    /// there are already [`MAX_PINS`].
+    pub fn pin(&self, label: Option<String>) {
+        let Some(r) = self.results.get_untracked() else { return };
+        let id = self.next_pin_id.get_untracked();
+        self.next_pin_id.set(id + 1);
+        let label = label.or_else(|| self.current_label.get_untracked()).unwrap_or_else(|| describe(&r.scenario, id));
+        self.pins.update(|p| {
+            if p.len() >= MAX_PINS {
+                p.remove(0);
+            }
+            p.push(Pin { id, label, results: r });
+        });
+    }
+
+    pub fn unpin(&self, id: u64) {
+        self.pins.update(|p| p.retain(|p| p.id != id));
+    }
+
+    pub fn rename_pin(&self, id: u64, label: String) {
+        self.pins.update(|p| {
+            if let Some(p) = p.iter_mut().find(|p| p.id == id) {
+                p.label = label;
+            }
+        });
+    }
+
+    /// Runs the presets one after the other, pinning each but the last, which stays current.
+    pub fn compare(&self, preset_ids: &[&str]) {
+        let mut queue: Vec<(String, Scenario)> =
+            preset_ids.iter().filter_map(|id| presets::find(id)).map(|p| (p.title.clone(), p.scenario())).collect();
+        if queue.is_empty() {
+            return;
+        }
+        self.pins.set(vec![]);
+        let (label, first) = queue.remove(0);
+        self.current_label.set(Some(label));
+        self.compare_queue.set(queue);
+        self.load(first);
+    }
+
+    fn advance_comparison(&self) {
+        let mut queue = self.compare_queue.get_untracked();
+        if queue.is_empty() {
+            return;
+        }
+        self.pin(self.current_label.get_untracked());
+        let (label, next) = queue.remove(0);
+        self.current_label.set(Some(label));
+        self.compare_queue.set(queue);
+        self.load(next);
+    }
+
+    /// Current result and pins, in overlay order, with their legend labels.
+    pub fn plot_data(&self) -> (Vec<Arc<Results>>, PlotStyle) {
+        let mut data = vec![];
+        let mut labels = vec![];
+        if let Some(r) = self.results.get() {
+            let label = self.current_label.get().unwrap_or_else(|| "current".into());
+            data.push(r);
+            labels.push(label);
+        }
+        for p in self.pins.get() {
+            data.push(p.results.clone());
+            labels.push(p.label.clone());
+        }
+        let vref = self.scenario.with(|s| s.receiver.velocity_reference);
+        (data, PlotStyle { labels, velocity_reference: Some(vref), ..PlotStyle::default() })
+    }
+
+    /// Test hook / recovery: crash the worker on purpose.
+    pub fn crash_worker(&self) {
+        self.worker.with_value(|w| {
+            if let Some(w) = w {
+                w.send_crash()
+            }
+        });
+    }
+
+    pub fn cancel_run(&self) {
+        self.worker.with_value(|w| {
+            if let Some(w) = w {
+                w.cancel()
+            }
+        });
+    }
+
+    /// Runs the current scenario again (after a crash or a cancel).
+    pub fn retry(&self) {
+        self.version.update(|v| *v += 1);
+        self.run_now();
+    }
+}
+
+/// A short label for a pinned scenario: the preset title when it is one, else a summary.
+pub fn describe(s: &Scenario, n: u64) -> String {
+    if let Some(p) = presets::all().iter().find(|p| p.scenario() == *s) {
+        return p.title.clone();
+    }
+    format!("pin {n}: {} km/h, {} m", crate::web::fields::format_number(s.speed * 3.6), crate::web::fields::format_number(s.receiver.distance))
+}

@@ -1,0 +1,192 @@
+//! The app's side of the worker: spawns it, keeps at most one run in flight and one queued (the
+//! newest edit wins), and restarts the worker when it crashes.
+//!
+//! A raw `web_sys::Worker` is used rather than gloo-worker: both gloo-worker 0.5 and 0.6 load a
+//! `no-modules` worker with `wasm_bindgen("…_bg.wasm")`, which wasm-bindgen 0.2.130 reports as a
+//! deprecated initialisation on the console, and neither exposes the worker's `error` event that
+//! crash recovery needs. The loader here passes `{ module_or_path }` and listens for `error`.
+
+use super::dom;
+use super::protocol::{Reply, Request};
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{ErrorEvent, MessageEvent, Worker};
+
+/// What the client tells the app.
+pub enum Event {
+    Reply(Reply),
+    /// The worker died (a panic, an uncaught exception, or it failed to load) and was restarted.
+    Crashed(String),
+}
+
+type Handler = Rc<dyn Fn(Event)>;
+
+struct Inner {
+    worker: Option<Worker>,
+    ready: bool,
+    in_flight: Option<u64>,
+    queued: Option<(u64, String)>,
+    on_event: Handler,
+    loader_url: Option<String>,
+    _closures: Vec<Closure<dyn FnMut(JsValue)>>,
+}
+
+/// Handle on the worker; cheap to clone.
+#[derive(Clone)]
+pub struct WorkerClient(Rc<RefCell<Inner>>);
+
+fn loader_url() -> Result<String, String> {
+    let base = dom::href();
+    let url = |p: &str| web_sys::Url::new_with_base(p, &base).map(|u| u.href()).map_err(|_| format!("cannot resolve {p}"));
+    let (js, wasm) = (url("./worker.js")?, url("./worker_bg.wasm")?);
+    let src = format!(
+        "importScripts({js:?});\nwasm_bindgen({{ module_or_path: {wasm:?} }}).catch(function (e) {{\n  postMessage(JSON.stringify({{ kind: 'panic', message: 'the worker could not start: ' + e }}));\n}});\n"
+    );
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type("application/javascript");
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&js_sys::Array::of1(&src.into()), &opts)
+        .map_err(|_| "cannot create the worker loader".to_string())?;
+    web_sys::Url::create_object_url_with_blob(&blob).map_err(|_| "cannot create the worker loader URL".to_string())
+}
+
+impl WorkerClient {
+    /// Spawns the worker; `on_event` receives every reply and crash.
+    pub fn new(on_event: impl Fn(Event) + 'static) -> Self {
+        let client = WorkerClient(Rc::new(RefCell::new(Inner {
+            worker: None,
+            ready: false,
+            in_flight: None,
+            queued: None,
+            on_event: Rc::new(on_event),
+            loader_url: None,
+            _closures: vec![],
+        })));
+        client.spawn();
+        client
+    }
+
+    fn spawn(&self) {
+        let url = {
+            let mut inner = self.0.borrow_mut();
+            if inner.loader_url.is_none() {
+                match loader_url() {
+                    Ok(u) => inner.loader_url = Some(u),
+                    Err(e) => {
+                        let h = inner.on_event.clone();
+                        drop(inner);
+                        h(Event::Crashed(e));
+                        return;
+                    }
+                }
+            }
+            inner.loader_url.clone().unwrap_or_default()
+        };
+        let worker = match Worker::new(&url) {
+            Ok(w) => w,
+            Err(_) => {
+                let h = self.0.borrow().on_event.clone();
+                h(Event::Crashed("the browser refused to start the worker".into()));
+                return;
+            }
+        };
+        let me = self.clone();
+        let on_message = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
+            let Ok(ev) = ev.dyn_into::<MessageEvent>() else { return };
+            let Some(text) = ev.data().as_string() else { return };
+            me.handle(Reply::from_json(&text).unwrap_or_else(|e| Reply::BadRequest { message: format!("unreadable reply: {e}") }));
+        });
+        let me = self.clone();
+        let on_error = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
+            let msg = ev
+                .dyn_ref::<ErrorEvent>()
+                .map(|e| e.message())
+                .filter(|m| !m.is_empty())
+                .unwrap_or_else(|| "the worker stopped with an error".into());
+            if let Some(e) = ev.dyn_ref::<web_sys::Event>() {
+                e.prevent_default();
+            }
+            me.crash(msg);
+        });
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        let mut inner = self.0.borrow_mut();
+        inner.worker = Some(worker);
+        inner.ready = false;
+        inner.in_flight = None;
+        inner._closures = vec![on_message, on_error];
+    }
+
+    fn handle(&self, reply: Reply) {
+        match &reply {
+            Reply::Ready => {
+                self.0.borrow_mut().ready = true;
+                self.flush();
+                return;
+            }
+            Reply::Panic { message } => {
+                self.crash(message.clone());
+                return;
+            }
+            Reply::Done { .. } | Reply::Failed { .. } | Reply::BadRequest { .. } => {
+                self.0.borrow_mut().in_flight = None;
+            }
+            Reply::Progress { .. } => {}
+        }
+        let h = self.0.borrow().on_event.clone();
+        h(Event::Reply(reply));
+        self.flush();
+    }
+
+    /// Terminates and respawns the worker; a queued request survives and runs on the new one.
+    fn crash(&self, message: String) {
+        {
+            let mut inner = self.0.borrow_mut();
+            if let Some(w) = inner.worker.take() {
+                w.set_onmessage(None);
+                w.set_onerror(None);
+                w.terminate();
+            }
+            inner.in_flight = None;
+            inner.ready = false;
+        }
+        let h = self.0.borrow().on_event.clone();
+        h(Event::Crashed(message));
+        self.spawn();
+    }
+
+    /// Sends the queued request if the worker is free.
+    fn flush(&self) {
+        let mut inner = self.0.borrow_mut();
+        if !inner.ready || inner.in_flight.is_some() {
+            return;
+        }
+        let Some((id, text)) = inner.queued.take() else { return };
+        if let Some(w) = &inner.worker {
+            if w.post_message(&JsValue::from_str(&text)).is_ok() {
+                inner.in_flight = Some(id);
+            }
+        }
+    }
+
+    /// Asks for a run; replaces any request still waiting (only the newest edit matters).
+    pub fn request(&self, id: u64, request: &Request) {
+        self.0.borrow_mut().queued = Some((id, request.to_json()));
+        self.flush();
+    }
+
+    /// Test hook and "cancel": make the worker fail now.
+    pub fn send_crash(&self) {
+        let inner = self.0.borrow();
+        if let Some(w) = &inner.worker {
+            let _ = w.post_message(&JsValue::from_str(&Request::Crash.to_json()));
+        }
+    }
+
+    /// Stops the current run by restarting the worker (its stage cache is lost).
+    pub fn cancel(&self) {
+        self.0.borrow_mut().queued = None;
+        self.crash("cancelled".into());
+    }
+}

@@ -1,0 +1,68 @@
+//! The worker side: one [`Chain`] kept for the worker's lifetime (so its stage cache survives
+//! edits), fed by [`Request`]s, answering with progress, results or an error. A bug (a panic)
+//! is reported to the app as [`Reply::Panic`] before the worker stops, so the app can restart it.
+
+use crate::chain::Chain;
+use crate::web::protocol::{Reply, Request};
+use std::cell::RefCell;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
+
+fn scope() -> Option<DedicatedWorkerGlobalScope> {
+    js_sys::global().dyn_into::<DedicatedWorkerGlobalScope>().ok()
+}
+
+fn post(reply: &Reply) {
+    if let Some(s) = scope() {
+        let _ = s.post_message(&JsValue::from_str(&reply.to_json()));
+    }
+}
+
+/// `performance.now()` of the worker [ms], the chain's clock.
+fn now_ms() -> f64 {
+    scope().and_then(|s| s.performance()).map(|p| p.now()).unwrap_or(0.0)
+}
+
+/// Entry point of the worker binary.
+pub fn run() {
+    std::panic::set_hook(Box::new(|info| {
+        console_error_panic_hook::hook(info);
+        post(&Reply::Panic { message: info.to_string() });
+    }));
+    let Some(scope) = scope() else {
+        web_sys::console::error_1(&"crossvib worker: not running in a dedicated worker".into());
+        return;
+    };
+    let chain = RefCell::new(Chain::with_clock(now_ms));
+    let handler = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
+        let Some(text) = ev.data().as_string() else {
+            post(&Reply::BadRequest { message: "the request is not text".into() });
+            return;
+        };
+        match Request::from_json(&text) {
+            Ok(Request::Run { id, scenario }) => {
+                let Ok(mut chain) = chain.try_borrow_mut() else {
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
+                    return;
+                };
+                let outcome = chain.run(&scenario, &mut |p| {
+                    post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction })
+                });
+                match outcome {
+                    Ok(results) => post(&Reply::Done { id, results: Box::new(results) }),
+                    Err(error) => post(&Reply::Failed { id, error }),
+                }
+            }
+            Ok(Request::Crash) => {
+                // Test hook: fail like a bug in a stage would. Throwing a JS exception out of the
+                // handler raises the worker's `error` event in the app, which restarts the worker.
+                wasm_bindgen::throw_str("crossvib worker: crash requested by the test hook");
+            }
+            Err(e) => post(&Reply::BadRequest { message: format!("cannot read the request: {e}") }),
+        }
+    });
+    scope.set_onmessage(Some(handler.as_ref().unchecked_ref()));
+    handler.forget();
+    post(&Reply::Ready);
+}
