@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
-# Browser tests: serve dist/ on a free local port and run the playwright-core specs in tests/e2e.
+# Browser tests: serve dist/ on a free local port and run the playwright-core specs in tests/e2e
+# against Debian's chromium. `make test-e2e` builds dist/ first (trunk build --release --offline).
+# Usage: scripts/e2e.sh [name-filter]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ ! -f "$here/tests/e2e/run.mjs" ]; then
-  echo "[e2e] no browser tests yet"; exit 0
+export PATH="$HOME/.cargo/bin:$PATH"
+if [ ! -f "$here/dist/index.html" ]; then
+  echo "[e2e] dist/ is missing: run 'trunk build --release --offline' (make build-web) first" >&2
+  exit 1
 fi
-cd "$here/tests/e2e" && node run.mjs "$here/dist"
+"$here/scripts/setup.sh" browser >/dev/null
+# The synthetic results file the pin/overlay/export tests load (shapes only, not physics).
+(cd "$here" && cargo test --release --lib plots::tests::write_e2e_fixture -- --ignored --exact --quiet >/dev/null)
+cd "$here/tests/e2e" && node run.mjs "$here/dist" "${1:-}"

@@ -230,6 +230,28 @@ fn chart_ids_round_trip() {
     }
 }
 
+/// Writes a results file with every stage filled by the synthetic shapes above, for the browser
+/// tests of pins, overlays and exports (`scripts/e2e.sh` runs this first). Not physics.
+#[test]
+#[ignore]
+fn write_e2e_fixture() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/e2e/fixtures");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut r = synthetic(2.0);
+    // JSON has no NaN: a file written by the CLI never holds one either.
+    if let Some(g) = r.geometry.as_mut() {
+        for c in &mut g.contacts {
+            for v in &mut c.gap_m {
+                if !v.is_finite() {
+                    *v = 0.01;
+                }
+            }
+            c.wheel_transverse_radius_m.iter_mut().for_each(|v| *v = 1e3);
+        }
+    }
+    std::fs::write(dir.join("synthetic-results.json"), serde_json::to_string(&r).unwrap()).unwrap();
+}
+
 #[test]
 #[ignore]
 fn dump_svgs() {

@@ -84,7 +84,15 @@ fn App() -> impl IntoView {
                 <h1>"crossvib"</h1>
                 <p class="tagline">"Ground vibration from a train passing a railway crossing — the hybrid model, computed in your browser"</p>
             </div>
-            <ShareLink/>
+            <div class="header-actions">
+                <button type="button" class="jump" data-testid="jump-results"
+                    on:click=move |_| {
+                        if let Some(el) = dom::document().ok().and_then(|d| d.get_element_by_id("results-top")) {
+                            el.scroll_into_view();
+                        }
+                    }>"Results ↓"</button>
+                <ShareLink/>
+            </div>
         </header>
         <Show when=move || state.banner.with(|b| b.is_some())>
             <div class="banner" role="alert" data-testid="banner">
@@ -96,7 +104,7 @@ fn App() -> impl IntoView {
             <aside class="inputs" aria-label="Scenario">
                 <Editors/>
             </aside>
-            <main class="outputs">
+            <main class="outputs" id="results-top">
                 <ResultsView/>
             </main>
         </div>

@@ -484,7 +484,7 @@ fn SoilTable() -> impl IntoView {
                 </tbody>
             </table>
             <div class="row-actions">
-                <button type="button" on:click=add data-testid="soil-add" disabled=move || n.get() >= 20>"+ Add layer"</button>
+                <button type="button" on:click=add data-testid="soil-add" disabled=move || { n.get() >= 20 }>"+ Add layer"</button>
             </div>
             <FieldErrors errors=Signal::derive(move || state.errors.with(|e| e.iter().filter(|e| e.path == "soil").map(|e| e.reason.clone()).collect()))/>
         </div>
@@ -557,10 +557,10 @@ fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
             {cell("density", |l| Some(l.density), |l, v| l.density = v)}
             {cell("loss_factor", |l| Some(l.loss_factor), |l, v| l.loss_factor = v)}
             <td class="actions">
-                <button type="button" class="icon" title="Move up" aria-label=format!("move layer {} up", i + 1) disabled=i == 0 on:click=move |_| mv(-1)>"↑"</button>
-                <button type="button" class="icon" title="Move down" aria-label=format!("move layer {} down", i + 1) disabled=move || i + 1 >= n.get() on:click=move |_| mv(1)>"↓"</button>
+                <button type="button" class="icon" title="Move up" aria-label=format!("move layer {} up", i + 1) disabled={ i == 0 } on:click=move |_| mv(-1)>"↑"</button>
+                <button type="button" class="icon" title="Move down" aria-label=format!("move layer {} down", i + 1) disabled=move || { i + 1 >= n.get() } on:click=move |_| mv(1)>"↓"</button>
                 <button type="button" class="icon" title="Remove layer" aria-label=format!("remove layer {}", i + 1) data-testid=format!("soil-remove-{i}")
-                    disabled=move || n.get() <= 1
+                    disabled=move || { n.get() <= 1 }
                     on:click=move |_| state.edit(|s| { if s.soil.len() > 1 { s.soil.remove(i); fix_thicknesses(s); } })>"✕"</button>
             </td>
         </tr>
@@ -704,6 +704,28 @@ fn Files() -> impl IntoView {
             input.set_value("");
         });
     };
+    let open_results = move |ev: leptos::ev::Event| {
+        let Some(input) = input_of(&ev) else { return };
+        leptos::task::spawn_local(async move {
+            let r = read_files(&input).await.and_then(|files| {
+                let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
+                let results: crate::results::Results =
+                    serde_json::from_str(&text).map_err(|e| format!("{name} is not a crossvib results file ({e})"))?;
+                if results.schema != crate::results::RESULTS_SCHEMA {
+                    return Err(format!("{name} has schema \"{}\", not {}", results.schema, crate::results::RESULTS_SCHEMA));
+                }
+                Ok((name, results))
+            });
+            match r {
+                Ok((name, results)) => {
+                    state.banner.set(None);
+                    state.pin_results(format!("file: {}", name.trim_end_matches(".json")), results);
+                }
+                Err(e) => state.banner.set(Some(format!("The results file could not be opened: {e}"))),
+            }
+            input.set_value("");
+        });
+    };
     view! {
         <section class="files" aria-label="Files">
             <button type="button" on:click=save data-testid="save-scenario">"Save scenario (JSON)"</button>
@@ -711,6 +733,10 @@ fn Files() -> impl IntoView {
                 <input type="file" accept=".json,application/json" on:change=load data-testid="load-scenario"/>
             </label>
             <button type="button" on:click=export disabled=move || state.results.with(|r| r.is_none()) data-testid="export-results">"Export scenario + results (JSON)"</button>
+            <label class="file button" title="Overlay results computed elsewhere (an exported results file, or the CLI's `crossvib run -o`) as a pinned scenario">"Pin a results file (JSON)"
+                <input type="file" accept=".json,application/json" on:change=open_results data-testid="open-results"/>
+            </label>
+            <p class="hint">"Links hold the scenario, not uploaded data that is too large for a link: save the scenario as a file to share those."</p>
         </section>
     }
 }

@@ -192,6 +192,34 @@ fn explanation_view(e: &'static Explanation) -> impl IntoView {
     }
 }
 
+/// The reference of velocity levels, switchable on the ground card (it is part of the scenario,
+/// so the link keeps it; the plot converts at once, before the rerun).
+#[component]
+fn ReferenceSwitch() -> impl IntoView {
+    use crate::scenario::VelocityReference;
+    let state = expect_context::<AppState>();
+    let current = move || state.scenario.with(|s| s.receiver.velocity_reference);
+    let options = [
+        (VelocityReference::Iso, "iso", "dB re 1e-9 m/s"),
+        (VelocityReference::Din, "din", "dB re 5e-8 m/s"),
+        (VelocityReference::Vdb, "vdb", "VdB re 1 µin/s"),
+    ];
+    view! {
+        <label class="ref-switch">"Level reference "
+            <select data-testid="ground-reference" on:change=move |ev| {
+                let v = match event_target_value(&ev).as_str() {
+                    "din" => VelocityReference::Din,
+                    "vdb" => VelocityReference::Vdb,
+                    _ => VelocityReference::Iso,
+                };
+                state.edit(|s| s.receiver.velocity_reference = v);
+            }>
+                {options.into_iter().map(|(v, id, label)| view! { <option value=id selected=move || current() == v>{label}</option> }).collect_view()}
+            </select>
+        </label>
+    }
+}
+
 /// One stage: title, state, explanation, charts.
 #[component]
 fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
@@ -207,6 +235,7 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
                     <span class="badge" title="The chain finished without this stage's output: it is not part of this build yet.">"not available in this build yet"</span>
                 </Show>
             </header>
+            {(key == "ground").then(|| view! { <ReferenceSwitch/> })}
             {e.map(explanation_view)}
             <div class="charts">
                 {charts.into_iter().map(|k| view! { <Chart kind=k/> }).collect_view()}

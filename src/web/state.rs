@@ -358,6 +358,18 @@ impl AppState {
         });
     }
 
+    /// Pins results that were computed elsewhere (an exported results file, the CLI's output).
+    pub fn pin_results(&self, label: String, results: Results) {
+        let id = self.next_pin_id.get_untracked();
+        self.next_pin_id.set(id + 1);
+        self.pins.update(|p| {
+            if p.len() >= MAX_PINS {
+                p.remove(0);
+            }
+            p.push(Pin { id, label, results: Arc::new(results) });
+        });
+    }
+
     pub fn unpin(&self, id: u64) {
         self.pins.update(|p| p.retain(|p| p.id != id));
     }

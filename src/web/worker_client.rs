@@ -94,8 +94,13 @@ impl WorkerClient {
         let me = self.clone();
         let on_message = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
             let Ok(ev) = ev.dyn_into::<MessageEvent>() else { return };
-            let Some(text) = ev.data().as_string() else { return };
-            me.handle(Reply::from_json(&text).unwrap_or_else(|e| Reply::BadRequest { message: format!("unreadable reply: {e}") }));
+            let data = ev.data();
+            // Replies are JS values; the loader's start-up failure arrives as JSON text.
+            let reply = match data.as_string() {
+                Some(text) => Reply::from_json(&text),
+                None => serde_wasm_bindgen::from_value::<Reply>(data).map_err(|e| e.to_string()),
+            };
+            me.handle(reply.unwrap_or_else(|e| Reply::BadRequest { message: format!("unreadable reply: {e}") }));
         });
         let me = self.clone();
         let on_error = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {

@@ -13,10 +13,15 @@ fn scope() -> Option<DedicatedWorkerGlobalScope> {
     js_sys::global().dyn_into::<DedicatedWorkerGlobalScope>().ok()
 }
 
+/// Posts a reply as a JS value (structured clone), which keeps non-finite numbers; falls back to
+/// an error message if the reply cannot be converted.
 fn post(reply: &Reply) {
-    if let Some(s) = scope() {
-        let _ = s.post_message(&JsValue::from_str(&reply.to_json()));
-    }
+    let Some(s) = scope() else { return };
+    let ser = serde_wasm_bindgen::Serializer::new().serialize_maps_as_objects(true);
+    let value = serde::Serialize::serialize(reply, &ser).unwrap_or_else(|e| {
+        JsValue::from_str(&Reply::BadRequest { message: format!("cannot send the reply: {e}") }.to_json())
+    });
+    let _ = s.post_message(&value);
 }
 
 /// `performance.now()` of the worker [ms], the chain's clock.

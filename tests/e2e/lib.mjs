@@ -12,7 +12,8 @@ const MIME = {
 };
 
 /** Serves `root` on 127.0.0.1 at a free port; resolves to { url, close }. */
-export function serve(root) {
+export function serve(rootDir) {
+  const root = path.resolve(rootDir);
   const server = http.createServer((req, res) => {
     const u = new URL(req.url, 'http://x');
     let p = path.normalize(decodeURIComponent(u.pathname)).replace(/^(\.\.[/\\])+/, '');

@@ -1,0 +1,381 @@
+// Browser tests of the crossvib web app: playwright-core driving Debian's Chromium against the
+// release build in dist/ (run by scripts/e2e.sh after `trunk build --release --offline`).
+// Usage: node run.mjs DIST_DIR [name-filter]
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { serve, launch, waitForResults } from './lib.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const dist = path.resolve(process.argv[2] || path.join(here, '../../dist'));
+const filter = process.argv[3] || '';
+const fixture = path.join(here, 'fixtures/synthetic-results.json');
+
+const tests = [];
+const test = (name, fn, opts = {}) => tests.push({ name, fn, opts });
+
+class Skip extends Error {}
+const skip = (why) => { throw new Skip(why); };
+function assert(cond, msg) { if (!cond) throw new Error(msg); }
+function eq(a, b, msg) { if (a !== b) throw new Error(`${msg}: expected ${JSON.stringify(b)}, got ${JSON.stringify(a)}`); }
+
+const sel = (id) => `[data-testid="${id}"]`;
+const speedBox = sel('field-speed');
+
+/** Types into a text box and commits it (Enter fires `change`). */
+async function setField(page, id, value) {
+  await page.fill(sel(id), String(value));
+  await page.press(sel(id), 'Enter');
+}
+
+async function download(page, id) {
+  const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }), page.click(sel(id))]);
+  const file = await dl.path();
+  return { name: dl.suggestedFilename(), text: fs.readFileSync(file, 'utf8') };
+}
+
+const canvasData = (page, kind) => page.$eval(sel(`canvas-${kind}`), (c) => c.toDataURL());
+
+/** The stages whose output the current results hold. */
+async function liveStages(page) {
+  return page.$$eval('[data-testid^="stage-"]', (els) => els.filter((e) => e.dataset.state === 'done').map((e) => e.dataset.testid.slice(6)));
+}
+
+async function pinFixture(page) {
+  assert(fs.existsSync(fixture), `missing ${fixture}: run scripts/e2e.sh (it writes the fixture first)`);
+  await page.setInputFiles(sel('open-results'), fixture);
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid="pin-item"]').length > 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+test('page loads without console errors and shows the default speed', async ({ page, url, errors }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  eq(await page.inputValue(speedBox), '80', 'default speed [km/h]');
+  eq(await page.inputValue(sel('field-receiver.distance')), '16', 'default receiver distance [m]');
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'run status');
+  await page.waitForTimeout(300);
+  eq(errors.length, 0, `console errors: ${errors.join(' | ')}`);
+});
+
+test('editing the speed updates the fragment with replaceState (no history entry, no scroll jump)', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.waitForFunction(() => location.hash === '#s1.reference');
+  const before = await page.evaluate(() => ({ len: history.length }));
+  await page.evaluate(() => window.scrollTo(0, 300));
+  const y0 = await page.evaluate(() => window.scrollY);
+  await setField(page, 'field-speed', '100');
+  await page.waitForFunction(() => location.hash.startsWith('#s1.reference.'));
+  await setField(page, 'field-receiver.distance', '20');
+  await page.waitForFunction((h) => location.hash !== h, await page.evaluate(() => location.hash));
+  const after = await page.evaluate(() => ({ len: history.length }));
+  eq(after.len, before.len, 'history length');
+  eq(await page.evaluate(() => window.scrollY), y0, 'scroll position');
+});
+
+test('reloading the edited URL restores the scenario', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await setField(page, 'field-speed', '123');
+  await page.waitForFunction(() => location.hash.startsWith('#s1.reference.'));
+  await page.reload();
+  await waitForResults(page);
+  eq(await page.inputValue(speedBox), '123', 'speed after reload');
+});
+
+test('a garbage fragment shows a dismissible message naming the reason and keeps the defaults', async ({ page, url }) => {
+  await page.goto(url + '#s1.reference.%%%garbage');
+  await page.waitForSelector(sel('banner'));
+  const text = await page.textContent(sel('banner-text'));
+  assert(/could not be opened/.test(text) && /base64url/.test(text), `banner: ${text}`);
+  eq(await page.inputValue(speedBox), '80', 'speed kept at the default');
+  await waitForResults(page);
+  await page.click(sel('banner-dismiss'));
+  await page.waitForSelector(sel('banner'), { state: 'detached' });
+  // A link from a newer version names that reason.
+  await page.goto(url + '#s9.reference');
+  await page.reload();
+  await page.waitForSelector(sel('banner'));
+  assert(/newer crossvib/.test(await page.textContent(sel('banner-text'))), 'future-version reason');
+}, { allowErrors: true });
+
+test('an invalid value shows its message next to the field and nothing runs', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  const hash = await page.evaluate(() => location.hash);
+  await setField(page, 'field-speed', '-5');
+  await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'invalid');
+  const msg = await page.$eval(speedBox, (el) => el.closest('.field').querySelector('.errors').textContent);
+  assert(/must be in \(0, 120\] m\/s/.test(msg), `message: ${msg}`);
+  eq(await page.evaluate(() => location.hash), hash, 'fragment of an invalid scenario is not written');
+  await setField(page, 'field-speed', 'abc');
+  const msg2 = await page.$eval(speedBox, (el) => el.closest('.field').querySelector('.errors').textContent);
+  assert(/not a number/.test(msg2), `message: ${msg2}`);
+});
+
+test('loading a preset sets its values, link and description', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.selectOption(sel('preset-select'), 'speed-160');
+  await page.waitForFunction(() => location.hash === '#s1.speed-160');
+  eq(await page.inputValue(speedBox), '160', 'speed of the 160 km/h preset');
+  assert(/twice the speed/.test(await page.textContent(sel('preset-description'))), 'preset description');
+  await waitForResults(page);
+  await page.selectOption(sel('preset-select'), 'worn-wheel');
+  await page.waitForFunction(() => location.hash === '#s1.worn-wheel');
+  eq(await page.inputValue(sel('field-wheel.profile.depth')), '2', 'wear depth [mm]');
+  eq(await page.inputValue(sel('field-wheel.profile')), 'hollow_worn', 'profile choice');
+});
+
+test('an edit changes the plots', async ({ page, url, log }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  const live = await liveStages(page);
+  if (live.includes('ground')) {
+    const a = await canvasData(page, 'ground-levels');
+    await setField(page, 'field-speed', '160');
+    await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'pending' || true);
+    await waitForResults(page);
+    await page.waitForTimeout(100);
+    assert((await canvasData(page, 'ground-levels')) !== a, 'ground chart unchanged after a speed edit');
+  } else if (live.includes('contact')) {
+    const a = await canvasData(page, 'contact-force-time');
+    await setField(page, 'field-speed', '160');
+    await waitForResults(page);
+    await page.waitForTimeout(100);
+    assert((await canvasData(page, 'contact-force-time')) !== a, 'force chart unchanged after a speed edit');
+  } else {
+    log(`no stage output in this build (live: ${live.join(',') || 'none'}); checking display edits only`);
+  }
+  // The level reference is an edit too: the axis changes at once.
+  await pinFixture(page);
+  const b = await canvasData(page, 'ground-levels');
+  await page.selectOption(sel('ground-reference'), 'vdb');
+  await page.waitForTimeout(150);
+  assert((await canvasData(page, 'ground-levels')) !== b, 'ground chart unchanged after switching the reference');
+  const label = await page.getAttribute(sel('canvas-ground-levels'), 'aria-label');
+  assert(/VdB re 1 µin\/s/.test(label), `aria-label: ${label}`);
+  // Uploading measured wheel points redraws the wheel profile.
+  const w = await canvasData(page, 'wheel-profile');
+  await page.selectOption(sel('field-wheel.profile'), 'measured');
+  await page.setInputFiles(sel('upload-wheel'), { name: 'wheel.txt', mimeType: 'text/plain', buffer: Buffer.from('# y z [mm]\n-60 28\n-40 10\n-20 2\n0 0\n20 -0.5\n40 -1\n60 -1.5\n') });
+  await page.waitForFunction(() => !document.querySelector('[data-testid="chart-wheel-profile"]').classList.contains('empty'));
+  assert((await canvasData(page, 'wheel-profile')) !== w, 'wheel chart unchanged after uploading points');
+});
+
+test('soil layers can be added, reordered and removed; the last row stays the halfspace', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  const rows = () => page.$$eval('[data-testid^="soil-row-"]', (r) => r.length);
+  eq(await rows(), 2, 'layers of the reference case');
+  await page.click(sel('soil-add'));
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid^="soil-row-"]').length === 3);
+  await page.waitForSelector(sel('soil-2-halfspace'));
+  eq(await page.inputValue(sel('soil-1-thickness')), '1', 'new layer thickness [m]');
+  await setField(page, 'soil-1-shear_wave_speed', '250');
+  await page.waitForFunction(() => location.hash.startsWith('#s1.'));
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'valid after adding a layer');
+  // A bad value is named in the row.
+  await setField(page, 'soil-1-shear_wave_speed', '5000');
+  await page.waitForSelector('.row-errors');
+  assert(/P-wave speed \/ sqrt\(2\)/.test(await page.textContent('.row-errors')), 'row message');
+  await setField(page, 'soil-1-shear_wave_speed', '250');
+  await page.click(sel('soil-remove-0'));
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid^="soil-row-"]').length === 2);
+  await page.waitForSelector(sel('soil-1-halfspace'));
+  eq(await page.inputValue(sel('soil-0-shear_wave_speed')), '250', 'the remaining top layer');
+  await page.click(sel('soil-remove-1'));
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid^="soil-row-"]').length === 1);
+  await page.waitForSelector(sel('soil-0-halfspace'));
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'a lone halfspace is valid');
+});
+
+test('pin the current result and overlay pinned results on every plot', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.click(sel('pin'));
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid="pin-item"]').length === 1);
+  await pinFixture(page);
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid="pin-item"]').length === 2);
+  // Every chart now carries the pinned file's curves.
+  for (const kind of ['ground-levels', 'contact-force-time', 'contact-force-position', 'receptance', 'force-spectrum', 'roughness', 'crossing']) {
+    const label = await page.getAttribute(sel(`canvas-${kind}`), 'aria-label');
+    assert(/curve/.test(label), `${kind} has no curves: ${label}`);
+    const rows = await page.$$eval(`${sel(`chart-${kind}`)} .data-table tbody tr`, (r) => r.map((x) => x.cells[0].textContent));
+    assert(rows.some((r) => r.startsWith('file: synthetic-results')), `${kind} table lacks the pinned scenario`);
+  }
+  // At most four pins; the oldest goes.
+  for (let i = 0; i < 4; i++) await pinFixture(page);
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid="pin-item"]').length === 4);
+  await page.click(sel('unpin-all'));
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid="pin-item"]').length === 0);
+});
+
+test('a one-click comparison pins the seed cases and keeps the last one current', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.click(sel('compare-speed'));
+  await page.waitForFunction(() => location.hash === '#s1.speed-160');
+  await waitForResults(page);
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid="pin-item"]').length === 1);
+  eq(await page.inputValue('[data-testid="pin-item"] input'), 'Seed reference case (80 km/h)', 'pinned label');
+  eq(await page.inputValue(speedBox), '160', 'current speed');
+});
+
+test('a share link opened in a new browser reproduces the scenario and the numbers', async ({ browser, page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.selectOption(sel('field-wheel.profile'), 'hollow_worn');
+  await setField(page, 'field-wheel.profile.depth', '3.5');
+  await setField(page, 'field-speed', '95');
+  await page.click(sel('soil-add'));
+  await setField(page, 'soil-1-thickness', '2.5');
+  await page.waitForFunction(() => /^#s1\.[a-z0-9-]+\./.test(location.hash));
+  await waitForResults(page);
+  const link = await page.evaluate(() => location.href);
+  const a = JSON.parse((await download(page, 'export-results')).text);
+  const ctx2 = await browser.newContext({ acceptDownloads: true });
+  const p2 = await ctx2.newPage();
+  await p2.goto(link);
+  await waitForResults(p2);
+  eq(await p2.inputValue(speedBox), '95', 'speed in the new page');
+  eq(await p2.inputValue(sel('field-wheel.profile.depth')), '3.5', 'wear depth in the new page');
+  eq(await p2.inputValue(sel('soil-1-thickness')), '2.5', 'layer thickness in the new page');
+  const b = JSON.parse((await download(p2, 'export-results')).text);
+  for (const r of [a, b]) { delete r.timing_ms; delete r.cached; }
+  eq(JSON.stringify(b), JSON.stringify(a), 'results of the reopened link');
+  await ctx2.close();
+});
+
+test('CSV and JSON exports carry units and the numbers', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await pinFixture(page);
+  const csv = await download(page, 'csv-ground-levels');
+  eq(csv.name, 'crossvib-ground-levels.csv', 'CSV file name');
+  const lines = csv.text.trim().split('\n');
+  eq(lines[0], 'scenario,series,band_nominal,band_centre_Hz,level_dB_re_1e-9_m_per_s', 'CSV header');
+  assert(lines.some((l) => l.startsWith('file: synthetic-results,total,31.5,')), 'a 31.5 Hz total row');
+  const fixtureJson = JSON.parse(fs.readFileSync(fixture, 'utf8'));
+  const row = lines.find((l) => l.startsWith('file: synthetic-results,total,1,'));
+  eq(Number(row.split(',')[4]), fixtureJson.ground.total_db[0], 'level of the 1 Hz band');
+  const force = await download(page, 'csv-contact-force-time');
+  assert(force.text.startsWith('scenario,series,t_s,force_kN\n'), 'force CSV header');
+  const svg = await download(page, 'svg-ground-levels');
+  assert(svg.text.includes('<svg') && svg.text.includes('One-third-octave band centre [Hz]'), 'SVG has the axis label');
+  const png = await download(page, 'png-ground-levels');
+  eq(png.name, 'crossvib-ground-levels.png', 'PNG file name');
+  const json = JSON.parse((await download(page, 'export-results')).text);
+  eq(json.schema, 'crossvib-results/1', 'results schema');
+  eq(json.scenario.speed, 80 / 3.6, 'scenario in the results export');
+  const scen = JSON.parse((await download(page, 'save-scenario')).text);
+  eq(scen.schema, 'crossvib-scenario/1', 'scenario schema');
+  // Saved scenario files load back.
+  scen.speed = 30;
+  await page.setInputFiles(sel('load-scenario'), { name: 's.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scen)) });
+  await page.waitForFunction(() => document.querySelector('[data-testid="field-speed"]').value === '108');
+});
+
+test('uploaded data too big for a link is said so, and the scenario saves as a file', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.selectOption(sel('field-wheel.profile'), 'measured');
+  // 20 000 pseudo-random points do not compress into 64 kB.
+  let rows = '';
+  let seed = 7;
+  for (let i = 0; i < 20000; i++) { seed = (seed * 16807) % 2147483647; rows += `${(-70 + i * 0.0065).toFixed(4)} ${(seed % 1000) / 1000}\n`; }
+  await page.setInputFiles(sel('upload-wheel'), { name: 'big.txt', mimeType: 'text/plain', buffer: Buffer.from(rows) });
+  await page.waitForSelector(sel('link-problem'), { timeout: 15000 });
+  assert(/too much for a link/.test(await page.textContent(sel('link-problem'))), 'link problem message');
+  assert(await page.isDisabled(sel('copy-link')), 'copy link disabled');
+  const saved = JSON.parse((await download(page, 'save-scenario')).text);
+  eq(saved.wheel.profile.points.length, 20000, 'points in the saved scenario');
+});
+
+test('a force history uploaded as CSV replaces stage 1', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  let csv = 't_s,F_N\n';
+  for (let i = 0; i < 400; i++) csv += `${(i * 2.5e-4).toFixed(6)},${54550 + 30000 * Math.exp(-(((i - 200) / 10) ** 2))}\n`;
+  await page.click('[data-testid="group-force"] > summary');
+  await page.setInputFiles(sel('upload-force'), { name: 'force.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
+  await page.waitForSelector(sel('force-summary'));
+  assert(/400 samples/.test(await page.textContent(sel('force-summary'))), 'force summary');
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'valid with an uploaded force');
+});
+
+test('a worker crash is shown, the worker restarts, and the app keeps working', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.evaluate(() => window.crossvibTest.crashWorker());
+  await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'crashed');
+  assert(/crashed/.test(await page.textContent(sel('status-text'))), 'crash message');
+  await page.click(sel('retry'));
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'status after retry');
+  await setField(page, 'field-speed', '90');
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'status after an edit');
+  // The UI stayed responsive throughout.
+  eq(await page.evaluate(() => 1 + 1), 2, 'page responsive');
+}, { allowErrors: true });
+
+test('rapid edits: stale replies are dropped and the last edit wins', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  for (const v of [81, 82, 83, 84, 85, 86]) await setField(page, 'field-speed', String(v));
+  await waitForResults(page);
+  const s = await page.evaluate(() => window.crossvibTest.state());
+  eq(s.resultsVersion, s.version, 'results are for the latest version');
+  const json = JSON.parse((await download(page, 'export-results')).text);
+  assert(Math.abs(json.scenario.speed * 3.6 - 86) < 1e-9, `results speed ${json.scenario.speed * 3.6}`);
+});
+
+test('phone viewport: one column, no horizontal scrolling', async ({ page, url }) => {
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.goto(url);
+  await waitForResults(page);
+  const { sw, iw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, iw: window.innerWidth }));
+  assert(sw <= iw, `page is ${sw}px wide in a ${iw}px viewport`);
+  assert(await page.isVisible(sel('jump-results')), 'results jump button');
+});
+
+// ---------------------------------------------------------------------------------------------
+
+const srv = await serve(dist);
+const browser = await launch();
+let passed = 0, failed = 0, skipped = 0;
+for (const t of tests) {
+  if (filter && !t.name.includes(filter)) continue;
+  const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 800 } });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));
+  page.on('response', (r) => { if (r.status() >= 400) errors.push(`HTTP ${r.status()} ${r.url()}`); });
+  const notes = [];
+  const t0 = Date.now();
+  try {
+    await t.fn({ browser, context, page, url: srv.url, errors, log: (m) => notes.push(m) });
+    if (!t.opts.allowErrors && errors.length) throw new Error(`console errors: ${errors.join(' | ')}`);
+    passed++;
+    console.log(`PASS  ${t.name} (${Date.now() - t0} ms)${notes.length ? `\n      note: ${notes.join('; ')}` : ''}`);
+  } catch (e) {
+    if (e instanceof Skip) { skipped++; console.log(`SKIP  ${t.name}: ${e.message}`); }
+    else {
+      failed++;
+      console.log(`FAIL  ${t.name}\n      ${e.message.split('\n')[0]}`);
+      try { fs.mkdirSync(path.join(here, 'screenshots-tmp'), { recursive: true }); await page.screenshot({ path: path.join(here, 'screenshots-tmp', `fail-${tests.indexOf(t)}.png`), fullPage: true }); } catch {}
+    }
+  }
+  await context.close();
+}
+await browser.close();
+await srv.close();
+console.log(`\n${passed} passed, ${failed} failed, ${skipped} skipped`);
+process.exit(failed ? 1 : 0);
