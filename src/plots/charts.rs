@@ -261,7 +261,7 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     };
     Figure {
         title: "Ground vibration at the receiver".into(),
-        x: Axis::new("One-third-octave band centre [Hz]", "band_centre_Hz", Scale::Bands, (1.0, 250.0)),
+        x: Axis::new("One-third-octave band centre [Hz]", "band_centre_Hz", Scale::Bands, (0.9, 280.0)),
         y: Axis::new(format!("Velocity level L_v [{}]", reference.label()), unit_csv, Scale::Linear, (20.0, 100.0)),
         curves,
         empty_message: "No ground vibration yet: stage 3 (track on layered ground) has not produced results for this scenario.".into(),

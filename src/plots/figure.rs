@@ -526,10 +526,24 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
     let y_ticks = ((css_h / 45.0) as usize).clamp(3, 12);
     let mut xc = Coord::new(fig.x.scale, x0, x1, x_ticks);
     let yc = Coord::new(fig.y.scale, y0, y1, y_ticks);
-    if matches!(fig.x.scale, Scale::Bands | Scale::ReversedBands) && compact {
-        // Keep the band labels from touching on narrow screens.
-        xc = Coord::new(fig.x.scale, x0, x1, (x_ticks * 2 / 3).max(3));
+    if matches!(fig.x.scale, Scale::Bands | Scale::ReversedBands) {
+        // Band labels are short ("31.5"): about one per 42 px.
+        xc = Coord::new(fig.x.scale, x0, x1, ((css_w / 42.0) as usize).clamp(3, 40));
     }
+
+    // The legend goes in a strip under the chart.
+    let legend_fs = if compact { 10.0 } else { 11.0 };
+    let entries = if fig.has_data() { legend_entries(fig) } else { vec![] };
+    let show_legend = entries.len() > 1 || entries.iter().any(|e| e.2.is_some());
+    let (layout, rows) = if show_legend { legend_layout(area, &entries, style, legend_fs, w as f64) } else { (vec![], 0) };
+    let legend_h = if rows > 0 { (style.px(legend_fs * 1.55) * rows as f64 + style.px(4.0)).round() as u32 } else { 0 };
+    let (area, legend_area) = if legend_h > 0 && legend_h + 60 < h {
+        let (a, b) = area.split_vertically(h - legend_h);
+        (a, Some(b))
+    } else {
+        (area.clone(), None)
+    };
+    let area = &area;
 
     let title = match &fig.subtitle {
         Some(s) if !compact => format!("{} — {}", fig.title, s),
@@ -610,16 +624,16 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         }
     }
 
-    if fig.has_data() {
-        draw_legend(&plot, fig, style, compact)?;
+    if let Some(la) = legend_area {
+        let any_markers = fig.curves.iter().any(|c| c.markers);
+        draw_legend(&la, &entries, &layout, style, legend_fs, any_markers)?;
     }
     Ok(())
 }
 
-/// Legend in the upper right of the plot area: the line styles (which quantity) and, when more
-/// than one scenario is shown, the colours and markers (which scenario).
-fn draw_legend<DB: DrawingBackend>(plot: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle, compact: bool) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+/// Legend entries: the line styles (which quantity) and, when the figure shows a scenario other
+/// than the current one alone or several scenarios, the colours and markers (which scenario).
+fn legend_entries(fig: &Figure) -> Vec<(String, Option<(LineKind, RGBColor)>, Option<usize>)> {
     let mut kinds: Vec<(String, LineKind, bool)> = vec![];
     for c in &fig.curves {
         if !kinds.iter().any(|k| k.0 == c.series) {
@@ -630,47 +644,76 @@ fn draw_legend<DB: DrawingBackend>(plot: &DrawingArea<DB, Shift>, fig: &Figure, 
     scenarios.sort_unstable();
     scenarios.dedup();
     let single = scenarios.len() <= 1;
-    let any_markers = fig.curves.iter().any(|c| c.markers);
-    let mut entries: Vec<(String, Option<(LineKind, RGBColor)>, Option<usize>)> = vec![];
+    let mut entries = vec![];
     for (name, kind, reference) in &kinds {
-        let col = if *reference { colour(0, true) } else if single { colour(scenarios.first().copied().unwrap_or(0), false) } else { RGBColor(40, 40, 40) };
+        let col = if *reference {
+            colour(0, true)
+        } else if single {
+            colour(scenarios.first().copied().unwrap_or(0), false)
+        } else {
+            RGBColor(40, 40, 40)
+        };
         entries.push((name.clone(), Some((*kind, col)), None));
     }
-    if !single {
+    if !single || scenarios.first().is_some_and(|s| *s != 0) {
         for &s in &scenarios {
-            entries.push((fig.scenario_labels.get(s).cloned().unwrap_or_else(|| format!("scenario {s}")), None, Some(s)));
+            entries.push((fig.label_of(s), None, Some(s)));
         }
     }
-    if entries.len() <= 1 && single {
-        return Ok(());
-    }
-    let fs = if compact { 10.0 } else { 11.0 };
-    let line_h = style.px(fs * 1.45);
+    entries
+}
+
+/// Pixel layout of the legend strip for `width`: (entry, x, row) and the number of rows.
+fn legend_layout<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Option<(LineKind, RGBColor)>, Option<usize>)],
+    style: &PlotStyle,
+    fs: f64,
+    width: f64,
+) -> (Vec<(usize, f64, usize)>, usize) {
+    let font = ("sans-serif", style.px(fs) * style.font_scale).into_font();
     let sample_w = style.px(26.0);
-    let longest = entries.iter().map(|e| e.0.chars().count()).max().unwrap_or(0) as f64;
-    let box_w = sample_w + style.px(14.0) + style.px(fs * 0.56) * longest;
-    let box_h = line_h * entries.len() as f64 + style.px(8.0);
-    let (pw, _) = plot.dim_in_pixel();
-    let x0 = pw as f64 - box_w - style.px(6.0);
-    let y0 = style.px(6.0);
-    plot.draw(&Rectangle::new(
-        [(x0 as i32, y0 as i32), ((x0 + box_w) as i32, (y0 + box_h) as i32)],
-        WHITE.mix(0.88).filled(),
-    ))
-    .map_err(e)?;
-    plot.draw(&Rectangle::new(
-        [(x0 as i32, y0 as i32), ((x0 + box_w) as i32, (y0 + box_h) as i32)],
-        RGBColor(160, 160, 160).stroke_width(style.px(1.0).max(1.0) as u32),
-    ))
-    .map_err(e)?;
+    let gap = style.px(16.0);
+    let left = style.px(10.0);
+    let mut x = left;
+    let mut row = 0;
+    let mut out = vec![];
+    for (i, (label, _, _)) in entries.iter().enumerate() {
+        let tw = area
+            .estimate_text_size(label, &font.clone().into())
+            .map(|(w, _)| w as f64)
+            .unwrap_or(style.px(fs * 0.6) * label.chars().count() as f64);
+        let w = sample_w + style.px(6.0) + tw;
+        if x > left && x + w > width - left {
+            row += 1;
+            x = left;
+        }
+        out.push((i, x, row));
+        x += w + gap;
+    }
+    (out, if entries.is_empty() { 0 } else { row + 1 })
+}
+
+/// Draws the legend strip (under the chart, never over the data).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Option<(LineKind, RGBColor)>, Option<usize>)],
+    layout: &[(usize, f64, usize)],
+    style: &PlotStyle,
+    fs: f64,
+    any_markers: bool,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let line_h = style.px(fs * 1.55);
+    let sample_w = style.px(26.0);
     let text = ("sans-serif", style.px(fs) * style.font_scale).into_font().color(&RGBColor(30, 30, 30)).pos(
         plotters::style::text_anchor::Pos::new(plotters::style::text_anchor::HPos::Left, plotters::style::text_anchor::VPos::Center),
     );
-    for (i, (label, line, scen)) in entries.iter().enumerate() {
-        let cy = y0 + style.px(4.0) + line_h * (i as f64 + 0.5);
-        let sx = x0 + style.px(6.0);
+    for &(i, x, row) in layout {
+        let (label, line, scen) = &entries[i];
+        let cy = line_h * (row as f64 + 0.5);
         if let Some((kind, col)) = line {
-            let path = vec![(sx as i32, cy as i32), ((sx + sample_w) as i32, cy as i32)];
+            let path = vec![(x as i32, cy as i32), ((x + sample_w) as i32, cy as i32)];
             let st = col.stroke_width(style.px(2.0).max(1.0) as u32);
             let pieces = match kind {
                 LineKind::Solid => vec![path],
@@ -678,22 +721,21 @@ fn draw_legend<DB: DrawingBackend>(plot: &DrawingArea<DB, Shift>, fig: &Figure, 
                 LineKind::Dotted => dash_pattern(&path, style.px(2.0), style.px(3.0)),
             };
             for p in pieces {
-                plot.draw(&PathElement::new(p, st)).map_err(e)?;
+                area.draw(&PathElement::new(p, st)).map_err(e)?;
             }
         }
         if let Some(s) = scen {
             let col = colour(*s, false);
-            plot.draw(&PathElement::new(
-                vec![(sx as i32, cy as i32), ((sx + sample_w) as i32, cy as i32)],
-                col.stroke_width(style.px(2.5).max(1.0) as u32),
+            area.draw(&Rectangle::new(
+                [(x as i32, (cy - style.px(5.0)) as i32), ((x + sample_w) as i32, (cy + style.px(5.0)) as i32)],
+                col.mix(0.9).filled(),
             ))
             .map_err(e)?;
             if any_markers {
-                marker(plot, ((sx + sample_w / 2.0) as i32, cy as i32), *s, style.px(2.8).round() as i32, col.into())?;
+                marker(area, ((x + sample_w / 2.0) as i32, cy as i32), *s, style.px(2.8).round() as i32, WHITE.into())?;
             }
         }
-        plot.draw(&Text::new(label.clone(), ((sx + sample_w + style.px(6.0)) as i32, cy as i32), text.clone()))
-            .map_err(e)?;
+        area.draw(&Text::new(label.clone(), ((x + sample_w + style.px(6.0)) as i32, cy as i32), text.clone())).map_err(e)?;
     }
     Ok(())
 }

@@ -237,8 +237,11 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
             </header>
             {(key == "ground").then(|| view! { <ReferenceSwitch/> })}
             {e.map(explanation_view)}
-            <div class="charts">
-                {charts.into_iter().map(|k| view! { <Chart kind=k/> }).collect_view()}
+            <div class="charts" class:wide={ key == "ground" }>
+                {charts.into_iter().map(|k| {
+                    let aspect = if k == ChartKind::GroundLevels { 0.46 } else { 0.66 };
+                    view! { <Chart kind=k aspect=aspect/> }
+                }).collect_view()}
             </div>
         </section>
     }
