@@ -213,6 +213,15 @@ impl Scenario {
     pub fn static_wheel_load(&self) -> f64 {
         self.vehicle.static_wheel_load()
     }
+
+    /// Averaging time T of every band level in the chain [s]: `receiver.averaging_time`, or the
+    /// passage time (train length + 2 × receiver distance) / speed. Stage 2 uses the same T for the
+    /// averaging length L = v·T of the roughness bands, so T cancels through the linear chain.
+    pub fn averaging_time(&self) -> f64 {
+        self.receiver.averaging_time.unwrap_or_else(|| {
+            (f64::from(self.vehicle.vehicles) * self.vehicle.length() + 2.0 * self.receiver.distance) / self.speed
+        })
+    }
 }
 
 #[cfg(test)]
@@ -285,6 +294,15 @@ mod tests {
             CrossingGeometry::Design(d) => assert_eq!(d.angle_n, 15.0),
             _ => panic!(),
         }
+    }
+
+    #[test]
+    fn passage_time_is_the_default_averaging_time() {
+        let s = Scenario::default();
+        assert!((s.averaging_time() - (25.0 + 32.0) / (80.0 / 3.6)).abs() < 1e-12);
+        let mut t = s.clone();
+        t.receiver.averaging_time = Some(1.0);
+        assert_eq!(t.averaging_time(), 1.0);
     }
 
     #[test]

@@ -1,0 +1,107 @@
+//! One-sided spectra of real signals with the crate's continuous-transform scaling:
+//! X(f_k) = Δt · Σ_n x_n e^{−2πi kn/N}, f_k = k/(NΔt), k = 0 … N/2 (N even after padding).
+
+use num_complex::Complex64;
+use rustfft::FftPlanner;
+
+/// A one-sided spectrum on the uniform grid f_k = k·df.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// Frequency step [Hz].
+    pub df: f64,
+    /// X(f_k) for k = 0 … N/2 [unit · s].
+    pub values: Vec<Complex64>,
+}
+
+impl Spectrum {
+    /// Frequency of bin k [Hz].
+    pub fn frequency(&self, k: usize) -> f64 {
+        k as f64 * self.df
+    }
+
+    /// All bin frequencies [Hz].
+    pub fn frequencies(&self) -> Vec<f64> {
+        (0..self.values.len()).map(|k| self.frequency(k)).collect()
+    }
+}
+
+/// The spectrum of `x` sampled at `dt`, zero-padded to at least `min_len` samples (rounded up to an
+/// even length). Empty input or a bad step gives an empty spectrum.
+pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
+    let mut n = x.len().max(min_len);
+    if n % 2 == 1 {
+        n += 1;
+    }
+    if x.is_empty() || !(dt > 0.0) || !dt.is_finite() {
+        return Spectrum { df: 0.0, values: Vec::new() };
+    }
+    let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+    buf.resize(n, Complex64::new(0.0, 0.0));
+    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    buf.truncate(n / 2 + 1);
+    for v in &mut buf {
+        *v *= dt;
+    }
+    Spectrum { df: 1.0 / (n as f64 * dt), values: buf }
+}
+
+/// The real signal of length `n` whose one-sided spectrum is `s` (the inverse of [`spectrum`] for
+/// n = 2·(len − 1)).
+pub fn inverse(s: &Spectrum, n: usize) -> Vec<f64> {
+    if n == 0 || s.values.is_empty() || !(s.df > 0.0) {
+        return Vec::new();
+    }
+    let dt = 1.0 / (n as f64 * s.df);
+    let mut buf = vec![Complex64::new(0.0, 0.0); n];
+    for (k, v) in s.values.iter().enumerate().take(n / 2 + 1) {
+        buf[k] = *v;
+        if k > 0 && k < n - k {
+            buf[n - k] = v.conj();
+        }
+    }
+    FftPlanner::new().plan_fft_inverse(n).process(&mut buf);
+    buf.iter().map(|c| c.re / (n as f64 * dt)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_a_direct_dft() {
+        let dt = 0.01;
+        let x: Vec<f64> = (0..37).map(|i| ((i * 7919) % 23) as f64 - 11.0).collect();
+        let s = spectrum(&x, dt, 64);
+        assert_eq!(s.values.len(), 33);
+        for k in [0usize, 1, 5, 32] {
+            let direct: Complex64 = x
+                .iter()
+                .enumerate()
+                .map(|(n, &v)| v * Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * n) as f64 / 64.0))
+                .sum::<Complex64>()
+                * dt;
+            assert!((s.values[k] - direct).norm() < 1e-10, "{k}");
+        }
+    }
+
+    #[test]
+    fn a_rectangle_pulse_transforms_to_its_integral_at_dc() {
+        // ∫ x dt = 2 V·s for a 1 s pulse of 2 V.
+        let dt = 1e-3;
+        let x = vec![2.0; 1000];
+        let s = spectrum(&x, dt, 4096);
+        assert!((s.values[0].re - 2.0).abs() < 1e-12);
+        assert!((s.df - 1.0 / 4.096).abs() < 1e-12);
+    }
+
+    #[test]
+    fn inverse_recovers_the_signal() {
+        let x: Vec<f64> = (0..100).map(|i| (i as f64 * 0.3).sin() + 0.1 * i as f64).collect();
+        let s = spectrum(&x, 0.002, 128);
+        let back = inverse(&s, 128);
+        for i in 0..100 {
+            assert!((back[i] - x[i]).abs() < 1e-10);
+        }
+        assert!(back[100..].iter().all(|v| v.abs() < 1e-10));
+    }
+}

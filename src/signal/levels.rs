@@ -1,0 +1,148 @@
+//! Band energies and levels, Parseval-consistent with the one-sided spectra of [`super::fft`]:
+//! ∫ x² dt = 2 ∫_0^∞ |X(f)|² df, E_band = 2 ∫_band |X(f)|² df, L = 10 log10(E_band / (T ref²)).
+
+use super::bands::Band;
+use super::fft::Spectrum;
+
+/// Roughness level reference [m] (dB re 1 µm).
+pub const ROUGHNESS_REFERENCE: f64 = 1e-6;
+/// Force level reference [N] (dB re 1 N).
+pub const FORCE_REFERENCE: f64 = 1.0;
+
+/// 2 ∫ |X|² df over [band.lower, band.upper] for a uniform one-sided spectrum. Each bin stands for the
+/// interval f_k ± df/2 clipped to [0, f_max], and bins straddling an edge count by their overlap, so
+/// the energies of bands that tile [0, f_max] add up to the signal energy exactly.
+pub fn band_energy(s: &Spectrum, band: &Band) -> f64 {
+    interval_energy(s, band.lower, band.upper)
+}
+
+/// 2 ∫ |X|² df over [lo, hi] for a uniform one-sided spectrum (see [`band_energy`]).
+pub fn interval_energy(s: &Spectrum, lo: f64, hi: f64) -> f64 {
+    let n = s.values.len();
+    if n == 0 || !(s.df > 0.0) || !(hi > lo) {
+        return 0.0;
+    }
+    let f_max = (n - 1) as f64 * s.df;
+    let k_lo = ((lo / s.df - 0.5).floor().max(0.0)) as usize;
+    let k_hi = (((hi / s.df) + 0.5).ceil() as usize).min(n - 1);
+    let mut e = 0.0;
+    for k in k_lo..=k_hi {
+        let fk = k as f64 * s.df;
+        let a = (fk - 0.5 * s.df).max(0.0).max(lo);
+        let b = (fk + 0.5 * s.df).min(f_max).min(hi);
+        if b > a {
+            e += s.values[k].norm_sqr() * (b - a);
+        }
+    }
+    2.0 * e
+}
+
+/// 2 ∫ y df over the band for samples y(f) = |X(f)|² on a non-uniform ascending grid `f`, by the
+/// trapezoidal rule with linear interpolation at the band edges. Parts of the band outside the grid
+/// count as zero.
+pub fn band_energy_sampled(f: &[f64], y: &[f64], band: &Band) -> f64 {
+    let n = f.len().min(y.len());
+    if n < 2 {
+        return 0.0;
+    }
+    let (lo, hi) = (band.lower, band.upper);
+    let at = |i: usize, x: f64| {
+        let t = (x - f[i]) / (f[i + 1] - f[i]);
+        y[i] + t * (y[i + 1] - y[i])
+    };
+    let mut e = 0.0;
+    for i in 0..n - 1 {
+        let (a, b) = (f[i].max(lo), f[i + 1].min(hi));
+        if b > a && f[i + 1] > f[i] {
+            e += 0.5 * (at(i, a) + at(i, b)) * (b - a);
+        }
+    }
+    2.0 * e
+}
+
+/// Equivalent level 10 log10(E / (T ref²)) [dB]; −∞ for zero energy.
+pub fn level_db(energy: f64, averaging_time: f64, reference: f64) -> f64 {
+    10.0 * (energy / (averaging_time * reference * reference)).log10()
+}
+
+/// The energy sum of levels: 10 log10 Σ 10^(L/10) [dB].
+pub fn energy_sum_db(levels: &[f64]) -> f64 {
+    10.0 * levels.iter().map(|l| 10f64.powf(l / 10.0)).sum::<f64>().log10()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::signal::bands::third_octave_bands;
+    use crate::signal::fft::spectrum;
+
+    /// A deterministic uniform generator in [-1, 1) (no rand dependency).
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    #[test]
+    fn parseval_holds_to_1e9() {
+        let dt = 1e-3;
+        let mut seed = 7;
+        let x: Vec<f64> = (0..3000).map(|_| lcg(&mut seed)).collect();
+        let time_energy: f64 = x.iter().map(|v| v * v * dt).sum();
+        let s = spectrum(&x, dt, 4096);
+        let f_max = (s.values.len() - 1) as f64 * s.df;
+        let total = interval_energy(&s, 0.0, f_max);
+        assert!((total / time_energy - 1.0).abs() < 1e-9, "{total} vs {time_energy}");
+        // Bands tiling [0, f_max] add up too.
+        let mut edges = vec![0.0];
+        edges.extend(third_octave_bands(1.0, 400.0).iter().map(|b| b.upper));
+        edges.push(f_max);
+        let sum: f64 = edges.windows(2).map(|w| interval_energy(&s, w[0], w[1])).sum();
+        assert!((sum / time_energy - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_pure_tone_lands_in_its_band_at_its_rms_level() {
+        // 63 Hz, amplitude 2 mm/s for 2 s: rms level over T = 2 s is 20 log10(0.002/√2 / 1e-9).
+        let (dt, t, a, f0) = (1e-3, 2.0, 2e-3, 63.0);
+        let x: Vec<f64> = (0..(t / dt) as usize).map(|i| a * (2.0 * std::f64::consts::PI * f0 * i as f64 * dt).sin()).collect();
+        let s = spectrum(&x, dt, 1 << 15);
+        let bands = third_octave_bands(10.0, 250.0);
+        let levels: Vec<f64> = bands.iter().map(|b| level_db(band_energy(&s, b), t, 1e-9)).collect();
+        let k = bands.iter().position(|b| b.label() == "63").unwrap();
+        let want = 20.0 * (a / 2f64.sqrt() / 1e-9).log10();
+        assert!((levels[k] - want).abs() < 0.05, "{} vs {want}", levels[k]);
+        for (i, l) in levels.iter().enumerate() {
+            if (i as i32 - k as i32).abs() > 1 {
+                assert!(*l < want - 20.0, "band {} leaks: {l}", bands[i].label());
+            }
+        }
+    }
+
+    #[test]
+    fn white_noise_rises_1_db_per_band() {
+        // A flat |X|² gives band energy ∝ bandwidth ∝ centre: +1 dB per one-third octave.
+        let s = Spectrum { df: 0.01, values: vec![num_complex::Complex64::new(1.0, 0.0); 40_001] };
+        let bands = third_octave_bands(4.0, 250.0);
+        let l: Vec<f64> = bands.iter().map(|b| level_db(band_energy(&s, b), 1.0, 1.0)).collect();
+        for w in l.windows(2) {
+            assert!((w[1] - w[0] - 1.0).abs() < 1e-3, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn sampled_integration_agrees_with_uniform() {
+        let s = Spectrum { df: 0.5, values: (0..1001).map(|k| num_complex::Complex64::new((k as f64 * 0.01).cos(), 0.0)).collect() };
+        let f = s.frequencies();
+        let y: Vec<f64> = s.values.iter().map(|v| v.norm_sqr()).collect();
+        for b in third_octave_bands(10.0, 250.0) {
+            let a = band_energy(&s, &b);
+            let c = band_energy_sampled(&f, &y, &b);
+            assert!((a / c - 1.0).abs() < 2e-3, "{}: {a} {c}", b.label());
+        }
+    }
+
+    #[test]
+    fn energy_sum_of_equal_levels() {
+        assert!((energy_sum_db(&[60.0, 60.0]) - 63.0103).abs() < 1e-4);
+    }
+}
