@@ -1,1 +1,187 @@
-fn main() {}
+//! `crossvib`: the native command line for batch runs and for checking every stage.
+//!
+//! Exit codes: 0 ok, 2 invalid input (one `path: reason` line per problem on stderr), 1 internal error.
+
+use crossvib::chain::Chain;
+use crossvib::error::{ChainError, FieldError};
+use crossvib::scenario::{presets, share, Scenario};
+use std::io::{Read, Write};
+use std::process::ExitCode;
+
+const USAGE: &str = "\
+crossvib — ground-borne vibration from trains passing railway crossings
+
+usage:
+  crossvib defaults                     default scenario (the seed paper's reference case) as JSON
+  crossvib presets                      preset ids, one per line
+  crossvib preset ID                    that preset's scenario as JSON
+  crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
+  crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
+  crossvib share FILE                   the share-link fragment of a scenario
+  crossvib unshare FRAGMENT             the scenario of a share-link fragment
+
+FILE may be `-` for standard input. Scenario files may give only the fields they change.";
+
+/// What a subcommand ends with.
+enum Outcome {
+    /// Text for stdout.
+    Ok(String),
+    /// Bad input: one message per problem.
+    Invalid(Vec<String>),
+    /// Something went wrong that is not the user's input.
+    Internal(String),
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let outcome = dispatch(&args);
+    match outcome {
+        Outcome::Ok(text) => {
+            let mut out = std::io::stdout().lock();
+            if out.write_all(text.as_bytes()).and_then(|()| out.flush()).is_err() {
+                return ExitCode::from(1);
+            }
+            ExitCode::SUCCESS
+        }
+        Outcome::Invalid(lines) => {
+            for l in lines {
+                eprintln!("{l}");
+            }
+            ExitCode::from(2)
+        }
+        Outcome::Internal(msg) => {
+            eprintln!("internal error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn dispatch(args: &[String]) -> Outcome {
+    let Some(cmd) = args.first() else {
+        return Outcome::Invalid(vec![USAGE.to_string()]);
+    };
+    let rest = &args[1..];
+    match cmd.as_str() {
+        "defaults" => no_args(rest, || json_line(&Scenario::default())),
+        "presets" => no_args(rest, || {
+            Outcome::Ok(presets::all().iter().map(|p| format!("{}\n", p.id)).collect())
+        }),
+        "preset" => match rest {
+            [id] => match presets::find(id) {
+                Some(p) => json_line(&p.scenario()),
+                None => Outcome::Invalid(vec![format!(
+                    "preset: unknown id \"{id}\" (known: {})",
+                    presets::all().iter().map(|p| p.id.as_str()).collect::<Vec<_>>().join(", ")
+                )]),
+            },
+            _ => usage_error("preset takes one ID"),
+        },
+        "validate" => match rest {
+            [file] => match load(file) {
+                Ok(_) => Outcome::Ok(String::new()),
+                Err(e) => e,
+            },
+            _ => usage_error("validate takes one FILE"),
+        },
+        "run" => run(rest),
+        "share" => match rest {
+            [file] => match load(file) {
+                Ok(s) => match share::encode(&s) {
+                    Ok(link) => Outcome::Ok(format!("{link}\n")),
+                    Err(e) => Outcome::Invalid(vec![format!("share: {e}")]),
+                },
+                Err(e) => e,
+            },
+            _ => usage_error("share takes one FILE"),
+        },
+        "unshare" => match rest {
+            [fragment] => match share::decode(fragment) {
+                Ok(s) => json_line(&s),
+                Err(e) => Outcome::Invalid(vec![format!("fragment: {e}")]),
+            },
+            _ => usage_error("unshare takes one FRAGMENT"),
+        },
+        "help" | "-h" | "--help" => Outcome::Ok(format!("{USAGE}\n")),
+        other => usage_error(&format!("unknown command \"{other}\"")),
+    }
+}
+
+fn usage_error(msg: &str) -> Outcome {
+    Outcome::Invalid(vec![format!("{msg}\n\n{USAGE}")])
+}
+
+fn no_args(rest: &[String], f: impl FnOnce() -> Outcome) -> Outcome {
+    if rest.is_empty() {
+        f()
+    } else {
+        usage_error("this command takes no arguments")
+    }
+}
+
+fn json_line<T: serde::Serialize>(value: &T) -> Outcome {
+    match serde_json::to_string_pretty(value) {
+        Ok(s) => Outcome::Ok(s + "\n"),
+        Err(e) => Outcome::Internal(e.to_string()),
+    }
+}
+
+fn field_lines(errors: &[FieldError]) -> Vec<String> {
+    errors.iter().map(ToString::to_string).collect()
+}
+
+/// Reads a scenario file (`-` = stdin) and validates it.
+fn load(file: &str) -> Result<Scenario, Outcome> {
+    let mut text = String::new();
+    let read = if file == "-" {
+        std::io::stdin().read_to_string(&mut text).map(|_| ())
+    } else {
+        std::fs::read_to_string(file).map(|t| text = t)
+    };
+    if let Err(e) = read {
+        return Err(Outcome::Invalid(vec![format!("{file}: cannot read: {e}")]));
+    }
+    Scenario::parse_valid(&text).map_err(|e| Outcome::Invalid(field_lines(&e)))
+}
+
+fn run(rest: &[String]) -> Outcome {
+    let mut file: Option<&str> = None;
+    let mut out: Option<&str> = None;
+    let mut i = 0;
+    while i < rest.len() {
+        match rest[i].as_str() {
+            "-o" | "--output" => match rest.get(i + 1) {
+                Some(o) => {
+                    out = Some(o);
+                    i += 1;
+                }
+                None => return usage_error("-o needs a file name"),
+            },
+            f if file.is_none() => file = Some(f),
+            extra => return usage_error(&format!("unexpected argument \"{extra}\"")),
+        }
+        i += 1;
+    }
+    let scenario = match file {
+        Some(f) => match load(f) {
+            Ok(s) => s,
+            Err(e) => return e,
+        },
+        None => Scenario::default(),
+    };
+    let results = match Chain::default().run(&scenario, &mut |_| {}) {
+        Ok(r) => r,
+        Err(ChainError::Invalid(e)) => return Outcome::Invalid(field_lines(&e)),
+        Err(e @ ChainError::Stage { .. }) => return Outcome::Internal(e.to_string()),
+    };
+    let json = match serde_json::to_string(&results) {
+        Ok(j) => j + "\n",
+        Err(e) => return Outcome::Internal(e.to_string()),
+    };
+    match out {
+        Some(path) => match std::fs::write(path, json) {
+            Ok(()) => Outcome::Ok(String::new()),
+            Err(e) => Outcome::Invalid(vec![format!("{path}: cannot write: {e}")]),
+        },
+        None => Outcome::Ok(json),
+    }
+}

@@ -1,0 +1,169 @@
+//! The command line as users meet it: subcommands, exit codes, messages, and a fuzz of malformed
+//! input that must never crash it.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn crossvib(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_crossvib"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn crossvib");
+    if let Some(text) = stdin {
+        child.stdin.take().expect("stdin").write_all(text.as_bytes()).expect("write stdin");
+    }
+    drop(child.stdin.take());
+    child.wait_with_output().expect("wait")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+#[test]
+fn defaults_validate_and_round_trip_through_share() {
+    let d = crossvib(&["defaults"], None);
+    assert_eq!(d.status.code(), Some(0));
+    let defaults = text(&d.stdout);
+    assert!(defaults.contains("\"schema\": \"crossvib-scenario/1\""));
+    assert_eq!(crossvib(&["validate", "-"], Some(&defaults)).status.code(), Some(0));
+    let s = crossvib(&["share", "-"], Some(&defaults));
+    assert_eq!(text(&s.stdout).trim(), "s1.reference");
+    let u = crossvib(&["unshare", "s1.reference"], None);
+    assert_eq!(text(&u.stdout), defaults);
+}
+
+#[test]
+fn presets_list_and_show() {
+    let p = crossvib(&["presets"], None);
+    let ids = text(&p.stdout);
+    assert!(ids.lines().any(|l| l == "reference"));
+    assert!(ids.lines().any(|l| l == "speed-160"));
+    let one = crossvib(&["preset", "speed-160"], None);
+    assert_eq!(one.status.code(), Some(0));
+    assert!(text(&one.stdout).contains("44.44444444444444"));
+    let bad = crossvib(&["preset", "nope"], None);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).contains("unknown id \"nope\""));
+}
+
+#[test]
+fn validate_names_every_bad_field() {
+    let o = crossvib(&["validate", "-"], Some(r#"{"speed": 0, "soil": [{"thickness": 1.0}, {"thickness": null, "shear_wave_speed": 2000}]}"#));
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(err.lines().any(|l| l.starts_with("speed: ")), "{err}");
+    assert!(err.lines().any(|l| l.starts_with("soil[1].shear_wave_speed: must be below the P-wave speed")), "{err}");
+    let o = crossvib(&["validate", "-"], Some(r#"{"receiver": {"distanse": 3}}"#));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).starts_with("receiver.distanse: unknown field"), "{}", text(&o.stderr));
+}
+
+#[test]
+fn run_writes_results_json() {
+    let dir = std::env::temp_dir().join(format!("crossvib-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("r.json");
+    let o = crossvib(&["run", "-", "-o", out.to_str().unwrap()], Some(r#"{"speed": 30}"#));
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(r["schema"], "crossvib-results/1");
+    assert_eq!(r["scenario"]["speed"], 30.0);
+    assert!(r["timing_ms"]["total"].is_number());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    for args in [&[][..], &["frobnicate"], &["validate"], &["run", "a", "b"], &["unshare"], &["run", "-o"]] {
+        let o = crossvib(args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(!o.stderr.is_empty());
+    }
+    let o = crossvib(&["validate", "/nonexistent/file.json"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("cannot read"));
+    let o = crossvib(&["unshare", "s1.reference.@@@"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).starts_with("fragment: "));
+}
+
+/// A tiny deterministic generator so the fuzz is reproducible without a rand dependency.
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 >> 17
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// Malformed variants of the default scenario: truncations, byte flips, replaced values.
+fn mutants(n: usize) -> Vec<String> {
+    let base = text(&crossvib(&["defaults"], None).stdout);
+    let mut rng = Lcg(2026);
+    let bad_values = ["-1", "0", "1e308", "-1e308", "\"x\"", "null", "[]", "{}", "true", "1e-320", "NaN", "9999999999"];
+    (0..n)
+        .map(|_| match rng.below(4) {
+            0 => base[..rng.below(base.len())].to_string(),
+            1 => {
+                let mut b = base.clone().into_bytes();
+                for _ in 0..1 + rng.below(4) {
+                    let i = rng.below(b.len());
+                    b[i] = b"{}[]:,\"0-e.x "[rng.below(13)];
+                }
+                String::from_utf8_lossy(&b).into_owned()
+            }
+            _ => {
+                // Replace the k-th number with a bad value.
+                let nums: Vec<(usize, usize)> = number_spans(&base);
+                let (a, z) = nums[rng.below(nums.len())];
+                format!("{}{}{}", &base[..a], bad_values[rng.below(bad_values.len())], &base[z..])
+            }
+        })
+        .collect()
+}
+
+fn number_spans(s: &str) -> Vec<(usize, usize)> {
+    let b = s.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b':' {
+            let mut a = i + 1;
+            while a < b.len() && b[a] == b' ' {
+                a += 1;
+            }
+            let mut z = a;
+            while z < b.len() && (b[z].is_ascii_digit() || b"-+.eE".contains(&b[z])) {
+                z += 1;
+            }
+            if z > a {
+                out.push((a, z));
+            }
+        }
+        i += 1;
+    }
+    out
+}
+
+#[test]
+fn fuzzed_input_never_crashes_validate_or_run() {
+    for (i, m) in mutants(60).iter().enumerate() {
+        let cmd = if i % 6 == 0 { "run" } else { "validate" };
+        let o = crossvib(&[cmd, "-"], Some(m));
+        let code = o.status.code();
+        assert!(matches!(code, Some(0) | Some(2)), "case {i} ({cmd}) exited {code:?}: {}\n{m}", text(&o.stderr));
+        if code == Some(2) {
+            let err = text(&o.stderr);
+            for line in err.lines() {
+                assert!(line.contains(": "), "case {i}: message without a field: {line}");
+            }
+        }
+    }
+}
