@@ -1,6 +1,15 @@
 //! Stage 1: the non-linear time-domain vehicle–crossing interaction.
 //!
-//! Not implemented yet: the chain leaves `contact` out of the results until it is.
+//! The linear building blocks shared with stage 2 are here: [`linear`] (named-DOF models),
+//! [`vehicle`] (the 17/14-DOF vertical vehicle and its contact receptance), [`track`] (the moving
+//! track of seed Table 1) and [`hertz`] (the contact law). The time-domain model follows.
+
+pub mod hertz;
+pub mod linear;
+pub mod track;
+pub mod vehicle;
+
+pub use vehicle::{vehicle_receptance, VehicleModel};
 
 use serde::{Deserialize, Serialize};
 
@@ -23,4 +32,30 @@ pub struct ContactOutput {
     pub peak_force_n: f64,
     /// Intervals [t_start, t_end] [s] where a wheel lost contact with its rail.
     pub loss_of_contact: Vec<[f64; 2]>,
+    /// The rail (1 or 2) of each loss-of-contact interval.
+    #[serde(default)]
+    pub loss_of_contact_rail: Vec<u8>,
+    /// Names of the rail-1 contacts of the leading wheelset ("wing", "nose").
+    #[serde(default)]
+    pub contact_names: Vec<String>,
+    /// Force of each rail-1 contact [N], in the order of `contact_names`.
+    #[serde(default)]
+    pub contact_force_n: Vec<Vec<f64>>,
+    /// Displacement of the leading wheel's rail-1 contact point from its static position, down
+    /// positive [m] (the dynamic wheel trajectory).
+    #[serde(default)]
+    pub wheel_displacement_m: Vec<f64>,
+    /// Static contact forces of the leading wheelset at the start [N]: [rail 1, rail 2].
+    #[serde(default)]
+    pub static_contact_force_n: [f64; 2],
+    /// Integration time step [s].
+    #[serde(default)]
+    pub time_step_s: f64,
+    /// Highest natural frequency used to choose the step [Hz].
+    #[serde(default)]
+    pub highest_frequency_hz: f64,
+    /// Numerical caveats for Results `warnings`.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
+

@@ -7,6 +7,8 @@ use serde::{Deserialize, Serialize};
 #[serde(default, deny_unknown_fields)]
 pub struct Contact {
     pub law: HertzLaw,
+    /// Force law of the time-domain contacts (stage 1).
+    pub model: ContactModel,
     /// Young's modulus of wheel and rail steel [Pa].
     pub youngs_modulus: f64,
     /// Poisson's ratio of wheel and rail steel [-].
@@ -15,8 +17,19 @@ pub struct Contact {
 
 impl Default for Contact {
     fn default() -> Self {
-        Self { law: HertzLaw::default(), youngs_modulus: 210e9, poisson_ratio: 0.3 }
+        Self { law: HertzLaw::default(), model: ContactModel::Hertz, youngs_modulus: 210e9, poisson_ratio: 0.3 }
     }
+}
+
+/// Force–penetration law of every time-domain contact; both lose contact when the penetration is not
+/// positive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactModel {
+    /// F = C_H δ^1.5 (non-linear Hertz).
+    Hertz,
+    /// F = k_H δ with k_H = 1.5 C_H^(2/3) P0^(1/3) (the linearised spring of stage 2's linear model).
+    Linearised,
 }
 
 /// Where the Hertz constant C_H of F = C_H δ^1.5 comes from.

@@ -15,9 +15,9 @@ mod track;
 mod vehicle;
 mod wheel;
 
-pub use contact::{Contact, HertzLaw};
+pub use contact::{Contact, ContactModel, HertzLaw};
 pub use crossing::{Crossing, CrossingDesign, CrossingGeometry, RampShape, RunningDirection, SlicedCrossing};
-pub use numerics::{DynamicsNumerics, GeometryNumerics, GroundNumerics, Numerics, RoughnessNumerics};
+pub use numerics::{CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, Numerics, RoughnessNumerics, VehicleDofs};
 pub use receiver::{Receiver, VelocityReference};
 pub use soil::{SoilBase, SoilLayer};
 pub use track::{BallastPlacement, ContinuousTrack, GroundCoupling, MovingTrack, Track};

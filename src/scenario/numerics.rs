@@ -33,18 +33,56 @@ impl Default for GeometryNumerics {
     }
 }
 
-/// Time integration of stage 1.
+/// Time integration and model options of stage 1 (and of its linear twin in stage 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DynamicsNumerics {
-    /// Time step [s]; `null` chooses it from the highest natural frequency of the system.
+    /// Time step [s]; `null` chooses it from the highest natural frequency of the system
+    /// (contact springs included) and `steps_per_period`.
     pub time_step: Option<f64>,
+    /// Time steps per period of the highest natural frequency when `time_step` is `null` [-].
+    pub steps_per_period: f64,
+    /// Plain rail simulated before the crossing region, from static equilibrium [s].
+    pub lead_in: f64,
+    /// Plain rail simulated after the crossing region, for the response to ring down [s].
+    pub lead_out: f64,
+    /// Rigid-body DOFs of the vehicle.
+    pub vehicle_dofs: VehicleDofs,
+    /// Whether the car body moves or is held fixed (its weight still acts on the bogies).
+    pub car_body: CarBody,
 }
 
 impl Default for DynamicsNumerics {
     fn default() -> Self {
-        Self { time_step: None }
+        Self {
+            time_step: None,
+            steps_per_period: 20.0,
+            lead_in: 0.05,
+            lead_out: 0.6,
+            vehicle_dofs: VehicleDofs::Full17,
+            car_body: CarBody::Free,
+        }
     }
+}
+
+/// The vertical rigid-body vehicle model (physics-reference §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VehicleDofs {
+    /// Car body and both bogies bounce, pitch and roll; four wheelsets bounce and roll (17 DOF).
+    Full17,
+    /// As `full17` without car-body and bogie roll (14 DOF, the seed's ground model).
+    Bounce14,
+}
+
+/// Car body of the time-domain model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CarBody {
+    /// The car body is a rigid body on the secondary suspension.
+    Free,
+    /// The car body does not move (acceptable above ≈10 Hz); the secondary springs act on the ground.
+    Fixed,
 }
 
 /// Spectra of stage 2.
@@ -95,9 +133,13 @@ impl Numerics {
         if g.x_step > 0.0 && (g.x_end - g.x_start) / g.x_step > 200_000.0 {
             issues.push(p("x_step"), "gives more than 200000 positions; use a coarser step or a shorter range");
         }
-        if let Some(dt) = self.dynamics.time_step {
+        let d = &self.dynamics;
+        if let Some(dt) = d.time_step {
             issues.within(&format!("{path}.dynamics.time_step"), dt, 1e-7, 1e-4, " s");
         }
+        issues.within(&format!("{path}.dynamics.steps_per_period"), d.steps_per_period, 8.0, 1000.0, "");
+        issues.within(&format!("{path}.dynamics.lead_in"), d.lead_in, 0.0, 2.0, " s");
+        issues.within(&format!("{path}.dynamics.lead_out"), d.lead_out, 0.05, 10.0, " s");
         let r = &self.roughness;
         issues.within(&format!("{path}.roughness.frequency_resolution"), r.frequency_resolution, 0.01, 2.0, " Hz");
         issues.within(&format!("{path}.roughness.max_frequency"), r.max_frequency, 50.0, 2000.0, " Hz");

@@ -1,0 +1,199 @@
+//! Hertz contact (physics-reference §5): Johnson's elliptical contact with complete elliptic
+//! integrals, the law F = C_H δ^1.5 and its linearisation k_H = 1.5 C_H^(2/3) P0^(1/3).
+
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// Complete elliptic integrals K(e) and E(e) of the first and second kind, modulus e ∈ [0, 1), by the
+/// arithmetic–geometric mean (Abramowitz & Stegun 17.6).
+pub fn elliptic_ke(e: f64) -> (f64, f64) {
+    let (mut a, mut b, mut c) = (1.0, (1.0 - e * e).max(0.0).sqrt(), e);
+    let mut sum = 0.5 * c * c; // Σ 2^(n-1) c_n², n = 0 term
+    let mut pow = 0.5;
+    for _ in 0..40 {
+        if c.abs() < 1e-17 {
+            break;
+        }
+        let an = 0.5 * (a + b);
+        let bn = (a * b).sqrt();
+        c = 0.5 * (a - b);
+        a = an;
+        b = bn;
+        pow *= 2.0;
+        sum += pow * c * c;
+    }
+    let k = PI / (2.0 * a);
+    (k, k * (1.0 - sum))
+}
+
+/// Curvature ratio B/A ≥ 1 of an elliptical Hertz contact with eccentricity e (Johnson 1985, §4.2):
+/// B/A = [E/(1−e²) − K] / (K − E).
+fn curvature_ratio(e: f64) -> f64 {
+    let (k, el) = elliptic_ke(e);
+    (el / (1.0 - e * e) - k) / (k - el)
+}
+
+/// The eccentricity e of the contact ellipse for the curvature ratio `ratio` ≥ 1 (bisection on e).
+fn eccentricity(ratio: f64) -> f64 {
+    if ratio <= 1.0 + 1e-12 {
+        return 0.0;
+    }
+    // Parametrise by b/a = sqrt(1 − e²) ∈ (0, 1): the ratio grows as b/a falls.
+    let (mut lo, mut hi) = (1e-9_f64, 1.0_f64);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        let e = (1.0 - mid * mid).sqrt();
+        if curvature_ratio(e) > ratio {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let ba = 0.5 * (lo + hi);
+    (1.0 - ba * ba).sqrt()
+}
+
+/// Dimensionless G(ρ) = C_H √A_min / E* for the curvature ratio ρ = A_max/A_min ≥ 1, from
+/// C_H = (2π E*/3) √(K − E) / (e K^1.5 √A_min). The circular limit is 2√2/3 (sphere on plane:
+/// F = (4/3) E* √R δ^1.5).
+pub fn shape_factor_exact(ratio: f64) -> f64 {
+    let e = eccentricity(ratio);
+    if e < 1e-6 {
+        return 2.0 * 2f64.sqrt() / 3.0;
+    }
+    let (k, el) = elliptic_ke(e);
+    2.0 * PI / 3.0 * (k - el).sqrt() / (e * k.powf(1.5))
+}
+
+const TABLE_LEN: usize = 1024;
+const TABLE_LN_MAX: f64 = 9.210_340_371_976_184; // ln(1e4)
+
+/// G(ρ) from a table over ln ρ ∈ [0, ln 1e4] (linear interpolation; accurate to ~1e-5, see tests).
+/// The table is built once (about 1 ms) so that local radii along the crossing cost little.
+pub fn shape_factor(ratio: f64) -> f64 {
+    static TABLE: OnceLock<Vec<f64>> = OnceLock::new();
+    let table = TABLE.get_or_init(|| {
+        (0..TABLE_LEN)
+            .map(|i| shape_factor_exact((TABLE_LN_MAX * i as f64 / (TABLE_LEN - 1) as f64).exp()))
+            .collect()
+    });
+    let s = (ratio.max(1.0).ln() / TABLE_LN_MAX * (TABLE_LEN - 1) as f64).min((TABLE_LEN - 1) as f64);
+    let i = (s.floor() as usize).min(TABLE_LEN - 2);
+    let t = s - i as f64;
+    table[i] * (1.0 - t) + table[i + 1] * t
+}
+
+/// Contact modulus E* = E / (2(1 − ν²)) for two bodies of the same steel [Pa].
+pub fn contact_modulus(youngs_modulus: f64, poisson_ratio: f64) -> f64 {
+    youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio))
+}
+
+/// Smallest combined transverse curvature accepted [1/m] (an effective radius of 10 m): a flatter or
+/// conformal (concave) contact is outside Hertz theory and is clamped here.
+pub const MIN_TRANSVERSE_CURVATURE: f64 = 0.05;
+
+/// Hertz constant C_H [N/m^1.5] of a wheel of rolling radius `rolling_radius` on a rail, with the
+/// rail's and the wheel's transverse radii [m] (convex positive; `None` for a conical tread).
+/// Returns the constant and whether the transverse curvature had to be clamped.
+pub fn hertz_constant(
+    rolling_radius: f64,
+    rail_transverse_radius: f64,
+    wheel_transverse_radius: Option<f64>,
+    e_star: f64,
+) -> (f64, bool) {
+    // Gap h = A x² + B y² (x along the rail, y across).
+    let a_long = 1.0 / (2.0 * rolling_radius);
+    let mut curv = 1.0 / rail_transverse_radius + wheel_transverse_radius.map_or(0.0, |r| 1.0 / r);
+    let clamped = !(curv.is_finite() && curv >= 2.0 * MIN_TRANSVERSE_CURVATURE);
+    if clamped {
+        curv = 2.0 * MIN_TRANSVERSE_CURVATURE;
+    }
+    let b_trans = 0.5 * curv;
+    let (a_min, a_max) = if a_long < b_trans { (a_long, b_trans) } else { (b_trans, a_long) };
+    (e_star * shape_factor(a_max / a_min) / a_min.sqrt(), clamped)
+}
+
+/// Linearised contact stiffness k_H = dF/dδ at the load P0: 1.5 C_H^(2/3) P0^(1/3) [N/m].
+pub fn linear_stiffness(hertz_constant: f64, load: f64) -> f64 {
+    1.5 * hertz_constant.powf(2.0 / 3.0) * load.max(0.0).cbrt()
+}
+
+/// Static compression (P/C_H)^(2/3) [m].
+pub fn compression(hertz_constant: f64, load: f64) -> f64 {
+    (load.max(0.0) / hertz_constant).powf(2.0 / 3.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn elliptic_integrals_match_tables() {
+        // A&S Table 17.1: K(k²=0.5) = 1.854074677, E(k²=0.5) = 1.350643881; K(0) = E(0) = π/2.
+        let (k, e) = elliptic_ke(0.5f64.sqrt());
+        assert!((k - 1.854_074_677_301_372).abs() < 1e-12, "{k}");
+        assert!((e - 1.350_643_881_047_675).abs() < 1e-12, "{e}");
+        let (k0, e0) = elliptic_ke(0.0);
+        assert!((k0 - PI / 2.0).abs() < 1e-15 && (e0 - PI / 2.0).abs() < 1e-15);
+        // k² = 0.99: K = 3.695637362989875, E = 1.015993545025224.
+        let (k, e) = elliptic_ke(0.99f64.sqrt());
+        assert!((k - 3.695_637_362_989_875).abs() < 1e-11, "{k}");
+        assert!((e - 1.015_993_545_025_224).abs() < 1e-11, "{e}");
+    }
+
+    #[test]
+    fn circular_limit_is_the_sphere_formula() {
+        // Sphere of radius R on a plane: F = (4/3) E* √R δ^1.5, i.e. A = B = 1/(2R).
+        let (r, es) = (0.46, contact_modulus(210e9, 0.3));
+        let (c, _) = hertz_constant(r, r, None, es);
+        let want = 4.0 / 3.0 * es * r.sqrt();
+        assert!((c / want - 1.0).abs() < 1e-9, "{c} vs {want}");
+        // And slightly elliptical contacts approach it continuously.
+        assert!((shape_factor_exact(1.0001) / shape_factor_exact(1.0) - 1.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn table_matches_the_exact_solution() {
+        for ratio in [1.0, 1.3, 2.3, 7.7, 31.0, 400.0, 9000.0] {
+            let (a, b) = (shape_factor(ratio), shape_factor_exact(ratio));
+            assert!((a / b - 1.0).abs() < 2e-5, "{ratio}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn hertz_constants_of_physics_reference_5() {
+        // E = 210 GPa, ν = 0.3, R_w = 0.46 m, conical tread (physics-reference §5 table).
+        let es = contact_modulus(210e9, 0.3);
+        for (rr, want) in [(0.08, 7.16e10), (0.15, 8.09e10), (0.20, 8.60e10), (0.30, 9.41e10), (0.50, 1.07e11)] {
+            let (c, clamped) = hertz_constant(0.46, rr, None, es);
+            assert!(!clamped);
+            assert!((c / want - 1.0).abs() < 0.01, "R_r = {rr}: C_H = {c:.4e}, table {want:.3e}");
+        }
+    }
+
+    #[test]
+    fn default_contact_gives_the_seeds_1_11_gn_per_m() {
+        let es = contact_modulus(210e9, 0.3);
+        let (c, _) = hertz_constant(0.46, 0.2, None, es);
+        let k = linear_stiffness(c, crate::scenario::Vehicle::default().static_wheel_load());
+        assert!((k / 1.11e9 - 1.0).abs() < 0.03, "k_H = {k:.4e}");
+        // Table: 54.9 kN gives 1.11 GN/m for R_r = 0.2 m.
+        assert!((linear_stiffness(c, 54.9e3) / 1.11e9 - 1.0).abs() < 0.005);
+    }
+
+    #[test]
+    fn linear_stiffness_is_the_derivative() {
+        let (c, p) = (8.6e10, 54_550.0);
+        let d0 = compression(c, p);
+        let h = 1e-9;
+        let num = c * ((d0 + h).powf(1.5) - (d0 - h).powf(1.5)) / (2.0 * h);
+        assert!((num / linear_stiffness(c, p) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn conformal_contact_is_clamped_not_nan() {
+        let es = contact_modulus(210e9, 0.3);
+        let (c, clamped) = hertz_constant(0.46, 0.2, Some(-0.2), es);
+        assert!(clamped && c.is_finite() && c > 0.0);
+    }
+}
