@@ -64,3 +64,97 @@ fn dump_uk_and_design() {
     std::fs::write(std::env::temp_dir().join("crossvib_uk_vs_design.csv"), out).unwrap();
     println!("uk {:#?}\ndesign {:#?}", uk.dip, de.dip);
 }
+
+/// Wall time of the search on the default grid (print only; run with --release for a real figure).
+#[test]
+#[ignore]
+fn time_default_search() {
+    let s = Scenario::default();
+    let t = std::time::Instant::now();
+    let n = 20;
+    for _ in 0..n {
+        std::hint::black_box(geometry::contact_search(&s).unwrap());
+    }
+    println!("design: {:.2} ms per search", t.elapsed().as_secs_f64() * 1e3 / n as f64);
+    let Some(dir) = testbank() else { return };
+    let s = with_slices(uk_slices(&dir));
+    let t = std::time::Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(geometry::contact_search(&s).unwrap());
+    }
+    println!("UK slices: {:.2} ms per search", t.elapsed().as_secs_f64() * 1e3 / n as f64);
+}
+
+/// Dip descriptors of the crossing presets (print only).
+#[test]
+#[ignore]
+fn print_preset_dips() {
+    for id in ["reference", "worn-wheel", "crossing-1-15", "crossing-steep"] {
+        let s = crossvib::scenario::presets::find(id).unwrap().scenario();
+        let g = run(&s);
+        match &g.dip {
+            Some(d) => println!(
+                "{id:16} transfer {:.4} m drop {:.3} mm depth {:.3} mm rise {:.3} mm down {:.2}/{:.2} up {:.2}/{:.2} total {:.2} mrad start {:.3} end {:.3}",
+                d.transfer_x_m, d.transfer_drop_m * 1e3, d.dip_depth_m * 1e3, d.rise_m * 1e3,
+                d.down_angle_rad * 1e3, d.down_slope_at_transfer_rad * 1e3, d.up_angle_rad * 1e3, d.up_slope_at_transfer_rad * 1e3,
+                d.total_dip_angle_rad * 1e3, d.dip_start_x_m, d.dip_end_x_m
+            ),
+            None => println!("{id}: no transfer"),
+        }
+    }
+}
+
+/// Hollow-wear variants and the measured worn wheel (print only).
+#[test]
+#[ignore]
+fn print_worn_variants() {
+    let show = |label: &str, g: &GeometryOutput| match &g.dip {
+        Some(d) => println!(
+            "{label:28} transfer {:.4} drop {:.3} depth {:.3} rise {:.3} total {:.2} mrad start {:.3} | wing plateau {:.3} at x=0 (y {:.1} mm)",
+            d.transfer_x_m, d.transfer_drop_m * 1e3, d.dip_depth_m * 1e3, d.rise_m * 1e3, d.total_dip_angle_rad * 1e3, d.dip_start_x_m,
+            g.gap_at(0, 0.0).unwrap() * 1e3, g.contacts[0].contact_y_m[1000] * 1e3
+        ),
+        None => println!("{label}: no transfer"),
+    };
+    show("new", &run(&Scenario::default()));
+    for (d, w, c) in [(0.002, 0.06, 0.005), (0.002, 0.07, 0.0), (0.002, 0.08, 0.0), (0.002, 0.07, -0.005), (0.0025, 0.075, -0.003), (0.003, 0.08, 0.0), (0.002, 0.06, -0.005), (0.0015, 0.065, 0.0)] {
+        let mut s = Scenario::default();
+        s.wheel.profile = WheelProfile::HollowWorn { depth: d, width: w, centre: c };
+        show(&format!("hollow {:.1}/{:.0}/{:.0} mm", d * 1e3, w * 1e3, c * 1e3), &run(&s));
+    }
+    let Some(dir) = testbank() else { return };
+    let text = std::fs::read_to_string(dir.join("worn_high_mileage.prw")).unwrap();
+    let w = simpack::wheel_from_prw(&text, 0.070).unwrap();
+    println!("notes {:?}", w.notes);
+    let mut s = Scenario::default();
+    s.wheel.profile = w.value;
+    show("worn_high_mileage", &run(&s));
+}
+
+/// Trajectories of wear variants to a CSV for an offline dynamic check (not a check).
+#[test]
+#[ignore]
+fn dump_worn_trajectories() {
+    let mut cols: Vec<(String, GeometryOutput)> = vec![("new".into(), run(&Scenario::default()))];
+    for (d, w, c) in [(0.002, 0.06, 0.005), (0.002, 0.07, -0.005), (0.0025, 0.075, -0.003), (0.003, 0.08, 0.0), (0.002, 0.08, 0.0)] {
+        let mut s = Scenario::default();
+        s.wheel.profile = WheelProfile::HollowWorn { depth: d, width: w, centre: c };
+        cols.push((format!("h{:.1}_{:.0}_{:.0}", d * 1e3, w * 1e3, c * 1e3), run(&s)));
+    }
+    for id in ["crossing-1-15", "crossing-steep"] {
+        cols.push((id.into(), run(&crossvib::scenario::presets::find(id).unwrap().scenario())));
+    }
+    let mut out = String::from("x");
+    for (n, _) in &cols {
+        out += &format!(",{n}");
+    }
+    out += "\n";
+    for i in 0..cols[0].1.x_m.len() {
+        out += &format!("{:.4}", cols[0].1.x_m[i]);
+        for (_, g) in &cols {
+            out += &format!(",{:.6e}", g.trajectory_m[i]);
+        }
+        out += "\n";
+    }
+    std::fs::write(std::env::temp_dir().join("crossvib_worn.csv"), out).unwrap();
+}

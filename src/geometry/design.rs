@@ -12,7 +12,7 @@
 //!   with a corner r_w at its face y_f, and it is machined down to the through top wherever that is
 //!   lower. Before `wing_raise_start` it is the plain 60E1 head, blended in over `wing_raise_length`.
 
-use super::rail::{head_60e1, RoundedEdge};
+use super::rail::{head_60e1, Prepared, RoundedEdge};
 use super::search::{Part, Sections};
 use crate::scenario::{CrossingDesign, RampShape};
 
@@ -76,27 +76,31 @@ impl DesignSurface {
 
     /// Height (up) of the wing rail at (x, y) [m]; `None` where there is no wing-rail material.
     pub fn wing_height(&self, x: f64, y: f64) -> Option<f64> {
-        let d = &self.d;
-        let b = blend(x, d.wing_raise_start, d.wing_raise_length);
-        let crossing = || {
-            let y_f = self.wing_face(x);
-            let a = d.wing_rail_raise - d.cross_slope * (y_f + d.wing_corner_radius);
-            let gauge = RoundedEdge { face: y_f, side: 1.0, radius: d.wing_corner_radius, a, slope: d.cross_slope };
-            let field = RoundedEdge { face: y_f + WING_HEAD_WIDTH, side: -1.0, radius: d.gauge_corner_radius, a, slope: d.cross_slope };
-            Some(self.through.height(y)?.min(gauge.height(y)?).min(field.height(y)?))
-        };
-        let plain = || head_60e1(y).map(|z| -z);
-        if b <= 0.0 {
-            plain()
-        } else if b >= 1.0 {
-            crossing()
-        } else {
-            Some((1.0 - b) * plain()? + b * crossing()?)
-        }
+        self.wing_at(x).height(y)
     }
 
     /// Height (up) of the nose at (x, y) [m]; `None` where there is no nose material.
     pub fn nose_height(&self, x: f64, y: f64) -> Option<f64> {
+        self.nose_at(x)?.height(y)
+    }
+
+    /// The wing rail's section at x, prepared for many lateral positions.
+    fn wing_at(&self, x: f64) -> WingSection {
+        let d = &self.d;
+        let y_f = self.wing_face(x);
+        let a = d.wing_rail_raise - d.cross_slope * (y_f + d.wing_corner_radius);
+        let gauge = RoundedEdge { face: y_f, side: 1.0, radius: d.wing_corner_radius, a, slope: d.cross_slope };
+        let field = RoundedEdge { face: y_f + WING_HEAD_WIDTH, side: -1.0, radius: d.gauge_corner_radius, a, slope: d.cross_slope };
+        WingSection {
+            blend: blend(x, d.wing_raise_start, d.wing_raise_length),
+            through: self.through.prepared(),
+            gauge: gauge.prepared(),
+            field: field.prepared(),
+        }
+    }
+
+    /// The nose's section at x; `None` before the tip.
+    fn nose_at(&self, x: f64) -> Option<NoseSection> {
         if x < self.x_ap {
             return None;
         }
@@ -110,7 +114,43 @@ impl DesignSurface {
             slope: -d.cross_slope,
         };
         let (flat, rho) = (-self.nose_lowering(x), d.nose_cut_edge_radius);
-        Some(self.through.cut_flat(y, flat, rho)?.min(diverging.cut_flat(y, flat, rho)?))
+        Some(NoseSection { through: self.through.cut_flat(flat, rho), diverging: diverging.cut_flat(flat, rho) })
+    }
+}
+
+/// A wing-rail section at one x.
+struct WingSection {
+    /// 0: plain 60E1 head, 1: crossing top.
+    blend: f64,
+    through: Prepared,
+    gauge: Prepared,
+    field: Prepared,
+}
+
+impl WingSection {
+    fn height(&self, y: f64) -> Option<f64> {
+        let crossing = || Some(self.through.height(y)?.min(self.gauge.height(y)?).min(self.field.height(y)?));
+        let plain = || head_60e1(y).map(|z| -z);
+        let b = self.blend;
+        if b <= 0.0 {
+            plain()
+        } else if b >= 1.0 {
+            crossing()
+        } else {
+            Some((1.0 - b) * plain()? + b * crossing()?)
+        }
+    }
+}
+
+/// A nose section at one x.
+struct NoseSection {
+    through: Prepared,
+    diverging: Prepared,
+}
+
+impl NoseSection {
+    fn height(&self, y: f64) -> Option<f64> {
+        Some(self.through.height(y)?.min(self.diverging.height(y)?))
     }
 }
 
@@ -122,13 +162,20 @@ fn blend(x: f64, start: f64, length: f64) -> f64 {
 
 impl Sections for DesignSurface {
     fn fill(&self, part: Part, x: f64, y0: f64, dy: f64, z: &mut [f64]) {
-        for (j, zj) in z.iter_mut().enumerate() {
-            let y = y0 + j as f64 * dy;
-            let h = match part {
-                Part::Wing => self.wing_height(x, y),
-                Part::Nose => self.nose_height(x, y),
-            };
-            *zj = h.map_or(f64::INFINITY, |h| -h);
+        let put = |z: &mut [f64], h: &dyn Fn(f64) -> Option<f64>| {
+            for (j, zj) in z.iter_mut().enumerate() {
+                *zj = h(y0 + j as f64 * dy).map_or(f64::INFINITY, |h| -h);
+            }
+        };
+        match part {
+            Part::Wing => {
+                let w = self.wing_at(x);
+                put(z, &|y| w.height(y));
+            }
+            Part::Nose => match self.nose_at(x) {
+                Some(n) => put(z, &|y| n.height(y)),
+                None => z.fill(f64::INFINITY),
+            },
         }
     }
 

@@ -44,60 +44,87 @@ pub struct RoundedEdge {
 impl RoundedEdge {
     /// Height (up) of the top at `y`, or `None` on the side of the face without material.
     pub fn height(&self, y: f64) -> Option<f64> {
-        if self.side * (y - self.face) < 0.0 {
-            return None;
-        }
-        let line = self.a + self.slope * y;
-        let r = self.radius;
-        if r <= 0.0 {
-            return Some(line);
-        }
+        self.prepared().height(y)
+    }
+
+    /// The corner circle and tangent point, computed once for many evaluations.
+    pub fn prepared(&self) -> Prepared {
+        let r = self.radius.max(0.0);
         let k = (1.0 + self.slope * self.slope).sqrt();
         let yc = self.face + self.side * r;
-        let hc = self.a + self.slope * yc - r * k;
-        // tangent point of the circle on the line
-        let yt = yc - r * self.slope / k;
-        if self.side * (y - yt) >= 0.0 {
-            return Some(line);
+        Prepared { e: *self, yc, hc: self.a + self.slope * yc - r * k, yt: yc - r * self.slope / k, fillet: None }
+    }
+
+    /// This top cut flat at height `flat` (up), with the cut's edge rounded by a circle of radius
+    /// `rho` rolling between the flat and the corner arc (a fillet); a plain `min(top, flat)` where
+    /// the flat does not meet the arc or `rho` is not smaller than the corner radius.
+    pub fn cut_flat(&self, flat: f64, rho: f64) -> Prepared {
+        let mut p = self.prepared();
+        p.fillet = Some(Fillet { flat, yf: f64::NAN, hf: f64::NAN, rho: 0.0, y_arc: f64::NAN });
+        let r = self.radius;
+        if !(rho > 0.0 && rho < r) {
+            return p;
         }
-        let dy = y - yc;
-        Some(hc + (r * r - dy * dy).max(0.0).sqrt())
+        let hf = flat - rho;
+        let d2 = (r - rho) * (r - rho) - (hf - p.hc) * (hf - p.hc);
+        if d2 <= 0.0 {
+            return p;
+        }
+        let yf = p.yc - self.side * d2.sqrt();
+        // the fillet touches the arc on the line through both centres
+        let y_arc = p.yc + (yf - p.yc) * r / (r - rho);
+        if self.side * (y_arc - p.yt) > 0.0 || self.side * (y_arc - self.face) < 0.0 {
+            return p; // the flat meets the straight top, not the corner
+        }
+        p.fillet = Some(Fillet { flat, yf, hf, rho, y_arc });
+        p
     }
 }
 
-impl RoundedEdge {
-    /// Height of this top cut flat at `flat` (up), with the cut's edge rounded by a circle of radius
-    /// `rho` rolling between the flat and the corner arc (a fillet); plain `min(top, flat)` where the
-    /// flat does not meet the arc or `rho` is not smaller than the corner radius.
-    pub fn cut_flat(&self, y: f64, flat: f64, rho: f64) -> Option<f64> {
-        let h = self.height(y)?.min(flat);
-        let r = self.radius;
-        if !(rho > 0.0 && rho < r) {
-            return Some(h);
+/// A flat cut of a [`RoundedEdge`], with its fillet when there is one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Fillet {
+    flat: f64,
+    yf: f64,
+    hf: f64,
+    rho: f64,
+    y_arc: f64,
+}
+
+/// A [`RoundedEdge`] (optionally cut flat) with its derived geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prepared {
+    e: RoundedEdge,
+    yc: f64,
+    hc: f64,
+    yt: f64,
+    fillet: Option<Fillet>,
+}
+
+impl Prepared {
+    /// Height (up) at `y`, or `None` on the side of the face without material.
+    pub fn height(&self, y: f64) -> Option<f64> {
+        let e = &self.e;
+        if e.side * (y - e.face) < 0.0 {
+            return None;
         }
-        let k = (1.0 + self.slope * self.slope).sqrt();
-        let yc = self.face + self.side * r;
-        let hc = self.a + self.slope * yc - r * k;
-        let hf = flat - rho;
-        let d2 = (r - rho) * (r - rho) - (hf - hc) * (hf - hc);
-        if d2 <= 0.0 {
-            return Some(h);
-        }
-        let yf = yc - self.side * d2.sqrt();
-        // the fillet touches the arc on the line through both centres
-        let scale = r / (r - rho);
-        let yt_arc = yc + (yf - yc) * scale;
-        let yt_line = yc - r * self.slope / k;
-        if self.side * (yt_arc - yt_line) > 0.0 || self.side * (yt_arc - self.face) < 0.0 {
-            return Some(h); // the flat meets the straight top, not the corner
-        }
-        let inside = if self.side > 0.0 { y >= yt_arc && y <= yf } else { y <= yt_arc && y >= yf };
-        if inside {
-            let dy = y - yf;
-            Some(h.min(hf + (rho * rho - dy * dy).max(0.0).sqrt()))
+        let mut h = if e.radius <= 0.0 || e.side * (y - self.yt) >= 0.0 {
+            e.a + e.slope * y
         } else {
-            Some(h)
+            let dy = y - self.yc;
+            self.hc + (e.radius * e.radius - dy * dy).max(0.0).sqrt()
+        };
+        if let Some(f) = &self.fillet {
+            h = h.min(f.flat);
+            if f.rho > 0.0 {
+                let inside = if e.side > 0.0 { y >= f.y_arc && y <= f.yf } else { y <= f.y_arc && y >= f.yf };
+                if inside {
+                    let dy = y - f.yf;
+                    h = h.min(f.hf + (f.rho * f.rho - dy * dy).max(0.0).sqrt());
+                }
+            }
         }
+        Some(h)
     }
 }
 
@@ -147,7 +174,7 @@ mod tests {
         let mut prev: Option<(f64, f64)> = None;
         for i in 0..=2000 {
             let y = -0.0345 + i as f64 * 1e-5;
-            let f = e.cut_flat(y, flat, 0.0065).unwrap();
+            let f = e.cut_flat(flat, 0.0065).height(y).unwrap();
             let sharp = e.height(y).unwrap().min(flat);
             assert!(f <= sharp + 1e-15, "y {y}");
             // continuous: no step larger than a slope of 1 allows, away from the near-vertical face
@@ -158,8 +185,8 @@ mod tests {
         }
         // rounded: at the sharp kink the surface lies below the flat
         let kink = (0..20000).map(|i| -0.0345 + i as f64 * 1e-6).find(|&y| e.height(y).unwrap() >= flat).unwrap();
-        assert!(e.cut_flat(kink, flat, 0.0065).unwrap() < flat - 5e-5);
-        assert_eq!(e.cut_flat(0.0, flat, 0.0065), Some(flat));
+        assert!(e.cut_flat(flat, 0.0065).height(kink).unwrap() < flat - 5e-5);
+        assert_eq!(e.cut_flat(flat, 0.0065).height(0.0), Some(flat));
     }
 
     /// On a sloped top the corner is tangent to the line: no jump or kink at the tangent point.
