@@ -50,15 +50,38 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     }
 }
 
-/// The wheel tread profile (s, f) drawn as y–z with the flange pointing down, as it sits on the rail.
+/// Samples a wheel profile every 0.5 mm with the geometry module's own f(s).
+fn profile_points(profile: &WheelProfile) -> Vec<(f64, f64)> {
+    let Some((a, b)) = crate::geometry::wheel::extent(profile) else { return vec![] };
+    if let WheelProfile::Measured { points } = profile {
+        return points.iter().map(|p| (p[0] * 1e3, -p[1] * 1e3)).collect();
+    }
+    let n = ((b - a) / 0.0005).ceil().clamp(2.0, 2000.0) as usize;
+    (0..=n)
+        .filter_map(|i| {
+            let s = a + (b - a) * i as f64 / n as f64;
+            crate::geometry::wheel::radius_increase(profile, s).map(|f| (s * 1e3, -f * 1e3))
+        })
+        .collect()
+}
+
+/// The wheel tread profile (s, f) drawn as y–z with the flange pointing down, as it sits on the
+/// rail; a worn wheel is drawn with the new S1002 it was worn from.
 pub fn wheel_profile_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     for (i, r) in data.iter().enumerate() {
-        let mut push = |name: &str, kind: LineKind, pts: &[[f64; 2]]| {
-            curves.push(curve(i, name, kind, pts.iter().map(|p| (p[0] * 1e3, -p[1] * 1e3)).collect()));
+        let profile = &r.scenario.wheel.profile;
+        let name = match profile {
+            WheelProfile::S1002 => "new S1002",
+            WheelProfile::HollowWorn { .. } => "hollow-worn",
+            WheelProfile::Measured { .. } => "measured",
         };
-        if let WheelProfile::Measured { points } = &r.scenario.wheel.profile {
-            push("measured profile", LineKind::Solid, points);
+        if matches!(profile, WheelProfile::HollowWorn { .. }) {
+            curves.push(curve(i, "new S1002", LineKind::Dotted, profile_points(&WheelProfile::S1002)));
+        }
+        let pts = profile_points(profile);
+        if !pts.is_empty() {
+            curves.push(curve(i, name, LineKind::Solid, pts));
         }
     }
     Figure {
@@ -66,7 +89,7 @@ pub fn wheel_profile_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         x: Axis::new("Lateral coordinate s [mm], flange side −", "s_mm", Scale::Linear, (-70.0, 60.0)),
         y: Axis::new("−f, radius change [mm]", "minus_radius_increase_mm", Scale::Linear, (-30.0, 5.0)),
         curves,
-        empty_message: "The profile appears here once the geometry stage has run (or upload measured points).".into(),
+        empty_message: "Upload measured points (two columns y, z) to see this wheel.".into(),
         scenario_labels: labels(data, style),
         subtitle: None,
     }

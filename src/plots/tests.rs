@@ -24,6 +24,7 @@ pub(crate) fn synthetic(shift: f64) -> Results {
                 contact_y_m: vec![0.0; x.len()],
                 rail_transverse_radius_m: vec![0.3; x.len()],
                 wheel_transverse_radius_m: vec![f64::INFINITY; x.len()],
+                ..Default::default()
             },
             ContactPath {
                 name: "nose".into(),
@@ -31,8 +32,10 @@ pub(crate) fn synthetic(shift: f64) -> Results {
                 contact_y_m: vec![0.0; x.len()],
                 rail_transverse_radius_m: vec![0.3; x.len()],
                 wheel_transverse_radius_m: vec![f64::INFINITY; x.len()],
+                ..Default::default()
             },
         ],
+        ..Default::default()
     });
     let t: Vec<f64> = (0..2000).map(|i| i as f64 * 5e-5).collect();
     let p0 = 54_550.0;
@@ -46,6 +49,7 @@ pub(crate) fn synthetic(shift: f64) -> Results {
         linear_stiffness_n_per_m: 1.11e9,
         peak_force_n: 2.0 * p0,
         loss_of_contact: vec![],
+        ..Default::default()
     });
     let f: Vec<f64> = (1..=300).map(|i| i as f64).collect();
     let m = |v: f64| [[Complex64::new(v, 0.0), Complex64::new(v / 3.0, 0.0)], [Complex64::new(v / 3.0, 0.0), Complex64::new(v, 0.0)]];
@@ -55,12 +59,14 @@ pub(crate) fn synthetic(shift: f64) -> Results {
         wheel: f.iter().map(|&f| m(1e-6 / (f * f))).collect(),
         contact: f.iter().map(|_| m(1.0 / 1.11e9)).collect(),
         unit_roughness_force_n_per_m: f.iter().map(|&f| [Complex64::new(1e9 / (1.0 + f / 60.0), 0.0), Complex64::new(0.0, 0.0)]).collect(),
+        ..Default::default()
     });
     r.roughness = Some(RoughnessOutput {
         f_hz: f.clone(),
         u1_m: f.iter().map(|&f| Complex64::new(1e-5 / f, 1e-6)).collect(),
         band_wavelength_m: (-13..=6).rev().map(|n| 10f64.powf(n as f64 / 10.0)).collect(),
         band_level_db_re_1um: (0..20).map(|i| 30.0 - i as f64 + shift * 5.0).collect(),
+        ..Default::default()
     });
     let bands: Vec<f64> = (0..=24).map(|n| 10f64.powf(n as f64 / 10.0)).collect();
     r.ground = Some(GroundOutput {
@@ -72,6 +78,7 @@ pub(crate) fn synthetic(shift: f64) -> Results {
         reference_m_per_s: 1e-9,
         averaging_time_s: 2.0,
         transfer: Default::default(),
+        ..Default::default()
     });
     r
 }
@@ -85,7 +92,8 @@ fn every_chart_draws_empty_results_with_axis_labels() {
     let empty = Results::new(Scenario::default());
     for kind in ChartKind::ALL {
         let fig = kind.figure(&[&empty], &PlotStyle::default());
-        assert!(!fig.has_data(), "{}", kind.id());
+        // The wheel chart draws the scenario's own profile; every other chart needs a stage.
+        assert_eq!(fig.has_data(), kind == ChartKind::WheelProfile, "{}", kind.id());
         let s = svg(kind, &[&empty]);
         assert!(s.contains(&fig.x.label.replace('&', "&amp;")), "{}: x label missing", kind.id());
         assert!(s.contains(&fig.y.label.replace('&', "&amp;")), "{}: y label missing", kind.id());
@@ -100,9 +108,6 @@ fn every_chart_except_the_wheel_draws_synthetic_data() {
     let r = synthetic(0.0);
     for kind in ChartKind::ALL {
         let fig = kind.figure(&[&r], &PlotStyle::default());
-        if kind == ChartKind::WheelProfile {
-            continue; // the default wheel's profile comes from the geometry stage
-        }
         assert!(fig.has_data(), "{}", kind.id());
         let s = svg(kind, &[&r]);
         assert!(s.contains(&fig.x.label), "{}", kind.id());
@@ -195,6 +200,18 @@ fn measured_wheel_points_are_drawn() {
     let fig = wheel_profile_figure(&[&r], &PlotStyle::default());
     assert!(fig.has_data());
     assert_eq!(fig.curves[0].points[0], (-50.0, -20.0));
+}
+
+#[test]
+fn worn_wheel_is_drawn_with_the_new_profile() {
+    let mut r = Results::new(Scenario::default());
+    r.scenario.wheel.profile = WheelProfile::HollowWorn { depth: 0.002, width: 0.06, centre: 0.005 };
+    let fig = wheel_profile_figure(&[&r], &PlotStyle::default());
+    let names: Vec<&str> = fig.curves.iter().map(|c| c.series.as_str()).collect();
+    assert_eq!(names, ["new S1002", "hollow-worn"]);
+    // At the groove centre the worn tread lies 2 mm further from the axle line (−f is higher).
+    let at = |c: &Curve, s: f64| c.points.iter().find(|p| (p.0 - s).abs() < 1e-9).map(|p| p.1).unwrap();
+    assert!((at(&fig.curves[1], 5.0) - at(&fig.curves[0], 5.0) - 2.0).abs() < 1e-6);
 }
 
 #[test]

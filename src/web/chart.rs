@@ -59,6 +59,10 @@ pub fn Chart(
     /// A smaller chart without a data table (the shape previews in the editors).
     #[prop(default = false)]
     preview: bool,
+    /// Draw the scenario being edited at once (for charts that need only the scenario, such as
+    /// the wheel profile), instead of the last results.
+    #[prop(default = false)]
+    live: bool,
 ) -> impl IntoView {
     let state = expect_context::<AppState>();
     let canvas = NodeRef::<html::Canvas>::new();
@@ -88,7 +92,17 @@ pub fn Chart(
     });
 
     let figure = Memo::new(move |_| {
-        let (data, style) = state.plot_data();
+        let (mut data, mut style) = state.plot_data();
+        if live {
+            // Only the scenario part of these results is read (the chart draws the input itself).
+            let current = std::sync::Arc::new(crate::results::Results::new(state.scenario.get()));
+            if state.results.with(|r| r.is_some()) {
+                data[0] = current;
+            } else {
+                data.insert(0, current);
+                style.labels.insert(0, "current".into());
+            }
+        }
         let refs: Vec<&crate::results::Results> = data.iter().map(|r| r.as_ref()).collect();
         kind.figure(&refs, &style)
     });
@@ -104,6 +118,9 @@ pub fn Chart(
         let h = (w * aspect).clamp(if preview { 150.0 } else { 220.0 }, 460.0);
         if let Some(c) = canvas.get() {
             paint(&c, &fig, &st, w, h);
+            if !preview {
+                state.last_paint_ms.set_value(dom::now_ms());
+            }
         }
     });
 

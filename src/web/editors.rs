@@ -6,7 +6,8 @@
 use super::chart::Chart;
 use super::dom;
 use super::fields::{format_number, groups, main_fields, parse_number, path_matches, Field, Group};
-use super::io::{read_profile_points, read_slcs, LengthUnit};
+use super::io::{read_profile_points, LengthUnit};
+use crate::geometry::{simpack, slices};
 use super::state::AppState;
 use crate::plots::ChartKind;
 use crate::scenario::{
@@ -40,7 +41,7 @@ pub fn NumberField(field: Field) -> impl IntoView {
         Some(v) if v.is_finite() => {
             bad_text.set(None);
             let v = if f.integer { v.round() } else { v };
-            state.edit(|s| (f.set)(s, v / f.factor));
+            state.commit(|s| (f.set)(s, v / f.factor));
         }
         _ => bad_text.set(Some(text)),
     };
@@ -74,7 +75,7 @@ pub fn NumberField(field: Field) -> impl IntoView {
                             on:change=move |ev| {
                                 let on = event_target_checked(&ev);
                                 bad_text.set(None);
-                                state.edit(|s| if on { to_auto(s) } else { (f.set)(s, start) });
+                                state.commit(|s| if on { to_auto(s) } else { (f.set)(s, start) });
                             }/>
                         {format!("auto ({label})")}
                     </label>
@@ -126,7 +127,7 @@ fn ChoiceField(choice: Choice) -> impl IntoView {
                 <select id=id data-testid=format!("field-{}", c.path)
                     on:change=move |ev| {
                         let v = event_target_value(&ev);
-                        state.edit(|s| (c.set)(s, &v));
+                        state.commit(|s| (c.set)(s, &v));
                     }>
                     {c.options.iter().map(|(value, label)| {
                         let value = *value;
@@ -303,30 +304,46 @@ fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
     ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
 }
 
-/// Upload of measured wheel points (two columns y, z; mm or m; SIMPACK .prw point lists work).
+/// Upload of measured wheel points: plain two-column text (y, z per line, mm or m) or a SIMPACK
+/// `.prw` wheel file (read by the geometry module, with its taping-line position).
 #[component]
 fn WheelUpload() -> impl IntoView {
     let state = expect_context::<AppState>();
     let note = RwSignal::new(None::<Result<String, String>>);
     let unit = RwSignal::new("guess".to_string());
     let flip = RwSignal::new(false);
+    let taping_mm = RwSignal::new(0.0f64);
     let on_file = move |ev: leptos::ev::Event| {
         let Some(input) = input_of(&ev) else { return };
         leptos::task::spawn_local(async move {
             let files = read_files(&input).await;
             let r = files.and_then(|files| {
-                let (_, text) = files.into_iter().next().ok_or("no file chosen")?;
+                let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
+                if name.to_lowercase().ends_with(".prw") || text.contains("point.begin") {
+                    let imported = simpack::wheel_from_prw(&text, taping_mm.get_untracked() * 1e-3).map_err(|e| e.reason)?;
+                    let n = match &imported.value {
+                        WheelProfile::Measured { points } => points.len(),
+                        _ => 0,
+                    };
+                    let mut note = format!("{n} points read from the SIMPACK file");
+                    for m in imported.notes {
+                        note.push_str("; ");
+                        note.push_str(&m);
+                    }
+                    return Ok((imported.value, note));
+                }
                 let u = match unit.get_untracked().as_str() {
                     "mm" => LengthUnit::Millimetre,
                     "m" => LengthUnit::Metre,
                     _ => LengthUnit::Guess,
                 };
-                read_profile_points(&text, u, flip.get_untracked())
+                let p = read_profile_points(&text, u, flip.get_untracked())?;
+                Ok((WheelProfile::Measured { points: p.points }, p.note))
             });
             match r {
-                Ok(p) => {
-                    note.set(Some(Ok(p.note)));
-                    state.edit(|s| s.wheel.profile = WheelProfile::Measured { points: p.points });
+                Ok((profile, n)) => {
+                    note.set(Some(Ok(n)));
+                    state.commit(|s| s.wheel.profile = profile);
                 }
                 Err(e) => note.set(Some(Err(e))),
             }
@@ -336,16 +353,21 @@ fn WheelUpload() -> impl IntoView {
     view! {
         <div class="upload">
             <label class="file">
-                "Upload measured wheel points (y, z per line) "
+                "Upload a measured wheel: y, z per line (text), or a SIMPACK .prw file"
                 <input type="file" accept=".txt,.csv,.dat,.prw" on:change=on_file data-testid="upload-wheel"/>
             </label>
             <div class="upload-options">
-                <label>"units "<select on:change=move |ev| unit.set(event_target_value(&ev))>
+                <label>"text units "<select on:change=move |ev| unit.set(event_target_value(&ev))>
                     <option value="guess">"guess (m if all |v| ≤ 1)"</option>
                     <option value="mm">"mm"</option>
                     <option value="m">"m"</option>
                 </select></label>
                 <label><input type="checkbox" on:change=move |ev| flip.set(event_target_checked(&ev))/>" z positive down"</label>
+                <label title="y of the taping line in the .prw file: 0 when the file is referenced to it, 70 mm when its y starts at the flange back">
+                    ".prw taping line y [mm] "
+                    <input type="text" inputmode="decimal" class="num short" prop:value=move || format_number(taping_mm.get())
+                        on:change=move |ev| if let Some(v) = parse_number(&event_target_value(&ev)) { taping_mm.set(v) }/>
+                </label>
             </div>
             {move || note.get().map(|n| match n {
                 Ok(t) => view! { <p class="note">{t}</p> }.into_any(),
@@ -366,13 +388,28 @@ fn SlicesUpload() -> impl IntoView {
             let r = read_files(&input).await.and_then(|files| {
                 let (slcs, others): (Vec<_>, Vec<_>) = files.into_iter().partition(|(n, _)| n.to_lowercase().ends_with(".slcs"));
                 let (_, slcs) = slcs.into_iter().next().ok_or("choose the .slcs file together with its slice files")?;
+                // Slice files are matched on their file name (the .slcs may name them with a folder).
                 let map: HashMap<String, String> = others.into_iter().collect();
-                read_slcs(&slcs, &map, LengthUnit::Guess)
+                let base = |p: &str| p.rsplit(['/', '\\']).next().unwrap_or(p).to_string();
+                let mut lookup = |name: &str| {
+                    map.get(&base(name)).cloned().ok_or_else(|| format!("not among the chosen files (select {} too)", base(name)))
+                };
+                let imported = slices::parse_slcs(&slcs, slices::SliceUnits::Auto, &mut lookup).map_err(|e| e.reason)?;
+                let s = &imported.value;
+                let points: usize = s.slices.iter().map(Vec::len).sum();
+                let mut note = match (s.positions.first(), s.positions.last()) {
+                    (Some(a), Some(b)) => format!("{} slices, {points} points, x = {} … {} m", s.positions.len(), format_number(*a), format_number(*b)),
+                    _ => "no slices".to_string(),
+                };
+                if !imported.notes.is_empty() {
+                    note.push_str(&format!("; {} note(s): {}", imported.notes.len(), imported.notes.iter().take(2).cloned().collect::<Vec<_>>().join("; ")));
+                }
+                Ok((imported.value, note))
             });
             match r {
                 Ok((sliced, n)) => {
                     note.set(Some(Ok(n)));
-                    state.edit(|s| s.crossing.geometry = CrossingGeometry::Slices(sliced));
+                    state.commit(|s| s.crossing.geometry = CrossingGeometry::Slices(sliced));
                 }
                 Err(e) => note.set(Some(Err(e))),
             }
@@ -409,7 +446,7 @@ fn ForceUpload() -> impl IntoView {
             match r {
                 Ok(f) => {
                     note.set(None);
-                    state.edit(|s| s.imported_force = Some(f));
+                    state.commit(|s| s.imported_force = Some(f));
                 }
                 Err(e) => note.set(Some(e)),
             }
@@ -432,7 +469,7 @@ fn ForceUpload() -> impl IntoView {
             </label>
             {move || summary().map(|t| view! {
                 <p class="note" data-testid="force-summary">{t}" "
-                    <button type="button" class="small" on:click=move |_| state.edit(|s| s.imported_force = None)>"Remove"</button>
+                    <button type="button" class="small" on:click=move |_| state.commit(|s| s.imported_force = None)>"Remove"</button>
                 </p>
             })}
             {move || note.get().map(|e| view! { <p class="errors" role="alert">{e}</p> })}
@@ -448,7 +485,7 @@ fn SoilTable() -> impl IntoView {
     let state = expect_context::<AppState>();
     let n = Memo::new(move |_| state.scenario.with(|s| s.soil.len()));
     let add = move |_| {
-        state.edit(|s| {
+        state.commit(|s| {
             let above = s.soil.len().saturating_sub(1);
             let layer = s
                 .soil
@@ -528,7 +565,7 @@ fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
                     on:change=move |ev| match parse_number(&event_target_value(&ev)) {
                         Some(v) => {
                             bad.set(false);
-                            state.edit(|s| if let Some(l) = s.soil.get_mut(i) { set(l, v) });
+                            state.commit(|s| if let Some(l) = s.soil.get_mut(i) { set(l, v) });
                         }
                         None => bad.set(true),
                     }/>
@@ -536,7 +573,7 @@ fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
         }
     };
     let mv = move |to: isize| {
-        state.edit(|s| {
+        state.commit(|s| {
             let j = i as isize + to;
             if j >= 0 && (j as usize) < s.soil.len() {
                 s.soil.swap(i, j as usize);
@@ -561,7 +598,7 @@ fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
                 <button type="button" class="icon" title="Move down" aria-label=format!("move layer {} down", i + 1) disabled=move || { i + 1 >= n.get() } on:click=move |_| mv(1)>"↓"</button>
                 <button type="button" class="icon" title="Remove layer" aria-label=format!("remove layer {}", i + 1) data-testid=format!("soil-remove-{i}")
                     disabled=move || { n.get() <= 1 }
-                    on:click=move |_| state.edit(|s| { if s.soil.len() > 1 { s.soil.remove(i); fix_thicknesses(s); } })>"✕"</button>
+                    on:click=move |_| state.commit(|s| { if s.soil.len() > 1 { s.soil.remove(i); fix_thicknesses(s); } })>"✕"</button>
             </td>
         </tr>
         <Show when=move || !row_errors().is_empty()>
@@ -794,7 +831,7 @@ pub fn Editors() -> impl IntoView {
             {wheel.map(|g| view! {
                 <FieldGroup group=g>
                     <ChoiceField choice=WHEEL_PROFILE/>
-                    <Chart kind=ChartKind::WheelProfile preview=true aspect=0.5/>
+                    <Chart kind=ChartKind::WheelProfile preview=true live=true aspect=0.5/>
                     <Show when=is_measured><WheelUpload/></Show>
                 </FieldGroup>
             })}

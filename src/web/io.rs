@@ -1,8 +1,7 @@
-//! Reading the files users upload (profile points, CONTACT-style sliced crossings) and naming the
-//! files the app writes. Pure text handling, compiled natively so that it is tested with the rest.
+//! Reading plain-text profile points that users upload, and naming the files the app writes. Pure
+//! text handling, compiled natively so that it is tested with the rest. SIMPACK `.prw` wheels and
+//! CONTACT `.slcs` crossings are read by [`crate::geometry::simpack`] and [`crate::geometry::slices`].
 
-use crate::scenario::SlicedCrossing;
-use std::collections::HashMap;
 
 /// Length unit of uploaded coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,59 +76,6 @@ fn num(t: &str) -> Option<f64> {
     t.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
-/// Reads a sliced crossing in the CONTACT format: a `.slcs` file (U_OFFSET and S_SCALE [mm/usr] on
-/// the first data line, NSLC, then one `position 'file name'` line per slice) and the slice files
-/// it names, given as (file name → text). File names are matched on their last path component.
-/// Slice points are read with `unit` (CONTACT test-bank slices are in metres).
-pub fn read_slcs(slcs: &str, files: &HashMap<String, String>, unit: LengthUnit) -> Result<(SlicedCrossing, String), String> {
-    let by_base: HashMap<&str, &String> = files.iter().map(|(k, v)| (base_name(k), v)).collect();
-    let mut lines = slcs.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('%') && !l.starts_with('!'));
-    let first = lines.next().ok_or("the .slcs file is empty")?;
-    let mut nums = first.split_whitespace().filter_map(num);
-    let u_offset = nums.next().ok_or("the .slcs file does not start with U_OFFSET, S_SCALE")?;
-    let s_scale = nums.next().ok_or("the .slcs file does not give S_SCALE [mm/usr] after U_OFFSET")?;
-    if s_scale <= 0.0 {
-        return Err(format!("S_SCALE must be positive (got {s_scale})"));
-    }
-    let mut positions = vec![];
-    let mut slices = vec![];
-    let mut missing = vec![];
-    for line in lines {
-        let Some(q) = line.find(['\'', '"']) else { continue };
-        let Some(pos) = line[..q].split_whitespace().next().and_then(num) else { continue };
-        let name = line[q + 1..].trim_end().trim_end_matches(['\'', '"']);
-        match by_base.get(base_name(name)) {
-            Some(text) => {
-                let pts = read_profile_points(text, unit, false).map_err(|e| format!("slice file {name}: {e}"))?;
-                positions.push((pos + u_offset) * s_scale * 1e-3);
-                slices.push(pts.points);
-            }
-            None => missing.push(base_name(name).to_string()),
-        }
-    }
-    if !missing.is_empty() {
-        let shown: Vec<&str> = missing.iter().take(3).map(String::as_str).collect();
-        return Err(format!(
-            "{} slice file{} named in the .slcs file {} not among the uploaded files ({}{}); select the .slcs file and all its slice files together",
-            missing.len(),
-            if missing.len() == 1 { "" } else { "s" },
-            if missing.len() == 1 { "is" } else { "are" },
-            shown.join(", "),
-            if missing.len() > 3 { ", …" } else { "" }
-        ));
-    }
-    if positions.len() < 2 {
-        return Err(format!("the .slcs file lists {} slice{}; at least 2 are needed", positions.len(), if positions.len() == 1 { "" } else { "s" }));
-    }
-    let points: usize = slices.iter().map(Vec::len).sum();
-    let note = format!("{} slices, {points} points, from x = {:.3} m to {:.3} m", positions.len(), positions[0], positions[positions.len() - 1]);
-    Ok((SlicedCrossing { positions, slices, x_offset: 0.0, y_offset: 0.0 }, note))
-}
-
-fn base_name(path: &str) -> &str {
-    path.rsplit(['/', '\\']).next().unwrap_or(path)
-}
-
 /// File name for an export: `crossvib-<what>.<ext>`, safe characters only.
 pub fn export_name(what: &str, ext: &str) -> String {
     let clean: String = what
@@ -152,43 +98,6 @@ mod tests {
         assert!(read_profile_points("1 2\nfoo\n", LengthUnit::Metre, false).is_err());
         let r = read_profile_points("-0.1 0.01\n0 0\n0.1 0.02", LengthUnit::Guess, true).unwrap();
         assert_eq!(r.points[0], [-0.1, -0.01]);
-    }
-
-    #[test]
-    fn slcs_reads_positions_and_slices() {
-        let slcs = "% test\n 0.0 1000.0 U_OFFSET, S_SCALE\n 2 NSLC\n 0 0 0 NFEAT\n 1 U_INTPOL\n -0.5 'dir/a.txt'\n 0.25 'dir/b.txt'\n";
-        let mut files = HashMap::new();
-        files.insert("a.txt".to_string(), "-0.03 0.01\n0 0\n0.03 0.01\n".to_string());
-        files.insert("b.txt".to_string(), "-0.03 0.012\n0 0.001\n0.03 0.011\n".to_string());
-        let (s, note) = read_slcs(slcs, &files, LengthUnit::Metre).unwrap();
-        assert_eq!(s.positions, vec![-0.5, 0.25]);
-        assert_eq!(s.slices.len(), 2);
-        assert!(note.contains("2 slices"));
-        files.remove("b.txt");
-        let e = read_slcs(slcs, &files, LengthUnit::Metre).unwrap_err();
-        assert!(e.contains("b.txt"), "{e}");
-    }
-
-    /// The UK crossing of the shared CONTACT test bank, when it is present on this machine.
-    #[test]
-    fn shared_uk_crossing_reads_when_present() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/contact-testbank");
-        let Ok(slcs) = std::fs::read_to_string(dir.join("uk_crossing.slcs")) else {
-            eprintln!("skipped: ../shared/data/contact-testbank is absent");
-            return;
-        };
-        let mut files = HashMap::new();
-        for e in std::fs::read_dir(dir.join("uk_crossing")).into_iter().flatten().flatten() {
-            if let Ok(t) = std::fs::read_to_string(e.path()) {
-                files.insert(e.file_name().to_string_lossy().to_string(), t);
-            }
-        }
-        let (s, _) = read_slcs(&slcs, &files, LengthUnit::Guess).unwrap();
-        assert_eq!(s.positions.len(), 148);
-        let mut sc = crate::scenario::Scenario::default();
-        sc.crossing.geometry = crate::scenario::CrossingGeometry::Slices(s);
-        let errors = sc.validate();
-        assert!(errors.is_empty(), "{:?}", &errors[..errors.len().min(3)]);
     }
 
     #[test]

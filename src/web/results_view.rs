@@ -212,7 +212,7 @@ fn ReferenceSwitch() -> impl IntoView {
                     "vdb" => VelocityReference::Vdb,
                     _ => VelocityReference::Iso,
                 };
-                state.edit(|s| s.receiver.velocity_reference = v);
+                state.commit(|s| s.receiver.velocity_reference = v);
             }>
                 {options.into_iter().map(|(v, id, label)| view! { <option value=id selected=move || current() == v>{label}</option> }).collect_view()}
             </select>

@@ -104,6 +104,8 @@ pub struct AppState {
     /// Wall time of the last run, request to reply [ms].
     pub last_run_ms: RwSignal<Option<f64>>,
     run_started: RwSignal<f64>,
+    /// When a results chart was last painted [ms since navigation] (for the benchmark).
+    pub last_paint_ms: StoredValue<f64>,
     next_pin_id: RwSignal<u64>,
     /// Set while a bad link is on screen, so the fragment is not overwritten before an edit.
     keep_fragment: RwSignal<bool>,
@@ -145,6 +147,7 @@ impl AppState {
             first_results_ms: RwSignal::new(None),
             last_run_ms: RwSignal::new(None),
             run_started: RwSignal::new(0.0),
+            last_paint_ms: StoredValue::new(0.0),
             next_pin_id: RwSignal::new(1),
             keep_fragment: RwSignal::new(keep),
             worker: StoredValue::new_local(None),
@@ -155,11 +158,20 @@ impl AppState {
         state
     }
 
-    /// Changes the scenario and schedules a run after the edits pause.
+    /// Changes the scenario continuously (a slider being dragged): the run waits until the edits
+    /// pause for [`DEBOUNCE_MS`].
     pub fn edit(&self, f: impl FnOnce(&mut Scenario)) {
         self.scenario.update(f);
         self.current_label.set(None);
         self.changed(DEBOUNCE_MS);
+    }
+
+    /// Changes the scenario by a deliberate commit (a number typed and entered, a choice made):
+    /// the run starts at once; a newer edit still supersedes it.
+    pub fn commit(&self, f: impl FnOnce(&mut Scenario)) {
+        self.scenario.update(f);
+        self.current_label.set(None);
+        self.changed(0);
     }
 
     /// Loads a preset by id.

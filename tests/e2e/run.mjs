@@ -68,8 +68,10 @@ test('editing the speed updates the fragment with replaceState (no history entry
   const y0 = await page.evaluate(() => window.scrollY);
   await setField(page, 'field-speed', '100');
   await page.waitForFunction(() => location.hash.startsWith('#s1.reference.'));
+  await page.waitForFunction(() => window.crossvibTest.state().resultsVersion === window.crossvibTest.state().version);
+  const h1 = await page.evaluate(() => location.hash);
   await setField(page, 'field-receiver.distance', '20');
-  await page.waitForFunction((h) => location.hash !== h, await page.evaluate(() => location.hash));
+  await page.waitForFunction((h) => location.hash !== h, h1);
   const after = await page.evaluate(() => ({ len: history.length }));
   eq(after.len, before.len, 'history length');
   eq(await page.evaluate(() => window.scrollY), y0, 'scroll position');

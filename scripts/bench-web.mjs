@@ -1,0 +1,60 @@
+#!/usr/bin/env node
+// Web benchmark (not a test): in headless Chromium, the time from navigation to the first complete
+// results, and from an edit (a number typed and committed) to updated plots. Serves dist/ (build it
+// first: trunk build --release --offline). Usage: node scripts/bench-web.mjs [DIST] [RUNS]
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const lib = await import(path.join(here, '../tests/e2e/lib.mjs'));
+const dist = path.resolve(process.argv[2] || path.join(here, '../dist'));
+const runs = Number(process.argv[3] || 7);
+
+const median = (a) => { const s = [...a].sort((x, y) => x - y); return s[Math.floor(s.length / 2)]; };
+const fmt = (a) => `median ${median(a).toFixed(0)} ms (min ${Math.min(...a).toFixed(0)}, max ${Math.max(...a).toFixed(0)}, n = ${a.length})`;
+
+const srv = await lib.serve(dist);
+const browser = await lib.launch();
+const first = [], firstWall = [], edit = [], chain = [], editChain = [];
+for (let i = 0; i < runs; i++) {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const page = await ctx.newPage();
+  const t0 = Date.now();
+  await page.goto(srv.url);
+  await lib.waitForResults(page, 60000);
+  firstWall.push(Date.now() - t0);
+  const s = await page.evaluate(() => window.crossvibTest.state());
+  first.push(s.firstResultsMs); // performance.now() at the first results: ms since navigation start
+  chain.push(s.lastRunMs);
+  // Edits: commit a new speed and wait for the results of that version and a repaint after them.
+  for (const v of [100, 120, 90]) {
+    const dt = await page.evaluate(async (v) => {
+      const box = document.querySelector('[data-testid="field-speed"]');
+      const t = performance.now();
+      box.value = String(v);
+      box.dispatchEvent(new Event('change', { bubbles: true }));
+      const want = window.crossvibTest.state().version;
+      await new Promise((resolve, reject) => {
+        const until = performance.now() + 30000;
+        const tick = () => {
+          const s = window.crossvibTest.state();
+          if (s.resultsVersion === want && s.lastPaintMs > t) resolve();
+          else if (performance.now() > until) reject(new Error('timeout'));
+          else requestAnimationFrame(tick);
+        };
+        tick();
+      });
+      return { total: window.crossvibTest.state().lastPaintMs - t, run: window.crossvibTest.state().lastRunMs };
+    }, v);
+    edit.push(dt.total);
+    editChain.push(dt.run);
+  }
+  await ctx.close();
+}
+await browser.close();
+await srv.close();
+console.log(`navigation → first complete results (in-page clock): ${fmt(first)}`);
+console.log(`navigation → first complete results (wall clock, incl. page load): ${fmt(firstWall)}`);
+console.log(`  of which the first worker run (request → reply): ${fmt(chain)}`);
+console.log(`edit → updated plots: ${fmt(edit)}`);
+console.log(`  of which the worker run (request → reply): ${fmt(editChain)}`);
