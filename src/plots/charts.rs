@@ -37,7 +37,15 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             curves.push(curve(i, &format!("{} (rail top)", c.name), kind, pts));
         }
         let pts = g.x_m.iter().zip(&g.trajectory_m).map(|(&x, &z)| (x, -z * 1e3)).collect();
-        curves.push(curve(i, "wheel trajectory", LineKind::Solid, pts));
+        curves.push(curve(i, "kinematic wheel path", LineKind::Solid, pts));
+    }
+    // The dynamic wheel path from stage 1, where it exists: how far the wheel really dropped.
+    for (i, r) in data.iter().enumerate() {
+        let Some(c) = &r.contact else { continue };
+        if c.wheel_displacement_m.len() == c.x_m.len() && !c.x_m.is_empty() {
+            let pts = c.x_m.iter().zip(&c.wheel_displacement_m).map(|(&x, &z)| (x, -z * 1e3)).collect();
+            curves.push(curve(i, "dynamic wheel path (stage 1)", LineKind::DashDot, pts));
+        }
     }
     Figure {
         title: "Crossing geometry and wheel trajectory".into(),

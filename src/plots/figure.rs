@@ -42,6 +42,7 @@ pub enum LineKind {
     Solid,
     Dashed,
     Dotted,
+    DashDot,
 }
 
 /// One plotted series.
@@ -463,35 +464,38 @@ fn segments(points: &[(f64, f64)], map: impl Fn(f64, f64) -> (i32, i32)) -> Vec<
     out
 }
 
-/// Dashes (or dots) along a pixel polyline, with a pattern that runs on across vertices.
-fn dash_pattern(path: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
+/// Pieces of a pixel polyline for a dash `pattern` (on, off, on, off, … lengths in pixels); the
+/// pattern runs on across vertices.
+fn dashes(path: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
+    if pattern.is_empty() || pattern.iter().any(|p| !(*p > 0.0)) {
+        return vec![path.to_vec()];
+    }
     let mut out = vec![];
-    let mut drawing = true;
-    let mut left = on;
+    let mut k = 0usize; // index into the pattern; even = drawing
+    let mut left = pattern[0];
     let mut cur: Vec<(i32, i32)> = vec![];
     for w in path.windows(2) {
         let (a, b) = (w[0], w[1]);
         let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
         let len = (dx * dx + dy * dy).sqrt();
         let mut pos = 0.0;
-        if drawing && cur.is_empty() {
+        if k % 2 == 0 && cur.is_empty() {
             cur.push(a);
         }
         while len - pos > left {
             pos += left;
             let p = ((a.0 as f64 + dx * pos / len).round() as i32, (a.1 as f64 + dy * pos / len).round() as i32);
-            if drawing {
+            if k % 2 == 0 {
                 cur.push(p);
                 out.push(std::mem::take(&mut cur));
-                left = off;
             } else {
                 cur = vec![p];
-                left = on;
             }
-            drawing = !drawing;
+            k = (k + 1) % pattern.len();
+            left = pattern[k];
         }
         left -= len - pos;
-        if drawing {
+        if k % 2 == 0 {
             cur.push(b);
         }
     }
@@ -499,6 +503,17 @@ fn dash_pattern(path: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> 
         out.push(cur);
     }
     out
+}
+
+/// The pieces of `path` to stroke for a line kind at `style`'s scale.
+fn pieces(path: Vec<(i32, i32)>, kind: LineKind, style: &PlotStyle) -> Vec<Vec<(i32, i32)>> {
+    let p = |v: f64| style.px(v);
+    match kind {
+        LineKind::Solid => vec![path],
+        LineKind::Dashed => dashes(&path, &[p(7.0), p(4.0)]),
+        LineKind::Dotted => dashes(&path, &[p(2.0), p(3.0)]),
+        LineKind::DashDot => dashes(&path, &[p(8.0), p(3.0), p(2.0), p(3.0)]),
+    }
 }
 
 /// Draws `fig` on `area`: white background, title, axes with labels and units, curves, legend,
@@ -606,12 +621,7 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         let col = colour(c.scenario, c.reference);
         let st = col.stroke_width(lw(c.scenario == 0 && !c.reference));
         for seg in segments(&c.points, &to_px) {
-            let pieces = match c.kind {
-                LineKind::Solid => vec![seg],
-                LineKind::Dashed => dash_pattern(&seg, style.px(7.0), style.px(4.0)),
-                LineKind::Dotted => dash_pattern(&seg, style.px(2.0), style.px(3.0)),
-            };
-            for p in pieces {
+            for p in pieces(seg, c.kind, style) {
                 plot.draw(&PathElement::new(p, st)).map_err(e)?;
             }
         }
@@ -715,12 +725,7 @@ fn draw_legend<DB: DrawingBackend>(
         if let Some((kind, col)) = line {
             let path = vec![(x as i32, cy as i32), ((x + sample_w) as i32, cy as i32)];
             let st = col.stroke_width(style.px(2.0).max(1.0) as u32);
-            let pieces = match kind {
-                LineKind::Solid => vec![path],
-                LineKind::Dashed => dash_pattern(&path, style.px(7.0), style.px(4.0)),
-                LineKind::Dotted => dash_pattern(&path, style.px(2.0), style.px(3.0)),
-            };
-            for p in pieces {
+            for p in pieces(path, *kind, style) {
                 area.draw(&PathElement::new(p, st)).map_err(e)?;
             }
         }
@@ -773,7 +778,7 @@ mod tests {
 
     #[test]
     fn dashes_cover_about_the_on_fraction() {
-        let d = dash_pattern(&[(0, 0), (100, 0)], 6.0, 4.0);
+        let d = dashes(&[(0, 0), (100, 0)], &[6.0, 4.0]);
         assert_eq!(d.len(), 10);
         assert!(d.iter().all(|p| p.len() >= 2));
     }

@@ -68,7 +68,11 @@ fn RunStatus() -> impl IntoView {
                         StageState::Pending => "waiting".to_string(),
                         StageState::Running => "running".to_string(),
                         StageState::Done { cached: true, .. } => "cached".to_string(),
-                        StageState::Done { ms: Some(ms), .. } => format!("{} ms", format_number((ms * 10.0).round() / 10.0)),
+                        StageState::Done { ms: Some(ms), partly_cached, .. } => format!(
+                            "{} ms{}",
+                            format_number((ms * 10.0).round() / 10.0),
+                            if partly_cached { ", partly cached" } else { "" }
+                        ),
                         StageState::Done { .. } => "done".to_string(),
                         StageState::Absent => "not available yet".to_string(),
                     };

@@ -24,8 +24,8 @@ pub enum StageState {
     /// Not started in this run.
     Pending,
     Running,
-    /// Finished: its wall time [ms] and whether the cache served it.
-    Done { ms: Option<f64>, cached: bool },
+    /// Finished: its wall time [ms], whether the cache served it, or served a part of it.
+    Done { ms: Option<f64>, cached: bool, partly_cached: bool },
     /// The run finished without this stage's output (not in this build, or skipped).
     Absent,
 }
@@ -290,7 +290,7 @@ impl AppState {
                 self.stages.update(|st| {
                     for (i, s) in st.iter_mut().enumerate() {
                         if i < k && matches!(s, StageState::Pending | StageState::Running) {
-                            *s = StageState::Done { ms: None, cached: false };
+                            *s = StageState::Done { ms: None, cached: false, partly_cached: false };
                         } else if i == k {
                             *s = StageState::Running;
                         }
@@ -308,7 +308,8 @@ impl AppState {
                         if has_stage(&r, key) {
                             let ms = names.iter().find_map(|n| r.timing_ms.get(*n).copied());
                             let cached = names.iter().any(|n| r.cached.iter().any(|c| c == n));
-                            StageState::Done { ms, cached }
+                            let partly_cached = !cached && names.iter().any(|n| r.cached.iter().any(|c| c.starts_with(n)));
+                            StageState::Done { ms, cached, partly_cached }
                         } else {
                             StageState::Absent
                         }
