@@ -166,3 +166,157 @@ pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError>
     };
     Ok(GeometryOutput { x_m, trajectory_m, contacts, active_contact, dip, nose_tip_x_m: sections.nose_tip() })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{presets, CrossingDesign, SlicedCrossing, WheelProfile};
+
+    fn run(s: &Scenario) -> GeometryOutput {
+        assert_eq!(s.validate(), vec![]);
+        contact_search(s).unwrap()
+    }
+
+    fn preset(id: &str) -> GeometryOutput {
+        run(&presets::find(id).unwrap().scenario())
+    }
+
+    fn index(g: &GeometryOutput, x: f64) -> usize {
+        g.x_m.iter().position(|&v| v >= x - 1e-9).unwrap()
+    }
+
+    /// The seed's comparisons, in geometry: 1:15 is shallower, the steep design deeper, and the worn
+    /// wheel transfers later and falls further than the new one.
+    #[test]
+    fn presets_order_the_dips() {
+        let r = preset("reference");
+        let (rd, f15, steep, worn) = (r.dip.clone().unwrap(), preset("crossing-1-15").dip.unwrap(), preset("crossing-steep").dip.unwrap(), preset("worn-wheel").dip.unwrap());
+        assert!(f15.dip_depth_m < rd.dip_depth_m && f15.total_dip_angle_rad < rd.total_dip_angle_rad, "{f15:?}");
+        assert!(steep.dip_depth_m > rd.dip_depth_m + 0.5e-3 && steep.total_dip_angle_rad > rd.total_dip_angle_rad, "{steep:?}");
+        assert!(worn.transfer_x_m > rd.transfer_x_m + 0.015 && worn.dip_depth_m > rd.dip_depth_m + 0.1e-3, "{worn:?}");
+        // the worn wheel's false flange holds it higher on the wing rail than the new wheel is held
+        assert!(preset("worn-wheel").gap_at(0, 0.0).unwrap() < r.gap_at(0, 0.0).unwrap() - 0.3e-3);
+        // facing slopes: tan γ / N with S1002's 1:15 outer tread
+        assert!((rd.down_slope_at_transfer_rad - 1.0 / 15.0 / 9.25).abs() < 0.3e-3);
+        assert!((f15.down_slope_at_transfer_rad - 1.0 / 15.0 / 15.0).abs() < 0.3e-3);
+    }
+
+    /// Closed form of the facing fall: past the nose tip the wing section translates rigidly at 1/N,
+    /// so dg/dx = −f'(s_c)/N with s_c the wheel coordinate of the contact.
+    #[test]
+    fn wing_fall_rate_is_minus_tread_slope_over_n() {
+        let g = preset("reference");
+        let wing = &g.contacts[0];
+        let n = CrossingDesign::default().angle_n;
+        for x in [0.17, 0.19, 0.21, 0.23] {
+            let i = index(&g, x);
+            let slope = (wing.gap_m[i + 5] - wing.gap_m[i - 5]) / (g.x_m[i + 5] - g.x_m[i - 5]);
+            let s = wing.contact_y_m[i];
+            let df = (s1002::s1002(s + 1e-4).unwrap() - s1002::s1002(s - 1e-4).unwrap()) / 2e-4;
+            assert!((slope + df / n).abs() < 0.25e-3, "x {x}: slope {slope}, −f'/N {}", -df / n);
+        }
+    }
+
+    /// On the machined 1:20 plane the contact sits where the tread slope equals the plane's: a
+    /// lateral offset moves it by the offset; on the plain 60E1 head it sits on the R80 shoulder.
+    #[test]
+    fn contact_points_and_radii() {
+        let mut s = Scenario::default();
+        let g0 = run(&s);
+        let i_plane = index(&g0, -0.1);
+        let i_plain = index(&g0, -0.9);
+        let y0 = g0.contacts[0].contact_y_m[i_plane];
+        for dy in [-0.003, 0.003] {
+            s.wheel.lateral_offset = dy;
+            let g = run(&s);
+            assert!((g.contacts[0].contact_y_m[i_plane] - (y0 + dy)).abs() < 1e-4);
+        }
+        let (rail, _) = g0.radii_at(0, -0.9).unwrap();
+        let y = g0.contacts[0].contact_y_m[i_plain];
+        assert!((0.0105..0.026).contains(&y.abs()), "contact on the shoulder: {y}");
+        assert!((rail - 0.080).abs() < 0.002, "R80 shoulder: {rail}");
+        assert_eq!(g0.radii_at(0, -0.1).unwrap().0, search::RADIUS_CAP);
+        assert!(g0.contacts[0].gap_m[i_plain].abs() < 1e-12, "plain rail is the reference");
+    }
+
+    /// The interpolating evaluators the dynamics stage uses.
+    #[test]
+    fn evaluators_interpolate_and_clamp() {
+        let g = run(&Scenario::default());
+        let i = index(&g, 0.2);
+        let mid = 0.5 * (g.x_m[i] + g.x_m[i + 1]);
+        let expect = 0.5 * (g.contacts[1].gap_m[i] + g.contacts[1].gap_m[i + 1]);
+        assert!((g.gap_at(1, mid).unwrap() - expect).abs() < 1e-15);
+        assert_eq!(g.gap_at(0, -50.0), g.contacts[0].gap_m.first().copied());
+        assert_eq!(g.trajectory_at(50.0), g.trajectory_m.last().copied());
+        assert_eq!(g.gap_at(2, 0.0), None);
+        assert_eq!(g.radii_at(1, g.x_m[i] + 1e-5), Some((g.contacts[1].rail_transverse_radius_m[i], g.contacts[1].wheel_transverse_radius_m[i])));
+        for (k, &t) in g.trajectory_m.iter().enumerate() {
+            assert_eq!(t, g.contacts[g.active_contact[k]].gap_m[k]);
+        }
+    }
+
+    /// The parametric default sampled into slices every 10 mm and searched as a sliced crossing gives
+    /// the design's own gap functions back: the slice splitting and the edge-following interpolation.
+    #[test]
+    fn sampled_design_searched_as_slices_matches_the_design() {
+        let d = CrossingDesign::default();
+        let surface = design::DesignSurface::new(&d);
+        let floor = 0.045;
+        let mut sl = SlicedCrossing::default();
+        for k in 0..=280 {
+            let x = -1.2 + k as f64 * 0.01;
+            let pts: Vec<[f64; 2]> = (0..=560)
+                .map(|j| {
+                    let y = -0.07 + j as f64 * 0.0005;
+                    let h = match (surface.wing_height(x, y), surface.nose_height(x, y)) {
+                        (Some(a), Some(b)) => a.max(b),
+                        (a, b) => a.or(b).unwrap_or(-floor),
+                    };
+                    [y, -h]
+                })
+                .collect();
+            sl.positions.push(x);
+            sl.slices.push(pts);
+        }
+        let mut s = Scenario::default();
+        let de = run(&s);
+        s.crossing.geometry = CrossingGeometry::Slices(sl);
+        let sliced = run(&s);
+        for (a, b) in de.contacts.iter().zip(&sliced.contacts) {
+            for (i, (ga, gb)) in a.gap_m.iter().zip(&b.gap_m).enumerate() {
+                // near the trajectory (the nose front's parabolic chamfer is interpolated linearly
+                // between slices 10 mm apart and is only approximate higher up)
+                if *ga < 0.0015 {
+                    assert!((ga - gb).abs() < 0.03e-3, "{} at x {}: design {ga}, slices {gb}", a.name, de.x_m[i]);
+                }
+            }
+        }
+        let (a, b) = (de.dip.unwrap(), sliced.dip.unwrap());
+        assert!((a.transfer_x_m - b.transfer_x_m).abs() < 0.002 && (a.dip_depth_m - b.dip_depth_m).abs() < 0.02e-3);
+    }
+
+    /// Odd but valid inputs end in results or in an error, never a panic.
+    #[test]
+    fn odd_inputs_do_not_panic() {
+        let mut s = Scenario::default();
+        s.wheel.profile = WheelProfile::Measured { points: vec![[0.5, 0.0], [0.55, 0.001], [0.6, 0.0]] };
+        assert!(matches!(contact_search(&s), Err(ChainError::Stage { .. })));
+        let extremes = [
+            CrossingDesign { angle_n: 4.0, nose_ramp_length: 0.02, nose_chamfer_length: 0.001, cross_slope: 0.0, ..CrossingDesign::default() },
+            CrossingDesign { angle_n: 40.0, gauge_corner_radius: 0.002, wing_corner_radius: 0.001, nose_cut_edge_radius: 0.03, wing_rail_raise: -0.005, ..CrossingDesign::default() },
+            CrossingDesign { nose_tip_lowering: 0.03, nose_chamfer_depth: 0.04, theoretical_point: 2.0, wing_raise_start: 1.0, ..CrossingDesign::default() },
+        ];
+        for d in extremes {
+            let mut s = Scenario::default();
+            s.crossing.geometry = CrossingGeometry::Design(d);
+            s.numerics.geometry.x_step = 0.005;
+            s.wheel.lateral_offset = 0.01;
+            let g = run(&s);
+            assert!(g.trajectory_m.iter().all(|v| v.is_finite()));
+        }
+        let mut s = Scenario::default();
+        s.crossing.geometry = CrossingGeometry::Slices(SlicedCrossing { positions: vec![0.0], slices: vec![vec![[0.0, 0.0]; 3]], ..SlicedCrossing::default() });
+        assert!(contact_search(&s).is_err());
+    }
+}
