@@ -6,6 +6,7 @@
 //! reads has changed (earlier stages' outputs are covered by their own keys, which are folded in).
 
 use crate::error::ChainError;
+use crate::geometry::{self, GeometryOutput};
 use crate::results::Results;
 use crate::scenario::Scenario;
 
@@ -24,7 +25,9 @@ struct Slot<T> {
 
 /// One cache slot per stage.
 #[derive(Default)]
-struct Cache {}
+struct Cache {
+    geometry: Option<Slot<GeometryOutput>>,
+}
 
 /// Runs the chain; keep one per session to benefit from its cache.
 pub struct Chain {
@@ -67,7 +70,14 @@ impl Chain {
         }
         let t0 = (self.clock)();
         let mut results = Results::new(scenario.clone());
-        let _ = &mut self.cache;
+        progress(Progress { stage: "geometry", fraction: 0.0 });
+        // geometry reads the wheel, the crossing, its grid and the wheel radius
+        let key = key_of(&(&scenario.wheel, &scenario.crossing.geometry, &scenario.numerics.geometry, scenario.vehicle.wheel_radius));
+        let geo = cached(&mut self.cache.geometry, key, "geometry", &mut results, self.clock, || geometry::contact_search(scenario))?;
+        if geo.dip.is_none() {
+            results.warn("geometry", "no wing-to-nose transfer inside numerics.geometry's x range: the dip descriptors are absent");
+        }
+        results.geometry = Some(geo);
         progress(Progress { stage: "done", fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
@@ -75,7 +85,6 @@ impl Chain {
 }
 
 /// Runs `compute` unless `slot` already holds the output for `key`; records the time under `name`.
-#[allow(dead_code)]
 fn cached<T: Clone>(
     slot: &mut Option<Slot<T>>,
     key: String,
@@ -97,7 +106,6 @@ fn cached<T: Clone>(
 }
 
 /// The cache key of a set of serialisable inputs.
-#[allow(dead_code)]
 fn key_of<T: serde::Serialize + ?Sized>(parts: &T) -> String {
     serde_json::to_string(parts).unwrap_or_default()
 }
@@ -115,6 +123,24 @@ mod tests {
         let r = chain.run(&s, &mut |_| calls += 1);
         assert!(matches!(r, Err(ChainError::Invalid(ref e)) if e[0].path == "speed"));
         assert_eq!(calls, 0);
+    }
+
+    /// A wheel edit re-runs the geometry; a soil edit serves it from the cache.
+    #[test]
+    fn geometry_is_cached_by_its_inputs() {
+        let mut chain = Chain::default();
+        let mut s = Scenario::default();
+        let first = chain.run(&s, &mut |_| {}).unwrap();
+        assert!(first.geometry.as_ref().is_some_and(|g| g.dip.is_some()));
+        assert!(first.cached.is_empty());
+        s.soil[0].shear_wave_speed += 10.0;
+        let second = chain.run(&s, &mut |_| {}).unwrap();
+        assert_eq!(second.cached, vec!["geometry".to_string()]);
+        assert_eq!(second.geometry, first.geometry);
+        s.wheel.lateral_offset = 0.002;
+        let third = chain.run(&s, &mut |_| {}).unwrap();
+        assert!(third.cached.is_empty());
+        assert_ne!(third.geometry, first.geometry);
     }
 
     #[test]

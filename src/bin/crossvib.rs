@@ -4,6 +4,8 @@
 
 use crossvib::chain::Chain;
 use crossvib::error::{ChainError, FieldError};
+use crossvib::geometry::{self, simpack, slices, GeometryOutput};
+use crossvib::scenario::CrossingGeometry;
 use crossvib::scenario::{presets, share, Scenario};
 use std::io::{Read, Write};
 use std::process::ExitCode;
@@ -17,6 +19,10 @@ usage:
   crossvib preset ID                    that preset's scenario as JSON
   crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
+  crossvib trajectory [FILE|-] [--csv] [--slices SLCS] [--wheel-prw PRW [--taping-line-mm Y]]
+                                        the geometry stage alone: gap functions, trajectory, dip (JSON,
+                                        or a CSV table in mm); --slices takes the crossing from a
+                                        CONTACT .slcs file, --wheel-prw the wheel from a SIMPACK file
   crossvib share FILE                   the share-link fragment of a scenario
   crossvib unshare FRAGMENT             the scenario of a share-link fragment
 
@@ -84,6 +90,7 @@ fn dispatch(args: &[String]) -> Outcome {
             _ => usage_error("validate takes one FILE"),
         },
         "run" => run(rest),
+        "trajectory" => trajectory(rest),
         "share" => match rest {
             [file] => match load(file) {
                 Ok(s) => match share::encode(&s) {
@@ -184,4 +191,115 @@ fn run(rest: &[String]) -> Outcome {
         },
         None => Outcome::Ok(json),
     }
+}
+
+fn trajectory(rest: &[String]) -> Outcome {
+    let mut file: Option<&str> = None;
+    let (mut csv, mut slcs, mut prw, mut taping_mm) = (false, None, None, 0.0);
+    let mut i = 0;
+    while i < rest.len() {
+        let value = |i: usize| rest.get(i + 1).map(String::as_str);
+        match rest[i].as_str() {
+            "--csv" => csv = true,
+            "--slices" => match value(i) {
+                Some(v) => {
+                    slcs = Some(v);
+                    i += 1;
+                }
+                None => return usage_error("--slices needs a .slcs file"),
+            },
+            "--wheel-prw" => match value(i) {
+                Some(v) => {
+                    prw = Some(v);
+                    i += 1;
+                }
+                None => return usage_error("--wheel-prw needs a .prw file"),
+            },
+            "--taping-line-mm" => match value(i).map(str::parse::<f64>) {
+                Some(Ok(v)) if v.is_finite() => {
+                    taping_mm = v;
+                    i += 1;
+                }
+                _ => return usage_error("--taping-line-mm needs a number (mm)"),
+            },
+            f if file.is_none() => file = Some(f),
+            extra => return usage_error(&format!("unexpected argument \"{extra}\"")),
+        }
+        i += 1;
+    }
+    let mut scenario = match file {
+        Some(f) => match load(f) {
+            Ok(s) => s,
+            Err(e) => return e,
+        },
+        None => Scenario::default(),
+    };
+    if let Some(path) = slcs {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => return Outcome::Invalid(vec![format!("{path}: cannot read: {e}")]),
+        };
+        let dir = std::path::Path::new(path).parent().map(std::path::Path::to_path_buf).unwrap_or_default();
+        let imported = slices::parse_slcs(&text, slices::SliceUnits::Auto, &mut |name| {
+            std::fs::read_to_string(dir.join(name)).map_err(|e| e.to_string())
+        });
+        match imported {
+            Ok(s) => {
+                s.notes.iter().for_each(|n| eprintln!("note: {n}"));
+                scenario.crossing.geometry = CrossingGeometry::Slices(s.value);
+            }
+            Err(e) => return Outcome::Invalid(vec![format!("{path}: {e}")]),
+        }
+    }
+    if let Some(path) = prw {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => return Outcome::Invalid(vec![format!("{path}: cannot read: {e}")]),
+        };
+        match simpack::wheel_from_prw(&text, taping_mm * 1e-3) {
+            Ok(w) => {
+                w.notes.iter().for_each(|n| eprintln!("note: {n}"));
+                scenario.wheel.profile = w.value;
+            }
+            Err(e) => return Outcome::Invalid(vec![format!("{path}: {e}")]),
+        }
+    }
+    let errors = scenario.validate();
+    if !errors.is_empty() {
+        return Outcome::Invalid(field_lines(&errors));
+    }
+    let g = match geometry::contact_search(&scenario) {
+        Ok(g) => g,
+        Err(ChainError::Invalid(e)) => return Outcome::Invalid(field_lines(&e)),
+        Err(e) => return Outcome::Internal(e.to_string()),
+    };
+    if csv {
+        Outcome::Ok(trajectory_csv(&g))
+    } else {
+        json_line(&g)
+    }
+}
+
+/// The geometry as a table in mm: x, trajectory, then gap and contact y per contact.
+fn trajectory_csv(g: &GeometryOutput) -> String {
+    let mut out = String::from("x_mm,trajectory_mm");
+    for c in &g.contacts {
+        out += &format!(",{0}_gap_mm,{0}_contact_y_mm,{0}_rail_radius_mm,{0}_wheel_radius_mm", c.name);
+    }
+    out.push('\n');
+    for (i, x) in g.x_m.iter().enumerate() {
+        out += &format!("{:.3},{:.5}", x * 1e3, g.trajectory_m.get(i).copied().unwrap_or(f64::NAN) * 1e3);
+        for c in &g.contacts {
+            let v = |v: &[f64]| v.get(i).copied().unwrap_or(f64::NAN) * 1e3;
+            out += &format!(
+                ",{:.5},{:.3},{:.1},{:.1}",
+                v(&c.gap_m),
+                v(&c.contact_y_m),
+                v(&c.rail_transverse_radius_m),
+                v(&c.wheel_transverse_radius_m)
+            );
+        }
+        out.push('\n');
+    }
+    out
 }
