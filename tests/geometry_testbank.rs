@@ -182,24 +182,32 @@ fn dump_uk_and_design() {
     println!("uk {:#?}\ndesign {:#?}", uk.dip, de.dip);
 }
 
-/// Wall time of the search on the default grid (print only; run with --release for a real figure).
+/// CPU time of this process [s] from /proc (Linux), to time on a shared, loaded machine.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// Wall and CPU time of the search on the default grid (print only; run with --release).
 #[test]
 #[ignore]
 fn time_default_search() {
-    let s = Scenario::default();
-    let t = std::time::Instant::now();
-    let n = 20;
-    for _ in 0..n {
-        std::hint::black_box(geometry::contact_search(&s).unwrap());
-    }
-    println!("design: {:.2} ms per search", t.elapsed().as_secs_f64() * 1e3 / n as f64);
+    let time = |label: &str, s: &Scenario| {
+        let n = 50;
+        let (t, c) = (std::time::Instant::now(), cpu_seconds());
+        for _ in 0..n {
+            std::hint::black_box(geometry::contact_search(s).unwrap());
+        }
+        let wall = t.elapsed().as_secs_f64() * 1e3 / n as f64;
+        let cpu = c.zip(cpu_seconds()).map(|(a, b)| (b - a) * 1e3 / n as f64);
+        println!("{label}: {wall:.2} ms wall, {:.2} ms CPU per search", cpu.unwrap_or(f64::NAN));
+    };
+    time("design", &Scenario::default());
     let Some(dir) = testbank() else { return };
-    let s = with_slices(uk_slices(&dir));
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        std::hint::black_box(geometry::contact_search(&s).unwrap());
-    }
-    println!("UK slices: {:.2} ms per search", t.elapsed().as_secs_f64() * 1e3 / n as f64);
+    time("UK slices", &with_slices(uk_slices(&dir)));
 }
 
 /// Dip descriptors of the crossing presets (print only).

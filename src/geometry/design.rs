@@ -6,7 +6,9 @@
 //! * nose (from the actual point on): material between the gauge face y_g and the diverging route's
 //!   face y_g + (x − x_tp)/N; its top is the lower of the through top, the diverging route's mirrored
 //!   top (with its own corner r_g) and the flat cut at −L(x) (tip lowering ramping to 0, plus a
-//!   parabolic chamfer at the very front), the cut's edges rounded into the corners;
+//!   parabolic chamfer at the very front), the cut's edges rounded into the corners by a rolling
+//!   circle of `nose_cut_edge_radius`; past the ramp the cut stays at the nominal height, which
+//!   only touches a wide nose's ridge (not reached by a centred wheel);
 //! * wing rail: a 72 mm head whose gauge face leaves the gauge line at the knuckle
 //!   x_k = x_tp − N·flangeway and then diverges at 1/N; its own top is h = raise + c·(y − y_f − r_w)
 //!   with a corner r_w at its face y_f, and it is machined down to the through top wherever that is
@@ -154,6 +156,29 @@ impl NoseSection {
     }
 }
 
+impl DesignSurface {
+    /// z (down; `INFINITY` without material) of a part, or of the plain head for `None`, at x for
+    /// the lateral positions `y_of(j)`; the section is prepared once.
+    fn fill_with(&self, part: Option<Part>, x: f64, y_of: impl Fn(usize) -> f64, z: &mut [f64]) {
+        let put = |z: &mut [f64], h: &dyn Fn(f64) -> Option<f64>| {
+            for (j, zj) in z.iter_mut().enumerate() {
+                *zj = h(y_of(j)).map_or(f64::INFINITY, |h| -h);
+            }
+        };
+        match part {
+            Some(Part::Wing) => {
+                let w = self.wing_at(x);
+                put(z, &|y| w.height(y));
+            }
+            Some(Part::Nose) => match self.nose_at(x) {
+                Some(n) => put(z, &|y| n.height(y)),
+                None => z.fill(f64::INFINITY),
+            },
+            None => put(z, &|y| head_60e1(y).map(|z| -z)),
+        }
+    }
+}
+
 /// 0 before `start`, 1 after `start + length`, a cosine in between.
 fn blend(x: f64, start: f64, length: f64) -> f64 {
     let xi = ((x - start) / length).clamp(0.0, 1.0);
@@ -162,36 +187,15 @@ fn blend(x: f64, start: f64, length: f64) -> f64 {
 
 impl Sections for DesignSurface {
     fn fill(&self, part: Part, x: f64, y0: f64, dy: f64, z: &mut [f64]) {
-        let put = |z: &mut [f64], h: &dyn Fn(f64) -> Option<f64>| {
-            for (j, zj) in z.iter_mut().enumerate() {
-                *zj = h(y0 + j as f64 * dy).map_or(f64::INFINITY, |h| -h);
-            }
-        };
-        match part {
-            Part::Wing => {
-                let w = self.wing_at(x);
-                put(z, &|y| w.height(y));
-            }
-            Part::Nose => match self.nose_at(x) {
-                Some(n) => put(z, &|y| n.height(y)),
-                None => z.fill(f64::INFINITY),
-            },
-        }
+        self.fill_with(Some(part), x, |j| y0 + j as f64 * dy, z);
     }
 
     fn fill_reference(&self, y0: f64, dy: f64, z: &mut [f64]) {
-        for (j, zj) in z.iter_mut().enumerate() {
-            *zj = head_60e1(y0 + j as f64 * dy).unwrap_or(f64::INFINITY);
-        }
+        self.fill_with(None, 0.0, |j| y0 + j as f64 * dy, z);
     }
 
-    fn point(&self, part: Option<Part>, x: f64, y: f64) -> f64 {
-        let h = match part {
-            Some(Part::Wing) => self.wing_height(x, y),
-            Some(Part::Nose) => self.nose_height(x, y),
-            None => head_60e1(y).map(|z| -z),
-        };
-        h.map_or(f64::INFINITY, |h| -h)
+    fn fill_at(&self, part: Option<Part>, x: f64, ys: &[f64], z: &mut [f64]) {
+        self.fill_with(part, x, |j| ys.get(j).copied().unwrap_or(f64::NAN), z);
     }
 
     fn nose_tip(&self) -> Option<f64> {

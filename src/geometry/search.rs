@@ -38,9 +38,9 @@ pub trait Sections {
     fn fill(&self, part: Part, x: f64, y0: f64, dy: f64, z: &mut [f64]);
     /// The plain rail that sets the wheel's reference height, on the same kind of grid.
     fn fill_reference(&self, y0: f64, dy: f64, z: &mut [f64]);
-    /// z of `part` (or of the plain rail for `None`) at one point, for refining a minimum between
-    /// grid points.
-    fn point(&self, part: Option<Part>, x: f64, y: f64) -> f64;
+    /// z of `part` (or of the plain rail for `None`) at the lateral positions `ys` (increasing),
+    /// for refining a minimum between grid points.
+    fn fill_at(&self, part: Option<Part>, x: f64, ys: &[f64], z: &mut [f64]);
     /// Position of the nose tip [m], when known.
     fn nose_tip(&self) -> Option<f64> {
         None
@@ -193,15 +193,20 @@ fn refine(
         return (g, yj);
     }
     let (mut best, mut at) = (g, yj);
-    for q in 1..=REFINE {
-        for sign in [-1.0, 1.0] {
-            let y = yj + sign * q as f64 * dy / REFINE as f64;
-            if let Some(f) = wheel.f_at(y - offset) {
-                let v = sections.point(part, x, y) - f;
-                if v < best {
-                    best = v;
-                    at = y;
-                }
+    let mut ys = [0.0; 2 * REFINE];
+    for (k, y) in ys.iter_mut().enumerate() {
+        // yj − dy … yj + dy without yj itself, increasing
+        let q = k as f64 - REFINE as f64 + if k >= REFINE { 1.0 } else { 0.0 };
+        *y = yj + q * dy / REFINE as f64;
+    }
+    let mut z = [0.0; 2 * REFINE];
+    sections.fill_at(part, x, &ys, &mut z);
+    for (y, zk) in ys.iter().zip(&z) {
+        if let Some(f) = wheel.f_at(y - offset) {
+            let v = zk - f;
+            if v < best {
+                best = v;
+                at = *y;
             }
         }
     }
@@ -299,8 +304,8 @@ mod tests {
         fn fill_reference(&self, _: f64, _: f64, z: &mut [f64]) {
             z.fill(0.0);
         }
-        fn point(&self, part: Option<Part>, _: f64, _: f64) -> f64 {
-            if part.is_some() { self.0 } else { 0.0 }
+        fn fill_at(&self, part: Option<Part>, _: f64, _: &[f64], z: &mut [f64]) {
+            z.fill(if part.is_some() { self.0 } else { 0.0 });
         }
     }
 
@@ -332,8 +337,8 @@ mod tests {
         fn fill_reference(&self, _: f64, _: f64, z: &mut [f64]) {
             z.fill(0.0);
         }
-        fn point(&self, part: Option<Part>, x: f64, _: f64) -> f64 {
-            if part.is_some() && x >= self.at { -self.height } else { 0.0 }
+        fn fill_at(&self, part: Option<Part>, x: f64, _: &[f64], z: &mut [f64]) {
+            z.fill(if part.is_some() && x >= self.at { -self.height } else { 0.0 });
         }
     }
 

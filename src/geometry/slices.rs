@@ -28,11 +28,14 @@ impl PartLine {
             return f64::INFINITY;
         }
         let mut i = (*cursor).min(n - 2);
-        if self.y[i] > y {
-            i = self.y.partition_point(|&v| v <= y).saturating_sub(1).min(n - 2);
-        }
-        while i + 2 < n && self.y[i + 1] < y {
+        // increasing queries step forward a little; anything else searches
+        let mut steps = 0;
+        while i + 2 < n && self.y[i + 1] < y && steps < 4 {
             i += 1;
+            steps += 1;
+        }
+        if self.y[i] > y || (i + 2 < n && self.y[i + 1] < y) {
+            i = self.y.partition_point(|&v| v <= y).saturating_sub(1).min(n - 2);
         }
         *cursor = i;
         let (y0, y1) = (self.y[i], self.y[i + 1]);
@@ -100,8 +103,9 @@ impl SliceSurface {
         }
     }
 
-    /// Fills z for one part at x; see the module docs.
-    fn fill_part(&self, parts: &[Option<PartLine>], x: f64, y0: f64, dy: f64, z: &mut [f64]) {
+    /// Fills z for one part at x and the lateral positions `y_of(j)` (increasing, crossing frame);
+    /// see the module docs.
+    fn fill_part(&self, parts: &[Option<PartLine>], x: f64, y_of: impl Fn(usize) -> f64, z: &mut [f64]) {
         let (a, b, t) = self.bracket(x);
         let (pa, pb) = (parts.get(a).and_then(Option::as_ref), parts.get(b).and_then(Option::as_ref));
         let (Some(pa), Some(pb)) = (pa, pb) else {
@@ -111,20 +115,24 @@ impl SliceSurface {
         let delta = pb.edge - pa.edge;
         let (mut ca, mut cb) = (0usize, 0usize);
         for (j, zj) in z.iter_mut().enumerate() {
-            let y = y0 + j as f64 * dy - self.y_offset;
+            let y = y_of(j) - self.y_offset;
             let za = pa.at(y - t * delta, &mut ca);
             let zb = if t > 0.0 { pb.at(y + (1.0 - t) * delta, &mut cb) } else { 0.0 };
             *zj = if za.is_finite() && zb.is_finite() { (1.0 - t) * za + t * zb } else { f64::INFINITY };
+        }
+    }
+
+    fn parts(&self, part: Part) -> &[Option<PartLine>] {
+        match part {
+            Part::Wing => &self.wing,
+            Part::Nose => &self.nose,
         }
     }
 }
 
 impl Sections for SliceSurface {
     fn fill(&self, part: Part, x: f64, y0: f64, dy: f64, z: &mut [f64]) {
-        match part {
-            Part::Wing => self.fill_part(&self.wing, x, y0, dy, z),
-            Part::Nose => self.fill_part(&self.nose, x, y0, dy, z),
-        }
+        self.fill_part(self.parts(part), x, |j| y0 + j as f64 * dy, z);
     }
 
     fn fill_reference(&self, y0: f64, dy: f64, z: &mut [f64]) {
@@ -134,15 +142,17 @@ impl Sections for SliceSurface {
         }
     }
 
-    fn point(&self, part: Option<Part>, x: f64, y: f64) -> f64 {
-        let parts = match part {
-            None => return self.reference.at(y - self.y_offset, &mut 0),
-            Some(Part::Wing) => &self.wing,
-            Some(Part::Nose) => &self.nose,
-        };
-        let mut z = [0.0];
-        self.fill_part(parts, x, y, 0.0, &mut z);
-        z[0]
+    fn fill_at(&self, part: Option<Part>, x: f64, ys: &[f64], z: &mut [f64]) {
+        let y_of = |j: usize| ys.get(j).copied().unwrap_or(f64::NAN);
+        match part {
+            Some(p) => self.fill_part(self.parts(p), x, y_of, z),
+            None => {
+                let mut c = 0;
+                for (j, zj) in z.iter_mut().enumerate() {
+                    *zj = self.reference.at(y_of(j) - self.y_offset, &mut c);
+                }
+            }
+        }
     }
 
     fn nose_tip(&self) -> Option<f64> {
