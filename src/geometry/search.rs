@@ -9,7 +9,9 @@
 //! Because the longitudinal lift R − √(R² − Δs²) does not depend on y, the minimum separates: first
 //! the sectional gap G(x) = min_y [z(x, y) − f] on an x grid extended by the search window, then a
 //! one-dimensional minimum over Δs of G(x + Δs) + lift(Δs). The wheel is sampled once on the lateral
-//! grid, and all buffers are allocated before the loops.
+//! grid, and all buffers are allocated before the loops. Each sectional minimum is refined on 1/8 of
+//! the lateral step around the best grid point (contacts on kinks, such as the cut nose top, would
+//! otherwise step with the grid); local radii come from a parabola fitted over ±2 mm.
 
 use super::wheel::WheelSamples;
 
@@ -63,8 +65,11 @@ const REFINE: usize = 8;
 /// Numerical settings of one search.
 #[derive(Debug, Clone, Copy)]
 pub struct Grid {
+    /// First wheel-centre position [m].
     pub x_start: f64,
+    /// Step of the wheel centre [m].
     pub x_step: f64,
+    /// Number of wheel-centre positions.
     pub n_x: usize,
     /// Lateral offset of the wheelset, positive to the field side [m].
     pub lateral_offset: f64,
