@@ -33,10 +33,19 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         let n = g.x_m.len();
         for c in &g.contacts {
             let kind = if c.name.contains("nose") { LineKind::Dotted } else { LineKind::Dashed };
-            let pts = g.x_m.iter().zip(&c.gap_m).take(n).map(|(&x, &gap)| (x, -gap * 1e3)).collect();
+            // Where a part is out of reach the search caps its gap: no line there.
+            let cap = crate::geometry::search::GAP_CAP * (1.0 - 1e-9);
+            let pts = g
+                .x_m
+                .iter()
+                .zip(&c.gap_m)
+                .take(n)
+                .map(|(&x, &gap)| (x, if gap >= cap { f64::NAN } else { -gap * 1e3 }))
+                .collect();
             curves.push(curve(i, &format!("{} (rail top)", c.name), kind, pts));
         }
-        let pts = g.x_m.iter().zip(&g.trajectory_m).map(|(&x, &z)| (x, -z * 1e3)).collect();
+        let cap = crate::geometry::search::GAP_CAP * (1.0 - 1e-9);
+        let pts = g.x_m.iter().zip(&g.trajectory_m).map(|(&x, &z)| (x, if z >= cap { f64::NAN } else { -z * 1e3 })).collect();
         curves.push(curve(i, "kinematic wheel path", LineKind::Solid, pts));
     }
     // The dynamic wheel path from stage 1, where it exists: how far the wheel really dropped.
@@ -47,10 +56,23 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             curves.push(curve(i, "dynamic wheel path (stage 1)", LineKind::DashDot, pts));
         }
     }
+    // Frame the wheel paths: rail parts far below them (out of reach) would flatten the dip.
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for c in curves.iter().filter(|c| c.series.contains("wheel path")) {
+        for &(_, y) in c.points.iter().filter(|p| p.1.is_finite()) {
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+    }
+    let mut y = Axis::new("Height re plain rail [mm], up +", "height_mm_up_positive", Scale::Linear, (-8.0, 4.0));
+    if lo.is_finite() && hi.is_finite() {
+        let span = (hi - lo).max(1.0);
+        y.fixed_range = Some((lo - (0.6 * span).max(1.5), hi + (0.4 * span).max(1.0)));
+    }
     Figure {
         title: "Crossing geometry and wheel trajectory".into(),
         x: Axis::new("Position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5)),
-        y: Axis::new("Height re plain rail [mm], up +", "height_mm_up_positive", Scale::Linear, (-8.0, 4.0)),
+        y,
         curves,
         empty_message: "No geometry yet: the contact search along the crossing has not produced results for this scenario.".into(),
         scenario_labels: labels(data, style),

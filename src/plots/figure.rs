@@ -444,24 +444,83 @@ fn marker<DB: DrawingBackend>(
     r.map_err(|e| e.to_string())
 }
 
-/// Splits a polyline at non-finite points, in pixel coordinates.
-fn segments(points: &[(f64, f64)], map: impl Fn(f64, f64) -> (i32, i32)) -> Vec<Vec<(i32, i32)>> {
-    let mut out = vec![];
+/// Splits a polyline at non-finite points and clips it to the rectangle [0, w] × [0, h], in pixel
+/// coordinates (plotters does not clip paths drawn on a drawing area).
+fn segments(points: &[(f64, f64)], map: impl Fn(f64, f64) -> (f64, f64), w: f64, h: f64) -> Vec<Vec<(i32, i32)>> {
+    let mut out: Vec<Vec<(i32, i32)>> = vec![];
     let mut cur: Vec<(i32, i32)> = vec![];
+    let mut prev: Option<(f64, f64)> = None;
+    let px = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+    let flush = |cur: &mut Vec<(i32, i32)>, out: &mut Vec<Vec<(i32, i32)>>| {
+        if cur.len() > 1 {
+            out.push(std::mem::take(cur));
+        } else {
+            cur.clear();
+        }
+    };
     for &(x, y) in points {
-        if x.is_finite() && y.is_finite() {
-            let p = map(x, y);
-            if cur.last() != Some(&p) {
-                cur.push(p);
+        if !(x.is_finite() && y.is_finite()) {
+            flush(&mut cur, &mut out);
+            prev = None;
+            continue;
+        }
+        let p = map(x, y);
+        match prev {
+            None => {
+                if (0.0..=w).contains(&p.0) && (0.0..=h).contains(&p.1) {
+                    cur.push(px(p));
+                }
             }
-        } else if !cur.is_empty() {
-            out.push(std::mem::take(&mut cur));
+            Some(a) => match clip(a, p, w, h) {
+                Some((c0, c1, entered, left)) => {
+                    if entered || cur.is_empty() {
+                        flush(&mut cur, &mut out);
+                        cur.push(px(c0));
+                    }
+                    let q = px(c1);
+                    if cur.last() != Some(&q) {
+                        cur.push(q);
+                    }
+                    if left {
+                        flush(&mut cur, &mut out);
+                    }
+                }
+                None => flush(&mut cur, &mut out),
+            },
+        }
+        prev = Some(p);
+    }
+    flush(&mut cur, &mut out);
+    out
+}
+
+/// Liang–Barsky clipping of the segment a→b to [0, w] × [0, h]: the clipped ends, whether the
+/// segment enters the box (a outside) and whether it leaves it (b outside).
+fn clip(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<((f64, f64), (f64, f64), bool, bool)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, a.0), (dx, w - a.0), (-dy, a.1), (dy, h - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                if r > t1 {
+                    return None;
+                }
+                t0 = t0.max(r);
+            } else {
+                if r < t0 {
+                    return None;
+                }
+                t1 = t1.min(r);
+            }
         }
     }
-    if !cur.is_empty() {
-        out.push(cur);
-    }
-    out
+    let at = |t: f64| (a.0 + t * dx, a.1 + t * dy);
+    Some((at(t0), at(t1), t0 > 0.0, t1 < 1.0))
 }
 
 /// Pieces of a pixel polyline for a dash `pattern` (on, off, on, off, … lengths in pixels); the
@@ -596,6 +655,12 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         let (a, b) = chart.backend_coord(&(x, y));
         (a - px0, b - py0)
     };
+    let (plot_w, plot_h) = plot.dim_in_pixel();
+    // Sub-pixel mapping for clipping: the coordinate maps to whole pixels, so interpolate.
+    let to_pxf = |x: f64, y: f64| {
+        let (a, b) = to_px(x, y);
+        (a as f64, b as f64)
+    };
 
     if !fig.has_data() {
         let (pw, ph) = plot.dim_in_pixel();
@@ -620,15 +685,16 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         }
         let col = colour(c.scenario, c.reference);
         let st = col.stroke_width(lw(c.scenario == 0 && !c.reference));
-        for seg in segments(&c.points, &to_px) {
+        for seg in segments(&c.points, to_pxf, plot_w as f64, plot_h as f64) {
             for p in pieces(seg, c.kind, style) {
                 plot.draw(&PathElement::new(p, st)).map_err(e)?;
             }
         }
         if c.markers && !c.reference {
             for &(x, y) in &c.points {
-                if x.is_finite() && y.is_finite() {
-                    marker(&plot, to_px(x, y), c.scenario, px(2.6), col.into())?;
+                let p = to_px(x, y);
+                if x.is_finite() && y.is_finite() && p.0 >= 0 && p.1 >= 0 && p.0 <= plot_w as i32 && p.1 <= plot_h as i32 {
+                    marker(&plot, p, c.scenario, px(2.6), col.into())?;
                 }
             }
         }
@@ -768,6 +834,15 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clipping_keeps_the_inside_part() {
+        let s = segments(&[(-10.0, 5.0), (10.0, 5.0), (20.0, 5.0), (30.0, 50.0), (34.0, 5.0)], |x, y| (x, y), 35.0, 10.0);
+        assert_eq!(s.len(), 2, "{s:?}");
+        assert_eq!(s[0].first(), Some(&(0, 5)));
+        assert_eq!(s[1].last(), Some(&(34, 5)));
+        assert!(segments(&[(0.0, 20.0), (5.0, 30.0)], |x, y| (x, y), 10.0, 10.0).is_empty());
+    }
 
     #[test]
     fn nice_steps() {

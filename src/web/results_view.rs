@@ -145,6 +145,11 @@ fn Summary() -> impl IntoView {
         let mut out: Vec<(String, String, &'static str)> = vec![];
         let Some(r) = state.results.get() else { return out };
         out.push(("Speed".into(), format!("{} km/h", format_number((r.scenario.speed * 3.6 * 10.0).round() / 10.0)), "summary-speed"));
+        if let Some(d) = r.geometry.as_ref().and_then(|g| g.dip.as_ref()) {
+            out.push(("Dip depth (kinematic)".into(), format!("{} mm", format_number((d.dip_depth_m * 1e4).round() / 10.0)), "summary-dip"));
+            out.push(("Wing → nose transfer at".into(), format!("x = {} mm", format_number((d.transfer_x_m * 1e3).round())), "summary-transfer"));
+            out.push(("Total dip angle".into(), format!("{} mrad", format_number((d.total_dip_angle_rad * 1e4).round() / 10.0)), "summary-angle"));
+        }
         if let Some(c) = &r.contact {
             out.push(("Peak force, crossing rail".into(), format!("{} kN", format_number((c.peak_force_n / 100.0).round() / 10.0)), "summary-peak"));
             if c.static_wheel_load_n > 0.0 {
