@@ -148,6 +148,13 @@ test('an edit changes the plots', async ({ page, url, log }) => {
     await waitForResults(page);
     await page.waitForTimeout(100);
     assert((await canvasData(page, 'contact-force-time')) !== a, 'force chart unchanged after a speed edit');
+  } else if (live.includes('geometry')) {
+    const a = await canvasData(page, 'crossing');
+    await setField(page, 'field-crossing.geometry.nose_tip_lowering', '9');
+    await waitForResults(page);
+    await page.waitForTimeout(100);
+    assert((await canvasData(page, 'crossing')) !== a, 'crossing chart unchanged after a nose-lowering edit');
+    log('only the geometry stage is in this build: checked the crossing chart');
   } else {
     log(`no stage output in this build (live: ${live.join(',') || 'none'}); checking display edits only`);
   }
