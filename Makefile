@@ -2,7 +2,7 @@
 SHELL := /bin/bash
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test setup test-native build-web test-e2e bench report clean-dist
+.PHONY: serve test setup test-native build-web test-e2e bench bench-web screenshots report clean-dist
 
 ## Build the web app and serve it on http://127.0.0.1:8080 (installs what is missing first).
 serve: setup
@@ -26,3 +26,14 @@ test-e2e: build-web
 ## Benchmarks of each stage and of the whole chain (not part of `make test`).
 bench:
 	cargo bench --bench chain
+
+## The web app in headless Chromium: navigation → first results, edit → updated plots (not a test).
+bench-web: build-web
+	scripts/setup.sh browser
+	node scripts/bench-web.mjs dist
+
+## Screenshots (default view and a comparison, 1280×800 and phone) into tests/e2e/screenshots-tmp;
+## also refreshes docs/screenshot.png for the README.
+screenshots: build-web
+	scripts/setup.sh browser
+	cd tests/e2e && node screenshots.mjs ../../dist screenshots-tmp --readme
