@@ -84,6 +84,8 @@ pub struct AppState {
     pub version: RwSignal<u64>,
     /// Problems of the current scenario (from `Scenario::validate`).
     pub errors: Memo<Vec<FieldError>>,
+    /// The level reference chosen in the scenario (a memo, so that other edits do not redraw).
+    pub velocity_reference: Memo<crate::scenario::VelocityReference>,
     pub results: RwSignal<Option<Arc<Results>>>,
     /// The version the results were computed for.
     pub results_version: RwSignal<u64>,
@@ -131,10 +133,12 @@ impl AppState {
         };
         let scenario = RwSignal::new(initial);
         let errors = Memo::new(move |_| scenario.with(|s| s.validate()));
+        let velocity_reference = Memo::new(move |_| scenario.with(|s| s.receiver.velocity_reference));
         let state = AppState {
             scenario,
             version: RwSignal::new(1),
             errors,
+            velocity_reference,
             results: RwSignal::new(None),
             results_version: RwSignal::new(0),
             status: RwSignal::new(Status::Starting),
@@ -434,7 +438,7 @@ impl AppState {
             data.push(p.results.clone());
             labels.push(p.label.clone());
         }
-        let vref = self.scenario.with(|s| s.receiver.velocity_reference);
+        let vref = self.velocity_reference.get();
         (data, PlotStyle { labels, velocity_reference: Some(vref), ..PlotStyle::default() })
     }
 
