@@ -239,4 +239,4 @@ pub fn band_number(centre: f64) -> Option<i32> {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

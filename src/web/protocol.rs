@@ -1,10 +1,15 @@
 //! Messages between the app (main thread) and the worker, as JSON text. Every run carries the
 //! version (edit id) it was asked for, so the app can drop replies that an edit has overtaken.
 
+use crate::dynamics::ContactOutput;
 use crate::error::ChainError;
-use crate::results::Results;
+use crate::geometry::GeometryOutput;
+use crate::ground::GroundOutput;
+use crate::results::{Results, Warning};
+use crate::roughness::{ReceptanceOutput, RoughnessOutput};
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// App → worker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -32,6 +37,50 @@ pub enum Reply {
     BadRequest { message: String },
     /// The worker hit a bug (a panic); it must be restarted.
     Panic { message: String },
+}
+
+/// Results on the wire from the worker: bincode bytes, prefixed by the request id. Bincode is an
+/// order of magnitude faster than JSON or JS objects for the ~100 000 numbers of a result and keeps
+/// non-finite values; it cannot carry the scenario (internally tagged enums), so the scenario stays
+/// behind and the app puts back the one it asked for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WireResults {
+    pub schema: String,
+    pub geometry: Option<GeometryOutput>,
+    pub contact: Option<ContactOutput>,
+    pub receptance: Option<ReceptanceOutput>,
+    pub roughness: Option<RoughnessOutput>,
+    pub ground: Option<GroundOutput>,
+    pub timing_ms: BTreeMap<String, f64>,
+    pub cached: Vec<String>,
+    pub warnings: Vec<Warning>,
+}
+
+impl WireResults {
+    /// Splits results into what travels and the scenario (which does not).
+    pub fn split(r: Results) -> (Self, Scenario) {
+        // Exhaustive on purpose: a new field of `Results` must be added here too.
+        let Results { schema, scenario, geometry, contact, receptance, roughness, ground, timing_ms, cached, warnings } = r;
+        (WireResults { schema, geometry, contact, receptance, roughness, ground, timing_ms, cached, warnings }, scenario)
+    }
+
+    /// The results again, with the scenario they were computed for.
+    pub fn join(self, scenario: Scenario) -> Results {
+        let WireResults { schema, geometry, contact, receptance, roughness, ground, timing_ms, cached, warnings } = self;
+        Results { schema, scenario, geometry, contact, receptance, roughness, ground, timing_ms, cached, warnings }
+    }
+
+    /// `(id, results)` as bytes.
+    #[cfg(any(test, target_arch = "wasm32"))]
+    pub fn encode(id: u64, results: &WireResults) -> Result<Vec<u8>, String> {
+        bincode::serialize(&(id, results)).map_err(|e| e.to_string())
+    }
+
+    /// The `(id, results)` of bytes from [`WireResults::encode`].
+    #[cfg(any(test, target_arch = "wasm32"))]
+    pub fn decode(bytes: &[u8]) -> Result<(u64, WireResults), String> {
+        bincode::deserialize(bytes).map_err(|e| e.to_string())
+    }
 }
 
 impl Request {
@@ -76,5 +125,36 @@ mod tests {
             assert_eq!(Reply::from_json(&m.to_json()).unwrap(), m);
         }
         assert!(Request::from_json("{").is_err());
+    }
+
+    #[test]
+    fn results_travel_as_bytes_with_non_finite_values() {
+        let mut r = crate::plots::tests::synthetic(1.0);
+        if let Some(g) = r.ground.as_mut() {
+            g.total_db[0] = f64::NAN;
+            g.dynamic_db[1] = f64::NEG_INFINITY;
+        }
+        r.warn("ground", "a caveat");
+        r.timing_ms.insert("total".into(), 3.0);
+        let (wire, scenario) = WireResults::split(r.clone());
+        let bytes = WireResults::encode(42, &wire).unwrap();
+        let (id, back) = WireResults::decode(&bytes).unwrap();
+        assert_eq!(id, 42);
+        let back = back.join(scenario);
+        let g = back.ground.as_ref().unwrap();
+        assert!(g.total_db[0].is_nan() && g.dynamic_db[1] == f64::NEG_INFINITY);
+        assert_eq!(back.contact, r.contact);
+        assert_eq!(back.warnings, r.warnings);
+        assert!(WireResults::decode(&bytes[..bytes.len() / 2]).is_err());
+    }
+
+    #[test]
+    fn the_chains_own_results_travel_as_bytes() {
+        let r = crate::chain::Chain::default().run(&Scenario::default(), &mut |_| {}).unwrap();
+        let (wire, scenario) = WireResults::split(r.clone());
+        let (_, back) = WireResults::decode(&WireResults::encode(1, &wire).unwrap()).unwrap();
+        let back = back.join(scenario);
+        // Compare through JSON so that NaN == NaN.
+        assert_eq!(serde_json::to_string(&back).unwrap(), serde_json::to_string(&r).unwrap());
     }
 }

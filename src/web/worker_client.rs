@@ -7,7 +7,8 @@
 //! crash recovery needs. The loader here passes `{ module_or_path }` and listens for `error`.
 
 use super::dom;
-use super::protocol::{Reply, Request};
+use super::protocol::{Reply, Request, WireResults};
+use crate::scenario::Scenario;
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::prelude::*;
@@ -28,6 +29,8 @@ struct Inner {
     ready: bool,
     in_flight: Option<u64>,
     queued: Option<(u64, String)>,
+    /// The scenarios of the runs asked for, to put back into their results (newest last).
+    scenarios: Vec<(u64, Scenario)>,
     on_event: Handler,
     loader_url: Option<String>,
     _closures: Vec<Closure<dyn FnMut(JsValue)>>,
@@ -59,6 +62,7 @@ impl WorkerClient {
             ready: false,
             in_flight: None,
             queued: None,
+            scenarios: vec![],
             on_event: Rc::new(on_event),
             loader_url: None,
             _closures: vec![],
@@ -95,10 +99,12 @@ impl WorkerClient {
         let on_message = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
             let Ok(ev) = ev.dyn_into::<MessageEvent>() else { return };
             let data = ev.data();
-            // Replies are JS values; the loader's start-up failure arrives as JSON text.
-            let reply = match data.as_string() {
-                Some(text) => Reply::from_json(&text),
-                None => serde_wasm_bindgen::from_value::<Reply>(data).map_err(|e| e.to_string()),
+            let reply = if let Some(text) = data.as_string() {
+                Reply::from_json(&text)
+            } else if let Some(bytes) = data.dyn_ref::<js_sys::Uint8Array>() {
+                me.results_reply(&bytes.to_vec())
+            } else {
+                Err("a reply of an unknown kind".into())
             };
             me.handle(reply.unwrap_or_else(|e| Reply::BadRequest { message: format!("unreadable reply: {e}") }));
         });
@@ -121,6 +127,16 @@ impl WorkerClient {
         inner.ready = false;
         inner.in_flight = None;
         inner._closures = vec![on_message, on_error];
+    }
+
+    /// Results bytes from the worker, with the scenario of that request put back.
+    fn results_reply(&self, bytes: &[u8]) -> Result<Reply, String> {
+        let (id, wire) = WireResults::decode(bytes)?;
+        let mut inner = self.0.borrow_mut();
+        let pos = inner.scenarios.iter().position(|(i, _)| *i == id).ok_or_else(|| format!("results for an unknown request {id}"))?;
+        let scenario = inner.scenarios[pos].1.clone();
+        inner.scenarios.drain(..=pos);
+        Ok(Reply::Done { id, results: Box::new(wire.join(scenario)) })
     }
 
     fn handle(&self, reply: Reply) {
@@ -177,7 +193,17 @@ impl WorkerClient {
 
     /// Asks for a run; replaces any request still waiting (only the newest edit matters).
     pub fn request(&self, id: u64, request: &Request) {
-        self.0.borrow_mut().queued = Some((id, request.to_json()));
+        {
+            let mut inner = self.0.borrow_mut();
+            if let Request::Run { scenario, .. } = request {
+                inner.scenarios.push((id, (**scenario).clone()));
+                let n = inner.scenarios.len();
+                if n > 8 {
+                    inner.scenarios.drain(..n - 8);
+                }
+            }
+            inner.queued = Some((id, request.to_json()));
+        }
         self.flush();
     }
 

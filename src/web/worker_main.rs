@@ -3,7 +3,7 @@
 //! is reported to the app as [`Reply::Panic`] before the worker stops, so the app can restart it.
 
 use crate::chain::Chain;
-use crate::web::protocol::{Reply, Request};
+use crate::web::protocol::{Reply, Request, WireResults};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -13,15 +13,27 @@ fn scope() -> Option<DedicatedWorkerGlobalScope> {
     js_sys::global().dyn_into::<DedicatedWorkerGlobalScope>().ok()
 }
 
-/// Posts a reply as a JS value (structured clone), which keeps non-finite numbers; falls back to
-/// an error message if the reply cannot be converted.
+/// Posts a small reply as JSON text.
 fn post(reply: &Reply) {
+    if let Some(s) = scope() {
+        let _ = s.post_message(&JsValue::from_str(&reply.to_json()));
+    }
+}
+
+/// Posts results as bincode bytes in a transferred buffer (no copy); falls back to a JSON reply.
+fn post_results(id: u64, results: crate::results::Results) {
     let Some(s) = scope() else { return };
-    let ser = serde_wasm_bindgen::Serializer::new().serialize_maps_as_objects(true);
-    let value = serde::Serialize::serialize(reply, &ser).unwrap_or_else(|e| {
-        JsValue::from_str(&Reply::BadRequest { message: format!("cannot send the reply: {e}") }.to_json())
-    });
-    let _ = s.post_message(&value);
+    let (wire, _scenario) = WireResults::split(results);
+    match WireResults::encode(id, &wire) {
+        Ok(bytes) => {
+            let array = js_sys::Uint8Array::from(bytes.as_slice());
+            let transfer = js_sys::Array::of1(&array.buffer());
+            if s.post_message_with_transfer(&array, &transfer).is_err() {
+                post(&Reply::BadRequest { message: "cannot send the results".into() });
+            }
+        }
+        Err(e) => post(&Reply::BadRequest { message: format!("cannot encode the results: {e}") }),
+    }
 }
 
 /// `performance.now()` of the worker [ms], the chain's clock.
@@ -55,7 +67,7 @@ pub fn run() {
                     post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction })
                 });
                 match outcome {
-                    Ok(results) => post(&Reply::Done { id, results: Box::new(results) }),
+                    Ok(results) => post_results(id, results),
                     Err(error) => post(&Reply::Failed { id, error }),
                 }
             }
