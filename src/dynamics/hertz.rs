@@ -65,22 +65,39 @@ pub fn shape_factor_exact(ratio: f64) -> f64 {
     2.0 * PI / 3.0 * (k - el).sqrt() / (e * k.powf(1.5))
 }
 
-const TABLE_LEN: usize = 1024;
-const TABLE_LN_MAX: f64 = 9.210_340_371_976_184; // ln(1e4)
-
-/// G(ρ) from a table over ln ρ ∈ [0, ln 1e4] (linear interpolation; accurate to ~1e-5, see tests).
-/// The table is built once (about 1 ms) so that local radii along the crossing cost little.
+/// G(ρ) from a table (linear interpolation in ln ρ; accurate to ~1e-5, see tests), for many
+/// evaluations such as local radii along a crossing. The table is built in about 0.1 ms by stepping the
+/// ellipse's axis ratio b/a, so no root finding is needed.
 pub fn shape_factor(ratio: f64) -> f64 {
-    static TABLE: OnceLock<Vec<f64>> = OnceLock::new();
-    let table = TABLE.get_or_init(|| {
-        (0..TABLE_LEN)
-            .map(|i| shape_factor_exact((TABLE_LN_MAX * i as f64 / (TABLE_LEN - 1) as f64).exp()))
-            .collect()
+    const N: usize = 4096;
+    static TABLE: OnceLock<(Vec<f64>, Vec<f64>)> = OnceLock::new();
+    let (ln_ratio, g) = TABLE.get_or_init(|| {
+        let mut ln_ratio = vec![0.0];
+        let mut g = vec![2.0 * 2f64.sqrt() / 3.0];
+        // b/a from 1 down to 1e-4 geometrically (ρ up to ≈ 1e5).
+        for i in 1..N {
+            let ba = (-(i as f64) * 9.210_340_371_976_184 / (N - 1) as f64).exp();
+            let e = (1.0 - ba * ba).sqrt();
+            let (k, el) = elliptic_ke(e);
+            let r = curvature_ratio(e);
+            if r.is_finite() && r > 1.0 + 1e-9 && r.ln() > ln_ratio.last().copied().unwrap_or(0.0) {
+                ln_ratio.push(r.ln());
+                g.push(2.0 * PI / 3.0 * (k - el).sqrt() / (e * k.powf(1.5)));
+            }
+        }
+        (ln_ratio, g)
     });
-    let s = (ratio.max(1.0).ln() / TABLE_LN_MAX * (TABLE_LEN - 1) as f64).min((TABLE_LEN - 1) as f64);
-    let i = (s.floor() as usize).min(TABLE_LEN - 2);
-    let t = s - i as f64;
-    table[i] * (1.0 - t) + table[i + 1] * t
+    let x = ratio.max(1.0).ln();
+    let i = ln_ratio.partition_point(|v| *v <= x);
+    match (i, ln_ratio.len()) {
+        (_, 0) => f64::NAN,
+        (0, _) => g[0],
+        (i, n) if i >= n => g[n - 1],
+        (i, _) => {
+            let t = (x - ln_ratio[i - 1]) / (ln_ratio[i] - ln_ratio[i - 1]);
+            g[i - 1] + t * (g[i] - g[i - 1])
+        }
+    }
 }
 
 /// Contact modulus E* = E / (2(1 − ν²)) for two bodies of the same steel [Pa].
@@ -101,6 +118,26 @@ pub fn hertz_constant(
     wheel_transverse_radius: Option<f64>,
     e_star: f64,
 ) -> (f64, bool) {
+    hertz_constant_with(rolling_radius, rail_transverse_radius, wheel_transverse_radius, e_star, shape_factor_exact)
+}
+
+/// As [`hertz_constant`], from the table of [`shape_factor`] (for many evaluations).
+pub fn hertz_constant_tabulated(
+    rolling_radius: f64,
+    rail_transverse_radius: f64,
+    wheel_transverse_radius: Option<f64>,
+    e_star: f64,
+) -> (f64, bool) {
+    hertz_constant_with(rolling_radius, rail_transverse_radius, wheel_transverse_radius, e_star, shape_factor)
+}
+
+fn hertz_constant_with(
+    rolling_radius: f64,
+    rail_transverse_radius: f64,
+    wheel_transverse_radius: Option<f64>,
+    e_star: f64,
+    shape: fn(f64) -> f64,
+) -> (f64, bool) {
     // Gap h = A x² + B y² (x along the rail, y across).
     let a_long = 1.0 / (2.0 * rolling_radius);
     let mut curv = 1.0 / rail_transverse_radius + wheel_transverse_radius.map_or(0.0, |r| 1.0 / r);
@@ -110,7 +147,7 @@ pub fn hertz_constant(
     }
     let b_trans = 0.5 * curv;
     let (a_min, a_max) = if a_long < b_trans { (a_long, b_trans) } else { (b_trans, a_long) };
-    (e_star * shape_factor(a_max / a_min) / a_min.sqrt(), clamped)
+    (e_star * shape(a_max / a_min) / a_min.sqrt(), clamped)
 }
 
 /// Linearised contact stiffness k_H = dF/dδ at the load P0: 1.5 C_H^(2/3) P0^(1/3) [N/m].
@@ -154,7 +191,7 @@ mod tests {
 
     #[test]
     fn table_matches_the_exact_solution() {
-        for ratio in [1.0, 1.3, 2.3, 7.7, 31.0, 400.0, 9000.0] {
+        for ratio in [1.0, 1.0001, 1.3, 2.3, 7.7, 31.0, 400.0, 9000.0] {
             let (a, b) = (shape_factor(ratio), shape_factor_exact(ratio));
             assert!((a / b - 1.0).abs() < 2e-5, "{ratio}: {a} vs {b}");
         }

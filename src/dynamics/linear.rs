@@ -45,6 +45,8 @@ struct Element {
     b: Option<Point>,
     k: f64,
     c: f64,
+    /// Set at the static equilibrium: carries no static force (e.g. a spring to a body held fixed).
+    set_at_equilibrium: bool,
 }
 
 /// Collects DOFs and elements; [`ModelBuilder::build`] assembles the matrices.
@@ -68,7 +70,13 @@ impl ModelBuilder {
 
     /// A spring k [N/m] and damper c [N s/m] between points a and b (or the ground).
     pub fn spring(&mut self, a: Point, b: Option<Point>, k: f64, c: f64) {
-        self.elements.push(Element { a, b, k, c });
+        self.elements.push(Element { a, b, k, c, set_at_equilibrium: false });
+    }
+
+    /// A spring–damper whose length is set at the static equilibrium, so that it carries no static
+    /// force: only displacements from equilibrium load it (a suspension to a body held fixed).
+    pub fn spring_set_at_equilibrium(&mut self, a: Point, b: Option<Point>, k: f64, c: f64) {
+        self.elements.push(Element { a, b, k, c, set_at_equilibrium: true });
     }
 
     /// A constant downward force [N] at a point (e.g. the weight of a body held fixed).
@@ -93,6 +101,7 @@ impl ModelBuilder {
     pub fn build(&self) -> LinearModel {
         let n = self.names.len();
         let mut k = DMatrix::zeros(n, n);
+        let mut k_static = DMatrix::zeros(n, n);
         let mut c = DMatrix::zeros(n, n);
         for e in &self.elements {
             let d = match &e.b {
@@ -104,11 +113,21 @@ impl ModelBuilder {
                     if i < n && j < n {
                         k[(i, j)] += e.k * ci * cj;
                         c[(i, j)] += e.c * ci * cj;
+                        if !e.set_at_equilibrium {
+                            k_static[(i, j)] += e.k * ci * cj;
+                        }
                     }
                 }
             }
         }
-        LinearModel { names: self.names.clone(), mass: self.mass.clone(), stiffness: k, damping: c, load: self.load.clone() }
+        LinearModel {
+            names: self.names.clone(),
+            mass: self.mass.clone(),
+            stiffness: k,
+            static_stiffness: k_static,
+            damping: c,
+            load: self.load.clone(),
+        }
     }
 }
 
@@ -121,6 +140,8 @@ pub struct LinearModel {
     pub mass: Vec<f64>,
     /// K [N/m, N m/rad, …].
     pub stiffness: DMatrix<f64>,
+    /// The part of K that carries static load (K without the springs set at equilibrium).
+    pub static_stiffness: DMatrix<f64>,
     /// C [N s/m, …].
     pub damping: DMatrix<f64>,
     /// Constant loads (gravity, weights of fixed bodies) [N or N m].

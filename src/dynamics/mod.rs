@@ -1,16 +1,34 @@
-//! Stage 1: the non-linear time-domain vehicle–crossing interaction.
+//! Stage 1: the non-linear time-domain vehicle–crossing interaction (seed §2, physics-reference §7.1).
 //!
-//! The linear building blocks shared with stage 2 are here: [`linear`] (named-DOF models),
-//! [`vehicle`] (the 17/14-DOF vertical vehicle and its contact receptance), [`track`] (the moving
-//! track of seed Table 1) and [`hertz`] (the contact law). The time-domain model follows.
+//! The model: the vertical vehicle of [`vehicle`] (17 or 14 DOF, car body free or fixed), one moving
+//! track of [`track`] under each wheelset (seed Table 1, VI-Rail column), and a unilateral contact per
+//! wheel and rail part ([`integrate`]): wing and nose on rail 1 for the leading wheelset, plain rail
+//! elsewhere. It starts in static equilibrium on plain rail, runs a lead-in, the crossing region and a
+//! lead-out at constant speed, and records the contact forces of the leading wheelset.
+//!
+//! The time step is 1/(steps_per_period · f_max), f_max the highest natural frequency with the contact
+//! springs linearised at 3 P0, rounded so that the sampling rate is a multiple of 500 Hz (stage 2's
+//! FFT bins then fall on its receptance grid).
 
+pub mod excitation;
 pub mod hertz;
+pub mod integrate;
 pub mod linear;
+pub mod system;
 pub mod track;
 pub mod vehicle;
 
+#[cfg(test)]
+pub(crate) mod tests;
+
+pub use excitation::{excitation_from_geometry, plain_hertz_constant};
+pub use system::{ContactInput, Excitation, ModelOptions};
 pub use vehicle::{vehicle_receptance, VehicleModel};
 
+use crate::error::ChainError;
+use crate::geometry::GeometryOutput;
+use crate::scenario::{RunningDirection, Scenario};
+use integrate::Motion;
 use serde::{Deserialize, Serialize};
 
 /// Output of stage 1 (Results key `contact`).
@@ -59,3 +77,133 @@ pub struct ContactOutput {
     pub warnings: Vec<String>,
 }
 
+/// Most steps a run may take (a very low speed would otherwise run for minutes).
+pub const MAX_STEPS: usize = 4_000_000;
+
+/// Contacts are linearised at this multiple of P0 for the choice of the time step.
+pub const IMPACT_FACTOR: f64 = 3.0;
+
+/// Stage 1 over a crossing described by the geometry stage.
+pub fn run(s: &Scenario, geometry: &GeometryOutput) -> Result<ContactOutput, ChainError> {
+    let (exc, mut warnings) = excitation_from_geometry(s, geometry)?;
+    let mut out = simulate(s, &exc)?;
+    warnings.append(&mut out.warnings);
+    out.warnings = warnings;
+    Ok(out)
+}
+
+/// The options stage 1 and its linear twin share, for a plain-rail Hertz constant C_H [N/m^1.5].
+pub fn model_options(s: &Scenario, plain_hertz_constant: f64) -> ModelOptions {
+    ModelOptions {
+        dofs: s.numerics.dynamics.vehicle_dofs,
+        body: s.numerics.dynamics.car_body,
+        contact: s.contact.model,
+        plain_hertz_constant,
+        static_load: s.static_wheel_load(),
+    }
+}
+
+/// The sampling of stage 1: (time step [s], highest natural frequency [Hz]).
+pub fn time_step(s: &Scenario, model: &system::StageModel, opts: &ModelOptions) -> Result<(f64, f64), ChainError> {
+    let f_max = model.highest_frequency(opts, IMPACT_FACTOR);
+    if let Some(dt) = s.numerics.dynamics.time_step {
+        return Ok((dt, f_max));
+    }
+    if !(f_max.is_finite() && f_max > 0.0) {
+        return Err(ChainError::stage("dynamics", "could not find the highest natural frequency of the model"));
+    }
+    let rate = (s.numerics.dynamics.steps_per_period * f_max / 500.0).ceil() * 500.0;
+    Ok((1.0 / rate, f_max))
+}
+
+/// Stage 1 over a given excitation (a crossing, plain rail, or a test roughness).
+pub fn simulate(s: &Scenario, exc: &Excitation) -> Result<ContactOutput, ChainError> {
+    let err = |m: String| ChainError::stage("dynamics", m);
+    let c_h = exc.rail2.hertz_constant.at(exc.x_range[0]);
+    let opts = model_options(s, c_h);
+    let mut model = system::assemble(&s.vehicle, &s.track.vi_rail, &opts, exc)
+        .ok_or_else(|| err("every mass and inertia of the vehicle and track must be positive".into()))?;
+    let (dt, f_max) = time_step(s, &model, &opts)?;
+    let d = &s.numerics.dynamics;
+    let [xa, xb] = exc.x_range;
+    let (x0, velocity) = match s.crossing.running_direction {
+        RunningDirection::Facing => (xa - s.speed * d.lead_in, s.speed),
+        RunningDirection::Trailing => (xb + s.speed * d.lead_in, -s.speed),
+    };
+    let duration = d.lead_in + (xb - xa).abs() / s.speed + d.lead_out;
+    let steps = (duration / dt).ceil();
+    if !(steps.is_finite() && steps >= 1.0 && steps <= MAX_STEPS as f64) {
+        return Err(err(format!(
+            "the record would need {steps:.0} time steps (at most {MAX_STEPS}); raise the speed or shorten the crossing region"
+        )));
+    }
+    let z0 = model.engine.static_equilibrium(x0, opts.linear_stiffness()).map_err(err)?;
+    model.engine.set_equilibrium(&z0);
+    let wheel = model.vehicle.contacts[0][0].clone();
+    let rec = model.engine.run(&z0, Motion { x0, velocity }, dt, steps as usize, std::slice::from_ref(&wheel));
+
+    let rail1: Vec<&Vec<f64>> = model.rail1.iter().filter_map(|&i| rec.forces.get(i)).collect();
+    let n = rec.t.len();
+    let f1: Vec<f64> = (0..n).map(|k| rail1.iter().map(|f| f.get(k).copied().unwrap_or(0.0)).sum()).collect();
+    let f2 = rec.forces.get(model.rail2).cloned().unwrap_or_default();
+    let w0 = rec.tracked.first().and_then(|w| w.first()).copied().unwrap_or(0.0);
+    let wheel_displacement_m = rec.tracked.first().map(|w| w.iter().map(|z| z - w0).collect()).unwrap_or_default();
+    let mut loss_of_contact = Vec::new();
+    let mut loss_of_contact_rail = Vec::new();
+    for (rail, f) in [(1u8, &f1), (2u8, &f2)] {
+        for iv in zero_intervals(&rec.t, f) {
+            loss_of_contact.push(iv);
+            loss_of_contact_rail.push(rail);
+        }
+    }
+    let mut warnings = Vec::new();
+    if !f1.iter().chain(&f2).all(|v| v.is_finite()) {
+        return Err(err(format!("the integration diverged (time step {dt:.3e} s); set numerics.dynamics.time_step smaller")));
+    }
+    if !loss_of_contact.is_empty() {
+        warnings.push(format!(
+            "the leading wheelset lost contact {} time(s); the equivalent roughness then includes non-linear effects",
+            loss_of_contact.len()
+        ));
+    }
+    let static_contact_force_n = [f1.first().copied().unwrap_or(0.0), f2.first().copied().unwrap_or(0.0)];
+    Ok(ContactOutput {
+        peak_force_n: f1.iter().copied().fold(0.0, f64::max),
+        t_s: rec.t,
+        x_m: rec.x,
+        force_n: [f1, f2],
+        static_wheel_load_n: opts.static_load,
+        hertz_constant: c_h,
+        linear_stiffness_n_per_m: opts.linear_stiffness(),
+        loss_of_contact,
+        loss_of_contact_rail,
+        contact_names: exc.rail1.iter().map(|c| c.name.clone()).collect(),
+        contact_force_n: rail1.into_iter().cloned().collect(),
+        wheel_displacement_m,
+        static_contact_force_n,
+        time_step_s: dt,
+        highest_frequency_hz: f_max,
+        warnings,
+    })
+}
+
+/// Intervals [t_a, t_b] where f is zero (contact lost), between the last loaded and the first
+/// reloaded sample.
+fn zero_intervals(t: &[f64], f: &[f64]) -> Vec<[f64; 2]> {
+    let mut out = Vec::new();
+    let mut start: Option<f64> = None;
+    for (tk, fk) in t.iter().zip(f) {
+        match (start, *fk <= 0.0) {
+            (None, true) => start = Some(*tk),
+            (Some(a), false) => {
+                out.push([a, *tk]);
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(a), Some(b)) = (start, t.last()) {
+        out.push([a, *b]);
+    }
+    out
+}

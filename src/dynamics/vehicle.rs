@@ -66,7 +66,7 @@ pub fn add_vehicle(b: &mut ModelBuilder, v: &Vehicle, dofs: VehicleDofs, body: C
                 }
                 None => {
                     b.force(&on_bogie, v.car_body_mass * GRAVITY / 4.0);
-                    b.spring(on_bogie, None, v.secondary_stiffness, v.secondary_damping);
+                    b.spring_set_at_equilibrium(on_bogie, None, v.secondary_stiffness, v.secondary_damping);
                 }
             }
         }

@@ -93,11 +93,19 @@ pub struct RoughnessNumerics {
     pub frequency_resolution: f64,
     /// Highest frequency of the receptances and the equivalent roughness [Hz].
     pub max_frequency: f64,
+    /// Lowest frequency of the equivalent-roughness wavelength bands [Hz].
+    pub min_frequency: f64,
+    /// Length of the detrending means and of the cosine taper at each end of the force record [s].
+    pub edge_time: f64,
+    /// A band is flagged as untrustworthy where |F0,1| falls below this fraction of its peak [-].
+    pub min_unit_force_ratio: f64,
+    /// A band is also flagged if its level moves by more than this when `edge_time` is doubled [dB].
+    pub max_processing_change_db: f64,
 }
 
 impl Default for RoughnessNumerics {
     fn default() -> Self {
-        Self { frequency_resolution: 0.25, max_frequency: 315.0 }
+        Self { frequency_resolution: 0.25, max_frequency: 315.0, min_frequency: 2.0, edge_time: 0.05, min_unit_force_ratio: 1e-3, max_processing_change_db: 1.0 }
     }
 }
 
@@ -143,6 +151,10 @@ impl Numerics {
         let r = &self.roughness;
         issues.within(&format!("{path}.roughness.frequency_resolution"), r.frequency_resolution, 0.01, 2.0, " Hz");
         issues.within(&format!("{path}.roughness.max_frequency"), r.max_frequency, 50.0, 2000.0, " Hz");
+        issues.within(&format!("{path}.roughness.min_frequency"), r.min_frequency, 0.1, 50.0, " Hz");
+        issues.within(&format!("{path}.roughness.edge_time"), r.edge_time, 0.001, 1.0, " s");
+        issues.within(&format!("{path}.roughness.min_unit_force_ratio"), r.min_unit_force_ratio, 0.0, 0.9, "");
+        issues.within(&format!("{path}.roughness.max_processing_change_db"), r.max_processing_change_db, 0.01, 20.0, " dB");
         let gr = &self.ground;
         issues.within(&format!("{path}.ground.min_band"), gr.min_band, 0.5, 100.0, " Hz");
         issues.within(&format!("{path}.ground.max_band"), gr.max_band, 10.0, 1000.0, " Hz");

@@ -1,0 +1,177 @@
+//! The force spectrum F_N,1(f) of eq. (3), from stage 1's record or an imported force history.
+//!
+//! Procedure (physics-reference §7.2), with t_e = `numerics.roughness.edge_time`:
+//! 1. ΔF(t) = F(t) − F_s, the dynamic part: F_s is the static contact force at the start (stage 1's
+//!    static solution; for an imported history, the mean over the first t_e).
+//! 2. Detrend: subtract the straight line from 0 at the first sample to the mean of ΔF over the last
+//!    t_e at the last sample, so that ΔF → 0 at both ends (stage 1 ends on plain rail after its
+//!    lead-out; the line removes what has not rung down).
+//! 3. Window: a cosine (Tukey) taper over t_e at each end, 1 in between. Stage 1's lead-in is at least
+//!    t_e long by default, so the start taper only meets the static lead-in.
+//! 4. Zero padding to N = 1/(Δf·Δt) samples (a multiple of it if the record is longer), so that the
+//!    bins fall on the receptance grid k·Δf; then X = Δt·FFT (crate conventions, [`crate::signal::fft`]).
+
+use crate::dynamics::ContactOutput;
+use crate::error::ChainError;
+use crate::scenario::ForceHistory;
+use crate::signal::{spectrum, Spectrum};
+use std::f64::consts::PI;
+
+/// A uniformly sampled vertical force on rail 1 [N] (static load included).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceRecord {
+    /// Sampling step [s].
+    pub dt: f64,
+    pub force: Vec<f64>,
+    /// The static force at the start [N], if known exactly (stage 1).
+    pub static_force: Option<f64>,
+}
+
+fn err(m: impl Into<String>) -> ChainError {
+    ChainError::stage("roughness", m)
+}
+
+impl ForceRecord {
+    /// Rail-1 force of stage 1.
+    pub fn from_contact(c: &ContactOutput) -> Result<Self, ChainError> {
+        if c.force_n[0].len() < 16 || c.time_step_s.is_nan() || c.time_step_s <= 0.0 {
+            return Err(err("the contact force record is empty"));
+        }
+        Ok(Self { dt: c.time_step_s, force: c.force_n[0].clone(), static_force: Some(c.static_contact_force_n[0]) })
+    }
+
+    /// An imported history; resampled linearly to its smallest step if its times are not uniform.
+    pub fn from_history(h: &ForceHistory) -> Result<Self, ChainError> {
+        let n = h.time.len();
+        if n < 16 || h.force.len() != n {
+            return Err(err("imported_force needs at least 16 (time, force) pairs"));
+        }
+        let (t0, t1) = (h.time[0], h.time[n - 1]);
+        let dt_mean = (t1 - t0) / (n - 1) as f64;
+        let uniform = h.time.iter().enumerate().all(|(i, t)| (t - (t0 + i as f64 * dt_mean)).abs() <= 1e-6 * dt_mean);
+        if uniform && dt_mean > 0.0 {
+            return Ok(Self { dt: dt_mean, force: h.force.clone(), static_force: None });
+        }
+        let dt = h.time.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+        let m = ((t1 - t0) / dt).floor() as usize + 1;
+        if dt.is_nan() || dt <= 0.0 || m > 4_000_000 {
+            return Err(err("imported_force: its times are too finely or unevenly spaced to resample"));
+        }
+        let mut j = 0;
+        let force = (0..m)
+            .map(|i| {
+                let t = t0 + i as f64 * dt;
+                while j + 2 < n && h.time[j + 1] < t {
+                    j += 1;
+                }
+                let s = ((t - h.time[j]) / (h.time[j + 1] - h.time[j])).clamp(0.0, 1.0);
+                h.force[j] + s * (h.force[j + 1] - h.force[j])
+            })
+            .collect();
+        Ok(Self { dt, force, static_force: None })
+    }
+}
+
+/// Steps 1–3: the detrended, tapered dynamic force [N].
+pub fn dynamic_part(rec: &ForceRecord, edge_time: f64) -> Vec<f64> {
+    let n = rec.force.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let ne = ((edge_time / rec.dt).round() as usize).clamp(1, (n / 4).max(1));
+    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len().max(1) as f64;
+    let f_s = rec.static_force.unwrap_or_else(|| mean(&rec.force[..ne]));
+    let end = mean(&rec.force[n - ne..]) - f_s;
+    let last = (n - 1).max(1) as f64;
+    (0..n)
+        .map(|i| {
+            let trend = end * i as f64 / last;
+            let w = if i < ne {
+                0.5 * (1.0 - (PI * i as f64 / ne as f64).cos())
+            } else if i >= n - ne {
+                0.5 * (1.0 - (PI * (n - 1 - i) as f64 / ne as f64).cos())
+            } else {
+                1.0
+            };
+            (rec.force[i] - f_s - trend) * w
+        })
+        .collect()
+}
+
+/// Step 4: the one-sided spectrum of the dynamic force [N s] on a grid whose step is Δf (or Δf/m for
+/// records longer than 1/Δf), up to `max_frequency`. Also returns whether the grid is exactly
+/// f_k = k Δf (so the receptances on that grid can be reused).
+pub fn force_spectrum(rec: &ForceRecord, df: f64, max_frequency: f64, edge_time: f64) -> Result<(Spectrum, bool), ChainError> {
+    let x = dynamic_part(rec, edge_time);
+    let n0 = 1.0 / (df * rec.dt);
+    let aligned = (n0 - n0.round()).abs() < 1e-6 * n0 && (n0.round() as usize).is_multiple_of(2);
+    let n = if aligned {
+        let n0 = n0.round() as usize;
+        n0 * x.len().div_ceil(n0)
+    } else {
+        x.len().max(n0.ceil() as usize)
+    };
+    let mut s = spectrum(&x, rec.dt, n);
+    if s.values.is_empty() {
+        return Err(err("could not transform the force record"));
+    }
+    let keep = ((max_frequency / s.df).floor() as usize + 1).min(s.values.len());
+    s.values.truncate(keep);
+    let same_grid = aligned && (s.df / df - 1.0).abs() < 1e-9;
+    Ok((s, same_grid))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_static_record_has_no_dynamic_part() {
+        let rec = ForceRecord { dt: 1e-4, force: vec![54_550.0; 1000], static_force: None };
+        assert!(dynamic_part(&rec, 0.01).iter().all(|v| v.abs() < 1e-9));
+    }
+
+    #[test]
+    fn a_step_offset_at_the_end_is_detrended_to_zero() {
+        // A residual offset of 100 N at the end becomes a ramp that is removed; ΔF → 0 at both ends.
+        let mut f = vec![1000.0; 2000];
+        for v in f.iter_mut().skip(1500) {
+            *v = 1100.0;
+        }
+        let rec = ForceRecord { dt: 1e-3, force: f, static_force: Some(1000.0) };
+        let d = dynamic_part(&rec, 0.05);
+        assert!(d[0].abs() < 1e-9 && d[1999].abs() < 1e-9);
+        assert!(d[1000] < 0.0 && d[1000] > -100.0);
+    }
+
+    #[test]
+    fn a_pulse_transforms_to_its_impulse() {
+        // A 2 ms, 10 kN rectangular pulse in the middle of a static record: X(0) = 20 N s, and the grid
+        // is the requested 0.25 Hz one.
+        let dt = 1.0 / 12_000.0;
+        let mut f = vec![50_000.0; 6000];
+        for v in f.iter_mut().skip(3000).take(24) {
+            *v += 10_000.0;
+        }
+        let rec = ForceRecord { dt, force: f, static_force: Some(50_000.0) };
+        let (s, same) = force_spectrum(&rec, 0.25, 315.0, 0.05).unwrap();
+        assert!(same);
+        assert!((s.df - 0.25).abs() < 1e-12);
+        assert!((s.values[0].re - 20.0).abs() < 1e-9, "{}", s.values[0]);
+        assert_eq!(s.values.len(), 1261);
+        // The magnitude of a 2 ms pulse falls as |sinc(f τ)|: at 250 Hz, sin(π/2)/(π/2).
+        let k = (250.0 / s.df) as usize;
+        assert!((s.values[k].norm() / 20.0 - 2.0 / PI).abs() < 2e-3, "{}", s.values[k].norm());
+    }
+
+    #[test]
+    fn uneven_history_is_resampled() {
+        let time: Vec<f64> = (0..100).map(|i| i as f64 * 0.001 + if i == 50 { 0.0005 } else { 0.0 }).collect();
+        let force: Vec<f64> = time.iter().map(|t| 1000.0 + t).collect();
+        let r = ForceRecord::from_history(&ForceHistory { time, force }).unwrap();
+        assert!((r.dt - 0.0005).abs() < 1e-12);
+        assert!((r.force[10] - (1000.0 + 0.005)).abs() < 1e-9);
+        let uniform = ForceHistory { time: (0..20).map(|i| i as f64 * 0.01).collect(), force: vec![1.0; 20] };
+        assert!((ForceRecord::from_history(&uniform).unwrap().dt - 0.01).abs() < 1e-12);
+    }
+}
