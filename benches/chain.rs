@@ -1,1 +1,64 @@
-fn main() {}
+//! Benchmarks of the stages (`cargo bench --bench chain`): each case is warmed up, then repeated, and
+//! the median and minimum wall times are printed. The minimum is the figure to compare with targets on
+//! a shared machine; the median shows the noise.
+//!
+//! Stage 1 runs over the synthetic UK-like dip of `dynamics::synthetic` until the geometry stage is
+//! wired into the chain.
+
+use crossvib::dynamics::{self, plain_hertz_constant, synthetic};
+use crossvib::roughness::{self, ForceRecord};
+use crossvib::scenario::Scenario;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Runs `f` `warmup` times, then `reps` times; prints and returns (median, min) [ms].
+fn bench<T>(name: &str, warmup: usize, reps: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
+    for _ in 0..warmup {
+        black_box(f());
+    }
+    let mut times: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            black_box(f());
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let (median, min) = (times[times.len() / 2], times[0]);
+    println!("{name:<44} median {median:8.3} ms   min {min:8.3} ms   ({} runs)", times.len());
+    (median, min)
+}
+
+fn main() {
+    let s = Scenario::default();
+    let g = synthetic::uk_like_dip();
+    let (c_h, _) = plain_hertz_constant(&s, Some(&g));
+    let contact = match dynamics::run(&s, &g) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("stage 1 failed: {e}");
+            return;
+        }
+    };
+    println!("stage 1: {} steps of {:.2} µs", contact.t_s.len(), contact.time_step_s * 1e6);
+    bench("stage 1 dynamics (default, UK-like dip)", 3, 21, || dynamics::run(&s, &g));
+    let fast = Scenario { speed: 160.0 / 3.6, ..Scenario::default() };
+    bench("stage 1 dynamics (160 km/h)", 3, 21, || dynamics::run(&fast, &g));
+    let rec = match roughness::receptances(&s, c_h) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("receptances failed: {e}");
+            return;
+        }
+    };
+    let (_, r_min) = bench("stage 2a receptances (1260 frequencies)", 3, 21, || roughness::receptances(&s, c_h));
+    let force = match ForceRecord::from_contact(&contact) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("force record failed: {e}");
+            return;
+        }
+    };
+    let (_, u_min) = bench("stage 2b equivalent roughness", 3, 21, || roughness::equivalent_roughness(&s, &force, &rec));
+    println!("{:<44} min {:8.3} ms", "stage 2 total (2a + 2b)", r_min + u_min);
+}

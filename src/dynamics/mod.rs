@@ -14,6 +14,7 @@ pub mod excitation;
 pub mod hertz;
 pub mod integrate;
 pub mod linear;
+pub mod synthetic;
 pub mod system;
 pub mod track;
 pub mod vehicle;

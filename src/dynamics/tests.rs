@@ -2,7 +2,7 @@
 
 use super::integrate::Profile;
 use super::*;
-use crate::geometry::{ContactPath, GeometryOutput};
+use crate::geometry::GeometryOutput;
 use crate::scenario::{CarBody, ContactModel, RunningDirection, Scenario};
 
 /// C_H of the default contact.
@@ -10,39 +10,11 @@ pub(crate) fn default_hertz() -> f64 {
     plain_hertz_constant(&Scenario::default(), None).0
 }
 
-/// A synthetic crossing dip (physics-reference §6.1): the wing-rail gap grows at `wing_slope` after
-/// x = 0 (the start rounded over ±0.1 m, as the contact moves out over the curved tread), the nose gap
-/// falls from `nose_drop` at `nose_slope` until the nose reaches the running surface; the kinematic
-/// trajectory is their minimum, a V of total angle wing + nose slope.
-pub(crate) fn v_dip(wing_slope: f64, nose_drop: f64, nose_slope: f64) -> GeometryOutput {
-    let n = 2501;
-    let b = 0.1;
-    let x: Vec<f64> = (0..n).map(|i| -1.0 + i as f64 * 0.001).collect();
-    let wing: Vec<f64> = x
-        .iter()
-        .map(|&x| match x {
-            x if x <= -b => 0.0,
-            x if x < b => wing_slope * (x + b).powi(2) / (4.0 * b),
-            x => wing_slope * x,
-        })
-        .collect();
-    let nose: Vec<f64> = x.iter().map(|x| (nose_drop - nose_slope * x).max(0.0)).collect();
-    let path = |name: &str, gap: Vec<f64>| ContactPath {
-        name: name.into(),
-        contact_y_m: vec![0.0; n],
-        rail_transverse_radius_m: vec![0.2; n],
-        wheel_transverse_radius_m: vec![f64::INFINITY; n],
-        gap_m: gap,
-    };
-    let trajectory = wing.iter().zip(&nose).map(|(a, b)| a.min(*b)).collect();
-    GeometryOutput { x_m: x, trajectory_m: trajectory, contacts: vec![path("wing", wing), path("nose", nose)] }
-}
+pub(crate) use super::synthetic::v_dip;
 
-/// The default dip of these tests, UK-like (physics-reference §6.1): the wheel falls at
-/// tan γ / N = 7.2 mrad along the wing rail (S1002 on 1:9.25), the nose rises at 6 mrad from 3 mm
-/// below the running surface; 1.64 mm deep at x = 0.227 m, total angle 13.2 mrad.
+/// The default dip of these tests: [`super::synthetic::uk_like_dip`].
 pub(crate) fn default_dip() -> GeometryOutput {
-    v_dip(0.0072, 0.003, 0.006)
+    super::synthetic::uk_like_dip()
 }
 
 fn max_abs_dev(f: &[f64], p: f64) -> f64 {

@@ -13,7 +13,7 @@ pub mod spectrum;
 mod tests;
 
 pub use receptance::{AtFrequency, LinearTwin, RailReceptance};
-pub use spectrum::{dynamic_part, force_spectrum, ForceRecord};
+pub use spectrum::{dynamic_part, force_spectra, force_spectrum, ForceRecord};
 
 use crate::error::ChainError;
 use crate::scenario::Scenario;
@@ -165,11 +165,11 @@ fn unit_force_on(s: &Scenario, spec: &Spectrum, same_grid: bool, rec: &Receptanc
 /// processing does not fix well by a small number.
 pub fn equivalent_roughness(s: &Scenario, force: &ForceRecord, rec: &ReceptanceOutput) -> Result<RoughnessOutput, ChainError> {
     let r = &s.numerics.roughness;
-    let (spec, same_grid) = force_spectrum(force, r.frequency_resolution, r.max_frequency, r.edge_time)?;
+    let ([spec, alt], same_grid) =
+        force_spectra(force, r.frequency_resolution, r.max_frequency, [r.edge_time, 2.0 * r.edge_time])?;
     let f0 = unit_force_on(s, &spec, same_grid, rec)?;
     // eq. (3): u1 = F_N,1 / F0,1; u2 = 0 (the plain rail is smooth).
     let u1 = divide(&spec, &f0);
-    let (alt, _) = force_spectrum(force, r.frequency_resolution, r.max_frequency, 2.0 * r.edge_time)?;
     let u1_alt = divide(&alt, &f0);
     let nbins = spec.values.len();
     let (v, t_avg) = (s.speed, s.averaging_time());

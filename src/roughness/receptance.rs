@@ -50,8 +50,59 @@ pub struct LinearTwin {
     rest: Vec<usize>,
     /// Whether the wheelsets couple only to the rest (then R_W is solved by eliminating them).
     blocks: bool,
+    /// Real blocks of the vehicle for the elimination, precomputed.
+    split: Option<Split>,
+    /// K, C, M of the track for a fixed-size solve, and its rail DOFs.
+    track4: Option<([nalgebra::Matrix4<f64>; 3], [usize; 2])>,
     /// k_H of both plain contacts [N/m].
     pub contact_stiffness: f64,
+}
+
+/// The vehicle split into the rest (body, bogies) and the wheelset blocks: K, C, M of the rest, and per
+/// wheelset its 2×2 blocks and its coupling to the rest (rows of the rest where it is non-zero).
+#[derive(Debug, Clone, PartialEq)]
+struct Split {
+    k_rr: DMatrix<f64>,
+    c_rr: DMatrix<f64>,
+    m_rr: Vec<f64>,
+    wheelsets: Vec<WheelsetBlock>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct WheelsetBlock {
+    k: M2<f64>,
+    c: M2<f64>,
+    m: [f64; 2],
+    /// (row of the rest, K coupling [heave, roll], C coupling).
+    coupling: Vec<(usize, [f64; 2], [f64; 2])>,
+    /// Contacts [rail 1, rail 2] from [heave, roll].
+    g: M2<f64>,
+}
+
+fn split(v: &VehicleModel, rest: &[usize]) -> Option<Split> {
+    let m = &v.model;
+    let nr = rest.len();
+    let k_rr = DMatrix::from_fn(nr, nr, |a, b| m.stiffness[(rest[a], rest[b])]);
+    let c_rr = DMatrix::from_fn(nr, nr, |a, b| m.damping[(rest[a], rest[b])]);
+    let m_rr = rest.iter().map(|&i| m.mass[i]).collect();
+    let mut wheelsets = Vec::new();
+    for (&(z, r), pts) in v.layout.wheelsets.iter().zip(&v.layout.contacts) {
+        let w = [z, r];
+        let blk = |x: &DMatrix<f64>| M2::new(x[(z, z)], x[(z, r)], x[(r, z)], x[(r, r)]);
+        let coupling = rest
+            .iter()
+            .enumerate()
+            .filter_map(|(a, &i)| {
+                let kc = w.map(|j| m.stiffness[(i, j)]);
+                let cc = w.map(|j| m.damping[(i, j)]);
+                (kc != [0.0; 2] || cc != [0.0; 2]).then_some((a, kc, cc))
+            })
+            .collect();
+        let coef = |p: &Point, dof: usize| p.0.iter().filter(|(i, _)| *i == dof).map(|(_, c)| c).sum::<f64>();
+        let g = M2::new(coef(&pts[0], z), coef(&pts[0], r), coef(&pts[1], z), coef(&pts[1], r));
+        wheelsets.push(WheelsetBlock { k: blk(&m.stiffness), c: blk(&m.damping), m: [*m.mass.get(z)?, *m.mass.get(r)?], coupling, g });
+    }
+    Some(Split { k_rr, c_rr, m_rr, wheelsets })
 }
 
 fn to_m2(h: &DMatrix<C>) -> Option<M2<C>> {
@@ -85,7 +136,25 @@ impl LinearTwin {
         }) && vehicle.layout.contacts.iter().zip(&vehicle.layout.wheelsets).all(|(p, &(z, r))| {
             p.iter().all(|pt| pt.0.iter().all(|(i, _)| *i == z || *i == r))
         });
-        Ok(Self { rail: RailReceptance::MovingTrack(track.clone()), track, vehicle, rest, blocks, contact_stiffness: k })
+        let split = if blocks { split(&vehicle, &rest) } else { None };
+        let tm = &track.model;
+        let track4 = (tm.len() == 4).then(|| {
+            let m4 = |x: &DMatrix<f64>| nalgebra::Matrix4::from_fn(|i, j| x[(i, j)]);
+            let mass = nalgebra::Matrix4::from_fn(|i, j| if i == j { tm.mass[i] } else { 0.0 });
+            ([m4(&tm.stiffness), m4(&tm.damping), mass], track.layout.rails)
+        });
+        Ok(Self { rail: RailReceptance::MovingTrack(track.clone()), track, vehicle, rest, blocks, split, track4, contact_stiffness: k })
+    }
+
+    /// The moving track's rail receptance at ω by a fixed-size 4×4 inverse (the same equations as
+    /// `TrackModel`'s generic solve, checked in the tests).
+    fn own_track(&self, omega: f64) -> Option<M2<C>> {
+        let Some(([k, c, m], [r1, r2])) = &self.track4 else {
+            return self.track_receptance(&self.track, omega);
+        };
+        let d = nalgebra::Matrix4::from_fn(|i, j| C::new(k[(i, j)] - omega * omega * m[(i, j)], omega * c[(i, j)]));
+        let inv = d.try_inverse()?;
+        Some(M2::new(inv[(*r1, *r1)], inv[(*r1, *r2)], inv[(*r2, *r1)], inv[(*r2, *r2)]))
     }
 
     /// Replaces R_R (the hook for the ground model's rail receptance, seed Fig. 3c).
@@ -101,7 +170,7 @@ impl LinearTwin {
     /// R_R at ω [m/N].
     pub fn rail(&self, omega: f64) -> Option<Matrix2> {
         match &self.rail {
-            RailReceptance::MovingTrack(t) => self.track_receptance(t, omega).map(|m| to_arr(&m)),
+            RailReceptance::MovingTrack(_) => self.own_track(omega).map(|m| to_arr(&m)),
             RailReceptance::Tabulated { f_hz, values } => interpolate(f_hz, values, omega / (2.0 * PI)),
         }
     }
@@ -116,16 +185,15 @@ impl LinearTwin {
     /// wheelsets resting on their tracks through linearised contacts (dynamic stiffness
     /// (R_R + R_C)^-1 at each of their wheel pairs), as in stage 1.
     pub fn wheel(&self, omega: f64) -> Option<Matrix2> {
-        let track = self.track_receptance(&self.track, omega)?;
+        let track = self.own_track(omega)?;
         self.wheel_with(omega, &track)
     }
 
     fn wheel_with(&self, omega: f64, track: &M2<C>) -> Option<Matrix2> {
         let support = (track + from_arr(&self.contact())).try_inverse()?;
-        if self.blocks {
-            self.wheel_by_elimination(omega, &support)
-        } else {
-            self.wheel_direct(omega, &support)
+        match &self.split {
+            Some(sp) => self.wheel_by_elimination(sp, omega, &support),
+            None => self.wheel_direct(omega, &support),
         }
     }
 
@@ -142,45 +210,57 @@ impl LinearTwin {
     /// S = A − Σ_j B_j C_j^-1 B_jᵀ and (D^-1)_00 = C_0^-1 + (B_0 C_0^-1)ᵀ S^-1 (B_0 C_0^-1) (C_j complex
     /// symmetric). Contacts are G q_w with G = [1 l; 1 −l], so supports enter C_j as Gᵀ Z G and
     /// R_W = G (D^-1)_00 Gᵀ. About 5× cheaper than the full LU.
-    fn wheel_by_elimination(&self, omega: f64, support: &M2<C>) -> Option<Matrix2> {
-        let d = self.vehicle.model.dynamic_stiffness(omega);
-        let g = self.contact_map(0)?;
-        let nr = self.rest.len();
-        let mut s = DMatrix::from_fn(nr, nr, |a, b| d[(self.rest[a], self.rest[b])]);
+    fn wheel_by_elimination(&self, sp: &Split, omega: f64, support: &M2<C>) -> Option<Matrix2> {
+        let w2 = omega * omega;
+        let nr = sp.m_rr.len();
+        let mut s = DMatrix::from_fn(nr, nr, |a, b| {
+            let m = if a == b { sp.m_rr[a] } else { 0.0 };
+            C::new(sp.k_rr[(a, b)] - w2 * m, omega * sp.c_rr[(a, b)])
+        });
         let mut first: Option<(M2<C>, DMatrix<C>)> = None;
-        for (j, &(z, r)) in self.vehicle.layout.wheelsets.iter().enumerate() {
-            let mut cj = M2::new(d[(z, z)], d[(z, r)], d[(r, z)], d[(r, r)]);
+        for (j, blk) in sp.wheelsets.iter().enumerate() {
+            let mut cj = M2::from_fn(|a, b| {
+                let m = if a == b { blk.m[a] } else { 0.0 };
+                C::new(blk.k[(a, b)] - w2 * m, omega * blk.c[(a, b)])
+            });
+            let g = blk.g.map(|v| C::new(v, 0.0));
             if j > 0 {
-                let gj = self.contact_map(j)?;
-                cj += gj.transpose() * support * gj;
+                cj += g.transpose() * support * g;
             }
-            let cinv = cj.try_inverse()?;
-            let bj = DMatrix::from_fn(nr, 2, |a, c| d[(self.rest[a], if c == 0 { z } else { r })]);
-            let bc = &bj * DMatrix::from_fn(2, 2, |a, c| cinv[(a, c)]);
-            s -= &bc * bj.transpose();
+            let ci = cj.try_inverse()?;
+            // B_j C_j^-1 on the coupled rows only, then S −= (B_j C_j^-1) B_jᵀ there.
+            let b: Vec<(usize, [C; 2])> =
+                blk.coupling.iter().map(|(a, k, c)| (*a, [C::new(k[0], omega * c[0]), C::new(k[1], omega * c[1])])).collect();
+            let bc: Vec<(usize, [C; 2])> = b
+                .iter()
+                .map(|(a, v)| (*a, [v[0] * ci[(0, 0)] + v[1] * ci[(1, 0)], v[0] * ci[(0, 1)] + v[1] * ci[(1, 1)]]))
+                .collect();
+            for (a, x) in &bc {
+                for (c, y) in &b {
+                    s[(*a, *c)] -= x[0] * y[0] + x[1] * y[1];
+                }
+            }
             if j == 0 {
-                first = Some((cinv, bc));
+                let mut full = DMatrix::zeros(nr, 2);
+                for (a, x) in &bc {
+                    full[(*a, 0)] = x[0];
+                    full[(*a, 1)] = x[1];
+                }
+                first = Some((ci, full));
             }
         }
         let (c0inv, bc0) = first?;
         let x = s.lu().solve(&bc0)?;
         let p = bc0.transpose() * x;
         let p = c0inv + M2::new(p[(0, 0)], p[(0, 1)], p[(1, 0)], p[(1, 1)]);
+        let g = sp.wheelsets.first()?.g.map(|v| C::new(v, 0.0));
         let r = g * p * g.transpose();
         r.iter().all(|v| v.is_finite()).then(|| to_arr(&r))
     }
 
-    /// G_j: contact displacements [rail 1, rail 2] of wheelset j from its [heave, roll].
-    fn contact_map(&self, j: usize) -> Option<M2<C>> {
-        let &(z, r) = self.vehicle.layout.wheelsets.get(j)?;
-        let pts = self.vehicle.layout.contacts.get(j)?;
-        let coef = |p: &Point, dof: usize| -> C { C::new(p.0.iter().filter(|(i, _)| *i == dof).map(|(_, c)| c).sum(), 0.0) };
-        Some(M2::new(coef(&pts[0], z), coef(&pts[0], r), coef(&pts[1], z), coef(&pts[1], r)))
-    }
-
     /// Everything of eq. (1) at ω; `None` if a matrix is singular there.
     pub fn at(&self, omega: f64) -> Option<AtFrequency> {
-        let track = self.track_receptance(&self.track, omega)?;
+        let track = self.own_track(omega)?;
         let rail = match &self.rail {
             RailReceptance::MovingTrack(_) => to_arr(&track),
             RailReceptance::Tabulated { .. } => self.rail(omega)?,
@@ -309,10 +389,17 @@ mod tests {
             s.numerics.dynamics.car_body = body;
             let t = twin(&s);
             assert!(t.blocks);
+            // The fixed-size track solve is the generic one.
+            for f in [0.3, 63.0, 300.0] {
+                let w = 2.0 * PI * f;
+                let (a, b) = (t.own_track(w).unwrap(), t.track_receptance(&t.track, w).unwrap());
+                assert!((a - b).norm() < 1e-12 * b.norm(), "{f}");
+            }
             for f in [0.3, 4.0, 63.0, 300.0] {
                 let w = 2.0 * PI * f;
                 let support = (t.track_receptance(&t.track, w).unwrap() + from_arr(&t.contact())).try_inverse().unwrap();
-                let (a, b) = (t.wheel_by_elimination(w, &support).unwrap(), t.wheel_direct(w, &support).unwrap());
+                let sp = t.split.as_ref().unwrap();
+                let (a, b) = (t.wheel_by_elimination(sp, w, &support).unwrap(), t.wheel_direct(w, &support).unwrap());
                 for (r, c) in [(0, 0), (0, 1), (1, 1)] {
                     assert!((a[r][c] - b[r][c]).norm() < 1e-9 * b[0][0].norm(), "{dofs:?} {f} Hz: {:?} vs {:?}", a[r][c], b[r][c]);
                 }

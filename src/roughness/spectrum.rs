@@ -15,6 +15,9 @@ use crate::dynamics::ContactOutput;
 use crate::error::ChainError;
 use crate::scenario::ForceHistory;
 use crate::signal::{spectrum, Spectrum};
+use num_complex::Complex64;
+use rustfft::FftPlanner;
+use std::cell::RefCell;
 use std::f64::consts::PI;
 
 /// A uniformly sampled vertical force on rail 1 [N] (static load included).
@@ -98,27 +101,63 @@ pub fn dynamic_part(rec: &ForceRecord, edge_time: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The padded FFT length for a record of `len` samples at `dt` and the wanted resolution Δf, and
+/// whether f_k = k/(N Δt) is exactly k Δf.
+fn padded_length(len: usize, dt: f64, df: f64) -> (usize, bool) {
+    let n0 = 1.0 / (df * dt);
+    let aligned = (n0 - n0.round()).abs() < 1e-6 * n0 && (n0.round() as usize).is_multiple_of(2);
+    if aligned {
+        let n0 = n0.round() as usize;
+        (n0 * len.div_ceil(n0), true)
+    } else {
+        let n = len.max(n0.ceil() as usize);
+        (n + n % 2, false)
+    }
+}
+
 /// Step 4: the one-sided spectrum of the dynamic force [N s] on a grid whose step is Δf (or Δf/m for
 /// records longer than 1/Δf), up to `max_frequency`. Also returns whether the grid is exactly
 /// f_k = k Δf (so the receptances on that grid can be reused).
 pub fn force_spectrum(rec: &ForceRecord, df: f64, max_frequency: f64, edge_time: f64) -> Result<(Spectrum, bool), ChainError> {
     let x = dynamic_part(rec, edge_time);
-    let n0 = 1.0 / (df * rec.dt);
-    let aligned = (n0 - n0.round()).abs() < 1e-6 * n0 && (n0.round() as usize).is_multiple_of(2);
-    let n = if aligned {
-        let n0 = n0.round() as usize;
-        n0 * x.len().div_ceil(n0)
-    } else {
-        x.len().max(n0.ceil() as usize)
-    };
+    let (n, aligned) = padded_length(x.len(), rec.dt, df);
     let mut s = spectrum(&x, rec.dt, n);
     if s.values.is_empty() {
         return Err(err("could not transform the force record"));
     }
     let keep = ((max_frequency / s.df).floor() as usize + 1).min(s.values.len());
     s.values.truncate(keep);
-    let same_grid = aligned && (s.df / df - 1.0).abs() < 1e-9;
-    Ok((s, same_grid))
+    let same = aligned && (s.df / df - 1.0).abs() < 1e-9;
+    Ok((s, same))
+}
+
+/// As [`force_spectrum`] for two edge times at once: both real records go through one complex FFT
+/// (z = x1 + i x2, X1 = (Z_k + Z*_{N−k})/2, X2 = (Z_k − Z*_{N−k})/(2i)), with the same scaling as
+/// [`crate::signal::fft::spectrum`] (checked in the tests).
+pub fn force_spectra(rec: &ForceRecord, df: f64, max_frequency: f64, edge_times: [f64; 2]) -> Result<([Spectrum; 2], bool), ChainError> {
+    let (x1, x2) = (dynamic_part(rec, edge_times[0]), dynamic_part(rec, edge_times[1]));
+    let (n, aligned) = padded_length(x1.len(), rec.dt, df);
+    if x1.is_empty() || n < 2 {
+        return Err(err("could not transform the force record"));
+    }
+    let mut buf = vec![Complex64::new(0.0, 0.0); n];
+    for ((z, a), b) in buf.iter_mut().zip(&x1).zip(&x2) {
+        *z = Complex64::new(*a, *b);
+    }
+    thread_local! {
+        static PLANNER: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
+    }
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n).process(&mut buf));
+    let sdf = 1.0 / (n as f64 * rec.dt);
+    let keep = ((max_frequency / sdf).floor() as usize + 1).min(n / 2 + 1);
+    let (mut v1, mut v2) = (Vec::with_capacity(keep), Vec::with_capacity(keep));
+    for k in 0..keep {
+        let (zk, zm) = (buf[k], buf[(n - k) % n].conj());
+        v1.push((zk + zm) * (0.5 * rec.dt));
+        v2.push((zk - zm) * Complex64::new(0.0, -0.5 * rec.dt));
+    }
+    let same = aligned && (sdf / df - 1.0).abs() < 1e-9;
+    Ok(([Spectrum { df: sdf, values: v1 }, Spectrum { df: sdf, values: v2 }], same))
 }
 
 #[cfg(test)]
@@ -162,6 +201,21 @@ mod tests {
         // The magnitude of a 2 ms pulse falls as |sinc(f τ)|: at 250 Hz, sin(π/2)/(π/2).
         let k = (250.0 / s.df) as usize;
         assert!((s.values[k].norm() / 20.0 - 2.0 / PI).abs() < 2e-3, "{}", s.values[k].norm());
+    }
+
+    #[test]
+    fn two_spectra_in_one_fft_match_the_signal_module() {
+        let dt = 1.0 / 12_000.0;
+        let force: Vec<f64> = (0..7000).map(|i| 50_000.0 + 3_000.0 * ((i as f64 * 0.37).sin() + (i as f64 * 0.011).cos())).collect();
+        let rec = ForceRecord { dt, force, static_force: Some(50_000.0) };
+        let ([a, b], same) = force_spectra(&rec, 0.25, 315.0, [0.05, 0.1]).unwrap();
+        let (a0, same0) = force_spectrum(&rec, 0.25, 315.0, 0.05).unwrap();
+        let (b0, _) = force_spectrum(&rec, 0.25, 315.0, 0.1).unwrap();
+        assert!(same && same0 && a.df == a0.df && a.values.len() == a0.values.len());
+        let scale = a0.values.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for k in 0..a.values.len() {
+            assert!((a.values[k] - a0.values[k]).norm() < 1e-9 * scale && (b.values[k] - b0.values[k]).norm() < 1e-9 * scale, "{k}");
+        }
     }
 
     #[test]

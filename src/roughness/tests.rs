@@ -76,11 +76,11 @@ fn small_sinusoidal_roughness_gives_the_linear_model_force() {
         let idx: Vec<usize> = (0..out.t_s.len()).filter(|&k| out.t_s[k] >= t0 && out.t_s[k] < t1).collect();
         let t: Vec<f64> = idx.iter().map(|&k| out.t_s[k]).collect();
         let f0 = twin.at(2.0 * PI * f).unwrap().f0;
-        for rail in 0..2 {
-            let y: Vec<f64> = idx.iter().map(|&k| out.force_n[rail][k]).collect();
+        for (rail, (force, f0r)) in out.force_n.iter().zip(f0).enumerate() {
+            let y: Vec<f64> = idx.iter().map(|&k| force[k]).collect();
             let got = fit_sine(&t, &y, f);
             // u(t) = a sin(ωt) = Re(−i a e^{iωt}), so F = Re(F0 (−i a) e^{iωt}).
-            let want = f0[rail] * Complex64::new(0.0, -a);
+            let want = f0r * Complex64::new(0.0, -a);
             let err_db = db(got.norm() / want.norm());
             let dphi = (got / want).arg().to_degrees();
             assert!(err_db.abs() < 0.5, "{f} Hz rail {}: {:.1} N vs {:.1} N ({err_db:+.2} dB)", rail + 1, got.norm(), want.norm());
