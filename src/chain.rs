@@ -5,8 +5,11 @@
 //! cache key is the JSON of exactly that part, so a stage re-runs when, and only when, an input it
 //! reads has changed (earlier stages' outputs are covered by their own keys, which are folded in).
 
+use crate::dynamics::{self, ContactOutput};
 use crate::error::ChainError;
+use crate::geometry::{self, GeometryOutput};
 use crate::results::Results;
+use crate::roughness::{self, ForceRecord, ReceptanceOutput, RoughnessOutput};
 use crate::scenario::Scenario;
 
 /// Progress of a run: the stage now running and the fraction of the whole chain done (0..1).
@@ -24,7 +27,12 @@ struct Slot<T> {
 
 /// One cache slot per stage.
 #[derive(Default)]
-struct Cache {}
+struct Cache {
+    geometry: Option<Slot<GeometryOutput>>,
+    contact: Option<Slot<ContactOutput>>,
+    receptance: Option<Slot<ReceptanceOutput>>,
+    roughness: Option<Slot<RoughnessOutput>>,
+}
 
 /// Runs the chain; keep one per session to benefit from its cache.
 pub struct Chain {
@@ -67,7 +75,69 @@ impl Chain {
         }
         let t0 = (self.clock)();
         let mut results = Results::new(scenario.clone());
-        let _ = &mut self.cache;
+        let s = scenario;
+        let clock = self.clock;
+        let c = &mut self.cache;
+
+        progress(Progress { stage: "geometry", fraction: 0.0 });
+        let geo_key = key_of(&(&s.wheel, s.vehicle.wheel_radius, &s.crossing.geometry, &s.numerics.geometry));
+        let geometry = cached(&mut c.geometry, geo_key.clone(), "geometry", &mut results, clock, || geometry::contact_search(s))?;
+
+        // Stage 1, or the imported force that replaces it.
+        progress(Progress { stage: "dynamics", fraction: 0.1 });
+        let (force, hertz_constant, force_key) = match &s.imported_force {
+            None => {
+                let key = key_of(&(
+                    &geo_key,
+                    s.speed,
+                    &s.vehicle,
+                    &s.track.vi_rail,
+                    &s.contact,
+                    s.crossing.running_direction,
+                    &s.numerics.dynamics,
+                ));
+                let contact = cached(&mut c.contact, key.clone(), "dynamics", &mut results, clock, || dynamics::run(s, &geometry))?;
+                for w in &contact.warnings {
+                    results.warn("dynamics", w.clone());
+                }
+                let force = ForceRecord::from_contact(&contact)?;
+                let c_h = contact.hertz_constant;
+                results.contact = Some(contact);
+                (force, c_h, key)
+            }
+            Some(history) => {
+                let (c_h, warnings) = dynamics::plain_hertz_constant(s, Some(&geometry));
+                for w in warnings {
+                    results.warn("dynamics", w);
+                }
+                (ForceRecord::from_history(history)?, c_h, key_of(history))
+            }
+        };
+        results.geometry = Some(geometry);
+
+        // Stage 2: the linear twin, then eq. (3).
+        progress(Progress { stage: "receptance", fraction: 0.3 });
+        let rec_key = key_of(&(
+            &s.vehicle,
+            &s.track.vi_rail,
+            s.numerics.dynamics.vehicle_dofs,
+            s.numerics.dynamics.car_body,
+            s.numerics.roughness.frequency_resolution,
+            s.numerics.roughness.max_frequency,
+            hertz_constant.to_bits(),
+        ));
+        let receptance =
+            cached(&mut c.receptance, rec_key.clone(), "receptance", &mut results, clock, || roughness::receptances(s, hertz_constant))?;
+        progress(Progress { stage: "roughness", fraction: 0.4 });
+        let rough_key = key_of(&(&force_key, &rec_key, s.speed, s.averaging_time().to_bits(), &s.numerics.roughness));
+        let rough = cached(&mut c.roughness, rough_key, "roughness", &mut results, clock, || {
+            roughness::equivalent_roughness(s, &force, &receptance)
+        })?;
+        for w in &rough.warnings {
+            results.warn("roughness", w.clone());
+        }
+        results.receptance = Some(receptance);
+        results.roughness = Some(rough);
         progress(Progress { stage: "done", fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
@@ -75,7 +145,6 @@ impl Chain {
 }
 
 /// Runs `compute` unless `slot` already holds the output for `key`; records the time under `name`.
-#[allow(dead_code)]
 fn cached<T: Clone>(
     slot: &mut Option<Slot<T>>,
     key: String,
@@ -97,7 +166,6 @@ fn cached<T: Clone>(
 }
 
 /// The cache key of a set of serialisable inputs.
-#[allow(dead_code)]
 fn key_of<T: serde::Serialize + ?Sized>(parts: &T) -> String {
     serde_json::to_string(parts).unwrap_or_default()
 }
@@ -123,5 +191,49 @@ mod tests {
         let r = chain.run(&Scenario::default(), &mut |_| {}).unwrap();
         assert_eq!(r.scenario, Scenario::default());
         assert!(r.timing_ms.contains_key("total"));
+    }
+
+    #[test]
+    fn stages_run_in_order_and_are_cached_on_what_they_read() {
+        let mut chain = Chain::default();
+        let mut stages = Vec::new();
+        let s = Scenario::default();
+        let r = chain.run(&s, &mut |p| stages.push(p.stage)).unwrap();
+        assert_eq!(stages, ["geometry", "dynamics", "receptance", "roughness", "done"]);
+        assert!(r.geometry.is_some() && r.contact.is_some() && r.receptance.is_some() && r.roughness.is_some());
+        assert!(r.cached.is_empty());
+        assert!(r.warnings.iter().any(|w| w.stage == "roughness"), "low bands are flagged");
+        // The same scenario again: everything from the cache.
+        let again = chain.run(&s, &mut |_| {}).unwrap();
+        assert_eq!(again.cached, ["geometry", "dynamics", "receptance", "roughness"]);
+        assert_eq!(again.roughness, r.roughness);
+        assert_eq!(again.warnings, r.warnings);
+        // A new speed re-runs stage 1 and eq. (3), not the geometry or the receptances.
+        let faster = Scenario { speed: 30.0, ..s.clone() };
+        let f = chain.run(&faster, &mut |_| {}).unwrap();
+        assert_eq!(f.cached, ["geometry", "receptance"]);
+        // A softer ballast re-runs stage 1 and stage 2, not the geometry.
+        let mut soft = s.clone();
+        soft.track.vi_rail.ballast_stiffness *= 0.5;
+        assert_eq!(chain.run(&soft, &mut |_| {}).unwrap().cached, ["geometry"]);
+        // The ground receiver changes only the averaging time of the roughness levels.
+        let mut far = soft.clone();
+        far.receiver.distance = 32.0;
+        assert_eq!(chain.run(&far, &mut |_| {}).unwrap().cached, ["geometry", "dynamics", "receptance"]);
+    }
+
+    #[test]
+    fn an_imported_force_replaces_stage_1() {
+        let mut chain = Chain::default();
+        let base = chain.run(&Scenario::default(), &mut |_| {}).unwrap();
+        let contact = base.contact.clone().unwrap();
+        let mut s = Scenario::default();
+        s.imported_force = Some(crate::scenario::ForceHistory { time: contact.t_s.clone(), force: contact.force_n[0].clone() });
+        let r = Chain::default().run(&s, &mut |_| {}).unwrap();
+        assert!(r.contact.is_none() && r.roughness.is_some());
+        let (a, b) = (base.roughness.unwrap(), r.roughness.unwrap());
+        for (x, y) in a.band_level_db_re_1um.iter().zip(&b.band_level_db_re_1um) {
+            assert!((x - y).abs() < 0.05, "{x} vs {y}");
+        }
     }
 }

@@ -167,3 +167,19 @@ fn fuzzed_input_never_crashes_validate_or_run() {
         }
     }
 }
+
+#[test]
+fn receptance_prints_eq_1_per_frequency() {
+    let o = crossvib(&["receptance", "-"], Some("{}"));
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&text(&o.stdout)).expect("JSON");
+    let f = v["f_hz"].as_array().expect("f_hz");
+    assert_eq!(f.len(), 1260);
+    for key in ["rail", "wheel", "contact", "unit_roughness_force_n_per_m"] {
+        assert_eq!(v[key].as_array().map(|a| a.len()), Some(1260), "{key}");
+    }
+    // k_H of the seed within 3 %.
+    let k = v["linear_stiffness_n_per_m"].as_f64().expect("k_H");
+    assert!((k / 1.11e9 - 1.0).abs() < 0.03, "{k}");
+    assert_eq!(crossvib(&["receptance"], None).status.code(), Some(2));
+}

@@ -17,6 +17,7 @@ usage:
   crossvib preset ID                    that preset's scenario as JSON
   crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
+  crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON
   crossvib share FILE                   the share-link fragment of a scenario
   crossvib unshare FRAGMENT             the scenario of a share-link fragment
 
@@ -84,6 +85,13 @@ fn dispatch(args: &[String]) -> Outcome {
             _ => usage_error("validate takes one FILE"),
         },
         "run" => run(rest),
+        "receptance" => match rest {
+            [file] => match load(file) {
+                Ok(s) => receptance(&s),
+                Err(e) => e,
+            },
+            _ => usage_error("receptance takes one FILE"),
+        },
         "share" => match rest {
             [file] => match load(file) {
                 Ok(s) => match share::encode(&s) {
@@ -141,6 +149,23 @@ fn load(file: &str) -> Result<Scenario, Outcome> {
         return Err(Outcome::Invalid(vec![format!("{file}: cannot read: {e}")]));
     }
     Scenario::parse_valid(&text).map_err(|e| Outcome::Invalid(field_lines(&e)))
+}
+
+/// Stage 2's receptances (`crossvib receptance FILE`). Local radii need the geometry's plain-rail
+/// contact, so only then does the contact search run.
+fn receptance(s: &Scenario) -> Outcome {
+    let geometry = match s.contact.law {
+        crossvib::scenario::HertzLaw::LocalRadii => match crossvib::geometry::contact_search(s) {
+            Ok(g) => Some(g),
+            Err(e) => return Outcome::Internal(e.to_string()),
+        },
+        _ => None,
+    };
+    let (c_h, _) = crossvib::dynamics::plain_hertz_constant(s, geometry.as_ref());
+    match crossvib::roughness::receptances(s, c_h) {
+        Ok(r) => json_line(&r),
+        Err(e) => Outcome::Internal(e.to_string()),
+    }
 }
 
 fn run(rest: &[String]) -> Outcome {

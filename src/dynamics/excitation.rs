@@ -170,8 +170,14 @@ mod tests {
             contact_y_m: vec![0.0; 11],
             rail_transverse_radius_m: vec![0.3; 11],
             wheel_transverse_radius_m: vec![f64::NAN; 11],
+            ..ContactPath::default()
         };
-        let g = GeometryOutput { x_m: x.clone(), trajectory_m: vec![0.0; 11], contacts: vec![path("wing", 0.0), path("nose", f64::NAN)] };
+        let g = GeometryOutput {
+            x_m: x.clone(),
+            trajectory_m: vec![0.0; 11],
+            contacts: vec![path("wing", 0.0), path("nose", f64::NAN)],
+            ..GeometryOutput::default()
+        };
         let (e, w) = excitation_from_geometry(&s, &g).unwrap();
         assert!(w.is_empty());
         assert_eq!(e.rail1.len(), 2);

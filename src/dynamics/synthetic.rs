@@ -28,9 +28,10 @@ pub fn v_dip(wing_slope: f64, nose_drop: f64, nose_slope: f64) -> GeometryOutput
         rail_transverse_radius_m: vec![0.2; n],
         wheel_transverse_radius_m: vec![f64::INFINITY; n],
         gap_m: gap,
+        ..ContactPath::default()
     };
     let trajectory = wing.iter().zip(&nose).map(|(a, b)| a.min(*b)).collect();
-    GeometryOutput { x_m: x, trajectory_m: trajectory, contacts: vec![path("wing", wing), path("nose", nose)] }
+    GeometryOutput { x_m: x, trajectory_m: trajectory, contacts: vec![path("wing", wing), path("nose", nose)], ..GeometryOutput::default() }
 }
 
 /// A UK-like dip: the wheel falls at tan γ / N = 7.2 mrad along the wing rail (S1002 on 1:9.25), the

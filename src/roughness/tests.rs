@@ -437,3 +437,65 @@ fn probe_ballast_vs_dip() {
         println!("   {}", line.join(" "));
     }
 }
+
+#[test]
+#[ignore]
+fn probe_presets_real_geometry() {
+    for p in presets::all() {
+        let s = p.scenario();
+        let t = std::time::Instant::now();
+        let g = crate::geometry::contact_search(&s).unwrap();
+        let tg = t.elapsed();
+        let t = std::time::Instant::now();
+        let out = dynamics::run(&s, &g).unwrap();
+        let td = t.elapsed();
+        let rec = receptances(&s, out.hertz_constant).unwrap();
+        let r = equivalent_roughness(&s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
+        let lost: f64 = out.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
+        let depth = g.trajectory_m.iter().copied().fold(f64::MIN, f64::max);
+        let ipk = out.force_n[0].iter().enumerate().fold((0, 0.0), |a, (i, v)| if *v > a.1 { (i, *v) } else { a }).0;
+        let i63 = r.band_frequency_hz.iter().position(|f| (*f - 55.8).abs() < 1.0 || (*f - 62.0).abs() < 8.0).unwrap_or(0);
+        println!("{:16} geo {:?} dyn {:?}: depth {:.2} mm, peak {:.1} kN at x {:.3}, lost {:.1} ms, u1 band {:.1} Hz {:.1} dB; dip {:?}", p.id, tg, td, depth * 1e3, out.peak_force_n / 1e3, out.x_m[ipk], lost * 1e3, r.band_frequency_hz[i63], r.band_level_db_re_1um[i63], g.dip.as_ref().map(|d| (d.transfer_x_m, d.dip_depth_m * 1e3, d.down_angle_rad * 1e3, d.up_angle_rad * 1e3)));
+        if p.id == "reference" {
+            println!("warnings {:?} {:?}", out.warnings, r.warnings);
+            let line: Vec<String> = (0..r.band_level_db_re_1um.len()).map(|i| format!("{:.3}m/{:.0}Hz:{:.1}{}", r.band_wavelength_m[i], r.band_frequency_hz[i], r.band_level_db_re_1um[i], if r.band_flagged[i] {"*"} else {""})).collect();
+            println!("   {}", line.join(" "));
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn probe_worn_geometry() {
+    let s = presets::find("worn-wheel").unwrap().scenario();
+    let g = crate::geometry::contact_search(&s).unwrap();
+    let out = dynamics::run(&s, &g).unwrap();
+    for i in (0..g.x_m.len()).step_by(10) {
+        let x = g.x_m[i];
+        if (-0.8..-0.4).contains(&x) || (0.1..0.5).contains(&x) {
+            let k = out.x_m.iter().position(|xx| *xx >= x).unwrap_or(0);
+            println!("x {:.3} wing {:.3} mm nose {:.3} mm traj {:.3}  Rr {:.3} Rw {:.3}  F {:.1} kN wheel {:.3} mm", x, g.contacts[0].gap_m[i]*1e3, g.contacts[1].gap_m[i]*1e3, g.trajectory_m[i]*1e3, g.contacts[0].rail_transverse_radius_m[i], g.contacts[0].wheel_transverse_radius_m[i], out.force_n[0][k]/1e3, out.wheel_displacement_m[k]*1e3);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn probe_ballast_real_geometry() {
+    for law in [crate::scenario::HertzLaw::default(), crate::scenario::HertzLaw::LocalRadii] {
+        let mut runs = Vec::new();
+        for id in ["ballast-half", "reference", "ballast-double"] {
+            let mut s = presets::find(id).unwrap().scenario();
+            s.contact.law = law.clone();
+            let g = crate::geometry::contact_search(&s).unwrap();
+            let out = dynamics::run(&s, &g).unwrap();
+            let rec = receptances(&s, out.hertz_constant).unwrap();
+            let r = equivalent_roughness(&s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
+            let lost: f64 = out.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
+            println!("{law:?} {id}: peak {:.1} kN lost {:.1} ms C_H {:.3e}", out.peak_force_n / 1e3, lost * 1e3, out.hertz_constant);
+            runs.push(r);
+        }
+        let line: Vec<String> = (0..runs[1].band_level_db_re_1um.len()).map(|i| format!("{:.0}Hz:{:.1}{}/{:+.1}/{:+.1}", runs[1].band_frequency_hz[i], runs[1].band_level_db_re_1um[i], if runs.iter().any(|r| r.band_flagged[i]) {"*"} else {""}, runs[0].band_level_db_re_1um[i]-runs[1].band_level_db_re_1um[i], runs[2].band_level_db_re_1um[i]-runs[1].band_level_db_re_1um[i])).collect();
+        println!("   {}", line.join(" "));
+    }
+}

@@ -33,6 +33,12 @@ pub const SCENARIO_SCHEMA: &str = "crossvib-scenario/1";
 /// Highest train speed accepted [m/s] (432 km/h).
 pub const MAX_SPEED: f64 = 120.0;
 
+/// Longest time-domain record stage 1 may need [s] (lead-in + crossing region / speed + lead-out).
+pub const MAX_RECORD_TIME: f64 = 300.0;
+
+/// Most time steps stage 1 may take with a given `numerics.dynamics.time_step`.
+pub const MAX_TIME_STEPS: f64 = 4e6;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scenario {
@@ -159,6 +165,7 @@ impl Scenario {
         if let Some(f) = &self.imported_force {
             f.validate("imported_force", &mut issues);
         }
+        self.validate_record(&mut issues);
         if let Some(cr) = self.lowest_rayleigh_speed_bound() {
             if self.speed.is_finite() && self.speed >= 0.9 * cr {
                 issues.push(
@@ -171,6 +178,32 @@ impl Scenario {
             }
         }
         issues.errors
+    }
+
+    /// Stage 1's record must stay bounded: the crossing region at this speed, plus lead-in and
+    /// lead-out, and (with a given time step) the number of steps.
+    fn validate_record(&self, issues: &mut Issues) {
+        let (g, d) = (&self.numerics.geometry, &self.numerics.dynamics);
+        let duration = d.lead_in + (g.x_end - g.x_start).abs() / self.speed + d.lead_out;
+        if duration.is_nan() || duration <= 0.0 || !self.speed.is_finite() || self.speed <= 0.0 {
+            return; // the fields themselves are reported
+        }
+        if duration > MAX_RECORD_TIME {
+            issues.push(
+                "speed",
+                format!(
+                    "at {} m/s the time-domain record over numerics.geometry would last {duration:.0} s (at most {MAX_RECORD_TIME} s)",
+                    self.speed
+                ),
+            );
+        } else if let Some(dt) = d.time_step.filter(|dt| *dt > 0.0) {
+            if duration / dt > MAX_TIME_STEPS {
+                issues.push(
+                    "numerics.dynamics.time_step",
+                    format!("gives {:.0} steps over the {duration:.2} s record (at most {MAX_TIME_STEPS})", duration / dt),
+                );
+            }
+        }
     }
 
     /// A lower bound of the soil's Rayleigh wave speeds: 0.87 × the lowest shear wave speed [m/s].
@@ -231,6 +264,17 @@ mod tests {
     #[test]
     fn default_is_valid() {
         assert_eq!(Scenario::default().validate(), vec![]);
+    }
+
+    #[test]
+    fn a_crawling_speed_or_a_tiny_step_is_a_field_error() {
+        for speed in [1e-3, 1e-320] {
+            let s = Scenario { speed, ..Scenario::default() };
+            assert!(s.validate().iter().any(|e| e.path == "speed"), "{:?}", s.validate());
+        }
+        let mut t = Scenario { speed: 1.0, ..Scenario::default() };
+        t.numerics.dynamics.time_step = Some(1e-7);
+        assert!(t.validate().iter().any(|e| e.path == "numerics.dynamics.time_step"));
     }
 
     #[test]
