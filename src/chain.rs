@@ -227,8 +227,8 @@ mod tests {
         let mut chain = Chain::default();
         let base = chain.run(&Scenario::default(), &mut |_| {}).unwrap();
         let contact = base.contact.clone().unwrap();
-        let mut s = Scenario::default();
-        s.imported_force = Some(crate::scenario::ForceHistory { time: contact.t_s.clone(), force: contact.force_n[0].clone() });
+        let history = crate::scenario::ForceHistory { time: contact.t_s.clone(), force: contact.force_n[0].clone() };
+        let s = Scenario { imported_force: Some(history), ..Scenario::default() };
         let r = Chain::default().run(&s, &mut |_| {}).unwrap();
         assert!(r.contact.is_none() && r.roughness.is_some());
         let (a, b) = (base.roughness.unwrap(), r.roughness.unwrap());

@@ -372,7 +372,7 @@ impl Engine {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::dynamics::linear::ModelBuilder;
     use crate::GRAVITY;
@@ -440,6 +440,15 @@ mod tests {
         let on = f.iter().position(|v| *v > 0.0).unwrap();
         let off = on + f[on..].iter().position(|v| *v == 0.0).unwrap();
         (peak, (off - on) as f64 * dt)
+    }
+
+    /// (energy solution, RK4 peak, RK4 peak at half the step) of the drop test [N].
+    pub(crate) fn drop_figures() -> (f64, f64, f64) {
+        let (m, c, h) = (906.5, 8.6e10, 2e-3);
+        let want = drop_peak(m, c, h);
+        let k = 1.5 * c.powf(2.0 / 3.0) * want.cbrt();
+        let dt = 1.0 / (20.0 * (k / m).sqrt() / (2.0 * std::f64::consts::PI));
+        (want, simulated_drop_peak(m, c, h, dt).0, simulated_drop_peak(m, c, h, dt / 2.0).0)
     }
 
     #[test]

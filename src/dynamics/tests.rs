@@ -123,24 +123,33 @@ fn a_floating_wheel_is_an_error_not_a_panic() {
     }
 }
 
+/// Stage 1 on a preset's own geometry (the geometry stage's contact search).
+fn on_preset(id: &str) -> (Scenario, ContactOutput) {
+    let s = crate::scenario::presets::find(id).map(|p| p.scenario()).unwrap_or_default();
+    let g = crate::geometry::contact_search(&s).unwrap();
+    let out = run(&s, &g).unwrap();
+    (s, out)
+}
+
 #[test]
-#[ignore]
-fn probe_numbers() {
-    for kmh in [80.0, 160.0] {
-        let s = Scenario { speed: kmh / 3.6, ..Scenario::default() };
-        let t = std::time::Instant::now();
-        let out = run(&s, &default_dip()).unwrap();
-        let el = t.elapsed();
-        let imin = out.force_n[0].iter().enumerate().fold((0, f64::MAX), |a, (i, v)| if *v < a.1 { (i, *v) } else { a });
-        let imax = out.force_n[0].iter().enumerate().fold((0, f64::MIN), |a, (i, v)| if *v > a.1 { (i, *v) } else { a });
-        println!("{kmh} km/h: dt {:.3e} fmax {:.1} n {} peak {:.1} kN at t {:.4} x {:.4}; min {:.1} kN at x {:.4}; loss {:?}; {:?}",
-            out.time_step_s, out.highest_frequency_hz, out.t_s.len(), out.peak_force_n / 1e3, out.t_s[imax.0], out.x_m[imax.0], imin.1/1e3, out.x_m[imin.0], out.loss_of_contact, el);
-        // print force around the impact every 0.5 ms
-        let step = (0.0005 / out.time_step_s) as usize;
-        let mut line = String::new();
-        for k in (imax.0.saturating_sub(20 * step)..(imax.0 + 40 * step).min(out.t_s.len())).step_by(step) {
-            line += &format!("{:.0} ", out.force_n[0][k] / 1e3);
-        }
-        println!("{line}");
-    }
+fn seed_trends_on_the_parametric_uk_crossing() {
+    let (s, reference) = on_preset("reference");
+    let p0 = s.static_wheel_load();
+    // A nose impact of 2–5 P0 (physics-reference §9.2: 150–300 kN for passenger vehicles), at the nose.
+    assert!(reference.peak_force_n > 2.0 * p0 && reference.peak_force_n < 6.0 * p0, "{}", reference.peak_force_n);
+    let k = reference.force_n[0].iter().position(|f| *f == reference.peak_force_n).unwrap();
+    assert!(reference.x_m[k] > 0.1 && reference.x_m[k] < 0.6, "impact at x = {}", reference.x_m[k]);
+    // Seed Fig. 4a: the peak force rises from 80 to 160 km/h.
+    let (_, fast) = on_preset("speed-160");
+    assert!(fast.peak_force_n > 1.2 * reference.peak_force_n, "{} vs {}", fast.peak_force_n, reference.peak_force_n);
+    // Seed Fig. 4c: the hollow-worn wheel raises it.
+    let (_, worn) = on_preset("worn-wheel");
+    assert!(worn.peak_force_n > reference.peak_force_n, "{} vs {}", worn.peak_force_n, reference.peak_force_n);
+    // The shallower 1:15 crossing lowers it, the steeper dip raises it.
+    let (_, shallow) = on_preset("crossing-1-15");
+    let (_, steep) = on_preset("crossing-steep");
+    assert!(shallow.peak_force_n < reference.peak_force_n && steep.peak_force_n > reference.peak_force_n);
+    // The trailing move also meets an impact (on the wing rail after leaving the nose).
+    let (_, trailing) = on_preset("trailing");
+    assert!(trailing.peak_force_n > 2.0 * p0);
 }

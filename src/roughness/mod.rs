@@ -161,12 +161,12 @@ fn unit_force_on(s: &Scenario, spec: &Spectrum, same_grid: bool, rec: &Receptanc
 ///
 /// A band is flagged (and named in `warnings`) when |F0,1| inside it falls below
 /// `min_unit_force_ratio` × its peak, or when its level moves by more than `max_processing_change_db`
-/// if the record is processed with twice the `edge_time`: either way eq. (3) divides a force that the
-/// processing does not fix well by a small number.
+/// if the end of the record is detrended and tapered over twice the `edge_time`: either way eq. (3)
+/// divides a force that the processing does not fix well by a small number.
 pub fn equivalent_roughness(s: &Scenario, force: &ForceRecord, rec: &ReceptanceOutput) -> Result<RoughnessOutput, ChainError> {
     let r = &s.numerics.roughness;
     let ([spec, alt], same_grid) =
-        force_spectra(force, r.frequency_resolution, r.max_frequency, [r.edge_time, 2.0 * r.edge_time])?;
+        force_spectra(force, r.frequency_resolution, r.max_frequency, r.edge_time, 2.0 * r.edge_time)?;
     let f0 = unit_force_on(s, &spec, same_grid, rec)?;
     // eq. (3): u1 = F_N,1 / F0,1; u2 = 0 (the plain rail is smooth).
     let u1 = divide(&spec, &f0);
@@ -216,7 +216,7 @@ pub fn equivalent_roughness(s: &Scenario, force: &ForceRecord, rec: &ReceptanceO
     }
     if !unstable.is_empty() {
         out.warnings.push(format!(
-            "equivalent roughness is unreliable in the wavelength bands {}: their levels move by more than {} dB when the force record is tapered over {} s instead of {} s",
+            "equivalent roughness is unreliable in the wavelength bands {}: their levels move by more than {} dB when the end of the force record is tapered over {} s instead of {} s",
             unstable.join(", "),
             r.max_processing_change_db,
             2.0 * r.edge_time,

@@ -10,6 +10,9 @@
 //!    t_e long by default, so the start taper only meets the static lead-in.
 //! 4. Zero padding to N = 1/(Δf·Δt) samples (a multiple of it if the record is longer), so that the
 //!    bins fall on the receptance grid k·Δf; then X = Δt·FFT (crate conventions, [`crate::signal::fft`]).
+//!
+//! For the band flags of stage 2 the record is also processed with 2 t_e at its end (steps 2–3): a
+//! band whose level moves with that is not fixed by the record.
 
 use crate::dynamics::ContactOutput;
 use crate::error::ChainError;
@@ -75,22 +78,28 @@ impl ForceRecord {
     }
 }
 
-/// Steps 1–3: the detrended, tapered dynamic force [N].
+/// Steps 1–3: the detrended, tapered dynamic force [N], with the same edge time at both ends.
 pub fn dynamic_part(rec: &ForceRecord, edge_time: f64) -> Vec<f64> {
+    dynamic_part_with(rec, edge_time, edge_time)
+}
+
+/// Steps 1–3 with separate edge times at the start and at the end of the record [s].
+pub fn dynamic_part_with(rec: &ForceRecord, start_edge: f64, end_edge: f64) -> Vec<f64> {
     let n = rec.force.len();
     if n == 0 {
         return Vec::new();
     }
-    let ne = ((edge_time / rec.dt).round() as usize).clamp(1, (n / 4).max(1));
+    let samples = |t: f64| ((t / rec.dt).round() as usize).clamp(1, (n / 4).max(1));
+    let (ns, ne) = (samples(start_edge), samples(end_edge));
     let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len().max(1) as f64;
-    let f_s = rec.static_force.unwrap_or_else(|| mean(&rec.force[..ne]));
+    let f_s = rec.static_force.unwrap_or_else(|| mean(&rec.force[..ns]));
     let end = mean(&rec.force[n - ne..]) - f_s;
     let last = (n - 1).max(1) as f64;
     (0..n)
         .map(|i| {
             let trend = end * i as f64 / last;
-            let w = if i < ne {
-                0.5 * (1.0 - (PI * i as f64 / ne as f64).cos())
+            let w = if i < ns {
+                0.5 * (1.0 - (PI * i as f64 / ns as f64).cos())
             } else if i >= n - ne {
                 0.5 * (1.0 - (PI * (n - 1 - i) as f64 / ne as f64).cos())
             } else {
@@ -131,11 +140,18 @@ pub fn force_spectrum(rec: &ForceRecord, df: f64, max_frequency: f64, edge_time:
     Ok((s, same))
 }
 
-/// As [`force_spectrum`] for two edge times at once: both real records go through one complex FFT
-/// (z = x1 + i x2, X1 = (Z_k + Z*_{N−k})/2, X2 = (Z_k − Z*_{N−k})/(2i)), with the same scaling as
-/// [`crate::signal::fft::spectrum`] (checked in the tests).
-pub fn force_spectra(rec: &ForceRecord, df: f64, max_frequency: f64, edge_times: [f64; 2]) -> Result<([Spectrum; 2], bool), ChainError> {
-    let (x1, x2) = (dynamic_part(rec, edge_times[0]), dynamic_part(rec, edge_times[1]));
+/// As [`force_spectrum`] for two processings at once: edge time t_e at both ends, and t_e at the
+/// start with `end_edge_alt` at the end (the end is where a record is cut before it has rung down).
+/// Both real records go through one complex FFT (z = x1 + i x2, X1 = (Z_k + Z*_{N−k})/2,
+/// X2 = (Z_k − Z*_{N−k})/(2i)), with the same scaling as [`crate::signal::fft::spectrum`] (tested).
+pub fn force_spectra(
+    rec: &ForceRecord,
+    df: f64,
+    max_frequency: f64,
+    edge_time: f64,
+    end_edge_alt: f64,
+) -> Result<([Spectrum; 2], bool), ChainError> {
+    let (x1, x2) = (dynamic_part(rec, edge_time), dynamic_part_with(rec, edge_time, end_edge_alt));
     let (n, aligned) = padded_length(x1.len(), rec.dt, df);
     if x1.is_empty() || n < 2 {
         return Err(err("could not transform the force record"));
@@ -208,9 +224,10 @@ mod tests {
         let dt = 1.0 / 12_000.0;
         let force: Vec<f64> = (0..7000).map(|i| 50_000.0 + 3_000.0 * ((i as f64 * 0.37).sin() + (i as f64 * 0.011).cos())).collect();
         let rec = ForceRecord { dt, force, static_force: Some(50_000.0) };
-        let ([a, b], same) = force_spectra(&rec, 0.25, 315.0, [0.05, 0.1]).unwrap();
+        let ([a, b], same) = force_spectra(&rec, 0.25, 315.0, 0.05, 0.1).unwrap();
         let (a0, same0) = force_spectrum(&rec, 0.25, 315.0, 0.05).unwrap();
-        let (b0, _) = force_spectrum(&rec, 0.25, 315.0, 0.1).unwrap();
+        let b0 = spectrum(&dynamic_part_with(&rec, 0.05, 0.1), dt, 48_000);
+        let b0 = Spectrum { df: b0.df, values: b0.values[..a0.values.len()].to_vec() };
         assert!(same && same0 && a.df == a0.df && a.values.len() == a0.values.len());
         let scale = a0.values.iter().map(|v| v.norm()).fold(0.0, f64::max);
         for k in 0..a.values.len() {

@@ -293,209 +293,130 @@ fn imported_force_history_replaces_stage_1() {
 }
 
 #[test]
-fn the_dip_force_has_a_p2_type_response_near_60_hz() {
-    // The dip's force spectrum divided by its kinematic excitation: F_N,1 / U_kin, U_kin the transform
-    // of the kinematic trajectory, peaks near the P2 resonance (seed: ≈ 60 Hz).
-    let s = Scenario::default();
-    let (r, _) = dip_roughness(&s);
-    let ratio = |f: f64| {
-        let k = (f / 0.25).round() as usize;
-        r.force_spectrum_n_s[k].norm() / r.u1_m[k].norm()
+fn ballast_on_the_parametric_uk_crossing() {
+    // On the parametric UK crossing the wheel leaves the nose for a few ms after the impact (longer
+    // on stiffer ballast). Ballast ×0.5 keeps u1 within 2 dB of ×1 in the unflagged bands; ×2 bounces
+    // for ≈ 9 ms and differs by more: the seed's insensitivity (Fig. 3c) holds only while the contact
+    // stays closed (see `a_bouncing_wheel_makes_the_equivalent_roughness_track_dependent`).
+    let run = |id: &str| {
+        let s = presets::find(id).map(|p| p.scenario()).unwrap();
+        let g = crate::geometry::contact_search(&s).unwrap();
+        let out = dynamics::run(&s, &g).unwrap();
+        let lost: f64 = out.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
+        let rec = receptances(&s, out.hertz_constant).unwrap();
+        (equivalent_roughness(&s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap(), lost)
     };
+    let (base, lost_ref) = run("reference");
+    let spread = |other: &RoughnessOutput| {
+        (0..base.band_level_db_re_1um.len())
+            .filter(|&i| !base.band_flagged[i] && !other.band_flagged[i])
+            .map(|i| (other.band_level_db_re_1um[i] - base.band_level_db_re_1um[i]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (half, lost_half) = run("ballast-half");
+    let (double, lost_double) = run("ballast-double");
+    assert!(spread(&half) < 2.0, "ballast ×0.5: {:.2} dB", spread(&half));
+    assert!(lost_double > lost_ref && lost_ref > lost_half, "{lost_half} {lost_ref} {lost_double}");
+    assert!(spread(&double) < 8.0, "ballast ×2: {:.2} dB", spread(&double));
+}
+
+/// Band gain [dB] of the simulated dynamic force over the kinematic excitation (the rail-height
+/// transform of the geometry's trajectory along the wheel's path), |F_N,1|² / |U_kin|² over [lo, hi].
+/// Unlike |F_N,1 / u1| (= |F0,1| by eq. 3) it compares stage 1 with its geometric input.
+fn kinematic_gain(s: &Scenario, g: &crate::geometry::GeometryOutput) -> impl Fn(f64, f64) -> f64 {
+    let out = dynamics::run(s, g).unwrap();
+    let rec = receptances(s, out.hertz_constant).unwrap();
+    let r = equivalent_roughness(s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
+    let traj = Profile::uniform(g.x_m[0], g.x_m[1] - g.x_m[0], g.trajectory_m.clone()).unwrap();
+    let u: Vec<f64> = out.x_m.iter().map(|x| -traj.at(*x)).collect();
+    let n = (1.0 / (s.numerics.roughness.frequency_resolution * out.time_step_s)).round() as usize;
+    let us = fft::spectrum(&u, out.time_step_s, n);
+    let fs = Spectrum { df: us.df, values: r.force_spectrum_n_s };
+    move |lo, hi| 10.0 * (interval_energy(&fs, lo, hi) / interval_energy(&us, lo, hi)).log10()
+}
+
+#[test]
+fn the_dip_response_has_a_p2_hump_near_60_hz() {
+    // Seed: the P2 resonance at ≈ 60 Hz. Of the bands 31.5–125 Hz, the force per unit kinematic dip
+    // is largest in the 63 Hz band (56–71 Hz), on the synthetic UK-like dip and on the parametric UK
+    // crossing of the geometry stage; above 125 Hz it rises again towards the P1-type resonance.
+    let s = Scenario::default();
+    for (name, g) in [("synthetic", default_dip()), ("parametric", crate::geometry::contact_search(&s).unwrap())] {
+        let gain = kinematic_gain(&s, &g);
+        let bands = crate::signal::third_octave_bands(31.5, 125.0);
+        let levels: Vec<f64> = bands.iter().map(|b| gain(b.lower, b.upper)).collect();
+        let best = levels.iter().enumerate().fold((0, f64::MIN), |a, (i, l)| if *l > a.1 { (i, *l) } else { a }).0;
+        let table: Vec<String> = bands.iter().zip(&levels).map(|(b, l)| format!("{}: {l:.1}", b.label())).collect();
+        assert_eq!(bands[best].label(), "63", "{name}: {}", table.join(", "));
+    }
+}
+
+/// Prints the figures quoted in the stage report:
+/// `cargo test --release --lib report_numbers -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn report_numbers() {
+    use crate::dynamics::tests::v_dip;
+    let s = Scenario::default();
+    let c_h = default_hertz();
+    let twin = LinearTwin::new(&s, c_h).unwrap();
+    println!("C_H {c_h:.4e} N/m^1.5, k_H {:.4e} N/m, P0 {:.1} N", twin.contact_stiffness, s.static_wheel_load());
+    let (drop_want, drop_got, drop_half) = crate::dynamics::integrate::tests::drop_figures();
+    println!("drop: energy solution {drop_want:.1} N, RK4 {drop_got:.1} N ({:+.4} %), half step {:+.4} %", 100.0 * (drop_got / drop_want - 1.0), 100.0 * (drop_half / drop_got - 1.0));
+    let flat = dynamics::simulate(&s, &Excitation::plain(c_h, -1.0, 1.5)).unwrap();
+    let dev = flat.force_n[0].iter().map(|f| (f / s.static_wheel_load() - 1.0).abs()).fold(0.0, f64::max);
+    println!("flat rail: max |F/P0 − 1| = {dev:.2e}; dt {:.3e} s, f_max {:.1} Hz, {} steps", flat.time_step_s, flat.highest_frequency_hz, flat.t_s.len());
     let (mut best, mut fbest) = (0.0, 0.0);
-    for k in 80..600 {
+    for k in 80..=600 {
         let f = k as f64 * 0.25;
-        if ratio(f) > best {
-            best = ratio(f);
+        let m = twin.at(2.0 * PI * f).unwrap().f0[0].norm();
+        if m > best {
+            best = m;
             fbest = f;
         }
     }
-    assert!((50.0..=75.0).contains(&fbest), "{fbest}");
-}
-
-#[test]
-#[ignore]
-fn probe_f0_and_bands() {
-    let s = Scenario::default();
-    let t = std::time::Instant::now();
-    let rec = receptances(&s, default_hertz()).unwrap();
-    println!("receptances {:?}", t.elapsed());
-    for k in [0usize, 3, 8, 12, 16, 20, 28, 40, 60, 80, 120, 160, 200, 240, 260, 280, 320, 400, 600, 800, 1000, 1259] {
-        let f0 = rec.unit_roughness_force_n_per_m[k][0];
-        println!("{:6.2} Hz |F0,1| {:.3e} |F0,2| {:.3e} |RR11| {:.3e} |RW11| {:.3e}", rec.f_hz[k], f0.norm(), rec.unit_roughness_force_n_per_m[k][1].norm(), rec.rail[k][0][0].norm(), rec.wheel[k][0][0].norm());
-    }
-    let out = dynamics::run(&s, &default_dip()).unwrap();
-    let t = std::time::Instant::now();
-    let r = equivalent_roughness(&s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
-    println!("roughness {:?}", t.elapsed());
-    for i in 0..r.band_wavelength_m.len() {
-        println!("λ {:.4} m f {:.1} Hz L {:.1} dB {}", r.band_wavelength_m[i], r.band_frequency_hz[i], r.band_level_db_re_1um[i], r.band_flagged[i]);
-    }
-    println!("{:?}", r.warnings);
-    let mut long = s.clone();
-    long.numerics.dynamics.lead_out = 2.5;
-    let out_l = dynamics::run(&long, &default_dip()).unwrap();
-    let rl = equivalent_roughness(&long, &ForceRecord::from_contact(&out_l).unwrap(), &rec).unwrap();
-    let mut edge = s.clone();
-    edge.numerics.roughness.edge_time = 0.1;
-    let re = equivalent_roughness(&edge, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
-    let mut fixed = s.clone();
-    fixed.numerics.dynamics.car_body = crate::scenario::CarBody::Fixed;
-    let recf = receptances(&fixed, default_hertz()).unwrap();
-    let out_f = dynamics::run(&fixed, &default_dip()).unwrap();
-    let rf = equivalent_roughness(&fixed, &ForceRecord::from_contact(&out_f).unwrap(), &recf).unwrap();
-    for i in 0..r.band_wavelength_m.len() {
-        println!("f {:6.1} base {:6.2} long-lead-out {:+.2} edge0.1 {:+.2} fixed-body {:+.2}", r.band_frequency_hz[i], r.band_level_db_re_1um[i], rl.band_level_db_re_1um[i] - r.band_level_db_re_1um[i], re.band_level_db_re_1um[i] - r.band_level_db_re_1um[i], rf.band_level_db_re_1um[i] - r.band_level_db_re_1um[i]);
-    }
-}
-
-#[test]
-#[ignore]
-fn probe_receptance_cost() {
-    let s = Scenario::default();
-    let t = LinearTwin::new(&s, default_hertz()).unwrap();
-    let n = 1000;
-    let c = std::time::Instant::now();
-    let mut acc = 0.0;
-    for k in 0..n { acc += t.rail(1.0 + k as f64).unwrap()[0][0].re; }
-    println!("rail {:?}", c.elapsed() / n);
-    let c = std::time::Instant::now();
-    for k in 0..n { acc += t.wheel(1.0 + k as f64).unwrap()[0][0].re; }
-    println!("wheel {:?}", c.elapsed() / n);
-    let m = crate::dynamics::VehicleModel::new(&s.vehicle, crate::scenario::VehicleDofs::Full17);
-    let c = std::time::Instant::now();
-    for k in 0..n { acc += m.model.dynamic_stiffness(1.0 + k as f64)[(0, 0)].re; }
-    println!("dynstiff {:?}", c.elapsed() / n);
-    let c = std::time::Instant::now();
-    for k in 0..n { let d = m.model.dynamic_stiffness(1.0 + k as f64); acc += d.lu().determinant().re; }
-    println!("dynstiff+lu {:?} {acc}", c.elapsed() / n);
-}
-
-#[test]
-#[ignore]
-fn probe_receptance_cost2() {
-    use crate::dynamics::linear::receptance_of;
-    let s = Scenario::default();
-    let m = crate::dynamics::VehicleModel::new(&s.vehicle, crate::scenario::VehicleDofs::Full17);
-    let n = 1000;
-    let pts = m.layout.contacts[0].clone();
-    let mut acc = 0.0;
-    let c = std::time::Instant::now();
-    for k in 0..n { let d = m.model.dynamic_stiffness(1.0 + k as f64); acc += receptance_of(d, &pts).unwrap()[(0,0)].re; }
-    println!("receptance_of {:?}", c.elapsed() / n);
-    let c = std::time::Instant::now();
-    for k in 0..n { let d = m.model.dynamic_stiffness(1.0 + k as f64); let lu = d.lu(); acc += lu.u()[(0,0)].re; }
-    println!("lu {:?}", c.elapsed() / n);
-    let c = std::time::Instant::now();
-    let rhs = nalgebra::DMatrix::<Complex64>::from_element(17, 2, Complex64::new(1.0, 0.0));
-    for k in 0..n { let d = m.model.dynamic_stiffness(1.0 + k as f64); let x = d.lu().solve(&rhs).unwrap(); acc += x[(0,0)].re; }
-    println!("lu solve {:?} {acc}", c.elapsed() / n);
-}
-
-#[test]
-#[ignore]
-fn probe_ballast_and_round_trip() {
-    let cases: Vec<Scenario> = ["ballast-half", "reference", "ballast-double"].iter().map(|id| presets::find(id).map(|p| p.scenario()).unwrap()).collect();
-    let runs: Vec<RoughnessOutput> = cases.iter().map(|s| dip_roughness(s).0).collect();
-    for i in 0..runs[1].band_wavelength_m.len() {
-        println!("{:7.3} m {:6.1} Hz  half {:+.2}  ref {:6.2} {}  double {:+.2}", runs[1].band_wavelength_m[i], runs[1].band_frequency_hz[i],
-            runs[0].band_level_db_re_1um[i] - runs[1].band_level_db_re_1um[i], runs[1].band_level_db_re_1um[i], runs[1].band_flagged[i],
-            runs[2].band_level_db_re_1um[i] - runs[1].band_level_db_re_1um[i]);
-    }
-    for c in &cases { let o = dynamics::run(c, &default_dip()).unwrap(); println!("peak {:.1} kN loss {:?}", o.peak_force_n / 1e3, o.loss_of_contact); }
-    for (name, model, sines) in [("sines lin", ContactModel::Linearised, true), ("random lin", ContactModel::Linearised, false), ("sines hertz", ContactModel::Hertz, true), ("random hertz", ContactModel::Hertz, false)] {
-        let s = round_trip_scenario(model);
-        let u = if sines { sum_of_sines(s.speed, 0.001, 2.0) } else if model == ContactModel::Hertz { random_profile(s.speed, 0.001, 2.0, 3e-6, 7) } else { random_profile(s.speed, 0.001, 2.0, 5e-6, 2024) };
-        let b = round_trip(&s, &u, 0.001);
+    println!("|F0,1| P2 peak {best:.3e} N/m at {fbest} Hz; at 315 Hz {:.3e}", twin.at(2.0 * PI * 315.0).unwrap().f0[0].norm());
+    for (name, model, sines) in [("sines, linearised", ContactModel::Linearised, true), ("random, linearised", ContactModel::Linearised, false), ("sines, Hertz", ContactModel::Hertz, true), ("random, Hertz", ContactModel::Hertz, false)] {
+        let rs = round_trip_scenario(model);
+        let u = match (sines, model) {
+            (true, _) => sum_of_sines(rs.speed, 0.001, 2.0),
+            (false, ContactModel::Hertz) => random_profile(rs.speed, 0.001, 2.0, 3e-6, 7),
+            (false, _) => random_profile(rs.speed, 0.001, 2.0, 5e-6, 2024),
+        };
+        let b = round_trip(&rs, &u, 0.001);
+        let worst = b.iter().map(|b| b.2.abs()).fold(0.0, f64::max);
         let t: Vec<String> = b.iter().map(|b| format!("{}:{:+.3}", b.0, b.2)).collect();
-        println!("{name}: {}", t.join(" "));
+        println!("round trip {name}: worst {worst:.4} dB; {}", t.join(" "));
     }
-}
-
-#[test]
-#[ignore]
-fn probe_ballast_vs_dip() {
-    use crate::dynamics::tests::v_dip;
-    let cases: Vec<Scenario> = ["ballast-half", "reference", "ballast-double"].iter().map(|id| presets::find(id).map(|p| p.scenario()).unwrap()).collect();
-    for (w, d, n) in [(0.0072, 0.003, 0.006), (0.005, 0.004, 0.010), (0.0072, 0.003, 0.008), (0.005, 0.002, 0.005), (0.004, 0.002, 0.004), (0.003, 0.001, 0.003), (0.0072, 0.004, 0.006)] {
-        let g = v_dip(w, d, n);
-        let mut runs = Vec::new();
-        let mut info = String::new();
-        for s in &cases {
-            let rec = receptances(s, default_hertz()).unwrap();
-            let out = dynamics::run(s, &g).unwrap();
-            info += &format!("peak {:.0} kN loss {:.1} ms; ", out.peak_force_n / 1e3, out.loss_of_contact.iter().map(|i| i[1]-i[0]).sum::<f64>() * 1e3);
-            runs.push(equivalent_roughness(s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap());
-        }
-        let mut worst: f64 = 0.0; let mut wf = 0.0;
-        for i in 0..runs[1].band_level_db_re_1um.len() {
-            if runs.iter().any(|r| r.band_flagged[i]) { continue; }
-            for j in [0, 2] { let dd = (runs[j].band_level_db_re_1um[i] - runs[1].band_level_db_re_1um[i]).abs(); if dd > worst { worst = dd; wf = runs[1].band_frequency_hz[i]; } }
-        }
-        println!("dip w {w} d {d} n {n}: worst {worst:.2} dB at {wf:.1} Hz; {info}");
-        let line: Vec<String> = (0..runs[1].band_level_db_re_1um.len()).map(|i| format!("{:.0}Hz:{:.1}/{:+.1}/{:+.1}", runs[1].band_frequency_hz[i], runs[1].band_level_db_re_1um[i], runs[0].band_level_db_re_1um[i]-runs[1].band_level_db_re_1um[i], runs[2].band_level_db_re_1um[i]-runs[1].band_level_db_re_1um[i])).collect();
-        println!("   {}", line.join(" "));
+    let real = |id: &str| {
+        let ps = presets::find(id).map(|p| p.scenario()).unwrap();
+        let g = crate::geometry::contact_search(&ps).unwrap();
+        let out = dynamics::run(&ps, &g).unwrap();
+        let rec = receptances(&ps, out.hertz_constant).unwrap();
+        equivalent_roughness(&ps, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap()
+    };
+    let base = real("reference");
+    for id in ["ballast-half", "ballast-double"] {
+        let o = real(id);
+        let d: Vec<String> = (0..base.band_level_db_re_1um.len())
+            .filter(|&i| !base.band_flagged[i] && !o.band_flagged[i])
+            .map(|i| format!("{:.0}:{:+.1}", base.band_frequency_hz[i], o.band_level_db_re_1um[i] - base.band_level_db_re_1um[i]))
+            .collect();
+        println!("parametric crossing, {id} − reference [dB] per unflagged band [Hz]: {}", d.join(" "));
     }
-}
-
-#[test]
-#[ignore]
-fn probe_presets_real_geometry() {
+    for (name, g) in [("UK-like synthetic", default_dip()), ("gentle synthetic", v_dip(0.004, 0.002, 0.004)), ("harsh synthetic", v_dip(0.005, 0.004, 0.010))] {
+        let (w, n, lost) = ballast_spread(&g);
+        println!("ballast spread, {name} dip: {w:.2} dB over {n} unflagged bands (longest loss of contact {:.1} ms)", lost * 1e3);
+    }
     for p in presets::all() {
-        let s = p.scenario();
-        let t = std::time::Instant::now();
-        let g = crate::geometry::contact_search(&s).unwrap();
-        let tg = t.elapsed();
-        let t = std::time::Instant::now();
-        let out = dynamics::run(&s, &g).unwrap();
-        let td = t.elapsed();
-        let rec = receptances(&s, out.hertz_constant).unwrap();
-        let r = equivalent_roughness(&s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
+        let ps = p.scenario();
+        let g = crate::geometry::contact_search(&ps).unwrap();
+        let out = dynamics::run(&ps, &g).unwrap();
+        let rec = receptances(&ps, out.hertz_constant).unwrap();
+        let r = equivalent_roughness(&ps, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
         let lost: f64 = out.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
-        let depth = g.trajectory_m.iter().copied().fold(f64::MIN, f64::max);
-        let ipk = out.force_n[0].iter().enumerate().fold((0, 0.0), |a, (i, v)| if *v > a.1 { (i, *v) } else { a }).0;
-        let i63 = r.band_frequency_hz.iter().position(|f| (*f - 55.8).abs() < 1.0 || (*f - 62.0).abs() < 8.0).unwrap_or(0);
-        println!("{:16} geo {:?} dyn {:?}: depth {:.2} mm, peak {:.1} kN at x {:.3}, lost {:.1} ms, u1 band {:.1} Hz {:.1} dB; dip {:?}", p.id, tg, td, depth * 1e3, out.peak_force_n / 1e3, out.x_m[ipk], lost * 1e3, r.band_frequency_hz[i63], r.band_level_db_re_1um[i63], g.dip.as_ref().map(|d| (d.transfer_x_m, d.dip_depth_m * 1e3, d.down_angle_rad * 1e3, d.up_angle_rad * 1e3)));
-        if p.id == "reference" {
-            println!("warnings {:?} {:?}", out.warnings, r.warnings);
-            let line: Vec<String> = (0..r.band_level_db_re_1um.len()).map(|i| format!("{:.3}m/{:.0}Hz:{:.1}{}", r.band_wavelength_m[i], r.band_frequency_hz[i], r.band_level_db_re_1um[i], if r.band_flagged[i] {"*"} else {""})).collect();
-            println!("   {}", line.join(" "));
-        }
-    }
-}
-
-#[test]
-#[ignore]
-fn probe_worn_geometry() {
-    let s = presets::find("worn-wheel").unwrap().scenario();
-    let g = crate::geometry::contact_search(&s).unwrap();
-    let out = dynamics::run(&s, &g).unwrap();
-    for i in (0..g.x_m.len()).step_by(10) {
-        let x = g.x_m[i];
-        if (-0.8..-0.4).contains(&x) || (0.1..0.5).contains(&x) {
-            let k = out.x_m.iter().position(|xx| *xx >= x).unwrap_or(0);
-            println!("x {:.3} wing {:.3} mm nose {:.3} mm traj {:.3}  Rr {:.3} Rw {:.3}  F {:.1} kN wheel {:.3} mm", x, g.contacts[0].gap_m[i]*1e3, g.contacts[1].gap_m[i]*1e3, g.trajectory_m[i]*1e3, g.contacts[0].rail_transverse_radius_m[i], g.contacts[0].wheel_transverse_radius_m[i], out.force_n[0][k]/1e3, out.wheel_displacement_m[k]*1e3);
-        }
-    }
-}
-
-#[test]
-#[ignore]
-fn probe_ballast_real_geometry() {
-    for law in [crate::scenario::HertzLaw::default(), crate::scenario::HertzLaw::LocalRadii] {
-        let mut runs = Vec::new();
-        for id in ["ballast-half", "reference", "ballast-double"] {
-            let mut s = presets::find(id).unwrap().scenario();
-            s.contact.law = law.clone();
-            let g = crate::geometry::contact_search(&s).unwrap();
-            let out = dynamics::run(&s, &g).unwrap();
-            let rec = receptances(&s, out.hertz_constant).unwrap();
-            let r = equivalent_roughness(&s, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
-            let lost: f64 = out.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
-            println!("{law:?} {id}: peak {:.1} kN lost {:.1} ms C_H {:.3e}", out.peak_force_n / 1e3, lost * 1e3, out.hertz_constant);
-            runs.push(r);
-        }
-        let line: Vec<String> = (0..runs[1].band_level_db_re_1um.len()).map(|i| format!("{:.0}Hz:{:.1}{}/{:+.1}/{:+.1}", runs[1].band_frequency_hz[i], runs[1].band_level_db_re_1um[i], if runs.iter().any(|r| r.band_flagged[i]) {"*"} else {""}, runs[0].band_level_db_re_1um[i]-runs[1].band_level_db_re_1um[i], runs[2].band_level_db_re_1um[i]-runs[1].band_level_db_re_1um[i])).collect();
-        println!("   {}", line.join(" "));
+        let k = out.force_n[0].iter().position(|f| *f == out.peak_force_n).unwrap_or(0);
+        let flagged: Vec<String> = (0..r.band_flagged.len()).filter(|&i| r.band_flagged[i]).map(|i| format!("{:.0}", r.band_frequency_hz[i])).collect();
+        println!("{:16} peak {:6.1} kN at x {:+.3} m, contact lost {:4.1} ms, flagged bands [Hz] {}", p.id, out.peak_force_n / 1e3, out.x_m[k], lost * 1e3, flagged.join(","));
     }
 }

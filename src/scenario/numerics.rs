@@ -99,7 +99,8 @@ pub struct RoughnessNumerics {
     pub edge_time: f64,
     /// A band is flagged as untrustworthy where |F0,1| falls below this fraction of its peak [-].
     pub min_unit_force_ratio: f64,
-    /// A band is also flagged if its level moves by more than this when `edge_time` is doubled [dB].
+    /// A band is also flagged if its level moves by more than this when the record's end is
+    /// detrended and tapered over twice `edge_time` [dB].
     pub max_processing_change_db: f64,
 }
 
