@@ -82,6 +82,9 @@ impl Chain {
         progress(Progress { stage: "geometry", fraction: 0.0 });
         let geo_key = key_of(&(&s.wheel, s.vehicle.wheel_radius, &s.crossing.geometry, &s.numerics.geometry));
         let geometry = cached(&mut c.geometry, geo_key.clone(), "geometry", &mut results, clock, || geometry::contact_search(s))?;
+        if geometry.dip.is_none() {
+            results.warn("geometry", "no wing-to-nose transfer inside numerics.geometry's x range: the dip descriptors are absent");
+        }
 
         // Stage 1, or the imported force that replaces it.
         progress(Progress { stage: "dynamics", fraction: 0.1 });
@@ -183,6 +186,25 @@ mod tests {
         let r = chain.run(&s, &mut |_| calls += 1);
         assert!(matches!(r, Err(ChainError::Invalid(ref e)) if e[0].path == "speed"));
         assert_eq!(calls, 0);
+    }
+
+    /// A wheel edit re-runs the geometry; a soil edit serves it (and stages 1–2) from the cache.
+    #[test]
+    fn geometry_is_cached_by_its_inputs() {
+        let mut chain = Chain::default();
+        let mut s = Scenario::default();
+        let first = chain.run(&s, &mut |_| {}).unwrap();
+        assert!(first.geometry.as_ref().is_some_and(|g| g.dip.is_some()));
+        assert!(first.cached.is_empty());
+        s.soil[0].shear_wave_speed += 10.0;
+        let second = chain.run(&s, &mut |_| {}).unwrap();
+        assert_eq!(second.cached, ["geometry", "dynamics", "receptance", "roughness"]);
+        assert_eq!(second.geometry, first.geometry);
+        s.wheel.lateral_offset = 0.002;
+        let third = chain.run(&s, &mut |_| {}).unwrap();
+        // The receptances do not depend on the geometry (the default law has fixed radii).
+        assert_eq!(third.cached, ["receptance"]);
+        assert_ne!(third.geometry, first.geometry);
     }
 
     #[test]

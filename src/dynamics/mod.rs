@@ -9,6 +9,17 @@
 //! The time step is 1/(steps_per_period · f_max), f_max the highest natural frequency with the contact
 //! springs linearised at 3 P0, rounded so that the sampling rate is a multiple of 500 Hz (stage 2's
 //! FFT bins then fall on its receptance grid).
+//!
+//! Simplifications, each a choice rather than an accident:
+//! * Only the leading wheelset meets the crossing; the other three run on plain rail, so eq. (1)'s
+//!   single-wheelset relation holds exactly (stage 3 applies u1 under every wheelset).
+//! * Every contact of a wheel acts at the nominal lever `contact_semi_spacing` of the wheelset roll;
+//!   the geometry's lateral contact positions (`contact_y_m`, ±20 mm on the nose) are not used.
+//! * With `HertzLaw::Radii` or `Constant` one C_H serves every contact; `LocalRadii` follows the
+//!   geometry's local radii along the crossing (linearised at the plain-rail entry).
+//! * When the wheel leaves the rail after the impact (a few ms on the default crossing), the force
+//!   is no longer a linear response and the equivalent roughness becomes track-dependent (tests in
+//!   `roughness`); `warnings` say so.
 
 pub mod excitation;
 pub mod hertz;

@@ -258,6 +258,27 @@ fn a_bouncing_wheel_makes_the_equivalent_roughness_track_dependent() {
 }
 
 #[test]
+fn stage_1_defaults_are_converged_for_the_equivalent_roughness() {
+    // Refining the lead-out (0.6 → 2 s) or the time step (20 → 40 steps per period) moves the
+    // unflagged band levels of u1 on the UK-like dip by less than 0.2 dB.
+    let s = Scenario::default();
+    let (base, _) = dip_roughness(&s);
+    let mut long = s.clone();
+    long.numerics.dynamics.lead_out = 2.0;
+    let mut fine = s.clone();
+    fine.numerics.dynamics.steps_per_period = 40.0;
+    for (name, other) in [("lead_out 2 s", dip_roughness(&long).0), ("40 steps per period", dip_roughness(&fine).0)] {
+        for i in 0..base.band_level_db_re_1um.len() {
+            if base.band_flagged[i] {
+                continue;
+            }
+            let d = other.band_level_db_re_1um[i] - base.band_level_db_re_1um[i];
+            assert!(d.abs() < 0.2, "{name}: {:.1} Hz band moves {d:+.3} dB", base.band_frequency_hz[i]);
+        }
+    }
+}
+
+#[test]
 fn low_bands_are_flagged_and_warned_about() {
     let (r, _) = dip_roughness(&Scenario::default());
     assert_eq!(r.band_flagged.len(), r.band_level_db_re_1um.len());
