@@ -2,10 +2,12 @@
 //! the median and minimum wall times are printed. The minimum is the figure to compare with targets on
 //! a shared machine; the median shows the noise.
 //!
-//! Stage 1 runs over the synthetic UK-like dip of `dynamics::synthetic` until the geometry stage is
-//! wired into the chain.
+//! Stage 1 runs over the default scenario's geometry (the parametric UK-like crossing) and, for
+//! comparison, over the synthetic UK-like dip of `dynamics::synthetic`.
 
+use crossvib::chain::Chain;
 use crossvib::dynamics::{self, plain_hertz_constant, synthetic};
+use crossvib::geometry;
 use crossvib::roughness::{self, ForceRecord};
 use crossvib::scenario::Scenario;
 use std::hint::black_box;
@@ -31,7 +33,13 @@ fn bench<T>(name: &str, warmup: usize, reps: usize, mut f: impl FnMut() -> T) ->
 
 fn main() {
     let s = Scenario::default();
-    let g = synthetic::uk_like_dip();
+    let g = match geometry::contact_search(&s) {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("geometry failed: {e}");
+            return;
+        }
+    };
     let (c_h, _) = plain_hertz_constant(&s, Some(&g));
     let contact = match dynamics::run(&s, &g) {
         Ok(c) => c,
@@ -41,9 +49,11 @@ fn main() {
         }
     };
     println!("stage 1: {} steps of {:.2} µs", contact.t_s.len(), contact.time_step_s * 1e6);
-    bench("stage 1 dynamics (default, UK-like dip)", 3, 21, || dynamics::run(&s, &g));
+    bench("stage 1 dynamics (default scenario)", 3, 21, || dynamics::run(&s, &g));
     let fast = Scenario { speed: 160.0 / 3.6, ..Scenario::default() };
     bench("stage 1 dynamics (160 km/h)", 3, 21, || dynamics::run(&fast, &g));
+    let dip = synthetic::uk_like_dip();
+    bench("stage 1 dynamics (synthetic UK-like dip)", 3, 21, || dynamics::run(&s, &dip));
     let rec = match roughness::receptances(&s, c_h) {
         Ok(r) => r,
         Err(e) => {
@@ -61,4 +71,5 @@ fn main() {
     };
     let (_, u_min) = bench("stage 2b equivalent roughness", 3, 21, || roughness::equivalent_roughness(&s, &force, &rec));
     println!("{:<44} min {:8.3} ms", "stage 2 total (2a + 2b)", r_min + u_min);
+    bench("chain, all stages, no cache", 1, 7, || Chain::default().run(&s, &mut |_| {}));
 }

@@ -188,8 +188,7 @@ mod tests {
         assert_eq!(calls, 0);
     }
 
-    /// A wheel edit re-runs the geometry and everything after it; a soil edit serves stages 0–2
-    /// from the cache.
+    /// A wheel edit re-runs the geometry; a soil edit serves it (and stages 1–2) from the cache.
     #[test]
     fn geometry_is_cached_by_its_inputs() {
         let mut chain = Chain::default();
@@ -203,6 +202,7 @@ mod tests {
         assert_eq!(second.geometry, first.geometry);
         s.wheel.lateral_offset = 0.002;
         let third = chain.run(&s, &mut |_| {}).unwrap();
+        // The receptances do not depend on the geometry (the default law has fixed radii).
         assert_eq!(third.cached, ["receptance"]);
         assert_ne!(third.geometry, first.geometry);
     }
@@ -249,8 +249,8 @@ mod tests {
         let mut chain = Chain::default();
         let base = chain.run(&Scenario::default(), &mut |_| {}).unwrap();
         let contact = base.contact.clone().unwrap();
-        let mut s = Scenario::default();
-        s.imported_force = Some(crate::scenario::ForceHistory { time: contact.t_s.clone(), force: contact.force_n[0].clone() });
+        let history = crate::scenario::ForceHistory { time: contact.t_s.clone(), force: contact.force_n[0].clone() };
+        let s = Scenario { imported_force: Some(history), ..Scenario::default() };
         let r = Chain::default().run(&s, &mut |_| {}).unwrap();
         assert!(r.contact.is_none() && r.roughness.is_some());
         let (a, b) = (base.roughness.unwrap(), r.roughness.unwrap());

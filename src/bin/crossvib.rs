@@ -19,11 +19,11 @@ usage:
   crossvib preset ID                    that preset's scenario as JSON
   crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
+  crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON
   crossvib trajectory [FILE|-] [--csv] [--slices SLCS] [--wheel-prw PRW [--taping-line-mm Y]]
                                         the geometry stage alone: gap functions, trajectory, dip (JSON,
                                         or a CSV table in mm); --slices takes the crossing from a
                                         CONTACT .slcs file, --wheel-prw the wheel from a SIMPACK file
-  crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON
   crossvib share FILE                   the share-link fragment of a scenario
   crossvib unshare FRAGMENT             the scenario of a share-link fragment
 
@@ -91,7 +91,6 @@ fn dispatch(args: &[String]) -> Outcome {
             _ => usage_error("validate takes one FILE"),
         },
         "run" => run(rest),
-        "trajectory" => trajectory(rest),
         "receptance" => match rest {
             [file] => match load(file) {
                 Ok(s) => receptance(&s),
@@ -99,6 +98,7 @@ fn dispatch(args: &[String]) -> Outcome {
             },
             _ => usage_error("receptance takes one FILE"),
         },
+        "trajectory" => trajectory(rest),
         "share" => match rest {
             [file] => match load(file) {
                 Ok(s) => match share::encode(&s) {
