@@ -19,6 +19,7 @@ usage:
   crossvib preset ID                    that preset's scenario as JSON
   crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
+  crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON
   crossvib trajectory [FILE|-] [--csv] [--slices SLCS] [--wheel-prw PRW [--taping-line-mm Y]]
                                         the geometry stage alone: gap functions, trajectory, dip (JSON,
                                         or a CSV table in mm); --slices takes the crossing from a
@@ -90,6 +91,13 @@ fn dispatch(args: &[String]) -> Outcome {
             _ => usage_error("validate takes one FILE"),
         },
         "run" => run(rest),
+        "receptance" => match rest {
+            [file] => match load(file) {
+                Ok(s) => receptance(&s),
+                Err(e) => e,
+            },
+            _ => usage_error("receptance takes one FILE"),
+        },
         "trajectory" => trajectory(rest),
         "share" => match rest {
             [file] => match load(file) {
@@ -148,6 +156,23 @@ fn load(file: &str) -> Result<Scenario, Outcome> {
         return Err(Outcome::Invalid(vec![format!("{file}: cannot read: {e}")]));
     }
     Scenario::parse_valid(&text).map_err(|e| Outcome::Invalid(field_lines(&e)))
+}
+
+/// Stage 2's receptances (`crossvib receptance FILE`). Local radii need the geometry's plain-rail
+/// contact, so only then does the contact search run.
+fn receptance(s: &Scenario) -> Outcome {
+    let geometry = match s.contact.law {
+        crossvib::scenario::HertzLaw::LocalRadii => match crossvib::geometry::contact_search(s) {
+            Ok(g) => Some(g),
+            Err(e) => return Outcome::Internal(e.to_string()),
+        },
+        _ => None,
+    };
+    let (c_h, _) = crossvib::dynamics::plain_hertz_constant(s, geometry.as_ref());
+    match crossvib::roughness::receptances(s, c_h) {
+        Ok(r) => json_line(&r),
+        Err(e) => Outcome::Internal(e.to_string()),
+    }
 }
 
 fn run(rest: &[String]) -> Outcome {
