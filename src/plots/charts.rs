@@ -20,6 +20,18 @@ fn curve(scenario: usize, series: &str, kind: LineKind, points: Vec<(f64, f64)>)
     Curve { scenario, series: series.to_string(), kind, points, markers: false, reference: false }
 }
 
+/// The x range [m] of the contact search (the crossing region) over all results that have one.
+fn crossing_window(data: &[&Results]) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for g in data.iter().filter_map(|r| r.geometry.as_ref()) {
+        if let (Some(a), Some(b)) = (g.x_m.first(), g.x_m.last()) {
+            lo = lo.min(a.min(*b));
+            hi = hi.max(a.max(*b));
+        }
+    }
+    (lo.is_finite() && hi > lo).then_some((lo, hi))
+}
+
 fn km_h(speed: f64) -> String {
     format!("{} km/h", short(speed * 3.6))
 }
@@ -69,9 +81,12 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         let span = (hi - lo).max(1.0);
         y.fixed_range = Some((lo - (0.6 * span).max(1.5), hi + (0.4 * span).max(1.0)));
     }
+    let mut x = Axis::new("Position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5));
+    // Stage 1's record runs far beyond the crossing; frame the region the geometry covers.
+    x.fixed_range = crossing_window(data);
     Figure {
         title: "Crossing geometry and wheel trajectory".into(),
-        x: Axis::new("Position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5)),
+        x,
         y,
         curves,
         empty_message: "No geometry yet: the contact search along the crossing has not produced results for this scenario.".into(),
@@ -163,13 +178,32 @@ pub fn contact_force_figure(data: &[&Results], style: &PlotStyle, axis: ForceAxi
             });
         }
     }
-    let (title, x) = match axis {
+    let (title, mut x) = match axis {
         ForceAxis::Time => ("Contact force vs time", Axis::new("Time t [s]", "t_s", Scale::Linear, (0.0, 0.1))),
         ForceAxis::Position => (
             "Contact force vs position",
             Axis::new("Wheel position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5)),
         ),
     };
+    // Frame the passage over the crossing (the region of the contact search); the CSV and the
+    // data table keep the whole record.
+    if let Some((a, b)) = crossing_window(data) {
+        x.fixed_range = match axis {
+            ForceAxis::Position => Some((a, b)),
+            ForceAxis::Time => {
+                let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
+                for c in data.iter().filter_map(|r| r.contact.as_ref()) {
+                    for (&t, &xx) in c.t_s.iter().zip(&c.x_m) {
+                        if xx >= a && xx <= b {
+                            t0 = t0.min(t);
+                            t1 = t1.max(t);
+                        }
+                    }
+                }
+                (t0.is_finite() && t1 > t0).then_some((t0, t1))
+            }
+        };
+    }
     Figure {
         title: title.into(),
         x,
@@ -215,6 +249,20 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
 pub fn force_spectrum_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     for (i, r) in data.iter().enumerate() {
+        // Stage 2 stores F_N,1 itself; older results only u1 and F0,1, whose product it is.
+        if let Some(rough) = r.roughness.as_ref().filter(|g| !g.force_spectrum_n_s.is_empty() && g.force_spectrum_n_s.len() == g.f_hz.len()) {
+            let pts: Vec<(f64, f64)> = rough
+                .f_hz
+                .iter()
+                .zip(&rough.force_spectrum_n_s)
+                .filter(|(f, v)| **f > 0.0 && v.norm() > 0.0)
+                .map(|(&f, v)| (f, 20.0 * v.norm().log10()))
+                .collect();
+            if !pts.is_empty() {
+                curves.push(curve(i, "|F_N,1| dynamic force, crossing rail", LineKind::Solid, pts));
+            }
+            continue;
+        }
         let (Some(rough), Some(rec)) = (&r.roughness, &r.receptance) else { continue };
         let f0: Vec<(f64, f64)> =
             rec.f_hz.iter().zip(&rec.unit_roughness_force_n_per_m).map(|(&f, v)| (f, v[0].norm())).collect();
@@ -262,10 +310,32 @@ pub fn roughness_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     for (i, r) in data.iter().enumerate() {
         let Some(rough) = &r.roughness else { continue };
-        let pts: Vec<(f64, f64)> =
-            rough.band_wavelength_m.iter().zip(&rough.band_level_db_re_1um).map(|(&l, &db)| (l, db)).collect();
+        let floor = crate::roughness::LEVEL_FLOOR_DB + 1.0;
+        let flagged = |k: usize| rough.band_flagged.get(k).copied().unwrap_or(false);
+        let level = |db: f64| if db > floor { db } else { f64::NAN };
+        let pts: Vec<(f64, f64)> = rough
+            .band_wavelength_m
+            .iter()
+            .zip(&rough.band_level_db_re_1um)
+            .enumerate()
+            .map(|(k, (&l, &db))| (l, if flagged(k) { f64::NAN } else { level(db) }))
+            .collect();
         if !pts.is_empty() {
             curves.push(Curve { markers: true, ..curve(i, "L_r equivalent roughness", LineKind::Solid, pts) });
+        }
+        // Bands where eq. (3) divides by a small |F0,1|: shown, but marked as unreliable.
+        if rough.band_flagged.iter().any(|f| *f) {
+            let pts: Vec<(f64, f64)> = rough
+                .band_wavelength_m
+                .iter()
+                .zip(&rough.band_level_db_re_1um)
+                .enumerate()
+                .map(|(k, (&l, &db))| {
+                    let near = flagged(k) || flagged(k + 1) || (k > 0 && flagged(k - 1));
+                    (l, if near { level(db) } else { f64::NAN })
+                })
+                .collect();
+            curves.push(Curve { markers: true, ..curve(i, "flagged band (|F0,1| small, unreliable)", LineKind::Dotted, pts) });
         }
     }
     let subtitle = data.first().map(|r| {
@@ -306,6 +376,14 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             }
         }
     }
+    // Levels far below the highest (numerical floors, empty bands) would flatten the spectrum:
+    // show 70 dB under the top.
+    let top = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+    let bottom = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
+    let mut y = Axis::new(format!("Velocity level L_v [{}]", reference.label()), "", Scale::Linear, (20.0, 100.0));
+    if top.is_finite() && bottom < top - 70.0 {
+        y.fixed_range = Some(((top / 10.0).ceil() * 10.0 - 70.0, (top / 10.0).ceil() * 10.0 + 2.0));
+    }
     let subtitle = data.first().and_then(|r| r.ground.as_ref()).map(|g| format!("free field, ground surface, {} m from the track", short(g.distance_m)));
     let unit_csv = match reference {
         VelocityReference::Iso => "level_dB_re_1e-9_m_per_s",
@@ -315,7 +393,7 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     Figure {
         title: "Ground vibration at the receiver".into(),
         x: Axis::new("One-third-octave band centre [Hz]", "band_centre_Hz", Scale::Bands, (0.9, 280.0)),
-        y: Axis::new(format!("Velocity level L_v [{}]", reference.label()), unit_csv, Scale::Linear, (20.0, 100.0)),
+        y: Axis { csv: unit_csv.into(), ..y },
         curves,
         empty_message: "No ground vibration yet: stage 3 (track on layered ground) has not produced results for this scenario.".into(),
         scenario_labels: labels(data, style),

@@ -280,3 +280,28 @@ fn dump_svgs() {
         std::fs::write(format!("/tmp/svg/{}-empty.svg", kind.id()), to_svg(kind, &[], &PlotStyle::default(), 800, 480).unwrap()).unwrap();
     }
 }
+
+#[test]
+fn flagged_roughness_bands_are_a_separate_dotted_series() {
+    let mut r = synthetic(0.0);
+    if let Some(g) = r.roughness.as_mut() {
+        g.band_flagged = (0..g.band_wavelength_m.len()).map(|k| k < 3).collect();
+        g.band_level_db_re_1um[10] = crate::roughness::LEVEL_FLOOR_DB;
+    }
+    let fig = roughness_figure(&[&r], &PlotStyle::default());
+    assert_eq!(fig.curves.len(), 2);
+    assert!(fig.curves[0].points[..3].iter().all(|p| p.1.is_nan()));
+    assert!(fig.curves[0].points[10].1.is_nan(), "a band at the floor is not drawn");
+    assert!(fig.curves[1].points[..4].iter().all(|p| p.1.is_finite()));
+    assert_eq!(fig.curves[1].kind, LineKind::Dotted);
+}
+
+#[test]
+fn force_charts_frame_the_crossing_region() {
+    let r = synthetic(0.0);
+    let fig = contact_force_figure(&[&r], &PlotStyle::default(), ForceAxis::Position);
+    assert_eq!(fig.x.fixed_range, Some((-1.0, 1.5)));
+    let fig = contact_force_figure(&[&r], &PlotStyle::default(), ForceAxis::Time);
+    let (t0, t1) = fig.x.fixed_range.unwrap();
+    assert!(t0 >= 0.0 && t1 <= 0.1 + 1e-9 && t1 > t0);
+}
