@@ -155,6 +155,14 @@ fn Summary() -> impl IntoView {
             if c.static_wheel_load_n > 0.0 {
                 out.push(("Peak / static load".into(), format_number((c.peak_force_n / c.static_wheel_load_n * 100.0).round() / 100.0), "summary-ratio"));
             }
+            if !c.loss_of_contact.is_empty() {
+                let ms: f64 = c.loss_of_contact.iter().map(|i| (i[1] - i[0]).max(0.0)).sum::<f64>() * 1e3;
+                out.push((
+                    "Loss of contact".into(),
+                    format!("{}× ({} ms)", c.loss_of_contact.len(), format_number((ms * 10.0).round() / 10.0)),
+                    "summary-loss",
+                ));
+            }
         }
         if let Some(g) = &r.ground {
             let vref = r.scenario.receiver.velocity_reference;

@@ -260,6 +260,21 @@ test('a share link opened in a new browser reproduces the scenario and the numbe
   await ctx2.close();
 });
 
+test('"Copy link" copies the address that reopens the scenario', async ({ browser, url }) => {
+  const ctx = await browser.newContext({ permissions: ['clipboard-read', 'clipboard-write'] });
+  const page = await ctx.newPage();
+  await page.goto(url);
+  await waitForResults(page);
+  await setField(page, 'field-speed', '111');
+  await page.waitForFunction(() => location.hash.startsWith('#s1.reference.'));
+  await page.click(sel('copy-link'));
+  await page.waitForSelector(sel('copy-feedback'));
+  eq(await page.textContent(sel('copy-feedback')), 'Link copied', 'feedback');
+  const copied = await page.evaluate(() => navigator.clipboard.readText());
+  eq(copied, await page.evaluate(() => location.href), 'clipboard content');
+  await ctx.close();
+});
+
 test('CSV and JSON exports carry units and the numbers', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
