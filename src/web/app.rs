@@ -27,6 +27,7 @@ fn install_test_hooks(state: AppState) {
         let _ = js_sys::Reflect::set(&o, &"resultsVersion".into(), &JsValue::from_f64(state.results_version.get_untracked() as f64));
         let first = state.first_results_ms.get_untracked().map(JsValue::from_f64).unwrap_or(JsValue::NULL);
         let _ = js_sys::Reflect::set(&o, &"firstResultsMs".into(), &first);
+        let _ = js_sys::Reflect::set(&o, &"workerReady".into(), &JsValue::from_bool(state.worker_ready()));
         let _ = js_sys::Reflect::set(&o, &"lastPaintMs".into(), &JsValue::from_f64(state.last_paint_ms.get_value()));
         let _ = js_sys::Reflect::set(&o, &"lastRunMs".into(), &state.last_run_ms.get_untracked().map(JsValue::from_f64).unwrap_or(JsValue::NULL));
         o.into()

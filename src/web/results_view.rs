@@ -26,7 +26,7 @@ fn RunStatus() -> impl IntoView {
             if n == 1 { "" } else { "s" }
         ),
         Status::Failed(m) => format!("The computation stopped: {m}"),
-        Status::Crashed(m) => format!("The computation worker crashed ({m}). It has been restarted; press Run again to retry."),
+        Status::Crashed(m) => format!("The computation worker crashed ({m}). Press “Run again” to retry."),
     };
     let kind = move || match state.status.get() {
         Status::UpToDate => "ok",

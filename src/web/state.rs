@@ -451,6 +451,11 @@ impl AppState {
         });
     }
 
+    /// Whether the worker has loaded and listens (for the tests).
+    pub fn worker_ready(&self) -> bool {
+        self.worker.with_value(|w| w.as_ref().is_some_and(|w| w.is_ready()))
+    }
+
     pub fn cancel_run(&self) {
         self.worker.with_value(|w| {
             if let Some(w) = w {

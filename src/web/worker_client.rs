@@ -33,8 +33,13 @@ struct Inner {
     scenarios: Vec<(u64, Scenario)>,
     on_event: Handler,
     loader_url: Option<String>,
+    /// When the worker crashed recently [ms]; three crashes within [`CRASH_WINDOW_MS`] stop the
+    /// automatic restarts (a worker that cannot even start would otherwise loop).
+    crashes: Vec<f64>,
     _closures: Vec<Closure<dyn FnMut(JsValue)>>,
 }
+
+const CRASH_WINDOW_MS: f64 = 10_000.0;
 
 /// Handle on the worker; cheap to clone.
 #[derive(Clone)]
@@ -65,6 +70,7 @@ impl WorkerClient {
             scenarios: vec![],
             on_event: Rc::new(on_event),
             loader_url: None,
+            crashes: vec![],
             _closures: vec![],
         })));
         client.spawn();
@@ -161,8 +167,14 @@ impl WorkerClient {
     }
 
     /// Terminates and respawns the worker; a queued request survives and runs on the new one.
+    /// After three crashes in a short time the worker is left stopped until the next request.
     fn crash(&self, message: String) {
-        {
+        self.stop(message, true);
+    }
+
+    /// Terminates the worker and, unless it keeps failing, starts a new one.
+    fn stop(&self, message: String, count: bool) {
+        let give_up = {
             let mut inner = self.0.borrow_mut();
             if let Some(w) = inner.worker.take() {
                 w.set_onmessage(None);
@@ -171,10 +183,20 @@ impl WorkerClient {
             }
             inner.in_flight = None;
             inner.ready = false;
-        }
+            let now = dom::now_ms();
+            inner.crashes.retain(|t| now - t < CRASH_WINDOW_MS);
+            if count {
+                inner.crashes.push(now);
+            }
+            inner.crashes.len() >= 3
+        };
         let h = self.0.borrow().on_event.clone();
-        h(Event::Crashed(message));
-        self.spawn();
+        if give_up {
+            h(Event::Crashed(format!("{message}; it failed three times in a row, so it is stopped until you run again")));
+        } else {
+            h(Event::Crashed(message));
+            self.spawn();
+        }
     }
 
     /// Sends the queued request if the worker is free.
@@ -191,8 +213,14 @@ impl WorkerClient {
         }
     }
 
-    /// Asks for a run; replaces any request still waiting (only the newest edit matters).
+    /// Asks for a run; replaces any request still waiting (only the newest edit matters). A
+    /// stopped worker is started again.
     pub fn request(&self, id: u64, request: &Request) {
+        let stopped = self.0.borrow().worker.is_none();
+        if stopped {
+            self.0.borrow_mut().crashes.clear();
+            self.spawn();
+        }
         {
             let mut inner = self.0.borrow_mut();
             if let Request::Run { scenario, .. } = request {
@@ -215,9 +243,14 @@ impl WorkerClient {
         }
     }
 
+    /// Whether the worker has loaded and listens.
+    pub fn is_ready(&self) -> bool {
+        self.0.borrow().ready
+    }
+
     /// Stops the current run by restarting the worker (its stage cache is lost).
     pub fn cancel(&self) {
         self.0.borrow_mut().queued = None;
-        self.crash("cancelled".into());
+        self.stop("cancelled".into(), false);
     }
 }

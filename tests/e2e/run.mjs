@@ -345,6 +345,21 @@ test('a worker crash is shown, the worker restarts, and the app keeps working', 
   await setField(page, 'field-speed', '90');
   await waitForResults(page);
   eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'status after an edit');
+  // A worker that keeps failing is not restarted in a loop: after three crashes it waits.
+  const stopped = () => page.evaluate(() => /stopped until you run again/.test(document.querySelector('[data-testid="status-text"]').textContent));
+  let crashes = 0;
+  while (!(await stopped())) {
+    assert(crashes < 3, 'still restarting after three more crashes');
+    await page.waitForFunction(() => window.crossvibTest.state().workerReady);
+    await page.evaluate(() => window.crossvibTest.crashWorker());
+    crashes++;
+    await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'crashed');
+    await page.waitForTimeout(100);
+  }
+  assert(!(await page.evaluate(() => window.crossvibTest.state().workerReady)), 'the worker is left stopped');
+  await page.click(sel('retry'));
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'status after the restart');
   // The UI stayed responsive throughout.
   eq(await page.evaluate(() => 1 + 1), 2, 'page responsive');
 }, { allowErrors: true });
