@@ -302,7 +302,7 @@ fn interpolate(table: &[(f64, f64)], x: f64) -> Option<f64> {
     }
     let (a, b) = (table[i - 1], table[i]);
     let t = (x - a.0) / (b.0 - a.0);
-    t.is_finite().then(|| a.1 + t * (b.1 - a.1))
+    t.is_finite().then_some(a.1 + t * (b.1 - a.1))
 }
 
 /// Equivalent roughness L_r per one-third-octave wavelength band, long wavelengths left.

@@ -252,9 +252,7 @@ impl Coord {
             Scale::Log => {
                 let (a, b) = (lo.min(hi).log10(), lo.max(hi).log10());
                 let decades = (b - a).max(1e-9);
-                let mantissas: &[f64] = if decades <= 1.2 {
-                    &[1.0, 2.0, 5.0]
-                } else if decades <= 2.5 && max_ticks >= 8 {
+                let mantissas: &[f64] = if decades <= 1.2 || (decades <= 2.5 && max_ticks >= 8) {
                     &[1.0, 2.0, 5.0]
                 } else {
                     &[1.0]
@@ -494,9 +492,12 @@ fn segments(points: &[(f64, f64)], map: impl Fn(f64, f64) -> (f64, f64), w: f64,
     out
 }
 
-/// Liang–Barsky clipping of the segment a→b to [0, w] × [0, h]: the clipped ends, whether the
-/// segment enters the box (a outside) and whether it leaves it (b outside).
-fn clip(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<((f64, f64), (f64, f64), bool, bool)> {
+/// A clipped segment: its ends, whether it enters the box (its start was outside) and whether it
+/// leaves it (its end was outside).
+type Clipped = ((f64, f64), (f64, f64), bool, bool);
+
+/// Liang–Barsky clipping of the segment a→b to [0, w] × [0, h].
+fn clip(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<Clipped> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for (p, q) in [(-dx, a.0), (dx, w - a.0), (-dy, a.1), (dy, h - a.1)] {
@@ -526,7 +527,7 @@ fn clip(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<((f64, f64), (f6
 /// Pieces of a pixel polyline for a dash `pattern` (on, off, on, off, … lengths in pixels); the
 /// pattern runs on across vertices.
 fn dashes(path: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
-    if pattern.is_empty() || pattern.iter().any(|p| !(*p > 0.0)) {
+    if pattern.is_empty() || pattern.iter().any(|p| p.is_nan() || *p <= 0.0) {
         return vec![path.to_vec()];
     }
     let mut out = vec![];
@@ -538,13 +539,13 @@ fn dashes(path: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
         let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
         let len = (dx * dx + dy * dy).sqrt();
         let mut pos = 0.0;
-        if k % 2 == 0 && cur.is_empty() {
+        if k.is_multiple_of(2) && cur.is_empty() {
             cur.push(a);
         }
         while len - pos > left {
             pos += left;
             let p = ((a.0 as f64 + dx * pos / len).round() as i32, (a.1 as f64 + dy * pos / len).round() as i32);
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 cur.push(p);
                 out.push(std::mem::take(&mut cur));
             } else {
@@ -554,7 +555,7 @@ fn dashes(path: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
             left = pattern[k];
         }
         left -= len - pos;
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             cur.push(b);
         }
     }
@@ -707,9 +708,12 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
     Ok(())
 }
 
+/// One legend entry: its label, a line sample (kind, colour) and/or a scenario swatch.
+type LegendEntry = (String, Option<(LineKind, RGBColor)>, Option<usize>);
+
 /// Legend entries: the line styles (which quantity) and, when the figure shows a scenario other
 /// than the current one alone or several scenarios, the colours and markers (which scenario).
-fn legend_entries(fig: &Figure) -> Vec<(String, Option<(LineKind, RGBColor)>, Option<usize>)> {
+fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
     let mut kinds: Vec<(String, LineKind, bool)> = vec![];
     for c in &fig.curves {
         if !kinds.iter().any(|k| k.0 == c.series) {
@@ -742,7 +746,7 @@ fn legend_entries(fig: &Figure) -> Vec<(String, Option<(LineKind, RGBColor)>, Op
 /// Pixel layout of the legend strip for `width`: (entry, x, row) and the number of rows.
 fn legend_layout<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[(String, Option<(LineKind, RGBColor)>, Option<usize>)],
+    entries: &[LegendEntry],
     style: &PlotStyle,
     fs: f64,
     width: f64,
@@ -773,7 +777,7 @@ fn legend_layout<DB: DrawingBackend>(
 /// Draws the legend strip (under the chart, never over the data).
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[(String, Option<(LineKind, RGBColor)>, Option<usize>)],
+    entries: &[LegendEntry],
     layout: &[(usize, f64, usize)],
     style: &PlotStyle,
     fs: f64,

@@ -9,7 +9,9 @@ use crate::roughness::{ReceptanceOutput, RoughnessOutput};
 use crate::scenario::{Scenario, VelocityReference, WheelProfile};
 use num_complex::Complex64;
 
-/// Results with every stage filled by smooth made-up curves (not physics: shapes only).
+/// Results with every stage filled by smooth made-up curves (not physics: shapes only). The
+/// struct updates stay although every field is set today: stages add fields.
+#[allow(clippy::needless_update)]
 pub(crate) fn synthetic(shift: f64) -> Results {
     let mut r = Results::new(Scenario::default());
     let x: Vec<f64> = (0..=250).map(|i| -1.0 + i as f64 * 0.01).collect();
@@ -122,9 +124,8 @@ fn overlays_draw_one_colour_per_scenario() {
     let refs: Vec<&Results> = rs.iter().collect();
     let style = PlotStyle { labels: (0..5).map(|i| format!("case {i}")).collect(), ..PlotStyle::default() };
     let s = to_svg(ChartKind::GroundLevels, &refs, &style, 900, 500).unwrap();
-    for i in 0..5 {
+    for (i, &(r, g, b)) in PALETTE.iter().enumerate().take(5) {
         assert!(s.contains(&format!("case {i}")), "legend misses case {i}");
-        let (r, g, b) = PALETTE[i];
         assert!(s.contains(&format!("#{r:02X}{g:02X}{b:02X}")) || s.contains(&format!("rgb({r},{g},{b})")), "colour {i}");
     }
 }

@@ -153,8 +153,10 @@ pub fn Chart(
     let has_data = move || figure.with(|f| f.has_data());
     let table = move || {
         let t = figure.with(|f| f.table(24));
+        let caption = figure.with(|f| format!("Data of the chart: {}", f.title));
         view! {
             <table>
+                <caption class="sr-only">{caption}</caption>
                 <thead><tr>{t.columns.iter().map(|c| view! { <th scope="col">{c.clone()}</th> }).collect_view()}</tr></thead>
                 <tbody>
                     {t.rows.iter().map(|r| view! { <tr>{r.iter().map(|v| view! { <td>{v.clone()}</td> }).collect_view()}</tr> }).collect_view()}

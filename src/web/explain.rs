@@ -85,7 +85,7 @@ pub const STAGES: [Explanation; 4] = [
     },
     Explanation {
         stage: "ground",
-        title: "Stage 3: vibration of the ground",
+        title: "Stage 3 — the result: ground vibration at the receiver",
         computes: &[
             "The equivalent roughness now drives a linear model of the train on a track lying on layered \
              ground, solved in the wavenumber–frequency domain (the seed uses MOTIV): this gives the \

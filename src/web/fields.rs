@@ -33,10 +33,14 @@ pub struct Field {
     pub set: fn(&mut Scenario, f64),
     /// For optional values: the label of the automatic choice, how to select it, and the SI value
     /// to start from when the user switches it off.
-    pub auto: Option<(&'static str, fn(&mut Scenario), f64)>,
+    pub auto: Option<AutoChoice>,
     /// The value is an integer.
     pub integer: bool,
 }
+
+/// The automatic choice of an optional value: its label, how to select it, and the SI value to
+/// start from when it is switched off.
+pub type AutoChoice = (&'static str, fn(&mut Scenario), f64);
 
 /// A titled group of fields, shown as one collapsible panel.
 pub struct Group {
