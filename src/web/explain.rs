@@ -75,8 +75,10 @@ pub const STAGES: [Explanation; 4] = [
             ("eq. (3)", "u1(ω) = F_N,1(ω) / F0,1(ω),   u2 = 0"),
         ],
         look_for: &[
-            "Receptances: the wheel is soft (large |R_W|) at low frequency and stiff at high frequency, the \
-             track the other way round; the contact spring |R_C| = 1/k_H is flat. The seed's Fig. 3(a).",
+            "Receptances (the seed's Fig. 3a): the wheel behaves like a mass, so |R_W| falls steeply with \
+             frequency; the track is spring-like at low frequency (|R_R| nearly flat) and softens near its \
+             resonances; the contact spring |R_C| = 1/k_H is flat. Where |R_W| meets |R_R| the wheel and the \
+             track are equally compliant: the coupled system resonates there (P2, near 60 Hz), and |F0,1| peaks.",
             "Changing the ballast stiffness changes the rail receptance clearly, but the force and the \
              equivalent roughness hardly change: the impact is governed by the contact (seed Fig. 3).",
             "The roughness is shown in one-third-octave wavelength bands; a wavelength λ becomes the \
