@@ -2,6 +2,8 @@
 //!
 //! Not implemented yet: the chain leaves `ground` out of the results until it is.
 
+pub mod layered;
+
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 

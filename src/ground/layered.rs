@@ -1,0 +1,561 @@
+//! Horizontally layered elastic soil in the wavenumber domain: Kausel's stiffness-matrix method for
+//! P-SV waves (physics-reference §4), with scaled hyperbolic functions so that no entry overflows for
+//! thick layers or high wavenumbers, and rewritten differences (sinh of (k_p − k_s)h, 1 − ps from
+//! its exact expansion) so that the quasi-static regime keeps its digits.
+//!
+//! Conventions: e^{+iωt}; z positive downwards; hysteretic damping as G(1 + iη), λ + 2G likewise.
+//! Only the vertical surface compliance G_zz(k, ω) = [K⁻¹]_{zz} is exported. Kausel scales the
+//! vertical DOF by i to keep K symmetric; that factor cancels for a vertical load and vertical
+//! response.
+
+use crate::error::ChainError;
+use crate::scenario::{SoilBase, SoilLayer};
+use num_complex::Complex64;
+
+type C = Complex64;
+
+const ZERO: C = C::new(0.0, 0.0);
+const ONE: C = C::new(1.0, 0.0);
+const I: C = C::new(0.0, 1.0);
+
+/// A 2×2 complex matrix, row major.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct M2(pub [[C; 2]; 2]);
+
+impl M2 {
+    fn new(a: C, b: C, c: C, d: C) -> Self {
+        M2([[a, b], [c, d]])
+    }
+    fn det(&self) -> C {
+        self.0[0][0] * self.0[1][1] - self.0[0][1] * self.0[1][0]
+    }
+    fn inv(&self) -> Option<M2> {
+        let d = self.det();
+        if !(d.norm() > 0.0) || !d.is_finite() {
+            return None;
+        }
+        let m = &self.0;
+        Some(M2::new(m[1][1] / d, -m[0][1] / d, -m[1][0] / d, m[0][0] / d))
+    }
+    fn add(&self, o: &M2) -> M2 {
+        let (a, b) = (&self.0, &o.0);
+        M2::new(a[0][0] + b[0][0], a[0][1] + b[0][1], a[1][0] + b[1][0], a[1][1] + b[1][1])
+    }
+    fn sub(&self, o: &M2) -> M2 {
+        let (a, b) = (&self.0, &o.0);
+        M2::new(a[0][0] - b[0][0], a[0][1] - b[0][1], a[1][0] - b[1][0], a[1][1] - b[1][1])
+    }
+    fn mul(&self, o: &M2) -> M2 {
+        let (a, b) = (&self.0, &o.0);
+        M2::new(
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        )
+    }
+    fn transpose(&self) -> M2 {
+        let a = &self.0;
+        M2::new(a[0][0], a[1][0], a[0][1], a[1][1])
+    }
+    fn scale(&self, s: C) -> M2 {
+        let a = &self.0;
+        M2::new(a[0][0] * s, a[0][1] * s, a[1][0] * s, a[1][1] * s)
+    }
+}
+
+/// One soil material with complex moduli.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Complex shear wave speed C_s √(1 + iη) [m/s].
+    pub cs: C,
+    /// Complex dilatational wave speed C_p √(1 + iη) [m/s].
+    pub cp: C,
+    /// Density [kg/m³].
+    pub rho: f64,
+}
+
+impl Material {
+    /// From real wave speeds [m/s], density [kg/m³] and loss factor η [-].
+    pub fn new(cp: f64, cs: f64, rho: f64, eta: f64) -> Self {
+        let f = C::new(1.0, eta).sqrt();
+        Self { cs: f * cs, cp: f * cp, rho }
+    }
+    /// Complex shear modulus G(1 + iη) [Pa].
+    pub fn g(&self) -> C {
+        self.cs * self.cs * self.rho
+    }
+}
+
+/// Layers from the surface down over a halfspace or a rigid base.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LayeredSoil {
+    /// Finite layers: (thickness [m], material), surface first.
+    pub layers: Vec<(f64, Material)>,
+    /// The halfspace below the last layer; `None` for a rigid base.
+    pub halfspace: Option<Material>,
+}
+
+impl LayeredSoil {
+    /// From the scenario's soil description (already validated).
+    pub fn from_scenario(soil: &[SoilLayer], base: SoilBase) -> Result<Self, ChainError> {
+        let mut layers = Vec::new();
+        let mut halfspace = None;
+        for (i, l) in soil.iter().enumerate() {
+            let m = Material::new(l.dilatational_wave_speed, l.shear_wave_speed, l.density, l.loss_factor);
+            match (l.thickness, base) {
+                (Some(h), _) => layers.push((h, m)),
+                (None, SoilBase::Halfspace) if i + 1 == soil.len() => halfspace = Some(m),
+                _ => return Err(ChainError::stage("ground", format!("soil[{i}].thickness: missing for a layer above the base"))),
+            }
+        }
+        if base == SoilBase::Halfspace && halfspace.is_none() {
+            return Err(ChainError::stage("ground", "soil: the last layer must be the halfspace (thickness null)"));
+        }
+        if layers.is_empty() && halfspace.is_none() {
+            return Err(ChainError::stage("ground", "soil: no layers"));
+        }
+        Ok(Self { layers, halfspace })
+    }
+
+    /// A homogeneous halfspace.
+    pub fn halfspace(m: Material) -> Self {
+        Self { layers: Vec::new(), halfspace: Some(m) }
+    }
+
+    /// Lowest real shear wave speed of all materials [m/s].
+    pub fn min_shear_speed(&self) -> f64 {
+        self.materials().map(|m| m.cs.re).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Highest real dilatational wave speed [m/s].
+    pub fn max_p_speed(&self) -> f64 {
+        self.materials().map(|m| m.cp.re).fold(0.0, f64::max)
+    }
+
+    /// Smallest loss factor of all materials [-] (from Im(C²)/Re(C²)).
+    pub fn min_loss_factor(&self) -> f64 {
+        self.materials().map(|m| (m.cs * m.cs).im / (m.cs * m.cs).re).fold(f64::INFINITY, f64::min)
+    }
+
+    fn materials(&self) -> impl Iterator<Item = &Material> {
+        self.layers.iter().map(|(_, m)| m).chain(self.halfspace.iter())
+    }
+
+    /// Vertical surface compliance G_zz(k, ω) [m/Pa · m²] = [m³/N]: the double-Fourier-domain surface
+    /// displacement per unit vertical traction, k ≥ 0 [rad/m], ω ≥ 0 [rad/s]. `None` where the
+    /// problem is singular (k = 0 and ω = 0 on a halfspace).
+    pub fn gzz(&self, k: f64, omega: f64) -> Option<C> {
+        let k = k.abs();
+        let omega = omega.abs();
+        let k = if k < 1e-9 * omega / self.min_shear_speed() { 0.0 } else { k };
+        let mut below: Option<M2> = match &self.halfspace {
+            Some(m) => Some(halfspace_stiffness(m, k, omega)),
+            None => None,
+        };
+        for (h, m) in self.layers.iter().rev() {
+            let (k11, k12, k22) = layer_stiffness(m, *h, k, omega)?;
+            below = Some(match below {
+                None => k11,
+                Some(kb) => {
+                    let inv = k22.add(&kb).inv()?;
+                    k11.sub(&k12.mul(&inv).mul(&k12.transpose()))
+                }
+            });
+        }
+        let ks = below?;
+        let d = ks.det();
+        let g = ks.0[0][0] / d;
+        (g.is_finite() && d.norm() > 0.0).then_some(g)
+    }
+}
+
+/// Principal-branch root with Re ≥ 0.
+fn root_re_pos(z: C) -> C {
+    let r = z.sqrt();
+    if r.re < 0.0 {
+        -r
+    } else {
+        r
+    }
+}
+
+/// x = ω²/(k²C²) for each wave type, and the (p, s) of Kausel's notation.
+struct Waves {
+    xp: C,
+    xs: C,
+    p: C,
+    s: C,
+    /// 1 − p s, from its exact expansion (accurate when x → 0).
+    one_m_ps: C,
+}
+
+fn waves(m: &Material, k: f64, omega: f64) -> Waves {
+    let w2k2 = C::new(omega * omega / (k * k), 0.0);
+    let xp = w2k2 / (m.cp * m.cp);
+    let xs = w2k2 / (m.cs * m.cs);
+    let p = root_re_pos(ONE - xp);
+    let s = root_re_pos(ONE - xs);
+    let one_m_ps = (xp + xs - xp * xs) / (ONE + p * s);
+    Waves { xp, xs, p, s, one_m_ps }
+}
+
+/// 2×2 halfspace stiffness at its surface (Kausel §4.2 and the special cases of StiffElement).
+fn halfspace_stiffness(m: &Material, k: f64, omega: f64) -> M2 {
+    let g = m.g();
+    if k == 0.0 {
+        let f = I * omega * m.rho;
+        return M2::new(f * m.cs, ZERO, ZERO, f * m.cp);
+    }
+    if omega == 0.0 {
+        let a2 = (m.cs / m.cp).powi(2);
+        let f = g * (2.0 * k) / (ONE + a2);
+        return M2::new(f, f * a2, f * a2, f);
+    }
+    let w = waves(m, k, omega);
+    // (1 − s²) / (2 (1 − ps)) with 1 − s² = x_s exactly.
+    let r = w.xs / (w.one_m_ps * 2.0);
+    let f = g * (2.0 * k);
+    M2::new(f * r * w.p, f * (ONE - r), f * (ONE - r), f * r * w.s)
+}
+
+/// e^{z} for Re z ≤ 0 (never overflows).
+fn exp_c(z: C) -> C {
+    z.exp()
+}
+
+/// sinh(z) accurate for small |z|.
+fn sinh_small(z: C) -> C {
+    if z.norm() < 0.1 {
+        let z2 = z * z;
+        z * (ONE + z2 / 6.0 * (ONE + z2 / 20.0 * (ONE + z2 / 42.0 * (ONE + z2 / 72.0))))
+    } else {
+        z.sinh()
+    }
+}
+
+/// Blocks K11 (top–top), K12 (top–bottom) and K22 (bottom–bottom) of a layer of thickness h.
+fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, M2)> {
+    let g = m.g();
+    if k == 0.0 {
+        if omega == 0.0 {
+            // Static k = 0: a uniaxial column.
+            let a = g / h;
+            let b = a * (m.cp / m.cs).powi(2);
+            return Some((M2::new(a, ZERO, ZERO, b), M2::new(-a, ZERO, ZERO, -b), M2::new(a, ZERO, ZERO, b)));
+        }
+        let (cot_s, csc_s) = cot_csc(C::new(omega * h, 0.0) / m.cs);
+        let (cot_p, csc_p) = cot_csc(C::new(omega * h, 0.0) / m.cp);
+        let f = omega * m.rho;
+        let k11 = M2::new(m.cs * cot_s * f, ZERO, ZERO, m.cp * cot_p * f);
+        let k12 = M2::new(-m.cs * csc_s * f, ZERO, ZERO, -m.cp * csc_p * f);
+        return Some((k11, k12, k11));
+    }
+    if omega == 0.0 {
+        return Some(layer_static(m, h, k));
+    }
+    let w = waves(m, k, omega);
+    let (p, s) = (w.p, w.s);
+    let ps = p * s;
+    let kph = p * (k * h);
+    let ksh = s * (k * h);
+    // Exponential scale of everything: e^{-(a_p + a_s)} with a = Re(k h p), Re(k h s) ≥ 0.
+    let (ap, as_) = (kph.re.max(0.0), ksh.re.max(0.0));
+    let half = -(ap + as_) / 2.0;
+    let (cp_, sp_) = scaled_cosh_sinh(kph);
+    let (cs_, ss_) = scaled_cosh_sinh(ksh);
+    let ep = (-ap).exp();
+    let es = (-as_).exp();
+    // δ = (k_p − k_s) h from the difference of squares (accurate when both are close).
+    let delta = (w.xs - w.xp) * (k * h) / (p + s);
+    // sinh(δ/2) e^{-(ap+as)/2} and sinh/cosh((k_p + k_s)h/2) e^{-(ap+as)/2}: all bounded.
+    let sh_d = if delta.norm() < 0.2 {
+        sinh_small(delta / 2.0) * half.exp()
+    } else {
+        (exp_c(delta / 2.0 + half) - exp_c(-delta / 2.0 + half)) / 2.0
+    };
+    let sum = (kph + ksh) / 2.0;
+    let e_plus = exp_c(sum + half); // e^{sum - (ap+as)/2}, Re ≤ 0
+    let e_minus = exp_c(-sum + half);
+    let ch_sum = (e_plus + e_minus) / 2.0;
+    let sh_sum = (e_plus - e_minus) / 2.0;
+    let sh2 = sh_d * sh_d; // e^{-(ap+as)} sinh²(δ/2)
+    let spss = sp_ * ss_;
+    let omps = w.one_m_ps;
+    // D e^{-(ap+as)} = −4 e sinh²(δ/2) + ((1−ps)²/ps) Ŝp Ŝs
+    let d = -sh2 * 4.0 + omps * omps / ps * spss;
+    if !(d.norm() > 0.0) {
+        return None;
+    }
+    let s1 = g * k * w.xs; // kG(1 − s²)
+    let s2 = g * k * (ONE + ONE - w.xs); // kG(1 + s²)
+    let sinh_delta_e = sh_d * ch_d_factor(delta, half) * 2.0; // e^{-(ap+as)} sinh(δ)
+    // Ĉp Ŝs − ps Ŝp Ĉs = −e sinh δ + (1 − ps) Ŝp Ĉs
+    let n11 = -sinh_delta_e + omps * sp_ * cs_;
+    // Ŝp Ĉs − ps Ĉp Ŝs = e sinh δ + (1 − ps) Ĉp Ŝs
+    let n22 = sinh_delta_e + omps * cp_ * ss_;
+    // e − Ĉp Ĉs + ps Ŝp Ŝs = −2 e sinh²(δ/2) − (1 − ps) Ŝp Ŝs
+    let n12 = -sh2 * 2.0 - omps * spss;
+    let k11 = s1 * n11 / (s * d);
+    let k22 = s1 * n22 / (p * d);
+    let k12 = s1 * n12 / d + s2;
+    // Ŝp e_s − Ŝs e_p = 2 cosh(Σ) sinh(δ/2) e; Ĉp e_s − Ĉs e_p = 2 sinh(Σ) sinh(δ/2) e
+    let dsh = ch_sum * sh_d * 2.0;
+    let dch = sh_sum * sh_d * 2.0;
+    let f = s1 / d;
+    let a11 = (dsh - omps * sp_ * es) / s; // (ps Ŝp e_s − Ŝs e_p)/s
+    let a22 = (-dsh - omps * ss_ * ep) / p; // (ps Ŝs e_p − Ŝp e_s)/p
+    let k12m = M2::new(f * a11, f * dch, -f * dch, f * a22);
+    let top = M2::new(k11, k12, k12, k22);
+    let bottom = M2::new(k11, -k12, -k12, k22);
+    let all_finite = [k11, k12, k22, a11, a22, dch].iter().all(|z| z.is_finite());
+    all_finite.then_some((top, k12m, bottom))
+}
+
+/// cosh(δ/2) e^{half} with half = −(ap+as)/2; |Re δ/2| ≤ (ap+as)/2 keeps it bounded.
+fn ch_d_factor(delta: C, half: f64) -> C {
+    let a = exp_c(delta / 2.0 + half);
+    let b = exp_c(-delta / 2.0 + half);
+    (a + b) / 2.0
+}
+
+/// (cosh z e^{-Re z}, sinh z e^{-Re z}) for Re z ≥ 0.
+fn scaled_cosh_sinh(z: C) -> (C, C) {
+    let e2 = (-2.0 * z.re.max(0.0)).exp();
+    let (sn, cs) = z.im.sin_cos();
+    let ch = C::new((1.0 + e2) * cs, (1.0 - e2) * sn) / 2.0;
+    let sh = C::new((1.0 - e2) * cs, (1.0 + e2) * sn) / 2.0;
+    (ch, sh)
+}
+
+/// (cot z, csc z) without overflow for large |Im z|.
+fn cot_csc(z: C) -> (C, C) {
+    if z.im >= 0.0 {
+        let q = (I * z * 2.0).exp(); // |q| ≤ 1
+        let den = q - ONE;
+        (I * (q + ONE) / den, I * 2.0 * (I * z).exp() / den)
+    } else {
+        let q = (-I * z * 2.0).exp();
+        let den = ONE - q;
+        (I * (ONE + q) / den, I * 2.0 * (-I * z).exp() / den)
+    }
+}
+
+/// Static layer (ω = 0, k > 0), after Kausel's StiffElement.
+fn layer_static(m: &Material, h: f64, k: f64) -> (M2, M2, M2) {
+    let g = m.g();
+    let a2 = (m.cs / m.cp).powi(2);
+    let kh = k * h;
+    let e = (-kh).exp();
+    let e2 = e * e;
+    let ch = (1.0 + e2) / 2.0; // cosh(kh) e^{-kh}
+    let sh = (1.0 - e2) / 2.0;
+    let opa = ONE + a2;
+    let oma = ONE - a2;
+    let d = opa * opa * (sh * sh) - oma * oma * (kh * kh * e2);
+    let f = g * (2.0 * k);
+    let t11 = (opa * (ch * sh) - oma * (kh * e2)) / d;
+    let t12 = -opa * (sh * sh) / d + ONE;
+    let t22 = (opa * (ch * sh) + oma * (kh * e2)) / d;
+    let k11 = M2::new(t11, t12, t12, t22).scale(f);
+    let k22 = M2::new(t11, -t12, -t12, t22).scale(f);
+    let b11 = (oma * (kh * ch * e) - opa * (sh * e)) / d;
+    let b12 = oma * (kh * sh * e) / d;
+    let b22 = -(oma * (kh * ch * e) + opa * (sh * e)) / d;
+    let k12 = M2::new(b11, b12, -b12, b22).scale(f);
+    (k11, k12, k22)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: C, b: C) -> f64 {
+        (a - b).norm() / b.norm()
+    }
+
+    fn stiff() -> Material {
+        Material::new(1350.0, 660.0, 2000.0, 0.1)
+    }
+
+    #[test]
+    fn static_halfspace_is_boussinesq() {
+        // (1 − ν)/(G k), the transform of Boussinesq's surface displacement.
+        let m = Material::new(1350.0, 660.0, 2000.0, 0.0);
+        let nu = SoilLayer::seed_halfspace().poisson_ratio();
+        let g = 2000.0 * 660.0f64.powi(2);
+        let soil = LayeredSoil::halfspace(m);
+        for k in [1e-3, 0.1, 1.0, 30.0, 1e3] {
+            let want = (1.0 - nu) / (g * k);
+            let got = soil.gzz(k, 0.0).unwrap();
+            assert!(rel(got, C::new(want, 0.0)) < 1e-12, "k={k}: {got} vs {want}");
+            // The dynamic formula at a vanishing frequency reaches the same limit.
+            let dyn_ = soil.gzz(k, 1e-4 * k * 660.0).unwrap();
+            assert!(rel(dyn_, C::new(want, 0.0)) < 1e-6, "k={k}: {dyn_} vs {want}");
+        }
+    }
+
+    #[test]
+    fn static_layer_on_halfspace_matches_dynamic_limit() {
+        let soil = LayeredSoil { layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 0.1))], halfspace: Some(stiff()) };
+        for k in [0.01, 0.5, 3.0, 40.0] {
+            let s = soil.gzz(k, 0.0).unwrap();
+            let d = soil.gzz(k, 1e-5 * k * 190.0).unwrap();
+            assert!(rel(d, s) < 1e-6, "k={k}: {d} vs {s}");
+        }
+    }
+
+    #[test]
+    fn identical_stacked_layers_reproduce_the_halfspace() {
+        let m = stiff();
+        let hs = LayeredSoil::halfspace(m);
+        let stacked = LayeredSoil { layers: vec![(1.0, m), (3.0, m)], halfspace: Some(m) };
+        let omega = 2.0 * std::f64::consts::PI * 30.0;
+        for k in [0.0, 1e-4, 0.05, 0.2, 0.28, 0.3, 0.32, 0.5, 1.0, 5.0, 50.0, 500.0, 5e4] {
+            let a = hs.gzz(k, omega).unwrap();
+            let b = stacked.gzz(k, omega).unwrap();
+            assert!(rel(b, a) < 1e-9, "k={k}: {b} vs {a}");
+        }
+        for f in [0.5, 5.0, 100.0, 400.0] {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            for k in [0.3 * omega / 660.0, omega / 620.0, 3.0 * omega / 660.0] {
+                let a = hs.gzz(k, omega).unwrap();
+                let b = stacked.gzz(k, omega).unwrap();
+                assert!(rel(b, a) < 1e-9, "f={f} k={k}: {b} vs {a}");
+            }
+        }
+    }
+
+    #[test]
+    fn thick_layers_and_high_wavenumbers_do_not_overflow() {
+        let soil = LayeredSoil {
+            layers: vec![(200.0, Material::new(420.0, 190.0, 1800.0, 0.1)), (150.0, stiff())],
+            halfspace: Some(stiff()),
+        };
+        let omega = 2.0 * std::f64::consts::PI * 1000.0;
+        for k in [1e-3, 1.0, 33.0, 1e3, 1e5] {
+            let g = soil.gzz(k, omega).unwrap();
+            assert!(g.is_finite() && g.norm() > 0.0, "k={k}: {g}");
+        }
+        // k ≫ ω/C: the top layer acts as a halfspace, quasi-statically.
+        let top = LayeredSoil::halfspace(Material::new(420.0, 190.0, 1800.0, 0.1));
+        let k = 1e5;
+        assert!(rel(soil.gzz(k, omega).unwrap(), top.gzz(k, omega).unwrap()) < 1e-12);
+    }
+
+    #[test]
+    fn small_wavenumbers_approach_k_zero_continuously() {
+        let soil = LayeredSoil { layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 0.1))], halfspace: Some(stiff()) };
+        for f in [1.0, 30.0, 250.0] {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let g0 = soil.gzz(0.0, omega).unwrap();
+            let g1 = soil.gzz(1e-6 * omega / 1350.0, omega).unwrap();
+            assert!(rel(g1, g0) < 1e-6, "f={f}: {g1} vs {g0}");
+            let g2 = soil.gzz(1e-3 * omega / 1350.0, omega).unwrap();
+            assert!(rel(g2, g0) < 1e-4, "f={f}: {g2} vs {g0}");
+        }
+        // Homogeneous halfspace at k = 0: a plane P-wave dashpot, 1/(iωρC_p).
+        let m = stiff();
+        let omega = 10.0;
+        let g0 = LayeredSoil::halfspace(m).gzz(0.0, omega).unwrap();
+        assert!(rel(g0, ONE / (I * omega * m.rho * m.cp)) < 1e-14);
+    }
+
+    #[test]
+    fn rigid_base_column_resonance() {
+        // k = 0: a layer of thickness h on rigid rock has its first P resonance at f = C_p/(4h).
+        let m = Material::new(400.0, 200.0, 1800.0, 0.02);
+        let soil = LayeredSoil { layers: vec![(5.0, m)], halfspace: None };
+        let f_res = 400.0 / 20.0;
+        let peak = |f: f64| soil.gzz(0.0, 2.0 * std::f64::consts::PI * f).unwrap().norm();
+        assert!(peak(f_res) > 10.0 * peak(0.7 * f_res) && peak(f_res) > 10.0 * peak(1.3 * f_res));
+        // Static rigid-base layer at k→0: u = p h/(λ+2G).
+        let g = soil.gzz(1e-7, 0.0).unwrap();
+        let want = 5.0 / (m.cp * m.cp * m.rho);
+        assert!(rel(g, want) < 1e-5, "{g} vs {want}");
+    }
+
+    /// Rayleigh-wave speed ratio c_R/c_S of a homogeneous halfspace from the Rayleigh equation
+    /// (2 − ξ²)² = 4 √(1 − ξ² c_S²/c_P²) √(1 − ξ²), by bisection.
+    fn rayleigh_ratio(cp: f64, cs: f64) -> f64 {
+        let a2 = (cs / cp).powi(2);
+        let f = |x: f64| (2.0 - x * x).powi(2) - 4.0 * (1.0 - x * x * a2).sqrt() * (1.0 - x * x).sqrt();
+        let (mut lo, mut hi) = (0.5, 0.999_999);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(lo) * f(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Wavenumber of the largest |G_zz| in [k0 (1 − w), k0 (1 + w)], refined by golden section.
+    fn peak_near(soil: &LayeredSoil, omega: f64, k0: f64, w: f64) -> f64 {
+        let n = 4000;
+        let g = |k: f64| soil.gzz(k, omega).unwrap().norm();
+        let ks: Vec<f64> = (0..=n).map(|i| k0 * (1.0 - w + 2.0 * w * i as f64 / n as f64)).collect();
+        let i = (0..=n).max_by(|&a, &b| g(ks[a]).total_cmp(&g(ks[b]))).unwrap();
+        assert!(i > 0 && i < n, "peak at the edge of the window");
+        let (mut a, mut b) = (ks[i - 1], ks[i + 1]);
+        let r = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..80 {
+            let c = b - r * (b - a);
+            let d = a + r * (b - a);
+            if g(c) > g(d) {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        0.5 * (a + b)
+    }
+
+    #[test]
+    fn rayleigh_equation_solver_matches_the_known_poisson_quarter_ratio() {
+        assert!((rayleigh_ratio(3f64.sqrt(), 1.0) - 0.919_402).abs() < 1e-6);
+    }
+
+    #[test]
+    fn rayleigh_pole_of_a_lightly_damped_halfspace() {
+        let (cp, cs) = (1350.0, 660.0);
+        let cr = cs * rayleigh_ratio(cp, cs);
+        let soil = LayeredSoil::halfspace(Material::new(cp, cs, 2000.0, 1e-3));
+        for f in [2.0, 20.0, 200.0] {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let k = peak_near(&soil, omega, omega / cr, 0.05);
+            let c = omega / k;
+            assert!((c / cr - 1.0).abs() < 0.005, "f={f}: pole speed {c} vs Rayleigh {cr}");
+        }
+    }
+
+    #[test]
+    fn seed_soil_rayleigh_modes_match_disba() {
+        // Reference phase velocities [m/s] of the seed soil (1 m of Cs 190, Cp 420, 1800 kg/m³ over
+        // Cs 660, Cp 1350, 2000 kg/m³), from disba 0.6 (PhaseDispersion, Rayleigh), generated once:
+        //   PhaseDispersion(*np.array([[0.001,.42,.19,1.8],[10,1.35,.66,2.]]).T)(np.sort(1/f), mode=m)
+        let reference = [
+            (0, 5.0, 611.4804),
+            (0, 20.0, 594.4440),
+            (0, 40.0, 558.7851),
+            (0, 60.0, 476.1133),
+            (0, 80.0, 381.8369),
+            (0, 100.0, 220.7788),
+            (0, 250.0, 178.5925),
+            (1, 100.0, 395.9391),
+            (1, 250.0, 243.9634),
+        ];
+        let soil = LayeredSoil {
+            layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 1e-3))],
+            halfspace: Some(Material::new(1350.0, 660.0, 2000.0, 1e-3)),
+        };
+        for (mode, f, c_ref) in reference {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let k = peak_near(&soil, omega, omega / c_ref, 0.03);
+            let c = omega / k;
+            assert!((c / c_ref - 1.0).abs() < 0.005, "mode {mode} at {f} Hz: {c} vs disba {c_ref}");
+        }
+    }
+}
