@@ -2,7 +2,9 @@
 //!
 //! Not implemented yet: the chain leaves `ground` out of the results until it is.
 
+pub mod grid;
 pub mod layered;
+pub mod strip;
 
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

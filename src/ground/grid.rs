@@ -1,0 +1,236 @@
+//! Wavenumber grids, quadrature weights and the per-frequency G_zz table.
+//!
+//! One node set per frequency serves three purposes: the G_zz(k) table, the γ grid of the strip
+//! integrals and the β grid of the track integrals. It is fine (geometric, ratio 1 + ρ) where the
+//! soil has its Rayleigh and body-wave features, since their widths scale with k (≈ η k / 2), and
+//! coarse elsewhere. Oscillating kernels e^{iyx} are integrated with Filon weights (exact for a
+//! piecewise-linear rest of the integrand), so the grid need not resolve cos(γ y) at 16 m.
+
+use num_complex::Complex64;
+
+type C = Complex64;
+
+/// How the node set of one frequency is laid out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeSpec {
+    /// Start of the fine region [rad/m] (below it the soil response is smooth).
+    pub fine_start: f64,
+    /// End of the fine region [rad/m].
+    pub fine_end: f64,
+    /// Relative step ρ in the fine region [-].
+    pub fine_ratio: f64,
+    /// Relative step beyond the fine region [-].
+    pub coarse_ratio: f64,
+    /// Largest absolute step beyond the fine region [rad/m] (resolves the strip's sinc).
+    pub max_step: f64,
+    /// Last node [rad/m].
+    pub end: f64,
+    /// Uniform intervals between 0 and `fine_start`.
+    pub low_intervals: usize,
+}
+
+impl NodeSpec {
+    /// The nodes, increasing from 0 to `end`.
+    pub fn nodes(&self) -> Vec<f64> {
+        let mut v = Vec::new();
+        let n0 = self.low_intervals.max(1);
+        let a = self.fine_start.min(self.end);
+        for i in 0..n0 {
+            v.push(a * i as f64 / n0 as f64);
+        }
+        let mut k = a;
+        while k < self.end {
+            v.push(k);
+            let step = if k < self.fine_end {
+                k * self.fine_ratio
+            } else {
+                (k * self.coarse_ratio).min(self.max_step)
+            };
+            k += step.max(1e-12);
+            if v.len() > 200_000 {
+                break;
+            }
+        }
+        v.push(self.end);
+        v.dedup_by(|b, a| (*b - *a).abs() <= 1e-14 * a.abs().max(1e-300));
+        v
+    }
+}
+
+/// (∫_0^1 e^{iθs} ds, ∫_0^1 s e^{iθs} ds), accurate for small θ.
+fn e01(theta: f64) -> (C, C) {
+    if theta.abs() < 0.5 {
+        let z = C::new(0.0, theta);
+        let (mut e0, mut e1) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+        let mut term = C::new(1.0, 0.0); // z^n / n!
+        for n in 0..14 {
+            e0 += term / (n as f64 + 1.0);
+            e1 += term / (n as f64 + 2.0);
+            term = term * z / (n as f64 + 1.0);
+        }
+        (e0, e1)
+    } else {
+        let iz = C::new(0.0, theta);
+        let e = iz.exp();
+        let e0 = (e - 1.0) / iz;
+        let e1 = e / iz + (e - 1.0) / (theta * theta);
+        (e0, e1)
+    }
+}
+
+/// Weights W_j with Σ f_j W_j = ∫_{x_0}^{x_n} f(x) e^{iyx} dx for f linear between the nodes x_j.
+/// For y = 0 these are the trapezoid weights; Re W integrates against cos(yx), Im W against sin(yx).
+pub fn filon_weights(x: &[f64], y: f64) -> Vec<C> {
+    let mut w = vec![C::new(0.0, 0.0); x.len()];
+    for j in 0..x.len().saturating_sub(1) {
+        let (a, b) = (x[j], x[j + 1]);
+        let h = b - a;
+        if h <= 0.0 {
+            continue;
+        }
+        let (e0, e1) = e01(y * h);
+        let phase = C::new(0.0, y * a).exp();
+        // ∫_a^b φ_a e^{iyx} = h (E0 − E1) e^{iya};  ∫_a^b φ_b e^{iyx} = h E1 e^{iya}
+        w[j] += phase * (e0 - e1) * h;
+        w[j + 1] += phase * e1 * h;
+    }
+    w
+}
+
+/// Trapezoid weights on the nodes (real).
+pub fn trapezoid_weights(x: &[f64]) -> Vec<f64> {
+    filon_weights(x, 0.0).iter().map(|c| c.re).collect()
+}
+
+/// G_zz(k) at the nodes of one frequency, with cubic (4-point Lagrange) interpolation between them
+/// and a 1/k continuation beyond the last node (the quasi-static behaviour of the top layer).
+#[derive(Debug, Clone)]
+pub struct Table {
+    k: Vec<f64>,
+    g: Vec<C>,
+    /// Lagrange denominators 1/Π(k_m − k_n) for the stencil starting at i − 1, per interval i.
+    den: Vec<[f64; 4]>,
+}
+
+impl Table {
+    /// Tabulates `f` at the nodes `k` (increasing, at least 4). `None` when `f` fails somewhere.
+    pub fn new(k: Vec<f64>, mut f: impl FnMut(f64) -> Option<C>) -> Option<Self> {
+        if k.len() < 4 {
+            return None;
+        }
+        let g: Option<Vec<C>> = k.iter().map(|&k| f(k)).collect();
+        let g = g?;
+        let n = k.len();
+        let den = (0..n - 1)
+            .map(|i| {
+                let s = stencil(i, n);
+                let xs = [k[s], k[s + 1], k[s + 2], k[s + 3]];
+                let mut d = [1.0; 4];
+                for m in 0..4 {
+                    for q in 0..4 {
+                        if q != m {
+                            d[m] *= xs[m] - xs[q];
+                        }
+                    }
+                    d[m] = 1.0 / d[m];
+                }
+                d
+            })
+            .collect();
+        Some(Self { k, g, den })
+    }
+
+    /// Nodes [rad/m].
+    pub fn nodes(&self) -> &[f64] {
+        &self.k
+    }
+
+    /// Values at the nodes.
+    pub fn values(&self) -> &[C] {
+        &self.g
+    }
+
+    /// Last node [rad/m] and k·G there (the 1/k coefficient of the continuation).
+    pub fn tail_coefficient(&self) -> (f64, C) {
+        let n = self.k.len() - 1;
+        (self.k[n], self.g[n] * self.k[n])
+    }
+
+    /// Interpolated value at k ≥ 0. `cursor` is an interval index hint: walks of increasing k
+    /// cost O(1) per call.
+    #[inline]
+    pub fn at(&self, cursor: &mut usize, k: f64) -> C {
+        let n = self.k.len();
+        let last = self.k[n - 1];
+        if k >= last {
+            return self.g[n - 1] * (last / k);
+        }
+        let mut i = (*cursor).min(n - 2);
+        while i + 1 < n - 1 && self.k[i + 1] <= k {
+            i += 1;
+        }
+        while i > 0 && self.k[i] > k {
+            i -= 1;
+        }
+        *cursor = i;
+        let s = stencil(i, n);
+        let d = &self.den[i];
+        let x = [k - self.k[s], k - self.k[s + 1], k - self.k[s + 2], k - self.k[s + 3]];
+        let w0 = x[1] * x[2] * x[3] * d[0];
+        let w1 = x[0] * x[2] * x[3] * d[1];
+        let w2 = x[0] * x[1] * x[3] * d[2];
+        let w3 = x[0] * x[1] * x[2] * d[3];
+        self.g[s] * w0 + self.g[s + 1] * w1 + self.g[s + 2] * w2 + self.g[s + 3] * w3
+    }
+}
+
+/// First node of the 4-point stencil around interval i of n nodes.
+#[inline]
+fn stencil(i: usize, n: usize) -> usize {
+    i.saturating_sub(1).min(n - 4)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn filon_integrates_oscillating_kernels_exactly_for_linear_functions() {
+        // ∫_0^3 (2 + x) cos(16 x) dx and ∫_0^3 (2 + x) sin(16 x) dx, in closed form.
+        let x: Vec<f64> = vec![0.0, 0.4, 0.45, 1.3, 2.0, 3.0];
+        let y = 16.0;
+        let w = filon_weights(&x, y);
+        let got: C = x.iter().zip(&w).map(|(&xi, wi)| wi * (2.0 + xi)).sum();
+        let f = |x: f64| C::new((2.0 + x) * (y * x).sin() / y + (y * x).cos() / (y * y), -(2.0 + x) * (y * x).cos() / y + (y * x).sin() / (y * y));
+        let want = f(3.0) - f(0.0);
+        assert!((got - want).norm() < 1e-13, "{got} vs {want}");
+        // y → 0 gives the trapezoid rule, exact for linear functions.
+        let t = trapezoid_weights(&x);
+        let s: f64 = x.iter().zip(&t).map(|(xi, ti)| ti * (2.0 + xi)).sum();
+        assert!((s - (6.0 + 4.5)).abs() < 1e-13);
+        // A smooth non-linear function converges at second order.
+        let fine: Vec<f64> = (0..=3000).map(|i| i as f64 * 1e-3).collect();
+        let w = filon_weights(&fine, y);
+        let got: C = fine.iter().zip(&w).map(|(&xi, wi)| wi * (-xi).exp()).sum();
+        let want = (C::new(-1.0, y) * 3.0).exp() / C::new(-1.0, y) - 1.0 / C::new(-1.0, y);
+        assert!((got - want).norm() < 1e-7, "{got} vs {want}");
+    }
+
+    #[test]
+    fn table_interpolates_cubics_exactly_and_walks_both_ways() {
+        let spec = NodeSpec { fine_start: 0.1, fine_end: 2.0, fine_ratio: 0.05, coarse_ratio: 0.2, max_step: 0.3, end: 10.0, low_intervals: 4 };
+        let k = spec.nodes();
+        assert!(k.windows(2).all(|w| w[1] > w[0]) && k[0] == 0.0 && *k.last().unwrap() == 10.0);
+        assert!(k.windows(2).all(|w| w[1] - w[0] <= 0.3 + 1e-12 || w[0] < 2.0));
+        let f = |x: f64| C::new(1.0 + x - 0.3 * x * x + 0.01 * x * x * x, 2.0 * x);
+        let t = Table::new(k, |x| Some(f(x))).unwrap();
+        let mut cur = 0;
+        for q in [0.0, 0.01, 0.37, 1.999, 5.5, 9.99, 0.2, 0.05] {
+            let v = t.at(&mut cur, q);
+            assert!((v - f(q)).norm() < 1e-10, "{q}: {v} vs {}", f(q));
+        }
+        // Beyond the last node: 1/k continuation.
+        let v = t.at(&mut cur, 20.0);
+        assert!((v - f(10.0) * 0.5).norm() < 1e-12);
+    }
+}

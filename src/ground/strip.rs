@@ -1,0 +1,240 @@
+//! The track–ground strip |y| ≤ b: its two traction modes and the γ integrals that turn G_zz into
+//! the strip's compliances and the displacement at the receiver (physics-reference §3.2, §3.7).
+//!
+//! Traction modes (per unit length along the track):
+//! * heave, p = F/(2b): Ψ1(γ) = sin(γb)/(γb);
+//! * roll, p = 3My/(2b³): Ψ2(γ) = −i ψ2(γ), ψ2 = 3(sin γb − γb cos γb)/(γ²b³) [1/m].
+//!
+//! Per wavenumber β along the track (all integrals (1/2π)∫_{−∞}^{∞} … dγ, even integrands):
+//! * C11 — heave compliance [m²/N]: centre-line displacement per unit F, ∫ G Ψ1 (Sheng et al.), or
+//!   width-averaged (Galerkin), ∫ G Ψ1²;
+//! * C22 — roll compliance [1/N]: work-conjugate rotation per unit M, ∫ G |Ψ2|². The centre line
+//!   does not move in roll, so both coupling options use this one;
+//! * T1, T2 — displacement at y = d per unit F [m²/N] and per unit M [m/N]:
+//!   ∫ G Ψ1 cos(γd), ∫ G ψ2 sin(γd).
+//!
+//! Quadrature: for γ < 2/b the Ψ are sampled at the nodes (trapezoid, or Filon for cos γd / sin γd).
+//! Beyond, every weight is written as smooth powers of 1/γ times e^{iνγ} with ν ∈ {0, b, 2b, d ± b}
+//! and integrated with Filon weights, so the grid need not resolve the strip's sinc or the
+//! receiver's oscillation. Beyond the last node G ≈ A/k and the non-oscillating tails are added in
+//! closed form.
+
+use super::grid::{filon_weights, Table};
+use crate::scenario::GroundCoupling;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// sin(x)/x.
+pub fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-4 {
+        1.0 - x * x / 6.0
+    } else {
+        x.sin() / x
+    }
+}
+
+/// ψ2(γ) = 3(sin γb − γb cos γb)/(γ²b³) [1/m], the roll mode's transform divided by −i.
+pub fn psi2(gamma: f64, b: f64) -> f64 {
+    let x = gamma * b;
+    if x.abs() < 1e-2 {
+        gamma * (1.0 - x * x / 10.0 + x.powi(4) / 280.0)
+    } else {
+        3.0 * (x.sin() - x * x.cos()) / (gamma * gamma * b.powi(3))
+    }
+}
+
+/// The four strip integrals at one β.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StripIntegrals {
+    /// Heave compliance [m²/N].
+    pub c11: C,
+    /// Roll compliance [1/N].
+    pub c22: C,
+    /// Receiver displacement per unit heave force [m²/N].
+    pub t1: C,
+    /// Receiver displacement per unit roll moment [m/N].
+    pub t2: C,
+}
+
+/// Quadrature weights on the γ nodes of one frequency, so that each integral is Σ_j w_j G_j.
+#[derive(Debug, Clone)]
+pub struct StripWeights {
+    gamma: Vec<f64>,
+    w_c11: Vec<f64>,
+    w_c22: Vec<f64>,
+    w_t1: Vec<f64>,
+    w_t2: Vec<f64>,
+    b: f64,
+    coupling: GroundCoupling,
+}
+
+impl StripWeights {
+    /// Weights for strip half-width `b` [m], receiver distance `d` [m] from the centre line, on the
+    /// γ nodes `gamma` (increasing from 0).
+    pub fn new(gamma: Vec<f64>, b: f64, d: f64, coupling: GroundCoupling) -> Self {
+        let n = gamma.len();
+        let split = gamma.iter().position(|&g| g >= 2.0 / b).unwrap_or(n.saturating_sub(1));
+        let (near, far) = (&gamma[..=split.min(n - 1)], &gamma[split.min(n - 1)..]);
+        let mut w_c11 = vec![0.0; n];
+        let mut w_c22 = vec![0.0; n];
+        let mut w_t1 = vec![0.0; n];
+        let mut w_t2 = vec![0.0; n];
+        // Near region: sampled modes.
+        let trap = filon_weights(near, 0.0);
+        let fil = filon_weights(near, d);
+        for (j, &g) in near.iter().enumerate() {
+            let p1 = sinc(g * b);
+            let p2 = psi2(g, b);
+            w_c11[j] += trap[j].re
+                * match coupling {
+                    GroundCoupling::Centreline => p1,
+                    GroundCoupling::WidthAveraged => p1 * p1,
+                };
+            w_c22[j] += trap[j].re * p2 * p2;
+            w_t1[j] += fil[j].re * p1;
+            w_t2[j] += fil[j].im * p2;
+        }
+        // Far region: smooth coefficient × Filon kernel.
+        if far.len() >= 2 {
+            let off = split;
+            let k0 = filon_weights(far, 0.0);
+            let kb = filon_weights(far, b);
+            let k2b = filon_weights(far, 2.0 * b);
+            let kp = filon_weights(far, d + b);
+            let km = filon_weights(far, d - b);
+            for (j, &g) in far.iter().enumerate() {
+                let (g2, g4) = (g * g, g.powi(4));
+                let (b2, b3, b6) = (b * b, b.powi(3), b.powi(6));
+                w_c11[off + j] += match coupling {
+                    // sin(bγ)/(bγ)
+                    GroundCoupling::Centreline => kb[j].im / (b * g),
+                    // (1 − cos 2bγ)/(2b²γ²)
+                    GroundCoupling::WidthAveraged => (k0[j].re - k2b[j].re) / (2.0 * b2 * g2),
+                };
+                // ψ2² = 9/(γ⁴b⁶) [(1 + x²)/2 + (x² − 1)/2 cos 2x − x sin 2x], x = bγ
+                let x = b * g;
+                w_c22[off + j] += 9.0 / (g4 * b6) * ((1.0 + x * x) / 2.0 * k0[j].re + (x * x - 1.0) / 2.0 * k2b[j].re - x * k2b[j].im);
+                // sinc cos(γd) = [sin((d+b)γ) − sin((d−b)γ)]/(2bγ)
+                w_t1[off + j] += (kp[j].im - km[j].im) / (2.0 * b * g);
+                // ψ2 sin(γd) = 3/(2γ²b³)[cos((d−b)γ) − cos((d+b)γ)] − 3/(2γb²)[sin((d+b)γ) + sin((d−b)γ)]
+                w_t2[off + j] += 3.0 / (2.0 * g2 * b3) * (km[j].re - kp[j].re) - 3.0 / (2.0 * g * b2) * (kp[j].im + km[j].im);
+            }
+        }
+        for w in [&mut w_c11, &mut w_c22, &mut w_t1, &mut w_t2] {
+            for v in w.iter_mut() {
+                *v /= PI;
+            }
+        }
+        Self { gamma, w_c11, w_c22, w_t1, w_t2, b, coupling }
+    }
+
+    /// The γ nodes [rad/m].
+    pub fn gamma(&self) -> &[f64] {
+        &self.gamma
+    }
+
+    /// The integrals at wavenumber β along the track; T1 and T2 only when `receiver` (else zero).
+    pub fn integrals(&self, table: &Table, beta: f64, receiver: bool) -> StripIntegrals {
+        let mut cur = 0usize;
+        let (mut c11, mut c22, mut t1, mut t2) = (C::default(), C::default(), C::default(), C::default());
+        let b2 = beta * beta;
+        if receiver {
+            for j in 0..self.gamma.len() {
+                let g = self.gamma[j];
+                let v = table.at(&mut cur, (b2 + g * g).sqrt());
+                c11 += v * self.w_c11[j];
+                c22 += v * self.w_c22[j];
+                t1 += v * self.w_t1[j];
+                t2 += v * self.w_t2[j];
+            }
+        } else {
+            for j in 0..self.gamma.len() {
+                let g = self.gamma[j];
+                let v = table.at(&mut cur, (b2 + g * g).sqrt());
+                c11 += v * self.w_c11[j];
+                c22 += v * self.w_c22[j];
+            }
+        }
+        // Closed-form tails beyond the last node, with G ≈ A/k.
+        let (_, a) = table.tail_coefficient();
+        let gm = *self.gamma.last().unwrap_or(&1.0);
+        let b = self.b;
+        let q = 1.0 / (gm * ((gm * gm + b2).sqrt() + gm)); // ∫_Γ^∞ dγ/(γ² k)
+        c11 += a
+            * match self.coupling {
+                GroundCoupling::Centreline => (b * gm).cos() / (b * b * gm * gm) / PI,
+                GroundCoupling::WidthAveraged => q / (2.0 * b * b) / PI,
+            };
+        c22 += a * (9.0 * q / (2.0 * b.powi(4)) / PI);
+        StripIntegrals { c11, c22, t1, t2 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ground::grid::NodeSpec;
+
+    /// Brute-force reference: dense uniform trapezoid with the modes sampled directly.
+    fn brute(gfun: &dyn Fn(f64) -> C, beta: f64, b: f64, d: f64, coupling: GroundCoupling) -> StripIntegrals {
+        let h = 1e-3;
+        let n = (400.0 / h) as usize;
+        let mut s = StripIntegrals { c11: C::default(), c22: C::default(), t1: C::default(), t2: C::default() };
+        for j in 0..=n {
+            let g = j as f64 * h;
+            let w = if j == 0 || j == n { 0.5 * h } else { h } / PI;
+            let v = gfun((beta * beta + g * g).sqrt());
+            let p1 = sinc(g * b);
+            let p2 = psi2(g, b);
+            s.c11 += v * w * if coupling == GroundCoupling::Centreline { p1 } else { p1 * p1 };
+            s.c22 += v * w * p2 * p2;
+            s.t1 += v * w * p1 * (g * d).cos();
+            s.t2 += v * w * p2 * (g * d).sin();
+        }
+        s
+    }
+
+    #[test]
+    fn roll_mode_transform_matches_its_definition() {
+        // Ψ2(γ) = ∫_{−b}^{b} 3y/(2b³) e^{−iγy} dy = −i ψ2(γ): check by quadrature.
+        let b = 1.6;
+        for g in [1e-3, 0.3, 2.0, 9.0] {
+            let n = 20000;
+            let mut s = C::default();
+            for i in 0..=n {
+                let y = -b + 2.0 * b * i as f64 / n as f64;
+                let w = if i == 0 || i == n { 0.5 } else { 1.0 } * 2.0 * b / n as f64;
+                s += C::new(0.0, -g * y).exp() * (3.0 * y / (2.0 * b.powi(3))) * w;
+            }
+            assert!((s - C::new(0.0, -psi2(g, b))).norm() < 1e-6 * psi2(g, b).abs().max(1e-3), "{g}: {s}");
+        }
+    }
+
+    #[test]
+    fn strip_integrals_match_brute_force_quadrature() {
+        // A smooth, damped model compliance with a pole-like bump and the right 1/k tail.
+        let gfun = |k: f64| C::new(1.0, 0.0) / C::new(k, 0.3) + C::new(0.2, 0.0) / C::new(k * k - 1.0, 0.25);
+        let nodes = NodeSpec { fine_start: 0.05, fine_end: 3.0, fine_ratio: 0.004, coarse_ratio: 0.01, max_step: 1e9, end: 50.0, low_intervals: 20 }.nodes();
+        let table = Table::new(nodes.clone(), |k| Some(gfun(k))).unwrap();
+        let mut gamma = nodes.clone();
+        let mut g = 50.0;
+        while g < 400.0 {
+            g *= 1.01;
+            gamma.push(g);
+        }
+        for coupling in [GroundCoupling::Centreline, GroundCoupling::WidthAveraged] {
+            let w = StripWeights::new(gamma.clone(), 1.6, 16.0, coupling);
+            for beta in [0.0, 0.4, 2.0, 7.0] {
+                let got = w.integrals(&table, beta, true);
+                let want = brute(&gfun, beta, 1.6, 16.0, coupling);
+                let scale = want.c11.norm();
+                for (name, a, b) in [("c11", got.c11, want.c11), ("c22", got.c22, want.c22), ("t1", got.t1, want.t1), ("t2", got.t2, want.t2)] {
+                    let tol = if name.starts_with('c') { 2e-4 * b.norm() } else { 2e-4 * scale };
+                    assert!((a - b).norm() < tol, "{coupling:?} β={beta} {name}: {a} vs {b}");
+                }
+            }
+        }
+    }
+}
