@@ -5,6 +5,7 @@
 pub mod grid;
 pub mod layered;
 pub mod strip;
+pub mod track;
 
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

@@ -110,6 +110,9 @@ pub struct ContinuousTrack {
     pub ballast_stiffness: f64,
     /// Ballast vertical damping per unit length [N s/m²].
     pub ballast_damping: f64,
+    /// Ballast roll stiffness per unit length [N m/rad per m]; `null` for a uniform ballast over the
+    /// ground interaction width, k_b b²/3 with b = width/2. Its damping follows c_b/k_b.
+    pub ballast_roll_stiffness: Option<f64>,
     /// Width of the ballast–ground interface [m].
     pub ground_interaction_width: f64,
     /// Lateral semi-spacing of the rails [m].
@@ -129,6 +132,7 @@ impl Default for ContinuousTrack {
             ballast_mass: 0.0,
             ballast_stiffness: 980e6,
             ballast_damping: 480e3,
+            ballast_roll_stiffness: None,
             ground_interaction_width: 3.2,
             rail_semi_spacing: 0.75,
             ground_coupling: GroundCoupling::Centreline,
@@ -179,6 +183,9 @@ impl Track {
             ("ballast_damping", m.ballast_damping),
         ] {
             issues.non_negative(&p(name), value);
+        }
+        if let Some(k) = m.ballast_roll_stiffness {
+            issues.positive(&p("ballast_roll_stiffness"), k);
         }
         issues.within(&p("ground_interaction_width"), m.ground_interaction_width, 0.5, 10.0, " m");
         issues.within(&p("rail_semi_spacing"), m.rail_semi_spacing, 0.3, 1.5, " m");
