@@ -6,6 +6,7 @@ pub mod grid;
 pub mod layered;
 pub mod strip;
 pub mod track;
+pub mod transfer;
 
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

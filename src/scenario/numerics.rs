@@ -71,13 +71,39 @@ pub struct GroundNumerics {
     pub min_band: f64,
     /// Highest one-third-octave band centre of the ground levels [Hz].
     pub max_band: f64,
-    /// Frequencies computed per one-third-octave band.
+    /// Frequencies per one-third-octave band at which the track–ground transfer functions are
+    /// computed (log-spaced, then interpolated to the force spectrum's grid).
     pub frequencies_per_band: u32,
+    /// Relative wavenumber step Δk/k where the soil has its wave features (between 0.5 ω/C_p,max and
+    /// 1.5 ω/C_s,min) [-]; the Rayleigh poles have widths ≈ η k/2.
+    pub wavenumber_step: f64,
+    /// Relative wavenumber step elsewhere [-].
+    pub coarse_wavenumber_step: f64,
+    /// Relative step of the track wavenumber β where the soil has its wave features [-] (the track
+    /// response varies more slowly in β than G_zz does in γ).
+    pub track_wavenumber_step: f64,
+    /// Truncation of the track integrals over β (along the track) [rad/m].
+    pub max_track_wavenumber: f64,
+    /// Truncation of the strip integrals over γ (across the track) [rad/m]; beyond it G_zz ∝ 1/k
+    /// tails are added in closed form.
+    pub max_strip_wavenumber: f64,
+    /// Frequency step of the quasi-static spectrum [Hz].
+    pub quasi_static_resolution: f64,
 }
 
 impl Default for GroundNumerics {
     fn default() -> Self {
-        Self { min_band: 1.0, max_band: 250.0, frequencies_per_band: 6 }
+        Self {
+            min_band: 1.0,
+            max_band: 250.0,
+            frequencies_per_band: 4,
+            wavenumber_step: 0.01,
+            coarse_wavenumber_step: 0.04,
+            track_wavenumber_step: 0.03,
+            max_track_wavenumber: 200.0,
+            max_strip_wavenumber: 500.0,
+            quasi_static_resolution: 0.02,
+        }
     }
 }
 
@@ -110,5 +136,12 @@ impl Numerics {
         if gr.frequencies_per_band == 0 || gr.frequencies_per_band > 64 {
             issues.push(format!("{path}.ground.frequencies_per_band"), "must be between 1 and 64");
         }
+        let p = |f: &str| format!("{path}.ground.{f}");
+        issues.within(&p("wavenumber_step"), gr.wavenumber_step, 1e-4, 0.05, "");
+        issues.within(&p("coarse_wavenumber_step"), gr.coarse_wavenumber_step, 1e-3, 0.2, "");
+        issues.within(&p("track_wavenumber_step"), gr.track_wavenumber_step, 1e-4, 0.1, "");
+        issues.within(&p("max_track_wavenumber"), gr.max_track_wavenumber, 20.0, 2000.0, " rad/m");
+        issues.within(&p("max_strip_wavenumber"), gr.max_strip_wavenumber, 50.0, 1e4, " rad/m");
+        issues.within(&p("quasi_static_resolution"), gr.quasi_static_resolution, 1e-3, 0.5, " Hz");
     }
 }

@@ -1,0 +1,368 @@
+//! The track–ground transfer functions at one frequency, in the wavenumber domain and after the
+//! inverse transform along the track (physics-reference §3.3–§3.5).
+//!
+//! Per frequency: G_zz(k) is tabulated once on the node set; for every β node the strip integrals
+//! give the ground compliances and the receiver kernels; the track is solved; what remains is kept
+//! (the rail and receiver responses per β), so that any rail offset Δx, receiver offset X or train
+//! speed costs one weighted sum over β:
+//! * rail receptance α(Δx) = (1/π)∫_0^∞ ũ_r(β) cos(βΔx) dβ;
+//! * rail-to-receiver transfer H(X) = (1/π)∫_0^∞ ũ_g(β, d) cos(βX) dβ;
+//! * quasi-static moving load (β = ω/c): U(ω) = ũ_g(ω/c, d) P/c (the sign of β does not matter:
+//!   every response is even in β).
+
+use super::grid::{filon_weights, NodeSpec, Table};
+use super::layered::LayeredSoil;
+use super::strip::{StripIntegrals, StripWeights};
+use super::track::{TrackModel, TrackResponse};
+use crate::error::ChainError;
+use crate::scenario::{GroundCoupling, GroundNumerics};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// What the per-frequency solution needs besides ω.
+#[derive(Debug, Clone)]
+pub struct TransferSetup {
+    pub soil: LayeredSoil,
+    pub track: TrackModel,
+    pub coupling: GroundCoupling,
+    /// Receiver distance from the track centre line [m].
+    pub distance: f64,
+    pub numerics: GroundNumerics,
+    /// Rigid ground (the track on a rigid base; for checks).
+    pub rigid_ground: bool,
+}
+
+/// The β-domain solution at one frequency, ready for inverse transforms.
+#[derive(Debug, Clone)]
+pub struct FrequencySolution {
+    /// Circular frequency [rad/s].
+    pub omega: f64,
+    beta: Vec<f64>,
+    /// Per-rail responses per β: symmetric and antisymmetric rail displacement [m²/N].
+    alpha_s: Vec<C>,
+    alpha_a: Vec<C>,
+    /// Receiver displacement per β for the symmetric / antisymmetric load [m²/N]; zero beyond
+    /// `n_receiver` nodes, where the field at the receiver is evanescent.
+    recv_s: Vec<C>,
+    recv_a: Vec<C>,
+    n_receiver: usize,
+    table: Option<Table>,
+    weights: Option<StripWeights>,
+    /// The same strip integrals on every other γ node: their difference estimates the quadrature error.
+    weights_half: Option<StripWeights>,
+    track: TrackModel,
+    /// Rail bending stiffness [N m²] and β truncation, for the closed-form tail 1/(EIβ⁴).
+    beta_max: f64,
+}
+
+/// Quasi-static response at one frequency with its numerical noise estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuasiStatic {
+    /// Receiver displacement per unit load on each rail, ũ_g(β = ω/c) [m²/N] (divide by c for the
+    /// spectrum of a moving load).
+    pub value: C,
+    /// Estimated absolute quadrature error of `value` [m²/N].
+    pub noise: f64,
+}
+
+impl TransferSetup {
+    /// Node layout at ω: fine where the soil has its poles and branch points.
+    fn spec(&self, omega: f64, end: f64) -> NodeSpec {
+        let cs = self.soil.min_shear_speed();
+        let cp = self.soil.max_p_speed();
+        NodeSpec {
+            fine_start: 0.5 * omega / cp,
+            fine_end: 1.5 * omega / cs,
+            fine_ratio: self.numerics.wavenumber_step,
+            coarse_ratio: self.numerics.coarse_wavenumber_step,
+            max_step: f64::INFINITY,
+            end,
+            low_intervals: 8,
+        }
+    }
+
+    /// Solves the track on the ground at ω [rad/s] for every β node.
+    pub fn solve(&self, omega: f64) -> Result<FrequencySolution, ChainError> {
+        let n = &self.numerics;
+        let cs = self.soil.min_shear_speed();
+        let b = self.track.half_width;
+        let beta_max = n.max_track_wavenumber;
+        let mut bspec = self.spec(omega, beta_max);
+        bspec.fine_ratio = n.track_wavenumber_step;
+        bspec.coarse_ratio = n.coarse_wavenumber_step.max(n.track_wavenumber_step);
+        let beta = bspec.nodes();
+        let nb = beta.len();
+        // β beyond the slowest wave by 30/d: the receiver field decays at least as e^{-30}.
+        let beta_recv = omega / (0.8 * cs) + 30.0 / self.distance;
+        let n_receiver = beta.iter().position(|&x| x > beta_recv).unwrap_or(nb);
+        let mut sol = FrequencySolution {
+            omega,
+            beta,
+            alpha_s: Vec::with_capacity(nb),
+            alpha_a: Vec::with_capacity(nb),
+            recv_s: Vec::with_capacity(nb),
+            recv_a: Vec::with_capacity(nb),
+            n_receiver,
+            table: None,
+            weights: None,
+            weights_half: None,
+            track: self.track,
+            beta_max,
+        };
+        if self.rigid_ground {
+            for &x in &sol.beta {
+                let r = self.track.solve(x, omega, C::default(), C::default());
+                sol.alpha_s.push(r.alpha_s);
+                sol.alpha_a.push(r.alpha_a);
+                sol.recv_s.push(C::default());
+                sol.recv_a.push(C::default());
+            }
+            return Ok(sol);
+        }
+        // Table up to where G_zz ≈ A/k holds (quasi-static, layers invisible); 1/k beyond.
+        let h_min = self.soil.layers.iter().map(|(h, _)| *h).fold(f64::INFINITY, f64::min);
+        let gamma_max = n.max_strip_wavenumber;
+        let k_table = (20.0 * omega / cs).max(if h_min.is_finite() { 20.0 / h_min } else { 0.0 }).max(10.0 / b).min(gamma_max);
+        let k_nodes = self.spec(omega, k_table).nodes();
+        let table = Table::new(k_nodes.clone(), |k| self.soil.gzz(k, omega))
+            .ok_or_else(|| ChainError::stage("ground", format!("soil compliance is singular at {:.3} Hz", omega / (2.0 * PI))))?;
+        let mut gamma = k_nodes;
+        let mut g = k_table;
+        while g < gamma_max {
+            g = (g * (1.0 + n.coarse_wavenumber_step)).min(gamma_max);
+            gamma.push(g);
+        }
+        let half: Vec<f64> = gamma.iter().copied().step_by(2).chain(gamma.last().copied()).collect::<Vec<_>>();
+        let mut half = half;
+        half.dedup();
+        let weights = StripWeights::new(gamma, b, self.distance, self.coupling);
+        let weights_half = StripWeights::new(half, b, self.distance, self.coupling);
+        // Beyond the soil's slowest waves G(√(β²+γ²)) is smooth in γ on the scale β: coarser γ grids
+        // per octave pair of β.
+        let beta_c = 1.5 * omega / cs;
+        let mut coarse: Vec<(f64, StripWeights)> = Vec::new();
+        for (i, &x) in sol.beta.iter().enumerate() {
+            let w = if x <= beta_c {
+                &weights
+            } else {
+                let band = ((x / beta_c).ln() / 4f64.ln()).floor();
+                let lo = beta_c * 4f64.powf(band);
+                if !coarse.iter().any(|(l, _)| *l == lo) {
+                    coarse.push((lo, StripWeights::new(smooth_gamma_nodes(lo, b, gamma_max, n.coarse_wavenumber_step), b, self.distance, self.coupling)));
+                }
+                match coarse.iter().find(|(l, _)| *l == lo) {
+                    Some((_, w)) => w,
+                    None => &weights,
+                }
+            };
+            let s = w.integrals(&table, x, i < n_receiver);
+            let r = self.track.solve(x, omega, s.c11, s.c22);
+            sol.alpha_s.push(r.alpha_s);
+            sol.alpha_a.push(r.alpha_a);
+            sol.recv_s.push(s.t1 * r.ground_force_s);
+            sol.recv_a.push(s.t2 * r.ground_moment_a);
+        }
+        if sol.alpha_s.iter().chain(&sol.alpha_a).chain(&sol.recv_s).chain(&sol.recv_a).any(|z| !z.is_finite()) {
+            return Err(ChainError::stage("ground", format!("track–ground solution not finite at {:.3} Hz", omega / (2.0 * PI))));
+        }
+        sol.table = Some(table);
+        sol.weights = Some(weights);
+        sol.weights_half = Some(weights_half);
+        Ok(sol)
+    }
+}
+
+/// γ nodes for β ≥ `beta_lo` beyond the soil's wave features: uniform up to β_lo/4, then geometric
+/// with steps ≤ 0.1/b while the strip modes are sampled directly (γ < 2/b), free beyond.
+fn smooth_gamma_nodes(beta_lo: f64, b: f64, end: f64, ratio: f64) -> Vec<f64> {
+    let a = 0.25 * beta_lo;
+    let mut v: Vec<f64> = (0..8).map(|i| a * i as f64 / 8.0).collect();
+    let mut g = a;
+    while g < end {
+        v.push(g);
+        let step = g * ratio;
+        g += if g < 2.0 / b { step.min(0.1 / b) } else { step };
+    }
+    v.push(end);
+    v
+}
+
+impl FrequencySolution {
+    /// Rail receptance between two points Δx [m] apart: (same rail, other rail) [m/N].
+    pub fn rail_receptance(&self, dx: f64) -> (C, C) {
+        let w = filon_weights(&self.beta, dx);
+        let (mut s, mut a) = (C::default(), C::default());
+        for j in 0..self.beta.len() {
+            s += self.alpha_s[j] * w[j].re;
+            a += self.alpha_a[j] * w[j].re;
+        }
+        if dx == 0.0 {
+            // ∫_{β_max}^∞ dβ/(EI β⁴) for both modes.
+            let tail = 1.0 / (3.0 * self.track.ei * self.beta_max.powi(3));
+            s += tail;
+            a += tail;
+        }
+        ((s + a) / (2.0 * PI), (s - a) / (2.0 * PI))
+    }
+
+    /// Vertical displacement at the receiver per unit force on (rail 1, rail 2) applied X [m] from
+    /// the receiver's position along the track [m/N].
+    pub fn receiver(&self, x: f64) -> (C, C) {
+        let m = self.n_receiver.min(self.beta.len());
+        if m < 2 {
+            return (C::default(), C::default());
+        }
+        let w = filon_weights(&self.beta[..m], x);
+        let (mut s, mut a) = (C::default(), C::default());
+        for j in 0..m {
+            s += self.recv_s[j] * w[j].re;
+            a += self.recv_a[j] * w[j].re;
+        }
+        ((s + a) / (2.0 * PI), (s - a) / (2.0 * PI))
+    }
+
+    /// Receiver displacement for a unit load moving on each rail at `speed` [m/s], at β = ω/c
+    /// (heave only: both rails carry the same load), with its quadrature-noise estimate.
+    pub fn quasi_static(&self, speed: f64) -> QuasiStatic {
+        let (Some(table), Some(w), Some(wh)) = (&self.table, &self.weights, &self.weights_half) else {
+            return QuasiStatic { value: C::default(), noise: 0.0 };
+        };
+        let beta = self.omega / speed;
+        let eval = |w: &StripWeights| -> (StripIntegrals, TrackResponse) {
+            let s = w.integrals(table, beta, true);
+            (s, self.track.solve(beta, self.omega, s.c11, s.c22))
+        };
+        let (s, r) = eval(w);
+        let (sh, rh) = eval(wh);
+        let value = s.t1 * r.ground_force_s;
+        let coarse = sh.t1 * rh.ground_force_s;
+        // Halving the nodes of a second-order rule multiplies its error by ≈ 4; round-off sets a floor.
+        let roundoff = 1e-12 * (s.c11.norm() * r.ground_force_s.norm());
+        QuasiStatic { value, noise: (value - coarse).norm() / 3.0 + roundoff }
+    }
+
+    /// Number of β nodes (for diagnostics).
+    pub fn beta_nodes(&self) -> usize {
+        self.beta.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{ContinuousTrack, Scenario};
+
+    fn setup(rigid: bool) -> TransferSetup {
+        let s = Scenario::default();
+        TransferSetup {
+            soil: LayeredSoil::from_scenario(&s.soil, s.soil_base).unwrap(),
+            track: TrackModel::from_scenario(&s.track.motiv),
+            coupling: s.track.motiv.ground_coupling,
+            distance: s.receiver.distance,
+            numerics: s.numerics.ground.clone(),
+            rigid_ground: rigid,
+        }
+    }
+
+    /// Closed form of (1/2π)∫ dβ/(EIβ⁴ + z) by residues: −(i/4z) Σ_{Im β_m > 0} β_m, β_m⁴ = −z/EI.
+    fn beam_receptance(ei: f64, z: C) -> C {
+        let q = -z / ei;
+        let r = q.powf(0.25);
+        let mut sum = C::default();
+        for m in 0..4 {
+            let root = r * C::new(0.0, std::f64::consts::FRAC_PI_2 * m as f64).exp();
+            if root.im > 0.0 {
+                sum += root;
+            }
+        }
+        -C::new(0.0, 1.0) / (z * 4.0) * sum
+    }
+
+    #[test]
+    fn rigid_ground_rail_receptance_is_the_beam_on_its_foundation() {
+        let t = setup(true);
+        let m = t.track;
+        let c = ContinuousTrack::default();
+        for f in [1.0, 10.0, 31.5, 80.0, 160.0, 250.0] {
+            let omega = 2.0 * PI * f;
+            let sol = t.solve(omega).unwrap();
+            let (same, other) = sol.rail_receptance(0.0);
+            let w2 = omega * omega;
+            let kp = C::new(c.pad_stiffness, omega * c.pad_damping);
+            let kb = C::new(c.ballast_stiffness, omega * c.ballast_damping);
+            let l = c.rail_semi_spacing;
+            // Per-rail foundations: pad in series with the sleeper (half of it per rail in heave).
+            let ks = kp * (kb - m.sleeper_mass * w2) / (kp * 2.0 + kb - m.sleeper_mass * w2);
+            let kbt = kb * (m.ballast_roll_k / m.ballast_k);
+            let jr = C::new(m.sleeper_roll_inertia * w2, 0.0);
+            let ka = kp * (kbt - jr) / (kp * (2.0 * l * l) + kbt - jr);
+            let a_s = beam_receptance(m.ei, ks - m.rail_mass * w2);
+            let a_a = beam_receptance(m.ei, ka - m.rail_mass * w2);
+            let want_same = (a_s + a_a) / 2.0;
+            let want_other = (a_s - a_a) / 2.0;
+            let e1 = (same - want_same).norm() / want_same.norm();
+            let e2 = (other - want_other).norm() / want_same.norm();
+            assert!(e1 < 0.01 && e2 < 0.01, "f={f}: {same} vs {want_same} ({e1:.2e}); {other} vs {want_other} ({e2:.2e})");
+        }
+    }
+
+    #[test]
+    fn seed_ground_gives_finite_transfers() {
+        let t = setup(false);
+        let sol = t.solve(2.0 * PI * 31.5).unwrap();
+        let (r, _) = sol.rail_receptance(0.0);
+        let (h1, h2) = sol.receiver(0.0);
+        assert!(r.norm() > 1e-10 && r.norm() < 1e-7, "{r}");
+        assert!(h1.norm() > 0.0 && h1.norm() < r.norm() && h2.norm() > 0.0, "{h1} {h2}");
+    }
+}
+#[cfg(test)]
+mod diag {
+    use super::*;
+    use crate::scenario::Scenario;
+    #[test]
+    #[ignore]
+    fn diag_print() {
+        let s = Scenario::default();
+        let t = TransferSetup {
+            soil: LayeredSoil::from_scenario(&s.soil, s.soil_base).unwrap(),
+            track: TrackModel::from_scenario(&s.track.motiv),
+            coupling: s.track.motiv.ground_coupling,
+            distance: s.receiver.distance,
+            numerics: s.numerics.ground.clone(),
+            rigid_ground: false,
+        };
+        let t0 = std::time::Instant::now();
+        for f in [1.0, 2.0, 4.0, 8.0, 16.0, 31.5, 50.0, 63.0, 100.0, 160.0, 250.0] {
+            let omega = 2.0 * PI * f;
+            let t1 = std::time::Instant::now();
+            let sol = t.solve(omega).unwrap();
+            let dt = t1.elapsed().as_secs_f64() * 1e3;
+            let (r11, r12) = sol.rail_receptance(0.0);
+            let (h1, h2) = sol.receiver(0.0);
+            let qs = sol.quasi_static(22.22);
+            let qs2 = sol.quasi_static(44.44);
+            eprintln!("f={f:6.1} nb={} t={dt:.2}ms |R11|={:.3e} |R12|={:.3e} |H1|={:.3e} |H2|={:.3e} qs80={:.3e}±{:.1e} qs160={:.3e}±{:.1e}",
+                sol.beta_nodes(), r11.norm(), r12.norm(), h1.norm(), h2.norm(), qs.value.norm(), qs.noise, qs2.value.norm(), qs2.noise);
+        }
+        eprintln!("total {:?}", t0.elapsed());
+        for f in [4.0, 16.0, 50.0, 63.0, 100.0, 250.0] {
+            let omega = 2.0 * PI * f;
+            let mut line = format!("f={f:6.1}");
+            for (rho, cr, bm, gm) in [(0.02, 0.04, 200.0, 500.0), (0.01, 0.04, 200.0, 500.0), (0.005, 0.04, 200.0, 500.0), (0.005, 0.02, 200.0, 500.0), (0.01, 0.04, 400.0, 1000.0)] {
+                let mut t2 = t.clone();
+                t2.numerics.wavenumber_step = rho;
+                t2.numerics.coarse_wavenumber_step = cr;
+                t2.numerics.max_track_wavenumber = bm;
+                t2.numerics.max_strip_wavenumber = gm;
+                let sol = t2.solve(omega).unwrap();
+                let (r11, _) = sol.rail_receptance(0.0);
+                let (h1, h2) = sol.receiver(0.0);
+                line += &format!(" | {:.4e} {:.4e} {:.4e}", r11.norm(), h1.norm(), h2.norm());
+            }
+            eprintln!("{line}");
+        }
+    }
+}
