@@ -4,6 +4,7 @@
 
 pub mod grid;
 pub mod layered;
+pub mod probes;
 pub mod strip;
 pub mod track;
 pub mod transfer;

@@ -348,6 +348,23 @@ mod diag {
                 sol.beta_nodes(), r11.norm(), r12.norm(), h1.norm(), h2.norm(), qs.value.norm(), qs.noise, qs2.value.norm(), qs2.noise);
         }
         eprintln!("total {:?}", t0.elapsed());
+        for coupling in [GroundCoupling::Centreline, GroundCoupling::WidthAveraged] {
+            let mut t2 = t.clone();
+            t2.coupling = coupling;
+            for f in [1.0, 2.0, 4.0, 8.0, 16.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0] {
+                let omega = 2.0 * PI * f;
+                let (r11, _) = t2.solve(omega).unwrap().rail_receptance(0.0);
+                let w2 = omega * omega;
+                let kp = C::new(530e6, omega * 350e3);
+                let kb = C::new(390e6, omega * 480e3);
+                let kr = C::new(10e6, omega * 10e3);
+                let (mr, ms, js, l) = (195.0, 1200.0, 200.0, 0.75);
+                let a_s = 1.0 / (kp - mr * w2 - kp * kp * 2.0 / (kp * 2.0 + kb * 2.0 - ms * w2));
+                let a_a = 1.0 / (kp - mr * w2 - kp * kp * 2.0 * l * l / (kp * 2.0 * l * l + kb * 2.0 * l * l + kr - js * w2));
+                let v = (a_s + a_a) / 2.0;
+                eprintln!("{coupling:?} f={f} motiv={:.3e} virail={:.3e} diff={:.2} dB", r11.norm(), v.norm(), 20.0 * (r11.norm() / v.norm()).log10());
+            }
+        }
         for f in [4.0, 16.0, 50.0, 63.0, 100.0, 250.0] {
             let omega = 2.0 * PI * f;
             let mut line = format!("f={f:6.1}");
