@@ -58,7 +58,7 @@ impl NodeSpec {
 }
 
 /// (∫_0^1 e^{iθs} ds, ∫_0^1 s e^{iθs} ds), accurate for small θ.
-fn e01(theta: f64) -> (C, C) {
+pub(crate) fn e01(theta: f64) -> (C, C) {
     if theta.abs() < 0.5 {
         let z = C::new(0.0, theta);
         let (mut e0, mut e1) = (C::new(0.0, 0.0), C::new(0.0, 0.0));

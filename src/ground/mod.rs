@@ -2,12 +2,14 @@
 //!
 //! Not implemented yet: the chain leaves `ground` out of the results until it is.
 
+pub mod energy;
 pub mod grid;
 pub mod layered;
 pub mod probes;
 pub mod strip;
 pub mod track;
 pub mod transfer;
+pub mod vehicle;
 
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

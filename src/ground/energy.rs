@@ -1,0 +1,253 @@
+//! Interpolation of the smooth transfer functions in frequency, and band energies of sums of
+//! delayed spectra.
+//!
+//! A train's response is Σ_k B_k(f) e^{−i2πf τ_k}: smooth amplitudes B_k times the delays τ_k of the
+//! wheelsets. Its band energy 2∫|Σ_k …|² df is summed over pairs, Σ_{k,m} ∫ B_k B_m* e^{−i2πf(τ_k−τ_m)},
+//! with Filon weights (exact for amplitudes linear between grid points), so the comb filtering of the
+//! axle pattern is integrated exactly however fine it is.
+
+use super::grid::e01;
+use crate::signal::Band;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// A log-uniform frequency grid f_i = f_0 r^i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogGrid {
+    pub f0: f64,
+    pub ln_ratio: f64,
+    pub n: usize,
+}
+
+impl LogGrid {
+    /// From the first and last frequency [Hz] and the number of points (≥ 2).
+    pub fn new(f_first: f64, f_last: f64, n: usize) -> Self {
+        let n = n.max(2);
+        Self { f0: f_first, ln_ratio: (f_last / f_first).ln() / (n - 1) as f64, n }
+    }
+
+    pub fn frequencies(&self) -> Vec<f64> {
+        (0..self.n).map(|i| self.f0 * (self.ln_ratio * i as f64).exp()).collect()
+    }
+
+    /// Interval index i and the fraction t ∈ [0, 1] in ln f of `f` (clamped to the grid).
+    pub fn locate(&self, f: f64) -> (usize, f64) {
+        let u = ((f / self.f0).ln() / self.ln_ratio).clamp(0.0, (self.n - 1) as f64);
+        let i = (u.floor() as usize).min(self.n - 2);
+        (i, u - i as f64)
+    }
+}
+
+/// A complex function of frequency stored as ln|z| and unwrapped phase, interpolated linearly in
+/// ln f: right for transfer functions whose magnitude varies by decades and whose phase turns steadily.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolarSeries {
+    ln_mag: Vec<f64>,
+    phase: Vec<f64>,
+}
+
+impl PolarSeries {
+    pub fn new(values: &[C]) -> Self {
+        let mut ln_mag = Vec::with_capacity(values.len());
+        let mut phase: Vec<f64> = Vec::with_capacity(values.len());
+        for z in values {
+            ln_mag.push(z.norm().max(1e-300).ln());
+            let p = z.arg();
+            let p = match phase.last() {
+                Some(&q) => q + wrap(p - q),
+                None => p,
+            };
+            phase.push(p);
+        }
+        Self { ln_mag, phase }
+    }
+
+    pub fn at(&self, (i, t): (usize, f64)) -> C {
+        let m = self.ln_mag[i] + t * (self.ln_mag[i + 1] - self.ln_mag[i]);
+        let p = self.phase[i] + t * (self.phase[i + 1] - self.phase[i]);
+        C::from_polar(m.exp(), p)
+    }
+
+    pub fn magnitude_at(&self, (i, t): (usize, f64)) -> f64 {
+        (self.ln_mag[i] + t * (self.ln_mag[i + 1] - self.ln_mag[i])).exp()
+    }
+}
+
+fn wrap(mut d: f64) -> f64 {
+    while d > PI {
+        d -= 2.0 * PI;
+    }
+    while d < -PI {
+        d += 2.0 * PI;
+    }
+    d
+}
+
+/// ∫_a^b [φ_a, φ_b](f) e^{−i2πfτ} df for the linear hat functions of [a, b].
+fn panel(a: f64, b: f64, tau: f64) -> (C, C) {
+    let h = b - a;
+    let y = -2.0 * PI * tau;
+    let (e0, e1) = e01(y * h);
+    let ph = C::new(0.0, y * a).exp() * h;
+    (ph * (e0 - e1), ph * e1)
+}
+
+/// Linear interpolation of the columns of `b` (b[k][i] at f[i]) at f in [f[i], f[i+1]].
+fn lerp(b: &[Vec<C>], i: usize, t: f64, out: &mut Vec<C>) {
+    out.clear();
+    out.extend(b.iter().map(|v| v[i] + (v[i + 1] - v[i]) * t));
+}
+
+/// Band energies 2∫_band |Σ_k B_k(f) e^{−i2πf τ_k}|² df for amplitudes `b[k][i]` sampled on the
+/// ascending grid `f`, linear between samples; parts of a band outside the grid count as zero.
+pub fn delayed_sum_energy(f: &[f64], b: &[Vec<C>], tau: &[f64], bands: &[Band]) -> Vec<f64> {
+    let nk = b.len();
+    let mut out = vec![0.0; bands.len()];
+    if f.len() < 2 || nk == 0 {
+        return out;
+    }
+    let (mut ba, mut bb) = (Vec::with_capacity(nk), Vec::with_capacity(nk));
+    for (e, band) in out.iter_mut().zip(bands) {
+        let mut acc = 0.0;
+        for i in 0..f.len() - 1 {
+            let (a, c) = (f[i].max(band.lower), f[i + 1].min(band.upper));
+            if !(c > a) || !(f[i + 1] > f[i]) {
+                continue;
+            }
+            let h = f[i + 1] - f[i];
+            lerp(b, i, (a - f[i]) / h, &mut ba);
+            lerp(b, i, (c - f[i]) / h, &mut bb);
+            for k in 0..nk {
+                acc += 0.5 * (ba[k].norm_sqr() + bb[k].norm_sqr()) * (c - a);
+                for m in k + 1..nk {
+                    let (wa, wb) = panel(a, c, tau[k] - tau[m]);
+                    acc += 2.0 * (wa * ba[k] * ba[m].conj() + wb * bb[k] * bb[m].conj()).re;
+                }
+            }
+        }
+        *e = 2.0 * acc;
+    }
+    out
+}
+
+/// Band energies 2∫_band A(f) Σ_d w_d cos(2πf τ_d) df for a real amplitude `a` on the ascending grid
+/// `f` (linear between samples) and delays τ_d with weights w_d (the distinct differences of a
+/// delayed sum of identical terms, each with its multiplicity).
+pub fn cosine_sum_energy(f: &[f64], a: &[f64], terms: &[(f64, f64)], bands: &[Band]) -> Vec<f64> {
+    let mut out = vec![0.0; bands.len()];
+    if f.len() < 2 {
+        return out;
+    }
+    for (e, band) in out.iter_mut().zip(bands) {
+        let mut acc = 0.0;
+        for i in 0..f.len() - 1 {
+            let (lo, hi) = (f[i].max(band.lower), f[i + 1].min(band.upper));
+            if !(hi > lo) || !(f[i + 1] > f[i]) {
+                continue;
+            }
+            let h = f[i + 1] - f[i];
+            let (va, vb) = (a[i] + (a[i + 1] - a[i]) * (lo - f[i]) / h, a[i] + (a[i + 1] - a[i]) * (hi - f[i]) / h);
+            for &(tau, w) in terms {
+                let (wa, wb) = panel(lo, hi, tau);
+                acc += w * (wa.re * va + wb.re * vb);
+            }
+        }
+        *e = 2.0 * acc;
+    }
+    out
+}
+
+/// The distinct differences τ_j − τ_m ≥ 0 of a set of delays with their multiplicities in
+/// |Σ_j e^{−iωτ_j}|² = Σ_d w_d cos(ωτ_d): w_0 = N, w_d = 2 × (number of pairs with that difference).
+pub fn difference_terms(tau: &[f64]) -> Vec<(f64, f64)> {
+    let mut d: Vec<f64> = Vec::new();
+    for j in 0..tau.len() {
+        for m in j + 1..tau.len() {
+            d.push((tau[j] - tau[m]).abs());
+        }
+    }
+    d.sort_by(f64::total_cmp);
+    let mut out = vec![(0.0, tau.len() as f64)];
+    for x in d {
+        match out.last_mut() {
+            Some((y, w)) if (x - *y).abs() <= 1e-9 * x.max(1.0) && *y > 0.0 => *w += 2.0,
+            _ if x <= 1e-12 => out[0].1 += 2.0,
+            _ => out.push((x, 2.0)),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 2∫_band |Σ_k B_k(f) e^{−i2πfτ_k}|² df by brute force on a very fine grid, B_k linear between
+    /// the samples of `f`.
+    fn dense(f: &[f64], b: &[Vec<C>], tau: &[f64], band: &Band) -> f64 {
+        let n = 400_000;
+        let (lo, hi) = (band.lower, band.upper);
+        let h0 = f[1] - f[0];
+        let mut want = 0.0;
+        for i in 0..=n {
+            let x = lo + (hi - lo) * i as f64 / n as f64;
+            let j = (((x - f[0]) / h0).floor() as usize).min(f.len() - 2);
+            let t = (x - f[j]) / h0;
+            let mut s = C::default();
+            for k in 0..b.len() {
+                let a = b[k][j] + (b[k][j + 1] - b[k][j]) * t;
+                s += a * C::new(0.0, -2.0 * PI * x * tau[k]).exp();
+            }
+            let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+            want += w * s.norm_sqr() * (hi - lo) / n as f64;
+        }
+        2.0 * want
+    }
+
+    #[test]
+    fn delayed_sum_energy_matches_a_dense_direct_integration() {
+        // Delays of an axle pattern at 22 m/s: the comb (1/Δτ ≈ 1 Hz) is finer than the 0.5 Hz grid,
+        // and the pair sum is exact when the amplitudes are constant over each panel.
+        let tau = [0.0, 2.56 / 22.0, 19.0 / 22.0];
+        let band = Band::new(12);
+        let f: Vec<f64> = (0..=40).map(|i| 10.0 + 0.5 * i as f64).collect();
+        let cst: Vec<Vec<C>> = (0..3).map(|k| vec![C::new(1.0 + k as f64, 0.5 - k as f64); f.len()]).collect();
+        let got = delayed_sum_energy(&f, &cst, &tau, std::slice::from_ref(&band))[0];
+        let want = dense(&f, &cst, &tau, &band);
+        assert!((got / want - 1.0).abs() < 1e-6, "{got} vs {want}");
+        // Smoothly varying amplitudes converge at second order in the grid step.
+        let amp = |k: usize, f: f64| C::new(1.0 + 0.1 * f + k as f64, 0.3 * f - 2.0 * k as f64);
+        let f: Vec<f64> = (0..=400).map(|i| 10.0 + 0.05 * i as f64).collect();
+        let b: Vec<Vec<C>> = (0..3).map(|k| f.iter().map(|&x| amp(k, x)).collect()).collect();
+        let got = delayed_sum_energy(&f, &b, &tau, std::slice::from_ref(&band))[0];
+        let want = dense(&f, &b, &tau, &band);
+        assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
+    }
+
+    #[test]
+    fn cosine_terms_reproduce_the_delayed_sum() {
+        let tau = [0.0, 0.1, 0.9, 1.0];
+        let terms = difference_terms(&tau);
+        for w in [0.3, 7.0, 40.0] {
+            let direct: C = tau.iter().map(|t| C::new(0.0, -w * t).exp()).sum();
+            let via: f64 = terms.iter().map(|(d, m)| m * (w * d).cos()).sum();
+            assert!((direct.norm_sqr() - via).abs() < 1e-12, "{w}");
+        }
+        // 0.1 appears twice (0.1−0 and 1.0−0.9).
+        assert!(terms.iter().any(|&(d, m)| (d - 0.1).abs() < 1e-12 && m == 4.0), "{terms:?}");
+    }
+
+    #[test]
+    fn polar_interpolation_follows_a_turning_phase() {
+        let g = LogGrid::new(10.0, 100.0, 41);
+        let fs = g.frequencies();
+        let h = |f: f64| C::from_polar(1e-9 / f, -0.3 * f);
+        let s = PolarSeries::new(&fs.iter().map(|&f| h(f)).collect::<Vec<_>>());
+        for f in [10.0, 13.3, 57.0, 99.9] {
+            let z = s.at(g.locate(f));
+            assert!((z - h(f)).norm() < 0.02 * h(f).norm(), "{f}: {z} vs {}", h(f));
+        }
+    }
+}
