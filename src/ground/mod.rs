@@ -1,6 +1,18 @@
-//! Stage 3: track on a layered elastic halfspace, moving vehicle, quasi-static and dynamic loads.
+//! Stage 3: track on a layered elastic halfspace, moving vehicle, quasi-static and dynamic loads
+//! (MOTIV-like; physics-reference §3, §4, §8).
 //!
-//! Not implemented yet: the chain leaves `ground` out of the results until it is.
+//! Modules, bottom up: [`layered`] (Kausel stiffness matrices → G_zz(k, ω)), [`grid`] (wavenumber
+//! nodes, Filon weights, the G_zz table), [`strip`] (the track–ground strip's heave and roll
+//! compliances and receiver kernels), [`track`] (two rails, sleepers, ballast on the strip),
+//! [`transfer`] (one frequency: β-domain solution, rail receptance, rail-to-receiver transfer,
+//! quasi-static moving load), [`vehicle`] (contact receptance of a vehicle), [`energy`]
+//! (interpolation in frequency, band energies of delayed sums), [`response`] (the stage assembled),
+//! [`probes`] (point-load responses for checks).
+//!
+//! Entry: [`ground_response`]. The transfer functions are cached on exactly the soil, the
+//! continuous track, the receiver distance and the ground numerics; the train-geometry step on
+//! those plus speed, axle layout and receiver position; a wheel or crossing edit only re-solves the
+//! contact forces and levels.
 
 pub mod energy;
 pub mod grid;
@@ -11,8 +23,16 @@ pub mod track;
 pub mod transfer;
 pub mod vehicle;
 
+pub mod response;
+
+use crate::error::ChainError;
+use crate::scenario::Scenario;
 use num_complex::Complex64;
+use response::{GroundTransfer, TrainTransfer};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+pub use response::DynamicInput;
 
 /// Ground vibration at the receiver (Results key `ground`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -33,10 +53,113 @@ pub struct GroundOutput {
     pub averaging_time_s: f64,
     /// Rail-to-receiver transfer: frequencies [Hz] and vertical displacement per unit rail force [m/N].
     pub transfer: Transfer,
+    /// Bands whose quasi-static value is below the numerical noise floor of the wavenumber
+    /// quadrature: `quasi_static_db` shows the floor there (an upper bound).
+    #[serde(default)]
+    pub quasi_static_below_noise: Vec<bool>,
+    /// Rail receptance of the track on the ground at `transfer.f_hz`: [same rail, other rail] [m/N].
+    #[serde(default)]
+    pub rail_receptance_m_per_n: Vec<[Complex64; 2]>,
+    /// The vehicle model of the dynamic loads.
+    #[serde(default)]
+    pub vehicle_model: String,
 }
 
+/// Rail-to-receiver transfer for a stationary unit force on rail 1 at the crossing.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Transfer {
+    /// Frequencies [Hz].
     pub f_hz: Vec<f64>,
+    /// Vertical receiver displacement per unit force [m/N], as [re, im].
     pub displacement_m_per_n: Vec<Complex64>,
+}
+
+/// Cached steps of stage 3; keep one per session.
+#[derive(Default)]
+pub struct GroundCache {
+    transfer: Option<(String, Arc<GroundTransfer>)>,
+    train: Option<(String, Arc<TrainTransfer>)>,
+}
+
+/// Stage 3's output with its sub-stage timings, cache hits and warnings.
+#[derive(Debug, Clone)]
+pub struct GroundRun {
+    pub output: GroundOutput,
+    /// (sub-stage, ms): `ground_transfer`, `ground_train`, `ground_loads`.
+    pub timing_ms: Vec<(String, f64)>,
+    /// Sub-stages served from the cache.
+    pub cached: Vec<String>,
+    pub warnings: Vec<String>,
+}
+
+fn key<T: Serialize + ?Sized>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_default()
+}
+
+/// Stage 3: ground vibration at the receiver for a (validated) scenario; the dynamic part only when
+/// `dynamic` is given (the equivalent roughness of stage 2 and the contact stiffness), otherwise a
+/// quasi-static result with empty `dynamic_db`. `clock` returns milliseconds.
+pub fn ground_response(
+    s: &Scenario,
+    dynamic: Option<DynamicInput>,
+    cache: &mut GroundCache,
+    clock: fn() -> f64,
+) -> Result<GroundRun, ChainError> {
+    let mut timing = Vec::new();
+    let mut cached = Vec::new();
+    let mut warnings = Vec::new();
+    let k1 = key(&(&s.soil, &s.soil_base, &s.track.motiv, s.receiver.distance, &s.numerics.ground));
+    let transfer = match &cache.transfer {
+        Some((k, t)) if *k == k1 => {
+            cached.push("ground_transfer".to_string());
+            timing.push(("ground_transfer".to_string(), 0.0));
+            t.clone()
+        }
+        _ => {
+            let t0 = clock();
+            let t = Arc::new(GroundTransfer::compute(s)?);
+            timing.push(("ground_transfer".to_string(), clock() - t0));
+            cache.transfer = Some((k1.clone(), t.clone()));
+            t
+        }
+    };
+    let k2 = key(&(&k1, s.speed, s.vehicle.axle_offsets(), s.receiver.along_track));
+    let train = match &cache.train {
+        Some((k, t)) if *k == k2 => {
+            cached.push("ground_train".to_string());
+            timing.push(("ground_train".to_string(), 0.0));
+            t.clone()
+        }
+        _ => {
+            let t0 = clock();
+            let t = Arc::new(TrainTransfer::compute(&transfer, s)?);
+            timing.push(("ground_train".to_string(), clock() - t0));
+            cache.train = Some((k2, t.clone()));
+            t
+        }
+    };
+    let t0 = clock();
+    let (qs, below) = response::quasi_static_energy(&transfer, &train, s);
+    let (vehicle, vehicle_name) = response::vehicle_model(s);
+    let dyn_energy = match dynamic {
+        Some(input) => Some(response::dynamic_energy(&transfer, &train, s, input, vehicle.as_ref())?),
+        None => None,
+    };
+    let energies = response::Energies { quasi_static: qs, quasi_static_below_noise: below, dynamic: dyn_energy };
+    let mut output = response::output(&transfer, &train, s, &energies);
+    output.vehicle_model = if dynamic.is_some() { vehicle_name.to_string() } else { String::new() };
+    timing.push(("ground_loads".to_string(), clock() - t0));
+    let flagged: Vec<String> = output.band_hz.iter().zip(&output.quasi_static_below_noise).filter(|(_, b)| **b).map(|(f, _)| format!("{f:.3}")).collect();
+    if !flagged.is_empty() {
+        warnings.push(format!(
+            "quasi-static part below the numerical noise floor of the wavenumber quadrature in {} band(s) ({} … {} Hz): shown at the floor level, an upper bound",
+            flagged.len(),
+            flagged.first().map(String::as_str).unwrap_or(""),
+            flagged.last().map(String::as_str).unwrap_or("")
+        ));
+    }
+    if dynamic.is_some() {
+        warnings.push(format!("dynamic loads use the vehicle model '{vehicle_name}'; below about 10 Hz the suspension would matter"));
+    }
+    Ok(GroundRun { output, timing_ms: timing, cached, warnings })
 }

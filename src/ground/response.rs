@@ -1,0 +1,388 @@
+//! Stage 3 assembled: transfer functions over frequency (cached), their inverse transforms for the
+//! train's geometry, the dynamic contact forces of every wheelset, and the band levels at the
+//! receiver.
+//!
+//! Geometry: the crossing is at x = 0, wheelset j (offset a_j behind the leading one) is at
+//! x = c t − a_j, the receiver at (x_r, d) with x_r = `receiver.along_track`, d = `receiver.distance`
+//! on the side of rail 1 (y = +l). The equivalent roughness sits at the crossing, so wheelset k meets
+//! it with the delay τ_k = a_k / c: r_k(ω) = u1(ω) e^{−iωτ_k} on rail 1 (u2 = 0).
+//!
+//! * Dynamic part: the contact forces of all wheelsets solve [A_V + A_T + A_C] P = r (vehicle,
+//!   stationary track receptances between all contacts, Hertz springs); the force of wheelset j caused
+//!   by the roughness at wheelset k acts where wheelset j is when k is at the crossing,
+//!   x = a_k − a_j, and reaches the receiver through the stationary rail-to-receiver transfer.
+//! * Quasi-static part: every wheel load P0 moving at c, U(ω) = ũ_g(β = ω/c) P0 Σ_j e^{−iω(x_r+a_j)/c}/c.
+//! * Levels: V = iωU; band energies 2∫|V|² df, summed over the two parts (their relative phase
+//!   is not defined by the hybrid method); L = 10 log10(E/(T v_ref²)).
+
+use super::energy::{cosine_sum_energy, delayed_sum_energy, difference_terms, LogGrid, PolarSeries};
+use super::layered::LayeredSoil;
+use super::track::TrackModel;
+use super::transfer::{FrequencySolution, QuasiStatic, TransferSetup};
+use super::vehicle::{ContactReceptance, FreeWheelsets};
+use super::{GroundOutput, Transfer};
+use crate::error::ChainError;
+use crate::roughness::RoughnessOutput;
+use crate::scenario::Scenario;
+use crate::signal::{third_octave_bands, Band};
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// Track coupling between wheelsets further apart than this is neglected [m].
+const COUPLING_LENGTH: f64 = 60.0;
+
+/// The frequency-domain transfer functions: one β-domain solution per log-spaced frequency. Depends
+/// on the soil, the continuous track, the receiver distance and the ground numerics only.
+#[derive(Debug, Clone)]
+pub struct GroundTransfer {
+    pub grid: LogGrid,
+    pub bands: Vec<Band>,
+    pub solutions: Vec<FrequencySolution>,
+}
+
+impl GroundTransfer {
+    pub fn compute(s: &Scenario) -> Result<Self, ChainError> {
+        let n = &s.numerics.ground;
+        let bands = third_octave_bands(n.min_band, n.max_band);
+        let (Some(first), Some(last)) = (bands.first(), bands.last()) else {
+            return Err(ChainError::stage("ground", "numerics.ground: no one-third-octave band between min_band and max_band"));
+        };
+        let per = n.frequencies_per_band.max(1) as usize;
+        let grid = LogGrid::new(first.lower, last.upper, bands.len() * per + 1);
+        let setup = TransferSetup {
+            soil: LayeredSoil::from_scenario(&s.soil, s.soil_base)?,
+            track: TrackModel::from_scenario(&s.track.motiv),
+            coupling: s.track.motiv.ground_coupling,
+            distance: s.receiver.distance,
+            numerics: n.clone(),
+            rigid_ground: false,
+        };
+        let solutions = grid.frequencies().iter().map(|&f| setup.solve(2.0 * PI * f)).collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { grid, bands, solutions })
+    }
+}
+
+/// The transfer functions evaluated for one train geometry, speed and receiver position.
+#[derive(Debug, Clone)]
+pub struct TrainTransfer {
+    /// Wheelset offsets a_j [m], leading first.
+    pub offsets: Vec<f64>,
+    /// Distinct track offsets |a_j − a_k| ≤ the coupling length [m] and their rail receptances
+    /// (same rail, other rail) per frequency.
+    deltas: Vec<f64>,
+    rail: Vec<(PolarSeries, PolarSeries)>,
+    /// Distinct receiver offsets |x_r − (a_k − a_j)| [m]; ratios H(X, rail)/H_ref per frequency.
+    xs: Vec<f64>,
+    ratio: Vec<(PolarSeries, PolarSeries)>,
+    /// H_ref = H(x_r, rail 1): the direct path, its magnitude, and the values at the grid.
+    h_ref: PolarSeries,
+    pub h_ref_values: Vec<C>,
+    pub point_receptance: Vec<[C; 2]>,
+    /// Quasi-static receiver response per unit wheel load at β = ω/c.
+    pub quasi_static: Vec<QuasiStatic>,
+}
+
+fn distinct(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+    v
+}
+
+fn index_of(v: &[f64], x: f64) -> Option<usize> {
+    v.iter().position(|y| (y - x).abs() <= 1e-9)
+}
+
+impl TrainTransfer {
+    pub fn compute(t: &GroundTransfer, s: &Scenario) -> Result<Self, ChainError> {
+        let a = s.vehicle.axle_offsets();
+        let x_r = s.receiver.along_track;
+        let mut d = Vec::new();
+        let mut x = vec![x_r.abs()];
+        for &aj in &a {
+            for &ak in &a {
+                if (aj - ak).abs() <= COUPLING_LENGTH {
+                    d.push((aj - ak).abs());
+                }
+                x.push((x_r - (ak - aj)).abs());
+            }
+        }
+        let deltas = distinct(d);
+        let xs = distinct(x);
+        let nf = t.solutions.len();
+        let mut rail_vals = vec![(Vec::with_capacity(nf), Vec::with_capacity(nf)); deltas.len()];
+        let mut recv_vals = vec![(Vec::with_capacity(nf), Vec::with_capacity(nf)); xs.len()];
+        let mut h_ref_values = Vec::with_capacity(nf);
+        let mut point_receptance = Vec::with_capacity(nf);
+        let mut quasi_static = Vec::with_capacity(nf);
+        for sol in &t.solutions {
+            for (i, &dx) in deltas.iter().enumerate() {
+                let (same, other) = sol.rail_receptance(dx);
+                rail_vals[i].0.push(same);
+                rail_vals[i].1.push(other);
+                if dx == 0.0 {
+                    point_receptance.push([same, other]);
+                }
+            }
+            let href = sol.receiver(x_r).0;
+            if !(href.norm() > 0.0) {
+                return Err(ChainError::stage("ground", format!("rail-to-receiver transfer vanishes at {:.2} Hz", sol.omega / (2.0 * PI))));
+            }
+            h_ref_values.push(href);
+            for (i, &xx) in xs.iter().enumerate() {
+                let (h1, h2) = sol.receiver(xx);
+                recv_vals[i].0.push(h1 / href);
+                recv_vals[i].1.push(h2 / href);
+            }
+            quasi_static.push(sol.quasi_static(s.speed));
+        }
+        Ok(Self {
+            offsets: a,
+            deltas,
+            rail: rail_vals.iter().map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q))).collect(),
+            xs,
+            ratio: recv_vals.iter().map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q))).collect(),
+            h_ref: PolarSeries::new(&h_ref_values),
+            h_ref_values,
+            point_receptance,
+            quasi_static,
+        })
+    }
+}
+
+/// Band energies [m²/s] of the two parts, and which quasi-static bands are below the noise floor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Energies {
+    pub quasi_static: Vec<f64>,
+    pub quasi_static_below_noise: Vec<bool>,
+    pub dynamic: Option<Vec<f64>>,
+}
+
+/// Quasi-static band energies of the moving axle loads. A band whose value is within 3× of the
+/// estimated quadrature error is replaced by that error's energy (an upper bound) and flagged.
+pub fn quasi_static_energy(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario) -> (Vec<f64>, Vec<bool>) {
+    let c = s.speed;
+    let p0 = s.static_wheel_load();
+    let mags: Vec<C> = tt.quasi_static.iter().map(|q| C::new(q.value.norm(), 0.0)).collect();
+    let noise: Vec<C> = tt.quasi_static.iter().map(|q| C::new(q.noise.max(1e-300), 0.0)).collect();
+    let (mag, noi) = (PolarSeries::new(&mags), PolarSeries::new(&noise));
+    let tau: Vec<f64> = tt.offsets.iter().map(|a| a / c).collect();
+    let terms = difference_terms(&tau);
+    let nw = tau.len() as f64;
+    let res = s.numerics.ground.quasi_static_resolution;
+    let mut energy = Vec::with_capacity(t.bands.len());
+    let mut flags = Vec::with_capacity(t.bands.len());
+    for band in &t.bands {
+        let n = (((band.upper - band.lower) / res).ceil() as usize).max(50);
+        let f: Vec<f64> = (0..=n).map(|i| band.lower + (band.upper - band.lower) * i as f64 / n as f64).collect();
+        let amp = |series: &PolarSeries| -> Vec<f64> {
+            f.iter()
+                .map(|&f| {
+                    let w = 2.0 * PI * f;
+                    let u = series.magnitude_at(t.grid.locate(f)) * p0 / c;
+                    w * w * u * u
+                })
+                .collect()
+        };
+        let (a, an) = (amp(&mag), amp(&noi));
+        let trap = |y: &[f64]| 2.0 * nw * y.windows(2).zip(f.windows(2)).map(|(y, x)| 0.5 * (y[0] + y[1]) * (x[1] - x[0])).sum::<f64>();
+        let (e_inc, e_noise) = (trap(&a), trap(&an));
+        if e_inc < 9.0 * e_noise {
+            energy.push(e_noise);
+            flags.push(true);
+        } else {
+            energy.push(cosine_sum_energy(&f, &a, &terms, std::slice::from_ref(band))[0].max(0.0));
+            flags.push(false);
+        }
+    }
+    (energy, flags)
+}
+
+/// Equivalent roughness and the linearised contact stiffness that drive the dynamic loads.
+#[derive(Debug, Clone, Copy)]
+pub struct DynamicInput<'a> {
+    pub roughness: &'a RoughnessOutput,
+    /// Linearised Hertz stiffness k_H [N/m] (stage 1's `linear_stiffness_n_per_m`).
+    pub contact_stiffness: f64,
+}
+
+/// Dynamic band energies: contact forces of every wheelset from the equivalent roughness, then the
+/// receiver velocity.
+pub fn dynamic_energy(
+    t: &GroundTransfer,
+    tt: &TrainTransfer,
+    s: &Scenario,
+    input: DynamicInput,
+    vehicle: &dyn ContactReceptance,
+) -> Result<Vec<f64>, ChainError> {
+    let kh = input.contact_stiffness;
+    if !(kh.is_finite() && kh > 0.0) {
+        return Err(ChainError::stage("ground", format!("contact stiffness must be positive (got {kh})")));
+    }
+    let r = input.roughness;
+    if r.f_hz.len() != r.u1_m.len() {
+        return Err(ChainError::stage("ground", "roughness: f_hz and u1_m differ in length"));
+    }
+    let a = &tt.offsets;
+    let nw = a.len();
+    let per_vehicle = vehicle.contacts() / 2;
+    if per_vehicle == 0 || nw % per_vehicle != 0 {
+        return Err(ChainError::stage("ground", "vehicle model and train layout disagree on the number of wheelsets"));
+    }
+    let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
+        (Some(b0), Some(b1)) => (b0.lower, b1.upper),
+        _ => return Ok(Vec::new()),
+    };
+    let c = s.speed;
+    let x_r = s.receiver.along_track;
+    // Indices of every pair's track offset and receiver offset.
+    let mut dj = vec![vec![None; nw]; nw];
+    let mut xj = vec![vec![0usize; nw]; nw];
+    for j in 0..nw {
+        for k in 0..nw {
+            let d = (a[j] - a[k]).abs();
+            dj[j][k] = if d <= COUPLING_LENGTH { index_of(&tt.deltas, d) } else { None };
+            xj[j][k] = index_of(&tt.xs, (x_r - (a[k] - a[j])).abs()).unwrap_or(0);
+        }
+    }
+    let n = 2 * nw;
+    let mut f = Vec::new();
+    let mut b: Vec<Vec<C>> = vec![Vec::new(); nw];
+    for (&fq, &u1) in r.f_hz.iter().zip(&r.u1_m) {
+        if !(fq >= f_lo && fq <= f_hi) {
+            continue;
+        }
+        if !u1.is_finite() {
+            return Err(ChainError::stage("ground", format!("equivalent roughness is not finite at {fq} Hz")));
+        }
+        let w = 2.0 * PI * fq;
+        let loc = t.grid.locate(fq);
+        let av = vehicle
+            .contact_receptance(w)
+            .ok_or_else(|| ChainError::stage("ground", format!("vehicle receptance undefined at {fq} Hz")))?;
+        let rail: Vec<(C, C)> = tt.rail.iter().map(|(p, q)| (p.at(loc), q.at(loc))).collect();
+        let mut z = DMatrix::<C>::zeros(n, n);
+        for j in 0..nw {
+            for k in 0..nw {
+                let vj = j / per_vehicle;
+                for (sj, sk) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                    let (p, q) = (2 * j + sj, 2 * k + sk);
+                    let mut v = match dj[j][k] {
+                        Some(i) => {
+                            if sj == sk {
+                                rail[i].0
+                            } else {
+                                rail[i].1
+                            }
+                        }
+                        None => C::default(),
+                    };
+                    if vj == k / per_vehicle {
+                        let (lp, lq) = (p - 2 * per_vehicle * vj, q - 2 * per_vehicle * vj);
+                        v += av[(lp, lq)];
+                    }
+                    if p == q {
+                        v += 1.0 / kh;
+                    }
+                    z[(p, q)] = v;
+                }
+            }
+        }
+        let mut rhs = DMatrix::<C>::zeros(n, nw);
+        for k in 0..nw {
+            rhs[(2 * k, k)] = C::new(1.0, 0.0);
+        }
+        let y = z.lu().solve(&rhs).ok_or_else(|| ChainError::stage("ground", format!("vehicle–track system is singular at {fq} Hz")))?;
+        let href = tt.h_ref.magnitude_at(loc);
+        let ratios: Vec<(C, C)> = tt.ratio.iter().map(|(p, q)| (p.at(loc), q.at(loc))).collect();
+        f.push(fq);
+        for k in 0..nw {
+            let mut sum = C::default();
+            for j in 0..nw {
+                let (h1, h2) = ratios[xj[j][k]];
+                sum += h1 * y[(2 * j, k)] + h2 * y[(2 * j + 1, k)];
+            }
+            b[k].push(C::new(0.0, w) * u1 * href * sum);
+        }
+    }
+    let tau: Vec<f64> = a.iter().map(|a| a / c).collect();
+    Ok(delayed_sum_energy(&f, &b, &tau, &t.bands))
+}
+
+/// Levels from band energies.
+pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies) -> GroundOutput {
+    let tavg = s.averaging_time();
+    let vref = s.receiver.velocity_reference.value();
+    let level = |e: f64| crate::signal::level_db(e.max(1e-300), tavg, vref);
+    let total: Vec<f64> = match &e.dynamic {
+        Some(d) => e.quasi_static.iter().zip(d).map(|(q, d)| level(q + d)).collect(),
+        None => e.quasi_static.iter().map(|&q| level(q)).collect(),
+    };
+    GroundOutput {
+        distance_m: s.receiver.distance,
+        band_hz: t.bands.iter().map(|b| b.centre).collect(),
+        total_db: total,
+        quasi_static_db: e.quasi_static.iter().map(|&q| level(q)).collect(),
+        dynamic_db: e.dynamic.as_ref().map(|d| d.iter().map(|&x| level(x)).collect()).unwrap_or_default(),
+        reference_m_per_s: vref,
+        averaging_time_s: tavg,
+        transfer: Transfer { f_hz: t.grid.frequencies(), displacement_m_per_n: tt.h_ref_values.clone() },
+        quasi_static_below_noise: e.quasi_static_below_noise.clone(),
+        rail_receptance_m_per_n: tt.point_receptance.clone(),
+        vehicle_model: String::new(),
+    }
+}
+
+/// The vehicle model used for the dynamic loads.
+pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance>, &'static str) {
+    (Box::new(FreeWheelsets::new(&s.vehicle)), "free wheelsets (suspension neglected)")
+}
+
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::*;
+
+    /// A synthetic equivalent roughness: a symmetric V-shaped dip of depth `depth` [m] and total
+    /// length 2L [m] met at speed c, u1(f) = (1/c) R̃(2πf/c) with R̃(β) = −depth L sinc²(βL/2).
+    pub fn dip_roughness(depth: f64, half_length: f64, speed: f64, df: f64, f_max: f64) -> RoughnessOutput {
+        let n = (f_max / df) as usize;
+        let f_hz: Vec<f64> = (0..=n).map(|i| i as f64 * df).collect();
+        let u1_m = f_hz
+            .iter()
+            .map(|&f| {
+                let beta = 2.0 * PI * f / speed;
+                let x = beta * half_length / 2.0;
+                let s = if x.abs() < 1e-8 { 1.0 } else { x.sin() / x };
+                C::new(-depth * half_length * s * s / speed, 0.0)
+            })
+            .collect();
+        RoughnessOutput { f_hz, u1_m, ..RoughnessOutput::default() }
+    }
+}
+
+#[cfg(test)]
+mod diag {
+    use super::*;
+    use crate::ground::{ground_response, GroundCache};
+
+    #[test]
+    #[ignore]
+    fn diag_stage() {
+        for speed in [80.0 / 3.6, 160.0 / 3.6] {
+            let mut s = Scenario::default();
+            s.speed = speed;
+            let r = testing::dip_roughness(1e-3, 0.3, speed, 0.25, 315.0);
+            let mut cache = GroundCache::default();
+            let run = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, crate::chain::native_clock_ms).unwrap();
+            eprintln!("speed {speed:.1} timing {:?} warnings {:?}", run.timing_ms, run.warnings);
+            let o = &run.output;
+            for i in 0..o.band_hz.len() {
+                eprintln!("{:7.2} tot {:6.1} qs {:6.1}{} dyn {:6.1}", o.band_hz[i], o.total_db[i], o.quasi_static_db[i], if o.quasi_static_below_noise[i] { "*" } else { " " }, o.dynamic_db[i]);
+            }
+            let run2 = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, crate::chain::native_clock_ms).unwrap();
+            eprintln!("cached timing {:?} {:?}", run2.timing_ms, run2.cached);
+        }
+    }
+}
