@@ -24,7 +24,10 @@ struct Slot<T> {
 
 /// One cache slot per stage.
 #[derive(Default)]
-struct Cache {}
+struct Cache {
+    /// Stage 3 keeps its own sub-stage caches (transfer functions, train geometry).
+    ground: crate::ground::GroundCache,
+}
 
 /// Runs the chain; keep one per session to benefit from its cache.
 pub struct Chain {
@@ -67,10 +70,35 @@ impl Chain {
         }
         let t0 = (self.clock)();
         let mut results = Results::new(scenario.clone());
-        let _ = &mut self.cache;
+        self.run_ground(scenario, &mut results, progress)?;
         progress(Progress { stage: "done", fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
+    }
+}
+
+impl Chain {
+    /// Stage 3, with the dynamic part when stages 1–2 produced an equivalent roughness and a contact
+    /// stiffness, and the quasi-static part alone otherwise.
+    fn run_ground(&mut self, scenario: &Scenario, results: &mut Results, progress: &mut dyn FnMut(Progress)) -> Result<(), ChainError> {
+        progress(Progress { stage: "ground", fraction: 0.8 });
+        let dynamic = match (&results.roughness, &results.contact) {
+            (Some(r), Some(c)) => Some(crate::ground::DynamicInput { roughness: r, contact_stiffness: c.linear_stiffness_n_per_m }),
+            _ => None,
+        };
+        let run = crate::ground::ground_response(scenario, dynamic, &mut self.cache.ground, self.clock)?;
+        let mut total = 0.0;
+        for (name, ms) in &run.timing_ms {
+            results.timing_ms.insert(name.clone(), *ms);
+            total += ms;
+        }
+        results.timing_ms.insert("ground".into(), total);
+        results.cached.extend(run.cached);
+        for w in run.warnings {
+            results.warn("ground", w);
+        }
+        results.ground = Some(run.output);
+        Ok(())
     }
 }
 

@@ -19,6 +19,10 @@ usage:
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
   crossvib share FILE                   the share-link fragment of a scenario
   crossvib unshare FRAGMENT             the scenario of a share-link fragment
+  crossvib greens [FILE|-] --f HZ [--k K1,K2,..] [--r R1,R2,..]
+                                        the soil's surface compliance G_zz(k, f) [m^3/N] at the
+                                        wavenumbers K [rad/m], and the surface displacement [m/N]
+                                        at distances R [m] from a unit vertical harmonic point load
 
 FILE may be `-` for standard input. Scenario files may give only the fields they change.";
 
@@ -101,6 +105,7 @@ fn dispatch(args: &[String]) -> Outcome {
             },
             _ => usage_error("unshare takes one FRAGMENT"),
         },
+        "greens" => greens(rest),
         "help" | "-h" | "--help" => Outcome::Ok(format!("{USAGE}\n")),
         other => usage_error(&format!("unknown command \"{other}\"")),
     }
@@ -141,6 +146,53 @@ fn load(file: &str) -> Result<Scenario, Outcome> {
         return Err(Outcome::Invalid(vec![format!("{file}: cannot read: {e}")]));
     }
     Scenario::parse_valid(&text).map_err(|e| Outcome::Invalid(field_lines(&e)))
+}
+
+/// A comma-separated list of numbers.
+fn number_list(flag: &str, text: &str) -> Result<Vec<f64>, Outcome> {
+    text.split(',')
+        .filter(|t| !t.trim().is_empty())
+        .map(|t| t.trim().parse::<f64>().map_err(|_| Outcome::Invalid(vec![format!("{flag}: `{t}` is not a number")])))
+        .collect()
+}
+
+fn greens(rest: &[String]) -> Outcome {
+    let (mut file, mut f, mut ks, mut rs) = (None, None, Vec::new(), Vec::new());
+    let mut i = 0;
+    while i < rest.len() {
+        let flag = rest[i].as_str();
+        let value = rest.get(i + 1);
+        let parsed = match (flag, value) {
+            ("--f", Some(v)) => v.parse::<f64>().map(|x| f = Some(x)).map_err(|_| Outcome::Invalid(vec![format!("--f: `{v}` is not a number")])),
+            ("--k", Some(v)) => number_list("--k", v).map(|x| ks = x),
+            ("--r", Some(v)) => number_list("--r", v).map(|x| rs = x),
+            ("--f" | "--k" | "--r", None) => return usage_error(&format!("{flag} needs a value")),
+            (name, _) if file.is_none() && !name.starts_with("--") => {
+                file = Some(name.to_string());
+                i += 1;
+                continue;
+            }
+            (other, _) => return usage_error(&format!("unexpected argument \"{other}\"")),
+        };
+        if let Err(e) = parsed {
+            return e;
+        }
+        i += 2;
+    }
+    let Some(f) = f else {
+        return usage_error("greens needs --f HZ");
+    };
+    let scenario = match file {
+        Some(path) => match load(&path) {
+            Ok(s) => s,
+            Err(e) => return e,
+        },
+        None => Scenario::default(),
+    };
+    match crossvib::ground::probes::greens_probe(&scenario, f, &ks, &rs) {
+        Ok(p) => json_line(&p),
+        Err(e) => Outcome::Invalid(vec![format!("greens: {e}")]),
+    }
 }
 
 fn run(rest: &[String]) -> Outcome {

@@ -113,7 +113,7 @@ pub fn delayed_sum_energy(f: &[f64], b: &[Vec<C>], tau: &[f64], bands: &[Band]) 
         let mut acc = 0.0;
         for i in 0..f.len() - 1 {
             let (a, c) = (f[i].max(band.lower), f[i + 1].min(band.upper));
-            if !(c > a) || !(f[i + 1] > f[i]) {
+            if c <= a || f[i + 1] <= f[i] || c.is_nan() {
                 continue;
             }
             let h = f[i + 1] - f[i];
@@ -144,7 +144,7 @@ pub fn cosine_sum_energy(f: &[f64], a: &[f64], terms: &[(f64, f64)], bands: &[Ba
         let mut acc = 0.0;
         for i in 0..f.len() - 1 {
             let (lo, hi) = (f[i].max(band.lower), f[i + 1].min(band.upper));
-            if !(hi > lo) || !(f[i + 1] > f[i]) {
+            if hi <= lo || f[i + 1] <= f[i] || hi.is_nan() {
                 continue;
             }
             let h = f[i + 1] - f[i];

@@ -31,7 +31,7 @@ impl M2 {
     }
     fn inv(&self) -> Option<M2> {
         let d = self.det();
-        if !(d.norm() > 0.0) || !d.is_finite() {
+        if d.norm() == 0.0 || !d.is_finite() {
             return None;
         }
         let m = &self.0;
@@ -149,10 +149,7 @@ impl LayeredSoil {
         let k = k.abs();
         let omega = omega.abs();
         let k = if k < 1e-9 * omega / self.min_shear_speed() { 0.0 } else { k };
-        let mut below: Option<M2> = match &self.halfspace {
-            Some(m) => Some(halfspace_stiffness(m, k, omega)),
-            None => None,
-        };
+        let mut below: Option<M2> = self.halfspace.as_ref().map(|m| halfspace_stiffness(m, k, omega));
         for (h, m) in self.layers.iter().rev() {
             let (k11, k12, k22) = layer_stiffness(m, *h, k, omega)?;
             below = Some(match below {
@@ -284,7 +281,7 @@ fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, 
     let omps = w.one_m_ps;
     // D e^{-(ap+as)} = −4 e sinh²(δ/2) + ((1−ps)²/ps) Ŝp Ŝs
     let d = -sh2 * 4.0 + omps * omps / ps * spss;
-    if !(d.norm() > 0.0) {
+    if d.norm() == 0.0 || !d.is_finite() {
         return None;
     }
     let s1 = g * k * w.xs; // kG(1 − s²)

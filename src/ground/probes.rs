@@ -132,6 +132,23 @@ pub fn point_load_displacement(soil: &LayeredSoil, f_hz: f64, rs: &[f64], s: Han
     Ok(out)
 }
 
+/// A synthetic equivalent roughness for checks and benchmarks (not a model of a crossing): a
+/// symmetric V-shaped dip of depth `depth` [m] and total length 2L [m] met at `speed` [m/s], on the
+/// grid 0, df, … f_max [Hz]: u1(f) = (1/c) R̃(2πf/c), R̃(β) = −depth L sinc²(βL/2) [m s].
+pub fn dip_roughness(depth: f64, half_length: f64, speed: f64, df: f64, f_max: f64) -> crate::roughness::RoughnessOutput {
+    let n = (f_max / df).max(1.0) as usize;
+    let f_hz: Vec<f64> = (0..=n).map(|i| i as f64 * df).collect();
+    let u1_m = f_hz
+        .iter()
+        .map(|&f| {
+            let x = PI * f / speed * half_length;
+            let s = if x.abs() < 1e-8 { 1.0 } else { x.sin() / x };
+            C::new(-depth * half_length * s * s / speed, 0.0)
+        })
+        .collect();
+    crate::roughness::RoughnessOutput { f_hz, u1_m, ..Default::default() }
+}
+
 /// JSON of `crossvib greens`.
 #[derive(Debug, Clone, Serialize)]
 pub struct GreensProbe {
@@ -144,6 +161,22 @@ pub struct GreensProbe {
     pub displacement_m_per_n: Vec<C>,
 }
 
+/// `crossvib greens`: G_zz(k) at `ks` and the point-load surface displacement at `rs` for the soil
+/// of scenario `s` at `f_hz`.
+pub fn greens_probe(s: &crate::scenario::Scenario, f_hz: f64, ks: &[f64], rs: &[f64]) -> Result<GreensProbe, ChainError> {
+    let soil = LayeredSoil::from_scenario(&s.soil, s.soil_base)?;
+    if !(f_hz.is_finite() && f_hz > 0.0 && f_hz <= 2000.0) {
+        return Err(ChainError::stage("ground", format!("frequency must be in (0, 2000] Hz (got {f_hz})")));
+    }
+    Ok(GreensProbe {
+        f_hz,
+        k_rad_per_m: ks.to_vec(),
+        gzz_m3_per_n: gzz_at(&soil, f_hz, ks)?,
+        r_m: rs.to_vec(),
+        displacement_m_per_n: point_load_displacement(&soil, f_hz, rs, HankelSettings::default())?,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,7 +185,7 @@ mod tests {
     #[test]
     fn bessel_j0_reference_values() {
         // Reference values from mpmath 1.3 (`mpmath.besselj(0, x)`, 17 digits), generated once.
-        for (x, want) in [(0.0, 1.0), (1.0, 0.765_197_686_557_966_55), (2.404_825_557_695_773, 0.0), (5.0, -0.177_596_771_314_338_3), (10.0, -0.245_935_764_451_348_34), (11.9, 0.025_049_441_699_589_645), (12.0, 0.047_689_310_796_833_537), (12.1, 0.069_666_773_606_807_312), (20.0, 0.167_024_664_340_583_15), (100.0, 0.019_985_850_304_223_122)] {
+        for (x, want) in [(0.0, 1.0), (1.0, 0.765_197_686_557_966_6), (2.404_825_557_695_773, 0.0), (5.0, -0.177_596_771_314_338_3), (10.0, -0.245_935_764_451_348_3), (11.9, 0.025_049_441_699_589_64), (12.0, 0.047_689_310_796_833_54), (12.1, 0.069_666_773_606_807_31), (20.0, 0.167_024_664_340_583_1), (100.0, 0.019_985_850_304_223_12)] {
             let got = bessel_j0(x);
             let tol = 1e-11;
             assert!((got - want).abs() < tol, "J0({x}) = {got}, want {want}");

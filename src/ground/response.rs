@@ -127,7 +127,7 @@ impl TrainTransfer {
                 }
             }
             let href = sol.receiver(x_r).0;
-            if !(href.norm() > 0.0) {
+            if href.norm() == 0.0 || !href.is_finite() {
                 return Err(ChainError::stage("ground", format!("rail-to-receiver transfer vanishes at {:.2} Hz", sol.omega / (2.0 * PI))));
             }
             h_ref_values.push(href);
@@ -228,7 +228,7 @@ pub fn dynamic_energy(
     let a = &tt.offsets;
     let nw = a.len();
     let per_vehicle = vehicle.contacts() / 2;
-    if per_vehicle == 0 || nw % per_vehicle != 0 {
+    if per_vehicle == 0 || !nw.is_multiple_of(per_vehicle) {
         return Err(ChainError::stage("ground", "vehicle model and train layout disagree on the number of wheelsets"));
     }
     let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
@@ -240,11 +240,11 @@ pub fn dynamic_energy(
     // Indices of every pair's track offset and receiver offset.
     let mut dj = vec![vec![None; nw]; nw];
     let mut xj = vec![vec![0usize; nw]; nw];
-    for j in 0..nw {
+    for (j, (dr, xr)) in dj.iter_mut().zip(xj.iter_mut()).enumerate() {
         for k in 0..nw {
             let d = (a[j] - a[k]).abs();
-            dj[j][k] = if d <= COUPLING_LENGTH { index_of(&tt.deltas, d) } else { None };
-            xj[j][k] = index_of(&tt.xs, (x_r - (a[k] - a[j])).abs()).unwrap_or(0);
+            dr[k] = if d <= COUPLING_LENGTH { index_of(&tt.deltas, d) } else { None };
+            xr[k] = index_of(&tt.xs, (x_r - (a[k] - a[j])).abs()).unwrap_or(0);
         }
     }
     let n = 2 * nw;
@@ -264,12 +264,12 @@ pub fn dynamic_energy(
             .ok_or_else(|| ChainError::stage("ground", format!("vehicle receptance undefined at {fq} Hz")))?;
         let rail: Vec<(C, C)> = tt.rail.iter().map(|(p, q)| (p.at(loc), q.at(loc))).collect();
         let mut z = DMatrix::<C>::zeros(n, n);
-        for j in 0..nw {
-            for k in 0..nw {
+        for (j, dr) in dj.iter().enumerate() {
+            for (k, dk) in dr.iter().enumerate() {
                 let vj = j / per_vehicle;
                 for (sj, sk) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
                     let (p, q) = (2 * j + sj, 2 * k + sk);
-                    let mut v = match dj[j][k] {
+                    let mut v = match *dk {
                         Some(i) => {
                             if sj == sk {
                                 rail[i].0
@@ -341,28 +341,6 @@ pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance>, &'static str)
 }
 
 #[cfg(test)]
-pub(crate) mod testing {
-    use super::*;
-
-    /// A synthetic equivalent roughness: a symmetric V-shaped dip of depth `depth` [m] and total
-    /// length 2L [m] met at speed c, u1(f) = (1/c) R̃(2πf/c) with R̃(β) = −depth L sinc²(βL/2).
-    pub fn dip_roughness(depth: f64, half_length: f64, speed: f64, df: f64, f_max: f64) -> RoughnessOutput {
-        let n = (f_max / df) as usize;
-        let f_hz: Vec<f64> = (0..=n).map(|i| i as f64 * df).collect();
-        let u1_m = f_hz
-            .iter()
-            .map(|&f| {
-                let beta = 2.0 * PI * f / speed;
-                let x = beta * half_length / 2.0;
-                let s = if x.abs() < 1e-8 { 1.0 } else { x.sin() / x };
-                C::new(-depth * half_length * s * s / speed, 0.0)
-            })
-            .collect();
-        RoughnessOutput { f_hz, u1_m, ..RoughnessOutput::default() }
-    }
-}
-
-#[cfg(test)]
 mod diag {
     use super::*;
     use crate::ground::{ground_response, GroundCache};
@@ -371,9 +349,8 @@ mod diag {
     #[ignore]
     fn diag_stage() {
         for speed in [80.0 / 3.6, 160.0 / 3.6] {
-            let mut s = Scenario::default();
-            s.speed = speed;
-            let r = testing::dip_roughness(1e-3, 0.3, speed, 0.25, 315.0);
+            let s = Scenario { speed, ..Scenario::default() };
+            let r = crate::ground::probes::dip_roughness(1e-3, 0.3, speed, 0.25, 315.0);
             let mut cache = GroundCache::default();
             let run = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, crate::chain::native_clock_ms).unwrap();
             eprintln!("speed {speed:.1} timing {:?} warnings {:?}", run.timing_ms, run.warnings);

@@ -194,9 +194,9 @@ impl FrequencySolution {
     pub fn rail_receptance(&self, dx: f64) -> (C, C) {
         let w = filon_weights(&self.beta, dx);
         let (mut s, mut a) = (C::default(), C::default());
-        for j in 0..self.beta.len() {
-            s += self.alpha_s[j] * w[j].re;
-            a += self.alpha_a[j] * w[j].re;
+        for ((ws, a_s), a_a) in w.iter().zip(&self.alpha_s).zip(&self.alpha_a) {
+            s += a_s * ws.re;
+            a += a_a * ws.re;
         }
         if dx == 0.0 {
             // ∫_{β_max}^∞ dβ/(EI β⁴) for both modes.
@@ -216,9 +216,9 @@ impl FrequencySolution {
         }
         let w = filon_weights(&self.beta[..m], x);
         let (mut s, mut a) = (C::default(), C::default());
-        for j in 0..m {
-            s += self.recv_s[j] * w[j].re;
-            a += self.recv_a[j] * w[j].re;
+        for ((ws, r_s), r_a) in w.iter().zip(&self.recv_s).zip(&self.recv_a) {
+            s += r_s * ws.re;
+            a += r_a * ws.re;
         }
         ((s + a) / (2.0 * PI), (s - a) / (2.0 * PI))
     }

@@ -38,7 +38,7 @@ impl ContactReceptance for FreeWheelsets {
     }
 
     fn contact_receptance(&self, omega: f64) -> Option<DMatrix<C>> {
-        if !(omega > 0.0) {
+        if omega.is_nan() || omega <= 0.0 {
             return None;
         }
         let w2 = omega * omega;
