@@ -15,6 +15,7 @@
 //! contact forces and levels.
 
 pub mod energy;
+pub mod evanescent;
 pub mod grid;
 pub mod layered;
 pub mod probes;
@@ -41,7 +42,8 @@ pub struct GroundOutput {
     pub distance_m: f64,
     /// One-third-octave band centres (exact) [Hz].
     pub band_hz: Vec<f64>,
-    /// Total vertical velocity level per band [dB re `reference_m_per_s`].
+    /// Total vertical velocity level per band [dB re `reference_m_per_s`]; every level here is
+    /// reported as at least −100 dB (a part below that is negligible).
     pub total_db: Vec<f64>,
     /// Quasi-static part [dB].
     pub quasi_static_db: Vec<f64>,

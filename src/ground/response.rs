@@ -189,7 +189,7 @@ pub fn quasi_static_energy(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario)
         let (a, an) = (amp(&mag), amp(&noi));
         let trap = |y: &[f64]| 2.0 * nw * y.windows(2).zip(f.windows(2)).map(|(y, x)| 0.5 * (y[0] + y[1]) * (x[1] - x[0])).sum::<f64>();
         let (e_inc, e_noise) = (trap(&a), trap(&an));
-        if e_inc < 9.0 * e_noise {
+        if e_inc <= 9.0 * e_noise {
             energy.push(e_noise);
             flags.push(true);
         } else {
@@ -311,11 +311,14 @@ pub fn dynamic_energy(
     Ok(delayed_sum_energy(&f, &b, &tau, &t.bands))
 }
 
+/// Lowest level reported [dB]: below it a part is negligible whatever the reference.
+pub const LEVEL_FLOOR_DB: f64 = -100.0;
+
 /// Levels from band energies.
 pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies) -> GroundOutput {
     let tavg = s.averaging_time();
     let vref = s.receiver.velocity_reference.value();
-    let level = |e: f64| crate::signal::level_db(e.max(1e-300), tavg, vref);
+    let level = |e: f64| crate::signal::level_db(e.max(1e-300), tavg, vref).max(LEVEL_FLOOR_DB);
     let total: Vec<f64> = match &e.dynamic {
         Some(d) => e.quasi_static.iter().zip(d).map(|(q, d)| level(q + d)).collect(),
         None => e.quasi_static.iter().map(|&q| level(q)).collect(),

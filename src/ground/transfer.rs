@@ -10,6 +10,7 @@
 //! * quasi-static moving load (β = ω/c): U(ω) = ũ_g(ω/c, d) P/c (the sign of β does not matter:
 //!   every response is even in β).
 
+use super::evanescent;
 use super::grid::{filon_weights, NodeSpec, Table};
 use super::layered::LayeredSoil;
 use super::strip::{StripIntegrals, StripWeights};
@@ -53,8 +54,11 @@ pub struct FrequencySolution {
     /// The same strip integrals on every other γ node: their difference estimates the quadrature error.
     weights_half: Option<StripWeights>,
     track: TrackModel,
-    /// Rail bending stiffness [N m²] and β truncation, for the closed-form tail 1/(EIβ⁴).
+    /// β truncation, for the closed-form tail 1/(EIβ⁴).
     beta_max: f64,
+    /// The soil (absent on a rigid ground) and the receiver distance [m], for the quasi-static kernel.
+    soil: Option<LayeredSoil>,
+    distance: f64,
 }
 
 /// Quasi-static response at one frequency with its numerical noise estimate.
@@ -110,6 +114,8 @@ impl TransferSetup {
             weights_half: None,
             track: self.track,
             beta_max,
+            soil: (!self.rigid_ground).then(|| self.soil.clone()),
+            distance: self.distance,
         };
         if self.rigid_ground {
             for &x in &sol.beta {
@@ -226,9 +232,29 @@ impl FrequencySolution {
     /// Receiver displacement for a unit load moving on each rail at `speed` [m/s], at β = ω/c
     /// (heave only: both rails carry the same load), with its quadrature-noise estimate.
     pub fn quasi_static(&self, speed: f64) -> QuasiStatic {
-        let (Some(table), Some(w), Some(wh)) = (&self.table, &self.weights, &self.weights_half) else {
+        let (Some(table), Some(w)) = (&self.table, &self.weights) else {
             return QuasiStatic { value: C::default(), noise: 0.0 };
         };
+        let beta = self.omega / speed;
+        let s = w.integrals(table, beta, false);
+        let r = self.track.solve(beta, self.omega, s.c11, s.c22);
+        // Below the soil's wave speeds the field at the receiver is evanescent: the dedicated kernel
+        // keeps its accuracy there (see `evanescent`).
+        if let Some((t1, noise)) = self
+            .soil
+            .as_ref()
+            .and_then(|soil| evanescent::receiver_kernel(soil, self.omega, beta, self.distance, self.track.half_width))
+        {
+            let f = r.ground_force_s;
+            return QuasiStatic { value: t1 * f, noise: noise * f.norm() };
+        }
+        self.quasi_static_general(speed).unwrap_or(QuasiStatic { value: C::default(), noise: 0.0 })
+    }
+
+    /// The quasi-static response by the general wavenumber quadrature, with the error estimated by
+    /// halving its γ nodes (a second-order rule: error ≈ difference / 3) plus a round-off floor.
+    pub fn quasi_static_general(&self, speed: f64) -> Option<QuasiStatic> {
+        let (table, w, wh) = (self.table.as_ref()?, self.weights.as_ref()?, self.weights_half.as_ref()?);
         let beta = self.omega / speed;
         let eval = |w: &StripWeights| -> (StripIntegrals, TrackResponse) {
             let s = w.integrals(table, beta, true);
@@ -238,9 +264,8 @@ impl FrequencySolution {
         let (sh, rh) = eval(wh);
         let value = s.t1 * r.ground_force_s;
         let coarse = sh.t1 * rh.ground_force_s;
-        // Halving the nodes of a second-order rule multiplies its error by ≈ 4; round-off sets a floor.
         let roundoff = 1e-12 * (s.c11.norm() * r.ground_force_s.norm());
-        QuasiStatic { value, noise: (value - coarse).norm() / 3.0 + roundoff }
+        Some(QuasiStatic { value, noise: (value - coarse).norm() / 3.0 + roundoff })
     }
 
     /// Number of β nodes (for diagnostics).
@@ -305,6 +330,20 @@ mod tests {
             let e1 = (same - want_same).norm() / want_same.norm();
             let e2 = (other - want_other).norm() / want_same.norm();
             assert!(e1 < 0.01 && e2 < 0.01, "f={f}: {same} vs {want_same} ({e1:.2e}); {other} vs {want_other} ({e2:.2e})");
+        }
+    }
+
+    #[test]
+    fn evanescent_quasi_static_agrees_with_the_general_quadrature_where_both_resolve_it() {
+        let t = setup(false);
+        for (f, c) in [(1.0, 22.22), (1.26, 22.22), (1.0, 44.44), (2.0, 44.44)] {
+            let sol = t.solve(2.0 * PI * f).unwrap();
+            let q = sol.quasi_static(c);
+            let g = sol.quasi_static_general(c).unwrap();
+            // Within the general rule's own error estimate (it is the less accurate of the two).
+            let e = (q.value - g.value).norm();
+            assert!(e < 3.0 * g.noise + 1e-4 * q.value.norm(), "f={f} c={c}: {} vs {} (diff {e:.1e}, est. {:.1e})", q.value, g.value, g.noise);
+            assert!(q.noise < 1e-6 * q.value.norm(), "f={f} c={c}: noise {}", q.noise);
         }
     }
 
