@@ -142,7 +142,7 @@ pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64
     let cs = soil.min_shear_speed();
     // Slowest possible wave: Rayleigh speed ≥ 0.85 C_s,min (Poisson ratio ≥ 0).
     let k_max = omega / (0.85 * cs);
-    if !(beta > 1.05 * k_max) {
+    if beta.is_nan() || beta <= 1.05 * k_max {
         return None;
     }
     let alpha = (beta * beta - k_max * k_max).sqrt();
