@@ -160,7 +160,7 @@ pub fn ground_response(
             flagged.last().map(String::as_str).unwrap_or("")
         ));
     }
-    if dynamic.is_some() {
+    if dynamic.is_some() && matches!(s.numerics.ground.vehicle, crate::scenario::GroundVehicle::FreeWheelsets) {
         warnings.push(format!("dynamic loads use the vehicle model '{vehicle_name}'; below about 10 Hz the suspension would matter"));
     }
     Ok(GroundRun { output, timing_ms: timing, cached, warnings })

@@ -23,7 +23,7 @@ use super::vehicle::{ContactReceptance, FreeWheelsets};
 use super::{GroundOutput, Transfer};
 use crate::error::ChainError;
 use crate::roughness::RoughnessOutput;
-use crate::scenario::Scenario;
+use crate::scenario::{GroundVehicle, Scenario};
 use crate::signal::{third_octave_bands, Band};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -340,7 +340,12 @@ pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies
 
 /// The vehicle model used for the dynamic loads.
 pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance>, &'static str) {
-    (Box::new(FreeWheelsets::new(&s.vehicle)), "free wheelsets (suspension neglected)")
+    use crate::scenario::VehicleDofs;
+    match s.numerics.ground.vehicle {
+        GroundVehicle::Bounce14 => (Box::new(crate::dynamics::VehicleModel::new(&s.vehicle, VehicleDofs::Bounce14)), "14-DOF vertical vehicle"),
+        GroundVehicle::Full17 => (Box::new(crate::dynamics::VehicleModel::new(&s.vehicle, VehicleDofs::Full17)), "17-DOF vertical vehicle"),
+        GroundVehicle::FreeWheelsets => (Box::new(FreeWheelsets::new(&s.vehicle)), "free wheelsets (suspension neglected)"),
+    }
 }
 
 #[cfg(test)]

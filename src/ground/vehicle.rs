@@ -16,6 +16,17 @@ pub trait ContactReceptance {
     fn contact_receptance(&self, omega: f64) -> Option<DMatrix<C>>;
 }
 
+/// The linear vertical vehicle of stage 1 (car body, bogies, wheelsets; 14 or 17 DOF).
+impl ContactReceptance for crate::dynamics::VehicleModel {
+    fn contacts(&self) -> usize {
+        self.layout.contacts.len() * 2
+    }
+
+    fn contact_receptance(&self, omega: f64) -> Option<DMatrix<C>> {
+        crate::dynamics::VehicleModel::contact_receptance(self, omega)
+    }
+}
+
 /// Free wheelsets (suspension neglected; physics-reference §2): valid above ≈ 10 Hz, where the
 /// primary suspension isolates the bogie. Each wheelset is a rigid body with heave and roll.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,6 +71,20 @@ impl ContactReceptance for FreeWheelsets {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn full_vehicle_tends_to_free_wheelsets_at_high_frequency() {
+        use crate::dynamics::VehicleModel;
+        use crate::scenario::VehicleDofs;
+        let v = Vehicle::default();
+        let full = VehicleModel::new(&v, VehicleDofs::Bounce14);
+        let free = FreeWheelsets::new(&v);
+        assert_eq!(ContactReceptance::contacts(&full), 8);
+        let omega = 2.0 * std::f64::consts::PI * 200.0;
+        let a = ContactReceptance::contact_receptance(&full, omega).unwrap();
+        let b = free.contact_receptance(omega).unwrap();
+        assert!((a[(0, 0)] - b[(0, 0)]).norm() < 0.02 * b[(0, 0)].norm(), "{} vs {}", a[(0, 0)], b[(0, 0)]);
+    }
 
     #[test]
     fn free_wheelset_seen_from_one_wheel_is_949_kg() {

@@ -127,6 +127,20 @@ pub struct GroundNumerics {
     pub max_strip_wavenumber: f64,
     /// Frequency step of the quasi-static spectrum [Hz].
     pub quasi_static_resolution: f64,
+    /// The vehicle whose receptance enters the dynamic loads.
+    pub vehicle: GroundVehicle,
+}
+
+/// Vehicle model of stage 3's dynamic loads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GroundVehicle {
+    /// The linear vertical vehicle without car-body and bogie roll (14 DOF, the seed's ground model).
+    Bounce14,
+    /// The linear vertical vehicle with car-body and bogie roll (17 DOF).
+    Full17,
+    /// Wheelsets alone, suspension neglected (valid above ≈ 10 Hz).
+    FreeWheelsets,
 }
 
 impl Default for GroundNumerics {
@@ -141,6 +155,7 @@ impl Default for GroundNumerics {
             max_track_wavenumber: 200.0,
             max_strip_wavenumber: 500.0,
             quasi_static_resolution: 0.02,
+            vehicle: GroundVehicle::Bounce14,
         }
     }
 }
