@@ -8,7 +8,8 @@
 //! it with the delay τ_k = a_k / c: r_k(ω) = u1(ω) e^{−iωτ_k} on rail 1 (u2 = 0).
 //!
 //! * Dynamic part: the contact forces of all wheelsets solve [A_V + A_T + A_C] P = r (vehicle,
-//!   stationary track receptances between all contacts, Hertz springs); the force of wheelset j caused
+//!   moving-load track receptances between all contacts at the train speed, Hertz springs; the
+//!   stationary ones would be off by up to 3 dB in force near P2 at 160 km/h); the force of wheelset j caused
 //!   by the roughness at wheelset k acts where wheelset j is when k is at the crossing,
 //!   x = a_k − a_j, and reaches the receiver through the stationary rail-to-receiver transfer.
 //! * Quasi-static part: every wheel load P0 moving at c, U(ω) = ũ_g(β = ω/c) P0 Σ_j e^{−iω(x_r+a_j)/c}/c.
@@ -18,7 +19,7 @@
 use super::energy::{cosine_sum_energy, delayed_sum_energy, difference_terms, LogGrid, PolarSeries};
 use super::layered::LayeredSoil;
 use super::track::TrackModel;
-use super::transfer::{FrequencySolution, QuasiStatic, TransferSetup};
+use super::transfer::{moving_receptances, FrequencySolution, QuasiStatic, TransferSetup};
 use super::vehicle::{ContactReceptance, FreeWheelsets};
 use super::{GroundOutput, Transfer};
 use crate::error::ChainError;
@@ -70,8 +71,8 @@ impl GroundTransfer {
 pub struct TrainTransfer {
     /// Wheelset offsets a_j [m], leading first.
     pub offsets: Vec<f64>,
-    /// Distinct track offsets |a_j − a_k| ≤ the coupling length [m] and their rail receptances
-    /// (same rail, other rail) per frequency.
+    /// Distinct signed track offsets a_k − a_j within the coupling length [m] and the moving-load rail
+    /// receptances (same rail, other rail) per frequency at the train speed.
     deltas: Vec<f64>,
     rail: Vec<(PolarSeries, PolarSeries)>,
     /// Distinct receiver offsets |x_r − (a_k − a_j)| [m]; ratios H(X, rail)/H_ref per frequency.
@@ -80,6 +81,7 @@ pub struct TrainTransfer {
     /// H_ref = H(x_r, rail 1): the direct path, its magnitude, and the values at the grid.
     h_ref: PolarSeries,
     pub h_ref_values: Vec<C>,
+    /// Stationary point receptance of the track on the ground (same rail, other rail) [m/N].
     pub point_receptance: Vec<[C; 2]>,
     /// Quasi-static receiver response per unit wheel load at β = ω/c.
     pub quasi_static: Vec<QuasiStatic>,
@@ -104,7 +106,7 @@ impl TrainTransfer {
         for &aj in &a {
             for &ak in &a {
                 if (aj - ak).abs() <= COUPLING_LENGTH {
-                    d.push((aj - ak).abs());
+                    d.push(ak - aj);
                 }
                 x.push((x_r - (ak - aj)).abs());
             }
@@ -117,14 +119,12 @@ impl TrainTransfer {
         let mut h_ref_values = Vec::with_capacity(nf);
         let mut point_receptance = Vec::with_capacity(nf);
         let mut quasi_static = Vec::with_capacity(nf);
-        for sol in &t.solutions {
-            for (i, &dx) in deltas.iter().enumerate() {
-                let (same, other) = sol.rail_receptance(dx);
+        for (k, sol) in t.solutions.iter().enumerate() {
+            let (same, other) = sol.rail_receptance(0.0);
+            point_receptance.push([same, other]);
+            for (i, (same, other)) in moving_receptances(&t.solutions, k, s.speed, &deltas).into_iter().enumerate() {
                 rail_vals[i].0.push(same);
                 rail_vals[i].1.push(other);
-                if dx == 0.0 {
-                    point_receptance.push([same, other]);
-                }
             }
             let href = sol.receiver(x_r).0;
             if href.norm() == 0.0 || !href.is_finite() {
@@ -242,8 +242,8 @@ pub fn dynamic_energy(
     let mut xj = vec![vec![0usize; nw]; nw];
     for (j, (dr, xr)) in dj.iter_mut().zip(xj.iter_mut()).enumerate() {
         for k in 0..nw {
-            let d = (a[j] - a[k]).abs();
-            dr[k] = if d <= COUPLING_LENGTH { index_of(&tt.deltas, d) } else { None };
+            let d = a[k] - a[j];
+            dr[k] = if d.abs() <= COUPLING_LENGTH { index_of(&tt.deltas, d) } else { None };
             xr[k] = index_of(&tt.xs, (x_r - (a[k] - a[j])).abs()).unwrap_or(0);
         }
     }
