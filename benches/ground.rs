@@ -1,5 +1,6 @@
 //! Stage 3 timings on the default scenario: a full run (empty cache) and a run where only the
 //! forces changed (transfer functions cached). Stage 2 is replaced by a synthetic dip roughness.
+//! Wall time, and the process CPU time from /proc (Linux) since the machine may be shared.
 //! `cargo bench --bench ground`
 
 use crossvib::chain::native_clock_ms;
@@ -7,32 +8,46 @@ use crossvib::ground::probes::dip_roughness;
 use crossvib::ground::{ground_response, DynamicInput, GroundCache};
 use crossvib::scenario::Scenario;
 
+/// User + system CPU time of this process [ms], from /proc/self/stat (clock ticks of 10 ms).
+fn cpu_ms() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return f64::NAN };
+    let Some(rest) = stat.rsplit(')').next() else { return f64::NAN };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    (tick(11) + tick(12)) * 10.0
+}
+
 fn main() {
     let s = Scenario::default();
     let r1 = dip_roughness(1e-3, 0.3, s.speed, 0.25, 315.0);
     let r2 = dip_roughness(2e-3, 0.2, s.speed, 0.25, 315.0);
     let reps = 5;
-    let (mut full, mut cached) = (Vec::new(), Vec::new());
+    let (mut full, mut cached, mut cpu_full, mut cpu_cached) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..reps {
         let mut cache = GroundCache::default();
-        let t0 = native_clock_ms();
+        let (t0, c0) = (native_clock_ms(), cpu_ms());
         let run = ground_response(&s, Some(DynamicInput { roughness: &r1, contact_stiffness: 1.11e9 }), &mut cache, native_clock_ms);
         full.push(native_clock_ms() - t0);
-        if let Err(e) = run {
-            eprintln!("{e}");
-            return;
+        cpu_full.push(cpu_ms() - c0);
+        match run {
+            Ok(run) => println!("sub-stages (full): {:?}", run.timing_ms),
+            Err(e) => {
+                eprintln!("{e}");
+                return;
+            }
         }
-        let t0 = native_clock_ms();
-        let run = ground_response(&s, Some(DynamicInput { roughness: &r2, contact_stiffness: 1.11e9 }), &mut cache, native_clock_ms);
-        cached.push(native_clock_ms() - t0);
-        if let Ok(run) = run {
-            println!("sub-stages (forces changed): {:?}, cached: {:?}", run.timing_ms, run.cached);
+        let n = 10;
+        let (t0, c0) = (native_clock_ms(), cpu_ms());
+        for _ in 0..n {
+            let _ = ground_response(&s, Some(DynamicInput { roughness: &r2, contact_stiffness: 1.11e9 }), &mut cache, native_clock_ms);
         }
+        cached.push((native_clock_ms() - t0) / n as f64);
+        cpu_cached.push((cpu_ms() - c0) / n as f64);
     }
     let med = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    println!("ground full run:      median {:.1} ms over {reps}", med(&mut full));
-    println!("ground forces only:   median {:.1} ms over {reps}", med(&mut cached));
+    println!("ground full run:    median {:.1} ms wall, {:.0} ms CPU over {reps}", med(&mut full), med(&mut cpu_full));
+    println!("ground forces only: median {:.1} ms wall, {:.1} ms CPU (transfer cached)", med(&mut cached), med(&mut cpu_cached));
 }

@@ -40,6 +40,37 @@ impl LogGrid {
     }
 }
 
+/// An ascending frequency grid [Hz] located by bisection in ln f.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreqGrid {
+    f: Vec<f64>,
+    ln_f: Vec<f64>,
+}
+
+impl FreqGrid {
+    /// From ascending positive frequencies (at least 2).
+    pub fn new(f: Vec<f64>) -> Self {
+        let ln_f = f.iter().map(|x| x.ln()).collect();
+        Self { f, ln_f }
+    }
+
+    pub fn frequencies(&self) -> &[f64] {
+        &self.f
+    }
+
+    /// Interval index and fraction in ln f (clamped to the grid).
+    pub fn locate(&self, f: f64) -> (usize, f64) {
+        let n = self.f.len();
+        if n < 2 {
+            return (0, 0.0);
+        }
+        let l = f.ln();
+        let i = self.ln_f.partition_point(|&v| v <= l).saturating_sub(1).min(n - 2);
+        let t = ((l - self.ln_f[i]) / (self.ln_f[i + 1] - self.ln_f[i])).clamp(0.0, 1.0);
+        (i, t)
+    }
+}
+
 /// A complex function of frequency stored as ln|z| and unwrapped phase, interpolated linearly in
 /// ln f: right for transfer functions whose magnitude varies by decades and whose phase turns steadily.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,8 +13,11 @@ type C = Complex64;
 /// How the node set of one frequency is laid out.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeSpec {
-    /// Start of the fine region [rad/m] (below it the soil response is smooth).
+    /// Start of the resolved region [rad/m] (below it the soil response is smooth).
     pub fine_start: f64,
+    /// From `fine_start` to here the relative step is `mid_ratio` (body-wave branch points only).
+    pub mid_end: f64,
+    pub mid_ratio: f64,
     /// End of the fine region [rad/m].
     pub fine_end: f64,
     /// Relative step ρ in the fine region [-].
@@ -41,7 +44,9 @@ impl NodeSpec {
         let mut k = a;
         while k < self.end {
             v.push(k);
-            let step = if k < self.fine_end {
+            let step = if k < self.mid_end {
+                k * self.mid_ratio
+            } else if k < self.fine_end {
                 k * self.fine_ratio
             } else {
                 (k * self.coarse_ratio).min(self.max_step)
@@ -218,7 +223,7 @@ mod tests {
 
     #[test]
     fn table_interpolates_cubics_exactly_and_walks_both_ways() {
-        let spec = NodeSpec { fine_start: 0.1, fine_end: 2.0, fine_ratio: 0.05, coarse_ratio: 0.2, max_step: 0.3, end: 10.0, low_intervals: 4 };
+        let spec = NodeSpec { fine_start: 0.1, mid_end: 0.0, mid_ratio: 0.0, fine_end: 2.0, fine_ratio: 0.05, coarse_ratio: 0.2, max_step: 0.3, end: 10.0, low_intervals: 4 };
         let k = spec.nodes();
         assert!(k.windows(2).all(|w| w[1] > w[0]) && k[0] == 0.0 && *k.last().unwrap() == 10.0);
         assert!(k.windows(2).all(|w| w[1] - w[0] <= 0.3 + 1e-12 || w[0] < 2.0));

@@ -128,6 +128,11 @@ impl LayeredSoil {
         self.materials().map(|m| m.cs.re).fold(f64::INFINITY, f64::min)
     }
 
+    /// Highest real shear wave speed [m/s].
+    pub fn max_shear_speed(&self) -> f64 {
+        self.materials().map(|m| m.cs.re).fold(0.0, f64::max)
+    }
+
     /// Highest real dilatational wave speed [m/s].
     pub fn max_p_speed(&self) -> f64 {
         self.materials().map(|m| m.cp.re).fold(0.0, f64::max)

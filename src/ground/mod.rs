@@ -59,7 +59,10 @@ pub struct GroundOutput {
     /// quadrature: `quasi_static_db` shows the floor there (an upper bound).
     #[serde(default)]
     pub quasi_static_below_noise: Vec<bool>,
-    /// Rail receptance of the track on the ground at `transfer.f_hz`: [same rail, other rail] [m/N].
+    /// Frequencies of `rail_receptance_m_per_n` [Hz].
+    #[serde(default)]
+    pub rail_receptance_f_hz: Vec<f64>,
+    /// Stationary rail receptance of the track on the ground: [same rail, other rail] [m/N].
     #[serde(default)]
     pub rail_receptance_m_per_n: Vec<[Complex64; 2]>,
     /// The vehicle model of the dynamic loads.

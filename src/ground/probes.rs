@@ -96,6 +96,8 @@ pub fn point_load_displacement(soil: &LayeredSoil, f_hz: f64, rs: &[f64], s: Han
     let k_end = (30.0 * omega / cs).max(if h_min.is_finite() { 30.0 / h_min } else { 0.0 });
     let spec = NodeSpec {
         fine_start: 0.3 * omega / soil.max_p_speed(),
+        mid_end: 0.0,
+        mid_ratio: 0.0,
         fine_end: 1.5 * omega / cs,
         fine_ratio: s.relative_step,
         coarse_ratio: 0.02,

@@ -16,7 +16,7 @@
 //! * Levels: V = iωU; band energies 2∫|V|² df, summed over the two parts (their relative phase
 //!   is not defined by the hybrid method); L = 10 log10(E/(T v_ref²)).
 
-use super::energy::{cosine_sum_energy, delayed_sum_energy, difference_terms, LogGrid, PolarSeries};
+use super::energy::{cosine_sum_energy, delayed_sum_energy, difference_terms, FreqGrid, LogGrid, PolarSeries};
 use super::layered::LayeredSoil;
 use super::track::TrackModel;
 use super::transfer::{moving_receptances, FrequencySolution, QuasiStatic, TransferSetup};
@@ -39,9 +39,20 @@ const COUPLING_LENGTH: f64 = 60.0;
 /// on the soil, the continuous track, the receiver distance and the ground numerics only.
 #[derive(Debug, Clone)]
 pub struct GroundTransfer {
-    pub grid: LogGrid,
+    pub grid: FreqGrid,
     pub bands: Vec<Band>,
     pub solutions: Vec<FrequencySolution>,
+    /// The rail-to-receiver transfer's grid: `grid` below the multi-modal range, denser above; the
+    /// solutions there that are not in `solutions` are receiver-only.
+    pub receiver_grid: FreqGrid,
+    receiver_solutions: Vec<Source>,
+}
+
+/// Where a receiver-grid frequency's solution lives.
+#[derive(Debug, Clone)]
+enum Source {
+    Main(usize),
+    Own(Box<FrequencySolution>),
 }
 
 impl GroundTransfer {
@@ -53,6 +64,12 @@ impl GroundTransfer {
         };
         let per = n.frequencies_per_band.max(1) as usize;
         let grid = LogGrid::new(first.lower, last.upper, bands.len() * per + 1);
+        let freqs = grid.frequencies();
+        // Receiver five surface wavelengths away and more: denser transfer grid from there on.
+        let cs = s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
+        let f_dense = 5.0 * 0.9 * cs / s.receiver.distance;
+        let per_r = n.receiver_frequencies_per_band.max(1) as usize;
+        let dense = LogGrid::new(first.lower, last.upper, bands.len() * per_r + 1).frequencies();
         let setup = TransferSetup {
             soil: LayeredSoil::from_scenario(&s.soil, s.soil_base)?,
             track: TrackModel::from_scenario(&s.track.motiv),
@@ -61,8 +78,30 @@ impl GroundTransfer {
             numerics: n.clone(),
             rigid_ground: false,
         };
-        let solutions = grid.frequencies().iter().map(|&f| setup.solve(2.0 * PI * f)).collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { grid, bands, solutions })
+        let solutions = freqs.iter().map(|&f| setup.solve(2.0 * PI * f)).collect::<Result<Vec<_>, _>>()?;
+        let mut rf = Vec::new();
+        let mut rs = Vec::new();
+        for (i, &f) in freqs.iter().enumerate() {
+            if f < f_dense || per_r <= per {
+                rf.push(f);
+                rs.push(Source::Main(i));
+            }
+        }
+        if per_r > per {
+            for &f in dense.iter().filter(|&&f| f >= f_dense) {
+                rf.push(f);
+                rs.push(Source::Own(Box::new(setup.solve_receiver(2.0 * PI * f)?)));
+            }
+        }
+        Ok(Self { grid: FreqGrid::new(freqs), bands, solutions, receiver_grid: FreqGrid::new(rf), receiver_solutions: rs })
+    }
+
+    /// The solutions of the receiver grid, in order.
+    pub fn receiver_solutions(&self) -> impl Iterator<Item = &FrequencySolution> {
+        self.receiver_solutions.iter().map(move |s| match s {
+            Source::Main(i) => &self.solutions[*i],
+            Source::Own(b) => b.as_ref(),
+        })
     }
 }
 
@@ -115,8 +154,8 @@ impl TrainTransfer {
         let xs = distinct(x);
         let nf = t.solutions.len();
         let mut rail_vals = vec![(Vec::with_capacity(nf), Vec::with_capacity(nf)); deltas.len()];
-        let mut recv_vals = vec![(Vec::with_capacity(nf), Vec::with_capacity(nf)); xs.len()];
-        let mut h_ref_values = Vec::with_capacity(nf);
+        let mut recv_vals = vec![(Vec::new(), Vec::new()); xs.len()];
+        let mut h_ref_values = Vec::new();
         let mut point_receptance = Vec::with_capacity(nf);
         let mut quasi_static = Vec::with_capacity(nf);
         for (k, sol) in t.solutions.iter().enumerate() {
@@ -126,6 +165,9 @@ impl TrainTransfer {
                 rail_vals[i].0.push(same);
                 rail_vals[i].1.push(other);
             }
+            quasi_static.push(sol.quasi_static(s.speed));
+        }
+        for sol in t.receiver_solutions() {
             let href = sol.receiver(x_r).0;
             if href.norm() == 0.0 || !href.is_finite() {
                 return Err(ChainError::stage("ground", format!("rail-to-receiver transfer vanishes at {:.2} Hz", sol.omega / (2.0 * PI))));
@@ -136,7 +178,6 @@ impl TrainTransfer {
                 recv_vals[i].0.push(h1 / href);
                 recv_vals[i].1.push(h2 / href);
             }
-            quasi_static.push(sol.quasi_static(s.speed));
         }
         Ok(Self {
             offsets: a,
@@ -259,6 +300,7 @@ pub fn dynamic_energy(
         }
         let w = 2.0 * PI * fq;
         let loc = t.grid.locate(fq);
+        let rloc = t.receiver_grid.locate(fq);
         let av = vehicle
             .contact_receptance(w)
             .ok_or_else(|| ChainError::stage("ground", format!("vehicle receptance undefined at {fq} Hz")))?;
@@ -295,8 +337,8 @@ pub fn dynamic_energy(
             rhs[(2 * k, k)] = C::new(1.0, 0.0);
         }
         let y = z.lu().solve(&rhs).ok_or_else(|| ChainError::stage("ground", format!("vehicle–track system is singular at {fq} Hz")))?;
-        let href = tt.h_ref.magnitude_at(loc);
-        let ratios: Vec<(C, C)> = tt.ratio.iter().map(|(p, q)| (p.at(loc), q.at(loc))).collect();
+        let href = tt.h_ref.magnitude_at(rloc);
+        let ratios: Vec<(C, C)> = tt.ratio.iter().map(|(p, q)| (p.at(rloc), q.at(rloc))).collect();
         f.push(fq);
         for k in 0..nw {
             let mut sum = C::default();
@@ -331,7 +373,8 @@ pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies
         dynamic_db: e.dynamic.as_ref().map(|d| d.iter().map(|&x| level(x)).collect()).unwrap_or_default(),
         reference_m_per_s: vref,
         averaging_time_s: tavg,
-        transfer: Transfer { f_hz: t.grid.frequencies(), displacement_m_per_n: tt.h_ref_values.clone() },
+        transfer: Transfer { f_hz: t.receiver_grid.frequencies().to_vec(), displacement_m_per_n: tt.h_ref_values.clone() },
+        rail_receptance_f_hz: t.grid.frequencies().to_vec(),
         quasi_static_below_noise: e.quasi_static_below_noise.clone(),
         rail_receptance_m_per_n: tt.point_receptance.clone(),
         vehicle_model: String::new(),
@@ -368,6 +411,98 @@ mod diag {
             }
             let run2 = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, crate::chain::native_clock_ms).unwrap();
             eprintln!("cached timing {:?} {:?}", run2.timing_ms, run2.cached);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ground::probes::dip_roughness;
+    use crate::ground::{ground_response, GroundCache, GroundOutput};
+
+    fn run(s: &Scenario) -> GroundOutput {
+        let r = dip_roughness(1e-3, 0.3, s.speed, 0.25, 315.0);
+        let mut cache = GroundCache::default();
+        ground_response(s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, || 0.0).unwrap().output
+    }
+
+    /// Largest level change [dB] over the bands where the level is above 20 dB (re 1e-9 m/s), for
+    /// the total and, where it is resolved, the quasi-static part.
+    fn max_change(a: &GroundOutput, b: &GroundOutput) -> (f64, f64) {
+        let mut worst = (0.0f64, 0.0);
+        for i in 0..a.band_hz.len() {
+            if a.total_db[i] > 20.0 {
+                let d = (a.total_db[i] - b.total_db[i]).abs();
+                if d > worst.0 {
+                    worst = (d, a.band_hz[i]);
+                }
+            }
+            if !a.quasi_static_below_noise[i] && a.quasi_static_db[i] > 20.0 {
+                let d = (a.quasi_static_db[i] - b.quasi_static_db[i]).abs();
+                if d > worst.0 {
+                    worst = (d, a.band_hz[i]);
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn band_levels_converge_in_wavenumber_step_truncation_and_frequency_sampling() {
+        let base = Scenario::default();
+        let a = run(&base);
+        let mut fine = base.clone();
+        let g = &mut fine.numerics.ground;
+        g.wavenumber_step /= 2.0;
+        g.coarse_wavenumber_step /= 2.0;
+        g.track_wavenumber_step /= 2.0;
+        let mut wide = base.clone();
+        wide.numerics.ground.max_track_wavenumber *= 2.0;
+        wide.numerics.ground.max_strip_wavenumber *= 2.0;
+        let mut dense = base.clone();
+        dense.numerics.ground.frequencies_per_band *= 2;
+        let mut dense_r = base.clone();
+        dense_r.numerics.ground.receiver_frequencies_per_band *= 2;
+        for (name, s) in [
+            ("half wavenumber steps", fine),
+            ("double truncation", wide),
+            ("double frequencies per band", dense),
+            ("double receiver frequencies per band", dense_r),
+        ] {
+            let b = run(&s);
+            let (d, f) = max_change(&a, &b);
+            eprintln!("{name}: largest band-level change {d:.3} dB (at {f:.1} Hz)");
+            assert!(d < 0.2, "{name}: {d:.3} dB at {f:.1} Hz");
+        }
+    }
+}
+#[cfg(test)]
+mod diag2 {
+    use super::*;
+    use crate::ground::probes::dip_roughness;
+    use crate::ground::{ground_response, GroundCache};
+    #[test]
+    #[ignore]
+    fn diag_freq_conv() {
+        let mut outs = Vec::new();
+        for per in [8u32, 16, 32] {
+            let mut s = Scenario::default();
+            s.numerics.ground.receiver_frequencies_per_band = per;
+            let r = dip_roughness(1e-3, 0.3, s.speed, 0.25, 315.0);
+            let mut cache = GroundCache::default();
+            let run = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, || 0.0).unwrap();
+            outs.push(run.output);
+        }
+        for i in 0..outs[0].band_hz.len() {
+            eprintln!("{:7.1} {:7.2} {:7.2} {:7.2}", outs[0].band_hz[i], outs[0].total_db[i], outs[1].total_db[i], outs[2].total_db[i]);
+        }
+        let o = &outs[2];
+        for (f, h) in o.transfer.f_hz.iter().zip(&o.transfer.displacement_m_per_n) {
+            if *f > 70.0 && *f < 220.0 { eprintln!("f={f:.1} |H|={:.3e} arg={:.3}", h.norm(), h.arg()); }
+        }
+        for (f, r) in o.transfer.f_hz.iter().zip(&o.rail_receptance_m_per_n) {
+            let _ = r;
         }
     }
 }

@@ -216,7 +216,7 @@ mod tests {
     fn strip_integrals_match_brute_force_quadrature() {
         // A smooth, damped model compliance with a pole-like bump and the right 1/k tail.
         let gfun = |k: f64| C::new(1.0, 0.0) / C::new(k, 0.3) + C::new(0.2, 0.0) / C::new(k * k - 1.0, 0.25);
-        let nodes = NodeSpec { fine_start: 0.05, fine_end: 3.0, fine_ratio: 0.004, coarse_ratio: 0.01, max_step: 1e9, end: 50.0, low_intervals: 20 }.nodes();
+        let nodes = NodeSpec { fine_start: 0.05, mid_end: 0.0, mid_ratio: 0.0, fine_end: 3.0, fine_ratio: 0.004, coarse_ratio: 0.01, max_step: 1e9, end: 50.0, low_intervals: 20 }.nodes();
         let table = Table::new(nodes.clone(), |k| Some(gfun(k))).unwrap();
         let mut gamma = nodes.clone();
         let mut g = 50.0;

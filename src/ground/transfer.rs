@@ -79,8 +79,11 @@ impl TransferSetup {
     fn spec(&self, omega: f64, end: f64) -> NodeSpec {
         let cs = self.soil.min_shear_speed();
         let cp = self.soil.max_p_speed();
+        let cs_max = self.soil.max_shear_speed();
         NodeSpec {
             fine_start: 0.5 * omega / cp,
+            mid_end: 0.8 * omega / cs_max,
+            mid_ratio: (2.5 * self.numerics.wavenumber_step).min(self.numerics.coarse_wavenumber_step),
             fine_end: 1.5 * omega / cs,
             fine_ratio: self.numerics.wavenumber_step,
             coarse_ratio: self.numerics.coarse_wavenumber_step,
@@ -91,7 +94,7 @@ impl TransferSetup {
     }
 
     /// G_zz table at ω and the strip weights on its γ nodes (all, and every other one).
-    fn ground_tables(&self, omega: f64) -> Result<(Table, StripWeights, StripWeights), ChainError> {
+    fn ground_tables(&self, omega: f64, with_half: bool) -> Result<(Table, StripWeights, Option<StripWeights>), ChainError> {
         let n = &self.numerics;
         let cs = self.soil.min_shear_speed();
         let b = self.track.half_width;
@@ -108,10 +111,12 @@ impl TransferSetup {
             g = (g * (1.0 + n.coarse_wavenumber_step)).min(gamma_max);
             gamma.push(g);
         }
-        let mut half: Vec<f64> = gamma.iter().copied().step_by(2).chain(gamma.last().copied()).collect();
-        half.dedup();
+        let weights_half = with_half.then(|| {
+            let mut half: Vec<f64> = gamma.iter().copied().step_by(2).chain(gamma.last().copied()).collect();
+            half.dedup();
+            StripWeights::new(half, b, self.distance, self.coupling)
+        });
         let weights = StripWeights::new(gamma, b, self.distance, self.coupling);
-        let weights_half = StripWeights::new(half, b, self.distance, self.coupling);
         Ok((table, weights, weights_half))
     }
 
@@ -120,24 +125,34 @@ impl TransferSetup {
         if self.rigid_ground {
             return Ok(self.track.solve(beta, omega, C::default(), C::default()));
         }
-        let (table, weights, _) = self.ground_tables(omega)?;
+        let (table, weights, _) = self.ground_tables(omega, false)?;
         let s = weights.integrals(&table, beta, false);
         Ok(self.track.solve(beta, omega, s.c11, s.c22))
     }
 
     /// Solves the track on the ground at ω [rad/s] for every β node.
     pub fn solve(&self, omega: f64) -> Result<FrequencySolution, ChainError> {
+        self.solve_upto(omega, false)
+    }
+
+    /// Only the β nodes that reach the receiver (for the rail-to-receiver transfer alone).
+    pub fn solve_receiver(&self, omega: f64) -> Result<FrequencySolution, ChainError> {
+        self.solve_upto(omega, true)
+    }
+
+    fn solve_upto(&self, omega: f64, receiver_only: bool) -> Result<FrequencySolution, ChainError> {
         let n = &self.numerics;
         let cs = self.soil.min_shear_speed();
         let b = self.track.half_width;
-        let beta_max = n.max_track_wavenumber;
+        // β beyond the slowest wave by 30/d: the receiver field decays at least as e^{-30}.
+        let beta_recv = omega / (0.8 * cs) + 30.0 / self.distance;
+        let beta_max = if receiver_only { beta_recv.min(n.max_track_wavenumber) } else { n.max_track_wavenumber };
         let mut bspec = self.spec(omega, beta_max);
         bspec.fine_ratio = n.track_wavenumber_step;
+        bspec.mid_ratio = bspec.mid_ratio.max(n.track_wavenumber_step);
         bspec.coarse_ratio = n.coarse_wavenumber_step.max(n.track_wavenumber_step);
         let beta = bspec.nodes();
         let nb = beta.len();
-        // β beyond the slowest wave by 30/d: the receiver field decays at least as e^{-30}.
-        let beta_recv = omega / (0.8 * cs) + 30.0 / self.distance;
         let n_receiver = beta.iter().position(|&x| x > beta_recv).unwrap_or(nb);
         let mut sol = FrequencySolution {
             omega,
@@ -169,7 +184,7 @@ impl TransferSetup {
             }
             return Ok(sol);
         }
-        let (table, weights, weights_half) = self.ground_tables(omega)?;
+        let (table, weights, weights_half) = self.ground_tables(omega, !receiver_only)?;
         let gamma_max = n.max_strip_wavenumber;
         // Beyond the soil's slowest waves G(√(β²+γ²)) is smooth in γ on the scale β: coarser γ grids
         // per octave pair of β.
@@ -203,7 +218,7 @@ impl TransferSetup {
         }
         sol.table = Some(table);
         sol.weights = Some(weights);
-        sol.weights_half = Some(weights_half);
+        sol.weights_half = weights_half;
         Ok(sol)
     }
 }
@@ -492,7 +507,7 @@ mod tests {
         let s = Scenario::default();
         let grid = crate::ground::energy::LogGrid::new(0.8, 320.0, 105);
         let sols: Vec<FrequencySolution> = grid.frequencies().iter().map(|f| t.solve(2.0 * PI * f).unwrap()).collect();
-        let nodes = NodeSpec { fine_start: 0.05, fine_end: 6.0, fine_ratio: 0.03, coarse_ratio: 0.06, max_step: f64::INFINITY, end: 200.0, low_intervals: 6 }.nodes();
+        let nodes = NodeSpec { fine_start: 0.05, mid_end: 0.0, mid_ratio: 0.0, fine_end: 6.0, fine_ratio: 0.03, coarse_ratio: 0.06, max_step: f64::INFINITY, end: 200.0, low_intervals: 6 }.nodes();
         let mut worst: f64 = 0.0;
         for f in [20.0, 50.0, 63.0] {
             let (k, _) = grid.locate(f);
@@ -598,6 +613,45 @@ mod diag {
                 line += &format!(" | {:.4e} {:.4e} {:.4e}", r11.norm(), h1.norm(), h2.norm());
             }
             eprintln!("{line}");
+        }
+    }
+}
+#[cfg(test)]
+mod prof {
+    use super::*;
+    use crate::scenario::Scenario;
+    #[test]
+    #[ignore]
+    fn prof_parts() {
+        let s = Scenario::default();
+        let t = TransferSetup {
+            soil: LayeredSoil::from_scenario(&s.soil, s.soil_base).unwrap(),
+            track: TrackModel::from_scenario(&s.track.motiv),
+            coupling: s.track.motiv.ground_coupling,
+            distance: s.receiver.distance,
+            numerics: s.numerics.ground.clone(),
+            rigid_ground: false,
+        };
+        for f in [2.0, 40.0, 100.0, 250.0] {
+            let w = 2.0 * PI * f;
+            let n = 20;
+            let t0 = std::time::Instant::now();
+            for _ in 0..n { let _ = t.ground_tables(w, false).unwrap(); }
+            let tt = t0.elapsed().as_secs_f64() * 1e3 / n as f64;
+            let t0 = std::time::Instant::now();
+            for _ in 0..n { let _ = t.soil.gzz(1.0, w); }
+            let tg = t0.elapsed().as_secs_f64() * 1e6 / n as f64;
+            let (table, weights, _) = t.ground_tables(w, false).unwrap();
+            let t0 = std::time::Instant::now();
+            for _ in 0..n { let _ = weights.integrals(&table, 1.0, true); }
+            let ti = t0.elapsed().as_secs_f64() * 1e6 / n as f64;
+            let t0 = std::time::Instant::now();
+            for _ in 0..n { let _ = t.solve(w).unwrap(); }
+            let ts = t0.elapsed().as_secs_f64() * 1e3 / n as f64;
+            let t0 = std::time::Instant::now();
+            for _ in 0..n { let _ = t.solve_receiver(w).unwrap(); }
+            let tr = t0.elapsed().as_secs_f64() * 1e3 / n as f64;
+            eprintln!("f={f}: tables {tt:.3} ms (table nodes {}, gamma {}), gzz {tg:.2} us, one beta integrals {ti:.1} us, solve {ts:.3} ms ({} beta), receiver {tr:.3} ms", table.nodes().len(), weights.gamma().len(), t.solve(w).unwrap().beta_nodes(), );
         }
     }
 }

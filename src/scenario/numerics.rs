@@ -112,6 +112,10 @@ pub struct GroundNumerics {
     /// Frequencies per one-third-octave band at which the track–ground transfer functions are
     /// computed (log-spaced, then interpolated to the force spectrum's grid).
     pub frequencies_per_band: u32,
+    /// Frequencies per band of the rail-to-receiver transfer where the receiver is several surface
+    /// wavelengths away (above 5 × 0.9 C_s,min / distance): several surface-wave modes beat there,
+    /// so |H(f)| has dips a few hertz apart.
+    pub receiver_frequencies_per_band: u32,
     /// Relative wavenumber step Δk/k where the soil has its wave features (between 0.5 ω/C_p,max and
     /// 1.5 ω/C_s,min) [-]; the Rayleigh poles have widths ≈ η k/2.
     pub wavenumber_step: f64,
@@ -149,6 +153,7 @@ impl Default for GroundNumerics {
             min_band: 1.0,
             max_band: 250.0,
             frequencies_per_band: 4,
+            receiver_frequencies_per_band: 16,
             wavenumber_step: 0.01,
             coarse_wavenumber_step: 0.04,
             track_wavenumber_step: 0.03,
@@ -192,6 +197,9 @@ impl Numerics {
         }
         if gr.frequencies_per_band == 0 || gr.frequencies_per_band > 64 {
             issues.push(format!("{path}.ground.frequencies_per_band"), "must be between 1 and 64");
+        }
+        if gr.receiver_frequencies_per_band == 0 || gr.receiver_frequencies_per_band > 128 {
+            issues.push(format!("{path}.ground.receiver_frequencies_per_band"), "must be between 1 and 128");
         }
         let p = |f: &str| format!("{path}.ground.{f}");
         issues.within(&p("wavenumber_step"), gr.wavenumber_step, 1e-4, 0.05, "");
