@@ -5,8 +5,11 @@
 //! cache key is the JSON of exactly that part, so a stage re-runs when, and only when, an input it
 //! reads has changed (earlier stages' outputs are covered by their own keys, which are folded in).
 
+use crate::dynamics::{self, ContactOutput};
 use crate::error::ChainError;
+use crate::geometry::{self, GeometryOutput};
 use crate::results::Results;
+use crate::roughness::{self, ForceRecord, ReceptanceOutput, RoughnessOutput};
 use crate::scenario::Scenario;
 
 /// Progress of a run: the stage now running and the fraction of the whole chain done (0..1).
@@ -25,6 +28,10 @@ struct Slot<T> {
 /// One cache slot per stage.
 #[derive(Default)]
 struct Cache {
+    geometry: Option<Slot<GeometryOutput>>,
+    contact: Option<Slot<ContactOutput>>,
+    receptance: Option<Slot<ReceptanceOutput>>,
+    roughness: Option<Slot<RoughnessOutput>>,
     /// Stage 3 keeps its own sub-stage caches (transfer functions, train geometry).
     ground: crate::ground::GroundCache,
 }
@@ -70,6 +77,72 @@ impl Chain {
         }
         let t0 = (self.clock)();
         let mut results = Results::new(scenario.clone());
+        let s = scenario;
+        let clock = self.clock;
+        let c = &mut self.cache;
+
+        progress(Progress { stage: "geometry", fraction: 0.0 });
+        let geo_key = key_of(&(&s.wheel, s.vehicle.wheel_radius, &s.crossing.geometry, &s.numerics.geometry));
+        let geometry = cached(&mut c.geometry, geo_key.clone(), "geometry", &mut results, clock, || geometry::contact_search(s))?;
+        if geometry.dip.is_none() {
+            results.warn("geometry", "no wing-to-nose transfer inside numerics.geometry's x range: the dip descriptors are absent");
+        }
+
+        // Stage 1, or the imported force that replaces it.
+        progress(Progress { stage: "dynamics", fraction: 0.1 });
+        let (force, hertz_constant, force_key) = match &s.imported_force {
+            None => {
+                let key = key_of(&(
+                    &geo_key,
+                    s.speed,
+                    &s.vehicle,
+                    &s.track.vi_rail,
+                    &s.contact,
+                    s.crossing.running_direction,
+                    &s.numerics.dynamics,
+                ));
+                let contact = cached(&mut c.contact, key.clone(), "dynamics", &mut results, clock, || dynamics::run(s, &geometry))?;
+                for w in &contact.warnings {
+                    results.warn("dynamics", w.clone());
+                }
+                let force = ForceRecord::from_contact(&contact)?;
+                let c_h = contact.hertz_constant;
+                results.contact = Some(contact);
+                (force, c_h, key)
+            }
+            Some(history) => {
+                let (c_h, warnings) = dynamics::plain_hertz_constant(s, Some(&geometry));
+                for w in warnings {
+                    results.warn("dynamics", w);
+                }
+                (ForceRecord::from_history(history)?, c_h, key_of(history))
+            }
+        };
+        results.geometry = Some(geometry);
+
+        // Stage 2: the linear twin, then eq. (3).
+        progress(Progress { stage: "receptance", fraction: 0.3 });
+        let rec_key = key_of(&(
+            &s.vehicle,
+            &s.track.vi_rail,
+            s.numerics.dynamics.vehicle_dofs,
+            s.numerics.dynamics.car_body,
+            s.numerics.roughness.frequency_resolution,
+            s.numerics.roughness.max_frequency,
+            hertz_constant.to_bits(),
+        ));
+        let receptance =
+            cached(&mut c.receptance, rec_key.clone(), "receptance", &mut results, clock, || roughness::receptances(s, hertz_constant))?;
+        progress(Progress { stage: "roughness", fraction: 0.4 });
+        let rough_key = key_of(&(&force_key, &rec_key, s.speed, s.averaging_time().to_bits(), &s.numerics.roughness));
+        let rough = cached(&mut c.roughness, rough_key, "roughness", &mut results, clock, || {
+            roughness::equivalent_roughness(s, &force, &receptance)
+        })?;
+        for w in &rough.warnings {
+            results.warn("roughness", w.clone());
+        }
+        results.receptance = Some(receptance);
+        results.roughness = Some(rough);
         self.run_ground(scenario, &mut results, progress)?;
         progress(Progress { stage: "done", fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
@@ -82,8 +155,10 @@ impl Chain {
     /// stiffness, and the quasi-static part alone otherwise.
     fn run_ground(&mut self, scenario: &Scenario, results: &mut Results, progress: &mut dyn FnMut(Progress)) -> Result<(), ChainError> {
         progress(Progress { stage: "ground", fraction: 0.8 });
-        let dynamic = match (&results.roughness, &results.contact) {
-            (Some(r), Some(c)) => Some(crate::ground::DynamicInput { roughness: r, contact_stiffness: c.linear_stiffness_n_per_m }),
+        // k_H from stage 2's contact receptance R_C = 1/k_H (present for stage 1 and imported forces).
+        let kh = results.receptance.as_ref().and_then(|r| r.contact.first()).map(|rc| 1.0 / rc[0][0].re);
+        let dynamic = match (&results.roughness, kh) {
+            (Some(r), Some(kh)) if kh.is_finite() && kh > 0.0 => Some(crate::ground::DynamicInput { roughness: r, contact_stiffness: kh }),
             _ => None,
         };
         let run = crate::ground::ground_response(scenario, dynamic, &mut self.cache.ground, self.clock)?;
@@ -103,7 +178,6 @@ impl Chain {
 }
 
 /// Runs `compute` unless `slot` already holds the output for `key`; records the time under `name`.
-#[allow(dead_code)]
 fn cached<T: Clone>(
     slot: &mut Option<Slot<T>>,
     key: String,
@@ -125,7 +199,6 @@ fn cached<T: Clone>(
 }
 
 /// The cache key of a set of serialisable inputs.
-#[allow(dead_code)]
 fn key_of<T: serde::Serialize + ?Sized>(parts: &T) -> String {
     serde_json::to_string(parts).unwrap_or_default()
 }
@@ -145,11 +218,77 @@ mod tests {
         assert_eq!(calls, 0);
     }
 
+    /// A wheel edit re-runs the geometry and everything after it; a soil edit serves stages 0–2
+    /// from the cache.
+    #[test]
+    fn geometry_is_cached_by_its_inputs() {
+        let mut chain = Chain::default();
+        let mut s = Scenario::default();
+        let first = chain.run(&s, &mut |_| {}).unwrap();
+        assert!(first.geometry.as_ref().is_some_and(|g| g.dip.is_some()));
+        assert!(first.cached.is_empty());
+        s.soil[0].shear_wave_speed += 10.0;
+        let second = chain.run(&s, &mut |_| {}).unwrap();
+        assert_eq!(second.cached, ["geometry", "dynamics", "receptance", "roughness"]);
+        assert_eq!(second.geometry, first.geometry);
+        s.wheel.lateral_offset = 0.002;
+        let third = chain.run(&s, &mut |_| {}).unwrap();
+        // The ground's transfer functions and train transfer do not depend on the wheel.
+        assert_eq!(third.cached, ["receptance", "ground_transfer", "ground_train"]);
+        assert!(third.ground.is_some() && third.timing_ms.get("ground_transfer") == Some(&0.0));
+        assert_ne!(third.geometry, first.geometry);
+    }
+
     #[test]
     fn valid_scenario_echoes_itself() {
         let mut chain = Chain::default();
         let r = chain.run(&Scenario::default(), &mut |_| {}).unwrap();
         assert_eq!(r.scenario, Scenario::default());
         assert!(r.timing_ms.contains_key("total"));
+    }
+
+    #[test]
+    fn stages_run_in_order_and_are_cached_on_what_they_read() {
+        let mut chain = Chain::default();
+        let mut stages = Vec::new();
+        let s = Scenario::default();
+        let r = chain.run(&s, &mut |p| stages.push(p.stage)).unwrap();
+        assert_eq!(stages, ["geometry", "dynamics", "receptance", "roughness", "ground", "done"]);
+        assert!(r.geometry.is_some() && r.contact.is_some() && r.receptance.is_some() && r.roughness.is_some());
+        assert!(r.cached.is_empty());
+        assert!(r.warnings.iter().any(|w| w.stage == "roughness"), "low bands are flagged");
+        // The same scenario again: everything from the cache.
+        let again = chain.run(&s, &mut |_| {}).unwrap();
+        assert_eq!(again.cached, ["geometry", "dynamics", "receptance", "roughness", "ground_transfer", "ground_train"]);
+        assert_eq!(again.roughness, r.roughness);
+        assert_eq!(again.warnings, r.warnings);
+        // A new speed re-runs stage 1 and eq. (3), not the geometry or the receptances.
+        let faster = Scenario { speed: 30.0, ..s.clone() };
+        let f = chain.run(&faster, &mut |_| {}).unwrap();
+        assert_eq!(f.cached, ["geometry", "receptance", "ground_transfer"]);
+        // A softer ballast re-runs stage 1 and stage 2, not the geometry.
+        let mut soft = s.clone();
+        soft.track.vi_rail.ballast_stiffness *= 0.5;
+        // (The ground's train transfer was last computed for the other speed: one slot per sub-stage.)
+        assert_eq!(chain.run(&soft, &mut |_| {}).unwrap().cached, ["geometry", "ground_transfer"]);
+        // The ground receiver changes only the averaging time of the roughness levels.
+        let mut far = soft.clone();
+        far.receiver.distance = 32.0;
+        assert_eq!(chain.run(&far, &mut |_| {}).unwrap().cached, ["geometry", "dynamics", "receptance"]);
+    }
+
+    #[test]
+    fn an_imported_force_replaces_stage_1() {
+        let mut chain = Chain::default();
+        let base = chain.run(&Scenario::default(), &mut |_| {}).unwrap();
+        let contact = base.contact.clone().unwrap();
+        let mut s = Scenario::default();
+        s.imported_force = Some(crate::scenario::ForceHistory { time: contact.t_s.clone(), force: contact.force_n[0].clone() });
+        let r = Chain::default().run(&s, &mut |_| {}).unwrap();
+        assert!(r.contact.is_none() && r.roughness.is_some());
+        let (a, b) = (base.roughness.unwrap(), r.roughness.unwrap());
+        for (x, y) in a.band_level_db_re_1um.iter().zip(&b.band_level_db_re_1um) {
+            assert!((x - y).abs() < 0.05, "{x} vs {y}");
+        }
     }
 }

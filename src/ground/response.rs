@@ -449,6 +449,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn band_levels_converge_in_wavenumber_step_truncation_and_frequency_sampling() {
         let base = Scenario::default();
         let a = run(&base);

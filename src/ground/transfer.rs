@@ -502,6 +502,7 @@ mod tests {
     /// frequencies of the grid), and its difference from the stationary receptance, which is not
     /// small near the track–ground resonance — hence the contact forces use the moving one.
     #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn moving_load_track_receptance_brute_force_vs_interpolated() {
         let t = setup(false);
         let s = Scenario::default();
