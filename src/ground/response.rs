@@ -502,8 +502,36 @@ mod diag2 {
         for (f, h) in o.transfer.f_hz.iter().zip(&o.transfer.displacement_m_per_n) {
             if *f > 70.0 && *f < 220.0 { eprintln!("f={f:.1} |H|={:.3e} arg={:.3}", h.norm(), h.arg()); }
         }
-        for (f, r) in o.transfer.f_hz.iter().zip(&o.rail_receptance_m_per_n) {
+        for (_f, r) in o.transfer.f_hz.iter().zip(&o.rail_receptance_m_per_n) {
             let _ = r;
         }
+    }
+}
+#[cfg(test)]
+mod prof2 {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn prof_train() {
+        let s = Scenario::default();
+        let t0 = std::time::Instant::now();
+        let t = GroundTransfer::compute(&s).unwrap();
+        eprintln!("transfer {:?} ({} + {} receiver)", t0.elapsed(), t.solutions.len(), t.receiver_grid.frequencies().len());
+        let a = s.vehicle.axle_offsets();
+        let mut d: Vec<f64> = Vec::new();
+        for &aj in &a { for &ak in &a { d.push(ak - aj); } }
+        let d = distinct(d);
+        let t0 = std::time::Instant::now();
+        for k in 0..t.solutions.len() { let _ = moving_receptances(&t.solutions, k, s.speed, &d); }
+        eprintln!("moving receptances {:?} ({} offsets)", t0.elapsed(), d.len());
+        let t0 = std::time::Instant::now();
+        for sol in &t.solutions { let _ = sol.quasi_static(s.speed); }
+        eprintln!("quasi-static {:?}", t0.elapsed());
+        let t0 = std::time::Instant::now();
+        for sol in t.receiver_solutions() { for x in [0.0, 2.56, 16.44, 19.0, 21.56] { let _ = sol.receiver(x); } }
+        eprintln!("receiver x5 {:?}", t0.elapsed());
+        let t0 = std::time::Instant::now();
+        let _ = TrainTransfer::compute(&t, &s).unwrap();
+        eprintln!("train total {:?}", t0.elapsed());
     }
 }

@@ -352,9 +352,13 @@ pub fn moving_receptances(solutions: &[FrequencySolution], k: usize, speed: f64,
     let omega = sol.omega;
     let track = sol.track;
     let ln_w: Vec<f64> = solutions.iter().map(|s| s.omega.ln()).collect();
-    // β over the whole line: this frequency's nodes, mirrored.
-    let mut beta: Vec<f64> = sol.beta.iter().rev().map(|b| -b).collect();
-    beta.extend(sol.beta.iter().skip(1));
+    // β over the whole line: this frequency's nodes up to where the rail's bending dominates
+    // (EIβ⁴ ≥ 1e3 × the pad stiffness; the rest is the closed-form tail), mirrored.
+    let beta_cut = (1e3 * track.pad_k / track.ei).powf(0.25).min(sol.beta_max);
+    let pos: Vec<f64> = sol.beta.iter().copied().filter(|&b| b <= beta_cut).collect();
+    let beta_end = pos.last().copied().unwrap_or(beta_cut);
+    let mut beta: Vec<f64> = pos.iter().rev().map(|b| -b).collect();
+    beta.extend(pos.iter().skip(1));
     let vals: Vec<(C, C)> = beta
         .iter()
         .map(|&b| {
@@ -381,13 +385,21 @@ pub fn moving_receptances(solutions: &[FrequencySolution], k: usize, speed: f64,
             }
         })
         .collect();
-    let tail = 1.0 / (3.0 * track.ei * sol.beta_max.powi(3)) / PI;
+    // ∫_{|β| > β_end} dβ/(EIβ⁴) / 2π, both ends.
+    let tail = 1.0 / (3.0 * track.ei * beta_end.powi(3)) / PI;
+    // Weights for −Δ are the conjugates of those for +Δ (real hat functions on a symmetric grid).
+    let mut cache: Vec<(f64, Vec<C>)> = Vec::new();
     offsets
         .iter()
         .map(|&d| {
-            let w = filon_weights(&beta, d);
+            let ad = d.abs();
+            if !cache.iter().any(|(x, _)| *x == ad) {
+                cache.push((ad, filon_weights(&beta, ad)));
+            }
+            let w = cache.iter().find(|(x, _)| *x == ad).map(|(_, w)| w.as_slice()).unwrap_or(&[]);
             let (mut s, mut o) = (C::default(), C::default());
             for (wj, (vs, vo)) in w.iter().zip(&vals) {
+                let wj = if d < 0.0 { wj.conj() } else { *wj };
                 s += vs * wj;
                 o += vo * wj;
             }

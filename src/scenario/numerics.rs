@@ -165,7 +165,7 @@ impl Default for GroundNumerics {
             wavenumber_step: 0.01,
             coarse_wavenumber_step: 0.04,
             track_wavenumber_step: 0.03,
-            max_track_wavenumber: 200.0,
+            max_track_wavenumber: 50.0,
             max_strip_wavenumber: 500.0,
             quasi_static_resolution: 0.02,
             vehicle: GroundVehicle::Bounce14,
@@ -217,7 +217,7 @@ impl Numerics {
         issues.within(&p("wavenumber_step"), gr.wavenumber_step, 1e-4, 0.05, "");
         issues.within(&p("coarse_wavenumber_step"), gr.coarse_wavenumber_step, 1e-3, 0.2, "");
         issues.within(&p("track_wavenumber_step"), gr.track_wavenumber_step, 1e-4, 0.1, "");
-        issues.within(&p("max_track_wavenumber"), gr.max_track_wavenumber, 20.0, 2000.0, " rad/m");
+        issues.within(&p("max_track_wavenumber"), gr.max_track_wavenumber, 10.0, 2000.0, " rad/m");
         issues.within(&p("max_strip_wavenumber"), gr.max_strip_wavenumber, 50.0, 1e4, " rad/m");
         issues.within(&p("quasi_static_resolution"), gr.quasi_static_resolution, 1e-3, 0.5, " Hz");
     }
