@@ -392,30 +392,6 @@ pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance>, &'static str)
 }
 
 #[cfg(test)]
-mod diag {
-    use super::*;
-    use crate::ground::{ground_response, GroundCache};
-
-    #[test]
-    #[ignore]
-    fn diag_stage() {
-        for speed in [80.0 / 3.6, 160.0 / 3.6] {
-            let s = Scenario { speed, ..Scenario::default() };
-            let r = crate::ground::probes::dip_roughness(1e-3, 0.3, speed, 0.25, 315.0);
-            let mut cache = GroundCache::default();
-            let run = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, crate::chain::native_clock_ms).unwrap();
-            eprintln!("speed {speed:.1} timing {:?} warnings {:?}", run.timing_ms, run.warnings);
-            let o = &run.output;
-            for i in 0..o.band_hz.len() {
-                eprintln!("{:7.2} tot {:6.1} qs {:6.1}{} dyn {:6.1}", o.band_hz[i], o.total_db[i], o.quasi_static_db[i], if o.quasi_static_below_noise[i] { "*" } else { " " }, o.dynamic_db[i]);
-            }
-            let run2 = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, crate::chain::native_clock_ms).unwrap();
-            eprintln!("cached timing {:?} {:?}", run2.timing_ms, run2.cached);
-        }
-    }
-}
-
-#[cfg(test)]
 mod tests {
     use super::*;
     use crate::ground::probes::dip_roughness;
@@ -476,63 +452,6 @@ mod tests {
             eprintln!("{name}: largest band-level change {d:.3} dB (at {f:.1} Hz)");
             assert!(d < 0.2, "{name}: {d:.3} dB at {f:.1} Hz");
         }
-    }
-}
-#[cfg(test)]
-mod diag2 {
-    use super::*;
-    use crate::ground::probes::dip_roughness;
-    use crate::ground::{ground_response, GroundCache};
-    #[test]
-    #[ignore]
-    fn diag_freq_conv() {
-        let mut outs = Vec::new();
-        for per in [8u32, 16, 32] {
-            let mut s = Scenario::default();
-            s.numerics.ground.receiver_frequencies_per_band = per;
-            let r = dip_roughness(1e-3, 0.3, s.speed, 0.25, 315.0);
-            let mut cache = GroundCache::default();
-            let run = ground_response(&s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, || 0.0).unwrap();
-            outs.push(run.output);
-        }
-        for i in 0..outs[0].band_hz.len() {
-            eprintln!("{:7.1} {:7.2} {:7.2} {:7.2}", outs[0].band_hz[i], outs[0].total_db[i], outs[1].total_db[i], outs[2].total_db[i]);
-        }
-        let o = &outs[2];
-        for (f, h) in o.transfer.f_hz.iter().zip(&o.transfer.displacement_m_per_n) {
-            if *f > 70.0 && *f < 220.0 { eprintln!("f={f:.1} |H|={:.3e} arg={:.3}", h.norm(), h.arg()); }
-        }
-        for (_f, r) in o.transfer.f_hz.iter().zip(&o.rail_receptance_m_per_n) {
-            let _ = r;
-        }
-    }
-}
-#[cfg(test)]
-mod prof2 {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn prof_train() {
-        let s = Scenario::default();
-        let t0 = std::time::Instant::now();
-        let t = GroundTransfer::compute(&s).unwrap();
-        eprintln!("transfer {:?} ({} + {} receiver)", t0.elapsed(), t.solutions.len(), t.receiver_grid.frequencies().len());
-        let a = s.vehicle.axle_offsets();
-        let mut d: Vec<f64> = Vec::new();
-        for &aj in &a { for &ak in &a { d.push(ak - aj); } }
-        let d = distinct(d);
-        let t0 = std::time::Instant::now();
-        for k in 0..t.solutions.len() { let _ = moving_receptances(&t.solutions, k, s.speed, &d); }
-        eprintln!("moving receptances {:?} ({} offsets)", t0.elapsed(), d.len());
-        let t0 = std::time::Instant::now();
-        for sol in &t.solutions { let _ = sol.quasi_static(s.speed); }
-        eprintln!("quasi-static {:?}", t0.elapsed());
-        let t0 = std::time::Instant::now();
-        for sol in t.receiver_solutions() { for x in [0.0, 2.56, 16.44, 19.0, 21.56] { let _ = sol.receiver(x); } }
-        eprintln!("receiver x5 {:?}", t0.elapsed());
-        let t0 = std::time::Instant::now();
-        let _ = TrainTransfer::compute(&t, &s).unwrap();
-        eprintln!("train total {:?}", t0.elapsed());
     }
 }
 
