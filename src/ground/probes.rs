@@ -245,4 +245,26 @@ mod tests {
         eprintln!("far-field phase speed {c} vs Rayleigh {cr}");
         assert!((c / cr - 1.0).abs() < 0.005, "phase speed {c} vs Rayleigh {cr}");
     }
+
+    /// Against pyprop8 1.x (an independent propagator-matrix code), generated once with
+    ///   m = LayeredStructureModel([(np.inf, 1.35, 0.66, 2.0)]); m.sigma *= 1 - 0.01j; m.mu *= 1 - 0.01j
+    ///   compute_spectra(m, PointSource(0, 0, 1e-6, zeros((3, 3)), [[0], [0], [1]], 0),
+    ///                   ListOfReceivers(r/1000, 0*r, depth=0), [2π·30],
+    ///                   stencil_kwargs={"kmin": 0, "kmax": 12000, "nk": 240000})[:, 2]
+    /// pyprop8 works in km and e^{−iωt}: its vertical output is 1e12 × conj(u_z [m/N]). It truncates
+    /// the k integral without removing the near-field 1/k part, so it is converged only to ≈1 % here
+    /// (kmax = 3 rad/m gave values 1 % further away); nearer the source it is not usable as a reference.
+    #[test]
+    fn halfspace_point_load_matches_pyprop8() {
+        let soil = LayeredSoil::halfspace(Material::new(1350.0, 660.0, 2000.0, 0.01));
+        let rs = [100.0, 150.0, 200.0];
+        let reference = [(3.283_327_53e-12, -0.050_363_6), (2.461_778_64e-12, 2.686_141_96), (2.027_632_85e-12, -0.864_678_54)];
+        let u = point_load_displacement(&soil, 30.0, &rs, HankelSettings::default()).unwrap();
+        for ((r, z), (mag, phase)) in rs.iter().zip(&u).zip(reference) {
+            let z = z.conj();
+            assert!((z.norm() / mag - 1.0).abs() < 0.01, "r = {r}: |u| {} vs pyprop8 {mag}", z.norm());
+            let dp = (z.arg() - phase + PI).rem_euclid(2.0 * PI) - PI;
+            assert!(dp.abs() < 0.01, "r = {r}: phase {} vs pyprop8 {phase}", z.arg());
+        }
+    }
 }
