@@ -164,7 +164,7 @@ impl Default for GroundNumerics {
             receiver_frequencies_per_band: 16,
             wavenumber_step: 0.01,
             coarse_wavenumber_step: 0.04,
-            track_wavenumber_step: 0.03,
+            track_wavenumber_step: 0.05,
             max_track_wavenumber: 50.0,
             max_strip_wavenumber: 500.0,
             quasi_static_resolution: 0.02,
