@@ -12,6 +12,10 @@
 //!   stationary ones would be off by up to 3 dB in force near P2 at 160 km/h); the force of wheelset j caused
 //!   by the roughness at wheelset k acts where wheelset j is when k is at the crossing,
 //!   x = a_k − a_j, and reaches the receiver through the stationary rail-to-receiver transfer.
+//!   That is an approximation: the exact moving-load field, (1/2π)∫ H̃(β, ω) P(ω + βc) e^{iβX} dβ,
+//!   spreads each force component over ω ± βc (a Doppler smearing of ≈ ±c/c_R, ±13 % at
+//!   80 km/h on this soil); it is neglected because the impact forces act within a metre or so of
+//!   the crossing. The contact forces themselves do use the moving-load receptances.
 //! * Quasi-static part: every wheel load P0 moving at c, U(ω) = ũ_g(β = ω/c) P0 Σ_j e^{−iω(x_r+a_j)/c}/c.
 //! * Levels: V = iωU; band energies 2∫|V|² df, summed over the two parts (their relative phase
 //!   is not defined by the hybrid method); L = 10 log10(E/(T v_ref²)).
