@@ -232,6 +232,20 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             }
         }
     }
+    // The seed's Fig. 3(a) also shows the rail receptance of the track on the ground (MOTIV).
+    for (i, r) in data.iter().enumerate() {
+        let Some(g) = &r.ground else { continue };
+        if g.rail_receptance_f_hz.len() == g.rail_receptance_m_per_n.len() && !g.rail_receptance_f_hz.is_empty() {
+            let pts: Vec<(f64, f64)> = g
+                .rail_receptance_f_hz
+                .iter()
+                .zip(&g.rail_receptance_m_per_n)
+                .filter(|(f, _)| **f > 0.0)
+                .map(|(&f, r)| (f, r[0].norm()))
+                .collect();
+            curves.push(curve(i, "|R_R,11| track on the ground (stage 3)", LineKind::DashDot, pts));
+        }
+    }
     Figure {
         title: "Receptances at the crossing-rail contact".into(),
         x: Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 300.0)),
@@ -365,24 +379,53 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         let Some(g) = &r.ground else { continue };
         // A change of reference only: L' = L + 20 log10(ref / ref').
         let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+        let below = |k: usize| g.quasi_static_below_noise.get(k).copied().unwrap_or(false);
         for (name, kind, levels, markers) in [
             ("total", LineKind::Solid, &g.total_db, true),
             ("quasi-static", LineKind::Dashed, &g.quasi_static_db, false),
             ("dynamic", LineKind::Dotted, &g.dynamic_db, false),
         ] {
-            let pts: Vec<(f64, f64)> = g.band_hz.iter().zip(levels).map(|(&f, &l)| (f, l + shift)).collect();
+            let quasi = name == "quasi-static";
+            let pts: Vec<(f64, f64)> = g
+                .band_hz
+                .iter()
+                .zip(levels)
+                .enumerate()
+                .map(|(k, (&f, &l))| (f, if quasi && below(k) { f64::NAN } else { l + shift }))
+                .collect();
             if !pts.is_empty() {
                 curves.push(Curve { markers, ..curve(i, name, kind, pts) });
             }
         }
+        // Where the quasi-static part is below the quadrature's noise floor, stage 3 reports the
+        // floor: an upper bound, drawn as such.
+        if g.quasi_static_below_noise.iter().any(|b| *b) {
+            let pts: Vec<(f64, f64)> = g
+                .band_hz
+                .iter()
+                .zip(&g.quasi_static_db)
+                .enumerate()
+                .map(|(k, (&f, &l))| (f, if below(k) || below(k + 1) { l + shift } else { f64::NAN }))
+                .collect();
+            curves.push(curve(i, "quasi-static, upper bound (noise floor)", LineKind::DashDot, pts));
+        }
     }
-    // Levels far below the highest (numerical floors, empty bands) would flatten the spectrum:
-    // show 70 dB under the top.
-    let top = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
-    let bottom = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
+    // Stage 3 reports negligible parts at a floor (−100 dB in its own reference); levels far
+    // below the top would flatten the spectrum. Frame at most 100 dB under the top, floors out.
+    let floor = crate::ground::response::LEVEL_FLOOR_DB;
+    let values = || {
+        data.iter().enumerate().filter_map(|(i, r)| r.ground.as_ref().map(|g| (i, g))).flat_map(|(_, g)| {
+            let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+            [&g.total_db, &g.quasi_static_db, &g.dynamic_db].into_iter().flatten().filter(|l| l.is_finite() && **l > floor + 0.5).map(move |l| l + shift)
+        })
+    };
+    let top = values().fold(f64::NEG_INFINITY, f64::max);
+    let bottom = values().fold(f64::INFINITY, f64::min);
     let mut y = Axis::new(format!("Velocity level L_v [{}]", reference.label()), "", Scale::Linear, (20.0, 100.0));
-    if top.is_finite() && bottom < top - 70.0 {
-        y.fixed_range = Some(((top / 10.0).ceil() * 10.0 - 70.0, (top / 10.0).ceil() * 10.0 + 2.0));
+    if top.is_finite() && bottom.is_finite() {
+        let hi = (top / 10.0).ceil() * 10.0;
+        let lo = ((bottom / 10.0).floor() * 10.0).max(hi - 100.0).min(hi - 20.0);
+        y.fixed_range = Some((lo, hi + 2.0));
     }
     let subtitle = data.first().and_then(|r| r.ground.as_ref()).map(|g| format!("free field, ground surface, {} m from the track", short(g.distance_m)));
     let unit_csv = match reference {

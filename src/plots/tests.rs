@@ -306,3 +306,16 @@ fn force_charts_frame_the_crossing_region() {
     let (t0, t1) = fig.x.fixed_range.unwrap();
     assert!(t0 >= 0.0 && t1 <= 0.1 + 1e-9 && t1 > t0);
 }
+
+#[test]
+fn quasi_static_bands_below_the_noise_floor_are_drawn_as_an_upper_bound() {
+    let mut r = synthetic(0.0);
+    if let Some(g) = r.ground.as_mut() {
+        g.quasi_static_below_noise = (0..g.band_hz.len()).map(|k| k >= 20).collect();
+    }
+    let fig = ground_figure(&[&r], &PlotStyle::default());
+    let qs = fig.curves.iter().find(|c| c.series == "quasi-static").unwrap();
+    assert!(qs.points[..20].iter().all(|p| p.1.is_finite()) && qs.points[20..].iter().all(|p| p.1.is_nan()));
+    let ub = fig.curves.iter().find(|c| c.series.contains("upper bound")).unwrap();
+    assert!(ub.points[19].1.is_finite() && ub.points[18].1.is_nan());
+}

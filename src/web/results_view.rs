@@ -185,9 +185,17 @@ fn Summary() -> impl IntoView {
                 {move || items().into_iter().map(|(k, v, id)| view! { <div class="kv"><dt>{k}</dt><dd data-testid=id>{v}</dd></div> }).collect_view()}
             </dl>
             <Show when=move || !warnings().is_empty()>
-                <ul class="warnings" data-testid="warnings">
-                    {move || warnings().into_iter().map(|w| view! { <li><strong>{w.stage.clone()}": "</strong>{w.message.clone()}</li> }).collect_view()}
-                </ul>
+                <details class="warnings-box" data-testid="warnings">
+                    <summary>{move || {
+                        let w = warnings();
+                        let mut stages: Vec<String> = w.iter().map(|w| w.stage.clone()).collect();
+                        stages.dedup();
+                        format!("⚠ {} numerical caveat{} ({}) — read them before trusting every band", w.len(), if w.len() == 1 { "" } else { "s" }, stages.join(", "))
+                    }}</summary>
+                    <ul class="warnings">
+                        {move || warnings().into_iter().map(|w| view! { <li><strong>{w.stage.clone()}": "</strong>{w.message.clone()}</li> }).collect_view()}
+                    </ul>
+                </details>
             </Show>
         </section>
     }
@@ -256,7 +264,7 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
             {e.map(explanation_view)}
             <div class="charts" class:wide={ key == "ground" }>
                 {charts.into_iter().map(|k| {
-                    let aspect = if k == ChartKind::GroundLevels { 0.46 } else { 0.66 };
+                    let aspect = if k == ChartKind::GroundLevels { 0.4 } else { 0.66 };
                     view! { <Chart kind=k aspect=aspect/> }
                 }).collect_view()}
             </div>

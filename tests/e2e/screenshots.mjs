@@ -39,8 +39,10 @@ for (const [name, viewport, scale] of [['desktop', { width: 1280, height: 800 },
   await page.screenshot({ path: path.join(out, `${name}-compare-full.png`), fullPage: true });
   shots.push(`${name}-compare.png`);
   if (readme && name === 'desktop') {
+    // The README shows the comparison with the ground spectrum in view.
     fs.mkdirSync(path.join(here, '../../docs'), { recursive: true });
     await page.evaluate(() => window.scrollTo(0, 0));
+    await page.waitForTimeout(200);
     await page.screenshot({ path: path.join(here, '../../docs/screenshot.png') });
   }
   await ctx.close();
