@@ -74,7 +74,10 @@ test('editing the speed updates the fragment with replaceState (no history entry
   await page.waitForFunction((h) => location.hash !== h, h1);
   const after = await page.evaluate(() => ({ len: history.length }));
   eq(after.len, before.len, 'history length');
-  eq(await page.evaluate(() => window.scrollY), y0, 'scroll position');
+  // Scroll anchoring may move the page a few pixels when content above the viewport changes size;
+  // a jump (to the top, or to an anchor) is what must not happen.
+  const y1 = await page.evaluate(() => window.scrollY);
+  assert(Math.abs(y1 - y0) < 40, `scroll position moved from ${y0} to ${y1}`);
 });
 
 test('reloading the edited URL restores the scenario', async ({ page, url }) => {
