@@ -115,7 +115,7 @@ pub fn Chart(
         if w < 10.0 {
             return;
         }
-        let h = (w * aspect).clamp(if preview { 150.0 } else { 220.0 }, 460.0);
+        let h = (w * aspect).clamp(if preview { 150.0 } else { 270.0 }, 460.0);
         if let Some(c) = canvas.get() {
             paint(&c, &fig, &st, w, h);
             if !preview {
