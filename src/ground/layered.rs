@@ -560,4 +560,75 @@ mod tests {
             assert!((c / c_ref - 1.0).abs() < 0.005, "mode {mode} at {f} Hz: {c} vs disba {c_ref}");
         }
     }
+
+    /// Static plane-strain surface compliance by an independent route: the first-order ODE of
+    /// u_x = U sin kx, u_z = W cos kx, τ_xz = T sin kx, σ_zz = S cos kx (z down),
+    ///   U' = T/G + kW,  W' = (S − λkU)/M,  T' = k²(M − λ²/M) U + (kλ/M) S,  S' = −kT  (M = λ + 2G),
+    /// integrated by RK4 from a rigid base far below (20/k under the last interface, where the
+    /// halfspace's field has decayed by e^{−20}) up to the surface, where T = 0 and S = −1 (a unit
+    /// downward traction). Returns W(0) [m³/N].
+    fn static_compliance_by_ode(layers: &[(f64, Material)], halfspace: &Material, k: f64) -> C {
+        type Y = [C; 4];
+        let deriv = |m: &Material, y: &Y| -> Y {
+            let g = m.g();
+            let mm = m.cp * m.cp * m.rho;
+            let lam = mm - g * 2.0;
+            [y[2] / g + y[1] * k, (y[3] - lam * k * y[0]) / mm, (mm - lam * lam / mm) * (k * k) * y[0] + lam * k / mm * y[3], -y[2] * k]
+        };
+        let step = |m: &Material, y: &Y, h: f64| -> Y {
+            let add = |a: &Y, b: &Y, s: f64| -> Y { [a[0] + b[0] * s, a[1] + b[1] * s, a[2] + b[2] * s, a[3] + b[3] * s] };
+            let k1 = deriv(m, y);
+            let k2 = deriv(m, &add(y, &k1, h / 2.0));
+            let k3 = deriv(m, &add(y, &k2, h / 2.0));
+            let k4 = deriv(m, &add(y, &k3, h));
+            let mut out = *y;
+            for i in 0..4 {
+                out[i] += (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (h / 6.0);
+            }
+            out
+        };
+        let propagate = |m: &Material, y: &mut Y, thickness: f64| {
+            let n = ((thickness * k / 0.005).ceil() as usize).max(4);
+            let h = -thickness / n as f64; // upwards
+            for _ in 0..n {
+                *y = step(m, y, h);
+            }
+        };
+        let mut sols: [Y; 2] = [[C::default(), C::default(), ONE, C::default()], [C::default(), C::default(), C::default(), ONE]];
+        for y in sols.iter_mut() {
+            propagate(halfspace, y, 20.0 / k);
+            for (h, m) in layers.iter().rev() {
+                propagate(m, y, *h);
+            }
+        }
+        // a y1 + b y2 with T(0) = 0, S(0) = −1.
+        let [y1, y2] = sols;
+        let det = y1[2] * y2[3] - y2[2] * y1[3];
+        let a = y2[2] / det;
+        let b = -y1[2] / det;
+        a * y1[1] + b * y2[1]
+    }
+
+    #[test]
+    fn static_layered_compliance_matches_an_independent_ode_solution() {
+        let top = Material::new(420.0, 190.0, 1800.0, 0.1);
+        let hs = stiff();
+        // The ODE route on a homogeneous halfspace is Boussinesq's (1 − ν)/(G k).
+        let nu = SoilLayer::seed_halfspace().poisson_ratio();
+        for k in [0.05, 1.0, 8.0] {
+            let want = (1.0 - nu) / (hs.g() * k);
+            let got = static_compliance_by_ode(&[], &hs, k);
+            assert!(rel(got, want) < 1e-8, "halfspace k={k}: {got} vs {want}");
+        }
+        // The seed soil, and a three-layer soil, against the stiffness-matrix assembly.
+        let mid = Material::new(800.0, 350.0, 1900.0, 0.05);
+        for layers in [vec![(1.0, top)], vec![(1.0, top), (2.5, mid)]] {
+            let soil = LayeredSoil { layers: layers.clone(), halfspace: Some(hs) };
+            for k in [0.02, 0.3, 1.0, 2.5, 6.0, 20.0] {
+                let want = static_compliance_by_ode(&layers, &hs, k);
+                let got = soil.gzz(k, 0.0).unwrap();
+                assert!(rel(got, want) < 1e-8, "{} layers, k={k}: {got} vs ODE {want}", layers.len());
+            }
+        }
+    }
 }

@@ -146,6 +146,45 @@ mod tests {
         a.lu().solve(&rhs).unwrap()
     }
 
+    /// Physics-reference §3.1 (Sheng et al.): one beam carrying both rails, EI, m and k_p doubled, on
+    /// the sleeper mass, a consistent-mass ballast bar and the ground K_G = 1/C11, solved as its own
+    /// 3×3 system. Its rail displacement per unit total load must be α_s/2 (α_s is per unit load on
+    /// each rail) and its ground force F_G = K_G ũ_b half of `ground_force_s`. With a massless ballast
+    /// the three springs pad–(ballast + ground in series) give α_s in closed form.
+    #[test]
+    fn symmetric_part_is_the_single_beam_sheng_model_with_doubled_rail_and_pad() {
+        let base = TrackModel::from_scenario(&ContinuousTrack::default());
+        let i = C::new(0.0, 1.0);
+        for mb in [0.0, 600.0] {
+            let t = TrackModel { ballast_mass: mb, ..base };
+            for (beta, f, c11) in [(0.0f64, 2.0, C::new(2e-9, -0.3e-9)), (0.8, 40.0, C::new(1.1e-9, -0.6e-9)), (3.0, 63.0, C::new(0.4e-9, -0.2e-9)), (15.0, 250.0, C::new(0.05e-9, -0.04e-9))] {
+                let w = 2.0 * std::f64::consts::PI * f;
+                let w2 = w * w;
+                let kp = (t.pad_k + i * w * t.pad_c) * 2.0;
+                let kb = t.ballast_k + i * w * t.ballast_c;
+                let kg = 1.0 / c11;
+                let a = nalgebra::Matrix3::new(
+                    2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp, -kp, C::default(),
+                    -kp, kp + kb - (t.sleeper_mass + mb / 3.0) * w2, -(kb + mb * w2 / 6.0),
+                    C::default(), -(kb + mb * w2 / 6.0), kb - mb * w2 / 3.0 + kg,
+                );
+                let u = a.lu().solve(&nalgebra::Vector3::new(C::new(1.0, 0.0), C::default(), C::default())).unwrap();
+                let r = t.solve(beta, w, c11, C::new(1e-9, 0.0));
+                let rel = |x: C, y: C| (x - y).norm() / y.norm();
+                assert!(rel(r.alpha_s / 2.0, u[0]) < 1e-12, "M_b {mb}, β {beta}, {f} Hz: {} vs {}", r.alpha_s / 2.0, u[0]);
+                assert!(rel(r.ground_force_s / 2.0, kg * u[2]) < 1e-12, "F_G at M_b {mb}, β {beta}, {f} Hz");
+                if mb == 0.0 {
+                    // Ballast and ground in series under the sleeper, shared by the two rails.
+                    let kbg = 1.0 / (1.0 / kb + c11);
+                    let per_rail = kp / 2.0;
+                    let sleeper = kbg - t.sleeper_mass * w2;
+                    let closed = 1.0 / (t.ei * beta.powi(4) - t.rail_mass * w2 + per_rail - per_rail * per_rail * 2.0 / (kp + sleeper));
+                    assert!(rel(r.alpha_s, closed) < 1e-12, "massless ballast, β {beta}, {f} Hz");
+                }
+            }
+        }
+    }
+
     #[test]
     fn decoupled_heave_and_roll_match_the_full_system() {
         let mut t = TrackModel::from_scenario(&ContinuousTrack::default());

@@ -469,6 +469,137 @@ mod tests {
         }
     }
 
+    /// ∫_0^∞ f(u) du by Simpson's rule on [0, end] with n (even) intervals.
+    fn simpson(f: impl Fn(f64) -> C, end: f64, n: usize) -> C {
+        let h = end / n as f64;
+        let mut s = f(0.0) + f(end);
+        for i in 1..n {
+            s += f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        s * (h / 3.0)
+    }
+
+    /// Static centre-line heave compliance of a strip of half-width b on a homogeneous halfspace
+    /// [m²/N]: with G_zz = (1 − ν)/(G k), (1/π)∫_0^∞ G_zz sin(γb)/(γb) dγ = (1 − ν)/(π G b β) ∫_0^{bβ} K_0,
+    /// and ∫_0^X K_0(t) dt = ∫_0^∞ (1 − e^{−X cosh u})/cosh u du (from K_0(x) = ∫_0^∞ e^{−x cosh u} du).
+    /// Width-averaged: (1 − ν)/(π G b²) · ½∫_0^{2b} (2b − t) K_0(βt) dt, by the same substitution.
+    fn halfspace_strip_compliance(a: C, b: f64, beta: f64, coupling: GroundCoupling) -> C {
+        match coupling {
+            GroundCoupling::Centreline => {
+                let x = b * beta;
+                a / (PI * b * beta) * simpson(|u| C::new((1.0 - (-x * u.cosh()).exp()) / u.cosh(), 0.0), 40.0, 4000)
+            }
+            GroundCoupling::WidthAveraged => {
+                let w = 2.0 * b;
+                let inner = |u: f64| {
+                    let bc = beta * u.cosh();
+                    C::new(w / bc - (1.0 - (-w * bc).exp()) / (bc * bc), 0.0)
+                };
+                a / (PI * b * b) * 0.5 * simpson(inner, 40.0, 4000)
+            }
+        }
+    }
+
+    /// The track on a homogeneous halfspace at a quasi-static frequency against closed forms that
+    /// share no code with the solver: the strip's heave compliance C11(β) (Bessel-K_0 integral, both
+    /// couplings) and the rail's symmetric receptance α_s = (1/π)∫_0^∞ dβ / (EIβ⁴ + k_f(β)), with the
+    /// per-rail foundation 1/k_f = 1/k_p + 2 (1/k_b + C11(β)) (pad per rail; ballast and ground shared
+    /// by both rails), integrated on its own grid.
+    #[test]
+    fn static_track_on_a_halfspace_matches_the_closed_form_strip_compliance() {
+        use crate::ground::layered::Material;
+        let m = Material::new(1350.0, 660.0, 2000.0, 0.1);
+        let nu = crate::scenario::SoilLayer::seed_halfspace().poisson_ratio();
+        let a = C::new(1.0 - nu, 0.0) / m.g();
+        let omega = 2.0 * PI * 0.01;
+        for coupling in [GroundCoupling::Centreline, GroundCoupling::WidthAveraged] {
+            let mut t = setup(false);
+            t.soil = LayeredSoil::halfspace(m);
+            t.coupling = coupling;
+            let b = t.track.half_width;
+            let (table, weights, _) = t.ground_tables(omega, false).unwrap();
+            for beta in [0.02, 0.3, 1.0, 2.5, 8.0, 30.0] {
+                let got = weights.integrals(&table, beta, false).c11;
+                let want = halfspace_strip_compliance(a, b, beta, coupling);
+                assert!((got - want).norm() < 5e-4 * want.norm(), "{coupling:?} β={beta}: {got} vs {want}");
+            }
+            let tr = t.track;
+            let kp = C::new(tr.pad_k, omega * tr.pad_c);
+            let kb = C::new(tr.ballast_k, omega * tr.ballast_c);
+            let w2 = omega * omega;
+            let integrand = |s: f64| {
+                let beta = s.exp();
+                let c11 = halfspace_strip_compliance(a, b, beta, coupling);
+                // The sleeper mass is kept so that the comparison is exact at this small ω.
+                let seat = C::new(1.0, 0.0) / (C::new(1.0, 0.0) / kb + c11) - tr.sleeper_mass * w2;
+                let kf = kp - kp * kp * 2.0 / (kp * 2.0 + seat);
+                beta / (C::new(tr.ei * beta.powi(4) - tr.rail_mass * w2, 0.0) + kf)
+            };
+            // β from 1e-7 (below it the integrand, ~ln(1/β), adds < 1e-9 of the total) to 1e3.
+            let (s0, s1) = ((1e-7f64).ln(), (1e3f64).ln());
+            let want = simpson(|x| integrand(s0 + x), s1 - s0, 3000) / PI + 1.0 / (3.0 * tr.ei * 1e9) / PI;
+            let (same, other) = t.solve(omega).unwrap().rail_receptance(0.0);
+            let got = same + other;
+            assert!((got - want).norm() < 1e-3 * want.norm(), "{coupling:?}: α_s {got} vs closed form {want}");
+        }
+    }
+
+    /// The rail receptances on the seed ground by brute force, sharing only G_zz(k, ω) and the
+    /// (β, ω) track algebra with the solver: G_zz on a uniform fine k table (linear), strip integrals
+    /// by plain trapezoids over γ with the modes sampled directly, the β integral by a trapezoid on
+    /// a uniform grid plus the 1/(EIβ⁴) tail. Beyond k = 70 rad/m G_zz is the top layer's static one.
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+    fn seed_ground_rail_receptance_matches_a_brute_force_quadrature() {
+        use crate::ground::strip::{psi2, sinc};
+        let t = setup(false);
+        let top = crate::scenario::SoilLayer::seed_top_layer();
+        let a_top = C::new(1.0 - top.poisson_ratio(), 0.0) / t.soil.layers[0].1.g();
+        let b = t.track.half_width;
+        for f in [10.0, 40.0] {
+            let omega = 2.0 * PI * f;
+            let dk = 1e-4;
+            let k_end = 70.0;
+            let table: Vec<C> = (0..=(k_end / dk) as usize).map(|i| t.soil.gzz(i as f64 * dk, omega).unwrap()).collect();
+            let g = |k: f64| -> C {
+                if k >= k_end {
+                    return a_top / k;
+                }
+                let x = k / dk;
+                let i = x.floor() as usize;
+                let r = x - i as f64;
+                table[i] * (1.0 - r) + table[i + 1] * r
+            };
+            let mut gamma: Vec<f64> = (0..=6000).map(|i| i as f64 * 5e-4).collect();
+            gamma.extend((1..=5700).map(|i| 3.0 + i as f64 * 0.01));
+            gamma.extend((1..=3400).map(|i| 60.0 + i as f64 * 0.1));
+            let wg = crate::ground::grid::trapezoid_weights(&gamma);
+            let modes: Vec<(f64, f64)> = gamma.iter().map(|&y| (sinc(y * b), psi2(y, b).powi(2))).collect();
+            let mut beta: Vec<f64> = (0..=3000).map(|i| i as f64 * 1e-3).collect();
+            beta.extend((1..=4700).map(|i| 3.0 + i as f64 * 0.01));
+            let wb = crate::ground::grid::trapezoid_weights(&beta);
+            let (mut s, mut an) = (C::default(), C::default());
+            for (&x, &w) in beta.iter().zip(&wb) {
+                let (mut c11, mut c22) = (C::default(), C::default());
+                for ((&y, &wy), &(p1, p2)) in gamma.iter().zip(&wg).zip(&modes) {
+                    let v = g((x * x + y * y).sqrt()) * wy;
+                    c11 += v * p1;
+                    c22 += v * p2;
+                }
+                let r = t.track.solve(x, omega, c11 / PI, c22 / PI);
+                s += r.alpha_s * w;
+                an += r.alpha_a * w;
+            }
+            let tail = 1.0 / (3.0 * t.track.ei * 50f64.powi(3));
+            let (s, an) = ((s + tail) / PI, (an + tail) / PI);
+            let want = ((s + an) / 2.0, (s - an) / 2.0);
+            let got = t.solve(omega).unwrap().rail_receptance(0.0);
+            let e1 = (got.0 - want.0).norm() / want.0.norm();
+            let e2 = (got.1 - want.1).norm() / want.1.norm();
+            assert!(e1 < 1e-3 && e2 < 1e-3, "{f} Hz: R11 {} vs {} ({e1:.1e}); R12 {} vs {} ({e2:.1e})", got.0, want.0, got.1, want.1);
+        }
+    }
+
     #[test]
     fn evanescent_quasi_static_agrees_with_the_general_quadrature_where_both_resolve_it() {
         let t = setup(false);
@@ -483,30 +614,92 @@ mod tests {
         }
     }
 
-    /// Seed Fig. 3a: "the [MOTIV] receptance is similar to the one from VI-Rail up to 50 Hz". The
-    /// stage-1 linear track is crate::dynamics::track (Table 1 VI-Rail column, interpretation B:
-    /// 390 MN/m + 480 kN s/m under each rail seat, 10 MN m/rad).
+    /// |R_R,11| of the track on `soil` (None: rigid ground) over the stage-1 linear track's, per
+    /// one-third-octave band centre from 1 to 50 Hz [dB].
+    fn fig3a_levels(t: &ContinuousTrack, rigid: bool) -> Vec<(String, f64)> {
+        let sc = Scenario::default();
+        let mut st = setup(rigid);
+        st.track = TrackModel::from_scenario(t);
+        st.coupling = t.ground_coupling;
+        let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
+        crate::signal::third_octave_bands(1.0, 50.0)
+            .iter()
+            .map(|band| {
+                let omega = 2.0 * PI * band.centre;
+                let (motiv, _) = st.solve(omega).unwrap().rail_receptance(0.0);
+                let h = vi.model.receptance(&vi.rail_points(), omega).unwrap();
+                (band.label(), 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10())
+            })
+            .collect()
+    }
+
+    /// Seed Fig. 3a: "the [MOTIV] receptance is similar to the one from VI-Rail up to 50 Hz", against
+    /// the stage-1 linear track (crate::dynamics::track: Table 1 VI-Rail column, interpretation B, 390
+    /// MN/m + 480 kN s/m under each rail seat, 10 MN m/rad). Issue 5 asks for 3 dB; this model does
+    /// not reach it with the Table 1 MOTIV column, and the test guards what it does reach.
     ///
-    /// Measured with the Table 1 MOTIV column on the seed ground (centre-line coupling): +3.2 dB at
-    /// 1–8 Hz, +3.8 dB at 31.5 Hz, +5.6 dB at 50 Hz. The issue asks for 3 dB; with these inputs the
-    /// continuous track is softer already on rigid ground (EI = 1.5 MN m² on 530 MN/m² pads in series
-    /// with 490 MN/m² of ballast per rail gives 5.0e-9 m/N against 4.4e-9 m/N), the soft layer adds
-    /// the rest, and the track–ground resonance near 63 Hz lifts 40–50 Hz. The test holds the
-    /// agreement that the model does reach — within 4 dB up to 31.5 Hz, within 6 dB up to 50 Hz — so
-    /// that a regression shows; the 3 dB target stays open (see the stage report).
+    /// Measured, |R_R,11| ground model over stage-1 track: +3.2 dB from 1 to 10 Hz, +3.3 at 12.5–16,
+    /// +3.4 at 20, +3.5 at 25, +3.8 at 31.5, +4.3 at 40, +5.6 at 50 Hz. Not a modelling error: the
+    /// track equations match the single-beam Sheng model (track.rs), the layered static compliance an
+    /// independent ODE solution (layered.rs), the strip compliance and rail receptance the closed forms
+    /// on a halfspace and a brute-force quadrature on the seed ground (above), all within 5e-4.
+    /// Where the gap comes from:
+    /// * the track alone (rigid ground) is +0.5 dB: 4.67e-9 against 4.42e-9 m/N;
+    /// * the soil adds +2.7 dB: its static strip stiffness at the track's wavenumber (≈ 2.3 rad/m) is
+    ///   0.92 GN/m² per metre of track, as stiff as the 0.98 GN/m² ballast it is in series with, so
+    ///   the per-rail support falls from 255 to ≈ 158 MN/m² (see the Winkler test below);
+    /// * the track–ground resonance near 63 Hz (1590 kg/m of rails and sleepers on that support)
+    ///   lifts 31.5–50 Hz.
+    ///
+    /// With the bending stiffness of a real 60E1 rail, 6.4 MN m² per rail (4.3 × Table 1), the same
+    /// model agrees within 3 dB up to 50 Hz (+0.2 dB at 1–10 Hz, +2.8 dB at 50 Hz): the stiffer beam
+    /// spreads the load over more ground. Reading the ballast as per rail (1.96 GN/m² per metre)
+    /// brings 1–31.5 Hz to +2.0…+2.6 dB but leaves +4.1 dB at 50 Hz.
     #[test]
     fn rail_receptance_on_the_seed_ground_vs_the_stage1_linear_track() {
-        let sc = Scenario::default();
-        let t = setup(false);
-        let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
-        for band in crate::signal::third_octave_bands(1.0, 50.0) {
-            let omega = 2.0 * PI * band.centre;
-            let (motiv, _) = t.solve(omega).unwrap().rail_receptance(0.0);
-            let h = vi.model.receptance(&vi.rail_points(), omega).unwrap();
-            let db = 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10();
-            let tol = if band.centre <= 32.0 { 4.0 } else { 6.0 };
-            assert!(db.abs() < tol, "{} Hz: ground model {:.3e}, stage-1 track {:.3e} m/N: {db:+.2} dB", band.label(), motiv.norm(), h[(0, 0)].norm());
+        let t = ContinuousTrack::default();
+        let rigid = fig3a_levels(&t, true);
+        let ground = fig3a_levels(&t, false);
+        let real_rail = fig3a_levels(&ContinuousTrack { rail_bending_stiffness: 6.4e6, ..t.clone() }, false);
+        for (((band, r), (_, g)), (_, e)) in rigid.iter().zip(&ground).zip(&real_rail) {
+            eprintln!("{band:>5} Hz: rigid ground {r:+.2} dB, seed ground {g:+.2} dB, EI 6.4 MN m² {e:+.2} dB");
+            let f: f64 = band.parse().unwrap();
+            assert!(r.abs() < 0.7, "{band} Hz: track alone {r:+.2} dB");
+            let (lo, hi) = if f <= 32.0 { (2.7, 4.0) } else { (3.5, 6.0) };
+            assert!(*g > lo && *g < hi, "{band} Hz: ground model vs stage-1 track {g:+.2} dB (was within {lo}…{hi})");
+            assert!(e.abs() < 3.0, "{band} Hz: with EI 6.4 MN m² {e:+.2} dB");
         }
+    }
+
+    /// The soil's share of the Fig. 3a gap, from a beam on a Winkler foundation: per rail
+    /// 1/k_f = 1/k_p + 2 (1/k_b + 1/K_G), α_s = β_c/(2k_f), β_c = (k_f/4EI)^{1/4}, with K_G the seed
+    /// ground's static strip stiffness 1/C11 at β_c (solved for self-consistently). K_G varies with β
+    /// (0.73 GN/m² at 0.5 rad/m, 1.07 at 3 rad/m), so this is an estimate; it lands within 5 % of the
+    /// full solution (measured 3.4 % low) and puts K_G near 0.92 GN/m².
+    #[test]
+    fn seed_ground_softens_the_track_like_a_winkler_spring_of_its_static_strip_stiffness() {
+        let st = setup(false);
+        let omega = 2.0 * PI * 1.0;
+        let (table, weights, _) = st.ground_tables(omega, false).unwrap();
+        let (same, other) = st.solve(omega).unwrap().rail_receptance(0.0);
+        let full = (same + other).norm();
+        let tr = st.track;
+        let winkler = |c11: f64| {
+            let kf = 1.0 / (1.0 / tr.pad_k + 2.0 / tr.ballast_k + 2.0 * c11);
+            let bc = (kf / (4.0 * tr.ei)).powf(0.25);
+            (bc / (2.0 * kf), bc)
+        };
+        let (rigid, mut bc) = winkler(0.0);
+        for _ in 0..30 {
+            bc = winkler(weights.integrals(&table, bc, false).c11.re).1;
+        }
+        let c11 = weights.integrals(&table, bc, false).c11.re;
+        let (est, _) = winkler(c11);
+        assert!((est / full - 1.0).abs() < 0.05, "Winkler {est:.3e} vs full {full:.3e} m/N");
+        assert!((0.85e9..1.0e9).contains(&(1.0 / c11)), "K_G(β_c = {bc:.2}) = {:.3e} N/m²", 1.0 / c11);
+        // The soil alone raises α_s by ≈ 3 dB over the same track on rigid ground.
+        let db = 20.0 * (full / rigid).log10();
+        assert!((2.5..3.5).contains(&db), "soil adds {db:.2} dB to α_s");
     }
 
     /// The moving-load track receptance (1/2π)∫ ũ_r(β, Ω − βc) dβ: by brute force (the ground solved
@@ -564,3 +757,4 @@ mod tests {
         assert!(h1.norm() > 0.0 && h1.norm() < r.norm() && h2.norm() > 0.0, "{h1} {h2}");
     }
 }
+
