@@ -10,7 +10,7 @@ use crate::error::ChainError;
 use crate::geometry::{self, GeometryOutput};
 use crate::results::Results;
 use crate::roughness::{self, ForceRecord, ReceptanceOutput, RoughnessOutput};
-use crate::scenario::Scenario;
+use crate::scenario::{RailReceptanceSource, Scenario};
 
 /// Progress of a run: the stage now running and the fraction of the whole chain done (0..1).
 #[derive(Debug, Clone, PartialEq)]
@@ -122,6 +122,17 @@ impl Chain {
 
         // Stage 2: the linear twin, then eq. (3).
         progress(Progress { stage: "receptance", fraction: 0.3 });
+        // R_R from the ground model (seed Fig. 3c) needs stage 3's transfer functions first.
+        let ground_rail = match s.numerics.roughness.rail_receptance {
+            RailReceptanceSource::MovingTrack => None,
+            RailReceptanceSource::GroundModel => {
+                let (t, computed) = crate::ground::transfer_functions(s, &mut c.ground, clock)?;
+                if let Some(ms) = computed {
+                    results.timing_ms.insert("ground_transfer".into(), ms);
+                }
+                Some(t)
+            }
+        };
         let rec_key = key_of(&(
             &s.vehicle,
             &s.track.vi_rail,
@@ -130,9 +141,13 @@ impl Chain {
             s.numerics.roughness.frequency_resolution,
             s.numerics.roughness.max_frequency,
             hertz_constant.to_bits(),
+            s.numerics.roughness.rail_receptance,
+            ground_rail.as_ref().map(|_| crate::ground::rail_receptance_key(s)),
         ));
-        let receptance =
-            cached(&mut c.receptance, rec_key.clone(), "receptance", &mut results, clock, || roughness::receptances(s, hertz_constant))?;
+        let receptance = cached(&mut c.receptance, rec_key.clone(), "receptance", &mut results, clock, || match &ground_rail {
+            None => roughness::receptances(s, hertz_constant),
+            Some(t) => roughness::receptances_with_rail(s, hertz_constant, crate::ground::stage2_rail_receptance(s, t)?),
+        })?;
         progress(Progress { stage: "roughness", fraction: 0.4 });
         let rough_key = key_of(&(&force_key, &rec_key, s.speed, s.averaging_time().to_bits(), &s.numerics.roughness));
         let rough = cached(&mut c.roughness, rough_key, "roughness", &mut results, clock, || {
@@ -161,14 +176,20 @@ impl Chain {
             (Some(r), Some(kh)) if kh.is_finite() && kh > 0.0 => Some(crate::ground::DynamicInput { roughness: r, contact_stiffness: kh }),
             _ => None,
         };
+        // The transfer functions may have been computed before stage 2 in this run (ground-model R_R):
+        // then they count as computed here, not as a cache hit.
+        let early = results.timing_ms.get("ground_transfer").copied();
         let run = crate::ground::ground_response(scenario, dynamic, &mut self.cache.ground, self.clock)?;
-        let mut total = 0.0;
+        let mut total = early.unwrap_or(0.0);
         for (name, ms) in &run.timing_ms {
+            if early.is_some() && name == "ground_transfer" {
+                continue;
+            }
             results.timing_ms.insert(name.clone(), *ms);
             total += ms;
         }
         results.timing_ms.insert("ground".into(), total);
-        results.cached.extend(run.cached);
+        results.cached.extend(run.cached.into_iter().filter(|n| early.is_none() || n != "ground_transfer"));
         for w in run.warnings {
             results.warn("ground", w);
         }
@@ -274,6 +295,40 @@ mod tests {
         let mut far = soft.clone();
         far.receiver.distance = 32.0;
         assert_eq!(chain.run(&far, &mut |_| {}).unwrap().cached, ["geometry", "dynamics", "receptance"]);
+    }
+
+    /// `numerics.roughness.rail_receptance = ground_model`: stage 3's transfer functions run before
+    /// stage 2 (counted once, not as a cache hit), R_R is the ground model's (the same as computed
+    /// without the chain's cache), and the option and the ground's inputs are in stage 2's key.
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+    fn ground_model_rail_receptance_runs_the_ground_transfer_first_and_is_cached_on_it() {
+        let mut chain = Chain::default();
+        let mut s = Scenario::default();
+        s.numerics.roughness.rail_receptance = RailReceptanceSource::GroundModel;
+        let mut stages = Vec::new();
+        let r = chain.run(&s, &mut |p| stages.push(p.stage)).unwrap();
+        assert_eq!(stages, ["geometry", "dynamics", "receptance", "roughness", "ground", "done"]);
+        assert!(r.cached.is_empty(), "{:?}", r.cached);
+        assert!(r.timing_ms.get("ground_transfer").is_some_and(|&t| t > 0.0));
+        let rec = r.receptance.as_ref().unwrap();
+        assert_eq!(rec.rail_source, RailReceptanceSource::GroundModel);
+        let fresh = roughness::receptances(&s, rec.hertz_constant).unwrap();
+        assert_eq!(rec.rail, fresh.rail);
+        // R_R does not depend on the receiver: stage 2 stays cached while the transfer re-runs.
+        let mut far = s.clone();
+        far.receiver.distance = 32.0;
+        let f = chain.run(&far, &mut |_| {}).unwrap();
+        assert_eq!(f.cached, ["geometry", "dynamics", "receptance"]);
+        assert_eq!(f.receptance.as_ref().unwrap().rail, roughness::receptances(&far, rec.hertz_constant).unwrap().rail);
+        // A ground edit or the option itself re-runs stage 2.
+        let mut soft = far.clone();
+        soft.soil[0].shear_wave_speed = 150.0;
+        assert_eq!(chain.run(&soft, &mut |_| {}).unwrap().cached, ["geometry", "dynamics"]);
+        let moving = Scenario { receiver: soft.receiver.clone(), soil: soft.soil.clone(), ..Scenario::default() };
+        let m = chain.run(&moving, &mut |_| {}).unwrap();
+        assert_eq!(m.cached, ["geometry", "dynamics", "ground_transfer", "ground_train"]);
+        assert_eq!(m.receptance.unwrap().rail_source, RailReceptanceSource::MovingTrack);
     }
 
     #[test]

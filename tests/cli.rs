@@ -183,3 +183,24 @@ fn receptance_prints_eq_1_per_frequency() {
     assert!((k / 1.11e9 - 1.0).abs() < 0.03, "{k}");
     assert_eq!(crossvib(&["receptance"], None).status.code(), Some(2));
 }
+
+#[test]
+fn receptance_prints_the_rail_receptance_actually_used() {
+    let norm = |v: &serde_json::Value| v[0].as_f64().unwrap_or(f64::NAN).hypot(v[1].as_f64().unwrap_or(f64::NAN));
+    let run = |input: &str| -> serde_json::Value {
+        let o = crossvib(&["receptance", "-"], Some(input));
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        serde_json::from_str(&text(&o.stdout)).expect("JSON")
+    };
+    let moving = run("{}");
+    let ground = run(r#"{"numerics": {"roughness": {"rail_receptance": "ground_model"}}}"#);
+    assert_eq!(moving["rail_source"], "moving_track");
+    assert_eq!(ground["rail_source"], "ground_model");
+    // 10 Hz (k = 39): the track on the seed ground is softer than the moving track (seed Fig. 3a).
+    let (m, g) = (norm(&moving["rail"][39][0][0]), norm(&ground["rail"][39][0][0]));
+    assert!((m - 4.44e-9).abs() < 0.05e-9 && (g - 6.43e-9).abs() < 0.05e-9, "moving {m:.3e}, ground {g:.3e} m/N");
+    assert_eq!(ground["wheel"], moving["wheel"]);
+    let bad = crossvib(&["receptance", "-"], Some(r#"{"numerics": {"roughness": {"rail_receptance": "ground"}}}"#));
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).starts_with("numerics.roughness.rail_receptance: "), "{}", text(&bad.stderr));
+}

@@ -19,7 +19,9 @@ usage:
   crossvib preset ID                    that preset's scenario as JSON
   crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
-  crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON
+  crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON; R_R is
+                                        the one stage 2 uses (numerics.roughness.rail_receptance:
+                                        moving_track, or ground_model = the track on the soil)
   crossvib trajectory [FILE|-] [--csv] [--slices SLCS] [--wheel-prw PRW [--taping-line-mm Y]]
                                         the geometry stage alone: gap functions, trajectory, dip (JSON,
                                         or a CSV table in mm); --slices takes the crossing from a

@@ -29,11 +29,11 @@ pub mod response;
 use crate::error::ChainError;
 use crate::scenario::Scenario;
 use num_complex::Complex64;
-use response::{GroundTransfer, TrainTransfer};
+use response::TrainTransfer;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-pub use response::DynamicInput;
+pub use response::{stage2_rail_receptance, DynamicInput, GroundTransfer};
 
 /// Ground vibration at the receiver (Results key `ground`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -101,6 +101,40 @@ fn key<T: Serialize + ?Sized>(v: &T) -> String {
     serde_json::to_string(v).unwrap_or_default()
 }
 
+/// Cache key of the transfer functions: exactly the inputs they read.
+fn transfer_key(s: &Scenario) -> String {
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, s.receiver.distance, &s.numerics.ground))
+}
+
+/// Cache key of stage 2's ground-model rail receptance: the transfer functions' inputs without the
+/// receiver distance, which the rail receptance does not depend on.
+pub fn rail_receptance_key(s: &Scenario) -> String {
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.numerics.ground))
+}
+
+/// The track–ground transfer functions of `s`, from `cache` when computed for the same inputs; with
+/// the time [ms] it took when computed now (`None` from the cache). `clock` returns milliseconds.
+pub fn transfer_functions(s: &Scenario, cache: &mut GroundCache, clock: fn() -> f64) -> Result<(Arc<GroundTransfer>, Option<f64>), ChainError> {
+    let k1 = transfer_key(s);
+    if let Some((k, t)) = &cache.transfer {
+        if *k == k1 {
+            return Ok((t.clone(), None));
+        }
+    }
+    let t0 = clock();
+    let t = Arc::new(GroundTransfer::compute(s)?);
+    let ms = clock() - t0;
+    cache.transfer = Some((k1, t.clone()));
+    Ok((t, Some(ms)))
+}
+
+/// Stage 2's R_R from the track on the ground, computed from scratch (for callers without a
+/// [`GroundCache`], such as `crossvib receptance`); the chain uses the cached transfer functions
+/// and gives the same values.
+pub fn ground_rail_receptance(s: &Scenario) -> Result<crate::roughness::RailReceptance, ChainError> {
+    response::stage2_rail_receptance(s, &GroundTransfer::compute(s)?)
+}
+
 /// Stage 3: ground vibration at the receiver for a (validated) scenario; the dynamic part only when
 /// `dynamic` is given (the equivalent roughness of stage 2 and the contact stiffness), otherwise a
 /// quasi-static result with empty `dynamic_db`. `clock` returns milliseconds.
@@ -113,21 +147,15 @@ pub fn ground_response(
     let mut timing = Vec::new();
     let mut cached = Vec::new();
     let mut warnings = Vec::new();
-    let k1 = key(&(&s.soil, &s.soil_base, &s.track.motiv, s.receiver.distance, &s.numerics.ground));
-    let transfer = match &cache.transfer {
-        Some((k, t)) if *k == k1 => {
+    let k1 = transfer_key(s);
+    let (transfer, computed) = transfer_functions(s, cache, clock)?;
+    match computed {
+        Some(ms) => timing.push(("ground_transfer".to_string(), ms)),
+        None => {
             cached.push("ground_transfer".to_string());
             timing.push(("ground_transfer".to_string(), 0.0));
-            t.clone()
         }
-        _ => {
-            let t0 = clock();
-            let t = Arc::new(GroundTransfer::compute(s)?);
-            timing.push(("ground_transfer".to_string(), clock() - t0));
-            cache.transfer = Some((k1.clone(), t.clone()));
-            t
-        }
-    };
+    }
     let k2 = key(&(&k1, s.speed, s.vehicle.axle_offsets(), s.receiver.along_track));
     let train = match &cache.train {
         Some((k, t)) if *k == k2 => {

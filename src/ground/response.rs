@@ -27,7 +27,7 @@ use super::transfer::{moving_receptances, FrequencySolution, QuasiStatic, Transf
 use super::vehicle::{ContactReceptance, FreeWheelsets};
 use super::{GroundOutput, Transfer};
 use crate::error::ChainError;
-use crate::roughness::RoughnessOutput;
+use crate::roughness::{Matrix2, RailReceptance, RoughnessOutput};
 use crate::scenario::{GroundVehicle, Scenario};
 use crate::signal::{third_octave_bands, Band};
 use nalgebra::DMatrix;
@@ -74,14 +74,7 @@ impl GroundTransfer {
         let f_dense = 5.0 * 0.9 * cs / s.receiver.distance;
         let per_r = n.receiver_frequencies_per_band.max(1) as usize;
         let dense = LogGrid::new(first.lower, last.upper, bands.len() * per_r + 1).frequencies();
-        let setup = TransferSetup {
-            soil: LayeredSoil::from_scenario(&s.soil, s.soil_base)?,
-            track: TrackModel::from_scenario(&s.track.motiv),
-            coupling: s.track.motiv.ground_coupling,
-            distance: s.receiver.distance,
-            numerics: n.clone(),
-            rigid_ground: false,
-        };
+        let setup = transfer_setup(s)?;
         let solutions = freqs.iter().map(|&f| setup.solve(2.0 * PI * f)).collect::<Result<Vec<_>, _>>()?;
         let mut rf = Vec::new();
         let mut rs = Vec::new();
@@ -107,6 +100,62 @@ impl GroundTransfer {
             Source::Own(b) => b.as_ref(),
         })
     }
+}
+
+/// The track on the scenario's ground, as the transfer functions solve it.
+pub fn transfer_setup(s: &Scenario) -> Result<TransferSetup, ChainError> {
+    Ok(TransferSetup {
+        soil: LayeredSoil::from_scenario(&s.soil, s.soil_base)?,
+        track: TrackModel::from_scenario(&s.track.motiv),
+        coupling: s.track.motiv.ground_coupling,
+        distance: s.receiver.distance,
+        numerics: s.numerics.ground.clone(),
+        rigid_ground: false,
+    })
+}
+
+/// Stage 2's R_R from the track on the ground (seed Fig. 3c; `numerics.roughness.rail_receptance =
+/// ground_model`): the stationary receptances [[same, other], [other, same]] [m/N] of a unit load on
+/// one rail at the transfer functions' frequencies, continued log-uniformly (same ratio) by extra
+/// solutions down to stage 2's first frequency Δf and up to its last, so that nothing is held
+/// constant beyond the ground stage's bands. R_R does not depend on the receiver distance.
+pub fn stage2_rail_receptance(s: &Scenario, t: &GroundTransfer) -> Result<RailReceptance, ChainError> {
+    let r = &s.numerics.roughness;
+    let n = (r.max_frequency / r.frequency_resolution).floor();
+    let (f_lo, f_hi) = (r.frequency_resolution, n * r.frequency_resolution);
+    let grid = t.grid.frequencies();
+    let (Some(&g0), Some(&g1)) = (grid.first(), grid.last()) else {
+        return Err(ChainError::stage("ground", "no transfer frequencies for the rail receptance"));
+    };
+    let ratio = grid.get(1).map_or(f64::NAN, |g| g / g0);
+    if !(ratio > 1.0 && ratio.is_finite() && f_lo > 0.0 && f_hi >= f_lo) {
+        return Err(ChainError::stage("ground", "rail receptance: frequency grids are degenerate"));
+    }
+    let matrix = |(same, other): (C, C)| -> Matrix2 { [[same, other], [other, same]] };
+    let setup = transfer_setup(s)?;
+    let extra = |f: f64| setup.solve(2.0 * PI * f).map(|sol| (f, matrix(sol.rail_receptance(0.0))));
+    let mut below = Vec::new();
+    let mut f = g0;
+    while f > f_lo * (1.0 + 1e-9) {
+        f = (f / ratio).max(f_lo);
+        below.push(f);
+    }
+    let mut above = Vec::new();
+    let mut f = g1;
+    while f < f_hi * (1.0 - 1e-9) {
+        f = (f * ratio).min(f_hi);
+        above.push(f);
+    }
+    let mut rows: Vec<(f64, Matrix2)> = below.into_iter().rev().map(extra).collect::<Result<_, _>>()?;
+    rows.extend(grid.iter().zip(&t.solutions).map(|(&f, sol)| (f, matrix(sol.rail_receptance(0.0)))));
+    for f in above {
+        rows.push(extra(f)?);
+    }
+    if rows.iter().any(|(_, m)| m.iter().flatten().any(|z| !z.is_finite())) {
+        return Err(ChainError::stage("ground", "rail receptance of the track on the ground is not finite"));
+    }
+    let (f_hz, values) = rows.into_iter().unzip();
+    Ok(RailReceptance::Tabulated { f_hz, values })
 }
 
 /// The transfer functions evaluated for one train geometry, speed and receiver position.

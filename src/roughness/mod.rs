@@ -16,7 +16,7 @@ pub use receptance::{AtFrequency, LinearTwin, RailReceptance};
 pub use spectrum::{dynamic_part, force_spectra, force_spectrum, ForceRecord};
 
 use crate::error::ChainError;
-use crate::scenario::Scenario;
+use crate::scenario::{RailReceptanceSource, Scenario};
 use crate::signal::{third_octave_bands, Spectrum, ROUGHNESS_REFERENCE};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
@@ -44,6 +44,9 @@ pub struct ReceptanceOutput {
     /// Linearised contact stiffness k_H [N/m].
     #[serde(default)]
     pub linear_stiffness_n_per_m: f64,
+    /// Where `rail` came from (`numerics.roughness.rail_receptance`).
+    #[serde(default)]
+    pub rail_source: RailReceptanceSource,
 }
 
 /// Equivalent roughness on rail 1 (Results key `roughness`).
@@ -92,13 +95,33 @@ fn grid(s: &Scenario) -> Vec<f64> {
 }
 
 /// R_R, R_W, R_C and F0 (eq. 1) on the grid k·Δf (k ≥ 1), for the plain-rail Hertz constant C_H
-/// [N/m^1.5].
+/// [N/m^1.5], with R_R from `numerics.roughness.rail_receptance` (the ground model's is computed
+/// here from scratch; the chain passes its cached one to [`receptances_with_rail`]).
 pub fn receptances(s: &Scenario, plain_hertz_constant: f64) -> Result<ReceptanceOutput, ChainError> {
-    let twin = LinearTwin::new(s, plain_hertz_constant)?;
+    match s.numerics.roughness.rail_receptance {
+        RailReceptanceSource::MovingTrack => receptances_of(s, plain_hertz_constant, None),
+        RailReceptanceSource::GroundModel => receptances_of(s, plain_hertz_constant, Some(crate::ground::ground_rail_receptance(s)?)),
+    }
+}
+
+/// As [`receptances`] with the ground model's R_R given (tabulated, see
+/// [`crate::ground::stage2_rail_receptance`]).
+pub fn receptances_with_rail(s: &Scenario, plain_hertz_constant: f64, rail: RailReceptance) -> Result<ReceptanceOutput, ChainError> {
+    receptances_of(s, plain_hertz_constant, Some(rail))
+}
+
+fn receptances_of(s: &Scenario, plain_hertz_constant: f64, rail: Option<RailReceptance>) -> Result<ReceptanceOutput, ChainError> {
+    let mut twin = LinearTwin::new(s, plain_hertz_constant)?;
+    let mut rail_source = RailReceptanceSource::MovingTrack;
+    if let Some(r) = rail {
+        twin = twin.with_rail_receptance(r);
+        rail_source = RailReceptanceSource::GroundModel;
+    }
     let f_hz = grid(s);
     let mut out = ReceptanceOutput {
         hertz_constant: plain_hertz_constant,
         linear_stiffness_n_per_m: twin.contact_stiffness,
+        rail_source,
         ..ReceptanceOutput::default()
     };
     for &f in &f_hz {
@@ -150,7 +173,11 @@ fn unit_force_on(s: &Scenario, spec: &Spectrum, same_grid: bool, rec: &Receptanc
     if same_grid && rec.unit_roughness_force_n_per_m.len() + 1 >= nbins {
         return Ok(std::iter::once(zero).chain(rec.unit_roughness_force_n_per_m.iter().map(|f| f[0])).take(nbins).collect());
     }
-    let twin = LinearTwin::new(s, rec.hertz_constant)?;
+    // The same R_R as the receptance stage: its ground-model table, re-interpolated.
+    let mut twin = LinearTwin::new(s, rec.hertz_constant)?;
+    if rec.rail_source == RailReceptanceSource::GroundModel {
+        twin = twin.with_rail_receptance(RailReceptance::Tabulated { f_hz: rec.f_hz.clone(), values: rec.rail.clone() });
+    }
     std::iter::once(Some(zero))
         .chain((1..nbins).map(|k| twin.at(2.0 * PI * spec.frequency(k)).map(|a| a.f0[0])))
         .collect::<Option<Vec<_>>>()

@@ -25,7 +25,7 @@ pub enum RailReceptance {
     /// The moving track of stage 1 (seed Fig. 2b), the default.
     MovingTrack(TrackModel),
     /// A receptance tabulated elsewhere, e.g. by the ground model of stage 3 (seed Fig. 3c): values
-    /// [m/N] at ascending frequencies [Hz], interpolated linearly and held beyond the ends.
+    /// [m/N] at ascending frequencies [Hz], interpolated cubically and held beyond the ends.
     Tabulated { f_hz: Vec<f64>, values: Vec<Matrix2> },
 }
 
@@ -288,7 +288,10 @@ fn add_support(d: &mut DMatrix<C>, pair: &[Point; 2], z: &M2<C>) {
     }
 }
 
-/// Linear interpolation of tabulated 2×2 matrices at f [Hz], held beyond the ends.
+/// Interpolation of tabulated 2×2 matrices at f [Hz]: 4-point Lagrange (cubic) in f on the nodes
+/// around f (linear with fewer than 4 nodes), held beyond the ends. Cubic, because a track–ground
+/// resonance turns the phase by ~90° over a few nodes of a one-third-octave grid, where linear
+/// interpolation of complex values errs by ~1 %.
 fn interpolate(f_hz: &[f64], values: &[Matrix2], f: f64) -> Option<Matrix2> {
     let n = f_hz.len().min(values.len());
     if n == 0 {
@@ -301,13 +304,27 @@ fn interpolate(f_hz: &[f64], values: &[Matrix2], f: f64) -> Option<Matrix2> {
     if i >= n {
         return values.get(n - 1).copied();
     }
-    let (f0, f1) = (f_hz[i - 1], f_hz[i]);
-    let t = if f1 > f0 { (f - f0) / (f1 - f0) } else { 0.0 };
-    let (a, b) = (values[i - 1], values[i]);
-    let mut out = a;
-    for r in 0..2 {
-        for c in 0..2 {
-            out[r][c] = a[r][c] + (b[r][c] - a[r][c]) * t;
+    // Interval [i − 1, i]; stencil of up to 4 nodes around it.
+    let m = n.min(4);
+    let start = (i - 1).saturating_sub(1).min(n - m);
+    let nodes = &f_hz[start..start + m];
+    let mut out = [[C::new(0.0, 0.0); 2]; 2];
+    for (j, &fj) in nodes.iter().enumerate() {
+        let mut w = 1.0;
+        for (q, &fq) in nodes.iter().enumerate() {
+            if q != j {
+                let d = fj - fq;
+                if d == 0.0 {
+                    return values.get(i).copied();
+                }
+                w *= (f - fq) / d;
+            }
+        }
+        let v = values[start + j];
+        for r in 0..2 {
+            for c in 0..2 {
+                out[r][c] += v[r][c] * w;
+            }
         }
     }
     Some(out)

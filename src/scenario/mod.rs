@@ -17,7 +17,7 @@ mod wheel;
 
 pub use contact::{Contact, ContactModel, HertzLaw};
 pub use crossing::{Crossing, CrossingDesign, CrossingGeometry, RampShape, RunningDirection, SlicedCrossing};
-pub use numerics::{CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, GroundVehicle, Numerics, RoughnessNumerics, VehicleDofs};
+pub use numerics::{CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, GroundVehicle, Numerics, RailReceptanceSource, RoughnessNumerics, VehicleDofs};
 pub use receiver::{Receiver, VelocityReference};
 pub use soil::{SoilBase, SoilLayer};
 pub use track::{BallastPlacement, ContinuousTrack, GroundCoupling, MovingTrack, Track};

@@ -102,12 +102,40 @@ pub struct RoughnessNumerics {
     /// A band is also flagged if its level moves by more than this when the record's end is
     /// detrended and tapered over twice `edge_time` [dB].
     pub max_processing_change_db: f64,
+    /// Where the rail receptance R_R [m/N] of eq. (1) comes from: `moving_track` (default) or
+    /// `ground_model` (seed Fig. 3c).
+    pub rail_receptance: RailReceptanceSource,
 }
 
 impl Default for RoughnessNumerics {
     fn default() -> Self {
-        Self { frequency_resolution: 0.25, max_frequency: 315.0, min_frequency: 2.0, edge_time: 0.05, min_unit_force_ratio: 1e-3, max_processing_change_db: 1.0 }
+        Self {
+            frequency_resolution: 0.25,
+            max_frequency: 315.0,
+            min_frequency: 2.0,
+            edge_time: 0.05,
+            min_unit_force_ratio: 1e-3,
+            max_processing_change_db: 1.0,
+            rail_receptance: RailReceptanceSource::MovingTrack,
+        }
     }
+}
+
+/// Source of stage 2's rail receptance R_R: the 2×2 point and transfer receptances [m/N] of rail 1
+/// and rail 2 at the leading wheelset's contacts, per frequency. R_W (the vehicle, its other
+/// wheelsets on the moving track) and R_C do not change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RailReceptanceSource {
+    /// The lumped moving track of stage 1 (`track.vi_rail`, seed Fig. 2b): the same linear system
+    /// as the time-domain model, as the equivalent-roughness method asks.
+    #[default]
+    MovingTrack,
+    /// Stage 3's continuous two-rail track on the layered ground (`track.motiv`, `soil`), stationary
+    /// harmonic load: R_11 = R_22 = (α_s + α_a)/2, R_12 = R_21 = (α_s − α_a)/2, computed on the ground
+    /// stage's frequency grid (`numerics.ground`, extended to stage 2's range) and interpolated
+    /// cubically in f. The seed's Fig. 3c comparison; stage 1 still runs on the moving track.
+    GroundModel,
 }
 
 /// Wavenumber–frequency integration of stage 3.
