@@ -32,6 +32,11 @@ bench-web: build-web
 	scripts/setup.sh browser
 	node scripts/bench-web.mjs dist
 
+## The validation report: every check of src/validation/ into docs/validation.md and its SVG figures
+## in docs/validation/ (tests/validation.rs fails when the committed report is stale).
+report:
+	cargo run --release --bin crossvib -- report -o docs/validation.md
+
 ## Screenshots (default view and a comparison, 1280×800 and phone) into tests/e2e/screenshots-tmp;
 ## also refreshes docs/screenshot.png for the README.
 screenshots: build-web

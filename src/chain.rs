@@ -75,6 +75,9 @@ impl Chain {
         }
         let t0 = (self.clock)();
         let mut results = Results::new(scenario.clone());
+        for w in scenario.speed_warnings() {
+            results.warn("ground", w);
+        }
         let s = scenario;
         let clock = self.clock;
         let c = &mut self.cache;
@@ -257,5 +260,15 @@ mod tests {
         for (x, y) in a.band_level_db_re_1um.iter().zip(&b.band_level_db_re_1um) {
             assert!((x - y).abs() < 0.05, "{x} vs {y}");
         }
+    }
+
+    #[test]
+    fn a_speed_near_the_soils_wave_speed_is_warned_about() {
+        let mut s = crate::scenario::presets::find("soil-soft").unwrap().scenario();
+        s.speed = 70.0;
+        let r = Chain::default().run(&s, &mut |_| {}).unwrap();
+        assert!(r.warnings.iter().any(|w| w.stage == "ground" && w.message.contains("Rayleigh-wave speed")), "{:?}", r.warnings);
+        let r = Chain::default().run(&Scenario::default(), &mut |_| {}).unwrap();
+        assert!(!r.warnings.iter().any(|w| w.message.contains("Rayleigh-wave speed")));
     }
 }

@@ -8,7 +8,8 @@
 //!
 //! The chain, top to bottom (see `DESIGN.md`): [`scenario`] → [`geometry`] → [`dynamics`] (stage 1) →
 //! [`roughness`] (stage 2, eq. 1–3) → [`ground`] (stage 3) → [`results::Results`]. [`chain`] runs the
-//! stages in order and caches each stage's output.
+//! stages in order and caches each stage's output. [`validation`] holds the checks behind the
+//! validation report (`crossvib report`).
 //!
 //! ## Conventions (everything in the crate keeps to these)
 //!
@@ -44,6 +45,7 @@ pub mod results;
 pub mod roughness;
 pub mod scenario;
 pub mod signal;
+pub mod validation;
 pub mod web;
 
 /// Standard gravity [m/s²], used for static wheel loads.

@@ -7,6 +7,7 @@ use crossvib::error::{ChainError, FieldError};
 use crossvib::geometry::{self, simpack, slices, GeometryOutput};
 use crossvib::scenario::CrossingGeometry;
 use crossvib::scenario::{presets, share, Scenario};
+use crossvib::validation;
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
@@ -24,6 +25,10 @@ usage:
                                         the geometry stage alone: gap functions, trajectory, dip (JSON,
                                         or a CSV table in mm); --slices takes the crossing from a
                                         CONTACT .slcs file, --wheel-prw the wheel from a SIMPACK file
+  crossvib report [-o FILE] [--threads N]
+                                        run every validation check and write the report (default
+                                        docs/validation.md) with its SVG figures in validation/ next
+                                        to it; exit 1 if a check fails
   crossvib share FILE                   the share-link fragment of a scenario
   crossvib unshare FRAGMENT             the scenario of a share-link fragment
 
@@ -99,6 +104,7 @@ fn dispatch(args: &[String]) -> Outcome {
             _ => usage_error("receptance takes one FILE"),
         },
         "trajectory" => trajectory(rest),
+        "report" => report(rest),
         "share" => match rest {
             [file] => match load(file) {
                 Ok(s) => match share::encode(&s) {
@@ -327,4 +333,70 @@ fn trajectory_csv(g: &GeometryOutput) -> String {
         out.push('\n');
     }
     out
+}
+
+/// `crossvib report`: every validation check, the markdown report and its figures.
+fn report(rest: &[String]) -> Outcome {
+    let mut out = std::path::PathBuf::from("docs/validation.md");
+    let mut threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(4);
+    let mut i = 0;
+    while i < rest.len() {
+        match (rest[i].as_str(), rest.get(i + 1)) {
+            ("-o" | "--output", Some(v)) => out = v.into(),
+            ("--threads", Some(v)) => match v.parse::<usize>() {
+                Ok(n) if n >= 1 => threads = n,
+                _ => return usage_error("--threads needs a whole number of at least 1"),
+            },
+            ("-o" | "--output" | "--threads", None) => return usage_error(&format!("{} needs a value", rest[i])),
+            (other, _) => return usage_error(&format!("unexpected argument \"{other}\"")),
+        }
+        i += 2;
+    }
+    let ctx = validation::Context::default();
+    if !ctx.has_testbank() {
+        eprintln!("note: CONTACT's test bank is absent; the checks that need it are skipped");
+    }
+    let results = validation::run_all(&ctx, threads);
+    let dir_name = "validation";
+    let report = match validation::report::build(&results, dir_name) {
+        Ok(r) => r,
+        Err(e) => return Outcome::Internal(format!("drawing the figures: {e}")),
+    };
+    let fig_dir = out.parent().unwrap_or(std::path::Path::new(".")).join(dir_name);
+    if let Err(e) = std::fs::create_dir_all(&fig_dir) {
+        return Outcome::Invalid(vec![format!("{}: cannot create: {e}", fig_dir.display())]);
+    }
+    // Figures of checks that no longer draw one go, so the directory holds exactly the report's.
+    if let Ok(entries) = std::fs::read_dir(&fig_dir) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().to_string();
+            if name.ends_with(".svg") && !report.figures.iter().any(|f| f.name == name) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    for f in &report.figures {
+        let path = fig_dir.join(&f.name);
+        if let Err(e) = std::fs::write(&path, &f.svg) {
+            return Outcome::Invalid(vec![format!("{}: cannot write: {e}", path.display())]);
+        }
+    }
+    if let Err(e) = std::fs::write(&out, &report.markdown) {
+        return Outcome::Invalid(vec![format!("{}: cannot write: {e}", out.display())]);
+    }
+    let failed: Vec<&str> = results.iter().filter(|r| r.verdict == validation::Verdict::Fail).map(|r| r.check.id).collect();
+    let skipped = results.iter().filter(|r| matches!(r.verdict, validation::Verdict::Skipped(_))).count();
+    eprintln!(
+        "{}: {} checks, {} failed, {skipped} skipped; {} figures in {}",
+        out.display(),
+        results.len(),
+        failed.len(),
+        report.figures.len(),
+        fig_dir.display()
+    );
+    if failed.is_empty() {
+        Outcome::Ok(String::new())
+    } else {
+        Outcome::Internal(format!("{} check(s) failed: {}", failed.len(), failed.join(", ")))
+    }
 }

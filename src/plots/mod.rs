@@ -155,11 +155,17 @@ pub fn draw<DB: DrawingBackend>(
 
 /// The chart as a standalone SVG document of `width` × `height` pixels.
 pub fn to_svg(kind: ChartKind, data: &[&Results], style: &PlotStyle, width: u32, height: u32) -> Result<String, String> {
+    figure_to_svg(&kind.figure(data, style), style, width, height)
+}
+
+/// Any figure (a chart's, or one built elsewhere such as the validation report's) as a standalone
+/// SVG document of `width` × `height` pixels.
+pub fn figure_to_svg(fig: &Figure, style: &PlotStyle, width: u32, height: u32) -> Result<String, String> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
         let style = PlotStyle { font_scale: 1.24, ..style.clone() };
-        draw(kind, &root, data, &style)?;
+        draw_figure(&root, fig, &style)?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(out)

@@ -36,6 +36,9 @@ pub const MAX_SPEED: f64 = 120.0;
 /// Longest time-domain record stage 1 may need [s] (lead-in + crossing region / speed + lead-out).
 pub const MAX_RECORD_TIME: f64 = 300.0;
 
+/// A speed above this fraction of the soil's slowest Rayleigh-wave speed gets a warning.
+pub const SPEED_WARNING_FRACTION: f64 = 0.5;
+
 /// Most time steps stage 1 may take with a given `numerics.dynamics.time_step`.
 pub const MAX_TIME_STEPS: f64 = 4e6;
 
@@ -216,6 +219,33 @@ impl Scenario {
             .map(|c| 0.87 * c)
     }
 
+    /// Speeds at which the train's own speed starts to matter for the ground: a warning, in plain
+    /// words, when it exceeds [`SPEED_WARNING_FRACTION`] of the slowest Rayleigh-wave speed of the
+    /// soil layers (each computed from the Rayleigh equation as if it were a halfspace). Validation
+    /// refuses speeds from 0.9 × 0.87 c_S,min on.
+    pub fn speed_warnings(&self) -> Vec<String> {
+        let slowest = self
+            .soil
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (i, l.rayleigh_wave_speed()))
+            .filter(|(_, c)| c.is_finite() && *c > 0.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        match slowest {
+            Some((i, c_r)) if self.speed > SPEED_WARNING_FRACTION * c_r => vec![format!(
+                "the train runs at {:.0} km/h, {:.0} % of the Rayleigh-wave speed of soil layer {} ({:.0} m/s = {:.0} km/h): \
+                 the ground's response to the moving axle loads grows steeply as the speed approaches it, and the \
+                 linear model (small strains, no soil non-linearity) is less reliable there",
+                self.speed * 3.6,
+                100.0 * self.speed / c_r,
+                i + 1,
+                c_r,
+                c_r * 3.6
+            )],
+            _ => Vec::new(),
+        }
+    }
+
     /// Parses a scenario from JSON; a parse error names the field it stopped at.
     pub fn from_json(text: &str) -> Result<Self, FieldError> {
         let de = &mut serde_json::Deserializer::from_str(text);
@@ -347,6 +377,21 @@ mod tests {
         let mut t = s.clone();
         t.receiver.averaging_time = Some(1.0);
         assert_eq!(t.averaging_time(), 1.0);
+    }
+
+    #[test]
+    fn a_speed_near_the_soils_rayleigh_speed_is_warned_about() {
+        let s = Scenario::default();
+        assert!(s.speed_warnings().is_empty());
+        // The soft-soil preset's 120 m/s top layer: c_R ≈ 110 m/s, so 70 m/s is above half of it.
+        let mut soft = presets::find("soil-soft").unwrap().scenario();
+        soft.speed = 70.0;
+        assert!(soft.validate().is_empty());
+        let w = soft.speed_warnings();
+        assert_eq!(w.len(), 1);
+        assert!(w[0].contains("252 km/h") && w[0].contains("layer 1"), "{}", w[0]);
+        soft.speed = 40.0;
+        assert!(soft.speed_warnings().is_empty());
     }
 
     #[test]

@@ -46,6 +46,31 @@ impl SoilLayer {
         self.density * self.shear_wave_speed.powi(2)
     }
 
+    /// Rayleigh-wave speed of a halfspace of this material [m/s]: the root ξ = c_R/c_S in (0.6, 1) of
+    /// the Rayleigh equation (2 − ξ²)² = 4 √(1 − ξ² c_S²/c_P²) √(1 − ξ²), by bisection. NaN for
+    /// speeds outside the Poisson range.
+    pub fn rayleigh_wave_speed(&self) -> f64 {
+        let (cs, cp) = (self.shear_wave_speed, self.dilatational_wave_speed);
+        if !(cs > 0.0 && cp > cs * 2f64.sqrt() && cs.is_finite() && cp.is_finite()) {
+            return f64::NAN;
+        }
+        let a2 = (cs / cp).powi(2);
+        let f = |x: f64| {
+            let x2 = x * x;
+            (2.0 - x2).powi(2) - 4.0 * (1.0 - x2 * a2).sqrt() * (1.0 - x2).sqrt()
+        };
+        let (mut lo, mut hi) = (0.6, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi) * cs
+    }
+
     /// The seed's soft surface layer: 1 m, Cs 190 m/s, Cp 420 m/s (density assumed, the seed omits it).
     pub fn seed_top_layer() -> Self {
         Self { thickness: Some(1.0), dilatational_wave_speed: 420.0, shear_wave_speed: 190.0, density: 1800.0, loss_factor: 0.1 }

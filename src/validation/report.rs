@@ -1,0 +1,206 @@
+//! The validation report: markdown with a table of every check and a section per stage, and the
+//! checks' figures as SVG (drawn by [`crate::plots`]). Deterministic: no timings, no dates, numbers
+//! with a few significant digits, so that a test can tell when the committed report is stale.
+//!
+//! Everything that depends on CONTACT's test bank is marked ([`DATA_MARK`] at the end of a line, or
+//! a block between [`DATA_BEGIN`] and [`DATA_END`]), so the staleness test can compare the rest on a
+//! machine without the data ([`without_data_parts`]).
+
+use super::{CheckResult, Needs, Stage, Verdict};
+use crate::plots::{figure_to_svg, Curve, Figure, PlotStyle};
+
+/// Ends a line that depends on the test bank.
+pub const DATA_MARK: &str = "<!-- needs: contact-testbank -->";
+/// Opens a block that depends on the test bank.
+pub const DATA_BEGIN: &str = "<!-- begin needs: contact-testbank -->";
+/// Closes it.
+pub const DATA_END: &str = "<!-- end needs: contact-testbank -->";
+
+/// Size of the report's figures [px].
+pub const FIGURE_SIZE: (u32, u32) = (760, 430);
+
+/// One SVG file of the report.
+pub struct FigureFile {
+    /// File name inside the figure directory, e.g. `p2-resonance.svg`.
+    pub name: String,
+    pub svg: String,
+    /// Whether it depends on the test bank.
+    pub needs_data: bool,
+}
+
+pub struct Report {
+    pub markdown: String,
+    pub figures: Vec<FigureFile>,
+}
+
+/// Builds the report; figures are linked as `<figure_dir>/<name>` (relative to the markdown file).
+pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String> {
+    let mut md = String::new();
+    let mut figures = Vec::new();
+    let count = |f: &dyn Fn(&Verdict) -> bool| results.iter().filter(|r| f(&r.verdict)).count();
+    let (pass, fail, skipped) = (count(&|v| *v == Verdict::Pass), count(&|v| *v == Verdict::Fail), count(&|v| matches!(v, Verdict::Skipped(_))));
+    md.push_str("# crossvib validation report\n\n");
+    md.push_str("<!-- Written by `crossvib report -o docs/validation.md` (`make report`); do not edit by hand. tests/validation.rs fails when it is stale. -->\n\n");
+    md.push_str(
+        "Every number on this page is computed by crossvib itself, through the same code the app and the command \
+         line run: closed forms, independent reference values (with their source), and the seed paper's trends on \
+         the presets. The test suite asserts that every check passes (`tests/validation.rs`) and that this page is \
+         current. What the model assumes and where it stops being valid is in [model.md](model.md).\n\n",
+    );
+    md.push_str(
+        "Checks that read CONTACT's test bank (the measured UK crossing and profile files in \
+         `../shared/data/contact-testbank/`, not shipped with crossvib) say \"skipped: data absent\" on a machine \
+         without it.\n\n",
+    );
+    md.push_str(&format!("**{} checks: {pass} pass, {fail} fail, {skipped} skipped.** {DATA_MARK}\n\n", results.len()));
+    md.push_str("| check | stage | reference | tolerance | value | verdict |\n|---|---|---|---|---|---|\n");
+    for r in results {
+        let c = r.check;
+        let mark = if c.needs == Needs::Testbank { format!(" {DATA_MARK}") } else { String::new() };
+        md.push_str(&format!(
+            "| [{}](#{}) | {} | {} | {} | {} | {} |{mark}\n",
+            cell(c.title),
+            c.id,
+            c.stage.name(),
+            cell(c.reference),
+            cell(c.tolerance),
+            cell(&r.outcome.value),
+            verdict_cell(&r.verdict)
+        ));
+    }
+    for stage in Stage::ALL {
+        let in_stage: Vec<&CheckResult> = results.iter().filter(|r| r.check.stage == stage).collect();
+        if in_stage.is_empty() {
+            continue;
+        }
+        md.push_str(&format!("\n## {}\n", stage.heading()));
+        for r in in_stage {
+            let c = r.check;
+            let data = c.needs == Needs::Testbank;
+            md.push('\n');
+            if data {
+                md.push_str(DATA_BEGIN);
+                md.push('\n');
+            }
+            md.push_str(&format!("### <a id=\"{}\"></a>{}\n\n", c.id, c.title));
+            md.push_str(&format!("- **Reference:** {}\n", c.reference));
+            md.push_str(&format!("- **Tolerance:** {}\n", c.tolerance));
+            md.push_str(&format!("- **Value:** {}\n", r.outcome.value));
+            md.push_str(&format!("- **Verdict:** {} (`{}`)\n", verdict_cell(&r.verdict), c.id));
+            for d in &r.outcome.details {
+                md.push_str(&format!("- {d}\n"));
+            }
+            let n = r.outcome.figures.len();
+            for (i, f) in r.outcome.figures.iter().enumerate() {
+                let name = if n == 1 { format!("{}.svg", c.id) } else { format!("{}-{}.svg", c.id, i + 1) };
+                let svg = figure_to_svg(&thinned(f), &PlotStyle::default(), FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+                md.push_str(&format!("\n![{}]({figure_dir}/{name})\n", f.title.replace(['[', ']'], "")));
+                figures.push(FigureFile { name, svg, needs_data: data });
+            }
+            if data {
+                md.push_str(DATA_END);
+                md.push('\n');
+            }
+        }
+    }
+    Ok(Report { markdown: md, figures })
+}
+
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+fn verdict_cell(v: &Verdict) -> String {
+    match v {
+        Verdict::Pass => "pass".into(),
+        Verdict::Fail => "**FAIL**".into(),
+        Verdict::Skipped(why) => format!("skipped: {why}"),
+    }
+}
+
+/// The figure with dense curves reduced to the minimum and maximum of each of 800 runs of
+/// consecutive points: the same picture at the report's resolution (peaks kept), a smaller file.
+fn thinned(f: &Figure) -> Figure {
+    const BUCKETS: usize = 800;
+    let mut f = f.clone();
+    let window = match (f.x.scale, f.x.fixed_range) {
+        (crate::plots::Scale::Linear, Some((a, b))) => Some((a.min(b), a.max(b))),
+        _ => None,
+    };
+    for c in &mut f.curves {
+        if let Some((lo, hi)) = window {
+            // Only what the axis shows, so the thinning keeps its resolution there.
+            let pad = 0.01 * (hi - lo);
+            c.points.retain(|p| !p.0.is_finite() || (p.0 >= lo - pad && p.0 <= hi + pad));
+        }
+        if c.markers || c.points.len() <= 3 * BUCKETS {
+            continue;
+        }
+        c.points = min_max(c, BUCKETS);
+    }
+    f
+}
+
+fn min_max(c: &Curve, buckets: usize) -> Vec<(f64, f64)> {
+    let n = c.points.len();
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    for b in 0..buckets {
+        let (lo, hi) = (b * n / buckets, ((b + 1) * n / buckets).min(n));
+        let run = &c.points[lo..hi];
+        let finite = || run.iter().enumerate().filter(|(_, p)| p.0.is_finite() && p.1.is_finite());
+        if run.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
+            // Keep the gap (a break in the line) where the run has one.
+            out.extend(run.iter().copied());
+            continue;
+        }
+        let (imin, _) = finite().fold((0, f64::INFINITY), |a, (i, p)| if p.1 < a.1 { (i, p.1) } else { a });
+        let (imax, _) = finite().fold((0, f64::NEG_INFINITY), |a, (i, p)| if p.1 > a.1 { (i, p.1) } else { a });
+        let (a, b) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+        out.push(run[a]);
+        if b != a {
+            out.push(run[b]);
+        }
+    }
+    out
+}
+
+/// The markdown without the lines and blocks that depend on the test bank.
+pub fn without_data_parts(md: &str) -> String {
+    let mut out = String::new();
+    let mut skipping = false;
+    for l in md.lines() {
+        if l == DATA_BEGIN {
+            skipping = true;
+            continue;
+        }
+        if l == DATA_END {
+            skipping = false;
+            continue;
+        }
+        if skipping || l.ends_with(DATA_MARK) {
+            continue;
+        }
+        out.push_str(l);
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn data_parts_are_removed() {
+        let md = format!("a\nrow {DATA_MARK}\nb\n{DATA_BEGIN}\nx\ny\n{DATA_END}\nc\n");
+        assert_eq!(without_data_parts(&md), "a\nb\nc\n");
+    }
+
+    #[test]
+    fn thinning_keeps_the_peak() {
+        let points: Vec<(f64, f64)> = (0..10_000).map(|i| (i as f64, if i == 5_555 { 9.0 } else { (i as f64 * 0.01).sin() })).collect();
+        let c = super::super::line(0, "x", crate::plots::LineKind::Solid, points);
+        let t = min_max(&c, 800);
+        assert!(t.len() <= 1600 && t.iter().any(|p| p.1 == 9.0));
+    }
+}
