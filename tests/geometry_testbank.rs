@@ -37,22 +37,12 @@ fn with_slices(sl: SlicedCrossing) -> Scenario {
     s
 }
 
-fn dip(g: &GeometryOutput) -> &geometry::DipDescriptors {
-    g.dip.as_ref().expect("a wing-to-nose transfer inside the grid")
-}
-
 /// The published facts of the UK slices (physics-reference §6.3): 148 slices from −75 to 50 m, the
 /// nose appearing at about 0.12 m.
 #[test]
 fn uk_slices_parse() {
-    let Some(dir) = testbank() else { return };
-    let sl = uk_slices(&dir);
-    assert_eq!(sl.positions.len(), 148);
-    assert_eq!(sl.positions.first(), Some(&-75.0));
-    assert_eq!(sl.positions.last(), Some(&50.0));
-    let g = run(&with_slices(sl));
-    let tip = g.nose_tip_x_m.unwrap();
-    assert!((tip - 0.119).abs() < 0.005, "nose first seen at {tip}");
+    // The same comparison as the validation report (src/validation/); skipped without the data.
+    crossvib::validation::expect_pass("uk-slices");
 }
 
 /// The acceptance check of the geometry: a new S1002 at zero offset over the measured UK crossing
@@ -60,26 +50,9 @@ fn uk_slices_parse() {
 /// within 25 mm.
 #[test]
 fn uk_slices_and_parametric_default_agree() {
-    let Some(dir) = testbank() else { return };
-    let uk = run(&with_slices(uk_slices(&dir)));
-    let de = run(&Scenario::default());
-    let (a, b) = (dip(&uk), dip(&de));
-    eprintln!(
-        "UK slices: transfer {:.4} m, depth {:.3} mm, rise {:.3} mm, slopes {:.2}/{:.2} mrad\n\
-         design:    transfer {:.4} m, depth {:.3} mm, rise {:.3} mm, slopes {:.2}/{:.2} mrad",
-        a.transfer_x_m, a.dip_depth_m * 1e3, a.rise_m * 1e3, a.down_slope_at_transfer_rad * 1e3, a.up_slope_at_transfer_rad * 1e3,
-        b.transfer_x_m, b.dip_depth_m * 1e3, b.rise_m * 1e3, b.down_slope_at_transfer_rad * 1e3, b.up_slope_at_transfer_rad * 1e3,
-    );
-    assert!((a.dip_depth_m - b.dip_depth_m).abs() < 0.15e-3, "dip depth {} vs {}", a.dip_depth_m, b.dip_depth_m);
-    assert!((a.transfer_x_m - b.transfer_x_m).abs() < 0.025, "transfer {} vs {}", a.transfer_x_m, b.transfer_x_m);
-    // the rest of the V too: rise onto the nose and the start of the fall
-    assert!((a.rise_m - b.rise_m).abs() < 0.15e-3);
-    assert!((a.dip_start_x_m - b.dip_start_x_m).abs() < 0.025);
-    // a realistic dip for a new crossing (physics-reference §6.1: 10–20 mrad, 0.5–2 mm)
-    for d in [a, b] {
-        assert!((0.010..0.020).contains(&d.total_dip_angle_rad), "{}", d.total_dip_angle_rad);
-        assert!((0.0005..0.002).contains(&d.dip_depth_m));
-    }
+    // The same comparison as the validation report (src/validation/); skipped without the data.
+    crossvib::validation::expect_pass("uk-dip-agreement");
+    crossvib::validation::expect_pass("new-crossing-dip");
 }
 
 /// Facing move on the wing rail: the contact rides the diverging wing edge outwards at 1/N, so the
@@ -87,53 +60,22 @@ fn uk_slices_and_parametric_default_agree() {
 /// 7.2 mrad for S1002's 1:15 outer tread on 1:9.25.
 #[test]
 fn uk_facing_slope_is_tread_slope_over_n() {
-    let Some(dir) = testbank() else { return };
-    let uk = run(&with_slices(uk_slices(&dir)));
-    let slope = dip(&uk).down_slope_at_transfer_rad;
-    let expected = 1.0 / 15.0 / 9.25;
-    assert!((slope - expected).abs() < 0.05 * expected, "UK facing slope {slope} vs {expected}");
+    // The same comparison as the validation report (src/validation/); skipped without the data.
+    crossvib::validation::expect_pass("uk-facing-slope");
 }
 
 /// CONTACT's S1002 point file (stored mirrored, y = −s) matches the analytic pieces.
 #[test]
 fn s1002_point_file_matches_the_analytic_profile() {
-    let Some(dir) = testbank() else { return };
-    let text = std::fs::read_to_string(dir.join("MBench_S1002_v3.prw")).unwrap();
-    let w = simpack::wheel_from_prw(&text, 0.0).unwrap();
-    let WheelProfile::Measured { points } = &w.value else { panic!("measured profile expected") };
-    assert!(points.len() > 300, "{} points", points.len());
-    let mut worst: f64 = 0.0;
-    for p in points {
-        if let Some(f) = geometry::s1002::s1002(p[0]) {
-            worst = worst.max((f - p[1]).abs());
-        }
-    }
-    eprintln!("S1002 point file vs analytic: max difference {:.4} mm", worst * 1e3);
-    assert!(worst < 0.01e-3, "{worst}");
+    // The same comparison as the validation report (src/validation/); skipped without the data.
+    crossvib::validation::expect_pass("s1002-point-file");
 }
 
 /// CONTACT's UIC60 rail (canted 1:40) matches the 60E1 arcs once the cant is removed.
 #[test]
 fn uic60_point_file_matches_the_60e1_arcs() {
-    let Some(dir) = testbank() else { return };
-    let text = std::fs::read_to_string(dir.join("MBench_UIC60_v3.prr")).unwrap();
-    let p = simpack::parse(&text).unwrap();
-    let th = (1.0f64 / 40.0).atan();
-    let (s, c) = th.sin_cos();
-    let rot: Vec<[f64; 2]> = p.points.iter().map(|q| [c * q[0] - s * q[1], s * q[0] + c * q[1]]).collect();
-    let z0 = rot.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min);
-    // the head's centre: best lateral shift, 0.01 mm steps
-    let err = |dy: f64| {
-        rot.iter()
-            .filter_map(|q| {
-                let y = q[0] - dy;
-                (y.abs() < 0.035).then(|| geometry::rail::head_60e1(y).map(|z| (q[1] - z0 - z).abs())).flatten()
-            })
-            .fold(0.0f64, f64::max)
-    };
-    let (best_dy, worst) = (-1500..1500).map(|i| i as f64 * 1e-5).map(|dy| (dy, err(dy))).fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
-    eprintln!("UIC60 point file vs 60E1 arcs: max difference {:.4} mm at a head offset of {:.2} mm", worst * 1e3, best_dy * 1e3);
-    assert!(worst < 0.01e-3, "{worst}");
+    // The same comparison as the validation report (src/validation/); skipped without the data.
+    crossvib::validation::expect_pass("uic60-point-file");
 }
 
 /// The measured heavy-haul worn wheel (`worn_high_mileage.prw`, y from the flange back, taping line
@@ -141,17 +83,8 @@ fn uic60_point_file_matches_the_60e1_arcs() {
 /// further than the new S1002.
 #[test]
 fn measured_worn_wheel_lands_later_and_deeper() {
-    let Some(dir) = testbank() else { return };
-    let text = std::fs::read_to_string(dir.join("worn_high_mileage.prw")).unwrap();
-    let w = simpack::wheel_from_prw(&text, 0.070).unwrap();
-    let mut s = Scenario::default();
-    s.wheel.profile = w.value;
-    let worn = run(&s);
-    let new = run(&Scenario::default());
-    let (a, b) = (dip(&new), dip(&worn));
-    eprintln!("new: transfer {:.3} m depth {:.2} mm; measured worn: transfer {:.3} m depth {:.2} mm", a.transfer_x_m, a.dip_depth_m * 1e3, b.transfer_x_m, b.dip_depth_m * 1e3);
-    assert!(b.transfer_x_m > a.transfer_x_m + 0.05);
-    assert!(b.dip_depth_m > a.dip_depth_m + 0.5e-3);
+    // The same comparison as the validation report (src/validation/); skipped without the data.
+    crossvib::validation::expect_pass("measured-worn-wheel");
 }
 
 /// Writes x, trajectory and gaps for a look at the curves (not a check).

@@ -166,16 +166,8 @@ mod tests {
 
     #[test]
     fn elliptic_integrals_match_tables() {
-        // A&S Table 17.1: K(k²=0.5) = 1.854074677, E(k²=0.5) = 1.350643881; K(0) = E(0) = π/2.
-        let (k, e) = elliptic_ke(0.5f64.sqrt());
-        assert!((k - 1.854_074_677_301_372).abs() < 1e-12, "{k}");
-        assert!((e - 1.350_643_881_047_675).abs() < 1e-12, "{e}");
-        let (k0, e0) = elliptic_ke(0.0);
-        assert!((k0 - PI / 2.0).abs() < 1e-15 && (e0 - PI / 2.0).abs() < 1e-15);
-        // k² = 0.99: K = 3.695637362989875, E = 1.015993545025224.
-        let (k, e) = elliptic_ke(0.99f64.sqrt());
-        assert!((k - 3.695_637_362_989_875).abs() < 1e-11, "{k}");
-        assert!((e - 1.015_993_545_025_224).abs() < 1e-11, "{e}");
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("elliptic-integrals");
     }
 
     #[test]
@@ -199,23 +191,14 @@ mod tests {
 
     #[test]
     fn hertz_constants_of_physics_reference_5() {
-        // E = 210 GPa, ν = 0.3, R_w = 0.46 m, conical tread (physics-reference §5 table).
-        let es = contact_modulus(210e9, 0.3);
-        for (rr, want) in [(0.08, 7.16e10), (0.15, 8.09e10), (0.20, 8.60e10), (0.30, 9.41e10), (0.50, 1.07e11)] {
-            let (c, clamped) = hertz_constant(0.46, rr, None, es);
-            assert!(!clamped);
-            assert!((c / want - 1.0).abs() < 0.01, "R_r = {rr}: C_H = {c:.4e}, table {want:.3e}");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("hertz-constant-table");
     }
 
     #[test]
     fn default_contact_gives_the_seeds_1_11_gn_per_m() {
-        let es = contact_modulus(210e9, 0.3);
-        let (c, _) = hertz_constant(0.46, 0.2, None, es);
-        let k = linear_stiffness(c, crate::scenario::Vehicle::default().static_wheel_load());
-        assert!((k / 1.11e9 - 1.0).abs() < 0.03, "k_H = {k:.4e}");
-        // Table: 54.9 kN gives 1.11 GN/m for R_r = 0.2 m.
-        assert!((linear_stiffness(c, 54.9e3) / 1.11e9 - 1.0).abs() < 0.005);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("seed-contact-stiffness");
     }
 
     #[test]

@@ -414,59 +414,9 @@ pub(crate) mod tests {
         assert!((e.contact_forces(&z, 0.0)[0] / (m * GRAVITY) - 1.0).abs() < 1e-10);
     }
 
-    /// Drop from rest at height h onto the ground: peak compression δm from energy,
-    /// m g (h + δm) = (2/5) C_H δm^2.5, solved by Newton; F_peak = C_H δm^1.5.
-    fn drop_peak(m: f64, c: f64, h: f64) -> f64 {
-        let w = m * GRAVITY;
-        let mut d = (2.5 * w * h / c).powf(0.4);
-        for _ in 0..50 {
-            let g = 0.4 * c * d.powf(2.5) - w * (h + d);
-            let dg = c * d.powf(1.5) - w;
-            d -= g / dg;
-        }
-        c * d.powf(1.5)
-    }
-
-    fn simulated_drop_peak(m: f64, c: f64, h: f64, dt: f64) -> (f64, f64) {
-        let e = mass_on_hertz(m, c, Profile::constant(h));
-        let steps = (0.08 / dt) as usize;
-        let r = e.run(&[0.0], Motion { x0: 0.0, velocity: 0.0 }, dt, steps, &[]);
-        let f = &r.forces[0];
-        // Peak by a parabola through the largest sample and its neighbours.
-        let (i, _) = f.iter().enumerate().fold((0, f64::MIN), |a, (i, v)| if *v > a.1 { (i, *v) } else { a });
-        let (a, b, cc) = (f[i - 1], f[i], f[i + 1]);
-        let peak = b + 0.125 * (a - cc).powi(2) / (2.0 * b - a - cc);
-        // Contact duration of the first impact.
-        let on = f.iter().position(|v| *v > 0.0).unwrap();
-        let off = on + f[on..].iter().position(|v| *v == 0.0).unwrap();
-        (peak, (off - on) as f64 * dt)
-    }
-
-    /// (energy solution, RK4 peak, RK4 peak at half the step) of the drop test [N].
-    pub(crate) fn drop_figures() -> (f64, f64, f64) {
-        let (m, c, h) = (906.5, 8.6e10, 2e-3);
-        let want = drop_peak(m, c, h);
-        let k = 1.5 * c.powf(2.0 / 3.0) * want.cbrt();
-        let dt = 1.0 / (20.0 * (k / m).sqrt() / (2.0 * std::f64::consts::PI));
-        (want, simulated_drop_peak(m, c, h, dt).0, simulated_drop_peak(m, c, h, dt / 2.0).0)
-    }
-
     #[test]
     fn hertz_drop_matches_the_energy_solution_and_converges_in_dt() {
-        // Unsprung mass of the benchmark wheel dropping 2 mm onto a rigid Hertz contact.
-        let (m, c, h) = (906.5, 8.6e10, 2e-3);
-        let want = drop_peak(m, c, h);
-        // Step from the contact's linearised frequency at the peak force, 20 steps per period.
-        let k = 1.5 * c.powf(2.0 / 3.0) * want.cbrt();
-        let dt = 1.0 / (20.0 * (k / m).sqrt() / (2.0 * std::f64::consts::PI));
-        let (p1, dur) = simulated_drop_peak(m, c, h, dt);
-        let (p2, _) = simulated_drop_peak(m, c, h, dt / 2.0);
-        assert!((p1 / want - 1.0).abs() < 2e-3, "peak {p1:.1} N vs energy solution {want:.1} N");
-        assert!((p2 / p1 - 1.0).abs() < 0.01, "halving dt: {p1} → {p2}");
-        // Hertz impact duration 2.94 δm/v0 without gravity (Johnson 1985, §11.4); gravity lengthens
-        // it slightly, so only a range is checked.
-        let v0 = (2.0 * GRAVITY * h).sqrt();
-        let dm = (want / c).powf(2.0 / 3.0);
-        assert!(dur > 2.8 * dm / v0 && dur < 3.4 * dm / v0, "duration {dur} vs δm/v0 {}", dm / v0);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("hertz-drop");
     }
 }

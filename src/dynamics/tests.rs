@@ -3,14 +3,12 @@
 use super::integrate::Profile;
 use super::*;
 use crate::geometry::GeometryOutput;
-use crate::scenario::{CarBody, ContactModel, RunningDirection, Scenario};
+use crate::scenario::{ContactModel, RunningDirection, Scenario};
 
 /// C_H of the default contact.
 pub(crate) fn default_hertz() -> f64 {
     plain_hertz_constant(&Scenario::default(), None).0
 }
-
-pub(crate) use super::synthetic::v_dip;
 
 /// The default dip of these tests: [`super::synthetic::uk_like_dip`].
 pub(crate) fn default_dip() -> GeometryOutput {
@@ -23,19 +21,8 @@ fn max_abs_dev(f: &[f64], p: f64) -> f64 {
 
 #[test]
 fn flat_rail_carries_the_static_wheel_load() {
-    let s = Scenario::default();
-    let p0 = s.static_wheel_load();
-    assert!((p0 - 54_550.0).abs() < 20.0);
-    for body in [CarBody::Free, CarBody::Fixed] {
-        let mut s = s.clone();
-        s.numerics.dynamics.car_body = body;
-        let out = simulate(&s, &Excitation::plain(default_hertz(), -1.0, 1.5)).unwrap();
-        for f in &out.force_n {
-            assert!(max_abs_dev(f, p0) < 1e-3 * p0, "{body:?}: max deviation {} N", max_abs_dev(f, p0));
-        }
-        assert!(out.loss_of_contact.is_empty());
-        assert!((out.static_contact_force_n[0] / p0 - 1.0).abs() < 1e-9);
-    }
+    // The same comparison as the validation report (src/validation/).
+    crate::validation::expect_pass("static-wheel-load");
 }
 
 #[test]
@@ -95,12 +82,8 @@ fn peak_force_rises_with_speed() {
 
 #[test]
 fn halving_the_step_changes_the_impact_little() {
-    let s = Scenario::default();
-    let a = run(&s, &default_dip()).unwrap();
-    let mut fine = s.clone();
-    fine.numerics.dynamics.time_step = Some(a.time_step_s / 2.0);
-    let b = run(&fine, &default_dip()).unwrap();
-    assert!((b.peak_force_n / a.peak_force_n - 1.0).abs() < 0.01, "{} vs {}", a.peak_force_n, b.peak_force_n);
+    // The same comparison as the validation report (src/validation/).
+    crate::validation::expect_pass("time-step-convergence");
 }
 
 #[test]
@@ -123,33 +106,12 @@ fn a_floating_wheel_is_an_error_not_a_panic() {
     }
 }
 
-/// Stage 1 on a preset's own geometry (the geometry stage's contact search).
-fn on_preset(id: &str) -> (Scenario, ContactOutput) {
-    let s = crate::scenario::presets::find(id).map(|p| p.scenario()).unwrap_or_default();
-    let g = crate::geometry::contact_search(&s).unwrap();
-    let out = run(&s, &g).unwrap();
-    (s, out)
-}
-
 #[test]
 fn seed_trends_on_the_parametric_uk_crossing() {
-    let (s, reference) = on_preset("reference");
-    let p0 = s.static_wheel_load();
-    // A nose impact of 2–5 P0 (physics-reference §9.2: 150–300 kN for passenger vehicles), at the nose.
-    assert!(reference.peak_force_n > 2.0 * p0 && reference.peak_force_n < 6.0 * p0, "{}", reference.peak_force_n);
-    let k = reference.force_n[0].iter().position(|f| *f == reference.peak_force_n).unwrap();
-    assert!(reference.x_m[k] > 0.1 && reference.x_m[k] < 0.6, "impact at x = {}", reference.x_m[k]);
-    // Seed Fig. 4a: the peak force rises from 80 to 160 km/h.
-    let (_, fast) = on_preset("speed-160");
-    assert!(fast.peak_force_n > 1.2 * reference.peak_force_n, "{} vs {}", fast.peak_force_n, reference.peak_force_n);
-    // Seed Fig. 4c: the hollow-worn wheel raises it.
-    let (_, worn) = on_preset("worn-wheel");
-    assert!(worn.peak_force_n > reference.peak_force_n, "{} vs {}", worn.peak_force_n, reference.peak_force_n);
-    // The shallower 1:15 crossing lowers it, the steeper dip raises it.
-    let (_, shallow) = on_preset("crossing-1-15");
-    let (_, steep) = on_preset("crossing-steep");
-    assert!(shallow.peak_force_n < reference.peak_force_n && steep.peak_force_n > reference.peak_force_n);
-    // The trailing move also meets an impact (on the wing rail after leaving the nose).
-    let (_, trailing) = on_preset("trailing");
-    assert!(trailing.peak_force_n > 2.0 * p0);
+    // The same comparison as the validation report (src/validation/).
+    crate::validation::expect_pass("impact-magnitude");
+    crate::validation::expect_pass("trend-speed-force");
+    crate::validation::expect_pass("trend-worn-force");
+    crate::validation::expect_pass("trend-crossing-force");
+    crate::validation::expect_pass("trailing-impact");
 }

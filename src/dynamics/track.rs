@@ -63,56 +63,18 @@ impl TrackModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Matrix4;
-    use num_complex::Complex64;
     use std::f64::consts::PI;
 
     #[test]
     fn static_receptances_of_physics_reference_7_1() {
-        // Interpretation B: R11 ≈ 4.4e-9 m/N, R12 ≈ 3e-11 m/N; A: R11 ≈ 6.1e-8 m/N.
-        let l = 0.75;
-        let t = MovingTrack::default();
-        let m = TrackModel::new(&t, l);
-        let h = m.model.receptance(&m.rail_points(), 0.0).unwrap();
-        let (kb, kp, kr) = (t.ballast_stiffness, t.pad_stiffness, t.ballast_rotational_stiffness);
-        let r11 = 1.0 / kp + 1.0 / (2.0 * kb) + l * l / (2.0 * kb * l * l + kr);
-        let r12 = 1.0 / (2.0 * kb) - l * l / (2.0 * kb * l * l + kr);
-        assert!((h[(0, 0)].re / r11 - 1.0).abs() < 1e-12 && (h[(0, 0)].re - 4.4e-9).abs() < 0.05e-9);
-        assert!((h[(0, 1)].re / r12 - 1.0).abs() < 1e-9 && (h[(0, 1)].re - 3e-11).abs() < 0.3e-11);
-        let a = TrackModel::new(&MovingTrack { ballast_placement: BallastPlacement::SleeperCentre, ..t }, l);
-        let ha = a.model.receptance(&a.rail_points(), 0.0).unwrap();
-        assert!((ha[(0, 0)].re - 6.1e-8).abs() < 0.1e-8, "{}", ha[(0, 0)]);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("track-static-receptance");
     }
 
     #[test]
     fn receptance_matches_a_direct_solve_of_the_track_equations() {
-        // The equations of motion of rails, sleeper heave and roll written out by hand (e^{iωt}).
-        let l = 0.75;
-        let t = MovingTrack::default();
-        let m = TrackModel::new(&t, l);
-        for f in [5.0, 63.0, 200.0, 400.0] {
-            let w: f64 = 2.0 * PI * f;
-            let i = Complex64::i();
-            let p = t.pad_stiffness + i * w * t.pad_damping;
-            let kb = t.ballast_stiffness + i * w * t.ballast_damping;
-            let kr = t.ballast_rotational_stiffness + i * w * t.ballast_rotational_damping;
-            let mr = Complex64::from(w * w * t.rail_mass);
-            // Unknowns [z1, z2, zs, θs]; pad force on rail k: p (z_k − zs ∓ l θs).
-            let d = Matrix4::new(
-                p - mr, 0.0.into(), -p, -p * l,
-                0.0.into(), p - mr, -p, p * l,
-                -p, -p, 2.0 * p + 2.0 * kb - w * w * t.sleeper_mass, 0.0.into(),
-                -p * l, p * l, 0.0.into(), 2.0 * (p + kb) * l * l + kr - w * w * t.sleeper_roll_inertia,
-            );
-            let inv = d.try_inverse().unwrap();
-            let h = m.model.receptance(&m.rail_points(), w).unwrap();
-            for (a, b) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-                assert!((h[(a, b)] - inv[(a, b)]).norm() < 1e-9 * inv[(0, 0)].norm(), "{f} Hz ({a},{b})");
-            }
-            // Reciprocity and symmetry of the two rails.
-            assert!((h[(0, 1)] - h[(1, 0)]).norm() < 1e-12 * h[(0, 0)].norm());
-            assert!((h[(0, 0)] - h[(1, 1)]).norm() < 1e-12 * h[(0, 0)].norm());
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("track-direct-solve");
     }
 
     #[test]

@@ -170,57 +170,14 @@ mod tests {
 
     #[test]
     fn high_frequency_is_the_free_wheelset() {
-        // Above the suspension resonances a wheelset is a free rigid body (physics-reference §2):
-        // R11 = −(1/M + l²/I)/ω², R12 = −(1/M − l²/I)/ω².
-        let v = Vehicle::default();
-        let w = 2.0 * PI * 500.0;
-        let l = v.contact_semi_spacing;
-        let r11 = -(1.0 / v.wheelset_mass + l * l / v.wheelset_roll_inertia) / (w * w);
-        let r12 = -(1.0 / v.wheelset_mass - l * l / v.wheelset_roll_inertia) / (w * w);
-        for dofs in [VehicleDofs::Full17, VehicleDofs::Bounce14] {
-            let h = vehicle_receptance(&v, dofs, w).unwrap();
-            for j in 0..4 {
-                assert!(rel(h[(2 * j, 2 * j)].re, r11) < 0.01, "{:?}", h[(2 * j, 2 * j)]);
-                assert!(rel(h[(2 * j, 2 * j + 1)].re, r12) < 0.02, "{:?}", h[(2 * j, 2 * j + 1)]);
-                // Another wheelset hardly moves.
-                assert!(h[(0, 2)].norm() < 1e-3 * r11.abs());
-            }
-        }
-        // The effective single-wheel mass 1/(1/M + l²/I) ≈ 949 kg of §2.
-        assert!((1.0 / (-r11 * w * w) - 949.0).abs() < 1.0);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("wheelset-free-limit");
     }
 
     #[test]
     fn low_frequency_is_the_rigid_vehicle() {
-        // Far below the suspension resonances the free vehicle moves in its 5 rigid modes: heave Z,
-        // pitch Φ and roll Θ of the whole, and each bogie pitching β with its wheelsets about its centre
-        // (the secondary springs act at the bogie centre, so nothing resists β). The modal masses are
-        // decoupled by symmetry, so with X_p the bogie-centre x and ξ_p the wheelset's offset from it:
-        // −ω² H_pq → 1/M + X_p X_q / I_Φ + y_p y_q / I_Θ + [same bogie] ξ_p ξ_q / J_β.
-        let v = Vehicle::default();
-        let model = VehicleModel::new(&v, VehicleDofs::Full17);
-        assert_eq!(model.model.natural_frequencies().iter().filter(|f| **f < 1e-3).count(), 5);
-        let (lb, a, l) = (v.bogie_semi_spacing, v.bogie_semi_wheelbase, v.contact_semi_spacing);
-        let m = v.car_body_mass + 2.0 * v.bogie_mass + 4.0 * v.wheelset_mass;
-        let i_phi = v.car_body_pitch_inertia + 2.0 * (v.bogie_mass + 2.0 * v.wheelset_mass) * lb * lb;
-        let i_theta = v.car_body_roll_inertia + 2.0 * v.bogie_roll_inertia + 4.0 * v.wheelset_roll_inertia;
-        let j_beta = v.bogie_pitch_inertia + 2.0 * v.wheelset_mass * a * a;
-        let w = 2.0 * PI * 0.002;
-        let h = model.contact_receptance(w).unwrap();
-        let big_x = |p: usize| if p < 4 { lb } else { -lb };
-        let xi = |p: usize| if (p / 2).is_multiple_of(2) { a } else { -a };
-        let y = |p: usize| if p.is_multiple_of(2) { l } else { -l };
-        for p in 0..8 {
-            for q in 0..8 {
-                let same = (p < 4) == (q < 4);
-                let want = 1.0 / m
-                    + big_x(p) * big_x(q) / i_phi
-                    + y(p) * y(q) / i_theta
-                    + if same { xi(p) * xi(q) / j_beta } else { 0.0 };
-                let got = -w * w * h[(p, q)].re;
-                assert!((got - want).abs() < 1e-4 * want.abs().max(1e-4), "({p},{q}): {got} vs {want}");
-            }
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("vehicle-rigid-limit");
     }
 
     #[test]

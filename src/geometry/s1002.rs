@@ -76,11 +76,8 @@ mod tests {
     /// Spot values of physics-reference §6.4 (computed independently there).
     #[test]
     fn spot_values() {
-        let cases = [(0.0, 0.0), (20.0, -0.312), (60.0, -2.636), (-20.0, 1.597), (-30.0, 3.92), (-55.0, 28.0), (-70.0, 9.52)];
-        for (s, f) in cases {
-            let got = s1002(s * 1e-3).unwrap() * 1e3;
-            assert!((got - f).abs() < 6e-3, "F({s}) = {got}, expected {f}");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("s1002-spot-values");
     }
 
     /// The pieces join: no jump larger than 0.2 µm at any boundary.

@@ -409,32 +409,14 @@ mod tests {
 
     #[test]
     fn f0_solves_eq_1() {
-        let t = twin(&Scenario::default());
-        for f in [2.0, 63.0, 250.0] {
-            let a = t.at(2.0 * PI * f).unwrap();
-            let m = from_arr(&a.rail) + from_arr(&a.wheel) + from_arr(&a.contact);
-            let u = m * nalgebra::Vector2::new(a.f0[0], a.f0[1]);
-            assert!((u[0] - 1.0).norm() < 1e-9 && u[1].norm() < 1e-9, "{f}: {u}");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("eq1-solution");
     }
 
     #[test]
     fn unit_roughness_force_peaks_near_the_p2_resonance() {
-        // The P2 resonance (wheel mass on the track stiffness, seed ≈ 60 Hz) is the first maximum of
-        // |F0,1| above the suspension modes. Above ≈ 120 Hz |F0,1| rises again towards the P1-type
-        // resonance of wheel, contact spring and the 195 kg rail mass (≈ 420 Hz), beyond the band.
-        let t = twin(&Scenario::default());
-        let mag = |f: f64| t.at(2.0 * PI * f).unwrap().f0[0].norm();
-        let (mut best, mut fbest) = (0.0, 0.0);
-        for k in 80..=600 {
-            let f = k as f64 * 0.25;
-            if mag(f) > best {
-                best = mag(f);
-                fbest = f;
-            }
-        }
-        assert!((55.0..=75.0).contains(&fbest), "|F0,1| peaks at {fbest} Hz");
-        assert!(best > 2.0 * mag(40.0) && best > 1.5 * mag(100.0), "not a resonance peak");
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("p2-resonance");
         // Interpretation A (ballast at the sleeper centre) moves the peak but keeps it a peak.
         let mut a = Scenario::default();
         a.track.vi_rail.ballast_placement = BallastPlacement::SleeperCentre;

@@ -72,24 +72,8 @@ mod tests {
 
     #[test]
     fn table_of_physics_reference_8_1() {
-        // n relative to 1 Hz; values from IEC 61260-1 (physics-reference §8.1).
-        let cases = [
-            (0, 1.0, 0.8913, 1.1220, "1"),
-            (1, 1.2589, 1.1220, 1.4125, "1.25"),
-            (5, 3.1623, 2.8184, 3.5481, "3.15"),
-            (12, 15.8489, 14.1254, 17.7828, "16"),
-            (15, 31.6228, 28.1838, 35.4813, "31.5"),
-            (18, 63.0957, 56.2341, 70.7946, "63"),
-            (24, 251.1886, 223.8721, 281.8383, "250"),
-            (30, 1000.0, 891.2509, 1122.0185, "1k"),
-        ];
-        for (n, c, lo, hi, label) in cases {
-            let b = Band::new(n);
-            assert!((b.centre - c).abs() < 5e-5 * c, "{n}: {}", b.centre);
-            assert!((b.lower - lo).abs() < 5e-5 * c, "{n}: {}", b.lower);
-            assert!((b.upper - hi).abs() < 5e-5 * c, "{n}: {}", b.upper);
-            assert_eq!(b.label(), label);
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("iec-61260-bands");
     }
 
     #[test]

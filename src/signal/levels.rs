@@ -74,48 +74,17 @@ pub fn energy_sum_db(levels: &[f64]) -> f64 {
 mod tests {
     use super::*;
     use crate::signal::bands::third_octave_bands;
-    use crate::signal::fft::spectrum;
-
-    /// A deterministic uniform generator in [-1, 1) (no rand dependency).
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
 
     #[test]
     fn parseval_holds_to_1e9() {
-        let dt = 1e-3;
-        let mut seed = 7;
-        let x: Vec<f64> = (0..3000).map(|_| lcg(&mut seed)).collect();
-        let time_energy: f64 = x.iter().map(|v| v * v * dt).sum();
-        let s = spectrum(&x, dt, 4096);
-        let f_max = (s.values.len() - 1) as f64 * s.df;
-        let total = interval_energy(&s, 0.0, f_max);
-        assert!((total / time_energy - 1.0).abs() < 1e-9, "{total} vs {time_energy}");
-        // Bands tiling [0, f_max] add up too.
-        let mut edges = vec![0.0];
-        edges.extend(third_octave_bands(1.0, 400.0).iter().map(|b| b.upper));
-        edges.push(f_max);
-        let sum: f64 = edges.windows(2).map(|w| interval_energy(&s, w[0], w[1])).sum();
-        assert!((sum / time_energy - 1.0).abs() < 1e-9);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("parseval");
     }
 
     #[test]
     fn a_pure_tone_lands_in_its_band_at_its_rms_level() {
-        // 63 Hz, amplitude 2 mm/s for 2 s: rms level over T = 2 s is 20 log10(0.002/√2 / 1e-9).
-        let (dt, t, a, f0) = (1e-3, 2.0, 2e-3, 63.0);
-        let x: Vec<f64> = (0..(t / dt) as usize).map(|i| a * (2.0 * std::f64::consts::PI * f0 * i as f64 * dt).sin()).collect();
-        let s = spectrum(&x, dt, 1 << 15);
-        let bands = third_octave_bands(10.0, 250.0);
-        let levels: Vec<f64> = bands.iter().map(|b| level_db(band_energy(&s, b), t, 1e-9)).collect();
-        let k = bands.iter().position(|b| b.label() == "63").unwrap();
-        let want = 20.0 * (a / 2f64.sqrt() / 1e-9).log10();
-        assert!((levels[k] - want).abs() < 0.05, "{} vs {want}", levels[k]);
-        for (i, l) in levels.iter().enumerate() {
-            if (i as i32 - k as i32).abs() > 1 {
-                assert!(*l < want - 20.0, "band {} leaks: {l}", bands[i].label());
-            }
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("tone-band-level");
     }
 
     #[test]

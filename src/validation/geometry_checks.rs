@@ -49,7 +49,7 @@ pub(super) static CHECKS: &[Check] = &[
         stage: Stage::Geometry,
         title: "Measured UK crossing vs the parametric default: the same dip",
         reference: "the kinematic trajectory of a new S1002 over the measured UK slices (CONTACT test bank), from the same contact search",
-        tolerance: "dip depth and rise within 0.15 mm; transfer and dip start within 25 mm",
+        tolerance: "dip depth and rise within 0.15 mm; transfer and dip start within 25 mm; both dips 10–20 mrad and 0.5–2 mm deep",
         needs: Needs::Testbank,
         run: uk_dip,
     },
@@ -184,7 +184,9 @@ fn uk_dip(ctx: &Context) -> Result<Outcome, String> {
         (a.rise_m - b.rise_m).abs(),
         (a.dip_start_x_m - b.dip_start_x_m).abs(),
     );
-    let pass = dd < 0.15e-3 && dt < 0.025 && dr < 0.15e-3 && ds < 0.025;
+    // Both are realistic dips of a new crossing (physics-reference §6.1: 10–20 mrad, 0.5–2 mm).
+    let realistic = |d: &DipDescriptors| (0.010..0.020).contains(&d.total_dip_angle_rad) && (0.0005..0.002).contains(&d.dip_depth_m);
+    let pass = dd < 0.15e-3 && dt < 0.025 && dr < 0.15e-3 && ds < 0.025 && realistic(a) && realistic(b);
     let path = |g: &GeometryOutput| -> Vec<(f64, f64)> {
         g.x_m.iter().zip(&g.trajectory_m).filter(|(x, _)| (-0.4..=0.9).contains(*x)).map(|(&x, &z)| (x, -z * 1e3)).collect()
     };
@@ -197,12 +199,13 @@ fn uk_dip(ctx: &Context) -> Result<Outcome, String> {
     );
     let row = |d: &DipDescriptors| {
         format!(
-            "transfer {} m, depth {} mm, rise {} mm, slopes {}/{} mrad",
+            "transfer {} m, depth {} mm, rise {} mm, slopes {}/{} mrad, total dip angle {} mrad",
             sig(d.transfer_x_m, 3),
             sig(d.dip_depth_m * 1e3, 3),
             sig(d.rise_m * 1e3, 3),
             sig(d.down_slope_at_transfer_rad * 1e3, 3),
-            sig(d.up_slope_at_transfer_rad * 1e3, 3)
+            sig(d.up_slope_at_transfer_rad * 1e3, 3),
+            sig(d.total_dip_angle_rad * 1e3, 3)
         )
     };
     Ok(Outcome::new(

@@ -156,9 +156,15 @@ impl Default for Context {
     }
 }
 
-/// `../shared/data/contact-testbank/` next to the crate root, if it is there.
+/// `../shared/data/contact-testbank/` next to the crate root, if it is there; the environment
+/// variable `CROSSVIB_TESTBANK` overrides it with another folder, or with `none` to run as if the
+/// data were absent.
 pub fn default_testbank() -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/contact-testbank");
+    let p = match std::env::var("CROSSVIB_TESTBANK") {
+        Ok(v) if v == "none" => return None,
+        Ok(v) if !v.is_empty() => PathBuf::from(v),
+        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/contact-testbank"),
+    };
     p.is_dir().then_some(p)
 }
 

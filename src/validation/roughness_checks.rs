@@ -103,7 +103,7 @@ pub(super) static CHECKS: &[Check] = &[
         stage: Stage::Roughness,
         title: "Ill-conditioned low bands are flagged and warned about",
         reference: "physics-reference §7.2 (6): F0 is small at low frequency (wheel-mass dominated), so u1 = F_N,1/F0,1 is ill-conditioned there",
-        tolerance: "the lowest band flagged, the first unflagged band below 10 Hz, none above it flagged; a warning names the bands; L = v T",
+        tolerance: "the lowest band flagged, the first unflagged band below 10 Hz, none above it flagged; a warning names the bands; bands ascending in frequency; L = v T",
         needs: Needs::Nothing,
         run: low_bands,
     },
@@ -484,6 +484,7 @@ fn low_bands(ctx: &Context) -> Result<Outcome, String> {
         && r.band_frequency_hz[first_ok] < 10.0
         && r.band_flagged[first_ok..].iter().all(|f| !f)
         && r.warnings.first().is_some_and(|w| w.contains("m ("))
+        && r.band_frequency_hz.windows(2).all(|w| w[1] > w[0])
         && (r.averaging_length_m - s.speed * s.averaging_time()).abs() < 1e-9;
     let flagged: Vec<String> = (0..first_ok).map(|i| format!("{} Hz", sig(r.band_frequency_hz[i], 2))).collect();
     let rec = &run.rec;
