@@ -32,6 +32,8 @@ struct Cache {
     contact: Option<Slot<ContactOutput>>,
     receptance: Option<Slot<ReceptanceOutput>>,
     roughness: Option<Slot<RoughnessOutput>>,
+    /// Stage 3 keeps its own sub-stage caches (transfer functions, train geometry).
+    ground: crate::ground::GroundCache,
 }
 
 /// Runs the chain; keep one per session to benefit from its cache.
@@ -144,9 +146,37 @@ impl Chain {
         }
         results.receptance = Some(receptance);
         results.roughness = Some(rough);
+        self.run_ground(scenario, &mut results, progress)?;
         progress(Progress { stage: "done", fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
+    }
+}
+
+impl Chain {
+    /// Stage 3, with the dynamic part when stages 1–2 produced an equivalent roughness and a contact
+    /// stiffness, and the quasi-static part alone otherwise.
+    fn run_ground(&mut self, scenario: &Scenario, results: &mut Results, progress: &mut dyn FnMut(Progress)) -> Result<(), ChainError> {
+        progress(Progress { stage: "ground", fraction: 0.8 });
+        // k_H from stage 2's contact receptance R_C = 1/k_H (present for stage 1 and imported forces).
+        let kh = results.receptance.as_ref().and_then(|r| r.contact.first()).map(|rc| 1.0 / rc[0][0].re);
+        let dynamic = match (&results.roughness, kh) {
+            (Some(r), Some(kh)) if kh.is_finite() && kh > 0.0 => Some(crate::ground::DynamicInput { roughness: r, contact_stiffness: kh }),
+            _ => None,
+        };
+        let run = crate::ground::ground_response(scenario, dynamic, &mut self.cache.ground, self.clock)?;
+        let mut total = 0.0;
+        for (name, ms) in &run.timing_ms {
+            results.timing_ms.insert(name.clone(), *ms);
+            total += ms;
+        }
+        results.timing_ms.insert("ground".into(), total);
+        results.cached.extend(run.cached);
+        for w in run.warnings {
+            results.warn("ground", w);
+        }
+        results.ground = Some(run.output);
+        Ok(())
     }
 }
 
@@ -205,8 +235,9 @@ mod tests {
         assert_eq!(second.geometry, first.geometry);
         s.wheel.lateral_offset = 0.002;
         let third = chain.run(&s, &mut |_| {}).unwrap();
-        // The receptances do not depend on the geometry (the default law has fixed radii).
-        assert_eq!(third.cached, ["receptance"]);
+        // The ground's transfer functions and train transfer do not depend on the wheel.
+        assert_eq!(third.cached, ["receptance", "ground_transfer", "ground_train"]);
+        assert!(third.ground.is_some() && third.timing_ms.get("ground_transfer") == Some(&0.0));
         assert_ne!(third.geometry, first.geometry);
     }
 
@@ -224,23 +255,24 @@ mod tests {
         let mut stages = Vec::new();
         let s = Scenario::default();
         let r = chain.run(&s, &mut |p| stages.push(p.stage)).unwrap();
-        assert_eq!(stages, ["geometry", "dynamics", "receptance", "roughness", "done"]);
+        assert_eq!(stages, ["geometry", "dynamics", "receptance", "roughness", "ground", "done"]);
         assert!(r.geometry.is_some() && r.contact.is_some() && r.receptance.is_some() && r.roughness.is_some());
         assert!(r.cached.is_empty());
         assert!(r.warnings.iter().any(|w| w.stage == "roughness"), "low bands are flagged");
         // The same scenario again: everything from the cache.
         let again = chain.run(&s, &mut |_| {}).unwrap();
-        assert_eq!(again.cached, ["geometry", "dynamics", "receptance", "roughness"]);
+        assert_eq!(again.cached, ["geometry", "dynamics", "receptance", "roughness", "ground_transfer", "ground_train"]);
         assert_eq!(again.roughness, r.roughness);
         assert_eq!(again.warnings, r.warnings);
         // A new speed re-runs stage 1 and eq. (3), not the geometry or the receptances.
         let faster = Scenario { speed: 30.0, ..s.clone() };
         let f = chain.run(&faster, &mut |_| {}).unwrap();
-        assert_eq!(f.cached, ["geometry", "receptance"]);
+        assert_eq!(f.cached, ["geometry", "receptance", "ground_transfer"]);
         // A softer ballast re-runs stage 1 and stage 2, not the geometry.
         let mut soft = s.clone();
         soft.track.vi_rail.ballast_stiffness *= 0.5;
-        assert_eq!(chain.run(&soft, &mut |_| {}).unwrap().cached, ["geometry"]);
+        // (The ground's train transfer was last computed for the other speed: one slot per sub-stage.)
+        assert_eq!(chain.run(&soft, &mut |_| {}).unwrap().cached, ["geometry", "ground_transfer"]);
         // The ground receiver changes only the averaging time of the roughness levels.
         let mut far = soft.clone();
         far.receiver.distance = 32.0;
