@@ -382,19 +382,8 @@ mod tests {
 
     #[test]
     fn static_halfspace_is_boussinesq() {
-        // (1 − ν)/(G k), the transform of Boussinesq's surface displacement.
-        let m = Material::new(1350.0, 660.0, 2000.0, 0.0);
-        let nu = SoilLayer::seed_halfspace().poisson_ratio();
-        let g = 2000.0 * 660.0f64.powi(2);
-        let soil = LayeredSoil::halfspace(m);
-        for k in [1e-3, 0.1, 1.0, 30.0, 1e3] {
-            let want = (1.0 - nu) / (g * k);
-            let got = soil.gzz(k, 0.0).unwrap();
-            assert!(rel(got, C::new(want, 0.0)) < 1e-12, "k={k}: {got} vs {want}");
-            // The dynamic formula at a vanishing frequency reaches the same limit.
-            let dyn_ = soil.gzz(k, 1e-4 * k * 660.0).unwrap();
-            assert!(rel(dyn_, C::new(want, 0.0)) < 1e-6, "k={k}: {dyn_} vs {want}");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("boussinesq-static-limit");
     }
 
     #[test]
@@ -409,23 +398,8 @@ mod tests {
 
     #[test]
     fn identical_stacked_layers_reproduce_the_halfspace() {
-        let m = stiff();
-        let hs = LayeredSoil::halfspace(m);
-        let stacked = LayeredSoil { layers: vec![(1.0, m), (3.0, m)], halfspace: Some(m) };
-        let omega = 2.0 * std::f64::consts::PI * 30.0;
-        for k in [0.0, 1e-4, 0.05, 0.2, 0.28, 0.3, 0.32, 0.5, 1.0, 5.0, 50.0, 500.0, 5e4] {
-            let a = hs.gzz(k, omega).unwrap();
-            let b = stacked.gzz(k, omega).unwrap();
-            assert!(rel(b, a) < 1e-9, "k={k}: {b} vs {a}");
-        }
-        for f in [0.5, 5.0, 100.0, 400.0] {
-            let omega = 2.0 * std::f64::consts::PI * f;
-            for k in [0.3 * omega / 660.0, omega / 620.0, 3.0 * omega / 660.0] {
-                let a = hs.gzz(k, omega).unwrap();
-                let b = stacked.gzz(k, omega).unwrap();
-                assert!(rel(b, a) < 1e-9, "f={f} k={k}: {b} vs {a}");
-            }
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("stacked-identical-layers");
     }
 
     #[test]
@@ -447,117 +421,25 @@ mod tests {
 
     #[test]
     fn small_wavenumbers_approach_k_zero_continuously() {
-        let soil = LayeredSoil { layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 0.1))], halfspace: Some(stiff()) };
-        for f in [1.0, 30.0, 250.0] {
-            let omega = 2.0 * std::f64::consts::PI * f;
-            let g0 = soil.gzz(0.0, omega).unwrap();
-            let g1 = soil.gzz(1e-6 * omega / 1350.0, omega).unwrap();
-            assert!(rel(g1, g0) < 1e-6, "f={f}: {g1} vs {g0}");
-            let g2 = soil.gzz(1e-3 * omega / 1350.0, omega).unwrap();
-            assert!(rel(g2, g0) < 1e-4, "f={f}: {g2} vs {g0}");
-        }
-        // Homogeneous halfspace at k = 0: a plane P-wave dashpot, 1/(iωρC_p).
-        let m = stiff();
-        let omega = 10.0;
-        let g0 = LayeredSoil::halfspace(m).gzz(0.0, omega).unwrap();
-        assert!(rel(g0, ONE / (I * omega * m.rho * m.cp)) < 1e-14);
-    }
-
-    #[test]
-    fn rigid_base_column_resonance() {
-        // k = 0: a layer of thickness h on rigid rock has its first P resonance at f = C_p/(4h).
-        let m = Material::new(400.0, 200.0, 1800.0, 0.02);
-        let soil = LayeredSoil { layers: vec![(5.0, m)], halfspace: None };
-        let f_res = 400.0 / 20.0;
-        let peak = |f: f64| soil.gzz(0.0, 2.0 * std::f64::consts::PI * f).unwrap().norm();
-        assert!(peak(f_res) > 10.0 * peak(0.7 * f_res) && peak(f_res) > 10.0 * peak(1.3 * f_res));
-        // Static rigid-base layer at k→0: u = p h/(λ+2G).
-        let g = soil.gzz(1e-7, 0.0).unwrap();
-        let want = 5.0 / (m.cp * m.cp * m.rho);
-        assert!(rel(g, want) < 1e-5, "{g} vs {want}");
-    }
-
-    /// Rayleigh-wave speed ratio c_R/c_S of a homogeneous halfspace from the Rayleigh equation
-    /// (2 − ξ²)² = 4 √(1 − ξ² c_S²/c_P²) √(1 − ξ²), by bisection.
-    fn rayleigh_ratio(cp: f64, cs: f64) -> f64 {
-        let a2 = (cs / cp).powi(2);
-        let f = |x: f64| (2.0 - x * x).powi(2) - 4.0 * (1.0 - x * x * a2).sqrt() * (1.0 - x * x).sqrt();
-        let (mut lo, mut hi) = (0.5, 0.999_999);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(lo) * f(mid) <= 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    }
-
-    /// Wavenumber of the largest |G_zz| in [k0 (1 − w), k0 (1 + w)], refined by golden section.
-    fn peak_near(soil: &LayeredSoil, omega: f64, k0: f64, w: f64) -> f64 {
-        let n = 4000;
-        let g = |k: f64| soil.gzz(k, omega).unwrap().norm();
-        let ks: Vec<f64> = (0..=n).map(|i| k0 * (1.0 - w + 2.0 * w * i as f64 / n as f64)).collect();
-        let i = (0..=n).max_by(|&a, &b| g(ks[a]).total_cmp(&g(ks[b]))).unwrap();
-        assert!(i > 0 && i < n, "peak at the edge of the window");
-        let (mut a, mut b) = (ks[i - 1], ks[i + 1]);
-        let r = (5f64.sqrt() - 1.0) / 2.0;
-        for _ in 0..80 {
-            let c = b - r * (b - a);
-            let d = a + r * (b - a);
-            if g(c) > g(d) {
-                b = d;
-            } else {
-                a = c;
-            }
-        }
-        0.5 * (a + b)
+        // k → 0 and the rigid-base column: the same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("soil-column-limits");
     }
 
     #[test]
     fn rayleigh_equation_solver_matches_the_known_poisson_quarter_ratio() {
-        assert!((rayleigh_ratio(3f64.sqrt(), 1.0) - 0.919_402).abs() < 1e-6);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("rayleigh-equation");
     }
 
     #[test]
     fn rayleigh_pole_of_a_lightly_damped_halfspace() {
-        let (cp, cs) = (1350.0, 660.0);
-        let cr = cs * rayleigh_ratio(cp, cs);
-        let soil = LayeredSoil::halfspace(Material::new(cp, cs, 2000.0, 1e-3));
-        for f in [2.0, 20.0, 200.0] {
-            let omega = 2.0 * std::f64::consts::PI * f;
-            let k = peak_near(&soil, omega, omega / cr, 0.05);
-            let c = omega / k;
-            assert!((c / cr - 1.0).abs() < 0.005, "f={f}: pole speed {c} vs Rayleigh {cr}");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("rayleigh-pole");
     }
 
     #[test]
     fn seed_soil_rayleigh_modes_match_disba() {
-        // Reference phase velocities [m/s] of the seed soil (1 m of Cs 190, Cp 420, 1800 kg/m³ over
-        // Cs 660, Cp 1350, 2000 kg/m³), from disba 0.6 (PhaseDispersion, Rayleigh), generated once:
-        //   PhaseDispersion(*np.array([[0.001,.42,.19,1.8],[10,1.35,.66,2.]]).T)(np.sort(1/f), mode=m)
-        let reference = [
-            (0, 5.0, 611.4804),
-            (0, 20.0, 594.4440),
-            (0, 40.0, 558.7851),
-            (0, 60.0, 476.1133),
-            (0, 80.0, 381.8369),
-            (0, 100.0, 220.7788),
-            (0, 250.0, 178.5925),
-            (1, 100.0, 395.9391),
-            (1, 250.0, 243.9634),
-        ];
-        let soil = LayeredSoil {
-            layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 1e-3))],
-            halfspace: Some(Material::new(1350.0, 660.0, 2000.0, 1e-3)),
-        };
-        for (mode, f, c_ref) in reference {
-            let omega = 2.0 * std::f64::consts::PI * f;
-            let k = peak_near(&soil, omega, omega / c_ref, 0.03);
-            let c = omega / k;
-            assert!((c / c_ref - 1.0).abs() < 0.005, "mode {mode} at {f} Hz: {c} vs disba {c_ref}");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("seed-soil-dispersion");
     }
 }

@@ -182,7 +182,6 @@ pub fn greens_probe(s: &crate::scenario::Scenario, f_hz: f64, ks: &[f64], rs: &[
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ground::layered::Material;
 
     #[test]
     fn bessel_j0_reference_values() {
@@ -199,72 +198,8 @@ mod tests {
     /// |u| √r e^{η k_R r / 2} and the phase slope over the far field of a lightly damped halfspace.
     #[test]
     fn far_field_decays_like_inverse_sqrt_r_and_travels_at_the_rayleigh_speed() {
-        let (cp, cs, eta) = (1350.0, 660.0, 0.01);
-        let soil = LayeredSoil::halfspace(Material::new(cp, cs, 2000.0, eta));
-        let f = 30.0;
-        let omega = 2.0 * PI * f;
-        // Rayleigh speed from the Rayleigh equation (bisection).
-        let a2 = (cs / cp).powi(2);
-        let fr = |x: f64| (2.0 - x * x).powi(2) - 4.0 * (1.0 - x * x * a2).sqrt() * (1.0 - x * x).sqrt();
-        let (mut lo, mut hi) = (0.5, 0.9999);
-        for _ in 0..100 {
-            let m = 0.5 * (lo + hi);
-            if fr(lo) * fr(m) <= 0.0 {
-                hi = m
-            } else {
-                lo = m
-            }
-        }
-        let cr = cs * 0.5 * (lo + hi);
-        let kr = omega / cr;
-        // Far enough for the surface P wave (∝ r⁻², beating with the Rayleigh wave) to be < 0.5 %.
-        let rs: Vec<f64> = (0..=50).map(|i| 800.0 + 8.0 * i as f64).collect();
-        let u = point_load_displacement(&soil, f, &rs, HankelSettings::default()).unwrap();
-        // Amplitude: least-squares slope of ln(|u| e^{η k_R r/2}) against ln r.
-        let xs: Vec<f64> = rs.iter().map(|r| r.ln()).collect();
-        let ys: Vec<f64> = u.iter().zip(&rs).map(|(u, r)| (u.norm() * (0.5 * eta * kr * r).exp()).ln()).collect();
-        let n = xs.len() as f64;
-        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-        let slope = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>() / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
-        eprintln!("far-field amplitude exponent {slope}");
-        assert!((slope + 0.5).abs() < 0.02, "amplitude decays like r^{slope}");
-        // Phase: unwrap along r; e^{+iωt} makes an outgoing wave e^{-ik r}.
-        let mut ph = vec![u[0].arg()];
-        for w in u.windows(2) {
-            let mut d = w[1].arg() - w[0].arg();
-            while d > PI {
-                d -= 2.0 * PI;
-            }
-            while d < -PI {
-                d += 2.0 * PI;
-            }
-            ph.push(ph.last().unwrap() + d);
-        }
-        let k_phase = -(ph[ph.len() - 1] - ph[0]) / (rs[rs.len() - 1] - rs[0]);
-        let c = omega / k_phase;
-        eprintln!("far-field phase speed {c} vs Rayleigh {cr}");
-        assert!((c / cr - 1.0).abs() < 0.005, "phase speed {c} vs Rayleigh {cr}");
+        // Far-field law and pyprop8: the same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("point-load-far-field");
     }
 
-    /// Against pyprop8 1.x (an independent propagator-matrix code), generated once with
-    ///   m = LayeredStructureModel([(np.inf, 1.35, 0.66, 2.0)]); m.sigma *= 1 - 0.01j; m.mu *= 1 - 0.01j
-    ///   compute_spectra(m, PointSource(0, 0, 1e-6, zeros((3, 3)), [[0], [0], [1]], 0),
-    ///                   ListOfReceivers(r/1000, 0*r, depth=0), [2π·30],
-    ///                   stencil_kwargs={"kmin": 0, "kmax": 12000, "nk": 240000})[:, 2]
-    /// pyprop8 works in km and e^{−iωt}: its vertical output is 1e12 × conj(u_z [m/N]). It truncates
-    /// the k integral without removing the near-field 1/k part, so it is converged only to ≈1 % here
-    /// (kmax = 3 rad/m gave values 1 % further away); nearer the source it is not usable as a reference.
-    #[test]
-    fn halfspace_point_load_matches_pyprop8() {
-        let soil = LayeredSoil::halfspace(Material::new(1350.0, 660.0, 2000.0, 0.01));
-        let rs = [100.0, 150.0, 200.0];
-        let reference = [(3.283_327_53e-12, -0.050_363_6), (2.461_778_64e-12, 2.686_141_96), (2.027_632_85e-12, -0.864_678_54)];
-        let u = point_load_displacement(&soil, 30.0, &rs, HankelSettings::default()).unwrap();
-        for ((r, z), (mag, phase)) in rs.iter().zip(&u).zip(reference) {
-            let z = z.conj();
-            assert!((z.norm() / mag - 1.0).abs() < 0.01, "r = {r}: |u| {} vs pyprop8 {mag}", z.norm());
-            let dp = (z.arg() - phase + PI).rem_euclid(2.0 * PI) - PI;
-            assert!(dp.abs() < 0.01, "r = {r}: phase {} vs pyprop8 {phase}", z.arg());
-        }
-    }
 }

@@ -397,122 +397,31 @@ pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance>, &'static str)
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use crate::ground::probes::dip_roughness;
-    use crate::ground::{ground_response, GroundCache, GroundOutput};
-
-    fn run(s: &Scenario) -> GroundOutput {
-        let r = dip_roughness(1e-3, 0.3, s.speed, 0.25, 315.0);
-        let mut cache = GroundCache::default();
-        ground_response(s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, || 0.0).unwrap().output
-    }
-
-    /// Largest level change [dB] over the bands where the level is above 20 dB (re 1e-9 m/s), for
-    /// the total and, where it is resolved, the quasi-static part.
-    fn max_change(a: &GroundOutput, b: &GroundOutput) -> (f64, f64) {
-        let mut worst = (0.0f64, 0.0);
-        for i in 0..a.band_hz.len() {
-            if a.total_db[i] > 20.0 {
-                let d = (a.total_db[i] - b.total_db[i]).abs();
-                if d > worst.0 {
-                    worst = (d, a.band_hz[i]);
-                }
-            }
-            if !a.quasi_static_below_noise[i] && a.quasi_static_db[i] > 20.0 {
-                let d = (a.quasi_static_db[i] - b.quasi_static_db[i]).abs();
-                if d > worst.0 {
-                    worst = (d, a.band_hz[i]);
-                }
-            }
-        }
-        worst
-    }
-
     #[test]
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn band_levels_converge_in_wavenumber_step_truncation_and_frequency_sampling() {
-        let base = Scenario::default();
-        let a = run(&base);
-        let mut fine = base.clone();
-        let g = &mut fine.numerics.ground;
-        g.wavenumber_step /= 2.0;
-        g.coarse_wavenumber_step /= 2.0;
-        g.track_wavenumber_step /= 2.0;
-        let mut wide = base.clone();
-        wide.numerics.ground.max_track_wavenumber *= 2.0;
-        wide.numerics.ground.max_strip_wavenumber *= 2.0;
-        let mut dense = base.clone();
-        dense.numerics.ground.frequencies_per_band *= 2;
-        let mut dense_r = base.clone();
-        dense_r.numerics.ground.receiver_frequencies_per_band *= 2;
-        for (name, s) in [
-            ("half wavenumber steps", fine),
-            ("double truncation", wide),
-            ("double frequencies per band", dense),
-            ("double receiver frequencies per band", dense_r),
-        ] {
-            let b = run(&s);
-            let (d, f) = max_change(&a, &b);
-            eprintln!("{name}: largest band-level change {d:.3} dB (at {f:.1} Hz)");
-            assert!(d < 0.2, "{name}: {d:.3} dB at {f:.1} Hz");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("ground-convergence");
     }
 }
 
 /// The seed's trends on the presets, through the whole chain (stages 1–3).
 #[cfg(test)]
 mod seed_trends {
-    use crate::chain::Chain;
-    use crate::ground::GroundOutput;
-    use crate::scenario::presets;
-
-    fn ground(id: &str) -> GroundOutput {
-        let s = presets::find(id).map(|p| p.scenario()).unwrap_or_else(|| panic!("preset {id}"));
-        Chain::default().run(&s, &mut |_| {}).unwrap().ground.unwrap()
-    }
-
-    fn energy(levels: &[f64]) -> f64 {
-        levels.iter().map(|l| 10f64.powf(l / 10.0)).sum()
-    }
-
-    fn print(name: &str, a: &GroundOutput, b: &GroundOutput) {
-        for i in 0..a.band_hz.len() {
-            eprintln!("{name}: {:7.2} Hz  {:6.1} → {:6.1} dB", a.band_hz[i], a.total_db[i], b.total_db[i]);
-        }
-    }
-
     /// Seed Fig. 4b: from 80 to 160 km/h the lowest bands rise (the quasi-static part), and the P2
     /// band near 63 Hz does not (the wheel drops less deep at the higher speed).
     #[test]
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn higher_speed_raises_the_lowest_bands_but_not_the_p2_band() {
-        let (slow, fast) = (ground("reference"), ground("speed-160"));
-        print("80→160 km/h", &slow, &fast);
-        let low: Vec<usize> = (0..slow.band_hz.len()).filter(|&i| slow.band_hz[i] < 9.0).collect();
-        let (es, ef) = (energy(&low.iter().map(|&i| slow.total_db[i]).collect::<Vec<_>>()), energy(&low.iter().map(|&i| fast.total_db[i]).collect::<Vec<_>>()));
-        assert!(ef > es, "≤ 8 Hz: {:.1} dB at 160 km/h vs {:.1} dB at 80 km/h", 10.0 * ef.log10(), 10.0 * es.log10());
-        let rising = low.iter().filter(|&&i| fast.total_db[i] > slow.total_db[i]).count();
-        assert!(rising * 10 >= low.len() * 8, "only {rising} of {} bands ≤ 8 Hz rise", low.len());
-        // Where the quasi-static part carries the level (resolved, and above the dynamic part), it rises.
-        for &i in &low {
-            if !fast.quasi_static_below_noise[i] && fast.quasi_static_db[i] > fast.dynamic_db[i] {
-                assert!(fast.total_db[i] > slow.total_db[i], "{} Hz", fast.band_hz[i]);
-            }
-        }
-        let p2 = (0..slow.band_hz.len()).find(|&i| (slow.band_hz[i] - 63.1).abs() < 1.0).unwrap();
-        assert!(fast.total_db[p2] <= slow.total_db[p2], "63 Hz: {:.1} at 160 vs {:.1} at 80 km/h", fast.total_db[p2], slow.total_db[p2]);
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("trend-speed-ground");
     }
 
     /// Seed Fig. 4d: the worn wheel raises the levels over a wide range, 16–125 Hz.
     #[test]
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn worn_wheel_raises_most_bands_from_16_to_125_hz() {
-        let (new, worn) = (ground("reference"), ground("worn-wheel"));
-        print("new→worn", &new, &worn);
-        let bands: Vec<usize> = (0..new.band_hz.len()).filter(|&i| new.band_hz[i] > 15.0 && new.band_hz[i] < 130.0).collect();
-        let higher = bands.iter().filter(|&&i| worn.total_db[i] > new.total_db[i]).count();
-        assert!(2 * higher > bands.len(), "{higher} of {} bands higher", bands.len());
-        let (en, ew) = (energy(&bands.iter().map(|&i| new.total_db[i]).collect::<Vec<_>>()), energy(&bands.iter().map(|&i| worn.total_db[i]).collect::<Vec<_>>()));
-        assert!(ew > en, "16–125 Hz overall: {:.1} vs {:.1} dB", 10.0 * ew.log10(), 10.0 * en.log10());
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("trend-worn-ground");
     }
 }

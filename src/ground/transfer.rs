@@ -412,8 +412,7 @@ pub fn moving_receptances(solutions: &[FrequencySolution], k: usize, speed: f64,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ground::grid::NodeSpec;
-    use crate::scenario::{ContinuousTrack, Scenario};
+    use crate::scenario::Scenario;
 
     fn setup(rigid: bool) -> TransferSetup {
         let s = Scenario::default();
@@ -427,60 +426,16 @@ mod tests {
         }
     }
 
-    /// Closed form of (1/2π)∫ dβ/(EIβ⁴ + z) by residues: −(i/4z) Σ_{Im β_m > 0} β_m, β_m⁴ = −z/EI.
-    fn beam_receptance(ei: f64, z: C) -> C {
-        let q = -z / ei;
-        let r = q.powf(0.25);
-        let mut sum = C::default();
-        for m in 0..4 {
-            let root = r * C::new(0.0, std::f64::consts::FRAC_PI_2 * m as f64).exp();
-            if root.im > 0.0 {
-                sum += root;
-            }
-        }
-        -C::new(0.0, 1.0) / (z * 4.0) * sum
-    }
-
     #[test]
     fn rigid_ground_rail_receptance_is_the_beam_on_its_foundation() {
-        let t = setup(true);
-        let m = t.track;
-        let c = ContinuousTrack::default();
-        for f in [1.0, 10.0, 31.5, 80.0, 160.0, 250.0] {
-            let omega = 2.0 * PI * f;
-            let sol = t.solve(omega).unwrap();
-            let (same, other) = sol.rail_receptance(0.0);
-            let w2 = omega * omega;
-            let kp = C::new(c.pad_stiffness, omega * c.pad_damping);
-            let kb = C::new(c.ballast_stiffness, omega * c.ballast_damping);
-            let l = c.rail_semi_spacing;
-            // Per-rail foundations: pad in series with the sleeper (half of it per rail in heave).
-            let ks = kp * (kb - m.sleeper_mass * w2) / (kp * 2.0 + kb - m.sleeper_mass * w2);
-            let kbt = kb * (m.ballast_roll_k / m.ballast_k);
-            let jr = C::new(m.sleeper_roll_inertia * w2, 0.0);
-            let ka = kp * (kbt - jr) / (kp * (2.0 * l * l) + kbt - jr);
-            let a_s = beam_receptance(m.ei, ks - m.rail_mass * w2);
-            let a_a = beam_receptance(m.ei, ka - m.rail_mass * w2);
-            let want_same = (a_s + a_a) / 2.0;
-            let want_other = (a_s - a_a) / 2.0;
-            let e1 = (same - want_same).norm() / want_same.norm();
-            let e2 = (other - want_other).norm() / want_same.norm();
-            assert!(e1 < 0.01 && e2 < 0.01, "f={f}: {same} vs {want_same} ({e1:.2e}); {other} vs {want_other} ({e2:.2e})");
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("rigid-ground-beam");
     }
 
     #[test]
     fn evanescent_quasi_static_agrees_with_the_general_quadrature_where_both_resolve_it() {
-        let t = setup(false);
-        for (f, c) in [(1.0, 22.22), (1.26, 22.22), (1.0, 44.44), (2.0, 44.44)] {
-            let sol = t.solve(2.0 * PI * f).unwrap();
-            let q = sol.quasi_static(c);
-            let g = sol.quasi_static_general(c).unwrap();
-            // Within the general rule's own error estimate (it is the less accurate of the two).
-            let e = (q.value - g.value).norm();
-            assert!(e < 3.0 * g.noise + 1e-4 * q.value.norm(), "f={f} c={c}: {} vs {} (diff {e:.1e}, est. {:.1e})", q.value, g.value, g.noise);
-            assert!(q.noise < 1e-6 * q.value.norm(), "f={f} c={c}: noise {}", q.noise);
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("quasi-static-kernels");
     }
 
     /// Seed Fig. 3a: "the [MOTIV] receptance is similar to the one from VI-Rail up to 50 Hz". The
@@ -496,17 +451,8 @@ mod tests {
     /// that a regression shows; the 3 dB target stays open (see the stage report).
     #[test]
     fn rail_receptance_on_the_seed_ground_vs_the_stage1_linear_track() {
-        let sc = Scenario::default();
-        let t = setup(false);
-        let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
-        for band in crate::signal::third_octave_bands(1.0, 50.0) {
-            let omega = 2.0 * PI * band.centre;
-            let (motiv, _) = t.solve(omega).unwrap().rail_receptance(0.0);
-            let h = vi.model.receptance(&vi.rail_points(), omega).unwrap();
-            let db = 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10();
-            let tol = if band.centre <= 32.0 { 4.0 } else { 6.0 };
-            assert!(db.abs() < tol, "{} Hz: ground model {:.3e}, stage-1 track {:.3e} m/N: {db:+.2} dB", band.label(), motiv.norm(), h[(0, 0)].norm());
-        }
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("seed-fig3a-receptance");
     }
 
     /// The moving-load track receptance (1/2π)∫ ũ_r(β, Ω − βc) dβ: by brute force (the ground solved
@@ -516,42 +462,8 @@ mod tests {
     #[test]
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn moving_load_track_receptance_brute_force_vs_interpolated() {
-        let t = setup(false);
-        let s = Scenario::default();
-        let grid = crate::ground::energy::LogGrid::new(0.8, 320.0, 105);
-        let sols: Vec<FrequencySolution> = grid.frequencies().iter().map(|f| t.solve(2.0 * PI * f).unwrap()).collect();
-        let nodes = NodeSpec { fine_start: 0.05, mid_end: 0.0, mid_ratio: 0.0, fine_end: 6.0, fine_ratio: 0.03, coarse_ratio: 0.06, max_step: f64::INFINITY, end: 200.0, low_intervals: 6 }.nodes();
-        let mut worst: f64 = 0.0;
-        for f in [20.0, 50.0, 63.0] {
-            let (k, _) = grid.locate(f);
-            let sol = &sols[k];
-            let big_omega = sol.omega;
-            let (stat, _) = sol.rail_receptance(0.0);
-            // c → 0 gives the stationary receptance back.
-            let (slow, _) = moving_receptances(&sols, k, 1e-3, &[0.0])[0];
-            assert!((slow - stat).norm() < 2e-3 * stat.norm(), "{f} Hz: {slow} vs {stat}");
-            let c = 160.0 / 3.6;
-            let mut x: Vec<f64> = nodes.iter().rev().map(|b| -b).collect();
-            x.extend(nodes.iter().skip(1));
-            let vals: Vec<C> = x
-                .iter()
-                .map(|&b| {
-                    let w = big_omega - b * c;
-                    let r = t.track_at(b, w.abs().max(1e-3)).unwrap();
-                    let u = (r.alpha_s + r.alpha_a) / 2.0;
-                    if w < 0.0 { u.conj() } else { u }
-                })
-                .collect();
-            let w = crate::ground::grid::trapezoid_weights(&x);
-            let brute: C = vals.iter().zip(&w).map(|(v, w)| v * w).sum::<C>() / (2.0 * PI);
-            let (interp, _) = moving_receptances(&sols, k, c, &[0.0])[0];
-            let db = 20.0 * (interp.norm() / brute.norm()).log10();
-            assert!(db.abs() < 0.15 && (interp / brute).arg().abs() < 0.02, "{f} Hz: {interp} vs {brute}");
-            worst = worst.max((20.0 * (brute.norm() / stat.norm()).log10()).abs());
-            let _ = &s;
-        }
-        // The correction itself reaches about 1 dB in the receptance near 50–63 Hz at 160 km/h.
-        assert!(worst > 0.5, "moving-load correction {worst} dB");
+        // The same comparison as the validation report (src/validation/).
+        crate::validation::expect_pass("moving-load-receptance");
     }
 
     #[test]

@@ -1,23 +1,14 @@
-//! Checks of the whole chain on the presets (the seed's trends, Fig. 4) and of the soil's wave speeds
-//! behind the speed warning.
+//! Checks of the whole chain on the presets: the seed's trends (Fig. 4a–f, contact forces and ground
+//! levels) and the ballast study carried through to the ground.
 
 use super::roughness_checks::force_figure;
-use super::{dots, figure, line, sig, Check, Context, Needs, Outcome, Stage};
-use crate::plots::{Axis, ForceAxis, LineKind, Scale};
+use super::{sig, Check, Context, Needs, Outcome, Stage};
+use crate::ground::GroundOutput;
+use crate::plots::ForceAxis;
 use crate::results::Results;
-use crate::scenario::SoilLayer;
 use std::sync::Arc;
 
 pub(super) static CHECKS: &[Check] = &[
-    Check {
-        id: "rayleigh-equation",
-        stage: Stage::Ground,
-        title: "Rayleigh-wave speed of a homogeneous halfspace",
-        reference: "root of the Rayleigh equation: c_R/c_S = 0.919402 for ν = 0.25 (physics-reference §13); Viktorov's approximation (0.87 + 1.12 ν)/(1 + ν) for ν = 0 … 0.45",
-        tolerance: "ν = 0.25 within 1e-6; the approximation within 0.5 %",
-        needs: Needs::Nothing,
-        run: rayleigh,
-    },
     Check {
         id: "trend-speed-force",
         stage: Stage::Trends,
@@ -26,6 +17,15 @@ pub(super) static CHECKS: &[Check] = &[
         tolerance: "peak at 160 km/h > 1.2 × peak at 80 km/h (presets `reference`, `speed-160`)",
         needs: Needs::Nothing,
         run: trend_speed,
+    },
+    Check {
+        id: "trend-speed-ground",
+        stage: Stage::Trends,
+        title: "Seed Fig. 4b: 160 km/h raises the lowest bands, not the P2 band",
+        reference: "seed §5: the low-frequency levels rise through the quasi-static response; the levels around the P2 resonance (≈ 60 Hz) fall because the wheel drops less deep",
+        tolerance: "bands ≤ 8 Hz: more energy and ≥ 80 % of them higher, every one higher where the quasi-static part dominates; the 63 Hz band not higher",
+        needs: Needs::Nothing,
+        run: trend_speed_ground,
     },
     Check {
         id: "trend-worn-force",
@@ -37,6 +37,15 @@ pub(super) static CHECKS: &[Check] = &[
         run: trend_worn,
     },
     Check {
+        id: "trend-worn-ground",
+        stage: Stage::Trends,
+        title: "Seed Fig. 4d: the worn wheel raises the levels over a wide range",
+        reference: "seed §5: \"wheel wear can increase … the vibration levels in the free field for a wide range of frequencies\"",
+        tolerance: "16–125 Hz: more than half of the bands higher and more energy",
+        needs: Needs::Nothing,
+        run: trend_worn_ground,
+    },
+    Check {
         id: "trend-crossing-force",
         stage: Stage::Trends,
         title: "Seed Fig. 4e: the crossing design changes the contact force",
@@ -44,6 +53,15 @@ pub(super) static CHECKS: &[Check] = &[
         tolerance: "peak 1:15 < peak 1:9.25 < peak of the steep dip (presets `crossing-1-15`, `reference`, `crossing-steep`)",
         needs: Needs::Nothing,
         run: trend_crossing,
+    },
+    Check {
+        id: "trend-crossing-ground",
+        stage: Stage::Trends,
+        title: "Seed Fig. 4f: the crossing design changes the levels at 16–125 Hz",
+        reference: "seed §5: the crossing type affects forces and levels, and the two need not move together (there, higher forces but lower levels at 16–125 Hz)",
+        tolerance: "the steep dip raises the 16–125 Hz energy by > 1 dB",
+        needs: Needs::Nothing,
+        run: trend_crossing_ground,
     },
     Check {
         id: "trailing-impact",
@@ -54,38 +72,16 @@ pub(super) static CHECKS: &[Check] = &[
         needs: Needs::Nothing,
         run: trailing,
     },
+    Check {
+        id: "ballast-ground",
+        stage: Stage::Trends,
+        title: "Ballast ×0.5/×2 of the stage-1 track and the ground levels",
+        reference: "seed §4.2: the equivalent roughness hardly depends on the track stiffness, so neither do the predicted levels (while the wheel keeps contact)",
+        tolerance: "ballast ×0.5 within 1 dB of ×1 in every band 16–125 Hz",
+        needs: Needs::Nothing,
+        run: ballast_ground,
+    },
 ];
-
-fn rayleigh(_: &Context) -> Result<Outcome, String> {
-    let layer = |nu: f64| {
-        let cs = 100.0;
-        let cp = cs * ((2.0 - 2.0 * nu) / (1.0 - 2.0 * nu)).sqrt();
-        SoilLayer { dilatational_wave_speed: cp, shear_wave_speed: cs, ..SoilLayer::default() }
-    };
-    let quarter = layer(0.25).rayleigh_wave_speed() / 100.0;
-    let e = (quarter - 0.919402).abs();
-    let mut worst = 0.0f64;
-    let (mut exact, mut approx) = (Vec::new(), Vec::new());
-    for i in 0..=9 {
-        let nu = 0.05 * i as f64;
-        let r = layer(nu).rayleigh_wave_speed() / 100.0;
-        let v = (0.87 + 1.12 * nu) / (1.0 + nu);
-        worst = worst.max((r / v - 1.0).abs());
-        exact.push((nu, r));
-        approx.push((nu, v));
-    }
-    let seed: Vec<String> = crate::scenario::Scenario::default().soil.iter().map(|l| format!("{} m/s", sig(l.rayleigh_wave_speed(), 3))).collect();
-    let fig = figure(
-        "Rayleigh-wave speed over shear-wave speed against Poisson's ratio",
-        Axis::new("Poisson's ratio ν", "nu", Scale::Linear, (0.0, 0.45)),
-        Axis::new("c_R / c_S", "cr_over_cs", Scale::Linear, (0.85, 0.96)),
-        vec![line(0, "Rayleigh equation (crossvib)", LineKind::Solid, exact), dots(1, "Viktorov's approximation", &approx), dots(2, "0.919402 at ν = 0.25", &[(0.25, 0.919402)])],
-        &["crossvib", "approximation", "reference"],
-    );
-    Ok(Outcome::new(format!("c_R/c_S = {} at ν = 0.25 (|Δ| = {}); approximation within {} %", sig(quarter, 7), sig(e, 2), sig(100.0 * worst, 2)), e < 1e-6 && worst < 0.005)
-        .detail(format!("seed soil, layer by layer: c_R = {}", seed.join(", ")))
-        .figure(fig))
-}
 
 fn peak(r: &Results) -> Result<f64, String> {
     r.contact.as_ref().map(|c| c.peak_force_n).ok_or_else(|| "no stage-1 output".to_string())
@@ -126,4 +122,78 @@ fn trailing(ctx: &Context) -> Result<Outcome, String> {
     let p0 = r.scenario.static_wheel_load();
     let p = peak(&r)?;
     Ok(Outcome::new(format!("{} kN = {} P0", sig(p / 1e3, 3), sig(p / p0, 3)), p > 2.0 * p0))
+}
+
+pub(super) fn ground_of(ctx: &Context, id: &str) -> Result<(Arc<crate::results::Results>, GroundOutput), String> {
+    let r = ctx.preset(id)?;
+    let g = r.ground.clone().ok_or_else(|| format!("{id}: no ground output"))?;
+    Ok((r, g))
+}
+
+fn totals_figure(data: &[&crate::results::Results], labels: &[&str], title: &str) -> crate::plots::Figure {
+    let style = crate::plots::PlotStyle { labels: labels.iter().map(|s| s.to_string()).collect(), ..Default::default() };
+    let mut f = crate::plots::ground_figure(data, &style);
+    f.curves.retain(|c| c.series == "total");
+    f.title = title.into();
+    f
+}
+
+fn energy(levels: &[f64]) -> f64 {
+    levels.iter().map(|l| 10f64.powf(l / 10.0)).sum()
+}
+
+fn band_energy_db(g: &GroundOutput, lo: f64, hi: f64) -> f64 {
+    10.0 * energy(&g.band_hz.iter().zip(&g.total_db).filter(|(f, _)| **f > lo && **f < hi).map(|(_, l)| *l).collect::<Vec<_>>()).log10()
+}
+
+fn trend_speed_ground(ctx: &Context) -> Result<Outcome, String> {
+    let ((r0, slow), (r1, fast)) = (ground_of(ctx, "reference")?, ground_of(ctx, "speed-160")?);
+    let low: Vec<usize> = (0..slow.band_hz.len()).filter(|&i| slow.band_hz[i] < 9.0).collect();
+    let (es, ef) = (energy(&low.iter().map(|&i| slow.total_db[i]).collect::<Vec<_>>()), energy(&low.iter().map(|&i| fast.total_db[i]).collect::<Vec<_>>()));
+    let rising = low.iter().filter(|&&i| fast.total_db[i] > slow.total_db[i]).count();
+    let qs_ok = low.iter().all(|&i| fast.quasi_static_below_noise[i] || fast.quasi_static_db[i] <= fast.dynamic_db[i] || fast.total_db[i] > slow.total_db[i]);
+    let p2 = (0..slow.band_hz.len()).find(|&i| (slow.band_hz[i] - 63.1).abs() < 1.0).ok_or("no 63 Hz band")?;
+    let pass = ef > es && rising * 10 >= low.len() * 8 && qs_ok && fast.total_db[p2] <= slow.total_db[p2];
+    let fig = totals_figure(&[&r0, &r1], &["80 km/h", "160 km/h"], "Seed Fig. 4b: ground vibration at 16 m, 80 vs 160 km/h");
+    Ok(Outcome::new(
+        format!("≤ 8 Hz: {} → {} dB, {rising} of {} bands higher; 63 Hz: {} → {} dB", sig(10.0 * es.log10(), 3), sig(10.0 * ef.log10(), 3), low.len(), sig(slow.total_db[p2], 3), sig(fast.total_db[p2], 3)),
+        pass,
+    )
+    .figure(fig))
+}
+
+fn trend_worn_ground(ctx: &Context) -> Result<Outcome, String> {
+    let ((r0, new), (r1, worn)) = (ground_of(ctx, "reference")?, ground_of(ctx, "worn-wheel")?);
+    let bands: Vec<usize> = (0..new.band_hz.len()).filter(|&i| new.band_hz[i] > 15.0 && new.band_hz[i] < 130.0).collect();
+    let higher = bands.iter().filter(|&&i| worn.total_db[i] > new.total_db[i]).count();
+    let (en, ew) = (band_energy_db(&new, 15.0, 130.0), band_energy_db(&worn, 15.0, 130.0));
+    let fig = totals_figure(&[&r0, &r1], &["new S1002", "hollow-worn"], "Seed Fig. 4d: ground vibration at 16 m, new vs worn wheel");
+    Ok(Outcome::new(format!("{higher} of {} bands higher; 16–125 Hz {} → {} dB", bands.len(), sig(en, 3), sig(ew, 3)), 2 * higher > bands.len() && ew > en).figure(fig))
+}
+
+fn trend_crossing_ground(ctx: &Context) -> Result<Outcome, String> {
+    let ((r0, a), (r1, b), (r2, c)) = (ground_of(ctx, "reference")?, ground_of(ctx, "crossing-1-15")?, ground_of(ctx, "crossing-steep")?);
+    let (ea, eb, ec) = (band_energy_db(&a, 15.0, 130.0), band_energy_db(&b, 15.0, 130.0), band_energy_db(&c, 15.0, 130.0));
+    let peak = |r: &crate::results::Results| r.contact.as_ref().map(|c| c.peak_force_n).unwrap_or(f64::NAN);
+    let fig = totals_figure(&[&r0, &r1, &r2], &["1:9.25 (reference)", "1:15", "steep dip"], "Seed Fig. 4f: ground vibration at 16 m, three crossing designs");
+    Ok(Outcome::new(format!("16–125 Hz: 1:9.25 {} dB, 1:15 {} dB, steep {} dB", sig(ea, 3), sig(eb, 3), sig(ec, 3)), ec > ea + 1.0)
+        .detail(format!(
+            "peak forces 1:9.25 {} kN, 1:15 {} kN, steep {} kN: the 1:15 crossing {} the peak force and {} the 16–125 Hz level — the peak force alone does not rank the ground vibration, as the seed also found",
+            sig(peak(&r0) / 1e3, 3),
+            sig(peak(&r1) / 1e3, 3),
+            sig(peak(&r2) / 1e3, 3),
+            if peak(&r1) < peak(&r0) { "lowers" } else { "raises" },
+            if eb < ea { "lowers" } else { "raises" }
+        ))
+        .figure(fig))
+}
+
+fn ballast_ground(ctx: &Context) -> Result<Outcome, String> {
+    let ((r0, a), (r1, h), (r2, d)) = (ground_of(ctx, "reference")?, ground_of(ctx, "ballast-half")?, ground_of(ctx, "ballast-double")?);
+    let spread = |o: &GroundOutput| (0..a.band_hz.len()).filter(|&i| a.band_hz[i] > 15.0 && a.band_hz[i] < 130.0).map(|i| (o.total_db[i] - a.total_db[i]).abs()).fold(0.0, f64::max);
+    let (sh, sd) = (spread(&h), spread(&d));
+    let fig = totals_figure(&[&r0, &r1, &r2], &["ballast ×1", "ballast ×0.5", "ballast ×2"], "Ground vibration at 16 m for ballast ×0.5, ×1, ×2 of the stage-1 track");
+    Ok(Outcome::new(format!("16–125 Hz: ×0.5 within {} dB, ×2 within {} dB", sig(sh, 2), sig(sd, 2)), sh < 1.0)
+        .detail("×2 differs more because the wheel leaves the nose for about 9 ms on the stiffer track (see `ballast-parametric`): the seed's insensitivity holds while contact is kept")
+        .figure(fig))
 }

@@ -12,6 +12,7 @@ mod chain_checks;
 mod dynamics_checks;
 pub mod fixtures;
 mod geometry_checks;
+mod ground_checks;
 pub mod report;
 mod roughness_checks;
 mod signal_checks;
@@ -218,6 +219,7 @@ pub fn checks() -> Vec<&'static Check> {
         .chain(geometry_checks::CHECKS)
         .chain(dynamics_checks::CHECKS)
         .chain(roughness_checks::CHECKS)
+        .chain(ground_checks::CHECKS)
         .chain(chain_checks::CHECKS)
         .collect();
     all.sort_by_key(|c| c.stage);
