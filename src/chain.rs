@@ -175,9 +175,39 @@ impl Chain {
         for w in run.warnings {
             results.warn("ground", w);
         }
+        if let Some(w) = results.roughness.as_ref().and_then(|r| inherited_roughness_flags(r, &run.output)) {
+            results.warn("ground", w);
+        }
         results.ground = Some(run.output);
         Ok(())
     }
+}
+
+/// The ground bands whose dynamic part rests on equivalent-roughness bands stage 2 flagged, where that
+/// part carries a noticeable share of the level (within 10 dB of the total), in plain words.
+fn inherited_roughness_flags(r: &crate::roughness::RoughnessOutput, g: &crate::ground::GroundOutput) -> Option<String> {
+    let half = 10f64.powf(1.0 / 20.0);
+    // Frequency ranges [v/λ_upper, v/λ_lower] of the flagged wavelength bands.
+    let flagged: Vec<(f64, f64)> =
+        r.band_frequency_hz.iter().zip(&r.band_flagged).filter(|(_, f)| **f).map(|(fc, _)| (fc / half, fc * half)).collect();
+    let bands: Vec<String> = g
+        .band_hz
+        .iter()
+        .enumerate()
+        .filter(|&(i, &fc)| {
+            let (lo, hi) = (fc / half, fc * half);
+            let overlaps = flagged.iter().any(|(a, b)| lo < *b && hi > *a);
+            let matters = g.dynamic_db.get(i).zip(g.total_db.get(i)).is_some_and(|(d, t)| *d > t - 10.0);
+            overlaps && matters
+        })
+        .map(|(_, &fc)| crate::signal::Band::containing(fc).label())
+        .collect();
+    (!bands.is_empty()).then(|| {
+        format!(
+            "ground levels in the {} Hz band(s) are uncertain: their dynamic part comes from equivalent-roughness bands that stage 2 flagged as unreliable (see its warning)",
+            bands.join(", ")
+        )
+    })
 }
 
 /// Runs `compute` unless `slot` already holds the output for `key`; records the time under `name`.
@@ -292,6 +322,18 @@ mod tests {
         for (x, y) in a.band_level_db_re_1um.iter().zip(&b.band_level_db_re_1um) {
             assert!((x - y).abs() < 0.05, "{x} vs {y}");
         }
+    }
+
+    #[test]
+    fn unresolved_and_inherited_uncertainties_of_the_ground_are_warned_about() {
+        let r = Chain::default().run(&Scenario::default(), &mut |_| {}).unwrap();
+        let ground: Vec<&str> = r.warnings.iter().filter(|w| w.stage == "ground").map(|w| w.message.as_str()).collect();
+        // 80 km/h: the evanescent quasi-static field at 16 m sinks below the quadrature's noise floor.
+        assert!(ground.iter().any(|w| w.contains("noise floor")), "{ground:?}");
+        // The flagged low roughness bands (2.8–5.6 Hz) reach the ground's 2.5–6.3 Hz bands.
+        let inherited = ground.iter().find(|w| w.contains("flagged")).expect("inherited flags");
+        assert!(inherited.contains("2.5, 3.15, 4, 5, 6.3 Hz"), "{inherited}");
+        assert!(!inherited.contains(" 8,") && !inherited.contains("10"), "{inherited}");
     }
 
     #[test]

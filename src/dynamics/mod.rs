@@ -173,9 +173,11 @@ pub fn simulate(s: &Scenario, exc: &Excitation) -> Result<ContactOutput, ChainEr
         return Err(err(format!("the integration diverged (time step {dt:.3e} s); set numerics.dynamics.time_step smaller")));
     }
     if !loss_of_contact.is_empty() {
+        let lost: f64 = loss_of_contact.iter().map(|iv| iv[1] - iv[0]).sum();
         warnings.push(format!(
-            "the leading wheelset lost contact {} time(s); the equivalent roughness then includes non-linear effects",
-            loss_of_contact.len()
+            "the leading wheelset lost contact {} time(s), {:.1} ms in all: while the wheel is in the air the force is not a linear response, so the equivalent roughness (and the ground levels from it) depends somewhat on the track",
+            loss_of_contact.len(),
+            lost * 1e3
         ));
     }
     let static_contact_force_n = [f1.first().copied().unwrap_or(0.0), f2.first().copied().unwrap_or(0.0)];
