@@ -9,7 +9,9 @@ use crate::roughness::{ReceptanceOutput, RoughnessOutput};
 use crate::scenario::{Scenario, VelocityReference, WheelProfile};
 use num_complex::Complex64;
 
-/// Results with every stage filled by smooth made-up curves (not physics: shapes only).
+/// Results with every stage filled by smooth made-up curves (not physics: shapes only). The
+/// struct updates stay although every field is set today: stages add fields.
+#[allow(clippy::needless_update)]
 pub(crate) fn synthetic(shift: f64) -> Results {
     let mut r = Results::new(Scenario::default());
     let x: Vec<f64> = (0..=250).map(|i| -1.0 + i as f64 * 0.01).collect();
@@ -122,9 +124,8 @@ fn overlays_draw_one_colour_per_scenario() {
     let refs: Vec<&Results> = rs.iter().collect();
     let style = PlotStyle { labels: (0..5).map(|i| format!("case {i}")).collect(), ..PlotStyle::default() };
     let s = to_svg(ChartKind::GroundLevels, &refs, &style, 900, 500).unwrap();
-    for i in 0..5 {
+    for (i, &(r, g, b)) in PALETTE.iter().enumerate().take(5) {
         assert!(s.contains(&format!("case {i}")), "legend misses case {i}");
-        let (r, g, b) = PALETTE[i];
         assert!(s.contains(&format!("#{r:02X}{g:02X}{b:02X}")) || s.contains(&format!("rgb({r},{g},{b})")), "colour {i}");
     }
 }
@@ -279,4 +280,42 @@ fn dump_svgs() {
         std::fs::write(format!("/tmp/svg/{}.svg", kind.id()), to_svg(kind, &[&r, &r2], &PlotStyle::default(), 800, 480).unwrap()).unwrap();
         std::fs::write(format!("/tmp/svg/{}-empty.svg", kind.id()), to_svg(kind, &[], &PlotStyle::default(), 800, 480).unwrap()).unwrap();
     }
+}
+
+#[test]
+fn flagged_roughness_bands_are_a_separate_dotted_series() {
+    let mut r = synthetic(0.0);
+    if let Some(g) = r.roughness.as_mut() {
+        g.band_flagged = (0..g.band_wavelength_m.len()).map(|k| k < 3).collect();
+        g.band_level_db_re_1um[10] = crate::roughness::LEVEL_FLOOR_DB;
+    }
+    let fig = roughness_figure(&[&r], &PlotStyle::default());
+    assert_eq!(fig.curves.len(), 2);
+    assert!(fig.curves[0].points[..3].iter().all(|p| p.1.is_nan()));
+    assert!(fig.curves[0].points[10].1.is_nan(), "a band at the floor is not drawn");
+    assert!(fig.curves[1].points[..4].iter().all(|p| p.1.is_finite()));
+    assert_eq!(fig.curves[1].kind, LineKind::Dotted);
+}
+
+#[test]
+fn force_charts_frame_the_crossing_region() {
+    let r = synthetic(0.0);
+    let fig = contact_force_figure(&[&r], &PlotStyle::default(), ForceAxis::Position);
+    assert_eq!(fig.x.fixed_range, Some((-1.0, 1.5)));
+    let fig = contact_force_figure(&[&r], &PlotStyle::default(), ForceAxis::Time);
+    let (t0, t1) = fig.x.fixed_range.unwrap();
+    assert!(t0 >= 0.0 && t1 <= 0.1 + 1e-9 && t1 > t0);
+}
+
+#[test]
+fn quasi_static_bands_below_the_noise_floor_are_drawn_as_an_upper_bound() {
+    let mut r = synthetic(0.0);
+    if let Some(g) = r.ground.as_mut() {
+        g.quasi_static_below_noise = (0..g.band_hz.len()).map(|k| k >= 20).collect();
+    }
+    let fig = ground_figure(&[&r], &PlotStyle::default());
+    let qs = fig.curves.iter().find(|c| c.series == "quasi-static").unwrap();
+    assert!(qs.points[..20].iter().all(|p| p.1.is_finite()) && qs.points[20..].iter().all(|p| p.1.is_nan()));
+    let ub = fig.curves.iter().find(|c| c.series.contains("upper bound")).unwrap();
+    assert!(ub.points[19].1.is_finite() && ub.points[18].1.is_nan());
 }

@@ -26,7 +26,7 @@ fn RunStatus() -> impl IntoView {
             if n == 1 { "" } else { "s" }
         ),
         Status::Failed(m) => format!("The computation stopped: {m}"),
-        Status::Crashed(m) => format!("The computation worker crashed ({m}). It has been restarted; press Run again to retry."),
+        Status::Crashed(m) => format!("The computation worker crashed ({m}). Press “Run again” to retry."),
     };
     let kind = move || match state.status.get() {
         Status::UpToDate => "ok",
@@ -155,6 +155,14 @@ fn Summary() -> impl IntoView {
             if c.static_wheel_load_n > 0.0 {
                 out.push(("Peak / static load".into(), format_number((c.peak_force_n / c.static_wheel_load_n * 100.0).round() / 100.0), "summary-ratio"));
             }
+            if !c.loss_of_contact.is_empty() {
+                let ms: f64 = c.loss_of_contact.iter().map(|i| (i[1] - i[0]).max(0.0)).sum::<f64>() * 1e3;
+                out.push((
+                    "Loss of contact".into(),
+                    format!("{}× ({} ms)", c.loss_of_contact.len(), format_number((ms * 10.0).round() / 10.0)),
+                    "summary-loss",
+                ));
+            }
         }
         if let Some(g) = &r.ground {
             let vref = r.scenario.receiver.velocity_reference;
@@ -177,9 +185,17 @@ fn Summary() -> impl IntoView {
                 {move || items().into_iter().map(|(k, v, id)| view! { <div class="kv"><dt>{k}</dt><dd data-testid=id>{v}</dd></div> }).collect_view()}
             </dl>
             <Show when=move || !warnings().is_empty()>
-                <ul class="warnings" data-testid="warnings">
-                    {move || warnings().into_iter().map(|w| view! { <li><strong>{w.stage.clone()}": "</strong>{w.message.clone()}</li> }).collect_view()}
-                </ul>
+                <details class="warnings-box" data-testid="warnings">
+                    <summary>{move || {
+                        let w = warnings();
+                        let mut stages: Vec<String> = w.iter().map(|w| w.stage.clone()).collect();
+                        stages.dedup();
+                        format!("⚠ {} numerical caveat{} ({}) — read them before trusting every band", w.len(), if w.len() == 1 { "" } else { "s" }, stages.join(", "))
+                    }}</summary>
+                    <ul class="warnings">
+                        {move || warnings().into_iter().map(|w| view! { <li><strong>{w.stage.clone()}": "</strong>{w.message.clone()}</li> }).collect_view()}
+                    </ul>
+                </details>
             </Show>
         </section>
     }
@@ -248,7 +264,7 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
             {e.map(explanation_view)}
             <div class="charts" class:wide={ key == "ground" }>
                 {charts.into_iter().map(|k| {
-                    let aspect = if k == ChartKind::GroundLevels { 0.46 } else { 0.66 };
+                    let aspect = if k == ChartKind::GroundLevels { 0.4 } else { 0.66 };
                     view! { <Chart kind=k aspect=aspect/> }
                 }).collect_view()}
             </div>

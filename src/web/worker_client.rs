@@ -7,7 +7,8 @@
 //! crash recovery needs. The loader here passes `{ module_or_path }` and listens for `error`.
 
 use super::dom;
-use super::protocol::{Reply, Request};
+use super::protocol::{Reply, Request, WireResults};
+use crate::scenario::Scenario;
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::prelude::*;
@@ -28,10 +29,17 @@ struct Inner {
     ready: bool,
     in_flight: Option<u64>,
     queued: Option<(u64, String)>,
+    /// The scenarios of the runs asked for, to put back into their results (newest last).
+    scenarios: Vec<(u64, Scenario)>,
     on_event: Handler,
     loader_url: Option<String>,
+    /// When the worker crashed recently [ms]; three crashes within [`CRASH_WINDOW_MS`] stop the
+    /// automatic restarts (a worker that cannot even start would otherwise loop).
+    crashes: Vec<f64>,
     _closures: Vec<Closure<dyn FnMut(JsValue)>>,
 }
+
+const CRASH_WINDOW_MS: f64 = 10_000.0;
 
 /// Handle on the worker; cheap to clone.
 #[derive(Clone)]
@@ -59,8 +67,10 @@ impl WorkerClient {
             ready: false,
             in_flight: None,
             queued: None,
+            scenarios: vec![],
             on_event: Rc::new(on_event),
             loader_url: None,
+            crashes: vec![],
             _closures: vec![],
         })));
         client.spawn();
@@ -95,10 +105,12 @@ impl WorkerClient {
         let on_message = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
             let Ok(ev) = ev.dyn_into::<MessageEvent>() else { return };
             let data = ev.data();
-            // Replies are JS values; the loader's start-up failure arrives as JSON text.
-            let reply = match data.as_string() {
-                Some(text) => Reply::from_json(&text),
-                None => serde_wasm_bindgen::from_value::<Reply>(data).map_err(|e| e.to_string()),
+            let reply = if let Some(text) = data.as_string() {
+                Reply::from_json(&text)
+            } else if let Some(bytes) = data.dyn_ref::<js_sys::Uint8Array>() {
+                me.results_reply(&bytes.to_vec())
+            } else {
+                Err("a reply of an unknown kind".into())
             };
             me.handle(reply.unwrap_or_else(|e| Reply::BadRequest { message: format!("unreadable reply: {e}") }));
         });
@@ -123,6 +135,16 @@ impl WorkerClient {
         inner._closures = vec![on_message, on_error];
     }
 
+    /// Results bytes from the worker, with the scenario of that request put back.
+    fn results_reply(&self, bytes: &[u8]) -> Result<Reply, String> {
+        let (id, wire) = WireResults::decode(bytes)?;
+        let mut inner = self.0.borrow_mut();
+        let pos = inner.scenarios.iter().position(|(i, _)| *i == id).ok_or_else(|| format!("results for an unknown request {id}"))?;
+        let scenario = inner.scenarios[pos].1.clone();
+        inner.scenarios.drain(..=pos);
+        Ok(Reply::Done { id, results: Box::new(wire.join(scenario)) })
+    }
+
     fn handle(&self, reply: Reply) {
         match &reply {
             Reply::Ready => {
@@ -145,8 +167,14 @@ impl WorkerClient {
     }
 
     /// Terminates and respawns the worker; a queued request survives and runs on the new one.
+    /// After three crashes in a short time the worker is left stopped until the next request.
     fn crash(&self, message: String) {
-        {
+        self.stop(message, true);
+    }
+
+    /// Terminates the worker and, unless it keeps failing, starts a new one.
+    fn stop(&self, message: String, count: bool) {
+        let give_up = {
             let mut inner = self.0.borrow_mut();
             if let Some(w) = inner.worker.take() {
                 w.set_onmessage(None);
@@ -155,10 +183,20 @@ impl WorkerClient {
             }
             inner.in_flight = None;
             inner.ready = false;
-        }
+            let now = dom::now_ms();
+            inner.crashes.retain(|t| now - t < CRASH_WINDOW_MS);
+            if count {
+                inner.crashes.push(now);
+            }
+            inner.crashes.len() >= 3
+        };
         let h = self.0.borrow().on_event.clone();
-        h(Event::Crashed(message));
-        self.spawn();
+        if give_up {
+            h(Event::Crashed(format!("{message}; it failed three times in a row, so it is stopped until you run again")));
+        } else {
+            h(Event::Crashed(message));
+            self.spawn();
+        }
     }
 
     /// Sends the queued request if the worker is free.
@@ -175,9 +213,25 @@ impl WorkerClient {
         }
     }
 
-    /// Asks for a run; replaces any request still waiting (only the newest edit matters).
+    /// Asks for a run; replaces any request still waiting (only the newest edit matters). A
+    /// stopped worker is started again.
     pub fn request(&self, id: u64, request: &Request) {
-        self.0.borrow_mut().queued = Some((id, request.to_json()));
+        let stopped = self.0.borrow().worker.is_none();
+        if stopped {
+            self.0.borrow_mut().crashes.clear();
+            self.spawn();
+        }
+        {
+            let mut inner = self.0.borrow_mut();
+            if let Request::Run { scenario, .. } = request {
+                inner.scenarios.push((id, (**scenario).clone()));
+                let n = inner.scenarios.len();
+                if n > 8 {
+                    inner.scenarios.drain(..n - 8);
+                }
+            }
+            inner.queued = Some((id, request.to_json()));
+        }
         self.flush();
     }
 
@@ -189,9 +243,14 @@ impl WorkerClient {
         }
     }
 
+    /// Whether the worker has loaded and listens.
+    pub fn is_ready(&self) -> bool {
+        self.0.borrow().ready
+    }
+
     /// Stops the current run by restarting the worker (its stage cache is lost).
     pub fn cancel(&self) {
         self.0.borrow_mut().queued = None;
-        self.crash("cancelled".into());
+        self.stop("cancelled".into(), false);
     }
 }

@@ -74,7 +74,10 @@ test('editing the speed updates the fragment with replaceState (no history entry
   await page.waitForFunction((h) => location.hash !== h, h1);
   const after = await page.evaluate(() => ({ len: history.length }));
   eq(after.len, before.len, 'history length');
-  eq(await page.evaluate(() => window.scrollY), y0, 'scroll position');
+  // Scroll anchoring may move the page a few pixels when content above the viewport changes size;
+  // a jump (to the top, or to an anchor) is what must not happen.
+  const y1 = await page.evaluate(() => window.scrollY);
+  assert(Math.abs(y1 - y0) < 40, `scroll position moved from ${y0} to ${y1}`);
 });
 
 test('reloading the edited URL restores the scenario', async ({ page, url }) => {
@@ -260,6 +263,21 @@ test('a share link opened in a new browser reproduces the scenario and the numbe
   await ctx2.close();
 });
 
+test('"Copy link" copies the address that reopens the scenario', async ({ browser, url }) => {
+  const ctx = await browser.newContext({ permissions: ['clipboard-read', 'clipboard-write'] });
+  const page = await ctx.newPage();
+  await page.goto(url);
+  await waitForResults(page);
+  await setField(page, 'field-speed', '111');
+  await page.waitForFunction(() => location.hash.startsWith('#s1.reference.'));
+  await page.click(sel('copy-link'));
+  await page.waitForSelector(sel('copy-feedback'));
+  eq(await page.textContent(sel('copy-feedback')), 'Link copied', 'feedback');
+  const copied = await page.evaluate(() => navigator.clipboard.readText());
+  eq(copied, await page.evaluate(() => location.href), 'clipboard content');
+  await ctx.close();
+});
+
 test('CSV and JSON exports carry units and the numbers', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
@@ -330,6 +348,21 @@ test('a worker crash is shown, the worker restarts, and the app keeps working', 
   await setField(page, 'field-speed', '90');
   await waitForResults(page);
   eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'status after an edit');
+  // A worker that keeps failing is not restarted in a loop: after three crashes it waits.
+  const stopped = () => page.evaluate(() => /stopped until you run again/.test(document.querySelector('[data-testid="status-text"]').textContent));
+  let crashes = 0;
+  while (!(await stopped())) {
+    assert(crashes < 3, 'still restarting after three more crashes');
+    await page.waitForFunction(() => window.crossvibTest.state().workerReady);
+    await page.evaluate(() => window.crossvibTest.crashWorker());
+    crashes++;
+    await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'crashed');
+    await page.waitForTimeout(100);
+  }
+  assert(!(await page.evaluate(() => window.crossvibTest.state().workerReady)), 'the worker is left stopped');
+  await page.click(sel('retry'));
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'status after the restart');
   // The UI stayed responsive throughout.
   eq(await page.evaluate(() => 1 + 1), 2, 'page responsive');
 }, { allowErrors: true });
