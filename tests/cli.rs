@@ -183,3 +183,34 @@ fn receptance_prints_eq_1_per_frequency() {
     assert!((k / 1.11e9 - 1.0).abs() < 0.03, "{k}");
     assert_eq!(crossvib(&["receptance"], None).status.code(), Some(2));
 }
+
+#[test]
+fn report_arguments_are_checked() {
+    for args in [&["report", "-o"][..], &["report", "--threads", "0"], &["report", "--frobnicate"]] {
+        let o = crossvib(args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    }
+}
+
+/// `crossvib report` writes the markdown, one SVG per figure and the manifest, and removes figures
+/// it no longer draws. Without the test bank its checks are skipped, not failed.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+fn report_writes_the_markdown_figures_and_manifest() {
+    let dir = std::env::temp_dir().join(format!("crossvib-report-{}", std::process::id()));
+    let figs = dir.join("validation");
+    std::fs::create_dir_all(&figs).unwrap();
+    std::fs::write(figs.join("old-check.svg"), "<svg/>").unwrap();
+    let md = dir.join("v.md");
+    let o = Command::new(env!("CARGO_BIN_EXE_crossvib"))
+        .args(["report", "-o", md.to_str().unwrap(), "--threads", "2"])
+        .env("CROSSVIB_TESTBANK", "none")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let report = std::fs::read_to_string(&md).unwrap();
+    assert!(report.contains("skipped: data absent") && report.contains("](#round-trip-linear)"));
+    assert!(figs.join("round-trip-linear.svg").is_file() && figs.join("index.json").is_file());
+    assert!(!figs.join("old-check.svg").exists() && !figs.join("uk-dip-agreement.svg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -77,4 +77,13 @@ fn committed_report_is_current() {
         }
     }
     assert!(stale.is_empty(), "figures in docs/validation/ are stale: run `make report` and commit them: {}", stale.join(", "));
+    // The app's "Model & validation" panel reads the manifest.
+    let committed: Option<report::Manifest> =
+        std::fs::read_to_string(dir.join(report::MANIFEST_NAME)).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let (a, b) = if *with_data {
+        (committed, Some(now.manifest.clone()))
+    } else {
+        (committed.map(|m| m.without_data_parts()), Some(now.manifest.without_data_parts()))
+    };
+    assert!(a == b, "docs/validation/{} is stale: run `make report` and commit it", report::MANIFEST_NAME);
 }

@@ -433,6 +433,10 @@ fn report(rest: &[String]) -> Outcome {
             return Outcome::Invalid(vec![format!("{}: cannot write: {e}", path.display())]);
         }
     }
+    let manifest = fig_dir.join(validation::report::MANIFEST_NAME);
+    if let Err(e) = std::fs::write(&manifest, report.manifest.to_json()) {
+        return Outcome::Invalid(vec![format!("{}: cannot write: {e}", manifest.display())]);
+    }
     if let Err(e) = std::fs::write(&out, &report.markdown) {
         return Outcome::Invalid(vec![format!("{}: cannot write: {e}", out.display())]);
     }

@@ -8,6 +8,7 @@
 
 use super::{CheckResult, Needs, Stage, Verdict};
 use crate::plots::{figure_to_svg, Curve, Figure, PlotStyle};
+use serde::{Deserialize, Serialize};
 
 /// Ends a line that depends on the test bank.
 pub const DATA_MARK: &str = "<!-- needs: contact-testbank -->";
@@ -31,12 +32,55 @@ pub struct FigureFile {
 pub struct Report {
     pub markdown: String,
     pub figures: Vec<FigureFile>,
+    /// The checks as data (`index.json` next to the figures), for the app's "Model & validation" panel.
+    pub manifest: Manifest,
+}
+
+/// Name of the manifest file in the figure directory.
+pub const MANIFEST_NAME: &str = "index.json";
+
+/// The report's checks as data: what the app shows without running them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub checks: Vec<ManifestEntry>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ManifestEntry {
+    pub id: String,
+    /// Section heading of the stage.
+    pub stage: String,
+    pub title: String,
+    pub reference: String,
+    pub tolerance: String,
+    pub value: String,
+    /// "pass", "FAIL" or "skipped: …".
+    pub verdict: String,
+    /// Figure file names in the figure directory.
+    pub figures: Vec<String>,
+    /// Figure titles, in the order of `figures`.
+    pub figure_titles: Vec<String>,
+    /// Whether the check reads CONTACT's test bank.
+    pub needs_data: bool,
+}
+
+impl Manifest {
+    /// Pretty JSON, one check per object (deterministic).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default() + "\n"
+    }
+
+    /// The manifest without the checks that read the test bank.
+    pub fn without_data_parts(&self) -> Manifest {
+        Manifest { checks: self.checks.iter().filter(|c| !c.needs_data).cloned().collect() }
+    }
 }
 
 /// Builds the report; figures are linked as `<figure_dir>/<name>` (relative to the markdown file).
 pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String> {
     let mut md = String::new();
     let mut figures = Vec::new();
+    let mut manifest = Manifest { checks: Vec::new() };
     let count = |f: &dyn Fn(&Verdict) -> bool| results.iter().filter(|r| f(&r.verdict)).count();
     let (pass, fail, skipped) = (count(&|v| *v == Verdict::Pass), count(&|v| *v == Verdict::Fail), count(&|v| matches!(v, Verdict::Skipped(_))));
     md.push_str("# crossvib validation report\n\n");
@@ -91,19 +135,34 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
                 md.push_str(&format!("- {d}\n"));
             }
             let n = r.outcome.figures.len();
+            let mut entry = ManifestEntry {
+                id: c.id.into(),
+                stage: stage.heading().into(),
+                title: c.title.into(),
+                reference: c.reference.into(),
+                tolerance: c.tolerance.into(),
+                value: r.outcome.value.clone(),
+                verdict: r.verdict.label(),
+                figures: Vec::new(),
+                figure_titles: Vec::new(),
+                needs_data: data,
+            };
             for (i, f) in r.outcome.figures.iter().enumerate() {
                 let name = if n == 1 { format!("{}.svg", c.id) } else { format!("{}-{}.svg", c.id, i + 1) };
                 let svg = figure_to_svg(&thinned(f), &PlotStyle::default(), FIGURE_SIZE.0, FIGURE_SIZE.1)?;
                 md.push_str(&format!("\n![{}]({figure_dir}/{name})\n", f.title.replace(['[', ']'], "")));
+                entry.figures.push(name.clone());
+                entry.figure_titles.push(f.title.clone());
                 figures.push(FigureFile { name, svg, needs_data: data });
             }
+            manifest.checks.push(entry);
             if data {
                 md.push_str(DATA_END);
                 md.push('\n');
             }
         }
     }
-    Ok(Report { markdown: md, figures })
+    Ok(Report { markdown: md, figures, manifest })
 }
 
 fn cell(s: &str) -> String {

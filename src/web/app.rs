@@ -5,6 +5,7 @@ use super::dom;
 use super::editors::Editors;
 use super::results_view::ResultsView;
 use super::state::AppState;
+use super::validation_view::ValidationPanel;
 use leptos::prelude::*;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -111,6 +112,7 @@ fn App() -> impl IntoView {
                 <ResultsView/>
             </main>
         </div>
+        <ValidationPanel/>
         <footer class="app-footer">
             <p>"crossvib — hybrid model after the seed paper \"Prediction of ground-borne vibration generated at railway crossings using a hybrid model\". Levels are free-field ground-surface values. All computation runs locally in a Web Worker."</p>
         </footer>

@@ -387,6 +387,22 @@ test('phone viewport: one column, no horizontal scrolling', async ({ page, url }
   assert(await page.isVisible(sel('jump-results')), 'results jump button');
 });
 
+test('the "Model & validation" panel lists the checks and shows their figures', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.click(`${sel('validation-panel')} summary`);
+  const summary = await page.textContent(sel('validation-summary'));
+  assert(/\d+ checks: \d+ pass, 0 fail/.test(summary), `summary: ${summary}`);
+  assert(await page.isVisible(sel('check-round-trip-linear')), 'a stage-2 check row');
+  const fig = page.locator(`${sel('validation-figure')} img`).first();
+  await fig.scrollIntoViewIfNeeded();
+  await page.waitForFunction((s) => { const i = document.querySelector(s); return i && i.complete && i.naturalWidth > 0; }, `${sel('validation-figure')} img`);
+  for (const doc of ['model.md', 'validation.md']) {
+    const r = await page.request.get(new URL(doc, url).href);
+    eq(r.status(), 200, `${doc} is served`);
+  }
+});
+
 // ---------------------------------------------------------------------------------------------
 
 const srv = await serve(dist);

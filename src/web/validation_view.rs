@@ -1,0 +1,91 @@
+//! The "Model & validation" panel: the checks of the committed validation report (its manifest,
+//! built into the app) with their verdicts and figures, and links to the model description and the
+//! full report. Trunk copies `docs/validation/` (the SVGs) and the two documents into the site.
+
+use crate::validation::report::Manifest;
+use leptos::prelude::*;
+
+/// `docs/validation/index.json`, written by `crossvib report` (tests/validation.rs keeps it current).
+const MANIFEST: &str = include_str!("../../docs/validation/index.json");
+
+#[component]
+pub fn ValidationPanel() -> impl IntoView {
+    let manifest: Option<Manifest> = serde_json::from_str(MANIFEST).ok();
+    let body = match manifest {
+        None => view! { <p class="hint">"The validation manifest could not be read."</p> }.into_any(),
+        Some(m) => {
+            let count = |f: &dyn Fn(&str) -> bool| m.checks.iter().filter(|c| f(&c.verdict)).count();
+            let skipped = count(&|v| v.starts_with("skipped"));
+            let summary = format!(
+                "{} checks: {} pass, {} fail, {skipped} skipped{}.",
+                m.checks.len(),
+                count(&|v| v == "pass"),
+                count(&|v| v == "FAIL"),
+                if skipped > 0 { " (their data was absent when the report was written)" } else { "" }
+            );
+            let mut stages: Vec<String> = Vec::new();
+            for c in &m.checks {
+                if !stages.contains(&c.stage) {
+                    stages.push(c.stage.clone());
+                }
+            }
+            let sections = stages
+                .into_iter()
+                .map(|stage| {
+                    let checks: Vec<_> = m.checks.iter().filter(|c| c.stage == stage).cloned().collect();
+                    let figures: Vec<(String, String)> =
+                        checks.iter().flat_map(|c| c.figures.iter().cloned().zip(c.figure_titles.iter().cloned())).collect();
+                    view! {
+                        <h3>{stage}</h3>
+                        <table class="validation-table">
+                            <thead><tr><th>"check"</th><th>"reference"</th><th>"value"</th><th>"verdict"</th></tr></thead>
+                            <tbody>
+                                {checks.into_iter().map(|c| {
+                                    let verdict_class = if c.verdict == "pass" { "ok" } else { "warn" };
+                                    view! {
+                                        <tr data-testid=format!("check-{}", c.id)>
+                                            <td>{c.title}</td>
+                                            <td class="muted">{c.reference}</td>
+                                            <td>{c.value}</td>
+                                            <td class=verdict_class>{c.verdict}</td>
+                                        </tr>
+                                    }
+                                }).collect_view()}
+                            </tbody>
+                        </table>
+                        <div class="validation-figures">
+                            {figures.into_iter().map(|(name, title)| view! {
+                                <figure data-testid="validation-figure">
+                                    <a href=format!("validation/{name}") target="_blank" rel="noopener">
+                                        <img src=format!("validation/{name}") alt=title.clone() loading="lazy" width="760" height="430"/>
+                                    </a>
+                                    <figcaption>{title}</figcaption>
+                                </figure>
+                            }).collect_view()}
+                        </div>
+                    }
+                })
+                .collect_view();
+            view! {
+                <p data-testid="validation-summary"><strong>{summary}</strong></p>
+                {sections}
+            }
+            .into_any()
+        }
+    };
+    view! {
+        <section class="validation-panel" id="model-validation" aria-label="Model and validation" data-testid="validation-panel">
+            <details>
+                <summary><h2>"Model & validation"</h2></summary>
+                <p>
+                    "What the model assumes, where it is valid and what is approximate is described in "
+                    <a href="model.md" target="_blank" rel="noopener">"the model description"</a>
+                    ". Every check below compares crossvib with a closed form, an independent reference value or a trend of the seed paper; it is computed by crossvib itself, the test suite requires it to pass, and the "
+                    <a href="validation.md" target="_blank" rel="noopener">"full validation report"</a>
+                    " gives each reference's source and tolerance."
+                </p>
+                {body}
+            </details>
+        </section>
+    }
+}
