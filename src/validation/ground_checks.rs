@@ -603,9 +603,18 @@ fn reference_levels(ctx: &Context) -> Result<Outcome, String> {
     let style = crate::plots::PlotStyle { labels: vec!["reference case".into()], ..Default::default() };
     let mut fig = crate::plots::ground_figure(&[&r], &style);
     fig.title = "Ground vibration of the reference case at 16 m".into();
-    let low: Vec<String> = g.band_hz.iter().zip(&g.total_db).filter(|(f, _)| (3.9..13.0).contains(*f)).map(|(f, l)| format!("{} Hz {}", sig(*f, 2), sig(*l, 2))).collect();
-    Ok(Outcome::new(format!("highest band {} Hz at {} dB", sig(f, 3), sig(top, 3)), pass)
-        .detail(format!("below 16 Hz the levels are far under §9.3's 60 dB (4–12.5 Hz: {} dB): there the dynamic part comes from the flagged, ill-conditioned roughness bands and the quasi-static part from a train at 80 km/h, evanescent at 16 m", low.join(", ")))
+    let low: Vec<String> = g
+        .band_hz
+        .iter()
+        .zip(&g.total_db)
+        .filter(|(f, _)| (3.9..13.0).contains(*f))
+        .map(|(f, l)| format!("{} Hz {}", crate::signal::Band::containing(*f).label(), sig(*l, 2)))
+        .collect();
+    Ok(Outcome::new(format!("highest band {} Hz at {} dB", crate::signal::Band::containing(f).label(), sig(top, 3)), pass)
+        .detail(format!(
+            "below 16 Hz the levels are far under §9.3's 60 dB ({} dB): at 80 km/h the quasi-static field is evanescent at 16 m, and the crossing's dynamic force carries little energy there (below about 6 Hz it also rests on flagged roughness bands). §9.3's range describes train passages in general (FTA curves), not one crossing impact",
+            low.join(", ")
+        ))
         .figure(fig))
 }
 
