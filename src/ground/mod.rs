@@ -12,7 +12,9 @@
 //! Entry: [`ground_response`]. The transfer functions are cached on exactly the soil, the
 //! continuous track, the receiver distance and the ground numerics; the train-geometry step on
 //! those plus speed, axle layout and receiver position; a wheel or crossing edit only re-solves the
-//! contact forces and levels.
+//! contact forces and levels. With `numerics.roughness.rail_receptance = ground_model` the chain
+//! fetches the transfer functions before stage 2 ([`transfer_functions`]) and stage 2 takes its R_R
+//! from them ([`stage2_rail_receptance`]).
 
 pub mod energy;
 pub mod evanescent;

@@ -100,15 +100,16 @@ pub struct ContinuousTrack {
     pub pad_stiffness: f64,
     /// Rail pad damping per rail per unit length [N s/m²].
     pub pad_damping: f64,
-    /// Sleeper mass per unit length of track [kg/m].
+    /// Sleeper mass per unit length of track (the whole sleeper, both rails) [kg/m].
     pub sleeper_mass: f64,
-    /// Sleeper roll inertia per unit length of track [kg m²/m].
+    /// Sleeper roll inertia per unit length of track (Table 1's "pitching", kg m) [kg m²/m].
     pub sleeper_roll_inertia: f64,
-    /// Ballast mass per unit length [kg/m].
+    /// Ballast mass per unit length of track [kg/m] (a consistent-mass bar; 0 makes it a spring).
     pub ballast_mass: f64,
-    /// Ballast vertical stiffness per unit length [N/m²].
+    /// Ballast vertical stiffness per unit length of track, shared by both rails (Sheng's k_b;
+    /// 490 MN/m² per rail for Table 1's 980) [N/m²].
     pub ballast_stiffness: f64,
-    /// Ballast vertical damping per unit length [N s/m²].
+    /// Ballast vertical damping per unit length of track [N s/m²].
     pub ballast_damping: f64,
     /// Ballast roll stiffness per unit length [N m/rad per m]; `null` for a uniform ballast over the
     /// ground interaction width, k_b b²/3 with b = width/2. Its damping follows c_b/k_b.
