@@ -471,7 +471,8 @@ fn fig3a(_: &Context) -> Result<Outcome, String> {
     );
     let mut o = Outcome::new(format!("≤ 31.5 Hz: {} dB; 40–50 Hz: {} dB", sig(worst_31, 2), sig(worst_50, 2)), pass)
         .detail(format!("ground model − stage-1 track: {}", details.join(", ")))
-        .detail("with Table 1's MOTIV column the continuous track is softer already on rigid ground (EI = 1.5 MN m² on 530 MN/m² pads in series with 490 MN/m² of ballast per rail), the soft layer adds the rest, and the track–ground resonance near 63 Hz lifts 40–50 Hz: the seed's agreement is reached only to 4–6 dB");
+        .detail("not a modelling error: the two-rail track reduces exactly to Sheng's single-beam model and the soil compliance, strip coupling and receptance quadrature each agree with independent closed forms or brute force within 5e-4 (unit tests of src/ground). The gap comes from Table 1's inputs: on rigid ground the continuous track is only 0.5 dB softer than the lumped one; the seed soil adds 2.7 dB, because its static strip stiffness at the track's wavenumber (≈ 2.3 rad/m, ≈ 0.92 GN/m² per metre) is as stiff as the 0.98 GN/m² ballast in series with it; the track–ground resonance near 63 Hz lifts 31.5–50 Hz further")
+        .detail("a rail bending stiffness of 6.4 MN m² per rail (a real 60E1 rail, 4.3 × the 1.5 MN m² printed in Table 1) would reproduce the seed's agreement (+0.2 dB at 1–10 Hz, +2.8 dB at 50 Hz); reading the ballast as per rail, wider strip averaging or denser soils do not. The Table 1 values stay the defaults");
     o = o.figure(fig);
     Ok(o)
 }
