@@ -1,6 +1,7 @@
 #!/usr/bin/env node
 // Web benchmark (not a test): in headless Chromium, the time from navigation to the first complete
-// results, and from an edit (a number typed and committed) to updated plots. Serves dist/ (build it
+// results, from an edit (a number typed and committed) to updated plots, and from the edit to the
+// first plots of the partial results (stages 0–2, drawn while stage 3 runs). Serves dist/ (build it
 // first: trunk build --release --offline). Usage: node scripts/bench-web.mjs [DIST] [RUNS]
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -15,7 +16,7 @@ const fmt = (a) => `median ${median(a).toFixed(0)} ms (min ${Math.min(...a).toFi
 
 const srv = await lib.serve(dist);
 const browser = await lib.launch();
-const first = [], firstWall = [], edit = [], chain = [], editChain = [];
+const first = [], firstWall = [], edit = [], chain = [], editChain = [], early = [], partialReply = [], stages = {};
 for (let i = 0; i < runs; i++) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const page = await ctx.newPage();
@@ -34,20 +35,38 @@ for (let i = 0; i < runs; i++) {
       box.value = String(v);
       box.dispatchEvent(new Event('change', { bubbles: true }));
       const want = window.crossvibTest.state().version;
+      let partial = null;
       await new Promise((resolve, reject) => {
         const until = performance.now() + 30000;
         const tick = () => {
           const s = window.crossvibTest.state();
+          if (partial === null && s.partialVersion === want && s.lastPaintMs > t) partial = s.lastPaintMs - t;
           if (s.resultsVersion === want && s.lastPaintMs > t) resolve();
           else if (performance.now() > until) reject(new Error('timeout'));
           else requestAnimationFrame(tick);
         };
         tick();
       });
-      return { total: window.crossvibTest.state().lastPaintMs - t, run: window.crossvibTest.state().lastRunMs };
+      const s = window.crossvibTest.state();
+      // From the app's event log: the partial reply, and the last chart painted for it before the
+      // complete reply came (the rAF polling above may miss that moment).
+      const ev = s.events.filter((e) => e[1] === want);
+      const pi = ev.findIndex((e) => e[0] === 'partial');
+      const di = ev.findIndex((e) => e[0] === 'done');
+      const painted = pi < 0 ? [] : ev.slice(pi + 1, di < 0 ? undefined : di).filter((e) => e[0].startsWith('paint:')).map((e) => e[2] - t);
+      return {
+        total: s.lastPaintMs - t,
+        run: s.lastRunMs,
+        early: painted.length ? Math.max(...painted) : partial,
+        partialReply: pi < 0 ? null : ev[pi][2] - t,
+        timing: JSON.parse(s.timingJson || '{}'),
+      };
     }, v);
     edit.push(dt.total);
     editChain.push(dt.run);
+    if (dt.early !== null) early.push(dt.early);
+    if (dt.partialReply !== null) partialReply.push(dt.partialReply);
+    for (const [k, ms] of Object.entries(dt.timing)) (stages[k] ||= []).push(ms);
   }
   await ctx.close();
 }
@@ -58,3 +77,6 @@ console.log(`navigation → first complete results (wall clock, incl. page load)
 console.log(`  of which the first worker run (request → reply): ${fmt(chain)}`);
 console.log(`edit → updated plots: ${fmt(edit)}`);
 console.log(`  of which the worker run (request → reply): ${fmt(editChain)}`);
+console.log(`edit → partial plots (stages 0–2 drawn, stage 3 still running): ${early.length ? fmt(early) : 'none seen'}`);
+console.log(`  of which edit → partial reply received: ${partialReply.length ? fmt(partialReply) : 'none seen'}`);
+console.log(`  worker stage timings on the edits (wasm): ${Object.entries(stages).map(([k, v]) => `${k} ${median(v).toFixed(0)}`).join(', ')} ms (medians)`);

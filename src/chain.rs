@@ -71,6 +71,19 @@ impl Chain {
     /// Validates the scenario and runs every stage that exists; a stage not implemented yet is absent
     /// from the results, never faked.
     pub fn run(&mut self, scenario: &Scenario, progress: &mut dyn FnMut(Progress)) -> Result<Results, ChainError> {
+        self.run_with(scenario, progress, &mut |_| {})
+    }
+
+    /// [`Chain::run`], handing over the results of stages 0–2 (geometry, contact, receptance,
+    /// roughness; no ground) to `partial` as soon as they exist, before stage 3 starts — so that a
+    /// front end can draw them while the ground is computed. `partial` is not called when the chain
+    /// fails before stage 3.
+    pub fn run_with(
+        &mut self,
+        scenario: &Scenario,
+        progress: &mut dyn FnMut(Progress),
+        partial: &mut dyn FnMut(&Results),
+    ) -> Result<Results, ChainError> {
         let errors = scenario.validate();
         if !errors.is_empty() {
             return Err(ChainError::Invalid(errors));
@@ -143,6 +156,8 @@ impl Chain {
         }
         results.receptance = Some(receptance);
         results.roughness = Some(rough);
+        results.timing_ms.insert("total".into(), (self.clock)() - t0);
+        partial(&results);
         self.run_ground(scenario, &mut results, progress)?;
         progress(Progress { stage: "done", fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
@@ -274,6 +289,32 @@ mod tests {
         let mut far = soft.clone();
         far.receiver.distance = 32.0;
         assert_eq!(chain.run(&far, &mut |_| {}).unwrap().cached, ["geometry", "dynamics", "receptance"]);
+    }
+
+    /// The partial results come once, before stage 3, with stages 0–2 as in the final results.
+    #[test]
+    fn partial_results_hold_stages_0_to_2_before_the_ground() {
+        let mut chain = Chain::default();
+        let mut events: Vec<String> = Vec::new();
+        let mut partials: Vec<Results> = Vec::new();
+        let events_cell = std::cell::RefCell::new(&mut events);
+        let r = chain
+            .run_with(&Scenario::default(), &mut |p| events_cell.borrow_mut().push(p.stage.to_string()), &mut |r| {
+                events_cell.borrow_mut().push("partial".into());
+                partials.push(r.clone());
+            })
+            .unwrap();
+        assert_eq!(events, ["geometry", "dynamics", "receptance", "roughness", "partial", "ground", "done"]);
+        let p = &partials[0];
+        assert!(p.ground.is_none() && r.ground.is_some());
+        assert_eq!((&p.geometry, &p.contact, &p.receptance, &p.roughness), (&r.geometry, &r.contact, &r.receptance, &r.roughness));
+        assert_eq!(p.scenario, r.scenario);
+        assert!(p.warnings.iter().all(|w| w.stage != "ground"));
+        // An invalid scenario runs nothing, partial included.
+        let bad = Scenario { speed: -1.0, ..Scenario::default() };
+        let mut called = false;
+        assert!(chain.run_with(&bad, &mut |_| {}, &mut |_| called = true).is_err());
+        assert!(!called);
     }
 
     #[test]

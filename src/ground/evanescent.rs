@@ -104,16 +104,32 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     (x, w)
 }
 
+/// Order of the Gauss–Legendre rules of the strip kernels.
+const GAUSS_ORDER: usize = 32;
+
+/// The 32-point Gauss–Legendre rule, computed once (Newton on P_n costs more than the kernels).
+fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
+    static RULE: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| gauss_legendre(GAUSS_ORDER))
+}
+
 /// ∫_a^b f(t) dt by `n`-point Gauss–Legendre.
 fn gauss(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-    let (x, w) = gauss_legendre(n);
+    let computed;
+    let (x, w) = if n == GAUSS_ORDER {
+        let r = gauss_rule();
+        (&r.0, &r.1)
+    } else {
+        computed = gauss_legendre(n);
+        (&computed.0, &computed.1)
+    };
     let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
-    x.iter().zip(&w).map(|(x, w)| w * f(m + r * x)).sum::<f64>() * r
+    x.iter().zip(w.iter()).map(|(x, w)| w * f(m + r * x)).sum::<f64>() * r
 }
 
 /// (1/b) ∫_0^b ½[K0(β(y+t)) + K0(β|y−t|)] dt = ∫_0^∞ sin(γb) cos(γy) / (γ b √(γ²+β²)) dγ.
 pub fn strip_k0_kernel(beta: f64, y: f64, b: f64) -> f64 {
-    let n = 32;
+    let n = GAUSS_ORDER;
     let plus = gauss(|t| bessel_k0(beta * (y + t)), 0.0, b, n);
     let minus = if y > b {
         gauss(|t| bessel_k0(beta * (y - t)), 0.0, b, n)
@@ -129,7 +145,7 @@ pub fn strip_k0_kernel(beta: f64, y: f64, b: f64) -> f64 {
 /// β (1/b) ∫_0^b ½[(y+t) K1(β(y+t)) + |y−t| K1(β|y−t|)] dt / β² … precisely:
 /// ∫_0^∞ sin(γb) cos(γy) / (γ b (γ²+β²)^{3/2}) dγ, from ∫_0^∞ cos(γx)/(γ²+β²)^{3/2} dγ = (x/β) K1(βx).
 pub fn strip_k1_kernel(beta: f64, y: f64, b: f64) -> f64 {
-    let n = 32;
+    let n = GAUSS_ORDER;
     let f = |x: f64| x_bessel_k1(beta * x) / (beta * beta);
     let plus = gauss(|t| f(y + t), 0.0, b, n);
     let minus = if y > b { gauss(|t| f(y - t), 0.0, b, n) } else { gauss(|t| f(y - t), 0.0, y, n) + gauss(|t| f(t - y), y, b, n) };
@@ -160,7 +176,8 @@ pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64
     if bound < 1e-18 * a.norm() / b {
         return Some((C::default(), bound));
     }
-    let asym = a * (strip_k0_kernel(beta, y, b) / PI) + bcoef * (strip_k1_kernel(beta, y, b) / PI);
+    let k0_strip = strip_k0_kernel(beta, y, b);
+    let asym = a * (k0_strip / PI) + bcoef * (strip_k1_kernel(beta, y, b) / PI);
     // Uniform trapezoid for the remainder: aliasing e^{-α(2π/h − y − b)} ≤ e^{-40} relative to e^{-αy}.
     let h = 2.0 * PI / (40.0 / alpha + 2.0 * y + 2.0 * b);
     let h_top = soil.layers.first().map(|(h, _)| *h).unwrap_or(f64::INFINITY);
@@ -186,7 +203,7 @@ pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64
     let value = asym + sum / PI;
     // Round-off of the sum and of the K0 part, and the truncated tail: ∫_E^∞ R sinc cos ≈ R(E)/(bE(y−b)).
     let tail = last / (b * end * (y - b).abs().max(1.0)) / PI;
-    let noise = 1e-15 * abs / PI + 1e-13 * (a * strip_k0_kernel(beta, y, b)).norm() / PI + tail;
+    let noise = 1e-15 * abs / PI + 1e-13 * (a * k0_strip).norm() / PI + tail;
     Some((value, noise))
 }
 

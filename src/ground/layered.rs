@@ -31,7 +31,7 @@ impl M2 {
     }
     fn inv(&self) -> Option<M2> {
         let d = self.det();
-        if d.norm() == 0.0 || !d.is_finite() {
+        if is_zero(d) || !d.is_finite() {
             return None;
         }
         let m = &self.0;
@@ -73,13 +73,17 @@ pub struct Material {
     pub cp: C,
     /// Density [kg/m³].
     pub rho: f64,
+    /// 1/C_s² and 1/C_p² (complex), for the wave parameters of every G_zz evaluation.
+    inv_cs2: C,
+    inv_cp2: C,
 }
 
 impl Material {
     /// From real wave speeds [m/s], density [kg/m³] and loss factor η [-].
     pub fn new(cp: f64, cs: f64, rho: f64, eta: f64) -> Self {
         let f = C::new(1.0, eta).sqrt();
-        Self { cs: f * cs, cp: f * cp, rho }
+        let (cs, cp) = (f * cs, f * cp);
+        Self { cs, cp, rho, inv_cs2: ONE / (cs * cs), inv_cp2: ONE / (cp * cp) }
     }
     /// Complex shear modulus G(1 + iη) [Pa].
     pub fn g(&self) -> C {
@@ -168,17 +172,32 @@ impl LayeredSoil {
         let ks = below?;
         let d = ks.det();
         let g = ks.0[0][0] / d;
-        (g.is_finite() && d.norm() > 0.0).then_some(g)
+        (g.is_finite() && !is_zero(d)).then_some(g)
     }
 }
 
-/// Principal-branch root with Re ≥ 0.
+/// z == 0 exactly (what `z.norm() == 0.0` tests, without the hypot).
+#[inline]
+fn is_zero(z: C) -> bool {
+    z.re == 0.0 && z.im == 0.0
+}
+
+/// Principal-branch root with Re ≥ 0, algebraically (one real root of |z| and one of (|z| ± Re z)/2,
+/// instead of the polar form's hypot, atan2 and sin_cos: this runs in every G_zz evaluation).
+#[inline]
 fn root_re_pos(z: C) -> C {
-    let r = z.sqrt();
-    if r.re < 0.0 {
-        -r
+    let mut r = (z.re * z.re + z.im * z.im).sqrt();
+    if !r.is_finite() || r < f64::MIN_POSITIVE {
+        r = z.norm();
+    }
+    if r == 0.0 {
+        return C::new(0.0, 0.0);
+    }
+    let t = (0.5 * (r + z.re.abs())).sqrt();
+    if z.re >= 0.0 {
+        C::new(t, z.im / (2.0 * t))
     } else {
-        r
+        C::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
     }
 }
 
@@ -193,9 +212,9 @@ struct Waves {
 }
 
 fn waves(m: &Material, k: f64, omega: f64) -> Waves {
-    let w2k2 = C::new(omega * omega / (k * k), 0.0);
-    let xp = w2k2 / (m.cp * m.cp);
-    let xs = w2k2 / (m.cs * m.cs);
+    let w2k2 = omega * omega / (k * k);
+    let xp = m.inv_cp2 * w2k2;
+    let xs = m.inv_cs2 * w2k2;
     let p = root_re_pos(ONE - xp);
     let s = root_re_pos(ONE - xs);
     let one_m_ps = (xp + xs - xp * xs) / (ONE + p * s);
@@ -228,7 +247,7 @@ fn exp_c(z: C) -> C {
 
 /// sinh(z) accurate for small |z|.
 fn sinh_small(z: C) -> C {
-    if z.norm() < 0.1 {
+    if z.norm_sqr() < 0.01 {
         let z2 = z * z;
         z * (ONE + z2 / 6.0 * (ONE + z2 / 20.0 * (ONE + z2 / 42.0 * (ONE + z2 / 72.0))))
     } else {
@@ -264,21 +283,22 @@ fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, 
     // Exponential scale of everything: e^{-(a_p + a_s)} with a = Re(k h p), Re(k h s) ≥ 0.
     let (ap, as_) = (kph.re.max(0.0), ksh.re.max(0.0));
     let half = -(ap + as_) / 2.0;
-    let (cp_, sp_) = scaled_cosh_sinh(kph);
-    let (cs_, ss_) = scaled_cosh_sinh(ksh);
     let ep = (-ap).exp();
     let es = (-as_).exp();
+    let (cp_, sp_) = scaled_cosh_sinh(kph, ep * ep);
+    let (cs_, ss_) = scaled_cosh_sinh(ksh, es * es);
     // δ = (k_p − k_s) h from the difference of squares (accurate when both are close).
     let delta = (w.xs - w.xp) * (k * h) / (p + s);
+    // e^{±δ/2 − (ap+as)/2}, both bounded.
+    let (ea, eb) = (exp_c(delta / 2.0 + half), exp_c(-delta / 2.0 + half));
     // sinh(δ/2) e^{-(ap+as)/2} and sinh/cosh((k_p + k_s)h/2) e^{-(ap+as)/2}: all bounded.
-    let sh_d = if delta.norm() < 0.2 {
-        sinh_small(delta / 2.0) * half.exp()
-    } else {
-        (exp_c(delta / 2.0 + half) - exp_c(-delta / 2.0 + half)) / 2.0
-    };
+    let sh_d = if delta.norm_sqr() < 0.04 { sinh_small(delta / 2.0) * half.exp() } else { (ea - eb) / 2.0 };
     let sum = (kph + ksh) / 2.0;
-    let e_plus = exp_c(sum + half); // e^{sum - (ap+as)/2}, Re ≤ 0
-    let e_minus = exp_c(-sum + half);
+    // e^{±sum − (ap+as)/2}: Re(sum) = (ap + as)/2 exactly (Re p, Re s ≥ 0), so e_plus is a pure
+    // phase and e_minus = e^{−ap} e^{−as} times its conjugate.
+    let (sn, cs) = sum.im.sin_cos();
+    let e_plus = C::new(cs, sn);
+    let e_minus = C::new(cs, -sn) * (ep * es);
     let ch_sum = (e_plus + e_minus) / 2.0;
     let sh_sum = (e_plus - e_minus) / 2.0;
     let sh2 = sh_d * sh_d; // e^{-(ap+as)} sinh²(δ/2)
@@ -286,27 +306,28 @@ fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, 
     let omps = w.one_m_ps;
     // D e^{-(ap+as)} = −4 e sinh²(δ/2) + ((1−ps)²/ps) Ŝp Ŝs
     let d = -sh2 * 4.0 + omps * omps / ps * spss;
-    if d.norm() == 0.0 || !d.is_finite() {
+    if is_zero(d) || !d.is_finite() {
         return None;
     }
     let s1 = g * k * w.xs; // kG(1 − s²)
     let s2 = g * k * (ONE + ONE - w.xs); // kG(1 + s²)
-    let sinh_delta_e = sh_d * ch_d_factor(delta, half) * 2.0; // e^{-(ap+as)} sinh(δ)
+    let sinh_delta_e = sh_d * ((ea + eb) / 2.0) * 2.0; // e^{-(ap+as)} sinh(δ)
     // Ĉp Ŝs − ps Ŝp Ĉs = −e sinh δ + (1 − ps) Ŝp Ĉs
     let n11 = -sinh_delta_e + omps * sp_ * cs_;
     // Ŝp Ĉs − ps Ĉp Ŝs = e sinh δ + (1 − ps) Ĉp Ŝs
     let n22 = sinh_delta_e + omps * cp_ * ss_;
     // e − Ĉp Ĉs + ps Ŝp Ŝs = −2 e sinh²(δ/2) − (1 − ps) Ŝp Ŝs
     let n12 = -sh2 * 2.0 - omps * spss;
-    let k11 = s1 * n11 / (s * d);
-    let k22 = s1 * n22 / (p * d);
-    let k12 = s1 * n12 / d + s2;
+    let f = s1 / d;
+    let (inv_s, inv_p) = (ONE / s, ONE / p);
+    let k11 = f * n11 * inv_s;
+    let k22 = f * n22 * inv_p;
+    let k12 = f * n12 + s2;
     // Ŝp e_s − Ŝs e_p = 2 cosh(Σ) sinh(δ/2) e; Ĉp e_s − Ĉs e_p = 2 sinh(Σ) sinh(δ/2) e
     let dsh = ch_sum * sh_d * 2.0;
     let dch = sh_sum * sh_d * 2.0;
-    let f = s1 / d;
-    let a11 = (dsh - omps * sp_ * es) / s; // (ps Ŝp e_s − Ŝs e_p)/s
-    let a22 = (-dsh - omps * ss_ * ep) / p; // (ps Ŝs e_p − Ŝp e_s)/p
+    let a11 = (dsh - omps * sp_ * es) * inv_s; // (ps Ŝp e_s − Ŝs e_p)/s
+    let a22 = (-dsh - omps * ss_ * ep) * inv_p; // (ps Ŝs e_p − Ŝp e_s)/p
     let k12m = M2::new(f * a11, f * dch, -f * dch, f * a22);
     let top = M2::new(k11, k12, k12, k22);
     let bottom = M2::new(k11, -k12, -k12, k22);
@@ -314,16 +335,8 @@ fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, 
     all_finite.then_some((top, k12m, bottom))
 }
 
-/// cosh(δ/2) e^{half} with half = −(ap+as)/2; |Re δ/2| ≤ (ap+as)/2 keeps it bounded.
-fn ch_d_factor(delta: C, half: f64) -> C {
-    let a = exp_c(delta / 2.0 + half);
-    let b = exp_c(-delta / 2.0 + half);
-    (a + b) / 2.0
-}
-
-/// (cosh z e^{-Re z}, sinh z e^{-Re z}) for Re z ≥ 0.
-fn scaled_cosh_sinh(z: C) -> (C, C) {
-    let e2 = (-2.0 * z.re.max(0.0)).exp();
+/// (cosh z e^{-Re z}, sinh z e^{-Re z}) for Re z ≥ 0, given e2 = e^{−2 Re z}.
+fn scaled_cosh_sinh(z: C, e2: f64) -> (C, C) {
     let (sn, cs) = z.im.sin_cos();
     let ch = C::new((1.0 + e2) * cs, (1.0 - e2) * sn) / 2.0;
     let sh = C::new((1.0 - e2) * cs, (1.0 + e2) * sn) / 2.0;

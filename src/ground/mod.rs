@@ -29,7 +29,7 @@ pub mod response;
 use crate::error::ChainError;
 use crate::scenario::Scenario;
 use num_complex::Complex64;
-use response::{GroundTransfer, TrainTransfer};
+use response::{GroundTransfer, ReceptanceTable, TrainLayout, TrainTransfer};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -83,7 +83,12 @@ pub struct Transfer {
 #[derive(Default)]
 pub struct GroundCache {
     transfer: Option<(String, Arc<GroundTransfer>)>,
+    /// The speed-independent part of the train step (part of `ground_train` in the timings).
+    layout: Option<(String, Arc<TrainLayout>)>,
     train: Option<(String, Arc<TrainTransfer>)>,
+    /// The vehicle's contact receptances at the roughness frequencies (part of `ground_loads`):
+    /// keyed on the vehicle and the transfer functions' bands; the frequencies are checked.
+    vehicle: Option<(String, Arc<ReceptanceTable>)>,
 }
 
 /// Stage 3's output with its sub-stage timings, cache hits and warnings.
@@ -128,7 +133,8 @@ pub fn ground_response(
             t
         }
     };
-    let k2 = key(&(&k1, s.speed, s.vehicle.axle_offsets(), s.receiver.along_track));
+    let k_layout = key(&(&k1, s.vehicle.axle_offsets(), s.receiver.along_track));
+    let k2 = key(&(&k_layout, s.speed));
     let train = match &cache.train {
         Some((k, t)) if *k == k2 => {
             cached.push("ground_train".to_string());
@@ -137,7 +143,15 @@ pub fn ground_response(
         }
         _ => {
             let t0 = clock();
-            let t = Arc::new(TrainTransfer::compute(&transfer, s)?);
+            let layout = match &cache.layout {
+                Some((k, l)) if *k == k_layout => l.clone(),
+                _ => {
+                    let l = Arc::new(TrainLayout::compute(&transfer, s)?);
+                    cache.layout = Some((k_layout, l.clone()));
+                    l
+                }
+            };
+            let t = Arc::new(TrainTransfer::with_layout(&transfer, &layout, s)?);
             timing.push(("ground_train".to_string(), clock() - t0));
             cache.train = Some((k2, t.clone()));
             t
@@ -147,7 +161,19 @@ pub fn ground_response(
     let (qs, below) = response::quasi_static_energy(&transfer, &train, s);
     let (vehicle, vehicle_name) = response::vehicle_model(s);
     let dyn_energy = match dynamic {
-        Some(input) => Some(response::dynamic_energy(&transfer, &train, s, input, vehicle.as_ref())?),
+        Some(input) => {
+            let kv = key(&(&s.vehicle, &s.numerics.ground.vehicle, &k1));
+            let f = &input.roughness.f_hz;
+            let table = match &cache.vehicle {
+                Some((k, t)) if *k == kv && t.covers(&transfer, f) => t.clone(),
+                _ => {
+                    let t = Arc::new(ReceptanceTable::new(vehicle, &transfer, f));
+                    cache.vehicle = Some((kv, t.clone()));
+                    t
+                }
+            };
+            Some(response::dynamic_energy(&transfer, &train, s, input, table.as_ref())?)
+        }
         None => None,
     };
     let energies = response::Energies { quasi_static: qs, quasi_static_below_noise: below, dynamic: dyn_energy };

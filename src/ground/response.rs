@@ -23,7 +23,7 @@
 use super::energy::{cosine_sum_energy, delayed_sum_energy, difference_terms, FreqGrid, LogGrid, PolarSeries};
 use super::layered::LayeredSoil;
 use super::track::TrackModel;
-use super::transfer::{moving_receptances, FrequencySolution, QuasiStatic, TransferSetup};
+use super::transfer::{FrequencySolution, MovingGrid, QuasiStatic, TransferSetup};
 use super::vehicle::{ContactReceptance, FreeWheelsets};
 use super::{GroundOutput, Transfer};
 use crate::error::ChainError;
@@ -109,6 +109,73 @@ impl GroundTransfer {
     }
 }
 
+/// What the train transfer needs that does not depend on the speed: the receiver-side transfers
+/// of the axle layout, the stationary point receptance, and the β grids and Filon weights of the
+/// moving-load receptances. Depends on the transfer functions, the axle layout and the receiver
+/// position, so a speed edit (the common one) reuses it.
+#[derive(Debug, Clone)]
+pub struct TrainLayout {
+    offsets: Vec<f64>,
+    deltas: Vec<f64>,
+    xs: Vec<f64>,
+    ratio: Vec<(PolarSeries, PolarSeries)>,
+    h_ref: PolarSeries,
+    h_ref_values: Vec<C>,
+    point_receptance: Vec<[C; 2]>,
+    moving: Vec<MovingGrid>,
+}
+
+impl TrainLayout {
+    pub fn compute(t: &GroundTransfer, s: &Scenario) -> Result<Self, ChainError> {
+        let a = s.vehicle.axle_offsets();
+        let x_r = s.receiver.along_track;
+        let mut d = Vec::new();
+        let mut x = vec![x_r.abs()];
+        for &aj in &a {
+            for &ak in &a {
+                if (aj - ak).abs() <= COUPLING_LENGTH {
+                    d.push(ak - aj);
+                }
+                x.push((x_r - (ak - aj)).abs());
+            }
+        }
+        let deltas = distinct(d);
+        let xs = distinct(x);
+        let nf = t.solutions.len();
+        let mut recv_vals = vec![(Vec::new(), Vec::new()); xs.len()];
+        let mut h_ref_values = Vec::new();
+        let mut point_receptance = Vec::with_capacity(nf);
+        let mut moving = Vec::with_capacity(nf);
+        for (k, sol) in t.solutions.iter().enumerate() {
+            let (same, other) = sol.rail_receptance(0.0);
+            point_receptance.push([same, other]);
+            moving.push(MovingGrid::new(&t.solutions, k, &deltas));
+        }
+        for sol in t.receiver_solutions() {
+            let href = sol.receiver(x_r).0;
+            if href.norm() == 0.0 || !href.is_finite() {
+                return Err(ChainError::stage("ground", format!("rail-to-receiver transfer vanishes at {:.2} Hz", sol.omega / (2.0 * PI))));
+            }
+            h_ref_values.push(href);
+            for (i, &xx) in xs.iter().enumerate() {
+                let (h1, h2) = sol.receiver(xx);
+                recv_vals[i].0.push(h1 / href);
+                recv_vals[i].1.push(h2 / href);
+            }
+        }
+        Ok(Self {
+            offsets: a,
+            deltas,
+            xs,
+            ratio: recv_vals.iter().map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q))).collect(),
+            h_ref: PolarSeries::new(&h_ref_values),
+            h_ref_values,
+            point_receptance,
+            moving,
+        })
+    }
+}
+
 /// The transfer functions evaluated for one train geometry, speed and receiver position.
 #[derive(Debug, Clone)]
 pub struct TrainTransfer {
@@ -142,56 +209,35 @@ fn index_of(v: &[f64], x: f64) -> Option<usize> {
 
 impl TrainTransfer {
     pub fn compute(t: &GroundTransfer, s: &Scenario) -> Result<Self, ChainError> {
-        let a = s.vehicle.axle_offsets();
-        let x_r = s.receiver.along_track;
-        let mut d = Vec::new();
-        let mut x = vec![x_r.abs()];
-        for &aj in &a {
-            for &ak in &a {
-                if (aj - ak).abs() <= COUPLING_LENGTH {
-                    d.push(ak - aj);
-                }
-                x.push((x_r - (ak - aj)).abs());
-            }
-        }
-        let deltas = distinct(d);
-        let xs = distinct(x);
+        Self::with_layout(t, &TrainLayout::compute(t, s)?, s)
+    }
+
+    /// The speed-dependent part on a layout computed for the same transfer functions, axle layout
+    /// and receiver position.
+    pub fn with_layout(t: &GroundTransfer, layout: &TrainLayout, s: &Scenario) -> Result<Self, ChainError> {
         let nf = t.solutions.len();
+        if layout.moving.len() != nf {
+            return Err(ChainError::stage("ground", "train layout and transfer functions disagree on the frequencies"));
+        }
+        let deltas = &layout.deltas;
         let mut rail_vals = vec![(Vec::with_capacity(nf), Vec::with_capacity(nf)); deltas.len()];
-        let mut recv_vals = vec![(Vec::new(), Vec::new()); xs.len()];
-        let mut h_ref_values = Vec::new();
-        let mut point_receptance = Vec::with_capacity(nf);
         let mut quasi_static = Vec::with_capacity(nf);
-        for (k, sol) in t.solutions.iter().enumerate() {
-            let (same, other) = sol.rail_receptance(0.0);
-            point_receptance.push([same, other]);
-            for (i, (same, other)) in moving_receptances(&t.solutions, k, s.speed, &deltas).into_iter().enumerate() {
+        for (sol, grid) in t.solutions.iter().zip(&layout.moving) {
+            for (i, (same, other)) in grid.receptances(&t.solutions, s.speed, deltas).into_iter().enumerate() {
                 rail_vals[i].0.push(same);
                 rail_vals[i].1.push(other);
             }
             quasi_static.push(sol.quasi_static(s.speed));
         }
-        for sol in t.receiver_solutions() {
-            let href = sol.receiver(x_r).0;
-            if href.norm() == 0.0 || !href.is_finite() {
-                return Err(ChainError::stage("ground", format!("rail-to-receiver transfer vanishes at {:.2} Hz", sol.omega / (2.0 * PI))));
-            }
-            h_ref_values.push(href);
-            for (i, &xx) in xs.iter().enumerate() {
-                let (h1, h2) = sol.receiver(xx);
-                recv_vals[i].0.push(h1 / href);
-                recv_vals[i].1.push(h2 / href);
-            }
-        }
         Ok(Self {
-            offsets: a,
-            deltas,
+            offsets: layout.offsets.clone(),
+            deltas: deltas.clone(),
             rail: rail_vals.iter().map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q))).collect(),
-            xs,
-            ratio: recv_vals.iter().map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q))).collect(),
-            h_ref: PolarSeries::new(&h_ref_values),
-            h_ref_values,
-            point_receptance,
+            xs: layout.xs.clone(),
+            ratio: layout.ratio.clone(),
+            h_ref: layout.h_ref.clone(),
+            h_ref_values: layout.h_ref_values.clone(),
+            point_receptance: layout.point_receptance.clone(),
             quasi_static,
         })
     }
@@ -355,6 +401,55 @@ pub fn dynamic_energy(
     }
     let tau: Vec<f64> = a.iter().map(|a| a / c).collect();
     Ok(delayed_sum_energy(&f, &b, &tau, &t.bands))
+}
+
+/// A vehicle's contact receptances tabulated at the frequencies of the dynamic loads. They depend
+/// on the vehicle alone, not on the speed or the roughness, and computing them is most of the
+/// dynamic loads' time: the stage keeps the table across edits (see `GroundCache`). Frequencies
+/// not in the table are computed by the model itself.
+pub struct ReceptanceTable {
+    model: Box<dyn ContactReceptance>,
+    omega: Vec<f64>,
+    values: Vec<Option<DMatrix<C>>>,
+}
+
+impl ReceptanceTable {
+    /// The receptances of `model` at the roughness frequencies `f_hz` [Hz] within the bands of `t`.
+    pub fn new(model: Box<dyn ContactReceptance>, t: &GroundTransfer, f_hz: &[f64]) -> Self {
+        let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
+            (Some(b0), Some(b1)) => (b0.lower, b1.upper),
+            _ => (f64::INFINITY, f64::NEG_INFINITY),
+        };
+        let mut omega: Vec<f64> = f_hz.iter().filter(|&&f| f >= f_lo && f <= f_hi).map(|&f| 2.0 * PI * f).collect();
+        omega.sort_by(f64::total_cmp);
+        omega.dedup();
+        let values = omega.iter().map(|&w| model.contact_receptance(w)).collect();
+        Self { model, omega, values }
+    }
+
+    /// Whether the table holds exactly the frequencies that [`ReceptanceTable::new`] would take
+    /// from `f_hz` for `t`.
+    pub fn covers(&self, t: &GroundTransfer, f_hz: &[f64]) -> bool {
+        let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
+            (Some(b0), Some(b1)) => (b0.lower, b1.upper),
+            _ => (f64::INFINITY, f64::NEG_INFINITY),
+        };
+        let mut it = f_hz.iter().filter(|&&f| f >= f_lo && f <= f_hi).map(|&f| 2.0 * PI * f);
+        self.omega.iter().all(|&w| it.next().is_some_and(|x| x.to_bits() == w.to_bits())) && it.next().is_none()
+    }
+}
+
+impl ContactReceptance for ReceptanceTable {
+    fn contacts(&self) -> usize {
+        self.model.contacts()
+    }
+
+    fn contact_receptance(&self, omega: f64) -> Option<DMatrix<C>> {
+        match self.omega.binary_search_by(|w| w.total_cmp(&omega)) {
+            Ok(i) => self.values[i].clone(),
+            Err(_) => self.model.contact_receptance(omega),
+        }
+    }
 }
 
 /// Lowest level reported [dB]: below it a part is negligible whatever the reference.

@@ -340,73 +340,106 @@ impl FrequencySolution {
     }
 }
 
+/// The speed-independent part of [`moving_receptances`] at one frequency: the mirrored β grid and
+/// its Filon weights for every distinct |Δ| (they depend on the frequency's β nodes and the offsets
+/// only, so a speed edit reuses them).
+#[derive(Debug, Clone)]
+pub struct MovingGrid {
+    k: usize,
+    beta: Vec<f64>,
+    /// ∫_{|β| > β_end} dβ/(EIβ⁴) / 2π, both ends.
+    tail: f64,
+    /// (|Δ|, Filon weights for +|Δ|); those for −|Δ| are their conjugates.
+    weights: Vec<(f64, Vec<C>)>,
+}
+
+impl MovingGrid {
+    /// The grid of frequency `k` of `solutions` for the signed contact offsets `offsets` [m].
+    pub fn new(solutions: &[FrequencySolution], k: usize, offsets: &[f64]) -> Self {
+        let Some(sol) = solutions.get(k) else {
+            return Self { k, beta: Vec::new(), tail: 0.0, weights: Vec::new() };
+        };
+        let track = sol.track;
+        // β over the whole line: this frequency's nodes up to where the rail's bending dominates
+        // (EIβ⁴ ≥ 1e3 × the pad stiffness; the rest is the closed-form tail), mirrored.
+        let beta_cut = (1e3 * track.pad_k / track.ei).powf(0.25).min(sol.beta_max);
+        let pos: Vec<f64> = sol.beta.iter().copied().filter(|&b| b <= beta_cut).collect();
+        let beta_end = pos.last().copied().unwrap_or(beta_cut);
+        let mut beta: Vec<f64> = pos.iter().rev().map(|b| -b).collect();
+        beta.extend(pos.iter().skip(1));
+        let tail = 1.0 / (3.0 * track.ei * beta_end.powi(3)) / PI;
+        let mut weights: Vec<(f64, Vec<C>)> = Vec::new();
+        for &d in offsets {
+            let ad = d.abs();
+            if !weights.iter().any(|(x, _)| *x == ad) {
+                weights.push((ad, filon_weights(&beta, ad)));
+            }
+        }
+        Self { k, beta, tail, weights }
+    }
+
+    /// The moving-load receptances (same rail, other rail) at `speed` for `offsets` (those given
+    /// to [`MovingGrid::new`]; another offset gives zero).
+    pub fn receptances(&self, solutions: &[FrequencySolution], speed: f64, offsets: &[f64]) -> Vec<(C, C)> {
+        let (Some(sol), n) = (solutions.get(self.k), solutions.len()) else {
+            return Vec::new();
+        };
+        let omega = sol.omega;
+        let track = sol.track;
+        let ln_w: Vec<f64> = solutions.iter().map(|s| s.omega.ln()).collect();
+        let vals: Vec<(C, C)> = self
+            .beta
+            .iter()
+            .map(|&b| {
+                let w = omega - b * speed;
+                let wa = w.abs().max(1e-6);
+                let lw = wa.ln();
+                let i = ln_w.partition_point(|&v| v <= lw).saturating_sub(1).min(n.saturating_sub(2));
+                let (c11, c22) = if n < 2 || lw <= ln_w[0] {
+                    solutions[0].compliances_at(b)
+                } else if lw >= ln_w[n - 1] {
+                    solutions[n - 1].compliances_at(b)
+                } else {
+                    let t = (lw - ln_w[i]) / (ln_w[i + 1] - ln_w[i]);
+                    let (a0, b0) = solutions[i].compliances_at(b);
+                    let (a1, b1) = solutions[i + 1].compliances_at(b);
+                    (a0 + (a1 - a0) * t, b0 + (b1 - b0) * t)
+                };
+                let r = track.solve(b, wa, c11, c22);
+                let (same, other) = ((r.alpha_s + r.alpha_a) / 2.0, (r.alpha_s - r.alpha_a) / 2.0);
+                if w < 0.0 {
+                    (same.conj(), other.conj())
+                } else {
+                    (same, other)
+                }
+            })
+            .collect();
+        offsets
+            .iter()
+            .map(|&d| {
+                let ad = d.abs();
+                let w = self.weights.iter().find(|(x, _)| *x == ad).map(|(_, w)| w.as_slice()).unwrap_or(&[]);
+                let (mut s, mut o) = (C::default(), C::default());
+                for (wj, (vs, vo)) in w.iter().zip(&vals) {
+                    let wj = if d < 0.0 { wj.conj() } else { *wj };
+                    s += vs * wj;
+                    o += vo * wj;
+                }
+                let s = s / (2.0 * PI) + if d == 0.0 { C::new(self.tail, 0.0) } else { C::default() };
+                (s, o / (2.0 * PI))
+            })
+            .collect()
+    }
+}
+
 /// Track receptances of a load moving at speed c, between contacts moving with it:
 /// α(Ω; Δ) = (1/2π) ∫ ũ_r(β, Ω − βc) e^{iβΔ} dβ, Δ = a_k − a_j the offset of the loaded contact behind
 /// the observed one (physics-reference §3.6). The ground compliances at (β, |Ω − βc|) come from the
 /// frequency solutions, linear in ln f between them (clamped at the ends of the grid); the track
 /// itself is solved exactly at Ω − βc, and negative frequencies give the complex conjugate.
+/// (A train keeps the speed-independent [`MovingGrid`] of each frequency instead.)
 pub fn moving_receptances(solutions: &[FrequencySolution], k: usize, speed: f64, offsets: &[f64]) -> Vec<(C, C)> {
-    let (Some(sol), n) = (solutions.get(k), solutions.len()) else {
-        return Vec::new();
-    };
-    let omega = sol.omega;
-    let track = sol.track;
-    let ln_w: Vec<f64> = solutions.iter().map(|s| s.omega.ln()).collect();
-    // β over the whole line: this frequency's nodes up to where the rail's bending dominates
-    // (EIβ⁴ ≥ 1e3 × the pad stiffness; the rest is the closed-form tail), mirrored.
-    let beta_cut = (1e3 * track.pad_k / track.ei).powf(0.25).min(sol.beta_max);
-    let pos: Vec<f64> = sol.beta.iter().copied().filter(|&b| b <= beta_cut).collect();
-    let beta_end = pos.last().copied().unwrap_or(beta_cut);
-    let mut beta: Vec<f64> = pos.iter().rev().map(|b| -b).collect();
-    beta.extend(pos.iter().skip(1));
-    let vals: Vec<(C, C)> = beta
-        .iter()
-        .map(|&b| {
-            let w = omega - b * speed;
-            let wa = w.abs().max(1e-6);
-            let lw = wa.ln();
-            let i = ln_w.partition_point(|&v| v <= lw).saturating_sub(1).min(n.saturating_sub(2));
-            let (c11, c22) = if n < 2 || lw <= ln_w[0] {
-                solutions[0].compliances_at(b)
-            } else if lw >= ln_w[n - 1] {
-                solutions[n - 1].compliances_at(b)
-            } else {
-                let t = (lw - ln_w[i]) / (ln_w[i + 1] - ln_w[i]);
-                let (a0, b0) = solutions[i].compliances_at(b);
-                let (a1, b1) = solutions[i + 1].compliances_at(b);
-                (a0 + (a1 - a0) * t, b0 + (b1 - b0) * t)
-            };
-            let r = track.solve(b, wa, c11, c22);
-            let (same, other) = ((r.alpha_s + r.alpha_a) / 2.0, (r.alpha_s - r.alpha_a) / 2.0);
-            if w < 0.0 {
-                (same.conj(), other.conj())
-            } else {
-                (same, other)
-            }
-        })
-        .collect();
-    // ∫_{|β| > β_end} dβ/(EIβ⁴) / 2π, both ends.
-    let tail = 1.0 / (3.0 * track.ei * beta_end.powi(3)) / PI;
-    // Weights for −Δ are the conjugates of those for +Δ (real hat functions on a symmetric grid).
-    let mut cache: Vec<(f64, Vec<C>)> = Vec::new();
-    offsets
-        .iter()
-        .map(|&d| {
-            let ad = d.abs();
-            if !cache.iter().any(|(x, _)| *x == ad) {
-                cache.push((ad, filon_weights(&beta, ad)));
-            }
-            let w = cache.iter().find(|(x, _)| *x == ad).map(|(_, w)| w.as_slice()).unwrap_or(&[]);
-            let (mut s, mut o) = (C::default(), C::default());
-            for (wj, (vs, vo)) in w.iter().zip(&vals) {
-                let wj = if d < 0.0 { wj.conj() } else { *wj };
-                s += vs * wj;
-                o += vo * wj;
-            }
-            let s = s / (2.0 * PI) + if d == 0.0 { C::new(tail, 0.0) } else { C::default() };
-            (s, o / (2.0 * PI))
-        })
-        .collect()
+    MovingGrid::new(solutions, k, offsets).receptances(solutions, speed, offsets)
 }
 
 #[cfg(test)]

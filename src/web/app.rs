@@ -16,7 +16,9 @@ pub fn start() {
 }
 
 /// Exposes a tiny test API on `window.crossvibTest` (used by the browser tests and the benchmark):
-/// `crashWorker()` makes the worker fail like a bug would; `state()` reports the run status.
+/// `crashWorker()` makes the worker fail like a bug would; `state()` reports the run status
+/// (versions of the complete and of the partial results, timings, and the recent events: worker
+/// replies `partial` / `done` and chart paints `paint:<chart>`, each with its version and time).
 fn install_test_hooks(state: AppState) {
     let Ok(w) = dom::window() else { return };
     let api = js_sys::Object::new();
@@ -29,6 +31,16 @@ fn install_test_hooks(state: AppState) {
         let _ = js_sys::Reflect::set(&o, &"firstResultsMs".into(), &first);
         let _ = js_sys::Reflect::set(&o, &"workerReady".into(), &JsValue::from_bool(state.worker_ready()));
         let _ = js_sys::Reflect::set(&o, &"lastPaintMs".into(), &JsValue::from_f64(state.last_paint_ms.get_value()));
+        let timing = state.results.with_untracked(|r| r.as_ref().and_then(|r| serde_json::to_string(&r.timing_ms).ok())).unwrap_or_default();
+        let _ = js_sys::Reflect::set(&o, &"timingJson".into(), &JsValue::from_str(&timing));
+        let _ = js_sys::Reflect::set(&o, &"partialVersion".into(), &JsValue::from_f64(state.display_version.get_untracked() as f64));
+        let events = js_sys::Array::new();
+        state.events.with_value(|ev| {
+            for (what, version, ms) in ev {
+                events.push(&js_sys::Array::of3(&JsValue::from_str(what), &JsValue::from_f64(*version as f64), &JsValue::from_f64(*ms)));
+            }
+        });
+        let _ = js_sys::Reflect::set(&o, &"events".into(), &events);
         let _ = js_sys::Reflect::set(&o, &"lastRunMs".into(), &state.last_run_ms.get_untracked().map(JsValue::from_f64).unwrap_or(JsValue::NULL));
         o.into()
     });

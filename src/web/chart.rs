@@ -96,7 +96,7 @@ pub fn Chart(
         if live {
             // Only the scenario part of these results is read (the chart draws the input itself).
             let current = std::sync::Arc::new(crate::results::Results::new(state.scenario.get()));
-            if state.results.with(|r| r.is_some()) {
+            if state.display.with(|r| r.is_some()) {
                 data[0] = current;
             } else {
                 data.insert(0, current);
@@ -120,6 +120,7 @@ pub fn Chart(
             paint(&c, &fig, &st, w, h);
             if !preview {
                 state.last_paint_ms.set_value(dom::now_ms());
+                state.note(&format!("paint:{}", kind.id()), state.display_version.get_untracked());
             }
         }
     });

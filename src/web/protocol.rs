@@ -31,6 +31,8 @@ pub enum Reply {
     Progress { id: u64, stage: String, fraction: f64 },
     /// Results of request `id`.
     Done { id: u64, results: Box<Results> },
+    /// The results of stages 0–2 of request `id` (no ground yet): stage 3 is being computed.
+    Partial { id: u64, results: Box<Results> },
     /// The chain refused or failed on request `id` (an invalid field, a numerical breakdown).
     Failed { id: u64, error: ChainError },
     /// The worker could not read a request.
@@ -39,7 +41,19 @@ pub enum Reply {
     Panic { message: String },
 }
 
-/// Results on the wire from the worker: bincode bytes, prefixed by the request id. Bincode is an
+/// What a results message from the worker holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum WireKind {
+    /// Complete results.
+    Complete,
+    /// Stages 0–2 only, sent before stage 3 runs.
+    Partial,
+    /// The complete results less the outputs of stages 0–2, which are those of the `Partial`
+    /// message of the same request (sent once, not twice).
+    Rest,
+}
+
+/// Results on the wire from the worker: bincode bytes, prefixed by the request id and the kind. Bincode is an
 /// order of magnitude faster than JSON or JS objects for the ~100 000 numbers of a result and keeps
 /// non-finite values; it cannot carry the scenario (internally tagged enums), so the scenario stays
 /// behind and the app puts back the one it asked for.
@@ -70,15 +84,27 @@ impl WireResults {
         Results { schema, scenario, geometry, contact, receptance, roughness, ground, timing_ms, cached, warnings }
     }
 
-    /// `(id, results)` as bytes.
-    #[cfg(any(test, target_arch = "wasm32"))]
-    pub fn encode(id: u64, results: &WireResults) -> Result<Vec<u8>, String> {
-        bincode::serialize(&(id, results)).map_err(|e| e.to_string())
+    /// These results without the outputs of stages 0–2 (for a [`WireKind::Rest`] message).
+    pub fn without_early_stages(self) -> Self {
+        WireResults { geometry: None, contact: None, receptance: None, roughness: None, ..self }
     }
 
-    /// The `(id, results)` of bytes from [`WireResults::encode`].
+    /// The complete results from the early results (`Partial`, joined) and this `Rest`: stages 0–2
+    /// from the early ones, the ground, timings, cache hits and warnings from the rest.
+    pub fn complete(self, early: Results) -> Results {
+        let WireResults { schema, ground, timing_ms, cached, warnings, .. } = self;
+        Results { schema, ground, timing_ms, cached, warnings, ..early }
+    }
+
+    /// `(id, kind, results)` as bytes.
     #[cfg(any(test, target_arch = "wasm32"))]
-    pub fn decode(bytes: &[u8]) -> Result<(u64, WireResults), String> {
+    pub fn encode(id: u64, kind: WireKind, results: &WireResults) -> Result<Vec<u8>, String> {
+        bincode::serialize(&(id, kind, results)).map_err(|e| e.to_string())
+    }
+
+    /// The `(id, kind, results)` of bytes from [`WireResults::encode`].
+    #[cfg(any(test, target_arch = "wasm32"))]
+    pub fn decode(bytes: &[u8]) -> Result<(u64, WireKind, WireResults), String> {
         bincode::deserialize(bytes).map_err(|e| e.to_string())
     }
 }
@@ -118,6 +144,7 @@ mod tests {
         for m in [
             Reply::Ready,
             Reply::Progress { id: 3, stage: "geometry".into(), fraction: 0.25 },
+            Reply::Partial { id: 3, results: Box::new(res.clone()) },
             Reply::Done { id: 3, results: Box::new(res) },
             Reply::Failed { id: 4, error: ChainError::stage("ground", "diverged") },
             Reply::Panic { message: "boom".into() },
@@ -137,9 +164,9 @@ mod tests {
         r.warn("ground", "a caveat");
         r.timing_ms.insert("total".into(), 3.0);
         let (wire, scenario) = WireResults::split(r.clone());
-        let bytes = WireResults::encode(42, &wire).unwrap();
-        let (id, back) = WireResults::decode(&bytes).unwrap();
-        assert_eq!(id, 42);
+        let bytes = WireResults::encode(42, WireKind::Complete, &wire).unwrap();
+        let (id, kind, back) = WireResults::decode(&bytes).unwrap();
+        assert_eq!((id, kind), (42, WireKind::Complete));
         let back = back.join(scenario);
         let g = back.ground.as_ref().unwrap();
         assert!(g.total_db[0].is_nan() && g.dynamic_db[1] == f64::NEG_INFINITY);
@@ -152,9 +179,29 @@ mod tests {
     fn the_chains_own_results_travel_as_bytes() {
         let r = crate::chain::Chain::default().run(&Scenario::default(), &mut |_| {}).unwrap();
         let (wire, scenario) = WireResults::split(r.clone());
-        let (_, back) = WireResults::decode(&WireResults::encode(1, &wire).unwrap()).unwrap();
+        let (_, _, back) = WireResults::decode(&WireResults::encode(1, WireKind::Complete, &wire).unwrap()).unwrap();
         let back = back.join(scenario);
         // Compare through JSON so that NaN == NaN.
+        assert_eq!(serde_json::to_string(&back).unwrap(), serde_json::to_string(&r).unwrap());
+    }
+
+    /// What the worker sends for a run with early results — Partial (stages 0–2), then Rest (the
+    /// ground and the bookkeeping) — joins into exactly the complete results.
+    #[test]
+    fn partial_then_rest_joins_into_the_complete_results() {
+        let mut partial = None;
+        let r = crate::chain::Chain::default().run_with(&Scenario::default(), &mut |_| {}, &mut |p| partial = Some(p.clone())).unwrap();
+        let (early, scenario) = WireResults::split(partial.unwrap());
+        let (id, kind, early) = WireResults::decode(&WireResults::encode(5, WireKind::Partial, &early).unwrap()).unwrap();
+        assert_eq!((id, kind), (5, WireKind::Partial));
+        let early = early.join(scenario.clone());
+        assert!(early.ground.is_none() && early.roughness.is_some());
+        let (rest, _) = WireResults::split(r.clone());
+        let rest_bytes = WireResults::encode(5, WireKind::Rest, &rest.clone().without_early_stages()).unwrap();
+        assert!(rest_bytes.len() * 2 < WireResults::encode(5, WireKind::Complete, &rest).unwrap().len(), "the rest is the smaller part");
+        let (_, kind, rest) = WireResults::decode(&rest_bytes).unwrap();
+        assert_eq!(kind, WireKind::Rest);
+        let back = rest.complete(early);
         assert_eq!(serde_json::to_string(&back).unwrap(), serde_json::to_string(&r).unwrap());
     }
 }

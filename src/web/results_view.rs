@@ -143,7 +143,9 @@ fn Summary() -> impl IntoView {
     let state = expect_context::<AppState>();
     let items = move || {
         let mut out: Vec<(String, String, &'static str)> = vec![];
-        let Some(r) = state.results.get() else { return out };
+        let Some(r) = state.display.get() else { return out };
+        // While stage 3 runs, the ground numbers are the last complete run's.
+        let later = if state.is_stale() && !state.is_display_stale() { " (updating…)" } else { "" };
         out.push(("Speed".into(), format!("{} km/h", format_number((r.scenario.speed * 3.6 * 10.0).round() / 10.0)), "summary-speed"));
         if let Some(d) = r.geometry.as_ref().and_then(|g| g.dip.as_ref()) {
             out.push(("Dip depth (kinematic)".into(), format!("{} mm", format_number((d.dip_depth_m * 1e4).round() / 10.0)), "summary-dip"));
@@ -170,15 +172,15 @@ fn Summary() -> impl IntoView {
             // Energy sum of the bands: L = 10 log10 Σ 10^(L_i/10).
             let e: f64 = g.total_db.iter().filter(|l| l.is_finite()).map(|l| 10f64.powf((l + shift) / 10.0)).sum();
             if e > 0.0 {
-                out.push((format!("Overall level at {} m", format_number(g.distance_m)), format!("{} {}", format_number((10.0 * e.log10() * 10.0).round() / 10.0), vref.label()), "summary-overall"));
+                out.push((format!("Overall level at {} m", format_number(g.distance_m)), format!("{} {}{later}", format_number((10.0 * e.log10() * 10.0).round() / 10.0), vref.label()), "summary-overall"));
             }
             if let Some((f, l)) = g.band_hz.iter().zip(&g.total_db).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)) {
-                out.push(("Highest band".into(), format!("{} Hz: {} dB", crate::plots::band_number(*f).map(crate::plots::nominal_band_label).unwrap_or_default(), format_number(((l + shift) * 10.0).round() / 10.0)), "summary-max-band"));
+                out.push(("Highest band".into(), format!("{} Hz: {} dB", crate::plots::band_number(*f).map(crate::plots::nominal_band_label).unwrap_or_default(), format_number(((l + shift) * 10.0).round() / 10.0)) + later, "summary-max-band"));
             }
         }
         out
     };
-    let warnings = move || state.results.with(|r| r.as_ref().map(|r| r.warnings.clone()).unwrap_or_default());
+    let warnings = move || state.display.with(|r| r.as_ref().map(|r| r.warnings.clone()).unwrap_or_default());
     view! {
         <section class="summary" aria-label="Key numbers">
             <dl>
@@ -252,12 +254,21 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
     let (key, label, _) = STAGES[index];
     let e = for_stage(key);
     let absent = move || state.stages.with(|s| matches!(s.get(index), Some(StageState::Absent)));
+    // Stages 0–2 of a new run are drawn before stage 3 ends: the ground card says it lags behind.
+    let is_ground = key == "ground";
+    let lagging = move || is_ground && state.ground_pending();
     view! {
-        <section class="stage-card" data-testid=format!("card-{key}") aria-label=label>
+        <section class="stage-card" class:stale=lagging data-testid=format!("card-{key}") aria-label=label>
             <header>
                 <h2>{e.map(|e| e.title).unwrap_or(label)}</h2>
                 <Show when=absent>
                     <span class="badge" title="The chain finished without this stage's output: it is not part of this build yet.">"not available in this build yet"</span>
+                </Show>
+                <Show when=lagging>
+                    <span class="badge busy" data-testid="ground-pending"
+                        title="Stages 0–2 of the new scenario are shown; the ground chart is the previous result until stage 3 finishes.">
+                        {move || if matches!(state.status.get(), Status::Running) { "computing…" } else { "not updated" }}
+                    </span>
                 </Show>
             </header>
             {(key == "ground").then(|| view! { <ReferenceSwitch/> })}
@@ -277,7 +288,7 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
 pub fn ResultsView() -> impl IntoView {
     let state = expect_context::<AppState>();
     view! {
-        <div class="results" class:stale=move || state.is_stale() data-testid="results"
+        <div class="results" class:stale=move || state.is_display_stale() data-testid="results"
             data-version=move || state.results_version.get().to_string()>
             <RunStatus/>
             <Pins/>

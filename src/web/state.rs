@@ -86,9 +86,17 @@ pub struct AppState {
     pub errors: Memo<Vec<FieldError>>,
     /// The level reference chosen in the scenario (a memo, so that other edits do not redraw).
     pub velocity_reference: Memo<crate::scenario::VelocityReference>,
+    /// The last complete results (pins and exports take these).
     pub results: RwSignal<Option<Arc<Results>>>,
     /// The version the results were computed for.
     pub results_version: RwSignal<u64>,
+    /// What the charts and the summary show: the complete results, or — while stage 3 of a newer
+    /// run is computed — that run's stages 0–2 with the last complete ground (marked stale).
+    pub display: RwSignal<Option<Arc<Results>>>,
+    /// The version of `display`'s stages 0–2 (≥ `results_version`).
+    pub display_version: RwSignal<u64>,
+    /// Recent worker events and chart paints, for the browser tests: (what, version, ms).
+    pub events: StoredValue<Vec<(String, u64, f64)>>,
     pub status: RwSignal<Status>,
     pub stages: RwSignal<Vec<StageState>>,
     pub pins: RwSignal<Vec<Pin>>,
@@ -141,6 +149,9 @@ impl AppState {
             velocity_reference,
             results: RwSignal::new(None),
             results_version: RwSignal::new(0),
+            display: RwSignal::new(None),
+            display_version: RwSignal::new(0),
+            events: StoredValue::new(vec![]),
             status: RwSignal::new(Status::Starting),
             stages: RwSignal::new(vec![StageState::Pending; STAGES.len()]),
             pins: RwSignal::new(vec![]),
@@ -282,9 +293,56 @@ impl AppState {
         }
     }
 
+    /// Notes an event for the browser tests (the last 64 are kept).
+    pub fn note(&self, what: &str, version: u64) {
+        let now = dom::now_ms();
+        self.events.update_value(|e| {
+            if e.len() >= 64 {
+                e.remove(0);
+            }
+            e.push((what.to_string(), version, now));
+        });
+    }
+
+    /// The stage chips for `r`: stages `0..upto` as its results say, the rest `then`.
+    fn stage_states(r: &Results, upto: usize, then: StageState) -> Vec<StageState> {
+        STAGES
+            .iter()
+            .enumerate()
+            .map(|(i, (key, _, names))| {
+                if i >= upto {
+                    then.clone()
+                } else if has_stage(r, key) {
+                    let ms = names.iter().find_map(|n| r.timing_ms.get(*n).copied());
+                    let cached = names.iter().any(|n| r.cached.iter().any(|c| c == n));
+                    let partly_cached = !cached && names.iter().any(|n| r.cached.iter().any(|c| c.starts_with(n)));
+                    StageState::Done { ms, cached, partly_cached }
+                } else {
+                    StageState::Absent
+                }
+            })
+            .collect()
+    }
+
     fn on_worker(&self, ev: Event) {
         let latest = self.version.get_untracked();
         match ev {
+            Event::Reply(Reply::Partial { id, results }) => {
+                if id != latest {
+                    return; // stale
+                }
+                let mut early = *results;
+                // Until stage 3 arrives, the ground card keeps the last complete ground, marked stale.
+                if let Some(prev) = self.results.get_untracked() {
+                    early.ground = prev.ground.clone();
+                    early.warnings.extend(prev.warnings.iter().filter(|w| w.stage == "ground").cloned());
+                }
+                let ground = STAGES.iter().position(|s| s.0 == "ground").unwrap_or(STAGES.len());
+                self.stages.set(Self::stage_states(&early, ground, StageState::Running));
+                self.note("partial", id);
+                self.display_version.set(id);
+                self.display.set(Some(Arc::new(early)));
+            }
             Event::Reply(Reply::Ready) => {}
             Event::Reply(Reply::Progress { id, stage, .. }) => {
                 if id != latest {
@@ -306,22 +364,12 @@ impl AppState {
                     return; // stale: a newer edit has been sent or is waiting
                 }
                 let r: Arc<Results> = Arc::from(results);
-                let stages = STAGES
-                    .iter()
-                    .map(|(key, _, names)| {
-                        if has_stage(&r, key) {
-                            let ms = names.iter().find_map(|n| r.timing_ms.get(*n).copied());
-                            let cached = names.iter().any(|n| r.cached.iter().any(|c| c == n));
-                            let partly_cached = !cached && names.iter().any(|n| r.cached.iter().any(|c| c.starts_with(n)));
-                            StageState::Done { ms, cached, partly_cached }
-                        } else {
-                            StageState::Absent
-                        }
-                    })
-                    .collect();
-                self.stages.set(stages);
-                self.results.set(Some(r));
+                self.stages.set(Self::stage_states(&r, STAGES.len(), StageState::Absent));
+                self.note("done", id);
                 self.results_version.set(id);
+                self.display_version.set(id);
+                self.results.set(Some(r.clone()));
+                self.display.set(Some(r));
                 self.status.set(Status::UpToDate);
                 let now = dom::now_ms();
                 self.last_run_ms.set(Some(now - self.run_started.get_untracked()));
@@ -355,9 +403,19 @@ impl AppState {
         }
     }
 
-    /// Whether the shown results belong to the scenario on screen.
+    /// Whether the complete results (and so the ground card) lag behind the scenario on screen.
     pub fn is_stale(&self) -> bool {
         self.results.with(|r| r.is_some()) && self.results_version.get() != self.version.get()
+    }
+
+    /// Whether even the shown stages 0–2 lag behind the scenario on screen.
+    pub fn is_display_stale(&self) -> bool {
+        self.display.with(|r| r.is_some()) && self.display_version.get() != self.version.get()
+    }
+
+    /// Stages 0–2 of the scenario on screen are shown and stage 3 is still being computed (or failed).
+    pub fn ground_pending(&self) -> bool {
+        self.display.with(|r| r.is_some()) && self.display_version.get() == self.version.get() && self.results_version.get() != self.version.get()
     }
 
     /// Pins the current results under `label` (or a generated one); the oldest pin goes when
@@ -429,7 +487,7 @@ impl AppState {
     pub fn plot_data(&self) -> (Vec<Arc<Results>>, PlotStyle) {
         let mut data = vec![];
         let mut labels = vec![];
-        if let Some(r) = self.results.get() {
+        if let Some(r) = self.display.get() {
             let label = self.current_label.get().unwrap_or_else(|| "current".into());
             data.push(r);
             labels.push(label);

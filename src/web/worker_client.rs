@@ -7,7 +7,8 @@
 //! crash recovery needs. The loader here passes `{ module_or_path }` and listens for `error`.
 
 use super::dom;
-use super::protocol::{Reply, Request, WireResults};
+use super::protocol::{Reply, Request, WireKind, WireResults};
+use crate::results::Results;
 use crate::scenario::Scenario;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -31,6 +32,8 @@ struct Inner {
     queued: Option<(u64, String)>,
     /// The scenarios of the runs asked for, to put back into their results (newest last).
     scenarios: Vec<(u64, Scenario)>,
+    /// The early (stage 0–2) results of the run in flight, completed by its `Rest` message.
+    early: Option<(u64, Results)>,
     on_event: Handler,
     loader_url: Option<String>,
     /// When the worker crashed recently [ms]; three crashes within [`CRASH_WINDOW_MS`] stop the
@@ -68,6 +71,7 @@ impl WorkerClient {
             in_flight: None,
             queued: None,
             scenarios: vec![],
+            early: None,
             on_event: Rc::new(on_event),
             loader_url: None,
             crashes: vec![],
@@ -132,17 +136,36 @@ impl WorkerClient {
         inner.worker = Some(worker);
         inner.ready = false;
         inner.in_flight = None;
+        inner.early = None;
         inner._closures = vec![on_message, on_error];
     }
 
-    /// Results bytes from the worker, with the scenario of that request put back.
+    /// Results bytes from the worker, with the scenario of that request put back; the early
+    /// results of a run are kept until its `Rest` completes them.
     fn results_reply(&self, bytes: &[u8]) -> Result<Reply, String> {
-        let (id, wire) = WireResults::decode(bytes)?;
+        let (id, kind, wire) = WireResults::decode(bytes)?;
         let mut inner = self.0.borrow_mut();
         let pos = inner.scenarios.iter().position(|(i, _)| *i == id).ok_or_else(|| format!("results for an unknown request {id}"))?;
         let scenario = inner.scenarios[pos].1.clone();
-        inner.scenarios.drain(..=pos);
-        Ok(Reply::Done { id, results: Box::new(wire.join(scenario)) })
+        match kind {
+            WireKind::Partial => {
+                let early = wire.join(scenario);
+                inner.early = Some((id, early.clone()));
+                Ok(Reply::Partial { id, results: Box::new(early) })
+            }
+            WireKind::Complete => {
+                inner.scenarios.drain(..=pos);
+                inner.early = None;
+                Ok(Reply::Done { id, results: Box::new(wire.join(scenario)) })
+            }
+            WireKind::Rest => {
+                inner.scenarios.drain(..=pos);
+                match inner.early.take() {
+                    Some((i, early)) if i == id => Ok(Reply::Done { id, results: Box::new(wire.complete(early)) }),
+                    _ => Err(format!("the results of request {id} came without their stages 0–2")),
+                }
+            }
+        }
     }
 
     fn handle(&self, reply: Reply) {
@@ -157,9 +180,11 @@ impl WorkerClient {
                 return;
             }
             Reply::Done { .. } | Reply::Failed { .. } | Reply::BadRequest { .. } => {
-                self.0.borrow_mut().in_flight = None;
+                let mut inner = self.0.borrow_mut();
+                inner.in_flight = None;
+                inner.early = None;
             }
-            Reply::Progress { .. } => {}
+            Reply::Progress { .. } | Reply::Partial { .. } => {}
         }
         let h = self.0.borrow().on_event.clone();
         h(Event::Reply(reply));
@@ -182,6 +207,7 @@ impl WorkerClient {
                 w.terminate();
             }
             inner.in_flight = None;
+            inner.early = None;
             inner.ready = false;
             let now = dom::now_ms();
             inner.crashes.retain(|t| now - t < CRASH_WINDOW_MS);

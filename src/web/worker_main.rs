@@ -1,9 +1,11 @@
 //! The worker side: one [`Chain`] kept for the worker's lifetime (so its stage cache survives
-//! edits), fed by [`Request`]s, answering with progress, results or an error. A bug (a panic)
+//! edits), fed by [`Request`]s, answering with progress, results or an error. The results of
+//! stages 0–2 go out as soon as they exist (a `Partial` message), so that the app draws them while
+//! stage 3 runs; the complete results then carry only what the partial one did not (`Rest`). A bug (a panic)
 //! is reported to the app as [`Reply::Panic`] before the worker stops, so the app can restart it.
 
 use crate::chain::Chain;
-use crate::web::protocol::{Reply, Request, WireResults};
+use crate::web::protocol::{Reply, Request, WireKind, WireResults};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -21,18 +23,25 @@ fn post(reply: &Reply) {
 }
 
 /// Posts results as bincode bytes in a transferred buffer (no copy); falls back to a JSON reply.
-fn post_results(id: u64, results: crate::results::Results) {
-    let Some(s) = scope() else { return };
+/// Whether they were sent.
+fn post_results(id: u64, kind: WireKind, results: crate::results::Results) -> bool {
+    let Some(s) = scope() else { return false };
     let (wire, _scenario) = WireResults::split(results);
-    match WireResults::encode(id, &wire) {
+    let wire = if kind == WireKind::Rest { wire.without_early_stages() } else { wire };
+    match WireResults::encode(id, kind, &wire) {
         Ok(bytes) => {
             let array = js_sys::Uint8Array::from(bytes.as_slice());
             let transfer = js_sys::Array::of1(&array.buffer());
             if s.post_message_with_transfer(&array, &transfer).is_err() {
                 post(&Reply::BadRequest { message: "cannot send the results".into() });
+                return false;
             }
+            true
         }
-        Err(e) => post(&Reply::BadRequest { message: format!("cannot encode the results: {e}") }),
+        Err(e) => {
+            post(&Reply::BadRequest { message: format!("cannot encode the results: {e}") });
+            false
+        }
     }
 }
 
@@ -63,11 +72,16 @@ pub fn run() {
                     post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
-                let outcome = chain.run(&scenario, &mut |p| {
-                    post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction })
-                });
+                let mut early_sent = false;
+                let outcome = chain.run_with(
+                    &scenario,
+                    &mut |p| post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction }),
+                    &mut |early| early_sent = post_results(id, WireKind::Partial, early.clone()),
+                );
                 match outcome {
-                    Ok(results) => post_results(id, results),
+                    Ok(results) => {
+                        let _ = post_results(id, if early_sent { WireKind::Rest } else { WireKind::Complete }, results);
+                    }
                     Err(error) => post(&Reply::Failed { id, error }),
                 }
             }

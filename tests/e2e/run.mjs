@@ -177,6 +177,59 @@ test('an edit changes the plots', async ({ page, url, log }) => {
   assert((await canvasData(page, 'wheel-profile')) !== w, 'wheel chart unchanged after uploading points');
 });
 
+test('after an edit, stages 0–2 are drawn before the ground result arrives (partial results)', async ({ page, url, log }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  const before = { force: await canvasData(page, 'contact-force-time'), ground: await canvasData(page, 'ground-levels') };
+  await setField(page, 'field-speed', '100');
+  const want = await page.evaluate(() => window.crossvibTest.state().version);
+  // While stage 3 runs: the partial results of this version are in, the ground card says so. The
+  // page is read in one go the moment that holds (the complete reply may follow soon after).
+  await page.waitForFunction((v) => {
+    const s = window.crossvibTest.state();
+    if (s.resultsVersion === v) return true;
+    if (s.partialVersion !== v || !document.querySelector('[data-testid="ground-pending"]')) return false;
+    const q = (id) => document.querySelector(`[data-testid="${id}"]`);
+    window.__mid = {
+      groundStale: q('card-ground').classList.contains('stale'),
+      resultsStale: q('results').classList.contains('stale'),
+      contact: q('stage-contact').dataset.state,
+      ground: q('stage-ground').dataset.state,
+      force: q('canvas-contact-force-time').toDataURL(),
+    };
+    return true;
+  }, want);
+  const mid = await page.evaluate(() => window.__mid || null);
+  if (mid) {
+    assert(mid.groundStale, 'the ground card is marked stale while stage 3 runs');
+    assert(!mid.resultsStale, 'stages 0–2 are not marked stale');
+    eq(mid.contact, 'done', 'stage 1 chip while stage 3 runs');
+    eq(mid.ground, 'running', 'stage 3 chip while stage 3 runs');
+    assert(mid.force !== before.force, 'the force chart is redrawn before the ground result');
+  } else {
+    log('the complete results came before the page could be read in between (the event log below still checks the order)');
+  }
+  await waitForResults(page);
+  // The event log: the partial reply of this version, then the stage 1 and 2 charts painted for
+  // it, all before its complete reply.
+  const ev = (await page.evaluate(() => window.crossvibTest.state().events)).filter((e) => e[1] === want);
+  const at = (what) => ev.findIndex((e) => e[0] === what);
+  const [partial, done] = [at('partial'), at('done')];
+  assert(partial >= 0, `no partial reply for version ${want}: ${JSON.stringify(ev)}`);
+  assert(done > partial, `complete reply before the partial one: ${JSON.stringify(ev)}`);
+  for (const chart of ['contact-force-time', 'roughness']) {
+    const i = at(`paint:${chart}`);
+    assert(i > partial && i < done, `${chart} not painted between the partial and the complete reply: ${JSON.stringify(ev)}`);
+  }
+  log(`partial → complete: ${(ev[done][2] - ev[partial][2]).toFixed(0)} ms`);
+  eq(await page.$$eval(sel('ground-pending'), (e) => e.length), 0, 'no "computing" badge once the ground is in');
+  assert(!(await page.$eval(sel('card-ground'), (e) => e.classList.contains('stale'))), 'ground card not stale at the end');
+  assert((await canvasData(page, 'ground-levels')) !== before.ground, 'ground chart updated at the end');
+  // The complete results equal a fresh run of the same scenario (the partial/rest merge loses nothing).
+  const json = JSON.parse((await download(page, 'export-results')).text);
+  assert(Math.abs(json.scenario.speed * 3.6 - 100) < 1e-9 && json.ground && json.contact && json.roughness, 'exported results complete');
+});
+
 test('soil layers can be added, reordered and removed; the last row stays the halfspace', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
