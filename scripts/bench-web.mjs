@@ -16,7 +16,7 @@ const fmt = (a) => `median ${median(a).toFixed(0)} ms (min ${Math.min(...a).toFi
 
 const srv = await lib.serve(dist);
 const browser = await lib.launch();
-const first = [], firstWall = [], edit = [], chain = [], editChain = [], early = [], partialReply = [], stages = {};
+const first = [], firstWall = [], edit = [], chain = [], editChain = [], early = [], partialReply = [], request = [], doneReply = [], stages = {};
 for (let i = 0; i < runs; i++) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const page = await ctx.newPage();
@@ -50,7 +50,7 @@ for (let i = 0; i < runs; i++) {
       const s = window.crossvibTest.state();
       // From the app's event log: the partial reply, and the last chart painted for it before the
       // complete reply came (the rAF polling above may miss that moment).
-      const ev = s.events.filter((e) => e[1] === want);
+      const ev = (s.events || []).filter((e) => e[1] === want);
       const pi = ev.findIndex((e) => e[0] === 'partial');
       const di = ev.findIndex((e) => e[0] === 'done');
       const painted = pi < 0 ? [] : ev.slice(pi + 1, di < 0 ? undefined : di).filter((e) => e[0].startsWith('paint:')).map((e) => e[2] - t);
@@ -59,6 +59,8 @@ for (let i = 0; i < runs; i++) {
         run: s.lastRunMs,
         early: painted.length ? Math.max(...painted) : partial,
         partialReply: pi < 0 ? null : ev[pi][2] - t,
+        request: ev.findIndex((e) => e[0] === 'request') < 0 ? null : ev[ev.findIndex((e) => e[0] === 'request')][2] - t,
+        doneReply: di < 0 ? null : ev[di][2] - t,
         timing: JSON.parse(s.timingJson || '{}'),
       };
     }, v);
@@ -66,6 +68,8 @@ for (let i = 0; i < runs; i++) {
     editChain.push(dt.run);
     if (dt.early !== null) early.push(dt.early);
     if (dt.partialReply !== null) partialReply.push(dt.partialReply);
+    if (dt.request !== null) request.push(dt.request);
+    if (dt.doneReply !== null) doneReply.push(dt.doneReply);
     for (const [k, ms] of Object.entries(dt.timing)) (stages[k] ||= []).push(ms);
   }
   await ctx.close();
@@ -79,4 +83,5 @@ console.log(`edit → updated plots: ${fmt(edit)}`);
 console.log(`  of which the worker run (request → reply): ${fmt(editChain)}`);
 console.log(`edit → partial plots (stages 0–2 drawn, stage 3 still running): ${early.length ? fmt(early) : 'none seen'}`);
 console.log(`  of which edit → partial reply received: ${partialReply.length ? fmt(partialReply) : 'none seen'}`);
+if (request.length) console.log(`  edit → request sent to the worker: ${fmt(request)}; edit → complete reply received: ${fmt(doneReply)}`);
 console.log(`  worker stage timings on the edits (wasm): ${Object.entries(stages).map(([k, v]) => `${k} ${median(v).toFixed(0)}`).join(', ')} ms (medians)`);

@@ -16,7 +16,45 @@ use std::f64::consts::PI;
 
 type C = Complex64;
 
-/// Modified Bessel function K0(x), x > 0: power series below 0.05, otherwise the integral
+/// Step of the trapezoid rules of [`bessel_k0`] and [`x_bessel_k1`], and their largest node index.
+const BESSEL_STEP: f64 = 0.05;
+const BESSEL_NODES: usize = 4000;
+
+/// cosh(n h) for the nodes of the Bessel trapezoid rules, computed once (the same values the rules
+/// computed node by node; it halves their cost, and the strip kernels call them by the hundred).
+fn cosh_nodes() -> &'static [f64] {
+    static NODES: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| (0..=BESSEL_NODES + 1).map(|n| (n as f64 * BESSEL_STEP).cosh()).collect())
+}
+
+/// Above this argument [`bessel_k0`] and [`x_bessel_k1`] use the Gaussian form of their integrals.
+const GAUSSIAN_FROM: f64 = 4.5;
+/// Its trapezoid step in v, and the nodes' e^{−v²} (to v = 6.4, where e^{−v²} < 1e-17).
+const GAUSSIAN_STEP: f64 = 0.4;
+
+fn gaussian_nodes() -> &'static [f64] {
+    static NODES: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| (0..=16).map(|n| (-(n as f64 * GAUSSIAN_STEP).powi(2)).exp()).collect())
+}
+
+/// ∫_0^∞ e^{−v²} (1 + q v²/x) / √(1 + v²/(2x)) dv by the trapezoid rule (q = 0 for K0, 1 for x K1).
+///
+/// With u = sinh(t/2) and v = u √(2x), ∫_0^∞ e^{−x cosh t} (cosh t)^q dt = e^{−x} √(2/x) times this:
+/// a Gaussian times a factor analytic within |Im v| < √(2x), so the trapezoid rule with step h errs
+/// by about e^{−π²/h²} or e^{2x − 2π√(2x)/h}, both below 1e-16 for h = 0.4 and x ≥ 4.5 — with 17
+/// square roots and one exponential per call, where the rule in t needs tens of exponentials.
+fn gaussian_form(x: f64, q: f64) -> f64 {
+    let nodes = gaussian_nodes();
+    let mut sum = 0.5;
+    for (n, e) in nodes.iter().enumerate().skip(1) {
+        let v2 = (n as f64 * GAUSSIAN_STEP).powi(2);
+        sum += e * (1.0 + q * v2 / x) / (1.0 + v2 / (2.0 * x)).sqrt();
+    }
+    GAUSSIAN_STEP * sum
+}
+
+/// Modified Bessel function K0(x), x > 0: power series below 0.05, the Gaussian form of the integral
+/// from 4.5 on (see `gaussian_form`), otherwise the integral
 /// ∫_0^∞ e^{−x cosh t} dt by the trapezoid rule (exponentially convergent; relative error ≈ 1e-15
 /// even where K0 is e^{-50} small).
 pub fn bessel_k0(x: f64) -> f64 {
@@ -34,13 +72,17 @@ pub fn bessel_k0(x: f64) -> f64 {
         }
         return -((x / 2.0).ln() + 0.577_215_664_901_532_9) * i0 + s;
     }
-    let h = 0.05;
+    if x >= GAUSSIAN_FROM {
+        return (-x).exp() * (2.0 / x).sqrt() * gaussian_form(x, 0.0);
+    }
+    let h = BESSEL_STEP;
+    let cosh = cosh_nodes();
     let mut sum = 0.5 * (-x).exp();
     let mut n = 1;
     loop {
-        let v = (-x * (n as f64 * h).cosh()).exp();
+        let v = (-x * cosh[n]).exp();
         sum += v;
-        if v < 1e-18 * sum || n > 4000 {
+        if v < 1e-18 * sum || n > BESSEL_NODES {
             break;
         }
         n += 1;
@@ -57,14 +99,18 @@ pub fn x_bessel_k1(x: f64) -> f64 {
     if x < 0.01 {
         return 1.0 + 0.5 * x * x * ((x / 2.0).ln() + 0.577_215_664_901_532_9 - 0.5);
     }
-    let h = 0.05;
+    if x >= GAUSSIAN_FROM {
+        return x * (-x).exp() * (2.0 / x).sqrt() * gaussian_form(x, 1.0);
+    }
+    let h = BESSEL_STEP;
+    let cosh = cosh_nodes();
     let mut sum = 0.5 * (-x).exp();
     let mut n = 1;
     loop {
-        let t = n as f64 * h;
-        let v = (-x * t.cosh()).exp() * t.cosh();
+        let c = cosh[n];
+        let v = (-x * c).exp() * c;
         sum += v;
-        if v < 1e-18 * sum || n > 4000 {
+        if v < 1e-18 * sum || n > BESSEL_NODES {
             break;
         }
         n += 1;
@@ -221,6 +267,36 @@ mod tests {
         }
     }
 
+    /// The Gaussian form (x ≥ 4.5) against the rule in t with a five times finer step than the
+    /// functions use below 4.5 (converged to round-off there), across the switch and far beyond.
+    #[test]
+    fn gaussian_form_of_k0_and_k1_matches_the_fine_trapezoid_rule() {
+        let fine = |x: f64, k1: bool| {
+            let h = 0.01;
+            let mut sum = 0.5 * (-x).exp();
+            for n in 1..200_000 {
+                let c = (n as f64 * h).cosh();
+                let v = (-x * c).exp() * if k1 { c } else { 1.0 };
+                sum += v;
+                if v < 1e-19 * sum {
+                    break;
+                }
+            }
+            h * sum * if k1 { x } else { 1.0 }
+        };
+        let mut worst: f64 = 0.0;
+        let mut x = 4.5;
+        while x < 400.0 {
+            for (k1, got) in [(false, bessel_k0(x)), (true, x_bessel_k1(x))] {
+                let want = fine(x, k1);
+                // The rule in t rounds x cosh t, so it carries a relative error of about x ε itself.
+                worst = worst.max((got / want - 1.0).abs() / (1.0 + 0.5 * x));
+            }
+            x *= 1.013;
+        }
+        assert!(worst < 2e-15, "worst relative error {worst:e} (scaled by 1 + x/2)");
+    }
+
     #[test]
     fn k0_strip_identity_matches_direct_quadrature() {
         // ∫_0^∞ sin(γb) cos(γy)/(γ b √(γ²+β²)) dγ by brute force where it converges well enough
@@ -279,3 +355,4 @@ mod tests {
         }
     }
 }
+

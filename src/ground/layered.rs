@@ -35,7 +35,8 @@ impl M2 {
             return None;
         }
         let m = &self.0;
-        Some(M2::new(m[1][1] / d, -m[0][1] / d, -m[1][0] / d, m[0][0] / d))
+        let r = ONE / d;
+        Some(M2::new(m[1][1] * r, -m[0][1] * r, -m[1][0] * r, m[0][0] * r))
     }
     fn add(&self, o: &M2) -> M2 {
         let (a, b) = (&self.0, &o.0);
@@ -240,11 +241,6 @@ fn halfspace_stiffness(m: &Material, k: f64, omega: f64) -> M2 {
     M2::new(f * r * w.p, f * (ONE - r), f * (ONE - r), f * r * w.s)
 }
 
-/// e^{z} for Re z ≤ 0 (never overflows).
-fn exp_c(z: C) -> C {
-    z.exp()
-}
-
 /// sinh(z) accurate for small |z|.
 fn sinh_small(z: C) -> C {
     if z.norm_sqr() < 0.01 {
@@ -285,20 +281,24 @@ fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, 
     let half = -(ap + as_) / 2.0;
     let ep = (-ap).exp();
     let es = (-as_).exp();
-    let (cp_, sp_) = scaled_cosh_sinh(kph, ep * ep);
-    let (cs_, ss_) = scaled_cosh_sinh(ksh, es * es);
     // δ = (k_p − k_s) h from the difference of squares (accurate when both are close).
     let delta = (w.xs - w.xp) * (k * h) / (p + s);
+    let sum = (kph + ksh) / 2.0;
+    // Two phases give all four: e^{i Im sum}, e^{i Im δ/2}, and their product and quotient
+    // e^{i Im k_p h}, e^{i Im k_s h} (sin_cos is the costly part of this function, above all in wasm).
+    let (sa, ca) = sum.im.sin_cos();
+    let (sb, cb) = (delta.im / 2.0).sin_cos();
+    let (phase_sum, phase_d) = (C::new(ca, sa), C::new(cb, sb));
+    let (cp_, sp_) = scaled_cosh_sinh(phase_sum * phase_d, ep * ep);
+    let (cs_, ss_) = scaled_cosh_sinh(phase_sum * phase_d.conj(), es * es);
     // e^{±δ/2 − (ap+as)/2}, both bounded.
-    let (ea, eb) = (exp_c(delta / 2.0 + half), exp_c(-delta / 2.0 + half));
+    let (ea, eb) = (phase_d * (delta.re / 2.0 + half).exp(), phase_d.conj() * (-delta.re / 2.0 + half).exp());
     // sinh(δ/2) e^{-(ap+as)/2} and sinh/cosh((k_p + k_s)h/2) e^{-(ap+as)/2}: all bounded.
     let sh_d = if delta.norm_sqr() < 0.04 { sinh_small(delta / 2.0) * half.exp() } else { (ea - eb) / 2.0 };
-    let sum = (kph + ksh) / 2.0;
     // e^{±sum − (ap+as)/2}: Re(sum) = (ap + as)/2 exactly (Re p, Re s ≥ 0), so e_plus is a pure
     // phase and e_minus = e^{−ap} e^{−as} times its conjugate.
-    let (sn, cs) = sum.im.sin_cos();
-    let e_plus = C::new(cs, sn);
-    let e_minus = C::new(cs, -sn) * (ep * es);
+    let e_plus = phase_sum;
+    let e_minus = phase_sum.conj() * (ep * es);
     let ch_sum = (e_plus + e_minus) / 2.0;
     let sh_sum = (e_plus - e_minus) / 2.0;
     let sh2 = sh_d * sh_d; // e^{-(ap+as)} sinh²(δ/2)
@@ -335,9 +335,9 @@ fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(M2, M2, 
     all_finite.then_some((top, k12m, bottom))
 }
 
-/// (cosh z e^{-Re z}, sinh z e^{-Re z}) for Re z ≥ 0, given e2 = e^{−2 Re z}.
-fn scaled_cosh_sinh(z: C, e2: f64) -> (C, C) {
-    let (sn, cs) = z.im.sin_cos();
+/// (cosh z e^{-Re z}, sinh z e^{-Re z}) for Re z ≥ 0, given e^{i Im z} and e2 = e^{−2 Re z}.
+fn scaled_cosh_sinh(phase: C, e2: f64) -> (C, C) {
+    let (sn, cs) = (phase.im, phase.re);
     let ch = C::new((1.0 + e2) * cs, (1.0 - e2) * sn) / 2.0;
     let sh = C::new((1.0 - e2) * cs, (1.0 + e2) * sn) / 2.0;
     (ch, sh)

@@ -268,11 +268,13 @@ pub fn quasi_static_energy(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario)
     for band in &t.bands {
         let n = (((band.upper - band.lower) / res).ceil() as usize).max(50);
         let f: Vec<f64> = (0..=n).map(|i| band.lower + (band.upper - band.lower) * i as f64 / n as f64).collect();
+        let locs: Vec<(usize, f64)> = f.iter().map(|&f| t.grid.locate(f)).collect();
         let amp = |series: &PolarSeries| -> Vec<f64> {
             f.iter()
-                .map(|&f| {
+                .zip(&locs)
+                .map(|(&f, &loc)| {
                     let w = 2.0 * PI * f;
-                    let u = series.magnitude_at(t.grid.locate(f)) * p0 / c;
+                    let u = series.magnitude_at(loc) * p0 / c;
                     w * w * u * u
                 })
                 .collect()

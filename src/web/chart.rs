@@ -13,6 +13,107 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
+/// The canvas backend with its text measurements remembered. Plotters measures a label by adding
+/// a span to the page and reading its size, which makes the browser lay out the whole page — for
+/// every tick label of every chart, on every redraw (most of an edit's main-thread time). The
+/// labels repeat from one redraw to the next, so each is measured once; the sizes are the ones
+/// plotters measured, so the charts are laid out exactly as before.
+struct MeasuredCanvas(CanvasBackend);
+
+thread_local! {
+    static TEXT_SIZES: std::cell::RefCell<std::collections::HashMap<(String, String, String, u64), (u32, u32)>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
+impl plotters_backend::DrawingBackend for MeasuredCanvas {
+    type ErrorType = <CanvasBackend as plotters_backend::DrawingBackend>::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.0.get_size()
+    }
+    fn ensure_prepared(&mut self) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.ensure_prepared()
+    }
+    fn present(&mut self) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.present()
+    }
+    fn draw_pixel(
+        &mut self,
+        point: plotters_backend::BackendCoord,
+        color: plotters_backend::BackendColor,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_pixel(point, color)
+    }
+    fn draw_line<S: plotters_backend::BackendStyle>(
+        &mut self,
+        from: plotters_backend::BackendCoord,
+        to: plotters_backend::BackendCoord,
+        style: &S,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_line(from, to, style)
+    }
+    fn draw_rect<S: plotters_backend::BackendStyle>(
+        &mut self,
+        upper_left: plotters_backend::BackendCoord,
+        bottom_right: plotters_backend::BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_rect(upper_left, bottom_right, style, fill)
+    }
+    fn draw_path<S: plotters_backend::BackendStyle, I: IntoIterator<Item = plotters_backend::BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_path(path, style)
+    }
+    fn draw_circle<S: plotters_backend::BackendStyle>(
+        &mut self,
+        center: plotters_backend::BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_circle(center, radius, style, fill)
+    }
+    fn fill_polygon<S: plotters_backend::BackendStyle, I: IntoIterator<Item = plotters_backend::BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.fill_polygon(vert, style)
+    }
+    fn draw_text<S: plotters_backend::BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: plotters_backend::BackendCoord,
+    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_text(text, style, pos)
+    }
+    fn estimate_text_size<S: plotters_backend::BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+        let key = (text.to_string(), style.family().as_str().to_string(), style.style().as_str().to_string(), style.size().to_bits());
+        if let Some(size) = TEXT_SIZES.with(|m| m.borrow().get(&key).copied()) {
+            return Ok(size);
+        }
+        let size = self.0.estimate_text_size(text, style)?;
+        TEXT_SIZES.with(|m| {
+            let mut m = m.borrow_mut();
+            // Bounded: tick labels of many different scales could otherwise accumulate.
+            if m.len() > 20_000 {
+                m.clear();
+            }
+            m.insert(key, size);
+        });
+        Ok(size)
+    }
+}
+
 /// Draws `fig` on `canvas` at `css_w` × `css_h` CSS pixels.
 fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, css_w: f64, css_h: f64) {
     let dpr = dom::device_pixel_ratio();
@@ -28,7 +129,7 @@ fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, c
         dom::log_error("crossvib: no 2D context for a chart");
         return;
     };
-    let root = backend.into_drawing_area();
+    let root = MeasuredCanvas(backend).into_drawing_area();
     let style = PlotStyle { scale: dpr, compact: css_w < 460.0, ..style.clone() };
     if let Err(e) = draw_figure(&root, fig, &style) {
         dom::log_error(&format!("crossvib: drawing failed: {e}"));

@@ -236,15 +236,18 @@ impl AppState {
             self.status.set(Status::Invalid(errors.len()));
             return;
         }
+        self.run_started.set(dom::now_ms());
+        self.note("request", v);
+        self.worker.with_value(|w| {
+            if let Some(w) = w {
+                w.request(v, &Request::Run { id: v, scenario: Box::new(scenario.clone()) });
+            }
+        });
+        // The link after the request: the worker starts meanwhile (encoding the link and
+        // `history.replaceState` take several milliseconds).
         self.sync_fragment(&scenario);
         self.stages.set(vec![StageState::Pending; STAGES.len()]);
         self.status.set(Status::Running);
-        self.run_started.set(dom::now_ms());
-        self.worker.with_value(|w| {
-            if let Some(w) = w {
-                w.request(v, &Request::Run { id: v, scenario: Box::new(scenario) });
-            }
-        });
     }
 
     fn sync_fragment(&self, scenario: &Scenario) {
