@@ -1,5 +1,6 @@
-//! Stage 3 timings on the default scenario: a full run (empty cache) and a run where only the
-//! forces changed (transfer functions cached). Stage 2 is replaced by a synthetic dip roughness.
+//! Stage 3 timings on the default scenario: a full run (empty cache), a run where only the
+//! forces changed (transfer functions cached), and speed edits (what the app's benchmark edits).
+//! Stage 2 is replaced by a synthetic dip roughness.
 //! Wall time, and the process CPU time from /proc (Linux) since the machine may be shared.
 //! `cargo bench --bench ground`
 
@@ -44,10 +45,30 @@ fn main() {
         cached.push((native_clock_ms() - t0) / n as f64);
         cpu_cached.push((cpu_ms() - c0) / n as f64);
     }
+    // A speed edit (the common edit in the app): the transfer functions, the train layout and the
+    // vehicle receptances come from the cache; the moving-load receptances and the quasi-static
+    // response are recomputed for each new speed.
+    let (mut speed_edit, mut cpu_speed) = (Vec::new(), Vec::new());
+    let mut cache = GroundCache::default();
+    let _ = ground_response(&s, Some(DynamicInput { roughness: &r1, contact_stiffness: 1.11e9 }), &mut cache, native_clock_ms);
+    for rep in 0..reps {
+        for kmh in [100.0, 120.0, 90.0] {
+            let sc = Scenario { speed: kmh / 3.6 + 1e-3 * rep as f64, ..s.clone() };
+            let r = dip_roughness(1e-3, 0.3, sc.speed, 0.25, 315.0);
+            let (t0, c0) = (native_clock_ms(), cpu_ms());
+            let run = ground_response(&sc, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9 }), &mut cache, native_clock_ms);
+            speed_edit.push(native_clock_ms() - t0);
+            cpu_speed.push(cpu_ms() - c0);
+            if let (Ok(run), 0) = (run, rep) {
+                println!("sub-stages (speed edit to {kmh} km/h): {:?}", run.timing_ms);
+            }
+        }
+    }
     let med = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
     println!("ground full run:    median {:.1} ms wall, {:.0} ms CPU over {reps}", med(&mut full), med(&mut cpu_full));
     println!("ground forces only: median {:.1} ms wall, {:.1} ms CPU (transfer cached)", med(&mut cached), med(&mut cpu_cached));
+    println!("ground speed edit:  median {:.1} ms wall, {:.0} ms CPU (transfer, train layout and vehicle cached)", med(&mut speed_edit), med(&mut cpu_speed));
 }

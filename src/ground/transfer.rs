@@ -312,7 +312,9 @@ impl FrequencySolution {
     }
 
     /// Ground compliances (C11, C22) at |β|, linear between the β nodes (constant beyond the last).
-    fn compliances_at(&self, beta: f64) -> (C, C) {
+    /// `hint` is the interval of the previous call: calls at nearby |β| walk from it instead of
+    /// bisecting (`usize::MAX`: no hint).
+    fn compliances_near(&self, beta: f64, hint: &mut usize) -> (C, C) {
         let b = &self.beta;
         let x = beta.abs();
         let n = b.len();
@@ -324,7 +326,20 @@ impl FrequencySolution {
             let r = b[n - 1] / x;
             return (self.c11[n - 1] * r, self.c22[n - 1] * r);
         }
-        let i = b.partition_point(|&v| v <= x).saturating_sub(1).min(n - 2);
+        let i = if n >= 2 && *hint <= n - 2 {
+            // The interval i with b[i] ≤ x < b[i + 1] (the last interval takes x = b[n − 1] too).
+            let mut i = *hint;
+            while i > 0 && b[i] > x {
+                i -= 1;
+            }
+            while i < n - 2 && b[i + 1] <= x {
+                i += 1;
+            }
+            i
+        } else {
+            b.partition_point(|&v| v <= x).saturating_sub(1).min(n - 2)
+        };
+        *hint = i;
         let t = (x - b[i]) / (b[i + 1] - b[i]);
         (self.c11[i] + (self.c11[i + 1] - self.c11[i]) * t, self.c22[i] + (self.c22[i + 1] - self.c22[i]) * t)
     }
@@ -387,6 +402,8 @@ impl MovingGrid {
         let omega = sol.omega;
         let track = sol.track;
         let ln_w: Vec<f64> = solutions.iter().map(|s| s.omega.ln()).collect();
+        // One interval hint per solution: along the β sweep, |β| moves steadily.
+        let mut hints = vec![usize::MAX; n];
         let vals: Vec<(C, C)> = self
             .beta
             .iter()
@@ -396,13 +413,13 @@ impl MovingGrid {
                 let lw = wa.ln();
                 let i = ln_w.partition_point(|&v| v <= lw).saturating_sub(1).min(n.saturating_sub(2));
                 let (c11, c22) = if n < 2 || lw <= ln_w[0] {
-                    solutions[0].compliances_at(b)
+                    solutions[0].compliances_near(b, &mut hints[0])
                 } else if lw >= ln_w[n - 1] {
-                    solutions[n - 1].compliances_at(b)
+                    solutions[n - 1].compliances_near(b, &mut hints[n - 1])
                 } else {
                     let t = (lw - ln_w[i]) / (ln_w[i + 1] - ln_w[i]);
-                    let (a0, b0) = solutions[i].compliances_at(b);
-                    let (a1, b1) = solutions[i + 1].compliances_at(b);
+                    let (a0, b0) = solutions[i].compliances_near(b, &mut hints[i]);
+                    let (a1, b1) = solutions[i + 1].compliances_near(b, &mut hints[i + 1]);
                     (a0 + (a1 - a0) * t, b0 + (b1 - b0) * t)
                 };
                 let r = track.solve(b, wa, c11, c22);
