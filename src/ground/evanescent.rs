@@ -16,7 +16,45 @@ use std::f64::consts::PI;
 
 type C = Complex64;
 
-/// Modified Bessel function K0(x), x > 0: power series below 0.05, otherwise the integral
+/// Step of the trapezoid rules of [`bessel_k0`] and [`x_bessel_k1`], and their largest node index.
+const BESSEL_STEP: f64 = 0.05;
+const BESSEL_NODES: usize = 4000;
+
+/// cosh(n h) for the nodes of the Bessel trapezoid rules, computed once (the same values the rules
+/// computed node by node; it halves their cost, and the strip kernels call them by the hundred).
+fn cosh_nodes() -> &'static [f64] {
+    static NODES: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| (0..=BESSEL_NODES + 1).map(|n| (n as f64 * BESSEL_STEP).cosh()).collect())
+}
+
+/// Above this argument [`bessel_k0`] and [`x_bessel_k1`] use the Gaussian form of their integrals.
+const GAUSSIAN_FROM: f64 = 4.5;
+/// Its trapezoid step in v, and the nodes' e^{−v²} (to v = 6.4, where e^{−v²} < 1e-17).
+const GAUSSIAN_STEP: f64 = 0.4;
+
+fn gaussian_nodes() -> &'static [f64] {
+    static NODES: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| (0..=16).map(|n| (-(n as f64 * GAUSSIAN_STEP).powi(2)).exp()).collect())
+}
+
+/// ∫_0^∞ e^{−v²} (1 + q v²/x) / √(1 + v²/(2x)) dv by the trapezoid rule (q = 0 for K0, 1 for x K1).
+///
+/// With u = sinh(t/2) and v = u √(2x), ∫_0^∞ e^{−x cosh t} (cosh t)^q dt = e^{−x} √(2/x) times this:
+/// a Gaussian times a factor analytic within |Im v| < √(2x), so the trapezoid rule with step h errs
+/// by about e^{−π²/h²} or e^{2x − 2π√(2x)/h}, both below 1e-16 for h = 0.4 and x ≥ 4.5 — with 17
+/// square roots and one exponential per call, where the rule in t needs tens of exponentials.
+fn gaussian_form(x: f64, q: f64) -> f64 {
+    let nodes = gaussian_nodes();
+    let mut sum = 0.5;
+    for (n, e) in nodes.iter().enumerate().skip(1) {
+        let v2 = (n as f64 * GAUSSIAN_STEP).powi(2);
+        sum += e * (1.0 + q * v2 / x) / (1.0 + v2 / (2.0 * x)).sqrt();
+    }
+    GAUSSIAN_STEP * sum
+}
+
+/// Modified Bessel function K0(x), x > 0: power series below 0.05, the Gaussian form of the integral
+/// from 4.5 on (see `gaussian_form`), otherwise the integral
 /// ∫_0^∞ e^{−x cosh t} dt by the trapezoid rule (exponentially convergent; relative error ≈ 1e-15
 /// even where K0 is e^{-50} small).
 pub fn bessel_k0(x: f64) -> f64 {
@@ -34,13 +72,17 @@ pub fn bessel_k0(x: f64) -> f64 {
         }
         return -((x / 2.0).ln() + 0.577_215_664_901_532_9) * i0 + s;
     }
-    let h = 0.05;
+    if x >= GAUSSIAN_FROM {
+        return (-x).exp() * (2.0 / x).sqrt() * gaussian_form(x, 0.0);
+    }
+    let h = BESSEL_STEP;
+    let cosh = cosh_nodes();
     let mut sum = 0.5 * (-x).exp();
     let mut n = 1;
     loop {
-        let v = (-x * (n as f64 * h).cosh()).exp();
+        let v = (-x * cosh[n]).exp();
         sum += v;
-        if v < 1e-18 * sum || n > 4000 {
+        if v < 1e-18 * sum || n > BESSEL_NODES {
             break;
         }
         n += 1;
@@ -57,14 +99,18 @@ pub fn x_bessel_k1(x: f64) -> f64 {
     if x < 0.01 {
         return 1.0 + 0.5 * x * x * ((x / 2.0).ln() + 0.577_215_664_901_532_9 - 0.5);
     }
-    let h = 0.05;
+    if x >= GAUSSIAN_FROM {
+        return x * (-x).exp() * (2.0 / x).sqrt() * gaussian_form(x, 1.0);
+    }
+    let h = BESSEL_STEP;
+    let cosh = cosh_nodes();
     let mut sum = 0.5 * (-x).exp();
     let mut n = 1;
     loop {
-        let t = n as f64 * h;
-        let v = (-x * t.cosh()).exp() * t.cosh();
+        let c = cosh[n];
+        let v = (-x * c).exp() * c;
         sum += v;
-        if v < 1e-18 * sum || n > 4000 {
+        if v < 1e-18 * sum || n > BESSEL_NODES {
             break;
         }
         n += 1;
@@ -104,16 +150,32 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     (x, w)
 }
 
+/// Order of the Gauss–Legendre rules of the strip kernels.
+const GAUSS_ORDER: usize = 32;
+
+/// The 32-point Gauss–Legendre rule, computed once (Newton on P_n costs more than the kernels).
+fn gauss_rule() -> &'static (Vec<f64>, Vec<f64>) {
+    static RULE: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| gauss_legendre(GAUSS_ORDER))
+}
+
 /// ∫_a^b f(t) dt by `n`-point Gauss–Legendre.
 fn gauss(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-    let (x, w) = gauss_legendre(n);
+    let computed;
+    let (x, w) = if n == GAUSS_ORDER {
+        let r = gauss_rule();
+        (&r.0, &r.1)
+    } else {
+        computed = gauss_legendre(n);
+        (&computed.0, &computed.1)
+    };
     let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
-    x.iter().zip(&w).map(|(x, w)| w * f(m + r * x)).sum::<f64>() * r
+    x.iter().zip(w.iter()).map(|(x, w)| w * f(m + r * x)).sum::<f64>() * r
 }
 
 /// (1/b) ∫_0^b ½[K0(β(y+t)) + K0(β|y−t|)] dt = ∫_0^∞ sin(γb) cos(γy) / (γ b √(γ²+β²)) dγ.
 pub fn strip_k0_kernel(beta: f64, y: f64, b: f64) -> f64 {
-    let n = 32;
+    let n = GAUSS_ORDER;
     let plus = gauss(|t| bessel_k0(beta * (y + t)), 0.0, b, n);
     let minus = if y > b {
         gauss(|t| bessel_k0(beta * (y - t)), 0.0, b, n)
@@ -129,7 +191,7 @@ pub fn strip_k0_kernel(beta: f64, y: f64, b: f64) -> f64 {
 /// β (1/b) ∫_0^b ½[(y+t) K1(β(y+t)) + |y−t| K1(β|y−t|)] dt / β² … precisely:
 /// ∫_0^∞ sin(γb) cos(γy) / (γ b (γ²+β²)^{3/2}) dγ, from ∫_0^∞ cos(γx)/(γ²+β²)^{3/2} dγ = (x/β) K1(βx).
 pub fn strip_k1_kernel(beta: f64, y: f64, b: f64) -> f64 {
-    let n = 32;
+    let n = GAUSS_ORDER;
     let f = |x: f64| x_bessel_k1(beta * x) / (beta * beta);
     let plus = gauss(|t| f(y + t), 0.0, b, n);
     let minus = if y > b { gauss(|t| f(y - t), 0.0, b, n) } else { gauss(|t| f(y - t), 0.0, y, n) + gauss(|t| f(t - y), y, b, n) };
@@ -160,7 +222,8 @@ pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64
     if bound < 1e-18 * a.norm() / b {
         return Some((C::default(), bound));
     }
-    let asym = a * (strip_k0_kernel(beta, y, b) / PI) + bcoef * (strip_k1_kernel(beta, y, b) / PI);
+    let k0_strip = strip_k0_kernel(beta, y, b);
+    let asym = a * (k0_strip / PI) + bcoef * (strip_k1_kernel(beta, y, b) / PI);
     // Uniform trapezoid for the remainder: aliasing e^{-α(2π/h − y − b)} ≤ e^{-40} relative to e^{-αy}.
     let h = 2.0 * PI / (40.0 / alpha + 2.0 * y + 2.0 * b);
     let h_top = soil.layers.first().map(|(h, _)| *h).unwrap_or(f64::INFINITY);
@@ -186,7 +249,7 @@ pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64
     let value = asym + sum / PI;
     // Round-off of the sum and of the K0 part, and the truncated tail: ∫_E^∞ R sinc cos ≈ R(E)/(bE(y−b)).
     let tail = last / (b * end * (y - b).abs().max(1.0)) / PI;
-    let noise = 1e-15 * abs / PI + 1e-13 * (a * strip_k0_kernel(beta, y, b)).norm() / PI + tail;
+    let noise = 1e-15 * abs / PI + 1e-13 * (a * k0_strip).norm() / PI + tail;
     Some((value, noise))
 }
 
@@ -202,6 +265,36 @@ mod tests {
             let got = bessel_k0(x);
             assert!((got / want - 1.0).abs() < 1e-12, "K0({x}) = {got}, want {want}");
         }
+    }
+
+    /// The Gaussian form (x ≥ 4.5) against the rule in t with a five times finer step than the
+    /// functions use below 4.5 (converged to round-off there), across the switch and far beyond.
+    #[test]
+    fn gaussian_form_of_k0_and_k1_matches_the_fine_trapezoid_rule() {
+        let fine = |x: f64, k1: bool| {
+            let h = 0.01;
+            let mut sum = 0.5 * (-x).exp();
+            for n in 1..200_000 {
+                let c = (n as f64 * h).cosh();
+                let v = (-x * c).exp() * if k1 { c } else { 1.0 };
+                sum += v;
+                if v < 1e-19 * sum {
+                    break;
+                }
+            }
+            h * sum * if k1 { x } else { 1.0 }
+        };
+        let mut worst: f64 = 0.0;
+        let mut x = 4.5;
+        while x < 400.0 {
+            for (k1, got) in [(false, bessel_k0(x)), (true, x_bessel_k1(x))] {
+                let want = fine(x, k1);
+                // The rule in t rounds x cosh t, so it carries a relative error of about x ε itself.
+                worst = worst.max((got / want - 1.0).abs() / (1.0 + 0.5 * x));
+            }
+            x *= 1.013;
+        }
+        assert!(worst < 2e-15, "worst relative error {worst:e} (scaled by 1 + x/2)");
     }
 
     #[test]
@@ -262,3 +355,4 @@ mod tests {
         }
     }
 }
+
