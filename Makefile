@@ -26,6 +26,7 @@ test-e2e: build-web
 ## Benchmarks of each stage and of the whole chain (not part of `make test`).
 bench:
 	cargo bench --bench chain
+	cargo bench --bench ground
 
 ## The web app in headless Chromium: navigation → first results, edit → updated plots (not a test).
 bench-web: build-web

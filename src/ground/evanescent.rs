@@ -300,29 +300,24 @@ mod tests {
     #[test]
     fn k0_strip_identity_matches_direct_quadrature() {
         // ∫_0^∞ sin(γb) cos(γy)/(γ b √(γ²+β²)) dγ by brute force where it converges well enough
-        // (moderate y, damped by an e^{-εγ²} window far out), against the K0 form.
+        // (moderate y; the tail beyond γ = 2000 rad/m is left out), against the K0 form.
         let (beta, y, b) = (0.8, 3.0, 1.6);
-        let want = strip_k0_kernel(beta, y, b);
-        let h = 1e-3;
-        let mut s = 0.0;
-        for j in 0..=2_000_000 {
-            let g = j as f64 * h;
-            let x = g * b;
-            let sinc = if x < 1e-8 { 1.0 } else { x.sin() / x };
-            let w = if j == 0 { 0.5 * h } else { h };
-            s += w * sinc * (g * y).cos() / (g * g + beta * beta).sqrt();
-        }
+        let brute = |y: f64| {
+            let h = 1e-3;
+            let mut s = 0.0;
+            for j in 0..=2_000_000 {
+                let g = j as f64 * h;
+                let x = g * b;
+                let sinc = if x < 1e-8 { 1.0 } else { x.sin() / x };
+                let w = if j == 0 { 0.5 * h } else { h };
+                s += w * sinc * (g * y).cos() / (g * g + beta * beta).sqrt();
+            }
+            s
+        };
+        let (want, s) = (strip_k0_kernel(beta, y, b), brute(y));
         assert!((s - want).abs() < 2e-6 * want.abs().max(1e-3), "{s} vs {want}");
         // Receiver inside the strip (log singularity split off).
-        let inside = strip_k0_kernel(beta, 0.5, b);
-        let mut s = 0.0;
-        for j in 0..=2_000_000 {
-            let g = j as f64 * h;
-            let x = g * b;
-            let sinc = if x < 1e-8 { 1.0 } else { x.sin() / x };
-            let w = if j == 0 { 0.5 * h } else { h };
-            s += w * sinc * (g * 0.5).cos() / (g * g + beta * beta).sqrt();
-        }
+        let (inside, s) = (strip_k0_kernel(beta, 0.5, b), brute(0.5));
         assert!((s - inside).abs() < 1e-4 * inside.abs(), "{s} vs {inside}");
     }
 
