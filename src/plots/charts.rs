@@ -3,7 +3,7 @@
 use super::figure::{short, Axis, Curve, Figure, LineKind, Scale};
 use super::PlotStyle;
 use crate::results::Results;
-use crate::scenario::{VelocityReference, WheelProfile};
+use crate::scenario::{RailReceptanceSource, VelocityReference, WheelProfile};
 
 /// The abscissa of the contact-force chart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -220,8 +220,12 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     for (i, r) in data.iter().enumerate() {
         let Some(rc) = &r.receptance else { continue };
+        let rail_name = match rc.rail_source {
+            RailReceptanceSource::MovingTrack => "|R_R,11| rail",
+            RailReceptanceSource::GroundModel => "|R_R,11| rail (from the ground model)",
+        };
         for (name, kind, m) in [
-            ("|R_R,11| rail", LineKind::Solid, &rc.rail),
+            (rail_name, LineKind::Solid, &rc.rail),
             ("|R_W,11| wheel", LineKind::Dashed, &rc.wheel),
             ("|R_C,11| contact", LineKind::Dotted, &rc.contact),
         ] {
@@ -232,9 +236,13 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             }
         }
     }
-    // The seed's Fig. 3(a) also shows the rail receptance of the track on the ground (MOTIV).
+    // The seed's Fig. 3(a) also shows the rail receptance of the track on the ground (MOTIV);
+    // not again when stage 2 already used it as R_R.
     for (i, r) in data.iter().enumerate() {
         let Some(g) = &r.ground else { continue };
+        if r.receptance.as_ref().is_some_and(|rc| rc.rail_source == RailReceptanceSource::GroundModel) {
+            continue;
+        }
         if g.rail_receptance_f_hz.len() == g.rail_receptance_m_per_n.len() && !g.rail_receptance_f_hz.is_empty() {
             let pts: Vec<(f64, f64)> = g
                 .rail_receptance_f_hz

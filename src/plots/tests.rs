@@ -319,3 +319,25 @@ fn quasi_static_bands_below_the_noise_floor_are_drawn_as_an_upper_bound() {
     let ub = fig.curves.iter().find(|c| c.series.contains("upper bound")).unwrap();
     assert!(ub.points[19].1.is_finite() && ub.points[18].1.is_nan());
 }
+
+#[test]
+fn the_rail_receptance_curve_says_where_r_r_came_from_and_the_ground_curve_is_not_repeated() {
+    use crate::scenario::RailReceptanceSource;
+    let mut r = synthetic(0.0);
+    if let Some(g) = r.ground.as_mut() {
+        g.rail_receptance_f_hz = vec![1.0, 10.0, 100.0];
+        g.rail_receptance_m_per_n = vec![[Complex64::new(1e-9, 0.0); 2]; 3];
+    }
+    let series = |r: &Results| -> Vec<String> {
+        receptance_figure(&[r], &PlotStyle::default()).curves.iter().map(|c| c.series.clone()).collect()
+    };
+    let moving = series(&r);
+    assert!(moving.contains(&"|R_R,11| rail".to_string()), "{moving:?}");
+    assert!(moving.iter().any(|s| s.contains("track on the ground")), "{moving:?}");
+    if let Some(rc) = r.receptance.as_mut() {
+        rc.rail_source = RailReceptanceSource::GroundModel;
+    }
+    let ground = series(&r);
+    assert!(ground.contains(&"|R_R,11| rail (from the ground model)".to_string()), "{ground:?}");
+    assert!(!ground.iter().any(|s| s.contains("track on the ground")), "{ground:?}");
+}

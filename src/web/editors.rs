@@ -11,8 +11,8 @@ use crate::geometry::{simpack, slices};
 use super::state::AppState;
 use crate::plots::ChartKind;
 use crate::scenario::{
-    presets, BallastPlacement, CrossingDesign, CrossingGeometry, ForceHistory, GroundCoupling, HertzLaw, RampShape,
-    RunningDirection, Scenario, SlicedCrossing, SoilBase, SoilLayer, VelocityReference, WheelProfile,
+    presets, BallastPlacement, CrossingDesign, CrossingGeometry, ForceHistory, GroundCoupling, HertzLaw, RailReceptanceSource,
+    RampShape, RunningDirection, Scenario, SlicedCrossing, SoilBase, SoilLayer, VelocityReference, WheelProfile,
 };
 use leptos::prelude::*;
 use std::collections::HashMap;
@@ -225,6 +225,23 @@ const GROUND_COUPLING: Choice = Choice {
     },
     set: |s, v| {
         s.track.motiv.ground_coupling = if v == "width_averaged" { GroundCoupling::WidthAveraged } else { GroundCoupling::Centreline }
+    },
+};
+
+const RAIL_RECEPTANCE: Choice = Choice {
+    path: "numerics.roughness.rail_receptance",
+    label: "Rail receptance R_R of eq. (1)",
+    options: &[
+        ("moving_track", "Stage 1's moving track (the seed's method)"),
+        ("ground_model", "Track on the layered ground (seed Fig. 3c)"),
+    ],
+    get: |s| match s.numerics.roughness.rail_receptance {
+        RailReceptanceSource::MovingTrack => "moving_track",
+        RailReceptanceSource::GroundModel => "ground_model",
+    },
+    set: |s, v| {
+        s.numerics.roughness.rail_receptance =
+            if v == "ground_model" { RailReceptanceSource::GroundModel } else { RailReceptanceSource::MovingTrack }
     },
 };
 
@@ -860,7 +877,7 @@ pub fn Editors() -> impl IntoView {
                 <summary><span>"Contact force from another simulation"</span></summary>
                 <div class="group-body"><ForceUpload/></div>
             </details>
-            {numerics.map(|g| view! { <FieldGroup group=g/> })}
+            {numerics.map(|g| view! { <FieldGroup group=g><ChoiceField choice=RAIL_RECEPTANCE/></FieldGroup> })}
             <Files/>
         </div>
     }

@@ -177,6 +177,26 @@ test('an edit changes the plots', async ({ page, url, log }) => {
   assert((await canvasData(page, 'wheel-profile')) !== w, 'wheel chart unchanged after uploading points');
 });
 
+test('stage 2 can take R_R from the track on the ground (seed Fig. 3c option)', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  const table = () => page.textContent(sel('chart-receptance'));
+  assert(!/from the ground model/.test(await table()), 'default R_R is the moving track');
+  const before = await canvasData(page, 'roughness');
+  await page.click(`${sel('group-numerics')} > summary`);
+  await page.selectOption(sel('field-numerics.roughness.rail_receptance'), 'ground_model');
+  await page.waitForFunction(() => /from the ground model/.test(document.querySelector('[data-testid="chart-receptance"]').textContent), null, { timeout: 20000 });
+  await waitForResults(page);
+  await page.waitForTimeout(100);
+  assert((await canvasData(page, 'roughness')) !== before, 'roughness chart unchanged with the ground-model R_R');
+  const reopened = await page.evaluate(() => location.hash);
+  assert(reopened.startsWith('#s1.reference.'), `fragment carries the option: ${reopened}`);
+  await page.goto('about:blank');
+  await page.goto(url + reopened);
+  await waitForResults(page);
+  assert(/from the ground model/.test(await table()), 'the link keeps the option');
+});
+
 test('after an edit, stages 0–2 are drawn before the ground result arrives (partial results)', async ({ page, url, log }) => {
   await page.goto(url);
   await waitForResults(page);
