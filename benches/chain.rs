@@ -1,9 +1,11 @@
-//! Benchmarks of the stages (`cargo bench --bench chain`): each case is warmed up, then repeated, and
-//! the median and minimum wall times are printed. The minimum is the figure to compare with targets on
-//! a shared machine; the median shows the noise.
+//! Benchmarks of geometry, stages 1–2 and the whole chain (`cargo bench --bench chain`; stage 3 is
+//! in `benches/ground.rs`). Each case is warmed up, then repeated, and the median and minimum wall
+//! times are printed. The minimum is the figure to compare with targets on a shared machine; the
+//! median shows the noise.
 //!
-//! Stage 1 runs over the default scenario's geometry (the parametric UK-like crossing) and, for
-//! comparison, over the synthetic UK-like dip of `dynamics::synthetic`.
+//! Geometry is the contact search over the default crossing. Stage 1 runs over its result (the
+//! parametric UK-like crossing) and, for comparison, over the synthetic UK-like dip of
+//! `dynamics::synthetic`.
 
 use crossvib::chain::Chain;
 use crossvib::dynamics::{self, plain_hertz_constant, synthetic};
@@ -40,6 +42,7 @@ fn main() {
             return;
         }
     };
+    bench("geometry: contact search (default crossing)", 2, 11, || geometry::contact_search(&s));
     let (c_h, _) = plain_hertz_constant(&s, Some(&g));
     let contact = match dynamics::run(&s, &g) {
         Ok(c) => c,
