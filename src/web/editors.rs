@@ -11,8 +11,8 @@ use crate::geometry::{simpack, slices};
 use super::state::AppState;
 use crate::plots::ChartKind;
 use crate::scenario::{
-    presets, BallastPlacement, CrossingDesign, CrossingGeometry, ForceHistory, GroundCoupling, HertzLaw, RailReceptanceSource,
-    RampShape, RunningDirection, Scenario, SlicedCrossing, SoilBase, SoilLayer, VelocityReference, WheelProfile,
+    presets, BallastPlacement, CrossingDesign, CrossingGeometry, CarBody, ContactModel, ForceHistory, GroundCoupling, GroundVehicle, HertzLaw,
+    RailReceptanceSource, RampShape, RunningDirection, Scenario, SlicedCrossing, SoilBase, SoilLayer, VehicleDofs, VelocityReference, WheelProfile,
 };
 use leptos::prelude::*;
 use std::collections::HashMap;
@@ -228,12 +228,56 @@ const GROUND_COUPLING: Choice = Choice {
     },
 };
 
+const VEHICLE_DOFS: Choice = Choice {
+    path: "numerics.dynamics.vehicle_dofs",
+    label: "Vehicle, stage 1",
+    options: &[("full17", "17 DOF (with roll)"), ("bounce14", "14 DOF (no body, bogie roll)")],
+    get: |s| match s.numerics.dynamics.vehicle_dofs {
+        VehicleDofs::Full17 => "full17",
+        VehicleDofs::Bounce14 => "bounce14",
+    },
+    set: |s, v| s.numerics.dynamics.vehicle_dofs = if v == "bounce14" { VehicleDofs::Bounce14 } else { VehicleDofs::Full17 },
+};
+
+const CAR_BODY: Choice = Choice {
+    path: "numerics.dynamics.car_body",
+    label: "Car body, stage 1",
+    options: &[("free", "Free on its suspension"), ("fixed", "Held fixed (> 10 Hz)")],
+    get: |s| match s.numerics.dynamics.car_body {
+        CarBody::Free => "free",
+        CarBody::Fixed => "fixed",
+    },
+    set: |s, v| s.numerics.dynamics.car_body = if v == "fixed" { CarBody::Fixed } else { CarBody::Free },
+};
+
+const GROUND_VEHICLE: Choice = Choice {
+    path: "numerics.ground.vehicle",
+    label: "Vehicle, stage 3",
+    options: &[
+        ("bounce14", "14 DOF (seed)"),
+        ("full17", "17 DOF (with roll)"),
+        ("free_wheelsets", "Wheelsets only (> 10 Hz)"),
+    ],
+    get: |s| match s.numerics.ground.vehicle {
+        GroundVehicle::Bounce14 => "bounce14",
+        GroundVehicle::Full17 => "full17",
+        GroundVehicle::FreeWheelsets => "free_wheelsets",
+    },
+    set: |s, v| {
+        s.numerics.ground.vehicle = match v {
+            "full17" => GroundVehicle::Full17,
+            "free_wheelsets" => GroundVehicle::FreeWheelsets,
+            _ => GroundVehicle::Bounce14,
+        }
+    },
+};
+
 const RAIL_RECEPTANCE: Choice = Choice {
     path: "numerics.roughness.rail_receptance",
-    label: "Rail receptance R_R of eq. (1)",
+    label: "R_R of eq. (1)",
     options: &[
-        ("moving_track", "Stage 1's moving track (the seed's method)"),
-        ("ground_model", "Track on the layered ground (seed Fig. 3c)"),
+        ("moving_track", "Moving track of stage 1 (seed)"),
+        ("ground_model", "Track on the ground (Fig. 3c)"),
     ],
     get: |s| match s.numerics.roughness.rail_receptance {
         RailReceptanceSource::MovingTrack => "moving_track",
@@ -243,6 +287,17 @@ const RAIL_RECEPTANCE: Choice = Choice {
         s.numerics.roughness.rail_receptance =
             if v == "ground_model" { RailReceptanceSource::GroundModel } else { RailReceptanceSource::MovingTrack }
     },
+};
+
+const CONTACT_MODEL: Choice = Choice {
+    path: "contact.model",
+    label: "Contact force law (stage 1)",
+    options: &[("hertz", "Hertz, F = C_H δ^1.5, with loss of contact"), ("linearised", "Linearised spring k_H δ, with loss of contact")],
+    get: |s| match s.contact.model {
+        ContactModel::Hertz => "hertz",
+        ContactModel::Linearised => "linearised",
+    },
+    set: |s, v| s.contact.model = if v == "linearised" { ContactModel::Linearised } else { ContactModel::Hertz },
 };
 
 const HERTZ_LAW: Choice = Choice {
@@ -872,12 +927,12 @@ pub fn Editors() -> impl IntoView {
             {track.map(|g| view! { <FieldGroup group=g><ChoiceField choice=BALLAST_PLACEMENT/></FieldGroup> })}
             {motiv.map(|g| view! { <FieldGroup group=g><ChoiceField choice=GROUND_COUPLING/></FieldGroup> })}
             {vehicle.map(|g| view! { <FieldGroup group=g/> })}
-            {contact.map(|g| view! { <FieldGroup group=g><ChoiceField choice=HERTZ_LAW/></FieldGroup> })}
+            {contact.map(|g| view! { <FieldGroup group=g><ChoiceField choice=HERTZ_LAW/><ChoiceField choice=CONTACT_MODEL/></FieldGroup> })}
             <details class="group" data-testid="group-force">
                 <summary><span>"Contact force from another simulation"</span></summary>
                 <div class="group-body"><ForceUpload/></div>
             </details>
-            {numerics.map(|g| view! { <FieldGroup group=g><ChoiceField choice=RAIL_RECEPTANCE/></FieldGroup> })}
+            {numerics.map(|g| view! { <FieldGroup group=g><ChoiceField choice=VEHICLE_DOFS/><ChoiceField choice=CAR_BODY/><ChoiceField choice=RAIL_RECEPTANCE/><ChoiceField choice=GROUND_VEHICLE/></FieldGroup> })}
             <Files/>
         </div>
     }

@@ -193,6 +193,20 @@ pub fn groups() -> Vec<Group> {
                     "Width of the nose at its tip (the actual point).", nose_tip_width),
                 design!("cross_slope", "Cross slope", "", 1.0, 0.0, 0.1, 0.005, false,
                     "Cross slope of the running surfaces (1:20 is 0.05).", cross_slope),
+                design!("theoretical_point", "Theoretical point at x", "m", 1.0, -2.0, 2.0, 0.01, false,
+                    "Where the two gauge lines intersect; the nose tip lies N × tip width beyond it.", theoretical_point),
+                design!("gauge_face_offset", "Gauge-face offset", "mm", 1e3, 20.0, 50.0, 0.1, false,
+                    "Lateral distance from the wheel's taping line (zero offset) to the gauge face of nose and closure rail.", gauge_face_offset),
+                design!("gauge_corner_radius", "Gauge corner radius", "mm", 1e3, 2.0, 30.0, 0.1, false,
+                    "Radius of the gauge corners of the nose and the closure rail.", gauge_corner_radius),
+                design!("wing_corner_radius", "Wing-rail corner radius", "mm", 1e3, 1.0, 20.0, 0.1, false,
+                    "Radius of the wing rail's gauge corner.", wing_corner_radius),
+                design!("nose_cut_edge_radius", "Nose top edge radius", "mm", 1e3, 0.0, 30.0, 0.1, false,
+                    "Rounding between the flat-cut nose top and its gauge corners.", nose_cut_edge_radius),
+                design!("nose_chamfer_depth", "Nose-front chamfer depth", "mm", 1e3, 0.0, 40.0, 0.5, false,
+                    "Extra lowering at the very tip (the rounded-off nose front), fading over the chamfer length.", nose_chamfer_depth),
+                design!("nose_chamfer_length", "Nose-front chamfer length", "mm", 1e3, 1.0, 500.0, 1.0, false,
+                    "Length over which the nose-front chamfer fades out.", nose_chamfer_length),
             ],
         },
         Group {
@@ -251,6 +265,13 @@ pub fn groups() -> Vec<Group> {
                     "Ballast stiffness per unit length.", track.motiv.ballast_stiffness),
                 num!("track.motiv.ballast_damping", "Ballast damping", "kN s/m²", 1e-3, 0.0, 2000.0, 10.0, false,
                     "Ballast damping per unit length.", track.motiv.ballast_damping),
+                Field {
+                    get: |s| s.track.motiv.ballast_roll_stiffness,
+                    set: |s, v| s.track.motiv.ballast_roll_stiffness = Some(v),
+                    auto: Some(("uniform ballast over the width, k_b b²/3", |s| s.track.motiv.ballast_roll_stiffness = None, 8.4e8)),
+                    ..num!("track.motiv.ballast_roll_stiffness", "Ballast roll stiffness", "MN m/rad per m", 1e-6, 1.0, 5000.0, 1.0, false,
+                        "Roll stiffness of the ballast under the sleeper per unit length; its damping follows c_b/k_b.", speed)
+                },
                 num!("track.motiv.ground_interaction_width", "Ballast–ground width", "m", 1.0, 0.5, 10.0, 0.1, false,
                     "Width of the ballast–ground interface (3.2 m in the seed).", track.motiv.ground_interaction_width),
                 num!("track.motiv.rail_semi_spacing", "Rail semi-spacing", "m", 1.0, 0.3, 1.5, 0.01, false,
@@ -376,8 +397,22 @@ pub fn groups() -> Vec<Group> {
                     auto: Some(("from the highest natural frequency", |s| s.numerics.dynamics.time_step = None, 1e-5)),
                     ..num!("numerics.dynamics.time_step", "Time step", "µs", 1e6, 0.1, 100.0, 0.1, false, "Time step of stage 1.", speed)
                 },
+                num!("numerics.dynamics.steps_per_period", "Steps per period", "", 1.0, 8.0, 200.0, 1.0, false,
+                    "Time steps per period of the highest natural frequency when the time step is automatic.", numerics.dynamics.steps_per_period),
+                num!("numerics.dynamics.lead_in", "Lead-in on plain rail", "s", 1.0, 0.0, 2.0, 0.01, false,
+                    "Plain rail simulated before the crossing region, starting from static equilibrium.", numerics.dynamics.lead_in),
+                num!("numerics.dynamics.lead_out", "Lead-out on plain rail", "s", 1.0, 0.05, 10.0, 0.05, false,
+                    "Plain rail simulated after the crossing region, for the response to ring down.", numerics.dynamics.lead_out),
                 num!("numerics.roughness.frequency_resolution", "Spectrum resolution", "Hz", 1.0, 0.01, 2.0, 0.01, false, "Frequency resolution of the force spectrum after zero padding.", numerics.roughness.frequency_resolution),
                 num!("numerics.roughness.max_frequency", "Highest frequency (stage 2)", "Hz", 1.0, 50.0, 2000.0, 5.0, false, "Highest frequency of receptances and equivalent roughness.", numerics.roughness.max_frequency),
+                num!("numerics.roughness.min_frequency", "Lowest roughness frequency", "Hz", 1.0, 0.1, 50.0, 0.1, false,
+                    "Lowest frequency of the equivalent-roughness wavelength bands.", numerics.roughness.min_frequency),
+                num!("numerics.roughness.edge_time", "Detrend and taper length", "ms", 1e3, 1.0, 1000.0, 1.0, false,
+                    "Length of the detrending means and of the cosine taper at each end of the force record.", numerics.roughness.edge_time),
+                num!("numerics.roughness.min_unit_force_ratio", "Flag bands below |F0,1| / peak", "", 1.0, 0.0, 0.9, 0.0001, false,
+                    "A roughness band is flagged as unreliable where |F0,1| falls below this fraction of its peak.", numerics.roughness.min_unit_force_ratio),
+                num!("numerics.roughness.max_processing_change_db", "Flag bands that move by more than", "dB", 1.0, 0.01, 20.0, 0.1, false,
+                    "A band is also flagged if its level moves by more than this when the record's ends are processed over twice the taper length.", numerics.roughness.max_processing_change_db),
                 num!("numerics.ground.min_band", "Lowest band", "Hz", 1.0, 0.5, 100.0, 0.5, false, "Lowest one-third-octave band centre of the ground levels.", numerics.ground.min_band),
                 num!("numerics.ground.max_band", "Highest band", "Hz", 1.0, 10.0, 1000.0, 5.0, false, "Highest one-third-octave band centre of the ground levels.", numerics.ground.max_band),
                 Field {
@@ -386,6 +421,25 @@ pub fn groups() -> Vec<Group> {
                     set: |s, v| s.numerics.ground.frequencies_per_band = to_u32(v),
                     ..num!("numerics.ground.frequencies_per_band", "Frequencies per band", "", 1.0, 1.0, 64.0, 1.0, false, "Frequencies computed per one-third-octave band.", speed)
                 },
+                Field {
+                    integer: true,
+                    get: |s| Some(f64::from(s.numerics.ground.receiver_frequencies_per_band)),
+                    set: |s, v| s.numerics.ground.receiver_frequencies_per_band = to_u32(v),
+                    ..num!("numerics.ground.receiver_frequencies_per_band", "Receiver frequencies per band", "", 1.0, 1.0, 128.0, 1.0, false,
+                        "Frequencies per band of the rail-to-receiver transfer where the receiver is several surface wavelengths away (surface-wave modes beat there).", speed)
+                },
+                num!("numerics.ground.wavenumber_step", "Wavenumber step Δk/k (soil features)", "", 1.0, 1e-4, 0.05, 0.0005, false,
+                    "Relative wavenumber step where the soil has its wave features; the Rayleigh poles are about η k/2 wide.", numerics.ground.wavenumber_step),
+                num!("numerics.ground.coarse_wavenumber_step", "Wavenumber step Δk/k (elsewhere)", "", 1.0, 1e-3, 0.2, 0.005, false,
+                    "Relative wavenumber step away from the soil's wave features.", numerics.ground.coarse_wavenumber_step),
+                num!("numerics.ground.track_wavenumber_step", "Track wavenumber step Δβ/β", "", 1.0, 1e-4, 0.1, 0.005, false,
+                    "Relative step of the wavenumber along the track where the soil has its wave features.", numerics.ground.track_wavenumber_step),
+                num!("numerics.ground.max_track_wavenumber", "Track integral truncation", "rad/m", 1.0, 10.0, 2000.0, 5.0, false,
+                    "Largest wavenumber along the track in the integrals over β.", numerics.ground.max_track_wavenumber),
+                num!("numerics.ground.max_strip_wavenumber", "Strip integral truncation", "rad/m", 1.0, 50.0, 10000.0, 10.0, false,
+                    "Largest wavenumber across the track in the strip integrals; the 1/k tail beyond it is added in closed form.", numerics.ground.max_strip_wavenumber),
+                num!("numerics.ground.quasi_static_resolution", "Quasi-static frequency step", "Hz", 1.0, 1e-3, 0.5, 0.005, false,
+                    "Frequency step of the quasi-static spectrum.", numerics.ground.quasi_static_resolution),
             ],
         },
     ]
@@ -505,6 +559,33 @@ mod tests {
             (f.set)(&mut s, start);
             assert!(s.validate().is_empty(), "{}: {:?}", f.path, s.validate());
         }
+    }
+
+    /// Every number of the scenario (or `null` for an automatic one) has an editor, in some variant.
+    /// Not here: the soil table and the uploads (their own editors) and the choices (strings).
+    #[test]
+    fn every_number_of_the_scenario_has_a_field() {
+        fn leaves(v: &serde_json::Value, path: String, out: &mut Vec<String>) {
+            match v {
+                serde_json::Value::Object(m) => m.iter().for_each(|(k, v)| leaves(v, if path.is_empty() { k.clone() } else { format!("{path}.{k}") }, out)),
+                serde_json::Value::Number(_) | serde_json::Value::Null => out.push(path),
+                _ => {}
+            }
+        }
+        let all: Vec<Field> = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).collect();
+        let mut missing = Vec::new();
+        for s in variants() {
+            let mut paths = Vec::new();
+            leaves(&serde_json::to_value(&s).unwrap(), String::new(), &mut paths);
+            for p in paths.iter().filter(|p| !p.starts_with("soil") && !p.starts_with("imported_force")) {
+                if !all.iter().any(|f| f.path == p.as_str() && (f.visible)(&s)) {
+                    missing.push(p.clone());
+                }
+            }
+        }
+        missing.sort();
+        missing.dedup();
+        assert!(missing.is_empty(), "no editor for {missing:?}");
     }
 
     #[test]
