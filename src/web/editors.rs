@@ -114,6 +114,26 @@ struct Choice {
     set: fn(&mut Scenario, &str),
 }
 
+/// A [`Choice`] for a plain enum field `s.<field>` of type `$ty`: one (variant, value, label) per option.
+macro_rules! enum_choice {
+    ($name:ident, $path:literal, $label:literal, $($field:ident).+, $ty:ident { $($variant:ident => $value:literal, $text:literal),+ $(,)? }) => {
+        const $name: Choice = Choice {
+            path: $path,
+            label: $label,
+            options: &[$(($value, $text)),+],
+            get: |s| match s.$($field).+ {
+                $($ty::$variant => $value),+
+            },
+            set: |s, v| {
+                let field = &mut s.$($field).+;
+                $(if v == $value {
+                    *field = $ty::$variant;
+                })+
+            },
+        };
+    };
+}
+
 #[component]
 fn ChoiceField(choice: Choice) -> impl IntoView {
     let state = expect_context::<AppState>();
@@ -158,16 +178,10 @@ const WHEEL_PROFILE: Choice = Choice {
     },
 };
 
-const RUNNING_DIRECTION: Choice = Choice {
-    path: "crossing.running_direction",
-    label: "Running direction",
-    options: &[("facing", "Facing (wing rail → nose)"), ("trailing", "Trailing (nose → wing rail)")],
-    get: |s| match s.crossing.running_direction {
-        RunningDirection::Facing => "facing",
-        RunningDirection::Trailing => "trailing",
-    },
-    set: |s, v| s.crossing.running_direction = if v == "trailing" { RunningDirection::Trailing } else { RunningDirection::Facing },
-};
+enum_choice!(RUNNING_DIRECTION, "crossing.running_direction", "Running direction", crossing.running_direction, RunningDirection {
+    Facing => "facing", "Facing (wing rail → nose)",
+    Trailing => "trailing", "Trailing (nose → wing rail)",
+});
 
 const CROSSING_KIND: Choice = Choice {
     path: "crossing.geometry",
@@ -201,104 +215,41 @@ const RAMP_SHAPE: Choice = Choice {
     },
 };
 
-const BALLAST_PLACEMENT: Choice = Choice {
-    path: "track.vi_rail.ballast_placement",
-    label: "Ballast springs act",
-    options: &[("under_each_rail", "Under each rail seat (recommended)"), ("sleeper_centre", "At the sleeper centre")],
-    get: |s| match s.track.vi_rail.ballast_placement {
-        BallastPlacement::UnderEachRail => "under_each_rail",
-        BallastPlacement::SleeperCentre => "sleeper_centre",
-    },
-    set: |s, v| {
-        s.track.vi_rail.ballast_placement =
-            if v == "sleeper_centre" { BallastPlacement::SleeperCentre } else { BallastPlacement::UnderEachRail }
-    },
-};
+enum_choice!(BALLAST_PLACEMENT, "track.vi_rail.ballast_placement", "Ballast springs act", track.vi_rail.ballast_placement, BallastPlacement {
+    UnderEachRail => "under_each_rail", "Under each rail seat (recommended)",
+    SleeperCentre => "sleeper_centre", "At the sleeper centre",
+});
 
-const GROUND_COUPLING: Choice = Choice {
-    path: "track.motiv.ground_coupling",
-    label: "Track–ground coupling",
-    options: &[("centreline", "On the centre line (Sheng et al.)"), ("width_averaged", "Averaged over the width")],
-    get: |s| match s.track.motiv.ground_coupling {
-        GroundCoupling::Centreline => "centreline",
-        GroundCoupling::WidthAveraged => "width_averaged",
-    },
-    set: |s, v| {
-        s.track.motiv.ground_coupling = if v == "width_averaged" { GroundCoupling::WidthAveraged } else { GroundCoupling::Centreline }
-    },
-};
+enum_choice!(GROUND_COUPLING, "track.motiv.ground_coupling", "Track–ground coupling", track.motiv.ground_coupling, GroundCoupling {
+    Centreline => "centreline", "On the centre line (Sheng et al.)",
+    WidthAveraged => "width_averaged", "Averaged over the width",
+});
 
-const VEHICLE_DOFS: Choice = Choice {
-    path: "numerics.dynamics.vehicle_dofs",
-    label: "Vehicle, stage 1",
-    options: &[("full17", "17 DOF (with roll)"), ("bounce14", "14 DOF (no body, bogie roll)")],
-    get: |s| match s.numerics.dynamics.vehicle_dofs {
-        VehicleDofs::Full17 => "full17",
-        VehicleDofs::Bounce14 => "bounce14",
-    },
-    set: |s, v| s.numerics.dynamics.vehicle_dofs = if v == "bounce14" { VehicleDofs::Bounce14 } else { VehicleDofs::Full17 },
-};
+enum_choice!(VEHICLE_DOFS, "numerics.dynamics.vehicle_dofs", "Vehicle, stage 1", numerics.dynamics.vehicle_dofs, VehicleDofs {
+    Full17 => "full17", "17 DOF (with roll)",
+    Bounce14 => "bounce14", "14 DOF (no body, bogie roll)",
+});
 
-const CAR_BODY: Choice = Choice {
-    path: "numerics.dynamics.car_body",
-    label: "Car body, stage 1",
-    options: &[("free", "Free on its suspension"), ("fixed", "Held fixed (> 10 Hz)")],
-    get: |s| match s.numerics.dynamics.car_body {
-        CarBody::Free => "free",
-        CarBody::Fixed => "fixed",
-    },
-    set: |s, v| s.numerics.dynamics.car_body = if v == "fixed" { CarBody::Fixed } else { CarBody::Free },
-};
+enum_choice!(CAR_BODY, "numerics.dynamics.car_body", "Car body, stage 1", numerics.dynamics.car_body, CarBody {
+    Free => "free", "Free on its suspension",
+    Fixed => "fixed", "Held fixed (> 10 Hz)",
+});
 
-const GROUND_VEHICLE: Choice = Choice {
-    path: "numerics.ground.vehicle",
-    label: "Vehicle, stage 3",
-    options: &[
-        ("bounce14", "14 DOF (seed)"),
-        ("full17", "17 DOF (with roll)"),
-        ("free_wheelsets", "Wheelsets only (> 10 Hz)"),
-    ],
-    get: |s| match s.numerics.ground.vehicle {
-        GroundVehicle::Bounce14 => "bounce14",
-        GroundVehicle::Full17 => "full17",
-        GroundVehicle::FreeWheelsets => "free_wheelsets",
-    },
-    set: |s, v| {
-        s.numerics.ground.vehicle = match v {
-            "full17" => GroundVehicle::Full17,
-            "free_wheelsets" => GroundVehicle::FreeWheelsets,
-            _ => GroundVehicle::Bounce14,
-        }
-    },
-};
+enum_choice!(GROUND_VEHICLE, "numerics.ground.vehicle", "Vehicle, stage 3", numerics.ground.vehicle, GroundVehicle {
+    Bounce14 => "bounce14", "14 DOF (seed)",
+    Full17 => "full17", "17 DOF (with roll)",
+    FreeWheelsets => "free_wheelsets", "Wheelsets only (> 10 Hz)",
+});
 
-const RAIL_RECEPTANCE: Choice = Choice {
-    path: "numerics.roughness.rail_receptance",
-    label: "R_R of eq. (1)",
-    options: &[
-        ("moving_track", "Moving track of stage 1 (seed)"),
-        ("ground_model", "Track on the ground (Fig. 3c)"),
-    ],
-    get: |s| match s.numerics.roughness.rail_receptance {
-        RailReceptanceSource::MovingTrack => "moving_track",
-        RailReceptanceSource::GroundModel => "ground_model",
-    },
-    set: |s, v| {
-        s.numerics.roughness.rail_receptance =
-            if v == "ground_model" { RailReceptanceSource::GroundModel } else { RailReceptanceSource::MovingTrack }
-    },
-};
+enum_choice!(RAIL_RECEPTANCE, "numerics.roughness.rail_receptance", "R_R of eq. (1)", numerics.roughness.rail_receptance, RailReceptanceSource {
+    MovingTrack => "moving_track", "Moving track of stage 1 (seed)",
+    GroundModel => "ground_model", "Track on the ground (Fig. 3c)",
+});
 
-const CONTACT_MODEL: Choice = Choice {
-    path: "contact.model",
-    label: "Contact force law (stage 1)",
-    options: &[("hertz", "Hertz, F = C_H δ^1.5, with loss of contact"), ("linearised", "Linearised spring k_H δ, with loss of contact")],
-    get: |s| match s.contact.model {
-        ContactModel::Hertz => "hertz",
-        ContactModel::Linearised => "linearised",
-    },
-    set: |s, v| s.contact.model = if v == "linearised" { ContactModel::Linearised } else { ContactModel::Hertz },
-};
+enum_choice!(CONTACT_MODEL, "contact.model", "Contact force law (stage 1)", contact.model, ContactModel {
+    Hertz => "hertz", "Hertz, F = C_H δ^1.5, with loss of contact",
+    Linearised => "linearised", "Linearised spring k_H δ, with loss of contact",
+});
 
 const HERTZ_LAW: Choice = Choice {
     path: "contact.law",
@@ -322,23 +273,11 @@ const HERTZ_LAW: Choice = Choice {
     },
 };
 
-const VELOCITY_REFERENCE: Choice = Choice {
-    path: "receiver.velocity_reference",
-    label: "Level reference",
-    options: &[("iso", "dB re 1e-9 m/s (ISO 1683)"), ("din", "dB re 5e-8 m/s (DIN 45669)"), ("vdb", "VdB re 1 µin/s (US FTA)")],
-    get: |s| match s.receiver.velocity_reference {
-        VelocityReference::Iso => "iso",
-        VelocityReference::Din => "din",
-        VelocityReference::Vdb => "vdb",
-    },
-    set: |s, v| {
-        s.receiver.velocity_reference = match v {
-            "din" => VelocityReference::Din,
-            "vdb" => VelocityReference::Vdb,
-            _ => VelocityReference::Iso,
-        }
-    },
-};
+enum_choice!(VELOCITY_REFERENCE, "receiver.velocity_reference", "Level reference", receiver.velocity_reference, VelocityReference {
+    Iso => "iso", "dB re 1e-9 m/s (ISO 1683)",
+    Din => "din", "dB re 5e-8 m/s (DIN 45669)",
+    Vdb => "vdb", "VdB re 1 µin/s (US FTA)",
+});
 
 const SOIL_BASE: Choice = Choice {
     path: "soil_base",
