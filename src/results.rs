@@ -64,3 +64,69 @@ impl Results {
         self.warnings.push(Warning { stage: stage.to_string(), message: message.into() });
     }
 }
+
+/// The key numbers of a result: the app's summary line and the CLI's sweep and batch tables. A
+/// number is `None` when its stage did not run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct KeyNumbers {
+    /// Kinematic dip depth of the wheel path [m].
+    pub dip_depth_m: Option<f64>,
+    /// Where the contact moves from the wing rail to the nose [m].
+    pub transfer_x_m: Option<f64>,
+    /// Total dip angle of the kinematic path [rad].
+    pub total_dip_angle_rad: Option<f64>,
+    /// Peak vertical contact force on the crossing rail [N].
+    pub peak_force_n: Option<f64>,
+    /// Peak force over the static wheel load [-].
+    pub peak_to_static: Option<f64>,
+    /// Number of loss-of-contact intervals and their total duration [s].
+    pub loss_of_contact_count: usize,
+    pub loss_of_contact_s: f64,
+    /// Energy sum of the total ground velocity levels over the bands, dB re the ground output's
+    /// reference velocity.
+    pub overall_level_db: Option<f64>,
+    /// Centre frequency [Hz] and level [dB] of the highest band.
+    pub highest_band: Option<(f64, f64)>,
+}
+
+impl Results {
+    pub fn key_numbers(&self) -> KeyNumbers {
+        let mut k = KeyNumbers::default();
+        if let Some(d) = self.geometry.as_ref().and_then(|g| g.dip.as_ref()) {
+            k.dip_depth_m = Some(d.dip_depth_m);
+            k.transfer_x_m = Some(d.transfer_x_m);
+            k.total_dip_angle_rad = Some(d.total_dip_angle_rad);
+        }
+        if let Some(c) = &self.contact {
+            k.peak_force_n = Some(c.peak_force_n);
+            k.peak_to_static = (c.static_wheel_load_n > 0.0).then(|| c.peak_force_n / c.static_wheel_load_n);
+            k.loss_of_contact_count = c.loss_of_contact.len();
+            k.loss_of_contact_s = c.loss_of_contact.iter().map(|i| (i[1] - i[0]).max(0.0)).sum();
+        }
+        if let Some(g) = &self.ground {
+            // L = 10 log10 Σ 10^(L_i/10).
+            let e: f64 = g.total_db.iter().filter(|l| l.is_finite()).map(|l| 10f64.powf(l / 10.0)).sum();
+            k.overall_level_db = (e > 0.0).then(|| 10.0 * e.log10());
+            k.highest_band = g.band_hz.iter().zip(&g.total_db).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)).map(|(f, l)| (*f, *l));
+        }
+        k
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ground::GroundOutput;
+
+    #[test]
+    fn key_numbers_sum_band_energies_and_are_none_for_stages_that_did_not_run() {
+        let mut r = Results::new(Scenario::default());
+        assert_eq!(r.key_numbers(), KeyNumbers::default());
+        r.ground = Some(GroundOutput { band_hz: vec![50.0, 63.0, 80.0], total_db: vec![80.0, 80.0, f64::NAN], ..Default::default() });
+        let k = r.key_numbers();
+        // Two equal bands add 10 log10 2 = 3.01 dB; the NaN band is left out.
+        assert!((k.overall_level_db.unwrap() - (80.0 + 10.0 * 2f64.log10())).abs() < 1e-12);
+        assert_eq!(k.highest_band.map(|b| b.1), Some(80.0));
+        assert!(k.peak_force_n.is_none() && k.dip_depth_m.is_none());
+    }
+}

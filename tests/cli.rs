@@ -235,3 +235,67 @@ fn report_writes_the_markdown_figures_and_manifest() {
     assert!(!figs.join("old-check.svg").exists() && !figs.join("uk-dip-agreement.svg").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The CSV rows of a sweep or batch table, as (header, rows of cells).
+fn table(out: &Output) -> (Vec<String>, Vec<Vec<String>>) {
+    let t = text(&out.stdout);
+    let mut lines = t.lines().map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
+    let header = lines.next().unwrap_or_default();
+    (header, lines.collect())
+}
+
+#[test]
+fn sweep_runs_one_field_over_its_values_and_reuses_the_unchanged_stages() {
+    let o = crossvib(&["sweep", "--set", "receiver.distance=8,16,32"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let (header, rows) = table(&o);
+    assert_eq!(rows.len(), 3);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}: {header:?}"));
+    assert!(header.iter().any(|h| h == "L_v 63 Hz [dB]"), "{header:?}");
+    assert_eq!(rows[0][0], "receiver.distance=8");
+    // The receiver does not change the contact force, and stages 0–2 come from the cache.
+    assert_eq!(rows[0][col("peak force [kN]")], rows[2][col("peak force [kN]")]);
+    assert!(rows[1][col("cached")].contains("dynamics"), "{:?}", rows[1]);
+    // Further away is quieter.
+    let overall: Vec<f64> = rows.iter().map(|r| r[col("overall level [dB]")].parse().unwrap()).collect();
+    assert!(overall[0] > overall[1] && overall[1] > overall[2], "{overall:?}");
+}
+
+#[test]
+fn sweep_and_batch_name_bad_input_and_run_nothing() {
+    let dir = std::env::temp_dir().join(format!("crossvib-sweep-{}", std::process::id()));
+    let d = dir.to_string_lossy().into_owned();
+    let bad = crossvib(&["sweep", "--set", "speed=20,500,fast", "-o", &d], None);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = text(&bad.stderr);
+    assert!(err.lines().any(|l| l.starts_with("speed=500: speed:")), "{err}");
+    assert!(err.lines().any(|l| l.starts_with("speed=fast: speed: `fast` is not a number")), "{err}");
+    assert!(!dir.exists(), "nothing is written when a value is bad");
+    let unknown = crossvib(&["sweep", "--set", "soil[7].density=1"], None);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(text(&unknown.stderr).contains("soil[7].density"), "{}", text(&unknown.stderr));
+    assert_eq!(crossvib(&["sweep"], None).status.code(), Some(2));
+    assert_eq!(crossvib(&["batch"], None).status.code(), Some(2));
+    let b = crossvib(&["batch", "preset:nope", "missing.json"], None);
+    assert_eq!(b.status.code(), Some(2));
+    let err = text(&b.stderr);
+    assert!(err.contains("preset:nope: unknown preset id") && err.contains("missing.json: cannot read"), "{err}");
+}
+
+#[test]
+fn batch_tabulates_presets_and_writes_their_results() {
+    let dir = std::env::temp_dir().join(format!("crossvib-batch-{}", std::process::id()));
+    let d = dir.to_string_lossy().into_owned();
+    let o = crossvib(&["batch", "preset:reference", "preset:speed-160", "-o", &d], None);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let (header, rows) = table(&o);
+    let peak = header.iter().position(|h| h == "peak force [kN]").unwrap();
+    assert_eq!(rows.len(), 2);
+    // The seed's Fig. 4a: the peak force rises with speed.
+    assert!(rows[1][peak].parse::<f64>().unwrap() > rows[0][peak].parse::<f64>().unwrap());
+    let written: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    assert!(written.iter().any(|n| n == "001-preset_reference.json"), "{written:?}");
+    let json = std::fs::read_to_string(dir.join("002-preset_speed-160.json")).unwrap();
+    assert!(json.contains("\"schema\":\"crossvib-results/1\""));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -20,6 +20,14 @@ usage:
   crossvib preset ID                    that preset's scenario as JSON
   crossvib validate FILE                exit 0, or exit 2 with one line per bad field: PATH: reason
   crossvib run [FILE|-] [-o OUT]        the whole chain -> Results JSON (default: the reference case)
+  crossvib sweep [FILE|-] --set PATH=V1,V2,.. [-o DIR]
+                                        one run per value of the field PATH (as in scenario files: SI
+                                        units, or a choice's name; e.g. speed=22.2,44.4 or
+                                        soil[0].shear_wave_speed=150,190,250), sharing the stage cache;
+                                        prints a CSV table of the key numbers and the band levels;
+                                        -o DIR also writes each run's Results JSON there
+  crossvib batch FILE|preset:ID ... [-o DIR]
+                                        the same table for several scenarios
   crossvib receptance FILE              R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON; R_R is
                                         the one stage 2 uses (numerics.roughness.rail_receptance:
                                         moving_track, or ground_model = the track on the soil)
@@ -102,6 +110,8 @@ fn dispatch(args: &[String]) -> Outcome {
             _ => usage_error("validate takes one FILE"),
         },
         "run" => run(rest),
+        "sweep" => sweep(rest),
+        "batch" => batch(rest),
         "receptance" => match rest {
             [file] => match load(file) {
                 Ok(s) => receptance(&s),
@@ -276,6 +286,173 @@ fn run(rest: &[String]) -> Outcome {
         },
         None => Outcome::Ok(json),
     }
+}
+
+/// `-o DIR` and the other arguments of `sweep` and `batch`.
+fn split_output_dir(rest: &[String]) -> Result<(Vec<&str>, Option<&str>), Outcome> {
+    let mut args = Vec::new();
+    let mut dir = None;
+    let mut i = 0;
+    while i < rest.len() {
+        if rest[i] == "-o" || rest[i] == "--output" {
+            dir = Some(rest.get(i + 1).ok_or_else(|| usage_error("-o needs a folder name"))?.as_str());
+            i += 1;
+        } else {
+            args.push(rest[i].as_str());
+        }
+        i += 1;
+    }
+    Ok((args, dir))
+}
+
+fn sweep(rest: &[String]) -> Outcome {
+    let (args, dir) = match split_output_dir(rest) {
+        Ok(v) => v,
+        Err(e) => return e,
+    };
+    let mut file = None;
+    let mut set = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i] {
+            "--set" => match args.get(i + 1) {
+                Some(v) if set.is_none() => {
+                    set = Some(*v);
+                    i += 1;
+                }
+                Some(_) => return usage_error("sweep takes one --set (sweep one field at a time)"),
+                None => return usage_error("--set needs PATH=V1,V2,.."),
+            },
+            f if file.is_none() => file = Some(f),
+            extra => return usage_error(&format!("unexpected argument \"{extra}\"")),
+        }
+        i += 1;
+    }
+    let Some((path, values)) = set.and_then(|s| s.split_once('=')) else {
+        return usage_error("sweep needs --set PATH=V1,V2,..");
+    };
+    let values: Vec<&str> = values.split(',').map(str::trim).filter(|v| !v.is_empty()).collect();
+    if values.is_empty() {
+        return Outcome::Invalid(vec![format!("--set {path}: no values")]);
+    }
+    let base = match file {
+        Some(f) => match load(f) {
+            Ok(s) => s,
+            Err(e) => return e,
+        },
+        None => Scenario::default(),
+    };
+    // Every value is checked before anything runs.
+    let mut runs = Vec::new();
+    let mut problems = Vec::new();
+    for v in &values {
+        match base.with_field(path, v) {
+            Ok(s) => runs.push((format!("{path}={v}"), s)),
+            Err(e) => problems.extend(e.iter().map(|e| format!("{path}={v}: {e}"))),
+        }
+    }
+    if !problems.is_empty() {
+        return Outcome::Invalid(problems);
+    }
+    run_table(runs, dir)
+}
+
+fn batch(rest: &[String]) -> Outcome {
+    let (args, dir) = match split_output_dir(rest) {
+        Ok(v) => v,
+        Err(e) => return e,
+    };
+    if args.is_empty() {
+        return usage_error("batch needs at least one FILE or preset:ID");
+    }
+    let mut runs = Vec::new();
+    let mut problems = Vec::new();
+    for a in args {
+        let loaded = match a.strip_prefix("preset:") {
+            Some(id) => presets::find(id).map(|p| p.scenario()).ok_or_else(|| Outcome::Invalid(vec![format!("{a}: unknown preset id")])),
+            None => load(a),
+        };
+        match loaded {
+            Ok(s) => runs.push((a.to_string(), s)),
+            Err(Outcome::Invalid(lines)) => problems.extend(lines.into_iter().map(|l| if l.starts_with(a) { l } else { format!("{a}: {l}") })),
+            Err(other) => return other,
+        }
+    }
+    if !problems.is_empty() {
+        return Outcome::Invalid(problems);
+    }
+    run_table(runs, dir)
+}
+
+/// Runs each labelled scenario through one chain (so that unchanged stages come from the cache)
+/// and tabulates the key numbers and the band levels as CSV; with `dir`, writes each Results JSON.
+fn run_table(runs: Vec<(String, Scenario)>, dir: Option<&str>) -> Outcome {
+    if let Some(d) = dir {
+        if let Err(e) = std::fs::create_dir_all(d) {
+            return Outcome::Invalid(vec![format!("{d}: cannot create: {e}")]);
+        }
+    }
+    let mut chain = Chain::default();
+    let mut done = Vec::new();
+    for (n, (label, s)) in runs.into_iter().enumerate() {
+        let r = match chain.run(&s, &mut |_| {}) {
+            Ok(r) => r,
+            Err(ChainError::Invalid(e)) => return Outcome::Invalid(e.iter().map(|e| format!("{label}: {e}")).collect()),
+            Err(e @ ChainError::Stage { .. }) => return Outcome::Internal(format!("{label}: {e}")),
+        };
+        if let Some(d) = dir {
+            let name: String = label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' }).collect();
+            let path = std::path::Path::new(d).join(format!("{:03}-{name}.json", n + 1));
+            let written = serde_json::to_string(&r).map_err(|e| e.to_string()).and_then(|j| std::fs::write(&path, j + "\n").map_err(|e| e.to_string()));
+            if let Err(e) = written {
+                return Outcome::Invalid(vec![format!("{}: cannot write: {e}", path.display())]);
+            }
+        }
+        done.push((label, r));
+    }
+    Outcome::Ok(key_number_table(&done))
+}
+
+/// CSV of the key numbers and the total ground velocity level per band (the union of every run's
+/// bands; empty where a run has no such band).
+fn key_number_table(rows: &[(String, crossvib::results::Results)]) -> String {
+    use crossvib::plots::{band_number, nominal_band_label};
+    let mut bands: Vec<i32> = rows.iter().filter_map(|(_, r)| r.ground.as_ref()).flat_map(|g| g.band_hz.iter().filter_map(|&f| band_number(f))).collect();
+    bands.sort_unstable();
+    bands.dedup();
+    let num = |v: Option<f64>, scale: f64, digits: usize| v.filter(|v| v.is_finite()).map(|v| format!("{:.*}", digits, v * scale)).unwrap_or_default();
+    let mut out = String::from("run,speed [km/h],dip depth [mm],peak force [kN],peak / static,loss of contact [ms],overall level [dB],highest band [Hz],highest band level [dB],level reference [m/s],cached,time [ms]");
+    for b in &bands {
+        out.push_str(&format!(",L_v {} Hz [dB]", nominal_band_label(*b)));
+    }
+    out.push('\n');
+    for (label, r) in rows {
+        let k = r.key_numbers();
+        let g = r.ground.as_ref();
+        let quoted = if label.contains([',', '"']) { format!("\"{}\"", label.replace('"', "\"\"")) } else { label.clone() };
+        let cells = [
+            quoted,
+            num(Some(r.scenario.speed), 3.6, 2),
+            num(k.dip_depth_m, 1e3, 3),
+            num(k.peak_force_n, 1e-3, 2),
+            num(k.peak_to_static, 1.0, 3),
+            num(Some(k.loss_of_contact_s), 1e3, 2),
+            num(k.overall_level_db, 1.0, 2),
+            k.highest_band.map(|(f, _)| band_number(f).map(nominal_band_label).unwrap_or_default()).unwrap_or_default(),
+            num(k.highest_band.map(|b| b.1), 1.0, 2),
+            g.map(|g| format!("{:e}", g.reference_m_per_s)).unwrap_or_default(),
+            r.cached.join(";"),
+            num(r.timing_ms.get("total").copied(), 1.0, 1),
+        ];
+        out.push_str(&cells.join(","));
+        for b in &bands {
+            let level = g.and_then(|g| g.band_hz.iter().zip(&g.total_db).find(|(f, _)| band_number(**f) == Some(*b)).map(|(_, l)| *l));
+            out.push(',');
+            out.push_str(&num(level, 1.0, 2));
+        }
+        out.push('\n');
+    }
+    out
 }
 
 fn trajectory(rest: &[String]) -> Outcome {

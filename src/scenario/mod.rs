@@ -6,6 +6,7 @@
 
 mod contact;
 mod crossing;
+mod edit;
 mod numerics;
 pub mod presets;
 mod receiver;

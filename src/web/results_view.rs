@@ -147,35 +147,30 @@ fn Summary() -> impl IntoView {
         // While stage 3 runs, the ground numbers are the last complete run's.
         let later = if state.is_stale() && !state.is_display_stale() { " (updating…)" } else { "" };
         out.push(("Speed".into(), format!("{} km/h", format_number((r.scenario.speed * 3.6 * 10.0).round() / 10.0)), "summary-speed"));
-        if let Some(d) = r.geometry.as_ref().and_then(|g| g.dip.as_ref()) {
-            out.push(("Dip depth (kinematic)".into(), format!("{} mm", format_number((d.dip_depth_m * 1e4).round() / 10.0)), "summary-dip"));
-            out.push(("Wing → nose transfer at".into(), format!("x = {} mm", format_number((d.transfer_x_m * 1e3).round())), "summary-transfer"));
-            out.push(("Total dip angle".into(), format!("{} mrad", format_number((d.total_dip_angle_rad * 1e4).round() / 10.0)), "summary-angle"));
+        let k = r.key_numbers();
+        let round = |v: f64, digits: i32| format_number((v * 10f64.powi(digits)).round() / 10f64.powi(digits));
+        if let (Some(depth), Some(x), Some(angle)) = (k.dip_depth_m, k.transfer_x_m, k.total_dip_angle_rad) {
+            out.push(("Dip depth (kinematic)".into(), format!("{} mm", round(depth * 1e3, 1)), "summary-dip"));
+            out.push(("Wing → nose transfer at".into(), format!("x = {} mm", round(x * 1e3, 0)), "summary-transfer"));
+            out.push(("Total dip angle".into(), format!("{} mrad", round(angle * 1e3, 1)), "summary-angle"));
         }
-        if let Some(c) = &r.contact {
-            out.push(("Peak force, crossing rail".into(), format!("{} kN", format_number((c.peak_force_n / 100.0).round() / 10.0)), "summary-peak"));
-            if c.static_wheel_load_n > 0.0 {
-                out.push(("Peak / static load".into(), format_number((c.peak_force_n / c.static_wheel_load_n * 100.0).round() / 100.0), "summary-ratio"));
+        if let Some(peak) = k.peak_force_n {
+            out.push(("Peak force, crossing rail".into(), format!("{} kN", round(peak / 1e3, 1)), "summary-peak"));
+            if let Some(ratio) = k.peak_to_static {
+                out.push(("Peak / static load".into(), round(ratio, 2), "summary-ratio"));
             }
-            if !c.loss_of_contact.is_empty() {
-                let ms: f64 = c.loss_of_contact.iter().map(|i| (i[1] - i[0]).max(0.0)).sum::<f64>() * 1e3;
-                out.push((
-                    "Loss of contact".into(),
-                    format!("{}× ({} ms)", c.loss_of_contact.len(), format_number((ms * 10.0).round() / 10.0)),
-                    "summary-loss",
-                ));
+            if k.loss_of_contact_count > 0 {
+                out.push(("Loss of contact".into(), format!("{}× ({} ms)", k.loss_of_contact_count, round(k.loss_of_contact_s * 1e3, 1)), "summary-loss"));
             }
         }
         if let Some(g) = &r.ground {
             let vref = r.scenario.receiver.velocity_reference;
             let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / vref.value()).log10() } else { 0.0 };
-            // Energy sum of the bands: L = 10 log10 Σ 10^(L_i/10).
-            let e: f64 = g.total_db.iter().filter(|l| l.is_finite()).map(|l| 10f64.powf((l + shift) / 10.0)).sum();
-            if e > 0.0 {
-                out.push((format!("Overall level at {} m", format_number(g.distance_m)), format!("{} {}{later}", format_number((10.0 * e.log10() * 10.0).round() / 10.0), vref.label()), "summary-overall"));
+            if let Some(l) = k.overall_level_db {
+                out.push((format!("Overall level at {} m", format_number(g.distance_m)), format!("{} {}{later}", round(l + shift, 1), vref.label()), "summary-overall"));
             }
-            if let Some((f, l)) = g.band_hz.iter().zip(&g.total_db).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)) {
-                out.push(("Highest band".into(), format!("{} Hz: {} dB", crate::plots::band_number(*f).map(crate::plots::nominal_band_label).unwrap_or_default(), format_number(((l + shift) * 10.0).round() / 10.0)) + later, "summary-max-band"));
+            if let Some((f, l)) = k.highest_band {
+                out.push(("Highest band".into(), format!("{} Hz: {} dB", crate::plots::band_number(f).map(crate::plots::nominal_band_label).unwrap_or_default(), round(l + shift, 1)) + later, "summary-max-band"));
             }
         }
         out
