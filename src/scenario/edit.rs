@@ -119,4 +119,22 @@ mod tests {
         assert!(reason("", "1").contains("no field"));
         assert!(reason("soil[0", "1").contains("without"));
     }
+
+    #[test]
+    fn random_paths_and_values_never_panic() {
+        let s = Scenario::default();
+        let pieces = ["soil", "[", "]", "0", "1", "99", ".", "speed", "x", "[-1]", "[1e3]", "]]", "receiver", "distance", "é", " "];
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = |n: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as usize
+        };
+        for _ in 0..2000 {
+            let path: String = (0..1 + next(6)).map(|_| pieces[next(pieces.len())]).collect();
+            let value = ["1", "nan", "-0", "1e400", "", "trailing", "true"][next(7)];
+            let _ = s.with_field(&path, value);
+        }
+    }
 }
