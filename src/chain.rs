@@ -278,8 +278,7 @@ mod tests {
 
     #[test]
     fn invalid_scenario_runs_nothing() {
-        let mut s = Scenario::default();
-        s.speed = f64::NAN;
+        let s = Scenario { speed: f64::NAN, ..Scenario::default() };
         let mut chain = Chain::default();
         let mut calls = 0;
         let r = chain.run(&s, &mut |_| calls += 1);

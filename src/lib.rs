@@ -35,6 +35,10 @@
 //! * **Errors.** Nothing reachable from user input panics: stages return an error naming the field and
 //!   the reason.
 
+// `!(x > 0.0)` rejects NaN in the same test as non-positive values; that is the intent wherever it
+// appears, so the lint that asks for `partial_cmp` there is off.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod chain;
 pub mod dynamics;
 pub mod error;

@@ -18,14 +18,12 @@ impl Lcg {
 /// probability `p` per number.
 fn perturb(v: &mut Value, rng: &mut Lcg, p: f64, spread: f64) {
     match v {
-        Value::Number(n) => {
-            if rng.unit() < p {
-                if let Some(x) = n.as_f64() {
-                    let f = spread.powf(2.0 * rng.unit() - 1.0);
-                    let y = if n.is_u64() { (x * f).round() } else { x * f };
-                    if let Some(m) = serde_json::Number::from_f64(y) {
-                        *n = m;
-                    }
+        Value::Number(n) if rng.unit() < p => {
+            if let Some(x) = n.as_f64() {
+                let f = spread.powf(2.0 * rng.unit() - 1.0);
+                let y = if n.is_u64() { (x * f).round() } else { x * f };
+                if let Some(m) = serde_json::Number::from_f64(y) {
+                    *n = m;
                 }
             }
         }

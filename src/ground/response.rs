@@ -459,14 +459,14 @@ pub fn dynamic_energy(
 /// dynamic loads' time: the stage keeps the table across edits (see `GroundCache`). Frequencies
 /// not in the table are computed by the model itself.
 pub struct ReceptanceTable {
-    model: Box<dyn ContactReceptance>,
+    model: Box<dyn ContactReceptance + Send + Sync>,
     omega: Vec<f64>,
     values: Vec<Option<DMatrix<C>>>,
 }
 
 impl ReceptanceTable {
     /// The receptances of `model` at the roughness frequencies `f_hz` [Hz] within the bands of `t`.
-    pub fn new(model: Box<dyn ContactReceptance>, t: &GroundTransfer, f_hz: &[f64]) -> Self {
+    pub fn new(model: Box<dyn ContactReceptance + Send + Sync>, t: &GroundTransfer, f_hz: &[f64]) -> Self {
         let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
             (Some(b0), Some(b1)) => (b0.lower, b1.upper),
             _ => (f64::INFINITY, f64::NEG_INFINITY),
@@ -532,7 +532,7 @@ pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies
 }
 
 /// The vehicle model used for the dynamic loads.
-pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance>, &'static str) {
+pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance + Send + Sync>, &'static str) {
     use crate::scenario::VehicleDofs;
     match s.numerics.ground.vehicle {
         GroundVehicle::Bounce14 => (Box::new(crate::dynamics::VehicleModel::new(&s.vehicle, VehicleDofs::Bounce14)), "14-DOF vertical vehicle"),

@@ -103,7 +103,7 @@ impl ForceHistory {
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
-            let cols: Vec<&str> = line.split(|c| c == ',' || c == ';' || c == '\t' || c == ' ').filter(|c| !c.is_empty()).collect();
+            let cols: Vec<&str> = line.split([',', ';', '\t', ' ']).filter(|c| !c.is_empty()).collect();
             let parsed: Option<Vec<f64>> = cols.iter().take(2).map(|c| c.parse::<f64>().ok()).collect();
             match parsed {
                 Some(v) if v.len() == 2 => {
@@ -329,8 +329,7 @@ mod tests {
 
     #[test]
     fn every_problem_is_reported_at_once() {
-        let mut s = Scenario::default();
-        s.speed = -1.0;
+        let mut s = Scenario { speed: -1.0, ..Scenario::default() };
         s.soil[1].shear_wave_speed = 1000.0; // above Cp/sqrt(2)
         s.soil[0].thickness = None;
         s.soil[0].loss_factor = f64::NAN;

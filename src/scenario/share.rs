@@ -156,8 +156,7 @@ mod tests {
 
     #[test]
     fn edited_scenarios_round_trip_exactly() {
-        let mut s = Scenario::default();
-        s.speed = 31.123456789012345;
+        let mut s = Scenario { speed: 31.123456789012345, ..Scenario::default() };
         s.receiver.distance = 24.0;
         s.soil.insert(1, SoilLayer { thickness: Some(2.5), ..SoilLayer::seed_top_layer() });
         s.wheel.profile = WheelProfile::HollowWorn { depth: 0.0013, width: 0.055, centre: 0.001 };
@@ -180,9 +179,7 @@ mod tests {
     #[test]
     fn bad_links_are_rejected_with_a_reason() {
         let good = {
-            let mut s = Scenario::default();
-            s.speed = 30.0;
-            encode(&s).unwrap()
+            encode(&Scenario { speed: 30.0, ..Scenario::default() }).unwrap()
         };
         let cases = [
             ("", "not a crossvib"),

@@ -20,9 +20,11 @@ use wasm_bindgen::JsCast;
 /// plotters measured, so the charts are laid out exactly as before.
 struct MeasuredCanvas(CanvasBackend);
 
+/// Text, font family, style and size (bits) → the measured (width, height) [px].
+type TextSizes = std::collections::HashMap<(String, String, String, u64), (u32, u32)>;
+
 thread_local! {
-    static TEXT_SIZES: std::cell::RefCell<std::collections::HashMap<(String, String, String, u64), (u32, u32)>> =
-        std::cell::RefCell::new(std::collections::HashMap::new());
+    static TEXT_SIZES: std::cell::RefCell<TextSizes> = std::cell::RefCell::new(TextSizes::new());
 }
 
 impl plotters_backend::DrawingBackend for MeasuredCanvas {
