@@ -100,6 +100,15 @@ pub(super) static CHECKS: &[Check] = &[
         run: fig3a,
     },
     Check {
+        id: "seed-fig3a-real-rail",
+        stage: Stage::Ground,
+        title: "Seed Fig. 3a with a real rail: within 3 dB up to 50 Hz",
+        reference: "seed §4.2 (\"similar to the one from VI-Rail up to 50 Hz\"), with the ground model's rail EI of a 60E1 rail (6.4 MN m², preset `real-rail`) instead of Table 1's 1.5 MN m²",
+        tolerance: "|R_R,11| of the track on the ground within 3 dB of the stage-1 track in every band 1–50 Hz",
+        needs: Needs::Nothing,
+        run: fig3a_real_rail,
+    },
+    Check {
         id: "quasi-static-kernels",
         stage: Stage::Ground,
         title: "Quasi-static moving load: the evanescent kernel against the general quadrature",
@@ -348,7 +357,10 @@ fn point_load(_: &Context) -> Result<Outcome, String> {
 }
 
 fn setup(rigid: bool) -> Result<TransferSetup, String> {
-    let s = Scenario::default();
+    setup_for(&Scenario::default(), rigid)
+}
+
+fn setup_for(s: &Scenario, rigid: bool) -> Result<TransferSetup, String> {
     Ok(TransferSetup {
         soil: LayeredSoil::from_scenario(&s.soil, s.soil_base).map_err(err)?,
         track: GroundTrack::from_scenario(&s.track.motiv),
@@ -425,6 +437,64 @@ fn rigid_beam(_: &Context) -> Result<Outcome, String> {
     Ok(Outcome::new(format!("max relative difference {}", sig(worst, 2)), worst < 0.01).figure(fig))
 }
 
+/// |R_R,11| of the track on the ground over that of the stage-1 track [dB], per band 1–50 Hz.
+fn fig3a_differences(sc: &Scenario) -> Result<Vec<(crate::signal::Band, f64)>, String> {
+    let t = setup_for(sc, false)?;
+    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
+    crate::signal::third_octave_bands(1.0, 50.0)
+        .into_iter()
+        .map(|band| {
+            let omega = 2.0 * PI * band.centre;
+            let (motiv, _) = t.solve(omega).map_err(err)?.rail_receptance(0.0);
+            let h = vi.model.receptance(&vi.rail_points(), omega).ok_or("singular track")?;
+            Ok((band, 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10()))
+        })
+        .collect()
+}
+
+/// The `real-rail` preset: Table 1 with a 60E1 rail's bending stiffness in the ground model.
+fn real_rail() -> Result<Scenario, String> {
+    crate::scenario::presets::find("real-rail").map(|p| p.scenario()).ok_or_else(|| "no preset real-rail".to_string())
+}
+
+fn fig3a_real_rail(_: &Context) -> Result<Outcome, String> {
+    let sc = real_rail()?;
+    let diffs = fig3a_differences(&sc)?;
+    let worst = diffs.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
+    let table1 = fig3a_differences(&Scenario::default())?;
+    let worst_table1 = table1.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
+    let pick = |v: &[(crate::signal::Band, f64)]| {
+        v.iter().filter(|(b, _)| ["1", "8", "31.5", "50"].contains(&b.label().as_str())).map(|(b, d)| format!("{} Hz {} dB", b.label(), signed(*d, 2))).collect::<Vec<_>>().join(", ")
+    };
+    let (table1_setup, real_setup) = (setup(false)?, setup_for(&sc, false)?);
+    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
+    let (mut v, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());
+    for f in (0..=40).map(|i| 10f64.powf(i as f64 * 2.0 / 40.0)) {
+        let omega = 2.0 * PI * f;
+        a.push((f, table1_setup.solve(omega).map_err(err)?.rail_receptance(0.0).0.norm()));
+        b.push((f, real_setup.solve(omega).map_err(err)?.rail_receptance(0.0).0.norm()));
+        if let Some(h) = vi.model.receptance(&vi.rail_points(), omega) {
+            v.push((f, h[(0, 0)].norm()));
+        }
+    }
+    let fig = figure(
+        "Seed Fig. 3a: the ground model's rail EI, Table 1 vs a real 60E1 rail",
+        Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 100.0)),
+        Axis::new("|R_R,11| [m/N]", "receptance_m_per_N", Scale::Log, (1e-10, 1e-7)),
+        vec![
+            line(0, "stage 1 (VI-Rail column, lumped)", LineKind::Solid, v),
+            line(1, "stage 3, Table 1 (EI 1.5 MN m²)", LineKind::Dashed, a),
+            line(2, "stage 3, 60E1 rail (EI 6.4 MN m²)", LineKind::DashDot, b),
+        ],
+        &["VI-Rail-like", "MOTIV-like, Table 1", "MOTIV-like, real rail"],
+    );
+    Ok(Outcome::new(format!("max {} dB over 1–50 Hz (Table 1's EI: {} dB)", sig(worst, 2), sig(worst_table1, 2)), worst < 3.0)
+        .figure(fig)
+        .detail(format!("EI = {} MN m² per rail: {}", sig(sc.track.motiv.rail_bending_stiffness * 1e-6, 3), pick(&diffs)))
+        .detail(format!("Table 1's EI = 1.5 MN m²: {}", pick(&table1)))
+        .detail("only the ground model's rail bending stiffness changes; everything else is Table 1 and the seed soil"))
+}
+
 fn fig3a(_: &Context) -> Result<Outcome, String> {
     let sc = Scenario::default();
     let t = setup(false)?;
@@ -432,11 +502,7 @@ fn fig3a(_: &Context) -> Result<Outcome, String> {
     let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
     let (mut pass, mut worst_31, mut worst_50) = (true, 0.0f64, 0.0f64);
     let mut details = Vec::new();
-    for band in crate::signal::third_octave_bands(1.0, 50.0) {
-        let omega = 2.0 * PI * band.centre;
-        let (motiv, _) = t.solve(omega).map_err(err)?.rail_receptance(0.0);
-        let h = vi.model.receptance(&vi.rail_points(), omega).ok_or("singular track")?;
-        let db = 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10();
+    for (band, db) in fig3a_differences(&sc)? {
         let tol = if band.centre <= 32.0 { 4.0 } else { 6.0 };
         pass &= db.abs() < tol;
         if band.centre <= 32.0 {
