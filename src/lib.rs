@@ -49,6 +49,7 @@ pub mod results;
 pub mod roughness;
 pub mod scenario;
 pub mod signal;
+pub mod study;
 pub mod validation;
 pub mod web;
 

@@ -67,7 +67,7 @@ impl Results {
 
 /// The key numbers of a result: the app's summary line and the CLI's sweep and batch tables. A
 /// number is `None` when its stage did not run.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct KeyNumbers {
     /// Kinematic dip depth of the wheel path [m].
     pub dip_depth_m: Option<f64>,

@@ -17,9 +17,11 @@
 //! (solid, dashed, dotted) says which quantity it is, so no information is carried by colour alone.
 
 mod charts;
+mod study;
 mod figure;
 
 pub use charts::*;
+pub use study::{study_figure, StudyMetric};
 pub use figure::{draw_figure, Axis, Curve, Figure, LineKind, Scale, Table};
 
 use crate::results::Results;

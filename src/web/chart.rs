@@ -168,6 +168,40 @@ pub fn Chart(
     live: bool,
 ) -> impl IntoView {
     let state = expect_context::<AppState>();
+    let figure = Memo::new(move |_| {
+        let (mut data, mut style) = state.plot_data();
+        if live {
+            // Only the scenario part of these results is read (the chart draws the input itself).
+            let current = std::sync::Arc::new(crate::results::Results::new(state.scenario.get()));
+            if state.display.with(|r| r.is_some()) {
+                data[0] = current;
+            } else {
+                data.insert(0, current);
+                style.labels.insert(0, "current".into());
+            }
+        }
+        let refs: Vec<&crate::results::Results> = data.iter().map(|r| r.as_ref()).collect();
+        kind.figure(&refs, &style)
+    });
+    let style = Memo::new(move |_| state.plot_data().1);
+    view! { <FigureView id=kind.id() figure=figure style=style aspect=aspect preview=preview notify=!preview/> }
+}
+
+/// A figure on a canvas, with its PNG / SVG / CSV exports and (unless `preview`) a data table.
+/// `id` names its test ids and export files; `notify` records paints for the browser tests.
+#[component]
+pub fn FigureView(
+    id: &'static str,
+    figure: Memo<Figure>,
+    style: Memo<PlotStyle>,
+    #[prop(default = 0.58)]
+    aspect: f64,
+    #[prop(default = false)]
+    preview: bool,
+    #[prop(default = false)]
+    notify: bool,
+) -> impl IntoView {
+    let state = expect_context::<AppState>();
     let canvas = NodeRef::<html::Canvas>::new();
     let wrap = NodeRef::<html::Div>::new();
     let width = RwSignal::new(0.0f64);
@@ -194,22 +228,6 @@ pub fn Chart(
         true
     });
 
-    let figure = Memo::new(move |_| {
-        let (mut data, mut style) = state.plot_data();
-        if live {
-            // Only the scenario part of these results is read (the chart draws the input itself).
-            let current = std::sync::Arc::new(crate::results::Results::new(state.scenario.get()));
-            if state.display.with(|r| r.is_some()) {
-                data[0] = current;
-            } else {
-                data.insert(0, current);
-                style.labels.insert(0, "current".into());
-            }
-        }
-        let refs: Vec<&crate::results::Results> = data.iter().map(|r| r.as_ref()).collect();
-        kind.figure(&refs, &style)
-    });
-    let style = Memo::new(move |_| state.plot_data().1);
 
     Effect::new(move |_| {
         let w = width.get();
@@ -221,9 +239,9 @@ pub fn Chart(
         let h = (w * aspect).clamp(if preview { 150.0 } else { 270.0 }, 460.0);
         if let Some(c) = canvas.get() {
             paint(&c, &fig, &st, w, h);
-            if !preview {
+            if notify {
                 state.last_paint_ms.set_value(dom::now_ms());
-                state.note(&format!("paint:{}", kind.id()), state.display_version.get_untracked());
+                state.note(&format!("paint:{id}"), state.display_version.get_untracked());
             }
         }
     });
@@ -232,7 +250,7 @@ pub fn Chart(
         if let Some(c) = canvas.get() {
             match c.to_data_url() {
                 Ok(url) => {
-                    if let Err(e) = dom::click_link(&export_name(kind.id(), "png"), &url) {
+                    if let Err(e) = dom::click_link(&export_name(id, "png"), &url) {
                         state.banner.set(Some(format!("PNG export failed: {e}")));
                     }
                 }
@@ -242,14 +260,14 @@ pub fn Chart(
     };
     let export_svg = move |_| {
         let r = figure_svg(&figure.get_untracked(), &style.get_untracked())
-            .and_then(|svg| dom::download_text(&export_name(kind.id(), "svg"), "image/svg+xml", &svg));
+            .and_then(|svg| dom::download_text(&export_name(id, "svg"), "image/svg+xml", &svg));
         if let Err(e) = r {
             state.banner.set(Some(format!("SVG export failed: {e}")));
         }
     };
     let export_csv = move |_| {
         let csv = figure.with_untracked(|f| f.csv());
-        if let Err(e) = dom::download_text(&export_name(kind.id(), "csv"), "text/csv", &csv) {
+        if let Err(e) = dom::download_text(&export_name(id, "csv"), "text/csv", &csv) {
             state.banner.set(Some(format!("CSV export failed: {e}")));
         }
     };
@@ -273,17 +291,17 @@ pub fn Chart(
     };
 
     view! {
-        <figure class="chart" class:preview=preview class:empty=move || !has_data() data-testid=format!("chart-{}", kind.id())>
+        <figure class="chart" class:preview=preview class:empty=move || !has_data() data-testid=format!("chart-{}", id)>
             <div class="chart-bar">
                 <figcaption>{move || figure.with(|f| f.title.clone())}</figcaption>
                 <div class="chart-actions" role="group" aria-label="Export this chart">
-                    <button type="button" class="small" on:click=export_png disabled=move || !has_data() title="Download the chart as PNG" data-testid=format!("png-{}", kind.id())>"PNG"</button>
-                    <button type="button" class="small" on:click=export_svg disabled=move || !has_data() title="Download the chart as SVG" data-testid=format!("svg-{}", kind.id())>"SVG"</button>
-                    <button type="button" class="small" on:click=export_csv disabled=move || !has_data() title="Download the plotted data as CSV" data-testid=format!("csv-{}", kind.id())>"CSV"</button>
+                    <button type="button" class="small" on:click=export_png disabled=move || !has_data() title="Download the chart as PNG" data-testid=format!("png-{}", id)>"PNG"</button>
+                    <button type="button" class="small" on:click=export_svg disabled=move || !has_data() title="Download the chart as SVG" data-testid=format!("svg-{}", id)>"SVG"</button>
+                    <button type="button" class="small" on:click=export_csv disabled=move || !has_data() title="Download the plotted data as CSV" data-testid=format!("csv-{}", id)>"CSV"</button>
                 </div>
             </div>
             <div class="canvas-wrap" node_ref=wrap>
-                <canvas node_ref=canvas role="img" aria-label=move || figure.with(|f| f.description()) data-testid=format!("canvas-{}", kind.id())></canvas>
+                <canvas node_ref=canvas role="img" aria-label=move || figure.with(|f| f.description()) data-testid=format!("canvas-{}", id)></canvas>
             </div>
             {(!preview).then(|| view! {
                 <details class="data-table">

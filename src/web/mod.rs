@@ -23,6 +23,8 @@ mod results_view;
 #[cfg(target_arch = "wasm32")]
 mod state;
 #[cfg(target_arch = "wasm32")]
+mod study_view;
+#[cfg(target_arch = "wasm32")]
 mod validation_view;
 #[cfg(target_arch = "wasm32")]
 mod worker_client;

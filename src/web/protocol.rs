@@ -8,6 +8,7 @@ use crate::ground::GroundOutput;
 use crate::results::{Results, Warning};
 use crate::roughness::{ReceptanceOutput, RoughnessOutput};
 use crate::scenario::Scenario;
+use crate::study::StudyPoint;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -17,6 +18,8 @@ use std::collections::BTreeMap;
 pub enum Request {
     /// Run the chain on `scenario`; `id` is the app's scenario version.
     Run { id: u64, scenario: Box<Scenario> },
+    /// A parameter study: `base` with the field `path` set to each of `values` [SI] in turn.
+    Study { id: u64, base: Box<Scenario>, path: String, values: Vec<f64> },
     /// Test hook: make the worker fail the way a bug would (a panic), to exercise recovery.
     Crash,
 }
@@ -33,6 +36,10 @@ pub enum Reply {
     Done { id: u64, results: Box<Results> },
     /// The results of stages 0–2 of request `id` (no ground yet): stage 3 is being computed.
     Partial { id: u64, results: Box<Results> },
+    /// Run `index` of the `total` runs of study `id`.
+    StudyPoint { id: u64, index: usize, total: usize, point: Box<StudyPoint> },
+    /// Study `id` has run every value.
+    StudyDone { id: u64 },
     /// The chain refused or failed on request `id` (an invalid field, a numerical breakdown).
     Failed { id: u64, error: ChainError },
     /// The worker could not read a request.
@@ -139,6 +146,9 @@ mod tests {
     fn messages_round_trip() {
         let r = Request::Run { id: 7, scenario: Box::new(Scenario::default()) };
         assert_eq!(Request::from_json(&r.to_json()).unwrap(), r);
+        let study = Request::Study { id: 8, base: Box::new(Scenario::default()), path: "speed".into(), values: vec![20.0, 30.0] };
+        assert_eq!(Request::from_json(&study.to_json()).unwrap(), study);
+        let point = crate::study::StudyPoint { value: 20.0, key: Some(Default::default()), band_hz: vec![63.0], total_db: vec![None], level_reference_m_per_s: 1e-9, error: None };
         let mut res = Results::new(Scenario::default());
         res.timing_ms.insert("total".into(), 1.5);
         for m in [
@@ -148,6 +158,8 @@ mod tests {
             Reply::Done { id: 3, results: Box::new(res) },
             Reply::Failed { id: 4, error: ChainError::stage("ground", "diverged") },
             Reply::Panic { message: "boom".into() },
+            Reply::StudyPoint { id: 8, index: 0, total: 2, point: Box::new(point) },
+            Reply::StudyDone { id: 8 },
         ] {
             assert_eq!(Reply::from_json(&m.to_json()).unwrap(), m);
         }

@@ -293,6 +293,7 @@ pub fn ResultsView() -> impl IntoView {
             <StageCard index=0 charts=vec![ChartKind::Crossing, ChartKind::WheelProfile]/>
             <StageCard index=1 charts=vec![ChartKind::ContactForceTime, ChartKind::ContactForcePosition]/>
             <StageCard index=2 charts=vec![ChartKind::Receptance, ChartKind::ForceSpectrum, ChartKind::Roughness]/>
+            <super::study_view::StudyPanel/>
         </div>
     }
 }

@@ -346,7 +346,8 @@ impl AppState {
                 self.display_version.set(id);
                 self.display.set(Some(Arc::new(early)));
             }
-            Event::Reply(Reply::Ready) => {}
+            // Studies have their own worker (the study panel).
+            Event::Reply(Reply::Ready | Reply::StudyPoint { .. } | Reply::StudyDone { .. }) => {}
             Event::Reply(Reply::Progress { id, stage, .. }) => {
                 if id != latest {
                     return; // a stale run: its progress is not shown

@@ -85,6 +85,18 @@ pub fn run() {
                     Err(error) => post(&Reply::Failed { id, error }),
                 }
             }
+            Ok(Request::Study { id, base, path, values }) => {
+                let Ok(mut chain) = chain.try_borrow_mut() else {
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
+                    return;
+                };
+                let total = values.len();
+                for (index, &v) in values.iter().enumerate() {
+                    let point = crate::study::run_point(&mut chain, &base, &path, v);
+                    post(&Reply::StudyPoint { id, index, total, point: Box::new(point) });
+                }
+                post(&Reply::StudyDone { id });
+            }
             Ok(Request::Crash) => {
                 // Test hook: fail like a bug in a stage would. Throwing a JS exception out of the
                 // handler raises the worker's `error` event in the app, which restarts the worker.

@@ -197,6 +197,32 @@ test('stage 2 can take R_R from the track on the ground (seed Fig. 3c option)', 
   assert(/from the ground model/.test(await table()), 'the link keeps the option');
 });
 
+test('a parameter study runs the current scenario over a range in its own worker', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.click(`${sel('study')} > summary`);
+  await setField(page, 'study-count', '1');
+  await page.click(sel('study-run'));
+  assert(/whole number from 2/.test(await page.textContent(sel('study'))), 'a one-run study is refused with a reason');
+  await setField(page, 'study-from', '60');
+  await setField(page, 'study-to', '120');
+  await setField(page, 'study-count', '3');
+  await page.click(sel('study-run'));
+  await page.waitForFunction(() => /3 runs done/.test(document.querySelector('[data-testid="study-status"]').textContent), null, { timeout: 30000 });
+  const rows = await page.$$eval(`${sel('chart-study')} tbody tr`, (r) => r.length);
+  eq(rows, 3, 'one table row per run');
+  const level = await canvasData(page, 'study');
+  await page.selectOption(sel('study-metric'), 'peak-force');
+  await page.waitForTimeout(150);
+  assert((await canvasData(page, 'study')) !== level, 'the chart follows the metric');
+  const csv = await download(page, 'csv-study');
+  assert(/km\/h/.test(csv.text.split('\n')[0]) && /kN/.test(csv.text.split('\n')[0]), `csv header: ${csv.text.split('\n')[0]}`);
+  eq(csv.text.trim().split('\n').length, 4, 'csv rows');
+  // The main results are untouched.
+  eq(await page.inputValue(speedBox), '80', 'speed box');
+  eq(await page.$eval(sel('run-status'), (e) => e.dataset.status), 'done', 'main status');
+});
+
 test('after an edit, stages 0–2 are drawn before the ground result arrives (partial results)', async ({ page, url, log }) => {
   await page.goto(url);
   await waitForResults(page);
