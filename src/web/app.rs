@@ -126,7 +126,7 @@ fn App() -> impl IntoView {
         </div>
         <ValidationPanel/>
         <footer class="app-footer">
-            <p>"crossvib — hybrid model after the seed paper \"Prediction of ground-borne vibration generated at railway crossings using a hybrid model\". Levels are free-field ground-surface values. All computation runs locally in a Web Worker."</p>
+            <p>"crossvib — hybrid model after the seed paper \"Prediction of ground-borne vibration generated at railway crossings using a hybrid model\". Levels are free-field ground-surface values. All computation runs on your machine, in Web Workers."</p>
         </footer>
     }
 }
