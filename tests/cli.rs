@@ -246,13 +246,14 @@ fn table(out: &Output) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn sweep_runs_one_field_over_its_values_and_reuses_the_unchanged_stages() {
-    let o = crossvib(&["sweep", "--set", "receiver.distance=8,16,32"], None);
+    let o = crossvib(&["sweep", "--set", "receiver.distance=8:32:3"], None);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let (header, rows) = table(&o);
     assert_eq!(rows.len(), 3);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}: {header:?}"));
     assert!(header.iter().any(|h| h == "L_v 63 Hz [dB]"), "{header:?}");
-    assert_eq!(rows[0][0], "receiver.distance=8");
+    // 8:32:3 is 8, 20, 32.
+    assert_eq!([rows[0][0].as_str(), rows[1][0].as_str(), rows[2][0].as_str()], ["receiver.distance=8.0", "receiver.distance=20.0", "receiver.distance=32.0"]);
     // The receiver does not change the contact force, and stages 0–2 come from the cache.
     assert_eq!(rows[0][col("peak force [kN]")], rows[2][col("peak force [kN]")]);
     assert!(rows[1][col("cached")].contains("dynamics"), "{:?}", rows[1]);
@@ -275,6 +276,9 @@ fn sweep_and_batch_name_bad_input_and_run_nothing() {
     assert_eq!(unknown.status.code(), Some(2));
     assert!(text(&unknown.stderr).contains("soil[7].density"), "{}", text(&unknown.stderr));
     assert_eq!(crossvib(&["sweep"], None).status.code(), Some(2));
+    let range = crossvib(&["sweep", "--set", "speed=10:x:3"], None);
+    assert_eq!(range.status.code(), Some(2));
+    assert!(text(&range.stderr).contains("FROM:TO:N"), "{}", text(&range.stderr));
     assert_eq!(crossvib(&["batch"], None).status.code(), Some(2));
     let b = crossvib(&["batch", "preset:nope", "missing.json"], None);
     assert_eq!(b.status.code(), Some(2));

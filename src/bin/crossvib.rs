@@ -23,7 +23,8 @@ usage:
   crossvib sweep [FILE|-] --set PATH=V1,V2,.. [-o DIR]
                                         one run per value of the field PATH (as in scenario files: SI
                                         units, or a choice's name; e.g. speed=22.2,44.4 or
-                                        soil[0].shear_wave_speed=150,190,250), sharing the stage cache;
+                                        soil[0].shear_wave_speed=150,190,250; FROM:TO:N for N evenly
+                                        spaced values, e.g. speed=10:40:7), sharing the stage cache;
                                         prints a CSV table of the key numbers and the band levels;
                                         -o DIR also writes each run's Results JSON there
   crossvib batch FILE|preset:ID ... [-o DIR]
@@ -331,7 +332,21 @@ fn sweep(rest: &[String]) -> Outcome {
     let Some((path, values)) = set.and_then(|s| s.split_once('=')) else {
         return usage_error("sweep needs --set PATH=V1,V2,..");
     };
-    let values: Vec<&str> = values.split(',').map(str::trim).filter(|v| !v.is_empty()).collect();
+    // FROM:TO:N is N evenly spaced values.
+    let range: Vec<&str> = values.split(':').map(str::trim).collect();
+    let spaced: Vec<String>;
+    let values: Vec<&str> = if range.len() == 3 {
+        let (a, b, n) = (range[0].parse::<f64>(), range[1].parse::<f64>(), range[2].parse::<usize>());
+        match (a, b, n) {
+            (Ok(a), Ok(b), Ok(n)) if a.is_finite() && b.is_finite() && (2..=1000).contains(&n) => {
+                spaced = crossvib::study::values(a, b, n).iter().map(|v| format!("{v:?}")).collect();
+                spaced.iter().map(String::as_str).collect()
+            }
+            _ => return Outcome::Invalid(vec![format!("--set {path}: FROM:TO:N needs two numbers and a count from 2 to 1000")]),
+        }
+    } else {
+        values.split(',').map(str::trim).filter(|v| !v.is_empty()).collect()
+    };
     if values.is_empty() {
         return Outcome::Invalid(vec![format!("--set {path}: no values")]);
     }
