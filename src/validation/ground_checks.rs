@@ -452,6 +452,28 @@ fn fig3a_differences(sc: &Scenario) -> Result<Vec<(crate::signal::Band, f64)>, S
         .collect()
 }
 
+/// The differences of [`fig3a_differences`] at 1, 8, 31.5 and 50 Hz, for a check's details.
+fn fig3a_spot_values(diffs: &[(crate::signal::Band, f64)]) -> String {
+    diffs
+        .iter()
+        .filter(|(b, _)| ["1", "8", "31.5", "50"].contains(&b.label().as_str()))
+        .map(|(b, d)| format!("{} Hz {} dB", b.label(), signed(*d, 2)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// |R_R,11| [m/N] of the track on the ground of `t` at the frequencies `fs` [Hz].
+fn ground_rail_curve(t: &TransferSetup, fs: &[f64]) -> Result<Vec<(f64, f64)>, String> {
+    fs.iter().map(|&f| Ok((f, t.solve(2.0 * PI * f).map_err(err)?.rail_receptance(0.0).0.norm()))).collect()
+}
+
+/// |R_R,11| [m/N] of the stage-1 moving track of `sc` at the frequencies `fs` [Hz] (where it is not
+/// singular).
+fn stage1_rail_curve(sc: &Scenario, fs: &[f64]) -> Vec<(f64, f64)> {
+    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
+    fs.iter().filter_map(|&f| vi.model.receptance(&vi.rail_points(), 2.0 * PI * f).map(|h| (f, h[(0, 0)].norm()))).collect()
+}
+
 /// The `real-rail` preset: Table 1 with a 60E1 rail's bending stiffness in the ground model.
 fn real_rail() -> Result<Scenario, String> {
     crate::scenario::presets::find("real-rail").map(|p| p.scenario()).ok_or_else(|| "no preset real-rail".to_string())
@@ -463,20 +485,8 @@ fn fig3a_real_rail(_: &Context) -> Result<Outcome, String> {
     let worst = diffs.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
     let table1 = fig3a_differences(&Scenario::default())?;
     let worst_table1 = table1.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
-    let pick = |v: &[(crate::signal::Band, f64)]| {
-        v.iter().filter(|(b, _)| ["1", "8", "31.5", "50"].contains(&b.label().as_str())).map(|(b, d)| format!("{} Hz {} dB", b.label(), signed(*d, 2))).collect::<Vec<_>>().join(", ")
-    };
-    let (table1_setup, real_setup) = (setup(false)?, setup_for(&sc, false)?);
-    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
-    let (mut v, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());
-    for f in (0..=40).map(|i| 10f64.powf(i as f64 * 2.0 / 40.0)) {
-        let omega = 2.0 * PI * f;
-        a.push((f, table1_setup.solve(omega).map_err(err)?.rail_receptance(0.0).0.norm()));
-        b.push((f, real_setup.solve(omega).map_err(err)?.rail_receptance(0.0).0.norm()));
-        if let Some(h) = vi.model.receptance(&vi.rail_points(), omega) {
-            v.push((f, h[(0, 0)].norm()));
-        }
-    }
+    let fs: Vec<f64> = (0..=40).map(|i| 10f64.powf(i as f64 * 2.0 / 40.0)).collect();
+    let (v, a, b) = (stage1_rail_curve(&sc, &fs), ground_rail_curve(&setup(false)?, &fs)?, ground_rail_curve(&setup_for(&sc, false)?, &fs)?);
     let fig = figure(
         "Seed Fig. 3a: the ground model's rail EI, Table 1 vs a real 60E1 rail",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 100.0)),
@@ -490,19 +500,16 @@ fn fig3a_real_rail(_: &Context) -> Result<Outcome, String> {
     );
     Ok(Outcome::new(format!("max {} dB over 1–50 Hz (Table 1's EI: {} dB)", sig(worst, 2), sig(worst_table1, 2)), worst < 3.0)
         .figure(fig)
-        .detail(format!("EI = {} MN m² per rail: {}", sig(sc.track.motiv.rail_bending_stiffness * 1e-6, 3), pick(&diffs)))
-        .detail(format!("Table 1's EI = 1.5 MN m²: {}", pick(&table1)))
+        .detail(format!("EI = {} MN m² per rail: {}", sig(sc.track.motiv.rail_bending_stiffness * 1e-6, 3), fig3a_spot_values(&diffs)))
+        .detail(format!("Table 1's EI = 1.5 MN m²: {}", fig3a_spot_values(&table1)))
         .detail("only the ground model's rail bending stiffness changes; everything else is Table 1 and the seed soil"))
 }
 
 fn fig3a(_: &Context) -> Result<Outcome, String> {
     let sc = Scenario::default();
-    let t = setup(false)?;
-    let rigid = setup(true)?;
-    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
     let (mut pass, mut worst_31, mut worst_50) = (true, 0.0f64, 0.0f64);
-    let mut details = Vec::new();
-    for (band, db) in fig3a_differences(&sc)? {
+    let diffs = fig3a_differences(&sc)?;
+    for (band, db) in &diffs {
         let tol = if band.centre <= 32.0 { 4.0 } else { 6.0 };
         pass &= db.abs() < tol;
         if band.centre <= 32.0 {
@@ -510,20 +517,9 @@ fn fig3a(_: &Context) -> Result<Outcome, String> {
         } else {
             worst_50 = worst_50.max(db.abs());
         }
-        if ["1", "8", "31.5", "50"].contains(&band.label().as_str()) {
-            details.push(format!("{} Hz {} dB", band.label(), signed(db, 2)));
-        }
     }
     let fs: Vec<f64> = (0..=48).map(|i| 10f64.powf(i as f64 * 2.4 / 48.0)).collect();
-    let (mut m, mut r, mut v) = (Vec::new(), Vec::new(), Vec::new());
-    for &f in &fs {
-        let omega = 2.0 * PI * f;
-        m.push((f, t.solve(omega).map_err(err)?.rail_receptance(0.0).0.norm()));
-        r.push((f, rigid.solve(omega).map_err(err)?.rail_receptance(0.0).0.norm()));
-        if let Some(h) = vi.model.receptance(&vi.rail_points(), omega) {
-            v.push((f, h[(0, 0)].norm()));
-        }
-    }
+    let (m, r, v) = (ground_rail_curve(&setup(false)?, &fs)?, ground_rail_curve(&setup(true)?, &fs)?, stage1_rail_curve(&sc, &fs));
     let fig = figure(
         "Seed Fig. 3a: rail receptance, stage-1 moving track vs the continuous track on the seed ground",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 250.0)),
@@ -536,7 +532,7 @@ fn fig3a(_: &Context) -> Result<Outcome, String> {
         &["VI-Rail-like", "MOTIV-like", "MOTIV-like, rigid ground"],
     );
     let mut o = Outcome::new(format!("≤ 31.5 Hz: {} dB; 40–50 Hz: {} dB", sig(worst_31, 2), sig(worst_50, 2)), pass)
-        .detail(format!("ground model − stage-1 track: {}", details.join(", ")))
+        .detail(format!("ground model − stage-1 track: {}", fig3a_spot_values(&diffs)))
         .detail("not a modelling error: the two-rail track reduces exactly to Sheng's single-beam model and the soil compliance, strip coupling and receptance quadrature each agree with independent closed forms or brute force within 5e-4 (unit tests of src/ground). The gap comes from Table 1's inputs: on rigid ground the continuous track is only 0.5 dB softer than the lumped one; the seed soil adds 2.7 dB, because its static strip stiffness at the track's wavenumber (≈ 2.3 rad/m, ≈ 0.92 GN/m² per metre) is as stiff as the 0.98 GN/m² ballast in series with it; the track–ground resonance near 63 Hz lifts 31.5–50 Hz further")
         .detail("a rail bending stiffness of 6.4 MN m² per rail (a real 60E1 rail, 4.3 × the 1.5 MN m² printed in Table 1) would reproduce the seed's agreement (+0.2 dB at 1–10 Hz, +2.8 dB at 50 Hz); reading the ballast as per rail, wider strip averaging or denser soils do not. The Table 1 values stay the defaults");
     o = o.figure(fig);
