@@ -104,9 +104,8 @@ impl Results {
             k.loss_of_contact_s = c.loss_of_contact.iter().map(|i| (i[1] - i[0]).max(0.0)).sum();
         }
         if let Some(g) = &self.ground {
-            // L = 10 log10 Σ 10^(L_i/10).
-            let e: f64 = g.total_db.iter().filter(|l| l.is_finite()).map(|l| 10f64.powf(l / 10.0)).sum();
-            k.overall_level_db = (e > 0.0).then(|| 10.0 * e.log10());
+            let finite: Vec<f64> = g.total_db.iter().copied().filter(|l| l.is_finite()).collect();
+            k.overall_level_db = (!finite.is_empty()).then(|| crate::signal::energy_sum_db(&finite));
             k.highest_band = g.band_hz.iter().zip(&g.total_db).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)).map(|(f, l)| (*f, *l));
         }
         k

@@ -46,14 +46,11 @@ pub fn values(from: f64, to: f64, n: usize) -> Vec<f64> {
     }
 }
 
-/// One run of a study: the value [SI], the key numbers and the total ground level per band
-/// (`None` where not finite), or why the run was refused.
+/// One run of a study: the value [SI] and the key numbers, or why the run was refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyPoint {
     pub value: f64,
     pub key: Option<KeyNumbers>,
-    pub band_hz: Vec<f64>,
-    pub total_db: Vec<Option<f64>>,
     /// Reference velocity of the levels [m/s].
     pub level_reference_m_per_s: f64,
     pub error: Option<String>,
@@ -61,18 +58,15 @@ pub struct StudyPoint {
 
 /// Runs `base` with the field `path` set to `value` [SI].
 pub fn run_point(chain: &mut Chain, base: &Scenario, path: &str, value: f64) -> StudyPoint {
-    let failed = |error: String| StudyPoint { value, key: None, band_hz: vec![], total_db: vec![], level_reference_m_per_s: 0.0, error: Some(error) };
+    let failed = |error: String| StudyPoint { value, key: None, level_reference_m_per_s: 0.0, error: Some(error) };
     let s = match base.with_field(path, &format!("{value:?}")) {
         Ok(s) => s,
         Err(e) => return failed(e.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")),
     };
     match chain.run(&s, &mut |_| {}) {
         Ok(r) => {
-            let (band_hz, total_db, level_reference_m_per_s) = match &r.ground {
-                Some(g) => (g.band_hz.clone(), g.total_db.iter().map(|l| l.is_finite().then_some(*l)).collect(), g.reference_m_per_s),
-                None => (vec![], vec![], 0.0),
-            };
-            StudyPoint { value, key: Some(r.key_numbers()), band_hz, total_db, level_reference_m_per_s, error: None }
+            let level_reference_m_per_s = r.ground.as_ref().map_or(0.0, |g| g.reference_m_per_s);
+            StudyPoint { value, key: Some(r.key_numbers()), level_reference_m_per_s, error: None }
         }
         Err(e) => failed(e.to_string()),
     }
@@ -111,7 +105,7 @@ mod tests {
         assert!(overall[0] > overall[1] && overall[1] > overall[2], "{overall:?}");
         let peak = |p: &StudyPoint| p.key.as_ref().and_then(|k| k.peak_force_n);
         assert_eq!(peak(&points[0]), peak(&points[2]));
-        assert_eq!(points[1].band_hz.len(), points[1].total_db.len());
+        assert!(points[1].level_reference_m_per_s > 0.0);
         assert!(points[3].key.is_none() && points[3].error.as_deref().is_some_and(|e| e.contains("receiver.distance")), "{:?}", points[3].error);
         let json = serde_json::to_string(&points).unwrap();
         assert_eq!(serde_json::from_str::<Vec<StudyPoint>>(&json).unwrap(), points);

@@ -95,8 +95,6 @@ mod tests {
         StudyPoint {
             value: v,
             key: Some(KeyNumbers { overall_level_db: Some(level), peak_force_n: Some(2e5 + v), ..Default::default() }),
-            band_hz: vec![],
-            total_db: vec![],
             level_reference_m_per_s: 1e-9,
             error: None,
         }

@@ -148,7 +148,7 @@ mod tests {
         assert_eq!(Request::from_json(&r.to_json()).unwrap(), r);
         let study = Request::Study { id: 8, base: Box::new(Scenario::default()), path: "speed".into(), values: vec![20.0, 30.0] };
         assert_eq!(Request::from_json(&study.to_json()).unwrap(), study);
-        let point = crate::study::StudyPoint { value: 20.0, key: Some(Default::default()), band_hz: vec![63.0], total_db: vec![None], level_reference_m_per_s: 1e-9, error: None };
+        let point = crate::study::StudyPoint { value: 20.0, key: Some(Default::default()), level_reference_m_per_s: 1e-9, error: None };
         let mut res = Results::new(Scenario::default());
         res.timing_ms.insert("total".into(), 1.5);
         for m in [
