@@ -1,9 +1,12 @@
-//! The receiver map against single runs (issue 12 item 4): a whole-chain run with an empty cache,
-//! then maps of the default scenario from an empty cache — 21 × 15 points (7 distances per side and
-//! the receiver) and the default 21 × 31 — on all threads and on one, then the 21 × 15 map with one
-//! assessment metric (FTA L_V: a time history synthesized and assessed at every point), then the
-//! 21 × 15 map alone (`Chain::map_only`, the app's map worker: no single run's stage 3). Reports
-//! wall time, the ratio to the single run, and the process CPU time.
+//! The receiver map against single runs (issue 12 item 4). Each round times, one after the other
+//! on the same machine state, a whole-chain single run with an empty cache, the 21 × 15 map alone
+//! (`Chain::map_only`, what the app's map worker computes: stages 0–2 and the map, no single run's
+//! stage 3) and the same map with its own single run (`Chain::run_map_metric`, what `crossvib map`
+//! computes); the ratios are of the minima over the rounds, so a busy moment of a shared machine
+//! does not land on one side only. Then the default 21 × 31 map, the 21 × 15 map on one thread (its
+//! CPU time), and the 21 × 15 map with one assessment metric (FTA L_V: a time history synthesized
+//! and assessed at every point). Reports wall time, the ratio to the single run and the process
+//! CPU time.
 //! `cargo bench --bench map`
 
 use crossvib::chain::{native_clock_ms, Chain};
@@ -17,64 +20,77 @@ fn min(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
+/// Wall and CPU time [ms] of `f`, or its error.
+fn timed<T, E: std::fmt::Display>(f: impl FnOnce() -> Result<T, E>) -> Option<(f64, f64)> {
+    let (t0, c0) = (native_clock_ms(), cpu_ms());
+    let r = f();
+    let out = (native_clock_ms() - t0, cpu_ms() - c0);
+    match r {
+        Ok(_) => Some(out),
+        Err(e) => {
+            eprintln!("{e}");
+            None
+        }
+    }
+}
+
 fn main() {
     let s = Scenario::default();
-    // `cargo bench` passes --bench; `cargo test --all-targets` runs this once, quickly, as a smoke test.
+    // `cargo bench` passes --bench; `cargo test --all-targets` runs one round, quickly, as a smoke test.
     let full = std::env::args().any(|a| a == "--bench");
-    let reps = if full { 3 } else { 1 };
-    let mut single = Vec::new();
-    for _ in 0..reps {
-        let t0 = native_clock_ms();
-        if let Err(e) = Chain::default().run(&s, &mut |_| {}) {
-            eprintln!("{e}");
-            return;
-        }
-        single.push(native_clock_ms() - t0);
-    }
-    let single = min(&single);
-    println!("single run, whole chain, empty cache: {single:.0} ms (min of {reps})");
-    let grids = [
-        ("21 x 15 (7 distances per side + receiver)", MapGrid::with_receiver(linear(-40.0, 40.0, 21), both_sides(&logarithmic(4.0, 100.0, 7)), &s)),
-        ("default 21 x 31", MapGrid::default_for(&s)),
-    ];
+    let rounds = if full { 5 } else { 1 };
+    let small = MapGrid::with_receiver(linear(-40.0, 40.0, 21), both_sides(&logarithmic(4.0, 100.0, 7)), &s);
+    let name = "21 x 15 (7 distances per side + receiver)";
+    let points = small.x_m.len() * small.y_m.len();
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let cases = [(&grids[0], None), (&grids[1], None), (&grids[0], Some("fta_lv_max_vdb"))];
-    for ((name, grid), metric) in cases.into_iter().take(if full { 3 } else { 1 }) {
+    let (mut single, mut alone, mut with_run) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        let Some(a) = timed(|| Chain::default().run(&s, &mut |_| {})) else { return };
+        let Some(b) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else { return };
+        let Some(c) = timed(|| Chain::default().run_map_metric(&s, &small, None, &mut |_| {})) else { return };
+        single.push(a);
+        alone.push(b);
+        with_run.push(c);
+    }
+    let wall = |v: &[(f64, f64)]| min(&v.iter().map(|p| p.0).collect::<Vec<_>>());
+    let cpu = |v: &[(f64, f64)]| min(&v.iter().map(|p| p.1).collect::<Vec<_>>());
+    let one = wall(&single);
+    println!("single run, whole chain, empty cache, {threads} thread(s): {one:.0} ms (min of {rounds} rounds; CPU {:.0} ms)", cpu(&single));
+    println!(
+        "map alone (stages 0–2 and the map) {name} = {points} points, {threads} thread(s): {:.0} ms = {:.2} single runs (CPU {:.0} ms)",
+        wall(&alone),
+        wall(&alone) / one,
+        cpu(&alone)
+    );
+    println!(
+        "map with its own single run {name} = {points} points, {threads} thread(s): {:.0} ms = {:.2} single runs (CPU {:.0} ms)",
+        wall(&with_run),
+        wall(&with_run) / one,
+        cpu(&with_run)
+    );
+    if !full {
+        return;
+    }
+    let default = MapGrid::default_for(&s);
+    let cases: [(&str, &MapGrid, Option<&str>, usize); 3] = [
+        ("default 21 x 31", &default, None, threads),
+        (name, &small, None, 1),
+        (name, &small, Some("fta_lv_max_vdb"), threads),
+    ];
+    for (name, grid, metric, t) in cases {
+        let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(t).build() else { return };
+        let mut times = Vec::new();
+        for _ in 0..3 {
+            let Some(r) = timed(|| pool.install(|| Chain::default().run_map_metric(&s, grid, metric, &mut |_| {}))) else { return };
+            times.push(r);
+        }
         let points = grid.x_m.len() * grid.y_m.len();
-        let name = match metric {
-            Some(k) => format!("{name} with {k}"),
-            None => name.to_string(),
-        };
-        for t in if full { vec![threads, 1] } else { vec![threads] } {
-            let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(t).build() else { return };
-            let (mut wall, mut cpu) = (Vec::new(), Vec::new());
-            for _ in 0..reps {
-                let (t0, c0) = (native_clock_ms(), cpu_ms());
-                // The map includes its own single run (stages 1–2 and the receiver's results).
-                let r = pool.install(|| Chain::default().run_map_metric(&s, grid, metric, &mut |_| {}));
-                wall.push(native_clock_ms() - t0);
-                cpu.push(cpu_ms() - c0);
-                if let Err(e) = r {
-                    eprintln!("{e}");
-                    return;
-                }
-            }
-            let w = min(&wall);
-            println!("map {name} = {points} points, {t} thread(s): {w:.0} ms = {:.2} single runs (CPU {:.0} ms)", w / single, min(&cpu));
-        }
+        let name = metric.map_or(name.to_string(), |k| format!("{name} with {k}"));
+        println!(
+            "map with its own single run {name} = {points} points, {t} thread(s): {:.0} ms = {:.2} single runs (CPU {:.0} ms)",
+            wall(&times),
+            wall(&times) / one,
+            cpu(&times)
+        );
     }
-    // The map alone, as the app's map worker computes it: stages 0–2 and the map, without the single
-    // run's stage 3 (the app shows that run already).
-    let (name, grid) = &grids[0];
-    let mut wall = Vec::new();
-    for _ in 0..reps {
-        let t0 = native_clock_ms();
-        if let Err(e) = Chain::default().map_only(&s, grid, None, &mut |_| {}) {
-            eprintln!("{e}");
-            return;
-        }
-        wall.push(native_clock_ms() - t0);
-    }
-    let w = min(&wall);
-    println!("map alone (stages 0–2 and the map) {name}, {threads} thread(s): {w:.0} ms = {:.2} single runs", w / single);
 }

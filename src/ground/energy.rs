@@ -6,9 +6,9 @@
 //! with Filon weights (exact for amplitudes linear between grid points), so the comb filtering of the
 //! axle pattern is integrated exactly however fine it is.
 
-use super::grid::e01;
+use super::grid::{e01, e01_with};
 use crate::interp::{self, lerp};
-use crate::signal::Band;
+use crate::signal::{cis, Band};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -99,7 +99,7 @@ impl PolarSeries {
     pub fn at(&self, (i, t): (usize, f64)) -> C {
         let m = lerp(self.ln_mag[i], self.ln_mag[i + 1], t);
         let p = lerp(self.phase[i], self.phase[i + 1], t);
-        C::from_polar(m.exp(), p)
+        cis(p) * m.exp()
     }
 
     pub fn magnitude_at(&self, (i, t): (usize, f64)) -> f64 {
@@ -122,7 +122,16 @@ fn panel(a: f64, b: f64, tau: f64) -> (C, C) {
     let h = b - a;
     let y = -2.0 * PI * tau;
     let (e0, e1) = e01(y * h);
-    let ph = C::new(0.0, y * a).exp() * h;
+    let ph = cis(y * a) * h;
+    (ph * (e0 - e1), ph * e1)
+}
+
+/// [`panel`] with the phases e^{−i2πaτ} and e^{−i2πbτ} given.
+#[inline]
+fn panel_with(a: f64, b: f64, tau: f64, phase_a: C, phase_b: C) -> (C, C) {
+    let h = b - a;
+    let (e0, e1) = e01_with(-2.0 * PI * tau * h, || phase_b * phase_a.conj());
+    let ph = phase_a * h;
     (ph * (e0 - e1), ph * e1)
 }
 
@@ -141,8 +150,18 @@ pub fn delayed_sum_energy(f: &[f64], b: &[Vec<C>], tau: &[f64], bands: &[Band]) 
         return out;
     }
     let (mut ba, mut bb) = (Vec::with_capacity(nk), Vec::with_capacity(nk));
+    // The wheelsets' phases e^{−i2πfτ_k} at the ends of the panel: a pair's is a product of two, so
+    // a panel costs nk complex exponentials rather than one per pair (the start's are the previous
+    // panel's end's inside a band).
+    let (mut pa, mut pc) = (vec![C::default(); nk], vec![C::default(); nk]);
+    let phases = |f: f64, p: &mut [C]| {
+        for (p, t) in p.iter_mut().zip(tau) {
+            *p = cis(-2.0 * PI * f * t);
+        }
+    };
     for (e, band) in out.iter_mut().zip(bands) {
         let mut acc = 0.0;
+        let mut at = f64::NAN;
         for i in 0..f.len() - 1 {
             let (a, c) = (f[i].max(band.lower), f[i + 1].min(band.upper));
             if c <= a || f[i + 1] <= f[i] || c.is_nan() {
@@ -151,10 +170,17 @@ pub fn delayed_sum_energy(f: &[f64], b: &[Vec<C>], tau: &[f64], bands: &[Band]) 
             let h = f[i + 1] - f[i];
             lerp_columns(b, i, (a - f[i]) / h, &mut ba);
             lerp_columns(b, i, (c - f[i]) / h, &mut bb);
+            if a == at {
+                std::mem::swap(&mut pa, &mut pc);
+            } else {
+                phases(a, &mut pa);
+            }
+            phases(c, &mut pc);
+            at = c;
             for k in 0..nk {
                 acc += 0.5 * (ba[k].norm_sqr() + bb[k].norm_sqr()) * (c - a);
                 for m in k + 1..nk {
-                    let (wa, wb) = panel(a, c, tau[k] - tau[m]);
+                    let (wa, wb) = panel_with(a, c, tau[k] - tau[m], pa[k] * pa[m].conj(), pc[k] * pc[m].conj());
                     acc += 2.0 * (wa * ba[k] * ba[m].conj() + wb * bb[k] * bb[m].conj()).re;
                 }
             }

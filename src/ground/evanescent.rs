@@ -201,56 +201,72 @@ pub fn strip_k1_kernel(beta: f64, y: f64, b: f64) -> f64 {
 /// T1(β, y) [m²/N] with its estimated absolute error, for β above every soil wavenumber at ω.
 /// `None` when β is not far enough above them (then use the general quadrature).
 pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64) -> Option<(C, f64)> {
+    receiver_kernels(soil, omega, beta, &[y], b).pop().flatten()
+}
+
+/// [`receiver_kernel`] at each of the distances `ys` [m], the soil's G evaluated once per node for
+/// all of them: the nodes are those of the farthest distance that needs a sum (the finest step;
+/// a nearer one's sum is as accurate on them).
+pub fn receiver_kernels(soil: &LayeredSoil, omega: f64, beta: f64, ys: &[f64], b: f64) -> Vec<Option<(C, f64)>> {
+    let none = || ys.iter().map(|_| None).collect();
     let cs = soil.min_shear_speed();
     // Slowest possible wave: Rayleigh speed ≥ 0.85 C_s,min (Poisson ratio ≥ 0).
     let k_max = omega / (0.85 * cs);
     if beta.is_nan() || beta <= 1.05 * k_max {
-        return None;
+        return none();
     }
     let alpha = (beta * beta - k_max * k_max).sqrt();
-    let top = soil.layers.first().map(|(_, m)| *m).or(soil.halfspace)?;
+    let Some(top) = soil.layers.first().map(|(_, m)| *m).or(soil.halfspace) else { return none() };
     // A = (1 − ν)/G = (λ + 2G)/(2G(λ + G)) of the top material (complex moduli).
     let (g, m) = (top.cs * top.cs * top.rho, top.cp * top.cp * top.rho);
     let a = m / (g * (m - g) * 2.0);
     // Next term of the top layer's expansion, G ≈ A/k + B/k³ (B ∝ ω²), from one evaluation far out.
     let k1 = 1e3 * omega / cs;
     let x1 = C::new(omega * omega / (k1 * k1), 0.0) / (top.cs * top.cs);
-    let g1 = LayeredSoil::halfspace(top).gzz(k1, omega)? * k1;
-    let bcoef = (g1 - a) / x1 * (C::new(omega * omega, 0.0) / (top.cs * top.cs));
+    let Some(g1) = LayeredSoil::halfspace(top).gzz(k1, omega) else { return none() };
+    let bcoef = (g1 * k1 - a) / x1 * (C::new(omega * omega, 0.0) / (top.cs * top.cs));
     // Below this bound nothing is computed: the value is at most of its order.
-    let bound = a.norm() / b * (-alpha * (y - b).max(0.0)).exp();
-    if bound < 1e-18 * a.norm() / b {
-        return Some((C::default(), bound));
-    }
-    let k0_strip = strip_k0_kernel(beta, y, b);
-    let asym = a * (k0_strip / PI) + bcoef * (strip_k1_kernel(beta, y, b) / PI);
+    let bound = |y: f64| a.norm() / b * (-alpha * (y - b).max(0.0)).exp();
+    let summed: Vec<usize> = (0..ys.len()).filter(|&i| bound(ys[i]) >= 1e-18 * a.norm() / b).collect();
+    let mut out: Vec<Option<(C, f64)>> = ys.iter().map(|&y| Some((C::default(), bound(y)))).collect();
+    let Some(y_far) = summed.iter().map(|&i| ys[i]).reduce(f64::max) else { return out };
     // Uniform trapezoid for the remainder: aliasing e^{-α(2π/h − y − b)} ≤ e^{-40} relative to e^{-αy}.
-    let h = 2.0 * PI / (40.0 / alpha + 2.0 * y + 2.0 * b);
+    let h = 2.0 * PI / (40.0 / alpha + 2.0 * y_far + 2.0 * b);
     let h_top = soil.layers.first().map(|(h, _)| *h).unwrap_or(f64::INFINITY);
     let end = (40.0 * omega / cs).max(10.0 * beta).max(if h_top.is_finite() { 40.0 / h_top } else { 0.0 });
     let n = (end / h).ceil() as usize;
     if n > 200_000 {
-        return None;
+        // Too fine for the farthest: each distance on its own nodes (the nearer may still do).
+        return if ys.len() == 1 { none() } else { ys.iter().map(|&y| receiver_kernel(soil, omega, beta, y, b)).collect() };
     }
-    let (mut sum, mut abs, mut last) = (C::default(), 0.0, 0.0);
+    let mut sums = vec![(C::default(), 0.0); summed.len()];
+    let mut last = 0.0;
     for j in 0..=n {
         let gm = j as f64 * h;
         let k = (beta * beta + gm * gm).sqrt();
-        let gz = soil.gzz(k, omega)?;
+        let Some(gz) = soil.gzz(k, omega) else { return none() };
         let r = gz - a / k - bcoef / (k * k * k);
         let x = gm * b;
         let sinc = if x.abs() < 1e-8 { 1.0 } else { x.sin() / x };
         let w = if j == 0 || j == n { 0.5 * h } else { h };
-        let t = r * (sinc * (gm * y).cos() * w);
-        abs += t.norm();
-        sum += t;
+        for (&i, (sum, abs)) in summed.iter().zip(sums.iter_mut()) {
+            let t = r * (sinc * (gm * ys[i]).cos() * w);
+            *abs += t.norm();
+            *sum += t;
+        }
         last = r.norm();
     }
-    let value = asym + sum / PI;
-    // Round-off of the sum and of the K0 part, and the truncated tail: ∫_E^∞ R sinc cos ≈ R(E)/(bE(y−b)).
-    let tail = last / (b * end * (y - b).abs().max(1.0)) / PI;
-    let noise = 1e-15 * abs / PI + 1e-13 * (a * k0_strip).norm() / PI + tail;
-    Some((value, noise))
+    for (&i, &(sum, abs)) in summed.iter().zip(&sums) {
+        let y = ys[i];
+        let k0_strip = strip_k0_kernel(beta, y, b);
+        let asym = a * (k0_strip / PI) + bcoef * (strip_k1_kernel(beta, y, b) / PI);
+        let value = asym + sum / PI;
+        // Round-off of the sum and of the K0 part, and the truncated tail: ∫_E^∞ R sinc cos ≈ R(E)/(bE(y−b)).
+        let tail = last / (b * end * (y - b).abs().max(1.0)) / PI;
+        let noise = 1e-15 * abs / PI + 1e-13 * (a * k0_strip).norm() / PI + tail;
+        out[i] = Some((value, noise));
+    }
+    out
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@
 //! coarse elsewhere. Oscillating kernels e^{iyx} are integrated with Filon weights (exact for a
 //! piecewise-linear rest of the integrand), so the grid need not resolve cos(γ y) at 16 m.
 
+use crate::signal::cis;
 use num_complex::Complex64;
 
 type C = Complex64;
@@ -64,32 +65,51 @@ impl NodeSpec {
 
 /// (∫_0^1 e^{iθs} ds, ∫_0^1 s e^{iθs} ds), accurate for small θ.
 pub(crate) fn e01(theta: f64) -> (C, C) {
+    e01_with(theta, || cis(theta))
+}
+
+/// [`e01`] with e^{iθ} from `phase` (called only when |θ| ≥ 0.5), for callers that have it as a
+/// ratio of phases already.
+#[inline]
+pub(crate) fn e01_with(theta: f64, phase: impl FnOnce() -> C) -> (C, C) {
     if theta.abs() < 0.5 {
-        // Σ (iθ)^n / (n! (n + 1)) and Σ (iθ)^n / (n! (n + 2)), to n = 13, in real arithmetic:
-        // the even terms are real, the odd ones imaginary.
-        let (mut r0, mut i0, mut r1, mut i1) = (0.0, 0.0, 0.0, 0.0);
-        let mut term = 1.0; // θ^n / n!
-        for n in 0..14 {
-            let sign = if n % 4 < 2 { 1.0 } else { -1.0 };
-            let (a, b) = (sign * term / (n as f64 + 1.0), sign * term / (n as f64 + 2.0));
-            if n % 2 == 0 {
-                r0 += a;
-                r1 += b;
-            } else {
-                i0 += a;
-                i1 += b;
-            }
-            term *= theta / (n as f64 + 1.0);
-        }
-        (C::new(r0, i0), C::new(r1, i1))
+        // Σ (iθ)^n / (n! (n + 1)) and Σ (iθ)^n / (n! (n + 2)) to n = 13 in u = θ²: the even terms
+        // are real, the odd ones imaginary (error below 0.5^14/14! ≈ 7e-16).
+        let u = theta * theta;
+        let horner = |c: &[f64; 7]| c.iter().rev().fold(0.0, |acc, &k| acc * u + k);
+        let [r0, i0, r1, i1] = &E01_SERIES;
+        (C::new(horner(r0), theta * horner(i0)), C::new(horner(r1), theta * horner(i1)))
     } else {
-        let iz = C::new(0.0, theta);
-        let e = iz.exp();
-        let e0 = (e - 1.0) / iz;
-        let e1 = e / iz + (e - 1.0) / (theta * theta);
-        (e0, e1)
+        let e = phase();
+        let inv = 1.0 / theta;
+        // 1/(iθ) = −i/θ
+        let em1 = e - 1.0;
+        (C::new(em1.im * inv, -em1.re * inv), C::new(e.im * inv, -e.re * inv) + em1 * (inv * inv))
     }
 }
+
+/// Coefficients in θ² of [`e01`]'s series: Re E0, Im E0 / θ, Re E1, Im E1 / θ; term m of the
+/// even (n = 2m) and odd (n = 2m + 1) parts is (−1)^m / (n! (n + 1)) for E0 and (−1)^m / (n! (n + 2)) for E1.
+const E01_SERIES: [[f64; 7]; 4] = {
+    let mut c = [[0.0; 7]; 4];
+    let mut m = 0;
+    while m < 7 {
+        let (even, odd) = (2 * m, 2 * m + 1);
+        let sign = if m % 2 == 0 { 1.0 } else { -1.0 };
+        let (mut fe, mut k) = (1.0, 1);
+        while k <= even {
+            fe *= k as f64;
+            k += 1;
+        }
+        let fo = fe * odd as f64;
+        c[0][m] = sign / (fe * (even + 1) as f64);
+        c[1][m] = sign / (fo * (odd + 1) as f64);
+        c[2][m] = sign / (fe * (even + 2) as f64);
+        c[3][m] = sign / (fo * (odd + 2) as f64);
+        m += 1;
+    }
+    c
+};
 
 /// Weights W_j with Σ f_j W_j = ∫_{x_0}^{x_n} f(x) e^{iyx} dx for f linear between the nodes x_j.
 /// For y = 0 these are the trapezoid weights; Re W integrates against cos(yx), Im W against sin(yx).
@@ -102,7 +122,7 @@ pub fn filon_weights(x: &[f64], y: f64) -> Vec<C> {
 /// [`filon_weights`] into `out`, with one complex exponential per node: e^{iyh} of each interval is
 /// the ratio of its end phases.
 pub fn filon_weights_into(x: &[f64], y: f64, out: &mut Vec<C>) {
-    filon_weights_by(x, y, |j| C::new(0.0, y * x[j]).exp(), out);
+    filon_weights_by(x, y, |j| cis(y * x[j]), out);
 }
 
 /// [`filon_weights_into`] with the node phases e^{iyx_j} from `phase(j)`, for callers that share
@@ -120,13 +140,7 @@ pub fn filon_weights_by(x: &[f64], y: f64, mut phase: impl FnMut(usize) -> C, ou
         let pb = phase(j + 1);
         if h > 0.0 {
             let theta = y * h;
-            let (e0, e1) = if theta.abs() < 0.5 {
-                e01(theta)
-            } else {
-                let e = pb * pa.conj();
-                let iz = C::new(0.0, theta);
-                ((e - 1.0) / iz, e / iz + (e - 1.0) / (theta * theta))
-            };
+            let (e0, e1) = e01_with(theta, || pb * pa.conj());
             // ∫_a^b φ_a e^{iyx} = h (E0 − E1) e^{iya};  ∫_a^b φ_b e^{iyx} = h E1 e^{iya}
             out[j] += pa * (e0 - e1) * h;
             out[j + 1] += pa * e1 * h;
@@ -146,8 +160,9 @@ pub fn trapezoid_weights(x: &[f64]) -> Vec<f64> {
 pub struct Table {
     k: Vec<f64>,
     g: Vec<C>,
-    /// Lagrange denominators 1/Π(k_m − k_n) for the stencil starting at i − 1, per interval i.
-    den: Vec<[f64; 4]>,
+    /// Per interval i: the Lagrange cubic of the stencil starting at i − 1 in powers of u = k − k_i
+    /// ([c0, c1, c2, c3], c0 = G_i): a look-up is three Horner steps.
+    cubic: Vec<[C; 4]>,
 }
 
 impl Table {
@@ -159,23 +174,26 @@ impl Table {
         let g: Option<Vec<C>> = k.iter().map(|&k| f(k)).collect();
         let g = g?;
         let n = k.len();
-        let den = (0..n - 1)
+        let cubic = (0..n - 1)
             .map(|i| {
                 let s = stencil(i, n);
-                let xs = [k[s], k[s + 1], k[s + 2], k[s + 3]];
-                let mut d = [1.0; 4];
+                // Node offsets from k_i; L_m(u) = Π_{q≠m} (u − e_q) / (e_m − e_q).
+                let e = [k[s] - k[i], k[s + 1] - k[i], k[s + 2] - k[i], k[s + 3] - k[i]];
+                let mut c = [C::default(); 4];
                 for m in 0..4 {
-                    for q in 0..4 {
-                        if q != m {
-                            d[m] *= xs[m] - xs[q];
-                        }
-                    }
-                    d[m] = 1.0 / d[m];
+                    let [a, b, d] = [(m + 1) % 4, (m + 2) % 4, (m + 3) % 4].map(|q| e[q]);
+                    let den = (e[m] - a) * (e[m] - b) * (e[m] - d);
+                    let w = g[s + m] / den;
+                    c[3] += w;
+                    c[2] -= w * (a + b + d);
+                    c[1] += w * (a * b + a * d + b * d);
                 }
-                d
+                // At u = 0 the cubic is the node value itself.
+                c[0] = g[i];
+                c
             })
             .collect();
-        Some(Self { k, g, den })
+        Some(Self { k, g, cubic })
     }
 
     /// Nodes [rad/m].
@@ -211,14 +229,9 @@ impl Table {
             i -= 1;
         }
         *cursor = i;
-        let s = stencil(i, n);
-        let d = &self.den[i];
-        let x = [k - self.k[s], k - self.k[s + 1], k - self.k[s + 2], k - self.k[s + 3]];
-        let w0 = x[1] * x[2] * x[3] * d[0];
-        let w1 = x[0] * x[2] * x[3] * d[1];
-        let w2 = x[0] * x[1] * x[3] * d[2];
-        let w3 = x[0] * x[1] * x[2] * d[3];
-        self.g[s] * w0 + self.g[s + 1] * w1 + self.g[s + 2] * w2 + self.g[s + 3] * w3
+        let [c0, c1, c2, c3] = &self.cubic[i];
+        let u = k - self.k[i];
+        c0 + (c1 + (c2 + c3 * u) * u) * u
     }
 }
 

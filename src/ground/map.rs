@@ -334,30 +334,46 @@ pub fn compute_cached(
         }
     };
     let t = t.as_ref();
-    let tt = TrainTransfer::compute(&t, s)?;
-    let forces = match dynamic {
-        Some(input) => {
-            let (vehicle, _) = response::vehicle_model(s);
-            let table = ReceptanceTable::new(vehicle, &t, &input.roughness.f_hz);
-            Some(contact_forces_with_progress(&t, &tt, s, input, &table, &mut |f| progress(mark(0.6 + 0.15 * f)))?)
-        }
-        None => None,
-    };
-    progress(mark(0.75));
     let a = s.vehicle.axle_offsets();
     let offsets = sorted_distinct(grid.x_m.iter().flat_map(|&x| ReceiverPath::offsets(&a, x)).collect());
     let direct_offsets = sorted_distinct(grid.x_m.iter().map(|x| x.abs()).collect());
     let sols: Vec<_> = t.receiver_solutions().collect();
-    let both = par_map(&sols, |sol| {
-        let (kernels, half) = sol.receiver_kernels_with_half(&distances);
-        let mut out = Vec::new();
-        sol.receiver_field(&kernels, &offsets, &mut out);
-        let mut out_half = Vec::new();
-        sol.receiver_field(&half, &direct_offsets, &mut out_half);
-        (out, out_half)
-    });
+    // The train's part (its moving-load receptances, then the contact forces) and the ground's (the
+    // fields per frequency, the quasi-static kernels per distance) need nothing of each other: side
+    // by side.
+    let (train, (both, quasi_static)) = join(
+        || -> Result<_, ChainError> {
+            let tt = TrainTransfer::compute(t, s)?;
+            let forces = match dynamic {
+                Some(input) => {
+                    let (vehicle, _) = response::vehicle_model(s);
+                    let table = ReceptanceTable::new(vehicle, t, &input.roughness.f_hz);
+                    Some(contact_forces_with_progress(t, &tt, s, input, &table, &mut |_| {})?)
+                }
+                None => None,
+            };
+            Ok((tt, forces))
+        },
+        || {
+            join(
+                || {
+                    par_map(&sols, |sol| {
+                        let (kernels, half) = sol.receiver_kernels_with_half(&distances);
+                        let mut out = Vec::new();
+                        sol.receiver_field(&kernels, &offsets, &mut out);
+                        let mut out_half = Vec::new();
+                        sol.receiver_field(&half, &direct_offsets, &mut out_half);
+                        (out, out_half)
+                    })
+                },
+                || par_map(&t.solutions, |sol| sol.quasi_static_at_distances(s.speed, &distances)),
+            )
+        },
+    );
+    let (tt, forces) = train?;
+    // Per distance, per frequency.
+    let quasi_static: Vec<Vec<QuasiStatic>> = (0..distances.len()).map(|id| quasi_static.iter().map(|q| q[id]).collect()).collect();
     let (field, direct_half): (Vec<_>, Vec<_>) = both.into_iter().unzip();
-    let quasi_static = par_map(&distances, |&d| t.solutions.iter().map(|sol| sol.quasi_static_at(s.speed, d)).collect::<Vec<_>>());
     progress(mark(0.9));
     let quasi_static_energy = par_map(&(0..distances.len()).collect::<Vec<_>>(), |&id| {
         let mut tt = tt.clone();
@@ -589,6 +605,17 @@ fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> 
 #[cfg(target_arch = "wasm32")]
 fn par_map<T, R>(items: &[T], f: impl Fn(&T) -> R) -> Vec<R> {
     items.iter().map(f).collect()
+}
+
+/// Both results, side by side natively (rayon) and one after the other in the browser's worker.
+#[cfg(not(target_arch = "wasm32"))]
+fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    rayon::join(a, b)
+}
+
+#[cfg(target_arch = "wasm32")]
+fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+    (a(), b())
 }
 
 /// Level against distance on one side of the track along the receiver line x = x_r.

@@ -21,6 +21,7 @@
 
 use super::grid::{filon_weights, filon_weights_by, Table};
 use crate::scenario::GroundCoupling;
+use crate::signal::cis;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -88,7 +89,22 @@ impl Modes {
             split,
             p1: near.iter().map(|&g| sinc(g * b)).collect(),
             p2: near.iter().map(|&g| psi2(g, b)).collect(),
-            eb: far.iter().map(|&g| C::new(0.0, g * b).exp()).collect(),
+            eb: far.iter().map(|&g| cis(g * b)).collect(),
+        }
+    }
+
+    /// The modes on the nodes `sub` = γ[idx[i]] (idx increasing) of this set's nodes `gamma`:
+    /// taken from here where this set has them, computed where the split differs.
+    fn subset(&self, gamma: &[f64], idx: &[usize], sub: &[f64], b: f64) -> Self {
+        let n = sub.len();
+        let split = sub.iter().position(|&g| g >= 2.0 / b).unwrap_or(n.saturating_sub(1));
+        let (near, far) = if n == 0 { (&idx[..0], &idx[..0]) } else { (&idx[..=split], &idx[split..]) };
+        let s = self.split;
+        Self {
+            split,
+            p1: near.iter().map(|&i| if i <= s { self.p1[i] } else { sinc(gamma[i] * b) }).collect(),
+            p2: near.iter().map(|&i| if i <= s { self.p2[i] } else { psi2(gamma[i], b) }).collect(),
+            eb: far.iter().map(|&i| if i >= s { self.eb[i - s] } else { cis(gamma[i] * b) }).collect(),
         }
     }
 }
@@ -109,24 +125,10 @@ impl StripWeights {
         let modes = Modes::new(&gamma, b);
         let mut w = Self::zero(gamma, b, coupling);
         w.add_compliance_weights(&modes);
-        w.add_receiver_weights(&modes, d, &mut Scratch::default());
+        let mut sc = Scratch::default();
+        phases_at(&w.gamma, d, &mut sc.ed);
+        add_receiver_weights(&w.gamma, b, &modes, d, &mut sc, &mut w.w_t1, &mut w.w_t2);
         w
-    }
-
-    /// Only the receiver weights (T1, T2; the compliance weights are zero), for each of `distances`
-    /// on the same γ nodes, for [`receiver_integrals`]: the modes and e^{iγb} are computed once for
-    /// all of them, e^{iγd} once per distance.
-    pub fn receivers_only(gamma: &[f64], b: f64, distances: &[f64], coupling: GroundCoupling) -> Vec<Self> {
-        let modes = Modes::new(gamma, b);
-        let mut scratch = Scratch::default();
-        distances
-            .iter()
-            .map(|&d| {
-                let mut w = Self::zero(gamma.to_vec(), b, coupling);
-                w.add_receiver_weights(&modes, d, &mut scratch);
-                w
-            })
-            .collect()
     }
 
     fn zero(gamma: Vec<f64>, b: f64, coupling: GroundCoupling) -> Self {
@@ -169,37 +171,6 @@ impl StripWeights {
             // ψ2² = 9/(γ⁴b⁶) [(1 + x²)/2 + (x² − 1)/2 cos 2x − x sin 2x], x = bγ
             let x = b * g;
             self.w_c22[split + j] += 9.0 / (g4 * b6) * ((1.0 + x * x) / 2.0 * k0[j].re + (x * x - 1.0) / 2.0 * k2b[j].re - x * k2b[j].im) / PI;
-        }
-    }
-
-    /// T1 and T2 at distance `d`: Filon against cos γd / sin γd near, ν = d ± b far, with the
-    /// phases e^{iγ(d ± b)} = e^{iγd} e^{±iγb}.
-    fn add_receiver_weights(&mut self, m: &Modes, d: f64, sc: &mut Scratch) {
-        let (gamma, b, split) = (&self.gamma, self.b, m.split);
-        if gamma.is_empty() {
-            return;
-        }
-        sc.ed.clear();
-        sc.ed.extend(gamma.iter().map(|&g| C::new(0.0, g * d).exp()));
-        let near = &gamma[..=split];
-        filon_weights_by(near, d, |j| sc.ed[j], &mut sc.fil);
-        for j in 0..near.len() {
-            self.w_t1[j] += sc.fil[j].re * m.p1[j] / PI;
-            self.w_t2[j] += sc.fil[j].im * m.p2[j] / PI;
-        }
-        let far = &gamma[split..];
-        if far.len() < 2 {
-            return;
-        }
-        filon_weights_by(far, d + b, |j| sc.ed[split + j] * m.eb[j], &mut sc.kp);
-        filon_weights_by(far, d - b, |j| sc.ed[split + j] * m.eb[j].conj(), &mut sc.km);
-        let (b2, b3) = (b * b, b.powi(3));
-        for (j, &g) in far.iter().enumerate() {
-            let (kp, km, g2) = (sc.kp[j], sc.km[j], g * g);
-            // sinc cos(γd) = [sin((d+b)γ) − sin((d−b)γ)]/(2bγ)
-            self.w_t1[split + j] += (kp.im - km.im) / (2.0 * b * g) / PI;
-            // ψ2 sin(γd) = 3/(2γ²b³)[cos((d−b)γ) − cos((d+b)γ)] − 3/(2γb²)[sin((d+b)γ) + sin((d−b)γ)]
-            self.w_t2[split + j] += (3.0 / (2.0 * g2 * b3) * (km.re - kp.re) - 3.0 / (2.0 * g * b2) * (kp.im + km.im)) / PI;
         }
     }
 
@@ -250,20 +221,96 @@ impl StripWeights {
     }
 }
 
-/// T1 and T2 at β for several receiver distances at once (`weights`, all on the same γ nodes, one
-/// per distance): G is looked up once per γ node. `out[i]` = (T1, T2) of `weights[i]`; `scratch`
+/// e^{iγd} at the nodes γ, into `out`.
+fn phases_at(gamma: &[f64], d: f64, out: &mut Vec<C>) {
+    out.clear();
+    out.extend(gamma.iter().map(|&g| cis(g * d)));
+}
+
+/// T1 and T2 weights at distance `d` added to `w_t1`, `w_t2`, with the node phases e^{iγd} in
+/// `sc.ed`: Filon against cos γd / sin γd near, ν = d ± b far, with the phases
+/// e^{iγ(d ± b)} = e^{iγd} e^{±iγb}.
+fn add_receiver_weights(gamma: &[f64], b: f64, m: &Modes, d: f64, sc: &mut Scratch, w_t1: &mut [f64], w_t2: &mut [f64]) {
+    let split = m.split;
+    if gamma.is_empty() {
+        return;
+    }
+    let near = &gamma[..=split];
+    filon_weights_by(near, d, |j| sc.ed[j], &mut sc.fil);
+    for j in 0..near.len() {
+        w_t1[j] += sc.fil[j].re * m.p1[j] / PI;
+        w_t2[j] += sc.fil[j].im * m.p2[j] / PI;
+    }
+    let far = &gamma[split..];
+    if far.len() < 2 {
+        return;
+    }
+    filon_weights_by(far, d + b, |j| sc.ed[split + j] * m.eb[j], &mut sc.kp);
+    filon_weights_by(far, d - b, |j| sc.ed[split + j] * m.eb[j].conj(), &mut sc.km);
+    let (b2, b3) = (b * b, b.powi(3));
+    for (j, &g) in far.iter().enumerate() {
+        let (kp, km, g2) = (sc.kp[j], sc.km[j], g * g);
+        // sinc cos(γd) = [sin((d+b)γ) − sin((d−b)γ)]/(2bγ)
+        w_t1[split + j] += (kp.im - km.im) / (2.0 * b * g) / PI;
+        // ψ2 sin(γd) = 3/(2γ²b³)[cos((d−b)γ) − cos((d+b)γ)] − 3/(2γb²)[sin((d+b)γ) + sin((d−b)γ)]
+        w_t2[split + j] += (3.0 / (2.0 * g2 * b3) * (km.re - kp.re) - 3.0 / (2.0 * g * b2) * (kp.im + km.im)) / PI;
+    }
+}
+
+/// The receiver weights (T1, T2) of one distance on a γ node set, for [`receiver_integrals`]: what
+/// the map's kernels need of [`StripWeights`] (no compliance weights, the nodes kept once apart).
+#[derive(Debug, Clone, Default)]
+pub struct ReceiverWeights {
+    w_t1: Vec<f64>,
+    w_t2: Vec<f64>,
+}
+
+impl ReceiverWeights {
+    /// For each of `distances` on the nodes `gamma` (increasing from 0) of a strip of half-width
+    /// `b` [m], and with `half` (indices into `gamma`, increasing) the same on the nodes
+    /// γ[half[i]]: the modes, e^{iγb} and e^{iγd} are computed once on the full nodes and taken
+    /// from there for the half ones.
+    pub fn on_nodes(gamma: &[f64], b: f64, distances: &[f64], half: Option<&[usize]>) -> (Vec<Self>, Vec<Self>) {
+        let modes = Modes::new(gamma, b);
+        let half = half.map(|idx| {
+            let g: Vec<f64> = idx.iter().map(|&i| gamma[i]).collect();
+            let m = modes.subset(gamma, idx, &g, b);
+            (idx, g, m)
+        });
+        let mut sc = Scratch::default();
+        let (mut full, mut halves) = (Vec::with_capacity(distances.len()), Vec::new());
+        let zero = |n: usize| Self { w_t1: vec![0.0; n], w_t2: vec![0.0; n] };
+        for &d in distances {
+            phases_at(gamma, d, &mut sc.ed);
+            let mut w = zero(gamma.len());
+            add_receiver_weights(gamma, b, &modes, d, &mut sc, &mut w.w_t1, &mut w.w_t2);
+            full.push(w);
+            if let Some((idx, g, m)) = &half {
+                let ed = std::mem::take(&mut sc.ed);
+                sc.ed.extend(idx.iter().map(|&i| ed[i]));
+                let mut w = zero(g.len());
+                add_receiver_weights(g, b, m, d, &mut sc, &mut w.w_t1, &mut w.w_t2);
+                halves.push(w);
+                sc.ed = ed;
+            }
+        }
+        (full, halves)
+    }
+}
+
+/// T1 and T2 at β for several receiver distances at once (`weights` on the nodes `gamma`, one per
+/// distance): G is looked up once per γ node. `out[i]` = (T1, T2) of `weights[i]`; `scratch`
 /// keeps the looked-up values between calls.
-pub fn receiver_integrals(table: &Table, beta: f64, weights: &[StripWeights], scratch: &mut Vec<C>, out: &mut [(C, C)]) {
-    let Some(first) = weights.first() else { return };
+pub fn receiver_integrals(table: &Table, beta: f64, gamma: &[f64], weights: &[ReceiverWeights], scratch: &mut Vec<C>, out: &mut [(C, C)]) {
     let b2 = beta * beta;
     let mut cur = 0usize;
     scratch.clear();
-    scratch.extend(first.gamma.iter().map(|&g| table.at(&mut cur, (b2 + g * g).sqrt())));
+    scratch.extend(gamma.iter().map(|&g| table.at(&mut cur, (b2 + g * g).sqrt())));
     receiver_integrals_of(scratch, weights, out);
 }
 
 /// [`receiver_integrals`] from G already looked up at the weights' γ nodes (`values[j]` at node j).
-pub fn receiver_integrals_of(values: &[C], weights: &[StripWeights], out: &mut [(C, C)]) {
+pub fn receiver_integrals_of(values: &[C], weights: &[ReceiverWeights], out: &mut [(C, C)]) {
     for (w, o) in weights.iter().zip(out.iter_mut()) {
         let (mut t1, mut t2) = (C::default(), C::default());
         for ((v, a), b) in values.iter().zip(&w.w_t1).zip(&w.w_t2) {

@@ -13,7 +13,7 @@
 use super::evanescent;
 use super::grid::{filon_weights, NodeSpec, Table};
 use super::layered::LayeredSoil;
-use super::strip::{StripIntegrals, StripWeights};
+use super::strip::{ReceiverWeights, StripIntegrals, StripWeights};
 use super::track::{TrackModel, TrackResponse};
 use crate::error::ChainError;
 use crate::interp::{self, lerp};
@@ -75,7 +75,7 @@ pub struct FrequencySolution {
 }
 
 /// Quasi-static response at one frequency with its numerical noise estimate.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct QuasiStatic {
     /// Receiver displacement per unit load on each rail, ũ_g(β = ω/c) [m²/N] (divide by c for the
     /// spectrum of a moving load).
@@ -340,25 +340,33 @@ impl FrequencySolution {
             })
             .collect();
         let b = self.track.half_width;
-        let coupling = main.coupling();
         // Every other node and the last: indices into the full nodes.
         let half_of = |n: usize| -> Vec<usize> {
             let mut v: Vec<usize> = (0..n).step_by(2).chain(n.checked_sub(1)).collect();
             v.dedup();
             v
         };
-        // Per γ node set: the full weights, and the half nodes' indices and weights.
-        let weights_for = |gamma: &[f64]| {
-            let full = StripWeights::receivers_only(gamma, b, distances, coupling);
-            let half = with_half.then(|| {
-                let idx = half_of(gamma.len());
-                let g: Vec<f64> = idx.iter().map(|&i| gamma[i]).collect();
-                (idx, StripWeights::receivers_only(&g, b, distances, coupling))
-            });
-            (full, half)
+        // The γ node set of each β_i: the main one (None) or the coarse one (its index) starting at
+        // β_c 4^n, as the solution chose them.
+        let set_of: Vec<Option<usize>> = self.beta[..m]
+            .iter()
+            .map(|&x| {
+                let lo = (x > self.beta_c).then(|| self.beta_c * 4f64.powf(((x / self.beta_c).ln() / 4f64.ln()).floor()))?;
+                self.coarse_gamma.iter().position(|(l, _)| *l == lo)
+            })
+            .collect();
+        // The distances whose kernels still reach β_i (a prefix when the distances increase).
+        let live_at = |i: usize| ends.iter().take_while(|&&e| e > i).count();
+        // Per γ node set: the nodes, the full weights, and the half nodes' indices and weights, for
+        // the distances whose kernels reach the set (the others end before it is used).
+        let reach = |set: Option<usize>| (0..m).filter(|&i| set_of[i] == set).map(live_at).max().unwrap_or(0);
+        let weights_for = |gamma: &[f64], set: Option<usize>| {
+            let idx = with_half.then(|| half_of(gamma.len()));
+            let (full, half) = ReceiverWeights::on_nodes(gamma, b, &distances[..reach(set)], idx.as_deref());
+            (gamma.to_vec(), full, idx.map(|i| (i, half)))
         };
-        let main_w = weights_for(main.gamma());
-        let coarse_w: Vec<(f64, _)> = self.coarse_gamma.iter().map(|(lo, g)| (*lo, weights_for(g))).collect();
+        let main_w = weights_for(main.gamma(), None);
+        let coarse_w: Vec<_> = self.coarse_gamma.iter().enumerate().map(|(j, (_, g))| weights_for(g, Some(j))).collect();
         let empty = |on: bool| -> Vec<ReceiverKernel> {
             if on {
                 ends.iter().map(|&e| ReceiverKernel { recv_s: Vec::with_capacity(e), recv_a: Vec::with_capacity(e) }).collect()
@@ -370,20 +378,13 @@ impl FrequencySolution {
         let (mut scratch, mut scratch_half) = (Vec::new(), Vec::new());
         let mut t = vec![(C::default(), C::default()); distances.len()];
         for i in 0..m {
-            // The distances whose kernels still reach β_i (a prefix when the distances increase).
-            let live = ends.iter().take_while(|&&e| e > i).count();
+            let live = live_at(i);
             if live == 0 {
                 break;
             }
             let x = self.beta[i];
-            let (full, half) = if x <= self.beta_c {
-                &main_w
-            } else {
-                let band = ((x / self.beta_c).ln() / 4f64.ln()).floor();
-                let lo = self.beta_c * 4f64.powf(band);
-                coarse_w.iter().find(|(l, _)| *l == lo).map_or(&main_w, |(_, w)| w)
-            };
-            super::strip::receiver_integrals(table, x, &full[..live], &mut scratch, &mut t[..live]);
+            let (gamma, full, half) = set_of[i].map_or(&main_w, |j| &coarse_w[j]);
+            super::strip::receiver_integrals(table, x, gamma, &full[..live], &mut scratch, &mut t[..live]);
             for (k, &(t1, t2)) in out.iter_mut().zip(&t[..live]) {
                 k.recv_s.push(t1 * self.force_s[i]);
                 k.recv_a.push(t2 * self.moment_a[i]);
@@ -427,32 +428,41 @@ impl FrequencySolution {
     /// [`FrequencySolution::quasi_static`] at a receiver `distance` [m] from the centre line (the
     /// same on both sides: the moving loads are equal on both rails).
     pub fn quasi_static_at(&self, speed: f64, distance: f64) -> QuasiStatic {
+        self.quasi_static_at_distances(speed, &[distance]).pop().unwrap_or_default()
+    }
+
+    /// [`FrequencySolution::quasi_static_at`] at each of `distances` [m]: the track's response at
+    /// β = ω/c once, the evanescent kernels with one evaluation of G per node for all.
+    pub fn quasi_static_at_distances(&self, speed: f64, distances: &[f64]) -> Vec<QuasiStatic> {
         let (Some(table), Some(w)) = (&self.table, &self.weights) else {
-            return QuasiStatic { value: C::default(), noise: 0.0 };
+            return vec![QuasiStatic::default(); distances.len()];
         };
         let beta = self.omega / speed;
         let s = w.integrals(table, beta, false);
-        let r = self.track.solve(beta, self.omega, s.c11, s.c22);
+        let f = self.track.solve(beta, self.omega, s.c11, s.c22).ground_force_s;
         // Below the soil's wave speeds the field at the receiver is evanescent: the dedicated kernel
         // keeps its accuracy there (see `evanescent`).
-        if let Some((t1, noise)) = self
-            .soil
-            .as_ref()
-            .and_then(|soil| evanescent::receiver_kernel(soil, self.omega, beta, distance, self.track.half_width))
-        {
-            let f = r.ground_force_s;
-            return QuasiStatic { value: t1 * f, noise: noise * f.norm() };
-        }
-        let general = if distance == self.distance {
-            self.quasi_static_general(speed)
-        } else {
-            let rebuilt = |w: &StripWeights| StripWeights::new(w.gamma().to_vec(), self.track.half_width, distance, w.coupling());
-            match (&self.weights, &self.weights_half) {
-                (Some(w), Some(h)) => self.quasi_static_with(speed, &rebuilt(w), &rebuilt(h)),
-                _ => None,
-            }
+        let evanescent = match &self.soil {
+            Some(soil) => evanescent::receiver_kernels(soil, self.omega, beta, distances, self.track.half_width),
+            None => vec![None; distances.len()],
         };
-        general.unwrap_or(QuasiStatic { value: C::default(), noise: 0.0 })
+        distances
+            .iter()
+            .zip(evanescent)
+            .map(|(&distance, e)| match e {
+                Some((t1, noise)) => QuasiStatic { value: t1 * f, noise: noise * f.norm() },
+                None => self.quasi_static_general_at(speed, distance).unwrap_or_default(),
+            })
+            .collect()
+    }
+
+    /// [`FrequencySolution::quasi_static_general`] at a receiver `distance` [m].
+    fn quasi_static_general_at(&self, speed: f64, distance: f64) -> Option<QuasiStatic> {
+        if distance == self.distance {
+            return self.quasi_static_general(speed);
+        }
+        let rebuilt = |w: &StripWeights| StripWeights::new(w.gamma().to_vec(), self.track.half_width, distance, w.coupling());
+        self.quasi_static_with(speed, &rebuilt(self.weights.as_ref()?), &rebuilt(self.weights_half.as_ref()?))
     }
 
     /// The quasi-static response by the general wavenumber quadrature, with the error estimated by
