@@ -6,8 +6,9 @@
 //! * once: the transfer functions for the span of distances (`GroundTransfer::compute_span`), the
 //!   train's moving-load rail receptances and the dynamic contact forces (they do not depend on the
 //!   receiver);
-//! * per distance |y| and frequency: the strip's receiver integrals (G looked up once per (β, γ)
-//!   node for every distance) and the quasi-static kernel at β = ω/c;
+//! * per frequency, for every distance |y| at once: the strip's receiver integrals (G looked up
+//!   once per (β, γ) node) and the quasi-static kernels at β = ω/c (G evaluated once per node of
+//!   the evanescent sum);
 //! * per offset X along the track and frequency: one set of Filon weights for the inverse transform
 //!   over β, applied to every distance's kernel;
 //! * per receiver: the sums over wheelsets and the band energies.
