@@ -338,6 +338,33 @@ mod tests {
     }
 
     #[test]
+    fn kernels_of_several_distances_on_shared_nodes_equal_each_on_its_own() {
+        // The map's kernels (one sum on the farthest distance's nodes) against one call per
+        // distance on its own nodes: both trapezoids are converged, so they differ by the sums'
+        // round-off (the values cancel by up to 1e-7 of Σ|terms|), within the noise estimates.
+        let soil = LayeredSoil {
+            layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 0.1))],
+            halfspace: Some(Material::new(1350.0, 660.0, 2000.0, 0.1)),
+        };
+        let ys = [4.0, 10.0, 16.0, 40.0, 100.0];
+        let mut compared = 0;
+        for f in [2.0, 5.0, 8.0] {
+            let omega = 2.0 * PI * f;
+            let beta = omega / 44.44;
+            let shared = receiver_kernels(&soil, omega, beta, &ys, 1.6);
+            for (&y, got) in ys.iter().zip(&shared) {
+                let (v, noise) = got.unwrap();
+                let (w, own_noise) = receiver_kernel(&soil, omega, beta, y, 1.6).unwrap();
+                assert!((v - w).norm() <= own_noise.min(noise), "{f} Hz, y = {y}: {v} vs {w} (noise {own_noise:e}, {noise:e})");
+                compared += usize::from(w.norm() > 1e3 * own_noise);
+            }
+        }
+        assert!(compared >= 5, "only {compared} resolved values compared");
+        // Below the soil's wavenumbers no distance has one.
+        assert!(receiver_kernels(&soil, 2.0 * PI * 10.0, 0.01, &ys, 1.6).iter().all(Option::is_none));
+    }
+
+    #[test]
     fn evanescent_kernel_decays_smoothly_far_below_the_quadrature_floor() {
         // Seed soil, a 160 km/h quasi-static load: ln|T1| must fall smoothly and steeply with
         // frequency (≈ e^{-ωy/c}), with noise estimates far below the values.

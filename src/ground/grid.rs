@@ -268,6 +268,32 @@ mod tests {
     }
 
     #[test]
+    fn e01_matches_high_precision_values_and_the_closed_form() {
+        assert_eq!(e01(0.0), (C::new(1.0, 0.0), C::new(0.5, 0.0)));
+        // The series (|θ| < 0.5) against ∫_0^1 e^{iθs} ds and ∫_0^1 s e^{iθs} ds by mpmath 1.3.0
+        // `quad` at 40 digits (computed once): (θ, Re E0, Im E0, Re E1, Im E1).
+        let reference = [
+            (0.05, 0.999_583_385_413_566_575_9, 0.024_994_792_100_675_068_74, 0.499_687_543_400_065_201_1, 0.016_662_500_372_006_586_69),
+            (0.3, 0.985_067_355_537_798_583_7, 0.148_878_369_581_313_267_9, 0.488_806_123_600_087_690_8, 0.099_102_888_040_641_880_14),
+            (0.45, 0.966_590_075_802_733_800_9, 0.221_228_661_438_495_729_6, 0.474_970_828_161_632_179_6, 0.146_984_385_444_570_842_8),
+            (0.499, 0.959_013_459_871_396_902_9, 0.244_365_634_152_648_722_6, 0.469_302_770_186_730_124_1, 0.162_228_279_185_508_247_3),
+            (-0.499, 0.959_013_459_871_396_902_9, -0.244_365_634_152_648_722_6, 0.469_302_770_186_730_124_1, -0.162_228_279_185_508_247_3),
+        ];
+        for (t, r0, i0, r1, i1) in reference {
+            let (a0, a1) = e01(t);
+            assert!((a0 - C::new(r0, i0)).norm() < 2e-16 && (a1 - C::new(r1, i1)).norm() < 2e-16, "θ = {t}: {a0} {a1}");
+        }
+        // Above, the closed form with 1/(iθ) = −i/θ against it with complex division.
+        for t in [0.5, 0.7, -2.0, 40.0, -1e3] {
+            let e = C::new(0.0, t).exp();
+            let iz = C::new(0.0, t);
+            let (b0, b1) = ((e - 1.0) / iz, e / iz + (e - 1.0) / (t * t));
+            let (a0, a1) = e01(t);
+            assert!((a0 - b0).norm() < 3e-16 && (a1 - b1).norm() < 3e-16, "θ = {t}: {a0} {a1} vs {b0} {b1}");
+        }
+    }
+
+    #[test]
     fn table_interpolates_cubics_exactly_and_walks_both_ways() {
         let spec = NodeSpec { fine_start: 0.1, mid_end: 0.0, mid_ratio: 0.0, fine_end: 2.0, fine_ratio: 0.05, coarse_ratio: 0.2, max_step: 0.3, end: 10.0, low_intervals: 4 };
         let k = spec.nodes();

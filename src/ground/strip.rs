@@ -362,6 +362,32 @@ mod tests {
     }
 
     #[test]
+    fn receiver_weights_of_the_half_nodes_are_those_made_on_the_half_nodes() {
+        // `on_nodes` takes the half set's modes and phases from the full set's; the weights must
+        // be the ones `StripWeights::new` makes on the half nodes directly, whichever side of the
+        // near/far split γ = 2/b the half set's first far node falls.
+        let b = 1.6;
+        for offset in [0.0, 0.013] {
+            let gamma: Vec<f64> = (0..121).map(|i| offset + 0.025 * i as f64 * (1.0 + 0.01 * i as f64)).collect();
+            let idx: Vec<usize> = (0..gamma.len()).step_by(2).chain([gamma.len() - 1]).collect();
+            let sub: Vec<f64> = idx.iter().map(|&i| gamma[i]).collect();
+            let ds = [4.0, 16.0, 63.0];
+            let (full, half) = ReceiverWeights::on_nodes(&gamma, b, &ds, Some(&idx));
+            for (k, &d) in ds.iter().enumerate() {
+                for (nodes, got) in [(&gamma, &full[k]), (&sub, &half[k])] {
+                    let want = StripWeights::new(nodes.clone(), b, d, GroundCoupling::Centreline);
+                    for (a, w) in [(&got.w_t1, &want.w_t1), (&got.w_t2, &want.w_t2)] {
+                        let scale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                        for (x, y) in a.iter().zip(w.iter()) {
+                            assert!((x - y).abs() <= 1e-15 * scale, "d = {d}: {x} vs {y}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn strip_integrals_match_brute_force_quadrature() {
         // A smooth, damped model compliance with a pole-like bump and the right 1/k tail.
         let gfun = |k: f64| C::new(1.0, 0.0) / C::new(k, 0.3) + C::new(0.2, 0.0) / C::new(k * k - 1.0, 0.25);
