@@ -23,7 +23,7 @@ use super::response::{
     self, contact_forces_with_progress, on_side, BandLevels, ContactForces, DynamicAmplitudes, DynamicInput, Energies,
     GroundTransfer, PathAtForces, ReceiverPath, ReceptanceTable, TrainTransfer,
 };
-use super::transfer::QuasiStatic;
+use super::transfer::{FrequencySolution, QuasiStatic};
 use crate::assessment::fta_general::{BaseCurve, FtaCurve};
 use crate::error::{ChainError, FieldError};
 use crate::scenario::{ReceiverSide, Scenario};
@@ -340,9 +340,17 @@ pub fn compute_cached(
     let direct_offsets = sorted_distinct(grid.x_m.iter().map(|x| x.abs()).collect());
     let sols: Vec<_> = t.receiver_solutions().collect();
     // The train's part (its moving-load receptances, then the contact forces) and the ground's (the
-    // fields per frequency, the quasi-static kernels per distance) need nothing of each other: side
-    // by side.
-    let (train, (both, quasi_static)) = join(
+    // fields per frequency, the quasi-static kernels) need nothing of each other: the train's beside
+    // the ground's, which reports its progress in chunks of frequencies.
+    let field_of = |sol: &&FrequencySolution| {
+        let (kernels, half) = sol.receiver_kernels_with_half(&distances);
+        let mut out = Vec::new();
+        sol.receiver_field(&kernels, &offsets, &mut out);
+        let mut out_half = Vec::new();
+        sol.receiver_field(&half, &direct_offsets, &mut out_half);
+        (out, out_half)
+    };
+    let (train, (both, quasi_static)) = beside(
         || -> Result<_, ChainError> {
             let tt = TrainTransfer::compute(t, s)?;
             let forces = match dynamic {
@@ -356,22 +364,15 @@ pub fn compute_cached(
             Ok((tt, forces))
         },
         || {
-            join(
-                || {
-                    par_map(&sols, |sol| {
-                        let (kernels, half) = sol.receiver_kernels_with_half(&distances);
-                        let mut out = Vec::new();
-                        sol.receiver_field(&kernels, &offsets, &mut out);
-                        let mut out_half = Vec::new();
-                        sol.receiver_field(&half, &direct_offsets, &mut out_half);
-                        (out, out_half)
-                    })
-                },
-                || par_map(&t.solutions, |sol| sol.quasi_static_at_distances(s.speed, &distances)),
-            )
+            let mut both = Vec::with_capacity(sols.len());
+            for chunk in sols.chunks(sols.len().div_ceil(4).max(1)) {
+                both.extend(par_map(chunk, field_of));
+                progress(mark(0.6 + 0.25 * both.len() as f64 / sols.len() as f64));
+            }
+            (both, par_map(&t.solutions, |sol| sol.quasi_static_at_distances(s.speed, &distances)))
         },
     );
-    let (tt, forces) = train?;
+    let (tt, forces) = train.ok_or_else(|| ChainError::stage("map", "the train's transfer was not computed"))??;
     // Per distance, per frequency.
     let quasi_static: Vec<Vec<QuasiStatic>> = (0..distances.len()).map(|id| quasi_static.iter().map(|q| q[id]).collect()).collect();
     let (field, direct_half): (Vec<_>, Vec<_>) = both.into_iter().unzip();
@@ -608,15 +609,22 @@ fn par_map<T, R>(items: &[T], f: impl Fn(&T) -> R) -> Vec<R> {
     items.iter().map(f).collect()
 }
 
-/// Both results, side by side natively (rayon) and one after the other in the browser's worker.
+/// `a` on a rayon thread beside `main` on the calling thread (which may report progress) natively,
+/// one after the other in the browser's worker. `a`'s result is `None` only if it did not run.
 #[cfg(not(target_arch = "wasm32"))]
-fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    rayon::join(a, b)
+fn beside<A: Send, B>(a: impl FnOnce() -> A + Send, main: impl FnOnce() -> B) -> (Option<A>, B) {
+    let mut out = None;
+    // The scope returns once its spawned work is done.
+    let b = rayon::in_place_scope(|sc| {
+        sc.spawn(|_| out = Some(a()));
+        main()
+    });
+    (out, b)
 }
 
 #[cfg(target_arch = "wasm32")]
-fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
-    (a(), b())
+fn beside<A, B>(a: impl FnOnce() -> A, main: impl FnOnce() -> B) -> (Option<A>, B) {
+    (Some(a()), main())
 }
 
 /// Level against distance on one side of the track along the receiver line x = x_r.
@@ -772,6 +780,10 @@ mod tests {
             let start = if metric.is_some() { 0.5 } else { 0.9 };
             let late: std::collections::BTreeSet<u64> = map.iter().filter(|&&f| f > start).map(|f| f.to_bits()).collect();
             assert!(late.len() >= 9, "{metric:?}: {} distinct fractions above {start}: {map:?}", late.len());
+            // The fields report in four chunks of frequencies between the span and the per-point work.
+            let (lo, hi) = (0.6 * start / 0.9, start);
+            let fields: std::collections::BTreeSet<u64> = map.iter().filter(|&&f| f > lo && f < hi).map(|f| f.to_bits()).collect();
+            assert_eq!(fields.len(), 4, "{metric:?}: fractions between {lo} and {hi}: {map:?}");
         }
     }
 
