@@ -370,11 +370,8 @@ impl Chain {
         if self.cache.map.holds(scenario, grid) || !scenario.validate().is_empty() {
             return self.run_stages(scenario, progress, &mut |_| {}, ground);
         }
-        let mut span = None;
-        let results = rayon::in_place_scope(|sc| {
-            sc.spawn(|_| span = Some(crate::ground::map::span_transfer(scenario, grid, &mut |_| {})));
-            self.run_stages(scenario, progress, &mut |_| {}, ground)
-        });
+        let (span, results) =
+            crate::ground::map::beside(|| crate::ground::map::span_transfer(scenario, grid, &mut |_| {}), || self.run_stages(scenario, progress, &mut |_| {}, ground));
         if let Some(span) = span {
             self.cache.map.insert(span?);
         }
