@@ -776,7 +776,7 @@ pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance + Send + Sync>,
 #[cfg(not(target_arch = "wasm32"))]
 fn solve_each(setup: &TransferSetup, freqs: &[f64], receiver_only: bool, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrequencySolution>, ChainError> {
     use rayon::prelude::*;
-    let out = freqs.par_iter().map(|&f| if receiver_only { setup.solve_receiver(2.0 * PI * f) } else { setup.solve(2.0 * PI * f) }).collect::<Result<Vec<_>, _>>()?;
+    let out = freqs.par_iter().map(|&f| setup.solve_upto(2.0 * PI * f, receiver_only)).collect::<Result<Vec<_>, _>>()?;
     progress(freqs.len());
     Ok(out)
 }
@@ -785,7 +785,7 @@ fn solve_each(setup: &TransferSetup, freqs: &[f64], receiver_only: bool, progres
 fn solve_each(setup: &TransferSetup, freqs: &[f64], receiver_only: bool, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrequencySolution>, ChainError> {
     let mut out = Vec::with_capacity(freqs.len());
     for &f in freqs {
-        out.push(if receiver_only { setup.solve_receiver(2.0 * PI * f) } else { setup.solve(2.0 * PI * f) }?);
+        out.push(setup.solve_upto(2.0 * PI * f, receiver_only)?);
         progress(out.len());
     }
     Ok(out)

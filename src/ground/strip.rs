@@ -80,11 +80,21 @@ struct Modes {
     eb: Vec<C>,
 }
 
+/// The index of the near/far split of the nodes `gamma` (the first node at or beyond γ = 2/b, or
+/// the last) and the two parts, which share it.
+fn near_far<'a, T>(gamma: &[f64], b: f64, items: &'a [T]) -> (usize, &'a [T], &'a [T]) {
+    let n = gamma.len();
+    let split = gamma.iter().position(|&g| g >= 2.0 / b).unwrap_or(n.saturating_sub(1));
+    if n == 0 {
+        (0, &items[..0], &items[..0])
+    } else {
+        (split, &items[..=split], &items[split..])
+    }
+}
+
 impl Modes {
     fn new(gamma: &[f64], b: f64) -> Self {
-        let n = gamma.len();
-        let split = gamma.iter().position(|&g| g >= 2.0 / b).unwrap_or(n.saturating_sub(1));
-        let (near, far) = if n == 0 { (&gamma[..0], &gamma[..0]) } else { (&gamma[..=split], &gamma[split..]) };
+        let (split, near, far) = near_far(gamma, b, gamma);
         Self {
             split,
             p1: near.iter().map(|&g| sinc(g * b)).collect(),
@@ -96,9 +106,7 @@ impl Modes {
     /// The modes on the nodes `sub` = γ[idx[i]] (idx increasing) of this set's nodes `gamma`:
     /// taken from here where this set has them, computed where the split differs.
     fn subset(&self, gamma: &[f64], idx: &[usize], sub: &[f64], b: f64) -> Self {
-        let n = sub.len();
-        let split = sub.iter().position(|&g| g >= 2.0 / b).unwrap_or(n.saturating_sub(1));
-        let (near, far) = if n == 0 { (&idx[..0], &idx[..0]) } else { (&idx[..=split], &idx[split..]) };
+        let (split, near, far) = near_far(sub, b, idx);
         let s = self.split;
         Self {
             split,

@@ -150,7 +150,8 @@ impl TransferSetup {
         self.solve_upto(omega, true)
     }
 
-    fn solve_upto(&self, omega: f64, receiver_only: bool) -> Result<FrequencySolution, ChainError> {
+    /// [`TransferSetup::solve`], or [`TransferSetup::solve_receiver`] when `receiver_only`.
+    pub(super) fn solve_upto(&self, omega: f64, receiver_only: bool) -> Result<FrequencySolution, ChainError> {
         let n = &self.numerics;
         let cs = self.soil.min_shear_speed();
         let b = self.track.half_width;
@@ -206,11 +207,7 @@ impl TransferSetup {
         let beta_c = 1.5 * omega / cs;
         let mut coarse: Vec<(f64, StripWeights)> = Vec::new();
         for (i, &x) in sol.beta.iter().enumerate() {
-            let w = if x <= beta_c {
-                &weights
-            } else {
-                let band = ((x / beta_c).ln() / 4f64.ln()).floor();
-                let lo = beta_c * 4f64.powf(band);
+            let w = if let Some(lo) = coarse_set_start(beta_c, x) {
                 if !coarse.iter().any(|(l, _)| *l == lo) {
                     coarse.push((lo, StripWeights::new(smooth_gamma_nodes(lo, b, gamma_max, n.coarse_wavenumber_step), b, self.distance, self.coupling)));
                 }
@@ -218,6 +215,8 @@ impl TransferSetup {
                     Some((_, w)) => w,
                     None => &weights,
                 }
+            } else {
+                &weights
             };
             let s = w.integrals(&table, x, i < n_receiver);
             let r = self.track.solve(x, omega, s.c11, s.c22);
@@ -240,6 +239,13 @@ impl TransferSetup {
         sol.weights_half = weights_half;
         Ok(sol)
     }
+}
+
+/// The start β_c 4^n of the coarse γ node set that serves β = `x` > β_c (one per octave pair of β;
+/// `None` at or below β_c, where the main set serves): the solve and the map's kernels both pick
+/// the set by it.
+fn coarse_set_start(beta_c: f64, x: f64) -> Option<f64> {
+    (x > beta_c).then(|| beta_c * 4f64.powf(((x / beta_c).ln() / 4f64.ln()).floor()))
 }
 
 /// The wavenumber beyond which the field at distance d [m] is evanescent enough to neglect: beyond
@@ -351,7 +357,7 @@ impl FrequencySolution {
         let set_of: Vec<Option<usize>> = self.beta[..m]
             .iter()
             .map(|&x| {
-                let lo = (x > self.beta_c).then(|| self.beta_c * 4f64.powf(((x / self.beta_c).ln() / 4f64.ln()).floor()))?;
+                let lo = coarse_set_start(self.beta_c, x)?;
                 self.coarse_gamma.iter().position(|(l, _)| *l == lo)
             })
             .collect();
