@@ -1,6 +1,7 @@
 # crossvib — the two commands a newcomer needs are `make serve` and `make test`.
 SHELL := /bin/bash
-export PATH := $(HOME)/.cargo/bin:$(PATH)
+# tools/binaryen: the wasm-opt that trunk runs on release builds (scripts/setup.sh installs it).
+export PATH := $(HOME)/.cargo/bin:$(CURDIR)/tools/binaryen/node_modules/.bin:$(PATH)
 
 .PHONY: serve test setup test-native build-web test-e2e bench bench-web bench-side screenshots report clean-dist
 

@@ -9,6 +9,8 @@ export PATH="$HOME/.cargo/bin:$PATH"
 
 TRUNK_VERSION=0.21.14
 WASM_BINDGEN_VERSION=0.2.130
+# Trunk.toml asks for this wasm-opt version (tools/binaryen/package.json pins it).
+BINARYEN_VERSION=132
 
 log() { printf '[setup] %s\n' "$*"; }
 
@@ -25,6 +27,10 @@ need_web() {
     # No --locked: its lock file pins a webpki-roots version the registry does not serve.
     log "installing wasm-bindgen-cli $WASM_BINDGEN_VERSION from crates.io (about 5 min)"
     cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --force
+  fi
+  if [ ! -x "$here/tools/binaryen/node_modules/.bin/wasm-opt" ]; then
+    log "installing wasm-opt (binaryen $BINARYEN_VERSION, a Node build) from npm"
+    (cd "$here/tools/binaryen" && npm ci --no-audit --no-fund --silent)
   fi
 }
 
