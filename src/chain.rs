@@ -179,6 +179,7 @@ impl Chain {
                     s.speed,
                     &s.vehicle,
                     &s.track.vi_rail,
+                    &s.track.measures,
                     &s.contact,
                     s.crossing.running_direction,
                     &s.numerics.dynamics,
@@ -220,6 +221,7 @@ impl Chain {
         let rec_key = key_of(&(
             &s.vehicle,
             &s.track.vi_rail,
+            &s.track.measures,
             s.numerics.dynamics.vehicle_dofs,
             s.numerics.dynamics.car_body,
             s.numerics.roughness.frequency_resolution,

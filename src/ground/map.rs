@@ -279,7 +279,7 @@ pub struct SpanTransfer(String, Arc<GroundTransfer>);
 /// depend on).
 fn span_of(s: &Scenario, grid: &MapGrid) -> (f64, f64, String) {
     let (near, far) = grid.y_m.iter().fold((f64::INFINITY, 0.0f64), |(n, f), y| (n.min(y.abs()), f.max(y.abs())));
-    let key = serde_json::to_string(&(&s.soil, &s.soil_base, &s.track.motiv, &s.numerics.ground, near.to_bits(), far.to_bits())).unwrap_or_default();
+    let key = serde_json::to_string(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, &s.numerics.ground, near.to_bits(), far.to_bits())).unwrap_or_default();
     (near, far, key)
 }
 

@@ -153,13 +153,13 @@ fn key<T: Serialize + ?Sized>(v: &T) -> String {
 
 /// Cache key of the transfer functions: exactly the inputs they read.
 fn transfer_key(s: &Scenario) -> String {
-    key(&(&s.soil, &s.soil_base, &s.track.motiv, s.receiver.distance, &s.numerics.ground))
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, s.receiver.distance, &s.numerics.ground))
 }
 
 /// Cache key of stage 2's ground-model rail receptance: the transfer functions' inputs without the
 /// receiver distance, which the rail receptance does not depend on.
 pub fn rail_receptance_key(s: &Scenario) -> String {
-    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.numerics.ground))
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, &s.numerics.ground))
 }
 
 /// The track–ground transfer functions of `s`, from `cache` when computed for the same inputs; with

@@ -116,7 +116,7 @@ impl GroundTransfer {
 pub fn transfer_setup(s: &Scenario) -> Result<TransferSetup, ChainError> {
     Ok(TransferSetup {
         soil: LayeredSoil::from_scenario(&s.soil, s.soil_base)?,
-        track: TrackModel::from_scenario(&s.track.motiv),
+        track: TrackModel::from_track(&s.track),
         coupling: s.track.motiv.ground_coupling,
         distance: s.receiver.distance,
         numerics: s.numerics.ground.clone(),

@@ -9,7 +9,8 @@
 //!
 //! A unit load on rail 1 alone is half of each: u_r1 = (α_s + α_a)/2, u_r2 = (α_s − α_a)/2.
 
-use crate::scenario::ContinuousTrack;
+use crate::receptance::series;
+use crate::scenario::{ContinuousTrack, ElementStiffness, Track};
 use num_complex::Complex64;
 
 type C = Complex64;
@@ -36,6 +37,12 @@ pub struct TrackModel {
     /// Strip half-width b [m] and rail semi-spacing l [m].
     pub half_width: f64,
     pub rail_semi_spacing: f64,
+    /// Rail pads as k(1 + iη) per rail [N/m²] in place of `pad_k`, `pad_c` (a rail-pad measure).
+    pub pad_hysteretic: Option<ElementStiffness>,
+    /// Under-sleeper pad between sleeper and ballast, whole sleeper [N/m²] (roll: k b²/3).
+    pub under_sleeper_pad: Option<ElementStiffness>,
+    /// Under-ballast mat between ballast and ground, whole width [N/m²] (roll: k b²/3).
+    pub under_ballast_mat: Option<ElementStiffness>,
 }
 
 impl TrackModel {
@@ -55,7 +62,29 @@ impl TrackModel {
             ballast_roll_k: t.ballast_roll_stiffness.unwrap_or(t.ballast_stiffness * b * b / 3.0),
             half_width: b,
             rail_semi_spacing: t.rail_semi_spacing,
+            pad_hysteretic: None,
+            under_sleeper_pad: None,
+            under_ballast_mat: None,
         }
+    }
+
+    /// The continuous track with the scenario's track measures (`track.measures`).
+    pub fn from_track(t: &Track) -> Self {
+        let m = t.measures.per_length(t.motiv.ground_interaction_width);
+        let mut model = Self::from_scenario(&t.motiv);
+        if let Some(p) = m.rail_pad {
+            model.pad_k = p.stiffness;
+            model.pad_c = 0.0;
+            model.pad_hysteretic = Some(p);
+        }
+        model.under_sleeper_pad = m.under_sleeper_pad;
+        model.under_ballast_mat = m.under_ballast_mat;
+        model
+    }
+
+    /// A resilient layer's roll stiffness from its heave stiffness: uniform over the width 2b.
+    fn roll(&self, e: Option<ElementStiffness>) -> Option<C> {
+        e.map(|e| e.complex() * (self.half_width * self.half_width / 3.0))
     }
 }
 
@@ -77,9 +106,13 @@ impl TrackModel {
     /// `c11` [m²/N] and roll compliance `c22` [1/N]; zero compliances mean a rigid ground.
     pub fn solve(&self, beta: f64, omega: f64, c11: C, c22: C) -> TrackResponse {
         let w2 = omega * omega;
-        let kp = C::new(self.pad_k, omega * self.pad_c);
+        let kp = self.pad_hysteretic.map_or(C::new(self.pad_k, omega * self.pad_c), |p| p.complex());
         let kb = C::new(self.ballast_k, omega * self.ballast_c);
         let kbt = C::new(self.ballast_roll_k, omega * self.ballast_c * self.ballast_roll_k / self.ballast_k.max(1e-300));
+        // An under-ballast mat adds its compliance to the ground's (it is massless: the force through
+        // it is the ground's); an under-sleeper pad is in series with what the sleeper stands on.
+        let mat = |c: C, k: Option<C>| k.map_or(c, |k| c + 1.0 / k);
+        let (c11, c22) = (mat(c11, self.under_ballast_mat.map(|e| e.complex())), mat(c22, self.roll(self.under_ballast_mat)));
         let rail = C::new(self.ei * beta.powi(4) - self.rail_mass * w2, 0.0) + kp;
         // Heave: consistent-mass ballast between sleeper (t) and ground (b).
         let mb = self.ballast_mass;
@@ -88,10 +121,13 @@ impl TrackModel {
         let k_bb = k_tt;
         let den_g = C::new(1.0, 0.0) + c11 * k_bb;
         let k_eff = k_tt - k_tb * k_tb * c11 / den_g;
-        let d_s = kp * 2.0 + k_eff - self.sleeper_mass * w2;
+        let usp = self.under_sleeper_pad.map(|e| e.complex());
+        let d_s = kp * 2.0 + series(k_eff, usp) - self.sleeper_mass * w2;
         let alpha_s = C::new(1.0, 0.0) / (rail - kp * kp * 2.0 / d_s);
         let u_s = kp * 2.0 * alpha_s / d_s;
-        let ground_force_s = k_tb * u_s / den_g;
+        // The ballast top moves by the pad's share of the sleeper's displacement.
+        let u_top = usp.map_or(u_s, |k| u_s * k / (k + k_eff));
+        let ground_force_s = k_tb * u_top / den_g;
         // Roll: the same with rotations; ballast roll inertia M_b (2b)²/12 per length.
         let l = self.rail_semi_spacing;
         let jb = mb * self.half_width.powi(2) / 3.0;
@@ -99,10 +135,12 @@ impl TrackModel {
         let t_tb = kbt + jb * w2 / 6.0;
         let den_r = C::new(1.0, 0.0) + c22 * t_tt;
         let t_eff = t_tt - t_tb * t_tb * c22 / den_r;
-        let d_r = kp * (2.0 * l * l) + t_eff - self.sleeper_roll_inertia * w2;
+        let usp_roll = self.roll(self.under_sleeper_pad);
+        let d_r = kp * (2.0 * l * l) + series(t_eff, usp_roll) - self.sleeper_roll_inertia * w2;
         let alpha_a = C::new(1.0, 0.0) / (rail - kp * kp * (2.0 * l * l) / d_r);
         let theta = kp * (2.0 * l) * alpha_a / d_r;
-        let ground_moment_a = t_tb * theta / den_r;
+        let theta_top = usp_roll.map_or(theta, |k| theta * k / (k + t_eff));
+        let ground_moment_a = t_tb * theta_top / den_r;
         TrackResponse { alpha_s, alpha_a, ground_force_s, ground_moment_a }
     }
 }
@@ -182,6 +220,43 @@ mod tests {
                     assert!(rel(r.alpha_s, closed) < 1e-12, "massless ballast, β {beta}, {f} Hz");
                 }
             }
+        }
+    }
+
+    /// Under-sleeper pad and under-ballast mat: the heave problem assembled node by node (single beam,
+    /// sleeper, ballast top, ballast bottom, mat bottom on the ground 1/C11) and solved by LU.
+    #[test]
+    fn resilient_layers_match_the_system_with_their_own_nodes() {
+        use crate::scenario::ElementStiffness;
+        let mut t = TrackModel::from_scenario(&ContinuousTrack::default());
+        t.ballast_mass = 600.0;
+        t.under_sleeper_pad = Some(ElementStiffness { stiffness: 100e6, loss_factor: 0.15 });
+        t.under_ballast_mat = Some(ElementStiffness { stiffness: 64e6, loss_factor: 0.2 });
+        t.pad_hysteretic = Some(ElementStiffness { stiffness: 150e6, loss_factor: 0.25 });
+        t.pad_k = 150e6;
+        for (beta, f, c11) in [(0.0f64, 4.0, C::new(2e-9, -0.3e-9)), (0.8, 40.0, C::new(1.1e-9, -0.6e-9)), (3.0, 125.0, C::new(0.4e-9, -0.2e-9))] {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let w2 = w * w;
+            let kp = C::new(150e6, 150e6 * 0.25) * 2.0;
+            let ku = C::new(100e6, 15e6);
+            let km = C::new(64e6, 64e6 * 0.2);
+            let kb = C::new(t.ballast_k, w * t.ballast_c);
+            let (mb, z) = (t.ballast_mass, C::default());
+            let (ktt, ktb) = (kb - mb * w2 / 3.0, -(kb + mb * w2 / 6.0));
+            let a = nalgebra::Matrix5::new(
+                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp, -kp, z, z, z,
+                -kp, kp + ku - t.sleeper_mass * w2, -ku, z, z,
+                z, -ku, ku + ktt, ktb, z,
+                z, z, ktb, ktt + km, -km,
+                z, z, z, -km, km + 1.0 / c11,
+            );
+            let mut rhs = nalgebra::Vector5::<C>::zeros();
+            rhs[0] = C::new(1.0, 0.0);
+            let u = a.lu().solve(&rhs).unwrap();
+            let r = t.solve(beta, w, c11, C::new(1e-9, 0.0));
+            let rel = |x: C, y: C| (x - y).norm() / y.norm();
+            assert!(rel(r.alpha_s / 2.0, u[0]) < 1e-10, "β {beta}, {f} Hz: {} vs {}", r.alpha_s / 2.0, u[0]);
+            assert!(rel(r.ground_force_s / 2.0, u[4] / c11) < 1e-10, "F_G at β {beta}, {f} Hz");
         }
     }
 

@@ -27,7 +27,7 @@ impl Bound {
 }
 
 /// Every bounded scalar of the scenario.
-pub const BOUNDS: [Bound; 109] = [
+pub const BOUNDS: [Bound; 116] = [
     // (0, 432 km/h].
     Bound { path: "speed", min: 0.0, max: super::MAX_SPEED, unit: "m/s", open_min: true },
     Bound { path: "vehicle.car_body_mass", min: 1e3, max: 2e5, unit: "kg", open_min: false },
@@ -97,6 +97,15 @@ pub const BOUNDS: [Bound; 109] = [
     Bound { path: "track.motiv.ballast_roll_stiffness", min: 1e4, max: 1e11, unit: "N m/rad per m", open_min: false },
     Bound { path: "track.motiv.ground_interaction_width", min: 0.5, max: 10.0, unit: "m", open_min: false },
     Bound { path: "track.motiv.rail_semi_spacing", min: 0.3, max: 1.5, unit: "m", open_min: false },
+    // Track measures (docs/model.md "Track measures and mitigation"): from very soft products to
+    // practically rigid, with margins; loss factors of elastomers and PU foams.
+    Bound { path: "track.measures.sleeper_spacing", min: 0.3, max: 1.0, unit: "m", open_min: false },
+    Bound { path: "track.measures.under_sleeper_pad.stiffness_n_per_m", min: 1e6, max: 1e10, unit: "N/m", open_min: false },
+    Bound { path: "track.measures.under_sleeper_pad.loss_factor", min: 0.0, max: 1.0, unit: "", open_min: false },
+    Bound { path: "track.measures.under_ballast_mat.stiffness_n_per_m3", min: 1e6, max: 1e10, unit: "N/m³", open_min: false },
+    Bound { path: "track.measures.under_ballast_mat.loss_factor", min: 0.0, max: 1.0, unit: "", open_min: false },
+    Bound { path: "track.measures.rail_pad.stiffness_n_per_m", min: 1e6, max: 1e10, unit: "N/m", open_min: false },
+    Bound { path: "track.measures.rail_pad.loss_factor", min: 0.0, max: 1.0, unit: "", open_min: false },
     Bound { path: "contact.youngs_modulus", min: 50e9, max: 400e9, unit: "Pa", open_min: false },
     Bound { path: "contact.poisson_ratio", min: 0.0, max: 0.49, unit: "", open_min: false },
     Bound { path: "contact.law.rail_transverse_radius", min: 0.005, max: 10.0, unit: "m", open_min: false },
@@ -212,7 +221,14 @@ mod tests {
         constant.contact.law = HertzLaw::Constant { hertz_constant: 8.7e10 };
         let mut convex = Scenario::default();
         convex.contact.law = HertzLaw::Radii { rail_transverse_radius: 0.2, wheel_transverse_radius: Some(0.5) };
-        let bases = [Scenario::default(), worn, constant, convex];
+        let mut measured = Scenario::default();
+        measured.track.measures = crate::scenario::TrackMeasures {
+            under_sleeper_pad: Some(crate::scenario::ResilientElement { stiffness_n_per_m: 6e7, loss_factor: 0.1 }),
+            under_ballast_mat: Some(crate::scenario::ResilientMat { stiffness_n_per_m3: 2e7, loss_factor: 0.1 }),
+            rail_pad: Some(crate::scenario::ResilientElement { stiffness_n_per_m: 1e8, loss_factor: 0.2 }),
+            sleeper_spacing: 0.6,
+        };
+        let bases = [Scenario::default(), worn, constant, convex, measured];
         let mut checked = 0;
         for b in &BOUNDS {
             let path = b.path.replace("[]", "[0]");

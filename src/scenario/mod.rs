@@ -16,6 +16,7 @@ mod receiver;
 pub mod share;
 mod soil;
 pub mod uploads;
+mod measures;
 mod track;
 mod vehicle;
 mod wheel;
@@ -26,6 +27,7 @@ pub use crossing::{Crossing, CrossingDesign, CrossingGeometry, RampShape, Runnin
 pub use numerics::{CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, GroundVehicle, Numerics, RailReceptanceSource, RoughnessNumerics, VehicleDofs};
 pub use receiver::{Receiver, ReceiverSide, VelocityReference};
 pub use soil::{SoilBase, SoilLayer};
+pub use measures::{ElementStiffness, MeasureStiffnesses, ResilientElement, ResilientMat, TrackMeasures};
 pub use track::{BallastPlacement, ContinuousTrack, GroundCoupling, MovingTrack, Track};
 pub use vehicle::Vehicle;
 pub use wheel::{Wheel, WheelProfile};

@@ -1,6 +1,7 @@
 //! The track, with both columns of the seed's Table 1: the VI-Rail-like moving (lumped) subsystem of
 //! stage 1 and the continuous MOTIV-like track of stage 3.
 
+use super::measures::TrackMeasures;
 use crate::error::Issues;
 use serde::{Deserialize, Serialize};
 
@@ -11,6 +12,10 @@ pub struct Track {
     pub vi_rail: MovingTrack,
     /// Continuous track on the layered ground (stage 3).
     pub motiv: ContinuousTrack,
+    /// Track measures in both models (under-sleeper pads, under-ballast mat, other rail pads);
+    /// absent = none.
+    #[serde(skip_serializing_if = "TrackMeasures::is_empty")]
+    pub measures: TrackMeasures,
 }
 
 /// Where the ballast springs of the moving track act (the seed's Table 1 does not say;
@@ -184,5 +189,12 @@ impl Track {
         }
         super::bounds::check(issues, &p("ground_interaction_width"), m.ground_interaction_width);
         super::bounds::check(issues, &p("rail_semi_spacing"), m.rail_semi_spacing);
+        self.measures.validate(&format!("{path}.measures"), issues);
+    }
+
+    /// The length of track [m] the moving track's sleeper mass stands for (per-length measures ×
+    /// this = per wheelset): vi_rail.sleeper_mass / motiv.sleeper_mass.
+    pub fn moving_length(&self) -> f64 {
+        self.vi_rail.sleeper_mass / self.motiv.sleeper_mass
     }
 }

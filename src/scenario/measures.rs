@@ -1,0 +1,144 @@
+//! Track measures (issue 23; physics-reference §14.2): resilient elements added to, or replacing
+//! elements of, both track models. Absent or empty = the track exactly as without them.
+//!
+//! Every element is given as a product value (per sleeper, per rail seat or per area, as data sheets
+//! give it) and converted here, once, to each model's units:
+//! * the continuous track of stage 3 per unit length of track: per sleeper or seat ÷ sleeper spacing,
+//!   per area × the ballast–ground interaction width;
+//! * the moving track of stages 1–2 per wheelset: per unit length × the length of track the moving
+//!   sleeper mass stands for, L = vi_rail.sleeper_mass / motiv.sleeper_mass (1 m for Table 1).
+//!
+//! The stiffness is complex, k(1 + iη) (hysteretic). The moving track is a time-domain model with
+//! Kelvin–Voigt elements: there each element is k + iωc matched at the frequency it controls (see
+//! `dynamics::track`).
+
+use crate::error::Issues;
+use serde::{Deserialize, Serialize};
+
+/// A resilient element: stiffness and loss factor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResilientElement {
+    /// Dynamic stiffness [N/m] (per sleeper for an under-sleeper pad, per rail seat for a rail pad).
+    pub stiffness_n_per_m: f64,
+    /// Loss factor η [-].
+    pub loss_factor: f64,
+}
+
+/// A resilient mat: stiffness per area (bedding modulus) and loss factor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResilientMat {
+    /// Dynamic bedding modulus [N/m³] (1 N/mm³ = 10⁹ N/m³).
+    pub stiffness_n_per_m3: f64,
+    /// Loss factor η [-].
+    pub loss_factor: f64,
+}
+
+/// The track measures of a scenario (`track.measures`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackMeasures {
+    /// Under-sleeper pad between sleeper and ballast, per sleeper (both rail seats) [N/m].
+    pub under_sleeper_pad: Option<ResilientElement>,
+    /// Under-ballast mat between ballast and subgrade, per area [N/m³].
+    pub under_ballast_mat: Option<ResilientMat>,
+    /// Rail pads replacing the track's own, per rail seat [N/m].
+    pub rail_pad: Option<ResilientElement>,
+    /// Sleeper spacing [m], to turn per-sleeper and per-seat values into per unit length.
+    pub sleeper_spacing: f64,
+}
+
+impl Default for TrackMeasures {
+    fn default() -> Self {
+        Self { under_sleeper_pad: None, under_ballast_mat: None, rail_pad: None, sleeper_spacing: 0.6 }
+    }
+}
+
+/// One element in the units of one track model: k(1 + iη) [N/m per wheelset, or N/m² per length].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementStiffness {
+    pub stiffness: f64,
+    pub loss_factor: f64,
+}
+
+impl ElementStiffness {
+    /// k(1 + iη).
+    pub fn complex(&self) -> num_complex::Complex64 {
+        num_complex::Complex64::new(self.stiffness, self.stiffness * self.loss_factor)
+    }
+}
+
+/// The measures per unit length of track (continuous model) or per wheelset (moving model).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeasureStiffnesses {
+    /// Whole sleeper (both rail seats) [N/m² or N/m].
+    pub under_sleeper_pad: Option<ElementStiffness>,
+    /// Whole interaction width [N/m² or N/m].
+    pub under_ballast_mat: Option<ElementStiffness>,
+    /// Per rail [N/m² or N/m].
+    pub rail_pad: Option<ElementStiffness>,
+}
+
+impl TrackMeasures {
+    /// No measure at all (the scenario's own track).
+    pub fn is_empty(&self) -> bool {
+        self.under_sleeper_pad.is_none() && self.under_ballast_mat.is_none() && self.rail_pad.is_none()
+    }
+
+    /// The measures per unit length of track, for a ballast–ground interaction width `width` [m].
+    pub fn per_length(&self, width: f64) -> MeasureStiffnesses {
+        let a = self.sleeper_spacing;
+        let el = |k: f64, eta: f64| ElementStiffness { stiffness: k, loss_factor: eta };
+        MeasureStiffnesses {
+            under_sleeper_pad: self.under_sleeper_pad.map(|e| el(e.stiffness_n_per_m / a, e.loss_factor)),
+            under_ballast_mat: self.under_ballast_mat.map(|e| el(e.stiffness_n_per_m3 * width, e.loss_factor)),
+            rail_pad: self.rail_pad.map(|e| el(e.stiffness_n_per_m / a, e.loss_factor)),
+        }
+    }
+
+    /// The measures per wheelset of the moving track: per length × `length` [m] of track.
+    pub fn per_wheelset(&self, width: f64, length: f64) -> MeasureStiffnesses {
+        let l = self.per_length(width);
+        let scale = |e: Option<ElementStiffness>| e.map(|e| ElementStiffness { stiffness: e.stiffness * length, ..e });
+        MeasureStiffnesses { under_sleeper_pad: scale(l.under_sleeper_pad), under_ballast_mat: scale(l.under_ballast_mat), rail_pad: scale(l.rail_pad) }
+    }
+
+    pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
+        let check = |issues: &mut Issues, f: &str, v: f64| super::bounds::check(issues, &format!("{path}.{f}"), v);
+        check(issues, "sleeper_spacing", self.sleeper_spacing);
+        for (name, e) in [("under_sleeper_pad", self.under_sleeper_pad), ("rail_pad", self.rail_pad)] {
+            if let Some(e) = e {
+                check(issues, &format!("{name}.stiffness_n_per_m"), e.stiffness_n_per_m);
+                check(issues, &format!("{name}.loss_factor"), e.loss_factor);
+            }
+        }
+        if let Some(m) = self.under_ballast_mat {
+            check(issues, "under_ballast_mat.stiffness_n_per_m3", m.stiffness_n_per_m3);
+            check(issues, "under_ballast_mat.loss_factor", m.loss_factor);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn per_sleeper_and_per_area_values_become_per_length_and_per_wheelset() {
+        let m = TrackMeasures {
+            under_sleeper_pad: Some(ResilientElement { stiffness_n_per_m: 60e6, loss_factor: 0.15 }),
+            under_ballast_mat: Some(ResilientMat { stiffness_n_per_m3: 0.02e9, loss_factor: 0.2 }),
+            rail_pad: Some(ResilientElement { stiffness_n_per_m: 90e6, loss_factor: 0.25 }),
+            sleeper_spacing: 0.6,
+        };
+        let l = m.per_length(3.2);
+        assert!((l.under_sleeper_pad.unwrap().stiffness - 100e6).abs() < 1.0);
+        assert!((l.under_ballast_mat.unwrap().stiffness - 64e6).abs() < 1.0);
+        assert!((l.rail_pad.unwrap().stiffness - 150e6).abs() < 1.0);
+        let w = m.per_wheelset(3.2, 2.0);
+        assert!((w.under_ballast_mat.unwrap().stiffness - 128e6).abs() < 1.0);
+        assert_eq!(w.rail_pad.unwrap().loss_factor, 0.25);
+        assert!(!m.is_empty() && TrackMeasures::default().is_empty());
+    }
+}
