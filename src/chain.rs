@@ -164,9 +164,9 @@ impl Chain {
 
         let meter = Meter::new(s);
         progress(meter.at("geometry", 0.0));
-        let geo_key = key_of(&(&s.wheel, s.vehicle.wheel_radius, &s.crossing.geometry, &s.numerics.geometry));
+        let geo_key = key_of(&(&s.wheel, s.vehicle.wheel_radius, &s.crossing.geometry, s.crossing.moveable_point, &s.numerics.geometry));
         let geometry = cached(&mut c.geometry, geo_key.clone(), "geometry", &mut results, clock, || geometry::contact_search(s))?;
-        if geometry.dip.is_none() {
+        if geometry.dip.is_none() && !s.crossing.moveable_point {
             results.warn("geometry", "no wing-to-nose transfer inside numerics.geometry's x range: the dip descriptors are absent");
         }
 
@@ -258,6 +258,27 @@ impl Chain {
 }
 
 impl Chain {
+    /// Stage 3 and the assessment for `scenario`, driven by the equivalent roughness and contact
+    /// stiffness of `baseline`'s stages 0–2 instead of its own (the seed's hybrid premise, §4.2: the
+    /// roughness hardly depends on the track): about one stage-3 run. The results carry `baseline`'s
+    /// geometry, contact, receptance and roughness.
+    pub fn run_ground_from(&mut self, scenario: &Scenario, baseline: &Results) -> Result<Results, ChainError> {
+        let errors = scenario.validate();
+        if !errors.is_empty() {
+            return Err(ChainError::Invalid(errors));
+        }
+        let t0 = (self.clock)();
+        let mut results = Results::new(scenario.clone());
+        results.geometry = baseline.geometry.clone();
+        results.contact = baseline.contact.clone();
+        results.receptance = baseline.receptance.clone();
+        results.roughness = baseline.roughness.clone();
+        self.run_ground(scenario, &mut results, &mut |_| {})?;
+        run_assessment(scenario, &mut results, self.clock);
+        results.timing_ms.insert("total".into(), (self.clock)() - t0);
+        Ok(results)
+    }
+
     /// Stage 3, with the dynamic part when stages 1–2 produced an equivalent roughness and a contact
     /// stiffness, and the quasi-static part alone otherwise.
     fn run_ground(&mut self, scenario: &Scenario, results: &mut Results, progress: &mut dyn FnMut(f64)) -> Result<(), ChainError> {

@@ -160,6 +160,9 @@ pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError>
             }
         }
     }
+    if scenario.crossing.moveable_point {
+        return Ok(continuous_running_surface(x_m, &contacts[active_contact[0]], sections.nose_tip()));
+    }
     let dip = match contacts.as_slice() {
         [w, n] => dip::describe(&x_m, &w.gap_m, &n.gap_m, &trajectory_m),
         _ => None,
@@ -167,10 +170,40 @@ pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError>
     Ok(GeometryOutput { x_m, trajectory_m, contacts, active_contact, dip, nose_tip_x_m: sections.nose_tip() })
 }
 
+/// A moveable-point crossing's geometry: one continuous rail that keeps the contact the wheel enters
+/// on (at the first x: plain rail) at every x, at zero gap, so no transfer and no dip.
+fn continuous_running_surface(x_m: Vec<f64>, entry: &ContactPath, nose_tip_x_m: Option<f64>) -> GeometryOutput {
+    let n = x_m.len();
+    let first = |v: &[f64]| vec![v.first().copied().unwrap_or(0.0); n];
+    let rail = ContactPath {
+        name: "rail".into(),
+        gap_m: vec![0.0; n],
+        contact_y_m: first(&entry.contact_y_m),
+        rail_transverse_radius_m: first(&entry.rail_transverse_radius_m),
+        wheel_transverse_radius_m: first(&entry.wheel_transverse_radius_m),
+        contact_dx_m: first(&entry.contact_dx_m),
+    };
+    GeometryOutput { x_m, trajectory_m: vec![0.0; n], contacts: vec![rail], active_contact: vec![0; n], dip: None, nose_tip_x_m }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::scenario::{presets, CrossingDesign, SlicedCrossing, WheelProfile};
+
+    /// A moveable-point crossing keeps the wheel on one rail at its plain-rail height with the entry
+    /// contact's radii, where the fixed crossing dips.
+    #[test]
+    fn a_moveable_point_crossing_has_no_transfer_and_no_dip() {
+        let fixed = run(&Scenario::default());
+        let mut s = Scenario::default();
+        s.crossing.moveable_point = true;
+        let g = run(&s);
+        assert!(fixed.dip.is_some() && g.dip.is_none() && g.contacts.len() == 1);
+        assert!(g.trajectory_m.iter().all(|&z| z == 0.0) && fixed.trajectory_m.iter().any(|&z| z > 1e-4));
+        let entry = &fixed.contacts[fixed.active_contact[0]];
+        assert_eq!(g.contacts[0].rail_transverse_radius_m[g.x_m.len() / 2], entry.rail_transverse_radius_m[0]);
+    }
 
     fn run(s: &Scenario) -> GeometryOutput {
         assert_eq!(s.validate(), vec![]);

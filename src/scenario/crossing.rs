@@ -13,11 +13,16 @@ use serde::{Deserialize, Serialize};
 pub struct Crossing {
     pub running_direction: RunningDirection,
     pub geometry: CrossingGeometry,
+    /// A moveable-point (swing-nose) crossing: the nose closes against the wing rail, the running
+    /// surface is continuous and the wheel stays on one rail (geometry: no wing→nose transfer, no
+    /// dip; `geometry` then only sets the plain-rail contact the wheel enters on).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub moveable_point: bool,
 }
 
 impl Default for Crossing {
     fn default() -> Self {
-        Self { running_direction: RunningDirection::Facing, geometry: CrossingGeometry::Design(CrossingDesign::default()) }
+        Self { running_direction: RunningDirection::Facing, geometry: CrossingGeometry::Design(CrossingDesign::default()), moveable_point: false }
     }
 }
 
