@@ -5,9 +5,12 @@
 //! * [`uncertainty`]: several fields drawn from distributions ([`sampling`]: a seeded generator and
 //!   Latin-hypercube designs), percentile bands of the results and a ranking of the inputs
 //!   ([`sensitivity`]: Sobol indices by Saltelli's scheme, or Morris μ*) — `crossvib uncertainty`
-//!   and the app's uncertainty panel; [`link`]: such a study in a share link.
+//!   and the app's uncertainty panel; [`link`]: such a study in a share link;
+//! * [`mitigate`]: track, crossing and vehicle measures against a baseline: insertion loss, metrics
+//!   and verdicts before and after, a ranking (`crossvib mitigate`).
 
 pub mod link;
+pub mod mitigate;
 pub mod sampling;
 pub mod sensitivity;
 pub mod sweep;
