@@ -165,8 +165,12 @@ pub struct MetricChange {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CriterionChange {
     pub standard: String,
+    /// What is checked before and after: a standard may check another way after (DIN 4150-2 stops
+    /// at KB_Fmax ≤ A_u, without KB_FTr).
     pub check: String,
+    pub check_after: String,
     pub metric: String,
+    pub metric_after: String,
     pub limit: f64,
     pub unit: String,
     pub value_before: f64,
@@ -290,12 +294,20 @@ fn outcome(m: &Measure, mode: Mode, baseline: &Results, r: &Results, premise: Op
                 metrics.push(MetricChange { key: x.key.clone(), name: x.name.clone(), unit: x.unit.clone(), before: x.value, after: y.value, change: y.value - x.value });
             }
         }
-        for x in &a.criteria {
-            if let Some(y) = b.criteria.iter().find(|y| y.standard == x.standard && y.check == x.check && y.metric == x.metric) {
+        // The i-th criterion of a standard before against its i-th after (day, night, …).
+        let nth = |list: &[crate::assessment::Criterion], i: usize| {
+            let x = &list[i];
+            list[..i].iter().filter(|c| c.standard == x.standard).count()
+        };
+        for (i, x) in a.criteria.iter().enumerate() {
+            let k = nth(&a.criteria, i);
+            if let Some(y) = b.criteria.iter().filter(|y| y.standard == x.standard).nth(k) {
                 criteria.push(CriterionChange {
                     standard: x.standard.clone(),
                     check: x.check.clone(),
+                    check_after: y.check.clone(),
                     metric: x.metric.clone(),
+                    metric_after: y.metric.clone(),
                     limit: x.limit,
                     unit: x.unit.clone(),
                     value_before: x.value,
@@ -312,7 +324,8 @@ fn outcome(m: &Measure, mode: Mode, baseline: &Results, r: &Results, premise: Op
         }
     }
     let mut warnings: Vec<String> = r.warnings.iter().map(|w| format!("{}: {}", w.stage, w.message)).collect();
-    if let Some(p) = premise.as_ref().filter(|p| p.max_change_db.abs() > PREMISE_WARNING_DB) {
+    let lost = baseline.contact.as_ref().map_or(0, |c| c.loss_of_contact.len());
+    if let Some(p) = premise.as_ref().filter(|p| lost > 0 && p.max_change_db.abs() > PREMISE_WARNING_DB) {
         let bands: Vec<String> = p
             .band_hz
             .iter()
@@ -321,11 +334,14 @@ fn outcome(m: &Measure, mode: Mode, baseline: &Results, r: &Results, premise: Op
             .map(|(f, _)| Band::containing(*f).label())
             .collect();
         warnings.push(format!(
-            "fast mode: the measure changes the contact force per unit roughness by more than {PREMISE_WARNING_DB} dB in the {} Hz band(s) (at most {:.1} dB at {} Hz); the baseline's equivalent roughness holds there only while the wheel stays in linear contact — check with the full mode",
+            "fast mode: the baseline's wheel lost contact, so its equivalent roughness depends on the track, and the measure changes the contact force per unit roughness by more than {PREMISE_WARNING_DB} dB in the {} Hz band(s) (at most {:.1} dB at {} Hz): the hybrid premise is in doubt there — check with the full mode",
             bands.join(", "),
             p.max_change_db,
             Band::containing(p.max_change_band_hz).label()
         ));
+    }
+    if m.edits.iter().any(|(p, v)| p == "crossing.moveable_point" && v.trim() == "true") {
+        warnings.push("moveable-point crossing: the model's only dynamic excitation is the crossing's geometry, which the continuous running surface removes; what remains is the quasi-static part, so this insertion loss is an upper bound (the plain line's rail and wheel roughness are not modelled)".into());
     }
     MeasureOutcome { name: m.name.clone(), edits: m.edits.clone(), mode, band_hz, total_db, insertion_loss_db, overall_insertion_loss_db, metrics, criteria, premise, warnings }
 }

@@ -19,6 +19,8 @@ use std::process::ExitCode;
 
 mod uncertainty;
 
+mod mitigate;
+
 mod map;
 
 /// crossvib — ground-borne vibration from trains passing railway crossings
@@ -71,6 +73,13 @@ enum Command {
     /// share the stage cache (a speed sweep re-runs stages 1-3 only).
     #[command(verbatim_doc_comment)]
     Sweep(Sweep),
+    /// Track, crossing and vehicle measures against the scenario: insertion loss per band, metrics
+    /// and verdicts before and after, a ranking
+    ///
+    /// Each --measure is a preset (--list shows them with their typical parameters) or scenario
+    /// edits PATH=VALUE[,PATH=VALUE..]. Track measures (track.*) run in the fast mode on the
+    /// baseline's equivalent roughness unless --mode full; the others always rerun every stage.
+    Mitigate(mitigate::Mitigate),
     /// The same table as `sweep` for several scenarios
     Batch(Batch),
     /// R_R, R_W, R_C and F0 of eq. (1) per frequency, as JSON
@@ -317,6 +326,7 @@ fn run(command: Command) -> Outcome {
         Command::Run { file, output } => write_or_print(output.as_deref(), serde_json::to_string(&run_file(file.as_deref())?)? + "\n"),
         Command::Assess(a) => assess(a),
         Command::Sweep(s) => sweep(s),
+        Command::Mitigate(m) => mitigate::mitigate(m),
         Command::Batch(b) => batch(b),
         Command::Receptance { file } => receptance(&load(&file)?),
         Command::Trajectory(t) => trajectory(t),
