@@ -18,6 +18,7 @@ mod geometry_checks;
 mod ground_checks;
 mod history_checks;
 mod map_checks;
+mod mitigation_checks;
 pub mod report;
 mod roughness_checks;
 mod signal_checks;
@@ -257,6 +258,7 @@ pub fn checks() -> Vec<&'static Check> {
         .chain(history_checks::CHECKS)
         .chain(map_checks::CHECKS)
         .chain(chain_checks::CHECKS)
+        .chain(mitigation_checks::CHECKS)
         .chain(study_checks::CHECKS)
         .chain(assessment_checks::CHECKS)
         .collect();

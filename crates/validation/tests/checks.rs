@@ -203,3 +203,15 @@ mod geometry_testbank {
         measured_worn_wheel_lands_later_and_deeper: "measured-worn-wheel";
     }
 }
+
+/// The checks of the track measures (`src/scenario/measures.rs`, both track models) and
+/// `src/study/mitigate.rs`.
+mod study_mitigate {
+    checks! {
+        resilient_element_matches_the_mass_spring_insertion_loss: "mitigation-sdof-insertion-loss";
+        soft_pad_on_a_stiff_halfspace_approaches_the_limit: "mitigation-usp-stiff-halfspace";
+        soft_elements_amplify_near_resonance_and_help_above: "mitigation-sign-pattern";
+        fast_mode_agrees_with_the_full_rerun: "mitigation-fast-vs-full";
+        under_ballast_mat_is_in_the_measured_range: "mitigation-ubm-plausibility";
+    }
+}
