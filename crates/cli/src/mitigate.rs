@@ -93,13 +93,14 @@ fn text(o: &MitigationOutput) -> String {
             let verdict = |met: bool| if met { "met" } else { "NOT met" };
             let after = if c.check_after == c.check { String::new() } else { format!(" (after: {})", c.check_after) };
             s += &format!(
-                "  {} {}{after}: {} -> {} {} (limit {}), {} -> {}\n",
+                "  {} {}{after}: {} -> {} {} (limit {} -> {}), {} -> {}\n",
                 c.standard,
                 c.check,
                 fixed(c.value_before, 2),
                 fixed(c.value_after, 2),
                 c.unit,
                 fixed(c.limit, 2),
+                fixed(c.limit_after, 2),
                 verdict(c.met_before),
                 verdict(c.met_after)
             );
