@@ -30,6 +30,7 @@ bench:
 	cargo bench --bench ground
 	cargo bench --bench uncertainty
 	cargo bench --bench map
+	cargo bench --bench mitigate
 
 ## The web app in headless Chromium: navigation → first results, edit → updated plots (not a test).
 bench-web: build-web
