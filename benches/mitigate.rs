@@ -6,18 +6,9 @@
 use crossvib::chain::Chain;
 use crossvib::scenario::Scenario;
 use crossvib::study::mitigate::{self, Measure, Mode};
-use std::hint::black_box;
-use std::time::Instant;
 
-fn min_ms<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
-    (0..reps)
-        .map(|_| {
-            let t = Instant::now();
-            black_box(f());
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .fold(f64::INFINITY, f64::min)
-}
+mod common;
+use common::min_ms;
 
 fn main() {
     let base = Scenario::default();
