@@ -259,11 +259,11 @@ pub fn run_against(chain: &mut Chain, baseline: &Results, measures: &[Measure], 
     let g = baseline.ground.as_ref().ok_or_else(|| ChainError::stage("mitigation", "the baseline has no ground levels"))?;
     if rank_by != "overall_insertion_loss" && !baseline.assessment.as_ref().is_some_and(|a| a.metrics.iter().any(|m| m.key == rank_by)) {
         let known: Vec<String> = baseline.assessment.iter().flat_map(|a| a.metrics.iter().map(|m| m.key.clone())).collect();
-        return Err(ChainError::stage("mitigation", &format!("rank_by: `{rank_by}` is neither overall_insertion_loss nor a metric ({})", known.join(", "))));
+        return Err(ChainError::stage("mitigation", format!("rank_by: `{rank_by}` is neither overall_insertion_loss nor a metric ({})", known.join(", "))));
     }
     let mut outcomes = Vec::with_capacity(measures.len());
     for m in measures {
-        let s = m.apply(base).map_err(|e| ChainError::stage("mitigation", &format!("measure `{}`: {e}", m.name)))?;
+        let s = m.apply(base).map_err(|e| ChainError::stage("mitigation", format!("measure `{}`: {e}", m.name)))?;
         let fast = mode == Mode::Fast && m.is_track_only();
         let r = if fast { chain.run_ground_from(&s, baseline)? } else { chain.run(&s, &mut |_| {})? };
         let premise = if fast { premise_check(baseline, &s, &g.band_hz) } else { None };
