@@ -143,7 +143,7 @@ pub fn simulate_with_progress(s: &Scenario, exc: &Excitation, progress: &mut dyn
     let err = |m: String| ChainError::stage("dynamics", m);
     let c_h = exc.rail2.hertz_constant.at(exc.x_range[0]);
     let opts = model_options(s, c_h);
-    let mut model = system::assemble(&s.vehicle, &track::with_measures(&s.track), &opts, exc)
+    let mut model = system::assemble(&s.vehicle, &s.track.moving_with_measures(), &opts, exc)
         .ok_or_else(|| err("every mass and inertia of the vehicle and track must be positive".into()))?;
     let (dt, f_max) = time_step(s, &model, &opts)?;
     let d = &s.numerics.dynamics;

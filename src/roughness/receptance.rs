@@ -120,7 +120,7 @@ impl LinearTwin {
         if !(k.is_finite() && k > 0.0) {
             return Err(ChainError::stage("roughness", format!("the linearised contact stiffness is {k} N/m")));
         }
-        let track = TrackModel::new(&crate::dynamics::track::with_measures(&s.track), s.vehicle.contact_semi_spacing);
+        let track = TrackModel::new(&s.track.moving_with_measures(), s.vehicle.contact_semi_spacing);
         let vehicle = VehicleModel::with_body(&s.vehicle, opts.dofs, opts.body);
         let ws: Vec<usize> = vehicle.layout.wheelsets.iter().flat_map(|&(z, r)| [z, r]).collect();
         let rest: Vec<usize> = (0..vehicle.model.len()).filter(|i| !ws.contains(i)).collect();

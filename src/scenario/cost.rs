@@ -129,7 +129,8 @@ pub struct Stage1Rates {
 /// [`Stage1Rates`] of a scenario.
 pub fn stage1_rates(s: &Scenario) -> Stage1Rates {
     let v = &s.vehicle;
-    let t = &s.track.vi_rail;
+    // With the track measures: they may stiffen or damp the moving track.
+    let t = &s.track.moving_with_measures();
     let e_star = s.contact.youngs_modulus / (2.0 * (1.0 - s.contact.poisson_ratio.powi(2)));
     // Hertz constant: given, or E*·0.8/√(1/(2 R)) (the smaller principal curvature is the rolling
     // one for any rail radius under 0.9 m); stage 1 computes it exactly.

@@ -12,7 +12,10 @@
 //! Kelvin–Voigt elements: there each element is k + iωc matched at the frequency it controls (see
 //! `dynamics::track`).
 
+use super::track::{BallastPlacement, MovingTrack, Track};
 use crate::error::Issues;
+use crate::receptance::series;
+use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
 /// A resilient element: stiffness and loss factor.
@@ -51,7 +54,12 @@ pub struct TrackMeasures {
 
 impl Default for TrackMeasures {
     fn default() -> Self {
-        Self { under_sleeper_pad: None, under_ballast_mat: None, rail_pad: None, sleeper_spacing: 0.6 }
+        Self {
+            under_sleeper_pad: None,
+            under_ballast_mat: None,
+            rail_pad: None,
+            sleeper_spacing: 0.6,
+        }
     }
 }
 
@@ -83,53 +91,222 @@ pub struct MeasureStiffnesses {
 impl TrackMeasures {
     /// No measure at all (the scenario's own track).
     pub fn is_empty(&self) -> bool {
-        self.under_sleeper_pad.is_none() && self.under_ballast_mat.is_none() && self.rail_pad.is_none()
+        self.under_sleeper_pad.is_none()
+            && self.under_ballast_mat.is_none()
+            && self.rail_pad.is_none()
     }
 
     /// The measures per unit length of track, for a ballast–ground interaction width `width` [m].
     pub fn per_length(&self, width: f64) -> MeasureStiffnesses {
         let a = self.sleeper_spacing;
-        let el = |k: f64, eta: f64| ElementStiffness { stiffness: k, loss_factor: eta };
+        let el = |k: f64, eta: f64| ElementStiffness {
+            stiffness: k,
+            loss_factor: eta,
+        };
         MeasureStiffnesses {
-            under_sleeper_pad: self.under_sleeper_pad.map(|e| el(e.stiffness_n_per_m / a, e.loss_factor)),
-            under_ballast_mat: self.under_ballast_mat.map(|e| el(e.stiffness_n_per_m3 * width, e.loss_factor)),
-            rail_pad: self.rail_pad.map(|e| el(e.stiffness_n_per_m / a, e.loss_factor)),
+            under_sleeper_pad: self
+                .under_sleeper_pad
+                .map(|e| el(e.stiffness_n_per_m / a, e.loss_factor)),
+            under_ballast_mat: self
+                .under_ballast_mat
+                .map(|e| el(e.stiffness_n_per_m3 * width, e.loss_factor)),
+            rail_pad: self
+                .rail_pad
+                .map(|e| el(e.stiffness_n_per_m / a, e.loss_factor)),
         }
     }
 
     /// The measures per wheelset of the moving track: per length × `length` [m] of track.
     pub fn per_wheelset(&self, width: f64, length: f64) -> MeasureStiffnesses {
         let l = self.per_length(width);
-        let scale = |e: Option<ElementStiffness>| e.map(|e| ElementStiffness { stiffness: e.stiffness * length, ..e });
-        MeasureStiffnesses { under_sleeper_pad: scale(l.under_sleeper_pad), under_ballast_mat: scale(l.under_ballast_mat), rail_pad: scale(l.rail_pad) }
+        let scale = |e: Option<ElementStiffness>| {
+            e.map(|e| ElementStiffness {
+                stiffness: e.stiffness * length,
+                ..e
+            })
+        };
+        MeasureStiffnesses {
+            under_sleeper_pad: scale(l.under_sleeper_pad),
+            under_ballast_mat: scale(l.under_ballast_mat),
+            rail_pad: scale(l.rail_pad),
+        }
     }
 
     pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
-        let check = |issues: &mut Issues, f: &str, v: f64| super::bounds::check(issues, &format!("{path}.{f}"), v);
+        let check = |issues: &mut Issues, f: &str, v: f64| {
+            super::bounds::check(issues, &format!("{path}.{f}"), v)
+        };
         check(issues, "sleeper_spacing", self.sleeper_spacing);
-        for (name, e) in [("under_sleeper_pad", self.under_sleeper_pad), ("rail_pad", self.rail_pad)] {
+        for (name, e) in [
+            ("under_sleeper_pad", self.under_sleeper_pad),
+            ("rail_pad", self.rail_pad),
+        ] {
             if let Some(e) = e {
-                check(issues, &format!("{name}.stiffness_n_per_m"), e.stiffness_n_per_m);
+                check(
+                    issues,
+                    &format!("{name}.stiffness_n_per_m"),
+                    e.stiffness_n_per_m,
+                );
                 check(issues, &format!("{name}.loss_factor"), e.loss_factor);
             }
         }
         if let Some(m) = self.under_ballast_mat {
-            check(issues, "under_ballast_mat.stiffness_n_per_m3", m.stiffness_n_per_m3);
+            check(
+                issues,
+                "under_ballast_mat.stiffness_n_per_m3",
+                m.stiffness_n_per_m3,
+            );
             check(issues, "under_ballast_mat.loss_factor", m.loss_factor);
         }
     }
+}
+
+impl Track {
+    /// The moving track of stages 1–2 with the track measures built in, per wheelset (what
+    /// `dynamics::track` builds and `cost` rates).
+    ///
+    /// Stage 1 is a time-domain model of Kelvin–Voigt elements, so each changed element is the
+    /// k + iωc that equals the exact complex stiffness at the frequency it controls: rail pads k(1 + iη)
+    /// at the rail-on-pad resonance √(k/m_rail); the ballast spring in series with its share of the
+    /// under-sleeper pad and the under-ballast mat at the track's resonance on that series stiffness,
+    /// √(n k/(m_sleeper + 2 m_rail)) (n springs). The rotational ballast spring takes the layers' roll
+    /// stiffness k b²/3 (uniform over the interaction width 2b) in series at the same frequency.
+    pub fn moving_with_measures(&self) -> MovingTrack {
+        let track = self;
+        let mut t = track.vi_rail.clone();
+        if track.measures.is_empty() {
+            return t;
+        }
+        let m = track
+            .measures
+            .per_wheelset(track.motiv.ground_interaction_width, track.moving_length());
+        if let Some(p) = m.rail_pad {
+            let w = (p.stiffness / t.rail_mass).sqrt();
+            (t.pad_stiffness, t.pad_damping) = kelvin_voigt(p.complex(), w);
+        }
+        if m.under_sleeper_pad.is_some() || m.under_ballast_mat.is_some() {
+            let n = match t.ballast_placement {
+                BallastPlacement::UnderEachRail => 2.0,
+                BallastPlacement::SleeperCentre => 1.0,
+            };
+            // Each ballast spring carries 1/n of each layer.
+            let share = |e: Option<ElementStiffness>, f: f64| e.map(|e| e.complex() * f);
+            let layers = |z: Complex64, f: f64| {
+                series(
+                    series(z, share(m.under_sleeper_pad, f)),
+                    share(m.under_ballast_mat, f),
+                )
+            };
+            let real =
+                |e: Option<ElementStiffness>| e.map(|e| Complex64::new(e.stiffness / n, 0.0));
+            let k_static = series(
+                series(
+                    Complex64::new(t.ballast_stiffness, 0.0),
+                    real(m.under_sleeper_pad),
+                ),
+                real(m.under_ballast_mat),
+            )
+            .re;
+            let w = (n * k_static / (t.sleeper_mass + 2.0 * t.rail_mass)).sqrt();
+            (t.ballast_stiffness, t.ballast_damping) = kelvin_voigt(
+                layers(
+                    Complex64::new(t.ballast_stiffness, w * t.ballast_damping),
+                    1.0 / n,
+                ),
+                w,
+            );
+            let b = track.motiv.ground_interaction_width / 2.0;
+            let z_rot = Complex64::new(
+                t.ballast_rotational_stiffness,
+                w * t.ballast_rotational_damping,
+            );
+            (t.ballast_rotational_stiffness, t.ballast_rotational_damping) =
+                kelvin_voigt(layers(z_rot, b * b / 3.0), w);
+        }
+        t
+    }
+}
+
+/// The spring k [N/m] and damper c [N s/m] whose k + iωc is `z` at ω [rad/s].
+fn kelvin_voigt(z: Complex64, omega: f64) -> (f64, f64) {
+    (z.re, z.im / omega)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// Stage 1's stability rates read the track with its measures: stiff rail pads raise the
+    /// highest frequency that a given time step must resolve.
+    #[test]
+    fn stage1_rates_see_the_measures() {
+        let mut s = crate::scenario::Scenario::default();
+        let bare = crate::scenario::cost::stage1_rates(&s).omega_bound;
+        s.track.measures.rail_pad = Some(ResilientElement { stiffness_n_per_m: 1e10, loss_factor: 0.2 });
+        assert!(crate::scenario::cost::stage1_rates(&s).omega_bound > 2.0 * bare);
+    }
+
+    /// The measures' elements equal the exact complex series stiffness at their matching frequency,
+    /// and no measure leaves the track as it is.
+    #[test]
+    fn measures_become_kelvin_voigt_elements_exact_at_their_frequency() {
+        use crate::scenario::{ResilientElement, ResilientMat, TrackMeasures};
+        use num_complex::Complex64;
+        let mut track = Track::default();
+        assert_eq!(track.moving_with_measures(), track.vi_rail);
+        track.measures = TrackMeasures {
+            under_sleeper_pad: Some(ResilientElement {
+                stiffness_n_per_m: 60e6,
+                loss_factor: 0.15,
+            }),
+            under_ballast_mat: Some(ResilientMat {
+                stiffness_n_per_m3: 0.05e9,
+                loss_factor: 0.2,
+            }),
+            rail_pad: Some(ResilientElement {
+                stiffness_n_per_m: 90e6,
+                loss_factor: 0.25,
+            }),
+            sleeper_spacing: 0.6,
+        };
+        let t = track.moving_with_measures();
+        let v = &track.vi_rail;
+        // Per wheelset (L = 1 m): pad 150 MN/m per rail; USP 100, mat 160 MN/m per track, halved per spring.
+        let kp = 90e6 / 0.6;
+        let wp = (kp / v.rail_mass).sqrt();
+        assert!(
+            (t.pad_stiffness - kp).abs() < 1e-6 * kp
+                && (t.pad_damping * wp - 0.25 * kp).abs() < 1e-6 * kp
+        );
+        let zu = Complex64::new(50e6, 50e6 * 0.15);
+        let zm = Complex64::new(80e6, 80e6 * 0.2);
+        let ks = 1.0 / (1.0 / v.ballast_stiffness + 1.0 / 50e6 + 1.0 / 80e6);
+        let w = (2.0 * ks / (v.sleeper_mass + 2.0 * v.rail_mass)).sqrt();
+        let z = 1.0
+            / (1.0 / Complex64::new(v.ballast_stiffness, w * v.ballast_damping)
+                + 1.0 / zu
+                + 1.0 / zm);
+        assert!(
+            (Complex64::new(t.ballast_stiffness, w * t.ballast_damping) - z).norm()
+                < 1e-9 * z.norm()
+        );
+    }
+
     #[test]
     fn per_sleeper_and_per_area_values_become_per_length_and_per_wheelset() {
         let m = TrackMeasures {
-            under_sleeper_pad: Some(ResilientElement { stiffness_n_per_m: 60e6, loss_factor: 0.15 }),
-            under_ballast_mat: Some(ResilientMat { stiffness_n_per_m3: 0.02e9, loss_factor: 0.2 }),
-            rail_pad: Some(ResilientElement { stiffness_n_per_m: 90e6, loss_factor: 0.25 }),
+            under_sleeper_pad: Some(ResilientElement {
+                stiffness_n_per_m: 60e6,
+                loss_factor: 0.15,
+            }),
+            under_ballast_mat: Some(ResilientMat {
+                stiffness_n_per_m3: 0.02e9,
+                loss_factor: 0.2,
+            }),
+            rail_pad: Some(ResilientElement {
+                stiffness_n_per_m: 90e6,
+                loss_factor: 0.25,
+            }),
             sleeper_spacing: 0.6,
         };
         let l = m.per_length(3.2);
