@@ -81,3 +81,21 @@ fn sweep_varies_a_measure_field() {
     // The softer mat isolates more.
     assert!(lv[0] < lv[1] - 3.0, "{lv:?}");
 }
+
+/// `uncertainty` draws a measure field too: the mat's bedding modulus spread over 1e7–1e8 N/m³
+/// spreads FTA L_V,max, and every run succeeds.
+#[test]
+fn uncertainty_draws_a_measure_field() {
+    let defaults = crossvib(&["defaults"], None);
+    let mut s: serde_json::Value = serde_json::from_slice(&defaults.stdout).unwrap();
+    s["track"]["measures"] = serde_json::json!({ "under_ballast_mat": { "stiffness_n_per_m3": 2e7, "loss_factor": 0.15 } });
+    let o = crossvib(
+        &["uncertainty", "-", "--vary", "track.measures.under_ballast_mat.stiffness_n_per_m3=uniform:1e7:1e8", "--samples", "4", "--method", "lhs", "--threads", "1"],
+        Some(&s.to_string()),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["failed"], 0);
+    let lv = v["metrics"].as_array().unwrap().iter().find(|m| m["key"] == "fta_lv_max_vdb").unwrap();
+    assert!(lv["p95"].as_f64().unwrap() - lv["p5"].as_f64().unwrap() > 3.0, "{lv}");
+}
