@@ -2,14 +2,14 @@
 SHELL := /bin/bash
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test setup test-native build-web test-e2e bench bench-web bench-side screenshots report clean-dist
+.PHONY: serve test setup test-native test-python build-web test-e2e bench bench-python bench-web bench-side screenshots report clean-dist
 
 ## Build the web app and serve it on http://127.0.0.1:8080 (installs what is missing first).
 serve: setup
 	trunk serve --release --offline --address 127.0.0.1 --port 8080
 
-## Every test: native (unit, integration, CLI), the wasm build, and the browser tests.
-test: setup test-native build-web test-e2e
+## Every test: native (unit, integration, CLI), the Python package, the wasm build, and the browser tests.
+test: setup test-native test-python build-web test-e2e
 
 setup:
 	scripts/setup.sh all
@@ -17,6 +17,21 @@ setup:
 ## Every crate of the workspace: the library (root), crates/validation, crates/cli.
 test-native:
 	cargo test --release --workspace --all-targets
+
+## The Python package (crates/python): a fresh venv, its wheel built by maturin into it (the
+## workspace's target dir, so the compiled crates are reused), pytest against the CLI.
+PYTHON ?= python3
+PYVENV := target/python-venv
+PYWHEELS := target/python-wheels
+test-python:
+	scripts/setup.sh python
+	cargo build --release -p crossvib-cli
+	rm -rf $(PYVENV) $(PYWHEELS)
+	$(PYTHON) -m venv $(PYVENV)
+	$(PYVENV)/bin/pip install -q --disable-pip-version-check maturin numpy pandas dask distributed pytest
+	cd crates/python && ../../$(PYVENV)/bin/maturin build --release --quiet -o ../../$(PYWHEELS)
+	$(PYVENV)/bin/pip install -q --disable-pip-version-check --no-deps $(PYWHEELS)/crossvib-*.whl
+	CROSSVIB_CLI=$${CARGO_TARGET_DIR:-$(CURDIR)/target}/release/crossvib $(PYVENV)/bin/pytest -q -p no:cacheprovider crates/python/tests
 
 build-web:
 	trunk build --release --offline
@@ -30,6 +45,11 @@ bench:
 	cargo bench --bench ground
 	cargo bench --bench uncertainty
 	cargo bench --bench map
+
+## The Python package's costs (after `make test-python`): the call over the native run, a
+## 64-sample study on one and on two Dask workers (not part of `make test`).
+bench-python:
+	CROSSVIB_CLI=$${CARGO_TARGET_DIR:-$(CURDIR)/target}/release/crossvib $(PYVENV)/bin/python crates/python/bench/bench.py
 
 ## The web app in headless Chromium: navigation → first results, edit → updated plots (not a test).
 bench-web: build-web

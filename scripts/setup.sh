@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs only what is missing, following ../shared/docs/toolchain.md. Never downloads prebuilt
 # binaries: everything comes from crates.io, npm or Debian's packages.
-# Usage: scripts/setup.sh [native|web|browser|all]   (default: all)
+# Usage: scripts/setup.sh [native|web|browser|python|all]   (default: all)
 set -euo pipefail
 what=${1:-all}
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -42,11 +42,23 @@ need_browser() {
   fi
 }
 
+need_python() {
+  # The Python tests' fresh venv needs venv and pip (Debian splits them out of python3).
+  if ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
+    log "installing Debian python3-venv + python3-pip"
+    export DEBIAN_FRONTEND=noninteractive
+    SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+    $SUDO apt-get update -qq
+    $SUDO apt-get install -y -qq python3 python3-venv python3-pip
+  fi
+}
+
 case "$what" in
   native) ;;
   web) need_web ;;
   browser) need_browser ;;
-  all) need_web; need_browser ;;
-  *) echo "usage: $0 [native|web|browser|all]" >&2; exit 2 ;;
+  python) need_python ;;
+  all) need_web; need_browser; need_python ;;
+  *) echo "usage: $0 [native|web|browser|python|all]" >&2; exit 2 ;;
 esac
 log "ok ($what)"

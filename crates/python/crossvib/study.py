@@ -78,21 +78,12 @@ class UncertaintyResult:
     def metrics_frame(self):
         """P5, P50, P95 and mean of every assessment metric over the runs (one row each)."""
         rows = self.to_dict()["metrics"]
-        return _frame({
-            "key": [m["key"] for m in rows],
-            "unit": [m["unit"] for m in rows],
-            **{q: [m["spread"].get(q) for m in rows] for q in ("p5", "p50", "p95", "mean", "count")},
-        })
+        return _frame({q: [m.get(q) for m in rows] for q in ("key", "unit", "p5", "p50", "p95", "mean", "count", "p5_se", "p50_se", "p95_se", "mean_se")})
 
     def criteria_frame(self):
         """Per criterion: the probability it is not met and its Wilson 95 % interval."""
         rows = self.to_dict()["criteria"]
-        return _frame({
-            "standard": [c["standard"] for c in rows],
-            "p_not_met": [c.get("p_not_met") for c in rows],
-            "interval_95": [c.get("interval_95") for c in rows],
-            "runs": [c.get("runs") for c in rows],
-        })
+        return _frame({q: [c.get(q) for c in rows] for q in ("standard", "runs", "not_met", "p_not_met", "p_not_met_se", "interval_95")})
 
 
 def _progress(futures: list, client, show: bool) -> None:
