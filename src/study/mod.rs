@@ -5,9 +5,11 @@
 //! * [`uncertainty`]: several fields drawn from distributions ([`sampling`]: a seeded generator and
 //!   Latin-hypercube designs), percentile bands of the results and a ranking of the inputs
 //!   ([`sensitivity`]: Sobol indices by Saltelli's scheme, or Morris μ*) — `crossvib uncertainty`
-//!   and the app's uncertainty panel; [`link`]: such a study in a share link.
+//!   and the app's uncertainty panel; [`link`]: such a study in a share link;
+//! * [`map`]: `crossvib map`'s output (a plan-view grid of receivers beside the single run).
 
 pub mod link;
+pub mod map;
 pub mod sampling;
 pub mod sensitivity;
 pub mod sweep;

@@ -3,8 +3,7 @@
 
 use super::{finite, invalid, load_or_default, spaced, Outcome};
 use crossvib::chain::Chain;
-use crossvib::assessment::map::DistanceCurves;
-use crossvib::ground::map::{both_sides, MapGrid, VibrationMap};
+use crossvib::ground::map::VibrationMap;
 use crossvib::plots::csv::{fixed, shortest, CsvTable};
 
 /// Grid coordinates [m] from one `FROM:TO:N` (a plain `Vec` would be a repeated option to clap).
@@ -37,57 +36,18 @@ pub struct Map {
 }
 
 pub fn map(args: Map) -> Outcome {
-    let Map { file, x: xs, y: ys, band, limit, metric, csv } = args;
+    use crossvib::study::map::{report, MapError, MapRequest};
+    let Map { file, x, y, band, limit, metric, csv } = args;
     let scenario = load_or_default(file.as_deref())?;
-    let limit = limit.or(scenario.assessment.level_criterion_db);
-    let default = MapGrid::default_for(&scenario);
-    let x = xs.unwrap_or_else(|| default.x_m.clone());
-    let y = match ys {
-        // A range of distances on one side only stands for both sides.
-        Some(y) if y.iter().all(|&v| v > 0.0) => both_sides(&y),
-        Some(y) => y,
-        None => default.y_m.clone(),
-    };
-    let grid = MapGrid::with_receiver(x, y, &scenario);
-    let (results, map) = Chain::default().run_map_metric(&scenario, &grid, metric.as_deref(), &mut |_| {})?;
-    let band_grid = match band {
-        Some(b) => Some(map.band_grid(b).ok_or_else(|| invalid(format!("--band: no one-third-octave band at {b} Hz in {:?}", map.band_hz)))?),
-        None => None,
-    };
+    let request = MapRequest { x_m: x, y_m: y, band_hz: band, limit_db: limit, metric };
+    let (json, map) = report(&mut Chain::default(), &scenario, &request).map_err(|e| match e {
+        MapError::Chain(e) => e.into(),
+        MapError::Band(why) => invalid(format!("--band: {why}")),
+    })?;
     if csv {
         return Ok(map_csv(&map));
     }
-    let band_index = band.and_then(|b| map.band_index(b));
-    let single = results.ground.as_ref().map(|g| crossvib::signal::energy_sum_db(&g.total_db));
-    let single_metric = map.metric.as_ref().and_then(|m| results.assessment.as_ref()?.value(&m.key));
-    let (iy, ix) = map.receiver_index;
-    let curves = map.distance_curves();
-    let first_met: Vec<serde_json::Value> = match limit {
-        Some(l) => curves.iter().map(|c| serde_json::json!({ "side": c.side, "limit_db": l, "distance_m": c.first_met(&c.overall_db, l) })).collect(),
-        None => vec![],
-    };
-    super::json_line(&serde_json::json!({
-        "x_m": map.x_m,
-        "y_m": map.y_m,
-        "levels_db": map.levels_db,
-        "quasi_static_db": map.quasi_static_db,
-        "dynamic_db": map.dynamic_db,
-        "band_hz": band_index.map(|ib| map.band_hz[ib]),
-        "band_levels_db": band_grid,
-        "noise_limited": map.noise_limited,
-        "band_noisy": band_index.map(|ib| map.noisy_bands.iter().map(|r| r.iter().map(|p| p[ib]).collect::<Vec<_>>()).collect::<Vec<_>>()),
-        "reference_m_per_s": map.reference_m_per_s,
-        "averaging_time_s": map.averaging_time_s,
-        "receiver": {
-            "x_m": map.x_m[ix], "y_m": map.y_m[iy], "index": [iy, ix],
-            "map_overall_db": map.levels_db[iy][ix], "single_run_overall_db": single,
-            "map_metric": map.metric.as_ref().map(|m| m.values[iy][ix]), "single_run_metric": single_metric,
-        },
-        "metric": map.metric,
-        "distance_curves": curves,
-        "first_met": first_met,
-        "timing_ms": results.timing_ms,
-    }))
+    super::json_line(&json)
 }
 
 /// One row per point: x, y, side, overall, quasi-static and dynamic overall, every band.

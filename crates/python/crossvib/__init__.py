@@ -34,6 +34,9 @@ __all__ = [
     "run_many",
     "sweep",
     "assess",
+    "map",
+    "Map",
+    "uncertainty",
     "key_numbers_frame",
 ]
 __version__ = _crossvib.__version__
@@ -282,6 +285,50 @@ def assess(results_or_scenario: Union[Results, ScenarioLike, None] = None) -> Di
     return json.loads(_native(r._native.assess_json))
 
 
+class Map:
+    """``crossvib map``'s output: levels on a plan-view grid of receivers beside the single run.
+    ``to_dict()`` is the CLI's JSON; ``m[key]`` a part of it with number lists as ndarrays
+    (``m["levels_db"][iy, ix]`` [dB] at ``m["x_m"][ix]``, ``m["y_m"][iy]`` [m])."""
+
+    __slots__ = ("json_text", "_parts")
+
+    def __init__(self, json_text: str):
+        self.json_text = json_text
+        self._parts: Optional[Dict[str, Any]] = None
+
+    def __reduce__(self):
+        return (Map, (self.json_text,))
+
+    def to_dict(self) -> Dict[str, Any]:
+        return json.loads(self.json_text)
+
+    def __getitem__(self, key: str) -> Any:
+        if self._parts is None:
+            self._parts = _arrays(self.to_dict())
+        return self._parts[key]
+
+    def keys(self):
+        return self.to_dict().keys()
+
+
+def map(
+    scenario: ScenarioLike,
+    x: Optional[Sequence[float]] = None,
+    y: Optional[Sequence[float]] = None,
+    band: Optional[float] = None,
+    limit: Optional[float] = None,
+    metric: Optional[str] = None,
+) -> Map:
+    """``crossvib map``: the levels on a grid of receivers at along-track positions ``x`` [m] and
+    distances ``y`` [m] from the track's centre line (all positive: both sides; default: the CLI's
+    grid), a one-third-octave ``band`` [Hz] mapped too, where the overall level first meets
+    ``limit`` [dB] (default ``assessment.level_criterion_db``), and an assessment ``metric`` by key."""
+    xs = None if x is None else [float(v) for v in x]
+    ys = None if y is None else [float(v) for v in y]
+    args = (_text(scenario), xs, ys, None if band is None else float(band), None if limit is None else float(limit), metric)
+    return Map(_native(_crossvib.map, *args))
+
+
 def key_numbers_frame(results: Sequence[Results], labels: Optional[Sequence[str]] = None):
     """A DataFrame with one row of key numbers per run (SI units), labelled by ``labels``."""
     rows = [r.key_numbers for r in results]
@@ -289,3 +336,6 @@ def key_numbers_frame(results: Sequence[Results], labels: Optional[Sequence[str]
     for k in rows[0] if rows else []:
         columns[k] = [row[k] for row in rows]
     return _frame(columns)
+
+
+from .study import uncertainty  # noqa: E402  (crossvib.uncertainty = crossvib.study.uncertainty)

@@ -198,6 +198,21 @@ fn run_each(scenarios: &[Scenario], threads: usize) -> Vec<Result<Results, Chain
         .collect()
 }
 
+/// `crossvib map`'s JSON: the levels on a plan-view grid of receivers (`None`: the CLI's
+/// defaults), a band [Hz], a limit [dB] and a metric's key as its options take them.
+#[pyfunction]
+#[pyo3(signature = (text, x_m=None, y_m=None, band_hz=None, limit_db=None, metric=None))]
+fn map(py: Python<'_>, text: &str, x_m: Option<Vec<f64>>, y_m: Option<Vec<f64>>, band_hz: Option<f64>, limit_db: Option<f64>, metric: Option<String>) -> PyResult<String> {
+    use crossvib::study::map::{report, MapError, MapRequest};
+    let s = scenario(text)?;
+    let request = MapRequest { x_m, y_m, band_hz, limit_db, metric };
+    let (out, _) = py.allow_threads(|| report(&mut Chain::default(), &s, &request)).map_err(|e| match e {
+        MapError::Chain(e) => chain_error(e),
+        MapError::Band(why) => refused(vec![format!("--band: {why}")]),
+    })?;
+    json(&out)
+}
+
 /// A study's inputs (`PATH=DIST` each), budget, seed and method checked on the base scenario as
 /// `crossvib uncertainty` checks its arguments: (study JSON, plan JSON, runs of its design).
 #[pyfunction]
@@ -267,6 +282,7 @@ fn _crossvib(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(run_many, m)?)?;
+    m.add_function(wrap_pyfunction!(map, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
     m.add_function(wrap_pyfunction!(study_samples, m)?)?;
     m.add_function(wrap_pyfunction!(study_summarise, m)?)?;

@@ -147,3 +147,30 @@ def test_the_interpreter_lock_is_released_while_the_chain_runs():
     t.join()
     # Holding the lock for the whole run (~0.2 s) would leave this loop a handful of turns.
     assert ticks > 10_000, ticks
+
+
+def test_map_equals_the_cli_map_json(cli, tmp_path):
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps(crossvib.defaults()))
+    args = ["map", str(f), "--x", "-10:10:3", "--y", "8:32:3log", "--band", "63", "--limit", "80", "--metric", "fta_lv_max_vdb"]
+    expected = json.loads(cli(*args).stdout)
+    # The CLI's grid (its log spacing puts −16 m at −15.999999999999998), both sides as given.
+    m = crossvib.map(crossvib.defaults(), x=np.array(expected["x_m"]), y=expected["y_m"], band=63, limit=80, metric="fta_lv_max_vdb")
+    got = m.to_dict()
+    assert without_timings(got) == without_timings(expected)
+    assert m["levels_db"].shape == (len(got["y_m"]), len(got["x_m"]))
+    np.testing.assert_array_equal(m["levels_db"], np.array(expected["levels_db"]))
+    with pytest.raises(crossvib.ScenarioError) as e:
+        crossvib.map(crossvib.defaults(), x=[0.0], y=[16.0], band=7000)
+    assert e.value.lines[0].startswith("--band: no one-third-octave band at 7000 Hz")
+    expected = cli("map", str(f), "--y", "0.5:1:2", code=2).stderr.splitlines()
+    with pytest.raises(crossvib.ScenarioError) as e:
+        crossvib.map(crossvib.defaults(), y=[0.5, 1.0])
+    assert e.value.lines == expected
+    assert pickle.loads(pickle.dumps(m)).to_dict() == got
+
+
+def test_uncertainty_is_the_study_function():
+    import crossvib.study
+
+    assert crossvib.uncertainty is crossvib.study.uncertainty
