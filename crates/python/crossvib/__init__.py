@@ -329,6 +329,10 @@ def map(
     return Map(_native(_crossvib.map, *args))
 
 
+# `mitigate` and `building` (issues 22, 23) come here as they land in the library: each a function
+# over its native call whose output is its CLI command's JSON.
+
+
 def key_numbers_frame(results: Sequence[Results], labels: Optional[Sequence[str]] = None):
     """A DataFrame with one row of key numbers per run (SI units), labelled by ``labels``."""
     rows = [r.key_numbers for r in results]

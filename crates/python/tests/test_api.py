@@ -97,6 +97,13 @@ def test_results_scenario_errors_and_studies_pickle():
     assert (t, t.study_json, t.runs, t.plan) == (s, s.study_json, s.runs, s.plan)
 
 
+def test_unreadable_results_and_unknown_parts_are_refused():
+    with pytest.raises(ValueError, match="not a readable Results JSON"):
+        crossvib.Results.from_json('{"schema": "crossvib-results/1"}')
+    with pytest.raises(ValueError, match="bogus: not a part of the Results"):
+        crossvib.run(crossvib.defaults()).section("bogus")
+
+
 def test_assess_equals_the_cli_assess_json(cli, tmp_path):
     r = crossvib.run(crossvib.defaults())
     f = tmp_path / "results.json"

@@ -38,7 +38,7 @@ def test_a_local_study_equals_the_cli_for_the_same_seed(cli_study):
 
 
 def test_a_dask_study_equals_the_cli_for_the_same_seed(dask_client, cli_study):
-    out = study.uncertainty(crossvib.defaults(), VARY, SAMPLES, seed=SEED, method=METHOD, client=dask_client, chunk=2)
+    out = study.uncertainty(crossvib.defaults(), VARY, SAMPLES, seed=SEED, method=METHOD, client=dask_client, chunk=2, progress=True)
     assert out.json_text == cli_study.strip()
 
 
@@ -83,6 +83,12 @@ def test_study_refusals_carry_the_cli_lines(cli):
     with pytest.raises(crossvib.ScenarioError) as e:
         study.uncertainty(crossvib.defaults(), {"speed": "uniform:20:24"}, 3, method="sobol")
     assert e.value.lines == expected
+    for vary, method, flag in [({"speed": "uniform:24:20"}, "auto", []), ({"speed": "gamma:1:2"}, "auto", []), ({"speed": "uniform:20:24"}, "fast", ["--method", "fast"])]:
+        (path, dist), = vary.items()
+        expected = cli("uncertainty", "--vary", f"{path}={dist}", "--samples", "4", *flag, code=2).stderr.splitlines()
+        with pytest.raises(crossvib.ScenarioError) as e:
+            study.uncertainty(crossvib.defaults(), vary, 4, method=method)
+        assert e.value.lines == expected
     with pytest.raises(crossvib.ScenarioError, match="--samples"):
         study.uncertainty(crossvib.defaults(), {"speed": "uniform:20:24"}, -4)
     with pytest.raises(crossvib.ScenarioError, match="--vary"):
