@@ -25,7 +25,8 @@ PYVENV := target/python-venv
 PYWHEELS := target/python-wheels
 test-python:
 	scripts/setup.sh python
-	cargo build --release -p crossvib-cli
+	@# The CLI the tests compare with, built as test-native builds it (after it: nothing to do).
+	cargo test --release --workspace --all-targets --no-run
 	rm -rf $(PYVENV) $(PYWHEELS)
 	$(PYTHON) -m venv $(PYVENV)
 	$(PYVENV)/bin/pip install -q --disable-pip-version-check maturin numpy pandas dask distributed pytest

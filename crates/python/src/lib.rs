@@ -219,8 +219,17 @@ fn map(py: Python<'_>, text: &str, x_m: Option<Vec<f64>>, y_m: Option<Vec<f64>>,
 fn study(text: &str, vary: Vec<String>, samples: usize, seed: u64, method: &str) -> PyResult<(String, String, usize)> {
     let base = scenario(text)?;
     let mut problems = Vec::new();
-    let inputs: Vec<Input> = vary.iter().filter_map(|v| Input::parse(v).map_err(|e| problems.push(format!("--vary: {e}"))).ok()).collect();
-    let method = Method::parse(method).map_err(|e| problems.push(format!("--method: {e}"))).unwrap_or(Method::Auto);
+    let mut inputs = Vec::new();
+    for v in &vary {
+        match Input::parse(v) {
+            Ok(input) => inputs.push(input),
+            Err(e) => problems.push(format!("--vary: {e}")),
+        }
+    }
+    let method = Method::parse(method).unwrap_or_else(|e| {
+        problems.push(format!("--method: {e}"));
+        Method::Auto
+    });
     if inputs.is_empty() && problems.is_empty() {
         problems.push("--vary: at least one PATH=DIST is required (e.g. {\"wheel.lateral_offset\": \"uniform:-0.005:0.005\"})".into());
     }
