@@ -32,23 +32,33 @@ def call_overhead(repeat: int) -> dict:
     return {"runs": repeat, "median_wall_ms": statistics.median(walls), "median_native_ms": statistics.median(natives), "median_overhead_pct": (statistics.median(ratios) - 1) * 100}
 
 
+def _cpu_s() -> float:
+    import resource
+
+    u = resource.getrusage(resource.RUSAGE_SELF)
+    return u.ru_utime + u.ru_stime
+
+
 def study_speedup(samples: int, repeat: int) -> dict:
     from distributed import Client, LocalCluster
 
     vary = {"wheel.lateral_offset": "uniform:-0.003:0.003", "crossing.geometry.nose_tip_lowering": "normal:0.005:0.0005"}
-    out, best = None, {}
+    best, cores = {}, {}
     for workers in (1, 2):
         with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, env={"RAYON_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
             client.wait_for_workers(workers)
             times = []
             for k in range(repeat):
+                cpu0 = sum(client.run(_cpu_s).values())
                 t0 = time.perf_counter()
                 # A new seed each repeat: Dask would otherwise serve the pure tasks from memory.
                 res = crossvib.study.uncertainty(crossvib.defaults(), vary, samples, seed=100 + k, method="lhs", client=client, chunk=8)
                 times.append(time.perf_counter() - t0)
                 assert res.to_dict()["runs"] == samples
+                # The cores the workers got: their CPU seconds over the wall time.
+                cores[workers] = (sum(client.run(_cpu_s).values()) - cpu0) / times[-1]
             best[workers] = min(times)
-    return {"samples": samples, "one_worker_s": best[1], "two_workers_s": best[2], "speedup": best[1] / best[2]}
+    return {"samples": samples, "one_worker_s": best[1], "two_workers_s": best[2], "speedup": best[1] / best[2], "cores_one": cores[1], "cores_two": cores[2]}
 
 
 if __name__ == "__main__":
@@ -60,5 +70,5 @@ if __name__ == "__main__":
     c = call_overhead(a.calls)
     print(f"python call: median {c['median_wall_ms']:.1f} ms, native chain {c['median_native_ms']:.1f} ms, overhead {c['median_overhead_pct']:+.2f} % (budget 5 %)")
     s = study_speedup(a.samples, a.repeat)
-    print(f"study of {s['samples']} samples: one worker {s['one_worker_s']:.2f} s, two workers {s['two_workers_s']:.2f} s, speed-up {s['speedup']:.2f}x (budget 1.6x)")
+    print(f"study of {s['samples']} samples: one worker {s['one_worker_s']:.2f} s, two workers {s['two_workers_s']:.2f} s, speed-up {s['speedup']:.2f}x (budget 1.6x); the workers got {s['cores_one']:.2f} and {s['cores_two']:.2f} cores")
     print(json.dumps({"call": c, "study": s}))
