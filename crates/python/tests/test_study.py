@@ -35,6 +35,9 @@ def test_a_local_study_equals_the_cli_for_the_same_seed(cli_study):
     assert list(frame["key"]) == [m["key"] for m in out.to_dict()["metrics"]]
     assert list(frame["p95"]) == [m["p95"] for m in out.to_dict()["metrics"]]
     assert list(out.criteria_frame()["p_not_met"]) == [c["p_not_met"] for c in out.to_dict()["criteria"]]
+    import pickle
+
+    assert pickle.loads(pickle.dumps(out)).json_text == out.json_text
 
 
 def test_a_dask_study_equals_the_cli_for_the_same_seed(dask_client, cli_study):
