@@ -124,7 +124,7 @@ def uncertainty(
         lines = _run_chunk(study.scenario, study.study_json, 0, study.runs, _threads(threads))
     else:
         workers = max(1, len(client.scheduler_info().get("workers", {})))
-        if chunk is not None and (not isinstance(chunk, int) or chunk < 1):
+        if chunk is not None and (not isinstance(chunk, int) or isinstance(chunk, bool) or chunk < 1):
             raise ScenarioError([f"chunk: `{chunk!r}` is not a whole number of runs ≥ 1"])
         size = chunk or max(1, math.ceil(study.runs / (4 * workers)))
         futures = [
@@ -151,7 +151,9 @@ def run_many(scenarios: Sequence[ScenarioLike], client=None, chunk: int = 1, thr
         raise ScenarioError(problems)
     if client is None:
         return [Results(n) for n in _native(_crossvib.run_many, texts, _threads(threads))]
-    blocks = [texts[a : a + chunk] for a in range(0, len(texts), max(1, chunk))]
+    if not isinstance(chunk, int) or isinstance(chunk, bool) or chunk < 1:
+        raise ScenarioError([f"chunk: `{chunk!r}` is not a whole number of scenarios ≥ 1"])
+    blocks = [texts[a : a + chunk] for a in range(0, len(texts), chunk)]
     futures = [
         client.submit(_run_scenarios, b, key=f"crossvib-run-{hashlib.sha256(json.dumps(b).encode()).hexdigest()[:20]}-{i}", pure=True, retries=retries)
         for i, b in enumerate(blocks)

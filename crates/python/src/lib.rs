@@ -205,6 +205,21 @@ fn run_each(scenarios: &[Scenario], threads: usize) -> Vec<Result<Results, Chain
 fn map(py: Python<'_>, text: &str, x_m: Option<Vec<f64>>, y_m: Option<Vec<f64>>, band_hz: Option<f64>, limit_db: Option<f64>, metric: Option<String>) -> PyResult<String> {
     use crossvib::study::map::{report, MapError, MapRequest};
     let s = scenario(text)?;
+    // What the CLI's number parsing refuses before the grid is made (a NaN would drop out of it).
+    let mut problems = Vec::new();
+    for (path, values) in [("map.x", &x_m), ("map.y", &y_m)] {
+        if let Some(v) = values.iter().flatten().find(|v| !v.is_finite()) {
+            problems.push(format!("{path}: {v} is not a finite number"));
+        }
+    }
+    for (flag, value) in [("--band", band_hz), ("--limit", limit_db)] {
+        if let Some(v) = value.filter(|v| !v.is_finite()) {
+            problems.push(format!("{flag}: `{v}` is not a number"));
+        }
+    }
+    if !problems.is_empty() {
+        return Err(refused(problems));
+    }
     let request = MapRequest { x_m, y_m, band_hz, limit_db, metric };
     let (out, _) = py.allow_threads(|| report(&mut Chain::default(), &s, &request)).map_err(|e| match e {
         MapError::Chain(e) => chain_error(e),

@@ -181,3 +181,31 @@ def test_uncertainty_is_the_study_function():
     import crossvib.study
 
     assert crossvib.uncertainty is crossvib.study.uncertainty
+
+
+def test_hostile_inputs_are_refused_never_crash():
+    """Each bad input raises a ValueError (ScenarioError where it is the user's input)."""
+    import crossvib.study as study
+
+    cases = [
+        lambda: crossvib.run({"soil": "x"}),
+        lambda: crossvib.run('{"speed": 1e999}'),
+        lambda: crossvib.run("not json"),
+        lambda: crossvib.run({"numerics": {"ground": {"min_band": 0}}}),
+        lambda: crossvib.sweep(crossvib.defaults(), "speed", []),
+        lambda: crossvib.sweep(crossvib.defaults(), "no.such.field", [1]),
+        lambda: crossvib.map(crossvib.defaults(), x=[float("nan")], y=[16.0]),
+        lambda: crossvib.map(crossvib.defaults(), x=[0.0], y=[16.0, float("inf")]),
+        lambda: crossvib.map(crossvib.defaults(), x=[0.0], y=[16.0], limit=float("nan")),
+        lambda: crossvib.map(crossvib.defaults(), x=np.zeros(10_000), y=np.linspace(3, 90, 10_000)),
+        lambda: crossvib.map(crossvib.defaults(), metric="no_such_metric", x=[0.0], y=[16.0]),
+        lambda: crossvib.Results.from_json("[]"),
+        lambda: study.uncertainty(crossvib.defaults(), {"speed": "uniform:20:24"}, 4, seed=2**64),
+        lambda: study.uncertainty(crossvib.defaults(), {"speed": "uniform:20:24"}, 10**9),
+        lambda: study.run_many([crossvib.defaults()], client=object(), chunk=0),
+        lambda: crossvib._crossvib.study_samples(crossvib._crossvib.defaults(), "{}", 0, 1, 1),
+    ]
+    for i, case in enumerate(cases):
+        with pytest.raises(ValueError) as e:
+            case()
+        assert str(e.value), i
