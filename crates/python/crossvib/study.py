@@ -118,7 +118,10 @@ def uncertainty(
 ) -> UncertaintyResult:
     """``crossvib uncertainty --vary PATH=DIST ... --samples N --seed S --method M`` on threads
     (``client=None``: ``threads`` of this machine) or as Dask tasks of ``chunk`` runs each on
-    ``client``. The same output as the CLI's for the same seed, however it is split."""
+    ``client`` (default: a quarter of the runs per worker; a chunk shares one chain's cache).
+    The same output as the CLI's for the same seed, however it is split. ``progress``: a bar as
+    the chunks complete (with a client). ``retries``: reruns of a chunk that raised (a chunk lost
+    with its worker is rerun by the scheduler anyway)."""
     study = Study.checked(scenario, vary, samples, seed, method)
     if client is None:
         lines = _run_chunk(study.scenario, study.study_json, 0, study.runs, _threads(threads))
