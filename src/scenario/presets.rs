@@ -58,6 +58,12 @@ pub fn find(id: &str) -> Option<&'static Preset> {
     all().iter().find(|p| p.id == id)
 }
 
+/// The refusal of an id that is no preset's, naming the known ones (`crossvib preset`, the Python
+/// package's `preset`).
+pub fn unknown(id: &str) -> String {
+    format!("preset: unknown id \"{id}\" (known: {})", all().iter().map(|p| p.id.as_str()).collect::<Vec<_>>().join(", "))
+}
+
 /// Identifier of the preset equal to the default scenario.
 pub const REFERENCE: &str = "reference";
 

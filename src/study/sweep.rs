@@ -39,6 +39,28 @@ pub fn parameter(path: &str) -> Option<StudyParameter> {
 /// `n` values evenly spaced from `from` to `to` (both included; one value for `n` = 1).
 pub use crate::ground::map::linear as values;
 
+/// The scenarios of `crossvib sweep --set PATH=V1,V2,..`: `base` with `path` set to each value
+/// (text as in scenario files), labelled `PATH=V`; every value is checked before any runs, the
+/// refusals as `PATH=V: path: reason` lines.
+pub fn sweep_scenarios(base: &Scenario, path: &str, values: &[String]) -> Result<Vec<(String, Scenario)>, Vec<String>> {
+    let mut runs = Vec::new();
+    let mut problems = Vec::new();
+    for v in values {
+        match base.with_field(path, v) {
+            Ok(s) => runs.push((format!("{path}={v}"), s)),
+            Err(e) => problems.extend(e.iter().map(|e| format!("{path}={v}: {e}"))),
+        }
+    }
+    if values.is_empty() {
+        problems.push(format!("{path}: no values"));
+    }
+    if problems.is_empty() {
+        Ok(runs)
+    } else {
+        Err(problems)
+    }
+}
+
 /// One run of a study: the value [SI] and the key numbers, or why the run was refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyPoint {

@@ -308,10 +308,7 @@ fn run(command: Command) -> Outcome {
         Command::Presets => Ok(presets::all().iter().map(|p| format!("{}\n", p.id)).collect()),
         Command::Preset { id } => match presets::find(&id) {
             Some(p) => json_line(&p.scenario()),
-            None => Err(invalid(format!(
-                "preset: unknown id \"{id}\" (known: {})",
-                presets::all().iter().map(|p| p.id.as_str()).collect::<Vec<_>>().join(", ")
-            ))),
+            None => Err(invalid(presets::unknown(&id))),
         },
         Command::Validate { file } => load(&file).map(|_| String::new()),
         Command::Run { file, output } => write_or_print(output.as_deref(), serde_json::to_string(&run_file(file.as_deref())?)? + "\n"),
@@ -567,17 +564,7 @@ fn sweep(s: Sweep) -> Outcome {
     let base = load_or_default(s.file.as_deref())?;
     let SweepValues { path, values } = s.set;
     // Every value is checked before anything runs.
-    let mut runs = Vec::new();
-    let mut problems = Vec::new();
-    for v in &values {
-        match base.with_field(&path, v) {
-            Ok(s) => runs.push((format!("{path}={v}"), s)),
-            Err(e) => problems.extend(e.iter().map(|e| format!("{path}={v}: {e}"))),
-        }
-    }
-    if !problems.is_empty() {
-        return Err(Failure::Invalid(problems));
-    }
+    let runs = crossvib::study::sweep_scenarios(&base, &path, &values).map_err(Failure::Invalid)?;
     run_table(runs, s.output.as_deref())
 }
 

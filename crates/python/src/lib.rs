@@ -56,10 +56,7 @@ fn presets() -> Vec<String> {
 fn preset(id: &str) -> PyResult<String> {
     match catalogue::find(id) {
         Some(p) => json(&p.scenario()),
-        None => Err(refused(vec![format!(
-            "preset: unknown id \"{id}\" (known: {})",
-            catalogue::all().iter().map(|p| p.id.as_str()).collect::<Vec<_>>().join(", ")
-        )])),
+        None => Err(refused(vec![catalogue::unknown(id)])),
     }
 }
 
@@ -133,23 +130,10 @@ fn run(py: Python<'_>, text: &str) -> PyResult<PyResults> {
 #[pyfunction]
 fn sweep(py: Python<'_>, text: &str, path: &str, values: Vec<String>) -> PyResult<Vec<PyResults>> {
     let base = scenario(text)?;
-    let mut runs = Vec::new();
-    let mut problems = Vec::new();
-    for v in &values {
-        match base.with_field(path, v) {
-            Ok(s) => runs.push(s),
-            Err(e) => problems.extend(e.iter().map(|e| format!("{path}={v}: {e}"))),
-        }
-    }
-    if values.is_empty() {
-        problems.push(format!("{path}: no values"));
-    }
-    if !problems.is_empty() {
-        return Err(refused(problems));
-    }
+    let runs = crossvib::study::sweep_scenarios(&base, path, &values).map_err(refused)?;
     let ran = py.allow_threads(|| {
         let mut chain = Chain::default();
-        runs.iter().map(|s| chain.run(s, &mut |_| {})).collect::<Result<Vec<_>, _>>()
+        runs.iter().map(|(_, s)| chain.run(s, &mut |_| {})).collect::<Result<Vec<_>, _>>()
     });
     Ok(ran.map_err(chain_error)?.into_iter().map(PyResults).collect())
 }
