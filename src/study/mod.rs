@@ -8,8 +8,10 @@
 //!   and the app's uncertainty panel; [`link`]: such a study in a share link;
 //! * [`mitigate`]: track, crossing and vehicle measures against a baseline: insertion loss, metrics
 //!   and verdicts before and after, a ranking (`crossvib mitigate`).
+//! * [`map`]: `crossvib map`'s output (a plan-view grid of receivers beside the single run).
 
 pub mod link;
+pub mod map;
 pub mod mitigate;
 pub mod sampling;
 pub mod sensitivity;
