@@ -217,18 +217,18 @@ pub fn bs6472_ranges(place: Bs6472Place, night: bool) -> Option<([f64; 4], Sourc
     }
 }
 
-/// The verdict of a VDV against BS 6472-1 Table 1's ranges, in its words.
+/// The verdict of a VDV against BS 6472-1 Table 1's ranges, as a sentence in its words.
 pub fn bs6472_verdict(vdv: f64, r: [f64; 4]) -> &'static str {
     if vdv < r[0] {
-        "below the ranges: adverse comment not expected"
+        "Below the ranges: adverse comment is not expected."
     } else if vdv < r[1] {
-        "low probability of adverse comment"
+        "Low probability of adverse comment."
     } else if vdv < r[2] {
-        "adverse comment possible"
+        "Adverse comment is possible."
     } else if vdv <= r[3] {
-        "adverse comment probable"
+        "Adverse comment is probable."
     } else {
-        "above the ranges: adverse comment very likely"
+        "Above the ranges: adverse comment is very likely."
     }
 }
 

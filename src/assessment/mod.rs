@@ -61,9 +61,13 @@ pub struct Criterion {
     pub value: f64,
     pub limit: f64,
     pub unit: String,
-    /// Whether the criterion is met.
+    /// Whether the criterion is met (also `true` when it does not apply).
     pub met: bool,
-    /// The verdict in the standard's words.
+    /// `false` when the criterion does not apply to this scenario (DIN 4150-2 for a period without
+    /// passages): neither met nor not met; absent in older results, which read as `true`.
+    #[serde(default = "applies")]
+    pub applicable: bool,
+    /// The verdict as a sentence, in the standard's terms.
     pub verdict: String,
     /// dB: limit − value; ratio: limit / value (> 1 or > 0 dB: below the limit); `null` for a
     /// ratio when the value is 0.
@@ -178,6 +182,10 @@ fn metric(key: &str, name: &str, value: f64, unit: &str, standard: &str) -> Metr
     Metric { key: key.into(), name: name.into(), value, unit: unit.into(), standard: standard.into() }
 }
 
+fn applies() -> bool {
+    true
+}
+
 /// A criterion "value ≤ limit".
 fn at_most(standard: &str, check: &str, m: &Metric, limit: f64, db: bool, src: Source, words: (&str, &str)) -> Criterion {
     let met = m.value <= limit;
@@ -190,6 +198,7 @@ fn at_most(standard: &str, check: &str, m: &Metric, limit: f64, db: bool, src: S
         limit,
         unit: m.unit.clone(),
         met,
+        applicable: true,
         verdict: if met { words.0 } else { words.1 }.into(),
         margin,
         margin_unit: if db { "dB" } else { "ratio" }.into(),
@@ -377,7 +386,7 @@ pub fn assess(h: &TimeHistory, inputs: &AssessmentInputs) -> Result<Assessment, 
     };
     if s.fta {
         let ((gbv, gbn), src) = criteria::fta_limits(inp.fta_category, events);
-        let words = ("below the impact criterion: no impact", "exceeds the impact criterion: impact");
+        let words = ("Below FTA's impact criterion: no impact is expected.", "Above FTA's impact criterion: FTA counts this as an impact.");
         c.push(at_most("FTA 2018", &format!("ground-borne vibration, {events_name} events"), get("fta_lv_max_vdb"), gbv, true, src, words));
         if let Some(gbn) = gbn {
             let mut src = src;
@@ -396,7 +405,7 @@ pub fn assess(h: &TimeHistory, inputs: &AssessmentInputs) -> Result<Assessment, 
                 f,
                 false,
                 src,
-                ("within the multiplying factor: satisfactory magnitude", "above the multiplying factor: complaints possible"),
+                ("Within the multiplying factor: a satisfactory magnitude.", "Above the multiplying factor: complaints are possible."),
             ));
         }
     }
@@ -419,7 +428,7 @@ pub fn assess(h: &TimeHistory, inputs: &AssessmentInputs) -> Result<Assessment, 
     let (ppv_f, from_crossings) = q.ppv_frequency();
     if s.damage {
         let pp = get("ppv_mm_per_s");
-        let words = ("below the guide value: damage not expected", "above the guide value: damage cannot be excluded; assess in detail");
+        let words = ("Below the damage guide value: no damage to the building is expected.", "Above the damage guide value: damage cannot be ruled out; a detailed assessment is needed.");
         // The check names the rule, not the frequency (ppv_frequency_hz carries it), so that a study
         // counts one criterion across its runs.
         let how = if from_crossings { "the PPV's frequency (zero crossings)" } else { "the PPV's frequency (dominant band)" };
@@ -467,6 +476,7 @@ fn din_criterion(night: bool, g: criteria::DinGuide, fmax: &Metric, ftr: &Metric
         limit,
         unit: m.unit.clone(),
         met,
+        applicable: true,
         verdict,
         margin: (m.value > 0.0).then(|| limit / m.value),
         margin_unit: "ratio".into(),
@@ -474,17 +484,22 @@ fn din_criterion(night: bool, g: criteria::DinGuide, fmax: &Metric, ftr: &Metric
         source_confirmed: src.confirmed && criteria::din_rail_rule_source().confirmed,
     };
     if passages <= 0.0 {
-        return mk(fmax, g.au, true, format!("no passages in the {period}: met"), format!("KB_Fmax against A_u, {period}"));
+        let c = mk(fmax, g.au, true, format!("Not applicable: no train passes in the {period}, so there is nothing to assess."), format!("KB_Fmax against A_u, {period}"));
+        return Criterion { applicable: false, margin: None, ..c };
     }
     let c = if fmax.value <= g.au {
-        mk(fmax, g.au, true, "KB_Fmax ≤ A_u: requirement met".into(), format!("KB_Fmax against A_u, {period}"))
+        mk(fmax, g.au, true, "The strongest vibration (KB_Fmax) stays below the lower guide value A_u: the requirement is met.".into(), format!("KB_Fmax against A_u, {period}"))
     } else {
         let met = ftr.value <= g.ar;
-        let verdict = if met { "KB_Fmax > A_u and KB_FTr ≤ A_r: requirement met" } else { "KB_Fmax > A_u and KB_FTr > A_r: requirement not met" };
+        let verdict = if met {
+            "The strongest vibration exceeds A_u, but its average over the period (KB_FTr) stays below A_r: the requirement is met."
+        } else {
+            "The strongest vibration exceeds A_u and its average over the period (KB_FTr) exceeds A_r: the requirement is not met."
+        };
         mk(ftr, g.ar, met, verdict.into(), format!("KB_FTr against A_r, {period}"))
     };
     if night && fmax.value > criteria::DIN_RAIL_NIGHT_INVESTIGATION_KB {
-        let verdict = format!("{}; a cycle maximum above {} at night: find and remove its cause (§6.5.3.5)", c.verdict, criteria::DIN_RAIL_NIGHT_INVESTIGATION_KB);
+        let verdict = format!("{} At night a maximum above {} asks for its cause to be found and removed (§6.5.3.5).", c.verdict, criteria::DIN_RAIL_NIGHT_INVESTIGATION_KB);
         return Criterion { verdict, ..c };
     }
     c
@@ -561,6 +576,10 @@ mod tests {
         let night = din_criterion(true, gn, &m("f", 0.7), &m("r", 0.04), 10.0, src);
         assert!(night.met && night.verdict.contains("cause"), "{night:?}");
         assert!(!din_criterion(true, gn, &m("f", 0.5), &m("r", 0.04), 10.0, src).verdict.contains("cause"));
+        // No passages in the period: not applicable, without a margin that would read as a verdict.
+        let empty = din_criterion(true, gn, &m("f", 0.15), &m("r", 0.0), 0.0, src);
+        assert!(!empty.applicable && empty.margin.is_none() && empty.verdict.starts_with("Not applicable"), "{empty:?}");
+        assert!(din_criterion(true, gn, &m("f", 0.15), &m("r", 0.0), 1.0, src).applicable);
     }
 
     #[test]
