@@ -1,6 +1,9 @@
 //! The Assessment card's chart: the receiver's velocity with FTA's 1 s running RMS and DIN 4150-2's
-//! KB_F(t), and the limit lines of the current result (FTA's limit as an RMS velocity, DIN's A_u by
-//! day; A_o is no verdict for railways, DIN 4150-2 §6.5.3.5, so it is not drawn). Draws only what `Results.assessment` and `ground.time_history` hold.
+//! KB_F(t), each in its own colour, and the limit lines of the current result (FTA's limit as an
+//! RMS velocity, DIN's A_u by day; A_o is no verdict for railways, DIN 4150-2 §6.5.3.5, so it is
+//! not drawn). The time axis spans the passage and its ring-down; a limit far above the signal is
+//! not drawn (it would squash the signal) but named in the legend as above the plot. Draws only
+//! what `Results.assessment` and `ground.time_history` hold.
 
 use super::charts::labels;
 use super::{Axis, Curve, Figure, LineKind, PlotStyle, Scale};
@@ -9,45 +12,84 @@ use crate::assessment::VDB_REFERENCE_M_PER_S;
 use crate::results::Results;
 
 const MAX_POINTS: usize = 4000;
+/// The passage is where |v| exceeds this share of its maximum (−40 dB: the ring-down included).
+const PASSAGE_SHARE: f64 = 0.01;
+/// Added on each side of the passage [s]: half the 1 s RMS window, so the RMS rises and falls in view.
+const PASSAGE_PAD_S: f64 = 0.5;
+/// A limit is drawn when it is at most this multiple of the largest value shown.
+const LIMIT_IN_RANGE: f64 = 1.5;
 
 fn line(scenario: usize, series: &str, kind: LineKind, points: Vec<(f64, f64)>, reference: bool) -> Curve {
     Curve { scenario, series: series.into(), kind, points, markers: false, reference }
 }
 
+/// The time span of the passage in a velocity record: from the first to the last sample with
+/// |v| ≥ [`PASSAGE_SHARE`] of the maximum, widened by [`PASSAGE_PAD_S`] and kept inside the record.
+pub fn passage_span(t: &[f64], v: &[f64]) -> Option<(f64, f64)> {
+    let peak = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if !(peak > 0.0) || t.len() != v.len() {
+        return None;
+    }
+    let loud = |x: &&f64| x.abs() >= PASSAGE_SHARE * peak;
+    let first = v.iter().position(|x| loud(&x))?;
+    let last = v.iter().rposition(|x| loud(&x))?;
+    let (t0, t1) = (t[0], t[t.len() - 1]);
+    Some(((t[first] - PASSAGE_PAD_S).max(t0), (t[last] + PASSAGE_PAD_S).min(t1)))
+}
+
 pub fn assessment_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut span: Option<(f64, f64)> = None;
     for (i, r) in data.iter().enumerate() {
         if let (0, Some(h)) = (i, r.ground.as_ref().and_then(|g| g.time_history.as_ref())) {
             let step = h.t_s.len().div_ceil(MAX_POINTS).max(1);
             let pts: Vec<(f64, f64)> = h.t_s.iter().zip(&h.velocity_m_per_s).step_by(step).map(|(t, v)| (*t, v * 1e3)).collect();
-            curves.push(line(0, "velocity v(t)", LineKind::Dotted, pts, false));
+            span = passage_span(&h.t_s, &h.velocity_m_per_s);
+            curves.push(line(0, "velocity v(t)", LineKind::Solid, pts, false));
         }
         let Some(a) = &r.assessment else { continue };
         let c = &a.curves;
-        curves.push(line(i, "1 s running RMS velocity (FTA)", LineKind::Solid, c.t_s.iter().zip(&c.velocity_rms_1s_m_per_s).map(|(t, v)| (*t, v * 1e3)).collect(), false));
-        curves.push(line(i, "KB_F(t), 0.125 s (DIN 4150-2)", LineKind::Dashed, c.t_s.iter().zip(&c.kb_f_mm_per_s).map(|(t, v)| (*t, *v)).collect(), false));
+        curves.push(line(i, "1 s running RMS velocity (FTA)", LineKind::Dashed, c.t_s.iter().zip(&c.velocity_rms_1s_m_per_s).map(|(t, v)| (*t, v * 1e3)).collect(), false));
+        curves.push(line(i, "KB_F(t), 0.125 s (DIN 4150-2)", LineKind::DashDot, c.t_s.iter().zip(&c.kb_f_mm_per_s).map(|(t, v)| (*t, *v)).collect(), false));
         if let (Some(a), Some(b)) = (c.t_s.first(), c.t_s.last()) {
             t0 = t0.min(*a);
             t1 = t1.max(*b);
         }
     }
+    let (v0, v1) = span.unwrap_or((t0, t1));
+    // The largest value drawn inside the shown span, against which the limits are placed.
+    let top = curves.iter().flat_map(|c| c.points.iter()).filter(|p| p.0 >= v0 && p.0 <= v1 && p.1.is_finite()).fold(0.0f64, |m, p| m.max(p.1.abs()));
+    let mut limit = |name: String, value: f64| {
+        if top > 0.0 && value > LIMIT_IN_RANGE * top {
+            let above = format!("▲ {name}: above the plot ({} × the largest value shown)", super::figure::short(value / top));
+            curves.push(line(0, &above, LineKind::Dotted, vec![], true));
+        } else {
+            curves.push(line(0, &name, LineKind::Dotted, vec![(t0, value), (t1, value)], true));
+        }
+    };
     if let (Some(r), true) = (data.first(), t1 > t0) {
         if let Some(a) = &r.assessment {
             if let Some(c) = a.criteria.iter().find(|c| c.metric == "fta_lv_max_vdb") {
                 let v = VDB_REFERENCE_M_PER_S * 10f64.powf(c.limit / 20.0) * 1e3;
-                curves.push(line(0, &format!("FTA limit {} VdB as RMS velocity", c.limit), LineKind::DashDot, vec![(t0, v), (t1, v)], true));
+                limit(format!("FTA limit {} VdB as RMS velocity, {} mm/s", c.limit, super::figure::short(v)), v);
             }
             if a.criteria.iter().any(|c| c.standard == "DIN 4150-2") {
                 let ((day, _), _) = din_table1(r.scenario.assessment.din_area);
-                curves.push(line(0, &format!("DIN A_u by day ({})", day.au), LineKind::Dotted, vec![(t0, day.au), (t1, day.au)], true));
+                limit(format!("DIN A_u by day, {} mm/s", day.au), day.au);
             }
         }
     }
+    let mut x = Axis::new("Time t [s] (0: leading wheelset at the crossing)", "t_s", Scale::Linear, (0.0, 10.0));
+    if v1 > v0 && v0.is_finite() {
+        x.fixed_range = Some((v0, v1));
+    }
+    let mut y = Axis::new("Velocity, KB_F [mm/s]", "mm_per_s", Scale::Linear, (-0.1, 0.1));
+    y.series_colours = true;
     Figure {
         title: "Receiver time history and running RMS".into(),
-        x: Axis::new("Time t [s] (0: leading wheelset at the crossing)", "t_s", Scale::Linear, (0.0, 10.0)),
-        y: Axis::new("Velocity, KB_F [mm/s]", "mm_per_s", Scale::Linear, (-0.1, 0.1)),
+        x,
+        y,
         curves,
         empty_message: "No receiver time history in this result: this build's stage 3 gives band levels only, so there is nothing to assess.".into(),
         scenario_labels: labels(data, style),

@@ -32,11 +32,15 @@ pub struct Axis {
     /// Values at or below this stand for "negligible" (a floor the chain reports): they are not
     /// marked as cut when they fall below the axis.
     pub floor: Option<f64>,
+    /// On the y axis: while only one scenario is drawn, each quantity (series) along this axis
+    /// gets its own colour (a time history with its running RMS); with pinned scenarios the
+    /// colours tell the scenarios apart again and the line styles the quantities.
+    pub series_colours: bool,
 }
 
 impl Axis {
     pub fn new(label: impl Into<String>, csv: impl Into<String>, scale: Scale, default_range: (f64, f64)) -> Self {
-        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None }
+        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None, series_colours: false }
     }
 }
 
@@ -436,6 +440,22 @@ fn fit_range(axis: &Axis, values: impl Iterator<Item = f64>, pad_linear: f64) ->
     }
 }
 
+/// The colour of a curve: grey for references, else its scenario's, or its quantity's when the
+/// figure asks for series colours and draws one scenario only.
+fn curve_colour(fig: &Figure, c: &Curve) -> RGBColor {
+    if c.reference || !fig.y.series_colours || fig.curves.iter().any(|o| !o.reference && o.scenario != c.scenario) {
+        return colour(c.scenario, c.reference);
+    }
+    let mut names: Vec<&str> = vec![];
+    for o in fig.curves.iter().filter(|o| !o.reference) {
+        if !names.contains(&o.series.as_str()) {
+            names.push(&o.series);
+        }
+    }
+    let i = names.iter().position(|n| *n == c.series).unwrap_or(0);
+    colour(i, false)
+}
+
 fn colour(scenario: usize, reference: bool) -> RGBColor {
     if reference {
         return RGBColor(110, 110, 110);
@@ -717,7 +737,7 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         if !c.reference && !fig.has_data() {
             continue;
         }
-        let col = colour(c.scenario, c.reference);
+        let col = curve_colour(fig, c);
         let st = col.stroke_width(lw(c.scenario == 0 && !c.reference));
         let clamp = |(a, b): (i32, i32)| (a.clamp(0, plot_w as i32), b.clamp(0, plot_h as i32));
         let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
@@ -793,10 +813,10 @@ type LegendEntry = (String, Option<(LineKind, RGBColor)>, Option<usize>);
 /// Legend entries: the line styles (which quantity) and, when the figure shows a scenario other
 /// than the current one alone or several scenarios, the colours and markers (which scenario).
 fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
-    let mut kinds: Vec<(String, LineKind, bool)> = vec![];
+    let mut kinds: Vec<(String, LineKind, bool, RGBColor)> = vec![];
     for c in &fig.curves {
         if !kinds.iter().any(|k| k.0 == c.series) {
-            kinds.push((c.series.clone(), c.kind, c.reference));
+            kinds.push((c.series.clone(), c.kind, c.reference, curve_colour(fig, c)));
         }
     }
     let mut scenarios: Vec<usize> = fig.curves.iter().filter(|c| !c.reference).map(|c| c.scenario).collect();
@@ -804,11 +824,11 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
     scenarios.dedup();
     let single = scenarios.len() <= 1;
     let mut entries = vec![];
-    for (name, kind, reference) in &kinds {
+    for (name, kind, reference, own) in &kinds {
         let col = if *reference {
             colour(0, true)
         } else if single {
-            colour(scenarios.first().copied().unwrap_or(0), false)
+            *own
         } else {
             RGBColor(40, 40, 40)
         };

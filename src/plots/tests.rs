@@ -350,3 +350,37 @@ fn the_rail_receptance_curve_says_where_r_r_came_from_and_the_ground_curve_is_no
     assert!(ground.contains(&"|R_R,11| rail (from the ground model)".to_string()), "{ground:?}");
     assert!(!ground.iter().any(|s| s.contains("track on the ground")), "{ground:?}");
 }
+
+#[test]
+fn the_time_history_chart_spans_the_passage_and_names_limits_above_the_signal() {
+    // A 0.2 mm/s burst over 1–2 s in a 10 s record: the axis spans the burst ± 0.5 s, not the record.
+    let t: Vec<f64> = (0..10_000).map(|i| i as f64 * 1e-3).collect();
+    let v: Vec<f64> = t.iter().map(|&t| if (1.0..2.0).contains(&t) { 2e-4 * (std::f64::consts::PI * (t - 1.0)).sin() * (2.0 * std::f64::consts::PI * 20.0 * t).sin() } else { 0.0 }).collect();
+    let (a, b) = super::assessment::passage_span(&t, &v).unwrap();
+    // |v| reaches 1 % of the peak within a few ms of 1 s and 2 s (the envelope's sine and the 20 Hz carrier).
+    assert!((a - 0.5).abs() < 0.02 && (b - 2.5).abs() < 0.02, "{a} … {b}");
+    assert_eq!(super::assessment::passage_span(&t, &vec![0.0; t.len()]), None);
+    // The synthetic result: 0.2 mm/s against FTA's 72 VdB (0.1 mm/s RMS, drawn) and DIN's A_u
+    // 0.15 (drawn); a record ten times weaker puts both far above it: named, not drawn.
+    let r = synthetic(0.0);
+    let fig = ChartKind::AssessmentHistory.figure(&[&r], &PlotStyle::default());
+    let refs: Vec<&Curve> = fig.curves.iter().filter(|c| c.reference).collect();
+    assert_eq!(refs.len(), 2);
+    assert!(refs.iter().all(|c| !c.points.is_empty() && !c.series.starts_with('▲')), "{refs:?}");
+    let velocity = fig.curves.iter().find(|c| c.series == "velocity v(t)").unwrap();
+    assert_eq!(velocity.kind, LineKind::Solid);
+    let mut weak = synthetic(0.0);
+    if let Some(h) = weak.ground.as_mut().and_then(|g| g.time_history.as_mut()) {
+        h.velocity_m_per_s.iter_mut().for_each(|x| *x *= 0.05);
+        weak.assessment = crate::assessment::assess(h, &weak.scenario.assessment).ok();
+    }
+    let fig = ChartKind::AssessmentHistory.figure(&[&weak], &PlotStyle::default());
+    let above: Vec<&Curve> = fig.curves.iter().filter(|c| c.reference && c.series.starts_with('▲')).collect();
+    assert_eq!(above.len(), 2, "{:?}", fig.curves.iter().map(|c| &c.series).collect::<Vec<_>>());
+    assert!(above.iter().all(|c| c.points.is_empty()));
+    // Velocity, RMS and KB_F in three palette colours while only the current result is drawn.
+    let s = to_svg(ChartKind::AssessmentHistory, &[&r], &PlotStyle::default(), 900, 500).unwrap();
+    for &(r, g, b) in PALETTE.iter().take(3) {
+        assert!(s.contains(&format!("#{r:02X}{g:02X}{b:02X}")) || s.contains(&format!("rgb({r},{g},{b})")), "colour ({r},{g},{b})");
+    }
+}

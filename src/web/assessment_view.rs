@@ -4,28 +4,11 @@
 
 use super::chart::Chart;
 use super::fields::format_number;
+use super::verdicts::{margin, num, state as verdict_state};
 use crate::plots::ChartKind;
 use super::state::AppState;
-use crate::assessment::{Assessment, Criterion};
+use crate::assessment::Assessment;
 use leptos::prelude::*;
-
-/// Five significant digits, through the app's number format.
-fn num(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format_number(v);
-    }
-    let digits = (4 - v.abs().log10().floor() as i32).max(0);
-    let p = 10f64.powi(digits);
-    format_number((v * p).round() / p)
-}
-
-fn margin(c: &Criterion) -> String {
-    match (c.margin, c.margin_unit.as_str()) {
-        (Some(m), "dB") => format!("{} dB", num(m)),
-        (Some(m), _) => format!("limit ÷ value = {}", num(m)),
-        (None, _) => "no vibration".into(),
-    }
-}
 
 const STUDENT_TEXT: &[(&str, &str)] = &[
     ("FTA L_V,max", "the largest 1 s RMS of the unweighted velocity, in VdB re 1 µin/s. FTA compares one number per event with a limit that depends on the land use and on how many events a day there are: annoyance, not dose."),
@@ -60,9 +43,10 @@ pub fn AssessmentCard() -> impl IntoView {
         })
     };
     view! {
-        <section class="stage-card" data-testid="card-assessment" aria-label="Assessment">
+        <section class="stage-card" id="card-assessment" data-testid="card-assessment" aria-label="Assessment">
             <header><h2>"Assessment against the standards"</h2></header>
             <p class="explain">{inputs}</p>
+            <super::verdict_view::UploadWarning/>
             <div class="charts wide"><Chart kind=ChartKind::AssessmentHistory aspect=0.45/></div>
             {move || match assessment() {
                 None => view! {
@@ -98,20 +82,23 @@ pub fn AssessmentCard() -> impl IntoView {
                             </table>
                         </div>
                         <div class="table-wrap">
-                            <table class="data" data-testid="assessment-criteria">
+                            <table class="data stack" data-testid="assessment-criteria">
                                 <caption>{format!("Criteria (dominant band {} Hz; PPV frequency {} Hz; FTA: {} events)", num(a.dominant_frequency_hz), num(a.ppv_frequency_hz), a.fta_events)}</caption>
                                 <thead><tr>
                                     <th scope="col">"standard"</th><th scope="col">"check"</th><th scope="col">"value"</th><th scope="col">"limit"</th>
                                     <th scope="col">"margin"</th><th scope="col">"verdict"</th><th scope="col">"source of the limit"</th>
                                 </tr></thead>
                                 <tbody>
-                                    {a.criteria.iter().map(|c| view! { <tr class:fails=!c.met>
-                                        <td>{c.standard.clone()}</td><td>{c.check.clone()}</td>
-                                        <td>{format!("{} {}", num(c.value), c.unit)}</td><td>{format!("{} {}", num(c.limit), c.unit)}</td>
-                                        <td>{margin(c)}</td>
-                                        <td><strong>{if c.met { "met: " } else { "NOT met: " }}</strong>{c.verdict.clone()}</td>
-                                        <td>{c.source.clone()}{if c.source_confirmed { "" } else { " (not confirmed against a copy of the document)" }}</td>
-                                    </tr> }).collect_view()}
+                                    {a.criteria.iter().enumerate().map(|(i, c)| {
+                                        let st = verdict_state(c);
+                                        view! { <tr class:fails=!c.met id=format!("criterion-{i}") data-state=st.key()>
+                                        <td data-label="standard">{c.standard.clone()}</td><td data-label="check">{c.check.clone()}</td>
+                                        <td data-label="value">{format!("{} {}", num(c.value), c.unit)}</td><td data-label="limit">{format!("{} {}", num(c.limit), c.unit)}</td>
+                                        <td data-label="margin">{margin(c)}</td>
+                                        <td data-label="verdict"><span class=format!("verdict-chip {}", st.key())>{st.label()}</span>" "{c.verdict.clone()}</td>
+                                        <td data-label="source">{c.source.clone()}{if c.source_confirmed { "" } else { " (not confirmed against a copy of the document)" }}</td>
+                                    </tr> }
+                                    }).collect_view()}
                                 </tbody>
                             </table>
                         </div>

@@ -1,7 +1,7 @@
 //! The web app (Leptos, client-side rendered, built by Trunk) and the glue of its Web Worker.
 //!
 //! The UI lives in the wasm32-only submodules; [`fields`], [`io`], [`protocol`], [`docs`], [`estimate`],
-//! [`explain`] and [`uncertainty_form`] are
+//! [`explain`], [`uncertainty_form`] and [`verdicts`] are
 //! plain Rust and compile natively too, so that they are tested with `cargo test`. The UI never
 //! computes physics: it edits a [`Scenario`](crate::scenario::Scenario), sends it to the worker,
 //! and draws the [`Results`](crate::results::Results) it gets back with [`crate::plots`].
@@ -13,6 +13,7 @@ pub mod fields;
 pub mod io;
 pub mod protocol;
 pub mod uncertainty_form;
+pub mod verdicts;
 
 #[cfg(target_arch = "wasm32")]
 mod app;
@@ -36,6 +37,8 @@ mod study_view;
 mod uncertainty_view;
 #[cfg(target_arch = "wasm32")]
 mod validation_view;
+#[cfg(target_arch = "wasm32")]
+mod verdict_view;
 #[cfg(target_arch = "wasm32")]
 mod worker_client;
 #[cfg(target_arch = "wasm32")]

@@ -317,6 +317,7 @@ pub fn ResultsView() -> impl IntoView {
             data-version=move || state.results_version.get().to_string()>
             <RunStatus/>
             <Pins/>
+            <super::verdict_view::VerdictSummary/>
             <Summary/>
             <div class="stale-note" aria-hidden="true">"updating…"</div>
             <StageCard index=3 charts=vec![ChartKind::GroundLevels]/>

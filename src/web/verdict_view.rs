@@ -1,0 +1,70 @@
+//! The verdict summary at the top of the results: one line per chosen standard (see
+//! [`super::verdicts`]), each linking to its row of the Assessment card, and the findings of an
+//! uploaded force history that look implausible, beside the verdicts they would change.
+
+use super::state::AppState;
+use super::verdicts::{evaluated_at, summary};
+use crate::scenario::uploads;
+use leptos::prelude::*;
+
+/// Findings of the displayed result's uploaded force history (empty without one).
+pub fn upload_findings(state: &AppState) -> Vec<uploads::Finding> {
+    state.display.with(|r| r.as_ref().and_then(|r| r.scenario.imported_force.as_ref().map(|h| uploads::check_force(h, &r.scenario))).unwrap_or_default())
+}
+
+/// A visible warning that the uploaded force looks implausible, with its fixes (they edit the
+/// scenario, which reruns).
+#[component]
+pub fn UploadWarning() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let findings = Memo::new(move |_| upload_findings(&state));
+    view! {
+        <Show when=move || findings.with(|f| !f.is_empty())>
+            <div class="upload-warning" role="alert" data-testid="upload-warning">
+                <p><strong>"⚠ The uploaded force history looks implausible"</strong>" — the verdicts below rest on it:"</p>
+                <ul>
+                    {move || findings.get().into_iter().map(|f| view! {
+                        <li>{f.message.clone()}" "
+                            {f.fix.map(|fix| view! {
+                                <button type="button" class="small" data-testid="upload-warning-fix"
+                                    on:click=move |_| state.commit(|s| if let Some(h) = &mut s.imported_force { fix.apply(h) })>{fix.label()}</button>
+                            })}
+                        </li>
+                    }).collect_view()}
+                </ul>
+            </div>
+        </Show>
+    }
+}
+
+/// The summary.
+#[component]
+pub fn VerdictSummary() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let lines = move || state.display.with(|r| r.as_ref().and_then(|r| r.assessment.as_ref().map(|a| (summary(a), evaluated_at(r)))));
+    view! {
+        <Show when=move || lines().is_some_and(|(l, _)| !l.is_empty())>
+            <section class="verdicts" aria-label="Verdicts" data-testid="verdict-summary">
+                <h2>"Verdicts"
+                    <span class="where" data-testid="verdict-where">{move || lines().map(|(_, w)| format!(" at the receiver, {w}"))}</span>
+                </h2>
+                <UploadWarning/>
+                <ul>
+                    {move || lines().map(|(l, _)| l).unwrap_or_default().into_iter().map(|l| view! {
+                        <li data-testid="verdict-line" data-state=l.state.key()>
+                            <a class="standard" href=format!("#criterion-{}", l.row) title="The check in the Assessment card">{l.standard.clone()}</a>
+                            <span class=format!("verdict-chip {}", l.state.key())>{l.state.label()}</span>
+                            <span class="what">
+                                {(!l.value.is_empty()).then(|| view! { <span class="value">{l.value.clone()}</span> })}
+                                {(!l.value.is_empty()).then(|| view! { <span class="margin">{format!(" ({})", l.margin)}</span> })}
+                                " "<span class="sentence">{l.verdict.clone()}</span>
+                                {(!l.count.is_empty()).then(|| view! { <span class="count">{format!(" {} · {}.", l.check, l.count)}</span> })}
+                            </span>
+                        </li>
+                    }).collect_view()}
+                </ul>
+                <p class="more"><a href="#card-assessment">"The metrics, limits and their sources: Assessment card"</a></p>
+            </section>
+        </Show>
+    }
+}
