@@ -62,7 +62,7 @@ pub fn AssessmentCard() -> impl IntoView {
                     let pins = pinned();
                     view! {
                         <div class="table-wrap">
-                            <table class="data" data-testid="assessment-metrics">
+                            <table class="data assessment-metrics" data-testid="assessment-metrics">
                                 <caption>"Metrics of the receiver's time history"</caption>
                                 <thead><tr>
                                     <th scope="col">"metric"</th><th scope="col">"current"</th>

@@ -57,6 +57,26 @@ pub fn num(v: f64) -> String {
     format_number((v * p).round() / p)
 }
 
+/// Three significant digits, levels (dB) to one decimal: a summary line's numbers.
+fn brief(v: f64, unit: &str) -> String {
+    if unit.contains("dB") {
+        return round(v, 1);
+    }
+    if v == 0.0 || !v.is_finite() {
+        return format_number(v);
+    }
+    round(v, (2 - v.abs().log10().floor() as i32).max(0))
+}
+
+/// A value with its unit; "×" (a multiple) follows the number.
+fn with_unit(v: f64, unit: &str) -> String {
+    if unit == "×" {
+        format!("{}×", brief(v, unit))
+    } else {
+        format!("{} {unit}", brief(v, unit))
+    }
+}
+
 /// Rounded to `digits` decimals.
 fn round(v: f64, digits: i32) -> String {
     let p = 10f64.powi(digits);
@@ -135,7 +155,7 @@ pub fn summary(a: &Assessment) -> Vec<Line> {
             let (row, c) = deciding;
             let symbol = metric_symbol(&c.metric).unwrap_or(&c.metric);
             let value = if c.applicable {
-                format!("{symbol} {} {} against {} {}", num(c.value), c.unit, num(c.limit), c.unit)
+                format!("{symbol} {} against {}", with_unit(c.value, &c.unit), with_unit(c.limit, &c.unit))
             } else {
                 String::new()
             };
@@ -216,6 +236,9 @@ mod tests {
         // DIN: the day applies and is met; the night (no passages) does not apply.
         assert_eq!((s[0].state, s[0].row, s[0].count.as_str()), (State::Met, 0, "2 checks, 1 apply"));
         assert_eq!(s[0].value, "KB_FTr day 0.038 mm/s against 0.07 mm/s");
+        assert_eq!(s[1].value, "L_V 73.8 VdB re 1 µin/s against 72 VdB re 1 µin/s");
+        assert_eq!(with_unit(0.0408871, "m/s^1.75"), "0.0409 m/s^1.75");
+        assert_eq!(with_unit(1.0968, "×"), "1.1×");
         // FTA: the failing vibration check decides over the met noise check.
         assert_eq!((s[1].state, s[1].row, s[1].count.as_str()), (State::NotMet, 2, "1 of 2 checks not met"));
         // PPV: the long-term value (10 % of the limit) is closer than the short-term one (6.7 %).
