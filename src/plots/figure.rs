@@ -36,11 +36,14 @@ pub struct Axis {
     /// gets its own colour (a time history with its running RMS); with pinned scenarios the
     /// colours tell the scenarios apart again and the line styles the quantities.
     pub series_colours: bool,
+    /// Names of the whole-number positions 1, 2, … (categories such as a study's inputs): the
+    /// tick labels of a linear axis; empty for numbers.
+    pub categories: Vec<String>,
 }
 
 impl Axis {
     pub fn new(label: impl Into<String>, csv: impl Into<String>, scale: Scale, default_range: (f64, f64)) -> Self {
-        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None, series_colours: false }
+        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None, series_colours: false, categories: vec![] }
     }
 }
 
@@ -249,6 +252,8 @@ struct Coord {
     light: Vec<f64>,
     /// Decimal places of linear tick labels.
     decimals: usize,
+    /// Labels of the positions 1, 2, … ([`Axis::categories`]).
+    names: Vec<String>,
 }
 
 impl Coord {
@@ -263,7 +268,7 @@ impl Coord {
     /// Builds the coordinate for [lo, hi] (physical units) with about `max_ticks` labels.
     fn new(scale: Scale, lo: f64, hi: f64, max_ticks: usize) -> Self {
         let max_ticks = max_ticks.max(2);
-        let mut c = Coord { scale, lo, hi, bold: vec![], light: vec![], decimals: 0 };
+        let mut c = Coord { scale, lo, hi, bold: vec![], light: vec![], decimals: 0, names: vec![] };
         match scale {
             Scale::Linear => {
                 let step = nice_step((hi - lo).abs() / max_ticks as f64);
@@ -328,6 +333,10 @@ impl Coord {
     }
 
     fn label(&self, v: f64) -> String {
+        if !self.names.is_empty() {
+            let i = v.round();
+            return if (v - i).abs() < 1e-9 && i >= 1.0 { self.names.get(i as usize - 1).cloned().unwrap_or_default() } else { String::new() };
+        }
         match self.scale {
             Scale::Linear => format!("{:.*}", self.decimals, v),
             Scale::Log => log_label(v),
@@ -650,6 +659,13 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
     if matches!(fig.x.scale, Scale::Bands | Scale::ReversedBands) {
         // Band labels are short ("31.5"): about one per 42 px.
         xc = Coord::new(fig.x.scale, x0, x1, ((css_w / 42.0) as usize).clamp(3, 40));
+    }
+    if !fig.x.categories.is_empty() {
+        // One tick per category, its name cut to the room it has (about 6.5 px a character).
+        let n = fig.x.categories.len();
+        xc = Coord::new(fig.x.scale, x0, x1, n);
+        let room = ((css_w - 80.0) / n as f64 / 6.5).floor().max(3.0) as usize;
+        xc.names = fig.x.categories.iter().map(|c| if c.chars().count() > room { format!("{}…", c.chars().take(room - 1).collect::<String>().trim_end()) } else { c.clone() }).collect();
     }
 
     // The legend goes in a strip under the chart.

@@ -165,9 +165,10 @@ fn band_figure(q: Quantity, sets: &[BandSet], labels: &[String], deterministic: 
 }
 
 /// The ranking of the inputs for the key number `output` (as named in the study's output, with
-/// its unit for the Morris axis): Sobol first-order S_i and total S_Ti as bars side by side, or
-/// Morris μ*, at the input's place in the study (1, 2, ...).
-pub fn sensitivity_figure(out: &UncertaintyOutput, output: &str, unit: &str) -> Figure {
+/// its name in words `output_label` and its unit for the Morris axis): Sobol first-order S_i and
+/// total S_Ti as bars side by side, or Morris μ*, at the input's place in the study (1, 2, ...),
+/// the axis naming each input by `input_label` (the field's label for its path).
+pub fn sensitivity_figure(out: &UncertaintyOutput, output: &str, output_label: &str, unit: &str, input_label: &dyn Fn(&str) -> String) -> Figure {
     let sobol = out.sensitivity.method == "sobol";
     let mut curves = Vec::new();
     if let Some(r) = out.sensitivity.outputs.get(output) {
@@ -175,7 +176,7 @@ pub fn sensitivity_figure(out: &UncertaintyOutput, output: &str, unit: &str) -> 
         let mut series: Vec<(usize, &str, Vec<(f64, f64)>)> = if sobol {
             vec![
                 (0, "first-order S_i", r.inputs.iter().map(|x| (place(&x.input) - 0.19, x.first_order.unwrap_or(f64::NAN))).collect()),
-                (1, "total S_Ti", r.inputs.iter().map(|x| (place(&x.input) + 0.19, x.total.unwrap_or(f64::NAN))).collect()),
+                (0, "total S_Ti", r.inputs.iter().map(|x| (place(&x.input) + 0.19, x.total.unwrap_or(f64::NAN))).collect()),
             ]
         } else {
             vec![(0, "μ* (mean |elementary effect|)", r.inputs.iter().map(|x| (place(&x.input), x.mu_star.unwrap_or(f64::NAN))).collect())]
@@ -202,9 +203,9 @@ pub fn sensitivity_figure(out: &UncertaintyOutput, output: &str, unit: &str) -> 
         }
     }
     let k = out.study.inputs.len().max(1) as f64;
-    let names: Vec<String> = out.study.inputs.iter().enumerate().map(|(i, x)| format!("{} = {}", i + 1, x.path)).collect();
+    let names: Vec<String> = out.study.inputs.iter().map(|x| input_label(&x.path)).collect();
     let y = if sobol {
-        Axis { fixed_range: Some((0.0, 1.05)), ..Axis::new("Sobol index [-] (share of the variance)", "sobol_index", Scale::Linear, (0.0, 1.0)) }
+        Axis { fixed_range: Some((0.0, 1.05)), series_colours: true, ..Axis::new("Sobol index [-] (share of the variance)", "sobol_index", Scale::Linear, (0.0, 1.0)) }
     } else {
         let mut a = Axis::new(format!("Morris μ* [{unit} per unit of probability]"), format!("morris_mu_star [{unit}]"), Scale::Linear, (0.0, 1.0));
         // (Whiskers included: the axis holds the intervals too.)
@@ -213,8 +214,8 @@ pub fn sensitivity_figure(out: &UncertaintyOutput, output: &str, unit: &str) -> 
         a
     };
     Figure {
-        title: format!("Which input matters most: {output}"),
-        x: Axis { fixed_range: Some((0.5, k + 0.5)), ..Axis::new("Input number (see the legend of the table) [-]", "input_number", Scale::Linear, (0.5, k + 0.5)) },
+        title: format!("What moves the {}", output_label.to_lowercase()),
+        x: Axis { fixed_range: Some((0.5, k + 0.5)), categories: names, ..Axis::new("Input (its place in the study: 1, 2, …) [-]", "input_number", Scale::Linear, (0.5, k + 0.5)) },
         y,
         curves,
         empty_message: match out.sensitivity.note.as_deref() {
@@ -222,8 +223,22 @@ pub fn sensitivity_figure(out: &UncertaintyOutput, output: &str, unit: &str) -> 
             None if out.sensitivity.method == "none" => "No ranking: a plain Latin hypercube gives percentiles only (method auto with a larger budget, sobol or morris rank the inputs).".into(),
             None => "No ranking for this output.".into(),
         },
-        scenario_labels: if sobol { vec!["first order".into(), "total".into()] } else { vec!["μ*".into()] },
-        subtitle: Some(format!("{}; inputs {}", out.sensitivity.method, names.join(", "))),
+        // One scenario: the legend names each index once, in its own colour.
+        scenario_labels: vec!["study".into()],
+        subtitle: Some(method_words(&out.sensitivity.method).to_string()),
+    }
+}
+
+/// A study method in words (the output's `sensitivity.method`: sobol, morris, none, or the
+/// study's lhs, auto).
+pub fn method_words(method: &str) -> &str {
+    match method {
+        "sobol" => "Sobol indices (share of the variance)",
+        "morris" => "Morris screening (elementary effects)",
+        "lhs" => "Latin hypercube (percentiles only)",
+        "none" => "no ranking (Latin hypercube)",
+        "auto" => "automatic (by the number of runs)",
+        m => m,
     }
 }
 
@@ -399,7 +414,10 @@ mod tests {
     fn the_sensitivity_figure_draws_the_indices_as_bars() {
         let o = output();
         assert_eq!(o.sensitivity.method, "sobol");
-        let fig = sensitivity_figure(&o, "overall_level_db", "dB");
+        let fig = sensitivity_figure(&o, "overall_level_db", "Overall ground level", "dB", &|p| format!("input {p}"));
+        // Inputs by name on the axis, the method in words, the title with the output's name.
+        assert_eq!(fig.x.categories, ["input a", "input b"]);
+        assert_eq!((fig.title.as_str(), fig.subtitle.as_deref()), ("What moves the overall ground level", Some("Sobol indices (share of the variance)")));
         assert!(fig.curves[..2].iter().all(|c| c.kind == LineKind::Bar));
         // Then one whisker per index that has an interval, from its lower to its upper end.
         let ranked = &o.sensitivity.outputs["overall_level_db"].inputs;
@@ -418,7 +436,9 @@ mod tests {
         assert!(total[0].1 > 10.0 * total[1].1, "{total:?}");
         assert!(fig.csv().contains("sobol_index"));
         let svg = crate::plots::figure_to_svg(&fig, &crate::plots::PlotStyle::default(), 800, 480).unwrap();
-        assert!(svg.contains("<rect") && svg.contains("total S_Ti"));
-        assert!(!sensitivity_figure(&o, "peak_force_n", "N").has_data());
+        assert!(svg.contains("<rect") && svg.contains("total S_Ti") && svg.contains("input a") && svg.contains("input b"));
+        // Each index once in the legend (no scenario swatches beside the series).
+        assert_eq!(svg.matches("total S_Ti").count(), 1, "legend repeats");
+        assert!(!sensitivity_figure(&o, "peak_force_n", "Peak contact force", "N", &|p| p.to_string()).has_data());
     }
 }

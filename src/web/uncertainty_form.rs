@@ -111,7 +111,7 @@ pub fn rows_of(study: &Study, s: &Scenario) -> Vec<Row> {
             }
             None => rows.push(Row {
                 path: input.path.clone(),
-                label: input.path.clone(),
+                label: super::words::path_label(&input.path),
                 unit: "SI",
                 factor: 1.0,
                 follow: Follow::Shift,

@@ -461,11 +461,10 @@ fn InputRows(p: Panel) -> impl IntoView {
                     let tid_b = format!("unc-b-{tid}");
                     view! {
                         <div class="unc-row" class:off=move || !rows.with(|rs| rs.get(i).is_some_and(|r| r.on)) data-testid=format!("unc-row-{tid}")>
-                            <label class="unc-name">
+                            <label class="unc-name" title=r.path.clone()>
                                 <input type="checkbox" prop:checked=r.on && !disabled disabled=disabled data-testid=format!("unc-on-{tid}")
                                     on:change=move |ev| { let on = event_target_checked(&ev); rows.update(|rs| if let Some(r) = rs.get_mut(i) { r.on = on; }); }/>
-                                " " {r.label.clone()} " "
-                                <code class="path">{r.path.clone()}</code>
+                                " " {r.label.clone()}
                             </label>
                             <select aria-label=format!("{} distribution", r.label) disabled=disabled on:change=move |ev| set(0, event_target_value(&ev)) data-testid=format!("unc-kind-{tid}")>
                                 {["uniform", "normal", "lognormal", "choice"].map(|k| view! { <option value=k selected=move || kind() == k>{k}</option> }).collect_view()}
@@ -496,7 +495,7 @@ fn StudyForm(p: Panel) -> impl IntoView {
             <label>"seed " <input type="text" inputmode="numeric" size="8" data-testid="unc-seed" prop:value=move || seed.get() on:change=move |ev| seed.set(event_target_value(&ev))/></label>
             <label>"method "
                 <select data-testid="unc-method" on:change=move |ev| if let Ok(m) = Method::parse(&event_target_value(&ev)) { method.set(m); }>
-                    {[(Method::Auto, "auto"), (Method::Lhs, "lhs (percentiles only)"), (Method::Sobol, "sobol"), (Method::Morris, "morris")].map(|(m, l)| view! {
+                    {[(Method::Auto, "automatic (by the number of runs)"), (Method::Lhs, "Latin hypercube (percentiles only)"), (Method::Sobol, "Sobol indices"), (Method::Morris, "Morris screening")].map(|(m, l)| view! {
                         <option value=crate::study::sensitivity::name(m) selected=move || method.get() == m>{l}</option>
                     }).collect_view()}
                 </select>
@@ -698,9 +697,11 @@ fn SensitivityCard(p: Panel) -> impl IntoView {
     let sens_figure = Memo::new(move |_| {
         let name = ranked.get();
         let unit = unit_of(&name);
+        let label = RANKED.iter().find(|r| r.0 == name).map_or(name.as_str(), |r| r.1);
+        let words = |p: &str| super::words::path_label(p);
         parts.with(|ps| match ps.first().and_then(|p| p.output.as_ref()) {
-            Some(o) => sensitivity_figure(o, &name, unit),
-            None => Figure { empty_message: "The ranking follows once every run is in.".into(), ..sensitivity_figure(&empty_of(ps.first()), &name, unit) },
+            Some(o) => sensitivity_figure(o, &name, label, unit, &words),
+            None => Figure { empty_message: "The ranking follows once every run is in.".into(), ..sensitivity_figure(&empty_of(ps.first()), &name, label, unit, &words) },
         })
     });
     let ranking_table = move || {
@@ -718,11 +719,11 @@ fn SensitivityCard(p: Panel) -> impl IntoView {
             };
             Some(view! {
                 <table class="ranking" data-testid="uncertainty-ranking">
-                    <caption>{format!("Ranking ({}): {}", o.sensitivity.method, o.sensitivity.estimators)}</caption>
+                    <caption>{format!("Ranking by {}: {}", crate::plots::method_words(&o.sensitivity.method), o.sensitivity.estimators)}</caption>
                     <thead><tr><th scope="col">"input"</th><th scope="col">"field"</th><th scope="col">"S_i [95 % interval]"</th><th scope="col">"S_Ti [95 % interval]"</th><th scope="col">{format!("μ* ± se [{} per unit of probability]", unit_of(&ranked.get()))}</th><th scope="col">{format!("σ [{}]", unit_of(&ranked.get()))}</th><th scope="col">"σ/μ* [-]"</th><th scope="col">"flags"</th></tr></thead>
                     <tbody>{r.inputs.iter().map(|x| {
                         let mu = x.mu_star.map(|m| format!("{} ± {}", to_precision(m, x.mu_star_se), x.mu_star_se.map_or("–".into(), |s| to_precision(s, Some(s))))).unwrap_or_else(|| "–".into());
-                        view! { <tr><td>{place(&x.input)}</td><td>{x.input.clone()}</td><td>{with_ci(x.first_order, x.first_order_ci)}</td><td>{with_ci(x.total, x.total_ci)}</td><td>{mu}</td><td>{shown_at(x.sigma, None, 1.0)}</td><td>{x.sigma_over_mu_star().map_or("–".to_string(), |r| format!("{r:.2}"))}</td><td class="flags">{x.flags.join("; ")}</td></tr> }
+                        view! { <tr><td>{place(&x.input)}</td><td title=x.input.clone()>{super::words::path_label(&x.input)}</td><td>{with_ci(x.first_order, x.first_order_ci)}</td><td>{with_ci(x.total, x.total_ci)}</td><td>{mu}</td><td>{shown_at(x.sigma, None, 1.0)}</td><td>{x.sigma_over_mu_star().map_or("–".to_string(), |r| format!("{r:.2}"))}</td><td class="flags">{x.flags.join("; ")}</td></tr> }
                     }).collect_view()}</tbody>
                 </table>
                 {o.sensitivity.note.clone().map(|n| view! { <p class="note" data-testid="unc-ranking-note">{n}</p> })}
