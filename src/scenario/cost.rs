@@ -332,10 +332,20 @@ pub fn estimate(s: &Scenario) -> Cost {
         work_s: c.fft_per_point_log * n_fft * n_fft.max(2.0).log2() + c.receptance_per_frequency * n_rec,
         memory_bytes: c.fft_bytes_per_point * n_fft + 16.0 * record_len,
         driver: record_driver.into(),
-        detail: format!(
-            "an FFT of {n_fft:.0} points (1/(Δf·Δt) with Δf = {} Hz, Δt = {:.3e} s) and {n_rec:.0} receptance frequencies",
-            r.frequency_resolution, record_dt
-        ),
+        detail: if s.imported_force.is_some() {
+            // In the user's terms: the upload's step, and the step from which this stage alone fits the memory budget.
+            // 80 % of the budget leaves room for the other stages; 5 % up so the rounding never names a step below it.
+            let step_min = 1.05 * c.fft_bytes_per_point / (r.frequency_resolution * 0.8 * MEMORY_BUDGET_BYTES);
+            format!(
+                "the uploaded force is sampled every {:.3e} s, which with Δf = {} Hz needs an FFT of {n_fft:.0} points (1/(Δf·Δt)); its memory fits from a step of about {:.1e} s",
+                record_dt, r.frequency_resolution, step_min
+            )
+        } else {
+            format!(
+                "an FFT of {n_fft:.0} points (1/(Δf·Δt) with Δf = {} Hz, Δt = {:.3e} s) and {n_rec:.0} receptance frequencies",
+                r.frequency_resolution, record_dt
+            )
+        },
     });
 
     // Stage 3, on the grids it builds.
@@ -454,7 +464,12 @@ mod tests {
         let e = refusal(&s);
         let mem = e.iter().find(|e| e.reason.contains("MB of memory")).expect("a memory refusal");
         assert_eq!(mem.path, "imported_force.time");
-        assert!(mem.reason.contains("400000001 points"), "{mem}");
+        assert!(mem.reason.contains("400000001 points") && mem.reason.contains("sampled every 1.000e-8 s"), "{mem}");
+        // The step it names fits: a record at that step passes the memory budget.
+        let step: f64 = mem.reason.split("from a step of about ").nth(1).and_then(|t| t.split(' ').next()).and_then(|t| t.parse().ok()).expect("a step");
+        let time: Vec<f64> = (0..16).map(|i| i as f64 * step * 1.01).collect();
+        let ok = Scenario { imported_force: Some(ForceHistory { force: vec![5e4; 16], time }), ..Scenario::default() };
+        assert!(!refusal(&ok).iter().any(|e| e.reason.contains("MB of memory")), "{:?}", refusal(&ok));
     }
 
     /// The estimate's stage-1 rate is the one stage 1 chooses (for the default and for a damping

@@ -69,6 +69,18 @@ pub fn encode(scenario: &Scenario) -> Result<String, ShareError> {
 /// The scenario of a fragment (with or without the leading `#`), validated. Nothing is changed on
 /// failure: the caller keeps its current scenario.
 pub fn decode(fragment: &str) -> Result<Scenario, ShareError> {
+    let scenario = decode_unvalidated(fragment)?;
+    let problems = scenario.validate();
+    if let Some(first) = problems.first() {
+        return Err(err(format!("the link holds an invalid scenario: {first}{}", if problems.len() > 1 { format!(" (and {} more)", problems.len() - 1) } else { String::new() })));
+    }
+    Ok(scenario)
+}
+
+/// The scenario of a link that is intact (format, check code, size, JSON, value types all read)
+/// but not yet validated: the app opens it for repair, with the fields `validate()` names marked,
+/// and runs nothing until they are fixed. [`decode`] is this plus validation.
+pub fn decode_unvalidated(fragment: &str) -> Result<Scenario, ShareError> {
     let fragment = fragment.trim();
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
     if fragment.len() > MAX_FRAGMENT_LEN {
@@ -123,12 +135,7 @@ pub fn decode(fragment: &str) -> Result<Scenario, ShareError> {
         presets::merge(&mut value, &patch);
     }
     let text = value.to_string();
-    let scenario = Scenario::from_json(&text).map_err(|e| err(format!("the link holds a bad value: {e}")))?;
-    let problems = scenario.validate();
-    if let Some(first) = problems.first() {
-        return Err(err(format!("the link holds an invalid scenario: {first}{}", if problems.len() > 1 { format!(" (and {} more)", problems.len() - 1) } else { String::new() })));
-    }
-    Ok(scenario)
+    Scenario::from_json(&text).map_err(|e| err(format!("the link holds a bad value: {e}")))
 }
 
 /// Brings a patch written by share format `version` up to the current format. Each later format
@@ -176,6 +183,22 @@ mod tests {
         let link = encode(&Scenario::default()).unwrap();
         assert_eq!(link, format!("s2.reference.{:08x}", crc32(b"s2.reference")));
         assert!(link.len() < 100);
+    }
+
+    /// An intact link with a value validation refuses: `decode` refuses it naming the field,
+    /// `decode_unvalidated` gives its scenario (for repair), a damaged link neither.
+    #[test]
+    fn an_intact_link_with_a_bad_value_opens_unvalidated_for_repair() {
+        let patch = serde_json::json!({ "speed": -5.0 });
+        let packed = miniz_oxide::deflate::compress_to_vec(patch.to_string().as_bytes(), 6);
+        let body = format!("s2.reference.{}", B64.encode(packed));
+        let link = format!("{body}.{:08x}", crc32(body.as_bytes()));
+        assert!(decode(&link).unwrap_err().to_string().contains("speed"));
+        let s = decode_unvalidated(&link).unwrap();
+        assert_eq!(s.speed, -5.0);
+        assert!(s.validate().iter().any(|e| e.path == "speed"));
+        let damaged = format!("{}x{}", &link[..link.len() - 12], &link[link.len() - 11..]);
+        assert!(decode_unvalidated(&damaged).is_err());
     }
 
     #[test]

@@ -345,6 +345,16 @@ pub fn check_force(h: &ForceHistory, s: &Scenario) -> Vec<Finding> {
                 fix: Some(ForceFix::ScaleForce(-1.0)),
             }),
             (true, None) => out.push(Finding { message: format!("The {mean} is negative: the chain expects compression positive, about {p0s}."), fix: None }),
+            // A peak that in kN would be a wheel force (0.5 to 20 P0: with the static load, or a
+            // dynamic increment without it) while the mean is far below P0: kN, without the static load.
+            (false, None) if ratio < 0.1 && (0.5..=20.0).contains(&(st.peak_n * 1e3 / p0)) => out.push(Finding {
+                message: format!(
+                    "The {mean} is {} × {p0s}, but its peak, {}, read as kN is a plausible wheel force: the forces look like kN (perhaps without the static load); multiply by 1000?",
+                    plain(ratio_round(ratio)),
+                    plain(ratio_round(st.peak_n))
+                ),
+                fix: Some(ForceFix::ScaleForce(1e3)),
+            }),
             (false, None) if !near(ratio, 1.0) => out.push(Finding {
                 message: format!("The {mean} is {} × {p0s}: is it the force under one wheel of this vehicle?", plain(ratio_round(ratio))),
                 fix: None,
@@ -553,6 +563,16 @@ mod tests {
         let mut fixed = ms.clone();
         f[0].fix.unwrap().apply(&mut fixed);
         assert!(check_force(&fixed, &s).is_empty(), "{:?}", check_force(&fixed, &s));
+
+        // Issue 28: a 300 kN half-sine over 5 ms written in kN (no static load): the mean is far
+        // below P0, but the peak ×1000 is a wheel force, so ×1000 is offered.
+        let t: Vec<f64> = (0..=(total / 1e-4) as usize).map(|i| i as f64 * 1e-4).collect();
+        let impact = ForceHistory { force: t.iter().map(|&t| if (0.1..0.105).contains(&t) { 300.0 * (std::f64::consts::PI * (t - 0.1) / 0.005).sin() } else { 0.0 }).collect(), time: t };
+        let f = check_force(&impact, &s);
+        assert!(f[0].message.contains("look like kN") && f[0].fix == Some(ForceFix::ScaleForce(1000.0)), "{f:?}");
+        // A plausible small mean without a plausible peak keeps the question without a fix.
+        let light = passage(0.5 * p0, total, 1e-4);
+        assert!(check_force(&light, &s).iter().all(|f| f.fix.is_none()), "{:?}", check_force(&light, &s));
 
         // 1 kHz sampling cannot hold stage 2's 500 Hz and above.
         let coarse = passage(p0, total, 2e-3);

@@ -140,6 +140,27 @@ fn decode_fragment(fragment: &str) -> Result<(Scenario, Option<crate::study::lin
     Ok((s, study))
 }
 
+/// An intact link whose scenario does not validate, opened for repair: the scenario (with the
+/// fields `validate()` names marked in the editors, nothing runs until they are fixed) and the
+/// message naming each problem by its field's label. `None` for a damaged link, or one whose
+/// lists are beyond what the editors draw (more soil layers than validation accepts), which are
+/// refused as before.
+fn repairable(fragment: &str) -> Option<(Scenario, String)> {
+    let (scenario, _) = crate::study::link::split(fragment.trim().trim_start_matches('#'));
+    let s = share::decode_unvalidated(scenario).ok()?;
+    let problems = s.validate();
+    if problems.is_empty() || s.soil.len() > 20 || problems.len() > 20 {
+        return None;
+    }
+    let named: Vec<String> = problems.iter().map(|e| format!("{}: {}", super::words::path_label(&e.path), e.reason)).collect();
+    let msg = format!(
+        "This link's scenario cannot run as it is — {}. It is opened so that you can fix the marked field{}; nothing is computed until then.",
+        named.join("; "),
+        if problems.len() == 1 { "" } else { "s" }
+    );
+    Some((s, msg))
+}
+
 impl AppState {
     /// The state for a fresh page: the scenario of the URL fragment, or the default one (with a
     /// message naming the reason when the fragment cannot be opened).
@@ -154,12 +175,15 @@ impl AppState {
                     linked = study;
                     (s, None, false)
                 }
-                // The refused fragment leaves the address bar at the first run (the default's link).
-                Err(e) => (
-                    Scenario::default(),
-                    Some(format!("This link could not be opened: {e}. The default scenario is shown instead.")),
-                    false,
-                ),
+                Err(e) => match repairable(&fragment) {
+                    Some((s, msg)) => (s, Some(msg), false),
+                    // The refused fragment leaves the address bar at the first run (the default's link).
+                    None => (
+                        Scenario::default(),
+                        Some(format!("This link could not be opened: {e}. The default scenario is shown instead.")),
+                        false,
+                    ),
+                },
             }
         };
         let scenario = RwSignal::new(initial);
@@ -340,6 +364,11 @@ impl AppState {
                     self.linked_study.set(study);
                 }
                 self.load(s);
+            }
+            Err(_) if repairable(fragment).is_some() => {
+                let Some((s, msg)) = repairable(fragment) else { return };
+                self.load(s);
+                self.banner.set(Some(msg));
             }
             Err(e) => {
                 self.banner.set(Some(format!("This link could not be opened: {e}. The current scenario is kept.")));
