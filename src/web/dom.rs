@@ -97,3 +97,17 @@ pub fn device_pixel_ratio() -> f64 {
 pub fn log_error(msg: &str) {
     web_sys::console::error_1(&JsValue::from_str(msg));
 }
+
+/// Brings the element with this id into view and marks it (`data-flash`) for a moment; for links
+/// inside the page, which cannot use `#id` (the fragment holds the scenario).
+pub fn show_id(id: &str) {
+    let Some(el) = document().ok().and_then(|d| d.get_element_by_id(id)) else { return };
+    el.scroll_into_view();
+    let _ = el.set_attribute("data-flash", "1");
+    let clear = wasm_bindgen::closure::Closure::once_into_js(move || {
+        let _ = el.remove_attribute("data-flash");
+    });
+    if let Ok(w) = window() {
+        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(clear.unchecked_ref(), 2500);
+    }
+}

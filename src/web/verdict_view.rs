@@ -52,7 +52,11 @@ pub fn VerdictSummary() -> impl IntoView {
                 <ul>
                     {move || lines().map(|(l, _)| l).unwrap_or_default().into_iter().map(|l| view! {
                         <li data-testid="verdict-line" data-state=l.state.key()>
-                            <a class="standard" href=format!("#criterion-{}", l.row) title="The check in the Assessment card">{l.standard.clone()}</a>
+                            {
+                                let id = format!("criterion-{}", l.row);
+                                view! { <a class="standard" href="" data-testid="verdict-link" title="The check in the Assessment card"
+                                    on:click=move |ev| { ev.prevent_default(); super::dom::show_id(&id); }>{l.standard.clone()}</a> }
+                            }
                             <span class=format!("verdict-chip {}", l.state.key())>{l.state.label()}</span>
                             <span class="what">
                                 {(!l.value.is_empty()).then(|| view! { <span class="value">{l.value.clone()}</span> })}
@@ -63,7 +67,7 @@ pub fn VerdictSummary() -> impl IntoView {
                         </li>
                     }).collect_view()}
                 </ul>
-                <p class="more"><a href="#card-assessment">"The metrics, limits and their sources: Assessment card"</a></p>
+                <p class="more"><a href="" data-testid="verdict-card-link" on:click=move |ev| { ev.prevent_default(); super::dom::show_id("card-assessment"); }>"The metrics, limits and their sources: Assessment card"</a></p>
             </section>
         </Show>
     }
