@@ -238,6 +238,8 @@ pub enum ForceFix {
     ScaleForce(f64),
     /// Multiply every time by this factor (ms → s).
     ScaleTime(f64),
+    /// Add this force to every sample [N] (a dynamic increment without the static load).
+    AddForce(f64),
 }
 
 impl ForceFix {
@@ -245,6 +247,7 @@ impl ForceFix {
         match self {
             ForceFix::ScaleForce(k) => h.force.iter_mut().for_each(|f| *f *= k),
             ForceFix::ScaleTime(k) => h.time.iter_mut().for_each(|t| *t *= k),
+            ForceFix::AddForce(f) => h.force.iter_mut().for_each(|x| *x += f),
         }
     }
 
@@ -255,6 +258,7 @@ impl ForceFix {
             ForceFix::ScaleForce(k) => format!("Multiply the forces by {}", plain(k)),
             ForceFix::ScaleTime(k) if k < 1.0 => format!("Divide the times by {}", plain(1.0 / k)),
             ForceFix::ScaleTime(k) => format!("Multiply the times by {}", plain(k)),
+            ForceFix::AddForce(f) => format!("Add the static load ({} kN)", plain((f / 100.0).round() / 10.0)),
         }
     }
 }
@@ -354,6 +358,15 @@ pub fn check_force(h: &ForceHistory, s: &Scenario) -> Vec<Finding> {
                     plain(ratio_round(st.peak_n))
                 ),
                 fix: Some(ForceFix::ScaleForce(1e3)),
+            }),
+            // A mean far below P0 with a peak that is a wheel force once P0 is added: the dynamic
+            // increment alone (the file without the static load).
+            (false, None) if ratio < 0.2 && (1.2..=20.0).contains(&((st.peak_n + p0) / p0)) => out.push(Finding {
+                message: format!(
+                    "The {mean} is {} × {p0s}: the record looks like the dynamic force without the static load; add P0?",
+                    plain(ratio_round(ratio))
+                ),
+                fix: Some(ForceFix::AddForce(p0)),
             }),
             (false, None) if !near(ratio, 1.0) => out.push(Finding {
                 message: format!("The {mean} is {} × {p0s}: is it the force under one wheel of this vehicle?", plain(ratio_round(ratio))),
@@ -570,6 +583,13 @@ mod tests {
         let impact = ForceHistory { force: t.iter().map(|&t| if (0.1..0.105).contains(&t) { 300.0 * (std::f64::consts::PI * (t - 0.1) / 0.005).sin() } else { 0.0 }).collect(), time: t };
         let f = check_force(&impact, &s);
         assert!(f[0].message.contains("look like kN") && f[0].fix == Some(ForceFix::ScaleForce(1000.0)), "{f:?}");
+        // Multiplied: the 300 kN impact without the static load; adding P0 makes it plausible.
+        let mut kn_fixed = impact.clone();
+        ForceFix::ScaleForce(1000.0).apply(&mut kn_fixed);
+        let f = check_force(&kn_fixed, &s);
+        assert!(f[0].message.contains("without the static load") && f[0].fix == Some(ForceFix::AddForce(p0)), "{f:?}");
+        ForceFix::AddForce(p0).apply(&mut kn_fixed);
+        assert!(check_force(&kn_fixed, &s).iter().all(|f| !f.message.contains("static wheel load")), "{:?}", check_force(&kn_fixed, &s));
         // A plausible small mean without a plausible peak keeps the question without a fix.
         let light = passage(0.5 * p0, total, 1e-4);
         assert!(check_force(&light, &s).iter().all(|f| f.fix.is_none()), "{:?}", check_force(&light, &s));

@@ -6,6 +6,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { serve, launch, waitForResults } from './lib.mjs';
 import { register as registerUncertainty } from './uncertainty.mjs';
+import { register as registerWords } from './words.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = path.resolve(process.argv[2] || path.join(here, '../../dist'));
@@ -906,27 +907,31 @@ async function handMadeLink(changes) {
   return `${body}.${(zlib.crc32(body) >>> 0).toString(16).padStart(8, '0')}`;
 }
 
-test('a link with a 10 ns imported force is refused with the field and the reason; the worker lives on', async ({ page, url }) => {
-  // Issue 14: 16 samples 10 ns apart would zero-pad to 1/(Δf·Δt) = 4e8 FFT points (6.4 GB).
+test('a link with a 10 ns imported force opens for repair with the field and the reason; the worker lives on', async ({ page, url }) => {
+  // Issue 14: 16 samples 10 ns apart would zero-pad to 1/(Δf·Δt) = 4e8 FFT points (6.4 GB). Issue 28:
+  // the link is intact, so its scenario opens with the field named in words; nothing runs until fixed.
   const time = Array.from({ length: 16 }, (_, i) => i * 1e-8);
   const link = await handMadeLink({ imported_force: { time, force: Array(16).fill(50000) } });
   await page.goto(`${url}#${link}`);
   await page.waitForSelector(sel('banner'));
   const t = await page.textContent(sel('banner-text'));
-  assert(/could not be opened/.test(t) && /imported_force\.time: the run would (take about \d+ s|need about \d+ MB of memory)/.test(t), `banner: ${t}`);
-  await waitForResults(page);
+  assert(/cannot run as it is/.test(t) && /Uploaded force history: the run would (take about \d+ s|need about \d+ MB of memory)/.test(t), `banner: ${t}`);
+  await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]')?.dataset.status === 'invalid');
   let s = await page.evaluate(() => window.crossvibTest.state());
   assert(s.workerReady, 'the worker is alive');
-  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'the default scenario ran');
-  eq(await page.inputValue(speedBox), '80', 'the default speed is kept');
-  // The same link pasted into the open page: refused again, the scenario on screen is kept.
+  // Removing the upload repairs it: the scenario runs on the same worker.
+  if (!(await page.isVisible(sel('force-remove')))) await page.click('[data-testid="group-force"] > summary');
+  await page.click(sel('force-remove'));
+  await waitForResults(page);
+  eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'the repaired scenario ran');
+  // The same link pasted into the open page: opened for repair again.
   await setField(page, 'field-speed', '95');
   await waitForResults(page);
   await page.evaluate((h) => { location.hash = h; }, link);
-  await page.waitForFunction(() => /imported_force\.time:/.test(document.querySelector('[data-testid="banner-text"]')?.textContent || ''));
-  assert(/current scenario is kept/.test(await page.textContent(sel('banner-text'))), 'kept');
-  eq(await page.inputValue(speedBox), '95', 'the edited speed is kept');
-  // Usable: an edit runs to results on the same worker (no crash, no restart).
+  await page.waitForFunction(() => /Uploaded force history:/.test(document.querySelector('[data-testid="banner-text"]')?.textContent || ''));
+  eq(await page.inputValue(speedBox), '80', 'the link\'s speed');
+  if (!(await page.isVisible(sel('force-remove')))) await page.click('[data-testid="group-force"] > summary');
+  await page.click(sel('force-remove'));
   await setField(page, 'field-receiver.distance', '24');
   await waitForResults(page);
   s = await page.evaluate(() => window.crossvibTest.state());
@@ -949,9 +954,9 @@ test('the Assessment card shows metrics, verdicts in words and limit lines, and 
   for (const re of [/FTA/, /MTVV/, /VDV/, /KB_F/, /PPV|peak particle/i]) assert(metrics.some((m) => re.test(m)), `metric ${re}: ${metrics.join(' | ')}`);
   // Verdicts in words, not colour alone; the reference case exceeds FTA category 2 (frequent events).
   const rows = await criteriaRows(page);
-  assert(rows.length >= 8 && rows.every((r) => /(NOT met|met): \S/.test(r)), `verdicts: ${rows.join(' | ')}`);
+  assert(rows.length >= 8 && rows.every((r) => /(not met|met|in the range|not applicable) [A-Z]/.test(r)), `verdicts: ${rows.join(' | ')}`);
   let fta = await ftaRow(page);
-  assert(/frequent events/.test(fta) && /72 VdB/.test(fta) && /NOT met: exceeds/.test(fta), `FTA row: ${fta}`);
+  assert(/frequent events/.test(fta) && /72 VdB/.test(fta) && /not met Above FTA's impact criterion/.test(fta), `FTA row: ${fta}`);
   // The time-history plot draws the limit lines (its CSV carries them as series).
   const csv = await download(page, 'csv-assessment-history');
   assert(/FTA limit 72 VdB as RMS velocity/.test(csv.text) && /DIN A_u by day/.test(csv.text) && !/DIN A_o/.test(csv.text), `limit lines in the CSV: ${csv.text.slice(0, 300)}`);
@@ -961,7 +966,7 @@ test('the Assessment card shows metrics, verdicts in words and limit lines, and 
   await page.selectOption(sel('field-assessment.fta_category'), 'category3');
   await waitForResults(page);
   fta = await ftaRow(page);
-  assert(/75 VdB/.test(fta) && /met: /.test(fta) && !/NOT met/.test(fta), `FTA row, category 3: ${fta}`);
+  assert(/75 VdB/.test(fta) && /met Below/.test(fta) && !/not met/.test(fta), `FTA row, category 3: ${fta}`);
   assert(/FTA limit 75 VdB/.test((await download(page, 'csv-assessment-history')).text), 'the limit line follows the category');
   // Fewer passages (back in category 2): FTA's events become infrequent (80 VdB), and BS 6472's day
   // VDV falls as N^¼.
@@ -973,7 +978,7 @@ test('the Assessment card shows metrics, verdicts in words and limit lines, and 
   await setField(page, 'field-assessment.passages_night', '2');
   await waitForResults(page);
   fta = await ftaRow(page);
-  assert(/infrequent events/.test(fta) && /80 VdB/.test(fta) && /met: /.test(fta) && !/NOT met/.test(fta), `FTA row, 12 passages: ${fta}`);
+  assert(/infrequent events/.test(fta) && /80 VdB/.test(fta) && /met Below/.test(fta) && !/not met/.test(fta), `FTA row, 12 passages: ${fta}`);
   const after = await vdvDay();
   const num = (r) => Number(/(\d+(?:\.\d+)?) m\/s\^1\.75/.exec(r)[1]);
   const ratio = num(after) / num(before);
@@ -982,6 +987,7 @@ test('the Assessment card shows metrics, verdicts in words and limit lines, and 
 });
 
 registerUncertainty(test, { sel, assert, eq, download });
+registerWords(test, { sel, assert, eq, download });
 
 /** The map's events (`map:<grid>:<grids>`, version, ms) and the time of the results they follow. */
 async function mapTimes(page, version) {
