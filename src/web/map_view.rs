@@ -309,6 +309,8 @@ fn MapStatus(m: MapState) -> impl IntoView {
     };
     let stale = move || state.scenario.with(|current| map_scenario.with(|m| m.as_ref().is_some_and(|m| !same_map(m, current))));
     let within = |m: &VibrationMap| format_number(m.y_m.iter().map(|y| y.abs()).fold(0.0, f64::max));
+    // The distance curves run across the track through the receiver's grid column: name that line.
+    let line = |m: &VibrationMap| m.x_m.get(m.receiver_index.1).map(|x| format!(" along x = {} m,", format_number((x * 10.0).round() / 10.0))).unwrap_or_default();
     // The metric's criterion (the assessment's strictest on it at the receiver) and where it is met.
     let metric_met = move |m: &VibrationMap| -> Option<String> {
         let c = m.metric.as_ref()?.criterion.as_ref()?;
@@ -320,7 +322,7 @@ fn MapStatus(m: MapState) -> impl IntoView {
                 None => format!("{}: not within {} m", d.side.label(), within(m)),
             })
             .collect();
-        Some(format!("{} {}: {} {} met (at or below) — {}", c.standard, c.check, crate::format::sig(c.limit, 3), c.unit, parts.join("; ")))
+        Some(format!("{} {}: {} {} met (at or below) —{} {}", c.standard, c.check, crate::format::sig(c.limit, 3), c.unit, line(m), parts.join("; ")))
     };
     let met = move || {
         if let Some(t) = map.with(|v| v.as_deref().filter(|v| m.shows_metric(v)).map(metric_met)) {
@@ -336,7 +338,7 @@ fn MapStatus(m: MapState) -> impl IntoView {
                     None => format!("{}: not within {} m", side.label(), within(m)),
                 })
                 .collect();
-            Some(format!("{} {} met (at or below) — {}", format_number(l), unit.get(), parts.join("; ")))
+            Some(format!("{} {} met (at or below) —{} {}", format_number(l), unit.get(), line(m), parts.join("; ")))
         })
     };
     view! {
@@ -408,6 +410,8 @@ fn MapFigure(m: MapState) -> impl IntoView {
         if let Some(p) = point_at(ev.offset_x() as f64, ev.offset_y() as f64) {
             // The click focuses the map too: the keyboard cursor starts from the new receiver.
             show_cursor(p);
+            // A click or tap has moved the receiver already: no keyboard hint.
+            hover.set(Some(format!("{} — the receiver is here now", heat.with_untracked(|hm| describe_point(hm, p.0, p.1)))));
             move_receiver(p);
         }
     };

@@ -1024,7 +1024,7 @@ test('the map card: heat map and distance curve follow the results; the receiver
   // A criterion: the distance where it is first met, per side.
   await setField(page, 'map-criterion', String(Math.round(overall - 5)));
   await page.waitForSelector(sel('map-met'));
-  assert(/crossing-rail side: (from|not within)/.test(await page.textContent(sel('map-met'))), await page.textContent(sel('map-met')));
+  assert(/along x = -?\d[\d.]* m, crossing-rail side: (from|not within)/.test(await page.textContent(sel('map-met'))), await page.textContent(sel('map-met')));
   // CSV: one row per grid point.
   const csv = await download(page, 'csv-map');
   eq(csv.text.trim().split('\n').length, 1 + 21 * 31, 'csv rows');
