@@ -653,14 +653,7 @@ fn ForceUpload() -> impl IntoView {
             })}
             <Show when=move || findings.with(|f| !f.is_empty())>
                 <ul class="findings" role="alert">
-                    {move || findings.get().into_iter().map(|f| view! {
-                        <li data-testid="force-finding">{f.message.clone()}" "
-                            {f.fix.map(|fix| view! {
-                                <button type="button" class="small" data-testid="force-fix"
-                                    on:click=move |_| state.commit(|s| if let Some(h) = &mut s.imported_force { fix.apply(h) })>{fix.label()}</button>
-                            })}
-                        </li>
-                    }).collect_view()}
+                    <super::verdict_view::FindingItems findings=findings item_id="force-finding" fix_id="force-fix"/>
                 </ul>
             </Show>
             <FieldErrors errors=Signal::derive(errors)/>

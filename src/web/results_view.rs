@@ -25,11 +25,14 @@ fn RunStatus() -> impl IntoView {
             if n == 1 { "" } else { "s" },
             if n == 1 { "" } else { "s" }
         ),
+        // The user's own Cancel is no failure: said as their act, not in red.
+        Status::Failed(m) if m.starts_with("cancelled") => "You cancelled this run; the results shown are the last complete ones. Edit a value or press “Run again” to compute.".to_string(),
         Status::Failed(m) => format!("The computation stopped: {m}"),
         Status::Crashed(m) => format!("The computation worker crashed ({m}). Press “Run again” to retry."),
     };
     let kind = move || match state.status.get() {
         Status::UpToDate => "ok",
+        Status::Failed(m) if m.starts_with("cancelled") => "user",
         Status::Invalid(_) | Status::Failed(_) | Status::Crashed(_) => "bad",
         _ => "busy",
     };

@@ -12,6 +12,29 @@ pub fn upload_findings(state: &AppState) -> Vec<uploads::Finding> {
     state.display.with(|r| r.as_ref().and_then(|r| r.scenario.imported_force.as_ref().map(|h| uploads::check_force(h, &r.scenario))).unwrap_or_default())
 }
 
+/// The findings of an uploaded force history as list items, each with its one-click fix (it edits
+/// the scenario, which reruns); for the upload's editor and the warning beside the verdicts.
+#[component]
+pub fn FindingItems(findings: Memo<Vec<uploads::Finding>>, item_id: &'static str, fix_id: &'static str) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    move || {
+        findings
+            .get()
+            .into_iter()
+            .map(|f| {
+                view! {
+                    <li data-testid=item_id>{f.message.clone()}" "
+                        {f.fix.map(|fix| view! {
+                            <button type="button" class="small" data-testid=fix_id
+                                on:click=move |_| state.commit(|s| if let Some(h) = &mut s.imported_force { fix.apply(h) })>{fix.label()}</button>
+                        })}
+                    </li>
+                }
+            })
+            .collect_view()
+    }
+}
+
 /// A visible warning that the uploaded force looks implausible, with its fixes (they edit the
 /// scenario, which reruns).
 #[component]
@@ -22,16 +45,7 @@ pub fn UploadWarning() -> impl IntoView {
         <Show when=move || findings.with(|f| !f.is_empty())>
             <div class="upload-warning" role="alert" data-testid="upload-warning">
                 <p><strong>"⚠ The uploaded force history looks implausible"</strong>" — the verdicts below rest on it:"</p>
-                <ul>
-                    {move || findings.get().into_iter().map(|f| view! {
-                        <li>{f.message.clone()}" "
-                            {f.fix.map(|fix| view! {
-                                <button type="button" class="small" data-testid="upload-warning-fix"
-                                    on:click=move |_| state.commit(|s| if let Some(h) = &mut s.imported_force { fix.apply(h) })>{fix.label()}</button>
-                            })}
-                        </li>
-                    }).collect_view()}
-                </ul>
+                <ul><FindingItems findings=findings item_id="upload-warning-item" fix_id="upload-warning-fix"/></ul>
             </div>
         </Show>
     }

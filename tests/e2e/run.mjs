@@ -882,7 +882,8 @@ test('a 20-vehicle run shows its estimate, its progress bar rises, and Cancel ke
   }, null, { timeout: 60000 });
   await page.click(sel('cancel'));
   await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'failed');
-  assert(/cancelled/.test(await page.textContent(sel('status-text'))), 'status says cancelled');
+  assert(/You cancelled this run/.test(await page.textContent(sel('status-text'))), 'status says the user cancelled');
+  assert(!(await page.getAttribute('.run-status .status-line', 'class')).includes('bad'), 'a cancel is not styled as a failure');
   await page.waitForSelector(sel('run-estimate'), { state: 'detached' });
   const s = await page.evaluate(() => window.crossvibTest.state());
   eq(s.resultsVersion, done, 'the complete results are still the 20-vehicle run');
