@@ -32,11 +32,18 @@ pub struct Axis {
     /// Values at or below this stand for "negligible" (a floor the chain reports): they are not
     /// marked as cut when they fall below the axis.
     pub floor: Option<f64>,
+    /// On the y axis: while only one scenario is drawn, each quantity (series) along this axis
+    /// gets its own colour (a time history with its running RMS); with pinned scenarios the
+    /// colours tell the scenarios apart again and the line styles the quantities.
+    pub series_colours: bool,
+    /// Names of the whole-number positions 1, 2, … (categories such as a study's inputs): the
+    /// tick labels of a linear axis; empty for numbers.
+    pub categories: Vec<String>,
 }
 
 impl Axis {
     pub fn new(label: impl Into<String>, csv: impl Into<String>, scale: Scale, default_range: (f64, f64)) -> Self {
-        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None }
+        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None, series_colours: false, categories: vec![] }
     }
 }
 
@@ -245,6 +252,8 @@ struct Coord {
     light: Vec<f64>,
     /// Decimal places of linear tick labels.
     decimals: usize,
+    /// Labels of the positions 1, 2, … ([`Axis::categories`]).
+    names: Vec<String>,
 }
 
 impl Coord {
@@ -259,7 +268,7 @@ impl Coord {
     /// Builds the coordinate for [lo, hi] (physical units) with about `max_ticks` labels.
     fn new(scale: Scale, lo: f64, hi: f64, max_ticks: usize) -> Self {
         let max_ticks = max_ticks.max(2);
-        let mut c = Coord { scale, lo, hi, bold: vec![], light: vec![], decimals: 0 };
+        let mut c = Coord { scale, lo, hi, bold: vec![], light: vec![], decimals: 0, names: vec![] };
         match scale {
             Scale::Linear => {
                 let step = nice_step((hi - lo).abs() / max_ticks as f64);
@@ -324,6 +333,10 @@ impl Coord {
     }
 
     fn label(&self, v: f64) -> String {
+        if !self.names.is_empty() {
+            let i = v.round();
+            return if (v - i).abs() < 1e-9 && i >= 1.0 { self.names.get(i as usize - 1).cloned().unwrap_or_default() } else { String::new() };
+        }
         match self.scale {
             Scale::Linear => format!("{:.*}", self.decimals, v),
             Scale::Log => log_label(v),
@@ -434,6 +447,22 @@ fn fit_range(axis: &Axis, values: impl Iterator<Item = f64>, pad_linear: f64) ->
         // Decreasing to the right: the axis starts at the longest wavelength.
         Scale::ReversedBands => (hi * 10f64.powf(0.06), lo * 10f64.powf(-0.06)),
     }
+}
+
+/// The colour of a curve: grey for references, else its scenario's, or its quantity's when the
+/// figure asks for series colours and draws one scenario only.
+fn curve_colour(fig: &Figure, c: &Curve) -> RGBColor {
+    if c.reference || !fig.y.series_colours || fig.curves.iter().any(|o| !o.reference && o.scenario != c.scenario) {
+        return colour(c.scenario, c.reference);
+    }
+    let mut names: Vec<&str> = vec![];
+    for o in fig.curves.iter().filter(|o| !o.reference) {
+        if !names.contains(&o.series.as_str()) {
+            names.push(&o.series);
+        }
+    }
+    let i = names.iter().position(|n| *n == c.series).unwrap_or(0);
+    colour(i, false)
 }
 
 fn colour(scenario: usize, reference: bool) -> RGBColor {
@@ -631,6 +660,13 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         // Band labels are short ("31.5"): about one per 42 px.
         xc = Coord::new(fig.x.scale, x0, x1, ((css_w / 42.0) as usize).clamp(3, 40));
     }
+    if !fig.x.categories.is_empty() {
+        // One tick per category, its name cut to the room it has (about 6.5 px a character).
+        let n = fig.x.categories.len();
+        xc = Coord::new(fig.x.scale, x0, x1, n);
+        let room = ((css_w - 80.0) / n as f64 / 6.5).floor().max(3.0) as usize;
+        xc.names = fig.x.categories.iter().map(|c| if c.chars().count() > room { format!("{}…", c.chars().take(room - 1).collect::<String>().trim_end()) } else { c.clone() }).collect();
+    }
 
     // The legend goes in a strip under the chart.
     let legend_fs = if compact { 10.0 } else { 11.0 };
@@ -717,7 +753,7 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         if !c.reference && !fig.has_data() {
             continue;
         }
-        let col = colour(c.scenario, c.reference);
+        let col = curve_colour(fig, c);
         let st = col.stroke_width(lw(c.scenario == 0 && !c.reference));
         let clamp = |(a, b): (i32, i32)| (a.clamp(0, plot_w as i32), b.clamp(0, plot_h as i32));
         let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
@@ -793,10 +829,10 @@ type LegendEntry = (String, Option<(LineKind, RGBColor)>, Option<usize>);
 /// Legend entries: the line styles (which quantity) and, when the figure shows a scenario other
 /// than the current one alone or several scenarios, the colours and markers (which scenario).
 fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
-    let mut kinds: Vec<(String, LineKind, bool)> = vec![];
+    let mut kinds: Vec<(String, LineKind, bool, RGBColor)> = vec![];
     for c in &fig.curves {
         if !kinds.iter().any(|k| k.0 == c.series) {
-            kinds.push((c.series.clone(), c.kind, c.reference));
+            kinds.push((c.series.clone(), c.kind, c.reference, curve_colour(fig, c)));
         }
     }
     let mut scenarios: Vec<usize> = fig.curves.iter().filter(|c| !c.reference).map(|c| c.scenario).collect();
@@ -804,11 +840,11 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
     scenarios.dedup();
     let single = scenarios.len() <= 1;
     let mut entries = vec![];
-    for (name, kind, reference) in &kinds {
+    for (name, kind, reference, own) in &kinds {
         let col = if *reference {
             colour(0, true)
         } else if single {
-            colour(scenarios.first().copied().unwrap_or(0), false)
+            *own
         } else {
             RGBColor(40, 40, 40)
         };
