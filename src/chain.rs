@@ -248,6 +248,7 @@ impl Chain {
             return Ok(results);
         }
         self.run_ground(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
+        run_building(scenario, &mut results, clock);
         run_assessment(scenario, &mut results, clock);
         progress(Progress { stage: "done", fraction: 1.0, stage_fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
@@ -398,16 +399,53 @@ fn crossing_time(contact: Option<&crate::dynamics::ContactOutput>, imported: Opt
     imported.and_then(|h| h.time.first()).map_or(0.0, |t0| -t0)
 }
 
+/// The building step (after stage 3, before the assessment): the transfer to the floor and the room
+/// when the scenario has `receiver.building`, timed as `building`.
+pub fn run_building(scenario: &Scenario, results: &mut Results, clock: fn() -> f64) {
+    let Some(g) = results.ground.as_ref() else { return };
+    let t0 = clock();
+    let Some(run) = crate::building::transfer(scenario, g) else { return };
+    let mut out = run.output;
+    if let Some(h) = &out.floor_time_history {
+        let max_db = |tau: f64| {
+            let m = crate::assessment::running::max_of(&crate::assessment::running::exponential_running_rms(&run.pressure_a_pa, h.dt(), tau));
+            (m > 0.0).then(|| 20.0 * (m / crate::building::physical::PRESSURE_REFERENCE).log10())
+        };
+        out.ground_borne_noise.la_max_slow_db = max_db(1.0);
+        out.ground_borne_noise.la_max_fast_db = max_db(0.125);
+    }
+    results.building = Some(out);
+    results.timing_ms.insert("building".into(), clock() - t0);
+}
+
 /// The assessment (after stage 3): the standards' metrics and verdicts from `ground.time_history`,
-/// when stage 3 produced one. A record the assessment cannot read gives a warning, not a failure.
+/// when stage 3 produced one, or, with a building, from the floor's time history (indoors) with the
+/// free field's beside it. A record the assessment cannot read gives a warning, not a failure.
 pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() -> f64) {
     let Some(h) = results.ground.as_ref().and_then(|g| g.time_history.as_ref()) else {
         return;
     };
     let t0 = clock();
-    match crate::assessment::assess(h, &scenario.assessment) {
-        Ok(a) => results.assessment = Some(a),
-        Err(e) => results.warn("assessment", format!("no assessment: {e}")),
+    let free = crate::assessment::assess(h, &scenario.assessment);
+    let floor = results.building.as_ref().and_then(|b| Some((b.floor_time_history.as_ref()?, b.worst()?.floor_natural_frequency_hz)));
+    match (free, floor) {
+        (Err(e), _) => results.warn("assessment", format!("no assessment: {e}")),
+        (Ok(a), None) => results.assessment = Some(a),
+        (Ok(a), Some((fh, fe))) => match crate::assessment::assess(fh, &scenario.assessment) {
+            Ok(indoor) => {
+                let storey = scenario.receiver.building.as_ref().map_or(0, |b| b.storey);
+                results.assessment_at = format!("indoors (floor of storey {storey}, f_e = {} Hz)", crate::format::sig(fe, 3));
+                if let Some(b) = results.building.as_mut() {
+                    b.ground_borne_noise.fta_dba = indoor.value("fta_ground_borne_noise_dba");
+                }
+                results.assessment = Some(indoor);
+                results.assessment_free_field = Some(a);
+            }
+            Err(e) => {
+                results.warn("assessment", format!("no indoor assessment ({e}): the assessment is the free field's"));
+                results.assessment = Some(a);
+            }
+        },
     }
     results.timing_ms.insert("assessment".into(), clock() - t0);
 }

@@ -62,6 +62,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod assessment;
+pub mod building;
 pub mod chain;
 pub mod dynamics;
 pub mod error;

@@ -2,6 +2,7 @@
 //! Key names are part of the public interface: extend, don't rename.
 
 use crate::assessment::Assessment;
+use crate::building::BuildingOutput;
 use crate::dynamics::ContactOutput;
 use crate::geometry::GeometryOutput;
 use crate::ground::GroundOutput;
@@ -30,6 +31,16 @@ pub struct Results {
     /// Metrics of the standards and verdicts, from `ground.time_history` (absent without one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub assessment: Option<Assessment>,
+    /// The building at the receiver: the path free field → foundation → floor → room per band, the
+    /// floor's time history and the room's ground-borne noise (absent without `receiver.building`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub building: Option<BuildingOutput>,
+    /// With a building, `assessment` is the floor's (indoors) and this is the free field's beside it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assessment_free_field: Option<Assessment>,
+    /// Where `assessment` applies, in words: `free field`, or `indoors (…)` naming the floor.
+    #[serde(default = "free_field")]
+    pub assessment_at: String,
     /// Wall time per stage and `total` [ms]; a stage served from the cache shows 0 and is listed in `cached`.
     pub timing_ms: BTreeMap<String, f64>,
     /// Stages whose output came from the cache in this run.
@@ -37,6 +48,10 @@ pub struct Results {
     pub cached: Vec<String>,
     /// Numerical caveats, in plain words; never silent.
     pub warnings: Vec<Warning>,
+}
+
+fn free_field() -> String {
+    "free field".to_string()
 }
 
 /// A numerical caveat attached to a result.
@@ -59,6 +74,9 @@ impl Results {
             roughness: None,
             ground: None,
             assessment: None,
+            building: None,
+            assessment_free_field: None,
+            assessment_at: free_field(),
             timing_ms: BTreeMap::new(),
             cached: Vec::new(),
             warnings: Vec::new(),

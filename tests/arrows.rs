@@ -11,7 +11,7 @@
 use std::path::Path;
 
 /// The chain's modules, bottom to top.
-const CHAIN: [&str; 9] = ["scenario", "geometry", "dynamics", "roughness", "ground", "assessment", "results", "chain", "study"];
+const CHAIN: [&str; 10] = ["scenario", "geometry", "dynamics", "roughness", "ground", "building", "assessment", "results", "chain", "study"];
 /// Importable by every module; import no chain module.
 const NEUTRAL: [&str; 7] = ["signal", "interp", "linalg", "receptance", "roots", "format", "error"];
 /// Presentation and checks: above the chain.

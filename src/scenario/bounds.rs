@@ -27,7 +27,7 @@ impl Bound {
 }
 
 /// Every bounded scalar of the scenario.
-pub const BOUNDS: [Bound; 109] = [
+pub const BOUNDS: [Bound; 109 + BUILDING_BOUNDS] = [
     // (0, 432 km/h].
     Bound { path: "speed", min: 0.0, max: super::MAX_SPEED, unit: "m/s", open_min: true },
     Bound { path: "vehicle.car_body_mass", min: 1e3, max: 2e5, unit: "kg", open_min: false },
@@ -140,7 +140,22 @@ pub const BOUNDS: [Bound; 109] = [
     Bound { path: "assessment.passages_day_rest", min: 0.0, max: super::assessment::MAX_PASSAGES, unit: "", open_min: false },
     // Any reference: 1e-9 m/s or 1 µin/s.
     Bound { path: "assessment.level_criterion_db", min: -50.0, max: 200.0, unit: "dB", open_min: false },
+    // receiver.building (issue 22).
+    Bound { path: "receiver.building.floor_natural_frequency_hz", min: 4.0, max: 100.0, unit: "Hz", open_min: false },
+    Bound { path: "receiver.building.floor_natural_frequencies_hz[]", min: 4.0, max: 100.0, unit: "Hz", open_min: false },
+    Bound { path: "receiver.building.floor_damping_ratio", min: 0.005, max: 0.5, unit: "", open_min: false },
+    Bound { path: "receiver.building.storey", min: 0.0, max: 50.0, unit: "", open_min: false },
+    Bound { path: "receiver.building.room.volume_m3", min: 5.0, max: 5000.0, unit: "m³", open_min: false },
+    Bound { path: "receiver.building.room.reverberation_time_s", min: 0.1, max: 5.0, unit: "s", open_min: false },
+    Bound { path: "receiver.building.room.absorption_m2", min: 0.5, max: 5000.0, unit: "m²", open_min: false },
+    Bound { path: "receiver.building.room.floor_area_m2", min: 2.0, max: 2000.0, unit: "m²", open_min: false },
+    Bound { path: "receiver.building.room.radiation_efficiency", min: 0.01, max: 2.0, unit: "", open_min: false },
+    Bound { path: "receiver.building.footprint.length_m", min: 1.0, max: 200.0, unit: "m", open_min: false },
+    Bound { path: "receiver.building.footprint.width_m", min: 1.0, max: 200.0, unit: "m", open_min: false },
 ];
+
+/// The rows of `receiver.building`.
+const BUILDING_BOUNDS: usize = 11;
 
 /// The bound of the value at `path` (indices such as `[2]` match `[]`).
 pub fn bound(path: &str) -> Option<&'static Bound> {
@@ -212,7 +227,9 @@ mod tests {
         constant.contact.law = HertzLaw::Constant { hertz_constant: 8.7e10 };
         let mut convex = Scenario::default();
         convex.contact.law = HertzLaw::Radii { rail_transverse_radius: 0.2, wheel_transverse_radius: Some(0.5) };
-        let bases = [Scenario::default(), worn, constant, convex];
+        let mut housed = Scenario::default();
+        housed.receiver.building = Some(crate::scenario::Building { floor_natural_frequencies_hz: vec![25.0], room: crate::scenario::Room { absorption_m2: Some(10.0), ..Default::default() }, ..Default::default() });
+        let bases = [Scenario::default(), worn, constant, convex, housed];
         let mut checked = 0;
         for b in &BOUNDS {
             let path = b.path.replace("[]", "[0]");
@@ -228,8 +245,12 @@ mod tests {
             };
             for outside in [b.min - 1e-6 * span, b.max + 1e-6 * span] {
                 // Counts step a whole one out.
-                let v = if b.path.ends_with("per_band") || b.path.ends_with("vehicles") { outside.round() + if outside < b.min { -1.0 } else { 1.0 } } else { outside };
+                let v = if b.path.ends_with("per_band") || b.path.ends_with("vehicles") || b.path.ends_with("storey") { outside.round() + if outside < b.min { -1.0 } else { 1.0 } } else { outside };
                 let v = if v < 0.0 && (b.path.ends_with("per_band") || b.path.ends_with("vehicles")) { 0.0 } else { v };
+                // A count from 0 has no value below it.
+                if v < 0.0 && b.path.ends_with("storey") {
+                    continue;
+                }
                 // `with_field` refuses what validation refuses.
                 let e = base.with_field(&path, &v.to_string()).map_or_else(|e| e, |s| s.validate());
                 assert!(e.iter().any(|e| e.path == path && e.reason.contains("must be")), "{path} = {v}: {e:?}");

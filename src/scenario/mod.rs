@@ -6,6 +6,7 @@
 
 mod assessment;
 pub mod bounds;
+pub mod building;
 mod contact;
 pub mod cost;
 mod crossing;
@@ -24,6 +25,7 @@ pub use assessment::{AssessmentInputs, Bs6472Place, DinArea, FtaCategory, FtaEve
 pub use contact::{Contact, ContactModel, HertzLaw};
 pub use crossing::{Crossing, CrossingDesign, CrossingGeometry, RampShape, RunningDirection, SlicedCrossing};
 pub use numerics::{CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, GroundVehicle, Numerics, RailReceptanceSource, RoughnessNumerics, VehicleDofs};
+pub use building::{Building, BuildingMethod, DinRoute, FloorKind, Footprint, Foundation, FtaAnalysis, FtaBuilding, Room};
 pub use receiver::{Receiver, ReceiverSide, VelocityReference};
 pub use soil::{SoilBase, SoilLayer};
 pub use track::{BallastPlacement, ContinuousTrack, GroundCoupling, MovingTrack, Track};

@@ -17,6 +17,8 @@ pub struct Receiver {
     /// Which side of the track the receiver is on: the dynamic force acts on the crossing rail, so
     /// the two sides differ (the track's roll adds on one side and subtracts on the other).
     pub side: ReceiverSide,
+    /// A building at the receiver (issue 22); `null`: the free field.
+    pub building: Option<super::building::Building>,
 }
 
 /// The side of the track a receiver is on (rail 1 is the crossing rail, at y = +l).
@@ -59,7 +61,7 @@ impl ReceiverSide {
 
 impl Default for Receiver {
     fn default() -> Self {
-        Self { distance: 16.0, along_track: 0.0, velocity_reference: VelocityReference::Iso, averaging_time: None, side: ReceiverSide::CrossingRail }
+        Self { distance: 16.0, along_track: 0.0, velocity_reference: VelocityReference::Iso, averaging_time: None, side: ReceiverSide::CrossingRail, building: None }
     }
 }
 
@@ -101,6 +103,9 @@ impl Receiver {
         super::bounds::check(issues, &format!("{path}.along_track"), self.along_track);
         if let Some(t) = self.averaging_time {
             super::bounds::check(issues, &format!("{path}.averaging_time"), t);
+        }
+        if let Some(b) = &self.building {
+            b.validate(&format!("{path}.building"), issues);
         }
     }
 }

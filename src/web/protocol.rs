@@ -114,6 +114,9 @@ pub struct WireResults {
     pub roughness: Option<RoughnessOutput>,
     pub ground: Option<GroundOutput>,
     pub assessment: Option<Assessment>,
+    pub building: Option<crate::building::BuildingOutput>,
+    pub assessment_free_field: Option<Assessment>,
+    pub assessment_at: String,
     pub timing_ms: BTreeMap<String, f64>,
     pub cached: Vec<String>,
     pub warnings: Vec<Warning>,
@@ -123,14 +126,14 @@ impl WireResults {
     /// Splits results into what travels and the scenario (which does not).
     pub fn split(r: Results) -> (Self, Scenario) {
         // Exhaustive on purpose: a new field of `Results` must be added here too.
-        let Results { schema, scenario, geometry, contact, receptance, roughness, ground, assessment, timing_ms, cached, warnings } = r;
-        (WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, timing_ms, cached, warnings }, scenario)
+        let Results { schema, scenario, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, assessment_at, timing_ms, cached, warnings } = r;
+        (WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, assessment_at, timing_ms, cached, warnings }, scenario)
     }
 
     /// The results again, with the scenario they were computed for.
     pub fn join(self, scenario: Scenario) -> Results {
-        let WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, timing_ms, cached, warnings } = self;
-        Results { schema, scenario, geometry, contact, receptance, roughness, ground, assessment, timing_ms, cached, warnings }
+        let WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, assessment_at, timing_ms, cached, warnings } = self;
+        Results { schema, scenario, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, assessment_at, timing_ms, cached, warnings }
     }
 
     /// These results without the outputs of stages 0–2 (for a [`WireKind::Rest`] message).

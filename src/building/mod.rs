@@ -1,0 +1,331 @@
+//! Inside the building (issue 22): from the free-field ground at the receiver to the floor and the
+//! room, by one of three methods (E DIN 45672-3:2023-02 tables, FTA 2018 adjustments, or a physical
+//! model), after stage 3 and before the assessment.
+//!
+//! Per band, ΔL = ΔL_foundation + ΔL_floor and L_floor = L_free field + ΔL. The floor's velocity time
+//! history is the ground's with its spectrum multiplied by the transfer: for the table methods the
+//! band's gain 10^(ΔL/20) over the band's edges, for the physical one the complex T(f). E DIN
+//! 45672-3 §5.4.4: the prediction runs once per possible floor natural frequency, never on their
+//! envelope; every case is reported and the floor history (and so the assessment) is the worst
+//! case's, by the Clause 7 KB_Fmax from the band levels.
+
+pub mod din45672;
+pub mod fta;
+pub mod physical;
+pub mod presets;
+
+use crate::ground::{GroundOutput, TimeHistory};
+use crate::scenario::{Building, BuildingMethod, DinRoute, FtaAnalysis, Scenario};
+use crate::signal::{fft, Band};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+/// One floor natural frequency's prediction (Results `building.cases[]`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct FloorCase {
+    /// The floor natural frequency f_e of this case [Hz].
+    pub floor_natural_frequency_hz: f64,
+    /// Ground → foundation step per band [dB].
+    pub foundation_step_db: Vec<f64>,
+    /// Foundation → floor step per band [dB].
+    pub floor_step_db: Vec<f64>,
+    /// Foundation velocity level per band [dB re `reference_m_per_s`].
+    pub foundation_db: Vec<f64>,
+    /// Floor velocity level per band [dB re `reference_m_per_s`].
+    pub floor_db: Vec<f64>,
+    /// Reverberant sound pressure level in the room per band [dB re 20 µPa].
+    pub room_db: Vec<f64>,
+    /// The room's A-weighted equivalent level over the averaging time [dB(A) re 20 µPa].
+    pub room_la_eq_db: f64,
+    /// E DIN 45672-3 Clause 7 from the floor bands.
+    pub din_clause_7: din45672::ClauseSeven,
+}
+
+/// The room's ground-borne noise (Results `building.ground_borne_noise`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct GroundBorneNoise {
+    /// FTA general assessment: L_A = L_V(floor) + adjustment by the peak frequency [dB(A)].
+    pub fta_dba: Option<f64>,
+    /// A-weighted equivalent level over the averaging time, from the room's bands [dB(A)].
+    pub la_eq_db: f64,
+    /// Maximum A-weighted level, time weighting Slow (τ = 1 s) and Fast (τ = 0.125 s) [dB(A)],
+    /// from the room's A-weighted sound pressure history.
+    pub la_max_slow_db: Option<f64>,
+    pub la_max_fast_db: Option<f64>,
+}
+
+/// Results key `building`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct BuildingOutput {
+    /// `din45672_3`, `fta` or `physical`.
+    pub method: String,
+    /// The method and its source, in words.
+    pub method_source: String,
+    /// Band centres (exact, those of `ground.band_hz`) [Hz].
+    pub band_hz: Vec<f64>,
+    /// The free-field ground level per band (`ground.total_db`) [dB re `reference_m_per_s`].
+    pub free_field_db: Vec<f64>,
+    pub reference_m_per_s: f64,
+    /// One prediction per floor natural frequency.
+    pub cases: Vec<FloorCase>,
+    /// The case the floor time history, the noise and the assessment are for (the highest KB_Fmax).
+    pub worst_case: usize,
+    /// The worst case's floor velocity over the passage (with its phases, as the ground's).
+    pub floor_time_history: Option<TimeHistory>,
+    pub ground_borne_noise: GroundBorneNoise,
+    /// Simplifications the numbers rest on, in words.
+    pub notes: Vec<String>,
+}
+
+impl BuildingOutput {
+    /// The case the verdicts use.
+    pub fn worst(&self) -> Option<&FloorCase> {
+        self.cases.get(self.worst_case)
+    }
+}
+
+/// The transfer's result with the room's A-weighted sound pressure history [Pa] (for the chain's
+/// L_A,max; not kept in the results).
+pub struct BuildingRun {
+    pub output: BuildingOutput,
+    pub pressure_a_pa: Vec<f64>,
+}
+
+/// The surface wave speed for the physical method's wavenumber: the top layer's Rayleigh speed [m/s].
+fn surface_wave_speed(s: &Scenario) -> f64 {
+    s.soil.first().map_or(f64::NAN, |l| l.rayleigh_wave_speed())
+}
+
+/// Per-bin gain of one case at f [Hz]: (foundation, floor) velocity per free-field velocity.
+enum Gain {
+    /// Table methods: one real gain pair per band (index = band of `band_hz`).
+    Bands(Vec<(f64, f64)>, Vec<f64>),
+    Physical { c_r: f64, width: f64, f0: f64, zeta: f64 },
+}
+
+impl Gain {
+    fn at(&self, f: f64) -> (Complex64, Complex64) {
+        match self {
+            Gain::Bands(g, centres) => {
+                let i = centres.iter().position(|&c| f < Band::containing(c).upper).unwrap_or(centres.len().saturating_sub(1));
+                g.get(i).map_or((Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)), |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)))
+            }
+            Gain::Physical { c_r, width, f0, zeta } => {
+                let (a, t) = physical::transfer(f, *c_r, *width, *f0, *zeta);
+                (Complex64::new(a, 0.0), t)
+            }
+        }
+    }
+}
+
+/// The table methods' steps (foundation, floor) [dB] at a band of nominal centre `nominal` for f_e.
+fn table_steps(b: &Building, fe: f64, nominal: f64) -> (f64, f64) {
+    match b.method {
+        BuildingMethod::Din45672_3 => match b.din_route {
+            DinRoute::ViaFoundation => (din45672::ground_to_foundation_db(b.foundation, nominal), din45672::foundation_to_floor_db(b.floor, nominal / fe)),
+            // Validation makes sure f_e has a column.
+            DinRoute::Direct => (0.0, din45672::ground_to_floor_db(b.floor, fe, nominal).unwrap_or(0.0)),
+        },
+        BuildingMethod::Fta => {
+            let coupling = match b.fta_analysis {
+                FtaAnalysis::General => fta::general_coupling_db(b.fta_building),
+                FtaAnalysis::Detailed => fta::detailed_coupling_db(b.fta_building, nominal),
+            };
+            (coupling, fta::floor_attenuation_db(b.storey) + fta::RESONANCE_AMPLIFICATION_DB)
+        }
+        BuildingMethod::Physical => (0.0, 0.0),
+    }
+}
+
+fn db(x: f64) -> f64 {
+    10.0 * x.log10()
+}
+
+/// The building step for a scenario with `receiver.building`: `None` without one.
+pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
+    let b = s.receiver.building.as_ref()?;
+    let nominal: Vec<f64> = ground.band_hz.iter().map(|&c| Band::containing(c).nominal).collect();
+    let history = ground.time_history.as_ref().filter(|h| h.t_s.len() >= 4 && h.dt() > 0.0);
+    let spectrum = history.map(|h| fft::spectrum(&h.velocity_m_per_s, h.dt(), padded_len(h)));
+    let c_r = surface_wave_speed(s);
+    let p_per_v = physical::pressure_per_velocity(b.room.floor_area_m2, b.room.radiation_efficiency, b.room.absorption());
+    let room_offset = 20.0 * (ground.reference_m_per_s * p_per_v / physical::PRESSURE_REFERENCE).log10();
+    let to_din = 20.0 * (ground.reference_m_per_s / 5e-8).log10();
+    let mut notes = Vec::new();
+    let gains: Vec<(f64, Gain)> = b
+        .floor_frequencies()
+        .into_iter()
+        .map(|fe| {
+            let g = match b.method {
+                BuildingMethod::Physical => Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio },
+                _ => Gain::Bands(
+                    nominal
+                        .iter()
+                        .map(|&n| {
+                            let (a, f) = table_steps(b, fe, n);
+                            (10f64.powf(a / 20.0), 10f64.powf(f / 20.0))
+                        })
+                        .collect(),
+                    ground.band_hz.clone(),
+                ),
+            };
+            (fe, g)
+        })
+        .collect();
+    let cases: Vec<FloorCase> = gains
+        .iter()
+        .map(|(fe, g)| {
+            let (foundation_step_db, floor_step_db): (Vec<f64>, Vec<f64>) = match g {
+                Gain::Bands(v, _) => v.iter().map(|&(a, f)| (20.0 * a.log10(), 20.0 * f.log10())).unzip(),
+                Gain::Physical { .. } => ground.band_hz.iter().map(|&c| physical_band_steps(g, &Band::containing(c), spectrum.as_ref())).unzip(),
+            };
+            let foundation_db: Vec<f64> = ground.total_db.iter().zip(&foundation_step_db).map(|(l, a)| l + a).collect();
+            let floor_db: Vec<f64> = foundation_db.iter().zip(&floor_step_db).map(|(l, f)| l + f).collect();
+            let room_db: Vec<f64> = floor_db.iter().map(|l| l + room_offset).collect();
+            let room_a: Vec<f64> = room_db.iter().zip(&ground.band_hz).map(|(l, &f)| l + physical::a_weighting_db(f)).collect();
+            let din_levels: Vec<f64> = floor_db.iter().map(|l| l + to_din).collect();
+            FloorCase {
+                floor_natural_frequency_hz: *fe,
+                foundation_step_db,
+                floor_step_db,
+                foundation_db,
+                room_la_eq_db: crate::signal::energy_sum_db(&room_a),
+                room_db,
+                din_clause_7: din45672::clause_seven(&nominal, &din_levels),
+                floor_db,
+            }
+        })
+        .collect();
+    let worst_case = cases.iter().enumerate().max_by(|a, b| a.1.din_clause_7.kb_fmax.total_cmp(&b.1.din_clause_7.kb_fmax)).map_or(0, |(i, _)| i);
+    let (floor_time_history, pressure_a_pa) = match (history, spectrum.as_ref(), gains.get(worst_case)) {
+        (Some(h), Some(sp), Some((_, g))) => {
+            let (th, p) = floor_history(h, sp, g, p_per_v);
+            (Some(th), p)
+        }
+        _ => {
+            notes.push("no ground time history: the building gives band levels only".to_string());
+            (None, Vec::new())
+        }
+    };
+    if cases.len() > 1 {
+        notes.push(format!(
+            "E DIN 45672-3 §5.4.4: one prediction per possible floor natural frequency ({} Hz); the floor history and the verdicts are the worst case's ({} Hz), never the envelope",
+            cases.iter().map(|c| crate::format::sig(c.floor_natural_frequency_hz, 3)).collect::<Vec<_>>().join(", "),
+            crate::format::sig(cases[worst_case].floor_natural_frequency_hz, 3)
+        ));
+    }
+    notes.extend(method_notes(b));
+    let la_eq_db = cases.get(worst_case).map_or(f64::NAN, |c| c.room_la_eq_db);
+    Some(BuildingRun {
+        output: BuildingOutput {
+            method: method_key(b.method).to_string(),
+            method_source: method_source(b),
+            band_hz: ground.band_hz.clone(),
+            free_field_db: ground.total_db.clone(),
+            reference_m_per_s: ground.reference_m_per_s,
+            cases,
+            worst_case,
+            floor_time_history,
+            ground_borne_noise: GroundBorneNoise { la_eq_db, ..Default::default() },
+            notes,
+        },
+        pressure_a_pa,
+    })
+}
+
+/// The physical method's band steps (foundation, floor) [dB]: energy ratios of the spectrum's band
+/// through the transfer, or of a spectrum flat across the band without one.
+fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>) -> (f64, f64) {
+    let mut e = [0.0; 3];
+    let add = |e: &mut [f64; 3], f: f64, w: f64| {
+        let (a, t) = g.at(f);
+        e[0] += w;
+        e[1] += w * a.norm_sqr();
+        e[2] += w * t.norm_sqr();
+    };
+    if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= 4.0) {
+        let k0 = (band.lower / s.df).ceil() as usize;
+        let k1 = ((band.upper / s.df).floor() as usize).min(s.values.len().saturating_sub(1));
+        for k in k0..=k1 {
+            add(&mut e, s.frequency(k), s.values[k].norm_sqr());
+        }
+    }
+    if !(e[0] > 0.0) {
+        let n = 64;
+        for i in 0..n {
+            add(&mut e, band.lower + (band.upper - band.lower) * (i as f64 + 0.5) / n as f64, 1.0);
+        }
+    }
+    let [e0, e1, e2] = e;
+    (db(e1 / e0), db(e2 / e1))
+}
+
+/// Length of the spectrum: the record plus 1 s for the floor's ringing not to wrap round.
+fn padded_len(h: &TimeHistory) -> usize {
+    fft::fast_length(h.t_s.len() + (1.0 / h.dt()).ceil() as usize)
+}
+
+/// The floor's time history through `g`, and the room's A-weighted sound pressure history [Pa].
+fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64) -> (TimeHistory, Vec<f64>) {
+    let n_pad = 2 * (sp.values.len() - 1);
+    let n = h.t_s.len();
+    let gains: Vec<Complex64> = (0..sp.values.len()).map(|k| g.at(sp.frequency(k)).1).collect();
+    let through = |x: &fft::Spectrum, extra: &dyn Fn(f64) -> Complex64| -> Vec<f64> {
+        let mut s = x.clone();
+        for (k, v) in s.values.iter_mut().enumerate() {
+            *v *= gains[k] * extra(sp.frequency(k));
+        }
+        let mut y = fft::inverse(&s, n_pad);
+        y.truncate(n);
+        y
+    };
+    let one = |_: f64| Complex64::new(1.0, 0.0);
+    let velocity = through(sp, &one);
+    let acceleration = through(sp, &|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f));
+    let quasi_static = through(&fft::spectrum(&h.quasi_static_m_per_s, h.dt(), n_pad), &one);
+    let dynamic = if h.dynamic_m_per_s.is_empty() { Vec::new() } else { through(&fft::spectrum(&h.dynamic_m_per_s, h.dt(), n_pad), &one) };
+    let pressure = through(sp, &|f| physical::a_weighting(f) * p_per_v);
+    (
+        TimeHistory {
+            t_s: h.t_s.clone(),
+            velocity_m_per_s: velocity,
+            quasi_static_m_per_s: quasi_static,
+            dynamic_m_per_s: dynamic,
+            acceleration_m_per_s2: acceleration,
+            band_limits_hz: h.band_limits_hz,
+        },
+        pressure,
+    )
+}
+
+pub fn method_key(m: BuildingMethod) -> &'static str {
+    match m {
+        BuildingMethod::Din45672_3 => "din45672_3",
+        BuildingMethod::Fta => "fta",
+        BuildingMethod::Physical => "physical",
+    }
+}
+
+fn method_source(b: &Building) -> String {
+    match (b.method, b.din_route, b.fta_analysis) {
+        (BuildingMethod::Din45672_3, DinRoute::ViaFoundation, _) => "E DIN 45672-3:2023-02 Annex A: ground → foundation Table A.3/A.4 (mean), foundation → floor Table A.5/A.6 (mean) against f/f_e".into(),
+        (BuildingMethod::Din45672_3, DinRoute::Direct, _) => "E DIN 45672-3:2023-02 Annex A: ground → floor Table A.1/A.2 by the floor natural frequency".into(),
+        (BuildingMethod::Fta, _, FtaAnalysis::General) => "FTA 2018 §6.4 general assessment: coupling by building type, floor-to-floor attenuation, +6 dB floor/wall/ceiling amplification".into(),
+        (BuildingMethod::Fta, _, FtaAnalysis::Detailed) => "FTA 2018 detailed analysis: Nelson (1987) frequency-dependent coupling loss, floor-to-floor attenuation, +6 dB amplification".into(),
+        (BuildingMethod::Physical, _, _) => "physical: kinematic averaging sin(kW/2)/(kW/2) over the footprint, floor as a damped oscillator T = (1 + 2iζr)/(1 − r² + 2iζr)".into(),
+    }
+}
+
+fn method_notes(b: &Building) -> Vec<String> {
+    let mut n = vec!["room sound: the floor radiates W = ρc S σ v², the diffuse field p² = 4ρcW/A (Sabine A = 0.161 V/T60 unless given)".to_string()];
+    match b.method {
+        BuildingMethod::Din45672_3 => {
+            n.push("E DIN 45672-3 tables cover 4–250 Hz (ground → foundation to 80 Hz, 0 dB above); bands outside take the nearest tabulated value; the tables' means, not their deviations".into());
+        }
+        BuildingMethod::Fta => n.push("FTA: the same storey attenuation and +6 dB in every band; the detailed curves are held beyond 5 and 315 Hz".into()),
+        BuildingMethod::Physical => n.push(
+            "physical: rigid massless foundation (no soil–structure impedance), the wave arriving across the footprint width at the top layer's Rayleigh speed, one floor mode".into(),
+        ),
+    }
+    n
+}
