@@ -418,6 +418,12 @@ pub fn run_building(scenario: &Scenario, results: &mut Results, clock: fn() -> f
     results.timing_ms.insert("building".into(), clock() - t0);
 }
 
+/// An assessment of a floor's time history says so in its notes (in place of the free-field note).
+pub fn mark_indoors(a: &mut crate::assessment::Assessment, at: &str) {
+    a.notes.retain(|n| !n.starts_with("Vertical ground-surface velocity at the receiver"));
+    a.notes.insert(0, format!("Vertical floor velocity {at}, through the building transfer of `building`: the criteria read indoor values."));
+}
+
 /// The assessment (after stage 3): the standards' metrics and verdicts from `ground.time_history`,
 /// when stage 3 produced one, or, with a building, from the floor's time history (indoors) with the
 /// free field's beside it. A record the assessment cannot read gives a warning, not a failure.
@@ -432,9 +438,10 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         (Err(e), _) => results.warn("assessment", format!("no assessment: {e}")),
         (Ok(a), None) => results.assessment = Some(a),
         (Ok(a), Some((fh, fe))) => match crate::assessment::assess(fh, &scenario.assessment) {
-            Ok(indoor) => {
+            Ok(mut indoor) => {
                 let storey = scenario.receiver.building.as_ref().map_or(0, |b| b.storey);
                 results.assessment_at = format!("indoors (floor of storey {storey}, f_e = {} Hz)", crate::format::sig(fe, 3));
+                mark_indoors(&mut indoor, &results.assessment_at);
                 if let Some(b) = results.building.as_mut() {
                     b.ground_borne_noise.fta_dba = indoor.value("fta_ground_borne_noise_dba");
                 }

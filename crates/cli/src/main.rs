@@ -28,7 +28,14 @@ mod map;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Put a building at the receiver of every scenario read: a building preset (see `presets`) or
+    /// a JSON file of `receiver.building`
+    #[arg(long, global = true, value_name = "PRESET|FILE")]
+    building: Option<String>,
 }
+
+/// `--building`, set once in `main`.
+static BUILDING: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
 
 /// The help of every optional scenario file.
 const FILE: &str = "A scenario file (`-`: standard input) [default: the reference case]";
@@ -257,7 +264,10 @@ fn field_lines(errors: &[FieldError]) -> Vec<String> {
 
 fn main() -> ExitCode {
     let outcome = match Cli::try_parse() {
-        Ok(cli) => run(cli.command),
+        Ok(cli) => {
+            BUILDING.get_or_init(|| cli.building.clone());
+            run(cli.command)
+        }
         Err(e) => return argument_error(e),
     };
     match outcome {
@@ -305,7 +315,11 @@ fn argument_error(e: clap::Error) -> ExitCode {
 fn run(command: Command) -> Outcome {
     match command {
         Command::Defaults => json_line(&Scenario::default()),
-        Command::Presets => Ok(presets::all().iter().map(|p| format!("{}\n", p.id)).collect()),
+        Command::Presets => Ok(presets::all()
+            .iter()
+            .map(|p| format!("{}\n", p.id))
+            .chain(crossvib::building::presets::BUILDING_PRESETS.iter().map(|p| format!("building:{}  {}\n", p.key, p.description)))
+            .collect()),
         Command::Preset { id } => match presets::find(&id) {
             Some(p) => json_line(&p.scenario()),
             None => Err(invalid(format!(
@@ -357,12 +371,27 @@ fn read_text(file: &str) -> Result<String, Failure> {
 
 /// Reads a scenario file (`-` = stdin) and validates it.
 fn load(file: &str) -> Result<Scenario, Failure> {
-    Scenario::parse_valid(&read_text(file)?).map_err(|e| Failure::Invalid(field_lines(&e)))
+    with_building(Scenario::parse_valid(&read_text(file)?).map_err(|e| Failure::Invalid(field_lines(&e)))?)
 }
 
 /// The scenario of a file, or the reference case without one.
 fn load_or_default(file: Option<&str>) -> Result<Scenario, Failure> {
-    file.map_or_else(|| Ok(Scenario::default()), load)
+    file.map_or_else(|| with_building(Scenario::default()), load)
+}
+
+/// The scenario with `--building`'s building at its receiver (validated again), or as it is.
+fn with_building(mut s: Scenario) -> Result<Scenario, Failure> {
+    let Some(Some(arg)) = BUILDING.get() else { return Ok(s) };
+    let building = match crossvib::building::presets::building_preset(arg.strip_prefix("building:").unwrap_or(arg)) {
+        Some(b) => b,
+        None if std::path::Path::new(arg).is_file() => serde_json::from_str(&read_text(arg)?).map_err(|e| invalid(format!("--building {arg}: {}", crossvib::error::without_position(&e.to_string()))))?,
+        None => {
+            return Err(invalid(format!("--building: \"{arg}\" is neither a building preset ({}) nor a file", crossvib::building::presets::building_preset_keys().join(", "))));
+        }
+    };
+    s.receiver.building = Some(building);
+    let errors = s.validate();
+    if errors.is_empty() { Ok(s) } else { Err(Failure::Invalid(field_lines(&errors))) }
 }
 
 /// The whole chain on a scenario file (`None`: the reference case).
@@ -458,10 +487,10 @@ fn assess(a: Assess) -> Outcome {
         Some(t) if is_results(t) => serde_json::from_str::<Results>(t)
             .map_err(|e| invalid(format!("{}: not a readable Results file: {e}", a.file.as_deref().unwrap_or("-"))))?,
         Some(t) => {
-            let scenario = Scenario::parse_valid(t).map_err(|e| Failure::Invalid(field_lines(&e)))?;
+            let scenario = with_building(Scenario::parse_valid(t).map_err(|e| Failure::Invalid(field_lines(&e)))?)?;
             Chain::default().run(&scenario, &mut |_| {})?
         }
-        None => Chain::default().run(&Scenario::default(), &mut |_| {})?,
+        None => Chain::default().run(&load_or_default(None)?, &mut |_| {})?,
     };
     // A Results file's scenario holds the assessment inputs: its fields are checked as a scenario
     // file's are (its time history is bounded by `assess` itself, as `ground.time_history: reason`).
@@ -473,11 +502,43 @@ fn assess(a: Assess) -> Outcome {
         return Err(invalid("ground.time_history: is null: no receiver time history to assess"));
     };
     let assessment = crossvib::assessment::assess(history, &results.scenario.assessment).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
-    match (a.json, a.csv) {
-        (true, _) => json_line(&assessment),
-        (_, true) => Ok(assessment_csv(&assessment)),
-        _ => Ok(assessment_text(&assessment)),
+    // With a building the verdicts are the floor's (indoors), the free field's beside them.
+    let indoors = match results.building.as_ref().and_then(|b| b.floor_time_history.as_ref()) {
+        Some(h) => {
+            let mut i = crossvib::assessment::assess(h, &results.scenario.assessment).map_err(|e| invalid(format!("building.floor_time_history: {e}")))?;
+            crossvib::chain::mark_indoors(&mut i, &results.assessment_at);
+            Some(i)
+        }
+        None => None,
+    };
+    match (a.json, a.csv, indoors) {
+        (true, _, i) => json_line(&i.unwrap_or(assessment)),
+        (_, true, i) => Ok(assessment_csv(&i.unwrap_or(assessment))),
+        (_, _, None) => Ok(format!("assessment at: free field\n\n{}", assessment_text(&assessment))),
+        (_, _, Some(i)) => Ok(format!(
+            "assessment at: {}\n\n{}\n{}\nassessment at: free field (for comparison)\n\n{}",
+            results.assessment_at,
+            assessment_text(&i),
+            results.building.as_ref().map(building_text).unwrap_or_default(),
+            assessment_text(&assessment)
+        )),
     }
+}
+
+/// The building's path per band and its ground-borne noise, as aligned text.
+fn building_text(b: &crossvib::building::BuildingOutput) -> String {
+    let Some(c) = b.worst() else { return String::new() };
+    let mut out = format!("building: {} (f_e = {} Hz of {} case(s))\nband Hz   free field  foundation       floor   room dB re 20 µPa\n", b.method_source, c.floor_natural_frequency_hz, b.cases.len());
+    for (i, f) in b.band_hz.iter().enumerate() {
+        out.push_str(&format!("{:>7}  {:>10.1}  {:>10.1}  {:>10.1}  {:>10.1}\n", crossvib::signal::Band::containing(*f).label(), b.free_field_db[i], c.foundation_db[i], c.floor_db[i], c.room_db[i]));
+    }
+    let n = &b.ground_borne_noise;
+    let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.1}"));
+    out.push_str(&format!(
+        "levels dB re {} m/s; ground-borne noise: FTA {} dB(A), L_Aeq {:.1} dB(A), L_AFmax {} dB(A), L_ASmax {} dB(A); E DIN 45672-3 KB_Fmax {:.3}\n",
+        b.reference_m_per_s, opt(n.fta_dba), n.la_eq_db, opt(n.la_max_fast_db), opt(n.la_max_slow_db), c.din_clause_7.kb_fmax
+    ));
+    out
 }
 
 fn margin_text(c: &crossvib::assessment::Criterion) -> String {
@@ -586,7 +647,7 @@ fn batch(b: Batch) -> Outcome {
     let mut problems = Vec::new();
     for a in b.scenarios {
         let loaded = match a.strip_prefix("preset:") {
-            Some(id) => presets::find(id).map(|p| p.scenario()).ok_or_else(|| invalid(format!("{a}: unknown preset id"))),
+            Some(id) => presets::find(id).map(|p| p.scenario()).ok_or_else(|| invalid(format!("{a}: unknown preset id"))).and_then(with_building),
             None => load(&a),
         };
         match loaded {
