@@ -265,19 +265,17 @@ fn padded_len(h: &TimeHistory) -> usize {
     fft::fast_length(h.t_s.len() + (1.0 / h.dt()).ceil() as usize)
 }
 
-/// The floor's time history through `g`, and the room's A-weighted sound pressure history [Pa].
+/// The floor's time history through `g` (the ground's record with the floor's ringing after it: 1 s
+/// longer, see [`padded_len`]), and the room's A-weighted sound pressure history [Pa].
 fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64) -> (TimeHistory, Vec<f64>) {
     let n_pad = 2 * (sp.values.len() - 1);
-    let n = h.t_s.len();
     let gains: Vec<Complex64> = (0..sp.values.len()).map(|k| g.at(sp.frequency(k)).1).collect();
     let through = |x: &fft::Spectrum, extra: &dyn Fn(f64) -> Complex64| -> Vec<f64> {
         let mut s = x.clone();
         for (k, v) in s.values.iter_mut().enumerate() {
             *v *= gains[k] * extra(sp.frequency(k));
         }
-        let mut y = fft::inverse(&s, n_pad);
-        y.truncate(n);
-        y
+        fft::inverse(&s, n_pad)
     };
     let one = |_: f64| Complex64::new(1.0, 0.0);
     let velocity = through(sp, &one);
@@ -287,7 +285,7 @@ fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64) ->
     let pressure = through(sp, &|f| physical::a_weighting(f) * p_per_v);
     (
         TimeHistory {
-            t_s: h.t_s.clone(),
+            t_s: (0..n_pad).map(|i| h.t_s[0] + i as f64 * h.dt()).collect(),
             velocity_m_per_s: velocity,
             quasi_static_m_per_s: quasi_static,
             dynamic_m_per_s: dynamic,

@@ -11,6 +11,7 @@
 //! (`../shared/data/contact-testbank/`) are skipped, never failed, when it is absent.
 
 mod assessment_checks;
+mod building_checks;
 mod chain_checks;
 mod dynamics_checks;
 pub mod fixtures;
@@ -259,6 +260,7 @@ pub fn checks() -> Vec<&'static Check> {
         .chain(chain_checks::CHECKS)
         .chain(study_checks::CHECKS)
         .chain(assessment_checks::CHECKS)
+        .chain(building_checks::CHECKS)
         .collect();
     all.sort_by_key(|c| c.stage);
     all

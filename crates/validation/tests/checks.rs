@@ -203,3 +203,11 @@ mod geometry_testbank {
         measured_worn_wheel_lands_later_and_deeper: "measured-worn-wheel";
     }
 }
+
+#[test]
+fn building_checks_pass() {
+    for id in ["din45672-3-tables", "floor-oscillator", "footprint-average", "kurzweil-room", "floor-history-bands"] {
+        let r = crossvib_validation::expect_pass(id);
+        eprintln!("{id}: {}\n  {}", r.outcome.value, r.outcome.details.join("\n  "));
+    }
+}

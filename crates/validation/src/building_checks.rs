@@ -1,0 +1,179 @@
+//! Checks of the building transfer (issue 22): the E DIN 45672-3 tables, the floor oscillator, the
+//! footprint average, Kurzweil's room relation, and the floor history against its bands.
+
+use super::{sig, Check, Context, Needs, Outcome, Stage};
+use crate::scenario::{FloorKind, Foundation, Scenario};
+use crate::signal::{band_energy, bands::Band, levels::interval_energy, spectrum};
+use crossvib::building::{din45672 as din, physical, presets::BUILDING_PRESETS};
+use crossvib::scenario::building::DIN_FLOOR_COLUMNS_HZ;
+
+pub(super) static CHECKS: &[Check] = &[
+    Check {
+        id: "din45672-3-tables",
+        stage: Stage::Assessment,
+        title: "E DIN 45672-3 Annex A tables and Table 2 as transcribed",
+        reference: "jmrplens/phonometry railway_prediction.py @97ae985 (GROUND_TO_FLOOR_DB, GROUND_TO_FOUNDATION_DB, FOUNDATION_TO_FLOOR_DB, KB_WEIGHTING_TABLE_DB): spot values; Tables A.1/A.2 columns 8–16 Hz and 31.5–80 Hz are one row shifted by a band",
+        tolerance: "equal (0 dB)",
+        needs: Needs::Nothing,
+        run: tables,
+    },
+    Check {
+        id: "floor-oscillator",
+        stage: Stage::Assessment,
+        title: "Floor on a moving base: transmissibility against its closed form",
+        reference: "|T| = √(1 + (2ζr)²)/√((1 − r²)² + (2ζr)²): √(1 + 4ζ²)/(2ζ) at r = 1, → 1 for r → 0, (1/r)² undamped and → 2ζ/r damped for r ≫ 1",
+        tolerance: "relative < 1e-12 at r = 1; < 1e-3 at r = 0.01; < 1 % at r = 1000",
+        needs: Needs::Nothing,
+        run: oscillator,
+    },
+    Check {
+        id: "footprint-average",
+        stage: Stage::Assessment,
+        title: "Kinematic averaging of a plane wave over the footprint",
+        reference: "the mean of e^{−iky} over 2001 points across the width (trapezoidal) against sin(kW/2)/(kW/2), W = 10 m, kW/2 from 0 to 12",
+        tolerance: "|Δ| < 1e-6",
+        needs: Needs::Nothing,
+        run: footprint,
+    },
+    Check {
+        id: "kurzweil-room",
+        stage: Stage::Assessment,
+        title: "Radiated sound in a typical room: L_p ≈ L_v re 1 µin/s (Kurzweil 1979)",
+        reference: "Kurzweil's L_p ≈ L_v (re 1 µin/s) for a typical room: V = 50 m³, T60 = 0.5 s, S = 20 m², σ = 1 (physics-reference §14.1)",
+        tolerance: "|L_p − L_v| < 2 dB",
+        needs: Needs::Nothing,
+        run: kurzweil,
+    },
+    Check {
+        id: "floor-history-bands",
+        stage: Stage::Assessment,
+        title: "Floor history on every building preset: its bands are the free field's + ΔL, Parseval",
+        reference: "table methods: band levels of the floor history minus those of the ground history (same spectra) against the transfer ΔL; Σ v² Δt of the floor history against its band energies",
+        tolerance: "|Δ| < 0.05 dB in every band ≥ 32 bins wide (the two bins straddling a band edge take one band's gain); Parseval relative < 1e-9",
+        needs: Needs::Nothing,
+        run: floor_history,
+    },
+];
+
+fn tables(_: &Context) -> Result<Outcome, String> {
+    // (what, got, phonometry's value)
+    let spots = [
+        ("A.1 concrete f_e 20 Hz, 20 Hz band", din::ground_to_floor_db(FloorKind::Concrete, 20.0, 20.0), 13.12),
+        ("A.1 concrete f_e 80 Hz, 250 Hz band", din::ground_to_floor_db(FloorKind::Concrete, 80.0, 250.0), -1.94),
+        ("A.2 timber f_e 8 Hz, 8 Hz band", din::ground_to_floor_db(FloorKind::Timber, 8.0, 8.0), 20.0),
+        ("A.2 timber f_e 25 Hz, 25 Hz band", din::ground_to_floor_db(FloorKind::Timber, 25.0, 25.0), 12.0),
+        ("A.3 basement 31.5 Hz", Some(din::ground_to_foundation_db(Foundation::Basement, 31.5)), -9.3),
+        ("A.4 ground floor 4 Hz", Some(din::ground_to_foundation_db(Foundation::GroundFloor, 4.0)), -3.2),
+        ("A.5 concrete f/f_e = 1", Some(din::foundation_to_floor_db(FloorKind::Concrete, 1.0)), 17.26),
+        ("A.6 timber f/f_e = 0.8", Some(din::foundation_to_floor_db(FloorKind::Timber, 0.8)), 17.4),
+        ("Table 2, 4 Hz", Some(din::kb_correction_db(4.0)), -4.7),
+        ("Table 2, 12.5 Hz", Some(din::kb_correction_db(12.5)), -0.8),
+    ];
+    let bad: Vec<String> = spots.iter().filter(|(_, g, w)| *g != Some(*w)).map(|(n, g, w)| format!("{n}: {g:?} against {w}")).collect();
+    // Columns 8, 10, 12.5, 16 Hz (and 31.5 … 80 Hz) of Table A.1 are one profile shifted band by band.
+    let mut shifts = 0;
+    let mut bad_shift = Vec::new();
+    for (table, name) in [(&din::GROUND_TO_FLOOR_CONCRETE, "A.1"), (&din::GROUND_TO_FLOOR_TIMBER, "A.2")] {
+        let groups: &[std::ops::Range<usize>] = if name == "A.1" { &[0..4, 6..11] } else { &[0..2, 6..11] };
+        for g in groups {
+            for k in g.start..g.end - 1 {
+                for j in 0..18 {
+                    shifts += 1;
+                    if table[k + 1][j + 1] != table[k][j] {
+                        bad_shift.push(format!("{name} f_e {} Hz band {}", DIN_FLOOR_COLUMNS_HZ[k + 1], din::BANDS_HZ[j + 1]));
+                    }
+                }
+            }
+        }
+    }
+    let pass = bad.is_empty() && bad_shift.is_empty();
+    let mut o = Outcome::new(format!("{} of {} spot values equal; {} of {} shifted entries equal", spots.len() - bad.len(), spots.len(), shifts - bad_shift.len(), shifts), pass)
+        .detail("Annex C's worked example prints its emission and building terms as inputs (phonometry's module docs); not reproduced here");
+    for b in bad.iter().chain(&bad_shift).take(10) {
+        o = o.detail(b.clone());
+    }
+    Ok(o)
+}
+
+fn oscillator(_: &Context) -> Result<Outcome, String> {
+    let (f0, z) = (20.0, 0.05);
+    let peak = physical::transmissibility(f0, f0, z).norm();
+    let e_peak = (peak / ((1.0 + 4.0 * z * z).sqrt() / (2.0 * z)) - 1.0).abs();
+    let e_low = (physical::transmissibility(0.01 * f0, f0, z).norm() - 1.0).abs();
+    let r = 1000.0;
+    let e_high_damped = (physical::transmissibility(r * f0, f0, z).norm() / (2.0 * z / r) - 1.0).abs();
+    let e_high_undamped = (physical::transmissibility(r * f0, f0, 0.0).norm() / (1.0 / (r * r - 1.0)) - 1.0).abs();
+    let pass = e_peak < 1e-12 && e_low < 1e-3 && e_high_damped < 0.01 && e_high_undamped < 1e-9;
+    Ok(Outcome::new(
+        format!("|T(f0)| = {} (1/(2ζ) = {}); errors: peak {}, r = 0.01 {}, r = 1000 damped {}, undamped {}", sig(peak, 5), sig(1.0 / (2.0 * z), 5), sig(e_peak, 2), sig(e_low, 2), sig(e_high_damped, 2), sig(e_high_undamped, 2)),
+        pass,
+    )
+    .detail("f0 = 20 Hz, ζ = 0.05"))
+}
+
+fn footprint(_: &Context) -> Result<Outcome, String> {
+    let w = 10.0;
+    let n = 2001;
+    let mut worst = 0.0f64;
+    for i in 0..=48 {
+        let k = 0.25 * f64::from(i) * 2.0 / w;
+        let mut sum = num_complex::Complex64::new(0.0, 0.0);
+        for j in 0..n {
+            let y = -0.5 * w + w * j as f64 / (n - 1) as f64;
+            let weight = if j == 0 || j == n - 1 { 0.5 } else { 1.0 };
+            sum += weight * num_complex::Complex64::from_polar(1.0, -k * y);
+        }
+        let mean = sum / (n - 1) as f64;
+        worst = worst.max((mean - physical::kinematic_average(k, w)).norm());
+    }
+    Ok(Outcome::new(format!("max |Δ| = {}", sig(worst, 2)), worst < 1e-6).detail("49 wavenumbers, kW/2 = 0 … 12 (past three zeros)"))
+}
+
+fn kurzweil(_: &Context) -> Result<Outcome, String> {
+    let room = crossvib::scenario::Room::default();
+    let p_per_v = physical::pressure_per_velocity(room.floor_area_m2, room.radiation_efficiency, room.absorption());
+    // L_p for a floor at L_v = 0 dB re 1 µin/s.
+    let d = 20.0 * (2.54e-8 * p_per_v / physical::PRESSURE_REFERENCE).log10();
+    Ok(Outcome::new(format!("L_p − L_v(re 1 µin/s) = {} dB", super::signed(d, 3)), d.abs() < 2.0)
+        .detail(format!("V = {} m³, T60 = {} s → A = {} m², S = {} m², ρc = {} Pa s/m", room.volume_m3, room.reverberation_time_s, sig(room.absorption(), 4), room.floor_area_m2, sig(physical::AIR_IMPEDANCE, 4))))
+}
+
+fn floor_history(ctx: &Context) -> Result<Outcome, String> {
+    let mut worst_band = 0.0f64;
+    let mut worst_parseval = 0.0f64;
+    let mut details = Vec::new();
+    for p in &BUILDING_PRESETS {
+        let mut s = Scenario::default();
+        s.receiver.building = Some((p.building)());
+        let r = ctx.results(&format!("building:{}", p.key), &s)?;
+        let b = r.building.as_ref().ok_or("no building output")?;
+        let g = r.ground.as_ref().and_then(|g| g.time_history.as_ref()).ok_or("no ground history")?;
+        let f = b.floor_time_history.as_ref().ok_or("no floor history")?;
+        let c = b.worst().ok_or("no case")?;
+        let n = f.t_s.len();
+        let (sg, sf) = (spectrum(&g.velocity_m_per_s, g.dt(), n), spectrum(&f.velocity_m_per_s, f.dt(), n));
+        let mut worst = 0.0f64;
+        for (i, &fc) in b.band_hz.iter().enumerate() {
+            let band = Band::containing(fc);
+            if (band.upper - band.lower) / sg.df < 32.0 {
+                continue;
+            }
+            let (eg, ef) = (band_energy(&sg, &band), band_energy(&sf, &band));
+            if eg > 0.0 {
+                let got = 10.0 * (ef / eg).log10();
+                worst = worst.max((got - c.foundation_step_db[i] - c.floor_step_db[i]).abs());
+            }
+        }
+        let time: f64 = f.velocity_m_per_s.iter().map(|v| v * v * f.dt()).sum();
+        let fmax = (sf.values.len() - 1) as f64 * sf.df;
+        let parseval = (interval_energy(&sf, 0.0, fmax) / time - 1.0).abs();
+        worst_band = worst_band.max(worst);
+        worst_parseval = worst_parseval.max(parseval);
+        details.push(format!("{} ({}): max band |Δ| {} dB, Parseval {}", p.key, b.method, sig(worst, 2), sig(parseval, 2)));
+    }
+    let mut o = Outcome::new(format!("max band |Δ| {} dB; Parseval {}", sig(worst_band, 2), sig(worst_parseval, 2)), worst_band < 0.05 && worst_parseval < 1e-9);
+    for d in details {
+        o = o.detail(d);
+    }
+    Ok(o.detail("the default scenario with each building preset; the floor history is the ground's record plus 1 s of the floor's ringing, both spectra on its length"))
+}
