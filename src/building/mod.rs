@@ -327,3 +327,95 @@ fn method_notes(b: &Building) -> Vec<String> {
     }
     n
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{Foundation, FloorKind};
+
+    fn housed(b: Building) -> Scenario {
+        let mut s = Scenario::default();
+        s.receiver.building = Some(b);
+        s
+    }
+
+    /// A ground output with a tone of 1 mm/s at `f` Hz over 4 s.
+    fn tone_ground(f: f64) -> GroundOutput {
+        let dt = 1e-3;
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 * dt).collect();
+        let v: Vec<f64> = t.iter().map(|t| 1e-3 * (2.0 * std::f64::consts::PI * f * t).sin()).collect();
+        let bands = crate::signal::third_octave_bands(4.0, 250.0);
+        GroundOutput {
+            band_hz: bands.iter().map(|b| b.centre).collect(),
+            total_db: vec![80.0; bands.len()],
+            reference_m_per_s: 1e-9,
+            time_history: Some(TimeHistory { t_s: t, velocity_m_per_s: v.clone(), quasi_static_m_per_s: v, dynamic_m_per_s: Vec::new(), acceleration_m_per_s2: Vec::new(), band_limits_hz: [3.5, 280.0] }),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn a_table_method_adds_its_steps_to_the_free_field_bands() {
+        let s = housed(Building { foundation: Foundation::Basement, floor: FloorKind::Concrete, floor_natural_frequency_hz: 20.0, ..Default::default() });
+        let g = tone_ground(40.0);
+        let out = transfer(&s, &g).unwrap().output;
+        let c = &out.cases[0];
+        let i40 = g.band_hz.iter().position(|&f| Band::containing(f).nominal == 40.0).unwrap();
+        // Table A.3 at 40 Hz: −7.4 dB; Table A.5 at f/f_e = 2: 3.27 dB.
+        assert!((c.foundation_step_db[i40] + 7.4).abs() < 1e-12 && (c.floor_step_db[i40] - 3.27).abs() < 1e-12);
+        assert!((c.floor_db[i40] - (80.0 - 7.4 + 3.27)).abs() < 1e-12);
+        // The tone's amplitude in the middle of the floor record: 1 mm/s × 10^((−7.4 + 3.27)/20), to
+        // the 1.4 % that the switched tone's spectral tails, given the neighbouring bands' gains, add.
+        let h = out.floor_time_history.unwrap();
+        let peak = h.velocity_m_per_s[1000..3000].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((peak / (1e-3 * 10f64.powf((-7.4 + 3.27) / 20.0)) - 1.0).abs() < 0.02, "{peak}");
+    }
+
+    #[test]
+    fn the_physical_method_passes_a_tone_through_the_closed_form_transfer() {
+        let b = Building { method: BuildingMethod::Physical, floor_natural_frequency_hz: 25.0, floor_damping_ratio: 0.05, ..Default::default() };
+        let s = housed(b.clone());
+        let out = transfer(&s, &tone_ground(25.0)).unwrap().output;
+        let c_r = s.soil[0].rayleigh_wave_speed();
+        let (_, t) = physical::transfer(25.0, c_r, b.footprint.width_m, 25.0, 0.05);
+        let h = out.floor_time_history.unwrap();
+        // After the ringing in (≈ 5/(ζω) = 0.6 s), the steady amplitude is |T·sinc|.
+        let peak = h.velocity_m_per_s[2000..3500].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((peak / (1e-3 * t.norm()) - 1.0).abs() < 0.01, "{peak} against {}", 1e-3 * t.norm());
+    }
+
+    #[test]
+    fn every_floor_frequency_is_a_case_and_the_worst_is_kept() {
+        let s = housed(Building { floor: FloorKind::Timber, foundation: Foundation::GroundFloor, floor_natural_frequency_hz: 12.5, floor_natural_frequencies_hz: vec![40.0, 12.5], ..Default::default() });
+        let mut g = tone_ground(40.0);
+        // Free-field energy in the 40 Hz band only.
+        g.total_db = g.band_hz.iter().map(|&f| if Band::containing(f).nominal == 40.0 { 80.0 } else { -100.0 }).collect();
+        let out = transfer(&s, &g).unwrap().output;
+        assert_eq!(out.cases.len(), 2);
+        // The floor resonance on the tone gives the higher KB_Fmax.
+        assert_eq!(out.cases[out.worst_case].floor_natural_frequency_hz, 40.0);
+        assert!(out.notes.iter().any(|n| n.contains("never the envelope")));
+    }
+
+    #[test]
+    fn validation_names_the_building_fields() {
+        let s = housed(Building { foundation: Foundation::Piles, floor_damping_ratio: 2.0, ..Default::default() });
+        let e = s.validate();
+        assert!(e.iter().any(|e| e.path == "receiver.building.foundation"), "{e:?}");
+        assert!(e.iter().any(|e| e.path == "receiver.building.floor_damping_ratio" && e.reason.contains("must be between")), "{e:?}");
+        let direct = housed(Building { din_route: DinRoute::Direct, floor_natural_frequency_hz: 18.0, ..Default::default() });
+        assert!(direct.validate().iter().any(|e| e.path == "receiver.building.floor_natural_frequency_hz" && e.reason.contains("columns")));
+        let bad = r#"{"receiver": {"building": {"method": "fta", "colour": 1}}}"#;
+        assert!(Scenario::parse_valid(bad).is_err());
+    }
+
+    #[test]
+    fn a_building_travels_in_the_share_link() {
+        for p in &presets::BUILDING_PRESETS {
+            let s = housed((p.building)());
+            assert!(s.validate().is_empty(), "{}", p.key);
+            let link = crate::scenario::share::encode(&s).unwrap();
+            assert_eq!(crate::scenario::share::decode(&link).unwrap(), s, "{}", p.key);
+        }
+    }
+}

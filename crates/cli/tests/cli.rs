@@ -369,3 +369,26 @@ fn assess_refuses_bad_arguments_and_results_without_a_history() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("assessment.passages_day: "), "{}", text(&o.stderr));
 }
+
+#[test]
+fn a_building_preset_puts_the_assessment_indoors_with_the_free_field_beside_it() {
+    let p = text(&crossvib(&["presets"], None).stdout);
+    assert!(p.lines().any(|l| l.starts_with("building:office_on_piles")), "{p}");
+    let a = crossvib(&["assess", "--building", "apartment_block_concrete"], None);
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a.stderr));
+    let out = text(&a.stdout);
+    assert!(out.starts_with("assessment at: indoors (floor of storey 2"), "{out}");
+    assert!(out.contains("assessment at: free field (for comparison)") && out.contains("ground-borne noise: FTA"), "{out}");
+    let r = crossvib(&["run", "--building", "office_on_piles"], None);
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert_eq!(v["building"]["method"], "fta");
+    assert!(v["assessment_free_field"]["metrics"].is_array() && v["assessment_at"].as_str().unwrap().starts_with("indoors"));
+    // The free field's FTA level is the one without a building.
+    let plain: serde_json::Value = serde_json::from_slice(&crossvib(&["run"], None).stdout).unwrap();
+    assert_eq!(plain["assessment_at"], "free field");
+    assert!(plain.get("building").is_none());
+    assert_eq!(plain["assessment"]["metrics"][0], v["assessment_free_field"]["metrics"][0]);
+    let bad = crossvib(&["assess", "--building", "castle"], None);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).contains("--building: \"castle\" is neither a building preset"), "{}", text(&bad.stderr));
+}
