@@ -98,6 +98,20 @@ fn main() {
         crossvib::assessment::assess(&history, &s.assessment)
     });
     println!("{:<44} {:6.1} % of the full run", "assessment / chain (min)", 100.0 * a_min / chain_min);
+    // The building (issue 22: ≤ 10 % of a run): the transfer on the chain's ground output plus the
+    // second (indoor) assessment it brings, for each building preset.
+    if let Ok(r) = Chain::default().run(&s, &mut |_| {}) {
+        for p in &crossvib::building::presets::BUILDING_PRESETS {
+            let mut housed = s.clone();
+            housed.receiver.building = Some((p.building)());
+            let Some(ground) = r.ground.as_ref() else { break };
+            let (_, b_min) = bench(&format!("building {} + indoor assessment", p.key), 2, 11, || {
+                let run = crossvib::building::transfer(&housed, ground);
+                run.and_then(|b| b.output.floor_time_history).map(|h| crossvib::assessment::assess(&h, &s.assessment))
+            });
+            println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * b_min / chain_min);
+        }
+    }
     // Long trains (issue 14): the dynamic loads' vehicle–track system is banded (ground::banded).
     for (vehicles, reps) in [(1u32, 3), (4, 3), (20, 3)] {
         let mut long = Scenario::default();

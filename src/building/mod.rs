@@ -98,7 +98,7 @@ fn surface_wave_speed(s: &Scenario) -> f64 {
 
 /// Per-bin gain of one case at f [Hz]: (foundation, floor) velocity per free-field velocity.
 enum Gain {
-    /// Table methods: one real gain pair per band (index = band of `band_hz`).
+    /// Table methods: one real gain pair per band of `band_hz`, and the bands' upper edges [Hz].
     Bands(Vec<(f64, f64)>, Vec<f64>),
     Physical { c_r: f64, width: f64, f0: f64, zeta: f64 },
 }
@@ -106,8 +106,8 @@ enum Gain {
 impl Gain {
     fn at(&self, f: f64) -> (Complex64, Complex64) {
         match self {
-            Gain::Bands(g, centres) => {
-                let i = centres.iter().position(|&c| f < Band::containing(c).upper).unwrap_or(centres.len().saturating_sub(1));
+            Gain::Bands(g, uppers) => {
+                let i = uppers.partition_point(|&u| u <= f).min(uppers.len().saturating_sub(1));
                 g.get(i).map_or((Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)), |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)))
             }
             Gain::Physical { c_r, width, f0, zeta } => {
@@ -166,7 +166,7 @@ pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
                             (10f64.powf(a / 20.0), 10f64.powf(f / 20.0))
                         })
                         .collect(),
-                    ground.band_hz.clone(),
+                    ground.band_hz.iter().map(|&c| Band::containing(c).upper).collect(),
                 ),
             };
             (fe, g)
