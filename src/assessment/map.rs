@@ -55,7 +55,11 @@ impl PointMetric for MapMetric {
 
     /// As a single run: [`super::metric_value`] alone where no criterion is asked for, the whole
     /// [`super::assess`] where it is (the strictest criterion is the lowest limit on the metric).
+    /// With `receiver.building`, the point's history goes through the building first: the metric "as
+    /// if this building stood here".
     fn evaluate(&self, h: &TimeHistory, at: &Scenario, criterion: bool) -> Result<(f64, Option<MetricCriterion>), String> {
+        let floor = crate::building::floor_history_at(at, h);
+        let h = floor.as_ref().unwrap_or(h);
         if !criterion {
             return Ok((super::metric_value(h, &at.assessment, self.key)?, None));
         }

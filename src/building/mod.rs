@@ -143,10 +143,39 @@ fn db(x: f64) -> f64 {
 
 /// The building step for a scenario with `receiver.building`: `None` without one.
 pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true)
+}
+
+/// The floor's velocity (and acceleration) history "as if this building stood here" for a map
+/// point's free-field history `h` (bands from its own spectrum over its band limits, averaged over
+/// the record); `None` without a building or a usable record. The parts and the room's pressure are
+/// left out (empty).
+pub fn floor_history_at(s: &Scenario, h: &TimeHistory) -> Option<TimeHistory> {
+    s.receiver.building.as_ref()?;
+    let (dt, n) = (h.dt(), h.t_s.len());
+    if n < 4 || !(dt > 0.0) {
+        return None;
+    }
+    let sp = fft::spectrum(&h.velocity_m_per_s, dt, padded_len(h));
+    let bands = crate::signal::third_octave_bands(Band::containing(h.band_limits_hz[0].max(0.5)).nominal, Band::containing(h.band_limits_hz[1].max(1.0)).nominal);
+    let reference = s.receiver.velocity_reference.value();
+    let t = n as f64 * dt;
+    let ground = GroundOutput {
+        band_hz: bands.iter().map(|b| b.centre).collect(),
+        total_db: bands.iter().map(|b| crate::signal::level_db(crate::signal::band_energy(&sp, b), t, reference).max(-100.0)).collect(),
+        reference_m_per_s: reference,
+        ..Default::default()
+    };
+    transfer_with(s, &ground, Some(h), Some(sp), false)?.output.floor_time_history
+}
+
+/// [`transfer`], with the ground record's padded spectrum when the caller has it, and without the
+/// parts and the room's pressure unless `full`.
+fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHistory>, spectrum: Option<fft::Spectrum>, full: bool) -> Option<BuildingRun> {
     let b = s.receiver.building.as_ref()?;
     let nominal: Vec<f64> = ground.band_hz.iter().map(|&c| Band::containing(c).nominal).collect();
-    let history = ground.time_history.as_ref().filter(|h| h.t_s.len() >= 4 && h.dt() > 0.0);
-    let spectrum = history.map(|h| fft::spectrum(&h.velocity_m_per_s, h.dt(), padded_len(h)));
+    let history = history.filter(|h| h.t_s.len() >= 4 && h.dt() > 0.0);
+    let spectrum = spectrum.or_else(|| history.map(|h| fft::spectrum(&h.velocity_m_per_s, h.dt(), padded_len(h))));
     let c_r = surface_wave_speed(s);
     let p_per_v = physical::pressure_per_velocity(b.room.floor_area_m2, b.room.radiation_efficiency, b.room.absorption());
     let room_offset = 20.0 * (ground.reference_m_per_s * p_per_v / physical::PRESSURE_REFERENCE).log10();
@@ -199,7 +228,7 @@ pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
     let worst_case = cases.iter().enumerate().max_by(|a, b| a.1.din_clause_7.kb_fmax.total_cmp(&b.1.din_clause_7.kb_fmax)).map_or(0, |(i, _)| i);
     let (floor_time_history, pressure_a_pa) = match (history, spectrum.as_ref(), gains.get(worst_case)) {
         (Some(h), Some(sp), Some((_, g))) => {
-            let (th, p) = floor_history(h, sp, g, p_per_v);
+            let (th, p) = floor_history(h, sp, g, p_per_v, full);
             (Some(th), p)
         }
         _ => {
@@ -267,7 +296,7 @@ fn padded_len(h: &TimeHistory) -> usize {
 
 /// The floor's time history through `g` (the ground's record with the floor's ringing after it: 1 s
 /// longer, see [`padded_len`]), and the room's A-weighted sound pressure history [Pa].
-fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64) -> (TimeHistory, Vec<f64>) {
+fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, full: bool) -> (TimeHistory, Vec<f64>) {
     let n_pad = 2 * (sp.values.len() - 1);
     let gains: Vec<Complex64> = (0..sp.values.len()).map(|k| g.at(sp.frequency(k)).1).collect();
     let through = |x: &fft::Spectrum, extra: &dyn Fn(f64) -> Complex64| -> Vec<f64> {
@@ -280,9 +309,10 @@ fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64) ->
     let one = |_: f64| Complex64::new(1.0, 0.0);
     let velocity = through(sp, &one);
     let acceleration = through(sp, &|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f));
-    let quasi_static = through(&fft::spectrum(&h.quasi_static_m_per_s, h.dt(), n_pad), &one);
-    let dynamic = if h.dynamic_m_per_s.is_empty() { Vec::new() } else { through(&fft::spectrum(&h.dynamic_m_per_s, h.dt(), n_pad), &one) };
-    let pressure = through(sp, &|f| physical::a_weighting(f) * p_per_v);
+    // The parts and the room's pressure only where they are kept (not for a map's point metric).
+    let part = |x: &[f64]| if full && !x.is_empty() { through(&fft::spectrum(x, h.dt(), n_pad), &one) } else { Vec::new() };
+    let (quasi_static, dynamic) = (part(&h.quasi_static_m_per_s), part(&h.dynamic_m_per_s));
+    let pressure = if full { through(sp, &|f| physical::a_weighting(f) * p_per_v) } else { Vec::new() };
     (
         TimeHistory {
             t_s: (0..n_pad).map(|i| h.t_s[0] + i as f64 * h.dt()).collect(),

@@ -4,6 +4,11 @@
 use num_complex::Complex64;
 use rustfft::FftPlanner;
 
+thread_local! {
+    /// One planner per thread, so that repeated lengths reuse their plans (a map's points).
+    static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
+}
+
 /// A one-sided spectrum on the uniform grid f_k = k·df.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spectrum {
@@ -37,7 +42,7 @@ pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
     }
     let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
     buf.resize(n, Complex64::new(0.0, 0.0));
-    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n).process(&mut buf));
     buf.truncate(n / 2 + 1);
     for v in &mut buf {
         *v *= dt;
@@ -59,16 +64,13 @@ pub fn inverse(s: &Spectrum, n: usize) -> Vec<f64> {
             buf[n - k] = v.conj();
         }
     }
-    FftPlanner::new().plan_fft_inverse(n).process(&mut buf);
+    PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n).process(&mut buf));
     buf.iter().map(|c| c.re / (n as f64 * dt)).collect()
 }
 
 /// The unnormalised inverse DFT in place, x_j = Σ_k X_k e^{+2πi kj/N}, with a planner kept per thread
 /// so that repeated lengths reuse their plans (scale by Δf for the crate's convention).
 pub fn inverse_dft_in_place(buf: &mut [Complex64]) {
-    thread_local! {
-        static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
-    }
     if buf.len() > 1 {
         PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(buf.len()).process(buf));
     }

@@ -392,3 +392,13 @@ fn a_building_preset_puts_the_assessment_indoors_with_the_free_field_beside_it()
     assert_eq!(bad.status.code(), Some(2));
     assert!(text(&bad.stderr).contains("--building: \"castle\" is neither a building preset"), "{}", text(&bad.stderr));
 }
+
+#[test]
+fn a_map_metric_with_a_building_is_the_floors_at_the_receiver() {
+    let m = crossvib(&["map", "--metric", "fta_lv_max_vdb", "--building", "office_on_piles", "--x", "-4:4:3", "--y", "8:32:3"], None);
+    assert_eq!(m.status.code(), Some(0), "{}", text(&m.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&m.stdout).unwrap();
+    let (map, single) = (v["receiver"]["map_metric"].as_f64().unwrap(), v["receiver"]["single_run_metric"].as_f64().unwrap());
+    // The single run's indoor L_V (61.6 VdB, 12 dB below the free field's 73.8).
+    assert!((map - single).abs() < 0.01 && single < 65.0, "{map} {single}");
+}
