@@ -59,6 +59,8 @@ pub const FOUNDATION_TO_FLOOR_RATIOS: [f64; 23] =
 /// [`FOUNDATION_TO_FLOOR_RATIOS`]; NaN where the table prints no value.
 pub const FOUNDATION_TO_FLOOR_CONCRETE: [f64; 23] =
     [0.29, 0.93, 0.72, 1.09, 0.98, 1.62, 1.6, 2.06, 2.52, 3.26, 4.19, 6.35, 9.94, 17.26, 9.85, 4.41, 3.27, 3.25, 1.42, 3.89, 2.83, f64::NAN, f64::NAN];
+// 3.14 is the table's value, not π.
+#[allow(clippy::approx_constant)]
 pub const FOUNDATION_TO_FLOOR_TIMBER: [f64; 23] = [
     f64::NAN, f64::NAN, f64::NAN, f64::NAN, 3.14, 3.06, 2.19, 4.87, 6.55, 7.74, 8.29, 10.47, 17.4, 21.93, 14.81, 11.54, 9.54, 5.4, 3.55, 3.24, 3.01, 3.35, 1.85,
 ];
@@ -169,7 +171,7 @@ mod tests {
         assert!((foundation_to_floor_db(FloorKind::Concrete, mid) - 0.5 * (17.26 + 9.85)).abs() < 1e-12);
         // Beyond the printed values: the nearest printed one.
         assert_eq!(foundation_to_floor_db(FloorKind::Concrete, 20.0), 2.83);
-        assert_eq!(foundation_to_floor_db(FloorKind::Timber, 0.01), 3.14);
+        assert_eq!(foundation_to_floor_db(FloorKind::Timber, 0.01), FOUNDATION_TO_FLOOR_TIMBER[4]);
     }
 
     #[test]
