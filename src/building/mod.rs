@@ -448,4 +448,38 @@ mod tests {
             assert_eq!(crate::scenario::share::decode(&link).unwrap(), s, "{}", p.key);
         }
     }
+
+    /// Every method at the corners of the building's bounds gives finite steps and a finite floor
+    /// record (no panic, no NaN from a bound the validation accepts).
+    #[test]
+    fn the_bounds_corners_give_finite_floors() {
+        use crate::scenario::{FtaBuilding, Room};
+        let g = tone_ground(31.5);
+        for method in [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical] {
+            for (fe, zeta, storey, lo) in [(4.0, 0.005, 0, true), (100.0, 0.5, 50, false)] {
+                let b = Building {
+                    method,
+                    floor_natural_frequency_hz: fe,
+                    floor_damping_ratio: zeta,
+                    storey,
+                    fta_building: FtaBuilding::FoundationInRock,
+                    fta_analysis: if lo { FtaAnalysis::General } else { FtaAnalysis::Detailed },
+                    room: if lo {
+                        Room { volume_m3: 5.0, reverberation_time_s: 5.0, absorption_m2: Some(0.5), floor_area_m2: 2000.0, radiation_efficiency: 2.0 }
+                    } else {
+                        Room { volume_m3: 5000.0, reverberation_time_s: 0.1, absorption_m2: None, floor_area_m2: 2.0, radiation_efficiency: 0.01 }
+                    },
+                    footprint: crate::scenario::Footprint { length_m: if lo { 1.0 } else { 200.0 }, width_m: if lo { 1.0 } else { 200.0 } },
+                    ..Default::default()
+                };
+                let s = housed(b);
+                assert!(s.validate().is_empty(), "{method:?} {fe}: {:?}", s.validate());
+                let out = transfer(&s, &g).unwrap().output;
+                let c = &out.cases[0];
+                assert!(c.floor_db.iter().chain(&c.room_db).all(|v| v.is_finite()), "{method:?} {fe}");
+                assert!(out.floor_time_history.unwrap().velocity_m_per_s.iter().all(|v| v.is_finite()), "{method:?} {fe}");
+                assert!(floor_history_at(&s, g.time_history.as_ref().unwrap()).is_some());
+            }
+        }
+    }
 }
