@@ -148,15 +148,16 @@ pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
 
 /// The floor's velocity (and acceleration) history "as if this building stood here" for a map
 /// point's free-field history `h` (bands from its own spectrum over its band limits, averaged over
-/// the record); `None` without a building or a usable record. The parts and the room's pressure are
-/// left out (empty).
+/// the record; no padding for the floor's ringing); `None` without a building or a usable record.
+/// The parts, the acceleration and the room's pressure are left out (empty).
 pub fn floor_history_at(s: &Scenario, h: &TimeHistory) -> Option<TimeHistory> {
     s.receiver.building.as_ref()?;
     let (dt, n) = (h.dt(), h.t_s.len());
     if n < 4 || !(dt > 0.0) {
         return None;
     }
-    let sp = fft::spectrum(&h.velocity_m_per_s, dt, padded_len(h));
+    // No room for the ringing here (it wraps onto the quiet lead-in): a map's metric is a maximum.
+    let sp = fft::spectrum(&h.velocity_m_per_s, dt, fft::fast_length(n));
     let bands = crate::signal::third_octave_bands(Band::containing(h.band_limits_hz[0].max(0.5)).nominal, Band::containing(h.band_limits_hz[1].max(1.0)).nominal);
     let reference = s.receiver.velocity_reference.value();
     let t = n as f64 * dt;
@@ -308,7 +309,8 @@ fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, fu
     };
     let one = |_: f64| Complex64::new(1.0, 0.0);
     let velocity = through(sp, &one);
-    let acceleration = through(sp, &|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f));
+    // The assessment derives its own acceleration: a map's point needs none.
+    let acceleration = if full { through(sp, &|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f)) } else { Vec::new() };
     // The parts and the room's pressure only where they are kept (not for a map's point metric).
     let part = |x: &[f64]| if full && !x.is_empty() { through(&fft::spectrum(x, h.dt(), n_pad), &one) } else { Vec::new() };
     let (quasi_static, dynamic) = (part(&h.quasi_static_m_per_s), part(&h.dynamic_m_per_s));
