@@ -17,7 +17,9 @@ pub struct Receiver {
     /// Which side of the track the receiver is on: the dynamic force acts on the crossing rail, so
     /// the two sides differ (the track's roll adds on one side and subtracts on the other).
     pub side: ReceiverSide,
-    /// A building at the receiver (issue 22); `null`: the free field.
+    /// A building at the receiver (issue 22); absent or `null`: the free field. Left out of the JSON
+    /// when absent, so that scenarios without one read as before.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub building: Option<super::building::Building>,
 }
 
