@@ -215,3 +215,11 @@ mod study_mitigate {
         under_ballast_mat_is_in_the_measured_range: "mitigation-ubm-plausibility";
     }
 }
+
+#[test]
+fn building_checks_pass() {
+    for id in ["din45672-3-tables", "floor-oscillator", "footprint-average", "kurzweil-room", "floor-history-bands"] {
+        let r = crossvib_validation::expect_pass(id);
+        eprintln!("{id}: {}\n  {}", r.outcome.value, r.outcome.details.join("\n  "));
+    }
+}
