@@ -181,10 +181,14 @@ pub fn summary(a: &Assessment) -> Vec<Line> {
         .collect()
 }
 
-/// Where the verdicts are evaluated: the assessment reads the ground surface's time history (no
-/// building), so "free field". A building transfer in the results would make this "indoors".
-pub fn evaluated_at(_r: &crate::results::Results) -> &'static str {
-    "free field (ground surface)"
+/// Where the verdicts are evaluated: the results' `assessment_at` ("indoors (…)" with a building),
+/// and the ground surface's time history without one.
+pub fn evaluated_at(r: &crate::results::Results) -> String {
+    if r.assessment_at.starts_with("indoors") {
+        r.assessment_at.clone()
+    } else {
+        "free field (ground surface)".to_string()
+    }
 }
 
 #[cfg(test)]
