@@ -27,6 +27,8 @@ mod editors;
 #[cfg(target_arch = "wasm32")]
 mod map_view;
 #[cfg(target_arch = "wasm32")]
+mod mitigation_view;
+#[cfg(target_arch = "wasm32")]
 mod results_view;
 #[cfg(target_arch = "wasm32")]
 mod state;

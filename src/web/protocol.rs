@@ -47,6 +47,15 @@ pub enum Request {
         #[serde(default)]
         vehicles: u32,
     },
+    /// A mitigation study (`study::mitigate::run`): `base` and each of `measures` in `mode`,
+    /// ranked by `rank_by`; answered by one [`Reply::Mitigation`] or [`Reply::Failed`].
+    Mitigate {
+        id: u64,
+        base: Box<Scenario>,
+        measures: Vec<crate::study::mitigate::Measure>,
+        mode: crate::study::mitigate::Mode,
+        rank_by: String,
+    },
     /// Test hook: make the worker fail the way a bug would (a panic), to exercise recovery.
     Crash,
 }
@@ -81,6 +90,8 @@ pub enum Reply {
     /// The wall time of each run of benchmark `id` and each stage's share of it (the chain's
     /// `timing_ms` keys) [ms].
     Bench { id: u64, total_ms: Vec<f64>, stages_ms: BTreeMap<String, Vec<f64>> },
+    /// The outcome of mitigation study `id`.
+    Mitigation { id: u64, output: Box<crate::study::mitigate::MitigationOutput> },
     /// The chain refused or failed on request `id` (an invalid field, a numerical breakdown).
     Failed { id: u64, error: ChainError },
     /// The worker could not read a request.

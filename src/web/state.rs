@@ -402,7 +402,7 @@ impl AppState {
                 self.display.set(Some(Arc::new(early)));
             }
             // Studies and maps have their own workers (the study, uncertainty and map panels).
-            Event::Reply(Reply::Ready | Reply::StudyPoint { .. } | Reply::StudyDone { .. } | Reply::UncertaintySample { .. } | Reply::UncertaintyRunsDone { .. } | Reply::Map { .. } | Reply::Bench { .. }) => {}
+            Event::Reply(Reply::Ready | Reply::StudyPoint { .. } | Reply::StudyDone { .. } | Reply::UncertaintySample { .. } | Reply::UncertaintyRunsDone { .. } | Reply::Map { .. } | Reply::Bench { .. } | Reply::Mitigation { .. }) => {}
             Event::Reply(Reply::Progress { id, stage, stage_fraction, .. }) => {
                 if id != latest {
                     return; // a stale run: its progress is not shown

@@ -179,7 +179,7 @@ impl WorkerClient {
                 self.crash(message.clone());
                 return;
             }
-            Reply::Done { .. } | Reply::Failed { .. } | Reply::BadRequest { .. } | Reply::StudyDone { .. } | Reply::UncertaintyRunsDone { .. } | Reply::Bench { .. } => {
+            Reply::Done { .. } | Reply::Failed { .. } | Reply::BadRequest { .. } | Reply::StudyDone { .. } | Reply::UncertaintyRunsDone { .. } | Reply::Bench { .. } | Reply::Mitigation { .. } => {
                 let mut inner = self.0.borrow_mut();
                 inner.in_flight = None;
                 inner.early = None;

@@ -150,6 +150,16 @@ pub fn run() {
                 }
                 post(&Reply::Bench { id, total_ms, stages_ms });
             }
+            Ok(Request::Mitigate { id, base, measures, mode, rank_by }) => {
+                let Ok(mut chain) = chain.try_borrow_mut() else {
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
+                    return;
+                };
+                match crate::study::mitigate::run(&mut chain, &base, &measures, mode, &rank_by) {
+                    Ok(output) => post(&Reply::Mitigation { id, output: Box::new(output) }),
+                    Err(error) => post(&Reply::Failed { id, error }),
+                }
+            }
             Ok(Request::Crash) => {
                 // Test hook: fail like a bug in a stage would. Throwing a JS exception out of the
                 // handler raises the worker's `error` event in the app, which restarts the worker.

@@ -1,0 +1,327 @@
+//! The Mitigation card (issue 23): measure presets with their typical parameters, a mode, a baseline
+//! (the current scenario or a pinned one) and a ranking metric; the study (`study::mitigate`) runs in
+//! a worker of its own. Shows the insertion loss per band (chart, table, CSV), the metrics and
+//! verdicts before and after per measure, and the ranking. "Apply to the scenario" puts a measure in
+//! the scenario, and so in the share link (`track.measures`, `crossing.…`, `speed`, `vehicle.…`).
+
+use super::chart::FigureView;
+use super::protocol::{Reply, Request};
+use super::state::AppState;
+use super::worker_client::{Event, WorkerClient};
+use crate::format::{sig, signed};
+use crate::plots::{insertion_loss_figure, PlotStyle};
+use crate::study::mitigate::{preset, Measure, MitigationOutput, Mode, PRESETS};
+use leptos::prelude::*;
+
+/// The metric ranked by unless the user picks another (CLI `--rank-by` default).
+const DEFAULT_RANK_BY: &str = "fta_lv_max_vdb";
+
+#[derive(Debug, Clone, PartialEq)]
+enum Progress {
+    Idle,
+    Running,
+    Done,
+    Failed(String),
+}
+
+/// A preset's label for a measure name (the name itself when it is no preset).
+fn label(name: &str) -> String {
+    preset(name).map_or_else(|| name.to_string(), |p| p.label.to_string())
+}
+
+/// The measure of preset `key` with the card's edited values.
+fn measure_of(key: &str, values: &[String]) -> Option<Measure> {
+    let p = preset(key)?;
+    let edits = p.edits.iter().zip(values).map(|((path, _), v)| (path.to_string(), v.trim().to_string())).collect();
+    Some(Measure { name: p.key.to_string(), edits })
+}
+
+fn verdict(met: bool, margin: Option<f64>, unit: &str) -> String {
+    let m = match (margin, unit) {
+        (Some(m), "dB") => format!(" ({} dB)", signed(m, 3)),
+        (Some(m), _) => format!(" (limit ÷ value {})", sig(m, 3)),
+        (None, _) => String::new(),
+    };
+    format!("{}{m}", if met { "met" } else { "exceeded" })
+}
+
+const TEACHING: &str = "A resilient element (pad, mat) under a mass makes a new mass–spring resonance f0 = √(k/m)/2π, lower the softer it is. Below f0 the element passes the force unchanged; near f0 it amplifies (only the damping η limits the peak); only above about √2·f0 does it pass less than a rigid mount, falling 12 dB per octave. So a soft pad or mat shows negative insertion loss (an increase) around the track's new resonance and pays off above it. Speed, the crossing and the unsprung mass change the excitation itself instead.";
+
+#[component]
+pub fn MitigationCard() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    // Per preset: chosen, and the values of its edits (as text, editable).
+    let chosen: RwSignal<Vec<String>> = RwSignal::new(vec!["soft_usp".into(), "ubm".into(), "soft_rail_pads".into()]);
+    let values: RwSignal<Vec<Vec<String>>> = RwSignal::new(PRESETS.iter().map(|p| p.edits.iter().map(|(_, v)| v.to_string()).collect()).collect());
+    let mode = RwSignal::new(Mode::Fast);
+    let rank_by = RwSignal::new(DEFAULT_RANK_BY.to_string());
+    // 0 = the current scenario, i = the i-th pin.
+    let baseline = RwSignal::new(0usize);
+    let output: RwSignal<Option<MitigationOutput>> = RwSignal::new(None);
+    let progress = RwSignal::new(Progress::Idle);
+    let problem = RwSignal::new(None::<String>);
+    let run_id = StoredValue::new(0u64);
+    let client: StoredValue<Option<WorkerClient>, LocalStorage> = StoredValue::new_local(None);
+
+    let on_event = move |ev: Event| match ev {
+        Event::Reply(Reply::Mitigation { id, output: o }) if id == run_id.get_value() => {
+            output.set(Some(*o));
+            progress.set(Progress::Done);
+        }
+        Event::Reply(Reply::Failed { id, error }) if id == run_id.get_value() => progress.set(Progress::Failed(error.to_string())),
+        Event::Reply(Reply::BadRequest { message }) => progress.set(Progress::Failed(message)),
+        Event::Crashed(message) => progress.set(Progress::Failed(format!("the study's worker stopped: {message}"))),
+        _ => {}
+    };
+
+    let measures = move || -> Vec<Measure> {
+        let (c, v) = (chosen.get_untracked(), values.get_untracked());
+        PRESETS.iter().enumerate().filter(|(_, p)| c.iter().any(|k| k == p.key)).filter_map(|(i, p)| measure_of(p.key, &v[i])).collect()
+    };
+    let base_scenario = move || {
+        let b = baseline.get_untracked();
+        if b == 0 {
+            Some(state.scenario.get_untracked())
+        } else {
+            state.pins.with_untracked(|p| p.get(b - 1).map(|p| p.results.scenario.clone()))
+        }
+    };
+
+    let run = move |_| {
+        let ms = measures();
+        if ms.is_empty() {
+            problem.set(Some("choose at least one measure".into()));
+            return;
+        }
+        if baseline.get_untracked() == 0 && state.errors.with_untracked(|e| !e.is_empty()) {
+            problem.set(Some("the scenario has problems: fix them before a study".into()));
+            return;
+        }
+        let Some(base) = base_scenario() else {
+            problem.set(Some("the pinned baseline is gone: choose another".into()));
+            return;
+        };
+        // Every measure is checked before anything runs (as the CLI does).
+        let refused: Vec<String> = ms.iter().filter_map(|m| m.apply(&base).err().map(|e| format!("{}: {e}", label(&m.name)))).collect();
+        if !refused.is_empty() {
+            problem.set(Some(refused.join("; ")));
+            return;
+        }
+        problem.set(None);
+        let id = run_id.get_value() + 1;
+        run_id.set_value(id);
+        progress.set(Progress::Running);
+        if client.with_value(|c| c.is_none()) {
+            client.set_value(Some(WorkerClient::new(on_event)));
+        }
+        let request = Request::Mitigate { id, base: Box::new(base), measures: ms, mode: mode.get_untracked(), rank_by: rank_by.get_untracked() };
+        client.with_value(|c| {
+            if let Some(c) = c {
+                c.request(id, &request)
+            }
+        });
+    };
+
+    let apply = move |name: String| {
+        let Some(m) = output.with_untracked(|o| o.as_ref().and_then(|o| o.measures.iter().find(|m| m.name == name).map(|m| Measure { name: m.name.clone(), edits: m.edits.clone() })))
+        else {
+            return;
+        };
+        match state.scenario.with_untracked(|s| m.apply(s)) {
+            Ok(s) => state.commit(|cur| *cur = s),
+            Err(e) => problem.set(Some(format!("{}: {e}", label(&name)))),
+        }
+    };
+
+    let figure = Memo::new(move |_| output.with(|o| insertion_loss_figure(o.as_ref())));
+    let style = Memo::new(|_| PlotStyle::default());
+    let metric_options = move || -> Vec<(String, String)> {
+        let mut v = vec![("overall_insertion_loss".to_string(), "Overall insertion loss".to_string())];
+        state.results.with(|r| {
+            if let Some(a) = r.as_ref().and_then(|r| r.assessment.as_ref()) {
+                v.extend(a.metrics.iter().map(|m| (m.key.clone(), format!("{} [{}]", m.name, m.unit))));
+            }
+        });
+        if !v.iter().any(|(k, _)| k == DEFAULT_RANK_BY) {
+            v.push((DEFAULT_RANK_BY.into(), "FTA L_V,max [VdB]".into()));
+        }
+        v
+    };
+    let status = move || match progress.get() {
+        Progress::Idle => "Runs the baseline and each measure in a worker of its own.".to_string(),
+        Progress::Running => "running the baseline and the measures…".to_string(),
+        Progress::Done => output.with(|o| o.as_ref().map_or(String::new(), |o| format!("{} measures done ({} mode where it applies)", o.measures.len(), if mode.get() == Mode::Fast { "fast" } else { "full" }))),
+        Progress::Failed(e) => format!("the study failed: {e}"),
+    };
+
+    let preset_rows = PRESETS
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let key = p.key;
+            let on = move || chosen.with(|c| c.iter().any(|k| k == key));
+            let toggle = move |ev: leptos::ev::Event| {
+                let checked = event_target_checked(&ev);
+                chosen.update(|c| {
+                    c.retain(|k| k != key);
+                    if checked {
+                        c.push(key.to_string());
+                    }
+                });
+            };
+            let fields = p
+                .edits
+                .iter()
+                .enumerate()
+                .map(|(j, (path, _))| {
+                    let short = path.rsplit('.').next().unwrap_or(path);
+                    view! {
+                        <label class="measure-field">{short}" "
+                            <input type="text" size="9" data-testid=format!("measure-{key}-{short}") aria-label=path.to_string()
+                                prop:value=move || values.with(|v| v[i][j].clone())
+                                on:change=move |ev| { let t = event_target_value(&ev); values.update(|v| v[i][j] = t); }/>
+                        </label>
+                    }
+                })
+                .collect_view();
+            view! {
+                <li class="measure">
+                    <label><input type="checkbox" data-testid=format!("measure-{key}") prop:checked=on on:change=toggle/>
+                        " " <strong>{p.label}</strong></label>
+                    <span class="hint">" — " {p.description}</span>
+                    <div class="measure-fields">{fields}</div>
+                </li>
+            }
+        })
+        .collect_view();
+
+    let ranking = move || {
+        output.with(|o| {
+            o.as_ref().map(|o| {
+                let rows = o
+                    .ranking
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| {
+                        let m = o.measures.iter().find(|m| m.name == r.name);
+                        let mode = m.map_or("", |m| if m.mode == Mode::Fast { "fast" } else { "full" });
+                        let name = r.name.clone();
+                        view! {
+                            <tr data-testid=format!("rank-{}", r.name)>
+                                <td>{i + 1}</td><td>{label(&r.name)}</td>
+                                <td data-value=r.reduction.to_string()>{format!("{} {}", signed(r.reduction, 3), r.unit)}</td>
+                                <td>{mode}</td>
+                                <td><button type="button" class="small" data-testid=format!("apply-{}", r.name) on:click=move |_| apply(name.clone())
+                                    title="Set this measure's fields in the scenario (and so in the share link)">"Apply to the scenario"</button></td>
+                            </tr>
+                        }
+                    })
+                    .collect_view();
+                view! {
+                    <h3>{format!("Ranking by {} (largest reduction first)", o.rank_by)}</h3>
+                    <div class="table-wrap"><table data-testid="mitigation-ranking">
+                        <thead><tr><th scope="col">"#"</th><th scope="col">"measure"</th><th scope="col">"reduction"</th><th scope="col">"mode"</th><th scope="col"></th></tr></thead>
+                        <tbody>{rows}</tbody>
+                    </table></div>
+                }
+            })
+        })
+    };
+
+    let metrics_table = move || {
+        output.with(|o| {
+            o.as_ref().filter(|o| !o.measures.is_empty()).map(|o| {
+                let head = o.measures.iter().map(|m| view! { <th scope="col">{label(&m.name)}" (change)"</th> }).collect_view();
+                let first = &o.measures[0];
+                let rows = first
+                    .metrics
+                    .iter()
+                    .map(|x| {
+                        let cells = o
+                            .measures
+                            .iter()
+                            .map(|m| {
+                                let c = m.metrics.iter().find(|y| y.key == x.key);
+                                let text = c.map_or(String::new(), |c| format!("{} ({})", sig(c.after, 4), signed(c.change, 3)));
+                                view! { <td data-testid=format!("metric-{}-{}", m.name, x.key) data-value=c.map_or(String::new(), |c| c.after.to_string())>{text}</td> }
+                            })
+                            .collect_view();
+                        view! { <tr><th scope="row">{format!("{} [{}]", x.name, x.unit)}</th><td data-value=x.before.to_string()>{sig(x.before, 4)}</td>{cells}</tr> }
+                    })
+                    .collect_view();
+                let crit_rows = first
+                    .criteria
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| {
+                        let cells = o
+                            .measures
+                            .iter()
+                            .map(|m| {
+                                let text = m.criteria.get(i).map_or(String::new(), |d| verdict(d.met_after, d.margin_after, &d.margin_unit));
+                                view! { <td data-testid=format!("verdict-{}-{i}", m.name)>{text}</td> }
+                            })
+                            .collect_view();
+                        view! { <tr><th scope="row">{format!("{}: {}", c.standard, c.check)}</th><td>{verdict(c.met_before, c.margin_before, &c.margin_unit)}</td>{cells}</tr> }
+                    })
+                    .collect_view();
+                view! {
+                    <h3>"Metrics before and after"</h3>
+                    <div class="table-wrap"><table data-testid="mitigation-metrics">
+                        <thead><tr><th scope="col">"metric"</th><th scope="col">"baseline"</th>{head.clone()}</tr></thead>
+                        <tbody>{rows}</tbody>
+                    </table></div>
+                    <h3>"Criteria before and after (margin: limit − value)"</h3>
+                    <div class="table-wrap"><table data-testid="mitigation-criteria">
+                        <thead><tr><th scope="col">"criterion"</th><th scope="col">"baseline"</th>{head}</tr></thead>
+                        <tbody>{crit_rows}</tbody>
+                    </table></div>
+                }
+            })
+        })
+    };
+
+    let warnings = move || output.with(|o| o.as_ref().map(|o| o.measures.iter().flat_map(|m| m.warnings.iter().map(move |w| format!("{}: {w}", label(&m.name)))).collect::<Vec<_>>()).unwrap_or_default());
+    let pins = move || state.pins.with(|p| p.iter().map(|p| p.label.clone()).collect::<Vec<_>>());
+
+    view! {
+        <section class="stage-card mitigation" data-testid="card-mitigation" aria-label="Mitigation">
+            <header><h2>"Mitigation: what each measure buys at the receiver"</h2></header>
+            <p class="explain">{TEACHING}</p>
+            <ul class="measures" data-testid="measure-presets">{preset_rows}</ul>
+            <div class="study-form">
+                <label>"mode "
+                    <select data-testid="mitigation-mode" on:change=move |ev| mode.set(if event_target_value(&ev) == "full" { Mode::Full } else { Mode::Fast })>
+                        <option value="fast" selected=move || mode.get() == Mode::Fast>"fast"</option>
+                        <option value="full" selected=move || mode.get() == Mode::Full>"full"</option>
+                    </select>
+                </label>
+                <label>"baseline "
+                    <select data-testid="mitigation-baseline" on:change=move |ev| baseline.set(event_target_value(&ev).parse().unwrap_or(0))>
+                        <option value="0">"current scenario"</option>
+                        {move || pins().into_iter().enumerate().map(|(i, l)| view! { <option value=(i + 1).to_string()>{format!("pin: {l}")}</option> }).collect_view()}
+                    </select>
+                </label>
+                <label>"rank by "
+                    <select data-testid="mitigation-rank-by" on:change=move |ev| rank_by.set(event_target_value(&ev))>
+                        {move || metric_options().into_iter().map(|(k, l)| { let sel = k == rank_by.get_untracked(); view! { <option value=k selected=sel>{l}</option> } }).collect_view()}
+                    </select>
+                </label>
+                <button type="button" on:click=run data-testid="mitigation-run" disabled=move || progress.get() == Progress::Running>"Run"</button>
+            </div>
+            <p class="hint">{move || if mode.get() == Mode::Fast {
+                "fast: track measures reuse the baseline's equivalent roughness and rerun only the ground (stage 3), the seed's hybrid premise; crossing, speed and vehicle measures always run in full."
+            } else {
+                "full: every stage is rerun with each measure (slower; checks the premise that the roughness hardly depends on the track)."
+            }}</p>
+            <p class="note" data-testid="mitigation-status" aria-live="polite">{status}</p>
+            {move || problem.get().map(|e| view! { <p class="errors" role="alert" data-testid="mitigation-problem">{e}</p> })}
+            <div class="charts wide"><FigureView id="mitigation-il" figure=figure style=style aspect=0.45/></div>
+            {ranking}
+            {metrics_table}
+            <Show when=move || !warnings().is_empty()>
+                <ul class="warnings" data-testid="mitigation-warnings">{move || warnings().into_iter().map(|w| view! { <li>{w}</li> }).collect_view()}</ul>
+            </Show>
+        </section>
+    }
+}
