@@ -201,6 +201,9 @@ mod tests {
         assert_eq!(Request::from_json(&r.to_json()).unwrap(), r);
         let study = Request::Study { id: 8, base: Box::new(Scenario::default()), path: "speed".into(), values: vec![20.0, 30.0] };
         assert_eq!(Request::from_json(&study.to_json()).unwrap(), study);
+        let measures = ["soft_usp", "speed_limit"].map(|k| crate::study::mitigate::parse_measure(k).unwrap()).to_vec();
+        let mitigate = Request::Mitigate { id: 11, base: Box::new(Scenario::default()), measures, mode: crate::study::mitigate::Mode::Full, rank_by: "overall_insertion_loss".into() };
+        assert_eq!(Request::from_json(&mitigate.to_json()).unwrap(), mitigate);
         let point = crate::study::StudyPoint { value: 20.0, key: Some(Default::default()), level_reference_m_per_s: 1e-9, error: None };
         let mut res = Results::new(Scenario::default());
         res.timing_ms.insert("total".into(), 1.5);
@@ -236,6 +239,17 @@ mod tests {
                 ms: 12.5,
             },
             Reply::UncertaintyRunsDone { id: 9 },
+            Reply::Mitigation {
+                id: 11,
+                output: Box::new(crate::study::mitigate::MitigationOutput {
+                    band_hz: vec![10.0, 12.5],
+                    baseline_total_db: vec![70.25, 71.5],
+                    reference_m_per_s: 1e-9,
+                    measures: vec![],
+                    rank_by: "fta_lv_max_vdb".into(),
+                    ranking: vec![crate::study::mitigate::RankEntry { name: "ubm".into(), reduction: 0.1 + 0.2, unit: "VdB".into() }],
+                }),
+            },
             Reply::Map { id: 9, index: 0, total: 2, map: Box::default() },
             Reply::Bench { id: 10, total_ms: vec![250.5], stages_ms: [("total".to_string(), vec![249.0])].into_iter().collect() },
         ] {
