@@ -63,6 +63,10 @@ pub fn MitigationCard() -> impl IntoView {
     let run_id = StoredValue::new(0u64);
     let client: StoredValue<Option<WorkerClient>, LocalStorage> = StoredValue::new_local(None);
 
+    // The scenario the shown study ran on (the test hook hands it to the CLI).
+    let ran_on: RwSignal<Option<crate::scenario::Scenario>> = RwSignal::new(None);
+    install_test_hook(output, progress, ran_on);
+
     let on_event = move |ev: Event| match ev {
         Event::Reply(Reply::Mitigation { id, output: o }) if id == run_id.get_value() => {
             output.set(Some(*o));
@@ -111,6 +115,7 @@ pub fn MitigationCard() -> impl IntoView {
         let id = run_id.get_value() + 1;
         run_id.set_value(id);
         progress.set(Progress::Running);
+        ran_on.set(Some(base.clone()));
         if client.with_value(|c| c.is_none()) {
             client.set_value(Some(WorkerClient::new(on_event)));
         }
@@ -324,4 +329,31 @@ pub fn MitigationCard() -> impl IntoView {
             </Show>
         </section>
     }
+}
+
+/// `window.crossvibTest.mitigation()`: the card's state, the study's output (JSON, as the CLI writes
+/// it) and the baseline scenario it ran on, for the browser tests.
+fn install_test_hook(output: RwSignal<Option<MitigationOutput>>, progress: RwSignal<Progress>, ran_on: RwSignal<Option<crate::scenario::Scenario>>) {
+    use wasm_bindgen::prelude::*;
+    let Ok(w) = super::dom::window() else { return };
+    let Ok(api) = js_sys::Reflect::get(&w, &"crossvibTest".into()) else { return };
+    if !api.is_object() {
+        return;
+    }
+    let f = Closure::<dyn Fn() -> JsValue>::new(move || {
+        let state = match progress.get_untracked() {
+            Progress::Idle => "idle".to_string(),
+            Progress::Running => "running".to_string(),
+            Progress::Done => "done".to_string(),
+            Progress::Failed(e) => format!("failed: {e}"),
+        };
+        let json = serde_json::json!({
+            "state": state,
+            "output": output.with_untracked(|o| o.as_ref().and_then(|o| serde_json::to_value(o).ok())),
+            "scenario": ran_on.with_untracked(|s| s.as_ref().and_then(|s| serde_json::to_value(s).ok())),
+        });
+        JsValue::from_str(&json.to_string())
+    });
+    let _ = js_sys::Reflect::set(&api, &"mitigation".into(), f.as_ref());
+    f.forget();
 }
