@@ -178,6 +178,8 @@ pub fn MitigationCard() -> impl IntoView {
                 .edits
                 .iter()
                 .enumerate()
+                // A switch (`crossing.moveable_point = true`) is the measure itself: nothing to edit.
+                .filter(|(_, (_, v))| v.parse::<f64>().is_ok())
                 .map(|(j, (path, _))| {
                     let short = path.rsplit('.').next().unwrap_or(path);
                     view! {
@@ -224,7 +226,7 @@ pub fn MitigationCard() -> impl IntoView {
                     .collect_view();
                 view! {
                     <h3>{format!("Ranking by {} (largest reduction first)", o.rank_by)}</h3>
-                    <div class="table-wrap"><table data-testid="mitigation-ranking">
+                    <div class="table-wrap"><table class="data" data-testid="mitigation-ranking">
                         <thead><tr><th scope="col">"#"</th><th scope="col">"measure"</th><th scope="col">"reduction"</th><th scope="col">"mode"</th><th scope="col"></th></tr></thead>
                         <tbody>{rows}</tbody>
                     </table></div>
@@ -237,6 +239,7 @@ pub fn MitigationCard() -> impl IntoView {
         output.with(|o| {
             o.as_ref().filter(|o| !o.measures.is_empty()).map(|o| {
                 let head = o.measures.iter().map(|m| view! { <th scope="col">{label(&m.name)}" (change)"</th> }).collect_view();
+                let crit_head = o.measures.iter().map(|m| view! { <th scope="col">{label(&m.name)}</th> }).collect_view();
                 let first = &o.measures[0];
                 let rows = first
                     .metrics
@@ -272,13 +275,13 @@ pub fn MitigationCard() -> impl IntoView {
                     .collect_view();
                 view! {
                     <h3>"Metrics before and after"</h3>
-                    <div class="table-wrap"><table data-testid="mitigation-metrics">
-                        <thead><tr><th scope="col">"metric"</th><th scope="col">"baseline"</th>{head.clone()}</tr></thead>
+                    <div class="table-wrap"><table class="data" data-testid="mitigation-metrics">
+                        <thead><tr><th scope="col">"metric"</th><th scope="col">"baseline"</th>{head}</tr></thead>
                         <tbody>{rows}</tbody>
                     </table></div>
                     <h3>"Criteria before and after (margin: limit − value)"</h3>
-                    <div class="table-wrap"><table data-testid="mitigation-criteria">
-                        <thead><tr><th scope="col">"criterion"</th><th scope="col">"baseline"</th>{head}</tr></thead>
+                    <div class="table-wrap"><table class="data" data-testid="mitigation-criteria">
+                        <thead><tr><th scope="col">"criterion"</th><th scope="col">"baseline"</th>{crit_head}</tr></thead>
                         <tbody>{crit_rows}</tbody>
                     </table></div>
                 }
@@ -325,7 +328,10 @@ pub fn MitigationCard() -> impl IntoView {
             {ranking}
             {metrics_table}
             <Show when=move || !warnings().is_empty()>
-                <ul class="warnings" data-testid="mitigation-warnings">{move || warnings().into_iter().map(|w| view! { <li>{w}</li> }).collect_view()}</ul>
+                <details class="warnings-box" data-testid="mitigation-warnings">
+                    <summary>{move || format!("Warnings of the measures' runs ({})", warnings().len())}</summary>
+                    <ul class="warnings">{move || warnings().into_iter().map(|w| view! { <li>{w}</li> }).collect_view()}</ul>
+                </details>
             </Show>
         </section>
     }
