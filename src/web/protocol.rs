@@ -47,6 +47,15 @@ pub enum Request {
         #[serde(default)]
         vehicles: u32,
     },
+    /// A mitigation study (`study::mitigate::run`): `base` and each of `measures` in `mode`,
+    /// ranked by `rank_by`; answered by one [`Reply::Mitigation`] or [`Reply::Failed`].
+    Mitigate {
+        id: u64,
+        base: Box<Scenario>,
+        measures: Vec<crate::study::mitigate::Measure>,
+        mode: crate::study::mitigate::Mode,
+        rank_by: String,
+    },
     /// Test hook: make the worker fail the way a bug would (a panic), to exercise recovery.
     Crash,
 }
@@ -81,6 +90,8 @@ pub enum Reply {
     /// The wall time of each run of benchmark `id` and each stage's share of it (the chain's
     /// `timing_ms` keys) [ms].
     Bench { id: u64, total_ms: Vec<f64>, stages_ms: BTreeMap<String, Vec<f64>> },
+    /// The outcome of mitigation study `id`.
+    Mitigation { id: u64, output: Box<crate::study::mitigate::MitigationOutput> },
     /// The chain refused or failed on request `id` (an invalid field, a numerical breakdown).
     Failed { id: u64, error: ChainError },
     /// The worker could not read a request.
@@ -193,6 +204,9 @@ mod tests {
         assert_eq!(Request::from_json(&r.to_json()).unwrap(), r);
         let study = Request::Study { id: 8, base: Box::new(Scenario::default()), path: "speed".into(), values: vec![20.0, 30.0] };
         assert_eq!(Request::from_json(&study.to_json()).unwrap(), study);
+        let measures = ["soft_usp", "speed_limit"].map(|k| crate::study::mitigate::parse_measure(k).unwrap()).to_vec();
+        let mitigate = Request::Mitigate { id: 11, base: Box::new(Scenario::default()), measures, mode: crate::study::mitigate::Mode::Full, rank_by: "overall_insertion_loss".into() };
+        assert_eq!(Request::from_json(&mitigate.to_json()).unwrap(), mitigate);
         let point = crate::study::StudyPoint { value: 20.0, key: Some(Default::default()), level_reference_m_per_s: 1e-9, error: None };
         let mut res = Results::new(Scenario::default());
         res.timing_ms.insert("total".into(), 1.5);
@@ -228,6 +242,17 @@ mod tests {
                 ms: 12.5,
             },
             Reply::UncertaintyRunsDone { id: 9 },
+            Reply::Mitigation {
+                id: 11,
+                output: Box::new(crate::study::mitigate::MitigationOutput {
+                    band_hz: vec![10.0, 12.5],
+                    baseline_total_db: vec![70.25, 71.5],
+                    reference_m_per_s: 1e-9,
+                    measures: vec![],
+                    rank_by: "fta_lv_max_vdb".into(),
+                    ranking: vec![crate::study::mitigate::RankEntry { name: "ubm".into(), reduction: 0.1 + 0.2, unit: "VdB".into() }],
+                }),
+            },
             Reply::Map { id: 9, index: 0, total: 2, map: Box::default() },
             Reply::Bench { id: 10, total_ms: vec![250.5], stages_ms: [("total".to_string(), vec![249.0])].into_iter().collect() },
         ] {
