@@ -11,7 +11,14 @@
 //! stages in order and caches each stage's output; a later stage's product that an earlier one needs
 //! (the ground model's rail receptance for stage 2) is handed down by the chain through the neutral
 //! [`receptance`] types, so no stage imports a later one (`tests/arrows.rs` enforces the order
-//! scenario → geometry → dynamics → roughness → ground → assessment → results → chain → study).
+//! scenario → geometry → dynamics → roughness → ground → building → assessment → results → chain →
+//! study). [`building`] is a pure step after the ground and before the assessment: with a
+//! `receiver.building` it turns the free-field receiver history into the floor's (E DIN 45672-3
+//! tables, FTA, or a physical model), and the assessment then reads the floor (indoors) with the free
+//! field's beside it. Track measures (`track.measures`) are parameters of both track models (stage
+//! 1's moving track, stage 3's track on the ground); [`study::mitigate`] compares them with a
+//! baseline (insertion loss, verdicts before and after), rerunning stage 3 only on the baseline's
+//! equivalent roughness in its fast mode.
 //! Every stage shares three neutral numerical helpers: [`linalg::Matrix2`], the one 2×2 complex
 //! matrix (receptances over the two contacts, the soil's stiffness blocks), [`interp`], the one
 //! table lookup and interpolation (each caller chooses hold, refuse or extrapolate outside its
