@@ -419,9 +419,15 @@ impl AppState {
                     return; // stale
                 }
                 let mut early = *results;
-                // Until stage 3 arrives, the ground card keeps the last complete ground, marked stale.
+                // Until stage 3 arrives, the ground card keeps the last complete ground, marked stale,
+                // and so do the building and the verdicts that rest on it (the summary at the top
+                // keeps its height: the page does not jump while the ground is computed).
                 if let Some(prev) = self.results.get_untracked() {
                     early.ground = prev.ground.clone();
+                    early.building = prev.building.clone();
+                    early.assessment = prev.assessment.clone();
+                    early.assessment_free_field = prev.assessment_free_field.clone();
+                    early.assessment_at = prev.assessment_at.clone();
                     early.warnings.extend(prev.warnings.iter().filter(|w| w.stage == "ground").cloned());
                 }
                 let ground = STAGES.iter().position(|s| s.0 == "ground").unwrap_or(STAGES.len());
