@@ -19,6 +19,7 @@
 //! (solid, dashed, dotted) says which quantity it is, so no information is carried by colour alone.
 
 mod assessment;
+mod building;
 mod charts;
 pub mod csv;
 mod study;
@@ -27,6 +28,7 @@ mod map;
 mod uncertainty;
 
 pub use assessment::assessment_figure;
+pub use building::{building_history_figure, building_path_figure, building_room_figure};
 pub use charts::*;
 pub use study::{study_figure, StudyMetric};
 pub use uncertainty::{criteria_csv, force_band_figure, ground_band_figure, metrics_csv, percentile_band_figure, ranking_csv, roughness_band_figure, sensitivity_figure, BandSet};
@@ -103,10 +105,16 @@ pub enum ChartKind {
     GroundLevels,
     /// Receiver time history with the running RMS and limit lines (assessment).
     AssessmentHistory,
+    /// Band levels free field → foundation → floor (building at the receiver).
+    BuildingPath,
+    /// The room's sound pressure level per band (building).
+    BuildingRoom,
+    /// The floor's velocity history beside the free field's (building).
+    BuildingHistory,
 }
 
 impl ChartKind {
-    pub const ALL: [ChartKind; 9] = [
+    pub const ALL: [ChartKind; 12] = [
         ChartKind::Crossing,
         ChartKind::WheelProfile,
         ChartKind::ContactForceTime,
@@ -116,6 +124,9 @@ impl ChartKind {
         ChartKind::Roughness,
         ChartKind::GroundLevels,
         ChartKind::AssessmentHistory,
+        ChartKind::BuildingPath,
+        ChartKind::BuildingRoom,
+        ChartKind::BuildingHistory,
     ];
 
     /// Stable identifier (file names, test ids).
@@ -130,6 +141,9 @@ impl ChartKind {
             ChartKind::Roughness => "roughness",
             ChartKind::GroundLevels => "ground-levels",
             ChartKind::AssessmentHistory => "assessment-history",
+            ChartKind::BuildingPath => "building-path",
+            ChartKind::BuildingRoom => "building-room",
+            ChartKind::BuildingHistory => "building-history",
         }
     }
 
@@ -150,6 +164,9 @@ impl ChartKind {
             ChartKind::Roughness => roughness_figure(data, style),
             ChartKind::GroundLevels => ground_figure(data, style),
             ChartKind::AssessmentHistory => assessment_figure(data, style),
+            ChartKind::BuildingPath => building_path_figure(data, style),
+            ChartKind::BuildingRoom => building_room_figure(data, style),
+            ChartKind::BuildingHistory => building_history_figure(data, style),
         }
     }
 

@@ -41,6 +41,9 @@ const STUDENT_TEXT: &[(&str, &str)] = &[
 pub fn AssessmentCard() -> impl IntoView {
     let state = expect_context::<AppState>();
     let assessment = move || state.display.with(|r| r.as_ref().and_then(|r| r.assessment.clone()));
+    // With a building, `assessment` is the floor's and the free field's stands beside it.
+    let free_field = move || state.display.with(|r| r.as_ref().and_then(|r| r.assessment_free_field.clone()));
+    let evaluated_at = move || state.display.with(|r| r.as_ref().map(|r| r.assessment_at.clone()));
     let has_ground = move || state.display.with(|r| r.as_ref().is_some_and(|r| r.ground.is_some()));
     let pinned = move || -> Vec<(String, Option<Assessment>)> { state.pins.get().into_iter().map(|p| (p.label.clone(), p.results.assessment.clone())).collect() };
     let inputs = move || {
@@ -63,6 +66,10 @@ pub fn AssessmentCard() -> impl IntoView {
         <section class="stage-card" data-testid="card-assessment" aria-label="Assessment">
             <header><h2>"Assessment against the standards"</h2></header>
             <p class="explain">{inputs}</p>
+            {move || evaluated_at().map(|at| view! {
+                <p class="evaluated-at" data-testid="assessment-at"><strong>{format!("Evaluated {at}")}</strong>
+                    {if at == "free field" { " — on the open ground surface; add a building in the Building card for the indoor values the criteria are written for." } else { " — the floor's values; the free field's stand beside them." }}</p>
+            })}
             <div class="charts wide"><Chart kind=ChartKind::AssessmentHistory aspect=0.45/></div>
             {move || match assessment() {
                 None => view! {
@@ -76,20 +83,25 @@ pub fn AssessmentCard() -> impl IntoView {
                 }.into_any(),
                 Some(a) => {
                     let pins = pinned();
+                    let ff = free_field();
+                    let ff_head = ff.is_some().then(|| view! { <th scope="col">"free field"</th> });
                     view! {
                         <div class="table-wrap">
                             <table class="data" data-testid="assessment-metrics">
                                 <caption>"Metrics of the receiver's time history"</caption>
                                 <thead><tr>
                                     <th scope="col">"metric"</th><th scope="col">"current"</th>
+                                    {ff_head}
                                     {pins.iter().map(|(l, _)| view! { <th scope="col">{l.clone()}</th> }).collect_view()}
                                     <th scope="col">"unit"</th><th scope="col">"standard"</th>
                                 </tr></thead>
                                 <tbody>
                                     {a.metrics.iter().map(|m| {
+                                        let free: Option<String> = ff.as_ref().map(|f| f.value(&m.key).map(num).unwrap_or_else(|| "—".into()));
                                         let others: Vec<String> = pins.iter().map(|(_, p)| p.as_ref().and_then(|p| p.value(&m.key)).map(num).unwrap_or_else(|| "—".into())).collect();
                                         view! { <tr>
                                             <th scope="row">{m.name.clone()}</th><td>{num(m.value)}</td>
+                                            {free.map(|v| view! { <td data-testid="free-field-value">{v}</td> })}
                                             {others.into_iter().map(|v| view! { <td>{v}</td> }).collect_view()}
                                             <td>{m.unit.clone()}</td><td>{m.standard.clone()}</td>
                                         </tr> }

@@ -120,7 +120,7 @@ pub fn NumberField(field: Field) -> impl IntoView {
 
 /// Validation messages under a field.
 #[component]
-fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
+pub(super) fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
     view! {
         <Show when=move || errors.with(|e| !e.is_empty())>
             <ul class="errors" role="alert">
@@ -133,11 +133,11 @@ fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
 /// A choice among named options (an enum of the scenario).
 #[derive(Clone, Copy)]
 pub(super) struct Choice {
-    path: &'static str,
-    label: &'static str,
-    options: &'static [(&'static str, &'static str)],
-    get: fn(&Scenario) -> &'static str,
-    set: fn(&mut Scenario, &str),
+    pub(super) path: &'static str,
+    pub(super) label: &'static str,
+    pub(super) options: &'static [(&'static str, &'static str)],
+    pub(super) get: fn(&Scenario) -> &'static str,
+    pub(super) set: fn(&mut Scenario, &str),
 }
 
 impl Choice {
@@ -182,7 +182,7 @@ pub fn sync_select(node: NodeRef<leptos::html::Select>, value: impl Fn() -> Stri
 }
 
 #[component]
-fn ChoiceField(choice: Choice) -> impl IntoView {
+pub(super) fn ChoiceField(choice: Choice) -> impl IntoView {
     let state = expect_context::<AppState>();
     let c = choice;
     let errors = move || {

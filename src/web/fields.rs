@@ -489,7 +489,7 @@ pub fn groups() -> Vec<Group> {
 }
 
 /// A display number to a count; non-finite or negative becomes 0 (which validation then names).
-fn to_u32(v: f64) -> u32 {
+pub(super) fn to_u32(v: f64) -> u32 {
     if v.is_finite() && v >= 0.0 {
         v.round().min(f64::from(u32::MAX)) as u32
     } else {

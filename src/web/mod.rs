@@ -6,6 +6,7 @@
 //! computes physics: it edits a [`Scenario`](crate::scenario::Scenario), sends it to the worker,
 //! and draws the [`Results`](crate::results::Results) it gets back with [`crate::plots`].
 
+pub mod building_fields;
 pub mod docs;
 pub mod estimate;
 pub mod explain;
@@ -18,6 +19,8 @@ pub mod uncertainty_form;
 mod app;
 #[cfg(target_arch = "wasm32")]
 mod assessment_view;
+#[cfg(target_arch = "wasm32")]
+mod building_view;
 #[cfg(target_arch = "wasm32")]
 mod chart;
 #[cfg(target_arch = "wasm32")]

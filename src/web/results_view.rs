@@ -321,6 +321,7 @@ pub fn ResultsView() -> impl IntoView {
             <div class="stale-note" aria-hidden="true">"updating…"</div>
             <StageCard index=3 charts=vec![ChartKind::GroundLevels]/>
             <super::assessment_view::AssessmentCard/>
+            <super::building_view::BuildingCard/>
             <super::map_view::MapCard/>
             <StageCard index=0 charts=vec![ChartKind::Crossing, ChartKind::WheelProfile]/>
             <StageCard index=1 charts=vec![ChartKind::ContactForceTime, ChartKind::ContactForcePosition]/>
