@@ -114,9 +114,17 @@ fn every_chart_draws_empty_results_with_axis_labels() {
     }
 }
 
+/// `synthetic` with a building at the receiver and its transfer (the library's, on the made-up ground).
+pub(crate) fn with_building(mut r: Results, key: &str) -> Results {
+    let p = crate::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == key).unwrap();
+    r.scenario.receiver.building = Some((p.building)());
+    r.building = r.ground.as_ref().and_then(|g| crate::building::transfer(&r.scenario, g)).map(|b| b.output);
+    r
+}
+
 #[test]
 fn every_chart_except_the_wheel_draws_synthetic_data() {
-    let r = synthetic(0.0);
+    let r = with_building(synthetic(0.0), "apartment_block_concrete");
     for kind in ChartKind::ALL {
         let fig = kind.figure(&[&r], &PlotStyle::default());
         assert!(fig.has_data(), "{}", kind.id());
@@ -349,4 +357,47 @@ fn the_rail_receptance_curve_says_where_r_r_came_from_and_the_ground_curve_is_no
     let ground = series(&r);
     assert!(ground.contains(&"|R_R,11| rail (from the ground model)".to_string()), "{ground:?}");
     assert!(!ground.iter().any(|s| s.contains("track on the ground")), "{ground:?}");
+}
+
+/// The path figure plots the results' own bands: free field = ground.total_db, foundation and floor
+/// = the worst case's, room = its room_db; the CSV has every floor band; pins add their floor only.
+#[test]
+fn building_figures_draw_the_results_building_bands() {
+    for key in ["detached_house_timber", "apartment_block_concrete", "office_on_piles"] {
+        let r = with_building(synthetic(0.0), key);
+        let b = r.building.as_ref().unwrap();
+        let c = b.worst().unwrap();
+        let g = r.ground.as_ref().unwrap();
+        assert_eq!(b.free_field_db, g.total_db, "{key}");
+        let fig = building_path_figure(&[&r], &PlotStyle::default());
+        let series = |name: &str| fig.curves.iter().find(|k| k.series == name).unwrap_or_else(|| panic!("{key}: no {name}")).points.clone();
+        let expect = |levels: &[f64]| g.band_hz.iter().copied().zip(levels.iter().copied()).collect::<Vec<_>>();
+        assert_eq!(series("free field (ground surface)"), expect(&g.total_db), "{key}");
+        assert_eq!(series("foundation"), expect(&c.foundation_db), "{key}");
+        assert_eq!(series("floor"), expect(&c.floor_db), "{key}");
+        // The step each transfer makes: floor − free field = foundation step + floor step.
+        for k in 0..g.band_hz.len() {
+            let step = c.floor_db[k] - g.total_db[k];
+            assert!((step - (c.foundation_step_db[k] + c.floor_step_db[k])).abs() < 1e-9, "{key} band {k}: {step}");
+        }
+        assert!(fig.y.label.contains("dB re 1e-9 m/s"), "{}", fig.y.label);
+        let csv = fig.csv();
+        assert!(csv.lines().count() > g.band_hz.len(), "{csv}");
+        let room = building_room_figure(&[&r], &PlotStyle::default());
+        assert_eq!(room.curves[0].points, expect(&c.room_db), "{key}");
+        let h = building_history_figure(&[&r], &PlotStyle::default());
+        let floor = &b.floor_time_history.as_ref().unwrap();
+        let drawn = &h.curves.iter().find(|k| k.series == "floor v(t)").unwrap().points;
+        assert_eq!(drawn[0], (floor.t_s[0], floor.velocity_m_per_s[0] * 1e3));
+        // A pin adds its floor curve only, in its own colour.
+        let pin = with_building(synthetic(3.0), key);
+        let two = building_path_figure(&[&r, &pin], &PlotStyle::default());
+        assert_eq!(two.curves.len(), 4);
+        assert_eq!(two.curves[3].scenario, 1);
+        assert_eq!(two.curves[3].points, expect(&pin.building.as_ref().unwrap().worst().unwrap().floor_db));
+    }
+    // Without a building: nothing drawn, the message says why.
+    let r = synthetic(0.0);
+    assert!(!building_path_figure(&[&r], &PlotStyle::default()).has_data());
+    assert!(!building_history_figure(&[&r], &PlotStyle::default()).has_data());
 }
