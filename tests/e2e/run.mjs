@@ -6,6 +6,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { serve, launch, waitForResults } from './lib.mjs';
 import { register as registerUncertainty } from './uncertainty.mjs';
+import { register as registerBuilding } from './building.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = path.resolve(process.argv[2] || path.join(here, '../../dist'));
@@ -982,6 +983,7 @@ test('the Assessment card shows metrics, verdicts in words and limit lines, and 
 });
 
 registerUncertainty(test, { sel, assert, eq, download });
+registerBuilding(test, { sel, assert, eq, download });
 
 /** The map's events (`map:<grid>:<grids>`, version, ms) and the time of the results they follow. */
 async function mapTimes(page, version) {
