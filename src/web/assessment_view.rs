@@ -67,7 +67,7 @@ pub fn AssessmentCard() -> impl IntoView {
             <header><h2>"Assessment against the standards"</h2></header>
             <p class="explain">{inputs}</p>
             {move || evaluated_at().map(|at| view! {
-                <p class="evaluated-at" data-testid="assessment-at"><strong>{format!("Evaluated {at}")}</strong>
+                <p class="evaluated-at" data-testid="assessment-at"><strong>{format!("Evaluated: {at}")}</strong>
                     {if at == "free field" { " — on the open ground surface; add a building in the Building card for the indoor values the criteria are written for." } else { " — the floor's values; the free field's stand beside them." }}</p>
             })}
             <div class="charts wide"><Chart kind=ChartKind::AssessmentHistory aspect=0.45/></div>

@@ -31,7 +31,7 @@ export function register(test, { sel, assert, eq }) {
       await page.goto(url);
       await waitForResults(page);
       eq(await page.inputValue(sel('building-preset')), 'none', 'no building by default');
-      assert(/Evaluated free field/.test(await page.textContent(sel('assessment-at'))), 'free field before');
+      assert(/Evaluated: free field/.test(await page.textContent(sel('assessment-at'))), 'free field before');
       await page.selectOption(sel('building-preset'), PRESET);
       await page.waitForFunction(() => window.crossvibTest.state().resultsVersion > 1);
       await waitForResults(page, 60000);
@@ -57,7 +57,7 @@ export function register(test, { sel, assert, eq }) {
       assert(await page.isVisible(sel('chart-building-history')), 'floor history chart');
       // Indoors, with the free field's values beside.
       const at = await page.textContent(sel('assessment-at'));
-      assert(/Evaluated indoors/.test(at) && at.includes(out.assessment_at), `assessment-at: ${at} vs CLI ${out.assessment_at}`);
+      assert(/Evaluated: indoors/.test(at) && at.includes(out.assessment_at), `assessment-at: ${at} vs CLI ${out.assessment_at}`);
       assert((await page.$$(sel('free-field-value'))).length > 3, 'free-field column');
       // No horizontal scrolling.
       const { sw, iw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, iw: window.innerWidth }));
@@ -74,7 +74,7 @@ export function register(test, { sel, assert, eq }) {
       await other.goto(link);
       await waitForResults(other, 60000);
       eq(await other.inputValue(sel('building-preset')), PRESET, 'reopened preset');
-      assert(/Evaluated indoors/.test(await other.textContent(sel('assessment-at'))), 'reopened indoors');
+      assert(/Evaluated: indoors/.test(await other.textContent(sel('assessment-at'))), 'reopened indoors');
       await other.close();
       // A value out of bounds is named at its field, and "No building" returns to the free field.
       await page.fill(sel('field-receiver.building.floor_natural_frequency_hz'), '500');
@@ -82,7 +82,7 @@ export function register(test, { sel, assert, eq }) {
       await page.waitForFunction(() => document.querySelector('[data-testid="building-editors"] .errors'));
       await page.selectOption(sel('building-preset'), 'none');
       await waitForResults(page, 60000);
-      assert(/Evaluated free field/.test(await page.textContent(sel('assessment-at'))), 'free field after');
+      assert(/Evaluated: free field/.test(await page.textContent(sel('assessment-at'))), 'free field after');
     });
   }
 }
