@@ -142,10 +142,11 @@ impl WireResults {
     }
 
     /// The complete results from the early results (`Partial`, joined) and this `Rest`: stages 0–2
-    /// from the early ones, the ground, timings, cache hits and warnings from the rest.
+    /// from the early ones; the ground, the building, the assessments and where they apply, timings,
+    /// cache hits and warnings from the rest.
     pub fn complete(self, early: Results) -> Results {
-        let WireResults { schema, ground, assessment, timing_ms, cached, warnings, .. } = self;
-        Results { schema, ground, assessment, timing_ms, cached, warnings, ..early }
+        let WireResults { schema, ground, assessment, building, assessment_free_field, assessment_at, timing_ms, cached, warnings, .. } = self;
+        Results { schema, ground, assessment, building, assessment_free_field, assessment_at, timing_ms, cached, warnings, ..early }
     }
 
     /// `(id, kind, results)` as bytes.
@@ -291,11 +292,21 @@ mod tests {
     }
 
     /// What the worker sends for a run with early results — Partial (stages 0–2), then Rest (the
-    /// ground and the bookkeeping) — joins into exactly the complete results.
+    /// ground, the building and the bookkeeping) — joins into exactly the complete results, with
+    /// and without a building at the receiver.
     #[test]
     fn partial_then_rest_joins_into_the_complete_results() {
+        let mut housed = Scenario::default();
+        housed.receiver.building = Some((crate::building::presets::BUILDING_PRESETS[1].building)());
+        for s in [Scenario::default(), housed] {
+            partial_then_rest(&s);
+        }
+    }
+
+    fn partial_then_rest(s: &Scenario) {
         let mut partial = None;
-        let r = crate::chain::Chain::default().run_with(&Scenario::default(), &mut |_| {}, &mut |p| partial = Some(p.clone())).unwrap();
+        let r = crate::chain::Chain::default().run_with(s, &mut |_| {}, &mut |p| partial = Some(p.clone())).unwrap();
+        assert_eq!(r.building.is_some(), s.receiver.building.is_some());
         let (early, scenario) = WireResults::split(partial.unwrap());
         let (id, kind, early) = WireResults::decode(&WireResults::encode(5, WireKind::Partial, &early).unwrap()).unwrap();
         assert_eq!((id, kind), (5, WireKind::Partial));
@@ -303,7 +314,9 @@ mod tests {
         assert!(early.ground.is_none() && early.roughness.is_some());
         let (rest, _) = WireResults::split(r.clone());
         let rest_bytes = WireResults::encode(5, WireKind::Rest, &rest.clone().without_early_stages()).unwrap();
-        assert!(rest_bytes.len() * 2 < WireResults::encode(5, WireKind::Complete, &rest).unwrap().len(), "the rest is the smaller part");
+        // The floor's history (with a building) makes the rest larger, never the whole.
+        let factor = if s.receiver.building.is_some() { 1 } else { 2 };
+        assert!(rest_bytes.len() * factor < WireResults::encode(5, WireKind::Complete, &rest).unwrap().len(), "the rest is the smaller part");
         let (_, kind, rest) = WireResults::decode(&rest_bytes).unwrap();
         assert_eq!(kind, WireKind::Rest);
         let back = rest.complete(early);

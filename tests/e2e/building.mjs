@@ -36,6 +36,14 @@ export function register(test, { sel, assert, eq }) {
       await page.waitForFunction(() => window.crossvibTest.state().resultsVersion > 1);
       await waitForResults(page, 60000);
       await page.waitForSelector(sel('chart-building-path'));
+      const floorRows = () => [...document.querySelectorAll('[data-testid="chart-building-path"] tbody tr')].filter((tr) => tr.children[1] && tr.children[1].textContent === 'floor').length;
+      try {
+        await page.waitForFunction(floorRows, null, { timeout: 90000 });
+      } catch (e) {
+        const card = await page.textContent(sel('card-building'));
+        const heads = await page.$$eval(`${sel('chart-building-path')} tr`, (r) => r.slice(0, 4).map((x) => x.textContent));
+        throw new Error(`no floor rows: status ${await page.getAttribute(sel('run-status'), 'data-status')}, rows ${JSON.stringify(heads)}, card: ${card.slice(0, 600)}`);
+      }
       assert(await page.isVisible(sel('building-editors')), 'editors shown');
       // The table: rows (scenario, series, band, level); the floor rows against the CLI.
       const rows = await page.$$eval(`${sel('chart-building-path')} tbody tr`, (r) => r.map((x) => [...x.children].map((c) => c.textContent)));
