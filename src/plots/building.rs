@@ -59,7 +59,7 @@ pub fn building_path_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         curves,
         empty_message: "No building at the receiver: choose a preset or \"a building\" above to see the path into it.".into(),
         scenario_labels: labels(data, style),
-        subtitle: current.and_then(|b| b.worst().map(|c| format!("{}; floor f_e = {} Hz (the worst case)", b.method_source, crate::format::sig(c.floor_natural_frequency_hz, 3)))),
+        subtitle: current.and_then(|b| b.worst().map(|c| format!("floor f_e = {} Hz (the worst case)", crate::format::sig(c.floor_natural_frequency_hz, 3)))),
     }
 }
 

@@ -60,7 +60,8 @@ pub fn NumberField(field: Field) -> impl IntoView {
             move || {
                 let t = text.trim();
                 let unfinished = t.is_empty() || t.ends_with(['.', ',', 'e', 'E', '-', '+']);
-                if typing.get_value() == n && !unfinished {
+                // The field may be gone by now (a Building card's editors unmount with the building).
+                if typing.try_get_value() == Some(n) && !unfinished {
                     commit(text);
                 }
             },
