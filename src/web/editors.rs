@@ -60,7 +60,8 @@ pub fn NumberField(field: Field) -> impl IntoView {
             move || {
                 let t = text.trim();
                 let unfinished = t.is_empty() || t.ends_with(['.', ',', 'e', 'E', '-', '+']);
-                if typing.get_value() == n && !unfinished {
+                // The field may be gone by now (a Building card's editors unmount with the building).
+                if typing.try_get_value() == Some(n) && !unfinished {
                     commit(text);
                 }
             },
@@ -120,7 +121,7 @@ pub fn NumberField(field: Field) -> impl IntoView {
 
 /// Validation messages under a field.
 #[component]
-fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
+pub(super) fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
     view! {
         <Show when=move || errors.with(|e| !e.is_empty())>
             <ul class="errors" role="alert">
@@ -133,11 +134,11 @@ fn FieldErrors(errors: Signal<Vec<String>>) -> impl IntoView {
 /// A choice among named options (an enum of the scenario).
 #[derive(Clone, Copy)]
 pub(super) struct Choice {
-    path: &'static str,
-    label: &'static str,
-    options: &'static [(&'static str, &'static str)],
-    get: fn(&Scenario) -> &'static str,
-    set: fn(&mut Scenario, &str),
+    pub(super) path: &'static str,
+    pub(super) label: &'static str,
+    pub(super) options: &'static [(&'static str, &'static str)],
+    pub(super) get: fn(&Scenario) -> &'static str,
+    pub(super) set: fn(&mut Scenario, &str),
 }
 
 impl Choice {
@@ -182,7 +183,7 @@ pub fn sync_select(node: NodeRef<leptos::html::Select>, value: impl Fn() -> Stri
 }
 
 #[component]
-fn ChoiceField(choice: Choice) -> impl IntoView {
+pub(super) fn ChoiceField(choice: Choice) -> impl IntoView {
     let state = expect_context::<AppState>();
     let c = choice;
     let errors = move || {
