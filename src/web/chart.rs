@@ -169,8 +169,10 @@ pub fn follow_width(wrap: NodeRef<html::Div>, width: RwSignal<f64>) {
         let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
             if let Some(entry) = entries.get(0).dyn_ref::<web_sys::ResizeObserverEntry>() {
                 let w = entry.content_rect().width();
-                if (w - width.get_untracked()).abs() >= 1.0 {
-                    width.set(w);
+                // The observer reports once more when a chart unmounts (a Building card's charts go
+                // with the building): its width signal is gone by then.
+                if width.try_get_untracked().is_some_and(|old| (w - old).abs() >= 1.0) {
+                    width.try_set(w);
                 }
             }
         });
