@@ -5,7 +5,9 @@
 //! before), payload = base64url(deflate(JSON of the [`StudyLink`])) and check = the CRC-32 of
 //! `u1.<payload>` as 8 lower-case hex digits, like the scenario part's. A study part that is
 //! damaged, of a newer format or asks for an impossible study is refused with a reason, and the
-//! whole link with it (the app then keeps its scenario, as for any bad link).
+//! whole link with it (the app then keeps its scenario, as for any bad link). The Mitigation
+//! card's choice travels the same way as a further part `~m1.<payload>.<check>`
+//! (`study::mitigation_link`); the two parts may come in either order.
 
 use super::uncertainty::{Study, MAX_INPUTS, MAX_SAMPLES};
 use crate::scenario::{presets, share::crc32};
@@ -40,37 +42,66 @@ pub fn split(fragment: &str) -> (&str, Option<&str>) {
     }
 }
 
+/// The parts after the scenario's (what [`split`] leaves), by their letter: the uncertainty
+/// study's (`u…`) and the mitigation study's (`m…`, `study::mitigation_link`), each at most once,
+/// in either order.
+pub fn parts(rest: Option<&str>) -> Result<(Option<&str>, Option<&str>), String> {
+    let (mut study, mut mitigation) = (None, None);
+    for part in rest.into_iter().flat_map(|r| r.split(SEPARATOR)) {
+        let slot = match part.chars().next() {
+            Some('u') => &mut study,
+            Some('m') => &mut mitigation,
+            _ => return Err("the link has a part after the scenario that this crossvib does not know (it starts with neither u nor m)".into()),
+        };
+        if slot.replace(part).is_some() {
+            return Err(format!("the link has two parts starting with {}", &part[..1]));
+        }
+    }
+    Ok((study, mitigation))
+}
+
 /// The study part (without the separator) for `link`.
 pub fn encode(link: &StudyLink) -> Result<String, String> {
-    let json = serde_json::to_vec(link).map_err(|e| format!("cannot serialise the study: {e}"))?;
-    let body = format!("u{STUDY_LINK_VERSION}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(&json, 9)));
+    encode_part('u', STUDY_LINK_VERSION, link)
+}
+
+/// `<tag><version>.<payload>.<check>` for `value` (the format in the module docs).
+pub(crate) fn encode_part<T: Serialize>(tag: char, version: u32, value: &T) -> Result<String, String> {
+    let json = serde_json::to_vec(value).map_err(|e| format!("cannot serialise the study: {e}"))?;
+    let body = format!("{tag}{version}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(&json, 9)));
     Ok(format!("{body}.{:08x}", crc32(body.as_bytes())))
 }
 
 /// The study of a study part (without the separator), or why it cannot be opened.
 pub fn decode(part: &str) -> Result<StudyLink, String> {
-    let damaged = |what: &str| format!("the link's uncertainty study is damaged: {what}");
-    let rest = part.strip_prefix('u').ok_or_else(|| damaged("it does not start with u1."))?;
+    let link: StudyLink = decode_part('u', STUDY_LINK_VERSION, "uncertainty study", part)?;
+    check_study(&link)?;
+    Ok(link)
+}
+
+/// The value of a part written by [`encode_part`], or why it cannot be opened (`what` names the
+/// part in the reason: "the link's {what} is damaged: …").
+pub(crate) fn decode_part<T: serde::de::DeserializeOwned>(tag: char, current: u32, what: &str, part: &str) -> Result<T, String> {
+    let damaged = |why: &str| format!("the link's {what} is damaged: {why}");
+    let rest = part.strip_prefix(tag).ok_or_else(|| damaged(&format!("it does not start with {tag}{current}.")))?;
     let version: u32 = rest.split('.').next().and_then(|v| v.parse().ok()).ok_or_else(|| damaged("it has no format version"))?;
-    if version == 0 || version > STUDY_LINK_VERSION {
-        return Err(format!("the link's uncertainty study has format {version}; this crossvib reads format {STUDY_LINK_VERSION}"));
+    if version == 0 || version > current {
+        return Err(format!("the link's {what} has format {version}; this crossvib reads format {current}"));
     }
     let (body, check) = part.rsplit_once('.').filter(|(_, c)| c.len() == 8).ok_or_else(|| damaged("its check code is missing (was it cut short?)"))?;
     if u32::from_str_radix(check, 16).ok() != Some(crc32(body.as_bytes())) || check.chars().any(|c| c.is_ascii_uppercase()) {
         return Err(damaged("its check code does not match its contents (a character was changed or lost)"));
     }
-    let payload = body.split_once('.').map(|(_, p)| p).filter(|p| !p.is_empty()).ok_or_else(|| damaged("it holds no study"))?;
+    let payload = body.split_once('.').map(|(_, p)| p).filter(|p| !p.is_empty()).ok_or_else(|| damaged("it holds nothing"))?;
     let packed = B64.decode(payload).map_err(|_| damaged("its data is not valid base64url"))?;
     let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_INFLATED_LEN).map_err(|e| {
         if e.status == miniz_oxide::inflate::TINFLStatus::HasMoreOutput {
-            format!("the link's uncertainty study is too large: it inflates to more than {} kB", MAX_INFLATED_LEN >> 10)
+            format!("the link's {what} is too large: it inflates to more than {} kB", MAX_INFLATED_LEN >> 10)
         } else {
             damaged("its data does not decompress")
         }
     })?;
-    let link: StudyLink = serde_json::from_slice(&json).map_err(|e| damaged(&crate::error::without_position(&e.to_string())))?;
-    check_study(&link)?;
-    Ok(link)
+    serde_json::from_slice(&json).map_err(|e| damaged(&crate::error::without_position(&e.to_string())))
 }
 
 /// What can be checked without a scenario: the budget, the number of inputs, each distribution

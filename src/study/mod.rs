@@ -7,12 +7,14 @@
 //!   ([`sensitivity`]: Sobol indices by Saltelli's scheme, or Morris μ*) — `crossvib uncertainty`
 //!   and the app's uncertainty panel; [`link`]: such a study in a share link;
 //! * [`mitigate`]: track, crossing and vehicle measures against a baseline: insertion loss, metrics
-//!   and verdicts before and after, a ranking (`crossvib mitigate`).
+//!   and verdicts before and after, a ranking (`crossvib mitigate`); [`mitigation_link`]: the app's
+//!   chosen measures in a share link.
 //! * [`map`]: `crossvib map`'s output (a plan-view grid of receivers beside the single run).
 
 pub mod link;
 pub mod map;
 pub mod mitigate;
+pub mod mitigation_link;
 pub mod sampling;
 pub mod sensitivity;
 pub mod sweep;
