@@ -11,6 +11,7 @@ use super::worker_client::{Event, WorkerClient};
 use crate::format::{sig, signed};
 use crate::plots::{insertion_loss_figure, PlotStyle};
 use crate::study::mitigate::{preset, Measure, MitigationOutput, Mode, PRESETS};
+use crate::study::mitigation_link::{LinkedMeasure, MitigationLink};
 use leptos::prelude::*;
 
 /// The metric ranked by unless the user picks another (CLI `--rank-by` default).
@@ -27,6 +28,43 @@ enum Progress {
 /// A preset's label for a measure name (the name itself when it is no preset).
 fn label(name: &str) -> String {
     preset(name).map_or_else(|| name.to_string(), |p| p.label.to_string())
+}
+
+/// The measures the card starts with.
+const DEFAULT_CHOSEN: [&str; 3] = ["soft_usp", "ubm", "soft_rail_pads"];
+
+/// The card's choice as the share link carries it: the chosen presets in the presets' order.
+fn choice_of(chosen: &[String], values: &[Vec<String>], mode: Mode, rank_by: String) -> MitigationLink {
+    let measures = PRESETS
+        .iter()
+        .zip(values)
+        .filter(|(p, _)| chosen.iter().any(|k| k == p.key))
+        .map(|(p, v)| LinkedMeasure { key: p.key.to_string(), values: v.clone() })
+        .collect();
+    MitigationLink { measures, mode, rank_by }
+}
+
+/// The card's defaults: three measures at their presets' values, fast, ranked by FTA L_V,max.
+fn default_choice() -> MitigationLink {
+    let measures = PRESETS
+        .iter()
+        .filter(|p| DEFAULT_CHOSEN.contains(&p.key))
+        .map(|p| LinkedMeasure { key: p.key.to_string(), values: p.edits.iter().map(|(_, v)| v.to_string()).collect() })
+        .collect();
+    MitigationLink { measures, mode: Mode::Fast, rank_by: DEFAULT_RANK_BY.to_string() }
+}
+
+/// The card's signals' values (chosen keys, every preset's values, mode, metric) for a choice; a
+/// preset not chosen keeps its typical values.
+fn card_of(l: &MitigationLink) -> (Vec<String>, Vec<Vec<String>>, Mode, String) {
+    let values = PRESETS
+        .iter()
+        .map(|p| match l.measures.iter().find(|m| m.key == p.key) {
+            Some(m) => m.values.clone(),
+            None => p.edits.iter().map(|(_, v)| v.to_string()).collect(),
+        })
+        .collect();
+    (l.measures.iter().map(|m| m.key.clone()).collect(), values, l.mode, l.rank_by.clone())
 }
 
 /// The measure of preset `key` with the card's edited values.
@@ -50,11 +88,37 @@ const TEACHING: &str = "A resilient element (pad, mat) under a mass makes a new 
 #[component]
 pub fn MitigationCard() -> impl IntoView {
     let state = expect_context::<AppState>();
-    // Per preset: chosen, and the values of its edits (as text, editable).
-    let chosen: RwSignal<Vec<String>> = RwSignal::new(vec!["soft_usp".into(), "ubm".into(), "soft_rail_pads".into()]);
-    let values: RwSignal<Vec<Vec<String>>> = RwSignal::new(PRESETS.iter().map(|p| p.edits.iter().map(|(_, v)| v.to_string()).collect()).collect());
+    // Per preset: chosen, and the values of its edits (as text, editable); a link's choice if it brought one.
+    let chosen: RwSignal<Vec<String>> = RwSignal::new(vec![]);
+    let values: RwSignal<Vec<Vec<String>>> = RwSignal::new(vec![]);
     let mode = RwSignal::new(Mode::Fast);
-    let rank_by = RwSignal::new(DEFAULT_RANK_BY.to_string());
+    let rank_by = RwSignal::new(String::new());
+    let from_link = RwSignal::new(false);
+    let restore = move |l: Option<MitigationLink>| {
+        let (c, v, m, r) = card_of(l.as_ref().unwrap_or(&default_choice()));
+        chosen.set(c);
+        values.set(v);
+        mode.set(m);
+        rank_by.set(r);
+        from_link.set(l.is_some());
+    };
+    restore(state.linked_mitigation.get_untracked());
+    // A link opened on the running page brings its choice here too.
+    Effect::new(move |first: Option<()>| {
+        let l = state.linked_mitigation.get();
+        if first.is_some() && l.is_some() {
+            restore(l);
+        }
+    });
+    // The choice travels in the share link once it differs from the card's defaults.
+    Effect::new(move |_| {
+        let l = chosen.with(|c| values.with(|v| choice_of(c, v, mode.get(), rank_by.get())));
+        let part = (l != default_choice()).then(|| crate::study::mitigation_link::encode(&l).ok()).flatten();
+        if part != state.mitigation_link.get_untracked() {
+            state.mitigation_link.set(part);
+            state.sync_link();
+        }
+    });
     // 0 = the current scenario, i = the i-th pin.
     let baseline = RwSignal::new(0usize);
     let output: RwSignal<Option<MitigationOutput>> = RwSignal::new(None);
@@ -149,6 +213,11 @@ pub fn MitigationCard() -> impl IntoView {
         });
         if !v.iter().any(|(k, _)| k == DEFAULT_RANK_BY) {
             v.push((DEFAULT_RANK_BY.into(), "FTA L_V,max [VdB]".into()));
+        }
+        // A metric a link names before the results that have it are in.
+        let r = rank_by.get();
+        if !v.iter().any(|(k, _)| *k == r) {
+            v.push((r.clone(), r));
         }
         v
     };
@@ -322,6 +391,9 @@ pub fn MitigationCard() -> impl IntoView {
             } else {
                 "full: every stage is rerun with each measure (slower; checks the premise that the roughness hardly depends on the track)."
             }}</p>
+            <Show when=move || from_link.get() && progress.get() == Progress::Idle>
+                <p class="note" data-testid="mitigation-from-link">"The measures, their values, the mode and the ranking above came with the link; Run to compute them on the linked scenario."</p>
+            </Show>
             <p class="note" data-testid="mitigation-status" aria-live="polite">{status}</p>
             {move || problem.get().map(|e| view! { <p class="errors" role="alert" data-testid="mitigation-problem">{e}</p> })}
             <div class="charts wide"><FigureView id="mitigation-il" figure=figure style=style aspect=0.45/></div>

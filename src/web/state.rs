@@ -10,6 +10,7 @@ use crate::error::{ChainError, FieldError};
 use crate::plots::PlotStyle;
 use crate::results::Results;
 use crate::scenario::{presets, share, Scenario};
+use crate::study::mitigation_link::MitigationLink;
 use leptos::prelude::*;
 use std::sync::Arc;
 use std::time::Duration;
@@ -129,15 +130,24 @@ pub struct AppState {
     pub study_link: RwSignal<Option<String>>,
     /// The study a link opened with, for the uncertainty panel to take up.
     pub linked_study: RwSignal<Option<crate::study::link::StudyLink>>,
+    /// The Mitigation card's choice the share link carries (`study::mitigation_link`), set by the
+    /// card when it differs from its defaults.
+    pub mitigation_link: RwSignal<Option<String>>,
+    /// The choice a link opened with, for the Mitigation card to show.
+    pub linked_mitigation: RwSignal<Option<MitigationLink>>,
 }
 
-/// The scenario and the uncertainty study (if any) of a fragment; a damaged study part refuses
-/// the whole link, like any other damage.
-fn decode_fragment(fragment: &str) -> Result<(Scenario, Option<crate::study::link::StudyLink>), String> {
-    let (scenario, study) = crate::study::link::split(fragment.trim().trim_start_matches('#'));
+type Linked = (Option<crate::study::link::StudyLink>, Option<MitigationLink>);
+
+/// The scenario, the uncertainty study and the Mitigation card's choice (if any) of a fragment; a
+/// damaged study part refuses the whole link, like any other damage.
+fn decode_fragment(fragment: &str) -> Result<(Scenario, Linked), String> {
+    let (scenario, rest) = crate::study::link::split(fragment.trim().trim_start_matches('#'));
     let s = share::decode(scenario).map_err(|e| e.to_string())?;
+    let (study, mitigation) = crate::study::link::parts(rest)?;
     let study = study.map(crate::study::link::decode).transpose()?;
-    Ok((s, study))
+    let mitigation = mitigation.map(crate::study::mitigation_link::decode).transpose()?;
+    Ok((s, (study, mitigation)))
 }
 
 /// An intact link whose scenario does not validate, opened for repair: the scenario (with the
@@ -166,13 +176,14 @@ impl AppState {
     /// message naming the reason when the fragment cannot be opened).
     pub fn new() -> Self {
         let fragment = dom::hash();
-        let mut linked = None;
+        let (mut linked, mut linked_mitigation) = (None, None);
         let (initial, banner, keep) = if fragment.is_empty() {
             (Scenario::default(), None, false)
         } else {
             match decode_fragment(&fragment) {
-                Ok((s, study)) => {
+                Ok((s, (study, mitigation))) => {
                     linked = study;
+                    linked_mitigation = mitigation;
                     (s, None, false)
                 }
                 Err(e) => match repairable(&fragment) {
@@ -217,6 +228,8 @@ impl AppState {
             worker: StoredValue::new_local(None),
             study_link: RwSignal::new(linked.as_ref().and_then(|l| crate::study::link::encode(l).ok())),
             linked_study: RwSignal::new(linked),
+            mitigation_link: RwSignal::new(linked_mitigation.as_ref().and_then(|l| crate::study::mitigation_link::encode(l).ok())),
+            linked_mitigation: RwSignal::new(linked_mitigation),
         };
         let client = WorkerClient::new(move |ev| state.on_worker(ev));
         state.worker.set_value(Some(client));
@@ -327,13 +340,13 @@ impl AppState {
         }
     }
 
-    /// The fragment for `scenario` with the uncertainty study, if one is set.
+    /// The fragment for `scenario` with the uncertainty study and the Mitigation card's choice, if set.
     fn fragment_of(&self, scenario: &Scenario) -> Result<String, share::ShareError> {
-        let f = share::encode(scenario)?;
-        Ok(match self.study_link.get_untracked() {
-            Some(study) => format!("{f}{}{study}", crate::study::link::SEPARATOR),
-            None => f,
-        })
+        let mut f = share::encode(scenario)?;
+        for part in [self.study_link.get_untracked(), self.mitigation_link.get_untracked()].into_iter().flatten() {
+            f = format!("{f}{}{part}", crate::study::link::SEPARATOR);
+        }
+        Ok(f)
     }
 
     /// Puts the current scenario and study in the address bar (after a study has run).
@@ -357,11 +370,15 @@ impl AppState {
             return;
         }
         match decode_fragment(fragment) {
-            Ok((s, study)) => {
+            Ok((s, (study, mitigation))) => {
                 self.banner.set(None);
                 self.study_link.set(study.as_ref().and_then(|l| crate::study::link::encode(l).ok()));
                 if study.is_some() {
                     self.linked_study.set(study);
+                }
+                self.mitigation_link.set(mitigation.as_ref().and_then(|l| crate::study::mitigation_link::encode(l).ok()));
+                if mitigation.is_some() {
+                    self.linked_mitigation.set(mitigation);
                 }
                 self.load(s);
             }
