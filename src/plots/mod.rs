@@ -29,7 +29,7 @@ mod uncertainty;
 
 pub use assessment::assessment_figure;
 pub use charts::*;
-pub use mitigation::insertion_loss_figure;
+pub use mitigation::{insertion_loss_figure, ranking_figure};
 pub use study::{study_figure, StudyMetric};
 pub use uncertainty::{criteria_csv, force_band_figure, ground_band_figure, method_words, metrics_csv, percentile_band_figure, ranking_csv, roughness_band_figure, sensitivity_figure, BandSet};
 pub use map::{criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg, metric_distance_figure, metric_heat_map, plan_u, HeatMap, PlotRect};

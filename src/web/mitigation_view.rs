@@ -9,7 +9,7 @@ use super::protocol::{Reply, Request};
 use super::state::AppState;
 use super::worker_client::{Event, WorkerClient};
 use crate::format::{sig, signed};
-use crate::plots::{insertion_loss_figure, PlotStyle};
+use crate::plots::{insertion_loss_figure, ranking_figure, PlotStyle};
 use crate::study::mitigate::{preset, Measure, MitigationOutput, Mode, PRESETS};
 use crate::study::mitigation_link::{LinkedMeasure, MitigationLink};
 use leptos::prelude::*;
@@ -221,6 +221,13 @@ pub fn MitigationCard() -> impl IntoView {
         }
         v
     };
+    let rank_figure = Memo::new(move |_| {
+        output.with(|o| {
+            let key = o.as_ref().map_or(String::new(), |o| o.rank_by.clone());
+            let metric = metric_options().into_iter().find(|(k, _)| *k == key).map_or(key, |(_, l)| l);
+            ranking_figure(o.as_ref(), &metric, &label)
+        })
+    });
     let status = move || match progress.get() {
         Progress::Idle => "Runs the baseline and each measure in a worker of its own.".to_string(),
         Progress::Running => "running the baseline and the measures…".to_string(),
@@ -397,6 +404,9 @@ pub fn MitigationCard() -> impl IntoView {
             <p class="note" data-testid="mitigation-status" aria-live="polite">{status}</p>
             {move || problem.get().map(|e| view! { <p class="errors" role="alert" data-testid="mitigation-problem">{e}</p> })}
             <div class="charts wide"><FigureView id="mitigation-il" figure=figure style=style aspect=0.45/></div>
+            <Show when=move || output.with(|o| o.is_some())>
+                <div class="charts wide"><FigureView id="mitigation-rank" figure=rank_figure style=style aspect=0.45/></div>
+            </Show>
             {ranking}
             {metrics_table}
             <Show when=move || !warnings().is_empty()>

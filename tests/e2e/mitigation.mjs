@@ -1,7 +1,8 @@
 // Browser tests of the Mitigation card (src/web/mitigation_view.rs), registered by run.mjs: three
 // measures run in the card's worker give the CLI's `crossvib mitigate` numbers for the same scenario,
 // the IL chart, its table and CSV (with units), the ranking and the tables before/after, "Apply to
-// the scenario" puts the measure in the share link, at 1280×800 and 390×844.
+// the scenario" puts the measure in the share link, at 1280×800 and 390×844; the card's choice
+// travels in the share link (`~m1.…`) and comes back when the link opens, a damaged part is refused.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -107,5 +108,46 @@ export function register(test, { sel, assert, eq, download }) {
     await page.click(sel(`apply-${o.ranking[0].name}`));
     await page.waitForFunction((h) => location.hash !== h, before, { timeout: 10000 });
     await waitForResults(page, 120000);
+  });
+
+  test('mitigation: the chosen measures, an edited value, the mode and the metric travel in the share link; a damaged part is refused', async ({ page, url }) => {
+    await page.goto(url);
+    await waitForResults(page);
+    await page.locator(sel('card-mitigation')).scrollIntoViewIfNeeded();
+    assert(!(await page.evaluate(() => location.hash)).includes('~m'), 'the defaults add no part to the link');
+    await choose(page, sel, ['ubm', 'moveable_point', 'lighter_unsprung']);
+    const field = page.locator(sel('measure-ubm-stiffness_n_per_m3'));
+    await field.fill('3.5e7');
+    await field.press('Enter');
+    await field.blur();
+    await page.selectOption(sel('mitigation-mode'), 'full');
+    await page.selectOption(sel('mitigation-rank-by'), 'overall_insertion_loss');
+    await page.waitForFunction(() => /~m1\.[A-Za-z0-9_-]+\.[0-9a-f]{8}$/.test(location.hash), null, { timeout: 10000 });
+    const link = await page.evaluate(() => location.href);
+
+    // Opened afresh: the card shows the linked choice, and nothing runs by itself.
+    await page.goto('about:blank');
+    await page.goto(link);
+    await waitForResults(page);
+    for (const k of ['soft_usp', 'ubm', 'soft_rail_pads', 'moveable_point', 'speed_limit', 'lighter_unsprung']) {
+      eq(await page.isChecked(sel(`measure-${k}`)), ['ubm', 'moveable_point', 'lighter_unsprung'].includes(k), `${k} chosen`);
+    }
+    eq(await page.inputValue(sel('measure-ubm-stiffness_n_per_m3')), '3.5e7', 'edited value');
+    eq(await page.inputValue(sel('measure-ubm-loss_factor')), '0.15', 'unedited value');
+    eq(await page.inputValue(sel('mitigation-mode')), 'full', 'mode');
+    eq(await page.inputValue(sel('mitigation-rank-by')), 'overall_insertion_loss', 'rank metric');
+    assert(await page.isVisible(sel('mitigation-from-link')), 'the card says the choice came with the link');
+    eq((await mit(page)).state, 'idle', 'the study is not run by itself');
+    eq(await page.evaluate(() => location.href), link, 'the link is kept as opened');
+
+    // One changed character in the mitigation part: refused with a reason, the scenario kept.
+    const i = link.lastIndexOf('~m1.') + 8;
+    const bad = link.slice(0, i) + (link[i] === 'A' ? 'B' : 'A') + link.slice(i + 1);
+    await page.goto('about:blank');
+    await page.goto(bad);
+    await page.waitForSelector(sel('banner-text'));
+    const text = await page.textContent(sel('banner-text'));
+    assert(/could not be opened/.test(text) && /mitigation study is damaged/.test(text), `banner: ${text}`);
+    eq(await page.isChecked(sel('measure-soft_usp')), true, 'the card keeps its defaults');
   });
 }
