@@ -253,6 +253,59 @@ fn hostile_share_links_are_refused_or_open_a_valid_scenario() {
         .unwrap();
 }
 
+/// A hostile mitigation part (`~m1…`, the Mitigation card's choice): a corrupted real part, a
+/// hostile JSON with a correct check code, or arbitrary text. Refused with a reason, or opened as a
+/// choice the card can show (known presets, each once, with their number of values).
+#[test]
+fn hostile_mitigation_parts_are_refused_or_open_a_possible_choice() {
+    use crossvib::study::mitigate::{preset, PRESETS};
+    use crossvib::study::mitigation_link::{self as ml, LinkedMeasure, MitigationLink};
+    let real = (proptest::sample::subsequence((0..PRESETS.len()).collect::<Vec<_>>(), 0..=PRESETS.len()), "[-0-9.e]{0,12}", any::<bool>()).prop_map(|(keys, v, full)| {
+        let measures = keys.iter().map(|&i| LinkedMeasure { key: PRESETS[i].key.into(), values: PRESETS[i].edits.iter().map(|(_, d)| if d.parse::<f64>().is_ok() { v.clone() } else { d.to_string() }).collect() }).collect();
+        ml::encode(&MitigationLink { measures, mode: if full { crossvib::study::mitigate::Mode::Full } else { crossvib::study::mitigate::Mode::Fast }, rank_by: "overall_insertion_loss".into() }).unwrap()
+    });
+    let corrupted = (real.clone(), any::<usize>(), any::<char>(), 0..3u8).prop_map(|(part, i, c, how)| {
+        let mut bad: Vec<char> = part.chars().collect();
+        let i = i % bad.len();
+        match how {
+            0 => bad[i] = c,
+            1 => {
+                bad.remove(i);
+            }
+            _ => bad.insert(i, c),
+        }
+        bad.into_iter().collect::<String>()
+    });
+    let json = prop_oneof![
+        Just(r#"{"measures":[{"key":"ubm","values":["1"]}],"rank_by":"x"}"#.to_string()),
+        Just(format!(r#"{{"measures":[{}],"rank_by":"x"}}"#, vec![r#"{"key":"ubm","values":["1","2"]}"#; 4000].join(","))),
+        Just(r#"{"measures":[{"key":"moveable_point","values":["1e999"]}],"rank_by":"x"}"#.to_string()),
+        Just(r#"{"measures":null,"rank_by":7}"#.to_string()),
+        "\\{\"measures\":\\[\\{\"key\":\"[a-z_]{0,16}\",\"values\":\\[(\"[^\"]{0,50}\",?){0,3}\\]\\}\\],\"mode\":\"(fast|full|x)\",\"rank_by\":\"[a-z_]{0,8}\"\\}",
+    ];
+    let checked = json.prop_map(|json| {
+        use base64::Engine as _;
+        let body = format!("m1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6)));
+        format!("{body}.{:08x}", share::crc32(body.as_bytes()))
+    });
+    runner(LINKS)
+        .run(&prop_oneof![3 => corrupted, 3 => checked, 1 => real, 1 => ".*"], |part| {
+            match ml::decode(&part) {
+                Ok(l) => {
+                    for (i, m) in l.measures.iter().enumerate() {
+                        let p = preset(&m.key);
+                        prop_assert!(p.is_some_and(|p| p.edits.len() == m.values.len()), "{part} opened an impossible measure {m:?}");
+                        prop_assert!(!l.measures[..i].iter().any(|o| o.key == m.key), "{part} opened {} twice", m.key);
+                    }
+                    prop_assert_eq!(ml::decode(&ml::encode(&l).unwrap()), Ok(l));
+                }
+                Err(e) => prop_assert!(e.len() > 20 && e.contains("mitigation"), "{part}: refusal without a reason: {e}"),
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
 // ---- The command line's entry points ----------------------------------------------------------
 
 use std::io::Write as _;
