@@ -1,7 +1,7 @@
 //! The figures of a mitigation study (`study::mitigate`): the insertion loss per band of each measure,
 //! and the ranking (each measure's reduction of the ranking metric as a bar, best first).
 
-use super::figure::{Axis, Curve, Figure, LineKind, Scale, BAR_WIDTH};
+use super::figure::{Axis, Curve, Figure, LineKind, Scale};
 use crate::study::mitigate::MitigationOutput;
 
 /// One curve per measure: IL = L_baseline − L_measure per one-third-octave band [dB] (positive =
@@ -56,9 +56,9 @@ pub fn ranking_figure(out: Option<&MitigationOutput>, metric: &str, label: &dyn 
     let pad = 0.1 * (hi - lo).max(1.0);
     let names: Vec<String> = ranking.iter().map(|r| label(&r.name)).collect();
     Figure {
-        title: format!("Ranking by {}", metric),
+        title: "Ranking of the measures (best first)".into(),
         x: Axis {
-            fixed_range: Some((1.0 - 2.0 * BAR_WIDTH, n + 2.0 * BAR_WIDTH)),
+            fixed_range: Some((0.5, n + 0.5)),
             categories: names.clone(),
             ..Axis::new("Measure (rank: 1 = largest reduction) [-]", "rank", Scale::Linear, (0.5, n + 0.5))
         },
@@ -69,7 +69,7 @@ pub fn ranking_figure(out: Option<&MitigationOutput>, metric: &str, label: &dyn 
         curves,
         empty_message: "No ranking yet: choose measures, then run.".into(),
         scenario_labels: names,
-        subtitle: Some(format!("best first; {metric}")),
+        subtitle: Some(format!("reduction of {metric}")),
     }
 }
 
