@@ -128,6 +128,30 @@ fn check_study(link: &StudyLink) -> Result<(), String> {
     Ok(())
 }
 
+/// Every single-character substitution of `good` by every `step`-th character of the link alphabet
+/// (for the tests that every corruption is refused).
+#[cfg(test)]
+pub(crate) fn corruptions(good: &str, step: usize) -> Vec<String> {
+    let chars: Vec<char> = good.chars().collect();
+    let alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.~";
+    let mut out = Vec::new();
+    for i in 0..chars.len() {
+        for c in alphabet.chars().step_by(step).filter(|&c| c != chars[i]) {
+            let mut bad = chars.clone();
+            bad[i] = c;
+            out.push(bad.into_iter().collect());
+        }
+    }
+    out
+}
+
+/// A part `<head>.<payload of bytes>.<check>` with a correct check code (for hostile payloads).
+#[cfg(test)]
+pub(crate) fn checked_part(head: &str, bytes: &[u8]) -> String {
+    let b = format!("{head}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(bytes, 10)));
+    format!("{b}.{:08x}", crc32(b.as_bytes()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,30 +222,16 @@ mod tests {
             assert!(e.contains(why), "{part}: {e}");
         }
         // A decompression bomb is named too large, not inflated.
-        let bomb = {
-            let b = format!("u1.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(&vec![b' '; 8 << 20], 10)));
-            format!("{b}.{:08x}", crc32(b.as_bytes()))
-        };
+        let bomb = checked_part("u1", &vec![b' '; 8 << 20]);
         assert!(decode(&bomb).unwrap_err().contains("too large"));
     }
 
     /// Every single-character corruption of a study part is refused (the CRC-32 catches it).
     #[test]
     fn every_single_character_corruption_of_a_study_part_is_refused() {
-        let good = encode(&link()).unwrap();
-        let chars: Vec<char> = good.chars().collect();
-        let alphabet: Vec<char> = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.".chars().collect();
-        for i in 0..chars.len() {
-            for &c in alphabet.iter().step_by(7) {
-                if chars[i] == c {
-                    continue;
-                }
-                let mut bad = chars.clone();
-                bad[i] = c;
-                let bad: String = bad.into_iter().collect();
-                if let Ok(l) = decode(&bad) {
-                    assert_eq!(l, link(), "{bad} opened as another study");
-                }
+        for bad in corruptions(&encode(&link()).unwrap(), 7) {
+            if let Ok(l) = decode(&bad) {
+                assert_eq!(l, link(), "{bad} opened as another study");
             }
         }
     }

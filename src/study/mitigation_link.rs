@@ -82,10 +82,8 @@ fn check(link: &MitigationLink) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::share::crc32;
     use crate::scenario::{share, Scenario};
     use crate::study::link::{self, SEPARATOR};
-    use base64::Engine as _;
 
     fn choice() -> MitigationLink {
         MitigationLink {
@@ -100,8 +98,7 @@ mod tests {
     }
 
     fn part_of(json: &str) -> String {
-        let b = format!("m1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9)));
-        format!("{b}.{:08x}", crc32(b.as_bytes()))
+        link::checked_part("m1", json.as_bytes())
     }
 
     /// The choice, the uncertainty study beside it in either order, and the scenario all come back.
@@ -162,29 +159,16 @@ mod tests {
         let e = link::parts(Some(&format!("{good}~{good}"))).unwrap_err();
         assert!(e.contains("two parts starting with m"), "{e}");
         assert!(link::parts(Some("x1.abc.00000000")).unwrap_err().contains("does not know"));
-        let bomb = {
-            let b = format!("m1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(&vec![b' '; 8 << 20], 10)));
-            format!("{b}.{:08x}", crc32(b.as_bytes()))
-        };
+        let bomb = link::checked_part("m1", &vec![b' '; 8 << 20]);
         assert!(decode(&bomb).unwrap_err().contains("too large"));
     }
 
     /// Every single-character corruption of a mitigation part is refused (the CRC-32 catches it).
     #[test]
     fn every_single_character_corruption_of_a_mitigation_part_is_refused() {
-        let good = encode(&choice()).unwrap();
-        let chars: Vec<char> = good.chars().collect();
-        for i in 0..chars.len() {
-            for c in "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.~".chars().step_by(5) {
-                if chars[i] == c {
-                    continue;
-                }
-                let mut bad = chars.clone();
-                bad[i] = c;
-                let bad: String = bad.into_iter().collect();
-                if let Ok(l) = decode(&bad) {
-                    assert_eq!(l, choice(), "{bad} opened as another choice");
-                }
+        for bad in link::corruptions(&encode(&choice()).unwrap(), 5) {
+            if let Ok(l) = decode(&bad) {
+                assert_eq!(l, choice(), "{bad} opened as another choice");
             }
         }
     }
