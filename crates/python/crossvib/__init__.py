@@ -28,6 +28,7 @@ __all__ = [
     "Results",
     "defaults",
     "presets",
+    "building_presets",
     "preset",
     "validate",
     "run",
@@ -90,6 +91,12 @@ def defaults() -> Dict[str, Any]:
 def presets() -> List[str]:
     """The preset ids, as ``crossvib presets``."""
     return list(_crossvib.presets())
+
+
+def building_presets() -> Dict[str, Dict[str, Any]]:
+    """The building presets (``crossvib presets``' ``building:KEY`` lines): key → {"description",
+    "building"}; put one in ``scenario["receiver"]["building"]`` (the CLI's ``--building KEY``)."""
+    return {k: {"description": d, "building": json.loads(b)} for k, d, b in _crossvib.building_presets()}
 
 
 def preset(id: str) -> Dict[str, Any]:

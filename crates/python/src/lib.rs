@@ -51,6 +51,12 @@ fn presets() -> Vec<String> {
     catalogue::all().iter().map(|p| p.id.clone()).collect()
 }
 
+/// The building presets (`receiver.building`, the CLI's `--building KEY`) as (key, description, building JSON).
+#[pyfunction]
+fn building_presets() -> PyResult<Vec<(String, String, String)>> {
+    crossvib::building::presets::BUILDING_PRESETS.iter().map(|p| Ok((p.key.to_string(), p.description.to_string(), json(&(p.building)())?))).collect()
+}
+
 /// A preset's scenario as JSON; an unknown id is refused as `preset: reason`.
 #[pyfunction]
 fn preset(id: &str) -> PyResult<String> {
@@ -285,6 +291,7 @@ fn _crossvib(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyResults>()?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(building_presets, m)?)?;
     m.add_function(wrap_pyfunction!(preset, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;

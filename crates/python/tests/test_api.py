@@ -13,7 +13,14 @@ from conftest import without_timings
 
 def test_defaults_presets_and_preset_equal_the_cli(cli):
     assert crossvib.defaults() == json.loads(cli("defaults").stdout)
-    assert crossvib.presets() == cli("presets").stdout.split()
+    lines = cli("presets").stdout.splitlines()
+    assert crossvib.presets() == [l for l in lines if not l.startswith("building:")]
+    # The building presets: the CLI's `building:KEY  description` lines, and the CLI's own building.
+    buildings = crossvib.building_presets()
+    assert [f"building:{k}  {v['description']}" for k, v in buildings.items()] == [l for l in lines if l.startswith("building:")]
+    for k, v in buildings.items():
+        ran = json.loads(cli("run", "--building", k).stdout)
+        assert ran["scenario"]["receiver"]["building"] == v["building"], k
     assert crossvib.preset("soil-soft") == json.loads(cli("preset", "soil-soft").stdout)
 
 
