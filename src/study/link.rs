@@ -68,8 +68,13 @@ pub fn encode(link: &StudyLink) -> Result<String, String> {
 /// `<tag><version>.<payload>.<check>` for `value` (the format in the module docs).
 pub(crate) fn encode_part<T: Serialize>(tag: char, version: u32, value: &T) -> Result<String, String> {
     let json = serde_json::to_vec(value).map_err(|e| format!("cannot serialise the study: {e}"))?;
-    let body = format!("{tag}{version}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(&json, 9)));
-    Ok(format!("{body}.{:08x}", crc32(body.as_bytes())))
+    Ok(sealed(&format!("{tag}{version}"), &json))
+}
+
+/// `<head>.<base64url(deflate(bytes))>.<CRC-32 of what precedes the last dot>`: a link part.
+fn sealed(head: &str, bytes: &[u8]) -> String {
+    let body = format!("{head}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(bytes, 9)));
+    format!("{body}.{:08x}", crc32(body.as_bytes()))
 }
 
 /// The study of a study part (without the separator), or why it cannot be opened.
@@ -148,8 +153,7 @@ pub(crate) fn corruptions(good: &str, step: usize) -> Vec<String> {
 /// A part `<head>.<payload of bytes>.<check>` with a correct check code (for hostile payloads).
 #[cfg(test)]
 pub(crate) fn checked_part(head: &str, bytes: &[u8]) -> String {
-    let b = format!("{head}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(bytes, 10)));
-    format!("{b}.{:08x}", crc32(b.as_bytes()))
+    sealed(head, bytes)
 }
 
 #[cfg(test)]
@@ -197,10 +201,7 @@ mod tests {
     #[test]
     fn bad_study_parts_are_refused_with_a_reason() {
         let good = encode(&link()).unwrap();
-        let body = |json: &str| {
-            let b = format!("u1.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9)));
-            format!("{b}.{:08x}", crc32(b.as_bytes()))
-        };
+        let body = |json: &str| checked_part("u1", json.as_bytes());
         let cases = [
             (String::new(), "does not start"),
             ("x1.abc.00000000".to_string(), "does not start"),
