@@ -21,8 +21,10 @@ impl Preset {
     pub fn scenario(&self) -> Scenario {
         let mut base = default_value();
         merge(&mut base, &self.patch);
-        // The shipped presets are tested to deserialize and validate (tests below).
-        serde_json::from_value(base).unwrap_or_default()
+        // The shipped presets are tested to deserialize and validate (tests below). Through
+        // `Scenario::from_json`, the one deserializer of a scenario (one copy of its serde code in
+        // the wasm, issue 27).
+        Scenario::from_json(&base.to_string()).unwrap_or_default()
     }
 }
 

@@ -20,19 +20,35 @@ use std::collections::BTreeMap;
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Request {
     /// Run the chain on `scenario`; `id` is the app's scenario version.
-    Run { id: u64, scenario: Box<Scenario> },
+    Run {
+        id: u64,
+        #[serde(deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
+        scenario: Box<Scenario>,
+    },
     /// A parameter study: `base` with the field `path` set to each of `values` [SI] in turn.
-    Study { id: u64, base: Box<Scenario>, path: String, values: Vec<f64> },
+    Study {
+        id: u64,
+        #[serde(deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
+        base: Box<Scenario>,
+        path: String,
+        values: Vec<f64>,
+    },
     /// Runs of an uncertainty study: `base` with each run's drawn values (index in the study's
     /// design, then (field path, value) in the order of the study's inputs) set on it, through the
     /// worker's cached chain. The main thread draws the values (`crate::study::uncertainty`), so a
     /// pool of workers runs exactly the CLI's samples.
-    UncertaintyRuns { id: u64, base: Box<Scenario>, runs: Vec<(usize, Vec<(String, Drawn)>)> },
+    UncertaintyRuns {
+        id: u64,
+        #[serde(deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
+        base: Box<Scenario>,
+        runs: Vec<(usize, Vec<(String, Drawn)>)>,
+    },
     /// A vibration map of `scenario` on each of `grids` in turn (coarse first: each answer is a
     /// [`Reply::Map`]; the chain's cache makes the later grids cost the map only), with the
     /// assessment metric of key `metric` on every point too when given.
     Map {
         id: u64,
+        #[serde(deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
         scenario: Box<Scenario>,
         grids: Vec<crate::ground::map::MapGrid>,
         #[serde(default)]
@@ -51,6 +67,7 @@ pub enum Request {
     /// ranked by `rank_by`; answered by one [`Reply::Mitigation`] or [`Reply::Failed`].
     Mitigate {
         id: u64,
+        #[serde(deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
         base: Box<Scenario>,
         measures: Vec<crate::study::mitigate::Measure>,
         mode: crate::study::mitigate::Mode,
@@ -58,6 +75,21 @@ pub enum Request {
     },
     /// Test hook: make the worker fail the way a bug would (a panic), to exercise recovery.
     Crash,
+}
+
+/// A request's scenario: read as a JSON value, then through [`Scenario::from_json`], so that the
+/// scenario has one deserializer in the wasm (not one more for the buffered content of an internally
+/// tagged enum) and a bad field is named the same way as in an upload.
+fn scenario_of_json<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Box<Scenario>, D::Error> {
+    let v = serde_json::Value::deserialize(d)?;
+    Scenario::from_json(&v.to_string()).map(Box::new).map_err(serde::de::Error::custom)
+}
+
+/// A request's scenario written through a JSON value: the scenario's serializer the app links
+/// anyway (share links, forms), not one more for the request's compact text.
+#[allow(clippy::borrowed_box)] // serde hands the field as it is
+fn scenario_as_value<S: serde::Serializer>(s: &Box<Scenario>, ser: S) -> Result<S::Ok, S::Error> {
+    serde_json::to_value(s).map_err(serde::ser::Error::custom)?.serialize(ser)
 }
 
 /// Most runs of one [`Request::Bench`].
@@ -72,9 +104,13 @@ pub enum Reply {
     /// The stage now running for request `id`, the fraction of the chain done and the fraction of
     /// that stage done (both following the work, see `chain::Progress`).
     Progress { id: u64, stage: String, fraction: f64, stage_fraction: f64 },
-    /// Results of request `id`.
+    /// Results of request `id`. Results travel as bytes ([`WireResults`]), never as JSON: skipped,
+    /// so neither side links a JSON codec of the results for it (issue 27's download sizes).
+    #[serde(skip)]
     Done { id: u64, results: Box<Results> },
-    /// The results of stages 0–2 of request `id` (no ground yet): stage 3 is being computed.
+    /// The results of stages 0–2 of request `id` (no ground yet): stage 3 is being computed. As
+    /// bytes, like `Done`.
+    #[serde(skip)]
     Partial { id: u64, results: Box<Results> },
     /// Run `index` of the `total` runs of study `id`.
     StudyPoint { id: u64, index: usize, total: usize, point: Box<StudyPoint> },
@@ -228,8 +264,6 @@ mod tests {
         for m in [
             Reply::Ready,
             Reply::Progress { id: 3, stage: "geometry".into(), fraction: 0.25, stage_fraction: 0.5 },
-            Reply::Partial { id: 3, results: Box::new(res.clone()) },
-            Reply::Done { id: 3, results: Box::new(res) },
             Reply::Failed { id: 4, error: ChainError::stage("ground", "diverged") },
             Reply::Panic { message: "boom".into() },
             Reply::StudyPoint { id: 8, index: 0, total: 2, point: Box::new(point) },
@@ -273,7 +307,15 @@ mod tests {
         ] {
             assert_eq!(Reply::from_json(&m.to_json()).unwrap(), m);
         }
+        // Results travel as bytes only: as JSON they are refused, not half-written.
+        for m in [Reply::Partial { id: 3, results: Box::new(res.clone()) }, Reply::Done { id: 3, results: Box::new(res) }] {
+            assert!(m.to_json().starts_with(r#"{"kind":"bad_request""#), "{}", m.to_json());
+        }
+        assert!(Reply::from_json(r#"{"kind":"done","id":3,"results":{}}"#).is_err());
         assert!(Request::from_json("{").is_err());
+        // A request's bad scenario is named by its field, as an upload's is.
+        let e = Request::from_json(r#"{"kind":"run","id":1,"scenario":{"speed":"fast"}}"#).unwrap_err();
+        assert!(e.starts_with("speed: "), "{e}");
         // Drawn values travel exactly (the worker must run the CLI's values to the last bit).
         let runs = Request::UncertaintyRuns { id: 9, base: Box::new(Scenario::default()), runs: vec![(0, vec![("speed".into(), Drawn::Number(22.222222222222225)), ("x".into(), Drawn::Number(1e-300 / 3.0))])] };
         assert_eq!(Request::from_json(&runs.to_json()).unwrap(), runs);
