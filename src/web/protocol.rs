@@ -180,6 +180,62 @@ pub struct WireResults {
     pub timing_ms: BTreeMap<String, f64>,
     pub cached: Vec<String>,
     pub warnings: Vec<Warning>,
+    /// The outputs of stages 0–2 left out (`"geometry"`, `"contact"`, `"receptance"`,
+    /// `"roughness"`) because they equal the last ones sent: the page puts them back
+    /// ([`EarlyStages`]). A soil edit so sends none of them again (1.1 MB of the default scenario's).
+    pub unchanged: Vec<String>,
+}
+
+/// The outputs of stages 0–2 of the last results message, kept alike by the worker and the page: an
+/// output equal to the last one sent is left out of the next message and put back on arrival. Both
+/// sides update it on every message that carries stages 0–2 (`Partial`, `Complete`), in order; a new
+/// worker and its page start empty.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EarlyStages {
+    geometry: Option<GeometryOutput>,
+    contact: Option<ContactOutput>,
+    receptance: Option<ReceptanceOutput>,
+    roughness: Option<RoughnessOutput>,
+}
+
+impl EarlyStages {
+    /// The worker's side: leaves out of `wire` each output of stages 0–2 equal to the one last sent
+    /// (compared by value: a NaN is never equal, so it is sent) and keeps the others.
+    pub fn leave_out_unchanged(&mut self, wire: &mut WireResults) {
+        let u = &mut wire.unchanged;
+        leave_out(&mut self.geometry, &mut wire.geometry, "geometry", u);
+        leave_out(&mut self.contact, &mut wire.contact, "contact", u);
+        leave_out(&mut self.receptance, &mut wire.receptance, "receptance", u);
+        leave_out(&mut self.roughness, &mut wire.roughness, "roughness", u);
+    }
+
+    /// The page's side: puts back the outputs `wire` left out and keeps the ones it brings; an output
+    /// left out that this side does not hold is an error (the two sides differ: a bug).
+    pub fn put_back(&mut self, wire: &mut WireResults) -> Result<(), String> {
+        let u = std::mem::take(&mut wire.unchanged);
+        put_back(&mut self.geometry, &mut wire.geometry, "geometry", &u)?;
+        put_back(&mut self.contact, &mut wire.contact, "contact", &u)?;
+        put_back(&mut self.receptance, &mut wire.receptance, "receptance", &u)?;
+        put_back(&mut self.roughness, &mut wire.roughness, "roughness", &u)
+    }
+}
+
+fn leave_out<T: Clone + PartialEq>(last: &mut Option<T>, now: &mut Option<T>, name: &str, unchanged: &mut Vec<String>) {
+    if now.is_some() && *now == *last {
+        *now = None;
+        unchanged.push(name.to_string());
+    } else {
+        last.clone_from(now);
+    }
+}
+
+fn put_back<T: Clone>(last: &mut Option<T>, now: &mut Option<T>, name: &str, unchanged: &[String]) -> Result<(), String> {
+    if unchanged.iter().any(|n| n == name) {
+        *now = Some(last.clone().ok_or_else(|| format!("the worker left out the {name} output, which the page does not hold"))?);
+    } else {
+        last.clone_from(now);
+    }
+    Ok(())
 }
 
 impl WireResults {
@@ -187,12 +243,13 @@ impl WireResults {
     pub fn split(r: Results) -> (Self, Scenario) {
         // Exhaustive on purpose: a new field of `Results` must be added here too.
         let Results { schema, scenario, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, plain_line, assessment_at, timing_ms, cached, warnings } = r;
-        (WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, plain_line, assessment_at, timing_ms, cached, warnings }, scenario)
+        (WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, plain_line, assessment_at, timing_ms, cached, warnings, unchanged: Vec::new() }, scenario)
     }
 
     /// The results again, with the scenario they were computed for.
     pub fn join(self, scenario: Scenario) -> Results {
-        let WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, plain_line, assessment_at, timing_ms, cached, warnings } = self;
+        // `unchanged` is empty once the page has put the outputs back (EarlyStages::put_back).
+        let WireResults { schema, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, plain_line, assessment_at, timing_ms, cached, warnings, unchanged: _ } = self;
         Results { schema, scenario, geometry, contact, receptance, roughness, ground, assessment, building, assessment_free_field, plain_line, assessment_at, timing_ms, cached, warnings }
     }
 
@@ -402,5 +459,38 @@ mod tests {
         assert_eq!(kind, WireKind::Rest);
         let back = rest.complete(early);
         assert_eq!(serde_json::to_string(&back).unwrap(), serde_json::to_string(&r).unwrap());
+    }
+
+    /// Edits through the two sides' [`EarlyStages`]: each message, with the outputs of stages 0–2
+    /// that equal the last ones left out, joins into exactly the chain's results; a soil edit leaves
+    /// out all four, a speed edit the geometry and the receptance.
+    #[test]
+    fn unchanged_early_stages_are_left_out_and_put_back() {
+        let (mut worker, mut page) = (EarlyStages::default(), EarlyStages::default());
+        let mut chain = crate::chain::Chain::default();
+        let base = Scenario::default();
+        let speed = base.with_field("speed", "30").unwrap();
+        let soil = speed.with_field("soil[0].shear_wave_speed", "170").unwrap();
+        let expect: [&[&str]; 4] = [&[], &["geometry", "receptance"], &["geometry", "contact", "receptance", "roughness"], &["geometry", "contact", "receptance", "roughness"]];
+        for (s, left_out) in [&base, &speed, &soil, &soil].into_iter().zip(expect) {
+            let mut early = None;
+            let r = chain.run_with(s, &mut |_| {}, &mut |p| early = Some(p.clone())).unwrap();
+            let (mut wire, scenario) = WireResults::split(early.unwrap());
+            let full = WireResults::encode(1, WireKind::Partial, &wire).unwrap().len();
+            worker.leave_out_unchanged(&mut wire);
+            assert_eq!(wire.unchanged, left_out);
+            let bytes = WireResults::encode(1, WireKind::Partial, &wire).unwrap();
+            assert!(left_out.is_empty() == (bytes.len() == full), "{} of {full} bytes", bytes.len());
+            let (_, _, mut back) = WireResults::decode(&bytes).unwrap();
+            page.put_back(&mut back).unwrap();
+            assert_eq!(page, worker);
+            let (rest, _) = WireResults::split(r.clone());
+            let joined = rest.without_early_stages().complete(back.join(scenario));
+            assert_eq!(serde_json::to_string(&joined).unwrap(), serde_json::to_string(&r).unwrap());
+        }
+        // A page that does not hold what the worker left out says so.
+        let (mut wire, _) = WireResults::split(Results::new(Scenario::default()));
+        wire.unchanged = vec!["contact".into()];
+        assert!(EarlyStages::default().put_back(&mut wire).unwrap_err().contains("contact"));
     }
 }

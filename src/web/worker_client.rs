@@ -7,7 +7,7 @@
 //! crash recovery needs. The loader here passes `{ module_or_path }` and listens for `error`.
 
 use super::dom;
-use super::protocol::{Reply, Request, WireKind, WireResults};
+use super::protocol::{EarlyStages, Reply, Request, WireKind, WireResults};
 use crate::results::Results;
 use crate::scenario::Scenario;
 use std::cell::RefCell;
@@ -34,6 +34,8 @@ struct Inner {
     scenarios: Vec<(u64, Scenario)>,
     /// The early (stage 0–2) results of the run in flight, completed by its `Rest` message.
     early: Option<(u64, Results)>,
+    /// The outputs of stages 0–2 the worker sent last, put back where it leaves them out.
+    sent: EarlyStages,
     on_event: Handler,
     loader_url: Option<String>,
     /// When the worker crashed recently [ms]; three crashes within [`CRASH_WINDOW_MS`] stop the
@@ -94,6 +96,7 @@ impl WorkerClient {
             queued: None,
             scenarios: vec![],
             early: None,
+            sent: EarlyStages::default(),
             on_event: Rc::new(on_event),
             loader_url: None,
             crashes: vec![],
@@ -160,14 +163,19 @@ impl WorkerClient {
         inner.ready = false;
         inner.in_flight = None;
         inner.early = None;
+        inner.sent = EarlyStages::default();
         inner._closures = vec![on_message, on_error];
     }
 
     /// Results bytes from the worker, with the scenario of that request put back; the early
     /// results of a run are kept until its `Rest` completes them.
     fn results_reply(&self, bytes: &[u8]) -> Result<Reply, String> {
-        let (id, kind, wire) = WireResults::decode(bytes)?;
+        let (id, kind, mut wire) = WireResults::decode(bytes)?;
         let mut inner = self.0.borrow_mut();
+        // Every message with stages 0–2, also one for a request overtaken since, as the worker counts.
+        if kind != WireKind::Rest {
+            inner.sent.put_back(&mut wire)?;
+        }
         let pos = inner.scenarios.iter().position(|(i, _)| *i == id).ok_or_else(|| format!("results for an unknown request {id}"))?;
         let scenario = inner.scenarios[pos].1.clone();
         match kind {

@@ -5,7 +5,7 @@
 //! is reported to the app as [`Reply::Panic`] before the worker stops, so the app can restart it.
 
 use crate::chain::Chain;
-use crate::web::protocol::{Reply, Request, WireKind, WireResults};
+use crate::web::protocol::{EarlyStages, Reply, Request, WireKind, WireResults};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -13,6 +13,12 @@ use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
 fn scope() -> Option<DedicatedWorkerGlobalScope> {
     js_sys::global().dyn_into::<DedicatedWorkerGlobalScope>().ok()
+}
+
+thread_local! {
+    /// The outputs of stages 0–2 the page holds (the last sent), left out of the next message when
+    /// unchanged (`EarlyStages`).
+    static SENT: RefCell<EarlyStages> = RefCell::new(EarlyStages::default());
 }
 
 /// Posts a small reply as JSON text.
@@ -27,19 +33,21 @@ fn post(reply: &Reply) {
 fn post_results(id: u64, kind: WireKind, results: crate::results::Results) -> bool {
     let Some(s) = scope() else { return false };
     let (wire, _scenario) = WireResults::split(results);
-    let wire = if kind == WireKind::Rest { wire.without_early_stages() } else { wire };
-    match WireResults::encode(id, kind, &wire) {
-        Ok(bytes) => {
-            let array = js_sys::Uint8Array::from(bytes.as_slice());
-            let transfer = js_sys::Array::of1(&array.buffer());
-            if s.post_message_with_transfer(&array, &transfer).is_err() {
-                post(&Reply::BadRequest { message: "cannot send the results".into() });
-                return false;
-            }
-            true
-        }
-        Err(e) => {
-            post(&Reply::BadRequest { message: format!("cannot encode the results: {e}") });
+    let mut wire = if kind == WireKind::Rest { wire.without_early_stages() } else { wire };
+    if kind != WireKind::Rest {
+        SENT.with_borrow_mut(|sent| sent.leave_out_unchanged(&mut wire));
+    }
+    let sent = WireResults::encode(id, kind, &wire).map_err(|e| format!("cannot encode the results: {e}")).and_then(|bytes| {
+        let array = js_sys::Uint8Array::from(bytes.as_slice());
+        let transfer = js_sys::Array::of1(&array.buffer());
+        s.post_message_with_transfer(&array, &transfer).map_err(|_| "cannot send the results".to_string())
+    });
+    match sent {
+        Ok(()) => true,
+        Err(message) => {
+            // The page did not get these outputs: send every one in full next time.
+            SENT.with_borrow_mut(|sent| *sent = EarlyStages::default());
+            post(&Reply::BadRequest { message });
             false
         }
     }
