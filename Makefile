@@ -61,10 +61,12 @@ bench-web: build-web
 
 ## The whole chain natively and in the browser's worker, one after the other on the same machine
 ## (issue 14: the worker within 2× native; fresh chains on the default scenario, minima), then the
-## app's first run and its edit latency per edit kind (speed, geometry, soil) and the download sizes.
+## app's first run and its edit latency per edit kind (speed, geometry, soil) and the download sizes;
+## natively, per edit kind, the stages recomputed, their CPU time and the bytes sent (benches/edit.rs).
 bench-side: build-web
 	scripts/setup.sh browser
 	cargo bench --bench chain 2>&1 | grep -E -A1 "chain, all stages, no cache|chain, 20 vehicle"
+	cargo bench --bench edit 2>&1 | grep -E "^(bytes|first|edit)"
 	node scripts/bench-web.mjs dist 3 7 | grep -E -A2 "^(navigation|edit latency|download|worker:)"
 
 ## The validation report: every check of crates/validation/ into docs/validation.md and its SVG figures
