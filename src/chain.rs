@@ -318,11 +318,7 @@ impl Chain {
             results.warn("ground", w);
         }
         results.ground = Some(run.output);
-        results.plain_line = run.plain_line.map(|mut p| {
-            // FTA 2018 Table 6-11 at the receiver's distance from the crossing (x = 0).
-            p.fta_special_trackwork_db = crate::assessment::fta_general::special_trackwork_db(scenario.receiver.distance.hypot(scenario.receiver.along_track));
-            p
-        });
+        results.plain_line = run.plain_line;
         Ok(())
     }
 }
@@ -499,7 +495,17 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         return;
     };
     let t0 = clock();
-    let free = crate::assessment::assess(h, &scenario.assessment);
+    let mut free = crate::assessment::assess(h, &scenario.assessment);
+    if let (Ok(a), Some(p)) = (free.as_mut(), results.plain_line.as_mut()) {
+        // The record is the whole excitation; the table has each part alone (at the free field).
+        match crate::assessment::plain_line::excess_table(h, a, &scenario.assessment) {
+            Ok(table) => {
+                p.metrics = table;
+                a.notes.push("The whole excitation: the crossing and the plain line's roughness (excitation.roughness); plain_line.metrics has the crossing alone, the plain line alone and the excess.".into());
+            }
+            Err(e) => results.warnings.push(crate::results::Warning { stage: "assessment".into(), message: format!("no plain-line metrics: {e}") }),
+        }
+    }
     let floor = results.building.as_ref().and_then(|b| Some((b.floor_time_history.as_ref()?, b.worst()?.floor_natural_frequency_hz)));
     match (free, floor) {
         (Err(e), _) => results.warn("assessment", format!("no assessment: {e}")),

@@ -65,17 +65,8 @@ impl BaseCurve {
     }
 }
 
-/// Table 6-11's special-trackwork adjustment [dB] at `distance_m` from the turnout or crossing:
-/// +10 within 100 ft, +5 from 100 to 200 ft, 0 beyond.
-pub fn special_trackwork_db(distance_m: f64) -> f64 {
-    if distance_m <= 100.0 * FOOT_M {
-        10.0
-    } else if distance_m <= 200.0 * FOOT_M {
-        5.0
-    } else {
-        0.0
-    }
-}
+/// Table 6-11's special-trackwork adjustment (beside the plain line's levels, where stage 3 sets it).
+pub use crate::ground::plain_line::special_trackwork_db;
 
 /// A base curve along a receiver line, with the special-trackwork adjustment for the crossing:
 /// Results `map.distance_curves[].fta_base_curves[]`.

@@ -10,6 +10,7 @@
 pub mod criteria;
 pub mod fta_general;
 pub mod map;
+pub mod plain_line;
 pub mod running;
 pub mod weighting;
 

@@ -328,6 +328,7 @@ fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, fu
             velocity_m_per_s: velocity,
             quasi_static_m_per_s: quasi_static,
             dynamic_m_per_s: dynamic,
+            plain_line_m_per_s: part(&h.plain_line_m_per_s),
             acceleration_m_per_s2: acceleration,
             band_limits_hz: h.band_limits_hz,
         },
@@ -388,7 +389,7 @@ mod tests {
             band_hz: bands.iter().map(|b| b.centre).collect(),
             total_db: vec![80.0; bands.len()],
             reference_m_per_s: 1e-9,
-            time_history: Some(TimeHistory { t_s: t, velocity_m_per_s: v.clone(), quasi_static_m_per_s: v, dynamic_m_per_s: Vec::new(), acceleration_m_per_s2: Vec::new(), band_limits_hz: [3.5, 280.0] }),
+            time_history: Some(TimeHistory { t_s: t, velocity_m_per_s: v.clone(), quasi_static_m_per_s: v, dynamic_m_per_s: Vec::new(), acceleration_m_per_s2: Vec::new(), band_limits_hz: [3.5, 280.0], ..Default::default() }),
             ..Default::default()
         }
     }

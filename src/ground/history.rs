@@ -213,6 +213,7 @@ pub fn synthesize_loads(
         velocity_m_per_s: velocity,
         quasi_static_m_per_s: v_qs,
         dynamic_m_per_s: if dynamic.is_some() { v_dyn } else { Vec::new() },
+        plain_line_m_per_s: Vec::new(),
         acceleration_m_per_s2: acceleration,
         band_limits_hz: [f_lo, f_hi],
     })
@@ -235,7 +236,7 @@ fn roughness_grid(d: &DynamicAmplitudes) -> Result<(f64, Vec<usize>), String> {
 
 /// Fills x_j = v_j + i a_j of the real spectra V and iωV into `buf` (length N) from one-sided values
 /// `v[n]` at bins n (0 < n < N/2), inverts and scales by Δf.
-fn invert(buf: &mut [C], df: f64) {
+pub(super) fn invert(buf: &mut [C], df: f64) {
     inverse_dft_in_place(buf);
     for z in buf.iter_mut() {
         *z *= df;
@@ -244,7 +245,7 @@ fn invert(buf: &mut [C], df: f64) {
 
 /// Puts the one-sided velocity spectrum value `v` at bin n, with its acceleration iωv, into the
 /// two-sided buffer so that the inverse transform is v(t) + i a(t).
-fn put(buf: &mut [C], n: usize, v: C, omega: f64) {
+pub(super) fn put(buf: &mut [C], n: usize, v: C, omega: f64) {
     let a = C::new(0.0, omega) * v;
     let i = C::new(0.0, 1.0);
     let m = buf.len();

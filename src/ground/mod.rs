@@ -26,6 +26,7 @@ pub mod history;
 pub mod layered;
 pub mod map;
 pub mod plain_line;
+pub mod plain_line_history;
 pub mod probes;
 pub mod strip;
 pub mod track;
@@ -98,6 +99,10 @@ pub struct TimeHistory {
     pub quasi_static_m_per_s: Vec<f64>,
     /// Dynamic part (the contact forces of the equivalent roughness) [m/s]; empty without one.
     pub dynamic_m_per_s: Vec<f64>,
+    /// Plain line's part (`excitation.roughness`, [`plain_line_history`]) [m/s], in
+    /// `velocity_m_per_s` too; empty without roughness.
+    #[serde(default)]
+    pub plain_line_m_per_s: Vec<f64>,
     /// Total vertical acceleration [m/s²] (iω times the velocity's spectrum).
     #[serde(default)]
     pub acceleration_m_per_s2: Vec<f64>,
@@ -304,17 +309,17 @@ pub fn ground_response_with_progress(
     let energies = response::Energies { quasi_static: qs, quasi_static_below_noise: below, dynamic: dyn_energy };
     let mut output = response::output(&transfer, &train, s, &energies);
     output.vehicle_model = if dynamic.is_some() { vehicle_name.to_string() } else { String::new() };
-    let plain_line = match (&s.excitation.roughness, &forces) {
+    let mut plain_line = match (&s.excitation.roughness, &forces) {
         (Some(r), Some(forces)) => {
             let kernels = plain_line::LineKernels::compute(&transfer, &train.offsets, s.receiver.side, response::COUPLING_LENGTH);
             let e = plain_line::energy_density(&transfer, forces, &kernels, s.speed);
             let plain = plain_line::band_energies(r, &forces.f_hz, &e, &transfer.bands, s.speed);
             let crossing = energies.dynamic.clone().unwrap_or_default();
             let levels = plain_line::roughness_levels(r, &transfer.bands, s.speed);
-            let out = plain_line::output(&transfer.bands, &energies.quasi_static, &crossing, &plain, levels, output.averaging_time_s, output.reference_m_per_s);
+            let parts = plain_line::Parts { quasi_static: &energies.quasi_static, crossing: &crossing, plain: &plain };
+            let out = plain_line::output(&transfer.bands, parts, levels, s.receiver.distance.hypot(s.receiver.along_track), output.averaging_time_s, output.reference_m_per_s);
             output.total_db = out.total_db.clone();
-            warnings.push("plain-line roughness is in the band levels only (ground.total_db, plain_line): the time history, the assessment and the map are of the crossing without it".to_string());
-            Some(out)
+            Some((out, plain))
         }
         (Some(_), None) => {
             warnings.push("plain-line roughness needs the dynamic loads (stage 2's equivalent roughness); none without them".to_string());
@@ -326,7 +331,16 @@ pub fn ground_response_with_progress(
     let t0 = clock();
     let part = dyn_amplitudes.as_ref().zip(dynamic).map(|(amplitudes, d)| history::DynamicPart { amplitudes, crossing_time_s: d.crossing_time_s });
     match history::synthesize(&transfer, &train, s, &output.quasi_static_below_noise, part) {
-        Ok(h) => output.time_history = Some(h),
+        Ok(mut h) => {
+            if let Some((out, plain)) = plain_line.as_mut() {
+                let passage = plain_line_history::Passage { offsets: &train.offsets, speed: s.speed, along_track: s.receiver.along_track };
+                out.in_record_fraction = plain_line_history::add_to(&mut h, &transfer, passage, s.receiver.distance, plain, plain_line_history::SEED);
+                if let Some(w) = plain_line::record_share_warning(&out.band_hz, &out.in_record_fraction, plain) {
+                    warnings.push(w);
+                }
+            }
+            output.time_history = Some(h);
+        }
         Err(why) => warnings.push(format!("no receiver time history: {why}")),
     }
     timing.push(("ground_history".to_string(), clock() - t0));
@@ -342,5 +356,5 @@ pub fn ground_response_with_progress(
     if dynamic.is_some() && matches!(s.numerics.ground.vehicle, crate::scenario::GroundVehicle::FreeWheelsets) {
         warnings.push(format!("dynamic loads use the vehicle model '{vehicle_name}'; below about 10 Hz the suspension would matter"));
     }
-    Ok(GroundRun { output, plain_line, timing_ms: timing, cached, warnings })
+    Ok(GroundRun { output, plain_line: plain_line.map(|p| p.0), timing_ms: timing, cached, warnings })
 }

@@ -218,16 +218,63 @@ pub struct PlainLineOutput {
     /// FTA 2018 Table 6-11's special-trackwork adjustment at the receiver's distance from the
     /// crossing [dB], for comparison with the model's own excess.
     pub fta_special_trackwork_db: f64,
+    /// The share of the plain line's passage energy per band that the receiver record's time span
+    /// covers (the rest is folded into the record; see `plain_line_history`); empty without a record.
+    #[serde(default)]
+    pub in_record_fraction: Vec<f64>,
+    /// The assessment's metrics of the crossing alone, the plain line alone and both (the
+    /// assessment step fills it; empty without a time history).
+    #[serde(default)]
+    pub metrics: Vec<MetricExcess>,
 }
 
-/// Levels from the band energies of the quasi-static part, the crossing's dynamic part and the
-/// plain line's dynamic part [m²/s].
-pub fn output(bands: &[Band], qs: &[f64], crossing: &[f64], plain: &[f64], roughness_db: Vec<f64>, tavg: f64, vref: f64) -> PlainLineOutput {
+/// One metric of the assessment on the crossing alone, the plain line alone and both (Results
+/// `plain_line.metrics`), always at the ground surface receiver (free field).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct MetricExcess {
+    /// The metric's key (`assessment.metrics[].key`).
+    pub key: String,
+    pub unit: String,
+    /// Quasi-static part and the crossing's dynamic part (the run without roughness).
+    pub crossing_only: f64,
+    /// Quasi-static part and the plain line's dynamic part.
+    pub plain_line: f64,
+    /// The whole excitation (= `assessment`'s value at the free field).
+    pub both: f64,
+    /// The crossing's excess over plain line [dB]: both − plain line for a level, 20 log10 of
+    /// both / plain line for any other metric (an amplitude); `null` when the plain line's value is 0.
+    pub excess_db: Option<f64>,
+}
+
+/// The band energies [m²/s] behind [`output`]: the quasi-static part, the crossing's dynamic part and
+/// the plain line's dynamic part.
+#[derive(Debug, Clone, Copy)]
+pub struct Parts<'a> {
+    pub quasi_static: &'a [f64],
+    pub crossing: &'a [f64],
+    pub plain: &'a [f64],
+}
+
+/// FTA 2018 Table 6-11's special-trackwork adjustment [dB] at `distance_m` from the turnout or
+/// crossing: +10 within 100 ft, +5 from 100 to 200 ft, 0 beyond.
+pub fn special_trackwork_db(distance_m: f64) -> f64 {
+    const FOOT_M: f64 = 0.3048;
+    if distance_m <= 100.0 * FOOT_M {
+        10.0
+    } else if distance_m <= 200.0 * FOOT_M {
+        5.0
+    } else {
+        0.0
+    }
+}
+
+/// Levels from the band energies, with FTA's adjustment at `distance_m` from the crossing [m].
+pub fn output(bands: &[Band], parts: Parts, roughness_db: Vec<f64>, distance_m: f64, tavg: f64, vref: f64) -> PlainLineOutput {
     let level = |e: f64| crate::signal::level_db(e.max(1e-300), tavg, vref).max(LEVEL_FLOOR_DB);
     let n = bands.len();
     let (mut pl, mut pd, mut co, mut tot) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     for i in 0..n {
-        let (q, c, p) = (qs[i], crossing.get(i).copied().unwrap_or(0.0), plain[i]);
+        let (q, c, p) = (parts.quasi_static[i], parts.crossing.get(i).copied().unwrap_or(0.0), parts.plain[i]);
         pl.push(level(q + p));
         pd.push(level(p));
         co.push(level(q + c));
@@ -242,8 +289,29 @@ pub fn output(bands: &[Band], qs: &[f64], crossing: &[f64], plain: &[f64], rough
         total_db: tot,
         crossing_excess_db: excess,
         roughness_db,
-        fta_special_trackwork_db: 0.0,
+        fta_special_trackwork_db: special_trackwork_db(distance_m),
+        in_record_fraction: Vec::new(),
+        metrics: Vec::new(),
     }
+}
+
+/// A warning when the record covers less than 80 % of the plain line's energy in a band that
+/// carries at least 1 % of it.
+pub fn record_share_warning(band_hz: &[f64], fraction: &[f64], energies: &[f64]) -> Option<String> {
+    let total: f64 = energies.iter().sum();
+    let short: Vec<String> = band_hz
+        .iter()
+        .zip(fraction)
+        .zip(energies)
+        .filter(|((_, &f), &e)| f < 0.8 && e > 0.01 * total)
+        .map(|((&fc, &f), _)| format!("{} Hz ({:.0} %)", crate::signal::Band::containing(fc).label(), 100.0 * f))
+        .collect();
+    (!short.is_empty()).then(|| {
+        format!(
+            "the receiver record covers only part of the plain line's passage in {}: the rest of its energy is folded into the record, so the plain line's metrics are an upper bound there",
+            short.join(", ")
+        )
+    })
 }
 
 /// The combined roughness level [dB re 1 µm] per band at its centre's wavelength.
@@ -389,14 +457,14 @@ mod tests {
     /// Without roughness nothing changes: no `excitation` in the scenario's JSON, no `plain_line`
     /// in the results. With it, `crossing_only_db` is the run without roughness, the ground total is
     /// the energy sum of the crossing alone and the roughness's dynamic part, and the excess is
-    /// total − plain line.
+    /// total − plain line; the assessment is of both, with each alone in `plain_line.metrics`.
     #[test]
     fn plain_line_adds_to_the_crossing_in_energy_and_leaves_a_run_without_it_unchanged() {
         let mut chain = crate::chain::Chain::default();
         let base = Scenario::default();
         let without = chain.run(&base, &mut |_| {}).unwrap();
         let json = serde_json::to_string(&without).unwrap();
-        assert!(!json.contains("excitation") && !json.contains("plain_line"));
+        assert!(!json.contains("excitation") && !json.contains("\"plain_line\""));
         let mut s = base.clone();
         s.excitation.roughness = Some(iso());
         let with = chain.run(&s, &mut |_| {}).unwrap();
@@ -414,5 +482,18 @@ mod tests {
         }
         assert!(worst < 1e-9, "{worst} dB");
         assert_eq!(p.fta_special_trackwork_db, 10.0);
+        // The record holds the plain line; the crossing alone's metrics are those of the run without
+        // roughness, bit for bit, and `both` those of the assessment (of the whole excitation).
+        let h = g.time_history.as_ref().unwrap();
+        assert_eq!(h.plain_line_m_per_s.len(), h.t_s.len());
+        assert_eq!(h.t_s, g0.time_history.as_ref().unwrap().t_s);
+        let (a0, a) = (without.assessment.as_ref().unwrap(), with.assessment.as_ref().unwrap());
+        assert_eq!(p.metrics.len(), crate::assessment::METRICS.len());
+        for m in &p.metrics {
+            assert_eq!(m.crossing_only, a0.value(&m.key).unwrap(), "{}", m.key);
+            assert_eq!(m.both, a.value(&m.key).unwrap(), "{}", m.key);
+            assert!(m.plain_line > 0.0 || m.key.starts_with("din4150_kb_ftr"), "{}: {}", m.key, m.plain_line);
+        }
+        assert!(!with.warnings.iter().any(|w| w.message.contains("band levels only")));
     }
 }

@@ -76,6 +76,14 @@ pub fn inverse_dft_in_place(buf: &mut [Complex64]) {
     }
 }
 
+/// The unnormalised forward DFT in place, X_k = Σ_j x_j e^{−2πi kj/N} (scale by Δt for the crate's
+/// convention), with the thread's planner.
+pub fn forward_dft_in_place(buf: &mut [Complex64]) {
+    if buf.len() > 1 {
+        PLANNER.with(|p| p.borrow_mut().plan_fft_forward(buf.len()).process(buf));
+    }
+}
+
 /// The smallest length ≥ n (and ≥ 2) whose prime factors are 2, 3 and 5 (fast for the FFT).
 pub fn fast_length(n: usize) -> usize {
     let mut m = n.max(2);

@@ -521,25 +521,38 @@ fn assess(a: Assess) -> Outcome {
     match (a.json, a.csv, indoors) {
         (true, _, i) => json_line(&i.unwrap_or(assessment)),
         (_, true, i) => Ok(assessment_csv(&i.unwrap_or(assessment))),
-        (_, _, None) => Ok(format!("assessment at: free field\n\n{}{}", assessment_text(&assessment), results.plain_line.as_ref().map(plain_line_text).unwrap_or_default())),
+        (_, _, None) => Ok(format!("assessment at: free field\n\n{}{}", assessment_text(&assessment), plain_line_text(&results, history, &assessment)?)),
         (_, _, Some(i)) => Ok(format!(
-            "assessment at: {}\n\n{}\n{}\nassessment at: free field (for comparison)\n\n{}",
+            "assessment at: {}\n\n{}\n{}\nassessment at: free field (for comparison)\n\n{}{}",
             results.assessment_at,
             assessment_text(&i),
             results.building.as_ref().map(building_text).unwrap_or_default(),
-            assessment_text(&assessment)
+            assessment_text(&assessment),
+            plain_line_text(&results, history, &assessment)?
         )),
     }
 }
 
-/// The plain line beside the crossing per band (with `excitation.roughness`), as aligned text.
-fn plain_line_text(p: &crossvib::ground::plain_line::PlainLineOutput) -> String {
-    let mut out = String::from("\nplain line (excitation.roughness; band levels only: the assessment above is of the crossing alone)\nband Hz   plain line  crossing alone        both  crossing excess dB\n");
+/// The plain line beside the crossing (with `excitation.roughness`), as aligned text: each metric
+/// on the crossing alone, the plain line alone and both (the free field's record; the assessment
+/// above is of both), FTA's special-trackwork adjustment beside the excess, then the bands.
+fn plain_line_text(results: &Results, history: &crossvib::ground::TimeHistory, both: &crossvib::assessment::Assessment) -> Result<String, Failure> {
+    let Some(p) = results.plain_line.as_ref() else { return Ok(String::new()) };
+    let mut out = String::from("\nplain line (excitation.roughness): the assessment is of the whole excitation, crossing and plain line\n");
+    if !history.plain_line_m_per_s.is_empty() {
+        let table = crossvib::assessment::plain_line::excess_table(history, both, &results.scenario.assessment).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
+        out.push_str(&format!("{:<30} {:>14} {:>12} {:>12} {:>10}  unit\n", "metric (free field)", "crossing alone", "plain line", "both", "excess dB"));
+        for m in &table {
+            let excess = m.excess_db.map_or("-".to_string(), |e| format!("{e:+.1}"));
+            out.push_str(&format!("{:<30} {:>14.5} {:>12.5} {:>12.5} {:>10}  {}\n", m.key, m.crossing_only, m.plain_line, m.both, excess, m.unit));
+        }
+    }
+    out.push_str(&format!("FTA 2018 Table 6-11 special-trackwork adjustment at the receiver: +{} dB (beside the excess above)\n", p.fta_special_trackwork_db));
+    out.push_str("band Hz   plain line  crossing alone        both  crossing excess dB\n");
     for (i, f) in p.band_hz.iter().enumerate() {
         out.push_str(&format!("{:>7}  {:>10.1}  {:>14.1}  {:>10.1}  {:>15.1}\n", crossvib::signal::Band::containing(*f).label(), p.plain_line_db[i], p.crossing_only_db[i], p.total_db[i], p.crossing_excess_db[i]));
     }
-    out.push_str(&format!("FTA 2018 Table 6-11 special-trackwork adjustment at the receiver: +{} dB\n", p.fta_special_trackwork_db));
-    out
+    Ok(out)
 }
 
 /// The building's path per band and its ground-borne noise, as aligned text.

@@ -49,15 +49,7 @@ fn parseval(ctx: &Context) -> Result<Outcome, String> {
     for p in presets::all() {
         let r = ctx.preset(&p.id)?;
         let g = r.ground.as_ref().ok_or_else(|| format!("{}: no ground output", p.id))?;
-        // The record is of the crossing alone (the plain line is in the band levels only).
-        let crossing_only;
-        let g = match &r.plain_line {
-            Some(pl) => {
-                crossing_only = GroundOutput { total_db: pl.crossing_only_db.clone(), ..g.clone() };
-                &crossing_only
-            }
-            None => g,
-        };
+        // With plain-line roughness the record holds it too: its total is `ground.total_db`.
         let h = history(g)?;
         let q = Parseval::of(g).ok_or("no time history")?;
         let (a, b, c) = (db_ratio(q.quasi_static), db_ratio(q.dynamic), db_ratio(q.total));
