@@ -234,6 +234,16 @@ mod ground_plain_line {
     }
 }
 
+/// The checks of `src/ground/plain_line_history.rs` and `src/assessment/plain_line.rs`.
+mod ground_plain_line_history {
+    checks! {
+        the_records_band_energies_are_the_plain_lines: "plain-line-history-parseval";
+        both_have_the_energy_of_crossing_plus_plain_line: "plain-line-both-energy";
+        the_record_is_deterministic_and_a_seed_changes_only_phases: "plain-line-history-determinism";
+        the_metrics_of_each_and_the_excess: "plain-line-metrics-excess";
+    }
+}
+
 /// The checks of `src/geometry/sources.rs` and the flat's and joint's stage 1.
 mod geometry_sources {
     checks! {
