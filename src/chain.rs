@@ -49,7 +49,7 @@ impl Meter {
             ("dynamics", w(&["dynamics"])),
             ("receptance", 0.5 * stage2),
             ("roughness", 0.5 * stage2),
-            ("ground", w(&["ground_transfer", "ground_train", "ground_loads"])),
+            ("ground", w(&["ground_transfer", "ground_train", "ground_loads", "plain_line"])),
         ];
         let total = parts.iter().map(|p| p.1).sum::<f64>().max(1e-12);
         let mut start = 0.0;
@@ -335,11 +335,15 @@ fn stage3_at_source(s: &Scenario) -> Option<Scenario> {
 }
 
 /// The map places the excitation at x = 0 for every wheelset: a flat's impacts along the passage
-/// and a joint elsewhere are refused rather than drawn in the wrong place.
+/// and a joint elsewhere are refused rather than drawn in the wrong place, and so is the plain line
+/// (the map has no line source).
 fn check_map_source(s: &Scenario) -> Result<(), ChainError> {
     use crate::scenario::DiscreteSource;
     let e = &s.excitation;
     let refuse = |path: &str, why: &str| Err(ChainError::Invalid(vec![crate::error::FieldError::new(path, why)]));
+    if e.roughness.is_some() {
+        return refuse("excitation.roughness", "the map does not carry the plain line yet (each point would need its own line products); remove it to map the crossing alone");
+    }
     match e.discrete {
         DiscreteSource::WheelFlat => refuse("excitation.discrete", "the map does not place a wheel flat's impacts along the passage yet; run the single receiver"),
         DiscreteSource::RailJoint if e.rail_joint.position_m != 0.0 => {

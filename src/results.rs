@@ -127,6 +127,12 @@ pub struct KeyNumbers {
     /// DIN 4150-2 KB_Fmax [mm/s].
     #[serde(default)]
     pub kb_fmax: Option<f64>,
+    /// With `excitation.roughness`: FTA L_V of the plain line alone [VdB re 1 µin/s] and the
+    /// crossing's excess over it [dB] (`plain_line.metrics`).
+    #[serde(default)]
+    pub plain_line_lv_vdb: Option<f64>,
+    #[serde(default)]
+    pub crossing_excess_lv_db: Option<f64>,
 }
 
 impl Results {
@@ -153,6 +159,10 @@ impl Results {
             k.mtvv_m_per_s2 = a.value("iso2631_mtvv_m_per_s2");
             k.vdv_day_m_per_s175 = a.value("bs6472_vdv_day_m_per_s175");
             k.kb_fmax = a.value("din4150_kb_fmax");
+        }
+        if let Some(m) = self.plain_line.as_ref().and_then(|p| p.metrics.iter().find(|m| m.key == "fta_lv_max_vdb")) {
+            k.plain_line_lv_vdb = Some(m.plain_line);
+            k.crossing_excess_lv_db = m.excess_db;
         }
         k
     }

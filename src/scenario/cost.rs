@@ -408,6 +408,21 @@ pub fn estimate(s: &Scenario) -> Cost {
         driver: "vehicle.vehicles".into(),
         detail: format!("{wheelsets:.0} coupled wheelsets at {n_force:.0} force frequencies"),
     });
+    if s.excitation.roughness.is_some() {
+        // The line source's quadratic form per force frequency and wheelset pair, then its record:
+        // one FFT per band of the receiver record and two more assessments (measured on the
+        // plain-line-iso3095 preset: ≈ 46 ms and ≈ 46 ms).
+        let record_s = (f64::from(s.vehicle.vehicles) * s.vehicle.length() + 2.0 * s.receiver.distance) / s.speed.max(1.0) + 10.0;
+        let samples = record_s * (4.0 * f_hi).max(1000.0);
+        let bands = (10.0 * (f_hi / 0.9).log10()).max(1.0);
+        stages.push(StageCost {
+            stage: "plain_line",
+            work_s: 2.4e-6 * n_force * wheelsets.powi(2) + 1.4e-7 * bands * samples,
+            memory_bytes: 48.0 * samples + 64.0 * wheelsets * wheelsets,
+            driver: "excitation.roughness".into(),
+            detail: format!("{wheelsets:.0} wheelsets at {n_force:.0} force frequencies, {bands:.0} bands of a {samples:.0}-sample record"),
+        });
+    }
     Cost { stages }
 }
 
@@ -596,5 +611,20 @@ mod tests {
             let c = estimate(&p.scenario());
             assert!(c.work_s() < 5.0 && c.memory_bytes() < 100e6, "{}: {c:?}", p.id);
         }
+    }
+
+    /// The plain line counts only with `excitation.roughness`, and its line source grows with the
+    /// square of the wheelsets (the coupled pairs).
+    #[test]
+    fn the_plain_line_is_counted_with_roughness() {
+        let plain = |s: &Scenario| estimate(s).stages.into_iter().find(|x| x.stage == "plain_line");
+        let mut s = Scenario::default();
+        assert!(plain(&s).is_none());
+        s.excitation.roughness = crate::scenario::presets::find("plain-line-iso3095").unwrap().scenario().excitation.roughness;
+        let one = plain(&s).unwrap();
+        assert_eq!(one.driver, "excitation.roughness");
+        s.vehicle.vehicles = 4;
+        let four = plain(&s).unwrap();
+        assert!(four.work_s > 8.0 * one.work_s && four.work_s < 16.0 * one.work_s, "{} vs {}", four.work_s, one.work_s);
     }
 }

@@ -272,6 +272,11 @@ pub fn run_drawn(chain: &mut Chain, base: &Scenario, index: usize, drawn: &[(Str
                 sample.metrics = a.metrics.iter().map(|m| (m.key.clone(), m.value.is_finite().then_some(m.value))).collect();
                 sample.criteria = a.criteria.iter().map(|c| Verdict { standard: c.standard.clone(), check: c.check.clone(), met: c.met }).collect();
             }
+            // With plain-line roughness: the plain line alone and the crossing's excess per metric.
+            for m in r.plain_line.iter().flat_map(|p| &p.metrics) {
+                sample.metrics.insert(format!("plain_line.{}", m.key), m.plain_line.is_finite().then_some(m.plain_line));
+                sample.metrics.insert(format!("crossing_excess_db.{}", m.key), m.excess_db.filter(|e| e.is_finite()));
+            }
             sample.cached = r.cached;
         }
         Err(e) => sample.error = Some(e.to_string()),

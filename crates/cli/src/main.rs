@@ -717,7 +717,7 @@ fn key_number_table(rows: &[(String, Results)]) -> String {
     let header = [
         "run", "speed [km/h]", "dip depth [mm]", "peak force [kN]", "peak / static", "loss of contact [ms]", "overall level [dB]",
         "highest band [Hz]", "highest band level [dB]", "level reference [m/s]", "cached", "time [ms]", "FTA L_V max [VdB]",
-        "MTVV Wm [m/s^2]", "VDV day [m/s^1.75]", "KB_Fmax [mm/s]",
+        "MTVV Wm [m/s^2]", "VDV day [m/s^1.75]", "KB_Fmax [mm/s]", "plain line L_V [VdB]", "crossing excess L_V [dB]",
     ];
     let mut table = CsvTable::new(header.map(String::from).into_iter().chain(bands.iter().map(|b| format!("L_v {} Hz [dB]", nominal_band_label(*b)))));
     for (label, r) in rows {
@@ -740,6 +740,8 @@ fn key_number_table(rows: &[(String, Results)]) -> String {
             num(k.mtvv_m_per_s2, 1.0, 6),
             num(k.vdv_day_m_per_s175, 1.0, 5),
             num(k.kb_fmax, 1.0, 4),
+            num(k.plain_line_lv_vdb, 1.0, 2),
+            num(k.crossing_excess_lv_db, 1.0, 2),
         ];
         let levels = bands.iter().map(|b| num(g.and_then(|g| g.band_hz.iter().zip(&g.total_db).find(|(f, _)| band_number(**f) == Some(*b)).map(|(_, l)| *l)), 1.0, 2));
         table.row(cells.into_iter().chain(levels));
@@ -803,10 +805,14 @@ fn timehistory(file: Option<&str>, csv: bool) -> Outcome {
     if !csv {
         return json_line(h);
     }
-    let mut table = CsvTable::new(["t_s", "velocity_m_per_s", "quasi_static_m_per_s", "dynamic_m_per_s", "acceleration_m_per_s2"]);
+    // The plain line's column only with `excitation.roughness` (the total includes it).
+    let plain = !h.plain_line_m_per_s.is_empty();
+    let columns = ["t_s", "velocity_m_per_s", "quasi_static_m_per_s", "dynamic_m_per_s", "acceleration_m_per_s2", "plain_line_m_per_s"];
+    let mut table = CsvTable::new(columns[..if plain { 6 } else { 5 }].iter().map(|c| c.to_string()));
     for (i, t) in h.t_s.iter().enumerate() {
         let v = |x: &[f64]| format!("{:.6e}", x.get(i).copied().unwrap_or(f64::NAN));
-        table.row([format!("{t:.6}"), v(&h.velocity_m_per_s), v(&h.quasi_static_m_per_s), v(&h.dynamic_m_per_s), v(&h.acceleration_m_per_s2)]);
+        let row = [format!("{t:.6}"), v(&h.velocity_m_per_s), v(&h.quasi_static_m_per_s), v(&h.dynamic_m_per_s), v(&h.acceleration_m_per_s2), v(&h.plain_line_m_per_s)];
+        table.row(row.into_iter().take(if plain { 6 } else { 5 }));
     }
     Ok(table.finish())
 }

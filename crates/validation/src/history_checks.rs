@@ -49,7 +49,18 @@ fn parseval(ctx: &Context) -> Result<Outcome, String> {
     for p in presets::all() {
         let r = ctx.preset(&p.id)?;
         let g = r.ground.as_ref().ok_or_else(|| format!("{}: no ground output", p.id))?;
-        // With plain-line roughness the record holds it too: its total is `ground.total_db`.
+        // With plain-line roughness: the crossing alone's record and bands (the plain line's own
+        // record has its checks, plain-line-history-parseval and plain-line-both-energy).
+        let crossing_only;
+        let g = match (&r.plain_line, g.time_history.as_ref()) {
+            (Some(pl), Some(h)) => {
+                let v = h.quasi_static_m_per_s.iter().zip(&h.dynamic_m_per_s).map(|(a, b)| a + b).collect();
+                let th = TimeHistory { velocity_m_per_s: v, plain_line_m_per_s: Vec::new(), ..h.clone() };
+                crossing_only = GroundOutput { total_db: pl.crossing_only_db.clone(), time_history: Some(th), ..g.clone() };
+                &crossing_only
+            }
+            _ => g,
+        };
         let h = history(g)?;
         let q = Parseval::of(g).ok_or("no time history")?;
         let (a, b, c) = (db_ratio(q.quasi_static), db_ratio(q.dynamic), db_ratio(q.total));

@@ -85,6 +85,16 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
         let grid = MapGrid::with_receiver(vec![x - 20.0, x, x + 20.0], both_sides(&[d, 2.0 * d]), &s);
         // The map refuses a wheel flat by name (its impacts move with the train); that refusal is
         // what is checked for such a preset.
+        // The plain line likewise (the map has no line source).
+        if s.excitation.roughness.is_some() {
+            match chain.run_map(&s, &grid, &mut |_| {}) {
+                Err(e) if e.to_string().contains("excitation.roughness") => {
+                    lines.push(format!("{}: refused by name, as the plain line must be ({e})", p.id));
+                    continue;
+                }
+                other => return Err(format!("{}: a map with plain-line roughness must be refused by excitation.roughness, got {:?}", p.id, other.map(|_| ()))),
+            }
+        }
         if s.excitation.discrete == crate::scenario::DiscreteSource::WheelFlat {
             match chain.run_map(&s, &grid, &mut |_| {}) {
                 Err(e) if e.to_string().contains("excitation.discrete") => {
@@ -102,15 +112,6 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
         }
         for (y, single) in sides {
             let g = single.ground.as_ref().ok_or("no ground output")?;
-            // The map is of the crossing alone (the plain line is in the band levels only).
-            let crossing_only;
-            let g = match &single.plain_line {
-                Some(pl) => {
-                    crossing_only = crate::ground::GroundOutput { total_db: pl.crossing_only_db.clone(), ..g.clone() };
-                    &crossing_only
-                }
-                None => g,
-            };
             let (iy, ix) = grid.nearest(x, y);
             let overall = energy_sum_db(&g.total_db);
             let e_o = (map.levels_db[iy][ix] - overall).abs();
