@@ -1,6 +1,7 @@
 //! The Assessment card (below stage 3): the standards' metrics of the receiver's time history, the
 //! criteria with their verdicts in words and margins, the inputs, pinned results' metrics beside
-//! the current ones, and a short text for students. It only draws `Results.assessment`.
+//! the current ones, and a short text for students. It only draws `Results.assessment` (and, with
+//! the plain line, `plain_line.metrics` through [`super::plain_line_view`]).
 
 use super::chart::FigureView;
 use super::fields::format_number;
@@ -144,6 +145,7 @@ pub fn AssessmentCard() -> impl IntoView {
                                 </tbody>
                             </table>
                         </div>
+                        <super::plain_line_view::PlainLineExcess/>
                         <ul class="notes">{a.notes.iter().map(|n| view! { <li>{n.clone()}</li> }).collect_view()}</ul>
                     }.into_any()
                 }

@@ -36,6 +36,8 @@ mod map_view;
 #[cfg(target_arch = "wasm32")]
 mod mitigation_view;
 #[cfg(target_arch = "wasm32")]
+mod plain_line_view;
+#[cfg(target_arch = "wasm32")]
 mod results_view;
 #[cfg(target_arch = "wasm32")]
 mod state;
