@@ -49,7 +49,7 @@ impl Meter {
             ("dynamics", w(&["dynamics"])),
             ("receptance", 0.5 * stage2),
             ("roughness", 0.5 * stage2),
-            ("ground", w(&["ground_transfer", "ground_train", "ground_loads"])),
+            ("ground", w(&["ground_transfer", "ground_train", "ground_loads", "plain_line"])),
         ];
         let total = parts.iter().map(|p| p.1).sum::<f64>().max(1e-12);
         let mut start = 0.0;
@@ -318,11 +318,7 @@ impl Chain {
             results.warn("ground", w);
         }
         results.ground = Some(run.output);
-        results.plain_line = run.plain_line.map(|mut p| {
-            // FTA 2018 Table 6-11 at the receiver's distance from the crossing (x = 0).
-            p.fta_special_trackwork_db = crate::assessment::fta_general::special_trackwork_db(scenario.receiver.distance.hypot(scenario.receiver.along_track));
-            p
-        });
+        results.plain_line = run.plain_line;
         Ok(())
     }
 }
@@ -339,11 +335,15 @@ fn stage3_at_source(s: &Scenario) -> Option<Scenario> {
 }
 
 /// The map places the excitation at x = 0 for every wheelset: a flat's impacts along the passage
-/// and a joint elsewhere are refused rather than drawn in the wrong place.
+/// and a joint elsewhere are refused rather than drawn in the wrong place, and so is the plain line
+/// (the map has no line source).
 fn check_map_source(s: &Scenario) -> Result<(), ChainError> {
     use crate::scenario::DiscreteSource;
     let e = &s.excitation;
     let refuse = |path: &str, why: &str| Err(ChainError::Invalid(vec![crate::error::FieldError::new(path, why)]));
+    if e.roughness.is_some() {
+        return refuse("excitation.roughness", "the map does not carry the plain line yet (each point would need its own line products); remove it to map the crossing alone");
+    }
     match e.discrete {
         DiscreteSource::WheelFlat => refuse("excitation.discrete", "the map does not place a wheel flat's impacts along the passage yet; run the single receiver"),
         DiscreteSource::RailJoint if e.rail_joint.position_m != 0.0 => {
@@ -499,7 +499,17 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         return;
     };
     let t0 = clock();
-    let free = crate::assessment::assess(h, &scenario.assessment);
+    let mut free = crate::assessment::assess(h, &scenario.assessment);
+    if let (Ok(a), Some(p)) = (free.as_mut(), results.plain_line.as_mut()) {
+        // The record is the whole excitation; the table has each part alone (at the free field).
+        match crate::assessment::plain_line::excess_table(h, a, &scenario.assessment) {
+            Ok(table) => {
+                p.metrics = table;
+                a.notes.push("The whole excitation: the crossing and the plain line's roughness (excitation.roughness); plain_line.metrics has the crossing alone, the plain line alone and the excess.".into());
+            }
+            Err(e) => results.warnings.push(crate::results::Warning { stage: "assessment".into(), message: format!("no plain-line metrics: {e}") }),
+        }
+    }
     let floor = results.building.as_ref().and_then(|b| Some((b.floor_time_history.as_ref()?, b.worst()?.floor_natural_frequency_hz)));
     match (free, floor) {
         (Err(e), _) => results.warn("assessment", format!("no assessment: {e}")),

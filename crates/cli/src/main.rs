@@ -521,25 +521,38 @@ fn assess(a: Assess) -> Outcome {
     match (a.json, a.csv, indoors) {
         (true, _, i) => json_line(&i.unwrap_or(assessment)),
         (_, true, i) => Ok(assessment_csv(&i.unwrap_or(assessment))),
-        (_, _, None) => Ok(format!("assessment at: free field\n\n{}{}", assessment_text(&assessment), results.plain_line.as_ref().map(plain_line_text).unwrap_or_default())),
+        (_, _, None) => Ok(format!("assessment at: free field\n\n{}{}", assessment_text(&assessment), plain_line_text(&results, history, &assessment)?)),
         (_, _, Some(i)) => Ok(format!(
-            "assessment at: {}\n\n{}\n{}\nassessment at: free field (for comparison)\n\n{}",
+            "assessment at: {}\n\n{}\n{}\nassessment at: free field (for comparison)\n\n{}{}",
             results.assessment_at,
             assessment_text(&i),
             results.building.as_ref().map(building_text).unwrap_or_default(),
-            assessment_text(&assessment)
+            assessment_text(&assessment),
+            plain_line_text(&results, history, &assessment)?
         )),
     }
 }
 
-/// The plain line beside the crossing per band (with `excitation.roughness`), as aligned text.
-fn plain_line_text(p: &crossvib::ground::plain_line::PlainLineOutput) -> String {
-    let mut out = String::from("\nplain line (excitation.roughness; band levels only: the assessment above is of the crossing alone)\nband Hz   plain line  crossing alone        both  crossing excess dB\n");
+/// The plain line beside the crossing (with `excitation.roughness`), as aligned text: each metric
+/// on the crossing alone, the plain line alone and both (the free field's record; the assessment
+/// above is of both), FTA's special-trackwork adjustment beside the excess, then the bands.
+fn plain_line_text(results: &Results, history: &crossvib::ground::TimeHistory, both: &crossvib::assessment::Assessment) -> Result<String, Failure> {
+    let Some(p) = results.plain_line.as_ref() else { return Ok(String::new()) };
+    let mut out = String::from("\nplain line (excitation.roughness): the assessment is of the whole excitation, crossing and plain line\n");
+    if !history.plain_line_m_per_s.is_empty() {
+        let table = crossvib::assessment::plain_line::excess_table(history, both, &results.scenario.assessment).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
+        out.push_str(&format!("{:<30} {:>14} {:>12} {:>12} {:>10}  unit\n", "metric (free field)", "crossing alone", "plain line", "both", "excess dB"));
+        for m in &table {
+            let excess = m.excess_db.map_or("-".to_string(), |e| format!("{e:+.1}"));
+            out.push_str(&format!("{:<30} {:>14.5} {:>12.5} {:>12.5} {:>10}  {}\n", m.key, m.crossing_only, m.plain_line, m.both, excess, m.unit));
+        }
+    }
+    out.push_str(&format!("FTA 2018 Table 6-11 special-trackwork adjustment at the receiver: +{} dB (beside the excess above)\n", p.fta_special_trackwork_db));
+    out.push_str("band Hz   plain line  crossing alone        both  crossing excess dB\n");
     for (i, f) in p.band_hz.iter().enumerate() {
         out.push_str(&format!("{:>7}  {:>10.1}  {:>14.1}  {:>10.1}  {:>15.1}\n", crossvib::signal::Band::containing(*f).label(), p.plain_line_db[i], p.crossing_only_db[i], p.total_db[i], p.crossing_excess_db[i]));
     }
-    out.push_str(&format!("FTA 2018 Table 6-11 special-trackwork adjustment at the receiver: +{} dB\n", p.fta_special_trackwork_db));
-    out
+    Ok(out)
 }
 
 /// The building's path per band and its ground-borne noise, as aligned text.
@@ -704,7 +717,7 @@ fn key_number_table(rows: &[(String, Results)]) -> String {
     let header = [
         "run", "speed [km/h]", "dip depth [mm]", "peak force [kN]", "peak / static", "loss of contact [ms]", "overall level [dB]",
         "highest band [Hz]", "highest band level [dB]", "level reference [m/s]", "cached", "time [ms]", "FTA L_V max [VdB]",
-        "MTVV Wm [m/s^2]", "VDV day [m/s^1.75]", "KB_Fmax [mm/s]",
+        "MTVV Wm [m/s^2]", "VDV day [m/s^1.75]", "KB_Fmax [mm/s]", "plain line L_V [VdB]", "crossing excess L_V [dB]",
     ];
     let mut table = CsvTable::new(header.map(String::from).into_iter().chain(bands.iter().map(|b| format!("L_v {} Hz [dB]", nominal_band_label(*b)))));
     for (label, r) in rows {
@@ -727,6 +740,8 @@ fn key_number_table(rows: &[(String, Results)]) -> String {
             num(k.mtvv_m_per_s2, 1.0, 6),
             num(k.vdv_day_m_per_s175, 1.0, 5),
             num(k.kb_fmax, 1.0, 4),
+            num(k.plain_line_lv_vdb, 1.0, 2),
+            num(k.crossing_excess_lv_db, 1.0, 2),
         ];
         let levels = bands.iter().map(|b| num(g.and_then(|g| g.band_hz.iter().zip(&g.total_db).find(|(f, _)| band_number(**f) == Some(*b)).map(|(_, l)| *l)), 1.0, 2));
         table.row(cells.into_iter().chain(levels));
@@ -790,10 +805,14 @@ fn timehistory(file: Option<&str>, csv: bool) -> Outcome {
     if !csv {
         return json_line(h);
     }
-    let mut table = CsvTable::new(["t_s", "velocity_m_per_s", "quasi_static_m_per_s", "dynamic_m_per_s", "acceleration_m_per_s2"]);
+    // The plain line's column only with `excitation.roughness` (the total includes it).
+    let plain = !h.plain_line_m_per_s.is_empty();
+    let columns = ["t_s", "velocity_m_per_s", "quasi_static_m_per_s", "dynamic_m_per_s", "acceleration_m_per_s2", "plain_line_m_per_s"];
+    let mut table = CsvTable::new(columns[..if plain { 6 } else { 5 }].iter().map(|c| c.to_string()));
     for (i, t) in h.t_s.iter().enumerate() {
         let v = |x: &[f64]| format!("{:.6e}", x.get(i).copied().unwrap_or(f64::NAN));
-        table.row([format!("{t:.6}"), v(&h.velocity_m_per_s), v(&h.quasi_static_m_per_s), v(&h.dynamic_m_per_s), v(&h.acceleration_m_per_s2)]);
+        let row = [format!("{t:.6}"), v(&h.velocity_m_per_s), v(&h.quasi_static_m_per_s), v(&h.dynamic_m_per_s), v(&h.acceleration_m_per_s2), v(&h.plain_line_m_per_s)];
+        table.row(row.into_iter().take(if plain { 6 } else { 5 }));
     }
     Ok(table.finish())
 }
