@@ -11,6 +11,7 @@ use crate::geometry::{self, GeometryOutput};
 use crate::results::Results;
 use crate::roughness::{self, ForceRecord, ReceptanceOutput, RoughnessOutput};
 use crate::scenario::{RailReceptanceSource, Scenario};
+use std::sync::Arc;
 
 /// Stage 2's receptances for `s` computed from scratch, for callers without a [`Chain`] (the CLI's
 /// `receptance` probe, checks): with `rail_receptance = ground_model` the R_R comes from stage 3's
@@ -88,6 +89,8 @@ struct Cache {
     ground: crate::ground::GroundCache,
     /// The map's transfer functions for its span of distances.
     map: crate::ground::map::MapCache,
+    /// The free field averaged over the building's footprint (physical method).
+    footprint: Option<Slot<Arc<crate::ground::footprint::FootprintAverage>>>,
 }
 
 /// Runs the chain; keep one per session to benefit from its cache.
@@ -260,7 +263,8 @@ impl Chain {
             return Ok(results);
         }
         self.run_ground(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
-        run_building(scenario, &mut results, clock);
+        let average = self.footprint_average(scenario, &mut results);
+        run_building(scenario, &mut results, clock, average);
         run_assessment(scenario, &mut results, clock);
         progress(Progress { stage: "done", fraction: 1.0, stage_fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
@@ -324,6 +328,25 @@ impl Chain {
             p
         });
         Ok(())
+    }
+}
+
+impl Chain {
+    /// The ground's free field averaged over the building's footprint (the physical method's
+    /// kinematic interaction), from the transfer functions stage 3 used (cached), timed as
+    /// `ground_footprint`; `None` for the table methods or without them.
+    fn footprint_average(&mut self, scenario: &Scenario, results: &mut Results) -> Option<Arc<crate::ground::footprint::FootprintAverage>> {
+        use crate::ground::footprint;
+        let b = scenario.receiver.building.as_ref().filter(|b| b.method == crate::scenario::BuildingMethod::Physical)?;
+        let at_joint = stage3_at_source(scenario);
+        let s = at_joint.as_ref().unwrap_or(scenario);
+        let key = footprint::key(s, &b.footprint, 1.0);
+        let (clock, c) = (self.clock, &mut self.cache);
+        cached(&mut c.footprint, key, "ground_footprint", results, clock, || {
+            let (t, _) = crate::ground::transfer_functions(s, &mut c.ground, clock)?;
+            Ok(Arc::new(footprint::average(&t, s, &b.footprint, 1.0)))
+        })
+        .ok()
     }
 }
 
@@ -468,10 +491,10 @@ fn crossing_time(contact: Option<&crate::dynamics::ContactOutput>, imported: Opt
 
 /// The building step (after stage 3, before the assessment): the transfer to the floor and the room
 /// when the scenario has `receiver.building`, timed as `building`.
-pub fn run_building(scenario: &Scenario, results: &mut Results, clock: fn() -> f64) {
+pub fn run_building(scenario: &Scenario, results: &mut Results, clock: fn() -> f64, average: Option<Arc<crate::ground::footprint::FootprintAverage>>) {
     let Some(g) = results.ground.as_ref() else { return };
     let t0 = clock();
-    let Some(run) = crate::building::transfer(scenario, g) else { return };
+    let Some(run) = crate::building::transfer_averaged(scenario, g, average) else { return };
     let mut out = run.output;
     if let Some(h) = &out.floor_time_history {
         let max_db = |tau: f64| {

@@ -15,6 +15,7 @@ pub mod fta;
 pub mod physical;
 pub mod presets;
 
+use crate::ground::footprint::FootprintAverage;
 use crate::ground::{GroundOutput, TimeHistory};
 use crate::scenario::{Building, BuildingMethod, DinRoute, FtaAnalysis, Scenario};
 use crate::signal::{fft, Band};
@@ -101,7 +102,9 @@ fn surface_wave_speed(s: &Scenario) -> f64 {
 enum Gain {
     /// Table methods: one real gain pair per band of `band_hz`, and the bands' upper edges [Hz].
     Bands(Vec<(f64, f64)>, Vec<f64>),
-    Physical { c_r: f64, width: f64, f0: f64, zeta: f64, foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>, mass_per_area: f64 },
+    /// With the ground's footprint average A(ω) when the chain has it, else the plane wave's
+    /// sinc(kW/2) at `c_r` (a map's points).
+    Physical { c_r: f64, width: f64, f0: f64, zeta: f64, foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>, mass_per_area: f64, average: Option<std::sync::Arc<FootprintAverage>> },
 }
 
 impl Gain {
@@ -111,10 +114,13 @@ impl Gain {
                 let i = uppers.partition_point(|&u| u <= f).min(uppers.len().saturating_sub(1));
                 g.get(i).map_or((Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)), |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)))
             }
-            Gain::Physical { c_r, width, f0, zeta, foundation, mass_per_area } => {
-                let (a, t) = physical::transfer(f, *c_r, *width, *f0, *zeta);
+            Gain::Physical { c_r, width, f0, zeta, foundation, mass_per_area, average } => {
+                let a = match average {
+                    Some(avg) => avg.at(f),
+                    None => Complex64::new(physical::kinematic_average(2.0 * std::f64::consts::PI * f / c_r, *width), 0.0),
+                };
                 let h = foundation.as_ref().map_or(Complex64::new(1.0, 0.0), |k| k.response(f, *mass_per_area));
-                (h * a, h * t)
+                (h * a, h * a * physical::transmissibility(f, *f0, *zeta))
             }
         }
     }
@@ -144,8 +150,16 @@ fn db(x: f64) -> f64 {
 }
 
 /// The building step for a scenario with `receiver.building`: `None` without one.
+/// The physical method takes the plane wave's sinc(kW/2) for its kinematic interaction here; the
+/// chain gives the ground's footprint average ([`transfer_averaged`]).
 pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
-    transfer_with(s, ground, ground.time_history.as_ref(), None, true)
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true, None)
+}
+
+/// [`transfer`] with the free-field motion averaged over the footprint with its phase
+/// (`ground::footprint`) as the physical method's foundation input.
+pub fn transfer_averaged(s: &Scenario, ground: &GroundOutput, average: Option<std::sync::Arc<FootprintAverage>>) -> Option<BuildingRun> {
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true, average)
 }
 
 /// The floor's velocity (and acceleration) history "as if this building stood here" for a map
@@ -169,12 +183,12 @@ pub fn floor_history_at(s: &Scenario, h: &TimeHistory) -> Option<TimeHistory> {
         reference_m_per_s: reference,
         ..Default::default()
     };
-    transfer_with(s, &ground, Some(h), Some(sp), false)?.output.floor_time_history
+    transfer_with(s, &ground, Some(h), Some(sp), false, None)?.output.floor_time_history
 }
 
 /// [`transfer`], with the ground record's padded spectrum when the caller has it, and without the
 /// parts and the room's pressure unless `full`.
-fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHistory>, spectrum: Option<fft::Spectrum>, full: bool) -> Option<BuildingRun> {
+fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHistory>, spectrum: Option<fft::Spectrum>, full: bool, average: Option<std::sync::Arc<FootprintAverage>>) -> Option<BuildingRun> {
     let b = s.receiver.building.as_ref()?;
     let nominal: Vec<f64> = ground.band_hz.iter().map(|&c| Band::containing(c).nominal).collect();
     let history = history.filter(|h| h.t_s.len() >= 4 && h.dt() > 0.0);
@@ -194,7 +208,7 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         .into_iter()
         .map(|fe| {
             let g = match b.method {
-                BuildingMethod::Physical => Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2 },
+                BuildingMethod::Physical => Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2, average: average.clone() },
                 _ => Gain::Bands(
                     nominal
                         .iter()
@@ -250,6 +264,17 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
             cases.iter().map(|c| crate::format::sig(c.floor_natural_frequency_hz, 3)).collect::<Vec<_>>().join(", "),
             crate::format::sig(cases[worst_case].floor_natural_frequency_hz, 3)
         ));
+    }
+    if b.method == BuildingMethod::Physical {
+        notes.push(match &average {
+            Some(a) => format!(
+                "physical: the free-field transfer of a load at the crossing averaged over the footprint with its phase ({} × {} Gauss points across × along at the top frequency{}), applied to the whole free-field spectrum",
+                a.points_at_top.0,
+                a.points_at_top.1,
+                if a.clipped { "; the footprint's part nearer the track than half the receiver distance left out" } else { "" }
+            ),
+            None => "physical: kinematic interaction by the plane wave's sin(kW/2)/(kW/2) across the footprint at the top layer's Rayleigh speed (a map's points; a run averages the ground's field)".to_string(),
+        });
     }
     notes.extend(method_notes(b));
     let la_eq_db = cases.get(worst_case).map_or(f64::NAN, |c| c.room_la_eq_db);
@@ -349,7 +374,7 @@ fn method_source(b: &Building) -> String {
         (BuildingMethod::Din45672_3, DinRoute::Direct, _) => "E DIN 45672-3:2023-02 Annex A: ground → floor Table A.1/A.2 by the floor natural frequency".into(),
         (BuildingMethod::Fta, _, FtaAnalysis::General) => "FTA 2018 §6.4 general assessment: coupling by building type, floor-to-floor attenuation, +6 dB floor/wall/ceiling amplification".into(),
         (BuildingMethod::Fta, _, FtaAnalysis::Detailed) => "FTA 2018 detailed analysis: Nelson (1987) frequency-dependent coupling loss, floor-to-floor attenuation, +6 dB amplification".into(),
-        (BuildingMethod::Physical, _, _) => "physical: kinematic averaging sin(kW/2)/(kW/2) over the footprint, the building's mass on the footprint's dynamic stiffness K(ω) from the layered soil's G_zz (K/(K − ω²M)), floor as a damped oscillator T = (1 + 2iζr)/(1 − r² + 2iζr)".into(),
+        (BuildingMethod::Physical, _, _) => "physical: the free-field motion averaged over the footprint with its phase (kinematic interaction), the building's mass on the footprint's dynamic stiffness K(ω) from the layered soil's G_zz (K/(K − ω²M)), floor as a damped oscillator T = (1 + 2iζr)/(1 − r² + 2iζr)".into(),
     }
 }
 
@@ -361,7 +386,7 @@ fn method_notes(b: &Building) -> Vec<String> {
         }
         BuildingMethod::Fta => n.push("FTA: the same storey attenuation and +6 dB in every band; the detailed curves are held beyond 5 and 315 Hz".into()),
         BuildingMethod::Physical => n.push(
-            "physical: the footprint's K(ω) is that of a uniform load's mean displacement (not a rigid slab's), the mass rigid on it; the wave arriving across the footprint width at the top layer's Rayleigh speed; one floor mode".into(),
+            "physical: the footprint's K(ω) is that of a uniform load's mean displacement (not a rigid slab's), the mass rigid on it; a surface foundation (no embedment, no piles, no rocking); one floor mode".into(),
         ),
     }
     n

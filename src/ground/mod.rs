@@ -21,6 +21,7 @@ pub mod banded;
 pub mod discrete;
 pub mod energy;
 pub mod evanescent;
+pub mod footprint;
 pub mod grid;
 pub mod history;
 pub mod layered;

@@ -36,6 +36,15 @@ pub(super) static CHECKS: &[Check] = &[
         run: footprint,
     },
     Check {
+        id: "footprint-average-field",
+        stage: Stage::Assessment,
+        title: "The ground's field averaged over the footprint with its phase: far on a halfspace it is the plane wave's sinc; convergence in the points",
+        reference: "homogeneous halfspace (the seed's lower layer, C_s = 660 m/s, η = 0.1), receivers at 30, 60, 120 m, footprint 1 m along × 10 m across: A(f) against sin(k̃W/2)/(k̃W/2), k̃ = ω/c_R (1 + iη)^{−1/2} (c_R the halfspace's Rayleigh speed); convergence: the default scenario and footprints against twice the Gauss points",
+        tolerance: "|A − sinc| < 0.11 at 10–80 Hz at every distance (what is achieved: the residual, ≈ 0.1 near the sinc's zeros, does not fall further from 60 to 120 m — the track is a line source of finite extent, the field falls as 1/√r across the footprint, and above 80 Hz at 120 m the field is e^{−8} down where the quadrature noise dominates); |A(n) − A(2n)| < 3e-3",
+        needs: Needs::Nothing,
+        run: footprint_field,
+    },
+    Check {
         id: "foundation-impedance",
         stage: Stage::Assessment,
         title: "The foundation's dynamic stiffness on the soil (physical method): static, high-frequency and mass–spring limits",
@@ -232,4 +241,67 @@ fn foundation_impedance(_: &Context) -> Result<Outcome, String> {
     let row: Vec<String> = [4.0, 8.0, 16.0, 31.5, 63.0, 125.0, 250.0].iter().map(|&f| format!("{f} Hz {}", super::signed(20.0 * t.response(f, fp.mass_per_area_kg_m2).norm().log10(), 3))).collect();
     o = o.detail(format!("seed soil, {} m × {} m, m″ = {} kg/m²: inertial step {} dB", fp.length_m, fp.width_m, fp.mass_per_area_kg_m2, row.join(", ")));
     Ok(o)
+}
+
+fn footprint_field(_: &Context) -> Result<Outcome, String> {
+    use crossvib::ground::footprint::{average, plane_wave_average};
+    use crossvib::ground::GroundTransfer;
+    use crossvib::scenario::{Footprint, SoilLayer};
+    use num_complex::Complex64 as C;
+    use std::f64::consts::PI;
+    let mut far = Vec::new();
+    let mut o_details = Vec::new();
+    let eta = 0.1;
+    let layer = SoilLayer::seed_halfspace();
+    let c_r = layer.rayleigh_wave_speed();
+    let fp = Footprint { length_m: 1.0, width_m: 10.0, ..Default::default() };
+    for d in [30.0, 60.0, 120.0] {
+        let mut s = Scenario::default();
+        s.soil = vec![layer.clone()];
+        s.receiver.distance = d;
+        let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
+        let a = average(&t, &s, &fp, 1.0);
+        let sinc = |f: f64| plane_wave_average(C::new(2.0 * PI * f / c_r, 0.0) / C::new(1.0, eta).sqrt(), fp.width_m);
+        let worst = a.f_hz.iter().zip(&a.ratio).filter(|(f, _)| (10.0..=80.0).contains(*f)).map(|(&f, &got)| ((got - sinc(f)).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+        far.push(worst.0);
+        let at = |f: f64| format!("{f} Hz: A = {} against {}", fmt_c(a.at(f)), fmt_c(sinc(f)));
+        o_details.push(format!("d = {d} m: max |A − sinc| {} at {} Hz; {}; {}; {}", sig(worst.0, 2), sig(worst.1, 3), at(20.0), at(63.0), at(160.0)));
+    }
+    // Convergence on the default scenario (two-layer soil, receiver at 16 m) for each preset's footprint.
+    let s = Scenario::default();
+    let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
+    let mut worst_conv = 0.0f64;
+    for p in &BUILDING_PRESETS {
+        let fp = (p.building)().footprint;
+        let (a1, a2) = (average(&t, &s, &fp, 1.0), average(&t, &s, &fp, 2.0));
+        let (e, f_e) = a1.ratio.iter().zip(&a2.ratio).zip(&a1.f_hz).map(|((x, y), &f)| ((x - y).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+        worst_conv = worst_conv.max(e);
+        o_details.push(format!(
+            "{} ({} m × {} m): max |A(n) − A(2n)| {} (at {} Hz) over {} frequencies, {} × {} points at the top; |A| at 8, 31.5, 125 Hz: {}, {}, {}",
+            p.key,
+            fp.length_m,
+            fp.width_m,
+            sig(e, 2),
+            sig(f_e, 3),
+            a1.f_hz.len(),
+            a1.points_at_top.0,
+            a1.points_at_top.1,
+            sig(a1.at(8.0).norm(), 3),
+            sig(a1.at(31.5).norm(), 3),
+            sig(a1.at(125.0).norm(), 3)
+        ));
+    }
+    let (near_e, far_e) = (far[0], far[far.len() - 1]);
+    let mut o = Outcome::new(
+        format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; convergence {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2)),
+        far.iter().all(|&e| e < 0.11) && worst_conv < 3e-3,
+    );
+    for d in o_details {
+        o = o.detail(d);
+    }
+    Ok(o.detail("A = mean of the crossing-rail transfer H(x, y) over the footprint (Gauss–Legendre, points from the phase the slowest wave turns across it) per H at the receiver"))
+}
+
+fn fmt_c(z: num_complex::Complex64) -> String {
+    format!("{} {} {}i", sig(z.re, 3), if z.im < 0.0 { "−" } else { "+" }, sig(z.im.abs(), 3))
 }

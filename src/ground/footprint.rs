@@ -1,0 +1,157 @@
+//! The free-field motion averaged over a building's footprint, with its phase (kinematic
+//! interaction, issue 22): for a unit load on the crossing rail at the crossing (x = 0, where the
+//! dynamic loads act), the mean of the vertical transfer H(x, y, ω) over the rectangle
+//! x_r ± L/2 along the track, d ± W/2 across it, per H at its centre (the receiver):
+//!   A(ω) = (1/LW) ∫∫ H(x, y, ω) dx dy / H(x_r, d, ω).
+//! The ground computes it from the same β-domain solutions and strip kernels as the map
+//! (`FrequencySolution::receiver_kernels`, `receiver_field`); the building consumes it. Far from
+//! the source, on a homogeneous halfspace, A → sinc(k̃W/2) with k̃ the Rayleigh wavenumber (the
+//! plane wave across the footprint), which the validation report checks.
+
+use super::evanescent::gauss_legendre;
+use super::response::{on_side, GroundTransfer};
+use crate::interp;
+use crate::scenario::{Footprint, Scenario};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// Gauss–Legendre points per interval at least, and the most per direction.
+const MIN_POINTS: usize = 4;
+const MAX_POINTS: usize = 128;
+
+/// A(ω) at the receiver-grid frequencies (Results-free: the building's input).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FootprintAverage {
+    /// ln f [ln Hz].
+    ln_f: Vec<f64>,
+    /// A(ω) [-] (the footprint's mean over the centre's transfer).
+    pub ratio: Vec<C>,
+    /// Frequencies [Hz].
+    pub f_hz: Vec<f64>,
+    /// The near edge was moved out to half the receiver distance (the footprint reached nearer the
+    /// track than the transfer functions' wavenumbers serve).
+    pub clipped: bool,
+    /// Points across × along at the highest frequency.
+    pub points_at_top: (usize, usize),
+}
+
+impl FootprintAverage {
+    /// A at f [Hz]: cubic in ln f between the receiver-grid frequencies, held beyond.
+    pub fn at(&self, f: f64) -> C {
+        interp::cubic_held(&self.ln_f, &self.ratio, f.max(1e-6).ln()).unwrap_or(C::new(1.0, 0.0))
+    }
+}
+
+/// Gauss–Legendre points needed for e^{iφ} over an interval where φ changes by `phase` [rad]: a
+/// polynomial of degree ≈ phase + 10 represents it, which n = (phase + 10)/2 points integrate;
+/// `density` scales it (1 = the default, 2 for the convergence check).
+fn points_for(phase: f64, density: f64) -> usize {
+    ((density * 0.5 * (phase + 10.0)).ceil() as usize).clamp(MIN_POINTS, MAX_POINTS)
+}
+
+/// Nodes and weights (summing to 1) of an n-point Gauss–Legendre rule on [a, b].
+fn rule_on(a: f64, b: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
+    let (x, w) = gauss_legendre(n);
+    (x.iter().map(|t| 0.5 * (a + b) + 0.5 * (b - a) * t).collect(), w.iter().map(|w| 0.5 * w).collect())
+}
+
+/// A(ω) of `footprint` centred on `s`'s receiver, from the transfer functions `t` of `s` (its
+/// receiver distance), with Gauss–Legendre points in each direction chosen per frequency from the
+/// phase the slowest wave (0.9 × the slowest shear speed) turns across it, times `density`.
+pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
+    let d = s.receiver.distance;
+    let x_r = s.receiver.along_track;
+    let near = (d - 0.5 * footprint.width_m).max(0.5 * d);
+    let far = d + 0.5 * footprint.width_m;
+    let (x0, x1) = (x_r - 0.5 * footprint.length_m, x_r + 0.5 * footprint.length_m);
+    let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
+    // Path-length change along the track on the near edge (where it is largest): from the nearest
+    // to the farthest point of the range.
+    let r = |x: f64| x.hypot(near);
+    let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
+    let f_hz = t.receiver_grid.frequencies().to_vec();
+    let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> (C, (usize, usize)) {
+        let k = 2.0 * PI * f / c_slow;
+        let n_y = points_for(k * (far - near), density);
+        let n_x = points_for(k * along_path, density);
+        let (ys, wy) = rule_on(near, far, n_y);
+        let (xs, wx) = rule_on(x0, x1, n_x);
+        // The centre (its own kernel) among the rule's distances, all increasing.
+        let mut sorted: Vec<f64> = ys.clone();
+        let centre_at = sorted.partition_point(|&y| y < d);
+        sorted.insert(centre_at, d);
+        let kernels = sol.receiver_kernels(&sorted);
+        let mut offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
+        offsets.push(x_r.abs());
+        let mut field = Vec::new();
+        sol.receiver_field(&kernels, &offsets, &mut field);
+        let at = |ix: usize, j: usize| on_side(s.receiver.side, field[ix][j]).0;
+        let centre = at(offsets.len() - 1, centre_at);
+        let mut sum = C::default();
+        for (ix, wxi) in wx.iter().enumerate() {
+            for (iy, wyi) in wy.iter().enumerate() {
+                sum += at(ix, if iy < centre_at { iy } else { iy + 1 }) * (wxi * wyi);
+            }
+        }
+        (if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }, (n_y, n_x))
+    };
+    let sols: Vec<_> = t.receiver_solutions().zip(&f_hz).collect();
+    #[cfg(not(target_arch = "wasm32"))]
+    let each: Vec<(C, (usize, usize))> = {
+        use rayon::prelude::*;
+        sols.into_par_iter().map(one).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let each: Vec<(C, (usize, usize))> = sols.into_iter().map(one).collect();
+    let points_at_top = each.last().map_or((0, 0), |e| e.1);
+    let ratio = each.into_iter().map(|e| e.0).collect();
+    FootprintAverage { ln_f: f_hz.iter().map(|f| f.ln()).collect(), ratio, f_hz, clipped: near > d - 0.5 * footprint.width_m, points_at_top }
+}
+
+/// The cache key of [`average`]: exactly the inputs it reads (those of the transfer functions, the
+/// receiver's position and side, the footprint's extent, the density).
+pub fn key(s: &Scenario, footprint: &Footprint, density: f64) -> String {
+    serde_json::to_string(&(
+        &s.soil,
+        &s.soil_base,
+        &s.track.motiv,
+        &s.track.measures,
+        s.receiver.distance,
+        &s.numerics.ground,
+        s.receiver.along_track,
+        s.receiver.side,
+        footprint.length_m,
+        footprint.width_m,
+        density,
+    ))
+    .unwrap_or_default()
+}
+
+/// The plane wave's average over a width W [m] with complex wavenumber k̃ [rad/m]:
+/// (1/W) ∫ e^{−ik̃y} dy = sin(k̃W/2)/(k̃W/2) (the closed form A tends to far from the source).
+pub fn plane_wave_average(k: C, width_m: f64) -> C {
+    let x = 0.5 * k * width_m;
+    if x.norm() < 1e-8 { C::new(1.0, 0.0) } else { x.sin() / x }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rule_has_unit_weight_and_the_complex_sinc_its_real_limit() {
+        let (x, w) = rule_on(2.0, 5.0, 7);
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14 && x.iter().all(|&x| x > 2.0 && x < 5.0));
+        // The rule integrates e^{−iky} over the interval as the closed form does, at its point count.
+        for kw in [1.0f64, 10.0, 40.0, 100.0] {
+            let n = points_for(kw, 1.0);
+            let (y, w) = rule_on(-0.5, 0.5, n);
+            let got: C = y.iter().zip(&w).map(|(y, w)| C::new(0.0, -kw * y).exp() * w).sum();
+            let want = plane_wave_average(C::new(kw, 0.0), 1.0);
+            assert!((got - want).norm() < 1e-6, "kW = {kw}, n = {n}: {got} against {want}");
+        }
+        assert!((plane_wave_average(C::new(PI, 0.0), 1.0).re - 2.0 / PI).abs() < 1e-15);
+    }
+}
