@@ -18,6 +18,15 @@ pub(super) static CHECKS: &[Check] = &[
         run: tables,
     },
     Check {
+        id: "din45672-annex-c",
+        stage: Stage::Assessment,
+        title: "E DIN 45672-3 Annex C worked example through crossvib's Clause 7 code",
+        reference: "E DIN 45672-3:2023-02 Annex C, Table C.1 (printed page 34: L_v,E, ΔL_v,BB, ΔL_v,DF and L_v per band, 4–250 Hz) and C.3 (78,1 dB → KB_FTm 0,4, KB_Fmax 0,6, peak 1,81 mm/s; 200 trams by day, 20 by night, α = 0,7); as transcribed by jmrplens/phonometry tests/vibration/immission/test_railway_prediction.py @0adfbe9 (TABLE_C1), which also gives Clause 7's own reading (the 14 KB-weighted bands 4–80 Hz: 77,73 dB, KB_FTm 0,385, peak 1,73 mm/s) and Formula (11) from the printed inputs (0,090 day, 0,040 night; the print's 0,11 and 0,05 do not follow from them, phonometry's docs/ERRATA.md)",
+        tolerance: "L_v per band within 0,1 dB of the print (the print rounds its terms after summing); the 19-band sum to 0,05 dB, KB values to the print's digits; Clause 7 sum within 0,02 dB, KB_FTm within 0,002, peak within 0,01 mm/s; Formula (11) within 0,0005",
+        needs: Needs::Nothing,
+        run: annex_c,
+    },
+    Check {
         id: "floor-oscillator",
         stage: Stage::Assessment,
         title: "Floor on a moving base: transmissibility against its closed form",
@@ -106,7 +115,7 @@ fn tables(_: &Context) -> Result<Outcome, String> {
     }
     let pass = bad.is_empty() && bad_shift.is_empty();
     let mut o = Outcome::new(format!("{} of {} spot values equal; {} of {} shifted entries equal", spots.len() - bad.len(), spots.len(), shifts - bad_shift.len(), shifts), pass)
-        .detail("Annex C's worked example prints its emission and building terms as inputs (phonometry's module docs); not reproduced here");
+        .detail("Annex C's worked example: check din45672-annex-c");
     for b in bad.iter().chain(&bad_shift).take(10) {
         o = o.detail(b.clone());
     }
@@ -304,4 +313,74 @@ fn footprint_field(_: &Context) -> Result<Outcome, String> {
 
 fn fmt_c(z: num_complex::Complex64) -> String {
     format!("{} {} {}i", sig(z.re, 3), if z.im < 0.0 { "−" } else { "+" }, sig(z.im.abs(), 3))
+}
+
+/// E DIN 45672-3 Table C.1 (printed page 34): f_Tn [Hz], L_v,E, ΔL_v,BB, ΔL_v,DF, printed L_v [dB re 5·10⁻⁸ m/s].
+const TABLE_C1: [(f64, f64, f64, f64, f64); 19] = [
+    (4.0, 26.0, 0.9, 1.9, 28.9),
+    (5.0, 27.0, 0.9, 2.3, 30.2),
+    (6.3, 37.0, 0.9, 3.1, 41.0),
+    (8.0, 54.0, 1.1, 3.5, 58.6),
+    (10.0, 56.0, 1.1, 5.0, 62.1),
+    (12.5, 57.0, 1.2, 6.9, 65.1),
+    (16.0, 56.0, 1.3, 11.5, 68.8),
+    (20.0, 57.0, 1.3, 17.3, 75.6),
+    (25.0, 58.0, 1.4, 10.0, 69.4),
+    (31.5, 58.0, 1.6, 5.4, 65.0),
+    (40.0, 52.0, 1.7, 1.9, 55.7),
+    (50.0, 52.0, 2.0, 1.5, 55.5),
+    (63.0, 60.0, 2.2, -0.8, 61.4),
+    (80.0, 58.0, 2.6, -2.3, 58.3),
+    (100.0, 49.0, 3.0, -3.8, 48.1),
+    (125.0, 45.0, 3.5, -5.4, 43.1),
+    (160.0, 45.0, 3.1, -6.5, 41.6),
+    (200.0, 33.0, 2.8, -8.1, 27.7),
+    (250.0, 28.0, 2.4, -9.6, 20.8),
+];
+
+fn annex_c(_: &Context) -> Result<Outcome, String> {
+    use crossvib::assessment::{kb_ftr, DAY_S, NIGHT_S};
+    // Formula (1): the building's terms added to the emission, as the building step adds its steps.
+    let nominal: Vec<f64> = TABLE_C1.iter().map(|r| r.0).collect();
+    let levels: Vec<f64> = TABLE_C1.iter().map(|r| r.1 + r.2 + r.3).collect();
+    let band_worst = TABLE_C1.iter().zip(&levels).map(|(r, l)| (l - r.4).abs()).fold(0.0, f64::max);
+    // C.3 as printed: the unweighted sum of all 19 bands, then Formulas (9), (10), (12) on the rounded 78,1 dB.
+    let printed: Vec<f64> = TABLE_C1.iter().map(|r| r.4).collect();
+    let total = crossvib::signal::energy_sum_db(&printed);
+    let c7_printed = din::clause_seven(&[63.0], &[(total * 10.0).round() / 10.0]);
+    // Clause 7 itself: the 14 KB-weighted bands 4–80 Hz of the printed L_v.
+    let c7 = din::clause_seven(&nominal, &printed);
+    let (day, night) = (0.7 * kb_ftr(0.4, 200.0, DAY_S), 0.7 * kb_ftr(0.4, 20.0, NIGHT_S));
+    let checks = [
+        ("L_v per band", band_worst, 0.1 + 1e-9),
+        ("19-band sum 78,1 dB", (total - 78.1).abs(), 0.05),
+        ("KB_FTm 0,4 (printed chain)", (c7_printed.kb_ftm - 0.4018).abs(), 1e-4),
+        ("KB_Fmax 0,6", (c7_printed.kb_fmax - 0.6).abs(), 0.005),
+        ("peak 1,81 mm/s", (c7_printed.peak_velocity_mm_per_s - 1.81).abs(), 0.005),
+        ("Clause 7 sum 77,73 dB", (c7.kb_sum_level_db - 77.73).abs(), 0.02),
+        ("Clause 7 KB_FTm 0,385", (c7.kb_ftm - 0.385).abs(), 0.002),
+        ("Clause 7 peak 1,73 mm/s", (c7.peak_velocity_mm_per_s - 1.73).abs(), 0.01),
+        ("Formula (11) day 0,090", (day - 0.090).abs(), 5e-4),
+        ("Formula (11) night 0,040", (night - 0.040).abs(), 5e-4),
+    ];
+    let pass = checks.iter().all(|(_, e, tol)| *e <= *tol);
+    let mut o = Outcome::new(
+        format!(
+            "19-band sum {} dB → KB_FTm {}, KB_Fmax {}, peak {} mm/s; Clause 7 (4–80 Hz, KB-weighted) {} dB → {}, {} mm/s; KB_FTr day {}, night {}",
+            sig(total, 4),
+            sig(c7_printed.kb_ftm, 3),
+            sig(c7_printed.kb_fmax, 2),
+            sig(c7_printed.peak_velocity_mm_per_s, 3),
+            sig(c7.kb_sum_level_db, 4),
+            sig(c7.kb_ftm, 3),
+            sig(c7.peak_velocity_mm_per_s, 3),
+            sig(day, 2),
+            sig(night, 2)
+        ),
+        pass,
+    );
+    for (what, e, tol) in checks {
+        o = o.detail(format!("{what}: |Δ| {} (tolerance {})", sig(e, 2), sig(tol, 2)));
+    }
+    Ok(o.detail("Table C.1 prints ΔL_v,BB and ΔL_v,DF as inputs (no table lookup of Annex A is exercised by the example); the printed chain sums all 19 bands unweighted, Clause 7.1 weights the 14 bands 4–80 Hz (crossvib's clause_seven); Formula (11) with crossvib's KB_FTr (assessment::kb_ftr, 30 s cycles) times α = 0,7"))
 }
