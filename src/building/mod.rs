@@ -385,6 +385,10 @@ fn method_notes(b: &Building) -> Vec<String> {
             n.push("E DIN 45672-3 tables cover 4–250 Hz (ground → foundation to 80 Hz, 0 dB above); bands outside take the nearest tabulated value; the tables' means, not their deviations".into());
         }
         BuildingMethod::Fta => n.push("FTA: the same storey attenuation and +6 dB in every band; the detailed curves are held beyond 5 and 315 Hz".into()),
+        BuildingMethod::Physical if b.foundation == crate::scenario::Foundation::Piles => {
+            n.push("physical: foundation `piles` is not modelled: the footprint is taken as a surface foundation on the top soil layer (no pile-group stiffness, no load transfer to depth)".into());
+            n.push("physical: the footprint's K(ω) is that of a uniform load's mean displacement (not a rigid slab's), the mass rigid on it; one floor mode".into());
+        }
         BuildingMethod::Physical => n.push(
             "physical: the footprint's K(ω) is that of a uniform load's mean displacement (not a rigid slab's), the mass rigid on it; a surface foundation (no embedment, no piles, no rocking); one floor mode".into(),
         ),
