@@ -112,6 +112,15 @@ fn main() {
             println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * b_min / chain_min);
         }
     }
+    // The physical method's footprint average (issue 22): extra receivers across the footprint from
+    // the run's transfer functions, per building preset's footprint.
+    if let Ok(t) = crossvib::ground::GroundTransfer::compute(&s) {
+        for p in &crossvib::building::presets::BUILDING_PRESETS {
+            let fp = (p.building)().footprint;
+            let (_, f_min) = bench(&format!("footprint average {} m × {} m", fp.length_m, fp.width_m), 1, 5, || crossvib::ground::footprint::average(&t, &s, &fp, 1.0));
+            println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * f_min / chain_min);
+        }
+    }
     // Plain-line roughness (issue 25: at most +20 % on a run): the same run with the ISO 3095 limit.
     for vehicles in [1u32, 20] {
         let mut base = Scenario::default();

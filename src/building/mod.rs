@@ -306,10 +306,8 @@ fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>) 
         e[2] += w * t.norm_sqr();
     };
     if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= 4.0) {
-        let k0 = (band.lower / s.df).ceil() as usize;
-        let k1 = ((band.upper / s.df).floor() as usize).min(s.values.len().saturating_sub(1));
-        for k in k0..=k1 {
-            add(&mut e, s.frequency(k), s.values[k].norm_sqr());
+        for (k, w) in crate::signal::levels::interval_bins(s.values.len(), s.df, band.lower, band.upper) {
+            add(&mut e, s.frequency(k), s.values[k].norm_sqr() * w);
         }
     }
     if !(e[0] > 0.0) {

@@ -78,23 +78,14 @@ pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density:
         let n_x = points_for(k * along_path, density);
         let (ys, wy) = rule_on(near, far, n_y);
         let (xs, wx) = rule_on(x0, x1, n_x);
-        // The centre (its own kernel) among the rule's distances, all increasing.
-        let mut sorted: Vec<f64> = ys.clone();
-        let centre_at = sorted.partition_point(|&y| y < d);
-        sorted.insert(centre_at, d);
-        let kernels = sol.receiver_kernels(&sorted);
+        // Across the track: one kernel of the mean over the rule's distances; the centre's own.
+        let kernels = [sol.receiver_kernel_mean(&ys, &wy), sol.receiver_kernels(&[d]).pop().unwrap_or_default()];
         let mut offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
         offsets.push(x_r.abs());
         let mut field = Vec::new();
         sol.receiver_field(&kernels, &offsets, &mut field);
-        let at = |ix: usize, j: usize| on_side(s.receiver.side, field[ix][j]).0;
-        let centre = at(offsets.len() - 1, centre_at);
-        let mut sum = C::default();
-        for (ix, wxi) in wx.iter().enumerate() {
-            for (iy, wyi) in wy.iter().enumerate() {
-                sum += at(ix, if iy < centre_at { iy } else { iy + 1 }) * (wxi * wyi);
-            }
-        }
+        let centre = on_side(s.receiver.side, field[xs.len()][1]).0;
+        let sum: C = wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum();
         (if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }, (n_y, n_x))
     };
     let sols: Vec<_> = t.receiver_solutions().zip(&f_hz).collect();
@@ -139,6 +130,38 @@ pub fn plane_wave_average(k: C, width_m: f64) -> C {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The mean kernel across the track is the mean of the distances' own fields (the receiver
+    /// integrals are linear in their weights), on the default scenario's transfer functions.
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release")]
+    fn the_mean_kernel_is_the_mean_of_the_fields() {
+        let s = Scenario::default();
+        let t = GroundTransfer::compute(&s).unwrap();
+        let (ys, wy) = rule_on(11.0, 21.0, 9);
+        let mut worst = 0.0f64;
+        for sol in t.receiver_solutions().step_by(17) {
+            let mean = sol.receiver_kernel_mean(&ys, &wy);
+            let each = sol.receiver_kernels(&ys);
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            sol.receiver_field(&[mean], &[0.0, 7.0], &mut a);
+            sol.receiver_field(&each, &[0.0, 7.0], &mut b);
+            for ix in 0..2 {
+                let direct: C = b[ix].iter().zip(&wy).map(|(h, w)| h.0 * *w).sum();
+                // Relative to the mean magnitude: the mean itself may cancel.
+                let scale: f64 = b[ix].iter().zip(&wy).map(|(h, w)| h.0.norm() * w).sum();
+                worst = worst.max((a[ix][0].0 - direct).norm() / scale);
+            }
+        }
+        // The distances' own kernels end at their own wavenumber cuts, the mean at the nearest's.
+        assert!(worst < 1e-3, "{worst}");
+        // One distance: the same kernel.
+        for sol in t.receiver_solutions().step_by(31) {
+            let (one, own) = (sol.receiver_kernel_mean(&[13.0], &[1.0]), sol.receiver_kernels(&[13.0]).remove(0));
+            assert_eq!(one.recv_s.len(), own.recv_s.len());
+            assert!(one.recv_s.iter().zip(&own.recv_s).chain(one.recv_a.iter().zip(&own.recv_a)).all(|(a, b)| (a - b).norm() <= 1e-12 * b.norm().max(1e-300)));
+        }
+    }
 
     #[test]
     fn the_rule_has_unit_weight_and_the_complex_sinc_its_real_limit() {

@@ -304,6 +304,21 @@ impl ReceiverWeights {
         }
         (full, halves)
     }
+
+    /// Σ c_i w_i: the weights of Σ c_i T(d_i) (the receiver integrals are linear in the weights).
+    pub fn mixed(ws: &[Self], c: &[f64]) -> Self {
+        let n = ws.first().map_or(0, |w| w.w_t1.len());
+        let mut out = Self { w_t1: vec![0.0; n], w_t2: vec![0.0; n] };
+        for (w, &ci) in ws.iter().zip(c) {
+            for (o, v) in out.w_t1.iter_mut().zip(&w.w_t1) {
+                *o += ci * v;
+            }
+            for (o, v) in out.w_t2.iter_mut().zip(&w.w_t2) {
+                *o += ci * v;
+            }
+        }
+        out
+    }
 }
 
 /// T1 and T2 at β for several receiver distances at once (`weights` on the nodes `gamma`, one per

@@ -363,29 +363,41 @@ impl FrequencySolution {
     /// distances. Each kernel ends where the field at its distance is evanescent (as the solution's
     /// own does), within the solution's receiver β nodes. Empty on a rigid ground.
     pub fn receiver_kernels(&self, distances: &[f64]) -> Vec<ReceiverKernel> {
-        self.kernels(distances, false).0
+        self.kernels(distances, None, false).0
     }
 
     /// [`FrequencySolution::receiver_kernels`] and the same on every other γ node (the half
     /// kernels): the difference of the two estimates the γ quadrature's error (a second-order rule:
     /// error ≈ difference / 3). One look-up of G per (β, γ) node serves both.
     pub fn receiver_kernels_with_half(&self, distances: &[f64]) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
-        self.kernels(distances, true)
+        self.kernels(distances, None, true)
     }
 
-    fn kernels(&self, distances: &[f64], with_half: bool) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
+    /// The kernel of the mean Σ c_i H(d_i) over `distances` (increasing) with the weights `c`, at
+    /// the cost of one distance's: the strip's receiver integrals are linear in their γ weights, so
+    /// the distances' weights are mixed before the β loop (a footprint's average across the track).
+    /// It ends where the nearest distance's does.
+    pub fn receiver_kernel_mean(&self, distances: &[f64], c: &[f64]) -> ReceiverKernel {
+        self.kernels(distances, Some(c), false).0.pop().unwrap_or_default()
+    }
+
+    fn kernels(&self, distances: &[f64], mix: Option<&[f64]>, with_half: bool) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
         let m = self.n_receiver.min(self.force_s.len());
         let (Some(table), Some(main)) = (&self.table, &self.weights) else {
-            let none = || distances.iter().map(|_| ReceiverKernel::default()).collect::<Vec<_>>();
+            let n = if mix.is_some() { 1 } else { distances.len() };
+            let none = || (0..n).map(|_| ReceiverKernel::default()).collect::<Vec<_>>();
             return (none(), if with_half { none() } else { Vec::new() });
         };
-        let ends: Vec<usize> = distances
+        let mut ends: Vec<usize> = distances
             .iter()
             .map(|&d| {
                 let cut = receiver_wavenumber(self.omega, self.slow_speed, d);
                 self.beta[..m].iter().position(|&x| x > cut).unwrap_or(m)
             })
             .collect();
+        if mix.is_some() {
+            ends = vec![ends.iter().copied().max().unwrap_or(0)];
+        }
         let b = self.track.half_width;
         // Every other node and the last: indices into the full nodes.
         let half_of = |n: usize| -> Vec<usize> {
@@ -409,7 +421,12 @@ impl FrequencySolution {
         let reach = |set: Option<usize>| (0..m).filter(|&i| set_of[i] == set).map(live_at).max().unwrap_or(0);
         let weights_for = |gamma: &[f64], set: Option<usize>| {
             let idx = with_half.then(|| half_of(gamma.len()));
-            let (full, half) = ReceiverWeights::on_nodes(gamma, b, &distances[..reach(set)], idx.as_deref());
+            let upto = if mix.is_some() && reach(set) > 0 { distances.len() } else { reach(set) };
+            let (full, half) = ReceiverWeights::on_nodes(gamma, b, &distances[..upto], idx.as_deref());
+            let full = match mix {
+                Some(c) if !full.is_empty() => vec![ReceiverWeights::mixed(&full, c)],
+                _ => full,
+            };
             (gamma.to_vec(), full, idx.map(|i| (i, half)))
         };
         let main_w = weights_for(main.gamma(), None);
@@ -423,7 +440,7 @@ impl FrequencySolution {
         };
         let (mut out, mut out_half) = (empty(true), empty(with_half));
         let (mut scratch, mut scratch_half) = (Vec::new(), Vec::new());
-        let mut t = vec![(C::default(), C::default()); distances.len()];
+        let mut t = vec![(C::default(), C::default()); ends.len()];
         for i in 0..m {
             let live = live_at(i);
             if live == 0 {

@@ -19,23 +19,22 @@ pub fn band_energy(s: &Spectrum, band: &Band) -> f64 {
 
 /// 2 ∫ |X|² df over [lo, hi] for a uniform one-sided spectrum (see [`band_energy`]).
 pub fn interval_energy(s: &Spectrum, lo: f64, hi: f64) -> f64 {
-    let n = s.values.len();
-    if n == 0 || !(s.df > 0.0) || !(hi > lo) {
-        return 0.0;
-    }
-    let f_max = (n - 1) as f64 * s.df;
-    let k_lo = ((lo / s.df - 0.5).floor().max(0.0)) as usize;
-    let k_hi = (((hi / s.df) + 0.5).ceil() as usize).min(n - 1);
-    let mut e = 0.0;
-    for k in k_lo..=k_hi {
-        let fk = k as f64 * s.df;
-        let a = (fk - 0.5 * s.df).max(0.0).max(lo);
-        let b = (fk + 0.5 * s.df).min(f_max).min(hi);
-        if b > a {
-            e += s.values[k].norm_sqr() * (b - a);
-        }
-    }
-    2.0 * e
+    2.0 * interval_bins(s.values.len(), s.df, lo, hi).map(|(k, w)| s.values[k].norm_sqr() * w).sum::<f64>()
+}
+
+/// The bins k of a uniform one-sided spectrum of `n` bins spaced `df` [Hz] that [lo, hi] covers,
+/// with the width [Hz] of each bin's cell (k ± ½) inside it: the rule of [`interval_energy`], for
+/// sums of |X|² times anything else.
+pub fn interval_bins(n: usize, df: f64, lo: f64, hi: f64) -> impl Iterator<Item = (usize, f64)> {
+    let ok = n > 0 && df > 0.0 && hi > lo;
+    let f_max = n.saturating_sub(1) as f64 * df;
+    let (k_lo, k_hi) = if ok { (((lo / df - 0.5).floor().max(0.0)) as usize, (((hi / df) + 0.5).ceil() as usize).min(n - 1)) } else { (1, 0) };
+    (k_lo..=k_hi).filter_map(move |k| {
+        let fk = k as f64 * df;
+        let a = (fk - 0.5 * df).max(0.0).max(lo);
+        let b = (fk + 0.5 * df).min(f_max).min(hi);
+        (b > a).then_some((k, b - a))
+    })
 }
 
 /// 2 ∫ y df over the band for samples y(f) = |X(f)|² on a non-uniform ascending grid `f`, by the

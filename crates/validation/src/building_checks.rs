@@ -74,8 +74,8 @@ pub(super) static CHECKS: &[Check] = &[
     Check {
         id: "floor-history-bands",
         stage: Stage::Assessment,
-        title: "Floor history on every building preset: its bands are the free field's + ΔL, Parseval",
-        reference: "table methods: band levels of the floor history minus those of the ground history (same spectra) against the transfer ΔL; Σ v² Δt of the floor history against its band energies",
+        title: "Floor history on every building preset by each method: its bands are the free field's + ΔL, Parseval",
+        reference: "each preset by each of the three methods (E DIN 45672-3 refuses piles by name): band levels of the floor history minus those of the ground history (same spectra) against the transfer ΔL (table values for the table methods, the band's energy ratio through T(f) for the physical one); Σ v² Δt of the floor history against its band energies",
         tolerance: "|Δ| < 0.05 dB in every band ≥ 32 bins wide (the two bins straddling a band edge take one band's gain); Parseval relative < 1e-9",
         needs: Needs::Nothing,
         run: floor_history,
@@ -169,10 +169,25 @@ fn floor_history(ctx: &Context) -> Result<Outcome, String> {
     let mut worst_band = 0.0f64;
     let mut worst_parseval = 0.0f64;
     let mut details = Vec::new();
-    for p in &BUILDING_PRESETS {
+    use crossvib::scenario::BuildingMethod;
+    let mut refused = Vec::new();
+    for (p, method) in BUILDING_PRESETS.iter().flat_map(|p| [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical].map(|m| (p, m))) {
         let mut s = Scenario::default();
-        s.receiver.building = Some((p.building)());
-        let r = ctx.results(&format!("building:{}", p.key), &s)?;
+        let mut b = (p.building)();
+        let own = b.method == method;
+        b.method = method;
+        s.receiver.building = Some(b);
+        // E DIN 45672-3 has no table for piles: refused by name.
+        let errors = s.validate();
+        if !errors.is_empty() {
+            if errors.iter().all(|e| e.path == "receiver.building.foundation") {
+                refused.push(format!("{} by {}", p.key, crossvib::building::method_key(method)));
+                continue;
+            }
+            return Err(format!("{} by {method:?}: {errors:?}", p.key));
+        }
+        let key = if own { format!("building:{}", p.key) } else { format!("building:{}:{}", p.key, crossvib::building::method_key(method)) };
+        let r = ctx.results(&key, &s)?;
         let b = r.building.as_ref().ok_or("no building output")?;
         let g = r.ground.as_ref().and_then(|g| g.time_history.as_ref()).ok_or("no ground history")?;
         let f = b.floor_time_history.as_ref().ok_or("no floor history")?;
@@ -198,11 +213,14 @@ fn floor_history(ctx: &Context) -> Result<Outcome, String> {
         worst_parseval = worst_parseval.max(parseval);
         details.push(format!("{} ({}): max band |Δ| {} dB, Parseval {}", p.key, b.method, sig(worst, 2), sig(parseval, 2)));
     }
-    let mut o = Outcome::new(format!("max band |Δ| {} dB; Parseval {}", sig(worst_band, 2), sig(worst_parseval, 2)), worst_band < 0.05 && worst_parseval < 1e-9);
+    let mut o = Outcome::new(format!("max band |Δ| {} dB; Parseval {}", sig(worst_band, 2), sig(worst_parseval, 2)), worst_band < 0.05 && worst_parseval < 1e-9 && refused.len() <= 1);
+    for r in &refused {
+        o = o.detail(format!("{r}: refused (receiver.building.foundation: no E DIN 45672-3 table for piles)"));
+    }
     for d in details {
         o = o.detail(d);
     }
-    Ok(o.detail("the default scenario with each building preset; the floor history is the ground's record plus 1 s of the floor's ringing, both spectra on its length"))
+    Ok(o.detail("the default scenario with each building preset and each method; the floor history is the ground's record plus 1 s of the floor's ringing, both spectra on its length"))
 }
 
 fn foundation_impedance(_: &Context) -> Result<Outcome, String> {
