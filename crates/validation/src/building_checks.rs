@@ -18,6 +18,15 @@ pub(super) static CHECKS: &[Check] = &[
         run: tables,
     },
     Check {
+        id: "din45672-annex-c",
+        stage: Stage::Assessment,
+        title: "E DIN 45672-3 Annex C worked example through crossvib's Clause 7 code",
+        reference: "E DIN 45672-3:2023-02 Annex C, Table C.1 (printed page 34: L_v,E, ΔL_v,BB, ΔL_v,DF and L_v per band, 4–250 Hz) and C.3 (78,1 dB → KB_FTm 0,4, KB_Fmax 0,6, peak 1,81 mm/s; 200 trams by day, 20 by night, α = 0,7); as transcribed by jmrplens/phonometry tests/vibration/immission/test_railway_prediction.py @0adfbe9 (TABLE_C1), which also gives Clause 7's own reading (the 14 KB-weighted bands 4–80 Hz: 77,73 dB, KB_FTm 0,385, peak 1,73 mm/s) and Formula (11) from the printed inputs (0,090 day, 0,040 night; the print's 0,11 and 0,05 do not follow from them, phonometry's docs/ERRATA.md)",
+        tolerance: "L_v per band within 0,1 dB of the print (the print rounds its terms after summing); the 19-band sum to 0,05 dB, KB values to the print's digits; Clause 7 sum within 0,02 dB, KB_FTm within 0,002, peak within 0,01 mm/s; Formula (11) within 0,0005",
+        needs: Needs::Nothing,
+        run: annex_c,
+    },
+    Check {
         id: "floor-oscillator",
         stage: Stage::Assessment,
         title: "Floor on a moving base: transmissibility against its closed form",
@@ -34,6 +43,15 @@ pub(super) static CHECKS: &[Check] = &[
         tolerance: "|Δ| < 1e-6",
         needs: Needs::Nothing,
         run: footprint,
+    },
+    Check {
+        id: "footprint-average-field",
+        stage: Stage::Assessment,
+        title: "The ground's field averaged over the footprint with its phase: far on a halfspace it is the plane wave's sinc; convergence in the points",
+        reference: "homogeneous halfspace (the seed's lower layer, C_s = 660 m/s, η = 0.1), receivers at 30, 60, 120 m, footprint 1 m along × 10 m across: A(f) against sin(k̃W/2)/(k̃W/2), k̃ = ω/c_R (1 + iη)^{−1/2} (c_R the halfspace's Rayleigh speed); convergence: the default scenario and footprints against twice the Gauss points",
+        tolerance: "|A − sinc| < 0.11 at 10–80 Hz at every distance (what is achieved: the residual, ≈ 0.1 near the sinc's zeros, does not fall further from 60 to 120 m — the track is a line source of finite extent, the field falls as 1/√r across the footprint, and above 80 Hz at 120 m the field is e^{−8} down where the quadrature noise dominates); |A(n) − A(2n)| < 3e-3",
+        needs: Needs::Nothing,
+        run: footprint_field,
     },
     Check {
         id: "foundation-impedance",
@@ -56,8 +74,8 @@ pub(super) static CHECKS: &[Check] = &[
     Check {
         id: "floor-history-bands",
         stage: Stage::Assessment,
-        title: "Floor history on every building preset: its bands are the free field's + ΔL, Parseval",
-        reference: "table methods: band levels of the floor history minus those of the ground history (same spectra) against the transfer ΔL; Σ v² Δt of the floor history against its band energies",
+        title: "Floor history on every building preset by each method: its bands are the free field's + ΔL, Parseval",
+        reference: "each preset by each of the three methods (E DIN 45672-3 refuses piles by name): band levels of the floor history minus those of the ground history (same spectra) against the transfer ΔL (table values for the table methods, the band's energy ratio through T(f) for the physical one); Σ v² Δt of the floor history against its band energies",
         tolerance: "|Δ| < 0.05 dB in every band ≥ 32 bins wide (the two bins straddling a band edge take one band's gain); Parseval relative < 1e-9",
         needs: Needs::Nothing,
         run: floor_history,
@@ -97,7 +115,7 @@ fn tables(_: &Context) -> Result<Outcome, String> {
     }
     let pass = bad.is_empty() && bad_shift.is_empty();
     let mut o = Outcome::new(format!("{} of {} spot values equal; {} of {} shifted entries equal", spots.len() - bad.len(), spots.len(), shifts - bad_shift.len(), shifts), pass)
-        .detail("Annex C's worked example prints its emission and building terms as inputs (phonometry's module docs); not reproduced here");
+        .detail("Annex C's worked example: check din45672-annex-c");
     for b in bad.iter().chain(&bad_shift).take(10) {
         o = o.detail(b.clone());
     }
@@ -151,10 +169,25 @@ fn floor_history(ctx: &Context) -> Result<Outcome, String> {
     let mut worst_band = 0.0f64;
     let mut worst_parseval = 0.0f64;
     let mut details = Vec::new();
-    for p in &BUILDING_PRESETS {
+    use crossvib::scenario::BuildingMethod;
+    let mut refused = Vec::new();
+    for (p, method) in BUILDING_PRESETS.iter().flat_map(|p| [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical].map(|m| (p, m))) {
         let mut s = Scenario::default();
-        s.receiver.building = Some((p.building)());
-        let r = ctx.results(&format!("building:{}", p.key), &s)?;
+        let mut b = (p.building)();
+        let own = b.method == method;
+        b.method = method;
+        s.receiver.building = Some(b);
+        // E DIN 45672-3 has no table for piles: refused by name.
+        let errors = s.validate();
+        if !errors.is_empty() {
+            if errors.iter().all(|e| e.path == "receiver.building.foundation") {
+                refused.push(format!("{} by {}", p.key, crossvib::building::method_key(method)));
+                continue;
+            }
+            return Err(format!("{} by {method:?}: {errors:?}", p.key));
+        }
+        let key = if own { format!("building:{}", p.key) } else { format!("building:{}:{}", p.key, crossvib::building::method_key(method)) };
+        let r = ctx.results(&key, &s)?;
         let b = r.building.as_ref().ok_or("no building output")?;
         let g = r.ground.as_ref().and_then(|g| g.time_history.as_ref()).ok_or("no ground history")?;
         let f = b.floor_time_history.as_ref().ok_or("no floor history")?;
@@ -180,11 +213,14 @@ fn floor_history(ctx: &Context) -> Result<Outcome, String> {
         worst_parseval = worst_parseval.max(parseval);
         details.push(format!("{} ({}): max band |Δ| {} dB, Parseval {}", p.key, b.method, sig(worst, 2), sig(parseval, 2)));
     }
-    let mut o = Outcome::new(format!("max band |Δ| {} dB; Parseval {}", sig(worst_band, 2), sig(worst_parseval, 2)), worst_band < 0.05 && worst_parseval < 1e-9);
+    let mut o = Outcome::new(format!("max band |Δ| {} dB; Parseval {}", sig(worst_band, 2), sig(worst_parseval, 2)), worst_band < 0.05 && worst_parseval < 1e-9 && refused.len() <= 1);
+    for r in &refused {
+        o = o.detail(format!("{r}: refused (receiver.building.foundation: no E DIN 45672-3 table for piles)"));
+    }
     for d in details {
         o = o.detail(d);
     }
-    Ok(o.detail("the default scenario with each building preset; the floor history is the ground's record plus 1 s of the floor's ringing, both spectra on its length"))
+    Ok(o.detail("the default scenario with each building preset and each method; the floor history is the ground's record plus 1 s of the floor's ringing, both spectra on its length"))
 }
 
 fn foundation_impedance(_: &Context) -> Result<Outcome, String> {
@@ -232,4 +268,137 @@ fn foundation_impedance(_: &Context) -> Result<Outcome, String> {
     let row: Vec<String> = [4.0, 8.0, 16.0, 31.5, 63.0, 125.0, 250.0].iter().map(|&f| format!("{f} Hz {}", super::signed(20.0 * t.response(f, fp.mass_per_area_kg_m2).norm().log10(), 3))).collect();
     o = o.detail(format!("seed soil, {} m × {} m, m″ = {} kg/m²: inertial step {} dB", fp.length_m, fp.width_m, fp.mass_per_area_kg_m2, row.join(", ")));
     Ok(o)
+}
+
+fn footprint_field(_: &Context) -> Result<Outcome, String> {
+    use crossvib::ground::footprint::{average, plane_wave_average};
+    use crossvib::ground::GroundTransfer;
+    use crossvib::scenario::{Footprint, SoilLayer};
+    use num_complex::Complex64 as C;
+    use std::f64::consts::PI;
+    let mut far = Vec::new();
+    let mut o_details = Vec::new();
+    let eta = 0.1;
+    let layer = SoilLayer::seed_halfspace();
+    let c_r = layer.rayleigh_wave_speed();
+    let fp = Footprint { length_m: 1.0, width_m: 10.0, ..Default::default() };
+    for d in [30.0, 60.0, 120.0] {
+        let mut s = Scenario::default();
+        s.soil = vec![layer.clone()];
+        s.receiver.distance = d;
+        let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
+        let a = average(&t, &s, &fp, 1.0);
+        let sinc = |f: f64| plane_wave_average(C::new(2.0 * PI * f / c_r, 0.0) / C::new(1.0, eta).sqrt(), fp.width_m);
+        let worst = a.f_hz.iter().zip(&a.ratio).filter(|(f, _)| (10.0..=80.0).contains(*f)).map(|(&f, &got)| ((got - sinc(f)).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+        far.push(worst.0);
+        let at = |f: f64| format!("{f} Hz: A = {} against {}", fmt_c(a.at(f)), fmt_c(sinc(f)));
+        o_details.push(format!("d = {d} m: max |A − sinc| {} at {} Hz; {}; {}; {}", sig(worst.0, 2), sig(worst.1, 3), at(20.0), at(63.0), at(160.0)));
+    }
+    // Convergence on the default scenario (two-layer soil, receiver at 16 m) for each preset's footprint.
+    let s = Scenario::default();
+    let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
+    let mut worst_conv = 0.0f64;
+    for p in &BUILDING_PRESETS {
+        let fp = (p.building)().footprint;
+        let (a1, a2) = (average(&t, &s, &fp, 1.0), average(&t, &s, &fp, 2.0));
+        let (e, f_e) = a1.ratio.iter().zip(&a2.ratio).zip(&a1.f_hz).map(|((x, y), &f)| ((x - y).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+        worst_conv = worst_conv.max(e);
+        o_details.push(format!(
+            "{} ({} m × {} m): max |A(n) − A(2n)| {} (at {} Hz) over {} frequencies, {} × {} points at the top; |A| at 8, 31.5, 125 Hz: {}, {}, {}",
+            p.key,
+            fp.length_m,
+            fp.width_m,
+            sig(e, 2),
+            sig(f_e, 3),
+            a1.f_hz.len(),
+            a1.points_at_top.0,
+            a1.points_at_top.1,
+            sig(a1.at(8.0).norm(), 3),
+            sig(a1.at(31.5).norm(), 3),
+            sig(a1.at(125.0).norm(), 3)
+        ));
+    }
+    let (near_e, far_e) = (far[0], far[far.len() - 1]);
+    let mut o = Outcome::new(
+        format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; convergence {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2)),
+        far.iter().all(|&e| e < 0.11) && worst_conv < 3e-3,
+    );
+    for d in o_details {
+        o = o.detail(d);
+    }
+    Ok(o.detail("A = mean of the crossing-rail transfer H(x, y) over the footprint (Gauss–Legendre, points from the phase the slowest wave turns across it) per H at the receiver"))
+}
+
+fn fmt_c(z: num_complex::Complex64) -> String {
+    format!("{} {} {}i", sig(z.re, 3), if z.im < 0.0 { "−" } else { "+" }, sig(z.im.abs(), 3))
+}
+
+/// E DIN 45672-3 Table C.1 (printed page 34): f_Tn [Hz], L_v,E, ΔL_v,BB, ΔL_v,DF, printed L_v [dB re 5·10⁻⁸ m/s].
+const TABLE_C1: [(f64, f64, f64, f64, f64); 19] = [
+    (4.0, 26.0, 0.9, 1.9, 28.9),
+    (5.0, 27.0, 0.9, 2.3, 30.2),
+    (6.3, 37.0, 0.9, 3.1, 41.0),
+    (8.0, 54.0, 1.1, 3.5, 58.6),
+    (10.0, 56.0, 1.1, 5.0, 62.1),
+    (12.5, 57.0, 1.2, 6.9, 65.1),
+    (16.0, 56.0, 1.3, 11.5, 68.8),
+    (20.0, 57.0, 1.3, 17.3, 75.6),
+    (25.0, 58.0, 1.4, 10.0, 69.4),
+    (31.5, 58.0, 1.6, 5.4, 65.0),
+    (40.0, 52.0, 1.7, 1.9, 55.7),
+    (50.0, 52.0, 2.0, 1.5, 55.5),
+    (63.0, 60.0, 2.2, -0.8, 61.4),
+    (80.0, 58.0, 2.6, -2.3, 58.3),
+    (100.0, 49.0, 3.0, -3.8, 48.1),
+    (125.0, 45.0, 3.5, -5.4, 43.1),
+    (160.0, 45.0, 3.1, -6.5, 41.6),
+    (200.0, 33.0, 2.8, -8.1, 27.7),
+    (250.0, 28.0, 2.4, -9.6, 20.8),
+];
+
+fn annex_c(_: &Context) -> Result<Outcome, String> {
+    use crossvib::assessment::{kb_ftr, DAY_S, NIGHT_S};
+    // Formula (1): the building's terms added to the emission, as the building step adds its steps.
+    let nominal: Vec<f64> = TABLE_C1.iter().map(|r| r.0).collect();
+    let levels: Vec<f64> = TABLE_C1.iter().map(|r| r.1 + r.2 + r.3).collect();
+    let band_worst = TABLE_C1.iter().zip(&levels).map(|(r, l)| (l - r.4).abs()).fold(0.0, f64::max);
+    // C.3 as printed: the unweighted sum of all 19 bands, then Formulas (9), (10), (12) on the rounded 78,1 dB.
+    let printed: Vec<f64> = TABLE_C1.iter().map(|r| r.4).collect();
+    let total = crossvib::signal::energy_sum_db(&printed);
+    let c7_printed = din::clause_seven(&[63.0], &[(total * 10.0).round() / 10.0]);
+    // Clause 7 itself: the 14 KB-weighted bands 4–80 Hz of the printed L_v.
+    let c7 = din::clause_seven(&nominal, &printed);
+    let (day, night) = (0.7 * kb_ftr(0.4, 200.0, DAY_S), 0.7 * kb_ftr(0.4, 20.0, NIGHT_S));
+    let checks = [
+        ("L_v per band", band_worst, 0.1 + 1e-9),
+        ("19-band sum 78,1 dB", (total - 78.1).abs(), 0.05),
+        ("KB_FTm 0,4 (printed chain)", (c7_printed.kb_ftm - 0.4018).abs(), 1e-4),
+        ("KB_Fmax 0,6", (c7_printed.kb_fmax - 0.6).abs(), 0.005),
+        ("peak 1,81 mm/s", (c7_printed.peak_velocity_mm_per_s - 1.81).abs(), 0.005),
+        ("Clause 7 sum 77,73 dB", (c7.kb_sum_level_db - 77.73).abs(), 0.02),
+        ("Clause 7 KB_FTm 0,385", (c7.kb_ftm - 0.385).abs(), 0.002),
+        ("Clause 7 peak 1,73 mm/s", (c7.peak_velocity_mm_per_s - 1.73).abs(), 0.01),
+        ("Formula (11) day 0,090", (day - 0.090).abs(), 5e-4),
+        ("Formula (11) night 0,040", (night - 0.040).abs(), 5e-4),
+    ];
+    let pass = checks.iter().all(|(_, e, tol)| *e <= *tol);
+    let mut o = Outcome::new(
+        format!(
+            "19-band sum {} dB → KB_FTm {}, KB_Fmax {}, peak {} mm/s; Clause 7 (4–80 Hz, KB-weighted) {} dB → {}, {} mm/s; KB_FTr day {}, night {}",
+            sig(total, 4),
+            sig(c7_printed.kb_ftm, 3),
+            sig(c7_printed.kb_fmax, 2),
+            sig(c7_printed.peak_velocity_mm_per_s, 3),
+            sig(c7.kb_sum_level_db, 4),
+            sig(c7.kb_ftm, 3),
+            sig(c7.peak_velocity_mm_per_s, 3),
+            sig(day, 2),
+            sig(night, 2)
+        ),
+        pass,
+    );
+    for (what, e, tol) in checks {
+        o = o.detail(format!("{what}: |Δ| {} (tolerance {})", sig(e, 2), sig(tol, 2)));
+    }
+    Ok(o.detail("Table C.1 prints ΔL_v,BB and ΔL_v,DF as inputs (no table lookup of Annex A is exercised by the example); the printed chain sums all 19 bands unweighted, Clause 7.1 weights the 14 bands 4–80 Hz (crossvib's clause_seven); Formula (11) with crossvib's KB_FTr (assessment::kb_ftr, 30 s cycles) times α = 0,7"))
 }
