@@ -634,11 +634,35 @@ fn pieces(path: Vec<(i32, i32)>, kind: LineKind, style: &PlotStyle) -> Vec<Vec<(
 /// Draws `fig` on `area`: white background, title, axes with labels and units, curves, legend,
 /// and the empty-data message when there is nothing to show.
 pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle) -> Result<(), String> {
+    draw_figure_framed(area, fig, style).map(|_| ())
+}
+
+/// Where a drawn figure's linear x axis lies on its drawing area: the pixels [px, from the area's
+/// left edge] of two x values, so that a pointer's position reads back as an x value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct XFrame {
+    pub px: (f64, f64),
+    pub x: (f64, f64),
+    /// The plot area's horizontal extent [px].
+    pub plot_px: (f64, f64),
+}
+
+impl XFrame {
+    /// The x value at pixel `p` (clamped to the plot area).
+    pub fn x_at(&self, p: f64) -> f64 {
+        let p = p.clamp(self.plot_px.0, self.plot_px.1);
+        self.x.0 + (p - self.px.0) * (self.x.1 - self.x.0) / (self.px.1 - self.px.0)
+    }
+}
+
+/// [`draw_figure`], returning the x axis's frame (`None` for an axis that is not linear or a figure
+/// too small to draw).
+pub fn draw_figure_framed<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle) -> Result<Option<XFrame>, String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     area.fill(&WHITE).map_err(e)?;
     let (w, h) = area.dim_in_pixel();
     if w < 40 || h < 40 {
-        return Ok(());
+        return Ok(None);
     }
     let px = |v: f64| style.px(v).round().max(1.0) as i32;
     let font = |size: f64| ("sans-serif", style.px(size) * style.font_scale).into_font();
@@ -726,6 +750,10 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         (a - px0, b - py0)
     };
     let (plot_w, plot_h) = plot.dim_in_pixel();
+    let frame = (fig.x.scale == Scale::Linear && x1 > x0).then(|| {
+        let (a, b) = (chart.backend_coord(&(x0, y0)).0 as f64, chart.backend_coord(&(x1, y0)).0 as f64);
+        XFrame { px: (a, b), x: (x0, x1), plot_px: (px0 as f64, (px0 + plot_w as i32) as f64) }
+    });
     // Sub-pixel mapping for clipping: the coordinate maps to whole pixels, so interpolate.
     let to_pxf = |x: f64, y: f64| {
         let (a, b) = to_px(x, y);
@@ -820,7 +848,7 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
         let any_markers = fig.curves.iter().any(|c| c.markers);
         draw_legend(&la, &entries, &layout, style, legend_fs, any_markers)?;
     }
-    Ok(())
+    Ok(frame)
 }
 
 /// One legend entry: its label, a line sample (kind, colour) and/or a scenario swatch.

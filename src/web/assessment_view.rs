@@ -10,7 +10,7 @@ use crate::assessment::Assessment;
 use leptos::prelude::*;
 
 const STUDENT_TEXT: &[(&str, &str)] = &[
-    ("FTA L_V,max", "the largest 1 s RMS of the unweighted velocity, in VdB re 1 µin/s. FTA compares one number per event with a limit that depends on the land use and on how many events a day there are: annoyance, not dose."),
+    ("FTA L_V,max", "the largest 1 s RMS of the unweighted velocity, in VdB re 1 µin/s. FTA compares one number per event with a limit that depends on the land use and on how many events a day there are: annoyance, not dose. A passage's vibration lasts less than that second, so L_V follows the passage's energy rather than its peak: a faster train can have a higher peak force and a lower L_V (pin a result, change the speed, and the verdicts say why in the two results' numbers when FTA's verdict changes)."),
     ("Ground-borne noise (FTA)", "the rumble radiated by walls and floors, estimated from L_V by FTA's rule by peak frequency (−50, −35 or −20 dB)."),
     ("MTVV (ISO 2631-2)", "the largest 1 s running RMS of the acceleration weighted by Wm, which follows human sensitivity in buildings: flat in acceleration up to 5.7 Hz, then falling as 1/f (so equal in velocity)."),
     ("VDV (BS 6472-1)", "the fourth-power dose ∫ a_w⁴ dt of the Wb-weighted acceleration, added over every passage of the day or night: doubling the magnitude counts as sixteen times the passages, so peaks weigh more than in an RMS."),
@@ -19,30 +19,44 @@ const STUDENT_TEXT: &[(&str, &str)] = &[
 ];
 
 /// The receiver time history with its running RMS and the limits, zoomable to a time window (the
-/// passage by default; 1 s or 0.2 s around the peak, where a phone shows the impacts one by one).
+/// passage by default; 1 s or 0.2 s around the peak, where a phone shows the impacts one by one;
+/// or the range a mouse drag across the chart selects, until a button or "reset" is chosen).
 #[component]
 fn HistoryChart() -> impl IntoView {
     let state = expect_context::<AppState>();
     let chosen = RwSignal::new(0usize);
+    let dragged = RwSignal::new(None::<(f64, f64)>);
     let windows = Memo::new(move |_| state.display.with(|r| r.as_deref().map(crate::plots::history_windows).unwrap_or_default()));
     let figure = Memo::new(move |_| {
         let (data, style) = state.plot_data();
         let refs: Vec<&crate::results::Results> = data.iter().map(|r| r.as_ref()).collect();
-        let window = windows.with(|w| w.get(chosen.get()).map(|w| w.1));
+        let window = dragged.get().or_else(|| windows.with(|w| w.get(chosen.get()).map(|w| w.1)));
         crate::plots::assessment_figure_in(&refs, &style, window)
     });
     let style = Memo::new(move |_| state.plot_data().1);
+    let on_select = Callback::new(move |w: (f64, f64)| dragged.set(Some(w)));
+    let choose = move |i: usize| {
+        dragged.set(None);
+        chosen.set(i);
+    };
     view! {
         <div class="history-chart">
-            <FigureView id="assessment-history" figure=figure style=style aspect=0.45 notify=true/>
+            <FigureView id="assessment-history" figure=figure style=style aspect=0.45 notify=true on_select=on_select/>
             {move || (!windows.with(|w| w.is_empty())).then(|| view! {
                 <div class="chart-zoom" role="group" aria-label="Time window of the chart" data-testid="history-zoom">
                     "show: "
                     {move || windows.get().into_iter().enumerate().map(|(i, (name, (a, b)))| view! {
-                        <button type="button" class="small" aria-pressed=move || (chosen.get() == i).to_string()
+                        <button type="button" class="small" aria-pressed=move || (dragged.get().is_none() && chosen.get() == i).to_string()
                             title=format!("{} … {} s", crate::format::sig(a, 3), crate::format::sig(b, 3))
-                            data-testid=format!("history-zoom-{i}") on:click=move |_| chosen.set(i)>{name}</button>
+                            data-testid=format!("history-zoom-{i}") on:click=move |_| choose(i)>{name}</button>
                     }).collect_view()}
+                    {move || match dragged.get() {
+                        Some((a, b)) => view! {
+                            <span class="drag-range" data-testid="history-drag-range">{format!(" selected: {} … {} s ", crate::format::sig(a, 3), crate::format::sig(b, 3))}</span>
+                            <button type="button" class="small" data-testid="history-zoom-reset" on:click=move |_| choose(0)>"reset"</button>
+                        }.into_any(),
+                        None => view! { <span class="hint drag-hint">" (or drag across the chart with a mouse)"</span> }.into_any(),
+                    }}
                 </div>
             })}
         </div>
@@ -144,6 +158,7 @@ pub fn AssessmentCard() -> impl IntoView {
                                 </tbody>
                             </table>
                         </div>
+                        <super::verdict_view::SpeedTrendNote test_id="speed-trend-card"/>
                         <ul class="notes">{a.notes.iter().map(|n| view! { <li>{n.clone()}</li> }).collect_view()}</ul>
                     }.into_any()
                 }

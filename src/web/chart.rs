@@ -5,7 +5,7 @@
 use super::dom;
 use super::io::export_name;
 use super::state::AppState;
-use crate::plots::{draw_figure, ChartKind, Figure, PlotStyle};
+use crate::plots::{draw_figure, draw_figure_framed, ChartKind, Figure, PlotStyle, XFrame};
 use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::*;
@@ -131,19 +131,24 @@ pub(super) fn size_canvas(canvas: &web_sys::HtmlCanvasElement, css_w: f64, css_h
     dpr
 }
 
-/// Draws `fig` on `canvas` at `css_w` × `css_h` CSS pixels.
-fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, css_w: f64, css_h: f64) {
+/// Draws `fig` on `canvas` at `css_w` × `css_h` CSS pixels; returns its x axis's frame in CSS pixels.
+fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, css_w: f64, css_h: f64) -> Option<XFrame> {
     let dpr = size_canvas(canvas, css_w, css_h);
     let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
         dom::log_error("crossvib: no 2D context for a chart");
-        return;
+        return None;
     };
     let root = MeasuredCanvas(backend).into_drawing_area();
     let style = PlotStyle { scale: dpr, compact: css_w < 460.0, ..style.clone() };
-    if let Err(e) = draw_figure(&root, fig, &style) {
-        dom::log_error(&format!("crossvib: drawing failed: {e}"));
-    }
+    let frame = match draw_figure_framed(&root, fig, &style) {
+        Ok(f) => f,
+        Err(e) => {
+            dom::log_error(&format!("crossvib: drawing failed: {e}"));
+            None
+        }
+    };
     let _ = root.present();
+    frame.map(|f| XFrame { px: (f.px.0 / dpr, f.px.1 / dpr), plot_px: (f.plot_px.0 / dpr, f.plot_px.1 / dpr), ..f })
 }
 
 /// The SVG of a figure, at a fixed export size.
@@ -233,14 +238,20 @@ pub fn FigureView(
     preview: bool,
     #[prop(default = false)]
     notify: bool,
+    /// A mouse drag across the plot selects an x range (a chart's zoom): called with it, in the
+    /// x axis's units. Touch is left to scroll the page (the chart's buttons zoom there).
+    #[prop(optional)]
+    on_select: Option<Callback<(f64, f64)>>,
 ) -> impl IntoView {
     let state = expect_context::<AppState>();
     let canvas = NodeRef::<html::Canvas>::new();
     let wrap = NodeRef::<html::Div>::new();
     let width = RwSignal::new(0.0f64);
+    let frame = StoredValue::new(None::<XFrame>);
+    // The drag in CSS pixels from the canvas's left edge: (start, now).
+    let drag = RwSignal::new(None::<(f64, f64)>);
 
     follow_width(wrap, width);
-
 
     Effect::new(move |_| {
         let w = width.get();
@@ -251,7 +262,7 @@ pub fn FigureView(
         }
         let h = (w * aspect).clamp(if preview { 150.0 } else { 270.0 }, 460.0);
         if let Some(c) = canvas.get() {
-            paint(&c, &fig, &st, w, h);
+            frame.set_value(paint(&c, &fig, &st, w, h));
             if notify {
                 state.last_paint_ms.set_value(dom::now_ms());
                 state.note(&format!("paint:{id}"), state.display_version.get_untracked());
@@ -314,7 +325,37 @@ pub fn FigureView(
                 </div>
             </div>
             <div class="canvas-wrap" node_ref=wrap>
-                <canvas node_ref=canvas role="img" aria-label=move || figure.with(|f| f.description()) data-testid=format!("canvas-{}", id)></canvas>
+                <canvas node_ref=canvas role="img" aria-label=move || figure.with(|f| f.description()) data-testid=format!("canvas-{}", id)
+                    class:selectable=on_select.is_some()
+                    on:mousedown=move |ev: web_sys::MouseEvent| {
+                        if on_select.is_some() && ev.button() == 0 && frame.get_value().is_some() {
+                            ev.prevent_default();
+                            let x = ev.offset_x() as f64;
+                            drag.set(Some((x, x)));
+                        }
+                    }
+                    on:mousemove=move |ev: web_sys::MouseEvent| {
+                        if let Some((a, _)) = drag.get_untracked() {
+                            drag.set(Some((a, ev.offset_x() as f64)));
+                        }
+                    }
+                    on:mouseup=move |ev: web_sys::MouseEvent| {
+                        let (Some((a, _)), Some(f), Some(cb)) = (drag.get_untracked(), frame.get_value(), on_select) else { return };
+                        drag.set(None);
+                        let b = ev.offset_x() as f64;
+                        // A click (under 6 px of travel) is no selection.
+                        if (b - a).abs() >= 6.0 {
+                            let (x0, x1) = (f.x_at(a.min(b)), f.x_at(a.max(b)));
+                            if x1 > x0 {
+                                cb.run((x0, x1));
+                            }
+                        }
+                    }
+                    on:mouseleave=move |_| drag.set(None)></canvas>
+                {move || drag.get().filter(|(a, b)| (b - a).abs() >= 1.0).map(|(a, b)| {
+                    let (l, r) = frame.get_value().map_or((a.min(b), a.max(b)), |f| (a.min(b).max(f.plot_px.0), a.max(b).min(f.plot_px.1)));
+                    view! { <div class="drag-selection" data-testid=format!("selection-{}", id) style=format!("left:{l}px;width:{}px", (r - l).max(0.0))></div> }
+                })}
             </div>
             // Values below the axis, in words too (the chart marks them with arrows).
             {move || figure.with(|f| crate::plots::cut_note(f)).map(|(_, note)| view! {

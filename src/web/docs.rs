@@ -178,6 +178,9 @@ fn for_the_page(events: Vec<Event>) -> Vec<Event> {
             }
             Event::Code(c) if is_source_name(&c) => Event::Text(CowStr::from(GAP.to_string())),
             Event::Text(t) if !in_block => Event::Text(t),
+            // A line break within a paragraph is a space: a name left out at a line's start or end
+            // is tidied with the words on the other line.
+            Event::SoftBreak if !in_block => Event::Text(CowStr::from(" ")),
             e => {
                 merged.push(e);
                 continue;
@@ -289,6 +292,120 @@ mod tests {
         assert!(render("See [`tests/arrows.rs`](../tests/arrows.rs).").contains("<p>See.</p>"));
     }
 
+    /// The places where a page's prose reads as if a word were missing: punctuation after a space,
+    /// a double space, an empty or dangling parenthesis, a function word with nothing after it, and
+    /// a sentence whose first word was a left-out source name (its verb then starts the sentence).
+    fn bare_sentences(markdown: &str) -> Vec<String> {
+        let html = render(markdown);
+        // Prose per block: formulas as one word, code spans as one word, code blocks left out.
+        let mut text = String::new();
+        let (mut rest, mut skip) = (html.as_str(), 0usize);
+        while let Some(i) = rest.find('<') {
+            if skip == 0 {
+                text.push_str(&rest[..i]);
+            }
+            let j = rest[i..].find('>').map_or(rest.len(), |j| i + j + 1);
+            let tag = &rest[i..j];
+            let block = ["<p", "</p", "<li", "</li", "<td", "</td", "<th", "</th", "<h", "</h", "<br"].iter().any(|b| tag.starts_with(b) && !tag.starts_with("<hr"));
+            if tag.starts_with("<pre") || tag.starts_with("<math") || tag.starts_with("<code") {
+                if skip == 0 && !tag.starts_with("<pre") {
+                    text.push('F');
+                }
+                skip += 1;
+            } else if tag.starts_with("</pre") || tag.starts_with("</math") || tag.starts_with("</code") {
+                skip = skip.saturating_sub(1);
+            } else if block {
+                text.push('\n');
+            }
+            rest = &rest[j..];
+        }
+        text.push_str(rest);
+        let text = text.replace("&quot;", "\"").replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">").replace("&#39;", "'");
+        let mut out = vec![];
+        let near = |line: &str, i: usize| -> String {
+            let a = line.floor_char_boundary(i.saturating_sub(50));
+            let b = line.ceil_char_boundary((i + 30).min(line.len()));
+            format!("…{}…", &line[a..b])
+        };
+        const FUNCTION_WORDS: [&str; 16] = ["the", "a", "an", "its", "of", "in", "by", "with", "from", "to", "as", "than", "through", "and", "or", "is"];
+        for line in text.lines().map(str::trim) {
+            // Two spaces between words (a formula's alignment is not prose).
+            let chars: Vec<char> = line.chars().collect();
+            if let Some(k) = chars.windows(4).position(|w| w[0].is_alphabetic() && w[1] == ' ' && w[2] == ' ' && w[3].is_alphabetic()) {
+                out.push(format!("\"  \": {}", near(line, line.char_indices().nth(k).map_or(0, |c| c.0))));
+            }
+            for bad in [" ,", " .", " ;", " :", " )", "()", "( ", "(,", "(;", ", or)", " or)", " and)", "→ ,", "→ )"] {
+                if let Some(i) = line.find(bad) {
+                    // "… ." and ". . ." are the documents' own; a space before a colon in "1 : 2" too.
+                    if !(bad == " ." && line[..i].ends_with('…')) {
+                        out.push(format!("{bad:?}: {}", near(line, i)));
+                    }
+                }
+            }
+            let words: Vec<&str> = line.split(' ').collect();
+            for w in words.windows(2) {
+                let next = w[1].trim_start_matches(['(', '"']);
+                let bare_before_punct = FUNCTION_WORDS.contains(&w[0]) && (next.is_empty() || next.starts_with([',', '.', ';', ':', ')']) || (FUNCTION_WORDS[..4].contains(&w[0]) && next.starts_with('—')));
+                let doubled = FUNCTION_WORDS[..4].contains(&w[0]) && FUNCTION_WORDS[..4].contains(&w[1]);
+                if bare_before_punct || doubled {
+                    out.push(format!("{:?} before {:?}: {}", w[0], w[1], near(line, line.find(&format!("{} {}", w[0], w[1])).unwrap_or(0))));
+                }
+            }
+        }
+        // In the Markdown: a source name that is a noun of its sentence (after an article or a verb
+        // that needs an object, outside parentheses) or begins one (its paragraph, or after ". ").
+        const NOUN_BEFORE: [&str; 12] = ["the", "a", "an", "its", "their", "calls", "replaces", "uses", "through", "than", "as", "via"];
+        for para in markdown.split("\n\n") {
+            let flat = para.replace('\n', " ");
+            for (k, span) in flat.split('`').enumerate() {
+                if k % 2 == 0 || !super::super::math::is_source_name(span) {
+                    continue;
+                }
+                let before: String = flat.split('`').take(k).enumerate().filter(|(i, _)| i % 2 == 0).map(|(_, t)| t).collect();
+                let open = before.matches('(').count() > before.matches(')').count();
+                let word = before.trim_end().rsplit(' ').next().unwrap_or("");
+                if !open && before.ends_with(' ') && NOUN_BEFORE.contains(&word) {
+                    out.push(format!("a left-out name is a noun of its sentence: …{} `{span}`", &before[before.floor_char_boundary(before.len().saturating_sub(50))..].trim_end()));
+                }
+            }
+        }
+        // In the Markdown: a source name that begins a sentence (its paragraph, or after ". ").
+        for para in markdown.split("\n\n") {
+            let flat = para.replace('\n', " ");
+            let mut at = 0;
+            while let Some(i) = flat[at..].find('`').map(|i| at + i) {
+                let Some(j) = flat[i + 1..].find('`').map(|j| i + 1 + j) else { break };
+                let before = flat[..i].trim_end_matches(['*', ' ']);
+                let starts = before.is_empty() || before.ends_with(['.', ':', '!', '?']) || before.ends_with(". (") || before.ends_with("* ") || before.ends_with("- ");
+                if starts && super::super::math::is_source_name(&flat[i + 1..j]) && !flat[j + 1..].trim_start().starts_with(['(', ')', ',', ';', '.', ':']) {
+                    out.push(format!("a sentence starts with a left-out name: {}", &flat[i..flat.ceil_char_boundary((j + 40).min(flat.len()))]));
+                }
+                at = j + 1;
+            }
+        }
+        out
+    }
+
+    /// Both pages read as sentences once source names are left out (issue 28).
+    #[test]
+    fn the_pages_read_as_sentences_once_source_names_are_left_out() {
+        // The checker finds what it is for.
+        for md in [
+            "The study runs (`a::b` → `c::d`, or `e::f`) as the CLI.",
+            "The panel uses the `x::y` of the study.",
+            "Two things. `assessment::map` sends each point.",
+            "A and  B.",
+            "It replaces `a::b` of a number.",
+        ] {
+            assert!(!bare_sentences(md).is_empty(), "{md}: {:?}", render(md));
+        }
+        assert_eq!(bare_sentences("The map (`src/ground/map.rs`) and the run, as in (`a::b`).\n\nIt runs (the code is `a::b`)."), Vec::<String>::new());
+        for id in ["model", "validation"] {
+            let found = bare_sentences(find(id).unwrap().markdown);
+            assert!(found.is_empty(), "{id}.md reads badly in {} places:\n{}", found.len(), found.join("\n"));
+        }
+    }
+
     #[test]
     fn the_committed_manifest_reads_and_matches_the_report() {
         let m = Manifest::committed().expect("docs/validation/index.json parses as the panel reads it");
@@ -323,3 +440,4 @@ mod tests {
         assert_eq!(heading_id("Known approximations, in one list"), "known-approximations-in-one-list");
     }
 }
+

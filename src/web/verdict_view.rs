@@ -51,6 +51,27 @@ pub fn UploadWarning() -> impl IntoView {
     }
 }
 
+/// Why FTA's verdict differs between the displayed result and a pinned one at another speed, in
+/// the results' numbers ([`super::speed_trend`]); nothing when no pin differs so.
+#[component]
+pub fn SpeedTrendNote(test_id: &'static str) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let trend = Memo::new(move |_| {
+        let current = state.display.get()?;
+        state.pins.with(|pins| pins.iter().find_map(|p| super::speed_trend::speed_trend(("current", &current), (&p.label, &p.results))))
+    });
+    move || {
+        trend.get().map(|t| {
+            view! {
+                <div class="speed-trend" data-testid=test_id>
+                    <p><strong>{t.title()}</strong></p>
+                    {t.sentences().into_iter().map(|s| view! { <p>{s}</p> }).collect_view()}
+                </div>
+            }
+        })
+    }
+}
+
 /// The summary.
 #[component]
 pub fn VerdictSummary() -> impl IntoView {
@@ -81,6 +102,7 @@ pub fn VerdictSummary() -> impl IntoView {
                         </li>
                     }).collect_view()}
                 </ul>
+                <SpeedTrendNote test_id="speed-trend"/>
                 <p class="more"><a href="" data-testid="verdict-card-link" on:click=move |ev| { ev.prevent_default(); super::dom::show_id("card-assessment"); }>"The metrics, limits and their sources: Assessment card"</a></p>
             </section>
         </Show>

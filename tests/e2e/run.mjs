@@ -7,6 +7,7 @@ import { fileURLToPath } from 'node:url';
 import { serve, launch, waitForResults } from './lib.mjs';
 import { register as registerUncertainty } from './uncertainty.mjs';
 import { register as registerWords } from './words.mjs';
+import { register as registerWords3 } from './words3.mjs';
 import { register as registerMitigation } from './mitigation.mjs';
 import { register as registerBuilding } from './building.mjs';
 
@@ -991,6 +992,7 @@ test('the Assessment card shows metrics, verdicts in words and limit lines, and 
 
 registerUncertainty(test, { sel, assert, eq, download });
 registerWords(test, { sel, assert, eq, download });
+registerWords3(test, { sel, assert, eq, download });
 registerMitigation(test, { sel, assert, eq, download });
 registerBuilding(test, { sel, assert, eq, download });
 

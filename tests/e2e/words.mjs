@@ -5,6 +5,16 @@ import { waitForResults } from './lib.mjs';
 
 const VIEWPORTS = [['desktop', { width: 1280, height: 800 }], ['phone', { width: 390, height: 844 }]];
 
+/** A test that runs `fn` at 1280×800 and then at 390×844 (its name prefixed, a failure says where). */
+export function bothSizes(test, prefix) {
+  return (name, fn, opts) => test(`${prefix}: ${name}`, async (ctx) => {
+    for (const [size, viewport] of VIEWPORTS) {
+      await ctx.page.setViewportSize(viewport);
+      try { await fn({ ...ctx, size }); } catch (e) { e.message = `[${size}] ${e.message}`; throw e; }
+    }
+  }, opts);
+}
+
 /** A share link (format s2) with these changes to the reference preset, built by hand. */
 function link(changes) {
   const b64 = zlib.deflateRawSync(Buffer.from(JSON.stringify(changes))).toString('base64').replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
@@ -18,12 +28,7 @@ async function canvasPixels(page) {
 }
 
 export function register(test, { sel, assert, eq, download }) {
-  const both = (name, fn, opts) => test(`words: ${name}`, async (ctx) => {
-    for (const [size, viewport] of VIEWPORTS) {
-      await ctx.page.setViewportSize(viewport);
-      try { await fn({ ...ctx, size }); } catch (e) { e.message = `[${size}] ${e.message}`; throw e; }
-    }
-  }, opts);
+  const both = bothSizes(test, 'words');
 
   both('the verdict summary comes first: one line per standard, in words, with one margin unit each', async ({ page, url, size }) => {
     await page.goto(url);
@@ -147,6 +152,9 @@ export function register(test, { sel, assert, eq, download }) {
     await page.selectOption(sel('map-band'), 'metric:fta_lv_max_vdb');
     await page.waitForFunction((n) => window.crossvibTest.state().events.filter((e) => e[0] === 'map:1:2').length > n, n0, { timeout: 90000 });
     const n1 = await events('map:1:2');
+    // The status names the line it speaks of: the receiver's x and the side.
+    const along = await page.textContent(sel('map-met'));
+    assert(/along x = -?\d[\d.]* m, crossing-rail side: (from|not within)/.test(along), `map status line: ${along}`);
     const s0 = await events('map:sibling');
     await page.selectOption(sel('map-band'), 'metric:fta_ground_borne_noise_dba');
     await page.waitForFunction(() => /L_A/.test(document.querySelector('[data-testid="canvas-map"]').getAttribute('aria-label')), null, { timeout: 5000 });
