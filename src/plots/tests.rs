@@ -480,3 +480,32 @@ fn the_assessment_chart_shows_the_floor_record_indoors() {
     let free = crate::plots::assessment::assessment_figure(&[&synthetic(0.0)], &PlotStyle::default());
     assert!(free.curves.iter().any(|c| c.series == "velocity v(t)") && !free.curves.iter().any(|c| c.series.contains("indoors")));
 }
+
+/// The drawn time-history chart's x frame reads a pointer's pixel back as a time: the window's ends
+/// at the plot's edges, linear between them, clamped outside; none for a band axis.
+#[test]
+fn the_time_history_frame_maps_pixels_to_times() {
+    use super::assessment::{assessment_figure_in, history_windows};
+    let r = synthetic(0.0);
+    let (a, b) = history_windows(&r)[2].1;
+    let fig = assessment_figure_in(&[&r], &PlotStyle::default(), Some((a, b)));
+    let (w, h) = (960u32, 560u32);
+    let mut out = String::new();
+    let frame = {
+        let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+        draw_figure_framed(&root, &fig, &PlotStyle::default()).unwrap().expect("a linear time axis")
+    };
+    assert_eq!(frame.x, (a, b));
+    // The y axis's labels sit left of the plot, the right margin is 16 px.
+    assert!(frame.px.0 > 40.0 && frame.px.1 < w as f64 - 10.0 && frame.px.1 > frame.px.0 + 500.0, "{frame:?}");
+    assert!((frame.plot_px.0 - frame.px.0).abs() <= 1.0 && (frame.plot_px.1 - frame.px.1).abs() <= 1.0, "{frame:?}");
+    assert_eq!(frame.x_at(frame.px.0), a);
+    assert!((frame.x_at(frame.px.1) - b).abs() < 1e-12 * b.abs().max(1.0));
+    let mid = 0.5 * (frame.px.0 + frame.px.1);
+    assert!((frame.x_at(mid) - 0.5 * (a + b)).abs() < 1e-9);
+    assert_eq!(frame.x_at(-100.0), a);
+    // A band axis has no linear frame.
+    let mut out2 = String::new();
+    let root = SVGBackend::with_string(&mut out2, (w, h)).into_drawing_area();
+    assert_eq!(draw_figure_framed(&root, &ChartKind::GroundLevels.figure(&[&r], &PlotStyle::default()), &PlotStyle::default()).unwrap(), None);
+}
