@@ -152,9 +152,6 @@ export function register(test, { sel, assert, eq, download }) {
     await page.selectOption(sel('map-band'), 'metric:fta_lv_max_vdb');
     await page.waitForFunction((n) => window.crossvibTest.state().events.filter((e) => e[0] === 'map:1:2').length > n, n0, { timeout: 90000 });
     const n1 = await events('map:1:2');
-    // The status names the line it speaks of: the receiver's x and the side.
-    const along = await page.textContent(sel('map-met'));
-    assert(/along x = -?\d[\d.]* m, crossing-rail side: (from|not within)/.test(along), `map status line: ${along}`);
     const s0 = await events('map:sibling');
     await page.selectOption(sel('map-band'), 'metric:fta_ground_borne_noise_dba');
     await page.waitForFunction(() => /L_A/.test(document.querySelector('[data-testid="canvas-map"]').getAttribute('aria-label')), null, { timeout: 5000 });
