@@ -5,7 +5,7 @@
 //! Choices (enums), the soil table and uploads have their own editors; everything else that the
 //! scenario holds is listed here, so that every field of the scenario can be edited.
 
-use crate::scenario::{CrossingGeometry, HertzLaw, Scenario, WheelProfile};
+use crate::scenario::{CrossingDesign, CrossingGeometry, HertzLaw, Scenario, WheelProfile};
 
 /// One editable number.
 #[derive(Clone, Copy)]
@@ -108,32 +108,72 @@ fn design(s: &Scenario) -> bool {
     matches!(s.crossing.geometry, CrossingGeometry::Design(_))
 }
 
-/// A field of the parametric crossing design.
-macro_rules! design {
-    ($path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $slider:expr, $help:literal, $f:ident) => {
-        Field {
-            path: concat!("crossing.geometry.", $path),
+/// A number at `<$prefix><$path>` inside a part of the scenario that `$at` / `$at_mut` reach
+/// (`None` where the scenario has no such part: nothing to read, nothing written), shown when
+/// `$visible`. `$($f).+` is the number's place in the part; `@value` when the part is the number.
+/// One macro for every editor of a variant's numbers (the crossing design, the source, roughness).
+macro_rules! part_field {
+    ($prefix:literal, $path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $slider:expr, $visible:expr, $help:literal, $at:path, $at_mut:path, @value) => {
+        $crate::web::fields::Field {
+            get: |s: &Scenario| $at(s).copied(),
+            set: |s: &mut Scenario, v: f64| {
+                if let Some(p) = $at_mut(s) {
+                    *p = v
+                }
+            },
+            ..part_field!(@frame $prefix, $path, $label, $unit, $factor, $step, $slider, $visible, $help)
+        }
+    };
+    ($prefix:literal, $path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $slider:expr, $visible:expr, $help:literal, $at:path, $at_mut:path, $($f:ident).+) => {
+        $crate::web::fields::Field {
+            get: |s: &Scenario| $at(s).map(|p| p.$($f).+),
+            set: |s: &mut Scenario, v: f64| {
+                if let Some(p) = $at_mut(s) {
+                    p.$($f).+ = v
+                }
+            },
+            ..part_field!(@frame $prefix, $path, $label, $unit, $factor, $step, $slider, $visible, $help)
+        }
+    };
+    (@frame $prefix:literal, $path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $slider:expr, $visible:expr, $help:literal) => {
+        $crate::web::fields::Field {
+            path: concat!($prefix, $path),
             label: $label,
             unit: $unit,
             factor: $factor,
-            min: display_range(concat!("crossing.geometry.", $path), $factor, $step).0,
-            max: display_range(concat!("crossing.geometry.", $path), $factor, $step).1,
+            min: $crate::web::fields::display_range(concat!($prefix, $path), $factor, $step).0,
+            max: $crate::web::fields::display_range(concat!($prefix, $path), $factor, $step).1,
             step: $step,
             slider: $slider,
             help: $help,
-            visible: design,
-            get: |s: &Scenario| match &s.crossing.geometry {
-                CrossingGeometry::Design(d) => Some(d.$f),
-                _ => None,
-            },
-            set: |s: &mut Scenario, v: f64| {
-                if let CrossingGeometry::Design(d) = &mut s.crossing.geometry {
-                    d.$f = v
-                }
-            },
+            visible: $visible,
+            get: |_: &Scenario| None,
+            set: |_: &mut Scenario, _: f64| {},
             auto: None,
             integer: false,
         }
+    };
+}
+pub(super) use part_field;
+
+fn design_part(s: &Scenario) -> Option<&CrossingDesign> {
+    match &s.crossing.geometry {
+        CrossingGeometry::Design(d) => Some(d),
+        _ => None,
+    }
+}
+
+fn design_part_mut(s: &mut Scenario) -> Option<&mut CrossingDesign> {
+    match &mut s.crossing.geometry {
+        CrossingGeometry::Design(d) => Some(d),
+        _ => None,
+    }
+}
+
+/// A field of the parametric crossing design.
+macro_rules! design {
+    ($path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $slider:expr, $help:literal, $f:ident) => {
+        part_field!("crossing.geometry.", $path, $label, $unit, $factor, $step, $slider, design, $help, design_part, design_part_mut, $f)
     };
 }
 

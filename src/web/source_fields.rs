@@ -3,8 +3,8 @@
 //! other editors (paths as `validate()` names them, ranges from `scenario::bounds`), each visible
 //! only for its source.
 
-use super::fields::{display_range, Field};
-use crate::scenario::{DiscreteSource, FlatShape, Scenario};
+use super::fields::{part_field, Field};
+use crate::scenario::{DiscreteSource, Excitation, FlatShape, LongWavelength, Roughness, Scenario};
 
 fn flat(s: &Scenario) -> bool {
     s.excitation.discrete == DiscreteSource::WheelFlat
@@ -18,25 +18,18 @@ fn joint(s: &Scenario) -> bool {
     s.excitation.discrete == DiscreteSource::RailJoint
 }
 
+fn excitation(s: &Scenario) -> Option<&Excitation> {
+    Some(&s.excitation)
+}
+
+fn excitation_mut(s: &mut Scenario) -> Option<&mut Excitation> {
+    Some(&mut s.excitation)
+}
+
 /// A number at `s.excitation.<path>` shown × `factor` in `unit`.
 macro_rules! snum {
     ($path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $visible:expr, $help:literal, $($f:ident).+) => {
-        Field {
-            path: concat!("excitation.", $path),
-            label: $label,
-            unit: $unit,
-            factor: $factor,
-            min: display_range(concat!("excitation.", $path), $factor, $step).0,
-            max: display_range(concat!("excitation.", $path), $factor, $step).1,
-            step: $step,
-            slider: false,
-            help: $help,
-            visible: $visible,
-            get: |s: &Scenario| Some(s.excitation.$($f).+),
-            set: |s: &mut Scenario, v: f64| s.excitation.$($f).+ = v,
-            auto: None,
-            integer: false,
-        }
+        part_field!("excitation.", $path, $label, $unit, $factor, $step, false, $visible, $help, excitation, excitation_mut, $($f).+)
     };
 }
 
@@ -65,6 +58,154 @@ pub fn source_fields() -> Vec<Field> {
     ]
 }
 
+/// The spectrum `excitation.roughness` holds (its `spectrum` tag), `None` without plain line.
+pub fn spectrum(s: &Scenario) -> Option<&'static str> {
+    s.excitation.roughness.as_ref().map(|r| match r {
+        Roughness::Iso3095Limit { .. } => "iso3095_limit",
+        Roughness::Measured { .. } => "measured",
+        Roughness::Tone { .. } => "tone",
+    })
+}
+
+/// The plain line switched on (the ISO 3095 limit, as the `plain-line-iso3095` preset) or off.
+pub fn set_plain_line(s: &mut Scenario, on: bool) {
+    s.excitation.roughness = on.then(|| default_spectrum("iso3095_limit"));
+}
+
+/// Another spectrum, from its defaults; a measured one starts empty (its upload fills it).
+pub fn set_spectrum(s: &mut Scenario, id: &str) {
+    if spectrum(s) != Some(id) {
+        s.excitation.roughness = Some(default_spectrum(id));
+    }
+}
+
+fn default_spectrum(id: &str) -> Roughness {
+    match id {
+        "measured" => Roughness::Measured { wavelengths_m: vec![], levels_db: vec![], long_wavelength: LongWavelength::default() },
+        "tone" => Roughness::Tone { wavelength_m: 1.0, level_db: 20.0 },
+        _ => Roughness::Iso3095Limit { level_offset_db: 0.0, wheel_offset_db: None, long_wavelength: LongWavelength::default() },
+    }
+}
+
+fn iso(s: &Scenario) -> bool {
+    spectrum(s) == Some("iso3095_limit")
+}
+
+fn tone(s: &Scenario) -> bool {
+    spectrum(s) == Some("tone")
+}
+
+fn long_part(s: &Scenario) -> bool {
+    matches!(spectrum(s), Some("iso3095_limit" | "measured"))
+}
+
+fn level_offset(s: &Scenario) -> Option<&f64> {
+    match &s.excitation.roughness {
+        Some(Roughness::Iso3095Limit { level_offset_db, .. }) => Some(level_offset_db),
+        _ => None,
+    }
+}
+
+fn level_offset_mut(s: &mut Scenario) -> Option<&mut f64> {
+    match &mut s.excitation.roughness {
+        Some(Roughness::Iso3095Limit { level_offset_db, .. }) => Some(level_offset_db),
+        _ => None,
+    }
+}
+
+fn wheel_offset_mut(s: &mut Scenario) -> Option<&mut Option<f64>> {
+    match &mut s.excitation.roughness {
+        Some(Roughness::Iso3095Limit { wheel_offset_db, .. }) => Some(wheel_offset_db),
+        _ => None,
+    }
+}
+
+fn long_wavelength(s: &Scenario) -> Option<&LongWavelength> {
+    match &s.excitation.roughness {
+        Some(Roughness::Iso3095Limit { long_wavelength, .. } | Roughness::Measured { long_wavelength, .. }) => Some(long_wavelength),
+        _ => None,
+    }
+}
+
+fn long_wavelength_mut(s: &mut Scenario) -> Option<&mut LongWavelength> {
+    match &mut s.excitation.roughness {
+        Some(Roughness::Iso3095Limit { long_wavelength, .. } | Roughness::Measured { long_wavelength, .. }) => Some(long_wavelength),
+        _ => None,
+    }
+}
+
+fn tone_wavelength(s: &Scenario) -> Option<&f64> {
+    match &s.excitation.roughness {
+        Some(Roughness::Tone { wavelength_m, .. }) => Some(wavelength_m),
+        _ => None,
+    }
+}
+
+fn tone_wavelength_mut(s: &mut Scenario) -> Option<&mut f64> {
+    match &mut s.excitation.roughness {
+        Some(Roughness::Tone { wavelength_m, .. }) => Some(wavelength_m),
+        _ => None,
+    }
+}
+
+fn tone_level(s: &Scenario) -> Option<&f64> {
+    match &s.excitation.roughness {
+        Some(Roughness::Tone { level_db, .. }) => Some(level_db),
+        _ => None,
+    }
+}
+
+fn tone_level_mut(s: &mut Scenario) -> Option<&mut f64> {
+    match &mut s.excitation.roughness {
+        Some(Roughness::Tone { level_db, .. }) => Some(level_db),
+        _ => None,
+    }
+}
+
+/// The plain-line roughness's numbers (`excitation.roughness`, docs/model.md "Plain-line
+/// roughness"), each shown for the spectra that have it.
+pub fn roughness_fields() -> Vec<Field> {
+    vec![
+        part_field!("excitation.roughness.", "level_offset_db", "Rail roughness offset", "dB", 1.0, 0.5, false, iso,
+            "Added to the ISO 3095:2013 limit (and to the long-wavelength part): 0 is the limit itself, −10 a ground rail.",
+            level_offset, level_offset_mut, @value),
+        Field {
+            get: |s| match &s.excitation.roughness {
+                Some(Roughness::Iso3095Limit { wheel_offset_db, .. }) => *wheel_offset_db,
+                _ => None,
+            },
+            set: |s, v| {
+                if let Some(w) = wheel_offset_mut(s) {
+                    *w = Some(v)
+                }
+            },
+            auto: Some(("smooth wheels", |s| {
+                if let Some(w) = wheel_offset_mut(s) {
+                    *w = None
+                }
+            }, 0.0)),
+            ..part_field!("excitation.roughness.", "wheel_offset_db", "Wheel roughness offset", "dB", 1.0, 0.5, false, iso,
+                "Wheel roughness as the same short-wavelength spectrum offset by this, added in energy to the rail's; auto: smooth wheels.",
+                level_offset, level_offset_mut, @value)
+        },
+        part_field!("excitation.roughness.", "long_wavelength.a_v", "Track irregularity A_v", "m·rad", 1.0, 1e-8, false, long_part,
+            "A_v of the long-wavelength PSD S(Ω) = A_v Ω_c² / ((Ω² + Ω_r²)(Ω² + Ω_c²)); 4.032e-7 is the German low-disturbance track, 0 switches it off.",
+            long_wavelength, long_wavelength_mut, a_v),
+        part_field!("excitation.roughness.", "long_wavelength.omega_c", "Track irregularity Ω_c", "rad/m", 1.0, 0.01, false, long_part,
+            "Ω_c of the long-wavelength PSD (0.8246 rad/m for the German spectra).",
+            long_wavelength, long_wavelength_mut, omega_c),
+        part_field!("excitation.roughness.", "long_wavelength.omega_r", "Track irregularity Ω_r", "rad/m", 1.0, 0.001, false, long_part,
+            "Ω_r of the long-wavelength PSD (0.0206 rad/m for the German spectra).",
+            long_wavelength, long_wavelength_mut, omega_r),
+        part_field!("excitation.roughness.", "wavelength_m", "Tone wavelength λ", "m", 1.0, 0.01, false, tone,
+            "Wavelength of the single sinusoidal roughness; it excites f = v/λ.",
+            tone_wavelength, tone_wavelength_mut, @value),
+        part_field!("excitation.roughness.", "level_db", "Tone level", "dB re 1 µm", 1.0, 0.5, false, tone,
+            "RMS amplitude of the sinusoid as a level re 1 µm (20 dB = 10 µm rms).",
+            tone_level, tone_level_mut, @value),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -87,5 +228,37 @@ mod tests {
         assert_eq!(source_fields().iter().filter(|f| (f.visible)(&s)).count(), 2);
         s.excitation.discrete = DiscreteSource::RailJoint;
         assert_eq!(source_fields().iter().filter(|f| (f.visible)(&s)).count(), 5);
+    }
+
+    /// Each roughness field has its bound, shows for its spectra only, and writes what it reads;
+    /// the wheel's "auto" is smooth wheels (the key left out).
+    #[test]
+    fn roughness_fields_are_bounded_visible_for_their_spectrum_and_round_trip() {
+        let mut s = Scenario::default();
+        for f in roughness_fields() {
+            assert!(f.min.is_finite() && f.max > f.min, "{}", f.path);
+            assert!(!(f.visible)(&s), "{} shows without plain line", f.path);
+        }
+        let shown = |s: &Scenario| roughness_fields().into_iter().filter(|f| (f.visible)(s)).map(|f| f.path).collect::<Vec<_>>();
+        set_plain_line(&mut s, true);
+        assert_eq!(s, crate::scenario::presets::find("plain-line-iso3095").unwrap().scenario(), "on = the preset");
+        assert_eq!(shown(&s).len(), 5);
+        let visible: Vec<Field> = roughness_fields().into_iter().filter(|f| (f.visible)(&s)).collect();
+        for f in visible {
+            (f.set)(&mut s, 0.125);
+            assert_eq!((f.get)(&s), Some(0.125), "{}", f.path);
+        }
+        let wheel = roughness_fields().into_iter().find(|f| f.path.ends_with("wheel_offset_db")).unwrap();
+        (wheel.auto.unwrap().1)(&mut s);
+        assert_eq!((wheel.get)(&s), None);
+        assert!(!s.to_json_pretty().contains("wheel_offset_db"));
+        set_spectrum(&mut s, "tone");
+        assert_eq!(shown(&s), ["excitation.roughness.wavelength_m", "excitation.roughness.level_db"]);
+        assert!(s.validate().is_empty(), "the tone's defaults are valid");
+        set_spectrum(&mut s, "measured");
+        assert_eq!(shown(&s).len(), 3);
+        assert!(s.validate().iter().any(|e| e.path == "excitation.roughness.wavelengths_m"), "empty until uploaded");
+        set_plain_line(&mut s, false);
+        assert_eq!(s, Scenario::default());
     }
 }
