@@ -134,7 +134,7 @@ pub fn assessment_figure_in(data: &[&Results], style: &PlotStyle, window: Option
     let mut y = Axis::new("Velocity, KB_F [mm/s]", "mm_per_s", Scale::Linear, (-0.1, 0.1));
     y.series_colours = true;
     Figure {
-        title: if indoors { "Floor time history (indoors) and running RMS".into() } else { "Receiver time history and running RMS".into() },
+        title: super::source::titled(if indoors { "Floor time history (indoors) and running RMS" } else { "Receiver time history and running RMS" }, data),
         x,
         y,
         curves,

@@ -411,6 +411,12 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         let Some(g) = &r.ground else { continue };
         // A change of reference only: L' = L + 20 log10(ref / ref').
         let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+        // With a plain line: both, the crossing alone and the plain line (the parts are in the table
+        // of the Results' `ground`).
+        if let Some(c) = super::source::plain_line_curves(i, r, shift) {
+            curves.extend(c);
+            continue;
+        }
         let below = |k: usize| g.quasi_static_below_noise.get(k).copied().unwrap_or(false);
         for (name, kind, levels, markers) in [
             ("total", LineKind::Solid, &g.total_db, true),
@@ -450,6 +456,10 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
             [&g.total_db, &g.quasi_static_db, &g.dynamic_db].into_iter().flatten().filter(|l| l.is_finite() && **l > floor + 0.5).map(move |l| l + shift)
         })
+        .chain(data.iter().filter_map(|r| Some((r.plain_line.as_ref()?, r.ground.as_ref()?))).flat_map(|(p, g)| {
+            let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+            p.plain_line_db.iter().chain(&p.crossing_only_db).filter(|l| l.is_finite() && **l > floor + 0.5).map(move |l| l + shift)
+        }))
     };
     let top = values().fold(f64::NEG_INFINITY, f64::max);
     let bottom = values().fold(f64::INFINITY, f64::min);

@@ -26,12 +26,14 @@ mod study;
 mod figure;
 mod map;
 mod mitigation;
+mod source;
 mod uncertainty;
 
 pub use assessment::{assessment_figure, assessment_figure_in, history_windows};
 pub use building::{building_history_figure, building_path_figure, building_room_figure};
 pub use charts::*;
 pub use mitigation::{insertion_loss_figure, ranking_figure};
+pub use source::{crossing_excess_figure, source_words};
 pub use study::{study_figure, StudyMetric};
 pub use uncertainty::{criteria_csv, force_band_figure, ground_band_figure, method_words, metrics_csv, percentile_band_figure, ranking_csv, roughness_band_figure, sensitivity_figure, BandSet};
 pub use map::{criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg, metric_distance_figure, metric_heat_map, plan_u, HeatMap, MapLegend, PlotRect};
@@ -105,6 +107,8 @@ pub enum ChartKind {
     Roughness,
     /// Ground velocity level per one-third-octave band at the receiver (stage 3).
     GroundLevels,
+    /// The crossing's excess over plain line per band (with `excitation.roughness`).
+    CrossingExcess,
     /// Receiver time history with the running RMS and limit lines (assessment).
     AssessmentHistory,
     /// Band levels free field → foundation → floor (building at the receiver).
@@ -116,7 +120,7 @@ pub enum ChartKind {
 }
 
 impl ChartKind {
-    pub const ALL: [ChartKind; 12] = [
+    pub const ALL: [ChartKind; 13] = [
         ChartKind::Crossing,
         ChartKind::WheelProfile,
         ChartKind::ContactForceTime,
@@ -125,6 +129,7 @@ impl ChartKind {
         ChartKind::ForceSpectrum,
         ChartKind::Roughness,
         ChartKind::GroundLevels,
+        ChartKind::CrossingExcess,
         ChartKind::AssessmentHistory,
         ChartKind::BuildingPath,
         ChartKind::BuildingRoom,
@@ -142,6 +147,7 @@ impl ChartKind {
             ChartKind::ForceSpectrum => "force-spectrum",
             ChartKind::Roughness => "roughness",
             ChartKind::GroundLevels => "ground-levels",
+            ChartKind::CrossingExcess => "crossing-excess",
             ChartKind::AssessmentHistory => "assessment-history",
             ChartKind::BuildingPath => "building-path",
             ChartKind::BuildingRoom => "building-room",
@@ -155,8 +161,9 @@ impl ChartKind {
     }
 
     /// Builds the figure (axes and curves) of this chart.
+    /// Its title names the source of the current result ([`source_words`]).
     pub fn figure(self, data: &[&Results], style: &PlotStyle) -> Figure {
-        match self {
+        let mut fig = match self {
             ChartKind::Crossing => crossing_figure(data, style),
             ChartKind::WheelProfile => wheel_profile_figure(data, style),
             ChartKind::ContactForceTime => contact_force_figure(data, style, ForceAxis::Time),
@@ -165,11 +172,17 @@ impl ChartKind {
             ChartKind::ForceSpectrum => force_spectrum_figure(data, style),
             ChartKind::Roughness => roughness_figure(data, style),
             ChartKind::GroundLevels => ground_figure(data, style),
+            ChartKind::CrossingExcess => crossing_excess_figure(data, style),
             ChartKind::AssessmentHistory => assessment_figure(data, style),
             ChartKind::BuildingPath => building_path_figure(data, style),
             ChartKind::BuildingRoom => building_room_figure(data, style),
             ChartKind::BuildingHistory => building_history_figure(data, style),
+        };
+        // The time history names it itself (the app draws its zoomed windows directly).
+        if self != ChartKind::AssessmentHistory {
+            fig.title = source::titled(&fig.title, data);
         }
+        fig
     }
 
     /// Whether the current result (`data[0]`) holds what this chart shows.

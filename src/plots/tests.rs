@@ -124,7 +124,18 @@ pub(crate) fn with_building(mut r: Results, key: &str) -> Results {
 
 #[test]
 fn every_chart_except_the_wheel_draws_synthetic_data() {
-    let r = with_building(synthetic(0.0), "apartment_block_concrete");
+    let mut r = with_building(synthetic(0.0), "apartment_block_concrete");
+    // A plain line beside the synthetic crossing (shapes only).
+    let g = r.ground.clone().unwrap();
+    r.plain_line = Some(crate::ground::plain_line::PlainLineOutput {
+        plain_line_db: g.total_db.iter().map(|l| l - 8.0).collect(),
+        crossing_only_db: g.total_db.iter().map(|l| l - 0.5).collect(),
+        crossing_excess_db: vec![8.0; g.band_hz.len()],
+        total_db: g.total_db.clone(),
+        band_hz: g.band_hz,
+        fta_special_trackwork_db: 10.0,
+        ..Default::default()
+    });
     for kind in ChartKind::ALL {
         let fig = kind.figure(&[&r], &PlotStyle::default());
         assert!(fig.has_data(), "{}", kind.id());
