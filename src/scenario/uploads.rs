@@ -193,14 +193,76 @@ pub fn read_force_csv(text: &str) -> Result<ForceCsv, FieldError> {
 
 /// Reads a measured roughness spectrum, `wavelength [m], level [dB re 1 µm]` rows (EN 15610 style,
 /// one-third-octave bands, in either order) with [`read_table`], into `excitation.roughness`
-/// (longest wavelength first; validation bounds it). A line that is not a row is refused as
-/// `excitation.roughness: line N, column C: reason`.
+/// (longest wavelength first; validation bounds it). A line that is not a row, a file without
+/// rows or with more than [`MAX_MEASURED_BANDS`](super::excitation::MAX_MEASURED_BANDS), and a
+/// wavelength given twice are refused as `excitation.roughness: reason`.
 pub fn read_roughness_csv(text: &str) -> Result<crate::scenario::Roughness, FieldError> {
-    let table = read_table(text, 2, &['#']).map_err(|e| FieldError::new("excitation.roughness", e))?;
+    let refuse = |e: String| FieldError::new("excitation.roughness", e);
+    let table = read_table(text, 2, &['#']).map_err(refuse)?;
+    let max = super::excitation::MAX_MEASURED_BANDS;
+    match table.rows.len() {
+        0 => return Err(refuse("no rows of `wavelength [m], level [dB re 1 µm]`".into())),
+        n if n > max => return Err(refuse(format!("{n} rows: at most {max} one-third-octave bands"))),
+        _ => {}
+    }
     let mut rows: Vec<(f64, f64)> = table.rows.iter().map(|r| (r[0], r[1])).collect();
     rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+    if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(refuse(format!("the wavelength {} m is given twice", plain(w[0].0))));
+    }
     let (wavelengths_m, levels_db) = rows.into_iter().unzip();
     Ok(crate::scenario::Roughness::Measured { wavelengths_m, levels_db, long_wavelength: Default::default() })
+}
+
+/// Highest band level of a plausible rail or wheel roughness [dB re 1 µm] (100 µm rms in one
+/// band): above it the levels are likely re another reference (re 1 nm reads 60 dB higher).
+pub const ROUGHNESS_PLAUSIBLE_MAX_DB: f64 = 40.0;
+
+/// A measured roughness's key numbers for a user: bands, wavelength and level ranges.
+pub fn describe_roughness(r: &crate::scenario::Roughness) -> Option<String> {
+    let crate::scenario::Roughness::Measured { wavelengths_m: w, levels_db: l, .. } = r else { return None };
+    let (lo, hi) = l.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    Some(format!(
+        "{} bands, λ = {} … {} m, levels {} … {} dB re 1 µm",
+        w.len(),
+        plain(w.iter().copied().fold(f64::INFINITY, f64::min)),
+        plain(w.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+        plain(lo),
+        plain(hi)
+    ))
+}
+
+/// Plausibility of a measured roughness: levels far above any rail's (another reference), and
+/// wavelengths that look like millimetres (every band ≥ 1 and the longest ≥ 10: a spectrum of
+/// 3.15 … 400 mm read as metres).
+pub fn check_roughness(r: &crate::scenario::Roughness) -> Vec<Finding> {
+    let mut out = vec![];
+    let crate::scenario::Roughness::Measured { wavelengths_m: w, levels_db: l, .. } = r else { return out };
+    if let Some((lambda, top)) = w.iter().zip(l).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)) {
+        if *top > ROUGHNESS_PLAUSIBLE_MAX_DB {
+            out.push(Finding {
+                message: format!(
+                    "The highest level, {} dB re 1 µm at λ = {} m, is above {} dB (100 µm rms in one band), far above the ISO 3095 limit: are the levels re 1 µm? (re 1 nm they read 60 dB higher.)",
+                    plain(*top),
+                    plain(*lambda),
+                    plain(ROUGHNESS_PLAUSIBLE_MAX_DB)
+                ),
+                fix: None,
+            });
+        }
+    }
+    let (lo, hi) = w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    if lo >= 1.0 && hi >= 10.0 {
+        out.push(Finding {
+            message: format!(
+                "The wavelengths run from {} to {} m: a rail-roughness survey's bands lie between millimetres and about a metre; are they in mm? Divide them by 1000.",
+                plain(lo),
+                plain(hi)
+            ),
+            fix: None,
+        });
+    }
+    out
 }
 
 /// The key numbers of a force history.
@@ -632,5 +694,46 @@ mod tests {
         assert_eq!(plain(54546.0), "54\u{2009}546");
         assert_eq!(plain(-1000.0), "−1000");
         assert_eq!(plain(0.00125), "0.00125");
+    }
+
+    /// A measured roughness is read in either order and kept longest first; what is not a spectrum
+    /// is refused under `excitation.roughness` with the reason.
+    #[test]
+    fn roughness_csv_is_read_longest_first_and_refusals_say_why() {
+        let r = read_roughness_csv("wavelength [m]; level [dB re 1 um]\n0,01; -5\n0,1; 4,5\n# comment\n0,04; 1\n").unwrap();
+        assert_eq!(r, crate::scenario::Roughness::Measured { wavelengths_m: vec![0.1, 0.04, 0.01], levels_db: vec![4.5, 1.0, -5.0], long_wavelength: Default::default() });
+        let refused = |text: &str| read_roughness_csv(text).unwrap_err();
+        let e = refused("");
+        assert_eq!((e.path.as_str(), e.reason.as_str()), ("excitation.roughness", "no rows of `wavelength [m], level [dB re 1 µm]`"));
+        assert_eq!(refused("0.1, 2\n0.05, x\n").reason, "line 2, column 2: `x` is not a number");
+        assert_eq!(refused("0.1, 2\n0.1, 3\n").reason, "the wavelength 0.1 m is given twice");
+        assert_eq!(refused("0.1\n").reason, "line 1, column 2: expected 2 numbers, got 1");
+        let many: String = (0..201).map(|i| format!("{}, 0\n", 1.0 / (i + 1) as f64)).collect();
+        assert_eq!(refused(&many).reason, "201 rows: at most 200 one-third-octave bands");
+        let mut s = Scenario::default();
+        s.excitation.roughness = Some(read_roughness_csv("0.1, 2\n0.05, 0\n").unwrap());
+        assert!(s.validate().is_empty());
+    }
+
+    /// Findings: levels above 40 dB re 1 µm, wavelengths in millimetres; a survey-like spectrum
+    /// (bands of the ISO 3095 limit) has none.
+    #[test]
+    fn implausible_roughness_is_found_and_a_plausible_one_is_not() {
+        let measured = |w: Vec<f64>, l: Vec<f64>| crate::scenario::Roughness::Measured { wavelengths_m: w, levels_db: l, long_wavelength: Default::default() };
+        // Three bands of the ISO 3095:2013 limit (physics-reference §14.3).
+        let survey = measured(vec![0.4, 0.1, 0.00315], vec![17.1, 4.9, -11.0]);
+        assert!(check_roughness(&survey).is_empty());
+        assert_eq!(describe_roughness(&survey).unwrap(), "3 bands, λ = 0.00315 … 0.4 m, levels −11 … 17.1 dB re 1 µm");
+        let nm = measured(vec![0.4, 0.1], vec![75.0, 60.0]);
+        let f = check_roughness(&nm);
+        assert_eq!(f.len(), 1);
+        assert!(f[0].message.starts_with("The highest level, 75 dB re 1 µm at λ = 0.4 m, is above 40 dB"), "{}", f[0].message);
+        let mm = measured(vec![400.0, 100.0, 3.15], vec![10.0, 0.0, -10.0]);
+        let f = check_roughness(&mm);
+        assert_eq!(f.len(), 1);
+        assert!(f[0].message.starts_with("The wavelengths run from 3.15 to 400 m"), "{}", f[0].message);
+        // At the edge: 40 dB is plausible, and a 1 … 5 m long-wavelength survey is metres.
+        assert!(check_roughness(&measured(vec![5.0, 1.0], vec![40.0, 20.0])).is_empty());
+        assert!(check_roughness(&crate::scenario::Roughness::Tone { wavelength_m: 400.0, level_db: 70.0 }).is_empty());
     }
 }
