@@ -17,6 +17,7 @@ use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod roughness;
 mod uncertainty;
 
 mod mitigate;
@@ -34,6 +35,10 @@ struct Cli {
     /// a JSON file of `receiver.building`
     #[arg(long, global = true, value_name = "PRESET|FILE")]
     building: Option<String>,
+    /// Plain-line roughness for every scenario read: a measured spectrum, CSV rows `wavelength [m],
+    /// level [dB re 1 µm]` (EN 15610 style one-third-octave bands)
+    #[arg(long, global = true, value_name = "FILE.csv")]
+    roughness: Option<String>,
 }
 
 /// `--building`, set once in `main`.
@@ -275,6 +280,7 @@ fn main() -> ExitCode {
     let outcome = match Cli::try_parse() {
         Ok(cli) => {
             BUILDING.get_or_init(|| cli.building.clone());
+            roughness::FILE.get_or_init(|| cli.roughness.clone());
             run(cli.command)
         }
         Err(e) => return argument_error(e),
@@ -386,9 +392,14 @@ fn load_or_default(file: Option<&str>) -> Result<Scenario, Failure> {
     file.map_or_else(|| with_building(Scenario::default()), load)
 }
 
-/// The scenario with `--building`'s building at its receiver (validated again), or as it is.
-fn with_building(mut s: Scenario) -> Result<Scenario, Failure> {
-    let Some(Some(arg)) = BUILDING.get() else { return Ok(s) };
+/// The scenario with `--roughness`'s spectrum and `--building`'s building at its receiver
+/// (validated again), or as it is.
+fn with_building(s: Scenario) -> Result<Scenario, Failure> {
+    let mut s = roughness::apply(s).map_err(invalid)?;
+    let Some(Some(arg)) = BUILDING.get() else {
+        let errors = s.validate();
+        return if errors.is_empty() { Ok(s) } else { Err(Failure::Invalid(field_lines(&errors))) };
+    };
     let building = match crossvib::building::presets::building_preset(arg.strip_prefix("building:").unwrap_or(arg)) {
         Some(b) => b,
         None if std::path::Path::new(arg).is_file() => serde_json::from_str(&read_text(arg)?).map_err(|e| invalid(format!("--building {arg}: {}", crossvib::error::without_position(&e.to_string()))))?,
