@@ -415,7 +415,7 @@ standard_choice!(STD_DIN, "assessment.standards.din_4150_2", "DIN 4150-2", din_4
 standard_choice!(STD_DAMAGE, "assessment.standards.damage", "DIN 4150-3 / BS 7385-2 (damage)", damage);
 
 /// The files of a file input, read as text: (name, text).
-async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, String)>, String> {
+pub(super) async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, String)>, String> {
     let Some(list) = input.files() else { return Ok(vec![]) };
     let mut out = vec![];
     for i in 0..list.length() {
@@ -429,7 +429,7 @@ async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, St
     Ok(out)
 }
 
-fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
+pub(super) fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
     ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
 }
 
@@ -1033,7 +1033,7 @@ pub fn Editors() -> impl IntoView {
         state.errors.with(|e| {
             e.iter()
                 .filter(|e| {
-                    !["speed", "receiver", "wheel", "crossing", "track", "vehicle", "contact", "soil", "numerics", "imported_force", "assessment"]
+                    !["speed", "receiver", "wheel", "crossing", "track", "vehicle", "contact", "soil", "numerics", "imported_force", "assessment", "excitation"]
                         .iter()
                         .any(|p| path_matches(p, &e.path))
                 })
@@ -1058,13 +1058,9 @@ pub fn Editors() -> impl IntoView {
                     <Show when=is_measured><WheelUpload/></Show>
                 </FieldGroup>
             })}
+            <super::source_view::SourcePanel/>
             {crossing.map(|g| view! {
                 <FieldGroup group=g>
-                    <ChoiceField choice=SOURCE/>
-                    <Show when=move || state.scenario.with(|s| s.excitation.discrete == DiscreteSource::WheelFlat)><ChoiceField choice=FLAT_SHAPE/></Show>
-                    {super::source_fields::source_fields().into_iter().map(|f| view! {
-                        <Show when=move || state.scenario.with(|s| (f.visible)(s))><NumberField field=f/></Show>
-                    }).collect_view()}
                     <ChoiceField choice=RUNNING_DIRECTION/>
                     <ChoiceField choice=CROSSING_KIND/>
                     <Chart kind=ChartKind::Crossing preview=true aspect=0.5/>

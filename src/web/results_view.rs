@@ -303,8 +303,10 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
             {e.map(explanation_view)}
             <div class="charts" class:wide={ key == "ground" }>
                 {charts.into_iter().map(|k| {
-                    let aspect = if k == ChartKind::GroundLevels { 0.4 } else { 0.66 };
-                    view! { <Chart kind=k aspect=aspect/> }
+                    let aspect = match k { ChartKind::GroundLevels => 0.4, ChartKind::CrossingExcess => 0.3, _ => 0.66 };
+                    // The excess over plain line only where the result has a plain line.
+                    let shown = move || k != ChartKind::CrossingExcess || state.display.with(|r| r.as_ref().is_some_and(|r| r.plain_line.is_some()));
+                    view! { <Show when=shown><Chart kind=k aspect=aspect/></Show> }
                 }).collect_view()}
             </div>
         </section>
@@ -323,7 +325,7 @@ pub fn ResultsView() -> impl IntoView {
             <super::verdict_view::VerdictSummary/>
             <Summary/>
             <div class="stale-note" aria-hidden="true">"updating…"</div>
-            <StageCard index=3 charts=vec![ChartKind::GroundLevels]/>
+            <StageCard index=3 charts=vec![ChartKind::GroundLevels, ChartKind::CrossingExcess]/>
             <super::assessment_view::AssessmentCard/>
             <super::building_view::BuildingCard/>
             <super::mitigation_view::MitigationCard/>
