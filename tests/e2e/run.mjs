@@ -9,6 +9,7 @@ import { register as registerUncertainty } from './uncertainty.mjs';
 import { register as registerWords } from './words.mjs';
 import { register as registerMitigation } from './mitigation.mjs';
 import { register as registerBuilding } from './building.mjs';
+import { register as registerRoughness } from './roughness.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = path.resolve(process.argv[2] || path.join(here, '../../dist'));
@@ -993,6 +994,7 @@ registerUncertainty(test, { sel, assert, eq, download });
 registerWords(test, { sel, assert, eq, download });
 registerMitigation(test, { sel, assert, eq, download });
 registerBuilding(test, { sel, assert, eq, download });
+registerRoughness(test, { sel, assert, eq, download });
 
 /** The map's events (`map:<grid>:<grids>`, version, ms) and the time of the results they follow. */
 async function mapTimes(page, version) {
