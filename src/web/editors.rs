@@ -613,6 +613,17 @@ fn SlicesUpload() -> impl IntoView {
     }
 }
 
+/// How an upload was read (`{what}-read`), or why it was refused (`{what}-read-error`).
+#[component]
+pub(super) fn ReadNote(read: RwSignal<Option<Result<String, String>>>, what: &'static str) -> impl IntoView {
+    move || {
+        read.get().map(|r| match r {
+            Ok(t) => view! { <p class="note" data-testid=format!("{what}-read")>{t}</p> }.into_any(),
+            Err(e) => view! { <p class="errors" role="alert" data-testid=format!("{what}-read-error")>{e}</p> }.into_any(),
+        })
+    }
+}
+
 /// Upload of a contact-force history (CSV `t [s], F [N]`) used in place of stage 1: how the file
 /// was read, its key numbers, and plausibility findings with one-click fixes.
 #[component]
@@ -647,10 +658,7 @@ fn ForceUpload() -> impl IntoView {
             <label class="file">"Upload force history (CSV) "
                 <input type="file" accept=".csv,.txt,.dat" on:change=on_file data-testid="upload-force"/>
             </label>
-            {move || read.get().map(|r| match r {
-                Ok(t) => view! { <p class="note" data-testid="force-read">{t}</p> }.into_any(),
-                Err(e) => view! { <p class="errors" role="alert" data-testid="force-read-error">{e}</p> }.into_any(),
-            })}
+            <ReadNote read=read what="force"/>
             {move || stats().map(|st| view! {
                 <div class="note" data-testid="force-summary">
                     <p>{format!("Using an uploaded force history in place of stage 1: {} samples, t = {} … {} s.", st.samples, format_number(st.start_s), format_number(st.end_s))}</p>

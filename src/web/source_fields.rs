@@ -99,19 +99,28 @@ fn long_part(s: &Scenario) -> bool {
     matches!(spectrum(s), Some("iso3095_limit" | "measured"))
 }
 
-fn level_offset(s: &Scenario) -> Option<&f64> {
-    match &s.excitation.roughness {
-        Some(Roughness::Iso3095Limit { level_offset_db, .. }) => Some(level_offset_db),
-        _ => None,
-    }
+/// `$get` / `$get_mut`: the number `$f` of spectrum `$variant` (`None` for another spectrum).
+macro_rules! spectrum_value {
+    ($get:ident, $get_mut:ident, $variant:ident, $f:ident) => {
+        fn $get(s: &Scenario) -> Option<&f64> {
+            match &s.excitation.roughness {
+                Some(Roughness::$variant { $f, .. }) => Some($f),
+                _ => None,
+            }
+        }
+
+        fn $get_mut(s: &mut Scenario) -> Option<&mut f64> {
+            match &mut s.excitation.roughness {
+                Some(Roughness::$variant { $f, .. }) => Some($f),
+                _ => None,
+            }
+        }
+    };
 }
 
-fn level_offset_mut(s: &mut Scenario) -> Option<&mut f64> {
-    match &mut s.excitation.roughness {
-        Some(Roughness::Iso3095Limit { level_offset_db, .. }) => Some(level_offset_db),
-        _ => None,
-    }
-}
+spectrum_value!(level_offset, level_offset_mut, Iso3095Limit, level_offset_db);
+spectrum_value!(tone_wavelength, tone_wavelength_mut, Tone, wavelength_m);
+spectrum_value!(tone_level, tone_level_mut, Tone, level_db);
 
 fn wheel_offset_mut(s: &mut Scenario) -> Option<&mut Option<f64>> {
     match &mut s.excitation.roughness {
@@ -130,34 +139,6 @@ fn long_wavelength(s: &Scenario) -> Option<&LongWavelength> {
 fn long_wavelength_mut(s: &mut Scenario) -> Option<&mut LongWavelength> {
     match &mut s.excitation.roughness {
         Some(Roughness::Iso3095Limit { long_wavelength, .. } | Roughness::Measured { long_wavelength, .. }) => Some(long_wavelength),
-        _ => None,
-    }
-}
-
-fn tone_wavelength(s: &Scenario) -> Option<&f64> {
-    match &s.excitation.roughness {
-        Some(Roughness::Tone { wavelength_m, .. }) => Some(wavelength_m),
-        _ => None,
-    }
-}
-
-fn tone_wavelength_mut(s: &mut Scenario) -> Option<&mut f64> {
-    match &mut s.excitation.roughness {
-        Some(Roughness::Tone { wavelength_m, .. }) => Some(wavelength_m),
-        _ => None,
-    }
-}
-
-fn tone_level(s: &Scenario) -> Option<&f64> {
-    match &s.excitation.roughness {
-        Some(Roughness::Tone { level_db, .. }) => Some(level_db),
-        _ => None,
-    }
-}
-
-fn tone_level_mut(s: &mut Scenario) -> Option<&mut f64> {
-    match &mut s.excitation.roughness {
-        Some(Roughness::Tone { level_db, .. }) => Some(level_db),
         _ => None,
     }
 }

@@ -3,7 +3,7 @@
 //! (`source_fields`), and the upload of a measured spectrum (CSV, EN 15610 style) with its
 //! findings. The source in words heads the panel, as it heads every chart.
 
-use super::editors::{ChoiceField, Choice, FieldErrors, NumberField, FLAT_SHAPE, SOURCE};
+use super::editors::{Choice, ChoiceField, FieldErrors, NumberField, ReadNote, FLAT_SHAPE, SOURCE};
 use super::fields::path_matches;
 use super::source_fields::{roughness_fields, set_plain_line, set_spectrum, source_fields, spectrum};
 use super::state::AppState;
@@ -58,10 +58,7 @@ fn RoughnessUpload() -> impl IntoView {
             <label class="file">"Upload roughness spectrum (CSV) "
                 <input type="file" accept=".csv,.txt,.dat" on:change=on_file data-testid="upload-roughness"/>
             </label>
-            {move || read.get().map(|r| match r {
-                Ok(t) => view! { <p class="note" data-testid="roughness-read">{t}</p> }.into_any(),
-                Err(e) => view! { <p class="errors" role="alert" data-testid="roughness-read-error">{e}</p> }.into_any(),
-            })}
+            <ReadNote read=read what="roughness"/>
             {move || in_use().map(|t| view! { <p class="note" data-testid="roughness-in-use">"In use: "{t}</p> })}
             <Show when=move || findings.with(|f| !f.is_empty())>
                 <ul class="findings" role="alert">

@@ -20,7 +20,8 @@ fn soil_quantity(name: &str) -> Option<&'static str> {
 /// 1 shear-wave speed" for the soil table, the group of a field the registry does not list, the
 /// path itself when nothing names it.
 pub fn path_label(path: &str) -> String {
-    if let Some(f) = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).find(|f| f.path == path) {
+    let source = super::source_fields::source_fields().into_iter().chain(super::source_fields::roughness_fields());
+    if let Some(f) = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).chain(source).find(|f| f.path == path) {
         return f.label.to_string();
     }
     if let Some(rest) = path.strip_prefix("soil[") {
