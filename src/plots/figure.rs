@@ -682,13 +682,18 @@ pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figu
     };
     let area = &area;
 
+    // The caption on one line: the subtitle only where it fits, the type smaller (to 9 px) where
+    // the title alone is longer than the chart is wide (about 0.52 em a character).
+    let caption_fs = if compact { 12.5 } else { 14.5 };
+    let width_of = |text: &str, size: f64| text.chars().count() as f64 * 0.52 * size;
     let title = match &fig.subtitle {
-        Some(s) if !compact => format!("{} — {}", fig.title, s),
+        Some(s) if !compact && width_of(&format!("{} — {}", fig.title, s), caption_fs) <= css_w * 0.96 => format!("{} — {}", fig.title, s),
         _ => fig.title.clone(),
     };
+    let caption_fs = caption_fs.min((css_w * 0.96 / width_of(&title, 1.0)).max(9.0));
     let y_label_area = if compact { 46.0 } else { 58.0 };
     let mut chart = ChartBuilder::on(area)
-        .caption(title, font(if compact { 12.5 } else { 14.5 }))
+        .caption(title, font(caption_fs))
         .margin(px(8.0))
         .margin_right(px(16.0))
         .x_label_area_size(px(if compact { 34.0 } else { 40.0 }))

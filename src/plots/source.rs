@@ -96,7 +96,7 @@ pub fn crossing_excess_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         });
     }
     let top = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(10.0f64, f64::max);
-    let mut y = Axis::new("Crossing excess ΔL = L(both) − L(plain line) [dB]", "excess_dB", Scale::Linear, (0.0, 20.0));
+    let mut y = Axis::new("Excess ΔL over plain line [dB]", "excess_dB", Scale::Linear, (0.0, 20.0));
     y.fixed_range = Some((0.0, (top / 5.0).ceil() * 5.0 + 1.0));
     Figure {
         title: "Excess over plain line".into(),

@@ -303,7 +303,7 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
             {e.map(explanation_view)}
             <div class="charts" class:wide={ key == "ground" }>
                 {charts.into_iter().map(|k| {
-                    let aspect = match k { ChartKind::GroundLevels => 0.4, ChartKind::CrossingExcess => 0.3, _ => 0.66 };
+                    let aspect = match k { ChartKind::GroundLevels => 0.4, ChartKind::CrossingExcess => 0.36, _ => 0.66 };
                     // The excess over plain line only where the result has a plain line.
                     let shown = move || k != ChartKind::CrossingExcess || state.display.with(|r| r.as_ref().is_some_and(|r| r.plain_line.is_some()));
                     view! { <Show when=shown><Chart kind=k aspect=aspect/></Show> }
