@@ -51,7 +51,7 @@ fn a_measured_spectrum_runs_as_the_plain_line_of_the_scenario() {
     assert_eq!(a.len(), b.len());
     assert!(a.len() > 10);
     let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-    assert!(worst < 1e-6, "plain line: measured vs ISO limit differ by {worst} dB");
+    assert!(worst < 1e-9, "plain line: measured vs ISO limit differ by {worst} dB");
     let excess = floats(&m["plain_line"]["crossing_excess_db"]);
     assert!(excess.iter().all(|e| *e >= 0.0) && excess.iter().any(|e| *e > 3.0), "{excess:?}");
     // `assess` reads it too.
