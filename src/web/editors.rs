@@ -415,7 +415,7 @@ standard_choice!(STD_DIN, "assessment.standards.din_4150_2", "DIN 4150-2", din_4
 standard_choice!(STD_DAMAGE, "assessment.standards.damage", "DIN 4150-3 / BS 7385-2 (damage)", damage);
 
 /// The files of a file input, read as text: (name, text).
-async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, String)>, String> {
+pub(super) async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, String)>, String> {
     let Some(list) = input.files() else { return Ok(vec![]) };
     let mut out = vec![];
     for i in 0..list.length() {
@@ -429,7 +429,7 @@ async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, St
     Ok(out)
 }
 
-fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
+pub(super) fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
     ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
 }
 
@@ -613,6 +613,17 @@ fn SlicesUpload() -> impl IntoView {
     }
 }
 
+/// How an upload was read (`{what}-read`), or why it was refused (`{what}-read-error`).
+#[component]
+pub(super) fn ReadNote(read: RwSignal<Option<Result<String, String>>>, what: &'static str) -> impl IntoView {
+    move || {
+        read.get().map(|r| match r {
+            Ok(t) => view! { <p class="note" data-testid=format!("{what}-read")>{t}</p> }.into_any(),
+            Err(e) => view! { <p class="errors" role="alert" data-testid=format!("{what}-read-error")>{e}</p> }.into_any(),
+        })
+    }
+}
+
 /// Upload of a contact-force history (CSV `t [s], F [N]`) used in place of stage 1: how the file
 /// was read, its key numbers, and plausibility findings with one-click fixes.
 #[component]
@@ -647,10 +658,7 @@ fn ForceUpload() -> impl IntoView {
             <label class="file">"Upload force history (CSV) "
                 <input type="file" accept=".csv,.txt,.dat" on:change=on_file data-testid="upload-force"/>
             </label>
-            {move || read.get().map(|r| match r {
-                Ok(t) => view! { <p class="note" data-testid="force-read">{t}</p> }.into_any(),
-                Err(e) => view! { <p class="errors" role="alert" data-testid="force-read-error">{e}</p> }.into_any(),
-            })}
+            <ReadNote read=read what="force"/>
             {move || stats().map(|st| view! {
                 <div class="note" data-testid="force-summary">
                     <p>{format!("Using an uploaded force history in place of stage 1: {} samples, t = {} … {} s.", st.samples, format_number(st.start_s), format_number(st.end_s))}</p>
@@ -1033,7 +1041,7 @@ pub fn Editors() -> impl IntoView {
         state.errors.with(|e| {
             e.iter()
                 .filter(|e| {
-                    !["speed", "receiver", "wheel", "crossing", "track", "vehicle", "contact", "soil", "numerics", "imported_force", "assessment"]
+                    !["speed", "receiver", "wheel", "crossing", "track", "vehicle", "contact", "soil", "numerics", "imported_force", "assessment", "excitation"]
                         .iter()
                         .any(|p| path_matches(p, &e.path))
                 })
@@ -1058,13 +1066,9 @@ pub fn Editors() -> impl IntoView {
                     <Show when=is_measured><WheelUpload/></Show>
                 </FieldGroup>
             })}
+            <super::source_view::SourcePanel/>
             {crossing.map(|g| view! {
                 <FieldGroup group=g>
-                    <ChoiceField choice=SOURCE/>
-                    <Show when=move || state.scenario.with(|s| s.excitation.discrete == DiscreteSource::WheelFlat)><ChoiceField choice=FLAT_SHAPE/></Show>
-                    {super::source_fields::source_fields().into_iter().map(|f| view! {
-                        <Show when=move || state.scenario.with(|s| (f.visible)(s))><NumberField field=f/></Show>
-                    }).collect_view()}
                     <ChoiceField choice=RUNNING_DIRECTION/>
                     <ChoiceField choice=CROSSING_KIND/>
                     <Chart kind=ChartKind::Crossing preview=true aspect=0.5/>
