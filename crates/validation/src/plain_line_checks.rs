@@ -161,7 +161,7 @@ fn both_energy(ctx: &Context) -> Result<Outcome, String> {
     let pass = cross.abs() < 3.0 * sd / (SEEDS as f64).sqrt() + 1e-6 && worst < 0.3;
     Ok(Outcome::new(format!("{} dB over {SEEDS} seeds, bands {} dB", sig(mean_db, 2), sig(worst, 2)), pass)
         .detail(format!("∫(v_c + v_p)² dt against ∫v_c² dt + ∫v_p² dt: {} dB for the shipped record (one draw), {} dB averaged over {SEEDS} seeds", sig(shipped, 2), sig(mean_db, 2)))
-        .detail(format!("cross term 2∫v_c v_p dt / (E_c + E_p): mean {} , standard deviation {} per draw", sig(cross, 2), sig(sd, 2)))
+        .detail(format!("cross term 2∫v_c v_p dt / (E_c + E_p): mean {}, standard deviation {} per draw", sig(cross, 2), sig(sd, 2)))
         .detail(format!("band energies of the sum against the sum of the parts' (seed average, {} bands within 40 dB of the highest): {} dB at most, at {} Hz", bands.len(), sig(worst, 2), sig(at, 3))))
 }
 
