@@ -45,6 +45,12 @@ impl Axis {
     pub fn new(label: impl Into<String>, csv: impl Into<String>, scale: Scale, default_range: (f64, f64)) -> Self {
         Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None, series_colours: false, categories: vec![] }
     }
+
+    /// The category drawn at x (the nearest whole position 1, 2, …), if any.
+    pub fn category_at(&self, x: f64) -> Option<String> {
+        let i = x.round();
+        (i >= 1.0 && (x - i).abs() < 0.5).then(|| self.categories.get(i as usize - 1).cloned()).flatten()
+    }
 }
 
 /// The x and y ranges the figure is drawn with (physical units).
@@ -157,13 +163,17 @@ impl Figure {
     pub fn csv(&self) -> String {
         let bands = matches!(self.x.scale, Scale::Bands | Scale::ReversedBands);
         let band_column = bands.then_some("band_nominal");
-        let header = ["scenario", "series"].into_iter().chain(band_column).chain([self.x.csv.as_str(), self.y.csv.as_str()]);
+        // Categories (a study's inputs, measures) are named in the CSV as on the axis.
+        let named = !self.x.categories.is_empty();
+        let category_column = named.then_some("category");
+        let header = ["scenario", "series"].into_iter().chain(band_column).chain(category_column).chain([self.x.csv.as_str(), self.y.csv.as_str()]);
         let mut table = CsvTable::new(header);
         for c in self.curves.iter().filter(|c| c.kind != LineKind::Band) {
             let who = if c.reference { "reference".to_string() } else { self.label_of(c.scenario) };
             for &(x, y) in &c.points {
                 let band = bands.then(|| super::band_number(x).map(nominal_band_label).unwrap_or_default());
-                table.row([who.clone(), c.series.clone()].into_iter().chain(band).chain([shortest(x), shortest(y)]));
+                let category = named.then(|| self.x.category_at(x).unwrap_or_default());
+                table.row([who.clone(), c.series.clone()].into_iter().chain(band).chain(category).chain([shortest(x), shortest(y)]));
             }
         }
         table.finish()

@@ -135,8 +135,8 @@ mod tests {
         assert!(lo < -1.5 && hi > 6.5 && lo > -3.0 && hi < 8.0, "{lo}..{hi}");
         let csv = fig.csv();
         let lines: Vec<&str> = csv.lines().collect();
-        assert_eq!(lines[0], "scenario,series,rank,reduction_VdB");
-        assert_eq!(&lines[1..], ["<ubm>,reduction,1,6.5", "<soft_usp>,reduction,2,2.25", "<speed_limit>,reduction,3,-1.5"]);
+        assert_eq!(lines[0], "scenario,series,category,rank,reduction_VdB");
+        assert_eq!(&lines[1..], ["<ubm>,reduction,<ubm>,1,6.5", "<soft_usp>,reduction,<soft_usp>,2,2.25", "<speed_limit>,reduction,<speed_limit>,3,-1.5"]);
         assert_eq!(fig.table(10).rows.len(), 3);
         assert!(!ranking_figure(None, "x", &|n| n.to_string()).has_data());
         assert!(crate::plots::figure_to_svg(&fig, &crate::plots::PlotStyle::default(), 800, 480).is_ok());

@@ -417,6 +417,10 @@ mod tests {
         let fig = sensitivity_figure(&o, "overall_level_db", "Overall ground level", "dB", &|p| format!("input {p}"));
         // Inputs by name on the axis, the method in words, the title with the output's name.
         assert_eq!(fig.x.categories, ["input a", "input b"]);
+        // The CSV names each bar's and whisker's input as the axis does.
+        let csv = fig.csv();
+        assert!(csv.lines().next().is_some_and(|h| h.contains(",category,")), "{csv}");
+        assert!(csv.lines().skip(1).all(|l| l.contains(",input a,") || l.contains(",input b,")), "{csv}");
         assert_eq!((fig.title.as_str(), fig.subtitle.as_deref()), ("What moves the overall ground level", Some("Sobol indices (share of the variance)")));
         assert!(fig.curves[..2].iter().all(|c| c.kind == LineKind::Bar));
         // Then one whisker per index that has an interval, from its lower to its upper end.
