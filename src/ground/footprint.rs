@@ -35,6 +35,8 @@ pub struct FootprintAverage {
     pub clipped: bool,
     /// Points across × along at the highest frequency.
     pub points_at_top: (usize, usize),
+    /// Frequencies computed (the others interpolated).
+    pub computed: usize,
 }
 
 impl FootprintAverage {
@@ -57,10 +59,65 @@ fn rule_on(a: f64, b: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
     (x.iter().map(|t| 0.5 * (a + b) + 0.5 * (b - a) * t).collect(), w.iter().map(|w| 0.5 * w).collect())
 }
 
+/// The coarsest step (in receiver-grid frequencies) of [`average`]'s refinement, and the
+/// largest |A(midpoint) − the cubic through the neighbours| that still lets a gap be interpolated.
+const COARSE_STEP: usize = 16;
+const REFINE_TOL: f64 = 3e-3;
+
 /// A(ω) of `footprint` centred on `s`'s receiver, from the transfer functions `t` of `s` (its
 /// receiver distance), with Gauss–Legendre points in each direction chosen per frequency from the
 /// phase the slowest wave (0.9 × the slowest shear speed) turns across it, times `density`.
+/// Computed at every `COARSE_STEP`th receiver-grid frequency, then at each gap's midpoint: where
+/// it differs from the cubic in ln f through the nodes known so far by at most `REFINE_TOL`, the
+/// gap's other frequencies are interpolated (cubic in ln f on the nodes, now twice as dense: the
+/// error falls ≈ 16-fold), else both halves are refined again ([`average_every`] computes them all).
 pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
+    average_with(t, s, footprint, density, Some((COARSE_STEP, REFINE_TOL)))
+}
+
+/// [`average`] computed at every receiver-grid frequency (the reference of its interpolation).
+pub fn average_every(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
+    average_with(t, s, footprint, density, None)
+}
+
+/// Values at `n` abscissae `xs` (increasing) from `eval` on a subset: every `step`th and the last,
+/// then gap midpoints where the cubic through the known nodes misses them by more than `tol`
+/// (`eval` maps indices to values, in a batch); the rest cubic on the known nodes. With the
+/// number evaluated.
+fn refined<T: interp::Linear + Default + Copy>(xs: &[f64], step: usize, tol: f64, dist: impl Fn(T, T) -> f64, eval: impl Fn(&[usize]) -> Vec<T>) -> (Vec<T>, usize) {
+    let n = xs.len();
+    if n == 0 {
+        return (Vec::new(), 0);
+    }
+    let mut known: Vec<Option<T>> = vec![None; n];
+    let mut first: Vec<usize> = (0..n).step_by(step.max(1)).collect();
+    if first.last() != Some(&(n - 1)) {
+        first.push(n - 1);
+    }
+    for (&i, v) in first.iter().zip(eval(&first)) {
+        known[i] = Some(v);
+    }
+    let mut gaps: Vec<(usize, usize)> = first.windows(2).map(|w| (w[0], w[1])).filter(|(a, b)| b - a >= 2).collect();
+    while !gaps.is_empty() {
+        let (nodes, values): (Vec<f64>, Vec<T>) = known.iter().enumerate().filter_map(|(i, v)| v.map(|v| (xs[i], v))).unzip();
+        let mids: Vec<usize> = gaps.iter().map(|(a, b)| (a + b) / 2).collect();
+        let got = eval(&mids);
+        let mut next = Vec::new();
+        for (&(a, b), (&m, v)) in gaps.iter().zip(mids.iter().zip(got)) {
+            let guess = interp::cubic_held(&nodes, &values, xs[m]).unwrap_or_default();
+            known[m] = Some(v);
+            if dist(guess, v) > tol {
+                next.extend([(a, m), (m, b)].into_iter().filter(|(a, b)| b - a >= 2));
+            }
+        }
+        gaps = next;
+    }
+    let (nodes, values): (Vec<f64>, Vec<T>) = known.iter().enumerate().filter_map(|(i, v)| v.map(|v| (xs[i], v))).unzip();
+    let count = nodes.len();
+    (known.iter().zip(xs).map(|(v, &x)| v.unwrap_or_else(|| interp::cubic_held(&nodes, &values, x).unwrap_or_default())).collect(), count)
+}
+
+fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64, step: Option<(usize, f64)>) -> FootprintAverage {
     let d = s.receiver.distance;
     let x_r = s.receiver.along_track;
     let near = (d - 0.5 * footprint.width_m).max(0.5 * d);
@@ -72,10 +129,12 @@ pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density:
     let r = |x: f64| x.hypot(near);
     let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
     let f_hz = t.receiver_grid.frequencies().to_vec();
-    let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> (C, (usize, usize)) {
+    let points = |f: f64| {
         let k = 2.0 * PI * f / c_slow;
-        let n_y = points_for(k * (far - near), density);
-        let n_x = points_for(k * along_path, density);
+        (points_for(k * (far - near), density), points_for(k * along_path, density))
+    };
+    let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> C {
+        let (n_y, n_x) = points(f);
         let (ys, wy) = rule_on(near, far, n_y);
         let (xs, wx) = rule_on(x0, x1, n_x);
         // Across the track: one kernel of the mean over the rule's distances; the centre's own.
@@ -86,19 +145,25 @@ pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density:
         sol.receiver_field(&kernels, &offsets, &mut field);
         let centre = on_side(s.receiver.side, field[xs.len()][1]).0;
         let sum: C = wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum();
-        (if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }, (n_y, n_x))
+        if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }
     };
     let sols: Vec<_> = t.receiver_solutions().zip(&f_hz).collect();
-    #[cfg(not(target_arch = "wasm32"))]
-    let each: Vec<(C, (usize, usize))> = {
-        use rayon::prelude::*;
-        sols.into_par_iter().map(one).collect()
+    let points_at_top = sols.last().map_or((0, 0), |e| points(*e.1));
+    let eval = |idx: &[usize]| -> Vec<C> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use rayon::prelude::*;
+            idx.par_iter().map(|&i| one(sols[i])).collect()
+        }
+        #[cfg(target_arch = "wasm32")]
+        idx.iter().map(|&i| one(sols[i])).collect()
     };
-    #[cfg(target_arch = "wasm32")]
-    let each: Vec<(C, (usize, usize))> = sols.into_iter().map(one).collect();
-    let points_at_top = each.last().map_or((0, 0), |e| e.1);
-    let ratio = each.into_iter().map(|e| e.0).collect();
-    FootprintAverage { ln_f: f_hz.iter().map(|f| f.ln()).collect(), ratio, f_hz, clipped: near > d - 0.5 * footprint.width_m, points_at_top }
+    let ln_f: Vec<f64> = f_hz.iter().map(|f| f.ln()).collect();
+    let (ratio, computed) = match step {
+        Some((step, tol)) => refined(&ln_f, step, tol, |a: C, b: C| (a - b).norm(), eval),
+        None => (eval(&(0..sols.len()).collect::<Vec<_>>()), sols.len()),
+    };
+    FootprintAverage { ln_f, ratio, f_hz, clipped: near > d - 0.5 * footprint.width_m, points_at_top, computed }
 }
 
 /// The cache key of [`average`]: exactly the inputs it reads (those of the transfer functions, the
@@ -160,6 +225,30 @@ mod tests {
             let (one, own) = (sol.receiver_kernel_mean(&[13.0], &[1.0]), sol.receiver_kernels(&[13.0]).remove(0));
             assert_eq!(one.recv_s.len(), own.recv_s.len());
             assert!(one.recv_s.iter().zip(&own.recv_s).chain(one.recv_a.iter().zip(&own.recv_a)).all(|(a, b)| (a - b).norm() <= 1e-12 * b.norm().max(1e-300)));
+        }
+    }
+
+    /// The subsampled A (computed a phase step apart, cubic in ln f between) matches the one
+    /// computed at every receiver-grid frequency, for each building preset's footprint on the
+    /// default scenario.
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release")]
+    fn the_subsampled_average_matches_the_full_one() {
+        let s = Scenario::default();
+        let t = GroundTransfer::compute(&s).unwrap();
+        for p in &crate::building::presets::BUILDING_PRESETS {
+            let fp = (p.building)().footprint;
+            let t0 = std::time::Instant::now();
+            let full = average_every(&t, &s, &fp, 1.0);
+            let t1 = std::time::Instant::now();
+            let sub = average(&t, &s, &fp, 1.0);
+            let t2 = std::time::Instant::now();
+            let (worst, at) = full.ratio.iter().zip(&sub.ratio).zip(&full.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+            eprintln!("{}: {} of {} computed, max |ΔA| {worst:.2e} at {at:.1} Hz (|A| {:.3}), {:.0} ms -> {:.0} ms", p.key, sub.computed, full.f_hz.len(), full.at(at).norm(), (t1 - t0).as_secs_f64() * 1e3, (t2 - t1).as_secs_f64() * 1e3);
+            // Measured: 132–136 of 188 computed, max |ΔA| ≤ 2.1e-3 (below the density-doubling
+            // convergence check's 3e-3).
+            assert!(sub.computed * 4 < full.f_hz.len() * 3, "{}", sub.computed);
+            assert!(worst < 3e-3, "{}: {worst} at {at} Hz", p.key);
         }
     }
 
