@@ -137,13 +137,13 @@ fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density
         let (n_y, n_x) = points(f);
         let (ys, wy) = rule_on(near, far, n_y);
         let (xs, wx) = rule_on(x0, x1, n_x);
-        // Across the track: one kernel of the mean over the rule's distances; the centre's own.
-        let kernels = [sol.receiver_kernel_mean(&ys, &wy), sol.receiver_kernels(&[d]).pop().unwrap_or_default()];
-        let mut offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
-        offsets.push(x_r.abs());
+        // Across the track: one kernel of the mean over the rule's distances; the centre's is the
+        // solution's own (the receiver's transfer, at `d`).
+        let kernels = [sol.receiver_kernel_mean(&ys, &wy)];
+        let offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
         let mut field = Vec::new();
         sol.receiver_field(&kernels, &offsets, &mut field);
-        let centre = on_side(s.receiver.side, field[xs.len()][1]).0;
+        let centre = on_side(s.receiver.side, sol.receiver(x_r.abs())).0;
         let sum: C = wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum();
         if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }
     };
