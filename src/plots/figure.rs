@@ -882,7 +882,36 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
     scenarios.sort_unstable();
     scenarios.dedup();
     let single = scenarios.len() <= 1;
+    // Several scenarios that each draw one quantity of their own (a model beside two base curves):
+    // one entry per scenario, its line in its colour, instead of the style and the colour apart.
+    let own_series = |s: usize| {
+        let mut names: Vec<&str> = fig.curves.iter().filter(|c| !c.reference && c.scenario == s).map(|c| c.series.as_str()).collect();
+        names.dedup();
+        names
+    };
+    let one_each = !single
+        && scenarios.iter().all(|&s| own_series(s).len() == 1)
+        && kinds.iter().filter(|k| !k.2).all(|k| fig.curves.iter().filter(|c| !c.reference && c.series == k.0).map(|c| c.scenario).all(|s| own_series(s) == [k.0.as_str()]))
+        && {
+            let mut firsts: Vec<&str> = scenarios.iter().map(|&s| own_series(s)[0]).collect();
+            firsts.sort_unstable();
+            firsts.dedup();
+            firsts.len() == scenarios.len()
+        };
     let mut entries = vec![];
+    if one_each {
+        for (name, kind, _, _) in kinds.iter().filter(|k| k.2) {
+            entries.push((name.clone(), Some((*kind, colour(0, true))), None));
+        }
+        for &s in &scenarios {
+            if let Some(c) = fig.curves.iter().find(|c| !c.reference && c.scenario == s) {
+                let who = fig.label_of(s);
+                let label = if c.series == who { who } else { format!("{who}: {}", c.series) };
+                entries.push((label, Some((c.kind, curve_colour(fig, c))), None));
+            }
+        }
+        return entries;
+    }
     for (name, kind, reference, own) in &kinds {
         let col = if *reference {
             colour(0, true)
@@ -1058,6 +1087,21 @@ mod tests {
         assert_eq!(note, "▼ 2 values below the axis, lowest −12.5".replace('−', "-"));
         // A fitted axis holds every value: nothing is cut.
         assert!(cut_note(&figure(pts, None, None)).is_none());
+    }
+
+    #[test]
+    fn scenarios_that_each_draw_their_own_quantity_are_named_once_in_the_legend() {
+        let curve = |scenario: usize, series: &str, kind: LineKind| Curve { scenario, series: series.into(), kind, points: vec![(1.0, 1.0), (2.0, 2.0)], markers: false, reference: false };
+        let mut fig = figure(vec![], None, None);
+        fig.scenario_labels = vec!["model".into(), "FTA rapid transit".into()];
+        fig.curves = vec![curve(0, "L_V", LineKind::Solid), curve(1, "FTA rapid transit", LineKind::Dotted)];
+        let labels: Vec<String> = legend_entries(&fig).into_iter().map(|e| e.0).collect();
+        assert_eq!(labels, ["model: L_V", "FTA rapid transit"]);
+        assert!(legend_entries(&fig).iter().all(|e| e.1.is_some() && e.2.is_none()));
+        // Two scenarios drawing the same quantities keep the style and the colour apart.
+        fig.curves = vec![curve(0, "total", LineKind::Solid), curve(1, "total", LineKind::Solid), curve(0, "dynamic", LineKind::Dashed), curve(1, "dynamic", LineKind::Dashed)];
+        let labels: Vec<String> = legend_entries(&fig).into_iter().map(|e| e.0).collect();
+        assert_eq!(labels, ["total", "dynamic", "model", "FTA rapid transit"]);
     }
 
     #[test]

@@ -12,6 +12,14 @@ async function velocityRows(page, download) {
 }
 
 const num = (s) => parseFloat(String(s).replace('−', '-'));
+// Texts of an SVG chart with three letters or more (titles, axis labels, legend entries; not the
+// tick numbers) that appear more than once: a legend that repeats an entry.
+const repeated = (svg) => {
+  const texts = [...svg.matchAll(/<text[^>]*>([\s\S]*?)<\/text>/g)].map((m) => m[1].replace(/<[^>]+>/g, '').replace(/&amp;/g, '&').replace(/&lt;/g, '<').replace(/&gt;/g, '>').trim());
+  const count = {};
+  for (const t of texts.filter((t) => (t.match(/[A-Za-z]/g) || []).length >= 3)) count[t] = (count[t] || 0) + 1;
+  return Object.entries(count).filter(([, n]) => n > 1).map(([t, n]) => `${t} ×${n}`);
+};
 
 export function register(test, { sel, assert, eq, download }) {
   const both = bothSizes(test, 'words3');
@@ -141,6 +149,24 @@ export function register(test, { sel, assert, eq, download }) {
     const csv = (await download(page, 'csv-uncertainty-sensitivity')).text;
     for (const f of fields) assert(csv.includes(f), `"${f}" not on the chart: ${csv.split('\n').slice(0, 4).join(' / ')}`);
     assert(!/wheel\.lateral_offset|nose_tip_lowering/.test(csv), 'a field path on the chart');
+    // Its legend names each entry once (the SVG export draws what the canvas draws).
+    const svg = (await download(page, 'svg-uncertainty-sensitivity')).text;
+    eq(repeated(svg).join(', '), '', 'legend entries drawn twice on the sensitivity chart');
+  });
+
+  both('the validation figures name each curve once in their legends', async ({ page, url }) => {
+    await page.goto(url);
+    await page.click(`${sel('validation-panel')} summary`);
+    await page.waitForSelector(`${sel('validation-figure')} img`);
+    const srcs = await page.$$eval(`${sel('validation-figure')} img`, (imgs) => imgs.map((i) => i.src));
+    assert(srcs.length >= 40, `${srcs.length} figures`);
+    const bad = await page.evaluate(async (list) => {
+      const out = [];
+      for (const src of list) out.push([src.split('/').pop(), await (await fetch(src)).text()]);
+      return out;
+    }, srcs);
+    const repeats = bad.map(([name, svg]) => [name, repeated(svg)]).filter(([, r]) => r.length).map(([name, r]) => `${name}: ${r.join(', ')}`);
+    eq(repeats.join(' | '), '', 'figures whose legend repeats an entry');
   });
 
   both('Cancel reads as the user\'s own act, not as a failure', async ({ page, url }) => {
