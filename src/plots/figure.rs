@@ -891,7 +891,6 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
     };
     let one_each = !single
         && scenarios.iter().all(|&s| own_series(s).len() == 1)
-        && kinds.iter().filter(|k| !k.2).all(|k| fig.curves.iter().filter(|c| !c.reference && c.series == k.0).map(|c| c.scenario).all(|s| own_series(s) == [k.0.as_str()]))
         && {
             let mut firsts: Vec<&str> = scenarios.iter().map(|&s| own_series(s)[0]).collect();
             firsts.sort_unstable();
