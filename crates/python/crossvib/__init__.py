@@ -37,6 +37,8 @@ __all__ = [
     "assess",
     "map",
     "Map",
+    "measure_presets",
+    "mitigate",
     "uncertainty",
     "key_numbers_frame",
 ]
@@ -336,8 +338,45 @@ def map(
     return Map(_native(_crossvib.map, *args))
 
 
-# `mitigate` and `building` (issues 22, 23) come here as they land in the library: each a function
-# over its native call whose output is its CLI command's JSON.
+def measure_presets() -> List[Dict[str, str]]:
+    """The mitigation measure presets (``crossvib mitigate --list``): key, label, description."""
+    return [{"key": k, "label": l, "description": d} for k, l, d in _crossvib.measure_presets()]
+
+
+#: A measure: a preset key (:func:`measure_presets`), ``"path=value[,path=value..]"``, or a dict
+#: ``{path: value}`` of scenario edits (named by its ``path=value`` text).
+MeasureLike = Union[str, Mapping[str, Any]]
+
+
+def _measure_text(m: MeasureLike) -> str:
+    if isinstance(m, str):
+        return m
+    if not isinstance(m, Mapping) or not m:
+        raise ScenarioError([f"--measure: a preset key, 'path=value' text or a non-empty dict, not {m!r}"])
+    parts = []
+    for path, value in m.items():
+        v = json.dumps(value) if isinstance(value, bool) else str(value)
+        if "," in v or "=" in str(path) or "," in str(path):
+            raise ScenarioError([f"--measure {path}: a value or path with ',' or '=' cannot be written as an edit"])
+        parts.append(f"{path}={v}")
+    return ",".join(parts)
+
+
+def mitigate(
+    scenario: ScenarioLike,
+    measures: Sequence[MeasureLike],
+    mode: str = "fast",
+    rank_by: str = "fta_lv_max_vdb",
+) -> Dict[str, Any]:
+    """``crossvib mitigate``: each measure against ``scenario`` as the baseline — insertion loss per
+    band, every metric and criterion before and after, and the ranking by ``rank_by`` (an assessment
+    metric key or ``overall_insertion_loss``). ``mode``: ``fast`` (track measures through the
+    baseline's equivalent roughness) or ``full`` (every stage rerun). The output is the CLI's JSON."""
+    if isinstance(measures, (str, Mapping)):
+        measures = [measures]
+    texts = [_measure_text(m) for m in measures]
+    return json.loads(_native(_crossvib.mitigate, _text(scenario), texts, str(mode), str(rank_by)))
+
 
 
 def key_numbers_frame(results: Sequence[Results], labels: Optional[Sequence[str]] = None):

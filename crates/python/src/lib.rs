@@ -285,6 +285,49 @@ fn study_summarise(py: Python<'_>, text: &str, study: &str, samples: Vec<String>
     json(&out)
 }
 
+/// The measure presets (`crossvib mitigate --list`) as (key, label, description).
+#[pyfunction]
+fn measure_presets() -> Vec<(String, String, String)> {
+    crossvib::study::mitigate::PRESETS.iter().map(|p| (p.key.to_string(), p.label.to_string(), p.description.to_string())).collect()
+}
+
+/// `crossvib mitigate`'s JSON: each measure (a preset key or `path=value[,path=value..]`) against
+/// the scenario as baseline, in `mode` (`fast` or `full`), ranked by `rank_by`. Every measure is
+/// checked before anything runs, as the CLI checks its `--measure` arguments.
+#[pyfunction]
+#[pyo3(signature = (text, measures, mode="fast", rank_by="fta_lv_max_vdb"))]
+fn mitigate(py: Python<'_>, text: &str, measures: Vec<String>, mode: &str, rank_by: &str) -> PyResult<String> {
+    use crossvib::study::mitigate::{self as mit, Mode};
+    let base = scenario(text)?;
+    let mut problems = Vec::new();
+    let mode = match mode {
+        "fast" => Mode::Fast,
+        "full" => Mode::Full,
+        other => {
+            problems.push(format!("--mode: `{other}` is neither fast nor full"));
+            Mode::Fast
+        }
+    };
+    if measures.is_empty() {
+        problems.push("--measure: name at least one measure (crossvib.measure_presets() lists the presets)".into());
+    }
+    let mut parsed = Vec::new();
+    for m in &measures {
+        match mit::parse_measure(m).and_then(|x| x.apply(&base).map(|_| x)) {
+            Ok(x) => parsed.push(x),
+            Err(e) => problems.push(format!("--measure {}: {e}", m.trim())),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(refused(problems));
+    }
+    let out = py.allow_threads(|| mit::run(&mut Chain::default(), &base, &parsed, mode, rank_by)).map_err(|e| match e {
+        ChainError::Stage { stage, message } if stage == "mitigation" && message.starts_with("rank_by") => refused(vec![format!("--rank-by: {}", message.trim_start_matches("rank_by: "))]),
+        e => chain_error(e),
+    })?;
+    json(&out)
+}
+
 #[pymodule]
 fn _crossvib(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
@@ -298,6 +341,8 @@ fn _crossvib(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(run_many, m)?)?;
     m.add_function(wrap_pyfunction!(map, m)?)?;
+    m.add_function(wrap_pyfunction!(measure_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(mitigate, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
     m.add_function(wrap_pyfunction!(study_samples, m)?)?;
     m.add_function(wrap_pyfunction!(study_summarise, m)?)?;

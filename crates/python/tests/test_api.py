@@ -184,6 +184,28 @@ def test_map_equals_the_cli_map_json(cli, tmp_path):
     assert pickle.loads(pickle.dumps(m)).to_dict() == got
 
 
+def test_mitigate_equals_the_cli_mitigate_json(cli, tmp_path):
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps(crossvib.defaults()))
+    expected = json.loads(cli("mitigate", str(f), "--measure", "soft_rail_pads", "--measure", "vehicle.wheelset_mass=1600", "--rank-by", "din4150_kb_fmax").stdout)
+    got = crossvib.mitigate(crossvib.defaults(), ["soft_rail_pads", {"vehicle.wheelset_mass": 1600}], rank_by="din4150_kb_fmax")
+    assert got == expected
+    assert [m["name"] for m in got["measures"]] == ["soft_rail_pads", "vehicle.wheelset_mass=1600"]
+    keys = [p["key"] for p in crossvib.measure_presets()]
+    assert keys == [line.split("\t")[0] for line in cli("mitigate", "--list").stdout.splitlines()]
+    # Refusals name the measure as the CLI does, before anything runs.
+    expected = cli("mitigate", str(f), "--measure", "track.nope=1", "--measure", "soft_usp", code=2).stderr.splitlines()
+    with pytest.raises(crossvib.ScenarioError) as e:
+        crossvib.mitigate(crossvib.defaults(), ["track.nope=1", "soft_usp"])
+    assert e.value.lines == expected
+    with pytest.raises(crossvib.ScenarioError) as e:
+        crossvib.mitigate(crossvib.defaults(), ["soft_usp"], mode="slow")
+    assert e.value.lines == ["--mode: `slow` is neither fast nor full"]
+    with pytest.raises(crossvib.ScenarioError) as e:
+        crossvib.mitigate(crossvib.defaults(), [])
+    assert e.value.lines[0].startswith("--measure: name at least one measure")
+
+
 def test_uncertainty_is_the_study_function():
     import crossvib.study
 
