@@ -206,8 +206,9 @@ impl Scenario {
         if self.schema != SCENARIO_SCHEMA {
             issues.push("schema", format!("must be \"{SCENARIO_SCHEMA}\" (got \"{}\")", self.schema));
         }
-        if !bounds::bound("speed").is_some_and(|b| b.holds(self.speed)) {
-            issues.push("speed", format!("must be in (0, {MAX_SPEED}] m/s (got {})", self.speed));
+        let speed_in_range = bounds::bound("speed").is_some_and(|b| b.holds(self.speed));
+        if !speed_in_range {
+            issues.push("speed", format!("must be in (0, {MAX_SPEED}] m/s (got {})", crate::error::num(self.speed)));
         }
         self.vehicle.validate("vehicle", &mut issues);
         self.wheel.validate("wheel", &mut issues);
@@ -227,7 +228,8 @@ impl Scenario {
         self.excitation.validate("excitation", self.imported_force.is_some(), &mut issues);
         self.validate_record(&mut issues);
         if let Some(cr) = self.lowest_rayleigh_speed_bound() {
-            if self.speed.is_finite() && self.speed >= 0.9 * cr {
+            // Out of range is said once, above.
+            if speed_in_range && self.speed >= 0.9 * cr {
                 issues.push(
                     "speed",
                     format!(
@@ -417,6 +419,21 @@ mod tests {
         let mut t = Scenario { speed: 1.0, ..Scenario::default() };
         t.numerics.dynamics.time_step = Some(1e-7);
         assert!(t.validate().iter().any(|e| e.path == "numerics.dynamics.time_step"));
+    }
+
+    /// A speed out of range is said once, with a readable number; one in range but near the soil's
+    /// Rayleigh speed is refused for that reason.
+    #[test]
+    fn speed_refusals_name_one_reason_with_a_readable_number() {
+        let s = Scenario { speed: 1e300, ..Scenario::default() };
+        let e: Vec<String> = s.validate().iter().filter(|e| e.path == "speed").map(ToString::to_string).collect();
+        assert_eq!(e, vec!["speed: must be in (0, 120] m/s (got 1e300)".to_string()]);
+        let mut near = Scenario::default();
+        near.soil[0].shear_wave_speed = 80.0;
+        near.speed = 0.95 * near.lowest_rayleigh_speed_bound().unwrap();
+        let e: Vec<String> = near.validate().iter().filter(|e| e.path == "speed").map(ToString::to_string).collect();
+        assert_eq!(e.len(), 1, "{e:?}");
+        assert!(e[0].contains("too close to the soil's lowest wave speed"), "{e:?}");
     }
 
     /// Issue 14: only a JSON object is a scenario (serde would read `[]` as every default).
