@@ -100,17 +100,46 @@ fn main() {
     });
     println!("{:<44} {:6.1} % of the full run", "assessment / chain (min)", 100.0 * a_min / chain_min);
     // The building (issue 22: ≤ 10 % of a run): the transfer on the chain's ground output plus the
-    // second (indoor) assessment it brings, for each building preset.
+    // second (indoor) assessment it brings, for each building preset, with the weighting tables
+    // the free field's assessment made (as the chain shares them).
     if let Ok(r) = Chain::default().run(&s, &mut |_| {}) {
+        let responses = crossvib::assessment::weighting::Responses::default();
+        let _ = crossvib::assessment::assess_with(&history, &s.assessment, &responses);
         for p in &crossvib::building::presets::BUILDING_PRESETS {
             let mut housed = s.clone();
             housed.receiver.building = Some((p.building)());
             let Some(ground) = r.ground.as_ref() else { break };
             let (_, b_min) = bench(&format!("building {} + indoor assessment", p.key), 2, 11, || {
                 let run = crossvib::building::transfer(&housed, ground);
-                run.and_then(|b| b.output.floor_time_history).map(|h| crossvib::assessment::assess(&h, &s.assessment))
+                run.and_then(|b| b.output.floor_time_history).map(|h| crossvib::assessment::assess_with(&h, &s.assessment, &responses))
             });
             println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * b_min / chain_min);
+        }
+    }
+    // The whole run with a building against the same run without, CPU time interleaved (empty
+    // cache): the apartment block by each method (the physical one with its footprint average).
+    {
+        use crossvib::scenario::BuildingMethod;
+        let reps = 5;
+        let apartment = crossvib::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)()).unwrap_or_default();
+        let housed: Vec<(BuildingMethod, Scenario)> = [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical]
+            .into_iter()
+            .map(|m| {
+                let mut h = s.clone();
+                h.receiver.building = Some(crossvib::scenario::Building { method: m, ..apartment.clone() });
+                (m, h)
+            })
+            .collect();
+        let mut cpu = vec![0.0; housed.len() + 1];
+        for _ in 0..reps {
+            for (i, sc) in std::iter::once(&s).chain(housed.iter().map(|h| &h.1)).enumerate() {
+                let c0 = common::tasks_cpu_ms();
+                let _ = black_box(Chain::default().run(sc, &mut |_| {}));
+                cpu[i] += (common::tasks_cpu_ms() - c0) / reps as f64;
+            }
+        }
+        for (i, (m, _)) in housed.iter().enumerate() {
+            println!("{:<44} {:+6.1} % ({:.1} → {:.1} ms CPU, mean of {reps} interleaved)", format!("  building adds, {} (CPU time)", crossvib::building::method_key(*m)), 100.0 * (cpu[i + 1] / cpu[0] - 1.0), cpu[0], cpu[i + 1]);
         }
     }
     // The physical method's footprint average (issue 22): extra receivers across the footprint from

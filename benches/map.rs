@@ -11,6 +11,8 @@
 //! /proc/self/task/*/schedstat, marked by the map's progress reports): stages 0–2 with the span's
 //! transfer functions beside them, the fields with the train's transfer and the quasi-static
 //! kernels, and the per-point sums; the load hardly changes these, unlike the wall clock.
+//! Then the map alone with a metric "as if this building stood here" (issue 22: at most +20 %), the
+//! apartment preset by a table method and by the physical one, against the same map without.
 //! `cargo bench --bench map`; `MAP_PROFILE=1` runs only the map alone, six times (for `perf record`).
 
 use crossvib::chain::{native_clock_ms, Chain};
@@ -96,6 +98,7 @@ fn main() {
         cpu(&with_plain),
         cpu(&bare)
     );
+    building(&s, &small, rounds, threads);
     phases(&s, &small, rounds);
     if !full {
         return;
@@ -153,4 +156,43 @@ fn phases(s: &Scenario, grid: &MapGrid, rounds: usize) {
     let total: f64 = best.iter().sum();
     let parts: Vec<String> = names.iter().zip(best).map(|(n, v)| format!("{n} {v:.0} ms ({:.0} %)", 100.0 * v / total)).collect();
     println!("map alone, CPU by phase (all threads, min of {rounds}): {}; sum {total:.0} ms", parts.join(", "));
+}
+
+/// The 21 × 15 map alone with a metric (KB_Fmax and FTA L_V) through the apartment block preset by
+/// E DIN 45672-3 and by the physical method, against the same map without a building,
+/// interleaved (wall and process CPU time, minima over the rounds).
+fn building(s: &Scenario, grid: &MapGrid, rounds: usize, threads: usize) {
+    use crossvib::scenario::BuildingMethod;
+    let housed = |m: BuildingMethod| {
+        let mut h = s.clone();
+        let mut b = crossvib::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map_or_else(Default::default, |p| (p.building)());
+        b.method = m;
+        h.receiver.building = Some(b);
+        h
+    };
+    let cases = [("E DIN 45672-3", housed(BuildingMethod::Din45672_3)), ("physical", housed(BuildingMethod::Physical))];
+    for key in ["din4150_kb_fmax", "fta_lv_max_vdb"] {
+        let mut t: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 3];
+        for _ in 0..rounds {
+            let Some(a) = timed(|| Chain::default().map_only(s, grid, Some(key), &mut |_| {})) else { return };
+            t[0].push(a);
+            for (i, (_, h)) in cases.iter().enumerate() {
+                let Some(b) = timed(|| Chain::default().map_only(h, grid, Some(key), &mut |_| {})) else { return };
+                t[i + 1].push(b);
+            }
+        }
+        let wall = |v: &[(f64, f64)]| min(&v.iter().map(|p| p.0).collect::<Vec<_>>());
+        let cpu = |v: &[(f64, f64)]| min(&v.iter().map(|p| p.1).collect::<Vec<_>>());
+        for (i, (name, _)) in cases.iter().enumerate() {
+            println!(
+                "map alone 21 x 15 with {key} and a building (apartment block, {name}), {threads} thread(s): {:.0} ms against {:.0} ms without = {:+.0} % (CPU {:.0} against {:.0} ms = {:+.0} %)",
+                wall(&t[i + 1]),
+                wall(&t[0]),
+                100.0 * (wall(&t[i + 1]) / wall(&t[0]) - 1.0),
+                cpu(&t[i + 1]),
+                cpu(&t[0]),
+                100.0 * (cpu(&t[i + 1]) / cpu(&t[0]) - 1.0)
+            );
+        }
+    }
 }

@@ -456,6 +456,9 @@ impl Chain {
         })?;
         let mut results = results;
         results.timing_ms.insert("map".into(), (self.clock)() - t0);
+        if metric.is_some() && scenario.receiver.building.as_ref().is_some_and(|b| b.method == crate::scenario::BuildingMethod::Physical) {
+            results.warn("map", crate::building::MAP_PHYSICAL_NOTE);
+        }
         Ok((results, map))
     }
 }
@@ -546,7 +549,9 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
     match (free, floor) {
         (Err(e), _) => results.warn("assessment", format!("no assessment: {e}")),
         (Ok(a), None) => results.assessment = Some(a),
-        (Ok(a), Some((fh, fe))) => match crate::assessment::assess(fh, &scenario.assessment) {
+        // The floor's record (the ground's and 1 s of ringing) pads to the ground's FFT length:
+        // the weightings' tables are shared.
+        (Ok(a), Some((fh, fe))) => match crate::assessment::assess_with(fh, &scenario.assessment, &responses) {
             Ok(mut indoor) => {
                 let storey = scenario.receiver.building.as_ref().map_or(0, |b| b.storey);
                 results.assessment_at = format!("indoors (floor of storey {storey}, f_e = {} Hz)", crate::format::sig(fe, 3));

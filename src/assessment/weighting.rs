@@ -198,14 +198,16 @@ impl Response {
         Self { len, dt, h }
     }
 
-    /// Whether the table is the one of a record of `len` samples at `dt`.
+    /// Whether the table is the one of a record of `len` samples at `dt`: the table depends on the
+    /// padded length alone, so records of different lengths that pad to one FFT length share it
+    /// (a floor's record, its ringing after it, and the ground's of a run).
     pub fn fits(&self, len: usize, dt: f64) -> bool {
-        self.len == len && self.dt == dt
+        self.dt == dt && !self.h.is_empty() && len > 0 && padded_length(len, dt) == padded_length(self.len, self.dt)
     }
 
-    /// The weighted record of `x` (of the table's length and step; empty otherwise).
+    /// The weighted record of `x` (of a length that [`Response::fits`] the table; empty otherwise).
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        if self.h.is_empty() || x.len() != self.len {
+        if self.h.is_empty() || !self.fits(x.len(), self.dt) {
             return Vec::new();
         }
         let n = 2 * (self.h.len() - 1);
@@ -220,7 +222,7 @@ impl Response {
 }
 
 /// The three weightings' [`Response`]s, each made on first use for the record it weights and kept
-/// for the next records of the same length and step (another record gets its own, uncached).
+/// for the next records of the same step and padded length (another record gets its own, uncached).
 #[derive(Debug, Default)]
 pub struct Responses {
     cells: [std::cell::OnceCell<Response>; 3],
@@ -274,15 +276,18 @@ fn filter_spectrum(x: &[f64], dt: f64, h: impl Fn(f64) -> Complex64) -> Vec<f64>
 mod tests {
     use super::*;
 
-    /// A table kept in `Responses` weights a second record of the same length and step bit for
-    /// bit as `weighted` does; a record of another length gets its own.
+    /// A table kept in `Responses` weights a second record of the same step and padded length
+    /// (3000 and 2000 samples both pad to 32768) bit for bit as `weighted` does; a record of
+    /// another padded length (12000 samples: 65536) gets its own.
     #[test]
     fn shared_responses_weight_as_weighted_does() {
         let dt = 1.0 / 1200.0;
         let rec = |n: usize, f: f64| -> Vec<f64> { (0..n).map(|i| (2.0 * PI * f * i as f64 * dt).sin() * (i as f64 / n as f64)).collect() };
         let shared = Responses::default();
+        let table = Response::new(Weighting::Wm, 3000, dt);
+        assert!(table.fits(2000, dt) && !table.fits(12000, dt) && !table.fits(2000, 2.0 * dt) && table.apply(&rec(12000, 8.0)).is_empty());
         for w in [Weighting::Wm, Weighting::Wb, Weighting::Kb] {
-            for x in [rec(3000, 8.0), rec(3000, 31.5), rec(2000, 12.0)] {
+            for x in [rec(3000, 8.0), rec(3000, 31.5), rec(2000, 12.0), rec(12000, 5.0)] {
                 let (a, b) = (shared.weighted(&x, dt, w), weighted(&x, dt, w));
                 assert!(a.len() == x.len() && a.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "{w:?}, {} samples", x.len());
             }

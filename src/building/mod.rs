@@ -162,6 +162,9 @@ pub fn transfer_averaged(s: &Scenario, ground: &GroundOutput, average: Option<st
     transfer_with(s, ground, ground.time_history.as_ref(), None, true, average)
 }
 
+/// What a map's metric by the physical method leaves out (the chain's map warns with it).
+pub const MAP_PHYSICAL_NOTE: &str = "map: by the physical method a grid point's kinematic interaction is the plane wave's sin(kW/2)/(kW/2) across the footprint, not the single run's average of the ground's own field over it (one such average costs about a quarter of a run, per point); near the track this puts the map's indoor metrics well below the single run's (7–15 dB for the apartment block at 8–32 m on the default case, validation check map-building-single-receiver): read the single run at the point, or map with a table method";
+
 /// The floor's velocity (and acceleration) history "as if this building stood here" for a map
 /// point's free-field history `h` (bands from its own spectrum over its band limits, averaged over
 /// the record; no padding for the floor's ringing); `None` without a building or a usable record.
@@ -346,7 +349,9 @@ fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, fu
     let pressure = if full { through(sp, &|f| physical::a_weighting(f) * p_per_v) } else { Vec::new() };
     (
         TimeHistory {
-            t_s: (0..n_pad).map(|i| h.t_s[0] + i as f64 * h.dt()).collect(),
+            // The ground's times, then on at its step: the floor's `dt()` is the ground's, bit
+            // for bit, so that the assessment shares the ground's weighting tables.
+            t_s: h.t_s.iter().copied().chain((h.t_s.len()..n_pad).map(|i| h.t_s[0] + i as f64 * h.dt())).take(n_pad).collect(),
             velocity_m_per_s: velocity,
             quasi_static_m_per_s: quasi_static,
             dynamic_m_per_s: dynamic,

@@ -18,6 +18,7 @@ pub mod fixtures;
 mod geometry_checks;
 mod ground_checks;
 mod history_checks;
+mod map_building_checks;
 mod map_checks;
 mod map_plain_line_checks;
 mod mitigation_checks;
@@ -263,6 +264,7 @@ pub fn checks() -> Vec<&'static Check> {
         .chain(plain_line_checks::CHECKS)
         .chain(map_checks::CHECKS)
         .chain(map_plain_line_checks::CHECKS)
+        .chain(map_building_checks::CHECKS)
         .chain(chain_checks::CHECKS)
         .chain(mitigation_checks::CHECKS)
         .chain(study_checks::CHECKS)

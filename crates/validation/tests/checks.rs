@@ -228,6 +228,14 @@ fn building_checks_pass() {
     }
 }
 
+/// The map with a building: `src/assessment/map.rs` through `src/building/mod.rs`.
+mod assessment_map_building {
+    checks! {
+        #[cfg_attr(debug_assertions, ignore = "heavy: runs in release")]
+        map_points_with_a_building_are_single_runs_there: "map-building-single-receiver";
+    }
+}
+
 /// The checks of `src/ground/plain_line.rs`.
 mod ground_plain_line {
     checks! {
