@@ -1,8 +1,8 @@
 //! FTA 2018 building adjustments (FTA Report No. 0123, Transit Noise and Vibration Impact Assessment
 //! Manual): the general assessment's coupling to the foundation by building type, floor-to-floor
 //! attenuation and the +6 dB of floor, wall and ceiling resonances (§6.4, Table 6-11; values as
-//! physics-reference §14.1 gives them; not confirmed against the manual: the search corpora hold
-//! no text of Table 6-11), and for the detailed
+//! physics-reference §14.1 gives them; not confirmed against the manual: no copy of Table 6-11 was
+//! located, as `criteria_sources.json` of the validation crate records), and for the detailed
 //! analysis the frequency-dependent coupling losses of Nelson (1987) that FTA's detailed method uses
 //! (values from repository Moosevellous/Trace, Vibration.bas, PutCouplingLoss, via §14.1).
 

@@ -118,6 +118,7 @@ pub fn BuildingCard() -> impl IntoView {
         })
     };
     let result = move || state.display.with(|r| r.as_ref().and_then(|r| r.building.as_ref().map(|b| (b.clone(), noise_line(&b.ground_borne_noise)))));
+    let indoor_kb_fmax = move || state.display.with(|r| r.as_ref().filter(|r| r.building.is_some()).and_then(|r| r.assessment.as_ref()?.value("din4150_kb_fmax")));
     view! {
         <section class="stage-card" data-testid="card-building" aria-label="Inside the building">
             <header><h2>"Inside the building"</h2></header>
@@ -171,6 +172,7 @@ pub fn BuildingCard() -> impl IntoView {
                     <p class="explain" data-testid="building-cases">{format!("KB_Fmax by f_e (E DIN 45672-3 Clause 7, from the floor's bands): {}.",
                         b.cases.iter().enumerate().map(|(i, c)| format!("{} Hz {}{}", format_number(c.floor_natural_frequency_hz), crate::format::sig(c.din_clause_7.kb_fmax, 3), if i == b.worst_case { " (worst: the verdicts use it)" } else { "" })).collect::<Vec<_>>().join("; "))}</p>
                 })}
+                {kb_fmax_words(&b, indoor_kb_fmax()).map(|w| view! { <p class="explain" data-testid="building-kb-words">{w}</p> })}
                 <ul class="notes">{b.notes.iter().map(|n| view! { <li>{n.clone()}</li> }).collect_view()}</ul>
             })}
             <Show when=has_building>
@@ -186,4 +188,18 @@ pub fn BuildingCard() -> impl IntoView {
             </details>
         </section>
     }
+}
+
+/// Why the card's KB_Fmax (E DIN 45672-3 Clause 7, from the bands) and the Assessment card's (DIN
+/// 4150-2, from the floor's time history) differ, in words with both numbers.
+fn kb_fmax_words(b: &crate::building::BuildingOutput, measured: Option<f64>) -> Option<String> {
+    let c = b.worst()?.din_clause_7;
+    let m = measured.filter(|m| m.is_finite() && *m > 0.0 && c.kb_ftm > 0.0)?;
+    Some(format!(
+        "KB_Fmax {} here is E DIN 45672-3's prediction from the floor's band levels: the mean KB value over the passage (its energy over the averaging time, KB_FTm {}) times 1.5 (Formula (10)). The Assessment card's KB_Fmax {} is DIN 4150-2's reading of the floor's time history: the highest value of a 0.125 s running average. A crossing's impacts are short, so that highest value is {} times the passage's mean, not 1.5; neither number is wrong, they answer different questions (the draft's rule of thumb for a steady passage, the measurement's peak).",
+        crate::format::sig(c.kb_fmax, 3),
+        crate::format::sig(c.kb_ftm, 3),
+        crate::format::sig(m, 3),
+        crate::format::sig(m / c.kb_ftm, 2)
+    ))
 }
