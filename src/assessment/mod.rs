@@ -16,6 +16,7 @@ pub mod weighting;
 
 use crate::ground::TimeHistory;
 use crate::scenario::{AssessmentInputs, FtaEvents};
+use crate::signal::fft::Spectrum;
 use crate::signal::{band_energy, spectrum, third_octave_bands};
 use criteria::Source;
 use running::{exponential_running_rms, linear_running_rms, max_of, vdv, vdv_of_events};
@@ -262,6 +263,9 @@ struct Quantities<'a> {
     vdv: OnceCell<f64>,
     /// DIN 4150-2: KB_F(t) [mm/s].
     kb_f: OnceCell<Vec<f64>>,
+    /// The record's padded spectrum and its Wm- and Wb-weighted accelerations.
+    spectrum: OnceCell<Spectrum>,
+    wm_wb: OnceCell<[Vec<f64>; 2]>,
     dominant: OnceCell<f64>,
     peak: OnceCell<Option<f64>>,
     /// The weightings' responses, shared with the other records of a run.
@@ -297,24 +301,38 @@ impl<'a> Quantities<'a> {
             return Err(format!("the time history is sampled at {:.0} Hz; the weightings need at least 500 Hz", 1.0 / dt));
         }
         let none = OnceCell::new;
-        Ok(Self { v, dt, inputs, velocity_rms: none(), wm_rms: none(), vdv: OnceCell::new(), kb_f: none(), dominant: OnceCell::new(), peak: OnceCell::new(), responses })
+        Ok(Self { v, dt, inputs, velocity_rms: none(), wm_rms: none(), vdv: OnceCell::new(), kb_f: none(), spectrum: OnceCell::new(), wm_wb: OnceCell::new(), dominant: OnceCell::new(), peak: OnceCell::new(), responses })
     }
 
     fn velocity_rms(&self) -> &[f64] {
         self.velocity_rms.get_or_init(|| linear_running_rms(self.v, self.dt, 1.0))
     }
 
+    /// The padded record's spectrum, one forward FFT for the three weightings.
+    fn spectrum(&self) -> &Spectrum {
+        self.spectrum.get_or_init(|| weighting::padded_spectrum(self.v, self.dt))
+    }
+
+    /// The Wm- and Wb-weighted accelerations [m/s²], through one inverse FFT (either costs as much
+    /// as both).
+    fn wm_wb(&self) -> &[Vec<f64>; 2] {
+        self.wm_wb.get_or_init(|| {
+            let (n, r) = (self.v.len(), self.responses);
+            weighting::Response::apply_pair(&r.response(Weighting::Wm, n, self.dt), &r.response(Weighting::Wb, n, self.dt), self.spectrum())
+        })
+    }
+
     fn wm_rms(&self) -> &[f64] {
-        self.wm_rms.get_or_init(|| linear_running_rms(&self.responses.weighted(self.v, self.dt, Weighting::Wm), self.dt, 1.0))
+        self.wm_rms.get_or_init(|| linear_running_rms(&self.wm_wb()[0], self.dt, 1.0))
     }
 
     fn vdv(&self) -> f64 {
-        *self.vdv.get_or_init(|| vdv(&self.responses.weighted(self.v, self.dt, Weighting::Wb), self.dt))
+        *self.vdv.get_or_init(|| vdv(&self.wm_wb()[1], self.dt))
     }
 
     fn kb_f(&self) -> &[f64] {
         self.kb_f.get_or_init(|| {
-            let kb: Vec<f64> = self.responses.weighted(self.v, self.dt, Weighting::Kb).iter().map(|x| x * 1e3).collect();
+            let kb: Vec<f64> = self.responses.response(Weighting::Kb, self.v.len(), self.dt).apply_spectrum(self.spectrum()).iter().map(|x| x * 1e3).collect();
             exponential_running_rms(&kb, self.dt, 0.125)
         })
     }

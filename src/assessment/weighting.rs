@@ -24,7 +24,7 @@
 //! filter's impulse-response tail beyond the padding, which the slowest pole here (Wb's 0.4 Hz
 //! high-pass, decay rate 1.8 s⁻¹) makes e^(−36) after 20 s.
 
-use crate::signal::fft::{inverse, spectrum};
+use crate::signal::fft::{inverse, inverse_dft_in_place, spectrum, Spectrum};
 use num_complex::Complex64;
 use std::f64::consts::{PI, SQRT_2};
 
@@ -208,15 +208,63 @@ impl Response {
         if self.h.is_empty() || x.len() != self.len {
             return Vec::new();
         }
-        let n = 2 * (self.h.len() - 1);
-        let mut s = spectrum(x, self.dt, n);
-        for (v, h) in s.values.iter_mut().zip(&self.h) {
-            *v *= h;
+        self.apply_spectrum(&spectrum(x, self.dt, self.padded()))
+    }
+
+    /// The padded FFT length (0 for an empty table).
+    fn padded(&self) -> usize {
+        2 * self.h.len().saturating_sub(1)
+    }
+
+    /// Whether `s` is the spectrum of a record this table weights (its padded length and step).
+    fn takes(&self, s: &Spectrum) -> bool {
+        !self.h.is_empty() && s.values.len() == self.h.len() && s.df == 1.0 / (self.padded() as f64 * self.dt)
+    }
+
+    /// The weighted record from the padded record's spectrum `s` ([`padded_spectrum`]); empty when
+    /// `s` is not of the table's length and step.
+    pub fn apply_spectrum(&self, s: &Spectrum) -> Vec<f64> {
+        if !self.takes(s) {
+            return Vec::new();
         }
+        let n = self.padded();
+        let s = Spectrum { df: s.df, values: s.values.iter().zip(&self.h).map(|(v, h)| v * h).collect() };
         let mut y = inverse(&s, n);
-        y.truncate(x.len());
+        y.truncate(self.len);
         y
     }
+
+    /// [`Response::apply_spectrum`] of two tables of one length and step through one complex
+    /// inverse FFT: the two weighted records are real, so they come out as the real and the
+    /// imaginary part of IFFT(S·H_a + i S·H_b) (equal to two real inverses but for rounding).
+    pub fn apply_pair(a: &Self, b: &Self, s: &Spectrum) -> [Vec<f64>; 2] {
+        if !a.takes(s) || !b.takes(s) || a.dt != b.dt || a.len != b.len {
+            return [a.apply_spectrum(s), b.apply_spectrum(s)];
+        }
+        let n = a.padded();
+        let i = Complex64::new(0.0, 1.0);
+        let mut buf = vec![Complex64::new(0.0, 0.0); n];
+        for (k, ((v, ha), hb)) in s.values.iter().zip(&a.h).zip(&b.h).enumerate() {
+            let (ya, yb) = (v * ha, v * hb);
+            if k == 0 || k == n / 2 {
+                // A real signal's DC and Nyquist bins are real ([`inverse`] keeps only the real part).
+                buf[k] = Complex64::new(ya.re, yb.re);
+            } else {
+                buf[k] = ya + i * yb;
+                buf[n - k] = ya.conj() + i * yb.conj();
+            }
+        }
+        inverse_dft_in_place(&mut buf);
+        let scale = s.df;
+        let (ya, yb) = buf[..a.len.min(n)].iter().map(|z| (z.re * scale, z.im * scale)).unzip();
+        [ya, yb]
+    }
+}
+
+/// The spectrum of the record `v` zero-padded as the weightings need it: one forward FFT that
+/// every weighting of the record multiplies ([`Response::apply_spectrum`]).
+pub fn padded_spectrum(v: &[f64], dt: f64) -> Spectrum {
+    spectrum(v, dt, padded_length(v.len(), dt))
 }
 
 /// The three weightings' [`Response`]s, each made on first use for the record it weights and kept
@@ -229,16 +277,22 @@ pub struct Responses {
 impl Responses {
     /// [`weighted`], from the kept table when it fits.
     pub fn weighted(&self, v: &[f64], dt: f64, w: Weighting) -> Vec<f64> {
+        self.response(w, v.len(), dt).apply(v)
+    }
+
+    /// The table of `w` for records of `len` samples at `dt`: the kept one when it fits, else
+    /// a new one (not kept).
+    pub fn response(&self, w: Weighting, len: usize, dt: f64) -> std::borrow::Cow<'_, Response> {
         let i = match w {
             Weighting::Wm => 0,
             Weighting::Wb => 1,
             Weighting::Kb => 2,
         };
-        let r = self.cells[i].get_or_init(|| Response::new(w, v.len(), dt));
-        if r.fits(v.len(), dt) {
-            r.apply(v)
+        let r = self.cells[i].get_or_init(|| Response::new(w, len, dt));
+        if r.fits(len, dt) {
+            std::borrow::Cow::Borrowed(r)
         } else {
-            weighted(v, dt, w)
+            std::borrow::Cow::Owned(Response::new(w, len, dt))
         }
     }
 }
@@ -288,6 +342,30 @@ mod tests {
             }
         }
         assert!(Response::new(Weighting::Wm, 10, 0.0).apply(&[1.0; 10]).is_empty());
+    }
+
+    /// One padded spectrum for all weightings: KB from it is bit for bit `weighted`; Wm and Wb
+    /// through one complex inverse FFT equal their separate real inverses to rounding.
+    #[test]
+    fn one_spectrum_and_a_paired_inverse_weight_as_weighted_does() {
+        let dt = 1.0 / 1200.0;
+        let x: Vec<f64> = (0..3000).map(|i| (2.0 * PI * 9.0 * i as f64 * dt).sin() * (i as f64 / 3000.0) + 0.3 * (2.0 * PI * 40.0 * i as f64 * dt).cos()).collect();
+        let r = Responses::default();
+        let s = padded_spectrum(&x, dt);
+        let kb = r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&s);
+        assert!(kb.iter().zip(weighted(&x, dt, Weighting::Kb)).all(|(p, q)| p.to_bits() == q.to_bits()));
+        let [wm, wb] = Response::apply_pair(&r.response(Weighting::Wm, x.len(), dt), &r.response(Weighting::Wb, x.len(), dt), &s);
+        let mut worst: f64 = 0.0;
+        for (got, w) in [(wm, Weighting::Wm), (wb, Weighting::Wb)] {
+            let want = weighted(&x, dt, w);
+            let peak = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert_eq!(got.len(), x.len());
+            worst = worst.max(got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / peak);
+        }
+        eprintln!("paired inverse against separate ones: worst {worst:.2e} of the peak");
+        assert!(worst < 1e-14, "{worst}");
+        // A spectrum of another padded length is not weighted.
+        assert!(r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&padded_spectrum(&[0.0; 9000], dt)).is_empty());
     }
 
     #[test]
