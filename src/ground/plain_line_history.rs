@@ -175,49 +175,58 @@ pub fn synthesize(power: &AlongTrackPower, bands: &[Band], energies: &[f64], pas
     let mut rng = rand_xoshiro::Xoshiro256StarStar::seed_from_u64(seed);
     let df = 1.0 / (n as f64 * dt);
     let step = ((ENVELOPE_STEP_M / (passage.speed * dt)).floor() as usize).max(1);
-    let mut envelope = vec![0.0; n / step + 2];
     let mut buf = vec![C::default(); n];
     let mut sum = vec![C::default(); n];
-    let mut in_record_fraction = vec![0.0; bands.len()];
     let wheelsets = passage.offsets.len().max(1) as f64;
-    for (b, band) in bands.iter().enumerate() {
-        let target = energies.get(b).copied().unwrap_or(0.0);
-        // The envelope on every `step`-th sample, and the record's share of the line integral.
-        for (q, e) in envelope.iter_mut().enumerate() {
-            let t = t0 + (q * step) as f64 * dt;
-            *e = passage.offsets.iter().map(|a| power.at(b, passage.speed * t - a - passage.along_track)).sum();
-        }
-        let covered: f64 = envelope.iter().take(n.div_ceil(step)).sum::<f64>() * step as f64 * dt * passage.speed;
-        in_record_fraction[b] = if power.line_integral[b] > 0.0 { covered / (wheelsets * power.line_integral[b]) } else { 0.0 };
-        if !(target > 0.0) {
-            continue;
-        }
+    // Per band, the envelope on every `step`-th sample, and the record's share of the line integral.
+    let mut in_record_fraction = vec![0.0; bands.len()];
+    let envelopes: Vec<Vec<f64>> = (0..bands.len())
+        .map(|b| {
+            let envelope: Vec<f64> =
+                (0..n / step + 2).map(|q| passage.offsets.iter().map(|a| power.at(b, passage.speed * (t0 + (q * step) as f64 * dt) - a - passage.along_track)).sum()).collect();
+            let covered: f64 = envelope.iter().take(n.div_ceil(step)).sum::<f64>() * step as f64 * dt * passage.speed;
+            in_record_fraction[b] = if power.line_integral[b] > 0.0 { covered / (wheelsets * power.line_integral[b]) } else { 0.0 };
+            envelope
+        })
+        .collect();
+    // The bands with energy, two at a time through one inverse FFT: both noises are real, so they
+    // come out as its real and imaginary parts (each band's phases drawn in band order as before).
+    let active: Vec<usize> = (0..bands.len()).filter(|&b| energies.get(b).is_some_and(|&e| e > 0.0)).collect();
+    for pair in active.chunks(2) {
         buf.fill(C::default());
-        let (k_lo, k_hi) = bin_range(band, df, n);
-        for k in k_lo..=k_hi {
-            let w = overlap(band, k, df);
-            // Drawn for every bin of the range, so that a band's phases do not depend on its weights.
-            let phase = 2.0 * PI * uniform(&mut rng);
-            if w > 0.0 {
-                let z = C::from_polar(w.sqrt(), phase);
-                buf[k] += z;
-                buf[n - k] += z.conj();
+        for (slot, &b) in pair.iter().enumerate() {
+            let unit = if slot == 0 { C::new(1.0, 0.0) } else { C::new(0.0, 1.0) };
+            let (k_lo, k_hi) = bin_range(&bands[b], df, n);
+            for k in k_lo..=k_hi {
+                let w = overlap(&bands[b], k, df);
+                // Drawn for every bin of the range, so that a band's phases do not depend on its weights.
+                let phase = 2.0 * PI * uniform(&mut rng);
+                if w > 0.0 {
+                    let z = C::from_polar(w.sqrt(), phase);
+                    buf[k] += unit * z;
+                    buf[n - k] += unit * z.conj();
+                }
             }
         }
         inverse_dft_in_place(&mut buf);
-        let mut e = 0.0;
-        for (i, z) in buf.iter_mut().enumerate() {
+        let envelope = |slot: usize, i: usize| {
+            let e = &envelopes[pair[slot.min(pair.len() - 1)]];
             let (q, r) = (i / step, (i % step) as f64 / step as f64);
-            let env = envelope[q] + (envelope[q + 1] - envelope[q]) * r;
-            z.re *= env.max(0.0).sqrt();
-            e += z.re * z.re;
+            (e[q] + (e[q + 1] - e[q]) * r).max(0.0).sqrt()
+        };
+        let mut e = [0.0; 2];
+        for (i, z) in buf.iter_mut().enumerate() {
+            z.re *= envelope(0, i);
+            z.im = if pair.len() == 2 { z.im * envelope(1, i) } else { 0.0 };
+            e[0] += z.re * z.re;
+            e[1] += z.im * z.im;
         }
-        e *= dt;
-        if e > 0.0 {
-            let g = (target / e).sqrt();
-            for (s, z) in sum.iter_mut().zip(&buf) {
-                s.re += z.re * g;
-            }
+        let g: [f64; 2] = std::array::from_fn(|slot| match pair.get(slot) {
+            Some(&b) if e[slot] > 0.0 => (energies[b] / (e[slot] * dt)).sqrt(),
+            _ => 0.0,
+        });
+        for (s, z) in sum.iter_mut().zip(&buf) {
+            s.re += z.re * g[0] + z.im * g[1];
         }
     }
     // The record's spectrum, cleared outside the ground bands and rescaled to E_b.
