@@ -151,7 +151,12 @@ pub(super) fn line_field(t: &GroundTransfer, s: &Scenario, r: &Roughness, forces
         .iter()
         .enumerate()
         .map(|(id, nodes)| {
-            AlongTrackPower::with_power(t, nodes.clone(), |i, _| lines[i].power.get(id).cloned().unwrap_or_default(), |i| { let [k11, k22, _] = lines[i].products[id][0]; k11.re + k22.re })
+            let power = |i: usize, _: &[f64], row: &mut [f64], m: f64| {
+                for (r, h) in row.iter_mut().zip(lines[i].power.get(id).map_or(&[][..], Vec::as_slice)) {
+                    *r += h / m;
+                }
+            };
+            AlongTrackPower::with_power(t, nodes.clone(), power, |i| { let [k11, k22, _] = lines[i].products[id][0]; k11.re + k22.re })
         })
         .collect();
     LineField { energies, power }

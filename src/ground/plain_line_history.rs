@@ -65,11 +65,7 @@ impl AlongTrackPower {
     pub fn compute(t: &GroundTransfer, kernels: &LineKernels, distance_m: f64, x_max: f64) -> Self {
         let x_m = Self::nodes(distance_m, x_max);
         let sols: Vec<_> = t.receiver_solutions().collect();
-        let power = |i: usize, xs: &[f64]| {
-            let mut p = vec![0.0; xs.len()];
-            sols[i].receiver_along(xs, |q, (h1, h2)| p[q] = h1.norm_sqr() + h2.norm_sqr());
-            p
-        };
+        let power = |i: usize, xs: &[f64], row: &mut [f64], m: f64| sols[i].receiver_along(xs, |q, (h1, h2)| row[q] += (h1.norm_sqr() + h2.norm_sqr()) / m);
         Self::with_power(t, x_m, power, |i| kernels.line_integral(i))
     }
 
@@ -102,9 +98,10 @@ impl AlongTrackPower {
             .collect()
     }
 
-    /// On the nodes `x_m`, from |H_1|² + |H_2|² of receiver-grid frequency i at the nodes,
-    /// `power(i, x_m)`, and its line integral K_11(0) + K_22(0), `line(i)` (a map gives its distance's).
-    pub fn with_power(t: &GroundTransfer, x_m: Vec<f64>, power: impl Fn(usize, &[f64]) -> Vec<f64>, line: impl Fn(usize) -> f64) -> Self {
+    /// On the nodes `x_m`, from |H_1|² + |H_2|² of receiver-grid frequency i at the nodes, which
+    /// `power(i, x_m, row, m)` adds into the band's row divided by its m members, and its line
+    /// integral K_11(0) + K_22(0), `line(i)` (a map gives its distance's).
+    pub fn with_power(t: &GroundTransfer, x_m: Vec<f64>, mut power: impl FnMut(usize, &[f64], &mut [f64], f64), line: impl Fn(usize) -> f64) -> Self {
         let members = Self::band_members(t);
         let (mut out, mut line_integral) = (Vec::with_capacity(members.len()), Vec::with_capacity(members.len()));
         for members in &members {
@@ -112,9 +109,7 @@ impl AlongTrackPower {
             let mut p = vec![0.0; x_m.len()];
             let mut k = 0.0;
             for &i in members {
-                for (pq, h) in p.iter_mut().zip(power(i, &x_m)) {
-                    *pq += h / m;
-                }
+                power(i, &x_m, &mut p, m);
                 k += line(i) / m;
             }
             out.push(p);
