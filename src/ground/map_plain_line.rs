@@ -156,7 +156,7 @@ pub(super) fn line_field(t: &GroundTransfer, s: &Scenario, r: &Roughness, forces
                     *r += h / m;
                 }
             };
-            AlongTrackPower::with_power(t, nodes.clone(), power, |i| { let [k11, k22, _] = lines[i].products[id][0]; k11.re + k22.re })
+            AlongTrackPower::with_power(t, nodes.clone(), power, |i| plain_line::line_integral_of(&lines[i].products[id][0]))
         })
         .collect();
     LineField { energies, power }

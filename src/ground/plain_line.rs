@@ -120,12 +120,18 @@ impl LineKernels {
     /// The line integral K_11(0) + K_22(0) [m³/N²] at the receiver grid's frequency `i` (0 without
     /// Δ = 0 among the distances).
     pub fn line_integral(&self, i: usize) -> f64 {
-        self.index(0.0).and_then(|d| self.k.get(i)?.get(d)).map_or(0.0, |[k11, k22, _]| k11.re + k22.re)
+        self.index(0.0).and_then(|d| self.k.get(i)?.get(d)).map_or(0.0, line_integral_of)
     }
 
     fn index(&self, d: f64) -> Option<usize> {
         self.deltas.iter().position(|x| (x - d.abs()).abs() <= 1e-9)
     }
+}
+
+/// The line integral K_11(0) + K_22(0) [m³/N²] from the products [K_11, K_22, K_12] at Δ = 0
+/// (both rails rough alike and independently; the K_st are real there).
+pub fn line_integral_of([k11, k22, _]: &[C; 3]) -> f64 {
+    k11.re + k22.re
 }
 
 /// e(f) = (ω²/c) Σ_rails Σ_{j,k} Σ_{s,t} P_{j,s} P*_{k,t} K_st(a_j − a_k) at each force frequency
