@@ -536,7 +536,15 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         // The record is the whole excitation; the table has each part alone (at the free field).
         match crate::assessment::plain_line::excess_table(h, a, &scenario.assessment, &responses) {
             Ok(table) => {
-                p.metrics = table;
+                // With a building, the table the verdicts read is indoors; the free field's stays beside it.
+                match crate::assessment::plain_line::excess_table_indoors(h, scenario, &crate::assessment::weighting::Responses::default()) {
+                    None => p.metrics = table,
+                    Some(Ok(indoors)) => (p.metrics, p.metrics_free_field) = (indoors, table),
+                    Some(Err(e)) => {
+                        p.metrics_free_field = table;
+                        results.warnings.push(crate::results::Warning { stage: "assessment".into(), message: format!("no indoor plain-line metrics: {e}") });
+                    }
+                }
                 a.notes.push("The whole excitation: the crossing and the plain line's roughness (excitation.roughness); plain_line.metrics has the crossing alone, the plain line alone and the excess.".into());
             }
             Err(e) => results.warnings.push(crate::results::Warning { stage: "assessment".into(), message: format!("no plain-line metrics: {e}") }),

@@ -7,7 +7,7 @@ use super::weighting::Responses;
 use super::{is_level_unit, metric_values_with, Assessment, METRICS};
 use crate::ground::plain_line::MetricExcess;
 use crate::ground::TimeHistory;
-use crate::scenario::AssessmentInputs;
+use crate::scenario::{AssessmentInputs, Scenario};
 
 /// The records of the crossing alone and of the plain line alone from a record with a plain-line
 /// part; `None` without one.
@@ -51,6 +51,28 @@ pub fn excess_table(h: &TimeHistory, both: &Assessment, inputs: &AssessmentInput
             MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) }
         })
         .collect())
+}
+
+/// [`excess_table`] indoors, with `s.receiver.building`: the record and each part through the
+/// building as a map's point goes (`building::floor_history_at`), every metric on each floor
+/// record, so that a single run's indoor table is the map's at the receiver; `None` without a
+/// building. `responses` serve records of the floor's length and step.
+pub fn excess_table_indoors(h: &TimeHistory, s: &Scenario, responses: &Responses) -> Option<Result<Vec<MetricExcess>, String>> {
+    s.receiver.building.as_ref()?;
+    let table = || -> Result<Vec<MetricExcess>, String> {
+        let (crossing, plain) = parts(h).ok_or("the record has no plain-line part")?;
+        let floor = |r: &TimeHistory| crate::building::floor_history_at(s, r).ok_or_else(|| "no floor record from the building".to_string());
+        let keys = METRICS.map(|m| m.0);
+        let b = metric_values_with(&floor(h)?, &s.assessment, keys, responses)?;
+        let c = metric_values_with(&floor(&crossing)?, &s.assessment, keys, responses)?;
+        let p = metric_values_with(&floor(&plain)?, &s.assessment, keys, responses)?;
+        Ok(METRICS
+            .iter()
+            .zip(b.into_iter().zip(c.into_iter().zip(p)))
+            .map(|(m, (b, (c, p)))| MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) })
+            .collect())
+    };
+    Some(table())
 }
 
 #[cfg(test)]

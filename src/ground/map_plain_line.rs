@@ -348,6 +348,43 @@ mod tests {
         assert!(worst.iter().all(|w| *w < 0.1), "{worst:?}");
     }
 
+    /// With `receiver.building` a single run's `plain_line.metrics` are indoors, as the map's at the
+    /// receiver (each record through `building::floor_history_at`), and the free field's table is
+    /// kept beside them (`metrics_free_field`, that of the run without the building).
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+    fn with_a_building_the_single_runs_excess_is_indoors_as_the_maps() {
+        let mut s = plain_line();
+        let free = Chain::default().run(&s, &mut |_| {}).unwrap();
+        s.receiver.building = Some((crate::building::presets::BUILDING_PRESETS[0].building)());
+        let grid = MapGrid::with_receiver(vec![-20.0], vec![-32.0], &s);
+        let mut chain = Chain::default();
+        let single = chain.run(&s, &mut |_| {}).unwrap();
+        let p = single.plain_line.as_ref().unwrap();
+        assert_eq!(p.metrics_free_field, free.plain_line.as_ref().unwrap().metrics);
+        let indoor = single.assessment.as_ref().unwrap();
+        let mut worst = [0.0f64; 5];
+        for key in ["fta_lv_max_vdb", "iso2631_mtvv_m_per_s2", "din4150_kb_fmax"] {
+            let (_, map) = chain.run_map_metric(&s, &grid, Some(key), &mut |_| {}).unwrap();
+            let (m, e) = (map.metric.as_ref().unwrap(), &map.plain_line.as_ref().unwrap().metrics[0]);
+            let (iy, ix) = grid.nearest(s.receiver.along_track, s.receiver.side.signed(s.receiver.distance));
+            let row = p.metrics.iter().find(|r| r.key == key).unwrap();
+            let free_row = p.metrics_free_field.iter().find(|r| r.key == key).unwrap();
+            let db = |a: f64, b: f64| crate::assessment::metric_error_db(&row.unit, a, b).abs();
+            let got = [m.values[iy][ix], e.crossing_only[iy][ix], e.plain_line[iy][ix]];
+            let want = [row.both, row.crossing_only, row.plain_line];
+            for (w, (a, b)) in worst.iter_mut().zip(got.iter().zip(want)) {
+                *w = w.max(db(*a, b));
+            }
+            worst[3] = worst[3].max((e.excess_db[iy][ix] - row.excess_db.unwrap()).abs());
+            // Indoors is not the free field, and `both` is close to the verdicts' indoor value.
+            assert!(db(row.both, free_row.both) > 0.5, "{key}: indoors {} vs free field {}", row.both, free_row.both);
+            worst[4] = worst[4].max(db(row.both, indoor.value(key).unwrap()));
+        }
+        eprintln!("worst [dB]: both, crossing only, plain line, excess against the map; both against the indoor assessment: {worst:?}");
+        assert!(worst[..4].iter().all(|w| *w < 0.05) && worst[4] < 0.01, "{worst:?}");
+    }
+
     /// A rail joint away from x = 0 (issue 25 item 5): the map places the source at the joint, its
     /// x the track's; a point equals the single run there, and the map of the joint at 12 m is the
     /// map of the joint at 0 shifted by 12 m.

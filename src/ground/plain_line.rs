@@ -241,13 +241,19 @@ pub struct PlainLineOutput {
     #[serde(default)]
     pub in_record_fraction: Vec<f64>,
     /// The assessment's metrics of the crossing alone, the plain line alone and both (the
-    /// assessment step fills it; empty without a time history).
+    /// assessment step fills it; empty without a time history): at the ground surface, or indoors
+    /// with `receiver.building` (each record through the building as a map's point,
+    /// `building::floor_history_at`).
     #[serde(default)]
     pub metrics: Vec<MetricExcess>,
+    /// With `receiver.building`, the same table at the ground surface (free field); empty and
+    /// absent from the JSON otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub metrics_free_field: Vec<MetricExcess>,
 }
 
 /// One metric of the assessment on the crossing alone, the plain line alone and both (Results
-/// `plain_line.metrics`), always at the ground surface receiver (free field).
+/// `plain_line.metrics`, and `plain_line.metrics_free_field` with a building).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct MetricExcess {
     /// The metric's key (`assessment.metrics[].key`).
@@ -257,7 +263,8 @@ pub struct MetricExcess {
     pub crossing_only: f64,
     /// Quasi-static part and the plain line's dynamic part.
     pub plain_line: f64,
-    /// The whole excitation (= `assessment`'s value at the free field).
+    /// The whole excitation (= `assessment`'s value at the free field; indoors, the record through
+    /// `building::floor_history_at`, which may differ a little from `assessment`'s floor record).
     pub both: f64,
     /// The crossing's excess over plain line [dB]: both − plain line for a level, 20 log10 of
     /// both / plain line for any other metric (an amplitude); `null` when the plain line's value is 0.
@@ -310,6 +317,7 @@ pub fn output(bands: &[Band], parts: Parts, roughness_db: Vec<f64>, distance_m: 
         fta_special_trackwork_db: special_trackwork_db(distance_m),
         in_record_fraction: Vec::new(),
         metrics: Vec::new(),
+        metrics_free_field: Vec::new(),
     }
 }
 
