@@ -17,7 +17,8 @@ pub fn PlainLineExcess() -> impl IntoView {
                 <div class="table-wrap">
                     <table class="data" data-testid="plain-line-excess">
                         <caption>{format!(
-                            "The crossing's excess over plain line at the free field (the metrics above are of both); FTA 2018 Table 6-11 adds +{} dB for special trackwork here",
+                            "The crossing's excess over plain line {} (the metrics above are of both); FTA 2018 Table 6-11 adds +{} dB for special trackwork here",
+                            if p.metrics_free_field.is_empty() { "at the free field" } else { "indoors, through the building" },
                             num(p.fta_special_trackwork_db)
                         )}</caption>
                         <thead><tr>
