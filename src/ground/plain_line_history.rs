@@ -65,11 +65,7 @@ impl AlongTrackPower {
     pub fn compute(t: &GroundTransfer, kernels: &LineKernels, distance_m: f64, x_max: f64) -> Self {
         let x_m = Self::nodes(distance_m, x_max);
         let sols: Vec<_> = t.receiver_solutions().collect();
-        let power = |i: usize, xs: &[f64]| {
-            let mut p = vec![0.0; xs.len()];
-            sols[i].receiver_along(xs, |q, (h1, h2)| p[q] = h1.norm_sqr() + h2.norm_sqr());
-            p
-        };
+        let power = |i: usize, xs: &[f64], row: &mut [f64], m: f64| sols[i].receiver_along(xs, |q, (h1, h2)| row[q] += (h1.norm_sqr() + h2.norm_sqr()) / m);
         Self::with_power(t, x_m, power, |i| kernels.line_integral(i))
     }
 
@@ -102,9 +98,10 @@ impl AlongTrackPower {
             .collect()
     }
 
-    /// On the nodes `x_m`, from |H_1|² + |H_2|² of receiver-grid frequency i at the nodes,
-    /// `power(i, x_m)`, and its line integral K_11(0) + K_22(0), `line(i)` (a map gives its distance's).
-    pub fn with_power(t: &GroundTransfer, x_m: Vec<f64>, power: impl Fn(usize, &[f64]) -> Vec<f64>, line: impl Fn(usize) -> f64) -> Self {
+    /// On the nodes `x_m`, from |H_1|² + |H_2|² of receiver-grid frequency i at the nodes, which
+    /// `power(i, x_m, row, m)` adds into the band's row divided by its m members, and its line
+    /// integral K_11(0) + K_22(0), `line(i)` (a map gives its distance's).
+    pub fn with_power(t: &GroundTransfer, x_m: Vec<f64>, mut power: impl FnMut(usize, &[f64], &mut [f64], f64), line: impl Fn(usize) -> f64) -> Self {
         let members = Self::band_members(t);
         let (mut out, mut line_integral) = (Vec::with_capacity(members.len()), Vec::with_capacity(members.len()));
         for members in &members {
@@ -112,9 +109,7 @@ impl AlongTrackPower {
             let mut p = vec![0.0; x_m.len()];
             let mut k = 0.0;
             for &i in members {
-                for (pq, h) in p.iter_mut().zip(power(i, &x_m)) {
-                    *pq += h / m;
-                }
+                power(i, &x_m, &mut p, m);
                 k += line(i) / m;
             }
             out.push(p);
@@ -175,49 +170,58 @@ pub fn synthesize(power: &AlongTrackPower, bands: &[Band], energies: &[f64], pas
     let mut rng = rand_xoshiro::Xoshiro256StarStar::seed_from_u64(seed);
     let df = 1.0 / (n as f64 * dt);
     let step = ((ENVELOPE_STEP_M / (passage.speed * dt)).floor() as usize).max(1);
-    let mut envelope = vec![0.0; n / step + 2];
     let mut buf = vec![C::default(); n];
     let mut sum = vec![C::default(); n];
-    let mut in_record_fraction = vec![0.0; bands.len()];
     let wheelsets = passage.offsets.len().max(1) as f64;
-    for (b, band) in bands.iter().enumerate() {
-        let target = energies.get(b).copied().unwrap_or(0.0);
-        // The envelope on every `step`-th sample, and the record's share of the line integral.
-        for (q, e) in envelope.iter_mut().enumerate() {
-            let t = t0 + (q * step) as f64 * dt;
-            *e = passage.offsets.iter().map(|a| power.at(b, passage.speed * t - a - passage.along_track)).sum();
-        }
-        let covered: f64 = envelope.iter().take(n.div_ceil(step)).sum::<f64>() * step as f64 * dt * passage.speed;
-        in_record_fraction[b] = if power.line_integral[b] > 0.0 { covered / (wheelsets * power.line_integral[b]) } else { 0.0 };
-        if !(target > 0.0) {
-            continue;
-        }
+    // Per band, the envelope on every `step`-th sample, and the record's share of the line integral.
+    let mut in_record_fraction = vec![0.0; bands.len()];
+    let envelopes: Vec<Vec<f64>> = (0..bands.len())
+        .map(|b| {
+            let envelope: Vec<f64> =
+                (0..n / step + 2).map(|q| passage.offsets.iter().map(|a| power.at(b, passage.speed * (t0 + (q * step) as f64 * dt) - a - passage.along_track)).sum()).collect();
+            let covered: f64 = envelope.iter().take(n.div_ceil(step)).sum::<f64>() * step as f64 * dt * passage.speed;
+            in_record_fraction[b] = if power.line_integral[b] > 0.0 { covered / (wheelsets * power.line_integral[b]) } else { 0.0 };
+            envelope
+        })
+        .collect();
+    // The bands with energy, two at a time through one inverse FFT: both noises are real, so they
+    // come out as its real and imaginary parts (each band's phases drawn in band order as before).
+    let active: Vec<usize> = (0..bands.len()).filter(|&b| energies.get(b).is_some_and(|&e| e > 0.0)).collect();
+    for pair in active.chunks(2) {
         buf.fill(C::default());
-        let (k_lo, k_hi) = bin_range(band, df, n);
-        for k in k_lo..=k_hi {
-            let w = overlap(band, k, df);
-            // Drawn for every bin of the range, so that a band's phases do not depend on its weights.
-            let phase = 2.0 * PI * uniform(&mut rng);
-            if w > 0.0 {
-                let z = C::from_polar(w.sqrt(), phase);
-                buf[k] += z;
-                buf[n - k] += z.conj();
+        for (slot, &b) in pair.iter().enumerate() {
+            let unit = if slot == 0 { C::new(1.0, 0.0) } else { C::new(0.0, 1.0) };
+            let (k_lo, k_hi) = bin_range(&bands[b], df, n);
+            for k in k_lo..=k_hi {
+                let w = overlap(&bands[b], k, df);
+                // Drawn for every bin of the range, so that a band's phases do not depend on its weights.
+                let phase = 2.0 * PI * uniform(&mut rng);
+                if w > 0.0 {
+                    let z = C::from_polar(w.sqrt(), phase);
+                    buf[k] += unit * z;
+                    buf[n - k] += unit * z.conj();
+                }
             }
         }
         inverse_dft_in_place(&mut buf);
-        let mut e = 0.0;
-        for (i, z) in buf.iter_mut().enumerate() {
+        let envelope = |slot: usize, i: usize| {
+            let e = &envelopes[pair[slot.min(pair.len() - 1)]];
             let (q, r) = (i / step, (i % step) as f64 / step as f64);
-            let env = envelope[q] + (envelope[q + 1] - envelope[q]) * r;
-            z.re *= env.max(0.0).sqrt();
-            e += z.re * z.re;
+            (e[q] + (e[q + 1] - e[q]) * r).max(0.0).sqrt()
+        };
+        let mut e = [0.0; 2];
+        for (i, z) in buf.iter_mut().enumerate() {
+            z.re *= envelope(0, i);
+            z.im = if pair.len() == 2 { z.im * envelope(1, i) } else { 0.0 };
+            e[0] += z.re * z.re;
+            e[1] += z.im * z.im;
         }
-        e *= dt;
-        if e > 0.0 {
-            let g = (target / e).sqrt();
-            for (s, z) in sum.iter_mut().zip(&buf) {
-                s.re += z.re * g;
-            }
+        let g: [f64; 2] = std::array::from_fn(|slot| match pair.get(slot) {
+            Some(&b) if e[slot] > 0.0 => (energies[b] / (e[slot] * dt)).sqrt(),
+            _ => 0.0,
+        });
+        for (s, z) in sum.iter_mut().zip(&buf) {
+            s.re += z.re * g[0] + z.im * g[1];
         }
     }
     // The record's spectrum, cleared outside the ground bands and rescaled to E_b.
