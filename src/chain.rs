@@ -360,21 +360,9 @@ fn stage3_at_source(s: &Scenario) -> Option<Scenario> {
     })
 }
 
-/// The map places the discrete excitation at one x for every wheelset (the crossing's x = 0 or the
-/// joint's, [`source_position`]): a flat's impacts along the passage are refused rather than drawn
-/// in the wrong place (the plain line's roughness is mapped, `ground::map_plain_line`).
-fn check_map_source(s: &Scenario) -> Result<(), ChainError> {
-    match s.excitation.discrete {
-        crate::scenario::DiscreteSource::WheelFlat => Err(ChainError::Invalid(vec![crate::error::FieldError::new(
-            "excitation.discrete",
-            "the map does not place a wheel flat's impacts along the passage yet; run the single receiver",
-        )])),
-        _ => Ok(()),
-    }
-}
-
 /// Where along the track the discrete source acts [m]: a rail joint's position, else 0 (as
-/// [`stage3_at_source`] places it for the single run).
+/// [`stage3_at_source`] places it for the single run). A wheel flat's impacts are placed by the
+/// map itself ([`crate::ground::map_flat`]), around the scenario's receiver.
 fn source_position(s: &Scenario) -> f64 {
     if s.excitation.discrete == crate::scenario::DiscreteSource::RailJoint {
         s.excitation.rail_joint.position_m
@@ -447,7 +435,6 @@ impl Chain {
     ) -> Result<(Results, crate::ground::map::VibrationMap), ChainError> {
         // The metric is the assessment's, evaluated on each point's time history by the ground's map.
         let metric = crate::assessment::map::check_request(grid, metric)?;
-        check_map_source(scenario)?;
         let start = if whole_run { 0.5 } else { 0.1 };
         let results = self.run_beside_span(scenario, grid, whole_run, &mut |p| progress(Progress { fraction: start * p.fraction, ..p }))?;
         let t0 = (self.clock)();

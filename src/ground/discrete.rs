@@ -10,7 +10,7 @@
 //! is the first one's (stage 1 starts at rest; the record shows whether the previous impact's
 //! response has died out within a revolution).
 
-use super::response::{on_side, receiver_amplitudes, ContactForces, DynamicAmplitudes, GroundTransfer, ReceiverPath};
+use super::response::{on_side, ContactForces, DynamicAmplitudes, GroundTransfer, PathAtForces, ReceiverPath};
 use crate::error::ChainError;
 use crate::scenario::Scenario;
 use num_complex::Complex64 as C;
@@ -18,38 +18,69 @@ use num_complex::Complex64 as C;
 /// Most impacts a passage counts (the nearest to the receiver).
 pub const MAX_IMPACTS: usize = 64;
 
-/// Receiver offsets along the track from each impact [m], nearest first is not implied: in passage
-/// order, the first impact the earliest. The receiver sits mid-span.
-pub fn impact_offsets(s: &Scenario) -> Vec<f64> {
+/// How many impacts a receiver counts: the revolutions within its averaging span v T, at least
+/// one and at most [`MAX_IMPACTS`].
+pub fn impact_count(s: &Scenario) -> usize {
     let c = s.excitation.wheel_flat.revolution_length(s.vehicle.wheel_radius);
-    let span = s.speed * s.averaging_time();
-    let n = ((span / c).floor() as usize).clamp(1, MAX_IMPACTS);
-    // Impacts at X_0 + k C around the receiver, symmetric about it.
+    ((s.speed * s.averaging_time() / c).floor() as usize).clamp(1, MAX_IMPACTS)
+}
+
+/// Receiver offsets along the track from `n` impacts a revolution `c` [m] apart centred on the
+/// receiver [m], in passage order (the first impact the earliest, the largest offset).
+pub fn centred_offsets(n: usize, c: f64) -> Vec<f64> {
     (0..n).map(|k| 0.5 * (n - 1) as f64 * c - k as f64 * c).collect()
+}
+
+/// Receiver offsets along the track from each impact [m] (nearest first is not implied: in passage
+/// order, the first impact the earliest). The receiver sits mid-span.
+pub fn impact_offsets(s: &Scenario) -> Vec<f64> {
+    centred_offsets(impact_count(s), s.excitation.wheel_flat.revolution_length(s.vehicle.wheel_radius))
+}
+
+/// The receiver offsets |x_r|, |x_r + a_j| [m] the flat wheelset's impact needs (the flat on the
+/// leading wheelset, a_0 = 0): the direct path and every wheelset's force.
+pub fn flat_path_offsets(a: &[f64], x_r: f64) -> Vec<f64> {
+    let mut x: Vec<f64> = std::iter::once(x_r.abs()).chain(a.iter().map(|aj| (x_r - (a[0] - aj)).abs())).collect();
+    x.sort_by(f64::total_cmp);
+    x.dedup_by(|p, q| (*p - *q).abs() <= 1e-9);
+    x
 }
 
 /// The dynamic amplitudes of the flat's impacts (see the module docs): one entry of `b` and `tau`
 /// per impact.
 pub fn flat_amplitudes(t: &GroundTransfer, s: &Scenario, forces: &ContactForces) -> Result<DynamicAmplitudes, ChainError> {
     let a = s.vehicle.axle_offsets();
-    let c = s.excitation.wheel_flat.revolution_length(s.vehicle.wheel_radius);
     let sols: Vec<_> = t.receiver_solutions().collect();
-    let offsets = impact_offsets(s);
-    let nearest = offsets.iter().enumerate().min_by(|x, y| x.1.abs().total_cmp(&y.1.abs())).map_or(0, |(i, _)| i);
-    let mut per_impact = Vec::with_capacity(offsets.len());
-    for &x_r in &offsets {
-        let xs = ReceiverPath::offsets(&a, x_r);
-        let path = ReceiverPath::new(t, xs.clone(), x_r, |i, k| on_side(s.receiver.side, sols[i].receiver(xs[k])))?;
-        let mut amp = receiver_amplitudes(t, &path, x_r, forces);
-        let b = amp.b.swap_remove(0);
-        per_impact.push((b, amp.transfer_phase));
+    impacts_amplitudes(t, s, forces, &impact_offsets(s), |x_r| {
+        let xs = flat_path_offsets(&a, x_r);
+        ReceiverPath::new(t, xs.clone(), x_r, |i, k| on_side(s.receiver.side, sols[i].receiver(xs[k])))
+    })
+}
+
+/// The flat's impacts at receiver offsets `x_rels` [m] (passage order, a revolution apart), each
+/// through the receiver path `path_of(x_r)` ([`flat_path_offsets`]): the single run's from its own
+/// transfer functions, a map point's from the map's fields.
+pub fn impacts_amplitudes(
+    t: &GroundTransfer,
+    s: &Scenario,
+    forces: &ContactForces,
+    x_rels: &[f64],
+    mut path_of: impl FnMut(f64) -> Result<ReceiverPath, ChainError>,
+) -> Result<DynamicAmplitudes, ChainError> {
+    let c = s.excitation.wheel_flat.revolution_length(s.vehicle.wheel_radius);
+    let nearest = x_rels.iter().enumerate().min_by(|x, y| x.1.abs().total_cmp(&y.1.abs())).map_or(0, |(i, _)| i);
+    let mut per_impact = Vec::with_capacity(x_rels.len());
+    for &x_r in x_rels {
+        let path = path_of(x_r)?;
+        let at = PathAtForces::new(t, &path, forces);
+        per_impact.push(at.amplitude_of(&path, x_r, forces, 0));
     }
-    let reference = per_impact[nearest].1.clone();
+    let reference = per_impact.get(nearest).map(|p| p.1.clone()).unwrap_or_default();
     let b = per_impact
         .into_iter()
         .map(|(b, phase)| b.iter().zip(&phase).zip(&reference).map(|((b, p), r)| b * p / r).collect::<Vec<C>>())
         .collect();
-    let tau = (0..offsets.len()).map(|n| n as f64 * c / s.speed).collect();
+    let tau = (0..x_rels.len()).map(|n| n as f64 * c / s.speed).collect();
     Ok(DynamicAmplitudes { f_hz: forces.f_hz.clone(), b, tau, transfer_phase: reference })
 }
 

@@ -281,6 +281,8 @@ struct Shared<'a> {
     metric: Option<MetricInputs<'a>>,
     /// The plain line's energies per distance and side (with `excitation.roughness`).
     plain: Option<super::map_plain_line::LineField>,
+    /// A wheel flat's impact sites ([`super::map_flat`]).
+    flat: Option<super::map_flat::FlatSites>,
 }
 
 /// What a grid point's time history needs beyond its levels' inputs.
@@ -411,8 +413,11 @@ fn compute_valid(
     // The span is done (or was cached): the per-frequency fields start.
     progress(mark(0.6));
     let a = s.vehicle.axle_offsets();
-    let offsets = sorted_distinct(grid.x_m.iter().flat_map(|&x| ReceiverPath::offsets(&a, x)).collect());
-    let direct_offsets = sorted_distinct(grid.x_m.iter().map(|x| x.abs()).collect());
+    let flat = super::map_flat::FlatSites::of(s, &distances);
+    let flat_offsets = |f: &super::map_flat::FlatSites| (f.field_offsets(&a, &grid.x_m), f.nearest_offsets(&grid.x_m));
+    let (flat_field, flat_direct) = flat.as_ref().map(flat_offsets).unwrap_or_default();
+    let offsets = sorted_distinct(grid.x_m.iter().flat_map(|&x| ReceiverPath::offsets(&a, x)).chain(flat_field).collect());
+    let direct_offsets = sorted_distinct(grid.x_m.iter().map(|x| x.abs()).chain(flat_direct).collect());
     let sols: Vec<_> = t.receiver_solutions().enumerate().collect();
     let line = s.excitation.roughness.as_ref().map(|_| super::map_plain_line::LineSetup::new(t, s, &distances, &grid.x_m, metric.is_some()));
     // The train's part (its moving-load receptances, then the contact forces) and the ground's (the
@@ -474,7 +479,8 @@ fn compute_valid(
         crossing_time_s: dynamic.map_or(0.0, |d| d.crossing_time_s),
     });
     let energy_weights = forces.as_ref().map(|f| f.energy_weights(&t.bands));
-    let shared = Shared { t, forces: forces.as_ref(), energy_weights, distances, offsets, field, field_polar, direct_half, direct_offsets, quasi_static_energy, averaging_time, metric: metric_inputs, plain };
+    let flat = flat.zip(forces.as_ref()).map(|(sites, f)| sites.with_forces(f, t, s.speed));
+    let shared = Shared { t, forces: forces.as_ref(), energy_weights, distances, offsets, field, field_polar, direct_half, direct_offsets, quasi_static_energy, averaging_time, metric: metric_inputs, plain, flat };
     // A receiver at −x has the same offsets to the axles as one at x (the pairs a_k − a_j come with
     // both signs): one path per |x| and y.
     let nax = shared.direct_offsets.len();
@@ -484,15 +490,19 @@ fn compute_valid(
     let point_sums = |&(iy, iax): &(usize, usize)| -> Result<Vec<(usize, PointLevels)>, ChainError> {
         let (ax, y) = (shared.direct_offsets[iax], grid.y_m[iy]);
         let id = distance_index(&shared, y)?;
-        let path = point_path(&shared, s, ax, y, id)?;
-        let at_forces = shared.forces.map(|f| PathAtForces::new(shared.t, &path, f));
+        // A flat's points have their own paths, one per impact.
+        let path = if shared.flat.is_none() { Some(point_path(&shared, s, ax, y, id)?) } else { None };
+        let at_forces = shared.forces.zip(path.as_ref()).map(|(f, path)| PathAtForces::new(shared.t, path, f));
         // The scenario of the path's receivers (moved along the track point by point).
         let mut at = shared.metric.as_ref().map(|_| point_scenario(s, ax, y));
         let on_path = (0..grid.x_m.len()).filter(|&ix| (grid.x_m[ix].abs() - ax).abs() <= 1e-9);
         on_path
             .map(|ix| {
                 let x = grid.x_m[ix];
-                let amplitudes = shared.forces.zip(at_forces.as_ref()).map(|(f, p)| p.amplitudes(&path, x, f));
+                let amplitudes = match (&shared.flat, shared.forces) {
+                    (Some(sites), Some(f)) => Some(sites.amplitudes(shared.t, s, f, x, id, |xs, x_r| path_with(&shared, xs, x_r, y, id))?),
+                    _ => shared.forces.zip(at_forces.as_ref()).zip(path.as_ref()).map(|((f, p), path)| p.amplitudes(path, x, f)),
+                };
                 let mut p = point_levels(&shared, s, amplitudes.as_ref(), x, y, id);
                 if let (Some(m), Some(at)) = (&shared.metric, at.as_mut()) {
                     at.receiver.along_track = x;
@@ -659,10 +669,16 @@ fn noisy_bands(sh: &Shared, x: f64, y: f64, id: usize) -> Vec<bool> {
 /// The receiver path at (|x|, y), distance `id`: the transfers from both rails at its offsets to
 /// the axles.
 fn point_path(sh: &Shared, s: &Scenario, ax: f64, y: f64, id: usize) -> Result<ReceiverPath, ChainError> {
+    path_with(sh, ReceiverPath::offsets(&s.vehicle.axle_offsets(), ax), ax, y, id)
+}
+
+/// The receiver path at offsets `xs` (from the map's fields) of a receiver at `x_r`, y, distance `id`.
+fn path_with(sh: &Shared, xs: Vec<f64>, x_r: f64, y: f64, id: usize) -> Result<ReceiverPath, ChainError> {
     let side = ReceiverSide::of(y);
-    let xs = ReceiverPath::offsets(&s.vehicle.axle_offsets(), ax);
-    let ix: Vec<usize> = xs.iter().map(|&v| sh.offsets.iter().position(|&o| (o - v).abs() <= 1e-9).unwrap_or(0)).collect();
-    ReceiverPath::with_polar(sh.t, xs, ax, |i, k| {
+    // `offsets` is sorted and distinct (1e-9 m apart).
+    let at = |v: f64| sh.offsets.partition_point(|&o| o < v - 1e-9);
+    let ix: Vec<usize> = xs.iter().map(|&v| at(v).min(sh.offsets.len().saturating_sub(1))).collect();
+    ReceiverPath::with_polar(sh.t, xs, x_r, |i, k| {
         let (h, [p1, p2]) = (sh.field[i][ix[k]][id], sh.field_polar[i][ix[k]][id]);
         match side {
             ReceiverSide::CrossingRail => (h.0, [p1, p2]),
@@ -676,9 +692,11 @@ fn distance_index(sh: &Shared, y: f64) -> Result<usize, ChainError> {
 }
 
 fn point_levels(sh: &Shared, s: &Scenario, amplitudes: Option<&DynamicAmplitudes>, x: f64, y: f64, id: usize) -> PointLevels {
-    let noisy = noisy_bands(sh, x, y, id);
+    // A flat's noise flags are those of its nearest impact's transfer.
+    let noisy = noisy_bands(sh, sh.flat.as_ref().map_or(x, |f| f.nearest_offset(x, id)), y, id);
     let (qs, below) = sh.quasi_static_energy[id].clone();
-    let dynamic = amplitudes.zip(sh.energy_weights.as_ref()).map(|(a, w)| a.band_energies_with(w));
+    let weights = sh.flat.as_ref().map_or(sh.energy_weights.as_ref(), |f| f.weights(id));
+    let dynamic = amplitudes.zip(weights).map(|(a, w)| a.band_energies_with(w));
     let (tavg, vref) = (sh.averaging_time[id], s.receiver.velocity_reference.value());
     let plain = sh.plain.as_ref().map(|pl| {
         let parts = super::plain_line::Parts { quasi_static: &qs, crossing: dynamic.as_deref().unwrap_or_default(), plain: pl.energies(id, y) };
@@ -726,13 +744,13 @@ fn point_metric(
 
 /// Maps the items in parallel natively (rayon) and in order in the browser's worker.
 #[cfg(not(target_arch = "wasm32"))]
-fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+pub(super) fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
     use rayon::prelude::*;
     items.par_iter().map(f).collect()
 }
 
 #[cfg(target_arch = "wasm32")]
-fn par_map<T, R>(items: &[T], f: impl Fn(&T) -> R) -> Vec<R> {
+pub(super) fn par_map<T, R>(items: &[T], f: impl Fn(&T) -> R) -> Vec<R> {
     items.iter().map(f).collect()
 }
 

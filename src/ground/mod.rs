@@ -27,6 +27,7 @@ pub mod history;
 pub mod layered;
 pub mod map;
 pub mod map_plain_line;
+pub mod map_flat;
 pub mod plain_line;
 pub mod plain_line_history;
 pub mod probes;

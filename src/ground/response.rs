@@ -709,6 +709,28 @@ impl PathAtForces {
         }
         DynamicAmplitudes { f_hz: forces.f_hz.clone(), b, tau: forces.tau.clone(), transfer_phase: self.phase.clone() }
     }
+
+    /// B_k of [`PathAtForces::amplitudes`] for the roughness met by wheelset `k` alone, with the
+    /// transfer's phase e^{i arg H_ref}: a path need hold only the offsets |x_r − (a_k − a_j)| of
+    /// that k (a wheel flat's, `discrete::flat_path_offsets`).
+    pub fn amplitude_of(&self, path: &ReceiverPath, x_r: f64, forces: &ContactForces, k: usize) -> (Vec<C>, Vec<C>) {
+        let a = &forces.offsets;
+        let nk = path.ratio.len();
+        let xj: Vec<usize> = a.iter().map(|aj| index_of(&path.xs, (x_r - (a[k] - aj)).abs()).unwrap_or(0)).collect();
+        let b = forces
+            .f_hz
+            .iter()
+            .zip(&forces.forces)
+            .enumerate()
+            .map(|(fi, (&fq, per_k))| {
+                let ratios = &self.ratios[fi * nk..(fi + 1) * nk];
+                let column = &per_k[k];
+                let sum: C = xj.iter().enumerate().map(|(j, &x)| ratios[x].0 * column[2 * j] + ratios[x].1 * column[2 * j + 1]).sum();
+                C::new(0.0, 2.0 * PI * fq) * self.href[fi] * sum
+            })
+            .collect();
+        (b, self.phase.clone())
+    }
 }
 
 /// A vehicle's contact receptances tabulated at the frequencies of the dynamic loads. They depend

@@ -35,7 +35,7 @@ fn p2_level(r: &serde_json::Value) -> f64 {
 }
 
 /// A 50 mm new flat at 80 km/h: the centre falls by the chord's sagitta, the wheel leaves the rail
-/// and strikes it at several times the static load; the map refuses it by its path.
+/// and strikes it at several times the static load (its map: cli_flat_map.rs).
 #[test]
 fn a_wheel_flat_runs_end_to_end() {
     let s = file("flat", &preset("wheel-flat-50mm-80kmh"));
@@ -54,9 +54,6 @@ fn a_wheel_flat_runs_end_to_end() {
     assert!(dynamic[18] > quasi[18] + 20.0, "63 Hz: {} vs {}", dynamic[18], quasi[18]);
     let a = json(&crossvib(&["assess", "--json", &s]));
     assert!(!a["metrics"].as_array().map_or(true, |m| m.is_empty()), "{a}");
-    let m = crossvib(&["map", "--x", "-4:4:3", "--y", "8:32:3", &s]);
-    assert_eq!(m.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&m.stderr).contains("excitation.discrete: the map does not place a wheel flat's impacts"), "{}", String::from_utf8_lossy(&m.stderr));
 }
 
 /// A dipped joint: the impact grows with speed (sweep), the receiver hears it less when the joint

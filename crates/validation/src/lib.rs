@@ -19,6 +19,7 @@ mod geometry_checks;
 mod ground_checks;
 mod history_checks;
 mod map_checks;
+mod map_flat_checks;
 mod map_plain_line_checks;
 mod mitigation_checks;
 mod plain_line_checks;
@@ -263,6 +264,7 @@ pub fn checks() -> Vec<&'static Check> {
         .chain(plain_line_checks::CHECKS)
         .chain(map_checks::CHECKS)
         .chain(map_plain_line_checks::CHECKS)
+        .chain(map_flat_checks::CHECKS)
         .chain(chain_checks::CHECKS)
         .chain(mitigation_checks::CHECKS)
         .chain(study_checks::CHECKS)

@@ -101,6 +101,8 @@ mod ground_map {
         map_checks_pass: "map-single-receiver", "map-far-field-decay", "map-sides-and-directions", "map-grid-convergence";
         #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
         map_plain_line_checks_pass: "map-plain-line-single-receiver", "map-rail-joint-position";
+        #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+        map_flat_checks_pass: "map-wheel-flat-single-receiver";
     }
 }
 
