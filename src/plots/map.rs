@@ -20,8 +20,16 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// Half the track gauge used for drawing the rails [m] (standard gauge, rail heads at ±0.75 m).
 pub const RAIL_Y_M: f64 = 0.75;
 
-/// Contour interval of the heat map [dB].
-pub const CONTOUR_STEP_DB: f64 = 10.0;
+/// The contour intervals a heat map chooses from [dB] ([`contour_step_for`]).
+pub const CONTOUR_STEPS_DB: [f64; 6] = [1.0, 2.0, 3.0, 5.0, 10.0, 20.0];
+
+/// The contour interval for a colour range `lo`..`hi` [dB]: the finest of [`CONTOUR_STEPS_DB`] that
+/// cuts the range into at most 8 intervals, so that about 4 to 8 contours show (a 0–15 dB excess
+/// every 2 dB, a 60 dB deep level map every 10 dB).
+pub fn contour_step_for(lo: f64, hi: f64) -> f64 {
+    let range = hi - lo;
+    CONTOUR_STEPS_DB.into_iter().find(|&step| range / step <= 8.0 + 1e-9).unwrap_or(CONTOUR_STEPS_DB[CONTOUR_STEPS_DB.len() - 1])
+}
 
 /// What one heat map shows: a grid of levels with flags.
 #[derive(Debug, Clone, PartialEq)]
@@ -330,13 +338,14 @@ impl HeatMap {
         out
     }
 
-    /// The step between contours and colour-bar ticks [dB]: [`CONTOUR_STEP_DB`], or a decade
-    /// (20 dB) for a metric coloured by its logarithm.
+    /// The step between contours and colour-bar ticks [dB]: [`contour_step_for`] the colour range,
+    /// or a decade (20 dB) for a metric coloured by its logarithm (its ticks are values).
     pub fn contour_step(&self) -> f64 {
         if self.log_values {
             20.0
         } else {
-            CONTOUR_STEP_DB
+            let (lo, hi) = colour_range(self);
+            contour_step_for(lo, hi)
         }
     }
 
@@ -359,6 +368,15 @@ impl HeatMap {
             crate::format::sig(v, 3)
         } else {
             format!("{v:.1}")
+        }
+    }
+
+    /// The legend's words for the contours: their step.
+    pub fn contours_words(&self) -> String {
+        if self.log_values {
+            "contours every decade".into()
+        } else {
+            format!("contours every {} dB", self.contour_step())
         }
     }
 
@@ -424,6 +442,30 @@ impl HeatMap {
     }
 }
 
+/// `title` shortened until it `fits`: without its receiver count "(… receivers)", then without
+/// "Vibration map: ", then cut at a word with "…".
+pub fn fitted_title(title: &str, fits: impl Fn(&str) -> bool) -> String {
+    let mut t = title.to_string();
+    if fits(&t) {
+        return t;
+    }
+    if let Some(i) = t.rfind(" (").filter(|_| t.ends_with(" receivers)")) {
+        t.truncate(i);
+        if fits(&t) {
+            return t;
+        }
+    }
+    if let Some(rest) = t.strip_prefix("Vibration map: ") {
+        let mut chars = rest.chars();
+        t = chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default();
+        if fits(&t) {
+            return t;
+        }
+    }
+    let words: Vec<&str> = t.split(' ').collect();
+    (1..words.len()).rev().map(|n| format!("{}…", words[..n].join(" ").trim_end_matches([',', ':', '—', ' ']))).find(|c| fits(c)).unwrap_or(t)
+}
+
 /// Draws a heat map on `area` (the plot area from [`HeatMap::layout`] of the area's size).
 pub fn draw_heat_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, hm: &HeatMap, style: &PlotStyle) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
@@ -434,7 +476,10 @@ pub fn draw_heat_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, hm: &Hea
     let fs = |v: f64| px(v) * style.font_scale;
     let font = |size: f64| ("sans-serif", fs(size)).into_font().color(&BLACK);
     let grey = RGBColor(90, 90, 90);
-    area.draw_text(&hm.title, &font(14.0), (r.left as i32, px(8.0) as i32)).map_err(e)?;
+    // The title within the canvas (the figcaption keeps every word).
+    let room = w as f64 - r.left - px(6.0);
+    let title = fitted_title(&hm.title, |t| area.estimate_text_size(t, &font(14.0)).map_or(true, |(tw, _)| f64::from(tw) <= room));
+    area.draw_text(&title, &font(14.0), (r.left as i32, px(8.0) as i32)).map_err(e)?;
     let (lo, hi) = colour_range(hm);
     let ok = hm.has_data() && !hm.x_m.is_empty() && !hm.y_m.is_empty();
     // Cells.
@@ -611,8 +656,7 @@ pub fn draw_heat_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, hm: &Hea
             }
             MapLegend::Contours if !style.compact => {
                 area.draw(&PathElement::new(vec![(lx, ly + sw / 2), (lx + sw + 6, ly + sw / 2)], RGBColor(160, 160, 160).stroke_width(px(1.5) as u32))).map_err(e)?;
-                let every = if hm.log_values { "contours every decade".to_string() } else { format!("contours every {CONTOUR_STEP_DB:.0} dB") };
-                area.draw_text(&every, &legend, (lx + sw + 10, ly)).map_err(e)?;
+                area.draw_text(&hm.contours_words(), &legend, (lx + sw + 10, ly)).map_err(e)?;
             }
             MapLegend::Contours => {}
         }
@@ -876,8 +920,48 @@ mod tests {
             assert!((bil - 80.0).abs() < 1e-9, "{bil} at {p:?}");
         }
         assert!(hm.contour(200.0).is_empty());
-        // Colour range 60 … 95 dB (data 64.0 … 91.0): contours inside it, not on its ends.
-        assert_eq!(hm.contour_levels(), vec![70.0, 80.0, 90.0]);
+        // Colour range 60 … 95 dB (data 64.0 … 91.0): every 5 dB inside it, not on its ends.
+        assert_eq!(hm.contour_step(), 5.0);
+        assert_eq!(hm.contour_levels(), vec![65.0, 70.0, 75.0, 80.0, 85.0, 90.0]);
+    }
+
+    /// The step cuts the colour range into at most 8 intervals with the finest of 1, 2, 3, 5, 10,
+    /// 20 dB: 3 to 7 contours inside every range the colour scale makes (5 to 60 dB, 5 dB steps).
+    #[test]
+    fn the_contour_step_follows_the_range() {
+        for (range, step) in [(5.0, 1.0), (10.0, 2.0), (15.0, 2.0), (20.0, 3.0), (25.0, 5.0), (40.0, 5.0), (45.0, 10.0), (60.0, 10.0), (200.0, 20.0)] {
+            assert_eq!(contour_step_for(70.0, 70.0 + range), step, "{range} dB");
+        }
+        for lo in [-5.0, 0.0, 35.0, 60.0] {
+            for k in 1..=12 {
+                let hi = lo + 5.0 * k as f64;
+                let step = contour_step_for(lo, hi);
+                let inside = (((hi - 1e-9) / step).floor() - (lo / step).floor()) as usize;
+                assert!((4..=8).contains(&inside), "{lo} … {hi} dB every {step}: {inside} contours");
+            }
+        }
+        // A 0 … 15 dB excess map: every 2 dB, and the legend says so.
+        let mut m = synthetic();
+        let n = (m.x_m.len() * m.y_m.len() - 1) as f64;
+        let nx = m.x_m.len();
+        m.levels_db = (0..m.y_m.len()).map(|iy| (0..nx).map(|ix| 0.5 + 14.0 * (iy * nx + ix) as f64 / n).collect()).collect();
+        let hm = heat_map(&m, None, "dB", None);
+        assert_eq!(colour_range(&hm), (0.0, 15.0));
+        assert_eq!(hm.contour_levels(), vec![2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0]);
+        assert_eq!(hm.contours_words(), "contours every 2 dB");
+    }
+
+    /// A title too wide for the canvas loses its receiver count, then "Vibration map: ", then words.
+    #[test]
+    fn a_long_title_is_shortened_to_fit() {
+        let t = "Vibration map: overall level, crossing's excess over plain line — 50 mm wheel flat (21 × 31 receivers)";
+        let within = |n: usize| move |s: &str| s.chars().count() <= n;
+        assert_eq!(fitted_title(t, within(200)), t);
+        assert_eq!(fitted_title(t, within(90)), "Vibration map: overall level, crossing's excess over plain line — 50 mm wheel flat");
+        assert_eq!(fitted_title(t, within(70)), "Overall level, crossing's excess over plain line — 50 mm wheel flat");
+        let cut = fitted_title(t, within(40));
+        assert_eq!(cut, "Overall level, crossing's excess over…");
+        assert!(within(40)(&cut));
     }
 
     #[test]
