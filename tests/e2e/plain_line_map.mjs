@@ -3,7 +3,7 @@
 // "both", the crossing only, the plain line only and the crossing's excess; each is titled with the
 // source in words, its table and CSV follow it (the CSV with the other parts as columns), and the
 // excess at the receiver is the CLI's `crossvib map` there. Screenshots at 1280×800 and 390×844 to
-// $SHOTS (default /tmp/crossvib-plmap-shots).
+// $SHOTS (default /tmp/crossvib-plmap-shots). A wheel flat's map: its receiver as the CLI's.
 import fs from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
@@ -83,6 +83,39 @@ export function register(test, { sel, assert, eq, download }) {
       const { sw, iw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, iw: window.innerWidth }));
       assert(sw <= iw, `page is ${sw}px wide in a ${iw}px viewport`);
       await page.selectOption(sel('map-part'), 'both');
+    });
+  }
+  // A wheel flat on the map (issue 25): its impacts sit a revolution apart, centred on the
+  // scenario's receiver, so the app's map there is the CLI's.
+  for (const [w, h] of [[1280, 800], [390, 844]]) {
+    test(`plmap: the map of a wheel flat, its receiver as the CLI's (${w}×${h})`, async ({ page, url, log }) => {
+      if (!fs.existsSync(cli)) throw new Error(`missing ${cli}: scripts/e2e.sh builds it`);
+      await page.setViewportSize({ width: w, height: h });
+      await page.goto(url);
+      await waitForResults(page);
+      await page.waitForFunction(() => window.crossvibTest.state().events.some((e) => e[0] === 'map:1:2'), null, { timeout: 90000 });
+      const v = await page.evaluate(() => window.crossvibTest.state().resultsVersion);
+      const fullMaps = () => page.evaluate(() => window.crossvibTest.state().events.filter((e) => e[0] === 'map:1:2').length);
+      const before = await fullMaps();
+      const t0 = Date.now();
+      await page.selectOption(sel('preset-select'), 'wheel-flat-50mm-80kmh');
+      await page.waitForFunction((v) => window.crossvibTest.state().resultsVersion > v, v, { timeout: 120000 });
+      await waitForResults(page, 120000);
+      await page.waitForFunction((n) => window.crossvibTest.state().events.filter((e) => e[0] === 'map:1:2').length > n, before, { timeout: 300000 });
+      await page.waitForFunction(() => !/previous scenario/.test(document.querySelector('[data-testid="map-status"]').textContent), null, { timeout: 120000 });
+      log(`flat map on screen ${((Date.now() - t0) / 1000).toFixed(1)} s after the preset`);
+      const caption = await page.textContent(`${sel('card-map')} figcaption`);
+      assert(caption.startsWith('Vibration map: overall level') && caption.endsWith('(21 × 31 receivers)'), `title: ${caption}`);
+      const level = num(await page.getAttribute(sel('map-at-receiver'), 'data-level'));
+      const out = nativeMap('wheel-flat-50mm-80kmh');
+      const cliLevel = out.levels_db[out.receiver.index[0]][out.receiver.index[1]];
+      log(`flat at the receiver: app ${level.toFixed(3)}, CLI ${cliLevel.toFixed(3)} dB`);
+      assert(Math.abs(level - cliLevel) <= 0.1, `flat at the receiver: app ${level} vs CLI ${cliLevel}`);
+      fs.mkdirSync(shots, { recursive: true });
+      await page.locator(sel('card-map')).scrollIntoViewIfNeeded();
+      await page.locator(sel('card-map')).screenshot({ path: path.join(shots, `map-flat-${w}.png`) });
+      const { sw, iw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, iw: window.innerWidth }));
+      assert(sw <= iw, `page is ${sw}px wide in a ${iw}px viewport`);
     });
   }
 }

@@ -62,18 +62,8 @@ fn flat_points(_: &Context) -> Result<Outcome, String> {
     let (o, _, _) = single_at(&mut chain, off, 16.0)?;
     let (iy, ix) = grid.nearest(off, 16.0);
     let pass = far[0] < 0.005 && far[1] < 0.1 && far[2] < 0.005 && near[0] < 0.1 && near[1] < 0.6 && near[2] < 0.1;
-    let mut out = Outcome::new(
-        format!(
-            "largest differences from 16 m on: overall {} dB, bands {} dB, L_V,max {} dB; at 8 m: {} dB, {} dB, {} dB",
-            sig(far[0], 2),
-            sig(far[1], 2),
-            sig(far[2], 2),
-            sig(near[0], 2),
-            sig(near[1], 2),
-            sig(near[2], 2)
-        ),
-        pass,
-    );
+    let parts = |w: &[f64; 3]| format!("overall {} dB, bands {} dB, L_V,max {} dB", sig(w[0], 2), sig(w[1], 2), sig(w[2], 2));
+    let mut out = Outcome::new(format!("largest differences from 16 m on: {}; at 8 m: {}", parts(&far), parts(&near)), pass);
     for l in lines {
         out = out.detail(l);
     }
