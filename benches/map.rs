@@ -6,7 +6,8 @@
 //! does not land on one side only. Then the default 21 × 31 map, the 21 × 15 map on one thread (its
 //! CPU time), and the 21 × 15 map with one assessment metric (FTA L_V: a time history synthesized
 //! and assessed at every point); and the 21 × 15 map alone with the plain line's roughness against
-//! it without (interleaved). Reports wall time, the ratio to the single run and the process CPU
+//! it without (interleaved), and a wheel flat's map against the crossing's (interleaved) and the
+//! flat's single run. Reports wall time, the ratio to the single run and the process CPU
 //! time. Then, for the map alone, the CPU time of its phases (all threads, from
 //! /proc/self/task/*/schedstat, marked by the map's progress reports): stages 0–2 with the span's
 //! transfer functions beside them, the fields with the train's transfer and the quasi-static
@@ -94,6 +95,29 @@ fn main() {
         wall(&bare),
         100.0 * (wall(&with_plain) / wall(&bare) - 1.0),
         cpu(&with_plain),
+        cpu(&bare)
+    );
+    // A wheel flat (its preset) against the crossing's map, interleaved, and in the flat's single
+    // runs: every point sums its impacts (issue 25).
+    let flat = crossvib::scenario::presets::find("wheel-flat-50mm-80kmh").map(|p| p.scenario()).unwrap_or_default();
+    let flat_grid = MapGrid::with_receiver(small.x_m.clone(), small.y_m.clone(), &flat);
+    let (mut bare, mut with_flat, mut flat_single) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        let Some(a) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else { return };
+        let Some(b) = timed(|| Chain::default().map_only(&flat, &flat_grid, None, &mut |_| {})) else { return };
+        let Some(c) = timed(|| Chain::default().run(&flat, &mut |_| {})) else { return };
+        bare.push(a);
+        with_flat.push(b);
+        flat_single.push(c);
+    }
+    println!(
+        "map alone {name} with a wheel flat (its preset), {threads} thread(s): {:.0} ms = {:.2} of the flat's single runs ({:.0} ms) and {:.2} times the crossing's map ({:.0} ms) (CPU {:.0} against {:.0} ms)",
+        wall(&with_flat),
+        wall(&with_flat) / wall(&flat_single),
+        wall(&flat_single),
+        wall(&with_flat) / wall(&bare),
+        wall(&bare),
+        cpu(&with_flat),
         cpu(&bare)
     );
     phases(&s, &small, rounds);
