@@ -7,7 +7,10 @@
 // dist/. Serves dist/ (build it first: trunk build --release --offline).
 // Usage: node scripts/bench-web.mjs [DIST] [RUNS] [WORKER_RUNS]
 // Diagnosis only: BENCH_JS_FLAGS (V8 flags), BENCH_MAP_EVENTS=1 (per edit: the map's events and the
-// busy worker threads), BENCH_SCENARIO (the default scenario's JSON instead of `crossvib defaults`).
+// busy worker threads), BENCH_SCENARIO (the default scenario's JSON instead of `crossvib defaults`),
+// BENCH_PROFILE=N (a CPU profile of the page's main thread over the first page's edits, through CDP's
+// Profiler: per edit kind, the N functions with the most self and total time; wasm functions carry
+// names only in a build that keeps them, e.g. trunk's data-keep-debug).
 import fs from 'node:fs';
 import path from 'node:path';
 import os from 'node:os';
@@ -59,6 +62,24 @@ const cpuSince = (a) => {
   return out;
 };
 
+// BENCH_PROFILE: self and total time [ms] per function (name and script) of a CDP CPU profile.
+function profileTop(profile, n) {
+  const byId = new Map(profile.nodes.map((x) => [x.id, x]));
+  const parent = new Map();
+  for (const x of profile.nodes) for (const c of x.children || []) parent.set(c, x.id);
+  const key = (x) => `${x.callFrame.functionName || '(anonymous)'} ${(x.callFrame.url || '').split('/').pop()}`.trim();
+  const self = new Map(), total = new Map();
+  profile.samples.forEach((id, i) => {
+    const dt = (profile.timeDeltas[i + 1] ?? 0) / 1000;
+    const x = byId.get(id);
+    self.set(key(x), (self.get(key(x)) || 0) + dt);
+    const seen = new Set();
+    for (let y = id; y !== undefined; y = parent.get(y)) { const k = key(byId.get(y)); if (!seen.has(k)) { seen.add(k); total.set(k, (total.get(k) || 0) + dt); } }
+  });
+  const top = (m) => [...m].sort((a, b) => b[1] - a[1]).slice(0, n).map(([k, ms]) => `    ${ms.toFixed(1).padStart(8)} ms  ${k}`).join('\n');
+  return `  self time:\n${top(self)}\n  total time:\n${top(total)}`;
+}
+const profiles = [];
 const median = (a) => { const s = [...a].sort((x, y) => x - y); return s[Math.floor(s.length / 2)]; };
 const fmt = (a) => `median ${median(a).toFixed(0)} ms (min ${Math.min(...a).toFixed(0)}, max ${Math.max(...a).toFixed(0)}, n = ${a.length})`;
 
@@ -92,7 +113,11 @@ for (let i = 0; i < runs; i++) {
   first.push(s.firstResultsMs); // performance.now() at the first results: ms since navigation start
   chain.push(s.lastRunMs);
   // Edits: commit a new value and wait for the results of that version and a repaint after them.
-  for (const [kind, field, values] of EDITS) for (const v of values) {
+  const cdp = process.env.BENCH_PROFILE && i === 0 ? await ctx.newCDPSession(page) : null;
+  if (cdp) { await cdp.send('Profiler.enable'); await cdp.send('Profiler.setSamplingInterval', { interval: 250 }); }
+  for (const [kind, field, values] of EDITS) {
+  if (cdp) await cdp.send('Profiler.start');
+  for (const v of values) {
     const c0 = cpuMs();
     const dt = await page.evaluate(async ([field, v]) => {
       const box = document.querySelector(`[data-testid="${field}"]`);
@@ -147,6 +172,8 @@ for (let i = 0; i < runs; i++) {
     if (dt.request !== null) request.push(dt.request);
     if (dt.doneReply !== null) doneReply.push(dt.doneReply);
     for (const [k, ms] of Object.entries(dt.timing)) (stages[k] ||= []).push(ms);
+  }
+  if (cdp) profiles.push([kind, values.length, (await cdp.send('Profiler.stop')).profile]);
   }
   await ctx.close();
 }
@@ -257,6 +284,7 @@ for (const [kind, k] of Object.entries(byKind)) {
   console.log(`  CPU time per edit (medians, ms): worker threads ${median(k.cpu.worker).toFixed(0)}, main threads ${median(k.cpu.main).toFixed(0)}, other threads ${median(k.cpu.other).toFixed(0)}; worker threads busy (> 5 ms) ${median(k.cpu.busy)}`);
   console.log(`  its stages (medians, ms): ${Object.entries(k.stages).filter(([st]) => st !== 'total').map(([st, v]) => `${st} ${median(v).toFixed(0)}`).join(', ')}`);
 }
+for (const [kind, n, p] of profiles) console.log(`profile of the page's main thread, ${n} ${kind} edits (BENCH_PROFILE):\n${profileTop(p, Number(process.env.BENCH_PROFILE) || 25)}`);
 // What a first visit downloads: each wasm and script of dist/, raw and gzip -9.
 for (const f of fs.readdirSync(dist).filter((f) => /\.(wasm|js)$/.test(f)).sort()) {
   const b = fs.readFileSync(path.join(dist, f));
