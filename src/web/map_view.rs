@@ -166,9 +166,6 @@ fn run_worker(m: MapState) {
     let started = StoredValue::new(0.0f64);
     let map_started = StoredValue::new(0u64);
     let client: StoredValue<Option<WorkerClient>, LocalStorage> = StoredValue::new_local(None);
-    // Set while the map's worker is restarted to stop a map an edit made stale (its `Crashed` event
-    // is then no failure).
-    let cancelling = StoredValue::new(false);
 
     let on_event = move |ev: Event| match ev {
         Event::Reply(Reply::Progress { id, fraction, stage, .. }) if id == map_id.get_value() => progress.update(|p| {
@@ -196,10 +193,6 @@ fn run_worker(m: MapState) {
         }
         Event::Reply(Reply::Failed { id, error }) if id == map_id.get_value() => progress.set(Progress::Failed(error.to_string())),
         Event::Reply(Reply::BadRequest { message }) => progress.set(Progress::Failed(message)),
-        Event::Crashed(_) if cancelling.get_value() => {
-            cancelling.set_value(false);
-            progress.set(Progress::Idle);
-        }
         Event::Crashed(message) => progress.set(Progress::Failed(format!("the map's worker stopped: {message}"))),
         _ => {}
     };
@@ -216,18 +209,17 @@ fn run_worker(m: MapState) {
         let v = state.version.get();
         if prev.is_some_and(|p| p != v) {
             edited.set_value(true);
-            // A map still running for the results before this edit is out of date: stop it (a
-            // restart of its worker, which loses that worker's stage cache, one chain run for the
-            // next map, against the rest of a stale map's 3.5 runs) so that the edit's run has the
-            // second core.
+            // A map still running for the results before this edit is out of date: stop its
+            // worker (which loses that worker's stage cache, one chain run for the next map,
+            // against the rest of a stale map's 3.5 runs) so that the edit's run has the second
+            // core. The next map starts a new worker, not the edit (whose run that start slowed).
             if progress.with_untracked(|p| matches!(p, Progress::Running { .. })) {
-                cancelling.set_value(true);
                 client.with_value(|c| {
                     if let Some(c) = c {
-                        c.cancel()
+                        c.shut_down()
                     }
                 });
-                cancelling.set_value(false);
+                progress.set(Progress::Idle);
                 state.note("map:stopped", map_id.get_value());
             }
         }

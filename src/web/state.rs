@@ -233,7 +233,9 @@ impl AppState {
         };
         let client = WorkerClient::new(move |ev| state.on_worker(ev));
         state.worker.set_value(Some(client));
-        state.schedule_run(0);
+        // The first run is sent now, before the page is drawn (the worker's loader keeps it until
+        // the wasm listens): the first results do not wait for that drawing (issue 27).
+        state.run_now();
         state
     }
 
@@ -316,11 +318,26 @@ impl AppState {
                 w.request(v, &Request::Run { id: v, scenario: Box::new(scenario.clone()) });
             }
         });
-        // The link after the request: the worker starts meanwhile (encoding the link and
-        // `history.replaceState` take several milliseconds).
-        self.sync_fragment(&scenario);
+        // The link is updated once this run's results are drawn (`link_after_frame`).
         self.stages.set(vec![StageState::Pending; STAGES.len()]);
         self.status.set(Status::Running);
+    }
+
+    /// Puts the scenario on screen in the address bar once the next frame is drawn, if it is still
+    /// the one on screen. `history.replaceState` with a long link took tens of milliseconds of the
+    /// main thread per edit (issue 27's profile): done at the request, it ran beside the worker
+    /// and delayed the results' drawing.
+    fn link_after_frame(&self) {
+        let me = *self;
+        let v = self.version.get_untracked();
+        request_animation_frame(move || {
+            dom::after_ms(0.0, move || {
+                if me.version.get_untracked() == v {
+                    let s = me.scenario.get_untracked();
+                    me.sync_fragment(&s);
+                }
+            })
+        });
     }
 
     fn sync_fragment(&self, scenario: &Scenario) {
@@ -484,6 +501,7 @@ impl AppState {
                 self.results.set(Some(r.clone()));
                 self.display.set(Some(r));
                 self.status.set(Status::UpToDate);
+                self.link_after_frame();
                 let now = dom::now_ms();
                 self.last_run_ms.set(Some(now - self.run_started.get_untracked()));
                 if self.first_results_ms.get_untracked().is_none() {
@@ -496,6 +514,7 @@ impl AppState {
                     return;
                 }
                 self.compare_queue.set(vec![]);
+                self.link_after_frame();
                 self.status.set(match error {
                     ChainError::Invalid(e) => Status::Invalid(e.len()),
                     ChainError::Stage { stage, message } => Status::Failed(format!("{stage}: {message}")),
@@ -507,6 +526,7 @@ impl AppState {
             Event::Reply(Reply::Panic { message }) | Event::Crashed(message) => {
                 self.compare_queue.set(vec![]);
                 self.note(if message == "cancelled" { "restarted" } else { "crashed" }, latest);
+                self.link_after_frame();
                 if message == "cancelled" {
                     self.status.set(Status::Failed("cancelled; edit a value or press Run to compute again".into()));
                 } else {

@@ -30,6 +30,8 @@ struct Inner {
     ready: bool,
     in_flight: Option<u64>,
     queued: Option<(u64, String)>,
+    /// The request sent before the worker said `Ready`: queued again if that worker fails to start.
+    unconfirmed: Option<(u64, String)>,
     /// The scenarios of the runs asked for, to put back into their results (newest last).
     scenarios: Vec<(u64, Scenario)>,
     /// The early (stage 0–2) results of the run in flight, completed by its `Rest` message.
@@ -55,12 +57,15 @@ fn wasm_url() -> Result<String, String> {
     web_sys::Url::new_with_base("./worker_bg.wasm", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker_bg.wasm".to_string())
 }
 
-/// The worker's script: wasm-bindgen's glue, then the module (or its URL) from the app's first
-/// message (see [`WorkerClient::spawn`]).
+/// The worker's script: wasm-bindgen's glue, then the module (or its URL) from the app's message
+/// `{ module_or_path }` (see [`send_module`]). Requests that come before the wasm listens are kept
+/// and handed to it once it does, so the app sends its first run without waiting for `Ready` (on
+/// a first visit the page is still being drawn when the worker is ready: the round trip waited
+/// for that drawing).
 fn loader_url() -> Result<String, String> {
     let js = web_sys::Url::new_with_base("./worker.js", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker.js".to_string())?;
     let src = format!(
-        "importScripts({js:?});\nself.onmessage = function (m) {{\n  self.onmessage = null;\n  wasm_bindgen({{ module_or_path: m.data }}).catch(function (e) {{\n    postMessage(JSON.stringify({{ kind: 'panic', message: 'the worker could not start: ' + e }}));\n  }});\n}};\n"
+        "importScripts({js:?});\nvar early = [];\nself.onmessage = function (m) {{\n  if (!(m.data && typeof m.data === 'object' && 'module_or_path' in m.data)) {{ early.push(m); return; }}\n  self.onmessage = function (m) {{ early.push(m); }};\n  wasm_bindgen({{ module_or_path: m.data.module_or_path }}).then(function () {{\n    var q = early; early = [];\n    for (var i = 0; i < q.length; i++) self.onmessage(q[i]);\n  }}, function (e) {{\n    postMessage(JSON.stringify({{ kind: 'panic', message: 'the worker could not start: ' + e }}));\n  }});\n}};\n"
     );
     let opts = web_sys::BlobPropertyBag::new();
     opts.set_type("application/javascript");
@@ -80,8 +85,14 @@ fn send_module(worker: Worker) {
             Some(p) => wasm_bindgen_futures::JsFuture::from(p).await.ok().filter(|m| m.is_instance_of::<js_sys::WebAssembly::Module>()),
             None => None,
         };
-        if module.is_none_or(|m| worker.post_message(&m).is_err()) {
-            let _ = worker.post_message(&JsValue::from_str(&url));
+        let message = |m: &JsValue| {
+            let o = js_sys::Object::new();
+            js_sys::Reflect::set(&o, &"module_or_path".into(), m).map(|_| o)
+        };
+        if module.and_then(|m| message(&m).ok()).is_none_or(|o| worker.post_message(&o).is_err()) {
+            if let Ok(o) = message(&JsValue::from_str(&url)) {
+                let _ = worker.post_message(&o);
+            }
         }
     });
 }
@@ -94,6 +105,7 @@ impl WorkerClient {
             ready: false,
             in_flight: None,
             queued: None,
+            unconfirmed: None,
             scenarios: vec![],
             early: None,
             sent: EarlyStages::default(),
@@ -202,7 +214,10 @@ impl WorkerClient {
     fn handle(&self, reply: Reply) {
         match &reply {
             Reply::Ready => {
-                self.0.borrow_mut().ready = true;
+                let mut inner = self.0.borrow_mut();
+                inner.ready = true;
+                inner.unconfirmed = None;
+                drop(inner);
                 self.flush();
                 return;
             }
@@ -245,6 +260,10 @@ impl WorkerClient {
             inner.in_flight = None;
             inner.early = None;
             inner.ready = false;
+            // A request the failed worker never confirmed to have started for runs on the next one.
+            if let Some(u) = inner.unconfirmed.take() {
+                inner.queued.get_or_insert(u);
+            }
             let now = dom::now_ms();
             inner.crashes.retain(|t| now - t < CRASH_WINDOW_MS);
             if count {
@@ -261,16 +280,19 @@ impl WorkerClient {
         }
     }
 
-    /// Sends the queued request if the worker is free.
+    /// Sends the queued request if the worker is free (also while it loads: its loader keeps it).
     fn flush(&self) {
         let mut inner = self.0.borrow_mut();
-        if !inner.ready || inner.in_flight.is_some() {
+        if inner.in_flight.is_some() {
             return;
         }
         let Some((id, text)) = inner.queued.take() else { return };
         if let Some(w) = &inner.worker {
             if w.post_message(&JsValue::from_str(&text)).is_ok() {
                 inner.in_flight = Some(id);
+                if !inner.ready {
+                    inner.unconfirmed = Some((id, text));
+                }
             }
         }
     }
@@ -310,9 +332,29 @@ impl WorkerClient {
         self.0.borrow().ready
     }
 
+    /// Stops the worker and its run without starting another: the next [`request`](Self::request)
+    /// starts one. Unlike [`cancel`](Self::cancel), stopping costs the page nothing now (a new
+    /// worker's start took a core from the edit that stopped a map, issue 27); nothing is reported.
+    pub fn shut_down(&self) {
+        let mut inner = self.0.borrow_mut();
+        inner.queued = None;
+        inner.unconfirmed = None;
+        inner.in_flight = None;
+        inner.early = None;
+        inner.ready = false;
+        if let Some(w) = inner.worker.take() {
+            w.set_onmessage(None);
+            w.set_onerror(None);
+            w.terminate();
+        }
+    }
+
     /// Stops the current run by restarting the worker (its stage cache is lost).
     pub fn cancel(&self) {
-        self.0.borrow_mut().queued = None;
+        let mut inner = self.0.borrow_mut();
+        inner.queued = None;
+        inner.unconfirmed = None;
+        drop(inner);
         self.stop("cancelled".into(), false);
     }
 }

@@ -58,6 +58,26 @@ fn now_ms() -> f64 {
     scope().and_then(|s| s.performance()).map(|p| p.now()).unwrap_or(0.0)
 }
 
+/// The shortest interval between two progress messages of one stage [ms]. The chain reports every
+/// few time steps and frequencies (some 80 reports a run); each message makes the page parse it and
+/// update its progress bars, which on an edit of 50 ms took the main thread's time from drawing the
+/// results (issue 27). A new stage is always reported, so the chips stay exact; a long run's bars
+/// still move 20 times a second.
+const PROGRESS_EVERY_MS: f64 = 50.0;
+
+/// Posts the chain's progress, at most every [`PROGRESS_EVERY_MS`] within a stage.
+fn progress_poster(id: u64) -> impl FnMut(crate::chain::Progress) {
+    let mut last: Option<(&'static str, f64)> = None;
+    move |p| {
+        let now = now_ms();
+        if last.is_some_and(|(stage, at)| stage == p.stage && now - at < PROGRESS_EVERY_MS) {
+            return;
+        }
+        last = Some((p.stage, now));
+        post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction, stage_fraction: p.stage_fraction });
+    }
+}
+
 /// Entry point of the worker binary.
 pub fn run() {
     std::panic::set_hook(Box::new(|info| {
@@ -83,7 +103,7 @@ pub fn run() {
                 let mut early_sent = false;
                 let outcome = chain.run_with(
                     &scenario,
-                    &mut |p| post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction, stage_fraction: p.stage_fraction }),
+                    &mut progress_poster(id),
                     &mut |early| early_sent = post_results(id, WireKind::Partial, early.clone()),
                 );
                 match outcome {
@@ -125,8 +145,7 @@ pub fn run() {
                 };
                 let total = grids.len();
                 for (index, grid) in grids.iter().enumerate() {
-                    let progress = &mut |p: crate::chain::Progress| post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction, stage_fraction: p.stage_fraction });
-                    match chain.map_only(&scenario, grid, metric.as_deref(), progress) {
+                    match chain.map_only(&scenario, grid, metric.as_deref(), &mut progress_poster(id)) {
                         Ok((_, map)) => post(&Reply::Map { id, index, total, map: Box::new(map) }),
                         Err(error) => {
                             post(&Reply::Failed { id, error });
