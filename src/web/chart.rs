@@ -13,11 +13,13 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-/// The canvas backend with its text measurements remembered. Plotters measures a label by adding
-/// a span to the page and reading its size, which makes the browser lay out the whole page — for
-/// every tick label of every chart, on every redraw (most of an edit's main-thread time). The
-/// labels repeat from one redraw to the next, so each is measured once; the sizes are the ones
-/// plotters measured, so the charts are laid out exactly as before.
+/// The canvas backend with its text measurements remembered and taken off the page's layout.
+/// Plotters measures a label by adding a span to the page and reading its size, which makes the
+/// browser lay out the whole page (just changed by the new results) — for every new tick label, on
+/// every redraw: the largest single cost of an edit on the main thread (issue 27's profile). Here
+/// the span is measured once per font, for the height (the page's line height, text-independent
+/// on one line); the widths come from the canvas's `measureText` in the font the label is drawn in,
+/// which needs no layout; and every size is remembered.
 struct MeasuredCanvas(CanvasBackend);
 
 /// Text, font family, style and size (bits) → the measured (width, height) [px].
@@ -25,6 +27,29 @@ type TextSizes = std::collections::HashMap<(String, String, String, u64), (u32, 
 
 thread_local! {
     static TEXT_SIZES: std::cell::RefCell<TextSizes> = std::cell::RefCell::new(TextSizes::new());
+    /// Font (as the canvas backend sets it) → the height of a line in it [px], measured on the page.
+    static LINE_HEIGHTS: std::cell::RefCell<std::collections::HashMap<String, u32>> = std::cell::RefCell::new(Default::default());
+    /// A canvas of its own (never on the page) for `measureText`.
+    static MEASURE: Option<web_sys::CanvasRenderingContext2d> = dom::document()
+        .ok()
+        .and_then(|d| d.create_element("canvas").ok())
+        .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+        .and_then(|c| c.get_context("2d").ok().flatten())
+        .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok());
+}
+
+/// The width of `text` drawn in `font` [px], as the page's layout would give a span of it: the
+/// advance in layout units (1/64 px, rounded up) snapped to a whole pixel.
+fn text_width(font: &str, text: &str) -> Option<u32> {
+    MEASURE.with(|m| {
+        let m = m.as_ref()?;
+        m.set_font(font);
+        // `measureText(text).width`, read without web-sys's TextMetrics binding (one feature less).
+        let ctx = m.unchecked_ref::<js_sys::Object>();
+        let measure = js_sys::Reflect::get(ctx, &"measureText".into()).ok()?.dyn_into::<js_sys::Function>().ok()?;
+        let w = js_sys::Reflect::get(&measure.call1(ctx, &text.into()).ok()?, &"width".into()).ok()?.as_f64()?;
+        w.is_finite().then(|| ((w * 64.0).ceil() / 64.0).round().max(0.0) as u32)
+    })
 }
 
 impl plotters_backend::DrawingBackend for MeasuredCanvas {
@@ -103,7 +128,17 @@ impl plotters_backend::DrawingBackend for MeasuredCanvas {
         if let Some(size) = TEXT_SIZES.with(|m| m.borrow().get(&key).copied()) {
             return Ok(size);
         }
-        let size = self.0.estimate_text_size(text, style)?;
+        // The font string exactly as plotters-canvas sets it to draw (`draw_text`).
+        let font = format!("{} {}px {}", style.style().as_str(), style.size(), style.family().as_str());
+        let size = match (LINE_HEIGHTS.with(|h| h.borrow().get(&font).copied()), text_width(&font, text)) {
+            (Some(h), Some(w)) => (w, h),
+            _ => {
+                let (w, h) = self.0.estimate_text_size(text, style)?;
+                let w = text_width(&font, text).unwrap_or(w);
+                LINE_HEIGHTS.with(|m| m.borrow_mut().insert(font, h));
+                (w, h)
+            }
+        };
         TEXT_SIZES.with(|m| {
             let mut m = m.borrow_mut();
             // Bounded: tick labels of many different scales could otherwise accumulate.
@@ -140,7 +175,9 @@ fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, c
     };
     let root = MeasuredCanvas(backend).into_drawing_area();
     let style = PlotStyle { scale: dpr, compact: css_w < 460.0, ..style.clone() };
-    let frame = match draw_figure_framed(&root, fig, &style) {
+    // Dense curves at the canvas's resolution (the plot area is narrower than the canvas).
+    let thin = super::thin::for_canvas(fig, canvas.width() as usize);
+    let frame = match draw_figure_framed(&root, thin.as_ref().unwrap_or(fig), &style) {
         Ok(f) => f,
         Err(e) => {
             dom::log_error(&format!("crossvib: drawing failed: {e}"));

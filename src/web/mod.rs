@@ -1,7 +1,7 @@
 //! The web app (Leptos, client-side rendered, built by Trunk) and the glue of its Web Worker.
 //!
 //! The UI lives in the wasm32-only submodules; [`fields`], [`io`], [`protocol`], [`docs`], [`math`], [`estimate`],
-//! [`explain`], [`speed_trend`], [`uncertainty_form`], [`verdicts`] and [`words`] are
+//! [`explain`], [`speed_trend`], [`thin`], [`uncertainty_form`], [`verdicts`] and [`words`] are
 //! plain Rust and compile natively too, so that they are tested with `cargo test`. The UI never
 //! computes physics: it edits a [`Scenario`](crate::scenario::Scenario), sends it to the worker,
 //! and draws the [`Results`](crate::results::Results) it gets back with [`crate::plots`].
@@ -16,6 +16,7 @@ pub mod math;
 pub mod protocol;
 pub mod source_fields;
 pub mod speed_trend;
+pub mod thin;
 pub mod uncertainty_form;
 pub mod verdicts;
 pub mod words;
