@@ -122,6 +122,8 @@ test('a garbage fragment shows a dismissible message naming the reason and keeps
 test('an invalid value shows its message next to the field and nothing runs', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
+  // The link follows the drawn results (written after their frame).
+  await page.waitForFunction(() => location.hash.startsWith('#s2.'));
   const hash = await page.evaluate(() => location.hash);
   await setField(page, 'field-speed', '-5');
   await page.waitForFunction(() => document.querySelector('[data-testid="run-status"]').dataset.status === 'invalid');
@@ -745,6 +747,7 @@ test('every label is readable at 1280×800 and 390×844; a skip link leads past 
   assert(await page.isVisible(sel('skip-results')), 'skip link visible when focused');
   await page.keyboard.press('Enter');
   eq(await page.evaluate(() => document.activeElement.id), 'results-top', 'focus after the skip link');
+  await page.waitForFunction(() => location.hash.startsWith('#s2.'));
   eq(await page.evaluate(() => location.hash), '#s2.reference.41390968', 'the skip link leaves the share link alone');
 });
 
