@@ -131,6 +131,29 @@ pub fn filon_weights_by(x: &[f64], y: f64, mut phase: impl FnMut(usize) -> C, ou
     }
 }
 
+/// Re [`filon_weights_into`]: the weights of ∫ f(x) cos(yx) dx alone (an even kernel's inverse
+/// transform), into `out`, bit for bit the real parts without the imaginary ones' work.
+pub fn filon_cos_weights_into(x: &[f64], y: f64, out: &mut Vec<f64>) {
+    out.clear();
+    out.resize(x.len(), 0.0);
+    if x.is_empty() {
+        return;
+    }
+    let mut pa = cis(y * x[0]);
+    for j in 0..x.len() - 1 {
+        let h = x[j + 1] - x[j];
+        let pb = cis(y * x[j + 1]);
+        if h > 0.0 {
+            let (e0, e1) = e01_with(y * h, || pb * pa.conj());
+            let d = e0 - e1;
+            // Re(z w) = z.re w.re − z.im w.im, as num_complex multiplies.
+            out[j] += (pa.re * d.re - pa.im * d.im) * h;
+            out[j + 1] += (pa.re * e1.re - pa.im * e1.im) * h;
+        }
+        pa = pb;
+    }
+}
+
 /// Trapezoid weights on the nodes (real).
 pub fn trapezoid_weights(x: &[f64]) -> Vec<f64> {
     filon_weights(x, 0.0).iter().map(|c| c.re).collect()
@@ -226,6 +249,27 @@ fn stencil(i: usize, n: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cosine weights integrate (2 + x) cos(16 x) over [0, 3] exactly (closed form), and are
+    /// the real parts of the complex weights bit for bit (small and large θ, a repeated node, y = 0).
+    #[test]
+    fn cosine_filon_weights_are_the_real_parts() {
+        let x: Vec<f64> = (0..=40).map(|i| 3.0 * (i as f64 / 40.0).powf(1.3)).collect();
+        let mut w = Vec::new();
+        filon_cos_weights_into(&x, 16.0, &mut w);
+        let got: f64 = x.iter().zip(&w).map(|(x, w)| (2.0 + x) * w).sum();
+        // ∫ (2 + x) cos(yx) dx = (2 + x) sin(yx)/y + cos(yx)/y²
+        let f = |x: f64| (2.0 + x) * (16.0 * x).sin() / 16.0 + (16.0 * x).cos() / 256.0;
+        let exact = f(3.0) - f(0.0);
+        assert!((got - exact).abs() < 1e-13, "{got} vs {exact}");
+        let mut nodes = x.clone();
+        nodes.insert(10, nodes[10]);
+        for y in [0.0, 0.3, 16.0, -7.5, 250.0] {
+            filon_cos_weights_into(&nodes, y, &mut w);
+            let re: Vec<f64> = filon_weights(&nodes, y).iter().map(|c| c.re).collect();
+            assert_eq!(w, re, "y = {y}");
+        }
+    }
 
     #[test]
     fn filon_integrates_oscillating_kernels_exactly_for_linear_functions() {

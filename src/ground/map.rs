@@ -413,6 +413,9 @@ fn compute_valid(
     let a = s.vehicle.axle_offsets();
     let offsets = sorted_distinct(grid.x_m.iter().flat_map(|&x| ReceiverPath::offsets(&a, x)).collect());
     let direct_offsets = sorted_distinct(grid.x_m.iter().map(|x| x.abs()).collect());
+    // Each direct offset |x| is one of `offsets` (ReceiverPath::offsets holds |x|): its index there,
+    // when every one is there exactly (the half kernels' field then shares the Filon weights).
+    let direct_at: Option<Vec<usize>> = direct_offsets.iter().map(|&d| offsets.iter().position(|&o| o == d)).collect();
     let sols: Vec<_> = t.receiver_solutions().enumerate().collect();
     let line = s.excitation.roughness.as_ref().map(|_| super::map_plain_line::LineSetup::new(t, s, &distances, &grid.x_m, metric.is_some()));
     // The train's part (its moving-load receptances, then the contact forces) and the ground's (the
@@ -420,10 +423,14 @@ fn compute_valid(
     // the ground's, which reports its progress in chunks of frequencies.
     let field_of = |&(i, sol): &(usize, &FrequencySolution)| {
         let (kernels, half) = sol.receiver_kernels_with_half(&distances);
-        let mut out = Vec::new();
-        sol.receiver_field(&kernels, &offsets, &mut out);
-        let mut out_half = Vec::new();
-        sol.receiver_field(&half, &direct_offsets, &mut out_half);
+        let (mut out, mut out_half) = (Vec::new(), Vec::new());
+        match &direct_at {
+            Some(at) => sol.receiver_field_with_half(&kernels, &offsets, Some((&half, at, &mut out_half)), &mut out),
+            None => {
+                sol.receiver_field(&kernels, &offsets, &mut out);
+                sol.receiver_field(&half, &direct_offsets, &mut out_half);
+            }
+        }
         (out, (out_half, line.as_ref().map(|l| l.at_frequency(i, sol, &kernels))))
     };
     let (train, (both, quasi_static)) = beside(

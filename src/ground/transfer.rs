@@ -278,6 +278,16 @@ fn rails_from_modes(w: &[C], recv_s: &[C], recv_a: &[C]) -> (C, C) {
     ((s + a) / (2.0 * PI), (s - a) / (2.0 * PI))
 }
 
+/// [`rails_from_modes`] with the real parts of the Filon weights alone.
+fn rails_from_cos_weights(w: &[f64], recv_s: &[C], recv_a: &[C]) -> (C, C) {
+    let (mut s, mut a) = (C::default(), C::default());
+    for ((&ws, r_s), r_a) in w.iter().zip(recv_s).zip(recv_a) {
+        s += r_s * ws;
+        a += r_a * ws;
+    }
+    ((s + a) / (2.0 * PI), (s - a) / (2.0 * PI))
+}
+
 impl FrequencySolution {
     /// Rail receptance between two points Δx [m] apart: (same rail, other rail) [m/N].
     pub fn rail_receptance(&self, dx: f64) -> (C, C) {
@@ -518,16 +528,48 @@ impl FrequencySolution {
     /// track, for every kernel of [`FrequencySolution::receiver_kernels`]: `out[x][kernel]`. The
     /// Filon weights of each X are computed once for all kernels.
     pub fn receiver_field(&self, kernels: &[ReceiverKernel], xs: &[f64], out: &mut Vec<Vec<(C, C)>>) {
+        self.receiver_field_with_half(kernels, xs, None, out);
+    }
+
+    /// [`FrequencySolution::receiver_field`], and with `half` = (kernels of the same lengths,
+    /// indices into `xs`, output) the same of the half kernels at those offsets: one set of
+    /// Filon weights serves both. Only their real parts are made (the kernels are even in β).
+    pub fn receiver_field_with_half(&self, kernels: &[ReceiverKernel], xs: &[f64], half: Option<(&[ReceiverKernel], &[usize], &mut Vec<Vec<(C, C)>>)>, out: &mut Vec<Vec<(C, C)>>) {
         out.clear();
-        let m = kernels.iter().map(|k| k.recv_s.len()).max().unwrap_or(0).min(self.beta.len());
-        let mut w = Vec::new();
-        for &x in xs {
+        let len = |ks: &[ReceiverKernel]| ks.iter().map(|k| k.recv_s.len()).max().unwrap_or(0).min(self.beta.len());
+        let m = len(kernels);
+        let of = |ks: &[ReceiverKernel], w: &[f64]| -> Vec<(C, C)> {
             if m < 2 {
-                out.push(vec![(C::default(), C::default()); kernels.len()]);
-                continue;
+                vec![(C::default(), C::default()); ks.len()]
+            } else {
+                ks.iter().map(|k| rails_from_cos_weights(w, &k.recv_s, &k.recv_a)).collect()
             }
-            super::grid::filon_weights_into(&self.beta[..m], x, &mut w);
-            out.push(kernels.iter().map(|k| rails_from_modes(&w, &k.recv_s, &k.recv_a)).collect());
+        };
+        let (mut w, mut at_half) = (Vec::new(), 0);
+        let mut half = half;
+        if let Some((_, _, out_half)) = half.as_mut() {
+            out_half.clear();
+        }
+        let share = half.as_ref().is_some_and(|(hk, _, _)| len(hk) == m);
+        for (ix, &x) in xs.iter().enumerate() {
+            if m >= 2 {
+                super::grid::filon_cos_weights_into(&self.beta[..m], x, &mut w);
+            }
+            out.push(of(kernels, &w));
+            if let (true, Some((hk, at, out_half))) = (share, half.as_mut()) {
+                // `at` increases: the half kernels' offsets come in order.
+                if at.get(at_half) == Some(&ix) {
+                    out_half.push(of(hk, &w));
+                    at_half += 1;
+                }
+            }
+        }
+        if let Some((hk, at, out_half)) = half {
+            if out_half.len() != at.len() {
+                // Other β nodes, or offsets out of order: the half kernels on their own.
+                let xs_half: Vec<f64> = at.iter().map(|&k| xs.get(k).copied().unwrap_or(0.0)).collect();
+                self.receiver_field(hk, &xs_half, out_half);
+            }
         }
     }
 
