@@ -212,26 +212,36 @@ fn run_worker(m: MapState) {
     // otherwise take a core from the next edit's run (issue 27: the page's edits ran at a third of
     // their speed beside a map of results already out of date). The first results map at once.
     let edited = StoredValue::new(false);
+    // Stops a running map (a restart of its worker, which loses that worker's stage cache: one
+    // chain run for the next map, against the rest of the running map's 3.5 runs).
+    let stop = move || {
+        if progress.with_untracked(|p| matches!(p, Progress::Running { .. })) {
+            cancelling.set_value(true);
+            client.with_value(|c| {
+                if let Some(c) = c {
+                    c.cancel()
+                }
+            });
+            cancelling.set_value(false);
+            state.note("map:stopped", map_id.get_value());
+        }
+    };
     Effect::new(move |prev: Option<u64>| {
         let v = state.version.get();
         if prev.is_some_and(|p| p != v) {
             edited.set_value(true);
-            // A map still running for the results before this edit is out of date: stop it (a
-            // restart of its worker, which loses that worker's stage cache, one chain run for the
-            // next map, against the rest of a stale map's 3.5 runs) so that the edit's run has the
-            // second core.
-            if progress.with_untracked(|p| matches!(p, Progress::Running { .. })) {
-                cancelling.set_value(true);
-                client.with_value(|c| {
-                    if let Some(c) = c {
-                        c.cancel()
-                    }
-                });
-                cancelling.set_value(false);
-                state.note("map:stopped", map_id.get_value());
-            }
+            // A map still running for the results before this edit is out of date: stop it so
+            // that the edit's run has the second core.
+            stop();
         }
         v
+    });
+    // An uncertainty study takes the cores for its pool: a running map stops and the next starts
+    // once the study is over (the effect below reads `study_running`).
+    Effect::new(move |_| {
+        if state.study_running.get() {
+            stop();
+        }
     });
     // (results version, whether they have been on screen for MAP_AFTER_EDIT_MS)
     let due = StoredValue::new(None::<(u64, bool)>);
@@ -240,6 +250,9 @@ fn run_worker(m: MapState) {
         let _ = state.results_version.get();
         let _ = paused.get();
         let want = metric.get();
+        if state.study_running.get() {
+            return;
+        }
         let Some(r) = state.results.get_untracked() else { return };
         if r.ground.is_none() || state.is_stale() {
             return;

@@ -91,6 +91,9 @@ pub struct AppState {
     pub results: RwSignal<Option<Arc<Results>>>,
     /// The version the results were computed for.
     pub results_version: RwSignal<u64>,
+    /// An uncertainty study is running on the worker pool: the map waits (its worker would take
+    /// a core from the pool's, issue 27 item 4).
+    pub study_running: RwSignal<bool>,
     /// What the charts and the summary show: the complete results, or — while stage 3 of a newer
     /// run is computed — that run's stages 0–2 with the last complete ground (marked stale).
     pub display: RwSignal<Option<Arc<Results>>>,
@@ -207,6 +210,7 @@ impl AppState {
             velocity_reference,
             results: RwSignal::new(None),
             results_version: RwSignal::new(0),
+            study_running: RwSignal::new(false),
             display: RwSignal::new(None),
             display_version: RwSignal::new(0),
             events: StoredValue::new(vec![]),

@@ -25,6 +25,9 @@ use wasm_bindgen::prelude::*;
 /// The most runs the app runs in one study (the CLI takes up to `unc::MAX_SAMPLES`).
 pub const MAX_APP_SAMPLES: usize = 2000;
 
+/// How often the live band figures redraw while a study runs [ms].
+const FIGURES_MS: f64 = 500.0;
+
 /// One study of a run of the panel: the base, the study, its design's runs, and the samples in.
 #[derive(Clone)]
 struct Part {
@@ -135,6 +138,10 @@ struct Panel {
     workers: RwSignal<String>,
     ranked: RwSignal<String>,
     parts: RwSignal<Vec<Part>>,
+    /// Bumped when the live band figures redraw: at most every [`FIGURES_MS`] while a study runs
+    /// (each redraw takes the page's thread from the pool's cores), at once at its end.
+    figures: RwSignal<u64>,
+    figures_due: StoredValue<bool>,
     progress: RwSignal<Progress>,
     problems: RwSignal<Vec<String>>,
     job_id: StoredValue<u64>,
@@ -166,6 +173,8 @@ impl Panel {
             workers: RwSignal::new(default_workers().to_string()),
             ranked: RwSignal::new(RANKED[0].0.to_string()),
             parts: RwSignal::new(vec![]),
+            figures: RwSignal::new(0),
+            figures_due: StoredValue::new(false),
             progress: RwSignal::new(Progress::Idle),
             problems: RwSignal::new(vec![]),
             job_id: StoredValue::new(0),
@@ -260,6 +269,16 @@ impl Panel {
         });
         let (done, total) = self.parts.with_untracked(|ps| (ps.iter().map(|p| p.samples.len()).sum(), ps.iter().map(|p| p.runs).sum()));
         self.progress.set(if finished { Progress::Done { ms: dom::now_ms() - self.started.get_value() } } else { Progress::Running { done, total } });
+        if finished {
+            self.state.study_running.set(false);
+            self.figures.update(|n| *n += 1);
+        } else if !self.figures_due.get_value() {
+            self.figures_due.set_value(true);
+            dom::after_ms(FIGURES_MS, move || {
+                self.figures_due.set_value(false);
+                self.figures.update(|n| *n += 1);
+            });
+        }
     }
 
     /// The study as the form says, checked; or the problems, shown.
@@ -349,11 +368,11 @@ impl Panel {
         self.job_id.set_value(id);
         self.log.set_value(vec![]);
         self.parts.set(built);
+        self.figures.update(|n| *n += 1);
         self.started.set_value(dom::now_ms());
         self.progress.set(Progress::Running { done: 0, total });
-        if self.pool.with_value(|p| p.is_none()) {
-            self.pool.set_value(Some(Pool::new(move |ev| self.on_sample(ev))));
-        }
+        self.state.study_running.set(true);
+        self.ensure_pool();
         let bases = self.parts.with_untracked(|ps| ps.iter().map(|p| p.base.clone()).collect());
         self.pool.with_value(|p| {
             if let Some(p) = p {
@@ -367,7 +386,21 @@ impl Panel {
         self.from_link.set(false);
     }
 
+    /// The pool, started (with its workers warmed on the current scenario) when there is none.
+    fn ensure_pool(self) {
+        if self.pool.with_value(|p| p.is_some()) {
+            return;
+        }
+        let pool = Pool::new(move |ev| self.on_sample(ev));
+        let workers = self.workers.get_untracked().trim().parse::<usize>().unwrap_or_else(|_| default_workers());
+        if self.state.errors.with_untracked(|e| e.is_empty()) {
+            pool.warm(&self.state.scenario.get_untracked(), workers);
+        }
+        self.pool.set_value(Some(pool));
+    }
+
     fn cancel(self) {
+        self.state.study_running.set(false);
         self.pool.with_value(|p| {
             if let Some(p) = p {
                 p.cancel();
@@ -405,6 +438,14 @@ pub fn UncertaintyPanel() -> impl IntoView {
     });
     install_test_hook(p.parts, p.progress, p.log);
     let open = p.open;
+    // Opening the panel starts the pool and warms its workers while the study is being set up
+    // (once the page's first results are in: not beside the first run).
+    let state = p.state;
+    Effect::new(move |_| {
+        if open.get() && state.results.with(|r| r.is_some()) {
+            p.ensure_pool();
+        }
+    });
     view! {
         <details class="study uncertainty" data-testid="uncertainty" prop:open=move || open.get() on:toggle=move |ev| {
             use wasm_bindgen::JsCast;
@@ -548,13 +589,14 @@ fn RunProgress(p: Panel) -> impl IntoView {
 /// two compared studies can be told apart.
 #[component]
 fn BandFigures(p: Panel) -> impl IntoView {
-    let Panel { state, parts, .. } = p;
+    let Panel { state, parts, figures, .. } = p;
     let style = Memo::new(|_| PlotStyle::default());
     // The current scenario's own run as a grey reference when the study is of the current
     // scenario only.
     let band_figure = move |q: Quantity| {
         Memo::new(move |_| {
-            parts.with(|ps| {
+            let _ = figures.get();
+            parts.with_untracked(|ps| {
                 let only_current = ps.len() <= 1 && ps.first().is_some_and(|p| state.results.with(|r| r.as_ref().is_some_and(|r| r.scenario == p.base)));
                 let data: Vec<Bands> = ps.iter().filter_map(|p| p.bands(q)).collect();
                 let sets: Vec<BandSet> = data.iter().map(Bands::set).collect();

@@ -22,6 +22,9 @@ pub fn default_workers() -> usize {
     (n as usize).clamp(1, MAX_WORKERS)
 }
 
+/// The id of [`Pool::warm`]'s runs (no job's: their samples are not reported).
+const WARM_ID: u64 = u64::MAX;
+
 /// One run of a job: (part, index in that part's design, drawn values).
 type Run = (usize, usize, Vec<(String, Drawn)>);
 
@@ -62,6 +65,31 @@ impl Pool {
     /// Starts job `id`: each run of `runs` is `bases[part]` with its drawn values; on `workers`
     /// workers (started as needed, kept afterwards with their caches). Replaces a running job.
     pub fn start(&self, id: u64, bases: Vec<Scenario>, runs: Vec<Run>, workers: usize) {
+        self.ensure(workers);
+        self.0.borrow_mut().job = Some(Job { id, bases, pending: runs.into(), workers: workers.clamp(1, MAX_WORKERS) });
+        self.dispatch();
+    }
+
+    /// Starts `workers` workers (as needed) and runs `base` once in each that is free, before any
+    /// study: a fresh worker's first run is a cold chain in code V8 has not optimized yet (5–8× a
+    /// warm run, issue 27), which would otherwise open every worker's share of the first study.
+    pub fn warm(&self, base: &Scenario, workers: usize) {
+        self.ensure(workers);
+        let mut sends = vec![];
+        for slot in self.0.borrow_mut().slots.iter_mut().take(workers) {
+            if slot.busy.is_none() {
+                slot.busy = Some((WARM_ID, vec![]));
+                sends.push(slot.client.clone());
+            }
+        }
+        let request = Request::UncertaintyRuns { id: WARM_ID, base: Box::new(base.clone()), runs: vec![(0, vec![])] };
+        for client in sends {
+            client.request(WARM_ID, &request);
+        }
+    }
+
+    /// At least `workers` workers (1 to [`MAX_WORKERS`]).
+    fn ensure(&self, workers: usize) {
         let workers = workers.clamp(1, MAX_WORKERS);
         while self.0.borrow().slots.len() < workers {
             let k = self.0.borrow().slots.len();
@@ -69,8 +97,6 @@ impl Pool {
             let client = WorkerClient::new(move |ev| me.on_worker(k, ev));
             self.0.borrow_mut().slots.push(Slot { client, busy: None });
         }
-        self.0.borrow_mut().job = Some(Job { id, bases, pending: runs.into(), workers });
-        self.dispatch();
     }
 
     /// Stops handing out the runs of the current job.

@@ -34,7 +34,9 @@ export async function setupStudy(page, { keep, samples, seed, method = 'lhs', wo
 
 export async function runStudy(page, timeout = 120000) {
   await page.click('[data-testid="unc-run"]');
-  await page.waitForFunction(() => JSON.parse(window.crossvibTest.uncertainty()).state === 'done', null, { timeout });
+  // Polled every 250 ms, not every frame: the hook serializes every sample so far, and at 60 calls
+  // a second that took the page's thread a core's share beside the pool (bench-uncertainty.mjs).
+  await page.waitForFunction(() => JSON.parse(window.crossvibTest.uncertainty()).state === 'done', null, { timeout, polling: 250 });
   return unc(page);
 }
 
