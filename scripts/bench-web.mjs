@@ -21,32 +21,10 @@ const dist = path.resolve(process.argv[2] || path.join(here, '../dist'));
 const runs = Number(process.argv[3] || 7);
 const workerRuns = Number(process.argv[4] || 7);
 
-// CPU time [ms] of this benchmark's Chromium (the processes descended from this node process), by
-// thread: the workers' threads ("DedicatedWorker…"), the processes' main threads ("chromium": the page's and the browser's) and
-// the rest (V8's compile threads among them). From /proc/*/task/*/schedstat (ns, the time on a CPU):
-// unlike wall clock, it does not grow with the other programs' load (much).
-function cpuMs() {
-  const parent = new Map();
-  for (const d of fs.readdirSync('/proc')) {
-    if (!/^\d+$/.test(d)) continue;
-    try { const st = fs.readFileSync(`/proc/${d}/stat`, 'utf8'); parent.set(Number(d), Number(st.slice(st.lastIndexOf(')') + 2).split(' ')[1])); } catch { /* gone */ }
-  }
-  const ours = (p) => { for (let i = 0; i < 64 && p > 1; i++) { if (p === process.pid) return true; p = parent.get(p) || 0; } return false; };
-  const threads = new Map();
-  for (const pid of parent.keys()) {
-    if (pid === process.pid || !ours(pid)) continue;
-    let tasks = [];
-    try { tasks = fs.readdirSync(`/proc/${pid}/task`); } catch { continue; }
-    for (const t of tasks) {
-      try {
-        const name = fs.readFileSync(`/proc/${pid}/task/${t}/comm`, 'utf8').trim();
-        const ns = Number(fs.readFileSync(`/proc/${pid}/task/${t}/schedstat`, 'utf8').split(' ')[0]);
-        threads.set(`${pid}/${t}`, [name.startsWith('DedicatedWorker') ? 'worker' : name === 'chromium' ? 'main' : 'other', ns / 1e6]);
-      } catch { /* gone */ }
-    }
-  }
-  return threads;
-}
+// CPU time [ms] of this benchmark's Chromium per thread, by kind (tests/e2e/cpu.mjs): the workers'
+// threads, the processes' main threads (the page's and the browser's) and the rest (V8's compile
+// threads among them); unlike wall clock, it does not grow with the other programs' load (much).
+const { cpuMs } = await import(path.join(here, '../tests/e2e/cpu.mjs'));
 // CPU time since the sample `a`, by kind of thread; a thread that ended since counts nothing (its
 // time is lost), one that started counts in full. `busy`: worker threads that ran more than 5 ms.
 const cpuSince = (a) => {
