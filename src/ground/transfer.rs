@@ -278,6 +278,10 @@ fn rails_from_modes(w: &[C], recv_s: &[C], recv_a: &[C]) -> (C, C) {
     ((s + a) / (2.0 * PI), (s - a) / (2.0 * PI))
 }
 
+/// The half kernels of [`FrequencySolution::receiver_field_with_half`], the indices of their
+/// offsets in the full field's, and their field.
+pub type HalfField<'a> = (&'a [ReceiverKernel], &'a [usize], &'a mut Vec<Vec<(C, C)>>);
+
 /// [`rails_from_modes`] with the real parts of the Filon weights alone.
 fn rails_from_cos_weights(w: &[f64], recv_s: &[C], recv_a: &[C]) -> (C, C) {
     let (mut s, mut a) = (C::default(), C::default());
@@ -534,7 +538,7 @@ impl FrequencySolution {
     /// [`FrequencySolution::receiver_field`], and with `half` = (kernels of the same lengths,
     /// indices into `xs`, output) the same of the half kernels at those offsets: one set of
     /// Filon weights serves both. Only their real parts are made (the kernels are even in β).
-    pub fn receiver_field_with_half(&self, kernels: &[ReceiverKernel], xs: &[f64], half: Option<(&[ReceiverKernel], &[usize], &mut Vec<Vec<(C, C)>>)>, out: &mut Vec<Vec<(C, C)>>) {
+    pub fn receiver_field_with_half(&self, kernels: &[ReceiverKernel], xs: &[f64], half: Option<HalfField>, out: &mut Vec<Vec<(C, C)>>) {
         out.clear();
         let len = |ks: &[ReceiverKernel]| ks.iter().map(|k| k.recv_s.len()).max().unwrap_or(0).min(self.beta.len());
         let m = len(kernels);
