@@ -25,7 +25,7 @@ use wasm_bindgen::prelude::*;
 /// The most runs the app runs in one study (the CLI takes up to `unc::MAX_SAMPLES`).
 pub const MAX_APP_SAMPLES: usize = 2000;
 
-/// How often the live band figures redraw while a study runs [ms].
+/// How often what shows a running study's samples redraws [ms].
 const FIGURES_MS: f64 = 500.0;
 
 /// One study of a run of the panel: the base, the study, its design's runs, and the samples in.
@@ -138,9 +138,7 @@ struct Panel {
     workers: RwSignal<String>,
     ranked: RwSignal<String>,
     parts: RwSignal<Vec<Part>>,
-    /// Bumped when the live band figures redraw: at most every [`FIGURES_MS`] while a study runs
-    /// (each redraw takes the page's thread from the pool's cores), at once at its end.
-    figures: RwSignal<u64>,
+    /// A redraw of what shows the samples is due ([`FIGURES_MS`]).
     figures_due: StoredValue<bool>,
     progress: RwSignal<Progress>,
     problems: RwSignal<Vec<String>>,
@@ -173,7 +171,6 @@ impl Panel {
             workers: RwSignal::new(default_workers().to_string()),
             ranked: RwSignal::new(RANKED[0].0.to_string()),
             parts: RwSignal::new(vec![]),
-            figures: RwSignal::new(0),
             figures_due: StoredValue::new(false),
             progress: RwSignal::new(Progress::Idle),
             problems: RwSignal::new(vec![]),
@@ -253,7 +250,11 @@ impl Panel {
         self.log.update_value(|l| l.push((part, sample.index, worker, cached, ms)));
         let mut finished = false;
         let problems = self.problems;
-        self.parts.update(|ps| {
+        // The samples go in without a redraw: what shows them (the live figures, the tables)
+        // redraws at most every FIGURES_MS while the study runs (each redraw takes the page's
+        // thread from the pool's cores: 40 ms of main-thread CPU per sample, issue 27), at once at
+        // its end; the progress bar counts every run.
+        self.parts.update_untracked(|ps| {
             if let Some(p) = ps.get_mut(part) {
                 if !p.samples.iter().any(|s| s.index == sample.index) {
                     p.samples.push(sample);
@@ -271,12 +272,12 @@ impl Panel {
         self.progress.set(if finished { Progress::Done { ms: dom::now_ms() - self.started.get_value() } } else { Progress::Running { done, total } });
         if finished {
             self.state.study_running.set(false);
-            self.figures.update(|n| *n += 1);
+            self.parts.notify();
         } else if !self.figures_due.get_value() {
             self.figures_due.set_value(true);
             dom::after_ms(FIGURES_MS, move || {
                 self.figures_due.set_value(false);
-                self.figures.update(|n| *n += 1);
+                self.parts.notify();
             });
         }
     }
@@ -368,7 +369,6 @@ impl Panel {
         self.job_id.set_value(id);
         self.log.set_value(vec![]);
         self.parts.set(built);
-        self.figures.update(|n| *n += 1);
         self.started.set_value(dom::now_ms());
         self.progress.set(Progress::Running { done: 0, total });
         self.state.study_running.set(true);
@@ -589,14 +589,13 @@ fn RunProgress(p: Panel) -> impl IntoView {
 /// two compared studies can be told apart.
 #[component]
 fn BandFigures(p: Panel) -> impl IntoView {
-    let Panel { state, parts, figures, .. } = p;
+    let Panel { state, parts, .. } = p;
     let style = Memo::new(|_| PlotStyle::default());
     // The current scenario's own run as a grey reference when the study is of the current
     // scenario only.
     let band_figure = move |q: Quantity| {
         Memo::new(move |_| {
-            let _ = figures.get();
-            parts.with_untracked(|ps| {
+            parts.with(|ps| {
                 let only_current = ps.len() <= 1 && ps.first().is_some_and(|p| state.results.with(|r| r.as_ref().is_some_and(|r| r.scenario == p.base)));
                 let data: Vec<Bands> = ps.iter().filter_map(|p| p.bands(q)).collect();
                 let sets: Vec<BandSet> = data.iter().map(Bands::set).collect();
