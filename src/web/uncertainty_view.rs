@@ -25,6 +25,9 @@ use wasm_bindgen::prelude::*;
 /// The most runs the app runs in one study (the CLI takes up to `unc::MAX_SAMPLES`).
 pub const MAX_APP_SAMPLES: usize = 2000;
 
+/// How often what shows a running study's samples redraws [ms].
+const FIGURES_MS: f64 = 500.0;
+
 /// One study of a run of the panel: the base, the study, its design's runs, and the samples in.
 #[derive(Clone)]
 struct Part {
@@ -135,6 +138,8 @@ struct Panel {
     workers: RwSignal<String>,
     ranked: RwSignal<String>,
     parts: RwSignal<Vec<Part>>,
+    /// A redraw of what shows the samples is due ([`FIGURES_MS`]).
+    figures_due: StoredValue<bool>,
     progress: RwSignal<Progress>,
     problems: RwSignal<Vec<String>>,
     job_id: StoredValue<u64>,
@@ -166,6 +171,7 @@ impl Panel {
             workers: RwSignal::new(default_workers().to_string()),
             ranked: RwSignal::new(RANKED[0].0.to_string()),
             parts: RwSignal::new(vec![]),
+            figures_due: StoredValue::new(false),
             progress: RwSignal::new(Progress::Idle),
             problems: RwSignal::new(vec![]),
             job_id: StoredValue::new(0),
@@ -244,7 +250,11 @@ impl Panel {
         self.log.update_value(|l| l.push((part, sample.index, worker, cached, ms)));
         let mut finished = false;
         let problems = self.problems;
-        self.parts.update(|ps| {
+        // The samples go in without a redraw: what shows them (the live figures, the tables)
+        // redraws at most every FIGURES_MS while the study runs (each redraw takes the page's
+        // thread from the pool's cores: 40 ms of main-thread CPU per sample, issue 27), at once at
+        // its end; the progress bar counts every run.
+        self.parts.update_untracked(|ps| {
             if let Some(p) = ps.get_mut(part) {
                 if !p.samples.iter().any(|s| s.index == sample.index) {
                     p.samples.push(sample);
@@ -260,6 +270,16 @@ impl Panel {
         });
         let (done, total) = self.parts.with_untracked(|ps| (ps.iter().map(|p| p.samples.len()).sum(), ps.iter().map(|p| p.runs).sum()));
         self.progress.set(if finished { Progress::Done { ms: dom::now_ms() - self.started.get_value() } } else { Progress::Running { done, total } });
+        if finished {
+            self.state.study_running.set(false);
+            self.parts.notify();
+        } else if !self.figures_due.get_value() {
+            self.figures_due.set_value(true);
+            dom::after_ms(FIGURES_MS, move || {
+                self.figures_due.set_value(false);
+                self.parts.notify();
+            });
+        }
     }
 
     /// The study as the form says, checked; or the problems, shown.
@@ -351,9 +371,8 @@ impl Panel {
         self.parts.set(built);
         self.started.set_value(dom::now_ms());
         self.progress.set(Progress::Running { done: 0, total });
-        if self.pool.with_value(|p| p.is_none()) {
-            self.pool.set_value(Some(Pool::new(move |ev| self.on_sample(ev))));
-        }
+        self.state.study_running.set(true);
+        self.ensure_pool();
         let bases = self.parts.with_untracked(|ps| ps.iter().map(|p| p.base.clone()).collect());
         self.pool.with_value(|p| {
             if let Some(p) = p {
@@ -367,7 +386,21 @@ impl Panel {
         self.from_link.set(false);
     }
 
+    /// The pool, started (with its workers warmed on the current scenario) when there is none.
+    fn ensure_pool(self) {
+        if self.pool.with_value(|p| p.is_some()) {
+            return;
+        }
+        let pool = Pool::new(move |ev| self.on_sample(ev));
+        let workers = self.workers.get_untracked().trim().parse::<usize>().unwrap_or_else(|_| default_workers());
+        if self.state.errors.with_untracked(|e| e.is_empty()) {
+            pool.warm(&self.state.scenario.get_untracked(), workers);
+        }
+        self.pool.set_value(Some(pool));
+    }
+
     fn cancel(self) {
+        self.state.study_running.set(false);
         self.pool.with_value(|p| {
             if let Some(p) = p {
                 p.cancel();
@@ -405,6 +438,14 @@ pub fn UncertaintyPanel() -> impl IntoView {
     });
     install_test_hook(p.parts, p.progress, p.log);
     let open = p.open;
+    // Opening the panel starts the pool and warms its workers while the study is being set up
+    // (once the page's first results are in: not beside the first run).
+    let state = p.state;
+    Effect::new(move |_| {
+        if open.get() && state.results.with(|r| r.is_some()) {
+            p.ensure_pool();
+        }
+    });
     view! {
         <details class="study uncertainty" data-testid="uncertainty" prop:open=move || open.get() on:toggle=move |ev| {
             use wasm_bindgen::JsCast;
