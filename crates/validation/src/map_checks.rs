@@ -83,17 +83,8 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
         let s = p.scenario();
         let (x, d) = (s.receiver.along_track, s.receiver.distance);
         let grid = MapGrid::with_receiver(vec![x - 20.0, x, x + 20.0], both_sides(&[d, 2.0 * d]), &s);
-        // The map refuses a wheel flat by name (its impacts move with the train); that refusal is
-        // what is checked for such a preset. With the plain line, the point is both together.
-        if s.excitation.discrete == crate::scenario::DiscreteSource::WheelFlat {
-            match chain.run_map(&s, &grid, &mut |_| {}) {
-                Err(e) if e.to_string().contains("excitation.discrete") => {
-                    lines.push(format!("{}: refused by name, as a wheel flat must be ({e})", p.id));
-                    continue;
-                }
-                other => return Err(format!("{}: a wheel flat's map must be refused by excitation.discrete, got {:?}", p.id, other.map(|_| ()))),
-            }
-        }
+        // With the plain line, the point is both together; a wheel flat's impacts are anchored on
+        // the scenario's receiver (ground::map_flat), so its point there is the single run too.
         let (_, map) = chain.run_map(&s, &grid, &mut |_| {}).map_err(|e| format!("{}: {e}", p.id))?;
         let mut sides = vec![(d, ctx.preset(&p.id)?)];
         if p.id == "reference" {
