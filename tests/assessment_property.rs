@@ -111,8 +111,11 @@ proptest! {
         prop_assert!(lv <= 20.0 * (ppv * 1e-3 / VDB_REFERENCE_M_PER_S).log10() + 1e-9);
         // MTVV: the maximum of the Wm-weighted 1 s running RMS, ≥ it everywhere.
         let mtvv = value(&a, "iso2631_mtvv_m_per_s2");
+        // (The assessment weights Wm and Wb through one complex inverse FFT, `weighted` through a
+        // real one: equal but for rounding, 1e-15 of the peak.)
         let wm_rms = linear_running_rms(&weighted(v, dt, Weighting::Wm), dt, 1.0);
-        prop_assert!(wm_rms.iter().all(|x| *x <= mtvv) && wm_rms.iter().any(|x| *x == mtvv));
+        let tol = 1e-13 * mtvv;
+        prop_assert!(wm_rms.iter().all(|x| *x <= mtvv + tol) && (max_of(&wm_rms) - mtvv).abs() <= tol, "{} against {mtvv}", max_of(&wm_rms));
         prop_assert!(a.curves.wm_rms_1s_m_per_s2.iter().all(|x| *x <= mtvv));
         // VDV over a period: (N · VDV⁴)^¼.
         let vdv = value(&a, "bs6472_vdv_passage_m_per_s175");

@@ -318,7 +318,7 @@ impl<'a> Quantities<'a> {
     fn wm_wb(&self) -> &[Vec<f64>; 2] {
         self.wm_wb.get_or_init(|| {
             let (n, r) = (self.v.len(), self.responses);
-            weighting::Response::apply_pair(&r.response(Weighting::Wm, n, self.dt), &r.response(Weighting::Wb, n, self.dt), self.spectrum())
+            weighting::Response::apply_pair(&r.response(Weighting::Wm, n, self.dt), &r.response(Weighting::Wb, n, self.dt), self.spectrum(), n)
         })
     }
 
@@ -332,7 +332,7 @@ impl<'a> Quantities<'a> {
 
     fn kb_f(&self) -> &[f64] {
         self.kb_f.get_or_init(|| {
-            let kb: Vec<f64> = self.responses.response(Weighting::Kb, self.v.len(), self.dt).apply_spectrum(self.spectrum()).iter().map(|x| x * 1e3).collect();
+            let kb: Vec<f64> = self.responses.response(Weighting::Kb, self.v.len(), self.dt).apply_spectrum(self.spectrum(), self.v.len()).iter().map(|x| x * 1e3).collect();
             exponential_running_rms(&kb, self.dt, 0.125)
         })
     }

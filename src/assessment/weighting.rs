@@ -210,7 +210,7 @@ impl Response {
         if self.h.is_empty() || !self.fits(x.len(), self.dt) {
             return Vec::new();
         }
-        self.apply_spectrum(&spectrum(x, self.dt, self.padded()))
+        self.apply_spectrum(&spectrum(x, self.dt, self.padded()), x.len())
     }
 
     /// The padded FFT length (0 for an empty table).
@@ -223,25 +223,26 @@ impl Response {
         !self.h.is_empty() && s.values.len() == self.h.len() && s.df == 1.0 / (self.padded() as f64 * self.dt)
     }
 
-    /// The weighted record from the padded record's spectrum `s` ([`padded_spectrum`]); empty when
-    /// `s` is not of the table's length and step.
-    pub fn apply_spectrum(&self, s: &Spectrum) -> Vec<f64> {
+    /// The weighted record (its first `len` samples: the record's own length, which may differ from
+    /// the one the table was made for) from the padded record's spectrum `s` ([`padded_spectrum`]);
+    /// empty when `s` is not of the table's padded length and step.
+    pub fn apply_spectrum(&self, s: &Spectrum, len: usize) -> Vec<f64> {
         if !self.takes(s) {
             return Vec::new();
         }
         let n = self.padded();
         let s = Spectrum { df: s.df, values: s.values.iter().zip(&self.h).map(|(v, h)| v * h).collect() };
         let mut y = inverse(&s, n);
-        y.truncate(self.len);
+        y.truncate(len);
         y
     }
 
     /// [`Response::apply_spectrum`] of two tables of one length and step through one complex
     /// inverse FFT: the two weighted records are real, so they come out as the real and the
     /// imaginary part of IFFT(S·H_a + i S·H_b) (equal to two real inverses but for rounding).
-    pub fn apply_pair(a: &Self, b: &Self, s: &Spectrum) -> [Vec<f64>; 2] {
-        if !a.takes(s) || !b.takes(s) || a.dt != b.dt || a.len != b.len {
-            return [a.apply_spectrum(s), b.apply_spectrum(s)];
+    pub fn apply_pair(a: &Self, b: &Self, s: &Spectrum, len: usize) -> [Vec<f64>; 2] {
+        if !a.takes(s) || !b.takes(s) || a.dt != b.dt {
+            return [a.apply_spectrum(s, len), b.apply_spectrum(s, len)];
         }
         let n = a.padded();
         let i = Complex64::new(0.0, 1.0);
@@ -258,7 +259,7 @@ impl Response {
         }
         inverse_dft_in_place(&mut buf);
         let scale = s.df;
-        let (ya, yb) = buf[..a.len.min(n)].iter().map(|z| (z.re * scale, z.im * scale)).unzip();
+        let (ya, yb) = buf[..len.min(n)].iter().map(|z| (z.re * scale, z.im * scale)).unzip();
         [ya, yb]
     }
 }
@@ -357,9 +358,9 @@ mod tests {
         let x: Vec<f64> = (0..3000).map(|i| (2.0 * PI * 9.0 * i as f64 * dt).sin() * (i as f64 / 3000.0) + 0.3 * (2.0 * PI * 40.0 * i as f64 * dt).cos()).collect();
         let r = Responses::default();
         let s = padded_spectrum(&x, dt);
-        let kb = r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&s);
+        let kb = r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&s, x.len());
         assert!(kb.iter().zip(weighted(&x, dt, Weighting::Kb)).all(|(p, q)| p.to_bits() == q.to_bits()));
-        let [wm, wb] = Response::apply_pair(&r.response(Weighting::Wm, x.len(), dt), &r.response(Weighting::Wb, x.len(), dt), &s);
+        let [wm, wb] = Response::apply_pair(&r.response(Weighting::Wm, x.len(), dt), &r.response(Weighting::Wb, x.len(), dt), &s, x.len());
         let mut worst: f64 = 0.0;
         for (got, w) in [(wm, Weighting::Wm), (wb, Weighting::Wb)] {
             let want = weighted(&x, dt, w);
@@ -370,7 +371,7 @@ mod tests {
         eprintln!("paired inverse against separate ones: worst {worst:.2e} of the peak");
         assert!(worst < 1e-14, "{worst}");
         // A spectrum of another padded length is not weighted.
-        assert!(r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&padded_spectrum(&[0.0; 9000], dt)).is_empty());
+        assert!(r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&padded_spectrum(&[0.0; 9000], dt), 9000).is_empty());
     }
 
     #[test]
