@@ -246,9 +246,9 @@ pub struct PlainLineOutput {
     /// `building::floor_history_at`).
     #[serde(default)]
     pub metrics: Vec<MetricExcess>,
-    /// With `receiver.building`, the same table at the ground surface (free field); empty and
-    /// absent from the JSON otherwise.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    /// With `receiver.building`, the same table at the ground surface (free field); empty
+    /// otherwise. No `skip_serializing_if`: the worker's bincode transport needs every field.
+    #[serde(default)]
     pub metrics_free_field: Vec<MetricExcess>,
 }
 

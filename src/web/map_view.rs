@@ -310,13 +310,21 @@ fn run_worker(m: MapState) {
     });
 }
 
+/// The card's heading names the source the map is of (a flat's impacts are not at a crossing).
+fn map_heading(source: crate::scenario::DiscreteSource) -> String {
+    match source {
+        crate::scenario::DiscreteSource::Crossing => "Map: the level around the crossing".into(),
+        other => format!("Map: the level around the track ({})", other.label()),
+    }
+}
+
 #[component]
 pub fn MapCard() -> impl IntoView {
     let m = MapState::new(expect_context::<AppState>());
     run_worker(m);
     view! {
         <section class="stage-card map-card" data-testid="card-map" aria-label="Map">
-            <header><h2>"Map: the level around the crossing"</h2></header>
+            <header><h2>{move || map_heading(m.state.scenario.with(|s| s.excitation.discrete))}</h2></header>
             <p class="explain">"Every receiver of the map is the single run with the receiver moved there. Click the map to move the receiver (the results and the link follow)."</p>
             <MapControls m=m/>
             <MapStatus m=m/>

@@ -434,9 +434,14 @@ mod tests {
     /// and without a building at the receiver.
     #[test]
     fn partial_then_rest_joins_into_the_complete_results() {
-        let mut housed = Scenario::default();
-        housed.receiver.building = Some((crate::building::presets::BUILDING_PRESETS[1].building)());
-        for s in [Scenario::default(), housed] {
+        let house = |mut s: Scenario| {
+            s.receiver.building = Some((crate::building::presets::BUILDING_PRESETS[1].building)());
+            s
+        };
+        let preset = |k: &str| crate::scenario::presets::find(k).unwrap_or_else(|| panic!("preset {k}")).scenario();
+        // The plain line's table indoors and at the ground (`metrics_free_field`) crosses too.
+        let plain = preset("plain-line-iso3095");
+        for s in [Scenario::default(), house(Scenario::default()), plain.clone(), house(plain), preset("wheel-flat-50mm-80kmh")] {
             partial_then_rest(&s);
         }
     }

@@ -91,8 +91,10 @@ test('editing the speed updates the fragment with replaceState (no history entry
 test('reloading the edited URL restores the scenario', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
+  const before = await page.evaluate(() => location.hash);
   await setField(page, 'field-speed', '123');
-  await page.waitForFunction(() => location.hash.startsWith('#s2.reference.'));
+  // The link is written once the edit's results are drawn (issue 27: not at every request).
+  await page.waitForFunction((h) => location.hash.startsWith('#s2.reference.') && location.hash !== h, before);
   await page.reload();
   await waitForResults(page);
   eq(await page.inputValue(speedBox), '123', 'speed after reload');

@@ -550,13 +550,22 @@ fn assess(a: Assess) -> Outcome {
 fn plain_line_text(results: &Results, history: &crossvib::ground::TimeHistory, both: &crossvib::assessment::Assessment) -> Result<String, Failure> {
     let Some(p) = results.plain_line.as_ref() else { return Ok(String::new()) };
     let mut out = String::from("\nplain line (excitation.roughness): the assessment is of the whole excitation, crossing and plain line\n");
-    if !history.plain_line_m_per_s.is_empty() {
-        let table = crossvib::assessment::plain_line::excess_table(history, both, &results.scenario.assessment, &Default::default()).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
-        out.push_str(&format!("{:<30} {:>14} {:>12} {:>12} {:>10}  unit\n", "metric (free field)", "crossing alone", "plain line", "both", "excess dB"));
-        for m in &table {
+    let rows = |out: &mut String, at: &str, table: &[crossvib::ground::plain_line::MetricExcess]| {
+        out.push_str(&format!("{:<30} {:>14} {:>12} {:>12} {:>10}  unit\n", format!("metric ({at})"), "crossing alone", "plain line", "both", "excess dB"));
+        for m in table {
             let excess = m.excess_db.map_or("-".to_string(), |e| format!("{e:+.1}"));
             out.push_str(&format!("{:<30} {:>14.5} {:>12.5} {:>12.5} {:>10}  {}\n", m.key, m.crossing_only, m.plain_line, m.both, excess, m.unit));
         }
+    };
+    // With a building the chain's table is the floor's (`plain_line.metrics`), shown first.
+    if results.building.is_some() && !p.metrics_free_field.is_empty() {
+        out.push_str(&format!("at: {}\n", results.assessment_at));
+        rows(&mut out, "indoors", &p.metrics);
+        out.push('\n');
+    }
+    if !history.plain_line_m_per_s.is_empty() {
+        let table = crossvib::assessment::plain_line::excess_table(history, both, &results.scenario.assessment, &Default::default()).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
+        rows(&mut out, "free field", &table);
     }
     out.push_str(&format!("FTA 2018 Table 6-11 special-trackwork adjustment at the receiver: +{} dB (beside the excess above)\n", p.fta_special_trackwork_db));
     out.push_str("band Hz   plain line  crossing alone        both  crossing excess dB\n");

@@ -45,6 +45,33 @@ fn assess_prints_the_metrics_of_each_and_run_carries_them() {
     }
 }
 
+/// With a building, `assess` prints the plain line's table indoors first (the values of `run`'s
+/// `plain_line.metrics`, the floor's) and the free field's after it (`metrics_free_field`).
+#[test]
+fn assess_with_a_building_prints_the_indoor_table_then_the_free_field_one() {
+    let sc = preset();
+    let a = crossvib(&["assess", "--building", "apartment_block_concrete", "-"], Some(&sc));
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a.stderr));
+    let out = text(&a.stdout);
+    let r = crossvib(&["run", "--building", "apartment_block_concrete", "-"], Some(&sc));
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    let at = v["assessment_at"].as_str().unwrap();
+    let indoors = out.find(&format!("at: {at}\nmetric (indoors)")).unwrap_or_else(|| panic!("{out}"));
+    let free = out.find("metric (free field)").unwrap_or_else(|| panic!("{out}"));
+    assert!(indoors < free, "{out}");
+    let row = |from: usize| -> Vec<f64> {
+        let l = out[from..].lines().find(|l| l.starts_with("fta_lv_max_vdb ")).unwrap();
+        l.split_whitespace().skip(1).take(3).map(|c| c.parse().unwrap()).collect()
+    };
+    let pick = |table: &str| -> Vec<f64> {
+        let m = v["plain_line"][table].as_array().unwrap().iter().find(|m| m["key"] == "fta_lv_max_vdb").unwrap().clone();
+        ["crossing_only", "plain_line", "both"].map(|k| (m[k].as_f64().unwrap() * 1e5).round() / 1e5).to_vec()
+    };
+    assert_eq!(row(indoors), pick("metrics"));
+    assert_eq!(row(free), pick("metrics_free_field"));
+    assert_ne!(pick("metrics"), pick("metrics_free_field"));
+}
+
 /// `sweep` reports the plain line's L_V and the crossing's excess per run; `uncertainty` the plain
 /// line's metrics and the excess as output keys.
 #[test]
