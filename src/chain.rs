@@ -521,10 +521,14 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
     let t0 = clock();
     // One set of weighting responses for the record and its parts (the plain line's table).
     let responses = crate::assessment::weighting::Responses::default();
-    let mut free = crate::assessment::assess_with(h, &scenario.assessment, &responses);
-    if let (Ok(a), Some(p)) = (free.as_mut(), results.plain_line.as_mut()) {
-        // The record is the whole excitation; the table has each part alone (at the free field).
-        match crate::assessment::plain_line::excess_table(h, a, &scenario.assessment, &responses) {
+    // The record is the whole excitation; with the plain line the table has each part alone (at
+    // the free field), assessed beside the whole record.
+    let (mut free, part_values) = rayon::join(
+        || crate::assessment::assess_with(h, &scenario.assessment, &responses),
+        || results.plain_line.as_ref().map(|_| crate::assessment::plain_line::part_values(h, &scenario.assessment, &responses)),
+    );
+    if let (Ok(a), Some(p), Some(values)) = (free.as_mut(), results.plain_line.as_mut(), part_values) {
+        match values.map(|v| crate::assessment::plain_line::excess_rows(a, v)) {
             Ok(table) => {
                 // With a building, the table the verdicts read is indoors; the free field's stays beside it.
                 match crate::assessment::plain_line::excess_table_indoors(h, scenario, &crate::assessment::weighting::Responses::default()) {

@@ -39,18 +39,28 @@ pub fn excess_db(unit: &str, both: f64, plain: f64) -> Option<f64> {
 /// free-field assessment), or why not; the parts are weighted with `responses` (those of the
 /// whole record's assessment: the parts have its length and step).
 pub fn excess_table(h: &TimeHistory, both: &Assessment, inputs: &AssessmentInputs, responses: &Responses) -> Result<Vec<MetricExcess>, String> {
+    Ok(excess_rows(both, part_values(h, inputs, responses)?))
+}
+
+/// Every metric of [`super::METRICS`] on the crossing alone and on the plain line alone (the two
+/// records weighted in parallel where there are threads), or why not.
+pub fn part_values(h: &TimeHistory, inputs: &AssessmentInputs, responses: &Responses) -> Result<(Vec<f64>, Vec<f64>), String> {
     let (crossing, plain) = parts(h).ok_or("the record has no plain-line part")?;
     let keys = METRICS.map(|m| m.0);
-    let c = metric_values_with(&crossing, inputs, keys, responses)?;
-    let p = metric_values_with(&plain, inputs, keys, responses)?;
-    Ok(METRICS
+    let (c, p) = rayon::join(|| metric_values_with(&crossing, inputs, keys, responses), || metric_values_with(&plain, inputs, keys, responses));
+    Ok((c?, p?))
+}
+
+/// [`excess_table`]'s rows from the parts' values ([`part_values`]) and the whole record's assessment.
+pub fn excess_rows(both: &Assessment, (c, p): (Vec<f64>, Vec<f64>)) -> Vec<MetricExcess> {
+    METRICS
         .iter()
         .zip(c.into_iter().zip(p))
         .map(|(m, (c, p))| {
             let b = both.value(m.0).unwrap_or(f64::NAN);
             MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) }
         })
-        .collect())
+        .collect()
 }
 
 /// [`excess_table`] indoors, with `s.receiver.building`: the record and each part through the

@@ -274,7 +274,8 @@ pub fn padded_spectrum(v: &[f64], dt: f64) -> Spectrum {
 /// for the next records of the same step and padded length (another record gets its own, uncached).
 #[derive(Debug, Default)]
 pub struct Responses {
-    cells: [std::cell::OnceCell<Response>; 3],
+    // `OnceLock`: the parts of a plain-line record are weighted in parallel with the same tables.
+    cells: [std::sync::OnceLock<Response>; 3],
 }
 
 impl Responses {
