@@ -217,8 +217,11 @@ const bench = await blank.evaluate(async (runs) => {
   // A long train (cargo bench --bench chain: "chain, 20 vehicle(s), no cache").
   w.postMessage(JSON.stringify({ kind: 'bench', id: 3, runs: 3, vehicles: 20 }));
   const long = await reply('bench');
+  // The plain line's share (issue 25: at most 20 % of a run): the preset with ISO 3095 roughness.
+  w.postMessage(JSON.stringify({ kind: 'bench', id: 4, runs, plain_line: true }));
+  const plain = await reply('bench');
   w.terminate();
-  return { warm: warm.total_ms[0], warmStages: warm.stages_ms, total: m.total_ms, stages: m.stages_ms, long: long.total_ms };
+  return { warm: warm.total_ms[0], warmStages: warm.stages_ms, total: m.total_ms, stages: m.stages_ms, long: long.total_ms, plain: plain.total_ms };
 }, workerRuns);
 await blank.close();
 await browser.close();
@@ -273,6 +276,7 @@ console.log(`worker: whole chain, no cache (fresh chain per run, after one warm-
 console.log(`  the warm-up run's stages (ms): ${Object.entries(bench.warmStages).map(([k, v]) => `${k} ${v[0].toFixed(1)}`).join(', ')}`);
 console.log(`  stages (min ms): ${Object.entries(bench.stages).map(([k, v]) => `${k} ${minOf(v).toFixed(1)}`).join(', ')}`);
 console.log(`worker: 20 vehicles, no cache: ${fmt(bench.long)}`);
+console.log(`worker: with the plain line (plain-line-iso3095), no cache: ${fmt(bench.plain)}; the plain line adds ${(100 * (median(bench.plain) / median(bench.total) - 1)).toFixed(1)} % (medians), ${(100 * (minOf(bench.plain) / minOf(bench.total) - 1)).toFixed(1)} % (minima)`);
 for (const kind of [...new Set(alone.map((a) => a[0]))]) {
   const a = alone.filter((x) => x[0] === kind);
   console.log(`worker alone (no page beside it), ${kind}${kind === 'first' ? ' run' : ' edit'} → last message: ${fmt(a.map((x) => x[1]))}; CPU of the worker threads median ${median(a.map((x) => x[2])).toFixed(0)} ms`);

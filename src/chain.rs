@@ -460,7 +460,7 @@ impl Chain {
             return self.run_stages(scenario, progress, &mut |_| {}, ground);
         }
         let (span, results) =
-            crate::ground::map::beside(|| crate::ground::map::span_transfer(scenario, grid, &mut |_| {}), || self.run_stages(scenario, progress, &mut |_| {}, ground));
+            crate::parallel::beside(|| crate::ground::map::span_transfer(scenario, grid, &mut |_| {}), || self.run_stages(scenario, progress, &mut |_| {}, ground));
         if let Some(span) = span {
             self.cache.map.insert(span?);
         }
@@ -523,7 +523,7 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
     let responses = crate::assessment::weighting::Responses::default();
     // The record is the whole excitation; with the plain line the table has each part alone (at
     // the free field), assessed beside the whole record.
-    let (mut free, part_values) = rayon::join(
+    let (mut free, part_values) = crate::parallel::join(
         || crate::assessment::assess_with(h, &scenario.assessment, &responses),
         || results.plain_line.as_ref().map(|_| crate::assessment::plain_line::part_values(h, &scenario.assessment, &responses)),
     );

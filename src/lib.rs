@@ -78,6 +78,7 @@ pub mod geometry;
 pub mod ground;
 pub mod interp;
 pub mod linalg;
+pub mod parallel;
 pub mod plots;
 pub mod receptance;
 pub mod results;

@@ -3,7 +3,7 @@
 //!
 //! Order, bottom to top: scenario → geometry → dynamics → roughness → ground → assessment → results
 //! (the record of every stage's output) → chain (runs the stages) → study (runs chains). The neutral
-//! helpers (signal, interp, linalg, receptance, roots, format, error) import no stage. Above them all,
+//! helpers (signal, interp, linalg, receptance, roots, format, error, parallel) import no stage. Above them all,
 //! plots and web draw what the chain returns; no stage or helper imports them (their own imports are
 //! not checked here). Validation is a crate of its own (crates/validation), which the library cannot
 //! import at all.
@@ -13,7 +13,7 @@ use std::path::Path;
 /// The chain's modules, bottom to top.
 const CHAIN: [&str; 10] = ["scenario", "geometry", "dynamics", "roughness", "ground", "building", "assessment", "results", "chain", "study"];
 /// Importable by every module; import no chain module.
-const NEUTRAL: [&str; 7] = ["signal", "interp", "linalg", "receptance", "roots", "format", "error"];
+const NEUTRAL: [&str; 8] = ["signal", "interp", "linalg", "receptance", "roots", "format", "error", "parallel"];
 /// Presentation and checks: above the chain.
 const ABOVE: [&str; 2] = ["plots", "web"];
 

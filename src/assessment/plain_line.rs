@@ -47,7 +47,7 @@ pub fn excess_table(h: &TimeHistory, both: &Assessment, inputs: &AssessmentInput
 pub fn part_values(h: &TimeHistory, inputs: &AssessmentInputs, responses: &Responses) -> Result<(Vec<f64>, Vec<f64>), String> {
     let (crossing, plain) = parts(h).ok_or("the record has no plain-line part")?;
     let keys = METRICS.map(|m| m.0);
-    let (c, p) = rayon::join(|| metric_values_with(&crossing, inputs, keys, responses), || metric_values_with(&plain, inputs, keys, responses));
+    let (c, p) = crate::parallel::join(|| metric_values_with(&crossing, inputs, keys, responses), || metric_values_with(&plain, inputs, keys, responses));
     Ok((c?, p?))
 }
 

@@ -22,6 +22,7 @@
 //! evaluates each point's receiver time history (`assessment::map` implements it, with the
 //! distance curves and their FTA base curves), so the chain's arrows point one way.
 
+use crate::parallel::{beside, par_map};
 use super::energy::{polar, DelayedSumWeights};
 use super::history::{self, DynamicPart, MovingLoads};
 use super::TimeHistory;
@@ -747,36 +748,6 @@ fn point_metric(
     let both: Vec<f64> = values.iter().map(|v| v.0).collect();
     let excess = m.metric.excess(&h, at, &both).ok();
     Ok((values, excess))
-}
-
-/// Maps the items in parallel natively (rayon) and in order in the browser's worker.
-#[cfg(not(target_arch = "wasm32"))]
-pub(super) fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
-    use rayon::prelude::*;
-    items.par_iter().map(f).collect()
-}
-
-#[cfg(target_arch = "wasm32")]
-pub(super) fn par_map<T, R>(items: &[T], f: impl Fn(&T) -> R) -> Vec<R> {
-    items.iter().map(f).collect()
-}
-
-/// `a` on a rayon thread beside `main` on the calling thread (which may report progress) natively,
-/// one after the other in the browser's worker. `a`'s result is `None` only if it did not run.
-#[cfg(not(target_arch = "wasm32"))]
-pub fn beside<A: Send, B>(a: impl FnOnce() -> A + Send, main: impl FnOnce() -> B) -> (Option<A>, B) {
-    let mut out = None;
-    // The scope returns once its spawned work is done.
-    let b = rayon::in_place_scope(|sc| {
-        sc.spawn(|_| out = Some(a()));
-        main()
-    });
-    (out, b)
-}
-
-#[cfg(target_arch = "wasm32")]
-pub fn beside<A, B>(a: impl FnOnce() -> A, main: impl FnOnce() -> B) -> (Option<A>, B) {
-    (Some(a()), main())
 }
 
 #[cfg(test)]

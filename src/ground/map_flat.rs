@@ -101,7 +101,7 @@ impl FlatSites {
         counts.sort_unstable();
         counts.dedup();
         let c = self.c;
-        self.weights = super::map::par_map(&counts, |&n| {
+        self.weights = crate::parallel::par_map(&counts, |&n| {
             let tau: Vec<f64> = (0..n).map(|m| m as f64 * c / speed).collect();
             (n, DelayedSumWeights::new(&forces.f_hz, &tau, &t.bands))
         });

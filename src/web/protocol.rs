@@ -56,12 +56,15 @@ pub enum Request {
     },
     /// Benchmark hook (`scripts/bench-web.mjs`): run the whole chain on the default scenario (with
     /// `vehicles` vehicles when not 0) `runs` times (at most [`MAX_BENCH_RUNS`]), each on a fresh
-    /// chain (no cache), as `cargo bench --bench chain` does natively.
+    /// chain (no cache), as `cargo bench --bench chain` does natively; with `plain_line`, on the
+    /// plain-line-iso3095 preset (the default with ISO 3095 limit roughness: the plain line's share).
     Bench {
         id: u64,
         runs: usize,
         #[serde(default)]
         vehicles: u32,
+        #[serde(default)]
+        plain_line: bool,
     },
     /// A mitigation study (`study::mitigate::run`): `base` and each of `measures` in `mode`,
     /// ranked by `rank_by`; answered by one [`Reply::Mitigation`] or [`Reply::Failed`].
@@ -379,11 +382,11 @@ mod tests {
         let grid = crate::ground::map::MapGrid::default_for(&Scenario::default());
         let map = Request::Map { id: 9, scenario: Box::new(Scenario::default()), grids: vec![grid], metric: Some("ppv_mm_per_s".into()) };
         assert_eq!(Request::from_json(&map.to_json()).unwrap(), map);
-        let bench = Request::Bench { id: 10, runs: 7, vehicles: 20 };
+        let bench = Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: true };
         assert_eq!(Request::from_json(&bench.to_json()).unwrap(), bench);
         // What scripts/bench-web.mjs sends.
-        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 0 });
-        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7,"vehicles":20}"#).unwrap(), bench);
+        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 0, plain_line: false });
+        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7,"vehicles":20}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: false });
     }
 
     /// A real map travels as JSON unchanged (its levels are finite: JSON has no NaN).

@@ -154,9 +154,10 @@ pub fn run() {
                     }
                 }
             }
-            Ok(Request::Bench { id, runs, vehicles }) => {
+            Ok(Request::Bench { id, runs, vehicles, plain_line }) => {
                 let (mut total_ms, mut stages_ms) = (Vec::new(), std::collections::BTreeMap::<String, Vec<f64>>::new());
-                let mut scenario = crate::scenario::Scenario::default();
+                let preset = plain_line.then(|| crate::scenario::presets::find("plain-line-iso3095")).flatten();
+                let mut scenario = preset.map(|p| p.scenario()).unwrap_or_default();
                 if vehicles > 0 {
                     scenario.vehicle.vehicles = vehicles;
                 }
