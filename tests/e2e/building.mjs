@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { waitForResults } from './lib.mjs';
+import { waitForResults, linkWritten } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
@@ -83,6 +83,7 @@ export function register(test, { sel, assert, eq }) {
       await page.locator(sel('card-assessment')).screenshot({ path: path.join(shots, `assessment-${w}.png`) });
       // The share link reopens the building.
       await page.waitForFunction(() => location.hash.startsWith('#s2.'));
+      await linkWritten(page);
       const link = await page.evaluate(() => location.href);
       const other = await browser.newPage();
       await other.setViewportSize({ width: w, height: h });

@@ -63,6 +63,13 @@ export function launchPersistent(userDataDir, extraArgs = []) {
 }
 
 /** Waits until the app shows results for the scenario on screen. */
+/** Resolves once the link of the results on screen is written: the app writes it from a timer it
+ *  sets in the animation frame after the results arrive (src/web/state.rs, `link_after_frame`); a
+ *  frame and timers queued after `waitForResults` run after those. */
+export async function linkWritten(page) {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(() => setTimeout(r, 0), 0))));
+}
+
 export async function waitForResults(page, timeout = 30000) {
   await page.waitForFunction(() => {
     const s = window.crossvibTest && window.crossvibTest.state();

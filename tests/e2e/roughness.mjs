@@ -7,7 +7,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { waitForResults } from './lib.mjs';
+import { waitForResults, linkWritten } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
@@ -84,6 +84,7 @@ export function register(test, { sel, assert, eq }) {
       eq(await page.textContent(sel('source-words')), 'crossing + ISO 3095 limit −6 dB roughness at 80 km/h', 'edited source in words');
       await page.waitForFunction(() => location.hash.startsWith('#s2.'));
       await page.locator(sel('group-source')).screenshot({ path: path.join(shots, `source-${w}.png`) });
+      await linkWritten(page);
       const link = await page.evaluate(() => location.href);
       const other = await browser.newPage();
       await other.setViewportSize({ width: w, height: h });

@@ -4,7 +4,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serve, launch, waitForResults } from './lib.mjs';
+import { serve, launch, waitForResults, linkWritten } from './lib.mjs';
 import { register as registerUncertainty } from './uncertainty.mjs';
 import { register as registerWords } from './words.mjs';
 import { register as registerWords3 } from './words3.mjs';
@@ -207,6 +207,7 @@ test('stage 2 can take R_R from the track on the ground (seed Fig. 3c option)', 
   await waitForResults(page);
   await page.waitForTimeout(100);
   assert((await canvasData(page, 'roughness')) !== before, 'roughness chart unchanged with the ground-model R_R');
+  await linkWritten(page);
   const reopened = await page.evaluate(() => location.hash);
   assert(reopened.startsWith('#s2.reference.'), `fragment carries the option: ${reopened}`);
   await page.goto('about:blank');
@@ -365,6 +366,7 @@ test('a share link opened in a new browser reproduces the scenario and the numbe
   await setField(page, 'soil-1-thickness', '2.5');
   await page.waitForFunction(() => /^#s2\.[a-z0-9-]+\.[^.]+\./.test(location.hash));
   await waitForResults(page);
+  await linkWritten(page);
   const link = await page.evaluate(() => location.href);
   const a = JSON.parse((await download(page, 'export-results')).text);
   const ctx2 = await browser.newContext({ acceptDownloads: true });
