@@ -61,6 +61,21 @@ pub struct HeatMap {
     /// More columns of the CSV export after the value, `(header, [iy][ix])` (the plain line's
     /// parts, `map_parts`).
     pub columns: Vec<(String, Vec<Vec<f64>>)>,
+    /// Where the discrete source is marked on the track, x [m], and its name ([`source_marker`]):
+    /// the crossing at 0 unless the scenario says otherwise; none for a wheel flat (it strikes the
+    /// rail all along the passage).
+    pub source: Option<(f64, String)>,
+}
+
+/// The discrete source's mark on the map's track: the crossing at x = 0, a rail joint at its
+/// position, none for a wheel flat.
+pub fn source_marker(s: &crate::scenario::Scenario) -> Option<(f64, String)> {
+    use crate::scenario::DiscreteSource;
+    match s.excitation.discrete {
+        DiscreteSource::Crossing => Some((0.0, "crossing".into())),
+        DiscreteSource::RailJoint => Some((s.excitation.rail_joint.position_m, "rail joint".into())),
+        DiscreteSource::WheelFlat => None,
+    }
 }
 
 /// The signed log coordinate of the plan view's y axis.
@@ -101,6 +116,7 @@ pub fn heat_map(map: &VibrationMap, band: Option<usize>, unit: &str, criterion_d
         criterion_db,
         cursor: None,
         columns: Vec::new(),
+        source: Some((0.0, "crossing".into())),
     }
 }
 
@@ -552,7 +568,7 @@ pub fn draw_heat_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, hm: &Hea
             }
         }
     }
-    // The track: two rails at ±0.75 m, the sleepers' band, and the crossing at x = 0.
+    // The track: two rails at ±0.75 m, the sleepers' band, and the discrete source (the crossing at x = 0).
     let (ul, ur) = (r.px_u(plan_u(2.0)), r.px_u(plan_u(-2.0)));
     area.draw(&Rectangle::new([(r.left as i32, ul as i32), (r.right as i32, ur as i32)], RGBColor(235, 230, 220).filled())).map_err(e)?;
     for (y, name) in [(RAIL_Y_M, "crossing rail"), (-RAIL_Y_M, "plain rail")] {
@@ -561,11 +577,11 @@ pub fn draw_heat_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, hm: &Hea
         let f = ("sans-serif", fs(10.0)).into_font().color(&grey).pos(Pos::new(HPos::Left, if y > 0.0 { VPos::Bottom } else { VPos::Top }));
         area.draw_text(name, &f, (r.left as i32 + px(4.0) as i32, v + if y > 0.0 { -(px(2.0) as i32) } else { px(2.0) as i32 })).map_err(e)?;
     }
-    if r.x.0 < 0.0 && r.x.1 > 0.0 {
-        let x = r.px_x(0.0) as i32;
+    if let Some((at, name)) = hm.source.as_ref().filter(|(at, _)| r.x.0 < *at && r.x.1 > *at) {
+        let x = r.px_x(*at) as i32;
         area.draw(&PathElement::new(vec![(x, ul as i32), (x, ur as i32)], RGBColor(213, 94, 0).stroke_width(px(4.0) as u32))).map_err(e)?;
         let f = ("sans-serif", fs(10.0)).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw_text("crossing", &f, (x + px(4.0) as i32, ((ul + ur) / 2.0) as i32)).map_err(e)?;
+        area.draw_text(name, &f, (x + px(4.0) as i32, ((ul + ur) / 2.0) as i32)).map_err(e)?;
     }
     // The receiver.
     if ok {
@@ -805,6 +821,18 @@ mod tests {
     /// The legend names only what is drawn: a criterion beyond the map's range (PPV's guide value
     /// far above the ground's) has no contour and no entry; the hatching only where a point is
     /// noise-limited; nothing before a map.
+    /// The track's mark: the crossing at 0, a rail joint at its position, none for a wheel flat
+    /// (its impacts are all along the passage).
+    #[test]
+    fn the_source_is_marked_where_it_acts() {
+        let preset = |k: &str| crate::scenario::presets::find(k).unwrap().scenario();
+        assert_eq!(source_marker(&preset("reference")), Some((0.0, "crossing".to_string())));
+        let mut joint = preset("dipped-joint");
+        joint.excitation.rail_joint.position_m = 12.0;
+        assert_eq!(source_marker(&joint), Some((12.0, "rail joint".to_string())));
+        assert_eq!(source_marker(&preset("wheel-flat-50mm-80kmh")), None);
+    }
+
     #[test]
     fn the_legend_names_only_what_the_map_draws() {
         use MapLegend::*;

@@ -38,7 +38,7 @@ pub use source::{crossing_excess_figure, source_words};
 pub use study::{study_figure, StudyMetric};
 pub use uncertainty::{criteria_csv, force_band_figure, ground_band_figure, method_words, metrics_csv, percentile_band_figure, ranking_csv, roughness_band_figure, sensitivity_figure, BandSet};
 pub use map_parts::{part_heat_map, MapPart};
-pub use map::{criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg, metric_distance_figure, metric_heat_map, plan_u, HeatMap, MapLegend, PlotRect};
+pub use map::{criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg, metric_distance_figure, metric_heat_map, plan_u, source_marker, HeatMap, MapLegend, PlotRect};
 pub use figure::{below_axis, cut_note, draw_figure, draw_figure_framed, Axis, Curve, Figure, LineKind, Scale, Table, XFrame};
 
 use crate::results::Results;

@@ -124,6 +124,9 @@ impl MapState {
             let chosen = |v: &VibrationMap| if shows_metric(metric, v) { metric_heat_map(v).unwrap_or_else(|| level(v)) } else { level(v) };
             let mut hm = map.with(|v| v.as_deref().map(chosen).unwrap_or_else(|| heat_map(&VibrationMap::default(), None, &u, None)));
             hm.cursor = cursor.get().and_then(|(iy, ix)| Some((*hm.x_m.get(ix)?, *hm.y_m.get(iy)?)));
+            if let Some(s) = map_scenario.get() {
+                hm.source = crate::plots::source_marker(&s);
+            }
             hm
         });
         MapState {
