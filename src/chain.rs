@@ -519,7 +519,8 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         return;
     };
     let t0 = clock();
-    // One set of weighting responses for the record and its parts (the plain line's table).
+    // One set of weighting responses for the record, its parts (the plain line's table) and the
+    // floor's records (they pad to the ground's FFT length).
     let responses = crate::assessment::weighting::Responses::default();
     // The record is the whole excitation; with the plain line the table has each part alone (at
     // the free field), assessed beside the whole record.
@@ -531,7 +532,7 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         match values.map(|v| crate::assessment::plain_line::excess_rows(a, v)) {
             Ok(table) => {
                 // With a building, the table the verdicts read is indoors; the free field's stays beside it.
-                match crate::assessment::plain_line::excess_table_indoors(h, scenario, &crate::assessment::weighting::Responses::default()) {
+                match crate::assessment::plain_line::excess_table_indoors(h, scenario, &responses) {
                     None => p.metrics = table,
                     Some(Ok(indoors)) => (p.metrics, p.metrics_free_field) = (indoors, table),
                     Some(Err(e)) => {

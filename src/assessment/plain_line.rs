@@ -53,13 +53,16 @@ pub fn part_values(h: &TimeHistory, inputs: &AssessmentInputs, responses: &Respo
 
 /// [`excess_table`]'s rows from the parts' values ([`part_values`]) and the whole record's assessment.
 pub fn excess_rows(both: &Assessment, (c, p): (Vec<f64>, Vec<f64>)) -> Vec<MetricExcess> {
+    rows(METRICS.iter().map(|m| both.value(m.0).unwrap_or(f64::NAN)).collect(), c, p)
+}
+
+/// One row per metric of [`super::METRICS`] from its values on both, the crossing alone and the
+/// plain line alone, with the excess.
+fn rows(b: Vec<f64>, c: Vec<f64>, p: Vec<f64>) -> Vec<MetricExcess> {
     METRICS
         .iter()
-        .zip(c.into_iter().zip(p))
-        .map(|(m, (c, p))| {
-            let b = both.value(m.0).unwrap_or(f64::NAN);
-            MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) }
-        })
+        .zip(b.into_iter().zip(c.into_iter().zip(p)))
+        .map(|(m, (b, (c, p)))| MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) })
         .collect()
 }
 
@@ -76,11 +79,7 @@ pub fn excess_table_indoors(h: &TimeHistory, s: &Scenario, responses: &Responses
         let b = metric_values_with(&floor(h)?, &s.assessment, keys, responses)?;
         let c = metric_values_with(&floor(&crossing)?, &s.assessment, keys, responses)?;
         let p = metric_values_with(&floor(&plain)?, &s.assessment, keys, responses)?;
-        Ok(METRICS
-            .iter()
-            .zip(b.into_iter().zip(c.into_iter().zip(p)))
-            .map(|(m, (b, (c, p)))| MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) })
-            .collect())
+        Ok(rows(b, c, p))
     };
     Some(table())
 }

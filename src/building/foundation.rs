@@ -142,13 +142,7 @@ impl FoundationStiffness {
         let ln_f: Vec<f64> = (0..n).map(|i| f_lo.ln() + (f_hi / f_lo).ln() * i as f64 / (n - 1) as f64).collect();
         let form = Form::new(footprint.length_m, footprint.width_m);
         let each = |lf: &f64| compliance(soil, &form, 2.0 * PI * lf.exp());
-        #[cfg(not(target_arch = "wasm32"))]
-        let compliance = {
-            use rayon::prelude::*;
-            ln_f.par_iter().map(each).collect()
-        };
-        #[cfg(target_arch = "wasm32")]
-        let compliance = ln_f.iter().map(each).collect();
+        let compliance = crate::parallel::par_map(&ln_f, each);
         Self { ln_f, compliance, area_m2: footprint.length_m * footprint.width_m }
     }
 

@@ -148,15 +148,7 @@ fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density
     };
     let sols: Vec<_> = t.receiver_solutions().zip(&f_hz).collect();
     let points_at_top = sols.last().map_or(0, |e| points(*e.1));
-    let eval = |idx: &[usize]| -> Vec<C> {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            use rayon::prelude::*;
-            idx.par_iter().map(|&i| one(sols[i])).collect()
-        }
-        #[cfg(target_arch = "wasm32")]
-        idx.iter().map(|&i| one(sols[i])).collect()
-    };
+    let eval = |idx: &[usize]| -> Vec<C> { crate::parallel::par_map(idx, |&i| one(sols[i])) };
     let ln_f: Vec<f64> = f_hz.iter().map(|f| f.ln()).collect();
     let (ratio, computed) = match step {
         Some((step, tol)) => refined(&ln_f, step, tol, |a: C, b: C| (a - b).norm(), eval),
