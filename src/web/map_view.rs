@@ -208,8 +208,6 @@ fn run_worker(m: MapState) {
     // otherwise take a core from the next edit's run (issue 27: the page's edits ran at a third of
     // their speed beside a map of results already out of date). The first results map at once.
     let edited = StoredValue::new(false);
-    // Stops a running map (a restart of its worker, which loses that worker's stage cache: one
-    // chain run for the next map, against the rest of the running map's 3.5 runs).
     // A map still running for results that an edit or a study made out of date is stopped: its
     // worker is shut down (which loses that worker's stage cache, one chain run for the next map,
     // against the rest of a stale map's 3.5 runs) so that the edit's run or the study has the
@@ -327,7 +325,8 @@ pub fn MapCard() -> impl IntoView {
     run_worker(m);
     view! {
         <section class="stage-card map-card" data-testid="card-map" aria-label="Map">
-            <header><h2>{move || map_heading(m.state.scenario.with(|s| s.excitation.discrete))}</h2></header>
+            // The shown map's source (its track mark's), the scenario's before the first map.
+            <header><h2>{move || map_heading(m.map_scenario.with(|s| s.as_ref().map(|s| s.excitation.discrete)).unwrap_or_else(|| m.state.scenario.with(|s| s.excitation.discrete)))}</h2></header>
             <p class="explain">"Every receiver of the map is the single run with the receiver moved there. Click the map to move the receiver (the results and the link follow)."</p>
             <MapControls m=m/>
             <MapStatus m=m/>
