@@ -120,7 +120,7 @@ fn main() {
     // cache): the apartment block by each method (the physical one with its footprint average).
     {
         use crossvib::scenario::BuildingMethod;
-        let reps = 5;
+        let reps = 7;
         let apartment = crossvib::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)()).unwrap_or_default();
         let housed: Vec<(BuildingMethod, Scenario)> = [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical]
             .into_iter()
@@ -131,15 +131,19 @@ fn main() {
             })
             .collect();
         let mut cpu = vec![0.0; housed.len() + 1];
+        let mut wall = vec![f64::INFINITY; housed.len() + 1];
         for _ in 0..reps {
             for (i, sc) in std::iter::once(&s).chain(housed.iter().map(|h| &h.1)).enumerate() {
-                let c0 = common::tasks_cpu_ms();
+                let (c0, w0) = (common::tasks_cpu_ms(), std::time::Instant::now());
                 let _ = black_box(Chain::default().run(sc, &mut |_| {}));
+                wall[i] = wall[i].min(w0.elapsed().as_secs_f64() * 1e3);
                 cpu[i] += (common::tasks_cpu_ms() - c0) / reps as f64;
             }
         }
         for (i, (m, _)) in housed.iter().enumerate() {
-            println!("{:<44} {:+6.1} % ({:.1} → {:.1} ms CPU, mean of {reps} interleaved)", format!("  building adds, {} (CPU time)", crossvib::building::method_key(*m)), 100.0 * (cpu[i + 1] / cpu[0] - 1.0), cpu[0], cpu[i + 1]);
+            let key = crossvib::building::method_key(*m);
+            println!("{:<44} {:+6.1} % ({:.1} → {:.1} ms, min of {reps} interleaved)", format!("  building adds, {key} (wall time)"), 100.0 * (wall[i + 1] / wall[0] - 1.0), wall[0], wall[i + 1]);
+            println!("{:<44} {:+6.1} % ({:.1} → {:.1} ms CPU, mean of {reps} interleaved)", format!("  building adds, {key} (CPU time)"), 100.0 * (cpu[i + 1] / cpu[0] - 1.0), cpu[0], cpu[i + 1]);
         }
     }
     // The physical method's footprint average (issue 22): extra receivers across the footprint from
@@ -147,7 +151,7 @@ fn main() {
     if let Ok(t) = crossvib::ground::GroundTransfer::compute(&s) {
         for p in &crossvib::building::presets::BUILDING_PRESETS {
             let fp = (p.building)().footprint;
-            let (_, f_min) = bench(&format!("footprint average {} m × {} m", fp.length_m, fp.width_m), 1, 5, || crossvib::ground::footprint::average(&t, &s, &fp, 1.0));
+            let (_, f_min) = bench(&format!("footprint average {} m × {} m", fp.length_m, fp.width_m), 1, 5, || crossvib::ground::footprint::average(&t, &s, &fp));
             println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * f_min / chain_min);
         }
     }

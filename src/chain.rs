@@ -265,8 +265,7 @@ impl Chain {
         if !ground {
             return Ok(results);
         }
-        self.run_ground(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
-        let average = self.footprint_average(scenario, &mut results);
+        let average = self.ground_and_footprint(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
         run_building(scenario, &mut results, clock, average);
         run_assessment(scenario, &mut results, clock);
         progress(Progress { stage: "done", fraction: 1.0, stage_fraction: 1.0 });
@@ -331,21 +330,48 @@ impl Chain {
 }
 
 impl Chain {
-    /// The ground's free field averaged over the building's footprint (the physical method's
-    /// kinematic interaction), from the transfer functions stage 3 used (cached), timed as
-    /// `ground_footprint`; `None` for the table methods or without them.
-    fn footprint_average(&mut self, scenario: &Scenario, results: &mut Results) -> Option<Arc<crate::ground::footprint::FootprintAverage>> {
+    /// Stage 3 and, for the physical method, the ground's free field averaged over the building's
+    /// footprint (its kinematic interaction), timed as `ground_footprint` and cached; `None` for the
+    /// table methods or without them. The average needs only the transfer functions: natively it
+    /// runs on a second thread beside the rest of stage 3 (the loads, the train, the record), in
+    /// the browser's worker before it.
+    fn ground_and_footprint(&mut self, scenario: &Scenario, results: &mut Results, progress: &mut dyn FnMut(f64)) -> Result<Option<Arc<crate::ground::footprint::FootprintAverage>>, ChainError> {
         use crate::ground::footprint;
-        let b = scenario.receiver.building.as_ref().filter(|b| b.method == crate::scenario::BuildingMethod::Physical)?;
+        let Some(b) = scenario.receiver.building.as_ref().filter(|b| b.method == crate::scenario::BuildingMethod::Physical) else {
+            self.run_ground(scenario, results, progress)?;
+            return Ok(None);
+        };
         let at_joint = stage3_at_source(scenario);
         let s = at_joint.as_ref().unwrap_or(scenario);
-        let key = footprint::key(s, &b.footprint, 1.0);
-        let (clock, c) = (self.clock, &mut self.cache);
-        cached(&mut c.footprint, key, "ground_footprint", results, clock, || {
-            let (t, _) = crate::ground::transfer_functions(s, &mut c.ground, clock)?;
-            Ok(Arc::new(footprint::average(&t, s, &b.footprint, 1.0)))
-        })
-        .ok()
+        let key = footprint::key(s, &b.footprint);
+        if let Some(slot) = self.cache.footprint.as_ref().filter(|slot| slot.key == key) {
+            let average = slot.value.clone();
+            self.run_ground(scenario, results, progress)?;
+            results.timing_ms.insert("ground_footprint".into(), 0.0);
+            results.cached.push("ground_footprint".into());
+            return Ok(Some(average));
+        }
+        // The transfer functions first, with the share of stage 3's progress they have there (a
+        // transfer computed here counts as stage 3's, as one computed before stage 2 does).
+        let clock = self.clock;
+        let (m1, _) = crate::ground::ground_milestones(s);
+        let (t, computed) = crate::ground::transfer_functions_with_progress(s, &mut self.cache.ground, clock, &mut |f| progress(f * m1))?;
+        if let Some(ms) = computed {
+            results.timing_ms.insert("ground_transfer".into(), ms);
+        }
+        let fp = &b.footprint;
+        let (average, ground) = crate::parallel::beside(
+            || {
+                let t0 = clock();
+                (Arc::new(footprint::average(&t, s, fp)), clock() - t0)
+            },
+            || self.run_ground(scenario, results, progress),
+        );
+        ground?;
+        let Some((average, ms)) = average else { return Ok(None) };
+        results.timing_ms.insert("ground_footprint".into(), ms);
+        self.cache.footprint = Some(Slot { key, value: average.clone() });
+        Ok(Some(average))
     }
 }
 

@@ -5,8 +5,10 @@
 //!   A(ω) = (1/LW) ∫∫ H(x, y, ω) dx dy / H(x_r, d, ω).
 //! The ground computes it from the same β-domain solutions and strip kernels as the map: the mean
 //! across the track in closed form (`FrequencySolution::receiver_kernel_band`: the mean of e^{iγy}
-//! over the width is a sinc in γ, integrated with the strip's own node rule), along the track by
-//! Gauss–Legendre points in x of that kernel's field (`receiver_field`); the building consumes it. Far from
+//! over the width is a sinc in γ, integrated with the strip's own node rule), and along the track
+//! in closed form too (`receiver_field_mean`: the mean of cos(βx) over the length, integrated with
+//! the β nodes' Filon rule; Gauss–Legendre points in x of the kernel's field are its check,
+//! [`average_by_points`]); the building consumes it. Far from
 //! the source, on a homogeneous halfspace, A → sinc(k̃W/2) with k̃ the Rayleigh wavenumber (the
 //! plane wave across the footprint), which the validation report checks.
 
@@ -35,9 +37,6 @@ pub struct FootprintAverage {
     /// The near edge was moved out to half the receiver distance (the footprint reached nearer the
     /// track than the transfer functions' wavenumbers serve).
     pub clipped: bool,
-    /// Gauss–Legendre points along the track at the highest frequency (across it the mean is
-    /// in closed form).
-    pub points_at_top: usize,
     /// Frequencies computed (the others interpolated).
     pub computed: usize,
 }
@@ -51,7 +50,7 @@ impl FootprintAverage {
 
 /// Gauss–Legendre points needed for e^{iφ} over an interval where φ changes by `phase` [rad]: a
 /// polynomial of degree ≈ phase + 10 represents it, which n = (phase + 10)/2 points integrate;
-/// `density` scales it (1 = the default, 2 for the convergence check).
+/// `density` scales it.
 fn points_for(phase: f64, density: f64) -> usize {
     ((density * 0.5 * (phase + 10.0)).ceil() as usize).clamp(MIN_POINTS, MAX_POINTS)
 }
@@ -68,20 +67,33 @@ const COARSE_STEP: usize = 16;
 const REFINE_TOL: f64 = 3e-3;
 
 /// A(ω) of `footprint` centred on `s`'s receiver, from the transfer functions `t` of `s` (its
-/// receiver distance): across the track in closed form, along it with Gauss–Legendre points chosen
-/// per frequency from the phase the slowest wave (0.9 × the slowest shear speed) turns along the
-/// near edge, times `density`.
+/// receiver distance): the mean in closed form across the track (the band kernel) and along it
+/// ([`FrequencySolution::receiver_field_mean`](super::transfer::FrequencySolution::receiver_field_mean)).
 /// Computed at every `COARSE_STEP`th receiver-grid frequency, then at each gap's midpoint: where
 /// it differs from the cubic in ln f through the nodes known so far by at most `REFINE_TOL`, the
 /// gap's other frequencies are interpolated (cubic in ln f on the nodes, now twice as dense: the
 /// error falls ≈ 16-fold), else both halves are refined again ([`average_every`] computes them all).
-pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
-    average_with(t, s, footprint, density, Some((COARSE_STEP, REFINE_TOL)))
+pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint) -> FootprintAverage {
+    average_with(t, s, footprint, Along::ClosedForm, Some((COARSE_STEP, REFINE_TOL)))
 }
 
 /// [`average`] computed at every receiver-grid frequency (the reference of its interpolation).
-pub fn average_every(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
-    average_with(t, s, footprint, density, None)
+pub fn average_every(t: &GroundTransfer, s: &Scenario, footprint: &Footprint) -> FootprintAverage {
+    average_with(t, s, footprint, Along::ClosedForm, None)
+}
+
+/// [`average_every`] with the mean along the track by Gauss–Legendre points in x of the band
+/// kernel's field instead of the closed form (its independent check): per frequency, from the
+/// phase the slowest wave (0.9 × the slowest shear speed) turns along the near edge, times
+/// `density`.
+pub fn average_by_points(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
+    average_with(t, s, footprint, Along::Points(density), None)
+}
+
+#[derive(Clone, Copy)]
+enum Along {
+    ClosedForm,
+    Points(f64),
 }
 
 /// Values at `n` abscissae `xs` (increasing) from `eval` on a subset: every `step`th and the last,
@@ -121,45 +133,48 @@ fn refined<T: interp::Linear + Default + Copy>(xs: &[f64], step: usize, tol: f64
     (known.iter().zip(xs).map(|(v, &x)| v.unwrap_or_else(|| interp::cubic_held(&nodes, &values, x).unwrap_or_default())).collect(), count)
 }
 
-fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64, step: Option<(usize, f64)>) -> FootprintAverage {
+fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, along: Along, step: Option<(usize, f64)>) -> FootprintAverage {
     let d = s.receiver.distance;
     let x_r = s.receiver.along_track;
     let near = (d - 0.5 * footprint.width_m).max(0.5 * d);
     let far = d + 0.5 * footprint.width_m;
     let (x0, x1) = (x_r - 0.5 * footprint.length_m, x_r + 0.5 * footprint.length_m);
-    let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
-    // Path-length change along the track on the near edge (where it is largest): from the nearest
-    // to the farthest point of the range.
-    let r = |x: f64| x.hypot(near);
-    let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
     let f_hz = t.receiver_grid.frequencies().to_vec();
-    let points = |f: f64| points_for(2.0 * PI * f / c_slow * along_path, density);
     let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> C {
-        let (xs, wx) = rule_on(x0, x1, points(f));
         // Across the track: one kernel of the mean over the width; the centre's is the solution's
         // own (the receiver's transfer, at `d`).
-        let kernels = [sol.receiver_kernel_band(near, far)];
-        let offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
-        let mut field = Vec::new();
-        sol.receiver_field(&kernels, &offsets, &mut field);
+        let band = sol.receiver_kernel_band(near, far);
         let centre = on_side(s.receiver.side, sol.receiver(x_r.abs())).0;
-        let sum: C = wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum();
+        let sum = match along {
+            Along::ClosedForm => on_side(s.receiver.side, sol.receiver_field_mean(&band, x0, x1)).0,
+            Along::Points(density) => {
+                let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
+                // Path-length change along the track on the near edge (where it is largest): from
+                // the nearest to the farthest point of the range.
+                let r = |x: f64| x.hypot(near);
+                let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
+                let (xs, wx) = rule_on(x0, x1, points_for(2.0 * PI * f / c_slow * along_path, density));
+                let offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
+                let mut field = Vec::new();
+                sol.receiver_field(&[band], &offsets, &mut field);
+                wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum()
+            }
+        };
         if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }
     };
     let sols: Vec<_> = t.receiver_solutions().zip(&f_hz).collect();
-    let points_at_top = sols.last().map_or(0, |e| points(*e.1));
     let eval = |idx: &[usize]| -> Vec<C> { crate::parallel::par_map(idx, |&i| one(sols[i])) };
     let ln_f: Vec<f64> = f_hz.iter().map(|f| f.ln()).collect();
     let (ratio, computed) = match step {
         Some((step, tol)) => refined(&ln_f, step, tol, |a: C, b: C| (a - b).norm(), eval),
         None => (eval(&(0..sols.len()).collect::<Vec<_>>()), sols.len()),
     };
-    FootprintAverage { ln_f, ratio, f_hz, clipped: near > d - 0.5 * footprint.width_m, points_at_top, computed }
+    FootprintAverage { ln_f, ratio, f_hz, clipped: near > d - 0.5 * footprint.width_m, computed }
 }
 
 /// The cache key of [`average`]: exactly the inputs it reads (those of the transfer functions, the
-/// receiver's position and side, the footprint's extent, the density).
-pub fn key(s: &Scenario, footprint: &Footprint, density: f64) -> String {
+/// receiver's position and side, the footprint's extent).
+pub fn key(s: &Scenario, footprint: &Footprint) -> String {
     serde_json::to_string(&(
         &s.soil,
         &s.soil_base,
@@ -171,7 +186,6 @@ pub fn key(s: &Scenario, footprint: &Footprint, density: f64) -> String {
         s.receiver.side,
         footprint.length_m,
         footprint.width_m,
-        density,
     ))
     .unwrap_or_default()
 }
@@ -233,9 +247,9 @@ mod tests {
         for p in &crate::building::presets::BUILDING_PRESETS {
             let fp = (p.building)().footprint;
             let t0 = std::time::Instant::now();
-            let full = average_every(&t, &s, &fp, 1.0);
+            let full = average_every(&t, &s, &fp);
             let t1 = std::time::Instant::now();
-            let sub = average(&t, &s, &fp, 1.0);
+            let sub = average(&t, &s, &fp);
             let t2 = std::time::Instant::now();
             let (worst, at) = full.ratio.iter().zip(&sub.ratio).zip(&full.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
             eprintln!("{}: {} of {} computed, max |ΔA| {worst:.2e} at {at:.1} Hz (|A| {:.3}), {:.0} ms -> {:.0} ms", p.key, sub.computed, full.f_hz.len(), full.at(at).norm(), (t1 - t0).as_secs_f64() * 1e3, (t2 - t1).as_secs_f64() * 1e3);
@@ -243,6 +257,24 @@ mod tests {
             // convergence check's 3e-3).
             assert!(sub.computed * 4 < full.f_hz.len() * 3, "{}", sub.computed);
             assert!(worst < 3e-3, "{}: {worst} at {at} Hz", p.key);
+        }
+    }
+
+    /// The closed-form mean along the track is the Gauss–Legendre mean of the band kernel's field
+    /// (four times the points the phase asks for), for each building preset's footprint on the
+    /// default scenario, at every receiver-grid frequency. Measured: 3.5e-9, 2.2e-10, 3.5e-6 (the
+    /// office's 40 m reach the 128-point cap; with 8× the points the others agree to 5e-14).
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release")]
+    fn the_closed_form_along_the_track_is_the_rule_over_points() {
+        let s = Scenario::default();
+        let t = GroundTransfer::compute(&s).unwrap();
+        for p in &crate::building::presets::BUILDING_PRESETS {
+            let fp = (p.building)().footprint;
+            let (closed, points) = (average_every(&t, &s, &fp), average_by_points(&t, &s, &fp, 4.0));
+            let (worst, at) = closed.ratio.iter().zip(&points.ratio).zip(&closed.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+            eprintln!("{}: max |A(closed) − A(points)| {worst:.2e} at {at:.1} Hz", p.key);
+            assert!(worst < 5e-6, "{}: {worst} at {at} Hz", p.key);
         }
     }
 

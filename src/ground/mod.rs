@@ -224,7 +224,7 @@ pub fn ground_response(
 
 /// The part of stage 3's estimated work done after the transfer functions and after the train
 /// transfer (scenario/cost.rs), for a progress fraction that follows the work.
-fn ground_milestones(s: &Scenario) -> (f64, f64) {
+pub(crate) fn ground_milestones(s: &Scenario) -> (f64, f64) {
     let c = crate::scenario::cost::estimate(s);
     let w = |name: &str| c.stages.iter().find(|x| x.stage == name).map_or(0.0, |x| x.work_s);
     let (a, b, l) = (w("ground_transfer"), w("ground_train"), w("ground_loads"));

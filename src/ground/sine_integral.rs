@@ -5,9 +5,15 @@
 //! continued fraction of Press et al., Numerical Recipes §6.9 (`cisi`) for 4 < x < 40, and by E1's
 //! asymptotic series (e^{−ix}/(ix)) Σ n! (i/x)^n (Abramowitz & Stegun 5.1.51) beyond, truncated at its
 //! smallest term (≈ √(2πx) e^{−x} < 1e-16 from x = 40); all to ≈ 1e-15.
+//! Those are the reference; [`q_with`] evaluates the same to ≈ 1e-15 faster (a footprint's mean
+//! needs a few thousand Q per frequency): the series by Horner in x² with its coefficients
+//! tabulated, and e^{ix}E1(ix), smooth and slowly varying, by Chebyshev interpolation on
+//! geometric pieces of [4, 5200] made once from the reference (the singularity at x = 0 lies nine
+//! half-widths from each piece, so 16 nodes leave ≈ 1e-17).
 
 use num_complex::Complex64;
 use std::f64::consts::FRAC_PI_2;
+use std::sync::OnceLock;
 
 type C = Complex64;
 
@@ -18,6 +24,61 @@ const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
 const SERIES_END: f64 = 4.0;
 const ASYMPTOTIC_FROM: f64 = 40.0;
 
+/// Chebyshev pieces of e^{ix}E1(ix): [4 r^j, 4 r^{j+1}] for j < PIECES, NODES nodes each; the
+/// asymptotic series beyond their end (≈ 4 terms there).
+const PIECE_RATIO: f64 = 1.25;
+const PIECES: usize = 32;
+const NODES: usize = 16;
+/// Terms of the series in x² (k ≤ 34: < 1e-18 for x ≤ 4).
+const SERIES_TERMS: usize = 17;
+
+struct Tables {
+    /// Σ_m re[m] z^m (z = x², m ≥ 1 at index m − 1) and x Σ_m im[m] z^m (m ≥ 0) of the series.
+    re: [f64; SERIES_TERMS],
+    im: [f64; SERIES_TERMS],
+    /// Chebyshev coefficients of e^{ix}E1(ix) on each piece.
+    cheb: Vec<[C; NODES]>,
+    ln_start: f64,
+    ln_ratio: f64,
+    end: f64,
+}
+
+fn tables() -> &'static Tables {
+    static T: OnceLock<Tables> = OnceLock::new();
+    T.get_or_init(|| {
+        // 1/(k·k!) with the signs of i^k: k = 2m (real part), k = 2m + 1 (imaginary part).
+        let (mut re, mut im) = ([0.0; SERIES_TERMS], [0.0; SERIES_TERMS]);
+        let mut fact = 1.0;
+        for k in 1..=(2 * SERIES_TERMS + 1) {
+            fact *= k as f64;
+            let (m, sign) = (k / 2, if (k / 2) % 2 == 0 { 1.0 } else { -1.0 });
+            let c = sign / (k as f64 * fact);
+            if k % 2 == 0 {
+                re[m - 1] = c;
+            } else if m < SERIES_TERMS {
+                im[m] = c;
+            }
+        }
+        let cheb = (0..PIECES)
+            .map(|j| {
+                let (a, b) = (SERIES_END * PIECE_RATIO.powi(j as i32), SERIES_END * PIECE_RATIO.powi(j as i32 + 1));
+                let u: Vec<f64> = (0..NODES).map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / NODES as f64).cos()).collect();
+                let f: Vec<C> = u.iter().map(|&u| e_e1_reference(0.5 * (a + b) + 0.5 * (b - a) * u)).collect();
+                std::array::from_fn(|k| {
+                    let sum: C = (0..NODES).map(|n| f[n] * (std::f64::consts::PI * k as f64 * (n as f64 + 0.5) / NODES as f64).cos()).sum();
+                    sum * (if k == 0 { 1.0 } else { 2.0 } / NODES as f64)
+                })
+            })
+            .collect();
+        Tables { re, im, cheb, ln_start: SERIES_END.ln(), ln_ratio: PIECE_RATIO.ln(), end: SERIES_END * PIECE_RATIO.powi(PIECES as i32) }
+    })
+}
+
+/// e^{ix}E1(ix) by the reference: the continued fraction below 40, the asymptotic series beyond.
+fn e_e1_reference(x: f64) -> C {
+    if x < ASYMPTOTIC_FROM { continued_fraction(x) } else { asymptotic(x) }
+}
+
 /// Q(x) = ∫_0^x (e^{it} − 1)/t dt (odd in Si, even in Cin: Q(−x) = conj Q(x)).
 pub fn q(x: f64) -> C {
     q_with(x, crate::signal::cis(x))
@@ -27,13 +88,41 @@ pub fn q(x: f64) -> C {
 pub fn q_with(x: f64, e_ix: C) -> C {
     let a = x.abs();
     let e = if x < 0.0 { e_ix.conj() } else { e_ix };
+    let t = tables();
     let v = if a <= SERIES_END {
-        series(a)
-    } else if a < ASYMPTOTIC_FROM {
-        from_e1(a, continued_fraction(a), e)
+        let z = a * a;
+        let (mut re, mut im) = (0.0, 0.0);
+        for m in (0..SERIES_TERMS).rev() {
+            re = re * z + t.re[m];
+            im = im * z + t.im[m];
+        }
+        C::new(re * z, im * a)
     } else {
-        from_e1(a, asymptotic(a), e)
+        let ln_a = a.ln();
+        let e_e1 = if a < t.end {
+            let j = (((ln_a - t.ln_start) / t.ln_ratio) as usize).min(PIECES - 1);
+            let lo = SERIES_END * PIECE_RATIO.powi(j as i32);
+            // u ∈ [−1, 1] on [lo, lo r]; Clenshaw.
+            let u = 2.0 * (a - lo) / (lo * (PIECE_RATIO - 1.0)) - 1.0;
+            let c = &t.cheb[j];
+            let (mut b1, mut b2) = (C::default(), C::default());
+            for k in (1..NODES).rev() {
+                (b1, b2) = (c[k] + b1 * (2.0 * u) - b2, b1);
+            }
+            c[0] + b1 * u - b2
+        } else {
+            asymptotic(a)
+        };
+        from_e1_ln(ln_a, e_e1, e)
     };
+    if x < 0.0 { v.conj() } else { v }
+}
+
+/// [`q`] by the reference branches (the tables' source and check).
+pub fn q_reference(x: f64) -> C {
+    let a = x.abs();
+    let e = crate::signal::cis(a);
+    let v = if a <= SERIES_END { series(a) } else { from_e1(a, e_e1_reference(a), e) };
     if x < 0.0 { v.conj() } else { v }
 }
 
@@ -96,9 +185,13 @@ fn asymptotic(x: f64) -> C {
 
 /// Q from e^{ix} E1(ix) and e^{ix}: Ci = −Re E1, Si = π/2 + Im E1.
 fn from_e1(x: f64, e_e1: C, e_ix: C) -> C {
+    from_e1_ln(x.ln(), e_e1, e_ix)
+}
+
+fn from_e1_ln(ln_x: f64, e_e1: C, e_ix: C) -> C {
     let e1 = e_e1 * e_ix.conj();
     let (ci, si) = (-e1.re, FRAC_PI_2 + e1.im);
-    C::new(ci - EULER_GAMMA - x.ln(), si)
+    C::new(ci - EULER_GAMMA - ln_x, si)
 }
 
 #[cfg(test)]
@@ -135,5 +228,20 @@ mod tests {
         }
         assert_eq!(q(0.0), C::default());
         assert_eq!(q(-2.0), q(2.0).conj());
+    }
+
+    /// The fast evaluation is the reference's (series, continued fraction, asymptotic series) on a
+    /// fine sweep over 0 … 6000, through every piece and across every hand-over.
+    #[test]
+    fn the_fast_q_is_the_reference() {
+        let mut worst = (0.0f64, 0.0);
+        for i in 0..=40000 {
+            let x = if i <= 30000 { 1e-4 + 0.01 * i as f64 } else { 300.0 * 1.0003f64.powi(i - 30000) };
+            let d = (q(x) - q_reference(x)).norm();
+            if d > worst.0 {
+                worst = (d, x);
+            }
+        }
+        assert!(worst.0 < 2e-15, "largest difference {:.2e} at x = {}", worst.0, worst.1);
     }
 }

@@ -270,7 +270,7 @@ fn add_receiver_weights(gamma: &[f64], b: f64, m: &Modes, d: f64, sc: &mut Scrat
 /// (increasing, from γ ≥ 0): the mean over ν ∈ [lo, hi] of the Filon weights of e^{iγν}. On each
 /// interval ∫ (e^{iγν} − 1)/γ dγ = Q(νγ_b) − Q(νγ_a) (`sine_integral::q`, entire at γ = 0) and
 /// ∫ (e^{iγν} − 1) dγ in closed form; the −1s cancel between hi and lo.
-fn mean_filon_weights(x: &[f64], lo: f64, hi: f64) -> Vec<C> {
+pub(super) fn mean_filon_weights(x: &[f64], lo: f64, hi: f64) -> Vec<C> {
     let mut out = vec![C::default(); x.len()];
     let width = hi - lo;
     for (nu, sign) in [(hi, 1.0), (lo, -1.0)] {

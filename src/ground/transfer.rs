@@ -535,6 +535,24 @@ impl FrequencySolution {
         self.receiver_field_with_half(kernels, xs, None, out);
     }
 
+    /// The mean over X ∈ [x0, x1] [m] along the track of a kernel's field (what
+    /// [`FrequencySolution::receiver_field`] gives at each X, averaged) in closed form: the mean of
+    /// the Filon cosine weights over the range is Re of the sine-integral weights
+    /// ([`super::strip::mean_filon_weights`]), exact for the kernel linear between the β nodes.
+    pub fn receiver_field_mean(&self, k: &ReceiverKernel, x0: f64, x1: f64) -> (C, C) {
+        let m = k.recv_s.len().min(k.recv_a.len()).min(self.beta.len());
+        if m < 2 {
+            return (C::default(), C::default());
+        }
+        if !(x1 - x0 > 1e-9 * x1.abs().max(1.0)) {
+            let mut w = Vec::new();
+            super::grid::filon_cos_weights_into(&self.beta[..m], x0, &mut w);
+            return rails_from_cos_weights(&w, &k.recv_s[..m], &k.recv_a[..m]);
+        }
+        let w: Vec<f64> = super::strip::mean_filon_weights(&self.beta[..m], x0, x1).iter().map(|c| c.re).collect();
+        rails_from_cos_weights(&w, &k.recv_s[..m], &k.recv_a[..m])
+    }
+
     /// [`FrequencySolution::receiver_field`], and with `half` = (kernels of the same lengths,
     /// indices into `xs`, output) the same of the half kernels at those offsets: one set of
     /// Filon weights serves both. Only their real parts are made (the kernels are even in β).

@@ -47,9 +47,9 @@ pub(super) static CHECKS: &[Check] = &[
     Check {
         id: "footprint-average-field",
         stage: Stage::Assessment,
-        title: "The ground's field averaged over the footprint with its phase: far on a halfspace it is the plane wave's sinc; convergence in the points",
-        reference: "homogeneous halfspace (the seed's lower layer, C_s = 660 m/s, η = 0.1), receivers at 30, 60, 120 m, footprint 1 m along × 10 m across: A(f) against sin(k̃W/2)/(k̃W/2), k̃ = ω/c_R (1 + iη)^{−1/2} (c_R the halfspace's Rayleigh speed); convergence: the default scenario and footprints against twice the Gauss points",
-        tolerance: "|A − sinc| < 0.11 at 10–80 Hz at every distance (what is achieved: the residual, ≈ 0.1 near the sinc's zeros, does not fall further from 60 to 120 m — the track is a line source of finite extent, the field falls as 1/√r across the footprint, and above 80 Hz at 120 m the field is e^{−8} down where the quadrature noise dominates); |A(n) − A(2n)| < 3e-3",
+        title: "The ground's field averaged over the footprint with its phase: far on a halfspace it is the plane wave's sinc; the closed form along the track against Gauss points",
+        reference: "homogeneous halfspace (the seed's lower layer, C_s = 660 m/s, η = 0.1), receivers at 30, 60, 120 m, footprint 1 m along × 10 m across: A(f) against sin(k̃W/2)/(k̃W/2), k̃ = ω/c_R (1 + iη)^{−1/2} (c_R the halfspace's Rayleigh speed); on the default scenario and the presets' footprints: the closed-form mean along the track against Gauss–Legendre points in x of the same kernel's field (four times the points the phase asks for), and the refined A (computed at some frequencies, cubic in ln f between) against A at every frequency",
+        tolerance: "|A − sinc| < 0.11 at 10–80 Hz at every distance (what is achieved: the residual, ≈ 0.1 near the sinc's zeros, does not fall further from 60 to 120 m — the track is a line source of finite extent, the field falls as 1/√r across the footprint, and above 80 Hz at 120 m the field is e^{−8} down where the quadrature noise dominates); closed form against points < 5e-6 (achieved 3.5e-6, the office's 40 m at the 128-point cap; 8× the points agree to 5e-14 on the others); refinement < 3e-3 (the transfer functions' own quadrature leaves ≈ 1e-3 of frequency-to-frequency jitter in A)",
         needs: Needs::Nothing,
         run: footprint_field,
     },
@@ -271,7 +271,7 @@ fn foundation_impedance(_: &Context) -> Result<Outcome, String> {
 }
 
 fn footprint_field(_: &Context) -> Result<Outcome, String> {
-    use crossvib::ground::footprint::{average, plane_wave_average};
+    use crossvib::ground::footprint::{average, average_by_points, average_every, plane_wave_average};
     use crossvib::ground::GroundTransfer;
     use crossvib::scenario::{Footprint, SoilLayer};
     use num_complex::Complex64 as C;
@@ -287,45 +287,52 @@ fn footprint_field(_: &Context) -> Result<Outcome, String> {
         s.soil = vec![layer.clone()];
         s.receiver.distance = d;
         let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
-        let a = average(&t, &s, &fp, 1.0);
+        let a = average(&t, &s, &fp);
         let sinc = |f: f64| plane_wave_average(C::new(2.0 * PI * f / c_r, 0.0) / C::new(1.0, eta).sqrt(), fp.width_m);
         let worst = a.f_hz.iter().zip(&a.ratio).filter(|(f, _)| (10.0..=80.0).contains(*f)).map(|(&f, &got)| ((got - sinc(f)).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
         far.push(worst.0);
         let at = |f: f64| format!("{f} Hz: A = {} against {}", fmt_c(a.at(f)), fmt_c(sinc(f)));
         o_details.push(format!("d = {d} m: max |A − sinc| {} at {} Hz; {}; {}; {}", sig(worst.0, 2), sig(worst.1, 3), at(20.0), at(63.0), at(160.0)));
     }
-    // Convergence on the default scenario (two-layer soil, receiver at 16 m) for each preset's footprint.
+    // The closed form along the track against Gauss–Legendre points in x of the band kernel's field
+    // (four times the points the phase asks for; the 128-point cap leaves 3.5e-6 for the office's
+    // 40 m), and the refined A against A at every frequency, on the
+    // default scenario (two-layer soil, receiver at 16 m) for each preset's footprint.
     let s = Scenario::default();
     let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
-    let mut worst_conv = 0.0f64;
+    let worst_of = |a: &crossvib::ground::footprint::FootprintAverage, b: &crossvib::ground::footprint::FootprintAverage| a.ratio.iter().zip(&b.ratio).zip(&a.f_hz).map(|((x, y), &f)| ((x - y).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+    let (mut worst_conv, mut worst_refine) = (0.0f64, 0.0f64);
     for p in &BUILDING_PRESETS {
         let fp = (p.building)().footprint;
-        let (a1, a2) = (average(&t, &s, &fp, 1.0), average(&t, &s, &fp, 2.0));
-        let (e, f_e) = a1.ratio.iter().zip(&a2.ratio).zip(&a1.f_hz).map(|((x, y), &f)| ((x - y).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+        let (every, points, refined) = (average_every(&t, &s, &fp), average_by_points(&t, &s, &fp, 4.0), average(&t, &s, &fp));
+        let ((e, f_e), (r, f_r)) = (worst_of(&every, &points), worst_of(&every, &refined));
         worst_conv = worst_conv.max(e);
+        worst_refine = worst_refine.max(r);
         o_details.push(format!(
-            "{} ({} m × {} m): max |A(n) − A(2n)| {} (at {} Hz) over {} frequencies, {} points along at the top (across: closed form); |A| at 8, 31.5, 125 Hz: {}, {}, {}",
+            "{} ({} m × {} m): max |A(closed form) − A(Gauss points)| {} (at {} Hz), refined at {} of {} frequencies: max |ΔA| {} (at {} Hz); |A| at 8, 31.5, 125 Hz: {}, {}, {}",
             p.key,
             fp.length_m,
             fp.width_m,
             sig(e, 2),
             sig(f_e, 3),
-            a1.f_hz.len(),
-            a1.points_at_top,
-            sig(a1.at(8.0).norm(), 3),
-            sig(a1.at(31.5).norm(), 3),
-            sig(a1.at(125.0).norm(), 3)
+            refined.computed,
+            every.f_hz.len(),
+            sig(r, 2),
+            sig(f_r, 3),
+            sig(every.at(8.0).norm(), 3),
+            sig(every.at(31.5).norm(), 3),
+            sig(every.at(125.0).norm(), 3)
         ));
     }
     let (near_e, far_e) = (far[0], far[far.len() - 1]);
     let mut o = Outcome::new(
-        format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; convergence {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2)),
-        far.iter().all(|&e| e < 0.11) && worst_conv < 3e-3,
+        format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; closed form against points {}; refinement {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2), sig(worst_refine, 2)),
+        far.iter().all(|&e| e < 0.11) && worst_conv < 5e-6 && worst_refine < 3e-3,
     );
     for d in o_details {
         o = o.detail(d);
     }
-    Ok(o.detail("A = mean of the crossing-rail transfer H(x, y) over the footprint per H at the receiver: across the track in closed form (the strip kernel of the mean over the width), along it Gauss–Legendre with points from the phase the slowest wave turns along the near edge"))
+    Ok(o.detail("A = mean of the crossing-rail transfer H(x, y) over the footprint per H at the receiver: across the track in closed form (the strip kernel of the mean over the width), along it in closed form (the mean of the β nodes' Filon cosine weights over the length); its check: Gauss–Legendre in x with four times the points the phase the slowest wave turns along the near edge asks for"))
 }
 
 fn fmt_c(z: num_complex::Complex64) -> String {
