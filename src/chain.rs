@@ -550,9 +550,14 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
     let responses = crate::assessment::weighting::Responses::default();
     // The record is the whole excitation; with the plain line the table has each part alone (at
     // the free field), assessed beside the whole record.
-    let (mut free, part_values) = crate::parallel::join(
+    // With a building the floor's record is assessed beside the free field's too.
+    let floor = results.building.as_ref().and_then(|b| Some((b.floor_time_history.as_ref()?, b.worst()?.floor_natural_frequency_hz)));
+    let (mut free, (part_values, indoor)) = crate::parallel::join(
         || crate::assessment::assess_with(h, &scenario.assessment, &responses),
-        || results.plain_line.as_ref().map(|_| crate::assessment::plain_line::part_values(h, &scenario.assessment, &responses)),
+        || {
+            let parts = results.plain_line.as_ref().map(|_| crate::assessment::plain_line::part_values(h, &scenario.assessment, &responses));
+            (parts, floor.map(|(fh, fe)| (crate::assessment::assess_with(fh, &scenario.assessment, &responses), fe)))
+        },
     );
     if let (Ok(a), Some(p), Some(values)) = (free.as_mut(), results.plain_line.as_mut(), part_values) {
         match values.map(|v| crate::assessment::plain_line::excess_rows(a, v)) {
@@ -571,13 +576,12 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
             Err(e) => results.warnings.push(crate::results::Warning { stage: "assessment".into(), message: format!("no plain-line metrics: {e}") }),
         }
     }
-    let floor = results.building.as_ref().and_then(|b| Some((b.floor_time_history.as_ref()?, b.worst()?.floor_natural_frequency_hz)));
-    match (free, floor) {
+    match (free, indoor) {
         (Err(e), _) => results.warn("assessment", format!("no assessment: {e}")),
         (Ok(a), None) => results.assessment = Some(a),
         // The floor's record (the ground's and 1 s of ringing) pads to the ground's FFT length:
         // the weightings' tables are shared.
-        (Ok(a), Some((fh, fe))) => match crate::assessment::assess_with(fh, &scenario.assessment, &responses) {
+        (Ok(a), Some((indoor, fe))) => match indoor {
             Ok(mut indoor) => {
                 let storey = scenario.receiver.building.as_ref().map_or(0, |b| b.storey);
                 results.assessment_at = format!("indoors (floor of storey {storey}, f_e = {} Hz)", crate::format::sig(fe, 3));

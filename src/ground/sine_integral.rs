@@ -8,8 +8,8 @@
 //! Those are the reference; [`q_with`] evaluates the same to ≈ 1e-15 faster (a footprint's mean
 //! needs a few thousand Q per frequency): the series by Horner in x² with its coefficients
 //! tabulated, and e^{ix}E1(ix), smooth and slowly varying, by Chebyshev interpolation on
-//! geometric pieces of [4, 5200] made once from the reference (the singularity at x = 0 lies nine
-//! half-widths from each piece, so 16 nodes leave ≈ 1e-17).
+//! geometric pieces of [4, 5200] made once from the reference (the singularity at x = 0 lies 17
+//! half-widths from each piece, so 11 nodes leave ≈ 1e-17).
 
 use num_complex::Complex64;
 use std::f64::consts::FRAC_PI_2;
@@ -26,9 +26,9 @@ const ASYMPTOTIC_FROM: f64 = 40.0;
 
 /// Chebyshev pieces of e^{ix}E1(ix): [4 r^j, 4 r^{j+1}] for j < PIECES, NODES nodes each; the
 /// asymptotic series beyond their end (≈ 4 terms there).
-const PIECE_RATIO: f64 = 1.25;
-const PIECES: usize = 32;
-const NODES: usize = 16;
+const PIECE_RATIO: f64 = 1.125;
+const PIECES: usize = 61;
+const NODES: usize = 11;
 /// Terms of the series in x² (k ≤ 34: < 1e-18 for x ≤ 4).
 const SERIES_TERMS: usize = 17;
 
@@ -36,8 +36,11 @@ struct Tables {
     /// Σ_m re[m] z^m (z = x², m ≥ 1 at index m − 1) and x Σ_m im[m] z^m (m ≥ 0) of the series.
     re: [f64; SERIES_TERMS],
     im: [f64; SERIES_TERMS],
-    /// Chebyshev coefficients of e^{ix}E1(ix) on each piece.
-    cheb: Vec<[C; NODES]>,
+    /// e^{ix}E1(ix) on each piece as a polynomial in u ∈ [−1, 1] (from its Chebyshev
+    /// interpolant; Horner's one multiply-add per degree is half Clenshaw's latency).
+    poly: Vec<[C; NODES]>,
+    /// Each piece's start and 2/width (u = (x − start)·2/width − 1).
+    affine: Vec<(f64, f64)>,
     ln_start: f64,
     ln_ratio: f64,
     end: f64,
@@ -64,14 +67,39 @@ fn tables() -> &'static Tables {
                 let (a, b) = (SERIES_END * PIECE_RATIO.powi(j as i32), SERIES_END * PIECE_RATIO.powi(j as i32 + 1));
                 let u: Vec<f64> = (0..NODES).map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / NODES as f64).cos()).collect();
                 let f: Vec<C> = u.iter().map(|&u| e_e1_reference(0.5 * (a + b) + 0.5 * (b - a) * u)).collect();
-                std::array::from_fn(|k| {
+                let cheb: [C; NODES] = std::array::from_fn(|k| {
                     let sum: C = (0..NODES).map(|n| f[n] * (std::f64::consts::PI * k as f64 * (n as f64 + 0.5) / NODES as f64).cos()).sum();
                     sum * (if k == 0 { 1.0 } else { 2.0 } / NODES as f64)
-                })
+                });
+                monomial(&cheb)
             })
             .collect();
-        Tables { re, im, cheb, ln_start: SERIES_END.ln(), ln_ratio: PIECE_RATIO.ln(), end: SERIES_END * PIECE_RATIO.powi(PIECES as i32) }
+        let affine = (0..PIECES).map(|j| SERIES_END * PIECE_RATIO.powi(j as i32)).map(|lo| (lo, 2.0 / (lo * (PIECE_RATIO - 1.0)))).collect();
+        Tables { re, im, poly: cheb, affine, ln_start: SERIES_END.ln(), ln_ratio: PIECE_RATIO.ln(), end: SERIES_END * PIECE_RATIO.powi(PIECES as i32) }
     })
+}
+
+/// The monomial coefficients (in u) of Σ_k c_k T_k(u): T_k's own coefficients are integers (exact).
+fn monomial(c: &[C; NODES]) -> [C; NODES] {
+    let mut out = [C::default(); NODES];
+    let (mut prev, mut cur) = ([0.0; NODES], [0.0; NODES]);
+    prev[0] = 1.0; // T_0
+    cur[1] = 1.0; // T_1
+    for (k, ck) in c.iter().enumerate() {
+        let t = if k == 0 { prev } else { cur };
+        for (o, &tm) in out.iter_mut().zip(&t) {
+            *o += ck * tm;
+        }
+        if k >= 1 {
+            // T_{k+1} = 2u T_k − T_{k−1}.
+            let mut next = [0.0; NODES];
+            for m in 0..NODES {
+                next[m] = if m > 0 { 2.0 * cur[m - 1] } else { 0.0 } - prev[m];
+            }
+            (prev, cur) = (cur, next);
+        }
+    }
+    out
 }
 
 /// e^{ix}E1(ix) by the reference: the continued fraction below 40, the asymptotic series beyond.
@@ -101,15 +129,15 @@ pub fn q_with(x: f64, e_ix: C) -> C {
         let ln_a = a.ln();
         let e_e1 = if a < t.end {
             let j = (((ln_a - t.ln_start) / t.ln_ratio) as usize).min(PIECES - 1);
-            let lo = SERIES_END * PIECE_RATIO.powi(j as i32);
-            // u ∈ [−1, 1] on [lo, lo r]; Clenshaw.
-            let u = 2.0 * (a - lo) / (lo * (PIECE_RATIO - 1.0)) - 1.0;
-            let c = &t.cheb[j];
-            let (mut b1, mut b2) = (C::default(), C::default());
-            for k in (1..NODES).rev() {
-                (b1, b2) = (c[k] + b1 * (2.0 * u) - b2, b1);
+            // u ∈ [−1, 1] on the piece.
+            let (c, (lo, scale)) = (&t.poly[j], t.affine[j]);
+            let u = (a - lo) * scale - 1.0;
+            let (mut re, mut im) = (0.0, 0.0);
+            for k in (0..NODES).rev() {
+                re = re * u + c[k].re;
+                im = im * u + c[k].im;
             }
-            c[0] + b1 * u - b2
+            C::new(re, im)
         } else {
             asymptotic(a)
         };
