@@ -98,6 +98,9 @@ fn surface_wave_speed(s: &Scenario) -> f64 {
     s.soil.first().map_or(f64::NAN, |l| l.rayleigh_wave_speed())
 }
 
+/// (foundation, floor) gains at a spectrum's bins.
+type BinGains = std::sync::Arc<Vec<(Complex64, Complex64)>>;
+
 /// Per-bin gain of one case at f [Hz]: (foundation, floor) velocity per free-field velocity.
 enum Gain {
     /// Table methods: one real gain pair per band of `band_hz`, and the bands' upper edges [Hz].
@@ -105,6 +108,8 @@ enum Gain {
     /// With the ground's footprint average A(ω) when the chain has it, else the plane wave's
     /// sinc(kW/2) at `c_r` (a map's points).
     Physical { c_r: f64, width: f64, f0: f64, zeta: f64, foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>, mass_per_area: f64, average: Option<std::sync::Arc<FootprintAverage>> },
+    /// A gain at the bins k·df of a spectrum (`tabulated`), and itself between them.
+    PerBin(BinGains, f64, Box<Gain>),
 }
 
 impl Gain {
@@ -122,8 +127,47 @@ impl Gain {
                 let h = foundation.as_ref().map_or(Complex64::new(1.0, 0.0), |k| k.response(f, *mass_per_area));
                 (h * a, h * a * physical::transmissibility(f, *f0, *zeta))
             }
+            Gain::PerBin(table, df, g) => {
+                let k = (f / df).round();
+                match table.get(k.max(0.0) as usize) {
+                    Some(&v) if (k * df - f).abs() <= 1e-9 * f.abs().max(*df) => v,
+                    _ => g.at(f),
+                }
+            }
         }
     }
+}
+
+impl Gain {
+    /// The gain at bin k (f = k·df) of the spectrum it was tabulated on.
+    fn at_bin(&self, k: usize, f: f64) -> (Complex64, Complex64) {
+        match self {
+            Gain::PerBin(table, ..) if k < table.len() => table[k],
+            _ => self.at(f),
+        }
+    }
+}
+
+/// `g` at the bins k·df, k < `bins`, of a spectrum (its band steps and the floor's history read
+/// each bin): made once per call, and once for all the calls that give the same `key` (a map's
+/// points share the building and the soil; their records take a score of lengths, the cache
+/// keeps the last `TABLES`).
+fn tabulated(g: Gain, bins: usize, df: f64, key: Option<String>) -> Gain {
+    /// The default map's 315 points have 17 record lengths (≈ 4 MB of tables in all).
+    const TABLES: usize = 24;
+    use std::sync::{Arc, Mutex};
+    static CACHE: Mutex<Vec<(String, BinGains)>> = Mutex::new(Vec::new());
+    if let Some(hit) = key.as_ref().and_then(|k| CACHE.lock().ok()?.iter().find(|(c, _)| c == k).map(|(_, t)| t.clone())) {
+        return Gain::PerBin(hit, df, Box::new(g));
+    }
+    let table: BinGains = Arc::new((0..bins).map(|k| g.at(k as f64 * df)).collect());
+    if let (Some(key), Ok(mut cache)) = (key, CACHE.lock()) {
+        if cache.len() >= TABLES {
+            cache.remove(0);
+        }
+        cache.push((key, table.clone()));
+    }
+    Gain::PerBin(table, df, Box::new(g))
 }
 
 /// The table methods' steps (foundation, floor) [dB] at a band of nominal centre `nominal` for f_e.
@@ -211,7 +255,19 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         .into_iter()
         .map(|fe| {
             let g = match b.method {
-                BuildingMethod::Physical => Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2, average: average.clone() },
+                BuildingMethod::Physical => {
+                    let g = Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2, average: average.clone() };
+                    match spectrum.as_ref().filter(|sp| sp.df > 0.0) {
+                        // Shared across calls only where the gain is the scenario's alone (no
+                        // footprint average: a map's points).
+                        Some(sp) => {
+                            // df to 12 digits: records of one length differ in their last bits.
+                            let key = average.is_none().then(|| serde_json::to_string(&(b, fe, c_r, &s.soil, s.soil_base, ground.band_hz.first(), ground.band_hz.last(), sp.values.len(), format!("{:.12e}", sp.df))).ok()).flatten();
+                            tabulated(g, sp.values.len(), sp.df, key)
+                        }
+                        None => g,
+                    }
+                }
                 _ => Gain::Bands(
                     nominal
                         .iter()
@@ -226,12 +282,14 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
             (fe, g)
         })
         .collect();
+    // |S_k|² once for every case's band steps.
+    let power: Vec<f64> = spectrum.as_ref().map_or_else(Vec::new, |sp| sp.values.iter().map(|v| v.norm_sqr()).collect());
     let cases: Vec<FloorCase> = gains
         .iter()
         .map(|(fe, g)| {
             let (foundation_step_db, floor_step_db): (Vec<f64>, Vec<f64>) = match g {
                 Gain::Bands(v, _) => v.iter().map(|&(a, f)| (20.0 * a.log10(), 20.0 * f.log10())).unzip(),
-                Gain::Physical { .. } => ground.band_hz.iter().map(|&c| physical_band_steps(g, &Band::containing(c), spectrum.as_ref())).unzip(),
+                Gain::Physical { .. } | Gain::PerBin(..) => ground.band_hz.iter().map(|&c| physical_band_steps(g, &Band::containing(c), spectrum.as_ref(), &power)).unzip(),
             };
             let foundation_db: Vec<f64> = ground.total_db.iter().zip(&foundation_step_db).map(|(l, a)| l + a).collect();
             let floor_db: Vec<f64> = foundation_db.iter().zip(&floor_step_db).map(|(l, f)| l + f).collect();
@@ -300,23 +358,29 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
 
 /// The physical method's band steps (foundation, floor) [dB]: energy ratios of the spectrum's band
 /// through the transfer, or of a spectrum flat across the band without one.
-fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>) -> (f64, f64) {
+fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>, power: &[f64]) -> (f64, f64) {
     let mut e = [0.0; 3];
-    let add = |e: &mut [f64; 3], f: f64, w: f64| {
-        let (a, t) = g.at(f);
+    let add = |e: &mut [f64; 3], (a, t): (Complex64, Complex64), w: f64| {
         e[0] += w;
         e[1] += w * a.norm_sqr();
         e[2] += w * t.norm_sqr();
     };
     if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= 4.0) {
+        let table = match g {
+            Gain::PerBin(t, ..) if t.len() >= s.values.len() && power.len() == s.values.len() => Some(&t[..]),
+            _ => None,
+        };
         for (k, w) in crate::signal::levels::interval_bins(s.values.len(), s.df, band.lower, band.upper) {
-            add(&mut e, s.frequency(k), s.values[k].norm_sqr() * w);
+            match table {
+                Some(t) => add(&mut e, t[k], power[k] * w),
+                None => add(&mut e, g.at_bin(k, s.frequency(k)), s.values[k].norm_sqr() * w),
+            }
         }
     }
     if !(e[0] > 0.0) {
         let n = 64;
         for i in 0..n {
-            add(&mut e, band.lower + (band.upper - band.lower) * (i as f64 + 0.5) / n as f64, 1.0);
+            add(&mut e, g.at(band.lower + (band.upper - band.lower) * (i as f64 + 0.5) / n as f64), 1.0);
         }
     }
     let [e0, e1, e2] = e;
@@ -332,7 +396,7 @@ fn padded_len(h: &TimeHistory) -> usize {
 /// longer, see [`padded_len`]), and the room's A-weighted sound pressure history [Pa].
 fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, full: bool) -> (TimeHistory, Vec<f64>) {
     let n_pad = 2 * (sp.values.len() - 1);
-    let gains: Vec<Complex64> = (0..sp.values.len()).map(|k| g.at(sp.frequency(k)).1).collect();
+    let gains: Vec<Complex64> = (0..sp.values.len()).map(|k| g.at_bin(k, sp.frequency(k)).1).collect();
     let through = |x: &fft::Spectrum, extra: &dyn Fn(f64) -> Complex64| -> Vec<f64> {
         let mut s = x.clone();
         for (k, v) in s.values.iter_mut().enumerate() {
@@ -424,6 +488,23 @@ mod tests {
             time_history: Some(TimeHistory { t_s: t, velocity_m_per_s: v.clone(), quasi_static_m_per_s: v, dynamic_m_per_s: Vec::new(), acceleration_m_per_s2: Vec::new(), band_limits_hz: [3.5, 280.0], ..Default::default() }),
             ..Default::default()
         }
+    }
+
+    /// The tabulated gain is the gain, bit for bit, at the bins and between them, and a second
+    /// table with the same key is the cached one.
+    #[test]
+    fn the_tabulated_gain_is_the_gain() {
+        let s = housed(Building { method: BuildingMethod::Physical, ..Default::default() });
+        let b = s.receiver.building.as_ref().unwrap();
+        let make = || Gain::Physical { c_r: 180.0, width: b.footprint.width_m, f0: 20.0, zeta: 0.05, foundation: foundation::stiffness_for(&s, 3.5, 280.0), mass_per_area: b.footprint.mass_per_area_kg_m2, average: None };
+        let df = 0.125;
+        let key = Some("the_tabulated_gain_is_the_gain".to_string());
+        let (t, direct) = (tabulated(make(), 4000, df, key.clone()), make());
+        for f in [0.0, 0.125, 3.5, 19.875, 20.0, 123.375, 499.875, 0.3, 20.01, 600.0] {
+            assert_eq!(t.at(f), direct.at(f), "{f} Hz");
+        }
+        let (Gain::PerBin(a, ..), Gain::PerBin(b, ..)) = (&t, &tabulated(make(), 4000, df, key)) else { panic!("not tabulated") };
+        assert!(std::sync::Arc::ptr_eq(a, b));
     }
 
     #[test]
