@@ -207,7 +207,7 @@ pub fn transfer_averaged(s: &Scenario, ground: &GroundOutput, average: Option<st
 }
 
 /// What a map's metric by the physical method leaves out (the chain's map warns with it).
-pub const MAP_PHYSICAL_NOTE: &str = "map: by the physical method a grid point's kinematic interaction is the plane wave's sin(kW/2)/(kW/2) across the footprint, not the single run's average of the ground's own field over it (one such average costs about a quarter of a run, per point); near the track this puts the map's indoor metrics well below the single run's (7–15 dB for the apartment block at 8–32 m on the default case, validation check map-building-single-receiver): read the single run at the point, or map with a table method";
+pub const MAP_PHYSICAL_NOTE: &str = "map: by the physical method a grid point's kinematic interaction is the plane wave's sin(kW/2)/(kW/2) across the footprint, not the single run's average of the ground's own field over it (one such average costs about a sixth of a run, per point); near the track this puts the map's indoor metrics well below the single run's (7–15 dB for the apartment block at 8–32 m on the default case, validation check map-building-single-receiver): read the single run at the point, or map with a table method";
 
 /// The floor's velocity (and acceleration) history "as if this building stood here" for a map
 /// point's free-field history `h` (bands from its own spectrum over its band limits, averaged over
