@@ -78,6 +78,15 @@ pub fn source_marker(s: &crate::scenario::Scenario) -> Option<(f64, String)> {
     }
 }
 
+/// The plan view's x-axis label: the discrete source where it acts (the track's x is the
+/// crossing's), none for a wheel flat.
+pub fn x_axis_label(source: Option<&(f64, String)>) -> String {
+    match source {
+        Some((x, name)) => format!("x along the track [m] ({name} at {}, travel →)", crate::format::sig(*x, 3)),
+        None => "x along the track [m] (travel →)".to_string(),
+    }
+}
+
 /// The signed log coordinate of the plan view's y axis.
 pub fn plan_u(y: f64) -> f64 {
     y.signum() * (1.0 + y.abs()).ln()
@@ -609,8 +618,8 @@ pub fn draw_heat_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, hm: &Hea
         area.draw_text(&format!("{xt:.0}"), &tick_font.clone().pos(Pos::new(HPos::Center, VPos::Top)), (x, r.bottom as i32 + px(6.0) as i32)).map_err(e)?;
         xt += step;
     }
-    let xl = "x along the track [m] (crossing at 0, travel →)";
-    area.draw_text(xl, &font(12.0).pos(Pos::new(HPos::Center, VPos::Top)), (((r.left + r.right) / 2.0) as i32, r.bottom as i32 + px(22.0) as i32)).map_err(e)?;
+    let xl = x_axis_label(hm.source.as_ref());
+    area.draw_text(&xl, &font(12.0).pos(Pos::new(HPos::Center, VPos::Top)), (((r.left + r.right) / 2.0) as i32, r.bottom as i32 + px(22.0) as i32)).map_err(e)?;
     let yticks: &[f64] = if style.compact { &[2.0, 10.0, 50.0] } else { &[2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0] };
     for &yt in yticks.iter().flat_map(|y| [*y, -*y]).collect::<Vec<_>>().iter().chain([0.0].iter()) {
         let u = plan_u(yt);
@@ -818,11 +827,8 @@ mod tests {
         }
     }
 
-    /// The legend names only what is drawn: a criterion beyond the map's range (PPV's guide value
-    /// far above the ground's) has no contour and no entry; the hatching only where a point is
-    /// noise-limited; nothing before a map.
     /// The track's mark: the crossing at 0, a rail joint at its position, none for a wheel flat
-    /// (its impacts are all along the passage).
+    /// (its impacts are all along the passage); the x axis names it too.
     #[test]
     fn the_source_is_marked_where_it_acts() {
         let preset = |k: &str| crate::scenario::presets::find(k).unwrap().scenario();
@@ -831,8 +837,14 @@ mod tests {
         joint.excitation.rail_joint.position_m = 12.0;
         assert_eq!(source_marker(&joint), Some((12.0, "rail joint".to_string())));
         assert_eq!(source_marker(&preset("wheel-flat-50mm-80kmh")), None);
+        assert_eq!(x_axis_label(source_marker(&preset("reference")).as_ref()), "x along the track [m] (crossing at 0, travel →)");
+        assert_eq!(x_axis_label(source_marker(&joint).as_ref()), "x along the track [m] (rail joint at 12, travel →)");
+        assert_eq!(x_axis_label(None), "x along the track [m] (travel →)");
     }
 
+    /// The legend names only what is drawn: a criterion beyond the map's range (PPV's guide value
+    /// far above the ground's) has no contour and no entry; the hatching only where a point is
+    /// noise-limited; nothing before a map.
     #[test]
     fn the_legend_names_only_what_the_map_draws() {
         use MapLegend::*;
