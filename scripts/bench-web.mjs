@@ -220,8 +220,15 @@ const bench = await blank.evaluate(async (runs) => {
   // The plain line's share (issue 25: at most 20 % of a run): the preset with ISO 3095 roughness.
   w.postMessage(JSON.stringify({ kind: 'bench', id: 4, runs, plain_line: true }));
   const plain = await reply('bench');
+  // The building's share (issue 22: at most 10 % of a run): the apartment block by a table method
+  // and by the physical one (whose footprint average the worker computes in turn, one thread).
+  const housed = {};
+  for (const [method, i] of [['din45672_3', 5], ['physical', 6]]) {
+    w.postMessage(JSON.stringify({ kind: 'bench', id: i, runs, building: method }));
+    housed[method] = (await reply('bench')).total_ms;
+  }
   w.terminate();
-  return { warm: warm.total_ms[0], warmStages: warm.stages_ms, total: m.total_ms, stages: m.stages_ms, long: long.total_ms, plain: plain.total_ms };
+  return { warm: warm.total_ms[0], warmStages: warm.stages_ms, total: m.total_ms, stages: m.stages_ms, long: long.total_ms, plain: plain.total_ms, housed };
 }, workerRuns);
 await blank.close();
 await browser.close();
@@ -277,6 +284,9 @@ console.log(`  the warm-up run's stages (ms): ${Object.entries(bench.warmStages)
 console.log(`  stages (min ms): ${Object.entries(bench.stages).map(([k, v]) => `${k} ${minOf(v).toFixed(1)}`).join(', ')}`);
 console.log(`worker: 20 vehicles, no cache: ${fmt(bench.long)}`);
 console.log(`worker: with the plain line (plain-line-iso3095), no cache: ${fmt(bench.plain)}; the plain line adds ${(100 * (median(bench.plain) / median(bench.total) - 1)).toFixed(1)} % (medians), ${(100 * (minOf(bench.plain) / minOf(bench.total) - 1)).toFixed(1)} % (minima)`);
+for (const [method, t] of Object.entries(bench.housed)) {
+  console.log(`worker: with a building (apartment block, ${method}), no cache: ${fmt(t)}; the building adds ${(100 * (median(t) / median(bench.total) - 1)).toFixed(1)} % (medians), ${(100 * (minOf(t) / minOf(bench.total) - 1)).toFixed(1)} % (minima)`);
+}
 for (const kind of [...new Set(alone.map((a) => a[0]))]) {
   const a = alone.filter((x) => x[0] === kind);
   console.log(`worker alone (no page beside it), ${kind}${kind === 'first' ? ' run' : ' edit'} → last message: ${fmt(a.map((x) => x[1]))}; CPU of the worker threads median ${median(a.map((x) => x[2])).toFixed(0)} ms`);

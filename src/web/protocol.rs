@@ -57,7 +57,8 @@ pub enum Request {
     /// Benchmark hook (`scripts/bench-web.mjs`): run the whole chain on the default scenario (with
     /// `vehicles` vehicles when not 0) `runs` times (at most [`MAX_BENCH_RUNS`]), each on a fresh
     /// chain (no cache), as `cargo bench --bench chain` does natively; with `plain_line`, on the
-    /// plain-line-iso3095 preset (the default with ISO 3095 limit roughness: the plain line's share).
+    /// plain-line-iso3095 preset (the default with ISO 3095 limit roughness: the plain line's share);
+    /// with `building`, with the apartment block by that method at the receiver.
     Bench {
         id: u64,
         runs: usize,
@@ -65,6 +66,9 @@ pub enum Request {
         vehicles: u32,
         #[serde(default)]
         plain_line: bool,
+        /// The apartment block preset at the receiver by this method (the building's share).
+        #[serde(default)]
+        building: Option<crate::scenario::BuildingMethod>,
     },
     /// A mitigation study (`study::mitigate::run`): `base` and each of `measures` in `mode`,
     /// ranked by `rank_by`; answered by one [`Reply::Mitigation`] or [`Reply::Failed`].
@@ -382,11 +386,11 @@ mod tests {
         let grid = crate::ground::map::MapGrid::default_for(&Scenario::default());
         let map = Request::Map { id: 9, scenario: Box::new(Scenario::default()), grids: vec![grid], metric: Some("ppv_mm_per_s".into()) };
         assert_eq!(Request::from_json(&map.to_json()).unwrap(), map);
-        let bench = Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: true };
+        let bench = Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: true, building: Some(crate::scenario::BuildingMethod::Physical) };
         assert_eq!(Request::from_json(&bench.to_json()).unwrap(), bench);
         // What scripts/bench-web.mjs sends.
-        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 0, plain_line: false });
-        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7,"vehicles":20}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: false });
+        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 0, plain_line: false, building: None });
+        assert_eq!(Request::from_json(r#"{"kind":"bench","id":10,"runs":7,"vehicles":20}"#).unwrap(), Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: false, building: None });
     }
 
     /// A real map travels as JSON unchanged (its levels are finite: JSON has no NaN).

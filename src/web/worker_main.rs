@@ -154,12 +154,16 @@ pub fn run() {
                     }
                 }
             }
-            Ok(Request::Bench { id, runs, vehicles, plain_line }) => {
+            Ok(Request::Bench { id, runs, vehicles, plain_line, building }) => {
                 let (mut total_ms, mut stages_ms) = (Vec::new(), std::collections::BTreeMap::<String, Vec<f64>>::new());
                 let preset = plain_line.then(|| crate::scenario::presets::find("plain-line-iso3095")).flatten();
                 let mut scenario = preset.map(|p| p.scenario()).unwrap_or_default();
                 if vehicles > 0 {
                     scenario.vehicle.vehicles = vehicles;
+                }
+                if let Some(method) = building {
+                    let apartment = crate::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)());
+                    scenario.receiver.building = apartment.map(|b| crate::scenario::Building { method, ..b });
                 }
                 for _ in 0..runs.min(crate::web::protocol::MAX_BENCH_RUNS) {
                     let t0 = now_ms();
