@@ -91,6 +91,8 @@ test('editing the speed updates the fragment with replaceState (no history entry
 test('reloading the edited URL restores the scenario', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
+  // The default's own link first (written after the results' frame), else the wait below may see it.
+  await linkWritten(page);
   const before = await page.evaluate(() => location.hash);
   await setField(page, 'field-speed', '123');
   // The link is written once the edit's results are drawn (issue 27: not at every request).
@@ -941,6 +943,8 @@ test('a link with a 10 ns imported force opens for repair with the field and the
   // The same link pasted into the open page: opened for repair again.
   await setField(page, 'field-speed', '95');
   await waitForResults(page);
+  // The edit's link is written after its results' frame: paste the link after it, not before.
+  await linkWritten(page);
   await page.evaluate((h) => { location.hash = h; }, link);
   await page.waitForFunction(() => /Uploaded force history:/.test(document.querySelector('[data-testid="banner-text"]')?.textContent || ''));
   eq(await page.inputValue(speedBox), '80', 'the link\'s speed');
