@@ -46,6 +46,11 @@ impl FootprintAverage {
     pub fn at(&self, f: f64) -> C {
         interp::cubic_held(&self.ln_f, &self.ratio, f.max(1e-6).ln()).unwrap_or(C::new(1.0, 0.0))
     }
+
+    /// The largest |A − A_other| over the frequencies both have, and where [Hz] (checks).
+    pub fn largest_difference(&self, other: &Self) -> (f64, f64) {
+        self.ratio.iter().zip(&other.ratio).zip(&self.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x })
+    }
 }
 
 /// Gauss–Legendre points needed for e^{iφ} over an interval where φ changes by `phase` [rad]: a
@@ -251,10 +256,10 @@ mod tests {
             let t1 = std::time::Instant::now();
             let sub = average(&t, &s, &fp);
             let t2 = std::time::Instant::now();
-            let (worst, at) = full.ratio.iter().zip(&sub.ratio).zip(&full.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+            let (worst, at) = full.largest_difference(&sub);
             eprintln!("{}: {} of {} computed, max |ΔA| {worst:.2e} at {at:.1} Hz (|A| {:.3}), {:.0} ms -> {:.0} ms", p.key, sub.computed, full.f_hz.len(), full.at(at).norm(), (t1 - t0).as_secs_f64() * 1e3, (t2 - t1).as_secs_f64() * 1e3);
-            // Measured: 132–136 of 188 computed, max |ΔA| ≤ 2.1e-3 (below the density-doubling
-            // convergence check's 3e-3).
+            // Measured: 132–136 of 188 computed, max |ΔA| ≤ 2.1e-3 (the transfer functions' own
+            // quadrature leaves ≈ 1e-3 of jitter in A from one frequency to the next).
             assert!(sub.computed * 4 < full.f_hz.len() * 3, "{}", sub.computed);
             assert!(worst < 3e-3, "{}: {worst} at {at} Hz", p.key);
         }
@@ -272,7 +277,7 @@ mod tests {
         for p in &crate::building::presets::BUILDING_PRESETS {
             let fp = (p.building)().footprint;
             let (closed, points) = (average_every(&t, &s, &fp), average_by_points(&t, &s, &fp, 4.0));
-            let (worst, at) = closed.ratio.iter().zip(&points.ratio).zip(&closed.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
+            let (worst, at) = closed.largest_difference(&points);
             eprintln!("{}: max |A(closed) − A(points)| {worst:.2e} at {at:.1} Hz", p.key);
             assert!(worst < 5e-6, "{}: {worst} at {at} Hz", p.key);
         }

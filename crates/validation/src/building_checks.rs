@@ -300,12 +300,11 @@ fn footprint_field(_: &Context) -> Result<Outcome, String> {
     // default scenario (two-layer soil, receiver at 16 m) for each preset's footprint.
     let s = Scenario::default();
     let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
-    let worst_of = |a: &crossvib::ground::footprint::FootprintAverage, b: &crossvib::ground::footprint::FootprintAverage| a.ratio.iter().zip(&b.ratio).zip(&a.f_hz).map(|((x, y), &f)| ((x - y).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x });
     let (mut worst_conv, mut worst_refine) = (0.0f64, 0.0f64);
     for p in &BUILDING_PRESETS {
         let fp = (p.building)().footprint;
         let (every, points, refined) = (average_every(&t, &s, &fp), average_by_points(&t, &s, &fp, 4.0), average(&t, &s, &fp));
-        let ((e, f_e), (r, f_r)) = (worst_of(&every, &points), worst_of(&every, &refined));
+        let ((e, f_e), (r, f_r)) = (every.largest_difference(&points), every.largest_difference(&refined));
         worst_conv = worst_conv.max(e);
         worst_refine = worst_refine.max(r);
         o_details.push(format!(
