@@ -357,7 +357,8 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
 }
 
 /// The physical method's band steps (foundation, floor) [dB]: energy ratios of the spectrum's band
-/// through the transfer, or of a spectrum flat across the band without one.
+/// through the transfer, or of a spectrum flat across the band without one; `power` is |S_k|² of
+/// the spectrum (made once for all the cases).
 fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>, power: &[f64]) -> (f64, f64) {
     let mut e = [0.0; 3];
     let add = |e: &mut [f64; 3], (a, t): (Complex64, Complex64), w: f64| {
@@ -366,15 +367,9 @@ fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>, 
         e[2] += w * t.norm_sqr();
     };
     if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= 4.0) {
-        let table = match g {
-            Gain::PerBin(t, ..) if t.len() >= s.values.len() && power.len() == s.values.len() => Some(&t[..]),
-            _ => None,
-        };
         for (k, w) in crate::signal::levels::interval_bins(s.values.len(), s.df, band.lower, band.upper) {
-            match table {
-                Some(t) => add(&mut e, t[k], power[k] * w),
-                None => add(&mut e, g.at_bin(k, s.frequency(k)), s.values[k].norm_sqr() * w),
-            }
+            let p = power.get(k).copied().unwrap_or_else(|| s.values[k].norm_sqr());
+            add(&mut e, g.at_bin(k, s.frequency(k)), p * w);
         }
     }
     if !(e[0] > 0.0) {

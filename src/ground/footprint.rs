@@ -145,6 +145,13 @@ fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, along: 
     let far = d + 0.5 * footprint.width_m;
     let (x0, x1) = (x_r - 0.5 * footprint.length_m, x_r + 0.5 * footprint.length_m);
     let f_hz = t.receiver_grid.frequencies().to_vec();
+    // For the points' rule: the phase per Hz the slowest wave (0.9 × the slowest shear speed)
+    // turns over the near edge's path-length change along the track (from its nearest to its
+    // farthest point).
+    let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
+    let r = |x: f64| x.hypot(near);
+    let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
+    let phase_per_hz = 2.0 * PI / c_slow * along_path;
     let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> C {
         // Across the track: one kernel of the mean over the width; the centre's is the solution's
         // own (the receiver's transfer, at `d`).
@@ -153,12 +160,7 @@ fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, along: 
         let sum = match along {
             Along::ClosedForm => on_side(s.receiver.side, sol.receiver_field_mean(&band, x0, x1)).0,
             Along::Points(density) => {
-                let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
-                // Path-length change along the track on the near edge (where it is largest): from
-                // the nearest to the farthest point of the range.
-                let r = |x: f64| x.hypot(near);
-                let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
-                let (xs, wx) = rule_on(x0, x1, points_for(2.0 * PI * f / c_slow * along_path, density));
+                let (xs, wx) = rule_on(x0, x1, points_for(phase_per_hz * f, density));
                 let offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
                 let mut field = Vec::new();
                 sol.receiver_field(&[band], &offsets, &mut field);

@@ -62,11 +62,13 @@ fn tables() -> &'static Tables {
                 im[m] = c;
             }
         }
-        let cheb = (0..PIECES)
-            .map(|j| {
-                let (a, b) = (SERIES_END * PIECE_RATIO.powi(j as i32), SERIES_END * PIECE_RATIO.powi(j as i32 + 1));
-                let u: Vec<f64> = (0..NODES).map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / NODES as f64).cos()).collect();
-                let f: Vec<C> = u.iter().map(|&u| e_e1_reference(0.5 * (a + b) + 0.5 * (b - a) * u)).collect();
+        let affine: Vec<(f64, f64)> = (0..PIECES).map(|j| SERIES_END * PIECE_RATIO.powi(j as i32)).map(|lo| (lo, 2.0 / (lo * (PIECE_RATIO - 1.0)))).collect();
+        let u: Vec<f64> = (0..NODES).map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / NODES as f64).cos()).collect();
+        let cheb = affine
+            .iter()
+            .map(|&(lo, scale)| {
+                // x = lo + (u + 1)/scale on the piece.
+                let f: Vec<C> = u.iter().map(|&u| e_e1_reference(lo + (u + 1.0) / scale)).collect();
                 let cheb: [C; NODES] = std::array::from_fn(|k| {
                     let sum: C = (0..NODES).map(|n| f[n] * (std::f64::consts::PI * k as f64 * (n as f64 + 0.5) / NODES as f64).cos()).sum();
                     sum * (if k == 0 { 1.0 } else { 2.0 } / NODES as f64)
@@ -74,7 +76,6 @@ fn tables() -> &'static Tables {
                 monomial(&cheb)
             })
             .collect();
-        let affine = (0..PIECES).map(|j| SERIES_END * PIECE_RATIO.powi(j as i32)).map(|lo| (lo, 2.0 / (lo * (PIECE_RATIO - 1.0)))).collect();
         Tables { re, im, poly: cheb, affine, ln_start: SERIES_END.ln(), ln_ratio: PIECE_RATIO.ln(), end: SERIES_END * PIECE_RATIO.powi(PIECES as i32) }
     })
 }
