@@ -231,8 +231,7 @@ impl Response {
             return Vec::new();
         }
         let n = self.padded();
-        let s = Spectrum { df: s.df, values: s.values.iter().zip(&self.h).map(|(v, h)| v * h).collect() };
-        let mut y = inverse(&s, n);
+        let mut y = crate::signal::fft::inverse_of(s.values.iter().zip(&self.h).map(|(v, h)| v * h), s.df, n);
         y.truncate(len);
         y
     }
@@ -246,21 +245,22 @@ impl Response {
         }
         let n = a.padded();
         let i = Complex64::new(0.0, 1.0);
-        let mut buf = vec![Complex64::new(0.0, 0.0); n];
-        for (k, ((v, ha), hb)) in s.values.iter().zip(&a.h).zip(&b.h).enumerate() {
-            let (ya, yb) = (v * ha, v * hb);
-            if k == 0 || k == n / 2 {
-                // A real signal's DC and Nyquist bins are real ([`inverse`] keeps only the real part).
-                buf[k] = Complex64::new(ya.re, yb.re);
-            } else {
-                buf[k] = ya + i * yb;
-                buf[n - k] = ya.conj() + i * yb.conj();
+        crate::signal::fft::with_work(n, |buf| {
+            for (k, ((v, ha), hb)) in s.values.iter().zip(&a.h).zip(&b.h).enumerate() {
+                let (ya, yb) = (v * ha, v * hb);
+                if k == 0 || k == n / 2 {
+                    // A real signal's DC and Nyquist bins are real ([`inverse`] keeps only the real part).
+                    buf[k] = Complex64::new(ya.re, yb.re);
+                } else {
+                    buf[k] = ya + i * yb;
+                    buf[n - k] = ya.conj() + i * yb.conj();
+                }
             }
-        }
-        inverse_dft_in_place(&mut buf);
-        let scale = s.df;
-        let (ya, yb) = buf[..len.min(n)].iter().map(|z| (z.re * scale, z.im * scale)).unzip();
-        [ya, yb]
+            inverse_dft_in_place(buf);
+            let scale = s.df;
+            let (ya, yb) = buf[..len.min(n)].iter().map(|z| (z.re * scale, z.im * scale)).unzip();
+            [ya, yb]
+        })
     }
 }
 

@@ -98,8 +98,16 @@ fn surface_wave_speed(s: &Scenario) -> f64 {
     s.soil.first().map_or(f64::NAN, |l| l.rayleigh_wave_speed())
 }
 
-/// (foundation, floor) gains at a spectrum's bins.
-type BinGains = std::sync::Arc<Vec<(Complex64, Complex64)>>;
+/// A gain tabulated on a spectrum's bins: (foundation, floor) at each bin, and the band steps
+/// [dB] over a flat spectrum in the bands too narrow for the bins ([`flat_band_steps`]: 64 gain
+/// evaluations each, which a map's points would otherwise repeat).
+struct BinTable {
+    bins: Vec<(Complex64, Complex64)>,
+    /// (band's lower edge [Hz], its steps).
+    narrow: Vec<(f64, (f64, f64))>,
+}
+
+type BinGains = std::sync::Arc<BinTable>;
 
 /// Per-bin gain of one case at f [Hz]: (foundation, floor) velocity per free-field velocity.
 enum Gain {
@@ -115,10 +123,7 @@ enum Gain {
 impl Gain {
     fn at(&self, f: f64) -> (Complex64, Complex64) {
         match self {
-            Gain::Bands(g, uppers) => {
-                let i = uppers.partition_point(|&u| u <= f).min(uppers.len().saturating_sub(1));
-                g.get(i).map_or((Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)), |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)))
-            }
+            Gain::Bands(g, uppers) => band_gain(g, uppers.partition_point(|&u| u <= f).min(uppers.len().saturating_sub(1))),
             Gain::Physical { c_r, width, f0, zeta, foundation, mass_per_area, average } => {
                 let a = match average {
                     Some(avg) => avg.at(f),
@@ -129,7 +134,7 @@ impl Gain {
             }
             Gain::PerBin(table, df, g) => {
                 let k = (f / df).round();
-                match table.get(k.max(0.0) as usize) {
+                match table.bins.get(k.max(0.0) as usize) {
                     Some(&v) if (k * df - f).abs() <= 1e-9 * f.abs().max(*df) => v,
                     _ => g.at(f),
                 }
@@ -138,21 +143,47 @@ impl Gain {
     }
 }
 
+/// The table methods' gain pair in band `i` (none beyond the table).
+fn band_gain(g: &[(f64, f64)], i: usize) -> (Complex64, Complex64) {
+    g.get(i).map_or((Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)), |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)))
+}
+
 impl Gain {
+    /// The floor's gain at the bins k·df, k < n, of the spectrum `df` belongs to: as [`Gain::at_bin`],
+    /// the table methods' bands walked along the bins instead of searched at each.
+    fn floor_at_bins(&self, n: usize, df: f64) -> Vec<Complex64> {
+        match self {
+            Gain::Bands(g, uppers) => {
+                let mut i = 0;
+                (0..n)
+                    .map(|k| {
+                        let f = k as f64 * df;
+                        while i + 1 < uppers.len() && uppers[i] <= f {
+                            i += 1;
+                        }
+                        band_gain(g, i).1
+                    })
+                    .collect()
+            }
+            _ => (0..n).map(|k| self.at_bin(k, k as f64 * df).1).collect(),
+        }
+    }
+
     /// The gain at bin k (f = k·df) of the spectrum it was tabulated on.
     fn at_bin(&self, k: usize, f: f64) -> (Complex64, Complex64) {
         match self {
-            Gain::PerBin(table, ..) if k < table.len() => table[k],
+            Gain::PerBin(table, ..) if k < table.bins.len() => table.bins[k],
             _ => self.at(f),
         }
     }
 }
 
 /// `g` at the bins k·df, k < `bins`, of a spectrum (its band steps and the floor's history read
-/// each bin): made once per call, and once for all the calls that give the same `key` (a map's
-/// points share the building and the soil; their records take a score of lengths, the cache
-/// keeps the last `TABLES`).
-fn tabulated(g: Gain, bins: usize, df: f64, key: Option<String>) -> Gain {
+/// each bin), with its steps in those of `bands` narrower than [`BINS_PER_BAND`] bins: made once
+/// per call, and once for all the calls that give the same `key` (a map's points share the
+/// building and the soil; their records take a score of lengths, the cache keeps the last
+/// `TABLES`). The key must determine `bands`.
+fn tabulated(g: Gain, bins: usize, df: f64, key: Option<String>, bands: &[Band]) -> Gain {
     /// The default map's 315 points have 17 record lengths (≈ 4 MB of tables in all).
     const TABLES: usize = 24;
     use std::sync::{Arc, Mutex};
@@ -160,7 +191,8 @@ fn tabulated(g: Gain, bins: usize, df: f64, key: Option<String>) -> Gain {
     if let Some(hit) = key.as_ref().and_then(|k| CACHE.lock().ok()?.iter().find(|(c, _)| c == k).map(|(_, t)| t.clone())) {
         return Gain::PerBin(hit, df, Box::new(g));
     }
-    let table: BinGains = Arc::new((0..bins).map(|k| g.at(k as f64 * df)).collect());
+    let narrow = bands.iter().filter(|b| (b.upper - b.lower) / df < BINS_PER_BAND).map(|b| (b.lower, flat_band_steps(&g, b))).collect();
+    let table: BinGains = Arc::new(BinTable { bins: (0..bins).map(|k| g.at(k as f64 * df)).collect(), narrow });
     if let (Some(key), Ok(mut cache)) = (key, CACHE.lock()) {
         if cache.len() >= TABLES {
             cache.remove(0);
@@ -250,6 +282,7 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         (BuildingMethod::Physical, Some(&lo), Some(&hi)) if b.footprint.mass_per_area_kg_m2 > 0.0 => foundation::stiffness_for(s, Band::containing(lo).lower, Band::containing(hi).upper),
         _ => None,
     };
+    let band_list: Vec<Band> = ground.band_hz.iter().map(|&c| Band::containing(c)).collect();
     let gains: Vec<(f64, Gain)> = b
         .floor_frequencies()
         .into_iter()
@@ -263,7 +296,7 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
                         Some(sp) => {
                             // df to 12 digits: records of one length differ in their last bits.
                             let key = average.is_none().then(|| serde_json::to_string(&(b, fe, c_r, &s.soil, s.soil_base, ground.band_hz.first(), ground.band_hz.last(), sp.values.len(), format!("{:.12e}", sp.df))).ok()).flatten();
-                            tabulated(g, sp.values.len(), sp.df, key)
+                            tabulated(g, sp.values.len(), sp.df, key, &band_list)
                         }
                         None => g,
                     }
@@ -289,7 +322,7 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         .map(|(fe, g)| {
             let (foundation_step_db, floor_step_db): (Vec<f64>, Vec<f64>) = match g {
                 Gain::Bands(v, _) => v.iter().map(|&(a, f)| (20.0 * a.log10(), 20.0 * f.log10())).unzip(),
-                Gain::Physical { .. } | Gain::PerBin(..) => ground.band_hz.iter().map(|&c| physical_band_steps(g, &Band::containing(c), spectrum.as_ref(), &power)).unzip(),
+                Gain::Physical { .. } | Gain::PerBin(..) => band_list.iter().map(|band| physical_band_steps(g, band, spectrum.as_ref(), &power)).unzip(),
             };
             let foundation_db: Vec<f64> = ground.total_db.iter().zip(&foundation_step_db).map(|(l, a)| l + a).collect();
             let floor_db: Vec<f64> = foundation_db.iter().zip(&floor_step_db).map(|(l, f)| l + f).collect();
@@ -356,30 +389,45 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
     })
 }
 
+/// Fewer bins than this in a band, and its steps are over a flat spectrum instead of the record's.
+const BINS_PER_BAND: f64 = 4.0;
+
 /// The physical method's band steps (foundation, floor) [dB]: energy ratios of the spectrum's band
 /// through the transfer, or of a spectrum flat across the band without one; `power` is |S_k|² of
 /// the spectrum (made once for all the cases).
 fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>, power: &[f64]) -> (f64, f64) {
     let mut e = [0.0; 3];
-    let add = |e: &mut [f64; 3], (a, t): (Complex64, Complex64), w: f64| {
-        e[0] += w;
-        e[1] += w * a.norm_sqr();
-        e[2] += w * t.norm_sqr();
-    };
-    if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= 4.0) {
+    if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= BINS_PER_BAND) {
         for (k, w) in crate::signal::levels::interval_bins(s.values.len(), s.df, band.lower, band.upper) {
             let p = power.get(k).copied().unwrap_or_else(|| s.values[k].norm_sqr());
-            add(&mut e, g.at_bin(k, s.frequency(k)), p * w);
+            let (a, t) = g.at_bin(k, s.frequency(k));
+            e[0] += p * w;
+            e[1] += p * w * a.norm_sqr();
+            e[2] += p * w * t.norm_sqr();
         }
     }
     if !(e[0] > 0.0) {
-        let n = 64;
-        for i in 0..n {
-            add(&mut e, g.at(band.lower + (band.upper - band.lower) * (i as f64 + 0.5) / n as f64), 1.0);
+        if let Gain::PerBin(table, ..) = g {
+            if let Some(&(_, steps)) = table.narrow.iter().find(|(lower, _)| *lower == band.lower) {
+                return steps;
+            }
         }
+        return flat_band_steps(g, band);
     }
     let [e0, e1, e2] = e;
     (db(e1 / e0), db(e2 / e1))
+}
+
+/// The band steps (foundation, floor) [dB] of `g` over a spectrum flat across the band (64 points).
+fn flat_band_steps(g: &Gain, band: &Band) -> (f64, f64) {
+    let n = 64;
+    let (mut e1, mut e2) = (0.0, 0.0);
+    for i in 0..n {
+        let (a, t) = g.at(band.lower + (band.upper - band.lower) * (i as f64 + 0.5) / n as f64);
+        e1 += a.norm_sqr();
+        e2 += t.norm_sqr();
+    }
+    (db(e1 / n as f64), db(e2 / e1))
 }
 
 /// Length of the spectrum: the record plus 1 s for the floor's ringing not to wrap round.
@@ -391,13 +439,9 @@ fn padded_len(h: &TimeHistory) -> usize {
 /// longer, see [`padded_len`]), and the room's A-weighted sound pressure history [Pa].
 fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, full: bool) -> (TimeHistory, Vec<f64>) {
     let n_pad = 2 * (sp.values.len() - 1);
-    let gains: Vec<Complex64> = (0..sp.values.len()).map(|k| g.at_bin(k, sp.frequency(k)).1).collect();
+    let gains = g.floor_at_bins(sp.values.len(), sp.df);
     let through = |x: &fft::Spectrum, extra: &dyn Fn(f64) -> Complex64| -> Vec<f64> {
-        let mut s = x.clone();
-        for (k, v) in s.values.iter_mut().enumerate() {
-            *v *= gains[k] * extra(sp.frequency(k));
-        }
-        fft::inverse(&s, n_pad)
+        fft::inverse_of(x.values.iter().zip(&gains).enumerate().map(|(k, (v, g))| v * (g * extra(sp.frequency(k)))), x.df, n_pad)
     };
     let one = |_: f64| Complex64::new(1.0, 0.0);
     let velocity = through(sp, &one);
@@ -494,12 +538,39 @@ mod tests {
         let make = || Gain::Physical { c_r: 180.0, width: b.footprint.width_m, f0: 20.0, zeta: 0.05, foundation: foundation::stiffness_for(&s, 3.5, 280.0), mass_per_area: b.footprint.mass_per_area_kg_m2, average: None };
         let df = 0.125;
         let key = Some("the_tabulated_gain_is_the_gain".to_string());
-        let (t, direct) = (tabulated(make(), 4000, df, key.clone()), make());
+        let bands = crate::signal::third_octave_bands(1.0, 250.0);
+        let (t, direct) = (tabulated(make(), 4000, df, key.clone(), &bands), make());
         for f in [0.0, 0.125, 3.5, 19.875, 20.0, 123.375, 499.875, 0.3, 20.01, 600.0] {
             assert_eq!(t.at(f), direct.at(f), "{f} Hz");
         }
-        let (Gain::PerBin(a, ..), Gain::PerBin(b, ..)) = (&t, &tabulated(make(), 4000, df, key)) else { panic!("not tabulated") };
+        // The bands narrower than 4 bins (0.5 Hz at df = 0.125 Hz: 1 … 2 Hz) carry their flat
+        // steps, the same as made afresh.
+        let Gain::PerBin(table, ..) = &t else { panic!("not tabulated") };
+        let narrow: Vec<f64> = table.narrow.iter().map(|(lower, _)| Band::containing(*lower * 1.05).nominal).collect();
+        assert_eq!(narrow, [1.0, 1.25, 1.6, 2.0]);
+        for (lower, steps) in &table.narrow {
+            let band = bands.iter().find(|b| b.lower == *lower).unwrap();
+            assert_eq!(*steps, flat_band_steps(&direct, band));
+            assert_eq!(physical_band_steps(&t, band, None, &[]), *steps);
+        }
+        let (Gain::PerBin(a, ..), Gain::PerBin(b, ..)) = (&t, &tabulated(make(), 4000, df, key, &bands)) else { panic!("not tabulated") };
         assert!(std::sync::Arc::ptr_eq(a, b));
+    }
+
+    /// The table methods' floor gain walked along the bins is the gain searched at each bin.
+    #[test]
+    fn the_walked_band_gains_are_the_searched_ones() {
+        let s = housed(Building { foundation: Foundation::Basement, floor: FloorKind::Concrete, floor_natural_frequency_hz: 20.0, ..Default::default() });
+        let bands = crate::signal::third_octave_bands(4.0, 250.0);
+        let b = s.receiver.building.as_ref().unwrap();
+        let g = Gain::Bands(bands.iter().map(|band| table_steps(b, 20.0, band.nominal)).map(|(a, f)| (10f64.powf(a / 20.0), 10f64.powf(f / 20.0))).collect(), bands.iter().map(|band| band.upper).collect());
+        for df in [0.0937, 0.5, 1.0, 3.3] {
+            let walked = g.floor_at_bins(400, df);
+            for (k, w) in walked.iter().enumerate() {
+                assert_eq!(*w, g.at_bin(k, k as f64 * df).1, "bin {k}, df {df}");
+            }
+        }
+        assert!(g.floor_at_bins(400, 1.0).windows(2).any(|w| w[0] != w[1]), "the gain changes between bands");
     }
 
     #[test]

@@ -19,8 +19,6 @@ use crate::error::ChainError;
 use crate::scenario::ForceHistory;
 use crate::signal::{spectrum, Spectrum};
 use num_complex::Complex64;
-use rustfft::FftPlanner;
-use std::cell::RefCell;
 use std::f64::consts::PI;
 
 /// A uniformly sampled vertical force on rail 1 [N] (static load included).
@@ -157,10 +155,7 @@ pub fn force_spectra(
     for ((z, a), b) in buf.iter_mut().zip(&x1).zip(&x2) {
         *z = Complex64::new(*a, *b);
     }
-    thread_local! {
-        static PLANNER: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
-    }
-    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n).process(&mut buf));
+    crate::signal::fft::forward_dft_in_place(&mut buf);
     let sdf = 1.0 / (n as f64 * rec.dt);
     let keep = ((max_frequency / sdf).floor() as usize + 1).min(n / 2 + 1);
     let (mut v1, mut v2) = (Vec::with_capacity(keep), Vec::with_capacity(keep));

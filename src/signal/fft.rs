@@ -5,8 +5,48 @@ use num_complex::Complex64;
 use rustfft::FftPlanner;
 
 thread_local! {
-    /// One planner per thread, so that repeated lengths reuse their plans (a map's points).
-    static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
+    /// One planner per thread, so that repeated lengths reuse their plans (a map's points), and its
+    /// scratch: `Fft::process` allocates and zeroes a fresh one per call (natively a large one comes
+    /// back from the system each time, page by page: 17 % of a map with a metric).
+    static PLANNER: std::cell::RefCell<(FftPlanner<f64>, Vec<Complex64>)> = std::cell::RefCell::new((FftPlanner::new(), Vec::new()));
+}
+
+thread_local! {
+    /// The thread's work buffer for a transform whose full-length buffer is not its result: a
+    /// record's spectrum keeps half, an inverse only the real parts. Kept, not allocated per call:
+    /// natively, large buffers allocated and freed per call came back from the system page by page
+    /// (a fifth of a map with a building and a metric).
+    static WORK: std::cell::RefCell<Vec<Complex64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// `f` on a zeroed buffer of `n` values: the thread's work buffer, or a fresh one where that is
+/// in use already.
+pub fn with_work<T>(n: usize, f: impl FnOnce(&mut [Complex64]) -> T) -> T {
+    WORK.with(|w| match w.try_borrow_mut() {
+        Ok(mut buf) => {
+            buf.clear();
+            buf.resize(n, Complex64::new(0.0, 0.0));
+            f(&mut buf)
+        }
+        Err(_) => f(&mut vec![Complex64::new(0.0, 0.0); n]),
+    })
+}
+
+/// The unnormalised DFT of `buf` in place (forward: e^{−2πi kj/N}), with the thread's planner and
+/// scratch.
+fn transform(buf: &mut [Complex64], forward: bool) {
+    if buf.len() < 2 {
+        return;
+    }
+    PLANNER.with(|p| {
+        let (planner, scratch) = &mut *p.borrow_mut();
+        let fft = if forward { planner.plan_fft_forward(buf.len()) } else { planner.plan_fft_inverse(buf.len()) };
+        let need = fft.get_inplace_scratch_len();
+        if scratch.len() < need {
+            scratch.resize(need, Complex64::new(0.0, 0.0));
+        }
+        fft.process_with_scratch(buf, &mut scratch[..need]);
+    });
 }
 
 /// A one-sided spectrum on the uniform grid f_k = k·df.
@@ -40,48 +80,51 @@ pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
     if x.is_empty() || !(dt > 0.0) || !dt.is_finite() {
         return Spectrum { df: 0.0, values: Vec::new() };
     }
-    let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
-    buf.resize(n, Complex64::new(0.0, 0.0));
-    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n).process(&mut buf));
-    buf.truncate(n / 2 + 1);
-    for v in &mut buf {
-        *v *= dt;
-    }
-    Spectrum { df: 1.0 / (n as f64 * dt), values: buf }
+    let values = with_work(n, |buf| {
+        for (z, &v) in buf.iter_mut().zip(x) {
+            z.re = v;
+        }
+        transform(buf, true);
+        buf[..n / 2 + 1].iter().map(|v| v * dt).collect()
+    });
+    Spectrum { df: 1.0 / (n as f64 * dt), values }
 }
 
 /// The real signal of length `n` whose one-sided spectrum is `s` (the inverse of [`spectrum`] for
 /// n = 2·(len − 1)).
 pub fn inverse(s: &Spectrum, n: usize) -> Vec<f64> {
-    if n == 0 || s.values.is_empty() || !(s.df > 0.0) {
+    inverse_of(s.values.iter().copied(), s.df, n)
+}
+
+/// [`inverse`] of the one-sided spectrum whose values (bins 0, 1, … at step `df`) `values` gives:
+/// a product of spectra without making it first.
+pub fn inverse_of(values: impl ExactSizeIterator<Item = Complex64>, df: f64, n: usize) -> Vec<f64> {
+    if n == 0 || values.len() == 0 || !(df > 0.0) {
         return Vec::new();
     }
-    let dt = 1.0 / (n as f64 * s.df);
-    let mut buf = vec![Complex64::new(0.0, 0.0); n];
-    for (k, v) in s.values.iter().enumerate().take(n / 2 + 1) {
-        buf[k] = *v;
-        if k > 0 && k < n - k {
-            buf[n - k] = v.conj();
+    let dt = 1.0 / (n as f64 * df);
+    with_work(n, |buf| {
+        for (k, v) in values.enumerate().take(n / 2 + 1) {
+            buf[k] = v;
+            if k > 0 && k < n - k {
+                buf[n - k] = v.conj();
+            }
         }
-    }
-    PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n).process(&mut buf));
-    buf.iter().map(|c| c.re / (n as f64 * dt)).collect()
+        transform(buf, false);
+        buf.iter().map(|c| c.re / (n as f64 * dt)).collect()
+    })
 }
 
 /// The unnormalised inverse DFT in place, x_j = Σ_k X_k e^{+2πi kj/N}, with a planner kept per thread
 /// so that repeated lengths reuse their plans (scale by Δf for the crate's convention).
 pub fn inverse_dft_in_place(buf: &mut [Complex64]) {
-    if buf.len() > 1 {
-        PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(buf.len()).process(buf));
-    }
+    transform(buf, false);
 }
 
 /// The unnormalised forward DFT in place, X_k = Σ_j x_j e^{−2πi kj/N} (scale by Δt for the crate's
 /// convention), with the thread's planner.
 pub fn forward_dft_in_place(buf: &mut [Complex64]) {
-    if buf.len() > 1 {
-        PLANNER.with(|p| p.borrow_mut().plan_fft_forward(buf.len()).process(buf));
-    }
+    transform(buf, true);
 }
 
 /// The smallest length ≥ n (and ≥ 2) whose prime factors are 2, 3 and 5 (fast for the FFT).
