@@ -78,13 +78,15 @@ fn focus_id(id: &str) {
 }
 
 /// Exposes a tiny test API on `window.crossvibTest` (used by the browser tests and the benchmark):
-/// `crashWorker()` makes the worker fail like a bug would; `state()` reports the run status
+/// `crashWorker()` makes the worker fail like a bug would; `paintAll()` draws every chart, also
+/// those away from the screen (as printing does); `state()` reports the run status
 /// (versions of the complete and of the partial results, timings, and the recent events: worker
 /// replies `partial` / `done` and chart paints `paint:<chart>`, each with its version and time).
 fn install_test_hooks(state: AppState) {
     let Ok(w) = dom::window() else { return };
     let api = js_sys::Object::new();
     let crash = Closure::<dyn Fn()>::new(move || state.crash_worker());
+    let paint_all = Closure::<dyn Fn()>::new(move || state.paint_all.set(true));
     let status = Closure::<dyn Fn() -> JsValue>::new(move || {
         let o = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&o, &"version".into(), &JsValue::from_f64(state.version.get_untracked() as f64));
@@ -107,9 +109,25 @@ fn install_test_hooks(state: AppState) {
         o.into()
     });
     let _ = js_sys::Reflect::set(&api, &"crashWorker".into(), crash.as_ref());
+    let _ = js_sys::Reflect::set(&api, &"paintAll".into(), paint_all.as_ref());
+    // The browser tests draw every chart from the start (their init script sets this), but for
+    // the one that tests the drawing near the screen.
+    if js_sys::Reflect::get(&w, &"crossvibPaintAll".into()).is_ok_and(|v| v.is_truthy()) {
+        state.paint_all.set(true);
+    }
+    // A printed page shows every chart, also those not drawn yet.
+    let _ = w.add_event_listener_with_callback("beforeprint", paint_all.as_ref().unchecked_ref());
+    let printed = Closure::<dyn Fn()>::new(move || {
+        if !js_sys::Reflect::get(&dom::window().map(JsValue::from).unwrap_or(JsValue::NULL), &"crossvibPaintAll".into()).is_ok_and(|v| v.is_truthy()) {
+            state.paint_all.set(false);
+        }
+    });
+    let _ = w.add_event_listener_with_callback("afterprint", printed.as_ref().unchecked_ref());
+    printed.forget();
     let _ = js_sys::Reflect::set(&api, &"state".into(), status.as_ref());
     let _ = js_sys::Reflect::set(&w, &"crossvibTest".into(), &api);
     crash.forget();
+    paint_all.forget();
     status.forget();
 }
 

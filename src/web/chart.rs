@@ -226,6 +226,36 @@ pub fn follow_width(wrap: NodeRef<html::Div>, width: RwSignal<f64>) {
     });
 }
 
+/// Keeps `near` true while `wrap` is within a screen's height of the viewport (an
+/// IntersectionObserver; true where the browser has none).
+pub fn follow_nearness(wrap: NodeRef<html::Div>, near: RwSignal<bool>) {
+    Effect::new(move |prev: Option<bool>| {
+        if prev == Some(true) {
+            return true;
+        }
+        let Some(el) = wrap.get() else { return false };
+        let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
+            // The last entry is the newest state.
+            if let Some(entry) = entries.iter().last().and_then(|e| e.dyn_into::<web_sys::IntersectionObserverEntry>().ok()) {
+                near.try_set(entry.is_intersecting());
+            }
+        });
+        let options = web_sys::IntersectionObserverInit::new();
+        options.set_root_margin("100% 0px");
+        match web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &options) {
+            Ok(obs) => {
+                obs.observe(&el);
+                // Held from the wasm side: an observer nothing references may be collected, and
+                // then it reports no more.
+                std::mem::forget(obs);
+            }
+            Err(_) => near.set(true),
+        }
+        cb.forget();
+        true
+    });
+}
+
 /// One chart of the results. `compact` draws it smaller (in the editors).
 #[component]
 pub fn Chart(
@@ -289,26 +319,53 @@ pub fn FigureView(
     let drag = RwSignal::new(None::<(f64, f64)>);
 
     follow_width(wrap, width);
-
+    // Drawn only near the screen (issue 27): a chart further away is sized (the page keeps its
+    // layout) and marked stale, and drawn when it comes near or the page is printed.
+    let near = RwSignal::new(false);
+    follow_nearness(wrap, near);
+    let stale = StoredValue::new(true);
+    let draw = move |c: &web_sys::HtmlCanvasElement, w: f64, h: f64| {
+        frame.set_value(figure.with_untracked(|fig| style.with_untracked(|st| paint(c, fig, st, w, h))));
+        stale.set_value(false);
+        let _ = c.remove_attribute("data-stale");
+        if notify {
+            state.last_paint_ms.set_value(dom::now_ms());
+            state.note(&format!("paint:{id}"), state.display_version.get_untracked());
+        }
+    };
+    let height = move |w: f64| (w * aspect).clamp(if preview { 150.0 } else { 270.0 }, 460.0);
     Effect::new(move |_| {
         let w = width.get();
-        let fig = figure.get();
-        let st = style.get();
+        figure.track();
+        style.track();
         if w < 10.0 {
             return;
         }
-        let h = (w * aspect).clamp(if preview { 150.0 } else { 270.0 }, 460.0);
-        if let Some(c) = canvas.get() {
-            frame.set_value(paint(&c, &fig, &st, w, h));
-            if notify {
-                state.last_paint_ms.set_value(dom::now_ms());
-                state.note(&format!("paint:{id}"), state.display_version.get_untracked());
+        let Some(c) = canvas.get() else { return };
+        if near.get_untracked() || state.paint_all.get_untracked() {
+            draw(&c, w, height(w));
+        } else {
+            size_canvas(&c, w, height(w));
+            stale.set_value(true);
+            let _ = c.set_attribute("data-stale", "true");
+        }
+    });
+    Effect::new(move |_| {
+        let show = near.get() || state.paint_all.get();
+        let w = width.get_untracked();
+        if let (true, true, Some(c)) = (show, stale.get_value(), canvas.get_untracked()) {
+            if w >= 10.0 {
+                draw(&c, w, height(w));
             }
         }
     });
 
     let export_png = move |_| {
         if let Some(c) = canvas.get() {
+            let w = width.get_untracked();
+            if stale.get_value() && w >= 10.0 {
+                draw(&c, w, height(w));
+            }
             match c.to_data_url() {
                 Ok(url) => {
                     if let Err(e) = dom::click_link(&export_name(id, "png"), &url) {
@@ -334,6 +391,7 @@ pub fn FigureView(
     };
 
     let has_data = move || figure.with(|f| f.has_data());
+    let table_open = RwSignal::new(false);
     let table = move || {
         let t = figure.with(|f| f.table(24));
         let caption = figure.with(|f| format!("Data of the chart: {}", f.title));
@@ -398,10 +456,12 @@ pub fn FigureView(
             {move || figure.with(|f| crate::plots::cut_note(f)).map(|(_, note)| view! {
                 <p class="hint cut-note" data-testid=format!("cut-{}", id)>{note}" (the data table and the CSV have every value)"</p>
             })}
+            // The table is made while it is open only: closed, its rows would be rebuilt on
+            // every edit for nobody (issue 27).
             {(!preview).then(|| view! {
-                <details class="data-table">
+                <details class="data-table" on:toggle=move |ev| table_open.set(event_target::<web_sys::Element>(&ev).has_attribute("open"))>
                     <summary>"Data table"</summary>
-                    {table}
+                    {move || (table_open.get() || state.paint_all.get()).then(table)}
                 </details>
             })}
         </figure>

@@ -124,6 +124,9 @@ pub struct AppState {
     run_started: RwSignal<f64>,
     /// When a results chart was last painted [ms since navigation] (for the benchmark).
     pub last_paint_ms: StoredValue<f64>,
+    /// Every chart is drawn, also those away from the screen (printing; the browser tests), and
+    /// every data table made, also closed ones (the browser tests).
+    pub paint_all: RwSignal<bool>,
     next_pin_id: RwSignal<u64>,
     /// Set while a bad link is on screen, so the fragment is not overwritten before an edit.
     keep_fragment: RwSignal<bool>,
@@ -227,6 +230,7 @@ impl AppState {
             last_run_ms: RwSignal::new(None),
             run_started: RwSignal::new(0.0),
             last_paint_ms: StoredValue::new(0.0),
+            paint_all: RwSignal::new(false),
             next_pin_id: RwSignal::new(1),
             keep_fragment: RwSignal::new(keep),
             worker: StoredValue::new_local(None),

@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { waitForResults, linkWritten } from './lib.mjs';
+import { waitForResults, linkWritten, openDataTable } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
@@ -70,6 +70,7 @@ export function register(test, { sel, assert, eq }) {
       // The Assessment chart draws the floor's record (the one assessed), the free field's beside it.
       const hist = sel('chart-assessment-history');
       assert(/indoors/.test(await page.textContent(`${hist} figcaption`)), 'assessment chart titled indoors');
+      await openDataTable(page, hist);
       const series = await page.$$eval(`${hist} .data-table tbody tr`, (r) => [...new Set(r.map((x) => x.children[1] && x.children[1].textContent))]);
       for (const s of ['floor velocity v(t), indoors', 'free-field velocity v(t)', '1 s running RMS velocity (FTA), indoors', 'KB_F(t), 0.125 s (DIN 4150-2), indoors']) {
         assert(series.includes(s), `assessment chart series ${s}: ${JSON.stringify(series)}`);

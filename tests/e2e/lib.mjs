@@ -70,6 +70,13 @@ export async function linkWritten(page) {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(() => setTimeout(r, 0), 0))));
 }
 
+/** Opens the data table of the chart `chart` (a selector): the app makes a table's rows while it
+ * is open only. */
+export async function openDataTable(page, chart) {
+  await page.$eval(`${chart} details.data-table`, (d) => { d.open = true; });
+  await page.waitForSelector(`${chart} details.data-table table`, { state: 'attached' });
+}
+
 export async function waitForResults(page, timeout = 30000) {
   await page.waitForFunction(() => {
     const s = window.crossvibTest && window.crossvibTest.state();

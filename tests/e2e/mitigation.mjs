@@ -8,7 +8,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { waitForResults } from './lib.mjs';
+import { waitForResults, openDataTable } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
@@ -74,6 +74,7 @@ export function register(test, { sel, assert, eq, download }) {
       assert(Math.abs(shown - r.reduction) < 1e-6, `rank ${r.name}: ${shown} vs CLI ${r.reduction}`);
     }
     await page.click(`${sel('chart-mitigation-il')} details.data-table > summary`);
+    await page.waitForSelector(`${sel('chart-mitigation-il')} details.data-table table`, { state: 'attached' });
     const rows = await page.$$eval(`${sel('chart-mitigation-il')} tbody tr`, (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
     const usp = rows.filter((r) => r[0] === 'soft_usp');
     eq(usp.length, o.band_hz.length, 'soft_usp rows in the data table');

@@ -4,7 +4,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serve, launch, waitForResults, linkWritten } from './lib.mjs';
+import { serve, launch, waitForResults, linkWritten, openDataTable } from './lib.mjs';
 import { register as registerUncertainty } from './uncertainty.mjs';
 import { register as registerWords } from './words.mjs';
 import { register as registerWords3 } from './words3.mjs';
@@ -297,6 +297,47 @@ test('after an edit, stages 0–2 are drawn before the ground result arrives (pa
   assert(Math.abs(json.scenario.speed * 3.6 - 100) < 1e-9 && json.ground && json.contact && json.roughness, 'exported results complete');
 });
 
+test('a chart away from the screen is drawn when it comes near, an edit redraws only the charts near the screen, a data table is made when opened (issue 27)', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  // Stage 2's roughness chart, far down the results, and the ground's at the top.
+  const at = (id) => page.$eval(sel(`canvas-${id}`), (c) => c.getBoundingClientRect().top + window.scrollY);
+  const far = ['roughness', await at('roughness')], top = ['ground-levels', await at('ground-levels')];
+  const vh = await page.evaluate(() => window.innerHeight);
+  if (far[1] < 3 * vh || top[1] > vh) skip(`the layout differs: roughness at ${far[1].toFixed(0)} px, the ground's chart at ${top[1].toFixed(0)} px`);
+  const stale = (id) => page.$eval(sel(`canvas-${id}`), (c) => c.dataset.stale === 'true');
+  assert(await stale(far[0]), `${far[0]} (${far[1].toFixed(0)} px down) is not drawn before it comes near`);
+  assert(!(await stale(top[0])), `${top[0]} at the top is drawn`);
+  const inked = (id) => page.$eval(sel(`canvas-${id}`), (c) => { const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && d[i] < 200) n++; return n; });
+  eq(await inked(far[0]), 0, `${far[0]} blank before it comes near`);
+  await page.$eval(sel(`canvas-${far[0]}`), (c) => c.scrollIntoView({ block: 'center' }));
+  await page.waitForFunction((id) => document.querySelector(`[data-testid="canvas-${id}"]`).dataset.stale !== 'true', far[0]);
+  assert((await inked(far[0])) > 100, `${far[0]} drawn once near the screen`);
+  // An edit made at the top: the top chart is redrawn for it, the far one (drawn before) goes stale.
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.waitForTimeout(100);
+  await setField(page, 'field-speed', '100');
+  const v = await page.evaluate(() => window.crossvibTest.state().version);
+  await waitForResults(page);
+  const painted = (await page.evaluate(() => window.crossvibTest.state().events)).filter((e) => e[1] === v && e[0].startsWith('paint:')).map((e) => e[0].slice(6));
+  assert(!painted.includes(far[0]), `${far[0]} not drawn for the edit away from the screen: ${painted.join(', ')}`);
+  assert(await stale(far[0]), `${far[0]} marked stale after the edit`);
+  await page.$eval(sel(`canvas-${far[0]}`), (c) => c.scrollIntoView({ block: 'center' }));
+  await page.waitForFunction((id) => document.querySelector(`[data-testid="canvas-${id}"]`).dataset.stale !== 'true', far[0]);
+  // A data table is made when it is opened.
+  const rows = () => page.$$eval(`${sel(`chart-${far[0]}`)} tbody tr`, (r) => r.length);
+  eq(await rows(), 0, 'no rows in a closed data table');
+  await openDataTable(page, sel(`chart-${far[0]}`));
+  assert((await rows()) > 3, 'the opened data table has its rows');
+  // Printing draws every chart.
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await setField(page, 'field-speed', '105');
+  await waitForResults(page);
+  await page.evaluate(() => window.dispatchEvent(new Event('beforeprint')));
+  await page.waitForFunction(() => ![...document.querySelectorAll('canvas[data-testid^="canvas-"]')].some((c) => c.dataset.stale === 'true'));
+}, { chartsNearScreen: true });
+
 test('soil layers can be added, reordered and removed; the last row stays the halfspace', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
@@ -337,6 +378,7 @@ test('pin the current result and overlay pinned results on every plot', async ({
   for (const kind of ['ground-levels', 'contact-force-time', 'contact-force-position', 'receptance', 'force-spectrum', 'roughness', 'crossing']) {
     const label = await page.getAttribute(sel(`canvas-${kind}`), 'aria-label');
     assert(/curve/.test(label), `${kind} has no curves: ${label}`);
+    await openDataTable(page, sel(`chart-${kind}`));
     const rows = await page.$$eval(`${sel(`chart-${kind}`)} .data-table tbody tr`, (r) => r.map((x) => x.cells[0].textContent));
     assert(rows.some((r) => r.startsWith('file: synthetic-results')), `${kind} table lacks the pinned scenario`);
   }
@@ -602,6 +644,7 @@ test('an uploaded force history is drawn in the stage-1 charts as imported, with
   for (const kind of ['contact-force-time', 'contact-force-position']) {
     const chart = sel(`chart-${kind}`);
     assert(!(await page.$eval(chart, (e) => e.classList.contains('empty'))), `${kind} is empty`);
+    await openDataTable(page, chart);
     assert(/imported force, rail 1/.test(await page.$eval(`${chart} .data-table`, (e) => e.textContent)), `${kind}: data table names the imported series`);
   }
   assert(/94\.5 kN/.test(await page.textContent(sel('summary-imported-peak'))), 'peak in the key numbers');
@@ -1174,6 +1217,9 @@ let passed = 0, failed = 0, skipped = 0;
 for (const t of tests) {
   if (filter && !t.name.includes(filter)) continue;
   const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 800 } });
+  // Every chart drawn, also those away from the screen (the app draws a chart when it comes near
+  // the screen): the tests read charts wherever they are. One test checks the drawing near the screen.
+  if (!t.opts.chartsNearScreen) await context.addInitScript(() => { window.crossvibPaintAll = true; });
   const page = await context.newPage();
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });

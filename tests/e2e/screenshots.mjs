@@ -18,6 +18,8 @@ const browser = await launch();
 const shots = [];
 for (const [name, viewport, scale] of [['desktop', { width: 1280, height: 800 }, 1], ['phone', { width: 390, height: 844 }, 2]]) {
   const ctx = await browser.newContext({ viewport, deviceScaleFactor: scale });
+  // Every chart drawn, also below the screen (the full-page shots).
+  await ctx.addInitScript(() => { window.crossvibPaintAll = true; });
   const page = await ctx.newPage();
   await page.goto(srv.url);
   await waitForResults(page);

@@ -6,7 +6,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { waitForResults } from './lib.mjs';
+import { waitForResults, openDataTable } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
@@ -152,6 +152,7 @@ export function register(test, { sel, assert, eq, download }) {
         assert(filled > app[centres].length / 2, `${id} CSV ${p}: ${filled} values`);
       }
       assert(csv.includes('base scenario, one run'), `${id}: the current scenario's run as a reference`);
+      await openDataTable(page, sel(`chart-${id}`));
       eq(await page.locator(`${sel(`chart-${id}`)} .data-table tbody tr`).count() > 3 * app[centres].length - 1, true, `${id} data table rows`);
     }
     // WASM and native run the same code on the same draws; only the platforms' sin/cos/exp may differ
