@@ -208,12 +208,16 @@ fn run_worker(m: MapState) {
     // otherwise take a core from the next edit's run (issue 27: the page's edits ran at a third of
     // their speed beside a map of results already out of date). The first results map at once.
     let edited = StoredValue::new(false);
+    // The running map's stop URL (`Request::Map::stop_url`).
+    let stop_url = StoredValue::new(None::<String>);
     // A map still running for results that an edit or a study made out of date is stopped: its
     // worker is shut down (which loses that worker's stage cache, one chain run for the next map,
     // against the rest of a stale map's 3.5 runs) so that the edit's run or the study has the
     // second core. The next map starts a new worker, not the edit (whose run that start slowed).
     let stop = move || {
         if progress.with_untracked(|p| matches!(p, Progress::Running { .. })) {
+            // First the URL the map's worker checks, so that it leaves the map at once.
+            revoke(stop_url);
             client.with_value(|c| {
                 if let Some(c) = c {
                     c.shut_down()
@@ -302,13 +306,29 @@ fn run_worker(m: MapState) {
         if client.with_value(|c| c.is_none()) {
             client.set_value(Some(WorkerClient::new(on_event)));
         }
-        let request = Request::Map { id, scenario: Box::new(s), grids: g, metric: want };
+        let request = Request::Map { id, scenario: Box::new(s), grids: g, metric: want, stop_url: new_stop_url(stop_url) };
         client.with_value(|c| {
             if let Some(c) = c {
                 c.request(id, &request)
             }
         });
     });
+}
+
+/// A new stop URL for the next map request (the last one revoked: its map is over or stopped).
+fn new_stop_url(slot: StoredValue<Option<String>>) -> Option<String> {
+    revoke(slot);
+    let blob = web_sys::Blob::new_with_str_sequence(&js_sys::Array::of1(&"1".into())).ok()?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).ok()?;
+    slot.set_value(Some(url.clone()));
+    Some(url)
+}
+
+/// Revokes the stop URL in `slot`, if any: the map's worker leaves the map at its next check.
+fn revoke(slot: StoredValue<Option<String>>) {
+    if let Some(url) = slot.try_update_value(|u| u.take()).flatten() {
+        let _ = web_sys::Url::revoke_object_url(&url);
+    }
 }
 
 /// The card's heading names the source the map is of (a flat's impacts are not at a crossing).

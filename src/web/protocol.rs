@@ -53,6 +53,11 @@ pub enum Request {
         grids: Vec<crate::ground::map::MapGrid>,
         #[serde(default)]
         metric: Option<String>,
+        /// A `blob:` URL the page revokes when it stops this map: the worker checks it between its
+        /// progress reports and leaves the map at once (a terminated worker busy in WebAssembly
+        /// otherwise ran on for 1–2 s in Chromium, beside the edit that stopped it).
+        #[serde(default)]
+        stop_url: Option<String>,
     },
     /// Benchmark hook (`scripts/bench-web.mjs`): run the whole chain on the default scenario (with
     /// `vehicles` vehicles when not 0) `runs` times (at most [`MAX_BENCH_RUNS`]), each on a fresh
@@ -384,7 +389,7 @@ mod tests {
         let runs = Request::UncertaintyRuns { id: 9, base: Box::new(Scenario::default()), runs: vec![(0, vec![("speed".into(), Drawn::Number(22.222222222222225)), ("x".into(), Drawn::Number(1e-300 / 3.0))])] };
         assert_eq!(Request::from_json(&runs.to_json()).unwrap(), runs);
         let grid = crate::ground::map::MapGrid::default_for(&Scenario::default());
-        let map = Request::Map { id: 9, scenario: Box::new(Scenario::default()), grids: vec![grid], metric: Some("ppv_mm_per_s".into()) };
+        let map = Request::Map { id: 9, scenario: Box::new(Scenario::default()), grids: vec![grid], metric: Some("ppv_mm_per_s".into()), stop_url: Some("blob:http://localhost/1".into()) };
         assert_eq!(Request::from_json(&map.to_json()).unwrap(), map);
         let bench = Request::Bench { id: 10, runs: 7, vehicles: 20, plain_line: true, building: Some(crate::scenario::BuildingMethod::Physical) };
         assert_eq!(Request::from_json(&bench.to_json()).unwrap(), bench);

@@ -64,6 +64,20 @@ fn now_ms() -> f64 {
 /// results (issue 27). A new stage is always reported, so the chips stay exact; a long run's bars
 /// still move 20 times a second.
 const PROGRESS_EVERY_MS: f64 = 50.0;
+/// How often a map checks whether the page has stopped it [ms].
+const STOP_CHECK_MS: f64 = 25.0;
+
+/// Whether `url` (a `blob:` URL of the page) can still be read, by a synchronous request (allowed
+/// in workers); false once the page has revoked it.
+fn reachable(url: &str) -> bool {
+    thread_local! {
+        static PROBE: js_sys::Function = js_sys::Function::new_with_args(
+            "u",
+            "try { var x = new XMLHttpRequest(); x.open('GET', u, false); x.send(); return x.status === 200; } catch (e) { return false; }",
+        );
+    }
+    PROBE.with(|f| f.call1(&JsValue::NULL, &JsValue::from_str(url)).ok().and_then(|v| v.as_bool()).unwrap_or(false))
+}
 
 /// Posts the chain's progress, at most every [`PROGRESS_EVERY_MS`] within a stage.
 fn progress_poster(id: u64) -> impl FnMut(crate::chain::Progress) {
@@ -138,14 +152,31 @@ pub fn run() {
                 }
                 post(&Reply::UncertaintyRunsDone { id });
             }
-            Ok(Request::Map { id, scenario, grids, metric }) => {
+            Ok(Request::Map { id, scenario, grids, metric, stop_url }) => {
                 let Ok(mut chain) = chain.try_borrow_mut() else {
                     post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
                 let total = grids.len();
+                // Checked only where it can be read now (a browser without synchronous requests
+                // to blob: URLs maps on as before).
+                let stop_url = stop_url.filter(|u| reachable(u));
+                let mut report = progress_poster(id);
+                let mut checked = now_ms();
+                let mut progress = move |p: crate::chain::Progress| {
+                    report(p);
+                    let now = now_ms();
+                    if now - checked >= STOP_CHECK_MS {
+                        checked = now;
+                        if stop_url.as_deref().is_some_and(|u| !reachable(u)) {
+                            // The page stopped this map and is terminating this worker: leave the
+                            // computation now (the worker's state no longer matters).
+                            wasm_bindgen::throw_str("map stopped");
+                        }
+                    }
+                };
                 for (index, grid) in grids.iter().enumerate() {
-                    match chain.map_only(&scenario, grid, metric.as_deref(), &mut progress_poster(id)) {
+                    match chain.map_only(&scenario, grid, metric.as_deref(), &mut progress) {
                         Ok((_, map)) => post(&Reply::Map { id, index, total, map: Box::new(map) }),
                         Err(error) => {
                             post(&Reply::Failed { id, error });

@@ -5,6 +5,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { serve, launch, waitForResults, linkWritten, openDataTable } from './lib.mjs';
+import { cpuMs, cpuSince } from './cpu.mjs';
 import { register as registerUncertainty } from './uncertainty.mjs';
 import { register as registerWords } from './words.mjs';
 import { register as registerWords3 } from './words3.mjs';
@@ -1060,11 +1061,19 @@ test('an edit stops a map still running for the results before it, and the next 
   const running = await page.evaluate(() => !window.crossvibTest.state().events.some((e) => e[0] === 'map:1:2'));
   if (!running) skip('the map finished before the edit could be made');
   const first = await page.evaluate(() => window.crossvibTest.state().events.find((e) => e[0] === 'map:start')[1]);
+  // The Web Worker threads so far: the run's and the running map's.
+  const before = new Set([...cpuMs()].filter(([, [kind]]) => kind === 'worker').map(([t]) => t));
   await setField(page, 'field-speed', '100');
   await page.waitForFunction(() => window.crossvibTest.state().events.some((e) => e[0] === 'map:stopped'), null, { timeout: 10000 });
   assert(!/failed/.test(await page.textContent(sel('map-status'))), `a stopped map is no failure: ${await page.textContent(sel('map-status'))}`);
   // The edit's results, then (after the pause) their map on both grids.
   await waitForResults(page);
+  // The stopped map's worker has left its map (it checks the page's stop URL): none of those
+  // threads computes any more (Chromium's terminate let a busy one run on for 1–2 s).
+  const a = cpuMs();
+  await page.waitForTimeout(300);
+  const busy = cpuSince(a).filter(([t, , ms]) => before.has(t) && ms > 30);
+  assert(busy.length === 0, `threads of the workers before the edit still busy after it: ${JSON.stringify(busy)}`);
   await page.waitForFunction((id) => window.crossvibTest.state().events.some((e) => e[0] === 'map:1:2' && e[1] > id), first, { timeout: 60000 });
   await page.waitForFunction(() => !/previous scenario/.test(document.querySelector('[data-testid="map-status"]').textContent));
   assert(/651 receivers/.test(await page.textContent(sel('map-status'))), `status: ${await page.textContent(sel('map-status'))}`);
