@@ -64,6 +64,8 @@ fn now_ms() -> f64 {
 /// results (issue 27). A new stage is always reported, so the chips stay exact; a long run's bars
 /// still move 20 times a second.
 const PROGRESS_EVERY_MS: f64 = 50.0;
+/// What a map the page stopped throws to leave its computation.
+const MAP_STOPPED: &str = "crossvib: map stopped by the page";
 /// How often a map checks whether the page has stopped it [ms].
 const STOP_CHECK_MS: f64 = 25.0;
 
@@ -102,6 +104,12 @@ pub fn run() {
         web_sys::console::error_1(&"crossvib worker: not running in a dedicated worker".into());
         return;
     };
+    // A map left because the page stopped it (`reachable` below) is no error of the page's:
+    // handled here, it does not reach the page (whose handlers are gone by then anyway).
+    let _ = js_sys::Function::new_no_args(&format!(
+        "self.addEventListener('error', function (e) {{ if (String(e.message).indexOf('{MAP_STOPPED}') >= 0) e.preventDefault(); }});"
+    ))
+    .call0(&JsValue::NULL);
     let chain = RefCell::new(Chain::with_clock(now_ms));
     let handler = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
         let Some(text) = ev.data().as_string() else {
@@ -171,7 +179,7 @@ pub fn run() {
                         if stop_url.as_deref().is_some_and(|u| !reachable(u)) {
                             // The page stopped this map and is terminating this worker: leave the
                             // computation now (the worker's state no longer matters).
-                            wasm_bindgen::throw_str("map stopped");
+                            wasm_bindgen::throw_str(MAP_STOPPED);
                         }
                     }
                 };
