@@ -146,13 +146,24 @@ fn main() {
             println!("{:<44} {:+6.1} % ({:.1} → {:.1} ms CPU, mean of {reps} interleaved)", format!("  building adds, {key} (CPU time)"), 100.0 * (cpu[i + 1] / cpu[0] - 1.0), cpu[0], cpu[i + 1]);
         }
     }
-    // The physical method's footprint average (issue 22): extra receivers across the footprint from
-    // the run's transfer functions, per building preset's footprint.
-    if let Ok(t) = crossvib::ground::GroundTransfer::compute(&s) {
+    // The physical method's footprint average (issue 22): the transfer functions solved with the
+    // footprint band's mean kernel (from the same look-ups of G) against without, per building
+    // preset's footprint, then A from them.
+    {
+        use crossvib::ground::GroundTransfer;
+        let (_, plain_min) = bench("transfer functions", 1, 5, || GroundTransfer::compute(&s));
         for p in &crossvib::building::presets::BUILDING_PRESETS {
-            let fp = (p.building)().footprint;
-            let (_, f_min) = bench(&format!("footprint average {} m × {} m", fp.length_m, fp.width_m), 1, 5, || crossvib::ground::footprint::average(&t, &s, &fp));
-            println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * f_min / chain_min);
+            let mut b = (p.building)();
+            b.method = crossvib::scenario::BuildingMethod::Physical;
+            let fp = b.footprint.clone();
+            let mut housed = s.clone();
+            housed.receiver.building = Some(b);
+            let (_, band_min) = bench(&format!("transfer functions with the {} m band", fp.width_m), 1, 5, || GroundTransfer::compute(&housed));
+            println!("{:<44} {:+6.1} % of the transfer functions, {:.1} % of the full run", format!("  {}", p.key), 100.0 * (band_min / plain_min - 1.0), 100.0 * (band_min - plain_min) / chain_min);
+            if let Ok(t) = GroundTransfer::compute(&housed) {
+                let (_, f_min) = bench(&format!("footprint average {} m × {} m", fp.length_m, fp.width_m), 1, 5, || crossvib::ground::footprint::average(&t, &housed, &fp));
+                println!("{:<44} {:6.1} % of the full run", format!("  {}", p.key), 100.0 * f_min / chain_min);
+            }
         }
     }
     // Plain-line roughness (issue 25: at most +20 % on a run): the same run with the ISO 3095 limit.

@@ -362,9 +362,8 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
     if b.method == BuildingMethod::Physical {
         notes.push(match &average {
             Some(a) => format!(
-                "physical: the free-field transfer of a load at the crossing averaged over the footprint with its phase (in closed form across and along the track, at {} of {} frequencies, cubic in ln f between{}), applied to the whole free-field spectrum",
-                a.computed,
-                a.f_hz.len(),
+                "physical: the free-field transfer of a load at the crossing averaged over the footprint with its phase (in closed form across and along the track, {}{}), applied to the whole free-field spectrum",
+                if a.computed == a.f_hz.len() { format!("at each of the {} frequencies", a.computed) } else { format!("at {} of {} frequencies, cubic in ln f between", a.computed, a.f_hz.len()) },
                 if a.clipped { "; the footprint's part nearer the track than half the receiver distance left out" } else { "" }
             ),
             None => "physical: kinematic interaction by the plane wave's sin(kW/2)/(kW/2) across the footprint at the top layer's Rayleigh speed (a map's points; a run averages the ground's field)".to_string(),

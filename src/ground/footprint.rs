@@ -14,6 +14,7 @@
 
 use super::evanescent::gauss_legendre;
 use super::response::{on_side, GroundTransfer};
+use super::transfer::ReceiverBand;
 use crate::interp;
 use crate::scenario::{Footprint, Scenario};
 use num_complex::Complex64;
@@ -78,8 +79,22 @@ const REFINE_TOL: f64 = 3e-3;
 /// it differs from the cubic in ln f through the nodes known so far by at most `REFINE_TOL`, the
 /// gap's other frequencies are interpolated (cubic in ln f on the nodes, now twice as dense: the
 /// error falls ≈ 16-fold), else both halves are refined again ([`average_every`] computes them all).
+///
+/// When the transfer functions were solved with the footprint's band ([`band`]: a building by the
+/// physical method), its mean kernel is already there at every frequency, from the solve's own
+/// look-ups of G: then A is computed at every receiver-grid frequency from it (what
+/// [`average_every`] gives, up to rounding).
 pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint) -> FootprintAverage {
-    average_with(t, s, footprint, Along::ClosedForm, Some((COARSE_STEP, REFINE_TOL)))
+    let (near, far) = ReceiverBand::of_footprint(s.receiver.distance, footprint.width_m);
+    let solved = t.receiver_solutions().all(|sol| sol.solved_kernel_band(near, far).is_some());
+    average_with(t, s, footprint, Along::ClosedForm, (!solved).then_some((COARSE_STEP, REFINE_TOL)))
+}
+
+/// The band (near, far) [m] across the track of the scenario's building footprint when the building
+/// is by the physical method (what the transfer functions solve its mean kernel for), else `None`.
+pub fn band(s: &Scenario) -> Option<(f64, f64)> {
+    let b = s.receiver.building.as_ref().filter(|b| b.method == crate::scenario::BuildingMethod::Physical)?;
+    Some(ReceiverBand::of_footprint(s.receiver.distance, b.footprint.width_m))
 }
 
 /// [`average`] computed at every receiver-grid frequency (the reference of its interpolation).
@@ -141,8 +156,7 @@ fn refined<T: interp::Linear + Default + Copy>(xs: &[f64], step: usize, tol: f64
 fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, along: Along, step: Option<(usize, f64)>) -> FootprintAverage {
     let d = s.receiver.distance;
     let x_r = s.receiver.along_track;
-    let near = (d - 0.5 * footprint.width_m).max(0.5 * d);
-    let far = d + 0.5 * footprint.width_m;
+    let (near, far) = ReceiverBand::of_footprint(d, footprint.width_m);
     let (x0, x1) = (x_r - 0.5 * footprint.length_m, x_r + 0.5 * footprint.length_m);
     let f_hz = t.receiver_grid.frequencies().to_vec();
     // For the points' rule: the phase per Hz the slowest wave (0.9 × the slowest shear speed)
@@ -155,15 +169,22 @@ fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, along: 
     let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> C {
         // Across the track: one kernel of the mean over the width; the centre's is the solution's
         // own (the receiver's transfer, at `d`).
-        let band = sol.receiver_kernel_band(near, far);
+        let computed;
+        let band = match sol.solved_kernel_band(near, far) {
+            Some(k) => k,
+            None => {
+                computed = sol.receiver_kernel_band(near, far);
+                &computed
+            }
+        };
         let centre = on_side(s.receiver.side, sol.receiver(x_r.abs())).0;
         let sum = match along {
-            Along::ClosedForm => on_side(s.receiver.side, sol.receiver_field_mean(&band, x0, x1)).0,
+            Along::ClosedForm => on_side(s.receiver.side, sol.receiver_field_mean(band, x0, x1)).0,
             Along::Points(density) => {
                 let (xs, wx) = rule_on(x0, x1, points_for(phase_per_hz * f, density));
                 let offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
                 let mut field = Vec::new();
-                sol.receiver_field(&[band], &offsets, &mut field);
+                sol.receiver_field(std::slice::from_ref(band), &offsets, &mut field);
                 wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum()
             }
         };
@@ -283,6 +304,45 @@ mod tests {
             eprintln!("{}: max |A(closed) − A(points)| {worst:.2e} at {at:.1} Hz", p.key);
             assert!(worst < 5e-6, "{}: {worst} at {at} Hz", p.key);
         }
+    }
+
+    /// With a building by the physical method the transfer functions solve the footprint band's
+    /// mean kernel beside the receiver's, from the same look-ups of G: it is the kernel that
+    /// `receiver_kernel_band` makes afterwards, and A from it is `average_every`'s on transfer
+    /// functions solved without it. Measured: identical to the last bit on every preset's
+    /// footprint (the two sum the same products in the same order).
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release")]
+    fn the_band_kernel_solved_with_the_transfer_is_the_one_made_after() {
+        let plain = GroundTransfer::compute(&Scenario::default()).unwrap();
+        for p in &crate::building::presets::BUILDING_PRESETS {
+            let mut b = (p.building)();
+            b.method = crate::scenario::BuildingMethod::Physical;
+            let fp = b.footprint.clone();
+            let mut s = Scenario::default();
+            s.receiver.building = Some(b);
+            let (near, far) = band(&s).unwrap();
+            let t = GroundTransfer::compute(&s).unwrap();
+            let mut worst = 0.0f64;
+            for sol in t.receiver_solutions() {
+                let solved = sol.solved_kernel_band(near, far).expect("every receiver solution has the band's kernel");
+                let made = sol.receiver_kernel_band(near, far);
+                assert_eq!((solved.recv_s.len(), solved.recv_a.len()), (made.recv_s.len(), made.recv_a.len()));
+                for (a, b) in solved.recv_s.iter().zip(&made.recv_s).chain(solved.recv_a.iter().zip(&made.recv_a)) {
+                    worst = worst.max((a - b).norm() / b.norm().max(1e-300));
+                }
+            }
+            let (solved, every) = (average(&t, &s, &fp), average_every(&plain, &s, &fp));
+            assert_eq!(solved.computed, solved.f_hz.len());
+            assert!(solved.ratio.iter().chain(&every.ratio).all(|a| a.is_finite()) && solved.ratio.len() == every.ratio.len());
+            let (d, at) = solved.largest_difference(&every);
+            eprintln!("{}: kernels {worst:.1e} apart (relative), A {d:.1e} at {at:.1} Hz", p.key);
+            assert!(worst <= 1e-14 && d <= 1e-14, "{}: {worst}, {d}", p.key);
+            // Another band (another footprint width) is not taken for this one's.
+            assert!(t.receiver_solutions().all(|sol| sol.solved_kernel_band(near, far + 1.0).is_none()));
+        }
+        // Without a building (or by a table method) the solve makes no band kernel.
+        assert!(plain.receiver_solutions().all(|sol| sol.solved_kernel_band(0.0, 0.0).is_none()) && band(&Scenario::default()).is_none());
     }
 
     #[test]

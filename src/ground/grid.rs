@@ -219,7 +219,7 @@ impl Table {
 
     /// Interpolated value at k ≥ 0. `cursor` is an interval index hint: walks of increasing k
     /// cost O(1) per call.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, cursor: &mut usize, k: f64) -> C {
         let n = self.k.len();
         let last = self.k[n - 1];

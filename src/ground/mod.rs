@@ -166,7 +166,7 @@ fn key<T: Serialize + ?Sized>(v: &T) -> String {
 
 /// Cache key of the transfer functions: exactly the inputs they read.
 fn transfer_key(s: &Scenario) -> String {
-    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, s.receiver.distance, &s.numerics.ground))
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, s.receiver.distance, &s.numerics.ground, footprint::band(s)))
 }
 
 /// Cache key of stage 2's ground-model rail receptance: the transfer functions' inputs without the

@@ -67,8 +67,11 @@ impl GroundTransfer {
     }
 
     /// [`GroundTransfer::compute`], reporting the fraction of its frequencies solved (0..1).
+    /// With a building by the physical method, the solves also make the mean receiver kernel over
+    /// its footprint's band across the track ([`super::footprint::band`]), from the same look-ups.
     pub fn compute_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Self, ChainError> {
-        Self::compute_span(s, s.receiver.distance, s.receiver.distance, progress)
+        let d = s.receiver.distance;
+        Self::compute_span_with(s, d, d, super::footprint::band(s), progress)
     }
 
     /// The transfer functions for receivers from `near` to `far` metres from the centre line (the
@@ -76,6 +79,11 @@ impl GroundTransfer {
     /// grid starts where the farthest needs it. With near = far = the receiver distance this is
     /// [`GroundTransfer::compute`].
     pub fn compute_span(s: &Scenario, near: f64, far: f64, progress: &mut dyn FnMut(f64)) -> Result<Self, ChainError> {
+        Self::compute_span_with(s, near, far, None, progress)
+    }
+
+    /// [`GroundTransfer::compute_span`] with the band (near, far) [m] of a mean receiver kernel.
+    fn compute_span_with(s: &Scenario, near: f64, far: f64, band: Option<(f64, f64)>, progress: &mut dyn FnMut(f64)) -> Result<Self, ChainError> {
         let n = &s.numerics.ground;
         // Receiver five surface wavelengths away and more: denser transfer grid from there on.
         let cs = s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
@@ -84,6 +92,7 @@ impl GroundTransfer {
         };
         let mut setup = transfer_setup(s)?;
         setup.distance = near;
+        setup.band = band.map(|(near, far)| super::transfer::ReceiverBand { near, far, main_below_hz: grids.dense_from });
         let (bands, freqs, own) = (grids.bands.clone(), &grids.main, &grids.receiver_only);
         let total = (freqs.len() + own.len()).max(1) as f64;
         let solutions = solve_each(&setup, freqs, false, &mut |k| progress(k as f64 / total))?;
@@ -121,6 +130,7 @@ pub fn transfer_setup(s: &Scenario) -> Result<TransferSetup, ChainError> {
         distance: s.receiver.distance,
         numerics: s.numerics.ground.clone(),
         rigid_ground: false,
+        band: None,
     })
 }
 

@@ -58,6 +58,10 @@ pub struct StripIntegrals {
     pub t1: C,
     /// Receiver displacement per unit roll moment [m/N].
     pub t2: C,
+    /// T1 and T2 of the mean across the track over the weights' band ([`StripWeights::with_band`]);
+    /// zero without one.
+    pub band_t1: C,
+    pub band_t2: C,
 }
 
 /// Quadrature weights on the γ nodes of one frequency, so that each integral is Σ_j w_j G_j.
@@ -70,6 +74,9 @@ pub struct StripWeights {
     w_t2: Vec<f64>,
     b: f64,
     coupling: GroundCoupling,
+    /// The receiver weights of the mean over a band of distances across the track (a physical
+    /// building's footprint), looked up with the rest.
+    band: Option<ReceiverWeights>,
 }
 
 /// What the weights of every receiver distance on one γ node set share: the near/far split (the
@@ -142,7 +149,15 @@ impl StripWeights {
 
     fn zero(gamma: Vec<f64>, b: f64, coupling: GroundCoupling) -> Self {
         let n = gamma.len();
-        Self { gamma, w_c11: vec![0.0; n], w_c22: vec![0.0; n], w_t1: vec![0.0; n], w_t2: vec![0.0; n], b, coupling }
+        Self { gamma, w_c11: vec![0.0; n], w_c22: vec![0.0; n], w_t1: vec![0.0; n], w_t2: vec![0.0; n], b, coupling, band: None }
+    }
+
+    /// These weights with those of the mean over the distances [near, far] [m] across the track
+    /// ([`ReceiverWeights::band`]): [`StripWeights::integrals`] then gives its T1 and T2 from the
+    /// same look-ups of G.
+    pub fn with_band(mut self, near: f64, far: f64) -> Self {
+        self.band = Some(ReceiverWeights::band(&self.gamma, self.b, near, far));
+        self
     }
 
     /// C11 and C22: trapezoid on the sampled modes near, Filon with ν ∈ {0, b, 2b} far.
@@ -197,8 +212,22 @@ impl StripWeights {
     pub fn integrals(&self, table: &Table, beta: f64, receiver: bool) -> StripIntegrals {
         let mut cur = 0usize;
         let (mut c11, mut c22, mut t1, mut t2) = (C::default(), C::default(), C::default(), C::default());
+        let (mut band_t1, mut band_t2) = (C::default(), C::default());
         let b2 = beta * beta;
-        if receiver {
+        // One loop per case, written out: a test of the band inside one loop, or one generic loop
+        // over both, made the solve 4–6 % more instructions (callgrind) than these.
+        if let (true, Some(band)) = (receiver, &self.band) {
+            for j in 0..self.gamma.len() {
+                let g = self.gamma[j];
+                let v = table.at(&mut cur, (b2 + g * g).sqrt());
+                c11 += v * self.w_c11[j];
+                c22 += v * self.w_c22[j];
+                t1 += v * self.w_t1[j];
+                t2 += v * self.w_t2[j];
+                band_t1 += v * band.w_t1[j];
+                band_t2 += v * band.w_t2[j];
+            }
+        } else if receiver {
             for j in 0..self.gamma.len() {
                 let g = self.gamma[j];
                 let v = table.at(&mut cur, (b2 + g * g).sqrt());
@@ -226,7 +255,7 @@ impl StripWeights {
                 GroundCoupling::WidthAveraged => q / (2.0 * b * b) / PI,
             };
         c22 += a * (9.0 * q / (2.0 * b.powi(4)) / PI);
-        StripIntegrals { c11, c22, t1, t2 }
+        StripIntegrals { c11, c22, t1, t2, band_t1, band_t2 }
     }
 }
 
@@ -486,7 +515,7 @@ mod tests {
     fn brute(gfun: &dyn Fn(f64) -> C, beta: f64, b: f64, d: f64, coupling: GroundCoupling) -> StripIntegrals {
         let h = 1e-3;
         let n = (400.0 / h) as usize;
-        let mut s = StripIntegrals { c11: C::default(), c22: C::default(), t1: C::default(), t2: C::default() };
+        let mut s = StripIntegrals { c11: C::default(), c22: C::default(), t1: C::default(), t2: C::default(), band_t1: C::default(), band_t2: C::default() };
         for j in 0..=n {
             let g = j as f64 * h;
             let w = if j == 0 || j == n { 0.5 * h } else { h } / PI;

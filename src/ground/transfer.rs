@@ -35,6 +35,27 @@ pub struct TransferSetup {
     pub numerics: GroundNumerics,
     /// Rigid ground (the track on a rigid base; for checks).
     pub rigid_ground: bool,
+    /// A band across the track whose mean receiver kernel the solves make beside the receiver's.
+    pub band: Option<ReceiverBand>,
+}
+
+/// The distances [near, far] [m] across the track whose mean receiver kernel the solve makes beside
+/// the receiver's own, from the same look-ups of G (a physical building's footprint,
+/// `ground::footprint`), on the solves that serve the receiver grid: every receiver-only one and
+/// the main ones below `main_below_hz` [Hz] (all without it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReceiverBand {
+    pub near: f64,
+    pub far: f64,
+    pub main_below_hz: Option<f64>,
+}
+
+impl ReceiverBand {
+    /// The band of a footprint `width` [m] wide centred at `distance` [m]: its near edge held at
+    /// half the distance at least (nearer, the transfer functions' wavenumbers do not serve it).
+    pub fn of_footprint(distance: f64, width: f64) -> (f64, f64) {
+        ((distance - 0.5 * width).max(0.5 * distance), distance + 0.5 * width)
+    }
 }
 
 /// The β-domain solution at one frequency, ready for inverse transforms.
@@ -54,6 +75,9 @@ pub struct FrequencySolution {
     recv_s: Vec<C>,
     recv_a: Vec<C>,
     n_receiver: usize,
+    /// The mean of the receiver kernel over the band (near, far) [m] across the track, solved
+    /// with it ([`TransferSetup::band`]), on the receiver's nodes.
+    band: Option<((f64, f64), ReceiverKernel)>,
     /// The track's force and moment on the ground per unit rail load per β (symmetric, antisymmetric):
     /// with the strip's receiver integrals at any distance they give the receiver kernels there.
     force_s: Vec<C>,
@@ -159,6 +183,7 @@ impl TransferSetup {
             recv_s: Vec::with_capacity(nb),
             recv_a: Vec::with_capacity(nb),
             n_receiver,
+            band: None,
             force_s: Vec::new(),
             moment_a: Vec::new(),
             coarse_gamma: Vec::new(),
@@ -185,6 +210,15 @@ impl TransferSetup {
             return Ok(sol);
         }
         let (table, weights, weights_half) = self.ground_tables(omega, !receiver_only)?;
+        // The band's mean kernel where this solve serves the receiver grid (a main solve may be
+        // taken one frequency beyond it: harmless).
+        let band = self.band.filter(|r| receiver_only || r.main_below_hz.is_none_or(|d| omega / (2.0 * PI) < d * (1.0 + 1e-9))).map(|r| (r.near, r.far));
+        let with_band = |w: StripWeights| match band {
+            Some((near, far)) => w.with_band(near, far),
+            None => w,
+        };
+        let weights = with_band(weights);
+        let mut band_kernel = band.map(|_| ReceiverKernel { recv_s: Vec::with_capacity(n_receiver), recv_a: Vec::with_capacity(n_receiver) });
         let gamma_max = n.max_strip_wavenumber;
         // Beyond the soil's slowest waves G(√(β²+γ²)) is smooth in γ on the scale β: coarser γ grids
         // per octave pair of β.
@@ -193,7 +227,9 @@ impl TransferSetup {
         for (i, &x) in sol.beta.iter().enumerate() {
             let w = if let Some(lo) = coarse_set_start(beta_c, x) {
                 if !coarse.iter().any(|(l, _)| *l == lo) {
-                    coarse.push((lo, StripWeights::new(smooth_gamma_nodes(lo, b, gamma_max, n.coarse_wavenumber_step), b, self.distance, self.coupling)));
+                    let w = StripWeights::new(smooth_gamma_nodes(lo, b, gamma_max, n.coarse_wavenumber_step), b, self.distance, self.coupling);
+                    // A set starting beyond the receiver's nodes serves none of them.
+                    coarse.push((lo, if lo <= beta_recv { with_band(w) } else { w }));
                 }
                 match coarse.iter().find(|(l, _)| *l == lo) {
                     Some((_, w)) => w,
@@ -210,12 +246,18 @@ impl TransferSetup {
             sol.c22.push(s.c22);
             sol.recv_s.push(s.t1 * r.ground_force_s);
             sol.recv_a.push(s.t2 * r.ground_moment_a);
+            if let (true, Some(k)) = (i < n_receiver, band_kernel.as_mut()) {
+                k.recv_s.push(s.band_t1 * r.ground_force_s);
+                k.recv_a.push(s.band_t2 * r.ground_moment_a);
+            }
             sol.force_s.push(r.ground_force_s);
             sol.moment_a.push(r.ground_moment_a);
         }
         sol.coarse_gamma = coarse.into_iter().map(|(lo, w)| (lo, w.gamma().to_vec())).collect();
         sol.beta_c = beta_c;
-        if sol.alpha_s.iter().chain(&sol.alpha_a).chain(&sol.recv_s).chain(&sol.recv_a).any(|z| !z.is_finite()) {
+        sol.band = band.zip(band_kernel);
+        let band_values = sol.band.iter().flat_map(|(_, k)| k.recv_s.iter().chain(&k.recv_a));
+        if sol.alpha_s.iter().chain(&sol.alpha_a).chain(&sol.recv_s).chain(&sol.recv_a).chain(band_values).any(|z| !z.is_finite()) {
             return Err(ChainError::stage("ground", format!("track–ground solution not finite at {:.3} Hz", omega / (2.0 * PI))));
         }
         sol.table = Some(table);
@@ -435,6 +477,12 @@ impl FrequencySolution {
     /// error ≈ difference / 3). One look-up of G per (β, γ) node serves both.
     pub fn receiver_kernels_with_half(&self, distances: &[f64]) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
         self.kernels(distances, Mix::No, true)
+    }
+
+    /// The kernel of [`FrequencySolution::receiver_kernel_band`] over [near, far] as the solve made
+    /// it ([`TransferSetup::band`]), when it made that band's.
+    pub fn solved_kernel_band(&self, near: f64, far: f64) -> Option<&ReceiverKernel> {
+        self.band.as_ref().filter(|(b, _)| *b == (near, far)).map(|(_, k)| k)
     }
 
     /// The kernel of the mean (1/(F − N)) ∫_N^F H(d) dd over the distances [N, F] [m] across the
@@ -824,6 +872,7 @@ mod tests {
             distance: s.receiver.distance,
             numerics: s.numerics.ground.clone(),
             rigid_ground: rigid,
+            band: None,
         }
     }
 

@@ -48,8 +48,8 @@ pub(super) static CHECKS: &[Check] = &[
         id: "footprint-average-field",
         stage: Stage::Assessment,
         title: "The ground's field averaged over the footprint with its phase: far on a halfspace it is the plane wave's sinc; the closed form along the track against Gauss points",
-        reference: "homogeneous halfspace (the seed's lower layer, C_s = 660 m/s, η = 0.1), receivers at 30, 60, 120 m, footprint 1 m along × 10 m across: A(f) against sin(k̃W/2)/(k̃W/2), k̃ = ω/c_R (1 + iη)^{−1/2} (c_R the halfspace's Rayleigh speed); on the default scenario and the presets' footprints: the closed-form mean along the track against Gauss–Legendre points in x of the same kernel's field (four times the points the phase asks for), and the refined A (computed at some frequencies, cubic in ln f between) against A at every frequency",
-        tolerance: "|A − sinc| < 0.11 at 10–80 Hz at every distance (what is achieved: the residual, ≈ 0.1 near the sinc's zeros, does not fall further from 60 to 120 m — the track is a line source of finite extent, the field falls as 1/√r across the footprint, and above 80 Hz at 120 m the field is e^{−8} down where the quadrature noise dominates); closed form against points < 5e-6 (achieved 3.5e-6, the office's 40 m at the 128-point cap; 8× the points agree to 5e-14 on the others); refinement < 3e-3 (the transfer functions' own quadrature leaves ≈ 1e-3 of frequency-to-frequency jitter in A)",
+        reference: "homogeneous halfspace (the seed's lower layer, C_s = 660 m/s, η = 0.1), receivers at 30, 60, 120 m, footprint 1 m along × 10 m across: A(f) against sin(k̃W/2)/(k̃W/2), k̃ = ω/c_R (1 + iη)^{−1/2} (c_R the halfspace's Rayleigh speed); on the default scenario and the presets' footprints: the closed-form mean along the track against Gauss–Legendre points in x of the same kernel's field (four times the points the phase asks for), and the refined A (computed at some frequencies, cubic in ln f between) against A at every frequency; the chain's A by the physical method (from the band kernel the transfer functions' solve makes with the same look-ups of G) against A at every frequency made afterwards",
+        tolerance: "|A − sinc| < 0.11 at 10–80 Hz at every distance (what is achieved: the residual, ≈ 0.1 near the sinc's zeros, does not fall further from 60 to 120 m — the track is a line source of finite extent, the field falls as 1/√r across the footprint, and above 80 Hz at 120 m the field is e^{−8} down where the quadrature noise dominates); closed form against points < 5e-6 (achieved 3.5e-6, the office's 40 m at the 128-point cap; 8× the points agree to 5e-14 on the others); refinement < 3e-3 (the transfer functions' own quadrature leaves ≈ 1e-3 of frequency-to-frequency jitter in A); solved with the transfer functions ≤ 1e-14 (the two sum the same products in the same order: achieved 0)",
         needs: Needs::Nothing,
         run: footprint_field,
     },
@@ -323,10 +323,26 @@ fn footprint_field(_: &Context) -> Result<Outcome, String> {
             sig(every.at(125.0).norm(), 3)
         ));
     }
+    // The chain's A by the physical method: from the band kernel the transfer functions' solve made
+    // with the same look-ups of G, at every frequency, against A at every frequency made afterwards.
+    let mut worst_solved = 0.0f64;
+    for p in &BUILDING_PRESETS {
+        let mut b = (p.building)();
+        b.method = crossvib::scenario::BuildingMethod::Physical;
+        let fp = b.footprint.clone();
+        let mut housed = s.clone();
+        housed.receiver.building = Some(b);
+        let solved = average(&GroundTransfer::compute(&housed).map_err(|e| e.to_string())?, &housed, &fp);
+        let every = average_every(&t, &s, &fp);
+        let (d, _) = every.largest_difference(&solved);
+        let complete = solved.computed == every.f_hz.len() && solved.ratio.iter().all(|a| a.is_finite());
+        worst_solved = worst_solved.max(if complete { d } else { f64::INFINITY });
+        o_details.push(format!("{}: A from the band kernel solved with the transfer functions, at {} of {} frequencies, against A at every frequency made afterwards: max |ΔA| {}", p.key, solved.computed, every.f_hz.len(), sig(d, 2)));
+    }
     let (near_e, far_e) = (far[0], far[far.len() - 1]);
     let mut o = Outcome::new(
-        format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; closed form against points {}; refinement {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2), sig(worst_refine, 2)),
-        far.iter().all(|&e| e < 0.11) && worst_conv < 5e-6 && worst_refine < 3e-3,
+        format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; closed form against points {}; refinement {}; solved with the transfer functions {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2), sig(worst_refine, 2), sig(worst_solved, 2)),
+        far.iter().all(|&e| e < 0.11) && worst_conv < 5e-6 && worst_refine < 3e-3 && worst_solved <= 1e-14,
     );
     for d in o_details {
         o = o.detail(d);

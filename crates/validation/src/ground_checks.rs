@@ -377,6 +377,7 @@ fn setup_for(s: &Scenario, rigid: bool) -> Result<TransferSetup, String> {
         distance: s.receiver.distance,
         numerics: s.numerics.ground.clone(),
         rigid_ground: rigid,
+        band: None,
     })
 }
 

@@ -174,6 +174,7 @@ fn setup(s: &Scenario) -> Result<TransferSetup, String> {
         distance: s.receiver.distance,
         numerics: s.numerics.ground.clone(),
         rigid_ground: false,
+        band: None,
     })
 }
 
