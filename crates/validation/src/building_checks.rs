@@ -300,10 +300,21 @@ fn footprint_field(_: &Context) -> Result<Outcome, String> {
     // default scenario (two-layer soil, receiver at 16 m) for each preset's footprint.
     let s = Scenario::default();
     let t = GroundTransfer::compute(&s).map_err(|e| e.to_string())?;
-    let (mut worst_conv, mut worst_refine) = (0.0f64, 0.0f64);
+    let (mut worst_conv, mut worst_refine, mut worst_solved) = (0.0f64, 0.0f64, 0.0f64);
+    let mut solved_details = Vec::new();
     for p in &BUILDING_PRESETS {
         let fp = (p.building)().footprint;
         let (every, points, refined) = (average_every(&t, &s, &fp), average_by_points(&t, &s, &fp, 4.0), average(&t, &s, &fp));
+        // The chain's A by the physical method: from the band kernel the transfer functions' solve
+        // made with the same look-ups of G, at every frequency, against A at every frequency made
+        // afterwards (`every`).
+        let mut housed = s.clone();
+        housed.receiver.building = Some(crossvib::scenario::Building { method: crossvib::scenario::BuildingMethod::Physical, ..(p.building)() });
+        let solved = average(&GroundTransfer::compute(&housed).map_err(|e| e.to_string())?, &housed, &fp);
+        let (d, _) = every.largest_difference(&solved);
+        let complete = solved.computed == every.f_hz.len() && solved.ratio.iter().all(|a| a.is_finite());
+        worst_solved = worst_solved.max(if complete { d } else { f64::INFINITY });
+        solved_details.push(format!("{}: A from the band kernel solved with the transfer functions, at {} of {} frequencies, against A at every frequency made afterwards: max |ΔA| {}", p.key, solved.computed, every.f_hz.len(), sig(d, 2)));
         let ((e, f_e), (r, f_r)) = (every.largest_difference(&points), every.largest_difference(&refined));
         worst_conv = worst_conv.max(e);
         worst_refine = worst_refine.max(r);
@@ -323,22 +334,7 @@ fn footprint_field(_: &Context) -> Result<Outcome, String> {
             sig(every.at(125.0).norm(), 3)
         ));
     }
-    // The chain's A by the physical method: from the band kernel the transfer functions' solve made
-    // with the same look-ups of G, at every frequency, against A at every frequency made afterwards.
-    let mut worst_solved = 0.0f64;
-    for p in &BUILDING_PRESETS {
-        let mut b = (p.building)();
-        b.method = crossvib::scenario::BuildingMethod::Physical;
-        let fp = b.footprint.clone();
-        let mut housed = s.clone();
-        housed.receiver.building = Some(b);
-        let solved = average(&GroundTransfer::compute(&housed).map_err(|e| e.to_string())?, &housed, &fp);
-        let every = average_every(&t, &s, &fp);
-        let (d, _) = every.largest_difference(&solved);
-        let complete = solved.computed == every.f_hz.len() && solved.ratio.iter().all(|a| a.is_finite());
-        worst_solved = worst_solved.max(if complete { d } else { f64::INFINITY });
-        o_details.push(format!("{}: A from the band kernel solved with the transfer functions, at {} of {} frequencies, against A at every frequency made afterwards: max |ΔA| {}", p.key, solved.computed, every.f_hz.len(), sig(d, 2)));
-    }
+    o_details.extend(solved_details);
     let (near_e, far_e) = (far[0], far[far.len() - 1]);
     let mut o = Outcome::new(
         format!("max |A − sinc| at 10–80 Hz: {} at 30 m → {} at 120 m; closed form against points {}; refinement {}; solved with the transfer functions {}", sig(near_e, 2), sig(far_e, 2), sig(worst_conv, 2), sig(worst_refine, 2), sig(worst_solved, 2)),
