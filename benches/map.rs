@@ -14,7 +14,8 @@
 //! kernels, and the per-point sums; the load hardly changes these, unlike the wall clock.
 //! Then the map alone with a metric "as if this building stood here" (issue 22: at most +20 %), the
 //! apartment preset by a table method and by the physical one, against the same map without.
-//! `cargo bench --bench map`; `MAP_PROFILE=1` runs only the map alone, six times (for `perf record`).
+//! `cargo bench --bench map`; `MAP_PROFILE=1` runs only the map alone, six times (for `perf record`);
+//! `MAP_BUILDING=1` only the maps with a building.
 
 use crossvib::chain::{native_clock_ms, Chain};
 use crossvib::ground::map::{both_sides, linear, logarithmic, MapGrid};
@@ -53,9 +54,13 @@ fn main() {
         }
         return;
     }
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    if std::env::var_os("MAP_BUILDING").is_some() {
+        building(&s, &small, rounds, threads);
+        return;
+    }
     let name = "21 x 15 (7 distances per side + receiver)";
     let points = small.x_m.len() * small.y_m.len();
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let (mut single, mut alone, mut with_run) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..rounds {
         let Some(a) = timed(|| Chain::default().run(&s, &mut |_| {})) else { return };

@@ -285,8 +285,8 @@ impl Chain {
             return Ok(results);
         }
         let average = self.ground_and_footprint(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
-        run_building(scenario, &mut results, clock, average);
-        run_assessment(scenario, &mut results, clock);
+        run_building(scenario, &mut results, clock, average.clone());
+        run_assessment(scenario, &mut results, clock, average.as_ref());
         progress(Progress { stage: "done", fraction: 1.0, stage_fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
@@ -323,8 +323,9 @@ impl Chain {
         results.contact = baseline.contact.clone();
         results.receptance = baseline.receptance.clone();
         results.roughness = baseline.roughness.clone();
-        self.run_ground(scenario, &mut results, &mut |_| {})?;
-        run_assessment(scenario, &mut results, self.clock);
+        let average = self.ground_and_footprint(scenario, &mut results, &mut |_| {})?;
+        run_building(scenario, &mut results, self.clock, average.clone());
+        run_assessment(scenario, &mut results, self.clock, average.as_ref());
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
     }
@@ -502,9 +503,6 @@ impl Chain {
         })?;
         let mut results = results;
         results.timing_ms.insert("map".into(), (self.clock)() - t0);
-        if metric.is_some() && scenario.receiver.building.as_ref().is_some_and(|b| b.method == crate::scenario::BuildingMethod::Physical) {
-            results.warn("map", crate::building::MAP_PHYSICAL_NOTE);
-        }
         Ok((results, map))
     }
 }
@@ -573,7 +571,9 @@ pub fn mark_indoors(a: &mut crate::assessment::Assessment, at: &str) {
 /// The assessment (after stage 3): the standards' metrics and verdicts from `ground.time_history`,
 /// when stage 3 produced one, or, with a building, from the floor's time history (indoors) with the
 /// free field's beside it. A record the assessment cannot read gives a warning, not a failure.
-pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() -> f64) {
+/// `average` is the physical method's footprint average (the building's own, for the plain line's
+/// indoor table).
+pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() -> f64, average: Option<&Arc<crate::ground::footprint::FootprintAverage>>) {
     let Some(h) = results.ground.as_ref().and_then(|g| g.time_history.as_ref()) else {
         return;
     };
@@ -596,7 +596,7 @@ pub fn run_assessment(scenario: &Scenario, results: &mut Results, clock: fn() ->
         match values.map(|v| crate::assessment::plain_line::excess_rows(a, v)) {
             Ok(table) => {
                 // With a building, the table the verdicts read is indoors; the free field's stays beside it.
-                match crate::assessment::plain_line::excess_table_indoors(h, scenario, &responses) {
+                match crate::assessment::plain_line::excess_table_indoors(h, scenario, &responses, average) {
                     None => p.metrics = table,
                     Some(Ok(indoors)) => (p.metrics, p.metrics_free_field) = (indoors, table),
                     Some(Err(e)) => {

@@ -88,11 +88,45 @@ pub fn cubic_held<T: Linear + Default>(xs: &[f64], values: &[T], x: f64) -> Opti
     if n == 0 {
         return None;
     }
-    let i = match bracket(&xs[..n], x) {
-        Bracket::Below => return values.first().copied(),
-        Bracket::Above => return values.get(n - 1).copied(),
-        Bracket::Between(i, _) => i + 1,
-    };
+    match bracket(&xs[..n], x) {
+        Bracket::Below => values.first().copied(),
+        Bracket::Above => values.get(n - 1).copied(),
+        Bracket::Between(i, _) => Some(lagrange_on(&xs[..n], values, i + 1, x)),
+    }
+}
+
+/// [`cubic_held`] at each of the increasing abscissae `x` (their interval walked, not searched).
+pub fn cubic_held_along<T: Linear + Default>(xs: &[f64], values: &[T], x: impl IntoIterator<Item = f64>) -> Vec<T> {
+    let n = xs.len().min(values.len());
+    let xs = &xs[..n];
+    // p: the number of abscissae ≤ x (bracket's partition point), non-decreasing along x.
+    let mut p = 0;
+    x.into_iter()
+        .map(|x| {
+            if n == 0 {
+                return T::default();
+            }
+            if p > 0 && !(xs[p - 1] <= x) {
+                p = xs.partition_point(|&q| q <= x);
+            }
+            while p < n && xs[p] <= x {
+                p += 1;
+            }
+            if p == 0 {
+                values[0]
+            } else if p >= n {
+                values[n - 1]
+            } else {
+                lagrange_on(xs, values, p, x)
+            }
+        })
+        .collect()
+}
+
+/// The 4-point Lagrange interpolant at x on the interval [i − 1, i] of `xs` (n ≥ 2 nodes; fewer
+/// than 4: all of them).
+fn lagrange_on<T: Linear + Default>(xs: &[f64], values: &[T], i: usize, x: f64) -> T {
+    let n = xs.len();
     // Interval [i − 1, i]; stencil of up to 4 nodes around it.
     let m = n.min(4);
     let start = (i - 1).saturating_sub(1).min(n - m);
@@ -104,14 +138,14 @@ pub fn cubic_held<T: Linear + Default>(xs: &[f64], values: &[T], x: f64) -> Opti
             if q != j {
                 let d = xj - xq;
                 if d == 0.0 {
-                    return values.get(i).copied();
+                    return values[i];
                 }
                 w *= (x - xq) / d;
             }
         }
         out = out + values[start + j] * w;
     }
-    Some(out)
+    out
 }
 
 #[cfg(test)]
@@ -119,6 +153,19 @@ mod tests {
     use super::*;
 
     const XS: [f64; 4] = [0.0, 1.0, 2.0, 4.0];
+
+    /// Walked along increasing abscissae, the interpolant is the searched one, bit for bit
+    /// (below, between, on the nodes and above).
+    #[test]
+    fn cubic_along_is_cubic_held_at_each_abscissa() {
+        let values = [1.0, -2.0, 0.5, 3.0];
+        let x: Vec<f64> = (0..=60).map(|k| -0.5 + k as f64 * 0.08).chain([4.0, 4.0, 7.0]).collect();
+        let along = cubic_held_along(&XS, &values, x.iter().copied());
+        for (a, &x) in along.iter().zip(&x) {
+            assert_eq!(a.to_bits(), cubic_held(&XS, &values, x).unwrap().to_bits(), "x = {x}");
+        }
+        assert_eq!(cubic_held_along(&XS[..2], &values, [0.5]), vec![cubic_held(&XS[..2], &values, 0.5).unwrap()]);
+    }
 
     #[test]
     fn bracket_says_below_between_and_above() {

@@ -27,7 +27,9 @@
 //! grid of receivers (both sides of the track, level against distance) from one
 //! wavenumber–frequency solution, through the same stage-3 functions as the single receiver; a
 //! metric on the map is the assessment's ([`assessment::map`], handed to the map as a
-//! [`ground::map::PointMetric`]), as are the distance curves' FTA base curves. [`assessment`] turns
+//! [`ground::map::PointMetric`]), as are the distance curves' FTA base curves; with a building by
+//! the physical method the map gives each point its own footprint average
+//! ([`ground::map_footprint`]), which the metric passes on to the building. [`assessment`] turns
 //! the receiver time history into the standards' metrics and verdicts. The scenario's scalar bounds
 //! are one table ([`scenario::bounds`]) that validation and the app's fields share. [`study`] runs many scenarios through cached
 //! chains (parameter sweeps; uncertainty studies with percentiles and Sobol/Morris rankings) and

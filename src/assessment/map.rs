@@ -8,7 +8,9 @@ use super::fta_general::{BaseCurve, FtaCurve};
 use crate::error::{ChainError, FieldError};
 use crate::ground::map::{MapGrid, MetricCriterion, MetricGrid, PointMetric, VibrationMap};
 use crate::ground::map_plain_line::PointExcess;
+use crate::ground::footprint::FootprintAverage;
 use crate::ground::TimeHistory;
+use std::sync::Arc;
 use crate::scenario::{ReceiverSide, Scenario};
 use serde::{Deserialize, Serialize};
 
@@ -85,8 +87,8 @@ impl PointMetric for MapMetric {
     /// siblings' signals are the metric's, computed once), the whole [`super::assess`] where it is
     /// (the strictest criterion is the lowest limit on the metric). With `receiver.building`, the
     /// point's history goes through the building first: the metric "as if this building stood here".
-    fn evaluate(&self, h: &TimeHistory, at: &Scenario, criterion: bool) -> Result<Vec<(f64, Option<MetricCriterion>)>, String> {
-        let floor = crate::building::floor_history_at(at, h);
+    fn evaluate(&self, h: &TimeHistory, at: &Scenario, criterion: bool, average: Option<&Arc<FootprintAverage>>) -> Result<Vec<(f64, Option<MetricCriterion>)>, String> {
+        let floor = crate::building::floor_history_at(at, h, average);
         let h = floor.as_ref().unwrap_or(h);
         let keys = std::iter::once(self).chain(&self.siblings).map(|m| m.key);
         if !criterion {
@@ -109,9 +111,9 @@ impl PointMetric for MapMetric {
 
     /// As a single run's `plain_line.metrics` ([`super::plain_line::excess_table`]): the record's
     /// parts, each metric on each (through the building as in `evaluate`), the excess over `both`.
-    fn excess(&self, h: &TimeHistory, at: &Scenario, both: &[f64]) -> Result<Vec<PointExcess>, String> {
+    fn excess(&self, h: &TimeHistory, at: &Scenario, both: &[f64], average: Option<&Arc<FootprintAverage>>) -> Result<Vec<PointExcess>, String> {
         let (crossing, plain) = super::plain_line::parts(h).ok_or("the record has no plain-line part")?;
-        let values = |h: &TimeHistory| -> Result<Vec<f64>, String> { Ok(self.evaluate(h, at, false)?.into_iter().map(|v| v.0).collect()) };
+        let values = |h: &TimeHistory| -> Result<Vec<f64>, String> { Ok(self.evaluate(h, at, false, average)?.into_iter().map(|v| v.0).collect()) };
         let (c, p) = (values(&crossing)?, values(&plain)?);
         let units = std::iter::once(self).chain(&self.siblings).map(|m| m.unit);
         Ok(units
@@ -257,6 +259,42 @@ mod tests {
         assert!(e.contains("map.metric") && e.contains("fta_lv_max_vdb") && e.contains("ppv_mm_per_s"), "{e}");
         // The plain map has none.
         assert!(chain.run_map(&s, &grid, &mut |_| {}).unwrap().1.metric.is_none());
+    }
+
+    /// With a building by the physical method every point takes its own footprint average, so the
+    /// map's indoor metric is the single run's with the receiver there, on both sides and off the
+    /// receiver line (the footprint centred at x = −20 m): within 3e-4 dB on a grid at the receiver's
+    /// distance (the single run's transfer functions; achieved 2.3e-4 dB: the map point's record has
+    /// no room for the floor's ringing), within 0.16 dB on the span 4–100 m (its wavenumber grids;
+    /// achieved 0.149 dB, on the plain-rail side); before, a point took the plane wave's sinc and
+    /// lay 7–15 dB below.
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+    fn physical_building_points_take_their_own_footprint_average() {
+        let mut s = Scenario::default();
+        let mut b = crate::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)()).unwrap();
+        b.method = crate::scenario::BuildingMethod::Physical;
+        s.receiver.building = Some(b);
+        let mut chain = Chain::default();
+        let points = [(0.0, 16.0), (0.0, -16.0), (-20.0, 16.0), (-20.0, -16.0)];
+        let singles: Vec<_> = points.iter().map(|&(x, y)| chain.run(&point_scenario(&s, x, y), &mut |_| {}).unwrap().assessment.unwrap()).collect();
+        for (span, tolerance_db) in [(vec![-16.0, 16.0], 3e-4), (vec![-16.0, 4.0, 100.0], 0.16)] {
+            let grid = MapGrid::with_receiver(vec![-20.0, 0.0], span, &s);
+            let mut worst = 0.0f64;
+            for key in ["fta_lv_max_vdb", "din4150_kb_fmax"] {
+                let (run, map) = chain.run_map_metric(&s, &grid, Some(key), &mut |_| {}).unwrap();
+                assert!(run.warnings.iter().all(|w| w.stage != "map"), "{:?}", run.warnings);
+                let m = map.metric.as_ref().unwrap();
+                for (&(x, y), a) in points.iter().zip(&singles) {
+                    let (iy, ix) = grid.nearest(x, y);
+                    let (got, want) = (m.values[iy][ix], a.value(key).unwrap());
+                    let e = crate::assessment::metric_error_db(&m.unit, got, want);
+                    worst = worst.max(e);
+                    assert!(e < tolerance_db, "{key} at ({x}, {y}): map {got} vs single {want} ({e} dB)");
+                }
+            }
+            eprintln!("span {:?}: worst {worst} dB", grid.y_m);
+        }
     }
 
     /// A map of one metric carries its family's others (FAMILIES covers every metric once), equal

@@ -70,11 +70,11 @@ fn rows(b: Vec<f64>, c: Vec<f64>, p: Vec<f64>) -> Vec<MetricExcess> {
 /// building as a map's point goes (`building::floor_history_at`), every metric on each floor
 /// record, so that a single run's indoor table is the map's at the receiver; `None` without a
 /// building. `responses` serve records of the floor's length and step.
-pub fn excess_table_indoors(h: &TimeHistory, s: &Scenario, responses: &Responses) -> Option<Result<Vec<MetricExcess>, String>> {
+pub fn excess_table_indoors(h: &TimeHistory, s: &Scenario, responses: &Responses, average: Option<&std::sync::Arc<crate::ground::footprint::FootprintAverage>>) -> Option<Result<Vec<MetricExcess>, String>> {
     s.receiver.building.as_ref()?;
     let table = || -> Result<Vec<MetricExcess>, String> {
         let (crossing, plain) = parts(h).ok_or("the record has no plain-line part")?;
-        let floor = |r: &TimeHistory| crate::building::floor_history_at(s, r).ok_or_else(|| "no floor record from the building".to_string());
+        let floor = |r: &TimeHistory| crate::building::floor_history_at(s, r, average).ok_or_else(|| "no floor record from the building".to_string());
         let keys = METRICS.map(|m| m.0);
         let b = metric_values_with(&floor(h)?, &s.assessment, keys, responses)?;
         let c = metric_values_with(&floor(&crossing)?, &s.assessment, keys, responses)?;

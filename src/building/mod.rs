@@ -113,21 +113,36 @@ type BinGains = std::sync::Arc<BinTable>;
 enum Gain {
     /// Table methods: one real gain pair per band of `band_hz`, and the bands' upper edges [Hz].
     Bands(Vec<(f64, f64)>, Vec<f64>),
-    /// With the ground's footprint average A(ω) when the chain has it, else the plane wave's
-    /// sinc(kW/2) at `c_r` (a map's points).
-    Physical { c_r: f64, width: f64, f0: f64, zeta: f64, foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>, mass_per_area: f64, average: Option<std::sync::Arc<FootprintAverage>> },
+    /// With the kinematic interaction `kinematic`.
+    Physical { c_r: f64, width: f64, f0: f64, zeta: f64, foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>, mass_per_area: f64, kinematic: Kinematic },
     /// A gain at the bins k·df of a spectrum (`tabulated`), and itself between them.
     PerBin(BinGains, f64, Box<Gain>),
+    /// A gain without its kinematic interaction ([`Kinematic::Apart`]) times a map point's own
+    /// footprint average, with the average at the bins k·df of the spectrum (`df`).
+    Averaged(Box<Gain>, std::sync::Arc<FootprintAverage>, std::sync::Arc<Vec<Complex64>>),
+}
+
+/// The physical method's kinematic interaction A(ω).
+#[derive(Clone)]
+enum Kinematic {
+    /// The plane wave's sinc(kW/2) at the top layer's Rayleigh speed (no ground field at hand).
+    PlaneWave,
+    /// The ground's field averaged over the footprint with its phase.
+    Average(std::sync::Arc<FootprintAverage>),
+    /// A map point's average, left out of the tabulated gain and applied by [`Gain::Averaged`]: the
+    /// rest is tabulated once for all of a map's points, whose averages differ.
+    Apart(std::sync::Arc<FootprintAverage>),
 }
 
 impl Gain {
     fn at(&self, f: f64) -> (Complex64, Complex64) {
         match self {
             Gain::Bands(g, uppers) => band_gain(g, uppers.partition_point(|&u| u <= f).min(uppers.len().saturating_sub(1))),
-            Gain::Physical { c_r, width, f0, zeta, foundation, mass_per_area, average } => {
-                let a = match average {
-                    Some(avg) => avg.at(f),
-                    None => Complex64::new(physical::kinematic_average(2.0 * std::f64::consts::PI * f / c_r, *width), 0.0),
+            Gain::Physical { c_r, width, f0, zeta, foundation, mass_per_area, kinematic } => {
+                let a = match kinematic {
+                    Kinematic::Average(avg) => avg.at(f),
+                    Kinematic::PlaneWave => Complex64::new(physical::kinematic_average(2.0 * std::f64::consts::PI * f / c_r, *width), 0.0),
+                    Kinematic::Apart(_) => Complex64::new(1.0, 0.0),
                 };
                 let h = foundation.as_ref().map_or(Complex64::new(1.0, 0.0), |k| k.response(f, *mass_per_area));
                 (h * a, h * a * physical::transmissibility(f, *f0, *zeta))
@@ -138,6 +153,11 @@ impl Gain {
                     Some(&v) if (k * df - f).abs() <= 1e-9 * f.abs().max(*df) => v,
                     _ => g.at(f),
                 }
+            }
+            Gain::Averaged(g, a, _) => {
+                let (h, t) = g.at(f);
+                let a = a.at(f);
+                (h * a, t * a)
             }
         }
     }
@@ -173,6 +193,10 @@ impl Gain {
     fn at_bin(&self, k: usize, f: f64) -> (Complex64, Complex64) {
         match self {
             Gain::PerBin(table, ..) if k < table.bins.len() => table.bins[k],
+            Gain::Averaged(g, _, bins) if k < bins.len() => {
+                let ((h, t), a) = (g.at_bin(k, f), bins[k]);
+                (h * a, t * a)
+            }
             _ => self.at(f),
         }
     }
@@ -229,23 +253,22 @@ fn db(x: f64) -> f64 {
 /// The physical method takes the plane wave's sinc(kW/2) for its kinematic interaction here; the
 /// chain gives the ground's footprint average ([`transfer_averaged`]).
 pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
-    transfer_with(s, ground, ground.time_history.as_ref(), None, true, None)
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true, Kinematic::PlaneWave)
 }
 
 /// [`transfer`] with the free-field motion averaged over the footprint with its phase
 /// (`ground::footprint`) as the physical method's foundation input.
 pub fn transfer_averaged(s: &Scenario, ground: &GroundOutput, average: Option<std::sync::Arc<FootprintAverage>>) -> Option<BuildingRun> {
-    transfer_with(s, ground, ground.time_history.as_ref(), None, true, average)
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true, average.map_or(Kinematic::PlaneWave, Kinematic::Average))
 }
-
-/// What a map's metric by the physical method leaves out (the chain's map warns with it).
-pub const MAP_PHYSICAL_NOTE: &str = "map: by the physical method a grid point's kinematic interaction is the plane wave's sin(kW/2)/(kW/2) across the footprint, not the single run's average of the ground's own field over it (one such average costs about a sixth of a run, per point); near the track this puts the map's indoor metrics well below the single run's (7–15 dB for the apartment block at 8–32 m on the default case, validation check map-building-single-receiver): read the single run at the point, or map with a table method";
 
 /// The floor's velocity (and acceleration) history "as if this building stood here" for a map
 /// point's free-field history `h` (bands from its own spectrum over its band limits, averaged over
 /// the record; no padding for the floor's ringing); `None` without a building or a usable record.
-/// The parts, the acceleration and the room's pressure are left out (empty).
-pub fn floor_history_at(s: &Scenario, h: &TimeHistory) -> Option<TimeHistory> {
+/// The parts, the acceleration and the room's pressure are left out (empty). By the physical
+/// method `average` is the point's footprint average (the plane wave's sinc without one); the rest
+/// of the gain is tabulated once for the points that share the record's length.
+pub fn floor_history_at(s: &Scenario, h: &TimeHistory, average: Option<&std::sync::Arc<FootprintAverage>>) -> Option<TimeHistory> {
     s.receiver.building.as_ref()?;
     let (dt, n) = (h.dt(), h.t_s.len());
     if n < 4 || !(dt > 0.0) {
@@ -262,12 +285,13 @@ pub fn floor_history_at(s: &Scenario, h: &TimeHistory) -> Option<TimeHistory> {
         reference_m_per_s: reference,
         ..Default::default()
     };
-    transfer_with(s, &ground, Some(h), Some(sp), false, None)?.output.floor_time_history
+    let kinematic = average.map_or(Kinematic::PlaneWave, |a| Kinematic::Apart(a.clone()));
+    transfer_with(s, &ground, Some(h), Some(sp), false, kinematic)?.output.floor_time_history
 }
 
 /// [`transfer`], with the ground record's padded spectrum when the caller has it, and without the
 /// parts and the room's pressure unless `full`.
-fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHistory>, spectrum: Option<fft::Spectrum>, full: bool, average: Option<std::sync::Arc<FootprintAverage>>) -> Option<BuildingRun> {
+fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHistory>, spectrum: Option<fft::Spectrum>, full: bool, kinematic: Kinematic) -> Option<BuildingRun> {
     let b = s.receiver.building.as_ref()?;
     let nominal: Vec<f64> = ground.band_hz.iter().map(|&c| Band::containing(c).nominal).collect();
     let history = history.filter(|h| h.t_s.len() >= 4 && h.dt() > 0.0);
@@ -283,22 +307,35 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         _ => None,
     };
     let band_list: Vec<Band> = ground.band_hz.iter().map(|&c| Band::containing(c)).collect();
+    // A map point's own average at the spectrum's bins (once for all its floor frequencies).
+    let point_bins = match (&kinematic, spectrum.as_ref()) {
+        (Kinematic::Apart(a), Some(sp)) if b.method == BuildingMethod::Physical => Some(std::sync::Arc::new(a.at_bins(sp.values.len(), sp.df))),
+        _ => None,
+    };
     let gains: Vec<(f64, Gain)> = b
         .floor_frequencies()
         .into_iter()
         .map(|fe| {
             let g = match b.method {
                 BuildingMethod::Physical => {
-                    let g = Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2, average: average.clone() };
+                    let g = Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2, kinematic: kinematic.clone() };
                     match spectrum.as_ref().filter(|sp| sp.df > 0.0) {
-                        // Shared across calls only where the gain is the scenario's alone (no
-                        // footprint average: a map's points).
+                        // Shared across calls only where the gain is the scenario's alone (the
+                        // plane wave, or a map point's average applied apart).
                         Some(sp) => {
                             // df to 12 digits: records of one length differ in their last bits.
-                            let key = average.is_none().then(|| serde_json::to_string(&(b, fe, c_r, &s.soil, s.soil_base, ground.band_hz.first(), ground.band_hz.last(), sp.values.len(), format!("{:.12e}", sp.df))).ok()).flatten();
-                            tabulated(g, sp.values.len(), sp.df, key, &band_list)
+                            let apart = matches!(kinematic, Kinematic::Apart(_));
+                            let key = (!matches!(kinematic, Kinematic::Average(_))).then(|| serde_json::to_string(&(b, fe, c_r, &s.soil, s.soil_base, ground.band_hz.first(), ground.band_hz.last(), sp.values.len(), format!("{:.12e}", sp.df), apart)).ok()).flatten();
+                            let table = tabulated(g, sp.values.len(), sp.df, key, &band_list);
+                            match (&kinematic, &point_bins) {
+                                (Kinematic::Apart(a), Some(bins)) => Gain::Averaged(Box::new(table), a.clone(), bins.clone()),
+                                _ => table,
+                            }
                         }
-                        None => g,
+                        None => match &kinematic {
+                            Kinematic::Apart(a) => Gain::Averaged(Box::new(g), a.clone(), Default::default()),
+                            _ => g,
+                        },
                     }
                 }
                 _ => Gain::Bands(
@@ -322,7 +359,7 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         .map(|(fe, g)| {
             let (foundation_step_db, floor_step_db): (Vec<f64>, Vec<f64>) = match g {
                 Gain::Bands(v, _) => v.iter().map(|&(a, f)| (20.0 * a.log10(), 20.0 * f.log10())).unzip(),
-                Gain::Physical { .. } | Gain::PerBin(..) => band_list.iter().map(|band| physical_band_steps(g, band, spectrum.as_ref(), &power)).unzip(),
+                Gain::Physical { .. } | Gain::PerBin(..) | Gain::Averaged(..) => band_list.iter().map(|band| physical_band_steps(g, band, spectrum.as_ref(), &power)).unzip(),
             };
             let foundation_db: Vec<f64> = ground.total_db.iter().zip(&foundation_step_db).map(|(l, a)| l + a).collect();
             let floor_db: Vec<f64> = foundation_db.iter().zip(&floor_step_db).map(|(l, f)| l + f).collect();
@@ -360,13 +397,13 @@ fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHisto
         ));
     }
     if b.method == BuildingMethod::Physical {
-        notes.push(match &average {
-            Some(a) => format!(
+        notes.push(match &kinematic {
+            Kinematic::Average(a) | Kinematic::Apart(a) => format!(
                 "physical: the free-field transfer of a load at the crossing averaged over the footprint with its phase (in closed form across and along the track, {}{}), applied to the whole free-field spectrum",
                 if a.computed == a.f_hz.len() { format!("at each of the {} frequencies", a.computed) } else { format!("at {} of {} frequencies, cubic in ln f between", a.computed, a.f_hz.len()) },
                 if a.clipped { "; the footprint's part nearer the track than half the receiver distance left out" } else { "" }
             ),
-            None => "physical: kinematic interaction by the plane wave's sin(kW/2)/(kW/2) across the footprint at the top layer's Rayleigh speed (a map's points; a run averages the ground's field)".to_string(),
+            Kinematic::PlaneWave => "physical: kinematic interaction by the plane wave's sin(kW/2)/(kW/2) across the footprint at the top layer's Rayleigh speed (no ground field at hand; a run averages the ground's field)".to_string(),
         });
     }
     notes.extend(method_notes(b));
@@ -406,9 +443,22 @@ fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>, 
         }
     }
     if !(e[0] > 0.0) {
-        if let Gain::PerBin(table, ..) = g {
-            if let Some(&(_, steps)) = table.narrow.iter().find(|(lower, _)| *lower == band.lower) {
-                return steps;
+        let narrow = |g: &Gain| match g {
+            Gain::PerBin(table, ..) => table.narrow.iter().find(|(lower, _)| *lower == band.lower).map(|&(_, steps)| steps),
+            _ => None,
+        };
+        match g {
+            Gain::Averaged(inner, a, _) => {
+                // A map point's own average at the band's centre: too narrow a band for A to change
+                // across it (a few bins, at the lowest frequencies, where A is near 1 and smooth).
+                if let Some((foundation, floor)) = narrow(inner) {
+                    return (foundation + 20.0 * a.at(band.centre).norm().log10(), floor);
+                }
+            }
+            _ => {
+                if let Some(steps) = narrow(g) {
+                    return steps;
+                }
             }
         }
         return flat_band_steps(g, band);
@@ -534,7 +584,7 @@ mod tests {
     fn the_tabulated_gain_is_the_gain() {
         let s = housed(Building { method: BuildingMethod::Physical, ..Default::default() });
         let b = s.receiver.building.as_ref().unwrap();
-        let make = || Gain::Physical { c_r: 180.0, width: b.footprint.width_m, f0: 20.0, zeta: 0.05, foundation: foundation::stiffness_for(&s, 3.5, 280.0), mass_per_area: b.footprint.mass_per_area_kg_m2, average: None };
+        let make = || Gain::Physical { c_r: 180.0, width: b.footprint.width_m, f0: 20.0, zeta: 0.05, foundation: foundation::stiffness_for(&s, 3.5, 280.0), mass_per_area: b.footprint.mass_per_area_kg_m2, kinematic: Kinematic::PlaneWave };
         let df = 0.125;
         let key = Some("the_tabulated_gain_is_the_gain".to_string());
         let bands = crate::signal::third_octave_bands(1.0, 250.0);
@@ -669,7 +719,7 @@ mod tests {
                 let c = &out.cases[0];
                 assert!(c.floor_db.iter().chain(&c.room_db).all(|v| v.is_finite()), "{method:?} {fe}");
                 assert!(out.floor_time_history.unwrap().velocity_m_per_s.iter().all(|v| v.is_finite()), "{method:?} {fe}");
-                assert!(floor_history_at(&s, g.time_history.as_ref().unwrap()).is_some());
+                assert!(floor_history_at(&s, g.time_history.as_ref().unwrap(), None).is_some());
             }
         }
     }

@@ -43,9 +43,23 @@ pub struct FootprintAverage {
 }
 
 impl FootprintAverage {
+    /// A(ω) given at every one of the frequencies `f_hz` [Hz] (increasing, > 0).
+    pub fn at_every(f_hz: Vec<f64>, ratio: Vec<C>, clipped: bool) -> Self {
+        let computed = ratio.len();
+        Self { ln_f: f_hz.iter().map(|f| f.ln()).collect(), ratio, f_hz, clipped, computed }
+    }
+
     /// A at f [Hz]: cubic in ln f between the receiver-grid frequencies, held beyond.
     pub fn at(&self, f: f64) -> C {
         interp::cubic_held(&self.ln_f, &self.ratio, f.max(1e-6).ln()).unwrap_or(C::new(1.0, 0.0))
+    }
+
+    /// A at the bins k·df, k < n [Hz]: [`FootprintAverage::at`] at each, walked along the bins.
+    pub fn at_bins(&self, n: usize, df: f64) -> Vec<C> {
+        if self.ratio.is_empty() {
+            return vec![C::new(1.0, 0.0); n];
+        }
+        interp::cubic_held_along(&self.ln_f, &self.ratio, (0..n).map(|k| (k as f64 * df).max(1e-6).ln()))
     }
 
     /// The largest |A − A_other| over the frequencies both have, and where [Hz] (checks).

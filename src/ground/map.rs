@@ -30,6 +30,7 @@ use super::response::{
     self, on_side, BandLevels, ContactForces, DynamicAmplitudes, DynamicInput, Energies,
     GroundTransfer, PathAtForces, ReceiverPath, ReceptanceTable, TrainTransfer,
 };
+use super::footprint::FootprintAverage;
 use super::transfer::{FrequencySolution, QuasiStatic};
 use crate::error::{ChainError, FieldError};
 use crate::scenario::bounds::bound;
@@ -215,10 +216,11 @@ pub trait PointMetric: Sync {
     fn grids(&self) -> Vec<MetricGrid>;
     /// The metrics of `h`, the time history at the receiver of `at`, one per grid; with `criterion`,
     /// also the strictest criterion of `at`'s assessment on each (`None` when there is none).
-    fn evaluate(&self, h: &TimeHistory, at: &Scenario, criterion: bool) -> Result<Vec<(f64, Option<MetricCriterion>)>, String>;
+    /// `average` is the point's footprint average for a building by the physical method.
+    fn evaluate(&self, h: &TimeHistory, at: &Scenario, criterion: bool, average: Option<&Arc<FootprintAverage>>) -> Result<Vec<(f64, Option<MetricCriterion>)>, String>;
     /// The metrics of the crossing alone and the plain line alone of `h` (a record with a
     /// plain-line part), one per grid, with the excess over `both` ([`PointMetric::evaluate`]'s values).
-    fn excess(&self, h: &TimeHistory, at: &Scenario, both: &[f64]) -> Result<Vec<super::map_plain_line::PointExcess>, String>;
+    fn excess(&self, h: &TimeHistory, at: &Scenario, both: &[f64], average: Option<&Arc<FootprintAverage>>) -> Result<Vec<super::map_plain_line::PointExcess>, String>;
 }
 
 /// Relative error of the rail-to-receiver transfer (RMS over a band's frequencies) beyond which a
@@ -284,6 +286,9 @@ struct Shared<'a> {
     plain: Option<super::map_plain_line::LineField>,
     /// A wheel flat's impact sites ([`super::map_flat`]).
     flat: Option<super::map_flat::FlatSites>,
+    /// A building by the physical method: its footprints and, per receiver-grid frequency, their
+    /// means `[|x| of direct_offsets][distance]` ([`super::map_footprint`]).
+    footprint: Option<(super::map_footprint::Footprints, Vec<super::map_footprint::FootprintMeans>)>,
 }
 
 /// What a grid point's time history needs beyond its levels' inputs.
@@ -424,6 +429,8 @@ fn compute_valid(
     let direct_at: Option<Vec<usize>> = direct_offsets.iter().map(|&d| offsets.iter().position(|&o| o == d)).collect();
     let sols: Vec<_> = t.receiver_solutions().enumerate().collect();
     let line = s.excitation.roughness.as_ref().map(|_| super::map_plain_line::LineSetup::new(t, s, &distances, &grid.x_m, metric.is_some()));
+    // Only a metric goes through the building: the levels stay free-field.
+    let footprints = metric.and_then(|_| super::map_footprint::Footprints::of(s, &distances));
     // The train's part (its moving-load receptances, then the contact forces) and the ground's (the
     // fields per frequency, the quasi-static kernels) need nothing of each other: the train's beside
     // the ground's, which reports its progress in chunks of frequencies.
@@ -437,7 +444,8 @@ fn compute_valid(
                 sol.receiver_field(&half, &direct_offsets, &mut out_half);
             }
         }
-        (out, (out_half, line.as_ref().map(|l| l.at_frequency(i, sol, &kernels))))
+        let means = footprints.as_ref().map(|f| f.at_frequency(sol, &direct_offsets));
+        (out, ((out_half, means), line.as_ref().map(|l| l.at_frequency(i, sol, &kernels))))
     };
     let (train, (both, quasi_static)) = beside(
         || -> Result<_, ChainError> {
@@ -466,6 +474,8 @@ fn compute_valid(
     let quasi_static: Vec<Vec<QuasiStatic>> = (0..distances.len()).map(|id| quasi_static.iter().map(|q| q[id]).collect()).collect();
     let (field, direct_half): (Vec<_>, Vec<_>) = both.into_iter().unzip();
     let (direct_half, lines): (Vec<_>, Vec<_>) = direct_half.into_iter().unzip();
+    let (direct_half, means): (Vec<_>, Vec<_>) = direct_half.into_iter().unzip();
+    let footprint = footprints.zip(means.into_iter().collect::<Option<Vec<_>>>());
     let lines: Option<Vec<_>> = lines.into_iter().collect();
     let plain = match (&s.excitation.roughness, &forces, &line, &lines) {
         (Some(r), Some(f), Some(setup), Some(lines)) => Some(super::map_plain_line::line_field(t, s, r, f, setup, lines)),
@@ -488,7 +498,7 @@ fn compute_valid(
     });
     let energy_weights = forces.as_ref().map(|f| f.energy_weights(&t.bands));
     let flat = flat.zip(forces.as_ref()).map(|(sites, f)| sites.with_forces(f, t, s.speed));
-    let shared = Shared { t, forces: forces.as_ref(), energy_weights, distances, offsets, field, field_polar, direct_half, direct_offsets, quasi_static_energy, averaging_time, metric: metric_inputs, plain, flat };
+    let shared = Shared { t, forces: forces.as_ref(), energy_weights, distances, offsets, field, field_polar, direct_half, direct_offsets, quasi_static_energy, averaging_time, metric: metric_inputs, plain, flat, footprint };
     // A receiver at −x has the same offsets to the axles as one at x (the pairs a_k − a_j come with
     // both signs): one path per |x| and y.
     let nax = shared.direct_offsets.len();
@@ -503,6 +513,14 @@ fn compute_valid(
         let at_forces = shared.forces.zip(path.as_ref()).map(|(f, path)| PathAtForces::new(shared.t, path, f));
         // The scenario of the path's receivers (moved along the track point by point).
         let mut at = shared.metric.as_ref().map(|_| point_scenario(s, ax, y));
+        // The footprint's average at the path's points (the same at ±x).
+        let average = match &shared.footprint {
+            Some((f, means)) => {
+                let k = shared.offsets.iter().position(|&o| o == ax).ok_or_else(|| ChainError::stage("map", format!("no field at the offset {ax} m")))?;
+                Some(f.average(shared.t.receiver_grid.frequencies(), means, iax, id, ReceiverSide::of(y), |i| shared.field[i][k][id]))
+            }
+            None => None,
+        };
         let on_path = (0..grid.x_m.len()).filter(|&ix| (grid.x_m[ix].abs() - ax).abs() <= 1e-9);
         on_path
             .map(|ix| {
@@ -514,7 +532,7 @@ fn compute_valid(
                 let mut p = point_levels(&shared, s, amplitudes.as_ref(), x, y, id);
                 if let (Some(m), Some(at)) = (&shared.metric, at.as_mut()) {
                     at.receiver.along_track = x;
-                    let (values, excess) = match point_metric(&shared, m, at, amplitudes.as_ref(), id, (iy, ix) == receiver_index) {
+                    let (values, excess) = match point_metric(&shared, m, at, amplitudes.as_ref(), id, (iy, ix) == receiver_index, average.as_ref()) {
                         Ok((v, e)) => (Ok(v), e),
                         Err(e) => (Err(e), None),
                     };
@@ -730,6 +748,7 @@ fn point_metric(
     amplitudes: Option<&DynamicAmplitudes>,
     id: usize,
     criterion: bool,
+    average: Option<&Arc<FootprintAverage>>,
 ) -> Result<(PointValues, Option<Vec<super::map_plain_line::PointExcess>>), String> {
     let (x, y) = (at.receiver.along_track, at.receiver.side.signed(at.receiver.distance));
     let why = |e: String| format!("no {} at x = {x} m, y = {y} m: {e}", m.key);
@@ -737,16 +756,16 @@ fn point_metric(
     let dynamic = amplitudes.map(|amplitudes| DynamicPart { amplitudes, crossing_time_s: m.crossing_time_s });
     let mut h = history::synthesize_loads(sh.t, loads, at, &sh.quasi_static_energy[id].1, dynamic, history::Options::default()).map_err(why)?;
     let Some((plain, power)) = sh.plain.as_ref().and_then(|p| Some((p, p.power(id)?))) else {
-        return Ok((m.metric.evaluate(&h, at, criterion).map_err(why)?, None));
+        return Ok((m.metric.evaluate(&h, at, criterion, average).map_err(why)?, None));
     };
     let passage = super::plain_line_history::Passage { offsets: m.offsets, speed: at.speed, along_track: x };
     super::plain_line_history::add_with(&mut h, power, &sh.t.bands, passage, plain.energies(id, y), super::plain_line_history::SEED);
     if h.plain_line_m_per_s.len() != h.t_s.len() {
         return Err(why("the plain line's along-track power does not reach the record's farthest wheelset".into()));
     }
-    let values = m.metric.evaluate(&h, at, criterion).map_err(why)?;
+    let values = m.metric.evaluate(&h, at, criterion, average).map_err(why)?;
     let both: Vec<f64> = values.iter().map(|v| v.0).collect();
-    let excess = m.metric.excess(&h, at, &both).ok();
+    let excess = m.metric.excess(&h, at, &both, average).ok();
     Ok((values, excess))
 }
 

@@ -28,6 +28,7 @@ pub mod layered;
 pub mod map;
 pub mod map_plain_line;
 pub mod map_flat;
+pub mod map_footprint;
 pub mod plain_line;
 pub mod plain_line_history;
 pub mod probes;

@@ -151,7 +151,10 @@ impl StripWeights {
         let mut sc = Scratch::default();
         phases_at(&w.gamma, d, &mut sc.ed);
         add_receiver_weights(&w.gamma, b, &modes, d, &mut sc, &mut w.w_t1, &mut w.w_t2);
-        w.band = band.map(|(near, far)| ReceiverWeights::band_on(&w.gamma, b, &modes, near, far));
+        w.band = band.map(|(near, far)| {
+            let ln_g: Vec<f64> = w.gamma.iter().map(|g| g.ln()).collect();
+            ReceiverWeights::band_on(&w.gamma, &ln_g, b, &modes, near, far)
+        });
         w
     }
 
@@ -383,23 +386,30 @@ impl ReceiverWeights {
     /// ∫ φ_j(γ) (e^{iγ(F+c)} − e^{iγ(N+c)})/(iγW) dγ ([`mean_filon_weights`]): the mean of the very
     /// rule each distance uses.
     pub fn band(gamma: &[f64], b: f64, near: f64, far: f64) -> Self {
-        Self::band_on(gamma, b, &Modes::new(gamma, b), near, far)
+        Self::bands(gamma, b, &[(near, far)]).pop().unwrap_or_default()
     }
 
-    /// [`ReceiverWeights::band`] with the nodes' modes given.
-    fn band_on(gamma: &[f64], b: f64, modes: &Modes, near: f64, far: f64) -> Self {
+    /// [`ReceiverWeights::band`] for each of `bands` (N, F) [m] on one set of nodes: the modes and
+    /// ln γ made once for all of them (a map's footprints, one per distance).
+    pub fn bands(gamma: &[f64], b: f64, bands: &[(f64, f64)]) -> Vec<Self> {
+        let modes = Modes::new(gamma, b);
+        let ln_g: Vec<f64> = gamma.iter().map(|g| g.ln()).collect();
+        bands.iter().map(|&(near, far)| Self::band_on(gamma, &ln_g, b, &modes, near, far)).collect()
+    }
+
+    /// [`ReceiverWeights::band`] with the nodes' modes and ln γ given.
+    fn band_on(gamma: &[f64], ln_g: &[f64], b: f64, modes: &Modes, near: f64, far: f64) -> Self {
         let width = far - near;
         if gamma.len() < 2 || !(width > 1e-9 * far.abs().max(1.0)) {
             return Self::on_nodes(gamma, b, &[near], None).0.pop().unwrap_or_default();
         }
         let split = modes.split;
         let mut w = Self { w_t1: vec![0.0; gamma.len()], w_t2: vec![0.0; gamma.len()] };
-        // ln γ and e^{iγN}, e^{iγF} once for the three rules; e^{iγ(N ± b)} = e^{iγN} e^{±iγb}.
-        let ln_g: Vec<f64> = gamma.iter().map(|g| g.ln()).collect();
+        // e^{iγN}, e^{iγF} once for the three rules; e^{iγ(N ± b)} = e^{iγN} e^{±iγb}.
         let (e_n, e_f): (Vec<C>, Vec<C>) = gamma.iter().map(|&g| (cis(near * g), cis(far * g))).unzip();
         let mut fil = vec![C::default(); split + 1];
         let near_nodes = &gamma[..=split];
-        mean_filon_weights_by(near_nodes, &ln_g, [(near, &e_n), (far, &e_f)], &mut fil);
+        mean_filon_weights_by(near_nodes, ln_g, [(near, &e_n), (far, &e_f)], &mut fil);
         for (j, f) in fil.iter().enumerate() {
             w.w_t1[j] += f.re * modes.p1[j] / PI;
             w.w_t2[j] += f.im * modes.p2[j] / PI;

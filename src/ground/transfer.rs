@@ -267,12 +267,29 @@ impl TransferSetup {
     }
 }
 
-/// How [`FrequencySolution::kernels`] combines its distances: one kernel each, or one of the mean
-/// over the band between the first and the last.
+/// What [`FrequencySolution::kernels`] makes kernels of: receivers at distances [m] (increasing),
+/// or means over bands (N, F) [m] across the track (N increasing).
 #[derive(Clone, Copy)]
-enum Mix {
-    No,
-    Band,
+enum Targets<'a> {
+    Points(&'a [f64]),
+    Bands(&'a [(f64, f64)]),
+}
+
+impl Targets<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Targets::Points(d) => d.len(),
+            Targets::Bands(b) => b.len(),
+        }
+    }
+
+    /// The distances whose evanescent cut ends target i's kernel (the larger end of its two).
+    fn cut_distances(&self, i: usize) -> [f64; 2] {
+        match self {
+            Targets::Points(d) => [d[i]; 2],
+            Targets::Bands(b) => [b[i].0, b[i].1],
+        }
+    }
 }
 
 /// The start β_c 4^n of the coarse γ node set that serves β = `x` > β_c (one per octave pair of β;
@@ -469,14 +486,14 @@ impl FrequencySolution {
     /// distances. Each kernel ends where the field at its distance is evanescent (as the solution's
     /// own does), within the solution's receiver β nodes. Empty on a rigid ground.
     pub fn receiver_kernels(&self, distances: &[f64]) -> Vec<ReceiverKernel> {
-        self.kernels(distances, Mix::No, false).0
+        self.kernels(Targets::Points(distances), false).0
     }
 
     /// [`FrequencySolution::receiver_kernels`] and the same on every other γ node (the half
     /// kernels): the difference of the two estimates the γ quadrature's error (a second-order rule:
     /// error ≈ difference / 3). One look-up of G per (β, γ) node serves both.
     pub fn receiver_kernels_with_half(&self, distances: &[f64]) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
-        self.kernels(distances, Mix::No, true)
+        self.kernels(Targets::Points(distances), true)
     }
 
     /// The kernel of [`FrequencySolution::receiver_kernel_band`] over [near, far] as the solve made
@@ -489,26 +506,30 @@ impl FrequencySolution {
     /// track, in closed form ([`ReceiverWeights::band`]), at the cost of one distance's. It ends
     /// where N's does.
     pub fn receiver_kernel_band(&self, near: f64, far: f64) -> ReceiverKernel {
-        self.kernels(&[near, far], Mix::Band, false).0.pop().unwrap_or_default()
+        self.kernels(Targets::Bands(&[(near, far)]), false).0.pop().unwrap_or_default()
     }
 
-    fn kernels(&self, distances: &[f64], mix: Mix, with_half: bool) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
+    /// [`FrequencySolution::receiver_kernel_band`] for each of `bands` (N, F) [m] (N increasing):
+    /// G is looked up once per (β, γ) node for all of them (a map's footprints, one per distance).
+    pub fn receiver_kernel_bands(&self, bands: &[(f64, f64)]) -> Vec<ReceiverKernel> {
+        self.kernels(Targets::Bands(bands), false).0
+    }
+
+    fn kernels(&self, targets: Targets, with_half: bool) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
         let m = self.n_receiver.min(self.force_s.len());
         let (Some(table), Some(main)) = (&self.table, &self.weights) else {
-            let n = if !matches!(mix, Mix::No) { 1 } else { distances.len() };
-            let none = || (0..n).map(|_| ReceiverKernel::default()).collect::<Vec<_>>();
+            let none = || (0..targets.len()).map(|_| ReceiverKernel::default()).collect::<Vec<_>>();
             return (none(), if with_half { none() } else { Vec::new() });
         };
-        let mut ends: Vec<usize> = distances
-            .iter()
-            .map(|&d| {
-                let cut = receiver_wavenumber(self.omega, self.slow_speed, d);
-                self.beta[..m].iter().position(|&x| x > cut).unwrap_or(m)
+        let ends: Vec<usize> = (0..targets.len())
+            .map(|i| {
+                let end = |d: f64| {
+                    let cut = receiver_wavenumber(self.omega, self.slow_speed, d);
+                    self.beta[..m].iter().position(|&x| x > cut).unwrap_or(m)
+                };
+                targets.cut_distances(i).map(end).into_iter().max().unwrap_or(0)
             })
             .collect();
-        if !matches!(mix, Mix::No) {
-            ends = vec![ends.iter().copied().max().unwrap_or(0)];
-        }
         let b = self.track.half_width;
         // Every other node and the last: indices into the full nodes.
         let half_of = |n: usize| -> Vec<usize> {
@@ -532,10 +553,10 @@ impl FrequencySolution {
         let reach = |set: Option<usize>| (0..m).filter(|&i| set_of[i] == set).map(live_at).max().unwrap_or(0);
         let weights_for = |gamma: &[f64], set: Option<usize>| {
             let idx = with_half.then(|| half_of(gamma.len()));
-            let upto = if !matches!(mix, Mix::No) && reach(set) > 0 { distances.len() } else { reach(set) };
-            let (full, half) = match mix {
-                Mix::Band => ((upto > 0).then(|| ReceiverWeights::band(gamma, b, distances[0], distances[upto - 1])).into_iter().collect(), Vec::new()),
-                _ => ReceiverWeights::on_nodes(gamma, b, &distances[..upto], idx.as_deref()),
+            let upto = reach(set);
+            let (full, half) = match targets {
+                Targets::Bands(bands) => (ReceiverWeights::bands(gamma, b, &bands[..upto]), Vec::new()),
+                Targets::Points(distances) => ReceiverWeights::on_nodes(gamma, b, &distances[..upto], idx.as_deref()),
             };
             (gamma.to_vec(), full, idx.map(|i| (i, half)))
         };
@@ -599,6 +620,30 @@ impl FrequencySolution {
         }
         let w: Vec<f64> = super::strip::mean_filon_weights(&self.beta[..m], x0, x1).iter().map(|c| c.re).collect();
         rails_from_cos_weights(&w, &k.recv_s[..m], &k.recv_a[..m])
+    }
+
+    /// The means over X ∈ [x − L/2, x + L/2] along the track of every kernel's field, for each x of
+    /// `xs` [m] and `length` L [m]: `out[x][kernel]`, on the longest kernel's β nodes (as
+    /// [`FrequencySolution::receiver_field`] takes them), one set of mean Filon weights per x for
+    /// all kernels (a map's footprints).
+    pub fn receiver_field_means(&self, kernels: &[ReceiverKernel], xs: &[f64], length: f64, out: &mut Vec<Vec<(C, C)>>) {
+        out.clear();
+        let m = kernels.iter().map(|k| k.recv_s.len()).max().unwrap_or(0).min(self.beta.len());
+        let mut w: Vec<f64> = Vec::new();
+        for &x in xs {
+            if m < 2 {
+                out.push(vec![(C::default(), C::default()); kernels.len()]);
+                continue;
+            }
+            let (x0, x1) = (x - 0.5 * length, x + 0.5 * length);
+            if x1 - x0 > 1e-9 * x1.abs().max(1.0) {
+                w.clear();
+                w.extend(super::strip::mean_filon_weights(&self.beta[..m], x0, x1).iter().map(|c| c.re));
+            } else {
+                super::grid::filon_cos_weights_into(&self.beta[..m], x0, &mut w);
+            }
+            out.push(kernels.iter().map(|k| rails_from_cos_weights(&w, &k.recv_s, &k.recv_a)).collect());
+        }
     }
 
     /// [`FrequencySolution::receiver_field`], and with `half` = (kernels of the same lengths,

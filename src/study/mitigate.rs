@@ -503,6 +503,33 @@ mod tests {
         }
     }
 
+    /// With a building the fast mode's measure is assessed indoors too, as its baseline and the
+    /// full mode are: its metrics' "after" are the floor's (they were the free field's against an
+    /// indoor "before"), within the fast mode's premise tolerance of the full mode's, by a table
+    /// method and by the physical one (its footprint average computed for the measure's track).
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
+    fn with_a_building_the_fast_mode_compares_indoors() {
+        let mut chain = Chain::default();
+        for method in [crate::scenario::BuildingMethod::Din45672_3, crate::scenario::BuildingMethod::Physical] {
+            let mut base = Scenario::default();
+            let mut b = crate::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)()).unwrap();
+            b.method = method;
+            base.receiver.building = Some(b);
+            let baseline = chain.run(&base, &mut |_| {}).unwrap();
+            let measures = [preset("soft_usp").unwrap().measure()];
+            let fast = run_against(&mut chain, &baseline, &measures, Mode::Fast, "fta_lv_max_vdb").unwrap();
+            let full = run_against(&mut chain, &baseline, &measures, Mode::Full, "fta_lv_max_vdb").unwrap();
+            let after = chain.run_ground_from(&measures[0].apply(&base).unwrap(), &baseline).unwrap();
+            assert!(after.building.is_some() && after.assessment_at.starts_with("indoors"), "{method:?}: {}", after.assessment_at);
+            for key in ["fta_lv_max_vdb", "din4150_kb_fmax"] {
+                let m = |o: &MitigationOutput| o.measures[0].metrics.iter().find(|x| x.key == key).map(|x| x.after).unwrap();
+                let e = crate::assessment::metric_error_db(if key == "din4150_kb_fmax" { "mm/s" } else { "VdB" }, m(&fast), m(&full));
+                assert!(e < PREMISE_TOLERANCE_DB, "{method:?} {key}: fast {} against full {} ({e} dB)", m(&fast), m(&full));
+            }
+        }
+    }
+
     #[test]
     fn ranking_puts_the_largest_reduction_first_and_missing_last() {
         let o = |name: &str, il: f64| MeasureOutcome {

@@ -118,4 +118,32 @@ export function register(test, { sel, assert, eq }) {
       await page.locator(sel('assessment-metrics')).screenshot({ path: path.join(shots, `comparison-${w}.png`) });
     });
   }
+
+  // The map's metric "as if this building stood here" by the physical method: each point takes its
+  // own footprint average, so at the receiver it is the single run's indoor L_V (it was the plane
+  // wave's sinc, 15 dB below), and the map's results carry no warning about it.
+  test('building_methods: the map by the physical method reads the indoor L_V at the receiver', async ({ page, url, log }) => {
+    await page.goto(url);
+    await waitForResults(page);
+    const before = await page.evaluate(() => window.crossvibTest.state().resultsVersion);
+    await page.selectOption(sel('building-preset'), PRESET);
+    await page.waitForFunction((v) => window.crossvibTest.state().resultsVersion > v, before, { timeout: 90000 });
+    await waitForResults(page, 90000);
+    const again = await page.evaluate(() => window.crossvibTest.state().resultsVersion);
+    await page.selectOption(sel('field-receiver.building.method'), 'physical');
+    await page.waitForFunction((v) => window.crossvibTest.state().resultsVersion > v, again, { timeout: 90000 });
+    await waitForResults(page, 90000);
+    const single = column(await metrics(page), 'current, indoors')[0];
+    assert(close(single, CLI.physical[0]), `the single run's indoor L_V ${single} against the CLI's ${CLI.physical[0]}`);
+    const maps = () => page.evaluate(() => window.crossvibTest.state().events.filter((e) => e[0] === 'map:1:2').length);
+    await page.waitForFunction(() => window.crossvibTest.state().events.some((e) => e[0] === 'map:1:2'), null, { timeout: 90000 });
+    const n0 = await maps();
+    await page.selectOption(sel('map-band'), 'metric:fta_lv_max_vdb');
+    await page.waitForFunction((n) => window.crossvibTest.state().events.filter((e) => e[0] === 'map:1:2').length > n, n0, { timeout: 120000 });
+    const atReceiver = num(await page.getAttribute(sel('map-at-receiver'), 'data-level'));
+    log(`physical: map L_V at the receiver ${atReceiver}, single run ${single}`);
+    assert(Math.abs(atReceiver - single) <= 0.1, `map L_V at the receiver ${atReceiver} vs the single run's indoor ${single}`);
+    const card = await page.textContent(sel('card-map'));
+    assert(!/plane wave/.test(card), 'the map card warns of no plane-wave simplification');
+  });
 }

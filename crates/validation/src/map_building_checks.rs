@@ -11,8 +11,8 @@ pub(super) static CHECKS: &[Check] = &[Check {
     id: "map-building-single-receiver",
     stage: Stage::Assessment,
     title: "Receiver map with a building: a point's indoor metric against a single run with the receiver there, by each method",
-    reference: "the apartment block preset by E DIN 45672-3, FTA and the physical method; KB_Fmax and FTA L_V from `map --metric` at 8, 16 and 32 m against the single run's indoor assessment with receiver.distance moved there; for the physical method also against the single run's ground record through the building with the plane wave's sinc(kW/2) (what a map point takes, since a footprint average per point would cost about a sixth of a run each), and that the map's results warn about it, and the measured difference to the footprint average the single run uses",
-    tolerance: "table methods within 0.1 dB (achieved 0.08 dB at 8 m: a map point's record has no room for the floor's ringing); physical against the same record through the sinc within 0.05 dB (achieved 0.03 dB); the sinc against the single run's footprint average is reported, not judged (7–15 dB on this case: the map's known simplification, which its results warn about)",
+    reference: "the apartment block preset by E DIN 45672-3, FTA and the physical method; KB_Fmax and FTA L_V from `map --metric` at 8, 16 and 32 m against the single run's indoor assessment with receiver.distance moved there (by the physical method each with its own footprint average: the map's from its span of wavenumbers, the single run's from its receiver's), and that the map's results carry no warning about the building",
+    tolerance: "table methods within 0.1 dB (achieved 0.08 dB at 8 m: a map point's record has no room for the floor's ringing); physical within 0.07 dB (achieved 0.058 dB at 16 m: the map's span of wavenumbers against the single receiver's)",
     needs: Needs::Nothing,
     run: map_building,
 }];
@@ -22,9 +22,9 @@ fn map_building(_: &Context) -> Result<Outcome, String> {
     let distances = [8.0, 16.0, 32.0];
     let keys = ["din4150_kb_fmax", "fta_lv_max_vdb"];
     let mut chain = Chain::default();
-    let (mut table, mut same, mut simplification) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut table, mut physical) = (0.0f64, 0.0f64);
     let mut details = Vec::new();
-    let mut warned = true;
+    let mut quiet = true;
     for method in [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical] {
         let mut s = Scenario::default();
         let mut b = (preset.building)();
@@ -33,7 +33,7 @@ fn map_building(_: &Context) -> Result<Outcome, String> {
         let grid = MapGrid::with_receiver(vec![s.receiver.along_track], distances.to_vec(), &s);
         for key in keys {
             let (run, map) = chain.map_only(&s, &grid, Some(key), &mut |_| {}).map_err(|e| e.to_string())?;
-            warned &= (method == BuildingMethod::Physical) == run.warnings.iter().any(|w| w.stage == "map" && w.message == crossvib::building::MAP_PHYSICAL_NOTE);
+            quiet &= !run.warnings.iter().any(|w| w.stage == "map");
             let m = map.metric.as_ref().ok_or("no metric grid")?;
             let mut line = Vec::new();
             for &d in &distances {
@@ -45,32 +45,22 @@ fn map_building(_: &Context) -> Result<Outcome, String> {
                 let want = r.assessment.as_ref().and_then(|a| a.value(key)).ok_or("the single run has no indoor metric")?;
                 let e = crate::assessment::metric_error_db(&m.unit, got, want);
                 if method == BuildingMethod::Physical {
-                    // The single run's record through the building with the sinc, as a map point.
-                    let g = r.ground.as_ref().ok_or("no ground output")?;
-                    let floor = crossvib::building::transfer(&at, g).and_then(|b| b.output.floor_time_history).ok_or("no floor history")?;
-                    let sinc = crate::assessment::metric_value(&floor, &at.assessment, key)?;
-                    let es = crate::assessment::metric_error_db(&m.unit, got, sinc);
-                    same = same.max(es);
-                    simplification = simplification.max(e);
-                    line.push(format!("{d} m: map {}, sinc {} ({} dB), footprint average {} ({} dB)", sig(got, 4), sig(sinc, 4), sig(es, 2), sig(want, 4), sig(e, 2)));
+                    physical = physical.max(e);
                 } else {
                     table = table.max(e);
-                    line.push(format!("{d} m: map {}, single {} ({} dB)", sig(got, 4), sig(want, 4), sig(e, 2)));
                 }
+                line.push(format!("{d} m: map {}, single {} ({} dB)", sig(got, 4), sig(want, 4), sig(e, 2)));
             }
             details.push(format!("{} {key} [{}]: {}", crossvib::building::method_key(method), m.unit, line.join("; ")));
         }
     }
-    let pass = table < 0.1 && same < 0.05 && warned;
-    let mut o = Outcome::new(
-        format!("table methods at most {} dB off the single runs; physical {} dB off the same record through the sinc, and up to {} dB off (below) the single run's footprint average (reported, not judged)", sig(table, 2), sig(same, 2), sig(simplification, 2)),
-        pass,
-    );
+    let pass = table < 0.1 && physical < 0.07 && quiet;
+    let mut o = Outcome::new(format!("table methods at most {} dB off the single runs, the physical method {} dB", sig(table, 2), sig(physical, 2)), pass);
     for d in details {
         o = o.detail(d);
     }
-    if !warned {
-        o = o.detail("the map's warning on the physical method's simplification is missing (or present for a table method)");
+    if !quiet {
+        o = o.detail("the map's results carry a warning");
     }
     Ok(o.detail("a map point's floor record has no room for the floor's ringing (it wraps onto the quiet lead-in) and its bands come from its own record; the single run pads the record by 1 s"))
 }
