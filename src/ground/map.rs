@@ -513,16 +513,19 @@ fn compute_valid(
         let at_forces = shared.forces.zip(path.as_ref()).map(|(f, path)| PathAtForces::new(shared.t, path, f));
         // The scenario of the path's receivers (moved along the track point by point).
         let mut at = shared.metric.as_ref().map(|_| point_scenario(s, ax, y));
-        // The footprint's average at the path's points (the same at ±x).
-        let average = match &shared.footprint {
-            Some((f, means)) => {
-                let k = shared.offsets.iter().position(|&o| o == ax).ok_or_else(|| ChainError::stage("map", format!("no field at the offset {ax} m")))?;
+        let on_path: Vec<usize> = (0..grid.x_m.len()).filter(|&ix| (grid.x_m[ix].abs() - ax).abs() <= 1e-9).collect();
+        // The footprint's average at the path's grid points (the same at ±x; a wheel flat's own
+        // offsets have none).
+        let average = match (&shared.footprint, on_path.is_empty()) {
+            (Some((f, means)), false) => {
+                // `offsets` holds every grid point's |x| (ReceiverPath::offsets).
+                let k = shared.offsets.iter().position(|&o| (o - ax).abs() <= 1e-9).ok_or_else(|| ChainError::stage("map", format!("no field at the offset {ax} m")))?;
                 Some(f.average(shared.t.receiver_grid.frequencies(), means, iax, id, ReceiverSide::of(y), |i| shared.field[i][k][id]))
             }
-            None => None,
+            _ => None,
         };
-        let on_path = (0..grid.x_m.len()).filter(|&ix| (grid.x_m[ix].abs() - ax).abs() <= 1e-9);
         on_path
+            .into_iter()
             .map(|ix| {
                 let x = grid.x_m[ix];
                 let amplitudes = match (&shared.flat, shared.forces) {
