@@ -66,6 +66,12 @@ building_choice!(FTA_ANALYSIS, "fta_analysis", "FTA analysis", fta_analysis, Fta
     Detailed => "detailed", "Detailed (coupling loss per band, Nelson 1987)",
 });
 
+/// The building's transfer method in the words of its choice (`None` without a building).
+pub(super) fn method_label(s: &Scenario) -> Option<&'static str> {
+    let key = (METHOD.get)(s);
+    METHOD.options.iter().find(|(k, _)| *k == key).map(|(_, text)| *text)
+}
+
 fn method_is(s: &Scenario, m: BuildingMethod) -> bool {
     s.receiver.building.as_ref().is_some_and(|b| b.method == m)
 }

@@ -476,8 +476,19 @@ fn MapStatus(m: MapState) -> impl IntoView {
             Some(format!("{} {} met (at or below) —{} {}", format_number(l), unit.get(), line(m), parts.join("; ")))
         })
     };
+    // With a building a metric is the floor's at every point; the levels and bands stay free-field.
+    let indoors = move || {
+        let shown = map.with(|v| v.as_deref().is_some_and(|v| m.shows_metric(v)));
+        map_scenario.with(|s| {
+            let s = s.as_ref().filter(|_| shown)?;
+            let b = s.receiver.building.as_ref()?;
+            let method = super::building_view::method_label(s)?;
+            Some(format!("Indoors: at every point the floor of storey {} as if the building stood there, by {method}; the overall level and the bands stay at the free field.", b.storey))
+        })
+    };
     view! {
         <p class="note" data-testid="map-status" aria-live="polite">{status}{move || stale().then_some(" — for the previous scenario; a new map follows its results")}</p>
+        {move || indoors().map(|t| view! { <p class="note" data-testid="map-indoors">{t}</p> })}
         {move || met().map(|t| view! { <p class="note" data-testid="map-met">{t}</p> })}
         // Far points of a slow or long train may need a longer record than a time history may have.
         {move || map.with(|v| v.as_deref().filter(|v| m.shows_metric(v)).and_then(|v| v.metric.as_ref()?.unavailable.clone()))

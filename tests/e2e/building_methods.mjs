@@ -145,5 +145,10 @@ export function register(test, { sel, assert, eq }) {
     assert(Math.abs(atReceiver - single) <= 0.1, `map L_V at the receiver ${atReceiver} vs the single run's indoor ${single}`);
     const card = await page.textContent(sel('card-map'));
     assert(!/plane wave/.test(card), 'the map card warns of no plane-wave simplification');
+    // The card says the metric is indoors, by which method; the overall level is not.
+    const indoors = await page.textContent(sel('map-indoors'));
+    assert(/^Indoors: .*storey 2 .*Physical \(teaching model\).*free field/.test(indoors), `indoor note: ${indoors}`);
+    await page.selectOption(sel('map-band'), 'overall');
+    await page.waitForFunction(() => !document.querySelector('[data-testid="map-indoors"]'), null, { timeout: 10000 });
   });
 }
