@@ -284,9 +284,7 @@ impl Chain {
         if !ground {
             return Ok(results);
         }
-        let average = self.ground_and_footprint(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
-        run_building(scenario, &mut results, clock, average.clone());
-        run_assessment(scenario, &mut results, clock, average.as_ref());
+        self.ground_building_assessment(scenario, &mut results, &mut |f| progress(meter.at("ground", f)))?;
         progress(Progress { stage: "done", fraction: 1.0, stage_fraction: 1.0 });
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
@@ -323,9 +321,7 @@ impl Chain {
         results.contact = baseline.contact.clone();
         results.receptance = baseline.receptance.clone();
         results.roughness = baseline.roughness.clone();
-        let average = self.ground_and_footprint(scenario, &mut results, &mut |_| {})?;
-        run_building(scenario, &mut results, self.clock, average.clone());
-        run_assessment(scenario, &mut results, self.clock, average.as_ref());
+        self.ground_building_assessment(scenario, &mut results, &mut |_| {})?;
         results.timing_ms.insert("total".into(), (self.clock)() - t0);
         Ok(results)
     }
@@ -364,6 +360,15 @@ impl Chain {
 }
 
 impl Chain {
+    /// Everything after stage 2: stage 3 (with the footprint's average), the building step and the
+    /// assessment, in that order (a run and the fast mode of a mitigation alike).
+    fn ground_building_assessment(&mut self, scenario: &Scenario, results: &mut Results, progress: &mut dyn FnMut(f64)) -> Result<(), ChainError> {
+        let average = self.ground_and_footprint(scenario, results, progress)?;
+        run_building(scenario, results, self.clock, average.clone());
+        run_assessment(scenario, results, self.clock, average.as_ref());
+        Ok(())
+    }
+
     /// Stage 3 and, for the physical method, the ground's free field averaged over the building's
     /// footprint (its kinematic interaction), timed as `ground_footprint` and cached; `None` for the
     /// table methods or without them. The average needs only the transfer functions: natively it

@@ -151,10 +151,7 @@ impl StripWeights {
         let mut sc = Scratch::default();
         phases_at(&w.gamma, d, &mut sc.ed);
         add_receiver_weights(&w.gamma, b, &modes, d, &mut sc, &mut w.w_t1, &mut w.w_t2);
-        w.band = band.map(|(near, far)| {
-            let ln_g: Vec<f64> = w.gamma.iter().map(|g| g.ln()).collect();
-            ReceiverWeights::band_on(&w.gamma, &ln_g, b, &modes, near, far)
-        });
+        w.band = band.and_then(|band| ReceiverWeights::bands_on(&w.gamma, b, &modes, &[band]).pop());
         w
     }
 
@@ -392,9 +389,13 @@ impl ReceiverWeights {
     /// [`ReceiverWeights::band`] for each of `bands` (N, F) [m] on one set of nodes: the modes and
     /// ln γ made once for all of them (a map's footprints, one per distance).
     pub fn bands(gamma: &[f64], b: f64, bands: &[(f64, f64)]) -> Vec<Self> {
-        let modes = Modes::new(gamma, b);
+        Self::bands_on(gamma, b, &Modes::new(gamma, b), bands)
+    }
+
+    /// [`ReceiverWeights::bands`] with the nodes' modes given.
+    fn bands_on(gamma: &[f64], b: f64, modes: &Modes, bands: &[(f64, f64)]) -> Vec<Self> {
         let ln_g: Vec<f64> = gamma.iter().map(|g| g.ln()).collect();
-        bands.iter().map(|&(near, far)| Self::band_on(gamma, &ln_g, b, &modes, near, far)).collect()
+        bands.iter().map(|&(near, far)| Self::band_on(gamma, &ln_g, b, modes, near, far)).collect()
     }
 
     /// [`ReceiverWeights::band`] with the nodes' modes and ln γ given.

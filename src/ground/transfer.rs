@@ -341,6 +341,17 @@ fn rails_from_modes(w: &[C], recv_s: &[C], recv_a: &[C]) -> (C, C) {
 /// offsets in the full field's, and their field.
 pub type HalfField<'a> = (&'a [ReceiverKernel], &'a [usize], &'a mut Vec<Vec<(C, C)>>);
 
+/// The Filon cosine weights on the β nodes `beta` averaged over X ∈ [x0, x1] [m] (Re of the
+/// sine-integral weights), or at x0 where the range is empty.
+fn mean_cos_weights_into(beta: &[f64], x0: f64, x1: f64, w: &mut Vec<f64>) {
+    if x1 - x0 > 1e-9 * x1.abs().max(1.0) {
+        w.clear();
+        w.extend(super::strip::mean_filon_weights(beta, x0, x1).iter().map(|c| c.re));
+    } else {
+        super::grid::filon_cos_weights_into(beta, x0, w);
+    }
+}
+
 /// [`rails_from_modes`] with the real parts of the Filon weights alone.
 fn rails_from_cos_weights(w: &[f64], recv_s: &[C], recv_a: &[C]) -> (C, C) {
     let (mut s, mut a) = (C::default(), C::default());
@@ -613,12 +624,8 @@ impl FrequencySolution {
         if m < 2 {
             return (C::default(), C::default());
         }
-        if !(x1 - x0 > 1e-9 * x1.abs().max(1.0)) {
-            let mut w = Vec::new();
-            super::grid::filon_cos_weights_into(&self.beta[..m], x0, &mut w);
-            return rails_from_cos_weights(&w, &k.recv_s[..m], &k.recv_a[..m]);
-        }
-        let w: Vec<f64> = super::strip::mean_filon_weights(&self.beta[..m], x0, x1).iter().map(|c| c.re).collect();
+        let mut w = Vec::new();
+        mean_cos_weights_into(&self.beta[..m], x0, x1, &mut w);
         rails_from_cos_weights(&w, &k.recv_s[..m], &k.recv_a[..m])
     }
 
@@ -635,13 +642,7 @@ impl FrequencySolution {
                 out.push(vec![(C::default(), C::default()); kernels.len()]);
                 continue;
             }
-            let (x0, x1) = (x - 0.5 * length, x + 0.5 * length);
-            if x1 - x0 > 1e-9 * x1.abs().max(1.0) {
-                w.clear();
-                w.extend(super::strip::mean_filon_weights(&self.beta[..m], x0, x1).iter().map(|c| c.re));
-            } else {
-                super::grid::filon_cos_weights_into(&self.beta[..m], x0, &mut w);
-            }
+            mean_cos_weights_into(&self.beta[..m], x - 0.5 * length, x + 0.5 * length, &mut w);
             out.push(kernels.iter().map(|k| rails_from_cos_weights(&w, &k.recv_s, &k.recv_a)).collect());
         }
     }
