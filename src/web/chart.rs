@@ -200,14 +200,15 @@ fn figure_svg(fig: &Figure, style: &PlotStyle) -> Result<String, String> {
     Ok(out)
 }
 
-/// Keeps `width` at the CSS width of `wrap` (layout, window resizes, the phone's rotation).
+/// Keeps `width` at the CSS width of `wrap` (layout, window resizes, the phone's rotation), from a
+/// ResizeObserver only: it reports the first width after the browser's own layout, where reading
+/// `clientWidth` at mount forced a layout of the whole page once per chart (issue 27).
 pub fn follow_width(wrap: NodeRef<html::Div>, width: RwSignal<f64>) {
     Effect::new(move |prev: Option<bool>| {
         if prev == Some(true) {
             return true;
         }
         let Some(el) = wrap.get() else { return false };
-        width.set(el.client_width() as f64);
         let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
             if let Some(entry) = entries.get(0).dyn_ref::<web_sys::ResizeObserverEntry>() {
                 let w = entry.content_rect().width();

@@ -19,10 +19,11 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Request {
-    /// Run the chain on `scenario`; `id` is the app's scenario version.
+    /// Run the chain on `scenario`; `id` is the app's scenario version. Without a scenario the
+    /// default one runs (index.html asks for it with the page, before the app has loaded).
     Run {
         id: u64,
-        #[serde(deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
+        #[serde(default, deserialize_with = "scenario_of_json", serialize_with = "scenario_as_value")]
         scenario: Box<Scenario>,
     },
     /// A parameter study: `base` with the field `path` set to each of `values` [SI] in turn.
@@ -317,6 +318,16 @@ impl Reply {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_without_a_scenario_is_the_default_one() {
+        // index.html's first request (`{"kind":"run","id":1}`), sent before the app has loaded.
+        assert_eq!(Request::from_json(r#"{"kind":"run","id":1}"#).unwrap(), Request::Run { id: 1, scenario: Box::new(Scenario::default()) });
+        let mut fast = Scenario::default();
+        fast.speed = 30.0;
+        let text = Request::Run { id: 2, scenario: Box::new(fast.clone()) }.to_json();
+        assert_eq!(Request::from_json(&text).unwrap(), Request::Run { id: 2, scenario: Box::new(fast) });
+    }
 
     #[test]
     fn messages_round_trip() {

@@ -239,7 +239,7 @@ impl AppState {
             mitigation_link: RwSignal::new(linked_mitigation.as_ref().and_then(|l| crate::study::mitigation_link::encode(l).ok())),
             linked_mitigation: RwSignal::new(linked_mitigation),
         };
-        let client = WorkerClient::new(move |ev| state.on_worker(ev));
+        let client = WorkerClient::adopting(move |ev| state.on_worker(ev));
         state.worker.set_value(Some(client));
         // The first run is sent now, before the page is drawn (the worker's loader keeps it until
         // the wasm listens): the first results do not wait for that drawing (issue 27).

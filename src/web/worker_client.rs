@@ -32,6 +32,9 @@ struct Inner {
     queued: Option<(u64, String)>,
     /// The request sent before the worker said `Ready`: queued again if that worker fails to start.
     unconfirmed: Option<(u64, String)>,
+    /// The id of the default scenario's run index.html asked the adopted worker for, until the
+    /// app asks for its first run.
+    prestarted: Option<u64>,
     /// The scenarios of the runs asked for, to put back into their results (newest last).
     scenarios: Vec<(u64, Scenario)>,
     /// The early (stage 0–2) results of the run in flight, completed by its `Rest` message.
@@ -57,21 +60,24 @@ fn wasm_url() -> Result<String, String> {
     web_sys::Url::new_with_base("./worker_bg.wasm", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker_bg.wasm".to_string())
 }
 
-/// The worker's script: wasm-bindgen's glue, then the module (or its URL) from the app's message
-/// `{ module_or_path }` (see [`send_module`]). Requests that come before the wasm listens are kept
-/// and handed to it once it does, so the app sends its first run without waiting for `Ready` (on
-/// a first visit the page is still being drawn when the worker is ready: the round trip waited
-/// for that drawing).
+/// The worker's loader, `public/worker-loader.js` (wasm-bindgen's glue, then the module from the
+/// page's message `{ module_or_path }`, see [`send_module`]; requests that come before the wasm
+/// listens are kept for it, so the app sends its first run without waiting for `Ready`).
 fn loader_url() -> Result<String, String> {
-    let js = web_sys::Url::new_with_base("./worker.js", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker.js".to_string())?;
-    let src = format!(
-        "importScripts({js:?});\nvar early = [];\nself.onmessage = function (m) {{\n  if (!(m.data && typeof m.data === 'object' && 'module_or_path' in m.data)) {{ early.push(m); return; }}\n  self.onmessage = function (m) {{ early.push(m); }};\n  wasm_bindgen({{ module_or_path: m.data.module_or_path }}).then(function () {{\n    var q = early; early = [];\n    for (var i = 0; i < q.length; i++) self.onmessage(q[i]);\n  }}, function (e) {{\n    postMessage(JSON.stringify({{ kind: 'panic', message: 'the worker could not start: ' + e }}));\n  }});\n}};\n"
-    );
-    let opts = web_sys::BlobPropertyBag::new();
-    opts.set_type("application/javascript");
-    let blob = web_sys::Blob::new_with_str_sequence_and_options(&js_sys::Array::of1(&src.into()), &opts)
-        .map_err(|_| "cannot create the worker loader".to_string())?;
-    web_sys::Url::create_object_url_with_blob(&blob).map_err(|_| "cannot create the worker loader URL".to_string())
+    web_sys::Url::new_with_base("./worker-loader.js", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker-loader.js".to_string())
+}
+
+/// The worker index.html started with the page (`window.crossvibEarlyWorker`: the worker, its
+/// module already sent, the events it sent before the app listened, and the id of the default
+/// scenario's run asked for where the address has no fragment), taken once.
+fn take_early_worker() -> Option<(Worker, js_sys::Array, Option<u64>)> {
+    let global = js_sys::global();
+    let early = js_sys::Reflect::get(&global, &"crossvibEarlyWorker".into()).ok().filter(|e| e.is_object())?;
+    let _ = js_sys::Reflect::set(&global, &"crossvibEarlyWorker".into(), &JsValue::UNDEFINED);
+    let worker = js_sys::Reflect::get(&early, &"worker".into()).ok()?.dyn_into::<Worker>().ok()?;
+    let events = js_sys::Reflect::get(&early, &"events".into()).ok()?.dyn_into::<js_sys::Array>().ok()?;
+    let run = js_sys::Reflect::get(&early, &"run".into()).ok().and_then(|r| r.as_f64()).filter(|r| *r >= 1.0 && r.fract() == 0.0).map(|r| r as u64);
+    Some((worker, events, run))
 }
 
 /// Hands the worker its wasm: the module index.html started compiling with the page
@@ -100,12 +106,23 @@ fn send_module(worker: Worker) {
 impl WorkerClient {
     /// Spawns the worker; `on_event` receives every reply and crash.
     pub fn new(on_event: impl Fn(Event) + 'static) -> Self {
+        Self::with(on_event, false)
+    }
+
+    /// [`WorkerClient::new`] on the worker index.html started with the page, where there is one
+    /// (the chain's: its wasm is ready by the time the app asks for the first run, issue 27).
+    pub fn adopting(on_event: impl Fn(Event) + 'static) -> Self {
+        Self::with(on_event, true)
+    }
+
+    fn with(on_event: impl Fn(Event) + 'static, adopt: bool) -> Self {
         let client = WorkerClient(Rc::new(RefCell::new(Inner {
             worker: None,
             ready: false,
             in_flight: None,
             queued: None,
             unconfirmed: None,
+            prestarted: None,
             scenarios: vec![],
             early: None,
             sent: EarlyStages::default(),
@@ -114,7 +131,13 @@ impl WorkerClient {
             crashes: vec![],
             _closures: vec![],
         })));
-        client.spawn();
+        match adopt.then(take_early_worker).flatten() {
+            Some((worker, events, run)) => {
+                client.attach(worker, Some(events));
+                client.0.borrow_mut().prestarted = run;
+            }
+            None => client.spawn(),
+        }
         client
     }
 
@@ -142,6 +165,14 @@ impl WorkerClient {
                 return;
             }
         };
+        send_module(worker.clone());
+        self.attach(worker, None);
+    }
+
+    /// Listens to `worker` (its module sent). The `early` events it sent before (an adopted
+    /// worker's) are handled first, in order, after the current task: the app's state is complete
+    /// by then, and no newer event can come between them.
+    fn attach(&self, worker: Worker, early: Option<js_sys::Array>) {
         let me = self.clone();
         let on_message = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
             let Ok(ev) = ev.dyn_into::<MessageEvent>() else { return };
@@ -167,9 +198,31 @@ impl WorkerClient {
             }
             me.crash(msg);
         });
-        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
-        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-        send_module(worker.clone());
+        match early {
+            None => {
+                worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+                worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+            }
+            Some(events) => {
+                let (w, me) = (worker.clone(), self.clone());
+                let (message, error) = (on_message.as_ref().clone(), on_error.as_ref().clone());
+                leptos::task::spawn_local(async move {
+                    // Stopped or restarted meanwhile: this worker is gone.
+                    if me.0.borrow().worker.as_ref() != Some(&w) {
+                        return;
+                    }
+                    w.set_onmessage(Some(message.unchecked_ref()));
+                    w.set_onerror(Some(error.unchecked_ref()));
+                    for ev in events.iter() {
+                        let f = if ev.is_instance_of::<MessageEvent>() { &message } else { &error };
+                        let _ = f.unchecked_ref::<js_sys::Function>().call1(&JsValue::NULL, &ev);
+                        if me.0.borrow().worker.as_ref() != Some(&w) {
+                            return;
+                        }
+                    }
+                });
+            }
+        }
         let mut inner = self.0.borrow_mut();
         inner.worker = Some(worker);
         inner.ready = false;
@@ -307,6 +360,19 @@ impl WorkerClient {
         }
         {
             let mut inner = self.0.borrow_mut();
+            // The default scenario's run index.html asked for with the page: this first request,
+            // when it is that run, is in flight already; any other waits for it.
+            if let Some(p) = inner.prestarted.take() {
+                let same = matches!(request, Request::Run { id: i, scenario } if *i == p && **scenario == Scenario::default());
+                inner.scenarios.push((p, Scenario::default()));
+                inner.in_flight = Some(p);
+                if same {
+                    if !inner.ready {
+                        inner.unconfirmed = Some((id, request.to_json()));
+                    }
+                    return;
+                }
+            }
             if let Request::Run { scenario, .. } = request {
                 inner.scenarios.push((id, (**scenario).clone()));
                 let n = inner.scenarios.len();

@@ -501,6 +501,49 @@ test('a force history uploaded as CSV replaces stage 1', async ({ page, url }) =
   eq(await page.getAttribute(sel('run-status'), 'data-status'), 'done', 'valid with an uploaded force');
 });
 
+test('the first run starts with the page: index.html asks its worker for the default, the app adopts it; a link runs its own scenario', async ({ page, url }) => {
+  // Every run request posted to a worker, in order: with or without a scenario.
+  const record = () => {
+    window.__runs = [];
+    const post = Worker.prototype.postMessage;
+    Worker.prototype.postMessage = function (m, ...rest) {
+      if (typeof m === 'string' && m.startsWith('{')) {
+        const r = JSON.parse(m);
+        if (r.kind === 'run') window.__runs.push({ id: r.id, scenario: 'scenario' in r, speed: r.scenario ? r.scenario.speed : null, at: performance.now() });
+      }
+      return post.call(this, m, ...rest);
+    };
+  };
+  await page.addInitScript(record);
+  await page.goto(url);
+  await waitForResults(page);
+  const first = await page.evaluate(() => ({ runs: window.__runs, early: window.crossvibEarlyWorker, s: window.crossvibTest.state() }));
+  eq(first.runs.length, 1, 'run requests before the first results (the app does not ask again)');
+  eq(first.runs[0].scenario, false, 'the first request is the default scenario\'s, without a scenario');
+  eq(first.runs[0].id, first.s.resultsVersion, 'the first results are that request\'s');
+  eq(first.early, undefined, 'the app took index.html\'s worker');
+  eq(await page.inputValue(speedBox), '80', 'the default speed on screen');
+  // An edit runs on the adopted worker as before.
+  await setField(page, 'field-speed', '90');
+  await waitForResults(page);
+  const edited = await page.evaluate(() => window.__runs);
+  eq(edited.length, 2, 'run requests after one edit');
+  eq(edited[1].scenario, true, 'an edit sends its scenario');
+  await linkWritten(page);
+  const link = page.url();
+  assert(/#./.test(link), `the edit's link has a fragment: ${link}`);
+  // A link: index.html asks for nothing, the app's one request carries the link's scenario.
+  const other = await page.context().newPage();
+  await other.addInitScript(record);
+  await other.goto(link);
+  await waitForResults(other);
+  const linked = await other.evaluate(() => window.__runs);
+  eq(linked.length, 1, 'run requests for a link');
+  eq(linked[0].scenario, true, 'a link\'s request carries its scenario');
+  assert(Math.abs(linked[0].speed - 25) < 1e-9, `the link's speed is 90 km/h: ${linked[0].speed} m/s`);
+  await other.close();
+});
+
 test('a worker crash is shown, the worker restarts, and the app keeps working', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
