@@ -131,10 +131,15 @@ fn install_test_hooks(state: AppState) {
     status.forget();
 }
 
-/// Opens links pasted into the address bar of the open page.
+/// Opens links pasted into the address bar of the open page: the fragment the event navigated to,
+/// not the address when it is handled (the app may have written its own link in between, after a
+/// run's results: the pasted link was then lost).
 fn listen_for_hash_changes(state: AppState) {
     let Ok(w) = dom::window() else { return };
-    let cb = Closure::<dyn Fn()>::new(move || state.open_fragment(&dom::hash()));
+    let cb = Closure::<dyn Fn(web_sys::HashChangeEvent)>::new(move |ev: web_sys::HashChangeEvent| {
+        let url = ev.new_url();
+        state.open_fragment(url.split_once('#').map_or("", |(_, f)| f));
+    });
     let _ = w.add_event_listener_with_callback("hashchange", cb.as_ref().unchecked_ref());
     cb.forget();
 }

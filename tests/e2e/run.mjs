@@ -912,6 +912,19 @@ test('links: a decompression bomb is named too large, parser internals stay out 
   assert(!/line \d+ column \d+/.test(u), `parser internals: ${u}`);
 }, { allowErrors: true });
 
+test('links: the link navigated to is opened, even when the address changes before the app hears of it', async ({ page, url }) => {
+  await page.goto(url);
+  await waitForResults(page);
+  const zlib = await import('node:zlib');
+  const link = (o) => zlib.deflateRawSync(Buffer.from(JSON.stringify(o))).toString('base64').replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+  // In one task: the navigation to a bad link, then the address replaced (as the app does with its
+  // own link after a run's results) before the hashchange event is handled.
+  await page.evaluate(([bad, other]) => { location.hash = bad; history.replaceState(null, '', '#' + other); }, [`s1.reference.${link({ speed: 20, nonsense: 1 })}`, `s1.reference.${link({ speed: 20, other_nonsense: 1 })}`]);
+  await page.waitForFunction(() => /nonsense/.test(document.querySelector('[data-testid="banner-text"]')?.textContent || ''));
+  const t = await page.textContent(sel('banner-text'));
+  assert(/`nonsense`/.test(t) && !/other_nonsense/.test(t), `the banner names the link navigated to: ${t}`);
+}, { allowErrors: true });
+
 test('Cancel keeps the stages that finished marked as done', async ({ page, url }) => {
   await page.goto(url);
   await waitForResults(page);
