@@ -14,18 +14,32 @@ pub struct Preset {
     pub group: String,
     pub description: String,
     patch: serde_json::Value,
+    /// The scenario, made once (the app asks on every edit which preset the scenario is).
+    #[serde(skip)]
+    made: OnceLock<Scenario>,
 }
 
 impl Preset {
     /// The full scenario of this preset.
     pub fn scenario(&self) -> Scenario {
-        let mut base = default_value();
-        merge(&mut base, &self.patch);
-        // The shipped presets are tested to deserialize and validate (tests below). Through
-        // `Scenario::from_json`, the one deserializer of a scenario (one copy of its serde code in
-        // the wasm, issue 27).
-        Scenario::from_json(&base.to_string()).unwrap_or_default()
+        self.scenario_ref().clone()
     }
+
+    fn scenario_ref(&self) -> &Scenario {
+        self.made.get_or_init(|| {
+            let mut base = default_value();
+            merge(&mut base, &self.patch);
+            // The shipped presets are tested to deserialize and validate (tests below). Through
+            // `Scenario::from_json`, the one deserializer of a scenario (one copy of its serde code
+            // in the wasm, issue 27).
+            Scenario::from_json(&base.to_string()).unwrap_or_default()
+        })
+    }
+}
+
+/// The preset whose scenario `s` is, if any.
+pub fn matching(s: &Scenario) -> Option<&'static Preset> {
+    all().iter().find(|p| p.scenario_ref() == s)
 }
 
 fn default_value() -> serde_json::Value {
@@ -72,6 +86,19 @@ pub const REFERENCE: &str = "reference";
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_scenario_matches_the_preset_it_is() {
+        // Distinct presets (ids of identical scenarios would make the first one win).
+        for p in all() {
+            let m = matching(&p.scenario()).map(|m| m.id.as_str());
+            assert!(m.is_some_and(|id| find(id).is_some_and(|q| q.scenario() == p.scenario())), "{}: matched {m:?}", p.id);
+        }
+        assert_eq!(matching(&Scenario::default()).map(|p| p.id.as_str()), Some(REFERENCE));
+        let mut edited = Scenario::default();
+        edited.speed *= 1.01;
+        assert!(matching(&edited).is_none());
+    }
 
     #[test]
     fn presets_parse_and_are_valid() {

@@ -892,7 +892,7 @@ fn Presets() -> impl IntoView {
         }
     }
     let matching = Memo::new(move |_| {
-        state.scenario.with(|s| presets::all().iter().find(|p| p.scenario() == *s).map(|p| p.id.clone()))
+        state.scenario.with(|s| presets::matching(s).map(|p| p.id.clone()))
     });
     let preset_node = NodeRef::<leptos::html::Select>::new();
     sync_select(preset_node, move || matching.get().unwrap_or_default());

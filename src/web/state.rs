@@ -682,7 +682,7 @@ impl AppState {
 
 /// A short label for a pinned scenario: the preset title when it is one, else a summary.
 pub fn describe(s: &Scenario, n: u64) -> String {
-    if let Some(p) = presets::all().iter().find(|p| p.scenario() == *s) {
+    if let Some(p) = presets::matching(s) {
         return p.title.clone();
     }
     format!("pin {n}: {} km/h, {} m", crate::web::fields::format_number(s.speed * 3.6), crate::web::fields::format_number(s.receiver.distance))
