@@ -42,7 +42,6 @@ struct Inner {
     /// The outputs of stages 0–2 the worker sent last, put back where it leaves them out.
     sent: EarlyStages,
     on_event: Handler,
-    loader_url: Option<String>,
     /// When the worker crashed recently [ms]; three crashes within [`CRASH_WINDOW_MS`] stop the
     /// automatic restarts (a worker that cannot even start would otherwise loop).
     crashes: Vec<f64>,
@@ -55,16 +54,12 @@ const CRASH_WINDOW_MS: f64 = 10_000.0;
 #[derive(Clone)]
 pub struct WorkerClient(Rc<RefCell<Inner>>);
 
-/// The worker's wasm, resolved against the page.
-fn wasm_url() -> Result<String, String> {
-    web_sys::Url::new_with_base("./worker_bg.wasm", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker_bg.wasm".to_string())
-}
-
-/// The worker's loader, `public/worker-loader.js` (wasm-bindgen's glue, then the module from the
-/// page's message `{ module_or_path }`, see [`send_module`]; requests that come before the wasm
-/// listens are kept for it, so the app sends its first run without waiting for `Ready`).
-fn loader_url() -> Result<String, String> {
-    web_sys::Url::new_with_base("./worker-loader.js", &dom::href()).map(|u| u.href()).map_err(|_| "cannot resolve ./worker-loader.js".to_string())
+/// A file served beside the page (`./name`), resolved against the page's address: the worker's
+/// wasm, and its loader `worker-loader.js` (wasm-bindgen's glue, then the module from the page's
+/// message `{ module_or_path }`, see [`send_module`]; requests that come before the wasm listens
+/// are kept for it, so the app sends its first run without waiting for `Ready`).
+fn beside_page(name: &str) -> Result<String, String> {
+    web_sys::Url::new_with_base(&format!("./{name}"), &dom::href()).map(|u| u.href()).map_err(|_| format!("cannot resolve ./{name}"))
 }
 
 /// The worker index.html started with the page (`window.crossvibEarlyWorker`: the worker, its
@@ -84,7 +79,7 @@ fn take_early_worker() -> Option<(Worker, js_sys::Array, Option<u64>)> {
 /// (`window.crossvibWorkerModule`, compiled once for every worker the app starts), or its URL when
 /// there is none or it cannot be sent (the worker then fetches and compiles it itself).
 fn send_module(worker: Worker) {
-    let Ok(url) = wasm_url() else { return };
+    let Ok(url) = beside_page("worker_bg.wasm") else { return };
     let pending = js_sys::Reflect::get(&js_sys::global(), &"crossvibWorkerModule".into()).ok().and_then(|p| p.dyn_into::<js_sys::Promise>().ok());
     leptos::task::spawn_local(async move {
         let module = match pending {
@@ -127,7 +122,6 @@ impl WorkerClient {
             early: None,
             sent: EarlyStages::default(),
             on_event: Rc::new(on_event),
-            loader_url: None,
             crashes: vec![],
             _closures: vec![],
         })));
@@ -142,20 +136,13 @@ impl WorkerClient {
     }
 
     fn spawn(&self) {
-        let url = {
-            let mut inner = self.0.borrow_mut();
-            if inner.loader_url.is_none() {
-                match loader_url() {
-                    Ok(u) => inner.loader_url = Some(u),
-                    Err(e) => {
-                        let h = inner.on_event.clone();
-                        drop(inner);
-                        h(Event::Crashed(e));
-                        return;
-                    }
-                }
+        let url = match beside_page("worker-loader.js") {
+            Ok(u) => u,
+            Err(e) => {
+                let h = self.0.borrow().on_event.clone();
+                h(Event::Crashed(e));
+                return;
             }
-            inner.loader_url.clone().unwrap_or_default()
         };
         let worker = match Worker::new(&url) {
             Ok(w) => w,
