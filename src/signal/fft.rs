@@ -2,13 +2,27 @@
 //! X(f_k) = Δt · Σ_n x_n e^{−2πi kn/N}, f_k = k/(NΔt), k = 0 … N/2 (N even after padding).
 
 use num_complex::Complex64;
-use rustfft::FftPlanner;
+// In the browser the WASM SIMD planner alone (every build enables simd128, .cargo/config.toml):
+// rustfft's FftPlanner links its scalar planner and butterflies beside it (issue 27's download).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+type Planner = rustfft::FftPlannerWasmSimd<f64>;
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+type Planner = rustfft::FftPlanner<f64>;
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+fn planner() -> Option<Planner> {
+    Planner::new().ok()
+}
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn planner() -> Option<Planner> {
+    Some(Planner::new())
+}
 
 thread_local! {
     /// One planner per thread, so that repeated lengths reuse their plans (a map's points), and its
     /// scratch: `Fft::process` allocates and zeroes a fresh one per call (natively a large one comes
     /// back from the system each time, page by page: 17 % of a map with a metric).
-    static PLANNER: std::cell::RefCell<(FftPlanner<f64>, Vec<Complex64>)> = std::cell::RefCell::new((FftPlanner::new(), Vec::new()));
+    static PLANNER: std::cell::RefCell<(Option<Planner>, Vec<Complex64>)> = std::cell::RefCell::new((planner(), Vec::new()));
 }
 
 thread_local! {
@@ -40,7 +54,18 @@ fn transform(buf: &mut [Complex64], forward: bool) {
     }
     PLANNER.with(|p| {
         let (planner, scratch) = &mut *p.borrow_mut();
-        let fft = if forward { planner.plan_fft_forward(buf.len()) } else { planner.plan_fft_inverse(buf.len()) };
+        let direction = if forward {
+            rustfft::FftDirection::Forward
+        } else {
+            rustfft::FftDirection::Inverse
+        };
+        // `planner()` is never None for f64 (the SIMD planner refuses only other float types); the
+        // direct sum stands in rather than a panic or the generic planner (which would link the
+        // scalar butterflies again).
+        let fft: std::sync::Arc<dyn rustfft::Fft<f64>> = match planner {
+            Some(p) => p.plan_fft(buf.len(), direction),
+            None => std::sync::Arc::new(rustfft::algorithm::Dft::new(buf.len(), direction)),
+        };
         let need = fft.get_inplace_scratch_len();
         if scratch.len() < need {
             scratch.resize(need, Complex64::new(0.0, 0.0));
@@ -78,7 +103,10 @@ pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
         n += 1;
     }
     if x.is_empty() || !(dt > 0.0) || !dt.is_finite() {
-        return Spectrum { df: 0.0, values: Vec::new() };
+        return Spectrum {
+            df: 0.0,
+            values: Vec::new(),
+        };
     }
     let values = with_work(n, |buf| {
         for (z, &v) in buf.iter_mut().zip(x) {
@@ -87,7 +115,10 @@ pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
         transform(buf, true);
         buf[..n / 2 + 1].iter().map(|v| v * dt).collect()
     });
-    Spectrum { df: 1.0 / (n as f64 * dt), values }
+    Spectrum {
+        df: 1.0 / (n as f64 * dt),
+        values,
+    }
 }
 
 /// The real signal of length `n` whose one-sided spectrum is `s` (the inverse of [`spectrum`] for
@@ -158,7 +189,12 @@ mod tests {
             let direct: Complex64 = x
                 .iter()
                 .enumerate()
-                .map(|(n, &v)| v * Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * n) as f64 / 64.0))
+                .map(|(n, &v)| {
+                    v * Complex64::from_polar(
+                        1.0,
+                        -2.0 * std::f64::consts::PI * (k * n) as f64 / 64.0,
+                    )
+                })
                 .sum::<Complex64>()
                 * dt;
             assert!((s.values[k] - direct).norm() < 1e-10, "{k}");
@@ -185,7 +221,9 @@ mod tests {
 
     #[test]
     fn inverse_recovers_the_signal() {
-        let x: Vec<f64> = (0..100).map(|i| (i as f64 * 0.3).sin() + 0.1 * i as f64).collect();
+        let x: Vec<f64> = (0..100)
+            .map(|i| (i as f64 * 0.3).sin() + 0.1 * i as f64)
+            .collect();
         let s = spectrum(&x, 0.002, 128);
         let back = inverse(&s, 128);
         for i in 0..100 {
