@@ -111,7 +111,8 @@ fn element_starts(stack: &mut [Step]) {
 /// enum is read whole before its tag and fields are checked, so an error in it comes out of the
 /// enclosing object or array, which has read its own closing bracket first when the enum was its
 /// last value. Such a bracket, just after a tagged object's, is stepped back over. (A missing
-/// field of an object whose last member is a tagged enum is then named one level too deep.)
+/// field of an object whose last member is a tagged enum would then be named one level too deep:
+/// the scenario's objects with required fields hold numbers only.)
 pub fn path_of_error(text: &str, line: usize, column: usize) -> String {
     if line == 0 {
         return String::new();
@@ -251,12 +252,11 @@ mod against_serde_path_to_error {
     }
 
     /// Bad scenarios made from every preset: each leaf of the wrong type, an unknown member in each
-    /// object, an unknown variant for each string, each array replaced by a number. The field named
-    /// is serde_path_to_error's, or below it where that stops at an internally tagged enum (whose
-    /// content it cannot follow: its path is then a prefix of this one).
+    /// object, an unknown variant for each string, each array replaced by a number; as compact,
+    /// pretty and member-reversed text. The field named is serde_path_to_error's in every one.
     #[test]
     fn the_field_named_is_the_one_serde_path_to_error_names() {
-        let (mut cases, mut same, mut deeper) = (0, 0, 0);
+        let mut cases = 0;
         for preset in crate::scenario::presets::all() {
             let base = serde_json::to_value(preset.scenario()).unwrap();
             let mut ls = Vec::new();
@@ -295,29 +295,19 @@ mod against_serde_path_to_error {
                         let Some(want) = reference(&text) else {
                             continue;
                         };
-                        let got = Scenario::from_json(&text).unwrap_err().path;
+                        let got = Scenario::from_json(&text).unwrap_err();
+                        assert_eq!(
+                            got.path,
+                            want,
+                            "{}: {ptr}: {got} in {}",
+                            preset.id,
+                            &text[..text.len().min(3000)]
+                        );
                         cases += 1;
-                        if got == want {
-                            same += 1;
-                        } else {
-                            let prefix = want.trim_end_matches(".?").trim_end_matches('?');
-                            assert!(
-                                want.contains('?')
-                                    || (got.starts_with(prefix) && got.len() > prefix.len()),
-                                "{}: {ptr}: got {got}, serde_path_to_error {want}: {:?} in {}",
-                                preset.id,
-                                Scenario::from_json(&text).unwrap_err(),
-                                &text[..text.len().min(3000)]
-                            );
-                            deeper += 1;
-                        }
                     }
                 }
             }
         }
-        eprintln!(
-            "{cases} bad scenarios: {same} named as serde_path_to_error does, {deeper} below it"
-        );
-        assert!(cases > 500 && same > cases * 3 / 4, "{cases} {same}");
+        assert!(cases > 10_000, "{cases} bad scenarios");
     }
 }
