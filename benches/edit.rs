@@ -12,33 +12,23 @@ use crossvib::results::Results;
 use crossvib::scenario::Scenario;
 use crossvib::web::protocol::{EarlyStages, Request, WireKind, WireResults};
 
+
 /// The edits of `scripts/bench-web.mjs`: (kind, scenario path, values in SI).
 const EDITS: [(&str, &str, [f64; 3]); 3] = [
     ("speed", "speed", [100.0 / 3.6, 120.0 / 3.6, 90.0 / 3.6]),
-    (
-        "geometry",
-        "crossing.geometry.nose_tip_lowering",
-        [0.004, 0.008, 0.006],
-    ),
+    ("geometry", "crossing.geometry.nose_tip_lowering", [0.004, 0.008, 0.006]),
     ("soil", "soil[0].shear_wave_speed", [170.0, 210.0, 180.0]),
 ];
 
 /// Bytes of one results message `(id, kind, results)` as the worker sends it.
 fn message_bytes(kind: WireKind, wire: &WireResults) -> usize {
-    bincode::serialize(&(1u64, kind, wire))
-        .map(|b| b.len())
-        .unwrap_or(0)
+    bincode::serialize(&(1u64, kind, wire)).map(|b| b.len()).unwrap_or(0)
 }
 
 /// Stage names (the chain's `timing_ms` keys that are stages, not sums) computed, and those cached.
 fn stages(r: &Results) -> (Vec<String>, Vec<String>) {
     let sums = ["total", "ground"];
-    let computed = r
-        .timing_ms
-        .keys()
-        .filter(|k| !sums.contains(&k.as_str()) && !r.cached.contains(k))
-        .cloned()
-        .collect();
+    let computed = r.timing_ms.keys().filter(|k| !sums.contains(&k.as_str()) && !r.cached.contains(k)).cloned().collect();
     (computed, r.cached.clone())
 }
 
@@ -53,10 +43,7 @@ fn report(label: &str, chain: &mut Chain, sent: &mut EarlyStages, s: &Scenario) 
             return;
         }
     };
-    let (cpu, wall) = (
-        common::tasks_cpu_ms() - cpu0,
-        wall.elapsed().as_secs_f64() * 1e3,
-    );
+    let (cpu, wall) = (common::tasks_cpu_ms() - cpu0, wall.elapsed().as_secs_f64() * 1e3);
     let (computed, cached) = stages(&r);
     let (early, early_full) = partial
         .map(|p| {
@@ -66,26 +53,10 @@ fn report(label: &str, chain: &mut Chain, sent: &mut EarlyStages, s: &Scenario) 
             (message_bytes(WireKind::Partial, &wire), full)
         })
         .unwrap_or((0, 0));
-    let rest = message_bytes(
-        WireKind::Rest,
-        &WireResults::split(r.clone()).0.without_early_stages(),
-    );
-    let request = Request::Run {
-        id: 1,
-        scenario: Box::new(s.clone()),
-    }
-    .to_json()
-    .len();
-    let ms: Vec<String> = computed
-        .iter()
-        .map(|k| format!("{k} {:.1}", r.timing_ms[k]))
-        .collect();
-    println!(
-        "{label}: CPU {cpu:.0} ms (wall {wall:.0} ms); recomputed {} stages [{}]; cached [{}]",
-        computed.len(),
-        ms.join(", "),
-        cached.join(", ")
-    );
+    let rest = message_bytes(WireKind::Rest, &WireResults::split(r.clone()).0.without_early_stages());
+    let request = Request::Run { id: 1, scenario: Box::new(s.clone()) }.to_json().len();
+    let ms: Vec<String> = computed.iter().map(|k| format!("{k} {:.1}", r.timing_ms[k])).collect();
+    println!("{label}: CPU {cpu:.0} ms (wall {wall:.0} ms); recomputed {} stages [{}]; cached [{}]", computed.len(), ms.join(", "), cached.join(", "));
     println!("{label}: sent: request {request} B JSON, partial {early} B (in full {early_full} B), rest {rest} B (bincode)");
 }
 
@@ -103,10 +74,7 @@ fn parts(r: &Results) -> String {
         ("assessment_free_field", b(&r.assessment_free_field)),
         ("plain_line", b(&r.plain_line)),
     ];
-    list.iter()
-        .map(|(k, n)| format!("{k} {n}"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    list.iter().map(|(k, n)| format!("{k} {n}")).collect::<Vec<_>>().join(", ")
 }
 
 mod erased {
@@ -123,10 +91,7 @@ mod erased {
 
 fn main() {
     if let Ok(r) = Chain::default().run(&Scenario::default(), &mut |_| {}) {
-        println!(
-            "bytes per output (bincode, default scenario): {}",
-            parts(&r)
-        );
+        println!("bytes per output (bincode, default scenario): {}", parts(&r));
     }
     let base = Scenario::default();
     // Stage times in CPU ms of all threads (stage 3's frequencies run on rayon threads natively).
@@ -146,12 +111,7 @@ fn main() {
                     break;
                 }
             };
-            report(
-                &format!("edit {kind} {path} = {v:.4}"),
-                &mut chain,
-                sent,
-                &s,
-            );
+            report(&format!("edit {kind} {path} = {v:.4}"), &mut chain, sent, &s);
         }
     }
 }

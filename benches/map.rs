@@ -47,20 +47,14 @@ fn main() {
     // `cargo bench` passes --bench; `cargo test --all-targets` runs one round, quickly, as a smoke test.
     let full = std::env::args().any(|a| a == "--bench");
     let rounds = if full { 5 } else { 1 };
-    let small = MapGrid::with_receiver(
-        linear(-40.0, 40.0, 21),
-        both_sides(&logarithmic(4.0, 100.0, 7)),
-        &s,
-    );
+    let small = MapGrid::with_receiver(linear(-40.0, 40.0, 21), both_sides(&logarithmic(4.0, 100.0, 7)), &s);
     if std::env::var_os("MAP_PROFILE").is_some() {
         for _ in 0..6 {
             let _ = Chain::default().map_only(&s, &small, None, &mut |_| {});
         }
         return;
     }
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if std::env::var_os("MAP_BUILDING").is_some() {
         building(&s, &small, rounds, threads);
         return;
@@ -69,16 +63,9 @@ fn main() {
     let points = small.x_m.len() * small.y_m.len();
     let (mut single, mut alone, mut with_run) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..rounds {
-        let Some(a) = timed(|| Chain::default().run(&s, &mut |_| {})) else {
-            return;
-        };
-        let Some(b) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else {
-            return;
-        };
-        let Some(c) = timed(|| Chain::default().run_map_metric(&s, &small, None, &mut |_| {}))
-        else {
-            return;
-        };
+        let Some(a) = timed(|| Chain::default().run(&s, &mut |_| {})) else { return };
+        let Some(b) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else { return };
+        let Some(c) = timed(|| Chain::default().run_map_metric(&s, &small, None, &mut |_| {})) else { return };
         single.push(a);
         alone.push(b);
         with_run.push(c);
@@ -100,19 +87,12 @@ fn main() {
         cpu(&with_run)
     );
     // The plain line (ISO 3095 preset) against the same map without it, interleaved (issue 25).
-    let plain = crossvib::scenario::presets::find("plain-line-iso3095")
-        .map(|p| p.scenario())
-        .unwrap_or_default();
+    let plain = crossvib::scenario::presets::find("plain-line-iso3095").map(|p| p.scenario()).unwrap_or_default();
     let plain_grid = MapGrid::with_receiver(small.x_m.clone(), small.y_m.clone(), &plain);
     let (mut bare, mut with_plain) = (Vec::new(), Vec::new());
     for _ in 0..rounds {
-        let Some(a) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else {
-            return;
-        };
-        let Some(b) = timed(|| Chain::default().map_only(&plain, &plain_grid, None, &mut |_| {}))
-        else {
-            return;
-        };
+        let Some(a) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else { return };
+        let Some(b) = timed(|| Chain::default().map_only(&plain, &plain_grid, None, &mut |_| {})) else { return };
         bare.push(a);
         with_plain.push(b);
     }
@@ -127,22 +107,13 @@ fn main() {
     building(&s, &small, rounds, threads);
     // A wheel flat (its preset) against the crossing's map, interleaved, and in the flat's single
     // runs: every point sums its impacts (issue 25).
-    let flat = crossvib::scenario::presets::find("wheel-flat-50mm-80kmh")
-        .map(|p| p.scenario())
-        .unwrap_or_default();
+    let flat = crossvib::scenario::presets::find("wheel-flat-50mm-80kmh").map(|p| p.scenario()).unwrap_or_default();
     let flat_grid = MapGrid::with_receiver(small.x_m.clone(), small.y_m.clone(), &flat);
     let (mut bare, mut with_flat, mut flat_single) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..rounds {
-        let Some(a) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else {
-            return;
-        };
-        let Some(b) = timed(|| Chain::default().map_only(&flat, &flat_grid, None, &mut |_| {}))
-        else {
-            return;
-        };
-        let Some(c) = timed(|| Chain::default().run(&flat, &mut |_| {})) else {
-            return;
-        };
+        let Some(a) = timed(|| Chain::default().map_only(&s, &small, None, &mut |_| {})) else { return };
+        let Some(b) = timed(|| Chain::default().map_only(&flat, &flat_grid, None, &mut |_| {})) else { return };
+        let Some(c) = timed(|| Chain::default().run(&flat, &mut |_| {})) else { return };
         bare.push(a);
         with_flat.push(b);
         flat_single.push(c);
@@ -168,16 +139,10 @@ fn main() {
         (name, &small, Some("fta_lv_max_vdb"), threads),
     ];
     for (name, grid, metric, t) in cases {
-        let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(t).build() else {
-            return;
-        };
+        let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(t).build() else { return };
         let mut times = Vec::new();
         for _ in 0..3 {
-            let Some(r) = timed(|| {
-                pool.install(|| Chain::default().run_map_metric(&s, grid, metric, &mut |_| {}))
-            }) else {
-                return;
-            };
+            let Some(r) = timed(|| pool.install(|| Chain::default().run_map_metric(&s, grid, metric, &mut |_| {}))) else { return };
             times.push(r);
         }
         let points = grid.x_m.len() * grid.y_m.len();
@@ -195,11 +160,7 @@ fn main() {
 /// progress marks them (its fraction 0 when stages 0–2 and the span are done, 0.9 when the fields
 /// and kernels are, 1 at the end).
 fn phases(s: &Scenario, grid: &MapGrid, rounds: usize) {
-    let names = [
-        "stages 0–2 with the span beside",
-        "fields, train, quasi-static kernels",
-        "per-point sums",
-    ];
+    let names = ["stages 0–2 with the span beside", "fields, train, quasi-static kernels", "per-point sums"];
     let mut best = [f64::INFINITY; 3];
     for _ in 0..rounds.max(1) {
         let c0 = tasks_cpu_ms();
@@ -217,23 +178,13 @@ fn phases(s: &Scenario, grid: &MapGrid, rounds: usize) {
             eprintln!("{e}");
             return;
         }
-        for (b, v) in best
-            .iter_mut()
-            .zip([marks[0] - c0, marks[1] - marks[0], end - marks[1]])
-        {
+        for (b, v) in best.iter_mut().zip([marks[0] - c0, marks[1] - marks[0], end - marks[1]]) {
             *b = b.min(v);
         }
     }
     let total: f64 = best.iter().sum();
-    let parts: Vec<String> = names
-        .iter()
-        .zip(best)
-        .map(|(n, v)| format!("{n} {v:.0} ms ({:.0} %)", 100.0 * v / total))
-        .collect();
-    println!(
-        "map alone, CPU by phase (all threads, min of {rounds}): {}; sum {total:.0} ms",
-        parts.join(", ")
-    );
+    let parts: Vec<String> = names.iter().zip(best).map(|(n, v)| format!("{n} {v:.0} ms ({:.0} %)", 100.0 * v / total)).collect();
+    println!("map alone, CPU by phase (all threads, min of {rounds}): {}; sum {total:.0} ms", parts.join(", "));
 }
 
 /// The 21 × 15 map alone with a metric (KB_Fmax and FTA L_V) through the apartment block preset by
@@ -243,31 +194,19 @@ fn building(s: &Scenario, grid: &MapGrid, rounds: usize, threads: usize) {
     use crossvib::scenario::BuildingMethod;
     let housed = |m: BuildingMethod| {
         let mut h = s.clone();
-        let mut b = crossvib::building::presets::BUILDING_PRESETS
-            .iter()
-            .find(|p| p.key == "apartment_block_concrete")
-            .map_or_else(Default::default, |p| (p.building)());
+        let mut b = crossvib::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map_or_else(Default::default, |p| (p.building)());
         b.method = m;
         h.receiver.building = Some(b);
         h
     };
-    let cases = [
-        ("E DIN 45672-3", housed(BuildingMethod::Din45672_3)),
-        ("physical", housed(BuildingMethod::Physical)),
-    ];
+    let cases = [("E DIN 45672-3", housed(BuildingMethod::Din45672_3)), ("physical", housed(BuildingMethod::Physical))];
     for key in ["din4150_kb_fmax", "fta_lv_max_vdb"] {
         let mut t: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 3];
         for _ in 0..rounds {
-            let Some(a) = timed(|| Chain::default().map_only(s, grid, Some(key), &mut |_| {}))
-            else {
-                return;
-            };
+            let Some(a) = timed(|| Chain::default().map_only(s, grid, Some(key), &mut |_| {})) else { return };
             t[0].push(a);
             for (i, (_, h)) in cases.iter().enumerate() {
-                let Some(b) = timed(|| Chain::default().map_only(h, grid, Some(key), &mut |_| {}))
-                else {
-                    return;
-                };
+                let Some(b) = timed(|| Chain::default().map_only(h, grid, Some(key), &mut |_| {})) else { return };
                 t[i + 1].push(b);
             }
         }

@@ -15,34 +15,13 @@ fn main() {
     let full_run = min_ms(5, || Chain::default().run(&base, &mut |_| {}).expect("run"));
     println!("{:<52} min {full_run:8.2} ms", "full run (fresh chain)");
     let baseline = Chain::default().run(&base, &mut |_| {}).expect("baseline");
-    let measures: Vec<Measure> = ["soft_usp", "ubm", "soft_rail_pads"]
-        .iter()
-        .map(|k| mitigate::preset(k).expect("preset").measure())
-        .collect();
+    let measures: Vec<Measure> = ["soft_usp", "ubm", "soft_rail_pads"].iter().map(|k| mitigate::preset(k).expect("preset").measure()).collect();
     let n = measures.len() as f64;
     for mode in [Mode::Fast, Mode::Full] {
-        let t = min_ms(3, || {
-            mitigate::run_against(
-                &mut Chain::default(),
-                &baseline,
-                &measures,
-                mode,
-                "fta_lv_max_vdb",
-            )
-            .expect("study")
-        });
-        println!(
-            "{:<52} min {:8.2} ms per measure   {:.3} runs per measure",
-            format!("{mode:?} mode, 3 track measures"),
-            t / n,
-            t / n / full_run
-        );
+        let t = min_ms(3, || mitigate::run_against(&mut Chain::default(), &baseline, &measures, mode, "fta_lv_max_vdb").expect("study"));
+        println!("{:<52} min {:8.2} ms per measure   {:.3} runs per measure", format!("{mode:?} mode, 3 track measures"), t / n, t / n / full_run);
         if mode == Mode::Fast {
-            println!(
-                "{:<52} target <= 1 run per measure: {}",
-                "",
-                if t / n <= full_run { "met" } else { "NOT met" }
-            );
+            println!("{:<52} target <= 1 run per measure: {}", "", if t / n <= full_run { "met" } else { "NOT met" });
         }
     }
 }

@@ -15,12 +15,7 @@ use common::{cpu_ms, min_ms, thread_cpu_ms};
 
 fn main() {
     let base = Scenario::default();
-    let study = |path: &str, n: usize| Study {
-        inputs: vec![Input::parse(path).expect("input")],
-        samples: n,
-        seed: 1,
-        method: Method::Lhs,
-    };
+    let study = |path: &str, n: usize| Study { inputs: vec![Input::parse(path).expect("input")], samples: n, seed: 1, method: Method::Lhs };
     let full = min_ms(5, || Chain::default().run(&base, &mut |_| {}));
     println!("{:<52} min {full:8.2} ms", "full run (fresh chain)");
     // Geometry only: the warm chain keeps stage 2's receptances and stage 3's transfer functions.
@@ -32,43 +27,24 @@ fn main() {
         .map(|i| {
             let t = Instant::now();
             let s = black_box(run_sample(&mut chain, &base, &geo, &design, i));
-            assert!(
-                s.cached.iter().any(|c| c == "ground_transfer"),
-                "{:?}",
-                s.cached
-            );
+            assert!(s.cached.iter().any(|c| c == "ground_transfer"), "{:?}", s.cached);
             t.elapsed().as_secs_f64() * 1e3
         })
         .collect();
     times.sort_by(f64::total_cmp);
     let (median, min) = (times[times.len() / 2], times[0]);
-    println!(
-        "{:<52} min {min:8.2} ms   median {median:8.2} ms   ({} samples)",
-        "geometry-only sample (lateral offset, warm chain)",
-        times.len()
-    );
-    println!(
-        "{:<52} {:8.3} (min / min), {:.3} (median / full); target <= 0.35",
-        "geometry-only / full",
-        min / full,
-        median / full
-    );
+    println!("{:<52} min {min:8.2} ms   median {median:8.2} ms   ({} samples)", "geometry-only sample (lateral offset, warm chain)", times.len());
+    println!("{:<52} {:8.3} (min / min), {:.3} (median / full); target <= 0.35", "geometry-only / full", min / full, median / full);
     let speed = study("speed=uniform:20:24.4", 24);
     let sd = speed.design().expect("design");
     let mut chain = Chain::default();
     let _ = run_sample(&mut chain, &base, &speed, &sd, 0);
-    let s_min = (1..sd.runs())
-        .map(|i| {
-            let t = Instant::now();
-            black_box(run_sample(&mut chain, &base, &speed, &sd, i));
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .fold(f64::INFINITY, f64::min);
-    println!(
-        "{:<52} min {s_min:8.2} ms   ({:.3} of a full run)",
-        "speed-only sample (±10 %, warm chain)",
-        s_min / full
-    );
+    let s_min = (1..sd.runs()).map(|i| {
+        let t = Instant::now();
+        black_box(run_sample(&mut chain, &base, &speed, &sd, i));
+        t.elapsed().as_secs_f64() * 1e3
+    }).fold(f64::INFINITY, f64::min);
+    println!("{:<52} min {s_min:8.2} ms   ({:.3} of a full run)", "speed-only sample (±10 %, warm chain)", s_min / full);
     // Threads: a 16-run geometry study. Beside the wall clock (which a shared machine spoils), what
     // the load hardly changes: the CPU time of the whole study (the process's, in 10 ms ticks), of
     // each pool thread (read in `done`, on the thread that ran the sample, in ns), and of the
@@ -77,9 +53,7 @@ fn main() {
     // of the speed-up there.
     let geo16 = study("wheel.lateral_offset=uniform:-0.005:0.005", 16);
     let d16 = geo16.design().expect("design");
-    let cores = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut one_cpu = f64::NAN;
     let mut one = f64::NAN;
     for t in [1, 2, 4].into_iter().filter(|&t| t <= cores.max(2)) {
@@ -126,12 +100,7 @@ struct Threads {
     first_cpu_ms: f64,
 }
 
-fn study_on_threads(
-    base: &Scenario,
-    study: &Study,
-    design: &crossvib::study::sensitivity::Design,
-    t: usize,
-) -> Threads {
+fn study_on_threads(base: &Scenario, study: &Study, design: &crossvib::study::sensitivity::Design, t: usize) -> Threads {
     use std::collections::BTreeMap;
     use std::sync::Mutex;
     let per = Mutex::new(BTreeMap::<String, f64>::new());
@@ -139,23 +108,14 @@ fn study_on_threads(
     let (t0, c0) = (Instant::now(), cpu_ms());
     let done = |n: usize| {
         let name = format!("{:?}", std::thread::current().id());
-        per.lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(name, thread_cpu_ms());
+        per.lock().unwrap_or_else(|e| e.into_inner()).insert(name, thread_cpu_ms());
         if n == 1 {
-            *first.lock().unwrap_or_else(|e| e.into_inner()) =
-                (t0.elapsed().as_secs_f64() * 1e3, cpu_ms() - c0);
+            *first.lock().unwrap_or_else(|e| e.into_inner()) = (t0.elapsed().as_secs_f64() * 1e3, cpu_ms() - c0);
         }
     };
     black_box(run_parallel(base, study, design, 0..16, t, &done).expect("study"));
     let (wall_ms, cpu) = (t0.elapsed().as_secs_f64() * 1e3, cpu_ms() - c0);
     let per_thread_ms = per.into_inner().unwrap_or_default().into_values().collect();
     let (first_wall_ms, first_cpu_ms) = first.into_inner().unwrap_or((f64::NAN, f64::NAN));
-    Threads {
-        wall_ms,
-        cpu_ms: cpu,
-        per_thread_ms,
-        first_wall_ms,
-        first_cpu_ms,
-    }
+    Threads { wall_ms, cpu_ms: cpu, per_thread_ms, first_wall_ms, first_cpu_ms }
 }

@@ -24,20 +24,12 @@ fn ground_model_rail_receptance_is_the_ground_models_at_sample_frequencies() {
     let s = ground_model(&Scenario::default());
     let rec = stage2_receptances(&s, default_hertz()).unwrap();
     let moving = receptances(&Scenario::default(), default_hertz()).unwrap();
-    assert_eq!(
-        rec.rail_source,
-        crate::scenario::RailReceptanceSource::GroundModel
-    );
-    assert_eq!(
-        moving.rail_source,
-        crate::scenario::RailReceptanceSource::MovingTrack
-    );
+    assert_eq!(rec.rail_source, crate::scenario::RailReceptanceSource::GroundModel);
+    assert_eq!(moving.rail_source, crate::scenario::RailReceptanceSource::MovingTrack);
     let setup = crate::ground::response::transfer_setup(&s).unwrap();
     let df = s.numerics.roughness.frequency_resolution;
     let mut worst: f64 = 0.0;
-    for f in [
-        0.25, 0.5, 2.0, 10.0, 31.5, 50.0, 63.0, 80.0, 125.0, 250.0, 300.0, 315.0,
-    ] {
+    for f in [0.25, 0.5, 2.0, 10.0, 31.5, 50.0, 63.0, 80.0, 125.0, 250.0, 300.0, 315.0] {
         let k = (f / df).round() as usize - 1;
         assert!((rec.f_hz[k] - f).abs() < 1e-9);
         let (same, other) = setup.solve(2.0 * PI * f).unwrap().rail_receptance(0.0);
@@ -45,18 +37,8 @@ fn ground_model_rail_receptance_is_the_ground_models_at_sample_frequencies() {
         let e11 = (r[0][0] - same).norm() / same.norm();
         let e12 = (r[0][1] - other).norm() / same.norm();
         worst = worst.max(e11).max(e12);
-        eprintln!(
-            "{f:6.2} Hz: R11 {:.4e} vs {:.4e} ({e11:.1e}), R12 {:.4e} vs {:.4e} ({e12:.1e})",
-            r[0][0].norm(),
-            same.norm(),
-            r[0][1].norm(),
-            other.norm()
-        );
-        assert!(
-            e11 < 5e-3 && e12 < 5e-3,
-            "{f} Hz: R_R {:?} vs ground model ({same}, {other})",
-            r[0]
-        );
+        eprintln!("{f:6.2} Hz: R11 {:.4e} vs {:.4e} ({e11:.1e}), R12 {:.4e} vs {:.4e} ({e12:.1e})", r[0][0].norm(), same.norm(), r[0][1].norm(), other.norm());
+        assert!(e11 < 5e-3 && e12 < 5e-3, "{f} Hz: R_R {:?} vs ground model ({same}, {other})", r[0]);
         assert!(r[1][1] == r[0][0] && r[1][0] == r[0][1]);
         assert!(rec.wheel[k] == moving.wheel[k] && rec.contact[k] == moving.contact[k]);
     }
@@ -68,10 +50,7 @@ fn ground_model_rail_receptance_is_the_ground_models_at_sample_frequencies() {
     for f in [80.0, 125.0] {
         let k = (f / df).round() as usize - 1;
         let (same, _) = setup.solve(2.0 * PI * f).unwrap().rail_receptance(0.0);
-        let (e4, e8) = (
-            (rec.rail[k][0][0] - same).norm() / same.norm(),
-            (rd.rail[k][0][0] - same).norm() / same.norm(),
-        );
+        let (e4, e8) = ((rec.rail[k][0][0] - same).norm() / same.norm(), (rd.rail[k][0][0] - same).norm() / same.norm());
         eprintln!("{f} Hz: 4 per band {e4:.1e}, 8 per band {e8:.1e}");
         assert!(e8 < 0.25 * e4.max(4e-4), "{f} Hz: {e4:.1e} → {e8:.1e}");
     }
@@ -89,21 +68,12 @@ fn fig3c(s: &Scenario, force: &ForceRecord, hertz: f64) -> (Vec<(f64, f64)>, f64
     let ug = equivalent_roughness(&sg, force, &rg).unwrap();
     let diffs = (0..um.band_level_db_re_1um.len())
         .filter(|&i| !um.band_flagged[i] && !ug.band_flagged[i])
-        .map(|i| {
-            (
-                um.band_frequency_hz[i],
-                ug.band_level_db_re_1um[i] - um.band_level_db_re_1um[i],
-            )
-        })
+        .map(|i| (um.band_frequency_hz[i], ug.band_level_db_re_1um[i] - um.band_level_db_re_1um[i]))
         .collect();
     let peak = |r: &ReceptanceOutput| {
         let k = (0..r.f_hz.len())
             .filter(|&k| (20.0..=150.0).contains(&r.f_hz[k]))
-            .max_by(|&a, &b| {
-                r.unit_roughness_force_n_per_m[a][0]
-                    .norm()
-                    .total_cmp(&r.unit_roughness_force_n_per_m[b][0].norm())
-            })
+            .max_by(|&a, &b| r.unit_roughness_force_n_per_m[a][0].norm().total_cmp(&r.unit_roughness_force_n_per_m[b][0].norm()))
             .unwrap();
         r.f_hz[k]
     };
@@ -131,27 +101,15 @@ fn equivalent_roughness_with_the_ground_model_rail_receptance() {
     stiff.track.motiv.rail_bending_stiffness = 6.4e6;
     let (diffs_stiff, _, peak_stiff) = fig3c(&stiff, &force, out.hertz_constant);
     for (f, d) in &diffs {
-        let e = diffs_stiff
-            .iter()
-            .find(|(g, _)| g == f)
-            .map_or(f64::NAN, |x| x.1);
-        eprintln!(
-            "{f:7.2} Hz: ground model − moving track {d:+.2} dB (with EI 6.4 MN m²: {e:+.2} dB)"
-        );
+        let e = diffs_stiff.iter().find(|(g, _)| g == f).map_or(f64::NAN, |x| x.1);
+        eprintln!("{f:7.2} Hz: ground model − moving track {d:+.2} dB (with EI 6.4 MN m²: {e:+.2} dB)");
     }
     eprintln!("|F0,1| peaks at {peak_moving} Hz (moving track), {peak_ground} Hz (ground model), {peak_stiff} Hz (EI 6.4 MN m²)");
     assert!(diffs.len() >= 15, "{} unflagged bands", diffs.len());
-    let low = diffs
-        .iter()
-        .filter(|(f, _)| *f < 30.0)
-        .map(|(_, d)| d.abs())
-        .fold(0.0, f64::max);
+    let low = diffs.iter().filter(|(f, _)| *f < 30.0).map(|(_, d)| d.abs()).fold(0.0, f64::max);
     let all = diffs.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
     eprintln!("largest difference {all:.2} dB (printed, not asserted: it is the Fig. 3a gap, not a target)");
     // The seed's claim, where it holds: the wheel's mass dominates eq. (1) at low frequency.
     assert!(low < 1.0, "below 30 Hz: {low:.2} dB");
-    assert!(
-        (60.0..=75.0).contains(&peak_moving) && (50.0..=60.0).contains(&peak_ground),
-        "P2 peaks {peak_moving} / {peak_ground} Hz"
-    );
+    assert!((60.0..=75.0).contains(&peak_moving) && (50.0..=60.0).contains(&peak_ground), "P2 peaks {peak_moving} / {peak_ground} Hz");
 }

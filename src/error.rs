@@ -15,10 +15,7 @@ pub struct FieldError {
 
 impl FieldError {
     pub fn new(path: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self {
-            path: path.into(),
-            reason: reason.into(),
-        }
+        Self { path: path.into(), reason: reason.into() }
     }
 }
 
@@ -62,9 +59,7 @@ pub fn without_position(message: &str) -> String {
     if let Some(i) = message.rfind(" at line ") {
         let rest = &message[i + " at line ".len()..];
         let mut words = rest.split(' ');
-        if let (Some(l), Some("column"), Some(c), None) =
-            (words.next(), words.next(), words.next(), words.next())
-        {
+        if let (Some(l), Some("column"), Some(c), None) = (words.next(), words.next(), words.next(), words.next()) {
             if l.parse::<u64>().is_ok() && c.parse::<u64>().is_ok() {
                 return message[..i].to_string();
             }
@@ -75,10 +70,7 @@ pub fn without_position(message: &str) -> String {
 
 impl ChainError {
     pub fn stage(stage: &str, message: impl Into<String>) -> Self {
-        ChainError::Stage {
-            stage: stage.to_string(),
-            message: message.into(),
-        }
+        ChainError::Stage { stage: stage.to_string(), message: message.into() }
     }
 }
 
@@ -132,15 +124,7 @@ impl Issues {
         if !value.is_finite() {
             self.push(path, "must be a finite number");
         } else if value < lo || value > hi {
-            self.push(
-                path,
-                format!(
-                    "must be between {} and {}{unit} (got {}{unit})",
-                    num(lo),
-                    num(hi),
-                    num(value)
-                ),
-            );
+            self.push(path, format!("must be between {} and {}{unit} (got {}{unit})", num(lo), num(hi), num(value)));
         }
     }
 }
@@ -149,17 +133,8 @@ impl Issues {
 mod position_tests {
     #[test]
     fn json_positions_are_left_out() {
-        assert_eq!(
-            super::without_position("unknown field `x`, expected `a` at line 1 column 3235"),
-            "unknown field `x`, expected `a`"
-        );
-        assert_eq!(
-            super::without_position("EOF while parsing"),
-            "EOF while parsing"
-        );
-        assert_eq!(
-            super::without_position("a at line one column 2"),
-            "a at line one column 2"
-        );
+        assert_eq!(super::without_position("unknown field `x`, expected `a` at line 1 column 3235"), "unknown field `x`, expected `a`");
+        assert_eq!(super::without_position("EOF while parsing"), "EOF while parsing");
+        assert_eq!(super::without_position("a at line one column 2"), "a at line one column 2");
     }
 }

@@ -4,13 +4,7 @@
 /// [1e-3, 1e6).
 pub fn sig(v: f64, n: usize) -> String {
     if !v.is_finite() {
-        return if v.is_nan() {
-            "NaN".into()
-        } else if v > 0.0 {
-            "∞".into()
-        } else {
-            "−∞".into()
-        };
+        return if v.is_nan() { "NaN".into() } else if v > 0.0 { "∞".into() } else { "−∞".into() };
     }
     if v == 0.0 {
         return "0".into();
@@ -21,11 +15,7 @@ pub fn sig(v: f64, n: usize) -> String {
         let s = format!("{:.*e}", n - 1, v);
         // 1.230e-9 → 1.23e-9
         if let Some((m, e)) = s.split_once('e') {
-            let m = if m.contains('.') {
-                m.trim_end_matches('0').trim_end_matches('.')
-            } else {
-                m
-            };
+            let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
             return format!("{m}e{e}").replace('-', "−");
         }
         return s;
@@ -37,11 +27,7 @@ pub fn sig(v: f64, n: usize) -> String {
         let p = 10f64.powi(-decimals);
         format!("{:.0}", (v / p).round() * p)
     };
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
     s.replace('-', "−")
 }
 

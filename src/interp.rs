@@ -71,9 +71,7 @@ impl Bracket {
 /// n − 2 at and above its last abscissa, 0 with fewer than two.
 #[inline]
 pub fn interval(xs: &[f64], x: f64) -> usize {
-    xs.partition_point(|&v| v <= x)
-        .saturating_sub(1)
-        .min(xs.len().saturating_sub(2))
+    xs.partition_point(|&v| v <= x).saturating_sub(1).min(xs.len().saturating_sub(2))
 }
 
 /// (x − x_i)/(x_{i+1} − x_i): outside [0, 1] beyond the interval (callers clamp or extrapolate).
@@ -98,11 +96,7 @@ pub fn cubic_held<T: Linear + Default>(xs: &[f64], values: &[T], x: f64) -> Opti
 }
 
 /// [`cubic_held`] at each of the increasing abscissae `x` (their interval walked, not searched).
-pub fn cubic_held_along<T: Linear + Default>(
-    xs: &[f64],
-    values: &[T],
-    x: impl IntoIterator<Item = f64>,
-) -> Vec<T> {
+pub fn cubic_held_along<T: Linear + Default>(xs: &[f64], values: &[T], x: impl IntoIterator<Item = f64>) -> Vec<T> {
     let n = xs.len().min(values.len());
     let xs = &xs[..n];
     // p: the number of abscissae ≤ x (bracket's partition point), non-decreasing along x.
@@ -165,22 +159,12 @@ mod tests {
     #[test]
     fn cubic_along_is_cubic_held_at_each_abscissa() {
         let values = [1.0, -2.0, 0.5, 3.0];
-        let x: Vec<f64> = (0..=60)
-            .map(|k| -0.5 + k as f64 * 0.08)
-            .chain([4.0, 4.0, 7.0])
-            .collect();
+        let x: Vec<f64> = (0..=60).map(|k| -0.5 + k as f64 * 0.08).chain([4.0, 4.0, 7.0]).collect();
         let along = cubic_held_along(&XS, &values, x.iter().copied());
         for (a, &x) in along.iter().zip(&x) {
-            assert_eq!(
-                a.to_bits(),
-                cubic_held(&XS, &values, x).unwrap().to_bits(),
-                "x = {x}"
-            );
+            assert_eq!(a.to_bits(), cubic_held(&XS, &values, x).unwrap().to_bits(), "x = {x}");
         }
-        assert_eq!(
-            cubic_held_along(&XS[..2], &values, [0.5]),
-            vec![cubic_held(&XS[..2], &values, 0.5).unwrap()]
-        );
+        assert_eq!(cubic_held_along(&XS[..2], &values, [0.5]), vec![cubic_held(&XS[..2], &values, 0.5).unwrap()]);
     }
 
     #[test]
@@ -191,18 +175,11 @@ mod tests {
         assert_eq!(bracket(&XS, 0.0), Bracket::Between(0, 0.0));
         assert_eq!(bracket(&XS, 1.0), Bracket::Between(1, 0.0));
         assert_eq!(bracket(&XS, 3.0), Bracket::Between(2, 0.5));
-        assert_eq!(
-            bracket(&XS, 4.0),
-            Bracket::Above,
-            "the last abscissa is the held end value"
-        );
+        assert_eq!(bracket(&XS, 4.0), Bracket::Above, "the last abscissa is the held end value");
         assert_eq!(bracket(&XS, 9.0), Bracket::Above);
         assert_eq!(bracket(&[1.0], 1.0), Bracket::Above);
         // Repeated abscissae: the interval after them, never one of zero width.
-        assert_eq!(
-            bracket(&[0.0, 1.0, 1.0, 2.0], 1.0),
-            Bracket::Between(2, 0.0)
-        );
+        assert_eq!(bracket(&[0.0, 1.0, 1.0, 2.0], 1.0), Bracket::Between(2, 0.0));
         let pairs = [(0.0, 5.0), (2.0, 7.0)];
         assert_eq!(bracket_by(&pairs, 0.5, |p| p.0), Bracket::Between(0, 0.25));
     }
@@ -222,20 +199,10 @@ mod tests {
         assert_eq!(bracket(&XS, 3.0).held(&v[..2]), None);
         // Complex values and matrices interpolate entry by entry.
         let (a, b) = (Complex64::new(1.0, -2.0), Complex64::new(3.0, 2.0));
-        assert_eq!(
-            bracket(&XS, 0.25).held(&[a, b]),
-            Some(Complex64::new(1.5, -1.0))
-        );
+        assert_eq!(bracket(&XS, 0.25).held(&[a, b]), Some(Complex64::new(1.5, -1.0)));
         let (ma, mb) = (Matrix2::diag(a, b), Matrix2::diag(b, a));
         let m = bracket(&XS, 0.25).held(&[ma, mb]).unwrap();
-        assert_eq!(
-            (m[0][0], m[1][1], m[0][1]),
-            (
-                Complex64::new(1.5, -1.0),
-                Complex64::new(2.5, 1.0),
-                Complex64::default()
-            )
-        );
+        assert_eq!((m[0][0], m[1][1], m[0][1]), (Complex64::new(1.5, -1.0), Complex64::new(2.5, 1.0), Complex64::default()));
     }
 
     #[test]

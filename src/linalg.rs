@@ -49,12 +49,7 @@ impl Matrix2 {
         }
         let m = &self.0;
         let r = C::new(1.0, 0.0) / d;
-        Some(Self::new(
-            m[1][1] * r,
-            -m[0][1] * r,
-            -m[1][0] * r,
-            m[0][0] * r,
-        ))
+        Some(Self::new(m[1][1] * r, -m[0][1] * r, -m[1][0] * r, m[0][0] * r))
     }
 
     #[inline]
@@ -71,23 +66,13 @@ impl Matrix2 {
 
     /// Frobenius norm.
     pub fn norm(&self) -> f64 {
-        self.0
-            .iter()
-            .flatten()
-            .map(|z| z.norm_sqr())
-            .sum::<f64>()
-            .sqrt()
+        self.0.iter().flatten().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
     }
 
     #[inline]
     fn zip(self, o: Self, f: impl Fn(C, C) -> C) -> Self {
         let (a, b) = (self.0, o.0);
-        Self::new(
-            f(a[0][0], b[0][0]),
-            f(a[0][1], b[0][1]),
-            f(a[1][0], b[1][0]),
-            f(a[1][1], b[1][1]),
-        )
+        Self::new(f(a[0][0], b[0][0]), f(a[0][1], b[0][1]), f(a[1][0], b[1][0]), f(a[1][1], b[1][1]))
     }
 
     #[inline]
@@ -184,11 +169,7 @@ mod tests {
         assert!((ab.det() - a.det() * b.det()).norm() < 1e-14 * ab.det().norm());
         let inv = a.inverse().unwrap();
         let one = Matrix2::diag(c(1.0, 0.0), c(1.0, 0.0));
-        assert!(
-            (a * inv - one).norm() < 1e-15 && (inv * a - one).norm() < 1e-15,
-            "{:?}",
-            a * inv
-        );
+        assert!((a * inv - one).norm() < 1e-15 && (inv * a - one).norm() < 1e-15, "{:?}", a * inv);
         assert_eq!(a.transpose().transpose(), a);
         assert_eq!(a.transpose()[0][1], a[1][0]);
         assert_eq!((a + b - b), a);
@@ -218,9 +199,6 @@ mod tests {
         assert_eq!(j, serde_json::to_string(&raw).unwrap());
         assert_eq!(serde_json::from_str::<Matrix2>(&j).unwrap(), m);
         // The worker's bincode (src/web/protocol.rs) sees the same bytes as for the bare array.
-        assert_eq!(
-            bincode::serialize(&m).unwrap(),
-            bincode::serialize(&raw).unwrap()
-        );
+        assert_eq!(bincode::serialize(&m).unwrap(), bincode::serialize(&raw).unwrap());
     }
 }

@@ -16,10 +16,7 @@ pub fn par_map<T, R>(items: &[T], f: impl Fn(&T) -> R) -> Vec<R> {
 /// `a` on a rayon thread beside `main` on the calling thread (which may report progress) natively,
 /// one after the other in the browser's worker. `a`'s result is `None` only if it did not run.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn beside<A: Send, B>(
-    a: impl FnOnce() -> A + Send,
-    main: impl FnOnce() -> B,
-) -> (Option<A>, B) {
+pub fn beside<A: Send, B>(a: impl FnOnce() -> A + Send, main: impl FnOnce() -> B) -> (Option<A>, B) {
     let mut out = None;
     // The scope returns once its spawned work is done.
     let b = rayon::in_place_scope(|sc| {
@@ -36,10 +33,7 @@ pub fn beside<A, B>(a: impl FnOnce() -> A, main: impl FnOnce() -> B) -> (Option<
 
 /// `a` and `b` in parallel natively (`rayon::join`), one after the other in the browser's worker.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn join<A: Send, B: Send>(
-    a: impl FnOnce() -> A + Send,
-    b: impl FnOnce() -> B + Send,
-) -> (A, B) {
+pub fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
     rayon::join(a, b)
 }
 

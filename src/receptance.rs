@@ -12,10 +12,7 @@ pub struct TabulatedReceptance {
 }
 
 /// Two stiffnesses in series, 1/(1/a + 1/b) [same unit]; `None` stands for a rigid element.
-pub fn series(
-    a: num_complex::Complex64,
-    b: Option<num_complex::Complex64>,
-) -> num_complex::Complex64 {
+pub fn series(a: num_complex::Complex64, b: Option<num_complex::Complex64>) -> num_complex::Complex64 {
     match b {
         Some(b) => a * b / (a + b),
         None => a,

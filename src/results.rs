@@ -89,10 +89,7 @@ impl Results {
     }
 
     pub fn warn(&mut self, stage: &str, message: impl Into<String>) {
-        self.warnings.push(Warning {
-            stage: stage.to_string(),
-            message: message.into(),
-        });
+        self.warnings.push(Warning { stage: stage.to_string(), message: message.into() });
     }
 }
 
@@ -148,31 +145,14 @@ impl Results {
         }
         if let Some(c) = &self.contact {
             k.peak_force_n = Some(c.peak_force_n);
-            k.peak_to_static =
-                (c.static_wheel_load_n > 0.0).then(|| c.peak_force_n / c.static_wheel_load_n);
+            k.peak_to_static = (c.static_wheel_load_n > 0.0).then(|| c.peak_force_n / c.static_wheel_load_n);
             k.loss_of_contact_count = c.loss_of_contact.len();
-            k.loss_of_contact_s = c
-                .loss_of_contact
-                .iter()
-                .map(|i| (i[1] - i[0]).max(0.0))
-                .sum();
+            k.loss_of_contact_s = c.loss_of_contact.iter().map(|i| (i[1] - i[0]).max(0.0)).sum();
         }
         if let Some(g) = &self.ground {
-            let finite: Vec<f64> = g
-                .total_db
-                .iter()
-                .copied()
-                .filter(|l| l.is_finite())
-                .collect();
-            k.overall_level_db =
-                (!finite.is_empty()).then(|| crate::signal::energy_sum_db(&finite));
-            k.highest_band = g
-                .band_hz
-                .iter()
-                .zip(&g.total_db)
-                .filter(|(_, l)| l.is_finite())
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .map(|(f, l)| (*f, *l));
+            let finite: Vec<f64> = g.total_db.iter().copied().filter(|l| l.is_finite()).collect();
+            k.overall_level_db = (!finite.is_empty()).then(|| crate::signal::energy_sum_db(&finite));
+            k.highest_band = g.band_hz.iter().zip(&g.total_db).filter(|(_, l)| l.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)).map(|(f, l)| (*f, *l));
         }
         if let Some(a) = &self.assessment {
             k.fta_lv_max_vdb = a.value("fta_lv_max_vdb");
@@ -180,11 +160,7 @@ impl Results {
             k.vdv_day_m_per_s175 = a.value("bs6472_vdv_day_m_per_s175");
             k.kb_fmax = a.value("din4150_kb_fmax");
         }
-        if let Some(m) = self
-            .plain_line
-            .as_ref()
-            .and_then(|p| p.metrics.iter().find(|m| m.key == "fta_lv_max_vdb"))
-        {
+        if let Some(m) = self.plain_line.as_ref().and_then(|p| p.metrics.iter().find(|m| m.key == "fta_lv_max_vdb")) {
             k.plain_line_lv_vdb = Some(m.plain_line);
             k.crossing_excess_lv_db = m.excess_db;
         }
@@ -201,11 +177,7 @@ mod tests {
     fn key_numbers_sum_band_energies_and_are_none_for_stages_that_did_not_run() {
         let mut r = Results::new(Scenario::default());
         assert_eq!(r.key_numbers(), KeyNumbers::default());
-        r.ground = Some(GroundOutput {
-            band_hz: vec![50.0, 63.0, 80.0],
-            total_db: vec![80.0, 80.0, f64::NAN],
-            ..Default::default()
-        });
+        r.ground = Some(GroundOutput { band_hz: vec![50.0, 63.0, 80.0], total_db: vec![80.0, 80.0, f64::NAN], ..Default::default() });
         let k = r.key_numbers();
         // Two equal bands add 10 log10 2 = 3.01 dB; the NaN band is left out.
         assert!((k.overall_level_db.unwrap() - (80.0 + 10.0 * 2f64.log10())).abs() < 1e-12);

@@ -43,18 +43,8 @@ pub struct Newton {
 
 /// A root of f by Newton's method from `x0`: `f_df(x)` gives (f(x), f′(x)); steps x ← x − f/f′
 /// until a step is at most `x_tol` in size, at most `max_steps` of them.
-pub fn newton(
-    x0: f64,
-    x_tol: f64,
-    max_steps: usize,
-    mut f_df: impl FnMut(f64) -> (f64, f64),
-) -> Newton {
-    let mut out = Newton {
-        x: x0,
-        derivative: f64::NAN,
-        steps: 0,
-        converged: false,
-    };
+pub fn newton(x0: f64, x_tol: f64, max_steps: usize, mut f_df: impl FnMut(f64) -> (f64, f64)) -> Newton {
+    let mut out = Newton { x: x0, derivative: f64::NAN, steps: 0, converged: false };
     while out.steps < max_steps {
         let (f, df) = f_df(out.x);
         out.derivative = df;
@@ -90,23 +80,14 @@ mod tests {
     #[test]
     fn bisection_finds_closed_form_roots_to_the_last_bits() {
         let root = cubic_root();
-        assert!(
-            (root - 2.094_551_481_542_326_6).abs() < 1e-15,
-            "Cardano {root}"
-        );
+        assert!((root - 2.094_551_481_542_326_6).abs() < 1e-15, "Cardano {root}");
         let x = bisect(2.0, 3.0, 0.0, |x| x * x * x - 2.0 * x - 5.0 < 0.0);
-        assert!(
-            (x - root).abs() <= 2.0 * f64::EPSILON * root,
-            "{x} vs {root}"
-        );
+        assert!((x - root).abs() <= 2.0 * f64::EPSILON * root, "{x} vs {root}");
         let x = bisect(0.0, 1.0, 0.0, |x| x.cos() > x);
         assert!((x - DOTTIE).abs() <= 2.0 * f64::EPSILON, "{x}");
         // A tolerance stops it that far from the root; √2 from x² < 2.
         let x = bisect(1.0, 2.0, 1e-6, |x| x * x < 2.0);
-        assert!(
-            (x - 2f64.sqrt()).abs() <= 0.5e-6 && (x - 2f64.sqrt()).abs() > 1e-12,
-            "{x}"
-        );
+        assert!((x - 2f64.sqrt()).abs() <= 0.5e-6 && (x - 2f64.sqrt()).abs() > 1e-12, "{x}");
         // A root at an end, a degenerate bracket and NaN answers end without hanging.
         assert_eq!(bisect(1.0, 1.0, 0.0, |_| true), 1.0);
         assert!((bisect(0.0, 1.0, 0.0, |_| true) - 1.0).abs() <= f64::EPSILON);
@@ -119,22 +100,14 @@ mod tests {
     #[test]
     fn newton_converges_quadratically_to_closed_form_roots() {
         let root = cubic_root();
-        let n = newton(2.0, 1e-15, 50, |x| {
-            (x * x * x - 2.0 * x - 5.0, 3.0 * x * x - 2.0)
-        });
-        assert!(
-            n.converged && (n.x - root).abs() <= 2.0 * f64::EPSILON * root,
-            "{n:?}"
-        );
+        let n = newton(2.0, 1e-15, 50, |x| (x * x * x - 2.0 * x - 5.0, 3.0 * x * x - 2.0));
+        assert!(n.converged && (n.x - root).abs() <= 2.0 * f64::EPSILON * root, "{n:?}");
         // From 2, quadratic convergence: errors 5e-3, 2e-5, 2e-10, 0 after four steps, and the fifth
         // step (8e-17) ends it.
         assert_eq!(n.steps, 5, "{n:?}");
         assert!((n.derivative - (3.0 * root * root - 2.0)).abs() < 1e-9);
         let n = newton(1.0, 1e-15, 50, |x| (x.cos() - x, -x.sin() - 1.0));
-        assert!(
-            n.converged && (n.x - DOTTIE).abs() <= 2.0 * f64::EPSILON,
-            "{n:?}"
-        );
+        assert!(n.converged && (n.x - DOTTIE).abs() <= 2.0 * f64::EPSILON, "{n:?}");
         // A vanishing derivative or a step limit stops it unconverged.
         let flat = newton(0.0, 1e-15, 50, |x| (x * x + 1.0, 2.0 * x));
         assert!(!flat.converged && flat.steps == 0 && flat.x == 0.0);

@@ -11,29 +11,9 @@
 use std::path::Path;
 
 /// The chain's modules, bottom to top.
-const CHAIN: [&str; 10] = [
-    "scenario",
-    "geometry",
-    "dynamics",
-    "roughness",
-    "ground",
-    "building",
-    "assessment",
-    "results",
-    "chain",
-    "study",
-];
+const CHAIN: [&str; 10] = ["scenario", "geometry", "dynamics", "roughness", "ground", "building", "assessment", "results", "chain", "study"];
 /// Importable by every module; import no chain module.
-const NEUTRAL: [&str; 8] = [
-    "signal",
-    "interp",
-    "linalg",
-    "receptance",
-    "roots",
-    "format",
-    "error",
-    "parallel",
-];
+const NEUTRAL: [&str; 8] = ["signal", "interp", "linalg", "receptance", "roots", "format", "error", "parallel"];
 /// Presentation and checks: above the chain.
 const ABOVE: [&str; 2] = ["plots", "web"];
 
@@ -84,11 +64,7 @@ fn non_test_code(src: &str) -> String {
 
 /// The modules a piece of code names as `crate::<module>` (also inside `use crate::{a, b::c}`).
 fn imported_modules(code: &str) -> Vec<String> {
-    let ident = |s: &str| {
-        s.chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_')
-            .collect::<String>()
-    };
+    let ident = |s: &str| s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect::<String>();
     let mut out = Vec::new();
     for (i, _) in code.match_indices("crate::") {
         let rest = &code[i + "crate::".len()..];
@@ -117,9 +93,7 @@ fn imported_modules(code: &str) -> Vec<String> {
 
 /// The upward imports of `module`'s code: (imported module, why it is refused).
 fn upward(module: &str, code: &str) -> Vec<String> {
-    let Some(own) = rank(module) else {
-        return vec![];
-    };
+    let Some(own) = rank(module) else { return vec![] };
     if own >= CHAIN.len() as i32 {
         return vec![];
     }
@@ -154,19 +128,10 @@ fn no_module_imports_one_further_up_the_chain() {
     let mut checked = 0;
     for f in &files {
         let rel = f.strip_prefix(&src).unwrap();
-        let module = rel
-            .iter()
-            .next()
-            .unwrap()
-            .to_string_lossy()
-            .trim_end_matches(".rs")
-            .to_string();
+        let module = rel.iter().next().unwrap().to_string_lossy().trim_end_matches(".rs").to_string();
         let stem = f.file_stem().unwrap().to_string_lossy();
         // Test modules in their own files (`#[cfg(test)] mod tests;`).
-        if stem == "tests"
-            || stem.ends_with("_tests")
-            || rank(&module).is_none_or(|r| r >= CHAIN.len() as i32)
-        {
+        if stem == "tests" || stem.ends_with("_tests") || rank(&module).is_none_or(|r| r >= CHAIN.len() as i32) {
             continue;
         }
         checked += 1;
@@ -175,11 +140,7 @@ fn no_module_imports_one_further_up_the_chain() {
         }
     }
     assert!(checked > 50, "only {checked} files checked");
-    assert!(
-        wrong.is_empty(),
-        "imports up the chain:\n{}",
-        wrong.join("\n")
-    );
+    assert!(wrong.is_empty(), "imports up the chain:\n{}", wrong.join("\n"));
 }
 
 /// The scan finds an upward import in code, and none in comments or test items.
@@ -187,26 +148,10 @@ fn no_module_imports_one_further_up_the_chain() {
 fn the_scan_finds_upward_imports_and_skips_tests_and_comments() {
     let code = "use crate::assessment::fta_general::FtaCurve;\nfn f() { crate::signal::energy_sum_db(&[]); }";
     assert_eq!(upward("ground", code), ["assessment"]);
-    assert_eq!(
-        upward(
-            "ground",
-            "use crate::{error::ChainError, study::sweep, scenario::{Scenario, X}};"
-        ),
-        ["study"]
-    );
-    assert_eq!(
-        upward("signal", "use crate::ground::TimeHistory;"),
-        ["ground"]
-    );
-    assert_eq!(
-        upward("dynamics", "pub fn g() -> crate::plots::Figure { todo!() }"),
-        ["plots"]
-    );
-    assert!(upward(
-        "assessment",
-        "use crate::ground::TimeHistory; use crate::signal::fft;"
-    )
-    .is_empty());
+    assert_eq!(upward("ground", "use crate::{error::ChainError, study::sweep, scenario::{Scenario, X}};"), ["study"]);
+    assert_eq!(upward("signal", "use crate::ground::TimeHistory;"), ["ground"]);
+    assert_eq!(upward("dynamics", "pub fn g() -> crate::plots::Figure { todo!() }"), ["plots"]);
+    assert!(upward("assessment", "use crate::ground::TimeHistory; use crate::signal::fft;").is_empty());
     let tests = "/// See [`crate::chain::Chain`].\nfn a() {} // crate::study\n#[cfg(test)]\nmod tests {\n    use crate::chain::Chain;\n    fn b() { if true { crate::validation::expect_pass(\"x\"); } }\n}\n#[cfg(test)]\nuse crate::chain::Chain;\nfn c() { crate::web::x(); }";
     assert_eq!(upward("ground", tests), ["web"]);
 }

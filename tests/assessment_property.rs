@@ -5,9 +5,7 @@
 
 use crossvib::assessment::running::{linear_running_rms, max_of};
 use crossvib::assessment::weighting::{weighted, Weighting};
-use crossvib::assessment::{
-    assess, criteria, kb_ftr, peak_frequency, Assessment, DAY_S, NIGHT_S, VDB_REFERENCE_M_PER_S,
-};
+use crossvib::assessment::{assess, criteria, kb_ftr, peak_frequency, Assessment, DAY_S, NIGHT_S, VDB_REFERENCE_M_PER_S};
 use crossvib::ground::TimeHistory;
 use crossvib::scenario::{AssessmentInputs, DinArea};
 use proptest::prelude::*;
@@ -30,84 +28,40 @@ struct Record {
 
 impl Record {
     fn history(&self) -> TimeHistory {
-        let (n_lead, n) = (
-            (self.lead / self.dt) as usize,
-            (self.duration / self.dt) as usize,
-        );
+        let (n_lead, n) = ((self.lead / self.dt) as usize, (self.duration / self.dt) as usize);
         let mut v = vec![0.0; n_lead];
         v.extend((0..n).map(|i| {
             let t = i as f64 * self.dt;
             let w = (PI * t / self.duration).sin().powi(2);
-            w * self
-                .tones
-                .iter()
-                .map(|(f, a, ph)| a * (2.0 * PI * f * t + ph).sin())
-                .sum::<f64>()
+            w * self.tones.iter().map(|(f, a, ph)| a * (2.0 * PI * f * t + ph).sin()).sum::<f64>()
         }));
         let m = v.len();
-        TimeHistory {
-            t_s: (0..m).map(|i| i as f64 * self.dt).collect(),
-            velocity_m_per_s: v.clone(),
-            quasi_static_m_per_s: vec![0.0; m],
-            dynamic_m_per_s: v,
-            ..Default::default()
-        }
+        TimeHistory { t_s: (0..m).map(|i| i as f64 * self.dt).collect(), velocity_m_per_s: v.clone(), quasi_static_m_per_s: vec![0.0; m], dynamic_m_per_s: v, ..Default::default() }
     }
 }
 
 fn record() -> impl Strategy<Value = Record> {
-    let tone = (2.0..120.0f64, -7.0..-2.0f64, 0.0..(2.0 * PI))
-        .prop_map(|(f, lg, ph)| (f, 10f64.powf(lg), ph));
-    (
-        prop::collection::vec(tone, 1..=3),
-        1.0..12.0f64,
-        prop_oneof![Just(0.0), 0.0..30.0f64],
-        prop_oneof![Just(1.0 / 500.0), Just(1e-3), Just(1.0 / 2048.0)],
-    )
-        .prop_map(|(tones, duration, lead, dt)| Record {
-            tones,
-            duration,
-            lead,
-            dt,
-        })
+    let tone = (2.0..120.0f64, -7.0..-2.0f64, 0.0..(2.0 * PI)).prop_map(|(f, lg, ph)| (f, 10f64.powf(lg), ph));
+    (prop::collection::vec(tone, 1..=3), 1.0..12.0f64, prop_oneof![Just(0.0), 0.0..30.0f64], prop_oneof![Just(1.0 / 500.0), Just(1e-3), Just(1.0 / 2048.0)])
+        .prop_map(|(tones, duration, lead, dt)| Record { tones, duration, lead, dt })
 }
 
 /// A passage count: 0, the largest accepted, a whole number or any fraction in between.
 fn passages() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(0.0),
-        Just(MAX_PASSAGES),
-        (0u32..20_000).prop_map(f64::from),
-        0.0..MAX_PASSAGES
-    ]
+    prop_oneof![Just(0.0), Just(MAX_PASSAGES), (0u32..20_000).prop_map(f64::from), 0.0..MAX_PASSAGES]
 }
 
 fn area() -> impl Strategy<Value = DinArea> {
-    prop_oneof![
-        Just(DinArea::Industrial),
-        Just(DinArea::Commercial),
-        Just(DinArea::Mixed),
-        Just(DinArea::Residential),
-        Just(DinArea::Special)
-    ]
+    prop_oneof![Just(DinArea::Industrial), Just(DinArea::Commercial), Just(DinArea::Mixed), Just(DinArea::Residential), Just(DinArea::Special)]
 }
 
 /// (day, night, day in rest periods ≤ day, area).
 fn counts() -> impl Strategy<Value = AssessmentInputs> {
-    (passages(), passages(), 0.0..=1.0f64, area()).prop_map(|(day, night, rest, din_area)| {
-        AssessmentInputs {
-            passages_day: day.min(MAX_PASSAGES),
-            passages_night: night.min(MAX_PASSAGES),
-            passages_day_rest: (rest * day).min(day),
-            din_area,
-            ..Default::default()
-        }
-    })
+    (passages(), passages(), 0.0..=1.0f64, area()).prop_map(|(day, night, rest, din_area)| AssessmentInputs { passages_day: day.min(MAX_PASSAGES), passages_night: night.min(MAX_PASSAGES), passages_day_rest: (rest * day).min(day), din_area, ..Default::default() })
 }
 
 fn value(a: &Assessment, key: &str) -> f64 {
-    a.value(key)
-        .unwrap_or_else(|| panic!("metric {key} missing"))
+    a.value(key).unwrap_or_else(|| panic!("metric {key} missing"))
 }
 
 proptest! {

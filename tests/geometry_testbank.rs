@@ -11,10 +11,7 @@ fn testbank() -> Option<PathBuf> {
     if p.is_dir() {
         Some(p)
     } else {
-        eprintln!(
-            "SKIPPED: {} is absent; the test-bank checks did not run",
-            p.display()
-        );
+        eprintln!("SKIPPED: {} is absent; the test-bank checks did not run", p.display());
         None
     }
 }
@@ -47,8 +44,7 @@ fn dump_uk_and_design() {
     let Some(dir) = testbank() else { return };
     let uk = run(&with_slices(uk_slices(&dir)));
     let de = run(&Scenario::default());
-    let mut out =
-        String::from("x,uk,uk_wing,uk_nose,design,de_wing,de_nose,uk_y_w,uk_y_n,de_y_w,de_y_n\n");
+    let mut out = String::from("x,uk,uk_wing,uk_nose,design,de_wing,de_nose,uk_y_w,uk_y_n,de_y_w,de_y_n\n");
     for i in 0..uk.x_m.len() {
         out += &format!(
             "{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.2},{:.2},{:.2},{:.2}\n",
@@ -90,10 +86,7 @@ fn time_default_search() {
         }
         let wall = t.elapsed().as_secs_f64() * 1e3 / n as f64;
         let cpu = c.zip(cpu_seconds()).map(|(a, b)| (b - a) * 1e3 / n as f64);
-        println!(
-            "{label}: {wall:.2} ms wall, {:.2} ms CPU per search",
-            cpu.unwrap_or(f64::NAN)
-        );
+        println!("{label}: {wall:.2} ms wall, {:.2} ms CPU per search", cpu.unwrap_or(f64::NAN));
     };
     time("design", &Scenario::default());
     let Some(dir) = testbank() else { return };
@@ -123,37 +116,19 @@ fn print_preset_dips() {
 #[test]
 #[ignore]
 fn print_worn_variants() {
-    let show = |label: &str, g: &GeometryOutput| {
-        match &g.dip {
+    let show = |label: &str, g: &GeometryOutput| match &g.dip {
         Some(d) => println!(
             "{label:28} transfer {:.4} drop {:.3} depth {:.3} rise {:.3} total {:.2} mrad start {:.3} | wing plateau {:.3} at x=0 (y {:.1} mm)",
             d.transfer_x_m, d.transfer_drop_m * 1e3, d.dip_depth_m * 1e3, d.rise_m * 1e3, d.total_dip_angle_rad * 1e3, d.dip_start_x_m,
             g.gap_at(0, 0.0).unwrap() * 1e3, g.contacts[0].contact_y_m[1000] * 1e3
         ),
         None => println!("{label}: no transfer"),
-    }
     };
     show("new", &run(&Scenario::default()));
-    for (d, w, c) in [
-        (0.002, 0.06, 0.005),
-        (0.002, 0.07, 0.0),
-        (0.002, 0.08, 0.0),
-        (0.002, 0.07, -0.005),
-        (0.0025, 0.075, -0.003),
-        (0.003, 0.08, 0.0),
-        (0.002, 0.06, -0.005),
-        (0.0015, 0.065, 0.0),
-    ] {
+    for (d, w, c) in [(0.002, 0.06, 0.005), (0.002, 0.07, 0.0), (0.002, 0.08, 0.0), (0.002, 0.07, -0.005), (0.0025, 0.075, -0.003), (0.003, 0.08, 0.0), (0.002, 0.06, -0.005), (0.0015, 0.065, 0.0)] {
         let mut s = Scenario::default();
-        s.wheel.profile = WheelProfile::HollowWorn {
-            depth: d,
-            width: w,
-            centre: c,
-        };
-        show(
-            &format!("hollow {:.1}/{:.0}/{:.0} mm", d * 1e3, w * 1e3, c * 1e3),
-            &run(&s),
-        );
+        s.wheel.profile = WheelProfile::HollowWorn { depth: d, width: w, centre: c };
+        show(&format!("hollow {:.1}/{:.0}/{:.0} mm", d * 1e3, w * 1e3, c * 1e3), &run(&s));
     }
     let Some(dir) = testbank() else { return };
     let text = std::fs::read_to_string(dir.join("worn_high_mileage.prw")).unwrap();
@@ -169,29 +144,13 @@ fn print_worn_variants() {
 #[ignore]
 fn dump_worn_trajectories() {
     let mut cols: Vec<(String, GeometryOutput)> = vec![("new".into(), run(&Scenario::default()))];
-    for (d, w, c) in [
-        (0.002, 0.06, 0.005),
-        (0.002, 0.07, -0.005),
-        (0.0025, 0.075, -0.003),
-        (0.003, 0.08, 0.0),
-        (0.002, 0.08, 0.0),
-    ] {
+    for (d, w, c) in [(0.002, 0.06, 0.005), (0.002, 0.07, -0.005), (0.0025, 0.075, -0.003), (0.003, 0.08, 0.0), (0.002, 0.08, 0.0)] {
         let mut s = Scenario::default();
-        s.wheel.profile = WheelProfile::HollowWorn {
-            depth: d,
-            width: w,
-            centre: c,
-        };
-        cols.push((
-            format!("h{:.1}_{:.0}_{:.0}", d * 1e3, w * 1e3, c * 1e3),
-            run(&s),
-        ));
+        s.wheel.profile = WheelProfile::HollowWorn { depth: d, width: w, centre: c };
+        cols.push((format!("h{:.1}_{:.0}_{:.0}", d * 1e3, w * 1e3, c * 1e3), run(&s)));
     }
     for id in ["crossing-1-15", "crossing-steep"] {
-        cols.push((
-            id.into(),
-            run(&crossvib::scenario::presets::find(id).unwrap().scenario()),
-        ));
+        cols.push((id.into(), run(&crossvib::scenario::presets::find(id).unwrap().scenario())));
     }
     let mut out = String::from("x");
     for (n, _) in &cols {

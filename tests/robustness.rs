@@ -7,6 +7,7 @@ use crossvib::scenario::Scenario;
 use crossvib::study::sampling::Rng;
 use serde_json::Value;
 
+
 /// Multiplies every number of the scenario JSON by a random factor in [1/spread, spread], with
 /// probability `p` per number.
 fn perturb(v: &mut Value, rng: &mut Rng, p: f64, spread: f64) {
@@ -36,34 +37,22 @@ fn perturbed_scenarios_run_or_name_their_fields() {
         let mut v = base.clone();
         perturb(&mut v, &mut rng, 0.15, 3.0);
         let text = v.to_string();
-        let outcome =
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(
-                || match Scenario::parse_valid(&text) {
-                    Ok(s) => chain.run(&s, &mut |_| {}).map(|_| ()),
-                    Err(e) => Err(ChainError::Invalid(e)),
-                },
-            ));
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match Scenario::parse_valid(&text) {
+            Ok(s) => chain.run(&s, &mut |_| {}).map(|_| ()),
+            Err(e) => Err(ChainError::Invalid(e)),
+        }));
         match outcome {
             Err(_) => panic!("case {case} panicked on {text}"),
             Ok(Ok(())) => ran += 1,
             Ok(Err(ChainError::Invalid(e))) => {
-                assert!(
-                    !e.is_empty() && e.iter().all(|e| !e.path.is_empty() && !e.reason.is_empty()),
-                    "case {case}: {e:?}"
-                );
+                assert!(!e.is_empty() && e.iter().all(|e| !e.path.is_empty() && !e.reason.is_empty()), "case {case}: {e:?}");
                 rejected += 1;
             }
             Ok(Err(ChainError::Stage { stage, message })) => {
-                assert!(
-                    !message.is_empty(),
-                    "case {case}: stage {stage} failed without a message"
-                );
+                assert!(!message.is_empty(), "case {case}: stage {stage} failed without a message");
                 ran += 1;
             }
         }
     }
-    assert!(
-        ran > 0 && rejected > 0,
-        "ran {ran}, rejected {rejected}: the perturbation is not exercising both paths"
-    );
+    assert!(ran > 0 && rejected > 0, "ran {ran}, rejected {rejected}: the perturbation is not exercising both paths");
 }

@@ -16,18 +16,12 @@ pub struct Source {
     pub confirmed: bool,
 }
 
-pub const FTA_2018: &str =
-    "FTA Transit Noise and Vibration Impact Assessment Manual (FTA Report No. 0123, 2018)";
-pub const DIN_4150_2: &str =
-    "DIN 4150-2:1999-06 Erschütterungen im Bauwesen – Einwirkungen auf Menschen in Gebäuden";
-pub const BS_6472_1: &str =
-    "BS 6472-1:2008 Guide to evaluation of human exposure to vibration in buildings – Part 1";
-pub const ISO_2631_2: &str =
-    "ISO 2631-2:1989 / BS 6472:1992 (multiplying factors; withdrawn from ISO 2631-2:2003)";
-pub const DIN_4150_3: &str =
-    "DIN 4150-3:1999-02 Erschütterungen im Bauwesen – Einwirkungen auf bauliche Anlagen";
-pub const BS_7385_2: &str =
-    "BS 7385-2:1993 Evaluation and measurement for vibration in buildings – Part 2";
+pub const FTA_2018: &str = "FTA Transit Noise and Vibration Impact Assessment Manual (FTA Report No. 0123, 2018)";
+pub const DIN_4150_2: &str = "DIN 4150-2:1999-06 Erschütterungen im Bauwesen – Einwirkungen auf Menschen in Gebäuden";
+pub const BS_6472_1: &str = "BS 6472-1:2008 Guide to evaluation of human exposure to vibration in buildings – Part 1";
+pub const ISO_2631_2: &str = "ISO 2631-2:1989 / BS 6472:1992 (multiplying factors; withdrawn from ISO 2631-2:2003)";
+pub const DIN_4150_3: &str = "DIN 4150-3:1999-02 Erschütterungen im Bauwesen – Einwirkungen auf bauliche Anlagen";
+pub const BS_7385_2: &str = "BS 7385-2:1993 Evaluation and measurement for vibration in buildings – Part 2";
 
 /// One limit value the assessment uses: a stable key (`document/table/row/column`), the value
 /// in the unit of its table, and its source.
@@ -63,45 +57,15 @@ struct FtaRow<const N: usize> {
     noise: Option<[f64; N]>,
 }
 
-const fn fta_row<const N: usize>(
-    category: FtaCategory,
-    key: &'static str,
-    row: &'static str,
-    vibration: [f64; N],
-    noise: Option<[f64; N]>,
-) -> FtaRow<N> {
-    FtaRow {
-        category,
-        key,
-        row,
-        vibration,
-        noise,
-    }
+const fn fta_row<const N: usize>(category: FtaCategory, key: &'static str, row: &'static str, vibration: [f64; N], noise: Option<[f64; N]>) -> FtaRow<N> {
+    FtaRow { category, key, row, vibration, noise }
 }
 
 /// FTA 2018 Table 6-3, columns frequent / occasional / infrequent events.
 const FTA_TABLE_6_3: [FtaRow<3>; 3] = [
-    fta_row(
-        FtaCategory::Category1,
-        "category_1",
-        "Category 1: buildings where vibration would interfere with interior operations",
-        [65.0, 65.0, 65.0],
-        None,
-    ),
-    fta_row(
-        FtaCategory::Category2,
-        "category_2",
-        "Category 2: residences and buildings where people normally sleep",
-        [72.0, 75.0, 80.0],
-        Some([35.0, 38.0, 43.0]),
-    ),
-    fta_row(
-        FtaCategory::Category3,
-        "category_3",
-        "Category 3: institutional land uses with primarily daytime use",
-        [75.0, 78.0, 83.0],
-        Some([40.0, 43.0, 48.0]),
-    ),
+    fta_row(FtaCategory::Category1, "category_1", "Category 1: buildings where vibration would interfere with interior operations", [65.0, 65.0, 65.0], None),
+    fta_row(FtaCategory::Category2, "category_2", "Category 2: residences and buildings where people normally sleep", [72.0, 75.0, 80.0], Some([35.0, 38.0, 43.0])),
+    fta_row(FtaCategory::Category3, "category_3", "Category 3: institutional land uses with primarily daytime use", [75.0, 78.0, 83.0], Some([40.0, 43.0, 48.0])),
 ];
 const FTA_6_3_COLUMNS: [&str; 3] = ["frequent", "occasional", "infrequent"];
 /// Table 6-3's frequent and infrequent columns were found reprinted (from the 1995 manual's
@@ -111,60 +75,20 @@ const FTA_6_3_CONFIRMED: [bool; 3] = [true, false, true];
 /// FTA 2018 Table 6-4 (special buildings), columns frequent / occasional-or-infrequent events.
 /// No copy was located.
 const FTA_TABLE_6_4: [FtaRow<2>; 5] = [
-    fta_row(
-        FtaCategory::ConcertHall,
-        "concert_halls",
-        "Concert halls",
-        [65.0, 65.0],
-        Some([25.0, 25.0]),
-    ),
-    fta_row(
-        FtaCategory::TvStudio,
-        "tv_studios",
-        "TV studios",
-        [65.0, 65.0],
-        Some([25.0, 25.0]),
-    ),
-    fta_row(
-        FtaCategory::RecordingStudio,
-        "recording_studios",
-        "Recording studios",
-        [65.0, 65.0],
-        Some([25.0, 25.0]),
-    ),
-    fta_row(
-        FtaCategory::Auditorium,
-        "auditoriums",
-        "Auditoriums",
-        [72.0, 80.0],
-        Some([30.0, 38.0]),
-    ),
-    fta_row(
-        FtaCategory::Theater,
-        "theaters",
-        "Theaters",
-        [72.0, 80.0],
-        Some([35.0, 43.0]),
-    ),
+    fta_row(FtaCategory::ConcertHall, "concert_halls", "Concert halls", [65.0, 65.0], Some([25.0, 25.0])),
+    fta_row(FtaCategory::TvStudio, "tv_studios", "TV studios", [65.0, 65.0], Some([25.0, 25.0])),
+    fta_row(FtaCategory::RecordingStudio, "recording_studios", "Recording studios", [65.0, 65.0], Some([25.0, 25.0])),
+    fta_row(FtaCategory::Auditorium, "auditoriums", "Auditoriums", [72.0, 80.0], Some([30.0, 38.0])),
+    fta_row(FtaCategory::Theater, "theaters", "Theaters", [72.0, 80.0], Some([35.0, 43.0])),
 ];
 const FTA_6_4_COLUMNS: [&str; 2] = ["frequent", "occasional_or_infrequent"];
 
 fn fta_6_3_source(row: &'static str, column: usize) -> Source {
-    Source {
-        document: FTA_2018,
-        table: "Table 6-3",
-        row,
-        confirmed: FTA_6_3_CONFIRMED[column],
-    }
+    Source { document: FTA_2018, table: "Table 6-3", row, confirmed: FTA_6_3_CONFIRMED[column] }
 }
 
 fn fta_6_4_source(row: &'static str) -> Source {
-    Source {
-        document: FTA_2018,
-        table: "Table 6-4",
-        row,
-        confirmed: false,
-    }
+    Source { document: FTA_2018, table: "Table 6-4", row, confirmed: false }
 }
 
 /// FTA limits: (ground-borne vibration [VdB re 1 µin/s], ground-borne noise [dBA re 20 µPa] or
@@ -176,46 +100,24 @@ pub fn fta_limits(cat: FtaCategory, events: FtaEvents) -> ((f64, Option<f64>), S
         FtaEvents::Infrequent => 2,
     };
     if let Some(r) = FTA_TABLE_6_3.iter().find(|r| r.category == cat) {
-        return (
-            (r.vibration[ev], r.noise.map(|n| n[ev])),
-            fta_6_3_source(r.row, ev),
-        );
+        return ((r.vibration[ev], r.noise.map(|n| n[ev])), fta_6_3_source(r.row, ev));
     }
-    let r = FTA_TABLE_6_4
-        .iter()
-        .find(|r| r.category == cat)
-        .expect("every FTA category is in Table 6-3 or 6-4");
+    let r = FTA_TABLE_6_4.iter().find(|r| r.category == cat).expect("every FTA category is in Table 6-3 or 6-4");
     let i = usize::from(ev != 0);
-    (
-        (r.vibration[i], r.noise.map(|n| n[i])),
-        fta_6_4_source(r.row),
-    )
+    ((r.vibration[i], r.noise.map(|n| n[i])), fta_6_4_source(r.row))
 }
 
 /// FTA's conversion of the vibration level to an A-weighted ground-borne noise level by the
 /// spectrum's peak frequency: (key, row, L_A − L_V [dB]) for a peak below 30 Hz, at 30–60 Hz
 /// and above 60 Hz.
 const FTA_NOISE_ADJUSTMENT: [(&str, &str, f64); 3] = [
-    (
-        "peak_below_30_hz",
-        "low-frequency character, peak below 30 Hz",
-        -50.0,
-    ),
+    ("peak_below_30_hz", "low-frequency character, peak below 30 Hz", -50.0),
     ("peak_30_to_60_hz", "typical, peak 30–60 Hz", -35.0),
-    (
-        "peak_above_60_hz",
-        "high-frequency character, peak above 60 Hz",
-        -20.0,
-    ),
+    ("peak_above_60_hz", "high-frequency character, peak above 60 Hz", -20.0),
 ];
 
 fn fta_noise_source(row: &'static str) -> Source {
-    Source {
-        document: FTA_2018,
-        table: "§6.4, Step 2 (ground-borne noise adjustment)",
-        row,
-        confirmed: false,
-    }
+    Source { document: FTA_2018, table: "§6.4, Step 2 (ground-borne noise adjustment)", row, confirmed: false }
 }
 
 /// FTA's general-assessment conversion: L_A = L_V − 50 (peak < 30 Hz), − 35 (30–60 Hz),
@@ -249,80 +151,26 @@ struct DinRow {
     night: [f64; 3],
 }
 
-const fn din_row(
-    area: DinArea,
-    key: &'static str,
-    row: &'static str,
-    day: [f64; 3],
-    night: [f64; 3],
-) -> DinRow {
-    DinRow {
-        area,
-        key,
-        row,
-        day,
-        night,
-    }
+const fn din_row(area: DinArea, key: &'static str, row: &'static str, day: [f64; 3], night: [f64; 3]) -> DinRow {
+    DinRow { area, key, row, day, night }
 }
 
 const DIN_TABLE_1: [DinRow; 5] = [
-    din_row(
-        DinArea::Industrial,
-        "row_1_industrial",
-        "row 1: industrial areas",
-        [0.4, 6.0, 0.2],
-        [0.3, 0.6, 0.15],
-    ),
-    din_row(
-        DinArea::Commercial,
-        "row_2_commercial",
-        "row 2: commercial areas",
-        [0.3, 6.0, 0.15],
-        [0.2, 0.4, 0.1],
-    ),
-    din_row(
-        DinArea::Mixed,
-        "row_3_mixed",
-        "row 3: core, village and mixed areas",
-        [0.2, 5.0, 0.1],
-        [0.15, 0.3, 0.07],
-    ),
-    din_row(
-        DinArea::Residential,
-        "row_4_residential",
-        "row 4: general and purely residential areas",
-        [0.15, 3.0, 0.07],
-        [0.1, 0.2, 0.05],
-    ),
-    din_row(
-        DinArea::Special,
-        "row_5_special",
-        "row 5: specially protected areas",
-        [0.1, 3.0, 0.05],
-        [0.1, 0.15, 0.05],
-    ),
+    din_row(DinArea::Industrial, "row_1_industrial", "row 1: industrial areas", [0.4, 6.0, 0.2], [0.3, 0.6, 0.15]),
+    din_row(DinArea::Commercial, "row_2_commercial", "row 2: commercial areas", [0.3, 6.0, 0.15], [0.2, 0.4, 0.1]),
+    din_row(DinArea::Mixed, "row_3_mixed", "row 3: core, village and mixed areas", [0.2, 5.0, 0.1], [0.15, 0.3, 0.07]),
+    din_row(DinArea::Residential, "row_4_residential", "row 4: general and purely residential areas", [0.15, 3.0, 0.07], [0.1, 0.2, 0.05]),
+    din_row(DinArea::Special, "row_5_special", "row 5: specially protected areas", [0.1, 3.0, 0.05], [0.1, 0.15, 0.05]),
 ];
 
 fn din_source(table: &'static str, row: &'static str) -> Source {
-    Source {
-        document: DIN_4150_2,
-        table,
-        row,
-        confirmed: true,
-    }
+    Source { document: DIN_4150_2, table, row, confirmed: true }
 }
 
 /// (day, night) guide values of a Table 1 row.
 pub fn din_table1(area: DinArea) -> ((DinGuide, DinGuide), Source) {
-    let r = DIN_TABLE_1
-        .iter()
-        .find(|r| r.area == area)
-        .expect("every DIN area has a Table 1 row");
-    let g = |v: [f64; 3]| DinGuide {
-        au: v[0],
-        ao: v[1],
-        ar: v[2],
-    };
+    let r = DIN_TABLE_1.iter().find(|r| r.area == area).expect("every DIN area has a Table 1 row");
+    let g = |v: [f64; 3]| DinGuide { au: v[0], ao: v[1], ar: v[2] };
     ((g(r.day), g(r.night)), din_source("Table 1", r.row))
 }
 
@@ -343,35 +191,15 @@ pub fn din_rail_rule_source() -> Source {
 /// of the last [m/s^1.75], for the 16 h day and the 8 h night.
 const BS6472_DAY: [f64; 4] = [0.2, 0.4, 0.8, 1.6];
 const BS6472_NIGHT: [f64; 4] = [0.1, 0.2, 0.4, 0.8];
-const BS6472_BOUNDS: [&str; 4] = [
-    "low_probability_from",
-    "possible_from",
-    "probable_from",
-    "probable_to",
-];
+const BS6472_BOUNDS: [&str; 4] = ["low_probability_from", "possible_from", "probable_from", "probable_to"];
 /// BS 6472-1 §3.5 / Table 1 note: offices ×2 and workshops ×4 on the 16 h day ranges.
 const BS6472_FACTORS: [(Bs6472Place, &str, f64, &str); 2] = [
-    (
-        Bs6472Place::Office,
-        "offices",
-        2.0,
-        "offices: the residential 16 h day ranges × 2 (no night ranges)",
-    ),
-    (
-        Bs6472Place::Workshop,
-        "workshops",
-        4.0,
-        "workshops: the residential 16 h day ranges × 4 (no night ranges)",
-    ),
+    (Bs6472Place::Office, "offices", 2.0, "offices: the residential 16 h day ranges × 2 (no night ranges)"),
+    (Bs6472Place::Workshop, "workshops", 4.0, "workshops: the residential 16 h day ranges × 4 (no night ranges)"),
 ];
 
 fn bs6472_source(table: &'static str, row: &'static str) -> Source {
-    Source {
-        document: BS_6472_1,
-        table,
-        row,
-        confirmed: false,
-    }
+    Source { document: BS_6472_1, table, row, confirmed: false }
 }
 
 /// BS 6472-1 Table 1 VDV ranges [m/s^1.75] for a place and period; `None` for offices and
@@ -379,27 +207,12 @@ fn bs6472_source(table: &'static str, row: &'static str) -> Source {
 /// day).
 pub fn bs6472_ranges(place: Bs6472Place, night: bool) -> Option<([f64; 4], Source)> {
     match (place, night) {
-        (Bs6472Place::Residential, false) => Some((
-            BS6472_DAY,
-            bs6472_source("Table 1", "residential buildings, 16 h day"),
-        )),
-        (Bs6472Place::Residential, true) => Some((
-            BS6472_NIGHT,
-            bs6472_source("Table 1", "residential buildings, 8 h night"),
-        )),
+        (Bs6472Place::Residential, false) => Some((BS6472_DAY, bs6472_source("Table 1", "residential buildings, 16 h day"))),
+        (Bs6472Place::Residential, true) => Some((BS6472_NIGHT, bs6472_source("Table 1", "residential buildings, 8 h night"))),
         (_, true) => None,
         (p, false) => {
-            let (_, _, f, row) = BS6472_FACTORS
-                .iter()
-                .find(|r| r.0 == p)
-                .expect("office and workshop have factors");
-            Some((
-                BS6472_DAY.map(|b| b * f),
-                bs6472_source(
-                    "Table 1 and its note (offices ×2, workshops ×4, 16 h day)",
-                    row,
-                ),
-            ))
+            let (_, _, f, row) = BS6472_FACTORS.iter().find(|r| r.0 == p).expect("office and workshop have factors");
+            Some((BS6472_DAY.map(|b| b * f), bs6472_source("Table 1 and its note (offices ×2, workshops ×4, 16 h day)", row)))
         }
     }
 }
@@ -428,99 +241,43 @@ pub const ISO2631_BASE_M_PER_S2: f64 = 3.6e-3;
 /// BS 6472:1992 Table 5): (place, night, key, row, factor); residential day 2 to 4 (the lower
 /// bound is the limit here), night 1.4, office 4, workshop 8 (day and night alike).
 const ISO2631_FACTORS: [(Bs6472Place, bool, &str, &str, f64); 6] = [
-    (
-        Bs6472Place::Residential,
-        false,
-        "residential_day",
-        "residential, day (2 to 4)",
-        2.0,
-    ),
-    (
-        Bs6472Place::Residential,
-        true,
-        "residential_night",
-        "residential, night",
-        1.4,
-    ),
+    (Bs6472Place::Residential, false, "residential_day", "residential, day (2 to 4)", 2.0),
+    (Bs6472Place::Residential, true, "residential_night", "residential, night", 1.4),
     (Bs6472Place::Office, false, "office_day", "office, day", 4.0),
-    (
-        Bs6472Place::Office,
-        true,
-        "office_night",
-        "office, night",
-        4.0,
-    ),
-    (
-        Bs6472Place::Workshop,
-        false,
-        "workshop_day",
-        "workshop, day",
-        8.0,
-    ),
-    (
-        Bs6472Place::Workshop,
-        true,
-        "workshop_night",
-        "workshop, night",
-        8.0,
-    ),
+    (Bs6472Place::Office, true, "office_night", "office, night", 4.0),
+    (Bs6472Place::Workshop, false, "workshop_day", "workshop, day", 8.0),
+    (Bs6472Place::Workshop, true, "workshop_night", "workshop, night", 8.0),
 ];
 
 fn iso2631_source(row: &'static str) -> Source {
-    Source {
-        document: ISO_2631_2,
-        table: "multiplying factors (continuous/intermittent vibration)",
-        row,
-        confirmed: false,
-    }
+    Source { document: ISO_2631_2, table: "multiplying factors (continuous/intermittent vibration)", row, confirmed: false }
 }
 
 pub fn iso2631_factor(place: Bs6472Place, night: bool) -> (f64, Source) {
-    let (_, _, _, row, f) = ISO2631_FACTORS
-        .iter()
-        .find(|r| r.0 == place && r.1 == night)
-        .expect("every place has day and night factors");
+    let (_, _, _, row, f) = ISO2631_FACTORS.iter().find(|r| r.0 == place && r.1 == night).expect("every place has day and night factors");
     (*f, iso2631_source(row))
 }
 
 /// DIN 4150-3:1999 Table 1, line 2 (dwellings), foundation, short-term vibration: (frequency
 /// [Hz], PPV guide value [mm/s]), linear between (Bild 1), the 100 Hz value above 100 Hz (§5.1).
-const DIN4150_3_LINE_2_FOUNDATION: [(f64, f64); 4] =
-    [(1.0, 5.0), (10.0, 5.0), (50.0, 15.0), (100.0, 20.0)];
+const DIN4150_3_LINE_2_FOUNDATION: [(f64, f64); 4] = [(1.0, 5.0), (10.0, 5.0), (50.0, 15.0), (100.0, 20.0)];
 /// DIN 4150-3:1999 Table 3, line 2 (dwellings), long-term vibration: PPV guide value in the
 /// topmost floor plane, horizontal, all frequencies [mm/s].
 pub const DIN4150_3_LINE_2_LONG_TERM_MM_PER_S: f64 = 5.0;
 
 fn din4150_3_source(table: &'static str, row: &'static str) -> Source {
-    Source {
-        document: DIN_4150_3,
-        table,
-        row,
-        confirmed: true,
-    }
+    Source { document: DIN_4150_3, table, row, confirmed: true }
 }
 
 /// DIN 4150-3 short-term guide value (Table 1, line 2, foundation) at frequency f [mm/s].
 pub fn din4150_3_dwelling_mm_per_s(f: f64) -> (f64, Source) {
-    (
-        piecewise(f, &DIN4150_3_LINE_2_FOUNDATION),
-        din4150_3_source(
-            "Table 1",
-            "line 2: dwellings, foundation, short-term vibration",
-        ),
-    )
+    (piecewise(f, &DIN4150_3_LINE_2_FOUNDATION), din4150_3_source("Table 1", "line 2: dwellings, foundation, short-term vibration"))
 }
 
 /// DIN 4150-3 long-term guide value (Table 3, line 2) [mm/s]: for the topmost floor's
 /// horizontal velocity, compared here with the ground's PPV.
 pub fn din4150_3_dwelling_long_term_mm_per_s() -> (f64, Source) {
-    (
-        DIN4150_3_LINE_2_LONG_TERM_MM_PER_S,
-        din4150_3_source(
-            "Table 3",
-            "line 2: dwellings, topmost floor plane, horizontal, long-term vibration",
-        ),
-    )
+    (DIN4150_3_LINE_2_LONG_TERM_MM_PER_S, din4150_3_source("Table 3", "line 2: dwellings, topmost floor plane, horizontal, long-term vibration"))
 }
 
 /// BS 7385-2 Table 1, line 2 (unreinforced or light framed, residential), transient vibration:
@@ -531,12 +288,7 @@ const BS7385_LINE_2: [(f64, f64); 3] = [(4.0, 15.0), (15.0, 20.0), (40.0, 50.0)]
 pub const BS7385_DISPLACEMENT_CAP_MM: f64 = 0.6;
 
 fn bs7385_source(row: &'static str) -> Source {
-    Source {
-        document: BS_7385_2,
-        table: "Table 1",
-        row,
-        confirmed: false,
-    }
+    Source { document: BS_7385_2, table: "Table 1", row, confirmed: false }
 }
 
 /// BS 7385-2 guide value at frequency f [mm/s]: below 4 Hz the displacement cap as a velocity,
@@ -545,17 +297,9 @@ pub fn bs7385_2_residential_mm_per_s(f: f64) -> (f64, Source) {
     let (f0, v0) = BS7385_LINE_2[0];
     if f < f0 {
         let cap = 2.0 * PI * f.max(0.0) * BS7385_DISPLACEMENT_CAP_MM;
-        return (
-            cap.min(v0),
-            bs7385_source("line 2 and note: below 4 Hz peak displacement ≤ 0.6 mm (2π f · 0.6 mm)"),
-        );
+        return (cap.min(v0), bs7385_source("line 2 and note: below 4 Hz peak displacement ≤ 0.6 mm (2π f · 0.6 mm)"));
     }
-    (
-        piecewise(f, &BS7385_LINE_2),
-        bs7385_source(
-            "line 2: unreinforced or light framed structures, residential, transient vibration",
-        ),
-    )
+    (piecewise(f, &BS7385_LINE_2), bs7385_source("line 2: unreinforced or light framed structures, residential, transient vibration"))
 }
 
 /// Linear interpolation in the points, constant outside them.
@@ -578,131 +322,54 @@ pub fn limits() -> Vec<Limit> {
     let mut out = Vec::new();
     for r in FTA_TABLE_6_3 {
         for (c, col) in FTA_6_3_COLUMNS.iter().enumerate() {
-            out.push(limit(
-                format!("fta_2018/table_6_3/{}/{col}/vibration_vdb", r.key),
-                r.vibration[c],
-                fta_6_3_source(r.row, c),
-            ));
+            out.push(limit(format!("fta_2018/table_6_3/{}/{col}/vibration_vdb", r.key), r.vibration[c], fta_6_3_source(r.row, c)));
             if let Some(n) = r.noise {
-                out.push(limit(
-                    format!("fta_2018/table_6_3/{}/{col}/noise_dba", r.key),
-                    n[c],
-                    fta_6_3_source(r.row, c),
-                ));
+                out.push(limit(format!("fta_2018/table_6_3/{}/{col}/noise_dba", r.key), n[c], fta_6_3_source(r.row, c)));
             }
         }
     }
     for r in FTA_TABLE_6_4 {
         for (c, col) in FTA_6_4_COLUMNS.iter().enumerate() {
-            out.push(limit(
-                format!("fta_2018/table_6_4/{}/{col}/vibration_vdb", r.key),
-                r.vibration[c],
-                fta_6_4_source(r.row),
-            ));
+            out.push(limit(format!("fta_2018/table_6_4/{}/{col}/vibration_vdb", r.key), r.vibration[c], fta_6_4_source(r.row)));
             if let Some(n) = r.noise {
-                out.push(limit(
-                    format!("fta_2018/table_6_4/{}/{col}/noise_dba", r.key),
-                    n[c],
-                    fta_6_4_source(r.row),
-                ));
+                out.push(limit(format!("fta_2018/table_6_4/{}/{col}/noise_dba", r.key), n[c], fta_6_4_source(r.row)));
             }
         }
     }
     for (key, row, db) in FTA_NOISE_ADJUSTMENT {
-        out.push(limit(
-            format!("fta_2018/noise_adjustment/{key}/db"),
-            db,
-            fta_noise_source(row),
-        ));
+        out.push(limit(format!("fta_2018/noise_adjustment/{key}/db"), db, fta_noise_source(row)));
     }
     for r in DIN_TABLE_1 {
         for (period, v) in [("day", r.day), ("night", r.night)] {
             for (name, x) in ["a_u", "a_o", "a_r"].iter().zip(v) {
-                out.push(limit(
-                    format!("din_4150_2/table_1/{}/{period}/{name}", r.key),
-                    x,
-                    din_source("Table 1", r.row),
-                ));
+                out.push(limit(format!("din_4150_2/table_1/{}/{period}/{name}", r.key), x, din_source("Table 1", r.row)));
             }
         }
     }
-    out.push(limit(
-        "din_4150_2/formula_3/kb_fti_floor".into(),
-        DIN_KB_FTI_FLOOR,
-        din_source("Formula (3)", "cycle maxima ≤ 0.1 count as zero"),
-    ));
-    out.push(limit(
-        "din_4150_2/clause_3/cycle_s".into(),
-        DIN_CYCLE_S,
-        din_source("§3 (Takt)", "cycle length 30 s"),
-    ));
-    out.push(limit(
-        "din_4150_2/clause_6_5_3_5/surface_railway_night_kb".into(),
-        DIN_RAIL_NIGHT_INVESTIGATION_KB,
-        din_rail_rule_source(),
-    ));
+    out.push(limit("din_4150_2/formula_3/kb_fti_floor".into(), DIN_KB_FTI_FLOOR, din_source("Formula (3)", "cycle maxima ≤ 0.1 count as zero")));
+    out.push(limit("din_4150_2/clause_3/cycle_s".into(), DIN_CYCLE_S, din_source("§3 (Takt)", "cycle length 30 s")));
+    out.push(limit("din_4150_2/clause_6_5_3_5/surface_railway_night_kb".into(), DIN_RAIL_NIGHT_INVESTIGATION_KB, din_rail_rule_source()));
     for (period, base) in [("day", BS6472_DAY), ("night", BS6472_NIGHT)] {
-        let row = if period == "day" {
-            "residential buildings, 16 h day"
-        } else {
-            "residential buildings, 8 h night"
-        };
+        let row = if period == "day" { "residential buildings, 16 h day" } else { "residential buildings, 8 h night" };
         for (name, x) in BS6472_BOUNDS.iter().zip(base) {
-            out.push(limit(
-                format!("bs_6472_1/table_1/residential/{period}/{name}"),
-                x,
-                bs6472_source("Table 1", row),
-            ));
+            out.push(limit(format!("bs_6472_1/table_1/residential/{period}/{name}"), x, bs6472_source("Table 1", row)));
         }
     }
     for (_, key, f, _) in BS6472_FACTORS {
-        out.push(limit(
-            format!("bs_6472_1/table_1_note/{key}/day_factor"),
-            f,
-            bs6472_source("Table 1 note", "offices ×2, workshops ×4 (16 h day)"),
-        ));
+        out.push(limit(format!("bs_6472_1/table_1_note/{key}/day_factor"), f, bs6472_source("Table 1 note", "offices ×2, workshops ×4 (16 h day)")));
     }
-    out.push(limit(
-        "iso_2631_2/base_curve/combined_m_per_s2".into(),
-        ISO2631_BASE_M_PER_S2,
-        Source {
-            document: ISO_2631_2,
-            table: "base curves (derived combined value)",
-            row: "3.6 mm/s²",
-            confirmed: false,
-        },
-    ));
+    out.push(limit("iso_2631_2/base_curve/combined_m_per_s2".into(), ISO2631_BASE_M_PER_S2, Source { document: ISO_2631_2, table: "base curves (derived combined value)", row: "3.6 mm/s²", confirmed: false }));
     for (_, _, key, row, f) in ISO2631_FACTORS {
-        out.push(limit(
-            format!("iso_2631_2/multiplying_factors/{key}"),
-            f,
-            iso2631_source(row),
-        ));
+        out.push(limit(format!("iso_2631_2/multiplying_factors/{key}"), f, iso2631_source(row)));
     }
     for (f, v) in DIN4150_3_LINE_2_FOUNDATION {
-        out.push(limit(
-            format!("din_4150_3/table_1/line_2/foundation/{f}_hz_mm_per_s"),
-            v,
-            din4150_3_dwelling_mm_per_s(f).1,
-        ));
+        out.push(limit(format!("din_4150_3/table_1/line_2/foundation/{f}_hz_mm_per_s"), v, din4150_3_dwelling_mm_per_s(f).1));
     }
-    out.push(limit(
-        "din_4150_3/table_3/line_2/top_floor_mm_per_s".into(),
-        DIN4150_3_LINE_2_LONG_TERM_MM_PER_S,
-        din4150_3_dwelling_long_term_mm_per_s().1,
-    ));
+    out.push(limit("din_4150_3/table_3/line_2/top_floor_mm_per_s".into(), DIN4150_3_LINE_2_LONG_TERM_MM_PER_S, din4150_3_dwelling_long_term_mm_per_s().1));
     for (f, v) in BS7385_LINE_2 {
-        out.push(limit(
-            format!("bs_7385_2/table_1/line_2/{f}_hz_mm_per_s"),
-            v,
-            bs7385_2_residential_mm_per_s(f).1,
-        ));
+        out.push(limit(format!("bs_7385_2/table_1/line_2/{f}_hz_mm_per_s"), v, bs7385_2_residential_mm_per_s(f).1));
     }
-    out.push(limit(
-        "bs_7385_2/table_1_note/below_4_hz_displacement_mm".into(),
-        BS7385_DISPLACEMENT_CAP_MM,
-        bs7385_2_residential_mm_per_s(2.0).1,
-    ));
+    out.push(limit("bs_7385_2/table_1_note/below_4_hz_displacement_mm".into(), BS7385_DISPLACEMENT_CAP_MM, bs7385_2_residential_mm_per_s(2.0).1));
     out
 }
 
@@ -712,34 +379,13 @@ mod tests {
 
     #[test]
     fn fta_event_classes_follow_the_2018_counts() {
-        assert_eq!(
-            fta_events(FtaEvents::FromPassages, 120.0),
-            FtaEvents::Frequent
-        );
-        assert_eq!(
-            fta_events(FtaEvents::FromPassages, 70.0),
-            FtaEvents::Occasional
-        );
-        assert_eq!(
-            fta_events(FtaEvents::FromPassages, 29.0),
-            FtaEvents::Infrequent
-        );
-        assert_eq!(
-            fta_events(FtaEvents::Infrequent, 500.0),
-            FtaEvents::Infrequent
-        );
-        assert_eq!(
-            fta_limits(FtaCategory::Category2, FtaEvents::Frequent).0,
-            (72.0, Some(35.0))
-        );
-        assert_eq!(
-            fta_limits(FtaCategory::Auditorium, FtaEvents::Infrequent).0,
-            (80.0, Some(38.0))
-        );
-        assert_eq!(
-            fta_limits(FtaCategory::Category1, FtaEvents::Occasional).0,
-            (65.0, None)
-        );
+        assert_eq!(fta_events(FtaEvents::FromPassages, 120.0), FtaEvents::Frequent);
+        assert_eq!(fta_events(FtaEvents::FromPassages, 70.0), FtaEvents::Occasional);
+        assert_eq!(fta_events(FtaEvents::FromPassages, 29.0), FtaEvents::Infrequent);
+        assert_eq!(fta_events(FtaEvents::Infrequent, 500.0), FtaEvents::Infrequent);
+        assert_eq!(fta_limits(FtaCategory::Category2, FtaEvents::Frequent).0, (72.0, Some(35.0)));
+        assert_eq!(fta_limits(FtaCategory::Auditorium, FtaEvents::Infrequent).0, (80.0, Some(38.0)));
+        assert_eq!(fta_limits(FtaCategory::Category1, FtaEvents::Occasional).0, (65.0, None));
     }
 
     #[test]
@@ -768,10 +414,7 @@ mod tests {
         assert_eq!(bs7385_2_residential_mm_per_s(3.99).0, 15.0);
         assert!(bs7385_2_residential_mm_per_s(3.97).0 < 15.0);
         assert_eq!(bs7385_2_residential_mm_per_s(0.0).0, 0.0);
-        assert!(!bs7385_2_residential_mm_per_s(2.0)
-            .1
-            .row
-            .contains("transient"));
+        assert!(!bs7385_2_residential_mm_per_s(2.0).1.row.contains("transient"));
     }
 
     #[test]
@@ -782,14 +425,8 @@ mod tests {
         let (office, s) = bs6472_ranges(Bs6472Place::Office, false).unwrap();
         assert_eq!(office, [0.4, 0.8, 1.6, 3.2]);
         assert!(s.row.contains("day ranges × 2"));
-        assert_eq!(
-            bs6472_ranges(Bs6472Place::Workshop, false).unwrap().0,
-            [0.8, 1.6, 3.2, 6.4]
-        );
-        assert!(
-            bs6472_ranges(Bs6472Place::Office, true).is_none()
-                && bs6472_ranges(Bs6472Place::Workshop, true).is_none()
-        );
+        assert_eq!(bs6472_ranges(Bs6472Place::Workshop, false).unwrap().0, [0.8, 1.6, 3.2, 6.4]);
+        assert!(bs6472_ranges(Bs6472Place::Office, true).is_none() && bs6472_ranges(Bs6472Place::Workshop, true).is_none());
     }
 
     #[test]
@@ -800,26 +437,9 @@ mod tests {
         let n = keys.len();
         keys.dedup();
         assert_eq!(keys.len(), n, "duplicate keys");
-        let get = |k: &str| {
-            all.iter()
-                .find(|l| l.key == k)
-                .unwrap_or_else(|| panic!("{k}"))
-                .value
-        };
-        assert_eq!(
-            get("din_4150_2/table_1/row_3_mixed/night/a_u"),
-            din_table1(DinArea::Mixed).0 .1.au
-        );
-        assert_eq!(
-            get("fta_2018/table_6_3/category_3/occasional/noise_dba"),
-            fta_limits(FtaCategory::Category3, FtaEvents::Occasional)
-                .0
-                 .1
-                .unwrap()
-        );
-        assert_eq!(
-            get("iso_2631_2/multiplying_factors/residential_night"),
-            iso2631_factor(Bs6472Place::Residential, true).0
-        );
+        let get = |k: &str| all.iter().find(|l| l.key == k).unwrap_or_else(|| panic!("{k}")).value;
+        assert_eq!(get("din_4150_2/table_1/row_3_mixed/night/a_u"), din_table1(DinArea::Mixed).0 .1.au);
+        assert_eq!(get("fta_2018/table_6_3/category_3/occasional/noise_dba"), fta_limits(FtaCategory::Category3, FtaEvents::Occasional).0 .1.unwrap());
+        assert_eq!(get("iso_2631_2/multiplying_factors/residential_night"), iso2631_factor(Bs6472Place::Residential, true).0);
     }
 }

@@ -61,10 +61,7 @@ impl BaseCurve {
         }
         let x = (distance_m.clamp(near, far) / FOOT_M).log10();
         let [a0, a1, a2, a3] = self.coefficients();
-        Some(
-            a0 + x * (a1 + x * (a2 + x * a3))
-                + 20.0 * (speed_km_per_h / REFERENCE_SPEED_KM_PER_H).log10(),
-        )
+        Some(a0 + x * (a1 + x * (a2 + x * a3)) + 20.0 * (speed_km_per_h / REFERENCE_SPEED_KM_PER_H).log10())
     }
 }
 
@@ -88,27 +85,12 @@ pub struct FtaCurve {
 impl FtaCurve {
     /// `curve` along a receiver line: `distance_m` from the track centre line, `along_track_m`
     /// from the crossing along the track (the adjustment takes the straight distance to it).
-    pub fn along(
-        curve: BaseCurve,
-        distance_m: &[f64],
-        along_track_m: f64,
-        speed_km_per_h: f64,
-    ) -> FtaCurve {
-        let adjustment: Vec<f64> = distance_m
-            .iter()
-            .map(|d| special_trackwork_db(d.hypot(along_track_m)))
-            .collect();
+    pub fn along(curve: BaseCurve, distance_m: &[f64], along_track_m: f64, speed_km_per_h: f64) -> FtaCurve {
+        let adjustment: Vec<f64> = distance_m.iter().map(|d| special_trackwork_db(d.hypot(along_track_m))).collect();
         FtaCurve {
-            curve: serde_json::to_value(curve)
-                .ok()
-                .and_then(|v| v.as_str().map(String::from))
-                .unwrap_or_default(),
+            curve: serde_json::to_value(curve).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(),
             name: format!("FTA 2018 base curve: {} + trackwork", curve.label()),
-            level_vdb: distance_m
-                .iter()
-                .zip(&adjustment)
-                .map(|(&d, a)| curve.level_vdb(d, speed_km_per_h).map(|l| l + a))
-                .collect(),
+            level_vdb: distance_m.iter().zip(&adjustment).map(|(&d, a)| curve.level_vdb(d, speed_km_per_h).map(|l| l + a)).collect(),
             special_trackwork_db: adjustment,
         }
     }
@@ -132,10 +114,7 @@ mod tests {
             (BaseCurve::RapidTransit, 50.0, 65.1),
         ] {
             let got = curve.level_vdb(25.0, kmh).unwrap();
-            assert!(
-                (got - want).abs() <= 0.05,
-                "{curve:?} at {kmh} km/h: {got} VdB, want {want}"
-            );
+            assert!((got - want).abs() <= 0.05, "{curve:?} at {kmh} km/h: {got} VdB, want {want}");
         }
     }
 
@@ -145,45 +124,24 @@ mod tests {
     #[test]
     fn base_curves_fall_with_distance_inside_their_range() {
         let v = REFERENCE_SPEED_KM_PER_H;
-        assert!(
-            (BaseCurve::LocomotivePowered
-                .level_vdb(10.0 * FOOT_M, v)
-                .unwrap()
-                - 94.57)
-                .abs()
-                < 1e-9
-        );
-        assert!(
-            (BaseCurve::RapidTransit.level_vdb(10.0 * FOOT_M, v).unwrap() - 81.63).abs() < 1e-9
-        );
+        assert!((BaseCurve::LocomotivePowered.level_vdb(10.0 * FOOT_M, v).unwrap() - 94.57).abs() < 1e-9);
+        assert!((BaseCurve::RapidTransit.level_vdb(10.0 * FOOT_M, v).unwrap() - 81.63).abs() < 1e-9);
         for c in BaseCurve::ALL {
-            let d: Vec<f64> = (0..=60)
-                .map(|i| RANGE_M.0 * (RANGE_M.1 / RANGE_M.0).powf(i as f64 / 60.0))
-                .collect();
+            let d: Vec<f64> = (0..=60).map(|i| RANGE_M.0 * (RANGE_M.1 / RANGE_M.0).powf(i as f64 / 60.0)).collect();
             let l: Vec<f64> = d.iter().map(|&d| c.level_vdb(d, v).unwrap()).collect();
-            assert!(
-                l.windows(2).all(|w| w[1] < w[0]),
-                "{c:?} not falling: {l:?}"
-            );
+            assert!(l.windows(2).all(|w| w[1] < w[0]), "{c:?} not falling: {l:?}");
         }
         let at50 = BaseCurve::RapidTransit.level_vdb(50.0 * FOOT_M, v).unwrap();
-        assert!(
-            (70.0..80.0).contains(&at50),
-            "rapid transit at 50 ft: {at50}"
-        );
+        assert!((70.0..80.0).contains(&at50), "rapid transit at 50 ft: {at50}");
         for i in 0..=30 {
             let d = RANGE_M.0 * (RANGE_M.1 / RANGE_M.0).powf(i as f64 / 30.0);
-            assert!(
-                BaseCurve::LocomotivePowered.level_vdb(d, v)
-                    > BaseCurve::RapidTransit.level_vdb(d, v)
-            );
+            assert!(BaseCurve::LocomotivePowered.level_vdb(d, v) > BaseCurve::RapidTransit.level_vdb(d, v));
         }
         assert_eq!(BaseCurve::RapidTransit.level_vdb(2.9, v), None);
         assert_eq!(BaseCurve::RapidTransit.level_vdb(92.0, v), None);
         assert_eq!(BaseCurve::RapidTransit.level_vdb(20.0, 0.0), None);
         // Doubling the speed adds 20 log10(2).
-        let gain = BaseCurve::RapidTransit.level_vdb(20.0, 2.0 * v).unwrap()
-            - BaseCurve::RapidTransit.level_vdb(20.0, v).unwrap();
+        let gain = BaseCurve::RapidTransit.level_vdb(20.0, 2.0 * v).unwrap() - BaseCurve::RapidTransit.level_vdb(20.0, v).unwrap();
         assert!((gain - 6.0206).abs() < 1e-4);
     }
 
@@ -193,21 +151,11 @@ mod tests {
         assert_eq!(special_trackwork_db(30.5), 5.0);
         assert_eq!(special_trackwork_db(60.9), 5.0);
         assert_eq!(special_trackwork_db(61.0), 0.0);
-        let c = FtaCurve::along(
-            BaseCurve::RapidTransit,
-            &[4.0, 20.0, 40.0, 80.0, 100.0],
-            0.0,
-            80.0,
-        );
+        let c = FtaCurve::along(BaseCurve::RapidTransit, &[4.0, 20.0, 40.0, 80.0, 100.0], 0.0, 80.0);
         assert_eq!(c.curve, "rapid_transit");
         assert_eq!(c.special_trackwork_db, vec![10.0, 10.0, 5.0, 0.0, 0.0]);
         assert_eq!(c.level_vdb[4], None);
-        assert!(
-            (c.level_vdb[1].unwrap()
-                - (BaseCurve::RapidTransit.level_vdb(20.0, 80.0).unwrap() + 10.0))
-                .abs()
-                < 1e-12
-        );
+        assert!((c.level_vdb[1].unwrap() - (BaseCurve::RapidTransit.level_vdb(20.0, 80.0).unwrap() + 10.0)).abs() < 1e-12);
         // Along the track the straight distance to the crossing counts.
         let off = FtaCurve::along(BaseCurve::RapidTransit, &[20.0], 25.0, 80.0);
         assert_eq!(off.special_trackwork_db, vec![5.0]);

@@ -12,21 +12,13 @@ use crate::scenario::{AssessmentInputs, Scenario};
 /// The records of the crossing alone and of the plain line alone from a record with a plain-line
 /// part; `None` without one.
 pub fn parts(h: &TimeHistory) -> Option<(TimeHistory, TimeHistory)> {
-    let (qs, dynamic, pl) = (
-        &h.quasi_static_m_per_s,
-        &h.dynamic_m_per_s,
-        &h.plain_line_m_per_s,
-    );
+    let (qs, dynamic, pl) = (&h.quasi_static_m_per_s, &h.dynamic_m_per_s, &h.plain_line_m_per_s);
     if pl.len() != qs.len() || qs.is_empty() {
         return None;
     }
     let with = |x: &[f64]| TimeHistory {
         t_s: h.t_s.clone(),
-        velocity_m_per_s: if x.is_empty() {
-            qs.clone()
-        } else {
-            qs.iter().zip(x).map(|(a, b)| a + b).collect()
-        },
+        velocity_m_per_s: if x.is_empty() { qs.clone() } else { qs.iter().zip(x).map(|(a, b)| a + b).collect() },
         band_limits_hz: h.band_limits_hz,
         ..Default::default()
     };
@@ -46,41 +38,22 @@ pub fn excess_db(unit: &str, both: f64, plain: f64) -> Option<f64> {
 /// Every metric on the crossing alone, the plain line alone and both (`both`: the whole record's
 /// free-field assessment), or why not; the parts are weighted with `responses` (those of the
 /// whole record's assessment: the parts have its length and step).
-pub fn excess_table(
-    h: &TimeHistory,
-    both: &Assessment,
-    inputs: &AssessmentInputs,
-    responses: &Responses,
-) -> Result<Vec<MetricExcess>, String> {
+pub fn excess_table(h: &TimeHistory, both: &Assessment, inputs: &AssessmentInputs, responses: &Responses) -> Result<Vec<MetricExcess>, String> {
     Ok(excess_rows(both, part_values(h, inputs, responses)?))
 }
 
 /// Every metric of [`super::METRICS`] on the crossing alone and on the plain line alone (the two
 /// records weighted in parallel where there are threads), or why not.
-pub fn part_values(
-    h: &TimeHistory,
-    inputs: &AssessmentInputs,
-    responses: &Responses,
-) -> Result<(Vec<f64>, Vec<f64>), String> {
+pub fn part_values(h: &TimeHistory, inputs: &AssessmentInputs, responses: &Responses) -> Result<(Vec<f64>, Vec<f64>), String> {
     let (crossing, plain) = parts(h).ok_or("the record has no plain-line part")?;
     let keys = METRICS.map(|m| m.0);
-    let (c, p) = crate::parallel::join(
-        || metric_values_with(&crossing, inputs, keys, responses),
-        || metric_values_with(&plain, inputs, keys, responses),
-    );
+    let (c, p) = crate::parallel::join(|| metric_values_with(&crossing, inputs, keys, responses), || metric_values_with(&plain, inputs, keys, responses));
     Ok((c?, p?))
 }
 
 /// [`excess_table`]'s rows from the parts' values ([`part_values`]) and the whole record's assessment.
 pub fn excess_rows(both: &Assessment, (c, p): (Vec<f64>, Vec<f64>)) -> Vec<MetricExcess> {
-    rows(
-        METRICS
-            .iter()
-            .map(|m| both.value(m.0).unwrap_or(f64::NAN))
-            .collect(),
-        c,
-        p,
-    )
+    rows(METRICS.iter().map(|m| both.value(m.0).unwrap_or(f64::NAN)).collect(), c, p)
 }
 
 /// One row per metric of [`super::METRICS`] from its values on both, the crossing alone and the
@@ -89,14 +62,7 @@ fn rows(b: Vec<f64>, c: Vec<f64>, p: Vec<f64>) -> Vec<MetricExcess> {
     METRICS
         .iter()
         .zip(b.into_iter().zip(c.into_iter().zip(p)))
-        .map(|(m, (b, (c, p)))| MetricExcess {
-            key: m.0.into(),
-            unit: m.3.into(),
-            crossing_only: c,
-            plain_line: p,
-            both: b,
-            excess_db: excess_db(m.3, b, p),
-        })
+        .map(|(m, (b, (c, p)))| MetricExcess { key: m.0.into(), unit: m.3.into(), crossing_only: c, plain_line: p, both: b, excess_db: excess_db(m.3, b, p) })
         .collect()
 }
 
@@ -104,19 +70,11 @@ fn rows(b: Vec<f64>, c: Vec<f64>, p: Vec<f64>) -> Vec<MetricExcess> {
 /// building as a map's point goes (`building::floor_history_at`), every metric on each floor
 /// record, so that a single run's indoor table is the map's at the receiver; `None` without a
 /// building. `responses` serve records of the floor's length and step.
-pub fn excess_table_indoors(
-    h: &TimeHistory,
-    s: &Scenario,
-    responses: &Responses,
-    average: Option<&std::sync::Arc<crate::ground::footprint::FootprintAverage>>,
-) -> Option<Result<Vec<MetricExcess>, String>> {
+pub fn excess_table_indoors(h: &TimeHistory, s: &Scenario, responses: &Responses, average: Option<&std::sync::Arc<crate::ground::footprint::FootprintAverage>>) -> Option<Result<Vec<MetricExcess>, String>> {
     s.receiver.building.as_ref()?;
     let table = || -> Result<Vec<MetricExcess>, String> {
         let (crossing, plain) = parts(h).ok_or("the record has no plain-line part")?;
-        let floor = |r: &TimeHistory| {
-            crate::building::floor_history_at(s, r, average)
-                .ok_or_else(|| "no floor record from the building".to_string())
-        };
+        let floor = |r: &TimeHistory| crate::building::floor_history_at(s, r, average).ok_or_else(|| "no floor record from the building".to_string());
         let keys = METRICS.map(|m| m.0);
         let b = metric_values_with(&floor(h)?, &s.assessment, keys, responses)?;
         let c = metric_values_with(&floor(&crossing)?, &s.assessment, keys, responses)?;
@@ -151,10 +109,6 @@ mod tests {
         };
         let (c, p) = parts(&h).unwrap();
         assert_eq!((c.velocity_m_per_s[3], p.velocity_m_per_s[3]), (3.0, 5.0));
-        assert!(parts(&TimeHistory {
-            plain_line_m_per_s: Vec::new(),
-            ..h
-        })
-        .is_none());
+        assert!(parts(&TimeHistory { plain_line_m_per_s: Vec::new(), ..h }).is_none());
     }
 }

@@ -18,10 +18,7 @@ pub fn linear_running_rms(x: &[f64], dt: f64, tau: f64) -> Vec<f64> {
             sum -= x[i - window] * x[i - window];
         }
         if i % window == window - 1 {
-            sum = x[(i + 1).saturating_sub(window)..=i]
-                .iter()
-                .map(|v| v * v)
-                .sum();
+            sum = x[(i + 1).saturating_sub(window)..=i].iter().map(|v| v * v).sum();
         }
         out.push((sum.max(0.0) / window as f64).sqrt());
     }
@@ -66,9 +63,7 @@ mod tests {
     use std::f64::consts::PI;
 
     fn sine(a: f64, f: f64, t_end: f64, dt: f64) -> Vec<f64> {
-        (0..(t_end / dt).round() as usize)
-            .map(|i| a * (2.0 * PI * f * i as f64 * dt).sin())
-            .collect()
+        (0..(t_end / dt).round() as usize).map(|i| a * (2.0 * PI * f * i as f64 * dt).sin()).collect()
     }
 
     #[test]
@@ -103,9 +98,7 @@ mod tests {
         for (i, v) in r.iter().enumerate().skip(100) {
             let t = (i as f64 + 0.5) * dt; // a_i² held over the interval ending at t_i + Δt/2 on average
             let e = (-t / tau).exp();
-            let ms = 0.5 * (1.0 - e)
-                - 0.5 * ((om * t).cos() + om * tau * (om * t).sin() - e)
-                    / (1.0 + (om * tau).powi(2));
+            let ms = 0.5 * (1.0 - e) - 0.5 * ((om * t).cos() + om * tau * (om * t).sin() - e) / (1.0 + (om * tau).powi(2));
             worst = worst.max((v / a - ms.sqrt()).abs());
         }
         assert!(worst < 1e-5, "{worst}");

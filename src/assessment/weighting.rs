@@ -73,18 +73,7 @@ const WM: Iso8041 = Iso8041 {
 };
 
 /// ISO 8041-1 Table 3, Wb (BS 6472-1, ISO 2631-4): K = 1.024.
-const WB: Iso8041 = Iso8041 {
-    f1: 0.4,
-    f2: 100.0,
-    f3: 16.0,
-    f4: 16.0,
-    q4: 0.55,
-    f5: 2.5,
-    q5: 0.9,
-    f6: 4.0,
-    q6: 0.95,
-    k: 1.024,
-};
+const WB: Iso8041 = Iso8041 { f1: 0.4, f2: 100.0, f3: 16.0, f4: 16.0, q4: 0.55, f5: 2.5, q5: 0.9, f6: 4.0, q6: 0.95, k: 1.024 };
 
 /// DIN 45669-1 KB corner f0 [Hz].
 pub const KB_F0: f64 = 5.6;
@@ -104,23 +93,13 @@ fn band_limits(s: Complex64, f1: f64, f2: f64) -> Complex64 {
 impl Iso8041 {
     fn response(&self, s: Complex64) -> Complex64 {
         let mut h = band_limits(s, self.f1, self.f2);
-        let num = if self.f3.is_finite() {
-            1.0 + s / (2.0 * PI * self.f3)
-        } else {
-            Complex64::new(1.0, 0.0)
-        };
+        let num = if self.f3.is_finite() { 1.0 + s / (2.0 * PI * self.f3) } else { Complex64::new(1.0, 0.0) };
         let w4 = 2.0 * PI * self.f4;
-        let den = if self.f4.is_finite() {
-            1.0 + s / (self.q4 * w4) + (s / w4).powi(2)
-        } else {
-            Complex64::new(1.0, 0.0)
-        };
+        let den = if self.f4.is_finite() { 1.0 + s / (self.q4 * w4) + (s / w4).powi(2) } else { Complex64::new(1.0, 0.0) };
         h *= self.k * num / den;
         if self.f5.is_finite() && self.f6.is_finite() {
             let (w5, w6) = (2.0 * PI * self.f5, 2.0 * PI * self.f6);
-            h *= (1.0 + s / (self.q5 * w5) + (s / w5).powi(2))
-                / (1.0 + s / (self.q6 * w6) + (s / w6).powi(2))
-                * (w5 / w6).powi(2);
+            h *= (1.0 + s / (self.q5 * w5) + (s / w5).powi(2)) / (1.0 + s / (self.q6 * w6) + (s / w6).powi(2)) * (w5 / w6).powi(2);
         }
         h
     }
@@ -139,11 +118,7 @@ pub fn kb_band_limitation(f: f64) -> Complex64 {
         return Complex64::new(0.0, 0.0);
     }
     let (fu, fo) = KB_WORKING_RANGE_HZ;
-    band_limits(
-        Complex64::new(0.0, 2.0 * PI * f),
-        KB_CORNER_FACTOR * fu,
-        fo / KB_CORNER_FACTOR,
-    )
+    band_limits(Complex64::new(0.0, 2.0 * PI * f), KB_CORNER_FACTOR * fu, fo / KB_CORNER_FACTOR)
 }
 
 impl Weighting {
@@ -201,11 +176,7 @@ impl Response {
     /// Empty (it weights nothing) for an empty record or a bad step.
     pub fn new(w: Weighting, len: usize, dt: f64) -> Self {
         if len == 0 || !(dt > 0.0) || !dt.is_finite() {
-            return Self {
-                len,
-                dt,
-                h: Vec::new(),
-            };
+            return Self { len, dt, h: Vec::new() };
         }
         let n = padded_length(len, dt);
         let df = 1.0 / (n as f64 * dt);
@@ -231,10 +202,7 @@ impl Response {
     /// padded length alone, so records of different lengths that pad to one FFT length share it
     /// (a floor's record, its ringing after it, and the ground's of a run).
     pub fn fits(&self, len: usize, dt: f64) -> bool {
-        self.dt == dt
-            && !self.h.is_empty()
-            && len > 0
-            && padded_length(len, dt) == padded_length(self.len, self.dt)
+        self.dt == dt && !self.h.is_empty() && len > 0 && padded_length(len, dt) == padded_length(self.len, self.dt)
     }
 
     /// The weighted record of `x` (of a length that [`Response::fits`] the table; empty otherwise).
@@ -252,9 +220,7 @@ impl Response {
 
     /// Whether `s` is the spectrum of a record this table weights (its padded length and step).
     fn takes(&self, s: &Spectrum) -> bool {
-        !self.h.is_empty()
-            && s.values.len() == self.h.len()
-            && s.df == 1.0 / (self.padded() as f64 * self.dt)
+        !self.h.is_empty() && s.values.len() == self.h.len() && s.df == 1.0 / (self.padded() as f64 * self.dt)
     }
 
     /// The weighted record (its first `len` samples: the record's own length, which may differ from
@@ -265,11 +231,7 @@ impl Response {
             return Vec::new();
         }
         let n = self.padded();
-        let mut y = crate::signal::fft::inverse_of(
-            s.values.iter().zip(&self.h).map(|(v, h)| v * h),
-            s.df,
-            n,
-        );
+        let mut y = crate::signal::fft::inverse_of(s.values.iter().zip(&self.h).map(|(v, h)| v * h), s.df, n);
         y.truncate(len);
         y
     }
@@ -296,10 +258,7 @@ impl Response {
             }
             inverse_dft_in_place(buf);
             let scale = s.df;
-            let (ya, yb) = buf[..len.min(n)]
-                .iter()
-                .map(|z| (z.re * scale, z.im * scale))
-                .unzip();
+            let (ya, yb) = buf[..len.min(n)].iter().map(|z| (z.re * scale, z.im * scale)).unzip();
             [ya, yb]
         })
     }
@@ -362,11 +321,7 @@ fn filter_spectrum(x: &[f64], dt: f64, h: impl Fn(f64) -> Complex64) -> Vec<f64>
     let mut s = spectrum(x, dt, n);
     let last = s.values.len() - 1;
     for (k, v) in s.values.iter_mut().enumerate() {
-        *v *= if k == last {
-            Complex64::new(0.0, 0.0)
-        } else {
-            h(k as f64 * s.df)
-        };
+        *v *= if k == last { Complex64::new(0.0, 0.0) } else { h(k as f64 * s.df) };
     }
     let mut y = inverse(&s, n);
     y.truncate(x.len());
@@ -383,37 +338,17 @@ mod tests {
     #[test]
     fn shared_responses_weight_as_weighted_does() {
         let dt = 1.0 / 1200.0;
-        let rec = |n: usize, f: f64| -> Vec<f64> {
-            (0..n)
-                .map(|i| (2.0 * PI * f * i as f64 * dt).sin() * (i as f64 / n as f64))
-                .collect()
-        };
+        let rec = |n: usize, f: f64| -> Vec<f64> { (0..n).map(|i| (2.0 * PI * f * i as f64 * dt).sin() * (i as f64 / n as f64)).collect() };
         let shared = Responses::default();
         let table = Response::new(Weighting::Wm, 3000, dt);
-        assert!(
-            table.fits(2000, dt)
-                && !table.fits(12000, dt)
-                && !table.fits(2000, 2.0 * dt)
-                && table.apply(&rec(12000, 8.0)).is_empty()
-        );
+        assert!(table.fits(2000, dt) && !table.fits(12000, dt) && !table.fits(2000, 2.0 * dt) && table.apply(&rec(12000, 8.0)).is_empty());
         for w in [Weighting::Wm, Weighting::Wb, Weighting::Kb] {
-            for x in [
-                rec(3000, 8.0),
-                rec(3000, 31.5),
-                rec(2000, 12.0),
-                rec(12000, 5.0),
-            ] {
+            for x in [rec(3000, 8.0), rec(3000, 31.5), rec(2000, 12.0), rec(12000, 5.0)] {
                 let (a, b) = (shared.weighted(&x, dt, w), weighted(&x, dt, w));
-                assert!(
-                    a.len() == x.len() && a.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()),
-                    "{w:?}, {} samples",
-                    x.len()
-                );
+                assert!(a.len() == x.len() && a.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "{w:?}, {} samples", x.len());
             }
         }
-        assert!(Response::new(Weighting::Wm, 10, 0.0)
-            .apply(&[1.0; 10])
-            .is_empty());
+        assert!(Response::new(Weighting::Wm, 10, 0.0).apply(&[1.0; 10]).is_empty());
     }
 
     /// One padded spectrum for all weightings: KB from it is bit for bit `weighted`; Wm and Wb
@@ -421,47 +356,23 @@ mod tests {
     #[test]
     fn one_spectrum_and_a_paired_inverse_weight_as_weighted_does() {
         let dt = 1.0 / 1200.0;
-        let x: Vec<f64> = (0..3000)
-            .map(|i| {
-                (2.0 * PI * 9.0 * i as f64 * dt).sin() * (i as f64 / 3000.0)
-                    + 0.3 * (2.0 * PI * 40.0 * i as f64 * dt).cos()
-            })
-            .collect();
+        let x: Vec<f64> = (0..3000).map(|i| (2.0 * PI * 9.0 * i as f64 * dt).sin() * (i as f64 / 3000.0) + 0.3 * (2.0 * PI * 40.0 * i as f64 * dt).cos()).collect();
         let r = Responses::default();
         let s = padded_spectrum(&x, dt);
-        let kb = r
-            .response(Weighting::Kb, x.len(), dt)
-            .apply_spectrum(&s, x.len());
-        assert!(kb
-            .iter()
-            .zip(weighted(&x, dt, Weighting::Kb))
-            .all(|(p, q)| p.to_bits() == q.to_bits()));
-        let [wm, wb] = Response::apply_pair(
-            &r.response(Weighting::Wm, x.len(), dt),
-            &r.response(Weighting::Wb, x.len(), dt),
-            &s,
-            x.len(),
-        );
+        let kb = r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&s, x.len());
+        assert!(kb.iter().zip(weighted(&x, dt, Weighting::Kb)).all(|(p, q)| p.to_bits() == q.to_bits()));
+        let [wm, wb] = Response::apply_pair(&r.response(Weighting::Wm, x.len(), dt), &r.response(Weighting::Wb, x.len(), dt), &s, x.len());
         let mut worst: f64 = 0.0;
         for (got, w) in [(wm, Weighting::Wm), (wb, Weighting::Wb)] {
             let want = weighted(&x, dt, w);
             let peak = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert_eq!(got.len(), x.len());
-            worst = worst.max(
-                got.iter()
-                    .zip(&want)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max)
-                    / peak,
-            );
+            worst = worst.max(got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / peak);
         }
         eprintln!("paired inverse against separate ones: worst {worst:.2e} of the peak");
         assert!(worst < 1e-14, "{worst}");
         // A spectrum of another padded length is not weighted.
-        assert!(r
-            .response(Weighting::Kb, x.len(), dt)
-            .apply_spectrum(&padded_spectrum(&[0.0; 9000], dt), 9000)
-            .is_empty());
+        assert!(r.response(Weighting::Kb, x.len(), dt).apply_spectrum(&padded_spectrum(&[0.0; 9000], dt), 9000).is_empty());
     }
 
     #[test]
@@ -470,10 +381,7 @@ mod tests {
         let f3 = 1.0 / (0.028 * 2.0 * PI);
         for f in [3.0, 10.0, 20.0] {
             let plain = 1.0 / (1.0 + (f / f3).powi(2)).sqrt();
-            assert!(
-                (Weighting::Wm.magnitude(f) / plain - 1.0).abs() < 0.02,
-                "{f}"
-            );
+            assert!((Weighting::Wm.magnitude(f) / plain - 1.0).abs() < 0.02, "{f}");
         }
         assert!(Weighting::Wm.magnitude(0.0) == 0.0);
     }
@@ -486,14 +394,8 @@ mod tests {
             let hp = (f / 0.8f64).powi(4) / (1.0 + (f / 0.8f64).powi(4));
             let lp = 1.0 / (1.0 + (f / 100.0f64).powi(4));
             let want = (hp * lp / (1.0 + (KB_F0 / f).powi(2))).sqrt();
-            assert!(
-                (Weighting::Kb.magnitude(f) / want - 1.0).abs() < 1e-13,
-                "{f}"
-            );
-            assert!(
-                (kb_band_limitation(f).norm() / (hp * lp).sqrt() - 1.0).abs() < 1e-13,
-                "{f}"
-            );
+            assert!((Weighting::Kb.magnitude(f) / want - 1.0).abs() < 1e-13, "{f}");
+            assert!((kb_band_limitation(f).norm() / (hp * lp).sqrt() - 1.0).abs() < 1e-13, "{f}");
         }
         assert_eq!(kb_band_limitation(0.0).norm(), 0.0);
     }
@@ -516,12 +418,7 @@ mod tests {
             let y = weighted(&v, dt, w);
             // RMS over exactly one period (80 samples) at the taper's flat top, × √2.
             let peak = (y[3960..4040].iter().map(|x| x * x).sum::<f64>() / 80.0).sqrt() * SQRT_2;
-            let gain = w.magnitude(f)
-                * if w.on_acceleration() {
-                    2.0 * PI * f
-                } else {
-                    1.0
-                };
+            let gain = w.magnitude(f) * if w.on_acceleration() { 2.0 * PI * f } else { 1.0 };
             assert!((peak / gain - 1.0).abs() < 2e-3, "{w:?}: {}", peak / gain);
         }
     }

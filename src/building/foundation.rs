@@ -44,11 +44,7 @@ fn fine_rule() -> &'static (Vec<f64>, Vec<f64>) {
 }
 
 fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-8 {
-        1.0
-    } else {
-        x.sin() / x
-    }
+    if x.abs() < 1e-8 { 1.0 } else { x.sin() / x }
 }
 
 /// Φ(k) = ⟨sinc²(k cosθ L/2) sinc²(k sinθ W/2)⟩ over θ [-], by composite Gauss–Legendre on
@@ -86,16 +82,8 @@ impl Form {
         let k_end = FORM_END / length_m.min(width_m);
         let n = ((k_end / k0).ln() * FORM_PER_LN).ceil() as usize + 1;
         let dln = (k_end / k0).ln() / (n - 1) as f64;
-        let values = (0..n)
-            .map(|i| form_direct(k0 * (i as f64 * dln).exp(), length_m, width_m))
-            .collect();
-        Self {
-            k0,
-            ln_k0: k0.ln(),
-            dln,
-            values,
-            k_end,
-        }
+        let values = (0..n).map(|i| form_direct(k0 * (i as f64 * dln).exp(), length_m, width_m)).collect();
+        Self { k0, ln_k0: k0.ln(), dln, values, k_end }
     }
 
     fn at(&self, k: f64) -> f64 {
@@ -115,38 +103,17 @@ fn compliance(soil: &LayeredSoil, form: &Form, omega: f64) -> C {
 }
 
 /// [`compliance`] with the rules of the fine and the coarse panels and the coarse panels' ratio.
-fn compliance_by(
-    soil: &LayeredSoil,
-    form: &Form,
-    omega: f64,
-    fine_rule: &(Vec<f64>, Vec<f64>),
-    coarse_rule: &(Vec<f64>, Vec<f64>),
-    coarse: f64,
-) -> C {
+fn compliance_by(soil: &LayeredSoil, form: &Form, omega: f64, fine_rule: &(Vec<f64>, Vec<f64>), coarse_rule: &(Vec<f64>, Vec<f64>), coarse: f64) -> C {
     let eta = soil.min_loss_factor().clamp(0.0, 1.0);
     // Fine panels where the soil's waves have their poles (widths ≈ η k/2), coarse elsewhere.
     let fine = 1.0 + (eta / 3.0).clamp(0.002, 0.03);
-    let (band_lo, band_hi) = (
-        0.5 * omega / soil.max_p_speed(),
-        1.3 * omega / soil.min_shear_speed(),
-    );
-    let k_first = (10.0 * form.k0).min(if omega > 0.0 {
-        0.5 * band_lo
-    } else {
-        f64::INFINITY
-    });
+    let (band_lo, band_hi) = (0.5 * omega / soil.max_p_speed(), 1.3 * omega / soil.min_shear_speed());
+    let k_first = (10.0 * form.k0).min(if omega > 0.0 { 0.5 * band_lo } else { f64::INFINITY });
     let k_last = (2.0 * band_hi).max(form.k_end);
-    let integrand = |k: f64| {
-        soil.gzz(k, omega)
-            .map_or(C::new(0.0, 0.0), |g| g * (k * form.at(k)))
-    };
+    let integrand = |k: f64| soil.gzz(k, omega).map_or(C::new(0.0, 0.0), |g| g * (k * form.at(k)));
     let panel = |a: f64, b: f64, (x, w): &(Vec<f64>, Vec<f64>)| -> C {
         let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-        x.iter()
-            .zip(w)
-            .map(|(xi, wi)| integrand(mid + half * xi) * *wi)
-            .sum::<C>()
-            * half
+        x.iter().zip(w).map(|(xi, wi)| integrand(mid + half * xi) * *wi).sum::<C>() * half
     };
     let mut sum = panel(0.0, k_first, coarse_rule);
     let mut a = k_first;
@@ -163,11 +130,7 @@ fn compliance_by(
 
 /// C(ω) [m/N] of `footprint` on `soil` at ω [rad/s], without a table (for checks).
 pub fn mean_compliance(soil: &LayeredSoil, footprint: &Footprint, omega: f64) -> C {
-    compliance(
-        soil,
-        &Form::new(footprint.length_m, footprint.width_m),
-        omega,
-    )
+    compliance(soil, &Form::new(footprint.length_m, footprint.width_m), omega)
 }
 
 /// The foundation's dynamic stiffness K(ω) = 1/C(ω) [N/m] tabulated over a frequency range.
@@ -187,23 +150,16 @@ impl FoundationStiffness {
         let f_lo = f_lo.max(0.1);
         let f_hi = f_hi.max(f_lo * 1.01);
         let n = ((f_hi / f_lo).log2() * PER_OCTAVE).ceil() as usize + 1;
-        let ln_f: Vec<f64> = (0..n)
-            .map(|i| f_lo.ln() + (f_hi / f_lo).ln() * i as f64 / (n - 1) as f64)
-            .collect();
+        let ln_f: Vec<f64> = (0..n).map(|i| f_lo.ln() + (f_hi / f_lo).ln() * i as f64 / (n - 1) as f64).collect();
         let form = Form::new(footprint.length_m, footprint.width_m);
         let each = |lf: &f64| compliance(soil, &form, 2.0 * PI * lf.exp());
         let compliance = crate::parallel::par_map(&ln_f, each);
-        Self {
-            ln_f,
-            compliance,
-            area_m2: footprint.length_m * footprint.width_m,
-        }
+        Self { ln_f, compliance, area_m2: footprint.length_m * footprint.width_m }
     }
 
     /// K(ω) [N/m] at f [Hz] (held beyond the table).
     pub fn stiffness(&self, f: f64) -> C {
-        let c = interp::cubic_held(&self.ln_f, &self.compliance, f.max(1e-6).ln())
-            .unwrap_or(C::new(f64::NAN, 0.0));
+        let c = interp::cubic_held(&self.ln_f, &self.compliance, f.max(1e-6).ln()).unwrap_or(C::new(f64::NAN, 0.0));
         1.0 / c
     }
 
@@ -223,39 +179,22 @@ impl FoundationStiffness {
 /// homogeneous halfspace of shear modulus G and Poisson ratio ν [m/N]: Boussinesq's point-load
 /// settlement (1 − ν)/(2πG r) averaged over the rectangle twice, with the rectangle's closed-form
 /// ∫∫∫∫ dA dA′/|x − x′| = (2/3)(L³ + W³ − D³) + 2L²W asinh(W/L) + 2LW² asinh(L/W), D = √(L² + W²).
-pub fn halfspace_static_compliance(
-    shear_modulus: f64,
-    nu: f64,
-    length_m: f64,
-    width_m: f64,
-) -> f64 {
+pub fn halfspace_static_compliance(shear_modulus: f64, nu: f64, length_m: f64, width_m: f64) -> f64 {
     let (l, w) = (length_m, width_m);
     let d = l.hypot(w);
-    let double = (2.0 / 3.0) * (l.powi(3) + w.powi(3) - d.powi(3))
-        + 2.0 * l * l * w * (w / l).asinh()
-        + 2.0 * l * w * w * (l / w).asinh();
+    let double = (2.0 / 3.0) * (l.powi(3) + w.powi(3) - d.powi(3)) + 2.0 * l * l * w * (w / l).asinh() + 2.0 * l * w * w * (l / w).asinh();
     (1.0 - nu) / (2.0 * PI * shear_modulus) * double / (l * w).powi(2)
 }
 
 /// The table the physical method uses for a building with a mass: over the one-third-octave bands
 /// whose centres run from `first_hz` to `last_hz` (the ground's bands), from the cache like
 /// [`stiffness_for`]; `None` for the table methods, a massless building or no building.
-pub fn stiffness_over_bands(
-    s: &Scenario,
-    first_hz: f64,
-    last_hz: f64,
-) -> Option<Arc<FoundationStiffness>> {
+pub fn stiffness_over_bands(s: &Scenario, first_hz: f64, last_hz: f64) -> Option<Arc<FoundationStiffness>> {
     let b = s.receiver.building.as_ref()?;
-    if b.method != crate::scenario::BuildingMethod::Physical
-        || !(b.footprint.mass_per_area_kg_m2 > 0.0)
-    {
+    if b.method != crate::scenario::BuildingMethod::Physical || !(b.footprint.mass_per_area_kg_m2 > 0.0) {
         return None;
     }
-    stiffness_for(
-        s,
-        crate::signal::Band::containing(first_hz).lower,
-        crate::signal::Band::containing(last_hz).upper,
-    )
+    stiffness_for(s, crate::signal::Band::containing(first_hz).lower, crate::signal::Band::containing(last_hz).upper)
 }
 
 /// The table for a scenario's soil and building footprint over [f_lo, f_hi] [Hz], from the cache
@@ -264,15 +203,7 @@ pub fn stiffness_over_bands(
 pub fn stiffness_for(s: &Scenario, f_lo: f64, f_hi: f64) -> Option<Arc<FoundationStiffness>> {
     let b = s.receiver.building.as_ref()?;
     static CACHE: Mutex<Vec<(String, Arc<FoundationStiffness>)>> = Mutex::new(Vec::new());
-    let key = serde_json::to_string(&(
-        &s.soil,
-        s.soil_base,
-        &b.footprint.length_m,
-        &b.footprint.width_m,
-        f_lo,
-        f_hi,
-    ))
-    .ok()?;
+    let key = serde_json::to_string(&(&s.soil, s.soil_base, &b.footprint.length_m, &b.footprint.width_m, f_lo, f_hi)).ok()?;
     if let Some(hit) = CACHE.lock().ok()?.iter().find(|(k, _)| *k == key) {
         return Some(hit.1.clone());
     }
@@ -294,18 +225,8 @@ mod tests {
 
     fn seed_halfspace() -> (LayeredSoil, f64, f64, f64) {
         let l = SoilLayer::seed_halfspace();
-        let m = Material::new(
-            l.dilatational_wave_speed,
-            l.shear_wave_speed,
-            l.density,
-            l.loss_factor,
-        );
-        (
-            LayeredSoil::halfspace(m),
-            l.shear_wave_speed,
-            l.density,
-            l.poisson_ratio(),
-        )
+        let m = Material::new(l.dilatational_wave_speed, l.shear_wave_speed, l.density, l.loss_factor);
+        (LayeredSoil::halfspace(m), l.shear_wave_speed, l.density, l.poisson_ratio())
     }
 
     #[test]
@@ -316,10 +237,7 @@ mod tests {
         // The table against the direct angular average between nodes: 1e-4 up to kL ≈ 20, 5e-3 at
         // kL ≈ 110 (where Φ ≈ 1e-5 of its start and its part of the integral is as small).
         for (k, tol) in [(0.013, 1e-6), (0.4, 1e-4), (1.7, 1e-4), (9.3, 6e-3)] {
-            assert!(
-                (f.at(k) / form_direct(k, 12.0, 10.0) - 1.0).abs() < tol,
-                "{k}"
-            );
+            assert!((f.at(k) / form_direct(k, 12.0, 10.0) - 1.0).abs() < tol, "{k}");
         }
     }
 
@@ -352,10 +270,7 @@ mod tests {
             let got = compliance(&soil, &Form::new(l, w), 0.0);
             let g = C::new(cs * cs * rho, cs * cs * rho * eta);
             let want = halfspace_static_compliance(1.0, nu, l, w) / g;
-            assert!(
-                ((got - want) / want).norm() < 5e-5,
-                "{l}×{w}: {got} against {want}"
-            );
+            assert!(((got - want) / want).norm() < 5e-5, "{l}×{w}: {got} against {want}");
         }
         // The square's influence factor (1 − ν²) p B/E × 0.946 (Timoshenko & Goodier's average).
         let c = halfspace_static_compliance(1.0, 0.3, 1.0, 1.0);
@@ -370,11 +285,7 @@ mod tests {
         let (soil, cs, rho, _) = seed_halfspace();
         let l = SoilLayer::seed_halfspace();
         let cp = Material::new(l.dilatational_wave_speed, cs, rho, l.loss_factor).cp;
-        let fp = Footprint {
-            length_m: 10.0,
-            width_m: 10.0,
-            ..Default::default()
-        };
+        let fp = Footprint { length_m: 10.0, width_m: 10.0, ..Default::default() };
         for a0 in [5.0, 10.0, 20.0, 40.0] {
             let f = a0 * cs / (PI * fp.width_m);
             let t = FoundationStiffness::new(&soil, &fp, f, f * 1.02);
@@ -393,15 +304,8 @@ mod tests {
     fn a_heavy_building_resonates_at_the_static_mass_spring_frequency() {
         let (soil, cs, rho, nu) = seed_halfspace();
         let eta = SoilLayer::seed_halfspace().loss_factor;
-        let fp = Footprint {
-            length_m: 20.0,
-            width_m: 20.0,
-            ..Default::default()
-        };
-        let k0 = (1.0
-            / (halfspace_static_compliance(1.0, nu, 20.0, 20.0)
-                / C::new(cs * cs * rho, cs * cs * rho * eta)))
-        .re;
+        let fp = Footprint { length_m: 20.0, width_m: 20.0, ..Default::default() };
+        let k0 = (1.0 / (halfspace_static_compliance(1.0, nu, 20.0, 20.0) / C::new(cs * cs * rho, cs * cs * rho * eta))).re;
         let a = (400.0 / PI).sqrt();
         // (m″ [kg/m²], peak frequency within, |H| peak within): a0 = 0.45 and 0.20. Measured: peaks at
         // 0.943 f0 and 0.982 f0; |H| 2.49 against 2.01 and 4.12 against 3.60.
@@ -411,19 +315,9 @@ mod tests {
             let zeta = 0.425 / bz.sqrt() + eta / 2.0;
             let t = FoundationStiffness::new(&soil, &fp, 0.3 * f0, 3.0 * f0);
             let n = 400;
-            let (fpk, peak) = (0..=n)
-                .map(|i| 0.3 * f0 * 10f64.powf(i as f64 / n as f64))
-                .map(|f| (f, t.response(f, m2).norm()))
-                .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-            assert!(
-                (fpk / f0 - 1.0).abs() < df,
-                "{m2}: peak at {fpk} Hz, f0 {f0} Hz"
-            );
-            assert!(
-                (peak * 2.0 * zeta - 1.0).abs() < dh,
-                "{m2}: |H| {peak} against {}",
-                1.0 / (2.0 * zeta)
-            );
+            let (fpk, peak) = (0..=n).map(|i| 0.3 * f0 * 10f64.powf(i as f64 / n as f64)).map(|f| (f, t.response(f, m2).norm())).fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+            assert!((fpk / f0 - 1.0).abs() < df, "{m2}: peak at {fpk} Hz, f0 {f0} Hz");
+            assert!((peak * 2.0 * zeta - 1.0).abs() < dh, "{m2}: |H| {peak} against {}", 1.0 / (2.0 * zeta));
             // The massless foundation follows the kinematic average.
             assert_eq!(t.response(f0, 0.0), C::new(1.0, 0.0));
         }

@@ -32,29 +32,15 @@ pub fn floor_attenuation_db(storey: u32) -> f64 {
 }
 
 /// Nominal centres of Nelson's coupling-loss curves, 5–315 Hz.
-pub const NELSON_BANDS_HZ: [f64; 19] = [
-    5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0,
-    200.0, 250.0, 315.0,
-];
+pub const NELSON_BANDS_HZ: [f64; 19] = [5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0, 315.0];
 
 /// Nelson (1987) coupling loss [dB of loss] along [`NELSON_BANDS_HZ`]; `None` for a foundation in rock.
 pub fn nelson_curve(b: FtaBuilding) -> Option<&'static [f64; 19]> {
-    const PILES: [f64; 19] = [
-        6., 6., 6., 6., 7., 7., 7., 8., 9., 10., 11., 12., 13., 13., 14., 14., 15., 15., 15.,
-    ];
-    const SPREAD: [f64; 19] = [
-        11., 11., 11., 11., 12., 13., 14., 14., 15., 15., 15., 15., 14., 14., 14., 14., 13., 12.,
-        11.,
-    ];
-    const MASONRY: [f64; 19] = [
-        5., 6., 6., 7., 9., 11., 11., 12., 13., 13., 13., 13., 13., 12., 12., 11., 10., 9., 8.,
-    ];
-    const COMMERCIAL: [f64; 19] = [
-        4., 5., 5., 6., 7., 8., 8., 9., 9., 9., 9., 9., 9., 8., 8., 8., 7., 6., 5.,
-    ];
-    const RESIDENTIAL: [f64; 19] = [
-        3., 3., 4., 4., 5., 5., 6., 6., 6., 6., 6., 6., 6., 5., 5., 5., 4., 4., 4.,
-    ];
+    const PILES: [f64; 19] = [6., 6., 6., 6., 7., 7., 7., 8., 9., 10., 11., 12., 13., 13., 14., 14., 15., 15., 15.];
+    const SPREAD: [f64; 19] = [11., 11., 11., 11., 12., 13., 14., 14., 15., 15., 15., 15., 14., 14., 14., 14., 13., 12., 11.];
+    const MASONRY: [f64; 19] = [5., 6., 6., 7., 9., 11., 11., 12., 13., 13., 13., 13., 13., 12., 12., 11., 10., 9., 8.];
+    const COMMERCIAL: [f64; 19] = [4., 5., 5., 6., 7., 8., 8., 9., 9., 9., 9., 9., 9., 8., 8., 8., 7., 6., 5.];
+    const RESIDENTIAL: [f64; 19] = [3., 3., 4., 4., 5., 5., 6., 6., 6., 6., 6., 6., 6., 5., 5., 5., 4., 4., 4.];
     match b {
         FtaBuilding::LargeMasonryOnPiles => Some(&PILES),
         FtaBuilding::LargeMasonryOnSpreadFootings => Some(&SPREAD),
@@ -68,9 +54,7 @@ pub fn nelson_curve(b: FtaBuilding) -> Option<&'static [f64; 19]> {
 /// Detailed analysis: coupling at a band [dB] (negative), linear in dB over log frequency between
 /// Nelson's bands and held beyond 5 and 315 Hz.
 pub fn detailed_coupling_db(b: FtaBuilding, nominal_hz: f64) -> f64 {
-    let Some(curve) = nelson_curve(b) else {
-        return 0.0;
-    };
+    let Some(curve) = nelson_curve(b) else { return 0.0 };
     let x = NELSON_BANDS_HZ.map(f64::log10);
     -bracket(&x, nominal_hz.log10()).held(curve).unwrap_or(0.0)
 }
@@ -90,18 +74,9 @@ mod tests {
 
     #[test]
     fn the_detailed_curves_are_read_at_their_bands_and_held_outside() {
-        assert_eq!(
-            detailed_coupling_db(FtaBuilding::LargeMasonryOnPiles, 315.0),
-            -15.0
-        );
+        assert_eq!(detailed_coupling_db(FtaBuilding::LargeMasonryOnPiles, 315.0), -15.0);
         assert_eq!(detailed_coupling_db(FtaBuilding::WoodFrame, 31.5), -6.0);
-        assert_eq!(
-            detailed_coupling_db(FtaBuilding::LargeMasonryOnSpreadFootings, 2.0),
-            -11.0
-        );
-        assert_eq!(
-            detailed_coupling_db(FtaBuilding::FoundationInRock, 31.5),
-            0.0
-        );
+        assert_eq!(detailed_coupling_db(FtaBuilding::LargeMasonryOnSpreadFootings, 2.0), -11.0);
+        assert_eq!(detailed_coupling_db(FtaBuilding::FoundationInRock, 31.5), 0.0);
     }
 }

@@ -114,24 +114,12 @@ enum Gain {
     /// Table methods: one real gain pair per band of `band_hz`, and the bands' upper edges [Hz].
     Bands(Vec<(f64, f64)>, Vec<f64>),
     /// With the kinematic interaction `kinematic`.
-    Physical {
-        c_r: f64,
-        width: f64,
-        f0: f64,
-        zeta: f64,
-        foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>,
-        mass_per_area: f64,
-        kinematic: Kinematic,
-    },
+    Physical { c_r: f64, width: f64, f0: f64, zeta: f64, foundation: Option<std::sync::Arc<foundation::FoundationStiffness>>, mass_per_area: f64, kinematic: Kinematic },
     /// A gain at the bins k·df of a spectrum (`tabulated`), and itself between them.
     PerBin(BinGains, f64, Box<Gain>),
     /// A gain without its kinematic interaction ([`Kinematic::Apart`]) times a map point's own
     /// footprint average, with the average at the bins k·df of the spectrum (`df`).
-    Averaged(
-        Box<Gain>,
-        std::sync::Arc<FootprintAverage>,
-        std::sync::Arc<Vec<Complex64>>,
-    ),
+    Averaged(Box<Gain>, std::sync::Arc<FootprintAverage>, std::sync::Arc<Vec<Complex64>>),
 }
 
 /// The physical method's kinematic interaction A(ω).
@@ -149,32 +137,14 @@ enum Kinematic {
 impl Gain {
     fn at(&self, f: f64) -> (Complex64, Complex64) {
         match self {
-            Gain::Bands(g, uppers) => band_gain(
-                g,
-                uppers
-                    .partition_point(|&u| u <= f)
-                    .min(uppers.len().saturating_sub(1)),
-            ),
-            Gain::Physical {
-                c_r,
-                width,
-                f0,
-                zeta,
-                foundation,
-                mass_per_area,
-                kinematic,
-            } => {
+            Gain::Bands(g, uppers) => band_gain(g, uppers.partition_point(|&u| u <= f).min(uppers.len().saturating_sub(1))),
+            Gain::Physical { c_r, width, f0, zeta, foundation, mass_per_area, kinematic } => {
                 let a = match kinematic {
                     Kinematic::Average(avg) => avg.at(f),
-                    Kinematic::PlaneWave => Complex64::new(
-                        physical::kinematic_average(2.0 * std::f64::consts::PI * f / c_r, *width),
-                        0.0,
-                    ),
+                    Kinematic::PlaneWave => Complex64::new(physical::kinematic_average(2.0 * std::f64::consts::PI * f / c_r, *width), 0.0),
                     Kinematic::Apart(_) => Complex64::new(1.0, 0.0),
                 };
-                let h = foundation
-                    .as_ref()
-                    .map_or(Complex64::new(1.0, 0.0), |k| k.response(f, *mass_per_area));
+                let h = foundation.as_ref().map_or(Complex64::new(1.0, 0.0), |k| k.response(f, *mass_per_area));
                 (h * a, h * a * physical::transmissibility(f, *f0, *zeta))
             }
             Gain::PerBin(table, df, g) => {
@@ -195,10 +165,7 @@ impl Gain {
 
 /// The table methods' gain pair in band `i` (none beyond the table).
 fn band_gain(g: &[(f64, f64)], i: usize) -> (Complex64, Complex64) {
-    g.get(i).map_or(
-        (Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)),
-        |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)),
-    )
+    g.get(i).map_or((Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0)), |&(a, b)| (Complex64::new(a, 0.0), Complex64::new(a * b, 0.0)))
 }
 
 impl Gain {
@@ -245,25 +212,11 @@ fn tabulated(g: Gain, bins: usize, df: f64, key: Option<String>, bands: &[Band])
     const TABLES: usize = 24;
     use std::sync::{Arc, Mutex};
     static CACHE: Mutex<Vec<(String, BinGains)>> = Mutex::new(Vec::new());
-    if let Some(hit) = key.as_ref().and_then(|k| {
-        CACHE
-            .lock()
-            .ok()?
-            .iter()
-            .find(|(c, _)| c == k)
-            .map(|(_, t)| t.clone())
-    }) {
+    if let Some(hit) = key.as_ref().and_then(|k| CACHE.lock().ok()?.iter().find(|(c, _)| c == k).map(|(_, t)| t.clone())) {
         return Gain::PerBin(hit, df, Box::new(g));
     }
-    let narrow = bands
-        .iter()
-        .filter(|b| (b.upper - b.lower) / df < BINS_PER_BAND)
-        .map(|b| (b.lower, flat_band_steps(&g, b)))
-        .collect();
-    let table: BinGains = Arc::new(BinTable {
-        bins: (0..bins).map(|k| g.at(k as f64 * df)).collect(),
-        narrow,
-    });
+    let narrow = bands.iter().filter(|b| (b.upper - b.lower) / df < BINS_PER_BAND).map(|b| (b.lower, flat_band_steps(&g, b))).collect();
+    let table: BinGains = Arc::new(BinTable { bins: (0..bins).map(|k| g.at(k as f64 * df)).collect(), narrow });
     if let (Some(key), Ok(mut cache)) = (key, CACHE.lock()) {
         if cache.len() >= TABLES {
             cache.remove(0);
@@ -277,25 +230,16 @@ fn tabulated(g: Gain, bins: usize, df: f64, key: Option<String>, bands: &[Band])
 fn table_steps(b: &Building, fe: f64, nominal: f64) -> (f64, f64) {
     match b.method {
         BuildingMethod::Din45672_3 => match b.din_route {
-            DinRoute::ViaFoundation => (
-                din45672::ground_to_foundation_db(b.foundation, nominal),
-                din45672::foundation_to_floor_db(b.floor, nominal / fe),
-            ),
+            DinRoute::ViaFoundation => (din45672::ground_to_foundation_db(b.foundation, nominal), din45672::foundation_to_floor_db(b.floor, nominal / fe)),
             // Validation makes sure f_e has a column.
-            DinRoute::Direct => (
-                0.0,
-                din45672::ground_to_floor_db(b.floor, fe, nominal).unwrap_or(0.0),
-            ),
+            DinRoute::Direct => (0.0, din45672::ground_to_floor_db(b.floor, fe, nominal).unwrap_or(0.0)),
         },
         BuildingMethod::Fta => {
             let coupling = match b.fta_analysis {
                 FtaAnalysis::General => fta::general_coupling_db(b.fta_building),
                 FtaAnalysis::Detailed => fta::detailed_coupling_db(b.fta_building, nominal),
             };
-            (
-                coupling,
-                fta::floor_attenuation_db(b.storey) + fta::RESONANCE_AMPLIFICATION_DB,
-            )
+            (coupling, fta::floor_attenuation_db(b.storey) + fta::RESONANCE_AMPLIFICATION_DB)
         }
         BuildingMethod::Physical => (0.0, 0.0),
     }
@@ -309,31 +253,13 @@ fn db(x: f64) -> f64 {
 /// The physical method takes the plane wave's sinc(kW/2) for its kinematic interaction here; the
 /// chain gives the ground's footprint average ([`transfer_averaged`]).
 pub fn transfer(s: &Scenario, ground: &GroundOutput) -> Option<BuildingRun> {
-    transfer_with(
-        s,
-        ground,
-        ground.time_history.as_ref(),
-        None,
-        true,
-        Kinematic::PlaneWave,
-    )
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true, Kinematic::PlaneWave)
 }
 
 /// [`transfer`] with the free-field motion averaged over the footprint with its phase
 /// (`ground::footprint`) as the physical method's foundation input.
-pub fn transfer_averaged(
-    s: &Scenario,
-    ground: &GroundOutput,
-    average: Option<std::sync::Arc<FootprintAverage>>,
-) -> Option<BuildingRun> {
-    transfer_with(
-        s,
-        ground,
-        ground.time_history.as_ref(),
-        None,
-        true,
-        average.map_or(Kinematic::PlaneWave, Kinematic::Average),
-    )
+pub fn transfer_averaged(s: &Scenario, ground: &GroundOutput, average: Option<std::sync::Arc<FootprintAverage>>) -> Option<BuildingRun> {
+    transfer_with(s, ground, ground.time_history.as_ref(), None, true, average.map_or(Kinematic::PlaneWave, Kinematic::Average))
 }
 
 /// The floor's velocity (and acceleration) history "as if this building stood here" for a map
@@ -342,11 +268,7 @@ pub fn transfer_averaged(
 /// The parts, the acceleration and the room's pressure are left out (empty). By the physical
 /// method `average` is the point's footprint average (the plane wave's sinc without one); the rest
 /// of the gain is tabulated once for the points that share the record's length.
-pub fn floor_history_at(
-    s: &Scenario,
-    h: &TimeHistory,
-    average: Option<&std::sync::Arc<FootprintAverage>>,
-) -> Option<TimeHistory> {
+pub fn floor_history_at(s: &Scenario, h: &TimeHistory, average: Option<&std::sync::Arc<FootprintAverage>>) -> Option<TimeHistory> {
     s.receiver.building.as_ref()?;
     let (dt, n) = (h.dt(), h.t_s.len());
     if n < 4 || !(dt > 0.0) {
@@ -354,57 +276,29 @@ pub fn floor_history_at(
     }
     // No room for the ringing here (it wraps onto the quiet lead-in): a map's metric is a maximum.
     let sp = fft::spectrum(&h.velocity_m_per_s, dt, fft::fast_length(n));
-    let bands = crate::signal::third_octave_bands(
-        Band::containing(h.band_limits_hz[0].max(0.5)).nominal,
-        Band::containing(h.band_limits_hz[1].max(1.0)).nominal,
-    );
+    let bands = crate::signal::third_octave_bands(Band::containing(h.band_limits_hz[0].max(0.5)).nominal, Band::containing(h.band_limits_hz[1].max(1.0)).nominal);
     let reference = s.receiver.velocity_reference.value();
     let t = n as f64 * dt;
     let ground = GroundOutput {
         band_hz: bands.iter().map(|b| b.centre).collect(),
-        total_db: bands
-            .iter()
-            .map(|b| {
-                crate::signal::level_db(crate::signal::band_energy(&sp, b), t, reference)
-                    .max(-100.0)
-            })
-            .collect(),
+        total_db: bands.iter().map(|b| crate::signal::level_db(crate::signal::band_energy(&sp, b), t, reference).max(-100.0)).collect(),
         reference_m_per_s: reference,
         ..Default::default()
     };
     let kinematic = average.map_or(Kinematic::PlaneWave, |a| Kinematic::Apart(a.clone()));
-    transfer_with(s, &ground, Some(h), Some(sp), false, kinematic)?
-        .output
-        .floor_time_history
+    transfer_with(s, &ground, Some(h), Some(sp), false, kinematic)?.output.floor_time_history
 }
 
 /// [`transfer`], with the ground record's padded spectrum when the caller has it, and without the
 /// parts and the room's pressure unless `full`.
-fn transfer_with(
-    s: &Scenario,
-    ground: &GroundOutput,
-    history: Option<&TimeHistory>,
-    spectrum: Option<fft::Spectrum>,
-    full: bool,
-    kinematic: Kinematic,
-) -> Option<BuildingRun> {
+fn transfer_with(s: &Scenario, ground: &GroundOutput, history: Option<&TimeHistory>, spectrum: Option<fft::Spectrum>, full: bool, kinematic: Kinematic) -> Option<BuildingRun> {
     let b = s.receiver.building.as_ref()?;
-    let nominal: Vec<f64> = ground
-        .band_hz
-        .iter()
-        .map(|&c| Band::containing(c).nominal)
-        .collect();
+    let nominal: Vec<f64> = ground.band_hz.iter().map(|&c| Band::containing(c).nominal).collect();
     let history = history.filter(|h| h.t_s.len() >= 4 && h.dt() > 0.0);
-    let spectrum = spectrum
-        .or_else(|| history.map(|h| fft::spectrum(&h.velocity_m_per_s, h.dt(), padded_len(h))));
+    let spectrum = spectrum.or_else(|| history.map(|h| fft::spectrum(&h.velocity_m_per_s, h.dt(), padded_len(h))));
     let c_r = surface_wave_speed(s);
-    let p_per_v = physical::pressure_per_velocity(
-        b.room.floor_area_m2,
-        b.room.radiation_efficiency,
-        b.room.absorption(),
-    );
-    let room_offset =
-        20.0 * (ground.reference_m_per_s * p_per_v / physical::PRESSURE_REFERENCE).log10();
+    let p_per_v = physical::pressure_per_velocity(b.room.floor_area_m2, b.room.radiation_efficiency, b.room.absorption());
+    let room_offset = 20.0 * (ground.reference_m_per_s * p_per_v / physical::PRESSURE_REFERENCE).log10();
     let to_din = 20.0 * (ground.reference_m_per_s / 5e-8).log10();
     let mut notes = Vec::new();
     // The foundation's dynamic stiffness over the ground's bands (physical method, with a mass).
@@ -412,16 +306,10 @@ fn transfer_with(
         (Some(&lo), Some(&hi)) => foundation::stiffness_over_bands(s, lo, hi),
         _ => None,
     };
-    let band_list: Vec<Band> = ground
-        .band_hz
-        .iter()
-        .map(|&c| Band::containing(c))
-        .collect();
+    let band_list: Vec<Band> = ground.band_hz.iter().map(|&c| Band::containing(c)).collect();
     // A map point's own average at the spectrum's bins (once for all its floor frequencies).
     let point_bins = match (&kinematic, spectrum.as_ref()) {
-        (Kinematic::Apart(a), Some(sp)) if b.method == BuildingMethod::Physical => {
-            Some(std::sync::Arc::new(a.at_bins(sp.values.len(), sp.df)))
-        }
+        (Kinematic::Apart(a), Some(sp)) if b.method == BuildingMethod::Physical => Some(std::sync::Arc::new(a.at_bins(sp.values.len(), sp.df))),
         _ => None,
     };
     let gains: Vec<(f64, Gain)> = b
@@ -430,50 +318,22 @@ fn transfer_with(
         .map(|fe| {
             let g = match b.method {
                 BuildingMethod::Physical => {
-                    let g = Gain::Physical {
-                        c_r,
-                        width: b.footprint.width_m,
-                        f0: fe,
-                        zeta: b.floor_damping_ratio,
-                        foundation: stiffness.clone(),
-                        mass_per_area: b.footprint.mass_per_area_kg_m2,
-                        kinematic: kinematic.clone(),
-                    };
+                    let g = Gain::Physical { c_r, width: b.footprint.width_m, f0: fe, zeta: b.floor_damping_ratio, foundation: stiffness.clone(), mass_per_area: b.footprint.mass_per_area_kg_m2, kinematic: kinematic.clone() };
                     match spectrum.as_ref().filter(|sp| sp.df > 0.0) {
                         // Shared across calls only where the gain is the scenario's alone (the
                         // plane wave, or a map point's average applied apart).
                         Some(sp) => {
                             // df to 12 digits: records of one length differ in their last bits.
                             let apart = matches!(kinematic, Kinematic::Apart(_));
-                            let key = (!matches!(kinematic, Kinematic::Average(_)))
-                                .then(|| {
-                                    serde_json::to_string(&(
-                                        b,
-                                        fe,
-                                        c_r,
-                                        &s.soil,
-                                        s.soil_base,
-                                        ground.band_hz.first(),
-                                        ground.band_hz.last(),
-                                        sp.values.len(),
-                                        format!("{:.12e}", sp.df),
-                                        apart,
-                                    ))
-                                    .ok()
-                                })
-                                .flatten();
+                            let key = (!matches!(kinematic, Kinematic::Average(_))).then(|| serde_json::to_string(&(b, fe, c_r, &s.soil, s.soil_base, ground.band_hz.first(), ground.band_hz.last(), sp.values.len(), format!("{:.12e}", sp.df), apart)).ok()).flatten();
                             let table = tabulated(g, sp.values.len(), sp.df, key, &band_list);
                             match (&kinematic, &point_bins) {
-                                (Kinematic::Apart(a), Some(bins)) => {
-                                    Gain::Averaged(Box::new(table), a.clone(), bins.clone())
-                                }
+                                (Kinematic::Apart(a), Some(bins)) => Gain::Averaged(Box::new(table), a.clone(), bins.clone()),
                                 _ => table,
                             }
                         }
                         None => match &kinematic {
-                            Kinematic::Apart(a) => {
-                                Gain::Averaged(Box::new(g), a.clone(), Default::default())
-                            }
+                            Kinematic::Apart(a) => Gain::Averaged(Box::new(g), a.clone(), Default::default()),
                             _ => g,
                         },
                     }
@@ -486,50 +346,25 @@ fn transfer_with(
                             (10f64.powf(a / 20.0), 10f64.powf(f / 20.0))
                         })
                         .collect(),
-                    ground
-                        .band_hz
-                        .iter()
-                        .map(|&c| Band::containing(c).upper)
-                        .collect(),
+                    ground.band_hz.iter().map(|&c| Band::containing(c).upper).collect(),
                 ),
             };
             (fe, g)
         })
         .collect();
     // |S_k|² once for every case's band steps.
-    let power: Vec<f64> = spectrum.as_ref().map_or_else(Vec::new, |sp| {
-        sp.values.iter().map(|v| v.norm_sqr()).collect()
-    });
+    let power: Vec<f64> = spectrum.as_ref().map_or_else(Vec::new, |sp| sp.values.iter().map(|v| v.norm_sqr()).collect());
     let cases: Vec<FloorCase> = gains
         .iter()
         .map(|(fe, g)| {
             let (foundation_step_db, floor_step_db): (Vec<f64>, Vec<f64>) = match g {
-                Gain::Bands(v, _) => v
-                    .iter()
-                    .map(|&(a, f)| (20.0 * a.log10(), 20.0 * f.log10()))
-                    .unzip(),
-                Gain::Physical { .. } | Gain::PerBin(..) | Gain::Averaged(..) => band_list
-                    .iter()
-                    .map(|band| physical_band_steps(g, band, spectrum.as_ref(), &power))
-                    .unzip(),
+                Gain::Bands(v, _) => v.iter().map(|&(a, f)| (20.0 * a.log10(), 20.0 * f.log10())).unzip(),
+                Gain::Physical { .. } | Gain::PerBin(..) | Gain::Averaged(..) => band_list.iter().map(|band| physical_band_steps(g, band, spectrum.as_ref(), &power)).unzip(),
             };
-            let foundation_db: Vec<f64> = ground
-                .total_db
-                .iter()
-                .zip(&foundation_step_db)
-                .map(|(l, a)| l + a)
-                .collect();
-            let floor_db: Vec<f64> = foundation_db
-                .iter()
-                .zip(&floor_step_db)
-                .map(|(l, f)| l + f)
-                .collect();
+            let foundation_db: Vec<f64> = ground.total_db.iter().zip(&foundation_step_db).map(|(l, a)| l + a).collect();
+            let floor_db: Vec<f64> = foundation_db.iter().zip(&floor_step_db).map(|(l, f)| l + f).collect();
             let room_db: Vec<f64> = floor_db.iter().map(|l| l + room_offset).collect();
-            let room_a: Vec<f64> = room_db
-                .iter()
-                .zip(&ground.band_hz)
-                .map(|(l, &f)| l + physical::a_weighting_db(f))
-                .collect();
+            let room_a: Vec<f64> = room_db.iter().zip(&ground.band_hz).map(|(l, &f)| l + physical::a_weighting_db(f)).collect();
             let din_levels: Vec<f64> = floor_db.iter().map(|l| l + to_din).collect();
             FloorCase {
                 floor_natural_frequency_hz: *fe,
@@ -543,28 +378,17 @@ fn transfer_with(
             }
         })
         .collect();
-    let worst_case = cases
-        .iter()
-        .enumerate()
-        .max_by(|a, b| {
-            a.1.din_clause_7
-                .kb_fmax
-                .total_cmp(&b.1.din_clause_7.kb_fmax)
-        })
-        .map_or(0, |(i, _)| i);
-    let (floor_time_history, pressure_a_pa) =
-        match (history, spectrum.as_ref(), gains.get(worst_case)) {
-            (Some(h), Some(sp), Some((_, g))) => {
-                let (th, p) = floor_history(h, sp, g, p_per_v, full);
-                (Some(th), p)
-            }
-            _ => {
-                notes.push(
-                    "no ground time history: the building gives band levels only".to_string(),
-                );
-                (None, Vec::new())
-            }
-        };
+    let worst_case = cases.iter().enumerate().max_by(|a, b| a.1.din_clause_7.kb_fmax.total_cmp(&b.1.din_clause_7.kb_fmax)).map_or(0, |(i, _)| i);
+    let (floor_time_history, pressure_a_pa) = match (history, spectrum.as_ref(), gains.get(worst_case)) {
+        (Some(h), Some(sp), Some((_, g))) => {
+            let (th, p) = floor_history(h, sp, g, p_per_v, full);
+            (Some(th), p)
+        }
+        _ => {
+            notes.push("no ground time history: the building gives band levels only".to_string());
+            (None, Vec::new())
+        }
+    };
     if cases.len() > 1 {
         notes.push(format!(
             "E DIN 45672-3 §5.4.4: one prediction per possible floor natural frequency ({} Hz); the floor history and the verdicts are the worst case's ({} Hz), never the envelope",
@@ -594,10 +418,7 @@ fn transfer_with(
             cases,
             worst_case,
             floor_time_history,
-            ground_borne_noise: GroundBorneNoise {
-                la_eq_db,
-                ..Default::default()
-            },
+            ground_borne_noise: GroundBorneNoise { la_eq_db, ..Default::default() },
             notes,
         },
         pressure_a_pa,
@@ -610,23 +431,11 @@ const BINS_PER_BAND: f64 = 4.0;
 /// The physical method's band steps (foundation, floor) [dB]: energy ratios of the spectrum's band
 /// through the transfer, or of a spectrum flat across the band without one; `power` is |S_k|² of
 /// the spectrum (made once for all the cases).
-fn physical_band_steps(
-    g: &Gain,
-    band: &Band,
-    spectrum: Option<&fft::Spectrum>,
-    power: &[f64],
-) -> (f64, f64) {
+fn physical_band_steps(g: &Gain, band: &Band, spectrum: Option<&fft::Spectrum>, power: &[f64]) -> (f64, f64) {
     let mut e = [0.0; 3];
-    if let Some(s) =
-        spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= BINS_PER_BAND)
-    {
-        for (k, w) in
-            crate::signal::levels::interval_bins(s.values.len(), s.df, band.lower, band.upper)
-        {
-            let p = power
-                .get(k)
-                .copied()
-                .unwrap_or_else(|| s.values[k].norm_sqr());
+    if let Some(s) = spectrum.filter(|s| s.df > 0.0 && (band.upper - band.lower) / s.df >= BINS_PER_BAND) {
+        for (k, w) in crate::signal::levels::interval_bins(s.values.len(), s.df, band.lower, band.upper) {
+            let p = power.get(k).copied().unwrap_or_else(|| s.values[k].norm_sqr());
             let (a, t) = g.at_bin(k, s.frequency(k));
             e[0] += p * w;
             e[1] += p * w * a.norm_sqr();
@@ -635,11 +444,7 @@ fn physical_band_steps(
     }
     if !(e[0] > 0.0) {
         let narrow = |g: &Gain| match g {
-            Gain::PerBin(table, ..) => table
-                .narrow
-                .iter()
-                .find(|(lower, _)| *lower == band.lower)
-                .map(|&(_, steps)| steps),
+            Gain::PerBin(table, ..) => table.narrow.iter().find(|(lower, _)| *lower == band.lower).map(|&(_, steps)| steps),
             _ => None,
         };
         match g {
@@ -681,59 +486,25 @@ fn padded_len(h: &TimeHistory) -> usize {
 
 /// The floor's time history through `g` (the ground's record with the floor's ringing after it: 1 s
 /// longer, see [`padded_len`]), and the room's A-weighted sound pressure history [Pa].
-fn floor_history(
-    h: &TimeHistory,
-    sp: &fft::Spectrum,
-    g: &Gain,
-    p_per_v: f64,
-    full: bool,
-) -> (TimeHistory, Vec<f64>) {
+fn floor_history(h: &TimeHistory, sp: &fft::Spectrum, g: &Gain, p_per_v: f64, full: bool) -> (TimeHistory, Vec<f64>) {
     let n_pad = 2 * (sp.values.len() - 1);
     let gains = g.floor_at_bins(sp.values.len(), sp.df);
     let through = |x: &fft::Spectrum, extra: &dyn Fn(f64) -> Complex64| -> Vec<f64> {
-        fft::inverse_of(
-            x.values
-                .iter()
-                .zip(&gains)
-                .enumerate()
-                .map(|(k, (v, g))| v * (g * extra(sp.frequency(k)))),
-            x.df,
-            n_pad,
-        )
+        fft::inverse_of(x.values.iter().zip(&gains).enumerate().map(|(k, (v, g))| v * (g * extra(sp.frequency(k)))), x.df, n_pad)
     };
     let one = |_: f64| Complex64::new(1.0, 0.0);
     let velocity = through(sp, &one);
     // The assessment derives its own acceleration: a map's point needs none.
-    let acceleration = if full {
-        through(sp, &|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f))
-    } else {
-        Vec::new()
-    };
+    let acceleration = if full { through(sp, &|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f)) } else { Vec::new() };
     // The parts and the room's pressure only where they are kept (not for a map's point metric).
-    let part = |x: &[f64]| {
-        if full && !x.is_empty() {
-            through(&fft::spectrum(x, h.dt(), n_pad), &one)
-        } else {
-            Vec::new()
-        }
-    };
+    let part = |x: &[f64]| if full && !x.is_empty() { through(&fft::spectrum(x, h.dt(), n_pad), &one) } else { Vec::new() };
     let (quasi_static, dynamic) = (part(&h.quasi_static_m_per_s), part(&h.dynamic_m_per_s));
-    let pressure = if full {
-        through(sp, &|f| physical::a_weighting(f) * p_per_v)
-    } else {
-        Vec::new()
-    };
+    let pressure = if full { through(sp, &|f| physical::a_weighting(f) * p_per_v) } else { Vec::new() };
     (
         TimeHistory {
             // The ground's times, then on at its step: the floor's `dt()` is the ground's, bit
             // for bit, so that the assessment shares the ground's weighting tables.
-            t_s: h
-                .t_s
-                .iter()
-                .copied()
-                .chain((h.t_s.len()..n_pad).map(|i| h.t_s[0] + i as f64 * h.dt()))
-                .take(n_pad)
-                .collect(),
+            t_s: h.t_s.iter().copied().chain((h.t_s.len()..n_pad).map(|i| h.t_s[0] + i as f64 * h.dt())).take(n_pad).collect(),
             velocity_m_per_s: velocity,
             quasi_static_m_per_s: quasi_static,
             dynamic_m_per_s: dynamic,
@@ -784,7 +555,7 @@ fn method_notes(b: &Building) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{FloorKind, Foundation};
+    use crate::scenario::{Foundation, FloorKind};
 
     fn housed(b: Building) -> Scenario {
         let mut s = Scenario::default();
@@ -796,24 +567,13 @@ mod tests {
     fn tone_ground(f: f64) -> GroundOutput {
         let dt = 1e-3;
         let t: Vec<f64> = (0..4000).map(|i| i as f64 * dt).collect();
-        let v: Vec<f64> = t
-            .iter()
-            .map(|t| 1e-3 * (2.0 * std::f64::consts::PI * f * t).sin())
-            .collect();
+        let v: Vec<f64> = t.iter().map(|t| 1e-3 * (2.0 * std::f64::consts::PI * f * t).sin()).collect();
         let bands = crate::signal::third_octave_bands(4.0, 250.0);
         GroundOutput {
             band_hz: bands.iter().map(|b| b.centre).collect(),
             total_db: vec![80.0; bands.len()],
             reference_m_per_s: 1e-9,
-            time_history: Some(TimeHistory {
-                t_s: t,
-                velocity_m_per_s: v.clone(),
-                quasi_static_m_per_s: v,
-                dynamic_m_per_s: Vec::new(),
-                acceleration_m_per_s2: Vec::new(),
-                band_limits_hz: [3.5, 280.0],
-                ..Default::default()
-            }),
+            time_history: Some(TimeHistory { t_s: t, velocity_m_per_s: v.clone(), quasi_static_m_per_s: v, dynamic_m_per_s: Vec::new(), acceleration_m_per_s2: Vec::new(), band_limits_hz: [3.5, 280.0], ..Default::default() }),
             ..Default::default()
         }
     }
@@ -822,168 +582,85 @@ mod tests {
     /// table with the same key is the cached one.
     #[test]
     fn the_tabulated_gain_is_the_gain() {
-        let s = housed(Building {
-            method: BuildingMethod::Physical,
-            ..Default::default()
-        });
+        let s = housed(Building { method: BuildingMethod::Physical, ..Default::default() });
         let b = s.receiver.building.as_ref().unwrap();
-        let make = || Gain::Physical {
-            c_r: 180.0,
-            width: b.footprint.width_m,
-            f0: 20.0,
-            zeta: 0.05,
-            foundation: foundation::stiffness_for(&s, 3.5, 280.0),
-            mass_per_area: b.footprint.mass_per_area_kg_m2,
-            kinematic: Kinematic::PlaneWave,
-        };
+        let make = || Gain::Physical { c_r: 180.0, width: b.footprint.width_m, f0: 20.0, zeta: 0.05, foundation: foundation::stiffness_for(&s, 3.5, 280.0), mass_per_area: b.footprint.mass_per_area_kg_m2, kinematic: Kinematic::PlaneWave };
         let df = 0.125;
         let key = Some("the_tabulated_gain_is_the_gain".to_string());
         let bands = crate::signal::third_octave_bands(1.0, 250.0);
         let (t, direct) = (tabulated(make(), 4000, df, key.clone(), &bands), make());
-        for f in [
-            0.0, 0.125, 3.5, 19.875, 20.0, 123.375, 499.875, 0.3, 20.01, 600.0,
-        ] {
+        for f in [0.0, 0.125, 3.5, 19.875, 20.0, 123.375, 499.875, 0.3, 20.01, 600.0] {
             assert_eq!(t.at(f), direct.at(f), "{f} Hz");
         }
         // The bands narrower than 4 bins (0.5 Hz at df = 0.125 Hz: 1 … 2 Hz) carry their flat
         // steps, the same as made afresh.
-        let Gain::PerBin(table, ..) = &t else {
-            panic!("not tabulated")
-        };
-        let narrow: Vec<f64> = table
-            .narrow
-            .iter()
-            .map(|(lower, _)| Band::containing(*lower * 1.05).nominal)
-            .collect();
+        let Gain::PerBin(table, ..) = &t else { panic!("not tabulated") };
+        let narrow: Vec<f64> = table.narrow.iter().map(|(lower, _)| Band::containing(*lower * 1.05).nominal).collect();
         assert_eq!(narrow, [1.0, 1.25, 1.6, 2.0]);
         for (lower, steps) in &table.narrow {
             let band = bands.iter().find(|b| b.lower == *lower).unwrap();
             assert_eq!(*steps, flat_band_steps(&direct, band));
             assert_eq!(physical_band_steps(&t, band, None, &[]), *steps);
         }
-        let (Gain::PerBin(a, ..), Gain::PerBin(b, ..)) =
-            (&t, &tabulated(make(), 4000, df, key, &bands))
-        else {
-            panic!("not tabulated")
-        };
+        let (Gain::PerBin(a, ..), Gain::PerBin(b, ..)) = (&t, &tabulated(make(), 4000, df, key, &bands)) else { panic!("not tabulated") };
         assert!(std::sync::Arc::ptr_eq(a, b));
     }
 
     /// The table methods' floor gain walked along the bins is the gain searched at each bin.
     #[test]
     fn the_walked_band_gains_are_the_searched_ones() {
-        let s = housed(Building {
-            foundation: Foundation::Basement,
-            floor: FloorKind::Concrete,
-            floor_natural_frequency_hz: 20.0,
-            ..Default::default()
-        });
+        let s = housed(Building { foundation: Foundation::Basement, floor: FloorKind::Concrete, floor_natural_frequency_hz: 20.0, ..Default::default() });
         let bands = crate::signal::third_octave_bands(4.0, 250.0);
         let b = s.receiver.building.as_ref().unwrap();
-        let g = Gain::Bands(
-            bands
-                .iter()
-                .map(|band| table_steps(b, 20.0, band.nominal))
-                .map(|(a, f)| (10f64.powf(a / 20.0), 10f64.powf(f / 20.0)))
-                .collect(),
-            bands.iter().map(|band| band.upper).collect(),
-        );
+        let g = Gain::Bands(bands.iter().map(|band| table_steps(b, 20.0, band.nominal)).map(|(a, f)| (10f64.powf(a / 20.0), 10f64.powf(f / 20.0))).collect(), bands.iter().map(|band| band.upper).collect());
         for df in [0.0937, 0.5, 1.0, 3.3] {
             let walked = g.floor_at_bins(400, df);
             for (k, w) in walked.iter().enumerate() {
                 assert_eq!(*w, g.at_bin(k, k as f64 * df).1, "bin {k}, df {df}");
             }
         }
-        assert!(
-            g.floor_at_bins(400, 1.0).windows(2).any(|w| w[0] != w[1]),
-            "the gain changes between bands"
-        );
+        assert!(g.floor_at_bins(400, 1.0).windows(2).any(|w| w[0] != w[1]), "the gain changes between bands");
     }
 
     #[test]
     fn a_table_method_adds_its_steps_to_the_free_field_bands() {
-        let s = housed(Building {
-            foundation: Foundation::Basement,
-            floor: FloorKind::Concrete,
-            floor_natural_frequency_hz: 20.0,
-            ..Default::default()
-        });
+        let s = housed(Building { foundation: Foundation::Basement, floor: FloorKind::Concrete, floor_natural_frequency_hz: 20.0, ..Default::default() });
         let g = tone_ground(40.0);
         let out = transfer(&s, &g).unwrap().output;
         let c = &out.cases[0];
-        let i40 = g
-            .band_hz
-            .iter()
-            .position(|&f| Band::containing(f).nominal == 40.0)
-            .unwrap();
+        let i40 = g.band_hz.iter().position(|&f| Band::containing(f).nominal == 40.0).unwrap();
         // Table A.3 at 40 Hz: −7.4 dB; Table A.5 at f/f_e = 2: 3.27 dB.
-        assert!(
-            (c.foundation_step_db[i40] + 7.4).abs() < 1e-12
-                && (c.floor_step_db[i40] - 3.27).abs() < 1e-12
-        );
+        assert!((c.foundation_step_db[i40] + 7.4).abs() < 1e-12 && (c.floor_step_db[i40] - 3.27).abs() < 1e-12);
         assert!((c.floor_db[i40] - (80.0 - 7.4 + 3.27)).abs() < 1e-12);
         // The tone's amplitude in the middle of the floor record: 1 mm/s × 10^((−7.4 + 3.27)/20), to
         // the 1.4 % that the switched tone's spectral tails, given the neighbouring bands' gains, add.
         let h = out.floor_time_history.unwrap();
-        let peak = h.velocity_m_per_s[1000..3000]
-            .iter()
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!(
-            (peak / (1e-3 * 10f64.powf((-7.4 + 3.27) / 20.0)) - 1.0).abs() < 0.02,
-            "{peak}"
-        );
+        let peak = h.velocity_m_per_s[1000..3000].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((peak / (1e-3 * 10f64.powf((-7.4 + 3.27) / 20.0)) - 1.0).abs() < 0.02, "{peak}");
     }
 
     #[test]
     fn the_physical_method_passes_a_tone_through_the_closed_form_transfer() {
-        let b = Building {
-            method: BuildingMethod::Physical,
-            floor_natural_frequency_hz: 25.0,
-            floor_damping_ratio: 0.05,
-            ..Default::default()
-        };
+        let b = Building { method: BuildingMethod::Physical, floor_natural_frequency_hz: 25.0, floor_damping_ratio: 0.05, ..Default::default() };
         let s = housed(b.clone());
         let out = transfer(&s, &tone_ground(25.0)).unwrap().output;
         let c_r = s.soil[0].rayleigh_wave_speed();
         let (_, t) = physical::transfer(25.0, c_r, b.footprint.width_m, 25.0, 0.05);
         let bands = crate::signal::third_octave_bands(4.0, 250.0);
-        let k =
-            foundation::stiffness_for(&s, bands[0].lower, bands[bands.len() - 1].upper).unwrap();
+        let k = foundation::stiffness_for(&s, bands[0].lower, bands[bands.len() - 1].upper).unwrap();
         let t = t * k.response(25.0, b.footprint.mass_per_area_kg_m2);
         let h = out.floor_time_history.unwrap();
         // After the ringing in (≈ 5/(ζω) = 0.6 s), the steady amplitude is |T·sinc·K/(K − ω²M)|.
-        let peak = h.velocity_m_per_s[2000..3500]
-            .iter()
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!(
-            (peak / (1e-3 * t.norm()) - 1.0).abs() < 0.01,
-            "{peak} against {}",
-            1e-3 * t.norm()
-        );
+        let peak = h.velocity_m_per_s[2000..3500].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((peak / (1e-3 * t.norm()) - 1.0).abs() < 0.01, "{peak} against {}", 1e-3 * t.norm());
     }
 
     #[test]
     fn every_floor_frequency_is_a_case_and_the_worst_is_kept() {
-        let s = housed(Building {
-            floor: FloorKind::Timber,
-            foundation: Foundation::GroundFloor,
-            floor_natural_frequency_hz: 12.5,
-            floor_natural_frequencies_hz: vec![40.0, 12.5],
-            ..Default::default()
-        });
+        let s = housed(Building { floor: FloorKind::Timber, foundation: Foundation::GroundFloor, floor_natural_frequency_hz: 12.5, floor_natural_frequencies_hz: vec![40.0, 12.5], ..Default::default() });
         let mut g = tone_ground(40.0);
         // Free-field energy in the 40 Hz band only.
-        g.total_db = g
-            .band_hz
-            .iter()
-            .map(|&f| {
-                if Band::containing(f).nominal == 40.0 {
-                    80.0
-                } else {
-                    -100.0
-                }
-            })
-            .collect();
+        g.total_db = g.band_hz.iter().map(|&f| if Band::containing(f).nominal == 40.0 { 80.0 } else { -100.0 }).collect();
         let out = transfer(&s, &g).unwrap().output;
         assert_eq!(out.cases.len(), 2);
         // The floor resonance on the tone gives the higher KB_Fmax.
@@ -993,32 +670,12 @@ mod tests {
 
     #[test]
     fn validation_names_the_building_fields() {
-        let s = housed(Building {
-            foundation: Foundation::Piles,
-            floor_damping_ratio: 2.0,
-            ..Default::default()
-        });
+        let s = housed(Building { foundation: Foundation::Piles, floor_damping_ratio: 2.0, ..Default::default() });
         let e = s.validate();
-        assert!(
-            e.iter().any(|e| e.path == "receiver.building.foundation"),
-            "{e:?}"
-        );
-        assert!(
-            e.iter()
-                .any(|e| e.path == "receiver.building.floor_damping_ratio"
-                    && e.reason.contains("must be between")),
-            "{e:?}"
-        );
-        let direct = housed(Building {
-            din_route: DinRoute::Direct,
-            floor_natural_frequency_hz: 18.0,
-            ..Default::default()
-        });
-        assert!(direct
-            .validate()
-            .iter()
-            .any(|e| e.path == "receiver.building.floor_natural_frequency_hz"
-                && e.reason.contains("columns")));
+        assert!(e.iter().any(|e| e.path == "receiver.building.foundation"), "{e:?}");
+        assert!(e.iter().any(|e| e.path == "receiver.building.floor_damping_ratio" && e.reason.contains("must be between")), "{e:?}");
+        let direct = housed(Building { din_route: DinRoute::Direct, floor_natural_frequency_hz: 18.0, ..Default::default() });
+        assert!(direct.validate().iter().any(|e| e.path == "receiver.building.floor_natural_frequency_hz" && e.reason.contains("columns")));
         let bad = r#"{"receiver": {"building": {"method": "fta", "colour": 1}}}"#;
         assert!(Scenario::parse_valid(bad).is_err());
     }
@@ -1029,12 +686,7 @@ mod tests {
             let s = housed((p.building)());
             assert!(s.validate().is_empty(), "{}", p.key);
             let link = crate::scenario::share::encode(&s).unwrap();
-            assert_eq!(
-                crate::scenario::share::decode(&link).unwrap(),
-                s,
-                "{}",
-                p.key
-            );
+            assert_eq!(crate::scenario::share::decode(&link).unwrap(), s, "{}", p.key);
         }
     }
 
@@ -1044,11 +696,7 @@ mod tests {
     fn the_bounds_corners_give_finite_floors() {
         use crate::scenario::{FtaBuilding, Room};
         let g = tone_ground(31.5);
-        for method in [
-            BuildingMethod::Din45672_3,
-            BuildingMethod::Fta,
-            BuildingMethod::Physical,
-        ] {
+        for method in [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical] {
             for (fe, zeta, storey, lo) in [(4.0, 0.005, 0, true), (100.0, 0.5, 50, false)] {
                 let b = Building {
                     method,
@@ -1056,55 +704,21 @@ mod tests {
                     floor_damping_ratio: zeta,
                     storey,
                     fta_building: FtaBuilding::FoundationInRock,
-                    fta_analysis: if lo {
-                        FtaAnalysis::General
-                    } else {
-                        FtaAnalysis::Detailed
-                    },
+                    fta_analysis: if lo { FtaAnalysis::General } else { FtaAnalysis::Detailed },
                     room: if lo {
-                        Room {
-                            volume_m3: 5.0,
-                            reverberation_time_s: 5.0,
-                            absorption_m2: Some(0.5),
-                            floor_area_m2: 2000.0,
-                            radiation_efficiency: 2.0,
-                        }
+                        Room { volume_m3: 5.0, reverberation_time_s: 5.0, absorption_m2: Some(0.5), floor_area_m2: 2000.0, radiation_efficiency: 2.0 }
                     } else {
-                        Room {
-                            volume_m3: 5000.0,
-                            reverberation_time_s: 0.1,
-                            absorption_m2: None,
-                            floor_area_m2: 2.0,
-                            radiation_efficiency: 0.01,
-                        }
+                        Room { volume_m3: 5000.0, reverberation_time_s: 0.1, absorption_m2: None, floor_area_m2: 2.0, radiation_efficiency: 0.01 }
                     },
-                    footprint: crate::scenario::Footprint {
-                        length_m: if lo { 1.0 } else { 200.0 },
-                        width_m: if lo { 1.0 } else { 200.0 },
-                        mass_per_area_kg_m2: if lo { 0.0 } else { 5e4 },
-                    },
+                    footprint: crate::scenario::Footprint { length_m: if lo { 1.0 } else { 200.0 }, width_m: if lo { 1.0 } else { 200.0 }, mass_per_area_kg_m2: if lo { 0.0 } else { 5e4 } },
                     ..Default::default()
                 };
                 let s = housed(b);
-                assert!(
-                    s.validate().is_empty(),
-                    "{method:?} {fe}: {:?}",
-                    s.validate()
-                );
+                assert!(s.validate().is_empty(), "{method:?} {fe}: {:?}", s.validate());
                 let out = transfer(&s, &g).unwrap().output;
                 let c = &out.cases[0];
-                assert!(
-                    c.floor_db.iter().chain(&c.room_db).all(|v| v.is_finite()),
-                    "{method:?} {fe}"
-                );
-                assert!(
-                    out.floor_time_history
-                        .unwrap()
-                        .velocity_m_per_s
-                        .iter()
-                        .all(|v| v.is_finite()),
-                    "{method:?} {fe}"
-                );
+                assert!(c.floor_db.iter().chain(&c.room_db).all(|v| v.is_finite()), "{method:?} {fe}");
+                assert!(out.floor_time_history.unwrap().velocity_m_per_s.iter().all(|v| v.is_finite()), "{method:?} {fe}");
                 assert!(floor_history_at(&s, g.time_history.as_ref().unwrap(), None).is_some());
             }
         }

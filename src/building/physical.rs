@@ -22,11 +22,7 @@ pub fn transmissibility(f: f64, f0: f64, zeta: f64) -> Complex64 {
 /// centre: sin(kw/2)/(kw/2) (rigid, massless foundation: kinematic interaction only).
 pub fn kinematic_average(k: f64, w: f64) -> f64 {
     let x = 0.5 * k * w;
-    if x.abs() < 1e-8 {
-        1.0
-    } else {
-        x.sin() / x
-    }
+    if x.abs() < 1e-8 { 1.0 } else { x.sin() / x }
 }
 
 /// The foundation and floor velocity per free-field velocity at f [Hz], with the surface wave's speed
@@ -38,11 +34,7 @@ pub fn transfer(f: f64, c_r: f64, width_m: f64, f0: f64, zeta: f64) -> (f64, Com
 
 /// Reverberant sound pressure per floor velocity in a room [Pa s/m]: the floor radiates
 /// W = ρc S σ ⟨v²⟩; the diffuse field holds ⟨p²⟩ = 4 ρc W / A, so p/v = ρc √(4 S σ / A).
-pub fn pressure_per_velocity(
-    floor_area_m2: f64,
-    radiation_efficiency: f64,
-    absorption_m2: f64,
-) -> f64 {
+pub fn pressure_per_velocity(floor_area_m2: f64, radiation_efficiency: f64, absorption_m2: f64) -> f64 {
     AIR_IMPEDANCE * (4.0 * floor_area_m2 * radiation_efficiency / absorption_m2).sqrt()
 }
 
@@ -80,23 +72,9 @@ mod tests {
     #[test]
     fn a_weighting_matches_iec_61672_1_table_3() {
         // IEC 61672-1:2013 Table 3, nominal frequencies (exact base-10 frequencies give these to 0.05 dB).
-        for (n, want) in [
-            (10.0f64, -70.4),
-            (16.0, -56.7),
-            (20.0, -50.5),
-            (25.0, -44.7),
-            (31.5, -39.4),
-            (63.0, -26.2),
-            (125.0, -16.1),
-            (250.0, -8.6),
-            (1000.0, 0.0),
-        ] {
+        for (n, want) in [(10.0f64, -70.4), (16.0, -56.7), (20.0, -50.5), (25.0, -44.7), (31.5, -39.4), (63.0, -26.2), (125.0, -16.1), (250.0, -8.6), (1000.0, 0.0)] {
             let exact = 10f64.powf((10.0 * n.log10()).round() / 10.0);
-            assert!(
-                (a_weighting_db(exact) - want).abs() < 0.06,
-                "{n} Hz: {}",
-                a_weighting_db(exact)
-            );
+            assert!((a_weighting_db(exact) - want).abs() < 0.06, "{n} Hz: {}", a_weighting_db(exact));
         }
     }
 

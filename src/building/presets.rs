@@ -6,10 +6,7 @@
 //! a basement and four concrete storeys (0.2 m slabs 5 kN/m², walls ≈ 3 kN/m², 0.6 kN/m² imposed)
 //! ≈ 43 kN/m² (4400 kg/m²); six office storeys on piles ≈ 51 kN/m² (5200 kg/m²).
 
-use crate::scenario::{
-    Building, BuildingMethod, DinRoute, FloorKind, Footprint, Foundation, FtaAnalysis, FtaBuilding,
-    Room,
-};
+use crate::scenario::{Building, BuildingMethod, DinRoute, FloorKind, Footprint, Foundation, FtaAnalysis, FtaBuilding, Room};
 
 /// A named building.
 pub struct BuildingPreset {
@@ -78,10 +75,7 @@ pub const BUILDING_PRESETS: [BuildingPreset; 3] = [
 
 /// The preset with this key.
 pub fn building_preset(key: &str) -> Option<Building> {
-    BUILDING_PRESETS
-        .iter()
-        .find(|p| p.key == key)
-        .map(|p| (p.building)())
+    BUILDING_PRESETS.iter().find(|p| p.key == key).map(|p| (p.building)())
 }
 
 /// The preset keys, for messages.

@@ -5,8 +5,8 @@ use super::hertz;
 use super::integrate::Profile;
 use super::system::{ContactInput, Excitation};
 use crate::error::ChainError;
-use crate::geometry::GeometryOutput;
 use crate::interp::lerp;
+use crate::geometry::GeometryOutput;
 use crate::scenario::{HertzLaw, RunningDirection, Scenario};
 
 /// Gap used where the geometry gives none (the rail part is absent there) [m].
@@ -28,29 +28,16 @@ pub fn plain_hertz_constant(s: &Scenario, geometry: Option<&GeometryOutput>) -> 
     };
     let c = match &s.contact.law {
         HertzLaw::Constant { hertz_constant } => *hertz_constant,
-        HertzLaw::Radii {
-            rail_transverse_radius,
-            wheel_transverse_radius,
-        } => from_radii(
-            *rail_transverse_radius,
-            *wheel_transverse_radius,
-            "contact.law",
-        ),
+        HertzLaw::Radii { rail_transverse_radius, wheel_transverse_radius } => {
+            from_radii(*rail_transverse_radius, *wheel_transverse_radius, "contact.law")
+        }
         HertzLaw::LocalRadii => match geometry.and_then(|g| entry_radii(s, g)) {
             Some((rail, wheel)) => from_radii(rail, wheel, "plain-rail contact"),
             None => {
-                let HertzLaw::Radii {
-                    rail_transverse_radius,
-                    wheel_transverse_radius,
-                } = HertzLaw::default()
-                else {
+                let HertzLaw::Radii { rail_transverse_radius, wheel_transverse_radius } = HertzLaw::default() else {
                     return (f64::NAN, warnings);
                 };
-                let c = from_radii(
-                    rail_transverse_radius,
-                    wheel_transverse_radius,
-                    "contact.law",
-                );
+                let c = from_radii(rail_transverse_radius, wheel_transverse_radius, "contact.law");
                 warnings.push("local radii are not available on plain rail; the default radii were used for the linearisation".into());
                 c
             }
@@ -72,10 +59,7 @@ fn entry_radii(s: &Scenario, g: &GeometryOutput) -> Option<(f64, Option<f64>)> {
         .iter()
         .filter(|c| c.gap_m.get(k).is_some_and(|v| v.is_finite()))
         .min_by(|a, b| a.gap_m[k].total_cmp(&b.gap_m[k]))?;
-    let (r, w) = (
-        *c.rail_transverse_radius_m.get(k)?,
-        *c.wheel_transverse_radius_m.get(k)?,
-    );
+    let (r, w) = (*c.rail_transverse_radius_m.get(k)?, *c.wheel_transverse_radius_m.get(k)?);
     (r.is_finite() && r != 0.0).then_some((r, (w.is_finite() && w != 0.0).then_some(w)))
 }
 
@@ -87,23 +71,14 @@ fn profile(x: &[f64], v: &[f64]) -> Option<Profile> {
     }
     let (x0, x1) = (x[0], x[n - 1]);
     let dx = (x1 - x0) / (n - 1) as f64;
-    let uniform = x
-        .iter()
-        .enumerate()
-        .all(|(i, xi)| (xi - (x0 + i as f64 * dx)).abs() <= 1e-6 * dx);
+    let uniform = x.iter().enumerate().all(|(i, xi)| (xi - (x0 + i as f64 * dx)).abs() <= 1e-6 * dx);
     if uniform {
         return Profile::uniform(x0, dx, v.to_vec());
     }
-    if x.windows(2)
-        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
-    {
+    if x.windows(2).any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)) {
         return None;
     }
-    let step = x
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min)
-        .max((x1 - x0) / 200_000.0);
+    let step = x.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min).max((x1 - x0) / 200_000.0);
     let m = ((x1 - x0) / step).ceil() as usize + 1;
     let mut j = 0;
     let values = (0..m)
@@ -121,21 +96,14 @@ fn profile(x: &[f64], v: &[f64]) -> Option<Profile> {
 
 /// The excitation of the leading wheelset from the geometry stage: one rail-1 contact per rail part
 /// with its gap (and, for `LocalRadii`, its Hertz constant) along x; plain rail on rail 2.
-pub fn excitation_from_geometry(
-    s: &Scenario,
-    g: &GeometryOutput,
-) -> Result<(Excitation, Vec<String>), ChainError> {
+pub fn excitation_from_geometry(s: &Scenario, g: &GeometryOutput) -> Result<(Excitation, Vec<String>), ChainError> {
     let err = |m: String| ChainError::stage("dynamics", m);
     let n = g.x_m.len();
     if n < 2 || g.x_m.iter().any(|x| !x.is_finite()) {
-        return Err(err(format!(
-            "the geometry has {n} positions; at least 2 finite ones are needed"
-        )));
+        return Err(err(format!("the geometry has {n} positions; at least 2 finite ones are needed")));
     }
     if g.contacts.is_empty() {
-        return Err(err(
-            "the geometry has no contact on the crossing rail".into()
-        ));
+        return Err(err("the geometry has no contact on the crossing rail".into()));
     }
     let (c_plain, mut warnings) = plain_hertz_constant(s, Some(g));
     if !(c_plain.is_finite() && c_plain > 0.0) {
@@ -145,66 +113,36 @@ pub fn excitation_from_geometry(
     let mut rail1 = Vec::new();
     let mut clamped = 0usize;
     for c in &g.contacts {
-        let gap: Vec<f64> = c
-            .gap_m
-            .iter()
-            .map(|v| if v.is_finite() { *v } else { NO_CONTACT_GAP })
-            .collect();
-        let gap = profile(&g.x_m, &gap).ok_or_else(|| {
-            err(format!(
-                "contact \"{}\": gap_m must have one value per position of an increasing x_m",
-                c.name
-            ))
-        })?;
+        let gap: Vec<f64> = c.gap_m.iter().map(|v| if v.is_finite() { *v } else { NO_CONTACT_GAP }).collect();
+        let gap = profile(&g.x_m, &gap)
+            .ok_or_else(|| err(format!("contact \"{}\": gap_m must have one value per position of an increasing x_m", c.name)))?;
         let hertz_constant = match s.contact.law {
             HertzLaw::LocalRadii => {
-                let radii = c
-                    .rail_transverse_radius_m
-                    .iter()
-                    .zip(&c.wheel_transverse_radius_m);
+                let radii = c.rail_transverse_radius_m.iter().zip(&c.wheel_transverse_radius_m);
                 let ch: Vec<f64> = radii
                     .map(|(r, w)| {
                         if !(r.is_finite() && *r != 0.0) {
                             return c_plain;
                         }
                         let wheel = (w.is_finite() && *w != 0.0).then_some(*w);
-                        let (v, cl) =
-                            hertz::hertz_constant_tabulated(s.vehicle.wheel_radius, *r, wheel, es);
+                        let (v, cl) = hertz::hertz_constant_tabulated(s.vehicle.wheel_radius, *r, wheel, es);
                         clamped += usize::from(cl);
                         v
                     })
                     .collect();
                 profile(&g.x_m, &ch).ok_or_else(|| {
-                    err(format!(
-                        "contact \"{}\": local radii must have one value per position",
-                        c.name
-                    ))
+                    err(format!("contact \"{}\": local radii must have one value per position", c.name))
                 })?
             }
             _ => Profile::constant(c_plain),
         };
-        rail1.push(ContactInput {
-            name: c.name.clone(),
-            gap,
-            hertz_constant,
-        });
+        rail1.push(ContactInput { name: c.name.clone(), gap, hertz_constant });
     }
     if clamped > 0 {
         warnings.push(format!("{clamped} local contact(s) were too flat or conformal for Hertz theory; their curvature was clamped"));
     }
-    let rail2 = ContactInput {
-        name: "rail".into(),
-        gap: Profile::constant(0.0),
-        hertz_constant: Profile::constant(c_plain),
-    };
-    Ok((
-        Excitation {
-            rail1,
-            rail2,
-            x_range: [g.x_m[0], g.x_m[n - 1]],
-        },
-        warnings,
-    ))
+    let rail2 = ContactInput { name: "rail".into(), gap: Profile::constant(0.0), hertz_constant: Profile::constant(c_plain) };
+    Ok((Excitation { rail1, rail2, x_range: [g.x_m[0], g.x_m[n - 1]] }, warnings))
 }
 
 #[cfg(test)]

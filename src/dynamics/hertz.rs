@@ -39,9 +39,7 @@ fn eccentricity(ratio: f64) -> f64 {
         return 0.0;
     }
     // Parametrise by b/a = sqrt(1 − e²) ∈ (0, 1): the ratio grows as b/a falls.
-    let ba = crate::roots::bisect(1e-9, 1.0, 0.0, |ba| {
-        curvature_ratio((1.0 - ba * ba).sqrt()) > ratio
-    });
+    let ba = crate::roots::bisect(1e-9, 1.0, 0.0, |ba| curvature_ratio((1.0 - ba * ba).sqrt()) > ratio);
     (1.0 - ba * ba).sqrt()
 }
 
@@ -80,9 +78,7 @@ pub fn shape_factor(ratio: f64) -> f64 {
         (ln_ratio, g)
     });
     let x = ratio.max(1.0).ln();
-    crate::interp::bracket(ln_ratio, x)
-        .held(g)
-        .unwrap_or(f64::NAN)
+    crate::interp::bracket(ln_ratio, x).held(g).unwrap_or(f64::NAN)
 }
 
 /// Contact modulus E* = E / (2(1 − ν²)) for two bodies of the same steel [Pa].
@@ -103,13 +99,7 @@ pub fn hertz_constant(
     wheel_transverse_radius: Option<f64>,
     e_star: f64,
 ) -> (f64, bool) {
-    hertz_constant_with(
-        rolling_radius,
-        rail_transverse_radius,
-        wheel_transverse_radius,
-        e_star,
-        shape_factor_exact,
-    )
+    hertz_constant_with(rolling_radius, rail_transverse_radius, wheel_transverse_radius, e_star, shape_factor_exact)
 }
 
 /// As [`hertz_constant`], from the table of [`shape_factor`] (for many evaluations).
@@ -119,13 +109,7 @@ pub fn hertz_constant_tabulated(
     wheel_transverse_radius: Option<f64>,
     e_star: f64,
 ) -> (f64, bool) {
-    hertz_constant_with(
-        rolling_radius,
-        rail_transverse_radius,
-        wheel_transverse_radius,
-        e_star,
-        shape_factor,
-    )
+    hertz_constant_with(rolling_radius, rail_transverse_radius, wheel_transverse_radius, e_star, shape_factor)
 }
 
 fn hertz_constant_with(
@@ -143,11 +127,7 @@ fn hertz_constant_with(
         curv = 2.0 * MIN_TRANSVERSE_CURVATURE;
     }
     let b_trans = 0.5 * curv;
-    let (a_min, a_max) = if a_long < b_trans {
-        (a_long, b_trans)
-    } else {
-        (b_trans, a_long)
-    };
+    let (a_min, a_max) = if a_long < b_trans { (a_long, b_trans) } else { (b_trans, a_long) };
     (e_star * shape(a_max / a_min) / a_min.sqrt(), clamped)
 }
 

@@ -20,22 +20,14 @@ pub struct Profile {
 impl Profile {
     /// The same value everywhere.
     pub fn constant(v: f64) -> Self {
-        Self {
-            x0: 0.0,
-            inv_dx: 1.0,
-            values: vec![v],
-        }
+        Self { x0: 0.0, inv_dx: 1.0, values: vec![v] }
     }
 
     /// Samples `values` at x0, x0 + dx, …; `None` unless dx > 0 and there is at least one finite value
     /// everywhere.
     pub fn uniform(x0: f64, dx: f64, values: Vec<f64>) -> Option<Self> {
         (dx > 0.0 && x0.is_finite() && !values.is_empty() && values.iter().all(|v| v.is_finite()))
-            .then(|| Self {
-                x0,
-                inv_dx: 1.0 / dx,
-                values,
-            })
+            .then(|| Self { x0, inv_dx: 1.0 / dx, values })
     }
 
     /// Linear interpolation at x.
@@ -191,12 +183,7 @@ impl Engine {
         }
         let contacts = contacts
             .iter()
-            .map(|c| EngineContact {
-                d: c.relative(),
-                gap: c.gap.clone(),
-                c_h: c.hertz_constant.clone(),
-                law: c.law,
-            })
+            .map(|c| EngineContact { d: c.relative(), gap: c.gap.clone(), c_h: c.hertz_constant.clone(), law: c.law })
             .collect();
         Some(Self {
             n,
@@ -221,18 +208,12 @@ impl Engine {
     }
 
     fn penetration(c: &EngineContact, z: &[f64], x: f64) -> f64 {
-        c.d.iter()
-            .map(|&(i, a)| a * z.get(i).copied().unwrap_or(0.0))
-            .sum::<f64>()
-            - c.gap.at(x)
+        c.d.iter().map(|&(i, a)| a * z.get(i).copied().unwrap_or(0.0)).sum::<f64>() - c.gap.at(x)
     }
 
     /// Contact forces [N] for displacements `z` at position x.
     pub fn contact_forces(&self, z: &[f64], x: f64) -> Vec<f64> {
-        self.contacts
-            .iter()
-            .map(|c| contact_force(c.law, &c.c_h, Self::penetration(c, z, x), x))
-            .collect()
+        self.contacts.iter().map(|c| contact_force(c.law, &c.c_h, Self::penetration(c, z, x), x)).collect()
     }
 
     /// Static equilibrium K_static z + Σ F_c(δ_c) d_c = load at position x, by Newton's method with a
@@ -266,10 +247,7 @@ impl Engine {
                     }
                 }
             }
-            let step = j
-                .lu()
-                .solve(&r)
-                .ok_or("singular static stiffness: a body is not supported")?;
+            let step = j.lu().solve(&r).ok_or("singular static stiffness: a body is not supported")?;
             let norm0 = r.amax();
             let mut lambda = 1.0;
             let mut accepted = false;
@@ -294,10 +272,7 @@ impl Engine {
         if r.amax() < 1e-8 * scale {
             return Ok(z.as_slice().to_vec());
         }
-        Err(format!(
-            "static equilibrium did not converge (residual {:.3e} N)",
-            r.amax()
-        ))
+        Err(format!("static equilibrium did not converge (residual {:.3e} N)", r.amax()))
     }
 
     /// Sets the springs set at equilibrium to their length at `z` (the static solution): adds
@@ -336,25 +311,14 @@ impl Engine {
                 dv[i] -= force * a;
             }
         }
-        for ((acc, im), (d, v)) in dv
-            .iter_mut()
-            .zip(&self.inv_mass)
-            .zip(dz.iter_mut().zip(&y[n..]))
-        {
+        for ((acc, im), (d, v)) in dv.iter_mut().zip(&self.inv_mass).zip(dz.iter_mut().zip(&y[n..])) {
             *acc *= im;
             *d = *v;
         }
     }
 
     /// Integrates `steps` RK4 steps of `dt` from displacements `z0` at rest, recording every step.
-    pub fn run(
-        &self,
-        z0: &[f64],
-        motion: Motion,
-        dt: f64,
-        steps: usize,
-        tracked: &[Point],
-    ) -> Record {
+    pub fn run(&self, z0: &[f64], motion: Motion, dt: f64, steps: usize, tracked: &[Point]) -> Record {
         self.run_with_progress(z0, motion, dt, steps, tracked, &mut |_| {})
     }
 
@@ -375,13 +339,7 @@ impl Engine {
         for (a, b) in y.iter_mut().zip(z0) {
             *a = *b;
         }
-        let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
-            vec![0.0; m],
-            vec![0.0; m],
-            vec![0.0; m],
-            vec![0.0; m],
-            vec![0.0; m],
-        );
+        let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
         let mut f = vec![0.0; nc];
         let mut rec = Record {
             dt,

@@ -34,10 +34,7 @@ impl Point {
 
     /// The displacement of the point for DOF values `q`.
     pub fn value(&self, q: &[f64]) -> f64 {
-        self.0
-            .iter()
-            .map(|&(i, c)| c * q.get(i).copied().unwrap_or(0.0))
-            .sum()
+        self.0.iter().map(|&(i, c)| c * q.get(i).copied().unwrap_or(0.0)).sum()
     }
 }
 
@@ -73,25 +70,13 @@ impl ModelBuilder {
 
     /// A spring k [N/m] and damper c [N s/m] between points a and b (or the ground).
     pub fn spring(&mut self, a: Point, b: Option<Point>, k: f64, c: f64) {
-        self.elements.push(Element {
-            a,
-            b,
-            k,
-            c,
-            set_at_equilibrium: false,
-        });
+        self.elements.push(Element { a, b, k, c, set_at_equilibrium: false });
     }
 
     /// A spring–damper whose length is set at the static equilibrium, so that it carries no static
     /// force: only displacements from equilibrium load it (a suspension to a body held fixed).
     pub fn spring_set_at_equilibrium(&mut self, a: Point, b: Option<Point>, k: f64, c: f64) {
-        self.elements.push(Element {
-            a,
-            b,
-            k,
-            c,
-            set_at_equilibrium: true,
-        });
+        self.elements.push(Element { a, b, k, c, set_at_equilibrium: true });
     }
 
     /// A constant downward force [N] at a point (e.g. the weight of a body held fixed).
@@ -182,10 +167,7 @@ impl LinearModel {
         let n = self.len();
         DMatrix::from_fn(n, n, |i, j| {
             let m = if i == j { self.mass[i] } else { 0.0 };
-            Complex64::new(
-                self.stiffness[(i, j)] - omega * omega * m,
-                omega * self.damping[(i, j)],
-            )
+            Complex64::new(self.stiffness[(i, j)] - omega * omega * m, omega * self.damping[(i, j)])
         })
     }
 
@@ -216,15 +198,7 @@ impl LinearModel {
 pub fn receptance_of(d: DMatrix<Complex64>, points: &[Point]) -> Option<DMatrix<Complex64>> {
     let n = d.nrows();
     let t = DMatrix::from_fn(n, points.len(), |i, j| {
-        Complex64::new(
-            points[j]
-                .0
-                .iter()
-                .filter(|(k, _)| *k == i)
-                .map(|(_, c)| c)
-                .sum(),
-            0.0,
-        )
+        Complex64::new(points[j].0.iter().filter(|(k, _)| *k == i).map(|(_, c)| c).sum(), 0.0)
     });
     let x = d.lu().solve(&t)?;
     let h = t.transpose() * x;
@@ -248,10 +222,7 @@ mod tests {
         for w in [0.0, 10.0, 60.0, 300.0] {
             let h = m.receptance(&[Point::dof(c)], w).unwrap()[(0, 0)];
             let want = 1.0 / (k2 - w * w * m2 - k2 * k2 / (k1 + k2 - w * w * m1));
-            assert!(
-                (h.re - want).abs() < 1e-12 * want.abs().max(1e-6),
-                "{w}: {h} vs {want}"
-            );
+            assert!((h.re - want).abs() < 1e-12 * want.abs().max(1e-6), "{w}: {h} vs {want}");
         }
         // Natural frequencies from the 2×2 characteristic equation.
         let f = m.natural_frequencies();

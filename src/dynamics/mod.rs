@@ -101,11 +101,7 @@ pub fn run(s: &Scenario, geometry: &GeometryOutput) -> Result<ContactOutput, Cha
 }
 
 /// [`run`], reporting the fraction of the time steps integrated (0..1).
-pub fn run_with_progress(
-    s: &Scenario,
-    geometry: &GeometryOutput,
-    progress: &mut dyn FnMut(f64),
-) -> Result<ContactOutput, ChainError> {
+pub fn run_with_progress(s: &Scenario, geometry: &GeometryOutput, progress: &mut dyn FnMut(f64)) -> Result<ContactOutput, ChainError> {
     let (exc, mut warnings) = excitation_from_geometry(s, geometry)?;
     let mut out = simulate_with_progress(s, &exc, progress)?;
     warnings.append(&mut out.warnings);
@@ -125,26 +121,16 @@ pub fn model_options(s: &Scenario, plain_hertz_constant: f64) -> ModelOptions {
 }
 
 /// The sampling of stage 1: (time step [s], highest natural frequency [Hz]).
-pub fn time_step(
-    s: &Scenario,
-    model: &system::StageModel,
-    opts: &ModelOptions,
-) -> Result<(f64, f64), ChainError> {
+pub fn time_step(s: &Scenario, model: &system::StageModel, opts: &ModelOptions) -> Result<(f64, f64), ChainError> {
     let f_max = model.highest_frequency(opts, IMPACT_FACTOR);
     if let Some(dt) = s.numerics.dynamics.time_step {
         return Ok((dt, f_max));
     }
     if !(f_max.is_finite() && f_max > 0.0) {
-        return Err(ChainError::stage(
-            "dynamics",
-            "could not find the highest natural frequency of the model",
-        ));
+        return Err(ChainError::stage("dynamics", "could not find the highest natural frequency of the model"));
     }
     // The rule is the scenario's (numerics.rs), which the cost model applies to its estimate of f_max.
-    Ok((
-        s.numerics.dynamics.time_step_s(f_max, model.damping_rate()),
-        f_max,
-    ))
+    Ok((s.numerics.dynamics.time_step_s(f_max, model.damping_rate()), f_max))
 }
 
 /// Stage 1 over a given excitation (a crossing, plain rail, or a test roughness).
@@ -153,18 +139,12 @@ pub fn simulate(s: &Scenario, exc: &Excitation) -> Result<ContactOutput, ChainEr
 }
 
 /// [`simulate`], reporting the fraction of the time steps integrated (0..1).
-pub fn simulate_with_progress(
-    s: &Scenario,
-    exc: &Excitation,
-    progress: &mut dyn FnMut(f64),
-) -> Result<ContactOutput, ChainError> {
+pub fn simulate_with_progress(s: &Scenario, exc: &Excitation, progress: &mut dyn FnMut(f64)) -> Result<ContactOutput, ChainError> {
     let err = |m: String| ChainError::stage("dynamics", m);
     let c_h = exc.rail2.hertz_constant.at(exc.x_range[0]);
     let opts = model_options(s, c_h);
     let mut model = system::assemble(&s.vehicle, &s.track.moving_with_measures(), &opts, exc)
-        .ok_or_else(|| {
-            err("every mass and inertia of the vehicle and track must be positive".into())
-        })?;
+        .ok_or_else(|| err("every mass and inertia of the vehicle and track must be positive".into()))?;
     let (dt, f_max) = time_step(s, &model, &opts)?;
     let d = &s.numerics.dynamics;
     let [xa, xb] = exc.x_range;
@@ -179,42 +159,17 @@ pub fn simulate_with_progress(
             "the record would need {steps:.0} time steps (at most {MAX_STEPS}); raise the speed or shorten the crossing region"
         )));
     }
-    let z0 = model
-        .engine
-        .static_equilibrium(x0, opts.linear_stiffness())
-        .map_err(err)?;
+    let z0 = model.engine.static_equilibrium(x0, opts.linear_stiffness()).map_err(err)?;
     model.engine.set_equilibrium(&z0);
     let wheel = model.vehicle.contacts[0][0].clone();
-    let rec = model.engine.run_with_progress(
-        &z0,
-        Motion { x0, velocity },
-        dt,
-        steps as usize,
-        std::slice::from_ref(&wheel),
-        progress,
-    );
+    let rec = model.engine.run_with_progress(&z0, Motion { x0, velocity }, dt, steps as usize, std::slice::from_ref(&wheel), progress);
 
-    let rail1: Vec<&Vec<f64>> = model
-        .rail1
-        .iter()
-        .filter_map(|&i| rec.forces.get(i))
-        .collect();
+    let rail1: Vec<&Vec<f64>> = model.rail1.iter().filter_map(|&i| rec.forces.get(i)).collect();
     let n = rec.t.len();
-    let f1: Vec<f64> = (0..n)
-        .map(|k| rail1.iter().map(|f| f.get(k).copied().unwrap_or(0.0)).sum())
-        .collect();
+    let f1: Vec<f64> = (0..n).map(|k| rail1.iter().map(|f| f.get(k).copied().unwrap_or(0.0)).sum()).collect();
     let f2 = rec.forces.get(model.rail2).cloned().unwrap_or_default();
-    let w0 = rec
-        .tracked
-        .first()
-        .and_then(|w| w.first())
-        .copied()
-        .unwrap_or(0.0);
-    let wheel_displacement_m = rec
-        .tracked
-        .first()
-        .map(|w| w.iter().map(|z| z - w0).collect())
-        .unwrap_or_default();
+    let w0 = rec.tracked.first().and_then(|w| w.first()).copied().unwrap_or(0.0);
+    let wheel_displacement_m = rec.tracked.first().map(|w| w.iter().map(|z| z - w0).collect()).unwrap_or_default();
     let mut loss_of_contact = Vec::new();
     let mut loss_of_contact_rail = Vec::new();
     for (rail, f) in [(1u8, &f1), (2u8, &f2)] {
@@ -235,10 +190,7 @@ pub fn simulate_with_progress(
             lost * 1e3
         ));
     }
-    let static_contact_force_n = [
-        f1.first().copied().unwrap_or(0.0),
-        f2.first().copied().unwrap_or(0.0),
-    ];
+    let static_contact_force_n = [f1.first().copied().unwrap_or(0.0), f2.first().copied().unwrap_or(0.0)];
     Ok(ContactOutput {
         peak_force_n: f1.iter().copied().fold(0.0, f64::max),
         t_s: rec.t,

@@ -21,10 +21,7 @@ pub fn v_dip(wing_slope: f64, nose_drop: f64, nose_slope: f64) -> GeometryOutput
             x => wing_slope * x,
         })
         .collect();
-    let nose: Vec<f64> = x
-        .iter()
-        .map(|x| (nose_drop - nose_slope * x).max(0.0))
-        .collect();
+    let nose: Vec<f64> = x.iter().map(|x| (nose_drop - nose_slope * x).max(0.0)).collect();
     let path = |name: &str, gap: Vec<f64>| ContactPath {
         name: name.into(),
         contact_y_m: vec![0.0; n],
@@ -34,12 +31,7 @@ pub fn v_dip(wing_slope: f64, nose_drop: f64, nose_slope: f64) -> GeometryOutput
         ..ContactPath::default()
     };
     let trajectory = wing.iter().zip(&nose).map(|(a, b)| a.min(*b)).collect();
-    GeometryOutput {
-        x_m: x,
-        trajectory_m: trajectory,
-        contacts: vec![path("wing", wing), path("nose", nose)],
-        ..GeometryOutput::default()
-    }
+    GeometryOutput { x_m: x, trajectory_m: trajectory, contacts: vec![path("wing", wing), path("nose", nose)], ..GeometryOutput::default() }
 }
 
 /// A UK-like dip: the wheel falls at tan γ / N = 7.2 mrad along the wing rail (S1002 on 1:9.25), the
@@ -56,16 +48,8 @@ mod tests {
     #[test]
     fn dip_depth_and_transfer_point() {
         let g = uk_like_dip();
-        let (i, d) = g
-            .trajectory_m
-            .iter()
-            .enumerate()
-            .fold((0, 0.0), |a, (i, v)| if *v > a.1 { (i, *v) } else { a });
-        assert!(
-            (g.x_m[i] - 0.003 / 0.0132).abs() < 0.002 && (d - 0.0072 * 0.003 / 0.0132).abs() < 2e-5,
-            "{} {d}",
-            g.x_m[i]
-        );
+        let (i, d) = g.trajectory_m.iter().enumerate().fold((0, 0.0), |a, (i, v)| if *v > a.1 { (i, *v) } else { a });
+        assert!((g.x_m[i] - 0.003 / 0.0132).abs() < 0.002 && (d - 0.0072 * 0.003 / 0.0132).abs() < 2e-5, "{} {d}", g.x_m[i]);
         assert_eq!(g.trajectory_m[0], 0.0);
         assert_eq!(*g.trajectory_m.last().unwrap(), 0.0);
     }

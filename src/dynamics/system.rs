@@ -5,11 +5,11 @@
 //! consistent with eq. (1), which relates the forces of one wheelset to a roughness under that
 //! wheelset only, while the bogie and car body still see every wheelset's support.
 
-use super::hertz;
 use super::integrate::{ContactElement, ContactLaw, Engine, Profile};
 use super::linear::{LinearModel, ModelBuilder, Point};
 use super::track::{add_track, TrackLayout};
 use super::vehicle::{add_vehicle, VehicleLayout};
+use super::hertz;
 use crate::scenario::{CarBody, ContactModel, MovingTrack, Vehicle, VehicleDofs};
 
 /// A rail-1 or rail-2 contact of the leading wheelset: its gap and Hertz constant along x.
@@ -42,11 +42,7 @@ impl Excitation {
             gap: Profile::constant(0.0),
             hertz_constant: Profile::constant(hertz_constant),
         };
-        Self {
-            rail1: vec![plain("rail")],
-            rail2: plain("rail"),
-            x_range: [x0, x1],
-        }
+        Self { rail1: vec![plain("rail")], rail2: plain("rail"), x_range: [x0, x1] }
     }
 }
 
@@ -84,22 +80,11 @@ pub struct StageModel {
 }
 
 /// Builds the model; `None` if a mass or inertia is not positive.
-pub fn assemble(
-    v: &Vehicle,
-    t: &MovingTrack,
-    opts: &ModelOptions,
-    exc: &Excitation,
-) -> Option<StageModel> {
+pub fn assemble(v: &Vehicle, t: &MovingTrack, opts: &ModelOptions, exc: &Excitation) -> Option<StageModel> {
     let mut b = ModelBuilder::default();
     let vehicle = add_vehicle(&mut b, v, opts.dofs, opts.body);
-    let tracks: [TrackLayout; 4] = std::array::from_fn(|j| {
-        add_track(
-            &mut b,
-            t,
-            v.contact_semi_spacing,
-            &format!("track{}.", j + 1),
-        )
-    });
+    let tracks: [TrackLayout; 4] =
+        std::array::from_fn(|j| add_track(&mut b, t, v.contact_semi_spacing, &format!("track{}.", j + 1)));
     let model = b.build();
     let law = match opts.contact {
         ContactModel::Hertz => ContactLaw::Hertz,
@@ -140,15 +125,7 @@ pub fn assemble(
         }
     }
     let engine = Engine::new(&model, &contacts)?;
-    Some(StageModel {
-        model,
-        vehicle,
-        tracks,
-        contacts,
-        rail1,
-        rail2,
-        engine,
-    })
+    Some(StageModel { model, vehicle, tracks, contacts, rail1, rail2, engine })
 }
 
 impl StageModel {
@@ -157,12 +134,7 @@ impl StageModel {
     pub fn damping_rate(&self) -> f64 {
         let m = &self.model;
         (0..m.mass.len())
-            .map(|i| {
-                (0..m.mass.len())
-                    .map(|j| m.damping[(i, j)].abs())
-                    .sum::<f64>()
-                    / m.mass[i]
-            })
+            .map(|i| (0..m.mass.len()).map(|j| m.damping[(i, j)].abs()).sum::<f64>() / m.mass[i])
             .filter(|r| r.is_finite())
             .fold(0.0, f64::max)
     }
@@ -170,8 +142,7 @@ impl StageModel {
     /// Highest undamped natural frequency [Hz] with one contact spring per wheel at the linearised
     /// stiffness of `impact_factor` × P0 (contacts stiffen under impact loads).
     pub fn highest_frequency(&self, opts: &ModelOptions, impact_factor: f64) -> f64 {
-        let k =
-            hertz::linear_stiffness(opts.plain_hertz_constant, impact_factor * opts.static_load);
+        let k = hertz::linear_stiffness(opts.plain_hertz_constant, impact_factor * opts.static_load);
         let k = match opts.contact {
             ContactModel::Hertz => k,
             ContactModel::Linearised => opts.linear_stiffness(),

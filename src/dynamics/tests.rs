@@ -24,17 +24,10 @@ fn time_step_follows_the_highest_natural_frequency() {
     let s = Scenario::default();
     let out = simulate(&s, &Excitation::plain(default_hertz(), 0.0, 0.1)).unwrap();
     // The contact–rail mode: rail mass on pad + contact spring at 3 P0 gives ≈ 520 Hz on its own.
-    assert!(
-        out.highest_frequency_hz > 450.0 && out.highest_frequency_hz < 900.0,
-        "{}",
-        out.highest_frequency_hz
-    );
+    assert!(out.highest_frequency_hz > 450.0 && out.highest_frequency_hz < 900.0, "{}", out.highest_frequency_hz);
     assert!(out.time_step_s <= 1.0 / (20.0 * out.highest_frequency_hz));
     let rate = 1.0 / out.time_step_s;
-    assert!(
-        (rate / 500.0 - (rate / 500.0).round()).abs() < 1e-9,
-        "rate {rate}"
-    );
+    assert!((rate / 500.0 - (rate / 500.0).round()).abs() < 1e-9, "rate {rate}");
 }
 
 #[test]
@@ -54,11 +47,7 @@ fn the_crossing_dip_gives_an_impact_and_reports_it() {
     assert!(out.contact_force_n[1][last] > 0.99 * p0 && out.contact_force_n[0][last] == 0.0);
     assert_eq!(out.loss_of_contact.len(), out.loss_of_contact_rail.len());
     // The wheel drops about the dip depth below its start.
-    let drop = out
-        .wheel_displacement_m
-        .iter()
-        .copied()
-        .fold(f64::MIN, f64::max);
+    let drop = out.wheel_displacement_m.iter().copied().fold(f64::MIN, f64::max);
     assert!(drop > 0.6e-3 && drop < 2.5e-3, "drop {drop}");
 }
 
@@ -79,10 +68,7 @@ fn trailing_runs_the_crossing_the_other_way() {
 fn peak_force_rises_with_speed() {
     let mut peaks = Vec::new();
     for kmh in [80.0, 120.0, 160.0] {
-        let s = Scenario {
-            speed: kmh / 3.6,
-            ..Scenario::default()
-        };
+        let s = Scenario { speed: kmh / 3.6, ..Scenario::default() };
         peaks.push(run(&s, &default_dip()).unwrap().peak_force_n);
     }
     assert!(peaks[0] < peaks[1] && peaks[1] < peaks[2], "{peaks:?}");

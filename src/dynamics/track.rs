@@ -19,43 +19,20 @@ pub struct TrackLayout {
 }
 
 /// Adds a moving track to `b`, its rail seats at y = ±`semi_spacing` [m]; `prefix` names the DOFs.
-pub fn add_track(
-    b: &mut ModelBuilder,
-    t: &MovingTrack,
-    semi_spacing: f64,
-    prefix: &str,
-) -> TrackLayout {
+pub fn add_track(b: &mut ModelBuilder, t: &MovingTrack, semi_spacing: f64, prefix: &str) -> TrackLayout {
     let r1 = b.dof(format!("{prefix}rail1"), t.rail_mass, 0.0);
     let r2 = b.dof(format!("{prefix}rail2"), t.rail_mass, 0.0);
     let zs = b.dof(format!("{prefix}sleeper.heave"), t.sleeper_mass, 0.0);
     let rs = b.dof(format!("{prefix}sleeper.roll"), t.sleeper_roll_inertia, 0.0);
-    let seats = [
-        Point::dof(zs).with(rs, semi_spacing),
-        Point::dof(zs).with(rs, -semi_spacing),
-    ];
+    let seats = [Point::dof(zs).with(rs, semi_spacing), Point::dof(zs).with(rs, -semi_spacing)];
     for (i, (rail, seat)) in [r1, r2].into_iter().zip(seats.iter()).enumerate() {
         match t.baseplate {
-            None => b.spring(
-                Point::dof(rail),
-                Some(seat.clone()),
-                t.pad_stiffness,
-                t.pad_damping,
-            ),
+            None => b.spring(Point::dof(rail), Some(seat.clone()), t.pad_stiffness, t.pad_damping),
             Some(p) => {
                 // rail – upper pad (pad_*) – baseplate – lower pad – seat.
                 let plate = b.dof(format!("{prefix}baseplate{}", i + 1), p.mass, 0.0);
-                b.spring(
-                    Point::dof(rail),
-                    Some(Point::dof(plate)),
-                    t.pad_stiffness,
-                    t.pad_damping,
-                );
-                b.spring(
-                    Point::dof(plate),
-                    Some(seat.clone()),
-                    p.lower_stiffness,
-                    p.lower_damping,
-                );
+                b.spring(Point::dof(rail), Some(Point::dof(plate)), t.pad_stiffness, t.pad_damping);
+                b.spring(Point::dof(plate), Some(seat.clone()), p.lower_stiffness, p.lower_damping);
             }
         }
     }
@@ -65,21 +42,10 @@ pub fn add_track(
                 b.spring(seat, None, t.ballast_stiffness, t.ballast_damping);
             }
         }
-        BallastPlacement::SleeperCentre => {
-            b.spring(Point::dof(zs), None, t.ballast_stiffness, t.ballast_damping)
-        }
+        BallastPlacement::SleeperCentre => b.spring(Point::dof(zs), None, t.ballast_stiffness, t.ballast_damping),
     }
-    b.spring(
-        Point::dof(rs),
-        None,
-        t.ballast_rotational_stiffness,
-        t.ballast_rotational_damping,
-    );
-    TrackLayout {
-        rails: [r1, r2],
-        sleeper_heave: zs,
-        sleeper_roll: rs,
-    }
+    b.spring(Point::dof(rs), None, t.ballast_rotational_stiffness, t.ballast_rotational_damping);
+    TrackLayout { rails: [r1, r2], sleeper_heave: zs, sleeper_roll: rs }
 }
 
 /// One moving track on its own, with its two rail points.
@@ -93,10 +59,7 @@ impl TrackModel {
     pub fn new(t: &MovingTrack, semi_spacing: f64) -> Self {
         let mut b = ModelBuilder::default();
         let layout = add_track(&mut b, t, semi_spacing, "");
-        Self {
-            model: b.build(),
-            layout,
-        }
+        Self { model: b.build(), layout }
     }
 
     /// The rail points [rail 1, rail 2].

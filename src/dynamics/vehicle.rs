@@ -28,18 +28,9 @@ pub struct VehicleLayout {
 
 /// Adds the vehicle to `b`; with `CarBody::Fixed` the secondary springs act on the ground and the car
 /// body's weight is applied at the secondary spring seats.
-pub fn add_vehicle(
-    b: &mut ModelBuilder,
-    v: &Vehicle,
-    dofs: VehicleDofs,
-    body: CarBody,
-) -> VehicleLayout {
+pub fn add_vehicle(b: &mut ModelBuilder, v: &Vehicle, dofs: VehicleDofs, body: CarBody) -> VehicleLayout {
     let roll = dofs == VehicleDofs::Full17;
-    let (l_b, a, l_c) = (
-        v.bogie_semi_spacing,
-        v.bogie_semi_wheelbase,
-        v.contact_semi_spacing,
-    );
+    let (l_b, a, l_c) = (v.bogie_semi_spacing, v.bogie_semi_wheelbase, v.contact_semi_spacing);
     let (d_p, d_s) = (v.primary_semi_spacing, v.secondary_semi_spacing);
     // Car body: (heave, pitch, roll).
     let car = match body {
@@ -56,11 +47,7 @@ pub fn add_vehicle(
     let mut wheelset_x = [0.0; 4];
     for (ib, &xb) in bogie_x.iter().enumerate() {
         let n = ib + 1;
-        let zb = b.dof(
-            format!("bogie{n}.heave"),
-            v.bogie_mass,
-            v.bogie_mass * GRAVITY,
-        );
+        let zb = b.dof(format!("bogie{n}.heave"), v.bogie_mass, v.bogie_mass * GRAVITY);
         let pb = b.dof(format!("bogie{n}.pitch"), v.bogie_pitch_inertia, 0.0);
         let rb = roll.then(|| b.dof(format!("bogie{n}.roll"), v.bogie_roll_inertia, 0.0));
         // Secondary suspension, one spring–damper per side (y = ±d_s).
@@ -75,32 +62,18 @@ pub fn add_vehicle(
                     if let Some(r) = rc {
                         on_body = on_body.with(r, y);
                     }
-                    b.spring(
-                        on_bogie,
-                        Some(on_body),
-                        v.secondary_stiffness,
-                        v.secondary_damping,
-                    );
+                    b.spring(on_bogie, Some(on_body), v.secondary_stiffness, v.secondary_damping);
                 }
                 None => {
                     b.force(&on_bogie, v.car_body_mass * GRAVITY / 4.0);
-                    b.spring_set_at_equilibrium(
-                        on_bogie,
-                        None,
-                        v.secondary_stiffness,
-                        v.secondary_damping,
-                    );
+                    b.spring_set_at_equilibrium(on_bogie, None, v.secondary_stiffness, v.secondary_damping);
                 }
             }
         }
         for (iw, dx) in [a, -a].into_iter().enumerate() {
             let j = 2 * ib + iw;
             let n = j + 1;
-            let zw = b.dof(
-                format!("wheelset{n}.heave"),
-                v.wheelset_mass,
-                v.wheelset_mass * GRAVITY,
-            );
+            let zw = b.dof(format!("wheelset{n}.heave"), v.wheelset_mass, v.wheelset_mass * GRAVITY);
             let rw = b.dof(format!("wheelset{n}.roll"), v.wheelset_roll_inertia, 0.0);
             // Primary suspension, one spring–damper per axlebox (y = ±d_p).
             for y in [d_p, -d_p] {
@@ -109,23 +82,14 @@ pub fn add_vehicle(
                 if let Some(r) = rb {
                     on_bogie = on_bogie.with(r, y);
                 }
-                b.spring(
-                    on_wheelset,
-                    Some(on_bogie),
-                    v.primary_stiffness,
-                    v.primary_damping,
-                );
+                b.spring(on_wheelset, Some(on_bogie), v.primary_stiffness, v.primary_damping);
             }
             wheelsets[j] = (zw, rw);
             contacts[j] = [Point::dof(zw).with(rw, l_c), Point::dof(zw).with(rw, -l_c)];
             wheelset_x[j] = xb + dx;
         }
     }
-    VehicleLayout {
-        wheelsets,
-        contacts,
-        wheelset_x,
-    }
+    VehicleLayout { wheelsets, contacts, wheelset_x }
 }
 
 /// The free vehicle (no track) and its eight wheel–rail contact points.
@@ -144,19 +108,12 @@ impl VehicleModel {
     pub fn with_body(v: &Vehicle, dofs: VehicleDofs, body: CarBody) -> Self {
         let mut b = ModelBuilder::default();
         let layout = add_vehicle(&mut b, v, dofs, body);
-        Self {
-            model: b.build(),
-            layout,
-        }
+        Self { model: b.build(), layout }
     }
 
     /// The eight contact points in the order 2j + s.
     pub fn contact_points(&self) -> Vec<Point> {
-        self.layout
-            .contacts
-            .iter()
-            .flat_map(|c| c.iter().cloned())
-            .collect()
+        self.layout.contacts.iter().flat_map(|c| c.iter().cloned()).collect()
     }
 
     /// 8×8 receptance of the free vehicle between its wheel–rail contact points at ω [rad/s] [m/N]:
@@ -169,25 +126,13 @@ impl VehicleModel {
 
 /// The 8×8 contact receptance matrix of the benchmark-type vehicle at ω [rad/s] [m/N]
 /// (see [`VehicleModel::contact_receptance`] for the ordering and signs).
-pub fn vehicle_receptance(
-    v: &Vehicle,
-    dofs: VehicleDofs,
-    omega: f64,
-) -> Result<DMatrix<Complex64>, ChainError> {
+pub fn vehicle_receptance(v: &Vehicle, dofs: VehicleDofs, omega: f64) -> Result<DMatrix<Complex64>, ChainError> {
     if !(omega.is_finite() && omega > 0.0) {
-        return Err(ChainError::stage(
-            "dynamics",
-            format!("vehicle receptance needs ω > 0 (got {omega})"),
-        ));
+        return Err(ChainError::stage("dynamics", format!("vehicle receptance needs ω > 0 (got {omega})")));
     }
     VehicleModel::new(v, dofs)
         .contact_receptance(omega)
-        .ok_or_else(|| {
-            ChainError::stage(
-                "dynamics",
-                format!("vehicle dynamic stiffness is singular at ω = {omega} rad/s"),
-            )
-        })
+        .ok_or_else(|| ChainError::stage("dynamics", format!("vehicle dynamic stiffness is singular at ω = {omega} rad/s")))
 }
 
 #[cfg(test)]
@@ -204,12 +149,7 @@ mod tests {
         let v = Vehicle::default();
         assert_eq!(VehicleModel::new(&v, VehicleDofs::Full17).model.len(), 17);
         assert_eq!(VehicleModel::new(&v, VehicleDofs::Bounce14).model.len(), 14);
-        assert_eq!(
-            VehicleModel::with_body(&v, VehicleDofs::Full17, CarBody::Fixed)
-                .model
-                .len(),
-            14
-        );
+        assert_eq!(VehicleModel::with_body(&v, VehicleDofs::Full17, CarBody::Fixed).model.len(), 14);
     }
 
     #[test]
@@ -243,11 +183,7 @@ mod tests {
             ..Vehicle::default()
         };
         let h = vehicle_receptance(&v, VehicleDofs::Full17, 2.0 * PI * 0.05).unwrap();
-        let (kp, dp, l) = (
-            v.primary_stiffness,
-            v.primary_semi_spacing,
-            v.contact_semi_spacing,
-        );
+        let (kp, dp, l) = (v.primary_stiffness, v.primary_semi_spacing, v.contact_semi_spacing);
         let r11 = 1.0 / (2.0 * kp) + l * l / (2.0 * kp * dp * dp);
         let r12 = 1.0 / (2.0 * kp) - l * l / (2.0 * kp * dp * dp);
         assert!(rel(h[(0, 0)].re, r11) < 1e-3, "{} vs {r11}", h[(0, 0)]);

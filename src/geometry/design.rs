@@ -44,13 +44,7 @@ impl DesignSurface {
             y_g,
             x_ap: x_tp + d.angle_n * d.nose_tip_width,
             x_k: x_tp - d.angle_n * d.flangeway_width,
-            through: RoundedEdge {
-                face: y_g,
-                side: 1.0,
-                radius: d.gauge_corner_radius,
-                a: 0.0,
-                slope: d.cross_slope,
-            },
+            through: RoundedEdge { face: y_g, side: 1.0, radius: d.gauge_corner_radius, a: 0.0, slope: d.cross_slope },
         }
     }
 
@@ -97,20 +91,8 @@ impl DesignSurface {
         let d = &self.d;
         let y_f = self.wing_face(x);
         let a = d.wing_rail_raise - d.cross_slope * (y_f + d.wing_corner_radius);
-        let gauge = RoundedEdge {
-            face: y_f,
-            side: 1.0,
-            radius: d.wing_corner_radius,
-            a,
-            slope: d.cross_slope,
-        };
-        let field = RoundedEdge {
-            face: y_f + WING_HEAD_WIDTH,
-            side: -1.0,
-            radius: d.gauge_corner_radius,
-            a,
-            slope: d.cross_slope,
-        };
+        let gauge = RoundedEdge { face: y_f, side: 1.0, radius: d.wing_corner_radius, a, slope: d.cross_slope };
+        let field = RoundedEdge { face: y_f + WING_HEAD_WIDTH, side: -1.0, radius: d.gauge_corner_radius, a, slope: d.cross_slope };
         WingSection {
             blend: blend(x, d.wing_raise_start, d.wing_raise_length),
             through: self.through.prepared(),
@@ -134,10 +116,7 @@ impl DesignSurface {
             slope: -d.cross_slope,
         };
         let (flat, rho) = (-self.nose_lowering(x), d.nose_cut_edge_radius);
-        Some(NoseSection {
-            through: self.through.cut_flat(flat, rho),
-            diverging: diverging.cut_flat(flat, rho),
-        })
+        Some(NoseSection { through: self.through.cut_flat(flat, rho), diverging: diverging.cut_flat(flat, rho) })
     }
 }
 
@@ -152,14 +131,7 @@ struct WingSection {
 
 impl WingSection {
     fn height(&self, y: f64) -> Option<f64> {
-        let crossing = || {
-            Some(
-                self.through
-                    .height(y)?
-                    .min(self.gauge.height(y)?)
-                    .min(self.field.height(y)?),
-            )
-        };
+        let crossing = || Some(self.through.height(y)?.min(self.gauge.height(y)?).min(self.field.height(y)?));
         let plain = || head_60e1(y).map(|z| -z);
         let b = self.blend;
         if b <= 0.0 {
@@ -287,14 +259,10 @@ mod tests {
         let x = s.actual_point() + 0.1;
         let l = s.nose_lowering(x);
         assert!((l - d.nose_tip_lowering * (1.0 - 0.1 / d.nose_ramp_length)).abs() < 1e-12);
-        let top = (0..200)
-            .filter_map(|k| s.nose_height(x, -0.035 + k as f64 * 1e-4))
-            .fold(f64::MIN, f64::max);
+        let top = (0..200).filter_map(|k| s.nose_height(x, -0.035 + k as f64 * 1e-4)).fold(f64::MIN, f64::max);
         assert!((top + l).abs() < 1e-12, "{top} {l}");
         let x_end = s.actual_point() + d.nose_ramp_length + 0.1;
         assert!((s.nose_height(x_end, -0.015).unwrap() + 0.05 * 0.015).abs() < 1e-12);
-        assert!(
-            s.nose_lowering(s.actual_point()) > d.nose_tip_lowering + d.nose_chamfer_depth - 1e-12
-        );
+        assert!(s.nose_lowering(s.actual_point()) > d.nose_tip_lowering + d.nose_chamfer_depth - 1e-12);
     }
 }

@@ -39,12 +39,7 @@ const FLAT_SLOPE: f64 = 1e-4;
 
 /// Descriptors of the dip, from equally spaced `x`, the wing and nose gaps and the trajectory (their
 /// minimum); `None` when the wing never hands over to the nose inside the grid.
-pub fn describe(
-    x: &[f64],
-    wing: &[f64],
-    nose: &[f64],
-    trajectory: &[f64],
-) -> Option<DipDescriptors> {
+pub fn describe(x: &[f64], wing: &[f64], nose: &[f64], trajectory: &[f64]) -> Option<DipDescriptors> {
     let n = x.len();
     if n < 3 || wing.len() != n || nose.len() != n || trajectory.len() != n {
         return None;
@@ -113,14 +108,8 @@ mod tests {
     #[test]
     fn a_synthetic_v_is_measured_exactly() {
         let x: Vec<f64> = (0..=1000).map(|i| i as f64 * 1e-3).collect();
-        let wing: Vec<f64> = x
-            .iter()
-            .map(|&x| -0.0005 + 0.007 * (x - 0.1).max(0.0))
-            .collect();
-        let nose: Vec<f64> = x
-            .iter()
-            .map(|&x| (0.003 - 0.010 * (x - 0.1)).max(-0.0005))
-            .collect();
+        let wing: Vec<f64> = x.iter().map(|&x| -0.0005 + 0.007 * (x - 0.1).max(0.0)).collect();
+        let nose: Vec<f64> = x.iter().map(|&x| (0.003 - 0.010 * (x - 0.1)).max(-0.0005)).collect();
         let traj: Vec<f64> = wing.iter().zip(&nose).map(|(a, b)| a.min(*b)).collect();
         let d = describe(&x, &wing, &nose, &traj).unwrap();
         // crossing: −0.5e-3 + 7e-3 u = 3e-3 − 10e-3 u → u = 3.5e-3/17e-3

@@ -77,24 +77,19 @@ impl GeometryOutput {
     /// beyond the grid. `None` for an unknown contact or an empty grid.
     pub fn gap_at(&self, contact: usize, x: f64) -> Option<f64> {
         let c = self.contacts.get(contact)?;
-        (!c.gap_m.is_empty() && c.gap_m.len() == self.x_m.len())
-            .then(|| dip::interp(&self.x_m, &c.gap_m, x))
+        (!c.gap_m.is_empty() && c.gap_m.len() == self.x_m.len()).then(|| dip::interp(&self.x_m, &c.gap_m, x))
     }
 
     /// Trajectory (wheel drop) at `x` [m], linearly interpolated, end values beyond the grid.
     pub fn trajectory_at(&self, x: f64) -> Option<f64> {
-        (!self.x_m.is_empty() && self.trajectory_m.len() == self.x_m.len())
-            .then(|| dip::interp(&self.x_m, &self.trajectory_m, x))
+        (!self.x_m.is_empty() && self.trajectory_m.len() == self.x_m.len()).then(|| dip::interp(&self.x_m, &self.trajectory_m, x))
     }
 
     /// (rail, wheel) transverse radii of contact `contact` at the grid point nearest to `x` [m].
     pub fn radii_at(&self, contact: usize, x: f64) -> Option<(f64, f64)> {
         let c = self.contacts.get(contact)?;
         let i = self.nearest(x)?;
-        Some((
-            *c.rail_transverse_radius_m.get(i)?,
-            *c.wheel_transverse_radius_m.get(i)?,
-        ))
+        Some((*c.rail_transverse_radius_m.get(i)?, *c.wheel_transverse_radius_m.get(i)?))
     }
 
     /// Index of the grid point nearest to `x`.
@@ -125,21 +120,12 @@ pub fn stage(scenario: &Scenario) -> Result<GeometryOutput, ChainError> {
 pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError> {
     let fail = |m: &str| ChainError::stage("geometry", m);
     let g = &scenario.numerics.geometry;
-    if !(g.x_step > 0.0
-        && g.x_step.is_finite()
-        && g.x_start.is_finite()
-        && g.x_end.is_finite()
-        && g.x_end > g.x_start)
-    {
-        return Err(fail(
-            "numerics.geometry: the x grid needs x_end > x_start and a positive x_step",
-        ));
+    if !(g.x_step > 0.0 && g.x_step.is_finite() && g.x_start.is_finite() && g.x_end.is_finite() && g.x_end > g.x_start) {
+        return Err(fail("numerics.geometry: the x grid needs x_end > x_start and a positive x_step"));
     }
     let n_steps = ((g.x_end - g.x_start) / g.x_step + 1e-9).floor();
     if !(2.0..=1e6).contains(&n_steps) {
-        return Err(fail(
-            "numerics.geometry: the x grid must have between 3 and 1e6 points",
-        ));
+        return Err(fail("numerics.geometry: the x grid must have between 3 and 1e6 points"));
     }
     let n_x = n_steps as usize + 1;
     let wheel = wheel::WheelSamples::new(&scenario.wheel.profile, g.lateral_step)
@@ -148,13 +134,7 @@ pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError>
     if !(r > 0.05 && r.is_finite()) {
         return Err(fail("vehicle.wheel_radius must be a positive radius"));
     }
-    let grid = search::Grid {
-        x_start: g.x_start,
-        x_step: g.x_step,
-        n_x,
-        lateral_offset: scenario.wheel.lateral_offset,
-        wheel_radius: r,
-    };
+    let grid = search::Grid { x_start: g.x_start, x_step: g.x_step, n_x, lateral_offset: scenario.wheel.lateral_offset, wheel_radius: r };
     let design_surface;
     let slice_surface;
     let sections: &dyn search::Sections = match &scenario.crossing.geometry {
@@ -163,8 +143,7 @@ pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError>
             &design_surface
         }
         CrossingGeometry::Slices(s) => {
-            slice_surface = slices::SliceSurface::new(s)
-                .ok_or_else(|| fail("crossing.geometry: needs at least two slices with points"))?;
+            slice_surface = slices::SliceSurface::new(s).ok_or_else(|| fail("crossing.geometry: needs at least two slices with points"))?;
             &slice_surface
         }
     };
@@ -193,33 +172,18 @@ pub fn contact_search(scenario: &Scenario) -> Result<GeometryOutput, ChainError>
         }
     }
     if scenario.crossing.moveable_point {
-        return Ok(continuous_running_surface(
-            x_m,
-            &contacts[active_contact[0]],
-            sections.nose_tip(),
-        ));
+        return Ok(continuous_running_surface(x_m, &contacts[active_contact[0]], sections.nose_tip()));
     }
     let dip = match contacts.as_slice() {
         [w, n] => dip::describe(&x_m, &w.gap_m, &n.gap_m, &trajectory_m),
         _ => None,
     };
-    Ok(GeometryOutput {
-        x_m,
-        trajectory_m,
-        contacts,
-        active_contact,
-        dip,
-        nose_tip_x_m: sections.nose_tip(),
-    })
+    Ok(GeometryOutput { x_m, trajectory_m, contacts, active_contact, dip, nose_tip_x_m: sections.nose_tip() })
 }
 
 /// A moveable-point crossing's geometry: one continuous rail that keeps the contact the wheel enters
 /// on (at the first x: plain rail) at every x, at zero gap, so no transfer and no dip.
-fn continuous_running_surface(
-    x_m: Vec<f64>,
-    entry: &ContactPath,
-    nose_tip_x_m: Option<f64>,
-) -> GeometryOutput {
+fn continuous_running_surface(x_m: Vec<f64>, entry: &ContactPath, nose_tip_x_m: Option<f64>) -> GeometryOutput {
     let n = x_m.len();
     let first = |v: &[f64]| vec![v.first().copied().unwrap_or(0.0); n];
     let rail = ContactPath {
@@ -230,14 +194,7 @@ fn continuous_running_surface(
         wheel_transverse_radius_m: first(&entry.wheel_transverse_radius_m),
         contact_dx_m: first(&entry.contact_dx_m),
     };
-    GeometryOutput {
-        x_m,
-        trajectory_m: vec![0.0; n],
-        contacts: vec![rail],
-        active_contact: vec![0; n],
-        dip: None,
-        nose_tip_x_m,
-    }
+    GeometryOutput { x_m, trajectory_m: vec![0.0; n], contacts: vec![rail], active_contact: vec![0; n], dip: None, nose_tip_x_m }
 }
 
 #[cfg(test)]
@@ -254,15 +211,9 @@ mod tests {
         s.crossing.moveable_point = true;
         let g = run(&s);
         assert!(fixed.dip.is_some() && g.dip.is_none() && g.contacts.len() == 1);
-        assert!(
-            g.trajectory_m.iter().all(|&z| z == 0.0)
-                && fixed.trajectory_m.iter().any(|&z| z > 1e-4)
-        );
+        assert!(g.trajectory_m.iter().all(|&z| z == 0.0) && fixed.trajectory_m.iter().any(|&z| z > 1e-4));
         let entry = &fixed.contacts[fixed.active_contact[0]];
-        assert_eq!(
-            g.contacts[0].rail_transverse_radius_m[g.x_m.len() / 2],
-            entry.rail_transverse_radius_m[0]
-        );
+        assert_eq!(g.contacts[0].rail_transverse_radius_m[g.x_m.len() / 2], entry.rail_transverse_radius_m[0]);
     }
 
     fn run(s: &Scenario) -> GeometryOutput {
@@ -283,26 +234,10 @@ mod tests {
     #[test]
     fn presets_order_the_dips() {
         let r = preset("reference");
-        let (rd, f15, steep, worn) = (
-            r.dip.clone().unwrap(),
-            preset("crossing-1-15").dip.unwrap(),
-            preset("crossing-steep").dip.unwrap(),
-            preset("worn-wheel").dip.unwrap(),
-        );
-        assert!(
-            f15.dip_depth_m < rd.dip_depth_m && f15.total_dip_angle_rad < rd.total_dip_angle_rad,
-            "{f15:?}"
-        );
-        assert!(
-            steep.dip_depth_m > rd.dip_depth_m + 0.5e-3
-                && steep.total_dip_angle_rad > rd.total_dip_angle_rad,
-            "{steep:?}"
-        );
-        assert!(
-            worn.transfer_x_m > rd.transfer_x_m + 0.015
-                && worn.dip_depth_m > rd.dip_depth_m + 0.1e-3,
-            "{worn:?}"
-        );
+        let (rd, f15, steep, worn) = (r.dip.clone().unwrap(), preset("crossing-1-15").dip.unwrap(), preset("crossing-steep").dip.unwrap(), preset("worn-wheel").dip.unwrap());
+        assert!(f15.dip_depth_m < rd.dip_depth_m && f15.total_dip_angle_rad < rd.total_dip_angle_rad, "{f15:?}");
+        assert!(steep.dip_depth_m > rd.dip_depth_m + 0.5e-3 && steep.total_dip_angle_rad > rd.total_dip_angle_rad, "{steep:?}");
+        assert!(worn.transfer_x_m > rd.transfer_x_m + 0.015 && worn.dip_depth_m > rd.dip_depth_m + 0.1e-3, "{worn:?}");
         // the worn wheel's false flange holds it higher on the wing rail than the new wheel is held
         assert!(preset("worn-wheel").gap_at(0, 0.0).unwrap() < r.gap_at(0, 0.0).unwrap() - 0.3e-3);
         // facing slopes: tan γ / N with S1002's 1:15 outer tread
@@ -322,11 +257,7 @@ mod tests {
             let slope = (wing.gap_m[i + 5] - wing.gap_m[i - 5]) / (g.x_m[i + 5] - g.x_m[i - 5]);
             let s = wing.contact_y_m[i];
             let df = (s1002::s1002(s + 1e-4).unwrap() - s1002::s1002(s - 1e-4).unwrap()) / 2e-4;
-            assert!(
-                (slope + df / n).abs() < 0.25e-3,
-                "x {x}: slope {slope}, −f'/N {}",
-                -df / n
-            );
+            assert!((slope + df / n).abs() < 0.25e-3, "x {x}: slope {slope}, −f'/N {}", -df / n);
         }
     }
 
@@ -346,16 +277,10 @@ mod tests {
         }
         let (rail, _) = g0.radii_at(0, -0.9).unwrap();
         let y = g0.contacts[0].contact_y_m[i_plain];
-        assert!(
-            (0.0105..0.026).contains(&y.abs()),
-            "contact on the shoulder: {y}"
-        );
+        assert!((0.0105..0.026).contains(&y.abs()), "contact on the shoulder: {y}");
         assert!((rail - 0.080).abs() < 0.002, "R80 shoulder: {rail}");
         assert_eq!(g0.radii_at(0, -0.1).unwrap().0, search::RADIUS_CAP);
-        assert!(
-            g0.contacts[0].gap_m[i_plain].abs() < 1e-12,
-            "plain rail is the reference"
-        );
+        assert!(g0.contacts[0].gap_m[i_plain].abs() < 1e-12, "plain rail is the reference");
     }
 
     /// The interpolating evaluators the dynamics stage uses.
@@ -369,13 +294,7 @@ mod tests {
         assert_eq!(g.gap_at(0, -50.0), g.contacts[0].gap_m.first().copied());
         assert_eq!(g.trajectory_at(50.0), g.trajectory_m.last().copied());
         assert_eq!(g.gap_at(2, 0.0), None);
-        assert_eq!(
-            g.radii_at(1, g.x_m[i] + 1e-5),
-            Some((
-                g.contacts[1].rail_transverse_radius_m[i],
-                g.contacts[1].wheel_transverse_radius_m[i]
-            ))
-        );
+        assert_eq!(g.radii_at(1, g.x_m[i] + 1e-5), Some((g.contacts[1].rail_transverse_radius_m[i], g.contacts[1].wheel_transverse_radius_m[i])));
         for (k, &t) in g.trajectory_m.iter().enumerate() {
             assert_eq!(t, g.contacts[g.active_contact[k]].gap_m[k]);
         }
@@ -413,53 +332,24 @@ mod tests {
                 // near the trajectory (the nose front's parabolic chamfer is interpolated linearly
                 // between slices 10 mm apart and is only approximate higher up)
                 if *ga < 0.0015 {
-                    assert!(
-                        (ga - gb).abs() < 0.03e-3,
-                        "{} at x {}: design {ga}, slices {gb}",
-                        a.name,
-                        de.x_m[i]
-                    );
+                    assert!((ga - gb).abs() < 0.03e-3, "{} at x {}: design {ga}, slices {gb}", a.name, de.x_m[i]);
                 }
             }
         }
         let (a, b) = (de.dip.unwrap(), sliced.dip.unwrap());
-        assert!(
-            (a.transfer_x_m - b.transfer_x_m).abs() < 0.002
-                && (a.dip_depth_m - b.dip_depth_m).abs() < 0.02e-3
-        );
+        assert!((a.transfer_x_m - b.transfer_x_m).abs() < 0.002 && (a.dip_depth_m - b.dip_depth_m).abs() < 0.02e-3);
     }
 
     /// Odd but valid inputs end in results or in an error, never a panic.
     #[test]
     fn odd_inputs_do_not_panic() {
         let mut s = Scenario::default();
-        s.wheel.profile = WheelProfile::Measured {
-            points: vec![[0.5, 0.0], [0.55, 0.001], [0.6, 0.0]],
-        };
+        s.wheel.profile = WheelProfile::Measured { points: vec![[0.5, 0.0], [0.55, 0.001], [0.6, 0.0]] };
         assert!(matches!(contact_search(&s), Err(ChainError::Stage { .. })));
         let extremes = [
-            CrossingDesign {
-                angle_n: 4.0,
-                nose_ramp_length: 0.02,
-                nose_chamfer_length: 0.001,
-                cross_slope: 0.0,
-                ..CrossingDesign::default()
-            },
-            CrossingDesign {
-                angle_n: 40.0,
-                gauge_corner_radius: 0.002,
-                wing_corner_radius: 0.001,
-                nose_cut_edge_radius: 0.03,
-                wing_rail_raise: -0.005,
-                ..CrossingDesign::default()
-            },
-            CrossingDesign {
-                nose_tip_lowering: 0.03,
-                nose_chamfer_depth: 0.04,
-                theoretical_point: 2.0,
-                wing_raise_start: 1.0,
-                ..CrossingDesign::default()
-            },
+            CrossingDesign { angle_n: 4.0, nose_ramp_length: 0.02, nose_chamfer_length: 0.001, cross_slope: 0.0, ..CrossingDesign::default() },
+            CrossingDesign { angle_n: 40.0, gauge_corner_radius: 0.002, wing_corner_radius: 0.001, nose_cut_edge_radius: 0.03, wing_rail_raise: -0.005, ..CrossingDesign::default() },
+            CrossingDesign { nose_tip_lowering: 0.03, nose_chamfer_depth: 0.04, theoretical_point: 2.0, wing_raise_start: 1.0, ..CrossingDesign::default() },
         ];
         for d in extremes {
             let mut s = Scenario::default();
@@ -470,11 +360,7 @@ mod tests {
             assert!(g.trajectory_m.iter().all(|v| v.is_finite()));
         }
         let mut s = Scenario::default();
-        s.crossing.geometry = CrossingGeometry::Slices(SlicedCrossing {
-            positions: vec![0.0],
-            slices: vec![vec![[0.0, 0.0]; 3]],
-            ..SlicedCrossing::default()
-        });
+        s.crossing.geometry = CrossingGeometry::Slices(SlicedCrossing { positions: vec![0.0], slices: vec![vec![[0.0, 0.0]; 3]], ..SlicedCrossing::default() });
         assert!(contact_search(&s).is_err());
     }
 }

@@ -52,13 +52,7 @@ impl RoundedEdge {
         let r = self.radius.max(0.0);
         let k = (1.0 + self.slope * self.slope).sqrt();
         let yc = self.face + self.side * r;
-        Prepared {
-            e: *self,
-            yc,
-            hc: self.a + self.slope * yc - r * k,
-            yt: yc - r * self.slope / k,
-            fillet: None,
-        }
+        Prepared { e: *self, yc, hc: self.a + self.slope * yc - r * k, yt: yc - r * self.slope / k, fillet: None }
     }
 
     /// This top cut flat at height `flat` (up), with the cut's edge rounded by a circle of radius
@@ -66,13 +60,7 @@ impl RoundedEdge {
     /// the flat does not meet the arc or `rho` is not smaller than the corner radius.
     pub fn cut_flat(&self, flat: f64, rho: f64) -> Prepared {
         let mut p = self.prepared();
-        p.fillet = Some(Fillet {
-            flat,
-            yf: f64::NAN,
-            hf: f64::NAN,
-            rho: 0.0,
-            y_arc: f64::NAN,
-        });
+        p.fillet = Some(Fillet { flat, yf: f64::NAN, hf: f64::NAN, rho: 0.0, y_arc: f64::NAN });
         let r = self.radius;
         if !(rho > 0.0 && rho < r) {
             return p;
@@ -88,13 +76,7 @@ impl RoundedEdge {
         if self.side * (y_arc - p.yt) > 0.0 || self.side * (y_arc - self.face) < 0.0 {
             return p; // the flat meets the straight top, not the corner
         }
-        p.fillet = Some(Fillet {
-            flat,
-            yf,
-            hf,
-            rho,
-            y_arc,
-        });
+        p.fillet = Some(Fillet { flat, yf, hf, rho, y_arc });
         p
     }
 }
@@ -135,11 +117,7 @@ impl Prepared {
         if let Some(f) = &self.fillet {
             h = h.min(f.flat);
             if f.rho > 0.0 {
-                let inside = if e.side > 0.0 {
-                    y >= f.y_arc && y <= f.yf
-                } else {
-                    y <= f.y_arc && y >= f.yf
-                };
+                let inside = if e.side > 0.0 { y >= f.y_arc && y <= f.yf } else { y <= f.y_arc && y >= f.yf };
                 if inside {
                     let dy = y - f.yf;
                     h = h.min(f.hf + (f.rho * f.rho - dy * dy).max(0.0).sqrt());
@@ -177,13 +155,7 @@ mod tests {
     /// A rounded edge on a flat top: the corner is a quarter circle.
     #[test]
     fn rounded_edge_is_a_circle_on_a_flat_top() {
-        let e = RoundedEdge {
-            face: 0.0,
-            side: 1.0,
-            radius: 0.01,
-            a: 0.0,
-            slope: 0.0,
-        };
+        let e = RoundedEdge { face: 0.0, side: 1.0, radius: 0.01, a: 0.0, slope: 0.0 };
         assert_eq!(e.height(-0.001), None);
         assert!((e.height(0.0).unwrap() + 0.01).abs() < 1e-12);
         assert!((e.height(0.005).unwrap() - (-0.01 + (1e-4f64 - 0.25e-4).sqrt())).abs() < 1e-12);
@@ -197,13 +169,7 @@ mod tests {
     /// between the uncut corner and the sharp cut.
     #[test]
     fn fillet_joins_flat_and_corner_smoothly() {
-        let e = RoundedEdge {
-            face: -0.0345,
-            side: 1.0,
-            radius: 0.0128,
-            a: 0.0,
-            slope: 0.05,
-        };
+        let e = RoundedEdge { face: -0.0345, side: 1.0, radius: 0.0128, a: 0.0, slope: 0.05 };
         let flat = -0.0035;
         let mut prev: Option<(f64, f64)> = None;
         for i in 0..=2000 {
@@ -218,10 +184,7 @@ mod tests {
             prev = Some((f, sharp));
         }
         // rounded: at the sharp kink the surface lies below the flat
-        let kink = (0..20000)
-            .map(|i| -0.0345 + i as f64 * 1e-6)
-            .find(|&y| e.height(y).unwrap() >= flat)
-            .unwrap();
+        let kink = (0..20000).map(|i| -0.0345 + i as f64 * 1e-6).find(|&y| e.height(y).unwrap() >= flat).unwrap();
         assert!(e.cut_flat(flat, 0.0065).height(kink).unwrap() < flat - 5e-5);
         assert_eq!(e.cut_flat(flat, 0.0065).height(0.0), Some(flat));
     }
@@ -229,13 +192,7 @@ mod tests {
     /// On a sloped top the corner is tangent to the line: no jump or kink at the tangent point.
     #[test]
     fn rounded_edge_is_tangent_on_a_sloped_top() {
-        let e = RoundedEdge {
-            face: -0.0345,
-            side: 1.0,
-            radius: 0.0128,
-            a: 0.0,
-            slope: 0.05,
-        };
+        let e = RoundedEdge { face: -0.0345, side: 1.0, radius: 0.0128, a: 0.0, slope: 0.05 };
         let k = (1.0f64 + 0.0025).sqrt();
         let yt = e.face + e.radius - e.radius * 0.05 / k;
         let h = |y: f64| e.height(y).unwrap();

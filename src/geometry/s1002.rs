@@ -76,15 +76,7 @@ mod tests {
     /// The pieces join: no jump larger than 0.2 µm at any boundary.
     #[test]
     fn pieces_are_continuous() {
-        for b in [
-            32.15796,
-            -26.0,
-            -35.0,
-            -38.426669071,
-            -39.764473993,
-            -49.662510381,
-            -62.764705882,
-        ] {
+        for b in [32.15796, -26.0, -35.0, -38.426669071, -39.764473993, -49.662510381, -62.764705882] {
             let jump = s1002_mm(b + 1e-9) - s1002_mm(b - 1e-9);
             assert!(jump.abs() < 2e-4, "jump {jump} mm at {b}");
         }

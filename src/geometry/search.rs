@@ -89,39 +89,21 @@ pub struct PartResult {
 }
 
 /// Searches every part; `Err` with a message when the wheel never meets the plain rail.
-pub fn search(
-    sections: &dyn Sections,
-    wheel: &WheelSamples,
-    grid: &Grid,
-) -> Result<Vec<PartResult>, String> {
+pub fn search(sections: &dyn Sections, wheel: &WheelSamples, grid: &Grid) -> Result<Vec<PartResult>, String> {
     let ny = wheel.f.len();
     let dy = wheel.ds;
     // The rail point under wheel coordinate s_j: the wheelset moved by +offset carries it there.
     let y0 = wheel.s0 + grid.lateral_offset;
     let m = ((CURVATURE_HALF_WIDTH / dy).round() as usize).max(1);
     // the wheel surface is z = f − const (down positive): convex towards the rail where f'' < 0
-    let wheel_radii: Vec<f64> = (0..ny)
-        .map(|j| radius_from(curvature(&wheel.f, j, m, dy).map(|k| -k)))
-        .collect();
+    let wheel_radii: Vec<f64> = (0..ny).map(|j| radius_from(curvature(&wheel.f, j, m, dy).map(|k| -k))).collect();
 
     let mut z = vec![0.0; ny];
     sections.fill_reference(y0, dy, &mut z);
     let (g_plain, j_plain) = sectional_min(&z, &wheel.f);
-    let (g_plain, _) = refine(
-        sections,
-        wheel,
-        None,
-        0.0,
-        y0,
-        j_plain,
-        g_plain,
-        grid.lateral_offset,
-    );
+    let (g_plain, _) = refine(sections, wheel, None, 0.0, y0, j_plain, g_plain, grid.lateral_offset);
     if !g_plain.is_finite() {
-        return Err(
-            "the wheel does not touch the plain rail: check the lateral offset and the profiles"
-                .into(),
-        );
+        return Err("the wheel does not touch the plain rail: check the lateral offset and the profiles".into());
     }
 
     let r = grid.wheel_radius;
@@ -146,21 +128,8 @@ pub fn search(
             let x = x_ext0 + i as f64 * grid.x_step;
             sections.fill(part, x, y0, dy, &mut z);
             let (g, j) = sectional_min(&z, &wheel.f);
-            sec_rail_r[i] = if g.is_finite() {
-                radius_from(curvature(&z, j, m, dy))
-            } else {
-                0.0
-            };
-            let (g, y) = refine(
-                sections,
-                wheel,
-                Some(part),
-                x,
-                y0,
-                j,
-                g,
-                grid.lateral_offset,
-            );
+            sec_rail_r[i] = if g.is_finite() { radius_from(curvature(&z, j, m, dy)) } else { 0.0 };
+            let (g, y) = refine(sections, wheel, Some(part), x, y0, j, g, grid.lateral_offset);
             sec_gap[i] = g;
             sec_j[i] = j;
             sec_y[i] = y;
@@ -194,11 +163,9 @@ pub fn search(
                 let j = sec_j[best_i];
                 res.gap.push(gap);
                 res.contact_y.push(sec_y[best_i]);
-                res.contact_dx
-                    .push((best_i as f64 - c as f64) * grid.x_step);
+                res.contact_dx.push((best_i as f64 - c as f64) * grid.x_step);
                 res.rail_radius.push(sec_rail_r[best_i]);
-                res.wheel_radius
-                    .push(wheel_radii.get(j).copied().unwrap_or(0.0));
+                res.wheel_radius.push(wheel_radii.get(j).copied().unwrap_or(0.0));
             } else {
                 res.gap.push(GAP_CAP);
                 res.contact_y.push(0.0);
@@ -271,9 +238,7 @@ pub fn curvature(v: &[f64], j: usize, m: usize, h: f64) -> Option<f64> {
     let lo = j.saturating_sub(m);
     let hi = (j + m).min(v.len().saturating_sub(1));
     // sums of u^k and u^k v over the window, u in units of h about sample j
-    let (mut s0, mut s1, mut s2, mut s3, mut s4, mut t0, mut t1, mut t2) = (
-        0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64,
-    );
+    let (mut s0, mut s1, mut s2, mut s3, mut s4, mut t0, mut t1, mut t2) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let vj = *v.get(j)?;
     for (i, &vi) in v.iter().enumerate().take(hi + 1).skip(lo) {
         if !vi.is_finite() {
@@ -309,9 +274,7 @@ pub fn curvature(v: &[f64], j: usize, m: usize, h: f64) -> Option<f64> {
 fn radius_from(kappa: Option<f64>) -> f64 {
     match kappa {
         None => 1e-3,
-        Some(k) if k.abs() * RADIUS_CAP <= 1.0 => {
-            RADIUS_CAP.copysign(if k == 0.0 { 1.0 } else { k })
-        }
+        Some(k) if k.abs() * RADIUS_CAP <= 1.0 => RADIUS_CAP.copysign(if k == 0.0 { 1.0 } else { k }),
         Some(k) => 1.0 / k,
     }
 }
@@ -324,12 +287,10 @@ mod tests {
     fn curvature_of_a_circle() {
         let r = 0.3;
         let h = 0.0005;
-        let v: Vec<f64> = (0..41)
-            .map(|i| {
-                let y = (i as f64 - 20.0) * h + 0.01;
-                r - (r * r - y * y).sqrt()
-            })
-            .collect();
+        let v: Vec<f64> = (0..41).map(|i| {
+            let y = (i as f64 - 20.0) * h + 0.01;
+            r - (r * r - y * y).sqrt()
+        }).collect();
         let k = curvature(&v, 20, 4, h).unwrap();
         assert!((1.0 / k - r).abs() < 1e-3 * r, "{}", 1.0 / k);
         // a straight line has no curvature; a one-sided window still fits
@@ -354,21 +315,13 @@ mod tests {
     }
 
     fn flat_wheel() -> WheelSamples {
-        let profile = crate::scenario::WheelProfile::Measured {
-            points: vec![[-0.01, 0.0], [0.0, 0.0], [0.01, 0.0]],
-        };
+        let profile = crate::scenario::WheelProfile::Measured { points: vec![[-0.01, 0.0], [0.0, 0.0], [0.01, 0.0]] };
         WheelSamples::new(&profile, 0.0005).unwrap()
     }
 
     #[test]
     fn flat_rail_gives_its_height() {
-        let g = Grid {
-            x_start: 0.0,
-            x_step: 0.001,
-            n_x: 11,
-            lateral_offset: 0.0,
-            wheel_radius: 0.46,
-        };
+        let g = Grid { x_start: 0.0, x_step: 0.001, n_x: 11, lateral_offset: 0.0, wheel_radius: 0.46 };
         let r = search(&Flat(0.001), &flat_wheel(), &g).unwrap();
         for p in &r {
             assert!(p.gap.iter().all(|&v| (v - 0.001).abs() < 1e-15));
@@ -390,33 +343,19 @@ mod tests {
             z.fill(0.0);
         }
         fn fill_at(&self, part: Option<Part>, x: f64, _: &[f64], z: &mut [f64]) {
-            z.fill(if part.is_some() && x >= self.at {
-                -self.height
-            } else {
-                0.0
-            });
+            z.fill(if part.is_some() && x >= self.at { -self.height } else { 0.0 });
         }
     }
 
     #[test]
     fn wheel_climbs_a_step_along_its_circle() {
         let (r, h, dx) = (0.46, 0.002, 0.0005);
-        let g = Grid {
-            x_start: -0.1,
-            x_step: dx,
-            n_x: 201,
-            lateral_offset: 0.0,
-            wheel_radius: r,
-        };
+        let g = Grid { x_start: -0.1, x_step: dx, n_x: 201, lateral_offset: 0.0, wheel_radius: r };
         let res = search(&Step { at: 0.0, height: h }, &flat_wheel(), &g).unwrap();
         for (i, &gap) in res[0].gap.iter().enumerate() {
             let x = -0.1 + i as f64 * dx;
             let d = -x; // distance from the wheel centre to the step edge
-            let expected = if d <= 0.0 {
-                -h
-            } else {
-                (r - (r * r - d * d).sqrt() - h).min(0.0)
-            };
+            let expected = if d <= 0.0 { -h } else { (r - (r * r - d * d).sqrt() - h).min(0.0) };
             assert!((gap - expected).abs() < 1e-12, "x {x}: {gap} vs {expected}");
         }
     }

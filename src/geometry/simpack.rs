@@ -44,16 +44,10 @@ pub fn parse(text: &str) -> Result<SimpackProfile, String> {
         let current = section.last().map(String::as_str);
         if let Some((key, value)) = line.split_once('=') {
             let (key, value) = (key.trim(), value.trim());
-            let num = || {
-                value
-                    .parse::<f64>()
-                    .map_err(|_| format!("line {}: `{key}` needs a number, got `{value}`", ln + 1))
-            };
+            let num = || value.parse::<f64>().map_err(|_| format!("line {}: `{key}` needs a number, got `{value}`", ln + 1));
             match (current, key) {
                 (Some("header"), "type") => header_type = Some(num()?.round() as i64),
-                (Some("spline"), "comment") => {
-                    comment = Some(value.trim_matches(['\'', '"']).to_string())
-                }
+                (Some("spline"), "comment") => comment = Some(value.trim_matches(['\'', '"']).to_string()),
                 (Some("spline"), "point.dist.min") => opts.dist_min = num()?,
                 (Some("spline"), "shift.y") => opts.shift_y = num()?,
                 (Some("spline"), "shift.z") => opts.shift_z = num()?,
@@ -75,12 +69,7 @@ pub fn parse(text: &str) -> Result<SimpackProfile, String> {
             // `y z [weight]`: the uploads' one numeric reader (separators, decimal comma).
             match crate::scenario::uploads::table_row(ln + 1, line, 2)? {
                 Some(row) => pts.push([row.values[0], row.values[1]]),
-                None => {
-                    return Err(format!(
-                        "line {}, column 1: expected `y z [weight]`, got `{line}`",
-                        ln + 1
-                    ))
-                }
+                None => return Err(format!("line {}, column 1: expected `y z [weight]`, got `{line}`", ln + 1)),
             }
         }
     }
@@ -88,11 +77,7 @@ pub fn parse(text: &str) -> Result<SimpackProfile, String> {
         return Err("no points between `point.begin` and `point.end`".into());
     }
     opts.apply(&mut pts)?;
-    Ok(SimpackProfile {
-        kind: header_type,
-        comment,
-        points: pts,
-    })
+    Ok(SimpackProfile { kind: header_type, comment, points: pts })
 }
 
 #[derive(Debug, Clone)]
@@ -133,10 +118,7 @@ impl Options {
         if self.dist_min > 1e-12 {
             let mut kept: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
             for &p in pts.iter() {
-                if kept
-                    .last()
-                    .is_none_or(|l| (l[0] - p[0]).abs() > self.dist_min)
-                {
+                if kept.last().is_none_or(|l| (l[0] - p[0]).abs() > self.dist_min) {
                     kept.push(p);
                 }
             }
@@ -159,8 +141,7 @@ impl Options {
             pts.retain(|p| p[0] >= self.bound_y.0 && p[0] <= self.bound_y.1);
         }
         if self.bound_z.0 < self.bound_z.1 {
-            pts.iter_mut()
-                .for_each(|p| p[1] = p[1].clamp(self.bound_z.0, self.bound_z.1));
+            pts.iter_mut().for_each(|p| p[1] = p[1].clamp(self.bound_z.0, self.bound_z.1));
         }
         if self.mirror_y {
             pts.iter_mut().for_each(|p| p[0] = -p[0]);
@@ -174,8 +155,7 @@ impl Options {
         if !(self.len_factor.is_finite() && self.len_factor > 0.0) {
             return Err("units.len.f must be positive".into());
         }
-        pts.iter_mut()
-            .for_each(|p| *p = [p[0] / self.len_factor, p[1] / self.len_factor]);
+        pts.iter_mut().for_each(|p| *p = [p[0] / self.len_factor, p[1] / self.len_factor]);
         Ok(())
     }
 }
@@ -186,10 +166,7 @@ impl Options {
 /// 0 for files referenced to the taping line (such as `MBench_S1002_v3.prw`), 0.070 for files whose
 /// y starts at the flange back (such as CONTACT's `worn_high_mileage.prw`). Points that do not
 /// increase in y are dropped and listed in the notes.
-pub fn wheel_from_prw(
-    text: &str,
-    taping_line_y: f64,
-) -> Result<Imported<WheelProfile>, FieldError> {
+pub fn wheel_from_prw(text: &str, taping_line_y: f64) -> Result<Imported<WheelProfile>, FieldError> {
     let path = "wheel.profile";
     let p = parse(text).map_err(|e| FieldError::new(path, format!("prw: {e}")))?;
     let mut notes = Vec::new();
@@ -199,35 +176,18 @@ pub fn wheel_from_prw(
     if !taping_line_y.is_finite() {
         return Err(FieldError::new(path, "taping-line position must be finite"));
     }
-    let pts = p
-        .points
-        .iter()
-        .map(|q| [q[0] - taping_line_y, q[1]])
-        .collect();
+    let pts = p.points.iter().map(|q| [q[0] - taping_line_y, q[1]]).collect();
     let (points, dropped) = increasing(pts);
     if dropped > 0 {
-        notes.push(format!(
-            "dropped {dropped} points that did not increase in y (a folded flange back)"
-        ));
+        notes.push(format!("dropped {dropped} points that did not increase in y (a folded flange back)"));
     }
     if points.len() < 3 || points.len() > 20_000 {
-        return Err(FieldError::new(
-            path,
-            format!(
-                "prw: {} usable points; between 3 and 20000 are needed",
-                points.len()
-            ),
-        ));
+        return Err(FieldError::new(path, format!("prw: {} usable points; between 3 and 20000 are needed", points.len())));
     }
     if !points.iter().any(|q| q[0] <= 0.0) || !points.iter().any(|q| q[0] >= 0.0) {
-        notes.push(
-            "the profile does not span its taping line (s = 0): check taping_line_y".to_string(),
-        );
+        notes.push("the profile does not span its taping line (s = 0): check taping_line_y".to_string());
     }
-    Ok(Imported {
-        value: WheelProfile::Measured { points },
-        notes,
-    })
+    Ok(Imported { value: WheelProfile::Measured { points }, notes })
 }
 
 #[cfg(test)]
@@ -243,12 +203,7 @@ mod tests {
         // mirrored y, reversed order, mm → m
         assert_eq!(p.points, vec![[0.01, -0.0005], [0.0, 0.0], [-0.01, 0.001]]);
         let w = wheel_from_prw(SMALL, 0.0).unwrap();
-        assert_eq!(
-            w.value,
-            WheelProfile::Measured {
-                points: vec![[-0.01, 0.001], [0.0, 0.0], [0.01, -0.0005]]
-            }
-        );
+        assert_eq!(w.value, WheelProfile::Measured { points: vec![[-0.01, 0.001], [0.0, 0.0], [0.01, -0.0005]] });
         assert!(w.notes.is_empty());
     }
 
@@ -257,32 +212,20 @@ mod tests {
     #[test]
     fn wheel_points_with_a_decimal_comma() {
         let expected = parse(SMALL).unwrap().points;
-        for points in [
-            "   10,0  1,0\n   0,0  0,0  1,0\n  -10,0 -0,5\n",
-            "10,0;1,0\n0;0;1\n-10,0;-0,5\n",
-            "10\t1\n0\t0\t1\n-10\t-0,5\n",
-        ] {
+        for points in ["   10,0  1,0\n   0,0  0,0  1,0\n  -10,0 -0,5\n", "10,0;1,0\n0;0;1\n-10,0;-0,5\n", "10\t1\n0\t0\t1\n-10\t-0,5\n"] {
             let text = SMALL.replace("   10.0  1.0\n   0.0  0.0  1.0\n  -10.0 -0.5\n", points);
             assert_ne!(text, SMALL);
             assert_eq!(parse(&text).unwrap().points, expected, "{points}");
         }
-        let e =
-            parse("spline.begin\n point.begin\n 1 2\n 1 two\n point.end\nspline.end").unwrap_err();
+        let e = parse("spline.begin\n point.begin\n 1 2\n 1 two\n point.end\nspline.end").unwrap_err();
         assert_eq!(e, "line 4, column 2: `two` is not a number");
     }
 
     #[test]
     fn bad_files_are_rejected() {
         assert!(parse("spline.begin\nspline.end\n").is_err());
-        assert!(
-            parse("spline.begin\n shift.y = abc\n point.begin\n 1 2\n point.end\nspline.end")
-                .is_err()
-        );
+        assert!(parse("spline.begin\n shift.y = abc\n point.begin\n 1 2\n point.end\nspline.end").is_err());
         assert!(parse("spline.begin\n point.begin\n 1 two\n point.end\nspline.end").is_err());
-        assert!(wheel_from_prw(
-            "spline.begin\n point.begin\n 1 2\n 2 2\n point.end\nspline.end",
-            0.0
-        )
-        .is_err());
+        assert!(wheel_from_prw("spline.begin\n point.begin\n 1 2\n 2 2\n point.end\nspline.end", 0.0).is_err());
     }
 }

@@ -65,12 +65,7 @@ impl SliceSurface {
             return None;
         }
         let split = s.part_split_depth;
-        let runs: Vec<Vec<(usize, usize)>> = s
-            .slices
-            .iter()
-            .take(n)
-            .map(|sl| split_runs(sl, split))
-            .collect();
+        let runs: Vec<Vec<(usize, usize)>> = s.slices.iter().take(n).map(|sl| split_runs(sl, split)).collect();
         let first_two = runs.iter().position(|r| r.len() >= 2);
         let mut wing = Vec::with_capacity(n);
         let mut nose = Vec::with_capacity(n);
@@ -85,29 +80,15 @@ impl SliceSurface {
                         (line, None)
                     }
                 }
-                [first, .., last] => (
-                    part_line(sl, (first_of(r, 1), last.1), split),
-                    part_line(sl, *first, split),
-                ),
+                [first, .., last] => (part_line(sl, (first_of(r, 1), last.1), split), part_line(sl, *first, split)),
             };
             wing.push(w);
             nose.push(no);
         }
-        let reference = part_line(
-            s.slices.first()?,
-            (0, s.slices.first()?.len().checked_sub(1)?),
-            f64::INFINITY,
-        )?;
+        let reference = part_line(s.slices.first()?, (0, s.slices.first()?.len().checked_sub(1)?), f64::INFINITY)?;
         let x: Vec<f64> = s.positions.iter().take(n).map(|p| p + s.x_offset).collect();
         let first_nose = first_two.and_then(|f| x.get(f).copied());
-        Some(Self {
-            x,
-            wing,
-            nose,
-            reference,
-            y_offset: s.y_offset,
-            first_nose,
-        })
+        Some(Self { x, wing, nose, reference, y_offset: s.y_offset, first_nose })
     }
 
     /// The two slices around x and the fraction t between them (clamped at the ends).
@@ -125,18 +106,9 @@ impl SliceSurface {
 
     /// Fills z for one part at x and the lateral positions `y_of(j)` (increasing, crossing frame);
     /// see the module docs.
-    fn fill_part(
-        &self,
-        parts: &[Option<PartLine>],
-        x: f64,
-        y_of: impl Fn(usize) -> f64,
-        z: &mut [f64],
-    ) {
+    fn fill_part(&self, parts: &[Option<PartLine>], x: f64, y_of: impl Fn(usize) -> f64, z: &mut [f64]) {
         let (a, b, t) = self.bracket(x);
-        let (pa, pb) = (
-            parts.get(a).and_then(Option::as_ref),
-            parts.get(b).and_then(Option::as_ref),
-        );
+        let (pa, pb) = (parts.get(a).and_then(Option::as_ref), parts.get(b).and_then(Option::as_ref));
         let (Some(pa), Some(pb)) = (pa, pb) else {
             z.fill(f64::INFINITY);
             return;
@@ -146,16 +118,8 @@ impl SliceSurface {
         for (j, zj) in z.iter_mut().enumerate() {
             let y = y_of(j) - self.y_offset;
             let za = pa.at(y - t * delta, &mut ca);
-            let zb = if t > 0.0 {
-                pb.at(y + (1.0 - t) * delta, &mut cb)
-            } else {
-                0.0
-            };
-            *zj = if za.is_finite() && zb.is_finite() {
-                (1.0 - t) * za + t * zb
-            } else {
-                f64::INFINITY
-            };
+            let zb = if t > 0.0 { pb.at(y + (1.0 - t) * delta, &mut cb) } else { 0.0 };
+            *zj = if za.is_finite() && zb.is_finite() { (1.0 - t) * za + t * zb } else { f64::INFINITY };
         }
     }
 
@@ -175,9 +139,7 @@ impl Sections for SliceSurface {
     fn fill_reference(&self, y0: f64, dy: f64, z: &mut [f64]) {
         let mut c = 0;
         for (j, zj) in z.iter_mut().enumerate() {
-            *zj = self
-                .reference
-                .at(y0 + j as f64 * dy - self.y_offset, &mut c);
+            *zj = self.reference.at(y0 + j as f64 * dy - self.y_offset, &mut c);
         }
     }
 
@@ -242,11 +204,7 @@ fn part_line(points: &[[f64; 2]], (s, e): (usize, usize), split: f64) -> Option<
         }
         _ => first[0],
     };
-    Some(PartLine {
-        y: pts.iter().map(|p| p[0]).collect(),
-        z: pts.iter().map(|p| p[1]).collect(),
-        edge,
-    })
+    Some(PartLine { y: pts.iter().map(|p| p[0]).collect(), z: pts.iter().map(|p| p[1]).collect(), edge })
 }
 
 /// Units of the slice profile files.
@@ -276,9 +234,7 @@ pub fn parse_slcs(
     units: SliceUnits,
     slice_text: &mut dyn FnMut(&str) -> Result<String, String>,
 ) -> Result<Imported<SlicedCrossing>, FieldError> {
-    let err = |line: usize, msg: String| {
-        FieldError::new("crossing.geometry", format!("slcs line {line}: {msg}"))
-    };
+    let err = |line: usize, msg: String| FieldError::new("crossing.geometry", format!("slcs line {line}: {msg}"));
     let mut header: Vec<Vec<f64>> = Vec::new();
     let mut entries: Vec<(f64, String)> = Vec::new();
     let mut nslc = 0usize;
@@ -290,18 +246,12 @@ pub fn parse_slcs(
         if header.len() < 4 {
             let nums = leading_numbers(line).map_err(|e| err(ln + 1, e))?;
             if nums.is_empty() {
-                return Err(err(
-                    ln + 1,
-                    format!("expected numbers in the header, got `{line}`"),
-                ));
+                return Err(err(ln + 1, format!("expected numbers in the header, got `{line}`")));
             }
             if header.len() == 1 {
                 let v = nums[0];
                 if !((2.0..=100_000.0).contains(&v) && v.fract() == 0.0) {
-                    return Err(err(
-                        ln + 1,
-                        format!("NSLC must be a whole number of at least 2, got {v}"),
-                    ));
+                    return Err(err(ln + 1, format!("NSLC must be a whole number of at least 2, got {v}")));
                 }
                 nslc = v as usize;
             }
@@ -311,65 +261,37 @@ pub fn parse_slcs(
         if entries.len() >= nslc {
             break; // kinks, accelerations and feature positions follow; not used here
         }
-        let quote = line
-            .find(['\'', '"'])
-            .ok_or_else(|| err(ln + 1, format!("expected `U_SLC 'file'`, got `{line}`")))?;
+        let quote = line.find(['\'', '"']).ok_or_else(|| err(ln + 1, format!("expected `U_SLC 'file'`, got `{line}`")))?;
         let q = line[quote..].chars().next().unwrap_or('\'');
         let rest = &line[quote + 1..];
-        let close = rest
-            .find(q)
-            .ok_or_else(|| err(ln + 1, "unterminated file name".into()))?;
+        let close = rest.find(q).ok_or_else(|| err(ln + 1, "unterminated file name".into()))?;
         let u = match leading_numbers(&line[..quote]).as_deref() {
             Ok([u]) => *u,
-            _ => {
-                return Err(err(
-                    ln + 1,
-                    format!("bad slice position `{}`", line[..quote].trim()),
-                ))
-            }
+            _ => return Err(err(ln + 1, format!("bad slice position `{}`", line[..quote].trim()))),
         };
         entries.push((u, rest[..close].to_string()));
     }
     if header.len() < 4 {
-        return Err(err(
-            0,
-            "the header (U_OFFSET S_SCALE, NSLC, NFEAT NKINK NACCEL, U_INTPOL) is incomplete"
-                .into(),
-        ));
+        return Err(err(0, "the header (U_OFFSET S_SCALE, NSLC, NFEAT NKINK NACCEL, U_INTPOL) is incomplete".into()));
     }
     if entries.len() != nslc {
-        return Err(err(
-            0,
-            format!("NSLC is {nslc} but {} slices are listed", entries.len()),
-        ));
+        return Err(err(0, format!("NSLC is {nslc} but {} slices are listed", entries.len())));
     }
     let (u_offset, s_scale) = match header[0].as_slice() {
         [o, s, ..] => (*o, *s),
-        _ => {
-            return Err(err(
-                0,
-                "the first header line needs U_OFFSET and S_SCALE".into(),
-            ))
-        }
+        _ => return Err(err(0, "the first header line needs U_OFFSET and S_SCALE".into())),
     };
     if !(s_scale.is_finite() && s_scale > 0.0 && u_offset.is_finite()) {
-        return Err(err(
-            0,
-            format!("S_SCALE must be positive and U_OFFSET finite (got {s_scale}, {u_offset})"),
-        ));
+        return Err(err(0, format!("S_SCALE must be positive and U_OFFSET finite (got {s_scale}, {u_offset})")));
     }
     let mut notes = Vec::new();
     let mut positions = Vec::with_capacity(nslc);
     let mut slices = Vec::with_capacity(nslc);
     for (u, name) in entries {
-        let body = slice_text(&name)
-            .map_err(|e| FieldError::new("crossing.geometry", format!("slice file {name}: {e}")))?;
-        let (pts, dropped, how) = parse_slice_profile(&body, units)
-            .map_err(|e| FieldError::new("crossing.geometry", format!("slice file {name}: {e}")))?;
+        let body = slice_text(&name).map_err(|e| FieldError::new("crossing.geometry", format!("slice file {name}: {e}")))?;
+        let (pts, dropped, how) = parse_slice_profile(&body, units).map_err(|e| FieldError::new("crossing.geometry", format!("slice file {name}: {e}")))?;
         if dropped > 0 {
-            notes.push(format!(
-                "{name}: dropped {dropped} points that did not increase in y"
-            ));
+            notes.push(format!("{name}: dropped {dropped} points that did not increase in y"));
         }
         if let Some(how) = how {
             notes.push(format!("{name}: {how}"));
@@ -377,14 +299,7 @@ pub fn parse_slcs(
         positions.push(s_scale * (u + u_offset) * 1e-3);
         slices.push(pts);
     }
-    Ok(Imported {
-        value: SlicedCrossing {
-            positions,
-            slices,
-            ..SlicedCrossing::default()
-        },
-        notes,
-    })
+    Ok(Imported { value: SlicedCrossing { positions, slices, ..SlicedCrossing::default() }, notes })
 }
 
 /// A slice profile as read: (y, z) points [m], the number of points dropped, and how a
@@ -417,10 +332,7 @@ pub fn parse_slice_profile(text: &str, units: SliceUnits) -> Result<SliceProfile
     };
     let (pts, dropped) = increasing(raw);
     if pts.len() < 3 {
-        return Err(format!(
-            "has {} usable points; at least 3 are needed",
-            pts.len()
-        ));
+        return Err(format!("has {} usable points; at least 3 are needed", pts.len()));
     }
     Ok((pts, dropped, how))
 }
@@ -451,19 +363,8 @@ mod tests {
     /// A translating step-shaped profile is interpolated as a moving edge, not a smeared ramp.
     #[test]
     fn a_translating_edge_moves_linearly() {
-        let slice = |e: f64| {
-            vec![
-                [e - 0.02, 0.04],
-                [e - 0.0001, 0.04],
-                [e, 0.0],
-                [e + 0.05, 0.0025],
-            ]
-        };
-        let s = SlicedCrossing {
-            positions: vec![0.0, 0.1],
-            slices: vec![slice(0.0), slice(0.01)],
-            ..SlicedCrossing::default()
-        };
+        let slice = |e: f64| vec![[e - 0.02, 0.04], [e - 0.0001, 0.04], [e, 0.0], [e + 0.05, 0.0025]];
+        let s = SlicedCrossing { positions: vec![0.0, 0.1], slices: vec![slice(0.0), slice(0.01)], ..SlicedCrossing::default() };
         let surf = SliceSurface::new(&s).unwrap();
         let mut z = vec![0.0; 41];
         surf.fill(Part::Wing, 0.05, -0.01, 0.0005, &mut z);
@@ -480,23 +381,12 @@ mod tests {
 
     #[test]
     fn parts_are_split_at_the_flangeway() {
-        let pts = vec![
-            [-0.04, 0.0],
-            [-0.02, 0.0],
-            [-0.019, 0.04],
-            [0.0, 0.04],
-            [0.001, 0.0],
-            [0.03, 0.0],
-        ];
+        let pts = vec![[-0.04, 0.0], [-0.02, 0.0], [-0.019, 0.04], [0.0, 0.04], [0.001, 0.0], [0.03, 0.0]];
         let runs = split_runs(&pts, 0.025);
         assert_eq!(runs, vec![(0, 1), (4, 5)]);
         let s = SlicedCrossing {
             positions: vec![0.0, 1.0, 2.0],
-            slices: vec![
-                vec![[-0.03, 0.0], [0.0, 0.0], [0.03, 0.0]],
-                pts.clone(),
-                vec![[-0.03, 0.0], [0.0, 0.0], [0.03, 0.0]],
-            ],
+            slices: vec![vec![[-0.03, 0.0], [0.0, 0.0], [0.03, 0.0]], pts.clone(), vec![[-0.03, 0.0], [0.0, 0.0], [0.03, 0.0]]],
             ..SlicedCrossing::default()
         };
         let surf = SliceSurface::new(&s).unwrap();
@@ -521,29 +411,14 @@ mod tests {
             let (pts, dropped, how) = parse_slice_profile(text, SliceUnits::Auto).unwrap();
             assert_eq!(dropped, 0);
             for (p, e) in pts.iter().zip(&expected) {
-                assert!(
-                    (p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15,
-                    "{text}: {pts:?}"
-                );
+                assert!((p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15, "{text}: {pts:?}");
             }
             assert_eq!(how.is_some(), decimal_comma, "{text}: {how:?}");
         }
-        assert_eq!(
-            parse_slice_profile("1 2\n3 4\n5 y\n", SliceUnits::Auto).unwrap_err(),
-            "line 3, column 2: `y` is not a number"
-        );
-        let r = parse_slcs(
-            "0,0 1000 U_OFFSET\n2\n0 0 0\n1\n0 'a'\n1 'b'\n",
-            SliceUnits::Auto,
-            &mut |_| Ok("-30,5;10,1\n0;0\n30,5;10,1\n".into()),
-        )
-        .unwrap();
+        assert_eq!(parse_slice_profile("1 2\n3 4\n5 y\n", SliceUnits::Auto).unwrap_err(), "line 3, column 2: `y` is not a number");
+        let r = parse_slcs("0,0 1000 U_OFFSET\n2\n0 0 0\n1\n0 'a'\n1 'b'\n", SliceUnits::Auto, &mut |_| Ok("-30,5;10,1\n0;0\n30,5;10,1\n".into())).unwrap();
         assert_eq!(r.value.positions, vec![0.0, 1.0]);
-        assert!(
-            r.notes.iter().all(|n| n.contains("decimal comma")) && r.notes.len() == 2,
-            "{:?}",
-            r.notes
-        );
+        assert!(r.notes.iter().all(|n| n.contains("decimal comma")) && r.notes.len() == 2, "{:?}", r.notes);
     }
 
     #[test]
@@ -562,17 +437,7 @@ mod tests {
         // millimetre slices are converted
         let (mm, _, _) = parse_slice_profile("-30 10\n0 0\n30 10\n", SliceUnits::Auto).unwrap();
         assert!((mm[0][0] + 0.03).abs() < 1e-15);
-        assert!(parse_slcs(
-            "0 1000\n2\n0 0 0\n1\n-1.0 'a.txt'\n",
-            SliceUnits::Auto,
-            &mut |_| Ok(String::new())
-        )
-        .is_err());
-        assert!(parse_slcs(
-            "0 1000\n2\n0 0 0\n1\n-1.0 'a.txt'\n0 'b'\n",
-            SliceUnits::Auto,
-            &mut |_| Err("missing".into())
-        )
-        .is_err());
+        assert!(parse_slcs("0 1000\n2\n0 0 0\n1\n-1.0 'a.txt'\n", SliceUnits::Auto, &mut |_| Ok(String::new())).is_err());
+        assert!(parse_slcs("0 1000\n2\n0 0 0\n1\n-1.0 'a.txt'\n0 'b'\n", SliceUnits::Auto, &mut |_| Err("missing".into())).is_err());
     }
 }

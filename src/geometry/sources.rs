@@ -27,19 +27,11 @@ pub fn flat_radial_depth(flat: &WheelFlat, r: f64, s: f64) -> f64 {
         FlatShape::New => {
             let phi0 = (0.5 * l / r).clamp(-1.0, 1.0).asin();
             let theta = s / r;
-            if theta.abs() < phi0 {
-                r - r * phi0.cos() / theta.cos()
-            } else {
-                0.0
-            }
+            if theta.abs() < phi0 { r - r * phi0.cos() / theta.cos() } else { 0.0 }
         }
         FlatShape::Rounded => {
             let x = s + 0.5 * l;
-            if (0.0..=l).contains(&x) {
-                0.5 * flat.depth(r) * (1.0 - (2.0 * std::f64::consts::PI * x / l).cos())
-            } else {
-                0.0
-            }
+            if (0.0..=l).contains(&x) { 0.5 * flat.depth(r) * (1.0 - (2.0 * std::f64::consts::PI * x / l).cos()) } else { 0.0 }
         }
     }
 }
@@ -54,21 +46,15 @@ pub fn flat_centre_drop(flat: &WheelFlat, r: f64, x: &[f64]) -> Vec<f64> {
         FlatShape::New => r * (0.5 * flat.length_m / r).clamp(-1.0, 1.0).asin(),
         FlatShape::Rounded => 0.5 * flat.length_m,
     };
-    let contour: Vec<(f64, f64)> = (0..=FLAT_SAMPLES)
-        .map(|i| -half + 2.0 * half * i as f64 / FLAT_SAMPLES as f64)
-        .map(|s| (s / r, r - flat_radial_depth(flat, r, s)))
-        .collect();
+    let contour: Vec<(f64, f64)> =
+        (0..=FLAT_SAMPLES).map(|i| -half + 2.0 * half * i as f64 / FLAT_SAMPLES as f64).map(|s| (s / r, r - flat_radial_depth(flat, r, s))).collect();
     let (lo, hi) = (-half / r, half / r);
     x.iter()
         .map(|&xi| {
             let psi = xi / r;
             // Off the flat the rim's lowest point is under the centre (ρ ≤ R elsewhere); on it the
             // rim's edges (ρ = R) and the flat's own points compete.
-            let mut top = if psi <= lo || psi >= hi {
-                r
-            } else {
-                r * (psi - lo).cos().max((hi - psi).cos())
-            };
+            let mut top = if psi <= lo || psi >= hi { r } else { r * (psi - lo).cos().max((hi - psi).cos()) };
             if psi > lo && psi < hi {
                 for &(th, rho) in &contour {
                     top = top.max(rho * (th - psi).cos());
@@ -130,11 +116,7 @@ pub fn discrete_geometry(s: &Scenario) -> Result<GeometryOutput, ChainError> {
     let fail = |m: &str| ChainError::stage("geometry", m);
     let r = s.vehicle.wheel_radius;
     let e = &s.excitation;
-    let Some([xa, xb]) = e.stage1_range(r) else {
-        return Err(fail(
-            "excitation.discrete: the crossing has no discrete-source geometry",
-        ));
-    };
+    let Some([xa, xb]) = e.stage1_range(r) else { return Err(fail("excitation.discrete: the crossing has no discrete-source geometry")) };
     // Resolve the source: 50 points along a flat, 5 across a gap, 0.1 mm at the finest.
     let feature = match e.discrete {
         DiscreteSource::WheelFlat => e.wheel_flat.length_m / 50.0,
@@ -146,9 +128,7 @@ pub fn discrete_geometry(s: &Scenario) -> Result<GeometryOutput, ChainError> {
     let half = 0.5 * (xb - xa);
     let m = (half / h).ceil();
     if !(h > 0.0 && (1.0..=100_000.0).contains(&m)) {
-        return Err(fail(
-            "excitation: the source's grid must have between 3 and 200 000 points",
-        ));
+        return Err(fail("excitation: the source's grid must have between 3 and 200 000 points"));
     }
     let m = m as i64;
     let x_m: Vec<f64> = (-m..=m).map(|i| i as f64 * h).collect();
@@ -165,14 +145,7 @@ pub fn discrete_geometry(s: &Scenario) -> Result<GeometryOutput, ChainError> {
         wheel_transverse_radius_m: vec![f64::NAN; n],
         contact_dx_m: vec![0.0; n],
     };
-    Ok(GeometryOutput {
-        x_m,
-        trajectory_m: drop,
-        contacts: vec![rail],
-        active_contact: vec![0; n],
-        dip: None,
-        nose_tip_x_m: None,
-    })
+    Ok(GeometryOutput { x_m, trajectory_m: drop, contacts: vec![rail], active_contact: vec![0; n], dip: None, nose_tip_x_m: None })
 }
 
 #[cfg(test)]
@@ -195,11 +168,7 @@ mod tests {
         let z = flat_centre_drop(&flat, R, &x);
         for (&xi, &zi) in x.iter().zip(&z) {
             let psi = (xi / R).abs();
-            let want = if psi < phi0 {
-                R * (1.0 - (phi0 - psi).cos())
-            } else {
-                0.0
-            };
+            let want = if psi < phi0 { R * (1.0 - (phi0 - psi).cos()) } else { 0.0 };
             assert!((zi - want).abs() < 1e-12, "x {xi}: {zi} vs {want}");
         }
         assert!((z[400] - (R - (R * R - 0.025f64 * 0.025).sqrt())).abs() < 1e-12);
@@ -211,10 +180,7 @@ mod tests {
     /// force on a 5 µm grid (its neglected term e u²/2R² reaches 0.2 µm, 6e-4 of d).
     #[test]
     fn a_rounded_flat_is_the_cosine_and_the_rim_bridges_its_middle() {
-        let flat = WheelFlat {
-            shape: FlatShape::Rounded,
-            ..WheelFlat::default()
-        };
+        let flat = WheelFlat { shape: FlatShape::Rounded, ..WheelFlat::default() };
         let (l, d) = (0.05, 0.05f64.powi(2) / (16.0 * R));
         for k in 0..=10 {
             let x = l * k as f64 / 10.0;
@@ -225,21 +191,12 @@ mod tests {
         let z = flat_centre_drop(&flat, R, &x);
         let s_grid = grid(-0.03, 0.03, 12_000);
         for (&xi, &zi) in x.iter().zip(&z) {
-            let env = s_grid
-                .iter()
-                .map(|&s| flat_radial_depth(&flat, R, s) + (s - xi).powi(2) / (2.0 * R))
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                (zi - env).abs() < 1e-3 * d,
-                "x {xi}: {zi} vs envelope {env}"
-            );
+            let env = s_grid.iter().map(|&s| flat_radial_depth(&flat, R, s) + (s - xi).powi(2) / (2.0 * R)).fold(f64::INFINITY, f64::min);
+            assert!((zi - env).abs() < 1e-3 * d, "x {xi}: {zi} vs envelope {env}");
             assert!(zi <= flat_radial_depth(&flat, R, xi) + 1e-12);
         }
         let bottom = z.iter().copied().fold(0.0, f64::max);
-        assert!(
-            bottom < 0.985 * d && bottom > 0.96 * d,
-            "bridged bottom {bottom} of {d}"
-        );
+        assert!(bottom < 0.985 * d && bottom > 0.96 * d, "bridged bottom {bottom} of {d}");
     }
 
     /// Closed forms of the joint: the gap's sag R − √(R² − g²/4), a step up met on the corner
@@ -248,41 +205,21 @@ mod tests {
     fn joints_match_their_closed_forms() {
         let h = 1e-4;
         let x = grid(-0.5, 0.5, 10_000);
-        let gap = RailJoint {
-            dip_angle_mrad: 0.0,
-            gap_mm: 10.0,
-            ..RailJoint::default()
-        };
+        let gap = RailJoint { dip_angle_mrad: 0.0, gap_mm: 10.0, ..RailJoint::default() };
         let z = joint_centre_drop(&gap, R, &x, h);
         let sag = R - (R * R - 0.005f64 * 0.005).sqrt();
         assert!((z[5000] - sag).abs() < 1e-12, "{} vs {sag}", z[5000]);
         assert!(z.iter().all(|&v| v >= -1e-15 && v <= sag + 1e-15));
 
-        let step = RailJoint {
-            dip_angle_mrad: 0.0,
-            gap_mm: 0.0,
-            step_mm: 1.0,
-            ..RailJoint::default()
-        };
+        let step = RailJoint { dip_angle_mrad: 0.0, gap_mm: 0.0, step_mm: 1.0, ..RailJoint::default() };
         let z = joint_centre_drop(&step, R, &x, h);
         let u = (R * R - (R - 1e-3f64).powi(2)).sqrt();
         for (&xi, &zi) in x.iter().zip(&z) {
-            let want = if xi >= 0.0 {
-                -1e-3
-            } else if -xi < u {
-                -(1e-3 - (R - (R * R - xi * xi).sqrt()))
-            } else {
-                0.0
-            };
+            let want = if xi >= 0.0 { -1e-3 } else if -xi < u { -(1e-3 - (R - (R * R - xi * xi).sqrt())) } else { 0.0 };
             assert!((zi - want).abs() < 1e-12, "x {xi}: {zi} vs {want}");
         }
 
-        let dip = RailJoint {
-            dip_angle_mrad: 20.0,
-            dip_length_m: 0.6,
-            gap_mm: 0.0,
-            ..RailJoint::default()
-        };
+        let dip = RailJoint { dip_angle_mrad: 20.0, dip_length_m: 0.6, gap_mm: 0.0, ..RailJoint::default() };
         let z = joint_centre_drop(&dip, R, &x, h);
         let want = 0.01 * 0.3 - R * (1.0 / (0.01f64).atan().cos() - 1.0);
         assert!((z[5000] - want).abs() < 2e-7, "{} vs {want}", z[5000]);
@@ -295,11 +232,7 @@ mod tests {
         let g = discrete_geometry(&s).unwrap();
         let span = g.x_m.last().unwrap() - g.x_m[0];
         assert!(span >= s.excitation.wheel_flat.revolution_length(R) - 1e-3);
-        assert!(
-            (g.trajectory_m.iter().copied().fold(0.0, f64::max) - s.excitation.wheel_flat.depth(R))
-                .abs()
-                < 1e-12
-        );
+        assert!((g.trajectory_m.iter().copied().fold(0.0, f64::max) - s.excitation.wheel_flat.depth(R)).abs() < 1e-12);
         s.excitation.discrete = DiscreteSource::RailJoint;
         let g = discrete_geometry(&s).unwrap();
         assert!(g.x_m[0] <= -0.8 && g.contacts.len() == 1);

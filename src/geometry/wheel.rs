@@ -22,11 +22,9 @@ pub fn extent(profile: &WheelProfile) -> Option<(f64, f64)> {
 pub fn radius_increase(profile: &WheelProfile, s: f64) -> Option<f64> {
     match profile {
         WheelProfile::S1002 => s1002::s1002(s),
-        WheelProfile::HollowWorn {
-            depth,
-            width,
-            centre,
-        } => s1002::s1002(s).map(|f| f - hollow_wear(s, *depth, *width, *centre)),
+        WheelProfile::HollowWorn { depth, width, centre } => {
+            s1002::s1002(s).map(|f| f - hollow_wear(s, *depth, *width, *centre))
+        }
         WheelProfile::Measured { points } => interpolate(points, s),
     }
 }
@@ -84,16 +82,9 @@ impl WheelSamples {
             return None;
         }
         let f = (0..n)
-            .map(|j| {
-                radius_increase(profile, (lo + j as f64 * ds).min(hi)).filter(|v| v.is_finite())
-            })
+            .map(|j| radius_increase(profile, (lo + j as f64 * ds).min(hi)).filter(|v| v.is_finite()))
             .collect::<Option<Vec<f64>>>()?;
-        Some(Self {
-            s0: lo,
-            ds,
-            f,
-            profile: profile.clone(),
-        })
+        Some(Self { s0: lo, ds, f, profile: profile.clone() })
     }
 
     /// Radius increase at any `s` inside the profile [m].
@@ -113,25 +104,16 @@ mod tests {
         assert!((hollow_wear(c + w / 4.0, d, w, c) - d / 2.0).abs() < 1e-12);
         assert!(hollow_wear(c + w / 2.0, d, w, c) < 1e-18);
         assert_eq!(hollow_wear(c - 0.04, d, w, c), 0.0);
-        let worn = WheelProfile::HollowWorn {
-            depth: d,
-            width: w,
-            centre: c,
-        };
+        let worn = WheelProfile::HollowWorn { depth: d, width: w, centre: c };
         let new = radius_increase(&WheelProfile::S1002, c).unwrap();
         assert!((radius_increase(&worn, c).unwrap() - (new - d)).abs() < 1e-15);
         // the field side beyond the groove is untouched: the false flange
-        assert_eq!(
-            radius_increase(&worn, 0.045),
-            radius_increase(&WheelProfile::S1002, 0.045)
-        );
+        assert_eq!(radius_increase(&worn, 0.045), radius_increase(&WheelProfile::S1002, 0.045));
     }
 
     #[test]
     fn measured_points_interpolate_linearly() {
-        let p = WheelProfile::Measured {
-            points: vec![[-0.01, 0.001], [0.0, 0.0], [0.02, -0.001]],
-        };
+        let p = WheelProfile::Measured { points: vec![[-0.01, 0.001], [0.0, 0.0], [0.02, -0.001]] };
         assert_eq!(extent(&p), Some((-0.01, 0.02)));
         assert!((radius_increase(&p, 0.01).unwrap() + 0.0005).abs() < 1e-15);
         assert!((radius_increase(&p, -0.005).unwrap() - 0.0005).abs() < 1e-15);

@@ -27,13 +27,7 @@ impl BandedLu {
     /// A zero matrix of order `n` with the given bandwidths (clamped to n − 1).
     pub fn new(n: usize, kl: usize, ku: usize) -> Self {
         let m = n.saturating_sub(1);
-        Self {
-            n,
-            kl: kl.min(m),
-            ku: ku.min(m),
-            a: vec![C::default(); n * n],
-            piv: vec![0; n],
-        }
+        Self { n, kl: kl.min(m), ku: ku.min(m), a: vec![C::default(); n * n], piv: vec![0; n] }
     }
 
     /// Sets every entry to zero (before filling the next frequency's matrix).
@@ -131,13 +125,7 @@ mod tests {
         use rand_xoshiro::rand_core::{Rng, SeedableRng};
         let mut rng = rand_xoshiro::Xoshiro256StarStar::seed_from_u64(1);
         let mut next = move || rng.next_u64() as f64 / 2f64.powi(64) - 0.5;
-        DMatrix::from_fn(n, n, |i, j| {
-            if i <= j + kl && j <= i + ku {
-                C::new(next(), next()) * if i == j { 0.1 } else { 1.0 }
-            } else {
-                C::default()
-            }
-        })
+        DMatrix::from_fn(n, n, |i, j| if i <= j + kl && j <= i + ku { C::new(next(), next()) * if i == j { 0.1 } else { 1.0 } } else { C::default() })
     }
 
     #[test]
@@ -152,10 +140,7 @@ mod tests {
             }
             assert!(lu.factor());
             if n > 1 {
-                assert!(
-                    lu.piv.iter().enumerate().any(|(j, &p)| p != j),
-                    "the test matrix should need pivoting (n = {n})"
-                );
+                assert!(lu.piv.iter().enumerate().any(|(j, &p)| p != j), "the test matrix should need pivoting (n = {n})");
             }
             let dense = m.clone().lu();
             for col in 0..n.min(6) {
@@ -164,25 +149,14 @@ mod tests {
                 let want = dense.solve(&DMatrix::from_column_slice(n, 1, &b)).unwrap();
                 lu.solve(&mut b);
                 let scale = want.iter().map(|z| z.norm()).fold(0.0, f64::max);
-                let err = b
-                    .iter()
-                    .zip(want.iter())
-                    .map(|(x, y)| (x - y).norm())
-                    .fold(0.0, f64::max);
-                assert!(
-                    err <= 1e-12 * scale,
-                    "n {n} kl {kl} ku {ku} col {col}: error {err:e} of {scale:e}"
-                );
+                let err = b.iter().zip(want.iter()).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
+                assert!(err <= 1e-12 * scale, "n {n} kl {kl} ku {ku} col {col}: error {err:e} of {scale:e}");
                 // And the residual of the original system.
                 let x = DMatrix::from_column_slice(n, 1, &b);
                 let r = &m * x;
                 let mut e = vec![C::default(); n];
                 e[col] = C::new(1.0, 0.5);
-                let res = r
-                    .iter()
-                    .zip(&e)
-                    .map(|(x, y)| (x - y).norm())
-                    .fold(0.0, f64::max);
+                let res = r.iter().zip(&e).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
                 assert!(res < 1e-12, "residual {res:e}");
             }
         }

@@ -26,17 +26,11 @@ impl LogGrid {
     /// From the first and last frequency [Hz] and the number of points (≥ 2).
     pub fn new(f_first: f64, f_last: f64, n: usize) -> Self {
         let n = n.max(2);
-        Self {
-            f0: f_first,
-            ln_ratio: (f_last / f_first).ln() / (n - 1) as f64,
-            n,
-        }
+        Self { f0: f_first, ln_ratio: (f_last / f_first).ln() / (n - 1) as f64, n }
     }
 
     pub fn frequencies(&self) -> Vec<f64> {
-        (0..self.n)
-            .map(|i| self.f0 * (self.ln_ratio * i as f64).exp())
-            .collect()
+        (0..self.n).map(|i| self.f0 * (self.ln_ratio * i as f64).exp()).collect()
     }
 
     /// Interval index i and the fraction t ∈ [0, 1] in ln f of `f` (clamped to the grid).
@@ -189,11 +183,7 @@ struct Panel {
 impl DelayedSumWeights {
     pub fn new(f: &[f64], tau: &[f64], bands: &[Band]) -> Self {
         let nk = tau.len();
-        let mut out = Self {
-            nk,
-            bands: bands.len(),
-            ..Self::default()
-        };
+        let mut out = Self { nk, bands: bands.len(), ..Self::default() };
         if f.len() < 2 || nk == 0 {
             return out;
         }
@@ -227,21 +217,10 @@ impl DelayedSumWeights {
                 }
                 phases(c, &mut pc);
                 at = c;
-                out.panels.push(Panel {
-                    i,
-                    ta: (a - f[i]) / h,
-                    tc: (c - f[i]) / h,
-                    width: c - a,
-                });
+                out.panels.push(Panel { i, ta: (a - f[i]) / h, tc: (c - f[i]) / h, width: c - a });
                 for k in 0..nk {
                     for m in k + 1..nk {
-                        out.pair_weights.push(panel_with(
-                            a,
-                            c,
-                            tau[k] - tau[m],
-                            pa[k] * pa[m].conj(),
-                            pc[k] * pc[m].conj(),
-                        ));
+                        out.pair_weights.push(panel_with(a, c, tau[k] - tau[m], pa[k] * pa[m].conj(), pc[k] * pc[m].conj()));
                     }
                 }
             }
@@ -261,11 +240,7 @@ impl DelayedSumWeights {
         let (mut ba, mut bb) = (Vec::with_capacity(nk), Vec::with_capacity(nk));
         for (e, range) in out.iter_mut().zip(&self.band_panels) {
             let mut acc = 0.0;
-            for (p, panel) in self.panels[range.clone()]
-                .iter()
-                .enumerate()
-                .map(|(j, p)| (range.start + j, p))
-            {
+            for (p, panel) in self.panels[range.clone()].iter().enumerate().map(|(j, p)| (range.start + j, p)) {
                 lerp_columns(b, panel.i, panel.ta, &mut ba);
                 lerp_columns(b, panel.i, panel.tc, &mut bb);
                 let mut w = self.pair_weights[p * pairs..(p + 1) * pairs].iter();
@@ -299,10 +274,7 @@ pub fn cosine_sum_energy(f: &[f64], a: &[f64], terms: &[(f64, f64)], bands: &[Ba
                 continue;
             }
             let h = f[i + 1] - f[i];
-            let (va, vb) = (
-                a[i] + (a[i + 1] - a[i]) * (lo - f[i]) / h,
-                a[i] + (a[i + 1] - a[i]) * (hi - f[i]) / h,
-            );
+            let (va, vb) = (a[i] + (a[i + 1] - a[i]) * (lo - f[i]) / h, a[i] + (a[i + 1] - a[i]) * (hi - f[i]) / h);
             for &(tau, w) in terms {
                 let (wa, wb) = panel(lo, hi, tau);
                 acc += w * (wa.re * va + wb.re * vb);
@@ -367,18 +339,14 @@ mod tests {
         let tau = [0.0, 2.56 / 22.0, 19.0 / 22.0];
         let band = Band::new(12);
         let f: Vec<f64> = (0..=40).map(|i| 10.0 + 0.5 * i as f64).collect();
-        let cst: Vec<Vec<C>> = (0..3)
-            .map(|k| vec![C::new(1.0 + k as f64, 0.5 - k as f64); f.len()])
-            .collect();
+        let cst: Vec<Vec<C>> = (0..3).map(|k| vec![C::new(1.0 + k as f64, 0.5 - k as f64); f.len()]).collect();
         let got = delayed_sum_energy(&f, &cst, &tau, std::slice::from_ref(&band))[0];
         let want = dense(&f, &cst, &tau, &band);
         assert!((got / want - 1.0).abs() < 1e-6, "{got} vs {want}");
         // Smoothly varying amplitudes converge at second order in the grid step.
         let amp = |k: usize, f: f64| C::new(1.0 + 0.1 * f + k as f64, 0.3 * f - 2.0 * k as f64);
         let f: Vec<f64> = (0..=400).map(|i| 10.0 + 0.05 * i as f64).collect();
-        let b: Vec<Vec<C>> = (0..3)
-            .map(|k| f.iter().map(|&x| amp(k, x)).collect())
-            .collect();
+        let b: Vec<Vec<C>> = (0..3).map(|k| f.iter().map(|&x| amp(k, x)).collect()).collect();
         let got = delayed_sum_energy(&f, &b, &tau, std::slice::from_ref(&band))[0];
         let want = dense(&f, &b, &tau, &band);
         assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
@@ -395,23 +363,14 @@ mod tests {
         let w = DelayedSumWeights::new(&f, &tau, &bands);
         for shift in [0.0, 1.7] {
             // Constant amplitudes: the pair sums are exact, so the tolerance is the dense sum's.
-            let b: Vec<Vec<C>> = (0..4)
-                .map(|k| vec![C::new(1.0 + k as f64 + shift, shift - 0.7 * k as f64); f.len()])
-                .collect();
+            let b: Vec<Vec<C>> = (0..4).map(|k| vec![C::new(1.0 + k as f64 + shift, shift - 0.7 * k as f64); f.len()]).collect();
             let got = w.energies(&b);
             assert_eq!(got[0], 0.0, "band 8 lies below the grid");
             assert!(bands[2].lower < f[26] && f[26] < bands[2].upper);
             for (g, band) in got.iter().zip(&bands).skip(1) {
-                let inside = Band {
-                    upper: band.upper.min(f[26]),
-                    ..band.clone()
-                };
+                let inside = Band { upper: band.upper.min(f[26]), ..band.clone() };
                 let want = dense(&f, &b, &tau, &inside);
-                assert!(
-                    (g / want - 1.0).abs() < 1e-6,
-                    "band {}: {g} vs {want}",
-                    band.index
-                );
+                assert!((g / want - 1.0).abs() < 1e-6, "band {}: {g} vs {want}", band.index);
             }
         }
     }
@@ -426,12 +385,7 @@ mod tests {
             assert!((direct.norm_sqr() - via).abs() < 1e-12, "{w}");
         }
         // 0.1 appears twice (0.1−0 and 1.0−0.9).
-        assert!(
-            terms
-                .iter()
-                .any(|&(d, m)| (d - 0.1).abs() < 1e-12 && m == 4.0),
-            "{terms:?}"
-        );
+        assert!(terms.iter().any(|&(d, m)| (d - 0.1).abs() < 1e-12 && m == 4.0), "{terms:?}");
     }
 
     #[test]
@@ -442,11 +396,7 @@ mod tests {
         let s = PolarSeries::new(&fs.iter().map(|&f| h(f)).collect::<Vec<_>>());
         for f in [10.0, 13.3, 57.0, 99.9] {
             let z = s.at(g.locate(f));
-            assert!(
-                (z - h(f)).norm() < 0.02 * h(f).norm(),
-                "{f}: {z} vs {}",
-                h(f)
-            );
+            assert!((z - h(f)).norm() < 0.02 * h(f).norm(), "{f}: {z} vs {}", h(f));
         }
     }
 }

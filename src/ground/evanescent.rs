@@ -24,11 +24,7 @@ const BESSEL_NODES: usize = 4000;
 /// computed node by node; it halves their cost, and the strip kernels call them by the hundred).
 fn cosh_nodes() -> &'static [f64] {
     static NODES: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
-    NODES.get_or_init(|| {
-        (0..=BESSEL_NODES + 1)
-            .map(|n| (n as f64 * BESSEL_STEP).cosh())
-            .collect()
-    })
+    NODES.get_or_init(|| (0..=BESSEL_NODES + 1).map(|n| (n as f64 * BESSEL_STEP).cosh()).collect())
 }
 
 /// Above this argument [`bessel_k0`] and [`x_bessel_k1`] use the Gaussian form of their integrals.
@@ -38,11 +34,7 @@ const GAUSSIAN_STEP: f64 = 0.4;
 
 fn gaussian_nodes() -> &'static [f64] {
     static NODES: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
-    NODES.get_or_init(|| {
-        (0..=16)
-            .map(|n| (-(n as f64 * GAUSSIAN_STEP).powi(2)).exp())
-            .collect()
-    })
+    NODES.get_or_init(|| (0..=16).map(|n| (-(n as f64 * GAUSSIAN_STEP).powi(2)).exp()).collect())
 }
 
 /// ∫_0^∞ e^{−v²} (1 + q v²/x) / √(1 + v²/(2x)) dv by the trapezoid rule (q = 0 for K0, 1 for x K1).
@@ -139,22 +131,11 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
                 p0 = p1;
                 p1 = p2;
             }
-            let pn = if n == 0 {
-                1.0
-            } else if n == 1 {
-                z
-            } else {
-                p1
-            };
+            let pn = if n == 0 { 1.0 } else if n == 1 { z } else { p1 };
             let pm = if n == 1 { 1.0 } else { p0 };
             (pn, n as f64 * (z * pn - pm) / (z * z - 1.0))
         };
-        let root = crate::roots::newton(
-            (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos(),
-            1e-16,
-            100,
-            legendre,
-        );
+        let root = crate::roots::newton((PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos(), 1e-16, 100, legendre);
         let (z, dp) = (root.x, root.derivative);
         x[i] = -z;
         x[n - 1 - i] = z;
@@ -185,11 +166,7 @@ fn gauss(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
         (&computed.0, &computed.1)
     };
     let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
-    x.iter()
-        .zip(w.iter())
-        .map(|(x, w)| w * f(m + r * x))
-        .sum::<f64>()
-        * r
+    x.iter().zip(w.iter()).map(|(x, w)| w * f(m + r * x)).sum::<f64>() * r
 }
 
 /// (1/b) ∫_0^b ½[K0(β(y+t)) + K0(β|y−t|)] dt = ∫_0^∞ sin(γb) cos(γy) / (γ b √(γ²+β²)) dγ.
@@ -200,18 +177,8 @@ pub fn strip_k0_kernel(beta: f64, y: f64, b: f64) -> f64 {
         gauss(|t| bessel_k0(beta * (y - t)), 0.0, b, n)
     } else {
         // Log singularity at t = y: s = u² on each side.
-        let left = gauss(
-            |u| 2.0 * u * bessel_k0(beta * u * u),
-            0.0,
-            y.max(0.0).sqrt(),
-            n,
-        );
-        let right = gauss(
-            |u| 2.0 * u * bessel_k0(beta * u * u),
-            0.0,
-            (b - y).max(0.0).sqrt(),
-            n,
-        );
+        let left = gauss(|u| 2.0 * u * bessel_k0(beta * u * u), 0.0, y.max(0.0).sqrt(), n);
+        let right = gauss(|u| 2.0 * u * bessel_k0(beta * u * u), 0.0, (b - y).max(0.0).sqrt(), n);
         left + right
     };
     0.5 * (plus + minus) / b
@@ -223,36 +190,20 @@ pub fn strip_k1_kernel(beta: f64, y: f64, b: f64) -> f64 {
     let n = GAUSS_ORDER;
     let f = |x: f64| x_bessel_k1(beta * x) / (beta * beta);
     let plus = gauss(|t| f(y + t), 0.0, b, n);
-    let minus = if y > b {
-        gauss(|t| f(y - t), 0.0, b, n)
-    } else {
-        gauss(|t| f(y - t), 0.0, y, n) + gauss(|t| f(t - y), y, b, n)
-    };
+    let minus = if y > b { gauss(|t| f(y - t), 0.0, b, n) } else { gauss(|t| f(y - t), 0.0, y, n) + gauss(|t| f(t - y), y, b, n) };
     0.5 * (plus + minus) / b
 }
 
 /// T1(β, y) [m²/N] with its estimated absolute error, for β above every soil wavenumber at ω.
 /// `None` when β is not far enough above them (then use the general quadrature).
-pub fn receiver_kernel(
-    soil: &LayeredSoil,
-    omega: f64,
-    beta: f64,
-    y: f64,
-    b: f64,
-) -> Option<(C, f64)> {
+pub fn receiver_kernel(soil: &LayeredSoil, omega: f64, beta: f64, y: f64, b: f64) -> Option<(C, f64)> {
     receiver_kernels(soil, omega, beta, &[y], b).pop().flatten()
 }
 
 /// [`receiver_kernel`] at each of the distances `ys` [m], the soil's G evaluated once per node for
 /// all of them: the nodes are those of the farthest distance that needs a sum (the finest step;
 /// a nearer one's sum is as accurate on them).
-pub fn receiver_kernels(
-    soil: &LayeredSoil,
-    omega: f64,
-    beta: f64,
-    ys: &[f64],
-    b: f64,
-) -> Vec<Option<(C, f64)>> {
+pub fn receiver_kernels(soil: &LayeredSoil, omega: f64, beta: f64, ys: &[f64], b: f64) -> Vec<Option<(C, f64)>> {
     let none = || ys.iter().map(|_| None).collect();
     let cs = soil.min_shear_speed();
     // Slowest possible wave: Rayleigh speed ≥ 0.85 C_s,min (Poisson ratio ≥ 0).
@@ -261,58 +212,35 @@ pub fn receiver_kernels(
         return none();
     }
     let alpha = (beta * beta - k_max * k_max).sqrt();
-    let Some(top) = soil.layers.first().map(|(_, m)| *m).or(soil.halfspace) else {
-        return none();
-    };
+    let Some(top) = soil.layers.first().map(|(_, m)| *m).or(soil.halfspace) else { return none() };
     // A = (1 − ν)/G = (λ + 2G)/(2G(λ + G)) of the top material (complex moduli).
     let (g, m) = (top.cs * top.cs * top.rho, top.cp * top.cp * top.rho);
     let a = m / (g * (m - g) * 2.0);
     // Next term of the top layer's expansion, G ≈ A/k + B/k³ (B ∝ ω²), from one evaluation far out.
     let k1 = 1e3 * omega / cs;
     let x1 = C::new(omega * omega / (k1 * k1), 0.0) / (top.cs * top.cs);
-    let Some(g1) = LayeredSoil::halfspace(top).gzz(k1, omega) else {
-        return none();
-    };
+    let Some(g1) = LayeredSoil::halfspace(top).gzz(k1, omega) else { return none() };
     let bcoef = (g1 * k1 - a) / x1 * (C::new(omega * omega, 0.0) / (top.cs * top.cs));
     // Below this bound nothing is computed: the value is at most of its order.
     let bound = |y: f64| a.norm() / b * (-alpha * (y - b).max(0.0)).exp();
-    let summed: Vec<usize> = (0..ys.len())
-        .filter(|&i| bound(ys[i]) >= 1e-18 * a.norm() / b)
-        .collect();
-    let mut out: Vec<Option<(C, f64)>> =
-        ys.iter().map(|&y| Some((C::default(), bound(y)))).collect();
-    let Some(y_far) = summed.iter().map(|&i| ys[i]).reduce(f64::max) else {
-        return out;
-    };
+    let summed: Vec<usize> = (0..ys.len()).filter(|&i| bound(ys[i]) >= 1e-18 * a.norm() / b).collect();
+    let mut out: Vec<Option<(C, f64)>> = ys.iter().map(|&y| Some((C::default(), bound(y)))).collect();
+    let Some(y_far) = summed.iter().map(|&i| ys[i]).reduce(f64::max) else { return out };
     // Uniform trapezoid for the remainder: aliasing e^{-α(2π/h − y − b)} ≤ e^{-40} relative to e^{-αy}.
     let h = 2.0 * PI / (40.0 / alpha + 2.0 * y_far + 2.0 * b);
-    let h_top = soil
-        .layers
-        .first()
-        .map(|(h, _)| *h)
-        .unwrap_or(f64::INFINITY);
-    let end = (40.0 * omega / cs)
-        .max(10.0 * beta)
-        .max(if h_top.is_finite() { 40.0 / h_top } else { 0.0 });
+    let h_top = soil.layers.first().map(|(h, _)| *h).unwrap_or(f64::INFINITY);
+    let end = (40.0 * omega / cs).max(10.0 * beta).max(if h_top.is_finite() { 40.0 / h_top } else { 0.0 });
     let n = (end / h).ceil() as usize;
     if n > 200_000 {
         // Too fine for the farthest: each distance on its own nodes (the nearer may still do).
-        return if ys.len() == 1 {
-            none()
-        } else {
-            ys.iter()
-                .map(|&y| receiver_kernel(soil, omega, beta, y, b))
-                .collect()
-        };
+        return if ys.len() == 1 { none() } else { ys.iter().map(|&y| receiver_kernel(soil, omega, beta, y, b)).collect() };
     }
     let mut sums = vec![(C::default(), 0.0); summed.len()];
     let mut last = 0.0;
     for j in 0..=n {
         let gm = j as f64 * h;
         let k = (beta * beta + gm * gm).sqrt();
-        let Some(gz) = soil.gzz(k, omega) else {
-            return none();
-        };
+        let Some(gz) = soil.gzz(k, omega) else { return none() };
         let r = gz - a / k - bcoef / (k * k * k);
         let x = gm * b;
         let sinc = if x.abs() < 1e-8 { 1.0 } else { x.sin() / x };
@@ -345,18 +273,9 @@ mod tests {
     #[test]
     fn k0_reference_values() {
         // mpmath 1.3 `besselk(0, x)`, generated once.
-        for (x, want) in [
-            (0.01, 4.721_244_730_161_095),
-            (0.1, 2.427_069_024_702_016),
-            (1.0, 0.421_024_438_240_708_3),
-            (5.0, 3.691_098_334_042_594e-3),
-            (45.0, 5.333_456_122_618_725e-21),
-        ] {
+        for (x, want) in [(0.01, 4.721_244_730_161_095), (0.1, 2.427_069_024_702_016), (1.0, 0.421_024_438_240_708_3), (5.0, 3.691_098_334_042_594e-3), (45.0, 5.333_456_122_618_725e-21)] {
             let got = bessel_k0(x);
-            assert!(
-                (got / want - 1.0).abs() < 1e-12,
-                "K0({x}) = {got}, want {want}"
-            );
+            assert!((got / want - 1.0).abs() < 1e-12, "K0({x}) = {got}, want {want}");
         }
     }
 
@@ -387,10 +306,7 @@ mod tests {
             }
             x *= 1.013;
         }
-        assert!(
-            worst < 2e-15,
-            "worst relative error {worst:e} (scaled by 1 + x/2)"
-        );
+        assert!(worst < 2e-15, "worst relative error {worst:e} (scaled by 1 + x/2)");
     }
 
     #[test]
@@ -411,10 +327,7 @@ mod tests {
             s
         };
         let (want, s) = (strip_k0_kernel(beta, y, b), brute(y));
-        assert!(
-            (s - want).abs() < 2e-6 * want.abs().max(1e-3),
-            "{s} vs {want}"
-        );
+        assert!((s - want).abs() < 2e-6 * want.abs().max(1e-3), "{s} vs {want}");
         // Receiver inside the strip (log singularity split off).
         let (inside, s) = (strip_k0_kernel(beta, 0.5, b), brute(0.5));
         assert!((s - inside).abs() < 1e-4 * inside.abs(), "{s} vs {inside}");
@@ -438,18 +351,13 @@ mod tests {
             for (&y, got) in ys.iter().zip(&shared) {
                 let (v, noise) = got.unwrap();
                 let (w, own_noise) = receiver_kernel(&soil, omega, beta, y, 1.6).unwrap();
-                assert!(
-                    (v - w).norm() <= own_noise.min(noise),
-                    "{f} Hz, y = {y}: {v} vs {w} (noise {own_noise:e}, {noise:e})"
-                );
+                assert!((v - w).norm() <= own_noise.min(noise), "{f} Hz, y = {y}: {v} vs {w} (noise {own_noise:e}, {noise:e})");
                 compared += usize::from(w.norm() > 1e3 * own_noise);
             }
         }
         assert!(compared >= 5, "only {compared} resolved values compared");
         // Below the soil's wavenumbers no distance has one.
-        assert!(receiver_kernels(&soil, 2.0 * PI * 10.0, 0.01, &ys, 1.6)
-            .iter()
-            .all(Option::is_none));
+        assert!(receiver_kernels(&soil, 2.0 * PI * 10.0, 0.01, &ys, 1.6).iter().all(Option::is_none));
     }
 
     #[test]
@@ -469,16 +377,8 @@ mod tests {
         }
         // Resolved to 10 Hz at least, where the value is ~1e-8 of its 2 Hz value; beyond, the noise
         // estimate must flag it rather than let a floor pass as physics.
-        assert!(
-            rows.iter()
-                .filter(|r| r.0 <= 10.0)
-                .all(|r| r.1 > 10.0 * r.2),
-            "{rows:?}"
-        );
-        assert!(
-            rows.iter().any(|r| r.1 < 3.0 * r.2),
-            "the floor is reached by 20 Hz: {rows:?}"
-        );
+        assert!(rows.iter().filter(|r| r.0 <= 10.0).all(|r| r.1 > 10.0 * r.2), "{rows:?}");
+        assert!(rows.iter().any(|r| r.1 < 3.0 * r.2), "the floor is reached by 20 Hz: {rows:?}");
         for w in rows.windows(2) {
             let ((f0, v0, n0), (_, v1, n1)) = (w[0], w[1]);
             if v0 > 10.0 * n0 && v1 > 10.0 * n1 {
@@ -489,3 +389,4 @@ mod tests {
         }
     }
 }
+

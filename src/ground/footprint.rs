@@ -46,13 +46,7 @@ impl FootprintAverage {
     /// A(ω) given at every one of the frequencies `f_hz` [Hz] (increasing, > 0).
     pub fn at_every(f_hz: Vec<f64>, ratio: Vec<C>, clipped: bool) -> Self {
         let computed = ratio.len();
-        Self {
-            ln_f: f_hz.iter().map(|f| f.ln()).collect(),
-            ratio,
-            f_hz,
-            clipped,
-            computed,
-        }
+        Self { ln_f: f_hz.iter().map(|f| f.ln()).collect(), ratio, f_hz, clipped, computed }
     }
 
     /// A at f [Hz]: cubic in ln f between the receiver-grid frequencies, held beyond.
@@ -65,21 +59,12 @@ impl FootprintAverage {
         if self.ratio.is_empty() {
             return vec![C::new(1.0, 0.0); n];
         }
-        interp::cubic_held_along(
-            &self.ln_f,
-            &self.ratio,
-            (0..n).map(|k| (k as f64 * df).max(1e-6).ln()),
-        )
+        interp::cubic_held_along(&self.ln_f, &self.ratio, (0..n).map(|k| (k as f64 * df).max(1e-6).ln()))
     }
 
     /// The largest |A − A_other| over the frequencies both have, and where [Hz] (checks).
     pub fn largest_difference(&self, other: &Self) -> (f64, f64) {
-        self.ratio
-            .iter()
-            .zip(&other.ratio)
-            .zip(&self.f_hz)
-            .map(|((a, b), &f)| ((a - b).norm(), f))
-            .fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x })
+        self.ratio.iter().zip(&other.ratio).zip(&self.f_hz).map(|((a, b), &f)| ((a - b).norm(), f)).fold((0.0, 0.0), |x, y| if y.0 > x.0 { y } else { x })
     }
 }
 
@@ -93,12 +78,7 @@ fn points_for(phase: f64, density: f64) -> usize {
 /// Nodes and weights (summing to 1) of an n-point Gauss–Legendre rule on [a, b].
 fn rule_on(a: f64, b: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
     let (x, w) = gauss_legendre(n);
-    (
-        x.iter()
-            .map(|t| 0.5 * (a + b) + 0.5 * (b - a) * t)
-            .collect(),
-        w.iter().map(|w| 0.5 * w).collect(),
-    )
+    (x.iter().map(|t| 0.5 * (a + b) + 0.5 * (b - a) * t).collect(), w.iter().map(|w| 0.5 * w).collect())
 }
 
 /// The coarsest step (in receiver-grid frequencies) of [`average`]'s refinement, and the
@@ -120,30 +100,15 @@ const REFINE_TOL: f64 = 3e-3;
 /// [`average_every`] gives, up to rounding).
 pub fn average(t: &GroundTransfer, s: &Scenario, footprint: &Footprint) -> FootprintAverage {
     let (near, far) = ReceiverBand::of_footprint(s.receiver.distance, footprint.width_m);
-    let solved = t
-        .receiver_solutions()
-        .all(|sol| sol.solved_kernel_band(near, far).is_some());
-    average_with(
-        t,
-        s,
-        footprint,
-        Along::ClosedForm,
-        (!solved).then_some((COARSE_STEP, REFINE_TOL)),
-    )
+    let solved = t.receiver_solutions().all(|sol| sol.solved_kernel_band(near, far).is_some());
+    average_with(t, s, footprint, Along::ClosedForm, (!solved).then_some((COARSE_STEP, REFINE_TOL)))
 }
 
 /// The band (near, far) [m] across the track of the scenario's building footprint when the building
 /// is by the physical method (what the transfer functions solve its mean kernel for), else `None`.
 pub fn band(s: &Scenario) -> Option<(f64, f64)> {
-    let b = s
-        .receiver
-        .building
-        .as_ref()
-        .filter(|b| b.method == crate::scenario::BuildingMethod::Physical)?;
-    Some(ReceiverBand::of_footprint(
-        s.receiver.distance,
-        b.footprint.width_m,
-    ))
+    let b = s.receiver.building.as_ref().filter(|b| b.method == crate::scenario::BuildingMethod::Physical)?;
+    Some(ReceiverBand::of_footprint(s.receiver.distance, b.footprint.width_m))
 }
 
 /// [`average`] computed at every receiver-grid frequency (the reference of its interpolation).
@@ -155,12 +120,7 @@ pub fn average_every(t: &GroundTransfer, s: &Scenario, footprint: &Footprint) ->
 /// kernel's field instead of the closed form (its independent check): per frequency, from the
 /// phase the slowest wave (0.9 × the slowest shear speed) turns along the near edge, times
 /// `density`.
-pub fn average_by_points(
-    t: &GroundTransfer,
-    s: &Scenario,
-    footprint: &Footprint,
-    density: f64,
-) -> FootprintAverage {
+pub fn average_by_points(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, density: f64) -> FootprintAverage {
     average_with(t, s, footprint, Along::Points(density), None)
 }
 
@@ -174,13 +134,7 @@ enum Along {
 /// then gap midpoints where the cubic through the known nodes misses them by more than `tol`
 /// (`eval` maps indices to values, in a batch); the rest cubic on the known nodes. With the
 /// number evaluated.
-fn refined<T: interp::Linear + Default + Copy>(
-    xs: &[f64],
-    step: usize,
-    tol: f64,
-    dist: impl Fn(T, T) -> f64,
-    eval: impl Fn(&[usize]) -> Vec<T>,
-) -> (Vec<T>, usize) {
+fn refined<T: interp::Linear + Default + Copy>(xs: &[f64], step: usize, tol: f64, dist: impl Fn(T, T) -> f64, eval: impl Fn(&[usize]) -> Vec<T>) -> (Vec<T>, usize) {
     let n = xs.len();
     if n == 0 {
         return (Vec::new(), 0);
@@ -193,17 +147,9 @@ fn refined<T: interp::Linear + Default + Copy>(
     for (&i, v) in first.iter().zip(eval(&first)) {
         known[i] = Some(v);
     }
-    let mut gaps: Vec<(usize, usize)> = first
-        .windows(2)
-        .map(|w| (w[0], w[1]))
-        .filter(|(a, b)| b - a >= 2)
-        .collect();
+    let mut gaps: Vec<(usize, usize)> = first.windows(2).map(|w| (w[0], w[1])).filter(|(a, b)| b - a >= 2).collect();
     while !gaps.is_empty() {
-        let (nodes, values): (Vec<f64>, Vec<T>) = known
-            .iter()
-            .enumerate()
-            .filter_map(|(i, v)| v.map(|v| (xs[i], v)))
-            .unzip();
+        let (nodes, values): (Vec<f64>, Vec<T>) = known.iter().enumerate().filter_map(|(i, v)| v.map(|v| (xs[i], v))).unzip();
         let mids: Vec<usize> = gaps.iter().map(|(a, b)| (a + b) / 2).collect();
         let got = eval(&mids);
         let mut next = Vec::new();
@@ -216,53 +162,23 @@ fn refined<T: interp::Linear + Default + Copy>(
         }
         gaps = next;
     }
-    let (nodes, values): (Vec<f64>, Vec<T>) = known
-        .iter()
-        .enumerate()
-        .filter_map(|(i, v)| v.map(|v| (xs[i], v)))
-        .unzip();
+    let (nodes, values): (Vec<f64>, Vec<T>) = known.iter().enumerate().filter_map(|(i, v)| v.map(|v| (xs[i], v))).unzip();
     let count = nodes.len();
-    (
-        known
-            .iter()
-            .zip(xs)
-            .map(|(v, &x)| {
-                v.unwrap_or_else(|| interp::cubic_held(&nodes, &values, x).unwrap_or_default())
-            })
-            .collect(),
-        count,
-    )
+    (known.iter().zip(xs).map(|(v, &x)| v.unwrap_or_else(|| interp::cubic_held(&nodes, &values, x).unwrap_or_default())).collect(), count)
 }
 
-fn average_with(
-    t: &GroundTransfer,
-    s: &Scenario,
-    footprint: &Footprint,
-    along: Along,
-    step: Option<(usize, f64)>,
-) -> FootprintAverage {
+fn average_with(t: &GroundTransfer, s: &Scenario, footprint: &Footprint, along: Along, step: Option<(usize, f64)>) -> FootprintAverage {
     let d = s.receiver.distance;
     let x_r = s.receiver.along_track;
     let (near, far) = ReceiverBand::of_footprint(d, footprint.width_m);
-    let (x0, x1) = (
-        x_r - 0.5 * footprint.length_m,
-        x_r + 0.5 * footprint.length_m,
-    );
+    let (x0, x1) = (x_r - 0.5 * footprint.length_m, x_r + 0.5 * footprint.length_m);
     let f_hz = t.receiver_grid.frequencies().to_vec();
     // For the points' rule: the phase per Hz the slowest wave (0.9 × the slowest shear speed)
     // turns over the near edge's path-length change along the track (from its nearest to its
     // farthest point).
-    let c_slow = 0.9
-        * s.soil
-            .iter()
-            .map(|l| l.shear_wave_speed)
-            .fold(f64::INFINITY, f64::min);
+    let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
     let r = |x: f64| x.hypot(near);
-    let along_path = if x0 <= 0.0 && x1 >= 0.0 {
-        r(x0).max(r(x1)) - near
-    } else {
-        (r(x0) - r(x1)).abs()
-    };
+    let along_path = if x0 <= 0.0 && x1 >= 0.0 { r(x0).max(r(x1)) - near } else { (r(x0) - r(x1)).abs() };
     let phase_per_hz = 2.0 * PI / c_slow * along_path;
     let one = |(sol, &f): (&super::transfer::FrequencySolution, &f64)| -> C {
         // Across the track: one kernel of the mean over the width; the centre's is the solution's
@@ -283,17 +199,10 @@ fn average_with(
                 let offsets: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
                 let mut field = Vec::new();
                 sol.receiver_field(std::slice::from_ref(band), &offsets, &mut field);
-                wx.iter()
-                    .zip(&field)
-                    .map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w)
-                    .sum()
+                wx.iter().zip(&field).map(|(w, row)| on_side(s.receiver.side, row[0]).0 * *w).sum()
             }
         };
-        if centre.norm() > 0.0 && sum.is_finite() {
-            sum / centre
-        } else {
-            C::new(1.0, 0.0)
-        }
+        if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }
     };
     let sols: Vec<_> = t.receiver_solutions().zip(&f_hz).collect();
     let eval = |idx: &[usize]| -> Vec<C> { crate::parallel::par_map(idx, |&i| one(sols[i])) };
@@ -302,13 +211,7 @@ fn average_with(
         Some((step, tol)) => refined(&ln_f, step, tol, |a: C, b: C| (a - b).norm(), eval),
         None => (eval(&(0..sols.len()).collect::<Vec<_>>()), sols.len()),
     };
-    FootprintAverage {
-        ln_f,
-        ratio,
-        f_hz,
-        clipped: near > d - 0.5 * footprint.width_m,
-        computed,
-    }
+    FootprintAverage { ln_f, ratio, f_hz, clipped: near > d - 0.5 * footprint.width_m, computed }
 }
 
 /// The cache key of [`average`]: exactly the inputs it reads (those of the transfer functions, the
@@ -333,11 +236,7 @@ pub fn key(s: &Scenario, footprint: &Footprint) -> String {
 /// (1/W) ∫ e^{−ik̃y} dy = sin(k̃W/2)/(k̃W/2) (the closed form A tends to far from the source).
 pub fn plane_wave_average(k: C, width_m: f64) -> C {
     let x = 0.5 * k * width_m;
-    if x.norm() < 1e-8 {
-        C::new(1.0, 0.0)
-    } else {
-        x.sin() / x
-    }
+    if x.norm() < 1e-8 { C::new(1.0, 0.0) } else { x.sin() / x }
 }
 
 #[cfg(test)]
@@ -352,17 +251,9 @@ mod tests {
     fn the_band_kernel_is_the_mean_of_the_fields() {
         let s = Scenario::default();
         let t = GroundTransfer::compute(&s).unwrap();
-        let c_slow = 0.9
-            * s.soil
-                .iter()
-                .map(|l| l.shear_wave_speed)
-                .fold(f64::INFINITY, f64::min);
+        let c_slow = 0.9 * s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
         let mut worst = 0.0f64;
-        for (sol, &f) in t
-            .receiver_solutions()
-            .zip(t.receiver_grid.frequencies())
-            .step_by(17)
-        {
+        for (sol, &f) in t.receiver_solutions().zip(t.receiver_grid.frequencies()).step_by(17) {
             let (ys, wy) = rule_on(11.0, 21.0, points_for(2.0 * PI * f / c_slow * 10.0, 2.0));
             let band = sol.receiver_kernel_band(11.0, 21.0);
             let each = sol.receiver_kernels(&ys);
@@ -381,17 +272,9 @@ mod tests {
         assert!(worst < 1e-3, "{worst}");
         // No width: the distance's own kernel.
         for sol in t.receiver_solutions().step_by(31) {
-            let (one, own) = (
-                sol.receiver_kernel_band(13.0, 13.0),
-                sol.receiver_kernels(&[13.0]).remove(0),
-            );
+            let (one, own) = (sol.receiver_kernel_band(13.0, 13.0), sol.receiver_kernels(&[13.0]).remove(0));
             assert_eq!(one.recv_s.len(), own.recv_s.len());
-            assert!(one
-                .recv_s
-                .iter()
-                .zip(&own.recv_s)
-                .chain(one.recv_a.iter().zip(&own.recv_a))
-                .all(|(a, b)| (a - b).norm() <= 1e-12 * b.norm().max(1e-300)));
+            assert!(one.recv_s.iter().zip(&own.recv_s).chain(one.recv_a.iter().zip(&own.recv_a)).all(|(a, b)| (a - b).norm() <= 1e-12 * b.norm().max(1e-300)));
         }
     }
 
@@ -430,15 +313,9 @@ mod tests {
         let t = GroundTransfer::compute(&s).unwrap();
         for p in &crate::building::presets::BUILDING_PRESETS {
             let fp = (p.building)().footprint;
-            let (closed, points) = (
-                average_every(&t, &s, &fp),
-                average_by_points(&t, &s, &fp, 4.0),
-            );
+            let (closed, points) = (average_every(&t, &s, &fp), average_by_points(&t, &s, &fp, 4.0));
             let (worst, at) = closed.largest_difference(&points);
-            eprintln!(
-                "{}: max |A(closed) − A(points)| {worst:.2e} at {at:.1} Hz",
-                p.key
-            );
+            eprintln!("{}: max |A(closed) − A(points)| {worst:.2e} at {at:.1} Hz", p.key);
             assert!(worst < 5e-6, "{}: {worst} at {at} Hz", p.key);
         }
     }
@@ -462,73 +339,37 @@ mod tests {
             let t = GroundTransfer::compute(&s).unwrap();
             let mut worst = 0.0f64;
             for sol in t.receiver_solutions() {
-                let solved = sol
-                    .solved_kernel_band(near, far)
-                    .expect("every receiver solution has the band's kernel");
+                let solved = sol.solved_kernel_band(near, far).expect("every receiver solution has the band's kernel");
                 let made = sol.receiver_kernel_band(near, far);
-                assert_eq!(
-                    (solved.recv_s.len(), solved.recv_a.len()),
-                    (made.recv_s.len(), made.recv_a.len())
-                );
-                for (a, b) in solved
-                    .recv_s
-                    .iter()
-                    .zip(&made.recv_s)
-                    .chain(solved.recv_a.iter().zip(&made.recv_a))
-                {
+                assert_eq!((solved.recv_s.len(), solved.recv_a.len()), (made.recv_s.len(), made.recv_a.len()));
+                for (a, b) in solved.recv_s.iter().zip(&made.recv_s).chain(solved.recv_a.iter().zip(&made.recv_a)) {
                     worst = worst.max((a - b).norm() / b.norm().max(1e-300));
                 }
             }
             let (solved, every) = (average(&t, &s, &fp), average_every(&plain, &s, &fp));
             assert_eq!(solved.computed, solved.f_hz.len());
-            assert!(
-                solved
-                    .ratio
-                    .iter()
-                    .chain(&every.ratio)
-                    .all(|a| a.is_finite())
-                    && solved.ratio.len() == every.ratio.len()
-            );
+            assert!(solved.ratio.iter().chain(&every.ratio).all(|a| a.is_finite()) && solved.ratio.len() == every.ratio.len());
             let (d, at) = solved.largest_difference(&every);
-            eprintln!(
-                "{}: kernels {worst:.1e} apart (relative), A {d:.1e} at {at:.1} Hz",
-                p.key
-            );
+            eprintln!("{}: kernels {worst:.1e} apart (relative), A {d:.1e} at {at:.1} Hz", p.key);
             assert!(worst <= 1e-14 && d <= 1e-14, "{}: {worst}, {d}", p.key);
             // Another band (another footprint width) is not taken for this one's.
-            assert!(t
-                .receiver_solutions()
-                .all(|sol| sol.solved_kernel_band(near, far + 1.0).is_none()));
+            assert!(t.receiver_solutions().all(|sol| sol.solved_kernel_band(near, far + 1.0).is_none()));
         }
         // Without a building (or by a table method) the solve makes no band kernel.
-        assert!(
-            plain
-                .receiver_solutions()
-                .all(|sol| sol.solved_kernel_band(0.0, 0.0).is_none())
-                && band(&Scenario::default()).is_none()
-        );
+        assert!(plain.receiver_solutions().all(|sol| sol.solved_kernel_band(0.0, 0.0).is_none()) && band(&Scenario::default()).is_none());
     }
 
     #[test]
     fn the_rule_has_unit_weight_and_the_complex_sinc_its_real_limit() {
         let (x, w) = rule_on(2.0, 5.0, 7);
-        assert!(
-            (w.iter().sum::<f64>() - 1.0).abs() < 1e-14 && x.iter().all(|&x| x > 2.0 && x < 5.0)
-        );
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14 && x.iter().all(|&x| x > 2.0 && x < 5.0));
         // The rule integrates e^{−iky} over the interval as the closed form does, at its point count.
         for kw in [1.0f64, 10.0, 40.0, 100.0] {
             let n = points_for(kw, 1.0);
             let (y, w) = rule_on(-0.5, 0.5, n);
-            let got: C = y
-                .iter()
-                .zip(&w)
-                .map(|(y, w)| C::new(0.0, -kw * y).exp() * w)
-                .sum();
+            let got: C = y.iter().zip(&w).map(|(y, w)| C::new(0.0, -kw * y).exp() * w).sum();
             let want = plane_wave_average(C::new(kw, 0.0), 1.0);
-            assert!(
-                (got - want).norm() < 1e-6,
-                "kW = {kw}, n = {n}: {got} against {want}"
-            );
+            assert!((got - want).norm() < 1e-6, "kW = {kw}, n = {n}: {got} against {want}");
         }
         assert!((plane_wave_average(C::new(PI, 0.0), 1.0).re - 2.0 / PI).abs() < 1e-15);
     }

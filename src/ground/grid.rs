@@ -30,19 +30,13 @@ pub(crate) fn e01_with(theta: f64, phase: impl FnOnce() -> C) -> (C, C) {
         let u = theta * theta;
         let horner = |c: &[f64; 7]| c.iter().rev().fold(0.0, |acc, &k| acc * u + k);
         let [r0, i0, r1, i1] = &E01_SERIES;
-        (
-            C::new(horner(r0), theta * horner(i0)),
-            C::new(horner(r1), theta * horner(i1)),
-        )
+        (C::new(horner(r0), theta * horner(i0)), C::new(horner(r1), theta * horner(i1)))
     } else {
         let e = phase();
         let inv = 1.0 / theta;
         // 1/(iθ) = −i/θ
         let em1 = e - 1.0;
-        (
-            C::new(em1.im * inv, -em1.re * inv),
-            C::new(e.im * inv, -e.re * inv) + em1 * (inv * inv),
-        )
+        (C::new(em1.im * inv, -em1.re * inv), C::new(e.im * inv, -e.re * inv) + em1 * (inv * inv))
     }
 }
 
@@ -55,11 +49,7 @@ pub(crate) fn e012_with(theta: f64, phase: impl FnOnce() -> C) -> [C; 3] {
         let horner = |c: &[f64; 7]| c.iter().rev().fold(0.0, |acc, &k| acc * u + k);
         let [r0, i0, r1, i1] = &E01_SERIES;
         let [r2, i2] = &E2_SERIES;
-        [
-            C::new(horner(r0), theta * horner(i0)),
-            C::new(horner(r1), theta * horner(i1)),
-            C::new(horner(r2), theta * horner(i2)),
-        ]
+        [C::new(horner(r0), theta * horner(i0)), C::new(horner(r1), theta * horner(i1)), C::new(horner(r2), theta * horner(i2))]
     } else {
         let e = phase();
         let inv = 1.0 / theta;
@@ -193,12 +183,7 @@ impl Table {
             .map(|i| {
                 let s = stencil(i, n);
                 // Node offsets from k_i; L_m(u) = Π_{q≠m} (u − e_q) / (e_m − e_q).
-                let e = [
-                    k[s] - k[i],
-                    k[s + 1] - k[i],
-                    k[s + 2] - k[i],
-                    k[s + 3] - k[i],
-                ];
+                let e = [k[s] - k[i], k[s + 1] - k[i], k[s + 2] - k[i], k[s + 3] - k[i]];
                 let mut c = [C::default(); 4];
                 for m in 0..4 {
                     let [a, b, d] = [(m + 1) % 4, (m + 2) % 4, (m + 3) % 4].map(|q| e[q]);
@@ -269,9 +254,7 @@ mod tests {
     /// the real parts of the complex weights bit for bit (small and large θ, a repeated node, y = 0).
     #[test]
     fn cosine_filon_weights_are_the_real_parts() {
-        let x: Vec<f64> = (0..=40)
-            .map(|i| 3.0 * (i as f64 / 40.0).powf(1.3))
-            .collect();
+        let x: Vec<f64> = (0..=40).map(|i| 3.0 * (i as f64 / 40.0).powf(1.3)).collect();
         let mut w = Vec::new();
         filon_cos_weights_into(&x, 16.0, &mut w);
         let got: f64 = x.iter().zip(&w).map(|(x, w)| (2.0 + x) * w).sum();
@@ -295,12 +278,7 @@ mod tests {
         let y = 16.0;
         let w = filon_weights(&x, y);
         let got: C = x.iter().zip(&w).map(|(&xi, wi)| wi * (2.0 + xi)).sum();
-        let f = |x: f64| {
-            C::new(
-                (2.0 + x) * (y * x).sin() / y + (y * x).cos() / (y * y),
-                -(2.0 + x) * (y * x).cos() / y + (y * x).sin() / (y * y),
-            )
-        };
+        let f = |x: f64| C::new((2.0 + x) * (y * x).sin() / y + (y * x).cos() / (y * y), -(2.0 + x) * (y * x).cos() / y + (y * x).sin() / (y * y));
         let want = f(3.0) - f(0.0);
         assert!((got - want).norm() < 1e-13, "{got} vs {want}");
         // y → 0 gives the trapezoid rule, exact for linear functions.
@@ -321,48 +299,15 @@ mod tests {
         // The series (|θ| < 0.5) against ∫_0^1 e^{iθs} ds and ∫_0^1 s e^{iθs} ds by mpmath 1.3.0
         // `quad` at 40 digits (computed once): (θ, Re E0, Im E0, Re E1, Im E1).
         let reference = [
-            (
-                0.05,
-                0.999_583_385_413_566_575_9,
-                0.024_994_792_100_675_068_74,
-                0.499_687_543_400_065_201_1,
-                0.016_662_500_372_006_586_69,
-            ),
-            (
-                0.3,
-                0.985_067_355_537_798_583_7,
-                0.148_878_369_581_313_267_9,
-                0.488_806_123_600_087_690_8,
-                0.099_102_888_040_641_880_14,
-            ),
-            (
-                0.45,
-                0.966_590_075_802_733_800_9,
-                0.221_228_661_438_495_729_6,
-                0.474_970_828_161_632_179_6,
-                0.146_984_385_444_570_842_8,
-            ),
-            (
-                0.499,
-                0.959_013_459_871_396_902_9,
-                0.244_365_634_152_648_722_6,
-                0.469_302_770_186_730_124_1,
-                0.162_228_279_185_508_247_3,
-            ),
-            (
-                -0.499,
-                0.959_013_459_871_396_902_9,
-                -0.244_365_634_152_648_722_6,
-                0.469_302_770_186_730_124_1,
-                -0.162_228_279_185_508_247_3,
-            ),
+            (0.05, 0.999_583_385_413_566_575_9, 0.024_994_792_100_675_068_74, 0.499_687_543_400_065_201_1, 0.016_662_500_372_006_586_69),
+            (0.3, 0.985_067_355_537_798_583_7, 0.148_878_369_581_313_267_9, 0.488_806_123_600_087_690_8, 0.099_102_888_040_641_880_14),
+            (0.45, 0.966_590_075_802_733_800_9, 0.221_228_661_438_495_729_6, 0.474_970_828_161_632_179_6, 0.146_984_385_444_570_842_8),
+            (0.499, 0.959_013_459_871_396_902_9, 0.244_365_634_152_648_722_6, 0.469_302_770_186_730_124_1, 0.162_228_279_185_508_247_3),
+            (-0.499, 0.959_013_459_871_396_902_9, -0.244_365_634_152_648_722_6, 0.469_302_770_186_730_124_1, -0.162_228_279_185_508_247_3),
         ];
         for (t, r0, i0, r1, i1) in reference {
             let (a0, a1) = e01(t);
-            assert!(
-                (a0 - C::new(r0, i0)).norm() < 2e-16 && (a1 - C::new(r1, i1)).norm() < 2e-16,
-                "θ = {t}: {a0} {a1}"
-            );
+            assert!((a0 - C::new(r0, i0)).norm() < 2e-16 && (a1 - C::new(r1, i1)).norm() < 2e-16, "θ = {t}: {a0} {a1}");
         }
         // Above, the closed form with 1/(iθ) = −i/θ against it with complex division.
         for t in [0.5, 0.7, -2.0, 40.0, -1e3] {
@@ -370,10 +315,7 @@ mod tests {
             let iz = C::new(0.0, t);
             let (b0, b1) = ((e - 1.0) / iz, e / iz + (e - 1.0) / (t * t));
             let (a0, a1) = e01(t);
-            assert!(
-                (a0 - b0).norm() < 3e-16 && (a1 - b1).norm() < 3e-16,
-                "θ = {t}: {a0} {a1} vs {b0} {b1}"
-            );
+            assert!((a0 - b0).norm() < 3e-16 && (a1 - b1).norm() < 3e-16, "θ = {t}: {a0} {a1} vs {b0} {b1}");
         }
     }
 
@@ -383,66 +325,27 @@ mod tests {
     fn e012_matches_e01_and_high_precision_second_moments() {
         let reference = [
             (0.0, 1.0 / 3.0, 0.0),
-            (
-                0.05,
-                0.333_083_370_533_303_108_4,
-                0.012_496_528_103_283_110_57,
-            ),
-            (
-                0.3,
-                0.324_381_435_266_852_716_1,
-                0.074_252_526_915_231_206_67,
-            ),
-            (
-                0.499,
-                0.308_799_916_041_704_528_8,
-                0.121_330_644_921_106_133_9,
-            ),
-            (
-                -0.499,
-                0.308_799_916_041_704_528_8,
-                -0.121_330_644_921_106_133_9,
-            ),
-            (
-                0.7,
-                0.285_744_473_671_633_544_4,
-                0.165_645_670_356_690_958_6,
-            ),
-            (
-                -7.5,
-                0.132_944_660_166_056_225_7,
-                0.015_964_364_659_980_011_56,
-            ),
+            (0.05, 0.333_083_370_533_303_108_4, 0.012_496_528_103_283_110_57),
+            (0.3, 0.324_381_435_266_852_716_1, 0.074_252_526_915_231_206_67),
+            (0.499, 0.308_799_916_041_704_528_8, 0.121_330_644_921_106_133_9),
+            (-0.499, 0.308_799_916_041_704_528_8, -0.121_330_644_921_106_133_9),
+            (0.7, 0.285_744_473_671_633_544_4, 0.165_645_670_356_690_958_6),
+            (-7.5, 0.132_944_660_166_056_225_7, 0.015_964_364_659_980_011_56),
         ];
         for (t, re, im) in reference {
             let [m0, m1, m2] = e012_with(t, || cis(t));
             assert_eq!((m0, m1), e01(t), "θ = {t}");
             // The by-parts M_2 loses ~ε/θ³ just above the switch.
-            assert!(
-                (m2 - C::new(re, im)).norm() < 2e-15,
-                "θ = {t}: {m2} vs {re} + {im}i"
-            );
+            assert!((m2 - C::new(re, im)).norm() < 2e-15, "θ = {t}: {m2} vs {re} + {im}i");
         }
     }
 
     #[test]
     fn table_interpolates_cubics_exactly_and_walks_both_ways() {
-        let spec = NodeSpec {
-            fine_start: 0.1,
-            mid_end: 0.0,
-            mid_ratio: 0.0,
-            fine_end: 2.0,
-            fine_ratio: 0.05,
-            coarse_ratio: 0.2,
-            max_step: 0.3,
-            end: 10.0,
-            low_intervals: 4,
-        };
+        let spec = NodeSpec { fine_start: 0.1, mid_end: 0.0, mid_ratio: 0.0, fine_end: 2.0, fine_ratio: 0.05, coarse_ratio: 0.2, max_step: 0.3, end: 10.0, low_intervals: 4 };
         let k = spec.nodes();
         assert!(k.windows(2).all(|w| w[1] > w[0]) && k[0] == 0.0 && *k.last().unwrap() == 10.0);
-        assert!(k
-            .windows(2)
-            .all(|w| w[1] - w[0] <= 0.3 + 1e-12 || w[0] < 2.0));
+        assert!(k.windows(2).all(|w| w[1] - w[0] <= 0.3 + 1e-12 || w[0] < 2.0));
         let f = |x: f64| C::new(1.0 + x - 0.3 * x * x + 0.01 * x * x * x, 2.0 * x);
         let t = Table::new(k, |x| Some(f(x))).unwrap();
         let mut cur = 0;

@@ -102,10 +102,7 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Self {
-            min_sampling_hz: MIN_SAMPLING,
-            margin_s: 4.0,
-        }
+        Self { min_sampling_hz: MIN_SAMPLING, margin_s: 4.0 }
     }
 }
 
@@ -117,14 +114,7 @@ pub fn synthesize(
     quasi_static_below_noise: &[bool],
     dynamic: Option<DynamicPart>,
 ) -> Result<TimeHistory, String> {
-    synthesize_with(
-        t,
-        tt,
-        s,
-        quasi_static_below_noise,
-        dynamic,
-        Options::default(),
-    )
+    synthesize_with(t, tt, s, quasi_static_below_noise, dynamic, Options::default())
 }
 
 /// [`synthesize`] with other sampling and record settings (for convergence checks).
@@ -136,17 +126,7 @@ pub fn synthesize_with(
     dynamic: Option<DynamicPart>,
     opts: Options,
 ) -> Result<TimeHistory, String> {
-    synthesize_loads(
-        t,
-        MovingLoads {
-            offsets: &tt.offsets,
-            quasi_static: &tt.quasi_static,
-        },
-        s,
-        quasi_static_below_noise,
-        dynamic,
-        opts,
-    )
+    synthesize_loads(t, MovingLoads { offsets: &tt.offsets, quasi_static: &tt.quasi_static }, s, quasi_static_below_noise, dynamic, opts)
 }
 
 /// The wheelsets' offsets a_j [m] and the quasi-static receiver response per unit load at β = ω/c
@@ -182,10 +162,7 @@ pub fn synthesize_loads(
         Some((df_r, _)) => {
             let n_r = (fs_min / *df_r).ceil();
             if n_r > 4.0 * MAX_SAMPLES as f64 {
-                return Err(format!(
-                    "the roughness grid's period 1/Δf = {:.0} s is too long to synthesize",
-                    1.0 / *df_r
-                ));
+                return Err(format!("the roughness grid's period 1/Δf = {:.0} s is too long to synthesize", 1.0 / *df_r));
             }
             1.0 / (*df_r * n_r)
         }
@@ -196,10 +173,7 @@ pub fn synthesize_loads(
     let (x_r, d) = (s.receiver.along_track, s.receiver.distance);
     let train = f64::from(s.vehicle.vehicles) * s.vehicle.length();
     let margin = opts.margin_s.max(opts.margin_s / 2.0 / f_lo);
-    let (mut start, mut end) = (
-        (x_r - d) / c - margin,
-        (x_r + train.max(a_last) + d) / c + margin,
-    );
+    let (mut start, mut end) = ((x_r - d) / c - margin, (x_r + train.max(a_last) + d) / c + margin);
     let (period, window, lead) = match (dynamic, &grid) {
         (Some(dp), Some((df_r, _))) => {
             let p = 1.0 / *df_r;
@@ -227,20 +201,10 @@ pub fn synthesize_loads(
     }
     let rec = Record { dt, t0, n };
     let (mut v_qs, mut a_qs) = (vec![0.0; n], vec![0.0; n]);
-    quasi_static(
-        t,
-        loads,
-        s,
-        quasi_static_below_noise,
-        rec,
-        &mut v_qs,
-        &mut a_qs,
-    );
+    quasi_static(t, loads, s, quasi_static_below_noise, rec, &mut v_qs, &mut a_qs);
     let (mut v_dyn, mut a_dyn) = (vec![0.0; n], vec![0.0; n]);
     if let (Some(dp), Some((df_r, bins))) = (dynamic, grid) {
-        dynamic_part(
-            dp, df_r, &bins, period, window, lead, rec, &mut v_dyn, &mut a_dyn,
-        );
+        dynamic_part(dp, df_r, &bins, period, window, lead, rec, &mut v_dyn, &mut a_dyn);
     }
     let velocity = v_qs.iter().zip(&v_dyn).map(|(a, b)| a + b).collect();
     let acceleration = a_qs.iter().zip(&a_dyn).map(|(a, b)| a + b).collect();
@@ -259,19 +223,11 @@ pub fn synthesize_loads(
 fn roughness_grid(d: &DynamicAmplitudes) -> Result<(f64, Vec<usize>), String> {
     let f = &d.f_hz;
     if f.len() < 2 {
-        return Err(
-            "the equivalent roughness has fewer than two frequencies in the ground bands".into(),
-        );
+        return Err("the equivalent roughness has fewer than two frequencies in the ground bands".into());
     }
     let df = f[1] - f[0];
-    let bins: Vec<usize> = f
-        .iter()
-        .map(|x| (x / df).round().max(0.0) as usize)
-        .collect();
-    let uniform = df > 0.0
-        && f.iter()
-            .zip(&bins)
-            .all(|(x, &n)| (x - n as f64 * df).abs() <= 1e-6 * df);
+    let bins: Vec<usize> = f.iter().map(|x| (x / df).round().max(0.0) as usize).collect();
+    let uniform = df > 0.0 && f.iter().zip(&bins).all(|(x, &n)| (x - n as f64 * df).abs() <= 1e-6 * df);
     if !uniform {
         return Err("the equivalent roughness is not on a uniform grid k·Δf".into());
     }
@@ -297,23 +253,9 @@ pub(super) fn put(buf: &mut [C], n: usize, v: C, omega: f64) {
     buf[m - n] += v.conj() + i * a.conj();
 }
 
-fn quasi_static(
-    t: &GroundTransfer,
-    tt: MovingLoads,
-    s: &Scenario,
-    below: &[bool],
-    rec: Record,
-    v: &mut [f64],
-    a: &mut [f64],
-) {
+fn quasi_static(t: &GroundTransfer, tt: MovingLoads, s: &Scenario, below: &[bool], rec: Record, v: &mut [f64], a: &mut [f64]) {
     let df = 1.0 / (rec.n as f64 * rec.dt);
-    let resolved: Vec<&Band> = t
-        .bands
-        .iter()
-        .zip(below.iter().chain(std::iter::repeat(&false)))
-        .filter(|(_, b)| !**b)
-        .map(|(b, _)| b)
-        .collect();
+    let resolved: Vec<&Band> = t.bands.iter().zip(below.iter().chain(std::iter::repeat(&false))).filter(|(_, b)| !**b).map(|(b, _)| b).collect();
     let w = bin_weights(df, rec.n.div_ceil(2), &intervals(&resolved));
     let values: Vec<C> = tt.quasi_static.iter().map(|q| q.value).collect();
     if values.len() < 2 || values.len() != t.grid.frequencies().len() {
@@ -322,36 +264,17 @@ fn quasi_static(
     let u = PolarSeries::new(&values);
     let (c, x_r) = (s.speed, s.receiver.along_track);
     let arrivals: Vec<f64> = tt.offsets.iter().map(|aj| (x_r + aj) / c).collect();
-    moving_loads(
-        |f| u.at(t.grid.locate(f)),
-        &arrivals,
-        s.static_wheel_load() / c,
-        &w,
-        rec,
-        v,
-        a,
-    );
+    moving_loads(|f| u.at(t.grid.locate(f)), &arrivals, s.static_wheel_load() / c, &w, rec, v, a);
 }
 
 /// Velocity and acceleration of identical moving loads: V(f) = iω K(f) · scale · Σ_j e^{−iω t_j}
 /// (K the displacement kernel per unit load at β = ω/c, t_j each load's arrival over the receiver),
 /// on the record's grid with energy weights `w` per bin. One inverse FFT.
-fn moving_loads(
-    kernel: impl Fn(f64) -> C,
-    arrivals: &[f64],
-    scale: f64,
-    w: &[f64],
-    rec: Record,
-    v: &mut [f64],
-    a: &mut [f64],
-) {
+fn moving_loads(kernel: impl Fn(f64) -> C, arrivals: &[f64], scale: f64, w: &[f64], rec: Record, v: &mut [f64], a: &mut [f64]) {
     let n = rec.n;
     let df = 1.0 / (n as f64 * rec.dt);
     // e^{−iω θ_j}, θ_j = t_j − t_0 (the record's start is the inverse FFT's t = 0), by recurrence.
-    let step: Vec<C> = arrivals
-        .iter()
-        .map(|tj| C::from_polar(1.0, -2.0 * PI * df * (tj - rec.t0)))
-        .collect();
+    let step: Vec<C> = arrivals.iter().map(|tj| C::from_polar(1.0, -2.0 * PI * df * (tj - rec.t0))).collect();
     let mut phasor: Vec<C> = vec![C::new(1.0, 0.0); arrivals.len()];
     let mut buf = vec![C::default(); n];
     for (k, &wk) in w.iter().enumerate().take(n.div_ceil(2)) {
@@ -359,12 +282,7 @@ fn moving_loads(
             let f = k as f64 * df;
             let omega = 2.0 * PI * f;
             let comb: C = phasor.iter().sum();
-            put(
-                &mut buf,
-                k,
-                C::new(0.0, omega) * kernel(f) * (scale * wk.sqrt()) * comb,
-                omega,
-            );
+            put(&mut buf, k, C::new(0.0, omega) * kernel(f) * (scale * wk.sqrt()) * comb, omega);
         }
         for (p, st) in phasor.iter_mut().zip(&step) {
             *p *= st;
@@ -378,17 +296,7 @@ fn moving_loads(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn dynamic_part(
-    dp: DynamicPart,
-    df_r: f64,
-    bins: &[usize],
-    period: f64,
-    window: f64,
-    lead: f64,
-    rec: Record,
-    v: &mut [f64],
-    a: &mut [f64],
-) {
+fn dynamic_part(dp: DynamicPart, df_r: f64, bins: &[usize], period: f64, window: f64, lead: f64, rec: Record, v: &mut [f64], a: &mut [f64]) {
     let amp = dp.amplitudes;
     let n_r = (period / rec.dt).round() as usize;
     let n_w = ((window / rec.dt).round() as usize).min(n_r);
@@ -410,18 +318,9 @@ fn dynamic_part(
                 continue;
             }
             // The end samples count half in the trapezoidal band energies: √½ in amplitude.
-            let wt = if m == 0 || m == last {
-                std::f64::consts::FRAC_1_SQRT_2
-            } else {
-                1.0
-            };
+            let wt = if m == 0 || m == last { std::f64::consts::FRAC_1_SQRT_2 } else { 1.0 };
             let omega = 2.0 * PI * bin as f64 * df_r;
-            put(
-                &mut buf,
-                bin,
-                bk * ph * C::from_polar(wt, omega * phi),
-                omega,
-            );
+            put(&mut buf, bin, bk * ph * C::from_polar(wt, omega * phi), omega);
         }
         invert(&mut buf, df_r);
         // The kept period: t − τ_k ∈ [−lead, −lead + window).
@@ -465,27 +364,11 @@ impl Parseval {
         let h = g.time_history.as_ref()?;
         let dt = h.dt();
         let e = |l: f64| g.averaging_time_s * g.reference_m_per_s.powi(2) * 10f64.powf(l / 10.0);
-        let qs_bands = g
-            .quasi_static_db
-            .iter()
-            .zip(
-                g.quasi_static_below_noise
-                    .iter()
-                    .chain(std::iter::repeat(&false)),
-            )
-            .filter(|(_, b)| !**b)
-            .map(|(l, _)| e(*l))
-            .sum();
+        let qs_bands = g.quasi_static_db.iter().zip(g.quasi_static_below_noise.iter().chain(std::iter::repeat(&false))).filter(|(_, b)| !**b).map(|(l, _)| e(*l)).sum();
         Some(Self {
             quasi_static: (energy(&h.quasi_static_m_per_s, dt), qs_bands),
-            dynamic: (
-                energy(&h.dynamic_m_per_s, dt),
-                g.dynamic_db.iter().map(|&l| e(l)).sum(),
-            ),
-            total: (
-                energy(&h.velocity_m_per_s, dt),
-                g.total_db.iter().map(|&l| e(l)).sum(),
-            ),
+            dynamic: (energy(&h.dynamic_m_per_s, dt), g.dynamic_db.iter().map(|&l| e(l)).sum()),
+            total: (energy(&h.velocity_m_per_s, dt), g.total_db.iter().map(|&l| e(l)).sum()),
         })
     }
 
@@ -518,35 +401,16 @@ mod tests {
     fn burst_rate(tau: f64) -> f64 {
         let g = 2.0 * PI * PI * SIGMA * SIGMA;
         let w = 2.0 * PI * F0;
-        2.0 * (2.0 * PI).sqrt()
-            * SIGMA
-            * (-g * tau * tau).exp()
-            * (-2.0 * g * tau * (w * tau).cos() - w * (w * tau).sin())
+        2.0 * (2.0 * PI).sqrt() * SIGMA * (-g * tau * tau).exp() * (-2.0 * g * tau * (w * tau).cos() - w * (w * tau).sin())
     }
 
     #[test]
     fn moving_loads_over_a_gaussian_kernel_give_the_closed_form_velocity() {
         // Two loads of P0/c = 2 over a kernel K(f) passing at 0.3 s and 0.8 s.
-        let rec = Record {
-            dt: 1.0 / 1200.0,
-            t0: -1.5,
-            n: 4800,
-        };
-        let w = bin_weights(
-            1.0 / (rec.n as f64 * rec.dt),
-            rec.n.div_ceil(2),
-            &[(1.0, 200.0)],
-        );
+        let rec = Record { dt: 1.0 / 1200.0, t0: -1.5, n: 4800 };
+        let w = bin_weights(1.0 / (rec.n as f64 * rec.dt), rec.n.div_ceil(2), &[(1.0, 200.0)]);
         let (mut v, mut a) = (vec![0.0; rec.n], vec![0.0; rec.n]);
-        moving_loads(
-            |f| C::new(gauss(f), 0.0),
-            &[0.3, 0.8],
-            2.0,
-            &w,
-            rec,
-            &mut v,
-            &mut a,
-        );
+        moving_loads(|f| C::new(gauss(f), 0.0), &[0.3, 0.8], 2.0, &w, rec, &mut v, &mut a);
         let peak = burst_rate(0.0).abs().max(2.0 * PI * F0 * burst(0.0));
         let (mut ev, mut ea) = (0.0f64, 0.0f64);
         for i in 1..rec.n - 1 {
@@ -554,9 +418,7 @@ mod tests {
             let want = 2.0 * (burst_rate(t - 0.3) + burst_rate(t - 0.8));
             ev = ev.max((v[i] - want).abs() / peak);
             // The acceleration is the velocity's derivative (central difference, O(Δt²)).
-            ea = ea.max(
-                (a[i] - (v[i + 1] - v[i - 1]) / (2.0 * rec.dt)).abs() / (2.0 * PI * F0 * peak),
-            );
+            ea = ea.max((a[i] - (v[i + 1] - v[i - 1]) / (2.0 * rec.dt)).abs() / (2.0 * PI * F0 * peak));
         }
         assert!(ev < 1e-9, "velocity off by {ev:e} of its peak");
         assert!(ea < 5e-3, "acceleration off by {ea:e}");
@@ -570,29 +432,11 @@ mod tests {
         let f_hz: Vec<f64> = (4..=1100).map(|n| n as f64 * df).collect();
         let t_k = [0.15, 0.25];
         let tau = vec![0.0, 0.46];
-        let b = (0..2)
-            .map(|k| {
-                f_hz.iter()
-                    .map(|&f| C::from_polar(gauss(f), -2.0 * PI * f * t_k[k]))
-                    .collect()
-            })
-            .collect();
-        let amp = DynamicAmplitudes {
-            f_hz,
-            b,
-            tau: tau.clone(),
-            transfer_phase: Vec::new(),
-        };
-        let dp = DynamicPart {
-            amplitudes: &amp,
-            crossing_time_s: 0.1,
-        };
+        let b = (0..2).map(|k| f_hz.iter().map(|&f| C::from_polar(gauss(f), -2.0 * PI * f * t_k[k])).collect()).collect();
+        let amp = DynamicAmplitudes { f_hz, b, tau: tau.clone(), transfer_phase: Vec::new() };
+        let dp = DynamicPart { amplitudes: &amp, crossing_time_s: 0.1 };
         let (df_r, bins) = roughness_grid(&amp).unwrap();
-        let rec = Record {
-            dt: 1.0 / 1200.0,
-            t0: -1.0,
-            n: 7200,
-        };
+        let rec = Record { dt: 1.0 / 1200.0, t0: -1.0, n: 7200 };
         let (mut v, mut a) = (vec![0.0; rec.n], vec![0.0; rec.n]);
         dynamic_part(dp, df_r, &bins, 4.0, 4.0, 0.6, rec, &mut v, &mut a);
         let mut err = 0.0f64;

@@ -38,13 +38,7 @@ impl Material {
     pub fn new(cp: f64, cs: f64, rho: f64, eta: f64) -> Self {
         let f = C::new(1.0, eta).sqrt();
         let (cs, cp) = (f * cs, f * cp);
-        Self {
-            cs,
-            cp,
-            rho,
-            inv_cs2: ONE / (cs * cs),
-            inv_cp2: ONE / (cp * cp),
-        }
+        Self { cs, cp, rho, inv_cs2: ONE / (cs * cs), inv_cp2: ONE / (cp * cp) }
     }
     /// Complex shear modulus G(1 + iη) [Pa].
     pub fn g(&self) -> C {
@@ -67,28 +61,15 @@ impl LayeredSoil {
         let mut layers = Vec::new();
         let mut halfspace = None;
         for (i, l) in soil.iter().enumerate() {
-            let m = Material::new(
-                l.dilatational_wave_speed,
-                l.shear_wave_speed,
-                l.density,
-                l.loss_factor,
-            );
+            let m = Material::new(l.dilatational_wave_speed, l.shear_wave_speed, l.density, l.loss_factor);
             match (l.thickness, base) {
                 (Some(h), _) => layers.push((h, m)),
                 (None, SoilBase::Halfspace) if i + 1 == soil.len() => halfspace = Some(m),
-                _ => {
-                    return Err(ChainError::stage(
-                        "ground",
-                        format!("soil[{i}].thickness: missing for a layer above the base"),
-                    ))
-                }
+                _ => return Err(ChainError::stage("ground", format!("soil[{i}].thickness: missing for a layer above the base"))),
             }
         }
         if base == SoilBase::Halfspace && halfspace.is_none() {
-            return Err(ChainError::stage(
-                "ground",
-                "soil: the last layer must be the halfspace (thickness null)",
-            ));
+            return Err(ChainError::stage("ground", "soil: the last layer must be the halfspace (thickness null)"));
         }
         if layers.is_empty() && halfspace.is_none() {
             return Err(ChainError::stage("ground", "soil: no layers"));
@@ -98,17 +79,12 @@ impl LayeredSoil {
 
     /// A homogeneous halfspace.
     pub fn halfspace(m: Material) -> Self {
-        Self {
-            layers: Vec::new(),
-            halfspace: Some(m),
-        }
+        Self { layers: Vec::new(), halfspace: Some(m) }
     }
 
     /// Lowest real shear wave speed of all materials [m/s].
     pub fn min_shear_speed(&self) -> f64 {
-        self.materials()
-            .map(|m| m.cs.re)
-            .fold(f64::INFINITY, f64::min)
+        self.materials().map(|m| m.cs.re).fold(f64::INFINITY, f64::min)
     }
 
     /// Highest real shear wave speed [m/s].
@@ -123,16 +99,11 @@ impl LayeredSoil {
 
     /// Smallest loss factor of all materials [-] (from Im(C²)/Re(C²)).
     pub fn min_loss_factor(&self) -> f64 {
-        self.materials()
-            .map(|m| (m.cs * m.cs).im / (m.cs * m.cs).re)
-            .fold(f64::INFINITY, f64::min)
+        self.materials().map(|m| (m.cs * m.cs).im / (m.cs * m.cs).re).fold(f64::INFINITY, f64::min)
     }
 
     fn materials(&self) -> impl Iterator<Item = &Material> {
-        self.layers
-            .iter()
-            .map(|(_, m)| m)
-            .chain(self.halfspace.iter())
+        self.layers.iter().map(|(_, m)| m).chain(self.halfspace.iter())
     }
 
     /// Vertical surface compliance G_zz(k, ω) [m/Pa · m²] = [m³/N]: the double-Fourier-domain surface
@@ -141,15 +112,8 @@ impl LayeredSoil {
     pub fn gzz(&self, k: f64, omega: f64) -> Option<C> {
         let k = k.abs();
         let omega = omega.abs();
-        let k = if k < 1e-9 * omega / self.min_shear_speed() {
-            0.0
-        } else {
-            k
-        };
-        let mut below: Option<Matrix2> = self
-            .halfspace
-            .as_ref()
-            .map(|m| halfspace_stiffness(m, k, omega));
+        let k = if k < 1e-9 * omega / self.min_shear_speed() { 0.0 } else { k };
+        let mut below: Option<Matrix2> = self.halfspace.as_ref().map(|m| halfspace_stiffness(m, k, omega));
         for (h, m) in self.layers.iter().rev() {
             let (k11, k12, k22) = layer_stiffness(m, *h, k, omega)?;
             below = Some(match below {
@@ -209,13 +173,7 @@ fn waves(m: &Material, k: f64, omega: f64) -> Waves {
     let p = root_re_pos(ONE - xp);
     let s = root_re_pos(ONE - xs);
     let one_m_ps = (xp + xs - xp * xs) / (ONE + p * s);
-    Waves {
-        xp,
-        xs,
-        p,
-        s,
-        one_m_ps,
-    }
+    Waves { xp, xs, p, s, one_m_ps }
 }
 
 /// 2×2 halfspace stiffness at its surface (Kausel §4.2 and the special cases of StiffElement).
@@ -248,23 +206,14 @@ fn sinh_small(z: C) -> C {
 }
 
 /// Blocks K11 (top–top), K12 (top–bottom) and K22 (bottom–bottom) of a layer of thickness h.
-fn layer_stiffness(
-    m: &Material,
-    h: f64,
-    k: f64,
-    omega: f64,
-) -> Option<(Matrix2, Matrix2, Matrix2)> {
+fn layer_stiffness(m: &Material, h: f64, k: f64, omega: f64) -> Option<(Matrix2, Matrix2, Matrix2)> {
     let g = m.g();
     if k == 0.0 {
         if omega == 0.0 {
             // Static k = 0: a uniaxial column.
             let a = g / h;
             let b = a * (m.cp / m.cs).powi(2);
-            return Some((
-                Matrix2::new(a, ZERO, ZERO, b),
-                Matrix2::new(-a, ZERO, ZERO, -b),
-                Matrix2::new(a, ZERO, ZERO, b),
-            ));
+            return Some((Matrix2::new(a, ZERO, ZERO, b), Matrix2::new(-a, ZERO, ZERO, -b), Matrix2::new(a, ZERO, ZERO, b)));
         }
         let (cot_s, csc_s) = cot_csc(C::new(omega * h, 0.0) / m.cs);
         let (cot_p, csc_p) = cot_csc(C::new(omega * h, 0.0) / m.cp);
@@ -297,16 +246,9 @@ fn layer_stiffness(
     let (cp_, sp_) = scaled_cosh_sinh(phase_sum * phase_d, ep * ep);
     let (cs_, ss_) = scaled_cosh_sinh(phase_sum * phase_d.conj(), es * es);
     // e^{±δ/2 − (ap+as)/2}, both bounded.
-    let (ea, eb) = (
-        phase_d * (delta.re / 2.0 + half).exp(),
-        phase_d.conj() * (-delta.re / 2.0 + half).exp(),
-    );
+    let (ea, eb) = (phase_d * (delta.re / 2.0 + half).exp(), phase_d.conj() * (-delta.re / 2.0 + half).exp());
     // sinh(δ/2) e^{-(ap+as)/2} and sinh/cosh((k_p + k_s)h/2) e^{-(ap+as)/2}: all bounded.
-    let sh_d = if delta.norm_sqr() < 0.04 {
-        sinh_small(delta / 2.0) * half.exp()
-    } else {
-        (ea - eb) / 2.0
-    };
+    let sh_d = if delta.norm_sqr() < 0.04 { sinh_small(delta / 2.0) * half.exp() } else { (ea - eb) / 2.0 };
     // e^{±sum − (ap+as)/2}: Re(sum) = (ap + as)/2 exactly (Re p, Re s ≥ 0), so e_plus is a pure
     // phase and e_minus = e^{−ap} e^{−as} times its conjugate.
     let e_plus = phase_sum;
@@ -324,7 +266,7 @@ fn layer_stiffness(
     let s1 = g * k * w.xs; // kG(1 − s²)
     let s2 = g * k * (ONE + ONE - w.xs); // kG(1 + s²)
     let sinh_delta_e = sh_d * ((ea + eb) / 2.0) * 2.0; // e^{-(ap+as)} sinh(δ)
-                                                       // Ĉp Ŝs − ps Ŝp Ĉs = −e sinh δ + (1 − ps) Ŝp Ĉs
+    // Ĉp Ŝs − ps Ŝp Ĉs = −e sinh δ + (1 − ps) Ŝp Ĉs
     let n11 = -sinh_delta_e + omps * sp_ * cs_;
     // Ŝp Ĉs − ps Ĉp Ŝs = e sinh δ + (1 − ps) Ĉp Ŝs
     let n22 = sinh_delta_e + omps * cp_ * ss_;
@@ -407,10 +349,7 @@ mod tests {
 
     #[test]
     fn static_layer_on_halfspace_matches_dynamic_limit() {
-        let soil = LayeredSoil {
-            layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 0.1))],
-            halfspace: Some(stiff()),
-        };
+        let soil = LayeredSoil { layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, 0.1))], halfspace: Some(stiff()) };
         for k in [0.01, 0.5, 3.0, 40.0] {
             let s = soil.gzz(k, 0.0).unwrap();
             let d = soil.gzz(k, 1e-5 * k * 190.0).unwrap();
@@ -421,10 +360,7 @@ mod tests {
     #[test]
     fn thick_layers_and_high_wavenumbers_do_not_overflow() {
         let soil = LayeredSoil {
-            layers: vec![
-                (200.0, Material::new(420.0, 190.0, 1800.0, 0.1)),
-                (150.0, stiff()),
-            ],
+            layers: vec![(200.0, Material::new(420.0, 190.0, 1800.0, 0.1)), (150.0, stiff())],
             halfspace: Some(stiff()),
         };
         let omega = 2.0 * std::f64::consts::PI * 1000.0;
@@ -450,22 +386,10 @@ mod tests {
             let g = m.g();
             let mm = m.cp * m.cp * m.rho;
             let lam = mm - g * 2.0;
-            [
-                y[2] / g + y[1] * k,
-                (y[3] - lam * k * y[0]) / mm,
-                (mm - lam * lam / mm) * (k * k) * y[0] + lam * k / mm * y[3],
-                -y[2] * k,
-            ]
+            [y[2] / g + y[1] * k, (y[3] - lam * k * y[0]) / mm, (mm - lam * lam / mm) * (k * k) * y[0] + lam * k / mm * y[3], -y[2] * k]
         };
         let step = |m: &Material, y: &Y, h: f64| -> Y {
-            let add = |a: &Y, b: &Y, s: f64| -> Y {
-                [
-                    a[0] + b[0] * s,
-                    a[1] + b[1] * s,
-                    a[2] + b[2] * s,
-                    a[3] + b[3] * s,
-                ]
-            };
+            let add = |a: &Y, b: &Y, s: f64| -> Y { [a[0] + b[0] * s, a[1] + b[1] * s, a[2] + b[2] * s, a[3] + b[3] * s] };
             let k1 = deriv(m, y);
             let k2 = deriv(m, &add(y, &k1, h / 2.0));
             let k3 = deriv(m, &add(y, &k2, h / 2.0));
@@ -483,10 +407,7 @@ mod tests {
                 *y = step(m, y, h);
             }
         };
-        let mut sols: [Y; 2] = [
-            [C::default(), C::default(), ONE, C::default()],
-            [C::default(), C::default(), C::default(), ONE],
-        ];
+        let mut sols: [Y; 2] = [[C::default(), C::default(), ONE, C::default()], [C::default(), C::default(), C::default(), ONE]];
         for y in sols.iter_mut() {
             propagate(halfspace, y, 20.0 / k);
             for (h, m) in layers.iter().rev() {
@@ -515,18 +436,11 @@ mod tests {
         // The seed soil, and a three-layer soil, against the stiffness-matrix assembly.
         let mid = Material::new(800.0, 350.0, 1900.0, 0.05);
         for layers in [vec![(1.0, top)], vec![(1.0, top), (2.5, mid)]] {
-            let soil = LayeredSoil {
-                layers: layers.clone(),
-                halfspace: Some(hs),
-            };
+            let soil = LayeredSoil { layers: layers.clone(), halfspace: Some(hs) };
             for k in [0.02, 0.3, 1.0, 2.5, 6.0, 20.0] {
                 let want = static_compliance_by_ode(&layers, &hs, k);
                 let got = soil.gzz(k, 0.0).unwrap();
-                assert!(
-                    rel(got, want) < 1e-8,
-                    "{} layers, k={k}: {got} vs ODE {want}",
-                    layers.len()
-                );
+                assert!(rel(got, want) < 1e-8, "{} layers, k={k}: {got} vs ODE {want}", layers.len());
             }
         }
     }

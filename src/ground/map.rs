@@ -22,17 +22,17 @@
 //! evaluates each point's receiver time history (`assessment::map` implements it, with the
 //! distance curves and their FTA base curves), so the chain's arrows point one way.
 
+use crate::parallel::{beside, par_map};
 use super::energy::{polar, DelayedSumWeights};
-use super::footprint::FootprintAverage;
 use super::history::{self, DynamicPart, MovingLoads};
+use super::TimeHistory;
 use super::response::{
     self, on_side, BandLevels, ContactForces, DynamicAmplitudes, DynamicInput, Energies,
     GroundTransfer, PathAtForces, ReceiverPath, ReceptanceTable, TrainTransfer,
 };
+use super::footprint::FootprintAverage;
 use super::transfer::{FrequencySolution, QuasiStatic};
-use super::TimeHistory;
 use crate::error::{ChainError, FieldError};
-use crate::parallel::{beside, par_map};
 use crate::scenario::bounds::bound;
 use crate::scenario::{ReceiverSide, Scenario};
 use num_complex::Complex64;
@@ -55,11 +55,7 @@ impl MapGrid {
     /// The default grid of issue 12: x from −40 to 40 m (21 points) and |y| from 4 to 100 m on both
     /// sides (15 log-spaced points each), with the scenario's own receiver inserted exactly.
     pub fn default_for(s: &Scenario) -> Self {
-        Self::with_receiver(
-            linear(-40.0, 40.0, 21),
-            both_sides(&logarithmic(4.0, 100.0, 15)),
-            s,
-        )
+        Self::with_receiver(linear(-40.0, 40.0, 21), both_sides(&logarithmic(4.0, 100.0, 15)), s)
     }
 
     /// `x` and `y` with the scenario's receiver point (x_r, ±d) inserted where missing.
@@ -70,10 +66,7 @@ impl MapGrid {
             v.push(r);
             sorted_distinct(v)
         };
-        Self {
-            x_m: with(x, s.receiver.along_track),
-            y_m: with(y, s.receiver.side.signed(s.receiver.distance)),
-        }
+        Self { x_m: with(x, s.receiver.along_track), y_m: with(y, s.receiver.side.signed(s.receiver.distance)) }
     }
 
     /// Refusals as `path: reason` (the same ranges as a single receiver's).
@@ -83,46 +76,24 @@ impl MapGrid {
             out.push(FieldError::new("map", "needs at least one x and one y"));
         }
         if self.x_m.len() * self.y_m.len() > MAX_MAP_POINTS {
-            out.push(FieldError::new(
-                "map",
-                format!(
-                    "{} × {} points is more than {MAX_MAP_POINTS}",
-                    self.x_m.len(),
-                    self.y_m.len()
-                ),
-            ));
+            out.push(FieldError::new("map", format!("{} × {} points is more than {MAX_MAP_POINTS}", self.x_m.len(), self.y_m.len())));
         }
         let range = |path| bound(path).map_or((f64::NAN, f64::NAN), |b| (b.min, b.max));
         let (x_min, x_max) = range("receiver.along_track");
         if let Some(x) = self.x_m.iter().find(|&&x| !(x >= x_min && x <= x_max)) {
             let signed = |v: f64| v.to_string().replace('-', "−");
-            out.push(FieldError::new(
-                "map.x",
-                format!("{x} m is outside {} … {} m", signed(x_min), signed(x_max)),
-            ));
+            out.push(FieldError::new("map.x", format!("{x} m is outside {} … {} m", signed(x_min), signed(x_max))));
         }
         let (d_min, d_max) = range("receiver.distance");
-        if let Some(y) = self
-            .y_m
-            .iter()
-            .find(|y| !(y.abs() >= d_min && y.abs() <= d_max))
-        {
-            out.push(FieldError::new(
-                "map.y",
-                format!("|{y}| m is outside {d_min} … {d_max} m from the track centre line"),
-            ));
+        if let Some(y) = self.y_m.iter().find(|y| !(y.abs() >= d_min && y.abs() <= d_max)) {
+            out.push(FieldError::new("map.y", format!("|{y}| m is outside {d_min} … {d_max} m from the track centre line")));
         }
         out
     }
 
     /// Index of the point nearest to (x, y).
     pub fn nearest(&self, x: f64, y: f64) -> (usize, usize) {
-        let near = |v: &[f64], q: f64| {
-            v.iter()
-                .enumerate()
-                .min_by(|a, b| (a.1 - q).abs().total_cmp(&(b.1 - q).abs()))
-                .map_or(0, |(i, _)| i)
-        };
+        let near = |v: &[f64], q: f64| v.iter().enumerate().min_by(|a, b| (a.1 - q).abs().total_cmp(&(b.1 - q).abs())).map_or(0, |(i, _)| i);
         (near(&self.y_m, y), near(&self.x_m, x))
     }
 }
@@ -132,18 +103,13 @@ pub fn linear(a: f64, b: f64, n: usize) -> Vec<f64> {
     match n {
         0 => vec![],
         1 => vec![a],
-        _ => (0..n)
-            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
-            .collect(),
+        _ => (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect(),
     }
 }
 
 /// `n` log-spaced points from `a` to `b` (both > 0).
 pub fn logarithmic(a: f64, b: f64, n: usize) -> Vec<f64> {
-    let mut v: Vec<f64> = linear(a.ln(), b.ln(), n)
-        .into_iter()
-        .map(f64::exp)
-        .collect();
+    let mut v: Vec<f64> = linear(a.ln(), b.ln(), n).into_iter().map(f64::exp).collect();
     // The ends exactly as given (exp ∘ ln may miss them by an ulp).
     if let (Some(f), true) = (v.first_mut(), n > 0) {
         *f = a;
@@ -251,22 +217,10 @@ pub trait PointMetric: Sync {
     /// The metrics of `h`, the time history at the receiver of `at`, one per grid; with `criterion`,
     /// also the strictest criterion of `at`'s assessment on each (`None` when there is none).
     /// `average` is the point's footprint average for a building by the physical method.
-    fn evaluate(
-        &self,
-        h: &TimeHistory,
-        at: &Scenario,
-        criterion: bool,
-        average: Option<&Arc<FootprintAverage>>,
-    ) -> Result<Vec<(f64, Option<MetricCriterion>)>, String>;
+    fn evaluate(&self, h: &TimeHistory, at: &Scenario, criterion: bool, average: Option<&Arc<FootprintAverage>>) -> Result<Vec<(f64, Option<MetricCriterion>)>, String>;
     /// The metrics of the crossing alone and the plain line alone of `h` (a record with a
     /// plain-line part), one per grid, with the excess over `both` ([`PointMetric::evaluate`]'s values).
-    fn excess(
-        &self,
-        h: &TimeHistory,
-        at: &Scenario,
-        both: &[f64],
-        average: Option<&Arc<FootprintAverage>>,
-    ) -> Result<Vec<super::map_plain_line::PointExcess>, String>;
+    fn excess(&self, h: &TimeHistory, at: &Scenario, both: &[f64], average: Option<&Arc<FootprintAverage>>) -> Result<Vec<super::map_plain_line::PointExcess>, String>;
 }
 
 /// Relative error of the rail-to-receiver transfer (RMS over a band's frequencies) beyond which a
@@ -291,19 +245,12 @@ impl VibrationMap {
     /// The grid of one band [dB], `[iy][ix]` (`None` when no band has that centre within 1 %).
     pub fn band_grid(&self, centre_hz: f64) -> Option<Vec<Vec<f64>>> {
         let b = self.band_index(centre_hz)?;
-        Some(
-            self.band_levels_db
-                .iter()
-                .map(|row| row.iter().map(|p| p[b]).collect())
-                .collect(),
-        )
+        Some(self.band_levels_db.iter().map(|row| row.iter().map(|p| p[b]).collect()).collect())
     }
 
     /// The index of the band with this centre (nominal or exact, within 6 %).
     pub fn band_index(&self, centre_hz: f64) -> Option<usize> {
-        self.band_hz
-            .iter()
-            .position(|f| (f / centre_hz - 1.0).abs() < 0.06)
+        self.band_hz.iter().position(|f| (f / centre_hz - 1.0).abs() < 0.06)
     }
 }
 
@@ -341,10 +288,7 @@ struct Shared<'a> {
     flat: Option<super::map_flat::FlatSites>,
     /// A building by the physical method: its footprints and, per receiver-grid frequency, their
     /// means `[|x| of direct_offsets][distance]` ([`super::map_footprint`]).
-    footprint: Option<(
-        super::map_footprint::Footprints,
-        Vec<super::map_footprint::FootprintMeans>,
-    )>,
+    footprint: Option<(super::map_footprint::Footprints, Vec<super::map_footprint::FootprintMeans>)>,
 }
 
 /// What a grid point's time history needs beyond its levels' inputs.
@@ -362,13 +306,7 @@ struct MetricInputs<'a> {
 /// The map of a scenario: `dynamic` as for [`super::ground_response`] (the dynamic part only when
 /// stages 1–2 produced an equivalent roughness), `metric` a metric to map too. `progress` gets the
 /// fraction done (0..1).
-pub fn compute(
-    s: &Scenario,
-    dynamic: Option<DynamicInput>,
-    grid: &MapGrid,
-    metric: Option<&dyn PointMetric>,
-    progress: &mut dyn FnMut(f64),
-) -> Result<VibrationMap, ChainError> {
+pub fn compute(s: &Scenario, dynamic: Option<DynamicInput>, grid: &MapGrid, metric: Option<&dyn PointMetric>, progress: &mut dyn FnMut(f64)) -> Result<VibrationMap, ChainError> {
     compute_cached(s, dynamic, grid, metric, &mut MapCache::default(), progress)
 }
 
@@ -385,44 +323,23 @@ pub struct SpanTransfer(String, Arc<GroundTransfer>);
 /// The grid's nearest and farthest distance and the key of its span's transfer functions (what they
 /// depend on).
 fn span_of(s: &Scenario, grid: &MapGrid) -> (f64, f64, String) {
-    let (near, far) = grid.y_m.iter().fold((f64::INFINITY, 0.0f64), |(n, f), y| {
-        (n.min(y.abs()), f.max(y.abs()))
-    });
-    let key = serde_json::to_string(&(
-        &s.soil,
-        &s.soil_base,
-        &s.track.motiv,
-        &s.track.measures,
-        &s.numerics.ground,
-        near.to_bits(),
-        far.to_bits(),
-    ))
-    .unwrap_or_default();
+    let (near, far) = grid.y_m.iter().fold((f64::INFINITY, 0.0f64), |(n, f), y| (n.min(y.abs()), f.max(y.abs())));
+    let key = serde_json::to_string(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, &s.numerics.ground, near.to_bits(), far.to_bits())).unwrap_or_default();
     (near, far, key)
 }
 
 /// The span transfer functions of `s` and a valid `grid`, computed apart from a map (beside the
 /// chain's run: they depend on neither its results nor the cache).
-pub fn span_transfer(
-    s: &Scenario,
-    grid: &MapGrid,
-    progress: &mut dyn FnMut(f64),
-) -> Result<SpanTransfer, ChainError> {
+pub fn span_transfer(s: &Scenario, grid: &MapGrid, progress: &mut dyn FnMut(f64)) -> Result<SpanTransfer, ChainError> {
     let (near, far, key) = span_of(s, grid);
-    Ok(SpanTransfer(
-        key,
-        Arc::new(GroundTransfer::compute_span(s, near, far, progress)?),
-    ))
+    Ok(SpanTransfer(key, Arc::new(GroundTransfer::compute_span(s, near, far, progress)?)))
 }
 
 impl MapCache {
     /// The span transfer functions of `s` and `grid`, when the cache holds them.
     fn get(&self, s: &Scenario, grid: &MapGrid) -> Option<Arc<GroundTransfer>> {
         let key = span_of(s, grid).2;
-        self.transfer
-            .as_ref()
-            .filter(|(k, _)| *k == key)
-            .map(|(_, t)| t.clone())
+        self.transfer.as_ref().filter(|(k, _)| *k == key).map(|(_, t)| t.clone())
     }
 
     /// The cache holds the span transfer functions of `s` and `grid`.
@@ -469,10 +386,7 @@ pub fn compute_at_source(
     }
     let mut moved = s.clone();
     moved.receiver.along_track -= x_source;
-    let relative = MapGrid {
-        x_m: grid.x_m.iter().map(|x| x - x_source).collect(),
-        y_m: grid.y_m.clone(),
-    };
+    let relative = MapGrid { x_m: grid.x_m.iter().map(|x| x - x_source).collect(), y_m: grid.y_m.clone() };
     let mut map = compute_valid(&moved, dynamic, &relative, metric, cache, progress)?;
     map.x_m = grid.x_m.clone();
     Ok(map)
@@ -506,34 +420,15 @@ fn compute_valid(
     progress(mark(0.6));
     let a = s.vehicle.axle_offsets();
     let flat = super::map_flat::FlatSites::of(s, &distances);
-    let flat_offsets = |f: &super::map_flat::FlatSites| {
-        (f.field_offsets(&a, &grid.x_m), f.nearest_offsets(&grid.x_m))
-    };
+    let flat_offsets = |f: &super::map_flat::FlatSites| (f.field_offsets(&a, &grid.x_m), f.nearest_offsets(&grid.x_m));
     let (flat_field, flat_direct) = flat.as_ref().map(flat_offsets).unwrap_or_default();
-    let offsets = sorted_distinct(
-        grid.x_m
-            .iter()
-            .flat_map(|&x| ReceiverPath::offsets(&a, x))
-            .chain(flat_field)
-            .collect(),
-    );
-    let direct_offsets = sorted_distinct(
-        grid.x_m
-            .iter()
-            .map(|x| x.abs())
-            .chain(flat_direct)
-            .collect(),
-    );
+    let offsets = sorted_distinct(grid.x_m.iter().flat_map(|&x| ReceiverPath::offsets(&a, x)).chain(flat_field).collect());
+    let direct_offsets = sorted_distinct(grid.x_m.iter().map(|x| x.abs()).chain(flat_direct).collect());
     // Each direct offset |x| is one of `offsets` (ReceiverPath::offsets holds |x|): its index there,
     // when every one is there exactly (the half kernels' field then shares the Filon weights).
-    let direct_at: Option<Vec<usize>> = direct_offsets
-        .iter()
-        .map(|&d| offsets.iter().position(|&o| o == d))
-        .collect();
+    let direct_at: Option<Vec<usize>> = direct_offsets.iter().map(|&d| offsets.iter().position(|&o| o == d)).collect();
     let sols: Vec<_> = t.receiver_solutions().enumerate().collect();
-    let line = s.excitation.roughness.as_ref().map(|_| {
-        super::map_plain_line::LineSetup::new(t, s, &distances, &grid.x_m, metric.is_some())
-    });
+    let line = s.excitation.roughness.as_ref().map(|_| super::map_plain_line::LineSetup::new(t, s, &distances, &grid.x_m, metric.is_some()));
     // Only a metric goes through the building: the levels stay free-field.
     let footprints = metric.and_then(|_| super::map_footprint::Footprints::of(s, &distances));
     // The train's part (its moving-load receptances, then the contact forces) and the ground's (the
@@ -543,27 +438,14 @@ fn compute_valid(
         let (kernels, half) = sol.receiver_kernels_with_half(&distances);
         let (mut out, mut out_half) = (Vec::new(), Vec::new());
         match &direct_at {
-            Some(at) => sol.receiver_field_with_half(
-                &kernels,
-                &offsets,
-                Some((&half, at, &mut out_half)),
-                &mut out,
-            ),
+            Some(at) => sol.receiver_field_with_half(&kernels, &offsets, Some((&half, at, &mut out_half)), &mut out),
             None => {
                 sol.receiver_field(&kernels, &offsets, &mut out);
                 sol.receiver_field(&half, &direct_offsets, &mut out_half);
             }
         }
-        let means = footprints
-            .as_ref()
-            .map(|f| f.at_frequency(sol, &direct_offsets));
-        (
-            out,
-            (
-                (out_half, means),
-                line.as_ref().map(|l| l.at_frequency(i, sol, &kernels)),
-            ),
-        )
+        let means = footprints.as_ref().map(|f| f.at_frequency(sol, &direct_offsets));
+        (out, ((out_half, means), line.as_ref().map(|l| l.at_frequency(i, sol, &kernels))))
     };
     let (train, (both, quasi_static)) = beside(
         || -> Result<_, ChainError> {
@@ -572,15 +454,7 @@ fn compute_valid(
                 Some(input) => {
                     let (vehicle, _) = response::vehicle_model(s);
                     let table = ReceptanceTable::new(vehicle, t, &input.roughness.f_hz);
-                    Some(response::contact_forces_of(
-                        t,
-                        &tt,
-                        s,
-                        input,
-                        &table,
-                        s.excitation.roughness.is_some(),
-                        &mut |_| {},
-                    )?)
+                    Some(response::contact_forces_of(t, &tt, s, input, &table, s.excitation.roughness.is_some(), &mut |_| {})?)
                 }
                 None => None,
             };
@@ -592,46 +466,29 @@ fn compute_valid(
                 both.extend(par_map(chunk, field_of));
                 progress(mark(0.6 + 0.25 * both.len() as f64 / sols.len() as f64));
             }
-            (
-                both,
-                par_map(&t.solutions, |sol| {
-                    sol.quasi_static_at_distances(s.speed, &distances)
-                }),
-            )
+            (both, par_map(&t.solutions, |sol| sol.quasi_static_at_distances(s.speed, &distances)))
         },
     );
-    let (tt, forces) = train
-        .ok_or_else(|| ChainError::stage("map", "the train's transfer was not computed"))??;
+    let (tt, forces) = train.ok_or_else(|| ChainError::stage("map", "the train's transfer was not computed"))??;
     // Per distance, per frequency.
-    let quasi_static: Vec<Vec<QuasiStatic>> = (0..distances.len())
-        .map(|id| quasi_static.iter().map(|q| q[id]).collect())
-        .collect();
+    let quasi_static: Vec<Vec<QuasiStatic>> = (0..distances.len()).map(|id| quasi_static.iter().map(|q| q[id]).collect()).collect();
     let (field, direct_half): (Vec<_>, Vec<_>) = both.into_iter().unzip();
     let (direct_half, lines): (Vec<_>, Vec<_>) = direct_half.into_iter().unzip();
     let (direct_half, means): (Vec<_>, Vec<_>) = direct_half.into_iter().unzip();
     let footprint = footprints.zip(means.into_iter().collect::<Option<Vec<_>>>());
     let lines: Option<Vec<_>> = lines.into_iter().collect();
     let plain = match (&s.excitation.roughness, &forces, &line, &lines) {
-        (Some(r), Some(f), Some(setup), Some(lines)) => {
-            Some(super::map_plain_line::line_field(t, s, r, f, setup, lines))
-        }
+        (Some(r), Some(f), Some(setup), Some(lines)) => Some(super::map_plain_line::line_field(t, s, r, f, setup, lines)),
         _ => None,
     };
-    let field_polar = par_map(&field, |at_x: &Vec<Vec<(C, C)>>| {
-        at_x.iter()
-            .map(|ds| ds.iter().map(|&(h1, h2)| [polar(h1), polar(h2)]).collect())
-            .collect()
-    });
+    let field_polar = par_map(&field, |at_x: &Vec<Vec<(C, C)>>| at_x.iter().map(|ds| ds.iter().map(|&(h1, h2)| [polar(h1), polar(h2)]).collect()).collect());
     progress(mark(0.9));
     let quasi_static_energy = par_map(&(0..distances.len()).collect::<Vec<_>>(), |&id| {
         let mut tt = tt.clone();
         tt.quasi_static = quasi_static[id].clone();
         response::quasi_static_energy(t, &tt, &point_scenario(s, 0.0, distances[id]))
     });
-    let averaging_time: Vec<f64> = distances
-        .iter()
-        .map(|&d| point_scenario(s, 0.0, d).averaging_time())
-        .collect();
+    let averaging_time: Vec<f64> = distances.iter().map(|&d| point_scenario(s, 0.0, d).averaging_time()).collect();
     let metric_inputs = metric.map(|metric| MetricInputs {
         metric,
         key: metric.grids().remove(0).key,
@@ -640,119 +497,57 @@ fn compute_valid(
         crossing_time_s: dynamic.map_or(0.0, |d| d.crossing_time_s),
     });
     let energy_weights = forces.as_ref().map(|f| f.energy_weights(&t.bands));
-    let flat = flat
-        .zip(forces.as_ref())
-        .map(|(sites, f)| sites.with_forces(f, t, s.speed));
-    let shared = Shared {
-        t,
-        forces: forces.as_ref(),
-        energy_weights,
-        distances,
-        offsets,
-        field,
-        field_polar,
-        direct_half,
-        direct_offsets,
-        quasi_static_energy,
-        averaging_time,
-        metric: metric_inputs,
-        plain,
-        flat,
-        footprint,
-    };
+    let flat = flat.zip(forces.as_ref()).map(|(sites, f)| sites.with_forces(f, t, s.speed));
+    let shared = Shared { t, forces: forces.as_ref(), energy_weights, distances, offsets, field, field_polar, direct_half, direct_offsets, quasi_static_energy, averaging_time, metric: metric_inputs, plain, flat, footprint };
     // A receiver at −x has the same offsets to the axles as one at x (the pairs a_k − a_j come with
     // both signs): one path per |x| and y.
     let nax = shared.direct_offsets.len();
-    let receiver_index = grid.nearest(
-        s.receiver.along_track,
-        s.receiver.side.signed(s.receiver.distance),
-    );
-    let path_keys: Vec<(usize, usize)> = (0..grid.y_m.len())
-        .flat_map(|iy| (0..nax).map(move |iax| (iy, iax)))
-        .collect();
+    let receiver_index = grid.nearest(s.receiver.along_track, s.receiver.side.signed(s.receiver.distance));
+    let path_keys: Vec<(usize, usize)> = (0..grid.y_m.len()).flat_map(|iy| (0..nax).map(move |iax| (iy, iax))).collect();
     // Per path: its transfers at the force frequencies, then the levels of its (one or two) points.
-    let point_sums =
-        |&(iy, iax): &(usize, usize)| -> Result<Vec<(usize, PointLevels)>, ChainError> {
-            let (ax, y) = (shared.direct_offsets[iax], grid.y_m[iy]);
-            let id = distance_index(&shared, y)?;
-            // A flat's points have their own paths, one per impact.
-            let path = if shared.flat.is_none() {
-                Some(point_path(&shared, s, ax, y, id)?)
-            } else {
-                None
-            };
-            let at_forces = shared
-                .forces
-                .zip(path.as_ref())
-                .map(|(f, path)| PathAtForces::new(shared.t, path, f));
-            // The scenario of the path's receivers (moved along the track point by point).
-            let mut at = shared.metric.as_ref().map(|_| point_scenario(s, ax, y));
-            let on_path: Vec<usize> = (0..grid.x_m.len())
-                .filter(|&ix| (grid.x_m[ix].abs() - ax).abs() <= 1e-9)
-                .collect();
-            // The footprint's average at the path's grid points (the same at ±x; a wheel flat's own
-            // offsets have none).
-            let average = match (&shared.footprint, on_path.is_empty()) {
-                (Some((f, means)), false) => {
-                    // `offsets` holds every grid point's |x| (ReceiverPath::offsets).
-                    let k = shared
-                        .offsets
-                        .iter()
-                        .position(|&o| (o - ax).abs() <= 1e-9)
-                        .ok_or_else(|| {
-                            ChainError::stage("map", format!("no field at the offset {ax} m"))
-                        })?;
-                    Some(f.average(
-                        shared.t.receiver_grid.frequencies(),
-                        means,
-                        iax,
-                        id,
-                        ReceiverSide::of(y),
-                        |i| shared.field[i][k][id],
-                    ))
-                }
-                _ => None,
-            };
-            on_path
-                .into_iter()
-                .map(|ix| {
-                    let x = grid.x_m[ix];
-                    let amplitudes = match (&shared.flat, shared.forces) {
-                        (Some(sites), Some(f)) => {
-                            Some(sites.amplitudes(shared.t, s, f, x, id, |xs, x_r| {
-                                path_with(&shared, xs, x_r, y, id)
-                            })?)
-                        }
-                        _ => shared
-                            .forces
-                            .zip(at_forces.as_ref())
-                            .zip(path.as_ref())
-                            .map(|((f, p), path)| p.amplitudes(path, x, f)),
-                    };
-                    let mut p = point_levels(&shared, s, amplitudes.as_ref(), x, y, id);
-                    if let (Some(m), Some(at)) = (&shared.metric, at.as_mut()) {
-                        at.receiver.along_track = x;
-                        let (values, excess) = match point_metric(
-                            &shared,
-                            m,
-                            at,
-                            amplitudes.as_ref(),
-                            id,
-                            (iy, ix) == receiver_index,
-                            average.as_ref(),
-                        ) {
-                            Ok((v, e)) => (Ok(v), e),
-                            Err(e) => (Err(e), None),
-                        };
-                        if let Some(pl) = p.plain.as_mut() {
-                            pl.metrics = excess;
-                        }
-                        p.metric = Some(values);
-                    }
-                    Ok((ix, p))
-                })
-                .collect()
+    let point_sums = |&(iy, iax): &(usize, usize)| -> Result<Vec<(usize, PointLevels)>, ChainError> {
+        let (ax, y) = (shared.direct_offsets[iax], grid.y_m[iy]);
+        let id = distance_index(&shared, y)?;
+        // A flat's points have their own paths, one per impact.
+        let path = if shared.flat.is_none() { Some(point_path(&shared, s, ax, y, id)?) } else { None };
+        let at_forces = shared.forces.zip(path.as_ref()).map(|(f, path)| PathAtForces::new(shared.t, path, f));
+        // The scenario of the path's receivers (moved along the track point by point).
+        let mut at = shared.metric.as_ref().map(|_| point_scenario(s, ax, y));
+        let on_path: Vec<usize> = (0..grid.x_m.len()).filter(|&ix| (grid.x_m[ix].abs() - ax).abs() <= 1e-9).collect();
+        // The footprint's average at the path's grid points (the same at ±x; a wheel flat's own
+        // offsets have none).
+        let average = match (&shared.footprint, on_path.is_empty()) {
+            (Some((f, means)), false) => {
+                // `offsets` holds every grid point's |x| (ReceiverPath::offsets).
+                let k = shared.offsets.iter().position(|&o| (o - ax).abs() <= 1e-9).ok_or_else(|| ChainError::stage("map", format!("no field at the offset {ax} m")))?;
+                Some(f.average(shared.t.receiver_grid.frequencies(), means, iax, id, ReceiverSide::of(y), |i| shared.field[i][k][id]))
+            }
+            _ => None,
         };
+        on_path
+            .into_iter()
+            .map(|ix| {
+                let x = grid.x_m[ix];
+                let amplitudes = match (&shared.flat, shared.forces) {
+                    (Some(sites), Some(f)) => Some(sites.amplitudes(shared.t, s, f, x, id, |xs, x_r| path_with(&shared, xs, x_r, y, id))?),
+                    _ => shared.forces.zip(at_forces.as_ref()).zip(path.as_ref()).map(|((f, p), path)| p.amplitudes(path, x, f)),
+                };
+                let mut p = point_levels(&shared, s, amplitudes.as_ref(), x, y, id);
+                if let (Some(m), Some(at)) = (&shared.metric, at.as_mut()) {
+                    at.receiver.along_track = x;
+                    let (values, excess) = match point_metric(&shared, m, at, amplitudes.as_ref(), id, (iy, ix) == receiver_index, average.as_ref()) {
+                        Ok((v, e)) => (Ok(v), e),
+                        Err(e) => (Err(e), None),
+                    };
+                    if let Some(pl) = p.plain.as_mut() {
+                        pl.metrics = excess;
+                    }
+                    p.metric = Some(values);
+                }
+                Ok((ix, p))
+            })
+            .collect()
+    };
     // In chunks, to report progress between them (the paths' work is similar).
     let chunk = path_keys.len().div_ceil(16).max(1);
     let mut per_path = Vec::with_capacity(path_keys.len());
@@ -777,11 +572,7 @@ fn compute_valid(
         ..Default::default()
     };
     let mut grids = metric.map(|m| m.grids()).unwrap_or_default();
-    let mut plain_rows = shared.plain.as_ref().map(|_| {
-        super::map_plain_line::Rows::with_metrics(
-            grids.iter().map(|g| (g.key.clone(), g.unit.clone())),
-        )
-    });
+    let mut plain_rows = shared.plain.as_ref().map(|_| super::map_plain_line::Rows::with_metrics(grids.iter().map(|g| (g.key.clone(), g.unit.clone()))));
     for g in grids.iter_mut() {
         g.values = Vec::with_capacity(grid.y_m.len());
     }
@@ -795,18 +586,10 @@ fn compute_valid(
             g.values.push(Vec::with_capacity(nx));
         }
         plain_rows.iter_mut().for_each(|r| r.start_row());
-        let (mut row, mut bands, mut qs, mut dy) = (
-            Vec::with_capacity(nx),
-            Vec::with_capacity(nx),
-            Vec::with_capacity(nx),
-            Vec::with_capacity(nx),
-        );
+        let (mut row, mut bands, mut qs, mut dy) = (Vec::with_capacity(nx), Vec::with_capacity(nx), Vec::with_capacity(nx), Vec::with_capacity(nx));
         let (mut noisy, mut limited) = (Vec::with_capacity(nx), Vec::with_capacity(nx));
         for _ in 0..nx {
-            let mut p = it
-                .next()
-                .flatten()
-                .ok_or_else(|| ChainError::stage("map", "a grid point is missing"))?;
+            let mut p = it.next().flatten().ok_or_else(|| ChainError::stage("map", "a grid point is missing"))?;
             if let (Some(rows), Some(pl)) = (plain_rows.as_mut(), p.plain.take()) {
                 rows.point(pl);
             }
@@ -833,12 +616,7 @@ fn compute_valid(
             qs.push(p.quasi_static_db);
             dy.push(p.dynamic_db);
             let top = p.band_db.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            limited.push(
-                p.noisy
-                    .iter()
-                    .zip(&p.band_db)
-                    .any(|(n, l)| *n && *l > top - 10.0),
-            );
+            limited.push(p.noisy.iter().zip(&p.band_db).any(|(n, l)| *n && *l > top - 10.0));
             noisy.push(p.noisy);
             bands.push(p.band_db);
         }
@@ -848,18 +626,13 @@ fn compute_valid(
         map.band_levels_db.push(bands);
         map.quasi_static_db.push(qs);
         map.dynamic_db.push(dy);
-        map.averaging_time_s
-            .push(shared.averaging_time[distance_index(&shared, y)?]);
+        map.averaging_time_s.push(shared.averaging_time[distance_index(&shared, y)?]);
     }
     let points = grid.x_m.len() * grid.y_m.len();
     if let (Some(e), true) = (&first_missing, missing == points) {
-        return Err(ChainError::Invalid(vec![FieldError::new(
-            "map.metric",
-            format!("no point of the map has a time history ({e})"),
-        )]));
+        return Err(ChainError::Invalid(vec![FieldError::new("map.metric", format!("no point of the map has a time history ({e})"))]));
     }
-    let unavailable = first_missing
-        .map(|e| format!("{missing} of {points} points have no value; the first: {e}"));
+    let unavailable = first_missing.map(|e| format!("{missing} of {points} points have no value; the first: {e}"));
     for g in grids.iter_mut() {
         g.unavailable = unavailable.clone();
     }
@@ -901,13 +674,8 @@ struct PointLevels {
 fn noisy_bands(sh: &Shared, x: f64, y: f64, id: usize) -> Vec<bool> {
     let side = ReceiverSide::of(y);
     let k = sh.offsets.iter().position(|&o| (o - x.abs()).abs() <= 1e-9);
-    let kh = sh
-        .direct_offsets
-        .iter()
-        .position(|&o| (o - x.abs()).abs() <= 1e-9);
-    let (Some(k), Some(kh)) = (k, kh) else {
-        return vec![false; sh.t.bands.len()];
-    };
+    let kh = sh.direct_offsets.iter().position(|&o| (o - x.abs()).abs() <= 1e-9);
+    let (Some(k), Some(kh)) = (k, kh) else { return vec![false; sh.t.bands.len()] };
     let f = sh.t.receiver_grid.frequencies();
     sh.t.bands
         .iter()
@@ -929,37 +697,16 @@ fn noisy_bands(sh: &Shared, x: f64, y: f64, id: usize) -> Vec<bool> {
 
 /// The receiver path at (|x|, y), distance `id`: the transfers from both rails at its offsets to
 /// the axles.
-fn point_path(
-    sh: &Shared,
-    s: &Scenario,
-    ax: f64,
-    y: f64,
-    id: usize,
-) -> Result<ReceiverPath, ChainError> {
-    path_with(
-        sh,
-        ReceiverPath::offsets(&s.vehicle.axle_offsets(), ax),
-        ax,
-        y,
-        id,
-    )
+fn point_path(sh: &Shared, s: &Scenario, ax: f64, y: f64, id: usize) -> Result<ReceiverPath, ChainError> {
+    path_with(sh, ReceiverPath::offsets(&s.vehicle.axle_offsets(), ax), ax, y, id)
 }
 
 /// The receiver path at offsets `xs` (from the map's fields) of a receiver at `x_r`, y, distance `id`.
-fn path_with(
-    sh: &Shared,
-    xs: Vec<f64>,
-    x_r: f64,
-    y: f64,
-    id: usize,
-) -> Result<ReceiverPath, ChainError> {
+fn path_with(sh: &Shared, xs: Vec<f64>, x_r: f64, y: f64, id: usize) -> Result<ReceiverPath, ChainError> {
     let side = ReceiverSide::of(y);
     // `offsets` is sorted and distinct (1e-9 m apart).
     let at = |v: f64| sh.offsets.partition_point(|&o| o < v - 1e-9);
-    let ix: Vec<usize> = xs
-        .iter()
-        .map(|&v| at(v).min(sh.offsets.len().saturating_sub(1)))
-        .collect();
+    let ix: Vec<usize> = xs.iter().map(|&v| at(v).min(sh.offsets.len().saturating_sub(1))).collect();
     ReceiverPath::with_polar(sh.t, xs, x_r, |i, k| {
         let (h, [p1, p2]) = (sh.field[i][ix[k]][id], sh.field_polar[i][ix[k]][id]);
         match side {
@@ -970,70 +717,26 @@ fn path_with(
 }
 
 fn distance_index(sh: &Shared, y: f64) -> Result<usize, ChainError> {
-    sh.distances
-        .iter()
-        .position(|&d| (d - y.abs()).abs() <= 1e-9)
-        .ok_or_else(|| ChainError::stage("map", format!("no kernel for y = {y} m")))
+    sh.distances.iter().position(|&d| (d - y.abs()).abs() <= 1e-9).ok_or_else(|| ChainError::stage("map", format!("no kernel for y = {y} m")))
 }
 
-fn point_levels(
-    sh: &Shared,
-    s: &Scenario,
-    amplitudes: Option<&DynamicAmplitudes>,
-    x: f64,
-    y: f64,
-    id: usize,
-) -> PointLevels {
+fn point_levels(sh: &Shared, s: &Scenario, amplitudes: Option<&DynamicAmplitudes>, x: f64, y: f64, id: usize) -> PointLevels {
     // A flat's noise flags are those of its nearest impact's transfer.
-    let noisy = noisy_bands(
-        sh,
-        sh.flat.as_ref().map_or(x, |f| f.nearest_offset(x, id)),
-        y,
-        id,
-    );
+    let noisy = noisy_bands(sh, sh.flat.as_ref().map_or(x, |f| f.nearest_offset(x, id)), y, id);
     let (qs, below) = sh.quasi_static_energy[id].clone();
-    let weights = sh
-        .flat
-        .as_ref()
-        .map_or(sh.energy_weights.as_ref(), |f| f.weights(id));
-    let dynamic = amplitudes
-        .zip(weights)
-        .map(|(a, w)| a.band_energies_with(w));
+    let weights = sh.flat.as_ref().map_or(sh.energy_weights.as_ref(), |f| f.weights(id));
+    let dynamic = amplitudes.zip(weights).map(|(a, w)| a.band_energies_with(w));
     let (tavg, vref) = (sh.averaging_time[id], s.receiver.velocity_reference.value());
     let plain = sh.plain.as_ref().map(|pl| {
-        let parts = super::plain_line::Parts {
-            quasi_static: &qs,
-            crossing: dynamic.as_deref().unwrap_or_default(),
-            plain: pl.energies(id, y),
-        };
+        let parts = super::plain_line::Parts { quasi_static: &qs, crossing: dynamic.as_deref().unwrap_or_default(), plain: pl.energies(id, y) };
         super::map_plain_line::point(sh.t, parts, x, y, tavg, vref)
     });
-    let e = Energies {
-        quasi_static: qs,
-        quasi_static_below_noise: below,
-        dynamic,
-    };
+    let e = Energies { quasi_static: qs, quasi_static_below_noise: below, dynamic };
     let out = BandLevels::of(&e, tavg, vref);
-    let sum = |v: &[f64]| {
-        if v.is_empty() {
-            response::LEVEL_FLOOR_DB
-        } else {
-            crate::signal::energy_sum_db(v)
-        }
-    };
+    let sum = |v: &[f64]| if v.is_empty() { response::LEVEL_FLOOR_DB } else { crate::signal::energy_sum_db(v) };
     // With the plain line, the point's levels are both together.
-    let band_db = plain
-        .as_ref()
-        .map_or(out.total_db, |p| p.out.total_db.clone());
-    PointLevels {
-        overall_db: sum(&band_db),
-        quasi_static_db: sum(&out.quasi_static_db),
-        dynamic_db: sum(&out.dynamic_db),
-        band_db,
-        noisy,
-        metric: None,
-        plain,
-    }
+    let band_db = plain.as_ref().map_or(out.total_db, |p| p.out.total_db.clone());
+    PointLevels { overall_db: sum(&band_db), quasi_static_db: sum(&out.quasi_static_db), dynamic_db: sum(&out.dynamic_db), band_db, noisy, metric: None, plain }
 }
 
 /// The metric at the receiver of `at` (distance `id`): its time history synthesized as a single run
@@ -1050,52 +753,18 @@ fn point_metric(
     criterion: bool,
     average: Option<&Arc<FootprintAverage>>,
 ) -> Result<(PointValues, Option<Vec<super::map_plain_line::PointExcess>>), String> {
-    let (x, y) = (
-        at.receiver.along_track,
-        at.receiver.side.signed(at.receiver.distance),
-    );
+    let (x, y) = (at.receiver.along_track, at.receiver.side.signed(at.receiver.distance));
     let why = |e: String| format!("no {} at x = {x} m, y = {y} m: {e}", m.key);
-    let loads = MovingLoads {
-        offsets: m.offsets,
-        quasi_static: &m.quasi_static[id],
-    };
-    let dynamic = amplitudes.map(|amplitudes| DynamicPart {
-        amplitudes,
-        crossing_time_s: m.crossing_time_s,
-    });
-    let mut h = history::synthesize_loads(
-        sh.t,
-        loads,
-        at,
-        &sh.quasi_static_energy[id].1,
-        dynamic,
-        history::Options::default(),
-    )
-    .map_err(why)?;
+    let loads = MovingLoads { offsets: m.offsets, quasi_static: &m.quasi_static[id] };
+    let dynamic = amplitudes.map(|amplitudes| DynamicPart { amplitudes, crossing_time_s: m.crossing_time_s });
+    let mut h = history::synthesize_loads(sh.t, loads, at, &sh.quasi_static_energy[id].1, dynamic, history::Options::default()).map_err(why)?;
     let Some((plain, power)) = sh.plain.as_ref().and_then(|p| Some((p, p.power(id)?))) else {
-        return Ok((
-            m.metric.evaluate(&h, at, criterion, average).map_err(why)?,
-            None,
-        ));
+        return Ok((m.metric.evaluate(&h, at, criterion, average).map_err(why)?, None));
     };
-    let passage = super::plain_line_history::Passage {
-        offsets: m.offsets,
-        speed: at.speed,
-        along_track: x,
-    };
-    super::plain_line_history::add_with(
-        &mut h,
-        power,
-        &sh.t.bands,
-        passage,
-        plain.energies(id, y),
-        super::plain_line_history::SEED,
-    );
+    let passage = super::plain_line_history::Passage { offsets: m.offsets, speed: at.speed, along_track: x };
+    super::plain_line_history::add_with(&mut h, power, &sh.t.bands, passage, plain.energies(id, y), super::plain_line_history::SEED);
     if h.plain_line_m_per_s.len() != h.t_s.len() {
-        return Err(why(
-            "the plain line's along-track power does not reach the record's farthest wheelset"
-                .into(),
-        ));
+        return Err(why("the plain line's along-track power does not reach the record's farthest wheelset".into()));
     }
     let values = m.metric.evaluate(&h, at, criterion, average).map_err(why)?;
     let both: Vec<f64> = values.iter().map(|v| v.0).collect();
@@ -1125,23 +794,10 @@ mod tests {
             assert_eq!((map.x_m[ix], map.y_m[iy]), (x, y));
             let top = g.total_db.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let overall = crate::signal::energy_sum_db(&g.total_db);
-            assert!(
-                (map.levels_db[iy][ix] - overall).abs() < 0.02,
-                "({x}, {y}): map {} vs single {overall}",
-                map.levels_db[iy][ix]
-            );
-            for (b, (a, m)) in g
-                .total_db
-                .iter()
-                .zip(&map.band_levels_db[iy][ix])
-                .enumerate()
-            {
+            assert!((map.levels_db[iy][ix] - overall).abs() < 0.02, "({x}, {y}): map {} vs single {overall}", map.levels_db[iy][ix]);
+            for (b, (a, m)) in g.total_db.iter().zip(&map.band_levels_db[iy][ix]).enumerate() {
                 if *a > top - 30.0 {
-                    assert!(
-                        (a - m).abs() < 0.1,
-                        "({x}, {y}) band {}: map {m} vs single {a}",
-                        g.band_hz[b]
-                    );
+                    assert!((a - m).abs() < 0.1, "({x}, {y}) band {}: map {m} vs single {a}", g.band_hz[b]);
                 }
             }
         }
@@ -1159,44 +815,19 @@ mod tests {
     fn the_map_alone_is_the_map_of_the_whole_run() {
         let s = Scenario::default();
         let grid = MapGrid::with_receiver(vec![-20.0, 0.0], vec![-32.0, 8.0, 32.0], &s);
-        let (whole, map) = Chain::default()
-            .run_map_metric(&s, &grid, Some("ppv_mm_per_s"), &mut |_| {})
-            .unwrap();
-        let (alone, only) = Chain::default()
-            .map_only(&s, &grid, Some("ppv_mm_per_s"), &mut |_| {})
-            .unwrap();
+        let (whole, map) = Chain::default().run_map_metric(&s, &grid, Some("ppv_mm_per_s"), &mut |_| {}).unwrap();
+        let (alone, only) = Chain::default().map_only(&s, &grid, Some("ppv_mm_per_s"), &mut |_| {}).unwrap();
         assert_eq!(map, only);
         assert!(whole.ground.is_some() && whole.assessment.is_some());
         assert!(alone.ground.is_none() && alone.assessment.is_none() && alone.roughness.is_some());
-        let bad = MapGrid {
-            x_m: vec![500.0],
-            y_m: vec![1.0],
-        };
-        let e = Chain::default()
-            .map_only(&s, &bad, Some("vdb"), &mut |_| {})
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("map.x: 500 m")
-                && e.contains("map.y:")
-                && e.contains("map.metric: no metric 'vdb'"),
-            "{e}"
-        );
+        let bad = MapGrid { x_m: vec![500.0], y_m: vec![1.0] };
+        let e = Chain::default().map_only(&s, &bad, Some("vdb"), &mut |_| {}).unwrap_err().to_string();
+        assert!(e.contains("map.x: 500 m") && e.contains("map.y:") && e.contains("map.metric: no metric 'vdb'"), "{e}");
         // An invalid scenario is refused before the span's transfer functions start beside the run.
         let mut bad_soil = s.clone();
         bad_soil.soil[0].shear_wave_speed = f64::NAN;
-        for e in [
-            Chain::default()
-                .map_only(&bad_soil, &grid, None, &mut |_| {})
-                .unwrap_err(),
-            Chain::default()
-                .run_map(&bad_soil, &grid, &mut |_| {})
-                .unwrap_err(),
-        ] {
-            assert!(
-                matches!(&e, ChainError::Invalid(p) if p.iter().any(|p| p.path.starts_with("soil[0]"))),
-                "{e}"
-            );
+        for e in [Chain::default().map_only(&bad_soil, &grid, None, &mut |_| {}).unwrap_err(), Chain::default().run_map(&bad_soil, &grid, &mut |_| {}).unwrap_err()] {
+            assert!(matches!(&e, ChainError::Invalid(p) if p.iter().any(|p| p.path.starts_with("soil[0]"))), "{e}");
         }
     }
 
@@ -1208,43 +839,18 @@ mod tests {
         let mut chain = Chain::default();
         for metric in [None, Some("fta_lv_max_vdb")] {
             let mut map = Vec::new();
-            chain
-                .run_map_metric(&s, &grid, metric, &mut |p| {
-                    if p.stage == "map" {
-                        map.push(p.stage_fraction)
-                    }
-                })
-                .unwrap();
-            assert!(
-                map.windows(2).all(|w| w[1] >= w[0]),
-                "{metric:?}: the map's progress fell: {map:?}"
-            );
+            chain.run_map_metric(&s, &grid, metric, &mut |p| if p.stage == "map" { map.push(p.stage_fraction) }).unwrap();
+            assert!(map.windows(2).all(|w| w[1] >= w[0]), "{metric:?}: the map's progress fell: {map:?}");
             assert_eq!(map.last().copied(), Some(1.0), "{metric:?}");
             // The per-point sums report as they go: 5 distances (the receiver's 16 m added) × 2
             // offsets |x| (0 and 20 m) = 10 paths, one chunk each.
             let start = if metric.is_some() { 0.5 } else { 0.9 };
-            let late: std::collections::BTreeSet<u64> = map
-                .iter()
-                .filter(|&&f| f > start)
-                .map(|f| f.to_bits())
-                .collect();
-            assert!(
-                late.len() >= 9,
-                "{metric:?}: {} distinct fractions above {start}: {map:?}",
-                late.len()
-            );
+            let late: std::collections::BTreeSet<u64> = map.iter().filter(|&&f| f > start).map(|f| f.to_bits()).collect();
+            assert!(late.len() >= 9, "{metric:?}: {} distinct fractions above {start}: {map:?}", late.len());
             // The fields report in four chunks of frequencies between the span and the per-point work.
             let (lo, hi) = (0.6 * start / 0.9, start);
-            let fields: std::collections::BTreeSet<u64> = map
-                .iter()
-                .filter(|&&f| f > lo && f < hi)
-                .map(|f| f.to_bits())
-                .collect();
-            assert_eq!(
-                fields.len(),
-                4,
-                "{metric:?}: fractions between {lo} and {hi}: {map:?}"
-            );
+            let fields: std::collections::BTreeSet<u64> = map.iter().filter(|&&f| f > lo && f < hi).map(|f| f.to_bits()).collect();
+            assert_eq!(fields.len(), 4, "{metric:?}: fractions between {lo} and {hi}: {map:?}");
         }
     }
 
@@ -1254,8 +860,7 @@ mod tests {
     fn a_map_on_the_same_span_reuses_the_transfer_functions() {
         let s = Scenario::default();
         let coarse = MapGrid::with_receiver(vec![0.0], both_sides(&[8.0, 32.0]), &s);
-        let fine =
-            MapGrid::with_receiver(vec![-10.0, 0.0, 10.0], both_sides(&[8.0, 12.0, 32.0]), &s);
+        let fine = MapGrid::with_receiver(vec![-10.0, 0.0, 10.0], both_sides(&[8.0, 12.0, 32.0]), &s);
         let mut warm = Chain::default();
         warm.run_map(&s, &coarse, &mut |_| {}).unwrap();
         let (_, again) = warm.run_map(&s, &fine, &mut |_| {}).unwrap();
@@ -1271,19 +876,12 @@ mod tests {
         assert!(g.x_m.contains(&0.0) && g.y_m.contains(&16.0));
         assert!(g.y_m.iter().any(|&y| y < 0.0) && g.y_m.first() == Some(&-100.0));
         assert!(g.validate().is_empty());
-        let bad = MapGrid {
-            x_m: vec![0.0, 150.0],
-            y_m: vec![1.0],
-        };
+        let bad = MapGrid { x_m: vec![0.0, 150.0], y_m: vec![1.0] };
         let e: Vec<String> = bad.validate().iter().map(|e| e.path.clone()).collect();
         assert_eq!(e, ["map.x", "map.y"]);
-        let big = MapGrid {
-            x_m: linear(-40.0, 40.0, 100),
-            y_m: linear(4.0, 100.0, 100),
-        };
+        let big = MapGrid { x_m: linear(-40.0, 40.0, 100), y_m: linear(4.0, 100.0, 100) };
         assert_eq!(big.validate()[0].path, "map");
-        assert!(logarithmic(4.0, 100.0, 15)
-            .windows(2)
-            .all(|w| (w[1] / w[0] - 25f64.powf(1.0 / 14.0)).abs() < 1e-12));
+        assert!(logarithmic(4.0, 100.0, 15).windows(2).all(|w| (w[1] / w[0] - 25f64.powf(1.0 / 14.0)).abs() < 1e-12));
     }
+
 }

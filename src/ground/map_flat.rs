@@ -42,22 +42,11 @@ impl FlatSites {
         if s.excitation.discrete != DiscreteSource::WheelFlat {
             return None;
         }
-        let c = s
-            .excitation
-            .wheel_flat
-            .revolution_length(s.vehicle.wheel_radius);
+        let c = s.excitation.wheel_flat.revolution_length(s.vehicle.wheel_radius);
         let n_r = impact_count(s);
         let origin = s.receiver.along_track - 0.5 * (n_r - 1) as f64 * c;
-        let counts = distances
-            .iter()
-            .map(|&d| impact_count(&super::map::point_scenario(s, 0.0, d)))
-            .collect();
-        Some(Self {
-            origin,
-            c,
-            counts,
-            weights: Vec::new(),
-        })
+        let counts = distances.iter().map(|&d| impact_count(&super::map::point_scenario(s, 0.0, d))).collect();
+        Some(Self { origin, c, counts, weights: Vec::new() })
     }
 
     /// Revolution length C [m].
@@ -73,10 +62,7 @@ impl FlatSites {
         // The first of the n consecutive sites whose centre X_0 + (m0 + half) C is nearest x.
         let m0 = ((x - self.origin) / self.c - half).round();
         let r = x - (self.origin + (m0 + half) * self.c);
-        centred_offsets(n, self.c)
-            .into_iter()
-            .map(|o| o + r)
-            .collect()
+        centred_offsets(n, self.c).into_iter().map(|o| o + r).collect()
     }
 
     /// Every receiver offset the map's points need for the flat [m]: |x − X_m + a_j| over the grid's
@@ -95,20 +81,12 @@ impl FlatSites {
 
     /// Per grid x, the offset of the nearest impact of every distance, |r| [m] (for the noise flags).
     pub fn nearest_offsets(&self, x_m: &[f64]) -> Vec<f64> {
-        x_m.iter()
-            .flat_map(|&x| {
-                self.distinct_count_rows()
-                    .map(move |id| self.nearest_offset(x, id))
-            })
-            .collect()
+        x_m.iter().flat_map(|&x| self.distinct_count_rows().map(move |id| self.nearest_offset(x, id))).collect()
     }
 
     /// |x − nearest impact| [m] of a point at `x`, distance index `id`.
     pub fn nearest_offset(&self, x: f64, id: usize) -> f64 {
-        self.offsets_at(x, id)
-            .into_iter()
-            .map(f64::abs)
-            .fold(f64::INFINITY, f64::min)
+        self.offsets_at(x, id).into_iter().map(f64::abs).fold(f64::INFINITY, f64::min)
     }
 
     /// One distance index per distinct count.
@@ -148,9 +126,7 @@ impl FlatSites {
         mut path_of: impl FnMut(Vec<f64>, f64) -> Result<ReceiverPath, ChainError>,
     ) -> Result<DynamicAmplitudes, ChainError> {
         let a = forces.offsets();
-        impacts_amplitudes(t, s, forces, &self.offsets_at(x, id), |x_r| {
-            path_of(flat_path_offsets(a, x_r), x_r)
-        })
+        impacts_amplitudes(t, s, forces, &self.offsets_at(x, id), |x_r| path_of(flat_path_offsets(a, x_r), x_r))
     }
 }
 
@@ -176,10 +152,7 @@ mod tests {
         let single = super::super::discrete::impact_offsets(&s);
         let at = sites.offsets_at(s.receiver.along_track, 1);
         assert_eq!(at.len(), single.len());
-        assert!(
-            at.iter().zip(&single).all(|(a, b)| (a - b).abs() < 1e-12),
-            "{at:?} vs {single:?}"
-        );
+        assert!(at.iter().zip(&single).all(|(a, b)| (a - b).abs() < 1e-12), "{at:?} vs {single:?}");
         for m in [-3.0, 2.0, 7.0] {
             let on = sites.offsets_at(s.receiver.along_track + m * c, 1);
             assert!(on.iter().zip(&single).all(|(a, b)| (a - b).abs() < 1e-9));
@@ -189,16 +162,10 @@ mod tests {
         let near = sites.offsets_at(s.receiver.along_track, 0);
         assert!((near[5]).abs() < 1e-9 && near.len() == 11);
         let far = sites.offsets_at(s.receiver.along_track + 0.5 * c, 2);
-        assert!(far
-            .iter()
-            .zip(centred_offsets(MAX_IMPACTS, c))
-            .all(|(a, b)| (a - b).abs() < 1e-9));
+        assert!(far.iter().zip(centred_offsets(MAX_IMPACTS, c)).all(|(a, b)| (a - b).abs() < 1e-9));
         // Between centred points the impacts shift by r, at most half a revolution.
         let shifted = sites.offsets_at(s.receiver.along_track + 0.3 * c, 1);
-        assert!(shifted
-            .iter()
-            .zip(&single)
-            .all(|(a, b)| (a - b - 0.3 * c).abs() < 1e-9));
+        assert!(shifted.iter().zip(&single).all(|(a, b)| (a - b - 0.3 * c).abs() < 1e-9));
         assert!((sites.nearest_offset(s.receiver.along_track + 0.3 * c, 1) - 0.3 * c).abs() < 1e-9);
         // A crossing has no sites.
         assert!(FlatSites::of(&Scenario::default(), &distances).is_none());
@@ -210,54 +177,24 @@ mod tests {
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test)")]
     fn the_level_along_the_track_is_periodic_with_the_revolution() {
         let s = flat();
-        let c = s
-            .excitation
-            .wheel_flat
-            .revolution_length(s.vehicle.wheel_radius);
+        let c = s.excitation.wheel_flat.revolution_length(s.vehicle.wheel_radius);
         let x0 = 0.37 * c;
-        let x: Vec<f64> = [0.0, 0.25, 1.0, 2.0, 5.0]
-            .iter()
-            .map(|m| x0 + m * c)
-            .collect();
+        let x: Vec<f64> = [0.0, 0.25, 1.0, 2.0, 5.0].iter().map(|m| x0 + m * c).collect();
         let grid = crate::ground::map::MapGrid::with_receiver(x.clone(), vec![-30.0, 16.0], &s);
         let t0 = std::time::Instant::now();
-        let (_, map) = crate::chain::Chain::default()
-            .run_map(&s, &grid, &mut |_| {})
-            .unwrap();
-        eprintln!(
-            "flat map {} points: {:?}",
-            grid.x_m.len() * grid.y_m.len(),
-            t0.elapsed()
-        );
+        let (_, map) = crate::chain::Chain::default().run_map(&s, &grid, &mut |_| {}).unwrap();
+        eprintln!("flat map {} points: {:?}", grid.x_m.len() * grid.y_m.len(), t0.elapsed());
         let col = |xq: f64| map.x_m.iter().position(|&v| (v - xq).abs() < 1e-9).unwrap();
         for iy in 0..map.y_m.len() {
             let base = &map.band_levels_db[iy][col(x[0])];
             for &xq in &[x[2], x[3], x[4]] {
                 let other = &map.band_levels_db[iy][col(xq)];
-                let worst = base
-                    .iter()
-                    .zip(other)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                assert!(
-                    worst < 1e-6,
-                    "y = {}: x = {xq} vs {}: {worst} dB",
-                    map.y_m[iy],
-                    x[0]
-                );
+                let worst = base.iter().zip(other).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                assert!(worst < 1e-6, "y = {}: x = {xq} vs {}: {worst} dB", map.y_m[iy], x[0]);
             }
             let quarter = (map.dynamic_db[iy][col(x[0])] - map.dynamic_db[iy][col(x[1])]).abs();
-            eprintln!(
-                "y = {}: dynamic {} dB at x0, {} dB a quarter revolution on",
-                map.y_m[iy],
-                map.dynamic_db[iy][col(x[0])],
-                map.dynamic_db[iy][col(x[1])]
-            );
-            assert!(
-                quarter > 1e-4,
-                "y = {}: a quarter revolution changes nothing ({quarter} dB)",
-                map.y_m[iy]
-            );
+            eprintln!("y = {}: dynamic {} dB at x0, {} dB a quarter revolution on", map.y_m[iy], map.dynamic_db[iy][col(x[0])], map.dynamic_db[iy][col(x[1])]);
+            assert!(quarter > 1e-4, "y = {}: a quarter revolution changes nothing ({quarter} dB)", map.y_m[iy]);
         }
     }
 }

@@ -35,26 +35,11 @@ pub type FootprintMeans = Vec<Vec<(C, C)>>;
 impl Footprints {
     /// For the map's `distances` (increasing) of `s`; `None` without a building by the physical method.
     pub fn of(s: &Scenario, distances: &[f64]) -> Option<Self> {
-        let b = s
-            .receiver
-            .building
-            .as_ref()
-            .filter(|b| b.method == BuildingMethod::Physical)?;
+        let b = s.receiver.building.as_ref().filter(|b| b.method == BuildingMethod::Physical)?;
         let w = b.footprint.width_m;
-        let bands: Vec<(f64, f64)> = distances
-            .iter()
-            .map(|&d| ReceiverBand::of_footprint(d, w))
-            .collect();
-        let clipped = distances
-            .iter()
-            .zip(&bands)
-            .map(|(&d, &(near, _))| near > d - 0.5 * w)
-            .collect();
-        Some(Self {
-            bands,
-            clipped,
-            length: b.footprint.length_m,
-        })
+        let bands: Vec<(f64, f64)> = distances.iter().map(|&d| ReceiverBand::of_footprint(d, w)).collect();
+        let clipped = distances.iter().zip(&bands).map(|(&d, &(near, _))| near > d - 0.5 * w).collect();
+        Some(Self { bands, clipped, length: b.footprint.length_m })
     }
 
     /// The means at one frequency, for the offsets |x| `along` [m].
@@ -68,31 +53,15 @@ impl Footprints {
     /// A(ω) at the point (±x, y) whose offset |x| is `ix` of `along` and distance `id`, at the
     /// receiver-grid frequencies `f_hz`: `means[i]` and `centre(i)` (the map's field at the point
     /// from both rails) per frequency i.
-    pub fn average(
-        &self,
-        f_hz: &[f64],
-        means: &[FootprintMeans],
-        ix: usize,
-        id: usize,
-        side: ReceiverSide,
-        centre: impl Fn(usize) -> (C, C),
-    ) -> Arc<FootprintAverage> {
+    pub fn average(&self, f_hz: &[f64], means: &[FootprintMeans], ix: usize, id: usize, side: ReceiverSide, centre: impl Fn(usize) -> (C, C)) -> Arc<FootprintAverage> {
         let ratio = means
             .iter()
             .enumerate()
             .map(|(i, m)| {
                 let (sum, centre) = (on_side(side, m[ix][id]).0, on_side(side, centre(i)).0);
-                if centre.norm() > 0.0 && sum.is_finite() {
-                    sum / centre
-                } else {
-                    C::new(1.0, 0.0)
-                }
+                if centre.norm() > 0.0 && sum.is_finite() { sum / centre } else { C::new(1.0, 0.0) }
             })
             .collect();
-        Arc::new(FootprintAverage::at_every(
-            f_hz.to_vec(),
-            ratio,
-            self.clipped[id],
-        ))
+        Arc::new(FootprintAverage::at_every(f_hz.to_vec(), ratio, self.clipped[id]))
     }
 }

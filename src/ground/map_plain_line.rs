@@ -90,17 +90,10 @@ pub(super) struct FrequencyLine {
 impl LineSetup {
     /// For the map of `s` (with roughness) over `distances`; `metric`: the records need h_b too,
     /// on nodes that reach the farthest wheelset of the longest record a point of `x_m` can have.
-    pub(super) fn new(
-        t: &GroundTransfer,
-        s: &Scenario,
-        distances: &[f64],
-        x_m: &[f64],
-        metric: bool,
-    ) -> Self {
+    pub(super) fn new(t: &GroundTransfer, s: &Scenario, distances: &[f64], x_m: &[f64], metric: bool) -> Self {
         let offsets = s.vehicle.axle_offsets();
         let deltas = LineKernels::deltas(&offsets, COUPLING_LENGTH);
-        let (mut nodes, mut member) =
-            (Vec::new(), vec![false; t.receiver_grid.frequencies().len()]);
+        let (mut nodes, mut member) = (Vec::new(), vec![false; t.receiver_grid.frequencies().len()]);
         if metric {
             // A record lasts at most MAX_SAMPLES at the lowest sampling rate (history::Options).
             let f_hi = t.bands.last().map_or(0.0, |b| b.upper);
@@ -108,42 +101,23 @@ impl LineSetup {
             let a_max = offsets.iter().copied().fold(0.0, f64::max);
             let x_max = x_m.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let reach = s.speed * longest_s + a_max + x_max + 1.0;
-            nodes = distances
-                .iter()
-                .map(|&d| AlongTrackPower::nodes(d, reach))
-                .collect();
+            nodes = distances.iter().map(|&d| AlongTrackPower::nodes(d, reach)).collect();
             for i in AlongTrackPower::band_members(t).into_iter().flatten() {
                 member[i] = true;
             }
         }
-        Self {
-            deltas,
-            nodes,
-            member,
-        }
+        Self { deltas, nodes, member }
     }
 
     /// Frequency `i`'s share from its solution and the map's distance kernels.
-    pub(super) fn at_frequency(
-        &self,
-        i: usize,
-        sol: &FrequencySolution,
-        kernels: &[ReceiverKernel],
-    ) -> FrequencyLine {
-        let products = kernels
-            .iter()
-            .map(|k| sol.kernel_line_products(k, &self.deltas))
-            .collect();
+    pub(super) fn at_frequency(&self, i: usize, sol: &FrequencySolution, kernels: &[ReceiverKernel]) -> FrequencyLine {
+        let products = kernels.iter().map(|k| sol.kernel_line_products(k, &self.deltas)).collect();
         let mut power = Vec::new();
         if self.member.get(i).copied().unwrap_or(false) {
             let mut h = Vec::new();
             for (k, nodes) in kernels.iter().zip(&self.nodes) {
                 sol.receiver_field(std::slice::from_ref(k), nodes, &mut h);
-                power.push(
-                    h.iter()
-                        .map(|x| x[0].0.norm_sqr() + x[0].1.norm_sqr())
-                        .collect(),
-                );
+                power.push(h.iter().map(|x| x[0].0.norm_sqr() + x[0].1.norm_sqr()).collect());
             }
         }
         FrequencyLine { products, power }
@@ -160,18 +134,8 @@ pub(super) struct LineField {
 
 /// The plain line's band energies and powers from the frequencies' shares (`lines`, one per
 /// receiver-grid frequency in order) and the contact forces per unit roughness.
-pub(super) fn line_field(
-    t: &GroundTransfer,
-    s: &Scenario,
-    r: &Roughness,
-    forces: &ContactForces,
-    setup: &LineSetup,
-    lines: &[FrequencyLine],
-) -> LineField {
-    let n = setup
-        .nodes
-        .len()
-        .max(lines.first().map_or(0, |l| l.products.len()));
+pub(super) fn line_field(t: &GroundTransfer, s: &Scenario, r: &Roughness, forces: &ContactForces, setup: &LineSetup, lines: &[FrequencyLine]) -> LineField {
+    let n = setup.nodes.len().max(lines.first().map_or(0, |l| l.products.len()));
     let energies = (0..n)
         .map(|id| {
             [ReceiverSide::CrossingRail, ReceiverSide::PlainRail].map(|side| {
@@ -188,16 +152,11 @@ pub(super) fn line_field(
         .enumerate()
         .map(|(id, nodes)| {
             let power = |i: usize, _: &[f64], row: &mut [f64], m: f64| {
-                for (r, h) in row
-                    .iter_mut()
-                    .zip(lines[i].power.get(id).map_or(&[][..], Vec::as_slice))
-                {
+                for (r, h) in row.iter_mut().zip(lines[i].power.get(id).map_or(&[][..], Vec::as_slice)) {
                     *r += h / m;
                 }
             };
-            AlongTrackPower::with_power(t, nodes.clone(), power, |i| {
-                plain_line::line_integral_of(&lines[i].products[id][0])
-            })
+            AlongTrackPower::with_power(t, nodes.clone(), power, |i| plain_line::line_integral_of(&lines[i].products[id][0]))
         })
         .collect();
     LineField { energies, power }
@@ -222,18 +181,8 @@ pub(super) struct PointPlainLine {
 }
 
 /// The point's levels from its band energies (as a single run's [`plain_line::output`]).
-pub(super) fn point(
-    t: &GroundTransfer,
-    parts: Parts,
-    x: f64,
-    y: f64,
-    tavg: f64,
-    vref: f64,
-) -> PointPlainLine {
-    PointPlainLine {
-        out: plain_line::output(&t.bands, parts, Vec::new(), x.hypot(y), tavg, vref),
-        metrics: None,
-    }
+pub(super) fn point(t: &GroundTransfer, parts: Parts, x: f64, y: f64, tavg: f64, vref: f64) -> PointPlainLine {
+    PointPlainLine { out: plain_line::output(&t.bands, parts, Vec::new(), x.hypot(y), tavg, vref), metrics: None }
 }
 
 /// Collects the points row by row (in the map's order) into a [`PlainLineMap`].
@@ -245,37 +194,16 @@ pub(super) struct Rows {
 impl Rows {
     /// The metrics' keys and units (the map's metric grids), before the first point.
     pub(super) fn with_metrics(keys: impl IntoIterator<Item = (String, String)>) -> Self {
-        let metrics = keys
-            .into_iter()
-            .map(|(key, unit)| MetricExcessGrid {
-                key,
-                unit,
-                ..Default::default()
-            })
-            .collect();
-        Self {
-            map: PlainLineMap {
-                metrics,
-                ..Default::default()
-            },
-        }
+        let metrics = keys.into_iter().map(|(key, unit)| MetricExcessGrid { key, unit, ..Default::default() }).collect();
+        Self { map: PlainLineMap { metrics, ..Default::default() } }
     }
 
     pub(super) fn start_row(&mut self) {
         let m = &mut self.map;
-        for v in [
-            &mut m.plain_line_levels_db,
-            &mut m.crossing_only_levels_db,
-            &mut m.crossing_excess_db,
-            &mut m.fta_special_trackwork_db,
-        ] {
+        for v in [&mut m.plain_line_levels_db, &mut m.crossing_only_levels_db, &mut m.crossing_excess_db, &mut m.fta_special_trackwork_db] {
             v.push(Vec::new());
         }
-        for v in [
-            &mut m.plain_line_band_levels_db,
-            &mut m.crossing_only_band_levels_db,
-            &mut m.crossing_excess_band_db,
-        ] {
+        for v in [&mut m.plain_line_band_levels_db, &mut m.crossing_only_band_levels_db, &mut m.crossing_excess_band_db] {
             v.push(Vec::new());
         }
         for g in &mut m.metrics {
@@ -298,10 +226,7 @@ impl Rows {
         push(&mut m.plain_line_levels_db, pl);
         push(&mut m.crossing_only_levels_db, co);
         push(&mut m.crossing_excess_db, sum(&p.out.total_db) - pl);
-        push(
-            &mut m.fta_special_trackwork_db,
-            p.out.fta_special_trackwork_db,
-        );
+        push(&mut m.fta_special_trackwork_db, p.out.fta_special_trackwork_db);
         let push_bands = |v: &mut Vec<Vec<Vec<f64>>>, x: Vec<f64>| {
             if let Some(r) = v.last_mut() {
                 r.push(x);
@@ -312,15 +237,9 @@ impl Rows {
         push_bands(&mut m.crossing_excess_band_db, p.out.crossing_excess_db);
         for (i, g) in m.metrics.iter_mut().enumerate() {
             let e = p.metrics.as_ref().and_then(|v| v.get(i).copied());
-            push(
-                &mut g.crossing_only,
-                e.map_or(f64::NAN, |e| e.crossing_only),
-            );
+            push(&mut g.crossing_only, e.map_or(f64::NAN, |e| e.crossing_only));
             push(&mut g.plain_line, e.map_or(f64::NAN, |e| e.plain_line));
-            push(
-                &mut g.excess_db,
-                e.and_then(|e| e.excess_db).unwrap_or(f64::NAN),
-            );
+            push(&mut g.excess_db, e.and_then(|e| e.excess_db).unwrap_or(f64::NAN));
         }
     }
 
@@ -353,40 +272,19 @@ mod tests {
         // Worst differences per part (plain line, crossing alone, both): overall and bands within
         // 30 dB of the part's top; the excess overall and per band.
         let (mut overall, mut band, mut excess_worst) = ([0.0f64; 3], [0.0f64; 3], [0.0f64; 2]);
-        for (x, y) in [
-            (-20.0, -8.0),
-            (30.0, 8.0),
-            (0.0, -40.0),
-            (30.0, 40.0),
-            (0.0, 16.0),
-        ] {
+        for (x, y) in [(-20.0, -8.0), (30.0, 8.0), (0.0, -40.0), (30.0, 40.0), (0.0, 16.0)] {
             let single = chain.run(&point_scenario(&s, x, y), &mut |_| {}).unwrap();
             let p = single.plain_line.as_ref().unwrap();
             let (iy, ix) = grid.nearest(x, y);
             assert_eq!((map.x_m[ix], map.y_m[iy]), (x, y));
             let parts = [
-                (
-                    pl.plain_line_levels_db[iy][ix],
-                    &p.plain_line_db,
-                    &pl.plain_line_band_levels_db[iy][ix],
-                ),
-                (
-                    pl.crossing_only_levels_db[iy][ix],
-                    &p.crossing_only_db,
-                    &pl.crossing_only_band_levels_db[iy][ix],
-                ),
-                (
-                    map.levels_db[iy][ix],
-                    &p.total_db,
-                    &map.band_levels_db[iy][ix],
-                ),
+                (pl.plain_line_levels_db[iy][ix], &p.plain_line_db, &pl.plain_line_band_levels_db[iy][ix]),
+                (pl.crossing_only_levels_db[iy][ix], &p.crossing_only_db, &pl.crossing_only_band_levels_db[iy][ix]),
+                (map.levels_db[iy][ix], &p.total_db, &map.band_levels_db[iy][ix]),
             ];
             for (k, (m_overall, single_bands, m_bands)) in parts.into_iter().enumerate() {
                 overall[k] = overall[k].max((m_overall - energy_sum_db(single_bands)).abs());
-                let top = single_bands
-                    .iter()
-                    .copied()
-                    .fold(f64::NEG_INFINITY, f64::max);
+                let top = single_bands.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 for (a, m) in single_bands.iter().zip(m_bands) {
                     if *a > top - 30.0 {
                         band[k] = band[k].max((a - m).abs());
@@ -395,53 +293,27 @@ mod tests {
             }
             let excess = energy_sum_db(&p.total_db) - energy_sum_db(&p.plain_line_db);
             excess_worst[0] = excess_worst[0].max((pl.crossing_excess_db[iy][ix] - excess).abs());
-            for (a, m) in p
-                .crossing_excess_db
-                .iter()
-                .zip(&pl.crossing_excess_band_db[iy][ix])
-            {
+            for (a, m) in p.crossing_excess_db.iter().zip(&pl.crossing_excess_band_db[iy][ix]) {
                 excess_worst[1] = excess_worst[1].max((a - m).abs());
             }
-            assert_eq!(
-                pl.fta_special_trackwork_db[iy][ix],
-                p.fta_special_trackwork_db
-            );
+            assert_eq!(pl.fta_special_trackwork_db[iy][ix], p.fta_special_trackwork_db);
         }
         eprintln!("plain-line map against single runs: overall {overall:?}, bands {band:?}, excess {excess_worst:?} dB");
         // The crossing alone's part is the map without roughness (below): its agreement with single
         // runs is the map's own; at 8 m on the plain-rail side its bands 10–20 dB under the top
         // differ by up to 0.68 dB.
-        assert!(
-            overall[0] < 0.02 && overall[1] < 0.05 && overall[2] < 0.05,
-            "{overall:?}"
-        );
-        assert!(
-            band[0] < 0.15 && band[1] < 0.7 && band[2] < 0.15,
-            "{band:?}"
-        );
-        assert!(
-            excess_worst[0] < 0.05 && excess_worst[1] < 0.15,
-            "{excess_worst:?}"
-        );
+        assert!(overall[0] < 0.02 && overall[1] < 0.05 && overall[2] < 0.05, "{overall:?}");
+        assert!(band[0] < 0.15 && band[1] < 0.7 && band[2] < 0.15, "{band:?}");
+        assert!(excess_worst[0] < 0.05 && excess_worst[1] < 0.15, "{excess_worst:?}");
         // The plain line does not depend on x (the line integral covers the whole track), the crossing does.
         let (iy, _) = grid.nearest(0.0, 8.0);
         let row = &pl.plain_line_levels_db[iy];
         assert!(row.iter().all(|l| (l - row[0]).abs() < 1e-9), "{row:?}");
-        assert!(
-            (pl.crossing_only_levels_db[iy][0] - pl.crossing_only_levels_db[iy][1]).abs() > 0.1
-        );
+        assert!((pl.crossing_only_levels_db[iy][0] - pl.crossing_only_levels_db[iy][1]).abs() > 0.1);
         // Without roughness there is none, and the crossing alone is that map, at every point.
-        let (_, bare) = chain
-            .run_map(&Scenario::default(), &grid, &mut |_| {})
-            .unwrap();
+        let (_, bare) = chain.run_map(&Scenario::default(), &grid, &mut |_| {}).unwrap();
         assert!(bare.plain_line.is_none());
-        for (a, b) in bare
-            .band_levels_db
-            .iter()
-            .flatten()
-            .flatten()
-            .zip(pl.crossing_only_band_levels_db.iter().flatten().flatten())
-        {
+        for (a, b) in bare.band_levels_db.iter().flatten().flatten().zip(pl.crossing_only_band_levels_db.iter().flatten().flatten()) {
             assert!((a - b).abs() < 1e-9, "{a} vs {b}");
         }
     }
@@ -455,44 +327,18 @@ mod tests {
         let grid = MapGrid::with_receiver(vec![-20.0, 30.0], vec![-32.0, 8.0], &s);
         let mut chain = Chain::default();
         let key = "fta_lv_max_vdb";
-        let (_, map) = chain
-            .run_map_metric(&s, &grid, Some(key), &mut |_| {})
-            .unwrap();
+        let (_, map) = chain.run_map_metric(&s, &grid, Some(key), &mut |_| {}).unwrap();
         let m = map.metric.as_ref().unwrap();
         let pl = map.plain_line.as_ref().unwrap();
-        assert_eq!(
-            pl.metrics
-                .iter()
-                .map(|g| g.key.as_str())
-                .collect::<Vec<_>>(),
-            ["fta_lv_max_vdb", "fta_ground_borne_noise_dba"]
-        );
+        assert_eq!(pl.metrics.iter().map(|g| g.key.as_str()).collect::<Vec<_>>(), ["fta_lv_max_vdb", "fta_ground_borne_noise_dba"]);
         let e = &pl.metrics[0];
         let mut worst = [0.0f64; 4];
         for (x, y) in [(-20.0, -32.0), (30.0, 8.0), (0.0, 16.0)] {
             let single = chain.run(&point_scenario(&s, x, y), &mut |_| {}).unwrap();
-            let row = single
-                .plain_line
-                .as_ref()
-                .unwrap()
-                .metrics
-                .iter()
-                .find(|r| r.key == key)
-                .unwrap()
-                .clone();
+            let row = single.plain_line.as_ref().unwrap().metrics.iter().find(|r| r.key == key).unwrap().clone();
             let (iy, ix) = grid.nearest(x, y);
-            let got = [
-                m.values[iy][ix],
-                e.crossing_only[iy][ix],
-                e.plain_line[iy][ix],
-                e.excess_db[iy][ix],
-            ];
-            let want = [
-                row.both,
-                row.crossing_only,
-                row.plain_line,
-                row.excess_db.unwrap(),
-            ];
+            let got = [m.values[iy][ix], e.crossing_only[iy][ix], e.plain_line[iy][ix], e.excess_db[iy][ix]];
+            let want = [row.both, row.crossing_only, row.plain_line, row.excess_db.unwrap()];
             eprintln!("({x}, {y}): map {got:?} single {want:?}");
             for (w, (a, b)) in worst.iter_mut().zip(got.iter().zip(want)) {
                 *w = w.max((a - b).abs());
@@ -515,51 +361,28 @@ mod tests {
         let mut chain = Chain::default();
         let single = chain.run(&s, &mut |_| {}).unwrap();
         let p = single.plain_line.as_ref().unwrap();
-        assert_eq!(
-            p.metrics_free_field,
-            free.plain_line.as_ref().unwrap().metrics
-        );
+        assert_eq!(p.metrics_free_field, free.plain_line.as_ref().unwrap().metrics);
         let indoor = single.assessment.as_ref().unwrap();
         let mut worst = [0.0f64; 5];
         for key in ["fta_lv_max_vdb", "iso2631_mtvv_m_per_s2", "din4150_kb_fmax"] {
-            let (_, map) = chain
-                .run_map_metric(&s, &grid, Some(key), &mut |_| {})
-                .unwrap();
-            let (m, e) = (
-                map.metric.as_ref().unwrap(),
-                &map.plain_line.as_ref().unwrap().metrics[0],
-            );
-            let (iy, ix) = grid.nearest(
-                s.receiver.along_track,
-                s.receiver.side.signed(s.receiver.distance),
-            );
+            let (_, map) = chain.run_map_metric(&s, &grid, Some(key), &mut |_| {}).unwrap();
+            let (m, e) = (map.metric.as_ref().unwrap(), &map.plain_line.as_ref().unwrap().metrics[0]);
+            let (iy, ix) = grid.nearest(s.receiver.along_track, s.receiver.side.signed(s.receiver.distance));
             let row = p.metrics.iter().find(|r| r.key == key).unwrap();
             let free_row = p.metrics_free_field.iter().find(|r| r.key == key).unwrap();
             let db = |a: f64, b: f64| crate::assessment::metric_error_db(&row.unit, a, b).abs();
-            let got = [
-                m.values[iy][ix],
-                e.crossing_only[iy][ix],
-                e.plain_line[iy][ix],
-            ];
+            let got = [m.values[iy][ix], e.crossing_only[iy][ix], e.plain_line[iy][ix]];
             let want = [row.both, row.crossing_only, row.plain_line];
             for (w, (a, b)) in worst.iter_mut().zip(got.iter().zip(want)) {
                 *w = w.max(db(*a, b));
             }
             worst[3] = worst[3].max((e.excess_db[iy][ix] - row.excess_db.unwrap()).abs());
             // Indoors is not the free field, and `both` is close to the verdicts' indoor value.
-            assert!(
-                db(row.both, free_row.both) > 0.5,
-                "{key}: indoors {} vs free field {}",
-                row.both,
-                free_row.both
-            );
+            assert!(db(row.both, free_row.both) > 0.5, "{key}: indoors {} vs free field {}", row.both, free_row.both);
             worst[4] = worst[4].max(db(row.both, indoor.value(key).unwrap()));
         }
         eprintln!("worst [dB]: both, crossing only, plain line, excess against the map; both against the indoor assessment: {worst:?}");
-        assert!(
-            worst[..4].iter().all(|w| *w < 0.05) && worst[4] < 0.01,
-            "{worst:?}"
-        );
+        assert!(worst[..4].iter().all(|w| *w < 0.05) && worst[4] < 0.01, "{worst:?}");
     }
 
     /// A rail joint away from x = 0 (issue 25 item 5): the map places the source at the joint, its
@@ -578,25 +401,13 @@ mod tests {
             let single = chain.run(&point_scenario(&s, x, y), &mut |_| {}).unwrap();
             let (iy, ix) = grid.nearest(x, y);
             let overall = energy_sum_db(&single.ground.unwrap().total_db);
-            assert!(
-                (map.levels_db[iy][ix] - overall).abs() < 0.05,
-                "({x}, {y}): map {} vs single {overall}",
-                map.levels_db[iy][ix]
-            );
+            assert!((map.levels_db[iy][ix] - overall).abs() < 0.05, "({x}, {y}): map {} vs single {overall}", map.levels_db[iy][ix]);
         }
         let mut at_zero = s.clone();
         at_zero.excitation.rail_joint.position_m = 0.0;
-        let shifted = MapGrid {
-            x_m: grid.x_m.iter().map(|x| x - 12.0).collect(),
-            y_m: grid.y_m.clone(),
-        };
+        let shifted = MapGrid { x_m: grid.x_m.iter().map(|x| x - 12.0).collect(), y_m: grid.y_m.clone() };
         let (_, zero) = chain.run_map(&at_zero, &shifted, &mut |_| {}).unwrap();
-        for (a, b) in map
-            .levels_db
-            .iter()
-            .flatten()
-            .zip(zero.levels_db.iter().flatten())
-        {
+        for (a, b) in map.levels_db.iter().flatten().zip(zero.levels_db.iter().flatten()) {
             assert!((a - b).abs() < 1e-9, "{a} vs {b}");
         }
     }

@@ -26,9 +26,9 @@ pub mod grid;
 pub mod history;
 pub mod layered;
 pub mod map;
+pub mod map_plain_line;
 pub mod map_flat;
 pub mod map_footprint;
-pub mod map_plain_line;
 pub mod plain_line;
 pub mod plain_line_history;
 pub mod probes;
@@ -167,36 +167,18 @@ fn key<T: Serialize + ?Sized>(v: &T) -> String {
 
 /// Cache key of the transfer functions: exactly the inputs they read.
 fn transfer_key(s: &Scenario) -> String {
-    key(&(
-        &s.soil,
-        &s.soil_base,
-        &s.track.motiv,
-        &s.track.measures,
-        s.receiver.distance,
-        &s.numerics.ground,
-        footprint::band(s),
-    ))
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, s.receiver.distance, &s.numerics.ground, footprint::band(s)))
 }
 
 /// Cache key of stage 2's ground-model rail receptance: the transfer functions' inputs without the
 /// receiver distance, which the rail receptance does not depend on.
 pub fn rail_receptance_key(s: &Scenario) -> String {
-    key(&(
-        &s.soil,
-        &s.soil_base,
-        &s.track.motiv,
-        &s.track.measures,
-        &s.numerics.ground,
-    ))
+    key(&(&s.soil, &s.soil_base, &s.track.motiv, &s.track.measures, &s.numerics.ground))
 }
 
 /// The track–ground transfer functions of `s`, from `cache` when computed for the same inputs; with
 /// the time [ms] it took when computed now (`None` from the cache). `clock` returns milliseconds.
-pub fn transfer_functions(
-    s: &Scenario,
-    cache: &mut GroundCache,
-    clock: fn() -> f64,
-) -> Result<(Arc<GroundTransfer>, Option<f64>), ChainError> {
+pub fn transfer_functions(s: &Scenario, cache: &mut GroundCache, clock: fn() -> f64) -> Result<(Arc<GroundTransfer>, Option<f64>), ChainError> {
     transfer_functions_with_progress(s, cache, clock, &mut |_| {})
 }
 
@@ -223,9 +205,7 @@ pub fn transfer_functions_with_progress(
 /// Stage 2's R_R from the track on the ground, computed from scratch (for callers without a
 /// [`GroundCache`], such as `crossvib receptance`); the chain uses the cached transfer functions
 /// and gives the same values.
-pub fn ground_rail_receptance(
-    s: &Scenario,
-) -> Result<crate::receptance::TabulatedReceptance, ChainError> {
+pub fn ground_rail_receptance(s: &Scenario) -> Result<crate::receptance::TabulatedReceptance, ChainError> {
     response::stage2_rail_receptance(s, &GroundTransfer::compute(s)?)
 }
 
@@ -247,12 +227,7 @@ pub fn ground_response(
 /// transfer (scenario/cost.rs), for a progress fraction that follows the work.
 pub(crate) fn ground_milestones(s: &Scenario) -> (f64, f64) {
     let c = crate::scenario::cost::estimate(s);
-    let w = |name: &str| {
-        c.stages
-            .iter()
-            .find(|x| x.stage == name)
-            .map_or(0.0, |x| x.work_s)
-    };
+    let w = |name: &str| c.stages.iter().find(|x| x.stage == name).map_or(0.0, |x| x.work_s);
     let (a, b, l) = (w("ground_transfer"), w("ground_train"), w("ground_loads"));
     let total = (a + b + l).max(1e-12);
     (a / total, (a + b) / total)
@@ -272,8 +247,7 @@ pub fn ground_response_with_progress(
     let mut cached = Vec::new();
     let mut warnings = Vec::new();
     let k1 = transfer_key(s);
-    let (transfer, computed) =
-        transfer_functions_with_progress(s, cache, clock, &mut |f| progress(f * m1))?;
+    let (transfer, computed) = transfer_functions_with_progress(s, cache, clock, &mut |f| progress(f * m1))?;
     progress(m1);
     match computed {
         Some(ms) => timing.push(("ground_transfer".to_string(), ms)),
@@ -282,12 +256,7 @@ pub fn ground_response_with_progress(
             timing.push(("ground_transfer".to_string(), 0.0));
         }
     }
-    let k_layout = key(&(
-        &k1,
-        s.vehicle.axle_offsets(),
-        s.receiver.along_track,
-        s.receiver.side,
-    ));
+    let k_layout = key(&(&k1, s.vehicle.axle_offsets(), s.receiver.along_track, s.receiver.side));
     let k2 = key(&(&k_layout, s.speed));
     let train = match &cache.train {
         Some((k, t)) if *k == k2 => {
@@ -328,25 +297,10 @@ pub fn ground_response_with_progress(
             };
             progress(m2);
             let plain = s.excitation.roughness.is_some();
-            let forces = response::contact_forces_of(
-                &transfer,
-                &train,
-                s,
-                input,
-                table.as_ref(),
-                plain,
-                &mut |f| progress(m2 + f * (1.0 - m2)),
-            )?;
+            let forces = response::contact_forces_of(&transfer, &train, s, input, table.as_ref(), plain, &mut |f| progress(m2 + f * (1.0 - m2)))?;
             let amplitudes = match s.excitation.discrete {
-                crate::scenario::DiscreteSource::WheelFlat => {
-                    discrete::flat_amplitudes(&transfer, s, &forces)?
-                }
-                _ => response::receiver_amplitudes(
-                    &transfer,
-                    &train.receiver,
-                    s.receiver.along_track,
-                    &forces,
-                ),
+                crate::scenario::DiscreteSource::WheelFlat => discrete::flat_amplitudes(&transfer, s, &forces)?,
+                _ => response::receiver_amplitudes(&transfer, &train.receiver, s.receiver.along_track, &forces),
             };
             Some((amplitudes, forces))
         }
@@ -356,45 +310,19 @@ pub fn ground_response_with_progress(
         Some((a, f)) => (Some(a), Some(f)),
         None => (None, None),
     };
-    let dyn_energy = dyn_amplitudes
-        .as_ref()
-        .map(|d| d.band_energies(&transfer.bands));
-    let energies = response::Energies {
-        quasi_static: qs,
-        quasi_static_below_noise: below,
-        dynamic: dyn_energy,
-    };
+    let dyn_energy = dyn_amplitudes.as_ref().map(|d| d.band_energies(&transfer.bands));
+    let energies = response::Energies { quasi_static: qs, quasi_static_below_noise: below, dynamic: dyn_energy };
     let mut output = response::output(&transfer, &train, s, &energies);
-    output.vehicle_model = if dynamic.is_some() {
-        vehicle_name.to_string()
-    } else {
-        String::new()
-    };
+    output.vehicle_model = if dynamic.is_some() { vehicle_name.to_string() } else { String::new() };
     let mut plain_line = match (&s.excitation.roughness, &forces) {
         (Some(r), Some(forces)) => {
-            let kernels = plain_line::LineKernels::compute(
-                &transfer,
-                &train.offsets,
-                s.receiver.side,
-                response::COUPLING_LENGTH,
-            );
+            let kernels = plain_line::LineKernels::compute(&transfer, &train.offsets, s.receiver.side, response::COUPLING_LENGTH);
             let e = plain_line::energy_density(&transfer, forces, &kernels, s.speed);
             let plain = plain_line::band_energies(r, &forces.f_hz, &e, &transfer.bands, s.speed);
             let crossing = energies.dynamic.clone().unwrap_or_default();
             let levels = plain_line::roughness_levels(r, &transfer.bands, s.speed);
-            let parts = plain_line::Parts {
-                quasi_static: &energies.quasi_static,
-                crossing: &crossing,
-                plain: &plain,
-            };
-            let out = plain_line::output(
-                &transfer.bands,
-                parts,
-                levels,
-                s.receiver.distance.hypot(s.receiver.along_track),
-                output.averaging_time_s,
-                output.reference_m_per_s,
-            );
+            let parts = plain_line::Parts { quasi_static: &energies.quasi_static, crossing: &crossing, plain: &plain };
+            let out = plain_line::output(&transfer.bands, parts, levels, s.receiver.distance.hypot(s.receiver.along_track), output.averaging_time_s, output.reference_m_per_s);
             output.total_db = out.total_db.clone();
             Some((out, plain, kernels))
         }
@@ -406,33 +334,13 @@ pub fn ground_response_with_progress(
     };
     timing.push(("ground_loads".to_string(), clock() - t0));
     let t0 = clock();
-    let part = dyn_amplitudes
-        .as_ref()
-        .zip(dynamic)
-        .map(|(amplitudes, d)| history::DynamicPart {
-            amplitudes,
-            crossing_time_s: d.crossing_time_s,
-        });
+    let part = dyn_amplitudes.as_ref().zip(dynamic).map(|(amplitudes, d)| history::DynamicPart { amplitudes, crossing_time_s: d.crossing_time_s });
     match history::synthesize(&transfer, &train, s, &output.quasi_static_below_noise, part) {
         Ok(mut h) => {
             if let Some((out, plain, kernels)) = plain_line.as_mut() {
-                let passage = plain_line_history::Passage {
-                    offsets: &train.offsets,
-                    speed: s.speed,
-                    along_track: s.receiver.along_track,
-                };
-                out.in_record_fraction = plain_line_history::add_to(
-                    &mut h,
-                    &transfer,
-                    kernels,
-                    passage,
-                    s.receiver.distance,
-                    plain,
-                    plain_line_history::SEED,
-                );
-                if let Some(w) =
-                    plain_line::record_share_warning(&out.band_hz, &out.in_record_fraction, plain)
-                {
+                let passage = plain_line_history::Passage { offsets: &train.offsets, speed: s.speed, along_track: s.receiver.along_track };
+                out.in_record_fraction = plain_line_history::add_to(&mut h, &transfer, kernels, passage, s.receiver.distance, plain, plain_line_history::SEED);
+                if let Some(w) = plain_line::record_share_warning(&out.band_hz, &out.in_record_fraction, plain) {
                     warnings.push(w);
                 }
             }
@@ -441,13 +349,7 @@ pub fn ground_response_with_progress(
         Err(why) => warnings.push(format!("no receiver time history: {why}")),
     }
     timing.push(("ground_history".to_string(), clock() - t0));
-    let flagged: Vec<String> = output
-        .band_hz
-        .iter()
-        .zip(&output.quasi_static_below_noise)
-        .filter(|(_, b)| **b)
-        .map(|(f, _)| format!("{f:.3}"))
-        .collect();
+    let flagged: Vec<String> = output.band_hz.iter().zip(&output.quasi_static_below_noise).filter(|(_, b)| **b).map(|(f, _)| format!("{f:.3}")).collect();
     if !flagged.is_empty() {
         warnings.push(format!(
             "quasi-static part below the numerical noise floor of the wavenumber quadrature in {} band(s) ({} … {} Hz): shown at the floor level, an upper bound",
@@ -456,19 +358,8 @@ pub fn ground_response_with_progress(
             flagged.last().map(String::as_str).unwrap_or("")
         ));
     }
-    if dynamic.is_some()
-        && matches!(
-            s.numerics.ground.vehicle,
-            crate::scenario::GroundVehicle::FreeWheelsets
-        )
-    {
+    if dynamic.is_some() && matches!(s.numerics.ground.vehicle, crate::scenario::GroundVehicle::FreeWheelsets) {
         warnings.push(format!("dynamic loads use the vehicle model '{vehicle_name}'; below about 10 Hz the suspension would matter"));
     }
-    Ok(GroundRun {
-        output,
-        plain_line: plain_line.map(|p| p.0),
-        timing_ms: timing,
-        cached,
-        warnings,
-    })
+    Ok(GroundRun { output, plain_line: plain_line.map(|p| p.0), timing_ms: timing, cached, warnings })
 }

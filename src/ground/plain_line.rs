@@ -24,12 +24,11 @@ type C = Complex64;
 /// The ISO 3095:2013 rail roughness limit (= the 2007 TSI limit, EN 15610 Annex B), physics-reference
 /// §14.3: the one-third-octave band wavelengths [m] (longest first) and their levels [dB re 1 µm].
 pub const ISO3095_WAVELENGTHS_M: [f64; 22] = [
-    0.4, 0.315, 0.25, 0.2, 0.16, 0.125, 0.1, 0.08, 0.063, 0.05, 0.04, 0.0315, 0.025, 0.02, 0.016,
-    0.0125, 0.01, 0.008, 0.0063, 0.005, 0.004, 0.00315,
+    0.4, 0.315, 0.25, 0.2, 0.16, 0.125, 0.1, 0.08, 0.063, 0.05, 0.04, 0.0315, 0.025, 0.02, 0.016, 0.0125, 0.01, 0.008, 0.0063, 0.005, 0.004,
+    0.00315,
 ];
 pub const ISO3095_LIMIT_DB: [f64; 22] = [
-    17.1, 15.0, 13.0, 11.0, 9.0, 7.0, 4.9, 2.9, 0.9, -1.1, -3.2, -5.0, -5.6, -6.2, -6.8, -7.4,
-    -8.0, -8.6, -9.2, -9.8, -10.4, -11.0,
+    17.1, 15.0, 13.0, 11.0, 9.0, 7.0, 4.9, 2.9, 0.9, -1.1, -3.2, -5.0, -5.6, -6.2, -6.8, -7.4, -8.0, -8.6, -9.2, -9.8, -10.4, -11.0,
 ];
 
 /// Relative width of a base-10 one-third-octave band, 10^0.05 − 10^−0.05.
@@ -50,10 +49,7 @@ pub fn table_db(wavelengths: &[f64], levels: &[f64], lambda: f64) -> Option<f64>
     if n < 2 || !(lambda <= wavelengths[0] && lambda >= wavelengths[n - 1]) {
         return None;
     }
-    let i = wavelengths[..n]
-        .windows(2)
-        .position(|w| lambda >= w[1])
-        .unwrap_or(n - 2);
+    let i = wavelengths[..n].windows(2).position(|w| lambda >= w[1]).unwrap_or(n - 2);
     let x = (lambda.ln() - wavelengths[i].ln()) / (wavelengths[i + 1].ln() - wavelengths[i].ln());
     Some(levels[i] + x * (levels[i + 1] - levels[i]))
 }
@@ -62,28 +58,14 @@ pub fn table_db(wavelengths: &[f64], levels: &[f64], lambda: f64) -> Option<f64>
 /// frequency `f` [Hz] (λ = c/f); 0 for a tone (its energy is a line, see [`band_energies`]).
 pub fn roughness_psd(r: &Roughness, f: f64, c: f64) -> f64 {
     let lambda = c / f;
-    if let Roughness::Measured {
-        wavelengths_m,
-        levels_db,
-        long_wavelength,
-    } = r
-    {
+    if let Roughness::Measured { wavelengths_m, levels_db, long_wavelength } = r {
         return match table_db(wavelengths_m, levels_db, lambda) {
             Some(l) => 1e-12 * 10f64.powf(l / 10.0) / (f * third_octave_width()),
-            None if wavelengths_m.first().is_some_and(|&w| lambda > w) => {
-                long_wavelength.psd(2.0 * PI * f / c) * 2.0 * PI / c
-            }
+            None if wavelengths_m.first().is_some_and(|&w| lambda > w) => long_wavelength.psd(2.0 * PI * f / c) * 2.0 * PI / c,
             None => 0.0,
         };
     }
-    let Roughness::Iso3095Limit {
-        level_offset_db,
-        wheel_offset_db,
-        long_wavelength,
-    } = r
-    else {
-        return 0.0;
-    };
+    let Roughness::Iso3095Limit { level_offset_db, wheel_offset_db, long_wavelength } = r else { return 0.0 };
     let gain = 10f64.powf(level_offset_db / 10.0);
     let w = match iso3095_limit_db(lambda) {
         // Band mean square r0² 10^(L/10) spread over the band's width in frequency.
@@ -92,9 +74,7 @@ pub fn roughness_psd(r: &Roughness, f: f64, c: f64) -> f64 {
             1e-12 * 10f64.powf(l / 10.0) * (1.0 + wheel) / (f * third_octave_width())
         }
         // S(Ω) dΩ/df, Ω = 2πf/c.
-        None if lambda > ISO3095_WAVELENGTHS_M[0] => {
-            long_wavelength.psd(2.0 * PI * f / c) * 2.0 * PI / c
-        }
+        None if lambda > ISO3095_WAVELENGTHS_M[0] => long_wavelength.psd(2.0 * PI * f / c) * 2.0 * PI / c,
         None => 0.0,
     };
     gain * w
@@ -112,21 +92,14 @@ pub struct LineKernels {
 impl LineKernels {
     pub fn compute(t: &GroundTransfer, offsets: &[f64], side: ReceiverSide, coupling: f64) -> Self {
         let deltas = Self::deltas(offsets, coupling);
-        let k = t
-            .receiver_solutions()
-            .map(|sol| sol.receiver_line_products(&deltas))
-            .collect();
+        let k = t.receiver_solutions().map(|sol| sol.receiver_line_products(&deltas)).collect();
         Self::on_side(deltas, k, side)
     }
 
     /// The distinct wheelset distances |a_j − a_k| within `coupling` [m], ascending: the Δ of the
     /// products.
     pub fn deltas(offsets: &[f64], coupling: f64) -> Vec<f64> {
-        let mut deltas: Vec<f64> = offsets
-            .iter()
-            .flat_map(|a| offsets.iter().map(move |b| (a - b).abs()))
-            .filter(|d| *d <= coupling)
-            .collect();
+        let mut deltas: Vec<f64> = offsets.iter().flat_map(|a| offsets.iter().map(move |b| (a - b).abs())).filter(|d| *d <= coupling).collect();
         deltas.sort_by(f64::total_cmp);
         deltas.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
         deltas
@@ -147,9 +120,7 @@ impl LineKernels {
     /// The line integral K_11(0) + K_22(0) [m³/N²] at the receiver grid's frequency `i` (0 without
     /// Δ = 0 among the distances).
     pub fn line_integral(&self, i: usize) -> f64 {
-        self.index(0.0)
-            .and_then(|d| self.k.get(i)?.get(d))
-            .map_or(0.0, line_integral_of)
+        self.index(0.0).and_then(|d| self.k.get(i)?.get(d)).map_or(0.0, line_integral_of)
     }
 
     fn index(&self, d: f64) -> Option<usize> {
@@ -165,18 +136,11 @@ pub fn line_integral_of([k11, k22, _]: &[C; 3]) -> f64 {
 
 /// e(f) = (ω²/c) Σ_rails Σ_{j,k} Σ_{s,t} P_{j,s} P*_{k,t} K_st(a_j − a_k) at each force frequency
 /// [m²/s per m²/Hz of roughness PSD]: the passage energy per unit roughness PSD.
-pub fn energy_density(
-    t: &GroundTransfer,
-    forces: &ContactForces,
-    kernels: &LineKernels,
-    speed: f64,
-) -> Vec<f64> {
+pub fn energy_density(t: &GroundTransfer, forces: &ContactForces, kernels: &LineKernels, speed: f64) -> Vec<f64> {
     let a = forces.offsets();
     let nw = a.len();
-    let pairs: Vec<(usize, usize, usize)> = (0..nw)
-        .flat_map(|j| (0..nw).map(move |k| (j, k)))
-        .filter_map(|(j, k)| kernels.index(a[j] - a[k]).map(|i| (j, k, i)))
-        .collect();
+    let pairs: Vec<(usize, usize, usize)> =
+        (0..nw).flat_map(|j| (0..nw).map(move |k| (j, k))).filter_map(|(j, k)| kernels.index(a[j] - a[k]).map(|i| (j, k, i))).collect();
     let mut kf = vec![[C::default(); 3]; kernels.deltas.len()];
     forces
         .f_hz
@@ -192,13 +156,8 @@ pub fn energy_density(
             for p in rails {
                 for &(j, k, d) in &pairs {
                     let [k11, k22, k12] = kf[d];
-                    let (pj1, pj2, pk1, pk2) =
-                        (p[2 * j], p[2 * j + 1], p[2 * k].conj(), p[2 * k + 1].conj());
-                    sum += (pj1 * pk1 * k11
-                        + pj2 * pk2 * k22
-                        + pj1 * pk2 * k12
-                        + pj2 * pk1 * k12.conj())
-                    .re;
+                    let (pj1, pj2, pk1, pk2) = (p[2 * j], p[2 * j + 1], p[2 * k].conj(), p[2 * k + 1].conj());
+                    sum += (pj1 * pk1 * k11 + pj2 * pk2 * k22 + pj1 * pk2 * k12 + pj2 * pk1 * k12.conj()).re;
                 }
             }
             let w = 2.0 * PI * f;
@@ -227,16 +186,9 @@ pub fn band_energies(r: &Roughness, f: &[f64], e: &[f64], bands: &[Band], speed:
     bands
         .iter()
         .map(|b| match r {
-            Roughness::Tone {
-                wavelength_m,
-                level_db,
-            } => {
+            Roughness::Tone { wavelength_m, level_db } => {
                 let f0 = speed / wavelength_m;
-                if f0 >= b.lower && f0 < b.upper {
-                    1e-12 * 10f64.powf(level_db / 10.0) * at(f0)
-                } else {
-                    0.0
-                }
+                if f0 >= b.lower && f0 < b.upper { 1e-12 * 10f64.powf(level_db / 10.0) * at(f0) } else { 0.0 }
             }
             Roughness::Iso3095Limit { .. } | Roughness::Measured { .. } => {
                 let mut xs = vec![b.lower];
@@ -342,28 +294,12 @@ pub fn special_trackwork_db(distance_m: f64) -> f64 {
 }
 
 /// Levels from the band energies, with FTA's adjustment at `distance_m` from the crossing [m].
-pub fn output(
-    bands: &[Band],
-    parts: Parts,
-    roughness_db: Vec<f64>,
-    distance_m: f64,
-    tavg: f64,
-    vref: f64,
-) -> PlainLineOutput {
+pub fn output(bands: &[Band], parts: Parts, roughness_db: Vec<f64>, distance_m: f64, tavg: f64, vref: f64) -> PlainLineOutput {
     let level = |e: f64| crate::signal::level_db(e.max(1e-300), tavg, vref).max(LEVEL_FLOOR_DB);
     let n = bands.len();
-    let (mut pl, mut pd, mut co, mut tot) = (
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-    );
+    let (mut pl, mut pd, mut co, mut tot) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     for i in 0..n {
-        let (q, c, p) = (
-            parts.quasi_static[i],
-            parts.crossing.get(i).copied().unwrap_or(0.0),
-            parts.plain[i],
-        );
+        let (q, c, p) = (parts.quasi_static[i], parts.crossing.get(i).copied().unwrap_or(0.0), parts.plain[i]);
         pl.push(level(q + p));
         pd.push(level(p));
         co.push(level(q + c));
@@ -394,13 +330,7 @@ pub fn record_share_warning(band_hz: &[f64], fraction: &[f64], energies: &[f64])
         .zip(fraction)
         .zip(energies)
         .filter(|((_, &f), &e)| f < 0.8 && e > 0.01 * total)
-        .map(|((&fc, &f), _)| {
-            format!(
-                "{} Hz ({:.0} %)",
-                crate::signal::Band::containing(fc).label(),
-                100.0 * f
-            )
-        })
+        .map(|((&fc, &f), _)| format!("{} Hz ({:.0} %)", crate::signal::Band::containing(fc).label(), 100.0 * f))
         .collect();
     (!short.is_empty()).then(|| {
         format!(
@@ -415,16 +345,9 @@ pub fn roughness_levels(r: &Roughness, bands: &[Band], speed: f64) -> Vec<f64> {
     bands
         .iter()
         .map(|b| match r {
-            Roughness::Tone {
-                wavelength_m,
-                level_db,
-            } => {
+            Roughness::Tone { wavelength_m, level_db } => {
                 let f0 = speed / wavelength_m;
-                if f0 >= b.lower && f0 < b.upper {
-                    *level_db
-                } else {
-                    LEVEL_FLOOR_DB
-                }
+                if f0 >= b.lower && f0 < b.upper { *level_db } else { LEVEL_FLOOR_DB }
             }
             Roughness::Iso3095Limit { .. } | Roughness::Measured { .. } => {
                 let ms = roughness_psd(r, b.centre, speed) * b.centre * third_octave_width();
@@ -440,11 +363,7 @@ mod tests {
     use crate::scenario::{LongWavelength, Scenario};
 
     fn iso() -> Roughness {
-        Roughness::Iso3095Limit {
-            level_offset_db: 0.0,
-            wheel_offset_db: None,
-            long_wavelength: LongWavelength::default(),
-        }
+        Roughness::Iso3095Limit { level_offset_db: 0.0, wheel_offset_db: None, long_wavelength: LongWavelength::default() }
     }
 
     /// The spectrum reproduces the ISO table at its wavelengths, and beyond 0.4 m the band mean
@@ -453,17 +372,13 @@ mod tests {
     #[test]
     fn spectrum_follows_the_iso_table_and_the_track_irregularity_psd() {
         for (lambda, l) in ISO3095_WAVELENGTHS_M.into_iter().zip(ISO3095_LIMIT_DB) {
-            assert!(
-                (iso3095_limit_db(lambda).unwrap() - l).abs() < 1e-12,
-                "{lambda}"
-            );
+            assert!((iso3095_limit_db(lambda).unwrap() - l).abs() < 1e-12, "{lambda}");
         }
         assert!(iso3095_limit_db(0.5).is_none() && iso3095_limit_db(0.003).is_none());
         // 0.1 m at 10 m/s is 100 Hz: the band mean square over the band's width in frequency.
         let r = iso();
         let band = crate::signal::Band::new(20);
-        let ms =
-            roughness_psd(&r, band.centre, band.centre * 0.1) * band.centre * third_octave_width();
+        let ms = roughness_psd(&r, band.centre, band.centre * 0.1) * band.centre * third_octave_width();
         assert!((10.0 * (ms / 1e-12).log10() - 4.9).abs() < 1e-9);
         let lw = LongWavelength::default();
         let prim = |w: f64| {
@@ -475,14 +390,9 @@ mod tests {
             let b = crate::signal::Band::new(n);
             let m = 20000;
             let h = (b.upper - b.lower) / m as f64;
-            let num: f64 = (0..m)
-                .map(|i| roughness_psd(&r, b.lower + h * (i as f64 + 0.5), c) * h)
-                .sum();
+            let num: f64 = (0..m).map(|i| roughness_psd(&r, b.lower + h * (i as f64 + 0.5), c) * h).sum();
             let exact = prim(2.0 * PI * b.upper / c) - prim(2.0 * PI * b.lower / c);
-            assert!(
-                c / b.upper > 0.4 && (num / exact - 1.0).abs() < 1e-8,
-                "band {n}: {num} vs {exact}"
-            );
+            assert!(c / b.upper > 0.4 && (num / exact - 1.0).abs() < 1e-8, "band {n}: {num} vs {exact}");
         }
     }
 
@@ -502,9 +412,7 @@ mod tests {
             let k = sol.receiver_line_products(&deltas);
             let (half, dx) = (400.0, 0.05);
             let n = (2.0 * half / dx) as usize;
-            let h: Vec<(C, C)> = (0..=n + (19.0 / dx) as usize)
-                .map(|q| sol.receiver(-half + q as f64 * dx))
-                .collect();
+            let h: Vec<(C, C)> = (0..=n + (19.0 / dx) as usize).map(|q| sol.receiver(-half + q as f64 * dx)).collect();
             for (di, &d) in deltas.iter().enumerate() {
                 let shift = (d / dx).round() as usize;
                 let mut direct = [C::default(); 3];
@@ -520,13 +428,7 @@ mod tests {
                 for m in 0..3 {
                     let err = (k[di][m] - direct[m]).norm() / scale;
                     worst = worst.max(err);
-                    assert!(
-                        err < 1e-3,
-                        "{:.1} Hz, Δ = {d}, K[{m}]: {} vs {}",
-                        freqs[i],
-                        k[di][m],
-                        direct[m]
-                    );
+                    assert!(err < 1e-3, "{:.1} Hz, Δ = {d}, K[{m}]: {} vs {}", freqs[i], k[di][m], direct[m]);
                 }
             }
         }
@@ -539,28 +441,12 @@ mod tests {
     #[test]
     fn wheel_and_level_offsets_act_where_stated() {
         let rail = iso();
-        let wheel = Roughness::Iso3095Limit {
-            level_offset_db: 0.0,
-            wheel_offset_db: Some(0.0),
-            long_wavelength: LongWavelength::default(),
-        };
-        let up = Roughness::Iso3095Limit {
-            level_offset_db: 5.0,
-            wheel_offset_db: None,
-            long_wavelength: LongWavelength::default(),
-        };
+        let wheel = Roughness::Iso3095Limit { level_offset_db: 0.0, wheel_offset_db: Some(0.0), long_wavelength: LongWavelength::default() };
+        let up = Roughness::Iso3095Limit { level_offset_db: 5.0, wheel_offset_db: None, long_wavelength: LongWavelength::default() };
         let c = 22.0;
         for f in [10.0, 40.0, 60.0, 100.0, 200.0] {
-            let (a, b, u) = (
-                roughness_psd(&rail, f, c),
-                roughness_psd(&wheel, f, c),
-                roughness_psd(&up, f, c),
-            );
-            let expect = if c / f <= 0.4 {
-                10.0 * 2f64.log10()
-            } else {
-                0.0
-            };
+            let (a, b, u) = (roughness_psd(&rail, f, c), roughness_psd(&wheel, f, c), roughness_psd(&up, f, c));
+            let expect = if c / f <= 0.4 { 10.0 * 2f64.log10() } else { 0.0 };
             assert!((10.0 * (b / a).log10() - expect).abs() < 1e-12, "{f} Hz");
             assert!((10.0 * (u / a).log10() - 5.0).abs() < 1e-12);
         }
@@ -572,13 +458,7 @@ mod tests {
     #[test]
     fn a_measured_spectrum_reads_from_csv_and_equals_the_iso_limit_written_as_one() {
         let csv: String = std::iter::once("wavelength [m]; level [dB re 1 µm]".to_string())
-            .chain(
-                ISO3095_WAVELENGTHS_M
-                    .iter()
-                    .zip(ISO3095_LIMIT_DB)
-                    .rev()
-                    .map(|(w, l)| format!("{w};{l}").replace('.', ",")),
-            )
+            .chain(ISO3095_WAVELENGTHS_M.iter().zip(ISO3095_LIMIT_DB).rev().map(|(w, l)| format!("{w};{l}").replace('.', ",")))
             .collect::<Vec<_>>()
             .join("\n");
         let r = crate::scenario::uploads::read_roughness_csv(&csv).unwrap();
@@ -591,38 +471,13 @@ mod tests {
         s.excitation.roughness = Some(r);
         assert!(s.validate().is_empty(), "{:?}", s.validate());
         let bad = crate::scenario::uploads::read_roughness_csv("0.1;2\n0.2;x\n").unwrap_err();
-        assert!(
-            bad.path == "excitation.roughness" && bad.reason.contains("line 2"),
-            "{bad:?}"
-        );
-        s.excitation.roughness = Some(Roughness::Measured {
-            wavelengths_m: vec![0.1, 0.2],
-            levels_db: vec![0.0, 1.0],
-            long_wavelength: LongWavelength::default(),
-        });
-        assert!(s.validate().iter().any(
-            |e| e.path == "excitation.roughness.wavelengths_m" && e.reason.contains("decrease")
-        ));
-        s.excitation.roughness = Some(Roughness::Measured {
-            wavelengths_m: vec![0.2, 0.1],
-            levels_db: vec![0.0, 100.0],
-            long_wavelength: LongWavelength::default(),
-        });
-        assert!(
-            s.validate()
-                .iter()
-                .any(|e| e.path == "excitation.roughness.levels_db[1]"),
-            "{:?}",
-            s.validate()
-        );
-        s.excitation.roughness = Some(Roughness::Measured {
-            wavelengths_m: vec![0.2],
-            levels_db: vec![0.0],
-            long_wavelength: LongWavelength::default(),
-        });
-        assert!(s.validate().iter().any(
-            |e| e.path == "excitation.roughness.wavelengths_m" && e.reason.contains("2 to 200")
-        ));
+        assert!(bad.path == "excitation.roughness" && bad.reason.contains("line 2"), "{bad:?}");
+        s.excitation.roughness = Some(Roughness::Measured { wavelengths_m: vec![0.1, 0.2], levels_db: vec![0.0, 1.0], long_wavelength: LongWavelength::default() });
+        assert!(s.validate().iter().any(|e| e.path == "excitation.roughness.wavelengths_m" && e.reason.contains("decrease")));
+        s.excitation.roughness = Some(Roughness::Measured { wavelengths_m: vec![0.2, 0.1], levels_db: vec![0.0, 100.0], long_wavelength: LongWavelength::default() });
+        assert!(s.validate().iter().any(|e| e.path == "excitation.roughness.levels_db[1]"), "{:?}", s.validate());
+        s.excitation.roughness = Some(Roughness::Measured { wavelengths_m: vec![0.2], levels_db: vec![0.0], long_wavelength: LongWavelength::default() });
+        assert!(s.validate().iter().any(|e| e.path == "excitation.roughness.wavelengths_m" && e.reason.contains("2 to 200")));
     }
 
     /// Without roughness nothing changes: no `excitation` in the scenario's JSON, no `plain_line`
@@ -646,10 +501,7 @@ mod tests {
         assert_eq!(p.total_db, g.total_db);
         let mut worst: f64 = 0.0;
         for i in 0..p.band_hz.len() {
-            let sum = 10.0
-                * (10f64.powf(p.crossing_only_db[i] / 10.0)
-                    + 10f64.powf(p.plain_line_dynamic_db[i] / 10.0))
-                .log10();
+            let sum = 10.0 * (10f64.powf(p.crossing_only_db[i] / 10.0) + 10f64.powf(p.plain_line_dynamic_db[i] / 10.0)).log10();
             worst = worst.max((sum - g.total_db[i]).abs());
             assert!((p.crossing_excess_db[i] - (p.total_db[i] - p.plain_line_db[i])).abs() < 1e-12);
             assert!(p.plain_line_db[i] >= g.quasi_static_db[i] - 1e-9);
@@ -661,24 +513,13 @@ mod tests {
         let h = g.time_history.as_ref().unwrap();
         assert_eq!(h.plain_line_m_per_s.len(), h.t_s.len());
         assert_eq!(h.t_s, g0.time_history.as_ref().unwrap().t_s);
-        let (a0, a) = (
-            without.assessment.as_ref().unwrap(),
-            with.assessment.as_ref().unwrap(),
-        );
+        let (a0, a) = (without.assessment.as_ref().unwrap(), with.assessment.as_ref().unwrap());
         assert_eq!(p.metrics.len(), crate::assessment::METRICS.len());
         for m in &p.metrics {
             assert_eq!(m.crossing_only, a0.value(&m.key).unwrap(), "{}", m.key);
             assert_eq!(m.both, a.value(&m.key).unwrap(), "{}", m.key);
-            assert!(
-                m.plain_line > 0.0 || m.key.starts_with("din4150_kb_ftr"),
-                "{}: {}",
-                m.key,
-                m.plain_line
-            );
+            assert!(m.plain_line > 0.0 || m.key.starts_with("din4150_kb_ftr"), "{}: {}", m.key, m.plain_line);
         }
-        assert!(!with
-            .warnings
-            .iter()
-            .any(|w| w.message.contains("band levels only")));
+        assert!(!with.warnings.iter().any(|w| w.message.contains("band levels only")));
     }
 }

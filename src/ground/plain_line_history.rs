@@ -65,11 +65,7 @@ impl AlongTrackPower {
     pub fn compute(t: &GroundTransfer, kernels: &LineKernels, distance_m: f64, x_max: f64) -> Self {
         let x_m = Self::nodes(distance_m, x_max);
         let sols: Vec<_> = t.receiver_solutions().collect();
-        let power = |i: usize, xs: &[f64], row: &mut [f64], m: f64| {
-            sols[i].receiver_along(xs, |q, (h1, h2)| {
-                row[q] += (h1.norm_sqr() + h2.norm_sqr()) / m
-            })
-        };
+        let power = |i: usize, xs: &[f64], row: &mut [f64], m: f64| sols[i].receiver_along(xs, |q, (h1, h2)| row[q] += (h1.norm_sqr() + h2.norm_sqr()) / m);
         Self::with_power(t, x_m, power, |i| kernels.line_integral(i))
     }
 
@@ -78,11 +74,7 @@ impl AlongTrackPower {
         let near = (2.0 * distance_m).max(20.0);
         let mut x_m = vec![0.0];
         while let Some(&x) = x_m.last().filter(|&&x| x < x_max) {
-            x_m.push(if x < near {
-                x + NEAR_STEP_M
-            } else {
-                x * FAR_RATIO
-            });
+            x_m.push(if x < near { x + NEAR_STEP_M } else { x * FAR_RATIO });
         }
         x_m
     }
@@ -95,21 +87,11 @@ impl AlongTrackPower {
         t.bands
             .iter()
             .map(|b| {
-                let inside: Vec<usize> = (0..freqs.len())
-                    .filter(|&i| freqs[i] >= b.lower && freqs[i] < b.upper)
-                    .collect();
-                let mut members: Vec<usize> = (0..BAND_SAMPLES.min(inside.len()))
-                    .map(|q| {
-                        inside[(2 * q + 1) * inside.len() / (2 * BAND_SAMPLES.min(inside.len()))]
-                    })
-                    .collect();
+                let inside: Vec<usize> = (0..freqs.len()).filter(|&i| freqs[i] >= b.lower && freqs[i] < b.upper).collect();
+                let mut members: Vec<usize> = (0..BAND_SAMPLES.min(inside.len())).map(|q| inside[(2 * q + 1) * inside.len() / (2 * BAND_SAMPLES.min(inside.len()))]).collect();
                 if members.is_empty() && !freqs.is_empty() {
                     let (i, x) = t.receiver_grid.locate(b.centre);
-                    members.push(if x < 0.5 {
-                        i
-                    } else {
-                        (i + 1).min(freqs.len() - 1)
-                    });
+                    members.push(if x < 0.5 { i } else { (i + 1).min(freqs.len() - 1) });
                 }
                 members
             })
@@ -119,17 +101,9 @@ impl AlongTrackPower {
     /// On the nodes `x_m`, from |H_1|² + |H_2|² of receiver-grid frequency i at the nodes, which
     /// `power(i, x_m, row, m)` adds into the band's row divided by its m members, and its line
     /// integral K_11(0) + K_22(0), `line(i)` (a map gives its distance's).
-    pub fn with_power(
-        t: &GroundTransfer,
-        x_m: Vec<f64>,
-        mut power: impl FnMut(usize, &[f64], &mut [f64], f64),
-        line: impl Fn(usize) -> f64,
-    ) -> Self {
+    pub fn with_power(t: &GroundTransfer, x_m: Vec<f64>, mut power: impl FnMut(usize, &[f64], &mut [f64], f64), line: impl Fn(usize) -> f64) -> Self {
         let members = Self::band_members(t);
-        let (mut out, mut line_integral) = (
-            Vec::with_capacity(members.len()),
-            Vec::with_capacity(members.len()),
-        );
+        let (mut out, mut line_integral) = (Vec::with_capacity(members.len()), Vec::with_capacity(members.len()));
         for members in &members {
             let m = members.len().max(1) as f64;
             let mut p = vec![0.0; x_m.len()];
@@ -141,11 +115,7 @@ impl AlongTrackPower {
             out.push(p);
             line_integral.push(k);
         }
-        Self {
-            x_m,
-            power: out,
-            line_integral,
-        }
+        Self { x_m, power: out, line_integral }
     }
 
     /// h_b(X), linear between the nodes, 0 beyond the last.
@@ -156,22 +126,13 @@ impl AlongTrackPower {
             return 0.0;
         }
         let i = crate::interp::interval(xs, x);
-        crate::interp::lerp(
-            self.power[band][i],
-            self.power[band][i + 1],
-            crate::interp::fraction(xs, i, x),
-        )
+        crate::interp::lerp(self.power[band][i], self.power[band][i + 1], crate::interp::fraction(xs, i, x))
     }
 
     /// ∫_{−x_max}^{x_max} h_b dX on the nodes (trapezoids) [m³/N²].
     pub fn node_integral(&self, band: usize) -> f64 {
         let p = &self.power[band];
-        2.0 * self
-            .x_m
-            .windows(2)
-            .zip(p.windows(2))
-            .map(|(x, y)| 0.5 * (y[0] + y[1]) * (x[1] - x[0]))
-            .sum::<f64>()
+        2.0 * self.x_m.windows(2).zip(p.windows(2)).map(|(x, y)| 0.5 * (y[0] + y[1]) * (x[1] - x[0])).sum::<f64>()
     }
 }
 
@@ -188,9 +149,7 @@ impl Passage<'_> {
     /// The largest |X| = |c t − a_j − x_r| over the record [t_first, t_last].
     pub fn reach(&self, t_first: f64, t_last: f64) -> f64 {
         let a_max = self.offsets.iter().copied().fold(0.0, f64::max);
-        (self.speed * t_first - a_max - self.along_track)
-            .abs()
-            .max((self.speed * t_last - self.along_track).abs())
+        (self.speed * t_first - a_max - self.along_track).abs().max((self.speed * t_last - self.along_track).abs())
     }
 }
 
@@ -207,14 +166,7 @@ pub struct PlainLineSignal {
 
 /// The plain line's velocity and acceleration on the record (t_0, Δt, N) with band energies
 /// `energies` [m²/s] in `bands` (those of `power`), phases from `seed`.
-pub fn synthesize(
-    power: &AlongTrackPower,
-    bands: &[Band],
-    energies: &[f64],
-    passage: Passage,
-    (t0, dt, n): (f64, f64, usize),
-    seed: u64,
-) -> PlainLineSignal {
+pub fn synthesize(power: &AlongTrackPower, bands: &[Band], energies: &[f64], passage: Passage, (t0, dt, n): (f64, f64, usize), seed: u64) -> PlainLineSignal {
     let mut rng = rand_xoshiro::Xoshiro256StarStar::seed_from_u64(seed);
     let df = 1.0 / (n as f64 * dt);
     let step = ((ENVELOPE_STEP_M / (passage.speed * dt)).floor() as usize).max(1);
@@ -225,47 +177,20 @@ pub fn synthesize(
     let mut in_record_fraction = vec![0.0; bands.len()];
     let envelopes: Vec<Vec<f64>> = (0..bands.len())
         .map(|b| {
-            let envelope: Vec<f64> = (0..n / step + 2)
-                .map(|q| {
-                    passage
-                        .offsets
-                        .iter()
-                        .map(|a| {
-                            power.at(
-                                b,
-                                passage.speed * (t0 + (q * step) as f64 * dt)
-                                    - a
-                                    - passage.along_track,
-                            )
-                        })
-                        .sum()
-                })
-                .collect();
-            let covered: f64 = envelope.iter().take(n.div_ceil(step)).sum::<f64>()
-                * step as f64
-                * dt
-                * passage.speed;
-            in_record_fraction[b] = if power.line_integral[b] > 0.0 {
-                covered / (wheelsets * power.line_integral[b])
-            } else {
-                0.0
-            };
+            let envelope: Vec<f64> =
+                (0..n / step + 2).map(|q| passage.offsets.iter().map(|a| power.at(b, passage.speed * (t0 + (q * step) as f64 * dt) - a - passage.along_track)).sum()).collect();
+            let covered: f64 = envelope.iter().take(n.div_ceil(step)).sum::<f64>() * step as f64 * dt * passage.speed;
+            in_record_fraction[b] = if power.line_integral[b] > 0.0 { covered / (wheelsets * power.line_integral[b]) } else { 0.0 };
             envelope
         })
         .collect();
     // The bands with energy, two at a time through one inverse FFT: both noises are real, so they
     // come out as its real and imaginary parts (each band's phases drawn in band order as before).
-    let active: Vec<usize> = (0..bands.len())
-        .filter(|&b| energies.get(b).is_some_and(|&e| e > 0.0))
-        .collect();
+    let active: Vec<usize> = (0..bands.len()).filter(|&b| energies.get(b).is_some_and(|&e| e > 0.0)).collect();
     for pair in active.chunks(2) {
         buf.fill(C::default());
         for (slot, &b) in pair.iter().enumerate() {
-            let unit = if slot == 0 {
-                C::new(1.0, 0.0)
-            } else {
-                C::new(0.0, 1.0)
-            };
+            let unit = if slot == 0 { C::new(1.0, 0.0) } else { C::new(0.0, 1.0) };
             let (k_lo, k_hi) = bin_range(&bands[b], df, n);
             for k in k_lo..=k_hi {
                 let w = overlap(&bands[b], k, df);
@@ -287,11 +212,7 @@ pub fn synthesize(
         let mut e = [0.0; 2];
         for (i, z) in buf.iter_mut().enumerate() {
             z.re *= envelope(0, i);
-            z.im = if pair.len() == 2 {
-                z.im * envelope(1, i)
-            } else {
-                0.0
-            };
+            z.im = if pair.len() == 2 { z.im * envelope(1, i) } else { 0.0 };
             e[0] += z.re * z.re;
             e[1] += z.im * z.im;
         }
@@ -305,17 +226,8 @@ pub fn synthesize(
     }
     // The record's spectrum, cleared outside the ground bands and rescaled to E_b.
     forward_dft_in_place(&mut sum);
-    let mut spec = Spectrum {
-        df,
-        values: sum[..=n / 2].iter().map(|z| z * dt).collect(),
-    };
-    let band_of: Vec<Option<usize>> = (0..spec.values.len())
-        .map(|k| {
-            bands
-                .iter()
-                .position(|b| spec.frequency(k) >= b.lower && spec.frequency(k) < b.upper)
-        })
-        .collect();
+    let mut spec = Spectrum { df, values: sum[..=n / 2].iter().map(|z| z * dt).collect() };
+    let band_of: Vec<Option<usize>> = (0..spec.values.len()).map(|k| bands.iter().position(|b| spec.frequency(k) >= b.lower && spec.frequency(k) < b.upper)).collect();
     for (v, b) in spec.values.iter_mut().zip(&band_of) {
         if b.is_none() {
             *v = C::default();
@@ -325,11 +237,7 @@ pub fn synthesize(
     for _ in 0..RESCALE_PASSES {
         for ((g, band), &target) in gain.iter_mut().zip(bands).zip(energies) {
             let got = band_energy(&spec, band);
-            *g = if got > 0.0 {
-                (target / got).sqrt()
-            } else {
-                0.0
-            };
+            *g = if got > 0.0 { (target / got).sqrt() } else { 0.0 };
         }
         for (v, b) in spec.values.iter_mut().zip(&band_of) {
             if let Some(b) = b {
@@ -344,11 +252,7 @@ pub fn synthesize(
         }
     }
     invert(&mut buf, df);
-    PlainLineSignal {
-        velocity: buf.iter().map(|z| z.re).collect(),
-        acceleration: buf.iter().map(|z| z.im).collect(),
-        in_record_fraction,
-    }
+    PlainLineSignal { velocity: buf.iter().map(|z| z.re).collect(), acceleration: buf.iter().map(|z| z.im).collect(), in_record_fraction }
 }
 
 /// The bins k (0 < k < N/2) that overlap the band.
@@ -372,19 +276,9 @@ fn uniform(rng: &mut rand_xoshiro::Xoshiro256StarStar) -> f64 {
 /// Adds the plain line to a receiver record: `plain_line_m_per_s`, and into the velocity and the
 /// acceleration (the record becomes the whole excitation). Returns the record's share of the line
 /// integral per band.
-pub fn add_to(
-    h: &mut TimeHistory,
-    t: &GroundTransfer,
-    kernels: &LineKernels,
-    passage: Passage,
-    distance_m: f64,
-    energies: &[f64],
-    seed: u64,
-) -> Vec<f64> {
+pub fn add_to(h: &mut TimeHistory, t: &GroundTransfer, kernels: &LineKernels, passage: Passage, distance_m: f64, energies: &[f64], seed: u64) -> Vec<f64> {
     let (n, dt) = (h.t_s.len(), h.dt());
-    let (Some(&first), Some(&last)) = (h.t_s.first(), h.t_s.last()) else {
-        return Vec::new();
-    };
+    let (Some(&first), Some(&last)) = (h.t_s.first(), h.t_s.last()) else { return Vec::new() };
     if n < 4 || !(dt > 0.0) {
         return Vec::new();
     }
@@ -394,25 +288,10 @@ pub fn add_to(
 
 /// [`add_to`] with the along-track power given (a map's, one per distance); an empty share when
 /// the power's nodes do not reach the record's farthest wheelset.
-pub fn add_with(
-    h: &mut TimeHistory,
-    power: &AlongTrackPower,
-    bands: &[Band],
-    passage: Passage,
-    energies: &[f64],
-    seed: u64,
-) -> Vec<f64> {
+pub fn add_with(h: &mut TimeHistory, power: &AlongTrackPower, bands: &[Band], passage: Passage, energies: &[f64], seed: u64) -> Vec<f64> {
     let (n, dt) = (h.t_s.len(), h.dt());
-    let (Some(&first), Some(&last)) = (h.t_s.first(), h.t_s.last()) else {
-        return Vec::new();
-    };
-    if n < 4
-        || !(dt > 0.0)
-        || power
-            .x_m
-            .last()
-            .is_none_or(|&x| x < passage.reach(first, last))
-    {
+    let (Some(&first), Some(&last)) = (h.t_s.first(), h.t_s.last()) else { return Vec::new() };
+    if n < 4 || !(dt > 0.0) || power.x_m.last().is_none_or(|&x| x < passage.reach(first, last)) {
         return Vec::new();
     }
     let pl = synthesize(power, bands, energies, passage, (first, dt, n), seed);
@@ -438,63 +317,30 @@ mod tests {
         let x_m: Vec<f64> = (0..=40).map(|i| i as f64 * 0.5).collect();
         let bands: Vec<Band> = (14..17).map(Band::new).collect();
         let mut power = AlongTrackPower {
-            power: bands
-                .iter()
-                .map(|_| {
-                    x_m.iter()
-                        .map(|&x| if x <= 10.0 { 1.0 } else { 0.0 })
-                        .collect()
-                })
-                .collect(),
+            power: bands.iter().map(|_| x_m.iter().map(|&x| if x <= 10.0 { 1.0 } else { 0.0 }).collect()).collect(),
             x_m,
             line_integral: Vec::new(),
         };
         // 20.5 m: linear to 0 at the next node.
         power.line_integral = (0..3).map(|b| power.node_integral(b)).collect();
-        let passage = Passage {
-            offsets: &[0.0, 2.5],
-            speed: 20.0,
-            along_track: 0.0,
-        };
+        let passage = Passage { offsets: &[0.0, 2.5], speed: 20.0, along_track: 0.0 };
         let (t0, dt, n) = (-4.0, 1.0 / 1000.0, 8000);
         let energies = [1e-8, 4e-8, 2e-8];
         let a = synthesize(&power, &bands, &energies, passage, (t0, dt, n), SEED);
         let sp = crate::signal::fft::spectrum(&a.velocity, dt, n);
         for (b, &e) in bands.iter().zip(&energies) {
             let got = band_energy(&sp, b);
-            assert!(
-                (10.0 * (got / e).log10()).abs() < 0.01,
-                "band {}: {got} vs {e}",
-                b.label()
-            );
+            assert!((10.0 * (got / e).log10()).abs() < 0.01, "band {}: {got} vs {e}", b.label());
         }
         // The passage: wheelsets within 10 m of the receiver for t in (−0.5, 0.625) s.
-        let energy = |lo: f64, hi: f64| {
-            a.velocity
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| (lo..hi).contains(&(t0 + *i as f64 * dt)))
-                .map(|(_, v)| v * v)
-                .sum::<f64>()
-        };
+        let energy = |lo: f64, hi: f64| a.velocity.iter().enumerate().filter(|(i, _)| (lo..hi).contains(&(t0 + *i as f64 * dt))).map(|(_, v)| v * v).sum::<f64>();
         let inside = energy(-0.5, 0.625);
         let outside = energy(-4.0, -1.0) + energy(1.2, 4.0);
         // (A rectangular envelope rings a little once band-limited.)
-        assert!(
-            outside < 5e-3 * inside,
-            "outside {outside} vs inside {inside}"
-        );
-        assert!(
-            a.in_record_fraction.iter().all(|f| (f - 1.0).abs() < 0.02),
-            "{:?}",
-            a.in_record_fraction
-        );
+        assert!(outside < 5e-3 * inside, "outside {outside} vs inside {inside}");
+        assert!(a.in_record_fraction.iter().all(|f| (f - 1.0).abs() < 0.02), "{:?}", a.in_record_fraction);
         let again = synthesize(&power, &bands, &energies, passage, (t0, dt, n), SEED);
-        assert!(a
-            .velocity
-            .iter()
-            .zip(&again.velocity)
-            .all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.velocity.iter().zip(&again.velocity).all(|(x, y)| x.to_bits() == y.to_bits()));
         let other = synthesize(&power, &bands, &energies, passage, (t0, dt, n), SEED + 1);
         assert!(a.velocity != other.velocity);
         let so = crate::signal::fft::spectrum(&other.velocity, dt, n);
@@ -503,11 +349,7 @@ mod tests {
         }
         // The acceleration is the velocity's derivative (central differences, O(Δt²) at ≤ 63 Hz).
         let peak = a.acceleration.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let worst = (1..n - 1)
-            .map(|i| {
-                (a.acceleration[i] - (a.velocity[i + 1] - a.velocity[i - 1]) / (2.0 * dt)).abs()
-            })
-            .fold(0.0, f64::max);
+        let worst = (1..n - 1).map(|i| (a.acceleration[i] - (a.velocity[i + 1] - a.velocity[i - 1]) / (2.0 * dt)).abs()).fold(0.0, f64::max);
         assert!(worst < 0.02 * peak, "{worst} vs {peak}");
     }
 

@@ -60,17 +60,9 @@ pub fn gzz_at(soil: &LayeredSoil, f_hz: f64, ks: &[f64]) -> Result<Vec<C>, Chain
     ks.iter()
         .map(|&k| {
             if !(k.is_finite() && k >= 0.0) {
-                return Err(ChainError::stage(
-                    "ground",
-                    format!("wavenumber {k} must be finite and ≥ 0"),
-                ));
+                return Err(ChainError::stage("ground", format!("wavenumber {k} must be finite and ≥ 0")));
             }
-            soil.gzz(k, omega).ok_or_else(|| {
-                ChainError::stage(
-                    "ground",
-                    format!("G_zz is singular at k = {k}, f = {f_hz} Hz"),
-                )
-            })
+            soil.gzz(k, omega).ok_or_else(|| ChainError::stage("ground", format!("G_zz is singular at k = {k}, f = {f_hz} Hz")))
         })
         .collect()
 }
@@ -86,10 +78,7 @@ pub struct HankelSettings {
 
 impl Default for HankelSettings {
     fn default() -> Self {
-        Self {
-            relative_step: 0.002,
-            points_per_period: 24.0,
-        }
+        Self { relative_step: 0.002, points_per_period: 24.0 }
     }
 }
 
@@ -97,25 +86,13 @@ impl Default for HankelSettings {
 /// harmonic point load at frequency `f_hz` > 0. The static-like 1/k part of G_zz is transformed in
 /// closed form (A/(2π r)); the remainder by the trapezoid rule on a uniform k grid that resolves both
 /// J0(kr) and the soil's poles.
-pub fn point_load_displacement(
-    soil: &LayeredSoil,
-    f_hz: f64,
-    rs: &[f64],
-    s: HankelSettings,
-) -> Result<Vec<C>, ChainError> {
+pub fn point_load_displacement(soil: &LayeredSoil, f_hz: f64, rs: &[f64], s: HankelSettings) -> Result<Vec<C>, ChainError> {
     if !(f_hz.is_finite() && f_hz > 0.0) {
-        return Err(ChainError::stage(
-            "ground",
-            format!("frequency {f_hz} Hz must be positive"),
-        ));
+        return Err(ChainError::stage("ground", format!("frequency {f_hz} Hz must be positive")));
     }
     let omega = 2.0 * PI * f_hz;
     let cs = soil.min_shear_speed();
-    let h_min = soil
-        .layers
-        .iter()
-        .map(|(h, _)| *h)
-        .fold(f64::INFINITY, f64::min);
+    let h_min = soil.layers.iter().map(|(h, _)| *h).fold(f64::INFINITY, f64::min);
     let k_end = (30.0 * omega / cs).max(if h_min.is_finite() { 30.0 / h_min } else { 0.0 });
     let spec = NodeSpec {
         fine_start: 0.3 * omega / soil.max_p_speed(),
@@ -128,17 +105,13 @@ pub fn point_load_displacement(
         end: k_end,
         low_intervals: 16,
     };
-    let table = Table::new(spec.nodes(), |k| soil.gzz(k, omega))
-        .ok_or_else(|| ChainError::stage("ground", "G_zz is singular"))?;
+    let table = Table::new(spec.nodes(), |k| soil.gzz(k, omega)).ok_or_else(|| ChainError::stage("ground", "G_zz is singular"))?;
     let (_, a) = table.tail_coefficient();
     let loss = soil.min_loss_factor().max(1e-4);
     let mut out = Vec::with_capacity(rs.len());
     for &r in rs {
         if !(r.is_finite() && r > 0.0) {
-            return Err(ChainError::stage(
-                "ground",
-                format!("distance {r} m must be positive"),
-            ));
+            return Err(ChainError::stage("ground", format!("distance {r} m must be positive")));
         }
         // Step: resolve J0(kr) and the narrowest pole (width ≈ η k_R / 2 at k_R ≈ ω/(0.87 C_s)).
         let pole = 0.5 * loss * omega / cs;
@@ -164,13 +137,7 @@ pub fn point_load_displacement(
 /// A synthetic equivalent roughness for checks and benchmarks (not a model of a crossing): a
 /// symmetric V-shaped dip of depth `depth` [m] and total length 2L [m] met at `speed` [m/s], on the
 /// grid 0, df, … f_max [Hz]: u1(f) = (1/c) R̃(2πf/c), R̃(β) = −depth L sinc²(βL/2) [m s].
-pub fn dip_roughness(
-    depth: f64,
-    half_length: f64,
-    speed: f64,
-    df: f64,
-    f_max: f64,
-) -> crate::roughness::RoughnessOutput {
+pub fn dip_roughness(depth: f64, half_length: f64, speed: f64, df: f64, f_max: f64) -> crate::roughness::RoughnessOutput {
     let n = (f_max / df).max(1.0) as usize;
     let f_hz: Vec<f64> = (0..=n).map(|i| i as f64 * df).collect();
     let u1_m = f_hz
@@ -181,11 +148,7 @@ pub fn dip_roughness(
             C::new(-depth * half_length * s * s / speed, 0.0)
         })
         .collect();
-    crate::roughness::RoughnessOutput {
-        f_hz,
-        u1_m,
-        ..Default::default()
-    }
+    crate::roughness::RoughnessOutput { f_hz, u1_m, ..Default::default() }
 }
 
 /// JSON of `crossvib greens`.
@@ -202,18 +165,10 @@ pub struct GreensProbe {
 
 /// `crossvib greens`: G_zz(k) at `ks` and the point-load surface displacement at `rs` for the soil
 /// of scenario `s` at `f_hz`.
-pub fn greens_probe(
-    s: &crate::scenario::Scenario,
-    f_hz: f64,
-    ks: &[f64],
-    rs: &[f64],
-) -> Result<GreensProbe, ChainError> {
+pub fn greens_probe(s: &crate::scenario::Scenario, f_hz: f64, ks: &[f64], rs: &[f64]) -> Result<GreensProbe, ChainError> {
     let soil = LayeredSoil::from_scenario(&s.soil, s.soil_base)?;
     if !(f_hz.is_finite() && f_hz > 0.0 && f_hz <= 2000.0) {
-        return Err(ChainError::stage(
-            "ground",
-            format!("frequency must be in (0, 2000] Hz (got {f_hz})"),
-        ));
+        return Err(ChainError::stage("ground", format!("frequency must be in (0, 2000] Hz (got {f_hz})")));
     }
     Ok(GreensProbe {
         f_hz,
@@ -231,24 +186,12 @@ mod tests {
     #[test]
     fn bessel_j0_reference_values() {
         // Reference values from mpmath 1.3 (`mpmath.besselj(0, x)`, 17 digits), generated once.
-        for (x, want) in [
-            (0.0, 1.0),
-            (1.0, 0.765_197_686_557_966_6),
-            (2.404_825_557_695_773, 0.0),
-            (5.0, -0.177_596_771_314_338_3),
-            (10.0, -0.245_935_764_451_348_3),
-            (11.9, 0.025_049_441_699_589_64),
-            (12.0, 0.047_689_310_796_833_54),
-            (12.1, 0.069_666_773_606_807_31),
-            (20.0, 0.167_024_664_340_583_1),
-            (100.0, 0.019_985_850_304_223_12),
-        ] {
+        for (x, want) in [(0.0, 1.0), (1.0, 0.765_197_686_557_966_6), (2.404_825_557_695_773, 0.0), (5.0, -0.177_596_771_314_338_3), (10.0, -0.245_935_764_451_348_3), (11.9, 0.025_049_441_699_589_64), (12.0, 0.047_689_310_796_833_54), (12.1, 0.069_666_773_606_807_31), (20.0, 0.167_024_664_340_583_1), (100.0, 0.019_985_850_304_223_12)] {
             let got = bessel_j0(x);
             let tol = 1e-11;
             assert!((got - want).abs() < tol, "J0({x}) = {got}, want {want}");
         }
         // Continuity across the switch at 12.
-        assert!((bessel_j0(12.0 - 1e-9) - bessel_j0(12.0 + 1e-9)).abs() < 1e-9);
-        // slope J1(12) ≈ 0.22
+        assert!((bessel_j0(12.0 - 1e-9) - bessel_j0(12.0 + 1e-9)).abs() < 1e-9); // slope J1(12) ≈ 0.22
     }
 }

@@ -21,10 +21,7 @@
 //!   is not defined by the hybrid method); L = 10 log10(E/(T v_ref²)).
 
 use super::banded::BandedLu;
-use super::energy::{
-    cosine_sum_energy, delayed_sum_energy, difference_terms, polar, DelayedSumWeights, FreqGrid,
-    PolarSeries,
-};
+use super::energy::{cosine_sum_energy, delayed_sum_energy, difference_terms, polar, DelayedSumWeights, FreqGrid, PolarSeries};
 use super::layered::LayeredSoil;
 use super::track::TrackModel;
 use super::transfer::{FrequencySolution, MovingGrid, QuasiStatic, TransferSetup};
@@ -72,10 +69,7 @@ impl GroundTransfer {
     /// [`GroundTransfer::compute`], reporting the fraction of its frequencies solved (0..1).
     /// With a building by the physical method, the solves also make the mean receiver kernel over
     /// its footprint's band across the track ([`super::footprint::band`]), from the same look-ups.
-    pub fn compute_with_progress(
-        s: &Scenario,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<Self, ChainError> {
+    pub fn compute_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Self, ChainError> {
         let d = s.receiver.distance;
         Self::compute_span_with(s, d, d, super::footprint::band(s), progress)
     }
@@ -84,43 +78,21 @@ impl GroundTransfer {
     /// map's): the wavenumbers reach as far as the nearest receiver needs, and the denser receiver
     /// grid starts where the farthest needs it. With near = far = the receiver distance this is
     /// [`GroundTransfer::compute`].
-    pub fn compute_span(
-        s: &Scenario,
-        near: f64,
-        far: f64,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<Self, ChainError> {
+    pub fn compute_span(s: &Scenario, near: f64, far: f64, progress: &mut dyn FnMut(f64)) -> Result<Self, ChainError> {
         Self::compute_span_with(s, near, far, None, progress)
     }
 
     /// [`GroundTransfer::compute_span`] with the band (near, far) [m] of a mean receiver kernel.
-    fn compute_span_with(
-        s: &Scenario,
-        near: f64,
-        far: f64,
-        band: Option<(f64, f64)>,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<Self, ChainError> {
+    fn compute_span_with(s: &Scenario, near: f64, far: f64, band: Option<(f64, f64)>, progress: &mut dyn FnMut(f64)) -> Result<Self, ChainError> {
         let n = &s.numerics.ground;
         // Receiver five surface wavelengths away and more: denser transfer grid from there on.
-        let cs = s
-            .soil
-            .iter()
-            .map(|l| l.shear_wave_speed)
-            .fold(f64::INFINITY, f64::min);
+        let cs = s.soil.iter().map(|l| l.shear_wave_speed).fold(f64::INFINITY, f64::min);
         let Some(grids) = n.frequencies(GroundNumerics::dense_from(cs, far)) else {
-            return Err(ChainError::stage(
-                "ground",
-                "numerics.ground: no one-third-octave band between min_band and max_band",
-            ));
+            return Err(ChainError::stage("ground", "numerics.ground: no one-third-octave band between min_band and max_band"));
         };
         let mut setup = transfer_setup(s)?;
         setup.distance = near;
-        setup.band = band.map(|(near, far)| super::transfer::ReceiverBand {
-            near,
-            far,
-            main_below_hz: grids.dense_from,
-        });
+        setup.band = band.map(|(near, far)| super::transfer::ReceiverBand { near, far, main_below_hz: grids.dense_from });
         let (bands, freqs, own) = (grids.bands.clone(), &grids.main, &grids.receiver_only);
         let total = (freqs.len() + own.len()).max(1) as f64;
         let solutions = solve_each(&setup, freqs, false, &mut |k| progress(k as f64 / total))?;
@@ -133,19 +105,11 @@ impl GroundTransfer {
             }
         }
         let done = freqs.len();
-        for (f, sol) in own.iter().zip(solve_each(&setup, own, true, &mut |k| {
-            progress((done + k) as f64 / total)
-        })?) {
+        for (f, sol) in own.iter().zip(solve_each(&setup, own, true, &mut |k| progress((done + k) as f64 / total))?) {
             rf.push(*f);
             rs.push(Source::Own(Box::new(sol)));
         }
-        Ok(Self {
-            grid: FreqGrid::new(freqs.clone()),
-            bands,
-            solutions,
-            receiver_grid: FreqGrid::new(rf),
-            receiver_solutions: rs,
-        })
+        Ok(Self { grid: FreqGrid::new(freqs.clone()), bands, solutions, receiver_grid: FreqGrid::new(rf), receiver_solutions: rs })
     }
 
     /// The solutions of the receiver grid, in order.
@@ -175,34 +139,21 @@ pub fn transfer_setup(s: &Scenario) -> Result<TransferSetup, ChainError> {
 /// one rail at the transfer functions' frequencies, continued log-uniformly (same ratio) by extra
 /// solutions down to stage 2's first frequency Δf and up to its last, so that nothing is held
 /// constant beyond the ground stage's bands. R_R does not depend on the receiver distance.
-pub fn stage2_rail_receptance(
-    s: &Scenario,
-    t: &GroundTransfer,
-) -> Result<TabulatedReceptance, ChainError> {
+pub fn stage2_rail_receptance(s: &Scenario, t: &GroundTransfer) -> Result<TabulatedReceptance, ChainError> {
     let r = &s.numerics.roughness;
     let n = (r.max_frequency / r.frequency_resolution).floor();
     let (f_lo, f_hi) = (r.frequency_resolution, n * r.frequency_resolution);
     let grid = t.grid.frequencies();
     let (Some(&g0), Some(&g1)) = (grid.first(), grid.last()) else {
-        return Err(ChainError::stage(
-            "ground",
-            "no transfer frequencies for the rail receptance",
-        ));
+        return Err(ChainError::stage("ground", "no transfer frequencies for the rail receptance"));
     };
     let ratio = grid.get(1).map_or(f64::NAN, |g| g / g0);
     if !(ratio > 1.0 && ratio.is_finite() && f_lo > 0.0 && f_hi >= f_lo) {
-        return Err(ChainError::stage(
-            "ground",
-            "rail receptance: frequency grids are degenerate",
-        ));
+        return Err(ChainError::stage("ground", "rail receptance: frequency grids are degenerate"));
     }
     let matrix = |(same, other): (C, C)| Matrix2::new(same, other, other, same);
     let setup = transfer_setup(s)?;
-    let extra = |f: f64| {
-        setup
-            .solve(2.0 * PI * f)
-            .map(|sol| (f, matrix(sol.rail_receptance(0.0))))
-    };
+    let extra = |f: f64| setup.solve(2.0 * PI * f).map(|sol| (f, matrix(sol.rail_receptance(0.0))));
     let mut below = Vec::new();
     let mut f = g0;
     while f > f_lo * (1.0 + 1e-9) {
@@ -215,24 +166,13 @@ pub fn stage2_rail_receptance(
         f = (f * ratio).min(f_hi);
         above.push(f);
     }
-    let mut rows: Vec<(f64, Matrix2)> = below
-        .into_iter()
-        .rev()
-        .map(extra)
-        .collect::<Result<_, _>>()?;
-    rows.extend(
-        grid.iter()
-            .zip(&t.solutions)
-            .map(|(&f, sol)| (f, matrix(sol.rail_receptance(0.0)))),
-    );
+    let mut rows: Vec<(f64, Matrix2)> = below.into_iter().rev().map(extra).collect::<Result<_, _>>()?;
+    rows.extend(grid.iter().zip(&t.solutions).map(|(&f, sol)| (f, matrix(sol.rail_receptance(0.0)))));
     for f in above {
         rows.push(extra(f)?);
     }
     if rows.iter().any(|(_, m)| !m.is_finite()) {
-        return Err(ChainError::stage(
-            "ground",
-            "rail receptance of the track on the ground is not finite",
-        ));
+        return Err(ChainError::stage("ground", "rail receptance of the track on the ground is not finite"));
     }
     let (f_hz, values) = rows.into_iter().unzip();
     Ok(TabulatedReceptance { f_hz, values })
@@ -273,12 +213,7 @@ impl ReceiverPath {
 
     /// From the transfers `h(i, k)` = (rail 1, rail 2) [m/N] on the receiver's side at receiver-grid
     /// frequency i and offset `xs[k]` (from [`ReceiverPath::offsets`], which holds |x_r|).
-    pub fn new(
-        t: &GroundTransfer,
-        xs: Vec<f64>,
-        x_r: f64,
-        mut h: impl FnMut(usize, usize) -> (C, C),
-    ) -> Result<Self, ChainError> {
+    pub fn new(t: &GroundTransfer, xs: Vec<f64>, x_r: f64, mut h: impl FnMut(usize, usize) -> (C, C)) -> Result<Self, ChainError> {
         Self::with_polar(t, xs, x_r, |i, k| {
             let (h1, h2) = h(i, k);
             (h1, [polar(h1), polar(h2)])
@@ -288,15 +223,8 @@ impl ReceiverPath {
     /// [`ReceiverPath::new`] from each transfer's polar form (ln|h|, arg h) of (rail 1, rail 2), with
     /// rail 1's value: the ratios to H_ref are differences of logarithms and phases, so a caller
     /// whose paths share transfers (a map's) takes the logarithms and phases once for all.
-    pub fn with_polar(
-        t: &GroundTransfer,
-        xs: Vec<f64>,
-        x_r: f64,
-        mut h: impl FnMut(usize, usize) -> (C, [(f64, f64); 2]),
-    ) -> Result<Self, ChainError> {
-        let k_ref = index_of(&xs, x_r.abs()).ok_or_else(|| {
-            ChainError::stage("ground", "receiver offsets do not hold the receiver")
-        })?;
+    pub fn with_polar(t: &GroundTransfer, xs: Vec<f64>, x_r: f64, mut h: impl FnMut(usize, usize) -> (C, [(f64, f64); 2])) -> Result<Self, ChainError> {
+        let k_ref = index_of(&xs, x_r.abs()).ok_or_else(|| ChainError::stage("ground", "receiver offsets do not hold the receiver"))?;
         let nf = t.receiver_grid.frequencies().len();
         let mut h_ref_values = Vec::with_capacity(nf);
         let mut h_ref_polar = Vec::with_capacity(nf);
@@ -304,10 +232,7 @@ impl ReceiverPath {
         for (i, f) in t.receiver_grid.frequencies().iter().enumerate() {
             let (href, [r, _]) = h(i, k_ref);
             if href.norm() == 0.0 || !href.is_finite() {
-                return Err(ChainError::stage(
-                    "ground",
-                    format!("rail-to-receiver transfer vanishes at {f:.2} Hz"),
-                ));
+                return Err(ChainError::stage("ground", format!("rail-to-receiver transfer vanishes at {f:.2} Hz")));
             }
             h_ref_values.push(href);
             h_ref_polar.push(r);
@@ -320,15 +245,7 @@ impl ReceiverPath {
         }
         Ok(Self {
             xs,
-            ratio: parts
-                .into_iter()
-                .map(|[p, q]| {
-                    (
-                        PolarSeries::from_polar(p.into_iter()),
-                        PolarSeries::from_polar(q.into_iter()),
-                    )
-                })
-                .collect(),
+            ratio: parts.into_iter().map(|[p, q]| (PolarSeries::from_polar(p.into_iter()), PolarSeries::from_polar(q.into_iter()))).collect(),
             h_ref: PolarSeries::from_polar(h_ref_polar.into_iter()),
             h_ref_values,
         })
@@ -340,9 +257,7 @@ impl ReceiverPath {
         let xs = Self::offsets(&s.vehicle.axle_offsets(), x_r);
         let sols: Vec<&FrequencySolution> = t.receiver_solutions().collect();
         let offsets = xs.clone();
-        Self::new(t, xs, x_r, |i, k| {
-            on_side(s.receiver.side, sols[i].receiver(offsets[k]))
-        })
+        Self::new(t, xs, x_r, |i, k| on_side(s.receiver.side, sols[i].receiver(offsets[k])))
     }
 
     /// H_ref at the receiver-grid frequencies [m/N].
@@ -384,13 +299,7 @@ impl TrainLayout {
             point_receptance.push([same, other]);
             moving.push(MovingGrid::new(&t.solutions, k, &deltas));
         }
-        Ok(Self {
-            offsets: a,
-            deltas,
-            receiver: ReceiverPath::of_scenario(t, s)?,
-            point_receptance,
-            moving,
-        })
+        Ok(Self { offsets: a, deltas, receiver: ReceiverPath::of_scenario(t, s)?, point_receptance, moving })
     }
 }
 
@@ -428,27 +337,16 @@ impl TrainTransfer {
 
     /// The speed-dependent part on a layout computed for the same transfer functions, axle layout
     /// and receiver position.
-    pub fn with_layout(
-        t: &GroundTransfer,
-        layout: &TrainLayout,
-        s: &Scenario,
-    ) -> Result<Self, ChainError> {
+    pub fn with_layout(t: &GroundTransfer, layout: &TrainLayout, s: &Scenario) -> Result<Self, ChainError> {
         let nf = t.solutions.len();
         if layout.moving.len() != nf {
-            return Err(ChainError::stage(
-                "ground",
-                "train layout and transfer functions disagree on the frequencies",
-            ));
+            return Err(ChainError::stage("ground", "train layout and transfer functions disagree on the frequencies"));
         }
         let deltas = &layout.deltas;
         let mut rail_vals = vec![(Vec::with_capacity(nf), Vec::with_capacity(nf)); deltas.len()];
         let mut quasi_static = Vec::with_capacity(nf);
         for (sol, grid) in t.solutions.iter().zip(&layout.moving) {
-            for (i, (same, other)) in grid
-                .receptances(&t.solutions, s.speed, deltas)
-                .into_iter()
-                .enumerate()
-            {
+            for (i, (same, other)) in grid.receptances(&t.solutions, s.speed, deltas).into_iter().enumerate() {
                 rail_vals[i].0.push(same);
                 rail_vals[i].1.push(other);
             }
@@ -457,10 +355,7 @@ impl TrainTransfer {
         Ok(Self {
             offsets: layout.offsets.clone(),
             deltas: deltas.clone(),
-            rail: rail_vals
-                .iter()
-                .map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q)))
-                .collect(),
+            rail: rail_vals.iter().map(|(p, q)| (PolarSeries::new(p), PolarSeries::new(q))).collect(),
             receiver: layout.receiver.clone(),
             point_receptance: layout.point_receptance.clone(),
             quasi_static,
@@ -478,23 +373,11 @@ pub struct Energies {
 
 /// Quasi-static band energies of the moving axle loads. A band whose value is within 3× of the
 /// estimated quadrature error is replaced by that error's energy (an upper bound) and flagged.
-pub fn quasi_static_energy(
-    t: &GroundTransfer,
-    tt: &TrainTransfer,
-    s: &Scenario,
-) -> (Vec<f64>, Vec<bool>) {
+pub fn quasi_static_energy(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario) -> (Vec<f64>, Vec<bool>) {
     let c = s.speed;
     let p0 = s.static_wheel_load();
-    let mags: Vec<C> = tt
-        .quasi_static
-        .iter()
-        .map(|q| C::new(q.value.norm(), 0.0))
-        .collect();
-    let noise: Vec<C> = tt
-        .quasi_static
-        .iter()
-        .map(|q| C::new(q.noise.max(1e-300), 0.0))
-        .collect();
+    let mags: Vec<C> = tt.quasi_static.iter().map(|q| C::new(q.value.norm(), 0.0)).collect();
+    let noise: Vec<C> = tt.quasi_static.iter().map(|q| C::new(q.noise.max(1e-300), 0.0)).collect();
     let (mag, noi) = (PolarSeries::new(&mags), PolarSeries::new(&noise));
     let tau: Vec<f64> = tt.offsets.iter().map(|a| a / c).collect();
     let terms = difference_terms(&tau);
@@ -504,9 +387,7 @@ pub fn quasi_static_energy(
     let mut flags = Vec::with_capacity(t.bands.len());
     for band in &t.bands {
         let n = (((band.upper - band.lower) / res).ceil() as usize).max(50);
-        let f: Vec<f64> = (0..=n)
-            .map(|i| band.lower + (band.upper - band.lower) * i as f64 / n as f64)
-            .collect();
+        let f: Vec<f64> = (0..=n).map(|i| band.lower + (band.upper - band.lower) * i as f64 / n as f64).collect();
         let locs: Vec<(usize, f64)> = f.iter().map(|&f| t.grid.locate(f)).collect();
         let amp = |series: &PolarSeries| -> Vec<f64> {
             f.iter()
@@ -519,13 +400,7 @@ pub fn quasi_static_energy(
                 .collect()
         };
         let (a, an) = (amp(&mag), amp(&noi));
-        let trap = |y: &[f64]| {
-            2.0 * nw
-                * y.windows(2)
-                    .zip(f.windows(2))
-                    .map(|(y, x)| 0.5 * (y[0] + y[1]) * (x[1] - x[0]))
-                    .sum::<f64>()
-        };
+        let trap = |y: &[f64]| 2.0 * nw * y.windows(2).zip(f.windows(2)).map(|(y, x)| 0.5 * (y[0] + y[1]) * (x[1] - x[0])).sum::<f64>();
         let (e_inc, e_noise) = (trap(&a), trap(&an));
         if e_inc <= 9.0 * e_noise {
             energy.push(e_noise);
@@ -613,12 +488,7 @@ pub fn dynamic_amplitudes_with_progress(
     progress: &mut dyn FnMut(f64),
 ) -> Result<DynamicAmplitudes, ChainError> {
     let forces = contact_forces_with_progress(t, tt, s, input, vehicle, progress)?;
-    Ok(receiver_amplitudes(
-        t,
-        &tt.receiver,
-        s.receiver.along_track,
-        &forces,
-    ))
+    Ok(receiver_amplitudes(t, &tt.receiver, s.receiver.along_track, &forces))
 }
 
 /// The dynamic contact forces of every wheelset caused by the equivalent roughness met at each
@@ -678,35 +548,20 @@ pub fn contact_forces_of(
 ) -> Result<ContactForces, ChainError> {
     let kh = input.contact_stiffness;
     if !(kh.is_finite() && kh > 0.0) {
-        return Err(ChainError::stage(
-            "ground",
-            format!("contact stiffness must be positive (got {kh})"),
-        ));
+        return Err(ChainError::stage("ground", format!("contact stiffness must be positive (got {kh})")));
     }
     let r = input.roughness;
     if r.f_hz.len() != r.u1_m.len() {
-        return Err(ChainError::stage(
-            "ground",
-            "roughness: f_hz and u1_m differ in length",
-        ));
+        return Err(ChainError::stage("ground", "roughness: f_hz and u1_m differ in length"));
     }
     let a = &tt.offsets;
     let nw = a.len();
     let per_vehicle = vehicle.contacts() / 2;
     if per_vehicle == 0 || !nw.is_multiple_of(per_vehicle) {
-        return Err(ChainError::stage(
-            "ground",
-            "vehicle model and train layout disagree on the number of wheelsets",
-        ));
+        return Err(ChainError::stage("ground", "vehicle model and train layout disagree on the number of wheelsets"));
     }
     let tau: Vec<f64> = a.iter().map(|a| a / s.speed).collect();
-    let mut out = ContactForces {
-        f_hz: Vec::new(),
-        forces: Vec::new(),
-        offsets: a.clone(),
-        tau,
-        plain_line: Vec::new(),
-    };
+    let mut out = ContactForces { f_hz: Vec::new(), forces: Vec::new(), offsets: a.clone(), tau, plain_line: Vec::new() };
     let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
         (Some(b0), Some(b1)) => (b0.lower, b1.upper),
         _ => return Ok(out),
@@ -716,11 +571,7 @@ pub fn contact_forces_of(
     for (j, dr) in dj.iter_mut().enumerate() {
         for k in 0..nw {
             let d = a[k] - a[j];
-            dr[k] = if d.abs() <= COUPLING_LENGTH {
-                index_of(&tt.deltas, d)
-            } else {
-                None
-            };
+            dr[k] = if d.abs() <= COUPLING_LENGTH { index_of(&tt.deltas, d) } else { None };
         }
     }
     let n = 2 * nw;
@@ -746,21 +597,14 @@ pub fn contact_forces_of(
             continue;
         }
         if !u1.is_finite() {
-            return Err(ChainError::stage(
-                "ground",
-                format!("equivalent roughness is not finite at {fq} Hz"),
-            ));
+            return Err(ChainError::stage("ground", format!("equivalent roughness is not finite at {fq} Hz")));
         }
         let w = 2.0 * PI * fq;
         let loc = t.grid.locate(fq);
-        let av = vehicle.contact_receptance(w).ok_or_else(|| {
-            ChainError::stage("ground", format!("vehicle receptance undefined at {fq} Hz"))
-        })?;
-        let rail: Vec<(C, C)> = tt
-            .rail
-            .iter()
-            .map(|(p, q)| (p.at(loc), q.at(loc)))
-            .collect();
+        let av = vehicle
+            .contact_receptance(w)
+            .ok_or_else(|| ChainError::stage("ground", format!("vehicle receptance undefined at {fq} Hz")))?;
+        let rail: Vec<(C, C)> = tt.rail.iter().map(|(p, q)| (p.at(loc), q.at(loc))).collect();
         lu.clear();
         for (j, dr) in dj.iter().enumerate() {
             for (k, dk) in dr.iter().enumerate() {
@@ -789,10 +633,7 @@ pub fn contact_forces_of(
             }
         }
         if !lu.factor() {
-            return Err(ChainError::stage(
-                "ground",
-                format!("vehicle–track system is singular at {fq} Hz"),
-            ));
+            return Err(ChainError::stage("ground", format!("vehicle–track system is singular at {fq} Hz")));
         }
         let mut per_k = Vec::with_capacity(nw);
         for k in 0..nw {
@@ -824,12 +665,7 @@ pub fn contact_forces_of(
 
 /// The receiver velocity amplitudes B_k of [`DynamicAmplitudes`] from the contact forces, through
 /// the receiver path of a receiver at `x_r` [m] along the track.
-pub fn receiver_amplitudes(
-    t: &GroundTransfer,
-    path: &ReceiverPath,
-    x_r: f64,
-    forces: &ContactForces,
-) -> DynamicAmplitudes {
+pub fn receiver_amplitudes(t: &GroundTransfer, path: &ReceiverPath, x_r: f64, forces: &ContactForces) -> DynamicAmplitudes {
     PathAtForces::new(t, path, forces).amplitudes(path, x_r, forces)
 }
 
@@ -846,11 +682,7 @@ pub struct PathAtForces {
 impl PathAtForces {
     pub fn new(t: &GroundTransfer, path: &ReceiverPath, forces: &ContactForces) -> Self {
         let nf = forces.f_hz.len();
-        let mut out = Self {
-            href: Vec::with_capacity(nf),
-            phase: Vec::with_capacity(nf),
-            ratios: Vec::with_capacity(nf * path.ratio.len()),
-        };
+        let mut out = Self { href: Vec::with_capacity(nf), phase: Vec::with_capacity(nf), ratios: Vec::with_capacity(nf * path.ratio.len()) };
         for &fq in &forces.f_hz {
             let rloc = t.receiver_grid.locate(fq);
             // |H_ref| in B_k, its phase apart: the energies interpolate B_k linearly between the
@@ -858,35 +690,20 @@ impl PathAtForces {
             let href_c = path.h_ref.at(rloc);
             let href = href_c.norm();
             out.href.push(href);
-            out.phase.push(if href > 0.0 {
-                href_c / href
-            } else {
-                C::new(1.0, 0.0)
-            });
-            out.ratios
-                .extend(path.ratio.iter().map(|(p, q)| (p.at(rloc), q.at(rloc))));
+            out.phase.push(if href > 0.0 { href_c / href } else { C::new(1.0, 0.0) });
+            out.ratios.extend(path.ratio.iter().map(|(p, q)| (p.at(rloc), q.at(rloc))));
         }
         out
     }
 
     /// The amplitudes B_k at a receiver `x_r` [m] on `path` (the path these transfers are of).
-    pub fn amplitudes(
-        &self,
-        path: &ReceiverPath,
-        x_r: f64,
-        forces: &ContactForces,
-    ) -> DynamicAmplitudes {
+    pub fn amplitudes(&self, path: &ReceiverPath, x_r: f64, forces: &ContactForces) -> DynamicAmplitudes {
         let a = &forces.offsets;
         let nw = a.len();
         let nk = path.ratio.len();
         // Index of every pair's receiver offset.
-        let xj: Vec<Vec<usize>> = (0..nw)
-            .map(|j| {
-                (0..nw)
-                    .map(|k| index_of(&path.xs, (x_r - (a[k] - a[j])).abs()).unwrap_or(0))
-                    .collect()
-            })
-            .collect();
+        let xj: Vec<Vec<usize>> =
+            (0..nw).map(|j| (0..nw).map(|k| index_of(&path.xs, (x_r - (a[k] - a[j])).abs()).unwrap_or(0)).collect()).collect();
         let mut b: Vec<Vec<C>> = vec![Vec::with_capacity(forces.f_hz.len()); nw];
         for (fi, (&fq, per_k)) in forces.f_hz.iter().zip(&forces.forces).enumerate() {
             let w = 2.0 * PI * fq;
@@ -900,30 +717,16 @@ impl PathAtForces {
                 b[k].push(C::new(0.0, w) * self.href[fi] * sum);
             }
         }
-        DynamicAmplitudes {
-            f_hz: forces.f_hz.clone(),
-            b,
-            tau: forces.tau.clone(),
-            transfer_phase: self.phase.clone(),
-        }
+        DynamicAmplitudes { f_hz: forces.f_hz.clone(), b, tau: forces.tau.clone(), transfer_phase: self.phase.clone() }
     }
 
     /// B_k of [`PathAtForces::amplitudes`] for the roughness met by wheelset `k` alone, with the
     /// transfer's phase e^{i arg H_ref}: a path need hold only the offsets |x_r − (a_k − a_j)| of
     /// that k (a wheel flat's, `discrete::flat_path_offsets`).
-    pub fn amplitude_of(
-        &self,
-        path: &ReceiverPath,
-        x_r: f64,
-        forces: &ContactForces,
-        k: usize,
-    ) -> (Vec<C>, Vec<C>) {
+    pub fn amplitude_of(&self, path: &ReceiverPath, x_r: f64, forces: &ContactForces, k: usize) -> (Vec<C>, Vec<C>) {
         let a = &forces.offsets;
         let nk = path.ratio.len();
-        let xj: Vec<usize> = a
-            .iter()
-            .map(|aj| index_of(&path.xs, (x_r - (a[k] - aj)).abs()).unwrap_or(0))
-            .collect();
+        let xj: Vec<usize> = a.iter().map(|aj| index_of(&path.xs, (x_r - (a[k] - aj)).abs()).unwrap_or(0)).collect();
         let b = forces
             .f_hz
             .iter()
@@ -932,11 +735,7 @@ impl PathAtForces {
             .map(|(fi, (&fq, per_k))| {
                 let ratios = &self.ratios[fi * nk..(fi + 1) * nk];
                 let column = &per_k[k];
-                let sum: C = xj
-                    .iter()
-                    .enumerate()
-                    .map(|(j, &x)| ratios[x].0 * column[2 * j] + ratios[x].1 * column[2 * j + 1])
-                    .sum();
+                let sum: C = xj.iter().enumerate().map(|(j, &x)| ratios[x].0 * column[2 * j] + ratios[x].1 * column[2 * j + 1]).sum();
                 C::new(0.0, 2.0 * PI * fq) * self.href[fi] * sum
             })
             .collect();
@@ -956,28 +755,16 @@ pub struct ReceptanceTable {
 
 impl ReceptanceTable {
     /// The receptances of `model` at the roughness frequencies `f_hz` [Hz] within the bands of `t`.
-    pub fn new(
-        model: Box<dyn ContactReceptance + Send + Sync>,
-        t: &GroundTransfer,
-        f_hz: &[f64],
-    ) -> Self {
+    pub fn new(model: Box<dyn ContactReceptance + Send + Sync>, t: &GroundTransfer, f_hz: &[f64]) -> Self {
         let (f_lo, f_hi) = match (t.bands.first(), t.bands.last()) {
             (Some(b0), Some(b1)) => (b0.lower, b1.upper),
             _ => (f64::INFINITY, f64::NEG_INFINITY),
         };
-        let mut omega: Vec<f64> = f_hz
-            .iter()
-            .filter(|&&f| f >= f_lo && f <= f_hi)
-            .map(|&f| 2.0 * PI * f)
-            .collect();
+        let mut omega: Vec<f64> = f_hz.iter().filter(|&&f| f >= f_lo && f <= f_hi).map(|&f| 2.0 * PI * f).collect();
         omega.sort_by(f64::total_cmp);
         omega.dedup();
         let values = omega.iter().map(|&w| model.contact_receptance(w)).collect();
-        Self {
-            model,
-            omega,
-            values,
-        }
+        Self { model, omega, values }
     }
 
     /// Whether the table holds exactly the frequencies that [`ReceptanceTable::new`] would take
@@ -987,14 +774,8 @@ impl ReceptanceTable {
             (Some(b0), Some(b1)) => (b0.lower, b1.upper),
             _ => (f64::INFINITY, f64::NEG_INFINITY),
         };
-        let mut it = f_hz
-            .iter()
-            .filter(|&&f| f >= f_lo && f <= f_hi)
-            .map(|&f| 2.0 * PI * f);
-        self.omega
-            .iter()
-            .all(|&w| it.next().is_some_and(|x| x.to_bits() == w.to_bits()))
-            && it.next().is_none()
+        let mut it = f_hz.iter().filter(|&&f| f >= f_lo && f <= f_hi).map(|&f| 2.0 * PI * f);
+        self.omega.iter().all(|&w| it.next().is_some_and(|x| x.to_bits() == w.to_bits())) && it.next().is_none()
     }
 }
 
@@ -1026,22 +807,13 @@ impl BandLevels {
     pub fn of(e: &Energies, tavg: f64, vref: f64) -> Self {
         let level = |e: f64| crate::signal::level_db(e.max(1e-300), tavg, vref).max(LEVEL_FLOOR_DB);
         let total_db = match &e.dynamic {
-            Some(d) => e
-                .quasi_static
-                .iter()
-                .zip(d)
-                .map(|(q, d)| level(q + d))
-                .collect(),
+            Some(d) => e.quasi_static.iter().zip(d).map(|(q, d)| level(q + d)).collect(),
             None => e.quasi_static.iter().map(|&q| level(q)).collect(),
         };
         Self {
             total_db,
             quasi_static_db: e.quasi_static.iter().map(|&q| level(q)).collect(),
-            dynamic_db: e
-                .dynamic
-                .as_ref()
-                .map(|d| d.iter().map(|&x| level(x)).collect())
-                .unwrap_or_default(),
+            dynamic_db: e.dynamic.as_ref().map(|d| d.iter().map(|&x| level(x)).collect()).unwrap_or_default(),
         }
     }
 }
@@ -1060,10 +832,7 @@ pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies
         dynamic_db: l.dynamic_db,
         reference_m_per_s: vref,
         averaging_time_s: tavg,
-        transfer: Transfer {
-            f_hz: t.receiver_grid.frequencies().to_vec(),
-            displacement_m_per_n: tt.receiver.h_ref_values.clone(),
-        },
+        transfer: Transfer { f_hz: t.receiver_grid.frequencies().to_vec(), displacement_m_per_n: tt.receiver.h_ref_values.clone() },
         rail_receptance_f_hz: t.grid.frequencies().to_vec(),
         quasi_static_below_noise: e.quasi_static_below_noise.clone(),
         rail_receptance_m_per_n: tt.point_receptance.clone(),
@@ -1076,24 +845,9 @@ pub fn output(t: &GroundTransfer, tt: &TrainTransfer, s: &Scenario, e: &Energies
 pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance + Send + Sync>, &'static str) {
     use crate::scenario::VehicleDofs;
     match s.numerics.ground.vehicle {
-        GroundVehicle::Bounce14 => (
-            Box::new(crate::dynamics::VehicleModel::new(
-                &s.vehicle,
-                VehicleDofs::Bounce14,
-            )),
-            "14-DOF vertical vehicle",
-        ),
-        GroundVehicle::Full17 => (
-            Box::new(crate::dynamics::VehicleModel::new(
-                &s.vehicle,
-                VehicleDofs::Full17,
-            )),
-            "17-DOF vertical vehicle",
-        ),
-        GroundVehicle::FreeWheelsets => (
-            Box::new(FreeWheelsets::new(&s.vehicle)),
-            "free wheelsets (suspension neglected)",
-        ),
+        GroundVehicle::Bounce14 => (Box::new(crate::dynamics::VehicleModel::new(&s.vehicle, VehicleDofs::Bounce14)), "14-DOF vertical vehicle"),
+        GroundVehicle::Full17 => (Box::new(crate::dynamics::VehicleModel::new(&s.vehicle, VehicleDofs::Full17)), "17-DOF vertical vehicle"),
+        GroundVehicle::FreeWheelsets => (Box::new(FreeWheelsets::new(&s.vehicle)), "free wheelsets (suspension neglected)"),
     }
 }
 
@@ -1101,28 +855,15 @@ pub fn vehicle_model(s: &Scenario) -> (Box<dyn ContactReceptance + Send + Sync>,
 /// order; `progress` gets how many are done. Natively on rayon threads (a single run's transfer and
 /// a map's span alike), progress at the end; in the browser's worker in turn.
 #[cfg(not(target_arch = "wasm32"))]
-fn solve_each(
-    setup: &TransferSetup,
-    freqs: &[f64],
-    receiver_only: bool,
-    progress: &mut dyn FnMut(usize),
-) -> Result<Vec<FrequencySolution>, ChainError> {
+fn solve_each(setup: &TransferSetup, freqs: &[f64], receiver_only: bool, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrequencySolution>, ChainError> {
     use rayon::prelude::*;
-    let out = freqs
-        .par_iter()
-        .map(|&f| setup.solve_upto(2.0 * PI * f, receiver_only))
-        .collect::<Result<Vec<_>, _>>()?;
+    let out = freqs.par_iter().map(|&f| setup.solve_upto(2.0 * PI * f, receiver_only)).collect::<Result<Vec<_>, _>>()?;
     progress(freqs.len());
     Ok(out)
 }
 
 #[cfg(target_arch = "wasm32")]
-fn solve_each(
-    setup: &TransferSetup,
-    freqs: &[f64],
-    receiver_only: bool,
-    progress: &mut dyn FnMut(usize),
-) -> Result<Vec<FrequencySolution>, ChainError> {
+fn solve_each(setup: &TransferSetup, freqs: &[f64], receiver_only: bool, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrequencySolution>, ChainError> {
     let mut out = Vec::with_capacity(freqs.len());
     for &f in freqs {
         out.push(setup.solve_upto(2.0 * PI * f, receiver_only)?);

@@ -62,43 +62,21 @@ fn tables() -> &'static Tables {
                 im[m] = c;
             }
         }
-        let affine: Vec<(f64, f64)> = (0..PIECES)
-            .map(|j| SERIES_END * PIECE_RATIO.powi(j as i32))
-            .map(|lo| (lo, 2.0 / (lo * (PIECE_RATIO - 1.0))))
-            .collect();
-        let u: Vec<f64> = (0..NODES)
-            .map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / NODES as f64).cos())
-            .collect();
+        let affine: Vec<(f64, f64)> = (0..PIECES).map(|j| SERIES_END * PIECE_RATIO.powi(j as i32)).map(|lo| (lo, 2.0 / (lo * (PIECE_RATIO - 1.0)))).collect();
+        let u: Vec<f64> = (0..NODES).map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / NODES as f64).cos()).collect();
         let cheb = affine
             .iter()
             .map(|&(lo, scale)| {
                 // x = lo + (u + 1)/scale on the piece.
-                let f: Vec<C> = u
-                    .iter()
-                    .map(|&u| e_e1_reference(lo + (u + 1.0) / scale))
-                    .collect();
+                let f: Vec<C> = u.iter().map(|&u| e_e1_reference(lo + (u + 1.0) / scale)).collect();
                 let cheb: [C; NODES] = std::array::from_fn(|k| {
-                    let sum: C = (0..NODES)
-                        .map(|n| {
-                            f[n] * (std::f64::consts::PI * k as f64 * (n as f64 + 0.5)
-                                / NODES as f64)
-                                .cos()
-                        })
-                        .sum();
+                    let sum: C = (0..NODES).map(|n| f[n] * (std::f64::consts::PI * k as f64 * (n as f64 + 0.5) / NODES as f64).cos()).sum();
                     sum * (if k == 0 { 1.0 } else { 2.0 } / NODES as f64)
                 });
                 monomial(&cheb)
             })
             .collect();
-        Tables {
-            re,
-            im,
-            poly: cheb,
-            affine,
-            ln_start: SERIES_END.ln(),
-            ln_ratio: PIECE_RATIO.ln(),
-            end: SERIES_END * PIECE_RATIO.powi(PIECES as i32),
-        }
+        Tables { re, im, poly: cheb, affine, ln_start: SERIES_END.ln(), ln_ratio: PIECE_RATIO.ln(), end: SERIES_END * PIECE_RATIO.powi(PIECES as i32) }
     })
 }
 
@@ -127,11 +105,7 @@ fn monomial(c: &[C; NODES]) -> [C; NODES] {
 
 /// e^{ix}E1(ix) by the reference: the continued fraction below 40, the asymptotic series beyond.
 fn e_e1_reference(x: f64) -> C {
-    if x < ASYMPTOTIC_FROM {
-        continued_fraction(x)
-    } else {
-        asymptotic(x)
-    }
+    if x < ASYMPTOTIC_FROM { continued_fraction(x) } else { asymptotic(x) }
 }
 
 /// Q(x) = ∫_0^x (e^{it} − 1)/t dt (odd in Si, even in Cin: Q(−x) = conj Q(x)).
@@ -175,27 +149,15 @@ pub fn q_with_ln(x: f64, e_ix: C, ln_abs_x: f64) -> C {
         };
         from_e1_ln(ln_a, e_e1, e)
     };
-    if x < 0.0 {
-        v.conj()
-    } else {
-        v
-    }
+    if x < 0.0 { v.conj() } else { v }
 }
 
 /// [`q`] by the reference branches (the tables' source and check).
 pub fn q_reference(x: f64) -> C {
     let a = x.abs();
     let e = crate::signal::cis(a);
-    let v = if a <= SERIES_END {
-        series(a)
-    } else {
-        from_e1(a, e_e1_reference(a), e)
-    };
-    if x < 0.0 {
-        v.conj()
-    } else {
-        v
-    }
+    let v = if a <= SERIES_END { series(a) } else { from_e1(a, e_e1_reference(a), e) };
+    if x < 0.0 { v.conj() } else { v }
 }
 
 /// Σ_{k≥1} (ix)^k/(k·k!) in real arithmetic (even k real, odd k imaginary, signs alternating):
@@ -273,18 +235,11 @@ mod tests {
     /// Si and Ci against Abramowitz & Stegun Table 5.1 (15 digits given there for x = 1, 5, 10).
     #[test]
     fn si_and_ci_match_the_tables() {
-        for (x, si, ci) in [
-            (1.0, 0.946_083_070_367_183, 0.337_403_922_900_968),
-            (5.0, 1.549_931_244_944_674, -0.190_029_749_656_644),
-            (10.0, 1.658_347_594_218_874, -0.045_456_433_004_455),
-        ] {
+        for (x, si, ci) in [(1.0, 0.946_083_070_367_183, 0.337_403_922_900_968), (5.0, 1.549_931_244_944_674, -0.190_029_749_656_644), (10.0, 1.658_347_594_218_874, -0.045_456_433_004_455)] {
             let v = q(x);
             let got_ci = v.re + EULER_GAMMA + f64::ln(x);
             assert!((v.im - si).abs() < 2e-15, "Si({x}) = {} against {si}", v.im);
-            assert!(
-                (got_ci - ci).abs() < 2e-15,
-                "Ci({x}) = {got_ci} against {ci}"
-            );
+            assert!((got_ci - ci).abs() < 2e-15, "Ci({x}) = {got_ci} against {ci}");
         }
     }
 
@@ -293,12 +248,7 @@ mod tests {
     fn the_branches_agree_and_the_derivative_is_the_integrand() {
         let cf = |x: f64| from_e1(x, continued_fraction(x), C::new(x.cos(), x.sin()));
         for x in [2.5, 3.0, 4.0, 6.0] {
-            assert!(
-                (series(x) - cf(x)).norm() < 1e-14,
-                "{x}: {} vs {}",
-                series(x),
-                cf(x)
-            );
+            assert!((series(x) - cf(x)).norm() < 1e-14, "{x}: {} vs {}", series(x), cf(x));
         }
         for x in [40.0, 55.0, 120.0] {
             let asy = from_e1(x, asymptotic(x), C::new(x.cos(), x.sin()));
@@ -320,21 +270,12 @@ mod tests {
     fn the_fast_q_is_the_reference() {
         let mut worst = (0.0f64, 0.0);
         for i in 0..=40000 {
-            let x = if i <= 30000 {
-                1e-4 + 0.01 * i as f64
-            } else {
-                300.0 * 1.0003f64.powi(i - 30000)
-            };
+            let x = if i <= 30000 { 1e-4 + 0.01 * i as f64 } else { 300.0 * 1.0003f64.powi(i - 30000) };
             let d = (q(x) - q_reference(x)).norm();
             if d > worst.0 {
                 worst = (d, x);
             }
         }
-        assert!(
-            worst.0 < 2e-15,
-            "largest difference {:.2e} at x = {}",
-            worst.0,
-            worst.1
-        );
+        assert!(worst.0 < 2e-15, "largest difference {:.2e} at x = {}", worst.0, worst.1);
     }
 }

@@ -92,10 +92,7 @@ struct Modes {
 /// the last) and the two parts, which share it.
 fn near_far<'a, T>(gamma: &[f64], b: f64, items: &'a [T]) -> (usize, &'a [T], &'a [T]) {
     let n = gamma.len();
-    let split = gamma
-        .iter()
-        .position(|&g| g >= 2.0 / b)
-        .unwrap_or(n.saturating_sub(1));
+    let split = gamma.iter().position(|&g| g >= 2.0 / b).unwrap_or(n.saturating_sub(1));
     if n == 0 {
         (0, &items[..0], &items[..0])
     } else {
@@ -121,36 +118,9 @@ impl Modes {
         let s = self.split;
         Self {
             split,
-            p1: near
-                .iter()
-                .map(|&i| {
-                    if i <= s {
-                        self.p1[i]
-                    } else {
-                        sinc(gamma[i] * b)
-                    }
-                })
-                .collect(),
-            p2: near
-                .iter()
-                .map(|&i| {
-                    if i <= s {
-                        self.p2[i]
-                    } else {
-                        psi2(gamma[i], b)
-                    }
-                })
-                .collect(),
-            eb: far
-                .iter()
-                .map(|&i| {
-                    if i >= s {
-                        self.eb[i - s]
-                    } else {
-                        cis(gamma[i] * b)
-                    }
-                })
-                .collect(),
+            p1: near.iter().map(|&i| if i <= s { self.p1[i] } else { sinc(gamma[i] * b) }).collect(),
+            p2: near.iter().map(|&i| if i <= s { self.p2[i] } else { psi2(gamma[i], b) }).collect(),
+            eb: far.iter().map(|&i| if i >= s { self.eb[i - s] } else { cis(gamma[i] * b) }).collect(),
         }
     }
 }
@@ -174,36 +144,20 @@ impl StripWeights {
     /// [`StripWeights::new`] with, for `band` = Some((N, F)) [m], the weights of the mean over the
     /// distances [N, F] across the track ([`ReceiverWeights::band`]) on the same modes:
     /// [`StripWeights::integrals`] then gives its T1 and T2 from the same look-ups of G.
-    pub fn with_band(
-        gamma: Vec<f64>,
-        b: f64,
-        d: f64,
-        coupling: GroundCoupling,
-        band: Option<(f64, f64)>,
-    ) -> Self {
+    pub fn with_band(gamma: Vec<f64>, b: f64, d: f64, coupling: GroundCoupling, band: Option<(f64, f64)>) -> Self {
         let modes = Modes::new(&gamma, b);
         let mut w = Self::zero(gamma, b, coupling);
         w.add_compliance_weights(&modes);
         let mut sc = Scratch::default();
         phases_at(&w.gamma, d, &mut sc.ed);
         add_receiver_weights(&w.gamma, b, &modes, d, &mut sc, &mut w.w_t1, &mut w.w_t2);
-        w.band =
-            band.and_then(|band| ReceiverWeights::bands_on(&w.gamma, b, &modes, &[band]).pop());
+        w.band = band.and_then(|band| ReceiverWeights::bands_on(&w.gamma, b, &modes, &[band]).pop());
         w
     }
 
     fn zero(gamma: Vec<f64>, b: f64, coupling: GroundCoupling) -> Self {
         let n = gamma.len();
-        Self {
-            gamma,
-            w_c11: vec![0.0; n],
-            w_c22: vec![0.0; n],
-            w_t1: vec![0.0; n],
-            w_t2: vec![0.0; n],
-            b,
-            coupling,
-            band: None,
-        }
+        Self { gamma, w_c11: vec![0.0; n], w_c22: vec![0.0; n], w_t1: vec![0.0; n], w_t2: vec![0.0; n], b, coupling, band: None }
     }
 
     /// C11 and C22: trapezoid on the sampled modes near, Filon with ν ∈ {0, b, 2b} far.
@@ -228,11 +182,7 @@ impl StripWeights {
         if far.len() < 2 {
             return;
         }
-        let (k0, kb, k2b) = (
-            filon_weights(far, 0.0),
-            filon_weights(far, b),
-            filon_weights(far, 2.0 * b),
-        );
+        let (k0, kb, k2b) = (filon_weights(far, 0.0), filon_weights(far, b), filon_weights(far, 2.0 * b));
         let (b2, b6) = (b * b, b.powi(6));
         for (j, &g) in far.iter().enumerate() {
             let (g2, g4) = (g * g, g.powi(4));
@@ -244,10 +194,7 @@ impl StripWeights {
             } / PI;
             // ψ2² = 9/(γ⁴b⁶) [(1 + x²)/2 + (x² − 1)/2 cos 2x − x sin 2x], x = bγ
             let x = b * g;
-            self.w_c22[split + j] += 9.0 / (g4 * b6)
-                * ((1.0 + x * x) / 2.0 * k0[j].re + (x * x - 1.0) / 2.0 * k2b[j].re
-                    - x * k2b[j].im)
-                / PI;
+            self.w_c22[split + j] += 9.0 / (g4 * b6) * ((1.0 + x * x) / 2.0 * k0[j].re + (x * x - 1.0) / 2.0 * k2b[j].re - x * k2b[j].im) / PI;
         }
     }
 
@@ -264,8 +211,7 @@ impl StripWeights {
     /// The integrals at wavenumber β along the track; T1 and T2 only when `receiver` (else zero).
     pub fn integrals(&self, table: &Table, beta: f64, receiver: bool) -> StripIntegrals {
         let mut cur = 0usize;
-        let (mut c11, mut c22, mut t1, mut t2) =
-            (C::default(), C::default(), C::default(), C::default());
+        let (mut c11, mut c22, mut t1, mut t2) = (C::default(), C::default(), C::default(), C::default());
         let (mut band_t1, mut band_t2) = (C::default(), C::default());
         let b2 = beta * beta;
         // One loop per case, written out: a test of the band inside one loop, or one generic loop
@@ -303,19 +249,13 @@ impl StripWeights {
         let gm = *self.gamma.last().unwrap_or(&1.0);
         let b = self.b;
         let q = 1.0 / (gm * ((gm * gm + b2).sqrt() + gm)); // ∫_Γ^∞ dγ/(γ² k)
-        c11 += a * match self.coupling {
-            GroundCoupling::Centreline => (b * gm).cos() / (b * b * gm * gm) / PI,
-            GroundCoupling::WidthAveraged => q / (2.0 * b * b) / PI,
-        };
+        c11 += a
+            * match self.coupling {
+                GroundCoupling::Centreline => (b * gm).cos() / (b * b * gm * gm) / PI,
+                GroundCoupling::WidthAveraged => q / (2.0 * b * b) / PI,
+            };
         c22 += a * (9.0 * q / (2.0 * b.powi(4)) / PI);
-        StripIntegrals {
-            c11,
-            c22,
-            t1,
-            t2,
-            band_t1,
-            band_t2,
-        }
+        StripIntegrals { c11, c22, t1, t2, band_t1, band_t2 }
     }
 }
 
@@ -328,15 +268,7 @@ fn phases_at(gamma: &[f64], d: f64, out: &mut Vec<C>) {
 /// T1 and T2 weights at distance `d` added to `w_t1`, `w_t2`, with the node phases e^{iγd} in
 /// `sc.ed`: Filon against cos γd / sin γd near, ν = d ± b far, with the phases
 /// e^{iγ(d ± b)} = e^{iγd} e^{±iγb}.
-fn add_receiver_weights(
-    gamma: &[f64],
-    b: f64,
-    m: &Modes,
-    d: f64,
-    sc: &mut Scratch,
-    w_t1: &mut [f64],
-    w_t2: &mut [f64],
-) {
+fn add_receiver_weights(gamma: &[f64], b: f64, m: &Modes, d: f64, sc: &mut Scratch, w_t1: &mut [f64], w_t2: &mut [f64]) {
     let split = m.split;
     if gamma.is_empty() {
         return;
@@ -352,20 +284,14 @@ fn add_receiver_weights(
         return;
     }
     filon_weights_by(far, d + b, |j| sc.ed[split + j] * m.eb[j], &mut sc.kp);
-    filon_weights_by(
-        far,
-        d - b,
-        |j| sc.ed[split + j] * m.eb[j].conj(),
-        &mut sc.km,
-    );
+    filon_weights_by(far, d - b, |j| sc.ed[split + j] * m.eb[j].conj(), &mut sc.km);
     let (b2, b3) = (b * b, b.powi(3));
     for (j, &g) in far.iter().enumerate() {
         let (kp, km, g2) = (sc.kp[j], sc.km[j], g * g);
         // sinc cos(γd) = [sin((d+b)γ) − sin((d−b)γ)]/(2bγ)
         w_t1[split + j] += (kp.im - km.im) / (2.0 * b * g) / PI;
         // ψ2 sin(γd) = 3/(2γ²b³)[cos((d−b)γ) − cos((d+b)γ)] − 3/(2γb²)[sin((d+b)γ) + sin((d−b)γ)]
-        w_t2[split + j] +=
-            (3.0 / (2.0 * g2 * b3) * (km.re - kp.re) - 3.0 / (2.0 * g * b2) * (kp.im + km.im)) / PI;
+        w_t2[split + j] += (3.0 / (2.0 * g2 * b3) * (km.re - kp.re) - 3.0 / (2.0 * g * b2) * (kp.im + km.im)) / PI;
     }
 }
 
@@ -423,12 +349,7 @@ impl ReceiverWeights {
     /// `b` [m], and with `half` (indices into `gamma`, increasing) the same on the nodes
     /// γ[half[i]]: the modes, e^{iγb} and e^{iγd} are computed once on the full nodes and taken
     /// from there for the half ones.
-    pub fn on_nodes(
-        gamma: &[f64],
-        b: f64,
-        distances: &[f64],
-        half: Option<&[usize]>,
-    ) -> (Vec<Self>, Vec<Self>) {
+    pub fn on_nodes(gamma: &[f64], b: f64, distances: &[f64], half: Option<&[usize]>) -> (Vec<Self>, Vec<Self>) {
         let modes = Modes::new(gamma, b);
         let half = half.map(|idx| {
             let g: Vec<f64> = idx.iter().map(|&i| gamma[i]).collect();
@@ -437,10 +358,7 @@ impl ReceiverWeights {
         });
         let mut sc = Scratch::default();
         let (mut full, mut halves) = (Vec::with_capacity(distances.len()), Vec::new());
-        let zero = |n: usize| Self {
-            w_t1: vec![0.0; n],
-            w_t2: vec![0.0; n],
-        };
+        let zero = |n: usize| Self { w_t1: vec![0.0; n], w_t2: vec![0.0; n] };
         for &d in distances {
             phases_at(gamma, d, &mut sc.ed);
             let mut w = zero(gamma.len());
@@ -465,9 +383,7 @@ impl ReceiverWeights {
     /// ∫ φ_j(γ) (e^{iγ(F+c)} − e^{iγ(N+c)})/(iγW) dγ ([`mean_filon_weights`]): the mean of the very
     /// rule each distance uses.
     pub fn band(gamma: &[f64], b: f64, near: f64, far: f64) -> Self {
-        Self::bands(gamma, b, &[(near, far)])
-            .pop()
-            .unwrap_or_default()
+        Self::bands(gamma, b, &[(near, far)]).pop().unwrap_or_default()
     }
 
     /// [`ReceiverWeights::band`] for each of `bands` (N, F) [m] on one set of nodes: the modes and
@@ -479,29 +395,19 @@ impl ReceiverWeights {
     /// [`ReceiverWeights::bands`] with the nodes' modes given.
     fn bands_on(gamma: &[f64], b: f64, modes: &Modes, bands: &[(f64, f64)]) -> Vec<Self> {
         let ln_g: Vec<f64> = gamma.iter().map(|g| g.ln()).collect();
-        bands
-            .iter()
-            .map(|&(near, far)| Self::band_on(gamma, &ln_g, b, modes, near, far))
-            .collect()
+        bands.iter().map(|&(near, far)| Self::band_on(gamma, &ln_g, b, modes, near, far)).collect()
     }
 
     /// [`ReceiverWeights::band`] with the nodes' modes and ln γ given.
     fn band_on(gamma: &[f64], ln_g: &[f64], b: f64, modes: &Modes, near: f64, far: f64) -> Self {
         let width = far - near;
         if gamma.len() < 2 || !(width > 1e-9 * far.abs().max(1.0)) {
-            return Self::on_nodes(gamma, b, &[near], None)
-                .0
-                .pop()
-                .unwrap_or_default();
+            return Self::on_nodes(gamma, b, &[near], None).0.pop().unwrap_or_default();
         }
         let split = modes.split;
-        let mut w = Self {
-            w_t1: vec![0.0; gamma.len()],
-            w_t2: vec![0.0; gamma.len()],
-        };
+        let mut w = Self { w_t1: vec![0.0; gamma.len()], w_t2: vec![0.0; gamma.len()] };
         // e^{iγN}, e^{iγF} once for the three rules; e^{iγ(N ± b)} = e^{iγN} e^{±iγb}.
-        let (e_n, e_f): (Vec<C>, Vec<C>) =
-            gamma.iter().map(|&g| (cis(near * g), cis(far * g))).unzip();
+        let (e_n, e_f): (Vec<C>, Vec<C>) = gamma.iter().map(|&g| (cis(near * g), cis(far * g))).unzip();
         let mut fil = vec![C::default(); split + 1];
         let near_nodes = &gamma[..=split];
         mean_filon_weights_by(near_nodes, ln_g, [(near, &e_n), (far, &e_f)], &mut fil);
@@ -514,39 +420,15 @@ impl ReceiverWeights {
             return w;
         }
         let n = far_nodes.len();
-        let shifted = |e: &[C], conj: bool| -> Vec<C> {
-            e[split..]
-                .iter()
-                .zip(&modes.eb)
-                .map(|(e, eb)| e * if conj { eb.conj() } else { *eb })
-                .collect()
-        };
+        let shifted = |e: &[C], conj: bool| -> Vec<C> { e[split..].iter().zip(&modes.eb).map(|(e, eb)| e * if conj { eb.conj() } else { *eb }).collect() };
         let (mut kp, mut km) = (vec![C::default(); n], vec![C::default(); n]);
-        mean_filon_weights_by(
-            far_nodes,
-            &ln_g[split..],
-            [
-                (near + b, &shifted(&e_n, false)),
-                (far + b, &shifted(&e_f, false)),
-            ],
-            &mut kp,
-        );
-        mean_filon_weights_by(
-            far_nodes,
-            &ln_g[split..],
-            [
-                (near - b, &shifted(&e_n, true)),
-                (far - b, &shifted(&e_f, true)),
-            ],
-            &mut km,
-        );
+        mean_filon_weights_by(far_nodes, &ln_g[split..], [(near + b, &shifted(&e_n, false)), (far + b, &shifted(&e_f, false))], &mut kp);
+        mean_filon_weights_by(far_nodes, &ln_g[split..], [(near - b, &shifted(&e_n, true)), (far - b, &shifted(&e_f, true))], &mut km);
         let (b2, b3) = (b * b, b.powi(3));
         for (j, &g) in far_nodes.iter().enumerate() {
             let (kp, km, g2) = (kp[j], km[j], g * g);
             w.w_t1[split + j] += (kp.im - km.im) / (2.0 * b * g) / PI;
-            w.w_t2[split + j] += (3.0 / (2.0 * g2 * b3) * (km.re - kp.re)
-                - 3.0 / (2.0 * g * b2) * (kp.im + km.im))
-                / PI;
+            w.w_t2[split + j] += (3.0 / (2.0 * g2 * b3) * (km.re - kp.re) - 3.0 / (2.0 * g * b2) * (kp.im + km.im)) / PI;
         }
         w
     }
@@ -555,10 +437,7 @@ impl ReceiverWeights {
     #[cfg(test)]
     fn mixed(ws: &[Self], c: &[f64]) -> Self {
         let n = ws.first().map_or(0, |w| w.w_t1.len());
-        let mut out = Self {
-            w_t1: vec![0.0; n],
-            w_t2: vec![0.0; n],
-        };
+        let mut out = Self { w_t1: vec![0.0; n], w_t2: vec![0.0; n] };
         for (w, &ci) in ws.iter().zip(c) {
             for (o, v) in out.w_t1.iter_mut().zip(&w.w_t1) {
                 *o += ci * v;
@@ -574,22 +453,11 @@ impl ReceiverWeights {
 /// T1 and T2 at β for several receiver distances at once (`weights` on the nodes `gamma`, one per
 /// distance): G is looked up once per γ node. `out[i]` = (T1, T2) of `weights[i]`; `scratch`
 /// keeps the looked-up values between calls.
-pub fn receiver_integrals(
-    table: &Table,
-    beta: f64,
-    gamma: &[f64],
-    weights: &[ReceiverWeights],
-    scratch: &mut Vec<C>,
-    out: &mut [(C, C)],
-) {
+pub fn receiver_integrals(table: &Table, beta: f64, gamma: &[f64], weights: &[ReceiverWeights], scratch: &mut Vec<C>, out: &mut [(C, C)]) {
     let b2 = beta * beta;
     let mut cur = 0usize;
     scratch.clear();
-    scratch.extend(
-        gamma
-            .iter()
-            .map(|&g| table.at(&mut cur, (b2 + g * g).sqrt())),
-    );
+    scratch.extend(gamma.iter().map(|&g| table.at(&mut cur, (b2 + g * g).sqrt())));
     receiver_integrals_of(scratch, weights, out);
 }
 
@@ -600,15 +468,8 @@ pub fn receiver_integrals_of(values: &[C], weights: &[ReceiverWeights], out: &mu
     let mut pairs_w = weights.chunks_exact(2);
     let mut pairs_o = out.chunks_exact_mut(2);
     for (w, o) in (&mut pairs_w).zip(&mut pairs_o) {
-        let (mut s1, mut s2, mut u1, mut u2) =
-            (C::default(), C::default(), C::default(), C::default());
-        for ((((v, a), b), c), d) in values
-            .iter()
-            .zip(&w[0].w_t1)
-            .zip(&w[0].w_t2)
-            .zip(&w[1].w_t1)
-            .zip(&w[1].w_t2)
-        {
+        let (mut s1, mut s2, mut u1, mut u2) = (C::default(), C::default(), C::default(), C::default());
+        for ((((v, a), b), c), d) in values.iter().zip(&w[0].w_t1).zip(&w[0].w_t2).zip(&w[1].w_t1).zip(&w[1].w_t2) {
             s1 += v * *a;
             s2 += v * *b;
             u1 += v * *c;
@@ -646,8 +507,7 @@ mod tests {
             g *= 1.03;
             gamma.push(g.min(8.0));
         }
-        let gf =
-            |g: f64| C::new(1.0, 0.4) / C::new((g - 1.2).powi(2) + 0.05, -0.3) + 0.2 / (1.0 + g);
+        let gf = |g: f64| C::new(1.0, 0.4) / C::new((g - 1.2).powi(2) + 0.05, -0.3) + 0.2 / (1.0 + g);
         let (x, wx) = crate::ground::evanescent::gauss_legendre(400);
         let apply = |w: &ReceiverWeights| -> (C, C) {
             let t1 = gamma.iter().zip(&w.w_t1).map(|(&g, a)| gf(g) * *a).sum();
@@ -662,82 +522,38 @@ mod tests {
             for i in 0..=n {
                 let g = i as f64 * h;
                 let w = if i == 0 || i == n { 0.5 * h } else { h } / PI;
-                let (mc, ms) = if g == 0.0 {
-                    (1.0, 0.0)
-                } else {
-                    (
-                        ((g * far).sin() - (g * near).sin()) / (g * width),
-                        ((g * near).cos() - (g * far).cos()) / (g * width),
-                    )
-                };
+                let (mc, ms) = if g == 0.0 { (1.0, 0.0) } else { (((g * far).sin() - (g * near).sin()) / (g * width), ((g * near).cos() - (g * far).cos()) / (g * width)) };
                 r1 += gf(g) * (sinc(g * b) * mc * w);
                 r2 += gf(g) * (psi2(g, b) * ms * w);
             }
-            let ys: Vec<f64> = x
-                .iter()
-                .map(|t| 0.5 * (near + far) + 0.5 * width * t)
-                .collect();
+            let ys: Vec<f64> = x.iter().map(|t| 0.5 * (near + far) + 0.5 * width * t).collect();
             let c: Vec<f64> = wx.iter().map(|w| 0.5 * w).collect();
-            let (m1, m2) = apply(&ReceiverWeights::mixed(
-                &ReceiverWeights::on_nodes(&gamma, b, &ys, None).0,
-                &c,
-            ));
+            let (m1, m2) = apply(&ReceiverWeights::mixed(&ReceiverWeights::on_nodes(&gamma, b, &ys, None).0, &c));
             let (b1, b2) = apply(&ReceiverWeights::band(&gamma, b, near, far));
             let e_band = ((b1 - r1).norm() / r1.norm(), (b2 - r2).norm() / r2.norm());
             let e_rule = ((m1 - r1).norm() / r1.norm(), (m2 - r2).norm() / r2.norm());
-            eprintln!(
-                "[{near}, {far}] m: band {e_band:?}, rule {e_rule:?}, band − rule {:.2e} {:.2e}",
-                (b1 - m1).norm() / r1.norm(),
-                (b2 - m2).norm() / r2.norm()
-            );
+            eprintln!("[{near}, {far}] m: band {e_band:?}, rule {e_rule:?}, band − rule {:.2e} {:.2e}", (b1 - m1).norm() / r1.norm(), (b2 - m2).norm() / r2.norm());
             // The same rule averaged: the closed form and the rule over distances agree to the
             // Gauss–Legendre rule's own convergence, and both carry the nodes' linear G.
-            assert!(
-                (b1 - m1).norm() < 1e-9 * r1.norm() && (b2 - m2).norm() < 1e-9 * r2.norm(),
-                "{e_band:?} against {e_rule:?}"
-            );
+            assert!((b1 - m1).norm() < 1e-9 * r1.norm() && (b2 - m2).norm() < 1e-9 * r2.norm(), "{e_band:?} against {e_rule:?}");
         }
         // A band of no width is the distance's own weights.
-        let (one, own) = (
-            ReceiverWeights::band(&gamma, b, 16.0, 16.0),
-            ReceiverWeights::on_nodes(&gamma, b, &[16.0], None)
-                .0
-                .remove(0),
-        );
+        let (one, own) = (ReceiverWeights::band(&gamma, b, 16.0, 16.0), ReceiverWeights::on_nodes(&gamma, b, &[16.0], None).0.remove(0));
         assert_eq!(one.w_t1, own.w_t1);
     }
 
     /// Brute-force reference: dense uniform trapezoid with the modes sampled directly.
-    fn brute(
-        gfun: &dyn Fn(f64) -> C,
-        beta: f64,
-        b: f64,
-        d: f64,
-        coupling: GroundCoupling,
-    ) -> StripIntegrals {
+    fn brute(gfun: &dyn Fn(f64) -> C, beta: f64, b: f64, d: f64, coupling: GroundCoupling) -> StripIntegrals {
         let h = 1e-3;
         let n = (400.0 / h) as usize;
-        let mut s = StripIntegrals {
-            c11: C::default(),
-            c22: C::default(),
-            t1: C::default(),
-            t2: C::default(),
-            band_t1: C::default(),
-            band_t2: C::default(),
-        };
+        let mut s = StripIntegrals { c11: C::default(), c22: C::default(), t1: C::default(), t2: C::default(), band_t1: C::default(), band_t2: C::default() };
         for j in 0..=n {
             let g = j as f64 * h;
             let w = if j == 0 || j == n { 0.5 * h } else { h } / PI;
             let v = gfun((beta * beta + g * g).sqrt());
             let p1 = sinc(g * b);
             let p2 = psi2(g, b);
-            s.c11 += v
-                * w
-                * if coupling == GroundCoupling::Centreline {
-                    p1
-                } else {
-                    p1 * p1
-                };
+            s.c11 += v * w * if coupling == GroundCoupling::Centreline { p1 } else { p1 * p1 };
             s.c22 += v * w * p2 * p2;
             s.t1 += v * w * p1 * (g * d).cos();
             s.t2 += v * w * p2 * (g * d).sin();
@@ -757,10 +573,7 @@ mod tests {
                 let w = if i == 0 || i == n { 0.5 } else { 1.0 } * 2.0 * b / n as f64;
                 s += C::new(0.0, -g * y).exp() * (3.0 * y / (2.0 * b.powi(3))) * w;
             }
-            assert!(
-                (s - C::new(0.0, -psi2(g, b))).norm() < 1e-6 * psi2(g, b).abs().max(1e-3),
-                "{g}: {s}"
-            );
+            assert!((s - C::new(0.0, -psi2(g, b))).norm() < 1e-6 * psi2(g, b).abs().max(1e-3), "{g}: {s}");
         }
     }
 
@@ -771,13 +584,8 @@ mod tests {
         // near/far split γ = 2/b the half set's first far node falls.
         let b = 1.6;
         for offset in [0.0, 0.013] {
-            let gamma: Vec<f64> = (0..121)
-                .map(|i| offset + 0.025 * i as f64 * (1.0 + 0.01 * i as f64))
-                .collect();
-            let idx: Vec<usize> = (0..gamma.len())
-                .step_by(2)
-                .chain([gamma.len() - 1])
-                .collect();
+            let gamma: Vec<f64> = (0..121).map(|i| offset + 0.025 * i as f64 * (1.0 + 0.01 * i as f64)).collect();
+            let idx: Vec<usize> = (0..gamma.len()).step_by(2).chain([gamma.len() - 1]).collect();
             let sub: Vec<f64> = idx.iter().map(|&i| gamma[i]).collect();
             let ds = [4.0, 16.0, 63.0];
             let (full, half) = ReceiverWeights::on_nodes(&gamma, b, &ds, Some(&idx));
@@ -798,21 +606,8 @@ mod tests {
     #[test]
     fn strip_integrals_match_brute_force_quadrature() {
         // A smooth, damped model compliance with a pole-like bump and the right 1/k tail.
-        let gfun = |k: f64| {
-            C::new(1.0, 0.0) / C::new(k, 0.3) + C::new(0.2, 0.0) / C::new(k * k - 1.0, 0.25)
-        };
-        let nodes = NodeSpec {
-            fine_start: 0.05,
-            mid_end: 0.0,
-            mid_ratio: 0.0,
-            fine_end: 3.0,
-            fine_ratio: 0.004,
-            coarse_ratio: 0.01,
-            max_step: 1e9,
-            end: 50.0,
-            low_intervals: 20,
-        }
-        .nodes();
+        let gfun = |k: f64| C::new(1.0, 0.0) / C::new(k, 0.3) + C::new(0.2, 0.0) / C::new(k * k - 1.0, 0.25);
+        let nodes = NodeSpec { fine_start: 0.05, mid_end: 0.0, mid_ratio: 0.0, fine_end: 3.0, fine_ratio: 0.004, coarse_ratio: 0.01, max_step: 1e9, end: 50.0, low_intervals: 20 }.nodes();
         let table = Table::new(nodes.clone(), |k| Some(gfun(k))).unwrap();
         let mut gamma = nodes.clone();
         let mut g = 50.0;
@@ -826,21 +621,9 @@ mod tests {
                 let got = w.integrals(&table, beta, true);
                 let want = brute(&gfun, beta, 1.6, 16.0, coupling);
                 let scale = want.c11.norm();
-                for (name, a, b) in [
-                    ("c11", got.c11, want.c11),
-                    ("c22", got.c22, want.c22),
-                    ("t1", got.t1, want.t1),
-                    ("t2", got.t2, want.t2),
-                ] {
-                    let tol = if name.starts_with('c') {
-                        2e-4 * b.norm()
-                    } else {
-                        2e-4 * scale
-                    };
-                    assert!(
-                        (a - b).norm() < tol,
-                        "{coupling:?} β={beta} {name}: {a} vs {b}"
-                    );
+                for (name, a, b) in [("c11", got.c11, want.c11), ("c22", got.c22, want.c22), ("t1", got.t1, want.t1), ("t2", got.t2, want.t2)] {
+                    let tol = if name.starts_with('c') { 2e-4 * b.norm() } else { 2e-4 * scale };
+                    assert!((a - b).norm() < tol, "{coupling:?} β={beta} {name}: {a} vs {b}");
                 }
             }
         }

@@ -63,9 +63,7 @@ impl TrackModel {
             ballast_k: t.ballast_stiffness,
             ballast_c: t.ballast_damping,
             // Uniform ballast over the interaction width: ∫ k_b/(2b) y² dy = k_b b²/3.
-            ballast_roll_k: t
-                .ballast_roll_stiffness
-                .unwrap_or(t.ballast_stiffness * b * b / 3.0),
+            ballast_roll_k: t.ballast_roll_stiffness.unwrap_or(t.ballast_stiffness * b * b / 3.0),
             half_width: b,
             rail_semi_spacing: t.rail_semi_spacing,
             pad_hysteretic: None,
@@ -117,13 +115,7 @@ impl TrackModel {
     pub fn solve(&self, beta: f64, omega: f64, c11: C, c22: C) -> TrackResponse {
         match self.floating_slab {
             None => self.solve_on(beta, omega, c11, c22, 0.0),
-            Some(f) => self.on_slab(&f, omega).solve_on(
-                beta,
-                omega,
-                c11,
-                c22,
-                f.bending_stiffness_n_m2 * beta.powi(4),
-            ),
+            Some(f) => self.on_slab(&f, omega).solve_on(beta, omega, c11, c22, f.bending_stiffness_n_m2 * beta.powi(4)),
         }
     }
 
@@ -132,20 +124,13 @@ impl TrackModel {
     /// hysteretic loss as c = η k_s/ω at this ω), their roll stiffness k_s b²/3; the slab's bending
     /// EI_s β⁴ is added to the heave by `solve_on`, its torsion is neglected.
     fn on_slab(&self, f: &FloatingSlab, omega: f64) -> Self {
-        let (b2, k) = (
-            self.half_width * self.half_width,
-            f.bearing_stiffness_n_per_m2,
-        );
+        let (b2, k) = (self.half_width * self.half_width, f.bearing_stiffness_n_per_m2);
         Self {
             sleeper_mass: f.mass_kg_per_m,
             sleeper_roll_inertia: f.mass_kg_per_m * b2 / 3.0,
             ballast_mass: 0.0,
             ballast_k: k,
-            ballast_c: if omega > 0.0 {
-                f.loss_factor * k / omega
-            } else {
-                0.0
-            },
+            ballast_c: if omega > 0.0 { f.loss_factor * k / omega } else { 0.0 },
             ballast_roll_k: k * b2 / 3.0,
             under_sleeper_pad: None,
             under_ballast_mat: None,
@@ -157,21 +142,13 @@ impl TrackModel {
     /// [`TrackModel::solve`] with the sleeper layer's heave stiffened by `bending` [N/m²] (a slab's EI_s β⁴).
     fn solve_on(&self, beta: f64, omega: f64, c11: C, c22: C, bending: f64) -> TrackResponse {
         let w2 = omega * omega;
-        let kp = self
-            .pad_hysteretic
-            .map_or(C::new(self.pad_k, omega * self.pad_c), |p| p.complex());
+        let kp = self.pad_hysteretic.map_or(C::new(self.pad_k, omega * self.pad_c), |p| p.complex());
         let kb = C::new(self.ballast_k, omega * self.ballast_c);
-        let kbt = C::new(
-            self.ballast_roll_k,
-            omega * self.ballast_c * self.ballast_roll_k / self.ballast_k.max(1e-300),
-        );
+        let kbt = C::new(self.ballast_roll_k, omega * self.ballast_c * self.ballast_roll_k / self.ballast_k.max(1e-300));
         // An under-ballast mat adds its compliance to the ground's (it is massless: the force through
         // it is the ground's); an under-sleeper pad is in series with what the sleeper stands on.
         let mat = |c: C, k: Option<C>| k.map_or(c, |k| c + 1.0 / k);
-        let (c11, c22) = (
-            mat(c11, self.under_ballast_mat.map(|e| e.complex())),
-            mat(c22, self.roll(self.under_ballast_mat)),
-        );
+        let (c11, c22) = (mat(c11, self.under_ballast_mat.map(|e| e.complex())), mat(c22, self.roll(self.under_ballast_mat)));
         // Rail to sleeper: the pad, or the baseplate condensed (K_rr on the rail, −K_c between, K_ss on the sleeper).
         let (k_rr, k_c, k_ss) = self.baseplate.map_or((kp, kp, kp), |b| b.condensed(omega));
         let rail = C::new(self.ei * beta.powi(4) - self.rail_mass * w2, 0.0) + k_rr;
@@ -202,12 +179,7 @@ impl TrackModel {
         let theta = k_c * (2.0 * l) * alpha_a / d_r;
         let theta_top = usp_roll.map_or(theta, |k| theta * k / (k + t_eff));
         let ground_moment_a = t_tb * theta_top / den_r;
-        TrackResponse {
-            alpha_s,
-            alpha_a,
-            ground_force_s,
-            ground_moment_a,
-        }
+        TrackResponse { alpha_s, alpha_a, ground_force_s, ground_moment_a }
     }
 }
 
@@ -260,64 +232,30 @@ mod tests {
         let base = TrackModel::from_scenario(&ContinuousTrack::default());
         let i = C::new(0.0, 1.0);
         for mb in [0.0, 600.0] {
-            let t = TrackModel {
-                ballast_mass: mb,
-                ..base
-            };
-            for (beta, f, c11) in [
-                (0.0f64, 2.0, C::new(2e-9, -0.3e-9)),
-                (0.8, 40.0, C::new(1.1e-9, -0.6e-9)),
-                (3.0, 63.0, C::new(0.4e-9, -0.2e-9)),
-                (15.0, 250.0, C::new(0.05e-9, -0.04e-9)),
-            ] {
+            let t = TrackModel { ballast_mass: mb, ..base };
+            for (beta, f, c11) in [(0.0f64, 2.0, C::new(2e-9, -0.3e-9)), (0.8, 40.0, C::new(1.1e-9, -0.6e-9)), (3.0, 63.0, C::new(0.4e-9, -0.2e-9)), (15.0, 250.0, C::new(0.05e-9, -0.04e-9))] {
                 let w = 2.0 * std::f64::consts::PI * f;
                 let w2 = w * w;
                 let kp = (t.pad_k + i * w * t.pad_c) * 2.0;
                 let kb = t.ballast_k + i * w * t.ballast_c;
                 let kg = 1.0 / c11;
                 let a = nalgebra::Matrix3::new(
-                    2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp,
-                    -kp,
-                    C::default(),
-                    -kp,
-                    kp + kb - (t.sleeper_mass + mb / 3.0) * w2,
-                    -(kb + mb * w2 / 6.0),
-                    C::default(),
-                    -(kb + mb * w2 / 6.0),
-                    kb - mb * w2 / 3.0 + kg,
+                    2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp, -kp, C::default(),
+                    -kp, kp + kb - (t.sleeper_mass + mb / 3.0) * w2, -(kb + mb * w2 / 6.0),
+                    C::default(), -(kb + mb * w2 / 6.0), kb - mb * w2 / 3.0 + kg,
                 );
-                let u = a
-                    .lu()
-                    .solve(&nalgebra::Vector3::new(
-                        C::new(1.0, 0.0),
-                        C::default(),
-                        C::default(),
-                    ))
-                    .unwrap();
+                let u = a.lu().solve(&nalgebra::Vector3::new(C::new(1.0, 0.0), C::default(), C::default())).unwrap();
                 let r = t.solve(beta, w, c11, C::new(1e-9, 0.0));
                 let rel = |x: C, y: C| (x - y).norm() / y.norm();
-                assert!(
-                    rel(r.alpha_s / 2.0, u[0]) < 1e-12,
-                    "M_b {mb}, β {beta}, {f} Hz: {} vs {}",
-                    r.alpha_s / 2.0,
-                    u[0]
-                );
-                assert!(
-                    rel(r.ground_force_s / 2.0, kg * u[2]) < 1e-12,
-                    "F_G at M_b {mb}, β {beta}, {f} Hz"
-                );
+                assert!(rel(r.alpha_s / 2.0, u[0]) < 1e-12, "M_b {mb}, β {beta}, {f} Hz: {} vs {}", r.alpha_s / 2.0, u[0]);
+                assert!(rel(r.ground_force_s / 2.0, kg * u[2]) < 1e-12, "F_G at M_b {mb}, β {beta}, {f} Hz");
                 if mb == 0.0 {
                     // Ballast and ground in series under the sleeper, shared by the two rails.
                     let kbg = 1.0 / (1.0 / kb + c11);
                     let per_rail = kp / 2.0;
                     let sleeper = kbg - t.sleeper_mass * w2;
-                    let closed = 1.0
-                        / (t.ei * beta.powi(4) - t.rail_mass * w2 + per_rail
-                            - per_rail * per_rail * 2.0 / (kp + sleeper));
-                    assert!(
-                        rel(r.alpha_s, closed) < 1e-12,
-                        "massless ballast, β {beta}, {f} Hz"
-                    );
+                    let closed = 1.0 / (t.ei * beta.powi(4) - t.rail_mass * w2 + per_rail - per_rail * per_rail * 2.0 / (kp + sleeper));
+                    assert!(rel(r.alpha_s, closed) < 1e-12, "massless ballast, β {beta}, {f} Hz");
                 }
             }
         }
@@ -330,24 +268,11 @@ mod tests {
         use crate::scenario::ElementStiffness;
         let mut t = TrackModel::from_scenario(&ContinuousTrack::default());
         t.ballast_mass = 600.0;
-        t.under_sleeper_pad = Some(ElementStiffness {
-            stiffness: 100e6,
-            loss_factor: 0.15,
-        });
-        t.under_ballast_mat = Some(ElementStiffness {
-            stiffness: 64e6,
-            loss_factor: 0.2,
-        });
-        t.pad_hysteretic = Some(ElementStiffness {
-            stiffness: 150e6,
-            loss_factor: 0.25,
-        });
+        t.under_sleeper_pad = Some(ElementStiffness { stiffness: 100e6, loss_factor: 0.15 });
+        t.under_ballast_mat = Some(ElementStiffness { stiffness: 64e6, loss_factor: 0.2 });
+        t.pad_hysteretic = Some(ElementStiffness { stiffness: 150e6, loss_factor: 0.25 });
         t.pad_k = 150e6;
-        for (beta, f, c11) in [
-            (0.0f64, 4.0, C::new(2e-9, -0.3e-9)),
-            (0.8, 40.0, C::new(1.1e-9, -0.6e-9)),
-            (3.0, 125.0, C::new(0.4e-9, -0.2e-9)),
-        ] {
+        for (beta, f, c11) in [(0.0f64, 4.0, C::new(2e-9, -0.3e-9)), (0.8, 40.0, C::new(1.1e-9, -0.6e-9)), (3.0, 125.0, C::new(0.4e-9, -0.2e-9))] {
             let w = 2.0 * std::f64::consts::PI * f;
             let w2 = w * w;
             let kp = C::new(150e6, 150e6 * 0.25) * 2.0;
@@ -357,47 +282,19 @@ mod tests {
             let (mb, z) = (t.ballast_mass, C::default());
             let (ktt, ktb) = (kb - mb * w2 / 3.0, -(kb + mb * w2 / 6.0));
             let a = nalgebra::Matrix5::new(
-                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp,
-                -kp,
-                z,
-                z,
-                z,
-                -kp,
-                kp + ku - t.sleeper_mass * w2,
-                -ku,
-                z,
-                z,
-                z,
-                -ku,
-                ku + ktt,
-                ktb,
-                z,
-                z,
-                z,
-                ktb,
-                ktt + km,
-                -km,
-                z,
-                z,
-                z,
-                -km,
-                km + 1.0 / c11,
+                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp, -kp, z, z, z,
+                -kp, kp + ku - t.sleeper_mass * w2, -ku, z, z,
+                z, -ku, ku + ktt, ktb, z,
+                z, z, ktb, ktt + km, -km,
+                z, z, z, -km, km + 1.0 / c11,
             );
             let mut rhs = nalgebra::Vector5::<C>::zeros();
             rhs[0] = C::new(1.0, 0.0);
             let u = a.lu().solve(&rhs).unwrap();
             let r = t.solve(beta, w, c11, C::new(1e-9, 0.0));
             let rel = |x: C, y: C| (x - y).norm() / y.norm();
-            assert!(
-                rel(r.alpha_s / 2.0, u[0]) < 1e-10,
-                "β {beta}, {f} Hz: {} vs {}",
-                r.alpha_s / 2.0,
-                u[0]
-            );
-            assert!(
-                rel(r.ground_force_s / 2.0, u[4] / c11) < 1e-10,
-                "F_G at β {beta}, {f} Hz"
-            );
+            assert!(rel(r.alpha_s / 2.0, u[0]) < 1e-10, "β {beta}, {f} Hz: {} vs {}", r.alpha_s / 2.0, u[0]);
+            assert!(rel(r.ground_force_s / 2.0, u[4] / c11) < 1e-10, "F_G at β {beta}, {f} Hz");
         }
     }
 
@@ -408,86 +305,32 @@ mod tests {
     fn baseplate_matches_the_system_with_its_plate_node() {
         use crate::scenario::{BaseplateModel, ElementStiffness};
         let base = TrackModel::from_scenario(&ContinuousTrack::default());
-        let el = |k: f64| ElementStiffness {
-            stiffness: k,
-            loss_factor: 0.15,
-        };
-        let plate = BaseplateModel {
-            mass: 25.0,
-            upper: el(833e6),
-            lower: el(33e6),
-        };
-        let t = TrackModel {
-            baseplate: Some(plate),
-            ..base
-        };
-        for (beta, f, c11) in [
-            (0.0f64, 4.0, C::new(2e-9, -0.3e-9)),
-            (0.8, 40.0, C::new(1.1e-9, -0.6e-9)),
-            (3.0, 125.0, C::new(0.4e-9, -0.2e-9)),
-            (1.0, 200.0, C::new(0.2e-9, -0.1e-9)),
-        ] {
+        let el = |k: f64| ElementStiffness { stiffness: k, loss_factor: 0.15 };
+        let plate = BaseplateModel { mass: 25.0, upper: el(833e6), lower: el(33e6) };
+        let t = TrackModel { baseplate: Some(plate), ..base };
+        for (beta, f, c11) in [(0.0f64, 4.0, C::new(2e-9, -0.3e-9)), (0.8, 40.0, C::new(1.1e-9, -0.6e-9)), (3.0, 125.0, C::new(0.4e-9, -0.2e-9)), (1.0, 200.0, C::new(0.2e-9, -0.1e-9))] {
             let w = 2.0 * std::f64::consts::PI * f;
             let w2 = w * w;
             let (k1, k2) = (plate.upper.complex() * 2.0, plate.lower.complex() * 2.0);
             let kb = C::new(t.ballast_k, w * t.ballast_c);
             let z = C::default();
             let a = nalgebra::Matrix4::new(
-                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + k1,
-                -k1,
-                z,
-                z,
-                -k1,
-                k1 + k2 - 2.0 * plate.mass * w2,
-                -k2,
-                z,
-                z,
-                -k2,
-                k2 + kb - t.sleeper_mass * w2,
-                -kb,
-                z,
-                z,
-                -kb,
-                kb + 1.0 / c11,
+                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + k1, -k1, z, z,
+                -k1, k1 + k2 - 2.0 * plate.mass * w2, -k2, z,
+                z, -k2, k2 + kb - t.sleeper_mass * w2, -kb,
+                z, z, -kb, kb + 1.0 / c11,
             );
-            let u = a
-                .lu()
-                .solve(&nalgebra::Vector4::new(C::new(1.0, 0.0), z, z, z))
-                .unwrap();
+            let u = a.lu().solve(&nalgebra::Vector4::new(C::new(1.0, 0.0), z, z, z)).unwrap();
             let r = t.solve(beta, w, c11, C::new(1e-9, 0.0));
             let rel = |x: C, y: C| (x - y).norm() / y.norm();
-            assert!(
-                rel(r.alpha_s / 2.0, u[0]) < 1e-10,
-                "β {beta}, {f} Hz: {} vs {}",
-                r.alpha_s / 2.0,
-                u[0]
-            );
-            assert!(
-                rel(r.ground_force_s / 2.0, u[3] / c11) < 1e-10,
-                "F_G at β {beta}, {f} Hz"
-            );
+            assert!(rel(r.alpha_s / 2.0, u[0]) < 1e-10, "β {beta}, {f} Hz: {} vs {}", r.alpha_s / 2.0, u[0]);
+            assert!(rel(r.ground_force_s / 2.0, u[3] / c11) < 1e-10, "F_G at β {beta}, {f} Hz");
             // A massless plate is the series pad.
-            let massless = TrackModel {
-                baseplate: Some(BaseplateModel { mass: 0.0, ..plate }),
-                ..base
-            };
+            let massless = TrackModel { baseplate: Some(BaseplateModel { mass: 0.0, ..plate }), ..base };
             let ks = crate::receptance::series(plate.upper.complex(), Some(plate.lower.complex()));
-            let padded = TrackModel {
-                pad_hysteretic: Some(ElementStiffness {
-                    stiffness: ks.re,
-                    loss_factor: ks.im / ks.re,
-                }),
-                ..base
-            };
-            let (a, b) = (
-                massless.solve(beta, w, c11, C::new(1e-9, 0.0)),
-                padded.solve(beta, w, c11, C::new(1e-9, 0.0)),
-            );
-            assert!(
-                rel(a.alpha_s, b.alpha_s) < 1e-12
-                    && rel(a.alpha_a, b.alpha_a) < 1e-12
-                    && rel(a.ground_moment_a, b.ground_moment_a) < 1e-12
-            );
+            let padded = TrackModel { pad_hysteretic: Some(ElementStiffness { stiffness: ks.re, loss_factor: ks.im / ks.re }), ..base };
+            let (a, b) = (massless.solve(beta, w, c11, C::new(1e-9, 0.0)), padded.solve(beta, w, c11, C::new(1e-9, 0.0)));
+            assert!(rel(a.alpha_s, b.alpha_s) < 1e-12 && rel(a.alpha_a, b.alpha_a) < 1e-12 && rel(a.ground_moment_a, b.ground_moment_a) < 1e-12);
         }
     }
 
@@ -497,57 +340,24 @@ mod tests {
     #[test]
     fn floating_slab_matches_the_system_with_its_slab_node() {
         let base = TrackModel::from_scenario(&ContinuousTrack::default());
-        let f = FloatingSlab {
-            mass_kg_per_m: 3400.0,
-            bending_stiffness_n_m2: 2e8,
-            bearing_stiffness_n_per_m2: 6.3e6,
-            loss_factor: 0.1,
-        };
-        let t = TrackModel {
-            floating_slab: Some(f),
-            ballast_mass: 600.0,
-            ..base
-        };
-        for (beta, fr, c11) in [
-            (0.0f64, 4.0, C::new(2e-9, -0.3e-9)),
-            (0.8, 40.0, C::new(1.1e-9, -0.6e-9)),
-            (3.0, 125.0, C::new(0.4e-9, -0.2e-9)),
-        ] {
+        let f = FloatingSlab { mass_kg_per_m: 3400.0, bending_stiffness_n_m2: 2e8, bearing_stiffness_n_per_m2: 6.3e6, loss_factor: 0.1 };
+        let t = TrackModel { floating_slab: Some(f), ballast_mass: 600.0, ..base };
+        for (beta, fr, c11) in [(0.0f64, 4.0, C::new(2e-9, -0.3e-9)), (0.8, 40.0, C::new(1.1e-9, -0.6e-9)), (3.0, 125.0, C::new(0.4e-9, -0.2e-9))] {
             let w = 2.0 * std::f64::consts::PI * fr;
             let w2 = w * w;
             let kp = C::new(t.pad_k, w * t.pad_c) * 2.0;
-            let ks = C::new(
-                f.bearing_stiffness_n_per_m2,
-                f.loss_factor * f.bearing_stiffness_n_per_m2,
-            );
+            let ks = C::new(f.bearing_stiffness_n_per_m2, f.loss_factor * f.bearing_stiffness_n_per_m2);
             let z = C::default();
             let a = nalgebra::Matrix3::new(
-                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp,
-                -kp,
-                z,
-                -kp,
-                kp + ks + f.bending_stiffness_n_m2 * beta.powi(4) - f.mass_kg_per_m * w2,
-                -ks,
-                z,
-                -ks,
-                ks + 1.0 / c11,
+                2.0 * t.ei * beta.powi(4) - 2.0 * t.rail_mass * w2 + kp, -kp, z,
+                -kp, kp + ks + f.bending_stiffness_n_m2 * beta.powi(4) - f.mass_kg_per_m * w2, -ks,
+                z, -ks, ks + 1.0 / c11,
             );
-            let u = a
-                .lu()
-                .solve(&nalgebra::Vector3::new(C::new(1.0, 0.0), z, z))
-                .unwrap();
+            let u = a.lu().solve(&nalgebra::Vector3::new(C::new(1.0, 0.0), z, z)).unwrap();
             let r = t.solve(beta, w, c11, C::new(1e-9, 0.0));
             let rel = |x: C, y: C| (x - y).norm() / y.norm();
-            assert!(
-                rel(r.alpha_s / 2.0, u[0]) < 1e-10,
-                "β {beta}, {fr} Hz: {} vs {}",
-                r.alpha_s / 2.0,
-                u[0]
-            );
-            assert!(
-                rel(r.ground_force_s / 2.0, u[2] / c11) < 1e-10,
-                "F_G at β {beta}, {fr} Hz"
-            );
+            assert!(rel(r.alpha_s / 2.0, u[0]) < 1e-10, "β {beta}, {fr} Hz: {} vs {}", r.alpha_s / 2.0, u[0]);
+            assert!(rel(r.ground_force_s / 2.0, u[2] / c11) < 1e-10, "F_G at β {beta}, {fr} Hz");
         }
     }
 

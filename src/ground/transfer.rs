@@ -12,12 +12,12 @@
 
 use super::evanescent;
 use super::grid::{filon_weights, NodeSpec, Table};
+use crate::scenario::numerics::{receiver_wavenumber, WaveSpeeds};
 use super::layered::LayeredSoil;
 use super::strip::{ReceiverWeights, StripIntegrals, StripWeights};
 use super::track::{TrackModel, TrackResponse};
 use crate::error::ChainError;
 use crate::interp::{self, lerp};
-use crate::scenario::numerics::{receiver_wavenumber, WaveSpeeds};
 use crate::scenario::{GroundCoupling, GroundNumerics};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -54,10 +54,7 @@ impl ReceiverBand {
     /// The band of a footprint `width` [m] wide centred at `distance` [m]: its near edge held at
     /// half the distance at least (nearer, the transfer functions' wavenumbers do not serve it).
     pub fn of_footprint(distance: f64, width: f64) -> (f64, f64) {
-        (
-            (distance - 0.5 * width).max(0.5 * distance),
-            distance + 0.5 * width,
-        )
+        ((distance - 0.5 * width).max(0.5 * distance), distance + 0.5 * width)
     }
 }
 
@@ -115,11 +112,7 @@ pub struct QuasiStatic {
 impl TransferSetup {
     /// The soil's wave speeds that lay out the wavenumber grids.
     fn speeds(&self) -> WaveSpeeds {
-        WaveSpeeds {
-            cs_min: self.soil.min_shear_speed(),
-            cs_max: self.soil.max_shear_speed(),
-            cp_max: self.soil.max_p_speed(),
-        }
+        WaveSpeeds { cs_min: self.soil.min_shear_speed(), cs_max: self.soil.max_shear_speed(), cp_max: self.soil.max_p_speed() }
     }
 
     /// Node layout at ω: fine where the soil has its poles and branch points.
@@ -128,51 +121,25 @@ impl TransferSetup {
     }
 
     /// G_zz table at ω and the strip weights on its γ nodes (all, and every other one).
-    fn ground_tables(
-        &self,
-        omega: f64,
-        with_half: bool,
-    ) -> Result<(Table, StripWeights, Option<StripWeights>), ChainError> {
+    fn ground_tables(&self, omega: f64, with_half: bool) -> Result<(Table, StripWeights, Option<StripWeights>), ChainError> {
         self.ground_tables_with(omega, with_half, None)
     }
 
     /// [`TransferSetup::ground_tables`], the full weights with the mean over `band` (N, F) [m].
-    fn ground_tables_with(
-        &self,
-        omega: f64,
-        with_half: bool,
-        band: Option<(f64, f64)>,
-    ) -> Result<(Table, StripWeights, Option<StripWeights>), ChainError> {
+    fn ground_tables_with(&self, omega: f64, with_half: bool, band: Option<(f64, f64)>) -> Result<(Table, StripWeights, Option<StripWeights>), ChainError> {
         let n = &self.numerics;
         let cs = self.soil.min_shear_speed();
         let b = self.track.half_width;
         // Table up to where G_zz ≈ A/k holds (quasi-static, layers invisible); 1/k beyond.
-        let h_min = self
-            .soil
-            .layers
-            .iter()
-            .map(|(h, _)| *h)
-            .fold(f64::INFINITY, f64::min);
+        let h_min = self.soil.layers.iter().map(|(h, _)| *h).fold(f64::INFINITY, f64::min);
         let k_table = n.table_end(omega, cs, h_min, b);
         let k_nodes = self.spec(omega, k_table).nodes();
-        let table = Table::new(k_nodes.clone(), |k| self.soil.gzz(k, omega)).ok_or_else(|| {
-            ChainError::stage(
-                "ground",
-                format!(
-                    "soil compliance is singular at {:.3} Hz",
-                    omega / (2.0 * PI)
-                ),
-            )
-        })?;
+        let table = Table::new(k_nodes.clone(), |k| self.soil.gzz(k, omega))
+            .ok_or_else(|| ChainError::stage("ground", format!("soil compliance is singular at {:.3} Hz", omega / (2.0 * PI))))?;
         let mut gamma = k_nodes;
         gamma.extend(n.strip_tail(k_table));
         let weights_half = with_half.then(|| {
-            let mut half: Vec<f64> = gamma
-                .iter()
-                .copied()
-                .step_by(2)
-                .chain(gamma.last().copied())
-                .collect();
+            let mut half: Vec<f64> = gamma.iter().copied().step_by(2).chain(gamma.last().copied()).collect();
             half.dedup();
             StripWeights::new(half, b, self.distance, self.coupling)
         });
@@ -201,21 +168,13 @@ impl TransferSetup {
     }
 
     /// [`TransferSetup::solve`], or [`TransferSetup::solve_receiver`] when `receiver_only`.
-    pub(super) fn solve_upto(
-        &self,
-        omega: f64,
-        receiver_only: bool,
-    ) -> Result<FrequencySolution, ChainError> {
+    pub(super) fn solve_upto(&self, omega: f64, receiver_only: bool) -> Result<FrequencySolution, ChainError> {
         let n = &self.numerics;
         let cs = self.soil.min_shear_speed();
         let b = self.track.half_width;
         // β beyond the slowest wave by 30/d: the receiver field decays at least as e^{-30}.
         let beta_recv = receiver_wavenumber(omega, 0.8 * cs, self.distance);
-        let beta_max = if receiver_only {
-            beta_recv.min(n.max_track_wavenumber)
-        } else {
-            n.max_track_wavenumber
-        };
+        let beta_max = if receiver_only { beta_recv.min(n.max_track_wavenumber) } else { n.max_track_wavenumber };
         let beta = n.track_node_spec(omega, beta_max, &self.speeds()).nodes();
         let nb = beta.len();
         let n_receiver = beta.iter().position(|&x| x > beta_recv).unwrap_or(nb);
@@ -257,20 +216,9 @@ impl TransferSetup {
         }
         // The band's mean kernel where this solve serves the receiver grid (a main solve may be
         // taken one frequency beyond it: harmless).
-        let band = self
-            .band
-            .filter(|r| {
-                receiver_only
-                    || r.main_below_hz
-                        .is_none_or(|d| omega / (2.0 * PI) < d * (1.0 + 1e-9))
-            })
-            .map(|r| (r.near, r.far));
-        let (table, weights, weights_half) =
-            self.ground_tables_with(omega, !receiver_only, band)?;
-        let mut band_kernel = band.map(|_| ReceiverKernel {
-            recv_s: Vec::with_capacity(n_receiver),
-            recv_a: Vec::with_capacity(n_receiver),
-        });
+        let band = self.band.filter(|r| receiver_only || r.main_below_hz.is_none_or(|d| omega / (2.0 * PI) < d * (1.0 + 1e-9))).map(|r| (r.near, r.far));
+        let (table, weights, weights_half) = self.ground_tables_with(omega, !receiver_only, band)?;
+        let mut band_kernel = band.map(|_| ReceiverKernel { recv_s: Vec::with_capacity(n_receiver), recv_a: Vec::with_capacity(n_receiver) });
         let gamma_max = n.max_strip_wavenumber;
         // Beyond the soil's slowest waves G(√(β²+γ²)) is smooth in γ on the scale β: coarser γ grids
         // per octave pair of β.
@@ -280,13 +228,7 @@ impl TransferSetup {
             let w = if let Some(lo) = coarse_set_start(beta_c, x) {
                 if !coarse.iter().any(|(l, _)| *l == lo) {
                     // A set starting beyond the receiver's nodes serves none of them.
-                    let w = StripWeights::with_band(
-                        smooth_gamma_nodes(lo, b, gamma_max, n.coarse_wavenumber_step),
-                        b,
-                        self.distance,
-                        self.coupling,
-                        band.filter(|_| lo <= beta_recv),
-                    );
+                    let w = StripWeights::with_band(smooth_gamma_nodes(lo, b, gamma_max, n.coarse_wavenumber_step), b, self.distance, self.coupling, band.filter(|_| lo <= beta_recv));
                     coarse.push((lo, w));
                 }
                 match coarse.iter().find(|(l, _)| *l == lo) {
@@ -311,32 +253,12 @@ impl TransferSetup {
             sol.force_s.push(r.ground_force_s);
             sol.moment_a.push(r.ground_moment_a);
         }
-        sol.coarse_gamma = coarse
-            .into_iter()
-            .map(|(lo, w)| (lo, w.gamma().to_vec()))
-            .collect();
+        sol.coarse_gamma = coarse.into_iter().map(|(lo, w)| (lo, w.gamma().to_vec())).collect();
         sol.beta_c = beta_c;
         sol.band = band.zip(band_kernel);
-        let band_values = sol
-            .band
-            .iter()
-            .flat_map(|(_, k)| k.recv_s.iter().chain(&k.recv_a));
-        if sol
-            .alpha_s
-            .iter()
-            .chain(&sol.alpha_a)
-            .chain(&sol.recv_s)
-            .chain(&sol.recv_a)
-            .chain(band_values)
-            .any(|z| !z.is_finite())
-        {
-            return Err(ChainError::stage(
-                "ground",
-                format!(
-                    "track–ground solution not finite at {:.3} Hz",
-                    omega / (2.0 * PI)
-                ),
-            ));
+        let band_values = sol.band.iter().flat_map(|(_, k)| k.recv_s.iter().chain(&k.recv_a));
+        if sol.alpha_s.iter().chain(&sol.alpha_a).chain(&sol.recv_s).chain(&sol.recv_a).chain(band_values).any(|z| !z.is_finite()) {
+            return Err(ChainError::stage("ground", format!("track–ground solution not finite at {:.3} Hz", omega / (2.0 * PI))));
         }
         sol.table = Some(table);
         sol.weights = Some(weights);
@@ -424,11 +346,7 @@ pub type HalfField<'a> = (&'a [ReceiverKernel], &'a [usize], &'a mut Vec<Vec<(C,
 fn mean_cos_weights_into(beta: &[f64], x0: f64, x1: f64, w: &mut Vec<f64>) {
     if x1 - x0 > 1e-9 * x1.abs().max(1.0) {
         w.clear();
-        w.extend(
-            super::strip::mean_filon_weights(beta, x0, x1)
-                .iter()
-                .map(|c| c.re),
-        );
+        w.extend(super::strip::mean_filon_weights(beta, x0, x1).iter().map(|c| c.re));
     } else {
         super::grid::filon_cos_weights_into(beta, x0, w);
     }
@@ -478,11 +396,7 @@ impl FrequencySolution {
     /// Along a run of equal steps the node phases e^{iβ_j X} advance by one product per node
     /// instead of a complex exponential (rounding grows by ~1 ulp per step).
     pub fn receiver_along(&self, xs: &[f64], mut each: impl FnMut(usize, (C, C))) {
-        let m = self
-            .n_receiver
-            .min(self.beta.len())
-            .min(self.recv_s.len())
-            .min(self.recv_a.len());
+        let m = self.n_receiver.min(self.beta.len()).min(self.recv_s.len()).min(self.recv_a.len());
         if m < 2 {
             (0..xs.len()).for_each(|i| each(i, (C::default(), C::default())));
             return;
@@ -516,18 +430,12 @@ impl FrequencySolution {
                     let (pa, pb) = (phase[j], phase[j + 1]);
                     let (e0, e1) = super::grid::e01_with(x * h, || pb * pa.conj());
                     let d = e0 - e1;
-                    let (wa, wb) = (
-                        (pa.re * d.re - pa.im * d.im) * h,
-                        (pa.re * e1.re - pa.im * e1.im) * h,
-                    );
+                    let (wa, wb) = ((pa.re * d.re - pa.im * d.im) * h, (pa.re * e1.re - pa.im * e1.im) * h);
                     sum_s += self.recv_s[j] * wa + self.recv_s[j + 1] * wb;
                     sum_a += self.recv_a[j] * wa + self.recv_a[j + 1] * wb;
                 }
             }
-            each(
-                i,
-                ((sum_s + sum_a) / (2.0 * PI), (sum_s - sum_a) / (2.0 * PI)),
-            );
+            each(i, ((sum_s + sum_a) / (2.0 * PI), (sum_s - sum_a) / (2.0 * PI)));
         }
     }
 
@@ -544,30 +452,15 @@ impl FrequencySolution {
     /// [`FrequencySolution::receiver_line_products`] of a kernel of
     /// [`FrequencySolution::receiver_kernels`] (a map's distance) instead of the solution's own.
     pub fn kernel_line_products(&self, k: &ReceiverKernel, deltas: &[f64]) -> Vec<[C; 3]> {
-        self.line_products_of(
-            &k.recv_s,
-            &k.recv_a,
-            k.recv_s.len().min(k.recv_a.len()),
-            deltas,
-        )
+        self.line_products_of(&k.recv_s, &k.recv_a, k.recv_s.len().min(k.recv_a.len()), deltas)
     }
 
-    fn line_products_of(
-        &self,
-        recv_s: &[C],
-        recv_a: &[C],
-        n: usize,
-        deltas: &[f64],
-    ) -> Vec<[C; 3]> {
+    fn line_products_of(&self, recv_s: &[C], recv_a: &[C], n: usize, deltas: &[f64]) -> Vec<[C; 3]> {
         let m = n.min(self.beta.len()).min(recv_s.len()).min(recv_a.len());
         if m < 2 {
             return vec![[C::default(); 3]; deltas.len()];
         }
-        let g: Vec<(C, C)> = recv_s[..m]
-            .iter()
-            .zip(&recv_a[..m])
-            .map(|(s, a)| ((s + a) * 0.5, (s - a) * 0.5))
-            .collect();
+        let g: Vec<(C, C)> = recv_s[..m].iter().zip(&recv_a[..m]).map(|(s, a)| ((s + a) * 0.5, (s - a) * 0.5)).collect();
         let pairs = |(u1, u2): (C, C), (v1, v2): (C, C)| [(u1, v1), (u2, v2), (u1, v2)];
         let mut k = vec![[C::default(); 3]; deltas.len()];
         for j in 0..m - 1 {
@@ -580,12 +473,7 @@ impl FrequencySolution {
             let coef: [[C; 3]; 3] = std::array::from_fn(|p| {
                 let ((ua, va), (ub, vb)) = (pairs(a, a)[p], pairs(b, b)[p]);
                 let (du, dv) = (ub - ua, vb - va);
-                [
-                    ua * va.conj(),
-                    ua * dv.conj() + du * va.conj(),
-                    du * dv.conj(),
-                ]
-                .map(|c| c * h)
+                [ua * va.conj(), ua * dv.conj() + du * va.conj(), du * dv.conj()].map(|c| c * h)
             });
             for (kd, &d) in k.iter_mut().zip(deltas) {
                 // ∫_0^1 s^n cos(β_j Δ + θ s) ds = Re(e^{iβ_j Δ} M_n(θ)), θ = hΔ (real: M_n(−θ) = M_n(θ)*).
@@ -615,30 +503,21 @@ impl FrequencySolution {
     /// [`FrequencySolution::receiver_kernels`] and the same on every other γ node (the half
     /// kernels): the difference of the two estimates the γ quadrature's error (a second-order rule:
     /// error ≈ difference / 3). One look-up of G per (β, γ) node serves both.
-    pub fn receiver_kernels_with_half(
-        &self,
-        distances: &[f64],
-    ) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
+    pub fn receiver_kernels_with_half(&self, distances: &[f64]) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
         self.kernels(Targets::Points(distances), true)
     }
 
     /// The kernel of [`FrequencySolution::receiver_kernel_band`] over [near, far] as the solve made
     /// it ([`TransferSetup::band`]), when it made that band's.
     pub fn solved_kernel_band(&self, near: f64, far: f64) -> Option<&ReceiverKernel> {
-        self.band
-            .as_ref()
-            .filter(|(b, _)| *b == (near, far))
-            .map(|(_, k)| k)
+        self.band.as_ref().filter(|(b, _)| *b == (near, far)).map(|(_, k)| k)
     }
 
     /// The kernel of the mean (1/(F − N)) ∫_N^F H(d) dd over the distances [N, F] [m] across the
     /// track, in closed form ([`ReceiverWeights::band`]), at the cost of one distance's. It ends
     /// where N's does.
     pub fn receiver_kernel_band(&self, near: f64, far: f64) -> ReceiverKernel {
-        self.kernels(Targets::Bands(&[(near, far)]), false)
-            .0
-            .pop()
-            .unwrap_or_default()
+        self.kernels(Targets::Bands(&[(near, far)]), false).0.pop().unwrap_or_default()
     }
 
     /// [`FrequencySolution::receiver_kernel_band`] for each of `bands` (N, F) [m] (N increasing):
@@ -647,18 +526,10 @@ impl FrequencySolution {
         self.kernels(Targets::Bands(bands), false).0
     }
 
-    fn kernels(
-        &self,
-        targets: Targets,
-        with_half: bool,
-    ) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
+    fn kernels(&self, targets: Targets, with_half: bool) -> (Vec<ReceiverKernel>, Vec<ReceiverKernel>) {
         let m = self.n_receiver.min(self.force_s.len());
         let (Some(table), Some(main)) = (&self.table, &self.weights) else {
-            let none = || {
-                (0..targets.len())
-                    .map(|_| ReceiverKernel::default())
-                    .collect::<Vec<_>>()
-            };
+            let none = || (0..targets.len()).map(|_| ReceiverKernel::default()).collect::<Vec<_>>();
             return (none(), if with_half { none() } else { Vec::new() });
         };
         let ends: Vec<usize> = (0..targets.len())
@@ -667,12 +538,7 @@ impl FrequencySolution {
                     let cut = receiver_wavenumber(self.omega, self.slow_speed, d);
                     self.beta[..m].iter().position(|&x| x > cut).unwrap_or(m)
                 };
-                targets
-                    .cut_distances(i)
-                    .map(end)
-                    .into_iter()
-                    .max()
-                    .unwrap_or(0)
+                targets.cut_distances(i).map(end).into_iter().max().unwrap_or(0)
             })
             .collect();
         let b = self.track.half_width;
@@ -695,41 +561,21 @@ impl FrequencySolution {
         let live_at = |i: usize| ends.iter().take_while(|&&e| e > i).count();
         // Per γ node set: the nodes, the full weights, and the half nodes' indices and weights, for
         // the distances whose kernels reach the set (the others end before it is used).
-        let reach = |set: Option<usize>| {
-            (0..m)
-                .filter(|&i| set_of[i] == set)
-                .map(live_at)
-                .max()
-                .unwrap_or(0)
-        };
+        let reach = |set: Option<usize>| (0..m).filter(|&i| set_of[i] == set).map(live_at).max().unwrap_or(0);
         let weights_for = |gamma: &[f64], set: Option<usize>| {
             let idx = with_half.then(|| half_of(gamma.len()));
             let upto = reach(set);
             let (full, half) = match targets {
-                Targets::Bands(bands) => {
-                    (ReceiverWeights::bands(gamma, b, &bands[..upto]), Vec::new())
-                }
-                Targets::Points(distances) => {
-                    ReceiverWeights::on_nodes(gamma, b, &distances[..upto], idx.as_deref())
-                }
+                Targets::Bands(bands) => (ReceiverWeights::bands(gamma, b, &bands[..upto]), Vec::new()),
+                Targets::Points(distances) => ReceiverWeights::on_nodes(gamma, b, &distances[..upto], idx.as_deref()),
             };
             (gamma.to_vec(), full, idx.map(|i| (i, half)))
         };
         let main_w = weights_for(main.gamma(), None);
-        let coarse_w: Vec<_> = self
-            .coarse_gamma
-            .iter()
-            .enumerate()
-            .map(|(j, (_, g))| weights_for(g, Some(j)))
-            .collect();
+        let coarse_w: Vec<_> = self.coarse_gamma.iter().enumerate().map(|(j, (_, g))| weights_for(g, Some(j))).collect();
         let empty = |on: bool| -> Vec<ReceiverKernel> {
             if on {
-                ends.iter()
-                    .map(|&e| ReceiverKernel {
-                        recv_s: Vec::with_capacity(e),
-                        recv_a: Vec::with_capacity(e),
-                    })
-                    .collect()
+                ends.iter().map(|&e| ReceiverKernel { recv_s: Vec::with_capacity(e), recv_a: Vec::with_capacity(e) }).collect()
             } else {
                 Vec::new()
             }
@@ -744,14 +590,7 @@ impl FrequencySolution {
             }
             let x = self.beta[i];
             let (gamma, full, half) = set_of[i].map_or(&main_w, |j| &coarse_w[j]);
-            super::strip::receiver_integrals(
-                table,
-                x,
-                gamma,
-                &full[..live],
-                &mut scratch,
-                &mut t[..live],
-            );
+            super::strip::receiver_integrals(table, x, gamma, &full[..live], &mut scratch, &mut t[..live]);
             for (k, &(t1, t2)) in out.iter_mut().zip(&t[..live]) {
                 k.recv_s.push(t1 * self.force_s[i]);
                 k.recv_a.push(t2 * self.moment_a[i]);
@@ -772,12 +611,7 @@ impl FrequencySolution {
     /// Vertical displacement per unit force on (rail 1, rail 2) [m/N] at offsets X [m] along the
     /// track, for every kernel of [`FrequencySolution::receiver_kernels`]: `out[x][kernel]`. The
     /// Filon weights of each X are computed once for all kernels.
-    pub fn receiver_field(
-        &self,
-        kernels: &[ReceiverKernel],
-        xs: &[f64],
-        out: &mut Vec<Vec<(C, C)>>,
-    ) {
+    pub fn receiver_field(&self, kernels: &[ReceiverKernel], xs: &[f64], out: &mut Vec<Vec<(C, C)>>) {
         self.receiver_field_with_half(kernels, xs, None, out);
     }
 
@@ -799,20 +633,9 @@ impl FrequencySolution {
     /// `xs` [m] and `length` L [m]: `out[x][kernel]`, on the longest kernel's β nodes (as
     /// [`FrequencySolution::receiver_field`] takes them), one set of mean Filon weights per x for
     /// all kernels (a map's footprints).
-    pub fn receiver_field_means(
-        &self,
-        kernels: &[ReceiverKernel],
-        xs: &[f64],
-        length: f64,
-        out: &mut Vec<Vec<(C, C)>>,
-    ) {
+    pub fn receiver_field_means(&self, kernels: &[ReceiverKernel], xs: &[f64], length: f64, out: &mut Vec<Vec<(C, C)>>) {
         out.clear();
-        let m = kernels
-            .iter()
-            .map(|k| k.recv_s.len())
-            .max()
-            .unwrap_or(0)
-            .min(self.beta.len());
+        let m = kernels.iter().map(|k| k.recv_s.len()).max().unwrap_or(0).min(self.beta.len());
         let mut w: Vec<f64> = Vec::new();
         for &x in xs {
             if m < 2 {
@@ -820,41 +643,22 @@ impl FrequencySolution {
                 continue;
             }
             mean_cos_weights_into(&self.beta[..m], x - 0.5 * length, x + 0.5 * length, &mut w);
-            out.push(
-                kernels
-                    .iter()
-                    .map(|k| rails_from_cos_weights(&w, &k.recv_s, &k.recv_a))
-                    .collect(),
-            );
+            out.push(kernels.iter().map(|k| rails_from_cos_weights(&w, &k.recv_s, &k.recv_a)).collect());
         }
     }
 
     /// [`FrequencySolution::receiver_field`], and with `half` = (kernels of the same lengths,
     /// indices into `xs`, output) the same of the half kernels at those offsets: one set of
     /// Filon weights serves both. Only their real parts are made (the kernels are even in β).
-    pub fn receiver_field_with_half(
-        &self,
-        kernels: &[ReceiverKernel],
-        xs: &[f64],
-        half: Option<HalfField>,
-        out: &mut Vec<Vec<(C, C)>>,
-    ) {
+    pub fn receiver_field_with_half(&self, kernels: &[ReceiverKernel], xs: &[f64], half: Option<HalfField>, out: &mut Vec<Vec<(C, C)>>) {
         out.clear();
-        let len = |ks: &[ReceiverKernel]| {
-            ks.iter()
-                .map(|k| k.recv_s.len())
-                .max()
-                .unwrap_or(0)
-                .min(self.beta.len())
-        };
+        let len = |ks: &[ReceiverKernel]| ks.iter().map(|k| k.recv_s.len()).max().unwrap_or(0).min(self.beta.len());
         let m = len(kernels);
         let of = |ks: &[ReceiverKernel], w: &[f64]| -> Vec<(C, C)> {
             if m < 2 {
                 vec![(C::default(), C::default()); ks.len()]
             } else {
-                ks.iter()
-                    .map(|k| rails_from_cos_weights(w, &k.recv_s, &k.recv_a))
-                    .collect()
+                ks.iter().map(|k| rails_from_cos_weights(w, &k.recv_s, &k.recv_a)).collect()
             }
         };
         let (mut w, mut at_half) = (Vec::new(), 0);
@@ -879,10 +683,7 @@ impl FrequencySolution {
         if let Some((hk, at, out_half)) = half {
             if out_half.len() != at.len() {
                 // Other β nodes, or offsets out of order: the half kernels on their own.
-                let xs_half: Vec<f64> = at
-                    .iter()
-                    .map(|&k| xs.get(k).copied().unwrap_or(0.0))
-                    .collect();
+                let xs_half: Vec<f64> = at.iter().map(|&k| xs.get(k).copied().unwrap_or(0.0)).collect();
                 self.receiver_field(hk, &xs_half, out_half);
             }
         }
@@ -897,9 +698,7 @@ impl FrequencySolution {
     /// [`FrequencySolution::quasi_static`] at a receiver `distance` [m] from the centre line (the
     /// same on both sides: the moving loads are equal on both rails).
     pub fn quasi_static_at(&self, speed: f64, distance: f64) -> QuasiStatic {
-        self.quasi_static_at_distances(speed, &[distance])
-            .pop()
-            .unwrap_or_default()
+        self.quasi_static_at_distances(speed, &[distance]).pop().unwrap_or_default()
     }
 
     /// [`FrequencySolution::quasi_static_at`] at each of `distances` [m]: the track's response at
@@ -910,33 +709,19 @@ impl FrequencySolution {
         };
         let beta = self.omega / speed;
         let s = w.integrals(table, beta, false);
-        let f = self
-            .track
-            .solve(beta, self.omega, s.c11, s.c22)
-            .ground_force_s;
+        let f = self.track.solve(beta, self.omega, s.c11, s.c22).ground_force_s;
         // Below the soil's wave speeds the field at the receiver is evanescent: the dedicated kernel
         // keeps its accuracy there (see `evanescent`).
         let evanescent = match &self.soil {
-            Some(soil) => evanescent::receiver_kernels(
-                soil,
-                self.omega,
-                beta,
-                distances,
-                self.track.half_width,
-            ),
+            Some(soil) => evanescent::receiver_kernels(soil, self.omega, beta, distances, self.track.half_width),
             None => vec![None; distances.len()],
         };
         distances
             .iter()
             .zip(evanescent)
             .map(|(&distance, e)| match e {
-                Some((t1, noise)) => QuasiStatic {
-                    value: t1 * f,
-                    noise: noise * f.norm(),
-                },
-                None => self
-                    .quasi_static_general_at(speed, distance)
-                    .unwrap_or_default(),
+                Some((t1, noise)) => QuasiStatic { value: t1 * f, noise: noise * f.norm() },
+                None => self.quasi_static_general_at(speed, distance).unwrap_or_default(),
             })
             .collect()
     }
@@ -946,19 +731,8 @@ impl FrequencySolution {
         if distance == self.distance {
             return self.quasi_static_general(speed);
         }
-        let rebuilt = |w: &StripWeights| {
-            StripWeights::new(
-                w.gamma().to_vec(),
-                self.track.half_width,
-                distance,
-                w.coupling(),
-            )
-        };
-        self.quasi_static_with(
-            speed,
-            &rebuilt(self.weights.as_ref()?),
-            &rebuilt(self.weights_half.as_ref()?),
-        )
+        let rebuilt = |w: &StripWeights| StripWeights::new(w.gamma().to_vec(), self.track.half_width, distance, w.coupling());
+        self.quasi_static_with(speed, &rebuilt(self.weights.as_ref()?), &rebuilt(self.weights_half.as_ref()?))
     }
 
     /// The quasi-static response by the general wavenumber quadrature, with the error estimated by
@@ -967,12 +741,7 @@ impl FrequencySolution {
         self.quasi_static_with(speed, self.weights.as_ref()?, self.weights_half.as_ref()?)
     }
 
-    fn quasi_static_with(
-        &self,
-        speed: f64,
-        w: &StripWeights,
-        wh: &StripWeights,
-    ) -> Option<QuasiStatic> {
+    fn quasi_static_with(&self, speed: f64, w: &StripWeights, wh: &StripWeights) -> Option<QuasiStatic> {
         let table = self.table.as_ref()?;
         let beta = self.omega / speed;
         let eval = |w: &StripWeights| -> (StripIntegrals, TrackResponse) {
@@ -984,10 +753,7 @@ impl FrequencySolution {
         let value = s.t1 * r.ground_force_s;
         let coarse = sh.t1 * rh.ground_force_s;
         let roundoff = 1e-12 * (s.c11.norm() * r.ground_force_s.norm());
-        Some(QuasiStatic {
-            value,
-            noise: (value - coarse).norm() / 3.0 + roundoff,
-        })
+        Some(QuasiStatic { value, noise: (value - coarse).norm() / 3.0 + roundoff })
     }
 
     /// Ground compliances (C11, C22) at |β|, linear between the β nodes (constant beyond the last).
@@ -1020,10 +786,7 @@ impl FrequencySolution {
         };
         *hint = i;
         let t = interp::fraction(b, i, x);
-        (
-            lerp(self.c11[i], self.c11[i + 1], t),
-            lerp(self.c22[i], self.c22[i + 1], t),
-        )
+        (lerp(self.c11[i], self.c11[i + 1], t), lerp(self.c22[i], self.c22[i + 1], t))
     }
 
     /// The positive β nodes [rad/m].
@@ -1054,23 +817,13 @@ impl MovingGrid {
     /// The grid of frequency `k` of `solutions` for the signed contact offsets `offsets` [m].
     pub fn new(solutions: &[FrequencySolution], k: usize, offsets: &[f64]) -> Self {
         let Some(sol) = solutions.get(k) else {
-            return Self {
-                k,
-                beta: Vec::new(),
-                tail: 0.0,
-                weights: Vec::new(),
-            };
+            return Self { k, beta: Vec::new(), tail: 0.0, weights: Vec::new() };
         };
         let track = sol.track;
         // β over the whole line: this frequency's nodes up to where the rail's bending dominates
         // (EIβ⁴ ≥ 1e3 × the pad stiffness; the rest is the closed-form tail), mirrored.
         let beta_cut = (1e3 * track.pad_k / track.ei).powf(0.25).min(sol.beta_max);
-        let pos: Vec<f64> = sol
-            .beta
-            .iter()
-            .copied()
-            .filter(|&b| b <= beta_cut)
-            .collect();
+        let pos: Vec<f64> = sol.beta.iter().copied().filter(|&b| b <= beta_cut).collect();
         let beta_end = pos.last().copied().unwrap_or(beta_cut);
         let mut beta: Vec<f64> = pos.iter().rev().map(|b| -b).collect();
         beta.extend(pos.iter().skip(1));
@@ -1082,22 +835,12 @@ impl MovingGrid {
                 weights.push((ad, filon_weights(&beta, ad)));
             }
         }
-        Self {
-            k,
-            beta,
-            tail,
-            weights,
-        }
+        Self { k, beta, tail, weights }
     }
 
     /// The moving-load receptances (same rail, other rail) at `speed` for `offsets` (those given
     /// to [`MovingGrid::new`]; another offset gives zero).
-    pub fn receptances(
-        &self,
-        solutions: &[FrequencySolution],
-        speed: f64,
-        offsets: &[f64],
-    ) -> Vec<(C, C)> {
+    pub fn receptances(&self, solutions: &[FrequencySolution], speed: f64, offsets: &[f64]) -> Vec<(C, C)> {
         let (Some(sol), n) = (solutions.get(self.k), solutions.len()) else {
             return Vec::new();
         };
@@ -1137,24 +880,14 @@ impl MovingGrid {
             .iter()
             .map(|&d| {
                 let ad = d.abs();
-                let w = self
-                    .weights
-                    .iter()
-                    .find(|(x, _)| *x == ad)
-                    .map(|(_, w)| w.as_slice())
-                    .unwrap_or(&[]);
+                let w = self.weights.iter().find(|(x, _)| *x == ad).map(|(_, w)| w.as_slice()).unwrap_or(&[]);
                 let (mut s, mut o) = (C::default(), C::default());
                 for (wj, (vs, vo)) in w.iter().zip(&vals) {
                     let wj = if d < 0.0 { wj.conj() } else { *wj };
                     s += vs * wj;
                     o += vo * wj;
                 }
-                let s = s / (2.0 * PI)
-                    + if d == 0.0 {
-                        C::new(self.tail, 0.0)
-                    } else {
-                        C::default()
-                    };
+                let s = s / (2.0 * PI) + if d == 0.0 { C::new(self.tail, 0.0) } else { C::default() };
                 (s, o / (2.0 * PI))
             })
             .collect()
@@ -1167,12 +900,7 @@ impl MovingGrid {
 /// frequency solutions, linear in ln f between them (clamped at the ends of the grid); the track
 /// itself is solved exactly at Ω − βc, and negative frequencies give the complex conjugate.
 /// (A train keeps the speed-independent [`MovingGrid`] of each frequency instead.)
-pub fn moving_receptances(
-    solutions: &[FrequencySolution],
-    k: usize,
-    speed: f64,
-    offsets: &[f64],
-) -> Vec<(C, C)> {
+pub fn moving_receptances(solutions: &[FrequencySolution], k: usize, speed: f64, offsets: &[f64]) -> Vec<(C, C)> {
     MovingGrid::new(solutions, k, offsets).receptances(solutions, speed, offsets)
 }
 
@@ -1212,12 +940,7 @@ mod tests {
         match coupling {
             GroundCoupling::Centreline => {
                 let x = b * beta;
-                a / (PI * b * beta)
-                    * simpson(
-                        |u| C::new((1.0 - (-x * u.cosh()).exp()) / u.cosh(), 0.0),
-                        40.0,
-                        4000,
-                    )
+                a / (PI * b * beta) * simpson(|u| C::new((1.0 - (-x * u.cosh()).exp()) / u.cosh(), 0.0), 40.0, 4000)
             }
             GroundCoupling::WidthAveraged => {
                 let w = 2.0 * b;
@@ -1251,10 +974,7 @@ mod tests {
             for beta in [0.02, 0.3, 1.0, 2.5, 8.0, 30.0] {
                 let got = weights.integrals(&table, beta, false).c11;
                 let want = halfspace_strip_compliance(a, b, beta, coupling);
-                assert!(
-                    (got - want).norm() < 5e-4 * want.norm(),
-                    "{coupling:?} β={beta}: {got} vs {want}"
-                );
+                assert!((got - want).norm() < 5e-4 * want.norm(), "{coupling:?} β={beta}: {got} vs {want}");
             }
             let tr = t.track;
             let kp = C::new(tr.pad_k, omega * tr.pad_c);
@@ -1270,14 +990,10 @@ mod tests {
             };
             // β from 1e-7 (below it the integrand, ~ln(1/β), adds < 1e-9 of the total) to 1e3.
             let (s0, s1) = ((1e-7f64).ln(), (1e3f64).ln());
-            let want =
-                simpson(|x| integrand(s0 + x), s1 - s0, 3000) / PI + 1.0 / (3.0 * tr.ei * 1e9) / PI;
+            let want = simpson(|x| integrand(s0 + x), s1 - s0, 3000) / PI + 1.0 / (3.0 * tr.ei * 1e9) / PI;
             let (same, other) = t.solve(omega).unwrap().rail_receptance(0.0);
             let got = same + other;
-            assert!(
-                (got - want).norm() < 1e-3 * want.norm(),
-                "{coupling:?}: α_s {got} vs closed form {want}"
-            );
+            assert!((got - want).norm() < 1e-3 * want.norm(), "{coupling:?}: α_s {got} vs closed form {want}");
         }
     }
 
@@ -1297,9 +1013,7 @@ mod tests {
             let omega = 2.0 * PI * f;
             let dk = 1e-4;
             let k_end = 70.0;
-            let table: Vec<C> = (0..=(k_end / dk) as usize)
-                .map(|i| t.soil.gzz(i as f64 * dk, omega).unwrap())
-                .collect();
+            let table: Vec<C> = (0..=(k_end / dk) as usize).map(|i| t.soil.gzz(i as f64 * dk, omega).unwrap()).collect();
             let g = |k: f64| -> C {
                 if k >= k_end {
                     return a_top / k;
@@ -1313,10 +1027,7 @@ mod tests {
             gamma.extend((1..=5700).map(|i| 3.0 + i as f64 * 0.01));
             gamma.extend((1..=3400).map(|i| 60.0 + i as f64 * 0.1));
             let wg = crate::ground::grid::trapezoid_weights(&gamma);
-            let modes: Vec<(f64, f64)> = gamma
-                .iter()
-                .map(|&y| (sinc(y * b), psi2(y, b).powi(2)))
-                .collect();
+            let modes: Vec<(f64, f64)> = gamma.iter().map(|&y| (sinc(y * b), psi2(y, b).powi(2))).collect();
             let mut beta: Vec<f64> = (0..=3000).map(|i| i as f64 * 1e-3).collect();
             beta.extend((1..=4700).map(|i| 3.0 + i as f64 * 0.01));
             let wb = crate::ground::grid::trapezoid_weights(&beta);
@@ -1338,14 +1049,7 @@ mod tests {
             let got = t.solve(omega).unwrap().rail_receptance(0.0);
             let e1 = (got.0 - want.0).norm() / want.0.norm();
             let e2 = (got.1 - want.1).norm() / want.1.norm();
-            assert!(
-                e1 < 1e-3 && e2 < 1e-3,
-                "{f} Hz: R11 {} vs {} ({e1:.1e}); R12 {} vs {} ({e2:.1e})",
-                got.0,
-                want.0,
-                got.1,
-                want.1
-            );
+            assert!(e1 < 1e-3 && e2 < 1e-3, "{f} Hz: R11 {} vs {} ({e1:.1e}); R12 {} vs {} ({e2:.1e})", got.0, want.0, got.1, want.1);
         }
     }
 
@@ -1356,20 +1060,14 @@ mod tests {
         let mut st = setup(rigid);
         st.track = TrackModel::from_scenario(t);
         st.coupling = t.ground_coupling;
-        let vi = crate::dynamics::track::TrackModel::new(
-            &sc.track.vi_rail,
-            sc.vehicle.contact_semi_spacing,
-        );
+        let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
         crate::signal::third_octave_bands(1.0, 50.0)
             .iter()
             .map(|band| {
                 let omega = 2.0 * PI * band.centre;
                 let (motiv, _) = st.solve(omega).unwrap().rail_receptance(0.0);
                 let h = vi.model.receptance(&vi.rail_points(), omega).unwrap();
-                (
-                    band.label(),
-                    20.0 * (motiv.norm() / h[(0, 0)].norm()).log10(),
-                )
+                (band.label(), 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10())
             })
             .collect()
     }
@@ -1404,27 +1102,13 @@ mod tests {
         let t = ContinuousTrack::default();
         let rigid = fig3a_levels(&t, true);
         let ground = fig3a_levels(&t, false);
-        let real_rail = fig3a_levels(
-            &ContinuousTrack {
-                rail_bending_stiffness: 6.4e6,
-                ..t.clone()
-            },
-            false,
-        );
+        let real_rail = fig3a_levels(&ContinuousTrack { rail_bending_stiffness: 6.4e6, ..t.clone() }, false);
         for (((band, r), (_, g)), (_, e)) in rigid.iter().zip(&ground).zip(&real_rail) {
             eprintln!("{band:>5} Hz: rigid ground {r:+.2} dB, seed ground {g:+.2} dB, EI 6.4 MN m² {e:+.2} dB");
             assert!(r.abs() < 0.7, "{band} Hz: track alone {r:+.2} dB");
             assert!(e.abs() < 3.0, "{band} Hz: with EI 6.4 MN m² {e:+.2} dB");
             // The regression guard of `seed-fig3a-receptance` (its target, 3 dB, is the test below).
-            assert!(
-                g.abs()
-                    < if band.parse::<f64>().unwrap_or(f64::INFINITY) <= 32.0 {
-                        4.0
-                    } else {
-                        6.0
-                    },
-                "{band} Hz: seed ground {g:+.2} dB beyond the guard"
-            );
+            assert!(g.abs() < if band.parse::<f64>().unwrap_or(f64::INFINITY) <= 32.0 { 4.0 } else { 6.0 }, "{band} Hz: seed ground {g:+.2} dB beyond the guard");
         }
     }
 
@@ -1463,15 +1147,8 @@ mod tests {
         }
         let c11 = weights.integrals(&table, bc, false).c11.re;
         let (est, _) = winkler(c11);
-        assert!(
-            (est / full - 1.0).abs() < 0.05,
-            "Winkler {est:.3e} vs full {full:.3e} m/N"
-        );
-        assert!(
-            (0.85e9..1.0e9).contains(&(1.0 / c11)),
-            "K_G(β_c = {bc:.2}) = {:.3e} N/m²",
-            1.0 / c11
-        );
+        assert!((est / full - 1.0).abs() < 0.05, "Winkler {est:.3e} vs full {full:.3e} m/N");
+        assert!((0.85e9..1.0e9).contains(&(1.0 / c11)), "K_G(β_c = {bc:.2}) = {:.3e} N/m²", 1.0 / c11);
         // The soil alone raises α_s by ≈ 3 dB over the same track on rigid ground.
         let db = 20.0 * (full / rigid).log10();
         assert!((2.5..3.5).contains(&db), "soil adds {db:.2} dB to α_s");
@@ -1484,10 +1161,7 @@ mod tests {
         let (r, _) = sol.rail_receptance(0.0);
         let (h1, h2) = sol.receiver(0.0);
         assert!(r.norm() > 1e-10 && r.norm() < 1e-7, "{r}");
-        assert!(
-            h1.norm() > 0.0 && h1.norm() < r.norm() && h2.norm() > 0.0,
-            "{h1} {h2}"
-        );
+        assert!(h1.norm() > 0.0 && h1.norm() < r.norm() && h2.norm() > 0.0, "{h1} {h2}");
     }
 }
 
@@ -1522,12 +1196,10 @@ mod line_moment_tests {
             let m = line_moments(theta);
             let n = 20000;
             for (k, mk) in m.iter().enumerate() {
-                let q: C = (0..n)
-                    .map(|i| {
-                        let s = (i as f64 + 0.5) / n as f64;
-                        crate::signal::cis(theta * s) * s.powi(k as i32) / n as f64
-                    })
-                    .sum();
+                let q: C = (0..n).map(|i| {
+                    let s = (i as f64 + 0.5) / n as f64;
+                    crate::signal::cis(theta * s) * s.powi(k as i32) / n as f64
+                }).sum();
                 assert!((mk - q).norm() < 1e-8, "θ = {theta}, n = {k}: {mk} vs {q}");
             }
         }

@@ -39,12 +39,7 @@ pub struct FreeWheelsets {
 
 impl FreeWheelsets {
     pub fn new(v: &Vehicle) -> Self {
-        Self {
-            wheelsets: 4,
-            mass: v.wheelset_mass,
-            roll_inertia: v.wheelset_roll_inertia,
-            contact_semi_spacing: v.contact_semi_spacing,
-        }
+        Self { wheelsets: 4, mass: v.wheelset_mass, roll_inertia: v.wheelset_roll_inertia, contact_semi_spacing: v.contact_semi_spacing }
     }
 }
 
@@ -88,12 +83,7 @@ mod tests {
         let omega = 2.0 * std::f64::consts::PI * 200.0;
         let a = ContactReceptance::contact_receptance(&full, omega).unwrap();
         let b = free.contact_receptance(omega).unwrap();
-        assert!(
-            (a[(0, 0)] - b[(0, 0)]).norm() < 0.02 * b[(0, 0)].norm(),
-            "{} vs {}",
-            a[(0, 0)],
-            b[(0, 0)]
-        );
+        assert!((a[(0, 0)] - b[(0, 0)]).norm() < 0.02 * b[(0, 0)].norm(), "{} vs {}", a[(0, 0)], b[(0, 0)]);
     }
 
     #[test]

@@ -9,21 +9,8 @@ use crate::scenario::VelocityReference;
 
 const MAX_POINTS: usize = 4000;
 
-fn line(
-    scenario: usize,
-    series: &str,
-    kind: LineKind,
-    points: Vec<(f64, f64)>,
-    markers: bool,
-) -> Curve {
-    Curve {
-        scenario,
-        series: series.into(),
-        kind,
-        points,
-        markers,
-        reference: false,
-    }
+fn line(scenario: usize, series: &str, kind: LineKind, points: Vec<(f64, f64)>, markers: bool) -> Curve {
+    Curve { scenario, series: series.into(), kind, points, markers, reference: false }
 }
 
 fn bands(band_hz: &[f64], levels: &[f64]) -> Vec<(f64, f64)> {
@@ -32,37 +19,20 @@ fn bands(band_hz: &[f64], levels: &[f64]) -> Vec<(f64, f64)> {
 
 /// The y range of band levels: whole tens around the finite values, at most 80 dB deep.
 fn level_range(values: impl Iterator<Item = f64> + Clone) -> Option<(f64, f64)> {
-    let top = values
-        .clone()
-        .filter(|v| v.is_finite())
-        .fold(f64::NEG_INFINITY, f64::max);
-    let bottom = values
-        .filter(|v| v.is_finite())
-        .fold(f64::INFINITY, f64::min);
+    let top = values.clone().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+    let bottom = values.filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
     (top.is_finite() && bottom.is_finite()).then(|| {
         let hi = (top / 10.0).ceil() * 10.0;
-        (
-            ((bottom / 10.0).floor() * 10.0)
-                .max(hi - 80.0)
-                .min(hi - 20.0),
-            hi + 2.0,
-        )
+        (((bottom / 10.0).floor() * 10.0).max(hi - 80.0).min(hi - 20.0), hi + 2.0)
     })
 }
 
 /// The reference of the building's levels, in words, from its value [m/s].
 fn reference_label(reference_m_per_s: f64) -> String {
-    [
-        VelocityReference::Iso,
-        VelocityReference::Din,
-        VelocityReference::Vdb,
-    ]
-    .into_iter()
-    .find(|r| (r.value() - reference_m_per_s).abs() <= 1e-9 * reference_m_per_s.abs())
-    .map_or_else(
-        || format!("dB re {reference_m_per_s:e} m/s"),
-        |r| r.label().to_string(),
-    )
+    [VelocityReference::Iso, VelocityReference::Din, VelocityReference::Vdb]
+        .into_iter()
+        .find(|r| (r.value() - reference_m_per_s).abs() <= 1e-9 * reference_m_per_s.abs())
+        .map_or_else(|| format!("dB re {reference_m_per_s:e} m/s"), |r| r.label().to_string())
 }
 
 /// Velocity levels per band: the current result's free field, foundation and floor (the worst
@@ -73,47 +43,15 @@ pub fn building_path_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         let Some(b) = &r.building else { continue };
         let Some(c) = b.worst() else { continue };
         if i == 0 {
-            curves.push(line(
-                0,
-                "free field (ground surface)",
-                LineKind::Dotted,
-                bands(&b.band_hz, &b.free_field_db),
-                false,
-            ));
-            curves.push(line(
-                0,
-                "foundation",
-                LineKind::Dashed,
-                bands(&b.band_hz, &c.foundation_db),
-                false,
-            ));
+            curves.push(line(0, "free field (ground surface)", LineKind::Dotted, bands(&b.band_hz, &b.free_field_db), false));
+            curves.push(line(0, "foundation", LineKind::Dashed, bands(&b.band_hz, &c.foundation_db), false));
         }
-        curves.push(line(
-            i,
-            "floor",
-            LineKind::Solid,
-            bands(&b.band_hz, &c.floor_db),
-            true,
-        ));
+        curves.push(line(i, "floor", LineKind::Solid, bands(&b.band_hz, &c.floor_db), true));
     }
     let current = data.first().and_then(|r| r.building.as_ref());
-    let unit = current.map_or_else(
-        || "dB".to_string(),
-        |b| reference_label(b.reference_m_per_s),
-    );
-    let mut y = Axis::new(
-        format!("Velocity level L_v [{unit}]"),
-        "level_dB",
-        Scale::Linear,
-        (20.0, 100.0),
-    );
-    y.fixed_range = level_range(
-        curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.1))
-            .collect::<Vec<_>>()
-            .into_iter(),
-    );
+    let unit = current.map_or_else(|| "dB".to_string(), |b| reference_label(b.reference_m_per_s));
+    let mut y = Axis::new(format!("Velocity level L_v [{unit}]"), "level_dB", Scale::Linear, (20.0, 100.0));
+    y.fixed_range = level_range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).collect::<Vec<_>>().into_iter());
     Figure {
         title: "Into the building: free field → foundation → floor".into(),
         x: Axis::new("One-third-octave band centre [Hz]", "band_centre_Hz", Scale::Bands, (0.9, 280.0)),
@@ -131,35 +69,13 @@ pub fn building_room_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     for (i, r) in data.iter().enumerate() {
         let Some(b) = &r.building else { continue };
         let Some(c) = b.worst() else { continue };
-        curves.push(line(
-            i,
-            "room sound pressure",
-            LineKind::Solid,
-            bands(&b.band_hz, &c.room_db),
-            true,
-        ));
+        curves.push(line(i, "room sound pressure", LineKind::Solid, bands(&b.band_hz, &c.room_db), true));
     }
-    let mut y = Axis::new(
-        "Sound pressure level L_p [dB re 20 µPa]",
-        "level_dB_re_20uPa",
-        Scale::Linear,
-        (0.0, 60.0),
-    );
-    y.fixed_range = level_range(
-        curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.1))
-            .collect::<Vec<_>>()
-            .into_iter(),
-    );
+    let mut y = Axis::new("Sound pressure level L_p [dB re 20 µPa]", "level_dB_re_20uPa", Scale::Linear, (0.0, 60.0));
+    y.fixed_range = level_range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).collect::<Vec<_>>().into_iter());
     Figure {
         title: "Ground-borne noise in the room".into(),
-        x: Axis::new(
-            "One-third-octave band centre [Hz]",
-            "band_centre_Hz",
-            Scale::Bands,
-            (0.9, 280.0),
-        ),
+        x: Axis::new("One-third-octave band centre [Hz]", "band_centre_Hz", Scale::Bands, (0.9, 280.0)),
         y,
         curves,
         empty_message: "No building at the receiver, so no room.".into(),
@@ -174,36 +90,13 @@ pub fn building_history_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     if let Some(r) = data.first() {
         let thin = |t: &[f64], v: &[f64]| -> Vec<(f64, f64)> {
             let step = t.len().div_ceil(MAX_POINTS).max(1);
-            t.iter()
-                .zip(v)
-                .step_by(step)
-                .map(|(t, v)| (*t, v * 1e3))
-                .collect()
+            t.iter().zip(v).step_by(step).map(|(t, v)| (*t, v * 1e3)).collect()
         };
-        if let (Some(_), Some(g)) = (
-            &r.building,
-            r.ground.as_ref().and_then(|g| g.time_history.as_ref()),
-        ) {
-            curves.push(line(
-                0,
-                "free field v(t)",
-                LineKind::Dotted,
-                thin(&g.t_s, &g.velocity_m_per_s),
-                false,
-            ));
+        if let (Some(_), Some(g)) = (&r.building, r.ground.as_ref().and_then(|g| g.time_history.as_ref())) {
+            curves.push(line(0, "free field v(t)", LineKind::Dotted, thin(&g.t_s, &g.velocity_m_per_s), false));
         }
-        if let Some(h) = r
-            .building
-            .as_ref()
-            .and_then(|b| b.floor_time_history.as_ref())
-        {
-            curves.push(line(
-                0,
-                "floor v(t)",
-                LineKind::Solid,
-                thin(&h.t_s, &h.velocity_m_per_s),
-                false,
-            ));
+        if let Some(h) = r.building.as_ref().and_then(|b| b.floor_time_history.as_ref()) {
+            curves.push(line(0, "floor v(t)", LineKind::Solid, thin(&h.t_s, &h.velocity_m_per_s), false));
         }
     }
     Figure {

@@ -18,14 +18,7 @@ pub(super) fn labels(data: &[&Results], style: &PlotStyle) -> Vec<String> {
 }
 
 fn curve(scenario: usize, series: &str, kind: LineKind, points: Vec<(f64, f64)>) -> Curve {
-    Curve {
-        scenario,
-        series: series.to_string(),
-        kind,
-        points,
-        markers: false,
-        reference: false,
-    }
+    Curve { scenario, series: series.to_string(), kind, points, markers: false, reference: false }
 }
 
 /// The x range [m] of the contact search (the crossing region) over all results that have one.
@@ -52,11 +45,7 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
         let Some(g) = &r.geometry else { continue };
         let n = g.x_m.len();
         for c in &g.contacts {
-            let kind = if c.name.contains("nose") {
-                LineKind::Dotted
-            } else {
-                LineKind::Dashed
-            };
+            let kind = if c.name.contains("nose") { LineKind::Dotted } else { LineKind::Dashed };
             // Where a part is out of reach the search caps its gap: no line there.
             let cap = crate::geometry::search::GAP_CAP * (1.0 - 1e-9);
             let pts = g
@@ -69,30 +58,15 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             curves.push(curve(i, &format!("{} (rail top)", c.name), kind, pts));
         }
         let cap = crate::geometry::search::GAP_CAP * (1.0 - 1e-9);
-        let pts = g
-            .x_m
-            .iter()
-            .zip(&g.trajectory_m)
-            .map(|(&x, &z)| (x, if z >= cap { f64::NAN } else { -z * 1e3 }))
-            .collect();
+        let pts = g.x_m.iter().zip(&g.trajectory_m).map(|(&x, &z)| (x, if z >= cap { f64::NAN } else { -z * 1e3 })).collect();
         curves.push(curve(i, "kinematic wheel path", LineKind::Solid, pts));
     }
     // The dynamic wheel path from stage 1, where it exists: how far the wheel really dropped.
     for (i, r) in data.iter().enumerate() {
         let Some(c) = &r.contact else { continue };
         if c.wheel_displacement_m.len() == c.x_m.len() && !c.x_m.is_empty() {
-            let pts = c
-                .x_m
-                .iter()
-                .zip(&c.wheel_displacement_m)
-                .map(|(&x, &z)| (x, -z * 1e3))
-                .collect();
-            curves.push(curve(
-                i,
-                "dynamic wheel path (stage 1)",
-                LineKind::DashDot,
-                pts,
-            ));
+            let pts = c.x_m.iter().zip(&c.wheel_displacement_m).map(|(&x, &z)| (x, -z * 1e3)).collect();
+            curves.push(curve(i, "dynamic wheel path (stage 1)", LineKind::DashDot, pts));
         }
     }
     // Frame the wheel paths: rail parts far below them (out of reach) would flatten the dip.
@@ -103,22 +77,12 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             hi = hi.max(y);
         }
     }
-    let mut y = Axis::new(
-        "Height re plain rail [mm], up +",
-        "height_mm_up_positive",
-        Scale::Linear,
-        (-8.0, 4.0),
-    );
+    let mut y = Axis::new("Height re plain rail [mm], up +", "height_mm_up_positive", Scale::Linear, (-8.0, 4.0));
     if lo.is_finite() && hi.is_finite() {
         let span = (hi - lo).max(1.0);
         y.fixed_range = Some((lo - (0.6 * span).max(1.5), hi + (0.4 * span).max(1.0)));
     }
-    let mut x = Axis::new(
-        "Position along the track x [m]",
-        "x_m",
-        Scale::Linear,
-        (-1.0, 1.5),
-    );
+    let mut x = Axis::new("Position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5));
     // Stage 1's record runs far beyond the crossing; frame the region the geometry covers.
     x.fixed_range = crossing_window(data);
     Figure {
@@ -134,9 +98,7 @@ pub fn crossing_figure(data: &[&Results], style: &PlotStyle) -> Figure {
 
 /// Samples a wheel profile every 0.5 mm with the geometry module's own f(s).
 fn profile_points(profile: &WheelProfile) -> Vec<(f64, f64)> {
-    let Some((a, b)) = crate::geometry::wheel::extent(profile) else {
-        return vec![];
-    };
+    let Some((a, b)) = crate::geometry::wheel::extent(profile) else { return vec![] };
     if let WheelProfile::Measured { points } = profile {
         return points.iter().map(|p| (p[0] * 1e3, -p[1] * 1e3)).collect();
     }
@@ -162,12 +124,7 @@ pub fn wheel_profile_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             WheelProfile::Measured { .. } => ("measured", LineKind::DashDot),
         };
         if matches!(profile, WheelProfile::HollowWorn { .. }) {
-            curves.push(curve(
-                i,
-                "new S1002",
-                LineKind::Solid,
-                profile_points(&WheelProfile::S1002),
-            ));
+            curves.push(curve(i, "new S1002", LineKind::Solid, profile_points(&WheelProfile::S1002)));
         }
         let pts = profile_points(profile);
         if !pts.is_empty() {
@@ -176,18 +133,8 @@ pub fn wheel_profile_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     }
     Figure {
         title: "Wheel tread profile".into(),
-        x: Axis::new(
-            "Lateral coordinate s [mm], flange side −",
-            "s_mm",
-            Scale::Linear,
-            (-70.0, 60.0),
-        ),
-        y: Axis::new(
-            "−f, radius change [mm]",
-            "minus_radius_increase_mm",
-            Scale::Linear,
-            (-30.0, 5.0),
-        ),
+        x: Axis::new("Lateral coordinate s [mm], flange side −", "s_mm", Scale::Linear, (-70.0, 60.0)),
+        y: Axis::new("−f, radius change [mm]", "minus_radius_increase_mm", Scale::Linear, (-30.0, 5.0)),
         curves,
         empty_message: "Upload measured points (two columns y, z) to see this wheel.".into(),
         scenario_labels: labels(data, style),
@@ -210,35 +157,17 @@ pub fn contact_force_figure(data: &[&Results], style: &PlotStyle, axis: ForceAxi
                     .time
                     .iter()
                     .zip(&h.force)
-                    .map(|(&t, &f)| {
-                        (
-                            if axis == ForceAxis::Time {
-                                t
-                            } else {
-                                crate::scenario::uploads::record_position(s, t)
-                            },
-                            f * 1e-3,
-                        )
-                    })
+                    .map(|(&t, &f)| (if axis == ForceAxis::Time { t } else { crate::scenario::uploads::record_position(s, t) }, f * 1e-3))
                     .collect();
                 for &(x, _) in pts.iter().filter(|p| p.0.is_finite()) {
                     lo = lo.min(x);
                     hi = hi.max(x);
                 }
                 if !pts.is_empty() {
-                    curves.push(curve(
-                        i,
-                        "imported force, rail 1 (crossing)",
-                        LineKind::Solid,
-                        pts,
-                    ));
+                    curves.push(curve(i, "imported force, rail 1 (crossing)", LineKind::Solid, pts));
                 }
                 let p0 = s.static_wheel_load();
-                if p0.is_finite()
-                    && !statics
-                        .iter()
-                        .any(|q| (q - p0).abs() < 1e-6 * p0.abs().max(1.0))
-                {
+                if p0.is_finite() && !statics.iter().any(|q| (q - p0).abs() < 1e-6 * p0.abs().max(1.0)) {
                     statics.push(p0);
                 }
             }
@@ -248,15 +177,8 @@ pub fn contact_force_figure(data: &[&Results], style: &PlotStyle, axis: ForceAxi
             ForceAxis::Time => &c.t_s,
             ForceAxis::Position => &c.x_m,
         };
-        for (rail, name, kind) in [
-            (0, "rail 1 (crossing)", LineKind::Solid),
-            (1, "rail 2 (plain)", LineKind::Dashed),
-        ] {
-            let pts: Vec<(f64, f64)> = xs
-                .iter()
-                .zip(&c.force_n[rail])
-                .map(|(&x, &f)| (x, f * 1e-3))
-                .collect();
+        for (rail, name, kind) in [(0, "rail 1 (crossing)", LineKind::Solid), (1, "rail 2 (plain)", LineKind::Dashed)] {
+            let pts: Vec<(f64, f64)> = xs.iter().zip(&c.force_n[rail]).map(|(&x, &f)| (x, f * 1e-3)).collect();
             if !pts.is_empty() {
                 curves.push(curve(i, name, kind, pts));
             }
@@ -266,11 +188,7 @@ pub fn contact_force_figure(data: &[&Results], style: &PlotStyle, axis: ForceAxi
             hi = hi.max(x);
         }
         let p0 = c.static_wheel_load_n;
-        if p0.is_finite()
-            && !statics
-                .iter()
-                .any(|s| (s - p0).abs() < 1e-6 * p0.abs().max(1.0))
-        {
+        if p0.is_finite() && !statics.iter().any(|s| (s - p0).abs() < 1e-6 * p0.abs().max(1.0)) {
             statics.push(p0);
         }
     }
@@ -287,18 +205,10 @@ pub fn contact_force_figure(data: &[&Results], style: &PlotStyle, axis: ForceAxi
         }
     }
     let (title, mut x) = match axis {
-        ForceAxis::Time => (
-            "Contact force vs time",
-            Axis::new("Time t [s]", "t_s", Scale::Linear, (0.0, 0.1)),
-        ),
+        ForceAxis::Time => ("Contact force vs time", Axis::new("Time t [s]", "t_s", Scale::Linear, (0.0, 0.1))),
         ForceAxis::Position => (
             "Contact force vs position",
-            Axis::new(
-                "Wheel position along the track x [m]",
-                "x_m",
-                Scale::Linear,
-                (-1.0, 1.5),
-            ),
+            Axis::new("Wheel position along the track x [m]", "x_m", Scale::Linear, (-1.0, 1.5)),
         ),
     };
     // Frame the passage over the crossing (the region of the contact search); the CSV and the
@@ -345,13 +255,8 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             ("|R_W,11| wheel", LineKind::Dashed, &rc.wheel),
             ("|R_C,11| contact", LineKind::Dotted, &rc.contact),
         ] {
-            let pts: Vec<(f64, f64)> = rc
-                .f_hz
-                .iter()
-                .zip(m.iter())
-                .filter(|(f, _)| **f > 0.0)
-                .map(|(&f, r)| (f, r[0][0].norm()))
-                .collect();
+            let pts: Vec<(f64, f64)> =
+                rc.f_hz.iter().zip(m.iter()).filter(|(f, _)| **f > 0.0).map(|(&f, r)| (f, r[0][0].norm())).collect();
             if !pts.is_empty() {
                 curves.push(curve(i, name, kind, pts));
             }
@@ -361,15 +266,10 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     // not again when stage 2 already used it as R_R.
     for (i, r) in data.iter().enumerate() {
         let Some(g) = &r.ground else { continue };
-        if r.receptance
-            .as_ref()
-            .is_some_and(|rc| rc.rail_source == RailReceptanceSource::GroundModel)
-        {
+        if r.receptance.as_ref().is_some_and(|rc| rc.rail_source == RailReceptanceSource::GroundModel) {
             continue;
         }
-        if g.rail_receptance_f_hz.len() == g.rail_receptance_m_per_n.len()
-            && !g.rail_receptance_f_hz.is_empty()
-        {
+        if g.rail_receptance_f_hz.len() == g.rail_receptance_m_per_n.len() && !g.rail_receptance_f_hz.is_empty() {
             let pts: Vec<(f64, f64)> = g
                 .rail_receptance_f_hz
                 .iter()
@@ -377,26 +277,15 @@ pub fn receptance_figure(data: &[&Results], style: &PlotStyle) -> Figure {
                 .filter(|(f, _)| **f > 0.0)
                 .map(|(&f, r)| (f, r[0].norm()))
                 .collect();
-            curves.push(curve(
-                i,
-                "|R_R,11| track on the ground (stage 3)",
-                LineKind::DashDot,
-                pts,
-            ));
+            curves.push(curve(i, "|R_R,11| track on the ground (stage 3)", LineKind::DashDot, pts));
         }
     }
     Figure {
         title: "Receptances at the crossing-rail contact".into(),
         x: Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 300.0)),
-        y: Axis::new(
-            "Receptance magnitude [m/N]",
-            "receptance_m_per_N",
-            Scale::Log,
-            (1e-11, 1e-7),
-        ),
+        y: Axis::new("Receptance magnitude [m/N]", "receptance_m_per_N", Scale::Log, (1e-11, 1e-7)),
         curves,
-        empty_message: "No receptances yet: stage 2 has not produced results for this scenario."
-            .into(),
+        empty_message: "No receptances yet: stage 2 has not produced results for this scenario.".into(),
         scenario_labels: labels(data, style),
         subtitle: None,
     }
@@ -409,9 +298,7 @@ pub fn force_spectrum_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     for (i, r) in data.iter().enumerate() {
         // Stage 2 stores F_N,1 itself; older results only u1 and F0,1, whose product it is.
-        if let Some(rough) = r.roughness.as_ref().filter(|g| {
-            !g.force_spectrum_n_s.is_empty() && g.force_spectrum_n_s.len() == g.f_hz.len()
-        }) {
+        if let Some(rough) = r.roughness.as_ref().filter(|g| !g.force_spectrum_n_s.is_empty() && g.force_spectrum_n_s.len() == g.f_hz.len()) {
             let pts: Vec<(f64, f64)> = rough
                 .f_hz
                 .iter()
@@ -420,24 +307,13 @@ pub fn force_spectrum_figure(data: &[&Results], style: &PlotStyle) -> Figure {
                 .map(|(&f, v)| (f, 20.0 * v.norm().log10()))
                 .collect();
             if !pts.is_empty() {
-                curves.push(curve(
-                    i,
-                    "|F_N,1| dynamic force, crossing rail",
-                    LineKind::Solid,
-                    pts,
-                ));
+                curves.push(curve(i, "|F_N,1| dynamic force, crossing rail", LineKind::Solid, pts));
             }
             continue;
         }
-        let (Some(rough), Some(rec)) = (&r.roughness, &r.receptance) else {
-            continue;
-        };
-        let f0: Vec<(f64, f64)> = rec
-            .f_hz
-            .iter()
-            .zip(&rec.unit_roughness_force_n_per_m)
-            .map(|(&f, v)| (f, v[0].norm()))
-            .collect();
+        let (Some(rough), Some(rec)) = (&r.roughness, &r.receptance) else { continue };
+        let f0: Vec<(f64, f64)> =
+            rec.f_hz.iter().zip(&rec.unit_roughness_force_n_per_m).map(|(&f, v)| (f, v[0].norm())).collect();
         let pts: Vec<(f64, f64)> = rough
             .f_hz
             .iter()
@@ -455,16 +331,9 @@ pub fn force_spectrum_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     Figure {
         title: "Contact-force spectrum, crossing rail".into(),
         x: Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 300.0)),
-        y: Axis::new(
-            "|F_N,1(f)| [dB re 1 N/Hz]",
-            "force_spectrum_dB_re_1_N_per_Hz",
-            Scale::Linear,
-            (-40.0, 40.0),
-        ),
+        y: Axis::new("|F_N,1(f)| [dB re 1 N/Hz]", "force_spectrum_dB_re_1_N_per_Hz", Scale::Linear, (-40.0, 40.0)),
         curves,
-        empty_message:
-            "No force spectrum yet: it comes from stage 2 (eq. 3) once stages 1 and 2 have run."
-                .into(),
+        empty_message: "No force spectrum yet: it comes from stage 2 (eq. 3) once stages 1 and 2 have run.".into(),
         scenario_labels: labels(data, style),
         subtitle: None,
     }
@@ -498,10 +367,7 @@ pub fn roughness_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             .map(|(k, (&l, &db))| (l, if flagged(k) { f64::NAN } else { level(db) }))
             .collect();
         if !pts.is_empty() {
-            curves.push(Curve {
-                markers: true,
-                ..curve(i, "L_r equivalent roughness", LineKind::Solid, pts)
-            });
+            curves.push(Curve { markers: true, ..curve(i, "L_r equivalent roughness", LineKind::Solid, pts) });
         }
         // Bands where eq. (3) divides by a small |F0,1|: shown, but marked as unreliable.
         if rough.band_flagged.iter().any(|f| *f) {
@@ -515,15 +381,7 @@ pub fn roughness_figure(data: &[&Results], style: &PlotStyle) -> Figure {
                     (l, if near { level(db) } else { f64::NAN })
                 })
                 .collect();
-            curves.push(Curve {
-                markers: true,
-                ..curve(
-                    i,
-                    "flagged band (|F0,1| small, unreliable)",
-                    LineKind::Dotted,
-                    pts,
-                )
-            });
+            curves.push(Curve { markers: true, ..curve(i, "flagged band (|F0,1| small, unreliable)", LineKind::Dotted, pts) });
         }
     }
     let subtitle = data.first().map(|r| {
@@ -552,11 +410,7 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     for (i, r) in data.iter().enumerate() {
         let Some(g) = &r.ground else { continue };
         // A change of reference only: L' = L + 20 log10(ref / ref').
-        let shift = if g.reference_m_per_s > 0.0 {
-            20.0 * (g.reference_m_per_s / reference.value()).log10()
-        } else {
-            0.0
-        };
+        let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
         // With a plain line: both, the crossing alone and the plain line (the parts are in the table
         // of the Results' `ground`).
         if let Some(c) = super::source::plain_line_curves(i, r, shift) {
@@ -575,22 +429,10 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
                 .iter()
                 .zip(levels)
                 .enumerate()
-                .map(|(k, (&f, &l))| {
-                    (
-                        f,
-                        if quasi && below(k) {
-                            f64::NAN
-                        } else {
-                            l + shift
-                        },
-                    )
-                })
+                .map(|(k, (&f, &l))| (f, if quasi && below(k) { f64::NAN } else { l + shift }))
                 .collect();
             if !pts.is_empty() {
-                curves.push(Curve {
-                    markers,
-                    ..curve(i, name, kind, pts)
-                });
+                curves.push(Curve { markers, ..curve(i, name, kind, pts) });
             }
         }
         // Where the quasi-static part is below the quadrature's noise floor, stage 3 reports the
@@ -601,92 +443,38 @@ pub fn ground_figure(data: &[&Results], style: &PlotStyle) -> Figure {
                 .iter()
                 .zip(&g.quasi_static_db)
                 .enumerate()
-                .map(|(k, (&f, &l))| {
-                    (
-                        f,
-                        if below(k) || below(k + 1) {
-                            l + shift
-                        } else {
-                            f64::NAN
-                        },
-                    )
-                })
+                .map(|(k, (&f, &l))| (f, if below(k) || below(k + 1) { l + shift } else { f64::NAN }))
                 .collect();
-            curves.push(curve(
-                i,
-                "quasi-static, upper bound (noise floor)",
-                LineKind::DashDot,
-                pts,
-            ));
+            curves.push(curve(i, "quasi-static, upper bound (noise floor)", LineKind::DashDot, pts));
         }
     }
     // Stage 3 reports negligible parts at a floor (−100 dB in its own reference); levels far
     // below the top would flatten the spectrum. Frame at most 100 dB under the top, floors out.
     let floor = crate::ground::response::LEVEL_FLOOR_DB;
     let values = || {
-        data.iter()
-            .enumerate()
-            .filter_map(|(i, r)| r.ground.as_ref().map(|g| (i, g)))
-            .flat_map(|(_, g)| {
-                let shift = if g.reference_m_per_s > 0.0 {
-                    20.0 * (g.reference_m_per_s / reference.value()).log10()
-                } else {
-                    0.0
-                };
-                [&g.total_db, &g.quasi_static_db, &g.dynamic_db]
-                    .into_iter()
-                    .flatten()
-                    .filter(|l| l.is_finite() && **l > floor + 0.5)
-                    .map(move |l| l + shift)
-            })
-            .chain(
-                data.iter()
-                    .filter_map(|r| Some((r.plain_line.as_ref()?, r.ground.as_ref()?)))
-                    .flat_map(|(p, g)| {
-                        let shift = if g.reference_m_per_s > 0.0 {
-                            20.0 * (g.reference_m_per_s / reference.value()).log10()
-                        } else {
-                            0.0
-                        };
-                        p.plain_line_db
-                            .iter()
-                            .chain(&p.crossing_only_db)
-                            .filter(|l| l.is_finite() && **l > floor + 0.5)
-                            .map(move |l| l + shift)
-                    }),
-            )
+        data.iter().enumerate().filter_map(|(i, r)| r.ground.as_ref().map(|g| (i, g))).flat_map(|(_, g)| {
+            let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+            [&g.total_db, &g.quasi_static_db, &g.dynamic_db].into_iter().flatten().filter(|l| l.is_finite() && **l > floor + 0.5).map(move |l| l + shift)
+        })
+        .chain(data.iter().filter_map(|r| Some((r.plain_line.as_ref()?, r.ground.as_ref()?))).flat_map(|(p, g)| {
+            let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
+            p.plain_line_db.iter().chain(&p.crossing_only_db).filter(|l| l.is_finite() && **l > floor + 0.5).map(move |l| l + shift)
+        }))
     };
     let top = values().fold(f64::NEG_INFINITY, f64::max);
     let bottom = values().fold(f64::INFINITY, f64::min);
-    let mut y = Axis::new(
-        format!("Velocity level L_v [{}]", reference.label()),
-        "",
-        Scale::Linear,
-        (20.0, 100.0),
-    );
+    let mut y = Axis::new(format!("Velocity level L_v [{}]", reference.label()), "", Scale::Linear, (20.0, 100.0));
     if top.is_finite() && bottom.is_finite() {
         let hi = (top / 10.0).ceil() * 10.0;
-        let lo = ((bottom / 10.0).floor() * 10.0)
-            .max(hi - 100.0)
-            .min(hi - 20.0);
+        let lo = ((bottom / 10.0).floor() * 10.0).max(hi - 100.0).min(hi - 20.0);
         y.fixed_range = Some((lo, hi + 2.0));
     }
     // Parts at the floor are negligible, not cut: only real levels below the axis get marked.
     y.floor = data.first().and_then(|r| r.ground.as_ref()).map(|g| {
-        let shift = if g.reference_m_per_s > 0.0 {
-            20.0 * (g.reference_m_per_s / reference.value()).log10()
-        } else {
-            0.0
-        };
+        let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / reference.value()).log10() } else { 0.0 };
         floor + 0.5 + shift
     });
-    let subtitle = data.first().and_then(|r| r.ground.as_ref()).map(|g| {
-        format!(
-            "free field, ground surface, {} m from the track, {}",
-            short(g.distance_m),
-            g.side.label()
-        )
-    });
+    let subtitle = data.first().and_then(|r| r.ground.as_ref()).map(|g| format!("free field, ground surface, {} m from the track, {}", short(g.distance_m), g.side.label()));
     let unit_csv = match reference {
         VelocityReference::Iso => "level_dB_re_1e-9_m_per_s",
         VelocityReference::Din => "level_dB_re_5e-8_m_per_s",
@@ -710,11 +498,7 @@ mod tests {
     #[test]
     fn table_lookup_snaps_to_nodes_interpolates_between_and_refuses_outside() {
         let table = [(1.0, 10.0), (2.0, 20.0), (4.0, 0.0)];
-        assert_eq!(
-            interpolate(&table, 2.0 * (1.0 - 1e-13)),
-            Some(20.0),
-            "a node within rounding below it"
-        );
+        assert_eq!(interpolate(&table, 2.0 * (1.0 - 1e-13)), Some(20.0), "a node within rounding below it");
         assert_eq!(interpolate(&table, 1.5), Some(15.0));
         assert_eq!(interpolate(&table, 3.0), Some(10.0));
         assert_eq!(interpolate(&table, 4.0), Some(0.0));

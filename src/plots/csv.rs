@@ -9,11 +9,7 @@ pub struct CsvTable(::csv::Writer<Vec<u8>>);
 impl CsvTable {
     /// A table that starts with this header row.
     pub fn new<S: AsRef<[u8]>>(header: impl IntoIterator<Item = S>) -> Self {
-        let mut table = Self(
-            ::csv::WriterBuilder::new()
-                .flexible(true)
-                .from_writer(Vec::new()),
-        );
+        let mut table = Self(::csv::WriterBuilder::new().flexible(true).from_writer(Vec::new()));
         table.row(header);
         table
     }
@@ -27,8 +23,7 @@ impl CsvTable {
     /// The table's text.
     pub fn finish(self) -> String {
         let bytes = self.0.into_inner().unwrap_or_default();
-        String::from_utf8(bytes)
-            .unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+        String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
     }
 }
 
@@ -75,8 +70,7 @@ mod tests {
         t.row(cells);
         let text = t.finish();
         let mut reader = ::csv::Reader::from_reader(text.as_bytes());
-        let rows: Vec<::csv::StringRecord> =
-            reader.records().map(|r| r.expect("a CSV record")).collect();
+        let rows: Vec<::csv::StringRecord> = reader.records().map(|r| r.expect("a CSV record")).collect();
         assert_eq!(rows.len(), 1);
         assert_eq!(rows[0].iter().collect::<Vec<_>>(), cells);
     }
@@ -85,14 +79,7 @@ mod tests {
     #[test]
     fn a_figure_with_a_quoted_label_reads_back() {
         use crate::plots::{Axis, Curve, Figure, LineKind, Scale};
-        let curve = Curve {
-            scenario: 1,
-            series: "rail 1, crossing".into(),
-            kind: LineKind::Solid,
-            points: vec![(1.0, 2.5), (2.0, f64::NAN)],
-            markers: false,
-            reference: false,
-        };
+        let curve = Curve { scenario: 1, series: "rail 1, crossing".into(), kind: LineKind::Solid, points: vec![(1.0, 2.5), (2.0, f64::NAN)], markers: false, reference: false };
         let fig = Figure {
             title: "t".into(),
             x: Axis::new("x", "x_m", Scale::Linear, (0.0, 1.0)),
@@ -104,14 +91,8 @@ mod tests {
         };
         let text = fig.csv();
         assert_eq!(text, "scenario,series,x_m,force [kN]\n\"soft, \"\"wet\"\" soil\",\"rail 1, crossing\",1,2.5\n\"soft, \"\"wet\"\" soil\",\"rail 1, crossing\",2,\n");
-        let rows: Vec<::csv::StringRecord> = ::csv::Reader::from_reader(text.as_bytes())
-            .records()
-            .map(|r| r.expect("a CSV record"))
-            .collect();
-        assert_eq!(
-            rows[0].iter().collect::<Vec<_>>(),
-            ["soft, \"wet\" soil", "rail 1, crossing", "1", "2.5"]
-        );
+        let rows: Vec<::csv::StringRecord> = ::csv::Reader::from_reader(text.as_bytes()).records().map(|r| r.expect("a CSV record")).collect();
+        assert_eq!(rows[0].iter().collect::<Vec<_>>(), ["soft, \"wet\" soil", "rail 1, crossing", "1", "2.5"]);
     }
 
     #[test]

@@ -42,30 +42,14 @@ pub struct Axis {
 }
 
 impl Axis {
-    pub fn new(
-        label: impl Into<String>,
-        csv: impl Into<String>,
-        scale: Scale,
-        default_range: (f64, f64),
-    ) -> Self {
-        Self {
-            label: label.into(),
-            csv: csv.into(),
-            scale,
-            default_range,
-            fixed_range: None,
-            floor: None,
-            series_colours: false,
-            categories: vec![],
-        }
+    pub fn new(label: impl Into<String>, csv: impl Into<String>, scale: Scale, default_range: (f64, f64)) -> Self {
+        Self { label: label.into(), csv: csv.into(), scale, default_range, fixed_range: None, floor: None, series_colours: false, categories: vec![] }
     }
 
     /// The category drawn at x (the nearest whole position 1, 2, …), if any.
     pub fn category_at(&self, x: f64) -> Option<String> {
         let i = x.round();
-        (i >= 1.0 && (x - i).abs() < 0.5)
-            .then(|| self.categories.get(i as usize - 1).cloned())
-            .flatten()
+        (i >= 1.0 && (x - i).abs() < 0.5).then(|| self.categories.get(i as usize - 1).cloned()).flatten()
     }
 }
 
@@ -74,16 +58,8 @@ fn ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
     let data_curves = || fig.curves.iter().filter(|c| fig.has_data() || c.reference);
     let xs = data_curves().flat_map(|c| c.points.iter().map(|p| p.0));
     let ys = data_curves().flat_map(|c| c.points.iter().map(|p| p.1));
-    let x = if fig.has_data() {
-        fit_range(&fig.x, xs, 0.0)
-    } else {
-        fig.x.fixed_range.unwrap_or(fig.x.default_range)
-    };
-    let y = if fig.has_data() {
-        fit_range(&fig.y, ys, 0.06)
-    } else {
-        fig.y.fixed_range.unwrap_or(fig.y.default_range)
-    };
+    let x = if fig.has_data() { fit_range(&fig.x, xs, 0.0) } else { fig.x.fixed_range.unwrap_or(fig.x.default_range) };
+    let y = if fig.has_data() { fit_range(&fig.y, ys, 0.06) } else { fig.y.fixed_range.unwrap_or(fig.y.default_range) };
     (x, y)
 }
 
@@ -99,12 +75,7 @@ pub fn cut_note(fig: &Figure) -> Option<(Vec<(f64, f64, usize)>, String)> {
         return None;
     }
     let lowest = cut.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
-    let note = format!(
-        "▼ {} value{} below the axis, lowest {}",
-        cut.len(),
-        if cut.len() == 1 { "" } else { "s" },
-        short(lowest)
-    );
+    let note = format!("▼ {} value{} below the axis, lowest {}", cut.len(), if cut.len() == 1 { "" } else { "s" }, short(lowest));
     Some((cut, note))
 }
 
@@ -116,14 +87,7 @@ pub fn below_axis(fig: &Figure, bottom: f64, x_range: (f64, f64)) -> Vec<(f64, f
         .iter()
         .filter(|c| !c.reference && c.kind != LineKind::Band)
         .flat_map(|c| c.points.iter().map(move |p| (p.0, p.1, c.scenario)))
-        .filter(|&(x, y, _)| {
-            x.is_finite()
-                && y.is_finite()
-                && x >= xa
-                && x <= xb
-                && y < bottom
-                && fig.y.floor.is_none_or(|f| y > f)
-        })
+        .filter(|&(x, y, _)| x.is_finite() && y.is_finite() && x >= xa && x <= xb && y < bottom && fig.y.floor.is_none_or(|f| y > f))
         .collect()
 }
 
@@ -188,16 +152,11 @@ pub struct Table {
 impl Figure {
     /// True when at least one curve holds data (not only reference lines).
     pub fn has_data(&self) -> bool {
-        self.curves
-            .iter()
-            .any(|c| !c.reference && c.points.iter().any(|p| p.0.is_finite() && p.1.is_finite()))
+        self.curves.iter().any(|c| !c.reference && c.points.iter().any(|p| p.0.is_finite() && p.1.is_finite()))
     }
 
     fn label_of(&self, scenario: usize) -> String {
-        self.scenario_labels
-            .get(scenario)
-            .cloned()
-            .unwrap_or_else(|| format!("scenario {scenario}"))
+        self.scenario_labels.get(scenario).cloned().unwrap_or_else(|| format!("scenario {scenario}"))
     }
 
     /// CSV in long format: `scenario,series,<x with unit>,<y with unit>` and one row per point.
@@ -207,32 +166,14 @@ impl Figure {
         // Categories (a study's inputs, measures) are named in the CSV as on the axis.
         let named = !self.x.categories.is_empty();
         let category_column = named.then_some("category");
-        let header = ["scenario", "series"]
-            .into_iter()
-            .chain(band_column)
-            .chain(category_column)
-            .chain([self.x.csv.as_str(), self.y.csv.as_str()]);
+        let header = ["scenario", "series"].into_iter().chain(band_column).chain(category_column).chain([self.x.csv.as_str(), self.y.csv.as_str()]);
         let mut table = CsvTable::new(header);
         for c in self.curves.iter().filter(|c| c.kind != LineKind::Band) {
-            let who = if c.reference {
-                "reference".to_string()
-            } else {
-                self.label_of(c.scenario)
-            };
+            let who = if c.reference { "reference".to_string() } else { self.label_of(c.scenario) };
             for &(x, y) in &c.points {
-                let band = bands.then(|| {
-                    super::band_number(x)
-                        .map(nominal_band_label)
-                        .unwrap_or_default()
-                });
+                let band = bands.then(|| super::band_number(x).map(nominal_band_label).unwrap_or_default());
                 let category = named.then(|| self.x.category_at(x).unwrap_or_default());
-                table.row(
-                    [who.clone(), c.series.clone()]
-                        .into_iter()
-                        .chain(band)
-                        .chain(category)
-                        .chain([shortest(x), shortest(y)]),
-                );
+                table.row([who.clone(), c.series.clone()].into_iter().chain(band).chain(category).chain([shortest(x), shortest(y)]));
             }
         }
         table.finish()
@@ -242,49 +183,26 @@ impl Figure {
     /// thinned to at most `max_rows_per_curve` rows (the CSV has them all).
     pub fn table(&self, max_rows_per_curve: usize) -> Table {
         let bands = matches!(self.x.scale, Scale::Bands | Scale::ReversedBands);
-        let mut columns = vec![
-            "scenario".to_string(),
-            "series".to_string(),
-            self.x.label.clone(),
-            self.y.label.clone(),
-        ];
+        let mut columns = vec!["scenario".to_string(), "series".to_string(), self.x.label.clone(), self.y.label.clone()];
         if bands {
             columns[2] = format!("{} (nominal band)", self.x.label);
         }
         let mut rows = Vec::new();
         let mut omitted = 0;
         for c in self.curves.iter().filter(|c| c.kind != LineKind::Band) {
-            let who = if c.reference {
-                "reference".to_string()
-            } else {
-                self.label_of(c.scenario)
-            };
+            let who = if c.reference { "reference".to_string() } else { self.label_of(c.scenario) };
             let n = c.points.len();
-            let step = if bands || n <= max_rows_per_curve.max(1) {
-                1
-            } else {
-                n.div_ceil(max_rows_per_curve.max(1))
-            };
+            let step = if bands || n <= max_rows_per_curve.max(1) { 1 } else { n.div_ceil(max_rows_per_curve.max(1)) };
             for (i, &(x, y)) in c.points.iter().enumerate() {
                 if i % step != 0 && i != n - 1 {
                     omitted += 1;
                     continue;
                 }
-                let xs = if bands {
-                    super::band_number(x)
-                        .map(nominal_band_label)
-                        .unwrap_or_else(|| short(x))
-                } else {
-                    short(x)
-                };
+                let xs = if bands { super::band_number(x).map(nominal_band_label).unwrap_or_else(|| short(x)) } else { short(x) };
                 rows.push(vec![who.clone(), c.series.clone(), xs, short(y)]);
             }
         }
-        Table {
-            columns,
-            rows,
-            omitted_rows: omitted,
-        }
+        Table { columns, rows, omitted_rows: omitted }
     }
 
     /// A one-sentence description for `aria-label`.
@@ -294,12 +212,7 @@ impl Figure {
             return format!("{}: {}", self.title, self.empty_message);
         }
         let scenarios = {
-            let mut s: Vec<usize> = self
-                .curves
-                .iter()
-                .filter(|c| !c.reference)
-                .map(|c| c.scenario)
-                .collect();
+            let mut s: Vec<usize> = self.curves.iter().filter(|c| !c.reference).map(|c| c.scenario).collect();
             s.sort_unstable();
             s.dedup();
             s.len()
@@ -365,15 +278,7 @@ impl Coord {
     /// Builds the coordinate for [lo, hi] (physical units) with about `max_ticks` labels.
     fn new(scale: Scale, lo: f64, hi: f64, max_ticks: usize) -> Self {
         let max_ticks = max_ticks.max(2);
-        let mut c = Coord {
-            scale,
-            lo,
-            hi,
-            bold: vec![],
-            light: vec![],
-            decimals: 0,
-            names: vec![],
-        };
+        let mut c = Coord { scale, lo, hi, bold: vec![], light: vec![], decimals: 0, names: vec![] };
         match scale {
             Scale::Linear => {
                 let step = nice_step((hi - lo).abs() / max_ticks as f64);
@@ -402,8 +307,7 @@ impl Coord {
                         if v < lo.min(hi) * (1.0 - 1e-9) || v > lo.max(hi) * (1.0 + 1e-9) {
                             continue;
                         }
-                        if mantissas.contains(&(m as f64)) && (m != 1 || k.rem_euclid(stride) == 0)
-                        {
+                        if mantissas.contains(&(m as f64)) && (m != 1 || k.rem_euclid(stride) == 0) {
                             c.bold.push(v);
                         } else {
                             c.light.push(v);
@@ -441,18 +345,12 @@ impl Coord {
     fn label(&self, v: f64) -> String {
         if !self.names.is_empty() {
             let i = v.round();
-            return if (v - i).abs() < 1e-9 && i >= 1.0 {
-                self.names.get(i as usize - 1).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            };
+            return if (v - i).abs() < 1e-9 && i >= 1.0 { self.names.get(i as usize - 1).cloned().unwrap_or_default() } else { String::new() };
         }
         match self.scale {
             Scale::Linear => format!("{:.*}", self.decimals, v),
             Scale::Log => log_label(v),
-            Scale::Bands | Scale::ReversedBands => super::band_number(v)
-                .map(nominal_band_label)
-                .unwrap_or_default(),
+            Scale::Bands | Scale::ReversedBands => super::band_number(v).map(nominal_band_label).unwrap_or_default(),
         }
     }
 }
@@ -497,11 +395,7 @@ impl Ranged for Coord {
     fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
         let (t0, t1) = (self.t(self.lo), self.t(self.hi));
         let span = t1 - t0;
-        let f = if span.abs() < 1e-300 {
-            0.5
-        } else {
-            (self.t(*value) - t0) / span
-        };
+        let f = if span.abs() < 1e-300 { 0.5 } else { (self.t(*value) - t0) / span };
         let px = limit.0 as f64 + f * (limit.1 - limit.0) as f64;
         px.clamp(-1e6, 1e6).round() as i32
     }
@@ -568,13 +462,7 @@ fn fit_range(axis: &Axis, values: impl Iterator<Item = f64>, pad_linear: f64) ->
 /// The colour of a curve: grey for references, else its scenario's, or its quantity's when the
 /// figure asks for series colours and draws one scenario only.
 fn curve_colour(fig: &Figure, c: &Curve) -> RGBColor {
-    if c.reference
-        || !fig.y.series_colours
-        || fig
-            .curves
-            .iter()
-            .any(|o| !o.reference && o.scenario != c.scenario)
-    {
+    if c.reference || !fig.y.series_colours || fig.curves.iter().any(|o| !o.reference && o.scenario != c.scenario) {
         return colour(c.scenario, c.reference);
     }
     let mut names: Vec<&str> = vec![];
@@ -607,46 +495,19 @@ fn marker<DB: DrawingBackend>(
     let s = size;
     let r = match scenario % 5 {
         0 => area.draw(&Circle::new(at, s, style.filled())),
-        1 => area.draw(&Polygon::new(
-            vec![(x, y - s - 1), (x - s - 1, y + s), (x + s + 1, y + s)],
-            style.filled(),
-        )),
-        2 => area.draw(&Rectangle::new(
-            [(x - s, y - s), (x + s, y + s)],
-            style.filled(),
-        )),
-        3 => area.draw(&Polygon::new(
-            vec![
-                (x, y - s - 1),
-                (x + s + 1, y),
-                (x, y + s + 1),
-                (x - s - 1, y),
-            ],
-            style.filled(),
-        )),
+        1 => area.draw(&Polygon::new(vec![(x, y - s - 1), (x - s - 1, y + s), (x + s + 1, y + s)], style.filled())),
+        2 => area.draw(&Rectangle::new([(x - s, y - s), (x + s, y + s)], style.filled())),
+        3 => area.draw(&Polygon::new(vec![(x, y - s - 1), (x + s + 1, y), (x, y + s + 1), (x - s - 1, y)], style.filled())),
         _ => area
-            .draw(&PathElement::new(
-                vec![(x - s, y - s), (x + s, y + s)],
-                style.stroke_width(2),
-            ))
-            .and_then(|_| {
-                area.draw(&PathElement::new(
-                    vec![(x - s, y + s), (x + s, y - s)],
-                    style.stroke_width(2),
-                ))
-            }),
+            .draw(&PathElement::new(vec![(x - s, y - s), (x + s, y + s)], style.stroke_width(2)))
+            .and_then(|_| area.draw(&PathElement::new(vec![(x - s, y + s), (x + s, y - s)], style.stroke_width(2)))),
     };
     r.map_err(|e| e.to_string())
 }
 
 /// Splits a polyline at non-finite points and clips it to the rectangle [0, w] × [0, h], in pixel
 /// coordinates (plotters does not clip paths drawn on a drawing area).
-fn segments(
-    points: &[(f64, f64)],
-    map: impl Fn(f64, f64) -> (f64, f64),
-    w: f64,
-    h: f64,
-) -> Vec<Vec<(i32, i32)>> {
+fn segments(points: &[(f64, f64)], map: impl Fn(f64, f64) -> (f64, f64), w: f64, h: f64) -> Vec<Vec<(i32, i32)>> {
     let mut out: Vec<Vec<(i32, i32)>> = vec![];
     let mut cur: Vec<(i32, i32)> = vec![];
     let mut prev: Option<(f64, f64)> = None;
@@ -746,10 +607,7 @@ fn dashes(path: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
         }
         while len - pos > left {
             pos += left;
-            let p = (
-                (a.0 as f64 + dx * pos / len).round() as i32,
-                (a.1 as f64 + dy * pos / len).round() as i32,
-            );
+            let p = ((a.0 as f64 + dx * pos / len).round() as i32, (a.1 as f64 + dy * pos / len).round() as i32);
             if k.is_multiple_of(2) {
                 cur.push(p);
                 out.push(std::mem::take(&mut cur));
@@ -785,11 +643,7 @@ fn pieces(path: Vec<(i32, i32)>, kind: LineKind, style: &PlotStyle) -> Vec<Vec<(
 
 /// Draws `fig` on `area`: white background, title, axes with labels and units, curves, legend,
 /// and the empty-data message when there is nothing to show.
-pub fn draw_figure<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    fig: &Figure,
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle) -> Result<(), String> {
     draw_figure_framed(area, fig, style).map(|_| ())
 }
 
@@ -813,11 +667,7 @@ impl XFrame {
 
 /// [`draw_figure`], returning the x axis's frame (`None` for an axis that is not linear or a figure
 /// too small to draw).
-pub fn draw_figure_framed<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    fig: &Figure,
-    style: &PlotStyle,
-) -> Result<Option<XFrame>, String> {
+pub fn draw_figure_framed<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, style: &PlotStyle) -> Result<Option<XFrame>, String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     area.fill(&WHITE).map_err(e)?;
     let (w, h) = area.dim_in_pixel();
@@ -849,41 +699,15 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
         let n = fig.x.categories.len();
         xc = Coord::new(fig.x.scale, x0, x1, n);
         let room = ((css_w - 80.0) / n as f64 / 6.5).floor().max(3.0) as usize;
-        xc.names = fig
-            .x
-            .categories
-            .iter()
-            .map(|c| {
-                if c.chars().count() > room {
-                    format!(
-                        "{}…",
-                        c.chars().take(room - 1).collect::<String>().trim_end()
-                    )
-                } else {
-                    c.clone()
-                }
-            })
-            .collect();
+        xc.names = fig.x.categories.iter().map(|c| if c.chars().count() > room { format!("{}…", c.chars().take(room - 1).collect::<String>().trim_end()) } else { c.clone() }).collect();
     }
 
     // The legend goes in a strip under the chart.
     let legend_fs = if compact { 10.0 } else { 11.0 };
-    let entries = if fig.has_data() {
-        legend_entries(fig)
-    } else {
-        vec![]
-    };
+    let entries = if fig.has_data() { legend_entries(fig) } else { vec![] };
     let show_legend = entries.len() > 1 || entries.iter().any(|e| e.2.is_some());
-    let (layout, rows) = if show_legend {
-        legend_layout(area, &entries, style, legend_fs, w as f64)
-    } else {
-        (vec![], 0)
-    };
-    let legend_h = if rows > 0 {
-        (style.px(legend_fs * 1.55) * rows as f64 + style.px(4.0)).round() as u32
-    } else {
-        0
-    };
+    let (layout, rows) = if show_legend { legend_layout(area, &entries, style, legend_fs, w as f64) } else { (vec![], 0) };
+    let legend_h = if rows > 0 { (style.px(legend_fs * 1.55) * rows as f64 + style.px(4.0)).round() as u32 } else { 0 };
     let (area, legend_area) = if legend_h > 0 && legend_h + 60 < h {
         let (a, b) = area.split_vertically(h - legend_h);
         (a, Some(b))
@@ -897,12 +721,7 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
     let caption_fs = if compact { 12.5 } else { 14.5 };
     let width_of = |text: &str, size: f64| text.chars().count() as f64 * 0.52 * size;
     let title = match &fig.subtitle {
-        Some(s)
-            if !compact
-                && width_of(&format!("{} — {}", fig.title, s), caption_fs) <= css_w * 0.96 =>
-        {
-            format!("{} — {}", fig.title, s)
-        }
+        Some(s) if !compact && width_of(&format!("{} — {}", fig.title, s), caption_fs) <= css_w * 0.96 => format!("{} — {}", fig.title, s),
         _ => fig.title.clone(),
     };
     let caption_fs = caption_fs.min((css_w * 0.96 / width_of(&title, 1.0)).max(9.0));
@@ -921,15 +740,8 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
     let desc_size = {
         let base = if compact { 11.0 } else { 12.5 };
         let room = area.dim_in_pixel().1 as f64 - style.px(80.0);
-        let len = area
-            .estimate_text_size(&fig.y.label, &font(base).into())
-            .map(|(w, _)| w as f64)
-            .unwrap_or(0.0);
-        if len > room && len > 0.0 {
-            (base * room / len).max(8.0)
-        } else {
-            base
-        }
+        let len = area.estimate_text_size(&fig.y.label, &font(base).into()).map(|(w, _)| w as f64).unwrap_or(0.0);
+        if len > room && len > 0.0 { (base * room / len).max(8.0) } else { base }
     };
     let desc_font = font(desc_size);
     chart
@@ -954,15 +766,8 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
     };
     let (plot_w, plot_h) = plot.dim_in_pixel();
     let frame = (fig.x.scale == Scale::Linear && x1 > x0).then(|| {
-        let (a, b) = (
-            chart.backend_coord(&(x0, y0)).0 as f64,
-            chart.backend_coord(&(x1, y0)).0 as f64,
-        );
-        XFrame {
-            px: (a, b),
-            x: (x0, x1),
-            plot_px: (px0 as f64, (px0 + plot_w as i32) as f64),
-        }
+        let (a, b) = (chart.backend_coord(&(x0, y0)).0 as f64, chart.backend_coord(&(x1, y0)).0 as f64);
+        XFrame { px: (a, b), x: (x0, x1), plot_px: (px0 as f64, (px0 + plot_w as i32) as f64) }
     });
     // Sub-pixel mapping for clipping: the coordinate maps to whole pixels, so interpolate.
     let to_pxf = |x: f64, y: f64| {
@@ -972,38 +777,20 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
 
     if !fig.has_data() {
         let (pw, ph) = plot.dim_in_pixel();
-        let msg_style =
-            font(13.0)
-                .color(&RGBColor(90, 90, 90))
-                .pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Center,
-                    plotters::style::text_anchor::VPos::Center,
-                ));
-        for (i, line) in wrap(
-            &fig.empty_message,
-            ((pw as f64 / style.scale) / 7.5) as usize,
-        )
-        .iter()
-        .enumerate()
-        {
+        let msg_style = font(13.0).color(&RGBColor(90, 90, 90)).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        ));
+        for (i, line) in wrap(&fig.empty_message, ((pw as f64 / style.scale) / 7.5) as usize).iter().enumerate() {
             let dy = (i as f64 * 18.0 * style.scale) as i32;
-            plot.draw(&Text::new(
-                line.clone(),
-                (pw as i32 / 2, ph as i32 / 2 - px(9.0) + dy),
-                msg_style.clone(),
-            ))
-            .map_err(e)?;
+            plot.draw(&Text::new(line.clone(), (pw as i32 / 2, ph as i32 / 2 - px(9.0) + dy), msg_style.clone()))
+                .map_err(e)?;
         }
     }
 
     // Pinned scenarios first, the current one last (on top); reference lines under everything.
     let mut order: Vec<&Curve> = fig.curves.iter().collect();
-    order.sort_by_key(|c| {
-        (
-            if c.reference { 0 } else { 1 },
-            std::cmp::Reverse(c.scenario),
-        )
-    });
+    order.sort_by_key(|c| (if c.reference { 0 } else { 1 }, std::cmp::Reverse(c.scenario)));
     let lw = |main: bool| px(if main { 2.0 } else { 1.6 }) as u32;
     for c in order {
         if !c.reference && !fig.has_data() {
@@ -1018,14 +805,8 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
             for w in c.points.chunks_exact(2).collect::<Vec<_>>().windows(2) {
                 let (a, b) = (w[0], w[1]);
                 if a.iter().chain(b).all(finite) {
-                    let quad = vec![
-                        clamp(to_px(a[0].0, a[0].1)),
-                        clamp(to_px(b[0].0, b[0].1)),
-                        clamp(to_px(b[1].0, b[1].1)),
-                        clamp(to_px(a[1].0, a[1].1)),
-                    ];
-                    plot.draw(&Polygon::new(quad, col.mix(0.2).filled()))
-                        .map_err(e)?;
+                    let quad = vec![clamp(to_px(a[0].0, a[0].1)), clamp(to_px(b[0].0, b[0].1)), clamp(to_px(b[1].0, b[1].1)), clamp(to_px(a[1].0, a[1].1))];
+                    plot.draw(&Polygon::new(quad, col.mix(0.2).filled())).map_err(e)?;
                 }
             }
             continue;
@@ -1035,11 +816,7 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
             for p in c.points.iter().filter(|p| finite(p)) {
                 let (l, t) = clamp(to_px(p.0 - BAR_WIDTH / 2.0, p.1));
                 let (r, b) = clamp(to_px(p.0 + BAR_WIDTH / 2.0, base));
-                plot.draw(&Rectangle::new(
-                    [(l, t.min(b)), (r, t.max(b))],
-                    col.mix(0.85).filled(),
-                ))
-                .map_err(e)?;
+                plot.draw(&Rectangle::new([(l, t.min(b)), (r, t.max(b))], col.mix(0.85).filled())).map_err(e)?;
             }
             continue;
         }
@@ -1051,13 +828,7 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
         if c.markers && !c.reference {
             for &(x, y) in &c.points {
                 let p = to_px(x, y);
-                if x.is_finite()
-                    && y.is_finite()
-                    && p.0 >= 0
-                    && p.1 >= 0
-                    && p.0 <= plot_w as i32
-                    && p.1 <= plot_h as i32
-                {
+                if x.is_finite() && y.is_finite() && p.0 >= 0 && p.1 >= 0 && p.0 <= plot_w as i32 && p.1 <= plot_h as i32 {
                     marker(&plot, p, c.scenario, px(2.6), col.into())?;
                 }
             }
@@ -1071,36 +842,19 @@ pub fn draw_figure_framed<DB: DrawingBackend>(
         let bottom = plot_h as i32 - 1;
         for &(x, _, scenario) in &cut {
             let (cx, _) = to_px(x, y0.min(y1));
-            plot.draw(&Polygon::new(
-                vec![
-                    (cx - s, bottom - 2 * s),
-                    (cx + s, bottom - 2 * s),
-                    (cx, bottom),
-                ],
-                colour(scenario, false).filled(),
-            ))
-            .map_err(e)?;
+            plot.draw(&Polygon::new(vec![(cx - s, bottom - 2 * s), (cx + s, bottom - 2 * s), (cx, bottom)], colour(scenario, false).filled()))
+                .map_err(e)?;
         }
-        let st = font(if compact { 10.0 } else { 11.0 })
-            .color(&RGBColor(60, 60, 60))
-            .pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Bottom,
-            ));
+        let st = font(if compact { 10.0 } else { 11.0 }).color(&RGBColor(60, 60, 60)).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Bottom,
+        ));
         let at = (px(6.0), bottom - 2 * s - px(3.0));
         // On a light box, so that it stays readable over the curves.
-        if let Ok((tw, th)) =
-            plot.estimate_text_size(&note, &font(if compact { 10.0 } else { 11.0 }).into())
-        {
+        if let Ok((tw, th)) = plot.estimate_text_size(&note, &font(if compact { 10.0 } else { 11.0 }).into()) {
             let (tw, th) = (tw as i32, th as i32);
-            plot.draw(&Rectangle::new(
-                [
-                    (at.0 - px(3.0), at.1 - th - px(2.0)),
-                    (at.0 + tw + px(3.0), at.1 + px(2.0)),
-                ],
-                WHITE.mix(0.85).filled(),
-            ))
-            .map_err(e)?;
+            plot.draw(&Rectangle::new([(at.0 - px(3.0), at.1 - th - px(2.0)), (at.0 + tw + px(3.0), at.1 + px(2.0))], WHITE.mix(0.85).filled()))
+                .map_err(e)?;
         }
         plot.draw(&Text::new(note, at, st)).map_err(e)?;
     }
@@ -1124,33 +878,25 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
             kinds.push((c.series.clone(), c.kind, c.reference, curve_colour(fig, c)));
         }
     }
-    let mut scenarios: Vec<usize> = fig
-        .curves
-        .iter()
-        .filter(|c| !c.reference)
-        .map(|c| c.scenario)
-        .collect();
+    let mut scenarios: Vec<usize> = fig.curves.iter().filter(|c| !c.reference).map(|c| c.scenario).collect();
     scenarios.sort_unstable();
     scenarios.dedup();
     let single = scenarios.len() <= 1;
     // Several scenarios that each draw one quantity of their own (a model beside two base curves):
     // one entry per scenario, its line in its colour, instead of the style and the colour apart.
     let own_series = |s: usize| {
-        let mut names: Vec<&str> = fig
-            .curves
-            .iter()
-            .filter(|c| !c.reference && c.scenario == s)
-            .map(|c| c.series.as_str())
-            .collect();
+        let mut names: Vec<&str> = fig.curves.iter().filter(|c| !c.reference && c.scenario == s).map(|c| c.series.as_str()).collect();
         names.dedup();
         names
     };
-    let one_each = !single && scenarios.iter().all(|&s| own_series(s).len() == 1) && {
-        let mut firsts: Vec<&str> = scenarios.iter().map(|&s| own_series(s)[0]).collect();
-        firsts.sort_unstable();
-        firsts.dedup();
-        firsts.len() == scenarios.len()
-    };
+    let one_each = !single
+        && scenarios.iter().all(|&s| own_series(s).len() == 1)
+        && {
+            let mut firsts: Vec<&str> = scenarios.iter().map(|&s| own_series(s)[0]).collect();
+            firsts.sort_unstable();
+            firsts.dedup();
+            firsts.len() == scenarios.len()
+        };
     let mut entries = vec![];
     if one_each {
         for (name, kind, _, _) in kinds.iter().filter(|k| k.2) {
@@ -1159,11 +905,7 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
         for &s in &scenarios {
             if let Some(c) = fig.curves.iter().find(|c| !c.reference && c.scenario == s) {
                 let who = fig.label_of(s);
-                let label = if c.series == who {
-                    who
-                } else {
-                    format!("{who}: {}", c.series)
-                };
+                let label = if c.series == who { who } else { format!("{who}: {}", c.series) };
                 entries.push((label, Some((c.kind, curve_colour(fig, c))), None));
             }
         }
@@ -1230,23 +972,16 @@ fn draw_legend<DB: DrawingBackend>(
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let line_h = style.px(fs * 1.55);
     let sample_w = style.px(26.0);
-    let text = ("sans-serif", style.px(fs) * style.font_scale)
-        .into_font()
-        .color(&RGBColor(30, 30, 30))
-        .pos(plotters::style::text_anchor::Pos::new(
-            plotters::style::text_anchor::HPos::Left,
-            plotters::style::text_anchor::VPos::Center,
-        ));
+    let text = ("sans-serif", style.px(fs) * style.font_scale).into_font().color(&RGBColor(30, 30, 30)).pos(
+        plotters::style::text_anchor::Pos::new(plotters::style::text_anchor::HPos::Left, plotters::style::text_anchor::VPos::Center),
+    );
     for &(i, x, row) in layout {
         let (label, line, scen) = &entries[i];
         let cy = line_h * (row as f64 + 0.5);
         if let Some((kind @ (LineKind::Band | LineKind::Bar), col)) = line {
             let alpha = if *kind == LineKind::Band { 0.2 } else { 0.85 };
             area.draw(&Rectangle::new(
-                [
-                    (x as i32, (cy - style.px(5.0)) as i32),
-                    ((x + sample_w) as i32, (cy + style.px(5.0)) as i32),
-                ],
+                [(x as i32, (cy - style.px(5.0)) as i32), ((x + sample_w) as i32, (cy + style.px(5.0)) as i32)],
                 col.mix(alpha).filled(),
             ))
             .map_err(e)?;
@@ -1260,29 +995,15 @@ fn draw_legend<DB: DrawingBackend>(
         if let Some(s) = scen {
             let col = colour(*s, false);
             area.draw(&Rectangle::new(
-                [
-                    (x as i32, (cy - style.px(5.0)) as i32),
-                    ((x + sample_w) as i32, (cy + style.px(5.0)) as i32),
-                ],
+                [(x as i32, (cy - style.px(5.0)) as i32), ((x + sample_w) as i32, (cy + style.px(5.0)) as i32)],
                 col.mix(0.9).filled(),
             ))
             .map_err(e)?;
             if any_markers {
-                marker(
-                    area,
-                    ((x + sample_w / 2.0) as i32, cy as i32),
-                    *s,
-                    style.px(2.8).round() as i32,
-                    WHITE.into(),
-                )?;
+                marker(area, ((x + sample_w / 2.0) as i32, cy as i32), *s, style.px(2.8).round() as i32, WHITE.into())?;
             }
         }
-        area.draw(&Text::new(
-            label.clone(),
-            ((x + sample_w + style.px(6.0)) as i32, cy as i32),
-            text.clone(),
-        ))
-        .map_err(e)?;
+        area.draw(&Text::new(label.clone(), ((x + sample_w + style.px(6.0)) as i32, cy as i32), text.clone())).map_err(e)?;
     }
     Ok(())
 }
@@ -1313,18 +1034,7 @@ mod tests {
 
     #[test]
     fn clipping_keeps_the_inside_part() {
-        let s = segments(
-            &[
-                (-10.0, 5.0),
-                (10.0, 5.0),
-                (20.0, 5.0),
-                (30.0, 50.0),
-                (34.0, 5.0),
-            ],
-            |x, y| (x, y),
-            35.0,
-            10.0,
-        );
+        let s = segments(&[(-10.0, 5.0), (10.0, 5.0), (20.0, 5.0), (30.0, 50.0), (34.0, 5.0)], |x, y| (x, y), 35.0, 10.0);
         assert_eq!(s.len(), 2, "{s:?}");
         assert_eq!(s[0].first(), Some(&(0, 5)));
         assert_eq!(s[1].last(), Some(&(34, 5)));
@@ -1361,14 +1071,7 @@ mod tests {
             title: "t".into(),
             x: Axis::new("f [Hz]", "f", Scale::Linear, (0.0, 10.0)),
             y,
-            curves: vec![Curve {
-                scenario: 0,
-                series: "total".into(),
-                kind: LineKind::Solid,
-                points,
-                markers: false,
-                reference: false,
-            }],
+            curves: vec![Curve { scenario: 0, series: "total".into(), kind: LineKind::Solid, points, markers: false, reference: false }],
             empty_message: String::new(),
             scenario_labels: vec!["current".into()],
             subtitle: None,
@@ -1377,51 +1080,25 @@ mod tests {
 
     #[test]
     fn values_below_the_axis_are_counted_with_the_lowest_but_floors_are_not() {
-        let pts = vec![
-            (1.0, 50.0),
-            (2.0, 5.0),
-            (3.0, -12.5),
-            (4.0, -100.0),
-            (5.0, 60.0),
-        ];
+        let pts = vec![(1.0, 50.0), (2.0, 5.0), (3.0, -12.5), (4.0, -100.0), (5.0, 60.0)];
         let (cut, note) = cut_note(&figure(pts.clone(), Some(-99.5), Some((10.0, 70.0)))).unwrap();
         assert_eq!(cut.iter().map(|c| c.0).collect::<Vec<_>>(), vec![2.0, 3.0]);
-        assert_eq!(
-            note,
-            "▼ 2 values below the axis, lowest −12.5".replace('−', "-")
-        );
+        assert_eq!(note, "▼ 2 values below the axis, lowest −12.5".replace('−', "-"));
         // A fitted axis holds every value: nothing is cut.
         assert!(cut_note(&figure(pts, None, None)).is_none());
     }
 
     #[test]
     fn scenarios_that_each_draw_their_own_quantity_are_named_once_in_the_legend() {
-        let curve = |scenario: usize, series: &str, kind: LineKind| Curve {
-            scenario,
-            series: series.into(),
-            kind,
-            points: vec![(1.0, 1.0), (2.0, 2.0)],
-            markers: false,
-            reference: false,
-        };
+        let curve = |scenario: usize, series: &str, kind: LineKind| Curve { scenario, series: series.into(), kind, points: vec![(1.0, 1.0), (2.0, 2.0)], markers: false, reference: false };
         let mut fig = figure(vec![], None, None);
         fig.scenario_labels = vec!["model".into(), "FTA rapid transit".into()];
-        fig.curves = vec![
-            curve(0, "L_V", LineKind::Solid),
-            curve(1, "FTA rapid transit", LineKind::Dotted),
-        ];
+        fig.curves = vec![curve(0, "L_V", LineKind::Solid), curve(1, "FTA rapid transit", LineKind::Dotted)];
         let labels: Vec<String> = legend_entries(&fig).into_iter().map(|e| e.0).collect();
         assert_eq!(labels, ["model: L_V", "FTA rapid transit"]);
-        assert!(legend_entries(&fig)
-            .iter()
-            .all(|e| e.1.is_some() && e.2.is_none()));
+        assert!(legend_entries(&fig).iter().all(|e| e.1.is_some() && e.2.is_none()));
         // Two scenarios drawing the same quantities keep the style and the colour apart.
-        fig.curves = vec![
-            curve(0, "total", LineKind::Solid),
-            curve(1, "total", LineKind::Solid),
-            curve(0, "dynamic", LineKind::Dashed),
-            curve(1, "dynamic", LineKind::Dashed),
-        ];
+        fig.curves = vec![curve(0, "total", LineKind::Solid), curve(1, "total", LineKind::Solid), curve(0, "dynamic", LineKind::Dashed), curve(1, "dynamic", LineKind::Dashed)];
         let labels: Vec<String> = legend_entries(&fig).into_iter().map(|e| e.0).collect();
         assert_eq!(labels, ["total", "dynamic", "model", "FTA rapid transit"]);
     }
@@ -1432,19 +1109,11 @@ mod tests {
         use crate::scenario::{Scenario, WheelProfile};
         let new = Results::new(Scenario::default());
         let mut worn = Scenario::default();
-        worn.wheel.profile = WheelProfile::HollowWorn {
-            depth: 0.002,
-            width: 0.06,
-            centre: 0.005,
-        };
+        worn.wheel.profile = WheelProfile::HollowWorn { depth: 0.002, width: 0.06, centre: 0.005 };
         let worn = Results::new(worn);
         for data in [vec![&worn, &new], vec![&new, &worn]] {
-            let fig =
-                crate::plots::wheel_profile_figure(&data, &crate::plots::PlotStyle::default());
-            let kinds: Vec<LineKind> = legend_entries(&fig)
-                .iter()
-                .filter_map(|e| e.1.map(|l| l.0))
-                .collect();
+            let fig = crate::plots::wheel_profile_figure(&data, &crate::plots::PlotStyle::default());
+            let kinds: Vec<LineKind> = legend_entries(&fig).iter().filter_map(|e| e.1.map(|l| l.0)).collect();
             let mut unique = kinds.clone();
             unique.dedup();
             assert!(kinds.len() >= 2 && unique.len() == kinds.len(), "{kinds:?}");

@@ -19,12 +19,7 @@ pub enum MapPart {
 }
 
 impl MapPart {
-    pub const ALL: [MapPart; 4] = [
-        MapPart::Both,
-        MapPart::CrossingOnly,
-        MapPart::PlainLine,
-        MapPart::Excess,
-    ];
+    pub const ALL: [MapPart; 4] = [MapPart::Both, MapPart::CrossingOnly, MapPart::PlainLine, MapPart::Excess];
 
     /// Its key (a `<select>`'s value).
     pub fn key(self) -> &'static str {
@@ -64,27 +59,10 @@ fn discrete_words(s: &Scenario) -> &'static str {
 /// The heat map of `part` of `map` (overall, or `band`'s grid) for the scenario `s`: [`heat_map`]
 /// of the levels without a plain line; the excess in dB without the level criterion; the title
 /// names the part and the source ([`super::source_words`]); the CSV has every part's column.
-pub fn part_heat_map(
-    map: &VibrationMap,
-    part: MapPart,
-    band: Option<usize>,
-    unit: &str,
-    criterion_db: Option<f64>,
-    s: &Scenario,
-) -> HeatMap {
-    let Some(pl) = map.plain_line.as_ref() else {
-        return heat_map(map, band, unit, criterion_db);
-    };
+pub fn part_heat_map(map: &VibrationMap, part: MapPart, band: Option<usize>, unit: &str, criterion_db: Option<f64>, s: &Scenario) -> HeatMap {
+    let Some(pl) = map.plain_line.as_ref() else { return heat_map(map, band, unit, criterion_db) };
     let band = band.filter(|&b| b < map.band_hz.len());
-    let of_band = |g: &Vec<Vec<Vec<f64>>>, b: usize| -> Vec<Vec<f64>> {
-        g.iter()
-            .map(|r| {
-                r.iter()
-                    .map(|p| p.get(b).copied().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect()
-    };
+    let of_band = |g: &Vec<Vec<Vec<f64>>>, b: usize| -> Vec<Vec<f64>> { g.iter().map(|r| r.iter().map(|p| p.get(b).copied().unwrap_or(f64::NAN)).collect()).collect() };
     let grid = |part: MapPart| -> Vec<Vec<f64>> {
         match (part, band) {
             (MapPart::Both, None) => map.levels_db.clone(),
@@ -98,51 +76,18 @@ pub fn part_heat_map(
         }
     };
     let excess = part == MapPart::Excess;
-    let mut hm = heat_map(
-        map,
-        band,
-        if excess { "dB" } else { unit },
-        if excess { None } else { criterion_db },
-    );
+    let mut hm = heat_map(map, band, if excess { "dB" } else { unit }, if excess { None } else { criterion_db });
     let values = grid(part);
-    hm.quantity = format!(
-        "{}, {}",
-        hm.quantity,
-        part.label(s).trim_end_matches(" [dB]")
-    );
-    hm.title = format!(
-        "Vibration map: {} — {} ({} × {} receivers)",
-        hm.quantity,
-        super::source_words(s),
-        map.x_m.len(),
-        map.y_m.len()
-    );
+    hm.quantity = format!("{}, {}", hm.quantity, part.label(s).trim_end_matches(" [dB]"));
+    hm.title = format!("Vibration map: {} — {} ({} × {} receivers)", hm.quantity, super::source_words(s), map.x_m.len(), map.y_m.len());
     if excess {
         hm.symbol = "ΔL_v".into();
     }
     hm.levels_db = values.clone();
     hm.values = values;
-    let unit_of = |p: MapPart| {
-        if p == MapPart::Excess {
-            "dB".to_string()
-        } else {
-            unit.to_string()
-        }
-    };
-    hm.columns = MapPart::ALL
-        .into_iter()
-        .filter(|&p| p != part)
-        .map(|p| {
-            (
-                format!("{} [{}]", p.label(s).trim_end_matches(" [dB]"), unit_of(p)),
-                grid(p),
-            )
-        })
-        .collect();
-    hm.columns.push((
-        "FTA special-trackwork adjustment [dB]".into(),
-        pl.fta_special_trackwork_db.clone(),
-    ));
+    let unit_of = |p: MapPart| if p == MapPart::Excess { "dB".to_string() } else { unit.to_string() };
+    hm.columns = MapPart::ALL.into_iter().filter(|&p| p != part).map(|p| (format!("{} [{}]", p.label(s).trim_end_matches(" [dB]"), unit_of(p)), grid(p))).collect();
+    hm.columns.push(("FTA special-trackwork adjustment [dB]".into(), pl.fta_special_trackwork_db.clone()));
     hm
 }
 
@@ -175,11 +120,7 @@ mod tests {
             ..Default::default()
         };
         let mut s = Scenario::default();
-        s.excitation.roughness = Some(crate::scenario::Roughness::Iso3095Limit {
-            level_offset_db: 0.0,
-            wheel_offset_db: None,
-            long_wavelength: Default::default(),
-        });
+        s.excitation.roughness = Some(crate::scenario::Roughness::Iso3095Limit { level_offset_db: 0.0, wheel_offset_db: None, long_wavelength: Default::default() });
         (map, s)
     }
 
@@ -188,68 +129,22 @@ mod tests {
     #[test]
     fn each_part_draws_its_grid_titled_in_words() {
         let (map, s) = synthetic();
-        let hm = part_heat_map(
-            &map,
-            MapPart::PlainLine,
-            None,
-            "dB re 1e-9 m/s",
-            Some(70.0),
-            &s,
-        );
+        let hm = part_heat_map(&map, MapPart::PlainLine, None, "dB re 1e-9 m/s", Some(70.0), &s);
         assert_eq!(hm.values, vec![vec![74.0, 75.0]]);
         assert_eq!(hm.criterion_db, Some(70.0));
-        assert!(
-            hm.title.contains("plain line only")
-                && hm
-                    .title
-                    .contains("crossing + ISO 3095 limit roughness at 80 km/h"),
-            "{}",
-            hm.title
-        );
-        let ex = part_heat_map(
-            &map,
-            MapPart::Excess,
-            Some(1),
-            "dB re 1e-9 m/s",
-            Some(70.0),
-            &s,
-        );
-        assert_eq!(
-            (ex.values[0][1], ex.unit.as_str(), ex.criterion_db),
-            (4.0, "dB", None)
-        );
-        assert!(
-            ex.quantity.starts_with("63 Hz band, crossing's excess"),
-            "{}",
-            ex.quantity
-        );
+        assert!(hm.title.contains("plain line only") && hm.title.contains("crossing + ISO 3095 limit roughness at 80 km/h"), "{}", hm.title);
+        let ex = part_heat_map(&map, MapPart::Excess, Some(1), "dB re 1e-9 m/s", Some(70.0), &s);
+        assert_eq!((ex.values[0][1], ex.unit.as_str(), ex.criterion_db), (4.0, "dB", None));
+        assert!(ex.quantity.starts_with("63 Hz band, crossing's excess"), "{}", ex.quantity);
         let csv = part_heat_map(&map, MapPart::Both, None, "dB", None, &s).csv();
         let header = csv.lines().next().unwrap();
-        assert!(
-            header.contains("crossing only [dB]")
-                && header.contains("plain line only [dB]")
-                && header.contains("excess over plain line [dB]")
-                && header.contains("FTA"),
-            "{header}"
-        );
-        assert!(
-            csv.lines()
-                .nth(2)
-                .unwrap()
-                .contains("81.000,false,79.000,75.000,7.000,11.000"),
-            "{csv}"
-        );
+        assert!(header.contains("crossing only [dB]") && header.contains("plain line only [dB]") && header.contains("excess over plain line [dB]") && header.contains("FTA"), "{header}");
+        assert!(csv.lines().nth(2).unwrap().contains("81.000,false,79.000,75.000,7.000,11.000"), "{csv}");
         for p in MapPart::ALL {
             assert_eq!(MapPart::from_key(p.key()), Some(p));
         }
         // Without the plain line: the levels as before.
-        let bare = VibrationMap {
-            plain_line: None,
-            ..map
-        };
-        assert_eq!(
-            part_heat_map(&bare, MapPart::Excess, None, "dB", None, &s).values,
-            bare.levels_db
-        );
+        let bare = VibrationMap { plain_line: None, ..map };
+        assert_eq!(part_heat_map(&bare, MapPart::Excess, None, "dB", None, &s).values, bare.levels_db);
     }
 }

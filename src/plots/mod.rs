@@ -22,33 +22,24 @@ mod assessment;
 mod building;
 mod charts;
 pub mod csv;
+mod study;
 mod figure;
 mod map;
 mod map_parts;
 mod mitigation;
 mod source;
-mod study;
 mod uncertainty;
 
 pub use assessment::{assessment_figure, assessment_figure_in, history_windows};
 pub use building::{building_history_figure, building_path_figure, building_room_figure};
 pub use charts::*;
-pub use figure::{
-    below_axis, cut_note, draw_figure, draw_figure_framed, Axis, Curve, Figure, LineKind, Scale,
-    Table, XFrame,
-};
-pub use map::{
-    criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg,
-    metric_distance_figure, metric_heat_map, plan_u, source_marker, HeatMap, MapLegend, PlotRect,
-};
-pub use map_parts::{part_heat_map, MapPart};
 pub use mitigation::{insertion_loss_figure, ranking_figure};
 pub use source::{crossing_excess_figure, source_words};
 pub use study::{study_figure, StudyMetric};
-pub use uncertainty::{
-    criteria_csv, force_band_figure, ground_band_figure, method_words, metrics_csv,
-    percentile_band_figure, ranking_csv, roughness_band_figure, sensitivity_figure, BandSet,
-};
+pub use uncertainty::{criteria_csv, force_band_figure, ground_band_figure, method_words, metrics_csv, percentile_band_figure, ranking_csv, roughness_band_figure, sensitivity_figure, BandSet};
+pub use map_parts::{part_heat_map, MapPart};
+pub use map::{criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg, metric_distance_figure, metric_heat_map, plan_u, source_marker, HeatMap, MapLegend, PlotRect};
+pub use figure::{below_axis, cut_note, draw_figure, draw_figure_framed, Axis, Curve, Figure, LineKind, Scale, Table, XFrame};
 
 use crate::results::Results;
 use crate::scenario::VelocityReference;
@@ -56,14 +47,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Colours of the current scenario and up to four pinned ones (Okabe–Ito, colour-blind safe).
-pub const PALETTE: [(u8, u8, u8); 6] = [
-    (0, 114, 178),
-    (213, 94, 0),
-    (0, 158, 115),
-    (204, 121, 167),
-    (230, 159, 0),
-    (86, 180, 233),
-];
+pub const PALETTE: [(u8, u8, u8); 6] =
+    [(0, 114, 178), (213, 94, 0), (0, 158, 115), (204, 121, 167), (230, 159, 0), (86, 180, 233)];
 
 /// The CSS colour of scenario `index` (0 = current), for legends drawn outside the canvas.
 pub fn css_colour(index: usize) -> String {
@@ -90,26 +75,14 @@ pub struct PlotStyle {
 
 impl Default for PlotStyle {
     fn default() -> Self {
-        Self {
-            scale: 1.0,
-            labels: Vec::new(),
-            velocity_reference: None,
-            compact: false,
-            font_scale: 1.0,
-        }
+        Self { scale: 1.0, labels: Vec::new(), velocity_reference: None, compact: false, font_scale: 1.0 }
     }
 }
 
 impl PlotStyle {
     /// The legend label of scenario `i`.
     pub fn label(&self, i: usize) -> String {
-        self.labels.get(i).cloned().unwrap_or_else(|| {
-            if i == 0 {
-                "current".into()
-            } else {
-                format!("pin {i}")
-            }
-        })
+        self.labels.get(i).cloned().unwrap_or_else(|| if i == 0 { "current".into() } else { format!("pin {i}") })
     }
 
     pub(crate) fn px(&self, css: f64) -> f64 {
@@ -196,9 +169,7 @@ impl ChartKind {
             ChartKind::Crossing => crossing_figure(data, style),
             ChartKind::WheelProfile => wheel_profile_figure(data, style),
             ChartKind::ContactForceTime => contact_force_figure(data, style, ForceAxis::Time),
-            ChartKind::ContactForcePosition => {
-                contact_force_figure(data, style, ForceAxis::Position)
-            }
+            ChartKind::ContactForcePosition => contact_force_figure(data, style, ForceAxis::Position),
             ChartKind::Receptance => receptance_figure(data, style),
             ChartKind::ForceSpectrum => force_spectrum_figure(data, style),
             ChartKind::Roughness => roughness_figure(data, style),
@@ -218,11 +189,7 @@ impl ChartKind {
 
     /// Whether the current result (`data[0]`) holds what this chart shows.
     pub fn has_data(self, results: &Results) -> bool {
-        !self
-            .figure(&[results], &PlotStyle::default())
-            .curves
-            .iter()
-            .all(|c| c.reference)
+        !self.figure(&[results], &PlotStyle::default()).curves.iter().all(|c| c.reference)
     }
 }
 
@@ -237,31 +204,17 @@ pub fn draw<DB: DrawingBackend>(
 }
 
 /// The chart as a standalone SVG document of `width` × `height` pixels.
-pub fn to_svg(
-    kind: ChartKind,
-    data: &[&Results],
-    style: &PlotStyle,
-    width: u32,
-    height: u32,
-) -> Result<String, String> {
+pub fn to_svg(kind: ChartKind, data: &[&Results], style: &PlotStyle, width: u32, height: u32) -> Result<String, String> {
     figure_to_svg(&kind.figure(data, style), style, width, height)
 }
 
 /// Any figure (a chart's, or one built elsewhere such as the validation report's) as a standalone
 /// SVG document of `width` × `height` pixels.
-pub fn figure_to_svg(
-    fig: &Figure,
-    style: &PlotStyle,
-    width: u32,
-    height: u32,
-) -> Result<String, String> {
+pub fn figure_to_svg(fig: &Figure, style: &PlotStyle, width: u32, height: u32) -> Result<String, String> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
-        let style = PlotStyle {
-            font_scale: 1.24,
-            ..style.clone()
-        };
+        let style = PlotStyle { font_scale: 1.24, ..style.clone() };
         draw_figure(&root, fig, &style)?;
         root.present().map_err(|e| e.to_string())?;
     }
@@ -269,74 +222,42 @@ pub fn figure_to_svg(
 }
 
 /// Draws the contact force against time.
-pub fn draw_contact_force_time<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_contact_force_time<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::ContactForceTime, area, data, style)
 }
 
 /// Draws the contact force against the wheel position along the crossing.
-pub fn draw_contact_force_position<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_contact_force_position<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::ContactForcePosition, area, data, style)
 }
 
 /// Draws the receptance magnitudes |R_R|, |R_W|, |R_C| (log–log).
-pub fn draw_receptance<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_receptance<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::Receptance, area, data, style)
 }
 
 /// Draws the contact-force spectrum on the crossing rail.
-pub fn draw_force_spectrum<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_force_spectrum<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::ForceSpectrum, area, data, style)
 }
 
 /// Draws the equivalent roughness in one-third-octave wavelength bands.
-pub fn draw_roughness<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_roughness<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::Roughness, area, data, style)
 }
 
 /// Draws the ground velocity levels per one-third-octave band.
-pub fn draw_ground_levels<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_ground_levels<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::GroundLevels, area, data, style)
 }
 
 /// Draws the wheel tread profile in y–z.
-pub fn draw_wheel_profile<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_wheel_profile<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::WheelProfile, area, data, style)
 }
 
 /// Draws the crossing heights and the wheel trajectory along x.
-pub fn draw_crossing<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &[&Results],
-    style: &PlotStyle,
-) -> Result<(), String> {
+pub fn draw_crossing<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &[&Results], style: &PlotStyle) -> Result<(), String> {
     draw(ChartKind::Crossing, area, data, style)
 }
 
@@ -359,11 +280,7 @@ fn shift_decimal(m: &str, decade: i32) -> String {
     } else if point as usize >= digits.len() {
         format!("{}{}", digits, "0".repeat(point as usize - digits.len()))
     } else {
-        format!(
-            "{}.{}",
-            &digits[..point as usize],
-            &digits[point as usize..]
-        )
+        format!("{}.{}", &digits[..point as usize], &digits[point as usize..])
     };
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()

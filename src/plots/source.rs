@@ -18,39 +18,22 @@ pub fn source_words(s: &Scenario) -> String {
         match e.discrete {
             DiscreteSource::Crossing => "crossing".to_string(),
             DiscreteSource::WheelFlat => {
-                let shape = if e.wheel_flat.shape == FlatShape::Rounded {
-                    "rounded wheel flat"
-                } else {
-                    "wheel flat"
-                };
+                let shape = if e.wheel_flat.shape == FlatShape::Rounded { "rounded wheel flat" } else { "wheel flat" };
                 format!("{shape} {} mm", short(e.wheel_flat.length_m * 1e3))
             }
             DiscreteSource::RailJoint if e.rail_joint.dip_angle_mrad > 0.0 => {
-                format!(
-                    "dipped rail joint ({} mrad)",
-                    short(e.rail_joint.dip_angle_mrad)
-                )
+                format!("dipped rail joint ({} mrad)", short(e.rail_joint.dip_angle_mrad))
             }
             DiscreteSource::RailJoint => "rail joint".to_string(),
         }
     };
     let plain = e.roughness.as_ref().map(|r| match r {
-        Roughness::Iso3095Limit {
-            level_offset_db, ..
-        } if *level_offset_db == 0.0 => "ISO 3095 limit roughness".to_string(),
-        Roughness::Iso3095Limit {
-            level_offset_db, ..
-        } => {
-            format!(
-                "ISO 3095 limit {}{} dB roughness",
-                if *level_offset_db > 0.0 { "+" } else { "−" },
-                short(level_offset_db.abs())
-            )
+        Roughness::Iso3095Limit { level_offset_db, .. } if *level_offset_db == 0.0 => "ISO 3095 limit roughness".to_string(),
+        Roughness::Iso3095Limit { level_offset_db, .. } => {
+            format!("ISO 3095 limit {}{} dB roughness", if *level_offset_db > 0.0 { "+" } else { "−" }, short(level_offset_db.abs()))
         }
         Roughness::Measured { .. } => "measured roughness".to_string(),
-        Roughness::Tone { wavelength_m, .. } => {
-            format!("roughness tone λ = {} m", short(*wavelength_m))
-        }
+        Roughness::Tone { wavelength_m, .. } => format!("roughness tone λ = {} m", short(*wavelength_m)),
     });
     let speed = format!("{} km/h", short(s.speed * 3.6));
     match plain {
@@ -71,18 +54,10 @@ pub(super) fn titled(title: &str, data: &[&Results]) -> String {
 /// the crossing alone and the plain line alone, shifted by `shift` dB (a change of reference).
 pub(super) fn plain_line_curves(i: usize, r: &Results, shift: f64) -> Option<Vec<Curve>> {
     let p = r.plain_line.as_ref()?;
-    let discrete = if r.scenario.excitation.discrete == DiscreteSource::Crossing {
-        "crossing"
-    } else {
-        "discrete source"
-    };
+    let discrete = if r.scenario.excitation.discrete == DiscreteSource::Crossing { "crossing" } else { "discrete source" };
     let both = format!("{discrete} + plain line");
     let alone = format!("{discrete} only");
-    let series = [
-        (both.as_str(), LineKind::Solid, &p.total_db, true),
-        (alone.as_str(), LineKind::Dashed, &p.crossing_only_db, false),
-        ("plain line", LineKind::Dotted, &p.plain_line_db, false),
-    ];
+    let series = [(both.as_str(), LineKind::Solid, &p.total_db, true), (alone.as_str(), LineKind::Dashed, &p.crossing_only_db, false), ("plain line", LineKind::Dotted, &p.plain_line_db, false)];
     Some(
         series
             .into_iter()
@@ -90,12 +65,7 @@ pub(super) fn plain_line_curves(i: usize, r: &Results, shift: f64) -> Option<Vec
                 scenario: i,
                 series: name.to_string(),
                 kind,
-                points: p
-                    .band_hz
-                    .iter()
-                    .zip(levels)
-                    .map(|(&f, &l)| (f, l + shift))
-                    .collect(),
+                points: p.band_hz.iter().zip(levels).map(|(&f, &l)| (f, l + shift)).collect(),
                 markers,
                 reference: false,
             })
@@ -109,20 +79,8 @@ pub fn crossing_excess_figure(data: &[&Results], style: &PlotStyle) -> Figure {
     let mut curves = vec![];
     for (i, r) in data.iter().enumerate() {
         let Some(p) = &r.plain_line else { continue };
-        let pts: Vec<(f64, f64)> = p
-            .band_hz
-            .iter()
-            .copied()
-            .zip(p.crossing_excess_db.iter().copied())
-            .collect();
-        curves.push(Curve {
-            scenario: i,
-            series: "excess over plain line".into(),
-            kind: LineKind::Solid,
-            points: pts,
-            markers: true,
-            reference: false,
-        });
+        let pts: Vec<(f64, f64)> = p.band_hz.iter().copied().zip(p.crossing_excess_db.iter().copied()).collect();
+        curves.push(Curve { scenario: i, series: "excess over plain line".into(), kind: LineKind::Solid, points: pts, markers: true, reference: false });
     }
     let first = data.iter().find_map(|r| r.plain_line.as_ref());
     if let Some(p) = first.filter(|p| !p.band_hz.is_empty()) {
@@ -137,17 +95,8 @@ pub fn crossing_excess_figure(data: &[&Results], style: &PlotStyle) -> Figure {
             reference: true,
         });
     }
-    let top = curves
-        .iter()
-        .flat_map(|c| c.points.iter().map(|p| p.1))
-        .filter(|v| v.is_finite())
-        .fold(10.0f64, f64::max);
-    let mut y = Axis::new(
-        "Excess ΔL over plain line [dB]",
-        "excess_dB",
-        Scale::Linear,
-        (0.0, 20.0),
-    );
+    let top = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(10.0f64, f64::max);
+    let mut y = Axis::new("Excess ΔL over plain line [dB]", "excess_dB", Scale::Linear, (0.0, 20.0));
     y.fixed_range = Some((0.0, (top / 5.0).ceil() * 5.0 + 1.0));
     Figure {
         title: "Excess over plain line".into(),
@@ -169,32 +118,13 @@ mod tests {
     fn the_source_reads_as_a_consultant_says_it() {
         let words = |id: &str| source_words(&presets::find(id).unwrap().scenario());
         assert_eq!(words("reference"), "crossing at 80 km/h");
-        assert_eq!(
-            words("plain-line-iso3095"),
-            "crossing + ISO 3095 limit roughness at 80 km/h"
-        );
-        assert_eq!(
-            words("wheel-flat-50mm-80kmh"),
-            "wheel flat 50 mm at 80 km/h"
-        );
-        assert_eq!(
-            words("rounded-flat-50mm-80kmh"),
-            "rounded wheel flat 50 mm at 80 km/h"
-        );
-        assert_eq!(
-            words("dipped-joint"),
-            "dipped rail joint (15 mrad) at 80 km/h"
-        );
+        assert_eq!(words("plain-line-iso3095"), "crossing + ISO 3095 limit roughness at 80 km/h");
+        assert_eq!(words("wheel-flat-50mm-80kmh"), "wheel flat 50 mm at 80 km/h");
+        assert_eq!(words("rounded-flat-50mm-80kmh"), "rounded wheel flat 50 mm at 80 km/h");
+        assert_eq!(words("dipped-joint"), "dipped rail joint (15 mrad) at 80 km/h");
         let mut s = presets::find("plain-line-iso3095").unwrap().scenario();
-        s.excitation.roughness = Some(Roughness::Iso3095Limit {
-            level_offset_db: -6.0,
-            wheel_offset_db: None,
-            long_wavelength: Default::default(),
-        });
-        assert_eq!(
-            source_words(&s),
-            "crossing + ISO 3095 limit −6 dB roughness at 80 km/h"
-        );
+        s.excitation.roughness = Some(Roughness::Iso3095Limit { level_offset_db: -6.0, wheel_offset_db: None, long_wavelength: Default::default() });
+        assert_eq!(source_words(&s), "crossing + ISO 3095 limit −6 dB roughness at 80 km/h");
     }
 
     /// The excess chart plots `crossing_excess_db` as it is, with the FTA adjustment as a

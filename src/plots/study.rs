@@ -15,11 +15,7 @@ pub enum StudyMetric {
 }
 
 impl StudyMetric {
-    pub const ALL: [StudyMetric; 3] = [
-        StudyMetric::OverallLevel,
-        StudyMetric::HighestBand,
-        StudyMetric::PeakForce,
-    ];
+    pub const ALL: [StudyMetric; 3] = [StudyMetric::OverallLevel, StudyMetric::HighestBand, StudyMetric::PeakForce];
 
     pub fn id(self) -> &'static str {
         match self {
@@ -58,10 +54,7 @@ impl StudyMetric {
     /// The metric of a run; levels re 1e-9 m/s whatever the run's own reference.
     fn value(self, p: &StudyPoint) -> Option<f64> {
         let k = p.key.as_ref()?;
-        let to_iso = |l: f64| {
-            (p.level_reference_m_per_s > 0.0)
-                .then(|| l + 20.0 * (p.level_reference_m_per_s / 1e-9).log10())
-        };
+        let to_iso = |l: f64| (p.level_reference_m_per_s > 0.0).then(|| l + 20.0 * (p.level_reference_m_per_s / 1e-9).log10());
         match self {
             StudyMetric::OverallLevel => k.overall_level_db.and_then(to_iso),
             StudyMetric::HighestBand => k.highest_band.and_then(|b| to_iso(b.1)),
@@ -72,45 +65,18 @@ impl StudyMetric {
 
 /// `metric` against the studied value (display units of `param`), one marker per run.
 pub fn study_figure(param: &StudyParameter, points: &[StudyPoint], metric: StudyMetric) -> Figure {
-    let pts: Vec<(f64, f64)> = points
-        .iter()
-        .filter_map(|p| Some((p.value * param.factor, metric.value(p)?)))
-        .collect();
-    let (lo, hi) = pts
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.0), b.max(p.0))
-        });
-    let x_range = if lo.is_finite() && hi > lo {
-        (lo, hi)
-    } else {
-        (param.from, param.to)
-    };
-    let x_label = if param.unit.is_empty() {
-        param.label.to_string()
-    } else {
-        format!("{} [{}]", param.label, param.unit)
-    };
+    let pts: Vec<(f64, f64)> = points.iter().filter_map(|p| Some((p.value * param.factor, metric.value(p)?))).collect();
+    let (lo, hi) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let x_range = if lo.is_finite() && hi > lo { (lo, hi) } else { (param.from, param.to) };
+    let x_label = if param.unit.is_empty() { param.label.to_string() } else { format!("{} [{}]", param.label, param.unit) };
     let curves = if pts.is_empty() {
         vec![]
     } else {
-        vec![Curve {
-            scenario: 0,
-            series: metric.label().to_string(),
-            kind: LineKind::Solid,
-            points: pts,
-            markers: true,
-            reference: false,
-        }]
+        vec![Curve { scenario: 0, series: metric.label().to_string(), kind: LineKind::Solid, points: pts, markers: true, reference: false }]
     };
     Figure {
         title: format!("{} vs {}", metric.short(), param.label.to_lowercase()),
-        x: Axis::new(
-            x_label,
-            format!("{} [{}]", param.path, param.unit),
-            Scale::Linear,
-            x_range,
-        ),
+        x: Axis::new(x_label, format!("{} [{}]", param.path, param.unit), Scale::Linear, x_range),
         y: Axis::new(metric.label(), metric.csv(), Scale::Linear, (0.0, 100.0)),
         curves,
         empty_message: "No study yet: choose a parameter and a range, then run the study.".into(),
@@ -128,11 +94,7 @@ mod tests {
     fn point(v: f64, level: f64) -> StudyPoint {
         StudyPoint {
             value: v,
-            key: Some(KeyNumbers {
-                overall_level_db: Some(level),
-                peak_force_n: Some(2e5 + v),
-                ..Default::default()
-            }),
+            key: Some(KeyNumbers { overall_level_db: Some(level), peak_force_n: Some(2e5 + v), ..Default::default() }),
             level_reference_m_per_s: 1e-9,
             error: None,
         }
@@ -148,26 +110,16 @@ mod tests {
         assert_eq!(fig.curves.len(), 1);
         assert_eq!(fig.curves[0].points, vec![(36.0, 90.0), (72.0, 95.0)]);
         assert!(fig.x.label.contains("km/h"));
-        assert!(
-            fig.csv().lines().next().is_some_and(
-                |h| h.contains("speed [km/h]") && h.contains("overall level [dB re 1e-9 m/s]")
-            ),
-            "{}",
-            fig.csv()
-        );
+        assert!(fig.csv().lines().next().is_some_and(|h| h.contains("speed [km/h]") && h.contains("overall level [dB re 1e-9 m/s]")), "{}", fig.csv());
         let force = study_figure(&speed, &pts, StudyMetric::PeakForce);
         assert!((force.curves[0].points[0].1 - 200.01).abs() < 1e-9);
         // Levels re 5e-8 m/s are shown re 1e-9 m/s (+34 dB).
-        let din = StudyPoint {
-            level_reference_m_per_s: 5e-8,
-            ..point(10.0, 50.0)
-        };
+        let din = StudyPoint { level_reference_m_per_s: 5e-8, ..point(10.0, 50.0) };
         let l = study_figure(&speed, &[din], StudyMetric::OverallLevel).curves[0].points[0].1;
         assert!((l - (50.0 + 20.0 * 50f64.log10())).abs() < 1e-9);
         let empty = study_figure(&speed, &[], StudyMetric::OverallLevel);
         assert!(!empty.has_data());
-        let svg = crate::plots::figure_to_svg(&fig, &crate::plots::PlotStyle::default(), 800, 480)
-            .unwrap();
+        let svg = crate::plots::figure_to_svg(&fig, &crate::plots::PlotStyle::default(), 800, 480).unwrap();
         assert!(svg.contains("km/h"));
     }
 }

@@ -97,10 +97,7 @@ fn grid(s: &Scenario) -> Vec<f64> {
 /// [N/m^1.5], with R_R of the moving track. With `numerics.roughness.rail_receptance = ground_model`
 /// stage 2 needs stage 3's table: [`receptances_with_rail`] takes it (the chain computes it:
 /// `chain::stage2_receptances`).
-pub fn receptances(
-    s: &Scenario,
-    plain_hertz_constant: f64,
-) -> Result<ReceptanceOutput, ChainError> {
+pub fn receptances(s: &Scenario, plain_hertz_constant: f64) -> Result<ReceptanceOutput, ChainError> {
     match s.numerics.roughness.rail_receptance {
         RailReceptanceSource::MovingTrack => receptances_of(s, plain_hertz_constant, None),
         RailReceptanceSource::GroundModel => {
@@ -110,26 +107,11 @@ pub fn receptances(
 }
 
 /// As [`receptances`] with a tabulated R_R (the ground model's, seed Fig. 3c), interpolated cubically.
-pub fn receptances_with_rail(
-    s: &Scenario,
-    plain_hertz_constant: f64,
-    rail: TabulatedReceptance,
-) -> Result<ReceptanceOutput, ChainError> {
-    receptances_of(
-        s,
-        plain_hertz_constant,
-        Some(RailReceptance::Tabulated {
-            f_hz: rail.f_hz,
-            values: rail.values,
-        }),
-    )
+pub fn receptances_with_rail(s: &Scenario, plain_hertz_constant: f64, rail: TabulatedReceptance) -> Result<ReceptanceOutput, ChainError> {
+    receptances_of(s, plain_hertz_constant, Some(RailReceptance::Tabulated { f_hz: rail.f_hz, values: rail.values }))
 }
 
-fn receptances_of(
-    s: &Scenario,
-    plain_hertz_constant: f64,
-    rail: Option<RailReceptance>,
-) -> Result<ReceptanceOutput, ChainError> {
+fn receptances_of(s: &Scenario, plain_hertz_constant: f64, rail: Option<RailReceptance>) -> Result<ReceptanceOutput, ChainError> {
     let mut twin = LinearTwin::new(s, plain_hertz_constant)?;
     let mut rail_source = RailReceptanceSource::MovingTrack;
     if let Some(r) = rail {
@@ -144,11 +126,7 @@ fn receptances_of(
         ..ReceptanceOutput::default()
     };
     for &f in &f_hz {
-        let a = twin.at(2.0 * PI * f).ok_or_else(|| {
-            err(format!(
-                "the receptance matrix of eq. (1) is singular at {f} Hz"
-            ))
-        })?;
+        let a = twin.at(2.0 * PI * f).ok_or_else(|| err(format!("the receptance matrix of eq. (1) is singular at {f} Hz")))?;
         out.rail.push(a.rail);
         out.wheel.push(a.wheel);
         out.contact.push(a.contact);
@@ -170,14 +148,8 @@ struct WavelengthBand {
 fn wavelength_bands(v: f64, f_min: f64, f_top: f64, df: f64) -> Vec<WavelengthBand> {
     let mut out: Vec<WavelengthBand> = third_octave_bands(v / f_top, v / f_min)
         .into_iter()
-        .map(|band| WavelengthBand {
-            f_lo: v / band.upper,
-            f_hi: v / band.lower,
-            band,
-        })
-        .filter(|b| {
-            b.f_lo >= f_min * (1.0 - 1e-9) && b.f_lo >= 1.5 * df && b.f_hi <= f_top * (1.0 + 1e-9)
-        })
+        .map(|band| WavelengthBand { f_lo: v / band.upper, f_hi: v / band.lower, band })
+        .filter(|b| b.f_lo >= f_min * (1.0 - 1e-9) && b.f_lo >= 1.5 * df && b.f_hi <= f_top * (1.0 + 1e-9))
         .collect();
     out.reverse();
     out
@@ -189,43 +161,23 @@ fn divide(force: &Spectrum, f0: &[Complex64]) -> Spectrum {
         .values
         .iter()
         .zip(f0)
-        .map(|(f, g)| {
-            if g.norm() > 0.0 {
-                f / g
-            } else {
-                Complex64::new(0.0, 0.0)
-            }
-        })
+        .map(|(f, g)| if g.norm() > 0.0 { f / g } else { Complex64::new(0.0, 0.0) })
         .collect();
-    Spectrum {
-        df: force.df,
-        values,
-    }
+    Spectrum { df: force.df, values }
 }
 
 /// F0,1 on the force grid: the receptance stage's values where the grids coincide (k ≥ 1), else the
 /// twin evaluated on the force grid. Set to 0 at f = 0, where R_W is infinite and which no band uses.
-fn unit_force_on(
-    s: &Scenario,
-    spec: &Spectrum,
-    same_grid: bool,
-    rec: &ReceptanceOutput,
-) -> Result<Vec<Complex64>, ChainError> {
+fn unit_force_on(s: &Scenario, spec: &Spectrum, same_grid: bool, rec: &ReceptanceOutput) -> Result<Vec<Complex64>, ChainError> {
     let nbins = spec.values.len();
     let zero = Complex64::new(0.0, 0.0);
     if same_grid && rec.unit_roughness_force_n_per_m.len() + 1 >= nbins {
-        return Ok(std::iter::once(zero)
-            .chain(rec.unit_roughness_force_n_per_m.iter().map(|f| f[0]))
-            .take(nbins)
-            .collect());
+        return Ok(std::iter::once(zero).chain(rec.unit_roughness_force_n_per_m.iter().map(|f| f[0])).take(nbins).collect());
     }
     // The same R_R as the receptance stage: its ground-model table, re-interpolated.
     let mut twin = LinearTwin::new(s, rec.hertz_constant)?;
     if rec.rail_source == RailReceptanceSource::GroundModel {
-        twin = twin.with_rail_receptance(RailReceptance::Tabulated {
-            f_hz: rec.f_hz.clone(),
-            values: rec.rail.clone(),
-        });
+        twin = twin.with_rail_receptance(RailReceptance::Tabulated { f_hz: rec.f_hz.clone(), values: rec.rail.clone() });
     }
     std::iter::once(Some(zero))
         .chain((1..nbins).map(|k| twin.at(2.0 * PI * spec.frequency(k)).map(|a| a.f0[0])))
@@ -239,19 +191,10 @@ fn unit_force_on(
 /// `min_unit_force_ratio` × its peak, or when its level moves by more than `max_processing_change_db`
 /// if the end of the record is detrended and tapered over twice the `edge_time`: either way eq. (3)
 /// divides a force that the processing does not fix well by a small number.
-pub fn equivalent_roughness(
-    s: &Scenario,
-    force: &ForceRecord,
-    rec: &ReceptanceOutput,
-) -> Result<RoughnessOutput, ChainError> {
+pub fn equivalent_roughness(s: &Scenario, force: &ForceRecord, rec: &ReceptanceOutput) -> Result<RoughnessOutput, ChainError> {
     let r = &s.numerics.roughness;
-    let ([spec, alt], same_grid) = force_spectra(
-        force,
-        r.frequency_resolution,
-        r.max_frequency,
-        r.edge_time,
-        2.0 * r.edge_time,
-    )?;
+    let ([spec, alt], same_grid) =
+        force_spectra(force, r.frequency_resolution, r.max_frequency, r.edge_time, 2.0 * r.edge_time)?;
     let f0 = unit_force_on(s, &spec, same_grid, rec)?;
     // eq. (3): u1 = F_N,1 / F0,1; u2 = 0 (the plain rail is smooth).
     let u1 = divide(&spec, &f0);
@@ -259,10 +202,7 @@ pub fn equivalent_roughness(
     let nbins = spec.values.len();
     let (v, t_avg) = (s.speed, s.averaging_time());
     let f_top = nbins.saturating_sub(1) as f64 * spec.df;
-    let peak = (0..nbins)
-        .filter(|&k| spec.frequency(k) >= r.min_frequency)
-        .map(|k| f0[k].norm())
-        .fold(0.0, f64::max);
+    let peak = (0..nbins).filter(|&k| spec.frequency(k) >= r.min_frequency).map(|k| f0[k].norm()).fold(0.0, f64::max);
     let mut out = RoughnessOutput {
         f_hz: spec.frequencies(),
         averaging_time_s: t_avg,
@@ -272,16 +212,8 @@ pub fn equivalent_roughness(
     let (mut small, mut unstable) = (Vec::new(), Vec::new());
     // A band without energy gets the floor level (JSON has no −∞) and is flagged below.
     let level = |u: &Spectrum, b: &WavelengthBand| {
-        let l = crate::signal::level_db(
-            crate::signal::levels::interval_energy(u, b.f_lo, b.f_hi),
-            t_avg,
-            ROUGHNESS_REFERENCE,
-        );
-        if l.is_finite() {
-            l
-        } else {
-            LEVEL_FLOOR_DB
-        }
+        let l = crate::signal::level_db(crate::signal::levels::interval_energy(u, b.f_lo, b.f_hi), t_avg, ROUGHNESS_REFERENCE);
+        if l.is_finite() { l } else { LEVEL_FLOOR_DB }
     };
     for b in wavelength_bands(v, r.min_frequency, f_top, spec.df) {
         let l = level(&u1, &b);
@@ -290,8 +222,7 @@ pub fn equivalent_roughness(
             .map(|k| f0[k].norm())
             .fold(f64::INFINITY, f64::min);
         let label = format!("{} m ({:.1} Hz)", b.band.label(), v / b.band.centre);
-        let too_small =
-            min_f0.is_nan() || min_f0 < r.min_unit_force_ratio * peak || l <= LEVEL_FLOOR_DB;
+        let too_small = min_f0.is_nan() || min_f0 < r.min_unit_force_ratio * peak || l <= LEVEL_FLOOR_DB;
         let change = (level(&u1_alt, &b) - l).abs();
         let moves = change.is_nan() || change > r.max_processing_change_db;
         if too_small {

@@ -29,10 +29,7 @@ pub enum RailReceptance {
     /// [m/N] at ascending frequencies [Hz], interpolated cubically ([`interp::cubic_held`]) and held
     /// beyond the ends. Cubic, because a track–ground resonance turns the phase by ~90° over a few
     /// nodes of a one-third-octave grid, where linear interpolation of complex values errs by ~1 %.
-    Tabulated {
-        f_hz: Vec<f64>,
-        values: Vec<Matrix2>,
-    },
+    Tabulated { f_hz: Vec<f64>, values: Vec<Matrix2> },
 }
 
 /// The receptances of eq. (1) at one frequency.
@@ -104,35 +101,15 @@ fn split(v: &VehicleModel, rest: &[usize]) -> Option<Split> {
                 (kc != [0.0; 2] || cc != [0.0; 2]).then_some((a, kc, cc))
             })
             .collect();
-        let coef = |p: &Point, dof: usize| {
-            p.0.iter()
-                .filter(|(i, _)| *i == dof)
-                .map(|(_, c)| c)
-                .sum::<f64>()
-        };
-        let g = Matrix2::from_real([
-            [coef(&pts[0], z), coef(&pts[0], r)],
-            [coef(&pts[1], z), coef(&pts[1], r)],
-        ]);
-        wheelsets.push(WheelsetBlock {
-            k: blk(&m.stiffness),
-            c: blk(&m.damping),
-            m: [*m.mass.get(z)?, *m.mass.get(r)?],
-            coupling,
-            g,
-        });
+        let coef = |p: &Point, dof: usize| p.0.iter().filter(|(i, _)| *i == dof).map(|(_, c)| c).sum::<f64>();
+        let g = Matrix2::from_real([[coef(&pts[0], z), coef(&pts[0], r)], [coef(&pts[1], z), coef(&pts[1], r)]]);
+        wheelsets.push(WheelsetBlock { k: blk(&m.stiffness), c: blk(&m.damping), m: [*m.mass.get(z)?, *m.mass.get(r)?], coupling, g });
     }
-    Some(Split {
-        k_rr,
-        c_rr,
-        m_rr,
-        wheelsets,
-    })
+    Some(Split { k_rr, c_rr, m_rr, wheelsets })
 }
 
 fn to_m2(h: &DMatrix<C>) -> Option<Matrix2> {
-    (h.nrows() == 2 && h.ncols() == 2)
-        .then(|| Matrix2::new(h[(0, 0)], h[(0, 1)], h[(1, 0)], h[(1, 1)]))
+    (h.nrows() == 2 && h.ncols() == 2).then(|| Matrix2::new(h[(0, 0)], h[(0, 1)], h[(1, 0)], h[(1, 1)]))
 }
 
 impl LinearTwin {
@@ -141,60 +118,27 @@ impl LinearTwin {
         let opts = model_options(s, plain_hertz_constant);
         let k = hertz::linear_stiffness(plain_hertz_constant, opts.static_load);
         if !(k.is_finite() && k > 0.0) {
-            return Err(ChainError::stage(
-                "roughness",
-                format!("the linearised contact stiffness is {k} N/m"),
-            ));
+            return Err(ChainError::stage("roughness", format!("the linearised contact stiffness is {k} N/m")));
         }
-        let track = TrackModel::new(
-            &s.track.moving_with_measures(),
-            s.vehicle.contact_semi_spacing,
-        );
+        let track = TrackModel::new(&s.track.moving_with_measures(), s.vehicle.contact_semi_spacing);
         let vehicle = VehicleModel::with_body(&s.vehicle, opts.dofs, opts.body);
-        let ws: Vec<usize> = vehicle
-            .layout
-            .wheelsets
-            .iter()
-            .flat_map(|&(z, r)| [z, r])
-            .collect();
-        let rest: Vec<usize> = (0..vehicle.model.len())
-            .filter(|i| !ws.contains(i))
-            .collect();
+        let ws: Vec<usize> = vehicle.layout.wheelsets.iter().flat_map(|&(z, r)| [z, r]).collect();
+        let rest: Vec<usize> = (0..vehicle.model.len()).filter(|i| !ws.contains(i)).collect();
         let k_v = &vehicle.model.stiffness;
         let c_v = &vehicle.model.damping;
         let blocks = ws.iter().enumerate().all(|(a, &i)| {
-            ws.iter()
-                .enumerate()
-                .all(|(b, &j)| a / 2 == b / 2 || (k_v[(i, j)] == 0.0 && c_v[(i, j)] == 0.0))
-        }) && vehicle
-            .layout
-            .contacts
-            .iter()
-            .zip(&vehicle.layout.wheelsets)
-            .all(|(p, &(z, r))| {
-                p.iter()
-                    .all(|pt| pt.0.iter().all(|(i, _)| *i == z || *i == r))
-            });
+            ws.iter().enumerate().all(|(b, &j)| a / 2 == b / 2 || (k_v[(i, j)] == 0.0 && c_v[(i, j)] == 0.0))
+        }) && vehicle.layout.contacts.iter().zip(&vehicle.layout.wheelsets).all(|(p, &(z, r))| {
+            p.iter().all(|pt| pt.0.iter().all(|(i, _)| *i == z || *i == r))
+        });
         let split = if blocks { split(&vehicle, &rest) } else { None };
         let tm = &track.model;
         let track4 = (tm.len() == 4).then(|| {
             let m4 = |x: &DMatrix<f64>| nalgebra::Matrix4::from_fn(|i, j| x[(i, j)]);
             let mass = nalgebra::Matrix4::from_fn(|i, j| if i == j { tm.mass[i] } else { 0.0 });
-            (
-                [m4(&tm.stiffness), m4(&tm.damping), mass],
-                track.layout.rails,
-            )
+            ([m4(&tm.stiffness), m4(&tm.damping), mass], track.layout.rails)
         });
-        Ok(Self {
-            rail: RailReceptance::MovingTrack(track.clone()),
-            track,
-            vehicle,
-            rest,
-            blocks,
-            split,
-            track4,
-            contact_stiffness: k,
-        })
+        Ok(Self { rail: RailReceptance::MovingTrack(track.clone()), track, vehicle, rest, blocks, split, track4, contact_stiffness: k })
     }
 
     /// The moving track's rail receptance at ω by a fixed-size 4×4 inverse (the same equations as
@@ -203,16 +147,9 @@ impl LinearTwin {
         let Some(([k, c, m], [r1, r2])) = &self.track4 else {
             return self.track_receptance(&self.track, omega);
         };
-        let d = nalgebra::Matrix4::from_fn(|i, j| {
-            C::new(k[(i, j)] - omega * omega * m[(i, j)], omega * c[(i, j)])
-        });
+        let d = nalgebra::Matrix4::from_fn(|i, j| C::new(k[(i, j)] - omega * omega * m[(i, j)], omega * c[(i, j)]));
         let inv = d.try_inverse()?;
-        Some(Matrix2::new(
-            inv[(*r1, *r1)],
-            inv[(*r1, *r2)],
-            inv[(*r2, *r1)],
-            inv[(*r2, *r2)],
-        ))
+        Some(Matrix2::new(inv[(*r1, *r1)], inv[(*r1, *r2)], inv[(*r2, *r1)], inv[(*r2, *r2)]))
     }
 
     /// Replaces R_R (the hook for the ground model's rail receptance, seed Fig. 3c).
@@ -229,9 +166,7 @@ impl LinearTwin {
     pub fn rail(&self, omega: f64) -> Option<Matrix2> {
         match &self.rail {
             RailReceptance::MovingTrack(_) => self.own_track(omega),
-            RailReceptance::Tabulated { f_hz, values } => {
-                interp::cubic_held(f_hz, values, omega / (2.0 * PI))
-            }
+            RailReceptance::Tabulated { f_hz, values } => interp::cubic_held(f_hz, values, omega / (2.0 * PI)),
         }
     }
 
@@ -290,22 +225,11 @@ impl LinearTwin {
             }
             let ci = cj.inverse()?;
             // B_j C_j^-1 on the coupled rows only, then S −= (B_j C_j^-1) B_jᵀ there.
-            let b: Vec<(usize, [C; 2])> = blk
-                .coupling
-                .iter()
-                .map(|(a, k, c)| (*a, [C::new(k[0], omega * c[0]), C::new(k[1], omega * c[1])]))
-                .collect();
+            let b: Vec<(usize, [C; 2])> =
+                blk.coupling.iter().map(|(a, k, c)| (*a, [C::new(k[0], omega * c[0]), C::new(k[1], omega * c[1])])).collect();
             let bc: Vec<(usize, [C; 2])> = b
                 .iter()
-                .map(|(a, v)| {
-                    (
-                        *a,
-                        [
-                            v[0] * ci[0][0] + v[1] * ci[1][0],
-                            v[0] * ci[0][1] + v[1] * ci[1][1],
-                        ],
-                    )
-                })
+                .map(|(a, v)| (*a, [v[0] * ci[0][0] + v[1] * ci[1][0], v[0] * ci[0][1] + v[1] * ci[1][1]]))
                 .collect();
             for (a, x) in &bc {
                 for (c, y) in &b {
@@ -340,12 +264,7 @@ impl LinearTwin {
         let (wheel, contact) = (self.wheel_with(omega, &track)?, self.contact());
         let inv = (rail + wheel + contact).inverse()?; // eq. (1): F0 = [R_R + R_W + R_C]^-1 u0
         let f0 = [inv[0][0], inv[1][0]];
-        f0.iter().all(|v| v.is_finite()).then_some(AtFrequency {
-            rail,
-            wheel,
-            contact,
-            f0,
-        })
+        f0.iter().all(|v| v.is_finite()).then_some(AtFrequency { rail, wheel, contact, f0 })
     }
 }
 
@@ -377,11 +296,7 @@ mod tests {
     #[test]
     fn contact_receptance_is_1_over_1_11_gn_per_m() {
         let t = twin(&Scenario::default());
-        assert!(
-            (t.contact_stiffness / 1.11e9 - 1.0).abs() < 0.03,
-            "{}",
-            t.contact_stiffness
-        );
+        assert!((t.contact_stiffness / 1.11e9 - 1.0).abs() < 0.03, "{}", t.contact_stiffness);
         let c = t.contact();
         assert_eq!(c[0][1], C::new(0.0, 0.0));
     }
@@ -409,11 +324,7 @@ mod tests {
         let l = v.contact_semi_spacing;
         let r = t.wheel(w).unwrap();
         let r11 = -(1.0 / v.wheelset_mass + l * l / v.wheelset_roll_inertia) / (w * w);
-        assert!(
-            (r[0][0].re / r11 - 1.0).abs() < 0.02,
-            "{:?} vs {r11}",
-            r[0][0]
-        );
+        assert!((r[0][0].re / r11 - 1.0).abs() < 0.02, "{:?} vs {r11}", r[0][0]);
         for f in [0.5, 3.0, 30.0] {
             let r = t.wheel(2.0 * PI * f).unwrap();
             assert!((r[0][1] - r[1][0]).norm() < 1e-9 * r[0][0].norm(), "{f}");
@@ -430,10 +341,7 @@ mod tests {
         // R_W(0) is finite and large.
         let s = Scenario::default();
         let t = twin(&s);
-        let (a, b) = (
-            t.wheel(2.0 * PI * 0.01).unwrap()[0][0],
-            t.wheel(2.0 * PI * 0.02).unwrap()[0][0],
-        );
+        let (a, b) = (t.wheel(2.0 * PI * 0.01).unwrap()[0][0], t.wheel(2.0 * PI * 0.02).unwrap()[0][0]);
         assert!(a.re < 0.0 && (a.re / b.re - 4.0).abs() < 0.05, "{a} {b}");
         let f0 = t.at(2.0 * PI * 0.01).unwrap().f0;
         assert!((f0[0] + f0[1]).norm() < 1e-3 * f0[0].norm(), "{f0:?}");
@@ -445,10 +353,7 @@ mod tests {
 
     #[test]
     fn eliminating_the_wheelsets_matches_the_full_solve() {
-        for (dofs, body) in [
-            (VehicleDofs::Full17, CarBody::Free),
-            (VehicleDofs::Bounce14, CarBody::Fixed),
-        ] {
+        for (dofs, body) in [(VehicleDofs::Full17, CarBody::Free), (VehicleDofs::Bounce14, CarBody::Fixed)] {
             let mut s = Scenario::default();
             s.numerics.dynamics.vehicle_dofs = dofs;
             s.numerics.dynamics.car_body = body;
@@ -457,29 +362,16 @@ mod tests {
             // The fixed-size track solve is the generic one.
             for f in [0.3, 63.0, 300.0] {
                 let w = 2.0 * PI * f;
-                let (a, b) = (
-                    t.own_track(w).unwrap(),
-                    t.track_receptance(&t.track, w).unwrap(),
-                );
+                let (a, b) = (t.own_track(w).unwrap(), t.track_receptance(&t.track, w).unwrap());
                 assert!((a - b).norm() < 1e-12 * b.norm(), "{f}");
             }
             for f in [0.3, 4.0, 63.0, 300.0] {
                 let w = 2.0 * PI * f;
-                let support = (t.track_receptance(&t.track, w).unwrap() + t.contact())
-                    .inverse()
-                    .unwrap();
+                let support = (t.track_receptance(&t.track, w).unwrap() + t.contact()).inverse().unwrap();
                 let sp = t.split.as_ref().unwrap();
-                let (a, b) = (
-                    t.wheel_by_elimination(sp, w, &support).unwrap(),
-                    t.wheel_direct(w, &support).unwrap(),
-                );
+                let (a, b) = (t.wheel_by_elimination(sp, w, &support).unwrap(), t.wheel_direct(w, &support).unwrap());
                 for (r, c) in [(0, 0), (0, 1), (1, 1)] {
-                    assert!(
-                        (a[r][c] - b[r][c]).norm() < 1e-9 * b[0][0].norm(),
-                        "{dofs:?} {f} Hz: {:?} vs {:?}",
-                        a[r][c],
-                        b[r][c]
-                    );
+                    assert!((a[r][c] - b[r][c]).norm() < 1e-9 * b[0][0].norm(), "{dofs:?} {f} Hz: {:?} vs {:?}", a[r][c], b[r][c]);
                 }
             }
         }
@@ -499,14 +391,9 @@ mod tests {
         let t = twin(&Scenario::default());
         let f_hz: Vec<f64> = (0..=100).map(|k| k as f64 * 2.0).collect();
         let values: Vec<Matrix2> = f_hz.iter().map(|f| t.rail(2.0 * PI * f).unwrap()).collect();
-        let tab = t
-            .clone()
-            .with_rail_receptance(RailReceptance::Tabulated { f_hz, values });
+        let tab = t.clone().with_rail_receptance(RailReceptance::Tabulated { f_hz, values });
         for f in [10.0, 63.0] {
-            let (a, b) = (
-                tab.rail(2.0 * PI * f).unwrap(),
-                t.rail(2.0 * PI * f).unwrap(),
-            );
+            let (a, b) = (tab.rail(2.0 * PI * f).unwrap(), t.rail(2.0 * PI * f).unwrap());
             assert!((a[0][0] - b[0][0]).norm() < 1e-3 * b[0][0].norm());
         }
         let a = tab.at(2.0 * PI * 63.0).unwrap().f0[0];

@@ -41,11 +41,7 @@ impl ForceRecord {
         if c.force_n[0].len() < 16 || c.time_step_s.is_nan() || c.time_step_s <= 0.0 {
             return Err(err("the contact force record is empty"));
         }
-        Ok(Self {
-            dt: c.time_step_s,
-            force: c.force_n[0].clone(),
-            static_force: Some(c.static_contact_force_n[0]),
-        })
+        Ok(Self { dt: c.time_step_s, force: c.force_n[0].clone(), static_force: Some(c.static_contact_force_n[0]) })
     }
 
     /// An imported history; resampled linearly to its smallest step if its times are not uniform.
@@ -55,20 +51,12 @@ impl ForceRecord {
             return Err(err("imported_force needs at least 16 (time, force) pairs"));
         }
         let t0 = h.time[0];
-        let (dt, m, uniform) = h
-            .sampling()
-            .ok_or_else(|| err("imported_force: its times do not increase"))?;
+        let (dt, m, uniform) = h.sampling().ok_or_else(|| err("imported_force: its times do not increase"))?;
         if uniform {
-            return Ok(Self {
-                dt,
-                force: h.force.clone(),
-                static_force: None,
-            });
+            return Ok(Self { dt, force: h.force.clone(), static_force: None });
         }
         if m > 4_000_000 {
-            return Err(err(
-                "imported_force: its times are too finely or unevenly spaced to resample",
-            ));
+            return Err(err("imported_force: its times are too finely or unevenly spaced to resample"));
         }
         let mut j = 0;
         let force = (0..m)
@@ -81,11 +69,7 @@ impl ForceRecord {
                 h.force[j] + s * (h.force[j + 1] - h.force[j])
             })
             .collect();
-        Ok(Self {
-            dt,
-            force,
-            static_force: None,
-        })
+        Ok(Self { dt, force, static_force: None })
     }
 }
 
@@ -138,12 +122,7 @@ fn padded_length(len: usize, dt: f64, df: f64) -> (usize, bool) {
 /// Step 4: the one-sided spectrum of the dynamic force [N s] on a grid whose step is Δf (or Δf/m for
 /// records longer than 1/Δf), up to `max_frequency`. Also returns whether the grid is exactly
 /// f_k = k Δf (so the receptances on that grid can be reused).
-pub fn force_spectrum(
-    rec: &ForceRecord,
-    df: f64,
-    max_frequency: f64,
-    edge_time: f64,
-) -> Result<(Spectrum, bool), ChainError> {
+pub fn force_spectrum(rec: &ForceRecord, df: f64, max_frequency: f64, edge_time: f64) -> Result<(Spectrum, bool), ChainError> {
     let x = dynamic_part(rec, edge_time);
     let (n, aligned) = padded_length(x.len(), rec.dt, df);
     let mut s = spectrum(&x, rec.dt, n);
@@ -167,10 +146,7 @@ pub fn force_spectra(
     edge_time: f64,
     end_edge_alt: f64,
 ) -> Result<([Spectrum; 2], bool), ChainError> {
-    let (x1, x2) = (
-        dynamic_part(rec, edge_time),
-        dynamic_part_with(rec, edge_time, end_edge_alt),
-    );
+    let (x1, x2) = (dynamic_part(rec, edge_time), dynamic_part_with(rec, edge_time, end_edge_alt));
     let (n, aligned) = padded_length(x1.len(), rec.dt, df);
     if x1.is_empty() || n < 2 {
         return Err(err("could not transform the force record"));
@@ -189,19 +165,7 @@ pub fn force_spectra(
         v2.push((zk - zm) * Complex64::new(0.0, -0.5 * rec.dt));
     }
     let same = aligned && (sdf / df - 1.0).abs() < 1e-9;
-    Ok((
-        [
-            Spectrum {
-                df: sdf,
-                values: v1,
-            },
-            Spectrum {
-                df: sdf,
-                values: v2,
-            },
-        ],
-        same,
-    ))
+    Ok(([Spectrum { df: sdf, values: v1 }, Spectrum { df: sdf, values: v2 }], same))
 }
 
 #[cfg(test)]
@@ -210,11 +174,7 @@ mod tests {
 
     #[test]
     fn a_static_record_has_no_dynamic_part() {
-        let rec = ForceRecord {
-            dt: 1e-4,
-            force: vec![54_550.0; 1000],
-            static_force: None,
-        };
+        let rec = ForceRecord { dt: 1e-4, force: vec![54_550.0; 1000], static_force: None };
         assert!(dynamic_part(&rec, 0.01).iter().all(|v| v.abs() < 1e-9));
     }
 
@@ -225,11 +185,7 @@ mod tests {
         for v in f.iter_mut().skip(1500) {
             *v = 1100.0;
         }
-        let rec = ForceRecord {
-            dt: 1e-3,
-            force: f,
-            static_force: Some(1000.0),
-        };
+        let rec = ForceRecord { dt: 1e-3, force: f, static_force: Some(1000.0) };
         let d = dynamic_part(&rec, 0.05);
         assert!(d[0].abs() < 1e-9 && d[1999].abs() < 1e-9);
         assert!(d[1000] < 0.0 && d[1000] > -100.0);
@@ -244,11 +200,7 @@ mod tests {
         for v in f.iter_mut().skip(3000).take(24) {
             *v += 10_000.0;
         }
-        let rec = ForceRecord {
-            dt,
-            force: f,
-            static_force: Some(50_000.0),
-        };
+        let rec = ForceRecord { dt, force: f, static_force: Some(50_000.0) };
         let (s, same) = force_spectrum(&rec, 0.25, 315.0, 0.05).unwrap();
         assert!(same);
         assert!((s.df - 0.25).abs() < 1e-12);
@@ -256,55 +208,33 @@ mod tests {
         assert_eq!(s.values.len(), 1261);
         // The magnitude of a 2 ms pulse falls as |sinc(f τ)|: at 250 Hz, sin(π/2)/(π/2).
         let k = (250.0 / s.df) as usize;
-        assert!(
-            (s.values[k].norm() / 20.0 - 2.0 / PI).abs() < 2e-3,
-            "{}",
-            s.values[k].norm()
-        );
+        assert!((s.values[k].norm() / 20.0 - 2.0 / PI).abs() < 2e-3, "{}", s.values[k].norm());
     }
 
     #[test]
     fn two_spectra_in_one_fft_match_the_signal_module() {
         let dt = 1.0 / 12_000.0;
-        let force: Vec<f64> = (0..7000)
-            .map(|i| 50_000.0 + 3_000.0 * ((i as f64 * 0.37).sin() + (i as f64 * 0.011).cos()))
-            .collect();
-        let rec = ForceRecord {
-            dt,
-            force,
-            static_force: Some(50_000.0),
-        };
+        let force: Vec<f64> = (0..7000).map(|i| 50_000.0 + 3_000.0 * ((i as f64 * 0.37).sin() + (i as f64 * 0.011).cos())).collect();
+        let rec = ForceRecord { dt, force, static_force: Some(50_000.0) };
         let ([a, b], same) = force_spectra(&rec, 0.25, 315.0, 0.05, 0.1).unwrap();
         let (a0, same0) = force_spectrum(&rec, 0.25, 315.0, 0.05).unwrap();
         let b0 = spectrum(&dynamic_part_with(&rec, 0.05, 0.1), dt, 48_000);
-        let b0 = Spectrum {
-            df: b0.df,
-            values: b0.values[..a0.values.len()].to_vec(),
-        };
+        let b0 = Spectrum { df: b0.df, values: b0.values[..a0.values.len()].to_vec() };
         assert!(same && same0 && a.df == a0.df && a.values.len() == a0.values.len());
         let scale = a0.values.iter().map(|v| v.norm()).fold(0.0, f64::max);
         for k in 0..a.values.len() {
-            assert!(
-                (a.values[k] - a0.values[k]).norm() < 1e-9 * scale
-                    && (b.values[k] - b0.values[k]).norm() < 1e-9 * scale,
-                "{k}"
-            );
+            assert!((a.values[k] - a0.values[k]).norm() < 1e-9 * scale && (b.values[k] - b0.values[k]).norm() < 1e-9 * scale, "{k}");
         }
     }
 
     #[test]
     fn uneven_history_is_resampled() {
-        let time: Vec<f64> = (0..100)
-            .map(|i| i as f64 * 0.001 + if i == 50 { 0.0005 } else { 0.0 })
-            .collect();
+        let time: Vec<f64> = (0..100).map(|i| i as f64 * 0.001 + if i == 50 { 0.0005 } else { 0.0 }).collect();
         let force: Vec<f64> = time.iter().map(|t| 1000.0 + t).collect();
         let r = ForceRecord::from_history(&ForceHistory { time, force }).unwrap();
         assert!((r.dt - 0.0005).abs() < 1e-12);
         assert!((r.force[10] - (1000.0 + 0.005)).abs() < 1e-9);
-        let uniform = ForceHistory {
-            time: (0..20).map(|i| i as f64 * 0.01).collect(),
-            force: vec![1.0; 20],
-        };
+        let uniform = ForceHistory { time: (0..20).map(|i| i as f64 * 0.01).collect(), force: vec![1.0; 20] };
         assert!((ForceRecord::from_history(&uniform).unwrap().dt - 0.01).abs() < 1e-12);
     }
 }

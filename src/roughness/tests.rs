@@ -6,10 +6,7 @@ use crate::dynamics;
 use crate::scenario::presets;
 
 fn ballast_cases() -> Vec<Scenario> {
-    ["ballast-half", "reference", "ballast-double"]
-        .iter()
-        .map(|id| presets::find(id).map(|p| p.scenario()).unwrap())
-        .collect()
+    ["ballast-half", "reference", "ballast-double"].iter().map(|id| presets::find(id).map(|p| p.scenario()).unwrap()).collect()
 }
 
 #[test]
@@ -34,21 +31,8 @@ fn report_numbers() {
         let rec = receptances(&ps, out.hertz_constant).unwrap();
         let r = equivalent_roughness(&ps, &ForceRecord::from_contact(&out).unwrap(), &rec).unwrap();
         let lost: f64 = out.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
-        let k = out.force_n[0]
-            .iter()
-            .position(|f| *f == out.peak_force_n)
-            .unwrap_or(0);
-        let flagged: Vec<String> = (0..r.band_flagged.len())
-            .filter(|&i| r.band_flagged[i])
-            .map(|i| format!("{:.0}", r.band_frequency_hz[i]))
-            .collect();
-        println!(
-            "{:16} peak {:6.1} kN at x {:+.3} m, contact lost {:4.1} ms, flagged bands [Hz] {}",
-            p.id,
-            out.peak_force_n / 1e3,
-            out.x_m[k],
-            lost * 1e3,
-            flagged.join(",")
-        );
+        let k = out.force_n[0].iter().position(|f| *f == out.peak_force_n).unwrap_or(0);
+        let flagged: Vec<String> = (0..r.band_flagged.len()).filter(|&i| r.band_flagged[i]).map(|i| format!("{:.0}", r.band_frequency_hz[i])).collect();
+        println!("{:16} peak {:6.1} kN at x {:+.3} m, contact lost {:4.1} ms, flagged bands [Hz] {}", p.id, out.peak_force_n / 1e3, out.x_m[k], lost * 1e3, flagged.join(","));
     }
 }

@@ -65,13 +65,7 @@ pub struct Standards {
 
 impl Default for Standards {
     fn default() -> Self {
-        Self {
-            fta: true,
-            iso_2631_2: true,
-            bs_6472_1: true,
-            din_4150_2: true,
-            damage: true,
-        }
+        Self { fta: true, iso_2631_2: true, bs_6472_1: true, din_4150_2: true, damage: true }
     }
 }
 
@@ -128,26 +122,16 @@ pub enum Bs6472Place {
 
 impl AssessmentInputs {
     pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
-        for (name, v) in [
-            ("passages_day", self.passages_day),
-            ("passages_night", self.passages_night),
-            ("passages_day_rest", self.passages_day_rest),
-        ] {
+        for (name, v) in [("passages_day", self.passages_day), ("passages_night", self.passages_night), ("passages_day_rest", self.passages_day_rest)] {
             super::bounds::check(issues, &format!("{path}.{name}"), v);
         }
         if let Some(l) = self.level_criterion_db {
             super::bounds::check(issues, &format!("{path}.level_criterion_db"), l);
         }
-        if self.passages_day_rest.is_finite()
-            && self.passages_day >= 0.0
-            && self.passages_day_rest > self.passages_day
-        {
+        if self.passages_day_rest.is_finite() && self.passages_day >= 0.0 && self.passages_day_rest > self.passages_day {
             issues.push(
                 format!("{path}.passages_day_rest"),
-                format!(
-                    "must not exceed passages_day ({} > {})",
-                    self.passages_day_rest, self.passages_day
-                ),
+                format!("must not exceed passages_day ({} > {})", self.passages_day_rest, self.passages_day),
             );
         }
     }
@@ -162,41 +146,18 @@ mod tests {
         let mut issues = Issues::default();
         AssessmentInputs::default().validate("assessment", &mut issues);
         assert!(issues.errors.is_empty());
-        let bad = AssessmentInputs {
-            passages_day: -1.0,
-            passages_night: f64::NAN,
-            ..Default::default()
-        };
+        let bad = AssessmentInputs { passages_day: -1.0, passages_night: f64::NAN, ..Default::default() };
         let mut issues = Issues::default();
         bad.validate("assessment", &mut issues);
         let paths: Vec<&str> = issues.errors.iter().map(|e| e.path.as_str()).collect();
-        assert_eq!(
-            paths,
-            ["assessment.passages_day", "assessment.passages_night"]
-        );
-        let bad = AssessmentInputs {
-            passages_day: 3.0,
-            passages_day_rest: 5.0,
-            ..Default::default()
-        };
+        assert_eq!(paths, ["assessment.passages_day", "assessment.passages_night"]);
+        let bad = AssessmentInputs { passages_day: 3.0, passages_day_rest: 5.0, ..Default::default() };
         let mut issues = Issues::default();
         bad.validate("assessment", &mut issues);
         assert_eq!(issues.errors[0].path, "assessment.passages_day_rest");
-        for (l, ok) in [
-            (Some(72.0), true),
-            (Some(-50.0), true),
-            (Some(200.0), true),
-            (None, true),
-            (Some(200.5), false),
-            (Some(f64::NAN), false),
-            (Some(-1e300), false),
-        ] {
+        for (l, ok) in [(Some(72.0), true), (Some(-50.0), true), (Some(200.0), true), (None, true), (Some(200.5), false), (Some(f64::NAN), false), (Some(-1e300), false)] {
             let mut issues = Issues::default();
-            AssessmentInputs {
-                level_criterion_db: l,
-                ..Default::default()
-            }
-            .validate("assessment", &mut issues);
+            AssessmentInputs { level_criterion_db: l, ..Default::default() }.validate("assessment", &mut issues);
             let paths: Vec<&str> = issues.errors.iter().map(|e| e.path.as_str()).collect();
             assert_eq!(paths.is_empty(), ok, "{l:?}: {paths:?}");
             assert!(ok || paths == ["assessment.level_criterion_db"]);
@@ -205,8 +166,7 @@ mod tests {
 
     #[test]
     fn a_partial_file_takes_the_defaults_and_unknown_fields_are_refused() {
-        let a: AssessmentInputs =
-            serde_json::from_str(r#"{"din_area": "mixed", "standards": {"fta": false}}"#).unwrap();
+        let a: AssessmentInputs = serde_json::from_str(r#"{"din_area": "mixed", "standards": {"fta": false}}"#).unwrap();
         assert_eq!(a.din_area, DinArea::Mixed);
         assert!(!a.standards.fta && a.standards.din_4150_2);
         assert_eq!(a.fta_category, FtaCategory::Category2);

@@ -131,21 +131,14 @@ pub struct Room {
 
 impl Default for Room {
     fn default() -> Self {
-        Self {
-            volume_m3: 50.0,
-            reverberation_time_s: 0.5,
-            absorption_m2: None,
-            floor_area_m2: 20.0,
-            radiation_efficiency: 1.0,
-        }
+        Self { volume_m3: 50.0, reverberation_time_s: 0.5, absorption_m2: None, floor_area_m2: 20.0, radiation_efficiency: 1.0 }
     }
 }
 
 impl Room {
     /// Equivalent absorption area A [m²] (Sabine: 0.161 V / T60, V in m³, T60 in s).
     pub fn absorption(&self) -> f64 {
-        self.absorption_m2
-            .unwrap_or(0.161 * self.volume_m3 / self.reverberation_time_s)
+        self.absorption_m2.unwrap_or(0.161 * self.volume_m3 / self.reverberation_time_s)
     }
 }
 
@@ -164,25 +157,17 @@ pub struct Footprint {
 
 impl Default for Footprint {
     fn default() -> Self {
-        Self {
-            length_m: 12.0,
-            width_m: 10.0,
-            mass_per_area_kg_m2: 3000.0,
-        }
+        Self { length_m: 12.0, width_m: 10.0, mass_per_area_kg_m2: 3000.0 }
     }
 }
 
 /// The floor natural frequencies E DIN 45672-3 Tables A.1/A.2 have a column for [Hz].
-pub const DIN_FLOOR_COLUMNS_HZ: [f64; 11] = [
-    8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0,
-];
+pub const DIN_FLOOR_COLUMNS_HZ: [f64; 11] = [8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0];
 
 /// The column of Tables A.1/A.2 for f_e: within a twelfth of an octave of a tabulated frequency.
 pub fn din_floor_column(f: f64) -> Option<usize> {
     let tol = 2f64.powf(1.0 / 12.0);
-    DIN_FLOOR_COLUMNS_HZ
-        .iter()
-        .position(|&c| f / c < tol && c / f < tol)
+    DIN_FLOOR_COLUMNS_HZ.iter().position(|&c| f / c < tol && c / f < tol)
 }
 
 impl Building {
@@ -198,67 +183,33 @@ impl Building {
     }
 
     pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
-        let b = |issues: &mut Issues, field: &str, v: f64| {
-            super::bounds::check(issues, &format!("{path}.{field}"), v)
-        };
-        b(
-            issues,
-            "floor_natural_frequency_hz",
-            self.floor_natural_frequency_hz,
-        );
+        let b = |issues: &mut Issues, field: &str, v: f64| super::bounds::check(issues, &format!("{path}.{field}"), v);
+        b(issues, "floor_natural_frequency_hz", self.floor_natural_frequency_hz);
         if self.floor_natural_frequencies_hz.len() > MAX_FLOOR_FREQUENCIES {
-            issues.push(
-                format!("{path}.floor_natural_frequencies_hz"),
-                format!("at most {MAX_FLOOR_FREQUENCIES} frequencies"),
-            );
+            issues.push(format!("{path}.floor_natural_frequencies_hz"), format!("at most {MAX_FLOOR_FREQUENCIES} frequencies"));
         }
-        for (i, &f) in self
-            .floor_natural_frequencies_hz
-            .iter()
-            .enumerate()
-            .take(MAX_FLOOR_FREQUENCIES)
-        {
+        for (i, &f) in self.floor_natural_frequencies_hz.iter().enumerate().take(MAX_FLOOR_FREQUENCIES) {
             b(issues, &format!("floor_natural_frequencies_hz[{i}]"), f);
         }
         b(issues, "floor_damping_ratio", self.floor_damping_ratio);
         super::bounds::check_count(issues, &format!("{path}.storey"), self.storey);
         b(issues, "room.volume_m3", self.room.volume_m3);
-        b(
-            issues,
-            "room.reverberation_time_s",
-            self.room.reverberation_time_s,
-        );
+        b(issues, "room.reverberation_time_s", self.room.reverberation_time_s);
         if let Some(a) = self.room.absorption_m2 {
             b(issues, "room.absorption_m2", a);
         }
         b(issues, "room.floor_area_m2", self.room.floor_area_m2);
-        b(
-            issues,
-            "room.radiation_efficiency",
-            self.room.radiation_efficiency,
-        );
+        b(issues, "room.radiation_efficiency", self.room.radiation_efficiency);
         b(issues, "footprint.length_m", self.footprint.length_m);
         b(issues, "footprint.width_m", self.footprint.width_m);
-        b(
-            issues,
-            "footprint.mass_per_area_kg_m2",
-            self.footprint.mass_per_area_kg_m2,
-        );
+        b(issues, "footprint.mass_per_area_kg_m2", self.footprint.mass_per_area_kg_m2);
         if self.method == BuildingMethod::Din45672_3 {
             if self.foundation == Foundation::Piles {
                 issues.push(format!("{path}.foundation"), "E DIN 45672-3 tabulates a basement (Table A.3) and a ground floor (Table A.4) only; choose one, or the fta or physical method for piles");
             }
             if self.din_route == DinRoute::Direct {
-                let named = std::iter::once((
-                    "floor_natural_frequency_hz".to_string(),
-                    self.floor_natural_frequency_hz,
-                ))
-                .chain(
-                    self.floor_natural_frequencies_hz
-                        .iter()
-                        .enumerate()
-                        .map(|(i, &f)| (format!("floor_natural_frequencies_hz[{i}]"), f)),
-                );
+                let named = std::iter::once(("floor_natural_frequency_hz".to_string(), self.floor_natural_frequency_hz))
+                    .chain(self.floor_natural_frequencies_hz.iter().enumerate().map(|(i, &f)| (format!("floor_natural_frequencies_hz[{i}]"), f)));
                 for (field, f) in named {
                     if din_floor_column(f).is_none() {
                         issues.push(format!("{path}.{field}"), "the direct route (E DIN 45672-3 Tables A.1/A.2) has columns for 8, 10, 12.5, 16, 20, 25, 31.5, 40, 50, 63 and 80 Hz only");

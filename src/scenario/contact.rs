@@ -17,12 +17,7 @@ pub struct Contact {
 
 impl Default for Contact {
     fn default() -> Self {
-        Self {
-            law: HertzLaw::default(),
-            model: ContactModel::Hertz,
-            youngs_modulus: 210e9,
-            poisson_ratio: 0.3,
-        }
+        Self { law: HertzLaw::default(), model: ContactModel::Hertz, youngs_modulus: 210e9, poisson_ratio: 0.3 }
     }
 }
 
@@ -58,32 +53,18 @@ pub enum HertzLaw {
 
 impl Default for HertzLaw {
     fn default() -> Self {
-        HertzLaw::Radii {
-            rail_transverse_radius: 0.2,
-            wheel_transverse_radius: None,
-        }
+        HertzLaw::Radii { rail_transverse_radius: 0.2, wheel_transverse_radius: None }
     }
 }
 
 impl Contact {
     pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
-        super::bounds::check(
-            issues,
-            &format!("{path}.youngs_modulus"),
-            self.youngs_modulus,
-        );
+        super::bounds::check(issues, &format!("{path}.youngs_modulus"), self.youngs_modulus);
         super::bounds::check(issues, &format!("{path}.poisson_ratio"), self.poisson_ratio);
         let l = format!("{path}.law");
         match &self.law {
-            HertzLaw::Radii {
-                rail_transverse_radius,
-                wheel_transverse_radius,
-            } => {
-                super::bounds::check(
-                    issues,
-                    &format!("{l}.rail_transverse_radius"),
-                    *rail_transverse_radius,
-                );
+            HertzLaw::Radii { rail_transverse_radius, wheel_transverse_radius } => {
+                super::bounds::check(issues, &format!("{l}.rail_transverse_radius"), *rail_transverse_radius);
                 if let Some(r) = wheel_transverse_radius {
                     // Convex or concave, at least 5 mm in magnitude.
                     let path = format!("{l}.wheel_transverse_radius");

@@ -104,15 +104,11 @@ impl Cost {
     }
     /// The stage that costs the most work.
     pub fn heaviest(&self) -> Option<&StageCost> {
-        self.stages
-            .iter()
-            .max_by(|a, b| a.work_s.total_cmp(&b.work_s))
+        self.stages.iter().max_by(|a, b| a.work_s.total_cmp(&b.work_s))
     }
     /// The stage that costs the most memory.
     pub fn largest(&self) -> Option<&StageCost> {
-        self.stages
-            .iter()
-            .max_by(|a, b| a.memory_bytes.total_cmp(&b.memory_bytes))
+        self.stages.iter().max_by(|a, b| a.memory_bytes.total_cmp(&b.memory_bytes))
     }
 }
 
@@ -140,10 +136,7 @@ pub fn stage1_rates(s: &Scenario) -> Stage1Rates {
     // one for any rail radius under 0.9 m); stage 1 computes it exactly.
     let c_h = match &s.contact.law {
         HertzLaw::Constant { hertz_constant } => *hertz_constant,
-        HertzLaw::Radii {
-            rail_transverse_radius,
-            ..
-        } => {
+        HertzLaw::Radii { rail_transverse_radius, .. } => {
             let a = (0.5 / v.wheel_radius).min(0.5 / rail_transverse_radius.max(1e-3));
             0.8 * e_star / a.sqrt()
         }
@@ -152,123 +145,57 @@ pub fn stage1_rates(s: &Scenario) -> Stage1Rates {
     let k_h = 1.5 * c_h.powf(2.0 / 3.0) * (3.0 * s.static_wheel_load()).max(0.0).cbrt();
     let two_pi = 2.0 * std::f64::consts::PI;
     // The highest mode: the rail between the contact and the pad, with the wheel's share.
-    let rail = (k_h * (1.0 / t.rail_mass + 2.0 / v.wheelset_mass) + t.pad_stiffness / t.rail_mass)
-        .sqrt()
-        / two_pi;
+    let rail = (k_h * (1.0 / t.rail_mass + 2.0 / v.wheelset_mass) + t.pad_stiffness / t.rail_mass).sqrt() / two_pi;
     // A resilient baseplate: the sleeper sees its lower pad, and the plate has a mode of its own.
-    let (k_seat, c_seat) = t.baseplate.map_or((t.pad_stiffness, t.pad_damping), |p| {
-        (p.lower_stiffness, p.lower_damping)
-    });
-    let plate_k = t
-        .baseplate
-        .map_or(0.0, |p| (t.pad_stiffness + p.lower_stiffness) / p.mass);
-    let plate_c = t
-        .baseplate
-        .map_or(0.0, |p| (t.pad_damping + p.lower_damping) / p.mass);
+    let (k_seat, c_seat) = t.baseplate.map_or((t.pad_stiffness, t.pad_damping), |p| (p.lower_stiffness, p.lower_damping));
+    let plate_k = t.baseplate.map_or(0.0, |p| (t.pad_stiffness + p.lower_stiffness) / p.mass);
+    let plate_c = t.baseplate.map_or(0.0, |p| (t.pad_damping + p.lower_damping) / p.mass);
     let sleeper = ((2.0 * k_seat + 2.0 * t.ballast_stiffness) / t.sleeper_mass).sqrt() / two_pi;
     let f_est = rail.max(sleeper).max(plate_k.sqrt() / two_pi);
     // Gershgorin: each row's |K_ii| + Σ|K_ij| = 2 × the springs on that DOF (levers² for rolls).
     let (a, b) = (v.primary_semi_spacing, v.secondary_semi_spacing);
-    let (lc, lr) = (
-        v.contact_semi_spacing,
-        s.track.motiv.rail_semi_spacing.max(v.contact_semi_spacing),
-    );
+    let (lc, lr) = (v.contact_semi_spacing, s.track.motiv.rail_semi_spacing.max(v.contact_semi_spacing));
     let rows_k = [
         (k_h + t.pad_stiffness) / t.rail_mass,
         (2.0 * k_seat + 2.0 * t.ballast_stiffness) / t.sleeper_mass,
-        (2.0 * k_seat * lr * lr
-            + 2.0 * t.ballast_stiffness * lr * lr
-            + t.ballast_rotational_stiffness)
-            / t.sleeper_roll_inertia,
+        (2.0 * k_seat * lr * lr + 2.0 * t.ballast_stiffness * lr * lr + t.ballast_rotational_stiffness) / t.sleeper_roll_inertia,
         plate_k,
         (2.0 * k_h + 2.0 * v.primary_stiffness) / v.wheelset_mass,
         (2.0 * k_h * lc * lc + 2.0 * v.primary_stiffness * a * a) / v.wheelset_roll_inertia,
         (4.0 * v.primary_stiffness + 2.0 * v.secondary_stiffness) / v.bogie_mass,
         (4.0 * v.primary_stiffness * v.bogie_semi_wheelbase.powi(2)) / v.bogie_pitch_inertia,
-        (4.0 * v.primary_stiffness * a * a + 2.0 * v.secondary_stiffness * b * b)
-            / v.bogie_roll_inertia,
+        (4.0 * v.primary_stiffness * a * a + 2.0 * v.secondary_stiffness * b * b) / v.bogie_roll_inertia,
         (4.0 * v.secondary_stiffness) / v.car_body_mass,
         (4.0 * v.secondary_stiffness * v.bogie_semi_spacing.powi(2)) / v.car_body_pitch_inertia,
         (4.0 * v.secondary_stiffness * b * b) / v.car_body_roll_inertia,
     ];
     // The sleeper's rows name the larger of its dampers.
-    let sleeper_damper = if t.pad_damping >= t.ballast_damping {
-        "track.vi_rail.pad_damping"
+    let sleeper_damper = if t.pad_damping >= t.ballast_damping { "track.vi_rail.pad_damping" } else { "track.vi_rail.ballast_damping" };
+    let roll_damper = if t.ballast_rotational_damping > 2.0 * lr * lr * t.pad_damping.max(t.ballast_damping) {
+        "track.vi_rail.ballast_rotational_damping"
     } else {
-        "track.vi_rail.ballast_damping"
+        sleeper_damper
     };
-    let roll_damper =
-        if t.ballast_rotational_damping > 2.0 * lr * lr * t.pad_damping.max(t.ballast_damping) {
-            "track.vi_rail.ballast_rotational_damping"
-        } else {
-            sleeper_damper
-        };
     let rows_c = [
         (t.pad_damping / t.rail_mass, "track.vi_rail.pad_damping"),
+        ((2.0 * c_seat + 2.0 * t.ballast_damping) / t.sleeper_mass, sleeper_damper),
         (
-            (2.0 * c_seat + 2.0 * t.ballast_damping) / t.sleeper_mass,
-            sleeper_damper,
-        ),
-        (
-            (2.0 * c_seat * lr * lr
-                + 2.0 * t.ballast_damping * lr * lr
-                + t.ballast_rotational_damping)
-                / t.sleeper_roll_inertia,
+            (2.0 * c_seat * lr * lr + 2.0 * t.ballast_damping * lr * lr + t.ballast_rotational_damping) / t.sleeper_roll_inertia,
             roll_damper,
         ),
         (plate_c, "track.measures.resilient_baseplate.loss_factor"),
-        (
-            (2.0 * v.primary_damping) / v.wheelset_mass,
-            "vehicle.primary_damping",
-        ),
-        (
-            (2.0 * v.primary_damping * a * a) / v.wheelset_roll_inertia,
-            "vehicle.primary_damping",
-        ),
-        (
-            (4.0 * v.primary_damping + 2.0 * v.secondary_damping) / v.bogie_mass,
-            "vehicle.primary_damping",
-        ),
-        (
-            (4.0 * v.primary_damping * v.bogie_semi_wheelbase.powi(2)) / v.bogie_pitch_inertia,
-            "vehicle.primary_damping",
-        ),
-        (
-            (4.0 * v.primary_damping * a * a + 2.0 * v.secondary_damping * b * b)
-                / v.bogie_roll_inertia,
-            "vehicle.secondary_damping",
-        ),
-        (
-            (4.0 * v.secondary_damping) / v.car_body_mass,
-            "vehicle.secondary_damping",
-        ),
-        (
-            (4.0 * v.secondary_damping * v.bogie_semi_spacing.powi(2)) / v.car_body_pitch_inertia,
-            "vehicle.secondary_damping",
-        ),
-        (
-            (4.0 * v.secondary_damping * b * b) / v.car_body_roll_inertia,
-            "vehicle.secondary_damping",
-        ),
+        ((2.0 * v.primary_damping) / v.wheelset_mass, "vehicle.primary_damping"),
+        ((2.0 * v.primary_damping * a * a) / v.wheelset_roll_inertia, "vehicle.primary_damping"),
+        ((4.0 * v.primary_damping + 2.0 * v.secondary_damping) / v.bogie_mass, "vehicle.primary_damping"),
+        ((4.0 * v.primary_damping * v.bogie_semi_wheelbase.powi(2)) / v.bogie_pitch_inertia, "vehicle.primary_damping"),
+        ((4.0 * v.primary_damping * a * a + 2.0 * v.secondary_damping * b * b) / v.bogie_roll_inertia, "vehicle.secondary_damping"),
+        ((4.0 * v.secondary_damping) / v.car_body_mass, "vehicle.secondary_damping"),
+        ((4.0 * v.secondary_damping * v.bogie_semi_spacing.powi(2)) / v.car_body_pitch_inertia, "vehicle.secondary_damping"),
+        ((4.0 * v.secondary_damping * b * b) / v.car_body_roll_inertia, "vehicle.secondary_damping"),
     ];
-    let (c_max, c_field) =
-        rows_c
-            .iter()
-            .copied()
-            .fold((0.0, "track.vi_rail.pad_damping"), |m, r| {
-                if r.0 > m.0 {
-                    r
-                } else {
-                    m
-                }
-            });
+    let (c_max, c_field) = rows_c.iter().copied().fold((0.0, "track.vi_rail.pad_damping"), |m, r| if r.0 > m.0 { r } else { m });
     let omega_bound = (2.0 * rows_k.iter().copied().fold(0.0, f64::max)).sqrt();
-    Stage1Rates {
-        f_est,
-        omega_bound,
-        damping_bound: 2.0 * c_max,
-        damping_field: c_field,
-    }
+    Stage1Rates { f_est, omega_bound, damping_bound: 2.0 * c_max, damping_field: c_field }
 }
 
 /// Stage 1's sampling rate [Hz]: the rule dynamics `time_step` applies
@@ -314,66 +241,30 @@ pub fn counts(s: &Scenario) -> Counts {
     let gr = &s.numerics.ground;
     let positive = |v: f64| v.is_finite() && v > 0.0;
     let speeds = WaveSpeeds {
-        cs_min: s
-            .soil
-            .iter()
-            .map(|l| l.shear_wave_speed)
-            .filter(|v| positive(*v))
-            .fold(f64::INFINITY, f64::min),
-        cs_max: s
-            .soil
-            .iter()
-            .map(|l| l.shear_wave_speed)
-            .filter(|v| positive(*v))
-            .fold(0.0, f64::max),
-        cp_max: s
-            .soil
-            .iter()
-            .map(|l| l.dilatational_wave_speed)
-            .filter(|v| positive(*v))
-            .fold(0.0, f64::max),
+        cs_min: s.soil.iter().map(|l| l.shear_wave_speed).filter(|v| positive(*v)).fold(f64::INFINITY, f64::min),
+        cs_max: s.soil.iter().map(|l| l.shear_wave_speed).filter(|v| positive(*v)).fold(0.0, f64::max),
+        cp_max: s.soil.iter().map(|l| l.dilatational_wave_speed).filter(|v| positive(*v)).fold(0.0, f64::max),
     };
-    let h_min = s
-        .soil
-        .iter()
-        .filter_map(|l| l.thickness)
-        .filter(|h| positive(*h))
-        .fold(f64::INFINITY, f64::min);
-    let grids = gr.frequencies(GroundNumerics::dense_from(
-        speeds.cs_min,
-        s.receiver.distance,
-    ));
-    let f_hi = grids
-        .as_ref()
-        .and_then(|g| g.main.last().copied())
-        .unwrap_or(0.0);
+    let h_min = s.soil.iter().filter_map(|l| l.thickness).filter(|h| positive(*h)).fold(f64::INFINITY, f64::min);
+    let grids = gr.frequencies(GroundNumerics::dense_from(speeds.cs_min, s.receiver.distance));
+    let f_hi = grids.as_ref().and_then(|g| g.main.last().copied()).unwrap_or(0.0);
     let half_width = 0.5 * s.track.motiv.ground_interaction_width;
-    let (mut sum_beta_gamma, mut sum_gamma, mut sum_beta, mut n_freq) =
-        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut sum_beta_gamma, mut sum_gamma, mut sum_beta, mut n_freq) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut per_frequency = |f: f64, receiver_only: bool| {
         let omega = 2.0 * std::f64::consts::PI * f;
         let k_table = gr.table_end(omega, speeds.cs_min, h_min, half_width);
-        let n_gamma =
-            (gr.node_spec(omega, k_table, &speeds).count() + gr.strip_tail_count(k_table)) as f64;
+        let n_gamma = (gr.node_spec(omega, k_table, &speeds).count() + gr.strip_tail_count(k_table)) as f64;
         let beta_recv = receiver_wavenumber(omega, 0.8 * speeds.cs_min, s.receiver.distance);
-        let beta_max = if receiver_only {
-            beta_recv.min(gr.max_track_wavenumber)
-        } else {
-            gr.max_track_wavenumber
-        };
+        let beta_max = if receiver_only { beta_recv.min(gr.max_track_wavenumber) } else { gr.max_track_wavenumber };
         let n_beta = gr.track_node_spec(omega, beta_max, &speeds).count() as f64;
         // β beyond 1.5 ω/C_s use coarser γ grids (≈ a quarter of the nodes).
-        let n_beta_fine = gr
-            .track_node_spec(omega, beta_max.min(1.5 * omega / speeds.cs_min), &speeds)
-            .count() as f64;
+        let n_beta_fine = gr.track_node_spec(omega, beta_max.min(1.5 * omega / speeds.cs_min), &speeds).count() as f64;
         sum_beta_gamma += n_gamma * (n_beta_fine + 0.25 * (n_beta - n_beta_fine).max(0.0));
         sum_gamma += n_gamma;
         sum_beta += n_beta;
         n_freq += 1.0;
     };
-    let (n_main, n_own) = grids
-        .as_ref()
-        .map_or((0, 0), |g| (g.main.len(), g.receiver_only.len()));
+    let (n_main, n_own) = grids.as_ref().map_or((0, 0), |g| (g.main.len(), g.receiver_only.len()));
     if let Some(g) = &grids {
         g.main.iter().for_each(|&f| per_frequency(f, false));
         g.receiver_only.iter().for_each(|&f| per_frequency(f, true));
@@ -417,8 +308,7 @@ pub fn estimate(s: &Scenario) -> Cost {
             let rate = stage1_rate(s);
             let steps = counts_steps(s).max(1.0);
             let rates = stage1_rates(s);
-            let damped = s.numerics.dynamics.time_step.is_none()
-                && rates.damping_bound > s.numerics.dynamics.steps_per_period * rates.f_est;
+            let damped = s.numerics.dynamics.time_step.is_none() && rates.damping_bound > s.numerics.dynamics.steps_per_period * rates.f_est;
             let driver = if s.numerics.dynamics.time_step.is_some() {
                 "numerics.dynamics.time_step"
             } else if damped {
@@ -434,25 +324,10 @@ pub fn estimate(s: &Scenario) -> Cost {
                 detail: format!(
                     "{steps:.0} time steps at {rate:.0} Hz over {:.2} s{}",
                     stage1_duration(s),
-                    if damped {
-                        format!(
-                            " (the rate resolves the damping of {})",
-                            rates.damping_field
-                        )
-                    } else {
-                        String::new()
-                    }
+                    if damped { format!(" (the rate resolves the damping of {})", rates.damping_field) } else { String::new() }
                 ),
             });
-            (
-                1.0 / rate,
-                steps,
-                if damped {
-                    rates.damping_field
-                } else {
-                    "numerics.roughness.frequency_resolution"
-                },
-            )
+            (1.0 / rate, steps, if damped { rates.damping_field } else { "numerics.roughness.frequency_resolution" })
         }
         Some(h) => match h.sampling() {
             Some((dt, n, _)) => (dt, n as f64, "imported_force.time"),
@@ -460,11 +335,7 @@ pub fn estimate(s: &Scenario) -> Cost {
         },
     };
     let n0 = 1.0 / (r.frequency_resolution * record_dt);
-    let n_fft = if n0.is_finite() {
-        n0.max(record_len).ceil() + 1.0
-    } else {
-        f64::INFINITY
-    };
+    let n_fft = if n0.is_finite() { n0.max(record_len).ceil() + 1.0 } else { f64::INFINITY };
     let n_rec = (r.max_frequency / r.frequency_resolution).floor();
     stages.push(StageCost {
         stage: "roughness",
@@ -491,48 +362,18 @@ pub fn estimate(s: &Scenario) -> Cost {
     let k = counts(s);
     let gr = &s.numerics.ground;
     let layers = s.soil.len() as f64;
-    let (sum_beta_gamma, sum_beta, n_freq, f_hi) = (
-        k.beta_gamma,
-        k.track_wavenumbers,
-        (k.frequencies + k.receiver_frequencies) as f64,
-        k.top_frequency,
-    );
+    let (sum_beta_gamma, sum_beta, n_freq, f_hi) = (k.beta_gamma, k.track_wavenumbers, (k.frequencies + k.receiver_frequencies) as f64, k.top_frequency);
     let sum_gamma_layers = k.strip_wavenumbers * layers;
-    let transfer_work =
-        c.transfer_per_beta_gamma * sum_beta_gamma + c.transfer_per_gamma_layer * sum_gamma_layers;
+    let transfer_work = c.transfer_per_beta_gamma * sum_beta_gamma + c.transfer_per_gamma_layer * sum_gamma_layers;
     let wheelsets = 4.0 * f64::from(s.vehicle.vehicles);
     let drivers = [
         (gr.wavenumber_step, 0.01, "numerics.ground.wavenumber_step"),
-        (
-            gr.coarse_wavenumber_step,
-            0.04,
-            "numerics.ground.coarse_wavenumber_step",
-        ),
-        (
-            gr.track_wavenumber_step,
-            0.05,
-            "numerics.ground.track_wavenumber_step",
-        ),
-        (
-            0.5 / f64::from(gr.frequencies_per_band.max(1)),
-            0.5 / 4.0,
-            "numerics.ground.frequencies_per_band",
-        ),
-        (
-            0.5 / f64::from(gr.receiver_frequencies_per_band.max(1)),
-            0.5 / 16.0,
-            "numerics.ground.receiver_frequencies_per_band",
-        ),
-        (
-            1.0 / gr.max_strip_wavenumber,
-            1.0 / 500.0,
-            "numerics.ground.max_strip_wavenumber",
-        ),
-        (
-            1.0 / gr.max_track_wavenumber,
-            1.0 / 50.0,
-            "numerics.ground.max_track_wavenumber",
-        ),
+        (gr.coarse_wavenumber_step, 0.04, "numerics.ground.coarse_wavenumber_step"),
+        (gr.track_wavenumber_step, 0.05, "numerics.ground.track_wavenumber_step"),
+        (0.5 / f64::from(gr.frequencies_per_band.max(1)), 0.5 / 4.0, "numerics.ground.frequencies_per_band"),
+        (0.5 / f64::from(gr.receiver_frequencies_per_band.max(1)), 0.5 / 16.0, "numerics.ground.receiver_frequencies_per_band"),
+        (1.0 / gr.max_strip_wavenumber, 1.0 / 500.0, "numerics.ground.max_strip_wavenumber"),
+        (1.0 / gr.max_track_wavenumber, 1.0 / 50.0, "numerics.ground.max_track_wavenumber"),
     ];
     // The field furthest on the costly side of its default drives the transfer cost.
     let transfer_driver = drivers
@@ -559,14 +400,10 @@ pub fn estimate(s: &Scenario) -> Cost {
         driver: "vehicle.vehicles".into(),
         detail: format!("{wheelsets:.0} wheelsets × {n_freq:.0} frequencies"),
     });
-    let n_force = (r.max_frequency.min(f_hi) / r.frequency_resolution)
-        .floor()
-        .max(1.0);
+    let n_force = (r.max_frequency.min(f_hi) / r.frequency_resolution).floor().max(1.0);
     stages.push(StageCost {
         stage: "ground_loads",
-        work_s: n_force
-            * (c.loads_per_frequency_wheelset2 * wheelsets.powi(2)
-                + c.loads_per_frequency_wheelset * wheelsets),
+        work_s: n_force * (c.loads_per_frequency_wheelset2 * wheelsets.powi(2) + c.loads_per_frequency_wheelset * wheelsets),
         memory_bytes: 16.0 * n_force * wheelsets + 64.0 * wheelsets * wheelsets,
         driver: "vehicle.vehicles".into(),
         detail: format!("{wheelsets:.0} coupled wheelsets at {n_force:.0} force frequencies"),
@@ -575,10 +412,7 @@ pub fn estimate(s: &Scenario) -> Cost {
         // The line source's quadratic form per force frequency and wheelset pair, then its record:
         // one FFT per band of the receiver record and two more assessments (measured on the
         // plain-line-iso3095 preset: ≈ 46 ms and ≈ 46 ms).
-        let record_s = (f64::from(s.vehicle.vehicles) * s.vehicle.length()
-            + 2.0 * s.receiver.distance)
-            / s.speed.max(1.0)
-            + 10.0;
+        let record_s = (f64::from(s.vehicle.vehicles) * s.vehicle.length() + 2.0 * s.receiver.distance) / s.speed.max(1.0) + 10.0;
         let samples = record_s * (4.0 * f_hi).max(1000.0);
         let bands = (10.0 * (f_hi / 0.9).log10()).max(1.0);
         stages.push(StageCost {
@@ -651,47 +485,16 @@ mod tests {
     #[test]
     fn a_ten_nanosecond_imported_force_is_refused_by_the_memory_budget() {
         let time: Vec<f64> = (0..16).map(|i| i as f64 * 1e-8).collect();
-        let s = Scenario {
-            imported_force: Some(ForceHistory {
-                force: vec![5e4; 16],
-                time,
-            }),
-            ..Scenario::default()
-        };
+        let s = Scenario { imported_force: Some(ForceHistory { force: vec![5e4; 16], time }), ..Scenario::default() };
         let e = refusal(&s);
-        let mem = e
-            .iter()
-            .find(|e| e.reason.contains("MB of memory"))
-            .expect("a memory refusal");
+        let mem = e.iter().find(|e| e.reason.contains("MB of memory")).expect("a memory refusal");
         assert_eq!(mem.path, "imported_force.time");
-        assert!(
-            mem.reason.contains("400000001 points")
-                && mem.reason.contains("sampled every 1.000e-8 s"),
-            "{mem}"
-        );
+        assert!(mem.reason.contains("400000001 points") && mem.reason.contains("sampled every 1.000e-8 s"), "{mem}");
         // The step it names fits: a record at that step passes the memory budget.
-        let step: f64 = mem
-            .reason
-            .split("from a step of about ")
-            .nth(1)
-            .and_then(|t| t.split(' ').next())
-            .and_then(|t| t.parse().ok())
-            .expect("a step");
+        let step: f64 = mem.reason.split("from a step of about ").nth(1).and_then(|t| t.split(' ').next()).and_then(|t| t.parse().ok()).expect("a step");
         let time: Vec<f64> = (0..16).map(|i| i as f64 * step * 1.01).collect();
-        let ok = Scenario {
-            imported_force: Some(ForceHistory {
-                force: vec![5e4; 16],
-                time,
-            }),
-            ..Scenario::default()
-        };
-        assert!(
-            !refusal(&ok)
-                .iter()
-                .any(|e| e.reason.contains("MB of memory")),
-            "{:?}",
-            refusal(&ok)
-        );
+        let ok = Scenario { imported_force: Some(ForceHistory { force: vec![5e4; 16], time }), ..Scenario::default() };
+        assert!(!refusal(&ok).iter().any(|e| e.reason.contains("MB of memory")), "{:?}", refusal(&ok));
     }
 
     /// The estimate's stage-1 rate is the one stage 1 chooses (for the default and for a damping
@@ -702,20 +505,12 @@ mod tests {
         let geometry = crate::geometry::contact_search(&s).unwrap();
         let out = crate::dynamics::run(&s, &geometry).unwrap();
         // Within one 500 Hz rounding step (the estimate's f_max is 2 % low: 567 against 576 Hz).
-        assert!(
-            (stage1_rate(&s) - 1.0 / out.time_step_s).abs() <= 500.0,
-            "{} vs {}",
-            stage1_rate(&s),
-            1.0 / out.time_step_s
-        );
+        assert!((stage1_rate(&s) - 1.0 / out.time_step_s).abs() <= 500.0, "{} vs {}", stage1_rate(&s), 1.0 / out.time_step_s);
         let mut d = Scenario::default();
         d.track.vi_rail.pad_damping = 1e7;
         let out = crate::dynamics::run(&d, &geometry).unwrap();
         let (est, got) = (stage1_rate(&d), 1.0 / out.time_step_s);
-        assert!(
-            got > 50_000.0 && (est / got - 1.0).abs() < 0.3,
-            "{est} vs {got}"
-        );
+        assert!(got > 50_000.0 && (est / got - 1.0).abs() < 0.3, "{est} vs {got}");
         assert!(out.force_n[0].iter().all(|f| f.is_finite()));
     }
 
@@ -728,10 +523,7 @@ mod tests {
         s.vehicle.vehicles = 20;
         let c = estimate(&s);
         let h = c.heaviest().unwrap();
-        assert_eq!(
-            (h.stage, h.driver.as_str()),
-            ("ground_loads", "vehicle.vehicles")
-        );
+        assert_eq!((h.stage, h.driver.as_str()), ("ground_loads", "vehicle.vehicles"));
         assert!(c.work_s() > 1.8 && c.work_s() < 3.6, "{}", c.work_s());
         assert!((h.work_s - 1.85).abs() < 0.5, "{}", h.work_s);
         assert!(s.validate().is_empty());
@@ -758,55 +550,25 @@ mod tests {
         for p in crate::scenario::presets::all() {
             let s = p.scenario();
             let k = counts(&s);
-            let same_ground = |o: &Scenario| {
-                o.soil == s.soil
-                    && o.track.motiv == s.track.motiv
-                    && o.receiver == s.receiver
-                    && o.numerics.ground == s.numerics.ground
-            };
+            let same_ground = |o: &Scenario| o.soil == s.soil && o.track.motiv == s.track.motiv && o.receiver == s.receiver && o.numerics.ground == s.numerics.ground;
             if !seen.iter().any(same_ground) {
                 let t = crate::ground::GroundTransfer::compute(&s).unwrap();
                 assert_eq!(k.frequencies, t.solutions.len(), "{}", p.id);
-                assert_eq!(
-                    k.top_frequency,
-                    *t.grid.frequencies().last().unwrap(),
-                    "{}",
-                    p.id
-                );
-                let own = t
-                    .receiver_solutions()
-                    .filter(|r| !t.solutions.iter().any(|m| std::ptr::eq(m, *r)))
-                    .count();
+                assert_eq!(k.top_frequency, *t.grid.frequencies().last().unwrap(), "{}", p.id);
+                let own = t.receiver_solutions().filter(|r| !t.solutions.iter().any(|m| std::ptr::eq(m, *r))).count();
                 assert_eq!(k.receiver_frequencies, own, "{}", p.id);
                 let beta: usize = t.solutions.iter().map(|x| x.beta_nodes()).sum::<usize>()
-                    + t.receiver_solutions()
-                        .filter(|r| !t.solutions.iter().any(|m| std::ptr::eq(m, *r)))
-                        .map(|x| x.beta_nodes())
-                        .sum::<usize>();
+                    + t.receiver_solutions().filter(|r| !t.solutions.iter().any(|m| std::ptr::eq(m, *r))).map(|x| x.beta_nodes()).sum::<usize>();
                 let rel = k.track_wavenumbers / beta as f64 - 1.0;
-                eprintln!(
-                    "{}: {} + {own} frequencies, β nodes {beta} counted {} ({rel:+.4})",
-                    p.id, k.frequencies, k.track_wavenumbers
-                );
-                assert!(
-                    rel.abs() < 1e-3,
-                    "{}: β nodes {beta}, counted {}",
-                    p.id,
-                    k.track_wavenumbers
-                );
+                eprintln!("{}: {} + {own} frequencies, β nodes {beta} counted {} ({rel:+.4})", p.id, k.frequencies, k.track_wavenumbers);
+                assert!(rel.abs() < 1e-3, "{}: β nodes {beta}, counted {}", p.id, k.track_wavenumbers);
                 seen.push(s.clone());
             }
             if ["reference", "speed-160", "trailing"].contains(&p.id.as_str()) {
                 let geometry = crate::geometry::contact_search(&s).unwrap();
                 let out = crate::dynamics::run(&s, &geometry).unwrap();
                 let steps = DynamicsNumerics::steps(stage1_duration(&s), out.time_step_s);
-                eprintln!(
-                    "{}: {} samples, {steps} steps at dt = {:.4e} s; estimated {}",
-                    p.id,
-                    out.t_s.len(),
-                    out.time_step_s,
-                    k.time_steps
-                );
+                eprintln!("{}: {} samples, {steps} steps at dt = {:.4e} s; estimated {}", p.id, out.t_s.len(), out.time_step_s, k.time_steps);
                 assert_eq!(steps as usize + 1, out.t_s.len(), "{}", p.id);
             }
         }
@@ -816,23 +578,12 @@ mod tests {
     #[test]
     fn node_counts_match_the_nodes() {
         let s = Scenario::default();
-        let speeds = WaveSpeeds {
-            cs_min: 150.0,
-            cs_max: 300.0,
-            cp_max: 600.0,
-        };
+        let speeds = WaveSpeeds { cs_min: 150.0, cs_max: 300.0, cp_max: 600.0 };
         for f in [0.9, 5.0, 40.0, 280.0] {
             let omega = 2.0 * std::f64::consts::PI * f;
-            for spec in [
-                s.numerics.ground.node_spec(omega, 500.0, &speeds),
-                s.numerics.ground.track_node_spec(omega, 50.0, &speeds),
-            ] {
+            for spec in [s.numerics.ground.node_spec(omega, 500.0, &speeds), s.numerics.ground.track_node_spec(omega, 50.0, &speeds)] {
                 let n = spec.nodes().len() as i64;
-                assert!(
-                    (spec.count() as i64 - n).abs() <= 1,
-                    "{f} Hz: {} counted, {n} nodes",
-                    spec.count()
-                );
+                assert!((spec.count() as i64 - n).abs() <= 1, "{f} Hz: {} counted, {n} nodes", spec.count());
             }
             let tail = s.numerics.ground.strip_tail(20.0);
             assert_eq!(s.numerics.ground.strip_tail_count(20.0), tail.len());
@@ -858,11 +609,7 @@ mod tests {
     fn the_defaults_and_presets_fit_the_budgets() {
         for p in crate::scenario::presets::all() {
             let c = estimate(&p.scenario());
-            assert!(
-                c.work_s() < 5.0 && c.memory_bytes() < 100e6,
-                "{}: {c:?}",
-                p.id
-            );
+            assert!(c.work_s() < 5.0 && c.memory_bytes() < 100e6, "{}: {c:?}", p.id);
         }
     }
 
@@ -870,28 +617,14 @@ mod tests {
     /// square of the wheelsets (the coupled pairs).
     #[test]
     fn the_plain_line_is_counted_with_roughness() {
-        let plain = |s: &Scenario| {
-            estimate(s)
-                .stages
-                .into_iter()
-                .find(|x| x.stage == "plain_line")
-        };
+        let plain = |s: &Scenario| estimate(s).stages.into_iter().find(|x| x.stage == "plain_line");
         let mut s = Scenario::default();
         assert!(plain(&s).is_none());
-        s.excitation.roughness = crate::scenario::presets::find("plain-line-iso3095")
-            .unwrap()
-            .scenario()
-            .excitation
-            .roughness;
+        s.excitation.roughness = crate::scenario::presets::find("plain-line-iso3095").unwrap().scenario().excitation.roughness;
         let one = plain(&s).unwrap();
         assert_eq!(one.driver, "excitation.roughness");
         s.vehicle.vehicles = 4;
         let four = plain(&s).unwrap();
-        assert!(
-            four.work_s > 8.0 * one.work_s && four.work_s < 16.0 * one.work_s,
-            "{} vs {}",
-            four.work_s,
-            one.work_s
-        );
+        assert!(four.work_s > 8.0 * one.work_s && four.work_s < 16.0 * one.work_s, "{} vs {}", four.work_s, one.work_s);
     }
 }

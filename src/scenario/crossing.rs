@@ -22,11 +22,7 @@ pub struct Crossing {
 
 impl Default for Crossing {
     fn default() -> Self {
-        Self {
-            running_direction: RunningDirection::Facing,
-            geometry: CrossingGeometry::Design(CrossingDesign::default()),
-            moveable_point: false,
-        }
+        Self { running_direction: RunningDirection::Facing, geometry: CrossingGeometry::Design(CrossingDesign::default()), moveable_point: false }
     }
 }
 
@@ -160,13 +156,7 @@ pub struct SlicedCrossing {
 
 impl Default for SlicedCrossing {
     fn default() -> Self {
-        Self {
-            positions: Vec::new(),
-            slices: Vec::new(),
-            x_offset: 0.0,
-            y_offset: 0.0,
-            part_split_depth: 0.025,
-        }
+        Self { positions: Vec::new(), slices: Vec::new(), x_offset: 0.0, y_offset: 0.0, part_split_depth: 0.025 }
     }
 }
 
@@ -196,11 +186,7 @@ impl CrossingDesign {
         super::bounds::check(issues, &p("nose_tip_width"), self.nose_tip_width);
         super::bounds::check(issues, &p("nose_tip_lowering"), self.nose_tip_lowering);
         super::bounds::check(issues, &p("nose_ramp_length"), self.nose_ramp_length);
-        super::bounds::check(
-            issues,
-            &p("nose_cut_edge_radius"),
-            self.nose_cut_edge_radius,
-        );
+        super::bounds::check(issues, &p("nose_cut_edge_radius"), self.nose_cut_edge_radius);
         super::bounds::check(issues, &p("nose_chamfer_depth"), self.nose_chamfer_depth);
         super::bounds::check(issues, &p("nose_chamfer_length"), self.nose_chamfer_length);
     }
@@ -216,21 +202,14 @@ impl SlicedCrossing {
         if self.positions.len() != self.slices.len() {
             issues.push(
                 p("slices"),
-                format!(
-                    "has {} profiles for {} positions",
-                    self.slices.len(),
-                    self.positions.len()
-                ),
+                format!("has {} profiles for {} positions", self.slices.len(), self.positions.len()),
             );
             return;
         }
         if self.positions.iter().any(|x| !x.is_finite()) {
             issues.push(p("positions"), "must be finite numbers");
         } else if let Some(i) = self.positions.windows(2).position(|w| w[1] <= w[0]) {
-            issues.push(
-                format!("{path}.positions[{}]", i + 1),
-                "slice positions must increase strictly",
-            );
+            issues.push(format!("{path}.positions[{}]", i + 1), "slice positions must increase strictly");
         }
         issues.finite(&p("x_offset"), self.x_offset);
         super::bounds::check(issues, &p("y_offset"), self.y_offset);

@@ -56,11 +56,7 @@ pub struct WheelFlat {
 
 impl Default for WheelFlat {
     fn default() -> Self {
-        Self {
-            length_m: 0.05,
-            shape: FlatShape::New,
-            depth_m: None,
-        }
+        Self { length_m: 0.05, shape: FlatShape::New, depth_m: None }
     }
 }
 
@@ -78,10 +74,7 @@ impl WheelFlat {
     /// 2R asin(l/2R) replaced by its chord l (a rounded flat keeps the circumference).
     pub fn revolution_length(&self, r: f64) -> f64 {
         match self.shape {
-            FlatShape::New => {
-                2.0 * PI * r - 2.0 * r * (0.5 * self.length_m / r).clamp(-1.0, 1.0).asin()
-                    + self.length_m
-            }
+            FlatShape::New => 2.0 * PI * r - 2.0 * r * (0.5 * self.length_m / r).clamp(-1.0, 1.0).asin() + self.length_m,
             FlatShape::Rounded => 2.0 * PI * r,
         }
     }
@@ -108,13 +101,7 @@ pub struct RailJoint {
 
 impl Default for RailJoint {
     fn default() -> Self {
-        Self {
-            dip_angle_mrad: 15.0,
-            dip_length_m: 0.6,
-            step_mm: 0.0,
-            gap_mm: 6.0,
-            position_m: 0.0,
-        }
+        Self { dip_angle_mrad: 15.0, dip_length_m: 0.6, step_mm: 0.0, gap_mm: 6.0, position_m: 0.0 }
     }
 }
 
@@ -123,11 +110,7 @@ impl Excitation {
     /// places it in stage 3), for the chain's cache keys.
     pub fn geometry_key(&self) -> (DiscreteSource, &WheelFlat, [f64; 4]) {
         let j = &self.rail_joint;
-        (
-            self.discrete,
-            &self.wheel_flat,
-            [j.dip_angle_mrad, j.dip_length_m, j.step_mm, j.gap_mm],
-        )
+        (self.discrete, &self.wheel_flat, [j.dip_angle_mrad, j.dip_length_m, j.step_mm, j.gap_mm])
     }
 
     /// Stage 1's x range [m] for a discrete source other than the crossing, in the source's own
@@ -161,13 +144,7 @@ impl Excitation {
             }
         }
         let j = &self.rail_joint;
-        for (name, v) in [
-            ("dip_angle_mrad", j.dip_angle_mrad),
-            ("dip_length_m", j.dip_length_m),
-            ("step_mm", j.step_mm),
-            ("gap_mm", j.gap_mm),
-            ("position_m", j.position_m),
-        ] {
+        for (name, v) in [("dip_angle_mrad", j.dip_angle_mrad), ("dip_length_m", j.dip_length_m), ("step_mm", j.step_mm), ("gap_mm", j.gap_mm), ("position_m", j.position_m)] {
             super::bounds::check(issues, &p("rail_joint", name), v);
         }
         if imported_force && self.discrete != DiscreteSource::Crossing {
@@ -186,14 +163,8 @@ mod tests {
         assert!(!serde_json::to_string(&s).unwrap().contains("excitation"));
         let text = r#"{"discrete":"wheel_flat","wheel_flat":{"length_m":0.03,"shape":"rounded","depth_m":0.0002}}"#;
         let e: Excitation = serde_json::from_str(text).unwrap();
-        assert_eq!(
-            (e.discrete, e.wheel_flat.shape, e.wheel_flat.depth_m),
-            (DiscreteSource::WheelFlat, FlatShape::Rounded, Some(0.0002))
-        );
-        assert_eq!(
-            serde_json::from_str::<Excitation>(&serde_json::to_string(&e).unwrap()).unwrap(),
-            e
-        );
+        assert_eq!((e.discrete, e.wheel_flat.shape, e.wheel_flat.depth_m), (DiscreteSource::WheelFlat, FlatShape::Rounded, Some(0.0002)));
+        assert_eq!(serde_json::from_str::<Excitation>(&serde_json::to_string(&e).unwrap()).unwrap(), e);
         assert!(serde_json::from_str::<Excitation>(r#"{"discrete":"flat"}"#).is_err());
     }
 
@@ -203,38 +174,21 @@ mod tests {
         let new = WheelFlat::default();
         // 50 mm on R 0.46 m: sagitta 0.6795 mm, ≈ l²/8R = 0.6793 mm
         assert!((new.depth(r) - 0.05f64.powi(2) / (8.0 * r)).abs() < 1e-6);
-        let rounded = WheelFlat {
-            shape: FlatShape::Rounded,
-            ..WheelFlat::default()
-        };
+        let rounded = WheelFlat { shape: FlatShape::Rounded, ..WheelFlat::default() };
         assert!((rounded.depth(r) - 0.05f64.powi(2) / (16.0 * r)).abs() < 1e-15);
         // the chord is shorter than its arc by l³/(24 R²)
-        assert!(
-            (2.0 * PI * r - new.revolution_length(r) - 0.05f64.powi(3) / (24.0 * r * r)).abs()
-                < 1e-7
-        );
+        assert!((2.0 * PI * r - new.revolution_length(r) - 0.05f64.powi(3) / (24.0 * r * r)).abs() < 1e-7);
     }
 
     #[test]
     fn bad_blocks_are_named() {
-        let mut e = Excitation {
-            discrete: DiscreteSource::WheelFlat,
-            ..Excitation::default()
-        };
+        let mut e = Excitation { discrete: DiscreteSource::WheelFlat, ..Excitation::default() };
         e.wheel_flat.length_m = 1.0;
         e.wheel_flat.depth_m = Some(1e-4);
         e.rail_joint.gap_mm = f64::NAN;
         let mut issues = Issues::default();
         e.validate("excitation", true, &mut issues);
         let paths: Vec<&str> = issues.errors.iter().map(|e| e.path.as_str()).collect();
-        assert_eq!(
-            paths,
-            [
-                "excitation.wheel_flat.length_m",
-                "excitation.wheel_flat.depth_m",
-                "excitation.rail_joint.gap_mm",
-                "excitation.discrete"
-            ]
-        );
+        assert_eq!(paths, ["excitation.wheel_flat.length_m", "excitation.wheel_flat.depth_m", "excitation.rail_joint.gap_mm", "excitation.discrete"]);
     }
 }

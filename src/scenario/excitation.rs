@@ -2,8 +2,8 @@
 //! through stages 1–2 (the crossing, or a wheel flat or rail joint: `discrete.rs`) and plain-line random roughness (`roughness`, entered
 //! directly into stage 3's linear model, the MOTIV way). Absent = the crossing only.
 
-use super::discrete::{DiscreteSource, RailJoint, WheelFlat};
 use crate::error::Issues;
+use super::discrete::{DiscreteSource, RailJoint, WheelFlat};
 use serde::{Deserialize, Serialize};
 
 /// Most bands a measured roughness spectrum may hold.
@@ -86,11 +86,7 @@ pub struct LongWavelength {
 impl Default for LongWavelength {
     /// The German low-disturbance spectrum (physics-reference §14.3).
     fn default() -> Self {
-        Self {
-            a_v: 4.032e-7,
-            omega_c: 0.8246,
-            omega_r: 0.0206,
-        }
+        Self { a_v: 4.032e-7, omega_c: 0.8246, omega_r: 0.0206 }
     }
 }
 
@@ -101,26 +97,16 @@ impl LongWavelength {
 
     /// S(Ω) [m²/(rad/m)].
     pub fn psd(&self, omega: f64) -> f64 {
-        let (c2, r2, w2) = (
-            self.omega_c * self.omega_c,
-            self.omega_r * self.omega_r,
-            omega * omega,
-        );
+        let (c2, r2, w2) = (self.omega_c * self.omega_c, self.omega_r * self.omega_r, omega * omega);
         self.a_v * c2 / ((w2 + r2) * (w2 + c2))
     }
 }
 
 impl Roughness {
     fn validate(&self, path: &str, issues: &mut Issues) {
-        let check = |issues: &mut Issues, f: &str, v: f64| {
-            super::bounds::check(issues, &format!("{path}.{f}"), v)
-        };
+        let check = |issues: &mut Issues, f: &str, v: f64| super::bounds::check(issues, &format!("{path}.{f}"), v);
         match self {
-            Roughness::Iso3095Limit {
-                level_offset_db,
-                wheel_offset_db,
-                long_wavelength,
-            } => {
+            Roughness::Iso3095Limit { level_offset_db, wheel_offset_db, long_wavelength } => {
                 check(issues, "level_offset_db", *level_offset_db);
                 if let Some(w) = wheel_offset_db {
                     check(issues, "wheel_offset_db", *w);
@@ -129,45 +115,26 @@ impl Roughness {
                 check(issues, "long_wavelength.omega_c", long_wavelength.omega_c);
                 check(issues, "long_wavelength.omega_r", long_wavelength.omega_r);
             }
-            Roughness::Measured {
-                wavelengths_m,
-                levels_db,
-                long_wavelength,
-            } => {
+            Roughness::Measured { wavelengths_m, levels_db, long_wavelength } => {
                 let n = wavelengths_m.len();
                 if !(2..=MAX_MEASURED_BANDS).contains(&n) {
-                    issues.push(
-                        &format!("{path}.wavelengths_m"),
-                        format!("must hold 2 to {MAX_MEASURED_BANDS} bands (got {n})"),
-                    );
+                    issues.push(&format!("{path}.wavelengths_m"), format!("must hold 2 to {MAX_MEASURED_BANDS} bands (got {n})"));
                 } else if levels_db.len() != n {
-                    issues.push(
-                        &format!("{path}.levels_db"),
-                        format!(
-                            "must hold one level per wavelength ({n}, got {})",
-                            levels_db.len()
-                        ),
-                    );
+                    issues.push(&format!("{path}.levels_db"), format!("must hold one level per wavelength ({n}, got {})", levels_db.len()));
                 } else {
                     for (i, (l, d)) in wavelengths_m.iter().zip(levels_db).enumerate() {
                         check(issues, &format!("wavelengths_m[{i}]"), *l);
                         check(issues, &format!("levels_db[{i}]"), *d);
                     }
                     if !wavelengths_m.windows(2).all(|w| w[1] < w[0]) {
-                        issues.push(
-                            &format!("{path}.wavelengths_m"),
-                            "must decrease strictly (longest wavelength first)",
-                        );
+                        issues.push(&format!("{path}.wavelengths_m"), "must decrease strictly (longest wavelength first)");
                     }
                 }
                 check(issues, "long_wavelength.a_v", long_wavelength.a_v);
                 check(issues, "long_wavelength.omega_c", long_wavelength.omega_c);
                 check(issues, "long_wavelength.omega_r", long_wavelength.omega_r);
             }
-            Roughness::Tone {
-                wavelength_m,
-                level_db,
-            } => {
+            Roughness::Tone { wavelength_m, level_db } => {
                 check(issues, "wavelength_m", *wavelength_m);
                 check(issues, "level_db", *level_db);
             }

@@ -27,11 +27,7 @@ struct Scan {
     closed_tagged: bool,
 }
 
-/// The path of the value being read at byte `at` of `text`; empty at the top level.
-pub fn path_at(text: &str, at: usize) -> String {
-    scan(text, at).path
-}
-
+/// The text read up to byte `at` of `text`.
 fn scan(text: &str, at: usize) -> Scan {
     let bytes = &text.as_bytes()[..at.min(text.len())];
     let mut stack: Vec<Step> = Vec::new();
@@ -125,17 +121,19 @@ pub fn path_of_error(text: &str, line: usize, column: usize) -> String {
             .rposition(|c| !c.is_ascii_whitespace())
             .filter(|&b| matches!(bytes[b], b'}' | b']'))
     };
-    if let Some(b) = last(at) {
-        if !scan(text, at).closed_tagged && last(b).is_some() && scan(text, b).closed_tagged {
-            return path_at(text, b);
+    let here = scan(text, at);
+    if let Some(b) = last(at).filter(|&b| !here.closed_tagged && last(b).is_some()) {
+        let before = scan(text, b);
+        if before.closed_tagged {
+            return before.path;
         }
     }
-    path_at(text, at)
+    here.path
 }
 
 /// The byte offset of serde_json's (line, column): lines from 1, the column in bytes from the line's
 /// start.
-pub fn offset_of(text: &str, line: usize, column: usize) -> usize {
+fn offset_of(text: &str, line: usize, column: usize) -> usize {
     let start: usize = text
         .split_inclusive('\n')
         .take(line.saturating_sub(1))
@@ -147,6 +145,10 @@ pub fn offset_of(text: &str, line: usize, column: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn path_at(text: &str, at: usize) -> String {
+        scan(text, at).path
+    }
 
     #[test]
     fn paths_of_positions() {

@@ -232,16 +232,8 @@ impl TrackMeasures {
         }
         if let Some(b) = self.resilient_baseplate {
             check(issues, "resilient_baseplate.mass_kg", b.mass_kg);
-            check(
-                issues,
-                "resilient_baseplate.upper_pad_stiffness_n_per_m",
-                b.upper_pad_stiffness_n_per_m,
-            );
-            check(
-                issues,
-                "resilient_baseplate.lower_pad_stiffness_n_per_m",
-                b.lower_pad_stiffness_n_per_m,
-            );
+            check(issues, "resilient_baseplate.upper_pad_stiffness_n_per_m", b.upper_pad_stiffness_n_per_m);
+            check(issues, "resilient_baseplate.lower_pad_stiffness_n_per_m", b.lower_pad_stiffness_n_per_m);
             check(issues, "resilient_baseplate.loss_factor", b.loss_factor);
             if self.rail_pad.is_some() {
                 issues.push(format!("{path}.resilient_baseplate"), "replaces the rail pad (its upper pad is the rail pad): give either rail_pad or resilient_baseplate");
@@ -249,16 +241,8 @@ impl TrackMeasures {
         }
         if let Some(f) = self.floating_slab {
             check(issues, "floating_slab.mass_kg_per_m", f.mass_kg_per_m);
-            check(
-                issues,
-                "floating_slab.bending_stiffness_n_m2",
-                f.bending_stiffness_n_m2,
-            );
-            check(
-                issues,
-                "floating_slab.bearing_stiffness_n_per_m2",
-                f.bearing_stiffness_n_per_m2,
-            );
+            check(issues, "floating_slab.bending_stiffness_n_m2", f.bending_stiffness_n_m2);
+            check(issues, "floating_slab.bearing_stiffness_n_per_m2", f.bearing_stiffness_n_per_m2);
             check(issues, "floating_slab.loss_factor", f.loss_factor);
             if self.under_sleeper_pad.is_some() || self.under_ballast_mat.is_some() {
                 issues.push(format!("{path}.floating_slab"), "replaces the sleepers and the ballast: an under-sleeper pad or an under-ballast mat has nothing to sit on");
@@ -299,11 +283,7 @@ impl Track {
             let w_lower = (b.lower.stiffness / (t.rail_mass + b.mass)).sqrt();
             (t.pad_stiffness, t.pad_damping) = kelvin_voigt(b.upper.complex(), w_upper);
             let (k, c) = kelvin_voigt(b.lower.complex(), w_lower);
-            t.baseplate = Some(MovingBaseplate {
-                mass: b.mass,
-                lower_stiffness: k,
-                lower_damping: c,
-            });
+            t.baseplate = Some(MovingBaseplate { mass: b.mass, lower_stiffness: k, lower_damping: c });
         }
         if m.under_sleeper_pad.is_some() || m.under_ballast_mat.is_some() {
             let n = match t.ballast_placement {
@@ -363,10 +343,7 @@ mod tests {
     fn stage1_rates_see_the_measures() {
         let mut s = crate::scenario::Scenario::default();
         let bare = crate::scenario::cost::stage1_rates(&s).omega_bound;
-        s.track.measures.rail_pad = Some(ResilientElement {
-            stiffness_n_per_m: 1e10,
-            loss_factor: 0.2,
-        });
+        s.track.measures.rail_pad = Some(ResilientElement { stiffness_n_per_m: 1e10, loss_factor: 0.2 });
         assert!(crate::scenario::cost::stage1_rates(&s).omega_bound > 2.0 * bare);
     }
 
@@ -428,26 +405,15 @@ mod tests {
         use num_complex::Complex64 as C;
         let mut s = crate::scenario::Scenario::default();
         let bare = crate::scenario::cost::stage1_rates(&s).f_est;
-        s.track.measures.resilient_baseplate = Some(ResilientBaseplate {
-            mass_kg: 15.0,
-            upper_pad_stiffness_n_per_m: 500e6,
-            lower_pad_stiffness_n_per_m: 20e6,
-            loss_factor: 0.15,
-        });
+        s.track.measures.resilient_baseplate = Some(ResilientBaseplate { mass_kg: 15.0, upper_pad_stiffness_n_per_m: 500e6, lower_pad_stiffness_n_per_m: 20e6, loss_factor: 0.15 });
         let t = s.track.moving_with_measures();
         let p = t.baseplate.expect("a plate");
         let (m_p, k1, k2) = (25.0, 500e6 / 0.6, 20e6 / 0.6);
         assert!((p.mass - m_p).abs() < 1e-9);
         let w1 = (k1 * (1.0 / t.rail_mass + 1.0 / m_p)).sqrt();
         let w2 = (k2 / (t.rail_mass + m_p)).sqrt();
-        assert!(
-            (t.pad_stiffness - k1).abs() < 1e-6 * k1
-                && (t.pad_damping * w1 - 0.15 * k1).abs() < 1e-6 * k1
-        );
-        assert!(
-            (p.lower_stiffness - k2).abs() < 1e-6 * k2
-                && (p.lower_damping * w2 - 0.15 * k2).abs() < 1e-6 * k2
-        );
+        assert!((t.pad_stiffness - k1).abs() < 1e-6 * k1 && (t.pad_damping * w1 - 0.15 * k1).abs() < 1e-6 * k1);
+        assert!((p.lower_stiffness - k2).abs() < 1e-6 * k2 && (p.lower_damping * w2 - 0.15 * k2).abs() < 1e-6 * k2);
         let m = crate::dynamics::track::TrackModel::new(&t, 0.75);
         assert_eq!(m.model.len(), 6);
         for f in [5.0, 63.0, 160.0, 400.0] {
@@ -455,44 +421,21 @@ mod tests {
             let h = m.model.receptance(&m.rail_points(), w).unwrap();
             let sym = h[(0, 0)] + h[(0, 1)];
             let kv = |k: f64, c: f64| C::new(k, w * c);
-            let (ku, kl, kb) = (
-                kv(t.pad_stiffness, t.pad_damping),
-                kv(p.lower_stiffness, p.lower_damping),
-                kv(t.ballast_stiffness, t.ballast_damping),
-            );
+            let (ku, kl, kb) = (kv(t.pad_stiffness, t.pad_damping), kv(p.lower_stiffness, p.lower_damping), kv(t.ballast_stiffness, t.ballast_damping));
             let z = C::default();
             let a = nalgebra::Matrix3::new(
-                ku - t.rail_mass * w * w,
-                -ku,
-                z,
-                -ku,
-                ku + kl - m_p * w * w,
-                -kl,
-                z,
-                -kl,
-                kl + kb - t.sleeper_mass / 2.0 * w * w,
+                ku - t.rail_mass * w * w, -ku, z,
+                -ku, ku + kl - m_p * w * w, -kl,
+                z, -kl, kl + kb - t.sleeper_mass / 2.0 * w * w,
             );
-            let u = a
-                .lu()
-                .solve(&nalgebra::Vector3::new(C::new(1.0, 0.0), z, z))
-                .unwrap();
-            assert!(
-                (sym - u[0]).norm() < 1e-9 * u[0].norm(),
-                "{f} Hz: {sym} vs {}",
-                u[0]
-            );
+            let u = a.lu().solve(&nalgebra::Vector3::new(C::new(1.0, 0.0), z, z)).unwrap();
+            assert!((sym - u[0]).norm() < 1e-9 * u[0].norm(), "{f} Hz: {sym} vs {}", u[0]);
         }
         let plate_hz = ((k1 + k2) / m_p).sqrt() / (2.0 * std::f64::consts::PI);
         assert!(crate::scenario::cost::stage1_rates(&s).f_est >= plate_hz.max(bare) * 0.999);
         // Together with a rail pad it is refused, by path.
-        s.track.measures.rail_pad = Some(ResilientElement {
-            stiffness_n_per_m: 1e8,
-            loss_factor: 0.2,
-        });
-        assert!(s
-            .validate()
-            .iter()
-            .any(|e| e.path == "track.measures.resilient_baseplate"));
+        s.track.measures.rail_pad = Some(ResilientElement { stiffness_n_per_m: 1e8, loss_factor: 0.2 });
+        assert!(s.validate().iter().any(|e| e.path == "track.measures.resilient_baseplate"));
     }
 
     #[test]

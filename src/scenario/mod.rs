@@ -9,46 +9,33 @@ pub mod bounds;
 pub mod building;
 mod contact;
 pub mod cost;
-mod crossing;
 pub mod discrete;
+mod crossing;
 mod edit;
-pub mod excitation;
 mod json_path;
-mod measures;
+pub mod excitation;
 pub mod numerics;
 pub mod presets;
 mod receiver;
 pub mod share;
 mod soil;
-mod track;
 pub mod uploads;
+mod measures;
+mod track;
 mod vehicle;
 mod wheel;
 
 pub use assessment::{AssessmentInputs, Bs6472Place, DinArea, FtaCategory, FtaEvents, Standards};
-pub use building::{
-    Building, BuildingMethod, DinRoute, FloorKind, Footprint, Foundation, FtaAnalysis, FtaBuilding,
-    Room,
-};
-pub use contact::{Contact, ContactModel, HertzLaw};
-pub use crossing::{
-    Crossing, CrossingDesign, CrossingGeometry, RampShape, RunningDirection, SlicedCrossing,
-};
-pub use discrete::{DiscreteSource, FlatShape, RailJoint, WheelFlat};
 pub use excitation::{Excitation, LongWavelength, Roughness};
-pub use measures::{
-    BaseplateModel, ElementStiffness, FloatingSlab, MeasureStiffnesses, ResilientBaseplate,
-    ResilientElement, ResilientMat, TrackMeasures,
-};
-pub use numerics::{
-    CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, GroundVehicle, Numerics,
-    RailReceptanceSource, RoughnessNumerics, VehicleDofs,
-};
+pub use discrete::{DiscreteSource, FlatShape, RailJoint, WheelFlat};
+pub use contact::{Contact, ContactModel, HertzLaw};
+pub use crossing::{Crossing, CrossingDesign, CrossingGeometry, RampShape, RunningDirection, SlicedCrossing};
+pub use numerics::{CarBody, DynamicsNumerics, GeometryNumerics, GroundNumerics, GroundVehicle, Numerics, RailReceptanceSource, RoughnessNumerics, VehicleDofs};
+pub use building::{Building, BuildingMethod, DinRoute, FloorKind, Footprint, Foundation, FtaAnalysis, FtaBuilding, Room};
 pub use receiver::{Receiver, ReceiverSide, VelocityReference};
 pub use soil::{SoilBase, SoilLayer};
-pub use track::{
-    BallastPlacement, ContinuousTrack, GroundCoupling, MovingBaseplate, MovingTrack, Track,
-};
+pub use measures::{BaseplateModel, ElementStiffness, FloatingSlab, MeasureStiffnesses, ResilientBaseplate, ResilientElement, ResilientMat, TrackMeasures};
+pub use track::{BallastPlacement, ContinuousTrack, GroundCoupling, MovingBaseplate, MovingTrack, Track};
 pub use vehicle::Vehicle;
 pub use wheel::{Wheel, WheelProfile};
 
@@ -140,22 +127,13 @@ impl ForceHistory {
         }
         let (t0, t1) = (self.time[0], self.time[n - 1]);
         let dt_mean = (t1 - t0) / (n - 1) as f64;
-        let uniform = self
-            .time
-            .iter()
-            .enumerate()
-            .all(|(i, t)| (t - (t0 + i as f64 * dt_mean)).abs() <= 1e-6 * dt_mean);
+        let uniform = self.time.iter().enumerate().all(|(i, t)| (t - (t0 + i as f64 * dt_mean)).abs() <= 1e-6 * dt_mean);
         if uniform && dt_mean > 0.0 && dt_mean.is_finite() {
             return Some((dt_mean, n, true));
         }
-        let dt = self
-            .time
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .fold(f64::INFINITY, f64::min);
+        let dt = self.time.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
         let m = ((t1 - t0) / dt).floor() + 1.0;
-        (dt > 0.0 && dt.is_finite() && m.is_finite())
-            .then(|| (dt, m.min(usize::MAX as f64) as usize, false))
+        (dt > 0.0 && dt.is_finite() && m.is_finite()).then(|| (dt, m.min(usize::MAX as f64) as usize, false))
     }
 
     /// Reads `t, F` rows (seconds, newtons); the separator and a decimal comma are detected
@@ -166,21 +144,11 @@ impl ForceHistory {
 
     fn validate(&self, path: &str, issues: &mut Issues) {
         if self.time.len() != self.force.len() {
-            issues.push(
-                path,
-                format!(
-                    "has {} times but {} forces",
-                    self.time.len(),
-                    self.force.len()
-                ),
-            );
+            issues.push(path, format!("has {} times but {} forces", self.time.len(), self.force.len()));
             return;
         }
         if self.time.len() < 16 {
-            issues.push(
-                path,
-                format!("needs at least 16 samples (got {})", self.time.len()),
-            );
+            issues.push(path, format!("needs at least 16 samples (got {})", self.time.len()));
             return;
         }
         if self.time.len() > 2_000_000 {
@@ -192,20 +160,14 @@ impl ForceHistory {
             return;
         }
         if let Some(i) = self.time.windows(2).position(|w| w[1] <= w[0]) {
-            issues.push(
-                format!("{path}.time[{}]", i + 1),
-                "times must increase strictly",
-            );
+            issues.push(format!("{path}.time[{}]", i + 1), "times must increase strictly");
         }
         if self.force.iter().any(|f| f.abs() > 5e6) {
             issues.push(format!("{path}.force"), "exceeds 5 MN: is it in newtons?");
         }
         let span = self.time[self.time.len() - 1] - self.time[0];
         if span.is_finite() && span > MAX_RECORD_TIME {
-            issues.push(
-                format!("{path}.time"),
-                format!("spans {span:.3e} s; at most {MAX_RECORD_TIME} s are accepted"),
-            );
+            issues.push(format!("{path}.time"), format!("spans {span:.3e} s; at most {MAX_RECORD_TIME} s are accepted"));
         }
         if let Some((dt, n, _)) = self.sampling() {
             if n > 4_000_000 {
@@ -230,9 +192,7 @@ impl ForceHistory {
 impl Scenario {
     /// Every problem with the scenario, as `path: reason`; empty when it is valid.
     pub fn validate(&self) -> Vec<FieldError> {
-        let mut issues = Issues {
-            errors: self.field_errors(),
-        };
+        let mut issues = Issues { errors: self.field_errors() };
         // The budget needs every field in range: it is checked last, once the rest is valid.
         if issues.errors.is_empty() {
             cost::check_budget(self, &mut issues);
@@ -245,20 +205,11 @@ impl Scenario {
     pub fn field_errors(&self) -> Vec<FieldError> {
         let mut issues = Issues::default();
         if self.schema != SCENARIO_SCHEMA {
-            issues.push(
-                "schema",
-                format!("must be \"{SCENARIO_SCHEMA}\" (got \"{}\")", self.schema),
-            );
+            issues.push("schema", format!("must be \"{SCENARIO_SCHEMA}\" (got \"{}\")", self.schema));
         }
         let speed_in_range = bounds::bound("speed").is_some_and(|b| b.holds(self.speed));
         if !speed_in_range {
-            issues.push(
-                "speed",
-                format!(
-                    "must be in (0, {MAX_SPEED}] m/s (got {})",
-                    crate::error::num(self.speed)
-                ),
-            );
+            issues.push("speed", format!("must be in (0, {MAX_SPEED}] m/s (got {})", crate::error::num(self.speed)));
         }
         self.vehicle.validate("vehicle", &mut issues);
         self.wheel.validate("wheel", &mut issues);
@@ -271,16 +222,11 @@ impl Scenario {
         if let Some(f) = &self.imported_force {
             f.validate("imported_force", &mut issues);
             if issues.errors.is_empty() {
-                f.validate_against(
-                    "imported_force",
-                    self.numerics.roughness.max_frequency,
-                    &mut issues,
-                );
+                f.validate_against("imported_force", self.numerics.roughness.max_frequency, &mut issues);
             }
         }
         self.assessment.validate("assessment", &mut issues);
-        self.excitation
-            .validate("excitation", self.imported_force.is_some(), &mut issues);
+        self.excitation.validate("excitation", self.imported_force.is_some(), &mut issues);
         self.validate_record(&mut issues);
         if let Some(cr) = self.lowest_rayleigh_speed_bound() {
             // Out of range is said once, above.
@@ -306,15 +252,8 @@ impl Scenario {
         if self.imported_force.is_some() {
             return;
         }
-        let Some(dt) = self.numerics.dynamics.time_step else {
-            return;
-        };
-        let cost::Stage1Rates {
-            omega_bound,
-            damping_bound,
-            damping_field,
-            ..
-        } = cost::stage1_rates(self);
+        let Some(dt) = self.numerics.dynamics.time_step else { return };
+        let cost::Stage1Rates { omega_bound, damping_bound, damping_field, .. } = cost::stage1_rates(self);
         if omega_bound * dt > 2.0 {
             issues.push(
                 "numerics.dynamics.time_step",
@@ -413,29 +352,14 @@ impl Scenario {
                     '-' | '0'..='9' => "a number",
                     _ => "not JSON",
                 };
-                return Err(FieldError::new(
-                    "scenario",
-                    format!("must be a JSON object {{...}} (got {what})"),
-                ));
+                return Err(FieldError::new("scenario", format!("must be a JSON object {{...}} (got {what})")));
             }
-            None => {
-                return Err(FieldError::new(
-                    "scenario",
-                    "is empty: expected a JSON object {...}",
-                ))
-            }
+            None => return Err(FieldError::new("scenario", "is empty: expected a JSON object {...}")),
         }
         serde_json::from_str(text).map_err(|e| {
             let reason = crate::error::without_position(&e.to_string());
             let path = json_path::path_of_error(text, e.line(), e.column());
-            FieldError::new(
-                if path.is_empty() {
-                    "scenario".to_string()
-                } else {
-                    path
-                },
-                reason,
-            )
+            FieldError::new(if path.is_empty() { "scenario".to_string() } else { path }, reason)
         })
     }
 
@@ -467,16 +391,12 @@ impl Scenario {
     /// ([`Excitation::stage1_range`]).
     pub fn stage1_x_range(&self) -> [f64; 2] {
         let g = &self.numerics.geometry;
-        self.excitation
-            .stage1_range(self.vehicle.wheel_radius)
-            .unwrap_or([g.x_start, g.x_end])
+        self.excitation.stage1_range(self.vehicle.wheel_radius).unwrap_or([g.x_start, g.x_end])
     }
 
     pub fn averaging_time(&self) -> f64 {
         self.receiver.averaging_time.unwrap_or_else(|| {
-            (f64::from(self.vehicle.vehicles) * self.vehicle.length()
-                + 2.0 * self.receiver.distance)
-                / self.speed
+            (f64::from(self.vehicle.vehicles) * self.vehicle.length() + 2.0 * self.receiver.distance) / self.speed
         })
     }
 }
@@ -493,59 +413,27 @@ mod tests {
     #[test]
     fn a_crawling_speed_or_a_tiny_step_is_a_field_error() {
         for speed in [1e-3, 1e-320] {
-            let s = Scenario {
-                speed,
-                ..Scenario::default()
-            };
-            assert!(
-                s.validate().iter().any(|e| e.path == "speed"),
-                "{:?}",
-                s.validate()
-            );
+            let s = Scenario { speed, ..Scenario::default() };
+            assert!(s.validate().iter().any(|e| e.path == "speed"), "{:?}", s.validate());
         }
-        let mut t = Scenario {
-            speed: 1.0,
-            ..Scenario::default()
-        };
+        let mut t = Scenario { speed: 1.0, ..Scenario::default() };
         t.numerics.dynamics.time_step = Some(1e-7);
-        assert!(t
-            .validate()
-            .iter()
-            .any(|e| e.path == "numerics.dynamics.time_step"));
+        assert!(t.validate().iter().any(|e| e.path == "numerics.dynamics.time_step"));
     }
 
     /// A speed out of range is said once, with a readable number; one in range but near the soil's
     /// Rayleigh speed is refused for that reason.
     #[test]
     fn speed_refusals_name_one_reason_with_a_readable_number() {
-        let s = Scenario {
-            speed: 1e300,
-            ..Scenario::default()
-        };
-        let e: Vec<String> = s
-            .validate()
-            .iter()
-            .filter(|e| e.path == "speed")
-            .map(ToString::to_string)
-            .collect();
-        assert_eq!(
-            e,
-            vec!["speed: must be in (0, 120] m/s (got 1e300)".to_string()]
-        );
+        let s = Scenario { speed: 1e300, ..Scenario::default() };
+        let e: Vec<String> = s.validate().iter().filter(|e| e.path == "speed").map(ToString::to_string).collect();
+        assert_eq!(e, vec!["speed: must be in (0, 120] m/s (got 1e300)".to_string()]);
         let mut near = Scenario::default();
         near.soil[0].shear_wave_speed = 80.0;
         near.speed = 0.95 * near.lowest_rayleigh_speed_bound().unwrap();
-        let e: Vec<String> = near
-            .validate()
-            .iter()
-            .filter(|e| e.path == "speed")
-            .map(ToString::to_string)
-            .collect();
+        let e: Vec<String> = near.validate().iter().filter(|e| e.path == "speed").map(ToString::to_string).collect();
         assert_eq!(e.len(), 1, "{e:?}");
-        assert!(
-            e[0].contains("too close to the soil's lowest wave speed"),
-            "{e:?}"
-        );
+        assert!(e[0].contains("too close to the soil's lowest wave speed"), "{e:?}");
     }
 
     /// Issue 14: only a JSON object is a scenario (serde would read `[]` as every default).
@@ -563,19 +451,11 @@ mod tests {
     #[test]
     fn huge_dampings_masses_and_stiffnesses_are_refused_by_name() {
         let cases: [(&str, fn(&mut Scenario)); 6] = [
-            ("track.motiv.pad_damping", |s| {
-                s.track.motiv.pad_damping = 1e300
-            }),
-            ("vehicle.primary_damping", |s| {
-                s.vehicle.primary_damping = 1e300
-            }),
-            ("track.vi_rail.ballast_stiffness", |s| {
-                s.track.vi_rail.ballast_stiffness = 1e30
-            }),
+            ("track.motiv.pad_damping", |s| s.track.motiv.pad_damping = 1e300),
+            ("vehicle.primary_damping", |s| s.vehicle.primary_damping = 1e300),
+            ("track.vi_rail.ballast_stiffness", |s| s.track.vi_rail.ballast_stiffness = 1e30),
             ("vehicle.wheelset_mass", |s| s.vehicle.wheelset_mass = 1e-30),
-            ("track.motiv.rail_bending_stiffness", |s| {
-                s.track.motiv.rail_bending_stiffness = 1e20
-            }),
+            ("track.motiv.rail_bending_stiffness", |s| s.track.motiv.rail_bending_stiffness = 1e20),
             ("vehicle.car_body_mass", |s| s.vehicle.car_body_mass = 1e12),
         ];
         for (path, set) in cases {
@@ -584,11 +464,7 @@ mod tests {
             let e = s.validate();
             assert_eq!(e.len(), 1, "{path}: {e:?}");
             assert_eq!(e[0].path, path);
-            assert!(
-                e[0].reason.len() < 120 && e[0].reason.contains("e"),
-                "{}",
-                e[0]
-            );
+            assert!(e[0].reason.len() < 120 && e[0].reason.contains("e"), "{}", e[0]);
         }
     }
 
@@ -601,20 +477,12 @@ mod tests {
         s.track.vi_rail.pad_stiffness = 1e10;
         s.track.vi_rail.rail_mass = 20.0;
         let e = s.validate();
-        assert!(
-            e.iter()
-                .any(|e| e.path == "numerics.dynamics.time_step" && e.reason.contains("stiffest")),
-            "{e:?}"
-        );
+        assert!(e.iter().any(|e| e.path == "numerics.dynamics.time_step" && e.reason.contains("stiffest")), "{e:?}");
         let mut d = Scenario::default();
         d.numerics.dynamics.time_step = Some(1e-4);
         d.track.vi_rail.pad_damping = 1e7;
         let e = d.validate();
-        assert!(
-            e.iter().any(|e| e.path == "numerics.dynamics.time_step"
-                && e.reason.contains("track.vi_rail.pad_damping")),
-            "{e:?}"
-        );
+        assert!(e.iter().any(|e| e.path == "numerics.dynamics.time_step" && e.reason.contains("track.vi_rail.pad_damping")), "{e:?}");
     }
 
     #[test]
@@ -632,31 +500,19 @@ mod tests {
 
     #[test]
     fn wrong_type_is_named() {
-        let e = Scenario::from_json(r#"{"soil": [{"thickness": 1, "shear_wave_speed": "fast"}]}"#)
-            .unwrap_err();
+        let e = Scenario::from_json(r#"{"soil": [{"thickness": 1, "shear_wave_speed": "fast"}]}"#).unwrap_err();
         assert_eq!(e.path, "soil[0].shear_wave_speed");
     }
 
     #[test]
     fn every_problem_is_reported_at_once() {
-        let mut s = Scenario {
-            speed: -1.0,
-            ..Scenario::default()
-        };
+        let mut s = Scenario { speed: -1.0, ..Scenario::default() };
         s.soil[1].shear_wave_speed = 1000.0; // above Cp/sqrt(2)
         s.soil[0].thickness = None;
         s.soil[0].loss_factor = f64::NAN;
         let paths: Vec<String> = s.validate().into_iter().map(|e| e.path).collect();
-        for want in [
-            "speed",
-            "soil[1].shear_wave_speed",
-            "soil[0].thickness",
-            "soil[0].loss_factor",
-        ] {
-            assert!(
-                paths.iter().any(|p| p == want),
-                "{want} missing from {paths:?}"
-            );
+        for want in ["speed", "soil[1].shear_wave_speed", "soil[0].thickness", "soil[0].loss_factor"] {
+            assert!(paths.iter().any(|p| p == want), "{want} missing from {paths:?}");
         }
     }
 
@@ -672,9 +528,7 @@ mod tests {
     #[test]
     fn wheel_points_must_be_a_function_of_y() {
         let mut s = Scenario::default();
-        s.wheel.profile = WheelProfile::Measured {
-            points: vec![[0.0, 0.0], [0.01, 0.0], [0.005, 0.001]],
-        };
+        s.wheel.profile = WheelProfile::Measured { points: vec![[0.0, 0.0], [0.01, 0.0], [0.005, 0.001]] };
         let e = s.validate();
         assert_eq!(e.len(), 1, "{e:?}");
         assert_eq!(e[0].path, "wheel.profile.points[2]");
@@ -682,17 +536,11 @@ mod tests {
 
     #[test]
     fn tagged_enums_reject_unknown_fields() {
-        let e = Scenario::from_json(
-            r#"{"wheel": {"profile": {"kind": "hollow_worn", "depth": 0.001, "width": 0.06, "centre": 0.0, "colour": 1}}}"#,
-        );
+        let e = Scenario::from_json(r#"{"wheel": {"profile": {"kind": "hollow_worn", "depth": 0.001, "width": 0.06, "centre": 0.0, "colour": 1}}}"#);
         assert!(e.is_err());
-        let ok = Scenario::from_json(
-            r#"{"wheel": {"profile": {"kind": "hollow_worn", "depth": 0.001, "width": 0.06, "centre": 0.0}}}"#,
-        );
+        let ok = Scenario::from_json(r#"{"wheel": {"profile": {"kind": "hollow_worn", "depth": 0.001, "width": 0.06, "centre": 0.0}}}"#);
         assert!(ok.is_ok(), "{ok:?}");
-        let ok =
-            Scenario::from_json(r#"{"crossing": {"geometry": {"kind": "design", "angle_n": 15}}}"#)
-                .unwrap();
+        let ok = Scenario::from_json(r#"{"crossing": {"geometry": {"kind": "design", "angle_n": 15}}}"#).unwrap();
         match ok.crossing.geometry {
             CrossingGeometry::Design(d) => assert_eq!(d.angle_n, 15.0),
             _ => panic!(),
@@ -718,11 +566,7 @@ mod tests {
         assert!(soft.validate().is_empty());
         let w = soft.speed_warnings();
         assert_eq!(w.len(), 1);
-        assert!(
-            w[0].contains("252 km/h") && w[0].contains("layer 1"),
-            "{}",
-            w[0]
-        );
+        assert!(w[0].contains("252 km/h") && w[0].contains("layer 1"), "{}", w[0]);
         soft.speed = 40.0;
         assert!(soft.speed_warnings().is_empty());
     }

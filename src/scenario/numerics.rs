@@ -30,12 +30,7 @@ pub struct GeometryNumerics {
 
 impl Default for GeometryNumerics {
     fn default() -> Self {
-        Self {
-            x_start: -1.0,
-            x_end: 1.5,
-            x_step: 0.001,
-            lateral_step: 0.0005,
-        }
+        Self { x_start: -1.0, x_end: 1.5, x_step: 0.001, lateral_step: 0.0005 }
     }
 }
 
@@ -262,17 +257,9 @@ impl NodeSpec {
         // Beyond the fine region the step grows geometrically up to max_step, then stays.
         let cap = (self.max_step / self.coarse_ratio).min(self.end);
         let (n_coarse, k) = run(k, cap, self.coarse_ratio);
-        let uniform = if self.max_step.is_finite() && self.max_step > 0.0 && self.end > k {
-            ((self.end - k) / self.max_step).ceil()
-        } else {
-            0.0
-        };
+        let uniform = if self.max_step.is_finite() && self.max_step > 0.0 && self.end > k { ((self.end - k) / self.max_step).ceil() } else { 0.0 };
         let n = self.low_intervals.max(1) as f64 + n_mid + n_fine + n_coarse + uniform + 1.0;
-        if n.is_finite() {
-            (n as usize).min(MAX_NODES + 2)
-        } else {
-            MAX_NODES + 2
-        }
+        if n.is_finite() { (n as usize).min(MAX_NODES + 2) } else { MAX_NODES + 2 }
     }
 }
 
@@ -320,9 +307,7 @@ pub fn receiver_wavenumber(omega: f64, slow_speed: f64, d: f64) -> f64 {
 pub fn log_spaced(first: f64, last: f64, n: usize) -> Vec<f64> {
     let n = n.max(2);
     let ln_ratio = (last / first).ln() / (n - 1) as f64;
-    (0..n)
-        .map(|i| first * (ln_ratio * i as f64).exp())
-        .collect()
+    (0..n).map(|i| first * (ln_ratio * i as f64).exp()).collect()
 }
 
 impl GroundNumerics {
@@ -333,8 +318,7 @@ impl GroundNumerics {
     }
 
     fn receiver_per_band(&self) -> usize {
-        self.receiver_frequencies_per_band
-            .clamp(1, MAX_RECEIVER_FREQUENCIES_PER_BAND) as usize
+        self.receiver_frequencies_per_band.clamp(1, MAX_RECEIVER_FREQUENCIES_PER_BAND) as usize
     }
 
     /// The receiver grid is dense from here on [Hz]: five surface wavelengths (0.9 C_s,min) within
@@ -350,18 +334,10 @@ impl GroundNumerics {
         let main = log_spaced(lo, hi, bands.len() * self.per_band() + 1);
         let dense_from = (self.receiver_per_band() > self.per_band()).then_some(f_dense);
         let receiver_only = match dense_from {
-            Some(d) => log_spaced(lo, hi, bands.len() * self.receiver_per_band() + 1)
-                .into_iter()
-                .filter(|&f| f >= d)
-                .collect(),
+            Some(d) => log_spaced(lo, hi, bands.len() * self.receiver_per_band() + 1).into_iter().filter(|&f| f >= d).collect(),
             None => Vec::new(),
         };
-        Some(GroundFrequencies {
-            bands,
-            main,
-            receiver_only,
-            dense_from,
-        })
+        Some(GroundFrequencies { bands, main, receiver_only, dense_from })
     }
 
     /// The node layout of the soil's G_zz table and strip integrals at ω [rad/s] up to `end`
@@ -394,10 +370,7 @@ impl GroundNumerics {
     /// Where the G_zz table ends at ω [rad/m]: 20 ω/C_s,min, 20/h_min (the thinnest layer [m]) and
     /// 10/b (the strip's half width [m]), at most `max_strip_wavenumber`; G_zz ≈ A/k beyond.
     pub fn table_end(&self, omega: f64, cs_min: f64, h_min: f64, half_width: f64) -> f64 {
-        (20.0 * omega / cs_min)
-            .max(if h_min.is_finite() { 20.0 / h_min } else { 0.0 })
-            .max(10.0 / half_width)
-            .min(self.max_strip_wavenumber)
+        (20.0 * omega / cs_min).max(if h_min.is_finite() { 20.0 / h_min } else { 0.0 }).max(10.0 / half_width).min(self.max_strip_wavenumber)
     }
 
     /// The γ nodes from the table's end to `max_strip_wavenumber`: geometric with ratio
@@ -415,11 +388,7 @@ impl GroundNumerics {
     /// The length of [`GroundNumerics::strip_tail`] in closed form.
     pub fn strip_tail_count(&self, table_end: f64) -> usize {
         let n = (self.max_strip_wavenumber / table_end).ln() / self.coarse_wavenumber_step.ln_1p();
-        if n.is_finite() && n > 0.0 {
-            (n.ceil() as usize).min(MAX_NODES + 1)
-        } else {
-            0
-        }
+        if n.is_finite() && n > 0.0 { (n.ceil() as usize).min(MAX_NODES + 1) } else { 0 }
     }
 }
 
@@ -447,8 +416,7 @@ impl DynamicsNumerics {
 
     /// Stage 1's time step [s] at that rate ([`DynamicsNumerics::sampling_rate`]).
     pub fn time_step_s(&self, f_max: f64, damping_rate: f64) -> f64 {
-        self.time_step
-            .unwrap_or_else(|| 1.0 / self.sampling_rate(f_max, damping_rate))
+        self.time_step.unwrap_or_else(|| 1.0 / self.sampling_rate(f_max, damping_rate))
     }
 
     /// The time steps of a record of `duration` [s] at step `dt` [s].
@@ -487,83 +455,36 @@ impl Numerics {
         super::bounds::check(issues, &p("x_step"), g.x_step);
         super::bounds::check(issues, &p("lateral_step"), g.lateral_step);
         if g.x_step > 0.0 && (g.x_end - g.x_start) / g.x_step > 200_000.0 {
-            issues.push(
-                p("x_step"),
-                "gives more than 200000 positions; use a coarser step or a shorter range",
-            );
+            issues.push(p("x_step"), "gives more than 200000 positions; use a coarser step or a shorter range");
         }
         let d = &self.dynamics;
         if let Some(dt) = d.time_step {
             super::bounds::check(issues, &format!("{path}.dynamics.time_step"), dt);
         }
-        super::bounds::check(
-            issues,
-            &format!("{path}.dynamics.steps_per_period"),
-            d.steps_per_period,
-        );
+        super::bounds::check(issues, &format!("{path}.dynamics.steps_per_period"), d.steps_per_period);
         super::bounds::check(issues, &format!("{path}.dynamics.lead_in"), d.lead_in);
         super::bounds::check(issues, &format!("{path}.dynamics.lead_out"), d.lead_out);
         let r = &self.roughness;
-        super::bounds::check(
-            issues,
-            &format!("{path}.roughness.frequency_resolution"),
-            r.frequency_resolution,
-        );
-        super::bounds::check(
-            issues,
-            &format!("{path}.roughness.max_frequency"),
-            r.max_frequency,
-        );
-        super::bounds::check(
-            issues,
-            &format!("{path}.roughness.min_frequency"),
-            r.min_frequency,
-        );
+        super::bounds::check(issues, &format!("{path}.roughness.frequency_resolution"), r.frequency_resolution);
+        super::bounds::check(issues, &format!("{path}.roughness.max_frequency"), r.max_frequency);
+        super::bounds::check(issues, &format!("{path}.roughness.min_frequency"), r.min_frequency);
         super::bounds::check(issues, &format!("{path}.roughness.edge_time"), r.edge_time);
-        super::bounds::check(
-            issues,
-            &format!("{path}.roughness.min_unit_force_ratio"),
-            r.min_unit_force_ratio,
-        );
-        super::bounds::check(
-            issues,
-            &format!("{path}.roughness.max_processing_change_db"),
-            r.max_processing_change_db,
-        );
+        super::bounds::check(issues, &format!("{path}.roughness.min_unit_force_ratio"), r.min_unit_force_ratio);
+        super::bounds::check(issues, &format!("{path}.roughness.max_processing_change_db"), r.max_processing_change_db);
         let gr = &self.ground;
         super::bounds::check(issues, &format!("{path}.ground.min_band"), gr.min_band);
         super::bounds::check(issues, &format!("{path}.ground.max_band"), gr.max_band);
         if gr.min_band.is_finite() && gr.max_band.is_finite() && gr.max_band <= gr.min_band {
             issues.push(format!("{path}.ground.max_band"), "must be above min_band");
         }
-        super::bounds::check_count(
-            issues,
-            &format!("{path}.ground.frequencies_per_band"),
-            gr.frequencies_per_band,
-        );
-        super::bounds::check_count(
-            issues,
-            &format!("{path}.ground.receiver_frequencies_per_band"),
-            gr.receiver_frequencies_per_band,
-        );
+        super::bounds::check_count(issues, &format!("{path}.ground.frequencies_per_band"), gr.frequencies_per_band);
+        super::bounds::check_count(issues, &format!("{path}.ground.receiver_frequencies_per_band"), gr.receiver_frequencies_per_band);
         let p = |f: &str| format!("{path}.ground.{f}");
         super::bounds::check(issues, &p("wavenumber_step"), gr.wavenumber_step);
-        super::bounds::check(
-            issues,
-            &p("coarse_wavenumber_step"),
-            gr.coarse_wavenumber_step,
-        );
-        super::bounds::check(
-            issues,
-            &p("track_wavenumber_step"),
-            gr.track_wavenumber_step,
-        );
+        super::bounds::check(issues, &p("coarse_wavenumber_step"), gr.coarse_wavenumber_step);
+        super::bounds::check(issues, &p("track_wavenumber_step"), gr.track_wavenumber_step);
         super::bounds::check(issues, &p("max_track_wavenumber"), gr.max_track_wavenumber);
         super::bounds::check(issues, &p("max_strip_wavenumber"), gr.max_strip_wavenumber);
-        super::bounds::check(
-            issues,
-            &p("quasi_static_resolution"),
-            gr.quasi_static_resolution,
-        );
+        super::bounds::check(issues, &p("quasi_static_resolution"), gr.quasi_static_resolution);
     }
 }

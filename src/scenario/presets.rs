@@ -77,14 +77,7 @@ pub fn find(id: &str) -> Option<&'static Preset> {
 /// The refusal of an id that is no preset's, naming the known ones (`crossvib preset`, the Python
 /// package's `preset`).
 pub fn unknown(id: &str) -> String {
-    format!(
-        "preset: unknown id \"{id}\" (known: {})",
-        all()
-            .iter()
-            .map(|p| p.id.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    )
+    format!("preset: unknown id \"{id}\" (known: {})", all().iter().map(|p| p.id.as_str()).collect::<Vec<_>>().join(", "))
 }
 
 /// Identifier of the preset equal to the default scenario.
@@ -99,16 +92,9 @@ mod tests {
         // Distinct presets (ids of identical scenarios would make the first one win).
         for p in all() {
             let m = matching(&p.scenario()).map(|m| m.id.as_str());
-            assert!(
-                m.is_some_and(|id| find(id).is_some_and(|q| q.scenario() == p.scenario())),
-                "{}: matched {m:?}",
-                p.id
-            );
+            assert!(m.is_some_and(|id| find(id).is_some_and(|q| q.scenario() == p.scenario())), "{}: matched {m:?}", p.id);
         }
-        assert_eq!(
-            matching(&Scenario::default()).map(|p| p.id.as_str()),
-            Some(REFERENCE)
-        );
+        assert_eq!(matching(&Scenario::default()).map(|p| p.id.as_str()), Some(REFERENCE));
         let mut edited = Scenario::default();
         edited.speed *= 1.01;
         assert!(matching(&edited).is_none());
@@ -117,16 +103,11 @@ mod tests {
     #[test]
     fn presets_parse_and_are_valid() {
         let presets = all();
-        assert!(
-            presets.len() >= 10,
-            "presets.json did not parse: {}",
-            presets.len()
-        );
+        assert!(presets.len() >= 10, "presets.json did not parse: {}", presets.len());
         for p in presets {
             let mut base = default_value();
             merge(&mut base, &p.patch);
-            let s: Scenario =
-                serde_json::from_value(base).unwrap_or_else(|e| panic!("{}: {e}", p.id));
+            let s: Scenario = serde_json::from_value(base).unwrap_or_else(|e| panic!("{}: {e}", p.id));
             assert_eq!(s.validate(), vec![], "{}", p.id);
         }
     }
@@ -139,9 +120,7 @@ mod tests {
     #[test]
     fn ids_are_unique_and_url_safe() {
         let mut ids: Vec<&str> = all().iter().map(|p| p.id.as_str()).collect();
-        assert!(ids
-            .iter()
-            .all(|id| id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-')));
+        assert!(ids.iter().all(|id| id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-')));
         ids.sort_unstable();
         ids.dedup();
         assert_eq!(ids.len(), all().len());
@@ -152,14 +131,8 @@ mod tests {
         let r = Scenario::default();
         assert!((find("speed-160").unwrap().scenario().speed * 3.6 - 160.0).abs() < 1e-9);
         let half = find("ballast-half").unwrap().scenario();
-        assert_eq!(
-            half.track.vi_rail.ballast_stiffness,
-            0.5 * r.track.vi_rail.ballast_stiffness
-        );
+        assert_eq!(half.track.vi_rail.ballast_stiffness, 0.5 * r.track.vi_rail.ballast_stiffness);
         let double = find("ballast-double").unwrap().scenario();
-        assert_eq!(
-            double.track.vi_rail.ballast_stiffness,
-            2.0 * r.track.vi_rail.ballast_stiffness
-        );
+        assert_eq!(double.track.vi_rail.ballast_stiffness, 2.0 * r.track.vi_rail.ballast_stiffness);
     }
 }

@@ -63,14 +63,7 @@ impl ReceiverSide {
 
 impl Default for Receiver {
     fn default() -> Self {
-        Self {
-            distance: 16.0,
-            along_track: 0.0,
-            velocity_reference: VelocityReference::Iso,
-            averaging_time: None,
-            side: ReceiverSide::CrossingRail,
-            building: None,
-        }
+        Self { distance: 16.0, along_track: 0.0, velocity_reference: VelocityReference::Iso, averaging_time: None, side: ReceiverSide::CrossingRail, building: None }
     }
 }
 

@@ -38,8 +38,7 @@ fn err(msg: impl Into<String>) -> ShareError {
 
 /// The fragment (without `#`) for a scenario.
 pub fn encode(scenario: &Scenario) -> Result<String, ShareError> {
-    let target = serde_json::to_value(scenario)
-        .map_err(|e| err(format!("cannot serialise the scenario: {e}")))?;
+    let target = serde_json::to_value(scenario).map_err(|e| err(format!("cannot serialise the scenario: {e}")))?;
     let mut best: Option<String> = None;
     for preset in presets::all() {
         let base = serde_json::to_value(preset.scenario()).map_err(|e| err(e.to_string()))?;
@@ -73,14 +72,7 @@ pub fn decode(fragment: &str) -> Result<Scenario, ShareError> {
     let scenario = decode_unvalidated(fragment)?;
     let problems = scenario.validate();
     if let Some(first) = problems.first() {
-        return Err(err(format!(
-            "the link holds an invalid scenario: {first}{}",
-            if problems.len() > 1 {
-                format!(" (and {} more)", problems.len() - 1)
-            } else {
-                String::new()
-            }
-        )));
+        return Err(err(format!("the link holds an invalid scenario: {first}{}", if problems.len() > 1 { format!(" (and {} more)", problems.len() - 1) } else { String::new() })));
     }
     Ok(scenario)
 }
@@ -92,15 +84,9 @@ pub fn decode_unvalidated(fragment: &str) -> Result<Scenario, ShareError> {
     let fragment = fragment.trim();
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
     if fragment.len() > MAX_FRAGMENT_LEN {
-        return Err(err(format!(
-            "the link is {} kB long; links over {} kB are not opened",
-            fragment.len() / 1024,
-            MAX_FRAGMENT_LEN / 1024
-        )));
+        return Err(err(format!("the link is {} kB long; links over {} kB are not opened", fragment.len() / 1024, MAX_FRAGMENT_LEN / 1024)));
     }
-    let rest = fragment
-        .strip_prefix('s')
-        .ok_or_else(|| err("this is not a crossvib scenario link (it should start with s2.)"))?;
+    let rest = fragment.strip_prefix('s').ok_or_else(|| err("this is not a crossvib scenario link (it should start with s2.)"))?;
     // The version first: it says how the rest is checked (a newer format may check itself differently).
     let version: u32 = rest
         .split('.')
@@ -120,12 +106,8 @@ pub fn decode_unvalidated(fragment: &str) -> Result<Scenario, ShareError> {
         let (body, check) = fragment
             .rsplit_once('.')
             .filter(|(_, c)| c.len() == 8)
-            .ok_or_else(|| {
-                err("the link is damaged: its check code is missing (was it cut short?)")
-            })?;
-        if u32::from_str_radix(check, 16).ok() != Some(crc32(body.as_bytes()))
-            || check.chars().any(|c| c.is_ascii_uppercase())
-        {
+            .ok_or_else(|| err("the link is damaged: its check code is missing (was it cut short?)"))?;
+        if u32::from_str_radix(check, 16).ok() != Some(crc32(body.as_bytes())) || check.chars().any(|c| c.is_ascii_uppercase()) {
             return Err(err("the link is damaged: its check code does not match its contents (a character was changed or lost)"));
         }
         &body[1..]
@@ -133,17 +115,11 @@ pub fn decode_unvalidated(fragment: &str) -> Result<Scenario, ShareError> {
         rest
     };
     let mut parts = rest.splitn(3, '.').skip(1);
-    let preset_id = parts
-        .next()
-        .filter(|p| !p.is_empty())
-        .ok_or_else(|| err("the link names no preset"))?;
-    let preset = presets::find(preset_id)
-        .ok_or_else(|| err(format!("the link names an unknown preset \"{preset_id}\"")))?;
+    let preset_id = parts.next().filter(|p| !p.is_empty()).ok_or_else(|| err("the link names no preset"))?;
+    let preset = presets::find(preset_id).ok_or_else(|| err(format!("the link names an unknown preset \"{preset_id}\"")))?;
     let mut value = serde_json::to_value(preset.scenario()).map_err(|e| err(e.to_string()))?;
     if let Some(payload) = parts.next() {
-        let packed = B64.decode(payload).map_err(|_| {
-            err("the link is damaged: its data is not valid base64url (was it cut short?)")
-        })?;
+        let packed = B64.decode(payload).map_err(|_| err("the link is damaged: its data is not valid base64url (was it cut short?)"))?;
         let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_INFLATED_LEN).map_err(|e| {
             if e.status == miniz_oxide::inflate::TINFLStatus::HasMoreOutput {
                 err(format!("the link's data is too large: it inflates to more than {} MB, far more than any scenario", MAX_INFLATED_LEN >> 20))
@@ -151,12 +127,7 @@ pub fn decode_unvalidated(fragment: &str) -> Result<Scenario, ShareError> {
                 err("the link is damaged: its data does not decompress (was it cut short?)")
             }
         })?;
-        let patch: Value = serde_json::from_slice(&json).map_err(|e| {
-            err(format!(
-                "the link is damaged: {}",
-                crate::error::without_position(&e.to_string())
-            ))
-        })?;
+        let patch: Value = serde_json::from_slice(&json).map_err(|e| err(format!("the link is damaged: {}", crate::error::without_position(&e.to_string()))))?;
         let patch = migrate(version, patch)?;
         if !patch.is_object() {
             return Err(err("the link is damaged: its data is not a set of changes"));
@@ -189,9 +160,7 @@ fn diff(base: &Value, target: &Value) -> Option<Value> {
         return None;
     }
     match (base, target) {
-        (Value::Object(b), Value::Object(t))
-            if b.len() == t.len() && b.keys().all(|k| t.contains_key(k)) =>
-        {
+        (Value::Object(b), Value::Object(t)) if b.len() == t.len() && b.keys().all(|k| t.contains_key(k)) => {
             let mut out = Map::new();
             for (k, tv) in t {
                 if let Some(d) = b.get(k).and_then(|bv| diff(bv, tv)) {
@@ -236,32 +205,16 @@ mod tests {
     fn preset_links_name_the_preset() {
         for p in presets::all() {
             let body = format!("s2.{}", p.id);
-            assert_eq!(
-                encode(&p.scenario()).unwrap(),
-                format!("{body}.{:08x}", crc32(body.as_bytes()))
-            );
+            assert_eq!(encode(&p.scenario()).unwrap(), format!("{body}.{:08x}", crc32(body.as_bytes())));
         }
     }
 
     #[test]
     fn edited_scenarios_round_trip_exactly() {
-        let mut s = Scenario {
-            speed: 31.123456789012345,
-            ..Scenario::default()
-        };
+        let mut s = Scenario { speed: 31.123456789012345, ..Scenario::default() };
         s.receiver.distance = 24.0;
-        s.soil.insert(
-            1,
-            SoilLayer {
-                thickness: Some(2.5),
-                ..SoilLayer::seed_top_layer()
-            },
-        );
-        s.wheel.profile = WheelProfile::HollowWorn {
-            depth: 0.0013,
-            width: 0.055,
-            centre: 0.001,
-        };
+        s.soil.insert(1, SoilLayer { thickness: Some(2.5), ..SoilLayer::seed_top_layer() });
+        s.wheel.profile = WheelProfile::HollowWorn { depth: 0.0013, width: 0.055, centre: 0.001 };
         let link = encode(&s).unwrap();
         let back = decode(&format!("#{link}")).unwrap();
         assert_eq!(back, s);
@@ -281,11 +234,7 @@ mod tests {
     #[test]
     fn bad_links_are_rejected_with_a_reason() {
         let good = {
-            encode(&Scenario {
-                speed: 30.0,
-                ..Scenario::default()
-            })
-            .unwrap()
+            encode(&Scenario { speed: 30.0, ..Scenario::default() }).unwrap()
         };
         let cases = [
             ("", "not a crossvib"),
@@ -355,17 +304,11 @@ mod tests {
     /// when a corrupted character is not part of what is read, gives the same scenario).
     #[test]
     fn every_single_character_corruption_of_a_link_is_refused() {
-        let mut s = Scenario {
-            speed: 30.0,
-            ..Scenario::default()
-        };
+        let mut s = Scenario { speed: 30.0, ..Scenario::default() };
         s.soil[0].dilatational_wave_speed = 420.5;
         s.receiver.distance = 24.0;
         let link = encode(&s).unwrap();
-        let alphabet: Vec<char> =
-            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_."
-                .chars()
-                .collect();
+        let alphabet: Vec<char> = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.".chars().collect();
         let chars: Vec<char> = link.chars().collect();
         let mut tried = 0;
         let mut rng = 0x9E37_79B9_7F4A_7C15u64;
@@ -373,10 +316,7 @@ mod tests {
             rng ^= rng << 13;
             rng ^= rng >> 7;
             rng ^= rng << 17;
-            let (i, c) = (
-                (rng % chars.len() as u64) as usize,
-                alphabet[((rng >> 32) % alphabet.len() as u64) as usize],
-            );
+            let (i, c) = ((rng % chars.len() as u64) as usize, alphabet[((rng >> 32) % alphabet.len() as u64) as usize]);
             if chars[i] == c {
                 continue;
             }
@@ -391,6 +331,5 @@ mod tests {
         }
     }
 
-    const STORED_V1_LINK: &str =
-        "s1.reference.q1YqSk1OzSxLLVKyqlZKySwuScxLTlWyMjLQM6jVUSouSE1NAfLM9cyRgUUtAA";
+    const STORED_V1_LINK: &str = "s1.reference.q1YqSk1OzSxLLVKyqlZKySwuScxLTlWyMjLQM6jVUSouSE1NAfLM9cyRgUUtAA";
 }

@@ -20,13 +20,7 @@ pub struct SoilLayer {
 
 impl Default for SoilLayer {
     fn default() -> Self {
-        Self {
-            thickness: None,
-            dilatational_wave_speed: 1350.0,
-            shear_wave_speed: 660.0,
-            density: 2000.0,
-            loss_factor: 0.1,
-        }
+        Self { thickness: None, dilatational_wave_speed: 1350.0, shear_wave_speed: 660.0, density: 2000.0, loss_factor: 0.1 }
     }
 }
 
@@ -70,13 +64,7 @@ impl SoilLayer {
 
     /// The seed's soft surface layer: 1 m, Cs 190 m/s, Cp 420 m/s (density assumed, the seed omits it).
     pub fn seed_top_layer() -> Self {
-        Self {
-            thickness: Some(1.0),
-            dilatational_wave_speed: 420.0,
-            shear_wave_speed: 190.0,
-            density: 1800.0,
-            loss_factor: 0.1,
-        }
+        Self { thickness: Some(1.0), dilatational_wave_speed: 420.0, shear_wave_speed: 190.0, density: 1800.0, loss_factor: 0.1 }
     }
 
     /// The seed's stiffer substratum: Cs 660 m/s, Cp 1350 m/s (density assumed).
@@ -91,35 +79,22 @@ pub(crate) fn validate(path: &str, layers: &[SoilLayer], base: SoilBase, issues:
         return;
     }
     if layers.len() > 20 {
-        issues.push(
-            path,
-            format!("has {} layers; at most 20 are accepted", layers.len()),
-        );
+        issues.push(path, format!("has {} layers; at most 20 are accepted", layers.len()));
         return;
     }
     let last = layers.len() - 1;
     for (i, l) in layers.iter().enumerate() {
         let p = |f: &str| format!("{path}[{i}].{f}");
         match (l.thickness, i == last && base == SoilBase::Halfspace) {
-            (Some(_), true) => issues.push(
-                p("thickness"),
-                "must be null: the last layer is the halfspace",
-            ),
-            (None, false) => issues.push(
-                p("thickness"),
-                "must be given for every layer above the halfspace",
-            ),
+            (Some(_), true) => issues.push(p("thickness"), "must be null: the last layer is the halfspace"),
+            (None, false) => issues.push(p("thickness"), "must be given for every layer above the halfspace"),
             (Some(h), false) => super::bounds::check(issues, &p("thickness"), h),
             (None, true) => {}
         }
         super::bounds::check(issues, &p("density"), l.density);
         super::bounds::check(issues, &p("loss_factor"), l.loss_factor);
         super::bounds::check(issues, &p("shear_wave_speed"), l.shear_wave_speed);
-        super::bounds::check(
-            issues,
-            &p("dilatational_wave_speed"),
-            l.dilatational_wave_speed,
-        );
+        super::bounds::check(issues, &p("dilatational_wave_speed"), l.dilatational_wave_speed);
         if l.shear_wave_speed.is_finite()
             && l.dilatational_wave_speed.is_finite()
             && l.shear_wave_speed >= l.dilatational_wave_speed / 2f64.sqrt()
@@ -141,11 +116,7 @@ mod tests {
 
     #[test]
     fn poisson_ratio_from_wave_speeds() {
-        let l = SoilLayer {
-            dilatational_wave_speed: 3f64.sqrt() * 100.0,
-            shear_wave_speed: 100.0,
-            ..SoilLayer::default()
-        };
+        let l = SoilLayer { dilatational_wave_speed: 3f64.sqrt() * 100.0, shear_wave_speed: 100.0, ..SoilLayer::default() };
         assert!((l.poisson_ratio() - 0.25).abs() < 1e-12);
     }
 }

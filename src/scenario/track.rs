@@ -177,10 +177,7 @@ impl Track {
             ("ballast_damping", v.ballast_damping),
             ("ballast_lateral_stiffness", v.ballast_lateral_stiffness),
             ("ballast_lateral_damping", v.ballast_lateral_damping),
-            (
-                "ballast_rotational_stiffness",
-                v.ballast_rotational_stiffness,
-            ),
+            ("ballast_rotational_stiffness", v.ballast_rotational_stiffness),
             ("ballast_rotational_damping", v.ballast_rotational_damping),
         ] {
             super::bounds::check(issues, &p(name), value);
@@ -203,11 +200,7 @@ impl Track {
         if let Some(k) = m.ballast_roll_stiffness {
             super::bounds::check(issues, &p("ballast_roll_stiffness"), k);
         }
-        super::bounds::check(
-            issues,
-            &p("ground_interaction_width"),
-            m.ground_interaction_width,
-        );
+        super::bounds::check(issues, &p("ground_interaction_width"), m.ground_interaction_width);
         super::bounds::check(issues, &p("rail_semi_spacing"), m.rail_semi_spacing);
         self.measures.validate(&format!("{path}.measures"), issues);
     }

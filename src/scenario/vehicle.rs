@@ -80,8 +80,7 @@ impl Vehicle {
     /// Static load of one wheel on the rail [N]: a quarter of the car body, half a bogie and a wheelset,
     /// shared by two wheels.
     pub fn static_wheel_load(&self) -> f64 {
-        crate::GRAVITY * (self.car_body_mass / 4.0 + self.bogie_mass / 2.0 + self.wheelset_mass)
-            / 2.0
+        crate::GRAVITY * (self.car_body_mass / 4.0 + self.bogie_mass / 2.0 + self.wheelset_mass) / 2.0
     }
 
     /// Length of one vehicle over its body [m].
@@ -131,10 +130,7 @@ impl Vehicle {
             && self.bogie_semi_wheelbase.is_finite()
             && self.bogie_semi_spacing <= self.bogie_semi_wheelbase
         {
-            issues.push(
-                p("bogie_semi_spacing"),
-                "must exceed bogie_semi_wheelbase, or the bogies overlap",
-            );
+            issues.push(p("bogie_semi_spacing"), "must exceed bogie_semi_wheelbase, or the bogies overlap");
         }
         super::bounds::check_count(issues, &p("vehicles"), self.vehicles);
     }
@@ -152,10 +148,7 @@ mod tests {
 
     #[test]
     fn axle_offsets_follow_the_benchmark_layout() {
-        let v = Vehicle {
-            vehicles: 2,
-            ..Vehicle::default()
-        };
+        let v = Vehicle { vehicles: 2, ..Vehicle::default() };
         let a = v.axle_offsets();
         assert_eq!(a.len(), 8);
         let expect = [0.0, 2.56, 19.0, 21.56, 25.0, 27.56, 44.0, 46.56];

@@ -14,10 +14,7 @@ pub struct Wheel {
 
 impl Default for Wheel {
     fn default() -> Self {
-        Self {
-            profile: WheelProfile::S1002,
-            lateral_offset: 0.0,
-        }
+        Self { profile: WheelProfile::S1002, lateral_offset: 0.0 }
     }
 }
 
@@ -45,26 +42,16 @@ pub enum WheelProfile {
 
 impl Wheel {
     pub(crate) fn validate(&self, path: &str, issues: &mut Issues) {
-        super::bounds::check(
-            issues,
-            &format!("{path}.lateral_offset"),
-            self.lateral_offset,
-        );
+        super::bounds::check(issues, &format!("{path}.lateral_offset"), self.lateral_offset);
         let pp = format!("{path}.profile");
         match &self.profile {
             WheelProfile::S1002 => {}
-            WheelProfile::HollowWorn {
-                depth,
-                width,
-                centre,
-            } => {
+            WheelProfile::HollowWorn { depth, width, centre } => {
                 super::bounds::check(issues, &format!("{pp}.depth"), *depth);
                 super::bounds::check(issues, &format!("{pp}.width"), *width);
                 super::bounds::check(issues, &format!("{pp}.centre"), *centre);
             }
-            WheelProfile::Measured { points } => {
-                validate_points(&format!("{pp}.points"), points, issues)
-            }
+            WheelProfile::Measured { points } => validate_points(&format!("{pp}.points"), points, issues),
         }
     }
 }
@@ -72,17 +59,11 @@ impl Wheel {
 /// A profile given as points must be a function of its lateral coordinate.
 pub(crate) fn validate_points(path: &str, points: &[[f64; 2]], issues: &mut Issues) {
     if points.len() < 3 {
-        issues.push(
-            path,
-            format!("needs at least 3 points (got {})", points.len()),
-        );
+        issues.push(path, format!("needs at least 3 points (got {})", points.len()));
         return;
     }
     if points.len() > 20_000 {
-        issues.push(
-            path,
-            format!("has {} points; at most 20000 are accepted", points.len()),
-        );
+        issues.push(path, format!("has {} points; at most 20000 are accepted", points.len()));
         return;
     }
     for (i, p) in points.iter().enumerate() {
@@ -91,10 +72,7 @@ pub(crate) fn validate_points(path: &str, points: &[[f64; 2]], issues: &mut Issu
             return;
         }
         if p[0].abs() > 1.0 || p[1].abs() > 1.0 {
-            issues.push(
-                format!("{path}[{i}]"),
-                "lies more than 1 m from the origin: are the units metres?",
-            );
+            issues.push(format!("{path}[{i}]"), "lies more than 1 m from the origin: are the units metres?");
             return;
         }
     }

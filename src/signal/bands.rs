@@ -26,13 +26,7 @@ impl Band {
         let centre = 10f64.powf(f64::from(index) / 10.0);
         let half = 10f64.powf(1.0 / 20.0);
         let nominal = NOMINAL[index.rem_euclid(10) as usize] * 10f64.powi(index.div_euclid(10));
-        Self {
-            index,
-            centre,
-            lower: centre / half,
-            upper: centre * half,
-            nominal,
-        }
+        Self { index, centre, lower: centre / half, upper: centre * half, nominal }
     }
 
     /// The band whose edges contain `value` (> 0).
@@ -48,11 +42,7 @@ impl Band {
 
 /// Formats a nominal band value compactly (no trailing zeros; k above 1000).
 pub fn format_nominal(v: f64) -> String {
-    let (v, suffix) = if v >= 1000.0 {
-        (v / 1000.0, "k")
-    } else {
-        (v, "")
-    };
+    let (v, suffix) = if v >= 1000.0 { (v / 1000.0, "k") } else { (v, "") };
     let mut s = format!("{v:.3}");
     while s.ends_with('0') {
         s.pop();
@@ -93,10 +83,7 @@ mod tests {
 
     #[test]
     fn wavelength_bands_use_the_same_series() {
-        let labels: Vec<String> = third_octave_bands(0.25, 0.8)
-            .iter()
-            .map(Band::label)
-            .collect();
+        let labels: Vec<String> = third_octave_bands(0.25, 0.8).iter().map(Band::label).collect();
         assert_eq!(labels, ["0.25", "0.315", "0.4", "0.5", "0.63", "0.8"]);
         assert_eq!(Band::containing(0.17).label(), "0.16");
     }

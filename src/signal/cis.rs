@@ -48,8 +48,7 @@ pub fn cis(theta: f64) -> Complex64 {
     let r = (theta - n * PIO2_1) - n * PIO2_1T;
     let z = r * r;
     let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
-    let cos = 1.0 - 0.5 * z
-        + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    let cos = 1.0 - 0.5 * z + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
     match (n as i64) & 3 {
         0 => Complex64::new(cos, sin),
         1 => Complex64::new(-sin, cos),
@@ -95,10 +94,7 @@ mod tests {
             let t = k as f64 * std::f64::consts::FRAC_PI_2;
             let z = cis(t);
             let (s, c) = t.sin_cos();
-            assert!(
-                (z.re - c).abs() < 1e-16 && (z.im - s).abs() < 1e-16,
-                "{k}: {z} vs ({c}, {s})"
-            );
+            assert!((z.re - c).abs() < 1e-16 && (z.im - s).abs() < 1e-16, "{k}: {z} vs ({c}, {s})");
         }
         // Beyond the medium range and for non-finite θ: libm's values.
         let (s, c) = 1e7f64.sin_cos();

@@ -54,11 +54,7 @@ fn transform(buf: &mut [Complex64], forward: bool) {
     }
     PLANNER.with(|p| {
         let (planner, scratch) = &mut *p.borrow_mut();
-        let direction = if forward {
-            rustfft::FftDirection::Forward
-        } else {
-            rustfft::FftDirection::Inverse
-        };
+        let direction = if forward { rustfft::FftDirection::Forward } else { rustfft::FftDirection::Inverse };
         // `planner()` is never None for f64 (the SIMD planner refuses only other float types); the
         // direct sum stands in rather than a panic or the generic planner (which would link the
         // scalar butterflies again).
@@ -103,10 +99,7 @@ pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
         n += 1;
     }
     if x.is_empty() || !(dt > 0.0) || !dt.is_finite() {
-        return Spectrum {
-            df: 0.0,
-            values: Vec::new(),
-        };
+        return Spectrum { df: 0.0, values: Vec::new() };
     }
     let values = with_work(n, |buf| {
         for (z, &v) in buf.iter_mut().zip(x) {
@@ -115,10 +108,7 @@ pub fn spectrum(x: &[f64], dt: f64, min_len: usize) -> Spectrum {
         transform(buf, true);
         buf[..n / 2 + 1].iter().map(|v| v * dt).collect()
     });
-    Spectrum {
-        df: 1.0 / (n as f64 * dt),
-        values,
-    }
+    Spectrum { df: 1.0 / (n as f64 * dt), values }
 }
 
 /// The real signal of length `n` whose one-sided spectrum is `s` (the inverse of [`spectrum`] for
@@ -189,12 +179,7 @@ mod tests {
             let direct: Complex64 = x
                 .iter()
                 .enumerate()
-                .map(|(n, &v)| {
-                    v * Complex64::from_polar(
-                        1.0,
-                        -2.0 * std::f64::consts::PI * (k * n) as f64 / 64.0,
-                    )
-                })
+                .map(|(n, &v)| v * Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * n) as f64 / 64.0))
                 .sum::<Complex64>()
                 * dt;
             assert!((s.values[k] - direct).norm() < 1e-10, "{k}");
@@ -221,9 +206,7 @@ mod tests {
 
     #[test]
     fn inverse_recovers_the_signal() {
-        let x: Vec<f64> = (0..100)
-            .map(|i| (i as f64 * 0.3).sin() + 0.1 * i as f64)
-            .collect();
+        let x: Vec<f64> = (0..100).map(|i| (i as f64 * 0.3).sin() + 0.1 * i as f64).collect();
         let s = spectrum(&x, 0.002, 128);
         let back = inverse(&s, 128);
         for i in 0..100 {

@@ -19,9 +19,7 @@ pub fn band_energy(s: &Spectrum, band: &Band) -> f64 {
 
 /// 2 ∫ |X|² df over [lo, hi] for a uniform one-sided spectrum (see [`band_energy`]).
 pub fn interval_energy(s: &Spectrum, lo: f64, hi: f64) -> f64 {
-    2.0 * interval_bins(s.values.len(), s.df, lo, hi)
-        .map(|(k, w)| s.values[k].norm_sqr() * w)
-        .sum::<f64>()
+    2.0 * interval_bins(s.values.len(), s.df, lo, hi).map(|(k, w)| s.values[k].norm_sqr() * w).sum::<f64>()
 }
 
 /// The bins k of a uniform one-sided spectrum of `n` bins spaced `df` [Hz] that [lo, hi] covers,
@@ -30,14 +28,7 @@ pub fn interval_energy(s: &Spectrum, lo: f64, hi: f64) -> f64 {
 pub fn interval_bins(n: usize, df: f64, lo: f64, hi: f64) -> impl Iterator<Item = (usize, f64)> {
     let ok = n > 0 && df > 0.0 && hi > lo;
     let f_max = n.saturating_sub(1) as f64 * df;
-    let (mut k_lo, mut k_hi) = if ok {
-        (
-            ((lo / df - 0.5).floor().max(0.0)) as usize,
-            (((hi / df) + 0.5).ceil() as usize).min(n - 1),
-        )
-    } else {
-        (1, 0)
-    };
+    let (mut k_lo, mut k_hi) = if ok { (((lo / df - 0.5).floor().max(0.0)) as usize, (((hi / df) + 0.5).ceil() as usize).min(n - 1)) } else { (1, 0) };
     let width = move |k: usize| {
         let fk = k as f64 * df;
         (fk + 0.5 * df).min(f_max).min(hi) - (fk - 0.5 * df).max(0.0).max(lo)
@@ -62,7 +53,9 @@ pub fn band_energy_sampled(f: &[f64], y: &[f64], band: &Band) -> f64 {
         return 0.0;
     }
     let (lo, hi) = (band.lower, band.upper);
-    let at = |i: usize, x: f64| lerp(y[i], y[i + 1], fraction(f, i, x));
+    let at = |i: usize, x: f64| {
+        lerp(y[i], y[i + 1], fraction(f, i, x))
+    };
     let mut e = 0.0;
     for i in 0..n - 1 {
         let (a, b) = (f[i].max(lo), f[i + 1].min(hi));
@@ -80,11 +73,7 @@ pub fn level_db(energy: f64, averaging_time: f64, reference: f64) -> f64 {
 
 /// The energy sum of levels: 10 log10 Σ 10^(L/10) [dB].
 pub fn energy_sum_db(levels: &[f64]) -> f64 {
-    10.0 * levels
-        .iter()
-        .map(|l| 10f64.powf(l / 10.0))
-        .sum::<f64>()
-        .log10()
+    10.0 * levels.iter().map(|l| 10f64.powf(l / 10.0)).sum::<f64>().log10()
 }
 
 #[cfg(test)]
@@ -112,26 +101,16 @@ mod tests {
                     (w > 0.0).then_some((k, w))
                 })
                 .collect();
-            assert_eq!(
-                interval_bins(n, df, lo, hi).collect::<Vec<_>>(),
-                all,
-                "n {n}, df {df}, [{lo}, {hi}]"
-            );
+            assert_eq!(interval_bins(n, df, lo, hi).collect::<Vec<_>>(), all, "n {n}, df {df}, [{lo}, {hi}]");
         }
     }
 
     #[test]
     fn white_noise_rises_1_db_per_band() {
         // A flat |X|² gives band energy ∝ bandwidth ∝ centre: +1 dB per one-third octave.
-        let s = Spectrum {
-            df: 0.01,
-            values: vec![num_complex::Complex64::new(1.0, 0.0); 40_001],
-        };
+        let s = Spectrum { df: 0.01, values: vec![num_complex::Complex64::new(1.0, 0.0); 40_001] };
         let bands = third_octave_bands(4.0, 250.0);
-        let l: Vec<f64> = bands
-            .iter()
-            .map(|b| level_db(band_energy(&s, b), 1.0, 1.0))
-            .collect();
+        let l: Vec<f64> = bands.iter().map(|b| level_db(band_energy(&s, b), 1.0, 1.0)).collect();
         for w in l.windows(2) {
             assert!((w[1] - w[0] - 1.0).abs() < 1e-3, "{w:?}");
         }
@@ -139,12 +118,7 @@ mod tests {
 
     #[test]
     fn sampled_integration_agrees_with_uniform() {
-        let s = Spectrum {
-            df: 0.5,
-            values: (0..1001)
-                .map(|k| num_complex::Complex64::new((k as f64 * 0.01).cos(), 0.0))
-                .collect(),
-        };
+        let s = Spectrum { df: 0.5, values: (0..1001).map(|k| num_complex::Complex64::new((k as f64 * 0.01).cos(), 0.0)).collect() };
         let f = s.frequencies();
         let y: Vec<f64> = s.values.iter().map(|v| v.norm_sqr()).collect();
         for b in third_octave_bands(10.0, 250.0) {

@@ -9,6 +9,4 @@ pub mod levels;
 pub use bands::{third_octave_bands, Band};
 pub use cis::cis;
 pub use fft::{spectrum, Spectrum};
-pub use levels::{
-    band_energy, band_energy_sampled, energy_sum_db, level_db, FORCE_REFERENCE, ROUGHNESS_REFERENCE,
-};
+pub use levels::{band_energy, band_energy_sampled, energy_sum_db, level_db, FORCE_REFERENCE, ROUGHNESS_REFERENCE};

@@ -54,10 +54,7 @@ pub fn parts(rest: Option<&str>) -> Result<(Option<&str>, Option<&str>), String>
             _ => return Err("the link has a part after the scenario that this crossvib does not know (it starts with neither u nor m)".into()),
         };
         if slot.replace(part).is_some() {
-            return Err(format!(
-                "the link has two parts starting with {}",
-                &part[..1]
-            ));
+            return Err(format!("the link has two parts starting with {}", &part[..1]));
         }
     }
     Ok((study, mitigation))
@@ -69,21 +66,14 @@ pub fn encode(link: &StudyLink) -> Result<String, String> {
 }
 
 /// `<tag><version>.<payload>.<check>` for `value` (the format in the module docs).
-pub(crate) fn encode_part<T: Serialize>(
-    tag: char,
-    version: u32,
-    value: &T,
-) -> Result<String, String> {
+pub(crate) fn encode_part<T: Serialize>(tag: char, version: u32, value: &T) -> Result<String, String> {
     let json = serde_json::to_vec(value).map_err(|e| format!("cannot serialise the study: {e}"))?;
     Ok(sealed(&format!("{tag}{version}"), &json))
 }
 
 /// `<head>.<base64url(deflate(bytes))>.<CRC-32 of what precedes the last dot>`: a link part.
 fn sealed(head: &str, bytes: &[u8]) -> String {
-    let body = format!(
-        "{head}.{}",
-        B64.encode(miniz_oxide::deflate::compress_to_vec(bytes, 9))
-    );
+    let body = format!("{head}.{}", B64.encode(miniz_oxide::deflate::compress_to_vec(bytes, 9)));
     format!("{body}.{:08x}", crc32(body.as_bytes()))
 }
 
@@ -96,80 +86,39 @@ pub fn decode(part: &str) -> Result<StudyLink, String> {
 
 /// The value of a part written by [`encode_part`], or why it cannot be opened (`what` names the
 /// part in the reason: "the link's {what} is damaged: …").
-pub(crate) fn decode_part<T: serde::de::DeserializeOwned>(
-    tag: char,
-    current: u32,
-    what: &str,
-    part: &str,
-) -> Result<T, String> {
+pub(crate) fn decode_part<T: serde::de::DeserializeOwned>(tag: char, current: u32, what: &str, part: &str) -> Result<T, String> {
     let damaged = |why: &str| format!("the link's {what} is damaged: {why}");
-    let rest = part
-        .strip_prefix(tag)
-        .ok_or_else(|| damaged(&format!("it does not start with {tag}{current}.")))?;
-    let version: u32 = rest
-        .split('.')
-        .next()
-        .and_then(|v| v.parse().ok())
-        .ok_or_else(|| damaged("it has no format version"))?;
+    let rest = part.strip_prefix(tag).ok_or_else(|| damaged(&format!("it does not start with {tag}{current}.")))?;
+    let version: u32 = rest.split('.').next().and_then(|v| v.parse().ok()).ok_or_else(|| damaged("it has no format version"))?;
     if version == 0 || version > current {
-        return Err(format!(
-            "the link's {what} has format {version}; this crossvib reads format {current}"
-        ));
+        return Err(format!("the link's {what} has format {version}; this crossvib reads format {current}"));
     }
-    let (body, check) = part
-        .rsplit_once('.')
-        .filter(|(_, c)| c.len() == 8)
-        .ok_or_else(|| damaged("its check code is missing (was it cut short?)"))?;
-    if u32::from_str_radix(check, 16).ok() != Some(crc32(body.as_bytes()))
-        || check.chars().any(|c| c.is_ascii_uppercase())
-    {
-        return Err(damaged(
-            "its check code does not match its contents (a character was changed or lost)",
-        ));
+    let (body, check) = part.rsplit_once('.').filter(|(_, c)| c.len() == 8).ok_or_else(|| damaged("its check code is missing (was it cut short?)"))?;
+    if u32::from_str_radix(check, 16).ok() != Some(crc32(body.as_bytes())) || check.chars().any(|c| c.is_ascii_uppercase()) {
+        return Err(damaged("its check code does not match its contents (a character was changed or lost)"));
     }
-    let payload = body
-        .split_once('.')
-        .map(|(_, p)| p)
-        .filter(|p| !p.is_empty())
-        .ok_or_else(|| damaged("it holds nothing"))?;
-    let packed = B64
-        .decode(payload)
-        .map_err(|_| damaged("its data is not valid base64url"))?;
-    let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_INFLATED_LEN)
-        .map_err(|e| {
-            if e.status == miniz_oxide::inflate::TINFLStatus::HasMoreOutput {
-                format!(
-                    "the link's {what} is too large: it inflates to more than {} kB",
-                    MAX_INFLATED_LEN >> 10
-                )
-            } else {
-                damaged("its data does not decompress")
-            }
-        })?;
-    serde_json::from_slice(&json)
-        .map_err(|e| damaged(&crate::error::without_position(&e.to_string())))
+    let payload = body.split_once('.').map(|(_, p)| p).filter(|p| !p.is_empty()).ok_or_else(|| damaged("it holds nothing"))?;
+    let packed = B64.decode(payload).map_err(|_| damaged("its data is not valid base64url"))?;
+    let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_INFLATED_LEN).map_err(|e| {
+        if e.status == miniz_oxide::inflate::TINFLStatus::HasMoreOutput {
+            format!("the link's {what} is too large: it inflates to more than {} kB", MAX_INFLATED_LEN >> 10)
+        } else {
+            damaged("its data does not decompress")
+        }
+    })?;
+    serde_json::from_slice(&json).map_err(|e| damaged(&crate::error::without_position(&e.to_string())))
 }
 
 /// What can be checked without a scenario: the budget, the number of inputs, each distribution
 /// and the compared preset (the panel checks the inputs' paths against the scenario).
 fn check_study(link: &StudyLink) -> Result<(), String> {
-    let bad = |what: String| {
-        Err(format!(
-            "the link's uncertainty study is not possible: {what}"
-        ))
-    };
+    let bad = |what: String| Err(format!("the link's uncertainty study is not possible: {what}"));
     let s = &link.study;
     if s.inputs.is_empty() || s.inputs.len() > MAX_INPUTS {
-        return bad(format!(
-            "it varies {} inputs (1 to {MAX_INPUTS} are possible)",
-            s.inputs.len()
-        ));
+        return bad(format!("it varies {} inputs (1 to {MAX_INPUTS} are possible)", s.inputs.len()));
     }
     if s.samples == 0 || s.samples > MAX_SAMPLES {
-        return bad(format!(
-            "samples: {} is outside 1..={MAX_SAMPLES}",
-            s.samples
-        ));
+        return bad(format!("samples: {} is outside 1..={MAX_SAMPLES}", s.samples));
     }
     for input in &s.inputs {
         if let Err(e) = input.distribution.check() {
@@ -231,21 +180,13 @@ mod tests {
 
     #[test]
     fn a_study_round_trips_exactly_after_the_scenario_part() {
-        let scenario = share::encode(&Scenario {
-            speed: 30.0,
-            ..Scenario::default()
-        })
-        .unwrap();
+        let scenario = share::encode(&Scenario { speed: 30.0, ..Scenario::default() }).unwrap();
         let fragment = format!("{scenario}{SEPARATOR}{}", encode(&link()).unwrap());
         let (s, u) = split(&fragment);
         assert_eq!(s, scenario);
         assert_eq!(share::decode(s).unwrap().speed, 30.0);
         assert_eq!(decode(u.unwrap()).unwrap(), link());
-        assert_eq!(
-            encode(&decode(u.unwrap()).unwrap()).unwrap(),
-            u.unwrap(),
-            "deterministic"
-        );
+        assert_eq!(encode(&decode(u.unwrap()).unwrap()).unwrap(), u.unwrap(), "deterministic");
         assert!(fragment.len() < 400, "{}", fragment.len());
     }
 
@@ -268,45 +209,14 @@ mod tests {
             ("u1.abc".to_string(), "missing"),
             (good[..good.len() - 3].to_string(), "missing"),
             (format!("{}A{}", &good[..10], &good[11..]), "does not match"),
-            (
-                good.to_uppercase().replacen("U1", "u1", 1),
-                "does not match",
-            ),
+            (good.to_uppercase().replacen("U1", "u1", 1), "does not match"),
             (body("{"), "damaged"),
-            (
-                body(r#"{"study":{"inputs":[],"samples":4,"seed":1,"method":"lhs"}}"#),
-                "varies 0 inputs",
-            ),
-            (
-                body(
-                    r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":2,"high":1}}],"samples":4,"seed":1,"method":"lhs"}}"#,
-                ),
-                "speed: uniform",
-            ),
-            (
-                body(
-                    r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":0,"seed":1,"method":"lhs"}}"#,
-                ),
-                "samples: 0",
-            ),
-            (
-                body(
-                    r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":4,"seed":1,"method":"lhs"},"compare":"nope"}"#,
-                ),
-                "unknown preset",
-            ),
-            (
-                body(
-                    r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":4,"seed":1,"method":"best"}}"#,
-                ),
-                "damaged",
-            ),
-            (
-                body(
-                    r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":4,"seed":1,"method":"lhs"},"extra":1}"#,
-                ),
-                "damaged",
-            ),
+            (body(r#"{"study":{"inputs":[],"samples":4,"seed":1,"method":"lhs"}}"#), "varies 0 inputs"),
+            (body(r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":2,"high":1}}],"samples":4,"seed":1,"method":"lhs"}}"#), "speed: uniform"),
+            (body(r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":0,"seed":1,"method":"lhs"}}"#), "samples: 0"),
+            (body(r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":4,"seed":1,"method":"lhs"},"compare":"nope"}"#), "unknown preset"),
+            (body(r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":4,"seed":1,"method":"best"}}"#), "damaged"),
+            (body(r#"{"study":{"inputs":[{"path":"speed","distribution":{"kind":"uniform","low":1,"high":2}}],"samples":4,"seed":1,"method":"lhs"},"extra":1}"#), "damaged"),
         ];
         for (part, why) in cases {
             let e = decode(&part).unwrap_err();

@@ -36,11 +36,7 @@ impl From<ChainError> for MapError {
 }
 
 /// The map of `request` on `scenario` as `crossvib map` writes it (JSON), and the map itself.
-pub fn report(
-    chain: &mut Chain,
-    scenario: &crate::scenario::Scenario,
-    request: &MapRequest,
-) -> Result<(serde_json::Value, VibrationMap), MapError> {
+pub fn report(chain: &mut Chain, scenario: &crate::scenario::Scenario, request: &MapRequest) -> Result<(serde_json::Value, VibrationMap), MapError> {
     let limit = request.limit_db.or(scenario.assessment.level_criterion_db);
     let default = MapGrid::default_for(scenario);
     let x = request.x_m.clone().unwrap_or_else(|| default.x_m.clone());
@@ -51,26 +47,14 @@ pub fn report(
         None => default.y_m.clone(),
     };
     let grid = MapGrid::with_receiver(x, y, scenario);
-    let (results, map) =
-        chain.run_map_metric(scenario, &grid, request.metric.as_deref(), &mut |_| {})?;
+    let (results, map) = chain.run_map_metric(scenario, &grid, request.metric.as_deref(), &mut |_| {})?;
     let band_grid = match request.band_hz {
-        Some(b) => Some(map.band_grid(b).ok_or_else(|| {
-            MapError::Band(format!(
-                "no one-third-octave band at {b} Hz in {:?}",
-                map.band_hz
-            ))
-        })?),
+        Some(b) => Some(map.band_grid(b).ok_or_else(|| MapError::Band(format!("no one-third-octave band at {b} Hz in {:?}", map.band_hz)))?),
         None => None,
     };
     let band_index = request.band_hz.and_then(|b| map.band_index(b));
-    let single = results
-        .ground
-        .as_ref()
-        .map(|g| crate::signal::energy_sum_db(&g.total_db));
-    let single_metric = map
-        .metric
-        .as_ref()
-        .and_then(|m| results.assessment.as_ref()?.value(&m.key));
+    let single = results.ground.as_ref().map(|g| crate::signal::energy_sum_db(&g.total_db));
+    let single_metric = map.metric.as_ref().and_then(|m| results.assessment.as_ref()?.value(&m.key));
     let (iy, ix) = map.receiver_index;
     let curves = map.distance_curves();
     let first_met: Vec<serde_json::Value> = match limit {
@@ -109,55 +93,20 @@ pub fn report(
 /// With `excitation.roughness`: the plain line, the crossing alone and the excess beside the
 /// combination (`levels_db`), their grids of the band asked for, the metrics' parts, and the single
 /// run's overall excess beside the map's at the receiver.
-fn plain_line_fields(
-    o: &mut serde_json::Map<String, serde_json::Value>,
-    pl: &crate::ground::map_plain_line::PlainLineMap,
-    band: Option<usize>,
-    results: &crate::results::Results,
-    (iy, ix): (usize, usize),
-) {
+fn plain_line_fields(o: &mut serde_json::Map<String, serde_json::Value>, pl: &crate::ground::map_plain_line::PlainLineMap, band: Option<usize>, results: &crate::results::Results, (iy, ix): (usize, usize)) {
     use serde_json::json;
-    let of_band = |g: &Vec<Vec<Vec<f64>>>| {
-        band.map(|b| {
-            g.iter()
-                .map(|r| r.iter().map(|p| p[b]).collect::<Vec<_>>())
-                .collect::<Vec<_>>()
-        })
-    };
-    o.insert(
-        "plain_line_levels_db".into(),
-        json!(pl.plain_line_levels_db),
-    );
-    o.insert(
-        "crossing_only_levels_db".into(),
-        json!(pl.crossing_only_levels_db),
-    );
+    let of_band = |g: &Vec<Vec<Vec<f64>>>| band.map(|b| g.iter().map(|r| r.iter().map(|p| p[b]).collect::<Vec<_>>()).collect::<Vec<_>>());
+    o.insert("plain_line_levels_db".into(), json!(pl.plain_line_levels_db));
+    o.insert("crossing_only_levels_db".into(), json!(pl.crossing_only_levels_db));
     o.insert("crossing_excess_db".into(), json!(pl.crossing_excess_db));
-    o.insert(
-        "fta_special_trackwork_db".into(),
-        json!(pl.fta_special_trackwork_db),
-    );
-    o.insert(
-        "plain_line_band_levels_db".into(),
-        json!(of_band(&pl.plain_line_band_levels_db)),
-    );
-    o.insert(
-        "crossing_only_band_levels_db".into(),
-        json!(of_band(&pl.crossing_only_band_levels_db)),
-    );
-    o.insert(
-        "crossing_excess_band_db".into(),
-        json!(of_band(&pl.crossing_excess_band_db)),
-    );
+    o.insert("fta_special_trackwork_db".into(), json!(pl.fta_special_trackwork_db));
+    o.insert("plain_line_band_levels_db".into(), json!(of_band(&pl.plain_line_band_levels_db)));
+    o.insert("crossing_only_band_levels_db".into(), json!(of_band(&pl.crossing_only_band_levels_db)));
+    o.insert("crossing_excess_band_db".into(), json!(of_band(&pl.crossing_excess_band_db)));
     o.insert("plain_line_metrics".into(), json!(pl.metrics));
-    let single = results.plain_line.as_ref().map(|p| {
-        crate::signal::energy_sum_db(&p.total_db) - crate::signal::energy_sum_db(&p.plain_line_db)
-    });
+    let single = results.plain_line.as_ref().map(|p| crate::signal::energy_sum_db(&p.total_db) - crate::signal::energy_sum_db(&p.plain_line_db));
     if let Some(r) = o.get_mut("receiver").and_then(|r| r.as_object_mut()) {
-        r.insert(
-            "map_crossing_excess_db".into(),
-            json!(pl.crossing_excess_db[iy][ix]),
-        );
+        r.insert("map_crossing_excess_db".into(), json!(pl.crossing_excess_db[iy][ix]));
         r.insert("single_run_crossing_excess_db".into(), json!(single));
     }
 }

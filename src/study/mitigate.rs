@@ -96,14 +96,7 @@ pub const PRESETS: [MeasurePreset; 8] = [
 
 impl MeasurePreset {
     pub fn measure(&self) -> Measure {
-        Measure {
-            name: self.key.to_string(),
-            edits: self
-                .edits
-                .iter()
-                .map(|(p, v)| (p.to_string(), v.to_string()))
-                .collect(),
-        }
+        Measure { name: self.key.to_string(), edits: self.edits.iter().map(|(p, v)| (p.to_string(), v.to_string())).collect() }
     }
 }
 
@@ -120,18 +113,12 @@ pub fn parse_measure(text: &str) -> Result<Measure, String> {
     }
     let mut edits = Vec::new();
     for part in text.split(',') {
-        let (path, value) = part.split_once('=').ok_or_else(|| {
-            format!(
-                "`{part}` is neither a preset ({}) nor path=value",
-                PRESETS.map(|p| p.key).join(", ")
-            )
-        })?;
+        let (path, value) = part
+            .split_once('=')
+            .ok_or_else(|| format!("`{part}` is neither a preset ({}) nor path=value", PRESETS.map(|p| p.key).join(", ")))?;
         edits.push((path.trim().to_string(), value.trim().to_string()));
     }
-    Ok(Measure {
-        name: text.to_string(),
-        edits,
-    })
+    Ok(Measure { name: text.to_string(), edits })
 }
 
 /// `fast` or `full` (see the module docs).
@@ -155,12 +142,7 @@ impl Measure {
         for (path, value) in &self.edits {
             set_creating(&mut root, path, value)?;
         }
-        let s = Scenario::parse_valid(&root.to_string()).map_err(|e| {
-            e.iter()
-                .map(ToString::to_string)
-                .collect::<Vec<_>>()
-                .join("; ")
-        })?;
+        let s = Scenario::parse_valid(&root.to_string()).map_err(|e| e.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))?;
         Ok(s)
     }
 }
@@ -171,9 +153,7 @@ fn set_creating(root: &mut serde_json::Value, path: &str, value: &str) -> Result
     use serde_json::{Map, Value};
     if path.trim().is_empty() || path.contains('[') {
         // Lists go through the scenario's own editor.
-        return Err(format!(
-            "{path}: a measure edits named fields (use a scenario file for list entries)"
-        ));
+        return Err(format!("{path}: a measure edits named fields (use a scenario file for list entries)"));
     }
     let mut at = root;
     let parts: Vec<&str> = path.split('.').collect();
@@ -181,13 +161,10 @@ fn set_creating(root: &mut serde_json::Value, path: &str, value: &str) -> Result
         if at.is_null() {
             *at = Value::Object(Map::new());
         }
-        let Value::Object(map) = at else {
-            return Err(format!("{path}: `{}` has no fields", parts[..i].join(".")));
-        };
+        let Value::Object(map) = at else { return Err(format!("{path}: `{}` has no fields", parts[..i].join("."))) };
         at = map.entry(name.to_string()).or_insert(Value::Null);
     }
-    let v: Value = serde_json::from_str(value.trim())
-        .unwrap_or_else(|_| Value::String(value.trim().to_string()));
+    let v: Value = serde_json::from_str(value.trim()).unwrap_or_else(|_| Value::String(value.trim().to_string()));
     if !(v.is_number() || v.is_boolean() || v.is_string()) {
         return Err(format!("{path}: `{value}` is not one value"));
     }
@@ -311,72 +288,26 @@ pub const PREMISE_TOLERANCE_DB: f64 = 1.5;
 pub const PREMISE_RANGE_DB: f64 = 20.0;
 
 /// Runs the baseline (or takes `baseline` already run) and every measure.
-pub fn run(
-    chain: &mut Chain,
-    base: &Scenario,
-    measures: &[Measure],
-    mode: Mode,
-    rank_by: &str,
-) -> Result<MitigationOutput, ChainError> {
+pub fn run(chain: &mut Chain, base: &Scenario, measures: &[Measure], mode: Mode, rank_by: &str) -> Result<MitigationOutput, ChainError> {
     let baseline = chain.run(base, &mut |_| {})?;
     run_against(chain, &baseline, measures, mode, rank_by)
 }
 
 /// [`run`] against a baseline's results (e.g. a pinned run).
-pub fn run_against(
-    chain: &mut Chain,
-    baseline: &Results,
-    measures: &[Measure],
-    mode: Mode,
-    rank_by: &str,
-) -> Result<MitigationOutput, ChainError> {
+pub fn run_against(chain: &mut Chain, baseline: &Results, measures: &[Measure], mode: Mode, rank_by: &str) -> Result<MitigationOutput, ChainError> {
     let base = &baseline.scenario;
-    let g = baseline
-        .ground
-        .as_ref()
-        .ok_or_else(|| ChainError::stage("mitigation", "the baseline has no ground levels"))?;
-    if rank_by != "overall_insertion_loss"
-        && !baseline
-            .assessment
-            .as_ref()
-            .is_some_and(|a| a.metrics.iter().any(|m| m.key == rank_by))
-    {
-        let known: Vec<String> = baseline
-            .assessment
-            .iter()
-            .flat_map(|a| a.metrics.iter().map(|m| m.key.clone()))
-            .collect();
-        return Err(ChainError::stage(
-            "mitigation",
-            format!(
-                "rank_by: `{rank_by}` is neither overall_insertion_loss nor a metric ({})",
-                known.join(", ")
-            ),
-        ));
+    let g = baseline.ground.as_ref().ok_or_else(|| ChainError::stage("mitigation", "the baseline has no ground levels"))?;
+    if rank_by != "overall_insertion_loss" && !baseline.assessment.as_ref().is_some_and(|a| a.metrics.iter().any(|m| m.key == rank_by)) {
+        let known: Vec<String> = baseline.assessment.iter().flat_map(|a| a.metrics.iter().map(|m| m.key.clone())).collect();
+        return Err(ChainError::stage("mitigation", format!("rank_by: `{rank_by}` is neither overall_insertion_loss nor a metric ({})", known.join(", "))));
     }
     let mut outcomes = Vec::with_capacity(measures.len());
     for m in measures {
-        let s = m
-            .apply(base)
-            .map_err(|e| ChainError::stage("mitigation", format!("measure `{}`: {e}", m.name)))?;
+        let s = m.apply(base).map_err(|e| ChainError::stage("mitigation", format!("measure `{}`: {e}", m.name)))?;
         let fast = mode == Mode::Fast && m.is_track_only();
-        let r = if fast {
-            chain.run_ground_from(&s, baseline)?
-        } else {
-            chain.run(&s, &mut |_| {})?
-        };
-        let premise = if fast {
-            premise_check(chain, baseline, &s, g)?
-        } else {
-            None
-        };
-        outcomes.push(outcome(
-            m,
-            if fast { Mode::Fast } else { Mode::Full },
-            baseline,
-            &r,
-            premise,
-        ));
+        let r = if fast { chain.run_ground_from(&s, baseline)? } else { chain.run(&s, &mut |_| {})? };
+        let premise = if fast { premise_check(chain, baseline, &s, g)? } else { None };
+        outcomes.push(outcome(m, if fast { Mode::Fast } else { Mode::Full }, baseline, &r, premise));
     }
     let ranking = rank(&outcomes, rank_by);
     Ok(MitigationOutput {
@@ -389,13 +320,7 @@ pub fn run_against(
     })
 }
 
-fn outcome(
-    m: &Measure,
-    mode: Mode,
-    baseline: &Results,
-    r: &Results,
-    premise: Option<PremiseCheck>,
-) -> MeasureOutcome {
+fn outcome(m: &Measure, mode: Mode, baseline: &Results, r: &Results, premise: Option<PremiseCheck>) -> MeasureOutcome {
     let (gb, gm) = (baseline.ground.as_ref(), r.ground.as_ref());
     let band_hz = gb.map(|g| g.band_hz.clone()).unwrap_or_default();
     let total_db = gm.map(|g| g.total_db.clone()).unwrap_or_default();
@@ -406,32 +331,17 @@ fn outcome(
     if let (Some(a), Some(b)) = (baseline.assessment.as_ref(), r.assessment.as_ref()) {
         for x in &a.metrics {
             if let Some(y) = b.metrics.iter().find(|y| y.key == x.key) {
-                metrics.push(MetricChange {
-                    key: x.key.clone(),
-                    name: x.name.clone(),
-                    unit: x.unit.clone(),
-                    before: x.value,
-                    after: y.value,
-                    change: y.value - x.value,
-                });
+                metrics.push(MetricChange { key: x.key.clone(), name: x.name.clone(), unit: x.unit.clone(), before: x.value, after: y.value, change: y.value - x.value });
             }
         }
         // The i-th criterion of a standard before against its i-th after (day, night, …).
         let nth = |list: &[crate::assessment::Criterion], i: usize| {
             let x = &list[i];
-            list[..i]
-                .iter()
-                .filter(|c| c.standard == x.standard)
-                .count()
+            list[..i].iter().filter(|c| c.standard == x.standard).count()
         };
         for (i, x) in a.criteria.iter().enumerate() {
             let k = nth(&a.criteria, i);
-            if let Some(y) = b
-                .criteria
-                .iter()
-                .filter(|y| y.standard == x.standard)
-                .nth(k)
-            {
+            if let Some(y) = b.criteria.iter().filter(|y| y.standard == x.standard).nth(k) {
                 criteria.push(CriterionChange {
                     standard: x.standard.clone(),
                     check: x.check.clone(),
@@ -454,15 +364,8 @@ fn outcome(
             }
         }
     }
-    let mut warnings: Vec<String> = r
-        .warnings
-        .iter()
-        .map(|w| format!("{}: {}", w.stage, w.message))
-        .collect();
-    if let Some(p) = premise
-        .as_ref()
-        .filter(|p| p.max_change_db.abs() > p.tolerance_db)
-    {
+    let mut warnings: Vec<String> = r.warnings.iter().map(|w| format!("{}: {}", w.stage, w.message)).collect();
+    if let Some(p) = premise.as_ref().filter(|p| p.max_change_db.abs() > p.tolerance_db) {
         let bands: Vec<String> = p
             .band_hz
             .iter()
@@ -478,104 +381,43 @@ fn outcome(
             Band::containing(p.max_change_band_hz).label()
         ));
     }
-    if m.edits
-        .iter()
-        .any(|(p, _)| p.starts_with("track.measures.floating_slab."))
-    {
+    if m.edits.iter().any(|(p, _)| p.starts_with("track.measures.floating_slab.")) {
         warnings.push(format!(
             "floating slab: stage 1's moving track (one sleeper on ballast per wheelset) cannot carry a continuous slab, so stages 1–2 keep the sleepers and the slab acts in stage 3 only: the fast mode is its only mode{}",
             if mode == Mode::Full { " (this full run reran stages 1–2 without it)" } else { "" }
         ));
     }
-    if m.edits
-        .iter()
-        .any(|(p, v)| p == "crossing.moveable_point" && v.trim() == "true")
-    {
+    if m.edits.iter().any(|(p, v)| p == "crossing.moveable_point" && v.trim() == "true") {
         warnings.push("moveable-point crossing: the model's only dynamic excitation is the crossing's geometry, which the continuous running surface removes; what remains is the quasi-static part, so this insertion loss is an upper bound (the plain line's rail and wheel roughness are not modelled)".into());
     }
-    MeasureOutcome {
-        name: m.name.clone(),
-        edits: m.edits.clone(),
-        mode,
-        band_hz,
-        total_db,
-        insertion_loss_db,
-        overall_insertion_loss_db,
-        metrics,
-        criteria,
-        premise,
-        warnings,
-    }
+    MeasureOutcome { name: m.name.clone(), edits: m.edits.clone(), mode, band_hz, total_db, insertion_loss_db, overall_insertion_loss_db, metrics, criteria, premise, warnings }
 }
 
 /// The premise checked: stages 1–2 rerun with the measure (no stage 3, a fraction of a run), the
 /// equivalent roughness u1 and the force per unit roughness F0 per ground band against the
 /// baseline's. None when the baseline's force is imported (measured on its own track: the premise
 /// cannot be checked) or lacks stage 2.
-fn premise_check(
-    chain: &mut Chain,
-    baseline: &Results,
-    s: &Scenario,
-    g: &crate::ground::GroundOutput,
-) -> Result<Option<PremiseCheck>, ChainError> {
-    let (Some(rb), Some(ub)) = (baseline.receptance.as_ref(), baseline.roughness.as_ref()) else {
-        return Ok(None);
-    };
+fn premise_check(chain: &mut Chain, baseline: &Results, s: &Scenario, g: &crate::ground::GroundOutput) -> Result<Option<PremiseCheck>, ChainError> {
+    let (Some(rb), Some(ub)) = (baseline.receptance.as_ref(), baseline.roughness.as_ref()) else { return Ok(None) };
     if s.imported_force.is_some() {
         return Ok(None);
     }
     let with = chain.run_to_roughness(s)?;
-    let (Some(rm), Some(um)) = (with.receptance.as_ref(), with.roughness.as_ref()) else {
-        return Ok(None);
-    };
+    let (Some(rm), Some(um)) = (with.receptance.as_ref(), with.roughness.as_ref()) else { return Ok(None) };
     let power = |f: &[f64], y: Vec<f64>, band: &Band| band_energy_sampled(f, &y, band);
-    let f0 = |r: &crate::roughness::ReceptanceOutput| {
-        r.unit_roughness_force_n_per_m
-            .iter()
-            .map(|p| p[0].norm_sqr())
-            .collect::<Vec<_>>()
-    };
+    let f0 = |r: &crate::roughness::ReceptanceOutput| r.unit_roughness_force_n_per_m.iter().map(|p| p[0].norm_sqr()).collect::<Vec<_>>();
     // |u1|² weighted by the measure's |F0,1|² = |F_N,1/u1|² on the same grid: the band power of the
     // contact force the fast mode drives stage 3 with (u1 of the baseline) and of the measure's own.
-    let weight: Vec<f64> = um
-        .force_spectrum_n_s
-        .iter()
-        .zip(&um.u1_m)
-        .map(|(f, u)| {
-            if u.norm_sqr() > 0.0 {
-                f.norm_sqr() / u.norm_sqr()
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let weight: Vec<f64> = um.force_spectrum_n_s.iter().zip(&um.u1_m).map(|(f, u)| if u.norm_sqr() > 0.0 { f.norm_sqr() / u.norm_sqr() } else { 0.0 }).collect();
     let same_grid = ub.f_hz == um.f_hz && weight.len() == um.f_hz.len();
-    let u1 = |r: &crate::roughness::RoughnessOutput| {
-        r.u1_m
-            .iter()
-            .enumerate()
-            .map(|(k, u)| u.norm_sqr() * if same_grid { weight[k] } else { 1.0 })
-            .collect::<Vec<_>>()
-    };
-    let ratio_db = |a: f64, b: f64| {
-        if a > 0.0 && b > 0.0 {
-            10.0 * (b / a).log10()
-        } else {
-            0.0
-        }
-    };
+    let u1 = |r: &crate::roughness::RoughnessOutput| r.u1_m.iter().enumerate().map(|(k, u)| u.norm_sqr() * if same_grid { weight[k] } else { 1.0 }).collect::<Vec<_>>();
+    let ratio_db = |a: f64, b: f64| if a > 0.0 && b > 0.0 { 10.0 * (b / a).log10() } else { 0.0 };
     let top = g.total_db.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let (mut rough, mut force, mut carries) = (Vec::new(), Vec::new(), Vec::new());
     for (&fc, &level) in g.band_hz.iter().zip(&g.total_db) {
         let band = Band::containing(fc);
-        rough.push(ratio_db(
-            power(&ub.f_hz, u1(ub), &band),
-            power(&um.f_hz, u1(um), &band),
-        ));
-        force.push(ratio_db(
-            power(&rb.f_hz, f0(rb), &band),
-            power(&rm.f_hz, f0(rm), &band),
-        ));
+        rough.push(ratio_db(power(&ub.f_hz, u1(ub), &band), power(&um.f_hz, u1(um), &band)));
+        force.push(ratio_db(power(&rb.f_hz, f0(rb), &band), power(&rm.f_hz, f0(rm), &band)));
         carries.push(level >= top - PREMISE_RANGE_DB);
     }
     let (i, max) = rough
@@ -600,29 +442,15 @@ fn rank(outcomes: &[MeasureOutcome], rank_by: &str) -> Vec<RankEntry> {
     let mut r: Vec<RankEntry> = outcomes
         .iter()
         .map(|o| match rank_by {
-            "overall_insertion_loss" => RankEntry {
-                name: o.name.clone(),
-                reduction: o.overall_insertion_loss_db,
-                unit: "dB".into(),
-            },
+            "overall_insertion_loss" => RankEntry { name: o.name.clone(), reduction: o.overall_insertion_loss_db, unit: "dB".into() },
             key => {
                 let m = o.metrics.iter().find(|m| m.key == key);
-                RankEntry {
-                    name: o.name.clone(),
-                    reduction: m.map_or(f64::NAN, |m| -m.change),
-                    unit: m.map_or(String::new(), |m| m.unit.clone()),
-                }
+                RankEntry { name: o.name.clone(), reduction: m.map_or(f64::NAN, |m| -m.change), unit: m.map_or(String::new(), |m| m.unit.clone()) }
             }
         })
         .collect();
     // NaN (the metric is missing for a measure) last.
-    r.sort_by(|a, b| {
-        b.reduction
-            .is_nan()
-            .cmp(&a.reduction.is_nan())
-            .reverse()
-            .then(b.reduction.total_cmp(&a.reduction))
-    });
+    r.sort_by(|a, b| b.reduction.is_nan().cmp(&a.reduction.is_nan()).reverse().then(b.reduction.total_cmp(&a.reduction)));
     r
 }
 
@@ -634,10 +462,7 @@ mod tests {
     fn every_preset_applies_to_the_default_scenario_and_text_parses() {
         let base = Scenario::default();
         for p in &PRESETS {
-            let s = p
-                .measure()
-                .apply(&base)
-                .unwrap_or_else(|e| panic!("{}: {e}", p.key));
+            let s = p.measure().apply(&base).unwrap_or_else(|e| panic!("{}: {e}", p.key));
             assert_ne!(s, base, "{}", p.key);
         }
         let m = parse_measure("track.measures.rail_pad.stiffness_n_per_m=8e7, track.measures.rail_pad.loss_factor=0.2").unwrap();
@@ -646,20 +471,9 @@ mod tests {
         assert_eq!(s.track.measures.rail_pad.unwrap().stiffness_n_per_m, 8e7);
         assert!(!parse_measure("speed_limit").unwrap().is_track_only());
         // A bad value is refused with its path; a half-given element names what is missing.
-        let e = parse_measure(
-            "track.measures.rail_pad.stiffness_n_per_m=1e3,track.measures.rail_pad.loss_factor=0.2",
-        )
-        .unwrap()
-        .apply(&base)
-        .unwrap_err();
-        assert!(
-            e.contains("track.measures.rail_pad.stiffness_n_per_m"),
-            "{e}"
-        );
-        assert!(parse_measure("track.measures.rail_pad.loss_factor=0.2")
-            .unwrap()
-            .apply(&base)
-            .is_err());
+        let e = parse_measure("track.measures.rail_pad.stiffness_n_per_m=1e3,track.measures.rail_pad.loss_factor=0.2").unwrap().apply(&base).unwrap_err();
+        assert!(e.contains("track.measures.rail_pad.stiffness_n_per_m"), "{e}");
+        assert!(parse_measure("track.measures.rail_pad.loss_factor=0.2").unwrap().apply(&base).is_err());
         assert!(parse_measure("nonsense").is_err());
     }
 
@@ -673,49 +487,18 @@ mod tests {
         let mut chain = Chain::default();
         let base = Scenario::default();
         let baseline = chain.run(&base, &mut |_| {}).unwrap();
-        let stiff = parse_measure(
-            "track.measures.rail_pad.stiffness_n_per_m=2e9,track.measures.rail_pad.loss_factor=0.1",
-        )
-        .unwrap();
+        let stiff = parse_measure("track.measures.rail_pad.stiffness_n_per_m=2e9,track.measures.rail_pad.loss_factor=0.1").unwrap();
         let measures = [preset("soft_rail_pads").unwrap().measure(), stiff];
-        let fast = run_against(
-            &mut chain,
-            &baseline,
-            &measures,
-            Mode::Fast,
-            "overall_insertion_loss",
-        )
-        .unwrap();
-        let full = run_against(
-            &mut chain,
-            &baseline,
-            &measures,
-            Mode::Full,
-            "overall_insertion_loss",
-        )
-        .unwrap();
-        let warned: Vec<bool> = fast
-            .measures
-            .iter()
-            .map(|m| m.warnings.iter().any(|w| w.starts_with("fast mode")))
-            .collect();
+        let fast = run_against(&mut chain, &baseline, &measures, Mode::Fast, "overall_insertion_loss").unwrap();
+        let full = run_against(&mut chain, &baseline, &measures, Mode::Full, "overall_insertion_loss").unwrap();
+        let warned: Vec<bool> = fast.measures.iter().map(|m| m.warnings.iter().any(|w| w.starts_with("fast mode"))).collect();
         assert_eq!(warned, [false, true]);
         for (a, b) in fast.measures.iter().zip(&full.measures) {
             let p = a.premise.as_ref().unwrap();
             assert!(b.premise.is_none());
-            for (i, d) in p
-                .roughness_change_db
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| p.carries_level[*i])
-            {
+            for (i, d) in p.roughness_change_db.iter().enumerate().filter(|(i, _)| p.carries_level[*i]) {
                 let err = a.insertion_loss_db[i] - b.insertion_loss_db[i];
-                assert!(
-                    (err - d).abs() < 1.0,
-                    "{} at {} Hz: fast − full {err:.2} dB, roughness change {d:.2} dB",
-                    a.name,
-                    p.band_hz[i]
-                );
+                assert!((err - d).abs() < 1.0, "{} at {} Hz: fast − full {err:.2} dB, roughness change {d:.2} dB", a.name, p.band_hz[i]);
             }
         }
     }
@@ -728,68 +511,21 @@ mod tests {
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn with_a_building_the_fast_mode_compares_indoors() {
         let mut chain = Chain::default();
-        for method in [
-            crate::scenario::BuildingMethod::Din45672_3,
-            crate::scenario::BuildingMethod::Physical,
-        ] {
+        for method in [crate::scenario::BuildingMethod::Din45672_3, crate::scenario::BuildingMethod::Physical] {
             let mut base = Scenario::default();
-            let mut b = crate::building::presets::BUILDING_PRESETS
-                .iter()
-                .find(|p| p.key == "apartment_block_concrete")
-                .map(|p| (p.building)())
-                .unwrap();
+            let mut b = crate::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)()).unwrap();
             b.method = method;
             base.receiver.building = Some(b);
             let baseline = chain.run(&base, &mut |_| {}).unwrap();
             let measures = [preset("soft_usp").unwrap().measure()];
-            let fast = run_against(
-                &mut chain,
-                &baseline,
-                &measures,
-                Mode::Fast,
-                "fta_lv_max_vdb",
-            )
-            .unwrap();
-            let full = run_against(
-                &mut chain,
-                &baseline,
-                &measures,
-                Mode::Full,
-                "fta_lv_max_vdb",
-            )
-            .unwrap();
-            let after = chain
-                .run_ground_from(&measures[0].apply(&base).unwrap(), &baseline)
-                .unwrap();
-            assert!(
-                after.building.is_some() && after.assessment_at.starts_with("indoors"),
-                "{method:?}: {}",
-                after.assessment_at
-            );
+            let fast = run_against(&mut chain, &baseline, &measures, Mode::Fast, "fta_lv_max_vdb").unwrap();
+            let full = run_against(&mut chain, &baseline, &measures, Mode::Full, "fta_lv_max_vdb").unwrap();
+            let after = chain.run_ground_from(&measures[0].apply(&base).unwrap(), &baseline).unwrap();
+            assert!(after.building.is_some() && after.assessment_at.starts_with("indoors"), "{method:?}: {}", after.assessment_at);
             for key in ["fta_lv_max_vdb", "din4150_kb_fmax"] {
-                let m = |o: &MitigationOutput| {
-                    o.measures[0]
-                        .metrics
-                        .iter()
-                        .find(|x| x.key == key)
-                        .map(|x| x.after)
-                        .unwrap()
-                };
-                let e = crate::assessment::metric_error_db(
-                    if key == "din4150_kb_fmax" {
-                        "mm/s"
-                    } else {
-                        "VdB"
-                    },
-                    m(&fast),
-                    m(&full),
-                );
-                assert!(
-                    e < PREMISE_TOLERANCE_DB,
-                    "{method:?} {key}: fast {} against full {} ({e} dB)",
-                    m(&fast),
-                    m(&full)
-                );
+                let m = |o: &MitigationOutput| o.measures[0].metrics.iter().find(|x| x.key == key).map(|x| x.after).unwrap();
+                let e = crate::assessment::metric_error_db(if key == "din4150_kb_fmax" { "mm/s" } else { "VdB" }, m(&fast), m(&full));
+                assert!(e < PREMISE_TOLERANCE_DB, "{method:?} {key}: fast {} against full {} ({e} dB)", m(&fast), m(&full));
             }
         }
     }
@@ -809,13 +545,7 @@ mod tests {
             premise: None,
             warnings: vec![],
         };
-        let r = rank(
-            &[o("a", 2.0), o("b", f64::NAN), o("c", 7.0), o("d", -1.0)],
-            "overall_insertion_loss",
-        );
-        assert_eq!(
-            r.iter().map(|e| e.name.as_str()).collect::<Vec<_>>(),
-            ["c", "a", "d", "b"]
-        );
+        let r = rank(&[o("a", 2.0), o("b", f64::NAN), o("c", 7.0), o("d", -1.0)], "overall_insertion_loss");
+        assert_eq!(r.iter().map(|e| e.name.as_str()).collect::<Vec<_>>(), ["c", "a", "d", "b"]);
     }
 }

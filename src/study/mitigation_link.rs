@@ -50,54 +50,30 @@ pub fn decode(part: &str) -> Result<MitigationLink, String> {
 /// or control-character value, a changed switch (`crossing.moveable_point` is the measure itself), an
 /// odd metric key. Whether a value is in bounds is the run's question, as for a value typed in.
 fn check(link: &MitigationLink) -> Result<(), String> {
-    let bad = |what: String| {
-        Err(format!(
-            "the link's mitigation study is not possible: {what}"
-        ))
-    };
+    let bad = |what: String| Err(format!("the link's mitigation study is not possible: {what}"));
     if link.measures.len() > PRESETS.len() {
-        return bad(format!(
-            "it chooses {} measures (at most {} presets exist)",
-            link.measures.len(),
-            PRESETS.len()
-        ));
+        return bad(format!("it chooses {} measures (at most {} presets exist)", link.measures.len(), PRESETS.len()));
     }
     for (i, m) in link.measures.iter().enumerate() {
         let Some(p) = preset(&m.key) else {
-            return bad(format!(
-                "measures[{i}]: unknown preset \"{}\"",
-                m.key.chars().take(MAX_KEY_LEN).collect::<String>()
-            ));
+            return bad(format!("measures[{i}]: unknown preset \"{}\"", m.key.chars().take(MAX_KEY_LEN).collect::<String>()));
         };
         if link.measures[..i].iter().any(|o| o.key == m.key) {
             return bad(format!("measures[{i}]: {} is chosen twice", p.key));
         }
         if m.values.len() != p.edits.len() {
-            return bad(format!(
-                "measures[{i}]: {} has {} values, {} expected",
-                p.key,
-                m.values.len(),
-                p.edits.len()
-            ));
+            return bad(format!("measures[{i}]: {} has {} values, {} expected", p.key, m.values.len(), p.edits.len()));
         }
         for ((path, default), v) in p.edits.iter().zip(&m.values) {
             if v.chars().count() > MAX_VALUE_LEN || v.chars().any(char::is_control) {
                 return bad(format!("{path}: the value is longer than {MAX_VALUE_LEN} characters or holds control characters"));
             }
             if default.parse::<f64>().is_err() && v != default {
-                return bad(format!(
-                    "{path}: the switch is \"{default}\" in this measure"
-                ));
+                return bad(format!("{path}: the switch is \"{default}\" in this measure"));
             }
         }
     }
-    if link.rank_by.is_empty()
-        || link.rank_by.len() > MAX_KEY_LEN
-        || !link
-            .rank_by
-            .bytes()
-            .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_')
-    {
+    if link.rank_by.is_empty() || link.rank_by.len() > MAX_KEY_LEN || !link.rank_by.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_') {
         return bad("rank_by: not a metric key (lower-case letters, digits and _)".into());
     }
     Ok(())
@@ -112,18 +88,9 @@ mod tests {
     fn choice() -> MitigationLink {
         MitigationLink {
             measures: vec![
-                LinkedMeasure {
-                    key: "ubm".into(),
-                    values: vec!["3.5e7".into(), "0.2".into()],
-                },
-                LinkedMeasure {
-                    key: "moveable_point".into(),
-                    values: vec!["true".into()],
-                },
-                LinkedMeasure {
-                    key: "soft_usp".into(),
-                    values: vec!["66e6".into(), "0.15".into()],
-                },
+                LinkedMeasure { key: "ubm".into(), values: vec!["3.5e7".into(), "0.2".into()] },
+                LinkedMeasure { key: "moveable_point".into(), values: vec!["true".into()] },
+                LinkedMeasure { key: "soft_usp".into(), values: vec!["66e6".into(), "0.15".into()] },
             ],
             mode: Mode::Full,
             rank_by: "overall_insertion_loss".into(),
@@ -137,17 +104,11 @@ mod tests {
     /// The choice, the uncertainty study beside it in either order, and the scenario all come back.
     #[test]
     fn a_choice_round_trips_exactly_beside_the_uncertainty_study() {
-        let scenario = share::encode(&Scenario {
-            speed: 30.0,
-            ..Scenario::default()
-        })
-        .unwrap();
+        let scenario = share::encode(&Scenario { speed: 30.0, ..Scenario::default() }).unwrap();
         let m = encode(&choice()).unwrap();
         let study = link::StudyLink {
             study: crate::study::uncertainty::Study {
-                inputs: vec![
-                    crate::study::uncertainty::Input::parse("speed=uniform:20:30").unwrap(),
-                ],
+                inputs: vec![crate::study::uncertainty::Input::parse("speed=uniform:20:30").unwrap()],
                 samples: 16,
                 seed: 7,
                 method: crate::study::sensitivity::Method::Auto,
@@ -155,27 +116,17 @@ mod tests {
             compare: None,
         };
         let u = link::encode(&study).unwrap();
-        for fragment in [
-            format!("{scenario}~{m}"),
-            format!("{scenario}~{u}~{m}"),
-            format!("{scenario}~{m}~{u}"),
-        ] {
+        for fragment in [format!("{scenario}~{m}"), format!("{scenario}~{u}~{m}"), format!("{scenario}~{m}~{u}")] {
             let (s, rest) = link::split(&fragment);
             assert_eq!(share::decode(s).unwrap().speed, 30.0);
             let (su, sm) = link::parts(rest).unwrap();
             assert_eq!(decode(sm.unwrap()).unwrap(), choice(), "{fragment}");
-            assert_eq!(
-                su.map(|u| link::decode(u).unwrap()),
-                (fragment.matches(SEPARATOR).count() == 2).then(|| study.clone())
-            );
+            assert_eq!(su.map(|u| link::decode(u).unwrap()), (fragment.matches(SEPARATOR).count() == 2).then(|| study.clone()));
         }
         assert_eq!(encode(&decode(&m).unwrap()).unwrap(), m, "deterministic");
         assert!(m.len() < 200, "{}", m.len());
         // A link with the uncertainty study only (as written before this part existed) is unchanged.
-        assert_eq!(
-            link::parts(link::split(&format!("{scenario}{SEPARATOR}{u}")).1).unwrap(),
-            (Some(u.as_str()), None)
-        );
+        assert_eq!(link::parts(link::split(&format!("{scenario}{SEPARATOR}{u}")).1).unwrap(), (Some(u.as_str()), None));
         assert_eq!(link::parts(None).unwrap(), (None, None));
     }
 
@@ -190,49 +141,15 @@ mod tests {
             (good[..good.len() - 2].to_string(), "missing"),
             (format!("{}A{}", &good[..10], &good[11..]), "does not match"),
             (part_of("{"), "damaged"),
-            (
-                part_of(r#"{"measures":[],"rank_by":"x","extra":1}"#),
-                "damaged",
-            ),
-            (
-                part_of(r#"{"measures":[],"mode":"slow","rank_by":"x"}"#),
-                "damaged",
-            ),
-            (
-                part_of(r#"{"measures":[{"key":"nope","values":[]}],"rank_by":"x"}"#),
-                "unknown preset \"nope\"",
-            ),
-            (
-                part_of(
-                    r#"{"measures":[{"key":"ubm","values":["1","2"]},{"key":"ubm","values":["1","2"]}],"rank_by":"x"}"#,
-                ),
-                "chosen twice",
-            ),
-            (
-                part_of(r#"{"measures":[{"key":"ubm","values":["1"]}],"rank_by":"x"}"#),
-                "1 values, 2 expected",
-            ),
-            (
-                part_of(&format!(
-                    r#"{{"measures":[{{"key":"ubm","values":["{}","2"]}}],"rank_by":"x"}}"#,
-                    "9".repeat(41)
-                )),
-                "longer than 40",
-            ),
-            (
-                part_of(r#"{"measures":[{"key":"ubm","values":["1\n","2"]}],"rank_by":"x"}"#),
-                "control",
-            ),
-            (
-                part_of(
-                    r#"{"measures":[{"key":"moveable_point","values":["false"]}],"rank_by":"x"}"#,
-                ),
-                "switch",
-            ),
-            (
-                part_of(r#"{"measures":[],"rank_by":"Drop table"}"#),
-                "rank_by",
-            ),
+            (part_of(r#"{"measures":[],"rank_by":"x","extra":1}"#), "damaged"),
+            (part_of(r#"{"measures":[],"mode":"slow","rank_by":"x"}"#), "damaged"),
+            (part_of(r#"{"measures":[{"key":"nope","values":[]}],"rank_by":"x"}"#), "unknown preset \"nope\""),
+            (part_of(r#"{"measures":[{"key":"ubm","values":["1","2"]},{"key":"ubm","values":["1","2"]}],"rank_by":"x"}"#), "chosen twice"),
+            (part_of(r#"{"measures":[{"key":"ubm","values":["1"]}],"rank_by":"x"}"#), "1 values, 2 expected"),
+            (part_of(&format!(r#"{{"measures":[{{"key":"ubm","values":["{}","2"]}}],"rank_by":"x"}}"#, "9".repeat(41))), "longer than 40"),
+            (part_of(r#"{"measures":[{"key":"ubm","values":["1\n","2"]}],"rank_by":"x"}"#), "control"),
+            (part_of(r#"{"measures":[{"key":"moveable_point","values":["false"]}],"rank_by":"x"}"#), "switch"),
+            (part_of(r#"{"measures":[],"rank_by":"Drop table"}"#), "rank_by"),
             (part_of(r#"{"measures":[],"rank_by":""}"#), "rank_by"),
         ];
         for (part, why) in cases {
@@ -241,9 +158,7 @@ mod tests {
         }
         let e = link::parts(Some(&format!("{good}~{good}"))).unwrap_err();
         assert!(e.contains("two parts starting with m"), "{e}");
-        assert!(link::parts(Some("x1.abc.00000000"))
-            .unwrap_err()
-            .contains("does not know"));
+        assert!(link::parts(Some("x1.abc.00000000")).unwrap_err().contains("does not know"));
         let bomb = link::checked_part("m1", &vec![b' '; 8 << 20]);
         assert!(decode(&bomb).unwrap_err().contains("too large"));
     }

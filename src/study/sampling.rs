@@ -67,46 +67,14 @@ pub fn latin_hypercube(n: usize, k: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
 /// error < 1.2e-9) refined by one Halley step on Φ, which brings it to ~1e-15.
 pub fn normal_quantile(p: f64) -> f64 {
     if !(p > 0.0 && p < 1.0) {
-        return if p <= 0.0 {
-            f64::NEG_INFINITY
-        } else if p >= 1.0 {
-            f64::INFINITY
-        } else {
-            f64::NAN
-        };
+        return if p <= 0.0 { f64::NEG_INFINITY } else if p >= 1.0 { f64::INFINITY } else { f64::NAN };
     }
-    const A: [f64; 6] = [
-        -3.969683028665376e1,
-        2.209460984245205e2,
-        -2.759285104469687e2,
-        1.383577518672690e2,
-        -3.066479806614716e1,
-        2.506628277459239,
-    ];
-    const B: [f64; 5] = [
-        -5.447609879822406e1,
-        1.615858368580409e2,
-        -1.556989798598866e2,
-        6.680131188771972e1,
-        -1.328068155288572e1,
-    ];
-    const C: [f64; 6] = [
-        -7.784894002430293e-3,
-        -3.223964580411365e-1,
-        -2.400758277161838,
-        -2.549732539343734,
-        4.374664141464968,
-        2.938163982698783,
-    ];
-    const D: [f64; 4] = [
-        7.784695709041462e-3,
-        3.224671290700398e-1,
-        2.445134137142996,
-        3.754408661907416,
-    ];
+    const A: [f64; 6] = [-3.969683028665376e1, 2.209460984245205e2, -2.759285104469687e2, 1.383577518672690e2, -3.066479806614716e1, 2.506628277459239];
+    const B: [f64; 5] = [-5.447609879822406e1, 1.615858368580409e2, -1.556989798598866e2, 6.680131188771972e1, -1.328068155288572e1];
+    const C: [f64; 6] = [-7.784894002430293e-3, -3.223964580411365e-1, -2.400758277161838, -2.549732539343734, 4.374664141464968, 2.938163982698783];
+    const D: [f64; 4] = [7.784695709041462e-3, 3.224671290700398e-1, 2.445134137142996, 3.754408661907416];
     let tail = |q: f64| {
-        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
-            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
     };
     const P_LOW: f64 = 0.02425;
     let x = if p < P_LOW {
@@ -184,48 +152,24 @@ impl Distribution {
             }
             parts
                 .iter()
-                .map(|p| {
-                    p.parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| format!("`{p}` is not a finite number"))
-                })
+                .map(|p| p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("`{p}` is not a finite number")))
                 .collect()
         };
         let d = match kind.trim() {
             "uniform" => {
                 let v = numbers(2)?;
-                Distribution::Uniform {
-                    low: v[0],
-                    high: v[1],
-                }
+                Distribution::Uniform { low: v[0], high: v[1] }
             }
             "normal" => {
                 let v = numbers(2)?;
-                Distribution::Normal {
-                    mean: v[0],
-                    sd: v[1],
-                }
+                Distribution::Normal { mean: v[0], sd: v[1] }
             }
             "lognormal" => {
                 let v = numbers(2)?;
-                Distribution::Lognormal {
-                    median: v[0],
-                    factor: v[1],
-                }
+                Distribution::Lognormal { median: v[0], factor: v[1] }
             }
-            "choice" => Distribution::Choice {
-                values: args
-                    .split(',')
-                    .map(|v| v.trim().to_string())
-                    .filter(|v| !v.is_empty())
-                    .collect(),
-            },
-            other => {
-                return Err(format!(
-                    "unknown distribution `{other}` (uniform, normal, lognormal or choice)"
-                ))
-            }
+            "choice" => Distribution::Choice { values: args.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect() },
+            other => return Err(format!("unknown distribution `{other}` (uniform, normal, lognormal or choice)")),
         };
         d.check()?;
         Ok(d)
@@ -235,23 +179,13 @@ impl Distribution {
     pub fn check(&self) -> Result<(), String> {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         match self {
-            Distribution::Uniform { low, high } if !finite(&[*low, *high]) || low > high => {
-                Err("uniform:A:B needs finite A ≤ B".into())
-            }
-            Distribution::Normal { mean, sd } if !finite(&[*mean, *sd]) || *sd < 0.0 => {
-                Err("normal:MEAN:SD needs a finite mean and SD ≥ 0".into())
-            }
-            Distribution::Lognormal { median, factor }
-                if !finite(&[*median, *factor]) || !(*median > 0.0) || !(*factor >= 1.0) =>
-            {
+            Distribution::Uniform { low, high } if !finite(&[*low, *high]) || low > high => Err("uniform:A:B needs finite A ≤ B".into()),
+            Distribution::Normal { mean, sd } if !finite(&[*mean, *sd]) || *sd < 0.0 => Err("normal:MEAN:SD needs a finite mean and SD ≥ 0".into()),
+            Distribution::Lognormal { median, factor } if !finite(&[*median, *factor]) || !(*median > 0.0) || !(*factor >= 1.0) => {
                 Err("lognormal:MEDIAN:FACTOR needs MEDIAN > 0 and FACTOR ≥ 1".into())
             }
-            Distribution::Choice { values } if values.is_empty() => {
-                Err("choice needs at least one value".into())
-            }
-            Distribution::Choice { values } if values.len() > 1000 => {
-                Err("choice takes at most 1000 values".into())
-            }
+            Distribution::Choice { values } if values.is_empty() => Err("choice needs at least one value".into()),
+            Distribution::Choice { values } if values.len() > 1000 => Err("choice takes at most 1000 values".into()),
             _ => Ok(()),
         }
     }
@@ -261,16 +195,10 @@ impl Distribution {
         match self {
             Distribution::Uniform { low, high } => Drawn::Number(low + (high - low) * u),
             // sd = 0 returns the mean itself (no 0 × ∞ at u = 0).
-            Distribution::Normal { mean, sd } => Drawn::Number(if *sd == 0.0 {
-                *mean
-            } else {
-                mean + sd * normal_quantile(u)
-            }),
-            Distribution::Lognormal { median, factor } => Drawn::Number(if *factor == 1.0 {
-                *median
-            } else {
-                median * libm::exp(libm::log(*factor) * normal_quantile(u))
-            }),
+            Distribution::Normal { mean, sd } => Drawn::Number(if *sd == 0.0 { *mean } else { mean + sd * normal_quantile(u) }),
+            Distribution::Lognormal { median, factor } => {
+                Drawn::Number(if *factor == 1.0 { *median } else { median * libm::exp(libm::log(*factor) * normal_quantile(u)) })
+            }
             Distribution::Choice { values } => {
                 let i = ((u * values.len() as f64) as usize).min(values.len() - 1);
                 Drawn::Text(values[i].clone())
@@ -284,9 +212,7 @@ impl fmt::Display for Distribution {
         match self {
             Distribution::Uniform { low, high } => write!(f, "uniform:{low:?}:{high:?}"),
             Distribution::Normal { mean, sd } => write!(f, "normal:{mean:?}:{sd:?}"),
-            Distribution::Lognormal { median, factor } => {
-                write!(f, "lognormal:{median:?}:{factor:?}")
-            }
+            Distribution::Lognormal { median, factor } => write!(f, "lognormal:{median:?}:{factor:?}"),
             Distribution::Choice { values } => write!(f, "choice:{}", values.join(",")),
         }
     }
@@ -303,33 +229,9 @@ mod tests {
     #[test]
     fn the_generator_matches_the_reference_c_code() {
         for (seed, want) in [
-            (
-                0,
-                [
-                    0x99EC_5F36_CB75_F2B4,
-                    0xBF6E_1F78_4956_452A,
-                    0x1A5F_849D_4933_E6E0,
-                    0x6AA5_94F1_262D_2D2C,
-                ],
-            ),
-            (
-                42,
-                [
-                    0x1578_0B2E_0C2E_C716,
-                    0x6104_D986_6D11_3A7E,
-                    0xAE17_5332_39E4_99A1,
-                    0xECB8_AD47_03B3_60A1,
-                ],
-            ),
-            (
-                2024,
-                [
-                    0x0E48_715A_13D7_772E,
-                    0xC837_F3EE_8A7A_1065,
-                    0x1272_314B_15EE_5001,
-                    0x28E3_23A6_ABE2_A46B,
-                ],
-            ),
+            (0, [0x99EC_5F36_CB75_F2B4, 0xBF6E_1F78_4956_452A, 0x1A5F_849D_4933_E6E0, 0x6AA5_94F1_262D_2D2C]),
+            (42, [0x1578_0B2E_0C2E_C716, 0x6104_D986_6D11_3A7E, 0xAE17_5332_39E4_99A1, 0xECB8_AD47_03B3_60A1]),
+            (2024, [0x0E48_715A_13D7_772E, 0xC837_F3EE_8A7A_1065, 0x1272_314B_15EE_5001, 0x28E3_23A6_ABE2_A46B]),
         ] {
             let mut r = Rng::new(seed);
             assert_eq!([(); 4].map(|_| r.next_u64()), want, "seed {seed}");
@@ -352,10 +254,7 @@ mod tests {
             counts[r.below(7) as usize] += 1;
         }
         // 10 000 expected per value, standard deviation ≈ 93.
-        assert!(
-            counts.iter().all(|c| (9_600..10_400).contains(c)),
-            "{counts:?}"
-        );
+        assert!(counts.iter().all(|c| (9_600..10_400).contains(c)), "{counts:?}");
     }
 
     #[test]
@@ -364,22 +263,12 @@ mod tests {
         let (n, k) = (37, 4);
         let rows = latin_hypercube(n, k, &mut r);
         for j in 0..k {
-            let mut strata: Vec<usize> = rows
-                .iter()
-                .map(|row| (row[j] * n as f64).floor() as usize)
-                .collect();
+            let mut strata: Vec<usize> = rows.iter().map(|row| (row[j] * n as f64).floor() as usize).collect();
             strata.sort_unstable();
             assert_eq!(strata, (0..n).collect::<Vec<_>>());
         }
         // Columns are paired at random, not in the same order.
-        assert_ne!(
-            rows.iter()
-                .map(|r| (r[0] * n as f64) as usize)
-                .collect::<Vec<_>>(),
-            rows.iter()
-                .map(|r| (r[1] * n as f64) as usize)
-                .collect::<Vec<_>>()
-        );
+        assert_ne!(rows.iter().map(|r| (r[0] * n as f64) as usize).collect::<Vec<_>>(), rows.iter().map(|r| (r[1] * n as f64) as usize).collect::<Vec<_>>());
     }
 
     #[test]
@@ -395,10 +284,7 @@ mod tests {
             (1e-10, -6.361340902404056),
         ] {
             let q = normal_quantile(p);
-            assert!(
-                (q - x).abs() < 2e-14 * x.abs().max(1.0),
-                "Φ⁻¹({p}) = {q}, table {x}"
-            );
+            assert!((q - x).abs() < 2e-14 * x.abs().max(1.0), "Φ⁻¹({p}) = {q}, table {x}");
         }
         assert_eq!(normal_quantile(0.0), f64::NEG_INFINITY);
         assert!(normal_quantile(f64::NAN).is_nan());
@@ -416,11 +302,7 @@ mod tests {
         // NumPy: np.percentile([3, 1, 2, 10], [5, 50, 95]) = [1.15, 2.5, 8.95].
         let y = [1.0, 2.0, 3.0, 10.0];
         for (p, q) in [(0.05, 1.15), (0.5, 2.5), (0.95, 8.95)] {
-            assert!(
-                (quantile_type7(&y, p) - q).abs() < 1e-12,
-                "{p}: {}",
-                quantile_type7(&y, p)
-            );
+            assert!((quantile_type7(&y, p) - q).abs() < 1e-12, "{p}: {}", quantile_type7(&y, p));
         }
         assert!(quantile_type7(&[], 0.5).is_nan());
         assert_eq!(quantile_type7(&[3.0], 0.95), 3.0);
@@ -428,69 +310,23 @@ mod tests {
 
     #[test]
     fn distributions_parse_check_and_map_probabilities() {
-        assert_eq!(
-            Distribution::parse("uniform:-0.005:0.005").unwrap(),
-            Distribution::Uniform {
-                low: -0.005,
-                high: 0.005
-            }
-        );
-        assert_eq!(
-            Distribution::parse("choice:a, b").unwrap(),
-            Distribution::Choice {
-                values: vec!["a".into(), "b".into()]
-            }
-        );
-        for bad in [
-            "uniform:2:1",
-            "normal:0:-1",
-            "lognormal:0:2",
-            "lognormal:1:0.5",
-            "uniform:1",
-            "poisson:3",
-            "normal:x:1",
-            "choice:",
-            "uniform:0:inf",
-            "42",
-        ] {
+        assert_eq!(Distribution::parse("uniform:-0.005:0.005").unwrap(), Distribution::Uniform { low: -0.005, high: 0.005 });
+        assert_eq!(Distribution::parse("choice:a, b").unwrap(), Distribution::Choice { values: vec!["a".into(), "b".into()] });
+        for bad in ["uniform:2:1", "normal:0:-1", "lognormal:0:2", "lognormal:1:0.5", "uniform:1", "poisson:3", "normal:x:1", "choice:", "uniform:0:inf", "42"] {
             assert!(Distribution::parse(bad).is_err(), "{bad}");
         }
-        let u = Distribution::Uniform {
-            low: 2.0,
-            high: 4.0,
-        };
+        let u = Distribution::Uniform { low: 2.0, high: 4.0 };
         assert_eq!(u.quantile(0.25), Drawn::Number(2.5));
-        let n = Distribution::Normal {
-            mean: 10.0,
-            sd: 2.0,
-        };
-        let Drawn::Number(v) = n.quantile(0.975) else {
-            panic!()
-        };
+        let n = Distribution::Normal { mean: 10.0, sd: 2.0 };
+        let Drawn::Number(v) = n.quantile(0.975) else { panic!() };
         assert!((v - (10.0 + 2.0 * 1.959963984540054)).abs() < 1e-12);
-        let l = Distribution::Lognormal {
-            median: 3.0,
-            factor: 2.0,
-        };
+        let l = Distribution::Lognormal { median: 3.0, factor: 2.0 };
         assert_eq!(l.quantile(0.5), Drawn::Number(3.0));
-        let Drawn::Number(v) = l.quantile(0.8413447460685429) else {
-            panic!()
-        };
-        assert!(
-            (v - 6.0).abs() < 1e-12,
-            "one geometric SD above the median: {v}"
-        );
-        let c = Distribution::Choice {
-            values: vec!["x".into(), "y".into(), "z".into()],
-        };
-        assert_eq!(
-            [0.0, 0.34, 0.999].map(|u| c.quantile(u).field_text()),
-            ["x", "y", "z"]
-        );
-        assert_eq!(
-            Distribution::Normal { mean: 5.0, sd: 0.0 }.quantile(0.0),
-            Drawn::Number(5.0)
-        );
+        let Drawn::Number(v) = l.quantile(0.8413447460685429) else { panic!() };
+        assert!((v - 6.0).abs() < 1e-12, "one geometric SD above the median: {v}");
+        let c = Distribution::Choice { values: vec!["x".into(), "y".into(), "z".into()] };
+        assert_eq!([0.0, 0.34, 0.999].map(|u| c.quantile(u).field_text()), ["x", "y", "z"]);
+        assert_eq!(Distribution::Normal { mean: 5.0, sd: 0.0 }.quantile(0.0), Drawn::Number(5.0));
         for d in [u, n, l, c] {
             assert_eq!(Distribution::parse(&d.to_string()).unwrap(), d);
         }

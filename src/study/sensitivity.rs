@@ -42,9 +42,7 @@ impl Method {
             "lhs" => Ok(Method::Lhs),
             "sobol" => Ok(Method::Sobol),
             "morris" => Ok(Method::Morris),
-            other => Err(format!(
-                "unknown method `{other}` (auto, lhs, sobol or morris)"
-            )),
+            other => Err(format!("unknown method `{other}` (auto, lhs, sobol or morris)")),
         }
     }
 }
@@ -82,15 +80,7 @@ pub struct Plan {
 
 impl Default for Plan {
     fn default() -> Self {
-        Plan {
-            method: Method::Lhs,
-            asked: 0,
-            base: 0,
-            runs: 0,
-            per_row: 1,
-            why: String::new(),
-            warning: None,
-        }
+        Plan { method: Method::Lhs, asked: 0, base: 0, runs: 0, per_row: 1, why: String::new(), warning: None }
     }
 }
 
@@ -110,60 +100,29 @@ pub fn plan(method: Method, budget: usize, k: usize) -> Result<Plan, String> {
         if budget == 0 {
             return Err("needs at least one sample".into());
         }
-        return Ok(Plan {
-            method,
-            asked: budget,
-            base: budget,
-            runs: budget,
-            per_row: 1,
-            why: format!("lhs: {budget} runs, one per Latin-hypercube row"),
-            warning: None,
-        });
+        return Ok(Plan { method, asked: budget, base: budget, runs: budget, per_row: 1, why: format!("lhs: {budget} runs, one per Latin-hypercube row"), warning: None });
     }
-    let (per_row, what, rows) = if method == Method::Sobol {
-        (k + 2, "A, B and one A_B^(i) per input", "base rows")
-    } else {
-        (k + 1, "A and one A_B^(i) per input", "trajectories")
-    };
+    let (per_row, what, rows) = if method == Method::Sobol { (k + 2, "A, B and one A_B^(i) per input", "base rows") } else { (k + 1, "A and one A_B^(i) per input", "trajectories") };
     let base = budget / per_row;
     if base < 2 {
-        return Err(format!(
-            "{} with {k} inputs needs at least {} samples ({per_row} runs per base row, 2 rows)",
-            name(method),
-            2 * per_row
-        ));
+        return Err(format!("{} with {k} inputs needs at least {} samples ({per_row} runs per base row, 2 rows)", name(method), 2 * per_row));
     }
     let runs = base * per_row;
     let unused = budget - runs;
     let why = format!(
         "{}: {runs} runs = {base} {rows} × {per_row} ({what}, k = {k}){}",
         name(method),
-        if unused > 0 {
-            format!("; {unused} of the {budget} asked left unused (not a multiple of {per_row})")
-        } else {
-            String::new()
-        }
+        if unused > 0 { format!("; {unused} of the {budget} asked left unused (not a multiple of {per_row})") } else { String::new() }
     );
     let (min, rule) = if method == Method::Sobol {
         (SOBOL_MIN_BASE, "the indices' sampling error ≈ 1/√N is then as large as the indices (Saltelli et al. 2010)")
     } else {
-        (
-            MORRIS_MIN_TRAJECTORIES,
-            "screening takes r = 4–10 trajectories (Campolongo et al. 2007)",
-        )
+        (MORRIS_MIN_TRAJECTORIES, "screening takes r = 4–10 trajectories (Campolongo et al. 2007)")
     };
     let warning = (base < min).then(|| {
         format!("{base} {rows}, fewer than {min}: {rule}; the indices are flagged as unstable — ask for at least {} samples", min * per_row)
     });
-    Ok(Plan {
-        method,
-        asked: budget,
-        base,
-        runs,
-        per_row,
-        why,
-        warning,
-    })
+    Ok(Plan { method, asked: budget, base, runs, per_row, why, warning })
 }
 
 /// A design: its method (never `Auto`), the base size (rows of A), and its points in run order:
@@ -201,22 +160,11 @@ impl Design {
                         r
                     }));
                 }
-                (
-                    base,
-                    points,
-                    if method == Method::Morris { b } else { vec![] },
-                )
+                (base, points, if method == Method::Morris { b } else { vec![] })
             }
             Method::Auto => unreachable!("resolved above"),
         };
-        Ok(Design {
-            method,
-            base,
-            k,
-            points,
-            b,
-            seed,
-        })
+        Ok(Design { method, base, k, points, b, seed })
     }
 
     pub fn runs(&self) -> usize {
@@ -230,11 +178,7 @@ impl Design {
             return None;
         }
         if y.len() != self.points.len() {
-            return Some(Err(format!(
-                "{} outputs for {} runs",
-                y.len(),
-                self.points.len()
-            )));
+            return Some(Err(format!("{} outputs for {} runs", y.len(), self.points.len())));
         }
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Some(Err(format!("run {i} has no finite value")));
@@ -244,17 +188,7 @@ impl Design {
         Some(Ok(match self.method {
             Method::Sobol => {
                 let mut idx = sobol(fa, &y[n..2 * n], &y[2 * n..], self.k);
-                for (i, (s, t)) in sobol_bootstrap(
-                    fa,
-                    &y[n..2 * n],
-                    &y[2 * n..],
-                    self.k,
-                    BOOTSTRAP_RESAMPLES,
-                    self.seed,
-                )
-                .into_iter()
-                .enumerate()
-                {
+                for (i, (s, t)) in sobol_bootstrap(fa, &y[n..2 * n], &y[2 * n..], self.k, BOOTSTRAP_RESAMPLES, self.seed).into_iter().enumerate() {
                     idx[i].indices.first_order_ci = s;
                     idx[i].indices.total_ci = t;
                 }
@@ -316,9 +250,7 @@ impl Indices {
     /// interactions rather than additively (Morris 1991; a ratio above 1 is the usual reading);
     /// `None` without μ* > 0.
     pub fn sigma_over_mu_star(&self) -> Option<f64> {
-        self.sigma
-            .zip(self.mu_star.filter(|m| *m > 0.0))
-            .map(|(s, m)| s / m)
+        self.sigma.zip(self.mu_star.filter(|m| *m > 0.0)).map(|(s, m)| s / m)
     }
 
     /// What makes these indices unreliable, in words: an index outside [0, 1] by more than its
@@ -326,13 +258,8 @@ impl Indices {
     /// interval wider than ±[`UNSTABLE_HALF_WIDTH`].
     pub fn flags(&self) -> Vec<String> {
         let mut out = vec![];
-        for (sym, v, ci) in [
-            ("S_i", self.first_order, self.first_order_ci),
-            ("S_Ti", self.total, self.total_ci),
-        ] {
-            let (Some(v), Some([lo, hi])) = (v, ci) else {
-                continue;
-            };
+        for (sym, v, ci) in [("S_i", self.first_order, self.first_order_ci), ("S_Ti", self.total, self.total_ci)] {
+            let (Some(v), Some([lo, hi])) = (v, ci) else { continue };
             if lo > 1.0 || hi < 0.0 {
                 out.push(format!("{sym} = {v:.3} lies outside [0, 1] beyond its 95 % interval [{lo:.3}, {hi:.3}]: too few runs for this output"));
             } else if (hi - lo) / 2.0 > UNSTABLE_HALF_WIDTH {
@@ -356,28 +283,10 @@ pub fn sobol(fa: &[f64], fb: &[f64], fab: &[f64], k: usize) -> Vec<InputIndex> {
     (0..k)
         .map(|i| {
             let fi = &fab[i * n..(i + 1) * n];
-            let vi = fb
-                .iter()
-                .zip(fi)
-                .zip(fa)
-                .map(|((b, ab), a)| b * (ab - a))
-                .sum::<f64>()
-                / n as f64;
-            let vti = fa
-                .iter()
-                .zip(fi)
-                .map(|(a, ab)| (a - ab).powi(2))
-                .sum::<f64>()
-                / (2 * n) as f64;
+            let vi = fb.iter().zip(fi).zip(fa).map(|((b, ab), a)| b * (ab - a)).sum::<f64>() / n as f64;
+            let vti = fa.iter().zip(fi).map(|(a, ab)| (a - ab).powi(2)).sum::<f64>() / (2 * n) as f64;
             let ok = var > 0.0;
-            InputIndex {
-                input: i,
-                indices: Indices {
-                    first_order: ok.then(|| vi / var),
-                    total: ok.then(|| vti / var),
-                    ..Indices::default()
-                },
-            }
+            InputIndex { input: i, indices: Indices { first_order: ok.then(|| vi / var), total: ok.then(|| vti / var), ..Indices::default() } }
         })
         .collect()
 }
@@ -391,14 +300,7 @@ pub type Interval = Option<[f64; 2]>;
 /// estimates (Archer, Saltelli & Sobol' 1997, *J. Stat. Comput. Simul.* 58:99). Deterministic:
 /// the resamples come from `seed`. Per input (S_i interval, S_Ti interval); `None` where the
 /// output does not vary.
-pub fn sobol_bootstrap(
-    fa: &[f64],
-    fb: &[f64],
-    fab: &[f64],
-    k: usize,
-    resamples: usize,
-    seed: u64,
-) -> Vec<(Interval, Interval)> {
+pub fn sobol_bootstrap(fa: &[f64], fb: &[f64], fab: &[f64], k: usize, resamples: usize, seed: u64) -> Vec<(Interval, Interval)> {
     let n = fa.len();
     let mut rng = Rng::new(seed ^ 0xB007_57A9);
     let mut s: Vec<Vec<f64>> = vec![vec![]; k];
@@ -422,20 +324,11 @@ pub fn sobol_bootstrap(
         v.sort_by(f64::total_cmp);
         (v.len() * 2 > resamples).then(|| [quantile_type7(&v, 0.025), quantile_type7(&v, 0.975)])
     };
-    s.into_iter()
-        .zip(t)
-        .map(|(s, t)| (interval(s), interval(t)))
-        .collect()
+    s.into_iter().zip(t).map(|(s, t)| (interval(s), interval(t))).collect()
 }
 
 /// Morris μ* and σ from f(A), the blocks f(A_B^(i)) and the probabilities of A and B.
-pub fn morris(
-    fa: &[f64],
-    fab: &[f64],
-    a: &[Vec<f64>],
-    b: &[Vec<f64>],
-    k: usize,
-) -> Vec<InputIndex> {
+pub fn morris(fa: &[f64], fab: &[f64], a: &[Vec<f64>], b: &[Vec<f64>], k: usize) -> Vec<InputIndex> {
     let n = fa.len();
     (0..k)
         .map(|i| {
@@ -447,29 +340,15 @@ pub fn morris(
                 .collect();
             let sd = |x: &[f64]| {
                 let m = mean(x);
-                (x.len() > 1).then(|| {
-                    (x.iter().map(|e| (e - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64).sqrt()
-                })
+                (x.len() > 1).then(|| (x.iter().map(|e| (e - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64).sqrt())
             };
             let (mu_star, sigma, mu_star_se) = if ee.is_empty() {
                 (None, None, None)
             } else {
                 let abs: Vec<f64> = ee.iter().map(|e| e.abs()).collect();
-                (
-                    Some(mean(&abs)),
-                    sd(&ee),
-                    sd(&abs).map(|s| s / (abs.len() as f64).sqrt()),
-                )
+                (Some(mean(&abs)), sd(&ee), sd(&abs).map(|s| s / (abs.len() as f64).sqrt()))
             };
-            InputIndex {
-                input: i,
-                indices: Indices {
-                    mu_star,
-                    sigma,
-                    mu_star_se,
-                    ..Indices::default()
-                },
-            }
+            InputIndex { input: i, indices: Indices { mu_star, sigma, mu_star_se, ..Indices::default() } }
         })
         .collect()
 }
@@ -494,20 +373,7 @@ pub fn ishigami_indices(a: f64, b: f64) -> ([f64; 3], [f64; 3]) {
 /// The Ishigami function on the points of a design (u ∈ [0, 1)³ → x = −π + 2π u).
 pub fn ishigami_outputs(d: &Design, a: f64, b: f64) -> Vec<f64> {
     let pi = std::f64::consts::PI;
-    d.points
-        .iter()
-        .map(|u| {
-            ishigami(
-                [
-                    -pi + 2.0 * pi * u[0],
-                    -pi + 2.0 * pi * u[1],
-                    -pi + 2.0 * pi * u[2],
-                ],
-                a,
-                b,
-            )
-        })
-        .collect()
+    d.points.iter().map(|u| ishigami([-pi + 2.0 * pi * u[0], -pi + 2.0 * pi * u[1], -pi + 2.0 * pi * u[2]], a, b)).collect()
 }
 
 #[cfg(test)]
@@ -518,11 +384,7 @@ mod tests {
     fn the_closed_form_ishigami_indices_are_the_published_ones() {
         // Saltelli et al. (2010) §4 and Sobol' & Levitan (1999): a = 7, b = 0.1.
         let (s, st) = ishigami_indices(7.0, 0.1);
-        for (got, want) in s
-            .iter()
-            .zip([0.3139, 0.4424, 0.0])
-            .chain(st.iter().zip([0.5576, 0.4424, 0.2437]))
-        {
+        for (got, want) in s.iter().zip([0.3139, 0.4424, 0.0]).chain(st.iter().zip([0.5576, 0.4424, 0.2437])) {
             assert!((got - want).abs() < 1e-4, "{got} vs {want}");
         }
     }
@@ -532,10 +394,7 @@ mod tests {
     #[test]
     fn sobol_indices_of_ishigami_match_the_closed_form() {
         let d = Design::new(Method::Sobol, 4096 * 5, 3, 2024).unwrap();
-        assert_eq!(
-            (d.method, d.base, d.runs()),
-            (Method::Sobol, 4096, 4096 * 5)
-        );
+        assert_eq!((d.method, d.base, d.runs()), (Method::Sobol, 4096, 4096 * 5));
         let y = ishigami_outputs(&d, 7.0, 0.1);
         let idx = d.analyse(&y).unwrap().unwrap();
         let (s, st) = ishigami_indices(7.0, 0.1);
@@ -555,36 +414,20 @@ mod tests {
         let y: Vec<f64> = d.points.iter().map(|u| 3.0 * u[0] + u[1]).collect();
         let idx = d.analyse(&y).unwrap().unwrap();
         for (i, slope) in [3.0, 1.0, 0.0].iter().enumerate() {
-            assert!(
-                (idx[i].mu_star.unwrap() - slope).abs() < 1e-12,
-                "{:?}",
-                idx[i]
-            );
+            assert!((idx[i].mu_star.unwrap() - slope).abs() < 1e-12, "{:?}", idx[i]);
             assert!(idx[i].sigma.unwrap() < 1e-12);
         }
     }
 
     #[test]
     fn the_automatic_choice_follows_the_budget() {
-        assert_eq!(
-            Design::new(Method::Auto, 32 * 5, 3, 1).unwrap().method,
-            Method::Sobol
-        );
-        assert_eq!(
-            Design::new(Method::Auto, 32 * 5 - 1, 3, 1).unwrap().method,
-            Method::Morris
-        );
-        assert_eq!(
-            Design::new(Method::Auto, 7, 3, 1).unwrap().method,
-            Method::Lhs
-        );
+        assert_eq!(Design::new(Method::Auto, 32 * 5, 3, 1).unwrap().method, Method::Sobol);
+        assert_eq!(Design::new(Method::Auto, 32 * 5 - 1, 3, 1).unwrap().method, Method::Morris);
+        assert_eq!(Design::new(Method::Auto, 7, 3, 1).unwrap().method, Method::Lhs);
         assert!(Design::new(Method::Sobol, 9, 3, 1).is_err());
         assert!(Design::new(Method::Lhs, 0, 3, 1).is_err());
         assert!(Design::new(Method::Lhs, 5, 0, 1).is_err());
-        assert!(Design::new(Method::Lhs, 5, 2, 1)
-            .unwrap()
-            .analyse(&[0.0; 5])
-            .is_none());
+        assert!(Design::new(Method::Lhs, 5, 2, 1).unwrap().analyse(&[0.0; 5]).is_none());
     }
 
     /// The runs are known before the design is drawn: 16 samples with 4 inputs give Sobol 12 runs
@@ -594,50 +437,19 @@ mod tests {
     fn plans_state_the_runs_and_why_before_anything_runs() {
         let sobol = plan(Method::Sobol, 16, 4).unwrap();
         assert_eq!((sobol.base, sobol.runs, sobol.per_row), (2, 12, 6));
-        assert!(
-            sobol.why.contains("12 runs = 2 base rows × 6")
-                && sobol.why.contains("4 of the 16 asked left unused"),
-            "{}",
-            sobol.why
-        );
-        assert!(
-            sobol
-                .warning
-                .as_deref()
-                .is_some_and(|w| w.contains("fewer than 32") && w.contains("at least 192 samples")),
-            "{:?}",
-            sobol.warning
-        );
+        assert!(sobol.why.contains("12 runs = 2 base rows × 6") && sobol.why.contains("4 of the 16 asked left unused"), "{}", sobol.why);
+        assert!(sobol.warning.as_deref().is_some_and(|w| w.contains("fewer than 32") && w.contains("at least 192 samples")), "{:?}", sobol.warning);
         let morris = plan(Method::Morris, 16, 4).unwrap();
         assert_eq!((morris.base, morris.runs), (3, 15));
-        assert!(
-            morris.why.contains("1 of the 16 asked left unused")
-                && morris
-                    .warning
-                    .as_deref()
-                    .is_some_and(|w| w.contains("fewer than 4")),
-            "{morris:?}"
-        );
+        assert!(morris.why.contains("1 of the 16 asked left unused") && morris.warning.as_deref().is_some_and(|w| w.contains("fewer than 4")), "{morris:?}");
         let enough = plan(Method::Morris, 20, 4).unwrap();
         assert_eq!((enough.runs, enough.warning.clone()), (20, None));
         assert!(!enough.why.contains("unused"));
-        assert_eq!(
-            plan(Method::Auto, 16, 4).unwrap().method,
-            Method::Lhs,
-            "auto takes Morris only from 4 trajectories"
-        );
+        assert_eq!(plan(Method::Auto, 16, 4).unwrap().method, Method::Lhs, "auto takes Morris only from 4 trajectories");
         assert_eq!(plan(Method::Auto, 20, 4).unwrap().method, Method::Morris);
         assert_eq!(plan(Method::Lhs, 16, 4).unwrap().runs, 16);
-        for (m, budget) in [
-            (Method::Sobol, 16),
-            (Method::Morris, 16),
-            (Method::Auto, 200),
-            (Method::Lhs, 7),
-        ] {
-            assert_eq!(
-                Design::new(m, budget, 4, 1).unwrap().runs(),
-                plan(m, budget, 4).unwrap().runs
-            );
+        for (m, budget) in [(Method::Sobol, 16), (Method::Morris, 16), (Method::Auto, 200), (Method::Lhs, 7)] {
+            assert_eq!(Design::new(m, budget, 4, 1).unwrap().runs(), plan(m, budget, 4).unwrap().runs);
         }
         assert!(plan(Method::Sobol, 11, 4).is_err() && plan(Method::Lhs, 0, 4).is_err());
     }
@@ -662,10 +474,7 @@ mod tests {
                 let d = Design::new(Method::Sobol, n * 5, 3, seed).unwrap();
                 let idx = d.analyse(&ishigami_outputs(&d, 7.0, 0.1)).unwrap().unwrap();
                 for i in 0..3 {
-                    for (ci, truth) in [
-                        (idx[i].first_order_ci.unwrap(), s[i]),
-                        (idx[i].total_ci.unwrap(), st[i]),
-                    ] {
+                    for (ci, truth) in [(idx[i].first_order_ci.unwrap(), s[i]), (idx[i].total_ci.unwrap(), st[i])] {
                         *w += ci[1] - ci[0];
                         if n == 256 {
                             all += 1;
@@ -686,22 +495,12 @@ mod tests {
     /// an interval wider than ±0.1; and a 12-run Sobol study of Ishigami flags its budget.
     #[test]
     fn indices_outside_the_unit_interval_or_unstable_are_flagged() {
-        let at = |v: f64, ci: [f64; 2]| Indices {
-            first_order: Some(v),
-            first_order_ci: Some(ci),
-            ..Indices::default()
-        };
+        let at = |v: f64, ci: [f64; 2]| Indices { first_order: Some(v), first_order_ci: Some(ci), ..Indices::default() };
         assert!(at(61.9, [20.0, 90.0]).flags()[0].contains("outside [0, 1]"));
         assert!(at(-3.4, [-6.0, -0.5]).flags()[0].contains("outside [0, 1]"));
-        assert!(
-            at(-0.05, [-0.3, 0.2]).flags()[0].contains("unstable"),
-            "inside [0, 1] within its interval, but wide"
-        );
+        assert!(at(-0.05, [-0.3, 0.2]).flags()[0].contains("unstable"), "inside [0, 1] within its interval, but wide");
         assert!(at(0.5, [0.45, 0.55]).flags().is_empty());
-        assert!(
-            at(1.03, [0.95, 1.08]).flags().is_empty(),
-            "above 1 by less than its interval"
-        );
+        assert!(at(1.03, [0.95, 1.08]).flags().is_empty(), "above 1 by less than its interval");
         let p = plan(Method::Sobol, 12, 3).unwrap();
         assert_eq!(p.runs, 10);
         assert!(p.warning.is_some());
@@ -719,17 +518,9 @@ mod tests {
         let se = idx[0].mu_star_se.unwrap();
         assert!((se / want - 1.0).abs() < 0.05, "{se} vs {want}");
         assert!((idx[0].mu_star.unwrap() - 1.0).abs() < 2.0 * se);
-        assert_eq!(
-            idx[1].mu_star_se,
-            Some(0.0),
-            "u2 does not act: every effect is 0"
-        );
+        assert_eq!(idx[1].mu_star_se, Some(0.0), "u2 does not act: every effect is 0");
         // σ/μ* of a + b: √(1/6)/1 = 0.41 (within the sample SD's 5 %); none where μ* = 0.
-        assert!(
-            (idx[0].sigma_over_mu_star().unwrap() - (1.0f64 / 6.0).sqrt()).abs() < 0.05 * 0.41,
-            "{:?}",
-            idx[0].sigma_over_mu_star()
-        );
+        assert!((idx[0].sigma_over_mu_star().unwrap() - (1.0f64 / 6.0).sqrt()).abs() < 0.05 * 0.41, "{:?}", idx[0].sigma_over_mu_star());
         assert_eq!(idx[1].sigma_over_mu_star(), None);
     }
 

@@ -44,17 +44,12 @@ pub struct Input {
 impl Input {
     /// `PATH=DIST`, e.g. `wheel.lateral_offset=uniform:-0.005:0.005`.
     pub fn parse(text: &str) -> Result<Input, String> {
-        let (path, dist) = text
-            .split_once('=')
-            .ok_or("expected PATH=DIST (e.g. speed=normal:22.2:1)")?;
+        let (path, dist) = text.split_once('=').ok_or("expected PATH=DIST (e.g. speed=normal:22.2:1)")?;
         let path = path.trim();
         if path.is_empty() {
             return Err("no field path before `=`".into());
         }
-        Ok(Input {
-            path: path.to_string(),
-            distribution: Distribution::parse(dist).map_err(|e| format!("{path}: {e}"))?,
-        })
+        Ok(Input { path: path.to_string(), distribution: Distribution::parse(dist).map_err(|e| format!("{path}: {e}"))? })
     }
 }
 
@@ -78,16 +73,10 @@ impl Study {
             problems.push("--vary: no inputs to vary".to_string());
         }
         if self.inputs.len() > MAX_INPUTS {
-            problems.push(format!(
-                "--vary: at most {MAX_INPUTS} inputs ({} given)",
-                self.inputs.len()
-            ));
+            problems.push(format!("--vary: at most {MAX_INPUTS} inputs ({} given)", self.inputs.len()));
         }
         if self.samples == 0 || self.samples > MAX_SAMPLES {
-            problems.push(format!(
-                "--samples: {} is outside 1..={MAX_SAMPLES}",
-                self.samples
-            ));
+            problems.push(format!("--samples: {} is outside 1..={MAX_SAMPLES}", self.samples));
         }
         for (i, input) in self.inputs.iter().enumerate() {
             if self.inputs[..i].iter().any(|o| o.path == input.path) {
@@ -99,20 +88,14 @@ impl Study {
                 continue;
             }
             let probes: Vec<Drawn> = match &input.distribution {
-                Distribution::Uniform { low, high } => {
-                    vec![Drawn::Number(*low), Drawn::Number(*high)]
-                }
+                Distribution::Uniform { low, high } => vec![Drawn::Number(*low), Drawn::Number(*high)],
                 Distribution::Normal { mean, .. } => vec![Drawn::Number(*mean)],
                 Distribution::Lognormal { median, .. } => vec![Drawn::Number(*median)],
-                Distribution::Choice { values } => {
-                    values.iter().map(|v| Drawn::Text(v.clone())).collect()
-                }
+                Distribution::Choice { values } => values.iter().map(|v| Drawn::Text(v.clone())).collect(),
             };
             for v in probes {
                 if let Err(e) = base.with_field(&input.path, &v.field_text()) {
-                    problems.extend(e.iter().map(|e| {
-                        format!("{e} (value {} of {})", v.field_text(), input.distribution)
-                    }));
+                    problems.extend(e.iter().map(|e| format!("{e} (value {} of {})", v.field_text(), input.distribution)));
                     break;
                 }
             }
@@ -143,25 +126,12 @@ impl Study {
 
     /// The values drawn for run `index` of `design`, in the order of the inputs.
     pub fn drawn(&self, design: &Design, index: usize) -> Result<Vec<(String, Drawn)>, String> {
-        let u = design
-            .points
-            .get(index)
-            .ok_or_else(|| format!("run {index} is not in the design ({} runs)", design.runs()))?;
-        Ok(self
-            .inputs
-            .iter()
-            .zip(u)
-            .map(|(input, &p)| (input.path.clone(), input.distribution.quantile(p)))
-            .collect())
+        let u = design.points.get(index).ok_or_else(|| format!("run {index} is not in the design ({} runs)", design.runs()))?;
+        Ok(self.inputs.iter().zip(u).map(|(input, &p)| (input.path.clone(), input.distribution.quantile(p))).collect())
     }
 
     /// The drawn values and the scenario of run `index` of `design`.
-    pub fn scenario(
-        &self,
-        base: &Scenario,
-        design: &Design,
-        index: usize,
-    ) -> Result<(BTreeMap<String, Drawn>, Scenario), String> {
+    pub fn scenario(&self, base: &Scenario, design: &Design, index: usize) -> Result<(BTreeMap<String, Drawn>, Scenario), String> {
         let drawn = self.drawn(design, index)?;
         let s = apply(base, &drawn)?;
         Ok((drawn.into_iter().collect(), s))
@@ -173,12 +143,7 @@ impl Study {
 pub fn apply(base: &Scenario, drawn: &[(String, Drawn)]) -> Result<Scenario, String> {
     let mut s = base.clone();
     for (path, v) in drawn {
-        s = s.with_field(path, &v.field_text()).map_err(|e| {
-            e.iter()
-                .map(ToString::to_string)
-                .collect::<Vec<_>>()
-                .join("; ")
-        })?;
+        s = s.with_field(path, &v.field_text()).map_err(|e| e.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))?;
     }
     Ok(s)
 }
@@ -232,28 +197,16 @@ pub struct Verdict {
 }
 
 /// Runs sample `index` of the study through `chain`.
-pub fn run_sample(
-    chain: &mut Chain,
-    base: &Scenario,
-    study: &Study,
-    design: &Design,
-    index: usize,
-) -> Sample {
+pub fn run_sample(chain: &mut Chain, base: &Scenario, study: &Study, design: &Design, index: usize) -> Sample {
     match study.drawn(design, index) {
         Ok(drawn) => run_drawn(chain, base, index, &drawn),
-        Err(e) => Sample {
-            error: Some(e),
-            ..Sample::empty(index)
-        },
+        Err(e) => Sample { error: Some(e), ..Sample::empty(index) },
     }
 }
 
 impl Sample {
     fn empty(index: usize) -> Sample {
-        Sample {
-            index,
-            ..Sample::default()
-        }
+        Sample { index, ..Sample::default() }
     }
 }
 
@@ -264,24 +217,12 @@ impl Sample {
 /// top of the spectrum: the frequencies of the equivalent-roughness bands. Empty without stage 2.
 pub fn force_bands(r: &Results) -> (Vec<f64>, Vec<Option<f64>>) {
     use crate::signal::levels::{band_energy, level_db, FORCE_REFERENCE};
-    let Some(rough) = r
-        .roughness
-        .as_ref()
-        .filter(|g| g.force_spectrum_n_s.len() >= 2 && g.f_hz.len() == g.force_spectrum_n_s.len())
-    else {
+    let Some(rough) = r.roughness.as_ref().filter(|g| g.force_spectrum_n_s.len() >= 2 && g.f_hz.len() == g.force_spectrum_n_s.len()) else {
         return (vec![], vec![]);
     };
-    let spec = crate::signal::fft::Spectrum {
-        df: rough.f_hz[1] - rough.f_hz[0],
-        values: rough.force_spectrum_n_s.clone(),
-    };
+    let spec = crate::signal::fft::Spectrum { df: rough.f_hz[1] - rough.f_hz[0], values: rough.force_spectrum_n_s.clone() };
     let top = (spec.values.len() - 1) as f64 * spec.df;
-    let low = r
-        .scenario
-        .numerics
-        .roughness
-        .min_frequency
-        .max(1.5 * spec.df);
+    let low = r.scenario.numerics.roughness.min_frequency.max(1.5 * spec.df);
     if !(spec.df > 0.0 && rough.averaging_time_s > 0.0 && top > low) {
         return (vec![], vec![]);
     }
@@ -289,11 +230,7 @@ pub fn force_bands(r: &Results) -> (Vec<f64>, Vec<Option<f64>>) {
         .into_iter()
         .filter(|b| b.lower >= low * (1.0 - 1e-9) && b.upper <= top * (1.0 + 1e-9))
         .map(|b| {
-            let l = level_db(
-                band_energy(&spec, &b),
-                rough.averaging_time_s,
-                FORCE_REFERENCE,
-            );
+            let l = level_db(band_energy(&spec, &b), rough.averaging_time_s, FORCE_REFERENCE);
             (b.centre, l.is_finite().then_some(l))
         })
         .unzip()
@@ -303,37 +240,17 @@ pub fn force_bands(r: &Results) -> (Vec<f64>, Vec<Option<f64>>) {
 /// wavelengths first), levels [dB re 1 µm] (`null` at the floor, a band without energy), and the
 /// places of the flagged bands. Empty without stage 2.
 pub fn roughness_bands(r: &Results) -> (Vec<f64>, Vec<Option<f64>>, Vec<usize>) {
-    let Some(rough) = &r.roughness else {
-        return (vec![], vec![], vec![]);
-    };
+    let Some(rough) = &r.roughness else { return (vec![], vec![], vec![]) };
     let floor = crate::roughness::LEVEL_FLOOR_DB + 1.0;
-    let levels = rough
-        .band_level_db_re_1um
-        .iter()
-        .map(|&l| (l.is_finite() && l > floor).then_some(l))
-        .collect();
-    let flagged = rough
-        .band_flagged
-        .iter()
-        .enumerate()
-        .filter(|(_, f)| **f)
-        .map(|(k, _)| k)
-        .collect();
+    let levels = rough.band_level_db_re_1um.iter().map(|&l| (l.is_finite() && l > floor).then_some(l)).collect();
+    let flagged = rough.band_flagged.iter().enumerate().filter(|(_, f)| **f).map(|(k, _)| k).collect();
     (rough.band_wavelength_m.clone(), levels, flagged)
 }
 
 /// Runs sample `index`, whose inputs were drawn as `drawn` ([`Study::drawn`]), through `chain`:
 /// what a worker of the app's pool does with the values the main thread drew.
-pub fn run_drawn(
-    chain: &mut Chain,
-    base: &Scenario,
-    index: usize,
-    drawn: &[(String, Drawn)],
-) -> Sample {
-    let mut sample = Sample {
-        inputs: drawn.iter().cloned().collect(),
-        ..Sample::empty(index)
-    };
+pub fn run_drawn(chain: &mut Chain, base: &Scenario, index: usize, drawn: &[(String, Drawn)]) -> Sample {
+    let mut sample = Sample { inputs: drawn.iter().cloned().collect(), ..Sample::empty(index) };
     let s = match apply(base, drawn) {
         Ok(s) => s,
         Err(e) => {
@@ -346,45 +263,19 @@ pub fn run_drawn(
             sample.key = Some(r.key_numbers());
             if let Some(g) = &r.ground {
                 sample.band_hz = g.band_hz.clone();
-                sample.band_db = g
-                    .total_db
-                    .iter()
-                    .map(|l| l.is_finite().then_some(*l))
-                    .collect();
+                sample.band_db = g.total_db.iter().map(|l| l.is_finite().then_some(*l)).collect();
                 sample.level_reference_m_per_s = g.reference_m_per_s;
             }
             (sample.force_band_hz, sample.force_band_db) = force_bands(&r);
-            (
-                sample.roughness_band_m,
-                sample.roughness_band_db,
-                sample.roughness_flagged,
-            ) = roughness_bands(&r);
+            (sample.roughness_band_m, sample.roughness_band_db, sample.roughness_flagged) = roughness_bands(&r);
             if let Some(a) = &r.assessment {
-                sample.metrics = a
-                    .metrics
-                    .iter()
-                    .map(|m| (m.key.clone(), m.value.is_finite().then_some(m.value)))
-                    .collect();
-                sample.criteria = a
-                    .criteria
-                    .iter()
-                    .map(|c| Verdict {
-                        standard: c.standard.clone(),
-                        check: c.check.clone(),
-                        met: c.met,
-                    })
-                    .collect();
+                sample.metrics = a.metrics.iter().map(|m| (m.key.clone(), m.value.is_finite().then_some(m.value))).collect();
+                sample.criteria = a.criteria.iter().map(|c| Verdict { standard: c.standard.clone(), check: c.check.clone(), met: c.met }).collect();
             }
             // With plain-line roughness: the plain line alone and the crossing's excess per metric.
             for m in r.plain_line.iter().flat_map(|p| &p.metrics) {
-                sample.metrics.insert(
-                    format!("plain_line.{}", m.key),
-                    m.plain_line.is_finite().then_some(m.plain_line),
-                );
-                sample.metrics.insert(
-                    format!("crossing_excess_db.{}", m.key),
-                    m.excess_db.filter(|e| e.is_finite()),
-                );
+                sample.metrics.insert(format!("plain_line.{}", m.key), m.plain_line.is_finite().then_some(m.plain_line));
+                sample.metrics.insert(format!("crossing_excess_db.{}", m.key), m.excess_db.filter(|e| e.is_finite()));
             }
             sample.cached = r.cached;
         }
@@ -410,10 +301,7 @@ pub fn run_parallel(
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| e.to_string())?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().map_err(|e| e.to_string())?;
     let count = AtomicUsize::new(0);
     let run = |chain: &mut Chain, i: usize| {
         let s = run_sample(chain, base, study, design, i);
@@ -422,21 +310,14 @@ pub fn run_parallel(
     };
     Ok(pool.install(|| {
         let mut indices = indices.into_iter();
-        let Some(first) = indices.next() else {
-            return Vec::new();
-        };
+        let Some(first) = indices.next() else { return Vec::new() };
         let mut warm = Chain::default();
         let mut out = vec![run(&mut warm, first)];
         // Idle chains: a sample takes one, or a copy of the warm one when none is idle (a thread
         // that takes up another sample while its own waits inside a stage's parallel loop gets a
         // chain of its own, never one in use).
         let idle = Mutex::new(Vec::<Chain>::new());
-        let take = || {
-            idle.lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .pop()
-                .unwrap_or_else(|| warm.clone())
-        };
+        let take = || idle.lock().unwrap_or_else(|e| e.into_inner()).pop().unwrap_or_else(|| warm.clone());
         let rest: Vec<usize> = indices.collect();
         out.par_extend(rest.into_par_iter().with_min_len(1).map(|i| {
             let mut chain = take();
@@ -497,21 +378,9 @@ impl Spread {
         let q = |p: f64| (n > 0).then(|| quantile_type7(&v, p));
         let se = |p: f64| quantile_standard_error(&v, p);
         let mean = (n > 0).then(|| v.iter().sum::<f64>() / n as f64);
-        let mean_se = mean.filter(|_| n > 1).map(|m| {
-            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / ((n - 1) * n) as f64).sqrt()
-        });
+        let mean_se = mean.filter(|_| n > 1).map(|m| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / ((n - 1) * n) as f64).sqrt());
         let [a, b, c] = PERCENTILES;
-        Spread {
-            p5: q(a),
-            p50: q(b),
-            p95: q(c),
-            mean,
-            count: n,
-            p5_se: se(a),
-            p50_se: se(b),
-            p95_se: se(c),
-            mean_se,
-        }
+        Spread { p5: q(a), p50: q(b), p95: q(c), mean, count: n, p5_se: se(a), p50_se: se(b), p95_se: se(c), mean_se }
     }
 }
 
@@ -566,12 +435,7 @@ pub fn to_precision(x: f64, se: Option<f64>) -> String {
     let r = (x / step).round() * step;
     let decimals = (-step_exp).max(0) as usize;
     let text = format!("{r:.decimals$}");
-    if text.starts_with('-')
-        && text
-            .trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-    {
+    if text.starts_with('-') && text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
         text[1..].to_string()
     } else {
         text
@@ -750,15 +614,7 @@ pub fn named_scalars(k: &KeyNumbers) -> BTreeMap<String, Option<f64>> {
             }
             serde_json::Value::Object(map) => {
                 for (name, x) in map {
-                    walk(
-                        &if prefix.is_empty() {
-                            name.clone()
-                        } else {
-                            format!("{prefix}.{name}")
-                        },
-                        x,
-                        out,
-                    );
+                    walk(&if prefix.is_empty() { name.clone() } else { format!("{prefix}.{name}") }, x, out);
                 }
             }
             _ => {}
@@ -779,18 +635,12 @@ pub fn ground_spread(ok: &[&Sample]) -> Result<(Vec<f64>, f64, BandSpread), Stri
     let with_ground = ok.iter().find(|s| !s.band_hz.is_empty());
     let band_hz = with_ground.map(|s| s.band_hz.clone()).unwrap_or_default();
     let level_reference_m_per_s = with_ground.map_or(0.0, |s| s.level_reference_m_per_s);
-    if let Some(s) = ok.iter().find(|s| {
-        !s.band_hz.is_empty()
-            && (s.band_hz != band_hz || s.level_reference_m_per_s != level_reference_m_per_s)
-    }) {
+    if let Some(s) = ok.iter().find(|s| !s.band_hz.is_empty() && (s.band_hz != band_hz || s.level_reference_m_per_s != level_reference_m_per_s)) {
         return Err(format!("run {} has other bands or another level reference than run {}: vary nothing that changes them", s.index, with_ground.map_or(0, |w| w.index)));
     }
     let mut ground_bands = BandSpread::default();
     for b in 0..band_hz.len() {
-        ground_bands.push(Spread::of(
-            ok.iter()
-                .filter_map(|s| s.band_db.get(b).copied().flatten()),
-        ));
+        ground_bands.push(Spread::of(ok.iter().filter_map(|s| s.band_db.get(b).copied().flatten())));
     }
     Ok((band_hz, level_reference_m_per_s, ground_bands))
 }
@@ -800,13 +650,8 @@ pub fn ground_spread(ok: &[&Sample]) -> Result<(Vec<f64>, f64, BandSpread), Stri
 /// every band of any run in `ok`, in the order of the runs' lists (n ascending, or descending when
 /// not `ascending`), as (n, centre as the first run that has it gives it, P5/P50/P95/mean over the
 /// runs that have a level there). `bands` gives a run's centres and levels.
-fn matched_spread<'a>(
-    ok: &[&'a Sample],
-    ascending: bool,
-    bands: impl Fn(&'a Sample) -> (&'a [f64], &'a [Option<f64>]),
-) -> (Vec<i32>, Vec<f64>, BandSpread) {
-    let number =
-        |x: f64| (x.is_finite() && x > 0.0).then(|| crate::signal::Band::containing(x).index);
+fn matched_spread<'a>(ok: &[&'a Sample], ascending: bool, bands: impl Fn(&'a Sample) -> (&'a [f64], &'a [Option<f64>])) -> (Vec<i32>, Vec<f64>, BandSpread) {
+    let number = |x: f64| (x.is_finite() && x > 0.0).then(|| crate::signal::Band::containing(x).index);
     let mut centres: BTreeMap<i32, f64> = BTreeMap::new();
     for s in ok {
         for &x in bands(s).0 {
@@ -823,9 +668,7 @@ fn matched_spread<'a>(
     for &n in &numbers {
         spread.push(Spread::of(ok.iter().filter_map(|s| {
             let (c, l) = bands(s);
-            c.iter()
-                .position(|&x| number(x) == Some(n))
-                .and_then(|k| l.get(k).copied().flatten())
+            c.iter().position(|&x| number(x) == Some(n)).and_then(|k| l.get(k).copied().flatten())
         })));
     }
     let centres = numbers.iter().map(|n| centres[n]).collect();
@@ -844,19 +687,12 @@ pub fn force_spread(ok: &[&Sample]) -> (Vec<f64>, BandSpread) {
 /// stage 2 flagged it as unreliable. A band missing from some runs (another speed moves it out of
 /// stage 2's frequency range) has the percentiles of the runs that have it (`count`).
 pub fn roughness_spread(ok: &[&Sample]) -> (Vec<f64>, BandSpread, Vec<usize>) {
-    let (numbers, m, spread) =
-        matched_spread(ok, false, |s| (&s.roughness_band_m, &s.roughness_band_db));
+    let (numbers, m, spread) = matched_spread(ok, false, |s| (&s.roughness_band_m, &s.roughness_band_db));
     let flagged = numbers
         .iter()
         .map(|&n| {
             ok.iter()
-                .filter(|s| {
-                    s.roughness_flagged.iter().any(|&k| {
-                        s.roughness_band_m.get(k).is_some_and(|&x| {
-                            x > 0.0 && crate::signal::Band::containing(x).index == n
-                        })
-                    })
-                })
+                .filter(|s| s.roughness_flagged.iter().any(|&k| s.roughness_band_m.get(k).is_some_and(|&x| x > 0.0 && crate::signal::Band::containing(x).index == n)))
                 .count()
         })
         .collect();
@@ -866,28 +702,16 @@ pub fn roughness_spread(ok: &[&Sample]) -> (Vec<f64>, BandSpread, Vec<usize>) {
 /// The bands with centres in `lo`–`hi` [Hz] that both studies have, and among them those where
 /// their P5–P95 intervals do not overlap (the difference is larger than the sampled uncertainty):
 /// (centres apart, centres compared).
-pub fn separated_bands(
-    a: &UncertaintyOutput,
-    b: &UncertaintyOutput,
-    lo: f64,
-    hi: f64,
-) -> (Vec<f64>, usize) {
+pub fn separated_bands(a: &UncertaintyOutput, b: &UncertaintyOutput, lo: f64, hi: f64) -> (Vec<f64>, usize) {
     let (mut apart, mut compared) = (vec![], 0);
     for (i, f) in a.band_hz.iter().enumerate() {
         if *f < lo || *f > hi {
             continue;
         }
-        let Some(j) = b.band_hz.iter().position(|g| g == f) else {
-            continue;
-        };
+        let Some(j) = b.band_hz.iter().position(|g| g == f) else { continue };
         compared += 1;
         let at = |v: &[Option<f64>], k: usize| v.get(k).copied().flatten();
-        if let (Some(a5), Some(a95), Some(b5), Some(b95)) = (
-            at(&a.ground_bands.p5, i),
-            at(&a.ground_bands.p95, i),
-            at(&b.ground_bands.p5, j),
-            at(&b.ground_bands.p95, j),
-        ) {
+        if let (Some(a5), Some(a95), Some(b5), Some(b95)) = (at(&a.ground_bands.p5, i), at(&a.ground_bands.p95, i), at(&b.ground_bands.p5, j), at(&b.ground_bands.p95, j)) {
             if a5 > b95 || b5 > a95 {
                 apart.push(*f);
             }
@@ -897,82 +721,37 @@ pub fn separated_bands(
 }
 
 /// The output of a study from all its samples (in any order; each run exactly once).
-pub fn summarise(
-    base: &Scenario,
-    study: &Study,
-    mut samples: Vec<Sample>,
-) -> Result<UncertaintyOutput, String> {
+pub fn summarise(base: &Scenario, study: &Study, mut samples: Vec<Sample>) -> Result<UncertaintyOutput, String> {
     let design = study.design()?;
     samples.sort_by_key(|s| s.index);
     let indices: Vec<usize> = samples.iter().map(|s| s.index).collect();
     if indices != (0..design.runs()).collect::<Vec<_>>() {
-        let missing = (0..design.runs())
-            .filter(|i| indices.binary_search(i).is_err())
-            .count();
-        return Err(format!(
-            "the samples do not cover the design's {} runs once each ({} given, {missing} missing)",
-            design.runs(),
-            samples.len()
-        ));
+        let missing = (0..design.runs()).filter(|i| indices.binary_search(i).is_err()).count();
+        return Err(format!("the samples do not cover the design's {} runs once each ({} given, {missing} missing)", design.runs(), samples.len()));
     }
-    let ok: Vec<&Sample> = samples
-        .iter()
-        .filter(|s| s.error.is_none() && s.key.is_some())
-        .collect();
+    let ok: Vec<&Sample> = samples.iter().filter(|s| s.error.is_none() && s.key.is_some()).collect();
     let failed = samples.len() - ok.len();
     let (band_hz, level_reference_m_per_s, ground_bands) = ground_spread(&ok)?;
     let (force_band_hz, force_bands) = force_spread(&ok);
     let (roughness_band_m, roughness_bands, roughness_flagged_runs) = roughness_spread(&ok);
     // Every run's key numbers as named scalars (failed runs: none).
-    let scalars: Vec<BTreeMap<String, Option<f64>>> = samples
-        .iter()
-        .map(|s| {
-            s.key
-                .as_ref()
-                .filter(|_| s.error.is_none())
-                .map(named_scalars)
-                .unwrap_or_default()
-        })
-        .collect();
+    let scalars: Vec<BTreeMap<String, Option<f64>>> = samples.iter().map(|s| s.key.as_ref().filter(|_| s.error.is_none()).map(named_scalars).unwrap_or_default()).collect();
     // The names the runs gave (a key number absent from a run, e.g. `highest_band` without a
     // ground result, is named by itself there); the defaults' names when no run worked.
-    let mut names: Vec<String> = scalars
-        .iter()
-        .flat_map(|m| m.keys().cloned())
-        .collect::<std::collections::BTreeSet<_>>()
-        .into_iter()
-        .collect();
+    let mut names: Vec<String> = scalars.iter().flat_map(|m| m.keys().cloned()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     if names.is_empty() {
         names = named_scalars(&KeyNumbers::default()).into_keys().collect();
     }
     let all = names.clone();
-    names.retain(|n| {
-        !all.iter().any(|o| {
-            o.len() > n.len() && o.starts_with(n.as_str()) && o[n.len()..].starts_with('[')
-        })
-    });
-    let key_numbers: BTreeMap<String, Spread> = names
-        .iter()
-        .map(|n| {
-            (
-                n.clone(),
-                Spread::of(scalars.iter().filter_map(|m| m.get(n).copied().flatten())),
-            )
-        })
-        .collect();
+    names.retain(|n| !all.iter().any(|o| o.len() > n.len() && o.starts_with(n.as_str()) && o[n.len()..].starts_with('[')));
+    let key_numbers: BTreeMap<String, Spread> =
+        names.iter().map(|n| (n.clone(), Spread::of(scalars.iter().filter_map(|m| m.get(n).copied().flatten())))).collect();
     let plan = study.plan()?;
     let (metrics, metric_values) = metric_spreads(&samples);
     let (criteria, exceedance_interval) = exceedances(&ok, &plan, study.inputs.len());
     let mut ranked = names.clone();
     ranked.extend(metrics.iter().map(|m| m.key.clone()));
-    let all_scalars: Vec<BTreeMap<String, Option<f64>>> = scalars
-        .into_iter()
-        .zip(metric_values)
-        .map(|(mut k, m)| {
-            k.extend(m);
-            k
-        })
-        .collect();
+    let all_scalars: Vec<BTreeMap<String, Option<f64>>> = scalars.into_iter().zip(metric_values).map(|(mut k, m)| { k.extend(m); k }).collect();
     let sensitivity = rank(study, &design, &plan, &ranked, &all_scalars, failed);
     Ok(UncertaintyOutput {
         schema: SCHEMA.into(),
@@ -1004,28 +783,10 @@ pub fn summarise(
 /// Every assessment metric over the runs that worked (in `crate::assessment::METRICS`' order, then
 /// any other key the runs gave), and per run (failed: none) its metrics for the ranking.
 fn metric_spreads(samples: &[Sample]) -> (Vec<MetricSpread>, Vec<BTreeMap<String, Option<f64>>>) {
-    let values: Vec<BTreeMap<String, Option<f64>>> = samples
-        .iter()
-        .map(|s| {
-            if s.error.is_none() {
-                s.metrics.clone()
-            } else {
-                BTreeMap::new()
-            }
-        })
-        .collect();
-    let mut keys: Vec<String> = crate::assessment::METRICS
-        .iter()
-        .map(|m| m.0.to_string())
-        .filter(|k| values.iter().any(|v| v.contains_key(k)))
-        .collect();
+    let values: Vec<BTreeMap<String, Option<f64>>> = samples.iter().map(|s| if s.error.is_none() { s.metrics.clone() } else { BTreeMap::new() }).collect();
+    let mut keys: Vec<String> = crate::assessment::METRICS.iter().map(|m| m.0.to_string()).filter(|k| values.iter().any(|v| v.contains_key(k))).collect();
     for v in &values {
-        keys.extend(
-            v.keys()
-                .filter(|k| !keys.contains(k))
-                .cloned()
-                .collect::<Vec<_>>(),
-        );
+        keys.extend(v.keys().filter(|k| !keys.contains(k)).cloned().collect::<Vec<_>>());
     }
     let spreads = keys
         .into_iter()
@@ -1033,14 +794,7 @@ fn metric_spreads(samples: &[Sample]) -> (Vec<MetricSpread>, Vec<BTreeMap<String
             let info = crate::assessment::METRICS.iter().find(|m| m.0 == key);
             let spread = Spread::of(values.iter().filter_map(|v| v.get(&key).copied().flatten()));
             let &(_, symbol, name, unit, standard) = info.unwrap_or(&("", "", "", "", ""));
-            MetricSpread {
-                symbol: symbol.into(),
-                name: name.into(),
-                unit: unit.into(),
-                standard: standard.into(),
-                key,
-                spread,
-            }
+            MetricSpread { symbol: symbol.into(), name: name.into(), unit: unit.into(), standard: standard.into(), key, spread }
         })
         .collect();
     (spreads, values)
@@ -1069,11 +823,7 @@ fn exceedances(ok: &[&Sample], plan: &Plan, k: usize) -> (Vec<Exceedance>, Strin
     let out = (0..places)
         .filter_map(|i| {
             let standard = ok.iter().find_map(|s| s.criteria.get(i))?.standard.clone();
-            let here: Vec<&Verdict> = ok
-                .iter()
-                .filter_map(|s| s.criteria.get(i))
-                .filter(|v| v.standard == standard)
-                .collect();
+            let here: Vec<&Verdict> = ok.iter().filter_map(|s| s.criteria.get(i)).filter(|v| v.standard == standard).collect();
             let mut checks = BTreeMap::new();
             for v in &here {
                 *checks.entry(v.check.clone()).or_insert(0) += 1;
@@ -1081,20 +831,9 @@ fn exceedances(ok: &[&Sample], plan: &Plan, k: usize) -> (Vec<Exceedance>, Strin
             let (runs, not_met) = (here.len(), here.iter().filter(|v| !v.met).count());
             let p = (runs > 0).then(|| not_met as f64 / runs as f64);
             let n_eff = runs as f64 * share;
-            let p_not_met_se = p
-                .filter(|_| n_eff > 0.0)
-                .map(|p| (p * (1.0 - p) / n_eff).sqrt());
+            let p_not_met_se = p.filter(|_| n_eff > 0.0).map(|p| (p * (1.0 - p) / n_eff).sqrt());
             let interval_95 = p.and_then(|p| wilson_interval(p * n_eff, n_eff, Z95));
-            Some(Exceedance {
-                standard,
-                checks,
-                runs,
-                not_met,
-                p_not_met: p,
-                p_not_met_se,
-                interval_95,
-                independent_runs: n_eff,
-            })
+            Some(Exceedance { standard, checks, runs, not_met, p_not_met: p, p_not_met_se, interval_95, independent_runs: n_eff })
         })
         .collect();
     (out, assumes.to_string())
@@ -1103,17 +842,8 @@ fn exceedances(ok: &[&Sample], plan: &Plan, k: usize) -> (Vec<Exceedance>, Strin
 /// A case with a known answer for the criteria's probabilities: one input x ~ N(0, 1) on the
 /// design of `method` within `samples` runs (seed 11), and per run a criterion "x ≤ `threshold`"
 /// (metric `ppv_mm_per_s` = x), whose probability of not being met is 1 − Φ(threshold).
-pub fn normal_threshold_study(
-    method: Method,
-    samples: usize,
-    threshold: f64,
-) -> Result<UncertaintyOutput, String> {
-    let st = Study {
-        inputs: vec![Input::parse("x=normal:0:1")?],
-        samples,
-        seed: 11,
-        method,
-    };
+pub fn normal_threshold_study(method: Method, samples: usize, threshold: f64) -> Result<UncertaintyOutput, String> {
+    let st = Study { inputs: vec![Input::parse("x=normal:0:1")?], samples, seed: 11, method };
     let d = st.design()?;
     let runs = (0..d.runs())
         .map(|i| {
@@ -1124,14 +854,8 @@ pub fn normal_threshold_study(
             Ok(Sample {
                 index: i,
                 key: Some(KeyNumbers::default()),
-                metrics: [("ppv_mm_per_s".to_string(), Some(x))]
-                    .into_iter()
-                    .collect(),
-                criteria: vec![Verdict {
-                    standard: "x ≤ threshold".into(),
-                    check: format!("x ≤ {threshold}"),
-                    met: x <= threshold,
-                }],
+                metrics: [("ppv_mm_per_s".to_string(), Some(x))].into_iter().collect(),
+                criteria: vec![Verdict { standard: "x ≤ threshold".into(), check: format!("x ≤ {threshold}"), met: x <= threshold }],
                 ..Sample::default()
             })
         })
@@ -1139,59 +863,31 @@ pub fn normal_threshold_study(
     summarise(&Scenario::default(), &st, runs)
 }
 
-fn rank(
-    study: &Study,
-    design: &Design,
-    plan: &Plan,
-    names: &[String],
-    scalars: &[BTreeMap<String, Option<f64>>],
-    failed: usize,
-) -> SensitivityOutput {
+fn rank(study: &Study, design: &Design, plan: &Plan, names: &[String], scalars: &[BTreeMap<String, Option<f64>>], failed: usize) -> SensitivityOutput {
     let (method, estimators) = match design.method {
         Method::Sobol => ("sobol", "Saltelli's scheme (A, B, A_B^(i)); first-order S_i by Saltelli et al. 2010, total S_Ti by Jansen 1999; V over A ∪ B; 95 % intervals by bootstrap over the base rows (300 resamples, seeded)"),
         Method::Morris => ("morris", "radial one-at-a-time design (Campolongo et al. 2011): μ* = mean |elementary effect|, σ their standard deviation, per unit of probability; se(μ*) = s(|EE|)/√r"),
         _ => ("none", "a plain Latin hypercube gives percentiles only; --method sobol or morris (or auto with a larger budget) ranks the inputs"),
     };
-    let mut out = SensitivityOutput {
-        method: method.into(),
-        estimators: estimators.into(),
-        note: plan.warning.clone(),
-        outputs: BTreeMap::new(),
-    };
+    let mut out = SensitivityOutput { method: method.into(), estimators: estimators.into(), note: plan.warning.clone(), outputs: BTreeMap::new() };
     if design.method == Method::Lhs {
         return out;
     }
     if failed > 0 {
-        out.note = Some(format!(
-            "{failed} run(s) failed: the design needs every run, so the inputs are not ranked"
-        ));
+        out.note = Some(format!("{failed} run(s) failed: the design needs every run, so the inputs are not ranked"));
         return out;
     }
     for name in names {
-        let y: Vec<f64> = scalars
-            .iter()
-            .map(|m| m.get(name).copied().flatten().unwrap_or(f64::NAN))
-            .collect();
+        let y: Vec<f64> = scalars.iter().map(|m| m.get(name).copied().flatten().unwrap_or(f64::NAN)).collect();
         let ranking = match design.analyse(&y) {
             Some(Ok(idx)) => {
-                let mut inputs: Vec<Ranked> = idx
-                    .iter()
-                    .map(|i: &InputIndex| named(study, i, plan))
-                    .collect();
+                let mut inputs: Vec<Ranked> = idx.iter().map(|i: &InputIndex| named(study, i, plan)).collect();
                 let score = |r: &Ranked| r.total.or(r.mu_star).unwrap_or(f64::NEG_INFINITY);
                 inputs.sort_by(|a, b| score(b).total_cmp(&score(a)));
-                let constant = inputs
-                    .iter()
-                    .all(|r| r.total.is_none() && r.mu_star.is_none_or(|m| m == 0.0));
-                Ranking {
-                    inputs,
-                    note: constant.then(|| "does not vary over the runs".to_string()),
-                }
+                let constant = inputs.iter().all(|r| r.total.is_none() && r.mu_star.is_none_or(|m| m == 0.0));
+                Ranking { inputs, note: constant.then(|| "does not vary over the runs".to_string()) }
             }
-            Some(Err(e)) => Ranking {
-                inputs: vec![],
-                note: Some(e),
-            },
+            Some(Err(e)) => Ranking { inputs: vec![], note: Some(e) },
             None => continue,
         };
         out.outputs.insert(name.clone(), ranking);
@@ -1202,16 +898,10 @@ fn rank(
 fn named(study: &Study, i: &InputIndex, plan: &Plan) -> Ranked {
     let mut flags = i.flags();
     if plan.warning.is_some() {
-        flags.insert(
-            0,
-            format!("budget below the rule ({} base rows)", plan.base),
-        );
+        flags.insert(0, format!("budget below the rule ({} base rows)", plan.base));
     }
     Ranked {
-        input: study
-            .inputs
-            .get(i.input)
-            .map_or_else(|| format!("input {}", i.input), |x| x.path.clone()),
+        input: study.inputs.get(i.input).map_or_else(|| format!("input {}", i.input), |x| x.path.clone()),
         indices: i.indices.clone(),
         flags,
     }
@@ -1223,58 +913,20 @@ mod tests {
     use crate::study::sampling::Rng;
 
     fn study(inputs: &[&str], samples: usize, method: Method) -> Study {
-        Study {
-            inputs: inputs.iter().map(|t| Input::parse(t).unwrap()).collect(),
-            samples,
-            seed: 11,
-            method,
-        }
+        Study { inputs: inputs.iter().map(|t| Input::parse(t).unwrap()).collect(), samples, seed: 11, method }
     }
 
     #[test]
     fn inputs_and_studies_are_checked_against_the_scenario() {
         let s = Scenario::default();
-        assert!(study(&["speed=uniform:20:24"], 4, Method::Lhs)
-            .check(&s)
-            .is_empty());
-        assert!(
-            Input::parse("speed").is_err()
-                && Input::parse("=uniform:0:1").is_err()
-                && Input::parse("speed=uniform:2:1").is_err()
-        );
-        let bad = study(
-            &[
-                "speed=uniform:-5:24",
-                "receiver.distanse=normal:16:1",
-                "crossing.running_direction=choice:facing,sideways",
-            ],
-            4,
-            Method::Lhs,
-        )
-        .check(&s);
+        assert!(study(&["speed=uniform:20:24"], 4, Method::Lhs).check(&s).is_empty());
+        assert!(Input::parse("speed").is_err() && Input::parse("=uniform:0:1").is_err() && Input::parse("speed=uniform:2:1").is_err());
+        let bad = study(&["speed=uniform:-5:24", "receiver.distanse=normal:16:1", "crossing.running_direction=choice:facing,sideways"], 4, Method::Lhs).check(&s);
         assert_eq!(bad.len(), 3, "{bad:?}");
-        assert!(
-            bad[0].starts_with("speed: ")
-                && bad[1].starts_with("receiver.distanse: ")
-                && bad[2].starts_with("crossing.running_direction: "),
-            "{bad:?}"
-        );
-        assert!(study(
-            &["speed=uniform:20:24", "speed=uniform:20:24"],
-            4,
-            Method::Lhs
-        )
-        .check(&s)
-        .iter()
-        .any(|e| e.contains("varied twice")));
-        assert!(
-            study(&["speed=uniform:20:24"], MAX_SAMPLES + 1, Method::Lhs).check(&s)[0]
-                .starts_with("--samples:")
-        );
-        assert!(
-            study(&["speed=uniform:20:24"], 3, Method::Sobol).check(&s)[0]
-                .starts_with("--samples:")
-        );
+        assert!(bad[0].starts_with("speed: ") && bad[1].starts_with("receiver.distanse: ") && bad[2].starts_with("crossing.running_direction: "), "{bad:?}");
+        assert!(study(&["speed=uniform:20:24", "speed=uniform:20:24"], 4, Method::Lhs).check(&s).iter().any(|e| e.contains("varied twice")));
+        assert!(study(&["speed=uniform:20:24"], MAX_SAMPLES + 1, Method::Lhs).check(&s)[0].starts_with("--samples:"));
+        assert!(study(&["speed=uniform:20:24"], 3, Method::Sobol).check(&s)[0].starts_with("--samples:"));
     }
 
     /// Percentiles of a known distribution pushed through a linear stand-in of the chain:
@@ -1297,31 +949,14 @@ mod tests {
             Drawn::Number(v) => v,
             Drawn::Text(_) => f64::NAN,
         };
-        let y: Vec<f64> = d
-            .points
-            .iter()
-            .map(|u| 2.0 * draw(0, u[0]) + 3.0 * draw(1, u[1]))
-            .collect();
+        let y: Vec<f64> = d.points.iter().map(|u| 2.0 * draw(0, u[0]) + 3.0 * draw(1, u[1])).collect();
         let sp = Spread::of(y);
-        let (Distribution::Normal { mean: m1, sd: s1 }, Distribution::Normal { mean: m2, sd: s2 }) =
-            (&s.inputs[0].distribution, &s.inputs[1].distribution)
-        else {
+        let (Distribution::Normal { mean: m1, sd: s1 }, Distribution::Normal { mean: m2, sd: s2 }) = (&s.inputs[0].distribution, &s.inputs[1].distribution) else {
             panic!("two normals")
         };
-        let (mu, sd) = (
-            2.0 * m1 + 3.0 * m2,
-            ((2.0 * s1).powi(2) + (3.0 * s2).powi(2)).sqrt(),
-        );
+        let (mu, sd) = (2.0 * m1 + 3.0 * m2, ((2.0 * s1).powi(2) + (3.0 * s2).powi(2)).sqrt());
         let z = super::super::sampling::normal_quantile(0.95);
-        let err = [
-            (sp.p5, mu - z * sd),
-            (sp.p50, mu),
-            (sp.p95, mu + z * sd),
-            (sp.mean, mu),
-        ]
-        .iter()
-        .map(|(a, b)| (a.unwrap() - b).abs())
-        .fold(0.0, f64::max);
+        let err = [(sp.p5, mu - z * sd), (sp.p50, mu), (sp.p95, mu + z * sd), (sp.mean, mu)].iter().map(|(a, b)| (a.unwrap() - b).abs()).fold(0.0, f64::max);
         (err, sd)
     }
 
@@ -1345,20 +980,12 @@ mod tests {
             (29.0, 29.0, 0.8830302015002592, 1.0),
         ] {
             let [a, b] = wilson_interval(x, n, Z95).unwrap();
-            assert!(
-                (a - lo).abs() < 1e-12 && (b - hi).abs() < 1e-12,
-                "{x}/{n}: [{a}, {b}] vs [{lo}, {hi}]"
-            );
+            assert!((a - lo).abs() < 1e-12 && (b - hi).abs() < 1e-12, "{x}/{n}: [{a}, {b}] vs [{lo}, {hi}]");
         }
         // Newcombe's four-decimal rounding of the same.
         let [a, b] = wilson_interval(81.0, 263.0, Z95).unwrap();
-        assert_eq!(
-            (format!("{a:.4}"), format!("{b:.4}")),
-            ("0.2553".into(), "0.3662".into())
-        );
-        assert!(
-            wilson_interval(1.0, 0.0, Z95).is_none() && wilson_interval(3.0, 2.0, Z95).is_none()
-        );
+        assert_eq!((format!("{a:.4}"), format!("{b:.4}")), ("0.2553".into(), "0.3662".into()));
+        assert!(wilson_interval(1.0, 0.0, Z95).is_none() && wilson_interval(3.0, 2.0, Z95).is_none());
     }
 
     /// The distribution-free standard error of a quantile tends to the asymptotic σ√(p(1 − p)/n)/φ(z_p)
@@ -1371,40 +998,28 @@ mod tests {
         use crate::study::sampling::normal_quantile;
         let mut rng = Rng::new(8);
         let mut draw = |n: usize| {
-            let mut v: Vec<f64> = (0..n)
-                .map(|_| normal_quantile(rng.uniform().max(1e-300)))
-                .collect();
+            let mut v: Vec<f64> = (0..n).map(|_| normal_quantile(rng.uniform().max(1e-300))).collect();
             v.sort_by(f64::total_cmp);
             v
         };
         let big = draw(200_000);
         for p in PERCENTILES {
             let z = normal_quantile(p);
-            let want = (p * (1.0 - p) / 200_000.0).sqrt()
-                / ((-z * z / 2.0).exp() / (2.0 * std::f64::consts::PI).sqrt());
+            let want = (p * (1.0 - p) / 200_000.0).sqrt() / ((-z * z / 2.0).exp() / (2.0 * std::f64::consts::PI).sqrt());
             let got = quantile_standard_error(&big, p).unwrap();
             eprintln!("P{}: se {got} vs asymptotic {want}", p * 100.0);
-            assert!(
-                (got / want - 1.0).abs() < 0.15,
-                "P{}: {got} vs {want}",
-                p * 100.0
-            );
+            assert!((got / want - 1.0).abs() < 0.15, "P{}: {got} vs {want}", p * 100.0);
         }
         for p in PERCENTILES {
             let truth = normal_quantile(p);
             let held = (0..400)
                 .filter(|_| {
                     let v = draw(60);
-                    (quantile_type7(&v, p) - truth).abs()
-                        <= Z95 * quantile_standard_error(&v, p).unwrap()
+                    (quantile_type7(&v, p) - truth).abs() <= Z95 * quantile_standard_error(&v, p).unwrap()
                 })
                 .count();
             eprintln!("P{}: {held}/400 held", p * 100.0);
-            assert!(
-                (0.85..=0.99).contains(&(held as f64 / 400.0)),
-                "P{}: {held}/400",
-                p * 100.0
-            );
+            assert!((0.85..=0.99).contains(&(held as f64 / 400.0)), "P{}: {held}/400", p * 100.0);
         }
         assert!(quantile_standard_error(&[1.0], 0.5).is_none());
         let sp = Spread::of([1.0, 2.0, 3.0, 4.0]);
@@ -1430,20 +1045,12 @@ mod tests {
     #[test]
     fn the_probability_of_a_monotone_criterion_is_the_exceedance_probability() {
         let exact = 0.5 * libm::erfc(1.0 / std::f64::consts::SQRT_2);
-        for (method, samples, share) in [
-            (Method::Lhs, 400, 1.0),
-            (Method::Sobol, 800, 2.0 / 3.0),
-            (Method::Morris, 800, 0.5),
-        ] {
+        for (method, samples, share) in [(Method::Lhs, 400, 1.0), (Method::Sobol, 800, 2.0 / 3.0), (Method::Morris, 800, 0.5)] {
             let out = normal_threshold_study(method, samples, 1.0).unwrap();
             let d = study(&["x=normal:0:1"], samples, method).design().unwrap();
             let c = &out.criteria[0];
             let p = c.p_not_met.unwrap();
-            let tol = if method == Method::Lhs {
-                1.0 / 400.0 + 1e-12
-            } else {
-                3.0 * c.p_not_met_se.unwrap()
-            };
+            let tol = if method == Method::Lhs { 1.0 / 400.0 + 1e-12 } else { 3.0 * c.p_not_met_se.unwrap() };
             assert!((p - exact).abs() <= tol, "{method:?}: {p} vs {exact}");
             let [lo, hi] = c.interval_95.unwrap();
             assert!(lo < exact && exact < hi, "{method:?}: [{lo}, {hi}]");
@@ -1451,70 +1058,40 @@ mod tests {
             assert!((c.independent_runs - share * d.runs() as f64).abs() < 1e-9);
             // The metric's percentiles are those of N(0, 1).
             let m = &out.metrics[0];
-            assert_eq!(
-                (m.key.as_str(), m.symbol.as_str(), m.unit.as_str()),
-                ("ppv_mm_per_s", "PPV", "mm/s")
-            );
-            assert!(
-                (m.spread.p95.unwrap() - 1.6448536269514722).abs() < 3.0 * m.spread.p95_se.unwrap()
-            );
+            assert_eq!((m.key.as_str(), m.symbol.as_str(), m.unit.as_str()), ("ppv_mm_per_s", "PPV", "mm/s"));
+            assert!((m.spread.p95.unwrap() - 1.6448536269514722).abs() < 3.0 * m.spread.p95_se.unwrap());
         }
     }
 
     /// The values a worker receives ([`Study::drawn`]) give the scenario the CLI runs.
     #[test]
     fn drawn_values_set_on_the_base_give_the_runs_scenario() {
-        let st = study(
-            &["speed=uniform:20:24", "wheel.lateral_offset=normal:0:0.002"],
-            6,
-            Method::Lhs,
-        );
+        let st = study(&["speed=uniform:20:24", "wheel.lateral_offset=normal:0:0.002"], 6, Method::Lhs);
         let d = st.design().unwrap();
         let base = Scenario::default();
         for i in 0..6 {
             let drawn = st.drawn(&d, i).unwrap();
-            assert_eq!(
-                drawn.iter().map(|x| x.0.as_str()).collect::<Vec<_>>(),
-                ["speed", "wheel.lateral_offset"]
-            );
+            assert_eq!(drawn.iter().map(|x| x.0.as_str()).collect::<Vec<_>>(), ["speed", "wheel.lateral_offset"]);
             let (map, s) = st.scenario(&base, &d, i).unwrap();
             assert_eq!(apply(&base, &drawn).unwrap(), s);
             assert_eq!(map, drawn.into_iter().collect());
         }
         assert!(st.drawn(&d, 6).is_err());
-        assert!(apply(&base, &[("speed".into(), Drawn::Number(-1.0))])
-            .unwrap_err()
-            .starts_with("speed"));
+        assert!(apply(&base, &[("speed".into(), Drawn::Number(-1.0))]).unwrap_err().starts_with("speed"));
     }
 
     /// Bands apart: P5–P95 intervals that do not overlap, only inside the range and the common bands.
     #[test]
     fn separated_bands_are_those_whose_intervals_do_not_overlap() {
         let out = |hz: Vec<f64>, p5: Vec<f64>, p95: Vec<f64>| {
-            let mut o = summarise(
-                &Scenario::default(),
-                &study(&["speed=uniform:20:24"], 1, Method::Lhs),
-                vec![Sample {
-                    key: Some(KeyNumbers::default()),
-                    ..Sample::empty(0)
-                }],
-            )
-            .unwrap();
+            let mut o = summarise(&Scenario::default(), &study(&["speed=uniform:20:24"], 1, Method::Lhs), vec![Sample { key: Some(KeyNumbers::default()), ..Sample::empty(0) }]).unwrap();
             o.band_hz = hz;
             o.ground_bands.p5 = p5.into_iter().map(Some).collect();
             o.ground_bands.p95 = p95.into_iter().map(Some).collect();
             o
         };
-        let a = out(
-            vec![10.0, 12.5, 16.0, 20.0],
-            vec![50.0, 50.0, 50.0, 50.0],
-            vec![60.0, 60.0, 60.0, 60.0],
-        );
-        let b = out(
-            vec![10.0, 12.5, 16.0],
-            vec![61.0, 60.0, 40.0],
-            vec![70.0, 65.0, 49.0],
-        );
+        let a = out(vec![10.0, 12.5, 16.0, 20.0], vec![50.0, 50.0, 50.0, 50.0], vec![60.0, 60.0, 60.0, 60.0]);
+        let b = out(vec![10.0, 12.5, 16.0], vec![61.0, 60.0, 40.0], vec![70.0, 65.0, 49.0]);
         assert_eq!(separated_bands(&a, &b, 0.0, 100.0), (vec![10.0, 16.0], 3));
         assert_eq!(separated_bands(&b, &a, 11.0, 100.0), (vec![16.0], 2));
         assert_eq!(separated_bands(&a, &a, 0.0, 100.0), (vec![], 4));
@@ -1530,11 +1107,7 @@ mod tests {
 
     #[test]
     fn key_numbers_become_named_scalars() {
-        let k = KeyNumbers {
-            peak_force_n: Some(2e5),
-            highest_band: Some((63.0, 96.0)),
-            ..Default::default()
-        };
+        let k = KeyNumbers { peak_force_n: Some(2e5), highest_band: Some((63.0, 96.0)), ..Default::default() };
         let m = named_scalars(&k);
         assert_eq!(m["peak_force_n"], Some(2e5));
         assert_eq!(m["highest_band[1]"], Some(96.0));
@@ -1556,35 +1129,16 @@ mod tests {
             ..Default::default()
         });
         let (hz, db) = force_bands(&r);
-        assert_eq!(
-            crate::signal::Band::containing(hz[0]).index,
-            4,
-            "2.5 Hz first: the 2 Hz band starts below 2 Hz"
-        );
-        assert_eq!(
-            crate::signal::Band::containing(*hz.last().unwrap()).index,
-            24,
-            "250 Hz last: 315 Hz reaches past the top"
-        );
+        assert_eq!(crate::signal::Band::containing(hz[0]).index, 4, "2.5 Hz first: the 2 Hz band starts below 2 Hz");
+        assert_eq!(crate::signal::Band::containing(*hz.last().unwrap()).index, 24, "250 Hz last: 315 Hz reaches past the top");
         for (f, l) in hz.iter().zip(&db) {
             let b = crate::signal::Band::containing(*f);
             let exact = 10.0 * (2.0 * c * c * (b.upper - b.lower) / t).log10();
-            assert!(
-                (l.unwrap() - exact).abs() < 1e-12,
-                "{f} Hz: {l:?} vs {exact}"
-            );
+            assert!((l.unwrap() - exact).abs() < 1e-12, "{f} Hz: {l:?} vs {exact}");
         }
         // No stage 2, or a spectrum without energy: no bands, or bands without a level.
-        assert_eq!(
-            force_bands(&Results::new(Scenario::default())),
-            (vec![], vec![])
-        );
-        r.roughness
-            .as_mut()
-            .unwrap()
-            .force_spectrum_n_s
-            .iter_mut()
-            .for_each(|v| *v = num_complex::Complex64::new(0.0, 0.0));
+        assert_eq!(force_bands(&Results::new(Scenario::default())), (vec![], vec![]));
+        r.roughness.as_mut().unwrap().force_spectrum_n_s.iter_mut().for_each(|v| *v = num_complex::Complex64::new(0.0, 0.0));
         assert!(force_bands(&r).1.iter().all(Option::is_none));
     }
 
@@ -1602,25 +1156,15 @@ mod tests {
             roughness_flagged: flagged,
             ..Sample::default()
         };
-        let runs = [
-            run(0, &[10, 9, 8], &[1.0, 2.0, 3.0], vec![0]),
-            run(1, &[9, 8, 7], &[4.0, 5.0, 6.0], vec![0, 2]),
-            run(2, &[9, 8, 7], &[7.0, 8.0, 9.0], vec![]),
-        ];
+        let runs = [run(0, &[10, 9, 8], &[1.0, 2.0, 3.0], vec![0]), run(1, &[9, 8, 7], &[4.0, 5.0, 6.0], vec![0, 2]), run(2, &[9, 8, 7], &[7.0, 8.0, 9.0], vec![])];
         let ok: Vec<&Sample> = runs.iter().collect();
         let (m, spread, flagged) = roughness_spread(&ok);
         assert_eq!(m, [10, 9, 8, 7].map(band));
         assert_eq!(spread.count, [1, 3, 3, 2]);
         assert_eq!(spread.p50, [Some(1.0), Some(4.0), Some(5.0), Some(7.5)]);
-        assert!(
-            (spread.p5[1].unwrap() - 2.2).abs() < 1e-12
-                && (spread.p95[3].unwrap() - 8.85).abs() < 1e-12
-        );
+        assert!((spread.p5[1].unwrap() - 2.2).abs() < 1e-12 && (spread.p95[3].unwrap() - 8.85).abs() < 1e-12);
         assert_eq!(flagged, [1, 1, 0, 1]);
-        assert_eq!(
-            roughness_spread(&[]),
-            (vec![], BandSpread::default(), vec![])
-        );
+        assert_eq!(roughness_spread(&[]), (vec![], BandSpread::default(), vec![]));
     }
 
     /// Summaries from synthetic samples: percentiles per band and per key number, a failed run
@@ -1633,15 +1177,9 @@ mod tests {
             .map(|i| Sample {
                 index: i,
                 inputs: BTreeMap::new(),
-                key: Some(KeyNumbers {
-                    peak_force_n: Some(i as f64),
-                    ..Default::default()
-                }),
+                key: Some(KeyNumbers { peak_force_n: Some(i as f64), ..Default::default() }),
                 band_hz: vec![10.0, 12.5],
-                band_db: vec![
-                    Some(i as f64 * 10.0),
-                    if i == 0 { None } else { Some(rng.uniform()) },
-                ],
+                band_db: vec![Some(i as f64 * 10.0), if i == 0 { None } else { Some(rng.uniform()) }],
                 level_reference_m_per_s: 1e-9,
                 ..Sample::default()
             })
@@ -1679,11 +1217,7 @@ mod chain_tests {
         let study = Study {
             inputs: vec![
                 Input::parse(&format!("speed=uniform:{0:?}:{0:?}", base.speed)).unwrap(),
-                Input::parse(&format!(
-                    "soil[0].shear_wave_speed=normal:{:?}:0",
-                    base.soil[0].shear_wave_speed
-                ))
-                .unwrap(),
+                Input::parse(&format!("soil[0].shear_wave_speed=normal:{:?}:0", base.soil[0].shear_wave_speed)).unwrap(),
             ],
             samples: 3,
             seed: 5,
@@ -1695,26 +1229,10 @@ mod chain_tests {
             let s = run_sample(&mut chain, &base, &study, &design, i);
             assert_eq!(s.key.as_ref(), Some(&det.key_numbers()), "run {i}");
             let g = det.ground.as_ref().unwrap();
-            let bits =
-                |v: &[Option<f64>]| v.iter().map(|l| l.map(f64::to_bits)).collect::<Vec<_>>();
-            assert_eq!(
-                bits(&s.band_db),
-                bits(
-                    &g.total_db
-                        .iter()
-                        .map(|l| l.is_finite().then_some(*l))
-                        .collect::<Vec<_>>()
-                )
-            );
+            let bits = |v: &[Option<f64>]| v.iter().map(|l| l.map(f64::to_bits)).collect::<Vec<_>>();
+            assert_eq!(bits(&s.band_db), bits(&g.total_db.iter().map(|l| l.is_finite().then_some(*l)).collect::<Vec<_>>()));
         }
-        let out = summarise(
-            &base,
-            &study,
-            (0..3)
-                .map(|i| run_sample(&mut chain, &base, &study, &design, i))
-                .collect(),
-        )
-        .unwrap();
+        let out = summarise(&base, &study, (0..3).map(|i| run_sample(&mut chain, &base, &study, &design, i)).collect()).unwrap();
         let level = det.key_numbers().overall_level_db.unwrap();
         let sp = &out.key_numbers["overall_level_db"];
         assert_eq!([sp.p5, sp.p50, sp.p95], [Some(level); 3]);
@@ -1722,33 +1240,15 @@ mod chain_tests {
         let bits = |v: &[Option<f64>]| v.iter().map(|l| l.map(f64::to_bits)).collect::<Vec<_>>();
         let (hz, force) = force_bands(&det);
         let (m, rough, _) = roughness_bands(&det);
-        assert!(
-            hz.len() > 15 && m.len() > 15,
-            "{} force bands, {} roughness bands",
-            hz.len(),
-            m.len()
-        );
+        assert!(hz.len() > 15 && m.len() > 15, "{} force bands, {} roughness bands", hz.len(), m.len());
         assert_eq!((&out.force_band_hz, &out.roughness_band_m), (&hz, &m));
-        for p in [
-            &out.force_bands.p5,
-            &out.force_bands.p50,
-            &out.force_bands.p95,
-        ] {
+        for p in [&out.force_bands.p5, &out.force_bands.p50, &out.force_bands.p95] {
             assert_eq!(bits(p), bits(&force));
         }
-        for p in [
-            &out.roughness_bands.p5,
-            &out.roughness_bands.p50,
-            &out.roughness_bands.p95,
-        ] {
+        for p in [&out.roughness_bands.p5, &out.roughness_bands.p50, &out.roughness_bands.p95] {
             assert_eq!(bits(p), bits(&rough));
         }
-        assert!(out
-            .force_bands
-            .count
-            .iter()
-            .chain(&out.roughness_bands.count)
-            .all(|&c| c == 3));
+        assert!(out.force_bands.count.iter().chain(&out.roughness_bands.count).all(|&c| c == 3));
     }
 
     /// DIN 4150-2's day criterion over a uniform number of day passages, 100–1000: KB_FTr grows
@@ -1762,63 +1262,31 @@ mod chain_tests {
         let mut base = Scenario::default();
         base.assessment.passages_day = 100.0;
         let det = Chain::default().run(&base, &mut |_| {}).unwrap();
-        let h = det
-            .ground
-            .as_ref()
-            .and_then(|g| g.time_history.as_ref())
-            .unwrap();
-        let place = det
-            .assessment
-            .as_ref()
-            .unwrap()
-            .criteria
-            .iter()
-            .position(|c| c.standard == "DIN 4150-2" && c.check.ends_with("day"))
-            .unwrap();
+        let h = det.ground.as_ref().and_then(|g| g.time_history.as_ref()).unwrap();
+        let place = det.assessment.as_ref().unwrap().criteria.iter().position(|c| c.standard == "DIN 4150-2" && c.check.ends_with("day")).unwrap();
         let met = |n: f64| {
             let mut inputs = base.assessment.clone();
             inputs.passages_day = n;
             crate::assessment::assess(h, &inputs).unwrap().criteria[place].met
         };
-        assert!(
-            met(100.0) && !met(1000.0),
-            "the threshold must lie inside the range for this test"
-        );
+        assert!(met(100.0) && !met(1000.0), "the threshold must lie inside the range for this test");
         let threshold = crate::roots::bisect(100.0, 1000.0, 1e-9, met);
         let exact = (1000.0 - threshold) / 900.0;
-        let study = Study {
-            inputs: vec![Input::parse("assessment.passages_day=uniform:100:1000").unwrap()],
-            samples: 20,
-            seed: 3,
-            method: Method::Lhs,
-        };
+        let study = Study { inputs: vec![Input::parse("assessment.passages_day=uniform:100:1000").unwrap()], samples: 20, seed: 3, method: Method::Lhs };
         let design = study.design().unwrap();
         let runs = run_parallel(&base, &study, &design, 0..20, 1, &|_| {}).unwrap();
         let out = summarise(&base, &study, runs).unwrap();
         let c = &out.criteria[place];
         assert_eq!((c.standard.as_str(), c.runs), ("DIN 4150-2", 20));
-        assert!(
-            (c.p_not_met.unwrap() - exact).abs() <= 1.0 / 20.0 + 1e-12,
-            "{c:?} vs {exact}"
-        );
+        assert!((c.p_not_met.unwrap() - exact).abs() <= 1.0 / 20.0 + 1e-12, "{c:?} vs {exact}");
         let [a, b] = c.interval_95.unwrap();
         assert!(a < exact && exact < b);
         let keys: Vec<&str> = out.metrics.iter().map(|m| m.key.as_str()).collect();
         assert_eq!(keys, crate::assessment::METRICS.map(|m| m.0));
         // KB_Fmax does not depend on the passages: every percentile is the deterministic value.
-        let fmax = out
-            .metrics
-            .iter()
-            .find(|m| m.key == "din4150_kb_fmax")
-            .unwrap();
-        assert_eq!(
-            fmax.spread.p5,
-            det.assessment.as_ref().unwrap().value("din4150_kb_fmax")
-        );
-        assert_eq!(
-            out.criteria.len(),
-            det.assessment.as_ref().unwrap().criteria.len()
-        );
+        let fmax = out.metrics.iter().find(|m| m.key == "din4150_kb_fmax").unwrap();
+        assert_eq!(fmax.spread.p5, det.assessment.as_ref().unwrap().value("din4150_kb_fmax"));
+        assert_eq!(out.criteria.len(), det.assessment.as_ref().unwrap().criteria.len());
     }
 
     /// A study of the wheelset's lateral position changes only the geometry: after the first run
@@ -1828,47 +1296,23 @@ mod chain_tests {
     #[cfg_attr(debug_assertions, ignore = "heavy: runs in release (make test-native)")]
     fn a_geometry_only_study_never_recomputes_the_ground_transfer() {
         let base = Scenario::default();
-        let study = Study {
-            inputs: vec![Input::parse("wheel.lateral_offset=uniform:-0.003:0.003").unwrap()],
-            samples: 4,
-            seed: 1,
-            method: Method::Lhs,
-        };
+        let study = Study { inputs: vec![Input::parse("wheel.lateral_offset=uniform:-0.003:0.003").unwrap()], samples: 4, seed: 1, method: Method::Lhs };
         let design = study.design().unwrap();
         let one = run_parallel(&base, &study, &design, 0..4, 1, &|_| {}).unwrap();
         assert!(one[0].cached.is_empty());
         for s in &one[1..] {
             assert!(s.error.is_none(), "{:?}", s.error);
             for stage in ["receptance", "ground_transfer", "ground_train"] {
-                assert!(
-                    s.cached.iter().any(|c| c == stage),
-                    "run {}: {:?}",
-                    s.index,
-                    s.cached
-                );
+                assert!(s.cached.iter().any(|c| c == stage), "run {}: {:?}", s.index, s.cached);
             }
             assert!(!s.cached.iter().any(|c| c == "geometry"), "{:?}", s.cached);
         }
-        let uncached = |v: Vec<Sample>| {
-            v.into_iter()
-                .map(|s| Sample {
-                    cached: vec![],
-                    ..s
-                })
-                .collect::<Vec<_>>()
-        };
+        let uncached = |v: Vec<Sample>| v.into_iter().map(|s| Sample { cached: vec![], ..s }).collect::<Vec<_>>();
         let two = run_parallel(&base, &study, &design, 0..4, 2, &|_| {}).unwrap();
         // Only the first run is a cold chain's: the other thread starts from a copy of the warm one.
-        assert_eq!(
-            two.iter().filter(|s| s.cached.is_empty()).count(),
-            1,
-            "one cold run"
-        );
+        assert_eq!(two.iter().filter(|s| s.cached.is_empty()).count(), 1, "one cold run");
         assert_eq!(uncached(one.clone()), uncached(two));
-        let offsets: Vec<&Drawn> = one
-            .iter()
-            .map(|s| &s.inputs["wheel.lateral_offset"])
-            .collect();
+        let offsets: Vec<&Drawn> = one.iter().map(|s| &s.inputs["wheel.lateral_offset"]).collect();
         assert!(offsets.windows(2).all(|w| w[0] != w[1]));
     }
 }

@@ -13,10 +13,7 @@ use wasm_bindgen::JsCast;
 /// Mounts the app on the page, or one of the documents when the address asks for it (`?doc=model`).
 pub fn start() {
     console_error_panic_hook::set_once();
-    let search = dom::window()
-        .ok()
-        .and_then(|w| w.location().search().ok())
-        .unwrap_or_default();
+    let search = dom::window().ok().and_then(|w| w.location().search().ok()).unwrap_or_default();
     match super::docs::requested(&search) {
         Some(id) => leptos::mount::mount_to_body(move || view! { <DocPage id=id/> }),
         None => leptos::mount::mount_to_body(App),
@@ -27,19 +24,13 @@ pub fn start() {
 /// served beside the app (fetched, so that it is not part of the wasm download).
 #[component]
 fn DocPage(id: &'static str) -> impl IntoView {
-    let Some(doc) = super::docs::find(id) else {
-        return ().into_any();
-    };
+    let Some(doc) = super::docs::find(id) else { return ().into_any() };
     if let Ok(d) = dom::document() {
         d.set_title(&format!("{} — crossvib", doc.title));
     }
     let html: RwSignal<Option<Result<String, String>>> = RwSignal::new(None);
     leptos::task::spawn_local(async move {
-        html.set(Some(
-            dom::fetch_text(doc.file)
-                .await
-                .map(|md| super::docs::render(&md)),
-        ));
+        html.set(Some(dom::fetch_text(doc.file).await.map(|md| super::docs::render(&md))));
         // The section the address names exists once the page is drawn.
         request_animation_frame(|| {
             let h = dom::hash();
@@ -50,15 +41,13 @@ fn DocPage(id: &'static str) -> impl IntoView {
             }
         });
     });
-    let body = move || {
-        match html.get() {
+    let body = move || match html.get() {
         None => view! { <p class="hint doc" data-testid="doc-loading">"Loading the document…"</p> }.into_any(),
         Some(Err(e)) => view! {
             <p class="hint doc" role="alert" data-testid="doc-error">{format!("The document could not be loaded ({e}).")}</p>
         }
         .into_any(),
         Some(Ok(h)) => view! { <main class="doc" data-testid="doc-page" data-doc=id inner_html=h></main> }.into_any(),
-    }
     };
     view! {
         <header class="app-header">
@@ -100,65 +89,23 @@ fn install_test_hooks(state: AppState) {
     let paint_all = Closure::<dyn Fn()>::new(move || state.paint_all.set(true));
     let status = Closure::<dyn Fn() -> JsValue>::new(move || {
         let o = js_sys::Object::new();
-        let _ = js_sys::Reflect::set(
-            &o,
-            &"version".into(),
-            &JsValue::from_f64(state.version.get_untracked() as f64),
-        );
-        let _ = js_sys::Reflect::set(
-            &o,
-            &"resultsVersion".into(),
-            &JsValue::from_f64(state.results_version.get_untracked() as f64),
-        );
-        let first = state
-            .first_results_ms
-            .get_untracked()
-            .map(JsValue::from_f64)
-            .unwrap_or(JsValue::NULL);
+        let _ = js_sys::Reflect::set(&o, &"version".into(), &JsValue::from_f64(state.version.get_untracked() as f64));
+        let _ = js_sys::Reflect::set(&o, &"resultsVersion".into(), &JsValue::from_f64(state.results_version.get_untracked() as f64));
+        let first = state.first_results_ms.get_untracked().map(JsValue::from_f64).unwrap_or(JsValue::NULL);
         let _ = js_sys::Reflect::set(&o, &"firstResultsMs".into(), &first);
-        let _ = js_sys::Reflect::set(
-            &o,
-            &"workerReady".into(),
-            &JsValue::from_bool(state.worker_ready()),
-        );
-        let _ = js_sys::Reflect::set(
-            &o,
-            &"lastPaintMs".into(),
-            &JsValue::from_f64(state.last_paint_ms.get_value()),
-        );
-        let timing = state
-            .results
-            .with_untracked(|r| {
-                r.as_ref()
-                    .and_then(|r| serde_json::to_string(&r.timing_ms).ok())
-            })
-            .unwrap_or_default();
+        let _ = js_sys::Reflect::set(&o, &"workerReady".into(), &JsValue::from_bool(state.worker_ready()));
+        let _ = js_sys::Reflect::set(&o, &"lastPaintMs".into(), &JsValue::from_f64(state.last_paint_ms.get_value()));
+        let timing = state.results.with_untracked(|r| r.as_ref().and_then(|r| serde_json::to_string(&r.timing_ms).ok())).unwrap_or_default();
         let _ = js_sys::Reflect::set(&o, &"timingJson".into(), &JsValue::from_str(&timing));
-        let _ = js_sys::Reflect::set(
-            &o,
-            &"partialVersion".into(),
-            &JsValue::from_f64(state.display_version.get_untracked() as f64),
-        );
+        let _ = js_sys::Reflect::set(&o, &"partialVersion".into(), &JsValue::from_f64(state.display_version.get_untracked() as f64));
         let events = js_sys::Array::new();
         state.events.with_value(|ev| {
             for (what, version, ms) in ev {
-                events.push(&js_sys::Array::of3(
-                    &JsValue::from_str(what),
-                    &JsValue::from_f64(*version as f64),
-                    &JsValue::from_f64(*ms),
-                ));
+                events.push(&js_sys::Array::of3(&JsValue::from_str(what), &JsValue::from_f64(*version as f64), &JsValue::from_f64(*ms)));
             }
         });
         let _ = js_sys::Reflect::set(&o, &"events".into(), &events);
-        let _ = js_sys::Reflect::set(
-            &o,
-            &"lastRunMs".into(),
-            &state
-                .last_run_ms
-                .get_untracked()
-                .map(JsValue::from_f64)
-                .unwrap_or(JsValue::NULL),
-        );
+        let _ = js_sys::Reflect::set(&o, &"lastRunMs".into(), &state.last_run_ms.get_untracked().map(JsValue::from_f64).unwrap_or(JsValue::NULL));
         o.into()
     });
     let _ = js_sys::Reflect::set(&api, &"crashWorker".into(), crash.as_ref());
@@ -171,12 +118,7 @@ fn install_test_hooks(state: AppState) {
     // A printed page shows every chart, also those not drawn yet.
     let _ = w.add_event_listener_with_callback("beforeprint", paint_all.as_ref().unchecked_ref());
     let printed = Closure::<dyn Fn()>::new(move || {
-        if !js_sys::Reflect::get(
-            &dom::window().map(JsValue::from).unwrap_or(JsValue::NULL),
-            &"crossvibPaintAll".into(),
-        )
-        .is_ok_and(|v| v.is_truthy())
-        {
+        if !js_sys::Reflect::get(&dom::window().map(JsValue::from).unwrap_or(JsValue::NULL), &"crossvibPaintAll".into()).is_ok_and(|v| v.is_truthy()) {
             state.paint_all.set(false);
         }
     });
@@ -194,11 +136,10 @@ fn install_test_hooks(state: AppState) {
 /// run's results: the pasted link was then lost).
 fn listen_for_hash_changes(state: AppState) {
     let Ok(w) = dom::window() else { return };
-    let cb =
-        Closure::<dyn Fn(web_sys::HashChangeEvent)>::new(move |ev: web_sys::HashChangeEvent| {
-            let url = ev.new_url();
-            state.open_fragment(url.split_once('#').map_or("", |(_, f)| f));
-        });
+    let cb = Closure::<dyn Fn(web_sys::HashChangeEvent)>::new(move |ev: web_sys::HashChangeEvent| {
+        let url = ev.new_url();
+        state.open_fragment(url.split_once('#').map_or("", |(_, f)| f));
+    });
     let _ = w.add_event_listener_with_callback("hashchange", cb.as_ref().unchecked_ref());
     cb.forget();
 }
@@ -208,16 +149,18 @@ fn listen_for_hash_changes(state: AppState) {
 fn ShareLink() -> impl IntoView {
     let state = expect_context::<AppState>();
     let feedback = RwSignal::new(None::<String>);
-    let copy = move |_| match state.share_url() {
-        Ok(url) => {
-            leptos::task::spawn_local(async move {
-                match dom::copy_text(&url).await {
-                    Ok(()) => feedback.set(Some("Link copied".into())),
-                    Err(_) => feedback.set(Some(format!("Copy this link: {url}"))),
-                }
-            });
+    let copy = move |_| {
+        match state.share_url() {
+            Ok(url) => {
+                leptos::task::spawn_local(async move {
+                    match dom::copy_text(&url).await {
+                        Ok(()) => feedback.set(Some("Link copied".into())),
+                        Err(_) => feedback.set(Some(format!("Copy this link: {url}"))),
+                    }
+                });
+            }
+            Err(e) => feedback.set(Some(e)),
         }
-        Err(e) => feedback.set(Some(e)),
     };
     view! {
         <div class="share">

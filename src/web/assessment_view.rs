@@ -5,8 +5,8 @@
 
 use super::chart::FigureView;
 use super::fields::format_number;
-use super::state::AppState;
 use super::verdicts::{margin, num, state as verdict_state};
+use super::state::AppState;
 use crate::assessment::Assessment;
 use leptos::prelude::*;
 
@@ -27,19 +27,11 @@ fn HistoryChart() -> impl IntoView {
     let state = expect_context::<AppState>();
     let chosen = RwSignal::new(0usize);
     let dragged = RwSignal::new(None::<(f64, f64)>);
-    let windows = Memo::new(move |_| {
-        state.display.with(|r| {
-            r.as_deref()
-                .map(crate::plots::history_windows)
-                .unwrap_or_default()
-        })
-    });
+    let windows = Memo::new(move |_| state.display.with(|r| r.as_deref().map(crate::plots::history_windows).unwrap_or_default()));
     let figure = Memo::new(move |_| {
         let (data, style) = state.plot_data();
         let refs: Vec<&crate::results::Results> = data.iter().map(|r| r.as_ref()).collect();
-        let window = dragged
-            .get()
-            .or_else(|| windows.with(|w| w.get(chosen.get()).map(|w| w.1)));
+        let window = dragged.get().or_else(|| windows.with(|w| w.get(chosen.get()).map(|w| w.1)));
         crate::plots::assessment_figure_in(&refs, &style, window)
     });
     let style = Memo::new(move |_| state.plot_data().1);
@@ -84,38 +76,18 @@ struct PinnedColumn {
 impl PinnedColumn {
     fn of(label: &str, r: &crate::results::Results) -> Self {
         let indoors = super::verdicts::is_indoors(r);
-        Self {
-            label: label.to_string(),
-            indoors,
-            assessment: r.assessment.clone(),
-            free_field: if indoors {
-                r.assessment_free_field.clone()
-            } else {
-                None
-            },
-        }
+        Self { label: label.to_string(), indoors, assessment: r.assessment.clone(), free_field: if indoors { r.assessment_free_field.clone() } else { None } }
     }
 
     fn heads(&self) -> impl IntoView {
-        let label = if self.indoors {
-            format!("{}, indoors", self.label)
-        } else {
-            self.label.clone()
-        };
+        let label = if self.indoors { format!("{}, indoors", self.label) } else { self.label.clone() };
         let free = self.free_field.is_some().then(|| view! { <th scope="col" data-testid="pin-head">{format!("{}, free field", self.label)}</th> });
         view! { <th scope="col" data-testid="pin-head">{label}</th>{free} }
     }
 
     fn cells(&self, key: &str) -> impl IntoView {
-        let value = |a: &Option<Assessment>| {
-            a.as_ref()
-                .and_then(|a| a.value(key))
-                .map(num)
-                .unwrap_or_else(|| "—".into())
-        };
-        let free = self.free_field.is_some().then(
-            || view! { <td data-testid="pin-free-field-value">{value(&self.free_field)}</td> },
-        );
+        let value = |a: &Option<Assessment>| a.as_ref().and_then(|a| a.value(key)).map(num).unwrap_or_else(|| "—".into());
+        let free = self.free_field.is_some().then(|| view! { <td data-testid="pin-free-field-value">{value(&self.free_field)}</td> });
         view! { <td data-testid="pin-value">{value(&self.assessment)}</td>{free} }
     }
 }
@@ -124,39 +96,12 @@ impl PinnedColumn {
 #[component]
 pub fn AssessmentCard() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let assessment = move || {
-        state
-            .display
-            .with(|r| r.as_ref().and_then(|r| r.assessment.clone()))
-    };
+    let assessment = move || state.display.with(|r| r.as_ref().and_then(|r| r.assessment.clone()));
     // With a building, `assessment` is the floor's and the free field's stands beside it.
-    let free_field = move || {
-        state
-            .display
-            .with(|r| r.as_ref().and_then(|r| r.assessment_free_field.clone()))
-    };
-    let evaluated_at = move || {
-        state.display.with(|r| {
-            r.as_ref().map(|r| {
-                (
-                    super::verdicts::evaluated_at(r),
-                    super::verdicts::is_indoors(r),
-                )
-            })
-        })
-    };
-    let has_ground = move || {
-        state
-            .display
-            .with(|r| r.as_ref().is_some_and(|r| r.ground.is_some()))
-    };
-    let pinned = move || -> Vec<PinnedColumn> {
-        state.pins.with(|p| {
-            p.iter()
-                .map(|p| PinnedColumn::of(&p.label, &p.results))
-                .collect()
-        })
-    };
+    let free_field = move || state.display.with(|r| r.as_ref().and_then(|r| r.assessment_free_field.clone()));
+    let evaluated_at = move || state.display.with(|r| r.as_ref().map(|r| (super::verdicts::evaluated_at(r), super::verdicts::is_indoors(r))));
+    let has_ground = move || state.display.with(|r| r.as_ref().is_some_and(|r| r.ground.is_some()));
+    let pinned = move || -> Vec<PinnedColumn> { state.pins.with(|p| p.iter().map(|p| PinnedColumn::of(&p.label, &p.results)).collect()) };
     let inputs = move || {
         use super::editors::{BS6472_PLACE, DIN_AREA, FTA_CATEGORY, FTA_EVENTS};
         state.scenario.with(|s| {

@@ -101,21 +101,13 @@ pub fn parse_frequency_list(text: &str) -> Vec<f64> {
     text.split(|c: char| c == ',' || c == ';' || c.is_whitespace())
         .filter(|w| !w.is_empty())
         .take(crate::scenario::building::MAX_FLOOR_FREQUENCIES + 1)
-        .map(|w| {
-            w.parse::<f64>()
-                .ok()
-                .filter(|f| f.is_finite())
-                .unwrap_or(f64::NAN)
-        })
+        .map(|w| w.parse::<f64>().ok().filter(|f| f.is_finite()).unwrap_or(f64::NAN))
         .collect()
 }
 
 /// The list as the card shows it.
 pub fn frequency_list_text(fs: &[f64]) -> String {
-    fs.iter()
-        .map(|f| crate::format::sig(*f, 4))
-        .collect::<Vec<_>>()
-        .join(", ")
+    fs.iter().map(|f| crate::format::sig(*f, 4)).collect::<Vec<_>>().join(", ")
 }
 
 #[cfg(test)]
@@ -135,16 +127,9 @@ mod tests {
                 s
             })
             .collect();
-        for method in [
-            BuildingMethod::Din45672_3,
-            BuildingMethod::Fta,
-            BuildingMethod::Physical,
-        ] {
+        for method in [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical] {
             let mut s = Scenario::default();
-            s.receiver.building = Some(Building {
-                method,
-                ..Default::default()
-            });
+            s.receiver.building = Some(Building { method, ..Default::default() });
             out.push(s);
         }
         out
@@ -167,12 +152,7 @@ mod tests {
             for base in variants().into_iter().filter(|s| (f.visible)(s)) {
                 let mut s = base.clone();
                 (f.set)(&mut s, if f.integer { 1e9 } else { f64::NAN });
-                assert!(
-                    s.validate().iter().any(|e| path_matches(f.path, &e.path)),
-                    "{}: {:?}",
-                    f.path,
-                    s.validate()
-                );
+                assert!(s.validate().iter().any(|e| path_matches(f.path, &e.path)), "{}: {:?}", f.path, s.validate());
                 checked = true;
             }
             assert!(checked, "{} visible in no variant", f.path);
@@ -186,29 +166,15 @@ mod tests {
             let b = bound(f.path).unwrap_or_else(|| panic!("{}: no bound", f.path));
             assert_eq!((f.min, f.max), (b.min, b.max), "{}", f.path);
             let base = variants().into_iter().find(|s| (f.visible)(s)).unwrap();
-            let outside = if f.integer {
-                1.0
-            } else {
-                1e-6 * (f.max - f.min)
-            };
-            for (v, refused) in [
-                (f.min, false),
-                (f.max, false),
-                (f.min - outside, true),
-                (f.max + outside, true),
-            ] {
+            let outside = if f.integer { 1.0 } else { 1e-6 * (f.max - f.min) };
+            for (v, refused) in [(f.min, false), (f.max, false), (f.min - outside, true), (f.max + outside, true)] {
                 if f.integer && v < 0.0 {
                     continue; // a count below 0 cannot be written
                 }
                 let mut s = base.clone();
                 (f.set)(&mut s, v);
                 let errs = s.validate();
-                assert_eq!(
-                    errs.iter().any(|e| path_matches(f.path, &e.path)),
-                    refused,
-                    "{} = {v}: {errs:?}",
-                    f.path
-                );
+                assert_eq!(errs.iter().any(|e| path_matches(f.path, &e.path)), refused, "{} = {v}: {errs:?}", f.path);
             }
         }
     }
@@ -218,13 +184,7 @@ mod tests {
         for f in building_fields() {
             for base in variants().into_iter().filter(|s| (f.visible)(s)) {
                 if let Some(v) = (f.get)(&base) {
-                    assert!(
-                        v >= f.min && v <= f.max,
-                        "{} = {v} outside [{}, {}]",
-                        f.path,
-                        f.min,
-                        f.max
-                    );
+                    assert!(v >= f.min && v <= f.max, "{} = {v} outside [{}, {}]", f.path, f.min, f.max);
                 }
                 let mut s = base.clone();
                 (f.set)(&mut s, 3.0);
@@ -235,17 +195,11 @@ mod tests {
 
     #[test]
     fn absorption_auto_switches_to_sabine_and_back() {
-        let f = building_fields()
-            .into_iter()
-            .find(|f| f.path == "receiver.building.room.absorption_m2")
-            .unwrap();
+        let f = building_fields().into_iter().find(|f| f.path == "receiver.building.room.absorption_m2").unwrap();
         let (_, to_auto, start) = f.auto.unwrap();
         let mut s = variants().remove(0);
         (f.set)(&mut s, start);
-        assert_eq!(
-            s.receiver.building.as_ref().unwrap().room.absorption_m2,
-            Some(start)
-        );
+        assert_eq!(s.receiver.building.as_ref().unwrap().room.absorption_m2, Some(start));
         assert!(s.validate().is_empty(), "{:?}", s.validate());
         to_auto(&mut s);
         assert_eq!((f.get)(&s), None);
@@ -253,39 +207,19 @@ mod tests {
 
     #[test]
     fn the_frequency_list_parses_and_names_bad_words() {
-        assert_eq!(
-            parse_frequency_list(" 12.5, 20 ;31.5  40"),
-            vec![12.5, 20.0, 31.5, 40.0]
-        );
+        assert_eq!(parse_frequency_list(" 12.5, 20 ;31.5  40"), vec![12.5, 20.0, 31.5, 40.0]);
         assert!(parse_frequency_list("").is_empty() && parse_frequency_list(" , ").is_empty());
         let mut s = Scenario::default();
-        s.receiver.building = Some(Building {
-            floor_natural_frequencies_hz: parse_frequency_list("20, x, 1e400, 500"),
-            ..Default::default()
-        });
+        s.receiver.building = Some(Building { floor_natural_frequencies_hz: parse_frequency_list("20, x, 1e400, 500"), ..Default::default() });
         let e = s.validate();
         for i in 1..=3 {
-            assert!(
-                e.iter()
-                    .any(|e| e.path
-                        == format!("receiver.building.floor_natural_frequencies_hz[{i}]")),
-                "{i}: {e:?}"
-            );
+            assert!(e.iter().any(|e| e.path == format!("receiver.building.floor_natural_frequencies_hz[{i}]")), "{i}: {e:?}");
         }
         assert!(!e.iter().any(|e| e.path.ends_with("[0]")));
         let long = vec!["20"; 10_000].join(",");
-        assert_eq!(
-            parse_frequency_list(&long).len(),
-            crate::scenario::building::MAX_FLOOR_FREQUENCIES + 1
-        );
-        s.receiver
-            .building
-            .as_mut()
-            .unwrap()
-            .floor_natural_frequencies_hz = parse_frequency_list(&long);
-        assert!(s.validate().iter().any(|e| e.path
-            == "receiver.building.floor_natural_frequencies_hz"
-            && e.reason.contains("at most")));
+        assert_eq!(parse_frequency_list(&long).len(), crate::scenario::building::MAX_FLOOR_FREQUENCIES + 1);
+        s.receiver.building.as_mut().unwrap().floor_natural_frequencies_hz = parse_frequency_list(&long);
+        assert!(s.validate().iter().any(|e| e.path == "receiver.building.floor_natural_frequencies_hz" && e.reason.contains("at most")));
         assert_eq!(frequency_list_text(&[12.5, 20.0]), "12.5, 20");
     }
 }

@@ -10,9 +10,7 @@ use super::fields::{format_number, path_matches};
 use super::state::AppState;
 use crate::building::presets::BUILDING_PRESETS;
 use crate::plots::ChartKind;
-use crate::scenario::{
-    BuildingMethod, DinRoute, FloorKind, Foundation, FtaAnalysis, FtaBuilding, Scenario,
-};
+use crate::scenario::{BuildingMethod, DinRoute, FloorKind, Foundation, FtaAnalysis, FtaBuilding, Scenario};
 use leptos::prelude::*;
 
 /// A [`Choice`] of `s.receiver.building.<field>` (absent building: "").
@@ -71,11 +69,7 @@ building_choice!(FTA_ANALYSIS, "fta_analysis", "FTA analysis", fta_analysis, Fta
 /// The building's transfer method in the words of its choice (`None` without a building).
 pub(super) fn method_label(s: &Scenario) -> Option<&'static str> {
     let key = (METHOD.get)(s);
-    METHOD
-        .options
-        .iter()
-        .find(|(k, _)| *k == key)
-        .map(|(_, text)| *text)
+    METHOD.options.iter().find(|(k, _)| *k == key).map(|(_, text)| *text)
 }
 
 fn method_is(s: &Scenario, m: BuildingMethod) -> bool {
@@ -86,10 +80,7 @@ fn method_is(s: &Scenario, m: BuildingMethod) -> bool {
 fn picked(s: &Scenario) -> String {
     match &s.receiver.building {
         None => "none".into(),
-        Some(b) => BUILDING_PRESETS
-            .iter()
-            .find(|p| (p.building)() == *b)
-            .map_or("custom".into(), |p| p.key.into()),
+        Some(b) => BUILDING_PRESETS.iter().find(|p| (p.building)() == *b).map_or("custom".into(), |p| p.key.into()),
     }
 }
 
@@ -101,20 +92,10 @@ const TEACHING: &[(&str, &str)] = &[
 
 /// The room's ground-borne noise in words.
 fn noise_line(n: &crate::building::GroundBorneNoise) -> String {
-    let mut parts = vec![format!(
-        "L_Aeq {} dB(A)",
-        format_number((n.la_eq_db * 10.0).round() / 10.0)
-    )];
-    for (name, v) in [
-        ("L_AS,max", n.la_max_slow_db),
-        ("L_AF,max", n.la_max_fast_db),
-        ("FTA ground-borne noise", n.fta_dba),
-    ] {
+    let mut parts = vec![format!("L_Aeq {} dB(A)", format_number((n.la_eq_db * 10.0).round() / 10.0))];
+    for (name, v) in [("L_AS,max", n.la_max_slow_db), ("L_AF,max", n.la_max_fast_db), ("FTA ground-borne noise", n.fta_dba)] {
         if let Some(v) = v {
-            parts.push(format!(
-                "{name} {} dB(A)",
-                format_number((v * 10.0).round() / 10.0)
-            ));
+            parts.push(format!("{name} {} dB(A)", format_number((v * 10.0).round() / 10.0)));
         }
     }
     format!("Sound in the room: {}.", parts.join(", "))
@@ -132,42 +113,18 @@ pub fn BuildingCard() -> impl IntoView {
         if v == "custom" {
             return;
         }
-        state.commit(|s| {
-            s.receiver.building = BUILDING_PRESETS
-                .iter()
-                .find(|p| p.key == v)
-                .map(|p| (p.building)())
-        });
+        state.commit(|s| s.receiver.building = BUILDING_PRESETS.iter().find(|p| p.key == v).map(|p| (p.building)()));
     };
     let errors = move || {
         state.errors.with(|e| {
             e.iter()
-                .filter(|e| {
-                    path_matches("receiver.building", &e.path)
-                        && !building_fields()
-                            .iter()
-                            .any(|f| path_matches(f.path, &e.path))
-                })
+                .filter(|e| path_matches("receiver.building", &e.path) && !building_fields().iter().any(|f| path_matches(f.path, &e.path)))
                 .map(|e| e.to_string())
                 .collect::<Vec<_>>()
         })
     };
-    let result = move || {
-        state.display.with(|r| {
-            r.as_ref().and_then(|r| {
-                r.building
-                    .as_ref()
-                    .map(|b| (b.clone(), noise_line(&b.ground_borne_noise)))
-            })
-        })
-    };
-    let indoor_kb_fmax = move || {
-        state.display.with(|r| {
-            r.as_ref()
-                .filter(|r| r.building.is_some())
-                .and_then(|r| r.assessment.as_ref()?.value("din4150_kb_fmax"))
-        })
-    };
+    let result = move || state.display.with(|r| r.as_ref().and_then(|r| r.building.as_ref().map(|b| (b.clone(), noise_line(&b.ground_borne_noise)))));
+    let indoor_kb_fmax = move || state.display.with(|r| r.as_ref().filter(|r| r.building.is_some()).and_then(|r| r.assessment.as_ref()?.value("din4150_kb_fmax")));
     view! {
         <section class="stage-card" data-testid="card-building" aria-label="Inside the building">
             <header><h2>"Inside the building"</h2></header>

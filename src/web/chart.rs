@@ -46,15 +46,9 @@ fn text_width(font: &str, text: &str) -> Option<u32> {
         m.set_font(font);
         // `measureText(text).width`, read without web-sys's TextMetrics binding (one feature less).
         let ctx = m.unchecked_ref::<js_sys::Object>();
-        let measure = js_sys::Reflect::get(ctx, &"measureText".into())
-            .ok()?
-            .dyn_into::<js_sys::Function>()
-            .ok()?;
-        let w = js_sys::Reflect::get(&measure.call1(ctx, &text.into()).ok()?, &"width".into())
-            .ok()?
-            .as_f64()?;
-        w.is_finite()
-            .then(|| ((w * 64.0).ceil() / 64.0).round().max(0.0) as u32)
+        let measure = js_sys::Reflect::get(ctx, &"measureText".into()).ok()?.dyn_into::<js_sys::Function>().ok()?;
+        let w = js_sys::Reflect::get(&measure.call1(ctx, &text.into()).ok()?, &"width".into()).ok()?.as_f64()?;
+        w.is_finite().then(|| ((w * 64.0).ceil() / 64.0).round().max(0.0) as u32)
     })
 }
 
@@ -64,9 +58,7 @@ impl plotters_backend::DrawingBackend for MeasuredCanvas {
     fn get_size(&self) -> (u32, u32) {
         self.0.get_size()
     }
-    fn ensure_prepared(
-        &mut self,
-    ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+    fn ensure_prepared(&mut self) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
         self.0.ensure_prepared()
     }
     fn present(&mut self) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
@@ -96,10 +88,7 @@ impl plotters_backend::DrawingBackend for MeasuredCanvas {
     ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
         self.0.draw_rect(upper_left, bottom_right, style, fill)
     }
-    fn draw_path<
-        S: plotters_backend::BackendStyle,
-        I: IntoIterator<Item = plotters_backend::BackendCoord>,
-    >(
+    fn draw_path<S: plotters_backend::BackendStyle, I: IntoIterator<Item = plotters_backend::BackendCoord>>(
         &mut self,
         path: I,
         style: &S,
@@ -115,10 +104,7 @@ impl plotters_backend::DrawingBackend for MeasuredCanvas {
     ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
         self.0.draw_circle(center, radius, style, fill)
     }
-    fn fill_polygon<
-        S: plotters_backend::BackendStyle,
-        I: IntoIterator<Item = plotters_backend::BackendCoord>,
-    >(
+    fn fill_polygon<S: plotters_backend::BackendStyle, I: IntoIterator<Item = plotters_backend::BackendCoord>>(
         &mut self,
         vert: I,
         style: &S,
@@ -138,26 +124,13 @@ impl plotters_backend::DrawingBackend for MeasuredCanvas {
         text: &str,
         style: &S,
     ) -> Result<(u32, u32), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
-        let key = (
-            text.to_string(),
-            style.family().as_str().to_string(),
-            style.style().as_str().to_string(),
-            style.size().to_bits(),
-        );
+        let key = (text.to_string(), style.family().as_str().to_string(), style.style().as_str().to_string(), style.size().to_bits());
         if let Some(size) = TEXT_SIZES.with(|m| m.borrow().get(&key).copied()) {
             return Ok(size);
         }
         // The font string exactly as plotters-canvas sets it to draw (`draw_text`).
-        let font = format!(
-            "{} {}px {}",
-            style.style().as_str(),
-            style.size(),
-            style.family().as_str()
-        );
-        let size = match (
-            LINE_HEIGHTS.with(|h| h.borrow().get(&font).copied()),
-            text_width(&font, text),
-        ) {
+        let font = format!("{} {}px {}", style.style().as_str(), style.size(), style.family().as_str());
+        let size = match (LINE_HEIGHTS.with(|h| h.borrow().get(&font).copied()), text_width(&font, text)) {
             (Some(h), Some(w)) => (w, h),
             _ => {
                 let (w, h) = self.0.estimate_text_size(text, style)?;
@@ -182,10 +155,7 @@ impl plotters_backend::DrawingBackend for MeasuredCanvas {
 /// device pixels, the height in CSS); returns that ratio.
 pub(super) fn size_canvas(canvas: &web_sys::HtmlCanvasElement, css_w: f64, css_h: f64) -> f64 {
     let dpr = dom::device_pixel_ratio();
-    let (w, h) = (
-        (css_w * dpr).round().max(1.0) as u32,
-        (css_h * dpr).round().max(1.0) as u32,
-    );
+    let (w, h) = ((css_w * dpr).round().max(1.0) as u32, (css_h * dpr).round().max(1.0) as u32);
     if canvas.width() != w {
         canvas.set_width(w);
     }
@@ -197,24 +167,14 @@ pub(super) fn size_canvas(canvas: &web_sys::HtmlCanvasElement, css_w: f64, css_h
 }
 
 /// Draws `fig` on `canvas` at `css_w` × `css_h` CSS pixels; returns its x axis's frame in CSS pixels.
-fn paint(
-    canvas: &web_sys::HtmlCanvasElement,
-    fig: &Figure,
-    style: &PlotStyle,
-    css_w: f64,
-    css_h: f64,
-) -> Option<XFrame> {
+fn paint(canvas: &web_sys::HtmlCanvasElement, fig: &Figure, style: &PlotStyle, css_w: f64, css_h: f64) -> Option<XFrame> {
     let dpr = size_canvas(canvas, css_w, css_h);
     let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
         dom::log_error("crossvib: no 2D context for a chart");
         return None;
     };
     let root = MeasuredCanvas(backend).into_drawing_area();
-    let style = PlotStyle {
-        scale: dpr,
-        compact: css_w < 460.0,
-        ..style.clone()
-    };
+    let style = PlotStyle { scale: dpr, compact: css_w < 460.0, ..style.clone() };
     // Dense curves at the canvas's resolution (the plot area is narrower than the canvas).
     let thin = super::thin::for_canvas(fig, canvas.width() as usize);
     let frame = match draw_figure_framed(&root, thin.as_ref().unwrap_or(fig), &style) {
@@ -225,11 +185,7 @@ fn paint(
         }
     };
     let _ = root.present();
-    frame.map(|f| XFrame {
-        px: (f.px.0 / dpr, f.px.1 / dpr),
-        plot_px: (f.plot_px.0 / dpr, f.plot_px.1 / dpr),
-        ..f
-    })
+    frame.map(|f| XFrame { px: (f.px.0 / dpr, f.px.1 / dpr), plot_px: (f.plot_px.0 / dpr, f.plot_px.1 / dpr), ..f })
 }
 
 /// The SVG of a figure, at a fixed export size.
@@ -237,12 +193,7 @@ fn figure_svg(fig: &Figure, style: &PlotStyle) -> Result<String, String> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (960, 560)).into_drawing_area();
-        let style = PlotStyle {
-            scale: 1.0,
-            compact: false,
-            font_scale: 1.24,
-            ..style.clone()
-        };
+        let style = PlotStyle { scale: 1.0, compact: false, font_scale: 1.24, ..style.clone() };
         draw_figure(&root, fig, &style)?;
         root.present().map_err(|e| e.to_string())?;
     }
@@ -263,10 +214,7 @@ pub fn follow_width(wrap: NodeRef<html::Div>, width: RwSignal<f64>) {
                 let w = entry.content_rect().width();
                 // The observer reports once more when a chart unmounts (a Building card's charts go
                 // with the building): its width signal is gone by then.
-                if width
-                    .try_get_untracked()
-                    .is_some_and(|old| (w - old).abs() >= 1.0)
-                {
+                if width.try_get_untracked().is_some_and(|old| (w - old).abs() >= 1.0) {
                     width.try_set(w);
                 }
             }
@@ -289,18 +237,13 @@ pub fn follow_nearness(wrap: NodeRef<html::Div>, near: RwSignal<bool>) {
         let Some(el) = wrap.get() else { return false };
         let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
             // The last entry is the newest state.
-            if let Some(entry) = entries
-                .iter()
-                .last()
-                .and_then(|e| e.dyn_into::<web_sys::IntersectionObserverEntry>().ok())
-            {
+            if let Some(entry) = entries.iter().last().and_then(|e| e.dyn_into::<web_sys::IntersectionObserverEntry>().ok()) {
                 near.try_set(entry.is_intersecting());
             }
         });
         let options = web_sys::IntersectionObserverInit::new();
         options.set_root_margin("100% 0px");
-        match web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &options)
-        {
+        match web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &options) {
             Ok(obs) => {
                 obs.observe(&el);
                 // Held from the wasm side: an observer nothing references may be collected, and
@@ -357,9 +300,12 @@ pub fn FigureView(
     id: &'static str,
     figure: Memo<Figure>,
     style: Memo<PlotStyle>,
-    #[prop(default = 0.58)] aspect: f64,
-    #[prop(default = false)] preview: bool,
-    #[prop(default = false)] notify: bool,
+    #[prop(default = 0.58)]
+    aspect: f64,
+    #[prop(default = false)]
+    preview: bool,
+    #[prop(default = false)]
+    notify: bool,
     /// A mouse drag across the plot selects an x range (a chart's zoom): called with it, in the
     /// x axis's units. Touch is left to scroll the page (the chart's buttons zoom there).
     #[prop(optional)]
@@ -380,17 +326,12 @@ pub fn FigureView(
     follow_nearness(wrap, near);
     let stale = StoredValue::new(true);
     let draw = move |c: &web_sys::HtmlCanvasElement, w: f64, h: f64| {
-        frame.set_value(
-            figure.with_untracked(|fig| style.with_untracked(|st| paint(c, fig, st, w, h))),
-        );
+        frame.set_value(figure.with_untracked(|fig| style.with_untracked(|st| paint(c, fig, st, w, h))));
         stale.set_value(false);
         let _ = c.remove_attribute("data-stale");
         if notify {
             state.last_paint_ms.set_value(dom::now_ms());
-            state.note(
-                &format!("paint:{id}"),
-                state.display_version.get_untracked(),
-            );
+            state.note(&format!("paint:{id}"), state.display_version.get_untracked());
         }
     };
     let height = move |w: f64| (w * aspect).clamp(if preview { 150.0 } else { 270.0 }, 460.0);
@@ -432,9 +373,7 @@ pub fn FigureView(
                         state.banner.set(Some(format!("PNG export failed: {e}")));
                     }
                 }
-                Err(_) => state
-                    .banner
-                    .set(Some("PNG export failed: the canvas cannot be read".into())),
+                Err(_) => state.banner.set(Some("PNG export failed: the canvas cannot be read".into())),
             }
         }
     };

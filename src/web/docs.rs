@@ -102,10 +102,7 @@ pub fn requested(search: &str) -> Option<&'static str> {
 pub fn heading_id(text: &str) -> String {
     let head = text.split(':').next().unwrap_or(text);
     let mut out = String::new();
-    for word in head
-        .split(|c: char| !c.is_alphanumeric())
-        .filter(|w| !w.is_empty())
-    {
+    for word in head.split(|c: char| !c.is_alphanumeric()).filter(|w| !w.is_empty()) {
         if !out.is_empty() {
             out.push('-');
         }
@@ -116,20 +113,15 @@ pub fn heading_id(text: &str) -> String {
 
 /// A link to one of the documents, rewritten to its page (`model.md#x` → `?doc=model#x`).
 fn rewrite_link(dest: &str) -> Option<String> {
-    let (file, anchor) = dest
-        .split_once('#')
-        .map_or((dest, None), |(f, a)| (f, Some(a)));
+    let (file, anchor) = dest.split_once('#').map_or((dest, None), |(f, a)| (f, Some(a)));
     let file = file.trim_start_matches("./").trim_start_matches("docs/");
-    DOCS.iter()
-        .find(|d| d.file == file)
-        .map(|d| href(d.id, anchor))
+    DOCS.iter().find(|d| d.file == file).map(|d| href(d.id, anchor))
 }
 
 /// The HTML of a Markdown document (tables, footnotes, strikethrough; raw HTML of our own
 /// documents passes through).
 pub fn render(markdown: &str) -> String {
-    let options =
-        Options::ENABLE_TABLES | Options::ENABLE_FOOTNOTES | Options::ENABLE_STRIKETHROUGH;
+    let options = Options::ENABLE_TABLES | Options::ENABLE_FOOTNOTES | Options::ENABLE_STRIKETHROUGH;
     let mut events: Vec<Event> = Parser::new_ext(markdown, options).collect();
     // Heading ids from their text; a heading id is only set where none is given.
     let mut used: Vec<String> = vec![];
@@ -195,9 +187,7 @@ fn for_the_page(events: Vec<Event>) -> Vec<Event> {
             }
         };
         match (merged.last_mut(), &e) {
-            (Some(Event::Text(prev)), Event::Text(t)) if !in_block => {
-                *prev = CowStr::from(format!("{prev}{t}"))
-            }
+            (Some(Event::Text(prev)), Event::Text(t)) if !in_block => *prev = CowStr::from(format!("{prev}{t}")),
             _ => merged.push(e),
         }
     }
@@ -211,14 +201,9 @@ fn for_the_page(events: Vec<Event>) -> Vec<Event> {
         }
         match e {
             Event::Text(t) if !in_block => {
-                let t = file_names_only(&if t.contains(GAP) {
-                    drop_source_names(&t)
-                } else {
-                    t.into_string()
-                });
+                let t = file_names_only(&if t.contains(GAP) { drop_source_names(&t) } else { t.into_string() });
                 // A link whose text was only a left-out name goes too (links do not nest).
-                if t.trim().is_empty() && matches!(out.last(), Some(Event::Start(Tag::Link { .. })))
-                {
+                if t.trim().is_empty() && matches!(out.last(), Some(Event::Start(Tag::Link { .. }))) {
                     out.pop();
                     skip_link_end = true;
                     if let Some(Event::Text(prev)) = out.last_mut() {
@@ -245,41 +230,23 @@ mod tests {
     #[test]
     fn tables_headings_and_links_render() {
         let html = render("# The model\n\n## Stage 1: time domain\n\nSee [the report](validation.md#parseval) and [x](https://e.org).\n\n| a | b |\n|---|---|\n| σ | 1 |\n");
-        assert!(
-            html.contains("<h2 id=\"stage-1\">Stage 1: time domain</h2>"),
-            "{html}"
-        );
+        assert!(html.contains("<h2 id=\"stage-1\">Stage 1: time domain</h2>"), "{html}");
         assert!(html.contains("<h1 id=\"the-model\">"), "{html}");
         assert!(html.contains("href=\"?doc=validation#parseval\""), "{html}");
         assert!(html.contains("href=\"https://e.org\""), "{html}");
-        assert!(
-            html.contains("<table>") && html.contains("<td>σ</td>"),
-            "{html}"
-        );
+        assert!(html.contains("<table>") && html.contains("<td>σ</td>"), "{html}");
     }
 
     #[test]
     fn the_documents_render_with_their_sections() {
         let model = render(find("model").unwrap().markdown);
-        for id in [
-            "geometry",
-            "stage-1",
-            "stage-2",
-            "stage-3",
-            "validity-range",
-        ] {
-            assert!(
-                model.contains(&format!("id=\"{id}\"")),
-                "model.md has no section {id}"
-            );
+        for id in ["geometry", "stage-1", "stage-2", "stage-3", "validity-range"] {
+            assert!(model.contains(&format!("id=\"{id}\"")), "model.md has no section {id}");
         }
         assert!(model.contains("<table>"));
         let report = render(find("validation").unwrap().markdown);
         assert!(report.contains("<table>") && report.contains("id=\"parseval\""));
-        assert!(
-            report.contains("href=\"?doc=model\""),
-            "the report's link to model.md points to its page"
-        );
+        assert!(report.contains("href=\"?doc=model\""), "the report's link to model.md points to its page");
         assert!(!report.contains("href=\"model.md\""));
     }
 
@@ -314,22 +281,14 @@ mod tests {
             let html = render(doc);
             let text = prose(&html);
             for raw in ["^{", "_{", "src/", "::", "()", "( ,", "(,"] {
-                let at: Vec<&str> = text
-                    .match_indices(raw)
-                    .take(3)
-                    .map(|(i, _)| &text[i.saturating_sub(60)..(i + 40).min(text.len())])
-                    .collect();
+                let at: Vec<&str> = text.match_indices(raw).take(3).map(|(i, _)| &text[i.saturating_sub(60)..(i + 40).min(text.len())]).collect();
                 assert!(at.is_empty(), "{id}: {raw:?} on the page: {at:#?}");
             }
             let formulas = html.matches("<math>").count();
             let notation = doc.matches("^{").count();
-            assert!(
-                formulas >= notation,
-                "{id}: {formulas} formulas for {notation} ^{{…}} in the Markdown"
-            );
+            assert!(formulas >= notation, "{id}: {formulas} formulas for {notation} ^{{…}} in the Markdown");
         }
-        assert!(render("The map (`src/ground/map.rs`) and `a_b`.")
-            .contains("<p>The map and <code>a_b</code>.</p>"));
+        assert!(render("The map (`src/ground/map.rs`) and `a_b`.").contains("<p>The map and <code>a_b</code>.</p>"));
         assert!(render("See [`tests/arrows.rs`](../tests/arrows.rs).").contains("<p>See.</p>"));
     }
 
@@ -347,20 +306,13 @@ mod tests {
             }
             let j = rest[i..].find('>').map_or(rest.len(), |j| i + j + 1);
             let tag = &rest[i..j];
-            let block = [
-                "<p", "</p", "<li", "</li", "<td", "</td", "<th", "</th", "<h", "</h", "<br",
-            ]
-            .iter()
-            .any(|b| tag.starts_with(b) && !tag.starts_with("<hr"));
+            let block = ["<p", "</p", "<li", "</li", "<td", "</td", "<th", "</th", "<h", "</h", "<br"].iter().any(|b| tag.starts_with(b) && !tag.starts_with("<hr"));
             if tag.starts_with("<pre") || tag.starts_with("<math") || tag.starts_with("<code") {
                 if skip == 0 && !tag.starts_with("<pre") {
                     text.push('F');
                 }
                 skip += 1;
-            } else if tag.starts_with("</pre")
-                || tag.starts_with("</math")
-                || tag.starts_with("</code")
-            {
+            } else if tag.starts_with("</pre") || tag.starts_with("</math") || tag.starts_with("</code") {
                 skip = skip.saturating_sub(1);
             } else if block {
                 text.push('\n');
@@ -368,37 +320,21 @@ mod tests {
             rest = &rest[j..];
         }
         text.push_str(rest);
-        let text = text
-            .replace("&quot;", "\"")
-            .replace("&amp;", "&")
-            .replace("&lt;", "<")
-            .replace("&gt;", ">")
-            .replace("&#39;", "'");
+        let text = text.replace("&quot;", "\"").replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">").replace("&#39;", "'");
         let mut out = vec![];
         let near = |line: &str, i: usize| -> String {
             let a = line.floor_char_boundary(i.saturating_sub(50));
             let b = line.ceil_char_boundary((i + 30).min(line.len()));
             format!("…{}…", &line[a..b])
         };
-        const FUNCTION_WORDS: [&str; 16] = [
-            "the", "a", "an", "its", "of", "in", "by", "with", "from", "to", "as", "than",
-            "through", "and", "or", "is",
-        ];
+        const FUNCTION_WORDS: [&str; 16] = ["the", "a", "an", "its", "of", "in", "by", "with", "from", "to", "as", "than", "through", "and", "or", "is"];
         for line in text.lines().map(str::trim) {
             // Two spaces between words (a formula's alignment is not prose).
             let chars: Vec<char> = line.chars().collect();
-            if let Some(k) = chars.windows(4).position(|w| {
-                w[0].is_alphabetic() && w[1] == ' ' && w[2] == ' ' && w[3].is_alphabetic()
-            }) {
-                out.push(format!(
-                    "\"  \": {}",
-                    near(line, line.char_indices().nth(k).map_or(0, |c| c.0))
-                ));
+            if let Some(k) = chars.windows(4).position(|w| w[0].is_alphabetic() && w[1] == ' ' && w[2] == ' ' && w[3].is_alphabetic()) {
+                out.push(format!("\"  \": {}", near(line, line.char_indices().nth(k).map_or(0, |c| c.0))));
             }
-            for bad in [
-                " ,", " .", " ;", " :", " )", "()", "( ", "(,", "(;", ", or)", " or)", " and)",
-                "→ ,", "→ )",
-            ] {
+            for bad in [" ,", " .", " ;", " :", " )", "()", "( ", "(,", "(;", ", or)", " or)", " and)", "→ ,", "→ )"] {
                 if let Some(i) = line.find(bad) {
                     // "… ." and ". . ." are the documents' own; a space before a colon in "1 : 2" too.
                     if !(bad == " ." && line[..i].ends_with('…')) {
@@ -409,49 +345,27 @@ mod tests {
             let words: Vec<&str> = line.split(' ').collect();
             for w in words.windows(2) {
                 let next = w[1].trim_start_matches(['(', '"']);
-                let bare_before_punct = FUNCTION_WORDS.contains(&w[0])
-                    && (next.is_empty()
-                        || next.starts_with([',', '.', ';', ':', ')'])
-                        || (FUNCTION_WORDS[..4].contains(&w[0]) && next.starts_with('—')));
-                let doubled =
-                    FUNCTION_WORDS[..4].contains(&w[0]) && FUNCTION_WORDS[..4].contains(&w[1]);
+                let bare_before_punct = FUNCTION_WORDS.contains(&w[0]) && (next.is_empty() || next.starts_with([',', '.', ';', ':', ')']) || (FUNCTION_WORDS[..4].contains(&w[0]) && next.starts_with('—')));
+                let doubled = FUNCTION_WORDS[..4].contains(&w[0]) && FUNCTION_WORDS[..4].contains(&w[1]);
                 if bare_before_punct || doubled {
-                    out.push(format!(
-                        "{:?} before {:?}: {}",
-                        w[0],
-                        w[1],
-                        near(line, line.find(&format!("{} {}", w[0], w[1])).unwrap_or(0))
-                    ));
+                    out.push(format!("{:?} before {:?}: {}", w[0], w[1], near(line, line.find(&format!("{} {}", w[0], w[1])).unwrap_or(0))));
                 }
             }
         }
         // In the Markdown: a source name that is a noun of its sentence (after an article or a verb
         // that needs an object, outside parentheses) or begins one (its paragraph, or after ". ").
-        const NOUN_BEFORE: [&str; 12] = [
-            "the", "a", "an", "its", "their", "calls", "replaces", "uses", "through", "than", "as",
-            "via",
-        ];
+        const NOUN_BEFORE: [&str; 12] = ["the", "a", "an", "its", "their", "calls", "replaces", "uses", "through", "than", "as", "via"];
         for para in markdown.split("\n\n") {
             let flat = para.replace('\n', " ");
             for (k, span) in flat.split('`').enumerate() {
                 if k % 2 == 0 || !super::super::math::is_source_name(span) {
                     continue;
                 }
-                let before: String = flat
-                    .split('`')
-                    .take(k)
-                    .enumerate()
-                    .filter(|(i, _)| i % 2 == 0)
-                    .map(|(_, t)| t)
-                    .collect();
+                let before: String = flat.split('`').take(k).enumerate().filter(|(i, _)| i % 2 == 0).map(|(_, t)| t).collect();
                 let open = before.matches('(').count() > before.matches(')').count();
                 let word = before.trim_end().rsplit(' ').next().unwrap_or("");
                 if !open && before.ends_with(' ') && NOUN_BEFORE.contains(&word) {
-                    out.push(format!(
-                        "a left-out name is a noun of its sentence: …{} `{span}`",
-                        &before[before.floor_char_boundary(before.len().saturating_sub(50))..]
-                            .trim_end()
-                    ));
+                    out.push(format!("a left-out name is a noun of its sentence: …{} `{span}`", &before[before.floor_char_boundary(before.len().saturating_sub(50))..].trim_end()));
                 }
             }
         }
@@ -460,25 +374,11 @@ mod tests {
             let flat = para.replace('\n', " ");
             let mut at = 0;
             while let Some(i) = flat[at..].find('`').map(|i| at + i) {
-                let Some(j) = flat[i + 1..].find('`').map(|j| i + 1 + j) else {
-                    break;
-                };
+                let Some(j) = flat[i + 1..].find('`').map(|j| i + 1 + j) else { break };
                 let before = flat[..i].trim_end_matches(['*', ' ']);
-                let starts = before.is_empty()
-                    || before.ends_with(['.', ':', '!', '?'])
-                    || before.ends_with(". (")
-                    || before.ends_with("* ")
-                    || before.ends_with("- ");
-                if starts
-                    && super::super::math::is_source_name(&flat[i + 1..j])
-                    && !flat[j + 1..]
-                        .trim_start()
-                        .starts_with(['(', ')', ',', ';', '.', ':'])
-                {
-                    out.push(format!(
-                        "a sentence starts with a left-out name: {}",
-                        &flat[i..flat.ceil_char_boundary((j + 40).min(flat.len()))]
-                    ));
+                let starts = before.is_empty() || before.ends_with(['.', ':', '!', '?']) || before.ends_with(". (") || before.ends_with("* ") || before.ends_with("- ");
+                if starts && super::super::math::is_source_name(&flat[i + 1..j]) && !flat[j + 1..].trim_start().starts_with(['(', ')', ',', ';', '.', ':']) {
+                    out.push(format!("a sentence starts with a left-out name: {}", &flat[i..flat.ceil_char_boundary((j + 40).min(flat.len()))]));
                 }
                 at = j + 1;
             }
@@ -502,28 +402,18 @@ mod tests {
         assert_eq!(bare_sentences("The map (`src/ground/map.rs`) and the run, as in (`a::b`).\n\nIt runs (the code is `a::b`)."), Vec::<String>::new());
         for id in ["model", "validation"] {
             let found = bare_sentences(find(id).unwrap().markdown);
-            assert!(
-                found.is_empty(),
-                "{id}.md reads badly in {} places:\n{}",
-                found.len(),
-                found.join("\n")
-            );
+            assert!(found.is_empty(), "{id}.md reads badly in {} places:\n{}", found.len(), found.join("\n"));
         }
     }
 
     #[test]
     fn the_committed_manifest_reads_and_matches_the_report() {
-        let m =
-            Manifest::committed().expect("docs/validation/index.json parses as the panel reads it");
+        let m = Manifest::committed().expect("docs/validation/index.json parses as the panel reads it");
         assert!(!m.checks.is_empty());
         let report = find("validation").unwrap().markdown;
         for c in &m.checks {
             assert_eq!(c.figures.len(), c.figure_titles.len(), "{}", c.id);
-            assert!(
-                report.contains(&format!("](#{})", c.id)),
-                "{} is in the manifest but not in validation.md",
-                c.id
-            );
+            assert!(report.contains(&format!("](#{})", c.id)), "{} is in the manifest but not in validation.md", c.id);
         }
     }
 
@@ -533,28 +423,12 @@ mod tests {
         // Trunk copy them into the site, at the same relative paths.
         let index = include_str!("../../index.html");
         for d in &DOCS {
-            let link = format!(
-                "<link data-trunk rel=\"copy-file\" href=\"docs/{}\" />",
-                d.file
-            );
-            assert!(
-                index.contains(&link),
-                "index.html does not copy {} into the site",
-                d.file
-            );
+            let link = format!("<link data-trunk rel=\"copy-file\" href=\"docs/{}\" />", d.file);
+            assert!(index.contains(&link), "index.html does not copy {} into the site", d.file);
         }
         let (dir, file) = MANIFEST_FILE.split_once('/').unwrap();
-        assert!(
-            index.contains(&format!(
-                "<link data-trunk rel=\"copy-dir\" href=\"docs/{dir}\" />"
-            )),
-            "{dir}/ is not copied"
-        );
-        assert!(std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("docs")
-            .join(dir)
-            .join(file)
-            .is_file());
+        assert!(index.contains(&format!("<link data-trunk rel=\"copy-dir\" href=\"docs/{dir}\" />")), "{dir}/ is not copied");
+        assert!(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs").join(dir).join(file).is_file());
     }
 
     #[test]
@@ -563,9 +437,7 @@ mod tests {
         assert_eq!(requested("?x=1&doc=validation"), Some("validation"));
         assert_eq!(requested("?doc=nope"), None);
         assert_eq!(requested(""), None);
-        assert_eq!(
-            heading_id("Known approximations, in one list"),
-            "known-approximations-in-one-list"
-        );
+        assert_eq!(heading_id("Known approximations, in one list"), "known-approximations-in-one-list");
     }
 }
+

@@ -5,20 +5,15 @@
 
 use super::chart::Chart;
 use super::dom;
-use super::fields::{
-    field_message, format_number, groups, main_fields, not_a_number, parse_number, path_matches,
-    Field, Group,
-};
+use super::fields::{field_message, format_number, groups, main_fields, not_a_number, parse_number, path_matches, Field, Group};
 use super::io::{read_profile_points, LengthUnit};
-use super::state::AppState;
 use crate::geometry::{simpack, slices};
-use crate::plots::ChartKind;
 use crate::scenario::uploads;
+use super::state::AppState;
+use crate::plots::ChartKind;
 use crate::scenario::{
-    presets, BallastPlacement, Bs6472Place, CarBody, ContactModel, CrossingDesign,
-    CrossingGeometry, DinArea, DiscreteSource, FlatShape, FtaCategory, FtaEvents, GroundCoupling,
-    GroundVehicle, HertzLaw, RailReceptanceSource, RampShape, ReceiverSide, RunningDirection,
-    Scenario, SlicedCrossing, SoilBase, SoilLayer, VehicleDofs, VelocityReference, WheelProfile,
+    presets, BallastPlacement, DiscreteSource, FlatShape, CrossingDesign, CrossingGeometry, CarBody, ContactModel, GroundCoupling, GroundVehicle, HertzLaw,
+    RailReceptanceSource, RampShape, Bs6472Place, DinArea, FtaCategory, FtaEvents, RunningDirection, Scenario, SlicedCrossing, SoilBase, SoilLayer, VehicleDofs, ReceiverSide, VelocityReference, WheelProfile,
 };
 use leptos::prelude::*;
 use std::collections::HashMap;
@@ -43,10 +38,7 @@ pub fn NumberField(field: Field) -> impl IntoView {
     let typing = StoredValue::new(0u64);
     let errors = move || {
         state.errors.with(|e| {
-            e.iter()
-                .filter(|e| path_matches(f.path, &e.path))
-                .map(|e| field_message(f.label, f.unit, f.factor, &e.reason))
-                .collect::<Vec<_>>()
+            e.iter().filter(|e| path_matches(f.path, &e.path)).map(|e| field_message(f.label, f.unit, f.factor, &e.reason)).collect::<Vec<_>>()
         })
     };
     let id = dom_id(f.path);
@@ -77,11 +69,7 @@ pub fn NumberField(field: Field) -> impl IntoView {
         );
     };
     let is_auto = move || f.auto.is_some() && display().is_none();
-    let unit = if f.unit.is_empty() {
-        String::new()
-    } else {
-        format!("[{}]", f.unit)
-    };
+    let unit = if f.unit.is_empty() { String::new() } else { format!("[{}]", f.unit) };
     let testid = format!("field-{}", f.path);
     let slider_testid = format!("slider-{}", f.path);
     view! {
@@ -199,18 +187,11 @@ pub(super) fn ChoiceField(choice: Choice) -> impl IntoView {
     let state = expect_context::<AppState>();
     let c = choice;
     let errors = move || {
-        state.errors.with(|e| {
-            e.iter()
-                .filter(|e| path_matches(c.path, &e.path))
-                .map(|e| field_message(c.label, "", 1.0, &e.reason))
-                .collect::<Vec<_>>()
-        })
+        state.errors.with(|e| e.iter().filter(|e| path_matches(c.path, &e.path)).map(|e| field_message(c.label, "", 1.0, &e.reason)).collect::<Vec<_>>())
     };
     let id = dom_id(c.path);
     let node = NodeRef::<leptos::html::Select>::new();
-    sync_select(node, move || {
-        state.scenario.with(|s| (c.get)(s).to_string())
-    });
+    sync_select(node, move || state.scenario.with(|s| (c.get)(s).to_string()));
     view! {
         <div class="field choice" class:invalid=move || !errors().is_empty()>
             <label for=id.clone()>{c.label}</label>
@@ -234,11 +215,7 @@ pub(super) fn ChoiceField(choice: Choice) -> impl IntoView {
 const WHEEL_PROFILE: Choice = Choice {
     path: "wheel.profile",
     label: "Wheel profile",
-    options: &[
-        ("s1002", "New S1002"),
-        ("hollow_worn", "S1002, hollow-worn"),
-        ("measured", "Measured points (upload)"),
-    ],
+    options: &[("s1002", "New S1002"), ("hollow_worn", "S1002, hollow-worn"), ("measured", "Measured points (upload)")],
     get: |s| match s.wheel.profile {
         WheelProfile::S1002 => "s1002",
         WheelProfile::HollowWorn { .. } => "hollow_worn",
@@ -246,11 +223,7 @@ const WHEEL_PROFILE: Choice = Choice {
     },
     set: |s, v| {
         s.wheel.profile = match v {
-            "hollow_worn" => WheelProfile::HollowWorn {
-                depth: 0.002,
-                width: 0.06,
-                centre: 0.005,
-            },
+            "hollow_worn" => WheelProfile::HollowWorn { depth: 0.002, width: 0.06, centre: 0.005 },
             "measured" => WheelProfile::Measured { points: vec![] },
             _ => WheelProfile::S1002,
         }
@@ -265,10 +238,7 @@ enum_choice!(RUNNING_DIRECTION, "crossing.running_direction", "Running direction
 const CROSSING_KIND: Choice = Choice {
     path: "crossing.geometry",
     label: "Crossing geometry",
-    options: &[
-        ("design", "Parametric design"),
-        ("slices", "Imported slices (upload)"),
-    ],
+    options: &[("design", "Parametric design"), ("slices", "Imported slices (upload)")],
     get: |s| match s.crossing.geometry {
         CrossingGeometry::Design(_) => "design",
         CrossingGeometry::Slices(_) => "slices",
@@ -292,11 +262,7 @@ const RAMP_SHAPE: Choice = Choice {
     },
     set: |s, v| {
         if let CrossingGeometry::Design(d) = &mut s.crossing.geometry {
-            d.nose_ramp_shape = if v == "cosine" {
-                RampShape::Cosine
-            } else {
-                RampShape::Linear
-            };
+            d.nose_ramp_shape = if v == "cosine" { RampShape::Cosine } else { RampShape::Linear };
         }
     },
 };
@@ -364,9 +330,7 @@ const HERTZ_LAW: Choice = Choice {
     set: |s, v| {
         s.contact.law = match v {
             "local_radii" => HertzLaw::LocalRadii,
-            "constant" => HertzLaw::Constant {
-                hertz_constant: 8.7e10,
-            },
+            "constant" => HertzLaw::Constant { hertz_constant: 8.7e10 },
             _ => HertzLaw::default(),
         }
     },
@@ -386,27 +350,16 @@ enum_choice!(VELOCITY_REFERENCE, "receiver.velocity_reference", "Level reference
 const SOIL_BASE: Choice = Choice {
     path: "soil_base",
     label: "Below the last layer",
-    options: &[
-        ("halfspace", "The last layer is a halfspace"),
-        ("rigid", "Rigid bedrock under the last layer"),
-    ],
+    options: &[("halfspace", "The last layer is a halfspace"), ("rigid", "Rigid bedrock under the last layer")],
     get: |s| match s.soil_base {
         SoilBase::Halfspace => "halfspace",
         SoilBase::Rigid => "rigid",
     },
     set: |s, v| {
         let rigid = v == "rigid";
-        s.soil_base = if rigid {
-            SoilBase::Rigid
-        } else {
-            SoilBase::Halfspace
-        };
+        s.soil_base = if rigid { SoilBase::Rigid } else { SoilBase::Halfspace };
         if let Some(last) = s.soil.last_mut() {
-            last.thickness = if rigid {
-                Some(last.thickness.unwrap_or(10.0))
-            } else {
-                None
-            };
+            last.thickness = if rigid { Some(last.thickness.unwrap_or(10.0)) } else { None };
         }
     },
 };
@@ -450,50 +403,20 @@ macro_rules! standard_choice {
             path: $path,
             label: $label,
             options: &[("yes", "Give verdicts"), ("no", "Metric only")],
-            get: |s| {
-                if s.assessment.standards.$field {
-                    "yes"
-                } else {
-                    "no"
-                }
-            },
+            get: |s| if s.assessment.standards.$field { "yes" } else { "no" },
             set: |s, v| s.assessment.standards.$field = v == "yes",
         };
     };
 }
 standard_choice!(STD_FTA, "assessment.standards.fta", "FTA 2018", fta);
-standard_choice!(
-    STD_ISO,
-    "assessment.standards.iso_2631_2",
-    "ISO 2631-2",
-    iso_2631_2
-);
-standard_choice!(
-    STD_BS,
-    "assessment.standards.bs_6472_1",
-    "BS 6472-1",
-    bs_6472_1
-);
-standard_choice!(
-    STD_DIN,
-    "assessment.standards.din_4150_2",
-    "DIN 4150-2",
-    din_4150_2
-);
-standard_choice!(
-    STD_DAMAGE,
-    "assessment.standards.damage",
-    "DIN 4150-3 / BS 7385-2 (damage)",
-    damage
-);
+standard_choice!(STD_ISO, "assessment.standards.iso_2631_2", "ISO 2631-2", iso_2631_2);
+standard_choice!(STD_BS, "assessment.standards.bs_6472_1", "BS 6472-1", bs_6472_1);
+standard_choice!(STD_DIN, "assessment.standards.din_4150_2", "DIN 4150-2", din_4150_2);
+standard_choice!(STD_DAMAGE, "assessment.standards.damage", "DIN 4150-3 / BS 7385-2 (damage)", damage);
 
 /// The files of a file input, read as text: (name, text).
-pub(super) async fn read_files(
-    input: &web_sys::HtmlInputElement,
-) -> Result<Vec<(String, String)>, String> {
-    let Some(list) = input.files() else {
-        return Ok(vec![]);
-    };
+pub(super) async fn read_files(input: &web_sys::HtmlInputElement) -> Result<Vec<(String, String)>, String> {
+    let Some(list) = input.files() else { return Ok(vec![]) };
     let mut out = vec![];
     for i in 0..list.length() {
         if let Some(f) = list.get(i) {
@@ -507,8 +430,7 @@ pub(super) async fn read_files(
 }
 
 pub(super) fn input_of(ev: &leptos::ev::Event) -> Option<web_sys::HtmlInputElement> {
-    ev.target()
-        .and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
+    ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
 }
 
 /// What an upload read, shown before it runs: a summary, plausibility notes, and the buttons to
@@ -554,8 +476,7 @@ fn WheelUpload() -> impl IntoView {
             let r = files.and_then(|files| {
                 let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
                 if name.to_lowercase().ends_with(".prw") || text.contains("point.begin") {
-                    let imported = simpack::wheel_from_prw(&text, taping_mm.get_untracked() * 1e-3)
-                        .map_err(|e| e.reason)?;
+                    let imported = simpack::wheel_from_prw(&text, taping_mm.get_untracked() * 1e-3).map_err(|e| e.reason)?;
                     let mut note = "read as a SIMPACK .prw wheel".to_string();
                     for m in imported.notes {
                         note.push_str("; ");
@@ -597,9 +518,7 @@ fn WheelUpload() -> impl IntoView {
     };
     let in_use = move || {
         state.scenario.with(|s| match &s.wheel.profile {
-            WheelProfile::Measured { points } if !points.is_empty() => {
-                Some(uploads::describe_points(points, "wheel", true).0)
-            }
+            WheelProfile::Measured { points } if !points.is_empty() => Some(uploads::describe_points(points, "wheel", true).0),
             _ => None,
         })
     };
@@ -642,33 +561,20 @@ fn SlicesUpload() -> impl IntoView {
         let Some(input) = input_of(&ev) else { return };
         leptos::task::spawn_local(async move {
             let r = read_files(&input).await.and_then(|files| {
-                let (slcs, others): (Vec<_>, Vec<_>) = files
-                    .into_iter()
-                    .partition(|(n, _)| n.to_lowercase().ends_with(".slcs"));
-                let (_, slcs) = slcs
-                    .into_iter()
-                    .next()
-                    .ok_or("choose the .slcs file together with its slice files")?;
+                let (slcs, others): (Vec<_>, Vec<_>) = files.into_iter().partition(|(n, _)| n.to_lowercase().ends_with(".slcs"));
+                let (_, slcs) = slcs.into_iter().next().ok_or("choose the .slcs file together with its slice files")?;
                 // Slice files are matched on their file name (the .slcs may name them with a folder).
                 let map: HashMap<String, String> = others.into_iter().collect();
                 let base = |p: &str| p.rsplit(['/', '\\']).next().unwrap_or(p).to_string();
                 let mut lookup = |name: &str| {
-                    map.get(&base(name)).cloned().ok_or_else(|| {
-                        format!("not among the chosen files (select {} too)", base(name))
-                    })
+                    map.get(&base(name)).cloned().ok_or_else(|| format!("not among the chosen files (select {} too)", base(name)))
                 };
-                let imported = slices::parse_slcs(&slcs, slices::SliceUnits::Auto, &mut lookup)
-                    .map_err(|e| e.reason)?;
+                let imported = slices::parse_slcs(&slcs, slices::SliceUnits::Auto, &mut lookup).map_err(|e| e.reason)?;
                 let s = &imported.value;
                 let all: Vec<[f64; 2]> = s.slices.iter().flatten().copied().collect();
                 let (points, mut notes) = uploads::describe_points(&all, "crossing slices", false);
                 let summary = match (s.positions.first(), s.positions.last()) {
-                    (Some(a), Some(b)) => format!(
-                        "{} slices at x = {} … {} m; {points}",
-                        s.positions.len(),
-                        format_number(*a),
-                        format_number(*b)
-                    ),
+                    (Some(a), Some(b)) => format!("{} slices at x = {} … {} m; {points}", s.positions.len(), format_number(*a), format_number(*b)),
                     _ => "no slices".to_string(),
                 };
                 notes.extend(imported.notes.iter().take(3).cloned());
@@ -709,10 +615,7 @@ fn SlicesUpload() -> impl IntoView {
 
 /// How an upload was read (`{what}-read`), or why it was refused (`{what}-read-error`).
 #[component]
-pub(super) fn ReadNote(
-    read: RwSignal<Option<Result<String, String>>>,
-    what: &'static str,
-) -> impl IntoView {
+pub(super) fn ReadNote(read: RwSignal<Option<Result<String, String>>>, what: &'static str) -> impl IntoView {
     move || {
         read.get().map(|r| match r {
             Ok(t) => view! { <p class="note" data-testid=format!("{what}-read")>{t}</p> }.into_any(),
@@ -728,47 +631,27 @@ fn ForceUpload() -> impl IntoView {
     let state = expect_context::<AppState>();
     let read = RwSignal::new(None::<Result<String, String>>);
     let errors = move || {
-        state.errors.with(|e| {
-            e.iter()
-                .filter(|e| path_matches("imported_force", &e.path))
-                .map(|e| format!("Force history: {}", e.reason))
-                .collect::<Vec<_>>()
-        })
+        state.errors.with(|e| e.iter().filter(|e| path_matches("imported_force", &e.path)).map(|e| format!("Force history: {}", e.reason)).collect::<Vec<_>>())
     };
     let on_file = move |ev: leptos::ev::Event| {
         let Some(input) = input_of(&ev) else { return };
         leptos::task::spawn_local(async move {
             let r = read_files(&input).await.and_then(|files| {
                 let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
-                uploads::read_force_csv(&text)
-                    .map_err(|e| format!("{name}: {}", e.reason))
-                    .map(|c| (name, c))
+                uploads::read_force_csv(&text).map_err(|e| format!("{name}: {}", e.reason)).map(|c| (name, c))
             });
             match r {
                 Ok((name, csv)) => {
                     read.set(Some(Ok(format!("{name}: {}", csv.note()))));
                     state.commit(|s| s.imported_force = Some(csv.history));
                 }
-                Err(e) => read.set(Some(Err(format!(
-                    "The force history could not be read: {e}"
-                )))),
+                Err(e) => read.set(Some(Err(format!("The force history could not be read: {e}")))),
             }
             input.set_value("");
         });
     };
-    let stats = move || {
-        state
-            .scenario
-            .with(|s| s.imported_force.as_ref().and_then(uploads::force_stats))
-    };
-    let findings = Memo::new(move |_| {
-        state.scenario.with(|s| {
-            s.imported_force
-                .as_ref()
-                .map(|h| uploads::check_force(h, s))
-                .unwrap_or_default()
-        })
-    });
+    let stats = move || state.scenario.with(|s| s.imported_force.as_ref().and_then(uploads::force_stats));
+    let findings = Memo::new(move |_| state.scenario.with(|s| s.imported_force.as_ref().map(|h| uploads::check_force(h, s)).unwrap_or_default()));
     view! {
         <div class="upload">
             <p class="hint">"A vertical contact force on the crossing rail from another simulation (e.g. SIMPACK, VI-Rail, GENSYS), as CSV rows "<code>"t [s], F [N]"</code>" (total force, including the static load; t = 0 where stage 1 would start its lead-in). It replaces stage 1; stages 2 and 3 use it. Commas, semicolons, tabs or spaces between the columns and a decimal comma are recognised."</p>
@@ -812,14 +695,8 @@ fn SoilTable() -> impl IntoView {
                 .get(above.saturating_sub(1))
                 .filter(|_| above > 0)
                 .cloned()
-                .map(|l| SoilLayer {
-                    thickness: Some(l.thickness.unwrap_or(1.0)),
-                    ..l
-                })
-                .unwrap_or(SoilLayer {
-                    thickness: Some(1.0),
-                    ..SoilLayer::seed_top_layer()
-                });
+                .map(|l| SoilLayer { thickness: Some(l.thickness.unwrap_or(1.0)), ..l })
+                .unwrap_or(SoilLayer { thickness: Some(1.0), ..SoilLayer::seed_top_layer() });
             if s.soil_base == SoilBase::Halfspace && !s.soil.is_empty() {
                 s.soil.insert(above, layer);
             } else {
@@ -882,19 +759,13 @@ fn fix_thicknesses(s: &mut Scenario) {
 #[component]
 fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
     let state = expect_context::<AppState>();
-    let is_half =
-        move || i + 1 == n.get() && state.scenario.with(|s| s.soil_base == SoilBase::Halfspace);
+    let is_half = move || i + 1 == n.get() && state.scenario.with(|s| s.soil_base == SoilBase::Halfspace);
     // Text typed into a cell that is not a number, per column: said instead of the older messages.
     let bad_cells = RwSignal::new(Vec::<(&'static str, String)>::new());
     let row_errors = move || {
         let bad = bad_cells.get();
         if !bad.is_empty() {
-            return bad
-                .iter()
-                .map(|(name, t)| {
-                    not_a_number(&format!("Layer {}, {}", i + 1, soil_column(name)), t)
-                })
-                .collect::<Vec<_>>();
+            return bad.iter().map(|(name, t)| not_a_number(&format!("Layer {}, {}", i + 1, soil_column(name)), t)).collect::<Vec<_>>();
         }
         state.errors.with(|e| {
             let p = format!("soil[{i}]");
@@ -902,25 +773,15 @@ fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
                 .filter(|e| path_matches(&p, &e.path))
                 .map(|e| {
                     let column = e.path.trim_start_matches(&p).trim_start_matches('.');
-                    field_message(
-                        &format!("Layer {}, {}", i + 1, soil_column(column)),
-                        "",
-                        1.0,
-                        &e.reason,
-                    )
+                    field_message(&format!("Layer {}, {}", i + 1, soil_column(column)), "", 1.0, &e.reason)
                 })
                 .collect::<Vec<_>>()
         })
     };
-    let cell = move |name: &'static str,
-                     get: fn(&SoilLayer) -> Option<f64>,
-                     set: fn(&mut SoilLayer, f64)| {
+    let cell = move |name: &'static str, get: fn(&SoilLayer) -> Option<f64>, set: fn(&mut SoilLayer, f64)| {
         let bad = move || bad_cells.with(|b| b.iter().any(|(n, _)| *n == name));
         let invalid = move || {
-            bad()
-                || state
-                    .errors
-                    .with(|e| e.iter().any(|e| e.path == format!("soil[{i}].{name}")))
+            bad() || state.errors.with(|e| e.iter().any(|e| e.path == format!("soil[{i}].{name}")))
         };
         view! {
             <td>
@@ -978,13 +839,7 @@ fn SoilRow(i: usize, n: Memo<usize>) -> impl IntoView {
 #[component]
 fn FieldGroup(group: Group, #[prop(optional)] children: Option<Children>) -> impl IntoView {
     let state = expect_context::<AppState>();
-    let paths = StoredValue::new(
-        group
-            .fields
-            .iter()
-            .map(|f| f.path)
-            .collect::<Vec<&'static str>>(),
-    );
+    let paths = StoredValue::new(group.fields.iter().map(|f| f.path).collect::<Vec<&'static str>>());
     let prefix = match group.id {
         "track" => "track.vi_rail",
         "motiv" => "track.motiv",
@@ -993,10 +848,7 @@ fn FieldGroup(group: Group, #[prop(optional)] children: Option<Children>) -> imp
     let count = move || {
         state.errors.with(|e| {
             e.iter()
-                .filter(|e| {
-                    paths.with_value(|ps| ps.iter().any(|p| path_matches(p, &e.path)))
-                        || path_matches(prefix, &e.path)
-                })
+                .filter(|e| paths.with_value(|ps| ps.iter().any(|p| path_matches(p, &e.path))) || path_matches(prefix, &e.path))
                 .count()
         })
     };
@@ -1022,31 +874,10 @@ fn FieldGroup(group: Group, #[prop(optional)] children: Option<Children>) -> imp
 
 /// One-click comparisons from the seed: (label, presets to run; all but the last are pinned).
 pub const COMPARISONS: [(&str, &str, &[&str]); 4] = [
-    (
-        "Speed",
-        "80 vs 160 km/h (seed Fig. 4a–b)",
-        &["reference", "speed-160"],
-    ),
-    (
-        "Wheel wear",
-        "new vs hollow-worn wheel (Fig. 4c–d)",
-        &["reference", "worn-wheel"],
-    ),
-    (
-        "Crossing type",
-        "four crossing designs (Fig. 4e–f)",
-        &[
-            "reference",
-            "crossing-1-15",
-            "crossing-steep",
-            "crossing-short-ramp",
-        ],
-    ),
-    (
-        "Ballast stiffness",
-        "×0.5, ×1, ×2 (Fig. 3)",
-        &["ballast-half", "reference", "ballast-double"],
-    ),
+    ("Speed", "80 vs 160 km/h (seed Fig. 4a–b)", &["reference", "speed-160"]),
+    ("Wheel wear", "new vs hollow-worn wheel (Fig. 4c–d)", &["reference", "worn-wheel"]),
+    ("Crossing type", "four crossing designs (Fig. 4e–f)", &["reference", "crossing-1-15", "crossing-steep", "crossing-short-ramp"]),
+    ("Ballast stiffness", "×0.5, ×1, ×2 (Fig. 3)", &["ballast-half", "reference", "ballast-double"]),
 ];
 
 /// Presets menu and the seed's comparisons.
@@ -1061,18 +892,12 @@ fn Presets() -> impl IntoView {
         }
     }
     let matching = Memo::new(move |_| {
-        state
-            .scenario
-            .with(|s| presets::matching(s).map(|p| p.id.clone()))
+        state.scenario.with(|s| presets::matching(s).map(|p| p.id.clone()))
     });
     let preset_node = NodeRef::<leptos::html::Select>::new();
     sync_select(preset_node, move || matching.get().unwrap_or_default());
     let description = move || {
-        matching
-            .get()
-            .and_then(|id| presets::find(&id))
-            .map(|p| p.description.clone())
-            .unwrap_or_else(|| "Edited scenario (not a preset).".into())
+        matching.get().and_then(|id| presets::find(&id)).map(|p| p.description.clone()).unwrap_or_else(|| "Edited scenario (not a preset).".into())
     };
     view! {
         <section class="presets" aria-label="Presets">
@@ -1118,14 +943,10 @@ fn Files() -> impl IntoView {
         }
     };
     let export = move |_| {
-        let Some(r) = state.results.get_untracked() else {
-            return;
-        };
+        let Some(r) = state.results.get_untracked() else { return };
         match serde_json::to_string_pretty(r.as_ref()) {
             Ok(json) => {
-                if let Err(e) =
-                    dom::download_text("crossvib-results.json", "application/json", &json)
-                {
+                if let Err(e) = dom::download_text("crossvib-results.json", "application/json", &json) {
                     state.banner.set(Some(format!("Export failed: {e}")));
                 }
             }
@@ -1145,9 +966,7 @@ fn Files() -> impl IntoView {
                     state.current_label.set(None);
                     state.load(s);
                 }
-                Err(e) => state.banner.set(Some(format!(
-                    "The file could not be loaded: {e}. The current scenario is kept."
-                ))),
+                Err(e) => state.banner.set(Some(format!("The file could not be loaded: {e}. The current scenario is kept."))),
             }
             input.set_value("");
         });
@@ -1157,14 +976,10 @@ fn Files() -> impl IntoView {
         leptos::task::spawn_local(async move {
             let r = read_files(&input).await.and_then(|files| {
                 let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
-                let results: crate::results::Results = serde_json::from_str(&text)
-                    .map_err(|e| format!("{name} is not a crossvib results file ({e})"))?;
+                let results: crate::results::Results =
+                    serde_json::from_str(&text).map_err(|e| format!("{name} is not a crossvib results file ({e})"))?;
                 if results.schema != crate::results::RESULTS_SCHEMA {
-                    return Err(format!(
-                        "{name} has schema \"{}\", not {}",
-                        results.schema,
-                        crate::results::RESULTS_SCHEMA
-                    ));
+                    return Err(format!("{name} has schema \"{}\", not {}", results.schema, crate::results::RESULTS_SCHEMA));
                 }
                 Ok((name, results))
             });
@@ -1173,9 +988,7 @@ fn Files() -> impl IntoView {
                     state.banner.set(None);
                     state.pin_results(format!("file: {}", name.trim_end_matches(".json")), results);
                 }
-                Err(e) => state
-                    .banner
-                    .set(Some(format!("The results file could not be opened: {e}"))),
+                Err(e) => state.banner.set(Some(format!("The results file could not be opened: {e}"))),
             }
             input.set_value("");
         });
@@ -1198,11 +1011,8 @@ fn Files() -> impl IntoView {
 /// A scenario from a saved scenario file, or from an exported results file (its `scenario`).
 pub fn scenario_from_file(text: &str) -> Result<Scenario, String> {
     let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("not JSON ({e})"))?;
-    let inner = if v.get("schema").and_then(|s| s.as_str()) == Some(crate::results::RESULTS_SCHEMA)
-    {
-        v.get("scenario")
-            .cloned()
-            .ok_or("a results file without its scenario")?
+    let inner = if v.get("schema").and_then(|s| s.as_str()) == Some(crate::results::RESULTS_SCHEMA) {
+        v.get("scenario").cloned().ok_or("a results file without its scenario")?
     } else {
         v
     };
@@ -1231,38 +1041,17 @@ pub fn Editors() -> impl IntoView {
         state.errors.with(|e| {
             e.iter()
                 .filter(|e| {
-                    ![
-                        "speed",
-                        "receiver",
-                        "wheel",
-                        "crossing",
-                        "track",
-                        "vehicle",
-                        "contact",
-                        "soil",
-                        "numerics",
-                        "imported_force",
-                        "assessment",
-                        "excitation",
-                    ]
-                    .iter()
-                    .any(|p| path_matches(p, &e.path))
+                    !["speed", "receiver", "wheel", "crossing", "track", "vehicle", "contact", "soil", "numerics", "imported_force", "assessment", "excitation"]
+                        .iter()
+                        .any(|p| path_matches(p, &e.path))
                 })
                 .map(|e| e.to_string())
                 .collect::<Vec<_>>()
         })
     };
-    let is_design = move || {
-        state
-            .scenario
-            .with(|s| matches!(s.crossing.geometry, CrossingGeometry::Design(_)))
-    };
+    let is_design = move || state.scenario.with(|s| matches!(s.crossing.geometry, CrossingGeometry::Design(_)));
     let is_slices = move || !is_design();
-    let is_measured = move || {
-        state
-            .scenario
-            .with(|s| matches!(s.wheel.profile, WheelProfile::Measured { .. }))
-    };
+    let is_measured = move || state.scenario.with(|s| matches!(s.wheel.profile, WheelProfile::Measured { .. }));
     view! {
         <div class="editors">
             <Presets/>

@@ -77,11 +77,6 @@ mod tests {
         let e = run_estimate(&s).expect("20 vehicles are a long run");
         let native = crate::scenario::cost::estimate(&s).work_s();
         assert!((e.seconds - WORKER_SLOWDOWN * native).abs() < 1e-9 && e.seconds > LONG_RUN_S);
-        assert!(
-            e.heaviest
-                .starts_with("stage 3's dynamic loads: 80 coupled wheelsets"),
-            "{}",
-            e.heaviest
-        );
+        assert!(e.heaviest.starts_with("stage 3's dynamic loads: 80 coupled wheelsets"), "{}", e.heaviest);
     }
 }

@@ -178,12 +178,7 @@ mod tests {
         // Each stage links to its section of the model description.
         let model = crate::web::docs::render(crate::web::docs::find("model").unwrap().markdown);
         for e in STAGES.iter().chain([&UNCERTAINTY]) {
-            assert!(
-                model.contains(&format!("id=\"{}\"", e.section)),
-                "{}: no section {}",
-                e.stage,
-                e.section
-            );
+            assert!(model.contains(&format!("id=\"{}\"", e.section)), "{}: no section {}", e.stage, e.section);
         }
     }
 }

@@ -173,20 +173,7 @@ fn design_part_mut(s: &mut Scenario) -> Option<&mut CrossingDesign> {
 /// A field of the parametric crossing design.
 macro_rules! design {
     ($path:literal, $label:literal, $unit:literal, $factor:expr, $step:expr, $slider:expr, $help:literal, $f:ident) => {
-        part_field!(
-            "crossing.geometry.",
-            $path,
-            $label,
-            $unit,
-            $factor,
-            $step,
-            $slider,
-            design,
-            $help,
-            design_part,
-            design_part_mut,
-            $f
-        )
+        part_field!("crossing.geometry.", $path, $label, $unit, $factor, $step, $slider, design, $help, design_part, design_part_mut, $f)
     };
 }
 
@@ -585,14 +572,7 @@ pub fn parse_number(text: &str) -> Option<f64> {
 /// ("must be between …", "must be in …", "must be positive …") are converted; others keep their
 /// words and get the label.
 pub fn field_message(label: &str, unit: &str, factor: f64, reason: &str) -> String {
-    let convertible = [
-        "must be between",
-        "must be in ",
-        "must be positive",
-        "must not be negative",
-    ]
-    .iter()
-    .any(|p| reason.starts_with(p));
+    let convertible = ["must be between", "must be in ", "must be positive", "must not be negative"].iter().any(|p| reason.starts_with(p));
     if !convertible {
         return format!("{label}: {reason}");
     }
@@ -602,23 +582,11 @@ pub fn field_message(label: &str, unit: &str, factor: f64, reason: &str) -> Stri
     let mut after_number = false;
     while i < chars.len() {
         let c = chars[i];
-        let starts_number = c.is_ascii_digit()
-            || (c == '-' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()));
+        let starts_number = c.is_ascii_digit() || (c == '-' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()));
         if starts_number && (i == 0 || !chars[i - 1].is_alphanumeric()) {
             let mut j = i + 1;
-            while j < chars.len()
-                && (chars[j].is_ascii_digit()
-                    || chars[j] == '.'
-                    || ((chars[j] == 'e' || chars[j] == 'E')
-                        && chars
-                            .get(j + 1)
-                            .is_some_and(|d| d.is_ascii_digit() || *d == '-')))
-            {
-                j += if chars[j] == 'e' || chars[j] == 'E' {
-                    2
-                } else {
-                    1
-                };
+            while j < chars.len() && (chars[j].is_ascii_digit() || chars[j] == '.' || ((chars[j] == 'e' || chars[j] == 'E') && chars.get(j + 1).is_some_and(|d| d.is_ascii_digit() || *d == '-'))) {
+                j += if chars[j] == 'e' || chars[j] == 'E' { 2 } else { 1 };
             }
             let text: String = chars[i..j.min(chars.len())].iter().collect();
             match text.parse::<f64>() {
@@ -643,9 +611,7 @@ pub fn field_message(label: &str, unit: &str, factor: f64, reason: &str) -> Stri
                     j += 1;
                 }
                 let word: String = chars[i + 1..j].iter().collect();
-                let is_unit = !word.is_empty()
-                    && !["and", "or", "to", "for"].contains(&word.as_str())
-                    && !word.starts_with('(');
+                let is_unit = !word.is_empty() && !["and", "or", "to", "for"].contains(&word.as_str()) && !word.starts_with('(');
                 if is_unit {
                     if !unit.is_empty() {
                         out.push(' ');
@@ -674,9 +640,7 @@ pub fn not_a_number(label: &str, text: &str) -> String {
 /// Whether a validation message with `error_path` belongs to the field at `field_path`.
 pub fn path_matches(field_path: &str, error_path: &str) -> bool {
     error_path == field_path
-        || error_path
-            .strip_prefix(field_path)
-            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+        || error_path.strip_prefix(field_path).is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
 }
 
 #[cfg(test)]
@@ -686,24 +650,15 @@ mod tests {
 
     fn variants() -> Vec<Scenario> {
         let mut worn = Scenario::default();
-        worn.wheel.profile = WheelProfile::HollowWorn {
-            depth: 0.002,
-            width: 0.06,
-            centre: 0.005,
-        };
+        worn.wheel.profile = WheelProfile::HollowWorn { depth: 0.002, width: 0.06, centre: 0.005 };
         let mut constant = Scenario::default();
-        constant.contact.law = HertzLaw::Constant {
-            hertz_constant: 8.7e10,
-        };
+        constant.contact.law = HertzLaw::Constant { hertz_constant: 8.7e10 };
         vec![Scenario::default(), worn, constant]
     }
 
     #[test]
     fn every_field_path_is_the_one_validate_reports() {
-        let all: Vec<Field> = main_fields()
-            .into_iter()
-            .chain(groups().into_iter().flat_map(|g| g.fields))
-            .collect();
+        let all: Vec<Field> = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).collect();
         for f in &all {
             let mut checked = false;
             for base in variants() {
@@ -732,70 +687,31 @@ mod tests {
     /// display value / factor) raises no range error at the field's path, one just outside does.
     #[test]
     fn every_field_range_is_the_validation_bound_converted() {
-        let all: Vec<Field> = main_fields()
-            .into_iter()
-            .chain(groups().into_iter().flat_map(|g| g.fields))
-            .collect();
-        let range_error = |s: &Scenario, path: &str| {
-            s.validate().into_iter().any(|e| {
-                path_matches(path, &e.path)
-                    && (e.reason.contains("must be between") || e.reason.contains("must be in ("))
-            })
-        };
+        let all: Vec<Field> = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).collect();
+        let range_error = |s: &Scenario, path: &str| s.validate().into_iter().any(|e| path_matches(path, &e.path) && (e.reason.contains("must be between") || e.reason.contains("must be in (")));
         for f in &all {
-            let b = crate::scenario::bounds::bound(f.path)
-                .unwrap_or_else(|| panic!("{}: no row in scenario::bounds", f.path));
+            let b = crate::scenario::bounds::bound(f.path).unwrap_or_else(|| panic!("{}: no row in scenario::bounds", f.path));
             let open = if b.open_min { f.step } else { 0.0 };
             let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
-            assert!(
-                near(f.min, b.min * f.factor + open) && near(f.max, b.max * f.factor),
-                "{}: [{}, {}] {} vs bound [{}, {}] {}",
-                f.path,
-                f.min,
-                f.max,
-                f.unit,
-                b.min,
-                b.max,
-                b.unit
-            );
+            assert!(near(f.min, b.min * f.factor + open) && near(f.max, b.max * f.factor), "{}: [{}, {}] {} vs bound [{}, {}] {}", f.path, f.min, f.max, f.unit, b.min, b.max, b.unit);
             let base = variants().into_iter().find(|s| (f.visible)(s)).unwrap();
             let span = f.max - f.min;
             let probes = if f.integer {
-                [
-                    (f.min, false),
-                    (f.max, false),
-                    (f.min - 1.0, true),
-                    (f.max + 1.0, true),
-                ]
+                [(f.min, false), (f.max, false), (f.min - 1.0, true), (f.max + 1.0, true)]
             } else {
-                [
-                    (f.min + 1e-9 * span, false),
-                    (f.max - 1e-9 * span, false),
-                    (f.min - open - 1e-6 * span, true),
-                    (f.max + 1e-6 * span, true),
-                ]
+                [(f.min + 1e-9 * span, false), (f.max - 1e-9 * span, false), (f.min - open - 1e-6 * span, true), (f.max + 1e-6 * span, true)]
             };
             for (display, refused) in probes {
                 let mut s = base.clone();
                 (f.set)(&mut s, display / f.factor);
-                assert_eq!(
-                    range_error(&s, f.path),
-                    refused,
-                    "{} at {display} {}: {:?}",
-                    f.path,
-                    f.unit,
-                    s.validate()
-                );
+                assert_eq!(range_error(&s, f.path), refused, "{} at {display} {}: {:?}", f.path, f.unit, s.validate());
             }
         }
     }
 
     #[test]
     fn getters_read_what_setters_write_and_defaults_are_in_range() {
-        let all: Vec<Field> = main_fields()
-            .into_iter()
-            .chain(groups().into_iter().flat_map(|g| g.fields))
-            .collect();
+        let all: Vec<Field> = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).collect();
         for f in &all {
             for base in variants() {
                 if !(f.visible)(&base) {
@@ -806,13 +722,7 @@ mod tests {
                 assert_eq!((f.get)(&s), Some(3.0), "{}", f.path);
                 if let Some(v) = (f.get)(&base) {
                     let d = v * f.factor;
-                    assert!(
-                        d >= f.min - 1e-9 && d <= f.max + 1e-9,
-                        "{} default {d} outside [{}, {}]",
-                        f.path,
-                        f.min,
-                        f.max
-                    );
+                    assert!(d >= f.min - 1e-9 && d <= f.max + 1e-9, "{} default {d} outside [{}, {}]", f.path, f.min, f.max);
                 }
             }
         }
@@ -837,37 +747,17 @@ mod tests {
     fn every_number_of_the_scenario_has_a_field() {
         fn leaves(v: &serde_json::Value, path: String, out: &mut Vec<String>) {
             match v {
-                serde_json::Value::Object(m) => m.iter().for_each(|(k, v)| {
-                    leaves(
-                        v,
-                        if path.is_empty() {
-                            k.clone()
-                        } else {
-                            format!("{path}.{k}")
-                        },
-                        out,
-                    )
-                }),
+                serde_json::Value::Object(m) => m.iter().for_each(|(k, v)| leaves(v, if path.is_empty() { k.clone() } else { format!("{path}.{k}") }, out)),
                 serde_json::Value::Number(_) | serde_json::Value::Null => out.push(path),
                 _ => {}
             }
         }
-        let all: Vec<Field> = main_fields()
-            .into_iter()
-            .chain(groups().into_iter().flat_map(|g| g.fields))
-            .collect();
+        let all: Vec<Field> = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).collect();
         let mut missing = Vec::new();
         for s in variants() {
             let mut paths = Vec::new();
-            leaves(
-                &serde_json::to_value(&s).unwrap(),
-                String::new(),
-                &mut paths,
-            );
-            for p in paths
-                .iter()
-                .filter(|p| !p.starts_with("soil") && !p.starts_with("imported_force"))
-            {
+            leaves(&serde_json::to_value(&s).unwrap(), String::new(), &mut paths);
+            for p in paths.iter().filter(|p| !p.starts_with("soil") && !p.starts_with("imported_force")) {
                 if !all.iter().any(|f| f.path == p.as_str() && (f.visible)(&s)) {
                     missing.push(p.clone());
                 }
@@ -892,37 +782,17 @@ mod tests {
     #[test]
     fn messages_name_the_label_and_use_the_unit_shown() {
         assert_eq!(
-            field_message(
-                "Train speed",
-                "km/h",
-                3.6,
-                "must be in (0, 120] m/s (got 150)"
-            ),
+            field_message("Train speed", "km/h", 3.6, "must be in (0, 120] m/s (got 150)"),
             "Train speed: must be in (0, 432] km/h (got 540 km/h)"
         );
         assert_eq!(
-            field_message(
-                "Wear depth",
-                "mm",
-                1e3,
-                "must be between 0 and 0.01 m (got 0.02 m)"
-            ),
+            field_message("Wear depth", "mm", 1e3, "must be between 0 and 0.01 m (got 0.02 m)"),
             "Wear depth: must be between 0 and 10 mm (got 20 mm)"
         );
-        assert_eq!(
-            field_message("Cs", "m/s", 1.0, "must be positive (got -5)"),
-            "Cs: must be positive (got −5 m/s)"
-        );
-        assert_eq!(
-            field_message("Loss", "", 1.0, "must be between 0.001 and 1 (got 2)"),
-            "Loss: must be between 0.001 and 1 (got 2)"
-        );
-        assert_eq!(
-            field_message("Speed", "km/h", 3.6, "at 22 m/s the record lasts 400 s"),
-            "Speed: at 22 m/s the record lasts 400 s"
-        );
-        assert!(not_a_number("Train speed", " abc ")
-            .starts_with("Train speed: \"abc\" is not a number"));
+        assert_eq!(field_message("Cs", "m/s", 1.0, "must be positive (got -5)"), "Cs: must be positive (got −5 m/s)");
+        assert_eq!(field_message("Loss", "", 1.0, "must be between 0.001 and 1 (got 2)"), "Loss: must be between 0.001 and 1 (got 2)");
+        assert_eq!(field_message("Speed", "km/h", 3.6, "at 22 m/s the record lasts 400 s"), "Speed: at 22 m/s the record lasts 400 s");
+        assert!(not_a_number("Train speed", " abc ").starts_with("Train speed: \"abc\" is not a number"));
     }
 
     #[test]

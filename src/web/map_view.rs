@@ -14,10 +14,7 @@ use super::state::AppState;
 use super::worker_client::{Event, WorkerClient};
 use crate::assessment::map::DistanceCurves;
 use crate::ground::map::{both_sides, linear, logarithmic, MapGrid, VibrationMap};
-use crate::plots::{
-    criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg,
-    metric_distance_figure, metric_heat_map, HeatMap, PlotStyle,
-};
+use crate::plots::{criterion_distances, distance_figure, draw_heat_map, heat_map, heat_map_svg, metric_distance_figure, metric_heat_map, HeatMap, PlotStyle};
 use crate::scenario::{ReceiverSide, Scenario};
 use leptos::html;
 use leptos::prelude::*;
@@ -27,27 +24,14 @@ use std::sync::Arc;
 
 /// The grids computed in turn: a coarse one that appears quickly, then the default grid of issue 12.
 fn grids(s: &Scenario) -> Vec<MapGrid> {
-    vec![
-        MapGrid::with_receiver(
-            linear(-40.0, 40.0, 11),
-            both_sides(&logarithmic(4.0, 100.0, 7)),
-            s,
-        ),
-        MapGrid::default_for(s),
-    ]
+    vec![MapGrid::with_receiver(linear(-40.0, 40.0, 11), both_sides(&logarithmic(4.0, 100.0, 7)), s), MapGrid::default_for(s)]
 }
 
 #[derive(Debug, Clone, PartialEq)]
 enum Progress {
     Idle,
-    Running {
-        grid: usize,
-        total: usize,
-        fraction: f64,
-    },
-    Done {
-        ms: f64,
-    },
+    Running { grid: usize, total: usize, fraction: f64 },
+    Done { ms: f64 },
     Failed(String),
 }
 
@@ -61,18 +45,12 @@ fn same_map(a: &Scenario, b: &Scenario) -> bool {
 
 /// Style of the heat map on a canvas of `css_w` CSS pixels.
 fn canvas_style(css_w: f64) -> PlotStyle {
-    PlotStyle {
-        scale: dom::device_pixel_ratio(),
-        compact: css_w < 560.0,
-        ..PlotStyle::default()
-    }
+    PlotStyle { scale: dom::device_pixel_ratio(), compact: css_w < 560.0, ..PlotStyle::default() }
 }
 
 fn paint(canvas: &web_sys::HtmlCanvasElement, hm: &HeatMap, css_w: f64, css_h: f64) {
     size_canvas(canvas, css_w, css_h);
-    let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
-        return;
-    };
+    let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else { return };
     let root = backend.into_drawing_area();
     if let Err(e) = draw_heat_map(&root, hm, &canvas_style(css_w)) {
         dom::log_error(&format!("crossvib: drawing the map failed: {e}"));
@@ -100,11 +78,7 @@ fn describe_point(hm: &HeatMap, iy: usize, ix: usize) -> String {
         format_number((y.abs() * 10.0).round() / 10.0),
         hm.quantity,
         value,
-        if hm.flagged[iy][ix] {
-            " (noise-limited)"
-        } else {
-            ""
-        }
+        if hm.flagged[iy][ix] { " (noise-limited)" } else { "" }
     )
 }
 
@@ -139,46 +113,17 @@ impl MapState {
         let metric = RwSignal::new(None::<String>);
         let part = RwSignal::new(crate::plots::MapPart::default());
         let cursor = RwSignal::new(None::<(usize, usize)>);
-        let unit = Memo::new(move |_| {
-            map_scenario.with(|s| {
-                s.as_ref()
-                    .map(|s| s.receiver.velocity_reference)
-                    .unwrap_or(crate::scenario::VelocityReference::Iso)
-                    .label()
-                    .to_string()
-            })
-        });
-        let limit = Memo::new(move |_| {
-            state
-                .scenario
-                .with(|s| s.assessment.level_criterion_db)
-                .filter(|v| v.is_finite())
-        });
+        let unit = Memo::new(move |_| map_scenario.with(|s| s.as_ref().map(|s| s.receiver.velocity_reference).unwrap_or(crate::scenario::VelocityReference::Iso).label().to_string()));
+        let limit = Memo::new(move |_| state.scenario.with(|s| s.assessment.level_criterion_db).filter(|v| v.is_finite()));
         let heat = Memo::new(move |_| {
             let u = unit.get();
-            let level = |v: &VibrationMap| {
-                map_scenario.with(|s| match s {
-                    Some(s) => {
-                        crate::plots::part_heat_map(v, part.get(), band.get(), &u, limit.get(), s)
-                    }
-                    None => heat_map(v, band.get(), &u, limit.get()),
-                })
-            };
-            let chosen = |v: &VibrationMap| {
-                if shows_metric(metric, v) {
-                    metric_heat_map(v).unwrap_or_else(|| level(v))
-                } else {
-                    level(v)
-                }
-            };
-            let mut hm = map.with(|v| {
-                v.as_deref()
-                    .map(chosen)
-                    .unwrap_or_else(|| heat_map(&VibrationMap::default(), None, &u, None))
+            let level = |v: &VibrationMap| map_scenario.with(|s| match s {
+                Some(s) => crate::plots::part_heat_map(v, part.get(), band.get(), &u, limit.get(), s),
+                None => heat_map(v, band.get(), &u, limit.get()),
             });
-            hm.cursor = cursor
-                .get()
-                .and_then(|(iy, ix)| Some((*hm.x_m.get(ix)?, *hm.y_m.get(iy)?)));
+            let chosen = |v: &VibrationMap| if shows_metric(metric, v) { metric_heat_map(v).unwrap_or_else(|| level(v)) } else { level(v) };
+            let mut hm = map.with(|v| v.as_deref().map(chosen).unwrap_or_else(|| heat_map(&VibrationMap::default(), None, &u, None)));
+            hm.cursor = cursor.get().and_then(|(iy, ix)| Some((*hm.x_m.get(ix)?, *hm.y_m.get(iy)?)));
             if let Some(s) = map_scenario.get() {
                 hm.source = crate::plots::source_marker(&s);
             }
@@ -218,17 +163,7 @@ const MAP_AFTER_EDIT_MS: f64 = 400.0;
 /// Runs the map's worker: a new map once complete results arrive for the scenario on screen, or
 /// another metric is chosen (the worker synthesizes and assesses every point's time history for it).
 fn run_worker(m: MapState) {
-    let MapState {
-        state,
-        map,
-        map_scenario,
-        metric,
-        progress,
-        hover,
-        cursor,
-        map_id,
-        ..
-    } = m;
+    let MapState { state, map, map_scenario, metric, progress, hover, cursor, map_id, .. } = m;
     // The metric the shown map carries.
     let map_metric = RwSignal::new(None::<String>);
     let started = StoredValue::new(0.0f64);
@@ -236,16 +171,8 @@ fn run_worker(m: MapState) {
     let client: StoredValue<Option<WorkerClient>, LocalStorage> = StoredValue::new_local(None);
 
     let on_event = move |ev: Event| match ev {
-        Event::Reply(Reply::Progress {
-            id,
-            fraction,
-            stage,
-            ..
-        }) if id == map_id.get_value() => progress.update(|p| {
-            if let Progress::Running {
-                fraction: f, grid, ..
-            } = p
-            {
+        Event::Reply(Reply::Progress { id, fraction, stage, .. }) if id == map_id.get_value() => progress.update(|p| {
+            if let Progress::Running { fraction: f, grid, .. } = p {
                 // When the worker's chain has run and the map itself starts (browser tests time it).
                 if stage == "map" && *grid == 0 && map_started.get_value() != id {
                     map_started.set_value(id);
@@ -254,44 +181,22 @@ fn run_worker(m: MapState) {
                 *f = fraction;
             }
         }),
-        Event::Reply(Reply::Map {
-            id,
-            index,
-            total,
-            map: m,
-        }) if id == map_id.get_value() => {
+        Event::Reply(Reply::Map { id, index, total, map: m }) if id == map_id.get_value() => {
             // A keyboard cursor outside the new grid starts again from the receiver.
-            if cursor
-                .get_untracked()
-                .is_some_and(|(iy, ix)| iy >= m.y_m.len() || ix >= m.x_m.len())
-            {
+            if cursor.get_untracked().is_some_and(|(iy, ix)| iy >= m.y_m.len() || ix >= m.x_m.len()) {
                 cursor.set(Some(m.receiver_index));
                 hover.set(None);
             }
             // The metric chosen since the request, when it is a sibling of the one asked for.
-            let m = map_metric
-                .with_untracked(|k| k.as_deref().and_then(|k| m.showing(k)))
-                .unwrap_or(*m);
+            let m = map_metric.with_untracked(|k| k.as_deref().and_then(|k| m.showing(k))).unwrap_or(*m);
             map.set(Some(Arc::new(m)));
             let ms = dom::now_ms() - started.get_value();
             state.note(&format!("map:{index}:{total}"), id);
-            progress.set(if index + 1 >= total {
-                Progress::Done { ms }
-            } else {
-                Progress::Running {
-                    grid: index + 1,
-                    total,
-                    fraction: 0.0,
-                }
-            });
+            progress.set(if index + 1 >= total { Progress::Done { ms } } else { Progress::Running { grid: index + 1, total, fraction: 0.0 } });
         }
-        Event::Reply(Reply::Failed { id, error }) if id == map_id.get_value() => {
-            progress.set(Progress::Failed(error.to_string()))
-        }
+        Event::Reply(Reply::Failed { id, error }) if id == map_id.get_value() => progress.set(Progress::Failed(error.to_string())),
         Event::Reply(Reply::BadRequest { message }) => progress.set(Progress::Failed(message)),
-        Event::Crashed(message) => progress.set(Progress::Failed(format!(
-            "the map's worker stopped: {message}"
-        ))),
+        Event::Crashed(message) => progress.set(Progress::Failed(format!("the map's worker stopped: {message}"))),
         _ => {}
     };
 
@@ -349,9 +254,7 @@ fn run_worker(m: MapState) {
         if state.study_running.get() {
             return;
         }
-        let Some(r) = state.results.get_untracked() else {
-            return;
-        };
+        let Some(r) = state.results.get_untracked() else { return };
         if r.ground.is_none() || state.is_stale() {
             return;
         }
@@ -380,14 +283,11 @@ fn run_worker(m: MapState) {
         // the shown one's family (L_A beside L_V) was computed with it: shown without a new map.
         // (A map stopped by an edit, `Idle` again, is not one: an edit undone maps again.)
         let stopped = progress.with_untracked(|p| matches!(p, Progress::Idle));
-        if !stopped && map_scenario.with_untracked(|m| m.as_ref().is_some_and(|m| same_map(m, &s)))
-        {
+        if !stopped && map_scenario.with_untracked(|m| m.as_ref().is_some_and(|m| same_map(m, &s))) {
             if want.is_none() || map_metric.get_untracked() == want {
                 return;
             }
-            let sibling = want
-                .as_deref()
-                .and_then(|k| map.with_untracked(|m| m.as_deref().and_then(|m| m.showing(k))));
+            let sibling = want.as_deref().and_then(|k| map.with_untracked(|m| m.as_deref().and_then(|m| m.showing(k))));
             // (A finer grid still to come is shown with the same metric: see `Reply::Map` above.)
             if let Some(m) = sibling {
                 map.set(Some(Arc::new(m)));
@@ -400,23 +300,13 @@ fn run_worker(m: MapState) {
         map_id.set_value(id);
         started.set_value(dom::now_ms());
         let g = grids(&s);
-        progress.set(Progress::Running {
-            grid: 0,
-            total: g.len(),
-            fraction: 0.0,
-        });
+        progress.set(Progress::Running { grid: 0, total: g.len(), fraction: 0.0 });
         map_scenario.set(Some(s.clone()));
         map_metric.set(want.clone());
         if client.with_value(|c| c.is_none()) {
             client.set_value(Some(WorkerClient::new(on_event)));
         }
-        let request = Request::Map {
-            id,
-            scenario: Box::new(s),
-            grids: g,
-            metric: want,
-            stop_url: new_stop_url(stop_url),
-        };
+        let request = Request::Map { id, scenario: Box::new(s), grids: g, metric: want, stop_url: new_stop_url(stop_url) };
         client.with_value(|c| {
             if let Some(c) = c {
                 c.request(id, &request)
@@ -475,46 +365,25 @@ pub fn MapCard() -> impl IntoView {
 /// What the map shows (the overall level, a band, an assessment metric) and the level criterion.
 #[component]
 fn MapControls(m: MapState) -> impl IntoView {
-    let MapState {
-        state,
-        map,
-        band,
-        metric,
-        part,
-        unit,
-        limit,
-        map_scenario,
-        ..
-    } = m;
+    let MapState { state, map, band, metric, part, unit, limit, map_scenario, .. } = m;
     // With the plain line: which part is drawn (the metric shows the whole excitation).
     let parts = move || {
         let s = map_scenario.get()?;
-        map.with(|m| m.as_ref().is_some_and(|m| m.plain_line.is_some()))
-            .then(|| crate::plots::MapPart::ALL.map(|p| (p, p.label(&s))))
+        map.with(|m| m.as_ref().is_some_and(|m| m.plain_line.is_some())).then(|| crate::plots::MapPart::ALL.map(|p| (p, p.label(&s))))
     };
     // A criterion typed that is not a number (the scenario keeps its criterion meanwhile).
     let criterion_problem = RwSignal::new(None::<String>);
     let set_criterion = move |text: String| {
         let text = text.trim().to_string();
-        let value = if text.is_empty() {
-            Some(None)
-        } else {
-            parse_number(&text).map(Some)
-        };
+        let value = if text.is_empty() { Some(None) } else { parse_number(&text).map(Some) };
         match value {
             Some(v) => {
                 criterion_problem.set(None);
-                if state
-                    .scenario
-                    .with_untracked(|s| s.assessment.level_criterion_db)
-                    != v
-                {
+                if state.scenario.with_untracked(|s| s.assessment.level_criterion_db) != v {
                     state.commit(|s| s.assessment.level_criterion_db = v);
                 }
             }
-            None => criterion_problem.set(Some(format!(
-                "“{text}” is not a level in dB; the criterion is unchanged"
-            ))),
+            None => criterion_problem.set(Some(format!("“{text}” is not a level in dB; the criterion is unchanged"))),
         }
     };
     let bands = move || map.with(|m| m.as_ref().map(|m| m.band_hz.clone()).unwrap_or_default());
@@ -559,67 +428,24 @@ fn MapControls(m: MapState) -> impl IntoView {
 /// The map's progress, where its criterion is met, and the points without a metric value.
 #[component]
 fn MapStatus(m: MapState) -> impl IntoView {
-    let MapState {
-        state,
-        map,
-        map_scenario,
-        band,
-        progress,
-        unit,
-        limit,
-        ..
-    } = m;
+    let MapState { state, map, map_scenario, band, progress, unit, limit, .. } = m;
     let status = move || match progress.get() {
-        Progress::Idle => {
-            "The map is computed after the results, in a worker of its own.".to_string()
-        }
-        Progress::Running {
-            grid,
-            total,
-            fraction,
-        } => {
-            let which = if grid == 0 {
-                "a coarse grid"
-            } else {
-                "the full grid"
-            };
-            format!(
-                "computing {which} ({} of {total}): {:.0} %…",
-                grid + 1,
-                100.0 * fraction
-            )
+        Progress::Idle => "The map is computed after the results, in a worker of its own.".to_string(),
+        Progress::Running { grid, total, fraction } => {
+            let which = if grid == 0 { "a coarse grid" } else { "the full grid" };
+            format!("computing {which} ({} of {total}): {:.0} %…", grid + 1, 100.0 * fraction)
         }
         Progress::Done { ms } => {
             // Counted as the CSV has them: one row per receiver.
-            let n = map.with(|m| {
-                m.as_ref()
-                    .map(|m| (m.x_m.len(), m.y_m.len()))
-                    .unwrap_or_default()
-            });
-            format!(
-                "{} receivers ({} along × {} across the track) in {:.1} s after the results",
-                n.0 * n.1,
-                n.0,
-                n.1,
-                ms / 1e3
-            )
+            let n = map.with(|m| m.as_ref().map(|m| (m.x_m.len(), m.y_m.len())).unwrap_or_default());
+            format!("{} receivers ({} along × {} across the track) in {:.1} s after the results", n.0 * n.1, n.0, n.1, ms / 1e3)
         }
         Progress::Failed(e) => format!("the map failed: {e}"),
     };
-    let stale = move || {
-        state.scenario.with(|current| {
-            map_scenario.with(|m| m.as_ref().is_some_and(|m| !same_map(m, current)))
-        })
-    };
-    let within =
-        |m: &VibrationMap| format_number(m.y_m.iter().map(|y| y.abs()).fold(0.0, f64::max));
+    let stale = move || state.scenario.with(|current| map_scenario.with(|m| m.as_ref().is_some_and(|m| !same_map(m, current))));
+    let within = |m: &VibrationMap| format_number(m.y_m.iter().map(|y| y.abs()).fold(0.0, f64::max));
     // The distance curves run across the track through the receiver's grid column: name that line.
-    let line = |m: &VibrationMap| {
-        m.x_m
-            .get(m.receiver_index.1)
-            .map(|x| format!(" along x = {} m,", format_number((x * 10.0).round() / 10.0)))
-            .unwrap_or_default()
-    };
+    let line = |m: &VibrationMap| m.x_m.get(m.receiver_index.1).map(|x| format!(" along x = {} m,", format_number((x * 10.0).round() / 10.0))).unwrap_or_default();
     // The metric's criterion (the assessment's strictest on it at the receiver) and where it is met.
     let metric_met = move |m: &VibrationMap| -> Option<String> {
         let c = m.metric.as_ref()?.criterion.as_ref()?;
@@ -627,23 +453,11 @@ fn MapStatus(m: MapState) -> impl IntoView {
             .distance_curves()
             .into_iter()
             .map(|d| match d.metric_first_met_m {
-                Some(x) => format!(
-                    "{}: from {} m",
-                    d.side.label(),
-                    format_number((x * 10.0).round() / 10.0)
-                ),
+                Some(x) => format!("{}: from {} m", d.side.label(), format_number((x * 10.0).round() / 10.0)),
                 None => format!("{}: not within {} m", d.side.label(), within(m)),
             })
             .collect();
-        Some(format!(
-            "{} {}: {} {} met (at or below) —{} {}",
-            c.standard,
-            c.check,
-            crate::format::sig(c.limit, 3),
-            c.unit,
-            line(m),
-            parts.join("; ")
-        ))
+        Some(format!("{} {}: {} {} met (at or below) —{} {}", c.standard, c.check, crate::format::sig(c.limit, 3), c.unit, line(m), parts.join("; ")))
     };
     let met = move || {
         if let Some(t) = map.with(|v| v.as_deref().filter(|v| m.shows_metric(v)).map(metric_met)) {
@@ -655,21 +469,11 @@ fn MapStatus(m: MapState) -> impl IntoView {
             let parts: Vec<String> = criterion_distances(m, band.get(), l)
                 .into_iter()
                 .map(|(side, d)| match d {
-                    Some(d) => format!(
-                        "{}: from {} m",
-                        side.label(),
-                        format_number((d * 10.0).round() / 10.0)
-                    ),
+                    Some(d) => format!("{}: from {} m", side.label(), format_number((d * 10.0).round() / 10.0)),
                     None => format!("{}: not within {} m", side.label(), within(m)),
                 })
                 .collect();
-            Some(format!(
-                "{} {} met (at or below) —{} {}",
-                format_number(l),
-                unit.get(),
-                line(m),
-                parts.join("; ")
-            ))
+            Some(format!("{} {} met (at or below) —{} {}", format_number(l), unit.get(), line(m), parts.join("; ")))
         })
     };
     // With a building a metric is the floor's at every point; the levels and bands stay free-field.
@@ -696,15 +500,7 @@ fn MapStatus(m: MapState) -> impl IntoView {
 /// and the data table.
 #[component]
 fn MapFigure(m: MapState) -> impl IntoView {
-    let MapState {
-        state,
-        map,
-        hover,
-        cursor,
-        map_id,
-        heat,
-        ..
-    } = m;
+    let MapState { state, map, hover, cursor, map_id, heat, .. } = m;
     let canvas = NodeRef::<html::Canvas>::new();
     let wrap = NodeRef::<html::Div>::new();
     let width = RwSignal::new(0.0f64);
@@ -738,15 +534,11 @@ fn MapFigure(m: MapState) -> impl IntoView {
         })
     };
     let on_move = move |ev: web_sys::MouseEvent| {
-        let text = point_at(ev.offset_x() as f64, ev.offset_y() as f64)
-            .map(|(iy, ix)| heat.with_untracked(|hm| describe_point(hm, iy, ix)));
+        let text = point_at(ev.offset_x() as f64, ev.offset_y() as f64).map(|(iy, ix)| heat.with_untracked(|hm| describe_point(hm, iy, ix)));
         hover.set(text);
     };
     let move_receiver = move |(iy, ix): (usize, usize)| {
-        let Some((x, y)) = heat.with_untracked(|hm| Some((*hm.x_m.get(ix)?, *hm.y_m.get(iy)?)))
-        else {
-            return;
-        };
+        let Some((x, y)) = heat.with_untracked(|hm| Some((*hm.x_m.get(ix)?, *hm.y_m.get(iy)?))) else { return };
         state.commit(|s| {
             s.receiver.along_track = x;
             s.receiver.distance = y.abs();
@@ -759,25 +551,15 @@ fn MapFigure(m: MapState) -> impl IntoView {
     let show_cursor = move |p: (usize, usize)| {
         cursor.set(Some(p));
         // A finger's tap on the map focuses it too: the hint in its words there.
-        let how = if dom::coarse_pointer() {
-            "tap to move the receiver here"
-        } else {
-            "Enter moves the receiver here"
-        };
-        hover.set(Some(format!(
-            "{} — {how}",
-            heat.with_untracked(|hm| describe_point(hm, p.0, p.1))
-        )));
+        let how = if dom::coarse_pointer() { "tap to move the receiver here" } else { "Enter moves the receiver here" };
+        hover.set(Some(format!("{} — {how}", heat.with_untracked(|hm| describe_point(hm, p.0, p.1)))));
     };
     let on_click = move |ev: web_sys::MouseEvent| {
         if let Some(p) = point_at(ev.offset_x() as f64, ev.offset_y() as f64) {
             // The click focuses the map too: the keyboard cursor starts from the new receiver.
             show_cursor(p);
             // A click or tap has moved the receiver already: no keyboard hint.
-            hover.set(Some(format!(
-                "{} — the receiver is here now",
-                heat.with_untracked(|hm| describe_point(hm, p.0, p.1))
-            )));
+            hover.set(Some(format!("{} — the receiver is here now", heat.with_untracked(|hm| describe_point(hm, p.0, p.1)))));
             move_receiver(p);
         }
     };
@@ -791,9 +573,7 @@ fn MapFigure(m: MapState) -> impl IntoView {
         hover.set(None);
     };
     let on_key = move |ev: web_sys::KeyboardEvent| {
-        let Some((iy, ix)) = cursor.get_untracked() else {
-            return;
-        };
+        let Some((iy, ix)) = cursor.get_untracked() else { return };
         let (ny, nx) = heat.with_untracked(|hm| (hm.y_m.len(), hm.x_m.len()));
         if ny == 0 || nx == 0 {
             return;
@@ -850,25 +630,18 @@ fn MapExports(m: MapState, canvas: NodeRef<html::Canvas>) -> impl IntoView {
                         state.banner.set(Some(format!("PNG export failed: {e}")));
                     }
                 }
-                Err(_) => state
-                    .banner
-                    .set(Some("PNG export failed: the canvas cannot be read".into())),
+                Err(_) => state.banner.set(Some("PNG export failed: the canvas cannot be read".into())),
             }
         }
     };
     let export_svg = move |_| {
-        let r = heat_map_svg(&heat.get_untracked(), &PlotStyle::default(), 960, 560)
-            .and_then(|svg| dom::download_text(&export_name("map", "svg"), "image/svg+xml", &svg));
+        let r = heat_map_svg(&heat.get_untracked(), &PlotStyle::default(), 960, 560).and_then(|svg| dom::download_text(&export_name("map", "svg"), "image/svg+xml", &svg));
         if let Err(e) = r {
             state.banner.set(Some(format!("SVG export failed: {e}")));
         }
     };
     let export_csv = move |_| {
-        if let Err(e) = dom::download_text(
-            &export_name("map", "csv"),
-            "text/csv",
-            &heat.with_untracked(|h| h.csv()),
-        ) {
+        if let Err(e) = dom::download_text(&export_name("map", "csv"), "text/csv", &heat.with_untracked(|h| h.csv())) {
             state.banner.set(Some(format!("CSV export failed: {e}")));
         }
     };
@@ -885,13 +658,7 @@ fn MapExports(m: MapState, canvas: NodeRef<html::Canvas>) -> impl IntoView {
 /// The point under the pointer or the keyboard cursor, and the map's value at the receiver.
 #[component]
 fn MapReadout(m: MapState) -> impl IntoView {
-    let MapState {
-        map,
-        hover,
-        cursor,
-        heat,
-        ..
-    } = m;
+    let MapState { map, hover, cursor, heat, .. } = m;
     // The map's level at the scenario's receiver (the grid contains it exactly).
     let at_receiver = move || {
         heat.with(|hm| {
@@ -914,12 +681,7 @@ fn MapReadout(m: MapState) -> impl IntoView {
 fn MapTable(heat: Memo<HeatMap>) -> impl IntoView {
     move || {
         let (cols, rows) = heat.with(|h| h.table());
-        let caption = heat.with(|h| {
-            format!(
-                "{} [{}] of the map (rows: y, columns: x; * noise-limited)",
-                h.quantity, h.unit
-            )
-        });
+        let caption = heat.with(|h| format!("{} [{}] of the map (rows: y, columns: x; * noise-limited)", h.quantity, h.unit));
         view! {
             <table data-testid="map-table">
                 <caption class="sr-only">{caption}</caption>
@@ -933,23 +695,13 @@ fn MapTable(heat: Memo<HeatMap>) -> impl IntoView {
 /// The level (or the metric) against distance on both sides.
 #[component]
 fn MapDistance(m: MapState) -> impl IntoView {
-    let MapState {
-        map,
-        band,
-        unit,
-        limit,
-        ..
-    } = m;
+    let MapState { map, band, unit, limit, .. } = m;
     let curve = Memo::new(move |_| {
         let u = unit.get();
         map.with(|v| {
             let empty = VibrationMap::default();
             let v = v.as_deref().unwrap_or(&empty);
-            match m
-                .shows_metric(v)
-                .then(|| metric_distance_figure(v))
-                .flatten()
-            {
+            match m.shows_metric(v).then(|| metric_distance_figure(v)).flatten() {
                 Some(f) => f,
                 None => distance_figure(v, band.get(), &u, limit.get()),
             }

@@ -56,9 +56,7 @@ fn words(text: &str) -> Vec<(&str, bool)> {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// A letter or digit of a formula's names (Latin, Greek, digits, primes, sub/superscript digits).
@@ -88,27 +86,21 @@ fn formula(word: &str) -> Option<(&str, String, &str)> {
     let (math, end) = scripted(word, &chars, start, first)?;
     // The formula runs on to the word's end when only names and operators follow it.
     let rest = &word[at(end)..];
-    let (tail_math, trail) =
-        match rest.find(|c: char| matches!(c, ',' | ';' | ':' | '.' | ')' | '(')) {
-            _ if rest.is_empty() => (String::new(), rest),
-            Some(0) => (String::new(), rest),
-            _ if rest.contains(['^', '_']) => match formula(rest) {
-                Some((lead, m, t)) => (format!("{}{m}", tokens(lead)), t),
-                None => (String::new(), rest),
-            },
-            _ => (String::new(), rest),
-        };
+    let (tail_math, trail) = match rest.find(|c: char| matches!(c, ',' | ';' | ':' | '.' | ')' | '(')) {
+        _ if rest.is_empty() => (String::new(), rest),
+        Some(0) => (String::new(), rest),
+        _ if rest.contains(['^', '_']) => match formula(rest) {
+            Some((lead, m, t)) => (format!("{}{m}", tokens(lead)), t),
+            None => (String::new(), rest),
+        },
+        _ => (String::new(), rest),
+    };
     Some((&word[..at(start)], format!("{math}{tail_math}"), trail))
 }
 
 /// The scripted name at `chars[start..]` whose first script operator is at `op`: its MathML and
 /// the index after it; `None` for an identifier-like word.
-fn scripted(
-    word: &str,
-    chars: &[(usize, char)],
-    start: usize,
-    op: usize,
-) -> Option<(String, usize)> {
+fn scripted(word: &str, chars: &[(usize, char)], start: usize, op: usize) -> Option<(String, usize)> {
     let at = |k: usize| chars.get(k).map_or(word.len(), |&(i, _)| i);
     let base = &word[at(start)..at(op)];
     let (mut sub, mut sup, mut k) = (None::<String>, None::<String>, op);
@@ -124,19 +116,11 @@ fn scripted(
     }
     // A subscripted word (`passages_night`, `MAX_SAMPLES`) is an identifier, not a formula.
     let long = |s: &Option<String>, n: usize| s.as_ref().is_some_and(|s| s.chars().count() > n);
-    if sup.is_none() && (base.chars().count() > 3 || long(&sub, 4))
-        || matches!(chars.get(k), Some(&(_, '_')))
-    {
+    if sup.is_none() && (base.chars().count() > 3 || long(&sub, 4)) || matches!(chars.get(k), Some(&(_, '_'))) {
         return None;
     }
     let base = tokens(base);
-    let inner = |s: &str| {
-        if s.contains(['^', '_']) {
-            text_math(s)
-        } else {
-            tokens(s)
-        }
-    };
+    let inner = |s: &str| if s.contains(['^', '_']) { text_math(s) } else { tokens(s) };
     let row = |s: &str| format!("<mrow>{}</mrow>", inner(s));
     let m = match (&sub, &sup) {
         (Some(b), Some(p)) => format!("<msubsup><mrow>{base}</mrow>{}{}</msubsup>", row(b), row(p)),
@@ -172,16 +156,13 @@ fn script(word: &str, chars: &[(usize, char)], k: usize, sup: bool) -> Option<(S
         j += 1;
     }
     while let Some(&(_, c)) = chars.get(j) {
-        if name_char(c)
-            || (sup && c == '/' && chars.get(j + 1).is_some_and(|n| n.1.is_ascii_digit()))
-        {
+        if name_char(c) || (sup && c == '/' && chars.get(j + 1).is_some_and(|n| n.1.is_ascii_digit())) {
             j += 1;
         } else {
             break;
         }
     }
-    (j > k && (j > k + 1 || !matches!(chars[k].1, '−' | '-' | '+')))
-        .then(|| (word[at(k)..at(j)].to_string(), j))
+    (j > k && (j > k + 1 || !matches!(chars[k].1, '−' | '-' | '+'))).then(|| (word[at(k)..at(j)].to_string(), j))
 }
 
 /// The MathML of a group's text that has scripts of its own (`t0−τ` has none; `e^{iγd}e^{±iγb}`).
@@ -192,9 +173,7 @@ fn text_math(s: &str) -> String {
             continue;
         }
         match formula(piece) {
-            Some((lead, m, trail)) => {
-                out.push_str(&format!("{}{m}{}", tokens(lead), tokens(trail)))
-            }
+            Some((lead, m, trail)) => out.push_str(&format!("{}{m}{}", tokens(lead), tokens(trail))),
             None => out.push_str(&tokens(piece)),
         }
     }
@@ -235,12 +214,7 @@ fn tokens(s: &str) -> String {
 /// or `.py` file, or a Rust path (`chain::run`, `crate::…`).
 pub fn is_source_name(code: &str) -> bool {
     let c = code.trim();
-    ["src/", "crates/", "tests/", "benches/"]
-        .iter()
-        .any(|p| c.starts_with(p))
-        || c.ends_with(".rs")
-        || c.ends_with(".py")
-        || c.contains("::")
+    ["src/", "crates/", "tests/", "benches/"].iter().any(|p| c.starts_with(p)) || c.ends_with(".rs") || c.ends_with(".py") || c.contains("::")
 }
 
 /// The text with a repository path written out in prose (`crates/validation/src/x.json`, the
@@ -250,10 +224,7 @@ pub fn file_names_only(text: &str) -> String {
     for (word, _) in words(text) {
         let bare = word.trim_start_matches(['(', '[']);
         let lead = &word[..word.len() - bare.len()];
-        if ["src/", "crates/", "tests/", "benches/"]
-            .iter()
-            .any(|p| bare.starts_with(p))
-        {
+        if ["src/", "crates/", "tests/", "benches/"].iter().any(|p| bare.starts_with(p)) {
             out.push_str(lead);
             out.push_str(bare.rsplit('/').next().unwrap_or(bare));
         } else if bare.contains("::") {
@@ -324,18 +295,7 @@ pub fn drop_source_names(text: &str) -> String {
     s = s.replace(g, "");
     loop {
         let before = s.clone();
-        for (from, to) in [
-            ("()", ""),
-            ("  ", " "),
-            (" ,", ","),
-            (" .", "."),
-            (" ;", ";"),
-            (" :", ":"),
-            (" )", ")"),
-            ("( ", "("),
-            ("(; ", "("),
-            ("(, ", "("),
-        ] {
+        for (from, to) in [("()", ""), ("  ", " "), (" ,", ","), (" .", "."), (" ;", ";"), (" :", ":"), (" )", ")"), ("( ", "("), ("(; ", "("), ("(, ", "(")] {
             s = s.replace(from, to);
         }
         if s == before {
@@ -363,14 +323,7 @@ mod tests {
         assert!(m("KB_Fmax").contains("<msub><mrow><mi>K</mi><mi>B</mi></mrow><mrow><mi>F</mi><mi>m</mi><mi>a</mi><mi>x</mi></mrow></msub>"));
         assert_eq!(m("√((1/τ)∫_{t0−τ}^{t0}"), "√((1/τ)<math><msubsup><mrow><mo>∫</mo></mrow><mrow><mi>t</mi><mn>0</mn><mo>−</mo><mi>τ</mi></mrow><mrow><mi>t</mi><mn>0</mn></mrow></msubsup></math>");
         // Identifiers and plain text are not formulas; text is escaped once.
-        for t in [
-            "passages_night",
-            "MAX_SAMPLES",
-            "a_b_c",
-            "no formula < here",
-            "_x",
-            "x^",
-        ] {
+        for t in ["passages_night", "MAX_SAMPLES", "a_b_c", "no formula < here", "_x", "x^"] {
             assert_eq!(text_with_math(t), None, "{t}");
         }
         assert_eq!(m("a < x_r & b"), "a &lt; <math><msub><mrow><mi>x</mi></mrow><mrow><mi>r</mi></mrow></msub></math> &amp; b");
@@ -378,41 +331,17 @@ mod tests {
 
     #[test]
     fn source_names_are_left_out_with_the_words_around_them() {
-        assert_eq!(
-            file_names_only("inputs in crates/validation/src/a.json, from (src/b.json)."),
-            "inputs in a.json, from (b.json)."
-        );
-        assert_eq!(
-            file_names_only("one generator, study::sampling::Rng) and"),
-            "one generator, Rng) and"
-        );
-        assert_eq!(
-            file_names_only("every limit of assessment::criteria::limits() against"),
-            "every limit of criteria against"
-        );
+        assert_eq!(file_names_only("inputs in crates/validation/src/a.json, from (src/b.json)."), "inputs in a.json, from (b.json).");
+        assert_eq!(file_names_only("one generator, study::sampling::Rng) and"), "one generator, Rng) and");
+        assert_eq!(file_names_only("every limit of assessment::criteria::limits() against"), "every limit of criteria against");
         assert_eq!(file_names_only("(x::f()),"), "(x),");
-        assert!(
-            is_source_name("src/web/estimate.rs")
-                && is_source_name("assessment::map")
-                && is_source_name("tests/arrows.rs")
-                && is_source_name("x.py")
-        );
-        assert!(
-            !is_source_name("fta_lv_max_vdb")
-                && !is_source_name("map.metric")
-                && !is_source_name("crossvib map")
-        );
+        assert!(is_source_name("src/web/estimate.rs") && is_source_name("assessment::map") && is_source_name("tests/arrows.rs") && is_source_name("x.py"));
+        assert!(!is_source_name("fta_lv_max_vdb") && !is_source_name("map.metric") && !is_source_name("crossvib map"));
         let g = GAP;
         let cases = [
-            (
-                format!("The curves ({g}, added to the distance by {g}, Results x)."),
-                "The curves (added to the distance, Results x).",
-            ),
+            (format!("The curves ({g}, added to the distance by {g}, Results x)."), "The curves (added to the distance, Results x)."),
             (format!("Bounds live in {g}."), "Bounds live."),
-            (
-                format!("The map ({g}) and the run."),
-                "The map and the run.",
-            ),
+            (format!("The map ({g}) and the run."), "The map and the run."),
             (format!("Checks ({g}, {g} and {g}) pass."), "Checks pass."),
             (format!("see the code (in {g})."), "see the code."),
         ];

@@ -34,26 +34,14 @@ fn label(name: &str) -> String {
 const DEFAULT_CHOSEN: [&str; 3] = ["soft_usp", "ubm", "soft_rail_pads"];
 
 /// The card's choice as the share link carries it: the chosen presets in the presets' order.
-fn choice_of(
-    chosen: &[String],
-    values: &[Vec<String>],
-    mode: Mode,
-    rank_by: String,
-) -> MitigationLink {
+fn choice_of(chosen: &[String], values: &[Vec<String>], mode: Mode, rank_by: String) -> MitigationLink {
     let measures = PRESETS
         .iter()
         .zip(values)
         .filter(|(p, _)| chosen.iter().any(|k| k == p.key))
-        .map(|(p, v)| LinkedMeasure {
-            key: p.key.to_string(),
-            values: v.clone(),
-        })
+        .map(|(p, v)| LinkedMeasure { key: p.key.to_string(), values: v.clone() })
         .collect();
-    MitigationLink {
-        measures,
-        mode,
-        rank_by,
-    }
+    MitigationLink { measures, mode, rank_by }
 }
 
 /// The card's defaults: three measures at their presets' values, fast, ranked by FTA L_V,max.
@@ -61,16 +49,9 @@ fn default_choice() -> MitigationLink {
     let measures = PRESETS
         .iter()
         .filter(|p| DEFAULT_CHOSEN.contains(&p.key))
-        .map(|p| LinkedMeasure {
-            key: p.key.to_string(),
-            values: p.edits.iter().map(|(_, v)| v.to_string()).collect(),
-        })
+        .map(|p| LinkedMeasure { key: p.key.to_string(), values: p.edits.iter().map(|(_, v)| v.to_string()).collect() })
         .collect();
-    MitigationLink {
-        measures,
-        mode: Mode::Fast,
-        rank_by: DEFAULT_RANK_BY.to_string(),
-    }
+    MitigationLink { measures, mode: Mode::Fast, rank_by: DEFAULT_RANK_BY.to_string() }
 }
 
 /// The card's signals' values (chosen keys, every preset's values, mode, metric) for a choice; a
@@ -83,27 +64,14 @@ fn card_of(l: &MitigationLink) -> (Vec<String>, Vec<Vec<String>>, Mode, String) 
             None => p.edits.iter().map(|(_, v)| v.to_string()).collect(),
         })
         .collect();
-    (
-        l.measures.iter().map(|m| m.key.clone()).collect(),
-        values,
-        l.mode,
-        l.rank_by.clone(),
-    )
+    (l.measures.iter().map(|m| m.key.clone()).collect(), values, l.mode, l.rank_by.clone())
 }
 
 /// The measure of preset `key` with the card's edited values.
 fn measure_of(key: &str, values: &[String]) -> Option<Measure> {
     let p = preset(key)?;
-    let edits = p
-        .edits
-        .iter()
-        .zip(values)
-        .map(|((path, _), v)| (path.to_string(), v.trim().to_string()))
-        .collect();
-    Some(Measure {
-        name: p.key.to_string(),
-        edits,
-    })
+    let edits = p.edits.iter().zip(values).map(|((path, _), v)| (path.to_string(), v.trim().to_string())).collect();
+    Some(Measure { name: p.key.to_string(), edits })
 }
 
 fn verdict(met: bool, margin: Option<f64>, unit: &str) -> String {
@@ -145,9 +113,7 @@ pub fn MitigationCard() -> impl IntoView {
     // The choice travels in the share link once it differs from the card's defaults.
     Effect::new(move |_| {
         let l = chosen.with(|c| values.with(|v| choice_of(c, v, mode.get(), rank_by.get())));
-        let part = (l != default_choice())
-            .then(|| crate::study::mitigation_link::encode(&l).ok())
-            .flatten();
+        let part = (l != default_choice()).then(|| crate::study::mitigation_link::encode(&l).ok()).flatten();
         if part != state.mitigation_link.get_untracked() {
             state.mitigation_link.set(part);
             state.sync_link();
@@ -170,33 +136,22 @@ pub fn MitigationCard() -> impl IntoView {
             output.set(Some(*o));
             progress.set(Progress::Done);
         }
-        Event::Reply(Reply::Failed { id, error }) if id == run_id.get_value() => {
-            progress.set(Progress::Failed(error.to_string()))
-        }
+        Event::Reply(Reply::Failed { id, error }) if id == run_id.get_value() => progress.set(Progress::Failed(error.to_string())),
         Event::Reply(Reply::BadRequest { message }) => progress.set(Progress::Failed(message)),
-        Event::Crashed(message) => progress.set(Progress::Failed(format!(
-            "the study's worker stopped: {message}"
-        ))),
+        Event::Crashed(message) => progress.set(Progress::Failed(format!("the study's worker stopped: {message}"))),
         _ => {}
     };
 
     let measures = move || -> Vec<Measure> {
         let (c, v) = (chosen.get_untracked(), values.get_untracked());
-        PRESETS
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| c.iter().any(|k| k == p.key))
-            .filter_map(|(i, p)| measure_of(p.key, &v[i]))
-            .collect()
+        PRESETS.iter().enumerate().filter(|(_, p)| c.iter().any(|k| k == p.key)).filter_map(|(i, p)| measure_of(p.key, &v[i])).collect()
     };
     let base_scenario = move || {
         let b = baseline.get_untracked();
         if b == 0 {
             Some(state.scenario.get_untracked())
         } else {
-            state
-                .pins
-                .with_untracked(|p| p.get(b - 1).map(|p| p.results.scenario.clone()))
+            state.pins.with_untracked(|p| p.get(b - 1).map(|p| p.results.scenario.clone()))
         }
     };
 
@@ -207,9 +162,7 @@ pub fn MitigationCard() -> impl IntoView {
             return;
         }
         if baseline.get_untracked() == 0 && state.errors.with_untracked(|e| !e.is_empty()) {
-            problem.set(Some(
-                "the scenario has problems: fix them before a study".into(),
-            ));
+            problem.set(Some("the scenario has problems: fix them before a study".into()));
             return;
         }
         let Some(base) = base_scenario() else {
@@ -217,14 +170,7 @@ pub fn MitigationCard() -> impl IntoView {
             return;
         };
         // Every measure is checked before anything runs (as the CLI does).
-        let refused: Vec<String> = ms
-            .iter()
-            .filter_map(|m| {
-                m.apply(&base)
-                    .err()
-                    .map(|e| format!("{}: {e}", label(&m.name)))
-            })
-            .collect();
+        let refused: Vec<String> = ms.iter().filter_map(|m| m.apply(&base).err().map(|e| format!("{}: {e}", label(&m.name)))).collect();
         if !refused.is_empty() {
             problem.set(Some(refused.join("; ")));
             return;
@@ -237,13 +183,7 @@ pub fn MitigationCard() -> impl IntoView {
         if client.with_value(|c| c.is_none()) {
             client.set_value(Some(WorkerClient::new(on_event)));
         }
-        let request = Request::Mitigate {
-            id,
-            base: Box::new(base),
-            measures: ms,
-            mode: mode.get_untracked(),
-            rank_by: rank_by.get_untracked(),
-        };
+        let request = Request::Mitigate { id, base: Box::new(base), measures: ms, mode: mode.get_untracked(), rank_by: rank_by.get_untracked() };
         client.with_value(|c| {
             if let Some(c) = c {
                 c.request(id, &request)
@@ -252,14 +192,8 @@ pub fn MitigationCard() -> impl IntoView {
     };
 
     let apply = move |name: String| {
-        let Some(m) = output.with_untracked(|o| {
-            o.as_ref().and_then(|o| {
-                o.measures.iter().find(|m| m.name == name).map(|m| Measure {
-                    name: m.name.clone(),
-                    edits: m.edits.clone(),
-                })
-            })
-        }) else {
+        let Some(m) = output.with_untracked(|o| o.as_ref().and_then(|o| o.measures.iter().find(|m| m.name == name).map(|m| Measure { name: m.name.clone(), edits: m.edits.clone() })))
+        else {
             return;
         };
         match state.scenario.with_untracked(|s| m.apply(s)) {
@@ -271,17 +205,10 @@ pub fn MitigationCard() -> impl IntoView {
     let figure = Memo::new(move |_| output.with(|o| insertion_loss_figure(o.as_ref())));
     let style = Memo::new(|_| PlotStyle::default());
     let metric_options = move || -> Vec<(String, String)> {
-        let mut v = vec![(
-            "overall_insertion_loss".to_string(),
-            "Overall insertion loss".to_string(),
-        )];
+        let mut v = vec![("overall_insertion_loss".to_string(), "Overall insertion loss".to_string())];
         state.results.with(|r| {
             if let Some(a) = r.as_ref().and_then(|r| r.assessment.as_ref()) {
-                v.extend(
-                    a.metrics
-                        .iter()
-                        .map(|m| (m.key.clone(), format!("{} [{}]", m.name, m.unit))),
-                );
+                v.extend(a.metrics.iter().map(|m| (m.key.clone(), format!("{} [{}]", m.name, m.unit))));
             }
         });
         if !v.iter().any(|(k, _)| k == DEFAULT_RANK_BY) {
@@ -297,29 +224,14 @@ pub fn MitigationCard() -> impl IntoView {
     let rank_figure = Memo::new(move |_| {
         output.with(|o| {
             let key = o.as_ref().map_or(String::new(), |o| o.rank_by.clone());
-            let metric = metric_options()
-                .into_iter()
-                .find(|(k, _)| *k == key)
-                .map_or(key, |(_, l)| l);
+            let metric = metric_options().into_iter().find(|(k, _)| *k == key).map_or(key, |(_, l)| l);
             ranking_figure(o.as_ref(), &metric, &label)
         })
     });
     let status = move || match progress.get() {
         Progress::Idle => "Runs the baseline and each measure in a worker of its own.".to_string(),
         Progress::Running => "running the baseline and the measures…".to_string(),
-        Progress::Done => output.with(|o| {
-            o.as_ref().map_or(String::new(), |o| {
-                format!(
-                    "{} measures done ({} mode where it applies)",
-                    o.measures.len(),
-                    if mode.get() == Mode::Fast {
-                        "fast"
-                    } else {
-                        "full"
-                    }
-                )
-            })
-        }),
+        Progress::Done => output.with(|o| o.as_ref().map_or(String::new(), |o| format!("{} measures done ({} mode where it applies)", o.measures.len(), if mode.get() == Mode::Fast { "fast" } else { "full" }))),
         Progress::Failed(e) => format!("the study failed: {e}"),
     };
 
@@ -453,27 +365,8 @@ pub fn MitigationCard() -> impl IntoView {
         })
     };
 
-    let warnings = move || {
-        output.with(|o| {
-            o.as_ref()
-                .map(|o| {
-                    o.measures
-                        .iter()
-                        .flat_map(|m| {
-                            m.warnings
-                                .iter()
-                                .map(move |w| format!("{}: {w}", label(&m.name)))
-                        })
-                        .collect::<Vec<_>>()
-                })
-                .unwrap_or_default()
-        })
-    };
-    let pins = move || {
-        state
-            .pins
-            .with(|p| p.iter().map(|p| p.label.clone()).collect::<Vec<_>>())
-    };
+    let warnings = move || output.with(|o| o.as_ref().map(|o| o.measures.iter().flat_map(|m| m.warnings.iter().map(move |w| format!("{}: {w}", label(&m.name)))).collect::<Vec<_>>()).unwrap_or_default());
+    let pins = move || state.pins.with(|p| p.iter().map(|p| p.label.clone()).collect::<Vec<_>>());
 
     view! {
         <section class="stage-card mitigation" data-testid="card-mitigation" aria-label="Mitigation">
@@ -528,16 +421,10 @@ pub fn MitigationCard() -> impl IntoView {
 
 /// `window.crossvibTest.mitigation()`: the card's state, the study's output (JSON, as the CLI writes
 /// it) and the baseline scenario it ran on, for the browser tests.
-fn install_test_hook(
-    output: RwSignal<Option<MitigationOutput>>,
-    progress: RwSignal<Progress>,
-    ran_on: RwSignal<Option<crate::scenario::Scenario>>,
-) {
+fn install_test_hook(output: RwSignal<Option<MitigationOutput>>, progress: RwSignal<Progress>, ran_on: RwSignal<Option<crate::scenario::Scenario>>) {
     use wasm_bindgen::prelude::*;
     let Ok(w) = super::dom::window() else { return };
-    let Ok(api) = js_sys::Reflect::get(&w, &"crossvibTest".into()) else {
-        return;
-    };
+    let Ok(api) = js_sys::Reflect::get(&w, &"crossvibTest".into()) else { return };
     if !api.is_object() {
         return;
     }

@@ -9,13 +9,7 @@ use leptos::prelude::*;
 #[component]
 pub fn PlainLineExcess() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let plain = move || {
-        state.display.with(|r| {
-            r.as_ref()
-                .and_then(|r| r.plain_line.clone())
-                .filter(|p| !p.metrics.is_empty())
-        })
-    };
+    let plain = move || state.display.with(|r| r.as_ref().and_then(|r| r.plain_line.clone()).filter(|p| !p.metrics.is_empty()));
     move || {
         plain().map(|p| {
             let names = |key: &str| metric_name(key);

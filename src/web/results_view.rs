@@ -12,8 +12,7 @@ use leptos::prelude::*;
 #[component]
 fn RunStatus() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let text = move || {
-        match state.status.get() {
+    let text = move || match state.status.get() {
         Status::Starting => "Starting the computation worker…".to_string(),
         Status::Pending => "Edited — recomputing when you pause…".to_string(),
         Status::Running => "Computing…".to_string(),
@@ -30,7 +29,6 @@ fn RunStatus() -> impl IntoView {
         Status::Failed(m) if m.starts_with("cancelled") => "You cancelled this run; the results shown are the last complete ones. Edit a value or press “Run again” to compute.".to_string(),
         Status::Failed(m) => format!("The computation stopped: {m}"),
         Status::Crashed(m) => format!("The computation worker crashed ({m}). Press “Run again” to retry."),
-    }
     };
     let kind = move || match state.status.get() {
         Status::UpToDate => "ok",
@@ -47,8 +45,7 @@ fn RunStatus() -> impl IntoView {
         Status::Failed(_) => "failed",
         Status::Crashed(_) => "crashed",
     };
-    let retry_visible =
-        move || matches!(state.status.get(), Status::Crashed(_) | Status::Failed(_));
+    let retry_visible = move || matches!(state.status.get(), Status::Crashed(_) | Status::Failed(_));
     let cancel_visible = move || matches!(state.status.get(), Status::Running);
     view! {
         <section class="run-status" aria-live="polite" data-testid="run-status" data-status=status_id>
@@ -119,9 +116,7 @@ fn RunStatus() -> impl IntoView {
 fn Pins() -> impl IntoView {
     let state = expect_context::<AppState>();
     let can_pin = move || state.results.with(|r| r.is_some()) && !state.is_stale();
-    let pins = move || -> Vec<(usize, super::state::Pin)> {
-        state.pins.get().into_iter().enumerate().collect()
-    };
+    let pins = move || -> Vec<(usize, super::state::Pin)> { state.pins.get().into_iter().enumerate().collect() };
     view! {
         <section class="pins" aria-label="Compare">
             <div class="pins-head">
@@ -161,143 +156,51 @@ fn Summary() -> impl IntoView {
     let state = expect_context::<AppState>();
     let items = move || {
         let mut out: Vec<(String, String, &'static str)> = vec![];
-        let Some(r) = state.display.get() else {
-            return out;
-        };
+        let Some(r) = state.display.get() else { return out };
         // While stage 3 runs, the ground numbers are the last complete run's.
-        let later = match (
-            state.is_stale() && !state.is_display_stale(),
-            state.status.get(),
-        ) {
+        let later = match (state.is_stale() && !state.is_display_stale(), state.status.get()) {
             (false, _) => "",
             (true, Status::Running | Status::Pending) => " (updating…)",
             // A cancelled or failed stage 3: the ground numbers are the last complete run's.
             (true, _) => " (not updated)",
         };
-        out.push((
-            "Speed".into(),
-            format!(
-                "{} km/h",
-                format_number((r.scenario.speed * 3.6 * 10.0).round() / 10.0)
-            ),
-            "summary-speed",
-        ));
+        out.push(("Speed".into(), format!("{} km/h", format_number((r.scenario.speed * 3.6 * 10.0).round() / 10.0)), "summary-speed"));
         let k = r.key_numbers();
-        let round = |v: f64, digits: i32| {
-            format_number((v * 10f64.powi(digits)).round() / 10f64.powi(digits))
-        };
-        if let (Some(depth), Some(x), Some(angle)) =
-            (k.dip_depth_m, k.transfer_x_m, k.total_dip_angle_rad)
-        {
-            out.push((
-                "Dip depth (kinematic)".into(),
-                format!("{} mm", round(depth * 1e3, 1)),
-                "summary-dip",
-            ));
-            out.push((
-                "Wing → nose transfer at".into(),
-                format!("x = {} mm", round(x * 1e3, 0)),
-                "summary-transfer",
-            ));
-            out.push((
-                "Total dip angle".into(),
-                format!("{} mrad", round(angle * 1e3, 1)),
-                "summary-angle",
-            ));
+        let round = |v: f64, digits: i32| format_number((v * 10f64.powi(digits)).round() / 10f64.powi(digits));
+        if let (Some(depth), Some(x), Some(angle)) = (k.dip_depth_m, k.transfer_x_m, k.total_dip_angle_rad) {
+            out.push(("Dip depth (kinematic)".into(), format!("{} mm", round(depth * 1e3, 1)), "summary-dip"));
+            out.push(("Wing → nose transfer at".into(), format!("x = {} mm", round(x * 1e3, 0)), "summary-transfer"));
+            out.push(("Total dip angle".into(), format!("{} mrad", round(angle * 1e3, 1)), "summary-angle"));
         }
-        if let Some(st) = r
-            .scenario
-            .imported_force
-            .as_ref()
-            .and_then(crate::scenario::uploads::force_stats)
-        {
+        if let Some(st) = r.scenario.imported_force.as_ref().and_then(crate::scenario::uploads::force_stats) {
             // The uploaded history in place of stage 1: its own numbers, labelled as imported.
-            out.push((
-                "Peak force (imported)".into(),
-                format!("{} kN", round(st.peak_n / 1e3, 1)),
-                "summary-imported-peak",
-            ));
-            out.push((
-                "Mean force (imported)".into(),
-                format!("{} kN", round(st.mean_n / 1e3, 1)),
-                "summary-imported-mean",
-            ));
-            out.push((
-                "Duration (imported)".into(),
-                format!("{} s", round(st.duration_s, 3)),
-                "summary-imported-duration",
-            ));
-            out.push((
-                "Sampling (imported)".into(),
-                format!("{} Hz", round(st.sampling_hz, 0)),
-                "summary-imported-sampling",
-            ));
+            out.push(("Peak force (imported)".into(), format!("{} kN", round(st.peak_n / 1e3, 1)), "summary-imported-peak"));
+            out.push(("Mean force (imported)".into(), format!("{} kN", round(st.mean_n / 1e3, 1)), "summary-imported-mean"));
+            out.push(("Duration (imported)".into(), format!("{} s", round(st.duration_s, 3)), "summary-imported-duration"));
+            out.push(("Sampling (imported)".into(), format!("{} Hz", round(st.sampling_hz, 0)), "summary-imported-sampling"));
         }
         if let Some(peak) = k.peak_force_n {
-            out.push((
-                "Peak force, crossing rail".into(),
-                format!("{} kN", round(peak / 1e3, 1)),
-                "summary-peak",
-            ));
+            out.push(("Peak force, crossing rail".into(), format!("{} kN", round(peak / 1e3, 1)), "summary-peak"));
             if let Some(ratio) = k.peak_to_static {
-                out.push((
-                    "Peak / static load".into(),
-                    round(ratio, 2),
-                    "summary-ratio",
-                ));
+                out.push(("Peak / static load".into(), round(ratio, 2), "summary-ratio"));
             }
             if k.loss_of_contact_count > 0 {
-                out.push((
-                    "Loss of contact".into(),
-                    format!(
-                        "{}× ({} ms)",
-                        k.loss_of_contact_count,
-                        round(k.loss_of_contact_s * 1e3, 1)
-                    ),
-                    "summary-loss",
-                ));
+                out.push(("Loss of contact".into(), format!("{}× ({} ms)", k.loss_of_contact_count, round(k.loss_of_contact_s * 1e3, 1)), "summary-loss"));
             }
         }
         if let Some(g) = &r.ground {
             let vref = r.scenario.receiver.velocity_reference;
-            let shift = if g.reference_m_per_s > 0.0 {
-                20.0 * (g.reference_m_per_s / vref.value()).log10()
-            } else {
-                0.0
-            };
+            let shift = if g.reference_m_per_s > 0.0 { 20.0 * (g.reference_m_per_s / vref.value()).log10() } else { 0.0 };
             if let Some(l) = k.overall_level_db {
-                out.push((
-                    format!(
-                        "Overall level at {} m ({})",
-                        format_number(g.distance_m),
-                        g.side.label()
-                    ),
-                    format!("{} {}{later}", round(l + shift, 1), vref.label()),
-                    "summary-overall",
-                ));
+                out.push((format!("Overall level at {} m ({})", format_number(g.distance_m), g.side.label()), format!("{} {}{later}", round(l + shift, 1), vref.label()), "summary-overall"));
             }
             if let Some((f, l)) = k.highest_band {
-                out.push((
-                    "Highest band".into(),
-                    format!(
-                        "{} Hz: {} {}",
-                        crate::plots::band_number(f)
-                            .map(crate::plots::nominal_band_label)
-                            .unwrap_or_default(),
-                        round(l + shift, 1),
-                        vref.label()
-                    ) + later,
-                    "summary-max-band",
-                ));
+                out.push(("Highest band".into(), format!("{} Hz: {} {}", crate::plots::band_number(f).map(crate::plots::nominal_band_label).unwrap_or_default(), round(l + shift, 1), vref.label()) + later, "summary-max-band"));
             }
         }
         out
     };
-    let warnings = move || {
-        state
-            .display
-            .with(|r| r.as_ref().map(|r| r.warnings.clone()).unwrap_or_default())
-    };
+    let warnings = move || state.display.with(|r| r.as_ref().map(|r| r.warnings.clone()).unwrap_or_default());
     view! {
         <section class="summary" aria-label="Key numbers">
             <dl>
@@ -375,11 +278,7 @@ fn StageCard(index: usize, charts: Vec<ChartKind>) -> impl IntoView {
     let state = expect_context::<AppState>();
     let (key, label, _) = STAGES[index];
     let e = for_stage(key);
-    let absent = move || {
-        state
-            .stages
-            .with(|s| matches!(s.get(index), Some(StageState::Absent)))
-    };
+    let absent = move || state.stages.with(|s| matches!(s.get(index), Some(StageState::Absent)));
     // Stages 0–2 of a new run are drawn before stage 3 ends: the ground card says it lags behind.
     let is_ground = key == "ground";
     let lagging = move || is_ground && state.ground_pending();

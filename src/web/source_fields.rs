@@ -36,81 +36,25 @@ macro_rules! snum {
 /// The source's numbers, in panel order.
 pub fn source_fields() -> Vec<Field> {
     vec![
-        snum!(
-            "wheel_flat.length_m",
-            "Flat length l",
-            "mm",
-            1e3,
-            1.0,
-            flat,
-            "Length of the flat along the tread; a new flat is a chord R − √(R² − l²/4) deep.",
-            wheel_flat.length_m
-        ),
+        snum!("wheel_flat.length_m", "Flat length l", "mm", 1e3, 1.0, flat,
+            "Length of the flat along the tread; a new flat is a chord R − √(R² − l²/4) deep.", wheel_flat.length_m),
         Field {
             get: |s| s.excitation.wheel_flat.depth_m,
             set: |s, v| s.excitation.wheel_flat.depth_m = Some(v),
             auto: Some(("l²/16R", |s| s.excitation.wheel_flat.depth_m = None, 3e-4)),
-            ..snum!(
-                "wheel_flat.depth_m",
-                "Rounded flat depth d",
-                "mm",
-                1e3,
-                0.01,
-                rounded,
-                "Depth of the rounded flat's cosine; auto: l²/(16 R) from the wheel radius.",
-                wheel_flat.length_m
-            )
+            ..snum!("wheel_flat.depth_m", "Rounded flat depth d", "mm", 1e3, 0.01, rounded,
+                "Depth of the rounded flat's cosine; auto: l²/(16 R) from the wheel radius.", wheel_flat.length_m)
         },
-        snum!(
-            "rail_joint.dip_angle_mrad",
-            "Total dip angle",
-            "mrad",
-            1.0,
-            0.5,
-            joint,
-            "Sum of the two slopes meeting at the joint (the dipped rail ends).",
-            rail_joint.dip_angle_mrad
-        ),
-        snum!(
-            "rail_joint.dip_length_m",
-            "Dip length",
-            "m",
-            1.0,
-            0.05,
-            joint,
-            "Length of the dip, both slopes together, centred on the joint.",
-            rail_joint.dip_length_m
-        ),
-        snum!(
-            "rail_joint.step_mm",
-            "Step",
-            "mm",
-            1.0,
-            0.1,
-            joint,
-            "Height of the rail end after the joint over the one before it (positive: a step up).",
-            rail_joint.step_mm
-        ),
-        snum!(
-            "rail_joint.gap_mm",
-            "Gap",
-            "mm",
-            1.0,
-            0.5,
-            joint,
-            "Gap between the rail ends; the wheel bridges it on an arc.",
-            rail_joint.gap_mm
-        ),
-        snum!(
-            "rail_joint.position_m",
-            "Joint position",
-            "m",
-            1.0,
-            0.5,
-            joint,
-            "Along-track position of the joint (the crossing's theoretical point is at 0).",
-            rail_joint.position_m
-        ),
+        snum!("rail_joint.dip_angle_mrad", "Total dip angle", "mrad", 1.0, 0.5, joint,
+            "Sum of the two slopes meeting at the joint (the dipped rail ends).", rail_joint.dip_angle_mrad),
+        snum!("rail_joint.dip_length_m", "Dip length", "m", 1.0, 0.05, joint,
+            "Length of the dip, both slopes together, centred on the joint.", rail_joint.dip_length_m),
+        snum!("rail_joint.step_mm", "Step", "mm", 1.0, 0.1, joint,
+            "Height of the rail end after the joint over the one before it (positive: a step up).", rail_joint.step_mm),
+        snum!("rail_joint.gap_mm", "Gap", "mm", 1.0, 0.5, joint,
+            "Gap between the rail ends; the wheel bridges it on an arc.", rail_joint.gap_mm),
+        snum!("rail_joint.position_m", "Joint position", "m", 1.0, 0.5, joint,
+            "Along-track position of the joint (the crossing's theoretical point is at 0).", rail_joint.position_m),
     ]
 }
 
@@ -137,20 +81,9 @@ pub fn set_spectrum(s: &mut Scenario, id: &str) {
 
 fn default_spectrum(id: &str) -> Roughness {
     match id {
-        "measured" => Roughness::Measured {
-            wavelengths_m: vec![],
-            levels_db: vec![],
-            long_wavelength: LongWavelength::default(),
-        },
-        "tone" => Roughness::Tone {
-            wavelength_m: 1.0,
-            level_db: 20.0,
-        },
-        _ => Roughness::Iso3095Limit {
-            level_offset_db: 0.0,
-            wheel_offset_db: None,
-            long_wavelength: LongWavelength::default(),
-        },
+        "measured" => Roughness::Measured { wavelengths_m: vec![], levels_db: vec![], long_wavelength: LongWavelength::default() },
+        "tone" => Roughness::Tone { wavelength_m: 1.0, level_db: 20.0 },
+        _ => Roughness::Iso3095Limit { level_offset_db: 0.0, wheel_offset_db: None, long_wavelength: LongWavelength::default() },
     }
 }
 
@@ -185,48 +118,27 @@ macro_rules! spectrum_value {
     };
 }
 
-spectrum_value!(
-    level_offset,
-    level_offset_mut,
-    Iso3095Limit,
-    level_offset_db
-);
+spectrum_value!(level_offset, level_offset_mut, Iso3095Limit, level_offset_db);
 spectrum_value!(tone_wavelength, tone_wavelength_mut, Tone, wavelength_m);
 spectrum_value!(tone_level, tone_level_mut, Tone, level_db);
 
 fn wheel_offset_mut(s: &mut Scenario) -> Option<&mut Option<f64>> {
     match &mut s.excitation.roughness {
-        Some(Roughness::Iso3095Limit {
-            wheel_offset_db, ..
-        }) => Some(wheel_offset_db),
+        Some(Roughness::Iso3095Limit { wheel_offset_db, .. }) => Some(wheel_offset_db),
         _ => None,
     }
 }
 
 fn long_wavelength(s: &Scenario) -> Option<&LongWavelength> {
     match &s.excitation.roughness {
-        Some(
-            Roughness::Iso3095Limit {
-                long_wavelength, ..
-            }
-            | Roughness::Measured {
-                long_wavelength, ..
-            },
-        ) => Some(long_wavelength),
+        Some(Roughness::Iso3095Limit { long_wavelength, .. } | Roughness::Measured { long_wavelength, .. }) => Some(long_wavelength),
         _ => None,
     }
 }
 
 fn long_wavelength_mut(s: &mut Scenario) -> Option<&mut LongWavelength> {
     match &mut s.excitation.roughness {
-        Some(
-            Roughness::Iso3095Limit {
-                long_wavelength, ..
-            }
-            | Roughness::Measured {
-                long_wavelength, ..
-            },
-        ) => Some(long_wavelength),
+        Some(Roughness::Iso3095Limit { long_wavelength, .. } | Roughness::Measured { long_wavelength, .. }) => Some(long_wavelength),
         _ => None,
     }
 }
@@ -289,23 +201,14 @@ mod tests {
         }
         s.excitation.discrete = DiscreteSource::WheelFlat;
         s.excitation.wheel_flat.shape = FlatShape::Rounded;
-        let shown: Vec<Field> = source_fields()
-            .into_iter()
-            .filter(|f| (f.visible)(&s))
-            .collect();
+        let shown: Vec<Field> = source_fields().into_iter().filter(|f| (f.visible)(&s)).collect();
         for f in &shown {
             (f.set)(&mut s, 0.0012);
             assert_eq!((f.get)(&s), Some(0.0012), "{}", f.path);
         }
-        assert_eq!(
-            source_fields().iter().filter(|f| (f.visible)(&s)).count(),
-            2
-        );
+        assert_eq!(source_fields().iter().filter(|f| (f.visible)(&s)).count(), 2);
         s.excitation.discrete = DiscreteSource::RailJoint;
-        assert_eq!(
-            source_fields().iter().filter(|f| (f.visible)(&s)).count(),
-            5
-        );
+        assert_eq!(source_fields().iter().filter(|f| (f.visible)(&s)).count(), 5);
     }
 
     /// Each roughness field has its bound, shows for its spectra only, and writes what it reads;
@@ -317,54 +220,25 @@ mod tests {
             assert!(f.min.is_finite() && f.max > f.min, "{}", f.path);
             assert!(!(f.visible)(&s), "{} shows without plain line", f.path);
         }
-        let shown = |s: &Scenario| {
-            roughness_fields()
-                .into_iter()
-                .filter(|f| (f.visible)(s))
-                .map(|f| f.path)
-                .collect::<Vec<_>>()
-        };
+        let shown = |s: &Scenario| roughness_fields().into_iter().filter(|f| (f.visible)(s)).map(|f| f.path).collect::<Vec<_>>();
         set_plain_line(&mut s, true);
-        assert_eq!(
-            s,
-            crate::scenario::presets::find("plain-line-iso3095")
-                .unwrap()
-                .scenario(),
-            "on = the preset"
-        );
+        assert_eq!(s, crate::scenario::presets::find("plain-line-iso3095").unwrap().scenario(), "on = the preset");
         assert_eq!(shown(&s).len(), 5);
-        let visible: Vec<Field> = roughness_fields()
-            .into_iter()
-            .filter(|f| (f.visible)(&s))
-            .collect();
+        let visible: Vec<Field> = roughness_fields().into_iter().filter(|f| (f.visible)(&s)).collect();
         for f in visible {
             (f.set)(&mut s, 0.125);
             assert_eq!((f.get)(&s), Some(0.125), "{}", f.path);
         }
-        let wheel = roughness_fields()
-            .into_iter()
-            .find(|f| f.path.ends_with("wheel_offset_db"))
-            .unwrap();
+        let wheel = roughness_fields().into_iter().find(|f| f.path.ends_with("wheel_offset_db")).unwrap();
         (wheel.auto.unwrap().1)(&mut s);
         assert_eq!((wheel.get)(&s), None);
         assert!(!s.to_json_pretty().contains("wheel_offset_db"));
         set_spectrum(&mut s, "tone");
-        assert_eq!(
-            shown(&s),
-            [
-                "excitation.roughness.wavelength_m",
-                "excitation.roughness.level_db"
-            ]
-        );
+        assert_eq!(shown(&s), ["excitation.roughness.wavelength_m", "excitation.roughness.level_db"]);
         assert!(s.validate().is_empty(), "the tone's defaults are valid");
         set_spectrum(&mut s, "measured");
         assert_eq!(shown(&s).len(), 3);
-        assert!(
-            s.validate()
-                .iter()
-                .any(|e| e.path == "excitation.roughness.wavelengths_m"),
-            "empty until uploaded"
-        );
+        assert!(s.validate().iter().any(|e| e.path == "excitation.roughness.wavelengths_m"), "empty until uploaded");
         set_plain_line(&mut s, false);
         assert_eq!(s, Scenario::default());
     }

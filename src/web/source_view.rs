@@ -5,9 +5,7 @@
 
 use super::editors::{Choice, ChoiceField, FieldErrors, NumberField, ReadNote, FLAT_SHAPE, SOURCE};
 use super::fields::path_matches;
-use super::source_fields::{
-    roughness_fields, set_plain_line, set_spectrum, source_fields, spectrum,
-};
+use super::source_fields::{roughness_fields, set_plain_line, set_spectrum, source_fields, spectrum};
 use super::state::AppState;
 use crate::scenario::{uploads, DiscreteSource, Roughness};
 use leptos::prelude::*;
@@ -31,33 +29,17 @@ fn RoughnessUpload() -> impl IntoView {
     let state = expect_context::<AppState>();
     let read = RwSignal::new(None::<Result<String, String>>);
     let on_file = move |ev: leptos::ev::Event| {
-        let Some(input) = super::editors::input_of(&ev) else {
-            return;
-        };
+        let Some(input) = super::editors::input_of(&ev) else { return };
         leptos::task::spawn_local(async move {
             let r = super::editors::read_files(&input).await.and_then(|files| {
                 let (name, text) = files.into_iter().next().ok_or("no file chosen")?;
-                uploads::read_roughness_csv(&text)
-                    .map_err(|e| format!("{name}: {e}"))
-                    .map(|r| (name, r))
+                uploads::read_roughness_csv(&text).map_err(|e| format!("{name}: {e}")).map(|r| (name, r))
             });
             match r {
                 Ok((name, mut r)) => {
-                    read.set(Some(Ok(format!(
-                        "{name}: {}",
-                        uploads::describe_roughness(&r).unwrap_or_default()
-                    ))));
+                    read.set(Some(Ok(format!("{name}: {}", uploads::describe_roughness(&r).unwrap_or_default()))));
                     state.commit(|s| {
-                        if let (
-                            Roughness::Measured {
-                                long_wavelength, ..
-                            },
-                            Some(Roughness::Measured {
-                                long_wavelength: own,
-                                ..
-                            }),
-                        ) = (&mut r, &s.excitation.roughness)
-                        {
+                        if let (Roughness::Measured { long_wavelength, .. }, Some(Roughness::Measured { long_wavelength: own, .. })) = (&mut r, &s.excitation.roughness) {
                             *long_wavelength = *own;
                         }
                         s.excitation.roughness = Some(r)
@@ -68,24 +50,8 @@ fn RoughnessUpload() -> impl IntoView {
             input.set_value("");
         });
     };
-    let in_use = move || {
-        state.scenario.with(|s| {
-            s.excitation
-                .roughness
-                .as_ref()
-                .and_then(uploads::describe_roughness)
-                .filter(|_| spectrum(s) == Some("measured"))
-        })
-    };
-    let findings = Memo::new(move |_| {
-        state.scenario.with(|s| {
-            s.excitation
-                .roughness
-                .as_ref()
-                .map(uploads::check_roughness)
-                .unwrap_or_default()
-        })
-    });
+    let in_use = move || state.scenario.with(|s| s.excitation.roughness.as_ref().and_then(uploads::describe_roughness).filter(|_| spectrum(s) == Some("measured")));
+    let findings = Memo::new(move |_| state.scenario.with(|s| s.excitation.roughness.as_ref().map(uploads::check_roughness).unwrap_or_default()));
     view! {
         <div class="upload">
             <p class="hint">"A measured combined (wheel + rail) roughness, as CSV rows "<code>"wavelength [m], level [dB re 1 µm]"</code>" in one-third-octave bands (EN 15610 style), in either order; beyond the longest wavelength the track-irregularity PSD below is added. Commas, semicolons, tabs or spaces and a decimal comma are recognised."</p>
@@ -109,26 +75,12 @@ pub fn SourcePanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let plain = move || state.scenario.with(|s| s.excitation.roughness.is_some());
     let words = move || state.scenario.with(crate::plots::source_words);
-    let count = move || {
-        state.errors.with(|e| {
-            e.iter()
-                .filter(|e| path_matches("excitation", &e.path))
-                .count()
-        })
-    };
+    let count = move || state.errors.with(|e| e.iter().filter(|e| path_matches("excitation", &e.path)).count());
     let errors = move || {
         state.errors.with(|e| {
             // The measured spectrum's own (its numbers have no box of their own).
             e.iter()
-                .filter(|e| {
-                    e.path == "excitation.roughness"
-                        || [
-                            "excitation.roughness.wavelengths_m",
-                            "excitation.roughness.levels_db",
-                        ]
-                        .iter()
-                        .any(|p| path_matches(p, &e.path))
-                })
+                .filter(|e| e.path == "excitation.roughness" || ["excitation.roughness.wavelengths_m", "excitation.roughness.levels_db"].iter().any(|p| path_matches(p, &e.path)))
                 .map(|e| e.to_string())
                 .collect::<Vec<_>>()
         })

@@ -42,17 +42,12 @@ pub struct SpeedTrend {
 impl Side {
     fn of(label: &str, r: &Results) -> Option<Side> {
         let a = r.assessment.as_ref()?;
-        let c = a
-            .criteria
-            .iter()
-            .find(|c| c.metric == FTA_METRIC && c.applicable)?;
+        let c = a.criteria.iter().find(|c| c.metric == FTA_METRIC && c.applicable)?;
         let g = r.ground.as_ref()?;
         let th = g.time_history.as_ref()?;
         let dt = th.dt();
         let energy: f64 = th.velocity_m_per_s.iter().map(|v| v * v).sum::<f64>() * dt;
-        let rms = linear_running_rms(&th.velocity_m_per_s, dt, FTA_WINDOW_S)
-            .into_iter()
-            .fold(0.0, f64::max);
+        let rms = linear_running_rms(&th.velocity_m_per_s, dt, FTA_WINDOW_S).into_iter().fold(0.0, f64::max);
         if !(energy > 0.0) || !(g.averaging_time_s > 0.0) {
             return None;
         }
@@ -64,11 +59,7 @@ impl Side {
             limit_vdb: c.limit,
             met: c.met,
             window_share: (rms * rms * FTA_WINDOW_S / energy).min(1.0),
-            band_energy: g
-                .total_db
-                .iter()
-                .map(|l| 10f64.powf(l / 10.0) * g.averaging_time_s)
-                .collect(),
+            band_energy: g.total_db.iter().map(|l| 10f64.powf(l / 10.0) * g.averaging_time_s).collect(),
         })
     }
 
@@ -78,11 +69,7 @@ impl Side {
 
     /// The band with the largest share of the energy, and that share.
     fn main_band(&self) -> (usize, f64) {
-        let (i, e) = self
-            .band_energy
-            .iter()
-            .enumerate()
-            .fold((0, 0.0), |m, (i, &e)| if e > m.1 { (i, e) } else { m });
+        let (i, e) = self.band_energy.iter().enumerate().fold((0, 0.0), |m, (i, &e)| if e > m.1 { (i, e) } else { m });
         (i, e / self.total())
     }
 }
@@ -95,24 +82,12 @@ pub fn speed_trend(current: (&str, &Results), other: (&str, &Results)) -> Option
     let b = Side::of(other.0, other.1)?;
     let same_bands = current.1.ground.as_ref()?.band_hz == other.1.ground.as_ref()?.band_hz;
     let same_place = super::verdicts::is_indoors(current.1) == super::verdicts::is_indoors(other.1);
-    if a.met == b.met
-        || (a.speed_km_per_h - b.speed_km_per_h).abs() < 1e-6
-        || !same_bands
-        || !same_place
-    {
+    if a.met == b.met || (a.speed_km_per_h - b.speed_km_per_h).abs() < 1e-6 || !same_bands || !same_place {
         return None;
     }
     let band_hz = current.1.ground.as_ref()?.band_hz.clone();
-    let (slow, fast) = if a.speed_km_per_h < b.speed_km_per_h {
-        (a, b)
-    } else {
-        (b, a)
-    };
-    Some(SpeedTrend {
-        slow,
-        fast,
-        band_hz,
-    })
+    let (slow, fast) = if a.speed_km_per_h < b.speed_km_per_h { (a, b) } else { (b, a) };
+    Some(SpeedTrend { slow, fast, band_hz })
 }
 
 /// A band's nominal name from its exact centre [Hz] (IEC 61260-1: 63, 80, …).
@@ -133,17 +108,9 @@ impl SpeedTrend {
     /// The band that carried most of the louder passage's energy: (centre [Hz], its share there,
     /// its change from the slower to the faster passage [dB]).
     pub fn deciding_band(&self) -> (f64, f64, f64) {
-        let louder = if self.slow.lv_vdb >= self.fast.lv_vdb {
-            &self.slow
-        } else {
-            &self.fast
-        };
+        let louder = if self.slow.lv_vdb >= self.fast.lv_vdb { &self.slow } else { &self.fast };
         let (i, share) = louder.main_band();
-        (
-            self.band_hz[i],
-            share,
-            db(self.fast.band_energy[i] / self.slow.band_energy[i]),
-        )
+        (self.band_hz[i], share, db(self.fast.band_energy[i] / self.slow.band_energy[i]))
     }
 
     /// The headline: the paradox when the faster train meets FTA with the higher peak force.
@@ -166,11 +133,7 @@ impl SpeedTrend {
         let louder = if s.lv_vdb >= f.lv_vdb { s } else { f };
         let (j, main_fast) = f.main_band();
         let moved = if self.band_hz[j] != band && louder.label == s.label {
-            format!(
-                ", and the largest share ({}) is now in the {} Hz band",
-                pct(main_fast),
-                band_name(self.band_hz[j])
-            )
+            format!(", and the largest share ({}) is now in the {} Hz band", pct(main_fast), band_name(self.band_hz[j]))
         } else {
             String::new()
         };
@@ -219,9 +182,7 @@ mod tests {
     use crate::scenario::presets;
 
     fn run(id: &str) -> Results {
-        Chain::default()
-            .run(&presets::find(id).unwrap().scenario(), &mut |_| {})
-            .unwrap()
+        Chain::default().run(&presets::find(id).unwrap().scenario(), &mut |_| {}).unwrap()
     }
 
     /// The seed's speed comparison (80 vs 160 km/h) against the same quantities computed once from
@@ -232,54 +193,19 @@ mod tests {
     fn the_seed_speed_comparison_reads_as_the_results_show() {
         let (slow, fast) = (run("reference"), run("speed-160"));
         let t = speed_trend(("current", &fast), ("pinned", &slow)).expect("the FTA verdict flips");
-        assert_eq!(
-            (t.slow.label.as_str(), t.fast.label.as_str()),
-            ("pinned", "current")
-        );
+        assert_eq!((t.slow.label.as_str(), t.fast.label.as_str()), ("pinned", "current"));
         assert!(!t.slow.met && t.fast.met);
-        assert!(
-            (t.slow.peak_force_kn - 238.244).abs() < 0.01
-                && (t.fast.peak_force_kn - 338.840).abs() < 0.01
-        );
+        assert!((t.slow.peak_force_kn - 238.244).abs() < 0.01 && (t.fast.peak_force_kn - 338.840).abs() < 0.01);
         // Window shares 0.9259 and 0.9999 (script); the app's running RMS is the library's.
-        assert!(
-            (t.slow.window_share - 0.9259).abs() < 5e-4,
-            "{}",
-            t.slow.window_share
-        );
-        assert!(
-            (t.fast.window_share - 0.9999).abs() < 5e-4,
-            "{}",
-            t.fast.window_share
-        );
+        assert!((t.slow.window_share - 0.9259).abs() < 5e-4, "{}", t.slow.window_share);
+        assert!((t.fast.window_share - 0.9999).abs() < 5e-4, "{}", t.fast.window_share);
         // Energy −4.694 dB; the 63 Hz band carried 65.3 % at 80 km/h and falls 11.2 dB.
-        assert!(
-            (t.energy_change_db() - -4.694).abs() < 0.005,
-            "{}",
-            t.energy_change_db()
-        );
+        assert!((t.energy_change_db() - -4.694).abs() < 0.005, "{}", t.energy_change_db());
         let (band, share, change) = t.deciding_band();
-        assert!(
-            (band - 63.1).abs() < 0.1
-                && (share - 0.653).abs() < 0.001
-                && (change - -11.2).abs() < 0.05,
-            "{band} {share} {change}"
-        );
-        assert_eq!(
-            t.title(),
-            "Why the faster train meets FTA's vibration limit although its peak force is higher"
-        );
+        assert!((band - 63.1).abs() < 0.1 && (share - 0.653).abs() < 0.001 && (change - -11.2).abs() < 0.05, "{band} {share} {change}");
+        assert_eq!(t.title(), "Why the faster train meets FTA's vibration limit although its peak force is higher");
         let text = t.sentences().join(" ");
-        for part in [
-            "93 % of the passage's energy at 80 km/h and 100 % at 160 km/h",
-            "339 kN against 238 kN",
-            "4.7 dB lower",
-            "the 63 Hz band, which carried 65 %",
-            "11.2 dB lower",
-            "now in the 80 Hz band",
-            "73.8 VdB at 80 km/h and 69.4 VdB at 160 km/h",
-            "the vibration check is not met at 80 km/h and met at 160 km/h",
-        ] {
+        for part in ["93 % of the passage's energy at 80 km/h and 100 % at 160 km/h", "339 kN against 238 kN", "4.7 dB lower", "the 63 Hz band, which carried 65 %", "11.2 dB lower", "now in the 80 Hz band", "73.8 VdB at 80 km/h and 69.4 VdB at 160 km/h", "the vibration check is not met at 80 km/h and met at 160 km/h"] {
             assert!(text.contains(part), "{part:?} not in: {text}");
         }
         // No explanation where the verdicts agree or the speeds are the same.

@@ -26,11 +26,7 @@ pub enum StageState {
     Pending,
     Running,
     /// Finished: its wall time [ms], whether the cache served it, or served a part of it.
-    Done {
-        ms: Option<f64>,
-        cached: bool,
-        partly_cached: bool,
-    },
+    Done { ms: Option<f64>, cached: bool, partly_cached: bool },
     /// The run finished without this stage's output (not in this build, or skipped).
     Absent,
 }
@@ -39,21 +35,9 @@ pub enum StageState {
 /// carry in progress messages and timings.
 pub const STAGES: [(&str, &str, &[&str]); 4] = [
     ("geometry", "Geometry", &["geometry"]),
-    (
-        "contact",
-        "Stage 1 · contact force",
-        &["contact", "dynamics", "stage1"],
-    ),
-    (
-        "roughness",
-        "Stage 2 · equivalent roughness",
-        &["roughness", "receptance", "stage2"],
-    ),
-    (
-        "ground",
-        "Stage 3 · ground vibration",
-        &["ground", "stage3"],
-    ),
+    ("contact", "Stage 1 · contact force", &["contact", "dynamics", "stage1"]),
+    ("roughness", "Stage 2 · equivalent roughness", &["roughness", "receptance", "stage2"]),
+    ("ground", "Stage 3 · ground vibration", &["ground", "stage3"]),
 ];
 
 /// Whether `results` holds the output of stage `key`.
@@ -159,10 +143,7 @@ pub struct AppState {
     pub linked_mitigation: RwSignal<Option<MitigationLink>>,
 }
 
-type Linked = (
-    Option<crate::study::link::StudyLink>,
-    Option<MitigationLink>,
-);
+type Linked = (Option<crate::study::link::StudyLink>, Option<MitigationLink>);
 
 /// The scenario, the uncertainty study and the Mitigation card's choice (if any) of a fragment; a
 /// damaged study part refuses the whole link, like any other damage.
@@ -171,9 +152,7 @@ fn decode_fragment(fragment: &str) -> Result<(Scenario, Linked), String> {
     let s = share::decode(scenario).map_err(|e| e.to_string())?;
     let (study, mitigation) = crate::study::link::parts(rest)?;
     let study = study.map(crate::study::link::decode).transpose()?;
-    let mitigation = mitigation
-        .map(crate::study::mitigation_link::decode)
-        .transpose()?;
+    let mitigation = mitigation.map(crate::study::mitigation_link::decode).transpose()?;
     Ok((s, (study, mitigation)))
 }
 
@@ -189,10 +168,7 @@ fn repairable(fragment: &str) -> Option<(Scenario, String)> {
     if problems.is_empty() || s.soil.len() > 20 || problems.len() > 20 {
         return None;
     }
-    let named: Vec<String> = problems
-        .iter()
-        .map(|e| format!("{}: {}", super::words::path_label(&e.path), e.reason))
-        .collect();
+    let named: Vec<String> = problems.iter().map(|e| format!("{}: {}", super::words::path_label(&e.path), e.reason)).collect();
     let msg = format!(
         "This link's scenario cannot run as it is — {}. It is opened so that you can fix the marked field{}; nothing is computed until then.",
         named.join("; "),
@@ -229,8 +205,7 @@ impl AppState {
         };
         let scenario = RwSignal::new(initial);
         let errors = Memo::new(move |_| scenario.with(|s| s.validate()));
-        let velocity_reference =
-            Memo::new(move |_| scenario.with(|s| s.receiver.velocity_reference));
+        let velocity_reference = Memo::new(move |_| scenario.with(|s| s.receiver.velocity_reference));
         let state = AppState {
             scenario,
             version: RwSignal::new(1),
@@ -259,17 +234,9 @@ impl AppState {
             next_pin_id: RwSignal::new(1),
             keep_fragment: RwSignal::new(keep),
             worker: StoredValue::new_local(None),
-            study_link: RwSignal::new(
-                linked
-                    .as_ref()
-                    .and_then(|l| crate::study::link::encode(l).ok()),
-            ),
+            study_link: RwSignal::new(linked.as_ref().and_then(|l| crate::study::link::encode(l).ok())),
             linked_study: RwSignal::new(linked),
-            mitigation_link: RwSignal::new(
-                linked_mitigation
-                    .as_ref()
-                    .and_then(|l| crate::study::mitigation_link::encode(l).ok()),
-            ),
+            mitigation_link: RwSignal::new(linked_mitigation.as_ref().and_then(|l| crate::study::mitigation_link::encode(l).ok())),
             linked_mitigation: RwSignal::new(linked_mitigation),
         };
         let client = WorkerClient::adopting(move |ev| state.on_worker(ev));
@@ -356,13 +323,7 @@ impl AppState {
         self.note("request", v);
         self.worker.with_value(|w| {
             if let Some(w) = w {
-                w.request(
-                    v,
-                    &Request::Run {
-                        id: v,
-                        scenario: Box::new(scenario.clone()),
-                    },
-                );
+                w.request(v, &Request::Run { id: v, scenario: Box::new(scenario.clone()) });
             }
         });
         // The link is updated once this run's results are drawn (`link_after_frame`).
@@ -410,13 +371,7 @@ impl AppState {
     /// The fragment for `scenario` with the uncertainty study and the Mitigation card's choice, if set.
     fn fragment_of(&self, scenario: &Scenario) -> Result<String, share::ShareError> {
         let mut f = share::encode(scenario)?;
-        for part in [
-            self.study_link.get_untracked(),
-            self.mitigation_link.get_untracked(),
-        ]
-        .into_iter()
-        .flatten()
-        {
+        for part in [self.study_link.get_untracked(), self.mitigation_link.get_untracked()].into_iter().flatten() {
             f = format!("{f}{}{part}", crate::study::link::SEPARATOR);
         }
         Ok(f)
@@ -430,10 +385,7 @@ impl AppState {
 
     /// The address that reopens the current scenario, if it fits a link.
     pub fn share_url(&self) -> Result<String, String> {
-        let f = self
-            .scenario
-            .with_untracked(|s| self.fragment_of(s))
-            .map_err(|e| e.to_string())?;
+        let f = self.scenario.with_untracked(|s| self.fragment_of(s)).map_err(|e| e.to_string())?;
         let href = dom::href();
         let base = href.split('#').next().unwrap_or(&href);
         Ok(format!("{base}#{f}"))
@@ -448,35 +400,23 @@ impl AppState {
         match decode_fragment(fragment) {
             Ok((s, (study, mitigation))) => {
                 self.banner.set(None);
-                self.study_link.set(
-                    study
-                        .as_ref()
-                        .and_then(|l| crate::study::link::encode(l).ok()),
-                );
+                self.study_link.set(study.as_ref().and_then(|l| crate::study::link::encode(l).ok()));
                 if study.is_some() {
                     self.linked_study.set(study);
                 }
-                self.mitigation_link.set(
-                    mitigation
-                        .as_ref()
-                        .and_then(|l| crate::study::mitigation_link::encode(l).ok()),
-                );
+                self.mitigation_link.set(mitigation.as_ref().and_then(|l| crate::study::mitigation_link::encode(l).ok()));
                 if mitigation.is_some() {
                     self.linked_mitigation.set(mitigation);
                 }
                 self.load(s);
             }
             Err(_) if repairable(fragment).is_some() => {
-                let Some((s, msg)) = repairable(fragment) else {
-                    return;
-                };
+                let Some((s, msg)) = repairable(fragment) else { return };
                 self.load(s);
                 self.banner.set(Some(msg));
             }
             Err(e) => {
-                self.banner.set(Some(format!(
-                    "This link could not be opened: {e}. The current scenario is kept."
-                )));
+                self.banner.set(Some(format!("This link could not be opened: {e}. The current scenario is kept.")));
                 // The address bar goes back to the link of the scenario on screen.
                 self.keep_fragment.set(false);
                 let current = self.scenario.get_untracked();
@@ -507,15 +447,8 @@ impl AppState {
                 } else if has_stage(r, key) {
                     let ms = names.iter().find_map(|n| r.timing_ms.get(*n).copied());
                     let cached = names.iter().any(|n| r.cached.iter().any(|c| c == n));
-                    let partly_cached = !cached
-                        && names
-                            .iter()
-                            .any(|n| r.cached.iter().any(|c| c.starts_with(n)));
-                    StageState::Done {
-                        ms,
-                        cached,
-                        partly_cached,
-                    }
+                    let partly_cached = !cached && names.iter().any(|n| r.cached.iter().any(|c| c.starts_with(n)));
+                    StageState::Done { ms, cached, partly_cached }
                 } else {
                     StageState::Absent
                 }
@@ -536,57 +469,28 @@ impl AppState {
                 // keeps its height: the page does not jump while the ground is computed).
                 if let Some(prev) = self.results.get_untracked() {
                     swap_later_stages(&mut early, &mut Results::clone(&prev));
-                    early.warnings.extend(
-                        prev.warnings
-                            .iter()
-                            .filter(|w| w.stage == "ground")
-                            .cloned(),
-                    );
+                    early.warnings.extend(prev.warnings.iter().filter(|w| w.stage == "ground").cloned());
                 }
-                let ground = STAGES
-                    .iter()
-                    .position(|s| s.0 == "ground")
-                    .unwrap_or(STAGES.len());
-                self.stages
-                    .set(Self::stage_states(&early, ground, StageState::Running));
+                let ground = STAGES.iter().position(|s| s.0 == "ground").unwrap_or(STAGES.len());
+                self.stages.set(Self::stage_states(&early, ground, StageState::Running));
                 self.note("partial", id);
                 self.display_version.set(id);
                 self.display.set(Some(Arc::new(early)));
             }
             // Studies and maps have their own workers (the study, uncertainty and map panels).
-            Event::Reply(
-                Reply::Ready
-                | Reply::StudyPoint { .. }
-                | Reply::StudyDone { .. }
-                | Reply::UncertaintySample { .. }
-                | Reply::UncertaintyRunsDone { .. }
-                | Reply::Map { .. }
-                | Reply::Bench { .. }
-                | Reply::Mitigation { .. },
-            ) => {}
-            Event::Reply(Reply::Progress {
-                id,
-                stage,
-                stage_fraction,
-                ..
-            }) => {
+            Event::Reply(Reply::Ready | Reply::StudyPoint { .. } | Reply::StudyDone { .. } | Reply::UncertaintySample { .. } | Reply::UncertaintyRunsDone { .. } | Reply::Map { .. } | Reply::Bench { .. } | Reply::Mitigation { .. }) => {}
+            Event::Reply(Reply::Progress { id, stage, stage_fraction, .. }) => {
                 if id != latest {
                     return; // a stale run: its progress is not shown
                 }
                 if stage_fraction.is_finite() {
                     self.stage_progress.set(stage_fraction.clamp(0.0, 1.0));
                 }
-                let Some(k) = STAGES.iter().position(|s| s.2.contains(&stage.as_str())) else {
-                    return;
-                };
+                let Some(k) = STAGES.iter().position(|s| s.2.contains(&stage.as_str())) else { return };
                 self.stages.update(|st| {
                     for (i, s) in st.iter_mut().enumerate() {
                         if i < k && matches!(s, StageState::Pending | StageState::Running) {
-                            *s = StageState::Done {
-                                ms: None,
-                                cached: false,
-                                partly_cached: false,
-                            };
+                            *s = StageState::Done { ms: None, cached: false, partly_cached: false };
                         } else if i == k {
                             *s = StageState::Running;
                         }
@@ -598,8 +502,7 @@ impl AppState {
                     return; // stale: a newer edit has been sent or is waiting
                 }
                 let r: Arc<Results> = Arc::from(results);
-                self.stages
-                    .set(Self::stage_states(&r, STAGES.len(), StageState::Absent));
+                self.stages.set(Self::stage_states(&r, STAGES.len(), StageState::Absent));
                 self.note("done", id);
                 self.results_version.set(id);
                 self.display_version.set(id);
@@ -608,8 +511,7 @@ impl AppState {
                 self.status.set(Status::UpToDate);
                 self.link_after_frame();
                 let now = dom::now_ms();
-                self.last_run_ms
-                    .set(Some(now - self.run_started.get_untracked()));
+                self.last_run_ms.set(Some(now - self.run_started.get_untracked()));
                 if self.first_results_ms.get_untracked().is_none() {
                     self.first_results_ms.set(Some(now));
                 }
@@ -623,40 +525,24 @@ impl AppState {
                 self.link_after_frame();
                 self.status.set(match error {
                     ChainError::Invalid(e) => Status::Invalid(e.len()),
-                    ChainError::Stage { stage, message } => {
-                        Status::Failed(format!("{stage}: {message}"))
-                    }
+                    ChainError::Stage { stage, message } => Status::Failed(format!("{stage}: {message}")),
                 });
             }
             Event::Reply(Reply::BadRequest { message }) => {
-                self.status.set(Status::Failed(format!(
-                    "the worker could not read the request: {message}"
-                )));
+                self.status.set(Status::Failed(format!("the worker could not read the request: {message}")));
             }
             Event::Reply(Reply::Panic { message }) | Event::Crashed(message) => {
                 self.compare_queue.set(vec![]);
-                self.note(
-                    if message == "cancelled" {
-                        "restarted"
-                    } else {
-                        "crashed"
-                    },
-                    latest,
-                );
+                self.note(if message == "cancelled" { "restarted" } else { "crashed" }, latest);
                 self.link_after_frame();
                 if message == "cancelled" {
-                    self.status.set(Status::Failed(
-                        "cancelled; edit a value or press Run to compute again".into(),
-                    ));
+                    self.status.set(Status::Failed("cancelled; edit a value or press Run to compute again".into()));
                 } else {
                     self.status.set(Status::Crashed(message));
                 }
                 // Stages that finished stay done (their output is still shown); the rest wait.
                 self.stages.update(|st| {
-                    for s in st
-                        .iter_mut()
-                        .filter(|s| !matches!(s, StageState::Done { .. }))
-                    {
+                    for s in st.iter_mut().filter(|s| !matches!(s, StageState::Done { .. })) {
                         *s = StageState::Pending;
                     }
                 });
@@ -676,31 +562,21 @@ impl AppState {
 
     /// Stages 0–2 of the scenario on screen are shown and stage 3 is still being computed (or failed).
     pub fn ground_pending(&self) -> bool {
-        self.display.with(|r| r.is_some())
-            && self.display_version.get() == self.version.get()
-            && self.results_version.get() != self.version.get()
+        self.display.with(|r| r.is_some()) && self.display_version.get() == self.version.get() && self.results_version.get() != self.version.get()
     }
 
     /// Pins the current results under `label` (or a generated one); the oldest pin goes when
     /// there are already [`MAX_PINS`].
     pub fn pin(&self, label: Option<String>) {
-        let Some(r) = self.results.get_untracked() else {
-            return;
-        };
+        let Some(r) = self.results.get_untracked() else { return };
         let id = self.next_pin_id.get_untracked();
         self.next_pin_id.set(id + 1);
-        let label = label
-            .or_else(|| self.current_label.get_untracked())
-            .unwrap_or_else(|| describe(&r.scenario, id));
+        let label = label.or_else(|| self.current_label.get_untracked()).unwrap_or_else(|| describe(&r.scenario, id));
         self.pins.update(|p| {
             if p.len() >= MAX_PINS {
                 p.remove(0);
             }
-            p.push(Pin {
-                id,
-                label,
-                results: r,
-            });
+            p.push(Pin { id, label, results: r });
         });
     }
 
@@ -712,11 +588,7 @@ impl AppState {
             if p.len() >= MAX_PINS {
                 p.remove(0);
             }
-            p.push(Pin {
-                id,
-                label,
-                results: Arc::new(results),
-            });
+            p.push(Pin { id, label, results: Arc::new(results) });
         });
     }
 
@@ -734,11 +606,8 @@ impl AppState {
 
     /// Runs the presets one after the other, pinning each but the last, which stays current.
     pub fn compare(&self, preset_ids: &[&str]) {
-        let mut queue: Vec<(String, Scenario)> = preset_ids
-            .iter()
-            .filter_map(|id| presets::find(id))
-            .map(|p| (p.title.clone(), p.scenario()))
-            .collect();
+        let mut queue: Vec<(String, Scenario)> =
+            preset_ids.iter().filter_map(|id| presets::find(id)).map(|p| (p.title.clone(), p.scenario())).collect();
         if queue.is_empty() {
             return;
         }
@@ -775,14 +644,7 @@ impl AppState {
             labels.push(p.label.clone());
         }
         let vref = self.velocity_reference.get();
-        (
-            data,
-            PlotStyle {
-                labels,
-                velocity_reference: Some(vref),
-                ..PlotStyle::default()
-            },
-        )
+        (data, PlotStyle { labels, velocity_reference: Some(vref), ..PlotStyle::default() })
     }
 
     /// Test hook / recovery: crash the worker on purpose.
@@ -796,8 +658,7 @@ impl AppState {
 
     /// Whether the worker has loaded and listens (for the tests).
     pub fn worker_ready(&self) -> bool {
-        self.worker
-            .with_value(|w| w.as_ref().is_some_and(|w| w.is_ready()))
+        self.worker.with_value(|w| w.as_ref().is_some_and(|w| w.is_ready()))
     }
 
     /// Stops the run in flight (the worker restarts, losing its cache). What is on screen stays:
@@ -824,9 +685,5 @@ pub fn describe(s: &Scenario, n: u64) -> String {
     if let Some(p) = presets::matching(s) {
         return p.title.clone();
     }
-    format!(
-        "pin {n}: {} km/h, {} m",
-        crate::web::fields::format_number(s.speed * 3.6),
-        crate::web::fields::format_number(s.receiver.distance)
-    )
+    format!("pin {n}: {} km/h, {} m", crate::web::fields::format_number(s.speed * 3.6), crate::web::fields::format_number(s.receiver.distance))
 }

@@ -39,29 +39,17 @@ pub fn StudyPanel() -> impl IntoView {
     let client: StoredValue<Option<WorkerClient>, LocalStorage> = StoredValue::new_local(None);
 
     let on_event = move |ev: Event| match ev {
-        Event::Reply(Reply::StudyPoint {
-            id,
-            index,
-            total,
-            point,
-        }) if id == study_id.get_value() => {
+        Event::Reply(Reply::StudyPoint { id, index, total, point }) if id == study_id.get_value() => {
             points.update(|p| {
                 if index == p.len() {
                     p.push(*point);
                 }
             });
-            progress.set(Progress::Running {
-                done: index + 1,
-                total,
-            });
+            progress.set(Progress::Running { done: index + 1, total });
         }
-        Event::Reply(Reply::StudyDone { id }) if id == study_id.get_value() => {
-            progress.set(Progress::Done)
-        }
+        Event::Reply(Reply::StudyDone { id }) if id == study_id.get_value() => progress.set(Progress::Done),
         Event::Reply(Reply::BadRequest { message }) => progress.set(Progress::Failed(message)),
-        Event::Crashed(message) => progress.set(Progress::Failed(format!(
-            "the study's worker stopped: {message}"
-        ))),
+        Event::Crashed(message) => progress.set(Progress::Failed(format!("the study's worker stopped: {message}"))),
         _ => {}
     };
 
@@ -74,14 +62,8 @@ pub fn StudyPanel() -> impl IntoView {
     };
 
     let run = move |_| {
-        let Some(param) = parameter(&path.get_untracked()) else {
-            return;
-        };
-        let (a, b, n) = (
-            parse_number(&from.get_untracked()),
-            parse_number(&to.get_untracked()),
-            parse_number(&count.get_untracked()),
-        );
+        let Some(param) = parameter(&path.get_untracked()) else { return };
+        let (a, b, n) = (parse_number(&from.get_untracked()), parse_number(&to.get_untracked()), parse_number(&count.get_untracked()));
         let (Some(a), Some(b), Some(n)) = (a, b, n) else {
             problem.set(Some("from, to and runs must be numbers".into()));
             return;
@@ -91,33 +73,20 @@ pub fn StudyPanel() -> impl IntoView {
             return;
         }
         if state.errors.with_untracked(|e| !e.is_empty()) {
-            problem.set(Some(
-                "the scenario has problems: fix them before a study".into(),
-            ));
+            problem.set(Some("the scenario has problems: fix them before a study".into()));
             return;
         }
         problem.set(None);
-        let si: Vec<f64> = values(a, b, n as usize)
-            .into_iter()
-            .map(|v| v / param.factor)
-            .collect();
+        let si: Vec<f64> = values(a, b, n as usize).into_iter().map(|v| v / param.factor).collect();
         let id = study_id.get_value() + 1;
         study_id.set_value(id);
         points.set(vec![]);
         shown.set(param.path.to_string());
-        progress.set(Progress::Running {
-            done: 0,
-            total: si.len(),
-        });
+        progress.set(Progress::Running { done: 0, total: si.len() });
         if client.with_value(|c| c.is_none()) {
             client.set_value(Some(WorkerClient::new(on_event)));
         }
-        let request = Request::Study {
-            id,
-            base: Box::new(state.scenario.get_untracked()),
-            path: param.path.to_string(),
-            values: si,
-        };
+        let request = Request::Study { id, base: Box::new(state.scenario.get_untracked()), path: param.path.to_string(), values: si };
         client.with_value(|c| {
             if let Some(c) = c {
                 c.request(id, &request)
@@ -133,23 +102,12 @@ pub fn StudyPanel() -> impl IntoView {
     let refused = move || {
         points.with(|p| {
             p.iter()
-                .filter_map(|p| {
-                    p.error.as_ref().map(|e| {
-                        format!(
-                            "{}: {e}",
-                            format_number(
-                                p.value * parameter(&shown.get()).map_or(1.0, |q| q.factor)
-                            )
-                        )
-                    })
-                })
+                .filter_map(|p| p.error.as_ref().map(|e| format!("{}: {e}", format_number(p.value * parameter(&shown.get()).map_or(1.0, |q| q.factor)))))
                 .collect::<Vec<_>>()
         })
     };
     let status = move || match progress.get() {
-        Progress::Idle => {
-            "Runs the current scenario once per value, in a worker of its own.".to_string()
-        }
+        Progress::Idle => "Runs the current scenario once per value, in a worker of its own.".to_string(),
         Progress::Running { done, total } => format!("running {done} of {total}…"),
         Progress::Done => format!("{} runs done", points.with(Vec::len)),
         Progress::Failed(e) => format!("the study failed: {e}"),

@@ -19,26 +19,16 @@ pub fn for_canvas(fig: &Figure, columns: usize) -> Option<Figure> {
     if fig.x.scale != Scale::Linear {
         return None;
     }
-    let dense = |c: &crate::plots::Curve| {
-        c.kind == LineKind::Solid && !c.markers && c.points.len() > POINTS_PER_COLUMN * columns
-    };
+    let dense = |c: &crate::plots::Curve| c.kind == LineKind::Solid && !c.markers && c.points.len() > POINTS_PER_COLUMN * columns;
     if !fig.curves.iter().any(dense) {
         return None;
     }
     let mut out = fig.clone();
     for c in out.curves.iter_mut().filter(|c| dense(c)) {
         let finite = || c.points.iter().map(|p| p.0).filter(|x| x.is_finite());
-        let (lo, hi) = fig.x.fixed_range.unwrap_or_else(|| {
-            (
-                finite().fold(f64::INFINITY, f64::min),
-                finite().fold(f64::NEG_INFINITY, f64::max),
-            )
-        });
+        let (lo, hi) = fig.x.fixed_range.unwrap_or_else(|| (finite().fold(f64::INFINITY, f64::min), finite().fold(f64::NEG_INFINITY, f64::max)));
         let (lo, hi) = (lo.min(hi), lo.max(hi));
-        let increasing = c
-            .points
-            .windows(2)
-            .all(|w| !(w[0].0.is_finite() && w[1].0.is_finite()) || w[1].0 >= w[0].0);
+        let increasing = c.points.windows(2).all(|w| !(w[0].0.is_finite() && w[1].0.is_finite()) || w[1].0 >= w[0].0);
         if !(hi > lo) || !increasing {
             continue;
         }
@@ -100,14 +90,7 @@ mod tests {
             title: "t".into(),
             x: Axis::new("x", "x", scale, (0.0, 1.0)),
             y: Axis::new("y", "y", Scale::Linear, (0.0, 1.0)),
-            curves: vec![Curve {
-                scenario: 0,
-                series: "s".into(),
-                kind,
-                points,
-                markers: false,
-                reference: false,
-            }],
+            curves: vec![Curve { scenario: 0, series: "s".into(), kind, points, markers: false, reference: false }],
             empty_message: String::new(),
             scenario_labels: vec!["current".into()],
             subtitle: None,
@@ -126,10 +109,7 @@ mod tests {
                 if i == 4000 {
                     (t, f64::NAN)
                 } else {
-                    (
-                        t,
-                        (t * 377.0).sin() * 1e5 + ((i * 7919) % 101) as f64 * 300.0,
-                    )
+                    (t, (t * 377.0).sin() * 1e5 + ((i * 7919) % 101) as f64 * 300.0)
                 }
             })
             .collect();
@@ -137,11 +117,7 @@ mod tests {
         let fig = figure(pts.clone(), LineKind::Solid, Scale::Linear);
         let thin = for_canvas(&fig, columns).expect("thinned");
         let got = &thin.curves[0].points;
-        assert!(
-            got.len() <= 4 * (columns + 2) + 1 && got.len() > 2 * columns,
-            "{} points",
-            got.len()
-        );
+        assert!(got.len() <= 4 * (columns + 2) + 1 && got.len() > 2 * columns, "{} points", got.len());
         assert_eq!((got[0], got[got.len() - 1]), (pts[0], pts[n - 1]));
         assert_eq!(got.iter().filter(|p| p.1.is_nan()).count(), 1);
         // A subsequence of the original.
@@ -161,10 +137,7 @@ mod tests {
                 if !(s[0].1.is_finite() && s[1].1.is_finite()) {
                     continue;
                 }
-                let (a, b) = (
-                    ((s[0].0 - lo) / w).floor() as usize,
-                    ((s[1].0 - lo) / w).floor() as usize,
-                );
+                let (a, b) = (((s[0].0 - lo) / w).floor() as usize, ((s[1].0 - lo) / w).floor() as usize);
                 for col in a.min(columns)..=b.min(columns) {
                     let e = &mut e[col];
                     *e = (e.0.min(s[0].1.min(s[1].1)), e.1.max(s[0].1.max(s[1].1)));
@@ -181,37 +154,16 @@ mod tests {
     #[test]
     fn what_is_not_thinned() {
         let dense: Vec<(f64, f64)> = (0..10_000).map(|i| (i as f64, (i % 7) as f64)).collect();
-        assert!(for_canvas(
-            &figure(dense[..4000].to_vec(), LineKind::Solid, Scale::Linear),
-            600
-        )
-        .is_none());
+        assert!(for_canvas(&figure(dense[..4000].to_vec(), LineKind::Solid, Scale::Linear), 600).is_none());
         assert!(for_canvas(&figure(dense.clone(), LineKind::Dashed, Scale::Linear), 600).is_none());
         assert!(for_canvas(&figure(dense.clone(), LineKind::Solid, Scale::Log), 600).is_none());
         let mut shuffled = dense.clone();
         shuffled.swap(10, 5000);
-        assert_eq!(
-            for_canvas(
-                &figure(shuffled.clone(), LineKind::Solid, Scale::Linear),
-                600
-            )
-            .unwrap()
-            .curves[0]
-                .points,
-            shuffled
-        );
+        assert_eq!(for_canvas(&figure(shuffled.clone(), LineKind::Solid, Scale::Linear), 600).unwrap().curves[0].points, shuffled);
         // A zoomed axis: the columns are those of the range shown.
         let mut zoomed = figure(dense, LineKind::Solid, Scale::Linear);
         zoomed.x.fixed_range = Some((0.0, 1000.0));
         let thin = for_canvas(&zoomed, 600).unwrap();
-        assert_eq!(
-            thin.curves[0]
-                .points
-                .iter()
-                .filter(|p| p.0 < 1000.0)
-                .count(),
-            1000,
-            "about 1.7 points per column in view: all kept"
-        );
+        assert_eq!(thin.curves[0].points.iter().filter(|p| p.0 < 1000.0).count(), 1000, "about 1.7 points per column in view: all kept");
     }
 }

@@ -66,16 +66,7 @@ pub fn default_rows(s: &Scenario) -> Vec<Row> {
         WheelProfile::HollowWorn { .. } => (uniform(0.0, 0.003), None),
         _ => (uniform(0.0, 0.003), Some("the wheel profile is not hollow-worn: choose \"hollow worn\" in the wheel editor to vary the wear depth".to_string())),
     };
-    rows.push(Row {
-        path: "wheel.profile.depth".into(),
-        label: "Hollow-wear depth".into(),
-        unit: "mm",
-        factor: 1e3,
-        follow: Follow::Shift,
-        on: depth_na.is_none(),
-        distribution: depth_dist,
-        unavailable: depth_na,
-    });
+    rows.push(Row { path: "wheel.profile.depth".into(), label: "Hollow-wear depth".into(), unit: "mm", factor: 1e3, follow: Follow::Shift, on: depth_na.is_none(), distribution: depth_dist, unavailable: depth_na });
     let (nose, nose_na) = match &s.crossing.geometry {
         CrossingGeometry::Design(p) => (p.nose_tip_lowering, None),
         _ => (0.0, Some("the crossing is not a parametric design (a measured or sliced crossing has no nose-tip lowering)".to_string())),
@@ -90,16 +81,7 @@ pub fn default_rows(s: &Scenario) -> Vec<Row> {
         distribution: uniform((nose - 1e-3).max(0.0), nose + 1e-3),
         unavailable: nose_na,
     });
-    rows.push(Row {
-        path: "speed".into(),
-        label: "Speed".into(),
-        unit: "km/h",
-        factor: 3.6,
-        follow: Follow::Scale,
-        on: true,
-        distribution: uniform(0.9 * s.speed, 1.1 * s.speed),
-        unavailable: None,
-    });
+    rows.push(Row { path: "speed".into(), label: "Speed".into(), unit: "km/h", factor: 3.6, follow: Follow::Scale, on: true, distribution: uniform(0.9 * s.speed, 1.1 * s.speed), unavailable: None });
     let cs = s.soil.first().map_or(0.0, |l| l.shear_wave_speed);
     rows.push(Row {
         path: "soil[0].shear_wave_speed".into(),
@@ -143,15 +125,8 @@ pub fn rows_of(study: &Study, s: &Scenario) -> Vec<Row> {
 }
 
 /// The distribution of a row moved from `from` to `to` (the compared preset's base): see [`Follow`].
-pub fn rebase(
-    d: &Distribution,
-    follow: Follow,
-    from: Option<f64>,
-    to: Option<f64>,
-) -> Distribution {
-    let (Some(a), Some(b)) = (from, to) else {
-        return d.clone();
-    };
+pub fn rebase(d: &Distribution, follow: Follow, from: Option<f64>, to: Option<f64>) -> Distribution {
+    let (Some(a), Some(b)) = (from, to) else { return d.clone() };
     if a == b {
         return d.clone();
     }
@@ -160,29 +135,14 @@ pub fn rebase(
         Follow::Scale => v,
         Follow::Shift => v + (b - a),
     };
-    let spread = |v: f64| {
-        if follow == Follow::Scale && a != 0.0 {
-            v * (b / a).abs()
-        } else {
-            v
-        }
-    };
+    let spread = |v: f64| if follow == Follow::Scale && a != 0.0 { v * (b / a).abs() } else { v };
     match d {
         Distribution::Uniform { low, high } => {
             let (l, h) = (map(*low), map(*high));
-            Distribution::Uniform {
-                low: l.min(h),
-                high: l.max(h),
-            }
+            Distribution::Uniform { low: l.min(h), high: l.max(h) }
         }
-        Distribution::Normal { mean, sd } => Distribution::Normal {
-            mean: map(*mean),
-            sd: spread(*sd),
-        },
-        Distribution::Lognormal { median, factor } => Distribution::Lognormal {
-            median: map(*median).abs(),
-            factor: *factor,
-        },
+        Distribution::Normal { mean, sd } => Distribution::Normal { mean: map(*mean), sd: spread(*sd) },
+        Distribution::Lognormal { median, factor } => Distribution::Lognormal { median: map(*median).abs(), factor: *factor },
         Distribution::Choice { .. } => d.clone(),
     }
 }
@@ -190,24 +150,9 @@ pub fn rebase(
 /// The two numbers shown for a distribution (display units) and their names.
 pub fn shown(d: &Distribution, factor: f64) -> (&'static str, String, &'static str, String) {
     match d {
-        Distribution::Uniform { low, high } => (
-            "from",
-            format_number(low * factor),
-            "to",
-            format_number(high * factor),
-        ),
-        Distribution::Normal { mean, sd } => (
-            "mean",
-            format_number(mean * factor),
-            "SD",
-            format_number(sd * factor),
-        ),
-        Distribution::Lognormal { median, factor: f } => (
-            "median",
-            format_number(median * factor),
-            "factor",
-            format_number(*f),
-        ),
+        Distribution::Uniform { low, high } => ("from", format_number(low * factor), "to", format_number(high * factor)),
+        Distribution::Normal { mean, sd } => ("mean", format_number(mean * factor), "SD", format_number(sd * factor)),
+        Distribution::Lognormal { median, factor: f } => ("median", format_number(median * factor), "factor", format_number(*f)),
         Distribution::Choice { values } => ("values", values.join(","), "", String::new()),
     }
 }
@@ -219,30 +164,13 @@ pub fn parse_row(kind: &str, a: &str, b: &str, row: &Row) -> Result<Distribution
     if kind == kind_of(&row.distribution) && a == sa && b == sb {
         return Ok(row.distribution.clone());
     }
-    let num = |t: &str, what: &str| {
-        parse_number(t).ok_or_else(|| format!("{}: {what} `{t}` is not a number", row.path))
-    };
+    let num = |t: &str, what: &str| parse_number(t).ok_or_else(|| format!("{}: {what} `{t}` is not a number", row.path));
     let si = |v: f64| v / row.factor;
     let d = match kind {
-        "uniform" => Distribution::Uniform {
-            low: si(num(a, "from")?),
-            high: si(num(b, "to")?),
-        },
-        "normal" => Distribution::Normal {
-            mean: si(num(a, "mean")?),
-            sd: si(num(b, "SD")?),
-        },
-        "lognormal" => Distribution::Lognormal {
-            median: si(num(a, "median")?),
-            factor: num(b, "factor")?,
-        },
-        _ => Distribution::Choice {
-            values: a
-                .split(',')
-                .map(|v| v.trim().to_string())
-                .filter(|v| !v.is_empty())
-                .collect(),
-        },
+        "uniform" => Distribution::Uniform { low: si(num(a, "from")?), high: si(num(b, "to")?) },
+        "normal" => Distribution::Normal { mean: si(num(a, "mean")?), sd: si(num(b, "SD")?) },
+        "lognormal" => Distribution::Lognormal { median: si(num(a, "median")?), factor: num(b, "factor")? },
+        _ => Distribution::Choice { values: a.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect() },
     };
     d.check().map_err(|e| format!("{}: {e}", row.path))?;
     Ok(d)
@@ -257,6 +185,7 @@ pub fn kind_of(d: &Distribution) -> &'static str {
     }
 }
 
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -265,20 +194,8 @@ mod tests {
     use crate::study::uncertainty::Input;
 
     fn study_of(rows: &[Row]) -> Study {
-        let inputs = rows
-            .iter()
-            .filter(|r| r.on && r.unavailable.is_none())
-            .map(|r| Input {
-                path: r.path.clone(),
-                distribution: r.distribution.clone(),
-            })
-            .collect();
-        Study {
-            inputs,
-            samples: 8,
-            seed: 1,
-            method: Method::Lhs,
-        }
+        let inputs = rows.iter().filter(|r| r.on && r.unavailable.is_none()).map(|r| Input { path: r.path.clone(), distribution: r.distribution.clone() }).collect();
+        Study { inputs, samples: 8, seed: 1, method: Method::Lhs }
     }
 
     /// The defaults are the field guide's ranges, and a study of them can run on every preset.
@@ -286,72 +203,24 @@ mod tests {
     fn the_default_rows_are_the_field_guides_ranges_and_valid_on_every_preset() {
         let s = Scenario::default();
         let rows = default_rows(&s);
-        let d = |p: &str| {
-            rows.iter()
-                .find(|r| r.path == p)
-                .unwrap()
-                .distribution
-                .clone()
-        };
-        assert_eq!(
-            d("wheel.lateral_offset"),
-            Distribution::Uniform {
-                low: -0.005,
-                high: 0.005
-            }
-        );
-        assert_eq!(
-            d("speed"),
-            Distribution::Uniform {
-                low: 0.9 * s.speed,
-                high: 1.1 * s.speed
-            }
-        );
-        assert_eq!(
-            d("soil[0].shear_wave_speed"),
-            Distribution::Uniform {
-                low: 0.8 * s.soil[0].shear_wave_speed,
-                high: 1.2 * s.soil[0].shear_wave_speed
-            }
-        );
+        let d = |p: &str| rows.iter().find(|r| r.path == p).unwrap().distribution.clone();
+        assert_eq!(d("wheel.lateral_offset"), Distribution::Uniform { low: -0.005, high: 0.005 });
+        assert_eq!(d("speed"), Distribution::Uniform { low: 0.9 * s.speed, high: 1.1 * s.speed });
+        assert_eq!(d("soil[0].shear_wave_speed"), Distribution::Uniform { low: 0.8 * s.soil[0].shear_wave_speed, high: 1.2 * s.soil[0].shear_wave_speed });
         let nose = match &s.crossing.geometry {
             CrossingGeometry::Design(p) => p.nose_tip_lowering,
             _ => unreachable!(),
         };
-        assert_eq!(
-            d("crossing.geometry.nose_tip_lowering"),
-            Distribution::Uniform {
-                low: nose - 1e-3,
-                high: nose + 1e-3
-            }
-        );
+        assert_eq!(d("crossing.geometry.nose_tip_lowering"), Distribution::Uniform { low: nose - 1e-3, high: nose + 1e-3 });
         // A new wheel has no wear depth to vary: the row says why and stays off.
-        let wear = rows
-            .iter()
-            .find(|r| r.path == "wheel.profile.depth")
-            .unwrap();
-        assert!(
-            !wear.on
-                && wear
-                    .unavailable
-                    .as_deref()
-                    .is_some_and(|w| w.contains("hollow"))
-        );
+        let wear = rows.iter().find(|r| r.path == "wheel.profile.depth").unwrap();
+        assert!(!wear.on && wear.unavailable.as_deref().is_some_and(|w| w.contains("hollow")));
         for p in presets::all() {
             let base = p.scenario();
             let rows = default_rows(&base);
-            assert_eq!(
-                study_of(&rows).check(&base),
-                Vec::<String>::new(),
-                "{}",
-                p.id
-            );
+            assert_eq!(study_of(&rows).check(&base), Vec::<String>::new(), "{}", p.id);
             if matches!(base.wheel.profile, WheelProfile::HollowWorn { .. }) {
-                assert!(
-                    rows.iter().any(|r| r.path == "wheel.profile.depth" && r.on),
-                    "{}",
-                    p.id
-                );
+                assert!(rows.iter().any(|r| r.path == "wheel.profile.depth" && r.on), "{}", p.id);
             }
         }
     }
@@ -360,10 +229,7 @@ mod tests {
     fn a_linked_study_becomes_rows_exactly() {
         let s = Scenario::default();
         let st = Study {
-            inputs: vec![
-                Input::parse("speed=normal:22.3:0.7").unwrap(),
-                Input::parse("receiver.distance=uniform:12:20").unwrap(),
-            ],
+            inputs: vec![Input::parse("speed=normal:22.3:0.7").unwrap(), Input::parse("receiver.distance=uniform:12:20").unwrap()],
             samples: 5,
             seed: 2,
             method: Method::Auto,
@@ -371,107 +237,41 @@ mod tests {
         let rows = rows_of(&st, &s);
         let back = study_of(&rows);
         assert_eq!(back.inputs, st.inputs, "the same inputs in the same order");
-        assert!(rows
-            .iter()
-            .find(|r| r.path == "receiver.distance")
-            .is_some_and(|r| r.unit == "SI"));
+        assert!(rows.iter().find(|r| r.path == "receiver.distance").is_some_and(|r| r.unit == "SI"));
     }
 
     /// Unedited texts give the row's own distribution (values from a link stay exact); edited
     /// texts are read in display units; bad texts are named by the field.
     #[test]
     fn texts_are_read_in_display_units_and_unedited_ones_keep_the_exact_values() {
-        let s = Scenario {
-            speed: 22.22222222222222,
-            ..Scenario::default()
-        };
-        let row = default_rows(&s)
-            .into_iter()
-            .find(|r| r.path == "speed")
-            .unwrap();
+        let s = Scenario { speed: 22.22222222222222, ..Scenario::default() };
+        let row = default_rows(&s).into_iter().find(|r| r.path == "speed").unwrap();
         let (_, a, _, b) = shown(&row.distribution, row.factor);
         assert_eq!((a.as_str(), b.as_str()), ("72", "88"));
-        assert_eq!(
-            parse_row("uniform", &a, &b, &row).unwrap(),
-            row.distribution
-        );
-        assert_eq!(
-            parse_row("uniform", "36", "72", &row).unwrap(),
-            Distribution::Uniform {
-                low: 10.0,
-                high: 20.0
-            }
-        );
-        assert_eq!(
-            parse_row("normal", "72", "3.6", &row).unwrap(),
-            Distribution::Normal {
-                mean: 20.0,
-                sd: 1.0
-            }
-        );
-        assert!(parse_row("uniform", "x", "72", &row)
-            .unwrap_err()
-            .starts_with("speed: from"));
-        assert!(parse_row("uniform", "80", "72", &row)
-            .unwrap_err()
-            .starts_with("speed: uniform"));
-        assert_eq!(
-            parse_row("choice", "s1002, hollow_worn", "", &row).unwrap(),
-            Distribution::Choice {
-                values: vec!["s1002".into(), "hollow_worn".into()]
-            }
-        );
+        assert_eq!(parse_row("uniform", &a, &b, &row).unwrap(), row.distribution);
+        assert_eq!(parse_row("uniform", "36", "72", &row).unwrap(), Distribution::Uniform { low: 10.0, high: 20.0 });
+        assert_eq!(parse_row("normal", "72", "3.6", &row).unwrap(), Distribution::Normal { mean: 20.0, sd: 1.0 });
+        assert!(parse_row("uniform", "x", "72", &row).unwrap_err().starts_with("speed: from"));
+        assert!(parse_row("uniform", "80", "72", &row).unwrap_err().starts_with("speed: uniform"));
+        assert_eq!(parse_row("choice", "s1002, hollow_worn", "", &row).unwrap(), Distribution::Choice { values: vec!["s1002".into(), "hollow_worn".into()] });
     }
 
     /// A relative range scales with the other base's value, an absolute one moves with it.
     #[test]
     fn ranges_follow_the_compared_base() {
-        let u = Distribution::Uniform {
-            low: 20.0,
-            high: 24.0,
-        };
-        assert_eq!(
-            rebase(&u, Follow::Scale, Some(22.0), Some(44.0)),
-            Distribution::Uniform {
-                low: 40.0,
-                high: 48.0
-            }
-        );
-        assert_eq!(
-            rebase(&u, Follow::Shift, Some(22.0), Some(23.0)),
-            Distribution::Uniform {
-                low: 21.0,
-                high: 25.0
-            }
-        );
+        let u = Distribution::Uniform { low: 20.0, high: 24.0 };
+        assert_eq!(rebase(&u, Follow::Scale, Some(22.0), Some(44.0)), Distribution::Uniform { low: 40.0, high: 48.0 });
+        assert_eq!(rebase(&u, Follow::Shift, Some(22.0), Some(23.0)), Distribution::Uniform { low: 21.0, high: 25.0 });
         assert_eq!(rebase(&u, Follow::Shift, Some(22.0), Some(22.0)), u);
         assert_eq!(rebase(&u, Follow::Scale, None, Some(1.0)), u);
-        let n = Distribution::Normal {
-            mean: 10.0,
-            sd: 1.0,
-        };
-        assert_eq!(
-            rebase(&n, Follow::Scale, Some(10.0), Some(20.0)),
-            Distribution::Normal {
-                mean: 20.0,
-                sd: 2.0
-            }
-        );
-        assert_eq!(
-            rebase(&n, Follow::Shift, Some(10.0), Some(20.0)),
-            Distribution::Normal {
-                mean: 20.0,
-                sd: 1.0
-            }
-        );
+        let n = Distribution::Normal { mean: 10.0, sd: 1.0 };
+        assert_eq!(rebase(&n, Follow::Scale, Some(10.0), Some(20.0)), Distribution::Normal { mean: 20.0, sd: 2.0 });
+        assert_eq!(rebase(&n, Follow::Shift, Some(10.0), Some(20.0)), Distribution::Normal { mean: 20.0, sd: 1.0 });
         // The speed of the 160 km/h preset: the ±10 % range goes with it.
         let fast = presets::find("speed-160").unwrap().scenario();
         let base = Scenario::default();
         assert!((value_at(&fast, "speed").unwrap() - 44.44444444444444).abs() < 1e-12);
-        assert_eq!(
-            value_at(&base, "soil[0].shear_wave_speed"),
-            Some(base.soil[0].shear_wave_speed)
-        );
+        assert_eq!(value_at(&base, "soil[0].shear_wave_speed"), Some(base.soil[0].shear_wave_speed));
         assert_eq!(value_at(&base, "nonsense.path"), None);
     }
 }

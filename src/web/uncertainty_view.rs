@@ -11,21 +11,14 @@
 use super::chart::FigureView;
 use super::dom;
 use super::fields::format_number;
+use super::uncertainty_form::{default_rows, kind_of, parse_row, rebase, rows_of, shown, value_at, Row};
 use super::state::AppState;
-use super::uncertainty_form::{
-    default_rows, kind_of, parse_row, rebase, rows_of, shown, value_at, Row,
-};
 use super::worker_pool::{default_workers, Pool, PoolEvent, MAX_WORKERS};
-use crate::plots::{
-    force_band_figure, percentile_band_figure, roughness_band_figure, sensitivity_figure, BandSet,
-    Figure, PlotStyle,
-};
+use crate::plots::{force_band_figure, percentile_band_figure, roughness_band_figure, sensitivity_figure, BandSet, Figure, PlotStyle};
 use crate::scenario::{presets, Scenario};
 use crate::study::link::StudyLink;
 use crate::study::sensitivity::Method;
-use crate::study::uncertainty::{
-    self as unc, to_precision, BandSpread, Input, Sample, Spread, Study, UncertaintyOutput,
-};
+use crate::study::uncertainty::{self as unc, to_precision, BandSpread, Input, Sample, Spread, Study, UncertaintyOutput};
 use leptos::prelude::*;
 use wasm_bindgen::prelude::*;
 
@@ -59,17 +52,9 @@ struct Bands {
 impl Bands {
     fn set(&self) -> BandSet<'_> {
         if self.level_reference_m_per_s > 0.0 {
-            return BandSet::ground(
-                &self.centres,
-                self.level_reference_m_per_s,
-                &self.spread,
-                self.runs,
-            );
+            return BandSet::ground(&self.centres, self.level_reference_m_per_s, &self.spread, self.runs);
         }
-        BandSet {
-            flagged: &self.flagged,
-            ..BandSet::new(&self.centres, &self.spread, self.runs)
-        }
+        BandSet { flagged: &self.flagged, ..BandSet::new(&self.centres, &self.spread, self.runs) }
     }
 }
 
@@ -84,10 +69,7 @@ enum Quantity {
 impl Part {
     /// The runs so far that worked.
     fn ok(&self) -> Vec<&Sample> {
-        self.samples
-            .iter()
-            .filter(|s| s.error.is_none() && s.key.is_some())
-            .collect()
+        self.samples.iter().filter(|s| s.error.is_none() && s.key.is_some()).collect()
     }
 
     /// Percentiles of the ground, force or roughness bands over the runs so far (the study's own
@@ -98,33 +80,15 @@ impl Part {
         Some(match q {
             Quantity::Ground => {
                 let (centres, level_reference_m_per_s, spread) = unc::ground_spread(&ok).ok()?;
-                Bands {
-                    centres,
-                    level_reference_m_per_s,
-                    spread,
-                    flagged: vec![],
-                    runs,
-                }
+                Bands { centres, level_reference_m_per_s, spread, flagged: vec![], runs }
             }
             Quantity::Force => {
                 let (centres, spread) = unc::force_spread(&ok);
-                Bands {
-                    centres,
-                    level_reference_m_per_s: 0.0,
-                    spread,
-                    flagged: vec![],
-                    runs,
-                }
+                Bands { centres, level_reference_m_per_s: 0.0, spread, flagged: vec![], runs }
             }
             Quantity::Roughness => {
                 let (centres, spread, flagged) = unc::roughness_spread(&ok);
-                Bands {
-                    centres,
-                    level_reference_m_per_s: 0.0,
-                    spread,
-                    flagged,
-                    runs,
-                }
+                Bands { centres, level_reference_m_per_s: 0.0, spread, flagged, runs }
             }
         })
     }
@@ -200,23 +164,10 @@ impl Panel {
             state,
             rows: RwSignal::new(vec![]),
             texts: RwSignal::new(vec![]),
-            samples: RwSignal::new(
-                linked
-                    .as_ref()
-                    .map_or("64".to_string(), |l| l.study.samples.to_string()),
-            ),
-            seed: RwSignal::new(
-                linked
-                    .as_ref()
-                    .map_or("1".to_string(), |l| l.study.seed.to_string()),
-            ),
+            samples: RwSignal::new(linked.as_ref().map_or("64".to_string(), |l| l.study.samples.to_string())),
+            seed: RwSignal::new(linked.as_ref().map_or("1".to_string(), |l| l.study.seed.to_string())),
             method: RwSignal::new(linked.as_ref().map_or(Method::Auto, |l| l.study.method)),
-            compare: RwSignal::new(
-                linked
-                    .as_ref()
-                    .and_then(|l| l.compare.clone())
-                    .unwrap_or_default(),
-            ),
+            compare: RwSignal::new(linked.as_ref().and_then(|l| l.compare.clone()).unwrap_or_default()),
             workers: RwSignal::new(default_workers().to_string()),
             ranked: RwSignal::new(RANKED[0].0.to_string()),
             parts: RwSignal::new(vec![]),
@@ -237,14 +188,7 @@ impl Panel {
 
     /// Replaces the rows and the texts their editors show.
     fn set_rows(self, r: Vec<Row>) {
-        self.texts.set(
-            r.iter()
-                .map(|r| {
-                    let (_, a, _, b) = shown(&r.distribution, r.factor);
-                    (kind_of(&r.distribution).to_string(), a, b)
-                })
-                .collect(),
-        );
+        self.texts.set(r.iter().map(|r| { let (_, a, _, b) = shown(&r.distribution, r.factor); (kind_of(&r.distribution).to_string(), a, b) }).collect());
         self.rows.set(r);
         self.layout.update(|v| *v += 1);
     }
@@ -272,11 +216,7 @@ impl Panel {
     /// Runs done and runs in all, for the progress bar.
     fn fraction(self) -> (usize, usize) {
         match self.progress.get() {
-            Progress::Running { done, total } | Progress::Cancelled { done, total }
-                if total > 0 =>
-            {
-                (done, total)
-            }
+            Progress::Running { done, total } | Progress::Cancelled { done, total } if total > 0 => (done, total),
             Progress::Done { .. } => self.parts.with(|ps| {
                 let n = ps.iter().map(|p| p.runs).sum();
                 (n, n)
@@ -287,57 +227,27 @@ impl Panel {
 
     /// What Run would run, as the form stands: the chains, why that many, and the budget's warning.
     fn plan_text(self) -> String {
-        let k = self.rows.with(|rs| {
-            rs.iter()
-                .filter(|r| r.on && r.unavailable.is_none())
-                .count()
-        });
-        let studies = if presets::find(&self.compare.get()).is_some() {
-            2
-        } else {
-            1
-        };
-        let Some(n) = self
-            .samples
-            .with(|t| t.trim().parse::<usize>().ok())
-            .filter(|n| (1..=MAX_APP_SAMPLES).contains(n))
-        else {
+        let k = self.rows.with(|rs| rs.iter().filter(|r| r.on && r.unavailable.is_none()).count());
+        let studies = if presets::find(&self.compare.get()).is_some() { 2 } else { 1 };
+        let Some(n) = self.samples.with(|t| t.trim().parse::<usize>().ok()).filter(|n| (1..=MAX_APP_SAMPLES).contains(n)) else {
             return format!("samples: a whole number from 1 to {MAX_APP_SAMPLES}");
         };
         match crate::study::sensitivity::plan(self.method.get(), n, k) {
             Ok(p) => {
-                let each = if studies > 1 {
-                    format!(" ({} per study, 2 studies)", p.runs)
-                } else {
-                    String::new()
-                };
-                let warning = p
-                    .warning
-                    .map_or(String::new(), |w| format!(" Warning: {w}."));
-                format!(
-                    "This will run {} chains{each}: {}.{warning}",
-                    p.runs * studies,
-                    p.why
-                )
+                let each = if studies > 1 { format!(" ({} per study, 2 studies)", p.runs) } else { String::new() };
+                let warning = p.warning.map_or(String::new(), |w| format!(" Warning: {w}."));
+                format!("This will run {} chains{each}: {}.{warning}", p.runs * studies, p.why)
             }
             Err(e) => format!("samples: {e}"),
         }
     }
 
     fn on_sample(self, ev: PoolEvent) {
-        let PoolEvent::Sample {
-            id,
-            part,
-            worker,
-            sample,
-            cached,
-            ms,
-        } = ev;
+        let PoolEvent::Sample { id, part, worker, sample, cached, ms } = ev;
         if id != self.job_id.get_value() {
             return;
         }
-        self.log
-            .update_value(|l| l.push((part, sample.index, worker, cached, ms)));
+        self.log.update_value(|l| l.push((part, sample.index, worker, cached, ms)));
         let mut finished = false;
         let problems = self.problems;
         // The samples go in without a redraw: what shows them (the live figures, the tables)
@@ -350,29 +260,16 @@ impl Panel {
                     p.samples.push(sample);
                 }
                 if p.samples.len() == p.runs && p.output.is_none() {
-                    p.output = Some(
-                        unc::summarise(&p.base, &p.study, p.samples.clone()).unwrap_or_else(|e| {
-                            problems.update(|v| v.push(format!("{}: {e}", p.label)));
-                            empty_output(p)
-                        }),
-                    );
+                    p.output = Some(unc::summarise(&p.base, &p.study, p.samples.clone()).unwrap_or_else(|e| {
+                        problems.update(|v| v.push(format!("{}: {e}", p.label)));
+                        empty_output(p)
+                    }));
                 }
             }
             finished = ps.iter().all(|p| p.output.is_some());
         });
-        let (done, total) = self.parts.with_untracked(|ps| {
-            (
-                ps.iter().map(|p| p.samples.len()).sum(),
-                ps.iter().map(|p| p.runs).sum(),
-            )
-        });
-        self.progress.set(if finished {
-            Progress::Done {
-                ms: dom::now_ms() - self.started.get_value(),
-            }
-        } else {
-            Progress::Running { done, total }
-        });
+        let (done, total) = self.parts.with_untracked(|ps| (ps.iter().map(|p| p.samples.len()).sum(), ps.iter().map(|p| p.runs).sum()));
+        self.progress.set(if finished { Progress::Done { ms: dom::now_ms() - self.started.get_value() } } else { Progress::Running { done, total } });
         if finished {
             self.state.study_running.set(false);
             self.parts.notify();
@@ -390,9 +287,7 @@ impl Panel {
         let (state, problems) = (self.state, self.problems);
         problems.set(vec![]);
         if state.errors.with_untracked(|e| !e.is_empty()) {
-            problems.set(vec![
-                "the scenario has problems: fix them before a study".into()
-            ]);
+            problems.set(vec!["the scenario has problems: fix them before a study".into()]);
             return;
         }
         // The rows as the texts say.
@@ -408,17 +303,9 @@ impl Panel {
                 }
             }
         });
-        let n = self
-            .samples
-            .get_untracked()
-            .trim()
-            .parse::<usize>()
-            .ok()
-            .filter(|n| (1..=MAX_APP_SAMPLES).contains(n));
+        let n = self.samples.get_untracked().trim().parse::<usize>().ok().filter(|n| (1..=MAX_APP_SAMPLES).contains(n));
         let Some(n) = n else {
-            errs.push(format!(
-                "samples: a whole number from 1 to {MAX_APP_SAMPLES}"
-            ));
+            errs.push(format!("samples: a whole number from 1 to {MAX_APP_SAMPLES}"));
             problems.set(errs);
             return;
         };
@@ -427,13 +314,7 @@ impl Panel {
             problems.set(errs);
             return;
         };
-        let w = self
-            .workers
-            .get_untracked()
-            .trim()
-            .parse::<usize>()
-            .ok()
-            .filter(|w| (1..=MAX_WORKERS).contains(w));
+        let w = self.workers.get_untracked().trim().parse::<usize>().ok().filter(|w| (1..=MAX_WORKERS).contains(w));
         let Some(w) = w else {
             errs.push(format!("workers: a whole number from 1 to {MAX_WORKERS}"));
             problems.set(errs);
@@ -445,46 +326,14 @@ impl Panel {
         }
         self.rows.set(current.clone());
         let base = state.scenario.get_untracked();
-        let active: Vec<&Row> = current
-            .iter()
-            .filter(|r| r.on && r.unavailable.is_none())
-            .collect();
-        let study = Study {
-            inputs: active
-                .iter()
-                .map(|r| Input {
-                    path: r.path.clone(),
-                    distribution: r.distribution.clone(),
-                })
-                .collect(),
-            samples: n,
-            seed: seed_v,
-            method: self.method.get_untracked(),
-        };
-        let mut new_parts = vec![(
-            state
-                .current_label
-                .get_untracked()
-                .unwrap_or_else(|| "current scenario".into()),
-            base.clone(),
-            study.clone(),
-        )];
+        let active: Vec<&Row> = current.iter().filter(|r| r.on && r.unavailable.is_none()).collect();
+        let study = Study { inputs: active.iter().map(|r| Input { path: r.path.clone(), distribution: r.distribution.clone() }).collect(), samples: n, seed: seed_v, method: self.method.get_untracked() };
+        let mut new_parts = vec![(state.current_label.get_untracked().unwrap_or_else(|| "current scenario".into()), base.clone(), study.clone())];
         let cmp = self.compare.get_untracked();
         if let Some(p) = presets::find(&cmp) {
             let other = p.scenario();
             let moved = Study {
-                inputs: active
-                    .iter()
-                    .map(|r| Input {
-                        path: r.path.clone(),
-                        distribution: rebase(
-                            &r.distribution,
-                            r.follow,
-                            value_at(&base, &r.path),
-                            value_at(&other, &r.path),
-                        ),
-                    })
-                    .collect(),
+                inputs: active.iter().map(|r| Input { path: r.path.clone(), distribution: rebase(&r.distribution, r.follow, value_at(&base, &r.path), value_at(&other, &r.path)) }).collect(),
                 ..study.clone()
             };
             new_parts.push((p.title.clone(), other, moved));
@@ -513,14 +362,7 @@ impl Panel {
                     }
                 }
             }
-            built.push(Part {
-                label,
-                base: b,
-                runs: design.runs(),
-                study: st,
-                samples: vec![],
-                output: None,
-            });
+            built.push(Part { label, base: b, runs: design.runs(), study: st, samples: vec![], output: None });
         }
         let total = runs.len();
         let id = self.job_id.get_value() + 1;
@@ -531,19 +373,14 @@ impl Panel {
         self.progress.set(Progress::Running { done: 0, total });
         self.state.study_running.set(true);
         self.ensure_pool();
-        let bases = self
-            .parts
-            .with_untracked(|ps| ps.iter().map(|p| p.base.clone()).collect());
+        let bases = self.parts.with_untracked(|ps| ps.iter().map(|p| p.base.clone()).collect());
         self.pool.with_value(|p| {
             if let Some(p) = p {
                 p.start(id, bases, runs, w);
             }
         });
         // The study travels in the link from now on.
-        let link = StudyLink {
-            study,
-            compare: presets::find(&cmp).map(|p| p.id.clone()),
-        };
+        let link = StudyLink { study, compare: presets::find(&cmp).map(|p| p.id.clone()) };
         state.study_link.set(crate::study::link::encode(&link).ok());
         state.sync_link();
         self.from_link.set(false);
@@ -555,12 +392,7 @@ impl Panel {
             return;
         }
         let pool = Pool::new(move |ev| self.on_sample(ev));
-        let workers = self
-            .workers
-            .get_untracked()
-            .trim()
-            .parse::<usize>()
-            .unwrap_or_else(|_| default_workers());
+        let workers = self.workers.get_untracked().trim().parse::<usize>().unwrap_or_else(|_| default_workers());
         if self.state.errors.with_untracked(|e| e.is_empty()) {
             pool.warm(&self.state.scenario.get_untracked(), workers);
         }
@@ -582,21 +414,12 @@ impl Panel {
 
     /// The complete outputs with their studies' labels.
     fn outputs<R>(self, f: impl FnOnce(&[(&str, &UncertaintyOutput)]) -> R) -> R {
-        self.parts.with(|ps| {
-            f(&ps
-                .iter()
-                .filter_map(|p| Some((p.label.as_str(), p.output.as_ref()?)))
-                .collect::<Vec<_>>())
-        })
+        self.parts.with(|ps| f(&ps.iter().filter_map(|p| Some((p.label.as_str(), p.output.as_ref()?))).collect::<Vec<_>>()))
     }
 
     fn download(self, name: &str, ext: &str, mime: &str, text: Result<String, String>) {
-        if let Err(e) =
-            text.and_then(|t| dom::download_text(&super::io::export_name(name, ext), mime, &t))
-        {
-            self.state
-                .banner
-                .set(Some(format!("{} export failed: {e}", ext.to_uppercase())));
+        if let Err(e) = text.and_then(|t| dom::download_text(&super::io::export_name(name, ext), mime, &t)) {
+            self.state.banner.set(Some(format!("{} export failed: {e}", ext.to_uppercase())));
         }
     }
 }
@@ -644,12 +467,7 @@ pub fn UncertaintyPanel() -> impl IntoView {
 /// One editor per input: on/off, the distribution's kind and its two numbers (display units).
 #[component]
 fn InputRows(p: Panel) -> impl IntoView {
-    let Panel {
-        rows,
-        texts,
-        layout,
-        ..
-    } = p;
+    let Panel { rows, texts, layout, .. } = p;
     let row_views = move || {
         layout.track();
         rows.with_untracked(|rs| {
@@ -710,14 +528,7 @@ fn InputRows(p: Panel) -> impl IntoView {
 /// Budget, seed, method, workers, the preset to compare with, the buttons, and what Run will run.
 #[component]
 fn StudyForm(p: Panel) -> impl IntoView {
-    let Panel {
-        samples,
-        seed,
-        method,
-        workers,
-        compare,
-        ..
-    } = p;
+    let Panel { samples, seed, method, workers, compare, .. } = p;
     let running = move || p.running();
     view! {
         <div class="study-form">
@@ -749,42 +560,16 @@ fn StudyForm(p: Panel) -> impl IntoView {
 /// The progress bar, the status line and the problems.
 #[component]
 fn RunProgress(p: Panel) -> impl IntoView {
-    let Panel {
-        progress,
-        parts,
-        problems,
-        from_link,
-        workers,
-        ..
-    } = p;
+    let Panel { progress, parts, problems, from_link, workers, .. } = p;
     let fraction = move || p.fraction();
     let status = move || match progress.get() {
-        Progress::Idle if from_link.get() => {
-            "This link holds an uncertainty study: press Run to compute it.".to_string()
-        }
-        Progress::Idle => {
-            "Runs the current scenario once per draw of the inputs, on a pool of workers."
-                .to_string()
-        }
+        Progress::Idle if from_link.get() => "This link holds an uncertainty study: press Run to compute it.".to_string(),
+        Progress::Idle => "Runs the current scenario once per draw of the inputs, on a pool of workers.".to_string(),
         Progress::Running { done, total } => format!("{done} of {total} runs…"),
         Progress::Done { ms } => {
             let runs: usize = parts.with(|ps| ps.iter().map(|p| p.runs).sum());
-            let failed: usize = parts.with(|ps| {
-                ps.iter()
-                    .filter_map(|p| p.output.as_ref())
-                    .map(|o| o.failed)
-                    .sum()
-            });
-            format!(
-                "{runs} runs in {:.1} s on {} worker(s){}",
-                ms / 1e3,
-                workers.get_untracked(),
-                if failed > 0 {
-                    format!("; {failed} failed (left out)")
-                } else {
-                    String::new()
-                }
-            )
+            let failed: usize = parts.with(|ps| ps.iter().filter_map(|p| p.output.as_ref()).map(|o| o.failed).sum());
+            format!("{runs} runs in {:.1} s on {} worker(s){}", ms / 1e3, workers.get_untracked(), if failed > 0 { format!("; {failed} failed (left out)") } else { String::new() })
         }
         Progress::Cancelled { done, total } => format!("cancelled after {done} of {total} runs"),
     };
@@ -811,53 +596,23 @@ fn BandFigures(p: Panel) -> impl IntoView {
     let band_figure = move |q: Quantity| {
         Memo::new(move |_| {
             parts.with(|ps| {
-                let only_current = ps.len() <= 1
-                    && ps.first().is_some_and(|p| {
-                        state
-                            .results
-                            .with(|r| r.as_ref().is_some_and(|r| r.scenario == p.base))
-                    });
+                let only_current = ps.len() <= 1 && ps.first().is_some_and(|p| state.results.with(|r| r.as_ref().is_some_and(|r| r.scenario == p.base)));
                 let data: Vec<Bands> = ps.iter().filter_map(|p| p.bands(q)).collect();
                 let sets: Vec<BandSet> = data.iter().map(Bands::set).collect();
                 let labels: Vec<String> = ps.iter().map(|p| p.label.clone()).collect();
-                let points = |(c, l): (Vec<f64>, Vec<Option<f64>>)| {
-                    c.into_iter()
-                        .zip(l)
-                        .map(|(x, v)| (x, v.unwrap_or(f64::NAN)))
-                        .collect::<Vec<_>>()
-                };
+                let points = |(c, l): (Vec<f64>, Vec<Option<f64>>)| c.into_iter().zip(l).map(|(x, v)| (x, v.unwrap_or(f64::NAN))).collect::<Vec<_>>();
                 state.results.with(|r| {
                     let r = r.as_ref().filter(|_| only_current);
                     match q {
-                        Quantity::Ground => percentile_band_figure(
-                            &sets,
-                            &labels,
-                            r.and_then(|r| r.ground.as_ref()),
-                        ),
-                        Quantity::Force => force_band_figure(
-                            &sets,
-                            &labels,
-                            r.map(|r| points(unc::force_bands(r))).as_deref(),
-                        ),
-                        Quantity::Roughness => roughness_band_figure(
-                            &sets,
-                            &labels,
-                            r.map(|r| {
-                                let (m, l, _) = unc::roughness_bands(r);
-                                points((m, l))
-                            })
-                            .as_deref(),
-                        ),
+                        Quantity::Ground => percentile_band_figure(&sets, &labels, r.and_then(|r| r.ground.as_ref())),
+                        Quantity::Force => force_band_figure(&sets, &labels, r.map(|r| points(unc::force_bands(r))).as_deref()),
+                        Quantity::Roughness => roughness_band_figure(&sets, &labels, r.map(|r| { let (m, l, _) = unc::roughness_bands(r); points((m, l)) }).as_deref()),
                     }
                 })
             })
         })
     };
-    let (bands_figure, force_figure, roughness_figure) = (
-        band_figure(Quantity::Ground),
-        band_figure(Quantity::Force),
-        band_figure(Quantity::Roughness),
-    );
+    let (bands_figure, force_figure, roughness_figure) = (band_figure(Quantity::Ground), band_figure(Quantity::Force), band_figure(Quantity::Roughness));
     let separation = move || {
         parts.with(|ps| match (ps.first().and_then(|p| p.output.as_ref()), ps.get(1).and_then(|p| p.output.as_ref())) {
             (Some(a), Some(b)) => {
@@ -884,9 +639,7 @@ fn BandFigures(p: Panel) -> impl IntoView {
 /// A figure with its standard error, to the precision that supports ([`unc::to_precision`]),
 /// scaled to the display unit by `f`.
 fn shown_at(x: Option<f64>, se: Option<f64>, f: f64) -> String {
-    x.map_or("–".to_string(), |x| {
-        to_precision(x * f, se.map(|s| s * f.abs()))
-    })
+    x.map_or("–".to_string(), |x| to_precision(x * f, se.map(|s| s * f.abs())))
 }
 
 /// The key numbers (live), the assessment metrics and each criterion's probability of not being
@@ -944,13 +697,7 @@ fn ResultTables(p: Panel) -> impl IntoView {
                 .collect_view()
         })
     };
-    let assumes = move || {
-        p.outputs(|outs| {
-            outs.first()
-                .map(|(_, o)| o.exceedance_interval.clone())
-                .unwrap_or_default()
-        })
-    };
+    let assumes = move || p.outputs(|outs| outs.first().map(|(_, o)| o.exceedance_interval.clone()).unwrap_or_default());
     let done = move || p.outputs(|outs| !outs.is_empty());
     view! {
         <details class="data-table" open>
@@ -991,17 +738,11 @@ fn SensitivityCard(p: Panel) -> impl IntoView {
     let sens_figure = Memo::new(move |_| {
         let name = ranked.get();
         let unit = unit_of(&name);
-        let label = RANKED
-            .iter()
-            .find(|r| r.0 == name)
-            .map_or(name.as_str(), |r| r.1);
+        let label = RANKED.iter().find(|r| r.0 == name).map_or(name.as_str(), |r| r.1);
         let words = |p: &str| super::words::path_label(p);
         parts.with(|ps| match ps.first().and_then(|p| p.output.as_ref()) {
             Some(o) => sensitivity_figure(o, &name, label, unit, &words),
-            None => Figure {
-                empty_message: "The ranking follows once every run is in.".into(),
-                ..sensitivity_figure(&empty_of(ps.first()), &name, label, unit, &words)
-            },
+            None => Figure { empty_message: "The ranking follows once every run is in.".into(), ..sensitivity_figure(&empty_of(ps.first()), &name, label, unit, &words) },
         })
     });
     let ranking_table = move || {
@@ -1032,12 +773,7 @@ fn SensitivityCard(p: Panel) -> impl IntoView {
     };
     let export_csv = move |_| {
         let name = ranked.get_untracked();
-        let text = parts.with_untracked(|ps| {
-            ps.first()
-                .and_then(|p| p.output.as_ref())
-                .map(|o| crate::plots::ranking_csv(o, &name))
-                .ok_or_else(|| "no study yet".to_string())
-        });
+        let text = parts.with_untracked(|ps| ps.first().and_then(|p| p.output.as_ref()).map(|o| crate::plots::ranking_csv(o, &name)).ok_or_else(|| "no study yet".to_string()));
         p.download("uncertainty-ranking", "csv", "text/csv", text);
     };
     view! {
@@ -1055,42 +791,19 @@ fn SensitivityCard(p: Panel) -> impl IntoView {
 /// The study's output as JSON (the CLI's schema) and its metric and criterion tables as CSV.
 #[component]
 fn Exports(p: Panel) -> impl IntoView {
-    let has_output = move || {
-        p.parts
-            .with(|ps| !ps.is_empty() && ps.iter().all(|p| p.output.is_some()))
-    };
+    let has_output = move || p.parts.with(|ps| !ps.is_empty() && ps.iter().all(|p| p.output.is_some()));
     let export_json = move |_| {
         let text = p.parts.with_untracked(|ps| {
-            let outs: Vec<&UncertaintyOutput> =
-                ps.iter().filter_map(|p| p.output.as_ref()).collect();
+            let outs: Vec<&UncertaintyOutput> = ps.iter().filter_map(|p| p.output.as_ref()).collect();
             match outs.as_slice() {
                 [one] => serde_json::to_string_pretty(one),
                 many => serde_json::to_string_pretty(many),
             }
         });
-        p.download(
-            "uncertainty",
-            "json",
-            "application/json",
-            text.map_err(|e| e.to_string()),
-        );
+        p.download("uncertainty", "json", "application/json", text.map_err(|e| e.to_string()));
     };
-    let export_metrics = move |_| {
-        p.download(
-            "uncertainty-metrics",
-            "csv",
-            "text/csv",
-            Ok(p.outputs(crate::plots::metrics_csv)),
-        )
-    };
-    let export_criteria = move |_| {
-        p.download(
-            "uncertainty-criteria",
-            "csv",
-            "text/csv",
-            Ok(p.outputs(crate::plots::criteria_csv)),
-        )
-    };
+    let export_metrics = move |_| p.download("uncertainty-metrics", "csv", "text/csv", Ok(p.outputs(crate::plots::metrics_csv)));
+    let export_criteria = move |_| p.download("uncertainty-criteria", "csv", "text/csv", Ok(p.outputs(crate::plots::criteria_csv)));
     view! {
         <button type="button" on:click=export_json disabled=move || !has_output() data-testid="unc-json" title="The study's output, crossvib-uncertainty/1 as the CLI writes it">"JSON"</button>
         <button type="button" on:click=export_metrics disabled=move || !has_output() data-testid="unc-metrics-csv" title="P5/P50/P95 of every assessment metric with their standard errors">"Metrics CSV"</button>
@@ -1100,15 +813,7 @@ fn Exports(p: Panel) -> impl IntoView {
 
 /// An output with no runs, for the figures before a study is complete.
 fn empty_of(p: Option<&Part>) -> UncertaintyOutput {
-    let study = p.map_or(
-        Study {
-            inputs: vec![],
-            samples: 1,
-            seed: 0,
-            method: Method::Lhs,
-        },
-        |p| p.study.clone(),
-    );
+    let study = p.map_or(Study { inputs: vec![], samples: 1, seed: 0, method: Method::Lhs }, |p| p.study.clone());
     UncertaintyOutput {
         schema: unc::SCHEMA.into(),
         scenario: Scenario::default(),
@@ -1131,12 +836,7 @@ fn empty_of(p: Option<&Part>) -> UncertaintyOutput {
         metrics: vec![],
         criteria: vec![],
         exceedance_interval: String::new(),
-        sensitivity: unc::SensitivityOutput {
-            method: "none".into(),
-            estimators: String::new(),
-            note: None,
-            outputs: Default::default(),
-        },
+        sensitivity: unc::SensitivityOutput { method: "none".into(), estimators: String::new(), note: None, outputs: Default::default() },
         samples: vec![],
     }
 }
@@ -1163,15 +863,9 @@ fn explanation() -> impl IntoView {
 
 /// `window.crossvibTest.uncertainty()`: the panel's progress, every run's worker, cache hits and
 /// time, and the outputs (JSON, as the CLI writes them), for the browser tests and the benchmark.
-fn install_test_hook(
-    parts: RwSignal<Vec<Part>>,
-    progress: RwSignal<Progress>,
-    log: StoredValue<RunLog>,
-) {
+fn install_test_hook(parts: RwSignal<Vec<Part>>, progress: RwSignal<Progress>, log: StoredValue<RunLog>) {
     let Ok(w) = dom::window() else { return };
-    let Ok(api) = js_sys::Reflect::get(&w, &"crossvibTest".into()) else {
-        return;
-    };
+    let Ok(api) = js_sys::Reflect::get(&w, &"crossvibTest".into()) else { return };
     if !api.is_object() {
         return;
     }

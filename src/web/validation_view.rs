@@ -16,15 +16,14 @@ pub fn ValidationPanel() -> impl IntoView {
         if !requested.get_value() {
             requested.set_value(true);
             leptos::task::spawn_local(async move {
-                let m = dom::fetch_text(MANIFEST_FILE).await.and_then(|t| {
-                    Manifest::parse(&t).ok_or_else(|| format!("{MANIFEST_FILE} does not parse"))
-                });
+                let m = dom::fetch_text(MANIFEST_FILE)
+                    .await
+                    .and_then(|t| Manifest::parse(&t).ok_or_else(|| format!("{MANIFEST_FILE} does not parse")));
                 manifest.set(Some(m));
             });
         }
     };
-    let body = move || {
-        match manifest.get() {
+    let body = move || match manifest.get() {
         None => view! { <p class="hint">"Loading the checks…"</p> }.into_any(),
         Some(Err(e)) => view! { <p class="hint" role="alert">{format!("The validation manifest could not be read ({e}).")}</p> }.into_any(),
         Some(Ok(m)) => {
@@ -86,7 +85,6 @@ pub fn ValidationPanel() -> impl IntoView {
             }
             .into_any()
         }
-    }
     };
     view! {
         <section class="validation-panel" id="model-validation" aria-label="Model and validation" data-testid="validation-panel">

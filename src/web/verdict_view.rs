@@ -9,26 +9,13 @@ use leptos::prelude::*;
 
 /// Findings of the displayed result's uploaded force history (empty without one).
 pub fn upload_findings(state: &AppState) -> Vec<uploads::Finding> {
-    state.display.with(|r| {
-        r.as_ref()
-            .and_then(|r| {
-                r.scenario
-                    .imported_force
-                    .as_ref()
-                    .map(|h| uploads::check_force(h, &r.scenario))
-            })
-            .unwrap_or_default()
-    })
+    state.display.with(|r| r.as_ref().and_then(|r| r.scenario.imported_force.as_ref().map(|h| uploads::check_force(h, &r.scenario))).unwrap_or_default())
 }
 
 /// The findings of an uploaded force history as list items, each with its one-click fix (it edits
 /// the scenario, which reruns); for the upload's editor and the warning beside the verdicts.
 #[component]
-pub fn FindingItems(
-    findings: Memo<Vec<uploads::Finding>>,
-    item_id: &'static str,
-    fix_id: &'static str,
-) -> impl IntoView {
+pub fn FindingItems(findings: Memo<Vec<uploads::Finding>>, item_id: &'static str, fix_id: &'static str) -> impl IntoView {
     let state = expect_context::<AppState>();
     move || {
         findings
@@ -71,11 +58,7 @@ pub fn SpeedTrendNote(test_id: &'static str) -> impl IntoView {
     let state = expect_context::<AppState>();
     let trend = Memo::new(move |_| {
         let current = state.display.get()?;
-        state.pins.with(|pins| {
-            pins.iter().find_map(|p| {
-                super::speed_trend::speed_trend(("current", &current), (&p.label, &p.results))
-            })
-        })
+        state.pins.with(|pins| pins.iter().find_map(|p| super::speed_trend::speed_trend(("current", &current), (&p.label, &p.results))))
     });
     move || {
         trend.get().map(|t| {
@@ -93,12 +76,7 @@ pub fn SpeedTrendNote(test_id: &'static str) -> impl IntoView {
 #[component]
 pub fn VerdictSummary() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let lines = move || {
-        state.display.with(|r| {
-            r.as_ref()
-                .and_then(|r| r.assessment.as_ref().map(|a| (summary(a), evaluated_at(r))))
-        })
-    };
+    let lines = move || state.display.with(|r| r.as_ref().and_then(|r| r.assessment.as_ref().map(|a| (summary(a), evaluated_at(r)))));
     view! {
         <Show when=move || lines().is_some_and(|(l, _)| !l.is_empty())>
             <section class="verdicts" aria-label="Verdicts" data-testid="verdict-summary">

@@ -144,32 +144,18 @@ pub fn summary(a: &Assessment) -> Vec<Line> {
     standards
         .into_iter()
         .map(|s| {
-            let rows: Vec<(usize, &Criterion)> = a
-                .criteria
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.standard == s)
-                .collect();
-            let applying: Vec<&(usize, &Criterion)> =
-                rows.iter().filter(|(_, c)| c.applicable).collect();
+            let rows: Vec<(usize, &Criterion)> = a.criteria.iter().enumerate().filter(|(_, c)| c.standard == s).collect();
+            let applying: Vec<&(usize, &Criterion)> = rows.iter().filter(|(_, c)| c.applicable).collect();
             let failing = applying.iter().filter(|(_, c)| !c.met).count();
             let deciding = applying
                 .iter()
-                .min_by(|x, y| {
-                    (x.1.met, margin_db(x.1))
-                        .partial_cmp(&(y.1.met, margin_db(y.1)))
-                        .unwrap_or(std::cmp::Ordering::Equal)
-                })
+                .min_by(|x, y| (x.1.met, margin_db(x.1)).partial_cmp(&(y.1.met, margin_db(y.1))).unwrap_or(std::cmp::Ordering::Equal))
                 .map(|x| **x)
                 .unwrap_or(rows[0]);
             let (row, c) = deciding;
             let symbol = metric_symbol(&c.metric).unwrap_or(&c.metric);
             let value = if c.applicable {
-                format!(
-                    "{symbol} {} against {}",
-                    with_unit(c.value, &c.unit),
-                    with_unit(c.limit, &c.unit)
-                )
+                format!("{symbol} {} against {}", with_unit(c.value, &c.unit), with_unit(c.limit, &c.unit))
             } else {
                 String::new()
             };
@@ -180,11 +166,7 @@ pub fn summary(a: &Assessment) -> Vec<Line> {
                 (_, 0, k) => format!("{n} checks, {k} apply"),
                 (_, f, _) => format!("{f} of {n} checks not met"),
             };
-            let count = if s == "BS 6472-1" && n > 1 {
-                format!("{n} periods; the higher shown")
-            } else {
-                count
-            };
+            let count = if s == "BS 6472-1" && n > 1 { format!("{n} periods; the higher shown") } else { count };
             Line {
                 standard: s.to_string(),
                 state: state(c),
@@ -218,14 +200,7 @@ pub fn evaluated_at(r: &crate::results::Results) -> String {
 mod tests {
     use super::*;
 
-    fn crit(
-        standard: &str,
-        metric: &str,
-        value: f64,
-        limit: f64,
-        db: bool,
-        applicable: bool,
-    ) -> Criterion {
+    fn crit(standard: &str, metric: &str, value: f64, limit: f64, db: bool, applicable: bool) -> Criterion {
         Criterion {
             standard: standard.into(),
             check: format!("{metric} check"),
@@ -245,37 +220,11 @@ mod tests {
 
     #[test]
     fn margins_read_in_one_unit_per_standard() {
-        assert_eq!(
-            margin(&crit("FTA 2018", "fta_lv_max_vdb", 73.78, 72.0, true, true)),
-            "1.8 dB above the limit"
-        );
-        assert_eq!(
-            margin(&crit("FTA 2018", "fta_lv_max_vdb", 70.0, 72.0, true, true)),
-            "2 dB below the limit"
-        );
+        assert_eq!(margin(&crit("FTA 2018", "fta_lv_max_vdb", 73.78, 72.0, true, true)), "1.8 dB above the limit");
+        assert_eq!(margin(&crit("FTA 2018", "fta_lv_max_vdb", 70.0, 72.0, true, true)), "2 dB below the limit");
         // 0.168 / 0.15 = 112 %; a ratio margin never reads as "limit ÷ value".
-        assert_eq!(
-            margin(&crit(
-                "DIN 4150-2",
-                "din4150_kb_fmax",
-                0.168,
-                0.15,
-                false,
-                true
-            )),
-            "112 % of the limit"
-        );
-        assert_eq!(
-            margin(&crit(
-                "DIN 4150-2",
-                "din4150_kb_fmax",
-                0.168,
-                0.1,
-                false,
-                false
-            )),
-            "—"
-        );
+        assert_eq!(margin(&crit("DIN 4150-2", "din4150_kb_fmax", 0.168, 0.15, false, true)), "112 % of the limit");
+        assert_eq!(margin(&crit("DIN 4150-2", "din4150_kb_fmax", 0.168, 0.1, false, false)), "—");
     }
 
     #[test]
@@ -285,72 +234,27 @@ mod tests {
                 crit("DIN 4150-2", "din4150_kb_ftr_day", 0.038, 0.07, false, true),
                 crit("DIN 4150-2", "din4150_kb_fmax", 0.168, 0.1, false, false),
                 crit("FTA 2018", "fta_lv_max_vdb", 73.8, 72.0, true, true),
-                crit(
-                    "FTA 2018",
-                    "fta_ground_borne_noise_dba",
-                    30.0,
-                    35.0,
-                    true,
-                    true,
-                ),
+                crit("FTA 2018", "fta_ground_borne_noise_dba", 30.0, 35.0, true, true),
                 crit("DIN 4150-3", "ppv_mm_per_s", 0.5, 7.5, false, true),
                 crit("DIN 4150-3", "ppv_mm_per_s", 0.5, 5.0, false, true),
             ],
             ..Default::default()
         };
         let s = summary(&a);
-        assert_eq!(
-            s.iter().map(|l| l.standard.as_str()).collect::<Vec<_>>(),
-            ["DIN 4150-2", "FTA 2018", "DIN 4150-3"]
-        );
+        assert_eq!(s.iter().map(|l| l.standard.as_str()).collect::<Vec<_>>(), ["DIN 4150-2", "FTA 2018", "DIN 4150-3"]);
         // DIN: the day applies and is met; the night (no passages) does not apply.
-        assert_eq!(
-            (s[0].state, s[0].row, s[0].count.as_str()),
-            (State::Met, 0, "2 checks, 1 apply")
-        );
+        assert_eq!((s[0].state, s[0].row, s[0].count.as_str()), (State::Met, 0, "2 checks, 1 apply"));
         assert_eq!(s[0].value, "KB_FTr day 0.038 mm/s against 0.07 mm/s");
-        assert_eq!(
-            s[1].value,
-            "L_V 73.8 VdB re 1 µin/s against 72 VdB re 1 µin/s"
-        );
+        assert_eq!(s[1].value, "L_V 73.8 VdB re 1 µin/s against 72 VdB re 1 µin/s");
         assert_eq!(with_unit(0.0408871, "m/s^1.75"), "0.0409 m/s^1.75");
         assert_eq!(with_unit(1.0968, "×"), "1.1×");
         // FTA: the failing vibration check decides over the met noise check.
-        assert_eq!(
-            (s[1].state, s[1].row, s[1].count.as_str()),
-            (State::NotMet, 2, "1 of 2 checks not met")
-        );
+        assert_eq!((s[1].state, s[1].row, s[1].count.as_str()), (State::NotMet, 2, "1 of 2 checks not met"));
         // PPV: the long-term value (10 % of the limit) is closer than the short-term one (6.7 %).
-        assert_eq!(
-            (s[2].state, s[2].row, s[2].margin.as_str()),
-            (State::Met, 5, "10 % of the limit")
-        );
-        let only_na = Assessment {
-            criteria: vec![crit(
-                "DIN 4150-2",
-                "din4150_kb_fmax",
-                0.1,
-                0.1,
-                false,
-                false,
-            )],
-            ..Default::default()
-        };
+        assert_eq!((s[2].state, s[2].row, s[2].margin.as_str()), (State::Met, 5, "10 % of the limit"));
+        let only_na = Assessment { criteria: vec![crit("DIN 4150-2", "din4150_kb_fmax", 0.1, 0.1, false, false)], ..Default::default() };
         let l = &summary(&only_na)[0];
-        assert_eq!(
-            (l.state, l.value.as_str(), l.margin.as_str()),
-            (State::NotApplicable, "", "—")
-        );
-        assert_eq!(
-            State::InRange,
-            state(&crit(
-                "BS 6472-1",
-                "bs6472_vdv_day_m_per_s175",
-                0.1,
-                0.4,
-                false,
-                true
-            ))
-        );
+        assert_eq!((l.state, l.value.as_str(), l.margin.as_str()), (State::NotApplicable, "", "—"));
+        assert_eq!(State::InRange, state(&crit("BS 6472-1", "bs6472_vdv_day_m_per_s175", 0.1, 0.4, false, true)));
     }
 }

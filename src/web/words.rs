@@ -20,15 +20,8 @@ fn soil_quantity(name: &str) -> Option<&'static str> {
 /// 1 shear-wave speed" for the soil table, the group of a field the registry does not list, the
 /// path itself when nothing names it.
 pub fn path_label(path: &str) -> String {
-    let source = super::source_fields::source_fields()
-        .into_iter()
-        .chain(super::source_fields::roughness_fields());
-    if let Some(f) = main_fields()
-        .into_iter()
-        .chain(groups().into_iter().flat_map(|g| g.fields))
-        .chain(source)
-        .find(|f| f.path == path)
-    {
+    let source = super::source_fields::source_fields().into_iter().chain(super::source_fields::roughness_fields());
+    if let Some(f) = main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)).chain(source).find(|f| f.path == path) {
         return f.label.to_string();
     }
     if let Some(rest) = path.strip_prefix("soil[") {
@@ -47,14 +40,8 @@ pub fn path_label(path: &str) -> String {
     // A field inside a group the registry lists by its first part ("numerics.…" → "Numerics › …").
     let head = path.split(['.', '[']).next().unwrap_or(path);
     if let Some(g) = groups().into_iter().find(|g| g.id == head) {
-        let tail = path[head.len()..]
-            .trim_start_matches('.')
-            .replace(['_', '.'], " ");
-        return if tail.is_empty() {
-            g.title.to_string()
-        } else {
-            format!("{} › {tail}", g.title)
-        };
+        let tail = path[head.len()..].trim_start_matches('.').replace(['_', '.'], " ");
+        return if tail.is_empty() { g.title.to_string() } else { format!("{} › {tail}", g.title) };
     }
     path.to_string()
 }
@@ -67,21 +54,12 @@ mod tests {
     fn paths_read_as_the_editors_label_them() {
         assert_eq!(path_label("speed"), "Train speed");
         assert_eq!(path_label("receiver.distance"), "Receiver distance");
-        assert_eq!(
-            path_label("wheel.lateral_offset"),
-            "Wheelset lateral offset"
-        );
-        assert_eq!(
-            path_label("soil[0].shear_wave_speed"),
-            "Soil layer 1 shear-wave speed"
-        );
+        assert_eq!(path_label("wheel.lateral_offset"), "Wheelset lateral offset");
+        assert_eq!(path_label("soil[0].shear_wave_speed"), "Soil layer 1 shear-wave speed");
         assert_eq!(path_label("soil[2]"), "Soil layer 3");
         assert_eq!(path_label("imported_force.t_s"), "Uploaded force history");
         // Every registry field reads as its label, never as its path.
-        for f in main_fields()
-            .into_iter()
-            .chain(groups().into_iter().flat_map(|g| g.fields))
-        {
+        for f in main_fields().into_iter().chain(groups().into_iter().flat_map(|g| g.fields)) {
             assert_eq!(path_label(f.path), f.label);
         }
         assert_eq!(path_label("nonsense"), "nonsense");

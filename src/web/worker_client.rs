@@ -59,9 +59,7 @@ pub struct WorkerClient(Rc<RefCell<Inner>>);
 /// message `{ module_or_path }`, see [`send_module`]; requests that come before the wasm listens
 /// are kept for it, so the app sends its first run without waiting for `Ready`).
 fn beside_page(name: &str) -> Result<String, String> {
-    web_sys::Url::new_with_base(&format!("./{name}"), &dom::href())
-        .map(|u| u.href())
-        .map_err(|_| format!("cannot resolve ./{name}"))
+    web_sys::Url::new_with_base(&format!("./{name}"), &dom::href()).map(|u| u.href()).map_err(|_| format!("cannot resolve ./{name}"))
 }
 
 /// The worker index.html started with the page (`window.crossvibEarlyWorker`: the worker, its
@@ -69,23 +67,11 @@ fn beside_page(name: &str) -> Result<String, String> {
 /// scenario's run asked for where the address has no fragment), taken once.
 fn take_early_worker() -> Option<(Worker, js_sys::Array, Option<u64>)> {
     let global = js_sys::global();
-    let early = js_sys::Reflect::get(&global, &"crossvibEarlyWorker".into())
-        .ok()
-        .filter(|e| e.is_object())?;
+    let early = js_sys::Reflect::get(&global, &"crossvibEarlyWorker".into()).ok().filter(|e| e.is_object())?;
     let _ = js_sys::Reflect::set(&global, &"crossvibEarlyWorker".into(), &JsValue::UNDEFINED);
-    let worker = js_sys::Reflect::get(&early, &"worker".into())
-        .ok()?
-        .dyn_into::<Worker>()
-        .ok()?;
-    let events = js_sys::Reflect::get(&early, &"events".into())
-        .ok()?
-        .dyn_into::<js_sys::Array>()
-        .ok()?;
-    let run = js_sys::Reflect::get(&early, &"run".into())
-        .ok()
-        .and_then(|r| r.as_f64())
-        .filter(|r| *r >= 1.0 && r.fract() == 0.0)
-        .map(|r| r as u64);
+    let worker = js_sys::Reflect::get(&early, &"worker".into()).ok()?.dyn_into::<Worker>().ok()?;
+    let events = js_sys::Reflect::get(&early, &"events".into()).ok()?.dyn_into::<js_sys::Array>().ok()?;
+    let run = js_sys::Reflect::get(&early, &"run".into()).ok().and_then(|r| r.as_f64()).filter(|r| *r >= 1.0 && r.fract() == 0.0).map(|r| r as u64);
     Some((worker, events, run))
 }
 
@@ -93,28 +79,18 @@ fn take_early_worker() -> Option<(Worker, js_sys::Array, Option<u64>)> {
 /// (`window.crossvibWorkerModule`, compiled once for every worker the app starts), or its URL when
 /// there is none or it cannot be sent (the worker then fetches and compiles it itself).
 fn send_module(worker: Worker) {
-    let Ok(url) = beside_page("worker_bg.wasm") else {
-        return;
-    };
-    let pending = js_sys::Reflect::get(&js_sys::global(), &"crossvibWorkerModule".into())
-        .ok()
-        .and_then(|p| p.dyn_into::<js_sys::Promise>().ok());
+    let Ok(url) = beside_page("worker_bg.wasm") else { return };
+    let pending = js_sys::Reflect::get(&js_sys::global(), &"crossvibWorkerModule".into()).ok().and_then(|p| p.dyn_into::<js_sys::Promise>().ok());
     leptos::task::spawn_local(async move {
         let module = match pending {
-            Some(p) => wasm_bindgen_futures::JsFuture::from(p)
-                .await
-                .ok()
-                .filter(|m| m.is_instance_of::<js_sys::WebAssembly::Module>()),
+            Some(p) => wasm_bindgen_futures::JsFuture::from(p).await.ok().filter(|m| m.is_instance_of::<js_sys::WebAssembly::Module>()),
             None => None,
         };
         let message = |m: &JsValue| {
             let o = js_sys::Object::new();
             js_sys::Reflect::set(&o, &"module_or_path".into(), m).map(|_| o)
         };
-        if module
-            .and_then(|m| message(&m).ok())
-            .is_none_or(|o| worker.post_message(&o).is_err())
-        {
+        if module.and_then(|m| message(&m).ok()).is_none_or(|o| worker.post_message(&o).is_err()) {
             if let Ok(o) = message(&JsValue::from_str(&url)) {
                 let _ = worker.post_message(&o);
             }
@@ -172,9 +148,7 @@ impl WorkerClient {
             Ok(w) => w,
             Err(_) => {
                 let h = self.0.borrow().on_event.clone();
-                h(Event::Crashed(
-                    "the browser refused to start the worker".into(),
-                ));
+                h(Event::Crashed("the browser refused to start the worker".into()));
                 return;
             }
         };
@@ -188,9 +162,7 @@ impl WorkerClient {
     fn attach(&self, worker: Worker, early: Option<js_sys::Array>) {
         let me = self.clone();
         let on_message = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
-            let Ok(ev) = ev.dyn_into::<MessageEvent>() else {
-                return;
-            };
+            let Ok(ev) = ev.dyn_into::<MessageEvent>() else { return };
             let data = ev.data();
             let reply = if let Some(text) = data.as_string() {
                 Reply::from_json(&text)
@@ -199,9 +171,7 @@ impl WorkerClient {
             } else {
                 Err("a reply of an unknown kind".into())
             };
-            me.handle(reply.unwrap_or_else(|e| Reply::BadRequest {
-                message: format!("unreadable reply: {e}"),
-            }));
+            me.handle(reply.unwrap_or_else(|e| Reply::BadRequest { message: format!("unreadable reply: {e}") }));
         });
         let me = self.clone();
         let on_error = Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
@@ -231,14 +201,8 @@ impl WorkerClient {
                     w.set_onmessage(Some(message.unchecked_ref()));
                     w.set_onerror(Some(error.unchecked_ref()));
                     for ev in events.iter() {
-                        let f = if ev.is_instance_of::<MessageEvent>() {
-                            &message
-                        } else {
-                            &error
-                        };
-                        let _ = f
-                            .unchecked_ref::<js_sys::Function>()
-                            .call1(&JsValue::NULL, &ev);
+                        let f = if ev.is_instance_of::<MessageEvent>() { &message } else { &error };
+                        let _ = f.unchecked_ref::<js_sys::Function>().call1(&JsValue::NULL, &ev);
                         if me.0.borrow().worker.as_ref() != Some(&w) {
                             return;
                         }
@@ -264,39 +228,24 @@ impl WorkerClient {
         if kind != WireKind::Rest {
             inner.sent.put_back(&mut wire)?;
         }
-        let pos = inner
-            .scenarios
-            .iter()
-            .position(|(i, _)| *i == id)
-            .ok_or_else(|| format!("results for an unknown request {id}"))?;
+        let pos = inner.scenarios.iter().position(|(i, _)| *i == id).ok_or_else(|| format!("results for an unknown request {id}"))?;
         let scenario = inner.scenarios[pos].1.clone();
         match kind {
             WireKind::Partial => {
                 let early = wire.join(scenario);
                 inner.early = Some((id, early.clone()));
-                Ok(Reply::Partial {
-                    id,
-                    results: Box::new(early),
-                })
+                Ok(Reply::Partial { id, results: Box::new(early) })
             }
             WireKind::Complete => {
                 inner.scenarios.drain(..=pos);
                 inner.early = None;
-                Ok(Reply::Done {
-                    id,
-                    results: Box::new(wire.join(scenario)),
-                })
+                Ok(Reply::Done { id, results: Box::new(wire.join(scenario)) })
             }
             WireKind::Rest => {
                 inner.scenarios.drain(..=pos);
                 match inner.early.take() {
-                    Some((i, early)) if i == id => Ok(Reply::Done {
-                        id,
-                        results: Box::new(wire.complete(early)),
-                    }),
-                    _ => Err(format!(
-                        "the results of request {id} came without their stages 0–2"
-                    )),
+                    Some((i, early)) if i == id => Ok(Reply::Done { id, results: Box::new(wire.complete(early)) }),
+                    _ => Err(format!("the results of request {id} came without their stages 0–2")),
                 }
             }
         }
@@ -316,13 +265,7 @@ impl WorkerClient {
                 self.crash(message.clone());
                 return;
             }
-            Reply::Done { .. }
-            | Reply::Failed { .. }
-            | Reply::BadRequest { .. }
-            | Reply::StudyDone { .. }
-            | Reply::UncertaintyRunsDone { .. }
-            | Reply::Bench { .. }
-            | Reply::Mitigation { .. } => {
+            Reply::Done { .. } | Reply::Failed { .. } | Reply::BadRequest { .. } | Reply::StudyDone { .. } | Reply::UncertaintyRunsDone { .. } | Reply::Bench { .. } | Reply::Mitigation { .. } => {
                 let mut inner = self.0.borrow_mut();
                 inner.in_flight = None;
                 inner.early = None;
@@ -332,11 +275,7 @@ impl WorkerClient {
                 inner.in_flight = None;
                 inner.early = None;
             }
-            Reply::Progress { .. }
-            | Reply::Partial { .. }
-            | Reply::StudyPoint { .. }
-            | Reply::UncertaintySample { .. }
-            | Reply::Map { .. } => {}
+            Reply::Progress { .. } | Reply::Partial { .. } | Reply::StudyPoint { .. } | Reply::UncertaintySample { .. } | Reply::Map { .. } => {}
         }
         let h = self.0.borrow().on_event.clone();
         h(Event::Reply(reply));
@@ -374,9 +313,7 @@ impl WorkerClient {
         };
         let h = self.0.borrow().on_event.clone();
         if give_up {
-            h(Event::Crashed(format!(
-                "{message}; it failed three times in a row, so it is stopped until you run again"
-            )));
+            h(Event::Crashed(format!("{message}; it failed three times in a row, so it is stopped until you run again")));
         } else {
             h(Event::Crashed(message));
             self.spawn();
@@ -389,9 +326,7 @@ impl WorkerClient {
         if inner.in_flight.is_some() {
             return;
         }
-        let Some((id, text)) = inner.queued.take() else {
-            return;
-        };
+        let Some((id, text)) = inner.queued.take() else { return };
         if let Some(w) = &inner.worker {
             if w.post_message(&JsValue::from_str(&text)).is_ok() {
                 inner.in_flight = Some(id);

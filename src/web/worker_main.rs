@@ -12,9 +12,7 @@ use wasm_bindgen::JsCast;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
 fn scope() -> Option<DedicatedWorkerGlobalScope> {
-    js_sys::global()
-        .dyn_into::<DedicatedWorkerGlobalScope>()
-        .ok()
+    js_sys::global().dyn_into::<DedicatedWorkerGlobalScope>().ok()
 }
 
 thread_local! {
@@ -35,22 +33,15 @@ fn post(reply: &Reply) {
 fn post_results(id: u64, kind: WireKind, results: crate::results::Results) -> bool {
     let Some(s) = scope() else { return false };
     let (wire, _scenario) = WireResults::split(results);
-    let mut wire = if kind == WireKind::Rest {
-        wire.without_early_stages()
-    } else {
-        wire
-    };
+    let mut wire = if kind == WireKind::Rest { wire.without_early_stages() } else { wire };
     if kind != WireKind::Rest {
         SENT.with_borrow_mut(|sent| sent.leave_out_unchanged(&mut wire));
     }
-    let sent = WireResults::encode(id, kind, &wire)
-        .map_err(|e| format!("cannot encode the results: {e}"))
-        .and_then(|bytes| {
-            let array = js_sys::Uint8Array::from(bytes.as_slice());
-            let transfer = js_sys::Array::of1(&array.buffer());
-            s.post_message_with_transfer(&array, &transfer)
-                .map_err(|_| "cannot send the results".to_string())
-        });
+    let sent = WireResults::encode(id, kind, &wire).map_err(|e| format!("cannot encode the results: {e}")).and_then(|bytes| {
+        let array = js_sys::Uint8Array::from(bytes.as_slice());
+        let transfer = js_sys::Array::of1(&array.buffer());
+        s.post_message_with_transfer(&array, &transfer).map_err(|_| "cannot send the results".to_string())
+    });
     match sent {
         Ok(()) => true,
         Err(message) => {
@@ -64,10 +55,7 @@ fn post_results(id: u64, kind: WireKind, results: crate::results::Results) -> bo
 
 /// `performance.now()` of the worker [ms], the chain's clock.
 fn now_ms() -> f64 {
-    scope()
-        .and_then(|s| s.performance())
-        .map(|p| p.now())
-        .unwrap_or(0.0)
+    scope().and_then(|s| s.performance()).map(|p| p.now()).unwrap_or(0.0)
 }
 
 /// The shortest interval between two progress messages of one stage [ms]. The chain reports every
@@ -90,12 +78,7 @@ fn reachable(url: &str) -> bool {
             "try { var x = new XMLHttpRequest(); x.open('GET', u, false); x.send(); return x.status === 200; } catch (e) { return false; }",
         );
     }
-    PROBE.with(|f| {
-        f.call1(&JsValue::NULL, &JsValue::from_str(url))
-            .ok()
-            .and_then(|v| v.as_bool())
-            .unwrap_or(false)
-    })
+    PROBE.with(|f| f.call1(&JsValue::NULL, &JsValue::from_str(url)).ok().and_then(|v| v.as_bool()).unwrap_or(false))
 }
 
 /// Posts the chain's progress, at most every [`PROGRESS_EVERY_MS`] within a stage.
@@ -107,12 +90,7 @@ fn progress_poster(id: u64) -> impl FnMut(crate::chain::Progress) {
             return;
         }
         last = Some((p.stage, now));
-        post(&Reply::Progress {
-            id,
-            stage: p.stage.to_string(),
-            fraction: p.fraction,
-            stage_fraction: p.stage_fraction,
-        });
+        post(&Reply::Progress { id, stage: p.stage.to_string(), fraction: p.fraction, stage_fraction: p.stage_fraction });
     }
 }
 
@@ -120,9 +98,7 @@ fn progress_poster(id: u64) -> impl FnMut(crate::chain::Progress) {
 pub fn run() {
     std::panic::set_hook(Box::new(|info| {
         console_error_panic_hook::hook(info);
-        post(&Reply::Panic {
-            message: info.to_string(),
-        });
+        post(&Reply::Panic { message: info.to_string() });
     }));
     let Some(scope) = scope() else {
         web_sys::console::error_1(&"crossvib worker: not running in a dedicated worker".into());
@@ -137,94 +113,56 @@ pub fn run() {
     let chain = RefCell::new(Chain::with_clock(now_ms));
     let handler = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
         let Some(text) = ev.data().as_string() else {
-            post(&Reply::BadRequest {
-                message: "the request is not text".into(),
-            });
+            post(&Reply::BadRequest { message: "the request is not text".into() });
             return;
         };
         match Request::from_json(&text) {
             Ok(Request::Run { id, scenario }) => {
                 let Ok(mut chain) = chain.try_borrow_mut() else {
-                    post(&Reply::BadRequest {
-                        message: "the worker is busy".into(),
-                    });
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
                 let mut early_sent = false;
-                let outcome = chain.run_with(&scenario, &mut progress_poster(id), &mut |early| {
-                    early_sent = post_results(id, WireKind::Partial, early.clone())
-                });
+                let outcome = chain.run_with(
+                    &scenario,
+                    &mut progress_poster(id),
+                    &mut |early| early_sent = post_results(id, WireKind::Partial, early.clone()),
+                );
                 match outcome {
                     Ok(results) => {
-                        let _ = post_results(
-                            id,
-                            if early_sent {
-                                WireKind::Rest
-                            } else {
-                                WireKind::Complete
-                            },
-                            results,
-                        );
+                        let _ = post_results(id, if early_sent { WireKind::Rest } else { WireKind::Complete }, results);
                     }
                     Err(error) => post(&Reply::Failed { id, error }),
                 }
             }
-            Ok(Request::Study {
-                id,
-                base,
-                path,
-                values,
-            }) => {
+            Ok(Request::Study { id, base, path, values }) => {
                 let Ok(mut chain) = chain.try_borrow_mut() else {
-                    post(&Reply::BadRequest {
-                        message: "the worker is busy".into(),
-                    });
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
                 let total = values.len();
                 for (index, &v) in values.iter().enumerate() {
                     let point = crate::study::run_point(&mut chain, &base, &path, v);
-                    post(&Reply::StudyPoint {
-                        id,
-                        index,
-                        total,
-                        point: Box::new(point),
-                    });
+                    post(&Reply::StudyPoint { id, index, total, point: Box::new(point) });
                 }
                 post(&Reply::StudyDone { id });
             }
             Ok(Request::UncertaintyRuns { id, base, runs }) => {
                 let Ok(mut chain) = chain.try_borrow_mut() else {
-                    post(&Reply::BadRequest {
-                        message: "the worker is busy".into(),
-                    });
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
                 for (index, drawn) in &runs {
                     let t0 = now_ms();
-                    let mut sample =
-                        crate::study::uncertainty::run_drawn(&mut chain, &base, *index, drawn);
+                    let mut sample = crate::study::uncertainty::run_drawn(&mut chain, &base, *index, drawn);
                     let cached = std::mem::take(&mut sample.cached);
-                    post(&Reply::UncertaintySample {
-                        id,
-                        sample: Box::new(sample),
-                        cached,
-                        ms: now_ms() - t0,
-                    });
+                    post(&Reply::UncertaintySample { id, sample: Box::new(sample), cached, ms: now_ms() - t0 });
                 }
                 post(&Reply::UncertaintyRunsDone { id });
             }
-            Ok(Request::Map {
-                id,
-                scenario,
-                grids,
-                metric,
-                stop_url,
-            }) => {
+            Ok(Request::Map { id, scenario, grids, metric, stop_url }) => {
                 let Ok(mut chain) = chain.try_borrow_mut() else {
-                    post(&Reply::BadRequest {
-                        message: "the worker is busy".into(),
-                    });
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
                 let total = grids.len();
@@ -247,12 +185,7 @@ pub fn run() {
                 };
                 for (index, grid) in grids.iter().enumerate() {
                     match chain.map_only(&scenario, grid, metric.as_deref(), &mut progress) {
-                        Ok((_, map)) => post(&Reply::Map {
-                            id,
-                            index,
-                            total,
-                            map: Box::new(map),
-                        }),
+                        Ok((_, map)) => post(&Reply::Map { id, index, total, map: Box::new(map) }),
                         Err(error) => {
                             post(&Reply::Failed { id, error });
                             break;
@@ -260,31 +193,16 @@ pub fn run() {
                     }
                 }
             }
-            Ok(Request::Bench {
-                id,
-                runs,
-                vehicles,
-                plain_line,
-                building,
-            }) => {
-                let (mut total_ms, mut stages_ms) = (
-                    Vec::new(),
-                    std::collections::BTreeMap::<String, Vec<f64>>::new(),
-                );
-                let preset = plain_line
-                    .then(|| crate::scenario::presets::find("plain-line-iso3095"))
-                    .flatten();
+            Ok(Request::Bench { id, runs, vehicles, plain_line, building }) => {
+                let (mut total_ms, mut stages_ms) = (Vec::new(), std::collections::BTreeMap::<String, Vec<f64>>::new());
+                let preset = plain_line.then(|| crate::scenario::presets::find("plain-line-iso3095")).flatten();
                 let mut scenario = preset.map(|p| p.scenario()).unwrap_or_default();
                 if vehicles > 0 {
                     scenario.vehicle.vehicles = vehicles;
                 }
                 if let Some(method) = building {
-                    let apartment = crate::building::presets::BUILDING_PRESETS
-                        .iter()
-                        .find(|p| p.key == "apartment_block_concrete")
-                        .map(|p| (p.building)());
-                    scenario.receiver.building =
-                        apartment.map(|b| crate::scenario::Building { method, ..b });
+                    let apartment = crate::building::presets::BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").map(|p| (p.building)());
+                    scenario.receiver.building = apartment.map(|b| crate::scenario::Building { method, ..b });
                 }
                 for _ in 0..runs.min(crate::web::protocol::MAX_BENCH_RUNS) {
                     let t0 = now_ms();
@@ -301,30 +219,15 @@ pub fn run() {
                         }
                     }
                 }
-                post(&Reply::Bench {
-                    id,
-                    total_ms,
-                    stages_ms,
-                });
+                post(&Reply::Bench { id, total_ms, stages_ms });
             }
-            Ok(Request::Mitigate {
-                id,
-                base,
-                measures,
-                mode,
-                rank_by,
-            }) => {
+            Ok(Request::Mitigate { id, base, measures, mode, rank_by }) => {
                 let Ok(mut chain) = chain.try_borrow_mut() else {
-                    post(&Reply::BadRequest {
-                        message: "the worker is busy".into(),
-                    });
+                    post(&Reply::BadRequest { message: "the worker is busy".into() });
                     return;
                 };
                 match crate::study::mitigate::run(&mut chain, &base, &measures, mode, &rank_by) {
-                    Ok(output) => post(&Reply::Mitigation {
-                        id,
-                        output: Box::new(output),
-                    }),
+                    Ok(output) => post(&Reply::Mitigation { id, output: Box::new(output) }),
                     Err(error) => post(&Reply::Failed { id, error }),
                 }
             }
@@ -333,9 +236,7 @@ pub fn run() {
                 // handler raises the worker's `error` event in the app, which restarts the worker.
                 wasm_bindgen::throw_str("crossvib worker: crash requested by the test hook");
             }
-            Err(e) => post(&Reply::BadRequest {
-                message: format!("cannot read the request: {e}"),
-            }),
+            Err(e) => post(&Reply::BadRequest { message: format!("cannot read the request: {e}") }),
         }
     });
     scope.set_onmessage(Some(handler.as_ref().unchecked_ref()));

@@ -18,9 +18,7 @@ pub const MAX_WORKERS: usize = 4;
 
 /// The workers to use by default: one per logical core, 1 to [`MAX_WORKERS`].
 pub fn default_workers() -> usize {
-    let n = web_sys::window()
-        .map(|w| w.navigator().hardware_concurrency())
-        .unwrap_or(1.0);
+    let n = web_sys::window().map(|w| w.navigator().hardware_concurrency()).unwrap_or(1.0);
     (n as usize).clamp(1, MAX_WORKERS)
 }
 
@@ -33,14 +31,7 @@ type Run = (usize, usize, Vec<(String, Drawn)>);
 /// What the pool reports.
 pub enum PoolEvent {
     /// A run of part `part` of job `id` came back (or failed: `sample.error`) from `worker`.
-    Sample {
-        id: u64,
-        part: usize,
-        worker: usize,
-        sample: Sample,
-        cached: Vec<String>,
-        ms: f64,
-    },
+    Sample { id: u64, part: usize, worker: usize, sample: Sample, cached: Vec<String>, ms: f64 },
 }
 
 struct Slot {
@@ -68,23 +59,14 @@ pub struct Pool(Rc<RefCell<Inner>>);
 
 impl Pool {
     pub fn new(on_event: impl Fn(PoolEvent) + 'static) -> Self {
-        Pool(Rc::new(RefCell::new(Inner {
-            slots: vec![],
-            job: None,
-            on_event: Rc::new(on_event),
-        })))
+        Pool(Rc::new(RefCell::new(Inner { slots: vec![], job: None, on_event: Rc::new(on_event) })))
     }
 
     /// Starts job `id`: each run of `runs` is `bases[part]` with its drawn values; on `workers`
     /// workers (started as needed, kept afterwards with their caches). Replaces a running job.
     pub fn start(&self, id: u64, bases: Vec<Scenario>, runs: Vec<Run>, workers: usize) {
         self.ensure(workers);
-        self.0.borrow_mut().job = Some(Job {
-            id,
-            bases,
-            pending: runs.into(),
-            workers: workers.clamp(1, MAX_WORKERS),
-        });
+        self.0.borrow_mut().job = Some(Job { id, bases, pending: runs.into(), workers: workers.clamp(1, MAX_WORKERS) });
         self.dispatch();
     }
 
@@ -100,11 +82,7 @@ impl Pool {
                 sends.push(slot.client.clone());
             }
         }
-        let request = Request::UncertaintyRuns {
-            id: WARM_ID,
-            base: Box::new(base.clone()),
-            runs: vec![(0, vec![])],
-        };
+        let request = Request::UncertaintyRuns { id: WARM_ID, base: Box::new(base.clone()), runs: vec![(0, vec![])] };
         for client in sends {
             client.request(WARM_ID, &request);
         }
@@ -148,11 +126,7 @@ impl Pool {
                     }
                 }
                 slot.busy = Some((job.id, runs.iter().map(|r| (part, r.0)).collect()));
-                let request = Request::UncertaintyRuns {
-                    id: job.id,
-                    base: Box::new(job.bases[part].clone()),
-                    runs,
-                };
+                let request = Request::UncertaintyRuns { id: job.id, base: Box::new(job.bases[part].clone()), runs };
                 sends.push((slot.client.clone(), job.id, request));
             }
         }
@@ -164,17 +138,10 @@ impl Pool {
     fn on_worker(&self, k: usize, ev: Event) {
         let emit = self.0.borrow().on_event.clone();
         match ev {
-            Event::Reply(Reply::UncertaintySample {
-                id,
-                sample,
-                cached,
-                ms,
-            }) => {
+            Event::Reply(Reply::UncertaintySample { id, sample, cached, ms }) => {
                 let part = {
                     let mut inner = self.0.borrow_mut();
-                    let Some(slot) = inner.slots.get_mut(k) else {
-                        return;
-                    };
+                    let Some(slot) = inner.slots.get_mut(k) else { return };
                     match &mut slot.busy {
                         Some((job, runs)) if *job == id => {
                             let pos = runs.iter().position(|r| r.1 == sample.index);
@@ -184,14 +151,7 @@ impl Pool {
                     }
                 };
                 if let Some(part) = part {
-                    emit(PoolEvent::Sample {
-                        id,
-                        part,
-                        worker: k,
-                        sample: *sample,
-                        cached,
-                        ms,
-                    });
+                    emit(PoolEvent::Sample { id, part, worker: k, sample: *sample, cached, ms });
                 }
             }
             Event::Reply(Reply::UncertaintyRunsDone { .. }) => {
@@ -212,28 +172,12 @@ impl Pool {
 
     /// The runs worker `k` still owed, reported as failed with `why`; the worker is free again.
     fn fail_busy(&self, k: usize, why: &str) {
-        let owed = self
-            .0
-            .borrow_mut()
-            .slots
-            .get_mut(k)
-            .and_then(|s| s.busy.take());
+        let owed = self.0.borrow_mut().slots.get_mut(k).and_then(|s| s.busy.take());
         let emit = self.0.borrow().on_event.clone();
         if let Some((id, runs)) = owed {
             for (part, index) in runs {
-                let sample = Sample {
-                    index,
-                    error: Some(format!("run {index}: {why}")),
-                    ..Sample::default()
-                };
-                emit(PoolEvent::Sample {
-                    id,
-                    part,
-                    worker: k,
-                    sample,
-                    cached: vec![],
-                    ms: 0.0,
-                });
+                let sample = Sample { index, error: Some(format!("run {index}: {why}")), ..Sample::default() };
+                emit(PoolEvent::Sample { id, part, worker: k, sample, cached: vec![], ms: 0.0 });
             }
         }
     }

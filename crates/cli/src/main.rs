@@ -27,9 +27,7 @@ mod map;
 /// crossvib — ground-borne vibration from trains passing railway crossings
 #[derive(Parser)]
 #[command(name = "crossvib", version, arg_required_else_help = true)]
-#[command(
-    after_help = "Scenario files may give only the fields they change; `crossvib help COMMAND` says more."
-)]
+#[command(after_help = "Scenario files may give only the fields they change; `crossvib help COMMAND` says more.")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -318,9 +316,7 @@ fn argument_error(e: clap::Error) -> ExitCode {
     let option = context(ContextKind::InvalidArg).and_then(|a| a.split(' ').next());
     let reason = match e.kind() {
         ErrorKind::ValueValidation => std::error::Error::source(&e).map(ToString::to_string),
-        ErrorKind::InvalidValue if context(ContextKind::InvalidValue) == Some("") => {
-            Some("needs a value".into())
-        }
+        ErrorKind::InvalidValue if context(ContextKind::InvalidValue) == Some("") => Some("needs a value".into()),
         _ => None,
     };
     if let (Some(option), Some(reason)) = (option, reason) {
@@ -337,21 +333,14 @@ fn run(command: Command) -> Outcome {
         Command::Presets => Ok(presets::all()
             .iter()
             .map(|p| format!("{}\n", p.id))
-            .chain(
-                crossvib::building::presets::BUILDING_PRESETS
-                    .iter()
-                    .map(|p| format!("building:{}  {}\n", p.key, p.description)),
-            )
+            .chain(crossvib::building::presets::BUILDING_PRESETS.iter().map(|p| format!("building:{}  {}\n", p.key, p.description)))
             .collect()),
         Command::Preset { id } => match presets::find(&id) {
             Some(p) => json_line(&p.scenario()),
             None => Err(invalid(presets::unknown(&id))),
         },
         Command::Validate { file } => load(&file).map(|_| String::new()),
-        Command::Run { file, output } => write_or_print(
-            output.as_deref(),
-            serde_json::to_string(&run_file(file.as_deref())?)? + "\n",
-        ),
+        Command::Run { file, output } => write_or_print(output.as_deref(), serde_json::to_string(&run_file(file.as_deref())?)? + "\n"),
         Command::Assess(a) => assess(a),
         Command::Sweep(s) => sweep(s),
         Command::Mitigate(m) => mitigate::mitigate(m),
@@ -361,12 +350,8 @@ fn run(command: Command) -> Outcome {
         Command::Timehistory { file, csv } => timehistory(file.as_deref(), csv),
         Command::Report { output, threads } => report(&output, threads),
         Command::Cost { file } => cost(&file),
-        Command::Share { file } => share::encode(&load(&file)?)
-            .map(|link| format!("{link}\n"))
-            .map_err(|e| invalid(format!("share: {e}"))),
-        Command::Unshare { fragment } => {
-            json_line(&share::decode(&fragment).map_err(|e| invalid(format!("fragment: {e}")))?)
-        }
+        Command::Share { file } => share::encode(&load(&file)?).map(|link| format!("{link}\n")).map_err(|e| invalid(format!("share: {e}"))),
+        Command::Unshare { fragment } => json_line(&share::decode(&fragment).map_err(|e| invalid(format!("fragment: {e}")))?),
         Command::Greens(g) => greens(g),
         Command::Uncertainty(u) => uncertainty::uncertainty(u),
         Command::Merge(m) => uncertainty::merge(m),
@@ -381,9 +366,7 @@ fn json_line<T: serde::Serialize>(value: &T) -> Outcome {
 /// `text` into the file `out`, or to stdout without one.
 fn write_or_print(out: Option<&str>, text: String) -> Outcome {
     match out {
-        Some(path) => std::fs::write(path, text)
-            .map(|()| String::new())
-            .map_err(|e| invalid(format!("{path}: cannot write: {e}"))),
+        Some(path) => std::fs::write(path, text).map(|()| String::new()).map_err(|e| invalid(format!("{path}: cannot write: {e}"))),
         None => Ok(text),
     }
 }
@@ -401,9 +384,7 @@ fn read_text(file: &str) -> Result<String, Failure> {
 
 /// Reads a scenario file (`-` = stdin) and validates it.
 fn load(file: &str) -> Result<Scenario, Failure> {
-    with_building(
-        Scenario::parse_valid(&read_text(file)?).map_err(|e| Failure::Invalid(field_lines(&e)))?,
-    )
+    with_building(Scenario::parse_valid(&read_text(file)?).map_err(|e| Failure::Invalid(field_lines(&e)))?)
 }
 
 /// The scenario of a file, or the reference case without one.
@@ -417,37 +398,18 @@ fn with_building(s: Scenario) -> Result<Scenario, Failure> {
     let mut s = roughness::apply(s).map_err(invalid)?;
     let Some(Some(arg)) = BUILDING.get() else {
         let errors = s.validate();
-        return if errors.is_empty() {
-            Ok(s)
-        } else {
-            Err(Failure::Invalid(field_lines(&errors)))
-        };
+        return if errors.is_empty() { Ok(s) } else { Err(Failure::Invalid(field_lines(&errors))) };
     };
-    let building = match crossvib::building::presets::building_preset(
-        arg.strip_prefix("building:").unwrap_or(arg),
-    ) {
+    let building = match crossvib::building::presets::building_preset(arg.strip_prefix("building:").unwrap_or(arg)) {
         Some(b) => b,
-        None if std::path::Path::new(arg).is_file() => serde_json::from_str(&read_text(arg)?)
-            .map_err(|e| {
-                invalid(format!(
-                    "--building {arg}: {}",
-                    crossvib::error::without_position(&e.to_string())
-                ))
-            })?,
+        None if std::path::Path::new(arg).is_file() => serde_json::from_str(&read_text(arg)?).map_err(|e| invalid(format!("--building {arg}: {}", crossvib::error::without_position(&e.to_string()))))?,
         None => {
-            return Err(invalid(format!(
-                "--building: \"{arg}\" is neither a building preset ({}) nor a file",
-                crossvib::building::presets::building_preset_keys().join(", ")
-            )));
+            return Err(invalid(format!("--building: \"{arg}\" is neither a building preset ({}) nor a file", crossvib::building::presets::building_preset_keys().join(", "))));
         }
     };
     s.receiver.building = Some(building);
     let errors = s.validate();
-    if errors.is_empty() {
-        Ok(s)
-    } else {
-        Err(Failure::Invalid(field_lines(&errors)))
-    }
+    if errors.is_empty() { Ok(s) } else { Err(Failure::Invalid(field_lines(&errors))) }
 }
 
 /// The whole chain on a scenario file (`None`: the reference case).
@@ -457,11 +419,7 @@ fn run_file(file: Option<&str>) -> Result<Results, Failure> {
 
 /// A finite number.
 fn finite(text: &str) -> Result<f64, String> {
-    text.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| format!("`{text}` is not a number"))
+    text.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("`{text}` is not a number"))
 }
 
 /// The most threads `--threads` accepts.
@@ -469,10 +427,7 @@ const MAX_THREADS: usize = 256;
 
 /// `--threads N`, from 1 to [`MAX_THREADS`].
 fn threads(text: &str) -> Result<usize, String> {
-    text.parse::<usize>()
-        .ok()
-        .filter(|n| (1..=MAX_THREADS).contains(n))
-        .ok_or_else(|| format!("`{text}` is not a whole number from 1 to {MAX_THREADS}"))
+    text.parse::<usize>().ok().filter(|n| (1..=MAX_THREADS).contains(n)).ok_or_else(|| format!("`{text}` is not a whole number from 1 to {MAX_THREADS}"))
 }
 
 /// `FROM:TO:N`: N evenly spaced values (N in `counts`); where `log` is allowed, `FROM:TO:Nlog` is
@@ -481,9 +436,7 @@ fn spaced(text: &str, counts: RangeInclusive<usize>, log: bool) -> Result<Vec<f6
     use crossvib::ground::map::{linear, logarithmic};
     let bad = |why: &str| format!("`{text}` {why}");
     let parts: Vec<&str> = text.split(':').map(str::trim).collect();
-    let [a, b, n] = parts[..] else {
-        return Err(bad("is not FROM:TO:N"));
-    };
+    let [a, b, n] = parts[..] else { return Err(bad("is not FROM:TO:N")) };
     let (n, log) = match n.strip_suffix("log") {
         Some(n) if log => (n, true),
         _ => (n, false),
@@ -492,11 +445,7 @@ fn spaced(text: &str, counts: RangeInclusive<usize>, log: bool) -> Result<Vec<f6
         return Err(bad("is not FROM:TO:N with numbers"));
     };
     if !(a.is_finite() && b.is_finite() && counts.contains(&n)) {
-        return Err(bad(&format!(
-            "needs finite ends and {} to {} points",
-            counts.start(),
-            counts.end()
-        )));
+        return Err(bad(&format!("needs finite ends and {} to {} points", counts.start(), counts.end())));
     }
     match log {
         true if !(a > 0.0 && b > 0.0) => Err(bad("needs positive ends for log spacing")),
@@ -529,8 +478,7 @@ fn cost(file: &str) -> Outcome {
 
 fn greens(g: Greens) -> Outcome {
     let scenario = load_or_default(g.file.as_deref())?;
-    let probe = crossvib::ground::probes::greens_probe(&scenario, g.f, &g.k, &g.r)
-        .map_err(|e| invalid(format!("greens: {e}")))?;
+    let probe = crossvib::ground::probes::greens_probe(&scenario, g.f, &g.k, &g.r).map_err(|e| invalid(format!("greens: {e}")))?;
     json_line(&probe)
 }
 
@@ -538,16 +486,11 @@ fn greens(g: Greens) -> Outcome {
 /// contact, so only then does the contact search run.
 fn receptance(s: &Scenario) -> Outcome {
     let geometry = match s.contact.law {
-        crossvib::scenario::HertzLaw::LocalRadii => {
-            Some(geometry::stage(s).map_err(|e| Failure::Internal(e.to_string()))?)
-        }
+        crossvib::scenario::HertzLaw::LocalRadii => Some(geometry::stage(s).map_err(|e| Failure::Internal(e.to_string()))?),
         _ => None,
     };
     let (c_h, _) = crossvib::dynamics::plain_hertz_constant(s, geometry.as_ref());
-    json_line(
-        &crossvib::chain::stage2_receptances(s, c_h)
-            .map_err(|e| Failure::Internal(e.to_string()))?,
-    )
+    json_line(&crossvib::chain::stage2_receptances(s, c_h).map_err(|e| Failure::Internal(e.to_string()))?)
 }
 
 /// `crossvib assess`: the assessment of a scenario (after running the chain) or of a Results file.
@@ -559,16 +502,10 @@ fn assess(a: Assess) -> Outcome {
     };
     // A Results file carries its own scenario and time history; anything else is a scenario.
     let results = match text.as_deref() {
-        Some(t) if is_results(t) => serde_json::from_str::<Results>(t).map_err(|e| {
-            invalid(format!(
-                "{}: not a readable Results file: {e}",
-                a.file.as_deref().unwrap_or("-")
-            ))
-        })?,
+        Some(t) if is_results(t) => serde_json::from_str::<Results>(t)
+            .map_err(|e| invalid(format!("{}: not a readable Results file: {e}", a.file.as_deref().unwrap_or("-"))))?,
         Some(t) => {
-            let scenario = with_building(
-                Scenario::parse_valid(t).map_err(|e| Failure::Invalid(field_lines(&e)))?,
-            )?;
+            let scenario = with_building(Scenario::parse_valid(t).map_err(|e| Failure::Invalid(field_lines(&e)))?)?;
             Chain::default().run(&scenario, &mut |_| {})?
         }
         None => Chain::default().run(&load_or_default(None)?, &mut |_| {})?,
@@ -577,30 +514,16 @@ fn assess(a: Assess) -> Outcome {
     // file's are (its time history is bounded by `assess` itself, as `ground.time_history: reason`).
     let fields = results.scenario.field_errors();
     if !fields.is_empty() {
-        return Err(Failure::Invalid(
-            fields.iter().map(|e| format!("scenario.{e}")).collect(),
-        ));
+        return Err(Failure::Invalid(fields.iter().map(|e| format!("scenario.{e}")).collect()));
     }
-    let Some(history) = results
-        .ground
-        .as_ref()
-        .and_then(|g| g.time_history.as_ref())
-    else {
-        return Err(invalid(
-            "ground.time_history: is null: no receiver time history to assess",
-        ));
+    let Some(history) = results.ground.as_ref().and_then(|g| g.time_history.as_ref()) else {
+        return Err(invalid("ground.time_history: is null: no receiver time history to assess"));
     };
-    let assessment = crossvib::assessment::assess(history, &results.scenario.assessment)
-        .map_err(|e| invalid(format!("ground.time_history: {e}")))?;
+    let assessment = crossvib::assessment::assess(history, &results.scenario.assessment).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
     // With a building the verdicts are the floor's (indoors), the free field's beside them.
-    let indoors = match results
-        .building
-        .as_ref()
-        .and_then(|b| b.floor_time_history.as_ref())
-    {
+    let indoors = match results.building.as_ref().and_then(|b| b.floor_time_history.as_ref()) {
         Some(h) => {
-            let mut i = crossvib::assessment::assess(h, &results.scenario.assessment)
-                .map_err(|e| invalid(format!("building.floor_time_history: {e}")))?;
+            let mut i = crossvib::assessment::assess(h, &results.scenario.assessment).map_err(|e| invalid(format!("building.floor_time_history: {e}")))?;
             crossvib::chain::mark_indoors(&mut i, &results.assessment_at);
             Some(i)
         }
@@ -609,20 +532,12 @@ fn assess(a: Assess) -> Outcome {
     match (a.json, a.csv, indoors) {
         (true, _, i) => json_line(&i.unwrap_or(assessment)),
         (_, true, i) => Ok(assessment_csv(&i.unwrap_or(assessment))),
-        (_, _, None) => Ok(format!(
-            "assessment at: free field\n\n{}{}",
-            assessment_text(&assessment),
-            plain_line_text(&results, history, &assessment)?
-        )),
+        (_, _, None) => Ok(format!("assessment at: free field\n\n{}{}", assessment_text(&assessment), plain_line_text(&results, history, &assessment)?)),
         (_, _, Some(i)) => Ok(format!(
             "assessment at: {}\n\n{}\n{}\nassessment at: free field (for comparison)\n\n{}{}",
             results.assessment_at,
             assessment_text(&i),
-            results
-                .building
-                .as_ref()
-                .map(building_text)
-                .unwrap_or_default(),
+            results.building.as_ref().map(building_text).unwrap_or_default(),
             assessment_text(&assessment),
             plain_line_text(&results, history, &assessment)?
         )),
@@ -632,33 +547,16 @@ fn assess(a: Assess) -> Outcome {
 /// The plain line beside the crossing (with `excitation.roughness`), as aligned text: each metric
 /// on the crossing alone, the plain line alone and both (the free field's record; the assessment
 /// above is of both), FTA's special-trackwork adjustment beside the excess, then the bands.
-fn plain_line_text(
-    results: &Results,
-    history: &crossvib::ground::TimeHistory,
-    both: &crossvib::assessment::Assessment,
-) -> Result<String, Failure> {
-    let Some(p) = results.plain_line.as_ref() else {
-        return Ok(String::new());
-    };
+fn plain_line_text(results: &Results, history: &crossvib::ground::TimeHistory, both: &crossvib::assessment::Assessment) -> Result<String, Failure> {
+    let Some(p) = results.plain_line.as_ref() else { return Ok(String::new()) };
     let mut out = String::from("\nplain line (excitation.roughness): the assessment is of the whole excitation, crossing and plain line\n");
-    let rows =
-        |out: &mut String, at: &str, table: &[crossvib::ground::plain_line::MetricExcess]| {
-            out.push_str(&format!(
-                "{:<30} {:>14} {:>12} {:>12} {:>10}  unit\n",
-                format!("metric ({at})"),
-                "crossing alone",
-                "plain line",
-                "both",
-                "excess dB"
-            ));
-            for m in table {
-                let excess = m.excess_db.map_or("-".to_string(), |e| format!("{e:+.1}"));
-                out.push_str(&format!(
-                    "{:<30} {:>14.5} {:>12.5} {:>12.5} {:>10}  {}\n",
-                    m.key, m.crossing_only, m.plain_line, m.both, excess, m.unit
-                ));
-            }
-        };
+    let rows = |out: &mut String, at: &str, table: &[crossvib::ground::plain_line::MetricExcess]| {
+        out.push_str(&format!("{:<30} {:>14} {:>12} {:>12} {:>10}  unit\n", format!("metric ({at})"), "crossing alone", "plain line", "both", "excess dB"));
+        for m in table {
+            let excess = m.excess_db.map_or("-".to_string(), |e| format!("{e:+.1}"));
+            out.push_str(&format!("{:<30} {:>14.5} {:>12.5} {:>12.5} {:>10}  {}\n", m.key, m.crossing_only, m.plain_line, m.both, excess, m.unit));
+        }
+    };
     // With a building the chain's table is the floor's (`plain_line.metrics`), shown first.
     if results.building.is_some() && !p.metrics_free_field.is_empty() {
         out.push_str(&format!("at: {}\n", results.assessment_at));
@@ -666,45 +564,23 @@ fn plain_line_text(
         out.push('\n');
     }
     if !history.plain_line_m_per_s.is_empty() {
-        let table = crossvib::assessment::plain_line::excess_table(
-            history,
-            both,
-            &results.scenario.assessment,
-            &Default::default(),
-        )
-        .map_err(|e| invalid(format!("ground.time_history: {e}")))?;
+        let table = crossvib::assessment::plain_line::excess_table(history, both, &results.scenario.assessment, &Default::default()).map_err(|e| invalid(format!("ground.time_history: {e}")))?;
         rows(&mut out, "free field", &table);
     }
     out.push_str(&format!("FTA 2018 Table 6-11 special-trackwork adjustment at the receiver: +{} dB (beside the excess above)\n", p.fta_special_trackwork_db));
     out.push_str("band Hz   plain line  crossing alone        both  crossing excess dB\n");
     for (i, f) in p.band_hz.iter().enumerate() {
-        out.push_str(&format!(
-            "{:>7}  {:>10.1}  {:>14.1}  {:>10.1}  {:>15.1}\n",
-            crossvib::signal::Band::containing(*f).label(),
-            p.plain_line_db[i],
-            p.crossing_only_db[i],
-            p.total_db[i],
-            p.crossing_excess_db[i]
-        ));
+        out.push_str(&format!("{:>7}  {:>10.1}  {:>14.1}  {:>10.1}  {:>15.1}\n", crossvib::signal::Band::containing(*f).label(), p.plain_line_db[i], p.crossing_only_db[i], p.total_db[i], p.crossing_excess_db[i]));
     }
     Ok(out)
 }
 
 /// The building's path per band and its ground-borne noise, as aligned text.
 fn building_text(b: &crossvib::building::BuildingOutput) -> String {
-    let Some(c) = b.worst() else {
-        return String::new();
-    };
+    let Some(c) = b.worst() else { return String::new() };
     let mut out = format!("building: {} (f_e = {} Hz of {} case(s))\nband Hz   free field  foundation       floor   room dB re 20 µPa\n", b.method_source, c.floor_natural_frequency_hz, b.cases.len());
     for (i, f) in b.band_hz.iter().enumerate() {
-        out.push_str(&format!(
-            "{:>7}  {:>10.1}  {:>10.1}  {:>10.1}  {:>10.1}\n",
-            crossvib::signal::Band::containing(*f).label(),
-            b.free_field_db[i],
-            c.foundation_db[i],
-            c.floor_db[i],
-            c.room_db[i]
-        ));
+        out.push_str(&format!("{:>7}  {:>10.1}  {:>10.1}  {:>10.1}  {:>10.1}\n", crossvib::signal::Band::containing(*f).label(), b.free_field_db[i], c.foundation_db[i], c.floor_db[i], c.room_db[i]));
     }
     let n = &b.ground_borne_noise;
     let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.1}"));
@@ -727,10 +603,7 @@ fn margin_text(c: &crossvib::assessment::Criterion) -> String {
 fn assessment_text(a: &crossvib::assessment::Assessment) -> String {
     let mut out = String::from("metric                                                         value  unit            standard\n");
     for m in &a.metrics {
-        out.push_str(&format!(
-            "{:<58} {:>12.5}  {:<15} {}\n",
-            m.key, m.value, m.unit, m.standard
-        ));
+        out.push_str(&format!("{:<58} {:>12.5}  {:<15} {}\n", m.key, m.value, m.unit, m.standard));
     }
     out.push_str(&format!("\ndominant band {:.1} Hz (FTA noise adjustment); PPV frequency {:.1} Hz (damage guide values); FTA events: {}\n\n", a.dominant_frequency_hz, a.ppv_frequency_hz, a.fta_events));
     out.push_str("standard              check                                           value       limit  unit            margin        verdict\n");
@@ -744,24 +617,13 @@ fn assessment_text(a: &crossvib::assessment::Assessment) -> String {
             c.unit,
             margin_text(c),
             c.verdict,
-            if c.source_confirmed {
-                ""
-            } else {
-                " [limit not confirmed against the document]"
-            }
+            if c.source_confirmed { "" } else { " [limit not confirmed against the document]" }
         ));
     }
     out.push_str("\nsources:\n");
     for c in &a.criteria {
-        let confirmed = if c.source_confirmed {
-            "confirmed against a located copy"
-        } else {
-            "not confirmed"
-        };
-        out.push_str(&format!(
-            "  {} — {}: {} ({confirmed})\n",
-            c.standard, c.check, c.source
-        ));
+        let confirmed = if c.source_confirmed { "confirmed against a located copy" } else { "not confirmed" };
+        out.push_str(&format!("  {} — {}: {} ({confirmed})\n", c.standard, c.check, c.source));
     }
     for n in &a.notes {
         out.push_str(&format!("note: {n}\n"));
@@ -771,20 +633,7 @@ fn assessment_text(a: &crossvib::assessment::Assessment) -> String {
 
 /// One row per criterion.
 fn assessment_csv(a: &crossvib::assessment::Assessment) -> String {
-    let mut table = CsvTable::new([
-        "standard",
-        "check",
-        "metric",
-        "value",
-        "limit",
-        "unit",
-        "met",
-        "verdict",
-        "margin",
-        "margin unit",
-        "source",
-        "source confirmed",
-    ]);
+    let mut table = CsvTable::new(["standard", "check", "metric", "value", "limit", "unit", "met", "verdict", "margin", "margin unit", "source", "source confirmed"]);
     for c in &a.criteria {
         table.row([
             c.standard.clone(),
@@ -812,27 +661,17 @@ struct SweepValues {
 }
 
 fn sweep_values(text: &str) -> Result<SweepValues, String> {
-    let (path, values) = text
-        .split_once('=')
-        .ok_or("expected PATH=V1,V2,.. (e.g. speed=22.2,44.4)")?;
+    let (path, values) = text.split_once('=').ok_or("expected PATH=V1,V2,.. (e.g. speed=22.2,44.4)")?;
     let values: Vec<String> = if values.split(':').count() == 3 {
         let spaced = spaced(values, 2..=1000, false).map_err(|e| format!("{path}: {e}"))?;
         spaced.iter().map(|v| format!("{v:?}")).collect()
     } else {
-        values
-            .split(',')
-            .map(str::trim)
-            .filter(|v| !v.is_empty())
-            .map(String::from)
-            .collect()
+        values.split(',').map(str::trim).filter(|v| !v.is_empty()).map(String::from).collect()
     };
     if values.is_empty() {
         return Err(format!("{path}: no values"));
     }
-    Ok(SweepValues {
-        path: path.to_string(),
-        values,
-    })
+    Ok(SweepValues { path: path.to_string(), values })
 }
 
 fn sweep(s: Sweep) -> Outcome {
@@ -848,21 +687,12 @@ fn batch(b: Batch) -> Outcome {
     let mut problems = Vec::new();
     for a in b.scenarios {
         let loaded = match a.strip_prefix("preset:") {
-            Some(id) => presets::find(id)
-                .map(|p| p.scenario())
-                .ok_or_else(|| invalid(format!("{a}: unknown preset id")))
-                .and_then(with_building),
+            Some(id) => presets::find(id).map(|p| p.scenario()).ok_or_else(|| invalid(format!("{a}: unknown preset id"))).and_then(with_building),
             None => load(&a),
         };
         match loaded {
             Ok(s) => runs.push((a, s)),
-            Err(Failure::Invalid(lines)) => problems.extend(lines.into_iter().map(|l| {
-                if l.starts_with(&a) {
-                    l
-                } else {
-                    format!("{a}: {l}")
-                }
-            })),
+            Err(Failure::Invalid(lines)) => problems.extend(lines.into_iter().map(|l| if l.starts_with(&a) { l } else { format!("{a}: {l}") })),
             Err(other) => return Err(other),
         }
     }
@@ -883,27 +713,13 @@ fn run_table(runs: Vec<(String, Scenario)>, dir: Option<&str>) -> Outcome {
     for (n, (label, s)) in runs.into_iter().enumerate() {
         let r = match chain.run(&s, &mut |_| {}) {
             Ok(r) => r,
-            Err(ChainError::Invalid(e)) => {
-                return Err(Failure::Invalid(
-                    e.iter().map(|e| format!("{label}: {e}")).collect(),
-                ))
-            }
+            Err(ChainError::Invalid(e)) => return Err(Failure::Invalid(e.iter().map(|e| format!("{label}: {e}")).collect())),
             Err(e) => return Err(Failure::Internal(format!("{label}: {e}"))),
         };
         if let Some(d) = dir {
-            let name: String = label
-                .chars()
-                .map(|c| {
-                    if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
-                        c
-                    } else {
-                        '_'
-                    }
-                })
-                .collect();
+            let name: String = label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' }).collect();
             let path = Path::new(d).join(format!("{:03}-{name}.json", n + 1));
-            std::fs::write(&path, serde_json::to_string(&r)? + "\n")
-                .map_err(|e| invalid(format!("{}: cannot write: {e}", path.display())))?;
+            std::fs::write(&path, serde_json::to_string(&r)? + "\n").map_err(|e| invalid(format!("{}: cannot write: {e}", path.display())))?;
         }
         done.push((label, r));
     }
@@ -914,43 +730,16 @@ fn run_table(runs: Vec<(String, Scenario)>, dir: Option<&str>) -> Outcome {
 /// bands; empty where a run has no such band).
 fn key_number_table(rows: &[(String, Results)]) -> String {
     use crossvib::plots::{band_number, nominal_band_label};
-    let mut bands: Vec<i32> = rows
-        .iter()
-        .filter_map(|(_, r)| r.ground.as_ref())
-        .flat_map(|g| g.band_hz.iter().filter_map(|&f| band_number(f)))
-        .collect();
+    let mut bands: Vec<i32> = rows.iter().filter_map(|(_, r)| r.ground.as_ref()).flat_map(|g| g.band_hz.iter().filter_map(|&f| band_number(f))).collect();
     bands.sort_unstable();
     bands.dedup();
-    let num = |v: Option<f64>, scale: f64, digits: usize| {
-        v.map(|v| fixed(v * scale, digits)).unwrap_or_default()
-    };
+    let num = |v: Option<f64>, scale: f64, digits: usize| v.map(|v| fixed(v * scale, digits)).unwrap_or_default();
     let header = [
-        "run",
-        "speed [km/h]",
-        "dip depth [mm]",
-        "peak force [kN]",
-        "peak / static",
-        "loss of contact [ms]",
-        "overall level [dB]",
-        "highest band [Hz]",
-        "highest band level [dB]",
-        "level reference [m/s]",
-        "cached",
-        "time [ms]",
-        "FTA L_V max [VdB]",
-        "MTVV Wm [m/s^2]",
-        "VDV day [m/s^1.75]",
-        "KB_Fmax [mm/s]",
-        "plain line L_V [VdB]",
-        "crossing excess L_V [dB]",
+        "run", "speed [km/h]", "dip depth [mm]", "peak force [kN]", "peak / static", "loss of contact [ms]", "overall level [dB]",
+        "highest band [Hz]", "highest band level [dB]", "level reference [m/s]", "cached", "time [ms]", "FTA L_V max [VdB]",
+        "MTVV Wm [m/s^2]", "VDV day [m/s^1.75]", "KB_Fmax [mm/s]", "plain line L_V [VdB]", "crossing excess L_V [dB]",
     ];
-    let mut table = CsvTable::new(
-        header.map(String::from).into_iter().chain(
-            bands
-                .iter()
-                .map(|b| format!("L_v {} Hz [dB]", nominal_band_label(*b))),
-        ),
-    );
+    let mut table = CsvTable::new(header.map(String::from).into_iter().chain(bands.iter().map(|b| format!("L_v {} Hz [dB]", nominal_band_label(*b)))));
     for (label, r) in rows {
         let k = r.key_numbers();
         let g = r.ground.as_ref();
@@ -962,13 +751,9 @@ fn key_number_table(rows: &[(String, Results)]) -> String {
             num(k.peak_to_static, 1.0, 3),
             num(Some(k.loss_of_contact_s), 1e3, 2),
             num(k.overall_level_db, 1.0, 2),
-            k.highest_band
-                .and_then(|(f, _)| band_number(f))
-                .map(nominal_band_label)
-                .unwrap_or_default(),
+            k.highest_band.and_then(|(f, _)| band_number(f)).map(nominal_band_label).unwrap_or_default(),
             num(k.highest_band.map(|b| b.1), 1.0, 2),
-            g.map(|g| format!("{:e}", g.reference_m_per_s))
-                .unwrap_or_default(),
+            g.map(|g| format!("{:e}", g.reference_m_per_s)).unwrap_or_default(),
             r.cached.join(";"),
             num(r.timing_ms.get("total").copied(), 1.0, 1),
             num(k.fta_lv_max_vdb, 1.0, 2),
@@ -978,31 +763,15 @@ fn key_number_table(rows: &[(String, Results)]) -> String {
             num(k.plain_line_lv_vdb, 1.0, 2),
             num(k.crossing_excess_lv_db, 1.0, 2),
         ];
-        let levels = bands.iter().map(|b| {
-            num(
-                g.and_then(|g| {
-                    g.band_hz
-                        .iter()
-                        .zip(&g.total_db)
-                        .find(|(f, _)| band_number(**f) == Some(*b))
-                        .map(|(_, l)| *l)
-                }),
-                1.0,
-                2,
-            )
-        });
+        let levels = bands.iter().map(|b| num(g.and_then(|g| g.band_hz.iter().zip(&g.total_db).find(|(f, _)| band_number(**f) == Some(*b)).map(|(_, l)| *l)), 1.0, 2));
         table.row(cells.into_iter().chain(levels));
     }
     table.finish()
 }
 
 /// A file named by an option (`--slices`, `--wheel-prw`), parsed by `parse`; its notes go to stderr.
-fn import<T, E: std::fmt::Display>(
-    path: &str,
-    parse: impl FnOnce(&str) -> Result<slices::Imported<T>, E>,
-) -> Result<T, Failure> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| invalid(format!("{path}: cannot read: {e}")))?;
+fn import<T, E: std::fmt::Display>(path: &str, parse: impl FnOnce(&str) -> Result<slices::Imported<T>, E>) -> Result<T, Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| invalid(format!("{path}: cannot read: {e}")))?;
     let imported = parse(&text).map_err(|e| invalid(format!("{path}: {e}")))?;
     imported.notes.iter().for_each(|n| eprintln!("note: {n}"));
     Ok(imported.value)
@@ -1011,15 +780,9 @@ fn import<T, E: std::fmt::Display>(
 fn trajectory(t: Trajectory) -> Outcome {
     let mut scenario = load_or_default(t.file.as_deref())?;
     if let Some(path) = &t.slices {
-        let dir = Path::new(path)
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_default();
-        let mut read_beside =
-            |name: &str| std::fs::read_to_string(dir.join(name)).map_err(|e| e.to_string());
-        let crossing = import(path, |text| {
-            slices::parse_slcs(text, slices::SliceUnits::Auto, &mut read_beside)
-        })?;
+        let dir = Path::new(path).parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut read_beside = |name: &str| std::fs::read_to_string(dir.join(name)).map_err(|e| e.to_string());
+        let crossing = import(path, |text| slices::parse_slcs(text, slices::SliceUnits::Auto, &mut read_beside))?;
         scenario.crossing.geometry = CrossingGeometry::Slices(crossing);
     }
     if let Some(path) = &t.wheel_prw {
@@ -1040,32 +803,14 @@ fn trajectory(t: Trajectory) -> Outcome {
 
 /// The geometry as a table in mm: x, trajectory, then gap and contact y per contact.
 fn trajectory_csv(g: &GeometryOutput) -> String {
-    let columns = |name: &String| {
-        ["gap", "contact_y", "rail_radius", "wheel_radius"].map(|q| format!("{name}_{q}_mm"))
-    };
-    let mut table = CsvTable::new(
-        ["x_mm".to_string(), "trajectory_mm".to_string()]
-            .into_iter()
-            .chain(g.contacts.iter().flat_map(|c| columns(&c.name))),
-    );
+    let columns = |name: &String| ["gap", "contact_y", "rail_radius", "wheel_radius"].map(|q| format!("{name}_{q}_mm"));
+    let mut table = CsvTable::new(["x_mm".to_string(), "trajectory_mm".to_string()].into_iter().chain(g.contacts.iter().flat_map(|c| columns(&c.name))));
     for (i, x) in g.x_m.iter().enumerate() {
         let mm = |v: &[f64]| v.get(i).copied().unwrap_or(f64::NAN) * 1e3;
         let contacts = g.contacts.iter().flat_map(|c| {
-            [
-                format!("{:.5}", mm(&c.gap_m)),
-                format!("{:.3}", mm(&c.contact_y_m)),
-                format!("{:.1}", mm(&c.rail_transverse_radius_m)),
-                format!("{:.1}", mm(&c.wheel_transverse_radius_m)),
-            ]
+            [format!("{:.5}", mm(&c.gap_m)), format!("{:.3}", mm(&c.contact_y_m)), format!("{:.1}", mm(&c.rail_transverse_radius_m)), format!("{:.1}", mm(&c.wheel_transverse_radius_m))]
         });
-        table.row(
-            [
-                format!("{:.3}", x * 1e3),
-                format!("{:.5}", mm(&g.trajectory_m)),
-            ]
-            .into_iter()
-            .chain(contacts),
-        );
+        table.row([format!("{:.3}", x * 1e3), format!("{:.5}", mm(&g.trajectory_m))].into_iter().chain(contacts));
     }
     table.finish()
 }
@@ -1073,50 +818,20 @@ fn trajectory_csv(g: &GeometryOutput) -> String {
 /// `crossvib timehistory`: the receiver time history of a run (stage 3), as JSON or a CSV table.
 fn timehistory(file: Option<&str>, csv: bool) -> Outcome {
     let results = run_file(file)?;
-    let Some(h) = results
-        .ground
-        .as_ref()
-        .and_then(|g| g.time_history.as_ref())
-    else {
-        let why: Vec<&str> = results
-            .warnings
-            .iter()
-            .filter(|w| w.message.contains("time history"))
-            .map(|w| w.message.as_str())
-            .collect();
-        return Err(Failure::Internal(format!(
-            "no receiver time history {}",
-            why.join("; ")
-        )));
+    let Some(h) = results.ground.as_ref().and_then(|g| g.time_history.as_ref()) else {
+        let why: Vec<&str> = results.warnings.iter().filter(|w| w.message.contains("time history")).map(|w| w.message.as_str()).collect();
+        return Err(Failure::Internal(format!("no receiver time history {}", why.join("; "))));
     };
     if !csv {
         return json_line(h);
     }
     // The plain line's column only with `excitation.roughness` (the total includes it).
     let plain = !h.plain_line_m_per_s.is_empty();
-    let columns = [
-        "t_s",
-        "velocity_m_per_s",
-        "quasi_static_m_per_s",
-        "dynamic_m_per_s",
-        "acceleration_m_per_s2",
-        "plain_line_m_per_s",
-    ];
-    let mut table = CsvTable::new(
-        columns[..if plain { 6 } else { 5 }]
-            .iter()
-            .map(|c| c.to_string()),
-    );
+    let columns = ["t_s", "velocity_m_per_s", "quasi_static_m_per_s", "dynamic_m_per_s", "acceleration_m_per_s2", "plain_line_m_per_s"];
+    let mut table = CsvTable::new(columns[..if plain { 6 } else { 5 }].iter().map(|c| c.to_string()));
     for (i, t) in h.t_s.iter().enumerate() {
         let v = |x: &[f64]| format!("{:.6e}", x.get(i).copied().unwrap_or(f64::NAN));
-        let row = [
-            format!("{t:.6}"),
-            v(&h.velocity_m_per_s),
-            v(&h.quasi_static_m_per_s),
-            v(&h.dynamic_m_per_s),
-            v(&h.acceleration_m_per_s2),
-            v(&h.plain_line_m_per_s),
-        ];
+        let row = [format!("{t:.6}"), v(&h.velocity_m_per_s), v(&h.quasi_static_m_per_s), v(&h.dynamic_m_per_s), v(&h.acceleration_m_per_s2), v(&h.plain_line_m_per_s)];
         table.row(row.into_iter().take(if plain { 6 } else { 5 }));
     }
     Ok(table.finish())
@@ -1124,36 +839,20 @@ fn timehistory(file: Option<&str>, csv: bool) -> Outcome {
 
 /// `crossvib report`: every validation check, the markdown report and its figures.
 fn report(out: &Path, threads: Option<usize>) -> Outcome {
-    let threads = threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-            .min(4)
-    });
+    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(4));
     let ctx = validation::Context::default();
     if !ctx.has_testbank() {
         eprintln!("note: CONTACT's test bank is absent; the checks that need it are skipped");
     }
     let results = validation::run_all(&ctx, threads);
     let dir_name = "validation";
-    let report = validation::report::build(&results, dir_name)
-        .map_err(|e| Failure::Internal(format!("drawing the figures: {e}")))?;
+    let report = validation::report::build(&results, dir_name).map_err(|e| Failure::Internal(format!("drawing the figures: {e}")))?;
     let fig_dir = out.parent().unwrap_or(Path::new(".")).join(dir_name);
     // Only the figures the previous report listed in its manifest go (a foreign file stays).
     validation::report::write(&report, out, &fig_dir).map_err(invalid)?;
-    let failed: Vec<&str> = results
-        .iter()
-        .filter(|r| r.verdict == validation::Verdict::Fail)
-        .map(|r| r.check.id)
-        .collect();
-    let skipped = results
-        .iter()
-        .filter(|r| matches!(r.verdict, validation::Verdict::Skipped(_)))
-        .count();
-    let not_met = results
-        .iter()
-        .filter(|r| matches!(r.verdict, validation::Verdict::NotMet(_)))
-        .count();
+    let failed: Vec<&str> = results.iter().filter(|r| r.verdict == validation::Verdict::Fail).map(|r| r.check.id).collect();
+    let skipped = results.iter().filter(|r| matches!(r.verdict, validation::Verdict::Skipped(_))).count();
+    let not_met = results.iter().filter(|r| matches!(r.verdict, validation::Verdict::NotMet(_))).count();
     eprintln!(
         "{}: {} checks, {} failed, {not_met} not met (see its \"Not met\" section), {skipped} skipped; {} figures in {}",
         out.display(),
@@ -1165,10 +864,6 @@ fn report(out: &Path, threads: Option<usize>) -> Outcome {
     if failed.is_empty() {
         Ok(String::new())
     } else {
-        Err(Failure::Internal(format!(
-            "{} check(s) failed: {}",
-            failed.len(),
-            failed.join(", ")
-        )))
+        Err(Failure::Internal(format!("{} check(s) failed: {}", failed.len(), failed.join(", "))))
     }
 }

@@ -37,23 +37,9 @@ pub struct Map {
 
 pub fn map(args: Map) -> Outcome {
     use crossvib::study::map::{report, MapError, MapRequest};
-    let Map {
-        file,
-        x,
-        y,
-        band,
-        limit,
-        metric,
-        csv,
-    } = args;
+    let Map { file, x, y, band, limit, metric, csv } = args;
     let scenario = load_or_default(file.as_deref())?;
-    let request = MapRequest {
-        x_m: x,
-        y_m: y,
-        band_hz: band,
-        limit_db: limit,
-        metric,
-    };
+    let request = MapRequest { x_m: x, y_m: y, band_hz: band, limit_db: limit, metric };
     let (json, map) = report(&mut Chain::default(), &scenario, &request).map_err(|e| match e {
         MapError::Chain(e) => e.into(),
         MapError::Band(why) => invalid(format!("--band: {why}")),
@@ -67,79 +53,26 @@ pub fn map(args: Map) -> Outcome {
 /// One row per point: x, y, side, overall, quasi-static and dynamic overall, every band; with the
 /// plain line, its overall level, the crossing alone's and the excess (and the metric's) too.
 fn map_csv(map: &VibrationMap) -> String {
-    let bands = map.band_hz.iter().map(|f| {
-        format!(
-            "band_{}_hz_db",
-            crossvib::signal::Band::containing(*f).label()
-        )
-    });
+    let bands = map.band_hz.iter().map(|f| format!("band_{}_hz_db", crossvib::signal::Band::containing(*f).label()));
     // The metric's column after the overall levels, named by its key.
     let metric = map.metric.as_ref();
     let plain = map.plain_line.as_ref();
-    let plain_columns = [
-        "plain_line_db",
-        "crossing_only_db",
-        "crossing_excess_db",
-        "fta_special_trackwork_db",
-    ]
-    .map(String::from);
+    let plain_columns = ["plain_line_db", "crossing_only_db", "crossing_excess_db", "fta_special_trackwork_db"].map(String::from);
     let metric_excess = plain.and_then(|p| p.metrics.first());
-    let excess_columns = metric_excess
-        .map(|m| ["crossing_only", "plain_line", "excess_db"].map(|p| format!("{}_{p}", m.key)));
-    let columns = [
-        "x_m",
-        "y_m",
-        "side",
-        "overall_db",
-        "quasi_static_db",
-        "dynamic_db",
-        "noise_limited",
-    ]
-    .map(String::from)
-    .into_iter();
-    let columns = columns
-        .chain(metric.map(|m| m.key.clone()))
-        .chain(plain.map(|_| plain_columns).into_iter().flatten())
-        .chain(excess_columns.into_iter().flatten());
+    let excess_columns = metric_excess.map(|m| ["crossing_only", "plain_line", "excess_db"].map(|p| format!("{}_{p}", m.key)));
+    let columns = ["x_m", "y_m", "side", "overall_db", "quasi_static_db", "dynamic_db", "noise_limited"].map(String::from).into_iter();
+    let columns = columns.chain(metric.map(|m| m.key.clone())).chain(plain.map(|_| plain_columns).into_iter().flatten()).chain(excess_columns.into_iter().flatten());
     let mut table = CsvTable::new(columns.chain(bands));
     for (iy, &y) in map.y_m.iter().enumerate() {
         // The side as the Results JSON names it.
-        let side = serde_json::to_value(crossvib::scenario::ReceiverSide::of(y))
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default();
+        let side = serde_json::to_value(crossvib::scenario::ReceiverSide::of(y)).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
         for (ix, &x) in map.x_m.iter().enumerate() {
-            let overall = [
-                map.levels_db[iy][ix],
-                map.quasi_static_db[iy][ix],
-                map.dynamic_db[iy][ix],
-            ]
-            .map(|l| fixed(l, 3));
-            let cells = [x.to_string(), y.to_string(), side.clone()]
-                .into_iter()
-                .chain(overall)
-                .chain([map.noise_limited[iy][ix].to_string()]);
+            let overall = [map.levels_db[iy][ix], map.quasi_static_db[iy][ix], map.dynamic_db[iy][ix]].map(|l| fixed(l, 3));
+            let cells = [x.to_string(), y.to_string(), side.clone()].into_iter().chain(overall).chain([map.noise_limited[iy][ix].to_string()]);
             let cells = cells.chain(metric.map(|m| shortest(m.values[iy][ix])));
-            let plain_cells = plain.map(|p| {
-                [
-                    p.plain_line_levels_db[iy][ix],
-                    p.crossing_only_levels_db[iy][ix],
-                    p.crossing_excess_db[iy][ix],
-                    p.fta_special_trackwork_db[iy][ix],
-                ]
-                .map(|l| fixed(l, 3))
-            });
-            let excess_cells = metric_excess.map(|m| {
-                [
-                    m.crossing_only[iy][ix],
-                    m.plain_line[iy][ix],
-                    m.excess_db[iy][ix],
-                ]
-                .map(shortest)
-            });
-            let cells = cells
-                .chain(plain_cells.into_iter().flatten())
-                .chain(excess_cells.into_iter().flatten());
+            let plain_cells = plain.map(|p| [p.plain_line_levels_db[iy][ix], p.crossing_only_levels_db[iy][ix], p.crossing_excess_db[iy][ix], p.fta_special_trackwork_db[iy][ix]].map(|l| fixed(l, 3)));
+            let excess_cells = metric_excess.map(|m| [m.crossing_only[iy][ix], m.plain_line[iy][ix], m.excess_db[iy][ix]].map(shortest));
+            let cells = cells.chain(plain_cells.into_iter().flatten()).chain(excess_cells.into_iter().flatten());
             table.row(cells.chain(map.band_levels_db[iy][ix].iter().map(|l| fixed(*l, 3))));
         }
     }

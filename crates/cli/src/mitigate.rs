@@ -44,43 +44,21 @@ fn mode(text: &str) -> Result<Mode, String> {
 
 pub fn mitigate(m: Mitigate) -> Outcome {
     if m.list {
-        return Ok(mit::PRESETS
-            .iter()
-            .map(|p| format!("{}\t{}\t{}\n", p.key, p.label, p.description))
-            .collect());
+        return Ok(mit::PRESETS.iter().map(|p| format!("{}\t{}\t{}\n", p.key, p.label, p.description)).collect());
     }
     if m.measure.is_empty() {
-        return Err(invalid(
-            "--measure: name at least one measure (crossvib mitigate --list shows the presets)",
-        ));
+        return Err(invalid("--measure: name at least one measure (crossvib mitigate --list shows the presets)"));
     }
     let base = load_or_default(m.file.as_deref())?;
     // Every measure is checked before anything runs.
-    let problems: Vec<String> = m
-        .measure
-        .iter()
-        .filter_map(|x| {
-            x.apply(&base)
-                .err()
-                .map(|e| format!("--measure {}: {e}", x.name))
-        })
-        .collect();
+    let problems: Vec<String> = m.measure.iter().filter_map(|x| x.apply(&base).err().map(|e| format!("--measure {}: {e}", x.name))).collect();
     if !problems.is_empty() {
         return Err(Failure::Invalid(problems));
     }
-    let out = mit::run(&mut Chain::default(), &base, &m.measure, m.mode, &m.rank_by).map_err(
-        |e| match e {
-            crossvib::error::ChainError::Stage { stage, message }
-                if stage == "mitigation" && message.starts_with("rank_by") =>
-            {
-                invalid(format!(
-                    "--rank-by: {}",
-                    message.trim_start_matches("rank_by: ")
-                ))
-            }
-            e => Failure::from(e),
-        },
-    )?;
+    let out = mit::run(&mut Chain::default(), &base, &m.measure, m.mode, &m.rank_by).map_err(|e| match e {
+        crossvib::error::ChainError::Stage { stage, message } if stage == "mitigation" && message.starts_with("rank_by") => invalid(format!("--rank-by: {}", message.trim_start_matches("rank_by: "))),
+        e => Failure::from(e),
+    })?;
     let text = if m.csv {
         csv(&out)
     } else if m.text {
@@ -97,15 +75,8 @@ fn csv(o: &MitigationOutput) -> String {
     header.extend(o.measures.iter().map(|m| format!("IL {} [dB]", m.name)));
     let mut t = CsvTable::new(header);
     for (i, f) in o.band_hz.iter().enumerate() {
-        let mut row = vec![
-            Band::containing(*f).label(),
-            fixed(o.baseline_total_db[i], 2),
-        ];
-        row.extend(o.measures.iter().map(|m| {
-            m.insertion_loss_db
-                .get(i)
-                .map_or(String::new(), |v| fixed(*v, 2))
-        }));
+        let mut row = vec![Band::containing(*f).label(), fixed(o.baseline_total_db[i], 2)];
+        row.extend(o.measures.iter().map(|m| m.insertion_loss_db.get(i).map_or(String::new(), |v| fixed(*v, 2))));
         t.row(row);
     }
     t.finish()
@@ -114,28 +85,13 @@ fn csv(o: &MitigationOutput) -> String {
 fn text(o: &MitigationOutput) -> String {
     let mut s = format!("Ranking by {} (reduction, best first):\n", o.rank_by);
     for (i, r) in o.ranking.iter().enumerate() {
-        s += &format!(
-            "  {}. {}: {} {}\n",
-            i + 1,
-            r.name,
-            fixed(r.reduction, 1),
-            r.unit
-        );
+        s += &format!("  {}. {}: {} {}\n", i + 1, r.name, fixed(r.reduction, 1), r.unit);
     }
     for m in &o.measures {
-        s += &format!(
-            "\n{} ({:?} mode): overall IL {} dB\n",
-            m.name,
-            m.mode,
-            fixed(m.overall_insertion_loss_db, 1)
-        );
+        s += &format!("\n{} ({:?} mode): overall IL {} dB\n", m.name, m.mode, fixed(m.overall_insertion_loss_db, 1));
         for c in &m.criteria {
             let verdict = |met: bool| if met { "met" } else { "NOT met" };
-            let after = if c.check_after == c.check {
-                String::new()
-            } else {
-                format!(" (after: {})", c.check_after)
-            };
+            let after = if c.check_after == c.check { String::new() } else { format!(" (after: {})", c.check_after) };
             s += &format!(
                 "  {} {}{after}: {} -> {} {} (limit {} -> {}), {} -> {}\n",
                 c.standard,

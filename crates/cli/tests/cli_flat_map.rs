@@ -21,31 +21,13 @@ fn a_wheel_flat_maps_its_receiver_as_the_single_run_and_repeats_with_the_revolut
     let sc = text(&crossvib(&["preset", "wheel-flat-50mm-80kmh"], None).stdout);
     let c = revolution();
     let xs = format!("{}:{}:3", -c, c);
-    let o = crossvib(
-        &[
-            "map",
-            "-",
-            "--x",
-            &xs,
-            "--y",
-            "-16:16:2",
-            "--metric",
-            "fta_lv_max_vdb",
-        ],
-        Some(&sc),
-    );
+    let o = crossvib(&["map", "-", "--x", &xs, "--y", "-16:16:2", "--metric", "fta_lv_max_vdb"], Some(&sc));
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let r = &v["receiver"];
-    let (m, s) = (
-        r["map_overall_db"].as_f64().unwrap(),
-        r["single_run_overall_db"].as_f64().unwrap(),
-    );
+    let (m, s) = (r["map_overall_db"].as_f64().unwrap(), r["single_run_overall_db"].as_f64().unwrap());
     assert!((m - s).abs() < 0.02, "map {m} vs single {s}");
-    let (m, s) = (
-        r["map_metric"].as_f64().unwrap(),
-        r["single_run_metric"].as_f64().unwrap(),
-    );
+    let (m, s) = (r["map_metric"].as_f64().unwrap(), r["single_run_metric"].as_f64().unwrap());
     assert!((m - s).abs() < 0.05, "L_V,max: map {m} vs single {s}");
     // x = −C, 0, C: one level per row, on both sides (the sides differ).
     let levels = grid(&v, "levels_db");

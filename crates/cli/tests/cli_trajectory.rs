@@ -4,10 +4,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn crossvib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_crossvib"))
-        .args(args)
-        .output()
-        .expect("run crossvib")
+    Command::new(env!("CARGO_BIN_EXE_crossvib")).args(args).output().expect("run crossvib")
 }
 
 fn json(o: &Output) -> serde_json::Value {
@@ -35,12 +32,7 @@ fn trajectory_of_the_reference_case() {
 
 #[test]
 fn bad_arguments_exit_2() {
-    for args in [
-        &["trajectory", "--taping-line-mm", "x"][..],
-        &["trajectory", "--slices"],
-        &["trajectory", "a.json", "b.json"],
-        &["trajectory", "/nonexistent.json"],
-    ] {
+    for args in [&["trajectory", "--taping-line-mm", "x"][..], &["trajectory", "--slices"], &["trajectory", "a.json", "b.json"], &["trajectory", "/nonexistent.json"]] {
         let o = crossvib(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         assert!(!o.stderr.is_empty());
@@ -51,32 +43,16 @@ fn bad_arguments_exit_2() {
 fn trajectory_over_imported_files() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/contact-testbank");
     if !dir.is_dir() {
-        eprintln!(
-            "SKIPPED: {} is absent; the import through the CLI was not tried",
-            dir.display()
-        );
+        eprintln!("SKIPPED: {} is absent; the import through the CLI was not tried", dir.display());
         return;
     }
     let slcs = dir.join("uk_crossing.slcs");
-    let v = json(&crossvib(&[
-        "trajectory",
-        "--slices",
-        slcs.to_str().unwrap(),
-    ]));
+    let v = json(&crossvib(&["trajectory", "--slices", slcs.to_str().unwrap()]));
     let t = v["dip"]["transfer_x_m"].as_f64().unwrap();
     assert!((t - 0.252).abs() < 0.005, "{t}");
     let prw = dir.join("MBench_S1002_v3.prw");
-    let v = json(&crossvib(&[
-        "trajectory",
-        "--wheel-prw",
-        prw.to_str().unwrap(),
-    ]));
+    let v = json(&crossvib(&["trajectory", "--wheel-prw", prw.to_str().unwrap()]));
     let t2 = v["dip"]["transfer_x_m"].as_f64().unwrap();
-    let t0 = json(&crossvib(&["trajectory"]))["dip"]["transfer_x_m"]
-        .as_f64()
-        .unwrap();
-    assert!(
-        (t2 - t0).abs() < 0.002,
-        "the S1002 point file behaves as the analytic wheel: {t2} vs {t0}"
-    );
+    let t0 = json(&crossvib(&["trajectory"]))["dip"]["transfer_x_m"].as_f64().unwrap();
+    assert!((t2 - t0).abs() < 0.002, "the S1002 point file behaves as the analytic wheel: {t2} vs {t0}");
 }

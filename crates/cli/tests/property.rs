@@ -58,15 +58,10 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 /// JSON pointers of every leaf (and every array) of `v`.
 fn leaves(v: &Value, at: String, out: &mut Vec<String>) {
     match v {
-        Value::Object(m) => m
-            .iter()
-            .for_each(|(k, x)| leaves(x, format!("{at}/{k}"), out)),
+        Value::Object(m) => m.iter().for_each(|(k, x)| leaves(x, format!("{at}/{k}"), out)),
         Value::Array(a) => {
             out.push(at.clone());
-            a.iter()
-                .enumerate()
-                .take(4)
-                .for_each(|(i, x)| leaves(x, format!("{at}/{i}"), out));
+            a.iter().enumerate().take(4).for_each(|(i, x)| leaves(x, format!("{at}/{i}"), out));
         }
         _ => out.push(at),
     }
@@ -80,16 +75,10 @@ fn apply(root: &mut Value, pointer: &str, m: &Mutation) {
         }
         return;
     }
-    let Some(slot) = root.pointer_mut(pointer) else {
-        return;
-    };
+    let Some(slot) = root.pointer_mut(pointer) else { return };
     let num = slot.as_f64();
     *slot = match (m, num) {
-        (Mutation::Scale(e), Some(x)) => serde_json::json!(if x == 0.0 {
-            10f64.powf(*e)
-        } else {
-            x * 10f64.powf(*e)
-        }),
+        (Mutation::Scale(e), Some(x)) => serde_json::json!(if x == 0.0 { 10f64.powf(*e) } else { x * 10f64.powf(*e) }),
         (Mutation::Scale(e), None) => serde_json::json!(10f64.powf(*e)),
         (Mutation::Zero, _) => serde_json::json!(0),
         (Mutation::Negate, Some(x)) => serde_json::json!(-x),
@@ -106,63 +95,35 @@ fn apply(root: &mut Value, pointer: &str, m: &Mutation) {
 
 fn scenario_text() -> impl Strategy<Value = String> {
     let n = presets::all().len();
-    (
-        0..n,
-        prop::collection::vec((any::<usize>(), mutation()), 1..4),
-    )
-        .prop_map(|(p, muts)| {
-            let mut v = serde_json::to_value(presets::all()[p].scenario()).unwrap();
-            let mut ls = Vec::new();
-            leaves(&v, String::new(), &mut ls);
-            for (i, m) in muts {
-                let ptr = ls[i % ls.len()].clone();
-                apply(&mut v, &ptr, &m);
-            }
-            v.to_string()
-        })
+    (0..n, prop::collection::vec((any::<usize>(), mutation()), 1..4)).prop_map(|(p, muts)| {
+        let mut v = serde_json::to_value(presets::all()[p].scenario()).unwrap();
+        let mut ls = Vec::new();
+        leaves(&v, String::new(), &mut ls);
+        for (i, m) in muts {
+            let ptr = ls[i % ls.len()].clone();
+            apply(&mut v, &ptr, &m);
+        }
+        v.to_string()
+    })
 }
 
 fn runner(cases: u32) -> TestRunner {
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        max_shrink_iters: 200,
-        ..Config::default()
-    };
+    let config = Config { cases, failure_persistence: None, max_shrink_iters: 200, ..Config::default() };
     TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
 }
 
 /// A refusal names a field of the scenario: a path starting with a top-level key (or `scenario`).
 fn names_a_field(path: &str) -> bool {
     const TOP: [&str; 15] = [
-        "scenario",
-        "schema",
-        "speed",
-        "vehicle",
-        "wheel",
-        "crossing",
-        "track",
-        "contact",
-        "soil",
-        "soil_base",
-        "receiver",
-        "numerics",
-        "imported_force",
-        "assessment",
-        "excitation",
+        "scenario", "schema", "speed", "vehicle", "wheel", "crossing", "track", "contact", "soil", "soil_base", "receiver",
+        "numerics", "imported_force", "assessment", "excitation",
     ];
-    TOP.iter().any(|t| {
-        path == *t || path.starts_with(&format!("{t}.")) || path.starts_with(&format!("{t}["))
-    })
+    TOP.iter().any(|t| path == *t || path.starts_with(&format!("{t}.")) || path.starts_with(&format!("{t}[")))
 }
 
 fn all_finite(r: &crossvib::results::Results) -> Result<(), String> {
     let g = r.ground.as_ref().ok_or("no ground result")?;
-    for (name, v) in [
-        ("total_db", &g.total_db),
-        ("quasi_static_db", &g.quasi_static_db),
-        ("dynamic_db", &g.dynamic_db),
-    ] {
+    for (name, v) in [("total_db", &g.total_db), ("quasi_static_db", &g.quasi_static_db), ("dynamic_db", &g.dynamic_db)] {
         if v.is_empty() || !v.iter().all(|x| x.is_finite()) {
             return Err(format!("ground.{name} has a non-finite value: {v:?}"));
         }
@@ -189,10 +150,7 @@ fn mutated_scenarios_validate_with_named_fields_and_valid_ones_run() {
                     // What validates also round-trips through a share link (or is too big for one).
                     if let Ok(link) = share::encode(&s) {
                         let back = share::decode(&link);
-                        prop_assert!(
-                            back.as_ref() == Ok(&s),
-                            "{link} did not round-trip: {back:?}"
-                        );
+                        prop_assert!(back.as_ref() == Ok(&s), "{link} did not round-trip: {back:?}");
                     }
                     let mut v = valid.lock().unwrap();
                     if v.len() < CHAIN_RUNS && cost::estimate(&s).work_s() <= CHAIN_WORK_LIMIT_S {
@@ -216,27 +174,11 @@ fn mutated_scenarios_validate_with_named_fields_and_valid_ones_run() {
     // In the order of the ground's transfer key, then stage 1's inputs: consecutive runs share the
     // chain's cache as an editing session does (a mutation touches one to three fields).
     let key = |s: &Scenario| {
-        serde_json::to_string(&(
-            &s.soil,
-            &s.soil_base,
-            &s.track.motiv,
-            s.receiver.distance,
-            &s.numerics.ground,
-            &s.vehicle,
-            s.speed,
-        ))
-        .unwrap()
+        serde_json::to_string(&(&s.soil, &s.soil_base, &s.track.motiv, s.receiver.distance, &s.numerics.ground, &s.vehicle, s.speed)).unwrap()
     };
     scenarios.sort_by_cached_key(key);
-    let (accepted, refused) = (
-        accepted.into_inner().unwrap(),
-        refused.into_inner().unwrap(),
-    );
-    assert!(
-        scenarios.len() >= CHAIN_RUNS,
-        "only {} cheap valid scenarios out of {accepted}",
-        scenarios.len()
-    );
+    let (accepted, refused) = (accepted.into_inner().unwrap(), refused.into_inner().unwrap());
+    assert!(scenarios.len() >= CHAIN_RUNS, "only {} cheap valid scenarios out of {accepted}", scenarios.len());
     // Two threads, each with its own chain (and cache, as a session has).
     let failures: Mutex<Vec<String>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
@@ -245,15 +187,9 @@ fn mutated_scenarios_validate_with_named_fields_and_valid_ones_run() {
             scope.spawn(move || {
                 let mut chain = Chain::default();
                 for s in part {
-                    let outcome = chain
-                        .run(s, &mut |_| {})
-                        .map_err(|e| e.to_string())
-                        .and_then(|r| all_finite(&r));
+                    let outcome = chain.run(s, &mut |_| {}).map_err(|e| e.to_string()).and_then(|r| all_finite(&r));
                     if let Err(e) = outcome {
-                        failures.lock().unwrap().push(format!(
-                            "{e}\n  scenario: {}",
-                            serde_json::to_string(s).unwrap()
-                        ));
+                        failures.lock().unwrap().push(format!("{e}\n  scenario: {}", serde_json::to_string(s).unwrap()));
                     }
                 }
             });
@@ -266,12 +202,7 @@ fn mutated_scenarios_validate_with_named_fields_and_valid_ones_run() {
         scenarios.len(),
         t0.elapsed().as_secs_f64() - t_validate
     );
-    assert!(
-        failures.is_empty(),
-        "{} valid scenarios failed in the chain:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} valid scenarios failed in the chain:\n{}", failures.len(), failures.join("\n"));
 }
 
 /// A hostile link: a corrupted real link, a link with a hostile patch and a correct check code, or
@@ -282,42 +213,30 @@ fn hostile_link() -> impl Strategy<Value = String> {
         Just(r#"{"soil": "x"}"#.to_string()),
         Just(r#"{"vehicle": {"vehicles": 4000000000}}"#.to_string()),
         Just("[]".to_string()),
-        Just(format!(
-            r#"{{"imported_force": {{"time": [{}], "force": [{}]}}}}"#,
-            (0..16)
-                .map(|i| format!("{:e}", i as f64 * 1e-8))
-                .collect::<Vec<_>>()
-                .join(","),
-            vec!["50000"; 16].join(",")
-        )),
+        Just(format!(r#"{{"imported_force": {{"time": [{}], "force": [{}]}}}}"#,
+            (0..16).map(|i| format!("{:e}", i as f64 * 1e-8)).collect::<Vec<_>>().join(","),
+            vec!["50000"; 16].join(","))),
     ];
     let checked = (0..presets::all().len(), patch).prop_map(|(p, json)| {
         let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6);
         use base64::Engine as _;
-        let body = format!(
-            "s2.{}.{}",
-            presets::all()[p].id,
-            base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed)
-        );
+        let body = format!("s2.{}.{}", presets::all()[p].id, base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(packed));
         format!("{body}.{:08x}", share::crc32(body.as_bytes()))
     });
-    let corrupted = (scenario_text(), any::<usize>(), any::<char>(), 0..3u8).prop_filter_map(
-        "valid base",
-        |(text, i, c, how)| {
-            let s = Scenario::parse_valid(&text).ok()?;
-            let link: Vec<char> = share::encode(&s).ok()?.chars().collect();
-            let i = i % link.len();
-            let mut bad = link.clone();
-            match how {
-                0 => bad[i] = c,
-                1 => {
-                    bad.remove(i);
-                }
-                _ => bad.insert(i, c),
+    let corrupted = (scenario_text(), any::<usize>(), any::<char>(), 0..3u8).prop_filter_map("valid base", |(text, i, c, how)| {
+        let s = Scenario::parse_valid(&text).ok()?;
+        let link: Vec<char> = share::encode(&s).ok()?.chars().collect();
+        let i = i % link.len();
+        let mut bad = link.clone();
+        match how {
+            0 => bad[i] = c,
+            1 => {
+                bad.remove(i);
             }
-            Some(bad.into_iter().collect::<String>())
-        },
-    );
+            _ => bad.insert(i, c),
+        }
+        Some(bad.into_iter().collect::<String>())
+    });
     prop_oneof![3 => corrupted, 2 => checked, 1 => ".*", 1 => "s[0-9]\\.[a-z-]{0,12}(\\.[A-Za-z0-9_-]{0,80}){0,3}"]
 }
 
@@ -341,53 +260,22 @@ fn hostile_share_links_are_refused_or_open_a_valid_scenario() {
 fn hostile_mitigation_parts_are_refused_or_open_a_possible_choice() {
     use crossvib::study::mitigate::{preset, PRESETS};
     use crossvib::study::mitigation_link::{self as ml, LinkedMeasure, MitigationLink};
-    let real = (
-        proptest::sample::subsequence((0..PRESETS.len()).collect::<Vec<_>>(), 0..=PRESETS.len()),
-        "[-0-9.e]{0,12}",
-        any::<bool>(),
-    )
-        .prop_map(|(keys, v, full)| {
-            let measures = keys
-                .iter()
-                .map(|&i| LinkedMeasure {
-                    key: PRESETS[i].key.into(),
-                    values: PRESETS[i]
-                        .edits
-                        .iter()
-                        .map(|(_, d)| {
-                            if d.parse::<f64>().is_ok() {
-                                v.clone()
-                            } else {
-                                d.to_string()
-                            }
-                        })
-                        .collect(),
-                })
-                .collect();
-            ml::encode(&MitigationLink {
-                measures,
-                mode: if full {
-                    crossvib::study::mitigate::Mode::Full
-                } else {
-                    crossvib::study::mitigate::Mode::Fast
-                },
-                rank_by: "overall_insertion_loss".into(),
-            })
-            .unwrap()
-        });
-    let corrupted =
-        (real.clone(), any::<usize>(), any::<char>(), 0..3u8).prop_map(|(part, i, c, how)| {
-            let mut bad: Vec<char> = part.chars().collect();
-            let i = i % bad.len();
-            match how {
-                0 => bad[i] = c,
-                1 => {
-                    bad.remove(i);
-                }
-                _ => bad.insert(i, c),
+    let real = (proptest::sample::subsequence((0..PRESETS.len()).collect::<Vec<_>>(), 0..=PRESETS.len()), "[-0-9.e]{0,12}", any::<bool>()).prop_map(|(keys, v, full)| {
+        let measures = keys.iter().map(|&i| LinkedMeasure { key: PRESETS[i].key.into(), values: PRESETS[i].edits.iter().map(|(_, d)| if d.parse::<f64>().is_ok() { v.clone() } else { d.to_string() }).collect() }).collect();
+        ml::encode(&MitigationLink { measures, mode: if full { crossvib::study::mitigate::Mode::Full } else { crossvib::study::mitigate::Mode::Fast }, rank_by: "overall_insertion_loss".into() }).unwrap()
+    });
+    let corrupted = (real.clone(), any::<usize>(), any::<char>(), 0..3u8).prop_map(|(part, i, c, how)| {
+        let mut bad: Vec<char> = part.chars().collect();
+        let i = i % bad.len();
+        match how {
+            0 => bad[i] = c,
+            1 => {
+                bad.remove(i);
             }
-            bad.into_iter().collect::<String>()
-        });
+            _ => bad.insert(i, c),
+        }
+        bad.into_iter().collect::<String>()
+    });
     let json = prop_oneof![
         Just(r#"{"measures":[{"key":"ubm","values":["1"]}],"rank_by":"x"}"#.to_string()),
         Just(format!(r#"{{"measures":[{}],"rank_by":"x"}}"#, vec![r#"{"key":"ubm","values":["1","2"]}"#; 4000].join(","))),
@@ -397,41 +285,24 @@ fn hostile_mitigation_parts_are_refused_or_open_a_possible_choice() {
     ];
     let checked = json.prop_map(|json| {
         use base64::Engine as _;
-        let body = format!(
-            "m1.{}",
-            base64::engine::general_purpose::URL_SAFE_NO_PAD
-                .encode(miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6))
-        );
+        let body = format!("m1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 6)));
         format!("{body}.{:08x}", share::crc32(body.as_bytes()))
     });
     runner(LINKS)
-        .run(
-            &prop_oneof![3 => corrupted, 3 => checked, 1 => real, 1 => ".*"],
-            |part| {
-                match ml::decode(&part) {
-                    Ok(l) => {
-                        for (i, m) in l.measures.iter().enumerate() {
-                            let p = preset(&m.key);
-                            prop_assert!(
-                                p.is_some_and(|p| p.edits.len() == m.values.len()),
-                                "{part} opened an impossible measure {m:?}"
-                            );
-                            prop_assert!(
-                                !l.measures[..i].iter().any(|o| o.key == m.key),
-                                "{part} opened {} twice",
-                                m.key
-                            );
-                        }
-                        prop_assert_eq!(ml::decode(&ml::encode(&l).unwrap()), Ok(l));
+        .run(&prop_oneof![3 => corrupted, 3 => checked, 1 => real, 1 => ".*"], |part| {
+            match ml::decode(&part) {
+                Ok(l) => {
+                    for (i, m) in l.measures.iter().enumerate() {
+                        let p = preset(&m.key);
+                        prop_assert!(p.is_some_and(|p| p.edits.len() == m.values.len()), "{part} opened an impossible measure {m:?}");
+                        prop_assert!(!l.measures[..i].iter().any(|o| o.key == m.key), "{part} opened {} twice", m.key);
                     }
-                    Err(e) => prop_assert!(
-                        e.len() > 20 && e.contains("mitigation"),
-                        "{part}: refusal without a reason: {e}"
-                    ),
+                    prop_assert_eq!(ml::decode(&ml::encode(&l).unwrap()), Ok(l));
                 }
-                Ok(())
-            },
-        )
+                Err(e) => prop_assert!(e.len() > 20 && e.contains("mitigation"), "{part}: refusal without a reason: {e}"),
+            }
+            Ok(())
+        })
         .unwrap();
 }
 
@@ -482,11 +353,7 @@ fn crossvib(args: &[String], stdin: Option<&str>, budget_s: f64) -> Ran {
         use std::io::Read as _;
         let _ = e.read_to_string(&mut stderr);
     }
-    Ran {
-        code,
-        stderr,
-        seconds: t0.elapsed().as_secs_f64(),
-    }
+    Ran { code, stderr, seconds: t0.elapsed().as_secs_f64() }
 }
 
 /// How many runs of a test were accepted (exit 0) and refused (exit 2): each test must see both.
@@ -506,36 +373,20 @@ impl Tally {
     fn assert_both(&self, what: &str) {
         let [ok, refused] = *self.0.lock().unwrap();
         eprintln!("{what}: {ok} accepted, {refused} refused");
-        assert!(
-            ok > 0 && refused > 0,
-            "{what}: {ok} accepted, {refused} refused: the cases must reach both"
-        );
+        assert!(ok > 0 && refused > 0, "{what}: {ok} accepted, {refused} refused: the cases must reach both");
     }
 }
 
 /// Exit 0, or exit 2 with every line of stderr (notes and progress aside) a `path: reason`.
 fn check_ran(what: &str, r: &Ran, budget_s: f64) -> Result<(), TestCaseError> {
-    prop_assert!(
-        r.code.is_some(),
-        "{what}: killed after {:.1} s (budget {budget_s} s) or by a signal; stderr: {}",
-        r.seconds,
-        r.stderr
-    );
+    prop_assert!(r.code.is_some(), "{what}: killed after {:.1} s (budget {budget_s} s) or by a signal; stderr: {}", r.seconds, r.stderr);
     let code = r.code.unwrap_or(-1);
     prop_assert!(code == 0 || code == 2, "{what}: exit {code}: {}", r.stderr);
     if code == 2 {
-        let lines: Vec<&str> = r
-            .stderr
-            .lines()
-            .filter(|l| {
-                !l.trim().is_empty() && !l.starts_with("note:") && !l.starts_with("uncertainty:")
-            })
-            .collect();
+        let lines: Vec<&str> = r.stderr.lines().filter(|l| !l.trim().is_empty() && !l.starts_with("note:") && !l.starts_with("uncertainty:")).collect();
         prop_assert!(!lines.is_empty(), "{what}: exit 2 without a reason");
         for l in lines {
-            let ok = l.split_once(": ").is_some_and(|(path, reason)| {
-                !path.is_empty() && !path.starts_with(' ') && !reason.trim().is_empty()
-            });
+            let ok = l.split_once(": ").is_some_and(|(path, reason)| !path.is_empty() && !path.starts_with(' ') && !reason.trim().is_empty());
             prop_assert!(ok, "{what}: refusal not `path: reason`: {l}");
         }
     }
@@ -545,31 +396,19 @@ fn check_ran(what: &str, r: &Ran, budget_s: f64) -> Result<(), TestCaseError> {
 /// Runs `cases` cases of `strategy` through crossvib within `budget_s` each: `command` gives a
 /// case's arguments and stdin (`None`: the case is skipped); every run must pass [`check_ran`], each
 /// refusal's path must satisfy `path_ok`, and the cases must reach both exits ([`Tally`]).
-fn cli_cases<S: Strategy>(
-    what: &str,
-    cases: u32,
-    budget_s: f64,
-    strategy: S,
-    path_ok: fn(&str) -> bool,
-    command: impl Fn(S::Value) -> Option<(Vec<String>, Option<String>)>,
-) where
+fn cli_cases<S: Strategy>(what: &str, cases: u32, budget_s: f64, strategy: S, path_ok: fn(&str) -> bool, command: impl Fn(S::Value) -> Option<(Vec<String>, Option<String>)>)
+where
     S::Value: std::fmt::Debug,
 {
     let tally = Tally::default();
     runner(cases)
         .run(&strategy, |case| {
-            let Some((args, stdin)) = command(case) else {
-                return Ok(());
-            };
+            let Some((args, stdin)) = command(case) else { return Ok(()) };
             let r = crossvib(&args, stdin.as_deref(), budget_s);
             tally.add(&r);
             check_ran(&format!("{args:?}"), &r, budget_s)?;
             if r.code == Some(2) {
-                for l in r
-                    .stderr
-                    .lines()
-                    .filter(|l| !l.starts_with("note:") && !l.starts_with("uncertainty:"))
-                {
+                for l in r.stderr.lines().filter(|l| !l.starts_with("note:") && !l.starts_with("uncertainty:")) {
                     prop_assert!(path_ok(l.split(": ").next().unwrap_or("")), "{what}: {l}");
                 }
             }
@@ -595,22 +434,12 @@ fn scratch(name: &str) -> std::path::PathBuf {
 #[test]
 fn cli_cost_on_mutated_scenarios() {
     const BUDGET: f64 = 5.0;
-    for text in [
-        r#"{"numerics":{"ground":{"min_band":0}}}"#,
-        r#"{"numerics":{"ground":{"frequencies_per_band":4000000000}}}"#,
-    ] {
+    for text in [r#"{"numerics":{"ground":{"min_band":0}}}"#, r#"{"numerics":{"ground":{"frequencies_per_band":4000000000}}}"#] {
         let r = crossvib(&strings(&["cost", "-"]), Some(text), BUDGET);
         assert_eq!(r.code, Some(2), "{text}: {}", r.stderr);
         assert!(r.stderr.starts_with("numerics.ground."), "{}", r.stderr);
     }
-    cli_cases(
-        "cost",
-        CLI_COST_CASES,
-        BUDGET,
-        scenario_text(),
-        names_a_field,
-        |text| Some((strings(&["cost", "-"]), Some(text))),
-    );
+    cli_cases("cost", CLI_COST_CASES, BUDGET, scenario_text(), names_a_field, |text| Some((strings(&["cost", "-"]), Some(text))));
 }
 
 /// A mutation of a Results file: a leaf of its scenario or time history, its sampling, or its length.
@@ -636,55 +465,33 @@ fn cli_assess_on_mutated_results() {
     const BUDGET: f64 = 20.0;
     let dir = scratch("assess");
     let base = dir.join("base.json");
-    let r = crossvib(
-        &strings(&["run", "-o", base.to_str().unwrap()]),
-        None,
-        120.0,
-    );
+    let r = crossvib(&strings(&["run", "-o", base.to_str().unwrap()]), None, 120.0);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let base: Value = serde_json::from_str(&std::fs::read_to_string(&base).unwrap()).unwrap();
     let mut ls = Vec::new();
     leaves(&base, String::new(), &mut ls);
-    ls.retain(|p| {
-        p.starts_with("/ground/time_history")
-            || p.starts_with("/scenario/assessment")
-            || p.starts_with("/scenario/speed")
-            || p == "/schema"
-    });
+    ls.retain(|p| p.starts_with("/ground/time_history") || p.starts_with("/scenario/assessment") || p.starts_with("/scenario/speed") || p == "/schema");
     let file = dir.join("mutated.json");
-    cli_cases(
-        "assess",
-        CLI_ASSESS_CASES,
-        BUDGET,
-        prop::collection::vec(results_mutation(), 1..3),
-        |_| true,
-        |muts| {
+    cli_cases("assess", CLI_ASSESS_CASES, BUDGET, prop::collection::vec(results_mutation(), 1..3), |_| true, |muts| {
             let mut v = base.clone();
             for m in &muts {
                 match m {
                     ResultsMutation::Leaf(i, m) => apply(&mut v, &ls[i % ls.len()], m),
                     ResultsMutation::Sampling(dt) => {
                         if let Some(Value::Array(t)) = v.pointer_mut("/ground/time_history/t_s") {
-                            t.iter_mut()
-                                .enumerate()
-                                .for_each(|(i, x)| *x = serde_json::json!(i as f64 * dt));
+                            t.iter_mut().enumerate().for_each(|(i, x)| *x = serde_json::json!(i as f64 * dt));
                         }
                     }
                     ResultsMutation::Length(n) => {
                         if let Some(Value::Object(h)) = v.pointer_mut("/ground/time_history") {
-                            h.values_mut().for_each(|a| {
-                                if let Value::Array(a) = a {
-                                    a.truncate(*n)
-                                }
-                            });
+                            h.values_mut().for_each(|a| if let Value::Array(a) = a { a.truncate(*n) });
                         }
                     }
                 }
             }
             std::fs::write(&file, v.to_string()).unwrap();
             Some((strings(&["assess", file.to_str().unwrap()]), None))
-        },
-    );
+        });
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -695,25 +502,12 @@ fn cli_assess_on_mutated_results() {
 fn cli_merge_on_mutated_shards() {
     const BUDGET: f64 = 10.0;
     let dir = scratch("merge");
-    let study = [
-        "uncertainty",
-        "--vary",
-        "speed=uniform:20:24",
-        "--samples",
-        "2",
-        "--seed",
-        "3",
-    ];
+    let study = ["uncertainty", "--vary", "speed=uniform:20:24", "--samples", "2", "--seed", "3"];
     let mut shards = Vec::new();
     for i in 1..=2 {
         let path = dir.join(format!("shard{i}.jsonl"));
         let mut args = strings(&study);
-        args.extend(strings(&[
-            "--shard",
-            &format!("{i}/2"),
-            "-o",
-            path.to_str().unwrap(),
-        ]));
+        args.extend(strings(&["--shard", &format!("{i}/2"), "-o", path.to_str().unwrap()]));
         let r = crossvib(&args, None, 120.0);
         assert_eq!(r.code, Some(0), "{}", r.stderr);
         shards.push(std::fs::read_to_string(&path).unwrap());
@@ -722,19 +516,8 @@ fn cli_merge_on_mutated_shards() {
     let mut ls = Vec::new();
     leaves(&header, String::new(), &mut ls);
     ls.extend(["/shard", "/shards", "/runs"].map(String::from));
-    let hostile = (
-        any::<usize>(),
-        prop::option::weighted(0.6, mutation()),
-        0..6u8,
-        prop::bool::weighted(0.7),
-    );
-    cli_cases(
-        "merge",
-        CLI_MERGE_CASES,
-        BUDGET,
-        hostile,
-        |_| true,
-        |(i, m, lines, both)| {
+    let hostile = (any::<usize>(), prop::option::weighted(0.6, mutation()), 0..6u8, prop::bool::weighted(0.7));
+    cli_cases("merge", CLI_MERGE_CASES, BUDGET, hostile, |_| true, |(i, m, lines, both)| {
             let mut h = header.clone();
             if let Some(m) = &m {
                 apply(&mut h, &ls[i % ls.len()], m);
@@ -756,48 +539,23 @@ fn cli_merge_on_mutated_shards() {
                 args.push(b.to_str().unwrap().to_string());
             }
             Some((args, None))
-        },
-    );
-    for (field, value) in [
-        ("shards", serde_json::json!(u64::MAX)),
-        ("shard", serde_json::json!(u64::MAX)),
-        ("runs", serde_json::json!(u64::MAX)),
-    ] {
+        });
+    for (field, value) in [("shards", serde_json::json!(u64::MAX)), ("shard", serde_json::json!(u64::MAX)), ("runs", serde_json::json!(u64::MAX))] {
         let mut h = header.clone();
         h[field] = value;
         let a = dir.join("big.jsonl");
         std::fs::write(&a, h.to_string() + "\n").unwrap();
         let r = crossvib(&strings(&["merge", a.to_str().unwrap()]), None, BUDGET);
         assert_eq!(r.code, Some(2), "{field}: {}", r.stderr);
-        assert!(
-            r.stderr.contains(&format!("{}:1: ", a.display())),
-            "{field}: {}",
-            r.stderr
-        );
+        assert!(r.stderr.contains(&format!("{}:1: ", a.display())), "{field}: {}", r.stderr);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A grid `FROM:TO:N`: mostly a small valid one, else hostile ends or counts.
 fn grid_spec() -> impl Strategy<Value = String> {
-    let end = prop_oneof![
-        Just("-1e300"),
-        Just("-20"),
-        Just("0"),
-        Just("3"),
-        Just("12"),
-        Just("nan"),
-        Just("inf"),
-        Just("x")
-    ];
-    let count = prop_oneof![
-        Just("0"),
-        Just("1"),
-        Just("1000"),
-        Just("4000000000"),
-        Just("3log"),
-        Just("-3")
-    ];
+    let end = prop_oneof![Just("-1e300"), Just("-20"), Just("0"), Just("3"), Just("12"), Just("nan"), Just("inf"), Just("x")];
+    let count = prop_oneof![Just("0"), Just("1"), Just("1000"), Just("4000000000"), Just("3log"), Just("-3")];
     prop_oneof![
         3 => (prop::sample::select(vec![-12.0, -4.0, 6.0]), 1.0..10.0f64, 2..4usize).prop_map(|(a, w, n)| format!("{a}:{}:{n}", a + w)),
         2 => (end.clone(), end, count).prop_map(|(a, b, n)| format!("{a}:{b}:{n}")),
@@ -812,8 +570,7 @@ fn cli_map_on_mutated_arguments() {
     let dir = scratch("map");
     let file = dir.join("s.json");
     let option = |name: &'static str, values: Vec<&'static str>| {
-        prop::option::weighted(0.4, prop::sample::select(values))
-            .prop_map(move |v| v.map(|v| vec![name.to_string(), v.to_string()]))
+        prop::option::weighted(0.4, prop::sample::select(values)).prop_map(move |v| v.map(|v| vec![name.to_string(), v.to_string()]))
     };
     let args = (
         prop::option::of(grid_spec()),
@@ -823,13 +580,7 @@ fn cli_map_on_mutated_arguments() {
         option("--metric", vec!["fta_lv_max_vdb", "kb_fmax", "bogus", ""]),
         prop::option::weighted(0.2, scenario_text()),
     );
-    cli_cases(
-        "map",
-        CLI_RUN_CASES,
-        BUDGET,
-        args,
-        |_| true,
-        |(x, y, band, limit, metric, scenario)| {
+    cli_cases("map", CLI_RUN_CASES, BUDGET, args, |_| true, |(x, y, band, limit, metric, scenario)| {
             let mut a = strings(&["map"]);
             if let Some(text) = &scenario {
                 // A mutated scenario only where it is refused or cheap (the budget is the map's).
@@ -844,8 +595,7 @@ fn cli_map_on_mutated_arguments() {
             a.push(format!("--y={}", y.unwrap_or_else(|| "8:16:2".into())));
             a.extend(band.into_iter().chain(limit).chain(metric).flatten());
             Some((a, None))
-        },
-    );
+        });
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -854,11 +604,7 @@ fn cli_map_on_mutated_arguments() {
 #[test]
 fn cli_uncertainty_on_mutated_arguments() {
     const BUDGET: f64 = 60.0;
-    let valid = prop::sample::select(vec![
-        "speed=uniform:20:24",
-        "speed=normal:22:1",
-        "soil[0].shear_wave_speed=lognormal:190:1.2",
-    ]);
+    let valid = prop::sample::select(vec!["speed=uniform:20:24", "speed=normal:22:1", "soil[0].shear_wave_speed=lognormal:190:1.2"]);
     let vary = prop::sample::select(vec![
         "speed=uniform:20:24",
         "speed=uniform:24:20",
@@ -878,40 +624,13 @@ fn cli_uncertainty_on_mutated_arguments() {
         prop_oneof![2 => valid.prop_map(|v| vec![v]), 1 => prop::collection::vec(vary, 0..3)],
         prop_oneof![3 => prop::sample::select(vec!["1", "2", "3"]), 1 => prop::sample::select(vec!["0", "-1", "20001", "x", "18446744073709551616"])],
         prop_oneof![3 => Just("auto"), 1 => prop::sample::select(vec!["lhs", "sobol", "morris", "bogus"])],
-        prop::option::weighted(
-            0.3,
-            prop::sample::select(vec![
-                "1/2",
-                "0/2",
-                "3/2",
-                "1/0",
-                "2/2",
-                "1/99999999999",
-                "x",
-            ]),
-        ),
+        prop::option::weighted(0.3, prop::sample::select(vec!["1/2", "0/2", "3/2", "1/0", "2/2", "1/99999999999", "x"])),
         prop_oneof![3 => Just("0"), 1 => prop::sample::select(vec!["-1", "18446744073709551615", "x"])],
     );
     let dir = scratch("uncertainty");
     let out = dir.join("out.json");
-    cli_cases(
-        "uncertainty",
-        CLI_RUN_CASES,
-        BUDGET,
-        args,
-        |_| true,
-        |(vary, samples, method, shard, seed)| {
-            let mut a = strings(&[
-                "uncertainty",
-                "--samples",
-                samples,
-                "--method",
-                method,
-                "--seed",
-                seed,
-                "-o",
-                out.to_str().unwrap(),
-            ]);
+    cli_cases("uncertainty", CLI_RUN_CASES, BUDGET, args, |_| true, |(vary, samples, method, shard, seed)| {
+            let mut a = strings(&["uncertainty", "--samples", samples, "--method", method, "--seed", seed, "-o", out.to_str().unwrap()]);
             for v in vary {
                 a.push(format!("--vary={v}"));
             }
@@ -919,7 +638,6 @@ fn cli_uncertainty_on_mutated_arguments() {
                 a.push(format!("--shard={s}"));
             }
             Some((a, None))
-        },
-    );
+        });
     let _ = std::fs::remove_dir_all(&dir);
 }

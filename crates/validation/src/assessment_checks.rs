@@ -72,12 +72,7 @@ pub(super) static CHECKS: &[Check] = &[
 /// The synthetic record of scripts/assessment_reference.py: four tones under a sin² envelope plus
 /// a Gaussian-modulated 40 Hz burst, 8 s at 1 kHz.
 pub fn synthetic_record() -> TimeHistory {
-    const TONES: [(f64, f64, f64); 4] = [
-        (4.0, 2e-5, 0.3),
-        (12.5, 1e-4, 1.1),
-        (31.5, 2e-4, 2.0),
-        (63.0, 8e-5, 0.7),
-    ];
+    const TONES: [(f64, f64, f64); 4] = [(4.0, 2e-5, 0.3), (12.5, 1e-4, 1.1), (31.5, 2e-4, 2.0), (63.0, 8e-5, 0.7)];
     let (dt, t_end) = (1e-3, 8.0);
     let n = (t_end / dt) as usize;
     let t_s: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
@@ -85,36 +80,23 @@ pub fn synthetic_record() -> TimeHistory {
         .iter()
         .map(|&t| {
             let w = (PI * t / t_end).sin().powi(2);
-            let tones: f64 = TONES
-                .iter()
-                .map(|(f, a, ph)| a * (2.0 * PI * f * t + ph).sin())
-                .sum();
+            let tones: f64 = TONES.iter().map(|(f, a, ph)| a * (2.0 * PI * f * t + ph).sin()).sum();
             let burst = 3e-4 * (-((t - 3.0) / 0.15f64).powi(2)).exp() * (2.0 * PI * 40.0 * t).sin();
             w * tones + burst
         })
         .collect();
-    TimeHistory {
-        t_s,
-        velocity_m_per_s: v.clone(),
-        quasi_static_m_per_s: vec![0.0; n],
-        dynamic_m_per_s: v,
-        ..Default::default()
-    }
+    TimeHistory { t_s, velocity_m_per_s: v.clone(), quasi_static_m_per_s: vec![0.0; n], dynamic_m_per_s: v, ..Default::default() }
 }
 
 fn reference() -> Result<serde_json::Value, String> {
-    serde_json::from_str(include_str!("assessment_reference.json"))
-        .map_err(|e| format!("assessment_reference.json: {e}"))
+    serde_json::from_str(include_str!("assessment_reference.json")).map_err(|e| format!("assessment_reference.json: {e}"))
 }
 
 /// The steady gain of the digital path at f: weighted tapered sine, RMS over whole periods × √2.
 fn digital_gain(w: Weighting, f: f64) -> f64 {
     let (dt, t_end) = (1e-3, 16.0);
     let n = (t_end / dt) as usize;
-    let v: Vec<f64> = (0..n)
-        .map(|i| i as f64 * dt)
-        .map(|t| (PI * t / t_end).sin().powi(2) * (2.0 * PI * f * t).sin())
-        .collect();
+    let v: Vec<f64> = (0..n).map(|i| i as f64 * dt).map(|t| (PI * t / t_end).sin().powi(2) * (2.0 * PI * f * t).sin()).collect();
     let y = weighted(&v, dt, w);
     // 2 s around the envelope's top; whole periods of f.
     let periods = (2.0 * f).floor().max(1.0);
@@ -122,10 +104,7 @@ fn digital_gain(w: Weighting, f: f64) -> f64 {
     let start = n / 2 - len / 2;
     let rms = (y[start..start + len].iter().map(|x| x * x).sum::<f64>() / len as f64).sqrt();
     // The envelope sin²(πt/T) averaged over the window: close to 1 (≤ 1.6e-2 low), taken out exactly.
-    let env = (start..start + len)
-        .map(|i| (PI * i as f64 * dt / t_end).sin().powi(4))
-        .sum::<f64>()
-        / len as f64;
+    let env = (start..start + len).map(|i| (PI * i as f64 * dt / t_end).sin().powi(4)).sum::<f64>() / len as f64;
     rms * 2f64.sqrt() / env.sqrt()
 }
 
@@ -155,30 +134,9 @@ fn weightings(_: &Context) -> Result<Outcome, String> {
     let mut parts = Vec::new();
     let mut ok = true;
     // (table, weighting, key, significant figures).
-    let iso = [
-        (
-            "iso8041_1_annex_b",
-            Weighting::Wb,
-            "Wb",
-            "ISO 8041-1 Table B.1",
-        ),
-        (
-            "iso8041_1_annex_b",
-            Weighting::Wm,
-            "Wm",
-            "ISO 8041-1 Table B.9",
-        ),
-        (
-            "iso2631_2_table_a1_wm",
-            Weighting::Wm,
-            "Wm",
-            "ISO 2631-2 Table A.1",
-        ),
-    ];
+    let iso = [("iso8041_1_annex_b", Weighting::Wb, "Wb", "ISO 8041-1 Table B.1"), ("iso8041_1_annex_b", Weighting::Wm, "Wm", "ISO 8041-1 Table B.9"), ("iso2631_2_table_a1_wm", Weighting::Wm, "Wm", "ISO 2631-2 Table A.1")];
     for (table, w, key, name) in iso {
-        let digits = t[table]["digits"]
-            .as_i64()
-            .ok_or(format!("{table}.digits missing"))? as i32;
+        let digits = t[table]["digits"].as_i64().ok_or(format!("{table}.digits missing"))? as i32;
         let rows = pairs(&t[table], key)?;
         let (mut worst, mut at, mut worst_rel) = (0.0f64, 0.0, 0.0f64);
         for &(n, printed) in &rows {
@@ -190,17 +148,8 @@ fn weightings(_: &Context) -> Result<Outcome, String> {
             }
         }
         ok &= worst <= 0.5 + 1e-9;
-        parts.push(format!(
-            "{key} vs {name}: {} bands, max {} of a last digit ({} relative, at {} Hz)",
-            rows.len(),
-            sig(worst, 2),
-            sig(worst_rel, 2),
-            sig(at, 3)
-        ));
-        out = out.detail(format!(
-            "{key} vs {name}: {}",
-            t[table]["source"].as_str().unwrap_or("?")
-        ));
+        parts.push(format!("{key} vs {name}: {} bands, max {} of a last digit ({} relative, at {} Hz)", rows.len(), sig(worst, 2), sig(worst_rel, 2), sig(at, 3)));
+        out = out.detail(format!("{key} vs {name}: {}", t[table]["source"].as_str().unwrap_or("?")));
     }
     // KB: the weighting factor alone (H_KB over the band limitation), in dB, against Table 2.
     let table = &t["e_din45672_3_table2_kb_db"];
@@ -210,37 +159,20 @@ fn weightings(_: &Context) -> Result<Outcome, String> {
         kb_worst = kb_worst.max((got - printed).abs());
     }
     ok &= kb_worst <= 0.05 + 1e-9;
-    parts.push(format!(
-        "KB factor vs E DIN 45672-3 Table 2: max {} dB (printed to 0.1 dB)",
-        sig(kb_worst, 2)
-    ));
-    out = out.detail(format!(
-        "KB vs E DIN 45672-3 Table 2: {}",
-        table["source"].as_str().unwrap_or("?")
-    ));
+    parts.push(format!("KB factor vs E DIN 45672-3 Table 2: max {} dB (printed to 0.1 dB)", sig(kb_worst, 2)));
+    out = out.detail(format!("KB vs E DIN 45672-3 Table 2: {}", table["source"].as_str().unwrap_or("?")));
     let centres: Vec<f64> = (0..=20).map(|k| centre(k as f64)).collect();
     let mut worst_digital = 0.0f64;
     for w in [Weighting::Wm, Weighting::Wb, Weighting::Kb] {
         for &f in centres.iter().filter(|f| **f > 1.9) {
-            let analogue = w.magnitude(f)
-                * if w.on_acceleration() {
-                    2.0 * PI * f
-                } else {
-                    1.0
-                };
+            let analogue = w.magnitude(f) * if w.on_acceleration() { 2.0 * PI * f } else { 1.0 };
             worst_digital = worst_digital.max((digital_gain(w, f) / analogue - 1.0).abs());
         }
     }
     ok &= worst_digital < 1e-3;
     parts.push(format!("digital path: max {}", sig(worst_digital, 2)));
     for &f in centres.iter().step_by(2) {
-        out = out.detail(format!(
-            "{} Hz: |Wm| = {}, |Wb| = {}, |KB| = {}",
-            sig(f, 3),
-            sig(Weighting::Wm.magnitude(f), 4),
-            sig(Weighting::Wb.magnitude(f), 4),
-            sig(Weighting::Kb.magnitude(f), 4)
-        ));
+        out = out.detail(format!("{} Hz: |Wm| = {}, |Wb| = {}, |KB| = {}", sig(f, 3), sig(Weighting::Wm.magnitude(f), 4), sig(Weighting::Wb.magnitude(f), 4), sig(Weighting::Kb.magnitude(f), 4)));
     }
     out.value = parts.join("; ");
     out.pass = ok;
@@ -257,46 +189,24 @@ pub fn kb_meter_indications(f: f64) -> (f64, f64) {
             1e-3 * (PI * t.min(4.0) / 8.0).sin().powi(2) * (2.0 * PI * f * t).sin()
         })
         .collect();
-    let kb: Vec<f64> = weighted(&v, dt, Weighting::Kb)
-        .iter()
-        .map(|x| x * 1e3)
-        .collect();
+    let kb: Vec<f64> = weighted(&v, dt, Weighting::Kb).iter().map(|x| x * 1e3).collect();
     let kb_f = exponential_running_rms(&kb, dt, 0.125);
     let steady = &kb_f[40_000..90_000];
-    (
-        steady.iter().sum::<f64>() / steady.len() as f64,
-        max_of(steady),
-    )
+    (steady.iter().sum::<f64>() / steady.len() as f64, max_of(steady))
 }
 
 fn kb_meter(_: &Context) -> Result<Outcome, String> {
     let r = reference()?;
     let table = &r["tables"]["din45669_1_table9"];
-    let rows = table["rows"]
-        .as_array()
-        .ok_or("din45669_1_table9.rows missing")?;
-    let mut out = Outcome::new(String::new(), true)
-        .detail(table["source"].as_str().unwrap_or("?").to_string());
+    let rows = table["rows"].as_array().ok_or("din45669_1_table9.rows missing")?;
+    let mut out = Outcome::new(String::new(), true).detail(table["source"].as_str().unwrap_or("?").to_string());
     let mut worst = 0.0f64;
     for row in rows {
-        let num = |i: usize| {
-            row[i]
-                .as_f64()
-                .ok_or("din45669_1_table9: not a number".to_string())
-        };
+        let num = |i: usize| row[i].as_f64().ok_or("din45669_1_table9: not a number".to_string());
         let (f, want_f, want_max) = (num(0)?, num(1)?, num(2)?);
         let (got_f, got_max) = kb_meter_indications(f);
-        worst = worst
-            .max((got_f - want_f).abs())
-            .max((got_max - want_max).abs());
-        out = out.detail(format!(
-            "{} Hz: KB_F {} (printed {}), KB_Fmax {} (printed {})",
-            sig(f, 3),
-            sig(got_f, 4),
-            want_f,
-            sig(got_max, 4),
-            want_max
-        ));
+        worst = worst.max((got_f - want_f).abs()).max((got_max - want_max).abs());
+        out = out.detail(format!("{} Hz: KB_F {} (printed {}), KB_Fmax {} (printed {})", sig(f, 3), sig(got_f, 4), want_f, sig(got_max, 4), want_max));
     }
     out.value = format!("{} frequencies, max |Δ| = {}", rows.len(), sig(worst, 2));
     out.pass = worst <= 7e-4;
@@ -304,18 +214,11 @@ fn kb_meter(_: &Context) -> Result<Outcome, String> {
 }
 
 fn closed_forms(_: &Context) -> Result<Outcome, String> {
-    let sine = |a: f64, f: f64, t: f64, dt: f64| -> Vec<f64> {
-        (0..(t / dt).round() as usize)
-            .map(|i| a * (2.0 * PI * f * i as f64 * dt).sin())
-            .collect()
-    };
+    let sine = |a: f64, f: f64, t: f64, dt: f64| -> Vec<f64> { (0..(t / dt).round() as usize).map(|i| a * (2.0 * PI * f * i as f64 * dt).sin()).collect() };
     // Linear running RMS, τ = 1 s, of an 8 Hz sine of amplitude 2.
     let (a, dt) = (2.0, 1e-3);
     let r = linear_running_rms(&sine(a, 8.0, 3.0, dt), dt, 1.0);
-    let lin = r[1000..]
-        .iter()
-        .map(|v| (v / (a / 2f64.sqrt()) - 1.0).abs())
-        .fold(0.0, f64::max);
+    let lin = r[1000..].iter().map(|v| (v / (a / 2f64.sqrt()) - 1.0).abs()).fold(0.0, f64::max);
     // Exponential, τ = 0.125 s, of a switched-on 5 Hz sine.
     let (a2, f2, tau, dt2) = (1.5, 5.0, 0.125, 1e-4);
     let r = exponential_running_rms(&sine(a2, f2, 1.0, dt2), dt2, tau);
@@ -327,9 +230,7 @@ fn closed_forms(_: &Context) -> Result<Outcome, String> {
         .map(|(i, v)| {
             let t = (i as f64 + 0.5) * dt2;
             let e = (-t / tau).exp();
-            let ms = 0.5 * (1.0 - e)
-                - 0.5 * ((om * t).cos() + om * tau * (om * t).sin() - e)
-                    / (1.0 + (om * tau).powi(2));
+            let ms = 0.5 * (1.0 - e) - 0.5 * ((om * t).cos() + om * tau * (om * t).sin() - e) / (1.0 + (om * tau).powi(2));
             (v / a2 - ms.sqrt()).abs()
         })
         .fold(0.0, f64::max);
@@ -343,21 +244,11 @@ fn closed_forms(_: &Context) -> Result<Outcome, String> {
     let v: Vec<f64> = (0..8000)
         .map(|i| {
             let t = i as f64 * dt4;
-            let ramp = if t < 2.0 {
-                (PI * t / 4.0).sin().powi(2)
-            } else if t > 6.0 {
-                (PI * (8.0 - t) / 4.0).sin().powi(2)
-            } else {
-                1.0
-            };
+            let ramp = if t < 2.0 { (PI * t / 4.0).sin().powi(2) } else if t > 6.0 { (PI * (8.0 - t) / 4.0).sin().powi(2) } else { 1.0 };
             a4 * ramp * (2.0 * PI * f4 * t).sin()
         })
         .collect();
-    let mtvv = max_of(&linear_running_rms(
-        &weighted(&v, dt4, Weighting::Wm),
-        dt4,
-        1.0,
-    ));
+    let mtvv = max_of(&linear_running_rms(&weighted(&v, dt4, Weighting::Wm), dt4, 1.0));
     let mtvv_want = Weighting::Wm.magnitude(f4) * 2.0 * PI * f4 * a4 / 2f64.sqrt();
     let mtvv_err = (mtvv / mtvv_want - 1.0).abs();
     Ok(Outcome::new(
@@ -384,17 +275,9 @@ fn bisect(g: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
 
 /// (crossvib's PPV frequency, the exact one) of envelope · g sampled at `dt` over `t_end`: the
 /// exact one from g's zeros around the largest sample, by bisection on g (the envelope is > 0).
-fn ppv_frequency_case(
-    g: &dyn Fn(f64) -> f64,
-    envelope: &dyn Fn(f64) -> f64,
-    dt: f64,
-    t_end: f64,
-) -> Result<(f64, f64), String> {
+fn ppv_frequency_case(g: &dyn Fn(f64) -> f64, envelope: &dyn Fn(f64) -> f64, dt: f64, t_end: f64) -> Result<(f64, f64), String> {
     let n = (t_end / dt) as usize;
-    let v: Vec<f64> = (0..n)
-        .map(|i| i as f64 * dt)
-        .map(|t| envelope(t) * g(t))
-        .collect();
+    let v: Vec<f64> = (0..n).map(|i| i as f64 * dt).map(|t| envelope(t) * g(t)).collect();
     let got = peak_frequency(&v, dt).ok_or("no zero crossing around the peak")?;
     let k = (0..n).fold(0, |b, i| if v[i].abs() > v[b].abs() { i } else { b });
     let tk = k as f64 * dt;
@@ -416,21 +299,9 @@ fn ppv_frequency_case(
 
 fn din_rules(_: &Context) -> Result<Outcome, String> {
     let dt = 1.0 / 1024.0;
-    let burst = ppv_frequency_case(
-        &|t| (2.0 * PI * 12.5 * t + 0.3).sin(),
-        &|t| (-((t - 1.0) / 0.3f64).powi(2)).exp(),
-        dt,
-        2.0,
-    )?;
-    let two = ppv_frequency_case(
-        &|t| (2.0 * PI * 8.0 * t + 0.2).sin() + 0.4 * (2.0 * PI * 21.0 * t + 1.0).sin(),
-        &|t| (-((t - 2.0) / 0.7f64).powi(2)).exp(),
-        dt,
-        4.0,
-    )?;
-    let burst_err = (burst.0 / 12.5 - 1.0)
-        .abs()
-        .max((burst.1 / 12.5 - 1.0).abs());
+    let burst = ppv_frequency_case(&|t| (2.0 * PI * 12.5 * t + 0.3).sin(), &|t| (-((t - 1.0) / 0.3f64).powi(2)).exp(), dt, 2.0)?;
+    let two = ppv_frequency_case(&|t| (2.0 * PI * 8.0 * t + 0.2).sin() + 0.4 * (2.0 * PI * 21.0 * t + 1.0).sin(), &|t| (-((t - 2.0) / 0.7f64).powi(2)).exp(), dt, 4.0)?;
+    let burst_err = (burst.0 / 12.5 - 1.0).abs().max((burst.1 / 12.5 - 1.0).abs());
     let two_err = (two.0 / two.1 - 1.0).abs();
     // KB_FTr with the record shifted by leading quiet: the cycles no longer start with the record.
     let inputs = AssessmentInputs::default();
@@ -438,11 +309,7 @@ fn din_rules(_: &Context) -> Result<Outcome, String> {
     let ftr = |h: &TimeHistory, inp: &AssessmentInputs| -> Result<(f64, f64, f64), String> {
         let a = assess(h, inp)?;
         let get = |k: &str| a.value(k).ok_or(format!("metric {k} missing"));
-        Ok((
-            get("din4150_kb_ftr_day")?,
-            get("din4150_kb_ftr_night")?,
-            get("din4150_kb_fmax")?,
-        ))
+        Ok((get("din4150_kb_ftr_day")?, get("din4150_kb_ftr_night")?, get("din4150_kb_fmax")?))
     };
     let (day0, night0, fmax0) = ftr(&base, &inputs)?;
     let mut shift_err = 0.0f64;
@@ -451,33 +318,16 @@ fn din_rules(_: &Context) -> Result<Outcome, String> {
         let mut v = vec![0.0; lead];
         v.extend_from_slice(&base.velocity_m_per_s);
         let n = v.len();
-        let h = TimeHistory {
-            t_s: (0..n).map(|i| i as f64 * 1e-3).collect(),
-            velocity_m_per_s: v.clone(),
-            quasi_static_m_per_s: vec![0.0; n],
-            dynamic_m_per_s: v,
-            ..Default::default()
-        };
+        let h = TimeHistory { t_s: (0..n).map(|i| i as f64 * 1e-3).collect(), velocity_m_per_s: v.clone(), quasi_static_m_per_s: vec![0.0; n], dynamic_m_per_s: v, ..Default::default() };
         let (day, night, _) = ftr(&h, &inputs)?;
-        shift_err = shift_err
-            .max((day / day0 - 1.0).abs())
-            .max((night / night0 - 1.0).abs());
+        shift_err = shift_err.max((day / day0 - 1.0).abs()).max((night / night0 - 1.0).abs());
     }
     // The issue's case: 2000 passages by day and 1000 by night fill every clock interval they may
     // use: the night's 960 and the day's 1920 (railways: no rest-period weighting).
-    let busy = AssessmentInputs {
-        passages_day: 2000.0,
-        passages_night: 1000.0,
-        ..Default::default()
-    };
+    let busy = AssessmentInputs { passages_day: 2000.0, passages_night: 1000.0, ..Default::default() };
     let (day_b, night_b, fmax_b) = ftr(&base, &busy)?;
-    let full_ok = day_b <= fmax_b
-        && night_b <= fmax_b
-        && (day_b / fmax_b - 1.0).abs() < 1e-15
-        && (night_b / fmax_b - 1.0).abs() < 1e-15;
-    let closed = (day0 / (fmax0 * (100.0 * 30.0 / DAY_S).sqrt()) - 1.0)
-        .abs()
-        .max((night0 / (fmax0 * (20.0 * 30.0 / NIGHT_S).sqrt()) - 1.0).abs());
+    let full_ok = day_b <= fmax_b && night_b <= fmax_b && (day_b / fmax_b - 1.0).abs() < 1e-15 && (night_b / fmax_b - 1.0).abs() < 1e-15;
+    let closed = (day0 / (fmax0 * (100.0 * 30.0 / DAY_S).sqrt()) - 1.0).abs().max((night0 / (fmax0 * (20.0 * 30.0 / NIGHT_S).sqrt()) - 1.0).abs());
     Ok(Outcome::new(
         format!(
             "PPV frequency: tone burst {} Hz (exact 12.5, {}), two tones {} Hz (bisection {}, {}); KB_FTr shifted by 3.7–29.4 s: max {} relative; 100 / 20 passages against KB_Fmax·√(N·30 s/T_r): {}; 2000 / 1000 passages: KB_FTr day {} and night {} = KB_Fmax {} mm/s",
@@ -506,27 +356,14 @@ fn phonometry(_: &Context) -> Result<Outcome, String> {
     let mut out = Outcome::new(String::new(), true);
     let mut worst = 0.0f64;
     let mut parts = vec![format!("FTA L_V,max {} dB", super::signed(fta, 2))];
-    for k in [
-        "iso2631_mtvv_m_per_s2",
-        "bs6472_vdv_passage_m_per_s175",
-        "din4150_kb_fmax",
-        "ppv_mm_per_s",
-    ] {
+    for k in ["iso2631_mtvv_m_per_s2", "bs6472_vdv_passage_m_per_s175", "din4150_kb_fmax", "ppv_mm_per_s"] {
         let (g, w) = (get(k)?, want(k)?);
         let rel = g / w - 1.0;
         worst = worst.max(rel.abs());
         parts.push(format!("{k} {}", super::signed(rel * 100.0, 2) + " %"));
-        out = out.detail(format!(
-            "{k}: crossvib {} vs phonometry {version} {}",
-            sig(g, 6),
-            sig(w, 6)
-        ));
+        out = out.detail(format!("{k}: crossvib {} vs phonometry {version} {}", sig(g, 6), sig(w, 6)));
     }
-    out = out.detail(format!(
-        "fta_lv_max_vdb: crossvib {} vs {} VdB (re {VDB_REFERENCE_M_PER_S} m/s)",
-        sig(get("fta_lv_max_vdb")?, 6),
-        sig(want("fta_lv_max_vdb")?, 6)
-    ));
+    out = out.detail(format!("fta_lv_max_vdb: crossvib {} vs {} VdB (re {VDB_REFERENCE_M_PER_S} m/s)", sig(get("fta_lv_max_vdb")?, 6), sig(want("fta_lv_max_vdb")?, 6)));
     out.value = parts.join(", ");
     out.pass = fta.abs() < 1e-6 && worst < 1e-10;
     Ok(out)
@@ -550,55 +387,23 @@ struct Located {
 }
 
 fn located() -> Result<Located, String> {
-    let v: serde_json::Value = serde_json::from_str(include_str!("criteria_sources.json"))
-        .map_err(|e| format!("criteria_sources.json: {e}"))?;
-    let text = |x: &serde_json::Value, k: &str| {
-        x[k].as_str()
-            .map(str::to_string)
-            .ok_or(format!("criteria_sources.json: `{k}` missing"))
-    };
+    let v: serde_json::Value = serde_json::from_str(include_str!("criteria_sources.json")).map_err(|e| format!("criteria_sources.json: {e}"))?;
+    let text = |x: &serde_json::Value, k: &str| x[k].as_str().map(str::to_string).ok_or(format!("criteria_sources.json: `{k}` missing"));
     let copies = &v["copies"];
     let mut rows = Vec::new();
-    for g in v["located"]
-        .as_array()
-        .ok_or("criteria_sources.json: `located` missing")?
-    {
+    for g in v["located"].as_array().ok_or("criteria_sources.json: `located` missing")? {
         let id = text(g, "copy")?;
         let c = &copies[&id];
         let place = match (c["repo"].as_str(), c["url"].as_str()) {
             (Some(repo), _) => format!("{repo} {} @ {}", text(c, "path")?, text(c, "commit")?),
             (None, Some(url)) => url.to_string(),
-            _ => {
-                return Err(format!(
-                    "criteria_sources.json: copy `{id}` has no repo or url"
-                ))
-            }
+            _ => return Err(format!("criteria_sources.json: copy `{id}` has no repo or url")),
         };
-        let values = g["values"]
-            .as_object()
-            .ok_or("criteria_sources.json: `values` missing")?;
-        let values = values
-            .iter()
-            .map(|(k, x)| {
-                x.as_f64()
-                    .map(|x| (k.clone(), x))
-                    .ok_or(format!("criteria_sources.json: {k} is not a number"))
-            })
-            .collect::<Result<_, _>>()?;
-        rows.push(LocatedRow {
-            document: text(g, "document")?,
-            table: text(g, "table")?,
-            row: text(g, "row")?,
-            copy: place,
-            values,
-        });
+        let values = g["values"].as_object().ok_or("criteria_sources.json: `values` missing")?;
+        let values = values.iter().map(|(k, x)| x.as_f64().map(|x| (k.clone(), x)).ok_or(format!("criteria_sources.json: {k} is not a number"))).collect::<Result<_, _>>()?;
+        rows.push(LocatedRow { document: text(g, "document")?, table: text(g, "table")?, row: text(g, "row")?, copy: place, values });
     }
-    let not_located = v["not_located"]
-        .as_array()
-        .ok_or("criteria_sources.json: `not_located` missing")?
-        .iter()
-        .map(|n| Ok((text(n, "keys")?, text(n, "reason")?)))
-        .collect::<Result<_, String>>()?;
+    let not_located = v["not_located"].as_array().ok_or("criteria_sources.json: `not_located` missing")?.iter().map(|n| Ok((text(n, "keys")?, text(n, "reason")?))).collect::<Result<_, String>>()?;
     Ok(Located { rows, not_located })
 }
 
@@ -613,31 +418,14 @@ fn key_matches(pattern: &str, key: &str) -> bool {
 fn compare_limits(code: &[criteria::Limit], loc: &Located) -> (Vec<String>, usize) {
     let mut problems = Vec::new();
     let mut equal = 0;
-    let found = |key: &str| {
-        loc.rows
-            .iter()
-            .flat_map(|r| r.values.iter())
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| *v)
-    };
+    let found = |key: &str| loc.rows.iter().flat_map(|r| r.values.iter()).find(|(k, _)| k == key).map(|(_, v)| *v);
     for l in code {
         match (found(&l.key), l.source.confirmed) {
             (Some(v), true) if (l.value - v).abs() <= 1e-12 * v.abs() => equal += 1,
-            (Some(v), _) if (l.value - v).abs() > 1e-12 * v.abs() => problems.push(format!(
-                "{}: the code has {}, the located copy {}",
-                l.key, l.value, v
-            )),
-            (Some(_), false) => problems.push(format!(
-                "{}: equal to its located copy but marked not confirmed",
-                l.key
-            )),
-            (None, true) => problems.push(format!(
-                "{}: marked confirmed without a located value",
-                l.key
-            )),
-            (None, false) if !loc.not_located.iter().any(|(p, _)| key_matches(p, &l.key)) => {
-                problems.push(format!("{}: not confirmed and no reason recorded", l.key))
-            }
+            (Some(v), _) if (l.value - v).abs() > 1e-12 * v.abs() => problems.push(format!("{}: the code has {}, the located copy {}", l.key, l.value, v)),
+            (Some(_), false) => problems.push(format!("{}: equal to its located copy but marked not confirmed", l.key)),
+            (None, true) => problems.push(format!("{}: marked confirmed without a located value", l.key)),
+            (None, false) if !loc.not_located.iter().any(|(p, _)| key_matches(p, &l.key)) => problems.push(format!("{}: not confirmed and no reason recorded", l.key)),
             _ => {}
         }
     }
@@ -669,25 +457,10 @@ fn criteria_tables(_: &Context) -> Result<Outcome, String> {
             .iter()
             .map(|(k, v)| {
                 let parts: Vec<&str> = k.split('/').collect();
-                format!(
-                    "{} = {}",
-                    if parts.len() > 3 {
-                        parts[3..].join("/")
-                    } else {
-                        parts[parts.len() - 1].to_string()
-                    },
-                    sig(*v, 4)
-                )
+                format!("{} = {}", if parts.len() > 3 { parts[3..].join("/") } else { parts[parts.len() - 1].to_string() }, sig(*v, 4))
             })
             .collect();
-        out = out.detail(format!(
-            "confirmed: {}, {}, {}: {} — copy: {}",
-            r.document,
-            r.table,
-            r.row,
-            values.join(", "),
-            r.copy
-        ));
+        out = out.detail(format!("confirmed: {}, {}, {}: {} — copy: {}", r.document, r.table, r.row, values.join(", "), r.copy));
     }
     for (p, why) in &loc.not_located {
         let n = code.iter().filter(|l| key_matches(p, &l.key)).count();
@@ -715,52 +488,21 @@ mod tests {
         };
         assert!(with(&|l| l.value = 0.06)[0].contains("the code has 0.06"));
         assert!(with(&|l| l.source.confirmed = false)[0].contains("marked not confirmed"));
-        assert!(
-            with(&|l| l.key = "din_4150_2/table_1/row_9/night/a_r".into())
-                .iter()
-                .any(|p| p.contains("does not use"))
-        );
+        assert!(with(&|l| l.key = "din_4150_2/table_1/row_9/night/a_r".into()).iter().any(|p| p.contains("does not use")));
         let mut c = code.clone();
-        c.iter_mut()
-            .find(|l| l.key.starts_with("bs_7385_2"))
-            .unwrap()
-            .source
-            .confirmed = true;
+        c.iter_mut().find(|l| l.key.starts_with("bs_7385_2")).unwrap().source.confirmed = true;
         assert!(compare_limits(&c, &loc).0[0].contains("without a located value"));
-        let bare = Located {
-            rows: loc.rows,
-            not_located: vec![],
-        };
-        assert!(compare_limits(&code, &bare)
-            .0
-            .iter()
-            .any(|p| p.contains("no reason")));
-        assert!(key_matches(
-            "fta_2018/table_6_3/*/occasional",
-            "fta_2018/table_6_3/category_2/occasional/noise_dba"
-        ));
-        assert!(!key_matches(
-            "fta_2018/table_6_3/*/occasional",
-            "fta_2018/table_6_3/category_2/frequent/noise_dba"
-        ));
+        let bare = Located { rows: loc.rows, not_located: vec![] };
+        assert!(compare_limits(&code, &bare).0.iter().any(|p| p.contains("no reason")));
+        assert!(key_matches("fta_2018/table_6_3/*/occasional", "fta_2018/table_6_3/category_2/occasional/noise_dba"));
+        assert!(!key_matches("fta_2018/table_6_3/*/occasional", "fta_2018/table_6_3/category_2/frequent/noise_dba"));
     }
 
     #[test]
     fn the_assessment_checks_pass() {
-        for id in [
-            "assessment-weightings",
-            "assessment-kb-meter",
-            "assessment-closed-forms",
-            "assessment-din-rules",
-            "assessment-phonometry",
-            "assessment-criteria",
-        ] {
+        for id in ["assessment-weightings", "assessment-kb-meter", "assessment-closed-forms", "assessment-din-rules", "assessment-phonometry", "assessment-criteria"] {
             let r = super::super::expect_pass(id);
-            eprintln!(
-                "{id}: {}\n  {}",
-                r.outcome.value,
-                r.outcome.details.join("\n  ")
-            );
+            eprintln!("{id}: {}\n  {}", r.outcome.value, r.outcome.details.join("\n  "));
         }
     }
 }

@@ -93,10 +93,7 @@ pub(super) static CHECKS: &[Check] = &[
 ];
 
 fn peak(r: &Results) -> Result<f64, String> {
-    r.contact
-        .as_ref()
-        .map(|c| c.peak_force_n)
-        .ok_or_else(|| "no stage-1 output".to_string())
+    r.contact.as_ref().map(|c| c.peak_force_n).ok_or_else(|| "no stage-1 output".to_string())
 }
 
 fn presets(ctx: &Context, ids: &[&str]) -> Result<Vec<Arc<Results>>, String> {
@@ -109,102 +106,41 @@ fn trend_speed(ctx: &Context) -> Result<Outcome, String> {
     let r = presets(ctx, &["reference", "speed-160"])?;
     let (a, b) = (peak(&r[0])?, peak(&r[1])?);
     let data: Vec<&Results> = r.iter().map(|x| x.as_ref()).collect();
-    let fig = force_figure(
-        &data,
-        &["80 km/h", "160 km/h"],
-        "Seed Fig. 4a: contact force on the crossing rail, 80 vs 160 km/h",
-        ForceAxis::Position,
-        FORCE_RANGE,
-    );
-    Ok(Outcome::new(
-        format!(
-            "{} kN at 80 km/h, {} kN at 160 km/h (×{})",
-            sig(a / 1e3, 3),
-            sig(b / 1e3, 3),
-            sig(b / a, 3)
-        ),
-        b > 1.2 * a,
-    )
-    .figure(fig))
+    let fig = force_figure(&data, &["80 km/h", "160 km/h"], "Seed Fig. 4a: contact force on the crossing rail, 80 vs 160 km/h", ForceAxis::Position, FORCE_RANGE);
+    Ok(Outcome::new(format!("{} kN at 80 km/h, {} kN at 160 km/h (×{})", sig(a / 1e3, 3), sig(b / 1e3, 3), sig(b / a, 3)), b > 1.2 * a).figure(fig))
 }
 
 fn trend_worn(ctx: &Context) -> Result<Outcome, String> {
     let r = presets(ctx, &["reference", "worn-wheel"])?;
     let (a, b) = (peak(&r[0])?, peak(&r[1])?);
     let data: Vec<&Results> = r.iter().map(|x| x.as_ref()).collect();
-    let fig = force_figure(
-        &data,
-        &["new S1002", "hollow-worn"],
-        "Seed Fig. 4c: contact force on the crossing rail, new vs worn wheel",
-        ForceAxis::Position,
-        FORCE_RANGE,
-    );
-    Ok(Outcome::new(
-        format!(
-            "{} kN new, {} kN worn (×{})",
-            sig(a / 1e3, 3),
-            sig(b / 1e3, 3),
-            sig(b / a, 3)
-        ),
-        b > a,
-    )
-    .figure(fig))
+    let fig = force_figure(&data, &["new S1002", "hollow-worn"], "Seed Fig. 4c: contact force on the crossing rail, new vs worn wheel", ForceAxis::Position, FORCE_RANGE);
+    Ok(Outcome::new(format!("{} kN new, {} kN worn (×{})", sig(a / 1e3, 3), sig(b / 1e3, 3), sig(b / a, 3)), b > a).figure(fig))
 }
 
 fn trend_crossing(ctx: &Context) -> Result<Outcome, String> {
     let r = presets(ctx, &["reference", "crossing-1-15", "crossing-steep"])?;
     let (a, b, c) = (peak(&r[0])?, peak(&r[1])?, peak(&r[2])?);
     let data: Vec<&Results> = r.iter().map(|x| x.as_ref()).collect();
-    let fig = force_figure(
-        &data,
-        &["1:9.25 (reference)", "1:15", "steep dip"],
-        "Seed Fig. 4e: contact force on the crossing rail, three crossing designs",
-        ForceAxis::Position,
-        FORCE_RANGE,
-    );
-    Ok(Outcome::new(
-        format!(
-            "1:15 {} kN < 1:9.25 {} kN < steep {} kN",
-            sig(b / 1e3, 3),
-            sig(a / 1e3, 3),
-            sig(c / 1e3, 3)
-        ),
-        b < a && a < c,
-    )
-    .figure(fig))
+    let fig = force_figure(&data, &["1:9.25 (reference)", "1:15", "steep dip"], "Seed Fig. 4e: contact force on the crossing rail, three crossing designs", ForceAxis::Position, FORCE_RANGE);
+    Ok(Outcome::new(format!("1:15 {} kN < 1:9.25 {} kN < steep {} kN", sig(b / 1e3, 3), sig(a / 1e3, 3), sig(c / 1e3, 3)), b < a && a < c).figure(fig))
 }
 
 fn trailing(ctx: &Context) -> Result<Outcome, String> {
     let r = ctx.preset("trailing")?;
     let p0 = r.scenario.static_wheel_load();
     let p = peak(&r)?;
-    Ok(Outcome::new(
-        format!("{} kN = {} P0", sig(p / 1e3, 3), sig(p / p0, 3)),
-        p > 2.0 * p0,
-    ))
+    Ok(Outcome::new(format!("{} kN = {} P0", sig(p / 1e3, 3), sig(p / p0, 3)), p > 2.0 * p0))
 }
 
-pub(super) fn ground_of(
-    ctx: &Context,
-    id: &str,
-) -> Result<(Arc<crate::results::Results>, GroundOutput), String> {
+pub(super) fn ground_of(ctx: &Context, id: &str) -> Result<(Arc<crate::results::Results>, GroundOutput), String> {
     let r = ctx.preset(id)?;
-    let g = r
-        .ground
-        .clone()
-        .ok_or_else(|| format!("{id}: no ground output"))?;
+    let g = r.ground.clone().ok_or_else(|| format!("{id}: no ground output"))?;
     Ok((r, g))
 }
 
-fn totals_figure(
-    data: &[&crate::results::Results],
-    labels: &[&str],
-    title: &str,
-) -> crate::plots::Figure {
-    let style = crate::plots::PlotStyle {
-        labels: labels.iter().map(|s| s.to_string()).collect(),
-        ..Default::default()
-    };
+fn totals_figure(data: &[&crate::results::Results], labels: &[&str], title: &str) -> crate::plots::Figure {
+    let style = crate::plots::PlotStyle { labels: labels.iter().map(|s| s.to_string()).collect(), ..Default::default() };
     let mut f = crate::plots::ground_figure(data, &style);
     f.curves.retain(|c| c.series == "total");
     f.title = title.into();
@@ -216,54 +152,20 @@ fn energy(levels: &[f64]) -> f64 {
 }
 
 fn band_energy_db(g: &GroundOutput, lo: f64, hi: f64) -> f64 {
-    10.0 * energy(
-        &g.band_hz
-            .iter()
-            .zip(&g.total_db)
-            .filter(|(f, _)| **f > lo && **f < hi)
-            .map(|(_, l)| *l)
-            .collect::<Vec<_>>(),
-    )
-    .log10()
+    10.0 * energy(&g.band_hz.iter().zip(&g.total_db).filter(|(f, _)| **f > lo && **f < hi).map(|(_, l)| *l).collect::<Vec<_>>()).log10()
 }
 
 fn trend_speed_ground(ctx: &Context) -> Result<Outcome, String> {
     let ((r0, slow), (r1, fast)) = (ground_of(ctx, "reference")?, ground_of(ctx, "speed-160")?);
-    let low: Vec<usize> = (0..slow.band_hz.len())
-        .filter(|&i| slow.band_hz[i] < 9.0)
-        .collect();
-    let (es, ef) = (
-        energy(&low.iter().map(|&i| slow.total_db[i]).collect::<Vec<_>>()),
-        energy(&low.iter().map(|&i| fast.total_db[i]).collect::<Vec<_>>()),
-    );
-    let rising = low
-        .iter()
-        .filter(|&&i| fast.total_db[i] > slow.total_db[i])
-        .count();
-    let qs_ok = low.iter().all(|&i| {
-        fast.quasi_static_below_noise[i]
-            || fast.quasi_static_db[i] <= fast.dynamic_db[i]
-            || fast.total_db[i] > slow.total_db[i]
-    });
-    let p2 = (0..slow.band_hz.len())
-        .find(|&i| (slow.band_hz[i] - 63.1).abs() < 1.0)
-        .ok_or("no 63 Hz band")?;
-    let pass =
-        ef > es && rising * 10 >= low.len() * 8 && qs_ok && fast.total_db[p2] <= slow.total_db[p2];
-    let fig = totals_figure(
-        &[&r0, &r1],
-        &["80 km/h", "160 km/h"],
-        "Seed Fig. 4b: ground vibration at 16 m, 80 vs 160 km/h",
-    );
+    let low: Vec<usize> = (0..slow.band_hz.len()).filter(|&i| slow.band_hz[i] < 9.0).collect();
+    let (es, ef) = (energy(&low.iter().map(|&i| slow.total_db[i]).collect::<Vec<_>>()), energy(&low.iter().map(|&i| fast.total_db[i]).collect::<Vec<_>>()));
+    let rising = low.iter().filter(|&&i| fast.total_db[i] > slow.total_db[i]).count();
+    let qs_ok = low.iter().all(|&i| fast.quasi_static_below_noise[i] || fast.quasi_static_db[i] <= fast.dynamic_db[i] || fast.total_db[i] > slow.total_db[i]);
+    let p2 = (0..slow.band_hz.len()).find(|&i| (slow.band_hz[i] - 63.1).abs() < 1.0).ok_or("no 63 Hz band")?;
+    let pass = ef > es && rising * 10 >= low.len() * 8 && qs_ok && fast.total_db[p2] <= slow.total_db[p2];
+    let fig = totals_figure(&[&r0, &r1], &["80 km/h", "160 km/h"], "Seed Fig. 4b: ground vibration at 16 m, 80 vs 160 km/h");
     Ok(Outcome::new(
-        format!(
-            "≤ 8 Hz: {} → {} dB, {rising} of {} bands higher; 63 Hz: {} → {} dB",
-            sig(10.0 * es.log10(), 3),
-            sig(10.0 * ef.log10(), 3),
-            low.len(),
-            sig(slow.total_db[p2], 3),
-            sig(fast.total_db[p2], 3)
-        ),
+        format!("≤ 8 Hz: {} → {} dB, {rising} of {} bands higher; 63 Hz: {} → {} dB", sig(10.0 * es.log10(), 3), sig(10.0 * ef.log10(), 3), low.len(), sig(slow.total_db[p2], 3), sig(fast.total_db[p2], 3)),
         pass,
     )
     .figure(fig))
@@ -271,56 +173,18 @@ fn trend_speed_ground(ctx: &Context) -> Result<Outcome, String> {
 
 fn trend_worn_ground(ctx: &Context) -> Result<Outcome, String> {
     let ((r0, new), (r1, worn)) = (ground_of(ctx, "reference")?, ground_of(ctx, "worn-wheel")?);
-    let bands: Vec<usize> = (0..new.band_hz.len())
-        .filter(|&i| new.band_hz[i] > 15.0 && new.band_hz[i] < 130.0)
-        .collect();
-    let higher = bands
-        .iter()
-        .filter(|&&i| worn.total_db[i] > new.total_db[i])
-        .count();
-    let (en, ew) = (
-        band_energy_db(&new, 15.0, 130.0),
-        band_energy_db(&worn, 15.0, 130.0),
-    );
-    let fig = totals_figure(
-        &[&r0, &r1],
-        &["new S1002", "hollow-worn"],
-        "Seed Fig. 4d: ground vibration at 16 m, new vs worn wheel",
-    );
-    Ok(Outcome::new(
-        format!(
-            "{higher} of {} bands higher; 16–125 Hz {} → {} dB",
-            bands.len(),
-            sig(en, 3),
-            sig(ew, 3)
-        ),
-        2 * higher > bands.len() && ew > en,
-    )
-    .figure(fig))
+    let bands: Vec<usize> = (0..new.band_hz.len()).filter(|&i| new.band_hz[i] > 15.0 && new.band_hz[i] < 130.0).collect();
+    let higher = bands.iter().filter(|&&i| worn.total_db[i] > new.total_db[i]).count();
+    let (en, ew) = (band_energy_db(&new, 15.0, 130.0), band_energy_db(&worn, 15.0, 130.0));
+    let fig = totals_figure(&[&r0, &r1], &["new S1002", "hollow-worn"], "Seed Fig. 4d: ground vibration at 16 m, new vs worn wheel");
+    Ok(Outcome::new(format!("{higher} of {} bands higher; 16–125 Hz {} → {} dB", bands.len(), sig(en, 3), sig(ew, 3)), 2 * higher > bands.len() && ew > en).figure(fig))
 }
 
 fn trend_crossing_ground(ctx: &Context) -> Result<Outcome, String> {
-    let ((r0, a), (r1, b), (r2, c)) = (
-        ground_of(ctx, "reference")?,
-        ground_of(ctx, "crossing-1-15")?,
-        ground_of(ctx, "crossing-steep")?,
-    );
-    let (ea, eb, ec) = (
-        band_energy_db(&a, 15.0, 130.0),
-        band_energy_db(&b, 15.0, 130.0),
-        band_energy_db(&c, 15.0, 130.0),
-    );
-    let peak = |r: &crate::results::Results| {
-        r.contact
-            .as_ref()
-            .map(|c| c.peak_force_n)
-            .unwrap_or(f64::NAN)
-    };
-    let fig = totals_figure(
-        &[&r0, &r1, &r2],
-        &["1:9.25 (reference)", "1:15", "steep dip"],
-        "Seed Fig. 4f: ground vibration at 16 m, three crossing designs",
-    );
+    let ((r0, a), (r1, b), (r2, c)) = (ground_of(ctx, "reference")?, ground_of(ctx, "crossing-1-15")?, ground_of(ctx, "crossing-steep")?);
+    let (ea, eb, ec) = (band_energy_db(&a, 15.0, 130.0), band_energy_db(&b, 15.0, 130.0), band_energy_db(&c, 15.0, 130.0));
+    let peak = |r: &crate::results::Results| r.contact.as_ref().map(|c| c.peak_force_n).unwrap_or(f64::NAN);
+    let fig = totals_figure(&[&r0, &r1, &r2], &["1:9.25 (reference)", "1:15", "steep dip"], "Seed Fig. 4f: ground vibration at 16 m, three crossing designs");
     Ok(Outcome::new(format!("16–125 Hz: 1:9.25 {} dB, 1:15 {} dB, steep {} dB", sig(ea, 3), sig(eb, 3), sig(ec, 3)), ec > ea + 1.0)
         .detail(format!(
             "peak forces 1:9.25 {} kN, 1:15 {} kN, steep {} kN: the 1:15 crossing {} the peak force and {} the 16–125 Hz level — the peak force alone does not rank the ground vibration, as the seed also found",
@@ -334,48 +198,18 @@ fn trend_crossing_ground(ctx: &Context) -> Result<Outcome, String> {
 }
 
 fn trend_short_ramp(ctx: &Context) -> Result<Outcome, String> {
-    let ((r0, a), (r1, b)) = (
-        ground_of(ctx, "reference")?,
-        ground_of(ctx, "crossing-short-ramp")?,
-    );
+    let ((r0, a), (r1, b)) = (ground_of(ctx, "reference")?, ground_of(ctx, "crossing-short-ramp")?);
     let (p0, p1) = (peak(&r0)?, peak(&r1)?);
-    let (ea, eb) = (
-        band_energy_db(&a, 15.0, 130.0),
-        band_energy_db(&b, 15.0, 130.0),
-    );
-    let (ha, hb) = (
-        band_energy_db(&a, 150.0, 260.0),
-        band_energy_db(&b, 150.0, 260.0),
-    );
-    let bands: Vec<usize> = (0..a.band_hz.len())
-        .filter(|&i| a.band_hz[i] > 15.0 && a.band_hz[i] < 130.0)
-        .collect();
-    let not_higher = bands
-        .iter()
-        .filter(|&&i| b.total_db[i] <= a.total_db[i] + 0.05)
-        .count();
-    let dip = |r: &Results| {
-        r.geometry
-            .as_ref()
-            .and_then(|g| g.dip.as_ref())
-            .map(|d| d.dip_depth_m * 1e3)
-            .unwrap_or(f64::NAN)
-    };
+    let (ea, eb) = (band_energy_db(&a, 15.0, 130.0), band_energy_db(&b, 15.0, 130.0));
+    let (ha, hb) = (band_energy_db(&a, 150.0, 260.0), band_energy_db(&b, 150.0, 260.0));
+    let bands: Vec<usize> = (0..a.band_hz.len()).filter(|&i| a.band_hz[i] > 15.0 && a.band_hz[i] < 130.0).collect();
+    let not_higher = bands.iter().filter(|&&i| b.total_db[i] <= a.total_db[i] + 0.05).count();
+    let dip = |r: &Results| r.geometry.as_ref().and_then(|g| g.dip.as_ref()).map(|d| d.dip_depth_m * 1e3).unwrap_or(f64::NAN);
     let pass = p1 > 1.1 * p0 && eb < ea - 3.0 && not_higher >= 8 && bands.len() == 10 && hb > ha;
     let data = [r0.as_ref(), r1.as_ref()];
     let labels = ["reference (nose ramp 0.325 m)", "short nose ramp (0.20 m)"];
-    let forces = force_figure(
-        &data,
-        &labels,
-        "Seed Fig. 4e: contact force, reference vs short nose ramp",
-        ForceAxis::Position,
-        FORCE_RANGE,
-    );
-    let levels = totals_figure(
-        &data,
-        &labels,
-        "Seed Fig. 4f: ground vibration at 16 m, reference vs short nose ramp",
-    );
+    let forces = force_figure(&data, &labels, "Seed Fig. 4e: contact force, reference vs short nose ramp", ForceAxis::Position, FORCE_RANGE);
+    let levels = totals_figure(&data, &labels, "Seed Fig. 4f: ground vibration at 16 m, reference vs short nose ramp");
     Ok(Outcome::new(
         format!(
             "peak {} → {} kN (×{}); 16–125 Hz {} → {} dB, {not_higher} of {} bands not higher; 160–250 Hz {} → {} dB",
@@ -400,23 +234,10 @@ fn trend_short_ramp(ctx: &Context) -> Result<Outcome, String> {
 }
 
 fn ballast_ground(ctx: &Context) -> Result<Outcome, String> {
-    let ((r0, a), (r1, h), (r2, d)) = (
-        ground_of(ctx, "reference")?,
-        ground_of(ctx, "ballast-half")?,
-        ground_of(ctx, "ballast-double")?,
-    );
-    let spread = |o: &GroundOutput| {
-        (0..a.band_hz.len())
-            .filter(|&i| a.band_hz[i] > 15.0 && a.band_hz[i] < 130.0)
-            .map(|i| (o.total_db[i] - a.total_db[i]).abs())
-            .fold(0.0, f64::max)
-    };
+    let ((r0, a), (r1, h), (r2, d)) = (ground_of(ctx, "reference")?, ground_of(ctx, "ballast-half")?, ground_of(ctx, "ballast-double")?);
+    let spread = |o: &GroundOutput| (0..a.band_hz.len()).filter(|&i| a.band_hz[i] > 15.0 && a.band_hz[i] < 130.0).map(|i| (o.total_db[i] - a.total_db[i]).abs()).fold(0.0, f64::max);
     let (sh, sd) = (spread(&h), spread(&d));
-    let fig = totals_figure(
-        &[&r0, &r1, &r2],
-        &["ballast ×1", "ballast ×0.5", "ballast ×2"],
-        "Ground vibration at 16 m for ballast ×0.5, ×1, ×2 of the stage-1 track",
-    );
+    let fig = totals_figure(&[&r0, &r1, &r2], &["ballast ×1", "ballast ×0.5", "ballast ×2"], "Ground vibration at 16 m for ballast ×0.5, ×1, ×2 of the stage-1 track");
     Ok(Outcome::new(format!("16–125 Hz: ×0.5 within {} dB, ×2 within {} dB", sig(sh, 2), sig(sd, 2)), sh < 1.0 && sd < 6.0)
         .detail("×2 differs more because the wheel leaves the nose for about 9 ms on the stiffer track (see `ballast-parametric`): the seed's insensitivity holds while contact is kept")
         .figure(fig))

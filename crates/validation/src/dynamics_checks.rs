@@ -119,13 +119,7 @@ pub(super) static CHECKS: &[Check] = &[
 
 fn hertz_table(_: &Context) -> Result<Outcome, String> {
     let es = contact_modulus(210e9, 0.3);
-    let table = [
-        (0.08, 7.16e10),
-        (0.15, 8.09e10),
-        (0.20, 8.60e10),
-        (0.30, 9.41e10),
-        (0.50, 1.07e11),
-    ];
+    let table = [(0.08, 7.16e10), (0.15, 8.09e10), (0.20, 8.60e10), (0.30, 9.41e10), (0.50, 1.07e11)];
     let mut worst = 0.0f64;
     let mut pass = true;
     for (rr, want) in table {
@@ -134,42 +128,18 @@ fn hertz_table(_: &Context) -> Result<Outcome, String> {
         pass &= !clamped && e < 0.01;
         worst = worst.max(e);
     }
-    let curve: Vec<(f64, f64)> = (0..=110)
-        .map(|i| {
-            let rr = 0.05 + i as f64 * 0.005;
-            (rr, hertz_constant(0.46, rr, None, es).0)
-        })
-        .collect();
+    let curve: Vec<(f64, f64)> = (0..=110).map(|i| {
+        let rr = 0.05 + i as f64 * 0.005;
+        (rr, hertz_constant(0.46, rr, None, es).0)
+    }).collect();
     let fig = figure(
         "Hertz constant of a 0.46 m wheel on a rail of transverse radius R_r",
-        Axis::new(
-            "Rail transverse radius R_r [m]",
-            "rail_radius_m",
-            Scale::Linear,
-            (0.05, 0.6),
-        ),
-        Axis::new(
-            "C_H [N/m^1.5]",
-            "hertz_constant",
-            Scale::Linear,
-            (6e10, 1.2e11),
-        ),
-        vec![
-            line(
-                0,
-                "crossvib (Johnson, elliptic integrals)",
-                LineKind::Solid,
-                curve,
-            ),
-            dots(1, "physics-reference §5", &table),
-        ],
+        Axis::new("Rail transverse radius R_r [m]", "rail_radius_m", Scale::Linear, (0.05, 0.6)),
+        Axis::new("C_H [N/m^1.5]", "hertz_constant", Scale::Linear, (6e10, 1.2e11)),
+        vec![line(0, "crossvib (Johnson, elliptic integrals)", LineKind::Solid, curve), dots(1, "physics-reference §5", &table)],
         &["crossvib", "reference"],
     );
-    Ok(Outcome::new(
-        format!("max |ΔC_H|/C_H = {} %", sig(100.0 * worst, 2)),
-        pass,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("max |ΔC_H|/C_H = {} %", sig(100.0 * worst, 2)), pass).figure(fig))
 }
 
 fn seed_stiffness(_: &Context) -> Result<Outcome, String> {
@@ -179,37 +149,18 @@ fn seed_stiffness(_: &Context) -> Result<Outcome, String> {
     let k = linear_stiffness(c, p0);
     let k2 = linear_stiffness(c, 54.9e3);
     let (e1, e2) = (k / 1.11e9 - 1.0, k2 / 1.11e9 - 1.0);
-    Ok(Outcome::new(
-        format!(
-            "k_H = {} GN/m at P0 = {} kN ({} %)",
-            sig(k / 1e9, 4),
-            sig(p0 / 1e3, 4),
-            super::signed(100.0 * e1, 2)
-        ),
-        e1.abs() < 0.03 && e2.abs() < 0.005,
-    )
-    .detail(format!(
-        "C_H = {} N/m^1.5; k_H(54.9 kN) = {} GN/m",
-        sig(c, 4),
-        sig(k2 / 1e9, 4)
-    )))
+    Ok(Outcome::new(format!("k_H = {} GN/m at P0 = {} kN ({} %)", sig(k / 1e9, 4), sig(p0 / 1e3, 4), super::signed(100.0 * e1, 2)), e1.abs() < 0.03 && e2.abs() < 0.005)
+        .detail(format!("C_H = {} N/m^1.5; k_H(54.9 kN) = {} GN/m", sig(c, 4), sig(k2 / 1e9, 4))))
 }
 
 fn elliptic(_: &Context) -> Result<Outcome, String> {
-    let cases = [
-        (0.0f64, PI / 2.0, PI / 2.0),
-        (0.5, 1.854_074_677_301_372, 1.350_643_881_047_675),
-        (0.99, 3.695_637_362_989_875, 1.015_993_545_025_224),
-    ];
+    let cases = [(0.0f64, PI / 2.0, PI / 2.0), (0.5, 1.854_074_677_301_372, 1.350_643_881_047_675), (0.99, 3.695_637_362_989_875, 1.015_993_545_025_224)];
     let mut worst = 0.0f64;
     for (k2, kk, ee) in cases {
         let (k, e) = elliptic_ke(k2.sqrt());
         worst = worst.max((k - kk).abs()).max((e - ee).abs());
     }
-    Ok(Outcome::new(
-        format!("max |Δ| = {}", sig(worst, 2)),
-        worst < 1e-11,
-    ))
+    Ok(Outcome::new(format!("max |Δ| = {}", sig(worst, 2)), worst < 1e-11))
 }
 
 fn max_abs_dev(f: &[f64], p: f64) -> f64 {
@@ -224,22 +175,14 @@ fn static_load(_: &Context) -> Result<Outcome, String> {
     for body in [CarBody::Free, CarBody::Fixed] {
         let mut s = s.clone();
         s.numerics.dynamics.car_body = body;
-        let out = dynamics::simulate(
-            &s,
-            &Excitation::plain(super::fixtures::default_hertz(), -1.0, 1.5),
-        )
-        .map_err(|e| e.to_string())?;
+        let out = dynamics::simulate(&s, &Excitation::plain(super::fixtures::default_hertz(), -1.0, 1.5)).map_err(|e| e.to_string())?;
         for f in &out.force_n {
             worst = worst.max(max_abs_dev(f, p0) / p0);
         }
-        pass &= out.loss_of_contact.is_empty()
-            && (out.static_contact_force_n[0] / p0 - 1.0).abs() < 1e-9;
+        pass &= out.loss_of_contact.is_empty() && (out.static_contact_force_n[0] / p0 - 1.0).abs() < 1e-9;
     }
     pass &= worst < 1e-3;
-    Ok(Outcome::new(
-        format!("P0 = {} N; max |F/P0 − 1| = {}", sig(p0, 5), sig(worst, 2)),
-        pass,
-    ))
+    Ok(Outcome::new(format!("P0 = {} N; max |F/P0 − 1| = {}", sig(p0, 5), sig(worst, 2)), pass))
 }
 
 /// A single mass m on a Hertz spring on the rigid ground.
@@ -247,14 +190,7 @@ fn mass_on_hertz(m: f64, c_h: f64, gap: Profile) -> Result<Engine, String> {
     let mut b = ModelBuilder::default();
     let z = b.dof("mass", m, m * GRAVITY);
     let model = b.build();
-    let contact = ContactElement {
-        name: "ground".into(),
-        wheel: Point::dof(z),
-        rail: None,
-        gap,
-        hertz_constant: Profile::constant(c_h),
-        law: ContactLaw::Hertz,
-    };
+    let contact = ContactElement { name: "ground".into(), wheel: Point::dof(z), rail: None, gap, hertz_constant: Profile::constant(c_h), law: ContactLaw::Hertz };
     Engine::new(&model, &[contact]).ok_or_else(|| "could not build the engine".to_string())
 }
 
@@ -262,10 +198,7 @@ fn mass_on_hertz(m: f64, c_h: f64, gap: Profile) -> Result<Engine, String> {
 fn drop_peak(m: f64, c: f64, h: f64) -> f64 {
     let w = m * GRAVITY;
     // From the penetration without the work of the weight over δm; to the last bit.
-    let d = crate::roots::newton((2.5 * w * h / c).powf(0.4), 0.0, 50, |d| {
-        (0.4 * c * d.powf(2.5) - w * (h + d), c * d.powf(1.5) - w)
-    })
-    .x;
+    let d = crate::roots::newton((2.5 * w * h / c).powf(0.4), 0.0, 50, |d| (0.4 * c * d.powf(2.5) - w * (h + d), c * d.powf(1.5) - w)).x;
     c * d.powf(1.5)
 }
 
@@ -274,21 +207,9 @@ fn drop_peak(m: f64, c: f64, h: f64) -> f64 {
 fn simulated_drop(m: f64, c: f64, h: f64, dt: f64) -> Result<(f64, f64), String> {
     let e = mass_on_hertz(m, c, Profile::constant(h))?;
     let steps = (0.08 / dt) as usize;
-    let r = e.run(
-        &[0.0],
-        Motion {
-            x0: 0.0,
-            velocity: 0.0,
-        },
-        dt,
-        steps,
-        &[],
-    );
+    let r = e.run(&[0.0], Motion { x0: 0.0, velocity: 0.0 }, dt, steps, &[]);
     let f = r.forces.first().ok_or("no contact force")?;
-    let (i, _) = f.iter().enumerate().fold(
-        (0, f64::MIN),
-        |a, (i, v)| if *v > a.1 { (i, *v) } else { a },
-    );
+    let (i, _) = f.iter().enumerate().fold((0, f64::MIN), |a, (i, v)| if *v > a.1 { (i, *v) } else { a });
     if i == 0 || i + 1 >= f.len() {
         return Err("the peak is at the end of the record".into());
     }
@@ -312,65 +233,27 @@ fn hertz_drop(_: &Context) -> Result<Outcome, String> {
     let ratio = dur / (dm / v0);
     let (e1, e2) = (p1 / want - 1.0, p2 / p1 - 1.0);
     let pass = e1.abs() < 2e-3 && e2.abs() < 0.01 && (2.8..3.4).contains(&ratio);
-    Ok(Outcome::new(
-        format!(
-            "peak {} kN vs {} kN ({} %); half step {} %; duration {} δm/v0",
-            sig(p1 / 1e3, 5),
-            sig(want / 1e3, 5),
-            super::signed(100.0 * e1, 2),
-            super::signed(100.0 * e2, 2),
-            sig(ratio, 3)
-        ),
-        pass,
-    ))
+    Ok(Outcome::new(format!("peak {} kN vs {} kN ({} %); half step {} %; duration {} δm/v0", sig(p1 / 1e3, 5), sig(want / 1e3, 5), super::signed(100.0 * e1, 2), super::signed(100.0 * e2, 2), sig(ratio, 3)), pass))
 }
 
 fn track_static(_: &Context) -> Result<Outcome, String> {
     let l = 0.75;
     let t = MovingTrack::default();
     let m = TrackModel::new(&t, l);
-    let h = m
-        .model
-        .receptance(&m.rail_points(), 0.0)
-        .ok_or("singular track")?;
-    let (kb, kp, kr) = (
-        t.ballast_stiffness,
-        t.pad_stiffness,
-        t.ballast_rotational_stiffness,
-    );
+    let h = m.model.receptance(&m.rail_points(), 0.0).ok_or("singular track")?;
+    let (kb, kp, kr) = (t.ballast_stiffness, t.pad_stiffness, t.ballast_rotational_stiffness);
     let r11 = 1.0 / kp + 1.0 / (2.0 * kb) + l * l / (2.0 * kb * l * l + kr);
     let r12 = 1.0 / (2.0 * kb) - l * l / (2.0 * kb * l * l + kr);
-    let a = TrackModel::new(
-        &MovingTrack {
-            ballast_placement: BallastPlacement::SleeperCentre,
-            ..t
-        },
-        l,
-    );
-    let ha = a
-        .model
-        .receptance(&a.rail_points(), 0.0)
-        .ok_or("singular track")?;
+    let a = TrackModel::new(&MovingTrack { ballast_placement: BallastPlacement::SleeperCentre, ..t }, l);
+    let ha = a.model.receptance(&a.rail_points(), 0.0).ok_or("singular track")?;
     let (g11, g12, ga) = (h[(0, 0)].re, h[(0, 1)].re, ha[(0, 0)].re);
     let pass = (g11 / r11 - 1.0).abs() < 1e-9
         && (g12 / r12 - 1.0).abs() < 1e-9
         && (g11 - 4.4e-9).abs() < 0.05e-9
         && (g12 - 3e-11).abs() < 0.3e-11
         && (ga - 6.1e-8).abs() < 0.1e-8;
-    Ok(Outcome::new(
-        format!(
-            "B: R11 = {} m/N, R12 = {} m/N; A: R11 = {} m/N",
-            sig(g11, 3),
-            sig(g12, 2),
-            sig(ga, 2)
-        ),
-        pass,
-    )
-    .detail(format!(
-        "closed form B: R11 = {}, R12 = {} m/N",
-        sig(r11, 4),
-        sig(r12, 4)
-    )))
+    Ok(Outcome::new(format!("B: R11 = {} m/N, R12 = {} m/N; A: R11 = {} m/N", sig(g11, 3), sig(g12, 2), sig(ga, 2)), pass)
+        .detail(format!("closed form B: R11 = {}, R12 = {} m/N", sig(r11, 4), sig(r12, 4))))
 }
 
 /// The track's equations written out by hand: receptance at the rails [m/N].
@@ -401,44 +284,23 @@ fn track_direct(_: &Context) -> Result<Outcome, String> {
     let mut sym = 0.0f64;
     for f in [5.0, 63.0, 200.0, 400.0] {
         let inv = track_by_hand(&t, l, f).ok_or("singular")?;
-        let h = m
-            .model
-            .receptance(&m.rail_points(), 2.0 * PI * f)
-            .ok_or("singular track")?;
+        let h = m.model.receptance(&m.rail_points(), 2.0 * PI * f).ok_or("singular track")?;
         for (a, b) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
             worst = worst.max((h[(a, b)] - inv[(a, b)]).norm() / inv[(0, 0)].norm());
         }
-        sym = sym
-            .max((h[(0, 1)] - h[(1, 0)]).norm() / h[(0, 0)].norm())
-            .max((h[(0, 0)] - h[(1, 1)]).norm() / h[(0, 0)].norm());
+        sym = sym.max((h[(0, 1)] - h[(1, 0)]).norm() / h[(0, 0)].norm()).max((h[(0, 0)] - h[(1, 1)]).norm() / h[(0, 0)].norm());
     }
     let freqs: Vec<f64> = (0..=120).map(|i| 10f64.powf(i as f64 / 40.0)).collect();
     let model = |a: usize, b: usize| -> Vec<(f64, f64)> {
-        freqs
-            .iter()
-            .filter_map(|&f| {
-                m.model
-                    .receptance(&m.rail_points(), 2.0 * PI * f)
-                    .map(|h| (f, h[(a, b)].norm()))
-            })
-            .collect()
+        freqs.iter().filter_map(|&f| m.model.receptance(&m.rail_points(), 2.0 * PI * f).map(|h| (f, h[(a, b)].norm()))).collect()
     };
     let hand = |a: usize, b: usize| -> Vec<(f64, f64)> {
-        freqs
-            .iter()
-            .step_by(8)
-            .filter_map(|&f| track_by_hand(&t, l, f).map(|h| (f, h[(a, b)].norm())))
-            .collect()
+        freqs.iter().step_by(8).filter_map(|&f| track_by_hand(&t, l, f).map(|h| (f, h[(a, b)].norm()))).collect()
     };
     let fig = figure(
         "Moving-track receptance: model assembly vs the equations solved by hand",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 1000.0)),
-        Axis::new(
-            "Receptance magnitude [m/N]",
-            "receptance_m_per_N",
-            Scale::Log,
-            (1e-12, 1e-7),
-        ),
+        Axis::new("Receptance magnitude [m/N]", "receptance_m_per_N", Scale::Log, (1e-12, 1e-7)),
         vec![
             line(0, "|R_R,11| point", LineKind::Solid, model(0, 0)),
             line(0, "|R_R,12| transfer", LineKind::Dashed, model(0, 1)),
@@ -447,15 +309,7 @@ fn track_direct(_: &Context) -> Result<Outcome, String> {
         ],
         &["crossvib", "direct solve"],
     );
-    Ok(Outcome::new(
-        format!(
-            "max |ΔR|/|R11| = {}; asymmetry {}",
-            sig(worst, 2),
-            sig(sym, 2)
-        ),
-        worst < 1e-9 && sym < 1e-12,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("max |ΔR|/|R11| = {}; asymmetry {}", sig(worst, 2), sig(sym, 2)), worst < 1e-9 && sym < 1e-12).figure(fig))
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -479,75 +333,33 @@ fn wheelset_free(_: &Context) -> Result<Outcome, String> {
     }
     let m_eff = 1.0 / (-r11 * w * w);
     let pass = e11 < 0.01 && e12 < 0.02 && other < 1e-3 && (m_eff - 949.0).abs() < 1.0;
-    let freqs: Vec<f64> = (0..=100)
-        .map(|i| 0.5 * 10f64.powf(i as f64 * 3.0 / 100.0))
-        .collect();
+    let freqs: Vec<f64> = (0..=100).map(|i| 0.5 * 10f64.powf(i as f64 * 3.0 / 100.0)).collect();
     let curve = |a: usize, b: usize| -> Vec<(f64, f64)> {
-        freqs
-            .iter()
-            .filter_map(|&f| {
-                vehicle_receptance(&v, VehicleDofs::Full17, 2.0 * PI * f)
-                    .ok()
-                    .map(|h| (f, h[(a, b)].norm()))
-            })
-            .collect()
+        freqs.iter().filter_map(|&f| vehicle_receptance(&v, VehicleDofs::Full17, 2.0 * PI * f).ok().map(|h| (f, h[(a, b)].norm()))).collect()
     };
-    let asym: Vec<(f64, f64)> = freqs
-        .iter()
-        .filter(|f| **f >= 5.0)
-        .map(|&f| (f, r11.abs() * (w * w) / (2.0 * PI * f).powi(2)))
-        .collect();
+    let asym: Vec<(f64, f64)> = freqs.iter().filter(|f| **f >= 5.0).map(|&f| (f, r11.abs() * (w * w) / (2.0 * PI * f).powi(2))).collect();
     let fig = figure(
         "Vehicle receptance at the leading wheelset's rail-1 contact (17 DOF, free vehicle)",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (0.5, 500.0)),
-        Axis::new(
-            "Receptance magnitude [m/N]",
-            "receptance_m_per_N",
-            Scale::Log,
-            (1e-11, 1e-3),
-        ),
+        Axis::new("Receptance magnitude [m/N]", "receptance_m_per_N", Scale::Log, (1e-11, 1e-3)),
         vec![
             line(0, "|R_W,11| point", LineKind::Solid, curve(0, 0)),
-            line(
-                0,
-                "|R_W,12| across the wheelset",
-                LineKind::Dashed,
-                curve(0, 1),
-            ),
+            line(0, "|R_W,12| across the wheelset", LineKind::Dashed, curve(0, 1)),
             reference_line("free wheelset (1/M + l²/I)/ω²", LineKind::Dotted, asym),
         ],
         &["crossvib"],
     );
-    Ok(Outcome::new(
-        format!(
-            "R11 {} %, R12 {} % off the free wheelset; effective mass {} kg",
-            sig(100.0 * e11, 2),
-            sig(100.0 * e12, 2),
-            sig(m_eff, 4)
-        ),
-        pass,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("R11 {} %, R12 {} % off the free wheelset; effective mass {} kg", sig(100.0 * e11, 2), sig(100.0 * e12, 2), sig(m_eff, 4)), pass).figure(fig))
 }
 
 fn vehicle_rigid(_: &Context) -> Result<Outcome, String> {
     let v = Vehicle::default();
     let model = VehicleModel::new(&v, VehicleDofs::Full17);
-    let zero_modes = model
-        .model
-        .natural_frequencies()
-        .iter()
-        .filter(|f| **f < 1e-3)
-        .count();
-    let (lb, a, l) = (
-        v.bogie_semi_spacing,
-        v.bogie_semi_wheelbase,
-        v.contact_semi_spacing,
-    );
+    let zero_modes = model.model.natural_frequencies().iter().filter(|f| **f < 1e-3).count();
+    let (lb, a, l) = (v.bogie_semi_spacing, v.bogie_semi_wheelbase, v.contact_semi_spacing);
     let m = v.car_body_mass + 2.0 * v.bogie_mass + 4.0 * v.wheelset_mass;
     let i_phi = v.car_body_pitch_inertia + 2.0 * (v.bogie_mass + 2.0 * v.wheelset_mass) * lb * lb;
-    let i_theta =
-        v.car_body_roll_inertia + 2.0 * v.bogie_roll_inertia + 4.0 * v.wheelset_roll_inertia;
+    let i_theta = v.car_body_roll_inertia + 2.0 * v.bogie_roll_inertia + 4.0 * v.wheelset_roll_inertia;
     let j_beta = v.bogie_pitch_inertia + 2.0 * v.wheelset_mass * a * a;
     let w = 2.0 * PI * 0.002;
     let h = model.contact_receptance(w).ok_or("singular vehicle")?;
@@ -558,21 +370,12 @@ fn vehicle_rigid(_: &Context) -> Result<Outcome, String> {
     for p in 0..8 {
         for q in 0..8 {
             let same = (p < 4) == (q < 4);
-            let want = 1.0 / m
-                + big_x(p) * big_x(q) / i_phi
-                + y(p) * y(q) / i_theta
-                + if same { xi(p) * xi(q) / j_beta } else { 0.0 };
+            let want = 1.0 / m + big_x(p) * big_x(q) / i_phi + y(p) * y(q) / i_theta + if same { xi(p) * xi(q) / j_beta } else { 0.0 };
             let got = -w * w * h[(p, q)].re;
             worst = worst.max((got - want).abs() / want.abs().max(1e-4));
         }
     }
-    Ok(Outcome::new(
-        format!(
-            "{zero_modes} rigid modes; max relative error {}",
-            sig(worst, 2)
-        ),
-        zero_modes == 5 && worst < 1e-4,
-    ))
+    Ok(Outcome::new(format!("{zero_modes} rigid modes; max relative error {}", sig(worst, 2)), zero_modes == 5 && worst < 1e-4))
 }
 
 fn dt_convergence(_: &Context) -> Result<Outcome, String> {
@@ -583,40 +386,17 @@ fn dt_convergence(_: &Context) -> Result<Outcome, String> {
     fine.numerics.dynamics.time_step = Some(a.time_step_s / 2.0);
     let b = dynamics::run(&fine, &dip).map_err(|e| e.to_string())?;
     let e = b.peak_force_n / a.peak_force_n - 1.0;
-    Ok(Outcome::new(
-        format!(
-            "peak {} kN at Δt = {} µs, {} kN at half ({} %)",
-            sig(a.peak_force_n / 1e3, 5),
-            sig(a.time_step_s * 1e6, 3),
-            sig(b.peak_force_n / 1e3, 5),
-            super::signed(100.0 * e, 2)
-        ),
-        e.abs() < 0.01,
-    ))
+    Ok(Outcome::new(format!("peak {} kN at Δt = {} µs, {} kN at half ({} %)", sig(a.peak_force_n / 1e3, 5), sig(a.time_step_s * 1e6, 3), sig(b.peak_force_n / 1e3, 5), super::signed(100.0 * e, 2)), e.abs() < 0.01))
 }
 
 fn impact(ctx: &Context) -> Result<Outcome, String> {
     let r = ctx.preset("reference")?;
     let c = r.contact.as_ref().ok_or("no stage-1 output")?;
     let p0 = r.scenario.static_wheel_load();
-    let k = c.force_n[0]
-        .iter()
-        .position(|f| *f == c.peak_force_n)
-        .ok_or("no peak")?;
+    let k = c.force_n[0].iter().position(|f| *f == c.peak_force_n).ok_or("no peak")?;
     let x = c.x_m[k];
     let ratio = c.peak_force_n / p0;
     let lost: f64 = c.loss_of_contact.iter().map(|i| i[1] - i[0]).sum();
-    Ok(Outcome::new(
-        format!(
-            "{} kN = {} P0 at x = {} m",
-            sig(c.peak_force_n / 1e3, 3),
-            sig(ratio, 3),
-            sig(x, 3)
-        ),
-        (2.0..6.0).contains(&ratio) && x > 0.1 && x < 0.6,
-    )
-    .detail(format!(
-        "loss of contact after the impact: {} ms in total",
-        sig(lost * 1e3, 2)
-    )))
+    Ok(Outcome::new(format!("{} kN = {} P0 at x = {} m", sig(c.peak_force_n / 1e3, 3), sig(ratio, 3), sig(x, 3)), (2.0..6.0).contains(&ratio) && x > 0.1 && x < 0.6)
+        .detail(format!("loss of contact after the impact: {} ms in total", sig(lost * 1e3, 2))))
 }

@@ -21,8 +21,7 @@ pub fn rough_rail(u: &[f64], dx: f64) -> Result<Excitation, String> {
     let mut e = Excitation::plain(c, 0.0, dx * (u.len().max(1) - 1) as f64);
     e.rail1 = vec![ContactInput {
         name: "rail".into(),
-        gap: Profile::uniform(0.0, dx, u.iter().map(|v| -v).collect())
-            .ok_or("bad roughness profile")?,
+        gap: Profile::uniform(0.0, dx, u.iter().map(|v| -v).collect()).ok_or("bad roughness profile")?,
         hertz_constant: Profile::constant(c),
     }];
     Ok(e)
@@ -42,10 +41,7 @@ pub fn taper(u: &mut [f64], ramp: usize) {
 /// y ≈ Re(X e^{iωt}) + c.
 pub fn fit_sine(t: &[f64], y: &[f64], f: f64) -> Option<Complex64> {
     let w = 2.0 * PI * f;
-    let rows: Vec<[f64; 3]> = t
-        .iter()
-        .map(|t| [(w * t).cos(), (w * t).sin(), 1.0])
-        .collect();
+    let rows: Vec<[f64; 3]> = t.iter().map(|t| [(w * t).cos(), (w * t).sin(), 1.0]).collect();
     let a = nalgebra::Matrix3::from_fn(|i, j| rows.iter().map(|r| r[i] * r[j]).sum());
     let b = nalgebra::Vector3::from_fn(|i, _| rows.iter().zip(y).map(|(r, y)| r[i] * y).sum());
     let x = a.lu().solve(&b)?;
@@ -57,17 +53,11 @@ pub fn fit_sine(t: &[f64], y: &[f64], f: f64) -> Option<Complex64> {
 pub fn sum_of_sines(v: f64, dx: f64, seconds: f64) -> Vec<f64> {
     let n = (seconds * v / dx) as usize + 1;
     let mut rng = Rng::new(11);
-    let comps: Vec<(f64, f64)> = signal::third_octave_bands(4.0, 250.0)
-        .iter()
-        .map(|b| (b.centre, 2.0 * PI * rng.uniform()))
-        .collect();
+    let comps: Vec<(f64, f64)> = signal::third_octave_bands(4.0, 250.0).iter().map(|b| (b.centre, 2.0 * PI * rng.uniform())).collect();
     let mut u: Vec<f64> = (0..n)
         .map(|i| {
             let x = i as f64 * dx;
-            comps
-                .iter()
-                .map(|(f, p)| 1e-6 * (2.0 * PI * f * x / v + p).sin())
-                .sum()
+            comps.iter().map(|(f, p)| 1e-6 * (2.0 * PI * f * x / v + p).sin()).sum()
         })
         .collect();
     taper(&mut u, (0.25 * v / dx) as usize);
@@ -135,12 +125,7 @@ pub fn round_trip(s: &Scenario, u: &[f64], dx: f64) -> Result<Vec<RoundTripBand>
     if !out.loss_of_contact.is_empty() {
         return Err("the wheel lost contact on the test roughness".into());
     }
-    let r = equivalent_roughness(
-        s,
-        &ForceRecord::from_contact(&out).map_err(|e| e.to_string())?,
-        &rec,
-    )
-    .map_err(|e| e.to_string())?;
+    let r = equivalent_roughness(s, &ForceRecord::from_contact(&out).map_err(|e| e.to_string())?, &rec).map_err(|e| e.to_string())?;
     // The input on the same time grid and FFT length: u(x(t)), x = v (t − lead-in).
     let dt = out.time_step_s;
     let inp = Profile::uniform(0.0, dx, u.to_vec()).ok_or("bad roughness profile")?;
@@ -148,42 +133,19 @@ pub fn round_trip(s: &Scenario, u: &[f64], dx: f64) -> Result<Vec<RoundTripBand>
     let n = (1.0 / (s.numerics.roughness.frequency_resolution * dt)).round() as usize;
     let u_in = signal::fft::spectrum(&samples, dt, n);
     if (u_in.df - s.numerics.roughness.frequency_resolution).abs() > 1e-9 {
-        return Err(format!(
-            "the input spectrum's grid ({} Hz) is not stage 2's",
-            u_in.df
-        ));
+        return Err(format!("the input spectrum's grid ({} Hz) is not stage 2's", u_in.df));
     }
-    let u_out = Spectrum {
-        df: u_in.df,
-        values: r.u1_m.clone(),
-    };
+    let u_out = Spectrum { df: u_in.df, values: r.u1_m.clone() };
     Ok(signal::third_octave_bands(4.0, 250.0)
         .iter()
         .map(|b| {
-            let (e_in, e_out) = (
-                interval_energy(&u_in, b.lower, b.upper),
-                interval_energy(&u_out, b.lower, b.upper),
-            );
-            RoundTripBand {
-                nominal_hz: b.nominal,
-                centre_hz: b.centre,
-                input_db: 10.0 * e_in.log10(),
-                error_db: 10.0 * (e_out / e_in).log10(),
-            }
+            let (e_in, e_out) = (interval_energy(&u_in, b.lower, b.upper), interval_energy(&u_out, b.lower, b.upper));
+            RoundTripBand { nominal_hz: b.nominal, centre_hz: b.centre, input_db: 10.0 * e_in.log10(), error_db: 10.0 * (e_out / e_in).log10() }
         })
         .collect())
 }
 
 /// Largest |error| of a round trip [dB] (NaN counts as infinitely large).
 pub fn worst_error_db(bands: &[RoundTripBand]) -> f64 {
-    bands
-        .iter()
-        .map(|b| {
-            if b.error_db.is_nan() {
-                f64::INFINITY
-            } else {
-                b.error_db.abs()
-            }
-        })
-        .fold(0.0, f64::max)
+    bands.iter().map(|b| if b.error_db.is_nan() { f64::INFINITY } else { b.error_db.abs() }).fold(0.0, f64::max)
 }

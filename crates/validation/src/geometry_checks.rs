@@ -92,15 +92,7 @@ pub(super) static CHECKS: &[Check] = &[
 ];
 
 fn s1002_spots(_: &Context) -> Result<Outcome, String> {
-    let cases = [
-        (0.0, 0.0),
-        (20.0, -0.312),
-        (60.0, -2.636),
-        (-20.0, 1.597),
-        (-30.0, 3.92),
-        (-55.0, 28.0),
-        (-70.0, 9.52),
-    ];
+    let cases = [(0.0, 0.0), (20.0, -0.312), (60.0, -2.636), (-20.0, 1.597), (-30.0, 3.92), (-55.0, 28.0), (-70.0, 9.52)];
     let mut worst = 0.0f64;
     let mut pts = Vec::new();
     for (s, f) in cases {
@@ -108,30 +100,15 @@ fn s1002_spots(_: &Context) -> Result<Outcome, String> {
         worst = worst.max((got - f).abs());
         pts.push((s, -f));
     }
-    let curve: Vec<(f64, f64)> = (0..=1300)
-        .filter_map(|i| {
-            let s = -0.070 + i as f64 * 1e-4;
-            s1002::s1002(s).map(|f| (s * 1e3, -f * 1e3))
-        })
-        .collect();
+    let curve: Vec<(f64, f64)> = (0..=1300).filter_map(|i| {
+        let s = -0.070 + i as f64 * 1e-4;
+        s1002::s1002(s).map(|f| (s * 1e3, -f * 1e3))
+    }).collect();
     let fig = figure(
         "S1002: crossvib's profile and the reference spot values",
-        Axis::new(
-            "Lateral coordinate s [mm], flange side −",
-            "s_mm",
-            Scale::Linear,
-            (-70.0, 60.0),
-        ),
-        Axis::new(
-            "−f, radius change [mm]",
-            "minus_f_mm",
-            Scale::Linear,
-            (-30.0, 5.0),
-        ),
-        vec![
-            line(0, "S1002 (crossvib)", LineKind::Solid, curve),
-            dots(1, "spot values (§6.4)", &pts),
-        ],
+        Axis::new("Lateral coordinate s [mm], flange side −", "s_mm", Scale::Linear, (-70.0, 60.0)),
+        Axis::new("−f, radius change [mm]", "minus_f_mm", Scale::Linear, (-30.0, 5.0)),
+        vec![line(0, "S1002 (crossvib)", LineKind::Solid, curve), dots(1, "spot values (§6.4)", &pts)],
         &["crossvib", "reference"],
     );
     Ok(Outcome::new(format!("max |Δf| = {} mm", sig(worst, 2)), worst < 6e-3).figure(fig))
@@ -139,10 +116,7 @@ fn s1002_spots(_: &Context) -> Result<Outcome, String> {
 
 fn dip_of(id: &str) -> Result<DipDescriptors, String> {
     let s = presets::find(id).ok_or("no preset")?.scenario();
-    geometry::contact_search(&s)
-        .map_err(|e| e.to_string())?
-        .dip
-        .ok_or_else(|| format!("{id}: no transfer"))
+    geometry::contact_search(&s).map_err(|e| e.to_string())?.dip.ok_or_else(|| format!("{id}: no transfer"))
 }
 
 fn facing_fall_rate(_: &Context) -> Result<Outcome, String> {
@@ -153,12 +127,7 @@ fn facing_fall_rate(_: &Context) -> Result<Outcome, String> {
         let want = 1.0 / 15.0 / n;
         let got = d.down_slope_at_transfer_rad;
         o.pass &= (got - want).abs() < 0.3e-3;
-        parts.push(format!(
-            "1:{}: {} mrad (tan γ/N = {} mrad)",
-            sig(n, 3),
-            sig(got * 1e3, 3),
-            sig(want * 1e3, 3)
-        ));
+        parts.push(format!("1:{}: {} mrad (tan γ/N = {} mrad)", sig(n, 3), sig(got * 1e3, 3), sig(want * 1e3, 3)));
     }
     o.value = parts.join("; ");
     Ok(o)
@@ -166,36 +135,18 @@ fn facing_fall_rate(_: &Context) -> Result<Outcome, String> {
 
 fn new_crossing_dip(_: &Context) -> Result<Outcome, String> {
     let d = dip_of("reference")?;
-    let pass =
-        (0.010..0.020).contains(&d.total_dip_angle_rad) && (0.0005..0.002).contains(&d.dip_depth_m);
-    Ok(Outcome::new(
-        format!(
-            "total dip angle {} mrad, depth {} mm",
-            sig(d.total_dip_angle_rad * 1e3, 3),
-            sig(d.dip_depth_m * 1e3, 3)
-        ),
-        pass,
-    )
-    .detail(format!(
-        "transfer at x = {} m, rise onto the nose {} mm",
-        sig(d.transfer_x_m, 3),
-        sig(d.rise_m * 1e3, 3)
-    )))
+    let pass = (0.010..0.020).contains(&d.total_dip_angle_rad) && (0.0005..0.002).contains(&d.dip_depth_m);
+    Ok(Outcome::new(format!("total dip angle {} mrad, depth {} mm", sig(d.total_dip_angle_rad * 1e3, 3), sig(d.dip_depth_m * 1e3, 3)), pass)
+        .detail(format!("transfer at x = {} m, rise onto the nose {} mm", sig(d.transfer_x_m, 3), sig(d.rise_m * 1e3, 3))))
 }
 
 /// The UK slices of the test bank, parsed once.
 fn uk_sliced(ctx: &Context) -> Result<Arc<SlicedCrossing>, String> {
     ctx.memo("uk-slices", || {
         let text = ctx.testbank_file("uk_crossing.slcs")?;
-        let imported = slices::parse_slcs(&text, slices::SliceUnits::Auto, &mut |name| {
-            ctx.testbank_file(name)
-        })
-        .map_err(|e| e.to_string())?;
+        let imported = slices::parse_slcs(&text, slices::SliceUnits::Auto, &mut |name| ctx.testbank_file(name)).map_err(|e| e.to_string())?;
         if !imported.notes.is_empty() {
-            return Err(format!(
-                "notes while reading the slices: {:?}",
-                imported.notes
-            ));
+            return Err(format!("notes while reading the slices: {:?}", imported.notes));
         }
         Ok(imported.value)
     })
@@ -211,31 +162,16 @@ fn uk_geometry(ctx: &Context) -> Result<Arc<GeometryOutput>, String> {
 }
 
 fn design_geometry(ctx: &Context) -> Result<Arc<GeometryOutput>, String> {
-    ctx.memo("design-geometry", || {
-        geometry::contact_search(&Scenario::default()).map_err(|e| e.to_string())
-    })
+    ctx.memo("design-geometry", || geometry::contact_search(&Scenario::default()).map_err(|e| e.to_string()))
 }
 
 fn uk_slices(ctx: &Context) -> Result<Outcome, String> {
     let sl = uk_sliced(ctx)?;
     let g = uk_geometry(ctx)?;
     let tip = g.nose_tip_x_m.ok_or("no nose tip found")?;
-    let (first, last) = (
-        sl.positions.first().copied().unwrap_or(f64::NAN),
-        sl.positions.last().copied().unwrap_or(f64::NAN),
-    );
-    let pass =
-        sl.positions.len() == 148 && first == -75.0 && last == 50.0 && (tip - 0.119).abs() < 0.005;
-    Ok(Outcome::new(
-        format!(
-            "{} slices from {} to {} m; nose first at {} m",
-            sl.positions.len(),
-            sig(first, 3),
-            sig(last, 3),
-            sig(tip, 3)
-        ),
-        pass,
-    ))
+    let (first, last) = (sl.positions.first().copied().unwrap_or(f64::NAN), sl.positions.last().copied().unwrap_or(f64::NAN));
+    let pass = sl.positions.len() == 148 && first == -75.0 && last == 50.0 && (tip - 0.119).abs() < 0.005;
+    Ok(Outcome::new(format!("{} slices from {} to {} m; nose first at {} m", sl.positions.len(), sig(first, 3), sig(last, 3), sig(tip, 3)), pass))
 }
 
 fn uk_dip(ctx: &Context) -> Result<Outcome, String> {
@@ -249,42 +185,16 @@ fn uk_dip(ctx: &Context) -> Result<Outcome, String> {
         (a.dip_start_x_m - b.dip_start_x_m).abs(),
     );
     // Both are realistic dips of a new crossing (physics-reference §6.1: 10–20 mrad, 0.5–2 mm).
-    let realistic = |d: &DipDescriptors| {
-        (0.010..0.020).contains(&d.total_dip_angle_rad) && (0.0005..0.002).contains(&d.dip_depth_m)
-    };
-    let pass =
-        dd < 0.15e-3 && dt < 0.025 && dr < 0.15e-3 && ds < 0.025 && realistic(a) && realistic(b);
+    let realistic = |d: &DipDescriptors| (0.010..0.020).contains(&d.total_dip_angle_rad) && (0.0005..0.002).contains(&d.dip_depth_m);
+    let pass = dd < 0.15e-3 && dt < 0.025 && dr < 0.15e-3 && ds < 0.025 && realistic(a) && realistic(b);
     let path = |g: &GeometryOutput| -> Vec<(f64, f64)> {
-        g.x_m
-            .iter()
-            .zip(&g.trajectory_m)
-            .filter(|(x, _)| (-0.4..=0.9).contains(*x))
-            .map(|(&x, &z)| (x, -z * 1e3))
-            .collect()
+        g.x_m.iter().zip(&g.trajectory_m).filter(|(x, _)| (-0.4..=0.9).contains(*x)).map(|(&x, &z)| (x, -z * 1e3)).collect()
     };
     let fig = figure(
         "Kinematic wheel path of a new S1002: measured UK crossing vs parametric default",
-        Axis::new(
-            "Position along the track x [m]",
-            "x_m",
-            Scale::Linear,
-            (-0.4, 0.9),
-        ),
-        Axis::new(
-            "Wheel height re plain rail [mm], up +",
-            "height_mm",
-            Scale::Linear,
-            (-2.5, 0.5),
-        ),
-        vec![
-            line(
-                0,
-                "UK slices (CONTACT test bank)",
-                LineKind::Solid,
-                path(&uk),
-            ),
-            line(1, "parametric default", LineKind::Dashed, path(&de)),
-        ],
+        Axis::new("Position along the track x [m]", "x_m", Scale::Linear, (-0.4, 0.9)),
+        Axis::new("Wheel height re plain rail [mm], up +", "height_mm", Scale::Linear, (-2.5, 0.5)),
+        vec![line(0, "UK slices (CONTACT test bank)", LineKind::Solid, path(&uk)), line(1, "parametric default", LineKind::Dashed, path(&de))],
         &["measured", "parametric"],
     );
     let row = |d: &DipDescriptors| {
@@ -299,13 +209,7 @@ fn uk_dip(ctx: &Context) -> Result<Outcome, String> {
         )
     };
     Ok(Outcome::new(
-        format!(
-            "Δdepth {} mm, Δtransfer {} mm, Δrise {} mm, Δstart {} mm",
-            sig(dd * 1e3, 2),
-            sig(dt * 1e3, 2),
-            sig(dr * 1e3, 2),
-            sig(ds * 1e3, 2)
-        ),
+        format!("Δdepth {} mm, Δtransfer {} mm, Δrise {} mm, Δstart {} mm", sig(dd * 1e3, 2), sig(dt * 1e3, 2), sig(dr * 1e3, 2), sig(ds * 1e3, 2)),
         pass,
     )
     .detail(format!("UK slices: {}", row(a)))
@@ -315,29 +219,15 @@ fn uk_dip(ctx: &Context) -> Result<Outcome, String> {
 
 fn uk_slope(ctx: &Context) -> Result<Outcome, String> {
     let g = uk_geometry(ctx)?;
-    let slope = g
-        .dip
-        .as_ref()
-        .ok_or("UK: no transfer")?
-        .down_slope_at_transfer_rad;
+    let slope = g.dip.as_ref().ok_or("UK: no transfer")?.down_slope_at_transfer_rad;
     let want = 1.0 / 15.0 / 9.25;
     let e = slope / want - 1.0;
-    Ok(Outcome::new(
-        format!(
-            "{} mrad ({} %)",
-            sig(slope * 1e3, 3),
-            super::signed(100.0 * e, 2)
-        ),
-        e.abs() < 0.05,
-    ))
+    Ok(Outcome::new(format!("{} mrad ({} %)", sig(slope * 1e3, 3), super::signed(100.0 * e, 2)), e.abs() < 0.05))
 }
 
 fn s1002_file(ctx: &Context) -> Result<Outcome, String> {
-    let w = simpack::wheel_from_prw(&ctx.testbank_file("MBench_S1002_v3.prw")?, 0.0)
-        .map_err(|e| e.to_string())?;
-    let WheelProfile::Measured { points } = &w.value else {
-        return Err("not a measured profile".into());
-    };
+    let w = simpack::wheel_from_prw(&ctx.testbank_file("MBench_S1002_v3.prw")?, 0.0).map_err(|e| e.to_string())?;
+    let WheelProfile::Measured { points } = &w.value else { return Err("not a measured profile".into()) };
     let mut worst = 0.0f64;
     let mut n = 0;
     for p in points {
@@ -346,75 +236,36 @@ fn s1002_file(ctx: &Context) -> Result<Outcome, String> {
             n += 1;
         }
     }
-    Ok(Outcome::new(
-        format!("max |Δf| = {} mm over {n} points", sig(worst * 1e3, 2)),
-        n > 300 && worst < 0.01e-3,
-    ))
+    Ok(Outcome::new(format!("max |Δf| = {} mm over {n} points", sig(worst * 1e3, 2)), n > 300 && worst < 0.01e-3))
 }
 
 fn uic60_file(ctx: &Context) -> Result<Outcome, String> {
     let p = simpack::parse(&ctx.testbank_file("MBench_UIC60_v3.prr")?)?;
     let th = (1.0f64 / 40.0).atan();
     let (s, c) = th.sin_cos();
-    let rot: Vec<[f64; 2]> = p
-        .points
-        .iter()
-        .map(|q| [c * q[0] - s * q[1], s * q[0] + c * q[1]])
-        .collect();
+    let rot: Vec<[f64; 2]> = p.points.iter().map(|q| [c * q[0] - s * q[1], s * q[0] + c * q[1]]).collect();
     let z0 = rot.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min);
     // The head's centre: best lateral shift in 0.01 mm steps.
     let err = |dy: f64| {
         rot.iter()
             .filter_map(|q| {
                 let y = q[0] - dy;
-                (y.abs() < 0.035)
-                    .then(|| rail::head_60e1(y).map(|z| (q[1] - z0 - z).abs()))
-                    .flatten()
+                (y.abs() < 0.035).then(|| rail::head_60e1(y).map(|z| (q[1] - z0 - z).abs())).flatten()
             })
             .fold(0.0f64, f64::max)
     };
-    let (dy, worst) = (-1500..1500)
-        .map(|i| i as f64 * 1e-5)
-        .map(|dy| (dy, err(dy)))
-        .fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
-    Ok(Outcome::new(
-        format!(
-            "max |Δz| = {} mm (head centre at {} mm)",
-            sig(worst * 1e3, 2),
-            sig(dy * 1e3, 3)
-        ),
-        worst < 0.01e-3,
-    ))
+    let (dy, worst) = (-1500..1500).map(|i| i as f64 * 1e-5).map(|dy| (dy, err(dy))).fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+    Ok(Outcome::new(format!("max |Δz| = {} mm (head centre at {} mm)", sig(worst * 1e3, 2), sig(dy * 1e3, 3)), worst < 0.01e-3))
 }
 
 fn worn_file(ctx: &Context) -> Result<Outcome, String> {
-    let w = simpack::wheel_from_prw(&ctx.testbank_file("worn_high_mileage.prw")?, 0.070)
-        .map_err(|e| e.to_string())?;
+    let w = simpack::wheel_from_prw(&ctx.testbank_file("worn_high_mileage.prw")?, 0.070).map_err(|e| e.to_string())?;
     let mut s = Scenario::default();
     s.wheel.profile = w.value;
     let worn = geometry::contact_search(&s).map_err(|e| e.to_string())?;
     let new = design_geometry(ctx)?;
-    let (a, b) = (
-        new.dip.as_ref().ok_or("new: no transfer")?,
-        worn.dip.as_ref().ok_or("worn: no transfer")?,
-    );
-    let (dt, dd) = (
-        b.transfer_x_m - a.transfer_x_m,
-        b.dip_depth_m - a.dip_depth_m,
-    );
-    Ok(Outcome::new(
-        format!(
-            "transfer {} mm later, dip {} mm deeper",
-            sig(dt * 1e3, 3),
-            sig(dd * 1e3, 2)
-        ),
-        dt > 0.05 && dd > 0.5e-3,
-    )
-    .detail(format!(
-        "new: transfer {} m, depth {} mm; measured worn: transfer {} m, depth {} mm",
-        sig(a.transfer_x_m, 3),
-        sig(a.dip_depth_m * 1e3, 3),
-        sig(b.transfer_x_m, 3),
-        sig(b.dip_depth_m * 1e3, 3)
-    )))
+    let (a, b) = (new.dip.as_ref().ok_or("new: no transfer")?, worn.dip.as_ref().ok_or("worn: no transfer")?);
+    let (dt, dd) = (b.transfer_x_m - a.transfer_x_m, b.dip_depth_m - a.dip_depth_m);
+    Ok(Outcome::new(format!("transfer {} mm later, dip {} mm deeper", sig(dt * 1e3, 3), sig(dd * 1e3, 2)), dt > 0.05 && dd > 0.5e-3)
+        .detail(format!("new: transfer {} m, depth {} mm; measured worn: transfer {} m, depth {} mm", sig(a.transfer_x_m, 3), sig(a.dip_depth_m * 1e3, 3), sig(b.transfer_x_m, 3), sig(b.dip_depth_m * 1e3, 3))))
 }

@@ -3,9 +3,7 @@
 //! and pyprop8, the track on rigid ground against the beam closed form, seed Fig. 3a, and the
 //! convergence of the wavenumber–frequency integration.
 
-use super::{
-    dots, figure, line, reference_line, sig, signed, Check, Context, Needs, Outcome, Stage,
-};
+use super::{dots, figure, line, reference_line, sig, signed, Check, Context, Needs, Outcome, Stage};
 use crate::ground::grid::{trapezoid_weights, NodeSpec};
 use crate::ground::layered::{LayeredSoil, Material};
 use crate::ground::probes::{dip_roughness, point_load_displacement, HankelSettings};
@@ -170,10 +168,7 @@ fn stiff() -> Material {
 }
 
 fn seed_soil(eta: f64) -> LayeredSoil {
-    LayeredSoil {
-        layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, eta))],
-        halfspace: Some(Material::new(1350.0, 660.0, 2000.0, eta)),
-    }
+    LayeredSoil { layers: vec![(1.0, Material::new(420.0, 190.0, 1800.0, eta))], halfspace: Some(Material::new(1350.0, 660.0, 2000.0, eta)) }
 }
 
 fn boussinesq(_: &Context) -> Result<Outcome, String> {
@@ -187,90 +182,43 @@ fn boussinesq(_: &Context) -> Result<Outcome, String> {
         e_static = e_static.max(rel(soil.gzz(k, 0.0).ok_or("singular")?, want));
         e_dyn = e_dyn.max(rel(soil.gzz(k, 1e-4 * k * 660.0).ok_or("singular")?, want));
     }
-    Ok(Outcome::new(
-        format!(
-            "static {}, dynamic limit {}",
-            sig(e_static, 2),
-            sig(e_dyn, 2)
-        ),
-        e_static < 1e-12 && e_dyn < 1e-6,
-    ))
+    Ok(Outcome::new(format!("static {}, dynamic limit {}", sig(e_static, 2), sig(e_dyn, 2)), e_static < 1e-12 && e_dyn < 1e-6))
 }
 
 fn stacked(_: &Context) -> Result<Outcome, String> {
     let m = stiff();
     let hs = LayeredSoil::halfspace(m);
-    let st = LayeredSoil {
-        layers: vec![(1.0, m), (3.0, m)],
-        halfspace: Some(m),
-    };
+    let st = LayeredSoil { layers: vec![(1.0, m), (3.0, m)], halfspace: Some(m) };
     let omega = 2.0 * PI * 30.0;
     let mut worst = 0.0f64;
-    for k in [
-        0.0, 1e-4, 0.05, 0.2, 0.28, 0.3, 0.32, 0.5, 1.0, 5.0, 50.0, 500.0, 5e4,
-    ] {
-        worst = worst.max(rel(
-            st.gzz(k, omega).ok_or("singular")?,
-            hs.gzz(k, omega).ok_or("singular")?,
-        ));
+    for k in [0.0, 1e-4, 0.05, 0.2, 0.28, 0.3, 0.32, 0.5, 1.0, 5.0, 50.0, 500.0, 5e4] {
+        worst = worst.max(rel(st.gzz(k, omega).ok_or("singular")?, hs.gzz(k, omega).ok_or("singular")?));
     }
     for f in [0.5, 5.0, 100.0, 400.0] {
         let omega = 2.0 * PI * f;
         for k in [0.3 * omega / 660.0, omega / 620.0, 3.0 * omega / 660.0] {
-            worst = worst.max(rel(
-                st.gzz(k, omega).ok_or("singular")?,
-                hs.gzz(k, omega).ok_or("singular")?,
-            ));
+            worst = worst.max(rel(st.gzz(k, omega).ok_or("singular")?, hs.gzz(k, omega).ok_or("singular")?));
         }
     }
     // Figure: G_zz(k) at 30 Hz of the halfspace, the stack and the seed soil, with Boussinesq.
-    let ks: Vec<f64> = (0..=240)
-        .map(|i| 10f64.powf(-2.0 + 4.0 * i as f64 / 240.0))
-        .collect();
-    let curve = |s: &LayeredSoil| -> Vec<(f64, f64)> {
-        ks.iter()
-            .filter_map(|&k| s.gzz(k, omega).map(|g| (k, g.norm())))
-            .collect()
-    };
+    let ks: Vec<f64> = (0..=240).map(|i| 10f64.powf(-2.0 + 4.0 * i as f64 / 240.0)).collect();
+    let curve = |s: &LayeredSoil| -> Vec<(f64, f64)> { ks.iter().filter_map(|&k| s.gzz(k, omega).map(|g| (k, g.norm()))).collect() };
     let stacked_pts: Vec<(f64, f64)> = curve(&st).into_iter().step_by(12).collect();
     let nu = SoilLayer::seed_halfspace().poisson_ratio();
-    let b: Vec<(f64, f64)> = ks
-        .iter()
-        .filter(|k| **k > 1.0)
-        .map(|&k| (k, (1.0 - nu) / (2000.0 * 660.0f64.powi(2) * k)))
-        .collect();
+    let b: Vec<(f64, f64)> = ks.iter().filter(|k| **k > 1.0).map(|&k| (k, (1.0 - nu) / (2000.0 * 660.0f64.powi(2) * k))).collect();
     let fig = figure(
         "Surface compliance |G_zz(k)| at 30 Hz (Green's function in the wavenumber domain)",
-        Axis::new(
-            "Wavenumber k [rad/m]",
-            "k_rad_per_m",
-            Scale::Log,
-            (0.01, 100.0),
-        ),
+        Axis::new("Wavenumber k [rad/m]", "k_rad_per_m", Scale::Log, (0.01, 100.0)),
         Axis::new("|G_zz| [m³/N]", "gzz_m3_per_N", Scale::Log, (1e-12, 1e-6)),
         vec![
-            line(
-                0,
-                "halfspace (C_s 660 m/s, η 0.1)",
-                LineKind::Solid,
-                curve(&hs),
-            ),
+            line(0, "halfspace (C_s 660 m/s, η 0.1)", LineKind::Solid, curve(&hs)),
             dots(1, "1 m + 3 m of the same material over it", &stacked_pts),
-            line(
-                2,
-                "seed soil (1 m of C_s 190 m/s over it)",
-                LineKind::Dashed,
-                curve(&seed_soil(0.1)),
-            ),
+            line(2, "seed soil (1 m of C_s 190 m/s over it)", LineKind::Dashed, curve(&seed_soil(0.1))),
             reference_line("Boussinesq (1 − ν)/(G k)", LineKind::Dotted, b),
         ],
         &["halfspace", "stacked", "seed soil"],
     );
-    Ok(Outcome::new(
-        format!("max relative difference {}", sig(worst, 2)),
-        worst < 1e-9,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("max relative difference {}", sig(worst, 2)), worst < 1e-9).figure(fig))
 }
 
 fn column(_: &Context) -> Result<Outcome, String> {
@@ -280,67 +228,30 @@ fn column(_: &Context) -> Result<Outcome, String> {
     for f in [1.0, 30.0, 250.0] {
         let omega = 2.0 * PI * f;
         let g0 = soil.gzz(0.0, omega).ok_or("singular")?;
-        cont = cont.max(rel(
-            soil.gzz(1e-6 * omega / 1350.0, omega).ok_or("singular")?,
-            g0,
-        ));
-        cont2 = cont2.max(rel(
-            soil.gzz(1e-3 * omega / 1350.0, omega).ok_or("singular")?,
-            g0,
-        ));
+        cont = cont.max(rel(soil.gzz(1e-6 * omega / 1350.0, omega).ok_or("singular")?, g0));
+        cont2 = cont2.max(rel(soil.gzz(1e-3 * omega / 1350.0, omega).ok_or("singular")?, g0));
     }
     let m = stiff();
     let omega = 10.0;
-    let dash = rel(
-        LayeredSoil::halfspace(m)
-            .gzz(0.0, omega)
-            .ok_or("singular")?,
-        C::new(1.0, 0.0) / (C::new(0.0, omega) * m.rho * m.cp),
-    );
+    let dash = rel(LayeredSoil::halfspace(m).gzz(0.0, omega).ok_or("singular")?, C::new(1.0, 0.0) / (C::new(0.0, omega) * m.rho * m.cp));
     let rock = Material::new(400.0, 200.0, 1800.0, 0.02);
-    let col = LayeredSoil {
-        layers: vec![(5.0, rock)],
-        halfspace: None,
-    };
+    let col = LayeredSoil { layers: vec![(5.0, rock)], halfspace: None };
     let f_res = 400.0 / 20.0;
-    let peak = |f: f64| {
-        col.gzz(0.0, 2.0 * PI * f)
-            .map(|g| g.norm())
-            .unwrap_or(f64::NAN)
-    };
-    let resonance =
-        peak(f_res) > 10.0 * peak(0.7 * f_res) && peak(f_res) > 10.0 * peak(1.3 * f_res);
-    let stat = rel(
-        col.gzz(1e-7, 0.0).ok_or("singular")?,
-        C::new(5.0, 0.0) / (rock.cp * rock.cp * rock.rho),
-    );
+    let peak = |f: f64| col.gzz(0.0, 2.0 * PI * f).map(|g| g.norm()).unwrap_or(f64::NAN);
+    let resonance = peak(f_res) > 10.0 * peak(0.7 * f_res) && peak(f_res) > 10.0 * peak(1.3 * f_res);
+    let stat = rel(col.gzz(1e-7, 0.0).ok_or("singular")?, C::new(5.0, 0.0) / (rock.cp * rock.cp * rock.rho));
     let pass = cont < 1e-6 && cont2 < 1e-4 && dash < 1e-14 && resonance && stat < 1e-5;
-    Ok(Outcome::new(
-        format!(
-            "dashpot {}; static column {}; k → 0 {}; resonance at C_p/4h {}",
-            sig(dash, 2),
-            sig(stat, 2),
-            sig(cont, 2),
-            if resonance { "found" } else { "not found" }
-        ),
-        pass,
-    ))
+    Ok(Outcome::new(format!("dashpot {}; static column {}; k → 0 {}; resonance at C_p/4h {}", sig(dash, 2), sig(stat, 2), sig(cont, 2), if resonance { "found" } else { "not found" }), pass))
 }
 
 /// Wavenumber of the largest |G_zz| in [k0 (1 − w), k0 (1 + w)], refined by golden section.
 fn peak_near(soil: &LayeredSoil, omega: f64, k0: f64, w: f64) -> Result<f64, String> {
     let n = 4000;
     let g = |k: f64| soil.gzz(k, omega).map(|g| g.norm()).unwrap_or(f64::NAN);
-    let ks: Vec<f64> = (0..=n)
-        .map(|i| k0 * (1.0 - w + 2.0 * w * i as f64 / n as f64))
-        .collect();
-    let i = (0..=n)
-        .max_by(|&a, &b| g(ks[a]).total_cmp(&g(ks[b])))
-        .ok_or("no peak")?;
+    let ks: Vec<f64> = (0..=n).map(|i| k0 * (1.0 - w + 2.0 * w * i as f64 / n as f64)).collect();
+    let i = (0..=n).max_by(|&a, &b| g(ks[a]).total_cmp(&g(ks[b]))).ok_or("no peak")?;
     if i == 0 || i == n {
-        return Err(format!(
-            "the peak near k = {k0} is at the edge of the search window"
-        ));
+        return Err(format!("the peak near k = {k0} is at the edge of the search window"));
     }
     let (mut a, mut b) = (ks[i - 1], ks[i + 1]);
     let r = (5f64.sqrt() - 1.0) / 2.0;
@@ -357,12 +268,7 @@ fn peak_near(soil: &LayeredSoil, omega: f64, k0: f64, w: f64) -> Result<f64, Str
 }
 
 fn rayleigh_speed(cp: f64, cs: f64) -> f64 {
-    SoilLayer {
-        dilatational_wave_speed: cp,
-        shear_wave_speed: cs,
-        ..SoilLayer::default()
-    }
-    .rayleigh_wave_speed()
+    SoilLayer { dilatational_wave_speed: cp, shear_wave_speed: cs, ..SoilLayer::default() }.rayleigh_wave_speed()
 }
 
 fn rayleigh_pole(_: &Context) -> Result<Outcome, String> {
@@ -375,30 +281,13 @@ fn rayleigh_pole(_: &Context) -> Result<Outcome, String> {
         let k = peak_near(&soil, omega, omega / cr, 0.05)?;
         worst = worst.max((omega / k / cr - 1.0).abs());
     }
-    Ok(Outcome::new(
-        format!(
-            "c_R = {} m/s; pole speeds within {} %",
-            sig(cr, 5),
-            sig(100.0 * worst, 2)
-        ),
-        worst < 0.005,
-    ))
+    Ok(Outcome::new(format!("c_R = {} m/s; pole speeds within {} %", sig(cr, 5), sig(100.0 * worst, 2)), worst < 0.005))
 }
 
 fn dispersion(_: &Context) -> Result<Outcome, String> {
     // Generated once with disba 0.6 (PhaseDispersion, Rayleigh):
     //   PhaseDispersion(*np.array([[0.001,.42,.19,1.8],[10,1.35,.66,2.]]).T)(np.sort(1/f), mode=m)
-    let reference = [
-        (0, 5.0, 611.4804),
-        (0, 20.0, 594.4440),
-        (0, 40.0, 558.7851),
-        (0, 60.0, 476.1133),
-        (0, 80.0, 381.8369),
-        (0, 100.0, 220.7788),
-        (0, 250.0, 178.5925),
-        (1, 100.0, 395.9391),
-        (1, 250.0, 243.9634),
-    ];
+    let reference = [(0, 5.0, 611.4804), (0, 20.0, 594.4440), (0, 40.0, 558.7851), (0, 60.0, 476.1133), (0, 80.0, 381.8369), (0, 100.0, 220.7788), (0, 250.0, 178.5925), (1, 100.0, 395.9391), (1, 250.0, 243.9634)];
     let soil = seed_soil(1e-3);
     let mut worst = 0.0f64;
     let mut ours = Vec::new();
@@ -409,34 +298,15 @@ fn dispersion(_: &Context) -> Result<Outcome, String> {
         worst = worst.max((c / c_ref - 1.0).abs());
         ours.push((f, c));
     }
-    let mode = |m: i32| -> Vec<(f64, f64)> {
-        reference
-            .iter()
-            .filter(|r| r.0 == m)
-            .map(|r| (r.1, r.2))
-            .collect()
-    };
+    let mode = |m: i32| -> Vec<(f64, f64)> { reference.iter().filter(|r| r.0 == m).map(|r| (r.1, r.2)).collect() };
     let fig = figure(
         "Rayleigh-wave phase velocity of the seed soil: crossvib's poles of G_zz vs disba",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (4.0, 300.0)),
-        Axis::new(
-            "Phase velocity [m/s]",
-            "c_m_per_s",
-            Scale::Linear,
-            (150.0, 650.0),
-        ),
-        vec![
-            line(0, "disba, mode 0", LineKind::Solid, mode(0)),
-            line(0, "disba, mode 1", LineKind::Dashed, mode(1)),
-            dots(1, "crossvib (pole of |G_zz|)", &ours),
-        ],
+        Axis::new("Phase velocity [m/s]", "c_m_per_s", Scale::Linear, (150.0, 650.0)),
+        vec![line(0, "disba, mode 0", LineKind::Solid, mode(0)), line(0, "disba, mode 1", LineKind::Dashed, mode(1)), dots(1, "crossvib (pole of |G_zz|)", &ours)],
         &["disba", "crossvib"],
     );
-    Ok(Outcome::new(
-        format!("max deviation {} %", sig(100.0 * worst, 2)),
-        worst < 0.005,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("max deviation {} %", sig(100.0 * worst, 2)), worst < 0.005).figure(fig))
 }
 
 fn point_load(_: &Context) -> Result<Outcome, String> {
@@ -449,19 +319,10 @@ fn point_load(_: &Context) -> Result<Outcome, String> {
     let rs: Vec<f64> = (0..=50).map(|i| 800.0 + 8.0 * i as f64).collect();
     let u = point_load_displacement(&soil, f, &rs, HankelSettings::default()).map_err(err)?;
     let xs: Vec<f64> = rs.iter().map(|r| r.ln()).collect();
-    let ys: Vec<f64> = u
-        .iter()
-        .zip(&rs)
-        .map(|(u, r)| (u.norm() * (0.5 * eta * kr * r).exp()).ln())
-        .collect();
+    let ys: Vec<f64> = u.iter().zip(&rs).map(|(u, r)| (u.norm() * (0.5 * eta * kr * r).exp()).ln()).collect();
     let n = xs.len() as f64;
     let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-    let slope = xs
-        .iter()
-        .zip(&ys)
-        .map(|(x, y)| (x - mx) * (y - my))
-        .sum::<f64>()
-        / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+    let slope = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>() / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
     // Phase: unwrap along r; e^{+iωt} makes an outgoing wave e^{−ikr}.
     let mut ph = vec![u[0].arg()];
     for w in u.windows(2) {
@@ -476,11 +337,7 @@ fn point_load(_: &Context) -> Result<Outcome, String> {
     //                   ListOfReceivers(r/1000, 0*r, depth=0), [2π·30],
     //                   stencil_kwargs={"kmin": 0, "kmax": 12000, "nk": 240000})[:, 2]
     let pr = [100.0, 150.0, 200.0];
-    let reference = [
-        (3.283_327_53e-12, -0.050_363_6),
-        (2.461_778_64e-12, 2.686_141_96),
-        (2.027_632_85e-12, -0.864_678_54),
-    ];
+    let reference = [(3.283_327_53e-12, -0.050_363_6), (2.461_778_64e-12, 2.686_141_96), (2.027_632_85e-12, -0.864_678_54)];
     let up = point_load_displacement(&soil, f, &pr, HankelSettings::default()).map_err(err)?;
     let (mut e_mag, mut e_ph) = (0.0f64, 0.0f64);
     for (z, (mag, phase)) in up.iter().zip(reference) {
@@ -488,58 +345,24 @@ fn point_load(_: &Context) -> Result<Outcome, String> {
         e_mag = e_mag.max((z.norm() / mag - 1.0).abs());
         e_ph = e_ph.max(((z.arg() - phase + PI).rem_euclid(2.0 * PI) - PI).abs());
     }
-    let pass =
-        (slope + 0.5).abs() < 0.02 && (c / cr - 1.0).abs() < 0.005 && e_mag < 0.01 && e_ph < 0.01;
+    let pass = (slope + 0.5).abs() < 0.02 && (c / cr - 1.0).abs() < 0.005 && e_mag < 0.01 && e_ph < 0.01;
     // Figure: |u(r)| from 20 to 1200 m, the far-field law through the last point, and pyprop8.
-    let rf: Vec<f64> = (0..=60)
-        .map(|i| 20.0 * 60f64.powf(i as f64 / 60.0))
-        .collect();
+    let rf: Vec<f64> = (0..=60).map(|i| 20.0 * 60f64.powf(i as f64 / 60.0)).collect();
     let uf = point_load_displacement(&soil, f, &rf, HankelSettings::default()).map_err(err)?;
     let (r_end, u_end) = (rs[rs.len() - 1], u[u.len() - 1].norm());
-    let far: Vec<(f64, f64)> = rf
-        .iter()
-        .filter(|r| **r >= 50.0)
-        .map(|&r| {
-            (
-                r,
-                u_end * (r_end / r).sqrt() * (-0.5 * eta * kr * (r - r_end)).exp(),
-            )
-        })
-        .collect();
+    let far: Vec<(f64, f64)> = rf.iter().filter(|r| **r >= 50.0).map(|&r| (r, u_end * (r_end / r).sqrt() * (-0.5 * eta * kr * (r - r_end)).exp())).collect();
     let fig = figure(
         "Surface displacement of a 1 N vertical point load at 30 Hz on a halfspace (η = 0.01)",
         Axis::new("Distance r [m]", "r_m", Scale::Log, (20.0, 1200.0)),
         Axis::new("|u_z| [m/N]", "u_m_per_N", Scale::Log, (1e-14, 1e-10)),
         vec![
-            line(
-                0,
-                "crossvib (Hankel transform of G_zz)",
-                LineKind::Solid,
-                uf.iter().zip(&rf).map(|(u, r)| (*r, u.norm())).collect(),
-            ),
+            line(0, "crossvib (Hankel transform of G_zz)", LineKind::Solid, uf.iter().zip(&rf).map(|(u, r)| (*r, u.norm())).collect()),
             reference_line("far field ∝ r^−1/2 e^{−η k_R r/2}", LineKind::Dotted, far),
-            dots(
-                1,
-                "pyprop8",
-                &pr.iter()
-                    .zip(reference)
-                    .map(|(r, (m, _))| (*r, m))
-                    .collect::<Vec<_>>(),
-            ),
+            dots(1, "pyprop8", &pr.iter().zip(reference).map(|(r, (m, _))| (*r, m)).collect::<Vec<_>>()),
         ],
         &["crossvib", "pyprop8"],
     );
-    Ok(Outcome::new(
-        format!(
-            "decay exponent {}; phase speed {} %; pyprop8 {} %, {} rad",
-            sig(slope, 3),
-            signed(100.0 * (c / cr - 1.0), 2),
-            sig(100.0 * e_mag, 2),
-            sig(e_ph, 2)
-        ),
-        pass,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("decay exponent {}; phase speed {} %; pyprop8 {} %, {} rad", sig(slope, 3), signed(100.0 * (c / cr - 1.0), 2), sig(100.0 * e_mag, 2), sig(e_ph, 2)), pass).figure(fig))
 }
 
 fn setup(rigid: bool) -> Result<TransferSetup, String> {
@@ -595,13 +418,9 @@ fn rigid_beam(_: &Context) -> Result<Outcome, String> {
     for f in [1.0, 10.0, 31.5, 80.0, 160.0, 250.0] {
         let (same, other) = t.solve(2.0 * PI * f).map_err(err)?.rail_receptance(0.0);
         let (ws, wo) = beam_closed_form(&t.track, f);
-        worst = worst
-            .max((same - ws).norm() / ws.norm())
-            .max((other - wo).norm() / ws.norm());
+        worst = worst.max((same - ws).norm() / ws.norm()).max((other - wo).norm() / ws.norm());
     }
-    let fs: Vec<f64> = (0..=40)
-        .map(|i| 10f64.powf(i as f64 * 2.4 / 40.0))
-        .collect();
+    let fs: Vec<f64> = (0..=40).map(|i| 10f64.powf(i as f64 * 2.4 / 40.0)).collect();
     let (mut a, mut b, mut ca, mut cb) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (i, &f) in fs.iter().enumerate() {
         let (s, o) = t.solve(2.0 * PI * f).map_err(err)?.rail_receptance(0.0);
@@ -616,12 +435,7 @@ fn rigid_beam(_: &Context) -> Result<Outcome, String> {
     let fig = figure(
         "Continuous track on rigid ground: rail receptances vs the beam closed form",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 250.0)),
-        Axis::new(
-            "Receptance magnitude [m/N]",
-            "receptance_m_per_N",
-            Scale::Log,
-            (1e-11, 1e-7),
-        ),
+        Axis::new("Receptance magnitude [m/N]", "receptance_m_per_N", Scale::Log, (1e-11, 1e-7)),
         vec![
             line(0, "same rail (wavenumber integral)", LineKind::Solid, a),
             line(0, "other rail (wavenumber integral)", LineKind::Dashed, b),
@@ -630,27 +444,19 @@ fn rigid_beam(_: &Context) -> Result<Outcome, String> {
         ],
         &["crossvib", "closed form"],
     );
-    Ok(Outcome::new(
-        format!("max relative difference {}", sig(worst, 2)),
-        worst < 0.01,
-    )
-    .figure(fig))
+    Ok(Outcome::new(format!("max relative difference {}", sig(worst, 2)), worst < 0.01).figure(fig))
 }
 
 /// |R_R,11| of the track on the ground over that of the stage-1 track [dB], per band 1–50 Hz.
 fn fig3a_differences(sc: &Scenario) -> Result<Vec<(crate::signal::Band, f64)>, String> {
     let t = setup_for(sc, false)?;
-    let vi =
-        crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
+    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
     crate::signal::third_octave_bands(1.0, 50.0)
         .into_iter()
         .map(|band| {
             let omega = 2.0 * PI * band.centre;
             let (motiv, _) = t.solve(omega).map_err(err)?.rail_receptance(0.0);
-            let h = vi
-                .model
-                .receptance(&vi.rail_points(), omega)
-                .ok_or("singular track")?;
+            let h = vi.model.receptance(&vi.rail_points(), omega).ok_or("singular track")?;
             Ok((band, 20.0 * (motiv.norm() / h[(0, 0)].norm()).log10()))
         })
         .collect()
@@ -668,39 +474,19 @@ fn fig3a_spot_values(diffs: &[(crate::signal::Band, f64)]) -> String {
 
 /// |R_R,11| [m/N] of the track on the ground of `t` at the frequencies `fs` [Hz].
 fn ground_rail_curve(t: &TransferSetup, fs: &[f64]) -> Result<Vec<(f64, f64)>, String> {
-    fs.iter()
-        .map(|&f| {
-            Ok((
-                f,
-                t.solve(2.0 * PI * f)
-                    .map_err(err)?
-                    .rail_receptance(0.0)
-                    .0
-                    .norm(),
-            ))
-        })
-        .collect()
+    fs.iter().map(|&f| Ok((f, t.solve(2.0 * PI * f).map_err(err)?.rail_receptance(0.0).0.norm()))).collect()
 }
 
 /// |R_R,11| [m/N] of the stage-1 moving track of `sc` at the frequencies `fs` [Hz] (where it is not
 /// singular).
 fn stage1_rail_curve(sc: &Scenario, fs: &[f64]) -> Vec<(f64, f64)> {
-    let vi =
-        crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
-    fs.iter()
-        .filter_map(|&f| {
-            vi.model
-                .receptance(&vi.rail_points(), 2.0 * PI * f)
-                .map(|h| (f, h[(0, 0)].norm()))
-        })
-        .collect()
+    let vi = crate::dynamics::track::TrackModel::new(&sc.track.vi_rail, sc.vehicle.contact_semi_spacing);
+    fs.iter().filter_map(|&f| vi.model.receptance(&vi.rail_points(), 2.0 * PI * f).map(|h| (f, h[(0, 0)].norm()))).collect()
 }
 
 /// The `real-rail` preset: Table 1 with a 60E1 rail's bending stiffness in the ground model.
 fn real_rail() -> Result<Scenario, String> {
-    crate::scenario::presets::find("real-rail")
-        .map(|p| p.scenario())
-        .ok_or_else(|| "no preset real-rail".to_string())
+    crate::scenario::presets::find("real-rail").map(|p| p.scenario()).ok_or_else(|| "no preset real-rail".to_string())
 }
 
 fn fig3a_real_rail(_: &Context) -> Result<Outcome, String> {
@@ -709,33 +495,18 @@ fn fig3a_real_rail(_: &Context) -> Result<Outcome, String> {
     let worst = diffs.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
     let table1 = fig3a_differences(&Scenario::default())?;
     let worst_table1 = table1.iter().map(|(_, d)| d.abs()).fold(0.0, f64::max);
-    let fs: Vec<f64> = (0..=40)
-        .map(|i| 10f64.powf(i as f64 * 2.0 / 40.0))
-        .collect();
-    let (v, a, b) = (
-        stage1_rail_curve(&sc, &fs),
-        ground_rail_curve(&setup(false)?, &fs)?,
-        ground_rail_curve(&setup_for(&sc, false)?, &fs)?,
-    );
+    let fs: Vec<f64> = (0..=40).map(|i| 10f64.powf(i as f64 * 2.0 / 40.0)).collect();
+    let (v, a, b) = (stage1_rail_curve(&sc, &fs), ground_rail_curve(&setup(false)?, &fs)?, ground_rail_curve(&setup_for(&sc, false)?, &fs)?);
     let fig = figure(
         "Seed Fig. 3a: the ground model's rail EI, Table 1 vs a real 60E1 rail",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 100.0)),
-        Axis::new(
-            "|R_R,11| [m/N]",
-            "receptance_m_per_N",
-            Scale::Log,
-            (1e-10, 1e-7),
-        ),
+        Axis::new("|R_R,11| [m/N]", "receptance_m_per_N", Scale::Log, (1e-10, 1e-7)),
         vec![
             line(0, "stage 1 (VI-Rail column, lumped)", LineKind::Solid, v),
             line(1, "stage 3, Table 1 (EI 1.5 MN m²)", LineKind::Dashed, a),
             line(2, "stage 3, 60E1 rail (EI 6.4 MN m²)", LineKind::DashDot, b),
         ],
-        &[
-            "VI-Rail-like",
-            "MOTIV-like, Table 1",
-            "MOTIV-like, real rail",
-        ],
+        &["VI-Rail-like", "MOTIV-like, Table 1", "MOTIV-like, real rail"],
     );
     Ok(Outcome::new(format!("max {} dB over 1–50 Hz (Table 1's EI: {} dB)", sig(worst, 2), sig(worst_table1, 2)), worst < 3.0)
         .figure(fig)
@@ -757,14 +528,8 @@ fn fig3a(_: &Context) -> Result<Outcome, String> {
             worst_50 = worst_50.max(db.abs());
         }
     }
-    let fs: Vec<f64> = (0..=48)
-        .map(|i| 10f64.powf(i as f64 * 2.4 / 48.0))
-        .collect();
-    let (m, r, v) = (
-        ground_rail_curve(&setup(false)?, &fs)?,
-        ground_rail_curve(&setup(true)?, &fs)?,
-        stage1_rail_curve(&sc, &fs),
-    );
+    let fs: Vec<f64> = (0..=48).map(|i| 10f64.powf(i as f64 * 2.4 / 48.0)).collect();
+    let (m, r, v) = (ground_rail_curve(&setup(false)?, &fs)?, ground_rail_curve(&setup(true)?, &fs)?, stage1_rail_curve(&sc, &fs));
     let fig = figure(
         "Seed Fig. 3a: rail receptance, stage-1 moving track vs the continuous track on the seed ground",
         Axis::new("Frequency f [Hz]", "f_Hz", Scale::Log, (1.0, 250.0)),
@@ -811,37 +576,14 @@ fn quasi_static(_: &Context) -> Result<Outcome, String> {
         worst = worst.max(e / q.value.norm());
         noise = noise.max(q.noise / q.value.norm());
     }
-    Ok(Outcome::new(
-        format!(
-            "max relative difference {}; evanescent noise {}",
-            sig(worst, 2),
-            sig(noise, 2)
-        ),
-        pass,
-    ))
+    Ok(Outcome::new(format!("max relative difference {}; evanescent noise {}", sig(worst, 2), sig(noise, 2)), pass))
 }
 
 fn moving(_: &Context) -> Result<Outcome, String> {
     let t = setup(false)?;
     let grid = LogGrid::new(0.8, 320.0, 105);
-    let sols: Vec<FrequencySolution> = grid
-        .frequencies()
-        .iter()
-        .map(|f| t.solve(2.0 * PI * f))
-        .collect::<Result<_, _>>()
-        .map_err(err)?;
-    let nodes = NodeSpec {
-        fine_start: 0.05,
-        mid_end: 0.0,
-        mid_ratio: 0.0,
-        fine_end: 6.0,
-        fine_ratio: 0.03,
-        coarse_ratio: 0.06,
-        max_step: f64::INFINITY,
-        end: 200.0,
-        low_intervals: 6,
-    }
-    .nodes();
+    let sols: Vec<FrequencySolution> = grid.frequencies().iter().map(|f| t.solve(2.0 * PI * f)).collect::<Result<_, _>>().map_err(err)?;
+    let nodes = NodeSpec { fine_start: 0.05, mid_end: 0.0, mid_ratio: 0.0, fine_end: 6.0, fine_ratio: 0.03, coarse_ratio: 0.06, max_step: f64::INFINITY, end: 200.0, low_intervals: 6 }.nodes();
     let (mut correction, mut e_db, mut e_arg, mut e_slow) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for f in [20.0, 50.0, 63.0] {
         let (k, _) = grid.locate(f);
@@ -867,16 +609,7 @@ fn moving(_: &Context) -> Result<Outcome, String> {
         correction = correction.max((20.0 * (brute.norm() / stat.norm()).log10()).abs());
     }
     let pass = e_db < 0.15 && e_arg < 0.02 && e_slow < 2e-3 && correction > 0.5;
-    Ok(Outcome::new(
-        format!(
-            "interpolated vs brute force {} dB, {} rad; c → 0: {}; correction up to {} dB",
-            sig(e_db, 2),
-            sig(e_arg, 2),
-            sig(e_slow, 2),
-            sig(correction, 2)
-        ),
-        pass,
-    ))
+    Ok(Outcome::new(format!("interpolated vs brute force {} dB, {} rad; c → 0: {}; correction up to {} dB", sig(e_db, 2), sig(e_arg, 2), sig(e_slow, 2), sig(correction, 2)), pass))
 }
 
 /// The four roots of the monic quartic x⁴ + a[0]x³ + a[1]x² + a[2]x + a[3] (Durand–Kerner, then
@@ -919,15 +652,7 @@ fn quartic_roots(a: [C; 4]) -> [C; 4] {
 /// [m/s], at Δ [m] from the load (the same convention as `moving_receptances`) [m/N]:
 /// (1/2π)∫ e^{iβΔ}/D(β) dβ, D = EIβ⁴ − m(Ω − βc)² + k + i(Ω − βc)c, closed in the half plane where
 /// e^{iβΔ} decays.
-fn winkler_moving_deflection(
-    ei: f64,
-    m: f64,
-    k: f64,
-    c: f64,
-    omega: f64,
-    speed: f64,
-    delta: f64,
-) -> C {
+fn winkler_moving_deflection(ei: f64, m: f64, k: f64, c: f64, omega: f64, speed: f64, delta: f64) -> C {
     let i = C::new(0.0, 1.0);
     // D(β)/EI = β⁴ + a1 β² + a2 β + a3.
     let a1 = C::new(-m * speed * speed / ei, 0.0);
@@ -936,11 +661,7 @@ fn winkler_moving_deflection(
     let roots = quartic_roots([C::default(), a1, a2, a3]);
     let dd = |b: C| (b * b * b * 4.0 + a1 * b * 2.0 + a2) * ei;
     let upper = delta >= 0.0;
-    let sum: C = roots
-        .iter()
-        .filter(|r| (r.im > 0.0) == upper)
-        .map(|&r| (i * r * delta).exp() / dd(r))
-        .sum();
+    let sum: C = roots.iter().filter(|r| (r.im > 0.0) == upper).map(|&r| (i * r * delta).exp() / dd(r)).sum();
     if upper {
         i * sum
     } else {
@@ -980,22 +701,11 @@ fn moving_winkler(_: &Context) -> Result<Outcome, String> {
         let sol = setup.solve(omega).map_err(err)?;
         let speed = ratio * c_cr;
         let got = moving_receptances(std::slice::from_ref(&sol), 0, speed, &offsets);
-        let exact: Vec<C> = offsets
-            .iter()
-            .map(|&x| winkler_moving_deflection(ei, m, k, track.pad_c, omega, speed, x))
-            .collect();
+        let exact: Vec<C> = offsets.iter().map(|&x| winkler_moving_deflection(ei, m, k, track.pad_c, omega, speed, x)).collect();
         let under = exact[0].norm();
-        let e = got
-            .iter()
-            .zip(&exact)
-            .map(|((s, _), w)| (s - w).norm() / under)
-            .fold(0.0, f64::max);
+        let e = got.iter().zip(&exact).map(|((s, _), w)| (s - w).norm() / under).fold(0.0, f64::max);
         worst = worst.max(e);
-        other_max = other_max.max(
-            got.iter()
-                .map(|(_, o)| o.norm() / under)
-                .fold(0.0, f64::max),
-        );
+        other_max = other_max.max(got.iter().map(|(_, o)| o.norm() / under).fold(0.0, f64::max));
         // Closed form under the load for zero damping: (1/(8EIλ³))/√(1 − α²).
         details.push(format!(
             "c/c_cr = {ratio}, ζ = {zeta}: under the load {} mm per 100 kN (crossvib {}), at Δ = ±0.5 m {} / {} mm; largest difference {} of the deflection under the load",
@@ -1008,55 +718,21 @@ fn moving_winkler(_: &Context) -> Result<Outcome, String> {
         let model = moving_receptances(std::slice::from_ref(&sol), 0, speed, &shape);
         if zeta > 0.0 {
             // Damping makes the beam lag: the deepest point is behind the load (Δ < 0).
-            let peak = shape
-                .iter()
-                .zip(&model)
-                .max_by(|a, b| a.1 .0.re.total_cmp(&b.1 .0.re))
-                .map_or(0.0, |(x, _)| *x);
+            let peak = shape.iter().zip(&model).max_by(|a, b| a.1 .0.re.total_cmp(&b.1 .0.re)).map_or(0.0, |(x, _)| *x);
             lag_ok &= peak < 0.0;
-            details.push(format!(
-                "c/c_cr = {ratio}, ζ = {zeta}: the deepest point lags {} m behind the load",
-                sig(-peak, 2)
-            ));
+            details.push(format!("c/c_cr = {ratio}, ζ = {zeta}: the deepest point lags {} m behind the load", sig(-peak, 2)));
         }
-        curves.push(line(
-            n,
-            "crossvib (moving-load receptance)",
-            LineKind::Solid,
-            shape
-                .iter()
-                .zip(&model)
-                .map(|(&x, (s, _))| (x, -s.re * 1e8))
-                .collect(),
-        ));
-        let pts: Vec<(f64, f64)> = offsets
-            .iter()
-            .zip(&exact)
-            .map(|(&x, w)| (x, -w.re * 1e8))
-            .collect();
+        curves.push(line(n, "crossvib (moving-load receptance)", LineKind::Solid, shape.iter().zip(&model).map(|(&x, (s, _))| (x, -s.re * 1e8)).collect()));
+        let pts: Vec<(f64, f64)> = offsets.iter().zip(&exact).map(|(&x, w)| (x, -w.re * 1e8)).collect();
         curves.push(dots(n, "Frýba's closed form", &pts));
     }
     let static_under = 1.0 / (8.0 * ei * lambda.powi(3));
     let fig = figure(
         "Constant 100 kN moving load: the track on rigid ground vs Frýba's Winkler beam",
-        Axis::new(
-            "Position relative to the load Δ [m] (+: ahead of the load)",
-            "delta_m",
-            Scale::Linear,
-            (-3.0, 3.0),
-        ),
-        Axis::new(
-            "Rail deflection per 100 kN [mm], down −",
-            "deflection_mm_up_positive",
-            Scale::Linear,
-            (-0.8, 0.2),
-        ),
+        Axis::new("Position relative to the load Δ [m] (+: ahead of the load)", "delta_m", Scale::Linear, (-3.0, 3.0)),
+        Axis::new("Rail deflection per 100 kN [mm], down −", "deflection_mm_up_positive", Scale::Linear, (-0.8, 0.2)),
         curves,
-        &[
-            "c/c_cr = 0.5, undamped",
-            "c/c_cr = 0.9, undamped",
-            "c/c_cr = 0.9, ζ = 0.1",
-        ],
+        &["c/c_cr = 0.5, undamped", "c/c_cr = 0.9, undamped", "c/c_cr = 0.9, ζ = 0.1"],
     );
     // The other rail is not exactly zero: the 1e20 N/m² ballast leaves k/k_b ≈ 5e-12.
     let pass = worst < 3e-3 && other_max < 1e-10 && lag_ok;
@@ -1080,18 +756,7 @@ fn moving_winkler(_: &Context) -> Result<Outcome, String> {
 fn ground_run(s: &Scenario) -> Result<GroundOutput, String> {
     let r = dip_roughness(1e-3, 0.3, s.speed, 0.25, 315.0);
     let mut cache = GroundCache::default();
-    Ok(ground_response(
-        s,
-        Some(DynamicInput {
-            roughness: &r,
-            contact_stiffness: 1.11e9,
-            crossing_time_s: 0.0,
-        }),
-        &mut cache,
-        || 0.0,
-    )
-    .map_err(err)?
-    .output)
+    Ok(ground_response(s, Some(DynamicInput { roughness: &r, contact_stiffness: 1.11e9, crossing_time_s: 0.0 }), &mut cache, || 0.0).map_err(err)?.output)
 }
 
 /// Per band above 20 dB: the largest change of the total and of the resolved quasi-static part [dB].
@@ -1132,21 +797,8 @@ fn convergence(_: &Context) -> Result<Outcome, String> {
     let mut worst = 0.0f64;
     let mut curves = Vec::new();
     let mut parts = Vec::new();
-    let kinds = [
-        LineKind::Solid,
-        LineKind::Dashed,
-        LineKind::Dotted,
-        LineKind::DashDot,
-    ];
-    for (i, (name, s)) in [
-        ("half wavenumber steps", fine),
-        ("double truncation", wide),
-        ("double frequencies per band", dense),
-        ("double receiver frequencies per band", dense_r),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    let kinds = [LineKind::Solid, LineKind::Dashed, LineKind::Dotted, LineKind::DashDot];
+    for (i, (name, s)) in [("half wavenumber steps", fine), ("double truncation", wide), ("double frequencies per band", dense), ("double receiver frequencies per band", dense_r)].into_iter().enumerate() {
         let ch = band_changes(&a, &ground_run(&s)?);
         let w = ch.iter().map(|c| c.1.abs()).fold(0.0, f64::max);
         worst = worst.max(w);
@@ -1156,57 +808,27 @@ fn convergence(_: &Context) -> Result<Outcome, String> {
         curves.push(c);
     }
     for sgn in [1.0, -1.0] {
-        curves.push(reference_line(
-            "tolerance",
-            LineKind::Dotted,
-            vec![(0.9, sgn * 0.2), (280.0, sgn * 0.2)],
-        ));
+        curves.push(reference_line("tolerance", LineKind::Dotted, vec![(0.9, sgn * 0.2), (280.0, sgn * 0.2)]));
     }
-    let mut y = Axis::new(
-        "Change of the band level [dB]",
-        "change_dB",
-        Scale::Linear,
-        (-0.3, 0.3),
-    );
+    let mut y = Axis::new("Change of the band level [dB]", "change_dB", Scale::Linear, (-0.3, 0.3));
     y.fixed_range = Some((-0.3, 0.3));
     let fig = figure(
         "Convergence of stage 3: band levels at 16 m when the sampling is refined",
-        Axis::new(
-            "One-third-octave band centre [Hz]",
-            "band_Hz",
-            Scale::Bands,
-            (0.9, 280.0),
-        ),
+        Axis::new("One-third-octave band centre [Hz]", "band_Hz", Scale::Bands, (0.9, 280.0)),
         y,
         curves,
-        &[
-            "half wavenumber steps",
-            "double truncation",
-            "double frequencies per band",
-            "double receiver frequencies per band",
-        ],
+        &["half wavenumber steps", "double truncation", "double frequencies per band", "double receiver frequencies per band"],
     );
-    Ok(
-        Outcome::new(format!("largest change {} dB", sig(worst, 2)), worst < 0.2)
-            .detail(parts.join("; "))
-            .figure(fig),
-    )
+    Ok(Outcome::new(format!("largest change {} dB", sig(worst, 2)), worst < 0.2).detail(parts.join("; ")).figure(fig))
 }
 
 /// The app's ground chart for these presets, total levels only (the seed's Fig. 4b/d/f layout).
 fn reference_levels(ctx: &Context) -> Result<Outcome, String> {
     let (r, g) = super::chain_checks::ground_of(ctx, "reference")?;
-    let (i, top) =
-        g.total_db.iter().enumerate().fold(
-            (0, f64::MIN),
-            |a, (i, l)| if *l > a.1 { (i, *l) } else { a },
-        );
+    let (i, top) = g.total_db.iter().enumerate().fold((0, f64::MIN), |a, (i, l)| if *l > a.1 { (i, *l) } else { a });
     let f = g.band_hz[i];
     let pass = (50.0..=80.0).contains(&f) && (60.0..=100.0).contains(&top);
-    let style = crate::plots::PlotStyle {
-        labels: vec!["reference case".into()],
-        ..Default::default()
-    };
+    let style = crate::plots::PlotStyle { labels: vec!["reference case".into()], ..Default::default() };
     let mut fig = crate::plots::ground_figure(&[&r], &style);
     fig.title = "Ground vibration of the reference case at 16 m".into();
     let low: Vec<String> = g
@@ -1214,13 +836,7 @@ fn reference_levels(ctx: &Context) -> Result<Outcome, String> {
         .iter()
         .zip(&g.total_db)
         .filter(|(f, _)| (3.9..13.0).contains(*f))
-        .map(|(f, l)| {
-            format!(
-                "{} Hz {}",
-                crate::signal::Band::containing(*f).label(),
-                sig(*l, 2)
-            )
-        })
+        .map(|(f, l)| format!("{} Hz {}", crate::signal::Band::containing(*f).label(), sig(*l, 2)))
         .collect();
     Ok(Outcome::new(format!("highest band {} Hz at {} dB", crate::signal::Band::containing(f).label(), sig(top, 3)), pass)
         .detail(format!(
@@ -1234,11 +850,7 @@ fn rayleigh(_: &Context) -> Result<Outcome, String> {
     let layer = |nu: f64| {
         let cs = 100.0;
         let cp = cs * ((2.0 - 2.0 * nu) / (1.0 - 2.0 * nu)).sqrt();
-        SoilLayer {
-            dilatational_wave_speed: cp,
-            shear_wave_speed: cs,
-            ..SoilLayer::default()
-        }
+        SoilLayer { dilatational_wave_speed: cp, shear_wave_speed: cs, ..SoilLayer::default() }
     };
     let quarter = layer(0.25).rayleigh_wave_speed() / 100.0;
     let e = (quarter - 0.919402).abs();
@@ -1252,36 +864,17 @@ fn rayleigh(_: &Context) -> Result<Outcome, String> {
         exact.push((nu, r));
         approx.push((nu, v));
     }
-    let seed: Vec<String> = crate::scenario::Scenario::default()
-        .soil
-        .iter()
-        .map(|l| format!("{} m/s", sig(l.rayleigh_wave_speed(), 3)))
-        .collect();
+    let seed: Vec<String> = crate::scenario::Scenario::default().soil.iter().map(|l| format!("{} m/s", sig(l.rayleigh_wave_speed(), 3))).collect();
     let fig = figure(
         "Rayleigh-wave speed over shear-wave speed against Poisson's ratio",
         Axis::new("Poisson's ratio ν", "nu", Scale::Linear, (0.0, 0.45)),
         Axis::new("c_R / c_S", "cr_over_cs", Scale::Linear, (0.85, 0.96)),
-        vec![
-            line(0, "Rayleigh equation (crossvib)", LineKind::Solid, exact),
-            dots(1, "Viktorov's approximation", &approx),
-            dots(2, "0.919402 at ν = 0.25", &[(0.25, 0.919402)]),
-        ],
+        vec![line(0, "Rayleigh equation (crossvib)", LineKind::Solid, exact), dots(1, "Viktorov's approximation", &approx), dots(2, "0.919402 at ν = 0.25", &[(0.25, 0.919402)])],
         &["crossvib", "approximation", "reference"],
     );
-    Ok(Outcome::new(
-        format!(
-            "c_R/c_S = {} at ν = 0.25 (|Δ| = {}); approximation within {} %",
-            sig(quarter, 7),
-            sig(e, 2),
-            sig(100.0 * worst, 2)
-        ),
-        e < 1e-6 && worst < 0.005,
-    )
-    .detail(format!(
-        "seed soil, layer by layer: c_R = {}",
-        seed.join(", ")
-    ))
-    .figure(fig))
+    Ok(Outcome::new(format!("c_R/c_S = {} at ν = 0.25 (|Δ| = {}); approximation within {} %", sig(quarter, 7), sig(e, 2), sig(100.0 * worst, 2)), e < 1e-6 && worst < 0.005)
+        .detail(format!("seed soil, layer by layer: c_R = {}", seed.join(", ")))
+        .figure(fig))
 }
 
 #[cfg(test)]
@@ -1304,16 +897,10 @@ mod tests {
         let c_cr = (4.0 * k * ei / (m * m)).powf(0.25);
         for alpha in [0.3, 0.7, 0.95] {
             let w = winkler_moving_deflection(ei, m, k, 0.0, 0.0, alpha * c_cr, 0.0);
-            assert!(
-                (w.re / (w0 / (1.0 - alpha * alpha).sqrt()) - 1.0).abs() < 1e-9
-                    && w.im.abs() < 1e-9 * w0,
-                "{alpha}: {w}"
-            );
+            assert!((w.re / (w0 / (1.0 - alpha * alpha).sqrt()) - 1.0).abs() < 1e-9 && w.im.abs() < 1e-9 * w0, "{alpha}: {w}");
         }
         // Damped: the deflection is no longer symmetric about the load.
-        let w = |x: f64| {
-            winkler_moving_deflection(ei, m, k, 2.0 * 0.1 * (k * m).sqrt(), 0.0, 0.9 * c_cr, x)
-        };
+        let w = |x: f64| winkler_moving_deflection(ei, m, k, 2.0 * 0.1 * (k * m).sqrt(), 0.0, 0.9 * c_cr, x);
         assert!((w(0.5) - w(-0.5)).norm() > 0.05 * w(0.0).norm());
     }
 }

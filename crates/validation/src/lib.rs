@@ -33,13 +33,10 @@ pub use study_checks::FIG4_PRESETS;
 
 // The library's modules at this crate's root under their own names: the checks were written inside
 // the library and name them `crate::scenario`, `crate::plots`, … (public API only).
-pub(crate) use crossvib::{
-    assessment, chain, dynamics, format, geometry, ground, plots, results, roots, roughness,
-    scenario, signal, study, GRAVITY,
-};
+pub(crate) use crossvib::{assessment, chain, dynamics, format, geometry, ground, plots, results, roots, roughness, scenario, signal, study, GRAVITY};
 
-use crate::chain::Chain;
 pub use crate::format::{sig, signed};
+use crate::chain::Chain;
 use crate::plots::{Axis, Curve, Figure, LineKind};
 use crate::results::Results;
 use crate::scenario::{presets, Scenario};
@@ -62,17 +59,8 @@ pub enum Stage {
 }
 
 impl Stage {
-    pub const ALL: [Stage; 9] = [
-        Stage::Signal,
-        Stage::Geometry,
-        Stage::Contact,
-        Stage::Dynamics,
-        Stage::Roughness,
-        Stage::Ground,
-        Stage::Assessment,
-        Stage::Trends,
-        Stage::Uncertainty,
-    ];
+    pub const ALL: [Stage; 9] =
+        [Stage::Signal, Stage::Geometry, Stage::Contact, Stage::Dynamics, Stage::Roughness, Stage::Ground, Stage::Assessment, Stage::Trends, Stage::Uncertainty];
 
     /// Short name for tables.
     pub fn name(self) -> &'static str {
@@ -98,9 +86,7 @@ impl Stage {
             Stage::Dynamics => "Stage 1: time-domain vehicle–track interaction",
             Stage::Roughness => "Stage 2: receptances and equivalent roughness (eq. 1–3)",
             Stage::Ground => "Stage 3: track on layered ground",
-            Stage::Assessment => {
-                "Assessment: weightings, running RMS, VDV, the standards' metrics and criteria"
-            }
+            Stage::Assessment => "Assessment: weightings, running RMS, VDV, the standards' metrics and criteria",
             Stage::Trends => "The seed paper's trends on the presets",
             Stage::Uncertainty => "Uncertainty studies: sampling, percentiles, sensitivity",
         }
@@ -154,11 +140,7 @@ impl Outcome {
     }
 
     pub fn new(value: impl Into<String>, pass: bool) -> Self {
-        Self {
-            value: value.into(),
-            pass,
-            ..Self::default()
-        }
+        Self { value: value.into(), pass, ..Self::default() }
     }
 
     pub fn detail(mut self, line: impl Into<String>) -> Self {
@@ -231,11 +213,7 @@ pub fn default_testbank() -> Option<PathBuf> {
 impl Context {
     /// A context reading the test bank from `testbank` (`None`: the data-dependent checks skip).
     pub fn with_testbank(testbank: Option<PathBuf>) -> Self {
-        Self {
-            testbank,
-            results: Mutex::new(HashMap::new()),
-            memo: Mutex::new(HashMap::new()),
-        }
+        Self { testbank, results: Mutex::new(HashMap::new()), memo: Mutex::new(HashMap::new()) }
     }
 
     pub fn has_testbank(&self) -> bool {
@@ -253,35 +231,18 @@ impl Context {
         if let Some(r) = self.results.lock().map_err(|e| e.to_string())?.get(key) {
             return Ok(r.clone());
         }
-        let r = Arc::new(
-            Chain::default()
-                .run(s, &mut |_| {})
-                .map_err(|e| format!("{key}: {e}"))?,
-        );
-        self.results
-            .lock()
-            .map_err(|e| e.to_string())?
-            .insert(key.to_string(), r.clone());
+        let r = Arc::new(Chain::default().run(s, &mut |_| {}).map_err(|e| format!("{key}: {e}"))?);
+        self.results.lock().map_err(|e| e.to_string())?.insert(key.to_string(), r.clone());
         Ok(r)
     }
 
     /// `compute()`, once per `key` for the whole context (values another check also needs).
-    pub(crate) fn memo<T: Send + Sync + 'static>(
-        &self,
-        key: &str,
-        compute: impl FnOnce() -> Result<T, String>,
-    ) -> Result<Arc<T>, String> {
+    pub(crate) fn memo<T: Send + Sync + 'static>(&self, key: &str, compute: impl FnOnce() -> Result<T, String>) -> Result<Arc<T>, String> {
         if let Some(v) = self.memo.lock().map_err(|e| e.to_string())?.get(key) {
-            return v
-                .clone()
-                .downcast::<T>()
-                .map_err(|_| format!("memo {key}: another type"));
+            return v.clone().downcast::<T>().map_err(|_| format!("memo {key}: another type"));
         }
         let v = Arc::new(compute()?);
-        self.memo
-            .lock()
-            .map_err(|e| e.to_string())?
-            .insert(key.to_string(), v.clone());
+        self.memo.lock().map_err(|e| e.to_string())?.insert(key.to_string(), v.clone());
         Ok(v)
     }
 
@@ -328,9 +289,7 @@ pub fn run_check(check: &'static Check, ctx: &Context) -> CheckResult {
         return CheckResult {
             check,
             verdict: Verdict::Skipped("data absent".into()),
-            outcome: Outcome::new("–", false).detail(
-                "CONTACT's test bank (../shared/data/contact-testbank/) is not on this machine",
-            ),
+            outcome: Outcome::new("–", false).detail("CONTACT's test bank (../shared/data/contact-testbank/) is not on this machine"),
         };
     }
     match (check.run)(ctx) {
@@ -340,17 +299,9 @@ pub fn run_check(check: &'static Check, ctx: &Context) -> CheckResult {
                 (Some(why), false) => Verdict::NotMet(why.clone()),
                 (None, false) => Verdict::Fail,
             };
-            CheckResult {
-                check,
-                verdict,
-                outcome: o,
-            }
+            CheckResult { check, verdict, outcome: o }
         }
-        Err(e) => CheckResult {
-            check,
-            verdict: Verdict::Fail,
-            outcome: Outcome::new(format!("error: {e}"), false),
-        },
+        Err(e) => CheckResult { check, verdict: Verdict::Fail, outcome: Outcome::new(format!("error: {e}"), false) },
     }
 }
 
@@ -388,19 +339,13 @@ pub fn run_all(ctx: &Context, threads: usize) -> Vec<CheckResult> {
 /// (skipped checks pass silently after a note on stderr). For tests.
 #[doc(hidden)]
 pub fn expect_pass(id: &str) -> CheckResult {
-    let Some(check) = find(id) else {
-        panic!("no validation check \"{id}\"")
-    };
+    let Some(check) = find(id) else { panic!("no validation check \"{id}\"") };
     let r = run_check(check, &Context::default());
     match &r.verdict {
         Verdict::Pass => {}
         Verdict::NotMet(why) => eprintln!("NOT MET {id}: {why}"),
         Verdict::Skipped(why) => eprintln!("SKIPPED {id}: {why}"),
-        Verdict::Fail => panic!(
-            "{id} failed: {}\n{}",
-            r.outcome.value,
-            r.outcome.details.join("\n")
-        ),
+        Verdict::Fail => panic!("{id} failed: {}\n{}", r.outcome.value, r.outcome.details.join("\n")),
     }
     r
 }
@@ -419,20 +364,8 @@ pub(crate) fn figure(title: &str, x: Axis, y: Axis, curves: Vec<Curve>, labels: 
 }
 
 /// A line of colour `scenario`.
-pub(crate) fn line(
-    scenario: usize,
-    series: &str,
-    kind: LineKind,
-    points: Vec<(f64, f64)>,
-) -> Curve {
-    Curve {
-        scenario,
-        series: series.into(),
-        kind,
-        points,
-        markers: false,
-        reference: false,
-    }
+pub(crate) fn line(scenario: usize, series: &str, kind: LineKind, points: Vec<(f64, f64)>) -> Curve {
+    Curve { scenario, series: series.into(), kind, points, markers: false, reference: false }
 }
 
 /// Markers without a line (points separated by NaN so that no segment joins them).
@@ -442,26 +375,12 @@ pub(crate) fn dots(scenario: usize, series: &str, points: &[(f64, f64)]) -> Curv
         p.push(q);
         p.push((f64::NAN, f64::NAN));
     }
-    Curve {
-        scenario,
-        series: series.into(),
-        kind: LineKind::Solid,
-        points: p,
-        markers: true,
-        reference: false,
-    }
+    Curve { scenario, series: series.into(), kind: LineKind::Solid, points: p, markers: true, reference: false }
 }
 
 /// A grey reference line (a tolerance, an asymptote).
 pub(crate) fn reference_line(series: &str, kind: LineKind, points: Vec<(f64, f64)>) -> Curve {
-    Curve {
-        scenario: 0,
-        series: series.into(),
-        kind,
-        points,
-        markers: false,
-        reference: true,
-    }
+    Curve { scenario: 0, series: series.into(), kind, points, markers: false, reference: true }
 }
 
 #[cfg(test)]
@@ -475,18 +394,13 @@ mod tests {
         ids.sort_unstable();
         ids.dedup();
         assert_eq!(ids.len(), all.len());
-        assert!(ids.iter().all(|id| id
-            .chars()
-            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')));
+        assert!(ids.iter().all(|id| id.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')));
     }
 
     #[test]
     fn a_skipped_check_says_why() {
         let ctx = Context::with_testbank(None);
-        let c = checks()
-            .into_iter()
-            .find(|c| c.needs == Needs::Testbank)
-            .unwrap();
+        let c = checks().into_iter().find(|c| c.needs == Needs::Testbank).unwrap();
         let r = run_check(c, &ctx);
         assert_eq!(r.verdict, Verdict::Skipped("data absent".into()));
     }

@@ -18,78 +18,44 @@ pub(super) static CHECKS: &[Check] = &[Check {
 }];
 
 fn map_building(_: &Context) -> Result<Outcome, String> {
-    let preset = BUILDING_PRESETS
-        .iter()
-        .find(|p| p.key == "apartment_block_concrete")
-        .ok_or("no apartment block preset")?;
+    let preset = BUILDING_PRESETS.iter().find(|p| p.key == "apartment_block_concrete").ok_or("no apartment block preset")?;
     let distances = [8.0, 16.0, 32.0];
     let keys = ["din4150_kb_fmax", "fta_lv_max_vdb"];
     let mut chain = Chain::default();
     let (mut table, mut physical) = (0.0f64, 0.0f64);
     let mut details = Vec::new();
     let mut quiet = true;
-    for method in [
-        BuildingMethod::Din45672_3,
-        BuildingMethod::Fta,
-        BuildingMethod::Physical,
-    ] {
+    for method in [BuildingMethod::Din45672_3, BuildingMethod::Fta, BuildingMethod::Physical] {
         let mut s = Scenario::default();
         let mut b = (preset.building)();
         b.method = method;
         s.receiver.building = Some(b);
         let grid = MapGrid::with_receiver(vec![s.receiver.along_track], distances.to_vec(), &s);
         for key in keys {
-            let (run, map) = chain
-                .map_only(&s, &grid, Some(key), &mut |_| {})
-                .map_err(|e| e.to_string())?;
+            let (run, map) = chain.map_only(&s, &grid, Some(key), &mut |_| {}).map_err(|e| e.to_string())?;
             quiet &= !run.warnings.iter().any(|w| w.stage == "map");
             let m = map.metric.as_ref().ok_or("no metric grid")?;
             let mut line = Vec::new();
             for &d in &distances {
-                let iy = map
-                    .y_m
-                    .iter()
-                    .position(|&y| (y - d).abs() < 1e-9)
-                    .ok_or("no grid row at the distance")?;
+                let iy = map.y_m.iter().position(|&y| (y - d).abs() < 1e-9).ok_or("no grid row at the distance")?;
                 let got = m.values[iy][0];
                 let mut at = s.clone();
                 at.receiver.distance = d;
                 let r = chain.run(&at, &mut |_| {}).map_err(|e| e.to_string())?;
-                let want = r
-                    .assessment
-                    .as_ref()
-                    .and_then(|a| a.value(key))
-                    .ok_or("the single run has no indoor metric")?;
+                let want = r.assessment.as_ref().and_then(|a| a.value(key)).ok_or("the single run has no indoor metric")?;
                 let e = crate::assessment::metric_error_db(&m.unit, got, want);
                 if method == BuildingMethod::Physical {
                     physical = physical.max(e);
                 } else {
                     table = table.max(e);
                 }
-                line.push(format!(
-                    "{d} m: map {}, single {} ({} dB)",
-                    sig(got, 4),
-                    sig(want, 4),
-                    sig(e, 2)
-                ));
+                line.push(format!("{d} m: map {}, single {} ({} dB)", sig(got, 4), sig(want, 4), sig(e, 2)));
             }
-            details.push(format!(
-                "{} {key} [{}]: {}",
-                crossvib::building::method_key(method),
-                m.unit,
-                line.join("; ")
-            ));
+            details.push(format!("{} {key} [{}]: {}", crossvib::building::method_key(method), m.unit, line.join("; ")));
         }
     }
     let pass = table < 0.1 && physical < 0.07 && quiet;
-    let mut o = Outcome::new(
-        format!(
-            "table methods at most {} dB off the single runs, the physical method {} dB",
-            sig(table, 2),
-            sig(physical, 2)
-        ),
-        pass,
-    );
+    let mut o = Outcome::new(format!("table methods at most {} dB off the single runs, the physical method {} dB", sig(table, 2), sig(physical, 2)), pass);
     for d in details {
         o = o.detail(d);
     }

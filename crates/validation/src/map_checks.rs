@@ -4,8 +4,8 @@
 //! and a fine grid.
 
 use super::{figure, line, sig, Check, Context, Needs, Outcome, Stage};
-use crate::assessment::map::DistanceCurves;
 use crate::chain::Chain;
+use crate::assessment::map::DistanceCurves;
 use crate::ground::map::{both_sides, logarithmic, point_scenario, MapGrid};
 use crate::ground::response::GroundTransfer;
 use crate::plots::{Axis, LineKind, Scale};
@@ -82,20 +82,14 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
     for p in presets::all() {
         let s = p.scenario();
         let (x, d) = (s.receiver.along_track, s.receiver.distance);
-        let grid =
-            MapGrid::with_receiver(vec![x - 20.0, x, x + 20.0], both_sides(&[d, 2.0 * d]), &s);
+        let grid = MapGrid::with_receiver(vec![x - 20.0, x, x + 20.0], both_sides(&[d, 2.0 * d]), &s);
         // With the plain line, the point is both together; a wheel flat's impacts are anchored on
         // the scenario's receiver (ground::map_flat), so its point there is the single run too.
-        let (_, map) = chain
-            .run_map(&s, &grid, &mut |_| {})
-            .map_err(|e| format!("{}: {e}", p.id))?;
+        let (_, map) = chain.run_map(&s, &grid, &mut |_| {}).map_err(|e| format!("{}: {e}", p.id))?;
         let mut sides = vec![(d, ctx.preset(&p.id)?)];
         if p.id == "reference" {
             let plain = point_scenario(&s, x, -d);
-            sides.push((
-                -d,
-                std::sync::Arc::new(chain.run(&plain, &mut |_| {}).map_err(|e| e.to_string())?),
-            ));
+            sides.push((-d, std::sync::Arc::new(chain.run(&plain, &mut |_| {}).map_err(|e| e.to_string())?)));
         }
         for (y, single) in sides {
             let g = single.ground.as_ref().ok_or("no ground output")?;
@@ -103,13 +97,7 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
             let overall = energy_sum_db(&g.total_db);
             let e_o = (map.levels_db[iy][ix] - overall).abs();
             let top = g.total_db.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let e_b = g
-                .total_db
-                .iter()
-                .zip(&map.band_levels_db[iy][ix])
-                .filter(|(a, _)| **a > top - 30.0)
-                .map(|(a, m)| (a - m).abs())
-                .fold(0.0, f64::max);
+            let e_b = g.total_db.iter().zip(&map.band_levels_db[iy][ix]).filter(|(a, _)| **a > top - 30.0).map(|(a, m)| (a - m).abs()).fold(0.0, f64::max);
             if e_o > worst_overall || e_b > worst_band {
                 where_ = format!("{} at y = {} m", p.id, sig(y, 3));
             }
@@ -118,14 +106,7 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
             lines.push(format!("{} (x = {} m, y = {} m): map {} dB, single run {} dB; largest band difference {} dB", p.id, sig(x, 3), sig(y, 3), sig(map.levels_db[iy][ix], 5), sig(overall, 5), sig(e_b, 2)));
         }
     }
-    let mut out = Outcome::new(
-        format!(
-            "largest difference: overall {} dB, band {} dB ({where_})",
-            sig(worst_overall, 2),
-            sig(worst_band, 2)
-        ),
-        worst_overall < 0.05 && worst_band < 0.1,
-    );
+    let mut out = Outcome::new(format!("largest difference: overall {} dB, band {} dB ({where_})", sig(worst_overall, 2), sig(worst_band, 2)), worst_overall < 0.05 && worst_band < 0.1);
     for l in lines {
         out = out.detail(l);
     }
@@ -135,21 +116,14 @@ fn single_receiver(ctx: &Context) -> Result<Outcome, String> {
 /// A homogeneous, damped halfspace under the reference track.
 fn halfspace() -> Scenario {
     let mut s = Scenario::default();
-    s.soil = vec![SoilLayer {
-        thickness: None,
-        dilatational_wave_speed: 500.0,
-        shear_wave_speed: 250.0,
-        density: 1800.0,
-        loss_factor: 0.05,
-    }];
+    s.soil = vec![SoilLayer { thickness: None, dilatational_wave_speed: 500.0, shear_wave_speed: 250.0, density: 1800.0, loss_factor: 0.05 }];
     s
 }
 
 fn far_field(_: &Context) -> Result<Outcome, String> {
     let s = halfspace();
     let ds = logarithmic(20.0, 100.0, 9);
-    let t =
-        GroundTransfer::compute_span(&s, 20.0, 100.0, &mut |_| {}).map_err(|e| e.to_string())?;
+    let t = GroundTransfer::compute_span(&s, 20.0, 100.0, &mut |_| {}).map_err(|e| e.to_string())?;
     let eta = s.soil[0].loss_factor;
     let cr = s.soil[0].rayleigh_wave_speed();
     let (mut n_lo, mut n_hi, mut dev_max) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
@@ -157,14 +131,7 @@ fn far_field(_: &Context) -> Result<Outcome, String> {
     let mut curves = Vec::new();
     let targets = [10.0, 20.0, 31.5, 40.0, 50.0];
     for (c, &f0) in targets.iter().enumerate() {
-        let sol = t
-            .receiver_solutions()
-            .min_by(|a, b| {
-                (a.omega - 2.0 * PI * f0)
-                    .abs()
-                    .total_cmp(&(b.omega - 2.0 * PI * f0).abs())
-            })
-            .ok_or("no frequencies")?;
+        let sol = t.receiver_solutions().min_by(|a, b| (a.omega - 2.0 * PI * f0).abs().total_cmp(&(b.omega - 2.0 * PI * f0).abs())).ok_or("no frequencies")?;
         let f = sol.omega / (2.0 * PI);
         let kernels = sol.receiver_kernels(&ds);
         let mut field = Vec::new();
@@ -172,59 +139,22 @@ fn far_field(_: &Context) -> Result<Outcome, String> {
         let kr = Complex64::new(sol.omega / cr, 0.0) / Complex64::new(1.0, eta).sqrt();
         let alpha = -kr.im;
         // ln|u| + α r against ln r: slope −n; and the deviation from the r^-1/2 law with its best constant.
-        let pts: Vec<(f64, f64)> = ds
-            .iter()
-            .zip(&field[0])
-            .map(|(d, h)| (d.ln(), (h.0 + h.1).norm().ln() + alpha * d))
-            .collect();
+        let pts: Vec<(f64, f64)> = ds.iter().zip(&field[0]).map(|(d, h)| (d.ln(), (h.0 + h.1).norm().ln() + alpha * d)).collect();
         let m = pts.len() as f64;
-        let (mx, my) = (
-            pts.iter().map(|p| p.0).sum::<f64>() / m,
-            pts.iter().map(|p| p.1).sum::<f64>() / m,
-        );
-        let n = -pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-            / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+        let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / m, pts.iter().map(|p| p.1).sum::<f64>() / m);
+        let n = -pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
         let c_half = pts.iter().map(|p| p.1 + 0.5 * p.0).sum::<f64>() / m;
-        let dev = pts
-            .iter()
-            .map(|p| ((p.1 + 0.5 * p.0 - c_half) * 20.0 / 10f64.ln()).abs())
-            .fold(0.0, f64::max);
+        let dev = pts.iter().map(|p| ((p.1 + 0.5 * p.0 - c_half) * 20.0 / 10f64.ln()).abs()).fold(0.0, f64::max);
         n_lo = n_lo.min(n);
         n_hi = n_hi.max(n);
         dev_max = dev_max.max(dev);
-        lines.push(format!(
-            "{} Hz: n = {}, largest deviation from A r^-1/2 e^(Im k_R r) {} dB (Im k_R = {} 1/m)",
-            sig(f, 3),
-            sig(n, 3),
-            sig(dev, 2),
-            sig(-alpha, 3)
-        ));
-        let norm = |d: f64, h: (Complex64, Complex64)| {
-            db((h.0 + h.1).norm()) - db((-c_half).exp()) + db(d.sqrt() * (alpha * d).exp())
-        };
-        curves.push(line(
-            c,
-            &format!("{} Hz: computed", sig(f, 3)),
-            LineKind::Solid,
-            ds.iter()
-                .zip(&field[0])
-                .map(|(&d, &h)| (d, norm(d, h)))
-                .collect(),
-        ));
+        lines.push(format!("{} Hz: n = {}, largest deviation from A r^-1/2 e^(Im k_R r) {} dB (Im k_R = {} 1/m)", sig(f, 3), sig(n, 3), sig(dev, 2), sig(-alpha, 3)));
+        let norm = |d: f64, h: (Complex64, Complex64)| db((h.0 + h.1).norm()) - db((-c_half).exp()) + db(d.sqrt() * (alpha * d).exp());
+        curves.push(line(c, &format!("{} Hz: computed", sig(f, 3)), LineKind::Solid, ds.iter().zip(&field[0]).map(|(&d, &h)| (d, norm(d, h))).collect()));
     }
     let pass = n_lo >= 0.3 && n_hi <= 0.7 && dev_max <= 3.0;
-    let x = Axis::new(
-        "distance from the track centre line [m]",
-        "distance_m",
-        Scale::Log,
-        (20.0, 100.0),
-    );
-    let y = Axis::new(
-        "|H| / (A r^-1/2 e^(Im k_R r)) [dB]",
-        "deviation_db",
-        Scale::Linear,
-        (-4.0, 4.0),
-    );
+    let x = Axis::new("distance from the track centre line [m]", "distance_m", Scale::Log, (20.0, 100.0));
+    let y = Axis::new("|H| / (A r^-1/2 e^(Im k_R r)) [dB]", "deviation_db", Scale::Linear, (-4.0, 4.0));
     let mut out = Outcome::new(format!("n from {} to {}; largest deviation {} dB", sig(n_lo, 3), sig(n_hi, 3), sig(dev_max, 2)), pass).figure(figure(
         "Homogeneous halfspace: the transfer at X = 0 against the Rayleigh-wave law (0 dB = r^-1/2 with damping)",
         x,
@@ -244,55 +174,20 @@ fn sides_and_directions(_: &Context) -> Result<Outcome, String> {
     let s = Scenario::default();
     let d = s.receiver.distance;
     let grid = MapGrid::with_receiver(vec![-20.0, 0.0, 20.0], both_sides(&[d]), &s);
-    let (_, map) = Chain::default()
-        .run_map(&s, &grid, &mut |_| {})
-        .map_err(|e| e.to_string())?;
+    let (_, map) = Chain::default().run_map(&s, &grid, &mut |_| {}).map_err(|e| e.to_string())?;
     let (ip, ix) = grid.nearest(0.0, d);
     let (im, _) = grid.nearest(0.0, -d);
     let (_, ia) = grid.nearest(-20.0, d);
     let (_, ib) = grid.nearest(20.0, d);
     let qs = (map.quasi_static_db[ip][ix] - map.quasi_static_db[im][ix]).abs();
-    let side: Vec<(f64, f64)> = map
-        .band_hz
-        .iter()
-        .enumerate()
-        .map(|(b, &f)| {
-            (
-                f,
-                map.band_levels_db[ip][ix][b] - map.band_levels_db[im][ix][b],
-            )
-        })
-        .collect();
-    let low = side
-        .iter()
-        .filter(|(f, _)| *f < 10.0)
-        .map(|(_, v)| v.abs())
-        .fold(0.0, f64::max);
-    let high = side
-        .iter()
-        .filter(|(f, _)| *f >= 50.0)
-        .map(|(_, v)| v.abs())
-        .fold(0.0, f64::max);
+    let side: Vec<(f64, f64)> = map.band_hz.iter().enumerate().map(|(b, &f)| (f, map.band_levels_db[ip][ix][b] - map.band_levels_db[im][ix][b])).collect();
+    let low = side.iter().filter(|(f, _)| *f < 10.0).map(|(_, v)| v.abs()).fold(0.0, f64::max);
+    let high = side.iter().filter(|(f, _)| *f >= 50.0).map(|(_, v)| v.abs()).fold(0.0, f64::max);
     let dir = map.dynamic_db[ip][ia] - map.dynamic_db[ip][ib];
     let pass = qs < 1e-9 && low < 1.5 && high >= 3.0 && dir.abs() < 3.0;
     let x = Axis::new("frequency [Hz]", "f_hz", Scale::Bands, (1.0, 250.0));
-    let y = Axis::new(
-        "level difference [dB]",
-        "difference_db",
-        Scale::Linear,
-        (-10.0, 10.0),
-    );
-    let dir_bands: Vec<(f64, f64)> = map
-        .band_hz
-        .iter()
-        .enumerate()
-        .map(|(b, &f)| {
-            (
-                f,
-                map.band_levels_db[ip][ia][b] - map.band_levels_db[ip][ib][b],
-            )
-        })
-        .collect();
+    let y = Axis::new("level difference [dB]", "difference_db", Scale::Linear, (-10.0, 10.0));
+    let dir_bands: Vec<(f64, f64)> = map.band_hz.iter().enumerate().map(|(b, &f)| (f, map.band_levels_db[ip][ia][b] - map.band_levels_db[ip][ib][b])).collect();
     Ok(Outcome::new(
         format!(
             "sides: up to {} dB apart below 10 Hz, {} dB from 50 Hz up; overall {} dB (crossing-rail) vs {} dB (plain-rail); dynamic part at x = −20 m minus x = +20 m: {} dB",
@@ -322,9 +217,7 @@ fn grid_convergence(_: &Context) -> Result<Outcome, String> {
     let mut point = Vec::new();
     for (a, b) in [(4.0, 100.0), (8.0, 40.0)] {
         let g = MapGrid::with_receiver(vec![0.0], logarithmic(a, b, 5), &s);
-        let (_, m) = chain
-            .run_map(&s, &g, &mut |_| {})
-            .map_err(|e| e.to_string())?;
+        let (_, m) = chain.run_map(&s, &g, &mut |_| {}).map_err(|e| e.to_string())?;
         let (iy, ix) = g.nearest(0.0, 16.0);
         point.push(m.levels_db[iy][ix]);
     }
@@ -332,15 +225,9 @@ fn grid_convergence(_: &Context) -> Result<Outcome, String> {
     let mut met = Vec::new();
     for n in [5usize, 15, 60] {
         let g = MapGrid::with_receiver(vec![0.0], logarithmic(4.0, 100.0, n), &s);
-        let (_, m) = chain
-            .run_map(&s, &g, &mut |_| {})
-            .map_err(|e| e.to_string())?;
+        let (_, m) = chain.run_map(&s, &g, &mut |_| {}).map_err(|e| e.to_string())?;
         let c = m.distance_curves().into_iter().next().ok_or("no curve")?;
-        met.push((
-            n,
-            c.first_met(&c.overall_db, 85.0).unwrap_or(f64::NAN),
-            c.first_met(&c.overall_db, 70.0).unwrap_or(f64::NAN),
-        ));
+        met.push((n, c.first_met(&c.overall_db, 85.0).unwrap_or(f64::NAN), c.first_met(&c.overall_db, 70.0).unwrap_or(f64::NAN)));
     }
     let rel = |i: usize| ((met[i].1 / met[2].1 - 1.0).abs()).max((met[i].2 / met[2].2 - 1.0).abs());
     let (coarse, default) = (rel(0), rel(1));
@@ -349,11 +236,7 @@ fn grid_convergence(_: &Context) -> Result<Outcome, String> {
         span < 0.05 && default < 0.03,
     );
     for (n, a, b) in &met {
-        out = out.detail(format!(
-            "{n} distances per side: 85 dB met from {} m, 70 dB from {} m",
-            sig(*a, 4),
-            sig(*b, 4)
-        ));
+        out = out.detail(format!("{n} distances per side: 85 dB met from {} m, 70 dB from {} m", sig(*a, 4), sig(*b, 4)));
     }
     Ok(out.detail("each grid point is computed, not interpolated; only the criterion distance interpolates (log-linear) between the grid distances"))
 }
@@ -361,10 +244,7 @@ fn grid_convergence(_: &Context) -> Result<Outcome, String> {
 fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
     let s = Scenario::default();
     let single = ctx.preset(presets::REFERENCE)?;
-    let a = single
-        .assessment
-        .as_ref()
-        .ok_or("the reference run has no assessment")?;
+    let a = single.assessment.as_ref().ok_or("the reference run has no assessment")?;
     let (x, d) = (s.receiver.along_track, s.receiver.distance);
     let mut chain = Chain::default();
     let exact_grid = MapGrid::with_receiver(vec![x], vec![d], &s);
@@ -372,13 +252,9 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
     let (mut exact, mut span, mut worst) = (0.0f64, 0.0f64, String::new());
     let mut curves = Vec::new();
     for &(key, ..) in crate::assessment::METRICS.iter() {
-        let want = a
-            .value(key)
-            .ok_or("a metric is missing from the single run")?;
+        let want = a.value(key).ok_or("a metric is missing from the single run")?;
         for (g, worst_of) in [(&exact_grid, &mut exact), (&span_grid, &mut span)] {
-            let (_, map) = chain
-                .run_map_metric(&s, g, Some(key), &mut |_| {})
-                .map_err(|e| e.to_string())?;
+            let (_, map) = chain.run_map_metric(&s, g, Some(key), &mut |_| {}).map_err(|e| e.to_string())?;
             let m = map.metric.as_ref().ok_or("no metric grid")?;
             let (iy, ix) = map.receiver_index;
             let e = crate::assessment::metric_error_db(&m.unit, m.values[iy][ix], want);
@@ -388,9 +264,7 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
                     worst = key.to_string();
                 }
             }
-            if std::ptr::eq(g, &span_grid)
-                && ["fta_lv_max_vdb", "iso2631_mtvv_m_per_s2", "ppv_mm_per_s"].contains(&key)
-            {
+            if std::ptr::eq(g, &span_grid) && ["fta_lv_max_vdb", "iso2631_mtvv_m_per_s2", "ppv_mm_per_s"].contains(&key) {
                 curves.push((key, map));
             }
         }
@@ -402,19 +276,8 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
         for c in map.distance_curves() {
             let f = c.metric.windows(2).all(|w| w[1] < w[0]);
             falls &= f;
-            let (first, last) = (
-                c.metric.first().copied().unwrap_or(f64::NAN),
-                c.metric.last().copied().unwrap_or(f64::NAN),
-            );
-            out_details.push(format!(
-                "{key}, {}: {} at {} m to {} at {} m{}",
-                c.side.label(),
-                sig(first, 4),
-                sig(c.distance_m[0], 2),
-                sig(last, 3),
-                sig(*c.distance_m.last().unwrap_or(&0.0), 3),
-                if f { "" } else { " — not falling everywhere" }
-            ));
+            let (first, last) = (c.metric.first().copied().unwrap_or(f64::NAN), c.metric.last().copied().unwrap_or(f64::NAN));
+            out_details.push(format!("{key}, {}: {} at {} m to {} at {} m{}", c.side.label(), sig(first, 4), sig(c.distance_m[0], 2), sig(last, 3), sig(*c.distance_m.last().unwrap_or(&0.0), 3), if f { "" } else { " — not falling everywhere" }));
         }
     }
     // FTA L_V against the overall level in VdB.
@@ -424,13 +287,7 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
     let mut series = [Vec::new(), Vec::new(), Vec::new()];
     for c in lv_map.distance_curves() {
         for (i, &dist) in c.distance_m.iter().enumerate() {
-            let iy = lv_map
-                .y_m
-                .iter()
-                .position(|&y| {
-                    (y.abs() - dist).abs() < 1e-9 && crate::scenario::ReceiverSide::of(y) == c.side
-                })
-                .ok_or("row")?;
+            let iy = lv_map.y_m.iter().position(|&y| (y.abs() - dist).abs() < 1e-9 && crate::scenario::ReceiverSide::of(y) == c.side).ok_or("row")?;
             let t = lv_map.averaging_time_s[iy];
             let gap = c.metric[i] - (c.overall_db[i] + to_vdb);
             lo = lo.min(gap);
@@ -458,18 +315,8 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
     for d in out_details {
         out = out.detail(d);
     }
-    let gap = |i: usize| {
-        series[0]
-            .get(i)
-            .zip(series[1].get(i))
-            .map_or(f64::NAN, |(a, b)| a.1 - b.1)
-    };
-    let bound = |i: usize| {
-        series[2]
-            .get(i)
-            .zip(series[1].get(i))
-            .map_or(f64::NAN, |(a, b)| a.1 - b.1)
-    };
+    let gap = |i: usize| series[0].get(i).zip(series[1].get(i)).map_or(f64::NAN, |(a, b)| a.1 - b.1);
+    let bound = |i: usize| series[2].get(i).zip(series[1].get(i)).map_or(f64::NAN, |(a, b)| a.1 - b.1);
     let last = series[0].len().saturating_sub(1);
     out = out
         .detail(format!(
@@ -482,18 +329,8 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
             sig(bound(last), 3)
         ))
         .detail("each grid point's time history is synthesized with the single run's code (ground::history) from the point's dynamic amplitudes and its distance's quasi-static response, and assessed with the assessment's (only the chosen metric off the receiver)");
-    let x_axis = Axis::new(
-        "distance from the track centre line [m]",
-        "distance_m",
-        Scale::Log,
-        (4.0, 100.0),
-    );
-    let y_axis = Axis::new(
-        "level [VdB re 1 µin/s]",
-        "level_vdb",
-        Scale::Linear,
-        (40.0, 110.0),
-    );
+    let x_axis = Axis::new("distance from the track centre line [m]", "distance_m", Scale::Log, (4.0, 100.0));
+    let y_axis = Axis::new("level [VdB re 1 µin/s]", "level_vdb", Scale::Linear, (40.0, 110.0));
     Ok(out.figure(figure(
         "Reference case, crossing-rail side: FTA L_V from the map's time histories against the overall level (energy over T) in VdB",
         x_axis,
@@ -509,56 +346,23 @@ fn metric_grid(ctx: &Context) -> Result<Outcome, String> {
 
 fn fta_base_curves(_: &Context) -> Result<Outcome, String> {
     use crate::assessment::fta_general::{BaseCurve, RANGE_M};
-    let tabulated = [
-        (BaseCurve::RapidTransit, 120.0, 72.7),
-        (BaseCurve::LocomotivePowered, 160.0, 86.3),
-        (BaseCurve::LocomotivePowered, 200.0, 88.2),
-        (BaseCurve::RapidTransit, 50.0, 65.1),
-    ];
+    let tabulated = [(BaseCurve::RapidTransit, 120.0, 72.7), (BaseCurve::LocomotivePowered, 160.0, 86.3), (BaseCurve::LocomotivePowered, 200.0, 88.2), (BaseCurve::RapidTransit, 50.0, 65.1)];
     let mut worst = 0.0f64;
     for (c, kmh, want) in tabulated {
         worst = worst.max((c.level_vdb(25.0, kmh).ok_or("no level at 25 m")? - want).abs());
     }
     let s = Scenario::default();
-    let grid = MapGrid::with_receiver(
-        vec![s.receiver.along_track],
-        both_sides(&logarithmic(4.0, 100.0, 15)),
-        &s,
-    );
-    let (_, map) = Chain::default()
-        .run_map_metric(&s, &grid, Some("fta_lv_max_vdb"), &mut |_| {})
-        .map_err(|e| e.to_string())?;
-    let c = map
-        .distance_curves()
-        .into_iter()
-        .next()
-        .ok_or("no distance curve")?;
+    let grid = MapGrid::with_receiver(vec![s.receiver.along_track], both_sides(&logarithmic(4.0, 100.0, 15)), &s);
+    let (_, map) = Chain::default().run_map_metric(&s, &grid, Some("fta_lv_max_vdb"), &mut |_| {}).map_err(|e| e.to_string())?;
+    let c = map.distance_curves().into_iter().next().ok_or("no distance curve")?;
     let [loco, rt] = [0, 1].map(|i| c.fta_base_curves.get(i).cloned().unwrap_or_default());
-    let inside: Vec<usize> = (0..c.distance_m.len())
-        .filter(|&i| loco.level_vdb.get(i).copied().flatten().is_some())
-        .collect();
-    let gap = |f: &crate::assessment::fta_general::FtaCurve, i: usize| {
-        f.level_vdb[i].map_or(f64::NAN, |l| c.metric[i] - l)
-    };
-    let (first, last) = (
-        *inside
-            .first()
-            .ok_or("no distance inside the curves' range")?,
-        *inside.last().ok_or("none")?,
-    );
+    let inside: Vec<usize> = (0..c.distance_m.len()).filter(|&i| loco.level_vdb.get(i).copied().flatten().is_some()).collect();
+    let gap = |f: &crate::assessment::fta_general::FtaCurve, i: usize| f.level_vdb[i].map_or(f64::NAN, |l| c.metric[i] - l);
+    let (first, last) = (*inside.first().ok_or("no distance inside the curves' range")?, *inside.last().ok_or("none")?);
     // Decay over the fitted range without the trackwork steps: the slopes compare.
-    let fall = |v: &[Option<f64>], adj: &[f64]| {
-        v[first]
-            .zip(v[last])
-            .map_or(f64::NAN, |(a, b)| (a - adj[first]) - (b - adj[last]))
-    };
+    let fall = |v: &[Option<f64>], adj: &[f64]| v[first].zip(v[last]).map_or(f64::NAN, |(a, b)| (a - adj[first]) - (b - adj[last]));
     let model_fall = c.metric[first] - c.metric[last];
-    let at_receiver = |f: &crate::assessment::fta_general::FtaCurve| {
-        c.distance_m
-            .iter()
-            .position(|d| (d - s.receiver.distance).abs() < 1e-9)
-            .map_or(f64::NAN, |i| gap(f, i))
-    };
+    let at_receiver = |f: &crate::assessment::fta_general::FtaCurve| c.distance_m.iter().position(|d| (d - s.receiver.distance).abs() < 1e-9).map_or(f64::NAN, |i| gap(f, i));
     let pass = worst <= 0.05;
     let mut out = Outcome::new(
         format!(
@@ -594,24 +398,9 @@ fn fta_base_curves(_: &Context) -> Result<Outcome, String> {
         sig(RANGE_M.1, 3),
         sig(map.speed_km_per_h, 3)
     ));
-    let pts = |v: &[Option<f64>]| {
-        inside
-            .iter()
-            .filter_map(|&i| v[i].map(|l| (c.distance_m[i], l)))
-            .collect::<Vec<_>>()
-    };
-    let x_axis = Axis::new(
-        "distance from the track centre line [m]",
-        "distance_m",
-        Scale::Log,
-        (3.0, 100.0),
-    );
-    let y_axis = Axis::new(
-        "L_V [VdB re 1 µin/s]",
-        "level_vdb",
-        Scale::Linear,
-        (40.0, 110.0),
-    );
+    let pts = |v: &[Option<f64>]| inside.iter().filter_map(|&i| v[i].map(|l| (c.distance_m[i], l))).collect::<Vec<_>>();
+    let x_axis = Axis::new("distance from the track centre line [m]", "distance_m", Scale::Log, (3.0, 100.0));
+    let y_axis = Axis::new("L_V [VdB re 1 µin/s]", "level_vdb", Scale::Linear, (40.0, 110.0));
     Ok(out.figure(figure(
         "Reference case, crossing-rail side: the model's L_V against the FTA 2018 base curves (with special trackwork)",
         x_axis,

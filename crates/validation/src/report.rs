@@ -72,14 +72,7 @@ impl Manifest {
 
     /// The manifest without the checks that read the test bank.
     pub fn without_data_parts(&self) -> Manifest {
-        Manifest {
-            checks: self
-                .checks
-                .iter()
-                .filter(|c| !c.needs_data)
-                .cloned()
-                .collect(),
-        }
+        Manifest { checks: self.checks.iter().filter(|c| !c.needs_data).cloned().collect() }
     }
 }
 
@@ -89,11 +82,7 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
     let mut figures = Vec::new();
     let mut manifest = Manifest { checks: Vec::new() };
     let count = |f: &dyn Fn(&Verdict) -> bool| results.iter().filter(|r| f(&r.verdict)).count();
-    let (pass, fail, skipped) = (
-        count(&|v| *v == Verdict::Pass),
-        count(&|v| *v == Verdict::Fail),
-        count(&|v| matches!(v, Verdict::Skipped(_))),
-    );
+    let (pass, fail, skipped) = (count(&|v| *v == Verdict::Pass), count(&|v| *v == Verdict::Fail), count(&|v| matches!(v, Verdict::Skipped(_))));
     let not_met = count(&|v| matches!(v, Verdict::NotMet(_)));
     md.push_str("# crossvib validation report\n\n");
     md.push_str("<!-- Written by `crossvib report -o docs/validation.md` (`make report`); do not edit by hand. crates/validation/tests/validation.rs fails when it is stale. -->\n\n");
@@ -112,16 +101,10 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
     if not_met > 0 {
         md.push_str(&format!("The checks that miss their target, and why, are listed under [Not met](#{NOT_MET_ANCHOR}).\n\n"));
     }
-    md.push_str(
-        "| check | stage | reference | tolerance | value | verdict |\n|---|---|---|---|---|---|\n",
-    );
+    md.push_str("| check | stage | reference | tolerance | value | verdict |\n|---|---|---|---|---|---|\n");
     for r in results {
         let c = r.check;
-        let mark = if c.needs == Needs::Testbank {
-            format!(" {DATA_MARK}")
-        } else {
-            String::new()
-        };
+        let mark = if c.needs == Needs::Testbank { format!(" {DATA_MARK}") } else { String::new() };
         md.push_str(&format!(
             "| [{}](#{}) | {} | {} | {} | {} | {} |{mark}\n",
             cell(c.title),
@@ -135,8 +118,7 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
     }
     md.push_str(&not_met_section(results));
     for stage in Stage::ALL {
-        let in_stage: Vec<&CheckResult> =
-            results.iter().filter(|r| r.check.stage == stage).collect();
+        let in_stage: Vec<&CheckResult> = results.iter().filter(|r| r.check.stage == stage).collect();
         if in_stage.is_empty() {
             continue;
         }
@@ -153,11 +135,7 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
             md.push_str(&format!("- **Reference:** {}\n", c.reference));
             md.push_str(&format!("- **Tolerance:** {}\n", c.tolerance));
             md.push_str(&format!("- **Value:** {}\n", r.outcome.value));
-            md.push_str(&format!(
-                "- **Verdict:** {} (`{}`)\n",
-                verdict_cell(&r.verdict),
-                c.id
-            ));
+            md.push_str(&format!("- **Verdict:** {} (`{}`)\n", verdict_cell(&r.verdict), c.id));
             for d in &r.outcome.details {
                 md.push_str(&format!("- {d}\n"));
             }
@@ -175,28 +153,12 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
                 needs_data: data,
             };
             for (i, f) in r.outcome.figures.iter().enumerate() {
-                let name = if n == 1 {
-                    format!("{}.svg", c.id)
-                } else {
-                    format!("{}-{}.svg", c.id, i + 1)
-                };
-                let svg = figure_to_svg(
-                    &thinned(f),
-                    &PlotStyle::default(),
-                    FIGURE_SIZE.0,
-                    FIGURE_SIZE.1,
-                )?;
-                md.push_str(&format!(
-                    "\n![{}]({figure_dir}/{name})\n",
-                    f.title.replace(['[', ']'], "")
-                ));
+                let name = if n == 1 { format!("{}.svg", c.id) } else { format!("{}-{}.svg", c.id, i + 1) };
+                let svg = figure_to_svg(&thinned(f), &PlotStyle::default(), FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+                md.push_str(&format!("\n![{}]({figure_dir}/{name})\n", f.title.replace(['[', ']'], "")));
                 entry.figures.push(name.clone());
                 entry.figure_titles.push(f.title.clone());
-                figures.push(FigureFile {
-                    name,
-                    svg,
-                    needs_data: data,
-                });
+                figures.push(FigureFile { name, svg, needs_data: data });
             }
             manifest.checks.push(entry);
             if data {
@@ -205,11 +167,7 @@ pub fn build(results: &[CheckResult], figure_dir: &str) -> Result<Report, String
             }
         }
     }
-    Ok(Report {
-        markdown: md,
-        figures,
-        manifest,
-    })
+    Ok(Report { markdown: md, figures, manifest })
 }
 
 /// The anchor of the report's "Not met" section (README links it).
@@ -236,15 +194,8 @@ fn not_met_section(results: &[CheckResult]) -> String {
     );
     for (r, why) in missed {
         let c = r.check;
-        let mark = if c.needs == Needs::Testbank {
-            format!(" {DATA_MARK}")
-        } else {
-            String::new()
-        };
-        md.push_str(&format!(
-            "- [{}](#{}) (`{}`): {} against the target {}. {}{mark}\n",
-            c.title, c.id, c.id, r.outcome.value, c.tolerance, why
-        ));
+        let mark = if c.needs == Needs::Testbank { format!(" {DATA_MARK}") } else { String::new() };
+        md.push_str(&format!("- [{}](#{}) (`{}`): {} against the target {}. {}{mark}\n", c.title, c.id, c.id, r.outcome.value, c.tolerance, why));
     }
     md
 }
@@ -260,9 +211,7 @@ pub fn stale_figures(previous_manifest: &str, report: &Report) -> Vec<String> {
         .checks
         .iter()
         .flat_map(|c| c.figures.iter())
-        .filter(|name| {
-            name.ends_with(".svg") && !name.contains(['/', '\\']) && !name.starts_with('.')
-        })
+        .filter(|name| name.ends_with(".svg") && !name.contains(['/', '\\']) && !name.starts_with('.'))
         .filter(|name| !report.figures.iter().any(|f| &f.name == *name))
         .cloned()
         .collect();
@@ -274,22 +223,15 @@ pub fn stale_figures(previous_manifest: &str, report: &Report) -> Vec<String> {
 /// Writes the report to `out` and its figures and manifest into `figure_dir`, after removing the
 /// figures of the previous manifest there that this report no longer draws ([`stale_figures`]).
 /// An error is `path: reason`.
-pub fn write(
-    report: &Report,
-    out: &std::path::Path,
-    figure_dir: &std::path::Path,
-) -> Result<(), String> {
-    std::fs::create_dir_all(figure_dir)
-        .map_err(|e| format!("{}: cannot create: {e}", figure_dir.display()))?;
+pub fn write(report: &Report, out: &std::path::Path, figure_dir: &std::path::Path) -> Result<(), String> {
+    std::fs::create_dir_all(figure_dir).map_err(|e| format!("{}: cannot create: {e}", figure_dir.display()))?;
     let manifest_path = figure_dir.join(MANIFEST_NAME);
     if let Ok(previous) = std::fs::read_to_string(&manifest_path) {
         for name in stale_figures(&previous, report) {
             let _ = std::fs::remove_file(figure_dir.join(name));
         }
     }
-    let write = |path: &std::path::Path, text: &str| {
-        std::fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))
-    };
+    let write = |path: &std::path::Path, text: &str| std::fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()));
     for f in &report.figures {
         write(&figure_dir.join(&f.name), &f.svg)?;
     }
@@ -323,8 +265,7 @@ fn thinned(f: &Figure) -> Figure {
         if let Some((lo, hi)) = window {
             // Only what the axis shows, so the thinning keeps its resolution there.
             let pad = 0.01 * (hi - lo);
-            c.points
-                .retain(|p| !p.0.is_finite() || (p.0 >= lo - pad && p.0 <= hi + pad));
+            c.points.retain(|p| !p.0.is_finite() || (p.0 >= lo - pad && p.0 <= hi + pad));
         }
         if c.markers || c.points.len() <= 3 * BUCKETS {
             continue;
@@ -340,29 +281,15 @@ fn min_max(c: &Curve, buckets: usize) -> Vec<(f64, f64)> {
     for b in 0..buckets {
         let (lo, hi) = (b * n / buckets, ((b + 1) * n / buckets).min(n));
         let run = &c.points[lo..hi];
-        let finite = || {
-            run.iter()
-                .enumerate()
-                .filter(|(_, p)| p.0.is_finite() && p.1.is_finite())
-        };
+        let finite = || run.iter().enumerate().filter(|(_, p)| p.0.is_finite() && p.1.is_finite());
         if run.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
             // Keep the gap (a break in the line) where the run has one.
             out.extend(run.iter().copied());
             continue;
         }
-        let (imin, _) = finite().fold(
-            (0, f64::INFINITY),
-            |a, (i, p)| if p.1 < a.1 { (i, p.1) } else { a },
-        );
-        let (imax, _) = finite().fold(
-            (0, f64::NEG_INFINITY),
-            |a, (i, p)| if p.1 > a.1 { (i, p.1) } else { a },
-        );
-        let (a, b) = if imin <= imax {
-            (imin, imax)
-        } else {
-            (imax, imin)
-        };
+        let (imin, _) = finite().fold((0, f64::INFINITY), |a, (i, p)| if p.1 < a.1 { (i, p.1) } else { a });
+        let (imax, _) = finite().fold((0, f64::NEG_INFINITY), |a, (i, p)| if p.1 > a.1 { (i, p.1) } else { a });
+        let (a, b) = if imin <= imax { (imin, imax) } else { (imax, imin) };
         out.push(run[a]);
         if b != a {
             out.push(run[b]);
@@ -418,36 +345,20 @@ mod tests {
     };
 
     fn result(verdict: Verdict) -> CheckResult {
-        CheckResult {
-            check: &MISSED,
-            verdict,
-            outcome: super::super::Outcome::new("5.6 dB", false),
-        }
+        CheckResult { check: &MISSED, verdict, outcome: super::super::Outcome::new("5.6 dB", false) }
     }
 
     /// A check whose target is not met is listed, with its value, target and reason, in the "Not
     /// met" section the summary links; a report without one says so there.
     #[test]
     fn not_met_checks_have_their_own_section() {
-        let md = build(
-            &[result(Verdict::NotMet("Table 1's rail EI".into()))],
-            "validation",
-        )
-        .unwrap()
-        .markdown;
-        let at = md
-            .find("## <a id=\"not-met\"></a>Not met")
-            .expect("the section");
+        let md = build(&[result(Verdict::NotMet("Table 1's rail EI".into()))], "validation").unwrap().markdown;
+        let at = md.find("## <a id=\"not-met\"></a>Not met").expect("the section");
         let section = &md[at..md[at + 1..].find("\n## ").map_or(md.len(), |e| e + at + 1)];
         assert!(section.contains("- [A check that misses its target](#missed-check) (`missed-check`): 5.6 dB against the target within 3 dB. Table 1's rail EI"), "{section}");
         assert!(md.contains("listed under [Not met](#not-met)"));
-        let md = build(&[result(Verdict::Pass)], "validation")
-            .unwrap()
-            .markdown;
-        assert!(
-            md.contains("Every check that ran met its target.")
-                && !md.contains("listed under [Not met]")
-        );
+        let md = build(&[result(Verdict::Pass)], "validation").unwrap().markdown;
+        assert!(md.contains("Every check that ran met its target.") && !md.contains("listed under [Not met]"));
     }
 
     /// `report -o` removes the figures its previous manifest listed and no longer draws, nothing else:
@@ -469,9 +380,7 @@ mod tests {
             figure_titles: Vec::new(),
             needs_data: false,
         };
-        let previous = Manifest {
-            checks: vec![entry(&["old.svg", "kept.svg", "../outside.svg"])],
-        };
+        let previous = Manifest { checks: vec![entry(&["old.svg", "kept.svg", "../outside.svg"])] };
         std::fs::write(fig_dir.join(MANIFEST_NAME), previous.to_json()).unwrap();
         for name in ["old.svg", "kept.svg", "foreign.svg"] {
             std::fs::write(fig_dir.join(name), "<svg/>").unwrap();
@@ -479,45 +388,22 @@ mod tests {
         std::fs::write(dir.join("outside.svg"), "<svg/>").unwrap();
         let report = Report {
             markdown: "# r\n".into(),
-            figures: vec![FigureFile {
-                name: "kept.svg".into(),
-                svg: "<svg>new</svg>".into(),
-                needs_data: false,
-            }],
-            manifest: Manifest {
-                checks: vec![entry(&["kept.svg"])],
-            },
+            figures: vec![FigureFile { name: "kept.svg".into(), svg: "<svg>new</svg>".into(), needs_data: false }],
+            manifest: Manifest { checks: vec![entry(&["kept.svg"])] },
         };
         assert_eq!(stale_figures(&previous.to_json(), &report), ["old.svg"]);
         write(&report, &dir.join("r.md"), &fig_dir).unwrap();
         assert!(!fig_dir.join("old.svg").exists());
         assert!(fig_dir.join("foreign.svg").exists() && dir.join("outside.svg").exists());
-        assert_eq!(
-            std::fs::read_to_string(fig_dir.join("kept.svg")).unwrap(),
-            "<svg>new</svg>"
-        );
-        assert_eq!(
-            std::fs::read_to_string(fig_dir.join(MANIFEST_NAME)).unwrap(),
-            report.manifest.to_json()
-        );
+        assert_eq!(std::fs::read_to_string(fig_dir.join("kept.svg")).unwrap(), "<svg>new</svg>");
+        assert_eq!(std::fs::read_to_string(fig_dir.join(MANIFEST_NAME)).unwrap(), report.manifest.to_json());
         assert!(stale_figures("not json", &report).is_empty());
         let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
     fn thinning_keeps_the_peak() {
-        let points: Vec<(f64, f64)> = (0..10_000)
-            .map(|i| {
-                (
-                    i as f64,
-                    if i == 5_555 {
-                        9.0
-                    } else {
-                        (i as f64 * 0.01).sin()
-                    },
-                )
-            })
-            .collect();
+        let points: Vec<(f64, f64)> = (0..10_000).map(|i| (i as f64, if i == 5_555 { 9.0 } else { (i as f64 * 0.01).sin() })).collect();
         let c = super::super::line(0, "x", crate::plots::LineKind::Solid, points);
         let t = min_max(&c, 800);
         assert!(t.len() <= 1600 && t.iter().any(|p| p.1 == 9.0));

@@ -1,17 +1,14 @@
 //! Checks of the signal module: IEC 61260-1 bands, FFT scaling (Parseval), band levels.
 
 use super::{sig, Check, Context, Needs, Outcome, Stage};
-use crate::signal::{
-    band_energy, bands::Band, level_db, levels::interval_energy, spectrum, third_octave_bands,
-};
+use crate::signal::{band_energy, bands::Band, level_db, levels::interval_energy, spectrum, third_octave_bands};
 
 pub(super) static CHECKS: &[Check] = &[
     Check {
         id: "iec-61260-bands",
         stage: Stage::Signal,
         title: "One-third-octave band centres, edges and labels",
-        reference:
-            "IEC 61260-1:2014 base-10 table, physics-reference §8.1 (1 Hz – 315 Hz) and 1 kHz",
+        reference: "IEC 61260-1:2014 base-10 table, physics-reference §8.1 (1 Hz – 315 Hz) and 1 kHz",
         tolerance: "|Δ| < 5e-5 × centre for centre and edges; nominal labels equal",
         needs: Needs::Nothing,
         run: bands,
@@ -81,19 +78,8 @@ fn bands(_: &Context) -> Result<Outcome, String> {
         }
     }
     let pass = worst < 5e-5 && bad_labels.is_empty();
-    let mut o = Outcome::new(
-        format!(
-            "max |Δ|/centre = {}; {} of {} labels equal",
-            sig(worst, 2),
-            TABLE.len() - bad_labels.len(),
-            TABLE.len()
-        ),
-        pass,
-    )
-    .detail(format!(
-        "{} bands compared (the table gives 4–5 significant digits)",
-        TABLE.len()
-    ));
+    let mut o = Outcome::new(format!("max |Δ|/centre = {}; {} of {} labels equal", sig(worst, 2), TABLE.len() - bad_labels.len(), TABLE.len()), pass)
+        .detail(format!("{} bands compared (the table gives 4–5 significant digits)", TABLE.len()));
     if !bad_labels.is_empty() {
         o = o.detail(format!("labels that differ: {}", bad_labels.join(", ")));
     }
@@ -111,49 +97,21 @@ fn parseval(_: &Context) -> Result<Outcome, String> {
     let mut edges = vec![0.0];
     edges.extend(third_octave_bands(1.0, 400.0).iter().map(|b| b.upper));
     edges.push(f_max);
-    let sum: f64 = edges
-        .windows(2)
-        .map(|w| interval_energy(&s, w[0], w[1]))
-        .sum();
-    let (e1, e2) = (
-        (total / time_energy - 1.0).abs(),
-        (sum / time_energy - 1.0).abs(),
-    );
+    let sum: f64 = edges.windows(2).map(|w| interval_energy(&s, w[0], w[1])).sum();
+    let (e1, e2) = ((total / time_energy - 1.0).abs(), (sum / time_energy - 1.0).abs());
     Ok(Outcome::new(format!("whole spectrum {}, band sum {}", sig(e1, 2), sig(e2, 2)), e1 < 1e-9 && e2 < 1e-9)
         .detail("3000 samples of a seeded uniform noise, Δt = 1 ms, zero-padded to 4096; bands 1–400 Hz plus the rest"))
 }
 
 fn tone(_: &Context) -> Result<Outcome, String> {
     let (dt, t, a, f0) = (1e-3, 2.0, 2e-3, 63.0);
-    let x: Vec<f64> = (0..(t / dt) as usize)
-        .map(|i| a * (2.0 * std::f64::consts::PI * f0 * i as f64 * dt).sin())
-        .collect();
+    let x: Vec<f64> = (0..(t / dt) as usize).map(|i| a * (2.0 * std::f64::consts::PI * f0 * i as f64 * dt).sin()).collect();
     let s = spectrum(&x, dt, 1 << 15);
     let bands = third_octave_bands(10.0, 250.0);
-    let levels: Vec<f64> = bands
-        .iter()
-        .map(|b| level_db(band_energy(&s, b), t, 1e-9))
-        .collect();
-    let k = bands
-        .iter()
-        .position(|b| b.label() == "63")
-        .ok_or("no 63 Hz band")?;
+    let levels: Vec<f64> = bands.iter().map(|b| level_db(band_energy(&s, b), t, 1e-9)).collect();
+    let k = bands.iter().position(|b| b.label() == "63").ok_or("no 63 Hz band")?;
     let want = 20.0 * (a / 2f64.sqrt() / 1e-9).log10();
     let err = levels[k] - want;
-    let leak = levels
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| (*i as i32 - k as i32).abs() > 1)
-        .map(|(_, l)| *l)
-        .fold(f64::NEG_INFINITY, f64::max);
-    Ok(Outcome::new(
-        format!(
-            "63 Hz band {} dB (closed form {} dB, {} dB); highest band two away {} dB",
-            sig(levels[k], 5),
-            sig(want, 5),
-            super::signed(err, 2),
-            sig(leak, 3)
-        ),
-        err.abs() < 0.05 && leak < want - 20.0,
-    ))
+    let leak = levels.iter().enumerate().filter(|(i, _)| (*i as i32 - k as i32).abs() > 1).map(|(_, l)| *l).fold(f64::NEG_INFINITY, f64::max);
+    Ok(Outcome::new(format!("63 Hz band {} dB (closed form {} dB, {} dB); highest band two away {} dB", sig(levels[k], 5), sig(want, 5), super::signed(err, 2), sig(leak, 3)), err.abs() < 0.05 && leak < want - 20.0))
 }

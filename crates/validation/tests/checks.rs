@@ -224,21 +224,9 @@ mod study_mitigate {
 
 #[test]
 fn building_checks_pass() {
-    for id in [
-        "din45672-3-tables",
-        "din45672-annex-c",
-        "floor-oscillator",
-        "footprint-average",
-        "footprint-average-field",
-        "kurzweil-room",
-        "floor-history-bands",
-    ] {
+    for id in ["din45672-3-tables", "din45672-annex-c", "floor-oscillator", "footprint-average", "footprint-average-field", "kurzweil-room", "floor-history-bands"] {
         let r = crossvib_validation::expect_pass(id);
-        eprintln!(
-            "{id}: {}\n  {}",
-            r.outcome.value,
-            r.outcome.details.join("\n  ")
-        );
+        eprintln!("{id}: {}\n  {}", r.outcome.value, r.outcome.details.join("\n  "));
     }
 }
 

@@ -12,9 +12,7 @@ fn results() -> &'static (bool, Vec<CheckResult>) {
     RUN.get_or_init(|| {
         let ctx = Context::default();
         if !ctx.has_testbank() {
-            eprintln!(
-                "SKIPPED: CONTACT's test bank is absent; the checks that need it are not run"
-            );
+            eprintln!("SKIPPED: CONTACT's test bank is absent; the checks that need it are not run");
         }
         (ctx.has_testbank(), validation::run_all(&ctx, 2))
     })
@@ -30,27 +28,12 @@ fn every_check_passes() {
     let (_, all) = results();
     let mut failed = Vec::new();
     for r in all {
-        eprintln!(
-            "{:28} {:10} {}",
-            r.check.id,
-            r.verdict.label(),
-            r.outcome.value
-        );
+        eprintln!("{:28} {:10} {}", r.check.id, r.verdict.label(), r.outcome.value);
         if r.verdict == Verdict::Fail {
-            failed.push(format!(
-                "{}: {}\n  {}",
-                r.check.id,
-                r.outcome.value,
-                r.outcome.details.join("\n  ")
-            ));
+            failed.push(format!("{}: {}\n  {}", r.check.id, r.outcome.value, r.outcome.details.join("\n  ")));
         }
     }
-    assert!(
-        failed.is_empty(),
-        "{} check(s) failed:\n{}",
-        failed.len(),
-        failed.join("\n")
-    );
+    assert!(failed.is_empty(), "{} check(s) failed:\n{}", failed.len(), failed.join("\n"));
 }
 
 /// The first line where `a` and `b` differ, for the failure message.
@@ -60,11 +43,7 @@ fn first_difference(a: &str, b: &str) -> String {
             return format!("line {}:\n  committed: {x}\n  now:       {y}", i + 1);
         }
     }
-    format!(
-        "the lengths differ ({} vs {} lines)",
-        a.lines().count(),
-        b.lines().count()
-    )
+    format!("the lengths differ ({} vs {} lines)", a.lines().count(), b.lines().count())
 }
 
 #[test]
@@ -77,16 +56,9 @@ fn committed_report_is_current() {
         (committed.clone(), now.markdown.clone())
     } else {
         // Without the test bank only what does not depend on it can be compared.
-        (
-            report::without_data_parts(&committed),
-            report::without_data_parts(&now.markdown),
-        )
+        (report::without_data_parts(&committed), report::without_data_parts(&now.markdown))
     };
-    assert!(
-        a == b,
-        "docs/validation.md is stale: run `make report` and commit it ({})",
-        first_difference(&a, &b)
-    );
+    assert!(a == b, "docs/validation.md is stale: run `make report` and commit it ({})", first_difference(&a, &b));
     let dir = docs().join("validation");
     let mut stale = Vec::new();
     for f in &now.figures {
@@ -105,29 +77,16 @@ fn committed_report_is_current() {
             }
         }
     }
-    assert!(
-        stale.is_empty(),
-        "figures in docs/validation/ are stale: run `make report` and commit them: {}",
-        stale.join(", ")
-    );
+    assert!(stale.is_empty(), "figures in docs/validation/ are stale: run `make report` and commit them: {}", stale.join(", "));
     // The app's "Model & validation" panel reads the manifest.
     let committed: Option<report::Manifest> =
-        std::fs::read_to_string(dir.join(report::MANIFEST_NAME))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
+        std::fs::read_to_string(dir.join(report::MANIFEST_NAME)).ok().and_then(|t| serde_json::from_str(&t).ok());
     let (a, b) = if *with_data {
         (committed, Some(now.manifest.clone()))
     } else {
-        (
-            committed.map(|m| m.without_data_parts()),
-            Some(now.manifest.without_data_parts()),
-        )
+        (committed.map(|m| m.without_data_parts()), Some(now.manifest.without_data_parts()))
     };
-    assert!(
-        a == b,
-        "docs/validation/{} is stale: run `make report` and commit it",
-        report::MANIFEST_NAME
-    );
+    assert!(a == b, "docs/validation/{} is stale: run `make report` and commit it", report::MANIFEST_NAME);
 }
 
 /// The app reads the manifest with its own struct (it does not link this crate): what it reads is
@@ -136,31 +95,12 @@ fn committed_report_is_current() {
 fn the_apps_manifest_reader_reads_what_the_report_writes() {
     let (_, all) = results();
     let now = report::build(all, "validation").expect("the report builds");
-    let read = crossvib::web::docs::Manifest::parse(&now.manifest.to_json())
-        .expect("the app parses the manifest");
+    let read = crossvib::web::docs::Manifest::parse(&now.manifest.to_json()).expect("the app parses the manifest");
     assert_eq!(read.checks.len(), now.manifest.checks.len());
     for (a, w) in read.checks.iter().zip(&now.manifest.checks) {
         assert_eq!(
-            (
-                &a.id,
-                &a.stage,
-                &a.title,
-                &a.reference,
-                &a.value,
-                &a.verdict,
-                &a.figures,
-                &a.figure_titles
-            ),
-            (
-                &w.id,
-                &w.stage,
-                &w.title,
-                &w.reference,
-                &w.value,
-                &w.verdict,
-                &w.figures,
-                &w.figure_titles
-            )
+            (&a.id, &a.stage, &a.title, &a.reference, &a.value, &a.verdict, &a.figures, &a.figure_titles),
+            (&w.id, &w.stage, &w.title, &w.reference, &w.value, &w.verdict, &w.figures, &w.figure_titles)
         );
     }
 }
